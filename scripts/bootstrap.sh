@@ -26,8 +26,13 @@ fi
 stamp=.venv/.installed-$(sha1sum pyproject.toml | cut -c1-12)
 if [ ! -f "$stamp" ]; then
     echo "[bootstrap] installing the project and its dependencies into .venv (first run takes a few minutes)"
-    .venv/bin/python -m pip install -q --upgrade pip
-    .venv/bin/python -m pip install -q -e ".[test]"
+    log=$(mktemp)
+    if ! { .venv/bin/python -m pip install -q --upgrade pip && .venv/bin/python -m pip install -q -e ".[test]"; } >"$log" 2>&1; then
+        grep -v "^WARNING: Location" "$log" >&2
+        echo "[bootstrap] pip install failed (full log: $log)" >&2
+        exit 1
+    fi
+    rm -f "$log"
     rm -f .venv/.installed-*
     touch "$stamp"
 fi
