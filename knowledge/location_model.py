@@ -1,0 +1,159 @@
+"""P(ρ|x): where objects of a class are likely, combining knowledge sources (Kunze et al. 2012, eqs. 3-4).
+
+Each source i (the commonsense table, the robot's experience) gives Pi(x|ρ) in Lidstone form; Bayes'
+rule turns it into Pi(ρ|x) with a room prior that is uniform by default (KnowRob's reference
+implementation lets the prior cancel out) or proportional to the source's room counts; the sources are
+combined linearly, P(ρ|x) = Σ wi Pi(ρ|x), with Σ wi = 1.
+
+Map rooms meet the model's room types through the class hierarchy: a room takes the probability of each
+model room type it is an instance of (e.g. a FastFoodRestaurantSpace is a RestaurantSpace) and, having
+several, its best one (room 73b2, LaboratoryRoom and Kitchen, takes Kitchen's). A room that is an instance
+of no model room type (a bare RoomInAConstruction, a LaboratoryRoom when the table only knows Laboratory)
+gets probability 0: the model says nothing about it, so it never outranks a room it does know, but it
+still appears in rankings (after every known room, nearest first), so an exhaustive search reaches it.
+An object class no source has tuples for backs off to its most specific ancestor that one has
+(DrinkingMug -> Cup) when a hierarchy is given; otherwise it is an unknown term.
+"""
+from __future__ import annotations
+
+import math
+from typing import Literal, Mapping, Protocol, Sequence
+
+import numpy as np
+
+from knowledge.commonsense import LidstoneModel
+from knowledge.semantic_map import TypeHierarchy, UnknownTermError
+
+Prior = Literal["uniform", "counts"]
+PRIORS: tuple[Prior, ...] = ("uniform", "counts")
+WEIGHT_TOLERANCE = 1e-9
+
+
+class WeightsError(ValueError):
+    """Source weights that are negative, name unknown sources or do not sum to 1."""
+
+
+class CountSource(Protocol):
+    """Anything that yields a Lidstone model and says when its counts changed."""
+
+    @property
+    def revision(self) -> int: ...
+
+    def lidstone(self) -> LidstoneModel: ...
+
+
+def check_weights(weights: Mapping[str, float], sources: Sequence[str]) -> None:
+    """Reject weights that do not name exactly the sources, are negative, or do not sum to 1."""
+    shown = ", ".join(f"{name}={weight:g}" for name, weight in weights.items())
+    if set(weights) != set(sources):
+        raise WeightsError(f"weights ({shown}) must name exactly the sources {', '.join(sources)}")
+    if any(weight < 0 or not math.isfinite(weight) for weight in weights.values()):
+        raise WeightsError(f"weights ({shown}) must be finite and non-negative")
+    total = math.fsum(weights.values())
+    if abs(total - 1.0) > WEIGHT_TOLERANCE:
+        raise WeightsError(f"weights ({shown}) sum to {total:.12g}, not 1")
+
+
+def posterior(model: LidstoneModel, object_class: str, prior: Prior) -> np.ndarray:
+    """Pi(ρ|x) over `model.room_types` by Bayes' rule (eq. 4)."""
+    if prior not in PRIORS:
+        raise ValueError(f"unknown room prior '{prior}' (use {' or '.join(PRIORS)})")
+    joint = model.likelihoods(object_class)
+    if prior == "counts":
+        totals = model.room_totals()
+        joint = joint * totals / totals.sum()
+    return joint / joint.sum()
+
+
+class LocationModel:
+    """P(ρ|x) from weighted sources, cached per object class until a source's counts change."""
+
+    def __init__(self, sources: Mapping[str, CountSource], weights: Mapping[str, float] | None = None,
+                 prior: Prior = "uniform", hierarchy: TypeHierarchy | None = None):
+        if not sources:
+            raise ValueError("a location model needs at least one source")
+        self.sources = dict(sources)
+        self.weights = dict(weights) if weights is not None else {name: 1 / len(sources) for name in sources}
+        check_weights(self.weights, list(self.sources))
+        if prior not in PRIORS:
+            raise ValueError(f"unknown room prior '{prior}' (use {' or '.join(PRIORS)})")
+        self.prior: Prior = prior
+        self.hierarchy = hierarchy
+        self._cache: dict[tuple[str, tuple[int, ...]], np.ndarray] = {}
+        self._room_types: tuple[tuple[int, ...], list[str]] | None = None
+
+    def _revisions(self) -> tuple[int, ...]:
+        return tuple(source.revision for source in self.sources.values())
+
+    @property
+    def room_types(self) -> list[str]:
+        """Every room type any source knows, sorted; the order of `distribution_vector`."""
+        revisions = self._revisions()
+        if self._room_types is None or self._room_types[0] != revisions:
+            types = sorted({rho for source in self.sources.values() for rho in source.lidstone().room_types})
+            self._room_types = (revisions, types)
+        return self._room_types[1]
+
+    def object_classes(self) -> set[str]:
+        return {x for source in self.sources.values() for x in source.lidstone().object_classes}
+
+    def concept_for(self, object_class: str) -> str:
+        """The class whose tuples stand for `object_class`: itself, else its most specific known ancestor."""
+        known = self.object_classes()
+        if object_class in known:
+            return object_class
+        if self.hierarchy is not None and self.hierarchy.knows(object_class):
+            candidates = [a for a in self.hierarchy.ancestors[object_class] if a in known]
+            if candidates:
+                return max(candidates, key=lambda a: (len(self.hierarchy.ancestors.get(a, ())), a))
+        raise UnknownTermError("object class", object_class, known)
+
+    def distribution_vector(self, object_class: str) -> np.ndarray:
+        """P(ρ|x) aligned with `room_types` (read-only array)."""
+        key = (object_class, self._revisions())
+        cached = self._cache.get(key)
+        if cached is not None:
+            return cached
+        concept = self.concept_for(object_class)
+        types = self.room_types
+        index = {rho: j for j, rho in enumerate(types)}
+        combined = np.zeros(len(types))
+        for name, source in self.sources.items():
+            model = source.lidstone()
+            columns = [index[rho] for rho in model.room_types]
+            combined[columns] += self.weights[name] * posterior(model, concept, self.prior)
+        combined.setflags(write=False)
+        self._cache = {k: v for k, v in self._cache.items() if k[1] == key[1]}
+        self._cache[key] = combined
+        return combined
+
+    def distribution(self, object_class: str) -> dict[str, float]:
+        """locationOf(ρ, x, P) for every room type ρ, most likely first."""
+        pairs = zip(self.room_types, self.distribution_vector(object_class).tolist())
+        return dict(sorted(pairs, key=lambda pair: (-pair[1], pair[0])))
+
+    def probability(self, room_type: str, object_class: str) -> float:
+        """P(ρ|x) for one room type; 0 for a type no source knows."""
+        types = self.room_types
+        if room_type not in types:
+            return 0.0
+        return float(self.distribution_vector(object_class)[types.index(room_type)])
+
+
+def type_match_matrix(hierarchy: TypeHierarchy, entity_types: Sequence[Sequence[str]],
+                      room_types: Sequence[str]) -> np.ndarray:
+    """matrix[i, j] is True when entity i (by its asserted types) is an instance of room type j."""
+    matrix = np.zeros((len(entity_types), len(room_types)), dtype=bool)
+    for i, types in enumerate(entity_types):
+        for j, rho in enumerate(room_types):
+            matrix[i, j] = hierarchy.any_is_a(types, rho)
+    return matrix
+
+
+def best_matching(matches: np.ndarray, distribution: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per entity: the best probability among its matching room types and that type's index (-1: none)."""
+    masked = np.where(matches, distribution[np.newaxis, :], -1.0)
+    best = masked.argmax(axis=1) if masked.shape[1] else np.zeros(len(masked), dtype=int)
+    probabilities = masked[np.arange(len(masked)), best] if masked.shape[1] else np.zeros(len(masked))
+    unmatched = probabilities < 0
+    return np.where(unmatched, 0.0, probabilities), np.where(unmatched, -1, best)

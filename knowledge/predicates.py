@@ -1,0 +1,206 @@
+"""The paper's Prolog predicates as a Python facade (Kunze et al. 2012, Section IV-B/C).
+
+    locatedAt(Obj, Pose)            -> KnowledgeBase.located_at(name)
+    lookForAt(Obj, Pose)            -> KnowledgeBase.look_for_at(name)         (places to stand)
+    hasType(Obj, Type)              -> KnowledgeBase.has_type(name, type) / instances_of(type)
+    locationOf(LocType, ObjType, P) -> KnowledgeBase.location_of(term[, room_type])
+    utilityOf(Loc, Pose, U)         -> KnowledgeBase.utility_of(name, robot)
+    utilitiesOf(Locs, Pose, PUtils) -> KnowledgeBase.utilities_of(names, robot)
+    expectedUtilities(RTProbs, PUtils, ExpUtils) -> KnowledgeBase.expected_utilities(probs, utils)
+
+Object arguments accept natural-language terms ("mug") as well as concepts (Cup). The fast paths
+`rank_rooms` / `rank_places` compute the same expected utilities over a whole map in one go.
+"""
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+from typing import Iterable, Mapping, Sequence
+
+from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, load_tuples
+from knowledge.experience import ExperienceStore
+from knowledge.location_model import CountSource, LocationModel, Prior
+from knowledge.model import Furniture, Level, ObjectInstance, Place, Pose, Room
+from knowledge.path_cost import ElevatorCost, PathCostModel, PlanarCost, RobotLocation
+from knowledge.ranking import RankedPlace, RankedRoom, Ranker
+from knowledge.relations import containing_furniture, in_level, in_room, supporting_furniture
+from knowledge.semantic_map import Entity, SemanticMap, UnknownTermError
+from knowledge.terms import TermTable
+from knowledge.utility import EPSILON, utility
+
+log = logging.getLogger(__name__)
+
+
+class NotLocatedError(LookupError):
+    """A location predicate asked about an individual with no known pose or level."""
+
+
+class KnowledgeBase:
+    """A map, a location model and a path-cost model behind the paper's predicates."""
+
+    def __init__(self, semantic_map: SemanticMap, location_model: LocationModel,
+                 cost_model: PathCostModel | None = None, terms: TermTable | None = None,
+                 epsilon: float = EPSILON, experience: ExperienceStore | None = None):
+        self.map = semantic_map
+        self.location_model = location_model
+        self.cost_model = cost_model if cost_model is not None else PathCostModel(semantic_map)
+        self.terms = terms if terms is not None else TermTable.load()
+        self.epsilon = epsilon
+        self.experience = experience
+        self.ranker = Ranker(semantic_map, location_model, self.cost_model, epsilon)
+
+    @classmethod
+    def load(cls, map_path: Path | str | None = None, commonsense_path: Path | str | None = None, *,
+             experience_path: Path | str | None = None, weights: Mapping[str, float] | None = None,
+             prior: Prior = "uniform", lam: float = DEFAULT_LAMBDA, terms_path: Path | str | None = None,
+             planar: PlanarCost | None = None, elevator: ElevatorCost | None = None) -> "KnowledgeBase":
+        """Build from files; None means the project's default building, commonsense table and terms.
+
+        Sources are named "commonsense" and, with an experience file, "experience" (seeded from the
+        same tuples); without weights, the sources share equal weight.
+        """
+        from knowledge.maps import load_map
+
+        semantic_map = load_map(map_path)
+        tuples = load_tuples(commonsense_path)
+        sources: dict[str, CountSource] = {"commonsense": LidstoneModel.from_tuples(tuples, lam)}
+        experience = None
+        if experience_path is not None:
+            experience = ExperienceStore(experience_path, tuples, lam)
+            sources["experience"] = experience
+        model = LocationModel(sources, weights, prior, semantic_map.hierarchy)
+        return cls(semantic_map, model, PathCostModel(semantic_map, planar, elevator), TermTable.load(terms_path),
+                   experience=experience)
+
+    # --- terms --------------------------------------------------------------------------
+    def concept(self, term: str) -> str:
+        """The object class a user's word names ("mug" -> Cup); UnknownTermError if none."""
+        known = self.location_model.object_classes() | set(self.map.hierarchy.ancestors)
+        concept = self.terms.resolve(term, known)
+        self.location_model.concept_for(concept)  # raises UnknownTermError if no source can answer for it
+        return concept
+
+    # --- assertional predicates ------------------------------------------------------------
+    def located_at(self, name: str, at_time: float | None = None) -> Pose | None:
+        """locatedAt: the latest perceived pose (at or before `at_time`), or the map pose."""
+        return self.map.pose_of(name, at_time)
+
+    def has_type(self, name: str, class_name: str) -> bool:
+        """hasType(Obj, Type) for a given individual, through the class hierarchy."""
+        return self.map.has_type(name, class_name)
+
+    def instances_of(self, class_name: str) -> list[Entity]:
+        """hasType(Obj, Type) with only the type given: every individual of the class or below."""
+        return self.map.instances_of(class_name)
+
+    def level_of(self, name: str) -> Level:
+        """The level an individual is on (asserted, or from its perceived elevation)."""
+        entity = self.map.entity(name)
+        if isinstance(entity, Level):
+            return entity
+        level_name = getattr(entity, "level", None)
+        if level_name is not None:
+            return self.map.level(level_name)
+        pose = self.map.pose_of(name)
+        level = in_level(pose.z, self.map.levels) if pose is not None else None
+        if level is None:
+            raise NotLocatedError(f"'{name}' has no known level")
+        return level
+
+    def room_of(self, name: str) -> Room | None:
+        """inRoom: the room an individual is in (a room is in itself)."""
+        entity = self.map.entity(name)
+        if isinstance(entity, Room):
+            return entity
+        room_name = getattr(entity, "room", None)
+        if room_name is None and isinstance(entity, ObjectInstance):
+            pose = self.map.pose_of(name)
+            room_name = in_room(pose, self.level_of(name).name, self.map.rooms) if pose is not None else None
+        return self.map.entity(room_name) if room_name is not None else None  # type: ignore[return-value]
+
+    def look_for_at(self, name: str) -> list[Place]:
+        """lookForAt: the places from which an individual may be perceived.
+
+        A place is its own; a room offers all its places; furniture the places in front of it; an object
+        the places in front of the furniture it stands on or in, else the nearest place on its level.
+        """
+        entity = self.map.entity(name)
+        if isinstance(entity, Place):
+            return [entity]
+        if isinstance(entity, Room):
+            return self.map.places_in(name)
+        pose = self.map.pose_of(name)
+        if pose is None:
+            return []
+        holder = entity if isinstance(entity, Furniture) else None
+        if isinstance(entity, ObjectInstance):
+            holder = supporting_furniture(pose, entity.size, self.map.furniture) or \
+                containing_furniture(pose, self.map.furniture)
+        if holder is not None:
+            facing = [place for place in self.map.places if place.in_front_of == holder.name]
+            if facing:
+                return facing
+        level = self.level_of(name).name
+        on_level = [place for place in self.map.places if place.level == level]
+        return sorted(on_level, key=lambda place: place.pose.planar_distance(pose))[:1]
+
+    # --- probabilistic and computable predicates ---------------------------------------------
+    def location_of(self, object_term: str, room_type: str | None = None) -> float | dict[str, float]:
+        """locationOf: P(ρ|x) for one room type, or {room type: P} for all, most likely first."""
+        concept = self.concept(object_term)
+        if room_type is None:
+            return self.location_model.distribution(concept)
+        return self.location_model.probability(room_type, concept)
+
+    def path_cost_of(self, name: str, robot: RobotLocation) -> float:
+        """The path cost from the robot to an individual's pose (inf if no elevator connects them)."""
+        pose = self.map.pose_of(name)
+        if pose is None:
+            raise NotLocatedError(f"'{name}' has no known pose")
+        return self.cost_model.cost(robot, self.level_of(name).name, pose.xy())
+
+    def utility_of(self, name: str, robot: RobotLocation) -> float:
+        """utilityOf: U = 1/(atan(path cost) + ε) of an individual's location."""
+        return float(utility(self.path_cost_of(name, robot), self.epsilon))
+
+    def utilities_of(self, names: Iterable[str], robot: RobotLocation) -> list[tuple[str, float]]:
+        """utilitiesOf: (name, U) pairs, highest utility first."""
+        pairs = [(name, self.utility_of(name, robot)) for name in names]
+        return sorted(pairs, key=lambda pair: (-pair[1], pair[0]))
+
+    def expected_utilities(self, probabilities: Mapping[str, float],
+                           utilities: Sequence[tuple[str, float]]) -> list[tuple[str, float]]:
+        """expectedUtilities: (name, P·U) pairs, best first; P is that of the best room type the
+        location's room is an instance of (0 if it matches none, or is in no room)."""
+        results = []
+        for name, value in utilities:
+            room = self.room_of(name)
+            matching = [p for rho, p in probabilities.items()
+                        if room is not None and self.map.hierarchy.any_is_a(room.types, rho)]
+            results.append((name, max(matching, default=0.0) * value))
+        return sorted(results, key=lambda pair: (-pair[1], pair[0]))
+
+    # --- fast whole-map rankings ------------------------------------------------------------------
+    def rank_rooms(self, object_term: str, robot: RobotLocation, limit: int | None = None) -> list[RankedRoom]:
+        return self.ranker.rank_rooms(self.concept(object_term), robot, limit)
+
+    def rank_places(self, object_term: str, robot: RobotLocation, limit: int | None = None) -> list[RankedPlace]:
+        return self.ranker.rank_places(self.concept(object_term), robot, limit)
+
+    # --- learning -------------------------------------------------------------------------------
+    def record_observation(self, object_term: str, room_name: str) -> list[str]:
+        """Add to Pexp a tuple (object class, room type) per model room type the room is an instance of,
+        or, if it is none, per type asserted for the room (so the robot learns this building's types).
+        Returns the room types recorded."""
+        if self.experience is None:
+            raise RuntimeError("this knowledge base has no experience store to record into")
+        concept = self.concept(object_term)
+        room = self.map.entity(room_name)
+        if not isinstance(room, Room):
+            raise UnknownTermError("room", room_name, (r.name for r in self.map.rooms))
+        room_types = [rho for rho in self.location_model.room_types
+                      if self.map.hierarchy.any_is_a(room.types, rho)] or list(room.types)
+        for rho in room_types:
+            self.experience.record(concept, rho)
+        log.info("experience: %s seen in %s (%s)", concept, room_name, ", ".join(room_types))
+        return room_types
