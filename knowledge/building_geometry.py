@@ -1,0 +1,273 @@
+"""The physical layout of a level derived from its map: walls with doorway gaps, floor slabs, shafts.
+
+One derivation serves both the Drake world (which builds these boxes) and the occupancy grid
+(which rasterises them), so the robot's planner sees exactly the walls the simulation has.
+
+Rules:
+- Every room is an axis-aligned box (its yaw is rounded to a quarter turn); each of its four edges
+  is a wall. Collinear, overlapping edges of neighbouring rooms merge into one wall.
+- A door (MapContents.doors, or an elevator's entrance) cuts a gap of its opening width out of
+  every wall that passes within DOOR_SNAP of its centre.
+- Imported maps often give few doors: a room (other than a Hallway/corridor) that no door touches
+  gets a doorway in the middle of the edge that faces the nearest Hallway room, or the level's
+  centre where the level has none.
+- An elevator shaft is walled on three sides; its entrance is the side nearest its call panel
+  (else nearest the level's centre). Floor slabs have a hole where each shaft passes.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable, Sequence
+
+from knowledge.model import Elevator, Furniture, Level, Pose, Room
+from knowledge.semantic_map import SemanticMap
+
+WALL_THICKNESS = 0.1
+SLAB_THICKNESS = 0.1
+DOOR_SNAP = 0.3  # a door this close to a wall's line opens that wall
+DEFAULT_DOOR_WIDTH = 1.4
+HALLWAY_TYPES = ("Hallway", "Corridor")
+_MERGE_TOLERANCE = 0.05
+
+
+@dataclass(frozen=True)
+class Rect:
+    """An axis-aligned rectangle in the building frame."""
+
+    x_min: float
+    y_min: float
+    x_max: float
+    y_max: float
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        return ((self.x_min + self.x_max) / 2, (self.y_min + self.y_max) / 2)
+
+    @property
+    def size(self) -> tuple[float, float]:
+        return (self.x_max - self.x_min, self.y_max - self.y_min)
+
+    def contains(self, x: float, y: float, margin: float = 0.0) -> bool:
+        return (self.x_min - margin <= x <= self.x_max + margin) and (self.y_min - margin <= y <= self.y_max + margin)
+
+    def edges(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """The four edges, counter-clockwise from the bottom."""
+        a, b = (self.x_min, self.y_min), (self.x_max, self.y_min)
+        c, d = (self.x_max, self.y_max), (self.x_min, self.y_max)
+        return [(a, b), (b, c), (d, c), (a, d)]
+
+
+@dataclass(frozen=True)
+class Doorway:
+    """An opening in a wall: centre on the wall line and the opening's width."""
+
+    x: float
+    y: float
+    width: float
+    source: str  # the door's individual, or "generated:<room>" / "elevator:<name>"
+
+
+@dataclass(frozen=True)
+class WallSegment:
+    """A straight, axis-aligned wall piece standing on a level's floor."""
+
+    start: tuple[float, float]
+    end: tuple[float, float]
+    thickness: float
+    base_z: float
+    height: float
+
+    @property
+    def length(self) -> float:
+        return math.hypot(self.end[0] - self.start[0], self.end[1] - self.start[1])
+
+    def footprint(self) -> Rect:
+        h = self.thickness / 2
+        return Rect(min(self.start[0], self.end[0]) - h, min(self.start[1], self.end[1]) - h,
+                    max(self.start[0], self.end[0]) + h, max(self.start[1], self.end[1]) + h)
+
+
+@dataclass(frozen=True)
+class LevelGeometry:
+    level: str
+    floor_z: float
+    storey_height: float
+    walls: tuple[WallSegment, ...]
+    doorways: tuple[Doorway, ...]
+    slabs: tuple[Rect, ...]  # floor slab pieces (the level's box minus shaft holes)
+    shafts: tuple[Rect, ...]
+    bounds: Rect
+
+
+def pose_rect(pose: Pose, depth: float, width: float) -> Rect:
+    """The axis-aligned box of an object whose yaw is (close to) a quarter turn."""
+    quarter = round(pose.yaw / (math.pi / 2)) % 2
+    dx, dy = (width, depth) if quarter else (depth, width)
+    return Rect(pose.x - dx / 2, pose.y - dy / 2, pose.x + dx / 2, pose.y + dy / 2)
+
+
+def room_rect(room: Room) -> Rect:
+    return pose_rect(room.pose, room.size.depth, room.size.width)
+
+
+def elevator_rect(elevator: Elevator) -> Rect:
+    return pose_rect(elevator.pose, elevator.size.depth, elevator.size.width)
+
+
+def furniture_corners(item: Furniture) -> list[tuple[float, float]]:
+    """Footprint corners of a (possibly rotated) furniture box."""
+    c, s = math.cos(item.pose.yaw), math.sin(item.pose.yaw)
+    hd, hw = item.size.depth / 2, item.size.width / 2
+    return [(item.pose.x + c * u - s * v, item.pose.y + s * u + c * v)
+            for u, v in ((hd, hw), (-hd, hw), (-hd, -hw), (hd, -hw))]
+
+
+def level_geometry(semantic_map: SemanticMap, level_name: str) -> LevelGeometry:
+    """Walls, doorways, slabs and shafts of one level."""
+    level = semantic_map.level(level_name)
+    rooms = semantic_map.rooms_on(level_name)
+    elevators = semantic_map.elevators_on(level_name)
+    doors = [d for d in semantic_map.contents.doors if d.level == level_name]
+    storey = level.size.height if level.size.height > 0 else 3.0
+    rects = [room_rect(r) for r in rooms]
+    shafts = [elevator_rect(e) for e in elevators]
+    bounds = _bounds(level, [*rects, *shafts])
+
+    doorways = [Doorway(d.pose.x, d.pose.y, max(d.size.width, d.size.depth, 0.8), d.name) for d in doors]
+    shaft_doorways = [_shaft_entrance(e, r, bounds) for e, r in zip(elevators, shafts)]
+    doorways += shaft_doorways
+    doorways += _generated_doorways(rooms, rects, doorways, bounds)
+
+    lines = [edge for r in (*rects, *shafts) for edge in r.edges()]
+    walls = tuple(WallSegment(a, b, WALL_THICKNESS, level.pose.z, storey - SLAB_THICKNESS)
+                  for a, b in _cut_doorways(_merge_collinear(lines), doorways))
+    return LevelGeometry(level_name, level.pose.z, storey, walls, tuple(doorways),
+                         tuple(_subtract_holes(bounds, shafts)), tuple(shafts), bounds)
+
+
+def _bounds(level: Level, rects: Sequence[Rect]) -> Rect:
+    boxes = list(rects)
+    if level.size.depth > 0 and level.size.width > 0:
+        boxes.append(pose_rect(level.pose, level.size.depth, level.size.width))
+    if not boxes:
+        raise ValueError(f"level '{level.name}' has no rooms and no size: nothing to build")
+    return Rect(min(b.x_min for b in boxes), min(b.y_min for b in boxes),
+                max(b.x_max for b in boxes), max(b.y_max for b in boxes))
+
+
+def _nearest_edge_midpoint(rect: Rect, toward: tuple[float, float]) -> tuple[tuple[float, float], float]:
+    """Midpoint and length of the edge of `rect` facing the point `toward`."""
+    best = None
+    for a, b in rect.edges():
+        mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+        d = math.hypot(mid[0] - toward[0], mid[1] - toward[1])
+        if best is None or d < best[0]:
+            best = (d, mid, math.hypot(b[0] - a[0], b[1] - a[1]))
+    assert best is not None
+    return best[1], best[2]
+
+
+def _shaft_entrance(elevator: Elevator, shaft: Rect, bounds: Rect) -> Doorway:
+    toward = elevator.panel.xy() if elevator.panel is not None else bounds.centre
+    mid, length = _nearest_edge_midpoint(shaft, toward)
+    return Doorway(mid[0], mid[1], min(DEFAULT_DOOR_WIDTH, length - 0.2), f"elevator:{elevator.name}")
+
+
+def _touches(rect: Rect, doorway: Doorway) -> bool:
+    on_boundary = rect.contains(doorway.x, doorway.y, DOOR_SNAP) and not (
+        rect.x_min + DOOR_SNAP < doorway.x < rect.x_max - DOOR_SNAP
+        and rect.y_min + DOOR_SNAP < doorway.y < rect.y_max - DOOR_SNAP)
+    return on_boundary
+
+
+def _generated_doorways(rooms: Sequence[Room], rects: Sequence[Rect], doorways: Sequence[Doorway],
+                        bounds: Rect) -> list[Doorway]:
+    hallways = [rect for room, rect in zip(rooms, rects) if any(t in HALLWAY_TYPES for t in room.types)]
+    generated = []
+    for room, rect in zip(rooms, rects):
+        if any(t in HALLWAY_TYPES for t in room.types) or any(_touches(rect, d) for d in doorways):
+            continue
+        cx, cy = rect.centre
+        target = bounds.centre
+        if hallways:  # the point of the nearest hallway's box closest to this room
+            nearest = min(hallways, key=lambda h: math.hypot(h.centre[0] - cx, h.centre[1] - cy))
+            target = (min(max(cx, nearest.x_min), nearest.x_max), min(max(cy, nearest.y_min), nearest.y_max))
+        mid, length = _nearest_edge_midpoint(rect, target)
+        generated.append(Doorway(mid[0], mid[1], min(DEFAULT_DOOR_WIDTH, length - 0.2), f"generated:{room.name}"))
+    return generated
+
+
+def _merge_collinear(edges: Iterable[tuple[tuple[float, float], tuple[float, float]]]
+                     ) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """Union overlapping collinear axis-aligned edges (shared walls of neighbouring rooms)."""
+    lines: dict[tuple[str, float], list[list[float]]] = {}
+    for a, b in edges:
+        if abs(a[1] - b[1]) < 1e-9:  # horizontal: constant y
+            key, lo, hi = ("h", round(a[1] / _MERGE_TOLERANCE) * _MERGE_TOLERANCE), min(a[0], b[0]), max(a[0], b[0])
+        else:
+            key, lo, hi = ("v", round(a[0] / _MERGE_TOLERANCE) * _MERGE_TOLERANCE), min(a[1], b[1]), max(a[1], b[1])
+        lines.setdefault(key, []).append([lo, hi])
+    merged = []
+    for (orientation, c), intervals in sorted(lines.items()):
+        intervals.sort()
+        current = intervals[0][:]
+        for lo, hi in intervals[1:]:
+            if lo <= current[1] + 1e-6:
+                current[1] = max(current[1], hi)
+            else:
+                merged.append(_segment(orientation, c, current))
+                current = [lo, hi]
+        merged.append(_segment(orientation, c, current))
+    return merged
+
+
+def _segment(orientation: str, c: float, interval: Sequence[float]):
+    lo, hi = interval
+    return ((lo, c), (hi, c)) if orientation == "h" else ((c, lo), (c, hi))
+
+
+def _cut_doorways(segments, doorways: Sequence[Doorway]):
+    """Split every segment around the doorways that lie on it."""
+    out = []
+    for a, b in segments:
+        horizontal = abs(a[1] - b[1]) < 1e-9
+        along, across = (0, 1) if horizontal else (1, 0)
+        pieces = [(a[along], b[along])]
+        for d in doorways:
+            dp = (d.x, d.y)
+            if abs(dp[across] - a[across]) > DOOR_SNAP:
+                continue
+            gap_lo, gap_hi = dp[along] - d.width / 2, dp[along] + d.width / 2
+            pieces = [p for lo, hi in pieces for p in ((lo, min(hi, gap_lo)), (max(lo, gap_hi), hi))]
+            pieces = [(lo, hi) for lo, hi in pieces if hi - lo > 1e-6]
+        for lo, hi in pieces:
+            if hi - lo < WALL_THICKNESS / 2:
+                continue
+            start, end = [0.0, 0.0], [0.0, 0.0]
+            start[along], end[along] = lo, hi
+            start[across] = end[across] = a[across]
+            out.append((tuple(start), tuple(end)))
+    return out
+
+
+def _subtract_holes(area: Rect, holes: Sequence[Rect]) -> list[Rect]:
+    """Cover `area` minus `holes` with rectangles (grid decomposition, merged along x)."""
+    xs = sorted({area.x_min, area.x_max, *(min(max(v, area.x_min), area.x_max) for h in holes for v in (h.x_min, h.x_max))})
+    ys = sorted({area.y_min, area.y_max, *(min(max(v, area.y_min), area.y_max) for h in holes for v in (h.y_min, h.y_max))})
+    pieces = []
+    for y0, y1 in zip(ys, ys[1:]):
+        run: list[float] | None = None
+        for x0, x1 in zip(xs, xs[1:]):
+            cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+            if any(h.x_min < cx < h.x_max and h.y_min < cy < h.y_max for h in holes):
+                if run:
+                    pieces.append(Rect(run[0], y0, run[1], y1))
+                run = None
+            elif run is None:
+                run = [x0, x1]
+            else:
+                run[1] = x1
+        if run:
+            pieces.append(Rect(run[0], y0, run[1], y1))
+    return [p for p in pieces if p.size[0] > 1e-6 and p.size[1] > 1e-6]
