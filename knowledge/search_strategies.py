@@ -27,16 +27,12 @@ from typing import Callable
 
 import numpy as np
 
+from knowledge.utility import utility
+
 log = logging.getLogger(__name__)
 
 EXACT_LIMIT = 18  # places up to which `optimal` solves the subset DP exactly (n²·2ⁿ work)
-PAPER_EPSILON = 0.01  # the ε of the paper's utility U = 1/(atan(cost) + ε)
 _SEGMENT_LENGTHS = (1, 2, 3)  # segment lengths the local search moves (plus whole-room runs)
-
-
-def paper_utility(path_cost: np.ndarray | float) -> np.ndarray:
-    """The paper's utility of a place at a given path cost, eq. (5): U = 1/(atan(cost) + 0.01)."""
-    return 1.0 / (np.arctan(np.asarray(path_cost, dtype=float)) + PAPER_EPSILON)
 
 
 class ProblemError(ValueError):
@@ -145,7 +141,7 @@ def most_probable_order(problem: SearchProblem) -> np.ndarray:
 
 def paper_eu_order(problem: SearchProblem) -> np.ndarray:
     """The paper's order: places by EU = P(ρ|x)·U(path cost from the start), computed once."""
-    eu = problem.room_probability * paper_utility(problem.start_cost)
+    eu = problem.room_probability * np.asarray(utility(problem.start_cost))
     return np.lexsort((problem.start_cost, -eu))  # ties: the nearer place first
 
 
@@ -154,7 +150,7 @@ def greedy_eu_order(problem: SearchProblem) -> np.ndarray:
     prob = problem.room_probability
 
     def choose(here: np.ndarray, unvisited: np.ndarray) -> int:
-        return int(np.argmax(np.where(unvisited, prob * paper_utility(here), -np.inf)))
+        return int(np.argmax(np.where(unvisited, prob * np.asarray(utility(here)), -np.inf)))
 
     return _greedy_order(problem, choose)
 

@@ -1,0 +1,420 @@
+"""Which search strategy finds objects fastest in a building: trials, truth distributions, metrics, learning.
+
+A trial draws where the object really is from a ground-truth distribution over the map's places and
+lets every strategy search from the same robot location until it reaches that place; the travel cost
+is the project's path-cost model (the one ranking uses). Strategies are compared on the same draws.
+
+The belief a strategy plans with: each map room's probability (its best model room type's P(ρ|x),
+as the ranking gives it) is split equally among the room's places, then normalised over all
+candidate places, so a room's share does not grow with how many places it has. Places in no room,
+or in rooms the model knows nothing about, get zero belief; strategies still visit them, last.
+
+The default truth (`default_truth`) is derived from the map and the object deterministically and
+differs from the commonsense belief the way a real building does: each room type is re-weighted by
+a log-normal factor (this building's kitchens hold fewer cups, its offices more), each room by an
+exponential factor (some particular rooms hold many), and rooms the model cannot type get a floor
+of a tenth of the mean room probability (objects do turn up in unmodelled rooms).
+"""
+from __future__ import annotations
+
+import csv
+import logging
+import math
+import zlib
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Callable, Iterable, Iterator, Mapping, Sequence
+
+import numpy as np
+import yaml
+
+from knowledge.location_model import LocationModel
+from knowledge.path_cost import PathCostModel, RobotLocation
+from knowledge.predicates import KnowledgeBase
+from knowledge.ranking import Ranker
+from knowledge.search_strategies import ORACLE, Route, SearchProblem, plan
+
+log = logging.getLogger(__name__)
+
+TRUTH_BELIEF = "belief"  # --truth value: the truth is the belief itself (the model is right)
+TYPE_SPREAD = 1.0  # σ of the log-normal room-type factor of the default truth
+UNTYPED_FLOOR = 0.1  # untyped rooms' truth weight, as a fraction of the mean room probability
+DEFAULT_BUDGET_FACTOR = 3.0  # default travel budget: this many times the oracle's mean cost
+EXPERIENCE_HALF_WEIGHT = 20  # observations at which the experience model gets weight 1/2
+TRIALS_PER_CHUNK = 2000
+
+
+class EvaluationError(ValueError):
+    """An evaluation that cannot be set up: no reachable candidate place, an empty truth."""
+
+
+class TruthFormatError(ValueError):
+    """A truth file that cannot be read; the message names the file, the line and the term."""
+
+    def __init__(self, path: Path, reason: str, line: int | None = None):
+        where = f"{path}:{line}" if line is not None else str(path)
+        super().__init__(f"{where}: {reason}")
+        self.path, self.line = path, line
+
+
+# --- the search problem on a map --------------------------------------------------------------------
+@dataclass(frozen=True)
+class MapCandidates:
+    """The map's reachable places as candidates, with the travel costs among them (robot-independent)."""
+
+    names: tuple[str, ...]
+    rooms: tuple[str | None, ...]
+    room_index: np.ndarray  # (n,) index into semantic_map.rooms, -1 for a place in no room
+    levels: np.ndarray  # (n,) level indices of the cost model
+    xy: np.ndarray  # (n, 2)
+    floors: np.ndarray  # (n,) floor numbers
+    cost: np.ndarray  # (n, n) place -> place
+
+
+def map_candidates(kb: KnowledgeBase) -> MapCandidates:
+    """Index the map's places and compute place-to-place costs with the knowledge base's cost model."""
+    places = kb.map.places
+    if not places:
+        raise EvaluationError(f"map '{kb.map.name}' has no places to search")
+    room_position = {room.name: i for i, room in enumerate(kb.map.rooms)}
+    model: PathCostModel = kb.cost_model
+    levels = model.level_indices([place.level for place in places])
+    xy = np.array([place.pose.xy() for place in places], dtype=float).reshape(-1, 2)
+    floors = np.array([model.levels[i].floor_number for i in levels], dtype=int)
+    cost = np.empty((len(places), len(places)))
+    for i in range(len(places)):
+        cost[i] = model.costs(RobotLocation(int(floors[i]), float(xy[i, 0]), float(xy[i, 1])), levels, xy)
+    return MapCandidates(tuple(p.name for p in places), tuple(p.room for p in places),
+                         np.array([room_position.get(p.room, -1) if p.room else -1 for p in places], dtype=int),
+                         levels, xy, floors, cost)
+
+
+def _subset(candidates: MapCandidates, keep: np.ndarray) -> MapCandidates:
+    index = np.flatnonzero(keep)
+    return MapCandidates(tuple(candidates.names[i] for i in index), tuple(candidates.rooms[i] for i in index),
+                         candidates.room_index[index], candidates.levels[index], candidates.xy[index],
+                         candidates.floors[index], candidates.cost[np.ix_(index, index)])
+
+
+def place_beliefs(candidates: MapCandidates, room_probability: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(belief over places, each place's room probability): a room's probability split over its places."""
+    inside = candidates.room_index >= 0
+    per_place = np.where(inside, room_probability[np.maximum(candidates.room_index, 0)], 0.0)
+    places_in_room = np.bincount(candidates.room_index[inside], minlength=len(room_probability))
+    share = np.where(inside, per_place / np.maximum(places_in_room[np.maximum(candidates.room_index, 0)], 1), 0.0)
+    total = share.sum()
+    if total <= 0:
+        log.warning("the model gives no candidate room any probability: the belief is uniform")
+        return np.full(len(share), 1.0 / len(share)), per_place
+    return share / total, per_place
+
+
+@dataclass
+class Evaluator:
+    """One map, object and start: the candidates, the belief, and the routes of each strategy."""
+
+    kb: KnowledgeBase
+    concept: str
+    robot: RobotLocation
+    candidates: MapCandidates
+    problem: SearchProblem
+
+    @classmethod
+    def build(cls, kb: KnowledgeBase, object_term: str, robot: RobotLocation,
+              candidates: MapCandidates | None = None) -> "Evaluator":
+        concept = kb.concept(object_term)
+        candidates = candidates if candidates is not None else map_candidates(kb)
+        start = kb.cost_model.costs(robot, candidates.levels, candidates.xy)
+        reachable = np.isfinite(start)
+        if not reachable.any():
+            raise EvaluationError(f"no place of map '{kb.map.name}' is reachable from floor {robot.floor}")
+        if not reachable.all():
+            log.warning("%d places are unreachable from floor %d and left out", (~reachable).sum(), robot.floor)
+            candidates = _subset(candidates, reachable)
+            start = start[reachable]
+        evaluator = cls(kb, concept, robot, candidates, None)  # type: ignore[arg-type]
+        evaluator.problem = evaluator._problem(start, kb.ranker)
+        return evaluator
+
+    def _problem(self, start: np.ndarray, ranker: Ranker) -> SearchProblem:
+        room_probability, _ = ranker.room_probabilities(self.concept)
+        belief, per_place = place_beliefs(self.candidates, room_probability)
+        return SearchProblem(self.candidates.names, start, self.candidates.cost, belief, per_place,
+                             self.candidates.rooms)
+
+    def with_model(self, location_model: LocationModel) -> SearchProblem:
+        """The same candidates and start under another location model (the learning loop's)."""
+        ranker = Ranker(self.kb.map, location_model, self.kb.cost_model, self.kb.epsilon)
+        return self._problem(self.problem.start_cost, ranker)
+
+    def commonsense_rooms(self) -> tuple[np.ndarray, list[str | None]]:
+        """Each map room's probability and best room type under the commonsense source alone
+        (None where it knows none of the room's types): what the building is 'supposed' to be."""
+        sources = self.kb.location_model.sources
+        model = LocationModel({"commonsense": sources["commonsense"]}, None, self.kb.location_model.prior,
+                              self.kb.map.hierarchy) if "commonsense" in sources else self.kb.location_model
+        probability, type_index = Ranker(self.kb.map, model, self.kb.cost_model).room_probabilities(self.concept)
+        return probability, [model.room_types[i] if i >= 0 else None for i in type_index.tolist()]
+
+
+# --- ground truth -----------------------------------------------------------------------------------
+def _stable_seed(*parts: str) -> int:
+    return zlib.crc32("/".join(parts).encode("utf-8"))
+
+
+def default_truth(evaluator: Evaluator) -> np.ndarray:
+    """The building's 'real' distribution, derived from the map and object (see the module docstring)."""
+    rooms = evaluator.kb.map.rooms
+    rng = np.random.default_rng(_stable_seed(evaluator.kb.map.name, evaluator.concept))
+    room_probability, types = evaluator.commonsense_rooms()
+    kinds = [t if t is not None else (room.types[0] if room.types else "") for t, room in zip(types, rooms)]
+    names = sorted(set(kinds))
+    type_factor = dict(zip(names, np.exp(TYPE_SPREAD * rng.standard_normal(len(names)))))
+    room_factor = rng.exponential(1.0, len(rooms))
+    floor = UNTYPED_FLOOR * float(room_probability.mean()) if len(rooms) else 0.0
+    base = np.where([t is not None for t in types], room_probability, floor)
+    weights = base * np.array([type_factor[kind] for kind in kinds]) * room_factor
+    truth, _ = place_beliefs(evaluator.candidates, weights)
+    return truth
+
+
+def _read_weights(path: Path) -> list[tuple[str, object, int | None]]:
+    """(name, weight, line) rows from a YAML mapping or a CSV `name,weight`."""
+    text = path.read_text(encoding="utf-8")
+    if path.suffix.lower() == ".csv":
+        rows = []
+        for line, fields in enumerate(csv.reader(text.splitlines()), start=1):
+            if not fields or fields[0].strip().startswith("#"):
+                continue
+            if line == 1 and fields[0].strip().lower() == "name":
+                continue
+            if len(fields) != 2:
+                raise TruthFormatError(path, f"expected 'name,weight', got {len(fields)} fields", line)
+            rows.append((fields[0].strip(), fields[1].strip(), line))
+        return rows
+    try:
+        data = yaml.compose(text)
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        raise TruthFormatError(path, "not valid YAML", mark.line + 1 if mark else None) from None
+    if data is None or not isinstance(data, yaml.MappingNode):
+        raise TruthFormatError(path, "expected a mapping of place or room names to weights")
+    return [(key.value, value.value, key.start_mark.line + 1) for key, value in data.value]
+
+
+def load_truth(path: Path | str, evaluator: Evaluator) -> np.ndarray:
+    """A truth distribution from a file of place or room weights; a room's weight is split over its places."""
+    path = Path(path)
+    if not path.is_file():
+        raise TruthFormatError(path, "no such truth file")
+    names = {name: i for i, name in enumerate(evaluator.candidates.names)}
+    rooms = {room.name: i for i, room in enumerate(evaluator.kb.map.rooms)}
+    place_weight = np.zeros(len(names))
+    room_weight = np.zeros(len(rooms))
+    for name, raw, line in _read_weights(path):
+        try:
+            weight = float(raw)  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            raise TruthFormatError(path, f"weight of '{name}' is not a number: {raw!r}", line) from None
+        if weight < 0 or not math.isfinite(weight):
+            raise TruthFormatError(path, f"weight of '{name}' must be finite and non-negative", line)
+        if name in names:
+            place_weight[names[name]] += weight
+        elif name in rooms:
+            room_weight[rooms[name]] += weight
+        else:
+            raise TruthFormatError(path, f"'{name}' is no reachable place or room of map '{evaluator.kb.map.name}'",
+                                   line)
+    has_places = np.bincount(evaluator.candidates.room_index[evaluator.candidates.room_index >= 0],
+                             minlength=len(rooms)) > 0
+    for name, i in rooms.items():
+        if room_weight[i] > 0 and not has_places[i]:
+            raise TruthFormatError(path, f"room '{name}' has weight but no reachable place to search")
+    weights = place_weight
+    if room_weight.any():
+        weights = weights + room_weight.sum() * place_beliefs(evaluator.candidates, room_weight)[0]
+    if weights.sum() <= 0:
+        raise TruthFormatError(path, "the weights of the candidate places sum to zero")
+    return weights / weights.sum()
+
+
+def resolve_truth(spec: str | Path | None, evaluator: Evaluator) -> np.ndarray:
+    """The truth for a --truth value: None for the default, 'belief' for the belief, else a file."""
+    if spec is None:
+        return default_truth(evaluator)
+    if str(spec) == TRUTH_BELIEF:
+        return evaluator.problem.belief.copy()
+    return load_truth(spec, evaluator)
+
+
+# --- trials -----------------------------------------------------------------------------------------
+def draw_places(truth: np.ndarray, first: int, count: int, seed: int) -> np.ndarray:
+    """Where the object is in trials first..first+count-1: each trial's draw depends only on (seed, trial)."""
+    cdf = np.cumsum(truth)
+    cdf /= cdf[-1]
+    draws = np.array([np.random.default_rng([seed, trial]).random() for trial in range(first, first + count)])
+    return np.minimum(np.searchsorted(cdf, draws, side="right"), len(truth) - 1)
+
+
+@dataclass(frozen=True)
+class _Chunk:
+    first: int
+    count: int
+
+
+_WORKER_STATE: dict[str, object] = {}
+
+
+def _init_worker(routes: dict[str, Route], truth: np.ndarray, seed: int) -> None:
+    _WORKER_STATE.update(routes=routes, truth=truth, seed=seed)
+
+
+def _run_chunk(chunk: _Chunk) -> tuple[int, np.ndarray, dict[str, tuple[np.ndarray, np.ndarray]]]:
+    routes: dict[str, Route] = _WORKER_STATE["routes"]  # type: ignore[assignment]
+    truth_places = draw_places(_WORKER_STATE["truth"], chunk.first, chunk.count, _WORKER_STATE["seed"])  # type: ignore[arg-type]
+    return chunk.first, truth_places, {name: route.search(truth_places) for name, route in routes.items()}
+
+
+@dataclass
+class TrialOutcomes:
+    """Per trial: where the object was, and each strategy's travel cost and places visited."""
+
+    truth_places: np.ndarray
+    costs: dict[str, np.ndarray]
+    visits: dict[str, np.ndarray]
+
+
+def run_trials(routes: Mapping[str, Route], truth: np.ndarray, trials: int, seed: int, workers: int = 1,
+               progress: Callable[[Iterable], Iterable] | None = None) -> TrialOutcomes:
+    """Every strategy on the same `trials` draws; chunks run in worker processes when workers > 1.
+
+    The figures do not depend on `workers`: each trial's draw is seeded by (seed, trial index).
+    """
+    if trials <= 0:
+        raise EvaluationError(f"the number of trials must be positive, got {trials}")
+    chunks = [_Chunk(first, min(TRIALS_PER_CHUNK, trials - first)) for first in range(0, trials, TRIALS_PER_CHUNK)]
+    routes = dict(routes)
+    if workers > 1 and len(chunks) > 1:
+        pool = ProcessPoolExecutor(min(workers, len(chunks)), initializer=_init_worker,
+                                   initargs=(routes, truth, seed))
+        with pool:
+            results: Iterable = pool.map(_run_chunk, chunks)
+            results = list(progress(results) if progress else results)
+    else:
+        _init_worker(routes, truth, seed)
+        results = [_run_chunk(chunk) for chunk in (progress(chunks) if progress else chunks)]
+    results.sort(key=lambda result: result[0])
+    truth_places = np.concatenate([r[1] for r in results])
+    costs = {name: np.concatenate([r[2][name][0] for r in results]) for name in routes}
+    visits = {name: np.concatenate([r[2][name][1] for r in results]) for name in routes}
+    return TrialOutcomes(truth_places, costs, visits)
+
+
+@dataclass(frozen=True)
+class StrategyResult:
+    """The figures of one strategy over a set of trials (the JSON keys of `eval --format json`)."""
+
+    strategy: str
+    success_rate: float  # share of trials found within the travel budget
+    mean_cost: float
+    median_cost: float
+    mean_visits: float
+    ratio_to_oracle: float  # mean cost / the oracle's mean cost
+    expected_cost: float  # exact, under the belief (not sampled)
+
+    def as_dict(self) -> dict[str, float | str]:
+        return asdict(self)
+
+
+def summarise(routes: Mapping[str, Route], outcomes: TrialOutcomes, budget: float | None = None
+              ) -> tuple[list[StrategyResult], float]:
+    """The figures per strategy and the budget used (default: DEFAULT_BUDGET_FACTOR × the oracle's mean)."""
+    oracle_mean = float(np.mean(outcomes.costs[ORACLE])) if ORACLE in outcomes.costs else math.nan
+    if budget is None:
+        if not math.isfinite(oracle_mean):
+            raise EvaluationError("without the oracle a travel budget must be given")
+        budget = DEFAULT_BUDGET_FACTOR * oracle_mean
+    results = []
+    for name, route in routes.items():
+        costs = outcomes.costs[name]
+        mean = float(np.mean(costs))
+        results.append(StrategyResult(name, float(np.mean(costs <= budget)), mean, float(np.median(costs)),
+                                      float(np.mean(outcomes.visits[name])),
+                                      mean / oracle_mean if oracle_mean > 0 else math.nan, route.expected_cost))
+    return results, budget
+
+
+@dataclass
+class Evaluation:
+    results: list[StrategyResult]
+    outcomes: TrialOutcomes
+    budget: float
+    routes: dict[str, Route]
+
+
+def evaluate(evaluator: Evaluator, truth: np.ndarray, strategies: Sequence[str], trials: int, seed: int = 0,
+             budget: float | None = None, workers: int = 1,
+             progress: Callable[[Iterable], Iterable] | None = None) -> Evaluation:
+    """Plan every strategy once (a route from a fixed start is a fixed order) and run the trials.
+
+    The oracle is always run, as the reference of `ratio_to_oracle`, but reported only if asked for.
+    """
+    wanted = list(dict.fromkeys(strategies))
+    planned = wanted if ORACLE in wanted else [*wanted, ORACLE]
+    routes = {name: plan(name, evaluator.problem) for name in planned}
+    outcomes = run_trials(routes, truth, trials, seed, workers, progress)
+    results, budget = summarise(routes, outcomes, budget)
+    return Evaluation([r for r in results if r.strategy in wanted], outcomes, budget,
+                      {name: routes[name] for name in wanted})
+
+
+# --- learning from experience ---------------------------------------------------------------------
+def experience_weight(observations: int, half_weight: int = EXPERIENCE_HALF_WEIGHT) -> float:
+    """The experience model's weight after `observations` tuples: n/(n + n½), growing towards 1."""
+    return observations / (observations + half_weight)
+
+
+@dataclass(frozen=True)
+class LearningPoint:
+    """One trial of the learning loop: the experience weight and each strategy's cost, planned before
+    this trial's observation was recorded."""
+
+    trial: int  # counted over the store's whole history, so a second run continues the numbering
+    experience_weight: float
+    truth_place: str
+    costs: dict[str, float]  # sampled: the travel cost to this trial's drawn place
+    true_expected_costs: dict[str, float]  # exact: the route's expected cost under the truth
+
+
+def learning_curve(evaluator: Evaluator, truth: np.ndarray, trials: int, seed: int = 0,
+                   strategies: Sequence[str] = ("paper-eu", "optimal"),
+                   half_weight: int = EXPERIENCE_HALF_WEIGHT,
+                   progress: Callable[[Iterable], Iterable] | None = None) -> Iterator[LearningPoint]:
+    """Search, find, record, repeat: each trial plans with commonsense and experience weighted by
+    `experience_weight`, then records what was found where in the knowledge base's experience store.
+
+    The trial numbering (and so the draws) continues from the store's observation count, so a
+    second run over the same file picks up where the first stopped.
+    """
+    kb = evaluator.kb
+    if kb.experience is None:
+        raise EvaluationError("learning needs a knowledge base with an experience store")
+    sources = dict(kb.location_model.sources)
+    if set(sources) != {"commonsense", "experience"}:
+        raise EvaluationError(f"learning needs the sources commonsense and experience, not {', '.join(sources)}")
+    first = kb.experience.observation_count()
+    steps: Iterable[int] = range(first, first + trials)
+    for trial in progress(steps) if progress else steps:
+        weight = experience_weight(kb.experience.observation_count(), half_weight)
+        model = LocationModel(sources, {"commonsense": 1.0 - weight, "experience": weight},
+                              kb.location_model.prior, kb.map.hierarchy)
+        problem = evaluator.with_model(model)
+        place = int(draw_places(truth, trial, 1, seed)[0])
+        routes = {name: plan(name, problem) for name in strategies}
+        costs = {name: float(route.search(np.array([place]))[0][0]) for name, route in routes.items()}
+        room = evaluator.candidates.rooms[place]
+        if room is not None:
+            kb.record_observation(evaluator.concept, room)
+        yield LearningPoint(trial, weight, evaluator.candidates.names[place], costs,
+                            {name: float(truth @ route.cumulative) for name, route in routes.items()})

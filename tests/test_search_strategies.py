@@ -1,0 +1,134 @@
+"""Search strategies on small hand-made problems where the right order is known, and the optimum
+against brute force."""
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+
+from knowledge import search_strategies as ss
+from knowledge.search_strategies import ProblemError, SearchProblem
+
+
+def planar_problem(points: list[tuple[float, float]], belief: list[float], start=(0.0, 0.0),
+                   room_probability: list[float] | None = None, rooms: list[str] | None = None) -> SearchProblem:
+    """Places at planar points, Euclidean travel, the belief also standing for room probabilities."""
+    pts = np.array(points, dtype=float)
+    cost = np.linalg.norm(pts[:, None] - pts[None], axis=2)
+    start_cost = np.linalg.norm(pts - np.array(start), axis=1)
+    belief_array = np.array(belief, dtype=float) / sum(belief)
+    room_prob = np.array(room_probability if room_probability is not None else belief, dtype=float)
+    names = tuple(f"p{i}" for i in range(len(points)))
+    return SearchProblem(names, start_cost, cost, belief_array, room_prob,
+                         tuple(rooms) if rooms is not None else names)
+
+
+def two_floor_problem() -> SearchProblem:
+    """Two floors 40 m apart by elevator, two places each, probabilities interleaved across floors;
+    every place is more than 10 m away, where the paper's utility is flat."""
+    floor = [0, 1, 0, 1]
+    x = np.array([20.0, 21.0, 22.0, 23.0])
+    cost = np.abs(x[:, None] - x[None]) + 40.0 * (np.array(floor)[:, None] != np.array(floor)[None])
+    start_cost = x.copy() + 40.0 * np.array(floor)
+    belief = np.array([0.26, 0.25, 0.245, 0.245])
+    return SearchProblem(("a1", "b1", "a2", "b2"), start_cost, cost, belief, belief, ("A", "B", "A2", "B2"))
+
+
+def random_problem(n: int, seed: int, rooms_of: int = 3) -> SearchProblem:
+    rng = np.random.default_rng(seed)
+    pts = rng.uniform(0.0, 30.0, (n, 2))
+    belief = rng.dirichlet(np.full(n, 0.7))
+    return planar_problem([tuple(p) for p in pts], belief.tolist(), start=tuple(rng.uniform(0, 30, 2)),
+                          rooms=[f"room{i // rooms_of}" for i in range(n)])
+
+
+def test_expected_cost_is_the_belief_weighted_cumulative_cost():
+    problem = planar_problem([(1, 0), (3, 0), (3, 4)], [0.5, 0.3, 0.2])
+    # 0 -> p0 (1) -> p1 (2) -> p2 (4): cumulative 1, 3, 7
+    assert ss.expected_cost(problem, np.array([0, 1, 2])) == pytest.approx(0.5 * 1 + 0.3 * 3 + 0.2 * 7)
+    with pytest.raises(ProblemError, match="exactly once"):
+        ss.expected_cost(problem, np.array([0, 0, 1]))
+
+
+def test_near_low_probability_places_before_a_far_likely_one():
+    """Two 10 % places on the way and an 80 % place far off: searching the near ones first costs
+    little (E = 8.3) against going far first (E ≥ 11.7), but the paper's EU goes far first."""
+    problem = planar_problem([(1, 0), (2, 0), (10, 0)], [0.1, 0.1, 0.8])
+    assert ss.optimal_order(problem).tolist() == [0, 1, 2]
+    assert ss.expected_cost(problem, ss.optimal_order(problem)) == pytest.approx(8.3)
+    assert ss.nearest_order(problem).tolist() == [0, 1, 2]
+    assert ss.paper_eu_order(problem)[0] == 2
+    assert ss.most_probable_order(problem)[0] == 2
+
+
+def test_flat_utility_makes_the_paper_hop_between_floors():
+    problem = two_floor_problem()
+    paper = ss.paper_eu_order(problem).tolist()
+    optimal = ss.optimal_order(problem).tolist()
+    floors = {0: 0, 1: 1, 2: 0, 3: 1}
+    hops = lambda order: sum(floors[a] != floors[b] for a, b in zip(order, order[1:]))  # noqa: E731
+    assert paper == [0, 1, 2, 3] and hops(paper) == 3
+    assert hops(optimal) == 1
+    assert ss.expected_cost(problem, optimal) < ss.expected_cost(problem, paper) - 10.0
+
+
+def test_greedy_eu_recomputes_from_the_new_pose_where_paper_eu_does_not():
+    """From the start A, B, C rank in that order; standing at A, C is 0.5 m away and B 2.2 m."""
+    problem = planar_problem([(1, 0), (-1.2, 0), (1.5, 0)], [0.4, 0.35, 0.25])
+    assert ss.paper_eu_order(problem).tolist() == [0, 1, 2]
+    assert ss.greedy_eu_order(problem).tolist() == [0, 2, 1]
+
+
+def test_most_probable_takes_the_best_room_type_nearest_instance_first():
+    problem = planar_problem([(5, 0), (2, 0), (1, 0)], [0.4, 0.4, 0.2], room_probability=[0.5, 0.5, 0.2])
+    assert ss.most_probable_order(problem).tolist() == [1, 0, 2]
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_exact_optimum_matches_brute_force(seed: int):
+    problem = random_problem(7, seed)
+    brute = min(ss.expected_cost(problem, np.array(order)) for order in itertools.permutations(range(7)))
+    assert ss.expected_cost(problem, ss.exact_optimal_order(problem)) == pytest.approx(brute, rel=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_local_search_reaches_a_local_optimum_no_worse_than_its_seed(seed: int):
+    problem = random_problem(12, seed)
+    for build in (ss.ratio_order, ss.paper_eu_order, ss.nearest_order):
+        start = build(problem)
+        improved = ss.improve_order(problem, start)
+        assert sorted(improved.tolist()) == list(range(12))
+        assert ss.expected_cost(problem, improved) <= ss.expected_cost(problem, start) + 1e-12
+    exact = ss.expected_cost(problem, ss.exact_optimal_order(problem))
+    approx = ss.expected_cost(problem, ss.improve_order(problem, ss.ratio_order(problem)))
+    assert approx <= 1.10 * exact  # Or-opt from the ratio order lands close to the optimum
+
+
+def test_large_problems_use_the_approximation_and_beat_every_other_order():
+    problem = random_problem(ss.EXACT_LIMIT + 25, seed=4)
+    optimal = ss.expected_cost(problem, ss.optimal_order(problem, time_limit=20))
+    for name, build in ss.ORDERS.items():
+        assert optimal <= ss.expected_cost(problem, build(problem)) + 1e-9, name
+    assert optimal >= ss.oracle_expected_cost(problem)
+
+
+def test_plan_gives_cost_and_visits_until_found_for_any_true_place():
+    problem = planar_problem([(1, 0), (3, 0), (3, 4)], [0.5, 0.3, 0.2])
+    route = ss.plan("nearest", problem)
+    costs, visits = route.search(np.array([2, 0, 1]))
+    assert costs.tolist() == pytest.approx([7.0, 1.0, 3.0])
+    assert visits.tolist() == [3, 1, 2]
+    oracle = ss.plan("oracle", problem)
+    costs, visits = oracle.search(np.array([2, 0, 1]))
+    assert costs.tolist() == pytest.approx([5.0, 1.0, 3.0]) and visits.tolist() == [1, 1, 1]
+    assert oracle.expected_cost <= route.expected_cost
+    with pytest.raises(ss.UnknownStrategyError, match="unknown strategy 'fastest'"):
+        ss.plan("fastest", problem)
+
+
+def test_malformed_problems_are_refused():
+    with pytest.raises(ProblemError, match="belief must be a distribution"):
+        SearchProblem(("a",), np.zeros(1), np.zeros((1, 1)), np.array([0.5]), np.ones(1), ("r",))
+    with pytest.raises(ProblemError, match="cost has shape"):
+        SearchProblem(("a", "b"), np.zeros(2), np.zeros((2, 3)), np.array([0.5, 0.5]), np.ones(2), ("r", "r"))
