@@ -1,0 +1,210 @@
+"""A fast, deterministic in-memory Robot for unit tests of the tree logic (never used by scenarios or the CLI).
+
+Every action takes `steps` calls of advance() before it finishes, so tests can tick a tree while an action is
+RUNNING and interrupt it. Tests put objects where the robot can "see" them (`put`), and script failures
+(`fail_next`). Grasp planning is UNREACHABLE while the base stands farther than `reach` from the object,
+which is what the tree's move-the-base-and-retry reacts to.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import cv2
+import numpy as np
+
+from executive.robot import (
+    ActionState,
+    ActionUpdate,
+    Detection,
+    FailureReason,
+    GraspPlan,
+    ObjectQuery,
+    PlanarPose,
+    Robot,
+    RobotAction,
+    RobotStats,
+)
+
+
+@dataclass
+class FakeObject:
+    name: str
+    object_class: str
+    floor: int
+    position: tuple[float, float, float]
+    logo: str | None = None
+
+
+class FakeAction(RobotAction):
+    """Finishes after `steps` advances: then runs `finish` (which may return a result or raise _Fail)."""
+
+    def __init__(self, robot: "FakeRobot", name: str, steps: int, finish: Callable[[], Any],
+                 failure: FailureReason | None):
+        self.name = name
+        self._robot = robot
+        self._left = steps
+        self._finish = finish
+        self._failure = failure
+        self._final: ActionUpdate | None = None
+        self.cancelled = False
+
+    def advance(self) -> ActionUpdate:
+        if self._final is not None:
+            return self._final
+        self._robot._stats.sim_time += self._robot.dt
+        self._robot.advances += 1
+        self._left -= 1
+        if self._left > 0:
+            return ActionUpdate(ActionState.RUNNING, progress=0.5, message=f"{self.name} running")
+        if self._failure is not None:
+            self._final = ActionUpdate(ActionState.FAILED, 1.0, f"{self.name}: {self._failure.value}", self._failure)
+            return self._final
+        try:
+            result = self._finish()
+        except _Fail as failure:
+            self._final = ActionUpdate(ActionState.FAILED, 1.0, f"{self.name}: {failure.reason.value}", failure.reason)
+        else:
+            self._final = ActionUpdate(ActionState.SUCCEEDED, 1.0, f"{self.name} done", result=result)
+        return self._final
+
+    def cancel(self) -> None:
+        if self._final is None:
+            self.cancelled = True
+            self._robot.cancelled.append(self.name)
+            self._final = ActionUpdate(ActionState.CANCELLED, 0.0, f"{self.name} cancelled")
+
+
+class _Fail(Exception):
+    def __init__(self, reason: FailureReason):
+        super().__init__(reason.value)
+        self.reason = reason
+
+
+@dataclass
+class FakeRobot(Robot):
+    start: PlanarPose
+    steps: int = 2
+    dt: float = 0.5
+    reach: float = 1.0  # grasp planning succeeds within this planar distance of the object
+    view_radius: float = 1.0  # perception sees objects this close to the look-at point
+    image_dir: Path | None = None  # where perceive writes a (tiny) camera image, if set
+    objects: dict[str, FakeObject] = field(default_factory=dict)
+    calls: list[tuple[str, Any]] = field(default_factory=list)
+    cancelled: list[str] = field(default_factory=list)
+    advances: int = 0
+
+    def __post_init__(self) -> None:
+        self._pose = self.start
+        self._holding: str | None = None
+        self._stats = RobotStats()
+        self._failures: dict[str, list[FailureReason]] = {}
+        self._images = 0
+
+    # --- test controls --------------------------------------------------------------------
+    def put(self, name: str, object_class: str, floor: int, position: tuple[float, float, float],
+            logo: str | None = None) -> None:
+        self.objects[name] = FakeObject(name, object_class, floor, position, logo)
+
+    def fail_next(self, action: str, reason: FailureReason, times: int = 1) -> None:
+        """Make the next `times` calls of `action` (e.g. "navigate_to") fail with `reason`."""
+        self._failures.setdefault(action, []).extend([reason] * times)
+
+    def teleport(self, pose: PlanarPose) -> None:
+        self._pose = pose
+
+    def action_names(self) -> list[str]:
+        return [name for name, _ in self.calls]
+
+    # --- Robot ------------------------------------------------------------------------------
+    def pose(self) -> PlanarPose:
+        return self._pose
+
+    def holding(self) -> str | None:
+        return self._holding
+
+    def stats(self) -> RobotStats:
+        return self._stats
+
+    def _action(self, name: str, args: Any, finish: Callable[[], Any]) -> FakeAction:
+        self.calls.append((name, args))
+        scripted = self._failures.get(name)
+        failure = scripted.pop(0) if scripted else None
+        return FakeAction(self, name, self.steps, finish, failure)
+
+    def navigate_to(self, goal: PlanarPose) -> RobotAction:
+        def finish() -> None:
+            if goal.floor != self._pose.floor:
+                raise _Fail(FailureReason.WRONG_FLOOR)
+            self._stats.travel_distance += math.hypot(goal.x - self._pose.x, goal.y - self._pose.y)
+            self._pose = goal
+            self._carry()
+        return self._action("navigate_to", goal, finish)
+
+    def use_elevator(self, to_floor: int) -> RobotAction:
+        def finish() -> None:
+            self._pose = PlanarPose(to_floor, self._pose.x, self._pose.y, self._pose.yaw)
+            self._stats.elevator_rides += 1
+            self._carry()
+        return self._action("use_elevator", to_floor, finish)
+
+    def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:
+        def finish() -> list[Detection]:
+            image = self._write_image()
+            if image is not None:
+                self._stats.camera_images.append(image)
+            seen = [o for o in self.objects.values()
+                    if o.floor == self._pose.floor and o.object_class == query.object_class
+                    and o.name != self._holding
+                    and math.dist(o.position[:2], look_at[:2]) <= self.view_radius]
+            return [Detection(o.object_class, 0.9, o.position, o.logo, 25.0 if o.logo else 0.0, image)
+                    for o in seen]
+        return self._action("perceive", (look_at, query), finish)
+
+    def plan_grasp(self, detection: Detection) -> RobotAction:
+        def finish() -> GraspPlan:
+            distance = math.hypot(detection.position[0] - self._pose.x, detection.position[1] - self._pose.y)
+            if distance > self.reach:
+                raise _Fail(FailureReason.UNREACHABLE)
+            return GraspPlan("r", detection.position, ((0.0,) * 7, (0.1,) * 7))
+        return self._action("plan_grasp", detection, finish)
+
+    def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
+        def finish() -> None:
+            target = self._object_at(plan.object_position)
+            if target is None:
+                raise _Fail(FailureReason.GRASP_FAILED)
+            self._holding = target.name
+        return self._action("grasp", (plan, object_name), finish)
+
+    def place(self, position: tuple[float, float, float]) -> RobotAction:
+        def finish() -> None:
+            if self._holding is None:
+                raise _Fail(FailureReason.NOT_HOLDING)
+            held = self.objects[self._holding]
+            held.position, held.floor = position, self._pose.floor
+            self._holding = None
+        return self._action("place", position, finish)
+
+    # --- internals ---------------------------------------------------------------------------
+    def _object_at(self, position: tuple[float, float, float]) -> FakeObject | None:
+        near = [o for o in self.objects.values()
+                if o.floor == self._pose.floor and math.dist(o.position, position) < 0.05]
+        return near[0] if near else None
+
+    def _carry(self) -> None:
+        if self._holding is not None:
+            held = self.objects[self._holding]
+            held.floor = self._pose.floor
+            held.position = (self._pose.x, self._pose.y, held.position[2])
+
+    def _write_image(self) -> Path | None:
+        if self.image_dir is None:
+            return None
+        self.image_dir.mkdir(parents=True, exist_ok=True)
+        self._images += 1
+        path = self.image_dir / f"fake_{self._images:03d}.png"
+        cv2.imwrite(str(path), np.full((8, 8, 3), 128, dtype=np.uint8))
+        return path

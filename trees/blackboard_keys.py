@@ -1,0 +1,132 @@
+"""The mission's blackboard: key names and the plain data the leaves exchange through them.
+
+Every leaf registers only the keys it reads or writes (py_trees blackboard clients with access rights),
+so the tree's data flow shows in the dot dumps and a leaf cannot scribble over another's results.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from executive.robot import Detection, ObjectQuery, PlanarPose
+
+NAMESPACE = "/mission"
+
+TASK = "task"  # Task: what the user asked for (input)
+DESCRIPTION = "description"  # ObjectDescription: the task with possessives replaced by perceptual attributes
+SEARCH_SPACE = "search_space"  # SearchSpace: what the current strategy's query found
+CANDIDATES = "candidates"  # list[Candidate]: the current strategy's ranking
+CANDIDATE = "candidate"  # Candidate: the one being visited
+GOAL = "goal"  # PlanarPose: where the navigation subtree drives to
+DETECTIONS = "detections"  # list[Detection]: what the last perception returned
+SEEN = "seen"  # list[SeenObject]: what the last perception found, with map names
+TARGET = "target"  # SeenObject: the object that fits the description
+GRASP_PLAN = "grasp_plan"  # GraspPlan
+GRASP_FAILURE = "grasp_failure"  # FailureReason | None: why the last grasp plan failed
+DELIVERY = "delivery"  # Delivery: where the object goes (input)
+FAILURE = "failure"  # LeafFailure | None: why the last leaf failed
+SEARCHED = "searched"  # list[str]: places the robot has looked from during this mission
+ATTEMPTS = "attempts"  # list[Attempt]: every candidate visited and how it ended
+ROOMS_VISITED = "rooms_visited"  # list[str]: rooms searched, in order
+FOUND_IN = "found_in"  # str | None: the room the object was found in
+
+
+@dataclass(frozen=True)
+class Task:
+    """A fetch or deliver request: the object class and what the user said about it."""
+
+    object_class: str
+    owner: str | None = None  # Owns(owner, object_class)
+    logo: str | None = None  # a perceptual attribute given directly
+
+
+@dataclass(frozen=True)
+class ObjectDescription:
+    """A partial object description in perceptual terms (paper, section II)."""
+
+    object_class: str
+    logo: str | None = None
+    owner: str | None = None
+
+    def query(self) -> ObjectQuery:
+        return ObjectQuery(self.object_class, self.logo)
+
+    def __str__(self) -> str:
+        return f"HasLogo({self.object_class}, {self.logo})" if self.logo else self.object_class
+
+
+@dataclass(frozen=True)
+class Delivery:
+    """Where to bring the object: a base pose to stand at and a position to put it down."""
+
+    stand: PlanarPose
+    put_down: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class SearchSpace:
+    """What a strategy's query yields before ranking.
+
+    kind "instances": known instances that fit the description (`instances`), with the ones that contradict
+    it in `skipped`; kind "places": P(room type | object class) in `room_types`.
+    """
+
+    kind: str
+    object_class: str
+    instances: tuple[str, ...] = ()
+    fulfilling: frozenset[str] = frozenset()
+    skipped: tuple[str, ...] = ()
+    room_types: tuple[tuple[str, float], ...] = ()
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One location to search: where to stand, where to look, and why it ranks where it does."""
+
+    name: str  # the instance (kind "instance") or the place (kind "place")
+    kind: str
+    place: str  # the lookForAt place the robot searches from
+    room: str | None
+    stand: PlanarPose
+    look_at: tuple[float, float, float]
+    probability: float
+    utility: float
+    expected_utility: float
+    path_cost: float
+    instance: str | None = None
+    room_type: str | None = None
+
+    def row(self) -> dict[str, Any]:
+        """The candidate as an event-log row."""
+        return {"name": self.name, "kind": self.kind, "place": self.place, "room": self.room, "floor": self.stand.floor,
+                "room_type": self.room_type, "probability": round(self.probability, 6),
+                "utility": round(self.utility, 6), "expected_utility": round(self.expected_utility, 6),
+                "path_cost": round(self.path_cost, 4)}
+
+
+@dataclass(frozen=True)
+class SeenObject:
+    """A detection together with the map individual it was recorded as."""
+
+    name: str
+    detection: Detection
+
+
+@dataclass(frozen=True)
+class LeafFailure:
+    """Why a leaf failed, in the words a user would use ("no path", "logo mismatch", ...)."""
+
+    leaf: str
+    reason: str
+    detail: str = ""
+
+
+@dataclass
+class Attempt:
+    """One candidate visit in the mission report."""
+
+    strategy: str
+    candidate: str
+    room: str | None
+    outcome: str  # "found" or a LeafFailure.reason
+    detail: str = ""

@@ -1,0 +1,82 @@
+"""The fetch-and-deliver mission tree (paper, section II):
+
+    Sequence[ Start mission, Resolve task description, Search (try in order),
+              Grasp (move the base and retry), Bring it back (go to, elevator where needed), Put down ]
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import py_trees
+from py_trees.common import Status
+
+from trees import blackboard_keys as keys
+from trees.base import ContextLeaf
+from trees.manipulation import DEFAULT_STANDOFF, PutDown, grasp_subtree
+from trees.motion import go_to
+from trees.strategies import DEFAULT_STRATEGY, search_subtree
+from trees.task import ResolveTaskDescription
+
+
+@dataclass(frozen=True)
+class MissionSpec:
+    """Everything the tree's shape and inputs depend on."""
+
+    task: keys.Task
+    delivery: keys.Delivery
+    strategy: str = DEFAULT_STRATEGY
+    greedy: bool = False
+    max_base_moves: int = 2
+    standoff: float = DEFAULT_STANDOFF
+
+
+class StartMission(ContextLeaf):
+    """Write the mission's inputs and empty records to the blackboard, so that every run starts clean."""
+
+    def __init__(self, spec: MissionSpec, name: str = "Start mission"):
+        super().__init__(name, writes=[keys.TASK, keys.DELIVERY, keys.ATTEMPTS, keys.ROOMS_VISITED, keys.SEARCHED,
+                                       keys.FOUND_IN, keys.GRASP_FAILURE, keys.TARGET])
+        self.spec = spec
+
+    def update(self) -> Status:
+        for key, value in ((keys.TASK, self.spec.task), (keys.DELIVERY, self.spec.delivery), (keys.ATTEMPTS, []),
+                           (keys.ROOMS_VISITED, []), (keys.SEARCHED, []), (keys.FOUND_IN, None), (keys.GRASP_FAILURE, None),
+                           (keys.TARGET, None), (keys.FAILURE, None)):
+            self.bb.set(key, value)
+        task = self.spec.task
+        self.context.events.emit("mission", leaf=self.name, object_class=task.object_class, owner=task.owner,
+                                 logo=task.logo, strategy=self.spec.strategy, greedy=self.spec.greedy)
+        self.feedback_message = f"fetch {task.object_class}" + (f" of {task.owner}" if task.owner else "")
+        return Status.SUCCESS
+
+
+def return_subtree(delivery: keys.Delivery) -> py_trees.behaviour.Behaviour:
+    """Go back to the delivery pose, by elevator where it is on another floor."""
+    return py_trees.composites.Sequence("Bring it back", memory=True, children=[
+        py_trees.behaviours.SetBlackboardVariable("Set goal: delivery pose", f"{keys.NAMESPACE}/{keys.GOAL}",
+                                                  delivery.stand, overwrite=True),
+        go_to("Return"),
+    ])
+
+
+def build_mission_tree(spec: MissionSpec) -> py_trees.behaviour.Behaviour:
+    task = spec.task
+    title = f"Fetch {task.object_class}" + (f" of {task.owner}" if task.owner else "")
+    return py_trees.composites.Sequence(title, memory=True, children=[
+        StartMission(spec),
+        ResolveTaskDescription(),
+        search_subtree(spec.strategy, spec.greedy),
+        grasp_subtree(spec.max_base_moves, spec.standoff),
+        return_subtree(spec.delivery),
+        PutDown(),
+    ])
+
+
+def named_subtrees(spec: MissionSpec) -> dict[str, py_trees.behaviour.Behaviour]:
+    """The mission and its reusable subtrees, by file stem, for the tree dumps."""
+    return {
+        "mission": build_mission_tree(spec),
+        "search": search_subtree(spec.strategy, spec.greedy),
+        "go_to_with_elevator": go_to("Go to"),
+        "grasp_with_retry": grasp_subtree(spec.max_base_moves, spec.standoff),
+    }

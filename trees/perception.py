@@ -1,0 +1,122 @@
+"""Perceiving at a candidate, recording what was seen (semantic map + experience), checking attributes."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from py_trees.common import Status
+
+from executive.robot import Detection, FailureReason, RobotAction
+from knowledge.model import ObjectInstance, Pose, Size
+from trees import blackboard_keys as keys
+from trees.base import ContextLeaf, RobotActionLeaf
+
+SAME_OBJECT_RADIUS = 0.3  # metres: a detection this close to a known instance's last pose is that instance
+
+
+def detection_row(detection: Detection) -> dict:
+    return {"object_class": detection.object_class, "score": round(detection.score, 4),
+            "position": [round(v, 4) for v in detection.position], "logo": detection.logo,
+            "logo_score": detection.logo_score,
+            "image": str(detection.image_path) if detection.image_path else None}
+
+
+class Perceive(RobotActionLeaf):
+    """Point the head at the candidate and detect the described class; fails "not detected" on nothing."""
+
+    def __init__(self, name: str = "Perceive"):
+        super().__init__(name, reads=[keys.CANDIDATE, keys.DESCRIPTION], writes=[keys.DETECTIONS, keys.SEARCHED])
+
+    def start(self) -> RobotAction:
+        candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
+        description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
+        self.doing = f"looking for {description.object_class} at {candidate.name}"
+        return self.context.robot.perceive(candidate.look_at, description.query())
+
+    def succeeded(self, result: list[Detection]) -> Status:
+        candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
+        detections = list(result or [])
+        self.bb.set(keys.DETECTIONS, detections)
+        self.bb.set(keys.SEARCHED, [*self.bb.get(keys.SEARCHED), candidate.place])
+        images = sorted({str(d.image_path) for d in detections if d.image_path})
+        self.context.events.emit("perception", leaf=self.name, candidate=candidate.name, room=candidate.room,
+                                 look_at=list(candidate.look_at), detections=[detection_row(d) for d in detections],
+                                 images=images or self._latest_images())
+        if not detections:
+            return self.fail(FailureReason.NOT_DETECTED.value, f"nothing seen at {candidate.name}")
+        self.feedback_message = f"saw {len(detections)} at {candidate.name}"
+        return Status.SUCCESS
+
+    def _latest_images(self) -> list[str]:
+        """The camera image behind an empty result: the robot's newest one, if it keeps any."""
+        images: list[Path] = self.context.robot.stats().camera_images
+        return [str(images[-1])] if images else []
+
+
+class RecordObservations(ContextLeaf):
+    """Record every detection as a perception event of a map instance, and the (class, room type) tuple
+    in the experience store, so that later rankings learn from what the robot saw."""
+
+    def __init__(self, name: str = "Record observations"):
+        super().__init__(name, reads=[keys.DETECTIONS, keys.CANDIDATE], writes=[keys.SEEN])
+
+    def update(self) -> Status:
+        candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
+        seen = [keys.SeenObject(self._instance_for(d), d) for d in self.bb.get(keys.DETECTIONS)]
+        context = self.context
+        experience, room_type = context.kb.experience, candidate.room_type  # the room's best-matching type
+        for item in seen:
+            x, y, z = item.detection.position
+            context.semantic_map.record_observation(item.name, Pose(x, y, z), context.clock())
+            if experience is not None and room_type is not None:
+                experience.record(item.detection.object_class, room_type)
+            context.events.emit("observation", leaf=self.name, instance=item.name, room=candidate.room,
+                                room_type=room_type, logo=item.detection.logo, position=[x, y, z])
+        self.bb.set(keys.SEEN, seen)
+        self.feedback_message = f"recorded {', '.join(s.name for s in seen)}"
+        return Status.SUCCESS
+
+    def _instance_for(self, detection: Detection) -> str:
+        """The known instance at the detection's position, or a new instance the map learns about."""
+        semantic_map = self.context.semantic_map
+        same_class = [o for o in semantic_map.objects if detection.object_class in o.types]
+        nearest, best = None, SAME_OBJECT_RADIUS
+        for instance in same_class:
+            pose = semantic_map.pose_of(instance.name)
+            if pose is not None and (d := math.dist((pose.x, pose.y, pose.z), detection.position)) <= best:
+                nearest, best = instance.name, d
+        if nearest is not None:
+            return nearest
+        # Size of the class as the map knows it; a class never seen before has unknown (zero) extent.
+        size = same_class[0].size if same_class else Size(0.0, 0.0, 0.0)
+        name = f"{detection.object_class}-seen-{len(semantic_map.objects) + 1}"
+        semantic_map.add_object(ObjectInstance(name, (detection.object_class,), size, logo=detection.logo))
+        return name
+
+
+class CheckAttributes(ContextLeaf):
+    """Does one of the seen objects fit the description (class and, if wanted, logo)?"""
+
+    def __init__(self, name: str = "Check attributes"):
+        super().__init__(name, reads=[keys.SEEN, keys.DESCRIPTION, keys.CANDIDATE],
+                         writes=[keys.TARGET, keys.FOUND_IN])
+
+    def update(self) -> Status:
+        description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
+        candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
+        seen: list[keys.SeenObject] = self.bb.get(keys.SEEN)
+        of_class = [s for s in seen if s.detection.object_class == description.object_class]
+        fitting = [s for s in of_class if description.logo is None or s.detection.logo == description.logo]
+        if not fitting:
+            if of_class:
+                logos = ", ".join(sorted({s.detection.logo or "no logo" for s in of_class}))
+                return self.fail("logo mismatch", f"saw {description.object_class} with {logos} at "
+                                                  f"{candidate.name}, wanted {description.logo}")
+            return self.fail(FailureReason.NOT_DETECTED.value, f"no {description.object_class} at {candidate.name}")
+        target = max(fitting, key=lambda s: (s.detection.logo_score, s.detection.score))
+        self.bb.set(keys.TARGET, target)
+        self.bb.set(keys.FOUND_IN, candidate.room)
+        self.feedback_message = f"{target.name} fits {description}"
+        self.context.events.emit("decision", leaf=self.name, decision="found", instance=target.name,
+                                 room=candidate.room, candidate=candidate.name, detection=detection_row(target.detection))
+        return Status.SUCCESS

@@ -1,0 +1,195 @@
+"""Try-in-order search: a memory selector of strategy subtrees, each visiting its candidates in order.
+
+Search = Selector(memory)[ known instances, commonsense ]; each strategy is
+Sequence[ query, rank, VisitInOrder(visit one candidate) ]. VisitInOrder hands the child one candidate
+at a time until the object is found; with `greedy` it re-ranks the rest from the robot's new pose after
+every unsuccessful visit (the paper's greedy variant, section V-C).
+"""
+from __future__ import annotations
+
+import logging
+from typing import Any, Iterator, Sequence
+
+import py_trees
+from py_trees.common import Access, Status
+
+from trees import blackboard_keys as keys
+from trees.base import ContextLeaf
+from trees.context import MissingContextError, MissionContext
+from trees.motion import go_to
+from trees.perception import CheckAttributes, Perceive, RecordObservations
+from trees.queries import QueryCommonsenseLocations, QueryKnownInstances, RankCandidates, rank_candidates
+
+log = logging.getLogger(__name__)
+
+KNOWN_INSTANCES = "known-instances"
+COMMONSENSE = "commonsense"
+STRATEGIES: dict[str, tuple[str, ...]] = {
+    "try-in-order": (KNOWN_INSTANCES, COMMONSENSE),
+    KNOWN_INSTANCES: (KNOWN_INSTANCES,),
+    COMMONSENSE: (COMMONSENSE,),
+}
+DEFAULT_STRATEGY = "try-in-order"
+
+
+class UnknownStrategyNameError(KeyError):
+    def __init__(self, name: str):
+        super().__init__(f"unknown strategy '{name}' (known: {', '.join(STRATEGIES)})")
+
+    def __str__(self) -> str:
+        return str(self.args[0])
+
+
+class NoteRoomVisited(ContextLeaf):
+    """Arrived at a candidate: note its room in the visiting order (consecutive repeats collapse)."""
+
+    def __init__(self, name: str = "Note room visited"):
+        super().__init__(name, reads=[keys.CANDIDATE], writes=[keys.ROOMS_VISITED])
+
+    def update(self) -> Status:
+        candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
+        rooms: list[str] = self.bb.get(keys.ROOMS_VISITED)
+        if candidate.room is not None and (not rooms or rooms[-1] != candidate.room):
+            rooms.append(candidate.room)
+            self.bb.set(keys.ROOMS_VISITED, rooms)
+        self.feedback_message = f"at {candidate.name} in {candidate.room}"
+        self.context.events.emit("arrived", leaf=self.name, candidate=candidate.name, room=candidate.room)
+        return Status.SUCCESS
+
+
+class VisitInOrder(py_trees.decorators.Decorator):
+    """Tick the visit subtree once per candidate, best first, until one visit succeeds.
+
+    Each finished visit becomes an Attempt in the report; when the candidates run out, it fails and says
+    how many it searched.
+    """
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, strategy: str, greedy: bool = False):
+        super().__init__(name, child)
+        self.strategy, self.greedy = strategy, greedy
+        self.bb = self.attach_blackboard_client(name=name, namespace=keys.NAMESPACE)
+        self.bb.register_key(keys.SEARCH_SPACE, access=Access.READ)
+        self.bb.register_key(keys.SEARCHED, access=Access.READ)
+        for key in (keys.CANDIDATES, keys.CANDIDATE, keys.GOAL, keys.FAILURE, keys.ATTEMPTS):
+            self.bb.register_key(key, access=Access.WRITE)
+        self._context: MissionContext | None = None
+        self._remaining: list[keys.Candidate] = []
+        self._visited: list[str] = []
+        self._current: keys.Candidate | None = None
+
+    def setup(self, **kwargs: Any) -> None:
+        context = kwargs.get("context")
+        if not isinstance(context, MissionContext):
+            raise MissingContextError(f"{self.name}: setup() needs context=MissionContext(...)")
+        self._context = context
+
+    @property
+    def context(self) -> MissionContext:
+        if self._context is None:
+            raise MissingContextError(f"{self.name}: ticked before setup(context=...)")
+        return self._context
+
+    def initialise(self) -> None:
+        self._remaining = list(self.bb.get(keys.CANDIDATES))
+        self._visited = []
+        self._select_next()
+
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        # As Decorator.tick, except that the child is not ticked once the candidates have run out.
+        if self.status != Status.RUNNING:
+            self.initialise()
+        if self._current is not None:
+            yield from self.decorated.tick()
+        new_status = self.update()
+        if new_status != Status.RUNNING:
+            self.stop(new_status)
+        self.status = new_status
+        yield self
+
+    def update(self) -> Status:
+        if self._current is None:
+            self.feedback_message = f"no candidates left after {len(self._visited)}"
+            return Status.FAILURE
+        status = self.decorated.status
+        if status == Status.SUCCESS:
+            self._record("found")
+            self.feedback_message = f"found at {self._current.name}"
+            return Status.SUCCESS
+        if status != Status.FAILURE:
+            self.feedback_message = f"visiting {self._current.name} ({len(self._visited) + 1} of " \
+                                    f"{len(self._visited) + 1 + len(self._remaining)})"
+            return Status.RUNNING
+        failure: keys.LeafFailure | None = self.bb.get(keys.FAILURE)
+        self._record(failure.reason if failure else "failed", failure.detail if failure else "")
+        self._visited.append(self._current.name)
+        if self.greedy:
+            self._rerank()
+        self._select_next()
+        if self._current is None:
+            self.feedback_message = f"searched all {len(self._visited)} candidates"
+            self.context.events.emit("decision", leaf=self.name, decision="exhausted", strategy=self.strategy,
+                                     visited=list(self._visited))
+            return Status.FAILURE
+        return Status.RUNNING
+
+    def _select_next(self) -> None:
+        """The next candidate whose place has not been searched from yet (another visit may have)."""
+        searched = set(self.bb.get(keys.SEARCHED))
+        self._remaining = [c for c in self._remaining if c.place not in searched]
+        self._current = self._remaining.pop(0) if self._remaining else None
+        if self._current is None:
+            return
+        self.bb.set(keys.CANDIDATE, self._current)
+        self.bb.set(keys.GOAL, self._current.stand)
+        self.bb.set(keys.FAILURE, None)
+        self.feedback_message = f"next: {self._current.name}"
+        self.context.events.emit("decision", leaf=self.name, decision="visit", strategy=self.strategy,
+                                 candidate=self._current.row())
+
+    def _rerank(self) -> None:
+        """The greedy variant: rank what is left again from where the robot now stands."""
+        reranked = rank_candidates(self.context, self.bb.get(keys.SEARCH_SPACE), self.context.robot.pose(),
+                                   exclude={*self._visited, *self.bb.get(keys.SEARCHED)})
+        self._remaining = reranked
+        self.bb.set(keys.CANDIDATES, reranked)
+        self.context.events.emit("decision", leaf=self.name, decision="re-ranked", strategy=self.strategy,
+                                 candidates=[c.row() for c in reranked])
+
+    def _record(self, outcome: str, detail: str = "") -> None:
+        attempts: list[keys.Attempt] = self.bb.get(keys.ATTEMPTS)
+        attempts.append(keys.Attempt(self.strategy, self._current.name, self._current.room, outcome, detail))
+        self.bb.set(keys.ATTEMPTS, attempts)
+
+
+def visit_subtree(label: str) -> py_trees.behaviour.Behaviour:
+    """Go to one candidate, look, record what was seen, check it against the description."""
+    return py_trees.composites.Sequence(f"{label}: visit candidate", memory=True, children=[
+        go_to(f"{label}: go to candidate"),
+        NoteRoomVisited(f"{label}: note room visited"),
+        Perceive(f"{label}: perceive"),
+        RecordObservations(f"{label}: record observations"),
+        CheckAttributes(f"{label}: check attributes"),
+    ])
+
+
+def strategy_subtree(strategy: str, greedy: bool = False) -> py_trees.behaviour.Behaviour:
+    if strategy == KNOWN_INSTANCES:
+        label, query, rank = "Known instances", QueryKnownInstances(), RankCandidates("Rank instances by utility")
+    elif strategy == COMMONSENSE:
+        label, query = "Commonsense", QueryCommonsenseLocations()
+        rank = RankCandidates("Rank places by expected utility")
+    else:
+        raise UnknownStrategyNameError(strategy)
+    visit = VisitInOrder(f"{label}: visit in order{' (greedy)' if greedy else ''}", visit_subtree(label),
+                         strategy, greedy)
+    return py_trees.composites.Sequence(f"Strategy: {label.lower()}", memory=True, children=[query, rank, visit])
+
+
+def search_subtree(strategy: str = DEFAULT_STRATEGY, greedy: bool = False) -> py_trees.behaviour.Behaviour:
+    """The try-in-order selector over the named strategy's subtrees."""
+    try:
+        parts: Sequence[str] = STRATEGIES[strategy]
+    except KeyError:
+        raise UnknownStrategyNameError(strategy) from None
+    return py_trees.composites.Selector(f"Search ({strategy})", memory=True,
+                                        children=[strategy_subtree(part, greedy) for part in parts])
