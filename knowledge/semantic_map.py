@@ -108,6 +108,11 @@ class SemanticMap:
     def people(self) -> list[Person]:
         return self.contents.people
 
+    @property
+    def doors(self) -> list[Furniture]:
+        """Doorways (Furniture typed Door): pose at the opening's centre, size.depth its width."""
+        return self.contents.doors
+
     def entity(self, name: str) -> Entity:
         try:
             return self._by_name[name]

@@ -1,0 +1,474 @@
+"""Human-editable YAML building descriptions -> MapContents.
+
+The schema is documented key by key in the header of knowledge/data/default_building.yaml.
+Everything inside a room is given relative to the room's centre; places can be computed from the
+furniture they face, so authors never hand-compute lookForAt poses. Every error names the file and
+the line of the offending entry (PyYAML's marks), and the building is checked for what the robot
+needs: known OWL classes, rooms that do not overlap, doors that open onto another room, free floor
+in front of every place and no furniture in a doorway.
+"""
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Iterable
+
+import numpy as np
+import yaml
+
+from knowledge.map_errors import MapError
+from knowledge.model import (
+    Elevator,
+    Furniture,
+    Level,
+    MapContents,
+    ObjectInstance,
+    PerceptionEvent,
+    Person,
+    Place,
+    Pose,
+    Room,
+    Size,
+)
+from knowledge.relations import box_within, boxes_overlap, point_in_box
+from knowledge.semantic_map import TypeHierarchy
+
+log = logging.getLogger(__name__)
+
+ROBOT_BASE_HALF = 0.334  # half the PR2 base's side
+PLACE_STANDOFF = 0.45  # base centre to the furniture's face: the base's front edge ~0.1 m off it
+PLACE_CLEAR_FLOOR = 1.2  # free floor needed in front of furniture where a place is
+DOOR_CLEARANCE = 1.0  # furniture-free depth inside a doorway
+MIN_DOOR_WIDTH = 1.0  # the robot's inflated footprint
+DOOR_HEIGHT, WALL_THICKNESS = 2.1, 0.1
+PANEL_HEIGHT, PANEL_BESIDE_DOOR = 1.1, 0.3
+SIDES = {"north": (0.0, 1.0), "south": (0.0, -1.0), "east": (1.0, 0.0), "west": (-1.0, 0.0)}
+
+
+class _Mapping(dict):
+    line: int = 0
+
+
+class _Sequence(list):
+    line: int = 0
+
+
+class _MarkedLoader(yaml.SafeLoader):
+    """A SafeLoader whose mappings and lists remember the line they start on."""
+
+
+def _mapping(loader: _MarkedLoader, node: yaml.MappingNode) -> _Mapping:
+    result = _Mapping(loader.construct_mapping(node, deep=True))
+    result.line = node.start_mark.line + 1
+    return result
+
+
+def _sequence(loader: _MarkedLoader, node: yaml.SequenceNode) -> _Sequence:
+    result = _Sequence(loader.construct_sequence(node, deep=True))
+    result.line = node.start_mark.line + 1
+    return result
+
+
+_MarkedLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping)
+_MarkedLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _sequence)
+
+_REQUIRED = object()
+
+
+@dataclass
+class _Reader:
+    """Typed access to the YAML tree; every failure becomes a MapError with file and line."""
+
+    path: Path
+    hierarchy: TypeHierarchy
+
+    def fail(self, node: Any, message: str) -> MapError:
+        return MapError(self.path, message, getattr(node, "line", None))
+
+    def table(self, node: Any, what: str, allowed: Iterable[str]) -> _Mapping:
+        if not isinstance(node, dict):
+            raise self.fail(node, f"{what} must be a mapping, not {type(node).__name__}")
+        unknown = set(node) - set(allowed)
+        if unknown:
+            raise self.fail(node, f"{what}: unknown key(s) {', '.join(sorted(map(str, unknown)))} "
+                                  f"(allowed: {', '.join(allowed)})")
+        return node
+
+    def get(self, node: _Mapping, key: str, what: str, convert: Callable[[Any], Any], default: Any = _REQUIRED) -> Any:
+        if key not in node or node[key] is None:
+            if default is _REQUIRED:
+                raise self.fail(node, f"{what}: missing '{key}'")
+            return default
+        value = node[key]
+        try:
+            return convert(value)
+        except (TypeError, ValueError) as error:
+            raise self.fail(node, f"{what}: bad '{key}' {value!r} ({error})") from None
+
+    def items(self, node: _Mapping, key: str, what: str) -> list[Any]:
+        value = node.get(key) or []
+        if not isinstance(value, list):
+            raise self.fail(node, f"{what}: '{key}' must be a list")
+        return value
+
+    def classes(self, node: _Mapping, what: str, root: str | None) -> tuple[str, ...]:
+        names = self.get(node, "types", what, _names)
+        for name in names:
+            if not self.hierarchy.knows(name):
+                raise self.fail(node, f"{what}: unknown OWL class '{name}'")
+            if root and not self.hierarchy.is_a(name, root):
+                raise self.fail(node, f"{what}: class '{name}' is not a {root}")
+        return names
+
+
+def _names(value: Any) -> tuple[str, ...]:
+    items = [value] if isinstance(value, str) else list(value)
+    if not items or not all(isinstance(v, str) and v for v in items):
+        raise ValueError("expected a class name or a list of class names")
+    return tuple(items)
+
+
+def _vector(length: int) -> Callable[[Any], tuple[float, ...]]:
+    def convert(value: Any) -> tuple[float, ...]:
+        if not isinstance(value, list) or len(value) != length:
+            raise ValueError(f"expected a list of {length} numbers")
+        return tuple(float(v) for v in value)
+    return convert
+
+
+def _positive(value: Any) -> float:
+    number = float(value)
+    if number <= 0:
+        raise ValueError("must be positive")
+    return number
+
+
+def _side(value: Any) -> str:
+    if value not in SIDES:
+        raise ValueError(f"expected one of {', '.join(SIDES)}")
+    return str(value)
+
+
+def _text(value: Any) -> str:
+    if isinstance(value, (dict, list)):
+        raise ValueError("expected a plain value")
+    return str(value)
+
+
+def _positive_vector(length: int) -> Callable[[Any], tuple[float, ...]]:
+    def convert(value: Any) -> tuple[float, ...]:
+        numbers = _vector(length)(value)
+        if any(n <= 0 for n in numbers):
+            raise ValueError("sizes must be positive")
+        return numbers
+    return convert
+
+
+def load_building(path: Path | str, hierarchy: TypeHierarchy) -> MapContents:
+    """Read a YAML building; `hierarchy` (the ontology's) validates every class name."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise MapError(path, "no such map file") from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise MapError(path, f"cannot read map file ({error})") from None
+    try:
+        tree = yaml.load(text, Loader=_MarkedLoader)
+    except yaml.MarkedYAMLError as error:
+        mark = error.problem_mark or error.context_mark
+        raise MapError(path, f"malformed YAML: {error.problem or error.context}",
+                       mark.line + 1 if mark else None) from None
+    except yaml.YAMLError as error:
+        raise MapError(path, f"malformed YAML: {error}") from None
+    return _Builder(_Reader(path, hierarchy)).build(tree)
+
+
+class _Builder:
+    """Builds MapContents from a parsed tree, checking references and geometry on the way."""
+
+    def __init__(self, reader: _Reader):
+        self.r = reader
+        self.names: dict[str, int] = {}  # entity name -> line of its entry
+        self.door_lines: dict[str, int] = {}
+
+    def claim(self, node: Any, name: str) -> str:
+        if name in self.names:
+            raise self.r.fail(node, f"name '{name}' is already used (line {self.names[name]})")
+        self.names[name] = getattr(node, "line", 0)
+        return name
+
+    def build(self, tree: Any) -> MapContents:
+        r = self.r
+        top = r.table(tree, "building", ("name", "storey_height", "observed_at", "levels", "elevators",
+                                         "objects", "people"))
+        self.storey = r.get(top, "storey_height", "building", _positive, 3.0)
+        self.observed_at = r.get(top, "observed_at", "building", float, 0.0)
+        contents = MapContents(name=r.get(top, "name", "building", _text))
+        level_nodes = r.items(top, "levels", "building")
+        if not level_nodes:
+            raise r.fail(top, "building: no levels")
+        for node in level_nodes:
+            self.level(node, contents)
+        self.check_rooms(contents)
+        self.check_doors(contents)
+        self.people(r.items(top, "people", "building"), contents)
+        for node in r.items(top, "elevators", "building"):
+            self.elevator(node, contents)
+        for node in r.items(top, "objects", "building"):
+            self.object(node, contents)
+        log.debug("building %s: %d levels, %d rooms, %d places", contents.name, len(contents.levels),
+                  len(contents.rooms), len(contents.places))
+        return contents
+
+    # --- levels, rooms and what is in them ----------------------------------------------
+    def level(self, node: Any, contents: MapContents) -> None:
+        r = self.r
+        node = r.table(node, "level", ("name", "floor_number", "elevation", "footprint", "rooms"))
+        name = self.claim(node, r.get(node, "name", "level", _text))
+        what = f"level {name}"
+        floor = r.get(node, "floor_number", what, int)
+        if any(l.floor_number == floor for l in contents.levels):
+            raise r.fail(node, f"{what}: floor_number {floor} is used twice")
+        elevation = r.get(node, "elevation", what, float, (floor - 1) * self.storey)
+        rooms = [self.room(room_node, name, elevation, contents) for room_node in r.items(node, "rooms", what)]
+        if not rooms:
+            raise r.fail(node, f"{what}: no rooms")
+        if "footprint" in node:
+            fp = r.table(node["footprint"], f"{what} footprint", ("at", "size"))
+            x, y = r.get(fp, "at", f"{what} footprint", _vector(2))
+            depth, width = r.get(fp, "size", f"{what} footprint", _positive_vector(2))
+        else:
+            corners = np.array([[ro.pose.x + sx * ro.size.depth / 2, ro.pose.y + sy * ro.size.width / 2]
+                                for ro in rooms for sx in (-1, 1) for sy in (-1, 1)])
+            (x0, y0), (x1, y1) = corners.min(axis=0), corners.max(axis=0)
+            x, y, depth, width = (x0 + x1) / 2, (y0 + y1) / 2, x1 - x0, y1 - y0
+        contents.levels.append(Level(name, floor, Pose(x, y, elevation), Size(depth, width, self.storey)))
+
+    def room(self, node: Any, level: str, elevation: float, contents: MapContents) -> Room:
+        r = self.r
+        node = r.table(node, "room", ("name", "types", "number", "at", "size", "height", "door", "furniture",
+                                      "places"))
+        name = self.claim(node, r.get(node, "name", "room", _text))
+        what = f"room {name}"
+        types = r.classes(node, what, "RoomInAConstruction")
+        x, y = r.get(node, "at", what, _vector(2))
+        depth, width = r.get(node, "size", what, _positive_vector(2))
+        height = r.get(node, "height", what, _positive, self.storey)
+        room = Room(name, types, r.get(node, "number", what, _text, None), level,
+                    Pose(x, y, elevation + height / 2), Size(depth, width, height))
+        contents.rooms.append(room)
+        if "door" in node:
+            contents.doors.append(self.door(node["door"], room, elevation))
+        elif not r.hierarchy.any_is_a(types, "Hallway"):
+            raise r.fail(node, f"{what}: every room but a Hallway needs a 'door'")
+        furniture = [self.furniture(f, room, elevation) for f in r.items(node, "furniture", what)]
+        contents.furniture.extend(furniture)
+        for place_node in r.items(node, "places", what):
+            contents.places.append(self.place(place_node, room, elevation, furniture))
+        return room
+
+    def door(self, node: Any, room: Room, elevation: float) -> Furniture:
+        """A doorway in the room's wall: pose at the opening's centre, depth = opening width along the wall."""
+        r = self.r
+        what = f"room {room.name} door"
+        node = r.table(node, what, ("side", "offset", "width"))
+        side = r.get(node, "side", what, _side)
+        offset = r.get(node, "offset", what, float, 0.0)
+        width = r.get(node, "width", what, _positive, 1.5)
+        if width < MIN_DOOR_WIDTH:
+            raise r.fail(node, f"{what}: {width} m is narrower than the robot needs ({MIN_DOOR_WIDTH} m)")
+        nx, ny = SIDES[side]
+        along = room.size.width if nx else room.size.depth
+        if abs(offset) + width / 2 > along / 2:
+            raise r.fail(node, f"{what}: the opening does not fit in the {side} wall ({along} m long)")
+        x = room.pose.x + nx * room.size.depth / 2 + (0.0 if nx else offset)
+        y = room.pose.y + ny * room.size.width / 2 + (offset if nx else 0.0)
+        pose = Pose(x, y, elevation + DOOR_HEIGHT / 2, math.pi / 2 if nx else 0.0)
+        self.door_lines[f"{room.name}-door"] = node.line
+        return Furniture(self.claim(node, f"{room.name}-door"), ("Door",), room.name, room.level, pose,
+                         Size(width, WALL_THICKNESS, DOOR_HEIGHT))
+
+    def furniture(self, node: Any, room: Room, elevation: float) -> Furniture:
+        r = self.r
+        node = r.table(node, f"furniture in {room.name}", ("name", "types", "at", "size", "yaw"))
+        name = self.claim(node, r.get(node, "name", f"furniture in {room.name}", _text))
+        what = f"furniture {name}"
+        types = r.classes(node, what, None)
+        dx, dy = r.get(node, "at", what, _vector(2), (0.0, 0.0))
+        depth, width, height = r.get(node, "size", what, _positive_vector(3))
+        yaw = math.radians(r.get(node, "yaw", what, float, 0.0))
+        piece = Furniture(name, types, room.name, room.level,
+                          Pose(room.pose.x + dx, room.pose.y + dy, elevation + height / 2, yaw),
+                          Size(depth, width, height))
+        if not box_within(piece.pose, piece.size, room.pose, room.size):
+            raise r.fail(node, f"{what}: does not fit inside room {room.name}")
+        return piece
+
+    def place(self, node: Any, room: Room, elevation: float, furniture: list[Furniture]) -> Place:
+        r = self.r
+        what = f"place in {room.name}"
+        node = r.table(node, what, ("name", "in_front_of", "side", "offset", "at", "yaw"))
+        by_name = {f.name: f for f in furniture}
+        if "in_front_of" in node:
+            target_name = r.get(node, "in_front_of", what, _text)
+            if target_name not in by_name:
+                raise r.fail(node, f"{what}: unknown furniture '{target_name}' (in this room: "
+                                   f"{', '.join(sorted(by_name)) or 'none'})")
+            target = by_name[target_name]
+            side = r.get(node, "side", what, _side)
+            offset = r.get(node, "offset", what, float, 0.0)
+            name = self.claim(node, r.get(node, "name", what, _text, f"{target_name}-{side}"))
+            pose, clear = _place_in_front(target, side, offset, elevation)
+        else:
+            if "side" in node or "offset" in node:
+                raise r.fail(node, f"{what}: 'side' and 'offset' go with 'in_front_of'")
+            target = None
+            name = self.claim(node, r.get(node, "name", what, _text))
+            dx, dy = r.get(node, "at", f"place {name}", _vector(2))
+            yaw = math.radians(r.get(node, "yaw", f"place {name}", float, 0.0))
+            pose = Pose(room.pose.x + dx, room.pose.y + dy, elevation, yaw)
+            side_len = 2 * ROBOT_BASE_HALF + 0.1
+            clear = (pose, Size(side_len, side_len, 1.0))
+        if not box_within(*clear, room.pose, room.size):
+            raise r.fail(node, f"place {name}: needs {PLACE_CLEAR_FLOOR} m of free floor but the walls of "
+                               f"{room.name} are closer")
+        for piece in furniture:
+            if piece is not target and boxes_overlap(*clear, piece.pose, piece.size):
+                raise r.fail(node, f"place {name}: the robot's footprint there hits furniture {piece.name}")
+        return Place(name, room.name, room.level, pose, target.name if target else None)
+
+    def check_rooms(self, contents: MapContents) -> None:
+        """Rooms of one level must not overlap (the simulator builds walls on their boundaries)."""
+        by_level: dict[str, list[Room]] = {}
+        for room in contents.rooms:
+            by_level.setdefault(room.level, []).append(room)
+        for rooms in by_level.values():
+            lo = np.array([[ro.pose.x - ro.size.depth / 2, ro.pose.y - ro.size.width / 2] for ro in rooms])
+            hi = np.array([[ro.pose.x + ro.size.depth / 2, ro.pose.y + ro.size.width / 2] for ro in rooms])
+            overlap = np.all((np.minimum(hi[:, None], hi[None]) - np.maximum(lo[:, None], lo[None])) > 1e-6, axis=2)
+            np.fill_diagonal(overlap, False)
+            if overlap.any():
+                i, j = (int(k) for k in np.argwhere(overlap)[0])
+                raise MapError(self.r.path, f"rooms {rooms[i].name} and {rooms[j].name} overlap",
+                               self.names.get(rooms[j].name))
+
+    def check_doors(self, contents: MapContents) -> None:
+        """Each door must open onto another room, with no furniture in its way on either side."""
+        rooms_by_level: dict[str, list[Room]] = {}
+        for room in contents.rooms:
+            rooms_by_level.setdefault(room.level, []).append(room)
+        furniture_by_room: dict[str, list[Furniture]] = {}
+        for piece in contents.furniture:
+            furniture_by_room.setdefault(piece.room or "", []).append(piece)
+        for door in contents.doors:
+            line = self.door_lines.get(door.name)
+            own = next(ro for ro in rooms_by_level[door.level] if ro.name == door.room)
+            normal = np.array([door.pose.x - own.pose.x, door.pose.y - own.pose.y])
+            axis = 0 if abs(math.cos(door.pose.yaw)) < 0.5 else 1  # wall's normal axis: x for E/W walls
+            outward = np.sign(normal[axis])
+            step = np.zeros(2)
+            step[axis] = outward * 0.3
+            outside = (door.pose.x + step[0], door.pose.y + step[1])
+            beyond = [ro for ro in rooms_by_level[door.level]
+                      if ro is not own and point_in_box(*outside, ro.pose, ro.size)]
+            if not beyond:
+                raise MapError(self.r.path, f"door {door.name} opens onto no room", line)
+            for room, direction in ((own, -outward), (beyond[0], outward)):
+                shift = np.zeros(2)
+                shift[axis] = direction * DOOR_CLEARANCE / 2
+                zone = Pose(door.pose.x + shift[0], door.pose.y + shift[1], 0.0, door.pose.yaw)
+                zone_size = Size(door.size.depth, DOOR_CLEARANCE, 1.0)
+                for piece in furniture_by_room.get(room.name, ()):
+                    if boxes_overlap(zone, zone_size, piece.pose, piece.size):
+                        raise MapError(self.r.path, f"furniture {piece.name} blocks door {door.name}",
+                                       self.names.get(piece.name))
+
+    # --- elevators, objects, people ------------------------------------------------------
+    def elevator(self, node: Any, contents: MapContents) -> None:
+        r = self.r
+        node = r.table(node, "elevator", ("shaft", "at", "size", "height", "door", "floors"))
+        shaft = self.claim(node, r.get(node, "shaft", "elevator", _text))
+        what = f"elevator {shaft}"
+        x, y = r.get(node, "at", what, _vector(2))
+        depth, width = r.get(node, "size", what, _positive_vector(2), (2.0, 2.0))
+        height = r.get(node, "height", what, _positive, 2.4)
+        side = r.get(node, "door", what, _side)
+        floors = r.get(node, "floors", what, lambda v: [int(f) for f in v], [l.floor_number for l in contents.levels])
+        nx, ny = SIDES[side]
+        size = Size(depth, width, height)
+        for floor in floors:
+            level = next((l for l in contents.levels if l.floor_number == floor), None)
+            if level is None:
+                raise r.fail(node, f"{what}: no level with floor_number {floor}")
+            pose = Pose(x, y, level.pose.z + height / 2)
+            rooms = [ro for ro in contents.rooms if ro.level == level.name]
+            for room in rooms:
+                if boxes_overlap(pose, size, room.pose, room.size):
+                    raise r.fail(node, f"{what}: the shaft overlaps room {room.name}")
+            door_x, door_y = x + nx * depth / 2, y + ny * width / 2
+            if not any(point_in_box(door_x + nx * 0.3, door_y + ny * 0.3, ro.pose, ro.size) for ro in rooms):
+                raise r.fail(node, f"{what}: its {side} door opens onto no room on floor {floor}")
+            # the call panel: on the wall beside the doors, facing out of the shaft
+            along_x, along_y = (0.0, 1.0) if nx else (1.0, 0.0)
+            beside = (depth if ny else width) / 2 + PANEL_BESIDE_DOOR
+            panel = Pose(door_x + nx * 0.05 + along_x * beside, door_y + ny * 0.05 + along_y * beside,
+                         level.pose.z + PANEL_HEIGHT, math.atan2(ny, nx))
+            contents.elevators.append(Elevator(f"{shaft}-{level.name}", level.name, shaft, pose, size, panel))
+
+    def object(self, node: Any, contents: MapContents) -> None:
+        r = self.r
+        node = r.table(node, "object", ("name", "types", "size", "on_top_of", "at", "logo", "owner", "seen_at"))
+        name = self.claim(node, r.get(node, "name", "object", _text))
+        what = f"object {name}"
+        types = r.classes(node, what, None)
+        depth, width, height = r.get(node, "size", what, _positive_vector(3))
+        support_name = r.get(node, "on_top_of", what, _text)
+        support = next((f for f in contents.furniture if f.name == support_name), None)
+        if support is None:
+            raise r.fail(node, f"{what}: unknown furniture '{support_name}'")
+        dx, dy = r.get(node, "at", what, _vector(2), (0.0, 0.0))
+        pose = Pose(support.pose.x + dx, support.pose.y + dy,
+                    support.pose.z + support.size.height / 2 + height / 2)
+        if not point_in_box(pose.x, pose.y, support.pose, support.size):
+            raise r.fail(node, f"{what}: 'at' puts it off {support_name}")
+        owner = r.get(node, "owner", what, _text, None)
+        if owner is not None and owner not in {p.name for p in contents.people}:
+            raise r.fail(node, f"{what}: unknown owner '{owner}'")
+        contents.objects.append(ObjectInstance(name, types, Size(depth, width, height),
+                                               r.get(node, "logo", what, _text, None), owner))
+        time = r.get(node, "seen_at", what, float, self.observed_at)
+        contents.events.append(PerceptionEvent(f"SemanticMapPerception-{name}-0", name, pose, time))
+
+    def people(self, nodes: list[Any], contents: MapContents) -> None:
+        rooms = {ro.name for ro in contents.rooms}
+        for node in nodes:
+            node = self.r.table(node, "person", ("name", "logo", "workplace"))
+            name = self.claim(node, self.r.get(node, "name", "person", _text))
+            workplace = self.r.get(node, "workplace", f"person {name}", _text, None)
+            if workplace is not None and workplace not in rooms:
+                raise self.r.fail(node, f"person {name}: unknown workplace room '{workplace}'")
+            contents.people.append(Person(name, self.r.get(node, "logo", f"person {name}", _text, None), workplace))
+
+
+def _place_in_front(target: Furniture, side: str, offset: float, elevation: float) -> tuple[Pose, tuple[Pose, Size]]:
+    """The lookForAt pose facing `side` of a piece, and the free floor the robot needs there."""
+    corners = _footprint_extent(target)
+    nx, ny = SIDES[side]
+    (x0, y0), (x1, y1) = corners
+    face_x = x1 if nx > 0 else x0 if nx < 0 else (x0 + x1) / 2 + offset
+    face_y = y1 if ny > 0 else y0 if ny < 0 else (y0 + y1) / 2 + offset
+    pose = Pose(face_x + nx * PLACE_STANDOFF, face_y + ny * PLACE_STANDOFF, elevation, math.atan2(-ny, -nx))
+    across = 2 * ROBOT_BASE_HALF + 0.1
+    centre = Pose(face_x + nx * PLACE_CLEAR_FLOOR / 2, face_y + ny * PLACE_CLEAR_FLOOR / 2, elevation)
+    clear_size = Size(PLACE_CLEAR_FLOOR if nx else across, across if nx else PLACE_CLEAR_FLOOR, 1.0)
+    return pose, (centre, clear_size)
+
+
+def _footprint_extent(piece: Furniture) -> tuple[tuple[float, float], tuple[float, float]]:
+    c, s = abs(math.cos(piece.pose.yaw)), abs(math.sin(piece.pose.yaw))
+    hx = (c * piece.size.depth + s * piece.size.width) / 2
+    hy = (s * piece.size.depth + c * piece.size.width) / 2
+    return (piece.pose.x - hx, piece.pose.y - hy), (piece.pose.x + hx, piece.pose.y + hy)
