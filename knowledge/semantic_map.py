@@ -195,5 +195,16 @@ class SemanticMap:
         self.contents.objects.append(instance)
         self._by_name[instance.name] = instance
 
+    def remove_object(self, name: str) -> ObjectInstance:
+        """Forget an object instance and its perception events (scenario variants the map knows less in)."""
+        entity = self.entity(name)
+        if not isinstance(entity, ObjectInstance):
+            raise UnknownTermError("object instance", name, (o.name for o in self.objects))
+        self.contents.objects.remove(entity)
+        self.contents.events[:] = [e for e in self.contents.events if e.object_name != name]
+        del self._by_name[name]
+        self._events.pop(name, None)
+        return entity
+
     def subscribe(self, listener: Callable[[PerceptionEvent], None]) -> None:
         self._listeners.append(listener)
