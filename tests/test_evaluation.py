@@ -1,0 +1,177 @@
+"""The evaluation harness on a small hand-made building: beliefs, truths, seeded trials, learning."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from knowledge import evaluation as ev
+from knowledge.commonsense import LidstoneModel
+from knowledge.experience import ExperienceStore
+from knowledge.location_model import LocationModel
+from knowledge.model import Elevator, Level, MapContents, Place, Pose, Room, Size
+from knowledge.path_cost import RobotLocation
+from knowledge.predicates import KnowledgeBase
+from knowledge.semantic_map import SemanticMap, TypeHierarchy
+from knowledge.terms import TermTable
+
+STOREY = 3.0
+# Commonsense says cups are in kitchens (6 tuples) more than offices (2); sandwiches fill the table.
+COUNTS = {("Cup", "Kitchen"): 6, ("Cup", "OfficeRoom"): 2, ("Sandwich", "Kitchen"): 4,
+          ("Sandwich", "OfficeRoom"): 1, ("Book", "OfficeRoom"): 5}
+
+
+def office_building() -> SemanticMap:
+    """Two floors; each: a kitchen with 2 places, two offices with 2 places each, a hallway with 1."""
+    contents = MapContents(name="office-building")
+    for floor in (1, 2):
+        z, level = (floor - 1) * STOREY, f"L{floor}"
+        contents.levels.append(Level(level, floor, Pose(15, 5, z), Size(30, 10, STOREY)))
+        contents.elevators.append(Elevator(f"E{floor}", level, "S", Pose(0, 0, z), Size(2, 2, STOREY)))
+        for name, kind, x in ((f"Kitchen{floor}", "Kitchen", 5.0), (f"OfficeA{floor}", "OfficeRoom", 15.0),
+                              (f"OfficeB{floor}", "OfficeRoom", 25.0), (f"Hall{floor}", "Hallway", 10.0)):
+            contents.rooms.append(Room(name, (kind,), None, level, Pose(x, 5, z), Size(5, 5, STOREY)))
+            for k in range(1 if kind == "Hallway" else 2):
+                contents.places.append(Place(f"{name}-p{k}", name, level, Pose(x + 2 * k, 5, z)))
+    return SemanticMap(contents, TypeHierarchy({}))
+
+
+def knowledge_base(tmp_path=None, prior: str = "uniform") -> KnowledgeBase:
+    commonsense = LidstoneModel(COUNTS)
+    sources = {"commonsense": commonsense}
+    experience = None
+    if tmp_path is not None:
+        from knowledge.commonsense import LocationTuple
+
+        tuples = [LocationTuple(x, rho) for (x, rho), c in COUNTS.items() for _ in range(c)]
+        experience = ExperienceStore(tmp_path / "experience.sqlite", tuples)
+        sources["experience"] = experience
+    semantic_map = office_building()
+    return KnowledgeBase(semantic_map, LocationModel(sources, None, prior, semantic_map.hierarchy),
+                         terms=TermTable({"mug": "Cup"}), experience=experience)
+
+
+@pytest.fixture
+def evaluator() -> ev.Evaluator:
+    return ev.Evaluator.build(knowledge_base(), "mug", RobotLocation(1, 0.0, 0.0))
+
+
+def test_belief_splits_each_rooms_probability_over_its_places(evaluator: ev.Evaluator):
+    problem = evaluator.problem
+    names = list(problem.places)
+    belief = dict(zip(names, problem.belief))
+    assert sum(belief.values()) == pytest.approx(1.0)
+    # the kitchen's two places share one room's probability; the hallway has no model type
+    assert belief["Kitchen1-p0"] == pytest.approx(belief["Kitchen1-p1"])
+    assert belief["Hall1-p0"] == 0.0
+    kitchen = problem.room_probability[names.index("Kitchen1-p0")]
+    office = problem.room_probability[names.index("OfficeA1-p0")]
+    assert kitchen > office > 0
+    assert belief["Kitchen1-p0"] / belief["OfficeA1-p0"] == pytest.approx(kitchen / office)
+    # travel across floors goes through the elevator at the origin and rides one storey
+    assert problem.cost[names.index("Kitchen1-p0"), names.index("Kitchen2-p0")] == pytest.approx(5 * math.sqrt(2) * 2 + 3)
+
+
+def test_default_truth_is_deterministic_and_differs_from_the_belief(evaluator: ev.Evaluator):
+    truth = ev.default_truth(evaluator)
+    assert truth.sum() == pytest.approx(1.0)
+    np.testing.assert_array_equal(truth, ev.default_truth(evaluator))
+    assert np.abs(truth - evaluator.problem.belief).sum() > 0.1
+    names = list(evaluator.problem.places)
+    assert truth[names.index("Hall1-p0")] > 0  # objects turn up in rooms the model cannot type
+
+
+def test_truth_files_weigh_places_and_rooms(evaluator: ev.Evaluator, tmp_path):
+    yaml_file = tmp_path / "truth.yaml"
+    yaml_file.write_text("OfficeB2: 3\nKitchen1-p0: 1\n")
+    truth = ev.load_truth(yaml_file, evaluator)
+    names = list(evaluator.problem.places)
+    assert truth[names.index("OfficeB2-p0")] == pytest.approx(0.375)
+    assert truth[names.index("OfficeB2-p1")] == pytest.approx(0.375)
+    assert truth[names.index("Kitchen1-p0")] == pytest.approx(0.25)
+    csv_file = tmp_path / "truth.csv"
+    csv_file.write_text("name,weight\nHall2,1\n")
+    assert ev.load_truth(csv_file, evaluator)[names.index("Hall2-p0")] == pytest.approx(1.0)
+    np.testing.assert_array_equal(ev.resolve_truth("belief", evaluator), evaluator.problem.belief)
+
+
+@pytest.mark.parametrize("text, suffix, message", [
+    ("Kitchen1: 1\nAttic9: 2\n", ".yaml", r"truth.yaml:2: 'Attic9' is no reachable place or room"),
+    ("Kitchen1: -1\n", ".yaml", r"truth.yaml:1: weight of 'Kitchen1' must be finite and non-negative"),
+    ("name,weight\nKitchen1,lots\n", ".csv", r"truth.csv:2: weight of 'Kitchen1' is not a number"),
+    ("Kitchen1: 0\n", ".yaml", r"truth.yaml: the weights of the candidate places sum to zero"),
+    ("- Kitchen1\n", ".yaml", r"truth.yaml: expected a mapping"),
+])
+def test_bad_truth_files_name_the_file_line_and_term(evaluator: ev.Evaluator, tmp_path, text, suffix, message):
+    path = tmp_path / f"truth{suffix}"
+    path.write_text(text)
+    with pytest.raises(ev.TruthFormatError, match=message):
+        ev.load_truth(path, evaluator)
+
+
+def test_draws_depend_only_on_seed_and_trial_index():
+    truth = np.array([0.1, 0.2, 0.3, 0.4])
+    whole = ev.draw_places(truth, 0, 100, seed=7)
+    np.testing.assert_array_equal(whole[40:], ev.draw_places(truth, 40, 60, seed=7))
+    assert not np.array_equal(whole, ev.draw_places(truth, 0, 100, seed=8))
+    frequencies = np.bincount(ev.draw_places(truth, 0, 20000, seed=1), minlength=4) / 20000
+    np.testing.assert_allclose(frequencies, truth, atol=0.015)
+
+
+def test_figures_are_reproducible_and_independent_of_worker_count(evaluator: ev.Evaluator, monkeypatch):
+    monkeypatch.setattr(ev, "TRIALS_PER_CHUNK", 150)
+    truth = ev.default_truth(evaluator)
+    strategies = ["nearest", "paper-eu", "optimal", "oracle"]
+    serial = ev.evaluate(evaluator, truth, strategies, 600, seed=3, workers=1)
+    parallel = ev.evaluate(evaluator, truth, strategies, 600, seed=3, workers=2)
+    assert serial.results == parallel.results
+    np.testing.assert_array_equal(serial.outcomes.truth_places, parallel.outcomes.truth_places)
+    other = ev.evaluate(evaluator, truth, strategies, 600, seed=4, workers=1)
+    assert other.results != serial.results
+
+
+def test_sampled_costs_agree_with_the_exact_expectation_when_truth_is_belief(evaluator: ev.Evaluator):
+    result = ev.evaluate(evaluator, evaluator.problem.belief, ["nearest", "paper-eu", "greedy-eu", "optimal"],
+                         4000, seed=0)
+    by_name = {r.strategy: r for r in result.results}
+    for name, r in by_name.items():
+        costs = result.outcomes.costs[name]
+        standard_error = costs.std() / math.sqrt(len(costs))
+        assert abs(r.mean_cost - r.expected_cost) < 4 * standard_error, name
+    assert all(by_name["optimal"].expected_cost <= r.expected_cost + 1e-9 for r in by_name.values())
+    assert "oracle" not in by_name  # run as the reference, reported only when asked for
+    assert all(r.ratio_to_oracle >= 1.0 for r in by_name.values())
+    assert all(0.0 <= r.success_rate <= 1.0 for r in by_name.values())
+
+
+def test_oracle_visits_one_place_and_succeeds_within_any_budget_above_its_cost(evaluator: ev.Evaluator):
+    result = ev.evaluate(evaluator, ev.default_truth(evaluator), ["oracle", "nearest"], 500, seed=2,
+                         budget=1e9)
+    oracle = result.results[0]
+    assert oracle.mean_visits == 1.0 and oracle.ratio_to_oracle == 1.0 and oracle.success_rate == 1.0
+
+
+@pytest.mark.parametrize("prior, learners", [("counts", ("paper-eu", "optimal")), ("uniform", ("optimal",))])
+def test_learning_lowers_the_cost_and_a_second_run_continues(tmp_path, prior, learners):
+    """The truth: cups live in offices (commonsense says kitchens). Learning should find that out.
+
+    With the uniform room prior, P(ρ|x) ∝ Pexp(x|ρ) tends to 1 for every type the cup is ever found
+    in, so experience can only make offices as likely as kitchens: enough for `optimal` to reorder,
+    not for paper-eu, whose flat utility keeps the kitchens of both floors first."""
+    kb = knowledge_base(tmp_path, prior)
+    evaluator = ev.Evaluator.build(kb, "Cup", RobotLocation(1, 0.0, 0.0))
+    truth_file = tmp_path / "truth.yaml"
+    truth_file.write_text("OfficeA1: 1\nOfficeB1: 1\nOfficeA2: 1\nOfficeB2: 1\n")
+    truth = ev.load_truth(truth_file, evaluator)
+    first = list(ev.learning_curve(evaluator, truth, 30, seed=0))
+    assert [p.trial for p in first] == list(range(30))
+    assert first[0].experience_weight == 0.0 and first[-1].experience_weight > 0.5
+    for name in learners:
+        assert first[-1].true_expected_costs[name] < 0.8 * first[0].true_expected_costs[name], name
+    kb.experience.close()
+
+    resumed = ev.Evaluator.build(knowledge_base(tmp_path, prior), "Cup", RobotLocation(1, 0.0, 0.0))
+    second = list(ev.learning_curve(resumed, truth, 5, seed=0))
+    assert [p.trial for p in second] == list(range(30, 35))
+    assert second[0].experience_weight == pytest.approx(ev.experience_weight(30))
