@@ -32,6 +32,7 @@ from knowledge.utility import utility
 log = logging.getLogger(__name__)
 
 EXACT_LIMIT = 18  # places up to which `optimal` solves the subset DP exactly (n²·2ⁿ work)
+FULL_SEARCH_LIMIT = 400  # places up to which the approximation improves every seed and kicks
 _SEGMENT_LENGTHS = (1, 2, 3)  # segment lengths the local search moves (plus whole-room runs)
 
 
@@ -292,21 +293,40 @@ def improve_order(problem: SearchProblem, order: np.ndarray, max_passes: int = 5
     return order
 
 
-def optimal_order(problem: SearchProblem, time_limit: float = 30.0) -> np.ndarray:
+def _double_bridge(order: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """A kick out of a local optimum: cut into A B C D and reorder as A C B D."""
+    i, j, k = np.sort(rng.choice(np.arange(1, len(order)), size=3, replace=False))
+    return np.concatenate((order[:i], order[j:k], order[i:j], order[k:]))
+
+
+def optimal_order(problem: SearchProblem, time_limit: float = 30.0, kicks: int = 20) -> np.ndarray:
     """The order of least expected travel cost.
 
     Exact (subset DP) up to EXACT_LIMIT places. Beyond, an approximation: every other strategy's
     order and the belief-per-cost ratio order seed an Or-opt local search on the exact objective
-    (the two best seeds are improved); the best result is kept, so it is never worse in expectation
-    than paper-eu, greedy-eu, most-probable or nearest.
+    (above FULL_SEARCH_LIMIT places only the two best seeds); the best local optimum is then kicked
+    (double bridge, fixed seed) and re-optimised `kicks` times. Every seed is itself a candidate, so
+    the result is never worse in expectation than paper-eu, greedy-eu, most-probable or nearest.
     """
     if problem.size <= EXACT_LIMIT:
         return exact_optimal_order(problem)
-    seeds = [build(problem) for build in (ratio_order, paper_eu_order, greedy_eu_order,
-                                           most_probable_order, nearest_order)]
-    seeds.sort(key=lambda order: expected_cost(problem, order))
-    improved = [improve_order(problem, order, time_limit=time_limit / 2) for order in seeds[:2]]
-    return min(improved + seeds, key=lambda order: expected_cost(problem, order))
+    deadline = time.monotonic() + time_limit
+    cost = lambda order: expected_cost(problem, order)  # noqa: E731
+    seeds = sorted((build(problem) for build in (ratio_order, paper_eu_order, greedy_eu_order,
+                                                 most_probable_order, nearest_order)), key=cost)
+    small = problem.size <= FULL_SEARCH_LIMIT
+    share = time_limit / (len(seeds) if small else 2)
+    best = min([improve_order(problem, order, time_limit=share) for order in (seeds if small else seeds[:2])]
+               + seeds, key=cost)
+    rng = np.random.default_rng(0)
+    for _ in range(kicks if small else 0):
+        remaining = deadline - time.monotonic()
+        if remaining <= 0:
+            break
+        candidate = improve_order(problem, _double_bridge(best, rng), time_limit=remaining)
+        if cost(candidate) < cost(best):
+            best = candidate
+    return best
 
 
 ORDERS: dict[str, Callable[[SearchProblem], np.ndarray]] = {
