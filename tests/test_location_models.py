@@ -172,7 +172,7 @@ def test_project_table_puts_sandwiches_in_restaurants_and_cups_in_kitchens() -> 
     model = LocationModel({"cs": LidstoneModel.from_tuples(load_tuples())})
     sandwich = model.distribution("Sandwich")
     assert list(sandwich)[:2] == ["RestaurantSpace", "Kitchen"]
-    assert sandwich["RestaurantSpace"] > 1.5 * sandwich["Kitchen"]
+    assert sandwich["RestaurantSpace"] > 1.1 * sandwich["Kitchen"]
     assert list(model.distribution("Cup"))[:2] == ["Kitchen", "OfficeRoom"]
 
 

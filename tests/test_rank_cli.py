@@ -1,0 +1,88 @@
+"""`python -m executive rank`: Table I layout, JSON rows, and one-line errors with exit code 2."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+PROJECT_ROOT = Path(__file__).resolve().parents[1]
+START = ["--robot-floor", "3", "--robot-xy", "3.75,3.5"]
+
+
+def rank(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "executive", "rank", *args], cwd=PROJECT_ROOT,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_json_rows_best_first_on_the_default_building() -> None:
+    result = rank("--object", "sandwich", *START, "--format", "json")
+    assert result.returncode == 0, result.stderr
+    rows = json.loads(result.stdout)
+    assert set(rows[0]) == {"room", "room_number", "room_type", "floor", "path_cost", "probability", "utility",
+                            "expected_utility"}
+    assert [row["room"] for row in rows[:3]] == ["f3-lab-kitchen", "f1-restaurant", "f3-kitchen"]
+    assert rows[1]["floor"] == 1 and rows[1]["room_type"] == "RestaurantSpace"
+    eus = [row["expected_utility"] for row in rows]
+    assert eus == sorted(eus, reverse=True)
+
+
+def test_table_layout_and_places(tmp_path: Path) -> None:
+    result = rank("--object", "mug", *START, "--limit", "3")
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert lines[0].split() == ["EU(r)", "P(ρ|x)", "U(r)", "path", "cost", "f", "r", "ρ"]
+    assert len(lines) == 2 + 3
+    assert lines[2].split()[4:] == ["3f", "301", "Kitchen"]
+    places = rank("--object", "mug", *START, "--places", "--limit", "2", "--format", "json")
+    rows = json.loads(places.stdout)
+    assert len(rows) == 2 and rows[0]["place"].startswith("f3-lab-kitchen") and "x" in rows[0]
+
+
+@pytest.mark.shared_data
+def test_table_one_from_the_command_line(eng2_map_path: Path, omics_2011_path: Path) -> None:
+    result = rank("--map", str(eng2_map_path), "--commonsense", str(omics_2011_path), "--object", "Sandwich",
+                  "--robot-floor", "7", "--robot-xy", "1.4307,10.5582", "--format", "json")
+    assert result.returncode == 0, result.stderr
+    numbers = [row["room_number"] for row in json.loads(result.stdout)]
+    table = ["73b2", "shop", "kitchen", "21a", "22a", "73a3", "73a2", "71d1"]
+    positions = [numbers.index(n) for n in table]  # "kitchen" is the first: 7a's, ahead of 8a's
+    assert positions == sorted(positions) and positions[0] == 0
+
+
+@pytest.mark.parametrize("args, culprit", [
+    (["--object", "flux capacitor", *START], "unknown object term 'flux capacitor'"),
+    (["--object", "cup", *START, "--commonsense", "no/such/table.csv"], "no/such/table.csv"),
+    (["--object", "cup", *START, "--map", "no/such/building.yaml"], "no/such/building.yaml"),
+    (["--object", "cup", "--robot-floor", "9", "--robot-xy", "1,1"], "unknown floor '9'"),
+    (["--object", "cup", *START, "--weights", "0.7"], "weights (commonsense=0.7) sum to 0.7, not 1"),
+    (["--object", "cup", *START, "--weights", "0.5,0.5"], "--weights 0.5,0.5: expected 1 value(s)"),
+    (["--object", "cup", *START, "--lambda", "0"], "--lambda must be positive"),
+])
+def test_bad_input_is_one_line_with_exit_code_2(args: list[str], culprit: str) -> None:
+    result = rank(*args)
+    assert result.returncode == 2, result.stdout
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and culprit in lines[0], result.stderr
+
+
+def test_weights_that_do_not_sum_to_one(tmp_path: Path) -> None:
+    result = rank("--object", "cup", *START, "--experience", str(tmp_path / "exp.sqlite"), "--weights", "0.7,0.4")
+    assert result.returncode == 2
+    assert "commonsense=0.7, experience=0.4) sum to 1.1, not 1" in result.stderr
+    ok = rank("--object", "cup", *START, "--experience", str(tmp_path / "exp.sqlite"), "--weights", "0.3,0.7")
+    assert ok.returncode == 0, ok.stderr
+
+
+def test_malformed_files_name_file_and_line(tmp_path: Path) -> None:
+    table = tmp_path / "table.csv"
+    table.write_text("object_class,room_type\nCup,Kitchen\nCup;Kitchen\n")
+    result = rank("--object", "cup", *START, "--commonsense", str(table))
+    assert result.returncode == 2 and f"{table}:3:" in result.stderr
+    building = tmp_path / "building.yaml"
+    building.write_text("name: broken\nlevels: [\n")
+    result = rank("--object", "cup", *START, "--map", str(building))
+    assert result.returncode == 2 and str(building) in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
