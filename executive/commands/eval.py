@@ -1,0 +1,192 @@
+"""`eval`: which search strategy finds an object fastest in a building, over sampled trials.
+
+Every strategy searches the same trials; figures per strategy: success rate within a travel budget,
+mean and median travel cost until found, mean places visited, mean cost over the oracle's, and the
+exact expected cost of its order under the belief. With --learn N it instead runs N trials of the
+experience loop (plan, find, record) and prints how the cost falls as experience accumulates.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from typing import Iterable, Sequence
+
+from tqdm import tqdm
+
+from executive.commands.rank import _INPUT_ERRORS, _floats, _weights
+from executive.errors import InputError
+from knowledge.commonsense import DEFAULT_LAMBDA
+from knowledge.evaluation import (EXPERIENCE_HALF_WEIGHT, TRUTH_BELIEF, Evaluation, EvaluationError, Evaluator,
+                                  LearningPoint, TruthFormatError, evaluate, learning_curve, resolve_truth)
+from knowledge.location_model import PRIORS
+from knowledge.path_cost import RobotLocation
+from knowledge.predicates import KnowledgeBase
+from knowledge.search_strategies import ORACLE, STRATEGY_NAMES, ProblemError
+
+EVAL_ERRORS = (*_INPUT_ERRORS, TruthFormatError, EvaluationError, ProblemError)
+LEARNING_BLOCK = 10  # trials per row of the learning table
+
+
+def add_problem_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options that define a search problem: map, knowledge sources, object, robot, truth."""
+    parser.add_argument("--map", metavar="FILE", help="building (YAML) or KnowRob map (.owl/.owl.in); "
+                                                      "default: the project's building")
+    parser.add_argument("--commonsense", metavar="FILE", help="location tuples (OMICS RDF or CSV); default: ours")
+    parser.add_argument("--experience", metavar="FILE", help="SQLite experience store (created if absent); "
+                                                             "required by --learn")
+    parser.add_argument("--weights", metavar="CS,EXP", type=_floats,
+                        help="fixed weights of commonsense and experience (default equal; --learn grows them)")
+    parser.add_argument("--prior", choices=PRIORS, default="uniform", help="room-type prior of Bayes' rule")
+    parser.add_argument("--lambda", dest="lam", type=float, default=DEFAULT_LAMBDA, help="Lidstone λ")
+    parser.add_argument("--terms", metavar="FILE", help="word -> concept table (YAML); default: the project's")
+    parser.add_argument("--object", required=True, metavar="TERM", help="what to look for, e.g. Cup or mug")
+    parser.add_argument("--robot-floor", required=True, type=int, metavar="N", help="the robot's floor number")
+    parser.add_argument("--robot-xy", required=True, type=_floats, metavar="X,Y", help="the robot's position (m)")
+    parser.add_argument("--truth", metavar="FILE", help=f"where objects really are: YAML or CSV of place or room "
+                                                        f"weights, or '{TRUTH_BELIEF}' for the belief itself; "
+                                                        f"default: derived from the map, unlike commonsense")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the trials' draws (default 0)")
+
+
+def add_trial_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--trials", type=int, default=1000, metavar="K", help="number of trials (default 1000)")
+    parser.add_argument("--strategies", type=_names, default=list(STRATEGY_NAMES), metavar="A,B,...",
+                        help=f"strategies to compare (default all: {','.join(STRATEGY_NAMES)})")
+    parser.add_argument("--budget", type=float, metavar="COST",
+                        help="travel budget of the success rate (default 3 x the oracle's mean cost)")
+    parser.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1), metavar="N",
+                        help="worker processes for the trials (figures do not depend on it)")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser("eval", help="compare search strategies over sampled trials",
+                                   description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_problem_arguments(parser)
+    add_trial_arguments(parser)
+    parser.add_argument("--learn", type=int, metavar="N", help="run N trials of the experience loop instead")
+    parser.add_argument("--half-weight", type=int, default=EXPERIENCE_HALF_WEIGHT, metavar="N",
+                        help="observations at which experience gets weight 1/2 in --learn (default %(default)s)")
+    parser.add_argument("--format", choices=("table", "json"), default="table")
+    parser.set_defaults(func=run)
+
+
+def _names(text: str) -> list[str]:
+    names = [part.strip() for part in text.split(",") if part.strip()]
+    unknown = [name for name in names if name not in STRATEGY_NAMES]
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(f"unknown strategy '{unknown[0] if unknown else text}' "
+                                         f"(known: {', '.join(STRATEGY_NAMES)})")
+    return names
+
+
+def progress_bar(total_trials: int, description: str):
+    """A tqdm wrapper for long runs (shown on a terminal only)."""
+    def wrap(items: Iterable) -> Iterable:
+        return tqdm(items, desc=description, unit="chunk" if total_trials > 1 else "trial", disable=None,
+                    file=sys.stderr, leave=False)
+    return wrap
+
+
+def build_evaluator(args: argparse.Namespace, learning: bool = False) -> Evaluator:
+    """Knowledge base and search problem from the options; bad input -> InputError."""
+    if len(args.robot_xy) != 2:
+        raise InputError(f"--robot-xy needs two numbers X,Y, got {len(args.robot_xy)}")
+    if not args.lam > 0:
+        raise InputError(f"--lambda must be positive, got {args.lam:g}")
+    if learning and args.experience is None:
+        raise InputError("--learn needs --experience FILE to record into (and to continue from)")
+    if learning and args.weights is not None:
+        raise InputError("--learn grows the experience weight itself; leave out --weights")
+    try:
+        kb = KnowledgeBase.load(args.map, args.commonsense, experience_path=args.experience,
+                                weights=_weights(args), prior=args.prior, lam=args.lam, terms_path=args.terms)
+        return Evaluator.build(kb, args.object, RobotLocation(args.robot_floor, *args.robot_xy))
+    except EVAL_ERRORS as error:
+        raise InputError(str(error)) from None
+
+
+def run_evaluation(args: argparse.Namespace, evaluator: Evaluator) -> Evaluation:
+    if args.trials < 1:
+        raise InputError(f"--trials must be at least 1, got {args.trials}")
+    if args.workers < 1:
+        raise InputError(f"--workers must be at least 1, got {args.workers}")
+    if args.budget is not None and not args.budget > 0:
+        raise InputError(f"--budget must be positive, got {args.budget:g}")
+    try:
+        truth = resolve_truth(args.truth, evaluator)
+        return evaluate(evaluator, truth, args.strategies, args.trials, args.seed, args.budget, args.workers,
+                        progress_bar(args.trials, "trials"))
+    except EVAL_ERRORS as error:
+        raise InputError(str(error)) from None
+
+
+def run_learning(args: argparse.Namespace, evaluator: Evaluator) -> list[LearningPoint]:
+    if args.learn < 1:
+        raise InputError(f"--learn must be at least 1, got {args.learn}")
+    strategies = [name for name in args.strategies if name != ORACLE]
+    if args.strategies == list(STRATEGY_NAMES):
+        strategies = ["paper-eu", "optimal"]
+    try:
+        truth = resolve_truth(args.truth, evaluator)
+        return list(learning_curve(evaluator, truth, args.learn, args.seed, strategies, args.half_weight,
+                                   progress_bar(1, "learning")))
+    except EVAL_ERRORS as error:
+        raise InputError(str(error)) from None
+
+
+def run(args: argparse.Namespace) -> int:
+    evaluator = build_evaluator(args, learning=args.learn is not None)
+    if args.learn is not None:
+        points = run_learning(args, evaluator)
+        print(json.dumps([_point_json(p) for p in points], indent=2) if args.format == "json"
+              else learning_table(points))
+        return 0
+    evaluation = run_evaluation(args, evaluator)
+    if args.format == "json":
+        print(json.dumps([result.as_dict() for result in evaluation.results], indent=2))
+    else:
+        print(comparison_table(evaluation, evaluator))
+    return 0
+
+
+def _point_json(point: LearningPoint) -> dict[str, object]:
+    return {"trial": point.trial, "experience_weight": point.experience_weight, "truth_place": point.truth_place,
+            "costs": point.costs, "true_expected_costs": point.true_expected_costs}
+
+
+def _layout(header: Sequence[str], body: Sequence[Sequence[str]]) -> str:
+    widths = [max(len(row[i]) for row in [header, *body]) for i in range(len(header))]
+    lines = ["  ".join(cell.rjust(width) if i else cell.ljust(width) for i, (cell, width) in
+                       enumerate(zip(row, widths))).rstrip() for row in [header, *body]]
+    lines.insert(1, "  ".join("-" * width for width in widths))
+    return "\n".join(lines)
+
+
+def comparison_table(evaluation: Evaluation, evaluator: Evaluator) -> str:
+    header = ["strategy", "success", "mean cost", "median cost", "mean visits", "/ oracle", "expected cost"]
+    body = [[r.strategy, f"{r.success_rate:.3f}", f"{r.mean_cost:.2f}", f"{r.median_cost:.2f}",
+             f"{r.mean_visits:.2f}", f"{r.ratio_to_oracle:.3f}", f"{r.expected_cost:.2f}"]
+            for r in evaluation.results]
+    trials = len(evaluation.outcomes.truth_places)
+    note = (f"{evaluator.kb.map.name}: {evaluator.concept} from floor {evaluator.robot.floor} "
+            f"({evaluator.robot.x:g}, {evaluator.robot.y:g}), {evaluator.problem.size} places, {trials} trials, "
+            f"success within a budget of {evaluation.budget:.2f}")
+    return note + "\n" + _layout(header, body)
+
+
+def learning_table(points: Sequence[LearningPoint]) -> str:
+    """Blocks of LEARNING_BLOCK trials: the experience weight, the mean sampled cost and the exact
+    expected cost under the truth of each strategy's route at the block's first trial."""
+    if not points:
+        return "(no trials)"
+    names = list(points[0].costs)
+    header = ["trials", "exp. weight", *[f"{n} mean" for n in names], *[f"{n} E[truth]" for n in names]]
+    body = []
+    for first in range(0, len(points), LEARNING_BLOCK):
+        block = points[first:first + LEARNING_BLOCK]
+        body.append([f"{block[0].trial}-{block[-1].trial}", f"{block[0].experience_weight:.2f}",
+                     *[f"{sum(p.costs[n] for p in block) / len(block):.2f}" for n in names],
+                     *[f"{block[0].true_expected_costs[n]:.2f}" for n in names]])
+    return _layout(header, body)
