@@ -1,0 +1,131 @@
+"""PNG figures of the evaluation (matplotlib, Agg backend, no display needed).
+
+- `path_cost_heatmap`: every floor's rooms coloured by the path cost from one room, like
+  Kunze et al.'s figure 4;
+- `strategy_comparison`: each strategy's distribution of travel costs over the same trials;
+- `learning_plot`: the cost of each strategy's route under the truth as experience accumulates.
+"""
+from __future__ import annotations
+
+import logging
+import math
+from pathlib import Path
+from typing import Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import Rectangle  # noqa: E402
+
+from knowledge.evaluation import Evaluation, LearningPoint  # noqa: E402
+from knowledge.model import Room  # noqa: E402
+from knowledge.path_cost import RobotLocation  # noqa: E402
+from knowledge.predicates import KnowledgeBase  # noqa: E402
+from knowledge.semantic_map import UnknownTermError  # noqa: E402
+
+log = logging.getLogger(__name__)
+COLOURMAP = "RdYlGn_r"  # near = green, far = red, as in the paper's figure
+
+
+def room_costs(kb: KnowledgeBase, from_room: str) -> tuple[np.ndarray, RobotLocation]:
+    """Path cost from a room's centre to the centre of every map room (inf where unreachable)."""
+    entity = kb.map.entity(from_room)
+    rooms = kb.map.rooms
+    if not isinstance(entity, Room):
+        raise UnknownTermError("room", from_room, (room.name for room in rooms))
+    start = RobotLocation.on_level(kb.map, entity.level, entity.pose.x, entity.pose.y)
+    levels = kb.cost_model.level_indices([room.level for room in rooms])
+    xy = np.array([room.pose.xy() for room in rooms]).reshape(-1, 2)
+    return kb.cost_model.costs(start, levels, xy), start
+
+
+def path_cost_heatmap(kb: KnowledgeBase, from_room: str, path: Path) -> Path:
+    """One panel per floor, top floor first; the start room is outlined in black."""
+    costs, _ = room_costs(kb, from_room)
+    levels = sorted(kb.map.levels, key=lambda level: -level.floor_number)
+    finite = costs[np.isfinite(costs)]
+    norm = matplotlib.colors.Normalize(vmin=0.0, vmax=float(finite.max()) if len(finite) else 1.0)
+    cmap = matplotlib.colormaps[COLOURMAP]
+    columns = min(2, len(levels))
+    rows = math.ceil(len(levels) / columns)
+    figure, axes = plt.subplots(rows, columns, figsize=(6.5 * columns, 3.6 * rows), squeeze=False)
+    for ax, level in zip(axes.flat, levels):
+        for room, cost in zip(kb.map.rooms, costs):
+            if room.level != level.name:
+                continue
+            depth, width = room.size.depth, room.size.width
+            corner = (room.pose.x - depth / 2, room.pose.y - width / 2)
+            colour = cmap(norm(cost)) if math.isfinite(cost) else "lightgrey"
+            start = room.name == from_room
+            ax.add_patch(Rectangle(corner, depth, width, angle=math.degrees(room.pose.yaw), rotation_point="center",
+                                   facecolor=colour, edgecolor="black" if start else "white",
+                                   linewidth=2.5 if start else 0.6))
+            if depth * width > 8:
+                ax.text(room.pose.x, room.pose.y, f"{cost:.0f}" if math.isfinite(cost) else "-",
+                        ha="center", va="center", fontsize=6)
+        for door in kb.map.elevators_on(level.name):
+            ax.add_patch(Rectangle((door.pose.x - door.size.depth / 2, door.pose.y - door.size.width / 2),
+                                   door.size.depth, door.size.width, facecolor="gold", edgecolor="black"))
+        ax.set_title(f"floor {level.floor_number} ({level.name})", fontsize=9)
+        ax.set_aspect("equal")
+        ax.autoscale_view()
+        ax.tick_params(labelsize=7)
+    for ax in list(axes.flat)[len(levels):]:
+        ax.axis("off")
+    figure.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes, shrink=0.8,
+                    label=f"path cost from {from_room}")
+    figure.suptitle(f"{kb.map.name}: path costs from {from_room} (elevators in yellow)")
+    return _save(figure, path)
+
+
+def strategy_comparison(evaluation: Evaluation, title: str, path: Path) -> Path:
+    """Box plots of travel cost until found, with the sampled mean (dot) and the exact expectation (x)."""
+    names = [r.strategy for r in evaluation.results]
+    data = [evaluation.outcomes.costs[name] for name in names]
+    figure, ax = plt.subplots(figsize=(1.4 * len(names) + 2.5, 4.2))
+    ax.boxplot(data, showfliers=False, whis=(5, 95))
+    ax.set_xticks(range(1, len(names) + 1), names)
+    positions = np.arange(1, len(names) + 1)
+    ax.plot(positions, [r.mean_cost for r in evaluation.results], "o", color="tab:blue", label="sampled mean")
+    ax.plot(positions, [r.expected_cost for r in evaluation.results], "x", color="tab:red", markersize=9,
+            label="exact expected cost (belief)")
+    ax.axhline(evaluation.budget, color="grey", linestyle=":", label=f"budget {evaluation.budget:.0f}")
+    ax.set_ylabel("travel cost until found")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7, loc="upper left")
+    return _save(figure, path)
+
+
+def learning_plot(points: Sequence[LearningPoint], title: str, path: Path, window: int = 10) -> Path:
+    """Exact expected cost under the truth per trial (lines), a rolling mean of the sampled costs
+    (dashed), and the experience weight (right axis)."""
+    trials = np.array([p.trial for p in points])
+    figure, ax = plt.subplots(figsize=(7.0, 4.0))
+    for index, name in enumerate(points[0].costs if points else ()):
+        colour = f"C{index}"
+        ax.plot(trials, [p.true_expected_costs[name] for p in points], color=colour, label=f"{name}: E[cost | truth]")
+        sampled = np.array([p.costs[name] for p in points])
+        if len(sampled) >= window:
+            rolling = np.convolve(sampled, np.ones(window) / window, mode="valid")
+            ax.plot(trials[window - 1:], rolling, color=colour, linestyle="--", alpha=0.6,
+                    label=f"{name}: sampled, mean of {window}")
+    ax.set_xlabel("trial (observations recorded so far)")
+    ax.set_ylabel("travel cost until found")
+    ax.legend(fontsize=7, loc="upper right")
+    weight_axis = ax.twinx()
+    weight_axis.plot(trials, [p.experience_weight for p in points], color="black", linewidth=0.8, alpha=0.5)
+    weight_axis.set_ylim(0, 1)
+    weight_axis.set_ylabel("experience weight", fontsize=8)
+    ax.set_title(title, fontsize=9)
+    return _save(figure, path)
+
+
+def _save(figure: plt.Figure, path: Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(figure)
+    log.info("wrote %s", path)
+    return path
