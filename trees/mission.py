@@ -53,7 +53,7 @@ class StartMission(ContextLeaf):
 def return_subtree(delivery: keys.Delivery) -> py_trees.behaviour.Behaviour:
     """Go back to the delivery pose, by elevator where it is on another floor."""
     return py_trees.composites.Sequence("Bring it back", memory=True, children=[
-        py_trees.behaviours.SetBlackboardVariable("Set goal: delivery pose", f"{keys.NAMESPACE}/{keys.GOAL}",
+        py_trees.behaviours.SetBlackboardVariable("Set goal to the delivery pose", f"{keys.NAMESPACE}/{keys.GOAL}",
                                                   delivery.stand, overwrite=True),
         go_to("Return"),
     ])

@@ -62,10 +62,10 @@ class DriveTo(RobotActionLeaf):
 
 def go_to(name: str, goal_key: str = keys.GOAL) -> py_trees.behaviour.Behaviour:
     """The navigation subtree: change floors by elevator where needed, then drive to the goal."""
-    elevator = py_trees.composites.Selector(f"{name}: floor", memory=False, children=[
-        OnGoalFloor(f"{name}: on the goal's floor?", goal_key),
-        py_trees.decorators.Retry(f"{name}: elevator (up to {ELEVATOR_ATTEMPTS} tries)",
-                                  RideElevator(f"{name}: ride the elevator", goal_key), ELEVATOR_ATTEMPTS),
+    elevator = py_trees.composites.Selector(f"{name} / floor", memory=False, children=[
+        OnGoalFloor(f"{name} / on the goal's floor?", goal_key),
+        py_trees.decorators.Retry(f"{name} / elevator (up to {ELEVATOR_ATTEMPTS} tries)",
+                                  RideElevator(f"{name} / ride the elevator", goal_key), ELEVATOR_ATTEMPTS),
     ])
     return py_trees.composites.Sequence(name, memory=True, children=[
-        elevator, DriveTo(f"{name}: drive", goal_key)])
+        elevator, DriveTo(f"{name} / drive", goal_key)])

@@ -79,7 +79,7 @@ class RecordObservations(ContextLeaf):
     def _instance_for(self, detection: Detection) -> str:
         """The known instance at the detection's position, or a new instance the map learns about."""
         semantic_map = self.context.semantic_map
-        same_class = [o for o in semantic_map.objects if detection.object_class in o.types]
+        same_class = [o for o in semantic_map.objects if semantic_map.has_type(o.name, detection.object_class)]
         nearest, best = None, SAME_OBJECT_RADIUS
         for instance in same_class:
             pose = semantic_map.pose_of(instance.name)

@@ -163,12 +163,12 @@ class VisitInOrder(py_trees.decorators.Decorator):
 
 def visit_subtree(label: str) -> py_trees.behaviour.Behaviour:
     """Go to one candidate, look, record what was seen, check it against the description."""
-    return py_trees.composites.Sequence(f"{label}: visit candidate", memory=True, children=[
-        go_to(f"{label}: go to candidate"),
-        NoteRoomVisited(f"{label}: note room visited"),
-        Perceive(f"{label}: perceive"),
-        RecordObservations(f"{label}: record observations"),
-        CheckAttributes(f"{label}: check attributes"),
+    return py_trees.composites.Sequence(f"{label} / visit candidate", memory=True, children=[
+        go_to(f"{label} / go to candidate"),
+        NoteRoomVisited(f"{label} / note room visited"),
+        Perceive(f"{label} / perceive"),
+        RecordObservations(f"{label} / record observations"),
+        CheckAttributes(f"{label} / check attributes"),
     ])
 
 
@@ -180,9 +180,9 @@ def strategy_subtree(strategy: str, greedy: bool = False) -> py_trees.behaviour.
         rank = RankCandidates("Rank places by expected utility")
     else:
         raise UnknownStrategyNameError(strategy)
-    visit = VisitInOrder(f"{label}: visit in order{' (greedy)' if greedy else ''}", visit_subtree(label),
+    visit = VisitInOrder(f"{label} / visit in order{' (greedy)' if greedy else ''}", visit_subtree(label),
                          strategy, greedy)
-    return py_trees.composites.Sequence(f"Strategy: {label.lower()}", memory=True, children=[query, rank, visit])
+    return py_trees.composites.Sequence(f"Strategy ({label.lower()})", memory=True, children=[query, rank, visit])
 
 
 def search_subtree(strategy: str = DEFAULT_STRATEGY, greedy: bool = False) -> py_trees.behaviour.Behaviour:

@@ -1,0 +1,50 @@
+"""`run SCENARIO.yaml --out DIR`: tick the mission tree against the Drake simulation and record it all.
+
+Exit 0 when the object was delivered, 1 when the mission failed (report.json says what was tried),
+2 on bad input.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from executive.errors import EXIT_MISSION_FAILED, EXIT_OK, InputError
+from executive.runner import run_mission
+from executive.scenario import ScenarioError, load_scenario
+from trees.strategies import STRATEGIES
+
+
+def add_mission_arguments(parser: argparse.ArgumentParser) -> None:
+    """The arguments `run` and `tree` share: the scenario, the output directory and the strategy."""
+    parser.add_argument("scenario", type=Path, help="mission scenario (YAML), e.g. scenarios/cup_mission.yaml")
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
+    parser.add_argument("--strategy", choices=list(STRATEGIES),
+                        help="search strategy (default: the scenario's, else try-in-order)")
+    parser.add_argument("--greedy", action=argparse.BooleanOptionalAction, default=None,
+                        help="re-rank the candidates from the new pose after each unsuccessful visit")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser("run", help="run a fetch-and-deliver mission in the simulation",
+                                   description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_mission_arguments(parser)
+    parser.add_argument("--meshcat", action="store_true",
+                        help="also record the mission in Meshcat and write DIR/replay.html")
+    parser.add_argument("--no-progress", dest="progress", action="store_false", help="no progress line on stderr")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    try:
+        scenario = load_scenario(args.scenario)
+        report = run_mission(scenario, args.out, meshcat=args.meshcat, strategy=args.strategy, greedy=args.greedy,
+                             progress=args.progress)
+    except ScenarioError as error:
+        raise InputError(str(error)) from None
+    outcome = (f"delivered {report.object} (found in {report.found_in})" if report.success
+               else f"failed: {report.failure}")
+    print(f"{scenario.name}: {outcome}; rooms visited: {', '.join(report.rooms_visited) or 'none'}; "
+          f"{report.travel_distance:.1f} m, {report.elevator_rides} elevator rides, {report.sim_time:.1f} s simulated, "
+          f"{report.wall_time:.1f} s wall; report: {args.out / 'report.json'}", file=sys.stdout)
+    return EXIT_OK if report.success else EXIT_MISSION_FAILED

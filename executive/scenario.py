@@ -1,0 +1,373 @@
+"""Mission scenarios: a YAML file -> a Scenario, then resolved against the map into what the runner needs.
+
+Keys (`?` = optional; paths are relative to the scenario file; yaw in degrees):
+    name?               label in reports (default: the file's stem)
+    map?                building YAML or KnowRob OWL (default: the project's building)
+    commonsense?        OMICS RDF or CSV of (object, room) tuples (default: the project's table)
+    experience_db?      SQLite experience store (default: a fresh one in the run's output directory)
+    task:               {object: a term or concept ("Cup", "mug"), owner?: a Person (Owns(owner, object)),
+                         logo?: a perceptual attribute given directly}
+    start:              {place: a Place} or {floor, x, y, yaw?}
+    deliver?:           {place?: a Place | floor, x, y, yaw?  (default: the start pose),
+                         on?: furniture to put the object on (default: what the start place faces),
+                         at?: [dx, dy] from that furniture's centre}
+    world_objects:      list of {name, class, logo?, yaw?, on: furniture, at?: [dx, dy]} or
+                        {name, class, logo?, yaw?, position: [x, y, z]}  (the simulator's truth)
+    remove_instances?:  names of known instances the map forgets, or `all` (every known instance of the
+                        task's class)
+    strategy?           try-in-order (default), known-instances or commonsense
+    greedy?             re-rank after each unsuccessful visit (default false)
+    max_base_moves?     base moves toward an unreachable object before giving up the grasp (default 2)
+    budgets?:           {max_ticks?: 20000, max_sim_time?: 3600 (s)}
+Every error names the file and line: `scenarios/x.yaml:12: unknown furniture 'tabel' (known: ...)`.
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from executive.robot import PlanarPose
+from executive.world_spec import WorldObject
+from knowledge.experience import ExperienceStoreError
+from knowledge.model import Furniture, ObjectInstance, Place
+from knowledge.predicates import KnowledgeBase
+from knowledge.semantic_map import SemanticMap, UnknownTermError
+from trees.blackboard_keys import Delivery, Task
+from trees.mission import MissionSpec
+from trees.strategies import DEFAULT_STRATEGY, STRATEGIES
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be used; the message starts with `file:line:`."""
+
+    def __init__(self, path: Path, line: int | None, message: str):
+        super().__init__(f"{path}:{line}: {message}" if line is not None else f"{path}: {message}")
+        self.path, self.line = path, line
+
+
+class _Map(dict):
+    """A YAML mapping that remembers the line of each key (1-based) and of itself."""
+
+    line: int = 0
+    lines: dict[str, int]
+
+
+class _Seq(list):
+    line: int = 0
+    lines: list[int]
+
+
+class _LineLoader(yaml.SafeLoader):
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> _Map:
+        result = _Map(super().construct_mapping(node, deep=True))
+        result.line = node.start_mark.line + 1
+        result.lines = {key_node.value: key_node.start_mark.line + 1 for key_node, _ in node.value}
+        return result
+
+    def construct_sequence(self, node: yaml.SequenceNode, deep: bool = False) -> _Seq:
+        result = _Seq(super().construct_sequence(node, deep=True))
+        result.line = node.start_mark.line + 1
+        result.lines = [item.start_mark.line + 1 for item in node.value]
+        return result
+
+
+# YAML 1.2 booleans only: `on: table` must stay the key "on", not become True as YAML 1.1 would have it.
+_BOOL = "tag:yaml.org,2002:bool"
+_LineLoader.yaml_implicit_resolvers = {
+    first: [(tag, regexp) for tag, regexp in resolvers if tag != _BOOL]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_LineLoader.add_implicit_resolver(_BOOL, re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
+_LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _LineLoader.construct_mapping)
+_LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _LineLoader.construct_sequence)
+
+_TOP_KEYS = {"name", "map", "commonsense", "experience_db", "task", "start", "deliver", "world_objects",
+             "remove_instances", "strategy", "greedy", "max_base_moves", "budgets"}
+
+
+@dataclass(frozen=True)
+class Budgets:
+    max_ticks: int = 20000
+    max_sim_time: float = 3600.0
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A parsed scenario file; references to the map are resolved by `resolve`."""
+
+    path: Path
+    name: str
+    map_path: Path | None
+    commonsense_path: Path | None
+    experience_db: Path | None
+    task: Task
+    strategy: str
+    greedy: bool
+    max_base_moves: int
+    budgets: Budgets
+    raw: _Map  # the parsed document, with line numbers, for resolution errors
+
+    def error(self, message: str, node: Any = None, key: str | None = None) -> ScenarioError:
+        """An error at `node[key]`'s line (or `node`'s, or the file's)."""
+        line = None
+        if isinstance(node, _Map):
+            line = node.lines.get(key, node.line) if key is not None else node.line
+        elif isinstance(node, _Seq):
+            line = node.line
+        return ScenarioError(self.path, line, message)
+
+
+@dataclass(frozen=True)
+class MissionSetup:
+    """A scenario resolved against its knowledge base: what the runner and the trees need."""
+
+    scenario: Scenario
+    kb: KnowledgeBase
+    start: PlanarPose
+    delivery: Delivery
+    world_objects: tuple[WorldObject, ...]
+    removed_instances: tuple[str, ...]
+
+    def mission_spec(self, strategy: str | None = None, greedy: bool | None = None) -> MissionSpec:
+        return MissionSpec(self.scenario.task, self.delivery, strategy or self.scenario.strategy,
+                           self.scenario.greedy if greedy is None else greedy, self.scenario.max_base_moves)
+
+
+def load_scenario(path: Path | str) -> Scenario:
+    """Parse and check a scenario file (syntax, keys, types); raises ScenarioError naming file and line."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise ScenarioError(path, None, f"cannot read the scenario ({error.strerror})") from None
+    try:
+        doc = yaml.load(text, Loader=_LineLoader)
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        raise ScenarioError(path, mark.line + 1 if mark else None,
+                            f"not valid YAML ({getattr(error, 'problem', None) or error})") from None
+    if not isinstance(doc, _Map):
+        raise ScenarioError(path, None, "a scenario is a mapping of keys (task, start, world_objects, ...)")
+    for key in doc:
+        if key not in _TOP_KEYS:
+            raise ScenarioError(path, doc.lines[key], f"unknown key '{key}' (known: {', '.join(sorted(_TOP_KEYS))})")
+    here = path.resolve().parent
+
+    def file_key(key: str) -> Path | None:
+        value = doc.get(key)
+        if value is None:
+            return None
+        if not isinstance(value, str):
+            raise ScenarioError(path, doc.lines[key], f"'{key}' must be a file path")
+        return (here / value).resolve()
+
+    task_node = _require_map(path, doc, "task")
+    for key in task_node:
+        if key not in ("object", "owner", "logo"):
+            raise ScenarioError(path, task_node.lines[key], f"unknown task key '{key}' (known: logo, object, owner)")
+    task = Task(_require_str(path, task_node, "object"), _optional_str(path, task_node, "owner"),
+                _optional_str(path, task_node, "logo"))
+    strategy = _optional_str(path, doc, "strategy") or DEFAULT_STRATEGY
+    if strategy not in STRATEGIES:
+        raise ScenarioError(path, doc.lines["strategy"],
+                            f"unknown strategy '{strategy}' (known: {', '.join(STRATEGIES)})")
+    greedy = doc.get("greedy", False)
+    if not isinstance(greedy, bool):
+        raise ScenarioError(path, doc.lines["greedy"], "'greedy' must be true or false")
+    max_base_moves = _number(path, doc, "max_base_moves", 2, integer=True)
+    budgets_node = doc.get("budgets", _Map())
+    if not isinstance(budgets_node, _Map):
+        raise ScenarioError(path, doc.lines["budgets"], "'budgets' must be a mapping (max_ticks, max_sim_time)")
+    defaults = Budgets()
+    budgets = Budgets(int(_number(path, budgets_node, "max_ticks", defaults.max_ticks, integer=True)),
+                      float(_number(path, budgets_node, "max_sim_time", defaults.max_sim_time)))
+    _require_map(path, doc, "start")
+    if not isinstance(doc.get("world_objects"), _Seq):
+        raise ScenarioError(path, doc.lines.get("world_objects", doc.line), "'world_objects' must be a list")
+    return Scenario(path, _optional_str(path, doc, "name") or path.stem, file_key("map"), file_key("commonsense"),
+                    file_key("experience_db"), task, strategy, greedy, int(max_base_moves), budgets, doc)
+
+
+def open_knowledge(scenario: Scenario, experience_db: Path | None = None) -> KnowledgeBase:
+    """The scenario's knowledge base (map, commonsense, experience), with its map errors located."""
+    try:
+        return KnowledgeBase.load(scenario.map_path, scenario.commonsense_path,
+                                  experience_path=experience_db or scenario.experience_db)
+    except (ValueError, OSError, UnknownTermError, ExperienceStoreError) as error:
+        key = "map" if "map" in scenario.raw else None
+        raise scenario.error(f"cannot load the knowledge ({error})", scenario.raw, key) from None
+
+
+def resolve(scenario: Scenario, kb: KnowledgeBase) -> MissionSetup:
+    """Resolve names against the map (the task's terms, places, furniture) and apply instance removals."""
+    doc, semantic_map = scenario.raw, kb.map
+    task_node = doc["task"]
+    try:
+        concept = kb.concept(scenario.task.object_class)
+    except UnknownTermError as error:
+        raise scenario.error(str(error), task_node, "object") from None
+    task = Task(concept, scenario.task.owner, scenario.task.logo)
+    if task.owner is not None and task.owner not in {p.name for p in semantic_map.people}:
+        raise scenario.error(f"unknown owner '{task.owner}' (known: {', '.join(p.name for p in semantic_map.people)})",
+                             task_node, "owner")
+    scenario = replace(scenario, task=task)
+    start, start_place = _pose_or_place(scenario, semantic_map, doc["start"], doc, "start")
+    delivery = _delivery(scenario, semantic_map, start, start_place)
+    world = tuple(_world_object(scenario, semantic_map, node, line)
+                  for node, line in zip(doc["world_objects"], doc["world_objects"].lines))
+    names = [o.name for o in world]
+    duplicates = sorted({n for n in names if names.count(n) > 1})
+    if duplicates:
+        raise scenario.error(f"world object names must be unique: {', '.join(duplicates)}", doc, "world_objects")
+    removed = _remove_instances(scenario, kb)
+    return MissionSetup(scenario, kb, start, delivery, world, removed)
+
+
+def _require_map(path: Path, node: _Map, key: str) -> _Map:
+    value = node.get(key)
+    if not isinstance(value, _Map):
+        raise ScenarioError(path, node.lines.get(key, node.line), f"'{key}' must be a mapping")
+    return value
+
+
+def _require_str(path: Path, node: _Map, key: str) -> str:
+    value = node.get(key)
+    if not isinstance(value, str) or not value:
+        raise ScenarioError(path, node.lines.get(key, node.line), f"'{key}' must be a non-empty string")
+    return value
+
+
+def _optional_str(path: Path, node: _Map, key: str) -> str | None:
+    return _require_str(path, node, key) if node.get(key) is not None else None
+
+
+def _number(path: Path, node: _Map, key: str, default: float, integer: bool = False) -> float:
+    value = node.get(key, default)
+    kinds = (int,) if integer else (int, float)
+    if isinstance(value, bool) or not isinstance(value, kinds) or not math.isfinite(value) or value < 0:
+        what = "a non-negative integer" if integer else "a non-negative number"
+        raise ScenarioError(path, node.lines.get(key, node.line), f"'{key}' must be {what}")
+    return value
+
+
+def _floats(scenario: Scenario, node: _Map, key: str, count: int) -> tuple[float, ...]:
+    value = node.get(key)
+    if not isinstance(value, list) or len(value) != count or \
+            not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+        raise scenario.error(f"'{key}' must be a list of {count} numbers", node, key)
+    return tuple(float(v) for v in value)
+
+
+def _entity(scenario: Scenario, semantic_map: SemanticMap, node: _Map, key: str, kind: type, label: str) -> Any:
+    name = _require_str(scenario.path, node, key)
+    known = [e.name for e in (semantic_map.places if kind is Place else semantic_map.furniture)]
+    try:
+        entity = semantic_map.entity(name)
+    except UnknownTermError:
+        entity = None
+    if not isinstance(entity, kind):
+        raise scenario.error(str(UnknownTermError(label, name, known)), node, key)
+    return entity
+
+
+def _pose_or_place(scenario: Scenario, semantic_map: SemanticMap, node: Any, parent: _Map,
+                   key: str) -> tuple[PlanarPose, Place | None]:
+    if not isinstance(node, _Map):
+        raise scenario.error(f"'{key}' must be a mapping ({{place: ...}} or {{floor, x, y, yaw}})", parent, key)
+    if "place" in node:
+        place: Place = _entity(scenario, semantic_map, node, "place", Place, "place")
+        floor = semantic_map.level(place.level).floor_number
+        return PlanarPose(floor, place.pose.x, place.pose.y, place.pose.yaw), place
+    for required in ("floor", "x", "y"):
+        if required not in node:
+            raise scenario.error(f"'{key}' needs 'place', or 'floor', 'x' and 'y'", parent, key)
+    floor = int(_number(scenario.path, node, "floor", 0, integer=True))
+    try:
+        semantic_map.level_by_floor(floor)
+    except UnknownTermError as error:
+        raise scenario.error(str(error), node, "floor") from None
+    x, y = (_signed(scenario, node, k) for k in ("x", "y"))
+    yaw = math.radians(_signed(scenario, node, "yaw")) if "yaw" in node else 0.0
+    return PlanarPose(floor, x, y, yaw), None
+
+
+def _signed(scenario: Scenario, node: _Map, key: str) -> float:
+    value = node.get(key)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise scenario.error(f"'{key}' must be a number", node, key)
+    return float(value)
+
+
+def _top_of(furniture: Furniture, offset: tuple[float, float]) -> tuple[float, float, float]:
+    """A point on the furniture's top, `offset` from its centre in the furniture's own frame."""
+    c, s = math.cos(furniture.pose.yaw), math.sin(furniture.pose.yaw)
+    dx, dy = offset
+    return (furniture.pose.x + c * dx - s * dy, furniture.pose.y + s * dx + c * dy,
+            furniture.pose.z + furniture.size.height / 2)
+
+
+def _delivery(scenario: Scenario, semantic_map: SemanticMap, start: PlanarPose, start_place: Place | None) -> Delivery:
+    doc = scenario.raw
+    node = doc.get("deliver", _Map())
+    if not isinstance(node, _Map):
+        raise scenario.error("'deliver' must be a mapping", doc, "deliver")
+    stand, place = start, start_place
+    if "place" in node or "floor" in node:
+        stand, place = _pose_or_place(scenario, semantic_map, node, doc, "deliver")
+    if "on" in node:
+        furniture = _entity(scenario, semantic_map, node, "on", Furniture, "furniture")
+    elif place is not None and place.in_front_of is not None:
+        furniture = semantic_map.entity(place.in_front_of)
+    else:
+        raise scenario.error("say where to put the object down ('deliver: {on: <furniture>}'): the delivery "
+                             "pose faces no furniture", doc, "deliver" if "deliver" in doc else "start")
+    offset = _floats(scenario, node, "at", 2) if "at" in node else (0.0, 0.0)
+    return Delivery(stand, _top_of(furniture, offset))
+
+
+def _world_object(scenario: Scenario, semantic_map: SemanticMap, node: Any, line: int) -> WorldObject:
+    if not isinstance(node, _Map):
+        raise ScenarioError(scenario.path, line, "a world object is a mapping {name, class, on | position, ...}")
+    for key in node:
+        if key not in ("name", "class", "logo", "yaw", "on", "at", "position"):
+            raise scenario.error(f"unknown world object key '{key}' (known: at, class, logo, name, on, position, yaw)",
+                                 node, key)
+    name, object_class = (_require_str(scenario.path, node, k) for k in ("name", "class"))
+    if not semantic_map.hierarchy.knows(object_class):
+        raise scenario.error(f"unknown class '{object_class}'", node, "class")
+    yaw = math.radians(_signed(scenario, node, "yaw")) if "yaw" in node else 0.0
+    if "on" in node:
+        furniture = _entity(scenario, semantic_map, node, "on", Furniture, "furniture")
+        offset = _floats(scenario, node, "at", 2) if "at" in node else (0.0, 0.0)
+        position = _top_of(furniture, offset)
+        yaw += furniture.pose.yaw
+    elif "position" in node:
+        position = _floats(scenario, node, "position", 3)
+    else:
+        raise scenario.error(f"world object '{name}' needs 'on: <furniture>' or 'position: [x, y, z]'", node)
+    return WorldObject(name, object_class, position, yaw, _optional_str(scenario.path, node, "logo"))
+
+
+def _remove_instances(scenario: Scenario, kb: KnowledgeBase) -> tuple[str, ...]:
+    doc = scenario.raw
+    value = doc.get("remove_instances")
+    if value is None:
+        return ()
+    semantic_map = kb.map
+    if value == "all":
+        names = [e.name for e in semantic_map.instances_of(scenario.task.object_class) if isinstance(e, ObjectInstance)]
+    elif isinstance(value, _Seq) and all(isinstance(v, str) for v in value):
+        names = list(value)
+    else:
+        raise scenario.error("'remove_instances' must be a list of instance names or 'all'", doc, "remove_instances")
+    for i, name in enumerate(names):
+        try:
+            semantic_map.remove_object(name)
+        except UnknownTermError as error:
+            line = value.lines[i] if isinstance(value, _Seq) else doc.lines["remove_instances"]
+            raise ScenarioError(scenario.path, line, str(error)) from None
+    return tuple(names)
