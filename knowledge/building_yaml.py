@@ -32,7 +32,7 @@ from knowledge.model import (
     Room,
     Size,
 )
-from knowledge.relations import box_within, boxes_overlap, point_in_box
+from knowledge.relations import assign_rooms, box_within, boxes_overlap, point_in_box
 from knowledge.semantic_map import TypeHierarchy
 
 log = logging.getLogger(__name__)
@@ -55,8 +55,8 @@ class _Sequence(list):
     line: int = 0
 
 
-class _MarkedLoader(yaml.SafeLoader):
-    """A SafeLoader whose mappings and lists remember the line they start on."""
+class _MarkedLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyaml where present: 3x faster
+    """A safe loader whose mappings and lists remember the line they start on."""
 
 
 def _mapping(loader: _MarkedLoader, node: yaml.MappingNode) -> _Mapping:
@@ -357,26 +357,23 @@ class _Builder:
 
     def check_doors(self, contents: MapContents) -> None:
         """Each door must open onto another room, with no furniture in its way on either side."""
-        rooms_by_level: dict[str, list[Room]] = {}
-        for room in contents.rooms:
-            rooms_by_level.setdefault(room.level, []).append(room)
         furniture_by_room: dict[str, list[Furniture]] = {}
         for piece in contents.furniture:
             furniture_by_room.setdefault(piece.room or "", []).append(piece)
+        room_by_name = {ro.name: ro for ro in contents.rooms}
+        steps = []  # per door: which axis its wall's normal is on, and the outward sign
         for door in contents.doors:
-            line = self.door_lines.get(door.name)
-            own = next(ro for ro in rooms_by_level[door.level] if ro.name == door.room)
-            normal = np.array([door.pose.x - own.pose.x, door.pose.y - own.pose.y])
-            axis = 0 if abs(math.cos(door.pose.yaw)) < 0.5 else 1  # wall's normal axis: x for E/W walls
-            outward = np.sign(normal[axis])
-            step = np.zeros(2)
-            step[axis] = outward * 0.3
-            outside = (door.pose.x + step[0], door.pose.y + step[1])
-            beyond = [ro for ro in rooms_by_level[door.level]
-                      if ro is not own and point_in_box(*outside, ro.pose, ro.size)]
-            if not beyond:
-                raise MapError(self.r.path, f"door {door.name} opens onto no room", line)
-            for room, direction in ((own, -outward), (beyond[0], outward)):
+            own = room_by_name[door.room]
+            axis = 0 if abs(math.cos(door.pose.yaw)) < 0.5 else 1  # x for E/W walls
+            outward = float(np.sign((door.pose.x - own.pose.x, door.pose.y - own.pose.y)[axis]))
+            steps.append((axis, outward))
+        outside = np.array([[d.pose.x + (0.3 * o if a == 0 else 0.0), d.pose.y + (0.3 * o if a == 1 else 0.0)]
+                            for d, (a, o) in zip(contents.doors, steps)]).reshape(-1, 2)
+        beyond = assign_rooms(outside, [d.level for d in contents.doors], contents.rooms)
+        for door, (axis, outward), other in zip(contents.doors, steps, beyond):
+            if other is None or other == door.room:
+                raise MapError(self.r.path, f"door {door.name} opens onto no room", self.door_lines.get(door.name))
+            for room, direction in ((room_by_name[door.room], -outward), (room_by_name[other], outward)):
                 shift = np.zeros(2)
                 shift[axis] = direction * DOOR_CLEARANCE / 2
                 zone = Pose(door.pose.x + shift[0], door.pose.y + shift[1], 0.0, door.pose.yaw)

@@ -152,7 +152,10 @@ OBJECT_PROPERTIES: dict[str, tuple[str | None, str | None]] = {
     "in-ContGeneric": (None, None),
     "on-Physical": (None, None),
 }
-PROJECT_DATA_PROPERTIES: dict[str, tuple[str | None, type]] = {"personalLogo": ("Person", str)}
+PROJECT_DATA_PROPERTIES: dict[str, tuple[str | None, type]] = {
+    "personalLogo": ("Person", str),  # the logo on a person's things: Owns(P, Cup) -> HasLogo(Cup, logo)
+    "elevatorShaft": ("Elevator", str),  # elevator doors of one shaft share it
+}
 PROJECT_OBJECT_PROPERTIES: dict[str, tuple[str | None, str | None]] = {
     "ownedBy": (None, "Person"),
     "callPanelOf": ("ElevatorCallPanel", "Elevator"),

@@ -17,6 +17,7 @@ from typing import Iterable
 
 import numpy as np
 from owlready2 import Ontology, Thing, ThingClass, World
+from owlready2.base import owl_named_individual, rdf_type, to_literal
 
 from knowledge.map_errors import MapError
 from knowledge.model import (
@@ -70,6 +71,39 @@ def _time_of(name: str) -> float:
         return 0.0
 
 
+class _Batch:
+    """Triples for the map ontology, written with one executemany per table.
+
+    Creating the ~250,000 triples of a 1000-room building through owlready2's attribute API takes
+    ~15 s; inserting them into its quadstore in bulk takes a fraction of that.
+    """
+
+    def __init__(self, store: "OwlStore"):
+        self.store = store
+        self.onto = store.map_onto
+        self.c = self.onto.graph.c
+        self.objs: list[tuple[int, int, int, int]] = []
+        self.datas: list[tuple[int, int, int, object, object]] = []
+
+    def individual(self, name: str, classes: Iterable[str]) -> int:
+        s = self.onto._abbreviate(self.onto.base_iri + _iri_safe(name))
+        self.objs.append((self.c, s, rdf_type, owl_named_individual))
+        self.objs.extend((self.c, s, rdf_type, self.store._term(t)) for t in classes)
+        return s
+
+    def link(self, s: int, prop: str, o: int) -> None:
+        self.objs.append((self.c, s, self.store._term(prop), o))
+
+    def value(self, s: int, prop: str, value: object) -> None:
+        self.datas.append((self.c, s, self.store._term(prop), *to_literal(value)))
+
+    def flush(self) -> None:
+        db = self.onto.world.graph.db
+        db.executemany("INSERT OR IGNORE INTO objs VALUES (?, ?, ?, ?)", self.objs)
+        db.executemany("INSERT OR IGNORE INTO datas VALUES (?, ?, ?, ?, ?)", self.datas)
+        self.objs, self.datas = [], []
+
+
 @dataclass
 class OwlStore:
     """A World with the ontology (`kb`) and the map's individuals (in `map_onto`)."""
@@ -79,7 +113,10 @@ class OwlStore:
     map_onto: Ontology
 
     def __post_init__(self) -> None:
-        self._individuals: dict[str, Thing] = {}  # entity name -> individual, while writing
+        self._storids: dict[str, int] = {}  # entity name -> storid of its individual
+        self._semantic_map: SemanticMap | None = None
+        self._map_storid: int | None = None
+        self._terms: dict[str, int] = {}  # class/property name -> storid
 
     @classmethod
     def empty(cls, map_iri: str = DEFAULT_MAP_IRI + "map.owl#") -> "OwlStore":
@@ -102,108 +139,129 @@ class OwlStore:
     def _prop(self, name: str):
         return self.world[KNOWROB_IRI + name] or self.world[PROJECT_IRI + name]
 
+    def _term(self, name: str) -> int:
+        """Storid of an ontology class or property, by name."""
+        if name not in self._terms:
+            entity = self.world[KNOWROB_IRI + name] or self.world[PROJECT_IRI + name]
+            if entity is None:
+                raise MapError(None, f"unknown OWL class or property '{name}'")
+            self._terms[name] = entity.storid
+        return self._terms[name]
+
     def add_contents(self, contents: MapContents) -> None:
         """Write every entity of `contents` as individuals, relations asserted, poses as events."""
         time = min((e.time for e in contents.events), default=0.0)
-        with self.map_onto:
-            semantic_map = self._class("SemanticEnvironmentMap")(f"SemanticEnvironmentMap-{_iri_safe(contents.name)}")
-            building = self._class("Building")(_iri_safe(contents.name))
-            for level in contents.levels:
-                ind = self._entity(level.name, ("LevelOfAConstruction",), level.size, semantic_map)
-                ind.floorNumber = str(level.floor_number)
-                building.hasLevels.append(ind)
-                # KnowRob poses a level at its box centre; Level.pose.z is the floor
-                centre = Pose(level.pose.x, level.pose.y, level.pose.z + level.size.height / 2, level.pose.yaw)
-                self._perceive(ind, centre, time)
-            for room in contents.rooms:
-                ind = self._entity(room.name, room.types, room.size, semantic_map)
-                if room.room_number is not None:
-                    ind.roomNumber = room.room_number
-                self._individuals[room.level].hasRooms.append(ind)
-                ind.inLevel = [self._individuals[room.level]]
-                self._perceive(ind, room.pose, time)
-            for piece in (*contents.furniture, *contents.doors):
-                ind = self._entity(piece.name, piece.types, piece.size, semantic_map)
-                self._locate(ind, piece.room, piece.level)
-                self._perceive(ind, piece.pose, time)
-            for elevator in contents.elevators:
-                ind = self._entity(elevator.name, ("Elevator",), elevator.size, semantic_map)
-                self._locate(ind, None, elevator.level)
-                self._perceive(ind, elevator.pose, time)
-                if elevator.panel is not None:
-                    panel = self._entity(f"{elevator.name}-panel", ("ElevatorCallPanel",), None, semantic_map)
-                    panel.callPanelOf = [ind]
-                    self._perceive(panel, elevator.panel, time)
-            for place in contents.places:
-                ind = self._entity(place.name, ("Place",), None, semantic_map)
-                self._locate(ind, place.room, place.level)
-                if place.in_front_of:
-                    getattr(ind, "inFrontOf-Generally").append(self._individuals[place.in_front_of])
-                self._perceive(ind, place.pose, time)
-            for person in contents.people:
-                ind = self._class("Person")(_iri_safe(person.name))
-                self._individuals[person.name] = ind
-                if person.logo:
-                    ind.personalLogo = person.logo
-                if person.workplace:
-                    self._individuals[person.workplace].workplaceOf.append(ind)
-            for instance in contents.objects:
-                self.add_object(instance)
-            for event in contents.events:
-                self.add_event(event)
+        b = _Batch(self)
+        self._map_storid = b.individual(f"SemanticEnvironmentMap-{contents.name}", ("SemanticEnvironmentMap",))
+        building = b.individual(contents.name, ("Building",))
+        for level in contents.levels:
+            s = self._entity(b, level.name, ("LevelOfAConstruction",), level.size)
+            b.value(s, "floorNumber", str(level.floor_number))
+            b.link(building, "hasLevels", s)
+            # KnowRob poses a level at its box centre; Level.pose.z is the floor
+            self._perceive(b, s, level.name, Pose(level.pose.x, level.pose.y,
+                                                  level.pose.z + level.size.height / 2, level.pose.yaw), time)
+        for room in contents.rooms:
+            s = self._entity(b, room.name, room.types, room.size)
+            if room.room_number is not None:
+                b.value(s, "roomNumber", room.room_number)
+            b.link(self._storids[room.level], "hasRooms", s)
+            self._locate(b, s, None, room.level)
+            self._perceive(b, s, room.name, room.pose, time)
+        for piece in (*contents.furniture, *contents.doors):
+            s = self._entity(b, piece.name, piece.types, piece.size)
+            self._locate(b, s, piece.room, piece.level)
+            self._perceive(b, s, piece.name, piece.pose, time)
+        for elevator in contents.elevators:
+            s = self._entity(b, elevator.name, ("Elevator",), elevator.size)
+            b.value(s, "elevatorShaft", elevator.shaft)
+            self._locate(b, s, None, elevator.level)
+            self._perceive(b, s, elevator.name, elevator.pose, time)
+            if elevator.panel is not None:
+                panel = self._entity(b, f"{elevator.name}-panel", ("ElevatorCallPanel",), None)
+                b.link(panel, "callPanelOf", s)
+                self._perceive(b, panel, f"{elevator.name}-panel", elevator.panel, time)
+        for place in contents.places:
+            s = self._entity(b, place.name, ("Place",), None)
+            self._locate(b, s, place.room, place.level)
+            if place.in_front_of:
+                b.link(s, "inFrontOf-Generally", self._storids[place.in_front_of])
+            self._perceive(b, s, place.name, place.pose, time)
+        for person in contents.people:
+            s = b.individual(person.name, ("Person",))
+            self._storids[person.name] = s
+            if person.logo:
+                b.value(s, "personalLogo", person.logo)
+            if person.workplace:
+                b.link(self._storids[person.workplace], "workplaceOf", s)
+        for instance in contents.objects:
+            self._object(b, instance)
+        for event in contents.events:
+            self._perceive(b, self._storids[event.object_name], event.object_name, event.pose, event.time,
+                           event.name)
+        b.flush()
 
-    def _entity(self, name: str, types: Iterable[str], size: Size | None, semantic_map: Thing) -> Thing:
-        classes = [self._class(t) for t in types]
-        ind = classes[0](_iri_safe(name))
-        ind.is_a.extend(classes[1:])
+    def _entity(self, b: _Batch, name: str, types: Iterable[str], size: Size | None) -> int:
+        s = b.individual(name, types)
         if size is not None:
-            ind.depthOfObject, ind.widthOfObject, ind.heightOfObject = size.depth, size.width, size.height
-        ind.describedInMap = [semantic_map]
-        self._individuals[name] = ind
-        return ind
+            for prop, value in (("depthOfObject", size.depth), ("widthOfObject", size.width),
+                                ("heightOfObject", size.height)):
+                b.value(s, prop, float(value))
+        if self._map_storid is not None:
+            b.link(s, "describedInMap", self._map_storid)
+        self._storids[name] = s
+        return s
 
-    def _locate(self, ind: Thing, room: str | None, level: str | None) -> None:
+    def _locate(self, b: _Batch, s: int, room: str | None, level: str | None) -> None:
         if room:
-            ind.inRoom = [self._individuals[room]]
+            b.link(s, "inRoom", self._storids[room])
         if level:
-            ind.inLevel = [self._individuals[level]]
+            b.link(s, "inLevel", self._storids[level])
 
-    def _perceive(self, ind: Thing, pose: Pose, time: float, event_name: str | None = None) -> Thing:
-        with self.map_onto:
-            matrix = self._class("RotationMatrix3D")(f"RotationMatrix3D-{ind.name}-{_time_name(time)}")
-            for (i, j), value in np.ndenumerate(pose.matrix()):
-                setattr(matrix, f"m{i}{j}", float(value))
-            event = self._class("SemanticMapPerception")(event_name or f"SemanticMapPerception-{ind.name}-"
-                                                                       f"{_time_name(time)}")
-            event.objectActedOn = [ind]
-            event.eventOccursAt = [matrix]
-            event.startTime = [self._timepoint(time)]
-        return event
+    def _perceive(self, b: _Batch, s: int, name: str, pose: Pose, time: float, event_name: str | None = None) -> None:
+        stamp = _time_name(time)
+        matrix = b.individual(f"RotationMatrix3D-{name}-{stamp}", ("RotationMatrix3D",))
+        for (i, j), value in np.ndenumerate(pose.matrix()):
+            b.value(matrix, f"m{i}{j}", float(value))
+        event = b.individual(event_name or f"SemanticMapPerception-{name}-{stamp}", ("SemanticMapPerception",))
+        b.link(event, "objectActedOn", s)
+        b.link(event, "eventOccursAt", matrix)
+        b.link(event, "startTime", b.individual(stamp, ("TimePoint",)))
 
-    def _timepoint(self, time: float) -> Thing:
-        name = _time_name(time)
-        existing = self.map_onto[name]
-        return existing if existing is not None else self._class("TimePoint")(name)
+    def _object(self, b: _Batch, instance: ObjectInstance) -> None:
+        s = self._entity(b, instance.name, instance.types, instance.size)
+        if instance.logo:
+            b.value(s, "hasLogo", instance.logo)
+        if instance.owner:
+            b.link(s, "ownedBy", self._storids[instance.owner])
 
     def add_object(self, instance: ObjectInstance) -> None:
         """A newly known object (its pose arrives as perception events)."""
-        semantic_map = next(iter(self._class("SemanticEnvironmentMap").instances()), None)
-        with self.map_onto:
-            ind = self._entity(instance.name, instance.types, instance.size, semantic_map)
-            if instance.logo:
-                ind.hasLogo = instance.logo
-            if instance.owner:
-                ind.ownedBy = [self.map_onto[_iri_safe(instance.owner)]]
+        b = _Batch(self)
+        self._object(b, instance)
+        b.flush()
 
     def add_event(self, event: PerceptionEvent) -> None:
-        """Write one perception event (SemanticMap.subscribe listener)."""
-        ind = self.map_onto[_iri_safe(event.object_name)]
-        if ind is None:
-            raise MapError(None, f"perception of unknown individual '{event.object_name}'")
-        self._perceive(ind, event.pose, event.time, _iri_safe(event.name))
+        """Write one perception event (the SemanticMap.subscribe listener).
+
+        An object the map learnt of after the store was filled is written first.
+        """
+        if event.object_name not in self._storids:
+            ind = self.map_onto[_iri_safe(event.object_name)]
+            if ind is not None:
+                self._storids[event.object_name] = ind.storid
+            elif self._semantic_map is not None and isinstance(
+                    instance := self._semantic_map.entity(event.object_name), ObjectInstance):
+                self.add_object(instance)
+            else:
+                raise MapError(None, f"perception of unknown individual '{event.object_name}'")
+        b = _Batch(self)
+        self._perceive(b, self._storids[event.object_name], event.object_name, event.pose, event.time, event.name)
+        b.flush()
 
     def attach(self, semantic_map: SemanticMap) -> None:
         """Keep this store in step with the map's observations from now on."""
+        self._semantic_map = semantic_map
         semantic_map.subscribe(self.add_event)
 
     def save(self, path: Path | str) -> None:
@@ -275,10 +333,13 @@ class _Extractor:
         """Furniture, doors, places and elevators, with inRoom/inLevel computed from their poses."""
         inds = [i for i, k in kind_of.items() if k in ("furniture", "door", "place", "elevator", "panel")
                 and i in poses]
-        zs = [poses[i].z for i in inds]
-        levels = assign_levels(zs, contents.levels)
-        rooms = assign_rooms(np.array([[poses[i].x, poses[i].y] for i in inds]).reshape(-1, 2), levels,
-                             contents.rooms)
+        known_levels = {l.name for l in contents.levels}
+        known_rooms = {r.name for r in contents.rooms}
+        computed_levels = assign_levels([poses[i].z for i in inds], contents.levels)
+        levels = [_asserted(i, "inLevel", known_levels) or computed for i, computed in zip(inds, computed_levels)]
+        computed_rooms = assign_rooms(np.array([[poses[i].x, poses[i].y] for i in inds]).reshape(-1, 2), levels,
+                                      contents.rooms)
+        rooms = [_asserted(i, "inRoom", known_rooms) or computed for i, computed in zip(inds, computed_rooms)]
         panels = {}
         for ind, level, room in zip(inds, levels, rooms):
             kind = kind_of[ind]
@@ -300,7 +361,7 @@ class _Extractor:
                 continue
             pose = poses[ind]
             key = (round(pose.x / SHAFT_GRID), round(pose.y / SHAFT_GRID))
-            shaft = shafts.setdefault(key, f"shaft-{len(shafts) + 1}")
+            shaft = _first(getattr(ind, "elevatorShaft", None)) or shafts.setdefault(key, f"shaft-{len(shafts) + 1}")
             contents.elevators.append(Elevator(ind.name, level, shaft, pose, self._size(ind), panels.get(ind)))
         known = {p.name for p in contents.furniture}
         for place in contents.places:
@@ -366,6 +427,12 @@ def _first(values):
     if isinstance(values, list):
         return values[0] if values else None
     return values
+
+
+def _asserted(ind: Thing, prop: str, known: set[str]) -> str | None:
+    """The asserted value of inRoom/inLevel, if it names a known room/level."""
+    value = _name(_first(getattr(ind, prop, None)))
+    return value if value in known else None
 
 
 def _local_name(entity: Thing | str) -> str:
