@@ -54,10 +54,14 @@ def check_weights(weights: Mapping[str, float], sources: Sequence[str]) -> None:
         raise WeightsError(f"weights ({shown}) sum to {total:.12g}, not 1")
 
 
-def posterior(model: LidstoneModel, object_class: str, prior: Prior) -> np.ndarray:
-    """Pi(ρ|x) over `model.room_types` by Bayes' rule (eq. 4)."""
+def check_prior(prior: str) -> None:
     if prior not in PRIORS:
         raise ValueError(f"unknown room prior '{prior}' (use {' or '.join(PRIORS)})")
+
+
+def posterior(model: LidstoneModel, object_class: str, prior: Prior) -> np.ndarray:
+    """Pi(ρ|x) over `model.room_types` by Bayes' rule (eq. 4)."""
+    check_prior(prior)
     joint = model.likelihoods(object_class)
     if prior == "counts":
         totals = model.room_totals()
@@ -75,8 +79,7 @@ class LocationModel:
         self.sources = dict(sources)
         self.weights = dict(weights) if weights is not None else {name: 1 / len(sources) for name in sources}
         check_weights(self.weights, list(self.sources))
-        if prior not in PRIORS:
-            raise ValueError(f"unknown room prior '{prior}' (use {' or '.join(PRIORS)})")
+        check_prior(prior)
         self.prior: Prior = prior
         self.hierarchy = hierarchy
         self._cache: dict[tuple[str, tuple[int, ...]], np.ndarray] = {}

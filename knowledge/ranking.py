@@ -19,10 +19,11 @@ from knowledge.semantic_map import SemanticMap
 from knowledge.utility import EPSILON, utility
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class RankedRoom:
     """One row of the paper's Table I. `room_type` is the model room type that gave `probability`
-    (the room's first asserted type when none matched)."""
+    (the room's first asserted type when none matched). Not frozen: frozen dataclasses cost 3 µs
+    each to build, which is 12 ms of a 4000-place query."""
 
     room: str
     room_number: str | None
@@ -38,7 +39,7 @@ class RankedRoom:
         return asdict(self)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class RankedPlace:
     """A place to stand and look, with the probability of the room it is in."""
 
@@ -55,14 +56,6 @@ class RankedPlace:
     expected_utility: float
 
 
-@dataclass(frozen=True)
-class _Scores:
-    path_cost: np.ndarray
-    utility: np.ndarray
-    expected_utility: np.ndarray
-    order: np.ndarray  # indices, best first
-
-
 def _name_ranks(names: list[str]) -> np.ndarray:
     """Each name's position in sorted order: the last tie-breaker, computed once per map."""
     return np.argsort(np.argsort(np.array(names, dtype=object)))
@@ -74,19 +67,27 @@ class Ranker:
     def __init__(self, semantic_map: SemanticMap, location_model: LocationModel, cost_model: PathCostModel,
                  epsilon: float = EPSILON):
         self.map, self.location_model, self.cost_model, self.epsilon = semantic_map, location_model, cost_model, epsilon
+        levels = cost_model.levels
         rooms = semantic_map.rooms
         self._rooms = rooms
-        self._room_index = {room.name: i for i, room in enumerate(rooms)}
+        room_index = {room.name: i for i, room in enumerate(rooms)}
         self._room_levels = cost_model.level_indices([room.level for room in rooms])
         self._room_xy = np.array([(semantic_map.pose_of(room.name) or room.pose).xy() for room in rooms]).reshape(-1, 2)
         self._room_ranks = _name_ranks([room.name for room in rooms])
+        self._room_heads = [(room.name, room.room_number) for room in rooms]
+        self._room_floors = [(levels[i].floor_number, levels[i].name) for i in self._room_levels.tolist()]
+        self._room_asserted = [room.types[0] if room.types else None for room in rooms]
         places = semantic_map.places
-        self._places = places
         self._place_levels = cost_model.level_indices([place.level for place in places])
         self._place_xy = np.array([place.pose.xy() for place in places]).reshape(-1, 2)
         self._place_ranks = _name_ranks([place.name for place in places])
-        self._place_room = np.array([self._room_index.get(place.room, -1) if place.room else -1 for place in places],
-                                    dtype=int)
+        self._place_room = np.array([room_index.get(place.room, -1) for place in places], dtype=int)
+        self._place_heads = [(place.name, place.room if place.room in room_index else None,
+                              rooms[room_index[place.room]].room_number if place.room in room_index else None)
+                             for place in places]
+        self._place_floors = [(levels[i].floor_number, levels[i].name) for i in self._place_levels.tolist()]
+        self._place_poses = [place.pose for place in places]
+        self._place_asserted = [self._room_asserted[r] if r >= 0 else None for r in self._place_room.tolist()]
         self._matches: tuple[tuple[str, ...], np.ndarray] | None = None
 
     def _type_matches(self) -> tuple[list[str], np.ndarray]:
@@ -102,31 +103,29 @@ class Ranker:
         _, matches = self._type_matches()
         return best_matching(matches, self.location_model.distribution_vector(object_class))
 
-    def _score(self, robot: RobotLocation, level_index: np.ndarray, xy: np.ndarray, probability: np.ndarray,
-               name_ranks: np.ndarray) -> _Scores:
+    def _ordered(self, robot: RobotLocation, level_index: np.ndarray, xy: np.ndarray, probability: np.ndarray,
+                 type_index: np.ndarray, name_ranks: np.ndarray, asserted: list[str | None],
+                 limit: int | None) -> tuple[list[int], list[str | None], list[float], list[float], list[float],
+                                             list[float]]:
+        """Best-first indices with their room type names, costs, probabilities, utilities and EUs."""
         costs = self.cost_model.costs(robot, level_index, xy)
         utilities = np.asarray(utility(costs, self.epsilon), dtype=float).reshape(-1)
         expected = probability * utilities
-        return _Scores(costs, utilities, expected, np.lexsort((name_ranks, -utilities, -expected)))
-
-    def _type_name(self, type_index: int, asserted: tuple[str, ...]) -> str | None:
-        if type_index >= 0:
-            return self.location_model.room_types[type_index]
-        return asserted[0] if asserted else None
+        order = np.lexsort((name_ranks, -utilities, -expected))[:limit]
+        types = self.location_model.room_types
+        indices = order.tolist()
+        type_names = [types[t] if t >= 0 else asserted[i] for i, t in zip(indices, type_index[order].tolist())]
+        return (indices, type_names, costs[order].tolist(), probability[order].tolist(), utilities[order].tolist(),
+                expected[order].tolist())
 
     def rank_rooms(self, object_class: str, robot: RobotLocation, limit: int | None = None) -> list[RankedRoom]:
         """Every map room, best expected utility first (at most `limit`)."""
         probability, type_index = self.room_probabilities(object_class)
-        scores = self._score(robot, self._room_levels, self._room_xy, probability, self._room_ranks)
-        levels = self.cost_model.levels
-        rows = []
-        for i in scores.order[:limit].tolist():
-            room = self._rooms[i]
-            level = levels[self._room_levels[i]]
-            rows.append(RankedRoom(room.name, room.room_number, self._type_name(int(type_index[i]), room.types),
-                                   level.floor_number, level.name, float(scores.path_cost[i]),
-                                   float(probability[i]), float(scores.utility[i]), float(scores.expected_utility[i])))
-        return rows
+        columns = self._ordered(robot, self._room_levels, self._room_xy, probability, type_index, self._room_ranks,
+                                self._room_asserted, limit)
+        heads, floors = self._room_heads, self._room_floors
+        return [RankedRoom(*heads[i], room_type, *floors[i], cost, p, u, eu)
+                for i, room_type, cost, p, u, eu in zip(*columns)]
 
     def rank_places(self, object_class: str, robot: RobotLocation, limit: int | None = None) -> list[RankedPlace]:
         """Every map place, best expected utility first; a place has the probability of its room."""
@@ -134,17 +133,8 @@ class Ranker:
         inside = self._place_room >= 0
         probability = np.where(inside, room_probability[self._place_room], 0.0)
         type_index = np.where(inside, room_type[self._place_room], -1)
-        scores = self._score(robot, self._place_levels, self._place_xy, probability, self._place_ranks)
-        levels = self.cost_model.levels
-        rows = []
-        for i in scores.order[:limit].tolist():
-            place = self._places[i]
-            room = self._rooms[self._place_room[i]] if inside[i] else None
-            level = levels[self._place_levels[i]]
-            rows.append(RankedPlace(place.name, room.name if room else None, room.room_number if room else None,
-                                    self._type_name(int(type_index[i]), room.types if room else ()),
-                                    level.floor_number, level.name, place.pose, float(scores.path_cost[i]),
-                                    float(probability[i]), float(scores.utility[i]),
-                                    float(scores.expected_utility[i])))
-        return rows
-
+        columns = self._ordered(robot, self._place_levels, self._place_xy, probability, type_index,
+                                self._place_ranks, self._place_asserted, limit)
+        heads, floors, poses = self._place_heads, self._place_floors, self._place_poses
+        return [RankedPlace(*heads[i], room_type, *floors[i], poses[i], cost, p, u, eu)
+                for i, room_type, cost, p, u, eu in zip(*columns)]

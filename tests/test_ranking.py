@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from knowledge.commonsense import LidstoneModel, LocationTuple, load_tuples
+from knowledge.commonsense import LidstoneModel, LocationTuple
 from knowledge.location_model import LocationModel
 from knowledge.model import Elevator, Level, MapContents, Place, Pose, Room, Size
 from knowledge.path_cost import PathCostModel, RobotLocation
