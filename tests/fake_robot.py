@@ -112,6 +112,10 @@ class FakeRobot(Robot):
         """Make the next `times` calls of `action` (e.g. "navigate_to") fail with `reason`."""
         self._failures.setdefault(action, []).extend([reason] * times)
 
+    def hand(self, name: str) -> None:
+        """Put a known object straight into the gripper."""
+        self._holding = self.objects[name].name
+
     def teleport(self, pose: PlanarPose) -> None:
         self._pose = pose
 

@@ -3,11 +3,16 @@
 Floor 1 (z = 0): a kitchen (table, place in front) east of the elevator and an office (desk) west of it.
 Floor 2 (z = 3): a kitchen (counter) and a restaurant (counter). Cups: cup-k1 on the floor-1 kitchen table,
 cup-o1 on the office desk, cup-k2 on the floor-2 counter with a known "chevron" logo. Michael's logo is
-"orbit". Commonsense: cups mostly in kitchens, sandwiches mostly in restaurants.
+"orbit". Commonsense: cups mostly in kitchens, sandwiches mostly in restaurants, pens in offices.
+`corridor_kb` is a one-floor row of kitchens instead, for orderings that depend on distances only.
 """
 from __future__ import annotations
 
 from pathlib import Path
+
+import py_trees
+import pytest
+from py_trees.common import Status
 
 from executive.robot import PlanarPose
 from knowledge.commonsense import LidstoneModel, LocationTuple
@@ -19,6 +24,7 @@ from knowledge.predicates import KnowledgeBase
 from knowledge.semantic_map import SemanticMap, TypeHierarchy
 from knowledge.terms import TermTable
 from trees import blackboard_keys as keys
+from trees.context import MissionContext
 
 CUP = Size(0.09, 0.09, 0.11)
 TABLE_HEIGHT = 0.74
@@ -30,7 +36,7 @@ def _hierarchy() -> TypeHierarchy:
         "OfficeRoom": ["RoomInAConstruction"], "RestaurantSpace": ["RoomInAConstruction"],
         "FastFoodRestaurantSpace": ["RestaurantSpace", "RoomInAConstruction"], "Table": ["Furniture"],
         "Desk": ["Furniture"], "CounterTop": ["Furniture"], "RoomInAConstruction": [], "Furniture": [],
-        "Container": [], "FoodOrDrink": [], "Place": [], "Person": [], "Elevator": [],
+        "Container": [], "FoodOrDrink": [], "Pen": [], "Place": [], "Person": [], "Elevator": [],
         "LevelOfAConstruction": [],
     }
     return TypeHierarchy({name: frozenset([name, *ups]) for name, ups in chains.items()})
@@ -75,11 +81,20 @@ def tiny_map(with_cups: bool = True) -> SemanticMap:
 
 TUPLES = ([LocationTuple("Cup", "Kitchen")] * 6 + [LocationTuple("Cup", "OfficeRoom")] * 2
           + [LocationTuple("Sandwich", "RestaurantSpace")] * 6 + [LocationTuple("Sandwich", "Kitchen")] * 2
-          + [LocationTuple("Fork", "Kitchen"), LocationTuple("Fork", "RestaurantSpace")])
+          + [LocationTuple("Fork", "Kitchen"), LocationTuple("Fork", "RestaurantSpace")]
+          + [LocationTuple("Pen", "OfficeRoom")] * 6)
 
 
-def tiny_kb(with_cups: bool = True, experience_path: Path | None = None) -> KnowledgeBase:
-    semantic_map = tiny_map(with_cups)
+def corridor_map(xs: list[float]) -> SemanticMap:
+    """One floor with a kitchen (table, place) centred at each x: room-0, room-1, ..."""
+    level = Level("L1", 1, Pose(0.0, 0.0, 0.0), Size(60.0, 10.0, 3.0))
+    parts = [_room_with(f"room-{i}", ("Kitchen",), "L1", 0.0, x, f"table-{i}", "Table") for i, x in enumerate(xs)]
+    contents = MapContents("corridor", levels=[level], rooms=[p[0] for p in parts], furniture=[p[1] for p in parts],
+                           places=[p[2] for p in parts])
+    return SemanticMap(contents, _hierarchy())
+
+
+def _kb(semantic_map: SemanticMap, experience_path: Path | None) -> KnowledgeBase:
     sources = {"commonsense": LidstoneModel.from_tuples(TUPLES)}
     experience = None
     if experience_path is not None:
@@ -87,6 +102,14 @@ def tiny_kb(with_cups: bool = True, experience_path: Path | None = None) -> Know
         sources["experience"] = experience
     model = LocationModel(sources, hierarchy=semantic_map.hierarchy)
     return KnowledgeBase(semantic_map, model, terms=TermTable({}), experience=experience)
+
+
+def tiny_kb(with_cups: bool = True, experience_path: Path | None = None) -> KnowledgeBase:
+    return _kb(tiny_map(with_cups), experience_path)
+
+
+def corridor_kb(xs: list[float]) -> KnowledgeBase:
+    return _kb(corridor_map(xs), None)
 
 
 def on_top(kb: KnowledgeBase, furniture: str, dx: float = 0.0) -> tuple[float, float, float]:
@@ -97,3 +120,41 @@ def on_top(kb: KnowledgeBase, furniture: str, dx: float = 0.0) -> tuple[float, f
 
 START = PlanarPose(1, 0.0, 0.0, 0.0)
 DELIVERY = keys.Delivery(START, (0.5, 0.0, 0.75))
+
+
+def write_board(**values: object) -> None:
+    """Write blackboard keys of the mission namespace, as the leaves before a leaf under test would."""
+    client = py_trees.blackboard.Client(name="test")
+    for key, value in values.items():
+        client.register_key(f"{keys.NAMESPACE}/{key}", access=py_trees.common.Access.WRITE)
+        client.set(f"{keys.NAMESPACE}/{key}", value)
+
+
+def read_board(key: str) -> object:
+    client = py_trees.blackboard.Client(name="test-reader")
+    client.register_key(f"{keys.NAMESPACE}/{key}", access=py_trees.common.Access.READ)
+    return client.get(f"{keys.NAMESPACE}/{key}")
+
+
+def tick_until_done(behaviour: py_trees.behaviour.Behaviour, max_ticks: int = 200) -> tuple[Status, int]:
+    """Tick a behaviour (leaf or subtree) until it leaves RUNNING; returns the status and the ticks taken."""
+    for ticks in range(1, max_ticks + 1):
+        behaviour.tick_once()
+        if behaviour.status not in (Status.RUNNING, Status.INVALID):
+            return behaviour.status, ticks
+    raise AssertionError(f"{behaviour.name} still {behaviour.status} after {max_ticks} ticks")
+
+
+def set_up(behaviour: py_trees.behaviour.Behaviour, context: MissionContext) -> py_trees.behaviour.Behaviour:
+    """setup(context=...) on every behaviour of a subtree, as BehaviourTree.setup would."""
+    for node in behaviour.iterate():
+        node.setup(context=context)
+    return behaviour
+
+
+@pytest.fixture(autouse=True)
+def clean_blackboard():
+    """py_trees' blackboard is process-global: every test starts and ends with an empty one."""
+    py_trees.blackboard.Blackboard.clear()
+    yield
+    py_trees.blackboard.Blackboard.clear()

@@ -1,0 +1,27 @@
+"""Deliver a sandwich from the restaurant: loads sandwich_mission.yaml beside this file and runs it.
+
+    python scenarios/sandwich_mission.py [--out DIR] [--meshcat]
+
+Copy this file and its YAML to make a mission of your own; `python -m executive run` does the same.
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from executive.runner import run_mission
+from executive.scenario import load_scenario
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", type=Path, default=Path("runs/sandwich_mission"), help="output directory")
+    parser.add_argument("--meshcat", action="store_true", help="also write a Meshcat replay.html")
+    args = parser.parse_args()
+    report = run_mission(load_scenario(Path(__file__).with_suffix(".yaml")), args.out, meshcat=args.meshcat)
+    print(report.to_json())
+    return 0 if report.success else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,301 @@
+"""Each leaf of the mission tree in isolation, on the tiny two-floor world and the fake robot."""
+from __future__ import annotations
+
+import math
+
+import pytest
+from py_trees.common import Status
+
+from executive.robot import Detection, FailureReason, PlanarPose
+from fake_robot import FakeRobot
+from tiny_world import (DELIVERY, START, clean_blackboard, on_top, read_board, set_up, tick_until_done,  # noqa: F401
+                        tiny_kb, write_board)
+from trees import blackboard_keys as keys
+from trees.context import EventRecorder, MissionContext
+from trees.manipulation import PutDown, approach_pose, grasp_subtree
+from trees.motion import DriveTo, RideElevator, go_to
+from trees.perception import CheckAttributes, Perceive, RecordObservations
+from trees.queries import QueryCommonsenseLocations, QueryKnownInstances, RankCandidates
+from trees.strategies import NoteRoomVisited
+from trees.task import ResolveTaskDescription
+
+ORBIT = keys.ObjectDescription("Cup", "orbit", "Michael")
+
+
+@pytest.fixture
+def world(tmp_path):
+    kb = tiny_kb(experience_path=tmp_path / "experience.sqlite")
+    robot = FakeRobot(START, image_dir=tmp_path / "camera")
+    events = EventRecorder()
+    yield kb, robot, events, MissionContext(robot, kb, events)
+    kb.experience.close()
+
+
+def failure() -> keys.LeafFailure:
+    return read_board(keys.FAILURE)
+
+
+def candidate_at(kb, place_name: str, instance: str | None = None) -> keys.Candidate:
+    place = kb.map.entity(place_name)
+    furniture = kb.map.entity(place.in_front_of)
+    floor = kb.map.level(place.level).floor_number
+    look_at = (furniture.pose.x, furniture.pose.y, furniture.pose.z + furniture.size.height / 2)
+    return keys.Candidate(instance or place_name, "instance" if instance else "place", place_name, place.room,
+                          PlanarPose(floor, place.pose.x, place.pose.y, place.pose.yaw), look_at, 1.0, 1.0, 1.0, 1.0,
+                          instance=instance, room_type=kb.map.entity(place.room).types[0])
+
+
+# --- task description ----------------------------------------------------------------------------
+def test_possessive_is_replaced_by_the_owners_logo(world):
+    kb, robot, events, context = world
+    write_board(task=keys.Task("Cup", owner="Michael"))
+    leaf = set_up(ResolveTaskDescription(), context)
+    assert tick_until_done(leaf)[0] == Status.SUCCESS
+    assert read_board(keys.DESCRIPTION) == keys.ObjectDescription("Cup", "orbit", "Michael")
+    assert "HasLogo(Cup, orbit)" in leaf.feedback_message
+    assert events.of_kind("decision")[0]["task"] == "Owns(Michael, Cup)"
+
+
+def test_unknown_owner_fails_naming_the_owner(world):
+    *_, context = world
+    write_board(task=keys.Task("Cup", owner="Zaphod"))
+    leaf = set_up(ResolveTaskDescription(), context)
+    assert tick_until_done(leaf)[0] == Status.FAILURE
+    assert failure().reason == "unknown owner" and "Zaphod" in failure().detail
+
+
+# --- queries and ranking ---------------------------------------------------------------------------
+def test_known_instances_skip_the_contradicting_logo(world):
+    *_, events, context = world
+    write_board(description=ORBIT)
+    leaf = set_up(QueryKnownInstances(), context)
+    assert tick_until_done(leaf)[0] == Status.SUCCESS
+    space: keys.SearchSpace = read_board(keys.SEARCH_SPACE)
+    assert sorted(space.instances) == ["cup-k1", "cup-o1"]
+    assert space.skipped == ("cup-k2",)  # its map logo is chevron
+    assert events.of_kind("decision")[0]["contradicting"] == ["cup-k2"]
+
+
+def test_known_instances_fail_when_none_fits(tmp_path):
+    kb = tiny_kb(with_cups=False)
+    context = MissionContext(FakeRobot(START), kb, EventRecorder())
+    write_board(description=ORBIT)
+    leaf = set_up(QueryKnownInstances(), context)
+    assert tick_until_done(leaf)[0] == Status.FAILURE
+    assert failure().reason == "no known instances"
+
+
+def test_commonsense_query_gives_room_types_most_likely_first(world):
+    *_, context = world
+    write_board(description=ORBIT)
+    assert tick_until_done(set_up(QueryCommonsenseLocations(), context))[0] == Status.SUCCESS
+    room_types = read_board(keys.SEARCH_SPACE).room_types
+    assert room_types[0][0] == "Kitchen"
+    assert [p for _, p in room_types] == sorted((p for _, p in room_types), reverse=True)
+    assert math.isclose(sum(p for _, p in room_types), 1.0)
+
+
+def test_ranking_orders_places_by_expected_utility_and_logs_every_row(world):
+    kb, robot, events, context = world
+    write_board(description=ORBIT, searched=[])
+    set_up(QueryCommonsenseLocations(), context).tick_once()
+    assert tick_until_done(set_up(RankCandidates(), context))[0] == Status.SUCCESS
+    candidates: list[keys.Candidate] = read_board(keys.CANDIDATES)
+    eus = [c.expected_utility for c in candidates]
+    assert eus == sorted(eus, reverse=True)
+    for c in candidates:
+        assert math.isclose(c.expected_utility, c.probability * c.utility)
+    # Kitchens first (P dominates), the nearer kitchen (floor 1) before the one upstairs.
+    assert [c.room for c in candidates[:2]] == ["kitchen1", "kitchen2"]
+    logged = events.of_kind("decision")[-1]
+    assert logged["decision"] == "ranking" and [row["name"] for row in logged["candidates"]] == [c.name for c in candidates]
+
+
+def test_ranking_known_instances_by_utility_from_the_current_pose(world):
+    kb, robot, events, context = world
+    write_board(description=ORBIT, searched=[])
+    set_up(QueryKnownInstances(), context).tick_once()
+    robot.teleport(PlanarPose(1, -7.0, 0.0))  # next to the office
+    set_up(RankCandidates(), context).tick_once()
+    assert [c.name for c in read_board(keys.CANDIDATES)] == ["cup-o1", "cup-k1"]
+    robot.teleport(PlanarPose(1, 4.0, 0.0))  # next to the kitchen
+    set_up(RankCandidates(), context).tick_once()
+    assert [c.name for c in read_board(keys.CANDIDATES)] == ["cup-k1", "cup-o1"]
+
+
+# --- navigation ---------------------------------------------------------------------------------------
+def test_drive_runs_without_blocking_and_arrives(world):
+    kb, robot, events, context = world
+    goal = PlanarPose(1, 5.0, 0.15)
+    write_board(goal=goal)
+    leaf = set_up(DriveTo(), context)
+    leaf.tick_once()
+    assert leaf.status == Status.RUNNING and "driving to (5.00, 0.15)" in leaf.feedback_message
+    assert tick_until_done(leaf)[0] == Status.SUCCESS
+    assert robot.pose() == goal
+
+
+def test_drive_failure_says_no_path(world):
+    kb, robot, events, context = world
+    write_board(goal=PlanarPose(1, 5.0, 0.15))
+    robot.fail_next("navigate_to", FailureReason.NO_PATH)
+    assert tick_until_done(set_up(DriveTo(), context))[0] == Status.FAILURE
+    assert failure().reason == "no path"
+
+
+def test_interrupting_a_drive_cancels_the_robot_action(world):
+    kb, robot, events, context = world
+    write_board(goal=PlanarPose(1, 5.0, 0.15))
+    leaf = set_up(DriveTo(), context)
+    leaf.tick_once()
+    leaf.stop(Status.INVALID)
+    assert robot.cancelled == ["navigate_to"]
+    assert events.of_kind("cancelled")[0]["action"] == "navigate_to"
+    assert robot.pose() == START
+
+
+def test_elevator_failure_is_reported_as_such(world):
+    kb, robot, events, context = world
+    write_board(goal=PlanarPose(2, 5.0, 0.15))
+    robot.fail_next("use_elevator", FailureReason.BLOCKED)
+    assert tick_until_done(set_up(RideElevator(), context))[0] == Status.FAILURE
+    assert failure().reason == "elevator failed"
+
+
+def test_go_to_on_the_same_floor_does_not_ride_the_elevator(world):
+    kb, robot, events, context = world
+    write_board(goal=PlanarPose(1, 5.0, 0.15))
+    assert tick_until_done(set_up(go_to("Go"), context))[0] == Status.SUCCESS
+    assert robot.action_names() == ["navigate_to"]
+
+
+def test_go_to_another_floor_rides_the_elevator_and_retries_it_once(world):
+    kb, robot, events, context = world
+    write_board(goal=PlanarPose(2, 5.0, 0.15))
+    robot.fail_next("use_elevator", FailureReason.ELEVATOR_FAILED)
+    assert tick_until_done(set_up(go_to("Go"), context))[0] == Status.SUCCESS
+    assert robot.action_names() == ["use_elevator", "use_elevator", "navigate_to"]
+    assert robot.pose().floor == 2 and robot.stats().elevator_rides == 1
+
+
+def test_go_to_gives_up_after_the_elevator_fails_twice(world):
+    kb, robot, events, context = world
+    write_board(goal=PlanarPose(2, 5.0, 0.15))
+    robot.fail_next("use_elevator", FailureReason.ELEVATOR_FAILED, times=2)
+    assert tick_until_done(set_up(go_to("Go"), context))[0] == Status.FAILURE
+    assert failure().reason == "elevator failed" and "navigate_to" not in robot.action_names()
+
+
+# --- perception ------------------------------------------------------------------------------------
+def test_perceive_writes_detections_and_logs_the_camera_image(world):
+    kb, robot, events, context = world
+    robot.put("real-cup", "Cup", 1, on_top(kb, "table-k1"), logo="stripes")
+    robot.teleport(PlanarPose(1, 5.0, 0.15))
+    write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT, searched=[])
+    assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
+    detections = read_board(keys.DETECTIONS)
+    assert [d.logo for d in detections] == ["stripes"]
+    event = events.of_kind("perception")[0]
+    assert event["images"] and event["images"][0].endswith(".png")
+    assert read_board(keys.SEARCHED) == ["table-k1-south"]
+
+
+def test_perceive_nothing_fails_not_detected(world):
+    kb, robot, events, context = world
+    write_board(candidate=candidate_at(kb, "desk-o1-south"), description=ORBIT, searched=[])
+    assert tick_until_done(set_up(Perceive(), context))[0] == Status.FAILURE
+    assert failure().reason == "not detected"
+    assert events.of_kind("perception")[0]["images"], "the image behind an empty result is logged too"
+
+
+def test_recording_updates_the_map_and_the_experience(world):
+    kb, robot, events, context = world
+    seen_at = on_top(kb, "table-k1", dx=0.1)
+    before = kb.experience.counts().get(("Cup", "Kitchen"), 0)
+    write_board(candidate=candidate_at(kb, "table-k1-south", "cup-k1"),
+                detections=[Detection("Cup", 0.9, seen_at, "stripes", 30.0)])
+    assert tick_until_done(set_up(RecordObservations(), context))[0] == Status.SUCCESS
+    assert [s.name for s in read_board(keys.SEEN)] == ["cup-k1"]
+    pose = kb.map.pose_of("cup-k1")
+    assert (pose.x, pose.y, pose.z) == pytest.approx(seen_at)
+    assert kb.experience.counts()[("Cup", "Kitchen")] == before + 1
+
+
+def test_recording_an_unknown_object_adds_it_to_the_map(world):
+    kb, robot, events, context = world
+    far_from_known_cups = (5.0, -1.0, 0.8)
+    write_board(candidate=candidate_at(kb, "table-k1-south"),
+                detections=[Detection("Cup", 0.9, far_from_known_cups, "orbit", 30.0)])
+    set_up(RecordObservations(), context).tick_once()
+    name = read_board(keys.SEEN)[0].name
+    assert name not in ("cup-k1", "cup-o1", "cup-k2")
+    assert kb.map.entity(name).logo == "orbit" and kb.map.pose_of(name).x == 5.0
+
+
+def test_check_attributes_rejects_another_logo(world):
+    kb, robot, events, context = world
+    write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT,
+                seen=[keys.SeenObject("cup-k1", Detection("Cup", 0.9, (5.0, 1.0, 0.8), "chevron", 30.0))])
+    assert tick_until_done(set_up(CheckAttributes(), context))[0] == Status.FAILURE
+    assert failure().reason == "logo mismatch" and "chevron" in failure().detail
+
+
+def test_check_attributes_accepts_the_wanted_logo(world):
+    kb, robot, events, context = world
+    wanted = keys.SeenObject("cup-k1", Detection("Cup", 0.9, (5.0, 1.0, 0.8), "orbit", 30.0))
+    other = keys.SeenObject("cup-x", Detection("Cup", 0.9, (5.2, 1.0, 0.8), "chevron", 30.0))
+    write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT, seen=[other, wanted])
+    assert tick_until_done(set_up(CheckAttributes(), context))[0] == Status.SUCCESS
+    assert read_board(keys.TARGET) == wanted and read_board(keys.FOUND_IN) == "kitchen1"
+
+
+def test_note_room_visited_collapses_repeats(world):
+    kb, robot, events, context = world
+    write_board(rooms_visited=[])
+    leaf = set_up(NoteRoomVisited(), context)
+    for place in ("table-k1-south", "table-k1-south", "desk-o1-south"):
+        write_board(candidate=candidate_at(kb, place))
+        tick_until_done(leaf)
+    assert read_board(keys.ROOMS_VISITED) == ["kitchen1", "office1"]
+
+
+# --- manipulation ------------------------------------------------------------------------------------
+def test_approach_pose_stops_at_the_standoff_facing_the_object():
+    goal = approach_pose(PlanarPose(1, 0.0, 0.0), (2.0, 0.0, 0.8), standoff=0.5)
+    assert (goal.x, goal.y, goal.yaw) == pytest.approx((1.5, 0.0, 0.0))
+    assert approach_pose(PlanarPose(1, 1.5, 0.0), (2.0, 0.0, 0.8), standoff=0.5) is None
+
+
+def test_unreachable_grasp_moves_the_base_and_retries(world):
+    kb, robot, events, context = world
+    position = on_top(kb, "table-k1")
+    robot.put("real-cup", "Cup", 1, position, logo="orbit")
+    robot.teleport(PlanarPose(1, 5.0, -1.0))  # 2 m from the cup: out of the fake's 1 m reach
+    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), grasp_failure=None)
+    assert tick_until_done(set_up(grasp_subtree(max_base_moves=2), context))[0] == Status.SUCCESS
+    assert robot.action_names() == ["plan_grasp", "navigate_to", "plan_grasp", "grasp"]
+    assert robot.holding() == "real-cup"
+    assert math.hypot(robot.pose().x - position[0], robot.pose().y - position[1]) == pytest.approx(0.55)
+
+
+def test_grasp_gives_up_when_moving_the_base_cannot_help(world):
+    kb, robot, events, context = world
+    robot.reach = 0.1  # nothing is ever in reach
+    position = on_top(kb, "table-k1")
+    robot.teleport(PlanarPose(1, 5.0, -1.0))
+    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), grasp_failure=None)
+    assert tick_until_done(set_up(grasp_subtree(max_base_moves=2), context))[0] == Status.FAILURE
+    assert failure().reason == "unreachable"
+    assert robot.action_names().count("plan_grasp") == 2  # far, then after one approach; the third try cannot move
+
+
+def test_put_down_places_the_held_object_at_the_delivery_position(world):
+    kb, robot, events, context = world
+    robot.put("real-cup", "Cup", 1, (0.2, 0.0, 0.8))
+    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, (0.2, 0.0, 0.8))), delivery=DELIVERY)
+    robot.fail_next("place", FailureReason.NOT_HOLDING)
+    assert tick_until_done(set_up(PutDown(), context))[0] == Status.FAILURE
+    assert failure().reason == "not holding"
+    robot.hand("real-cup")
+    assert tick_until_done(set_up(PutDown(), context))[0] == Status.SUCCESS
+    assert robot.objects["real-cup"].position == DELIVERY.put_down and robot.holding() is None
