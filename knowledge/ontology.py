@@ -14,7 +14,7 @@ from __future__ import annotations
 import logging
 import types
 
-from owlready2 import DataProperty, FunctionalProperty, ObjectProperty, Ontology, Thing, ThingClass, World
+from owlready2 import AllDisjoint, DataProperty, FunctionalProperty, ObjectProperty, Ontology, Thing, ThingClass, World
 
 log = logging.getLogger(__name__)
 
@@ -123,20 +123,28 @@ CLASS_PARENTS: dict[str, tuple[str, ...]] = {
 
 PROJECT_CLASSES = frozenset({"ElevatorCallPanel"})
 
+# Kinds no individual can belong to together (the reasoner's consistency check rests on these).
+DISJOINT_GROUPS: tuple[tuple[str, ...], ...] = (
+    ("SpaceInAHOC", "FurniturePiece", "Place", "Person", "Event", "Matrix", "TimePoint", "Map"),
+    ("SpaceInAHOC", "ContainerArtifact", "EdibleStuff", "Person"),
+)
+
 # Roots that decide what an individual is in a map (see owl_store.contents_from_world).
 ROOM_ROOT = "RoomInAConstruction"
 FURNITURE_ROOTS = ("FurniturePiece", "StorageConstruct", "ConstructionArtifact", "MechanicalDevice")
 
 # name -> (domain, range); range is a Python type for data properties, a class name for object ones.
-# Functional data properties take one value; object properties may take several.
-DATA_PROPERTIES: dict[str, tuple[str | None, type]] = {
+# Data properties are functional (one value each); object properties may take several. Numeric
+# properties get no range: KnowRob's maps type them xsd:float while owlready2 writes Python floats as
+# xsd:decimal, and HermiT rightly holds the two disjoint, so any range would make one side inconsistent.
+DATA_PROPERTIES: dict[str, tuple[str | None, type | None]] = {
     "floorNumber": ("LevelOfAConstruction", str),
     "roomNumber": ("RoomInAConstruction", str),
-    "widthOfObject": (None, float),
-    "depthOfObject": (None, float),
-    "heightOfObject": (None, float),
+    "widthOfObject": (None, None),
+    "depthOfObject": (None, None),
+    "heightOfObject": (None, None),
     "hasLogo": (None, str),
-    **{f"m{i}{j}": ("RotationMatrix3D", float) for i in range(4) for j in range(4)},
+    **{f"m{i}{j}": ("RotationMatrix3D", None) for i in range(4) for j in range(4)},
 }
 OBJECT_PROPERTIES: dict[str, tuple[str | None, str | None]] = {
     "hasLevels": ("ConstructionArtifact", "LevelOfAConstruction"),
@@ -152,7 +160,7 @@ OBJECT_PROPERTIES: dict[str, tuple[str | None, str | None]] = {
     "in-ContGeneric": (None, None),
     "on-Physical": (None, None),
 }
-PROJECT_DATA_PROPERTIES: dict[str, tuple[str | None, type]] = {
+PROJECT_DATA_PROPERTIES: dict[str, tuple[str | None, type | None]] = {
     "personalLogo": ("Person", str),  # the logo on a person's things: Owns(P, Cup) -> HasLogo(Cup, logo)
     "elevatorShaft": ("Elevator", str),  # elevator doors of one shaft share it
 }
@@ -180,7 +188,8 @@ def build_ontology(world: World | None = None) -> Ontology:
                     prop = types.new_class(name, (kind, FunctionalProperty))
                 if domain:
                     prop.domain = [classes[domain]]
-                prop.range = [range_]
+                if range_:
+                    prop.range = [range_]
         for table, namespace in ((OBJECT_PROPERTIES, onto), (PROJECT_OBJECT_PROPERTIES, project)):
             for name, (domain, range_) in table.items():
                 with namespace:
@@ -189,6 +198,8 @@ def build_ontology(world: World | None = None) -> Ontology:
                     prop.domain = [classes[domain]]
                 if range_:
                     prop.range = [classes[range_]]
+        for group in DISJOINT_GROUPS:
+            AllDisjoint([classes[name] for name in group])
     return onto
 
 

@@ -10,6 +10,7 @@ import bisect
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Union
 
+from knowledge import relations
 from knowledge.model import (
     Elevator,
     Furniture,
@@ -208,3 +209,37 @@ class SemanticMap:
 
     def subscribe(self, listener: Callable[[PerceptionEvent], None]) -> None:
         self._listeners.append(listener)
+
+    # --- computed relations (knowledge.relations) ------------------------------------------
+    def level_at(self, pose: Pose) -> Level | None:
+        """inLevel for a pose: the level whose storey holds pose.z."""
+        return relations.in_level(pose.z, self.levels)
+
+    def room_at(self, pose: Pose) -> Room | None:
+        """inRoom for a pose (None in no room, e.g. in an elevator car)."""
+        level = self.level_at(pose)
+        name = relations.in_room(pose, level.name, self.rooms) if level else None
+        return self._by_name[name] if name else None  # type: ignore[return-value]
+
+    def furniture_under(self, object_name: str, at_time: float | None = None) -> Furniture | None:
+        """on-Physical(Obj, F): the furniture the object stood on when last seen (by `at_time`)."""
+        pose = self.pose_of(object_name, at_time)
+        size = getattr(self.entity(object_name), "size", None)
+        return relations.supporting_furniture(pose, size, self.furniture) if pose and size else None
+
+    def furniture_around(self, object_name: str, at_time: float | None = None) -> Furniture | None:
+        """in-ContGeneric(Obj, F): the smallest furniture whose box held the object (a shelf, a fridge)."""
+        pose = self.pose_of(object_name, at_time)
+        return relations.containing_furniture(pose, self.furniture) if pose else None
+
+    def objects_on(self, furniture_name: str, at_time: float | None = None) -> list[ObjectInstance]:
+        """Objects whose latest pose (by `at_time`) rests on the furniture's top."""
+        piece = self.entity(furniture_name)
+        return [o for o in self.objects
+                if (pose := self.pose_of(o.name, at_time)) and relations.on_physical(pose, o.size, piece)]
+
+    def objects_in(self, furniture_name: str, at_time: float | None = None) -> list[ObjectInstance]:
+        """Objects whose latest pose (by `at_time`) lies inside the furniture's box."""
+        piece = self.entity(furniture_name)
+        return [o for o in self.objects
+                if (pose := self.pose_of(o.name, at_time)) and relations.in_container(pose, piece)]
