@@ -426,7 +426,7 @@
     <child link="r_gripper_l_finger_link"/>
     <origin xyz="0.11 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0.0" upper="0.045" effort="100" velocity="0.2"/>
+    <limit lower="0.0" upper="0.06" effort="100" velocity="0.2"/>
   </joint>
   <transmission name="r_gripper_l_finger_trans" type="SimpleTransmission">
     <actuator name="r_gripper_l_finger_motor"/>
@@ -450,7 +450,7 @@
     <child link="r_gripper_r_finger_link"/>
     <origin xyz="0.11 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="0.0" upper="0.045" effort="100" velocity="0.2"/>
+    <limit lower="0.0" upper="0.06" effort="100" velocity="0.2"/>
   </joint>
   <transmission name="r_gripper_r_finger_trans" type="SimpleTransmission">
     <actuator name="r_gripper_r_finger_motor"/>
@@ -685,7 +685,7 @@
     <child link="l_gripper_l_finger_link"/>
     <origin xyz="0.11 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0.0" upper="0.045" effort="100" velocity="0.2"/>
+    <limit lower="0.0" upper="0.06" effort="100" velocity="0.2"/>
   </joint>
   <transmission name="l_gripper_l_finger_trans" type="SimpleTransmission">
     <actuator name="l_gripper_l_finger_motor"/>
@@ -709,7 +709,7 @@
     <child link="l_gripper_r_finger_link"/>
     <origin xyz="0.11 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="0.0" upper="0.045" effort="100" velocity="0.2"/>
+    <limit lower="0.0" upper="0.06" effort="100" velocity="0.2"/>
   </joint>
   <transmission name="l_gripper_r_finger_trans" type="SimpleTransmission">
     <actuator name="l_gripper_r_finger_motor"/>

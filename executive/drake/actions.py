@@ -1,0 +1,97 @@
+"""Building blocks for the Drake robot's non-blocking actions.
+
+An action is written as a generator that advances the simulation a slice at a time and yields an
+ActionUpdate after each slice; `GeneratorAction` turns it into a RobotAction whose advance() runs
+exactly one slice. Sub-actions compose with `yield from run(...)`, and a failure anywhere raises
+`ActionFailure`, which ends the action with that reason.
+"""
+from __future__ import annotations
+
+import logging
+from typing import Callable, Generator, Mapping
+
+from executive.drake.simulation import Simulation
+from executive.robot import ActionState, ActionUpdate, FailureReason, RobotAction
+
+LOG = logging.getLogger(__name__)
+
+SLICE = 0.5  # simulated seconds per advance()
+Steps = Generator[ActionUpdate, None, ActionUpdate]
+
+
+class ActionFailure(Exception):
+    """Ends an action with `reason`."""
+
+    def __init__(self, reason: FailureReason, message: str):
+        super().__init__(message)
+        self.reason = reason
+
+
+class GeneratorAction(RobotAction):
+    def __init__(self, name: str, steps: Steps, on_cancel: Callable[[], None] = lambda: None):
+        self.name = name
+        self._steps = steps
+        self._on_cancel = on_cancel
+        self._final: ActionUpdate | None = None
+
+    def advance(self) -> ActionUpdate:
+        if self._final is not None:
+            return self._final
+        try:
+            return next(self._steps)
+        except StopIteration as stop:
+            self._final = stop.value
+        except ActionFailure as failure:
+            LOG.info("%s failed: %s", self.name, failure)
+            self._final = ActionUpdate(ActionState.FAILED, message=str(failure), failure=failure.reason)
+        return self._final
+
+    def cancel(self) -> None:
+        if self._final is None:
+            self._steps.close()
+            self._on_cancel()
+            self._final = ActionUpdate(ActionState.CANCELLED, message=f"{self.name} cancelled")
+
+
+def finished(name: str, update: ActionUpdate) -> RobotAction:
+    """An action that is over before it starts (e.g. a goal on another floor)."""
+    return GeneratorAction(name, _immediately(update))
+
+
+def _immediately(update: ActionUpdate) -> Steps:
+    return update
+    yield  # pragma: no cover  (makes this a generator)
+
+
+def running(progress: float, message: str = "") -> ActionUpdate:
+    return ActionUpdate(ActionState.RUNNING, progress=min(max(progress, 0.0), 0.999), message=message)
+
+
+def succeeded(message: str = "", result: object = None) -> ActionUpdate:
+    return ActionUpdate(ActionState.SUCCEEDED, progress=1.0, message=message, result=result)
+
+
+def run(action: RobotAction, lo: float = 0.0, hi: float = 1.0) -> Steps:
+    """Run a sub-action to its end, reporting its progress scaled into [lo, hi]; raise if it fails."""
+    while True:
+        update = action.advance()
+        if update.state is ActionState.RUNNING:
+            yield running(lo + (hi - lo) * update.progress, update.message)
+            continue
+        if update.state is ActionState.SUCCEEDED:
+            return update
+        raise ActionFailure(update.failure or FailureReason.INVALID_GOAL, update.message)
+
+
+def move_joints(sim: Simulation, targets: Mapping[str, float], duration: float, lo: float = 0.0, hi: float = 1.0,
+                settle: float = 0.3, message: str = "moving") -> Steps:
+    """Drive the named robot joints linearly to `targets` and wait until they settle."""
+    reference = sim.robot_reference
+    reference.start_at(sim.time)
+    end = reference.append(duration, targets) + settle
+    start = sim.time
+    while sim.time < end - 1e-9:
+        sim.advance(min(SLICE, end - sim.time))
+        yield running(lo + (hi - lo) * (sim.time - start) / (end - start), message)
+    return succeeded()
+

@@ -1,0 +1,137 @@
+"""Riding an elevator: press the call panel, enter the car, ride on its joint, step out.
+
+While the robot stands on a floor its vertical joint `z` is held there by its PD actuator. For the
+ride a coupler constraint ties it to the car's prismatic joint, so the car carries the robot (and
+whatever the gripper holds) through the shaft; the robot's own z reference follows the same
+schedule so its actuator never pulls against the constraint. (Joint locking would be the natural
+alternative, but drake 1.51 crashes stepping SAP with locked joints while contacts are present.)
+"""
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from executive.drake.actions import SLICE, ActionFailure, Steps, running, succeeded
+from executive.drake.navigation import drive, drive_straight
+from executive.drake.world import ElevatorCar
+from executive.robot import FailureReason
+from knowledge.building_geometry import Doorway, Rect, elevator_rect
+from knowledge.model import Elevator
+
+if TYPE_CHECKING:
+    from executive.drake.robot import DrakeRobot
+
+LOG = logging.getLogger(__name__)
+
+CAR_SPEED = 0.6  # m/s
+PANEL_REACH = 0.62  # m from the panel's wall to the base centre while pressing
+PANEL_HEIGHT = 1.1  # above the floor, where the map gives no panel
+WAIT_OUTSIDE = 1.1  # m in front of the entrance
+
+
+@dataclass(frozen=True)
+class Approach:
+    """Where things are around one elevator door, in the building frame."""
+
+    elevator: Elevator
+    shaft: Rect
+    entrance: Doorway
+    outward: tuple[float, float]  # unit normal of the entrance side, pointing out of the shaft
+    panel: tuple[float, float, float]
+
+    @property
+    def heading_out(self) -> float:
+        return math.atan2(self.outward[1], self.outward[0])
+
+    def outside(self, distance: float = WAIT_OUTSIDE) -> tuple[float, float]:
+        return (self.entrance.x + distance * self.outward[0], self.entrance.y + distance * self.outward[1])
+
+    def press_pose(self) -> tuple[float, float, float]:
+        """Base pose facing the panel with the right shoulder in line with it."""
+        nx, ny = self.outward
+        left = (ny, -nx)  # the robot faces -outward; its left is this
+        x = self.panel[0] + PANEL_REACH * nx + 0.188 * left[0]
+        y = self.panel[1] + PANEL_REACH * ny + 0.188 * left[1]
+        return (x, y, math.atan2(-ny, -nx))
+
+
+def approach(robot: "DrakeRobot", elevator: Elevator) -> Approach:
+    geometry = robot.sim.world.levels[elevator.level]
+    entrance = next(d for d in geometry.doorways if d.source == f"elevator:{elevator.name}")
+    shaft = elevator_rect(elevator)
+    cx, cy = shaft.centre
+    dx, dy = entrance.x - cx, entrance.y - cy
+    outward = (float(np.sign(dx)), 0.0) if abs(dx) >= abs(dy) else (0.0, float(np.sign(dy)))
+    if elevator.panel is not None:
+        panel = (elevator.panel.x, elevator.panel.y, elevator.panel.z)
+    else:  # beside the entrance on the outside wall
+        along = (-outward[1], outward[0])
+        offset = entrance.width / 2 + 0.25
+        panel = (entrance.x + along[0] * offset + 0.02 * outward[0], entrance.y + along[1] * offset + 0.02 * outward[1],
+                 geometry.floor_z + PANEL_HEIGHT)
+    return Approach(elevator, shaft, entrance, outward, panel)
+
+
+def move_car(robot: "DrakeRobot", car: ElevatorCar, to_z: float, lo: float, hi: float, carry_robot: bool) -> Steps:
+    """Run the car to `to_z`; with carry_robot the robot's z is coupled to it for the trip."""
+    sim = robot.sim
+    plant, context = sim.plant, sim.plant_context
+    reference = sim.car_references[car.shaft]
+    start_z = car.joint.get_translation(context)
+    duration = abs(to_z - start_z) / CAR_SPEED + 0.5
+    reference.start_at(sim.time)
+    end = reference.append(duration, {car.joint.name(): to_z}) + 0.5
+    if carry_robot:
+        sim.robot_reference.start_at(sim.time)
+        sim.robot_reference.append(duration, {"z": to_z})
+        plant.SetConstraintActiveStatus(context, car.coupler, True)
+    start = sim.time
+    while sim.time < end:
+        sim.advance(min(SLICE, end - sim.time))
+        yield running(lo + (hi - lo) * (sim.time - start) / (end - start), f"car at z={car.joint.get_translation(context):.2f}")
+    if carry_robot:
+        plant.SetConstraintActiveStatus(context, car.coupler, False)
+    arrived = car.joint.get_translation(context)
+    if abs(arrived - to_z) > 0.02:
+        raise ActionFailure(FailureReason.ELEVATOR_FAILED, f"car {car.shaft} stopped at z={arrived:.2f}, not {to_z:.2f}")
+    return succeeded()
+
+
+def ride(robot: "DrakeRobot", to_floor: int) -> Steps:
+    """The use_elevator action."""
+    semantic_map, sim = robot.semantic_map, robot.sim
+    here = semantic_map.level_by_floor(robot.floor)
+    try:
+        there = semantic_map.level_by_floor(to_floor)
+    except KeyError as error:
+        raise ActionFailure(FailureReason.INVALID_GOAL, str(error)) from None
+    if to_floor == robot.floor:
+        return succeeded(f"already on floor {to_floor}")
+    doors = semantic_map.elevators_on(here.name)
+    served = [e for e in doors if any(o.shaft == e.shaft and o.level == there.name for o in semantic_map.elevators)]
+    if not served:
+        raise ActionFailure(FailureReason.ELEVATOR_FAILED, f"no elevator on {here.name} serves floor {to_floor}")
+    here_door = min(served, key=lambda e: math.hypot(e.pose.x - sim.joint_position("x"), e.pose.y - sim.joint_position("y")))
+    there_door = next(o for o in semantic_map.elevators if o.shaft == here_door.shaft and o.level == there.name)
+    car = sim.world.cars[here_door.shaft]
+    a_here, a_there = approach(robot, here_door), approach(robot, there_door)
+
+    grid = robot.grid(here.name)
+    yield from drive(sim, grid, a_here.press_pose(), robot.count_distance, 0.0, 0.2)
+    yield from robot.reach_point(a_here.panel, 0.2, 0.35)
+    yield from move_car(robot, car, car.floor_z[robot.floor], 0.35, 0.45, carry_robot=False)
+    yield from drive(sim, grid, (*a_here.outside(), a_here.heading_out + math.pi), robot.count_distance, 0.45, 0.5)
+    centre = a_here.shaft.centre
+    yield from drive_straight(sim, (*centre, a_here.heading_out + math.pi), robot.count_distance, 0.5, 0.55)
+    yield from robot.turn_to(a_here.heading_out, 0.55, 0.6)
+    yield from move_car(robot, car, car.floor_z[to_floor], 0.6, 0.9, carry_robot=True)
+    robot.arrive_on(to_floor)
+    yield from drive_straight(sim, (*a_there.outside(), a_there.heading_out), robot.count_distance, 0.9, 1.0)
+    z = sim.joint_position("z")
+    if abs(z - there.pose.z) > 0.02:
+        raise ActionFailure(FailureReason.ELEVATOR_FAILED, f"base at z={z:.2f} after the ride, floor is at {there.pose.z:.2f}")
+    return succeeded(f"rode {here_door.shaft} to floor {to_floor}")

@@ -1,0 +1,189 @@
+"""The simulation diagram: plant (10 ms steps, SAP), scene graph, joint references, camera, Meshcat.
+
+Every actuated joint is PD-controlled by the plant itself (actuator gains, implicit in SAP, so stiff
+gains stay stable at 10 ms). What the joints should do comes from a `JointReference` per model
+instance: a piecewise-linear trajectory of knots that the actions append to, evaluated at each
+step, so a slice of simulated time needs no Python callbacks beyond that cheap lookup.
+"""
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role, SceneGraph
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.sensors import RgbdSensor
+
+from executive.drake.camera import add_head_camera, add_renderer
+from executive.drake.world import World, build_world, initial_constraint_status, set_initial_state
+from executive.world_spec import WorldObject
+from knowledge.semantic_map import SemanticMap
+
+LOG = logging.getLogger(__name__)
+
+TIME_STEP = 0.01
+
+
+class JointReference(LeafSystem):
+    """Desired [q; v] for a model instance's actuated joints, from piecewise-linear knots."""
+
+    def __init__(self, joint_names: Sequence[str], initial: np.ndarray):
+        super().__init__()
+        self.joint_names = list(joint_names)
+        self.index = {name: k for k, name in enumerate(self.joint_names)}
+        self._times = [0.0]
+        self._knots = [np.asarray(initial, dtype=float).copy()]
+        n = len(self.joint_names)
+        self.DeclareVectorOutputPort("desired_state", BasicVector(2 * n), self._output)
+
+    # --- the actions' side -------------------------------------------------------------
+    def value(self, t: float) -> np.ndarray:
+        k = int(np.searchsorted(self._times, t, side="right"))
+        if k >= len(self._times):
+            return self._knots[-1].copy()
+        t0, t1 = self._times[k - 1], self._times[k]
+        a = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
+        return (1 - a) * self._knots[k - 1] + a * self._knots[k]
+
+    def end_time(self) -> float:
+        return self._times[-1]
+
+    def hold(self, t: float, overrides: Mapping[str, float] | None = None) -> None:
+        """Drop every knot after `t` and keep the reference where it is at `t` (plus overrides)."""
+        current = self.value(t)
+        for name, q in (overrides or {}).items():
+            current[self.index[name]] = q
+        k = int(np.searchsorted(self._times, t, side="right"))
+        self._times, self._knots = self._times[:k], self._knots[:k]
+        self._times.append(t)
+        self._knots.append(current)
+
+    def append(self, duration: float, targets: Mapping[str, float]) -> float:
+        """Move the named joints linearly to `targets` over `duration` after the last knot; returns its time."""
+        last = self._knots[-1].copy()
+        for name, q in targets.items():
+            last[self.index[name]] = q
+        self._times.append(self._times[-1] + max(duration, 1e-3))
+        self._knots.append(last)
+        return self._times[-1]
+
+    def start_at(self, t: float) -> None:
+        """Make the next appended segment start at `t` (hold until then)."""
+        if t > self._times[-1]:
+            self._times.append(t)
+            self._knots.append(self._knots[-1].copy())
+        elif t < self._times[-1]:
+            self.hold(t)
+
+    def target(self, name: str) -> float:
+        return float(self._knots[-1][self.index[name]])
+
+    # --- the diagram's side --------------------------------------------------------------
+    def _output(self, context: Context, output: BasicVector) -> None:
+        t = context.get_time()
+        q = self.value(t)
+        k = int(np.searchsorted(self._times, t, side="right"))
+        v = np.zeros_like(q)
+        if 0 < k < len(self._times):
+            dt = self._times[k] - self._times[k - 1]
+            if dt > 0:
+                v = (self._knots[k] - self._knots[k - 1]) / dt
+        output.SetFromVector(np.concatenate([q, v]))
+
+
+@dataclass
+class Simulation:
+    diagram: Diagram
+    simulator: Simulator
+    world: World
+    robot_reference: JointReference
+    car_references: dict[str, JointReference]
+    camera: RgbdSensor | None
+    meshcat: Meshcat | None
+    visualizer: MeshcatVisualizer | None
+    wall_time: float = 0.0  # seconds spent in AdvanceTo
+    _plant_context: Context | None = field(default=None, repr=False)
+
+    @property
+    def plant(self):
+        return self.world.plant
+
+    @property
+    def context(self) -> Context:
+        return self.simulator.get_context()
+
+    @property
+    def plant_context(self) -> Context:
+        if self._plant_context is None:
+            self._plant_context = self.plant.GetMyMutableContextFromRoot(self.simulator.get_mutable_context())
+        return self._plant_context
+
+    @property
+    def time(self) -> float:
+        return self.context.get_time()
+
+    def advance(self, duration: float) -> None:
+        start = time.perf_counter()
+        self.simulator.AdvanceTo(self.time + duration)
+        self.wall_time += time.perf_counter() - start
+
+    def joint_position(self, name: str, instance=None) -> float:
+        instance = self.world.robot if instance is None else instance
+        return float(self.plant.GetJointByName(name, instance).GetOnePosition(self.plant_context))
+
+
+def _actuated_joint_names(plant, instance) -> list[str]:
+    return [plant.get_joint_actuator(a).joint().name() for a in plant.GetJointActuatorIndices(instance)]
+
+
+def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObject], *, floor_z: float,
+                     start_xy_yaw: tuple[float, float, float], drake_models: Path | None = None,
+                     camera: bool = True, meshcat: Meshcat | None = None) -> Simulation:
+    """Build the diagram with the robot standing at `start_xy_yaw` on the floor at `floor_z`."""
+    builder = DiagramBuilder()
+    config = MultibodyPlantConfig(time_step=TIME_STEP, discrete_contact_approximation="sap", contact_model="point")
+    plant, scene_graph = AddMultibodyPlant(config, builder)
+    world = build_world(plant, semantic_map, world_objects, drake_models)
+
+    names = _actuated_joint_names(plant, world.robot)
+    initial = _initial_robot_positions(world, names, floor_z, start_xy_yaw)
+    robot_reference = builder.AddSystem(JointReference(names, initial))
+    robot_reference.set_name("robot_reference")
+    builder.Connect(robot_reference.get_output_port(), plant.get_desired_state_input_port(world.robot))
+    car_references = {}
+    for shaft, car in world.cars.items():
+        reference = builder.AddSystem(JointReference([car.joint.name()], np.array([min(car.floor_z.values())])))
+        reference.set_name(f"car_reference_{shaft}")
+        builder.Connect(reference.get_output_port(), plant.get_desired_state_input_port(car.instance))
+        car_references[shaft] = reference
+
+    sensor = None
+    if camera:
+        sensor = add_head_camera(builder, plant, scene_graph, add_renderer(scene_graph))
+    visualizer = None
+    if meshcat is not None:
+        visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
+                                                    MeshcatVisualizerParams(role=Role.kIllustration))
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    simulation = Simulation(diagram, simulator, world, robot_reference, car_references, sensor, meshcat, visualizer)
+    plant_context = simulation.plant_context
+    set_initial_state(world, plant_context, floor_z, *start_xy_yaw)
+    initial_constraint_status(world, plant_context)
+    simulator.Initialize()
+    return simulation
+
+
+def _initial_robot_positions(world: World, names: Sequence[str], floor_z: float,
+                             start_xy_yaw: tuple[float, float, float]) -> np.ndarray:
+    """The reference's first knot: where set_initial_state puts each actuated joint."""
+    plant = world.plant
+    context = plant.CreateDefaultContext()
+    set_initial_state(world, context, floor_z, *start_xy_yaw)
+    return np.array([plant.GetJointByName(n, world.robot).GetOnePosition(context) for n in names])
