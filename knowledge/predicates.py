@@ -15,13 +15,13 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
-from typing import Iterable, Mapping, Sequence
+from typing import Iterable, Literal, Mapping, Sequence
 
 from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, load_tuples
 from knowledge.experience import ExperienceStore
 from knowledge.location_model import CountSource, LocationModel, Prior
 from knowledge.model import Furniture, Level, ObjectInstance, Place, Pose, Room
-from knowledge.path_cost import ElevatorCost, PathCostModel, PlanarCost, RobotLocation
+from knowledge.path_cost import ElevatorCost, EuclideanCost, GridCost, PathCostModel, RobotLocation
 from knowledge.ranking import RankedPlace, RankedRoom, Ranker
 from knowledge.relations import containing_furniture, in_level, in_room, supporting_furniture
 from knowledge.semantic_map import Entity, SemanticMap, UnknownTermError
@@ -29,6 +29,9 @@ from knowledge.terms import TermTable
 from knowledge.utility import EPSILON, utility
 
 log = logging.getLogger(__name__)
+
+PlanarKind = Literal["euclidean", "grid"]
+PLANAR_KINDS: tuple[PlanarKind, ...] = ("euclidean", "grid")
 
 
 class NotLocatedError(LookupError):
@@ -53,11 +56,12 @@ class KnowledgeBase:
     def load(cls, map_path: Path | str | None = None, commonsense_path: Path | str | None = None, *,
              experience_path: Path | str | None = None, weights: Mapping[str, float] | None = None,
              prior: Prior = "uniform", lam: float = DEFAULT_LAMBDA, terms_path: Path | str | None = None,
-             planar: PlanarCost | None = None, elevator: ElevatorCost | None = None) -> "KnowledgeBase":
+             path_cost: PlanarKind = "euclidean", elevator: ElevatorCost | None = None) -> "KnowledgeBase":
         """Build from files; None means the project's default building, commonsense table and terms.
 
         Sources are named "commonsense" and, with an experience file, "experience" (seeded from the
-        same tuples); without weights, the sources share equal weight.
+        same tuples); without weights, the sources share equal weight. `path_cost` picks the planar
+        part: the paper's straight line or A* on each level's occupancy grid.
         """
         from knowledge.maps import load_map
 
@@ -69,6 +73,9 @@ class KnowledgeBase:
             experience = ExperienceStore(experience_path, tuples, lam)
             sources["experience"] = experience
         model = LocationModel(sources, weights, prior, semantic_map.hierarchy)
+        if path_cost not in PLANAR_KINDS:
+            raise ValueError(f"unknown path cost '{path_cost}' (use {' or '.join(PLANAR_KINDS)})")
+        planar = GridCost.from_map(semantic_map) if path_cost == "grid" else EuclideanCost()
         return cls(semantic_map, model, PathCostModel(semantic_map, planar, elevator), TermTable.load(terms_path),
                    experience=experience)
 
@@ -77,7 +84,13 @@ class KnowledgeBase:
         """The object class a user's word names ("mug" -> Cup); UnknownTermError if none."""
         known = self.location_model.object_classes() | set(self.map.hierarchy.ancestors)
         concept = self.terms.resolve(term, known)
-        self.location_model.concept_for(concept)  # raises UnknownTermError if no source can answer for it
+        try:
+            self.location_model.concept_for(concept)  # can some source (or an ancestor's tuples) answer?
+        except UnknownTermError:
+            if concept == term:
+                raise
+            raise UnknownTermError(f"object class (for the term '{term}')", concept,
+                                   self.location_model.object_classes()) from None
         return concept
 
     # --- assertional predicates ------------------------------------------------------------

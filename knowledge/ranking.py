@@ -7,8 +7,7 @@ are broken by the higher utility (the nearer location), then by name, so ranking
 """
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -34,9 +33,6 @@ class RankedRoom:
     probability: float
     utility: float
     expected_utility: float
-
-    def as_dict(self) -> dict[str, Any]:
-        return asdict(self)
 
 
 @dataclass(slots=True)

@@ -86,3 +86,19 @@ def test_malformed_files_name_file_and_line(tmp_path: Path) -> None:
     result = rank("--object", "cup", *START, "--map", str(building))
     assert result.returncode == 2 and str(building) in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_grid_path_cost_and_waiting_elevator_options() -> None:
+    def costs(*options: str) -> dict[str, float]:
+        result = rank("--object", "cup", *START, "--format", "json", *options)
+        assert result.returncode == 0, result.stderr
+        return {row["room"]: row["path_cost"] for row in json.loads(result.stdout)}
+
+    straight, walked, waiting = costs(), costs("--path-cost", "grid"), costs("--elevator", "waiting")
+    assert straight.keys() == walked.keys() == waiting.keys()
+    # a path round walls is never shorter than the straight line, and longer to the room next door
+    assert all(walked[room] >= straight[room] - 1e-9 for room in straight)
+    assert walked["f3-office-1"] > straight["f3-office-1"] + 2.0
+    # the waiting-time elevator only changes the cost of other floors
+    assert waiting["f3-office-1"] == straight["f3-office-1"]
+    assert waiting["f1-restaurant"] > straight["f1-restaurant"]

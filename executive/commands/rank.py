@@ -11,11 +11,13 @@ from knowledge.commonsense import DEFAULT_LAMBDA, CommonsenseFormatError
 from knowledge.experience import ExperienceStoreError
 from knowledge.location_model import PRIORS, WeightsError
 from knowledge.map_errors import MapError
-from knowledge.path_cost import RobotLocation
-from knowledge.predicates import KnowledgeBase
+from knowledge.path_cost import ElevatorCost, LevelDistanceElevator, RobotLocation, WaitingTimeElevator
+from knowledge.predicates import PLANAR_KINDS, KnowledgeBase
 from knowledge.ranking import RankedPlace, RankedRoom
 from knowledge.semantic_map import UnknownTermError
 from knowledge.terms import TermsFormatError
+
+ELEVATORS: dict[str, ElevatorCost] = {"levels": LevelDistanceElevator(), "waiting": WaitingTimeElevator()}
 
 # The knowledge layer's errors about bad input; each message already names the file, line or term.
 _INPUT_ERRORS = (OSError, MapError, CommonsenseFormatError, TermsFormatError, WeightsError, UnknownTermError,
@@ -37,6 +39,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--object", required=True, metavar="TERM", help="what to look for, e.g. Sandwich or mug")
     parser.add_argument("--robot-floor", required=True, type=int, metavar="N", help="the robot's floor number")
     parser.add_argument("--robot-xy", required=True, type=_floats, metavar="X,Y", help="the robot's position (m)")
+    parser.add_argument("--path-cost", choices=PLANAR_KINDS, default="euclidean",
+                        help="planar cost: straight line (the paper's) or A* on each level's occupancy grid")
+    parser.add_argument("--elevator", choices=ELEVATORS, default="levels",
+                        help="elevator cost: levels x storey height (the paper's) or expected waiting and ride time")
     parser.add_argument("--places", action="store_true", help="rank places to stand instead of rooms")
     parser.add_argument("--limit", type=int, metavar="N", help="show only the best N rows")
     parser.add_argument("--format", choices=("table", "json"), default="table")
@@ -63,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         weights = _weights(args)
         kb = KnowledgeBase.load(args.map, args.commonsense, experience_path=args.experience, weights=weights,
-                                prior=args.prior, lam=args.lam, terms_path=args.terms)
+                                prior=args.prior, lam=args.lam, terms_path=args.terms,
+                                path_cost=args.path_cost, elevator=ELEVATORS[args.elevator])
         robot = RobotLocation(args.robot_floor, *args.robot_xy)
         rank = kb.rank_places if args.places else kb.rank_rooms
         rows = rank(args.object, robot, args.limit)
