@@ -65,6 +65,8 @@ class KnowledgeBase:
         """
         from knowledge.maps import load_map
 
+        if path_cost not in PLANAR_KINDS:
+            raise ValueError(f"unknown path cost '{path_cost}' (use {' or '.join(PLANAR_KINDS)})")
         semantic_map = load_map(map_path)
         tuples = load_tuples(commonsense_path)
         sources: dict[str, CountSource] = {"commonsense": LidstoneModel.from_tuples(tuples, lam)}
@@ -73,8 +75,6 @@ class KnowledgeBase:
             experience = ExperienceStore(experience_path, tuples, lam)
             sources["experience"] = experience
         model = LocationModel(sources, weights, prior, semantic_map.hierarchy)
-        if path_cost not in PLANAR_KINDS:
-            raise ValueError(f"unknown path cost '{path_cost}' (use {' or '.join(PLANAR_KINDS)})")
         planar = GridCost.from_map(semantic_map) if path_cost == "grid" else EuclideanCost()
         return cls(semantic_map, model, PathCostModel(semantic_map, planar, elevator), TermTable.load(terms_path),
                    experience=experience)
