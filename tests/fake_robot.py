@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import cv2
 import numpy as np
@@ -27,6 +27,10 @@ from executive.robot import (
     RobotAction,
     RobotStats,
 )
+from knowledge.relations import in_level
+
+if TYPE_CHECKING:
+    from executive.scenario import MissionSetup
 
 
 @dataclass
@@ -212,3 +216,12 @@ class FakeRobot(Robot):
         path = self.image_dir / f"fake_{self._images:03d}.png"
         cv2.imwrite(str(path), np.full((8, 8, 3), 128, dtype=np.uint8))
         return path
+
+
+def fake_robot_factory(setup: "MissionSetup", out_dir: Path, meshcat: bool) -> FakeRobot:
+    """A runner robot_factory: the fake robot at the scenario's start, seeing the scenario's world objects."""
+    robot = FakeRobot(setup.start, image_dir=out_dir / "camera")
+    for obj in setup.world_objects:
+        level = in_level(obj.position[2], setup.kb.map.levels)
+        robot.put(obj.name, obj.object_class, level.floor_number, obj.position, obj.logo)
+    return robot

@@ -1,0 +1,100 @@
+"""Whole mission trees ticked against the fake robot: fetch and deliver, give up, interruption."""
+from __future__ import annotations
+
+import py_trees
+from py_trees.common import Status
+
+from executive.robot import FailureReason
+from fake_robot import FakeRobot
+from tiny_world import DELIVERY, START, clean_blackboard, on_top, read_board, tiny_kb  # noqa: F401
+from trees import blackboard_keys as keys
+from trees.context import EventRecorder, MissionContext
+from trees.mission import MissionSpec, build_mission_tree
+
+MICHAELS_CUP = keys.Task("Cup", owner="Michael")
+
+
+def mission(robot: FakeRobot, kb, task: keys.Task = MICHAELS_CUP, **options) -> tuple[py_trees.trees.BehaviourTree,
+                                                                                      EventRecorder]:
+    events = EventRecorder()
+    tree = py_trees.trees.BehaviourTree(build_mission_tree(MissionSpec(task, DELIVERY, **options)))
+    tree.setup(context=MissionContext(robot, kb, events))
+    return tree, events
+
+
+def tick_to_end(tree: py_trees.trees.BehaviourTree, max_ticks: int = 500) -> Status:
+    for _ in range(max_ticks):
+        tree.tick()
+        if tree.root.status not in (Status.RUNNING, Status.INVALID):
+            return tree.root.status
+    raise AssertionError("mission did not finish")
+
+
+def test_cup_mission_skips_the_wrong_logo_fetches_the_right_cup_and_delivers_it():
+    kb = tiny_kb()
+    robot = FakeRobot(START)
+    robot.put("annas-cup", "Cup", 1, on_top(kb, "table-k1"), logo="stripes")
+    robot.put("michaels-cup", "Cup", 1, on_top(kb, "desk-o1"), logo="orbit")
+    tree, events = mission(robot, kb)
+    assert tick_to_end(tree) == Status.SUCCESS
+    attempts = read_board(keys.ATTEMPTS)
+    assert [(a.candidate, a.outcome) for a in attempts] == [("cup-k1", "logo mismatch"), ("cup-o1", "found")]
+    assert read_board(keys.ROOMS_VISITED) == ["kitchen1", "office1"]
+    assert robot.objects["michaels-cup"].position == DELIVERY.put_down and robot.holding() is None
+    assert (robot.pose().x, robot.pose().y) == (START.x, START.y)
+    # the other person's cup was recorded where it was seen, under the map's name for it
+    assert [e["instance"] for e in events.of_kind("observation")] == ["cup-k1", "cup-o1"]
+    ranking = [e for e in events.of_kind("decision") if e["decision"] == "ranking"][0]
+    assert all("expected_utility" in row for row in ranking["candidates"])
+
+
+def test_object_on_another_floor_is_fetched_by_elevator_both_ways():
+    kb = tiny_kb(with_cups=False)
+    robot = FakeRobot(START)
+    robot.put("sandwich", "Sandwich", 2, on_top(kb, "counter-r2"))
+    tree, _ = mission(robot, kb, keys.Task("Sandwich"))
+    assert tick_to_end(tree) == Status.SUCCESS
+    assert read_board(keys.FOUND_IN) == "restaurant2"
+    assert robot.stats().elevator_rides == 2 and robot.pose().floor == START.floor
+    assert robot.objects["sandwich"].floor == 1 and robot.objects["sandwich"].position == DELIVERY.put_down
+
+
+def test_mission_gives_up_after_every_candidate_and_says_what_was_tried():
+    kb = tiny_kb()
+    robot = FakeRobot(START)
+    robot.put("annas-cup", "Cup", 1, on_top(kb, "table-k1"), logo="stripes")
+    tree, events = mission(robot, kb)
+    assert tick_to_end(tree) == Status.FAILURE
+    attempts = read_board(keys.ATTEMPTS)
+    strategies = [a.strategy for a in attempts]
+    assert strategies[:2] == ["known-instances"] * 2 and set(strategies[2:]) == {"commonsense"}
+    searched = [a.candidate for a in attempts if a.strategy == "commonsense"]
+    assert sorted(searched) == ["counter-k2-south", "counter-r2-south"]  # the others were searched already
+    assert all(a.outcome != "found" for a in attempts)
+    assert robot.holding() is None and "grasp" not in robot.action_names()
+    exhausted = [e for e in events.of_kind("decision") if e["decision"] == "exhausted"]
+    assert [e["strategy"] for e in exhausted] == ["known-instances", "commonsense"]
+
+
+def test_interrupting_the_mission_cancels_the_running_robot_action():
+    kb = tiny_kb()
+    robot = FakeRobot(START, steps=5)
+    tree, events = mission(robot, kb)
+    tree.tick()
+    assert robot.action_names() == ["navigate_to"] and tree.root.status == Status.RUNNING
+    tree.root.stop(Status.INVALID)
+    assert robot.cancelled == ["navigate_to"]
+    assert events.of_kind("cancelled")[0]["action"] == "navigate_to"
+    assert all(b.status == Status.INVALID for b in tree.root.iterate())
+
+
+def test_grasp_failure_in_the_mission_retries_before_delivering():
+    kb = tiny_kb()
+    robot = FakeRobot(START)
+    robot.put("michaels-cup", "Cup", 1, on_top(kb, "table-k1"), logo="orbit")
+    robot.fail_next("grasp", FailureReason.GRASP_FAILED)
+    tree, _ = mission(robot, kb)
+    assert tick_to_end(tree) == Status.SUCCESS
+    names = robot.action_names()
+    assert names.count("grasp") == 2 and names[-1] == "place"
+

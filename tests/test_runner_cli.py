@@ -1,0 +1,132 @@
+"""The runner and the run/tree CLI on the project's scenarios, with the fake robot standing in for Drake."""
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+import executive.runner
+from executive.cli import main
+from executive.runner import run_mission
+from executive.scenario import ScenarioError, load_scenario, open_knowledge, resolve
+from fake_robot import fake_robot_factory
+from tiny_world import clean_blackboard  # noqa: F401
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+
+
+@pytest.fixture
+def fake_drake(monkeypatch):
+    """The CLI's default robot replaced by the fake, so `run` runs in a second."""
+    monkeypatch.setattr(executive.runner, "drake_robot", fake_robot_factory)
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "scenario.yaml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_tree_dumps_every_mission_tree_without_running(tmp_path, capsys):
+    assert main(["tree", str(SCENARIOS / "cup_mission.yaml"), "--out", str(tmp_path)]) == 0
+    dots = sorted(p.stem for p in tmp_path.glob("*.dot"))
+    assert dots == ["go_to_with_elevator", "grasp_with_retry", "mission", "search"]
+    assert "Known instances / visit in order" in (tmp_path / "mission.dot").read_text()
+    if shutil.which("dot"):
+        assert (tmp_path / "mission.png").stat().st_size > 0 and (tmp_path / "mission.svg").exists()
+    assert "Search (try-in-order)" in (tmp_path / "mission.txt").read_text()
+
+
+def test_run_cup_mission_writes_report_events_trees_and_camera(tmp_path, fake_drake, capsys):
+    out = tmp_path / "run"
+    assert main(["run", str(SCENARIOS / "cup_mission.yaml"), "--out", str(out), "--no-progress"]) == 0
+    report = json.loads((out / "report.json").read_text())
+    for key in ("success", "object", "found_in", "rooms_visited", "travel_distance", "elevator_rides", "sim_time",
+                "wall_time", "ticks"):
+        assert key in report
+    assert report["success"] and report["object"] == "mug-f2-office" and report["found_in"] == "f2-office-michael"
+    assert report["rooms_visited"] == ["f2-kitchen", "f2-office-michael"]
+    events = [json.loads(line) for line in (out / "events.jsonl").read_text().splitlines()]
+    kinds = {e["kind"] for e in events}
+    assert {"scenario", "status", "decision", "perception", "observation", "report"} <= kinds
+    ranking = next(e for e in events if e.get("decision") == "ranking")
+    assert ranking["candidates"][0]["name"] == "cup-f2-kitchen" and "expected_utility" in ranking["candidates"][0]
+    assert (out / "trees" / "mission.dot").exists()
+    assert (out / "trees" / "snapshots.txt").read_text().count("=== tick") > 5
+    assert sorted(p.name for p in (out / "camera").glob("*.png")) == ["fake_001.png", "fake_002.png"]
+    assert "delivered mug-f2-office" in capsys.readouterr().out
+
+
+def test_missing_cup_fails_with_exit_1_and_a_report_of_what_was_tried(tmp_path, fake_drake, capsys):
+    out = tmp_path / "run"
+    assert main(["run", str(SCENARIOS / "cup_mission_missing.yaml"), "--out", str(out), "--no-progress"]) == 1
+    report = json.loads((out / "report.json").read_text())
+    assert not report["success"] and report["object"] is None
+    assert [a["candidate"] for a in report["attempts"]] == ["cup-f2-kitchen", "mug-f2-office", "cup-f3-office"]
+    assert "not found after searching 3 candidates" in report["failure"]
+
+
+def test_no_known_instances_falls_back_to_commonsense(tmp_path):
+    report = run_mission(load_scenario(SCENARIOS / "cup_mission_no_instances.yaml"), tmp_path,
+                         robot_factory=fake_robot_factory, progress=False)
+    assert report.success and report.found_in == "f2-kitchen"
+    assert {a["strategy"] for a in report.attempts} == {"commonsense"}
+
+
+def test_sandwich_mission_tries_the_own_kitchen_then_rides_to_the_restaurant(tmp_path):
+    report = run_mission(load_scenario(SCENARIOS / "sandwich_mission.yaml"), tmp_path,
+                         robot_factory=fake_robot_factory, progress=False)
+    assert report.success and report.found_in == "f1-restaurant"
+    assert report.rooms_visited == ["f3-lab-kitchen", "f1-restaurant"]
+    assert report.attempts[-1]["candidate"] == "f1-restaurant-counter-north"
+    assert report.elevator_rides == 2
+
+
+def test_strategy_option_overrides_the_scenario(tmp_path):
+    report = run_mission(load_scenario(SCENARIOS / "cup_mission.yaml"), tmp_path, strategy="commonsense",
+                         robot_factory=fake_robot_factory, progress=False)
+    assert report.strategy == "commonsense" and {a["strategy"] for a in report.attempts} == {"commonsense"}
+
+
+@pytest.mark.parametrize("text, where, what", [
+    ("task: {object: Cup}\nstart: {place: f2-kitchen-counter-north}\nworld_objects:\n"
+     "  - {name: c, class: Cup, on: tabel}\n", ":4:", "unknown furniture 'tabel'"),
+    ("task: {object: Cup, owner: Zaphod}\nstart: {place: f2-kitchen-counter-north}\nworld_objects: []\n",
+     ":1:", "unknown owner 'Zaphod'"),
+    ("task: {object: Cup}\nstart: {floor: 9, x: 0, y: 0}\nworld_objects: []\n", ":2:", "unknown floor '9'"),
+    ("task: {object: Cup}\nstart: {place: f2-kitchen-counter-north}\nworld_objects: []\nstrategy: random\n",
+     ":4:", "unknown strategy 'random'"),
+    ("task: {object: Cup}\nstart: [1, 2]\nworld_objects: []\n", ":2:", "'start' must be a mapping"),
+    ("task: {object: Cup\n", ":2:", "not valid YAML"),
+    ("task: {object: Unobtainium}\nstart: {place: f2-kitchen-counter-north}\nworld_objects: []\n",
+     ":1:", "unknown object term 'Unobtainium'"),
+])
+def test_bad_scenario_is_one_line_naming_file_and_line_with_exit_2(tmp_path, capsys, text, where, what):
+    path = write(tmp_path, text)
+    assert main(["run", str(path), "--out", str(tmp_path / "out"), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert err.startswith(f"error: {path}{where}") and what in err
+    assert not (tmp_path / "out" / "report.json").exists()
+
+
+def test_removing_an_unknown_instance_names_it(tmp_path):
+    path = write(tmp_path, "task: {object: Cup}\nstart: {place: f2-kitchen-counter-north}\nworld_objects: []\n"
+                           "remove_instances:\n  - cup-nowhere\n")
+    scenario = load_scenario(path)
+    with pytest.raises(ScenarioError, match=r":5: unknown .*cup-nowhere"):
+        resolve(scenario, open_knowledge(scenario))
+
+
+def test_delivery_defaults_to_the_start_and_the_furniture_it_faces():
+    scenario = load_scenario(SCENARIOS / "sandwich_mission.yaml")
+    setup = resolve(scenario, open_knowledge(scenario))
+    table = setup.kb.map.entity("f3-lab-kitchen-table")
+    assert setup.delivery.stand == setup.start and setup.start.floor == 3
+    assert setup.delivery.put_down == pytest.approx((table.pose.x, table.pose.y, table.pose.z + table.size.height / 2))
+    sandwich = setup.world_objects[0]
+    counter = setup.kb.map.entity("f1-restaurant-counter")
+    assert sandwich.position == pytest.approx((counter.pose.x + 0.4, counter.pose.y,
+                                               counter.pose.z + counter.size.height / 2))
