@@ -11,6 +11,7 @@ from knowledge.commonsense import DEFAULT_LAMBDA, CommonsenseFormatError
 from knowledge.experience import ExperienceStoreError
 from knowledge.location_model import PRIORS, WeightsError
 from knowledge.map_errors import MapError
+from knowledge.occupancy_grid import PlanningError
 from knowledge.path_cost import ElevatorCost, LevelDistanceElevator, RobotLocation, WaitingTimeElevator
 from knowledge.predicates import PLANAR_KINDS, KnowledgeBase
 from knowledge.ranking import RankedPlace, RankedRoom
@@ -20,8 +21,9 @@ from knowledge.terms import TermsFormatError
 ELEVATORS: dict[str, ElevatorCost] = {"levels": LevelDistanceElevator(), "waiting": WaitingTimeElevator()}
 
 # The knowledge layer's errors about bad input; each message already names the file, line or term.
+# PlanningError: with --path-cost grid, a robot position outside the building.
 _INPUT_ERRORS = (OSError, MapError, CommonsenseFormatError, TermsFormatError, WeightsError, UnknownTermError,
-                 ExperienceStoreError)
+                 ExperienceStoreError, PlanningError)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
