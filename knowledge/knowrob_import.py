@@ -52,7 +52,7 @@ def load_knowrob_store(path: Path | str) -> OwlStore:
         message = str(error).strip().splitlines()[-1] if str(error).strip() else type(error).__name__
         match = _LINE.search(message) or _LINE.search(str(error))
         raise MapError(path, f"malformed OWL/RDF: {message}", int(match.group(1)) if match else None) from None
-    filed = file_unknown_classes(store.world)
+    filed = file_unknown_classes(store.map_onto)
     if filed:
         log.warning("%s: %d class(es) unknown to the project ontology: %s", path, len(filed), ", ".join(filed))
     return store

@@ -15,6 +15,7 @@ import logging
 import types
 
 from owlready2 import AllDisjoint, DataProperty, FunctionalProperty, ObjectProperty, Ontology, Thing, ThingClass, World
+from owlready2.base import owl_class, rdf_type, rdfs_subclassof
 
 log = logging.getLogger(__name__)
 
@@ -218,22 +219,35 @@ def known_iris() -> frozenset[str]:
     return frozenset((PROJECT_IRI if name in PROJECT_CLASSES else KNOWROB_IRI) + name for name in CLASS_PARENTS)
 
 
-def file_unknown_classes(world: World) -> list[str]:
-    """Put classes an imported map uses but nobody defines under guess_root(), with a warning each.
+def file_unknown_classes(onto: Ontology) -> list[str]:
+    """Put classes an imported map (`onto`) uses but nobody defines under a root, warning for each.
 
-    owlready2 creates such classes directly under owl:Thing when it meets them as rdf:type objects;
-    classes a map defines under one of ours are left as they are.
+    The root is RoomInAConstruction when the map uses an instance as a room (a level hasRooms it, or it
+    has a roomNumber), else guess_root() from the name. owlready2 makes an undeclared rdf:type object a
+    bare class under owl:Thing; it is declared here, in the map's ontology, below that root. Classes a
+    map defines under one of ours are left alone.
     """
+    world = onto.world
     known = known_iris()
+    used = {row[0] for row in world.sparql("SELECT DISTINCT ?t WHERE { ?s a ?t . }")}
+    rooms = {row[0] for row in world.sparql(f"SELECT DISTINCT ?r WHERE {{ ?l <{KNOWROB_IRI}hasRooms> ?r . }}")}
+    rooms |= {row[0] for row in world.sparql(f"SELECT DISTINCT ?r WHERE {{ ?r <{KNOWROB_IRI}roomNumber> ?n . }}")}
     filed = []
-    for cls in list(world.classes()):
-        if cls.iri in known or cls.is_a != [Thing]:
+    for cls in used | set(world.classes()):
+        if (not isinstance(cls, ThingClass) or cls.iri in known or cls.is_a != [Thing]
+                or cls.iri.startswith(_W3C_PREFIXES)):
             continue
-        root = guess_root(cls.name)
+        used_as_room = any(cls in getattr(ind, "is_a", ()) for ind in rooms)
+        root = ROOM_ROOT if used_as_room else guess_root(cls.name)
         log.warning("class %s is not in the project ontology; filing it under %s", cls.iri, root)
-        cls.is_a = [world[KNOWROB_IRI + root]]
+        onto._add_obj_triple_spo(cls.storid, rdf_type, owl_class)
+        onto._add_obj_triple_spo(cls.storid, rdfs_subclassof, world[KNOWROB_IRI + root].storid)
+        world._entities.pop(cls.storid, None)  # owlready2 rebuilds the class from the new triples
         filed.append(cls.name)
-    return filed
+    return sorted(filed)
+
+
+_W3C_PREFIXES = ("http://www.w3.org/",)
 
 
 def save_ontology(path: str, world: World | None = None) -> None:

@@ -1,0 +1,142 @@
+"""Importing KnowRob-style OWL maps: eng2.owl.in as published, saved project maps, and bad files."""
+from __future__ import annotations
+
+import logging
+
+import pytest
+
+from knowledge.map_errors import MapError
+from knowledge.maps import load_map, load_map_with_store
+from knowledge.relations import point_in_box
+
+pytestmark = pytest.mark.shared_data
+
+
+@pytest.fixture(scope="module")
+def eng2(request):
+    from tests.conftest import shared_file
+    return load_map(shared_file("knowrob/eng2.owl.in"))
+
+
+def test_eng2_levels_floor_elevations_and_storey_height(eng2):
+    levels = {l.floor_number: l for l in eng2.levels}
+    assert sorted(levels) == [2, 3, 7, 8]
+    # the file poses each 3 m level at its box centre (z 1.47, 11.5, 21.48, 31.48); floors are 1.5 m lower
+    for floor, elevation in ((2, 0.0), (3, 10.0), (7, 20.0), (8, 30.0)):
+        assert levels[floor].pose.z == pytest.approx(elevation, abs=0.05)
+        assert levels[floor].size.height == 3.0
+
+
+def test_eng2_rooms_with_numbers_levels_and_types(eng2):
+    assert len(eng2.rooms) == 77
+    room = eng2.entity("eng2-7f-73b2")
+    assert set(room.types) == {"LaboratoryRoom", "Kitchen"} and room.level == "eng2-7f"
+    assert eng2.entity("eng2-7f-73c1").room_number == "73c1"
+    assert eng2.has_type("eng2-2f-subway-shop", "RestaurantSpace")
+    assert eng2.entity("eng2-2f-subway-shop").level == "eng2-2f"
+    assert not eng2.has_type("eng2-7f-73b2", "Laboratory")  # OMICS's Laboratory is another class
+    plain = [r for r in eng2.rooms if r.types == ("RoomInAConstruction",)]
+    assert len(plain) == 32
+
+
+def test_eng2_elevators_form_one_shaft_across_all_levels(eng2):
+    assert len(eng2.elevators) == 4
+    assert len({e.shaft for e in eng2.elevators}) == 1
+    assert {e.level for e in eng2.elevators} == {l.name for l in eng2.levels}
+
+
+def test_eng2_depth_is_along_x_so_room73b2_holds_its_furniture_and_places(eng2):
+    room = eng2.entity("eng2-7f-73b2")
+    pieces = [f for f in eng2.furniture if f.name.startswith("room73b2-")]
+    assert len(pieces) > 40
+    assert all(point_in_box(f.pose.x, f.pose.y, room.pose, room.size) for f in pieces)
+    assert {f.room for f in pieces} == {"eng2-7f-73b2"}
+    swapped = type(room.size)(room.size.width, room.size.depth, room.size.height)
+    assert not all(point_in_box(f.pose.x, f.pose.y, room.pose, swapped) for f in pieces)
+    places = [p for p in eng2.places if "73B2" in p.name]
+    assert places and {p.room for p in places} == {"eng2-7f-73b2"}
+    assert eng2.entity("eng2-7f-room73B2-table-front").in_front_of == "room73b2-x-leg-desk"
+
+
+def test_eng2_objects_furniture_and_their_latest_poses(eng2):
+    assert eng2.has_type("room73b2-mug-cup", "Cup") and eng2.has_type("room73b2-cup", "Cup")
+    assert {o.name for o in eng2.instances_of("Cup")} == {"room73b2-cup", "room73b2-mug-cup"}
+    cup = eng2.pose_of("room73b2-cup")
+    assert (cup.x, cup.y, cup.z) == pytest.approx((0.6, 10.2, 20.872))
+    assert eng2.events_of("room73b2-cup")[0].time == 1327447158.0
+    assert "73b1" not in {f.name for f in eng2.furniture}  # 1 mm floor plates are not furniture
+    assert len(eng2.doors) == 5
+    assert eng2.furniture_under("room73b2-mug-cup") is None or eng2.furniture_under("room73b2-mug-cup").room
+
+
+def test_unknown_classes_are_filed_under_a_root_with_a_warning(tmp_path, caplog):
+    path = tmp_path / "tiny.owl"
+    path.write_text(TINY_MAP.replace("@ROOMTYPE@", "Sauna"))
+    with caplog.at_level(logging.WARNING):
+        semantic_map = load_map(path)
+    assert "Sauna" in caplog.text and "filing it under RoomInAConstruction" in caplog.text
+    assert [r.name for r in semantic_map.rooms] == ["sauna-1"]
+    assert semantic_map.has_type("sauna-1", "RoomInAConstruction")
+    assert semantic_map.rooms[0].level == "lvl-1"
+
+
+def test_malformed_owl_names_file_and_line(tmp_path):
+    path = tmp_path / "broken.owl"
+    path.write_text(TINY_MAP.replace("@ROOMTYPE@", "Kitchen").replace("</knowrob:floorNumber>", "</floorNumber>"))
+    with pytest.raises(MapError) as caught:
+        load_map(path)
+    message = str(caught.value)
+    assert message.startswith(f"{path}:12:") and "malformed" in message and "\n" not in message
+
+
+def test_missing_owl_file(tmp_path):
+    with pytest.raises(MapError, match="no such map file"):
+        load_map(tmp_path / "absent.owl")
+
+
+def test_a_saved_project_map_loads_back_unchanged(tmp_path):
+    semantic_map, store = load_map_with_store()
+    path = tmp_path / "kestrel.owl"
+    store.save(path)
+    again = load_map(path)
+    for kind in ("levels", "rooms", "elevators", "furniture", "places", "objects", "people", "doors"):
+        assert sorted(getattr(again.contents, kind), key=lambda e: e.name) == \
+            sorted(getattr(semantic_map.contents, kind), key=lambda e: e.name), kind
+
+
+TINY_MAP = """<?xml version="1.0"?>
+<!DOCTYPE rdf:RDF [
+    <!ENTITY local_path "file://@OWL_PATH_PREFIX@/owl/">
+    <!ENTITY knowrob "http://ias.cs.tum.edu/kb/knowrob.owl#" >
+    <!ENTITY xsd "http://www.w3.org/2001/XMLSchema#" >
+]>
+<rdf:RDF xmlns="http://example.org/tiny.owl#" xml:base="http://example.org/tiny.owl"
+     xmlns:owl="http://www.w3.org/2002/07/owl#" xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#"
+     xmlns:knowrob="http://ias.cs.tum.edu/kb/knowrob.owl#">
+  <owl:Ontology rdf:about="http://example.org/tiny.owl#"><owl:imports rdf:resource="&local_path;knowrob.owl"/></owl:Ontology>
+  <owl:NamedIndividual rdf:about="#lvl-1"><rdf:type rdf:resource="&knowrob;LevelOfAConstruction"/>
+    <knowrob:floorNumber rdf:datatype="&xsd;string">1</knowrob:floorNumber>
+    <knowrob:heightOfObject rdf:datatype="&xsd;float">3.0</knowrob:heightOfObject>
+    <knowrob:widthOfObject rdf:datatype="&xsd;float">20.0</knowrob:widthOfObject>
+    <knowrob:depthOfObject rdf:datatype="&xsd;float">20.0</knowrob:depthOfObject>
+    <knowrob:hasRooms rdf:resource="#sauna-1"/></owl:NamedIndividual>
+  <owl:NamedIndividual rdf:about="#sauna-1"><rdf:type rdf:resource="&knowrob;@ROOMTYPE@"/>
+    <knowrob:heightOfObject rdf:datatype="&xsd;float">3.0</knowrob:heightOfObject>
+    <knowrob:widthOfObject rdf:datatype="&xsd;float">4.0</knowrob:widthOfObject>
+    <knowrob:depthOfObject rdf:datatype="&xsd;float">5.0</knowrob:depthOfObject></owl:NamedIndividual>
+  <owl:NamedIndividual rdf:about="#m1"><rdf:type rdf:resource="&knowrob;RotationMatrix3D"/>
+    <knowrob:m00 rdf:datatype="&xsd;float">1.0</knowrob:m00><knowrob:m01 rdf:datatype="&xsd;float">0.0</knowrob:m01>
+    <knowrob:m02 rdf:datatype="&xsd;float">0.0</knowrob:m02><knowrob:m03 rdf:datatype="&xsd;float">0.0</knowrob:m03>
+    <knowrob:m10 rdf:datatype="&xsd;float">0.0</knowrob:m10><knowrob:m11 rdf:datatype="&xsd;float">1.0</knowrob:m11>
+    <knowrob:m12 rdf:datatype="&xsd;float">0.0</knowrob:m12><knowrob:m13 rdf:datatype="&xsd;float">0.0</knowrob:m13>
+    <knowrob:m20 rdf:datatype="&xsd;float">0.0</knowrob:m20><knowrob:m21 rdf:datatype="&xsd;float">0.0</knowrob:m21>
+    <knowrob:m22 rdf:datatype="&xsd;float">1.0</knowrob:m22><knowrob:m23 rdf:datatype="&xsd;float">1.5</knowrob:m23>
+  </owl:NamedIndividual>
+  <owl:NamedIndividual rdf:about="#e1"><rdf:type rdf:resource="&knowrob;SemanticMapPerception"/>
+    <knowrob:objectActedOn rdf:resource="#lvl-1"/><knowrob:eventOccursAt rdf:resource="#m1"/>
+    <knowrob:startTime rdf:resource="#timepoint_100"/></owl:NamedIndividual>
+  <owl:NamedIndividual rdf:about="#e2"><rdf:type rdf:resource="&knowrob;SemanticMapPerception"/>
+    <knowrob:objectActedOn rdf:resource="#sauna-1"/><knowrob:eventOccursAt rdf:resource="#m1"/>
+    <knowrob:startTime rdf:resource="#timepoint_100"/></owl:NamedIndividual>
+</rdf:RDF>
+"""
