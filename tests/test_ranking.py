@@ -8,9 +8,9 @@ import pytest
 
 from knowledge.commonsense import LidstoneModel, LocationTuple
 from knowledge.location_model import LocationModel
-from knowledge.model import Elevator, Level, MapContents, Place, Pose, Room, Size
+from knowledge.model import Elevator, Level, MapContents, ObjectInstance, Place, Pose, Room, Size
 from knowledge.path_cost import PathCostModel, RobotLocation
-from knowledge.predicates import KnowledgeBase
+from knowledge.predicates import KnowledgeBase, NotLocatedError
 from knowledge.ranking import Ranker
 from knowledge.semantic_map import SemanticMap, TypeHierarchy, UnknownTermError
 from knowledge.utility import expected_utility, utility
@@ -165,9 +165,20 @@ def test_located_at_look_for_at_and_has_type(kb: KnowledgeBase) -> None:
     look = kb.look_for_at("cup-f2-kitchen")
     assert look and all(place.in_front_of == "f2-kitchen-table" for place in look)
     assert kb.look_for_at("f3-lab-kitchen") == kb.map.places_in("f3-lab-kitchen")
+    assert kb.look_for_at("f2-kitchen-table") == look
+    assert kb.look_for_at(look[0].name) == [look[0]]
     assert kb.has_type("f3-lab-kitchen", "Kitchen") and kb.has_type("f3-lab-kitchen", "LaboratoryRoom")
     assert kb.has_type("f1-restaurant", "RestaurantSpace")
     assert {e.name for e in kb.instances_of("Cup")} >= {"cup-f2-kitchen", "mug-f2-office"}  # a mug is a Cup
+
+
+def test_an_object_never_seen_has_no_location() -> None:
+    ranker = hand_made()
+    ranker.map.add_object(ObjectInstance("lost-cup", ("Cup",), Size(0.1, 0.1, 0.1)))
+    kb = KnowledgeBase(ranker.map, ranker.location_model)
+    assert kb.located_at("lost-cup") is None and kb.look_for_at("lost-cup") == []
+    with pytest.raises(NotLocatedError, match="'lost-cup' has no known pose"):
+        kb.utility_of("lost-cup", RobotLocation(1, 0.0, 0.0))
 
 
 def test_unknown_object_term_is_named(kb: KnowledgeBase) -> None:
