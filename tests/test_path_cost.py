@@ -42,7 +42,8 @@ def test_other_level_goes_through_the_elevator() -> None:
 
 
 def test_cheapest_of_several_shafts() -> None:
-    model = PathCostModel(three_levels({"west": {1: (1.0, 0.0), 2: (1.0, 0.0)}, "east": {1: (20.0, 0.0), 2: (20.0, 0.0)}}))
+    shafts = {"west": {1: (1.0, 0.0), 2: (1.0, 0.0)}, "east": {1: (20.0, 0.0), 2: (20.0, 0.0)}}
+    model = PathCostModel(three_levels(shafts))
     start = RobotLocation(1, 10.0, 10.0)  # about as far from either shaft
     west, east = math.hypot(9.0, 10.0), math.hypot(10.0, 10.0)
     assert model.cost(start, "F2", (0.0, 0.0)) == pytest.approx(west + 3.0 + 1.0)  # east would be 37.1
