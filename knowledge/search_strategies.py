@@ -33,7 +33,7 @@ log = logging.getLogger(__name__)
 
 EXACT_LIMIT = 18  # places up to which `optimal` solves the subset DP exactly (n²·2ⁿ work)
 FULL_SEARCH_LIMIT = 400  # places up to which the approximation improves every seed and kicks
-_SEGMENT_LENGTHS = (1, 2, 3)  # segment lengths the local search moves (plus whole-room runs)
+_SEGMENT_LENGTHS = (1, 2, 3, 4)  # segment lengths the local search moves (the sweep adds room runs)
 
 
 class ProblemError(ValueError):
@@ -244,24 +244,74 @@ def _room_run_length(rooms: np.ndarray, order: np.ndarray, start: int) -> int:
     return end - start + 1
 
 
+def _order_sums(problem: SearchProblem, order: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(legs, cumulative cost, belief suffix sums) of an order: what the O(1) move deltas read."""
+    cum = order_costs(problem, order)
+    suffix = np.concatenate((np.cumsum(problem.belief[order][::-1])[::-1], [0.0]))
+    return np.diff(cum, prepend=0.0), cum, suffix
+
+
+def _apply(order: np.ndarray, move: tuple[int, int, int]) -> None:
+    lo, mid, hi = move
+    order[lo:hi + 1] = np.concatenate((order[mid + 1:hi + 1], order[lo:mid + 1]))
+
+
+def _best_move(problem: SearchProblem, order: np.ndarray) -> tuple[float, tuple[int, int, int] | None]:
+    """The best of all moves of a short segment behind or in front of any block, in one array pass."""
+    n = len(order)
+    legs, cum, suffix = _order_sums(problem, order)
+    best: tuple[float, tuple[int, int, int] | None] = (0.0, None)
+    for length in _SEGMENT_LENGTHS:
+        if length >= n:
+            break
+        a = np.arange(0, n - length)[:, None]  # X = [a..a+len-1] goes behind [a+len..c]
+        c = np.arange(n)[None, :]
+        b = a + length - 1
+        deltas = np.where(c > b, _block_swap_deltas(problem, order, legs, cum, suffix, a, b, np.maximum(c, b + 1)),
+                          np.inf)
+        i, j = np.unravel_index(int(np.argmin(deltas)), deltas.shape)
+        if deltas[i, j] < best[0]:
+            best = (float(deltas[i, j]), (int(a[i, 0]), int(b[i, 0]), int(c[0, j])))
+        a = np.arange(1, n - length + 1)[:, None]  # X goes in front of [h..a-1]
+        h = np.arange(n)[None, :]
+        deltas = np.where(h < a, _block_swap_deltas(problem, order, legs, cum, suffix, np.minimum(h, a - 1), a - 1,
+                                                    a + length - 1), np.inf)
+        i, j = np.unravel_index(int(np.argmin(deltas)), deltas.shape)
+        if deltas[i, j] < best[0]:
+            best = (float(deltas[i, j]), (int(h[0, j]), int(a[i, 0]) - 1, int(a[i, 0]) + length - 1))
+    return best
+
+
 def improve_order(problem: SearchProblem, order: np.ndarray, max_passes: int = 50,
                   time_limit: float = 30.0) -> np.ndarray:
-    """Or-opt local search on the exact objective: move segments of 1-3 places, or a whole room's
-    run, to the best position before or after, until no move lowers the expected cost."""
+    """Or-opt local search on the exact objective until no move of a short segment lowers the cost.
+
+    Up to FULL_SEARCH_LIMIT places each step takes the best move of all (one array pass); beyond,
+    a sweep moves each position's segment (1-4 places, or its room's whole run) to its best spot.
+    """
     order = np.array(order, dtype=int)
-    n = len(order)
-    room_ids = np.unique(np.array([r or "" for r in problem.rooms]), return_inverse=True)[1]
     deadline = time.monotonic() + time_limit
     tolerance = 1e-12 * max(1.0, float(problem.start_cost.max()))
+    if len(order) <= FULL_SEARCH_LIMIT:
+        while time.monotonic() < deadline:
+            delta, move = _best_move(problem, order)
+            if move is None or delta > -tolerance:
+                return order
+            _apply(order, move)
+        log.info("local search stopped at its time limit (%.0f s)", time_limit)
+        return order
+    return _sweep(problem, order, max_passes, deadline, tolerance)
+
+
+def _sweep(problem: SearchProblem, order: np.ndarray, max_passes: int, deadline: float,
+           tolerance: float) -> np.ndarray:
+    n = len(order)
+    room_ids = np.unique(np.array([r or "" for r in problem.rooms]), return_inverse=True)[1]
     for _ in range(max_passes):
-        improved = False
-        a = 0
-        stale = True
-        while a < n:
+        improved, stale = False, True
+        for a in range(n):
             if stale:
-                cum = order_costs(problem, order)
-                legs = np.diff(cum, prepend=0.0)
-                suffix = np.concatenate((np.cumsum(problem.belief[order][::-1])[::-1], [0.0]))
+                legs, cum, suffix = _order_sums(problem, order)
                 stale = False
             best_delta, best_move = -tolerance, None
             for length in sorted(set(_SEGMENT_LENGTHS) | {_room_run_length(room_ids, order, a)}):
@@ -281,12 +331,10 @@ def improve_order(problem: SearchProblem, order: np.ndarray, max_passes: int = 5
                     if deltas[k] < best_delta:
                         best_delta, best_move = float(deltas[k]), (int(earlier[k]), a - 1, b)
             if best_move is not None:
-                lo, mid, hi = best_move
-                order[lo:hi + 1] = np.concatenate((order[mid + 1:hi + 1], order[lo:mid + 1]))
+                _apply(order, best_move)
                 improved = stale = True
-            a += 1
             if time.monotonic() > deadline:
-                log.info("local search stopped at its time limit (%.0f s)", time_limit)
+                log.info("local search stopped at its time limit")
                 return order
         if not improved:
             break
@@ -299,7 +347,7 @@ def _double_bridge(order: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     return np.concatenate((order[:i], order[j:k], order[i:j], order[k:]))
 
 
-def optimal_order(problem: SearchProblem, time_limit: float = 30.0, kicks: int = 20) -> np.ndarray:
+def optimal_order(problem: SearchProblem, time_limit: float = 30.0, kicks: int = 10) -> np.ndarray:
     """The order of least expected travel cost.
 
     Exact (subset DP) up to EXACT_LIMIT places. Beyond, an approximation: every other strategy's

@@ -1,0 +1,111 @@
+"""`python -m executive eval` and `plot` as a user runs them: output, reproducibility, bad input."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from executive.cli import main
+from knowledge.search_strategies import STRATEGY_NAMES
+
+DEFAULT_START = ["--robot-floor", "3", "--robot-xy", "3.75,3.5"]
+JSON_KEYS = {"strategy", "success_rate", "mean_cost", "median_cost", "mean_visits", "ratio_to_oracle",
+             "expected_cost"}
+
+
+def run_json(capsys, *args: str) -> list[dict]:
+    assert main(["eval", *args, "--format", "json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_json_lists_every_strategy_and_optimal_has_the_least_expected_cost(capsys):
+    rows = run_json(capsys, "--object", "Cup", *DEFAULT_START, "--trials", "300")
+    assert [row["strategy"] for row in rows] == list(STRATEGY_NAMES)
+    assert all(set(row) == JSON_KEYS for row in rows)
+    by_name = {row["strategy"]: row for row in rows}
+    searchers = [name for name in STRATEGY_NAMES if name != "oracle"]
+    assert all(by_name["optimal"]["expected_cost"] <= by_name[name]["expected_cost"] + 1e-9 for name in searchers)
+    assert by_name["oracle"]["ratio_to_oracle"] == 1.0 and by_name["oracle"]["mean_visits"] == 1.0
+
+
+def test_same_seed_same_figures_whatever_the_worker_count(capsys):
+    args = ["--object", "Sandwich", *DEFAULT_START, "--trials", "400", "--strategies", "paper-eu,optimal"]
+    first = run_json(capsys, *args, "--seed", "5", "--workers", "1")
+    again = run_json(capsys, *args, "--seed", "5", "--workers", "2")
+    other = run_json(capsys, *args, "--seed", "6")
+    assert first == again
+    assert [row["mean_cost"] for row in first] != [row["mean_cost"] for row in other]
+
+
+def test_table_names_the_run_and_the_budget(capsys):
+    assert main(["eval", "--object", "mug", *DEFAULT_START, "--trials", "50", "--truth", "belief",
+                 "--strategies", "nearest,optimal", "--budget", "100"]) == 0
+    out = capsys.readouterr().out
+    assert "Kestrel Hall: Cup from floor 3" in out and "budget of 100.00" in out
+    assert out.splitlines()[1].split()[:3] == ["strategy", "success", "mean"]
+    assert [line.split()[0] for line in out.splitlines()[3:]] == ["nearest", "optimal"]
+
+
+def test_learning_continues_from_the_persisted_experience(capsys, tmp_path):
+    store = tmp_path / "exp.sqlite"
+    args = ["eval", "--object", "Cup", *DEFAULT_START, "--experience", str(store), "--format", "json"]
+    assert main([*args, "--learn", "12"]) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert [p["trial"] for p in first] == list(range(12))
+    assert set(first[0]["costs"]) == {"paper-eu", "optimal"}
+    assert main([*args, "--learn", "3"]) == 0
+    second = json.loads(capsys.readouterr().out)
+    assert [p["trial"] for p in second] == [12, 13, 14]
+    assert second[0]["experience_weight"] > first[-1]["experience_weight"]
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--object", "Cupp", *DEFAULT_START], "unknown object term 'Cupp'"),
+    (["--object", "Cup", "--robot-floor", "9", "--robot-xy", "1,1"], "unknown floor '9'"),
+    (["--object", "Cup", *DEFAULT_START, "--truth", "missing.yaml"], "missing.yaml: no such truth file"),
+    (["--object", "Cup", *DEFAULT_START, "--trials", "0"], "--trials must be at least 1"),
+    (["--object", "Cup", *DEFAULT_START, "--learn", "5"], "--learn needs --experience FILE"),
+    (["--object", "Cup", "--robot-floor", "3", "--robot-xy", "1,2,3"], "--robot-xy needs two numbers"),
+])
+def test_bad_input_is_one_line_and_exit_2(capsys, args, message):
+    assert main(["eval", *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and len(err.splitlines()) == 1
+
+
+def test_bad_truth_line_is_named(capsys, tmp_path):
+    truth = tmp_path / "truth.yaml"
+    truth.write_text("f3-lab-kitchen: 1\nf9-attic: 2\n")
+    assert main(["eval", "--object", "Cup", *DEFAULT_START, "--truth", str(truth)]) == 2
+    assert f"{truth}:2: 'f9-attic' is no reachable place or room" in capsys.readouterr().err
+
+
+def test_unknown_strategy_is_refused_by_the_parser(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["eval", "--object", "Cup", *DEFAULT_START, "--strategies", "nearest,fastest"])
+    assert exit_info.value.code == 2
+    assert "unknown strategy 'fastest'" in capsys.readouterr().err
+
+
+def test_plots_are_written_as_png(capsys, tmp_path):
+    heatmap = tmp_path / "heat.png"
+    assert main(["plot", "heatmap", "--from-room", "f3-lab-kitchen", "--out", str(heatmap)]) == 0
+    strategies = tmp_path / "strategies.png"
+    assert main(["plot", "strategies", "--object", "Cup", *DEFAULT_START, "--trials", "100",
+                 "--out", str(strategies)]) == 0
+    learning = tmp_path / "learning.png"
+    assert main(["plot", "learning", "--object", "Cup", *DEFAULT_START, "--experience", str(tmp_path / "e.db"),
+                 "--learn", "12", "--out", str(learning)]) == 0
+    for path in (heatmap, strategies, learning):
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and path.stat().st_size > 10_000
+    assert main(["plot", "heatmap", "--from-room", "f3-nowhere", "--out", str(heatmap)]) == 2
+    assert "unknown individual 'f3-nowhere'" in capsys.readouterr().err
+
+
+def test_eng2_with_the_omics_table(capsys, eng2_map_path, omics_2011_path):
+    rows = run_json(capsys, "--map", str(eng2_map_path), "--commonsense", str(omics_2011_path), "--object", "Cup",
+                    "--robot-floor", "7", "--robot-xy", "0,0", "--trials", "300", "--truth", "belief")
+    by_name = {row["strategy"]: row for row in rows}
+    assert all(by_name["optimal"]["expected_cost"] <= row["expected_cost"] + 1e-9
+               for name, row in by_name.items() if name != "oracle")
+    assert by_name["optimal"]["expected_cost"] < by_name["paper-eu"]["expected_cost"]
