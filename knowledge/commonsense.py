@@ -67,7 +67,6 @@ def _concept(uri: str, path: Path, line: int) -> str:
 def _read_rdf(path: Path) -> list[LocationTuple]:
     """Stream the rdf:Description rows, keeping the line each starts on for error messages."""
     parser = expat.ParserCreate(namespace_separator="")
-    parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_UNLESS_STANDALONE)
     tuples: list[LocationTuple] = []
     row: dict[str, str] = {}
     row_line = 0
