@@ -59,7 +59,7 @@ class MissionReport:
     strategy: str
     greedy: bool
     attempts: list[dict[str, Any]]
-    failure: str | None  # why the mission failed: the last leaf failure or the exhausted budget
+    failure: str | None  # why the mission failed: the failed phase and its last leaf failure, or why it stopped
     outputs: dict[str, str] = field(default_factory=dict)
 
     def to_json(self) -> str:
@@ -200,15 +200,13 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
     watcher = StatusWatcher(root, events, trees_dir / "snapshots.txt")
     tree.add_post_tick_handler(watcher)
     tree.setup(context=MissionContext(robot, kb, events))
-    budget_failure = None
+    stopped_because: str | None = None  # set when the run is stopped before the tree finishes
     bar = tqdm(total=None, unit="tick", file=sys.stderr, disable=not progress, mininterval=0.5, dynamic_ncols=True)
     try:
         while root.status in (Status.INVALID, Status.RUNNING):
             if events.tick >= scenario.budgets.max_ticks or robot.stats().sim_time > scenario.budgets.max_sim_time:
-                budget_failure = (f"budget exhausted after {events.tick} ticks and "
+                stopped_because = (f"budget exhausted after {events.tick} ticks and "
                                   f"{robot.stats().sim_time:.1f} s of simulated time")
-                root.stop(Status.INVALID)  # stops every running leaf, which cancels its robot action
-                events.emit("failure", leaf=root.name, reason="budget exhausted", detail=budget_failure)
                 break
             events.tick += 1
             changes_before = watcher.changes
@@ -219,7 +217,12 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
                 feedback = f"{tip.name}: {tip.feedback_message}" if tip is not None else root.status.value
                 bar.set_postfix_str(f"{feedback[:70]} | {_room_at(setup, robot) or 'between rooms'} | "
                                     f"sim {robot.stats().sim_time:.1f} s", refresh=False)
+    except KeyboardInterrupt:
+        stopped_because = f"interrupted by the user after {events.tick} ticks"
     finally:
+        if stopped_because is not None:
+            root.stop(Status.INVALID)  # stops every running leaf, which cancels its robot action
+            events.emit("failure", leaf=root.name, reason="stopped", detail=stopped_because)
         bar.close()
         watcher.close()
         tree.shutdown()
@@ -227,7 +230,7 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
     if meshcat and hasattr(robot, "save_replay"):
         robot.save_replay(out_dir / "replay.html")
         outputs["replay"] = "replay.html"
-    report = _report(scenario, spec, root, robot, events, budget_failure, time.monotonic() - started, outputs)
+    report = _report(scenario, spec, root, robot, events, stopped_because, time.monotonic() - started, outputs)
     _collect_images(events, camera_dir)
     events.emit("report", success=report.success, failure=report.failure)
     events.close()
@@ -243,7 +246,7 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
 
 
 def _report(scenario: Scenario, spec: MissionSpec, root: py_trees.behaviour.Behaviour, robot: Robot,
-            events: EventLog, budget_failure: str | None, wall_time: float, outputs: dict[str, str]) -> MissionReport:
+            events: EventLog, stopped_because: str | None, wall_time: float, outputs: dict[str, str]) -> MissionReport:
     board = py_trees.blackboard.Client(name="Report")
     for key in (keys.DESCRIPTION, keys.TARGET, keys.FOUND_IN, keys.ROOMS_VISITED, keys.ATTEMPTS):
         board.register_key(f"{keys.NAMESPACE}/{key}", access=py_trees.common.Access.READ)
@@ -258,7 +261,7 @@ def _report(scenario: Scenario, spec: MissionSpec, root: py_trees.behaviour.Beha
     attempts: list[keys.Attempt] = value(keys.ATTEMPTS, [])
     failure = None
     if not success:
-        failure = budget_failure or _failure_text(root, events, attempts, description)
+        failure = stopped_because or _failure_text(root, events, attempts, description)
     stats = robot.stats()
     return MissionReport(
         scenario=scenario.name, success=success, object=target.name if target and success else None,

@@ -130,3 +130,21 @@ def test_delivery_defaults_to_the_start_and_the_furniture_it_faces():
     counter = setup.kb.map.entity("f1-restaurant-counter")
     assert sandwich.position == pytest.approx((counter.pose.x + 0.4, counter.pose.y,
                                                counter.pose.z + counter.size.height / 2))
+
+
+def test_exhausted_budget_stops_the_mission_cancels_the_action_and_reports_it(tmp_path):
+    text = (SCENARIOS / "cup_mission.yaml").read_text(encoding="utf-8") + "budgets: {max_ticks: 3}\n"
+    robots = []
+
+    def slow_fake(setup, out_dir, meshcat):
+        robot = fake_robot_factory(setup, out_dir, meshcat)
+        robot.steps = 10
+        robots.append(robot)
+        return robot
+
+    report = run_mission(load_scenario(write(tmp_path, text)), tmp_path / "out", robot_factory=slow_fake,
+                         progress=False)
+    assert not report.success and report.ticks == 3
+    assert report.failure.startswith("budget exhausted after 3 ticks")
+    assert robots[0].cancelled == ["navigate_to"]
+    assert json.loads((tmp_path / "out" / "report.json").read_text())["failure"] == report.failure

@@ -62,7 +62,8 @@ class DriveTo(RobotActionLeaf):
 
 def go_to(name: str, goal_key: str = keys.GOAL) -> py_trees.behaviour.Behaviour:
     """The navigation subtree: change floors by elevator where needed, then drive to the goal."""
-    elevator = py_trees.composites.Selector(f"{name} / floor", memory=False, children=[
+    # memory: once riding, the ride finishes even though the robot reaches the goal floor before stepping out
+    elevator = py_trees.composites.Selector(f"{name} / floor", memory=True, children=[
         OnGoalFloor(f"{name} / on the goal's floor?", goal_key),
         py_trees.decorators.Retry(f"{name} / elevator (up to {ELEVATOR_ATTEMPTS} tries)",
                                   RideElevator(f"{name} / ride the elevator", goal_key), ELEVATOR_ATTEMPTS),
