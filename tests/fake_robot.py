@@ -46,12 +46,13 @@ class FakeAction(RobotAction):
     """Finishes after `steps` advances: then runs `finish` (which may return a result or raise _Fail)."""
 
     def __init__(self, robot: "FakeRobot", name: str, steps: int, finish: Callable[[], Any],
-                 failure: FailureReason | None):
+                 failure: FailureReason | None, during: Callable[[], None] | None = None):
         self.name = name
         self._robot = robot
         self._left = steps
         self._finish = finish
         self._failure = failure
+        self._during = during
         self._final: ActionUpdate | None = None
         self.cancelled = False
 
@@ -62,6 +63,8 @@ class FakeAction(RobotAction):
         self._robot.advances += 1
         self._left -= 1
         if self._left > 0:
+            if self._during is not None and self._failure is None:  # a failing action gets nowhere
+                self._during()
             return ActionUpdate(ActionState.RUNNING, progress=0.5, message=f"{self.name} running")
         if self._failure is not None:
             self._final = ActionUpdate(ActionState.FAILED, 1.0, f"{self.name}: {self._failure.value}", self._failure)
@@ -136,11 +139,12 @@ class FakeRobot(Robot):
     def stats(self) -> RobotStats:
         return self._stats
 
-    def _action(self, name: str, args: Any, finish: Callable[[], Any]) -> FakeAction:
+    def _action(self, name: str, args: Any, finish: Callable[[], Any],
+                during: Callable[[], None] | None = None) -> FakeAction:
         self.calls.append((name, args))
         scripted = self._failures.get(name)
         failure = scripted.pop(0) if scripted else None
-        return FakeAction(self, name, self.steps, finish, failure)
+        return FakeAction(self, name, self.steps, finish, failure, during)
 
     def navigate_to(self, goal: PlanarPose) -> RobotAction:
         def finish() -> None:
@@ -152,11 +156,14 @@ class FakeRobot(Robot):
         return self._action("navigate_to", goal, finish)
 
     def use_elevator(self, to_floor: int) -> RobotAction:
-        def finish() -> None:
+        def arrive() -> None:  # like the simulation: the car reaches the floor before the robot steps out
             self._pose = PlanarPose(to_floor, self._pose.x, self._pose.y, self._pose.yaw)
+
+        def finish() -> None:
+            arrive()
             self._stats.elevator_rides += 1
             self._carry()
-        return self._action("use_elevator", to_floor, finish)
+        return self._action("use_elevator", to_floor, finish, during=arrive)
 
     def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:
         def finish() -> list[Detection]:
