@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import logging
 import types
+from pathlib import Path
 
 from owlready2 import AllDisjoint, DataProperty, FunctionalProperty, ObjectProperty, Ontology, Thing, ThingClass, World
 from owlready2.base import owl_class, rdf_type, rdfs_subclassof
@@ -123,6 +124,7 @@ CLASS_PARENTS: dict[str, tuple[str, ...]] = {
 }
 
 PROJECT_CLASSES = frozenset({"ElevatorCallPanel"})
+_W3C_PREFIXES = ("http://www.w3.org/",)  # owl:NamedIndividual & co. are never "unknown classes"
 
 # Kinds no individual can belong to together (the reasoner's consistency check rests on these).
 DISJOINT_GROUPS: tuple[tuple[str, ...], ...] = (
@@ -247,10 +249,7 @@ def file_unknown_classes(onto: Ontology) -> list[str]:
     return sorted(filed)
 
 
-_W3C_PREFIXES = ("http://www.w3.org/",)
-
-
-def save_ontology(path: str, world: World | None = None) -> None:
+def save_ontology(path: Path | str, world: World | None = None) -> None:
     """Write the bare ontology to RDF/XML (opens in Protégé)."""
     build_ontology(world).save(file=str(path), format="rdfxml")
 

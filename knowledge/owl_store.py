@@ -306,7 +306,10 @@ class _Extractor:
         for level_ind in (i for i, k in kind_of.items() if k == "level"):
             for room in has_rooms[level_ind]:
                 level_of_room[room] = level_ind.name
-        rooms = [i for i, k in kind_of.items() if k == "room" and i in poses]
+        rooms = [i for i, k in kind_of.items() if k == "room"]
+        for ind in (r for r in rooms if r not in poses):
+            log.warning("room %s has no pose (no SemanticMapPerception); skipped", ind.name)
+        rooms = [r for r in rooms if r in poses]
         room_levels = assign_levels([poses[r].z for r in rooms], contents.levels)
         for ind, computed in zip(rooms, room_levels):
             level = level_of_room.get(ind) or computed

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import owlready2
 from owlready2 import OwlReadyInconsistentOntologyError, ThingClass
 
+from knowledge.ontology import DISJOINT_GROUPS
 from knowledge.owl_store import OwlStore
 
 log = logging.getLogger(__name__)
@@ -71,8 +72,6 @@ def _classes(ind) -> list[str]:
 
 def _culprits(store: OwlStore) -> str:
     """Individuals asserted under two classes the ontology declares disjoint."""
-    from knowledge.ontology import DISJOINT_GROUPS
-
     hierarchy = store.hierarchy()
     found = []
     for ind in store.map_onto.individuals():
