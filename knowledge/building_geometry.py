@@ -9,8 +9,10 @@ Rules:
 - A door (MapContents.doors, or an elevator's entrance) cuts a gap of its opening width out of
   every wall that passes within DOOR_SNAP of its centre.
 - Imported maps often give few doors: a room (other than a Hallway/corridor) that no door touches
-  gets a doorway in the middle of the edge that faces the nearest Hallway room, or the level's
-  centre where the level has none.
+  gets a doorway in the middle of the edge that faces the nearest Hallway room. On a level without
+  Hallway rooms (KnowRob's eng2 models offices, not corridors) every room gets one in the edge
+  facing the level's centre unless a door is already there: its doors may only join it to a
+  neighbour.
 - An elevator shaft is walled on three sides; its entrance is the side nearest its call panel
   (else nearest the level's centre). Floor slabs have a hole where each shaft passes.
 """
@@ -181,12 +183,20 @@ def _touches(rect: Rect, doorway: Doorway) -> bool:
     return on_boundary
 
 
+def _on_edge(rect: Rect, mid: tuple[float, float], length: float, doorway: Doorway) -> bool:
+    """Whether `doorway` lies on the edge of `rect` whose midpoint is `mid`."""
+    horizontal = math.isclose(mid[1], rect.y_min) or math.isclose(mid[1], rect.y_max)
+    if horizontal:
+        return abs(doorway.y - mid[1]) <= DOOR_SNAP and abs(doorway.x - mid[0]) <= length / 2
+    return abs(doorway.x - mid[0]) <= DOOR_SNAP and abs(doorway.y - mid[1]) <= length / 2
+
+
 def _generated_doorways(rooms: Sequence[Room], rects: Sequence[Rect], doorways: Sequence[Doorway],
                         bounds: Rect) -> list[Doorway]:
     hallways = [rect for room, rect in zip(rooms, rects) if any(t in HALLWAY_TYPES for t in room.types)]
     generated = []
     for room, rect in zip(rooms, rects):
-        if any(t in HALLWAY_TYPES for t in room.types) or any(_touches(rect, d) for d in doorways):
+        if any(t in HALLWAY_TYPES for t in room.types) or (hallways and any(_touches(rect, d) for d in doorways)):
             continue
         cx, cy = rect.centre
         target = bounds.centre
@@ -194,6 +204,8 @@ def _generated_doorways(rooms: Sequence[Room], rects: Sequence[Rect], doorways: 
             nearest = min(hallways, key=lambda h: math.hypot(h.centre[0] - cx, h.centre[1] - cy))
             target = (min(max(cx, nearest.x_min), nearest.x_max), min(max(cy, nearest.y_min), nearest.y_max))
         mid, length = _nearest_edge_midpoint(rect, target)
+        if not hallways and any(_on_edge(rect, mid, length, d) for d in doorways):
+            continue
         generated.append(Doorway(mid[0], mid[1], min(DEFAULT_DOOR_WIDTH, length - 0.2), f"generated:{room.name}"))
     return generated
 

@@ -1,8 +1,10 @@
 """A 2-D occupancy grid per floor, rasterised from the same walls the simulation builds, and A* on it.
 
 The grid marks walls (knowledge.building_geometry) and furniture footprints, then inflates them by
-the robot's radius, so a planned path keeps the whole base clear. Cells outside every room and
-shaft are blocked too: the robot never plans around the building's outside. A* runs on the
+the robot's radius, so a planned path keeps the whole base clear. Where a level has Hallway rooms,
+cells outside every room and shaft are blocked: the robot never plans around the building's
+outside. Imported maps (KnowRob's eng2) often model the offices but not the corridors between
+them; on a level without Hallway rooms the free space between rooms is taken to be corridor. A* runs on the
 8-connected grid; the result is shortened by line-of-sight so that its length is close to what the
 robot really drives (the grid path-cost option uses `path_length`).
 """
@@ -15,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from knowledge.building_geometry import Rect, furniture_corners, level_geometry, room_rect
+from knowledge.building_geometry import HALLWAY_TYPES, Rect, furniture_corners, level_geometry, room_rect
 from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
@@ -49,22 +51,25 @@ class OccupancyGrid:
         x0, y0 = b.x_min - 1.0, b.y_min - 1.0
         cols = int(math.ceil((b.x_max + 1.0 - x0) / resolution))
         rows = int(math.ceil((b.y_max + 1.0 - y0) / resolution))
-        xs = x0 + (np.arange(cols) + 0.5) * resolution
-        ys = y0 + (np.arange(rows) + 0.5) * resolution
-        gx, gy = np.meshgrid(xs, ys)
-
-        inside = np.zeros((rows, cols), dtype=bool)
-        for room in semantic_map.rooms_on(level_name):
-            inside |= _in_rect(gx, gy, room_rect(room), ROOM_MARGIN)
-        for shaft in geometry.shafts:
-            inside |= _in_rect(gx, gy, shaft, 0.0)
-        occupied = ~inside
-        half_cell = resolution / 2
+        painter = _Painter((x0, y0), resolution, (rows, cols))
+        rooms = semantic_map.rooms_on(level_name)
+        if any(t in HALLWAY_TYPES for room in rooms for t in room.types):
+            inside = np.zeros((rows, cols), dtype=bool)
+            for room in rooms:
+                painter.rect(inside, room_rect(room), ROOM_MARGIN)
+            for shaft in geometry.shafts:
+                painter.rect(inside, shaft, 0.0)
+            occupied = ~inside
+        else:
+            occupied = np.zeros((rows, cols), dtype=bool)
+            for edge in Rect(b.x_min, b.y_min, b.x_max, b.y_max).edges():
+                painter.rect(occupied, Rect(min(edge[0][0], edge[1][0]), min(edge[0][1], edge[1][1]),
+                                            max(edge[0][0], edge[1][0]), max(edge[0][1], edge[1][1])), resolution)
         for wall in geometry.walls:
-            occupied |= _in_rect(gx, gy, wall.footprint(), half_cell)
+            painter.rect(occupied, wall.footprint(), resolution / 2)
         for item in semantic_map.furniture:
             if item.level == level_name:
-                occupied |= _in_polygon(gx, gy, furniture_corners(item))
+                painter.polygon(occupied, furniture_corners(item))
         blocked = _dilate(occupied, inflation / resolution)
         LOG.debug("grid %s: %dx%d cells, %.0f%% blocked", level_name, rows, cols, 100 * blocked.mean())
         return cls(level_name, (x0, y0), resolution, occupied, blocked)
@@ -201,17 +206,37 @@ class OccupancyGrid:
         return out
 
 
-def _in_rect(gx: np.ndarray, gy: np.ndarray, rect: Rect, margin: float) -> np.ndarray:
-    return ((gx >= rect.x_min - margin) & (gx <= rect.x_max + margin)
-            & (gy >= rect.y_min - margin) & (gy <= rect.y_max + margin))
+@dataclass(frozen=True)
+class _Painter:
+    """Sets the cells whose centres fall inside a shape, touching only the shape's window."""
 
+    origin: tuple[float, float]
+    resolution: float
+    shape: tuple[int, int]
 
-def _in_polygon(gx: np.ndarray, gy: np.ndarray, corners: list[tuple[float, float]]) -> np.ndarray:
-    """Cells whose centres lie inside a convex polygon given counter-clockwise."""
-    inside = np.ones(gx.shape, dtype=bool)
-    for (ax, ay), (bx, by) in zip(corners, corners[1:] + corners[:1]):
-        inside &= (bx - ax) * (gy - ay) - (by - ay) * (gx - ax) >= 0
-    return inside
+    def _window(self, x_min: float, y_min: float, x_max: float, y_max: float):
+        r = self.resolution
+        j0 = max(0, int(math.floor((x_min - self.origin[0]) / r)))
+        j1 = min(self.shape[1], int(math.ceil((x_max - self.origin[0]) / r)) + 1)
+        i0 = max(0, int(math.floor((y_min - self.origin[1]) / r)))
+        i1 = min(self.shape[0], int(math.ceil((y_max - self.origin[1]) / r)) + 1)
+        gx = self.origin[0] + (np.arange(j0, max(j0, j1)) + 0.5) * r
+        gy = self.origin[1] + (np.arange(i0, max(i0, i1)) + 0.5) * r
+        return (slice(i0, max(i0, i1)), slice(j0, max(j0, j1))), gx[None, :], gy[:, None]
+
+    def rect(self, mask: np.ndarray, rect: Rect, margin: float) -> None:
+        window, gx, gy = self._window(rect.x_min - margin, rect.y_min - margin, rect.x_max + margin, rect.y_max + margin)
+        mask[window] |= ((gx >= rect.x_min - margin) & (gx <= rect.x_max + margin)
+                         & (gy >= rect.y_min - margin) & (gy <= rect.y_max + margin))
+
+    def polygon(self, mask: np.ndarray, corners: list[tuple[float, float]]) -> None:
+        """A convex polygon given counter-clockwise."""
+        xs, ys = [c[0] for c in corners], [c[1] for c in corners]
+        window, gx, gy = self._window(min(xs), min(ys), max(xs), max(ys))
+        inside = np.ones((gy.shape[0], gx.shape[1]), dtype=bool)
+        for (ax, ay), (bx, by) in zip(corners, corners[1:] + corners[:1]):
+            inside &= (bx - ax) * (gy - ay) - (by - ay) * (gx - ax) >= 0
+        mask[window] |= inside
 
 
 def _dilate(mask: np.ndarray, radius_cells: float) -> np.ndarray:

@@ -11,13 +11,13 @@ from __future__ import annotations
 import logging
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
-from executive.drake.actions import SLICE, ActionFailure, Steps, running, succeeded
+from executive.drake.actions import SLICE, ActionFailure, Steps, move_joints, running, succeeded
 from executive.drake.navigation import drive, drive_straight
-from executive.drake.world import ElevatorCar
+from executive.drake.world import TUCK, ElevatorCar
 from executive.robot import FailureReason
 from knowledge.building_geometry import Doorway, Rect, elevator_rect
 from knowledge.model import Elevator
@@ -28,7 +28,8 @@ if TYPE_CHECKING:
 LOG = logging.getLogger(__name__)
 
 CAR_SPEED = 0.6  # m/s
-PANEL_REACH = 0.62  # m from the panel's wall to the base centre while pressing
+PANEL_REACH = 0.85  # m from the panel's wall to the base centre while pressing
+PRESS_DEPTH = 0.08  # m the finger tips travel from in front of the panel onto it
 PANEL_HEIGHT = 1.1  # above the floor, where the map gives no panel
 WAIT_OUTSIDE = 1.1  # m in front of the entrance
 
@@ -74,6 +75,48 @@ def approach(robot: "DrakeRobot", elevator: Elevator) -> Approach:
         panel = (entrance.x + along[0] * offset + 0.02 * outward[0], entrance.y + along[1] * offset + 0.02 * outward[1],
                  geometry.floor_z + PANEL_HEIGHT)
     return Approach(elevator, shaft, entrance, outward, panel)
+
+
+def press_configuration(robot: "DrakeRobot", point: Sequence[float], arm: str = "r",
+                        short_by: float = 0.0) -> dict[str, float]:
+    """Arm joints that put the tool frame on `point` (minus `short_by` along the reach), wrist straight.
+
+    Planar two-link inverse kinematics in the vertical plane through the shoulder: the panel is
+    in front of the robot, so pan aims the arm, lift and elbow reach distance and height.
+    """
+    plant, context = robot.sim.plant, robot.sim.plant_context
+    instance = robot.sim.world.robot
+    frame = lambda name: plant.GetFrameByName(f"{arm}_{name}", instance)  # noqa: E731
+    base = plant.GetFrameByName("base_link", instance).CalcPoseInWorld(context)
+    pan_origin = frame("shoulder_pan_link").CalcPoseInWorld(context).translation()
+    lift_offset = frame("shoulder_lift_link").CalcPose(context, frame("shoulder_pan_link")).translation()[0]
+    upper = frame("elbow_flex_link").CalcPose(context, frame("shoulder_lift_link")).translation()[0]
+    lower = (frame("wrist_flex_link").CalcPose(context, frame("elbow_flex_link")).translation()[0]
+             + frame("gripper_tool_frame").CalcPose(context, frame("wrist_flex_link")).translation()[0])
+    v = base.rotation().inverse() @ (np.asarray(point, dtype=float) - pan_origin)
+    pan = math.atan2(v[1], v[0])
+    d, h = math.hypot(v[0], v[1]) - lift_offset, v[2]
+    r = math.hypot(d, h) - short_by
+    if r > upper + lower - 1e-3:
+        raise ActionFailure(FailureReason.UNREACHABLE, f"panel at {tuple(round(c, 2) for c in point)} is "
+                                                       f"{r:.2f} m from the shoulder, the arm reaches {upper + lower:.2f} m")
+    bend = math.acos(np.clip((r * r - upper * upper - lower * lower) / (2 * upper * lower), -1.0, 1.0))
+    elevation = math.atan2(h, d) - math.atan2(lower * math.sin(bend), upper + lower * math.cos(bend))
+    joints = {"shoulder_pan_joint": pan, "shoulder_lift_joint": -elevation, "upper_arm_roll_joint": 0.0,
+              "elbow_flex_joint": -bend, "forearm_roll_joint": 0.0, "wrist_flex_joint": 0.0, "wrist_roll_joint": 0.0}
+    return {f"{arm}_{name}": q for name, q in joints.items()}
+
+
+def press_panel(robot: "DrakeRobot", panel: Sequence[float], lo: float, hi: float, arm: str = "r") -> Steps:
+    """Reach the call panel with the fingertips, press, and fold the arm again."""
+    sim, span = robot.sim, hi - lo
+    ready = press_configuration(robot, panel, arm, short_by=PRESS_DEPTH)
+    pressed = press_configuration(robot, panel, arm)
+    yield from move_joints(sim, ready, 1.5, lo, lo + 0.35 * span, message="reaching for the call panel")
+    yield from move_joints(sim, pressed, 0.6, lo + 0.35 * span, lo + 0.55 * span, settle=0.4, message="pressing")
+    yield from move_joints(sim, ready, 0.6, lo + 0.55 * span, lo + 0.7 * span, settle=0.0)
+    tuck = {name: q for name, q in TUCK.items() if name.startswith(f"{arm}_")}
+    return (yield from move_joints(sim, tuck, 1.5, lo + 0.7 * span, hi, message="folding the arm"))
 
 
 def move_car(robot: "DrakeRobot", car: ElevatorCar, to_z: float, lo: float, hi: float, carry_robot: bool) -> Steps:
@@ -122,7 +165,7 @@ def ride(robot: "DrakeRobot", to_floor: int) -> Steps:
 
     grid = robot.grid(here.name)
     yield from drive(sim, grid, a_here.press_pose(), robot.count_distance, 0.0, 0.2)
-    yield from robot.reach_point(a_here.panel, 0.2, 0.35)
+    yield from press_panel(robot, a_here.panel, 0.2, 0.35)
     yield from move_car(robot, car, car.floor_z[robot.floor], 0.35, 0.45, carry_robot=False)
     yield from drive(sim, grid, (*a_here.outside(), a_here.heading_out + math.pi), robot.count_distance, 0.45, 0.5)
     centre = a_here.shaft.centre

@@ -233,15 +233,6 @@ class DrakeRobot(Robot):
         tuck = [TUCK[f"{arm}_{name}"] for name in ARM_JOINTS]
         return (yield from self._run_arm(arm, [tuck], lo, hi))
 
-    def reach_point(self, point: Sequence[float], lo: float, hi: float, arm: str = "r") -> Steps:
-        """Touch `point` with the gripper (e.g. an elevator's call panel) and fold the arm again."""
-        plan = self._plan(point, [], arm)
-        span = hi - lo
-        yield from self._run_arm(arm, plan.joint_trajectory, lo, lo + 0.5 * span)
-        yield from move_joints(self.sim, {}, 0.5, lo + 0.5 * span, lo + 0.6 * span, settle=0.0, message="pressing")
-        yield from self._run_arm(arm, list(reversed(plan.joint_trajectory[:-1])), lo + 0.6 * span, lo + 0.8 * span)
-        return (yield from self._tuck(arm, lo + 0.8 * span, hi))
-
     def _tool_position(self, arm: str) -> np.ndarray:
         frame = self.sim.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self.sim.world.robot)
         return frame.CalcPoseInWorld(self.sim.plant_context).translation()
