@@ -18,11 +18,12 @@ import tempfile
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Protocol, TextIO
+from typing import Any, Callable, Protocol, TextIO, runtime_checkable
 
 import py_trees
 from py_trees.common import Status
 from tqdm import tqdm
+from tqdm.contrib.logging import logging_redirect_tqdm
 
 from executive.robot import Robot
 from executive.scenario import MissionSetup, Scenario, open_knowledge, resolve
@@ -38,8 +39,11 @@ RobotFactory = Callable[[MissionSetup, Path, bool], Robot]
 PROGRESS_EVERY = 20  # ticks between progress-line refreshes (and on every status change)
 
 
+@runtime_checkable
 class Replayable(Protocol):
-    def save_replay(self, path: Path) -> None: ...
+    """A robot that can write its Meshcat recording (the Drake robot with meshcat=True)."""
+
+    def save_replay(self, path: Path) -> Path: ...
 
 
 @dataclass
@@ -83,17 +87,20 @@ def write_atomic(path: Path, text: str) -> None:
 
 
 class EventLog(EventRecorder):
-    """The mission's events in memory and in events.jsonl, each stamped with tick and sim time."""
+    """The mission's events in memory and in events.jsonl, each stamped with tick, sim time and robot pose."""
 
-    def __init__(self, path: Path, robot_clock: Callable[[], float]):
+    def __init__(self, path: Path, robot: Robot):
         super().__init__()
         self.path = path
         self._handle: TextIO = path.open("w", encoding="utf-8")
-        self._clock = robot_clock
+        self._robot = robot
         self.tick = 0
 
     def emit(self, kind: str, /, **fields: Any) -> None:
-        event = {"kind": kind, "tick": self.tick, "sim_time": round(self._clock(), 4), **fields}
+        pose = self._robot.pose()  # with every event, so that the log alone replays where the robot was
+        event = {"kind": kind, "tick": self.tick, "sim_time": round(self._robot.stats().sim_time, 4),
+                 "robot": {"floor": pose.floor, "x": round(pose.x, 3), "y": round(pose.y, 3),
+                           "yaw": round(pose.yaw, 3)}, **fields}
         self.events.append(event)
         self._handle.write(json.dumps(event, default=str) + "\n")
         self._handle.flush()
@@ -191,7 +198,7 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
     dump_trees(spec, trees_dir)
     camera_dir.mkdir(parents=True, exist_ok=True)
     robot = (robot_factory or drake_robot)(setup, out_dir, meshcat)
-    events = EventLog(out_dir / "events.jsonl", lambda: robot.stats().sim_time)
+    events = EventLog(out_dir / "events.jsonl", robot)
     events.emit("scenario", name=scenario.name, path=str(scenario.path), start=asdict(setup.start),
                 delivery={"stand": asdict(setup.delivery.stand), "put_down": list(setup.delivery.put_down)},
                 removed_instances=list(setup.removed_instances), strategy=spec.strategy, greedy=spec.greedy)
@@ -200,34 +207,13 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
     watcher = StatusWatcher(root, events, trees_dir / "snapshots.txt")
     tree.add_post_tick_handler(watcher)
     tree.setup(context=MissionContext(robot, kb, events))
-    stopped_because: str | None = None  # set when the run is stopped before the tree finishes
-    bar = tqdm(total=None, unit="tick", file=sys.stderr, disable=not progress, mininterval=0.5, dynamic_ncols=True)
     try:
-        while root.status in (Status.INVALID, Status.RUNNING):
-            if events.tick >= scenario.budgets.max_ticks or robot.stats().sim_time > scenario.budgets.max_sim_time:
-                stopped_because = (f"budget exhausted after {events.tick} ticks and "
-                                  f"{robot.stats().sim_time:.1f} s of simulated time")
-                break
-            events.tick += 1
-            changes_before = watcher.changes
-            tree.tick()
-            bar.update(1)
-            if events.tick % PROGRESS_EVERY == 0 or watcher.changes != changes_before:
-                tip = tree.tip()
-                feedback = f"{tip.name}: {tip.feedback_message}" if tip is not None else root.status.value
-                bar.set_postfix_str(f"{feedback[:70]} | {_room_at(setup, robot) or 'between rooms'} | "
-                                    f"sim {robot.stats().sim_time:.1f} s", refresh=False)
-    except KeyboardInterrupt:
-        stopped_because = f"interrupted by the user after {events.tick} ticks"
+        stopped_because = _tick_to_end(tree, setup, robot, events, watcher, progress)
     finally:
-        if stopped_because is not None:
-            root.stop(Status.INVALID)  # stops every running leaf, which cancels its robot action
-            events.emit("failure", leaf=root.name, reason="stopped", detail=stopped_because)
-        bar.close()
         watcher.close()
         tree.shutdown()
     outputs = {"events": "events.jsonl", "trees": "trees", "camera": "camera"}
-    if meshcat and hasattr(robot, "save_replay"):
+    if meshcat and isinstance(robot, Replayable):
         robot.save_replay(out_dir / "replay.html")
         outputs["replay"] = "replay.html"
     report = _report(scenario, spec, root, robot, events, stopped_because, time.monotonic() - started, outputs)
@@ -243,6 +229,38 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
     log.info("mission %s: %s after %d ticks, %.1f s simulated, %.1f s wall", scenario.name,
              "succeeded" if report.success else "failed", report.ticks, report.sim_time, report.wall_time)
     return report
+
+
+def _tick_to_end(tree: py_trees.trees.BehaviourTree, setup: MissionSetup, robot: Robot, events: EventLog,
+                 watcher: StatusWatcher, progress: bool) -> str | None:
+    """Tick until the tree finishes; returns why it was stopped early (budget, Ctrl-C), or None."""
+    root, budgets = tree.root, setup.scenario.budgets
+    stopped_because = None
+    bar = tqdm(total=None, unit="tick", file=sys.stderr, disable=not progress, mininterval=0.5, dynamic_ncols=True)
+    with logging_redirect_tqdm():  # log lines go above the progress line, not through it
+        try:
+            while root.status in (Status.INVALID, Status.RUNNING):
+                if events.tick >= budgets.max_ticks or robot.stats().sim_time > budgets.max_sim_time:
+                    stopped_because = (f"budget exhausted after {events.tick} ticks and "
+                                       f"{robot.stats().sim_time:.1f} s of simulated time")
+                    break
+                events.tick += 1
+                changes_before = watcher.changes
+                tree.tick()
+                bar.update(1)
+                if events.tick % PROGRESS_EVERY == 0 or watcher.changes != changes_before:
+                    tip = tree.tip()
+                    feedback = f"{tip.name}: {tip.feedback_message}" if tip is not None else root.status.value
+                    bar.set_postfix_str(f"{feedback[:70]} | {_room_at(setup, robot) or 'between rooms'} | "
+                                        f"sim {robot.stats().sim_time:.1f} s", refresh=False)
+        except KeyboardInterrupt:
+            stopped_because = f"interrupted by the user after {events.tick} ticks"
+        finally:
+            bar.close()
+    if stopped_because is not None:
+        root.stop(Status.INVALID)  # stops every running leaf, which cancels its robot action
+        events.emit("failure", leaf=root.name, reason="stopped", detail=stopped_because)
+    return stopped_because
 
 
 def _report(scenario: Scenario, spec: MissionSpec, root: py_trees.behaviour.Behaviour, robot: Robot,

@@ -1,0 +1,41 @@
+"""The project's missions end to end against the real Drake backend (slow: marked `drake`, run in CI)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from executive.runner import run_mission
+from executive.scenario import load_scenario
+from tiny_world import clean_blackboard  # noqa: F401
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+
+pytestmark = pytest.mark.drake
+
+
+def perception_images(out: Path) -> list[Path]:
+    events = [json.loads(line) for line in (out / "events.jsonl").read_text().splitlines()]
+    return [Path(image) for e in events if e["kind"] == "perception" for image in e["images"]]
+
+
+def test_cup_mission_finds_michaels_cup_by_its_logo_and_brings_it_back(tmp_path):
+    report = run_mission(load_scenario(SCENARIOS / "cup_mission.yaml"), tmp_path, progress=False)
+    assert report.success, report.failure
+    assert [(a["candidate"], a["outcome"]) for a in report.attempts] == [
+        ("cup-f2-kitchen", "logo mismatch"), ("mug-f2-office", "found")]
+    assert report.object == "mug-f2-office" and report.found_in == "f2-office-michael"
+    assert report.rooms_visited == ["f2-kitchen", "f2-office-michael"]
+    assert report.travel_distance > 10.0 and report.elevator_rides == 0
+    images = perception_images(tmp_path)
+    assert len(images) == 2 and all(image.is_file() and image.parent == tmp_path / "camera" for image in images)
+    assert json.loads((tmp_path / "report.json").read_text())["success"] is True
+
+
+def test_sandwich_mission_rides_to_the_restaurant_and_back(tmp_path):
+    report = run_mission(load_scenario(SCENARIOS / "sandwich_mission.yaml"), tmp_path, progress=False)
+    assert report.success, report.failure
+    assert report.rooms_visited[0] == "f3-lab-kitchen" and report.found_in == "f1-restaurant"
+    assert report.attempts[-1]["candidate"] == "f1-restaurant-counter-north"
+    assert report.elevator_rides == 2
