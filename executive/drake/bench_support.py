@@ -1,0 +1,151 @@
+"""A small tabletop scene (table, wall, objects, a free-standing head camera) and benchmarks on it.
+
+Tests and benchmarks/bench_sim.py use it to exercise rendering, detection and grasp planning
+without building the whole building: the camera looks at the table the way the PR2's head does
+from a place in front of it.
+"""
+from __future__ import annotations
+
+import math
+import statistics
+import time
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+from pydrake.geometry import Box
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
+from pydrake.multibody.tree import FixedOffsetFrame, RigidBody, SpatialInertia, default_model_instance
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder
+from pydrake.systems.sensors import RgbdSensor
+
+from executive.drake.camera import CameraFrame, add_head_camera, add_renderer, capture
+from executive.drake.models import make_parser
+from executive.drake.object_models import object_model_sdf
+from executive.drake.perception import Perceiver
+from executive.robot import ObjectQuery
+from executive.world_spec import WorldObject
+
+TABLE_TOP = 0.75
+TABLE_CENTRE = (1.0, 0.0)
+TABLE_SIZE = (0.8, 1.2)
+TABLE_RGBA = (0.55, 0.40, 0.25, 1.0)
+
+
+def look_at(eye: Sequence[float], target: Sequence[float]) -> RigidTransform:
+    """Camera pose at `eye` looking at `target` (optical frame: z forward, x right, y down)."""
+    eye_v, target_v = np.asarray(eye, float), np.asarray(target, float)
+    z = target_v - eye_v
+    z /= np.linalg.norm(z)
+    x = np.cross(z, [0.0, 0.0, 1.0])
+    x /= np.linalg.norm(x)
+    return RigidTransform(RotationMatrix(np.column_stack([x, np.cross(z, x), z])), eye_v)
+
+
+def head_view(target: Sequence[float], distance: float, elevation: float = math.radians(40.0),
+              azimuth: float = 0.0) -> RigidTransform:
+    """A head-camera pose `distance` from `target`, looking down at `elevation`, from direction `azimuth`."""
+    t = np.asarray(target, float)
+    offset = distance * np.array([-math.cos(elevation) * math.cos(azimuth), -math.cos(elevation) * math.sin(azimuth),
+                                  math.sin(elevation)])
+    return look_at(t + offset, t)
+
+
+@dataclass
+class TabletopScene:
+    diagram: Diagram
+    context: Context
+    plant: MultibodyPlant
+    sensor: RgbdSensor
+    bodies: dict[str, RigidBody]
+    camera_body: RigidBody
+
+    def place(self, name: str, position: Sequence[float], yaw: float = 0.0) -> None:
+        """Move object `name` (its bottom-face centre) to `position` with `yaw`."""
+        plant_context = self.plant.GetMyMutableContextFromRoot(self.context)
+        self.plant.SetFreeBodyPose(plant_context, self.bodies[name],
+                                   RigidTransform(RotationMatrix.MakeZRotation(yaw), list(position)))
+
+    def point_camera(self, X_WC: RigidTransform) -> None:
+        plant_context = self.plant.GetMyMutableContextFromRoot(self.context)
+        self.plant.SetFreeBodyPose(plant_context, self.camera_body, X_WC)
+
+    def capture(self) -> CameraFrame:
+        return capture(self.sensor, self.context)
+
+
+def build_tabletop_scene(objects: Sequence[WorldObject]) -> TabletopScene:
+    """A table with `objects` on it and a movable camera; objects start at their `position`/`yaw`."""
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+    renderer = add_renderer(scene_graph)
+    world = plant.world_body()
+    (tx, ty), (depth, width) = TABLE_CENTRE, TABLE_SIZE
+    plant.RegisterVisualGeometry(world, RigidTransform([tx, ty, TABLE_TOP - 0.02]), Box(depth, width, 0.04),
+                                 "table", np.array(TABLE_RGBA))
+    plant.RegisterVisualGeometry(world, RigidTransform([tx + depth / 2 + 0.6, 0.0, 1.5]), Box(0.1, 5.0, 3.0),
+                                 "wall", np.array([0.85, 0.85, 0.80, 1.0]))
+    plant.RegisterVisualGeometry(world, RigidTransform([0.0, 0.0, -0.01]), Box(10.0, 10.0, 0.02),
+                                 "floor", np.array([0.5, 0.5, 0.5, 1.0]))
+    parser = make_parser(plant)
+    bodies = {}
+    for obj in objects:
+        (instance,) = parser.AddModelsFromString(object_model_sdf(obj), "sdf")
+        bodies[obj.name] = plant.GetBodyByName("body", instance)
+    camera_body = plant.AddRigidBody("camera", default_model_instance(),  # stand-in for the head
+                                    SpatialInertia.SolidSphereWithMass(0.1, 0.05))
+    plant.AddFrame(FixedOffsetFrame("camera_optical_frame", camera_body.body_frame(), RigidTransform()))
+    plant.Finalize()
+    sensor = add_head_camera(builder, plant, scene_graph, renderer, "camera_optical_frame")
+    diagram = builder.Build()
+    scene = TabletopScene(diagram, diagram.CreateDefaultContext(), plant, sensor, bodies, camera_body)
+    for obj in objects:
+        scene.place(obj.name, obj.position, obj.yaw)
+    scene.point_camera(head_view((tx - 0.2, ty, TABLE_TOP + 0.06), 0.8))
+    return scene
+
+
+def benchmark_render(n_frames: int = 20) -> dict[str, float]:
+    """Wall time per 640x480 RGB-D frame of the tabletop scene (first frame reported separately)."""
+    cups = [WorldObject(f"cup_{i}", "Cup", (0.8, -0.15 + 0.15 * i, TABLE_TOP), 0.5 * i, logo)
+            for i, logo in enumerate(("orbit", "stripes", "chevron"))]
+    scene = build_tabletop_scene(cups + [WorldObject("sandwich", "Sandwich", (0.7, 0.25, TABLE_TOP))])
+    start = time.perf_counter()
+    scene.capture()
+    first = time.perf_counter() - start
+    times = []
+    for i in range(n_frames):
+        scene.place("cup_0", (0.8, -0.15, TABLE_TOP), 0.05 * i)  # invalidate the cached image
+        start = time.perf_counter()
+        scene.capture()
+        times.append(time.perf_counter() - start)
+    return {"render_first_s": first, "render_median_s": statistics.median(times), "render_max_s": max(times),
+            "frames": n_frames, "width": 640, "height": 480}
+
+
+def benchmark_sift(n_views: int = 12, seed: int = 0) -> dict[str, float]:
+    """Detection time and logo accuracy for random cup yaws and head distances 0.6-0.9 m."""
+    rng = np.random.default_rng(seed)
+    logos = ("orbit", "stripes")
+    cups = [WorldObject(f"cup_{logo}", "Cup", (0.8, y, TABLE_TOP), 0.0, logo) for logo, y in zip(logos, (-0.08, 0.08))]
+    scene = build_tabletop_scene(cups)
+    perceiver = Perceiver()
+    times, found, wrong = [], 0, 0
+    for _ in range(n_views):
+        for cup in cups:
+            scene.place(cup.name, cup.position, float(rng.uniform(0, 2 * math.pi)))
+        scene.point_camera(head_view((0.8, 0.0, TABLE_TOP + 0.06), float(rng.uniform(0.6, 0.9)),
+                                     azimuth=float(rng.uniform(-0.3, 0.3))))
+        frame = scene.capture()
+        for logo in logos:
+            start = time.perf_counter()
+            detections = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC,
+                                          ObjectQuery("Cup", logo))
+            times.append(time.perf_counter() - start)
+            truth = next(c for c in cups if c.logo == logo).position
+            hits = [d for d in detections if math.dist(d.position[:2], truth[:2]) < 0.05]
+            found += bool(hits)
+            wrong += len(detections) - len(hits)
+    return {"sift_detect_median_s": statistics.median(times), "queries": len(times),
+            "logo_found_rate": found / len(times), "wrong_logo_detections": wrong}

@@ -1,0 +1,118 @@
+"""The PR2's head camera in Drake: a headless VTK renderer and a narrow-field RGB-D sensor.
+
+The field of view imitates the PR2's high-definition Prosilica rather than its wide stereo pair:
+logo matching with SIFT needs about 100 px across a cup's label, and the head sees a tabletop
+from 0.6-0.9 m when the base stands at a place in front of the table.
+"""
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.geometry import (
+    ClippingRange,
+    ColorRenderCamera,
+    DepthRange,
+    DepthRenderCamera,
+    MakeRenderEngineVtk,
+    RenderCameraCore,
+    RenderEngineVtkParams,
+    SceneGraph,
+)
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.framework import Context, DiagramBuilder
+from pydrake.systems.sensors import CameraInfo, RgbdSensor
+
+LOG = logging.getLogger(__name__)
+
+RENDERER_NAME = "vtk"
+
+
+@dataclass(frozen=True)
+class CameraIntrinsics:
+    """Pinhole intrinsics of a camera image (pixels)."""
+
+    width: int
+    height: int
+    fx: float
+    fy: float
+    cx: float
+    cy: float
+
+    @property
+    def K(self) -> np.ndarray:
+        return np.array([[self.fx, 0.0, self.cx], [0.0, self.fy, self.cy], [0.0, 0.0, 1.0]])
+
+    @classmethod
+    def from_camera_info(cls, info: CameraInfo) -> "CameraIntrinsics":
+        return cls(info.width(), info.height(), info.focal_x(), info.focal_y(), info.center_x(), info.center_y())
+
+
+@dataclass(frozen=True)
+class HeadCameraSpec:
+    width: int = 640
+    height: int = 480
+    fov_y: float = math.radians(26.0)
+    clip_near: float = 0.05
+    clip_far: float = 12.0
+    depth_min: float = 0.15
+    depth_max: float = 8.0
+
+    def camera_info(self) -> CameraInfo:
+        return CameraInfo(self.width, self.height, self.fov_y)
+
+    def intrinsics(self) -> CameraIntrinsics:
+        return CameraIntrinsics.from_camera_info(self.camera_info())
+
+
+HEAD_CAMERA = HeadCameraSpec()
+
+
+@dataclass(frozen=True)
+class CameraFrame:
+    """One captured RGB-D image with what is needed to interpret it."""
+
+    rgb: np.ndarray  # H x W x 3 uint8, RGB order
+    depth: np.ndarray  # H x W float32 metres; inf or 0 where nothing is in range
+    intrinsics: CameraIntrinsics
+    X_WC: RigidTransform  # camera pose: z forward, x right, y down
+
+
+def add_renderer(scene_graph: SceneGraph, name: str = RENDERER_NAME) -> str:
+    """Register a VTK render engine that works without a display (EGL); returns its name."""
+    if not scene_graph.HasRenderer(name):
+        scene_graph.AddRenderer(name, MakeRenderEngineVtk(RenderEngineVtkParams(backend="EGL")))
+    return name
+
+
+def add_head_camera(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneGraph,
+                    renderer_name: str, frame_name: str = "high_def_optical_frame",
+                    spec: HeadCameraSpec = HEAD_CAMERA) -> RgbdSensor:
+    """Mount an RGB-D sensor on `frame_name` (optical convention: z forward, x right, y down).
+
+    Call after plant.Finalize(); wires the sensor to the scene graph's query port.
+    """
+    frame = plant.GetFrameByName(frame_name)
+    parent_id = plant.GetBodyFrameIdOrThrow(frame.body().index())
+    X_PB = frame.GetFixedPoseInBodyFrame()
+    core = RenderCameraCore(renderer_name, spec.camera_info(), ClippingRange(spec.clip_near, spec.clip_far),
+                            RigidTransform())
+    sensor = RgbdSensor(parent_id, X_PB, ColorRenderCamera(core, False),
+                        DepthRenderCamera(core, DepthRange(spec.depth_min, spec.depth_max)))
+    sensor.set_name(f"head_camera_{frame_name}")
+    builder.AddSystem(sensor)
+    builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
+    return sensor
+
+
+def capture(sensor: RgbdSensor, root_context: Context) -> CameraFrame:
+    """Render the sensor's colour and depth images in the current state of `root_context`."""
+    context = sensor.GetMyContextFromRoot(root_context)
+    rgba = sensor.color_image_output_port().Eval(context).data
+    depth = sensor.depth_image_32F_output_port().Eval(context).data[:, :, 0]
+    X_WC = sensor.body_pose_in_world_output_port().Eval(context)
+    info = sensor.GetColorRenderCamera(context).core().intrinsics()
+    return CameraFrame(np.array(rgba[:, :, :3]), np.array(depth), CameraIntrinsics.from_camera_info(info), X_WC)

@@ -1,0 +1,294 @@
+"""SDF models of the searchable objects: cups wearing a logo, and a sandwich.
+
+Visuals are textured OBJ meshes generated here (geometry, UVs and texture atlas) into a cache
+directory, because VTK textures meshes reliably through an .mtl diffuse map and a cup needs its
+logo wrapped around the wall so that it faces the camera from any yaw. Collision uses simple
+convex shapes so the bodies rest stably on a table and can be grasped.
+
+The appearance constants below are *class* knowledge (what any cup of this project looks like),
+which perception may use; where a particular object stands is ground truth, which it may not.
+"""
+from __future__ import annotations
+
+import hashlib
+import logging
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from executive.world_spec import WorldObject
+
+LOG = logging.getLogger(__name__)
+
+PROJECT_ROOT = Path(__file__).resolve().parents[2]
+TEXTURE_DIR = PROJECT_ROOT / "drake_models" / "textures"
+
+
+@dataclass(frozen=True)
+class CupAppearance:
+    radius: float = 0.045
+    height: float = 0.13
+    mass: float = 0.25
+    glaze_rgb: tuple[int, int, int] = (30, 70, 200)  # a saturated blue glaze
+    coffee_rgb: tuple[int, int, int] = (70, 40, 20)
+    label_height: float = 0.066  # printed logo, centred on the wall
+    logos_around: int = 4  # the logo repeats this often around the wall
+
+
+@dataclass(frozen=True)
+class SandwichAppearance:
+    leg: float = 0.12  # a right-triangle wedge: both legs this long
+    thickness: float = 0.05
+    mass: float = 0.15
+    bread_rgb: tuple[int, int, int] = (225, 185, 120)
+    crust_rgb: tuple[int, int, int] = (150, 90, 40)
+    lettuce_rgb: tuple[int, int, int] = (60, 170, 40)
+    tomato_rgb: tuple[int, int, int] = (210, 40, 30)
+
+
+CUP = CupAppearance()
+SANDWICH = SandwichAppearance()
+_CUP_SEGMENTS = 64
+_FRICTION = (1.0, 0.8)  # static, dynamic
+
+
+class ObjectModelError(ValueError):
+    """The world asks for an object this module cannot model (unknown class or logo)."""
+
+
+def model_cache_dir() -> Path:
+    """Where generated meshes live: $OBJSEARCH_MODEL_CACHE or a per-user temp directory."""
+    env = os.environ.get("OBJSEARCH_MODEL_CACHE")
+    path = Path(env) if env else Path(tempfile.gettempdir()) / f"objsearch-models-{os.getuid()}"
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def logo_path(name: str, texture_dir: Path = TEXTURE_DIR) -> Path:
+    path = texture_dir / f"logo_{name}.png"
+    if not path.is_file():
+        known = sorted(p.stem.removeprefix("logo_") for p in texture_dir.glob("logo_*.png"))
+        raise ObjectModelError(f"no logo texture {path.name} in {texture_dir} (known logos: {', '.join(known)})")
+    return path
+
+
+def _bgr(rgb: tuple[int, int, int]) -> tuple[int, int, int]:
+    return (rgb[2], rgb[1], rgb[0])
+
+
+@dataclass
+class _Mesh:
+    """Triangle soup with per-corner UVs and normals, written as OBJ + MTL."""
+
+    vertices: list[tuple[float, float, float]]
+    uvs: list[tuple[float, float]]
+    normals: list[tuple[float, float, float]]
+    faces: list[tuple[tuple[int, int, int], ...]]  # per corner: (v, vt, vn), 0-based
+
+    def write(self, stem: Path, texture: np.ndarray) -> Path:
+        """Write stem.obj/.mtl/.png atomically (several processes may build worlds at once)."""
+        obj = stem.with_suffix(".obj")
+        if obj.exists():
+            return obj
+        name = stem.name
+        lines = [f"mtllib {name}.mtl", "usemtl skin"]
+        lines += [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in self.vertices]
+        lines += [f"vt {u:.6f} {v:.6f}" for u, v in self.uvs]
+        lines += [f"vn {x:.6f} {y:.6f} {z:.6f}" for x, y, z in self.normals]
+        lines += ["f " + " ".join(f"{v + 1}/{t + 1}/{n + 1}" for v, t, n in face) for face in self.faces]
+        mtl = f"newmtl skin\nKa 1 1 1\nKd 1 1 1\nKs 0.1 0.1 0.1\nNs 10\nmap_Kd {name}.png\n"
+        for suffix, writer in ((".png", lambda p: cv2.imwrite(str(p), texture)),
+                               (".mtl", lambda p: p.write_text(mtl)),
+                               (".obj", lambda p: p.write_text("\n".join(lines) + "\n"))):
+            final = stem.with_suffix(suffix)
+            tmp = final.with_name(f".{final.name}.{os.getpid()}.tmp{suffix}")
+            writer(tmp)
+            tmp.replace(final)
+        LOG.debug("generated mesh %s", obj)
+        return obj
+
+
+def _cup_texture(logo: np.ndarray | None) -> np.ndarray:
+    """Atlas: the wall (logo tiles on the glaze) in the top 3/4, the cap disk in the bottom-left."""
+    tile_w = 256
+    wall_w = tile_w * CUP.logos_around
+    px_per_m = tile_w / (2 * math.pi * CUP.radius / CUP.logos_around)
+    wall_h = int(round(CUP.height * px_per_m))
+    cap = wall_w // 4
+    atlas = np.zeros((wall_h + cap, wall_w, 3), np.uint8)
+    atlas[:] = _bgr(CUP.glaze_rgb)
+    if logo is not None:
+        side = int(round(CUP.label_height * px_per_m))
+        label = cv2.resize(logo, (side, side), interpolation=cv2.INTER_AREA)
+        y0 = (wall_h - side) // 2
+        for k in range(CUP.logos_around):
+            x0 = k * tile_w + (tile_w - side) // 2
+            atlas[y0:y0 + side, x0:x0 + side] = label
+    centre = (cap // 2, wall_h + cap // 2)
+    cv2.circle(atlas, centre, cap // 2 - 2, _bgr(CUP.coffee_rgb), -1, cv2.LINE_AA)
+    cv2.circle(atlas, centre, cap // 2 - 2, _bgr(CUP.glaze_rgb), max(2, cap // 16), cv2.LINE_AA)
+    return atlas
+
+
+def _cup_mesh(atlas_shape: tuple[int, ...]) -> _Mesh:
+    """Closed cylinder, origin at the centre of its bottom face, wall UVs wrapping once around."""
+    h_px, w_px = atlas_shape[:2]
+    cap_px = w_px // 4
+    wall_v0 = cap_px / h_px  # the wall occupies v in [wall_v0, 1]
+    n, r, h = _CUP_SEGMENTS, CUP.radius, CUP.height
+    verts: list[tuple[float, float, float]] = []
+    uvs: list[tuple[float, float]] = []
+    normals: list[tuple[float, float, float]] = []
+    faces: list[tuple[tuple[int, int, int], ...]] = []
+    for i in range(n + 1):  # the seam repeats the first column with u = 1
+        a = 2 * math.pi * i / n
+        c, s = math.cos(a), math.sin(a)
+        verts += [(r * c, r * s, 0.0), (r * c, r * s, h)]
+        uvs += [(i / n, wall_v0), (i / n, 1.0)]
+        normals.append((c, s, 0.0))
+    for i in range(n):
+        b0, t0, b1, t1 = 2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3
+        faces += [((b0, b0, i), (b1, b1, i + 1), (t1, t1, i + 1)), ((b0, b0, i), (t1, t1, i + 1), (t0, t0, i))]
+    cap_centre = (cap_px / 2 / w_px, cap_px / 2 / h_px)
+    cap_radius = (cap_px / 2 - 2) / w_px, (cap_px / 2 - 2) / h_px
+    for z, nz in ((h, 1.0), (0.0, -1.0)):
+        centre = len(verts)
+        verts.append((0.0, 0.0, z))
+        uvs.append(cap_centre)
+        normals.append((0.0, 0.0, nz))
+        normal = len(normals) - 1
+        ring0 = len(verts)
+        for i in range(n):
+            a = 2 * math.pi * i / n
+            verts.append((r * math.cos(a), r * math.sin(a), z))
+            uvs.append((cap_centre[0] + cap_radius[0] * math.cos(a), cap_centre[1] + cap_radius[1] * math.sin(a)))
+        for i in range(n):
+            j, k = ring0 + i, ring0 + (i + 1) % n
+            tri = (centre, j, k) if nz > 0 else (centre, k, j)
+            faces.append(tuple((v, v, normal) for v in tri))
+    return _Mesh(verts, uvs, normals, faces)
+
+
+def _sandwich_texture() -> np.ndarray:
+    """Atlas: bread slice (crust rim, crumb speckles) on the left, layered side on the right."""
+    rng = np.random.default_rng(5)
+    size = 256
+    atlas = np.zeros((size, 2 * size, 3), np.uint8)
+    atlas[:, :size] = _bgr(SANDWICH.crust_rgb)
+    cv2.rectangle(atlas, (10, 10), (size - 11, size - 11), _bgr(SANDWICH.bread_rgb), -1)
+    for x, y in rng.integers(14, size - 14, size=(160, 2)):
+        cv2.circle(atlas, (int(x), int(y)), int(rng.integers(1, 4)), _bgr(SANDWICH.crust_rgb), -1)
+    layers = [(0.30, SANDWICH.bread_rgb), (0.10, SANDWICH.crust_rgb), (0.12, SANDWICH.tomato_rgb),
+              (0.18, SANDWICH.lettuce_rgb), (0.30, SANDWICH.bread_rgb)]
+    y = 0.0
+    for fraction, rgb in layers:  # top of the image is the top of the sandwich
+        y1 = y + fraction * size
+        atlas[int(y):int(round(y1)), size:] = _bgr(rgb)
+        y = y1
+    for x in range(size, 2 * size, 18):  # wavy lettuce edge
+        cv2.circle(atlas, (x, int(0.52 * size)), 9, _bgr(SANDWICH.lettuce_rgb), -1)
+    return atlas
+
+
+def _sandwich_mesh() -> _Mesh:
+    """Right-triangle wedge; origin at the bottom face's centroid so `position` is the footprint centre."""
+    leg, t = SANDWICH.leg, SANDWICH.thickness
+    cx = cy = leg / 3
+    corners = [(-cx, -cy), (leg - cx, -cy), (-cx, leg - cy)]
+    verts: list[tuple[float, float, float]] = []
+    uvs: list[tuple[float, float]] = []
+    normals: list[tuple[float, float, float]] = []
+    faces: list[tuple[tuple[int, int, int], ...]] = []
+
+    def quad_or_tri(points: list[tuple[float, float, float]], texcoords: list[tuple[float, float]],
+                    normal: tuple[float, float, float]) -> None:
+        base = len(verts)
+        verts.extend(points)
+        uvs.extend(texcoords)
+        normals.append(normal)
+        nidx = len(normals) - 1
+        for k in range(1, len(points) - 1):
+            faces.append(tuple((base + m, base + m, nidx) for m in (0, k, k + 1)))
+
+    slice_uv = [((x + cx) / leg * 0.5, (y + cy) / leg) for x, y in corners]
+    quad_or_tri([(x, y, t) for x, y in corners], slice_uv, (0.0, 0.0, 1.0))
+    quad_or_tri([(x, y, 0.0) for x, y in reversed(corners)], list(reversed(slice_uv)), (0.0, 0.0, -1.0))
+    for i in range(3):
+        (x0, y0), (x1, y1) = corners[i], corners[(i + 1) % 3]
+        length = math.hypot(x1 - x0, y1 - y0)
+        normal = ((y1 - y0) / length, -(x1 - x0) / length, 0.0)
+        quad_or_tri([(x0, y0, 0.0), (x1, y1, 0.0), (x1, y1, t), (x0, y0, t)],
+                    [(0.5, 0.0), (1.0, 0.0), (1.0, 1.0), (0.5, 1.0)], normal)
+    return _Mesh(verts, uvs, normals, faces)
+
+
+def _cached(kind: str, key_parts: list[bytes]) -> Path:
+    digest = hashlib.sha1(b"|".join([kind.encode(), *key_parts])).hexdigest()[:12]
+    return model_cache_dir() / f"{kind}_{digest}"
+
+
+def cup_mesh_path(logo: str | None, texture_dir: Path = TEXTURE_DIR) -> Path:
+    """The textured OBJ of a cup wearing `logo` (None: a plain cup), generated on first use."""
+    image = None
+    key = [repr(CUP).encode(), str(_CUP_SEGMENTS).encode()]
+    if logo is not None:
+        path = logo_path(logo, texture_dir)
+        key.append(path.read_bytes())
+        image = cv2.imread(str(path), cv2.IMREAD_COLOR)
+        if image is None:
+            raise ObjectModelError(f"{path} is not a readable image")
+    atlas = _cup_texture(image)
+    return _cup_mesh(atlas.shape).write(_cached("cup", key), atlas)
+
+
+def sandwich_mesh_path() -> Path:
+    return _sandwich_mesh().write(_cached("sandwich", [repr(SANDWICH).encode()]), _sandwich_texture())
+
+
+def _inertia_xml(mass: float, ixx: float, iyy: float, izz: float, com_z: float, ixy: float = 0.0) -> str:
+    return (f"<inertial><pose>0 0 {com_z:.5f} 0 0 0</pose><mass>{mass}</mass><inertia>"
+            f"<ixx>{ixx:.3e}</ixx><iyy>{iyy:.3e}</iyy><izz>{izz:.3e}</izz>"
+            f"<ixy>{ixy:.3e}</ixy><ixz>0</ixz><iyz>0</iyz></inertia></inertial>")
+
+
+_PROXIMITY = (f"<drake:proximity_properties><drake:mu_static>{_FRICTION[0]}</drake:mu_static>"
+              f"<drake:mu_dynamic>{_FRICTION[1]}</drake:mu_dynamic></drake:proximity_properties>")
+
+
+def object_model_sdf(obj: WorldObject) -> str:
+    """SDF of `obj` as a free body (model `obj.name`, link "body", frame at the bottom-face centre).
+
+    Place it by setting the body pose to (obj.position, yaw about z).
+    """
+    if obj.object_class == "Cup":
+        mesh = cup_mesh_path(obj.logo)
+        m, r, h = CUP.mass, CUP.radius, CUP.height
+        inertial = _inertia_xml(m, m * (3 * r * r + h * h) / 12, m * (3 * r * r + h * h) / 12, m * r * r / 2, h / 2)
+        collision = (f"<collision name='collision'><pose>0 0 {h / 2:.5f} 0 0 0</pose><geometry><cylinder>"
+                     f"<radius>{r}</radius><length>{h}</length></cylinder></geometry>{_PROXIMITY}</collision>")
+    elif obj.object_class == "Sandwich":
+        mesh = sandwich_mesh_path()
+        m, a, t = SANDWICH.mass, SANDWICH.leg, SANDWICH.thickness
+        # A right-triangle plate of legs a about its centroid: Ixx = Iyy = m a^2/18 (+ thickness), Ixy = m a^2/36.
+        ixx = m * a * a / 18 + m * t * t / 12
+        inertial = _inertia_xml(m, ixx, ixx, m * a * a / 9, t / 2, ixy=m * a * a / 36)
+        collision = (f"<collision name='collision'><geometry><mesh><uri>{mesh.as_uri()}</uri>"
+                     f"<drake:declare_convex/></mesh></geometry>{_PROXIMITY}</collision>")
+    else:
+        raise ObjectModelError(f"object {obj.name!r}: no model for class {obj.object_class!r} (known: Cup, Sandwich)")
+    return f"""<?xml version="1.0"?>
+<sdf version="1.9" xmlns:drake="http://drake.mit.edu">
+  <model name="{obj.name}">
+    <link name="body">
+      {inertial}
+      <visual name="visual"><geometry><mesh><uri>{mesh.as_uri()}</uri></mesh></geometry></visual>
+      {collision}
+    </link>
+  </model>
+</sdf>
+"""

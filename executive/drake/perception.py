@@ -1,0 +1,344 @@
+"""Object detection on a rendered RGB-D image alone (never the simulator's ground truth).
+
+Each object class has a detector that segments the image by the class's appearance (the cups'
+glaze, the sandwich's bread and lettuce) and checks the candidate's metric size, measured from the
+depth pixels and the camera intrinsics. Cups are then told apart by their logo, as in the paper:
+SIFT keypoints matched to each logo template (Lowe's ratio test), a RANSAC homography, and the
+inlier count as the score, with a threshold that accepts the wanted logo and rejects the others.
+Positions are the object's centre in the building frame, back-projected from depth through K and
+the camera pose X_WC.
+"""
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Sequence
+
+import cv2
+import numpy as np
+
+from executive.drake.object_models import CUP, SANDWICH, TEXTURE_DIR
+from executive.robot import Detection, ObjectQuery
+
+LOG = logging.getLogger(__name__)
+
+# HSV bands (OpenCV: H in [0, 180)) of the project's object appearances under the renderer's lighting.
+_GLAZE = ((100, 120, 35), (127, 255, 255))
+_BREAD = ((12, 60, 110), (26, 175, 255))
+_LETTUCE = ((45, 120, 40), (70, 255, 255))
+
+
+class PerceptionError(ValueError):
+    """The query asks for something perception cannot look for (unknown class or logo)."""
+
+
+@dataclass(frozen=True)
+class LogoMatch:
+    logo: str
+    inliers: int
+    corners: np.ndarray | None = None  # the template's outline in the image, for debug pictures
+
+
+@dataclass(frozen=True)
+class _Template:
+    name: str
+    keypoints: tuple[cv2.KeyPoint, ...]
+    descriptors: np.ndarray
+    size: tuple[int, int]
+
+
+@dataclass
+class _Candidate:
+    object_class: str
+    mask: np.ndarray  # bool, image-sized
+    score: float
+    position: tuple[float, float, float]
+    logo: LogoMatch | None = None
+    matches: list[LogoMatch] = field(default_factory=list)
+
+
+def _as_matrix(X_WC: object) -> np.ndarray:
+    """Accept a pydrake RigidTransform or a 4x4 array."""
+    getter = getattr(X_WC, "GetAsMatrix4", None)
+    return np.asarray(getter() if getter else X_WC, dtype=float).reshape(4, 4)
+
+
+def _size_score(measured: float, nominal: float, tolerance: float) -> float:
+    """1 at the nominal size, falling to 0 at `tolerance` relative error."""
+    return max(0.0, 1.0 - abs(measured - nominal) / (tolerance * nominal))
+
+
+class Perceiver:
+    """Detects cups (with their logos) and sandwiches in RGB-D images."""
+
+    def __init__(self, logo_dir: Path = TEXTURE_DIR, min_inliers: int = 10, ratio: float = 0.8,
+                 reprojection_px: float = 4.0, min_pixels: int = 150) -> None:
+        self.min_inliers = min_inliers
+        self.ratio = ratio
+        self.reprojection_px = reprojection_px
+        self.min_pixels = min_pixels
+        self._sift = cv2.SIFT_create()
+        self._matcher = cv2.BFMatcher(cv2.NORM_L2)
+        self._templates = [self._template(path) for path in sorted(Path(logo_dir).glob("logo_*.png"))]
+        if not self._templates:
+            raise PerceptionError(f"no logo templates (logo_<name>.png) in {logo_dir}")
+        self._detectors: dict[str, Callable[..., list[_Candidate]]] = {
+            "Cup": self._cups, "Sandwich": self._sandwiches}
+
+    @property
+    def logos(self) -> list[str]:
+        return [t.name for t in self._templates]
+
+    def _template(self, path: Path) -> _Template:
+        image = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+        if image is None:
+            raise PerceptionError(f"{path} is not a readable image")
+        image = cv2.resize(image, (256, 256), interpolation=cv2.INTER_AREA)
+        keypoints, descriptors = self._sift.detectAndCompute(image, None)
+        return _Template(path.stem.removeprefix("logo_"), tuple(keypoints), descriptors, image.shape[::-1])
+
+    # -- public -----------------------------------------------------------------------------------
+
+    def detect(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: object, query: ObjectQuery,
+               debug_path: Path | None = None) -> list[Detection]:
+        """Detections of `query` in one RGB-D image, best first.
+
+        With `query.logo` set, only cups whose logo matches it are returned. `debug_path`: write an
+        annotated PNG there and reference it from every detection.
+        """
+        detector = self._detectors.get(query.object_class)
+        if detector is None:
+            raise PerceptionError(f"no detector for class {query.object_class!r} (known: {', '.join(self._detectors)})")
+        if query.logo is not None and query.logo not in self.logos:
+            raise PerceptionError(f"unknown logo {query.logo!r} (known: {', '.join(self.logos)})")
+        depth = np.asarray(depth, dtype=np.float32).reshape(rgb.shape[:2])
+        K = np.asarray(K, dtype=float)
+        points = self._back_project(depth, K, _as_matrix(X_WC))
+        hsv = cv2.cvtColor(np.ascontiguousarray(rgb[:, :, :3]), cv2.COLOR_RGB2HSV)
+        candidates = detector(rgb, hsv, depth, points, K)
+        if query.logo is not None:
+            candidates = [c for c in candidates if c.logo is not None and c.logo.logo == query.logo]
+        candidates.sort(key=lambda c: c.score, reverse=True)
+        if debug_path is not None:
+            self._draw(rgb, candidates, debug_path)
+        return [Detection(object_class=c.object_class, score=round(c.score, 4), position=c.position,
+                          logo=c.logo.logo if c.logo else None, logo_score=float(c.logo.inliers) if c.logo else 0.0,
+                          image_path=debug_path) for c in candidates]
+
+    def match_logos(self, gray: np.ndarray, mask: np.ndarray, label_px: float | None = None) -> list[LogoMatch]:
+        """SIFT-match every logo template in `gray` within `mask`; sorted by inlier count.
+
+        `label_px`: the printed logo's expected height in pixels (from depth); the region is
+        magnified so the logo spans about 200 px, and fits whose size disagrees are rejected.
+        """
+        ys, xs = np.nonzero(mask)
+        x0, y0, x1, y1 = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
+        scale = float(np.clip(200.0 / label_px, 1.0, 3.0)) if label_px else 1.0
+        crop = cv2.resize(gray[y0:y1, x0:x1], None, fx=scale, fy=scale, interpolation=cv2.INTER_CUBIC)
+        crop_mask = cv2.resize(mask[y0:y1, x0:x1].astype(np.uint8) * 255, crop.shape[::-1],
+                               interpolation=cv2.INTER_NEAREST)
+        keypoints, descriptors = self._sift.detectAndCompute(crop, crop_mask)
+        points = np.float32([k.pt for k in keypoints]) / scale + np.float32([x0, y0])
+        results = [self._match(t, points, descriptors, label_px) for t in self._templates]
+        return sorted(results, key=lambda m: m.inliers, reverse=True)
+
+    # -- geometry ---------------------------------------------------------------------------------
+
+    @staticmethod
+    def _back_project(depth: np.ndarray, K: np.ndarray, X_WC: np.ndarray) -> np.ndarray:
+        """H x W x 3 building-frame points; NaN where the depth pixel holds no measurement."""
+        h, w = depth.shape[:2]
+        d = depth.reshape(h, w).astype(np.float64)
+        d = np.where(np.isfinite(d) & (d > 0), d, np.nan)
+        u, v = np.meshgrid(np.arange(w), np.arange(h))
+        camera = np.stack([(u - K[0, 2]) * d / K[0, 0], (v - K[1, 2]) * d / K[1, 1], d], axis=-1)
+        return camera @ X_WC[:3, :3].T + X_WC[:3, 3]
+
+    def _regions(self, hsv: np.ndarray, depth: np.ndarray,
+                 band: tuple[tuple[int, int, int], tuple[int, int, int]]) -> list[np.ndarray]:
+        """Connected regions of pixels within an HSV band, as boolean masks, small specks dropped.
+
+        Depth discontinuities cut regions apart, so that a cup in front of another is its own region.
+        """
+        mask = cv2.inRange(hsv, np.array(band[0], np.uint8), np.array(band[1], np.uint8))
+        mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
+        mask[cv2.dilate(self._depth_edges(depth), np.ones((3, 3), np.uint8)) > 0] = 0
+        count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+        return [labels == i for i in range(1, count) if stats[i, cv2.CC_STAT_AREA] >= self.min_pixels // 4]
+
+    @staticmethod
+    def _depth_edges(depth: np.ndarray, jump: float = 0.02) -> np.ndarray:
+        """uint8 mask of pixels where depth jumps by more than `jump` metres to a neighbour."""
+        d = np.where(np.isfinite(depth) & (depth > 0), depth, 1e3).astype(np.float32)
+        edges = np.zeros(d.shape, np.uint8)
+        edges[:, 1:] |= (np.abs(np.diff(d, axis=1)) > jump).astype(np.uint8)
+        edges[1:, :] |= (np.abs(np.diff(d, axis=0)) > jump).astype(np.uint8)
+        return edges
+
+    @staticmethod
+    def _merge_nearby(regions: list[np.ndarray], points: np.ndarray, radius: float) -> list[np.ndarray]:
+        """Union regions whose 3-D centroids lie within `radius` horizontally (one object's parts)."""
+        centroids = []
+        for region in regions:
+            xyz = points[region]
+            xyz = xyz[np.isfinite(xyz[:, 0])]
+            centroids.append(np.median(xyz, axis=0) if len(xyz) else None)
+        groups: list[tuple[np.ndarray, list[np.ndarray]]] = []
+        for region, centroid in zip(regions, centroids):
+            if centroid is None:
+                continue
+            for i, (mask, members) in enumerate(groups):
+                if any(np.hypot(*(centroid[:2] - m[:2])) < radius for m in members):
+                    groups[i] = (mask | region, members + [centroid])
+                    break
+            else:
+                groups.append((region.copy(), [centroid]))
+        return [mask for mask, _ in groups]
+
+    @staticmethod
+    def _hull(mask: np.ndarray) -> np.ndarray:
+        contours, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        filled = np.zeros(mask.shape, np.uint8)
+        cv2.fillPoly(filled, [cv2.convexHull(np.vstack(contours))], 1)
+        return filled.astype(bool)
+
+    @staticmethod
+    def _fit_circle_centre(xy: np.ndarray, radius: float, start: np.ndarray) -> np.ndarray:
+        """Centre of a circle of known radius through `xy` (Gauss-Newton on the radial residuals)."""
+        centre = start.astype(float)
+        for _ in range(15):
+            diff = xy - centre
+            dist = np.maximum(np.linalg.norm(diff, axis=1), 1e-6)
+            residual = dist - radius
+            jacobian = -diff / dist[:, None]
+            step, *_ = np.linalg.lstsq(jacobian, -residual, rcond=None)
+            centre += step
+            if np.linalg.norm(step) < 1e-5:
+                break
+        return centre
+
+    # -- class detectors --------------------------------------------------------------------------
+
+    def _cups(self, rgb: np.ndarray, hsv: np.ndarray, depth: np.ndarray, points: np.ndarray,
+              K: np.ndarray) -> list[_Candidate]:
+        """Glaze-coloured regions of a cup's size; the label hole is closed by the convex hull."""
+        gray = cv2.cvtColor(np.ascontiguousarray(rgb[:, :, :3]), cv2.COLOR_RGB2GRAY)
+        out = []
+        for group in self._merge_nearby(self._regions(hsv, depth, _GLAZE), points, 1.5 * CUP.radius):
+            if group.sum() < self.min_pixels:
+                continue
+            region = self._hull(group)
+            glaze = points[group]
+            glaze = glaze[np.isfinite(glaze[:, 0])]
+            if len(glaze) < self.min_pixels // 2:
+                continue
+            top = float(np.percentile(glaze[:, 2], 98))
+            height = top - float(np.percentile(glaze[:, 2], 2))
+            start = glaze[:, :2].mean(axis=0)
+            centre = self._fit_circle_centre(glaze[:, :2], CUP.radius, start + 1e-3)
+            radial = np.linalg.norm(glaze[:, :2] - centre, axis=1)
+            width = 2 * float(np.percentile(radial, 90))
+            score = _size_score(width, 2 * CUP.radius, 0.5) * _size_score(height, CUP.height, 0.6)
+            LOG.debug("cup candidate: %d px, width %.3f m, height %.3f m, score %.2f",
+                      group.sum(), width, height, score)
+            if score <= 0.0:
+                continue
+            candidate = _Candidate("Cup", region, score,
+                                   (float(centre[0]), float(centre[1]), top - CUP.height / 2))
+            distance = float(np.median(depth[group & np.isfinite(depth)]))
+            label_px = CUP.label_height * float(K[1, 1]) / distance
+            candidate.matches = self.match_logos(
+                gray, cv2.dilate(region.astype(np.uint8), np.ones((9, 9), np.uint8)) > 0, label_px)
+            best = candidate.matches[0]
+            if best.inliers >= self.min_inliers:
+                candidate.logo = best
+            out.append(candidate)
+        return out
+
+    def _sandwiches(self, rgb: np.ndarray, hsv: np.ndarray, depth: np.ndarray, points: np.ndarray,
+                    K: np.ndarray) -> list[_Candidate]:
+        """Bread-coloured regions touching lettuce, of a sandwich's footprint and thickness."""
+        lettuce = cv2.inRange(hsv, np.array(_LETTUCE[0], np.uint8), np.array(_LETTUCE[1], np.uint8)) > 0
+        near_lettuce = cv2.dilate(lettuce.astype(np.uint8), np.ones((7, 7), np.uint8)) > 0
+        out = []
+        for group in self._merge_nearby(self._regions(hsv, depth, _BREAD), points, SANDWICH.leg):
+            if group.sum() < self.min_pixels or not (group & near_lettuce).any():
+                continue
+            around = self._hull(cv2.dilate(group.astype(np.uint8), np.ones((15, 15), np.uint8)) > 0)
+            region = self._hull(group | (lettuce & around))
+            xyz = points[region]
+            xyz = xyz[np.isfinite(xyz[:, 0])]
+            if len(xyz) < self.min_pixels // 2:
+                continue
+            top = float(np.percentile(xyz[:, 2], 98))
+            thickness = top - float(np.percentile(xyz[:, 2], 2))
+            upper = xyz[xyz[:, 2] > top - 0.01]
+            centre = upper[:, :2].mean(axis=0)
+            extent = 2 * float(np.percentile(np.linalg.norm(upper[:, :2] - centre, axis=1), 95))
+            nominal_extent = 2 * SANDWICH.leg * 0.745  # twice the centroid-to-far-corner distance of the wedge
+            score = _size_score(extent, nominal_extent, 0.5) * _size_score(thickness, SANDWICH.thickness, 1.0)
+            LOG.debug("sandwich candidate: %d px, extent %.3f m, thickness %.3f m, score %.2f",
+                      region.sum(), extent, thickness, score)
+            if score > 0.0:
+                out.append(_Candidate("Sandwich", region, score,
+                                      (float(centre[0]), float(centre[1]), top - SANDWICH.thickness / 2)))
+        return out
+
+    # -- SIFT -------------------------------------------------------------------------------------
+
+    def _match(self, template: _Template, points: np.ndarray, descriptors: np.ndarray | None,
+               label_px: float | None) -> LogoMatch:
+        if descriptors is None or len(points) < 4:
+            return LogoMatch(template.name, 0)
+        # Image -> template: the cup repeats its logo, so one template feature may rightly match
+        # two image features, which a template -> image ratio test would throw away.
+        pairs = self._matcher.knnMatch(descriptors, template.descriptors, k=2)
+        good = [p[0] for p in pairs if len(p) == 2 and p[0].distance < self.ratio * p[1].distance]
+        if len(good) < 4:
+            return LogoMatch(template.name, 0)
+        src = np.float32([template.keypoints[m.trainIdx].pt for m in good]).reshape(-1, 1, 2)
+        dst = points[[m.queryIdx for m in good]].reshape(-1, 1, 2)
+        H, inlier_mask = cv2.findHomography(src, dst, cv2.USAC_ACCURATE, self.reprojection_px)
+        if H is None:
+            return LogoMatch(template.name, 0)
+        w, h = template.size
+        corners = cv2.perspectiveTransform(np.float32([[0, 0], [w, 0], [w, h], [0, h]]).reshape(-1, 1, 2), H)
+        corners = corners.reshape(-1, 2)
+        if not self._plausible(corners, label_px):
+            return LogoMatch(template.name, 0, corners)
+        return LogoMatch(template.name, int(inlier_mask.sum()), corners)
+
+    @staticmethod
+    def _plausible(corners: np.ndarray, label_px: float | None) -> bool:
+        """A logo seen on a cup: an unmirrored convex quad, about as tall as depth predicts."""
+        if not cv2.isContourConvex(corners.astype(np.float32).reshape(-1, 1, 2)):
+            return False
+        edge = np.diff(np.vstack([corners, corners[:1]]), axis=0)
+        if np.cross(edge[0], edge[1]) <= 0:  # image y points down: an unmirrored quad turns clockwise
+            return False
+        if label_px is None:
+            return True
+        height = 0.5 * (np.linalg.norm(edge[1]) + np.linalg.norm(edge[3]))
+        width = 0.5 * (np.linalg.norm(edge[0]) + np.linalg.norm(edge[2]))
+        # Yaw foreshortens the width only, so it may shrink but not grow.
+        return 0.65 * label_px < height < 1.5 * label_px and width < 1.5 * label_px
+
+    # -- debug pictures ---------------------------------------------------------------------------
+
+    @staticmethod
+    def _draw(rgb: np.ndarray, candidates: list[_Candidate], path: Path) -> None:
+        canvas = cv2.cvtColor(np.ascontiguousarray(rgb[:, :, :3]), cv2.COLOR_RGB2BGR)
+        for c in candidates:
+            ys, xs = np.nonzero(c.mask)
+            x0, y0, x1, y1 = int(xs.min()), int(ys.min()), int(xs.max()), int(ys.max())
+            cv2.rectangle(canvas, (x0, y0), (x1, y1), (0, 255, 0), 2)
+            label = f"{c.object_class} {c.score:.2f}"
+            if c.logo is not None:
+                label += f" {c.logo.logo}:{c.logo.inliers}"
+                if c.logo.corners is not None:
+                    cv2.polylines(canvas, [c.logo.corners.astype(np.int32)], True, (0, 200, 255), 2)
+            cv2.putText(canvas, label, (x0, max(12, y0 - 6)), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 255, 0), 1, cv2.LINE_AA)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        cv2.imwrite(str(path), canvas)
+        LOG.info("wrote perception picture %s", path)
