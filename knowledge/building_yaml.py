@@ -32,6 +32,7 @@ from knowledge.model import (
     Room,
     Size,
 )
+from knowledge.ontology import FURNITURE_ROOTS, ROOM_ROOT
 from knowledge.relations import assign_rooms, box_within, boxes_overlap, point_in_box
 from knowledge.semantic_map import TypeHierarchy
 
@@ -113,13 +114,19 @@ class _Reader:
             raise self.fail(node, f"{what}: '{key}' must be a list")
         return value
 
-    def classes(self, node: _Mapping, what: str, root: str | None) -> tuple[str, ...]:
+    def classes(self, node: _Mapping, what: str, roots: tuple[str, ...], kind: str,
+                forbidden: tuple[str, ...] = ()) -> tuple[str, ...]:
+        """The entry's OWL classes: known, each below one of `roots` and none below `forbidden`.
+
+        The roots are those the importer sorts individuals by, so a saved map reads back the same.
+        """
         names = self.get(node, "types", what, _names)
         for name in names:
             if not self.hierarchy.knows(name):
                 raise self.fail(node, f"{what}: unknown OWL class '{name}'")
-            if root and not self.hierarchy.is_a(name, root):
-                raise self.fail(node, f"{what}: class '{name}' is not a {root}")
+            if not any(self.hierarchy.is_a(name, root) for root in roots) or \
+                    any(self.hierarchy.is_a(name, f) for f in forbidden):
+                raise self.fail(node, f"{what}: class '{name}' is not {kind}")
         return names
 
 
@@ -253,7 +260,7 @@ class _Builder:
                                       "places"))
         name = self.claim(node, r.get(node, "name", "room", _text))
         what = f"room {name}"
-        types = r.classes(node, what, "RoomInAConstruction")
+        types = r.classes(node, what, (ROOM_ROOT,), f"a {ROOM_ROOT}")
         x, y = r.get(node, "at", what, _vector(2))
         depth, width = r.get(node, "size", what, _positive_vector(2))
         height = r.get(node, "height", what, _positive, self.storey)
@@ -296,7 +303,7 @@ class _Builder:
         node = r.table(node, f"furniture in {room.name}", ("name", "types", "at", "size", "yaw"))
         name = self.claim(node, r.get(node, "name", f"furniture in {room.name}", _text))
         what = f"furniture {name}"
-        types = r.classes(node, what, None)
+        types = r.classes(node, what, FURNITURE_ROOTS, "furniture", (ROOM_ROOT, "Elevator"))
         dx, dy = r.get(node, "at", what, _vector(2), (0.0, 0.0))
         depth, width, height = r.get(node, "size", what, _positive_vector(3))
         yaw = math.radians(r.get(node, "yaw", what, float, 0.0))
@@ -420,7 +427,8 @@ class _Builder:
         node = r.table(node, "object", ("name", "types", "size", "on_top_of", "at", "logo", "owner", "seen_at"))
         name = self.claim(node, r.get(node, "name", "object", _text))
         what = f"object {name}"
-        types = r.classes(node, what, None)
+        types = r.classes(node, what, ("EnduringThing-Localized",), "a movable object",
+                          (*FURNITURE_ROOTS, "Place", "Person", "Door", "SpaceInAHOC"))
         depth, width, height = r.get(node, "size", what, _positive_vector(3))
         support_name = r.get(node, "on_top_of", what, _text)
         support = next((f for f in contents.furniture if f.name == support_name), None)

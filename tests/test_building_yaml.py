@@ -125,6 +125,7 @@ def test_a_minimal_building_loads(tmp_path):
 @pytest.mark.parametrize("old, new, line, words", [  # lines: where the offending entry starts
     ("types: [OfficeRoom]", "types: [Ofice]", 10, "room office: unknown OWL class 'Ofice'"),
     ("types: [OfficeRoom]", "types: [Desk]", 10, "class 'Desk' is not a RoomInAConstruction"),
+    ("types: [Desk]", "types: [DrinkingMug]", 16, "furniture desk: class 'DrinkingMug' is not furniture"),
     ("{in_front_of: desk, side: south}", "{in_front_of: bed, side: south}", 18, "unknown furniture 'bed'"),
     ("at: [2.5, 6.0]", "at: [2.5, 5.0]", 10, "rooms hall and office overlap"),
     ("        places:", "          - {name: bin, types: [TrashContainer], at: [0.0, -2.6], size: [0.4, 0.4, 0.6]}\n"
@@ -144,6 +145,17 @@ def test_bad_buildings_give_one_line_naming_file_and_line(tmp_path, old, new, li
     message = str(caught.value)
     assert "\n" not in message and words in message
     assert message.startswith(f"{path}:{line}:"), message
+
+
+def test_objects_must_be_movable_things_on_known_furniture(tmp_path):
+    cup = "objects:\n  - {name: c1, types: [Cup], size: [0.09, 0.09, 0.11], on_top_of: desk}\n"
+    assert load_map(_write(tmp_path, BASE + cup)).furniture_under("c1").name == "desk"
+    for old, new, words in (("[Cup]", "[Kitchen]", "class 'Kitchen' is not a movable object"),
+                            ("on_top_of: desk", "on_top_of: sofa", "unknown furniture 'sofa'"),
+                            ("on_top_of: desk}", "on_top_of: desk, at: [1.0, 0.0]}", "'at' puts it off desk")):
+        with pytest.raises(MapError, match=words) as caught:
+            load_map(_write(tmp_path, BASE + cup.replace(old, new)))
+        assert str(caught.value).startswith(f"{tmp_path / 'building.yaml'}:20:")
 
 
 def test_missing_and_unknown_format_files(tmp_path):

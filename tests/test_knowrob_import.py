@@ -9,15 +9,16 @@ from knowledge.map_errors import MapError
 from knowledge.maps import load_map, load_map_with_store
 from knowledge.relations import point_in_box
 
-pytestmark = pytest.mark.shared_data
 
 
 @pytest.fixture(scope="module")
-def eng2(request):
-    from tests.conftest import shared_file
+def eng2():
+    """eng2.owl.in as published (loaded once; the tests only read it)."""
+    from conftest import shared_file
     return load_map(shared_file("knowrob/eng2.owl.in"))
 
 
+@pytest.mark.shared_data
 def test_eng2_levels_floor_elevations_and_storey_height(eng2):
     levels = {l.floor_number: l for l in eng2.levels}
     assert sorted(levels) == [2, 3, 7, 8]
@@ -27,6 +28,7 @@ def test_eng2_levels_floor_elevations_and_storey_height(eng2):
         assert levels[floor].size.height == 3.0
 
 
+@pytest.mark.shared_data
 def test_eng2_rooms_with_numbers_levels_and_types(eng2):
     assert len(eng2.rooms) == 77
     room = eng2.entity("eng2-7f-73b2")
@@ -39,12 +41,14 @@ def test_eng2_rooms_with_numbers_levels_and_types(eng2):
     assert len(plain) == 32
 
 
+@pytest.mark.shared_data
 def test_eng2_elevators_form_one_shaft_across_all_levels(eng2):
     assert len(eng2.elevators) == 4
     assert len({e.shaft for e in eng2.elevators}) == 1
     assert {e.level for e in eng2.elevators} == {l.name for l in eng2.levels}
 
 
+@pytest.mark.shared_data
 def test_eng2_depth_is_along_x_so_room73b2_holds_its_furniture_and_places(eng2):
     room = eng2.entity("eng2-7f-73b2")
     pieces = [f for f in eng2.furniture if f.name.startswith("room73b2-")]
@@ -58,6 +62,7 @@ def test_eng2_depth_is_along_x_so_room73b2_holds_its_furniture_and_places(eng2):
     assert eng2.entity("eng2-7f-room73B2-table-front").in_front_of == "room73b2-x-leg-desk"
 
 
+@pytest.mark.shared_data
 def test_eng2_objects_furniture_and_their_latest_poses(eng2):
     assert eng2.has_type("room73b2-mug-cup", "Cup") and eng2.has_type("room73b2-cup", "Cup")
     assert {o.name for o in eng2.instances_of("Cup")} == {"room73b2-cup", "room73b2-mug-cup"}
@@ -66,7 +71,10 @@ def test_eng2_objects_furniture_and_their_latest_poses(eng2):
     assert eng2.events_of("room73b2-cup")[0].time == 1327447158.0
     assert "73b1" not in {f.name for f in eng2.furniture}  # 1 mm floor plates are not furniture
     assert len(eng2.doors) == 5
-    assert eng2.furniture_under("room73b2-mug-cup") is None or eng2.furniture_under("room73b2-mug-cup").room
+    # computed relations on the published poses: the bowl stands on the desk, the cups sit in the sink unit
+    assert eng2.furniture_under("room73b2-sushi-cup2").name == "room73b2-x-leg-desk"
+    assert eng2.furniture_around("room73b2-mug-cup").name == "room73b2-kitchen"
+    assert eng2.furniture_around("room73b2-sushi-cup").name == "room73b2-kitchen-shelf"
 
 
 def test_unknown_classes_are_filed_under_a_root_with_a_warning(tmp_path, caplog):
