@@ -1,0 +1,45 @@
+"""Riding the elevator: the car carries the robot to the target floor."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pydrake")
+from executive.robot import ActionState, FailureReason, PlanarPose  # noqa: E402
+from tests.drake_helpers import make_robot, run  # noqa: E402
+from tests.small_building import STOREY  # noqa: E402
+
+pytestmark = pytest.mark.drake
+
+
+def test_ride_ends_on_the_target_floor_at_its_height(tmp_path):
+    robot = make_robot(tmp_path, PlanarPose(1, 8.0, 1.5, 0.0))
+    sim = robot.sim
+    car = sim.world.cars["Shaft1"]
+    panel = np.array([11.95, 1.9, 1.1])
+    samples = []
+
+    def record(update):
+        tool = robot._tool_position("r")
+        samples.append((sim.joint_position("z"), car.joint.get_translation(sim.plant_context),
+                        float(np.linalg.norm(tool - panel)), robot.pose()))
+
+    update = run(robot.use_elevator(2), record)
+    assert update.state is ActionState.SUCCEEDED, update.message
+    assert robot.pose().floor == 2 and robot.stats().elevator_rides == 1
+    assert math.isclose(sim.joint_position("z"), STOREY, abs_tol=0.01)
+    pose = robot.pose()
+    assert pose.x < 12.0  # stepped out of the shaft (x in [12, 14]) into the corridor
+    assert min(distance for _, _, distance, _ in samples) < 0.03  # the fingertips touched the call panel
+    riding = [(z, car_z) for z, car_z, _, p in samples if 0.2 < z < STOREY - 0.2]
+    assert riding and all(abs(z - car_z) < 0.01 for z, car_z in riding)  # on the car, all the way
+    assert all(12.0 < p.x < 14.0 and 0.0 < p.y < 2.0 for z, _, _, p in samples if 0.2 < z < STOREY - 0.2)
+
+
+def test_a_floor_the_shaft_does_not_serve_fails(tmp_path):
+    robot = make_robot(tmp_path, PlanarPose(1, 8.0, 1.5, 0.0))
+    update = run(robot.use_elevator(5))
+    assert update.state is ActionState.FAILED and update.failure is FailureReason.INVALID_GOAL
+    assert "floor" in update.message
