@@ -2,8 +2,8 @@
 
 Every action takes `steps` calls of advance() before it finishes, so tests can tick a tree while an action is
 RUNNING and interrupt it. Tests put objects where the robot can "see" them (`put`), and script failures
-(`fail_next`). Grasp planning is UNREACHABLE while the base stands farther than `reach` from the object,
-which is what the tree's move-the-base-and-retry reacts to.
+(`fail_next`). Grasp planning and putting down are UNREACHABLE while the base stands farther than `reach`
+from the target, which is what the tree's move-the-base-and-retry reacts to.
 """
 from __future__ import annotations
 
@@ -95,7 +95,7 @@ class FakeRobot(Robot):
     start: PlanarPose
     steps: int = 2
     dt: float = 0.5
-    reach: float = 1.0  # grasp planning succeeds within this planar distance of the object
+    reach: float = 1.0  # grasp planning and putting down succeed within this planar distance of the base
     view_radius: float = 1.0  # perception sees objects this close to the look-at point
     image_dir: Path | None = None  # where perceive writes a (tiny) camera image, if set
     objects: dict[str, FakeObject] = field(default_factory=dict)
@@ -198,6 +198,8 @@ class FakeRobot(Robot):
         def finish() -> None:
             if self._holding is None:
                 raise _Fail(FailureReason.NOT_HOLDING)
+            if math.hypot(position[0] - self._pose.x, position[1] - self._pose.y) > self.reach:
+                raise _Fail(FailureReason.UNREACHABLE)
             held = self.objects[self._holding]
             held.position, held.floor = position, self._pose.floor
             self._holding = None

@@ -12,7 +12,7 @@ from tiny_world import (DELIVERY, START, clean_blackboard, on_top, read_board, s
                         tiny_kb, write_board)
 from trees import blackboard_keys as keys
 from trees.context import EventRecorder, MissionContext
-from trees.manipulation import PutDown, approach_pose, grasp_subtree
+from trees.manipulation import PutDown, approach_pose, grasp_subtree, put_down_subtree
 from trees.motion import DriveTo, RideElevator, go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
 from trees.queries import QueryCommonsenseLocations, QueryKnownInstances, RankCandidates
@@ -271,7 +271,7 @@ def test_unreachable_grasp_moves_the_base_and_retries(world):
     position = on_top(kb, "table-k1")
     robot.put("real-cup", "Cup", 1, position, logo="orbit")
     robot.teleport(PlanarPose(1, 5.0, -1.0))  # 2 m from the cup: out of the fake's 1 m reach
-    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), grasp_failure=None)
+    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), arm_failure=None)
     assert tick_until_done(set_up(grasp_subtree(max_base_moves=2), context))[0] == Status.SUCCESS
     assert robot.action_names() == ["plan_grasp", "navigate_to", "plan_grasp", "grasp"]
     assert robot.holding() == "real-cup"
@@ -283,7 +283,7 @@ def test_grasp_gives_up_when_moving_the_base_cannot_help(world):
     robot.reach = 0.1  # nothing is ever in reach
     position = on_top(kb, "table-k1")
     robot.teleport(PlanarPose(1, 5.0, -1.0))
-    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), grasp_failure=None)
+    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), arm_failure=None)
     assert tick_until_done(set_up(grasp_subtree(max_base_moves=2), context))[0] == Status.FAILURE
     assert failure().reason == "unreachable"
     assert robot.action_names().count("plan_grasp") == 2  # far, then after one approach; the third try cannot move
@@ -299,3 +299,16 @@ def test_put_down_places_the_held_object_at_the_delivery_position(world):
     robot.hand("real-cup")
     assert tick_until_done(set_up(PutDown(), context))[0] == Status.SUCCESS
     assert robot.objects["real-cup"].position == DELIVERY.put_down and robot.holding() is None
+
+
+def test_put_down_out_of_reach_moves_the_base_and_retries(world):
+    kb, robot, events, context = world
+    robot.put("real-cup", "Cup", 1, (0.2, 0.0, 0.8))
+    robot.hand("real-cup")
+    robot.teleport(PlanarPose(1, -2.0, 0.0))  # 2.5 m from the put-down point
+    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, (0.2, 0.0, 0.8))), delivery=DELIVERY,
+                arm_failure=None)
+    assert tick_until_done(set_up(put_down_subtree(), context))[0] == Status.SUCCESS
+    assert robot.action_names() == ["place", "navigate_to", "place"]
+    assert robot.objects["real-cup"].position == DELIVERY.put_down
+    assert events.of_kind("decision")[0]["decision"] == "approach"

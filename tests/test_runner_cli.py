@@ -32,7 +32,7 @@ def write(tmp_path: Path, text: str) -> Path:
 def test_tree_dumps_every_mission_tree_without_running(tmp_path, capsys):
     assert main(["tree", str(SCENARIOS / "cup_mission.yaml"), "--out", str(tmp_path)]) == 0
     dots = sorted(p.stem for p in tmp_path.glob("*.dot"))
-    assert dots == ["go_to_with_elevator", "grasp_with_retry", "mission", "search"]
+    assert dots == ["go_to_with_elevator", "grasp_with_retry", "mission", "put_down_with_retry", "search"]
     assert "Known instances / visit in order" in (tmp_path / "mission.dot").read_text()
     if shutil.which("dot"):
         assert (tmp_path / "mission.png").stat().st_size > 0 and (tmp_path / "mission.svg").exists()

@@ -1,10 +1,12 @@
 """Grasping the found object (with move-the-base-and-retry) and putting it down at the delivery pose.
 
-grasp_subtree: Retry[ Sequence[ Approach (only after an UNREACHABLE plan), Plan grasp, Grasp ] ].
+grasp_subtree:    Retry[ Sequence[ Approach (only after an UNREACHABLE plan), Plan grasp, Grasp ] ]
+put_down_subtree: Retry[ Sequence[ Approach (only after an UNREACHABLE put-down), Put down ] ]
 """
 from __future__ import annotations
 
 import math
+from typing import Any, Callable
 
 import py_trees
 from py_trees.common import Status
@@ -28,32 +30,37 @@ def approach_pose(base: PlanarPose, target: tuple[float, float, float], standoff
     return PlanarPose(base.floor, base.x + dx * scale, base.y + dy * scale, math.atan2(dy, dx))
 
 
-class ApproachObject(RobotActionLeaf):
-    """After an UNREACHABLE grasp plan, move the base toward the object by the computed offset."""
+class ApproachIfUnreachable(RobotActionLeaf):
+    """After an UNREACHABLE arm plan, move the base toward the arm's target by the computed offset.
 
-    doing = "moving the base toward the object"
+    `target_key` names what the arm reaches for; `position_of` gives its position (the grasp target's
+    detection, or the delivery's put-down point).
+    """
 
-    def __init__(self, name: str = "Approach if unreachable", standoff: float = DEFAULT_STANDOFF):
-        super().__init__(name, reads=[keys.TARGET, keys.GRASP_FAILURE], writes=[keys.GRASP_FAILURE])
-        self.standoff = standoff
+    doing = "moving the base toward the arm's target"
+
+    def __init__(self, name: str, target_key: str, position_of: Callable[[Any], tuple[float, float, float]],
+                 standoff: float = DEFAULT_STANDOFF):
+        super().__init__(name, reads=[target_key, keys.ARM_FAILURE], writes=[keys.ARM_FAILURE])
+        self.target_key, self.position_of, self.standoff = target_key, position_of, standoff
 
     def start(self) -> RobotAction | Status:
-        if self.read(keys.GRASP_FAILURE) is not FailureReason.UNREACHABLE:
+        if self.read(keys.ARM_FAILURE) is not FailureReason.UNREACHABLE:
             self.feedback_message = "no approach needed"
             return Status.SUCCESS
-        target: keys.SeenObject = self.bb.get(keys.TARGET)
+        target = self.position_of(self.bb.get(self.target_key))
         base = self.context.robot.pose()
-        goal = approach_pose(base, target.detection.position, self.standoff)
+        goal = approach_pose(base, target, self.standoff)
         if goal is None:
-            return self.fail(FailureReason.UNREACHABLE.value,
-                             f"{target.name} is out of reach with the base already {self.standoff:.2f} m away")
-        self.context.events.emit("decision", leaf=self.name, decision="approach", instance=target.name,
+            return self.fail(FailureReason.UNREACHABLE.value, "out of reach with the base already "
+                                                              f"{self.standoff:.2f} m from ({target[0]:.2f}, {target[1]:.2f})")
+        self.context.events.emit("decision", leaf=self.name, decision="approach", target=list(target),
                                  move=round(math.hypot(goal.x - base.x, goal.y - base.y), 4),
                                  goal={"floor": goal.floor, "x": goal.x, "y": goal.y, "yaw": goal.yaw})
         return self.context.robot.navigate_to(goal)
 
     def succeeded(self, result: object) -> Status:
-        self.bb.set(keys.GRASP_FAILURE, None)
+        self.bb.set(keys.ARM_FAILURE, None)
         return Status.SUCCESS
 
 
@@ -61,7 +68,7 @@ class PlanGrasp(RobotActionLeaf):
     """Inverse kinematics for pre-grasp and grasp of the target; remembers UNREACHABLE for the approach."""
 
     def __init__(self, name: str = "Plan grasp"):
-        super().__init__(name, reads=[keys.TARGET], writes=[keys.GRASP_PLAN, keys.GRASP_FAILURE])
+        super().__init__(name, reads=[keys.TARGET], writes=[keys.GRASP_PLAN, keys.ARM_FAILURE])
 
     def start(self) -> RobotAction:
         target: keys.SeenObject = self.bb.get(keys.TARGET)
@@ -70,12 +77,12 @@ class PlanGrasp(RobotActionLeaf):
 
     def succeeded(self, result: GraspPlan) -> Status:
         self.bb.set(keys.GRASP_PLAN, result)
-        self.bb.set(keys.GRASP_FAILURE, None)
+        self.bb.set(keys.ARM_FAILURE, None)
         self.feedback_message = f"grasp with the {result.arm} arm ({len(result.joint_trajectory)} waypoints)"
         return Status.SUCCESS
 
     def failed(self, update: ActionUpdate) -> Status:
-        self.bb.set(keys.GRASP_FAILURE, update.failure)
+        self.bb.set(keys.ARM_FAILURE, update.failure)
         return super().failed(update)
 
 
@@ -83,7 +90,7 @@ class Grasp(RobotActionLeaf):
     """Run the grasp plan and close the gripper on the target."""
 
     def __init__(self, name: str = "Grasp"):
-        super().__init__(name, reads=[keys.TARGET, keys.GRASP_PLAN], writes=[keys.GRASP_FAILURE])
+        super().__init__(name, reads=[keys.TARGET, keys.GRASP_PLAN], writes=[keys.ARM_FAILURE])
 
     def start(self) -> RobotAction:
         target: keys.SeenObject = self.bb.get(keys.TARGET)
@@ -96,7 +103,7 @@ class Grasp(RobotActionLeaf):
         return Status.SUCCESS
 
     def failed(self, update: ActionUpdate) -> Status:
-        self.bb.set(keys.GRASP_FAILURE, update.failure)
+        self.bb.set(keys.ARM_FAILURE, update.failure)
         return super().failed(update)
 
 
@@ -104,7 +111,7 @@ class PutDown(RobotActionLeaf):
     """Put the held object down at the delivery position."""
 
     def __init__(self, name: str = "Put down"):
-        super().__init__(name, reads=[keys.DELIVERY, keys.TARGET])
+        super().__init__(name, reads=[keys.DELIVERY, keys.TARGET], writes=[keys.ARM_FAILURE])
 
     def start(self) -> RobotAction:
         delivery: keys.Delivery = self.bb.get(keys.DELIVERY)
@@ -118,10 +125,27 @@ class PutDown(RobotActionLeaf):
                                  instance=self.bb.get(keys.TARGET).name, position=list(delivery.put_down))
         return Status.SUCCESS
 
+    def failed(self, update: ActionUpdate) -> Status:
+        self.bb.set(keys.ARM_FAILURE, update.failure)
+        return super().failed(update)
+
+
+def _with_base_moves(name: str, approach: ApproachIfUnreachable, *leaves: py_trees.behaviour.Behaviour,
+                     max_base_moves: int) -> py_trees.behaviour.Behaviour:
+    attempt = py_trees.composites.Sequence(f"{name} attempt", memory=True, children=[approach, *leaves])
+    return py_trees.decorators.Retry(f"{name} (move the base and retry, up to {max_base_moves + 1} tries)",
+                                     attempt, max_base_moves + 1)
+
 
 def grasp_subtree(max_base_moves: int = 2, standoff: float = DEFAULT_STANDOFF) -> py_trees.behaviour.Behaviour:
     """Plan and grasp; when the plan is UNREACHABLE, move the base closer and retry (bounded)."""
-    attempt = py_trees.composites.Sequence("Grasp attempt", memory=True, children=[
-        ApproachObject(standoff=standoff), PlanGrasp(), Grasp()])
-    return py_trees.decorators.Retry(f"Grasp (move the base and retry, up to {max_base_moves + 1} tries)",
-                                     attempt, max_base_moves + 1)
+    approach = ApproachIfUnreachable("Approach the object if unreachable", keys.TARGET,
+                                     lambda target: target.detection.position, standoff)
+    return _with_base_moves("Grasp", approach, PlanGrasp(), Grasp(), max_base_moves=max_base_moves)
+
+
+def put_down_subtree(max_base_moves: int = 2, standoff: float = DEFAULT_STANDOFF) -> py_trees.behaviour.Behaviour:
+    """Put the object down; when that is UNREACHABLE from the delivery pose, move the base closer and retry."""
+    approach = ApproachIfUnreachable("Approach the put-down point if unreachable", keys.DELIVERY,
+                                     lambda delivery: delivery.put_down, standoff)
+    return _with_base_moves("Put down", approach, PutDown(), max_base_moves=max_base_moves)

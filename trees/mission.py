@@ -1,7 +1,8 @@
 """The fetch-and-deliver mission tree (paper, section II):
 
     Sequence[ Start mission, Resolve task description, Search (try in order),
-              Grasp (move the base and retry), Bring it back (go to, elevator where needed), Put down ]
+              Grasp (move the base and retry), Bring it back (go to, elevator where needed),
+              Put down (move the base and retry) ]
 """
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from py_trees.common import Status
 
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf
-from trees.manipulation import DEFAULT_STANDOFF, PutDown, grasp_subtree
+from trees.manipulation import DEFAULT_STANDOFF, grasp_subtree, put_down_subtree
 from trees.motion import go_to
 from trees.strategies import DEFAULT_STRATEGY, search_subtree
 from trees.task import ResolveTaskDescription
@@ -35,12 +36,12 @@ class StartMission(ContextLeaf):
 
     def __init__(self, spec: MissionSpec, name: str = "Start mission"):
         super().__init__(name, writes=[keys.TASK, keys.DELIVERY, keys.ATTEMPTS, keys.ROOMS_VISITED, keys.SEARCHED,
-                                       keys.FOUND_IN, keys.GRASP_FAILURE, keys.TARGET])
+                                       keys.FOUND_IN, keys.ARM_FAILURE, keys.TARGET])
         self.spec = spec
 
     def update(self) -> Status:
         for key, value in ((keys.TASK, self.spec.task), (keys.DELIVERY, self.spec.delivery), (keys.ATTEMPTS, []),
-                           (keys.ROOMS_VISITED, []), (keys.SEARCHED, []), (keys.FOUND_IN, None), (keys.GRASP_FAILURE, None),
+                           (keys.ROOMS_VISITED, []), (keys.SEARCHED, []), (keys.FOUND_IN, None), (keys.ARM_FAILURE, None),
                            (keys.TARGET, None), (keys.FAILURE, None)):
             self.bb.set(key, value)
         task = self.spec.task
@@ -68,7 +69,7 @@ def build_mission_tree(spec: MissionSpec) -> py_trees.behaviour.Behaviour:
         search_subtree(spec.strategy, spec.greedy),
         grasp_subtree(spec.max_base_moves, spec.standoff),
         return_subtree(spec.delivery),
-        PutDown(),
+        put_down_subtree(spec.max_base_moves, spec.standoff),
     ])
 
 
@@ -79,4 +80,5 @@ def named_subtrees(spec: MissionSpec) -> dict[str, py_trees.behaviour.Behaviour]
         "search": search_subtree(spec.strategy, spec.greedy),
         "go_to_with_elevator": go_to("Go to"),
         "grasp_with_retry": grasp_subtree(spec.max_base_moves, spec.standoff),
+        "put_down_with_retry": put_down_subtree(spec.max_base_moves, spec.standoff),
     }
