@@ -186,12 +186,12 @@
       <inertia ixx="0.01522" ixy="0" ixz="0" iyy="0.00538" iyz="0" izz="0.01641"/>
     </inertial>
     <visual>
-      <origin xyz="0.0 0 0.04" rpy="0 0 0"/>
+      <origin xyz="-0.065 0 0.04" rpy="0 0 0"/>
       <geometry><box size="0.16 0.32 0.1"/></geometry>
       <material name="White"/>
     </visual>
     <visual>
-      <origin xyz="0.09 -0.109 0.0995" rpy="0 1.5707963 0"/>
+      <origin xyz="0.0 -0.109 0.0995" rpy="0 1.5707963 0"/>
       <geometry><cylinder radius="0.02" length="0.03"/></geometry>
       <material name="Dark"/>
     </visual>
