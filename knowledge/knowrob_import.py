@@ -61,7 +61,12 @@ def load_knowrob_store(path: Path | str) -> OwlStore:
 def load_knowrob_map(path: Path | str) -> tuple[MapContents, OwlStore]:
     """MapContents of a KnowRob map file, and the store holding its individuals."""
     store = load_knowrob_store(path)
-    contents = store.contents()
+    try:
+        contents = store.contents()
+    except MapError as error:
+        if error.path is not None:
+            raise
+        raise MapError(path, str(error)) from None
     if not contents.levels:
         raise MapError(path, "the map has no LevelOfAConstruction individual with a floorNumber")
     return contents, store

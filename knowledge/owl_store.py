@@ -288,7 +288,6 @@ class _Extractor:
         self.store = store
         self.world = store.world
         self.hierarchy = store.hierarchy()
-        self.kr = lambda n: store._prop(n)
 
     def run(self, name: str | None) -> MapContents:
         poses, events = self._poses()
@@ -302,7 +301,7 @@ class _Extractor:
             contents.levels.append(self._level(ind, poses))
         contents.levels.sort(key=lambda l: l.floor_number)
         level_of_room: dict[Thing, str] = {}
-        has_rooms = self.kr("hasRooms")
+        has_rooms = self.store._prop("hasRooms")
         for level_ind in (i for i, k in kind_of.items() if k == "level"):
             for room in has_rooms[level_ind]:
                 level_of_room[room] = level_ind.name
@@ -382,7 +381,8 @@ class _Extractor:
             if is_a(types, root):
                 return kind
         if any(is_a(types, root) for root in FURNITURE_ROOTS):
-            if is_a(types, "ConstructionArtifact") and (_first(getattr(ind, "heightOfObject", None)) or 1.0) < THIN_ARTIFACT:
+            height = _first(getattr(ind, "heightOfObject", None))
+            if is_a(types, "ConstructionArtifact") and height is not None and height < THIN_ARTIFACT:
                 return "other"  # eng2's floor plates
             return "furniture"
         return "object" if types else "other"
@@ -426,7 +426,8 @@ class _Extractor:
         return {obj: pose for obj, (_, pose) in latest.items()}, events
 
 
-def _first(values):
+def _first(values: object) -> object:
+    """The first value of a non-functional property (owlready2 gives a list), or the functional value."""
     if isinstance(values, list):
         return values[0] if values else None
     return values

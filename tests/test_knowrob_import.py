@@ -97,6 +97,13 @@ def test_malformed_owl_names_file_and_line(tmp_path):
     assert message.startswith(f"{path}:12:") and "malformed" in message and "\n" not in message
 
 
+def test_a_level_without_an_integer_floor_number_is_named(tmp_path):
+    path = tmp_path / "floors.owl"
+    path.write_text(TINY_MAP.replace("@ROOMTYPE@", "Kitchen").replace(">1</knowrob:floorNumber>", ">one</knowrob:floorNumber>"))
+    with pytest.raises(MapError, match=r"floors.owl: level lvl-1 has floorNumber 'one', not an integer"):
+        load_map(path)
+
+
 def test_missing_owl_file(tmp_path):
     with pytest.raises(MapError, match="no such map file"):
         load_map(tmp_path / "absent.owl")
