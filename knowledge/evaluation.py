@@ -249,11 +249,23 @@ def resolve_truth(spec: str | Path | None, evaluator: Evaluator) -> np.ndarray:
 
 
 # --- trials -----------------------------------------------------------------------------------------
+def _uniforms(seed: int, trials: np.ndarray) -> np.ndarray:
+    """A uniform in [0, 1) per trial from SplitMix64 of (seed, trial): counter-based, so vectorised
+    and the same whichever chunk or worker computes it."""
+    with np.errstate(over="ignore"):
+        z = np.uint64(seed & 0xFFFFFFFFFFFFFFFF) * np.uint64(0x9E3779B97F4A7C15) + trials.astype(np.uint64) + np.uint64(1)
+        z = z * np.uint64(0x9E3779B97F4A7C15)
+        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+        z = z ^ (z >> np.uint64(31))
+    return (z >> np.uint64(11)).astype(np.float64) / float(1 << 53)
+
+
 def draw_places(truth: np.ndarray, first: int, count: int, seed: int) -> np.ndarray:
     """Where the object is in trials first..first+count-1: each trial's draw depends only on (seed, trial)."""
     cdf = np.cumsum(truth)
     cdf /= cdf[-1]
-    draws = np.array([np.random.default_rng([seed, trial]).random() for trial in range(first, first + count)])
+    draws = _uniforms(seed, np.arange(first, first + count))
     return np.minimum(np.searchsorted(cdf, draws, side="right"), len(truth) - 1)
 
 

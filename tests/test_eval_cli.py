@@ -109,3 +109,28 @@ def test_eng2_with_the_omics_table(capsys, eng2_map_path, omics_2011_path):
     assert all(by_name["optimal"]["expected_cost"] <= row["expected_cost"] + 1e-9
                for name, row in by_name.items() if name != "oracle")
     assert by_name["optimal"]["expected_cost"] < by_name["paper-eu"]["expected_cost"]
+
+
+def test_sim_runs_missions_and_reports_the_same_figures(capsys, tmp_path, monkeypatch):
+    """--sim plumbing on the tests' fake robot (the Drake run is the same code with the real robot)."""
+    import sys
+    from pathlib import Path
+
+    import executive.runner
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from fake_robot import fake_robot_factory
+
+    monkeypatch.setattr(executive.runner, "drake_robot", fake_robot_factory)
+    rows = run_json(capsys, "--object", "Cup", *DEFAULT_START, "--trials", "50", "--sim", "2", "--workers", "1",
+                    "--sim-out", str(tmp_path), "--strategies", "paper-eu,optimal,oracle")
+    simulated = [row for row in rows if row.get("source") == "simulation"]
+    model = {row["strategy"]: row for row in rows if "source" not in row}
+    assert [row["strategy"] for row in simulated] == ["paper-eu"] and simulated[0]["trials"] == 2
+    assert simulated[0]["success_rate"] >= 0 and simulated[0]["mean_cost"] > 0
+    assert simulated[0]["expected_cost"] == model["paper-eu"]["expected_cost"]
+    scenarios = sorted(tmp_path.glob("trial-*/scenario.yaml"))
+    assert [p.parent.name for p in scenarios] == ["trial-0000-paper-eu", "trial-0001-paper-eu"]
+    assert all((p.parent / "report.json").is_file() for p in scenarios)
+    assert main(["eval", "--object", "Cup", *DEFAULT_START, "--trials", "5", "--sim", "9"]) == 2
+    assert "--sim must be between 1 and --trials (5)" in capsys.readouterr().err

@@ -9,20 +9,23 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import os
 import sys
+from pathlib import Path
 from typing import Iterable, Sequence
 
 from tqdm import tqdm
 
-from executive.commands.rank import _INPUT_ERRORS, _floats, _weights
+from executive.commands.rank import _INPUT_ERRORS, ELEVATORS, _floats, _weights
 from executive.errors import InputError
 from knowledge.commonsense import DEFAULT_LAMBDA
 from knowledge.evaluation import (EXPERIENCE_HALF_WEIGHT, TRUTH_BELIEF, Evaluation, EvaluationError, Evaluator,
-                                  LearningPoint, TruthFormatError, evaluate, learning_curve, resolve_truth)
+                                  LearningPoint, StrategyResult, TruthFormatError, evaluate, learning_curve,
+                                  resolve_truth)
 from knowledge.location_model import PRIORS
 from knowledge.path_cost import RobotLocation
-from knowledge.predicates import KnowledgeBase
+from knowledge.predicates import PLANAR_KINDS, KnowledgeBase
 from knowledge.search_strategies import ORACLE, STRATEGY_NAMES, ProblemError
 
 EVAL_ERRORS = (*_INPUT_ERRORS, TruthFormatError, EvaluationError, ProblemError)
@@ -41,6 +44,11 @@ def add_problem_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--prior", choices=PRIORS, default="uniform", help="room-type prior of Bayes' rule")
     parser.add_argument("--lambda", dest="lam", type=float, default=DEFAULT_LAMBDA, help="Lidstone λ")
     parser.add_argument("--terms", metavar="FILE", help="word -> concept table (YAML); default: the project's")
+    parser.add_argument("--path-cost", choices=PLANAR_KINDS, default="euclidean",
+                        help="planar cost: straight line (the paper's) or A* on each level's grid (one A* per "
+                             "pair of places: slow on big maps)")
+    parser.add_argument("--elevator", choices=ELEVATORS, default="levels",
+                        help="elevator cost: levels x storey height (the paper's) or expected waiting and ride time")
     parser.add_argument("--object", required=True, metavar="TERM", help="what to look for, e.g. Cup or mug")
     parser.add_argument("--robot-floor", required=True, type=int, metavar="N", help="the robot's floor number")
     parser.add_argument("--robot-xy", required=True, type=_floats, metavar="X,Y", help="the robot's position (m)")
@@ -68,6 +76,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--learn", type=int, metavar="N", help="run N trials of the experience loop instead")
     parser.add_argument("--half-weight", type=int, default=EXPERIENCE_HALF_WEIGHT, metavar="N",
                         help="observations at which experience gets weight 1/2 in --learn (default %(default)s)")
+    parser.add_argument("--sim", type=int, metavar="K2",
+                        help="also run the first K2 trials as missions in the Drake simulation (paper-eu and "
+                             "greedy-eu, the strategies the mission tree executes)")
+    parser.add_argument("--sim-out", type=Path, default=Path("eval-sim"), metavar="DIR",
+                        help="where the simulated missions write their scenarios and reports (default %(default)s)")
     parser.add_argument("--format", choices=("table", "json"), default="table")
     parser.set_defaults(func=run)
 
@@ -101,7 +114,8 @@ def build_evaluator(args: argparse.Namespace, learning: bool = False) -> Evaluat
         raise InputError("--learn grows the experience weight itself; leave out --weights")
     try:
         kb = KnowledgeBase.load(args.map, args.commonsense, experience_path=args.experience,
-                                weights=_weights(args), prior=args.prior, lam=args.lam, terms_path=args.terms)
+                                weights=_weights(args), prior=args.prior, lam=args.lam, terms_path=args.terms,
+                                path_cost=args.path_cost, elevator=ELEVATORS[args.elevator])
         return Evaluator.build(kb, args.object, RobotLocation(args.robot_floor, *args.robot_xy))
     except EVAL_ERRORS as error:
         raise InputError(str(error)) from None
@@ -143,12 +157,35 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps([_point_json(p) for p in points], indent=2) if args.format == "json"
               else learning_table(points))
         return 0
+    if args.sim is not None and not 1 <= args.sim <= args.trials:
+        raise InputError(f"--sim must be between 1 and --trials ({args.trials}), got {args.sim}")
     evaluation = run_evaluation(args, evaluator)
-    if args.format == "json":
-        print(json.dumps([result.as_dict() for result in evaluation.results], indent=2))
-    else:
-        print(comparison_table(evaluation, evaluator))
+    rows = [result.as_dict() for result in evaluation.results]
+    text = comparison_table(evaluation, evaluator)
+    if args.sim is not None:
+        simulated = run_simulation(args, evaluator, evaluation)
+        rows += [{**result.as_dict(), "source": "simulation", "trials": args.sim} for result in simulated]
+        text += f"\n\nsimulation: the first {args.sim} trials as missions (outputs in {args.sim_out})\n"
+        text += _layout(_HEADER, [_cells(result) for result in simulated])
+    print(json.dumps(rows, indent=2) if args.format == "json" else text)
     return 0
+
+
+def run_simulation(args: argparse.Namespace, evaluator: Evaluator, evaluation: Evaluation) -> list[StrategyResult]:
+    from executive import sim_eval  # the runner pulls in py_trees and, per mission, Drake
+
+    try:
+        truth = resolve_truth(args.truth, evaluator)
+        trials = sim_eval.simulate(evaluator, evaluation, truth, args.sim, args.seed, args.sim_out, args.map,
+                                   args.commonsense, args.workers, progress=progress_bar(1, "missions"))
+    except EVAL_ERRORS as error:
+        raise InputError(str(error)) from None
+    for trial in trials:
+        logging.getLogger(__name__).info("sim trial %d %s at %s: %s, cost %.2f (model %.2f), %d visits",
+                                         trial.trial, trial.strategy, trial.place,
+                                         "found" if trial.found else f"not found ({trial.failure})", trial.cost,
+                                         trial.model_cost, trial.visits)
+    return sim_eval.summarise_simulation(trials, evaluation)
 
 
 def _point_json(point: LearningPoint) -> dict[str, object]:
@@ -164,16 +201,20 @@ def _layout(header: Sequence[str], body: Sequence[Sequence[str]]) -> str:
     return "\n".join(lines)
 
 
+_HEADER = ["strategy", "success", "mean cost", "median cost", "mean visits", "/ oracle", "expected cost"]
+
+
+def _cells(r: StrategyResult) -> list[str]:
+    return [r.strategy, f"{r.success_rate:.3f}", f"{r.mean_cost:.2f}", f"{r.median_cost:.2f}", f"{r.mean_visits:.2f}",
+            f"{r.ratio_to_oracle:.3f}", f"{r.expected_cost:.2f}"]
+
+
 def comparison_table(evaluation: Evaluation, evaluator: Evaluator) -> str:
-    header = ["strategy", "success", "mean cost", "median cost", "mean visits", "/ oracle", "expected cost"]
-    body = [[r.strategy, f"{r.success_rate:.3f}", f"{r.mean_cost:.2f}", f"{r.median_cost:.2f}",
-             f"{r.mean_visits:.2f}", f"{r.ratio_to_oracle:.3f}", f"{r.expected_cost:.2f}"]
-            for r in evaluation.results]
     trials = len(evaluation.outcomes.truth_places)
     note = (f"{evaluator.kb.map.name}: {evaluator.concept} from floor {evaluator.robot.floor} "
             f"({evaluator.robot.x:g}, {evaluator.robot.y:g}), {evaluator.problem.size} places, {trials} trials, "
             f"success within a budget of {evaluation.budget:.2f}")
-    return note + "\n" + _layout(header, body)
+    return note + "\n" + _layout(_HEADER, [_cells(r) for r in evaluation.results])
 
 
 def learning_table(points: Sequence[LearningPoint]) -> str:

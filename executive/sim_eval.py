@@ -1,0 +1,201 @@
+"""`eval --sim K`: the first K trials again, as whole fetch missions in the simulation.
+
+Each simulated trial puts the object on the furniture that the trial's drawn place faces, forgets every
+known instance of its class (so the robot must search by commonsense) and runs the mission tree
+(executive.runner.run_mission). The mission tree searches in the paper's expected-utility order, so
+the strategies it can execute are paper-eu (ranked once) and greedy-eu (re-ranked after each visit).
+
+The simulated travel cost until found is measured the way the model counts it: metres driven by the
+base up to the perception that found the object, plus the cost model's elevator cost of every ride
+taken before then. That makes the simulation's figures directly comparable with the model's.
+"""
+from __future__ import annotations
+
+import logging
+import math
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Iterable, Sequence
+
+import numpy as np
+import yaml
+
+from executive.robot import Detection, GraspPlan, ObjectQuery, PlanarPose, Robot, RobotAction, RobotStats
+from executive import runner
+from executive.runner import RobotFactory
+from executive.scenario import MissionSetup, load_scenario
+from knowledge.evaluation import Evaluation, EvaluationError, Evaluator, StrategyResult, draw_places
+from knowledge.search_strategies import ORACLE
+
+log = logging.getLogger(__name__)
+
+SIM_GREEDY = {"paper-eu": False, "greedy-eu": True}  # strategies the mission tree executes: re-rank or not
+SOUGHT = "sought-object"
+
+
+class CostMeter(Robot):
+    """A robot wrapper that notes the travel cost, as the model counts it, at every perception."""
+
+    def __init__(self, robot: Robot, setup: MissionSetup):
+        self._robot, self._setup = robot, setup
+        self.ride_cost = 0.0
+        self.costs_at_perception: list[float] = []
+
+    def __getattr__(self, name: str) -> Any:  # close(), save_replay(), ...: the wrapped robot's
+        return getattr(self._robot, name)
+
+    def pose(self) -> PlanarPose:
+        return self._robot.pose()
+
+    def holding(self) -> str | None:
+        return self._robot.holding()
+
+    def stats(self) -> RobotStats:
+        return self._robot.stats()
+
+    def navigate_to(self, goal: PlanarPose) -> RobotAction:
+        return self._robot.navigate_to(goal)
+
+    def use_elevator(self, to_floor: int) -> RobotAction:
+        semantic_map, cost_model = self._setup.kb.map, self._setup.kb.cost_model
+        here = semantic_map.level_by_floor(self._robot.pose().floor)
+        self.ride_cost += cost_model.elevator.cost(here, semantic_map.level_by_floor(to_floor))
+        return self._robot.use_elevator(to_floor)
+
+    def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:
+        self.costs_at_perception.append(self._robot.stats().travel_distance + self.ride_cost)
+        return self._robot.perceive(look_at, query)
+
+    def plan_grasp(self, detection: Detection) -> RobotAction:
+        return self._robot.plan_grasp(detection)
+
+    def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
+        return self._robot.grasp(plan, object_name)
+
+    def place(self, position: tuple[float, float, float]) -> RobotAction:
+        return self._robot.place(position)
+
+
+@dataclass(frozen=True)
+class SimTrial:
+    """One simulated trial: where the object was, whether and at what cost the mission found it."""
+
+    trial: int
+    strategy: str
+    place: str
+    found: bool
+    cost: float  # travel cost until found (nan if not found)
+    visits: int  # candidates visited until found (all visited if not found)
+    model_cost: float  # the model's cost for the same trial and strategy
+    failure: str | None
+    out_dir: str
+
+
+@dataclass(frozen=True)
+class _Job:
+    trial: int
+    strategy: str
+    place: str
+    scenario: Path
+    model_cost: float
+
+
+def _nearest_place(evaluator: Evaluator) -> str:
+    """The place on the robot's floor nearest its start that faces furniture: where it delivers."""
+    robot = evaluator.robot
+    level = evaluator.kb.map.level_by_floor(robot.floor).name
+    places = [p for p in evaluator.kb.map.places if p.level == level and p.in_front_of]
+    if not places:
+        raise EvaluationError(f"floor {robot.floor} has no place facing furniture to deliver the object to")
+    return min(places, key=lambda p: math.hypot(p.pose.x - robot.x, p.pose.y - robot.y)).name
+
+
+def write_scenario(evaluator: Evaluator, place: str, strategy: str, directory: Path,
+                   map_path: Path | None, commonsense_path: Path | None) -> Path:
+    """A mission scenario for one trial: the object on the furniture the drawn place faces."""
+    furniture = evaluator.kb.map.entity(place).in_front_of  # type: ignore[union-attr]
+    if furniture is None:
+        raise EvaluationError(f"place '{place}' faces no furniture: the simulation cannot put the object there")
+    robot = evaluator.robot
+    document: dict[str, Any] = {
+        "name": f"{directory.name}",
+        "task": {"object": evaluator.concept},
+        "start": {"floor": robot.floor, "x": robot.x, "y": robot.y},
+        "deliver": {"place": _nearest_place(evaluator)},
+        "world_objects": [{"name": SOUGHT, "class": evaluator.concept, "on": furniture}],
+        "remove_instances": "all",
+        "strategy": "commonsense",
+        "greedy": SIM_GREEDY[strategy],
+    }
+    if map_path is not None:
+        document["map"] = str(Path(map_path).resolve())
+    if commonsense_path is not None:
+        document["commonsense"] = str(Path(commonsense_path).resolve())
+    directory.mkdir(parents=True, exist_ok=True)
+    path = directory / "scenario.yaml"
+    path.write_text(yaml.safe_dump(document, sort_keys=False), encoding="utf-8")
+    return path
+
+
+def _run_job(job: _Job, robot_factory: RobotFactory | None = None) -> SimTrial:
+    meters: list[CostMeter] = []
+    base = robot_factory or runner.drake_robot  # looked up per call, so tests can swap in a fake
+
+    def metered(setup: MissionSetup, out_dir: Path, meshcat: bool) -> Robot:
+        meters.append(CostMeter(base(setup, out_dir, meshcat), setup))
+        return meters[-1]
+
+    out_dir = job.scenario.parent
+    report = runner.run_mission(load_scenario(job.scenario), out_dir, robot_factory=metered, progress=False)
+    attempts = report.attempts
+    found_at = next((i for i, attempt in enumerate(attempts) if attempt.get("outcome") == "found"), None)
+    found = found_at is not None and bool(meters and meters[0].costs_at_perception)
+    cost = meters[0].costs_at_perception[-1] if found else math.nan
+    visits = found_at + 1 if found_at is not None else len(attempts)
+    return SimTrial(job.trial, job.strategy, job.place, found, cost, visits, job.model_cost,
+                    None if found else report.failure, str(out_dir))
+
+
+def simulate(evaluator: Evaluator, evaluation: Evaluation, truth: np.ndarray, trials: int, seed: int,
+             out_dir: Path, map_path: Path | None = None, commonsense_path: Path | None = None, workers: int = 1,
+             robot_factory: RobotFactory | None = None,
+             progress: Callable[[Iterable], Iterable] | None = None) -> list[SimTrial]:
+    """Run the first `trials` of the evaluation's draws as missions, for each strategy the tree can run."""
+    strategies = [name for name in evaluation.routes if name in SIM_GREEDY]
+    if not strategies:
+        raise EvaluationError(f"--sim runs the mission tree's strategies ({', '.join(SIM_GREEDY)}); "
+                              f"none of them is among the evaluated ones")
+    places = draw_places(truth, 0, trials, seed)
+    jobs = []
+    for trial, index in enumerate(places.tolist()):
+        place = evaluator.candidates.names[index]
+        for name in strategies:
+            directory = Path(out_dir) / f"trial-{trial:04d}-{name}"
+            scenario = write_scenario(evaluator, place, name, directory, map_path, commonsense_path)
+            model_cost = float(evaluation.routes[name].cumulative[index])
+            jobs.append(_Job(trial, name, place, scenario, model_cost))
+    if workers > 1 and robot_factory is None:
+        with ProcessPoolExecutor(workers) as pool:
+            results: Iterable[SimTrial] = pool.map(_run_job, jobs)
+            return list(progress(results) if progress else results)
+    return [_run_job(job, robot_factory) for job in (progress(jobs) if progress else jobs)]
+
+
+def summarise_simulation(sim: Sequence[SimTrial], evaluation: Evaluation) -> list[StrategyResult]:
+    """The model's figures, computed from the simulated trials (expected cost: the model's exact one)."""
+    trials = sorted({t.trial for t in sim})
+    oracle_mean = float(np.mean(evaluation.outcomes.costs[ORACLE][trials])) if ORACLE in evaluation.outcomes.costs \
+        else math.nan
+    results = []
+    for name in dict.fromkeys(t.strategy for t in sim):
+        rows = [t for t in sim if t.strategy == name]
+        costs = np.array([t.cost if t.found else math.inf for t in rows])
+        found = costs[np.isfinite(costs)]
+        mean = float(found.mean()) if len(found) else math.nan
+        results.append(StrategyResult(name, float(np.mean(costs <= evaluation.budget)), mean,
+                                      float(np.median(found)) if len(found) else math.nan,
+                                      float(np.mean([t.visits for t in rows])),
+                                      mean / oracle_mean if oracle_mean > 0 else math.nan,
+                                      evaluation.routes[name].expected_cost))
+    return results
