@@ -39,6 +39,7 @@ from knowledge.semantic_map import TypeHierarchy
 log = logging.getLogger(__name__)
 
 ROBOT_BASE_HALF = 0.334  # half the PR2 base's side
+ROBOT_CLEARANCE = 2 * ROBOT_BASE_HALF + 0.1  # the free square (side) the base needs where it stands
 PLACE_STANDOFF = 0.45  # base centre to the furniture's face: the base's front edge ~0.1 m off it
 PLACE_CLEAR_FLOOR = 1.2  # free floor needed in front of furniture where a place is
 DOOR_CLEARANCE = 1.0  # furniture-free depth inside a doorway
@@ -199,7 +200,8 @@ class _Builder:
     def __init__(self, reader: _Reader):
         self.r = reader
         self.names: dict[str, int] = {}  # entity name -> line of its entry
-        self.door_lines: dict[str, int] = {}
+        self.storey = 3.0  # storey_height
+        self.observed_at = 0.0
 
     def claim(self, node: Any, name: str) -> str:
         if name in self.names:
@@ -294,7 +296,6 @@ class _Builder:
         x = room.pose.x + nx * room.size.depth / 2 + (0.0 if nx else offset)
         y = room.pose.y + ny * room.size.width / 2 + (offset if nx else 0.0)
         pose = Pose(x, y, elevation + DOOR_HEIGHT / 2, math.pi / 2 if nx else 0.0)
-        self.door_lines[f"{room.name}-door"] = node.line
         return Furniture(self.claim(node, f"{room.name}-door"), ("Door",), room.name, room.level, pose,
                          Size(width, WALL_THICKNESS, DOOR_HEIGHT))
 
@@ -337,8 +338,7 @@ class _Builder:
             dx, dy = r.get(node, "at", f"place {name}", _vector(2))
             yaw = math.radians(r.get(node, "yaw", f"place {name}", float, 0.0))
             pose = Pose(room.pose.x + dx, room.pose.y + dy, elevation, yaw)
-            side_len = 2 * ROBOT_BASE_HALF + 0.1
-            clear = (pose, Size(side_len, side_len, 1.0))
+            clear = (pose, Size(ROBOT_CLEARANCE, ROBOT_CLEARANCE, 1.0))
         if not box_within(*clear, room.pose, room.size):
             raise r.fail(node, f"place {name}: needs {PLACE_CLEAR_FLOOR} m of free floor but the walls of "
                                f"{room.name} are closer")
@@ -379,7 +379,7 @@ class _Builder:
         beyond = assign_rooms(outside, [d.level for d in contents.doors], contents.rooms)
         for door, (axis, outward), other in zip(contents.doors, steps, beyond):
             if other is None or other == door.room:
-                raise MapError(self.r.path, f"door {door.name} opens onto no room", self.door_lines.get(door.name))
+                raise MapError(self.r.path, f"door {door.name} opens onto no room", self.names.get(door.name))
             for room, direction in ((room_by_name[door.room], -outward), (room_by_name[other], outward)):
                 shift = np.zeros(2)
                 shift[axis] = direction * DOOR_CLEARANCE / 2
@@ -466,13 +466,13 @@ def _place_in_front(target: Furniture, side: str, offset: float, elevation: floa
     face_x = x1 if nx > 0 else x0 if nx < 0 else (x0 + x1) / 2 + offset
     face_y = y1 if ny > 0 else y0 if ny < 0 else (y0 + y1) / 2 + offset
     pose = Pose(face_x + nx * PLACE_STANDOFF, face_y + ny * PLACE_STANDOFF, elevation, math.atan2(-ny, -nx))
-    across = 2 * ROBOT_BASE_HALF + 0.1
     centre = Pose(face_x + nx * PLACE_CLEAR_FLOOR / 2, face_y + ny * PLACE_CLEAR_FLOOR / 2, elevation)
-    clear_size = Size(PLACE_CLEAR_FLOOR if nx else across, across if nx else PLACE_CLEAR_FLOOR, 1.0)
+    clear_size = Size(PLACE_CLEAR_FLOOR if nx else ROBOT_CLEARANCE, ROBOT_CLEARANCE if nx else PLACE_CLEAR_FLOOR, 1.0)
     return pose, (centre, clear_size)
 
 
 def _footprint_extent(piece: Furniture) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The axis-aligned box round a piece's footprint (exact for yaws in steps of 90 degrees)."""
     c, s = abs(math.cos(piece.pose.yaw)), abs(math.sin(piece.pose.yaw))
     hx = (c * piece.size.depth + s * piece.size.width) / 2
     hy = (s * piece.size.depth + c * piece.size.width) / 2
