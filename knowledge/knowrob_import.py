@@ -6,6 +6,12 @@ in eng2.owl.in); the entity is pointed at KnowRob's own IRI, which the store alr
 nothing is fetched and line numbers stay as in the file. Classes the map uses that the project does
 not define are filed under a sensible root with a warning. Then the individuals are read back as
 MapContents (owl_store), with inRoom/inLevel computed where the map does not assert them.
+
+What the data says about eng2 (and so about KnowRob's conventions): depthOfObject runs along x and
+widthOfObject along y, both turned by the pose's yaw (room 73b2's 50-odd `room73b2-*` pieces and its
+places fall inside its box only that way round); a level is posed at the centre of its 3 m box
+(z 1.47, 11.5, 21.48, 31.48 for floors at about 0, 10, 20, 30), so Level.pose.z = z - height / 2;
+1 mm ConstructionArtifacts named after rooms are floor plates and are not furniture.
 """
 from __future__ import annotations
 
