@@ -1,6 +1,8 @@
 """Which search strategy finds objects fastest in a building: trials, truth distributions, metrics, learning.
 
-A trial draws where the object really is from a ground-truth distribution over the map's places and
+Candidates are the map's places (KnowRob's lookForAt poses); a room without any place is searched
+from its centre, one candidate named after the room. A trial draws where the object really is from
+a ground-truth distribution over the candidates and
 lets every strategy search from the same robot location until it reaches that place; the travel cost
 is the project's path-cost model (the one ranking uses). Strategies are compared on the same draws.
 
@@ -61,7 +63,7 @@ class TruthFormatError(ValueError):
 # --- the search problem on a map --------------------------------------------------------------------
 @dataclass(frozen=True)
 class MapCandidates:
-    """The map's reachable places as candidates, with the travel costs among them (robot-independent)."""
+    """The candidate places to search, with the travel costs among them (robot-independent)."""
 
     names: tuple[str, ...]
     rooms: tuple[str | None, ...]
@@ -73,21 +75,25 @@ class MapCandidates:
 
 
 def map_candidates(kb: KnowledgeBase) -> MapCandidates:
-    """Index the map's places and compute place-to-place costs with the knowledge base's cost model."""
-    places = kb.map.places
-    if not places:
-        raise EvaluationError(f"map '{kb.map.name}' has no places to search")
-    room_position = {room.name: i for i, room in enumerate(kb.map.rooms)}
+    """The map's places, plus the centre of every room that has none (named after the room: the
+    paper ranks rooms, and eng2 has places in 2 of its 77 rooms), with the costs among them."""
+    rooms = kb.map.rooms
+    room_position = {room.name: i for i, room in enumerate(rooms)}
+    with_places = {place.room for place in kb.map.places}
+    stands = [(p.name, p.room, p.level, p.pose.xy()) for p in kb.map.places]
+    stands += [(r.name, r.name, r.level, r.pose.xy()) for r in rooms if r.name not in with_places]
+    if not stands:
+        raise EvaluationError(f"map '{kb.map.name}' has no places or rooms to search")
     model: PathCostModel = kb.cost_model
-    levels = model.level_indices([place.level for place in places])
-    xy = np.array([place.pose.xy() for place in places], dtype=float).reshape(-1, 2)
+    levels = model.level_indices([level for _, _, level, _ in stands])
+    xy = np.array([point for _, _, _, point in stands], dtype=float).reshape(-1, 2)
     floors = np.array([model.levels[i].floor_number for i in levels], dtype=int)
-    cost = np.empty((len(places), len(places)))
-    for i in range(len(places)):
+    cost = np.empty((len(stands), len(stands)))
+    for i in range(len(stands)):
         cost[i] = model.costs(RobotLocation(int(floors[i]), float(xy[i, 0]), float(xy[i, 1])), levels, xy)
-    return MapCandidates(tuple(p.name for p in places), tuple(p.room for p in places),
-                         np.array([room_position.get(p.room, -1) if p.room else -1 for p in places], dtype=int),
-                         levels, xy, floors, cost)
+    return MapCandidates(tuple(name for name, _, _, _ in stands), tuple(room for _, room, _, _ in stands),
+                         np.array([room_position.get(room, -1) if room else -1 for _, room, _, _ in stands],
+                                  dtype=int), levels, xy, floors, cost)
 
 
 def _subset(candidates: MapCandidates, keep: np.ndarray) -> MapCandidates:

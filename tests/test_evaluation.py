@@ -22,9 +22,9 @@ COUNTS = {("Cup", "Kitchen"): 6, ("Cup", "OfficeRoom"): 2, ("Sandwich", "Kitchen
           ("Sandwich", "OfficeRoom"): 1, ("Book", "OfficeRoom"): 5}
 
 
-def office_building() -> SemanticMap:
+def office_building(rooms_without_places: tuple[Room, ...] = ()) -> SemanticMap:
     """Two floors; each: a kitchen with 2 places, two offices with 2 places each, a hallway with 1."""
-    contents = MapContents(name="office-building")
+    contents = MapContents(name="office-building", rooms=list(rooms_without_places))
     for floor in (1, 2):
         z, level = (floor - 1) * STOREY, f"L{floor}"
         contents.levels.append(Level(level, floor, Pose(15, 5, z), Size(30, 10, STOREY)))
@@ -37,7 +37,8 @@ def office_building() -> SemanticMap:
     return SemanticMap(contents, TypeHierarchy({}))
 
 
-def knowledge_base(tmp_path=None, prior: str = "uniform") -> KnowledgeBase:
+def knowledge_base(tmp_path=None, prior: str = "uniform", rooms_without_places: tuple[Room, ...] = ()
+                   ) -> KnowledgeBase:
     commonsense = LidstoneModel(COUNTS)
     sources = {"commonsense": commonsense}
     experience = None
@@ -47,7 +48,7 @@ def knowledge_base(tmp_path=None, prior: str = "uniform") -> KnowledgeBase:
         tuples = [LocationTuple(x, rho) for (x, rho), c in COUNTS.items() for _ in range(c)]
         experience = ExperienceStore(tmp_path / "experience.sqlite", tuples)
         sources["experience"] = experience
-    semantic_map = office_building()
+    semantic_map = office_building(rooms_without_places)
     return KnowledgeBase(semantic_map, LocationModel(sources, None, prior, semantic_map.hierarchy),
                          terms=TermTable({"mug": "Cup"}), experience=experience)
 
@@ -71,6 +72,18 @@ def test_belief_splits_each_rooms_probability_over_its_places(evaluator: ev.Eval
     assert belief["Kitchen1-p0"] / belief["OfficeA1-p0"] == pytest.approx(kitchen / office)
     # travel across floors goes through the elevator at the origin and rides one storey
     assert problem.cost[names.index("Kitchen1-p0"), names.index("Kitchen2-p0")] == pytest.approx(5 * math.sqrt(2) * 2 + 3)
+
+
+def test_a_room_without_places_is_searched_from_its_centre():
+    kb = knowledge_base(rooms_without_places=(Room("OfficeC1", ("OfficeRoom",), None, "L1", Pose(20, 12, 0),
+                                                   Size(4, 4, STOREY)),))
+    evaluator = ev.Evaluator.build(kb, "Cup", RobotLocation(1, 20.0, 5.0))
+    names = list(evaluator.problem.places)
+    assert names[-1] == "OfficeC1" and evaluator.candidates.rooms[-1] == "OfficeC1"
+    assert evaluator.problem.start_cost[-1] == pytest.approx(7.0)
+    belief = evaluator.problem.belief
+    # a whole office's share, as much as both places of OfficeA1 together
+    assert belief[-1] == pytest.approx(belief[names.index("OfficeA1-p0")] * 2)
 
 
 def test_default_truth_is_deterministic_and_differs_from_the_belief(evaluator: ev.Evaluator):
