@@ -11,7 +11,7 @@ from fake_robot import FakeRobot
 from tiny_world import (DELIVERY, START, clean_blackboard, on_top, read_board, set_up, tick_until_done,  # noqa: F401
                         tiny_kb, write_board)
 from trees import blackboard_keys as keys
-from trees.context import EventRecorder, MissionContext
+from trees.context import EventRecorder, MissingContextError, MissionContext
 from trees.manipulation import PutDown, approach_pose, grasp_subtree, put_down_subtree
 from trees.motion import DriveTo, RideElevator, go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
@@ -312,3 +312,9 @@ def test_put_down_out_of_reach_moves_the_base_and_retries(world):
     assert robot.action_names() == ["place", "navigate_to", "place"]
     assert robot.objects["real-cup"].position == DELIVERY.put_down
     assert events.of_kind("decision")[0]["decision"] == "approach"
+
+
+def test_a_leaf_ticked_without_setup_names_itself():
+    write_board(task=keys.Task("Cup"))
+    with pytest.raises(MissingContextError, match="Resolve task description"):
+        ResolveTaskDescription().tick_once()

@@ -18,17 +18,11 @@ from trees.context import MissingContextError, MissionContext
 log = logging.getLogger(__name__)
 
 
-class ContextLeaf(py_trees.behaviour.Behaviour):
-    """A leaf that reads `reads`, writes `writes` (plus FAILURE) and gets the MissionContext at setup()."""
+class UsesContext:
+    """Takes the MissionContext from py_trees' setup(context=...); for leaves and decorators alike."""
 
-    def __init__(self, name: str, reads: Iterable[str] = (), writes: Iterable[str] = ()):
-        super().__init__(name)
-        self.bb = self.attach_blackboard_client(name=name, namespace=keys.NAMESPACE)
-        for key in reads:
-            self.bb.register_key(key, access=Access.READ)
-        for key in (*writes, keys.FAILURE):
-            self.bb.register_key(key, access=Access.WRITE)
-        self._context: MissionContext | None = None
+    name: str
+    _context: MissionContext | None = None
 
     def setup(self, **kwargs: Any) -> None:
         context = kwargs.get("context")
@@ -41,6 +35,18 @@ class ContextLeaf(py_trees.behaviour.Behaviour):
         if self._context is None:
             raise MissingContextError(f"{self.name}: ticked before setup(context=...)")
         return self._context
+
+
+class ContextLeaf(UsesContext, py_trees.behaviour.Behaviour):
+    """A leaf that reads `reads`, writes `writes` (plus FAILURE) and gets the MissionContext at setup()."""
+
+    def __init__(self, name: str, reads: Iterable[str] = (), writes: Iterable[str] = ()):
+        super().__init__(name)
+        self.bb = self.attach_blackboard_client(name=name, namespace=keys.NAMESPACE)
+        for key in reads:
+            self.bb.register_key(key, access=Access.READ)
+        for key in (*writes, keys.FAILURE):
+            self.bb.register_key(key, access=Access.WRITE)
 
     def read(self, key: str, default: Any = None) -> Any:
         """A blackboard value, or `default` where no leaf has written it yet."""

@@ -8,14 +8,13 @@ every unsuccessful visit (the paper's greedy variant, section V-C).
 from __future__ import annotations
 
 import logging
-from typing import Any, Iterator, Sequence
+from typing import Iterator, Sequence
 
 import py_trees
 from py_trees.common import Access, Status
 
 from trees import blackboard_keys as keys
-from trees.base import ContextLeaf
-from trees.context import MissingContextError, MissionContext
+from trees.base import ContextLeaf, UsesContext
 from trees.motion import go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
 from trees.queries import QueryCommonsenseLocations, QueryKnownInstances, RankCandidates, rank_candidates
@@ -57,7 +56,7 @@ class NoteRoomVisited(ContextLeaf):
         return Status.SUCCESS
 
 
-class VisitInOrder(py_trees.decorators.Decorator):
+class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
     """Tick the visit subtree once per candidate, best first, until one visit succeeds.
 
     Each finished visit becomes an Attempt in the report; when the candidates run out, it fails and says
@@ -72,22 +71,9 @@ class VisitInOrder(py_trees.decorators.Decorator):
         self.bb.register_key(keys.SEARCHED, access=Access.READ)
         for key in (keys.CANDIDATES, keys.CANDIDATE, keys.GOAL, keys.FAILURE, keys.ATTEMPTS):
             self.bb.register_key(key, access=Access.WRITE)
-        self._context: MissionContext | None = None
         self._remaining: list[keys.Candidate] = []
         self._visited: list[str] = []
         self._current: keys.Candidate | None = None
-
-    def setup(self, **kwargs: Any) -> None:
-        context = kwargs.get("context")
-        if not isinstance(context, MissionContext):
-            raise MissingContextError(f"{self.name}: setup() needs context=MissionContext(...)")
-        self._context = context
-
-    @property
-    def context(self) -> MissionContext:
-        if self._context is None:
-            raise MissingContextError(f"{self.name}: ticked before setup(context=...)")
-        return self._context
 
     def initialise(self) -> None:
         self._remaining = list(self.bb.get(keys.CANDIDATES))
