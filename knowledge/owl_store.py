@@ -220,10 +220,11 @@ class OwlStore:
 
     def _perceive(self, b: _Batch, s: int, name: str, pose: Pose, time: float, event_name: str | None = None) -> None:
         stamp = _time_name(time)
-        matrix = b.individual(f"RotationMatrix3D-{name}-{stamp}", ("RotationMatrix3D",))
+        event_name = event_name or f"SemanticMapPerception-{name}-{stamp}"
+        matrix = b.individual(f"RotationMatrix3D-{event_name}", ("RotationMatrix3D",))  # one per event
         for (i, j), value in np.ndenumerate(pose.matrix()):
             b.value(matrix, f"m{i}{j}", float(value))
-        event = b.individual(event_name or f"SemanticMapPerception-{name}-{stamp}", ("SemanticMapPerception",))
+        event = b.individual(event_name, ("SemanticMapPerception",))
         b.link(event, "objectActedOn", s)
         b.link(event, "eventOccursAt", matrix)
         b.link(event, "startTime", b.individual(stamp, ("TimePoint",)))

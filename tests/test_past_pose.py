@@ -57,3 +57,13 @@ def test_observing_an_unknown_object_is_an_error():
     kestrel = load_map()
     with pytest.raises(KeyError, match="unknown individual 'cup-99'"):
         kestrel.record_observation("cup-99", Pose(0, 0, 0), T0)
+
+
+def test_two_sightings_in_the_same_second_stay_two_events(tmp_path):
+    kestrel, store = load_map_with_store()
+    kestrel.record_observation("cup-f2-lab", Pose(18.0, 2.0, 3.795), T0 + 60)
+    kestrel.record_observation("cup-f2-lab", Pose(18.2, 2.0, 3.795), T0 + 60)
+    store.save(tmp_path / "same.owl")
+    again = load_map(tmp_path / "same.owl")
+    # the map's sighting (x 18.45 on the lab table) and both new ones, each with its own pose matrix
+    assert sorted(e.pose.x for e in again.events_of("cup-f2-lab")) == pytest.approx([18.0, 18.2, 18.45])
