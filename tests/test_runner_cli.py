@@ -168,3 +168,11 @@ def test_cup_search_on_the_papers_eng2_map_with_omics_commonsense(tmp_path, eng2
     events = [json.loads(line) for line in (tmp_path / "out" / "events.jsonl").read_text().splitlines()]
     ranking = next(e for e in events if e.get("decision") == "ranking")
     assert [row["place"] for row in ranking["candidates"]] == ["cook-spot-1", "eng2-7f-room73B2-front-of-sink"]
+
+
+def test_meshcat_refused_by_the_network_setting_is_bad_input(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("DRAKE_ALLOW_NETWORK", "none")
+    args = ["run", str(SCENARIOS / "cup_mission.yaml"), "--out", str(tmp_path), "--meshcat", "--no-progress"]
+    assert main(args) == 2
+    assert "DRAKE_ALLOW_NETWORK=meshcat" in capsys.readouterr().err
+    assert not (tmp_path / "report.json").exists()

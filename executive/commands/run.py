@@ -6,6 +6,7 @@ Exit 0 when the object was delivered, 1 when the mission failed (report.json say
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -35,7 +36,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
+def meshcat_blocked() -> str | None:
+    """Why Drake would refuse to start Meshcat here, if it would (DRAKE_ALLOW_NETWORK lists allowed services)."""
+    allowed = os.environ.get("DRAKE_ALLOW_NETWORK")
+    if allowed is not None and "meshcat" not in allowed.split(":"):
+        return (f"--meshcat needs Meshcat's local web server, which DRAKE_ALLOW_NETWORK={allowed!r} forbids; "
+                "run with DRAKE_ALLOW_NETWORK=meshcat")
+    return None
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.meshcat and (reason := meshcat_blocked()):
+        raise InputError(reason)
     try:
         scenario = load_scenario(args.scenario)
         report = run_mission(scenario, args.out, meshcat=args.meshcat, strategy=args.strategy, greedy=args.greedy,
