@@ -185,12 +185,22 @@ def _collect_images(events: EventLog, camera_dir: Path) -> None:
                 shutil.copy2(source, camera_dir / source.name)
 
 
+def _clear_previous_run(out_dir: Path) -> None:
+    """Remove what an earlier run into the same directory wrote, except the experience store, which is
+    meant to accumulate over runs, so that no stale image or report passes for this run's."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for name in ("report.json", "events.jsonl", "replay.html"):
+        (out_dir / name).unlink(missing_ok=True)
+    for name in ("trees", "camera"):
+        shutil.rmtree(out_dir / name, ignore_errors=True)
+
+
 def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, strategy: str | None = None,
                 greedy: bool | None = None, robot_factory: RobotFactory | None = None,
                 progress: bool = True) -> MissionReport:
     """Run the scenario's mission to the end (success, failure or an exhausted budget) and report."""
     started = time.monotonic()
-    out_dir.mkdir(parents=True, exist_ok=True)
+    _clear_previous_run(out_dir)
     kb = open_knowledge(scenario, scenario.experience_db or out_dir / "experience.sqlite")
     setup = resolve(scenario, kb)
     spec = setup.mission_spec(strategy, greedy)

@@ -12,6 +12,7 @@ from executive.cli import main
 from executive.runner import run_mission
 from executive.scenario import ScenarioError, load_scenario, open_knowledge, resolve
 from fake_robot import fake_robot_factory
+from knowledge.experience import ExperienceStore
 from tiny_world import clean_blackboard  # noqa: F401
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
@@ -176,3 +177,16 @@ def test_meshcat_refused_by_the_network_setting_is_bad_input(tmp_path, monkeypat
     assert main(args) == 2
     assert "DRAKE_ALLOW_NETWORK=meshcat" in capsys.readouterr().err
     assert not (tmp_path / "report.json").exists()
+
+
+def test_a_second_run_into_the_same_directory_leaves_nothing_stale_but_keeps_the_experience(tmp_path):
+    scenario = load_scenario(SCENARIOS / "cup_mission.yaml")
+    run_mission(scenario, tmp_path, robot_factory=fake_robot_factory, progress=False)
+    stale = tmp_path / "camera" / "old.png"
+    stale.write_bytes(b"")
+    report = run_mission(scenario, tmp_path, robot_factory=fake_robot_factory, progress=False)
+    assert report.success and not stale.exists()
+    events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
+    assert [e["kind"] for e in events].count("scenario") == 1
+    with ExperienceStore(tmp_path / "experience.sqlite") as store:
+        assert store.observation_count() == 4  # two cups seen per run
