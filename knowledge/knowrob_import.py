@@ -18,6 +18,7 @@ from __future__ import annotations
 import io
 import logging
 import re
+import xml.parsers.expat
 from pathlib import Path
 
 from owlready2 import OwlReadyError
@@ -41,6 +42,16 @@ def _rewrite_imports(data: bytes) -> bytes:
     return _PLACEHOLDER.sub(_KNOWROB_BASE.encode(), data)
 
 
+def _check_well_formed(path: Path, data: bytes) -> None:
+    """Reject malformed XML with its line before owlready2's parser thread prints a traceback."""
+    parser = xml.parsers.expat.ParserCreate()
+    parser.UseForeignDTD(False)
+    try:
+        parser.Parse(data, True)
+    except xml.parsers.expat.ExpatError as error:
+        raise MapError(path, f"malformed XML: {xml.parsers.expat.ErrorString(error.code)}", error.lineno) from None
+
+
 def load_knowrob_store(path: Path | str) -> OwlStore:
     """Parse a KnowRob map file into a fresh store (ontology + the map's individuals)."""
     path = Path(path)
@@ -50,10 +61,12 @@ def load_knowrob_store(path: Path | str) -> OwlStore:
         raise MapError(path, "no such map file") from None
     except OSError as error:
         raise MapError(path, f"cannot read map file ({error})") from None
+    data = _rewrite_imports(data)
+    _check_well_formed(path, data)
     store = OwlStore.empty()
     try:
         store.map_onto = store.world.get_ontology(f"file://{path.resolve()}").load(
-            fileobj=io.BytesIO(_rewrite_imports(data)), reload=True)
+            fileobj=io.BytesIO(data), reload=True)
     except (OwlReadyError, SyntaxError, ValueError) as error:
         message = str(error).strip().splitlines()[-1] if str(error).strip() else type(error).__name__
         match = _LINE.search(message) or _LINE.search(str(error))
