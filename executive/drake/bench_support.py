@@ -1,5 +1,7 @@
 """A small tabletop scene (table, wall, objects, a free-standing head camera) and benchmarks on it.
 
+benchmark_render, benchmark_sift and benchmark_ik return dicts for benchmarks/bench_sim.py.
+
 Tests and benchmarks/bench_sim.py use it to exercise rendering, detection and grasp planning
 without building the whole building: the camera looks at the table the way the PR2's head does
 from a place in front of it.
@@ -21,11 +23,13 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.sensors import RgbdSensor
 
 from executive.drake.camera import CameraFrame, add_head_camera, add_renderer, capture
+from executive.drake.grasp_planner import GraspPlanner
 from executive.drake.models import make_parser
-from executive.drake.object_models import object_model_sdf
+from executive.drake.object_models import CUP, object_model_sdf
 from executive.drake.perception import Perceiver
 from executive.robot import ObjectQuery
 from executive.world_spec import WorldObject
+from knowledge.model import Pose, Size
 
 TABLE_TOP = 0.75
 TABLE_CENTRE = (1.0, 0.0)
@@ -149,3 +153,31 @@ def benchmark_sift(n_views: int = 12, seed: int = 0) -> dict[str, float]:
             wrong += len(detections) - len(hits)
     return {"sift_detect_median_s": statistics.median(times), "queries": len(times),
             "logo_found_rate": found / len(times), "wrong_logo_detections": wrong}
+
+
+def reachable_cup_positions(n: int, seed: int = 0) -> list[tuple[float, float, float]]:
+    """Cup centres on a table in front of a PR2 at the origin, within its right arm's workspace."""
+    rng = np.random.default_rng(seed)
+    z = TABLE_TOP + CUP.height / 2
+    return [(float(rng.uniform(0.62, 0.80)), float(rng.uniform(-0.45, 0.0)), z) for _ in range(n)]
+
+
+def benchmark_table() -> tuple[Pose, Size]:
+    """The table of the IK benchmark: front edge 0.55 m ahead of the base centre."""
+    depth, width = TABLE_SIZE
+    return (Pose(0.55 + depth / 2, 0.0, TABLE_TOP / 2), Size(depth, width, TABLE_TOP))
+
+
+def benchmark_ik(n_poses: int = 50, seed: int = 0, torso_height: float = 0.2) -> dict[str, float]:
+    """IK solve time (pre-grasp and grasp) and success rate over reachable cup poses on a table."""
+    planner = GraspPlanner(seed=seed)
+    table = benchmark_table()
+    times, successes = [], 0
+    for position in reachable_cup_positions(n_poses, seed):
+        result = planner.plan((0.0, 0.0, 0.0, 0.0), torso_height, position, [table])
+        if result.plan is not None:
+            successes += 1
+            times.append(result.plan.solve_time)
+    return {"ik_median_s": statistics.median(times) if times else math.nan,
+            "ik_max_s": max(times) if times else math.nan,
+            "ik_success_rate": successes / n_poses, "ik_poses": n_poses}

@@ -31,8 +31,8 @@ from pydrake.geometry import (
 )
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics, MinimumDistanceLowerBoundConstraint
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
-from pydrake.solvers import Solve
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.solvers import SnoptSolver, Solve, SolverOptions
 from pydrake.systems.framework import DiagramBuilder
 
 from executive.drake.models import add_pr2
@@ -74,6 +74,7 @@ class GraspSettings:
     vertical_tolerance: float = 0.15  # rad between the tool's z axis and the vertical
     clearance: float = 0.01  # minimum distance between the arm and any obstacle box
     restarts: int = 4  # random initial guesses tried after the nominal one
+    major_iterations: int = 150  # SNOPT's limit per attempt
     approach_steps: int = 1  # IK points on the straight line between pre-grasp and grasp
 
 
@@ -85,7 +86,6 @@ class GraspPlanner:
         self.settings = settings
         self._rng = np.random.default_rng(seed)
         builder = DiagramBuilder()
-        self.plant: MultibodyPlant
         self.plant, self.scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
         self._robot = add_pr2(self.plant, drake_models)
         self._arm_geometries = {arm: self._add_arm_collision(arm) for arm in ("r", "l")}
@@ -96,6 +96,9 @@ class GraspPlanner:
         self._sg_context = self.scene_graph.GetMyMutableContextFromRoot(self._context)
         self._plant_context = self.plant.GetMyMutableContextFromRoot(self._context)
         self._q_default = self.plant.GetPositions(self._plant_context).copy()
+        # A restart from elsewhere beats a long struggle from a bad start.
+        self._options = SolverOptions()
+        self._options.SetOption(SnoptSolver.id(), "Major iterations limit", settings.major_iterations)
 
     # -- model set-up -----------------------------------------------------------------------------
 
@@ -246,7 +249,7 @@ class GraspPlanner:
         fixed = np.ones(len(q_fixed), dtype=bool)
         fixed[arm_idx] = False
         prog.AddBoundingBoxConstraint(q_fixed[fixed], q_fixed[fixed], q[fixed])
-        lower, upper = self._arm_limits(arm)
+        lower, upper = self.arm_limits(arm)
         prog.AddBoundingBoxConstraint(lower, upper, q[arm_idx])  # continuous rolls: one turn is enough
         tool = self.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self._robot)
         world = self.plant.world_frame()
@@ -254,12 +257,19 @@ class GraspPlanner:
         ik.AddPositionConstraint(tool, np.zeros(3), world, target - tol, target + tol)
         ik.AddAngleBetweenVectorsConstraint(tool, [1.0, 0.0, 0.0], world, approach, 0.0, s.approach_cone)
         ik.AddAngleBetweenVectorsConstraint(tool, [0.0, 0.0, 1.0], world, [0.0, 0.0, 1.0], 0.0, s.vertical_tolerance)
+        # Keep the elbow and wrist no lower than the tool: the forearm then runs level or slopes down
+        # towards the object, the cheap kinematic way to stay clear of the surface the object is on.
+        for link in ("elbow_flex_link", "wrist_flex_link"):
+            frame = self.plant.GetFrameByName(f"{arm}_{link}", self._robot)
+            ik.AddPositionConstraint(frame, np.zeros(3), world, [-np.inf, -np.inf, target[2] - tol[2]],
+                                     [np.inf, np.inf, np.inf])
         if with_clearance:
             prog.AddConstraint(MinimumDistanceLowerBoundConstraint(self.plant, s.clearance, self._plant_context), q)
         prog.AddQuadraticErrorCost(weight * np.eye(len(arm_idx)), nominal[arm_idx], q[arm_idx])
         return prog, q
 
-    def _arm_limits(self, arm: str) -> tuple[np.ndarray, np.ndarray]:
+    def arm_limits(self, arm: str) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper joint limits of the arm, continuous joints bounded to one turn."""
         idx = self._arm_indices(arm)
         lower = self.plant.GetPositionLowerLimits()[idx]
         upper = self.plant.GetPositionUpperLimits()[idx]
@@ -285,10 +295,10 @@ class GraspPlanner:
         weight = 1.0 if seed_q is not None else 0.05
         prog, q = self._ik(q_fixed, arm, target, approach, nominal, weight, with_clearance=False)
         guarded = None
-        lower, upper = self._arm_limits(arm)
+        lower, upper = self.arm_limits(arm)
         guess = nominal
         for attempt in range(1, self.settings.restarts + 2):
-            result = Solve(prog, guess)
+            result = Solve(prog, guess, self._options)
             LOG.debug("IK attempt %d: %s", attempt, result.get_solution_result())
             if result.is_success():
                 solution = result.GetSolution(q)
@@ -296,7 +306,7 @@ class GraspPlanner:
                     return solution, attempt
                 if guarded is None:
                     guarded = self._ik(q_fixed, arm, target, approach, nominal, weight, with_clearance=True)
-                result = Solve(guarded[0], solution)
+                result = Solve(guarded[0], solution, self._options)
                 LOG.debug("IK attempt %d with clearance: %s", attempt, result.get_solution_result())
                 if result.is_success():
                     return result.GetSolution(guarded[1]), attempt

@@ -250,8 +250,9 @@ class Perceiver:
             label_px = CUP.label_height * float(K[1, 1]) / distance
             candidate.matches = self.match_logos(
                 gray, cv2.dilate(region.astype(np.uint8), np.ones((9, 9), np.uint8)) > 0, label_px)
-            best = candidate.matches[0]
-            if best.inliers >= self.min_inliers:
+            best, runner_up = candidate.matches[0], candidate.matches[1] if len(candidate.matches) > 1 else None
+            # Accept a logo that is matched well and clearly better than any other logo.
+            if best.inliers >= self.min_inliers and (runner_up is None or best.inliers >= 2 * runner_up.inliers):
                 candidate.logo = best
             out.append(candidate)
         return out
@@ -315,7 +316,7 @@ class Perceiver:
         if not cv2.isContourConvex(corners.astype(np.float32).reshape(-1, 1, 2)):
             return False
         edge = np.diff(np.vstack([corners, corners[:1]]), axis=0)
-        if np.cross(edge[0], edge[1]) <= 0:  # image y points down: an unmirrored quad turns clockwise
+        if edge[0, 0] * edge[1, 1] - edge[0, 1] * edge[1, 0] <= 0:  # y points down: unmirrored turns clockwise
             return False
         if label_px is None:
             return True

@@ -1,0 +1,96 @@
+"""Grasp planning: IK for pre-grasp and grasp against a table, failures the tree can react to."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from executive.drake.bench_support import benchmark_table, reachable_cup_positions
+from executive.drake.grasp_planner import GraspPlanner
+from executive.robot import FailureReason
+from knowledge.model import Pose, Size
+
+TORSO = 0.2
+AT_ORIGIN = (0.0, 0.0, 0.0, 0.0)
+TABLE = benchmark_table()  # front edge 0.55 m ahead of the base, top at 0.75 m
+CUP_ON_TABLE = (0.70, -0.20, 0.815)  # a cup's centre, 6.5 cm above the table top
+
+
+@pytest.fixture(scope="module")
+def planner() -> GraspPlanner:
+    return GraspPlanner(seed=3)
+
+
+def _assert_within_limits(planner: GraspPlanner, configuration, arm: str) -> None:
+    lower, upper = planner.arm_limits(arm)
+    assert np.all(np.asarray(configuration) >= lower - 1e-6) and np.all(np.asarray(configuration) <= upper + 1e-6)
+
+
+def test_plans_a_grasp_for_a_cup_on_a_table(planner: GraspPlanner) -> None:
+    result = planner.plan(AT_ORIGIN, TORSO, CUP_ON_TABLE, [TABLE])
+    assert result.failure is None, result.message
+    plan = result.plan
+    assert plan.arm == "r" and plan.object_position == CUP_ON_TABLE
+    assert len(plan.joint_trajectory) >= 2 and all(len(q) == 7 for q in plan.joint_trajectory)
+    for q in plan.joint_trajectory:
+        _assert_within_limits(planner, q, "r")
+    grasp = planner.tool_position(AT_ORIGIN, TORSO, plan.joint_trajectory[-1])
+    assert np.linalg.norm(grasp - CUP_ON_TABLE) < 0.01
+    pre = planner.tool_position(AT_ORIGIN, TORSO, plan.joint_trajectory[0])
+    assert np.linalg.norm(pre - grasp) == pytest.approx(0.10, abs=0.01)
+    assert pre[2] == pytest.approx(grasp[2], abs=0.01)  # a horizontal approach...
+    assert np.linalg.norm(pre[:2]) < np.linalg.norm(grasp[:2])  # ...coming from the robot's side
+
+
+def test_a_cup_three_metres_away_is_unreachable(planner: GraspPlanner) -> None:
+    result = planner.plan(AT_ORIGIN, TORSO, (3.0, -0.2, 0.815), [TABLE])
+    assert result.plan is None and result.failure is FailureReason.UNREACHABLE
+    assert "3.0" in result.message and "shoulder" in result.message
+
+
+def test_the_table_keeps_the_gripper_out(planner: GraspPlanner) -> None:
+    """The same point is reachable without the table and not with it: the clearance constraint works."""
+    sunk = (0.70, -0.20, 0.74)  # just below the table top
+    assert planner.plan(AT_ORIGIN, TORSO, sunk, []).plan is not None
+    blocked = planner.plan(AT_ORIGIN, TORSO, sunk, [TABLE])
+    assert blocked.failure is FailureReason.UNREACHABLE and "collision-free" in blocked.message
+
+
+def test_plans_follow_the_base(planner: GraspPlanner) -> None:
+    """A base moved and turned by 90 degrees grasps the cup at the same place relative to it."""
+    base = (2.0, 1.0, 0.0, math.pi / 2)
+    c, s = math.cos(base[3]), math.sin(base[3])
+    x, y, z = CUP_ON_TABLE
+    cup = (base[0] + c * x - s * y, base[1] + s * x + c * y, z)
+    table_pose = TABLE[0]  # straight ahead of the base, like the cup
+    table = (Pose(base[0] + c * table_pose.x, base[1] + s * table_pose.x, table_pose.z, base[3]), TABLE[1])
+    result = planner.plan(base, TORSO, cup, [table])
+    assert result.plan is not None, result.message
+    assert np.linalg.norm(planner.tool_position(base, TORSO, result.plan.joint_trajectory[-1]) - cup) < 0.01
+
+
+def test_the_left_arm_grasps_on_the_left(planner: GraspPlanner) -> None:
+    cup = (0.70, 0.20, 0.815)
+    result = planner.plan(AT_ORIGIN, TORSO, cup, [TABLE], arm="l")
+    assert result.plan is not None and result.plan.arm == "l", result.message
+    _assert_within_limits(planner, result.plan.joint_trajectory[-1], "l")
+    assert np.linalg.norm(planner.tool_position(AT_ORIGIN, TORSO, result.plan.joint_trajectory[-1], "l") - cup) < 0.01
+
+
+def test_most_reachable_cups_get_a_plan(planner: GraspPlanner) -> None:
+    positions = reachable_cup_positions(12, seed=7)
+    planned = sum(planner.plan(AT_ORIGIN, TORSO, p, [TABLE]).plan is not None for p in positions)
+    assert planned >= 11
+
+
+def test_a_wrong_arm_name_is_refused(planner: GraspPlanner) -> None:
+    with pytest.raises(ValueError, match="'x'"):
+        planner.plan(AT_ORIGIN, TORSO, CUP_ON_TABLE, [], arm="x")
+
+
+def test_obstacle_boxes_do_not_leak_between_queries(planner: GraspPlanner) -> None:
+    """After a query with a wall in the way, the same cup without the wall plans again."""
+    wall = (Pose(0.45, -0.2, 1.0), Size(0.05, 2.0, 2.0))  # between the robot and the cup
+    assert planner.plan(AT_ORIGIN, TORSO, CUP_ON_TABLE, [TABLE, wall]).plan is None
+    assert planner.plan(AT_ORIGIN, TORSO, CUP_ON_TABLE, [TABLE]).plan is not None

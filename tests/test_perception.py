@@ -1,0 +1,195 @@
+"""Perception: logo textures, object models, SIFT logo matching and detection on rendered RGB-D images.
+
+The rendering tests build a small Drake scene (a table, cups with different logos, a sandwich, a
+free-standing head camera); the test knows where it put everything, the detector does not.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from executive.drake.object_models import CUP, SANDWICH, TEXTURE_DIR, ObjectModelError, object_model_sdf
+from executive.drake.perception import PerceptionError, Perceiver
+from executive.robot import ObjectQuery
+from executive.world_spec import WorldObject
+
+LOGOS = ("orbit", "stripes", "chevron")
+
+
+@pytest.fixture(scope="module")
+def perceiver() -> Perceiver:
+    return Perceiver()
+
+
+def _warped_logo(name: str, mirrored: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """A 640x480 grey image with logo `name` about 100 px tall, seen in perspective; and its mask."""
+    logo = cv2.cvtColor(cv2.imread(str(TEXTURE_DIR / f"logo_{name}.png")), cv2.COLOR_BGR2GRAY)
+    if mirrored:
+        logo = cv2.flip(logo, 1)
+    s = logo.shape[0]
+    corners = np.float32([[280, 180], [370, 190], [372, 290], [278, 285]])
+    H = cv2.getPerspectiveTransform(np.float32([[0, 0], [s, 0], [s, s], [0, s]]), corners)
+    canvas = np.full((480, 640), 90, np.uint8)
+    warped = cv2.warpPerspective(logo, H, (640, 480), flags=cv2.INTER_AREA)
+    mask = cv2.warpPerspective(np.full_like(logo, 255), H, (640, 480)) > 0
+    canvas[mask] = warped[mask]
+    return canvas, cv2.dilate(mask.astype(np.uint8), np.ones((15, 15), np.uint8)) > 0
+
+
+@pytest.mark.parametrize("name", LOGOS)
+def test_each_logo_matches_itself_and_no_other(perceiver: Perceiver, name: str) -> None:
+    gray, mask = _warped_logo(name)
+    matches = perceiver.match_logos(gray, mask, label_px=100.0)
+    assert matches[0].logo == name
+    assert matches[0].inliers >= 2 * perceiver.min_inliers
+    assert all(m.inliers < perceiver.min_inliers for m in matches[1:])
+
+
+def test_a_mirrored_logo_is_not_the_logo(perceiver: Perceiver) -> None:
+    gray, mask = _warped_logo("orbit", mirrored=True)
+    assert all(m.inliers < perceiver.min_inliers for m in perceiver.match_logos(gray, mask, label_px=100.0))
+
+
+def test_committed_logos_are_what_the_drawing_script_draws() -> None:
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("draw_logos", TEXTURE_DIR.parents[1] / "scripts" / "draw_logos.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    for name in LOGOS:
+        committed = cv2.imread(str(TEXTURE_DIR / f"logo_{name}.png"))
+        assert committed is not None, name
+        assert np.abs(committed.astype(int) - module.draw_logo(name).astype(int)).mean() < 1.0, name
+
+
+def test_queries_for_unknown_classes_or_logos_are_refused(perceiver: Perceiver) -> None:
+    rgb, depth = np.zeros((48, 64, 3), np.uint8), np.ones((48, 64), np.float32)
+    with pytest.raises(PerceptionError, match="'Teapot'"):
+        perceiver.detect(rgb, depth, np.eye(3), np.eye(4), ObjectQuery("Teapot"))
+    with pytest.raises(PerceptionError, match="'pr2'.*orbit"):
+        perceiver.detect(rgb, depth, np.eye(3), np.eye(4), ObjectQuery("Cup", "pr2"))
+
+
+def test_object_models_are_free_bodies_with_mass_and_collision() -> None:
+    from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+    from pydrake.systems.framework import DiagramBuilder
+
+    from executive.drake.models import make_parser
+
+    plant, _ = AddMultibodyPlantSceneGraph(DiagramBuilder(), 0.0)
+    parser = make_parser(plant)
+    for obj, mass in ((WorldObject("cup1", "Cup", (0, 0, 0), logo="orbit"), CUP.mass),
+                      (WorldObject("lunch", "Sandwich", (0, 0, 0)), SANDWICH.mass)):
+        (instance,) = parser.AddModelsFromString(object_model_sdf(obj), "sdf")
+        body = plant.GetBodyByName("body", instance)
+        assert plant.GetModelInstanceName(instance) == obj.name
+        assert body.default_mass() == pytest.approx(mass)
+        assert plant.GetCollisionGeometriesForBody(body)
+    plant.Finalize()
+    assert len(plant.GetFloatingBaseBodies()) == 2
+
+
+def test_object_models_refuse_unknown_classes_and_logos() -> None:
+    with pytest.raises(ObjectModelError, match="'Teapot'"):
+        object_model_sdf(WorldObject("t", "Teapot", (0, 0, 0)))
+    with pytest.raises(ObjectModelError, match="logo_pr2.png.*chevron, orbit, stripes"):
+        object_model_sdf(WorldObject("c", "Cup", (0, 0, 0), logo="pr2"))
+
+
+# -- rendered scenes ---------------------------------------------------------------------------------
+
+TABLE_TOP = 0.75
+ORBIT_CUP = WorldObject("cup_orbit", "Cup", (0.80, -0.08, TABLE_TOP), 0.4, "orbit")
+STRIPES_CUP = WorldObject("cup_stripes", "Cup", (0.84, 0.07, TABLE_TOP), 2.1, "stripes")
+SANDWICH_OBJ = WorldObject("lunch", "Sandwich", (0.70, 0.22, TABLE_TOP), 0.7)
+
+
+def _centre(obj: WorldObject) -> np.ndarray:
+    height = CUP.height if obj.object_class == "Cup" else SANDWICH.thickness
+    return np.array(obj.position) + [0.0, 0.0, height / 2]
+
+
+@pytest.fixture(scope="module")
+def scene():
+    from executive.drake import bench_support
+
+    assert bench_support.TABLE_TOP == TABLE_TOP
+    return bench_support.build_tabletop_scene([ORBIT_CUP, STRIPES_CUP, SANDWICH_OBJ])
+
+
+def _look(scene, distance: float, target=(0.78, 0.05, TABLE_TOP + 0.06), azimuth: float = 0.0):
+    from executive.drake.bench_support import head_view
+
+    scene.point_camera(head_view(target, distance, azimuth=azimuth))
+    return scene.capture()
+
+
+@pytest.mark.drake
+def test_the_rendered_image_shows_the_cups_where_they_stand(scene) -> None:
+    frame = _look(scene, 0.8)
+    assert frame.rgb.shape == (480, 640, 3) and frame.depth.shape == (480, 640)
+    X_CW = frame.X_WC.inverse()
+    for cup in (ORBIT_CUP, STRIPES_CUP):
+        p_C = X_CW @ _centre(cup)
+        u, v, _ = frame.intrinsics.K @ (p_C / p_C[2])
+        assert 0 <= u < 640 and 0 <= v < 480
+        patch = frame.depth[int(v) - 3:int(v) + 4, int(u) - 3:int(u) + 4]
+        # The cup's front surface is about one radius nearer than its centre.
+        assert np.median(patch) == pytest.approx(p_C[2] - CUP.radius, abs=0.02)
+
+
+@pytest.mark.drake
+@pytest.mark.parametrize("distance, azimuth", [(0.65, 0.0), (0.8, 0.25), (0.9, -0.2)])
+def test_finds_the_wanted_logo_and_rejects_the_other(perceiver: Perceiver, scene, distance: float,
+                                                     azimuth: float) -> None:
+    frame = _look(scene, distance, azimuth=azimuth)
+    args = (frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC)
+    for wanted, other in ((ORBIT_CUP, STRIPES_CUP), (STRIPES_CUP, ORBIT_CUP)):
+        detections = perceiver.detect(*args, ObjectQuery("Cup", wanted.logo))
+        assert len(detections) == 1, (wanted.logo, detections)
+        (found,) = detections
+        assert found.logo == wanted.logo and found.logo_score >= perceiver.min_inliers
+        assert np.linalg.norm(np.array(found.position) - _centre(wanted)) < 0.02
+        assert np.linalg.norm(np.array(found.position[:2]) - other.position[:2]) > 0.1
+    assert perceiver.detect(*args, ObjectQuery("Cup", "chevron")) == []
+
+
+@pytest.mark.drake
+def test_cups_without_a_logo_query_come_with_their_logos(perceiver: Perceiver, scene) -> None:
+    frame = _look(scene, 0.8)
+    detections = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC, ObjectQuery("Cup"))
+    assert sorted(d.logo for d in detections) == ["orbit", "stripes"]
+    assert all(d.object_class == "Cup" and 0.5 < d.score <= 1.0 for d in detections)
+
+
+@pytest.mark.drake
+def test_finds_the_sandwich_and_only_the_sandwich(perceiver: Perceiver, scene, tmp_path: Path) -> None:
+    frame = _look(scene, 0.8, target=(0.72, 0.15, TABLE_TOP + 0.03))
+    picture = tmp_path / "sandwich.png"
+    detections = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC,
+                                  ObjectQuery("Sandwich"), debug_path=picture)
+    assert len(detections) == 1
+    (found,) = detections
+    assert found.object_class == "Sandwich" and found.logo is None
+    assert np.linalg.norm(np.array(found.position) - _centre(SANDWICH_OBJ)) < 0.03
+    assert found.image_path == picture and cv2.imread(str(picture)).shape == (480, 640, 3)
+
+
+@pytest.mark.drake
+def test_an_empty_table_yields_no_detections(perceiver: Perceiver, scene) -> None:
+    frame = _look(scene, 0.8, target=(0.9, -0.45, TABLE_TOP))
+    for query in (ObjectQuery("Cup"), ObjectQuery("Sandwich")):
+        assert perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC, query) == []
+
+
+@pytest.mark.drake
+def test_a_far_view_is_too_coarse_for_logos_but_still_sees_cups(perceiver: Perceiver, scene) -> None:
+    frame = _look(scene, 2.2)
+    args = (frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC)
+    assert len(perceiver.detect(*args, ObjectQuery("Cup"))) == 2
+    assert perceiver.detect(*args, ObjectQuery("Cup", "orbit")) == []
+    assert math.isfinite(frame.depth[240, 320])
