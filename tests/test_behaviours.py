@@ -6,7 +6,7 @@ import math
 import pytest
 from py_trees.common import Status
 
-from executive.robot import Detection, FailureReason, PlanarPose
+from executive.robot import Detection, FailureReason, ObjectQuery, PlanarPose
 from fake_robot import FakeRobot
 from tiny_world import (DELIVERY, START, clean_blackboard, on_top, read_board, set_up, tick_until_done,  # noqa: F401
                         tiny_kb, write_board)
@@ -198,6 +198,8 @@ def test_perceive_writes_detections_and_logs_the_camera_image(world):
     event = events.of_kind("perception")[0]
     assert event["images"] and event["images"][0].endswith(".png")
     assert read_board(keys.SEARCHED) == ["table-k1-south"]
+    # perception is asked for the class alone, so that cups with other logos are seen (and recorded) too
+    assert robot.calls[-1] == ("perceive", (candidate_at(kb, "table-k1-south").look_at, ObjectQuery("Cup")))
 
 
 def test_perceive_nothing_fails_not_detected(world):

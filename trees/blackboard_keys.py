@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from executive.robot import Detection, ObjectQuery, PlanarPose
+from executive.robot import Detection, PlanarPose
 
 NAMESPACE = "/mission"
 
@@ -47,9 +47,6 @@ class ObjectDescription:
     object_class: str
     logo: str | None = None
     owner: str | None = None
-
-    def query(self) -> ObjectQuery:
-        return ObjectQuery(self.object_class, self.logo)
 
     def __str__(self) -> str:
         return f"HasLogo({self.object_class}, {self.logo})" if self.logo else self.object_class

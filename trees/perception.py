@@ -6,7 +6,7 @@ from pathlib import Path
 
 from py_trees.common import Status
 
-from executive.robot import Detection, FailureReason, RobotAction
+from executive.robot import Detection, FailureReason, ObjectQuery, RobotAction
 from knowledge.model import ObjectInstance, Pose, Size
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
@@ -31,7 +31,9 @@ class Perceive(RobotActionLeaf):
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
         self.doing = f"looking for {description.object_class} at {candidate.name}"
-        return self.context.robot.perceive(candidate.look_at, description.query())
+        # Ask for the class only: CheckAttributes judges the logo, and objects with another logo must be
+        # seen too, so that they are recorded (a logo filter in perception would hide them).
+        return self.context.robot.perceive(candidate.look_at, ObjectQuery(description.object_class))
 
     def succeeded(self, result: list[Detection]) -> Status:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
@@ -109,7 +111,7 @@ class CheckAttributes(ContextLeaf):
         fitting = [s for s in of_class if description.logo is None or s.detection.logo == description.logo]
         if not fitting:
             if of_class:
-                logos = ", ".join(sorted({s.detection.logo or "no logo" for s in of_class}))
+                logos = ", ".join(sorted({s.detection.logo or "no recognised logo" for s in of_class}))
                 return self.fail("logo mismatch", f"saw {description.object_class} with {logos} at "
                                                   f"{candidate.name}, wanted {description.logo}")
             return self.fail(FailureReason.NOT_DETECTED.value, f"no {description.object_class} at {candidate.name}")
