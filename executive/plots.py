@@ -51,6 +51,9 @@ def path_cost_heatmap(kb: KnowledgeBase, from_room: str, path: Path) -> Path:
     columns = min(2, len(levels))
     rows = math.ceil(len(levels) / columns)
     figure, axes = plt.subplots(rows, columns, figsize=(6.5 * columns, 3.6 * rows), squeeze=False)
+    boxes = [(e.pose, e.size) for e in (*kb.map.rooms, *kb.map.elevators)]
+    low = np.min([(p.x - s.depth / 2, p.y - s.width / 2) for p, s in boxes], axis=0) - 1.0
+    high = np.max([(p.x + s.depth / 2, p.y + s.width / 2) for p, s in boxes], axis=0) + 1.0
     for ax, level in zip(axes.flat, levels):
         for room, cost in zip(kb.map.rooms, costs):
             if room.level != level.name:
@@ -70,7 +73,8 @@ def path_cost_heatmap(kb: KnowledgeBase, from_room: str, path: Path) -> Path:
                                    door.size.depth, door.size.width, facecolor="gold", edgecolor="black"))
         ax.set_title(f"floor {level.floor_number} ({level.name})", fontsize=9)
         ax.set_aspect("equal")
-        ax.autoscale_view()
+        ax.set_xlim(low[0], high[0])  # one frame for every floor, so the panels line up
+        ax.set_ylim(low[1], high[1])
         ax.tick_params(labelsize=7)
     for ax in list(axes.flat)[len(levels):]:
         ax.axis("off")
