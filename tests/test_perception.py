@@ -5,7 +5,6 @@ free-standing head camera); the test knows where it put everything, the detector
 """
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import cv2
@@ -150,12 +149,14 @@ def test_finds_the_wanted_logo_and_rejects_the_other(perceiver: Perceiver, scene
     args = (frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC)
     for wanted, other in ((ORBIT_CUP, STRIPES_CUP), (STRIPES_CUP, ORBIT_CUP)):
         detections = perceiver.detect(*args, ObjectQuery("Cup", wanted.logo))
-        assert len(detections) == 1, (wanted.logo, detections)
-        (found,) = detections
+        assert len(detections) == 2, detections
+        found, rejected = detections  # the wanted logo first
         assert found.logo == wanted.logo and found.logo_score >= perceiver.min_inliers
         assert np.linalg.norm(np.array(found.position) - _centre(wanted)) < 0.02
-        assert np.linalg.norm(np.array(found.position[:2]) - other.position[:2]) > 0.1
-    assert perceiver.detect(*args, ObjectQuery("Cup", "chevron")) == []
+        assert rejected.logo != wanted.logo
+        assert np.linalg.norm(np.array(rejected.position) - _centre(other)) < 0.02
+    chevrons = perceiver.detect(*args, ObjectQuery("Cup", "chevron"))
+    assert len(chevrons) == 2 and "chevron" not in {d.logo for d in chevrons}
 
 
 @pytest.mark.drake
@@ -189,7 +190,7 @@ def test_an_empty_table_yields_no_detections(perceiver: Perceiver, scene) -> Non
 @pytest.mark.drake
 def test_a_far_view_is_too_coarse_for_logos_but_still_sees_cups(perceiver: Perceiver, scene) -> None:
     frame = _look(scene, 2.2)
-    args = (frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC)
-    assert len(perceiver.detect(*args, ObjectQuery("Cup"))) == 2
-    assert perceiver.detect(*args, ObjectQuery("Cup", "orbit")) == []
-    assert math.isfinite(frame.depth[240, 320])
+    detections = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC, ObjectQuery("Cup", "orbit"))
+    assert len(detections) == 2 and all(d.logo is None and d.logo_score == 0.0 for d in detections)
+    for cup in (ORBIT_CUP, STRIPES_CUP):
+        assert min(np.linalg.norm(np.array(d.position) - _centre(cup)) for d in detections) < 0.03

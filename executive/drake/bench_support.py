@@ -129,7 +129,10 @@ def benchmark_render(n_frames: int = 20) -> dict[str, float]:
 
 
 def benchmark_sift(n_views: int = 12, seed: int = 0) -> dict[str, float]:
-    """Detection time and logo accuracy for random cup yaws and head distances 0.6-0.9 m."""
+    """Detection time and logo accuracy for random cup yaws and head distances 0.6-0.9 m.
+
+    wrong_logo_detections counts cups reported with the queried logo that do not wear it.
+    """
     rng = np.random.default_rng(seed)
     logos = ("orbit", "stripes")
     cups = [WorldObject(f"cup_{logo}", "Cup", (0.8, y, TABLE_TOP), 0.0, logo) for logo, y in zip(logos, (-0.08, 0.08))]
@@ -148,9 +151,10 @@ def benchmark_sift(n_views: int = 12, seed: int = 0) -> dict[str, float]:
                                           ObjectQuery("Cup", logo))
             times.append(time.perf_counter() - start)
             truth = next(c for c in cups if c.logo == logo).position
-            hits = [d for d in detections if math.dist(d.position[:2], truth[:2]) < 0.05]
+            claimed = [d for d in detections if d.logo == logo]
+            hits = [d for d in claimed if math.dist(d.position[:2], truth[:2]) < 0.05]
             found += bool(hits)
-            wrong += len(detections) - len(hits)
+            wrong += len(claimed) - len(hits)
     return {"sift_detect_median_s": statistics.median(times), "queries": len(times),
             "logo_found_rate": found / len(times), "wrong_logo_detections": wrong}
 

@@ -48,6 +48,18 @@ class _Template:
     size: tuple[int, int]
 
 
+@dataclass(frozen=True)
+class _Image:
+    """One RGB-D image prepared for the class detectors."""
+
+    rgb: np.ndarray
+    hsv: np.ndarray
+    depth: np.ndarray  # metres, NaN-free where valid
+    points: np.ndarray  # H x W x 3 building-frame points (NaN where no depth)
+    K: np.ndarray
+    camera: np.ndarray  # the camera's position in the building frame
+
+
 @dataclass
 class _Candidate:
     object_class: str
@@ -83,7 +95,7 @@ class Perceiver:
         self._templates = [self._template(path) for path in sorted(Path(logo_dir).glob("logo_*.png"))]
         if not self._templates:
             raise PerceptionError(f"no logo templates (logo_<name>.png) in {logo_dir}")
-        self._detectors: dict[str, Callable[..., list[_Candidate]]] = {
+        self._detectors: dict[str, Callable[[_Image], list[_Candidate]]] = {
             "Cup": self._cups, "Sandwich": self._sandwiches}
 
     @property
@@ -102,24 +114,25 @@ class Perceiver:
 
     def detect(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: object, query: ObjectQuery,
                debug_path: Path | None = None) -> list[Detection]:
-        """Detections of `query` in one RGB-D image, best first.
+        """Every object of `query.object_class` in one RGB-D image, best first.
 
-        With `query.logo` set, only cups whose logo matches it are returned. `debug_path`: write an
-        annotated PNG there and reference it from every detection.
+        Each cup carries the logo it matched (None if no logo matched clearly), so the caller can
+        tell the wanted cup from the others and record those too; cups wearing `query.logo` come
+        first. `debug_path`: write an annotated PNG there and reference it from every detection.
         """
         detector = self._detectors.get(query.object_class)
         if detector is None:
             raise PerceptionError(f"no detector for class {query.object_class!r} (known: {', '.join(self._detectors)})")
         if query.logo is not None and query.logo not in self.logos:
             raise PerceptionError(f"unknown logo {query.logo!r} (known: {', '.join(self.logos)})")
+        rgb = np.ascontiguousarray(rgb[:, :, :3])
         depth = np.asarray(depth, dtype=np.float32).reshape(rgb.shape[:2])
         K = np.asarray(K, dtype=float)
-        points = self._back_project(depth, K, _as_matrix(X_WC))
-        hsv = cv2.cvtColor(np.ascontiguousarray(rgb[:, :, :3]), cv2.COLOR_RGB2HSV)
-        candidates = detector(rgb, hsv, depth, points, K)
-        if query.logo is not None:
-            candidates = [c for c in candidates if c.logo is not None and c.logo.logo == query.logo]
-        candidates.sort(key=lambda c: c.score, reverse=True)
+        X = _as_matrix(X_WC)
+        image = _Image(rgb, cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV), depth, self._back_project(depth, K, X), K, X[:3, 3])
+        candidates = detector(image)
+        candidates.sort(key=lambda c: (query.logo is not None and c.logo is not None and c.logo.logo == query.logo,
+                                       c.score), reverse=True)
         if debug_path is not None:
             self._draw(rgb, candidates, debug_path)
         return [Detection(object_class=c.object_class, score=round(c.score, 4), position=c.position,
@@ -220,12 +233,12 @@ class Perceiver:
 
     # -- class detectors --------------------------------------------------------------------------
 
-    def _cups(self, rgb: np.ndarray, hsv: np.ndarray, depth: np.ndarray, points: np.ndarray,
-              K: np.ndarray) -> list[_Candidate]:
-        """Glaze-coloured regions of a cup's size; the label hole is closed by the convex hull."""
-        gray = cv2.cvtColor(np.ascontiguousarray(rgb[:, :, :3]), cv2.COLOR_RGB2GRAY)
+    def _cups(self, image: _Image) -> list[_Candidate]:
+        """Glaze-coloured regions of a cup's size and round shape; the label hole is closed by the hull."""
+        gray = cv2.cvtColor(image.rgb, cv2.COLOR_RGB2GRAY)
+        points, depth = image.points, image.depth
         out = []
-        for group in self._merge_nearby(self._regions(hsv, depth, _GLAZE), points, 1.5 * CUP.radius):
+        for group in self._merge_nearby(self._regions(image.hsv, depth, _GLAZE), points, 1.5 * CUP.radius):
             if group.sum() < self.min_pixels:
                 continue
             region = self._hull(group)
@@ -236,18 +249,23 @@ class Perceiver:
             top = float(np.percentile(glaze[:, 2], 98))
             height = top - float(np.percentile(glaze[:, 2], 2))
             start = glaze[:, :2].mean(axis=0)
-            centre = self._fit_circle_centre(glaze[:, :2], CUP.radius, start + 1e-3)
-            radial = np.linalg.norm(glaze[:, :2] - centre, axis=1)
-            width = 2 * float(np.percentile(radial, 90))
-            score = _size_score(width, 2 * CUP.radius, 0.5) * _size_score(height, CUP.height, 0.6)
-            LOG.debug("cup candidate: %d px, width %.3f m, height %.3f m, score %.2f",
-                      group.sum(), width, height, score)
+            view = start - image.camera[:2]
+            view /= max(float(np.linalg.norm(view)), 1e-6)
+            centre = self._fit_circle_centre(glaze[:, :2], CUP.radius, start + 0.5 * CUP.radius * view)
+            # Silhouette width across the line of sight, and how well the surface fits the cup's circle.
+            across = glaze[:, :2] @ np.array([-view[1], view[0]])
+            width = float(np.percentile(across, 98) - np.percentile(across, 2))
+            roundness = float(np.sqrt(np.mean((np.linalg.norm(glaze[:, :2] - centre, axis=1) - CUP.radius) ** 2)))
+            score = (_size_score(width, 2 * CUP.radius, 0.4) * _size_score(height, CUP.height, 0.6)
+                     * max(0.0, 1.0 - roundness / (0.25 * CUP.radius)))
+            LOG.debug("cup candidate: %d px, width %.3f m, height %.3f m, roundness %.4f m, score %.2f",
+                      group.sum(), width, height, roundness, score)
             if score <= 0.0:
                 continue
             candidate = _Candidate("Cup", region, score,
                                    (float(centre[0]), float(centre[1]), top - CUP.height / 2))
             distance = float(np.median(depth[group & np.isfinite(depth)]))
-            label_px = CUP.label_height * float(K[1, 1]) / distance
+            label_px = CUP.label_height * float(image.K[1, 1]) / distance
             candidate.matches = self.match_logos(
                 gray, cv2.dilate(region.astype(np.uint8), np.ones((9, 9), np.uint8)) > 0, label_px)
             best, runner_up = candidate.matches[0], candidate.matches[1] if len(candidate.matches) > 1 else None
@@ -257,13 +275,13 @@ class Perceiver:
             out.append(candidate)
         return out
 
-    def _sandwiches(self, rgb: np.ndarray, hsv: np.ndarray, depth: np.ndarray, points: np.ndarray,
-                    K: np.ndarray) -> list[_Candidate]:
+    def _sandwiches(self, image: _Image) -> list[_Candidate]:
         """Bread-coloured regions touching lettuce, of a sandwich's footprint and thickness."""
-        lettuce = cv2.inRange(hsv, np.array(_LETTUCE[0], np.uint8), np.array(_LETTUCE[1], np.uint8)) > 0
+        points = image.points
+        lettuce = cv2.inRange(image.hsv, np.array(_LETTUCE[0], np.uint8), np.array(_LETTUCE[1], np.uint8)) > 0
         near_lettuce = cv2.dilate(lettuce.astype(np.uint8), np.ones((7, 7), np.uint8)) > 0
         out = []
-        for group in self._merge_nearby(self._regions(hsv, depth, _BREAD), points, SANDWICH.leg):
+        for group in self._merge_nearby(self._regions(image.hsv, image.depth, _BREAD), points, SANDWICH.leg):
             if group.sum() < self.min_pixels or not (group & near_lettuce).any():
                 continue
             around = self._hull(cv2.dilate(group.astype(np.uint8), np.ones((15, 15), np.uint8)) > 0)
