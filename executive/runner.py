@@ -243,7 +243,7 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
 
 def _tick_to_end(tree: py_trees.trees.BehaviourTree, setup: MissionSetup, robot: Robot, events: EventLog,
                  watcher: StatusWatcher, progress: bool) -> str | None:
-    """Tick until the tree finishes; returns why it was stopped early (budget, Ctrl-C), or None."""
+    """Tick until the tree finishes; returns why it was stopped early (budget, Ctrl-C, an error), or None."""
     root, budgets = tree.root, setup.scenario.budgets
     stopped_because = None
     bar = tqdm(total=None, unit="tick", file=sys.stderr, disable=not progress, mininterval=0.5, dynamic_ncols=True)
@@ -265,6 +265,9 @@ def _tick_to_end(tree: py_trees.trees.BehaviourTree, setup: MissionSetup, robot:
                                         f"sim {robot.stats().sim_time:.1f} s", refresh=False)
         except KeyboardInterrupt:
             stopped_because = f"interrupted by the user after {events.tick} ticks"
+        except Exception as error:  # a crash in the robot or a leaf: keep its traceback, still report the run
+            log.exception("tick %d raised", events.tick)
+            stopped_because = f"error at tick {events.tick}: {type(error).__name__}: {error}"
         finally:
             bar.close()
     if stopped_because is not None:

@@ -190,3 +190,19 @@ def test_a_second_run_into_the_same_directory_leaves_nothing_stale_but_keeps_the
     assert [e["kind"] for e in events].count("scenario") == 1
     with ExperienceStore(tmp_path / "experience.sqlite") as store:
         assert store.observation_count() == 4  # two cups seen per run
+
+
+def test_a_crashing_robot_still_leaves_a_report_naming_the_error(tmp_path):
+    def crashing_fake(setup, out_dir, meshcat):
+        robot = fake_robot_factory(setup, out_dir, meshcat)
+
+        def broken_elevator(to_floor):
+            raise RuntimeError("the simulated car left its shaft")
+        robot.use_elevator = broken_elevator
+        return robot
+
+    report = run_mission(load_scenario(SCENARIOS / "cup_mission_permuted.yaml"), tmp_path, robot_factory=crashing_fake,
+                         progress=False)
+    assert not report.success
+    assert "RuntimeError: the simulated car left its shaft" in report.failure
+    assert json.loads((tmp_path / "report.json").read_text())["failure"] == report.failure
