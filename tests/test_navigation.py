@@ -47,7 +47,7 @@ def test_furniture_the_map_does_not_know_blocks_the_base(tmp_path):
                                                  truth.places, doors=truth.doors), robot.semantic_map.hierarchy)
     update = run(robot.navigate_to(PlanarPose(1, 3.0, 8.5, math.pi / 2)))
     assert update.state is ActionState.FAILED and update.failure is FailureReason.BLOCKED, update.message
-    assert robot.pose().y < 6.2  # stopped at the table's edge (y = 6.4), base half-width 0.33
+    assert robot.pose().y < 6.12  # stopped at the table's edge (y = 6.4), base half-width 0.33
 
 
 def test_cancel_leaves_the_base_standing(tmp_path):

@@ -2,7 +2,8 @@
 <!-- The project's own PR2: primitive geometry written for this project. Joint names, axes, origins and
      limits follow Drake's pr2_simplified.urdf; masses and shapes are rough approximations of a real PR2
      (0.668 m square base, shoulders at y = +-0.188 m, 1.0 m from shoulder to tool frame).
-     The base chain is world -> z -> x -> y -> theta so that the base can ride an elevator car.
+     The base chain is world -> z -> x -> y -> theta so that the base can ride an elevator car; the
+     base drives with at most 1000 N / 300 N m, so it cannot shove furniture out of its way.
      Only the base carries collision geometry: the executive keeps the rest away from obstacles by planning. -->
 <robot name="pr2">
   <material name="White"><color rgba="0.92 0.92 0.9 1"/></material>
@@ -49,7 +50,7 @@
     <child link="base_link_0"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1000" upper="1000" effort="10000" velocity="1"/>
+    <limit lower="-1000" upper="1000" effort="1000" velocity="1"/>
   </joint>
   <transmission name="x_trans" type="SimpleTransmission">
     <actuator name="x_motor"/>
@@ -61,7 +62,7 @@
     <child link="base_link_1"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1000" upper="1000" effort="10000" velocity="1"/>
+    <limit lower="-1000" upper="1000" effort="1000" velocity="1"/>
   </joint>
   <transmission name="y_trans" type="SimpleTransmission">
     <actuator name="y_motor"/>
@@ -73,7 +74,7 @@
     <child link="base_footprint"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit effort="10000" velocity="2"/>
+    <limit effort="300" velocity="2"/>
   </joint>
   <transmission name="theta_trans" type="SimpleTransmission">
     <actuator name="theta_motor"/>

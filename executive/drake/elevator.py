@@ -32,6 +32,7 @@ PANEL_REACH = 0.85  # m from the panel's wall to the base centre while pressing
 PRESS_DEPTH = 0.08  # m the finger tips travel from in front of the panel onto it
 PANEL_HEIGHT = 1.1  # above the floor, where the map gives no panel
 WAIT_OUTSIDE = 1.1  # m in front of the entrance
+SHOULDER_Y = 0.188  # m from the base's centre line to each shoulder
 
 
 @dataclass(frozen=True)
@@ -51,12 +52,13 @@ class Approach:
     def outside(self, distance: float = WAIT_OUTSIDE) -> tuple[float, float]:
         return (self.entrance.x + distance * self.outward[0], self.entrance.y + distance * self.outward[1])
 
-    def press_pose(self) -> tuple[float, float, float]:
-        """Base pose facing the panel with the right shoulder in line with it."""
+    def press_pose(self, arm: str) -> tuple[float, float, float]:
+        """Base pose facing the panel with the pressing arm's shoulder in line with it."""
         nx, ny = self.outward
         left = (ny, -nx)  # the robot faces -outward; its left is this
-        x = self.panel[0] + PANEL_REACH * nx + 0.188 * left[0]
-        y = self.panel[1] + PANEL_REACH * ny + 0.188 * left[1]
+        side = SHOULDER_Y if arm == "r" else -SHOULDER_Y
+        x = self.panel[0] + PANEL_REACH * nx + side * left[0]
+        y = self.panel[1] + PANEL_REACH * ny + side * left[1]
         return (x, y, math.atan2(-ny, -nx))
 
 
@@ -164,8 +166,9 @@ def ride(robot: "DrakeRobot", to_floor: int) -> Steps:
     a_here, a_there = approach(robot, here_door), approach(robot, there_door)
 
     grid = robot.grid(here.name)
-    yield from drive(sim, grid, a_here.press_pose(), robot.count_distance, 0.0, 0.2)
-    yield from press_panel(robot, a_here.panel, 0.2, 0.35)
+    arm = "l" if robot.holding_arm() == "r" else "r"  # press with the free hand
+    yield from drive(sim, grid, a_here.press_pose(arm), robot.count_distance, 0.0, 0.2)
+    yield from press_panel(robot, a_here.panel, 0.2, 0.35, arm)
     yield from move_car(robot, car, car.floor_z[robot.floor], 0.35, 0.45, carry_robot=False)
     yield from drive(sim, grid, (*a_here.outside(), a_here.heading_out + math.pi), robot.count_distance, 0.45, 0.5)
     centre = a_here.shaft.centre

@@ -53,8 +53,10 @@ PLACE_CLEARANCE = 0.01  # m: an object is let go this high above its delivery po
 
 
 class DrakeRobot(Robot):
-    def __init__(self, semantic_map: SemanticMap, sim: Simulation, floor: int, output_dir: Path):
+    def __init__(self, semantic_map: SemanticMap, sim: Simulation, floor: int, output_dir: Path,
+                 drake_models: Path | None = None):
         self.semantic_map = semantic_map
+        self.drake_models = drake_models
         self.sim = sim
         self.floor = floor
         self.output_dir = Path(output_dir)
@@ -77,7 +79,7 @@ class DrakeRobot(Robot):
             LOG.info("Meshcat: %s", viewer.web_url())
             sim.visualizer.StartRecording(True)
         Path(output_dir).mkdir(parents=True, exist_ok=True)
-        return cls(semantic_map, sim, start.floor, output_dir)
+        return cls(semantic_map, sim, start.floor, output_dir, drake_models)
 
     # --- state ------------------------------------------------------------------------------
     def pose(self) -> PlanarPose:
@@ -86,6 +88,9 @@ class DrakeRobot(Robot):
 
     def holding(self) -> str | None:
         return self._held[0] if self._held else None
+
+    def holding_arm(self) -> str | None:
+        return self._held[2] if self._held else None
 
     def stats(self) -> RobotStats:
         self._stats.sim_time = self.sim.time
@@ -178,7 +183,7 @@ class DrakeRobot(Robot):
     def planner(self):
         if self._planner is None:
             from executive.drake.grasp_planner import GraspPlanner
-            self._planner = GraspPlanner()
+            self._planner = GraspPlanner(self.drake_models)
         return self._planner
 
     def _base_for_planner(self) -> tuple[tuple[float, float, float, float], float]:

@@ -46,6 +46,10 @@ _SLAB_RGBA = Rgba(0.55, 0.56, 0.58, 1.0)
 _FURNITURE_RGBA = Rgba(0.55, 0.40, 0.25, 1.0)
 _CAR_RGBA = Rgba(0.70, 0.72, 0.78, 1.0)
 _FRICTION = CoulombFriction(0.9, 0.7)
+# Point-contact stiffness of the building's surfaces. Left to Drake, it is estimated from the
+# heaviest body (the PR2's 116 kg base), which is so stiff for a 0.25 kg cup that a cup falling on
+# the floor gains energy and flies off; 1e5 N/m (a cup sinks 0.03 mm) keeps drops sane at 10 ms.
+POINT_STIFFNESS = 1.0e5
 
 # PD gains (kp, kd) per joint name pattern; the robot's gravity is off, so these only track.
 _GAINS = (
@@ -97,7 +101,7 @@ class World:
 
 def _proximity() -> ProximityProperties:
     props = ProximityProperties()
-    AddContactMaterial(friction=_FRICTION, properties=props)
+    AddContactMaterial(friction=_FRICTION, point_stiffness=POINT_STIFFNESS, properties=props)
     return props
 
 
@@ -192,11 +196,10 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     welds = {}
     for obj in world_objects:
         for arm in ARMS:
-            palm = plant.GetBodyByName(f"{arm}_gripper_palm_link", robot)
             tool = plant.GetFrameByName(f"{arm}_gripper_tool_frame", robot)
             # held with the tool frame at the object's middle, the object upright in the gripper's frame
-            X_PB = tool.GetFixedPoseInBodyFrame() @ RigidTransform([0, 0, -grasp_height(obj.object_class)])
-            constraint = plant.AddWeldConstraint(palm, X_PB, objects[obj.name], RigidTransform())
+            X_AB = tool.GetFixedPoseInBodyFrame() @ RigidTransform([0, 0, -grasp_height(obj.object_class)])
+            constraint = plant.AddWeldConstraint(tool.body(), X_AB, objects[obj.name], RigidTransform())
             welds[(obj.name, arm)] = constraint
     plant.Finalize()
     world = World(plant, robot, levels, cars, objects, {o.name: o for o in world_objects}, welds)

@@ -1,0 +1,80 @@
+"""Fetch and deliver in the simulation: see a cup, grasp it, carry it across floors, put it down."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pydrake")
+from executive.robot import ActionState, FailureReason, ObjectQuery, PlanarPose  # noqa: E402
+from executive.world_spec import WorldObject  # noqa: E402
+from tests.drake_helpers import make_robot, run  # noqa: E402
+from tests.small_building import STOREY, TABLE_TOP  # noqa: E402
+
+pytestmark = pytest.mark.drake
+
+CUP_SPOT = (3.0, 6.6, TABLE_TOP)
+IN_FRONT = PlanarPose(1, 3.2, 5.75, math.pi / 2)
+
+
+def _cup_pose(robot):
+    return robot.sim.world.objects["cup-orbit"].EvalPoseInWorld(robot.sim.plant_context)
+
+
+def test_carried_cup_moves_with_the_robot_across_floors_and_is_put_down(tmp_path):
+    robot = make_robot(tmp_path, IN_FRONT, [WorldObject("cup-orbit", "Cup", CUP_SPOT, logo="orbit")])
+    seen = run(robot.perceive((3.0, 6.6, 0.8), ObjectQuery("Cup", "orbit")))
+    assert seen.state is ActionState.SUCCEEDED and seen.result, seen.message
+    detection = seen.result[0]
+    assert detection.image_path.is_file() and detection.image_path in robot.stats().camera_images
+    planned = run(robot.plan_grasp(detection))
+    assert planned.state is ActionState.SUCCEEDED, planned.message
+    grasped = run(robot.grasp(planned.result, "the-orbit-cup"))
+    assert grasped.state is ActionState.SUCCEEDED, grasped.message
+    assert robot.holding() == "the-orbit-cup"
+
+    def tool_to_cup():
+        X_WT = robot.sim.plant.GetFrameByName("r_gripper_tool_frame", robot.sim.world.robot).CalcPoseInWorld(
+            robot.sim.plant_context)
+        return (X_WT.inverse() @ _cup_pose(robot)).translation()
+
+    held = tool_to_cup()
+    offsets = []
+    assert run(robot.navigate_to(PlanarPose(1, 9.0, 5.0, math.pi / 2)),
+               lambda u: offsets.append(tool_to_cup())).state is ActionState.SUCCEEDED
+    assert run(robot.use_elevator(2), lambda u: offsets.append(tool_to_cup())).state is ActionState.SUCCEEDED
+    assert max(np.linalg.norm(o - held) for o in offsets) < 0.01  # rigidly in the gripper all the way
+    cup = _cup_pose(robot).translation()
+    assert cup[2] > STOREY + 0.5  # up on the second floor, in the hand
+
+    assert run(robot.navigate_to(PlanarPose(2, 3.2, 5.75, math.pi / 2))).state is ActionState.SUCCEEDED
+    delivery = (3.0, 6.6, STOREY + TABLE_TOP)
+    placed = run(robot.place(delivery))
+    assert placed.state is ActionState.SUCCEEDED, placed.message
+    assert robot.holding() is None
+    assert run(robot.navigate_to(PlanarPose(2, 3.0, 4.5, 0.0))).state is ActionState.SUCCEEDED
+    cup = _cup_pose(robot)
+    np.testing.assert_allclose(cup.translation(), delivery, atol=0.02)  # standing where it was put
+    assert cup.rotation().matrix()[2, 2] > 0.99  # upright
+
+
+def test_grasp_of_an_empty_spot_fails_and_place_needs_something_held(tmp_path):
+    robot = make_robot(tmp_path, IN_FRONT, [WorldObject("cup-orbit", "Cup", (2.6, 7.3, TABLE_TOP), logo="orbit")])
+    from executive.robot import Detection
+
+    ghost = Detection("Cup", 1.0, (3.0, 6.6, TABLE_TOP + 0.065))  # nothing is there
+    planned = run(robot.plan_grasp(ghost))
+    assert planned.state is ActionState.SUCCEEDED
+    update = run(robot.grasp(planned.result, "ghost"))
+    assert update.failure is FailureReason.GRASP_FAILED and robot.holding() is None
+    assert run(robot.place((3.0, 6.6, TABLE_TOP))).failure is FailureReason.NOT_HOLDING
+
+
+def test_object_out_of_reach_is_unreachable(tmp_path):
+    robot = make_robot(tmp_path, IN_FRONT)
+    from executive.robot import Detection
+
+    far = Detection("Cup", 1.0, (3.0, 8.9, TABLE_TOP + 0.065))  # 3 m ahead
+    update = run(robot.plan_grasp(far))
+    assert update.state is ActionState.FAILED and update.failure is FailureReason.UNREACHABLE
