@@ -7,10 +7,13 @@ Copy this file and its YAML to make a mission of your own; `python -m executive 
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
-from executive.runner import run_mission
-from executive.scenario import load_scenario
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # for a checkout where the project is not installed
+
+from executive.runner import run_mission  # noqa: E402
+from executive.scenario import load_scenario  # noqa: E402
 
 
 def main() -> int:
