@@ -33,6 +33,7 @@ log = logging.getLogger(__name__)
 
 EXACT_LIMIT = 18  # places up to which `optimal` solves the subset DP exactly (n²·2ⁿ work)
 FULL_SEARCH_LIMIT = 400  # places up to which the approximation improves every seed and kicks
+LARGE_PASSES = 3  # sweeps of the local search beyond FULL_SEARCH_LIMIT (each O(n²) work)
 _SEGMENT_LENGTHS = (1, 2, 3, 4)  # segment lengths the local search moves (the sweep adds room runs)
 
 
@@ -298,7 +299,7 @@ def improve_order(problem: SearchProblem, order: np.ndarray, max_passes: int = 5
             if move is None or delta > -tolerance:
                 return order
             _apply(order, move)
-        log.info("local search stopped at its time limit (%.0f s)", time_limit)
+        log.warning("local search stopped at its time limit (%.0f s)", time_limit)
         return order
     return _sweep(problem, order, max_passes, deadline, tolerance)
 
@@ -334,7 +335,7 @@ def _sweep(problem: SearchProblem, order: np.ndarray, max_passes: int, deadline:
                 _apply(order, best_move)
                 improved = stale = True
             if time.monotonic() > deadline:
-                log.info("local search stopped at its time limit")
+                log.warning("local search stopped at its time limit")
                 return order
         if not improved:
             break
@@ -347,7 +348,7 @@ def _double_bridge(order: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     return np.concatenate((order[:i], order[j:k], order[i:j], order[k:]))
 
 
-def optimal_order(problem: SearchProblem, time_limit: float = 30.0, kicks: int = 10) -> np.ndarray:
+def optimal_order(problem: SearchProblem, time_limit: float = 600.0, kicks: int = 10) -> np.ndarray:
     """The order of least expected travel cost.
 
     Exact (subset DP) up to EXACT_LIMIT places. Beyond, an approximation: every other strategy's
@@ -355,6 +356,8 @@ def optimal_order(problem: SearchProblem, time_limit: float = 30.0, kicks: int =
     (above FULL_SEARCH_LIMIT places only the two best seeds); the best local optimum is then kicked
     (double bridge, fixed seed) and re-optimised `kicks` times. Every seed is itself a candidate, so
     the result is never worse in expectation than paper-eu, greedy-eu, most-probable or nearest.
+    The work is bounded by counts (LARGE_PASSES sweeps on big problems), not by the clock, so the
+    order is reproducible; `time_limit` is only a safety net (logged when it cuts the search short).
     """
     if problem.size <= EXACT_LIMIT:
         return exact_optimal_order(problem)
@@ -364,8 +367,8 @@ def optimal_order(problem: SearchProblem, time_limit: float = 30.0, kicks: int =
                                                  most_probable_order, nearest_order)), key=cost)
     small = problem.size <= FULL_SEARCH_LIMIT
     share = time_limit / (len(seeds) if small else 2)
-    best = min([improve_order(problem, order, time_limit=share) for order in (seeds if small else seeds[:2])]
-               + seeds, key=cost)
+    best = min([improve_order(problem, order, max_passes=LARGE_PASSES, time_limit=share)
+                for order in (seeds if small else seeds[:2])] + seeds, key=cost)
     rng = np.random.default_rng(0)
     for _ in range(kicks if small else 0):
         remaining = deadline - time.monotonic()
