@@ -45,7 +45,7 @@ class SandwichAppearance:
     leg: float = 0.12  # a right-triangle wedge: both legs this long
     thickness: float = 0.05
     mass: float = 0.15
-    bread_rgb: tuple[int, int, int] = (225, 185, 120)
+    bread_rgb: tuple[int, int, int] = (238, 214, 170)  # pale: less saturated than wooden furniture
     crust_rgb: tuple[int, int, int] = (150, 90, 40)
     lettuce_rgb: tuple[int, int, int] = (60, 170, 40)
     tomato_rgb: tuple[int, int, int] = (210, 40, 30)

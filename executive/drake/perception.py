@@ -25,7 +25,7 @@ LOG = logging.getLogger(__name__)
 
 # HSV bands (OpenCV: H in [0, 180)) of the project's object appearances under the renderer's lighting.
 _GLAZE = ((100, 120, 35), (127, 255, 255))
-_BREAD = ((12, 60, 110), (26, 175, 255))
+_BREAD = ((10, 35, 100), (30, 115, 255))
 _LETTUCE = ((45, 120, 40), (70, 255, 255))
 
 
@@ -276,32 +276,39 @@ class Perceiver:
         return out
 
     def _sandwiches(self, image: _Image) -> list[_Candidate]:
-        """Bread-coloured regions touching lettuce, of a sandwich's footprint and thickness."""
+        """Pale bread-coloured regions whose top face has a sandwich's area, and that are flat.
+
+        Lettuce along the edge raises the score; a view from straight above may not show it.
+        """
         points = image.points
         lettuce = cv2.inRange(image.hsv, np.array(_LETTUCE[0], np.uint8), np.array(_LETTUCE[1], np.uint8)) > 0
-        near_lettuce = cv2.dilate(lettuce.astype(np.uint8), np.ones((7, 7), np.uint8)) > 0
         out = []
         for group in self._merge_nearby(self._regions(image.hsv, image.depth, _BREAD), points, SANDWICH.leg):
-            if group.sum() < self.min_pixels or not (group & near_lettuce).any():
+            if group.sum() < self.min_pixels:
                 continue
             around = self._hull(cv2.dilate(group.astype(np.uint8), np.ones((15, 15), np.uint8)) > 0)
             region = self._hull(group | (lettuce & around))
-            xyz = points[region]
+            xyz = points[group]
             xyz = xyz[np.isfinite(xyz[:, 0])]
             if len(xyz) < self.min_pixels // 2:
                 continue
             top = float(np.percentile(xyz[:, 2], 98))
             thickness = top - float(np.percentile(xyz[:, 2], 2))
-            upper = xyz[xyz[:, 2] > top - 0.01]
-            centre = upper[:, :2].mean(axis=0)
-            extent = 2 * float(np.percentile(np.linalg.norm(upper[:, :2] - centre, axis=1), 95))
-            nominal_extent = 2 * SANDWICH.leg * 0.745  # twice the centroid-to-far-corner distance of the wedge
-            score = _size_score(extent, nominal_extent, 0.5) * _size_score(thickness, SANDWICH.thickness, 1.0)
-            LOG.debug("sandwich candidate: %d px, extent %.3f m, thickness %.3f m, score %.2f",
-                      region.sum(), extent, thickness, score)
+            upper = xyz[xyz[:, 2] > top - 0.01]  # the top slice of bread
+            if thickness > 2 * SANDWICH.thickness or len(upper) < 3:
+                continue
+            hull = cv2.convexHull(np.float32(upper[:, :2] * 1000.0))  # millimetres
+            moments = cv2.moments(hull)
+            if moments["m00"] <= 0:
+                continue
+            area = moments["m00"] * 1e-6
+            centre = (moments["m10"] / moments["m00"] / 1000.0, moments["m01"] / moments["m00"] / 1000.0)
+            with_lettuce = bool((cv2.dilate(group.astype(np.uint8), np.ones((7, 7), np.uint8)) > 0)[lettuce].any())
+            score = _size_score(area, SANDWICH.leg ** 2 / 2, 0.6) * (1.0 if with_lettuce else 0.8)
+            LOG.debug("sandwich candidate: %d px, top area %.4f m2, thickness %.3f m, lettuce %s, score %.2f",
+                      region.sum(), area, thickness, with_lettuce, score)
             if score > 0.0:
-                out.append(_Candidate("Sandwich", region, score,
-                                      (float(centre[0]), float(centre[1]), top - SANDWICH.thickness / 2)))
+                out.append(_Candidate("Sandwich", region, score, (centre[0], centre[1], top - SANDWICH.thickness / 2)))
         return out
 
     # -- SIFT -------------------------------------------------------------------------------------
