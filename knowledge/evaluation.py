@@ -116,9 +116,15 @@ def place_beliefs(candidates: MapCandidates, room_probability: np.ndarray) -> tu
     return share / total, per_place
 
 
+def _search_problem(candidates: MapCandidates, start: np.ndarray, ranker: Ranker, concept: str) -> SearchProblem:
+    room_probability, _ = ranker.room_probabilities(concept)
+    belief, per_place = place_beliefs(candidates, room_probability)
+    return SearchProblem(candidates.names, start, candidates.cost, belief, per_place, candidates.rooms)
+
+
 @dataclass
 class Evaluator:
-    """One map, object and start: the candidates, the belief, and the routes of each strategy."""
+    """One map, object and start: the knowledge base, the reachable candidates and the search problem."""
 
     kb: KnowledgeBase
     concept: str
@@ -139,20 +145,12 @@ class Evaluator:
             log.warning("%d places are unreachable from floor %d and left out", (~reachable).sum(), robot.floor)
             candidates = _subset(candidates, reachable)
             start = start[reachable]
-        evaluator = cls(kb, concept, robot, candidates, None)  # type: ignore[arg-type]
-        evaluator.problem = evaluator._problem(start, kb.ranker)
-        return evaluator
-
-    def _problem(self, start: np.ndarray, ranker: Ranker) -> SearchProblem:
-        room_probability, _ = ranker.room_probabilities(self.concept)
-        belief, per_place = place_beliefs(self.candidates, room_probability)
-        return SearchProblem(self.candidates.names, start, self.candidates.cost, belief, per_place,
-                             self.candidates.rooms)
+        return cls(kb, concept, robot, candidates, _search_problem(candidates, start, kb.ranker, concept))
 
     def with_model(self, location_model: LocationModel) -> SearchProblem:
         """The same candidates and start under another location model (the learning loop's)."""
         ranker = Ranker(self.kb.map, location_model, self.kb.cost_model, self.kb.epsilon)
-        return self._problem(self.problem.start_cost, ranker)
+        return _search_problem(self.candidates, self.problem.start_cost, ranker, self.concept)
 
     def commonsense_rooms(self) -> tuple[np.ndarray, list[str | None]]:
         """Each map room's probability and best room type under the commonsense source alone
