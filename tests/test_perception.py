@@ -5,6 +5,7 @@ free-standing head camera); the test knows where it put everything, the detector
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import cv2
@@ -168,8 +169,13 @@ def test_cups_without_a_logo_query_come_with_their_logos(perceiver: Perceiver, s
 
 
 @pytest.mark.drake
-def test_finds_the_sandwich_and_only_the_sandwich(perceiver: Perceiver, scene, tmp_path: Path) -> None:
-    frame = _look(scene, 0.8, target=(0.72, 0.15, TABLE_TOP + 0.03))
+@pytest.mark.parametrize("elevation_deg", [40, 80])
+def test_finds_the_sandwich_and_only_the_sandwich(perceiver: Perceiver, scene, tmp_path: Path,
+                                                  elevation_deg: int) -> None:
+    from executive.drake.bench_support import head_view
+
+    scene.point_camera(head_view((0.72, 0.15, TABLE_TOP + 0.03), 0.8, elevation=math.radians(elevation_deg)))
+    frame = scene.capture()
     picture = tmp_path / "sandwich.png"
     detections = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC,
                                   ObjectQuery("Sandwich"), debug_path=picture)
@@ -194,3 +200,18 @@ def test_a_far_view_is_too_coarse_for_logos_but_still_sees_cups(perceiver: Perce
     assert len(detections) == 2 and all(d.logo is None and d.logo_score == 0.0 for d in detections)
     for cup in (ORBIT_CUP, STRIPES_CUP):
         assert min(np.linalg.norm(np.array(d.position) - _centre(cup)) for d in detections) < 0.03
+
+
+@pytest.mark.drake
+def test_a_blue_box_the_size_of_the_robots_upper_arm_is_no_cup(perceiver: Perceiver) -> None:
+    """The PR2's arms are painted in a blue close to the cups' glaze; a cup must also be round."""
+    from executive.drake.bench_support import build_tabletop_scene, head_view
+    from knowledge.model import Pose, Size
+
+    arm_blue = (0.2, 0.35, 0.75, 1.0)
+    decoys = [(Pose(0.80, -0.05, TABLE_TOP + 0.06, 0.3), Size(0.34, 0.12, 0.12), arm_blue),
+              (Pose(0.80, 0.15, TABLE_TOP + 0.065, 0.0), Size(0.09, 0.09, 0.13), arm_blue)]  # a cup-sized box
+    scene = build_tabletop_scene([], decoys)
+    scene.point_camera(head_view((0.8, 0.05, TABLE_TOP + 0.06), 0.9))
+    frame = scene.capture()
+    assert perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC, ObjectQuery("Cup")) == []

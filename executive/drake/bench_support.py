@@ -79,8 +79,12 @@ class TabletopScene:
         return capture(self.sensor, self.context)
 
 
-def build_tabletop_scene(objects: Sequence[WorldObject]) -> TabletopScene:
-    """A table with `objects` on it and a movable camera; objects start at their `position`/`yaw`."""
+def build_tabletop_scene(objects: Sequence[WorldObject],
+                         decoys: Sequence[tuple[Pose, Size, tuple[float, float, float, float]]] = ()) -> TabletopScene:
+    """A table with `objects` on it and a movable camera; objects start at their `position`/`yaw`.
+
+    decoys: visual-only boxes (centre pose, size, RGBA), e.g. things coloured like an object class.
+    """
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
     renderer = add_renderer(scene_graph)
@@ -92,6 +96,9 @@ def build_tabletop_scene(objects: Sequence[WorldObject]) -> TabletopScene:
                                  "wall", np.array([0.85, 0.85, 0.80, 1.0]))
     plant.RegisterVisualGeometry(world, RigidTransform([0.0, 0.0, -0.01]), Box(10.0, 10.0, 0.02),
                                  "floor", np.array([0.5, 0.5, 0.5, 1.0]))
+    for k, (pose, size, rgba) in enumerate(decoys):
+        plant.RegisterVisualGeometry(world, RigidTransform(RotationMatrix.MakeZRotation(pose.yaw), [pose.x, pose.y, pose.z]),
+                                     Box(size.depth, size.width, size.height), f"decoy_{k}", np.array(rgba))
     parser = make_parser(plant)
     bodies = {}
     for obj in objects:

@@ -257,7 +257,7 @@ class Perceiver:
             width = float(np.percentile(across, 98) - np.percentile(across, 2))
             roundness = float(np.sqrt(np.mean((np.linalg.norm(glaze[:, :2] - centre, axis=1) - CUP.radius) ** 2)))
             score = (_size_score(width, 2 * CUP.radius, 0.4) * _size_score(height, CUP.height, 0.6)
-                     * max(0.0, 1.0 - roundness / (0.25 * CUP.radius)))
+                     * max(0.0, 1.0 - roundness / (0.1 * CUP.radius)))
             LOG.debug("cup candidate: %d px, width %.3f m, height %.3f m, roundness %.4f m, score %.2f",
                       group.sum(), width, height, roundness, score)
             if score <= 0.0:
