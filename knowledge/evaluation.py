@@ -369,16 +369,31 @@ class Evaluation:
     routes: dict[str, Route]
 
 
+def _plan_in_worker(strategy: str) -> Route:
+    return plan(strategy, _WORKER_STATE["problem"])  # type: ignore[arg-type]
+
+
+def plan_routes(problem: SearchProblem, strategies: Sequence[str], workers: int = 1) -> dict[str, Route]:
+    """Each strategy's route; with workers > 1 the strategies are planned in parallel processes (on a
+    big building planning, not the trials, is the work: optimal takes tens of seconds there)."""
+    if workers > 1 and len(strategies) > 1:
+        with ProcessPoolExecutor(min(workers, len(strategies)), initializer=_WORKER_STATE.update,
+                                 initargs=({"problem": problem},)) as pool:
+            return dict(zip(strategies, pool.map(_plan_in_worker, strategies)))
+    return {name: plan(name, problem) for name in strategies}
+
+
 def evaluate(evaluator: Evaluator, truth: np.ndarray, strategies: Sequence[str], trials: int, seed: int = 0,
              budget: float | None = None, workers: int = 1,
              progress: Callable[[Iterable], Iterable] | None = None) -> Evaluation:
-    """Plan every strategy once (a route from a fixed start is a fixed order) and run the trials.
+    """Plan every strategy once (a route from a fixed start is a fixed order) and run the trials;
+    both in `workers` processes.
 
     The oracle is always run, as the reference of `ratio_to_oracle`, but reported only if asked for.
     """
     wanted = list(dict.fromkeys(strategies))
     planned = wanted if ORACLE in wanted else [*wanted, ORACLE]
-    routes = {name: plan(name, evaluator.problem) for name in planned}
+    routes = plan_routes(evaluator.problem, planned, workers)
     outcomes = run_trials(routes, truth, trials, seed, workers, progress)
     results, budget = summarise(routes, outcomes, budget)
     return Evaluation([r for r in results if r.strategy in wanted], outcomes, budget,
