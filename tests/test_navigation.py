@@ -60,3 +60,18 @@ def test_cancel_leaves_the_base_standing(tmp_path):
     robot.sim.advance(3.0)
     assert 1.5 < stopped.x < 9.0 and abs(robot.pose().x - stopped.x) < 0.05
     assert action.advance().state is ActionState.CANCELLED
+
+
+def test_replay_of_a_drive_is_a_self_contained_page(tmp_path, monkeypatch):
+    from executive.drake.robot import DrakeRobot, ViewerUnavailable
+
+    with pytest.raises(ViewerUnavailable, match="DRAKE_ALLOW_NETWORK=meshcat"):
+        DrakeRobot.create(small_building(), [], PlanarPose(1, 3.0, 1.5, 0.0), output_dir=tmp_path, meshcat=True)
+    monkeypatch.setenv("DRAKE_ALLOW_NETWORK", "meshcat")  # the local viewer only; model downloads stay off
+    robot = DrakeRobot.create(small_building(), [], PlanarPose(1, 3.0, 1.5, 0.0), output_dir=tmp_path, meshcat=True)
+    assert run(robot.navigate_to(PlanarPose(1, 6.0, 1.5, 0.0))).state is ActionState.SUCCEEDED
+    page = robot.save_replay(tmp_path / "replay.html")
+    robot.close()
+    text = page.read_text()
+    assert text.startswith("<!DOCTYPE html>") or "<html" in text[:500]
+    assert "animation" in text and len(text) > 100_000  # the recorded frames are embedded

@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import logging
 import math
+import os
 from pathlib import Path
 from typing import Sequence
 
@@ -52,6 +53,21 @@ HEAD_TIME = 0.8
 PLACE_CLEARANCE = 0.01  # m: an object is let go this high above its delivery pose
 
 
+class ViewerUnavailable(RuntimeError):
+    """Meshcat cannot start (DRAKE_ALLOW_NETWORK forbids it)."""
+
+
+def _start_meshcat() -> Meshcat:
+    try:
+        return Meshcat()
+    except RuntimeError as error:
+        if "DRAKE_ALLOW_NETWORK" not in str(error):
+            raise
+        raise ViewerUnavailable(
+            f"Meshcat is disabled by DRAKE_ALLOW_NETWORK={os.environ.get('DRAKE_ALLOW_NETWORK', '')!r}; "
+            "set DRAKE_ALLOW_NETWORK=meshcat to allow the local viewer (model downloads stay off)") from None
+
+
 class DrakeRobot(Robot):
     def __init__(self, semantic_map: SemanticMap, sim: Simulation, floor: int, output_dir: Path,
                  drake_models: Path | None = None):
@@ -72,7 +88,7 @@ class DrakeRobot(Robot):
                output_dir: Path, meshcat: bool = False, drake_models: Path | None = None) -> "DrakeRobot":
         """Build the world from the map and put the robot at `start`."""
         level = semantic_map.level_by_floor(start.floor)
-        viewer = Meshcat() if meshcat else None
+        viewer = _start_meshcat() if meshcat else None
         sim = build_simulation(semantic_map, world_objects, floor_z=level.pose.z,
                                start_xy_yaw=(start.x, start.y, start.yaw), drake_models=drake_models, meshcat=viewer)
         if viewer is not None:

@@ -169,7 +169,7 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
     visualizer = None
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
-                                                    MeshcatVisualizerParams(role=Role.kIllustration))
+                                                    MeshcatVisualizerParams(role=Role.kIllustration, publish_period=0.1))
     diagram = builder.Build()
     simulator = Simulator(diagram)
     simulation = Simulation(diagram, simulator, world, robot_reference, car_references, sensor, meshcat, visualizer)
