@@ -54,10 +54,24 @@ class _Image:
 
     rgb: np.ndarray
     hsv: np.ndarray
-    depth: np.ndarray  # metres, NaN-free where valid
-    points: np.ndarray  # H x W x 3 building-frame points (NaN where no depth)
+    depth: np.ndarray  # metres; inf or 0 where nothing was in range
     K: np.ndarray
-    camera: np.ndarray  # the camera's position in the building frame
+    X_WC: np.ndarray  # 4x4 camera pose
+
+    @property
+    def camera(self) -> np.ndarray:
+        """The camera's position in the building frame."""
+        return self.X_WC[:3, 3]
+
+    def points(self, mask: np.ndarray) -> np.ndarray:
+        """N x 3 building-frame points of the pixels in `mask` that hold a depth measurement."""
+        v, u = np.nonzero(mask)
+        d = self.depth[v, u].astype(np.float64)
+        valid = np.isfinite(d) & (d > 0)
+        u, v, d = u[valid], v[valid], d[valid]
+        K = self.K
+        camera = np.stack([(u - K[0, 2]) * d / K[0, 0], (v - K[1, 2]) * d / K[1, 1], d], axis=1)
+        return camera @ self.X_WC[:3, :3].T + self.X_WC[:3, 3]
 
 
 @dataclass
@@ -127,9 +141,7 @@ class Perceiver:
             raise PerceptionError(f"unknown logo {query.logo!r} (known: {', '.join(self.logos)})")
         rgb = np.ascontiguousarray(rgb[:, :, :3])
         depth = np.asarray(depth, dtype=np.float32).reshape(rgb.shape[:2])
-        K = np.asarray(K, dtype=float)
-        X = _as_matrix(X_WC)
-        image = _Image(rgb, cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV), depth, self._back_project(depth, K, X), K, X[:3, 3])
+        image = _Image(rgb, cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV), depth, np.asarray(K, dtype=float), _as_matrix(X_WC))
         candidates = detector(image)
         candidates.sort(key=lambda c: (query.logo is not None and c.logo is not None and c.logo.logo == query.logo,
                                        c.score), reverse=True)
@@ -158,16 +170,6 @@ class Perceiver:
 
     # -- geometry ---------------------------------------------------------------------------------
 
-    @staticmethod
-    def _back_project(depth: np.ndarray, K: np.ndarray, X_WC: np.ndarray) -> np.ndarray:
-        """H x W x 3 building-frame points; NaN where the depth pixel holds no measurement."""
-        h, w = depth.shape[:2]
-        d = depth.reshape(h, w).astype(np.float64)
-        d = np.where(np.isfinite(d) & (d > 0), d, np.nan)
-        u, v = np.meshgrid(np.arange(w), np.arange(h))
-        camera = np.stack([(u - K[0, 2]) * d / K[0, 0], (v - K[1, 2]) * d / K[1, 1], d], axis=-1)
-        return camera @ X_WC[:3, :3].T + X_WC[:3, 3]
-
     def _regions(self, hsv: np.ndarray, depth: np.ndarray,
                  band: tuple[tuple[int, int, int], tuple[int, int, int]]) -> list[np.ndarray]:
         """Connected regions of pixels within an HSV band, as boolean masks, small specks dropped.
@@ -190,12 +192,11 @@ class Perceiver:
         return edges
 
     @staticmethod
-    def _merge_nearby(regions: list[np.ndarray], points: np.ndarray, radius: float) -> list[np.ndarray]:
+    def _merge_nearby(regions: list[np.ndarray], image: _Image, radius: float) -> list[np.ndarray]:
         """Union regions whose 3-D centroids lie within `radius` horizontally (one object's parts)."""
         centroids = []
         for region in regions:
-            xyz = points[region]
-            xyz = xyz[np.isfinite(xyz[:, 0])]
+            xyz = image.points(region)
             centroids.append(np.median(xyz, axis=0) if len(xyz) else None)
         groups: list[tuple[np.ndarray, list[np.ndarray]]] = []
         for region, centroid in zip(regions, centroids):
@@ -236,14 +237,13 @@ class Perceiver:
     def _cups(self, image: _Image) -> list[_Candidate]:
         """Glaze-coloured regions of a cup's size and round shape; the label hole is closed by the hull."""
         gray = cv2.cvtColor(image.rgb, cv2.COLOR_RGB2GRAY)
-        points, depth = image.points, image.depth
+        depth = image.depth
         out = []
-        for group in self._merge_nearby(self._regions(image.hsv, depth, _GLAZE), points, 1.5 * CUP.radius):
+        for group in self._merge_nearby(self._regions(image.hsv, depth, _GLAZE), image, 1.5 * CUP.radius):
             if group.sum() < self.min_pixels:
                 continue
             region = self._hull(group)
-            glaze = points[group]
-            glaze = glaze[np.isfinite(glaze[:, 0])]
+            glaze = image.points(group)
             if len(glaze) < self.min_pixels // 2:
                 continue
             top = float(np.percentile(glaze[:, 2], 98))
@@ -280,16 +280,14 @@ class Perceiver:
 
         Lettuce along the edge raises the score; a view from straight above may not show it.
         """
-        points = image.points
         lettuce = cv2.inRange(image.hsv, np.array(_LETTUCE[0], np.uint8), np.array(_LETTUCE[1], np.uint8)) > 0
         out = []
-        for group in self._merge_nearby(self._regions(image.hsv, image.depth, _BREAD), points, SANDWICH.leg):
+        for group in self._merge_nearby(self._regions(image.hsv, image.depth, _BREAD), image, SANDWICH.leg):
             if group.sum() < self.min_pixels:
                 continue
             around = self._hull(cv2.dilate(group.astype(np.uint8), np.ones((15, 15), np.uint8)) > 0)
             region = self._hull(group | (lettuce & around))
-            xyz = points[group]
-            xyz = xyz[np.isfinite(xyz[:, 0])]
+            xyz = image.points(group)
             if len(xyz) < self.min_pixels // 2:
                 continue
             top = float(np.percentile(xyz[:, 2], 98))
