@@ -323,15 +323,22 @@ class Perceiver:
             return LogoMatch(template.name, 0)
         src = np.float32([template.keypoints[m.trainIdx].pt for m in good]).reshape(-1, 1, 2)
         dst = points[[m.queryIdx for m in good]].reshape(-1, 1, 2)
-        H, inlier_mask = cv2.findHomography(src, dst, cv2.USAC_ACCURATE, self.reprojection_px)
-        if H is None:
-            return LogoMatch(template.name, 0)
         w, h = template.size
-        corners = cv2.perspectiveTransform(np.float32([[0, 0], [w, 0], [w, h], [0, h]]).reshape(-1, 1, 2), H)
-        corners = corners.reshape(-1, 2)
-        if not self._plausible(corners, label_px):
-            return LogoMatch(template.name, 0, corners)
-        return LogoMatch(template.name, int(inlier_mask.sum()), corners)
+        outline = np.float32([[0, 0], [w, 0], [w, h], [0, h]]).reshape(-1, 1, 2)
+        # Two copies of the logo may be in view, each half turned away: when the consensus mixes
+        # them into an implausible outline, drop its inliers and fit the rest.
+        for _ in range(3):
+            if len(src) < 4:
+                break
+            H, inlier_mask = cv2.findHomography(src, dst, cv2.USAC_ACCURATE, self.reprojection_px)
+            if H is None:
+                break
+            corners = cv2.perspectiveTransform(outline, H).reshape(-1, 2)
+            inliers = inlier_mask.ravel().astype(bool)
+            if self._plausible(corners, label_px):
+                return LogoMatch(template.name, int(inliers.sum()), corners)
+            src, dst = src[~inliers], dst[~inliers]
+        return LogoMatch(template.name, 0)
 
     @staticmethod
     def _plausible(corners: np.ndarray, label_px: float | None) -> bool:
