@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 import os
 import shutil
 import subprocess
@@ -25,7 +26,7 @@ from py_trees.common import Status
 from tqdm import tqdm
 from tqdm.contrib.logging import logging_redirect_tqdm
 
-from executive.robot import Robot
+from executive.robot import PlanarPose, Robot
 from executive.scenario import MissionSetup, Scenario, open_knowledge, resolve
 from knowledge.model import Pose
 from knowledge.relations import in_room
@@ -37,6 +38,8 @@ log = logging.getLogger(__name__)
 
 RobotFactory = Callable[[MissionSetup, Path, bool], Robot]
 PROGRESS_EVERY = 20  # ticks between progress-line refreshes (and on every status change)
+POSE_STEP = 0.5  # metres the robot moves before the event log gets another "pose" event
+TURN_STEP = 0.5  # radians it turns, likewise
 
 
 @runtime_checkable
@@ -94,10 +97,19 @@ class EventLog(EventRecorder):
         self.path = path
         self._handle: TextIO = path.open("w", encoding="utf-8")
         self._robot = robot
+        self._last_pose: PlanarPose | None = None
         self.tick = 0
+
+    def track_pose(self) -> None:
+        """A "pose" event whenever the robot has moved on since the last event, so the log holds its path."""
+        pose, last = self._robot.pose(), self._last_pose
+        if last is None or pose.floor != last.floor or math.hypot(pose.x - last.x, pose.y - last.y) >= POSE_STEP \
+                or abs(math.remainder(pose.yaw - last.yaw, math.tau)) >= TURN_STEP:
+            self.emit("pose")
 
     def emit(self, kind: str, /, **fields: Any) -> None:
         pose = self._robot.pose()  # with every event, so that the log alone replays where the robot was
+        self._last_pose = pose
         event = {"kind": kind, "tick": self.tick, "sim_time": round(self._robot.stats().sim_time, 4),
                  "robot": {"floor": pose.floor, "x": round(pose.x, 3), "y": round(pose.y, 3),
                            "yaw": round(pose.yaw, 3)}, **fields}
@@ -257,6 +269,7 @@ def _tick_to_end(tree: py_trees.trees.BehaviourTree, setup: MissionSetup, robot:
                 events.tick += 1
                 changes_before = watcher.changes
                 tree.tick()
+                events.track_pose()
                 bar.update(1)
                 if events.tick % PROGRESS_EVERY == 0 or watcher.changes != changes_before:
                     tip = tree.tip()

@@ -147,13 +147,20 @@ class FakeRobot(Robot):
         return FakeAction(self, name, self.steps, finish, failure, during)
 
     def navigate_to(self, goal: PlanarPose) -> RobotAction:
+        start, done = self._pose, [0]
+
+        def during() -> None:  # drive a straight line, a step per advance
+            if goal.floor == start.floor:
+                done[0] += 1
+                f = done[0] / self.steps
+                self._move_to(PlanarPose(goal.floor, start.x + f * (goal.x - start.x),
+                                         start.y + f * (goal.y - start.y), goal.yaw))
+
         def finish() -> None:
             if goal.floor != self._pose.floor:
                 raise _Fail(FailureReason.WRONG_FLOOR)
-            self._stats.travel_distance += math.hypot(goal.x - self._pose.x, goal.y - self._pose.y)
-            self._pose = goal
-            self._carry()
-        return self._action("navigate_to", goal, finish)
+            self._move_to(goal)
+        return self._action("navigate_to", goal, finish, during=during)
 
     def use_elevator(self, to_floor: int) -> RobotAction:
         def arrive() -> None:  # like the simulation: the car reaches the floor before the robot steps out
@@ -210,6 +217,11 @@ class FakeRobot(Robot):
         near = [o for o in self.objects.values()
                 if o.floor == self._pose.floor and math.dist(o.position, position) < 0.05]
         return near[0] if near else None
+
+    def _move_to(self, pose: PlanarPose) -> None:
+        self._stats.travel_distance += math.hypot(pose.x - self._pose.x, pose.y - self._pose.y)
+        self._pose = pose
+        self._carry()
 
     def _carry(self) -> None:
         if self._holding is not None:

@@ -151,7 +151,7 @@ def test_interrupting_a_drive_cancels_the_robot_action(world):
     leaf.stop(Status.INVALID)
     assert robot.cancelled == ["navigate_to"]
     assert events.of_kind("cancelled")[0]["action"] == "navigate_to"
-    assert robot.pose() == START
+    assert START.x < robot.pose().x < 5.0  # stopped part-way
 
 
 def test_elevator_failure_is_reported_as_such(world):

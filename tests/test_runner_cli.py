@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import math
 import shutil
 from pathlib import Path
 
@@ -206,3 +207,17 @@ def test_a_crashing_robot_still_leaves_a_report_naming_the_error(tmp_path):
     assert not report.success
     assert "RuntimeError: the simulated car left its shaft" in report.failure
     assert json.loads((tmp_path / "report.json").read_text())["failure"] == report.failure
+
+
+def test_the_event_log_holds_the_robots_path(tmp_path):
+    def slow_fake(setup, out_dir, meshcat):
+        robot = fake_robot_factory(setup, out_dir, meshcat)
+        robot.steps = 20  # drives take many ticks without a status change, as in the simulation
+        return robot
+
+    run_mission(load_scenario(SCENARIOS / "cup_mission.yaml"), tmp_path, robot_factory=slow_fake, progress=False)
+    events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
+    poses = [e["robot"] for e in events if e["kind"] == "pose"]
+    assert len(poses) > 10
+    steps = [math.hypot(b["x"] - a["x"], b["y"] - a["y"]) for a, b in zip(poses, poses[1:])]
+    assert min(steps) >= 0.5 and max(steps) < 2.0  # one sample per half metre or so, none missing
