@@ -78,3 +78,19 @@ def test_object_out_of_reach_is_unreachable(tmp_path):
     far = Detection("Cup", 1.0, (3.0, 8.9, TABLE_TOP + 0.065))  # 3 m ahead
     update = run(robot.plan_grasp(far))
     assert update.state is ActionState.FAILED and update.failure is FailureReason.UNREACHABLE
+
+
+def test_drakes_own_pr2_grasps_and_carries_too(tmp_path, drake_models_path):
+    from executive.drake.robot import DrakeRobot
+    from tests.small_building import small_building
+
+    robot = DrakeRobot.create(small_building(), [WorldObject("cup-orbit", "Cup", CUP_SPOT, logo="orbit")], IN_FRONT,
+                              output_dir=tmp_path, drake_models=drake_models_path)
+    seen = run(robot.perceive((3.0, 6.6, 0.8), ObjectQuery("Cup")))
+    assert seen.state is ActionState.SUCCEEDED and seen.result, seen.message
+    planned = run(robot.plan_grasp(seen.result[0]))
+    assert planned.state is ActionState.SUCCEEDED, planned.message
+    assert run(robot.grasp(planned.result, "cup")).state is ActionState.SUCCEEDED
+    assert run(robot.navigate_to(PlanarPose(1, 3.0, 1.5, 0.0))).state is ActionState.SUCCEEDED
+    cup = _cup_pose(robot).translation()
+    assert math.hypot(cup[0] - 3.0, cup[1] - 1.5) < 1.0 and cup[2] > 0.5  # came along, still in the hand

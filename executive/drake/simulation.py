@@ -14,7 +14,15 @@ from pathlib import Path
 from typing import Mapping, Sequence
 
 import numpy as np
-from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role
+from pydrake.geometry import (
+    CollisionFilterDeclaration,
+    GeometrySet,
+    Meshcat,
+    MeshcatVisualizer,
+    MeshcatVisualizerParams,
+    Role,
+    SceneGraph,
+)
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
@@ -150,6 +158,7 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
     config = MultibodyPlantConfig(time_step=TIME_STEP, discrete_contact_approximation="sap", contact_model="point")
     plant, scene_graph = AddMultibodyPlant(config, builder)
     world = build_world(plant, semantic_map, world_objects, drake_models)
+    _only_the_base_collides(plant, scene_graph, world)
 
     names = _actuated_joint_names(plant, world.robot)
     initial = _initial_robot_positions(world, names, floor_z, start_xy_yaw)
@@ -178,6 +187,18 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
     initial_constraint_status(world, plant_context)
     simulator.Initialize()
     return simulation
+
+
+def _only_the_base_collides(plant, scene_graph: SceneGraph, world: World) -> None:
+    """Keep the robot's arm, head and wheel geometry out of contact (Drake's PR2 has collision meshes
+    on every link): the planners keep them clear, and contact there would only cost solver time."""
+    base = plant.GetBodyByName("base_link", world.robot)
+    others = [gid for index in plant.GetBodyIndices(world.robot) if index != base.index()
+              for gid in plant.GetCollisionGeometriesForBody(plant.get_body(index))]
+    if others:
+        everything = GeometrySet(scene_graph.model_inspector().GetAllGeometryIds(Role.kProximity))
+        scene_graph.collision_filter_manager().Apply(
+            CollisionFilterDeclaration().ExcludeBetween(GeometrySet(others), everything))
 
 
 def _initial_robot_positions(world: World, names: Sequence[str], floor_z: float,
