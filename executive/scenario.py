@@ -4,7 +4,8 @@ Keys (`?` = optional; paths are relative to the scenario file; yaw in degrees):
     name?               label in reports (default: the file's stem)
     map?                building YAML or KnowRob OWL (default: the project's building)
     commonsense?        OMICS RDF or CSV of (object, room) tuples (default: the project's table)
-    experience_db?      SQLite experience store (default: a fresh one in the run's output directory)
+    experience_db?      SQLite experience store (default: experience.sqlite in the run's output directory,
+                        seeded from the commonsense table and kept across runs into that directory)
     task:               {object: a term or concept ("Cup", "mug"), owner?: a Person (Owns(owner, object)),
                          logo?: a perceptual attribute given directly}
     start:              {place: a Place} or {floor, x, y, yaw?}
