@@ -193,22 +193,25 @@ class Perceiver:
 
     @staticmethod
     def _merge_nearby(regions: list[np.ndarray], image: _Image, radius: float) -> list[np.ndarray]:
-        """Union regions whose 3-D centroids lie within `radius` horizontally (one object's parts)."""
-        centroids = []
-        for region in regions:
+        """Union regions whose 3-D centroids lie within `radius` horizontally (one object's parts).
+
+        Largest regions first, each joining the group with the nearest centroid, so that small
+        fragments cannot chain two neighbouring objects together.
+        """
+        groups: list[tuple[np.ndarray, np.ndarray, int]] = []  # mask, centroid, pixel count
+        for region in sorted(regions, key=lambda r: int(r.sum()), reverse=True):
             xyz = image.points(region)
-            centroids.append(np.median(xyz, axis=0) if len(xyz) else None)
-        groups: list[tuple[np.ndarray, list[np.ndarray]]] = []
-        for region, centroid in zip(regions, centroids):
-            if centroid is None:
+            if not len(xyz):
                 continue
-            for i, (mask, members) in enumerate(groups):
-                if any(np.hypot(*(centroid[:2] - m[:2])) < radius for m in members):
-                    groups[i] = (mask | region, members + [centroid])
-                    break
+            centroid = np.median(xyz, axis=0)
+            distances = [float(np.hypot(*(centroid[:2] - c[:2]))) for _, c, _ in groups]
+            if distances and min(distances) < radius:
+                i = int(np.argmin(distances))
+                mask, c, n = groups[i]
+                groups[i] = (mask | region, (c * n + centroid * len(xyz)) / (n + len(xyz)), n + len(xyz))
             else:
-                groups.append((region.copy(), [centroid]))
-        return [mask for mask, _ in groups]
+                groups.append((region.copy(), centroid, len(xyz)))
+        return [mask for mask, _, _ in groups]
 
     @staticmethod
     def _hull(mask: np.ndarray) -> np.ndarray:
