@@ -215,3 +215,20 @@ def test_a_blue_box_the_size_of_the_robots_upper_arm_is_no_cup(perceiver: Percei
     scene.point_camera(head_view((0.8, 0.05, TABLE_TOP + 0.06), 0.9))
     frame = scene.capture()
     assert perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC, ObjectQuery("Cup")) == []
+
+
+@pytest.mark.drake
+def test_three_cups_in_a_row_are_three_cups(perceiver: Perceiver) -> None:
+    """Slivers of glaze between two labels must not glue neighbouring cups into one."""
+    from executive.drake.bench_support import build_tabletop_scene, head_view
+
+    row = [WorldObject(f"cup_{logo}", "Cup", (0.8, y, TABLE_TOP), 2.36, logo)
+           for logo, y in zip(LOGOS, (-0.12, 0.0, 0.12))]
+    scene = build_tabletop_scene(row)
+    for distance in (0.75, 1.4):
+        scene.point_camera(head_view((0.8, 0.0, TABLE_TOP + 0.06), distance))
+        frame = scene.capture()
+        detections = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC, ObjectQuery("Cup"))
+        assert len(detections) == 3, (distance, detections)
+        for cup in row:
+            assert min(np.linalg.norm(np.array(d.position) - _centre(cup)) for d in detections) < 0.02
