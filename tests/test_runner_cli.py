@@ -221,3 +221,11 @@ def test_the_event_log_holds_the_robots_path(tmp_path):
     assert len(poses) > 10
     steps = [math.hypot(b["x"] - a["x"], b["y"] - a["y"]) for a, b in zip(poses, poses[1:])]
     assert min(steps) >= 0.5 and max(steps) < 2.0  # one sample per half metre or so, none missing
+
+
+def test_permuted_cups_send_the_robot_upstairs_for_the_last_known_cup(tmp_path):
+    report = run_mission(load_scenario(SCENARIOS / "cup_mission_permuted.yaml"), tmp_path,
+                         robot_factory=fake_robot_factory, progress=False)
+    assert report.success and report.object == "cup-f3-office" and report.found_in == "f3-office-2"
+    assert [a["outcome"] for a in report.attempts] == ["logo mismatch", "logo mismatch", "found"]
+    assert report.elevator_rides == 2  # up to floor 3 and back down to the kitchen on floor 2

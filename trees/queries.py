@@ -116,7 +116,7 @@ class QueryKnownInstances(ContextLeaf):
 
 
 def _judge(instance: ObjectInstance, description: keys.ObjectDescription) -> str:
-    """"fulfils", "contradicts" or "unknown": what the map says about an instance and the description."""
+    """What the map says about an instance against the description: fulfils, contradicts or unknown."""
     checks = [(instance.logo, description.logo), (instance.owner, description.owner)]
     known = [(have, want) for have, want in checks if have is not None and want is not None]
     if any(have != want for have, want in known):
