@@ -26,6 +26,8 @@ ROOM_MARGIN = 0.3  # room boxes of imported maps leave small gaps between neighb
 SNAP_RADIUS = 0.6  # a start or goal inside the inflation zone snaps to a free cell this near
 
 _SQRT2 = math.sqrt(2.0)
+_STEPS = ((-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
+          (-1, -1, _SQRT2), (-1, 1, _SQRT2), (1, -1, _SQRT2), (1, 1, _SQRT2))
 
 
 class PlanningError(ValueError):
@@ -42,6 +44,7 @@ class OccupancyGrid:
     occupied: np.ndarray  # bool [rows, cols]: walls, furniture, outside the building
     blocked: np.ndarray  # bool [rows, cols]: occupied inflated by the robot's radius
     _cache: dict = field(default_factory=dict, repr=False)
+    _components: np.ndarray | None = field(default=None, repr=False)
 
     @classmethod
     def from_map(cls, semantic_map: SemanticMap, level_name: str, resolution: float = 0.1,
@@ -101,6 +104,9 @@ class OccupancyGrid:
         start, goal = self._snap(start_xy, "start"), self._snap(goal_xy, "goal")
         if start is None or goal is None:
             return None
+        components = self.components()
+        if components[start] != components[goal]:
+            return None  # different islands of free space: no need to search the whole grid
         key = (start, goal)
         if key not in self._cache:
             cells = self._astar(start, goal)
@@ -148,13 +154,47 @@ class OccupancyGrid:
             return None
         return int(best[0]), int(best[1])
 
+    def components(self) -> np.ndarray:
+        """Label of each free cell's connected region (8-connected, no corner cutting); -1 where blocked."""
+        if self._components is None:
+            rows, cols = self.shape
+            blocked = self.blocked.ravel().tolist()
+            labels = [-1] * (rows * cols)
+            label = 0
+            for seed in range(rows * cols):
+                if blocked[seed] or labels[seed] >= 0:
+                    continue
+                labels[seed] = label
+                stack = [seed]
+                while stack:
+                    node = stack.pop()
+                    i, j = divmod(node, cols)
+                    for n in self._neighbours(i, j, rows, cols, blocked):
+                        if labels[n] < 0:
+                            labels[n] = label
+                            stack.append(n)
+                label += 1
+            self._components = np.array(labels, dtype=np.int32).reshape(rows, cols)
+        return self._components
+
+    @staticmethod
+    def _neighbours(i: int, j: int, rows: int, cols: int, blocked: list) -> list[int]:
+        out = []
+        for di, dj, _ in _STEPS:
+            ni, nj = i + di, j + dj
+            if not (0 <= ni < rows and 0 <= nj < cols):
+                continue
+            n = ni * cols + nj
+            if blocked[n] or (di and dj and (blocked[i * cols + nj] or blocked[ni * cols + j])):
+                continue
+            out.append(n)
+        return out
+
     def _astar(self, start: tuple[int, int], goal: tuple[int, int]) -> list[tuple[int, int]] | None:
         rows, cols = self.shape
         blocked = self.blocked.ravel().tolist()
         s, g = start[0] * cols + start[1], goal[0] * cols + goal[1]
         gi, gj = goal
-        steps = [(-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
-                 (-1, -1, _SQRT2), (-1, 1, _SQRT2), (1, -1, _SQRT2), (1, 1, _SQRT2)]
         cost = {s: 0.0}
         parent = {s: -1}
         heap = [(0.0, 0.0, s)]
@@ -167,7 +207,7 @@ class OccupancyGrid:
                 continue
             closed.add(node)
             i, j = divmod(node, cols)
-            for di, dj, step in steps:
+            for di, dj, step in _STEPS:
                 ni, nj = i + di, j + dj
                 if not (0 <= ni < rows and 0 <= nj < cols):
                     continue

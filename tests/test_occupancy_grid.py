@@ -48,3 +48,31 @@ def test_unreachable_goal_gives_none_and_outside_raises(grid):
 
 def test_straight_line_when_nothing_is_in_the_way(grid):
     assert math.isclose(grid.path_length((1.0, 1.5), (10.0, 1.5)), 9.0)
+
+
+def test_every_place_of_the_default_building_is_reachable_from_its_elevator():
+    maps = pytest.importorskip("knowledge.maps")
+    building = maps.load_map(None)
+    for level in building.levels:
+        grid = OccupancyGrid.from_map(building, level.name)
+        geometry = level_geometry(building, level.name)
+        (elevator,) = building.elevators_on(level.name)
+        entrance = next(d for d in geometry.doorways if d.source == f"elevator:{elevator.name}")
+        outside = (2 * entrance.x - elevator.pose.x, 2 * entrance.y - elevator.pose.y)  # a car's depth out
+        assert grid.is_free(outside)
+        places = [p for p in building.places if p.level == level.name]
+        assert places and all(grid.path_length(outside, p.pose.xy()) is not None for p in places), level.name
+
+
+def test_imported_eng2_floor_has_corridors_between_its_rooms(eng2_map_path):
+    maps = pytest.importorskip("knowledge.maps")
+    building = maps.load_map(eng2_map_path)
+    level = next(l for l in building.levels if l.name.endswith("7f"))
+    grid = OccupancyGrid.from_map(building, level.name)
+    (elevator,) = building.elevators_on(level.name)
+    reachable = [p for p in building.places if p.level == level.name
+                 and grid.path_length(elevator.pose.xy(), p.pose.xy()) is not None]
+    # eng2 models no corridor rooms: the space between rooms is corridor and generated doorways
+    # lead into the rooms; places jammed between the furniture of room 73b2 stay out of reach
+    assert len(reachable) >= 2
+    assert any(d.source.startswith("generated:") for d in level_geometry(building, level.name).doorways)
