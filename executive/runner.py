@@ -199,8 +199,11 @@ def _collect_images(events: EventLog, camera_dir: Path) -> None:
 
 def _clear_previous_run(out_dir: Path) -> None:
     """Remove what an earlier run into the same directory wrote, except the experience store, which is
-    meant to accumulate over runs, so that no stale image or report passes for this run's."""
+    meant to accumulate over runs, so that no stale image or report passes for this run's. A directory
+    without a run's event log is left alone: its trees/ or camera/ would be someone else's."""
     out_dir.mkdir(parents=True, exist_ok=True)
+    if not (out_dir / "events.jsonl").exists():
+        return
     for name in ("report.json", "events.jsonl", "replay.html"):
         (out_dir / name).unlink(missing_ok=True)
     for name in ("trees", "camera"):

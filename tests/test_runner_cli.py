@@ -229,3 +229,12 @@ def test_permuted_cups_send_the_robot_upstairs_for_the_last_known_cup(tmp_path):
     assert report.success and report.object == "cup-f3-office" and report.found_in == "f3-office-2"
     assert [a["outcome"] for a in report.attempts] == ["logo mismatch", "logo mismatch", "found"]
     assert report.elevator_rides == 2  # up to floor 3 and back down to the kitchen on floor 2
+
+
+def test_a_directory_that_holds_no_earlier_run_keeps_its_files(tmp_path):
+    mine = tmp_path / "camera" / "holiday.png"
+    mine.parent.mkdir()
+    mine.write_bytes(b"")
+    run_mission(load_scenario(SCENARIOS / "cup_mission.yaml"), tmp_path, robot_factory=fake_robot_factory,
+                progress=False)
+    assert mine.exists()
