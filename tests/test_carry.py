@@ -69,6 +69,8 @@ def test_grasp_of_an_empty_spot_fails_and_place_needs_something_held(tmp_path):
     update = run(robot.grasp(planned.result, "ghost"))
     assert update.failure is FailureReason.GRASP_FAILED and robot.holding() is None
     assert run(robot.place((3.0, 6.6, TABLE_TOP))).failure is FailureReason.NOT_HOLDING
+    unknown = run(robot.perceive((3.0, 6.6, 0.8), ObjectQuery("Cup", "no-such-logo")))
+    assert unknown.failure is FailureReason.INVALID_GOAL and "no-such-logo" in unknown.message
 
 
 def test_object_out_of_reach_is_unreachable(tmp_path):

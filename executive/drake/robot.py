@@ -134,7 +134,13 @@ class DrakeRobot(Robot):
         return GeneratorAction("navigate", steps, lambda: stop_base(self.sim))
 
     def use_elevator(self, to_floor: int) -> RobotAction:
-        return GeneratorAction("use_elevator", ride(self, to_floor), lambda: stop_base(self.sim))
+        return GeneratorAction("use_elevator", ride(self, to_floor), self._stop_everything)
+
+    def _stop_everything(self) -> None:
+        """Cancel: the base and every car stop where they are (a robot cancelled mid-ride stays in its car)."""
+        stop_base(self.sim)
+        for reference in self.sim.car_references.values():
+            reference.hold(self.sim.time)
 
     def turn_to(self, yaw: float, lo: float, hi: float) -> Steps:
         state = base_state(self.sim)
@@ -183,8 +189,12 @@ class DrakeRobot(Robot):
         image_path = camera_dir / f"{stem}.png"
         cv2.imwrite(str(image_path), cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2BGR))
         self._stats.camera_images.append(image_path)
-        detections = self.perceiver().detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC.GetAsMatrix4(),
-                                             query, debug_path=camera_dir / f"{stem}_detections.png")
+        try:
+            detections = self.perceiver().detect(frame.rgb, frame.depth, frame.intrinsics.K,
+                                                 frame.X_WC.GetAsMatrix4(), query,
+                                                 debug_path=camera_dir / f"{stem}_detections.png")
+        except ValueError as error:  # PerceptionError: a class or logo the detector does not know
+            raise ActionFailure(FailureReason.INVALID_GOAL, str(error)) from None
         detections = [dataclasses.replace(d, image_path=image_path) for d in detections]
         LOG.info("perceive %s at %s: %d detections (%s)", query, look_at, len(detections), image_path.name)
         return succeeded(f"{len(detections)} {query.object_class} detections", detections)
