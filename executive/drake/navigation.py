@@ -23,7 +23,8 @@ LINEAR_SPEED = 0.8  # m/s
 ANGULAR_SPEED = 1.0  # rad/s
 BLOCK_DISTANCE = 0.25  # m of tracking error ...
 BLOCK_TIME = 1.5  # ... for this long means blocked
-GOAL_TOLERANCE = (0.05, 0.05)  # m, rad
+GOAL_TOLERANCE = (0.05, 0.05)  # m, rad: done as soon as the base is this close
+ACCEPT_TOLERANCE = (0.15, 0.25)  # m, rad: good enough once it has stopped (a corner against furniture)
 SETTLE_TIMEOUT = 3.0  # s after the reference ends
 
 
@@ -114,8 +115,10 @@ def follow(sim: Simulation, end: float, goal: tuple[float, float, float | None],
                 return succeeded(f"reached ({now.x:.2f}, {now.y:.2f})")
             if sim.time > end + SETTLE_TIMEOUT:
                 stop_base(sim)
-                raise ActionFailure(FailureReason.BLOCKED, f"base stopped {position_error:.2f} m / "
-                                                           f"{yaw_error:.2f} rad short of its goal")
+                short = f"{position_error:.2f} m / {yaw_error:.2f} rad short of its goal"
+                if position_error < ACCEPT_TOLERANCE[0] and yaw_error < ACCEPT_TOLERANCE[1]:
+                    return succeeded(f"stopped {short} at ({now.x:.2f}, {now.y:.2f})")
+                raise ActionFailure(FailureReason.BLOCKED, f"base stopped {short}")
         yield running(lo + (hi - lo) * (sim.time - start) / max(end - start, 1e-6), "driving")
 
 
