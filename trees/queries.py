@@ -50,6 +50,8 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
     """The search space's candidates, best first, from `pose`.
 
     `exclude` names candidates already visited or places already searched from: neither is searched again.
+    Places the robot cannot reach (U = 0) are dropped, and so are, for commonsense, places in rooms of no
+    type the location model knows (P = 0): commonsense gives no reason to look there.
     """
     rows = context.kb.rank_places(space.object_class, robot_location(pose))
     if space.kind == "places":
