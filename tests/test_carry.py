@@ -96,3 +96,16 @@ def test_drakes_own_pr2_grasps_and_carries_too(tmp_path, drake_models_path):
     assert run(robot.navigate_to(PlanarPose(1, 3.0, 1.5, 0.0))).state is ActionState.SUCCEEDED
     cup = _cup_pose(robot).translation()
     assert math.hypot(cup[0] - 3.0, cup[1] - 1.5) < 1.0 and cup[2] > 0.5  # came along, still in the hand
+
+
+def test_head_centres_the_camera_on_what_it_is_told_to_look_at(tmp_path):
+    from executive.drake.camera import capture
+
+    robot = make_robot(tmp_path, IN_FRONT)
+    for target in [(3.0, 6.6, 0.8), (2.5, 7.2, 0.75), (3.6, 6.5, 1.2)]:
+        assert run(robot.perceive(target, ObjectQuery("Cup"))).state is ActionState.SUCCEEDED
+        frame = capture(robot.sim.camera, robot.sim.context)
+        p = frame.X_WC.inverse() @ np.array(target)
+        u, v, _ = frame.intrinsics.K @ (p / p[2])
+        assert abs(u - frame.intrinsics.cx) < 10 and abs(v - frame.intrinsics.cy) < 10, (target, u, v)
+    assert len(robot.stats().camera_images) == 3 and all(p.is_file() for p in robot.stats().camera_images)
