@@ -65,7 +65,7 @@ def add_trial_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--budget", type=float, metavar="COST",
                         help="travel budget of the success rate (default 3 x the oracle's mean cost)")
     parser.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1), metavar="N",
-                        help="worker processes for the trials (figures do not depend on it)")
+                        help="worker processes for planning, trials and simulated missions (figures do not depend on it)")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -139,6 +139,8 @@ def run_evaluation(args: argparse.Namespace, evaluator: Evaluator) -> Evaluation
 def run_learning(args: argparse.Namespace, evaluator: Evaluator) -> list[LearningPoint]:
     if args.learn < 1:
         raise InputError(f"--learn must be at least 1, got {args.learn}")
+    if args.half_weight < 1:
+        raise InputError(f"--half-weight must be at least 1, got {args.half_weight}")
     strategies = [name for name in args.strategies if name != ORACLE]
     if args.strategies == list(STRATEGY_NAMES):
         strategies = ["paper-eu", "optimal"]
