@@ -188,3 +188,19 @@ def test_learning_lowers_the_cost_and_a_second_run_continues(tmp_path, prior, le
     second = list(ev.learning_curve(resumed, truth, 5, seed=0))
     assert [p.trial for p in second] == list(range(30, 35))
     assert second[0].experience_weight == pytest.approx(ev.experience_weight(30))
+
+
+def test_strategies_on_the_hand_made_building_take_the_orders_one_expects(evaluator: ev.Evaluator):
+    """Start at the elevator of floor 1; every place is on the line y = 5, kitchens nearest."""
+    from knowledge.search_strategies import plan
+
+    names = evaluator.problem.places
+    route = lambda name: [names[i] for i in plan(name, evaluator.problem).order]  # noqa: E731
+    assert route("nearest")[:7] == ["Kitchen1-p0", "Kitchen1-p1", "Hall1-p0", "OfficeA1-p0", "OfficeA1-p1",
+                                    "OfficeB1-p0", "OfficeB1-p1"]
+    # commonsense: cups are in kitchens; both kitchens first, the one upstairs (one storey, 3 m) included
+    assert set(route("most-probable")[:4]) == {"Kitchen1-p0", "Kitchen1-p1", "Kitchen2-p0", "Kitchen2-p1"}
+    assert set(route("paper-eu")[:4]) == {"Kitchen1-p0", "Kitchen1-p1", "Kitchen2-p0", "Kitchen2-p1"}
+    costs = {name: plan(name, evaluator.problem).expected_cost for name in ("nearest", "most-probable", "paper-eu",
+                                                                            "greedy-eu", "optimal")}
+    assert costs["optimal"] == min(costs.values())
