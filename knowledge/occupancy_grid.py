@@ -102,10 +102,7 @@ class OccupancyGrid:
     def plan(self, start_xy: tuple[float, float], goal_xy: tuple[float, float]) -> list[tuple[float, float]] | None:
         """A collision-free path from start to goal (both included), or None when there is none."""
         start, goal = self._snap(start_xy, "start"), self._snap(goal_xy, "goal")
-        if start is None or goal is None:
-            return None
-        components = self.components()
-        if components[start] != components[goal]:
+        if not self._connected(start, goal):
             return None  # different islands of free space: no need to search the whole grid
         key = (start, goal)
         if key not in self._cache:
@@ -123,6 +120,16 @@ class OccupancyGrid:
         if path is None:
             return None
         return float(sum(math.dist(a, b) for a, b in zip(path, path[1:])))
+
+    def reachable(self, start_xy: tuple[float, float], goal_xy: tuple[float, float]) -> bool:
+        """Whether a path exists, without planning it (one labelling of the grid serves every query)."""
+        return self._connected(self._snap(start_xy, "start"), self._snap(goal_xy, "goal"))
+
+    def _connected(self, start: tuple[int, int] | None, goal: tuple[int, int] | None) -> bool:
+        if start is None or goal is None:
+            return False
+        components = self.components()
+        return bool(components[start] == components[goal])
 
     def segment_free(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
         """True when the straight segment a-b stays in free (inflated) space."""
@@ -155,40 +162,48 @@ class OccupancyGrid:
         return int(best[0]), int(best[1])
 
     def components(self) -> np.ndarray:
-        """Label of each free cell's connected region (8-connected, no corner cutting); -1 where blocked."""
-        if self._components is None:
-            rows, cols = self.shape
-            blocked = self.blocked.ravel().tolist()
-            labels = [-1] * (rows * cols)
-            label = 0
-            for seed in range(rows * cols):
-                if blocked[seed] or labels[seed] >= 0:
-                    continue
-                labels[seed] = label
-                stack = [seed]
-                while stack:
-                    node = stack.pop()
-                    i, j = divmod(node, cols)
-                    for n in self._neighbours(i, j, rows, cols, blocked):
-                        if labels[n] < 0:
-                            labels[n] = label
-                            stack.append(n)
-                label += 1
-            self._components = np.array(labels, dtype=np.int32).reshape(rows, cols)
-        return self._components
+        """Label of each free cell's connected region; -1 where blocked.
 
-    @staticmethod
-    def _neighbours(i: int, j: int, rows: int, cols: int, blocked: list) -> list[int]:
-        out = []
-        for di, dj, _ in _STEPS:
-            ni, nj = i + di, j + dj
-            if not (0 <= ni < rows and 0 <= nj < cols):
-                continue
-            n = ni * cols + nj
-            if blocked[n] or (di and dj and (blocked[i * cols + nj] or blocked[ni * cols + j])):
-                continue
-            out.append(n)
-        return out
+        Without corner cutting, 8-connected free space connects exactly where 4-connected space
+        does, so regions are found by joining overlapping runs of free cells in adjacent rows.
+        """
+        if self._components is None:
+            free = ~self.blocked
+            rows, cols = free.shape
+            padded = np.zeros((rows, cols + 2), dtype=np.int8)
+            padded[:, 1:-1] = free
+            edges = np.diff(padded, axis=1)
+            runs = []  # per row: list of (start, end, run id)
+            parent: list[int] = []
+            for i in range(rows):
+                starts, ends = np.flatnonzero(edges[i] == 1), np.flatnonzero(edges[i] == -1)
+                row = []
+                for a, b in zip(starts.tolist(), ends.tolist()):
+                    parent.append(len(parent))
+                    row.append((a, b, len(parent) - 1))
+                runs.append(row)
+
+            def root(k: int) -> int:
+                while parent[k] != k:
+                    parent[k] = parent[parent[k]]
+                    k = parent[k]
+                return k
+
+            for upper, lower in zip(runs, runs[1:]):
+                u = 0
+                for a, b, k in lower:
+                    while u < len(upper) and upper[u][1] <= a:
+                        u += 1
+                    v = u
+                    while v < len(upper) and upper[v][0] < b:
+                        parent[root(k)] = root(upper[v][2])
+                        v += 1
+            labels = np.full((rows, cols), -1, dtype=np.int32)
+            for i, row in enumerate(runs):
+                for a, b, k in row:
+                    labels[i, a:b] = root(k)
+            self._components = labels
+        return self._components
 
     def _astar(self, start: tuple[int, int], goal: tuple[int, int]) -> list[tuple[int, int]] | None:
         rows, cols = self.shape

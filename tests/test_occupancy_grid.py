@@ -40,7 +40,7 @@ def test_unreachable_goal_gives_none_and_outside_raises(grid):
     sealed.contents.rooms[:] = [r if r.name != "Kitchen1" else r.__class__(
         r.name, ("Hallway",), r.room_number, r.level, r.pose, r.size) for r in sealed.contents.rooms]
     sealed_grid = OccupancyGrid.from_map(sealed, "Level1")  # a "hallway" gets no generated door
-    assert sealed_grid.plan((3.0, 5.0), (9.0, 5.0)) is None
+    assert sealed_grid.plan((3.0, 5.0), (9.0, 5.0)) is None and not sealed_grid.reachable((3.0, 5.0), (9.0, 5.0))
     assert sealed_grid.path_length((3.0, 5.0), (9.0, 5.0)) is None
     with pytest.raises(PlanningError, match="outside the grid"):
         grid.plan((3.0, 5.0), (100.0, 5.0))
@@ -61,7 +61,9 @@ def test_every_place_of_the_default_building_is_reachable_from_its_elevator():
         outside = (2 * entrance.x - elevator.pose.x, 2 * entrance.y - elevator.pose.y)  # a car's depth out
         assert grid.is_free(outside)
         places = [p for p in building.places if p.level == level.name]
-        assert places and all(grid.path_length(outside, p.pose.xy()) is not None for p in places), level.name
+        assert places and all(grid.reachable(outside, p.pose.xy()) for p in places), level.name
+    far = max(places, key=lambda p: math.dist(outside, p.pose.xy()))
+    assert grid.path_length(outside, far.pose.xy()) >= math.dist(outside, far.pose.xy())
 
 
 def test_imported_eng2_floor_has_corridors_between_its_rooms(eng2_map_path):
@@ -70,8 +72,7 @@ def test_imported_eng2_floor_has_corridors_between_its_rooms(eng2_map_path):
     level = next(l for l in building.levels if l.name.endswith("7f"))
     grid = OccupancyGrid.from_map(building, level.name)
     (elevator,) = building.elevators_on(level.name)
-    reachable = [p for p in building.places if p.level == level.name
-                 and grid.path_length(elevator.pose.xy(), p.pose.xy()) is not None]
+    reachable = [p for p in building.places if p.level == level.name and grid.reachable(elevator.pose.xy(), p.pose.xy())]
     # eng2 models no corridor rooms: the space between rooms is corridor and generated doorways
     # lead into the rooms; places jammed between the furniture of room 73b2 stay out of reach
     assert len(reachable) >= 2
