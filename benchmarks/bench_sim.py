@@ -4,7 +4,7 @@
 
 Measures:
 - real-time factor (simulated / wall seconds) while the PR2 drives between the two places of the
-  first floor that are farthest apart, with `--objects` cups and a sandwich standing on tables
+  first floor that are farthest apart, with `--objects` cups standing on tables
   (10 ms steps, SAP); and while it rides the elevator from floor 1 to floor 2;
 - A* on the 0.1 m occupancy grid: median plan time between places of one floor;
 - D2's figures on the tabletop scene: render time per 640x480 RGB-D frame, SIFT detection time,
@@ -41,9 +41,6 @@ def _objects_on_tables(semantic_map: SemanticMap, level: str, count: int) -> lis
     for k, table in enumerate(itertools.islice(itertools.cycle(tables), count)):
         top = (table.pose.x + 0.1 * (k // len(tables)), table.pose.y, table.pose.z + table.size.height / 2)
         objects.append(WorldObject(f"cup-{k}", "Cup", top, logo=LOGOS[k % len(LOGOS)]))
-    if tables:
-        t = tables[-1]
-        objects.append(WorldObject("sandwich", "Sandwich", (t.pose.x - 0.2, t.pose.y, t.pose.z + t.size.height / 2)))
     return objects
 
 
@@ -84,7 +81,7 @@ def bench_driving(n_objects: int) -> dict[str, object]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--objects", type=int, default=4, help="cups on the first floor's tables (plus a sandwich)")
+    parser.add_argument("--objects", type=int, default=4, help="cups on the first floor's tables")
     parser.add_argument("--ik-poses", type=int, default=50)
     parser.add_argument("--frames", type=int, default=20)
     args = parser.parse_args()
