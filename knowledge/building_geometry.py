@@ -80,10 +80,6 @@ class WallSegment:
     base_z: float
     height: float
 
-    @property
-    def length(self) -> float:
-        return math.hypot(self.end[0] - self.start[0], self.end[1] - self.start[1])
-
     def footprint(self) -> Rect:
         h = self.thickness / 2
         return Rect(min(self.start[0], self.end[0]) - h, min(self.start[1], self.end[1]) - h,

@@ -55,10 +55,10 @@ def _registering_remote_packages() -> Iterator[None]:
             os.environ["DRAKE_ALLOW_NETWORK"] = saved
 
 
-def make_parser(plant: MultibodyPlant, drake_models: Path | None = None, scene_graph=None) -> Parser:
+def make_parser(plant: MultibodyPlant, drake_models: Path | None = None) -> Parser:
     """A Parser that resolves package://objsearch_models, and drake_models only from a local folder."""
     with _registering_remote_packages():
-        parser = Parser(plant, scene_graph) if scene_graph is not None else Parser(plant)
+        parser = Parser(plant)
     packages = parser.package_map()
     if packages.Contains("drake_models"):
         packages.Remove("drake_models")

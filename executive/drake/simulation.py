@@ -59,9 +59,6 @@ class JointReference(LeafSystem):
         a = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
         return (1 - a) * self._knots[k - 1] + a * self._knots[k]
 
-    def end_time(self) -> float:
-        return self._times[-1]
-
     def hold(self, t: float, overrides: Mapping[str, float] | None = None) -> None:
         """Drop every knot after `t` and keep the reference where it is at `t` (plus overrides)."""
         current = self.value(t)
