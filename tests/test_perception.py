@@ -232,3 +232,37 @@ def test_three_cups_in_a_row_are_three_cups(perceiver: Perceiver) -> None:
         assert len(detections) == 3, (distance, detections)
         for cup in row:
             assert min(np.linalg.norm(np.array(d.position) - _centre(cup)) for d in detections) < 0.02
+
+
+def test_cups_and_sandwiches_rest_still_on_a_table() -> None:
+    """Point contact with a flat bottom rocks and can blow up the simulation; the models' feet hold still."""
+    from pydrake.geometry import AddContactMaterial, Box, ProximityProperties
+    from pydrake.math import RigidTransform, RotationMatrix
+    from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlantConfig
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+
+    from executive.drake.models import make_parser
+
+    builder = DiagramBuilder()
+    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=0.01, discrete_contact_approximation="sap",
+                                                      contact_model="point"), builder)
+    table = ProximityProperties()
+    AddContactMaterial(friction=CoulombFriction(0.8, 0.6), properties=table)
+    plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform([0, 0, 0.45]), Box(1, 1, 0.9), "table", table)
+    objects = [WorldObject("lunch", "Sandwich", (0.1, 0.0, 0.9), 0.3),
+               WorldObject("cup", "Cup", (-0.2, 0.1, 0.9), 1.0, "orbit")]
+    parser = make_parser(plant)
+    bodies = [plant.GetBodyByName("body", parser.AddModelsFromString(object_model_sdf(o), "sdf")[0]) for o in objects]
+    plant.Finalize()
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    for body, obj in zip(bodies, objects):
+        plant.SetFreeBodyPose(plant_context, body, RigidTransform(RotationMatrix.MakeZRotation(obj.yaw), obj.position))
+    Simulator(diagram, context).AdvanceTo(3.0)
+    for body, obj in zip(bodies, objects):
+        X = plant.EvalBodyPoseInWorld(plant_context, body)
+        assert np.linalg.norm(X.translation() - obj.position) < 0.003, obj.name
+        assert abs(X.rotation().matrix()[2, 2] - 1.0) < 1e-4, obj.name  # still upright
+        assert np.linalg.norm(plant.EvalBodySpatialVelocityInWorld(plant_context, body).rotational()) < 0.01

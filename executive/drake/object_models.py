@@ -195,11 +195,17 @@ def _sandwich_texture() -> np.ndarray:
     return atlas
 
 
+def _wedge_corners() -> list[tuple[float, float]]:
+    """The wedge's footprint corners, counter-clockwise, about the footprint's centroid."""
+    leg = SANDWICH.leg
+    c = leg / 3
+    return [(-c, -c), (leg - c, -c), (-c, leg - c)]
+
+
 def _sandwich_mesh() -> _Mesh:
     """Right-triangle wedge; origin at the bottom face's centroid so `position` is the footprint centre."""
-    leg, t = SANDWICH.leg, SANDWICH.thickness
-    cx = cy = leg / 3
-    corners = [(-cx, -cy), (leg - cx, -cy), (-cx, leg - cy)]
+    t = SANDWICH.thickness
+    corners = _wedge_corners()
     verts: list[tuple[float, float, float]] = []
     uvs: list[tuple[float, float]] = []
     normals: list[tuple[float, float, float]] = []
@@ -215,7 +221,8 @@ def _sandwich_mesh() -> _Mesh:
         for k in range(1, len(points) - 1):
             faces.append(tuple((base + m, base + m, nidx) for m in (0, k, k + 1)))
 
-    slice_uv = [((x + cx) / leg * 0.5, (y + cy) / leg) for x, y in corners]
+    leg, c = SANDWICH.leg, SANDWICH.leg / 3
+    slice_uv = [((x + c) / leg * 0.5, (y + c) / leg) for x, y in corners]
     quad_or_tri([(x, y, t) for x, y in corners], slice_uv, (0.0, 0.0, 1.0))
     quad_or_tri([(x, y, 0.0) for x, y in reversed(corners)], list(reversed(slice_uv)), (0.0, 0.0, -1.0))
     for i in range(3):
@@ -258,6 +265,20 @@ def _inertia_xml(mass: float, ixx: float, iyy: float, izz: float, com_z: float, 
 
 _PROXIMITY = (f"<drake:proximity_properties><drake:mu_static>{_FRICTION[0]}</drake:mu_static>"
               f"<drake:mu_dynamic>{_FRICTION[1]}</drake:mu_dynamic></drake:proximity_properties>")
+_FOOT_RADIUS = 0.005
+_FOOT_DROP = 0.001  # how far the feet reach below the bottom face
+
+
+def _feet(points: list[tuple[float, float]]) -> str:
+    """Small collision spheres under the bottom face.
+
+    Point contact gives a flat face on a table a single contact point, on which the body rocks
+    and, under a gripper or in an elevator car, can blow up; several feet give it a stable stance.
+    """
+    z = _FOOT_RADIUS - _FOOT_DROP
+    return "".join(f"<collision name='foot_{k}'><pose>{x:.5f} {y:.5f} {z:.5f} 0 0 0</pose><geometry><sphere>"
+                   f"<radius>{_FOOT_RADIUS}</radius></sphere></geometry>{_PROXIMITY}</collision>"
+                   for k, (x, y) in enumerate(points))
 
 
 def object_model_sdf(obj: WorldObject) -> str:
@@ -269,16 +290,21 @@ def object_model_sdf(obj: WorldObject) -> str:
         mesh = cup_mesh_path(obj.logo)
         m, r, h = CUP.mass, CUP.radius, CUP.height
         inertial = _inertia_xml(m, m * (3 * r * r + h * h) / 12, m * (3 * r * r + h * h) / 12, m * r * r / 2, h / 2)
+        rim = r - _FOOT_RADIUS
+        feet = [(rim * math.cos(2 * math.pi * k / 6), rim * math.sin(2 * math.pi * k / 6)) for k in range(6)]
         collision = (f"<collision name='collision'><pose>0 0 {h / 2:.5f} 0 0 0</pose><geometry><cylinder>"
-                     f"<radius>{r}</radius><length>{h}</length></cylinder></geometry>{_PROXIMITY}</collision>")
+                     f"<radius>{r}</radius><length>{h}</length></cylinder></geometry>{_PROXIMITY}</collision>"
+                     + _feet(feet))
     elif obj.object_class == "Sandwich":
         mesh = sandwich_mesh_path()
         m, a, t = SANDWICH.mass, SANDWICH.leg, SANDWICH.thickness
         # A right-triangle plate of legs a about its centroid: Ixx = Iyy = m a^2/18 (+ thickness), Ixy = m a^2/36.
         ixx = m * a * a / 18 + m * t * t / 12
         inertial = _inertia_xml(m, ixx, ixx, m * a * a / 9, t / 2, ixy=m * a * a / 36)
+        inset = 2 * _FOOT_RADIUS / a  # pull each corner towards the centroid by about a foot's diameter
+        feet = [(x * (1 - 3 * inset), y * (1 - 3 * inset)) for x, y in _wedge_corners()]
         collision = (f"<collision name='collision'><geometry><mesh><uri>{mesh.as_uri()}</uri>"
-                     f"<drake:declare_convex/></mesh></geometry>{_PROXIMITY}</collision>")
+                     f"<drake:declare_convex/></mesh></geometry>{_PROXIMITY}</collision>" + _feet(feet))
     else:
         raise ObjectModelError(f"object {obj.name!r}: no model for class {obj.object_class!r} (known: Cup, Sandwich)")
     return f"""<?xml version="1.0"?>
