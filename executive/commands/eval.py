@@ -58,10 +58,15 @@ def add_problem_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="seed of the trials' draws (default 0)")
 
 
+def add_strategies_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--strategies", type=_names, default=list(STRATEGY_NAMES), metavar="A,B,...",
+                        help=f"strategies to compare (default all: {','.join(STRATEGY_NAMES)}; "
+                             f"--learn: paper-eu,optimal)")
+
+
 def add_trial_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trials", type=int, default=1000, metavar="K", help="number of trials (default 1000)")
-    parser.add_argument("--strategies", type=_names, default=list(STRATEGY_NAMES), metavar="A,B,...",
-                        help=f"strategies to compare (default all: {','.join(STRATEGY_NAMES)})")
+    add_strategies_argument(parser)
     parser.add_argument("--budget", type=float, metavar="COST",
                         help="travel budget of the success rate (default 3 x the oracle's mean cost)")
     parser.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1), metavar="N",

@@ -10,8 +10,8 @@ import argparse
 from pathlib import Path
 
 from executive import plots
-from executive.commands.eval import (EVAL_ERRORS, add_problem_arguments, add_trial_arguments, build_evaluator,
-                                     run_evaluation, run_learning)
+from executive.commands.eval import (add_problem_arguments, add_strategies_argument, add_trial_arguments,
+                                     build_evaluator, run_evaluation, run_learning)
 from executive.commands.rank import _INPUT_ERRORS
 from executive.errors import InputError
 from knowledge.evaluation import EXPERIENCE_HALF_WEIGHT
@@ -37,7 +37,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     learning = kinds.add_parser("learning", help="expected cost as the experience model grows")
     add_problem_arguments(learning)
-    add_trial_arguments(learning)
+    add_strategies_argument(learning)
     learning.add_argument("--learn", type=int, default=100, metavar="N", help="trials of the loop (default 100)")
     learning.add_argument("--half-weight", type=int, default=EXPERIENCE_HALF_WEIGHT, metavar="N",
                           help="observations at which experience gets weight 1/2 (default %(default)s)")
@@ -79,9 +79,6 @@ def run_learning_plot(args: argparse.Namespace) -> int:
     points = run_learning(args, evaluator)
     title = (f"{evaluator.kb.map.name}: learning where {evaluator.concept}s are "
              f"(truth: {Path(args.truth).name if args.truth else 'default'}, prior {args.prior})")
-    try:
-        plots.learning_plot(points, title, args.out)
-    except EVAL_ERRORS as error:
-        raise InputError(str(error)) from None
+    plots.learning_plot(points, title, args.out)
     print(args.out)
     return 0
