@@ -4,7 +4,9 @@ from __future__ import annotations
 import json
 
 import pytest
+from fake_robot import fake_robot_factory
 
+import executive.runner
 from executive.cli import main
 from knowledge.search_strategies import STRATEGY_NAMES
 
@@ -113,14 +115,6 @@ def test_eng2_with_the_omics_table(capsys, eng2_map_path, omics_2011_path):
 
 def test_sim_runs_missions_and_reports_the_same_figures(capsys, tmp_path, monkeypatch):
     """--sim plumbing on the tests' fake robot (the Drake run is the same code with the real robot)."""
-    import sys
-    from pathlib import Path
-
-    import executive.runner
-
-    sys.path.insert(0, str(Path(__file__).parent))
-    from fake_robot import fake_robot_factory
-
     monkeypatch.setattr(executive.runner, "drake_robot", fake_robot_factory)
     rows = run_json(capsys, "--object", "Cup", *DEFAULT_START, "--trials", "50", "--sim", "2", "--workers", "1",
                     "--sim-out", str(tmp_path), "--strategies", "paper-eu,optimal,oracle")
