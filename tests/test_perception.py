@@ -266,3 +266,24 @@ def test_cups_and_sandwiches_rest_still_on_a_table() -> None:
         assert np.linalg.norm(X.translation() - obj.position) < 0.003, obj.name
         assert abs(X.rotation().matrix()[2, 2] - 1.0) < 1e-4, obj.name  # still upright
         assert np.linalg.norm(plant.EvalBodySpatialVelocityInWorld(plant_context, body).rotational()) < 0.01
+
+
+def test_look_points_cover_a_long_counter() -> None:
+    """Every corner of a counter lies in the image aimed at one of the look points."""
+    from executive.drake.camera import HEAD_CAMERA, look_at, look_points
+
+    eye, centre, extent, yaw = (3.5, 1.9, 1.35), (3.5, 1.1, 0.9), (1.8, 0.6), 0.0  # long side across the view
+    points = look_points(eye, centre, extent, yaw)
+    assert 2 <= len(points) <= 8 and all(p[2] == centre[2] for p in points)
+    K = HEAD_CAMERA.intrinsics().K
+    for dx in (-extent[0] / 2, extent[0] / 2):
+        for dy in (-extent[1] / 2, extent[1] / 2):
+            corner = np.array([centre[0] + dx, centre[1] + dy, centre[2]])
+            seen = False
+            for target in points:
+                p_C = look_at(eye, target).inverse() @ corner
+                u, v, _ = K @ (p_C / p_C[2])
+                seen |= bool(p_C[2] > 0 and 0 <= u < HEAD_CAMERA.width and 0 <= v < HEAD_CAMERA.height)
+            assert seen, corner
+    (single,) = look_points(eye, centre, (0.2, 0.2), yaw)  # a small table: one look, near its centre
+    assert np.linalg.norm(np.array(single) - centre) < 0.02

@@ -22,7 +22,7 @@ from pydrake.multibody.tree import FixedOffsetFrame, RigidBody, SpatialInertia, 
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.sensors import RgbdSensor
 
-from executive.drake.camera import CameraFrame, add_head_camera, add_renderer, capture
+from executive.drake.camera import CameraFrame, add_head_camera, add_renderer, capture, look_at
 from executive.drake.grasp_planner import GraspPlanner
 from executive.drake.models import make_parser
 from executive.drake.object_models import CUP, object_model_sdf
@@ -35,16 +35,6 @@ TABLE_TOP = 0.75
 TABLE_CENTRE = (1.0, 0.0)
 TABLE_SIZE = (0.8, 1.2)
 TABLE_RGBA = (0.55, 0.40, 0.25, 1.0)
-
-
-def look_at(eye: Sequence[float], target: Sequence[float]) -> RigidTransform:
-    """Camera pose at `eye` looking at `target` (optical frame: z forward, x right, y down)."""
-    eye_v, target_v = np.asarray(eye, float), np.asarray(target, float)
-    z = target_v - eye_v
-    z /= np.linalg.norm(z)
-    x = np.cross(z, [0.0, 0.0, 1.0])
-    x /= np.linalg.norm(x)
-    return RigidTransform(RotationMatrix(np.column_stack([x, np.cross(z, x), z])), eye_v)
 
 
 def head_view(target: Sequence[float], distance: float, elevation: float = math.radians(40.0),
