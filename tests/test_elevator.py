@@ -43,3 +43,17 @@ def test_a_floor_the_shaft_does_not_serve_fails(tmp_path):
     update = run(robot.use_elevator(5))
     assert update.state is ActionState.FAILED and update.failure is FailureReason.INVALID_GOAL
     assert "floor" in update.message
+
+
+def test_ride_in_the_imported_eng2_building(tmp_path, eng2_map_path):
+    maps = pytest.importorskip("knowledge.maps")
+    building = maps.load_map(eng2_map_path)
+    seventh = next(l for l in building.levels if l.name.endswith("7f"))
+    eighth = next(l for l in building.levels if l.name.endswith("8f"))
+    (door,) = building.elevators_on(seventh.name)  # eng2 gives no call panel: one is put beside the door
+    robot = make_robot(tmp_path, PlanarPose(seventh.floor_number, door.pose.x + 2.5, door.pose.y, 0.0),
+                       semantic_map=building)
+    update = run(robot.use_elevator(eighth.floor_number), max_slices=2000)
+    assert update.state is ActionState.SUCCEEDED, update.message
+    assert robot.pose().floor == eighth.floor_number
+    assert math.isclose(robot.sim.joint_position("z"), eighth.pose.z, abs_tol=0.02)
