@@ -1,12 +1,13 @@
 """The PR2's head camera in Drake: a headless VTK renderer and a narrow-field RGB-D sensor.
 
 The field of view imitates the PR2's high-definition Prosilica rather than its wide stereo pair:
-logo matching with SIFT needs about 100 px across a cup's label, and the head sees a tabletop
-from 0.6-0.9 m when the base stands at a place in front of the table.
+logo matching with SIFT needs the cup's 6.6 cm label to span about 75 px or more, which this
+camera gives up to about 0.9 m (the head's distance to a tabletop from a place in front of it);
+at 1.1 m about 40% of logos, at 1.4 m most, go unrecognised. The price is a small view
+(about 0.5 x 0.7 m at 1 m): look_points() tiles a tabletop with several looks.
 """
 from __future__ import annotations
 
-import logging
 import math
 from dataclasses import dataclass
 from typing import Sequence
@@ -26,8 +27,6 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import Context, DiagramBuilder
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
-
-LOG = logging.getLogger(__name__)
 
 RENDERER_NAME = "vtk"
 
@@ -54,6 +53,8 @@ class CameraIntrinsics:
 
 @dataclass(frozen=True)
 class HeadCameraSpec:
+    """Image size, vertical field of view and ranges (metres) of the head camera."""
+
     width: int = 640
     height: int = 480
     fov_y: float = math.radians(26.0)

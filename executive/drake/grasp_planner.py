@@ -27,7 +27,6 @@ from pydrake.geometry import (
     GeometrySet,
     ProximityProperties,
     Role,
-    SceneGraph,
 )
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics, MinimumDistanceLowerBoundConstraint
@@ -47,15 +46,16 @@ ARM_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "upper_arm_roll_joint
 # taken from a solution for a cup 0.7 m ahead of the base at table height; the left arm mirrors it.
 NOMINAL_ARM = (-0.5, 0.45, -1.6, -1.45, 2.05, -0.4, -0.95)
 _MIRRORED = (True, False, True, False, True, False, True)  # joints whose sign flips for the left arm
-
-
-def nominal_arm(arm: str) -> tuple[float, ...]:
-    if arm == "r":
-        return NOMINAL_ARM
-    return tuple(-q if flip else q for q, flip in zip(NOMINAL_ARM, _MIRRORED))
 _ARM_LINK_SUFFIXES = ("upper_arm_link", "elbow_flex_link", "forearm_link", "wrist_flex_link",
                       "gripper_palm_link", "gripper_l_finger_link", "gripper_r_finger_link")
 _BASE_JOINTS = ("z", "x", "y", "theta")
+
+
+def nominal_arm(arm: str) -> tuple[float, ...]:
+    """The initial guess of the first IK attempt for `arm`."""
+    if arm == "r":
+        return NOMINAL_ARM
+    return tuple(-q if flip else q for q, flip in zip(NOMINAL_ARM, _MIRRORED))
 
 
 @dataclass(frozen=True)
