@@ -203,7 +203,7 @@ def test_a_far_view_is_too_coarse_for_logos_but_still_sees_cups(perceiver: Perce
 
 
 @pytest.mark.drake
-def test_a_blue_box_the_size_of_the_robots_upper_arm_is_no_cup(perceiver: Perceiver) -> None:
+def test_blue_boxes_are_no_cups_and_a_plain_cup_has_no_logo(perceiver: Perceiver) -> None:
     """The PR2's arms are painted in a blue close to the cups' glaze; a cup must also be round."""
     from executive.drake.bench_support import build_tabletop_scene, head_view
     from knowledge.model import Pose, Size
@@ -211,10 +211,13 @@ def test_a_blue_box_the_size_of_the_robots_upper_arm_is_no_cup(perceiver: Percei
     arm_blue = (0.2, 0.35, 0.75, 1.0)
     decoys = [(Pose(0.80, -0.05, TABLE_TOP + 0.06, 0.3), Size(0.34, 0.12, 0.12), arm_blue),
               (Pose(0.80, 0.15, TABLE_TOP + 0.065, 0.0), Size(0.09, 0.09, 0.13), arm_blue)]  # a cup-sized box
-    scene = build_tabletop_scene([], decoys)
-    scene.point_camera(head_view((0.8, 0.05, TABLE_TOP + 0.06), 0.9))
+    plain = WorldObject("plain", "Cup", (0.85, 0.35, TABLE_TOP), 0.0)  # a cup without a logo
+    scene = build_tabletop_scene([plain], decoys)
+    scene.point_camera(head_view((0.8, 0.12, TABLE_TOP + 0.06), 0.95))
     frame = scene.capture()
-    assert perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC, ObjectQuery("Cup")) == []
+    detections = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC, ObjectQuery("Cup", "orbit"))
+    assert len(detections) == 1 and detections[0].logo is None
+    assert np.linalg.norm(np.array(detections[0].position) - _centre(plain)) < 0.02
 
 
 @pytest.mark.drake

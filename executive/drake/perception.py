@@ -164,7 +164,7 @@ class Perceiver:
         crop_mask = cv2.resize(mask[y0:y1, x0:x1].astype(np.uint8) * 255, crop.shape[::-1],
                                interpolation=cv2.INTER_NEAREST)
         keypoints, descriptors = self._sift.detectAndCompute(crop, crop_mask)
-        points = np.float32([k.pt for k in keypoints]) / scale + np.float32([x0, y0])
+        points = np.float32([k.pt for k in keypoints]).reshape(-1, 2) / scale + np.float32([x0, y0])
         results = [self._match(t, points, descriptors, label_px) for t in self._templates]
         return sorted(results, key=lambda m: m.inliers, reverse=True)
 
