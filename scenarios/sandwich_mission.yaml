@@ -12,5 +12,5 @@ task:
 start:
   place: f3-lab-kitchen-table-north
 world_objects:
-  - {name: sandwich, class: Sandwich, on: f1-restaurant-counter, at: [0.4, 0.0]}
+  - {name: sandwich, class: Sandwich, on: f1-restaurant-counter}
 greedy: true

@@ -230,7 +230,7 @@ def test_recording_an_unknown_object_adds_it_to_the_map(world):
                 detections=[Detection("Cup", 0.9, far_from_known_cups, "orbit", 30.0)])
     set_up(RecordObservations(), context).tick_once()
     name = read_board(keys.SEEN)[0].name
-    assert name not in ("cup-k1", "cup-o1", "cup-k2")
+    assert name == "cup-seen-1"
     assert kb.map.entity(name).logo == "orbit" and kb.map.pose_of(name).x == 5.0
 
 

@@ -130,7 +130,7 @@ def test_delivery_defaults_to_the_start_and_the_furniture_it_faces():
     assert setup.delivery.put_down == pytest.approx((table.pose.x, table.pose.y, table.pose.z + table.size.height / 2))
     sandwich = setup.world_objects[0]
     counter = setup.kb.map.entity("f1-restaurant-counter")
-    assert sandwich.position == pytest.approx((counter.pose.x + 0.4, counter.pose.y,
+    assert sandwich.position == pytest.approx((counter.pose.x, counter.pose.y,
                                                counter.pose.z + counter.size.height / 2))
 
 

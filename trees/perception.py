@@ -1,6 +1,7 @@
 """Perceiving at a candidate, recording what was seen (semantic map + experience), checking attributes."""
 from __future__ import annotations
 
+import itertools
 import math
 from pathlib import Path
 
@@ -91,7 +92,8 @@ class RecordObservations(ContextLeaf):
             return nearest
         # Size of the class as the map knows it; a class never seen before has unknown (zero) extent.
         size = same_class[0].size if same_class else Size(0.0, 0.0, 0.0)
-        name = f"{detection.object_class}-seen-{len(semantic_map.objects) + 1}"
+        known = {o.name for o in semantic_map.objects}
+        name = next(n for k in itertools.count(1) if (n := f"{detection.object_class.lower()}-seen-{k}") not in known)
         semantic_map.add_object(ObjectInstance(name, (detection.object_class,), size, logo=detection.logo))
         return name
 
