@@ -114,7 +114,7 @@ class _Mesh:
 
 
 def _cup_texture(logo: np.ndarray | None) -> np.ndarray:
-    """Atlas: the wall (logo tiles on the glaze) in the top 3/4, the cap disk in the bottom-left."""
+    """Atlas: the wall (logo tiles on the glaze) above, the top's disk (coffee in a glazed rim) below."""
     tile_w = 256
     wall_w = tile_w * CUP.logos_around
     px_per_m = tile_w / (2 * math.pi * CUP.radius / CUP.logos_around)
@@ -235,14 +235,16 @@ def _sandwich_mesh() -> _Mesh:
 
 
 def _cached(kind: str, key_parts: list[bytes]) -> Path:
-    digest = hashlib.sha1(b"|".join([kind.encode(), *key_parts])).hexdigest()[:12]
+    """Cache stem for a generated mesh; this module's own source is part of the key, so that a
+    change to how meshes are made never reuses stale files."""
+    digest = hashlib.sha1(b"|".join([kind.encode(), Path(__file__).read_bytes(), *key_parts])).hexdigest()[:12]
     return model_cache_dir() / f"{kind}_{digest}"
 
 
 def cup_mesh_path(logo: str | None, texture_dir: Path = TEXTURE_DIR) -> Path:
     """The textured OBJ of a cup wearing `logo` (None: a plain cup), generated on first use."""
     image = None
-    key = [repr(CUP).encode(), str(_CUP_SEGMENTS).encode()]
+    key = [repr(CUP).encode()]
     if logo is not None:
         path = logo_path(logo, texture_dir)
         key.append(path.read_bytes())
