@@ -3,7 +3,7 @@
 Every long operation returns a `RobotAction`: a handle whose `advance()` runs a slice of the
 operation (for the Drake robot: a slice of simulated time) and reports where it stands, so that a
 behaviour's update() never blocks. `cancel()` stops the operation and leaves the robot safe.
-Implementations: executive.drake_robot.DrakeRobot (the simulation); tests use a fake.
+Implementations: executive.drake.robot.DrakeRobot (the simulation); tests use a fake (tests/fake_robot.py).
 """
 from __future__ import annotations
 
