@@ -1,12 +1,14 @@
 """Each leaf of the mission tree in isolation, on the tiny two-floor world and the fake robot."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
 from py_trees.common import Status
 
 from executive.robot import Detection, FailureReason, ObjectQuery, PlanarPose
+from knowledge.predicates import KnowledgeBase
 from fake_robot import FakeRobot
 from tiny_world import (DELIVERY, START, clean_blackboard, on_top, read_board, set_up, tick_until_done,  # noqa: F401
                         tiny_kb, write_board)
@@ -15,7 +17,7 @@ from trees.context import EventRecorder, MissingContextError, MissionContext
 from trees.manipulation import PutDown, approach_pose, grasp_subtree, put_down_subtree
 from trees.motion import DriveTo, RideElevator, go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
-from trees.queries import QueryCommonsenseLocations, QueryKnownInstances, RankCandidates
+from trees.queries import QueryCommonsenseLocations, QueryKnownInstances, RankCandidates, look_points
 from trees.strategies import NoteRoomVisited
 from trees.task import ResolveTaskDescription
 
@@ -41,7 +43,7 @@ def candidate_at(kb, place_name: str, instance: str | None = None) -> keys.Candi
     floor = kb.map.level(place.level).floor_number
     look_at = (furniture.pose.x, furniture.pose.y, furniture.pose.z + furniture.size.height / 2)
     return keys.Candidate(instance or place_name, "instance" if instance else "place", place_name, place.room,
-                          PlanarPose(floor, place.pose.x, place.pose.y, place.pose.yaw), look_at, 1.0, 1.0, 1.0, 1.0,
+                          PlanarPose(floor, place.pose.x, place.pose.y, place.pose.yaw), (look_at,), 1.0, 1.0, 1.0, 1.0,
                           instance=instance, room_type=kb.map.entity(place.room).types[0])
 
 
@@ -199,7 +201,33 @@ def test_perceive_writes_detections_and_logs_the_camera_image(world):
     assert event["images"] and event["images"][0].endswith(".png")
     assert read_board(keys.SEARCHED) == ["table-k1-south"]
     # perception is asked for the class alone, so that cups with other logos are seen (and recorded) too
-    assert robot.calls[-1] == ("perceive", (candidate_at(kb, "table-k1-south").look_at, ObjectQuery("Cup")))
+    assert robot.calls[-1] == ("perceive", (candidate_at(kb, "table-k1-south").looks[0], ObjectQuery("Cup")))
+
+
+def test_perceive_looks_along_long_furniture_and_counts_an_object_seen_twice_once(world):
+    kb, robot, events, context = world
+    robot.view_radius = 0.6
+    candidate = dataclasses.replace(candidate_at(kb, "table-k1-south"),
+                                    looks=((4.6, 1.0, 0.74), (5.0, 1.0, 0.74), (5.4, 1.0, 0.74)))
+    robot.put("left-cup", "Cup", 1, (4.3, 1.0, 0.795), logo="stripes")  # seen from the first look only
+    robot.put("middle-cup", "Cup", 1, (5.0, 1.0, 0.795), logo="orbit")  # seen from all three
+    write_board(candidate=candidate, description=ORBIT, searched=[])
+    assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
+    assert [name for name, _ in robot.calls] == ["perceive"] * 3
+    assert sorted(d.logo for d in read_board(keys.DETECTIONS)) == ["orbit", "stripes"]
+    assert len(events.of_kind("perception")) == 3 and read_board(keys.SEARCHED) == ["table-k1-south"]
+
+
+def test_look_points_cover_long_furniture_middle_first():
+    kb = KnowledgeBase.load()  # the default building
+    context = MissionContext(FakeRobot(START), kb, EventRecorder())
+    table = kb.map.entity("f1-restaurant-table-1")  # 0.9 m: one look at its middle
+    assert look_points(context, kb.map.entity("f1-restaurant-table-1-west")) == (
+        (table.pose.x, table.pose.y, table.pose.z + table.size.height / 2),)
+    counter = kb.map.entity("f1-restaurant-counter")  # 3 m long: three looks, a metre apart
+    looks = look_points(context, kb.map.entity("f1-restaurant-counter-north"))
+    assert [x for x, _, _ in looks] == pytest.approx([counter.pose.x, counter.pose.x - 1.0, counter.pose.x + 1.0])
+    assert {(y, z) for _, y, z in looks} == {(counter.pose.y, counter.pose.z + counter.size.height / 2)}
 
 
 def test_perceive_nothing_fails_not_detected(world):

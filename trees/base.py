@@ -89,13 +89,18 @@ class RobotActionLeaf(ContextLeaf):
     def initialise(self) -> None:
         self._action = None
         self._finished = True
+        self.start_next()
+
+    def start_next(self) -> Status:
+        """Start what `start()` returns; RUNNING while it runs. A leaf whose work takes several actions
+        (one look after another) calls it again from `succeeded`."""
         outcome = self.start()
         if isinstance(outcome, Status):
-            self._immediate = outcome
-            return
-        self._action = outcome
-        self._finished = False
+            self._action, self._immediate = None, outcome
+            return outcome
+        self._action, self._finished = outcome, False
         self.feedback_message = self.doing
+        return Status.RUNNING
 
     def update(self) -> Status:
         if self._action is None:

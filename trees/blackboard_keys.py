@@ -85,7 +85,7 @@ class Candidate:
     place: str  # the lookForAt place the robot searches from
     room: str | None
     stand: PlanarPose
-    look_at: tuple[float, float, float]
+    looks: tuple[tuple[float, float, float], ...]  # points to look at from there, one camera image each
     probability: float
     utility: float
     expected_utility: float

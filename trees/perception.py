@@ -13,6 +13,7 @@ from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
 
 SAME_OBJECT_RADIUS = 0.3  # metres: a detection this close to a known instance's last pose is that instance
+SAME_VIEW_RADIUS = 0.08  # metres: detections in two images this close are one object (cups are wider apart)
 
 
 def detection_row(detection: Detection) -> dict:
@@ -23,32 +24,57 @@ def detection_row(detection: Detection) -> dict:
 
 
 class Perceive(RobotActionLeaf):
-    """Point the head at the candidate and detect the described class; fails "not detected" on nothing."""
+    """Look at each of the candidate's points in turn (one camera image each) and detect the described
+    class; fails "not detected" when no image shows one. An object seen in two images counts once."""
 
     def __init__(self, name: str = "Perceive"):
         super().__init__(name, reads=[keys.CANDIDATE, keys.DESCRIPTION], writes=[keys.DETECTIONS, keys.SEARCHED])
+        self._looks: list[tuple[float, float, float]] = []
+        self._look = (0.0, 0.0, 0.0)
+        self._detections: list[Detection] = []
+
+    def initialise(self) -> None:
+        self._looks = list(self.bb.get(keys.CANDIDATE).looks)
+        self._detections = []
+        super().initialise()
 
     def start(self) -> RobotAction:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
-        self.doing = f"looking for {description.object_class} at {candidate.name}"
+        looks = len(candidate.looks)
+        self._look = self._looks.pop(0)
+        self.doing = f"looking for {description.object_class} at {candidate.name}" + \
+            (f" (look {looks - len(self._looks)} of {looks})" if looks > 1 else "")
         # Ask for the class only: CheckAttributes judges the logo, and objects with another logo must be
         # seen too, so that they are recorded (a logo filter in perception would hide them).
-        return self.context.robot.perceive(candidate.look_at, ObjectQuery(description.object_class))
+        return self.context.robot.perceive(self._look, ObjectQuery(description.object_class))
 
     def succeeded(self, result: list[Detection]) -> Status:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
-        detections = list(result or [])
-        self.bb.set(keys.DETECTIONS, detections)
-        self.bb.set(keys.SEARCHED, [*self.bb.get(keys.SEARCHED), candidate.place])
-        images = sorted({str(d.image_path) for d in detections if d.image_path})
+        seen = list(result or [])
+        images = sorted({str(d.image_path) for d in seen if d.image_path})
         self.context.events.emit("perception", leaf=self.name, candidate=candidate.name, room=candidate.room,
-                                 look_at=list(candidate.look_at), detections=[detection_row(d) for d in detections],
+                                 look_at=list(self._look), detections=[detection_row(d) for d in seen],
                                  images=images or self._latest_images())
-        if not detections:
+        for detection in seen:
+            self._merge(detection)
+        if self._looks:
+            return self.start_next()
+        self.bb.set(keys.DETECTIONS, self._detections)
+        self.bb.set(keys.SEARCHED, [*self.bb.get(keys.SEARCHED), candidate.place])
+        if not self._detections:
             return self.fail(FailureReason.NOT_DETECTED.value, f"nothing seen at {candidate.name}")
-        self.feedback_message = f"saw {len(detections)} at {candidate.name}"
+        self.feedback_message = f"saw {len(self._detections)} at {candidate.name}"
         return Status.SUCCESS
+
+    def _merge(self, detection: Detection) -> None:
+        """Add a detection, or keep the better view (the more certain logo) of an object already seen."""
+        for i, known in enumerate(self._detections):
+            if math.dist(known.position, detection.position) <= SAME_VIEW_RADIUS:
+                if (detection.logo_score, detection.score) > (known.logo_score, known.score):
+                    self._detections[i] = detection
+                return
+        self._detections.append(detection)
 
     def _latest_images(self) -> list[str]:
         """The camera image behind an empty result: the robot's newest one, if it keeps any."""

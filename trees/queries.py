@@ -23,20 +23,27 @@ from trees.context import MissionContext
 
 LOOK_AHEAD = 0.8  # metres ahead of a place with no furniture in front: where the robot looks
 LOOK_HEIGHT = 0.8  # metres above the floor for that look
+LOOK_SPAN = 1.0  # metres of furniture top one camera image covers well from a place in front of it
 
 
 def robot_location(pose: PlanarPose) -> RobotLocation:
     return RobotLocation(pose.floor, pose.x, pose.y)
 
 
-def look_at_for(context: MissionContext, place: Place) -> tuple[float, float, float]:
-    """The point to look at from a place: the top of the furniture it faces, else ahead of it."""
-    if place.in_front_of is not None:
-        furniture = context.semantic_map.entity(place.in_front_of)
-        if isinstance(furniture, Furniture):
-            return (furniture.pose.x, furniture.pose.y, furniture.pose.z + furniture.size.height / 2)
-    p = place.pose
-    return (p.x + LOOK_AHEAD * math.cos(p.yaw), p.y + LOOK_AHEAD * math.sin(p.yaw), p.z + LOOK_HEIGHT)
+def look_points(context: MissionContext, place: Place) -> tuple[tuple[float, float, float], ...]:
+    """Where to look from a place: along the top of the furniture it faces, one point per LOOK_SPAN of its
+    longer side (the paper's robot looks "at different angles"); ahead of the place if it faces nothing."""
+    furniture = context.semantic_map.entity(place.in_front_of) if place.in_front_of is not None else None
+    if not isinstance(furniture, Furniture):
+        p = place.pose
+        return ((p.x + LOOK_AHEAD * math.cos(p.yaw), p.y + LOOK_AHEAD * math.sin(p.yaw), p.z + LOOK_HEIGHT),)
+    f = furniture
+    length, axis = (f.size.depth, f.pose.yaw) if f.size.depth >= f.size.width else (f.size.width, f.pose.yaw + math.pi / 2)
+    count = max(1, math.ceil(length / LOOK_SPAN - 1e-9))
+    top = f.pose.z + f.size.height / 2
+    offsets = [((i + 0.5) / count - 0.5) * length for i in range(count)]
+    offsets.sort(key=abs)  # the middle first
+    return tuple((f.pose.x + d * math.cos(axis), f.pose.y + d * math.sin(axis), top) for d in offsets)
 
 
 def stand_pose(row: RankedPlace, look_at: tuple[float, float, float]) -> PlanarPose:
@@ -59,9 +66,8 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
         for row in rows:
             if row.place in exclude or row.probability <= 0.0 or row.utility <= 0.0:
                 continue
-            place = context.semantic_map.entity(row.place)
-            look_at = look_at_for(context, place)
-            candidates.append(keys.Candidate(row.place, "place", row.place, row.room, stand_pose(row, look_at), look_at,
+            looks = look_points(context, context.semantic_map.entity(row.place))
+            candidates.append(keys.Candidate(row.place, "place", row.place, row.room, stand_pose(row, looks[0]), looks,
                                              row.probability, row.utility, row.expected_utility, row.path_cost,
                                              room_type=row.room_type))
         return candidates
@@ -76,7 +82,7 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
         if best is None or best.utility <= 0.0 or pose_now is None:
             continue  # no place to see it from, or none the robot can reach
         look_at = (pose_now.x, pose_now.y, pose_now.z)
-        candidates.append(keys.Candidate(name, "instance", best.place, best.room, stand_pose(best, look_at), look_at,
+        candidates.append(keys.Candidate(name, "instance", best.place, best.room, stand_pose(best, look_at), (look_at,),
                                          1.0, best.utility, best.utility, best.path_cost,
                                          instance=name, room_type=best.room_type))
     # Instances that fulfil the description go before those that merely do not contradict it.
