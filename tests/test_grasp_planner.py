@@ -94,3 +94,11 @@ def test_obstacle_boxes_do_not_leak_between_queries(planner: GraspPlanner) -> No
     wall = (Pose(0.45, -0.2, 1.0), Size(0.05, 2.0, 2.0))  # between the robot and the cup
     assert planner.plan(AT_ORIGIN, TORSO, CUP_ON_TABLE, [TABLE, wall]).plan is None
     assert planner.plan(AT_ORIGIN, TORSO, CUP_ON_TABLE, [TABLE]).plan is not None
+
+
+@pytest.mark.shared_data
+def test_plans_with_drakes_own_pr2_too(drake_models_path) -> None:
+    drakes = GraspPlanner(drake_models=drake_models_path)
+    result = drakes.plan(AT_ORIGIN, TORSO, CUP_ON_TABLE, [TABLE])
+    assert result.plan is not None, result.message
+    assert np.linalg.norm(drakes.tool_position(AT_ORIGIN, TORSO, result.plan.joint_trajectory[-1]) - CUP_ON_TABLE) < 0.01
