@@ -239,7 +239,7 @@ class GraspPlanner:
     # -- IK ---------------------------------------------------------------------------------------
 
     def _ik(self, q_fixed: np.ndarray, arm: str, target: np.ndarray, approach: np.ndarray,
-            nominal: np.ndarray, weight: float, with_clearance: bool):
+            nominal: np.ndarray, weight: float, with_clearance: bool, level_forearm: bool):
         """The IK program: fixed base, torso, head and other arm; tool pose constraints; posture cost."""
         s = self.settings
         ik = InverseKinematics(self.plant, self._plant_context, with_joint_limits=True)
@@ -259,7 +259,7 @@ class GraspPlanner:
         ik.AddAngleBetweenVectorsConstraint(tool, [0.0, 0.0, 1.0], world, [0.0, 0.0, 1.0], 0.0, s.vertical_tolerance)
         # Keep the elbow and wrist no lower than the tool: the forearm then runs level or slopes down
         # towards the object, the cheap kinematic way to stay clear of the surface the object is on.
-        for link in ("elbow_flex_link", "wrist_flex_link"):
+        for link in ("elbow_flex_link", "wrist_flex_link") if level_forearm else ():
             frame = self.plant.GetFrameByName(f"{arm}_{link}", self._robot)
             ik.AddPositionConstraint(frame, np.zeros(3), world, [-np.inf, -np.inf, target[2] - tol[2]],
                                      [np.inf, np.inf, np.inf])
@@ -287,29 +287,33 @@ class GraspPlanner:
         """Solve from the seed (or the nominal posture), then from random postures.
 
         Each attempt first solves without the (expensive) clearance constraint and adds it only
-        when the kinematic solution comes too close to an obstacle.
+        when the kinematic solution comes too close to an obstacle. The level-forearm guide is
+        dropped in a second round, for targets (or arm models) it makes infeasible.
         """
         arm_idx = self._arm_indices(arm)
         nominal = q_fixed.copy()
         nominal[arm_idx] = nominal_arm(arm) if seed_q is None else seed_q[arm_idx]
         weight = 1.0 if seed_q is not None else 0.05
-        prog, q = self._ik(q_fixed, arm, target, approach, nominal, weight, with_clearance=False)
-        guarded = None
         lower, upper = self.arm_limits(arm)
-        guess = nominal
-        for attempt in range(1, self.settings.restarts + 2):
-            result = Solve(prog, guess, self._options)
-            LOG.debug("IK attempt %d: %s", attempt, result.get_solution_result())
-            if result.is_success():
-                solution = result.GetSolution(q)
-                if self._clear(solution, self.settings.clearance):
-                    return solution, attempt
-                if guarded is None:
-                    guarded = self._ik(q_fixed, arm, target, approach, nominal, weight, with_clearance=True)
-                result = Solve(guarded[0], solution, self._options)
-                LOG.debug("IK attempt %d with clearance: %s", attempt, result.get_solution_result())
+        attempt = 0
+        for level_forearm in (True, False):
+            prog, q = self._ik(q_fixed, arm, target, approach, nominal, weight, False, level_forearm)
+            guarded = None
+            guess = nominal
+            for _ in range(self.settings.restarts + 1):
+                attempt += 1
+                result = Solve(prog, guess, self._options)
+                LOG.debug("IK attempt %d: %s", attempt, result.get_solution_result())
                 if result.is_success():
-                    return result.GetSolution(guarded[1]), attempt
-            guess = q_fixed.copy()
-            guess[arm_idx] = self._rng.uniform(lower, upper)
-        return None, self.settings.restarts + 1
+                    solution = result.GetSolution(q)
+                    if self._clear(solution, self.settings.clearance):
+                        return solution, attempt
+                    if guarded is None:
+                        guarded = self._ik(q_fixed, arm, target, approach, nominal, weight, True, level_forearm)
+                    result = Solve(guarded[0], solution, self._options)
+                    LOG.debug("IK attempt %d with clearance: %s", attempt, result.get_solution_result())
+                    if result.is_success():
+                        return result.GetSolution(guarded[1]), attempt
+                guess = q_fixed.copy()
+                guess[arm_idx] = self._rng.uniform(lower, upper)
+        return None, attempt
