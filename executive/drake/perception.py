@@ -13,13 +13,16 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Sequence
+from typing import TYPE_CHECKING, Callable, Sequence
 
 import cv2
 import numpy as np
 
 from executive.drake.object_models import CUP, SANDWICH, TEXTURE_DIR
 from executive.robot import Detection, ObjectQuery
+
+if TYPE_CHECKING:  # perception itself needs only OpenCV and numpy
+    from pydrake.math import RigidTransform
 
 LOG = logging.getLogger(__name__)
 
@@ -84,7 +87,7 @@ class _Candidate:
     matches: list[LogoMatch] = field(default_factory=list)
 
 
-def _as_matrix(X_WC: object) -> np.ndarray:
+def _as_matrix(X_WC: "np.ndarray | RigidTransform") -> np.ndarray:
     """Accept a pydrake RigidTransform or a 4x4 array."""
     getter = getattr(X_WC, "GetAsMatrix4", None)
     return np.asarray(getter() if getter else X_WC, dtype=float).reshape(4, 4)
@@ -126,8 +129,8 @@ class Perceiver:
 
     # -- public -----------------------------------------------------------------------------------
 
-    def detect(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: object, query: ObjectQuery,
-               debug_path: Path | None = None) -> list[Detection]:
+    def detect(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: "np.ndarray | RigidTransform",
+               query: ObjectQuery, debug_path: Path | None = None) -> list[Detection]:
         """Every object of `query.object_class` in one RGB-D image, best first.
 
         Each cup carries the logo it matched (None if no logo matched clearly), so the caller can
