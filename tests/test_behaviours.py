@@ -110,7 +110,8 @@ def test_ranking_orders_places_by_expected_utility_and_logs_every_row(world):
     # Kitchens first (P dominates), the nearer kitchen (floor 1) before the one upstairs.
     assert [c.room for c in candidates[:2]] == ["kitchen1", "kitchen2"]
     logged = events.of_kind("decision")[-1]
-    assert logged["decision"] == "ranking" and [row["name"] for row in logged["candidates"]] == [c.name for c in candidates]
+    assert logged["decision"] == "ranking"
+    assert [row["name"] for row in logged["candidates"]] == [c.name for c in candidates]
 
 
 def test_ranking_known_instances_by_utility_from_the_current_pose(world):

@@ -68,7 +68,8 @@ def tiny_map(with_cups: bool = True) -> SemanticMap:
                  for level in levels]
     contents = MapContents("tiny", levels=levels, rooms=[p[0] for p in parts], elevators=elevators,
                            furniture=[p[1] for p in parts], places=[p[2] for p in parts],
-                           people=[Person("Michael", logo="orbit", workplace="office1"), Person("Anna", logo="stripes")])
+                           people=[Person("Michael", logo="orbit", workplace="office1"),
+                                   Person("Anna", logo="stripes")])
     if with_cups:
         by_name = {f.name: f for f in contents.furniture}
         for furniture, name, logo in (("table-k1", "cup-k1", None), ("desk-o1", "cup-o1", None),

@@ -52,8 +52,9 @@ class ApproachIfUnreachable(RobotActionLeaf):
         base = self.context.robot.pose()
         goal = approach_pose(base, target, self.standoff)
         if goal is None:
-            return self.fail(FailureReason.UNREACHABLE.value, "out of reach with the base already "
-                                                              f"{self.standoff:.2f} m from ({target[0]:.2f}, {target[1]:.2f})")
+            return self.fail(FailureReason.UNREACHABLE.value,
+                             f"out of reach with the base already {self.standoff:.2f} m from "
+                             f"({target[0]:.2f}, {target[1]:.2f})")
         self.context.events.emit("decision", leaf=self.name, decision="approach", target=list(target),
                                  move=round(math.hypot(goal.x - base.x, goal.y - base.y), 4),
                                  goal={"floor": goal.floor, "x": goal.x, "y": goal.y, "yaw": goal.yaw})

@@ -41,8 +41,8 @@ class StartMission(ContextLeaf):
 
     def update(self) -> Status:
         for key, value in ((keys.TASK, self.spec.task), (keys.DELIVERY, self.spec.delivery), (keys.ATTEMPTS, []),
-                           (keys.ROOMS_VISITED, []), (keys.SEARCHED, []), (keys.FOUND_IN, None), (keys.ARM_FAILURE, None),
-                           (keys.TARGET, None), (keys.FAILURE, None)):
+                           (keys.ROOMS_VISITED, []), (keys.SEARCHED, []), (keys.FOUND_IN, None),
+                           (keys.ARM_FAILURE, None), (keys.TARGET, None), (keys.FAILURE, None)):
             self.bb.set(key, value)
         task = self.spec.task
         self.context.events.emit("mission", leaf=self.name, object_class=task.object_class, owner=task.owner,

@@ -148,5 +148,6 @@ class CheckAttributes(ContextLeaf):
         self.bb.set(keys.FOUND_IN, candidate.room)
         self.feedback_message = f"{target.name} fits {description}"
         self.context.events.emit("decision", leaf=self.name, decision="found", instance=target.name,
-                                 room=candidate.room, candidate=candidate.name, detection=detection_row(target.detection))
+                                 room=candidate.room, candidate=candidate.name,
+                                 detection=detection_row(target.detection))
         return Status.SUCCESS

@@ -38,7 +38,10 @@ def look_points(context: MissionContext, place: Place) -> tuple[tuple[float, flo
         p = place.pose
         return ((p.x + LOOK_AHEAD * math.cos(p.yaw), p.y + LOOK_AHEAD * math.sin(p.yaw), p.z + LOOK_HEIGHT),)
     f = furniture
-    length, axis = (f.size.depth, f.pose.yaw) if f.size.depth >= f.size.width else (f.size.width, f.pose.yaw + math.pi / 2)
+    if f.size.depth >= f.size.width:
+        length, axis = f.size.depth, f.pose.yaw
+    else:
+        length, axis = f.size.width, f.pose.yaw + math.pi / 2
     count = max(1, math.ceil(length / LOOK_SPAN - 1e-9))
     top = f.pose.z + f.size.height / 2
     offsets = [((i + 0.5) / count - 0.5) * length for i in range(count)]
