@@ -117,9 +117,10 @@ class QueryKnownInstances(ContextLeaf):
                                  description=str(description), fitting=fitting, fulfilling=sorted(fulfilling),
                                  contradicting=skipped)
         if not fitting:
+            if not skipped:
+                return self.fail("no known instances", f"the map knows no {description.object_class}")
             return self.fail("no known instances",
-                             f"no known {description.object_class} fits {description}"
-                             + (f" ({len(skipped)} contradict it)" if skipped else ""))
+                             f"no known {description.object_class} fits {description} ({len(skipped)} contradict it)")
         self.bb.set(keys.SEARCH_SPACE, keys.SearchSpace("instances", description.object_class, tuple(fitting),
                                                         frozenset(fulfilling), tuple(skipped)))
         self.feedback_message = f"{len(fitting)} fit, {len(skipped)} contradict {description}"
