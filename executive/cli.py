@@ -4,12 +4,13 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import signal
 import sys
 
 from executive.errors import EXIT_BAD_INPUT, InputError
 
 # Subcommand modules under executive.commands, in the order `--help` lists them.
-SUBCOMMANDS = ("rank", "run", "tree", "eval", "plot")
+SUBCOMMANDS = ("rank", "run", "tree", "eval", "plot", "map")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -28,6 +29,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `... | head` ends quietly
     parser = build_parser()
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
