@@ -3,8 +3,9 @@
 Writes to the output directory: report.json (atomically, so a killed run never leaves half a report),
 events.jsonl (every status change and decision, one JSON object a line, flushed as it happens),
 trees/ (the mission trees as .dot, .png and .svg where graphviz is installed, and a Unicode snapshot of
-the tree at each change in trees/snapshots.txt), camera/ (the images behind each perception decision) and,
-with meshcat, replay.html. Progress goes to stderr.
+the tree at each change in trees/snapshots.txt), camera/ (the images behind each perception decision),
+semantic_map.owl (the robot's belief afterwards: the map's OWL individuals with every perception event of
+the mission, saved atomically; opens in Protégé) and, with meshcat, replay.html. Progress goes to stderr.
 """
 from __future__ import annotations
 
@@ -204,7 +205,7 @@ def _clear_previous_run(out_dir: Path) -> None:
     out_dir.mkdir(parents=True, exist_ok=True)
     if not (out_dir / "events.jsonl").exists():
         return
-    for name in ("report.json", "events.jsonl", "replay.html"):
+    for name in ("report.json", "events.jsonl", "replay.html", "semantic_map.owl"):
         (out_dir / name).unlink(missing_ok=True)
     for name in ("trees", "camera"):
         shutil.rmtree(out_dir / name, ignore_errors=True)
@@ -238,6 +239,9 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
         watcher.close()
         tree.shutdown()
     outputs = {"events": "events.jsonl", "trees": "trees", "camera": "camera"}
+    if kb.owl_store is not None:  # the robot's belief after the mission, perception events included
+        kb.owl_store.save(out_dir / "semantic_map.owl")
+        outputs["semantic_map"] = "semantic_map.owl"
     if meshcat and isinstance(robot, Replayable):
         robot.save_replay(out_dir / "replay.html")
         outputs["replay"] = "replay.html"

@@ -197,7 +197,7 @@ def open_knowledge(scenario: Scenario, experience_db: Path | None = None) -> Kno
     """The scenario's knowledge base (map, commonsense, experience), with its map errors located."""
     try:
         return KnowledgeBase.load(scenario.map_path, scenario.commonsense_path,
-                                  experience_path=experience_db or scenario.experience_db)
+                                  experience_path=experience_db or scenario.experience_db, with_owl_store=True)
     except (ValueError, OSError, UnknownTermError, ExperienceStoreError) as error:
         key = "map" if "map" in scenario.raw else None
         raise scenario.error(f"cannot load the knowledge ({error})", scenario.raw, key) from None

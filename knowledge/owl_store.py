@@ -9,6 +9,8 @@ reasoning), so a 1000-room building loads in seconds.
 from __future__ import annotations
 
 import logging
+import os
+import tempfile
 from collections import defaultdict
 from dataclasses import dataclass
 from functools import lru_cache
@@ -266,8 +268,20 @@ class OwlStore:
         semantic_map.subscribe(self.add_event)
 
     def save(self, path: Path | str) -> None:
-        """Write ontology and individuals into one self-contained RDF/XML file (opens in Protégé)."""
-        self.world.save(file=str(path), format="rdfxml")
+        """Write ontology and individuals into one self-contained RDF/XML file (opens in Protégé).
+
+        Written beside the target and renamed into place, so an earlier file is never left half-overwritten.
+        """
+        path = Path(path)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        os.close(fd)
+        try:
+            self.world.save(file=tmp, format="rdfxml")
+            os.chmod(tmp, 0o644)
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
 
     # --- reading ---------------------------------------------------------------------------
     def hierarchy(self) -> TypeHierarchy:

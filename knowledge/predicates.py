@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
-from typing import Iterable, Literal, Mapping, Sequence
+from typing import TYPE_CHECKING, Iterable, Literal, Mapping, Sequence
 
 from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, load_tuples
 from knowledge.experience import ExperienceStore
@@ -27,6 +27,9 @@ from knowledge.relations import containing_furniture, in_level, in_room, support
 from knowledge.semantic_map import Entity, SemanticMap, UnknownTermError
 from knowledge.terms import TermTable
 from knowledge.utility import EPSILON, utility
+
+if TYPE_CHECKING:
+    from knowledge.owl_store import OwlStore
 
 log = logging.getLogger(__name__)
 
@@ -43,8 +46,10 @@ class KnowledgeBase:
 
     def __init__(self, semantic_map: SemanticMap, location_model: LocationModel,
                  cost_model: PathCostModel | None = None, terms: TermTable | None = None,
-                 epsilon: float = EPSILON, experience: ExperienceStore | None = None):
+                 epsilon: float = EPSILON, experience: ExperienceStore | None = None,
+                 owl_store: OwlStore | None = None):
         self.map = semantic_map
+        self.owl_store = owl_store  # the OWL store of record, when the map was loaded with one
         self.location_model = location_model
         self.cost_model = cost_model if cost_model is not None else PathCostModel(semantic_map)
         self.terms = terms if terms is not None else TermTable.load()
@@ -56,18 +61,24 @@ class KnowledgeBase:
     def load(cls, map_path: Path | str | None = None, commonsense_path: Path | str | None = None, *,
              experience_path: Path | str | None = None, weights: Mapping[str, float] | None = None,
              prior: Prior = "uniform", lam: float = DEFAULT_LAMBDA, terms_path: Path | str | None = None,
-             path_cost: PlanarKind = "euclidean", elevator: ElevatorCost | None = None) -> "KnowledgeBase":
+             path_cost: PlanarKind = "euclidean", elevator: ElevatorCost | None = None,
+             with_owl_store: bool = False) -> "KnowledgeBase":
         """Build from files; None means the project's default building, commonsense table and terms.
 
         Sources are named "commonsense" and, with an experience file, "experience" (seeded from the
         same tuples); without weights, the sources share equal weight. `path_cost` picks the planar
-        part: the paper's straight line or A* on each level's occupancy grid.
+        part: the paper's straight line or A* on each level's occupancy grid. `with_owl_store` also
+        keeps the map's owlready2 store, which then records every observation (`owl_store.save`).
         """
-        from knowledge.maps import load_map
+        from knowledge.maps import load_map, load_map_with_store
 
         if path_cost not in PLANAR_KINDS:
             raise ValueError(f"unknown path cost '{path_cost}' (use {' or '.join(PLANAR_KINDS)})")
-        semantic_map = load_map(map_path)
+        owl_store = None
+        if with_owl_store:
+            semantic_map, owl_store = load_map_with_store(map_path)
+        else:
+            semantic_map = load_map(map_path)
         tuples = load_tuples(commonsense_path)
         sources: dict[str, CountSource] = {"commonsense": LidstoneModel.from_tuples(tuples, lam)}
         experience = None
@@ -77,7 +88,7 @@ class KnowledgeBase:
         model = LocationModel(sources, weights, prior, semantic_map.hierarchy)
         planar = GridCost.from_map(semantic_map) if path_cost == "grid" else EuclideanCost()
         return cls(semantic_map, model, PathCostModel(semantic_map, planar, elevator), TermTable.load(terms_path),
-                   experience=experience)
+                   experience=experience, owl_store=owl_store)
 
     # --- terms --------------------------------------------------------------------------
     def concept(self, term: str) -> str:

@@ -14,6 +14,7 @@ from executive.runner import run_mission
 from executive.scenario import ScenarioError, load_scenario, open_knowledge, resolve
 from fake_robot import fake_robot_factory
 from knowledge.experience import ExperienceStore
+from knowledge.maps import load_map
 from tiny_world import clean_blackboard  # noqa: F401
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
@@ -59,6 +60,8 @@ def test_run_cup_mission_writes_report_events_trees_and_camera(tmp_path, fake_dr
     assert (out / "trees" / "snapshots.txt").read_text().count("=== tick") > 5
     assert sorted(p.name for p in (out / "camera").glob("*.png")) == ["fake_001.png", "fake_002.png"]
     assert "delivered mug-f2-office" in capsys.readouterr().out
+    belief = load_map(out / "semantic_map.owl")  # the robot's belief afterwards, saved as OWL
+    assert len(belief.events_of("mug-f2-office")) > len(load_map().events_of("mug-f2-office"))
 
 
 def test_missing_cup_fails_with_exit_1_and_a_report_of_what_was_tried(tmp_path, fake_drake, capsys):
