@@ -17,7 +17,7 @@ from typing import Iterable, Sequence
 
 from tqdm import tqdm
 
-from executive.commands.rank import _INPUT_ERRORS, ELEVATORS, _floats, _weights
+from executive.commands.rank import INPUT_ERRORS, ELEVATORS, parse_floats, source_weights
 from executive.errors import InputError
 from knowledge.commonsense import DEFAULT_LAMBDA
 from knowledge.evaluation import (EXPERIENCE_HALF_WEIGHT, TRUTH_BELIEF, Evaluation, EvaluationError, Evaluator,
@@ -28,7 +28,7 @@ from knowledge.path_cost import RobotLocation
 from knowledge.predicates import PLANAR_KINDS, KnowledgeBase
 from knowledge.search_strategies import ORACLE, STRATEGY_NAMES, ProblemError
 
-EVAL_ERRORS = (*_INPUT_ERRORS, TruthFormatError, EvaluationError, ProblemError)
+EVAL_ERRORS = (*INPUT_ERRORS, TruthFormatError, EvaluationError, ProblemError)
 LEARNING_BLOCK = 10  # trials per row of the learning table
 
 
@@ -39,7 +39,7 @@ def add_problem_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--commonsense", metavar="FILE", help="location tuples (OMICS RDF or CSV); default: ours")
     parser.add_argument("--experience", metavar="FILE", help="SQLite experience store (created if absent); "
                                                              "required by --learn")
-    parser.add_argument("--weights", metavar="CS,EXP", type=_floats,
+    parser.add_argument("--weights", metavar="CS,EXP", type=parse_floats,
                         help="fixed weights of commonsense and experience (default equal; --learn grows them)")
     parser.add_argument("--prior", choices=PRIORS, default="uniform", help="room-type prior of Bayes' rule")
     parser.add_argument("--lambda", dest="lam", type=float, default=DEFAULT_LAMBDA, help="Lidstone λ")
@@ -51,7 +51,7 @@ def add_problem_arguments(parser: argparse.ArgumentParser) -> None:
                         help="elevator cost: levels x storey height (the paper's) or expected waiting and ride time")
     parser.add_argument("--object", required=True, metavar="TERM", help="what to look for, e.g. Cup or mug")
     parser.add_argument("--robot-floor", required=True, type=int, metavar="N", help="the robot's floor number")
-    parser.add_argument("--robot-xy", required=True, type=_floats, metavar="X,Y", help="the robot's position (m)")
+    parser.add_argument("--robot-xy", required=True, type=parse_floats, metavar="X,Y", help="the robot's position (m)")
     parser.add_argument("--truth", metavar="FILE", help=f"where objects really are: YAML or CSV of place or room "
                                                         f"weights, or '{TRUTH_BELIEF}' for the belief itself; "
                                                         f"default: derived from the map, unlike commonsense")
@@ -119,7 +119,7 @@ def build_evaluator(args: argparse.Namespace, learning: bool = False) -> Evaluat
         raise InputError("--learn grows the experience weight itself; leave out --weights")
     try:
         kb = KnowledgeBase.load(args.map, args.commonsense, experience_path=args.experience,
-                                weights=_weights(args), prior=args.prior, lam=args.lam, terms_path=args.terms,
+                                weights=source_weights(args), prior=args.prior, lam=args.lam, terms_path=args.terms,
                                 path_cost=args.path_cost, elevator=ELEVATORS[args.elevator])
         return Evaluator.build(kb, args.object, RobotLocation(args.robot_floor, *args.robot_xy))
     except EVAL_ERRORS as error:

@@ -12,7 +12,7 @@ from pathlib import Path
 from executive import plots
 from executive.commands.eval import (add_problem_arguments, add_strategies_argument, add_trial_arguments,
                                      build_evaluator, run_evaluation, run_learning)
-from executive.commands.rank import _INPUT_ERRORS
+from executive.commands.rank import INPUT_ERRORS
 from executive.errors import InputError
 from knowledge.evaluation import EXPERIENCE_HALF_WEIGHT
 from knowledge.predicates import KnowledgeBase
@@ -55,7 +55,7 @@ def run_heatmap(args: argparse.Namespace) -> int:
     try:
         kb = KnowledgeBase.load(args.map)
         plots.path_cost_heatmap(kb, args.from_room, args.out)
-    except _INPUT_ERRORS as error:
+    except INPUT_ERRORS as error:
         raise InputError(str(error)) from None
     print(args.out)
     return 0

@@ -22,7 +22,7 @@ ELEVATORS: dict[str, ElevatorCost] = {"levels": LevelDistanceElevator(), "waitin
 
 # The knowledge layer's errors about bad input; each message already names the file, line or term.
 # PlanningError: with --path-cost grid, a robot position outside the building.
-_INPUT_ERRORS = (OSError, MapError, CommonsenseFormatError, TermsFormatError, WeightsError, UnknownTermError,
+INPUT_ERRORS = (OSError, MapError, CommonsenseFormatError, TermsFormatError, WeightsError, UnknownTermError,
                  ExperienceStoreError, PlanningError)
 
 
@@ -33,14 +33,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--commonsense", metavar="FILE", help="location tuples: OMICS RDF export or CSV; "
                                                               "default: the project's table")
     parser.add_argument("--experience", metavar="FILE", help="SQLite experience store to combine (created if absent)")
-    parser.add_argument("--weights", metavar="CS,EXP", type=_floats,
+    parser.add_argument("--weights", metavar="CS,EXP", type=parse_floats,
                         help="weights of commonsense and experience (must sum to 1; default equal)")
     parser.add_argument("--prior", choices=PRIORS, default="uniform", help="room-type prior of Bayes' rule")
     parser.add_argument("--lambda", dest="lam", type=float, default=DEFAULT_LAMBDA, help="Lidstone λ")
     parser.add_argument("--terms", metavar="FILE", help="word -> concept table (YAML); default: the project's")
     parser.add_argument("--object", required=True, metavar="TERM", help="what to look for, e.g. Sandwich or mug")
     parser.add_argument("--robot-floor", required=True, type=int, metavar="N", help="the robot's floor number")
-    parser.add_argument("--robot-xy", required=True, type=_floats, metavar="X,Y", help="the robot's position (m)")
+    parser.add_argument("--robot-xy", required=True, type=parse_floats, metavar="X,Y", help="the robot's position (m)")
     parser.add_argument("--path-cost", choices=PLANAR_KINDS, default="euclidean",
                         help="planar cost: straight line (the paper's) or A* on each level's occupancy grid")
     parser.add_argument("--elevator", choices=ELEVATORS, default="levels",
@@ -51,7 +51,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
-def _floats(text: str) -> list[float]:
+def parse_floats(text: str) -> list[float]:
     try:
         values = [float(part) for part in text.split(",")]
     except ValueError:
@@ -69,20 +69,20 @@ def run(args: argparse.Namespace) -> int:
     if args.limit is not None and args.limit < 1:
         raise InputError(f"--limit must be at least 1, got {args.limit}")
     try:
-        weights = _weights(args)
+        weights = source_weights(args)
         kb = KnowledgeBase.load(args.map, args.commonsense, experience_path=args.experience, weights=weights,
                                 prior=args.prior, lam=args.lam, terms_path=args.terms,
                                 path_cost=args.path_cost, elevator=ELEVATORS[args.elevator])
         robot = RobotLocation(args.robot_floor, *args.robot_xy)
         rank = kb.rank_places if args.places else kb.rank_rooms
         rows = rank(args.object, robot, args.limit)
-    except _INPUT_ERRORS as error:
+    except INPUT_ERRORS as error:
         raise InputError(str(error)) from None
     print(json.dumps([_json_row(row) for row in rows], indent=2) if args.format == "json" else _table(rows))
     return 0
 
 
-def _weights(args: argparse.Namespace) -> dict[str, float] | None:
+def source_weights(args: argparse.Namespace) -> dict[str, float] | None:
     if args.weights is None:
         return None
     names = ["commonsense", "experience"] if args.experience else ["commonsense"]
