@@ -7,6 +7,7 @@ step, so a slice of simulated time needs no Python callbacks beyond that cheap l
 """
 from __future__ import annotations
 
+import bisect
 import logging
 import time
 from dataclasses import dataclass, field
@@ -52,7 +53,7 @@ class JointReference(LeafSystem):
 
     # --- the actions' side -------------------------------------------------------------
     def value(self, t: float) -> np.ndarray:
-        k = int(np.searchsorted(self._times, t, side="right"))
+        k = bisect.bisect_right(self._times, t)
         if k >= len(self._times):
             return self._knots[-1].copy()
         t0, t1 = self._times[k - 1], self._times[k]
@@ -64,7 +65,7 @@ class JointReference(LeafSystem):
         current = self.value(t)
         for name, q in (overrides or {}).items():
             current[self.index[name]] = q
-        k = int(np.searchsorted(self._times, t, side="right"))
+        k = bisect.bisect_right(self._times, t)
         self._times, self._knots = self._times[:k], self._knots[:k]
         self._times.append(t)
         self._knots.append(current)
@@ -91,14 +92,20 @@ class JointReference(LeafSystem):
 
     # --- the diagram's side --------------------------------------------------------------
     def _output(self, context: Context, output: BasicVector) -> None:
+        # Evaluated at every 10 ms step: bisect on the (sorted) knot times rather than
+        # np.searchsorted, which would convert the growing list to an array on each call.
         t = context.get_time()
-        q = self.value(t)
-        k = int(np.searchsorted(self._times, t, side="right"))
-        v = np.zeros_like(q)
-        if 0 < k < len(self._times):
-            dt = self._times[k] - self._times[k - 1]
-            if dt > 0:
-                v = (self._knots[k] - self._knots[k - 1]) / dt
+        times = self._times
+        k = bisect.bisect_right(times, t)
+        if k >= len(times):
+            q = self._knots[-1]
+            v = np.zeros_like(q)
+        else:
+            t0, t1 = times[k - 1], times[k]
+            k0, k1 = self._knots[k - 1], self._knots[k]
+            a = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
+            q = (1 - a) * k0 + a * k1
+            v = (k1 - k0) / (t1 - t0) if t1 > t0 else np.zeros_like(q)
         output.SetFromVector(np.concatenate([q, v]))
 
 
