@@ -293,7 +293,7 @@ def object_model_sdf(obj: WorldObject) -> str:
         m, r, h = CUP.mass, CUP.radius, CUP.height
         inertial = _inertia_xml(m, m * (3 * r * r + h * h) / 12, m * (3 * r * r + h * h) / 12, m * r * r / 2, h / 2)
         rim = r - _FOOT_RADIUS
-        feet = [(rim * math.cos(2 * math.pi * k / 6), rim * math.sin(2 * math.pi * k / 6)) for k in range(6)]
+        feet = [(rim * math.cos(2 * math.pi * k / 3), rim * math.sin(2 * math.pi * k / 3)) for k in range(3)]  # a tripod
         collision = (f"<collision name='collision'><pose>0 0 {h / 2:.5f} 0 0 0</pose><geometry><cylinder>"
                      f"<radius>{r}</radius><length>{h}</length></cylinder></geometry>{_PROXIMITY}</collision>"
                      + _feet(feet))
