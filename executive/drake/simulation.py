@@ -1,5 +1,10 @@
 """The simulation diagram: plant (10 ms steps, SAP), scene graph, joint references, camera, Meshcat.
 
+The head camera renders from a second scene graph that holds a copy of the world's geometry and
+takes its poses from the simulated plant. A render engine in the simulated scene graph would
+have its poses updated at every step (a quarter of a driving step's cost); the copy is only
+brought up to date when an image is asked for, and renders exactly what the simulation shows.
+
 Every actuated joint is PD-controlled by the plant itself (actuator gains, implicit in SAP, so stiff
 gains stay stable at 10 ms). What the joints should do comes from a `JointReference` per model
 instance: a piecewise-linear trajectory of knots that the actions append to, evaluated at each
@@ -15,16 +20,19 @@ from pathlib import Path
 from typing import Mapping, Sequence
 
 import numpy as np
+from pydrake.common.value import AbstractValue
 from pydrake.geometry import (
     CollisionFilterDeclaration,
     GeometrySet,
     Meshcat,
     MeshcatVisualizer,
     MeshcatVisualizerParams,
+    FramePoseVector,
     Role,
     SceneGraph,
 )
-from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+from pydrake.multibody.plant import AddMultibodyPlant, DiscreteContactApproximation, MultibodyPlant, MultibodyPlantConfig
+from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.sensors import RgbdSensor
@@ -119,6 +127,7 @@ class Simulation:
     camera: RgbdSensor | None
     meshcat: Meshcat | None
     visualizer: MeshcatVisualizer | None
+    render_world: World | None = None  # the camera's copy of the world (never simulated)
     wall_time: float = 0.0  # seconds spent in AdvanceTo
     _plant_context: Context | None = field(default=None, repr=False)
 
@@ -176,21 +185,62 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
         builder.Connect(reference.get_output_port(), plant.get_desired_state_input_port(car.instance))
         car_references[shaft] = reference
 
-    sensor = None
+    sensor = render_world = None
     if camera:
-        sensor = add_head_camera(builder, plant, scene_graph, add_renderer(scene_graph))
+        sensor, render_world = _add_render_copy(builder, plant, semantic_map, world_objects, drake_models)
     visualizer = None
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
                                                     MeshcatVisualizerParams(role=Role.kIllustration, publish_period=0.1))
     diagram = builder.Build()
     simulator = Simulator(diagram)
-    simulation = Simulation(diagram, simulator, world, robot_reference, car_references, sensor, meshcat, visualizer)
+    simulation = Simulation(diagram, simulator, world, robot_reference, car_references, sensor, meshcat, visualizer,
+                            render_world)
     plant_context = simulation.plant_context
     set_initial_state(world, plant_context, floor_z, *start_xy_yaw)
     initial_constraint_status(world, plant_context)
     simulator.Initialize()
     return simulation
+
+
+class _PoseCopy(LeafSystem):
+    """The simulated plant's frame poses, re-keyed to the render copy's frame ids (evaluated per image)."""
+
+    def __init__(self, frame_map: Mapping):
+        super().__init__()
+        self._frame_map = dict(frame_map)
+        self._input = self.DeclareAbstractInputPort("poses", AbstractValue.Make(FramePoseVector()))
+        self.DeclareAbstractOutputPort("copied_poses", lambda: AbstractValue.Make(FramePoseVector()), self._copy)
+
+    def _copy(self, context: Context, output) -> None:
+        source = self._input.Eval(context)
+        poses = output.get_mutable_value()
+        poses.clear()
+        for frame_id in source.ids():
+            poses.set_value(self._frame_map[frame_id], source.value(frame_id))
+
+
+def _add_render_copy(builder: DiagramBuilder, plant, semantic_map: SemanticMap, world_objects: Sequence[WorldObject],
+                     drake_models: Path | None) -> tuple[RgbdSensor, World]:
+    """A scene graph with its own copy of the world for the head camera, posed from `plant`."""
+    render_scene_graph = builder.AddSystem(SceneGraph())
+    render_scene_graph.set_name("render_scene_graph")
+    render_plant = MultibodyPlant(TIME_STEP)  # only registers the geometry; never part of the diagram
+    render_plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
+    render_plant.RegisterAsSourceForSceneGraph(render_scene_graph)
+    render_world = build_world(render_plant, semantic_map, world_objects, drake_models)
+    frame_map = {}
+    for k in range(plant.num_bodies()):
+        index = plant.get_body(BodyIndex(k)).index()
+        frame_id = plant.GetBodyFrameIdIfExists(index)
+        if frame_id is not None:
+            frame_map[frame_id] = render_plant.GetBodyFrameIdOrThrow(index)
+    copy = builder.AddSystem(_PoseCopy(frame_map))
+    copy.set_name("render_pose_copy")
+    builder.Connect(plant.get_geometry_pose_output_port(), copy.get_input_port())
+    builder.Connect(copy.get_output_port(), render_scene_graph.get_source_pose_port(render_plant.get_source_id()))
+    sensor = add_head_camera(builder, render_plant, render_scene_graph, add_renderer(render_scene_graph))
+    return sensor, render_world
 
 
 def _only_the_base_collides(plant, scene_graph: SceneGraph, world: World) -> None:
