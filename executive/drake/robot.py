@@ -57,6 +57,18 @@ class ViewerUnavailable(RuntimeError):
     """Meshcat cannot start (DRAKE_ALLOW_NETWORK forbids it)."""
 
 
+def _frame_building(viewer: Meshcat, semantic_map: SemanticMap) -> None:
+    """Open the viewer (and its replay) on the whole building, seen from above one corner."""
+    levels = semantic_map.levels
+    xs = [x for l in levels for x in (l.pose.x - l.size.depth / 2, l.pose.x + l.size.depth / 2)]
+    ys = [y for l in levels for y in (l.pose.y - l.size.width / 2, l.pose.y + l.size.width / 2)]
+    top = max(l.pose.z + l.size.height for l in levels)
+    bottom = min(l.pose.z for l in levels)
+    target = np.array([(min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2, (top + bottom) / 2])
+    extent = max(max(xs) - min(xs), max(ys) - min(ys), top - bottom)
+    viewer.SetCameraPose(target + extent * np.array([-0.45, -0.75, 0.6]), target)
+
+
 def _start_meshcat() -> Meshcat:
     try:
         return Meshcat()
@@ -93,6 +105,7 @@ class DrakeRobot(Robot):
                                start_xy_yaw=(start.x, start.y, start.yaw), drake_models=drake_models, meshcat=viewer)
         if viewer is not None:
             LOG.info("Meshcat: %s", viewer.web_url())
+            _frame_building(viewer, semantic_map)
             sim.visualizer.StartRecording(True)
         Path(output_dir).mkdir(parents=True, exist_ok=True)
         return cls(semantic_map, sim, start.floor, output_dir, drake_models)
