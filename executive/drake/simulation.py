@@ -168,7 +168,8 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
                      camera: bool = True, meshcat: Meshcat | None = None) -> Simulation:
     """Build the diagram with the robot standing at `start_xy_yaw` on the floor at `floor_z`."""
     builder = DiagramBuilder()
-    config = MultibodyPlantConfig(time_step=TIME_STEP, discrete_contact_approximation="sap", contact_model="point")
+    config = MultibodyPlantConfig(time_step=TIME_STEP, discrete_contact_approximation="sap", contact_model="point",
+                                  use_sampled_output_ports=False)
     plant, scene_graph = AddMultibodyPlant(config, builder)
     world = build_world(plant, semantic_map, world_objects, drake_models)
     _only_the_base_collides(plant, scene_graph, world)
