@@ -186,6 +186,44 @@ def test_finds_the_sandwich_and_only_the_sandwich(perceiver: Perceiver, scene, t
     assert found.image_path == picture and cv2.imread(str(picture)).shape == (480, 640, 3)
 
 
+BREAD_RGBA = tuple(c / 255 for c in SANDWICH.bread_rgb) + (1.0,)
+DARK_TAN_RGBA = (90 / 255, 80 / 255, 60 / 255, 1.0)  # the bread's hue and saturation, but dark
+
+
+@pytest.mark.drake
+def test_finds_a_sandwich_far_along_a_counter_and_no_decoy(perceiver: Perceiver, tmp_path: Path) -> None:
+    """The head's view of a sandwich 0.9 m along the restaurant counter from the place in front of it
+    (the third look of sandwich_mission with the sandwich off-centre), turned to the test table: seen so
+    obliquely that the camera-borne light leaves its top face darker than the bread band. Beside it:
+    a box of the sandwich's footprint and thickness in a dark tan of the bread's hue (only unshading
+    tells it from bread in shadow), a pale bread-coloured tray (too large) and block (too thick)."""
+    from executive.drake.bench_support import build_tabletop_scene, head_view
+    from executive.drake.camera import look_at
+    from knowledge.model import Pose, Size
+
+    lunch = WorldObject("lunch", "Sandwich", (0.80, 0.30, TABLE_TOP), math.pi / 2)
+    decoys = [(Pose(0.97, 0.14, TABLE_TOP + 0.025, 0.3), Size(0.085, 0.085, 0.05), DARK_TAN_RGBA),
+              (Pose(0.70, 0.52, TABLE_TOP + 0.01, 0.2), Size(0.30, 0.16, 0.02), BREAD_RGBA),
+              (Pose(1.15, 0.45, TABLE_TOP + 0.075, 0.0), Size(0.085, 0.085, 0.15), BREAD_RGBA)]
+    scene = build_tabletop_scene([lunch], decoys)
+    # Eye 0.45 m above the top and 0.8 m back from the sandwich's row, aimed 0.1 m past it along the row;
+    # then the same objects from above, lit nearly head-on.
+    views = [look_at(np.array([0.0, -0.6, TABLE_TOP + 0.45]), np.array([0.8, 0.4, TABLE_TOP])),
+             head_view((0.92, 0.33, TABLE_TOP), 1.4, elevation=math.radians(60))]
+    for k, X_WC in enumerate(views):
+        scene.point_camera(X_WC)
+        frame = scene.capture()
+        X_CW = frame.X_WC.inverse()
+        for pose, _, _ in decoys:  # every decoy is in the picture
+            p_C = X_CW @ np.array([pose.x, pose.y, pose.z])
+            u, v, _ = frame.intrinsics.K @ (p_C / p_C[2])
+            assert 20 <= u < 620 and 20 <= v < 460, (k, pose)
+        detections = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC,
+                                      ObjectQuery("Sandwich"), debug_path=tmp_path / f"view{k}.png")
+        assert len(detections) == 1, (k, detections)
+        assert np.linalg.norm(np.array(detections[0].position) - _centre(lunch)) < 0.03, k
+
+
 @pytest.mark.drake
 def test_an_empty_table_yields_no_detections(perceiver: Perceiver, scene) -> None:
     frame = _look(scene, 0.8, target=(0.9, -0.45, TABLE_TOP))

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable, Sequence
 
@@ -27,9 +28,14 @@ if TYPE_CHECKING:  # perception itself needs only OpenCV and numpy
 LOG = logging.getLogger(__name__)
 
 # HSV bands (OpenCV: H in [0, 180)) of the project's object appearances under the renderer's lighting.
+# The bread band's V is the surface's own lightness, corrected for shading (see _Image.unshaded_hsv).
 _GLAZE = ((100, 120, 35), (127, 255, 255))
 _BREAD = ((10, 35, 100), (30, 115, 255))
 _LETTUCE = ((45, 120, 40), (70, 255, 255))
+# The renderer's one light is carried by the camera and shines along its optical axis, so a surface's
+# brightness falls with the cosine between its normal and that axis; below this cosine (grazing) the
+# shading is not undone, so that dark noise is not blown up into a pale surface.
+_MIN_SHADING = 0.2
 
 
 class PerceptionError(ValueError):
@@ -65,6 +71,32 @@ class _Image:
     def camera(self) -> np.ndarray:
         """The camera's position in the building frame."""
         return self.X_WC[:3, 3]
+
+    @cached_property
+    def shading(self) -> np.ndarray:
+        """Per pixel, |cos| between the surface normal (from depth) and the optical axis, the light's
+        direction; 1 where depth is missing. A counter top seen obliquely from the head is lit at a
+        cosine of about 0.3, so its pale bread looks as dark as brown wood seen head-on."""
+        d = self.depth.astype(np.float64)
+        valid = np.isfinite(d) & (d > 0)
+        d = np.where(valid, d, 0.0)
+        h, w = d.shape
+        u, v = np.meshgrid(np.arange(w, dtype=np.float64), np.arange(h, dtype=np.float64))
+        K = self.K
+        xyz = np.stack([(u - K[0, 2]) * d / K[0, 0], (v - K[1, 2]) * d / K[1, 1], d], axis=2)
+        du, dv = np.gradient(xyz, axis=1), np.gradient(xyz, axis=0)
+        normal = np.cross(du, dv)
+        norm = np.linalg.norm(normal, axis=2)
+        cosine = np.abs(normal[:, :, 2]) / np.maximum(norm, 1e-12)
+        return np.where(valid & (norm > 0), cosine, 1.0).astype(np.float32)
+
+    @cached_property
+    def unshaded_hsv(self) -> np.ndarray:
+        """`hsv` with V divided by the shading (hue and saturation do not change with it)."""
+        out = self.hsv.copy()
+        value = self.hsv[:, :, 2].astype(np.float32) / np.maximum(self.shading, _MIN_SHADING)
+        out[:, :, 2] = np.clip(np.rint(value), 0, 255).astype(np.uint8)
+        return out
 
     def points(self, mask: np.ndarray) -> np.ndarray:
         """N x 3 building-frame points of the pixels in `mask` that hold a depth measurement."""
@@ -284,11 +316,15 @@ class Perceiver:
     def _sandwiches(self, image: _Image) -> list[_Candidate]:
         """Pale bread-coloured regions whose top face has a sandwich's area, and that are flat.
 
-        Lettuce along the edge raises the score; a view from straight above may not show it.
+        Paleness is judged on the unshaded image: from the head, a sandwich a metre along a counter is
+        seen so obliquely that its top face is rendered darker than the bread band, and without the
+        top face there is no area to measure. Lettuce along the edge raises the score; a view from
+        straight above may not show it.
         """
         lettuce = cv2.inRange(image.hsv, np.array(_LETTUCE[0], np.uint8), np.array(_LETTUCE[1], np.uint8)) > 0
         out = []
-        for group in self._merge_nearby(self._regions(image.hsv, image.depth, _BREAD), image, SANDWICH.leg):
+        for group in self._merge_nearby(self._regions(image.unshaded_hsv, image.depth, _BREAD), image,
+                                        SANDWICH.leg):
             if group.sum() < self.min_pixels:
                 continue
             around = self._hull(cv2.dilate(group.astype(np.uint8), np.ones((15, 15), np.uint8)) > 0)
