@@ -56,6 +56,7 @@ class JointReference(LeafSystem):
         self.index = {name: k for k, name in enumerate(self.joint_names)}
         self._times = [0.0]
         self._knots = [np.asarray(initial, dtype=float).copy()]
+        self._segment = None  # what _output computed for the current segment
         n = len(self.joint_names)
         self.DeclareVectorOutputPort("desired_state", BasicVector(2 * n), self._output)
 
@@ -100,21 +101,36 @@ class JointReference(LeafSystem):
 
     # --- the diagram's side --------------------------------------------------------------
     def _output(self, context: Context, output: BasicVector) -> None:
-        # Evaluated at every 10 ms step: bisect on the (sorted) knot times rather than
-        # np.searchsorted, which would convert the growing list to an array on each call.
+        # Evaluated at every 10 ms step, so kept lean: bisect on the (sorted) knot times, and the
+        # constant parts (the rest state past the last knot, a segment's velocity) computed once
+        # per segment. The knot lists are only ever replaced or appended to, never changed in place.
         t = context.get_time()
         times = self._times
         k = bisect.bisect_right(times, t)
-        if k >= len(times):
-            q = self._knots[-1]
-            v = np.zeros_like(q)
-        else:
-            t0, t1 = times[k - 1], times[k]
-            k0, k1 = self._knots[k - 1], self._knots[k]
-            a = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
-            q = (1 - a) * k0 + a * k1
-            v = (k1 - k0) / (t1 - t0) if t1 > t0 else np.zeros_like(q)
-        output.SetFromVector(np.concatenate([q, v]))
+        n = len(times)
+        cached = self._segment
+        if cached is None or cached[0] is not times or cached[1] != k or cached[2] != n:
+            if k >= n:
+                q = self._knots[-1]
+                cached = (times, k, n, np.concatenate([q, np.zeros_like(q)]), None)
+            else:
+                t0, t1 = times[k - 1], times[k]
+                k0, k1 = self._knots[k - 1], self._knots[k]
+                v = (k1 - k0) / (t1 - t0) if t1 > t0 else np.zeros_like(k0)
+                cached = (times, k, n, np.concatenate([k0, v]), (t0, t1, k0, k1, np.empty_like(k1)))
+            self._segment = cached
+        segment = cached[4]
+        if segment is None:
+            output.SetFromVector(cached[3])
+            return
+        t0, t1, k0, k1, scratch = segment
+        a = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
+        state = cached[3]  # [q; v], v fixed for the segment, q = (1 - a) k0 + a k1 written in place
+        q = state[:len(k0)]
+        np.multiply(k0, 1 - a, out=q)
+        np.multiply(k1, a, out=scratch)
+        q += scratch
+        output.SetFromVector(state)
 
 
 @dataclass
