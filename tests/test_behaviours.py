@@ -297,6 +297,16 @@ def test_approach_pose_stops_at_the_standoff_facing_the_object():
     assert approach_pose(PlanarPose(1, 1.5, 0.0), (2.0, 0.0, 0.8), standoff=0.5) is None
 
 
+def test_approach_pose_slides_along_the_furniture_to_an_object_far_to_the_side():
+    """From a place facing a counter (south), an object 0.9 m along it: slide east, keep facing south,
+    then (still out of reach) close in facing it."""
+    base = PlanarPose(1, 3.5, 1.9, -math.pi / 2)
+    slide = approach_pose(base, (4.4, 1.1, 0.93), standoff=0.55)
+    assert (slide.x, slide.y, slide.yaw) == pytest.approx((4.4, 1.9, -math.pi / 2))
+    closer = approach_pose(slide, (4.4, 1.1, 0.93), standoff=0.55)
+    assert (closer.x, closer.y, closer.yaw) == pytest.approx((4.4, 1.65, -math.pi / 2))
+
+
 def test_unreachable_grasp_moves_the_base_and_retries(world):
     kb, robot, events, context = world
     position = on_top(kb, "table-k1")

@@ -39,3 +39,9 @@ def test_sandwich_mission_rides_to_the_restaurant_and_back(tmp_path):
     assert report.rooms_visited[0] == "f3-lab-kitchen" and report.found_in == "f1-restaurant"
     assert report.attempts[-1]["candidate"] == "f1-restaurant-counter-north"
     assert report.elevator_rides == 2
+
+
+def test_a_sandwich_far_along_the_counter_is_seen_obliquely_and_reached_by_sliding(tmp_path):
+    report = run_mission(load_scenario(SCENARIOS / "sandwich_mission_offcentre.yaml"), tmp_path, progress=False)
+    assert report.success, report.failure
+    assert report.found_in == "f1-restaurant" and report.attempts[-1]["candidate"] == "f1-restaurant-counter-north"

@@ -17,12 +17,24 @@ from trees.base import RobotActionLeaf
 
 DEFAULT_STANDOFF = 0.55  # metres from the base centre to the object after an approach: inside the PR2's reach
 MIN_USEFUL_MOVE = 0.05  # metres: closer than this to the standoff, moving the base will not change the answer
+MIN_SIDEWAYS_MOVE = 0.25  # metres: an object ahead this far to the side of the base is first brought straight ahead
+MIN_AHEAD = 0.3  # metres: ... and at least this far ahead, i.e. on the furniture the base faces from its place
 
 
 def approach_pose(base: PlanarPose, target: tuple[float, float, float], standoff: float) -> PlanarPose | None:
-    """The base pose on the line from the object to the base, `standoff` from the object, facing it;
-    None when the base is already that close."""
+    """Where to move the base so that the arm can reach `target`; None when it is already close enough.
+
+    An object ahead of the base but well off to the side (far along a counter the robot faces from its
+    place) is first brought straight ahead by sliding sideways, keeping the heading and so the distance
+    to the furniture in front; cutting the corner would drive the base into it. Otherwise: the pose on
+    the line from the object to the base, `standoff` from the object, facing it.
+    """
     dx, dy = target[0] - base.x, target[1] - base.y
+    ahead = dx * math.cos(base.yaw) + dy * math.sin(base.yaw)
+    lateral = -dx * math.sin(base.yaw) + dy * math.cos(base.yaw)  # to the base's left
+    if ahead >= MIN_AHEAD and abs(lateral) >= MIN_SIDEWAYS_MOVE:
+        return PlanarPose(base.floor, base.x - lateral * math.sin(base.yaw), base.y + lateral * math.cos(base.yaw),
+                          base.yaw)
     distance = math.hypot(dx, dy)
     if distance - standoff < MIN_USEFUL_MOVE:
         return None
