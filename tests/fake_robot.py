@@ -97,6 +97,7 @@ class FakeRobot(Robot):
     dt: float = 0.5
     reach: float = 1.0  # grasp planning and putting down succeed within this planar distance of the base
     view_radius: float = 1.0  # perception sees objects this close to the look-at point
+    logo_range: float | None = None  # logos farther than this from the base are unreadable, as SIFT's are
     image_dir: Path | None = None  # where perceive writes a (tiny) camera image, if set
     objects: dict[str, FakeObject] = field(default_factory=dict)
     calls: list[tuple[str, Any]] = field(default_factory=list)
@@ -181,8 +182,11 @@ class FakeRobot(Robot):
                     if o.floor == self._pose.floor and o.object_class == query.object_class
                     and o.name != self._holding
                     and math.dist(o.position[:2], look_at[:2]) <= self.view_radius]
-            return [Detection(o.object_class, 0.9, o.position, o.logo, 25.0 if o.logo else 0.0, image)
-                    for o in seen]
+            readable = [self.logo_range is None
+                        or math.hypot(o.position[0] - self._pose.x, o.position[1] - self._pose.y) <= self.logo_range
+                        for o in seen]
+            return [Detection(o.object_class, 0.9, o.position, o.logo if ok else None,
+                              25.0 if o.logo and ok else 0.0, image) for o, ok in zip(seen, readable)]
         return self._action("perceive", (look_at, query), finish)
 
     def plan_grasp(self, detection: Detection) -> RobotAction:

@@ -219,6 +219,42 @@ def test_perceive_looks_along_long_furniture_and_counts_an_object_seen_twice_onc
     assert len(events.of_kind("perception")) == 3 and read_board(keys.SEARCHED) == ["table-k1-south"]
 
 
+def test_perceive_steps_up_for_a_closer_look_at_a_cup_whose_logo_it_cannot_read_from_afar(world):
+    kb, robot, events, context = world
+    robot.logo_range = 0.9
+    robot.put("far-cup", "Cup", 1, on_top(kb, "table-k1"), logo="stripes")
+    robot.teleport(PlanarPose(1, 5.0, -0.5, math.pi / 2))  # 1.3 m from the cup: too far to read its logo
+    write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT, searched=[])
+    assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
+    assert [name for name, _ in robot.calls] == ["perceive", "navigate_to", "perceive"]
+    place = kb.map.entity("table-k1-south")  # the room's place nearest the cup, 0.85 m from it
+    assert (robot.pose().x, robot.pose().y) == pytest.approx((place.pose.x, place.pose.y))
+    assert [d.logo for d in read_board(keys.DETECTIONS)] == ["stripes"], "the closer view replaces the far one"
+    assert [e["closer_look"] for e in events.of_kind("perception")] == [False, True]
+
+
+def test_perceive_keeps_the_far_view_when_it_cannot_get_closer(world):
+    kb, robot, events, context = world
+    robot.logo_range = 0.9
+    robot.put("far-cup", "Cup", 1, on_top(kb, "table-k1"), logo="orbit")
+    robot.teleport(PlanarPose(1, 5.0, -0.5, math.pi / 2))
+    robot.fail_next("navigate_to", FailureReason.NO_PATH)
+    write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT, searched=[])
+    assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
+    assert [d.logo for d in read_board(keys.DETECTIONS)] == [None]
+    assert any("no closer look" in e["detail"] for e in events.of_kind("failure"))
+
+
+def test_perceive_takes_no_closer_look_without_a_wanted_logo(world):
+    kb, robot, events, context = world
+    robot.logo_range = 0.8
+    robot.put("far-cup", "Cup", 1, on_top(kb, "table-k1"), logo="orbit")
+    robot.teleport(PlanarPose(1, 5.0, -0.5, math.pi / 2))
+    write_board(candidate=candidate_at(kb, "table-k1-south"), description=keys.ObjectDescription("Cup"), searched=[])
+    assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
+    assert [name for name, _ in robot.calls] == ["perceive"]
+
+
 def test_look_points_cover_long_furniture_middle_first():
     kb = KnowledgeBase.load()  # the default building
     context = MissionContext(FakeRobot(START), kb, EventRecorder())

@@ -7,13 +7,17 @@ from pathlib import Path
 
 from py_trees.common import Status
 
-from executive.robot import Detection, FailureReason, ObjectQuery, RobotAction
+from executive.robot import ActionUpdate, Detection, FailureReason, ObjectQuery, PlanarPose, RobotAction
 from knowledge.model import ObjectInstance, Pose, Size
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
+from trees.manipulation import DEFAULT_STANDOFF, approach_pose
 
 SAME_OBJECT_RADIUS = 0.3  # metres: a detection this close to a known instance's last pose is that instance
 SAME_VIEW_RADIUS = 0.08  # metres: detections in two images this close are one object (cups are wider apart)
+LOGO_READING_DISTANCE = 0.9  # metres from the base: beyond this an unread logo is worth a closer look
+CLOSE_LOOK_STANDOFF = DEFAULT_STANDOFF  # metres from the base centre to the object for a closer look
+MIN_CLOSER_GAIN = 0.2  # metres: another place must be at least this much nearer the object to be worth it
 
 
 def detection_row(detection: Detection) -> dict:
@@ -25,47 +29,111 @@ def detection_row(detection: Detection) -> dict:
 
 class Perceive(RobotActionLeaf):
     """Look at each of the candidate's points in turn (one camera image each) and detect the described
-    class; fails "not detected" when no image shows one. An object seen in two images counts once."""
+    class; fails "not detected" when no image shows one. An object seen in two images counts once.
+
+    When a logo is wanted and an object of the class was seen too far away for its logo to be read
+    (SIFT needs a close view), the robot steps up to it — to the room's place nearest the object, or
+    straight toward it — and takes a closer look, the paper's "more specialised perception routines",
+    before the attributes are judged. If it cannot get closer (no path), the far view stands.
+    """
 
     def __init__(self, name: str = "Perceive"):
         super().__init__(name, reads=[keys.CANDIDATE, keys.DESCRIPTION], writes=[keys.DETECTIONS, keys.SEARCHED])
         self._looks: list[tuple[float, float, float]] = []
         self._look = (0.0, 0.0, 0.0)
         self._detections: list[Detection] = []
+        self._close_look = (0.0, 0.0, 0.0)  # the object stepped up to for a closer look
+        self._step_up_pose: PlanarPose | None = None
+        self._stepping_up = False
+        self._closer_looked = False
 
     def initialise(self) -> None:
         self._looks = list(self.bb.get(keys.CANDIDATE).looks)
         self._detections = []
+        self._stepping_up, self._closer_looked = False, False
         super().initialise()
 
     def start(self) -> RobotAction:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
+        if self._stepping_up:
+            self.doing = f"stepping up to the {description.object_class} at {candidate.name} for a closer look"
+            return self.context.robot.navigate_to(self._step_up_pose)
         looks = len(candidate.looks)
         self._look = self._looks.pop(0)
         self.doing = f"looking for {description.object_class} at {candidate.name}" + \
-            (f" (look {looks - len(self._looks)} of {looks})" if looks > 1 else "")
+            (f" (look {looks - len(self._looks)} of {looks})" if looks > 1 else "") + \
+            (" (closer look)" if self._closer_looked else "")
         # Ask for the class only: CheckAttributes judges the logo, and objects with another logo must be
         # seen too, so that they are recorded (a logo filter in perception would hide them).
         return self.context.robot.perceive(self._look, ObjectQuery(description.object_class))
 
-    def succeeded(self, result: list[Detection]) -> Status:
+    def succeeded(self, result: list[Detection] | None) -> Status:
+        if self._stepping_up:  # arrived: look at the object from here
+            self._stepping_up = False
+            self._looks.append(self._close_look)
+            return self.start_next()
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         seen = list(result or [])
         images = sorted({str(d.image_path) for d in seen if d.image_path})
         self.context.events.emit("perception", leaf=self.name, candidate=candidate.name, room=candidate.room,
                                  look_at=list(self._look), detections=[detection_row(d) for d in seen],
-                                 images=images or self._latest_images())
+                                 images=images or self._latest_images(), closer_look=self._closer_looked)
         for detection in seen:
             self._merge(detection)
-        if self._looks:
+        if self._looks or self._plan_closer_look():
             return self.start_next()
+        return self._finish()
+
+    def failed(self, update: ActionUpdate) -> Status:
+        if not self._stepping_up:
+            return super().failed(update)
+        self._stepping_up = False  # could not get closer: judge what the far view showed
+        reason = update.failure.value if update.failure is not None else "failed"
+        self.context.events.emit("failure", leaf=self.name, reason=reason, detail=f"no closer look: {update.message}")
+        return self._finish()
+
+    def _finish(self) -> Status:
+        candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         self.bb.set(keys.DETECTIONS, self._detections)
         self.bb.set(keys.SEARCHED, [*self.bb.get(keys.SEARCHED), candidate.place])
         if not self._detections:
             return self.fail(FailureReason.NOT_DETECTED.value, f"nothing seen at {candidate.name}")
         self.feedback_message = f"saw {len(self._detections)} at {candidate.name}"
         return Status.SUCCESS
+
+    def _plan_closer_look(self) -> bool:
+        """Step up to an object of the class whose logo could not be read from afar, once per visit."""
+        description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
+        if description.logo is None or self._closer_looked:
+            return False
+        if any(d.logo == description.logo for d in self._detections):
+            return False
+        base = self.context.robot.pose()
+        unread = [d for d in self._detections if d.object_class == description.object_class and d.logo is None
+                  and math.hypot(d.position[0] - base.x, d.position[1] - base.y) > LOGO_READING_DISTANCE]
+        if not unread:
+            return False
+        target = min(unread, key=lambda d: math.hypot(d.position[0] - base.x, d.position[1] - base.y)).position
+        pose = self._closer_place(base, target) or approach_pose(base, target, CLOSE_LOOK_STANDOFF)
+        if pose is None:
+            return False
+        self._closer_looked, self._stepping_up = True, True
+        self._close_look, self._step_up_pose = target, pose
+        return True
+
+    def _closer_place(self, base: PlanarPose, target: tuple[float, float, float]) -> PlanarPose | None:
+        """The map's place in the candidate's room nearest the object, if it is clearly nearer than here
+        (places are kept free to stand on; a pose merely closer may be inside the furniture)."""
+        candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
+        places = [p for p in self.context.kb.map.places if p.room is not None and p.room == candidate.room]
+        if not places:
+            return None
+        nearest = min(places, key=lambda p: math.hypot(p.pose.x - target[0], p.pose.y - target[1]))
+        here = math.hypot(base.x - target[0], base.y - target[1])
+        if math.hypot(nearest.pose.x - target[0], nearest.pose.y - target[1]) > here - MIN_CLOSER_GAIN:
+            return None
+        return PlanarPose(base.floor, nearest.pose.x, nearest.pose.y, nearest.pose.yaw)
 
     def _merge(self, detection: Detection) -> None:
         """Add a detection, or keep the better view (the more certain logo) of an object already seen."""
