@@ -352,6 +352,19 @@ def test_unreachable_grasp_moves_the_base_and_retries(world):
     assert tick_until_done(set_up(grasp_subtree(max_base_moves=2), context))[0] == Status.SUCCESS
     assert robot.action_names() == ["plan_grasp", "navigate_to", "plan_grasp", "grasp"]
     assert robot.holding() == "real-cup"
+    place = kb.map.entity("table-k1-south")  # the room's place nearest the cup, free to stand on by construction
+    assert (robot.pose().x, robot.pose().y) == pytest.approx((place.pose.x, place.pose.y))
+
+
+def test_the_approach_goes_straight_toward_the_object_when_no_place_is_nearer(world):
+    kb, robot, events, context = world
+    position = on_top(kb, "table-k1")
+    robot.put("real-cup", "Cup", 1, position, logo="orbit")
+    place = kb.map.entity("table-k1-south")
+    robot.teleport(PlanarPose(1, place.pose.x, place.pose.y, place.pose.yaw))
+    robot.reach = 0.6  # the place, 0.85 m away, is not close enough
+    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), arm_failure=None)
+    assert tick_until_done(set_up(grasp_subtree(max_base_moves=2), context))[0] == Status.SUCCESS
     assert math.hypot(robot.pose().x - position[0], robot.pose().y - position[1]) == pytest.approx(0.55)
 
 
@@ -363,7 +376,8 @@ def test_grasp_gives_up_when_moving_the_base_cannot_help(world):
     write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), arm_failure=None)
     assert tick_until_done(set_up(grasp_subtree(max_base_moves=2), context))[0] == Status.FAILURE
     assert failure().reason == "unreachable"
-    assert robot.action_names().count("plan_grasp") == 2  # far, then after one approach; the third try cannot move
+    # far; from the nearest place; from 0.55 m straight in front; then no move is left to try
+    assert robot.action_names().count("plan_grasp") == 3
 
 
 def test_put_down_places_the_held_object_at_the_delivery_position(world):

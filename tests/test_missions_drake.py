@@ -50,3 +50,16 @@ def test_a_sandwich_far_along_the_counter_is_seen_obliquely_and_reached_by_slidi
     report = run_mission(load_scenario(SCENARIOS / "sandwich_mission_offcentre.yaml"), tmp_path, progress=False)
     assert report.success, report.failure
     assert report.found_in == "f1-restaurant" and report.attempts[-1]["candidate"] == "f1-restaurant-counter-north"
+
+
+def test_without_known_cups_the_search_falls_back_to_commonsense_and_still_delivers(tmp_path):
+    report = run_mission(load_scenario(SCENARIOS / "cup_mission_no_instances.yaml"), tmp_path, progress=False)
+    assert report.success, report.failure
+    assert report.attempts[0]["strategy"] == "commonsense" and report.found_in == "f2-kitchen"
+
+
+def test_a_missing_cup_fails_cleanly_after_every_known_candidate(tmp_path):
+    report = run_mission(load_scenario(SCENARIOS / "cup_mission_missing.yaml"), tmp_path, progress=False)
+    assert not report.success and report.object is None
+    assert [a["candidate"] for a in report.attempts] == ["cup-f2-kitchen", "mug-f2-office", "cup-f3-office"]
+    assert json.loads((tmp_path / "report.json").read_text())["success"] is False

@@ -12,6 +12,8 @@ import py_trees
 from py_trees.common import Status
 
 from executive.robot import ActionUpdate, FailureReason, GraspPlan, PlanarPose, RobotAction
+from knowledge.model import Pose
+from knowledge.semantic_map import SemanticMap
 from trees import blackboard_keys as keys
 from trees.base import RobotActionLeaf
 
@@ -19,6 +21,24 @@ DEFAULT_STANDOFF = 0.55  # metres from the base centre to the object after an ap
 MIN_USEFUL_MOVE = 0.05  # metres: closer than this to the standoff, moving the base will not change the answer
 MIN_SIDEWAYS_MOVE = 0.25  # metres: an object ahead this far to the side of the base is first brought straight ahead
 MIN_AHEAD = 0.3  # metres: ... and at least this far ahead, i.e. on the furniture the base faces from its place
+MIN_PLACE_GAIN = 0.2  # metres: another place must be at least this much nearer the target to be worth going to
+
+
+def nearer_place(semantic_map: SemanticMap, base: PlanarPose, target: tuple[float, float, float],
+                 room: str | None) -> PlanarPose | None:
+    """The map's place in `room` nearest the target, if clearly nearer than the base is.
+
+    Places are kept free to stand on (the building checks the floor in front of each), whereas a pose
+    merely closer to an object on a deep table may lie inside the table's footprint.
+    """
+    places = [p for p in semantic_map.places if room is not None and p.room == room]
+    if not places:
+        return None
+    nearest = min(places, key=lambda p: math.hypot(p.pose.x - target[0], p.pose.y - target[1]))
+    here = math.hypot(base.x - target[0], base.y - target[1])
+    if math.hypot(nearest.pose.x - target[0], nearest.pose.y - target[1]) > here - MIN_PLACE_GAIN:
+        return None
+    return PlanarPose(base.floor, nearest.pose.x, nearest.pose.y, nearest.pose.yaw)
 
 
 def approach_pose(base: PlanarPose, target: tuple[float, float, float], standoff: float) -> PlanarPose | None:
@@ -43,7 +63,8 @@ def approach_pose(base: PlanarPose, target: tuple[float, float, float], standoff
 
 
 class ApproachIfUnreachable(RobotActionLeaf):
-    """After an UNREACHABLE arm plan, move the base toward the arm's target by the computed offset.
+    """After an UNREACHABLE arm plan, move the base toward the arm's target: to the room's place nearest
+    it when that is clearly nearer, else by the computed offset (`approach_pose`).
 
     `target_key` names what the arm reaches for; `position_of` gives its position (the grasp target's
     detection, or the delivery's put-down point).
@@ -62,7 +83,9 @@ class ApproachIfUnreachable(RobotActionLeaf):
             return Status.SUCCESS
         target = self.position_of(self.bb.get(self.target_key))
         base = self.context.robot.pose()
-        goal = approach_pose(base, target, self.standoff)
+        room = self.context.kb.map.room_at(Pose(*target))
+        goal = nearer_place(self.context.kb.map, base, target, room.name if room else None) \
+            or approach_pose(base, target, self.standoff)
         if goal is None:
             return self.fail(FailureReason.UNREACHABLE.value,
                              f"out of reach with the base already {self.standoff:.2f} m from "

@@ -11,13 +11,12 @@ from executive.robot import ActionUpdate, Detection, FailureReason, ObjectQuery,
 from knowledge.model import ObjectInstance, Pose, Size
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
-from trees.manipulation import DEFAULT_STANDOFF, approach_pose
+from trees.manipulation import DEFAULT_STANDOFF, approach_pose, nearer_place
 
 SAME_OBJECT_RADIUS = 0.3  # metres: a detection this close to a known instance's last pose is that instance
 SAME_VIEW_RADIUS = 0.08  # metres: detections in two images this close are one object (cups are wider apart)
 LOGO_READING_DISTANCE = 0.9  # metres from the base: beyond this an unread logo is worth a closer look
 CLOSE_LOOK_STANDOFF = DEFAULT_STANDOFF  # metres from the base centre to the object for a closer look
-MIN_CLOSER_GAIN = 0.2  # metres: another place must be at least this much nearer the object to be worth it
 
 
 def detection_row(detection: Detection) -> dict:
@@ -115,25 +114,14 @@ class Perceive(RobotActionLeaf):
         if not unread:
             return False
         target = min(unread, key=lambda d: math.hypot(d.position[0] - base.x, d.position[1] - base.y)).position
-        pose = self._closer_place(base, target) or approach_pose(base, target, CLOSE_LOOK_STANDOFF)
+        candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
+        pose = nearer_place(self.context.kb.map, base, target, candidate.room) \
+            or approach_pose(base, target, CLOSE_LOOK_STANDOFF)
         if pose is None:
             return False
         self._closer_looked, self._stepping_up = True, True
         self._close_look, self._step_up_pose = target, pose
         return True
-
-    def _closer_place(self, base: PlanarPose, target: tuple[float, float, float]) -> PlanarPose | None:
-        """The map's place in the candidate's room nearest the object, if it is clearly nearer than here
-        (places are kept free to stand on; a pose merely closer may be inside the furniture)."""
-        candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
-        places = [p for p in self.context.kb.map.places if p.room is not None and p.room == candidate.room]
-        if not places:
-            return None
-        nearest = min(places, key=lambda p: math.hypot(p.pose.x - target[0], p.pose.y - target[1]))
-        here = math.hypot(base.x - target[0], base.y - target[1])
-        if math.hypot(nearest.pose.x - target[0], nearest.pose.y - target[1]) > here - MIN_CLOSER_GAIN:
-            return None
-        return PlanarPose(base.floor, nearest.pose.x, nearest.pose.y, nearest.pose.yaw)
 
     def _merge(self, detection: Detection) -> None:
         """Add a detection, or keep the better view (the more certain logo) of an object already seen."""
