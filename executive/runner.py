@@ -69,6 +69,7 @@ class MissionReport:
     attempts: list[dict[str, Any]]
     failure: str | None  # why the mission failed: the failed phase and its last leaf failure, or why it stopped
     outputs: dict[str, str] = field(default_factory=dict)
+    order: str = "paper-eu"  # the commonsense strategy's visiting order
 
     def to_json(self) -> str:
         return json.dumps(asdict(self), indent=2)
@@ -212,14 +213,14 @@ def _clear_previous_run(out_dir: Path) -> None:
 
 
 def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, strategy: str | None = None,
-                greedy: bool | None = None, robot_factory: RobotFactory | None = None,
+                greedy: bool | None = None, order: str | None = None, robot_factory: RobotFactory | None = None,
                 progress: bool = True) -> MissionReport:
     """Run the scenario's mission to the end (success, failure or an exhausted budget) and report."""
     started = time.monotonic()
     _clear_previous_run(out_dir)
     kb = open_knowledge(scenario, scenario.experience_db or out_dir / "experience.sqlite")
     setup = resolve(scenario, kb)
-    spec = setup.mission_spec(strategy, greedy)
+    spec = setup.mission_spec(strategy, greedy, order)
     trees_dir, camera_dir = out_dir / "trees", out_dir / "camera"
     dump_trees(spec, trees_dir)
     camera_dir.mkdir(parents=True, exist_ok=True)
@@ -227,7 +228,8 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
     events = EventLog(out_dir / "events.jsonl", robot)
     events.emit("scenario", name=scenario.name, path=str(scenario.path), start=asdict(setup.start),
                 delivery={"stand": asdict(setup.delivery.stand), "put_down": list(setup.delivery.put_down)},
-                removed_instances=list(setup.removed_instances), strategy=spec.strategy, greedy=spec.greedy)
+                removed_instances=list(setup.removed_instances), strategy=spec.strategy, greedy=spec.greedy,
+                order=spec.order)
     root = build_mission_tree(spec)
     tree = py_trees.trees.BehaviourTree(root)
     watcher = StatusWatcher(root, events, trees_dir / "snapshots.txt")
@@ -321,7 +323,7 @@ def _report(scenario: Scenario, spec: MissionSpec, root: py_trees.behaviour.Beha
         travel_distance=round(stats.travel_distance, 3), elevator_rides=stats.elevator_rides,
         sim_time=round(stats.sim_time, 3), wall_time=round(wall_time, 3), ticks=events.tick,
         strategy=spec.strategy, greedy=spec.greedy, attempts=[asdict(a) for a in attempts],
-        failure=failure, outputs=outputs)
+        failure=failure, outputs=outputs, order=spec.order)
 
 
 def _failure_text(root: py_trees.behaviour.Behaviour, events: EventLog, attempts: list[keys.Attempt],

@@ -18,6 +18,13 @@ Keys (`?` = optional; paths are relative to the scenario file; yaw in degrees):
                         task's class)
     strategy?           try-in-order (default), known-instances or commonsense
     greedy?             re-rank after each unsuccessful visit (default false)
+    order?              the commonsense strategy's visiting order, a belief-based planner of
+                        knowledge/search_strategies.py: paper-eu (default: the paper's EU ranking),
+                        greedy-eu (= paper-eu with greedy), nearest, most-probable or optimal (minimum
+                        expected travel cost); planned over the places to search from the robot's pose
+                        with the evaluation's belief and costs (knowledge/evaluation.py::plan_visits);
+                        or oracle: first the places facing the furniture the sought world object is on
+                        (reads the simulator's truth: the lower bound for `eval --sim`)
     max_base_moves?     base moves toward an unreachable object before giving up the grasp (default 2)
     budgets?:           {max_ticks?: 20000, max_sim_time?: 3600 (s)}
 Every error names the file and line: `scenarios/x.yaml:12: unknown furniture 'tabel' (known: ...)`.
@@ -40,6 +47,7 @@ from knowledge.predicates import KnowledgeBase
 from knowledge.semantic_map import SemanticMap, UnknownTermError
 from trees.blackboard_keys import Delivery, Task
 from trees.mission import MissionSpec
+from trees.queries import DEFAULT_ORDER, ORDER_NAMES
 from trees.strategies import DEFAULT_STRATEGY, STRATEGIES
 
 
@@ -87,7 +95,7 @@ _LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _Lin
 _LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _LineLoader.construct_sequence)
 
 _TOP_KEYS = {"name", "map", "commonsense", "experience_db", "task", "start", "deliver", "world_objects",
-             "remove_instances", "strategy", "greedy", "max_base_moves", "budgets"}
+             "remove_instances", "strategy", "greedy", "order", "max_base_moves", "budgets"}
 
 
 @dataclass(frozen=True)
@@ -111,6 +119,7 @@ class Scenario:
     max_base_moves: int
     budgets: Budgets
     raw: _Map  # the parsed document, with line numbers, for resolution errors
+    order: str = DEFAULT_ORDER
 
     def error(self, message: str, node: Any = None, key: str | None = None) -> ScenarioError:
         """An error at `node[key]`'s line (or `node`'s, or the file's)."""
@@ -132,10 +141,13 @@ class MissionSetup:
     delivery: Delivery
     world_objects: tuple[WorldObject, ...]
     removed_instances: tuple[str, ...]
+    truth_places: tuple[str, ...] = ()  # places facing the furniture a world object of the task's class is on
 
-    def mission_spec(self, strategy: str | None = None, greedy: bool | None = None) -> MissionSpec:
+    def mission_spec(self, strategy: str | None = None, greedy: bool | None = None,
+                     order: str | None = None) -> MissionSpec:
         return MissionSpec(self.scenario.task, self.delivery, strategy or self.scenario.strategy,
-                           self.scenario.greedy if greedy is None else greedy, self.scenario.max_base_moves)
+                           self.scenario.greedy if greedy is None else greedy, self.scenario.max_base_moves,
+                           order=order or self.scenario.order, truth_places=self.truth_places)
 
 
 def load_scenario(path: Path | str) -> Scenario:
@@ -179,6 +191,9 @@ def load_scenario(path: Path | str) -> Scenario:
     greedy = doc.get("greedy", False)
     if not isinstance(greedy, bool):
         raise ScenarioError(path, doc.lines["greedy"], "'greedy' must be true or false")
+    order = _optional_str(path, doc, "order") or DEFAULT_ORDER
+    if order not in ORDER_NAMES:
+        raise ScenarioError(path, doc.lines["order"], f"unknown order '{order}' (known: {', '.join(ORDER_NAMES)})")
     max_base_moves = _number(path, doc, "max_base_moves", 2, integer=True)
     budgets_node = doc.get("budgets", _Map())
     if not isinstance(budgets_node, _Map):
@@ -190,7 +205,7 @@ def load_scenario(path: Path | str) -> Scenario:
     if not isinstance(doc.get("world_objects"), _Seq):
         raise ScenarioError(path, doc.lines.get("world_objects", doc.line), "'world_objects' must be a list")
     return Scenario(path, _optional_str(path, doc, "name") or path.stem, file_key("map"), file_key("commonsense"),
-                    file_key("experience_db"), task, strategy, greedy, int(max_base_moves), budgets, doc)
+                    file_key("experience_db"), task, strategy, greedy, int(max_base_moves), budgets, doc, order)
 
 
 def open_knowledge(scenario: Scenario, experience_db: Path | None = None) -> KnowledgeBase:
@@ -225,7 +240,17 @@ def resolve(scenario: Scenario, kb: KnowledgeBase) -> MissionSetup:
     if duplicates:
         raise scenario.error(f"world object names must be unique: {', '.join(duplicates)}", doc, "world_objects")
     removed = _remove_instances(scenario, kb)
-    return MissionSetup(scenario, kb, start, delivery, world, removed)
+    return MissionSetup(scenario, kb, start, delivery, world, removed, _truth_places(scenario, semantic_map))
+
+
+def _truth_places(scenario: Scenario, semantic_map: SemanticMap) -> tuple[str, ...]:
+    """The places facing furniture that a world object of the task's class stands `on`: where the oracle
+    order (the simulation check's lower bound) looks first. Only that order reads the simulator's truth."""
+    hierarchy, wanted = semantic_map.hierarchy, scenario.task.object_class
+    furniture = {node["on"] for node in scenario.raw["world_objects"]
+                 if isinstance(node, _Map) and isinstance(node.get("on"), str) and isinstance(node.get("class"), str)
+                 and (node["class"] == wanted or hierarchy.is_a(node["class"], wanted))}
+    return tuple(p.name for p in semantic_map.places if p.in_front_of in furniture)
 
 
 def _require_map(path: Path, node: _Map, key: str) -> _Map:

@@ -2,8 +2,13 @@
 
 Each simulated trial puts the object on the furniture that the trial's drawn place faces, forgets every
 known instance of its class (so the robot must search by commonsense) and runs the mission tree
-(executive.runner.run_mission). The mission tree searches in the paper's expected-utility order, so
-the strategies it can execute are paper-eu (ranked once) and greedy-eu (re-ranked after each visit).
+(executive.runner.run_mission). The tree's commonsense strategy visits places in the order of any
+belief-based planner (scenario key `order`: paper-eu, greedy-eu, nearest, most-probable, optimal), so each
+of those strategies is simulated with its own order. The tree plans from the start pose over the places it
+searches (places with P > 0 the robot can reach), with the evaluation's belief and costs
+(knowledge/evaluation.py::plan_visits); the model plans over all candidates, so the two orders can differ
+where the model has zero-belief places or room centres. The oracle is simulated too (`order: oracle`: the
+tree goes first to the places facing the furniture the object was put on).
 
 The simulated travel cost until found is measured the way the model counts it: metres driven by the
 base up to the perception that found the object, plus the cost model's elevator cost of every ride
@@ -27,10 +32,12 @@ from executive.runner import RobotFactory
 from executive.scenario import MissionSetup, load_scenario
 from knowledge.evaluation import Evaluation, EvaluationError, Evaluator, StrategyResult, draw_places
 from knowledge.search_strategies import ORACLE
+from trees.queries import ORDER_NAMES
 
 log = logging.getLogger(__name__)
 
-SIM_GREEDY = {"paper-eu": False, "greedy-eu": True}  # strategies the mission tree executes: re-rank or not
+SIM_ORDERS: tuple[str, ...] = ORDER_NAMES  # strategies the mission tree executes (its commonsense `order`),
+                                           # the oracle included
 SOUGHT = "sought-object"
 
 
@@ -126,7 +133,7 @@ def write_scenario(evaluator: Evaluator, place: str, strategy: str, directory: P
         "world_objects": [{"name": SOUGHT, "class": evaluator.concept, "on": furniture}],
         "remove_instances": "all",
         "strategy": "commonsense",
-        "greedy": SIM_GREEDY[strategy],
+        "order": strategy,
     }
     if map_path is not None:
         document["map"] = str(Path(map_path).resolve())
@@ -162,9 +169,9 @@ def simulate(evaluator: Evaluator, evaluation: Evaluation, truth: np.ndarray, tr
              robot_factory: RobotFactory | None = None,
              progress: Callable[[Iterable], Iterable] | None = None) -> list[SimTrial]:
     """Run the first `trials` of the evaluation's draws as missions, for each strategy the tree can run."""
-    strategies = [name for name in evaluation.routes if name in SIM_GREEDY]
+    strategies = [name for name in evaluation.routes if name in SIM_ORDERS]
     if not strategies:
-        raise EvaluationError(f"--sim runs the mission tree's strategies ({', '.join(SIM_GREEDY)}); "
+        raise EvaluationError(f"--sim runs the mission tree's strategies ({', '.join(SIM_ORDERS)}); "
                               f"none of them is among the evaluated ones")
     places = draw_places(truth, 0, trials, seed)
     jobs = []

@@ -26,7 +26,7 @@ import zlib
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Callable, Iterable, Iterator, Mapping, Sequence
+from typing import Callable, Collection, Iterable, Iterator, Mapping, Sequence
 
 import numpy as np
 import yaml
@@ -36,6 +36,7 @@ from knowledge.path_cost import PathCostModel, RobotLocation
 from knowledge.predicates import KnowledgeBase
 from knowledge.ranking import Ranker
 from knowledge.search_strategies import ORACLE, Route, SearchProblem, plan
+from knowledge.utility import utility
 
 log = logging.getLogger(__name__)
 
@@ -122,6 +123,58 @@ def _search_problem(candidates: MapCandidates, start: np.ndarray, ranker: Ranker
     return SearchProblem(candidates.names, start, candidates.cost, belief, per_place, candidates.rooms)
 
 
+def reachable_problem(kb: KnowledgeBase, concept: str, robot: RobotLocation,
+                      candidates: MapCandidates | None = None,
+                      keep: Collection[str] | None = None) -> tuple[MapCandidates, SearchProblem]:
+    """The search problem from `robot`: the map's candidates (or `candidates`) reachable from there,
+    only those named in `keep` if given, with the ranking's belief and the path-cost model's costs.
+
+    The evaluation plans with it, and so does the mission tree's commonsense strategy (from the
+    robot's current pose, over the places it still has to search)."""
+    candidates = candidates if candidates is not None else map_candidates(kb)
+    if keep is not None:
+        wanted = set(keep)
+        candidates = _subset(candidates, np.array([name in wanted for name in candidates.names], dtype=bool))
+        if not candidates.names:
+            raise EvaluationError("none of the places to search is a candidate of the map")
+    start = kb.cost_model.costs(robot, candidates.levels, candidates.xy)
+    reachable = np.isfinite(start)
+    if not reachable.any():
+        raise EvaluationError(f"no place of map '{kb.map.name}' is reachable from floor {robot.floor}")
+    if not reachable.all():
+        log.warning("%d places are unreachable from floor %d and left out", (~reachable).sum(), robot.floor)
+        candidates = _subset(candidates, reachable)
+        start = start[reachable]
+    return candidates, _search_problem(candidates, start, kb.ranker, concept)
+
+
+@dataclass(frozen=True)
+class PlannedVisit:
+    """One place of a planned search order: its belief, its room's P(ρ|x), its cost from the start along
+    the order and the paper's EU from the start."""
+
+    place: str
+    belief: float
+    probability: float
+    cumulative_cost: float
+    expected_utility: float
+
+
+def plan_visits(kb: KnowledgeBase, concept: str, robot: RobotLocation, strategy: str,
+                places: Collection[str], candidates: MapCandidates | None = None) -> tuple[list[PlannedVisit], float]:
+    """`strategy`'s visiting order over `places` (map candidate names) from `robot`, and its expected cost.
+
+    Places the map does not hold as candidates or the robot cannot reach are left out (the caller visits
+    them after the planned ones, if at all)."""
+    _, problem = reachable_problem(kb, concept, robot, candidates, keep=places)
+    route = plan(strategy, problem)
+    order = route.order if route.order is not None else np.argsort(problem.start_cost, kind="stable")
+    eu = problem.room_probability * np.asarray(utility(problem.start_cost, kb.epsilon), dtype=float)
+    visits = [PlannedVisit(problem.places[i], float(problem.belief[i]), float(problem.room_probability[i]),
+                           float(route.cumulative[i]), float(eu[i])) for i in order.tolist()]
+    return visits, route.expected_cost
+
+
 @dataclass
 class Evaluator:
     """One map, object and start: the knowledge base, the reachable candidates and the search problem."""
@@ -136,16 +189,8 @@ class Evaluator:
     def build(cls, kb: KnowledgeBase, object_term: str, robot: RobotLocation,
               candidates: MapCandidates | None = None) -> "Evaluator":
         concept = kb.concept(object_term)
-        candidates = candidates if candidates is not None else map_candidates(kb)
-        start = kb.cost_model.costs(robot, candidates.levels, candidates.xy)
-        reachable = np.isfinite(start)
-        if not reachable.any():
-            raise EvaluationError(f"no place of map '{kb.map.name}' is reachable from floor {robot.floor}")
-        if not reachable.all():
-            log.warning("%d places are unreachable from floor %d and left out", (~reachable).sum(), robot.floor)
-            candidates = _subset(candidates, reachable)
-            start = start[reachable]
-        return cls(kb, concept, robot, candidates, _search_problem(candidates, start, kb.ranker, concept))
+        candidates, problem = reachable_problem(kb, concept, robot, candidates)
+        return cls(kb, concept, robot, candidates, problem)
 
     def with_model(self, location_model: LocationModel) -> SearchProblem:
         """The same candidates and start under another location model (the learning loop's)."""

@@ -120,11 +120,20 @@ def test_sim_runs_missions_and_reports_the_same_figures(capsys, tmp_path, monkey
                     "--sim-out", str(tmp_path), "--strategies", "paper-eu,optimal,oracle")
     simulated = [row for row in rows if row.get("source") == "simulation"]
     model = {row["strategy"]: row for row in rows if "source" not in row}
-    assert [row["strategy"] for row in simulated] == ["paper-eu"] and simulated[0]["trials"] == 2
+    # every strategy the tree executes is simulated, with its own order (the oracle straight to the object)
+    assert [row["strategy"] for row in simulated] == ["paper-eu", "optimal", "oracle"]
+    assert all(row["trials"] == 2 for row in simulated)
     assert simulated[0]["success_rate"] >= 0 and simulated[0]["mean_cost"] > 0
-    assert simulated[0]["expected_cost"] == model["paper-eu"]["expected_cost"]
+    for row in simulated:
+        assert row["expected_cost"] == model[row["strategy"]]["expected_cost"]
+    sim = {row["strategy"]: row for row in simulated}
+    assert sim["oracle"]["mean_visits"] == 1.0 and sim["oracle"]["mean_cost"] <= sim["paper-eu"]["mean_cost"]
     scenarios = sorted(tmp_path.glob("trial-*/scenario.yaml"))
-    assert [p.parent.name for p in scenarios] == ["trial-0000-paper-eu", "trial-0001-paper-eu"]
+    assert [p.parent.name for p in scenarios] == [f"trial-{t:04d}-{s}" for t in (0, 1)
+                                                  for s in ("optimal", "oracle", "paper-eu")]
+    orders = [json.loads(line).get("order") for line in (tmp_path / "trial-0000-optimal" / "events.jsonl")
+              .read_text().splitlines() if '"search order"' in line]
+    assert orders and set(orders) == {"optimal"}
     assert all((p.parent / "report.json").is_file() for p in scenarios)
     assert main(["eval", "--object", "Cup", *DEFAULT_START, "--trials", "5", "--sim", "9"]) == 2
     assert "--sim must be between 1 and --trials (5)" in capsys.readouterr().err

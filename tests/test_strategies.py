@@ -1,6 +1,8 @@
 """Try-in-order strategies: candidate order, fall-through to commonsense, the greedy variant's re-ranking."""
 from __future__ import annotations
 
+import math
+
 import py_trees
 import pytest
 from py_trees.common import Status
@@ -105,3 +107,119 @@ def test_a_candidate_without_path_is_skipped_for_the_next():
 def test_unknown_strategy_names_the_known_ones():
     with pytest.raises(UnknownStrategyNameError, match="try-in-order"):
         search_subtree("random-walk")
+
+
+# --- the commonsense strategy's visiting order: any belief-based planner of knowledge/search_strategies.py ---
+def typed_corridor_kb(rooms: list[tuple[str, float]]):
+    """One floor, one room (with a table and a place south of it) of the given type centred at each x."""
+    from knowledge.model import Level, MapContents, Pose, Size
+    from knowledge.semantic_map import SemanticMap
+    from tiny_world import _hierarchy, _kb, _room_with
+    level = Level("L1", 1, Pose(0.0, 0.0, 0.0), Size(80.0, 10.0, 3.0))
+    parts = [_room_with(f"room-{i}", (kind,), "L1", 0.0, x, f"table-{i}", "Table") for i, (kind, x) in enumerate(rooms)]
+    contents = MapContents("typed-corridor", levels=[level], rooms=[p[0] for p in parts],
+                           furniture=[p[1] for p in parts], places=[p[2] for p in parts])
+    return _kb(SemanticMap(contents, _hierarchy()), None)
+
+
+# Offices (P(cup) low) at 2 m and 5 m, kitchens (high) at -6 m and 20 m: EU goes kitchen, kitchen, office,
+# office (1, 3, 0, 2); nearest sweeps right then left (0, 2, 1, 3); the expected-cost optimum takes the
+# near kitchen first, then the offices on the way to the far kitchen (1, 0, 2, 3).
+TYPED = [("OfficeRoom", 2.0), ("Kitchen", -6.0), ("OfficeRoom", 5.0), ("Kitchen", 20.0)]
+
+
+def run_ordered(order: str | None, greedy: bool = False) -> tuple[Status, EventRecorder]:
+    kb = typed_corridor_kb(TYPED)
+    robot = FakeRobot(PlanarPose(1, 0.0, 0.0))
+    robot.put("cup", "Cup", 1, on_top(kb, "table-3"), logo="orbit")
+    events = EventRecorder()
+    write_board(description=ORBIT, attempts=[], rooms_visited=[], searched=[], failure=None)
+    tree = strategy_subtree(COMMONSENSE, greedy, order)
+    status, _ = tick_until_done(set_up(tree, MissionContext(robot, kb, events)), max_ticks=500)
+    return status, events
+
+
+@pytest.mark.parametrize("order, expected", [
+    ("paper-eu", ["table-1-south", "table-3-south"]),
+    (None, ["table-1-south", "table-3-south"]),
+    ("nearest", ["table-0-south", "table-2-south", "table-1-south", "table-3-south"]),
+    ("optimal", ["table-1-south", "table-0-south", "table-2-south", "table-3-south"]),
+    ("most-probable", ["table-1-south", "table-3-south"]),
+])
+def test_commonsense_visits_places_in_the_planners_order(order, expected):
+    from knowledge.evaluation import plan_visits
+    from knowledge.path_cost import RobotLocation
+    status, events = run_ordered(order)
+    assert status == Status.SUCCESS and visited() == expected
+    decisions = [e for e in events.of_kind("decision") if e["decision"] == "search order"]
+    if order is None:
+        assert not decisions  # no order asked for: the EU ranking as before, nothing new logged
+        return
+    assert len(decisions) == 1 and decisions[0]["order"] == order
+    rows = decisions[0]["candidates"]
+    assert [row["name"] for row in rows][:len(expected)] == expected
+    assert all(0 < row["belief"] < 1 for row in rows) and math.isclose(sum(r["belief"] for r in rows), 1.0)
+    assert all(("expected_utility" in row) == (order == "paper-eu") for row in rows)
+    if order in ("nearest", "optimal"):  # the tree's order is the planner's own
+        kb = typed_corridor_kb(TYPED)
+        planned, _ = plan_visits(kb, "Cup", RobotLocation(1, 0.0, 0.0), order, [p.name for p in kb.map.places])
+        assert [v.place for v in planned] == expected
+
+
+def test_greedy_eu_order_is_the_greedy_flag():
+    status, events = run_ordered("greedy-eu")
+    assert status == Status.SUCCESS and visited() == ["table-1-south", "table-3-south"]
+    assert [e for e in events.of_kind("decision") if e["decision"] == "re-ranked"]
+
+
+def test_known_instances_ignore_the_order():
+    kb = tiny_kb()
+    robot = FakeRobot(PlanarPose(1, 0.0, 0.0))
+    status_default, _ = run_search(kb, robot, KNOWN_INSTANCES)
+    default = visited()
+    py_trees.blackboard.Blackboard.clear()
+    write_board(description=ORBIT, attempts=[], rooms_visited=[], searched=[], failure=None)
+    tree = strategy_subtree(KNOWN_INSTANCES, False, "nearest")
+    status, _ = tick_until_done(set_up(tree, MissionContext(FakeRobot(PlanarPose(1, 0.0, 0.0)), tiny_kb(),
+                                                            EventRecorder())), max_ticks=500)
+    assert status == status_default and visited() == default
+
+
+def test_unknown_order_in_a_scenario_is_one_line_with_file_line_and_exit_2(tmp_path, capsys):
+    from executive.cli import main
+    path = tmp_path / "scenario.yaml"
+    path.write_text("task: {object: Cup}\nstart: {place: f2-kitchen-counter-north}\nworld_objects: []\n"
+                    "order: fastest\n", encoding="utf-8")
+    assert main(["run", str(path), "--out", str(tmp_path / "out"), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert err.startswith(f"error: {path}:4:") and "unknown order 'fastest'" in err and "optimal" in err
+
+
+def test_order_option_reaches_the_tree_report_and_events(tmp_path, monkeypatch):
+    import json
+    from pathlib import Path
+    from executive.runner import run_mission
+    from executive.scenario import load_scenario
+    from fake_robot import fake_robot_factory
+    scenarios = Path(__file__).resolve().parents[1] / "scenarios"
+    report = run_mission(load_scenario(scenarios / "sandwich_mission.yaml"), tmp_path, order="optimal",
+                         robot_factory=fake_robot_factory, progress=False)
+    assert report.success and report.order == "optimal"
+    events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
+    orders = [e for e in events if e.get("decision") == "search order"]
+    assert orders and orders[0]["order"] == "optimal" and orders[0]["expected_cost"] > 0
+    assert report.attempts[0]["candidate"] == orders[0]["candidates"][0]["name"]
+
+
+def test_oracle_order_goes_to_the_true_place_first():
+    kb = typed_corridor_kb(TYPED)
+    robot = FakeRobot(PlanarPose(1, 0.0, 0.0))
+    robot.put("cup", "Cup", 1, on_top(kb, "table-2"), logo="orbit")
+    events = EventRecorder()
+    write_board(description=ORBIT, attempts=[], rooms_visited=[], searched=[], failure=None)
+    tree = strategy_subtree(COMMONSENSE, False, "oracle", truth=("table-2-south",))
+    status, _ = tick_until_done(set_up(tree, MissionContext(robot, kb, events)), max_ticks=500)
+    assert status == Status.SUCCESS and visited() == ["table-2-south"]
+    decision = [e for e in events.of_kind("decision") if e["decision"] == "search order"][0]
+    assert decision["order"] == "oracle" and decision["truth"] == ["table-2-south"]

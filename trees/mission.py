@@ -15,6 +15,7 @@ from trees import blackboard_keys as keys
 from trees.base import ContextLeaf
 from trees.manipulation import DEFAULT_STANDOFF, grasp_subtree, put_down_subtree
 from trees.motion import go_to
+from trees.queries import DEFAULT_ORDER
 from trees.strategies import DEFAULT_STRATEGY, search_subtree
 from trees.task import ResolveTaskDescription
 
@@ -29,6 +30,8 @@ class MissionSpec:
     greedy: bool = False
     max_base_moves: int = 2
     standoff: float = DEFAULT_STANDOFF
+    order: str = DEFAULT_ORDER  # the commonsense strategy's visiting order (trees.queries.ORDER_NAMES)
+    truth_places: tuple[str, ...] = ()  # where the oracle order looks first: places facing the object
 
 
 class StartMission(ContextLeaf):
@@ -46,7 +49,8 @@ class StartMission(ContextLeaf):
             self.bb.set(key, value)
         task = self.spec.task
         self.context.events.emit("mission", leaf=self.name, object_class=task.object_class, owner=task.owner,
-                                 logo=task.logo, strategy=self.spec.strategy, greedy=self.spec.greedy)
+                                 logo=task.logo, strategy=self.spec.strategy, greedy=self.spec.greedy,
+                                 order=self.spec.order)
         self.feedback_message = f"fetch {task.object_class}" + (f" of {task.owner}" if task.owner else "")
         return Status.SUCCESS
 
@@ -66,7 +70,7 @@ def build_mission_tree(spec: MissionSpec) -> py_trees.behaviour.Behaviour:
     return py_trees.composites.Sequence(title, memory=True, children=[
         StartMission(spec),
         ResolveTaskDescription(),
-        search_subtree(spec.strategy, spec.greedy),
+        search_subtree(spec.strategy, spec.greedy, spec.order, spec.truth_places),
         grasp_subtree(spec.max_base_moves, spec.standoff),
         return_subtree(spec.delivery),
         put_down_subtree(spec.max_base_moves, spec.standoff),
@@ -77,7 +81,7 @@ def named_subtrees(spec: MissionSpec) -> dict[str, py_trees.behaviour.Behaviour]
     """The mission and its reusable subtrees, by file stem, for the tree dumps."""
     return {
         "mission": build_mission_tree(spec),
-        "search": search_subtree(spec.strategy, spec.greedy),
+        "search": search_subtree(spec.strategy, spec.greedy, spec.order, spec.truth_places),
         "go_to_with_elevator": go_to("Go to"),
         "grasp_with_retry": grasp_subtree(spec.max_base_moves, spec.standoff),
         "put_down_with_retry": put_down_subtree(spec.max_base_moves, spec.standoff),

@@ -4,6 +4,10 @@ Both strategies rank through the knowledge base's whole-map place ranking (path 
 the robot's pose): a commonsense candidate is a place with its room's P(ρ|x); a known-instance candidate
 is the instance, seen from the best of its lookForAt places, with P = 1 (the paper assumes known instances
 are where the map says with equal probability, so their EU is the utility alone).
+
+The commonsense ranking can then be put in another planner's order (`order_candidates`: nearest,
+most-probable, optimal, ... of knowledge/search_strategies.py, planned by knowledge/evaluation.py's
+`plan_visits` with the evaluation's belief and costs).
 """
 from __future__ import annotations
 
@@ -13,13 +17,30 @@ from typing import Collection
 from py_trees.common import Status
 
 from executive.robot import PlanarPose
+from knowledge.evaluation import EvaluationError, plan_visits
 from knowledge.model import Furniture, ObjectInstance, Place
 from knowledge.path_cost import RobotLocation
 from knowledge.ranking import RankedPlace
+from knowledge.search_strategies import ORDERS
 from knowledge.semantic_map import UnknownTermError
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf
 from trees.context import MissionContext
+
+PAPER_EU, GREEDY_EU = "paper-eu", "greedy-eu"
+EU_ORDERS = (PAPER_EU, GREEDY_EU)  # orders the EU ranking itself gives (greedy-eu: re-ranked after each miss)
+ORACLE = "oracle"  # straight to the places facing where the simulator put the object (the lower bound)
+ORDER_NAMES: tuple[str, ...] = (*ORDERS, ORACLE)  # the planners of knowledge/search_strategies.py
+DEFAULT_ORDER = PAPER_EU
+
+
+class UnknownOrderNameError(KeyError):
+    def __init__(self, name: str):
+        super().__init__(f"unknown order '{name}' (known: {', '.join(ORDER_NAMES)})")
+
+    def __str__(self) -> str:
+        return str(self.args[0])
+
 
 LOOK_AHEAD = 0.8  # metres ahead of a place with no furniture in front: where the robot looks
 LOOK_HEIGHT = 0.8  # metres above the floor for that look
@@ -92,6 +113,50 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
     return sorted(candidates, key=lambda c: (c.name not in space.fulfilling, -c.expected_utility, c.name))
 
 
+def order_candidates(context: MissionContext, space: keys.SearchSpace, pose: PlanarPose,
+                     candidates: list[keys.Candidate], order: str,
+                     truth: Collection[str] = ()) -> tuple[list[keys.Candidate], dict]:
+    """The EU-ranked commonsense candidates in `order`'s visiting order from `pose`, and the decision to log.
+
+    The plan is knowledge/evaluation.py's (`plan_visits`: the evaluation's candidates, belief and costs),
+    over the places still to search. EU orders keep the EU ranking (the tree's own, as before); the others
+    take the planner's order, and candidates the planner left out (unreachable in its cost model) follow
+    in EU order. The oracle (for the simulation check only) visits the places in `truth` first, the places
+    facing where the simulator put the object, then the rest in EU order."""
+    if order not in ORDER_NAMES:
+        raise UnknownOrderNameError(order)
+    if not candidates:
+        return candidates, {"order": order, "candidates": []}
+    try:
+        planned, expected = plan_visits(context.kb, space.object_class, robot_location(pose),
+                                        PAPER_EU if order == ORACLE else order, [c.place for c in candidates])
+    except EvaluationError as error:
+        log_rows = [dict(c.row(), belief=None) for c in candidates]
+        return candidates, {"order": order, "candidates": log_rows, "planned": False, "reason": str(error)}
+    by_place = {visit.place: visit for visit in planned}
+    if order == ORACLE:
+        candidates = sorted(candidates, key=lambda c: c.place not in set(truth))
+    elif order not in EU_ORDERS:
+        position = {visit.place: i for i, visit in enumerate(planned)}
+        candidates = sorted(candidates, key=lambda c: position.get(c.place, len(position)))  # stable: EU after
+    rows = []
+    for c in candidates:
+        visit = by_place.get(c.place)
+        row = {"name": c.name, "room": c.room, "room_type": c.room_type,
+               "belief": round(visit.belief, 6) if visit else None,
+               "probability": round(c.probability, 6), "path_cost": round(c.path_cost, 3),
+               "planned_cost": round(visit.cumulative_cost, 3) if visit and order in ORDERS
+               and order not in EU_ORDERS else None}
+        if order in EU_ORDERS:
+            row["expected_utility"] = round(c.expected_utility, 6)
+        rows.append(row)
+    decision = {"order": order, "candidates": rows,
+                "expected_cost": round(expected, 3) if order in ORDERS and order not in EU_ORDERS else None}
+    if order == ORACLE:
+        decision["truth"] = sorted(truth)
+    return candidates, decision
+
+
 class QueryKnownInstances(ContextLeaf):
     """hasType(Obj, Class) over the map, keeping instances that fulfil or do not contradict the
     description; fails when none fit, so the try-in-order selector moves on."""
@@ -159,19 +224,32 @@ class QueryCommonsenseLocations(ContextLeaf):
 
 
 class RankCandidates(ContextLeaf):
-    """Rank the search space by expected utility from the robot's current pose."""
+    """Rank the search space by expected utility from the robot's current pose; for commonsense places with
+    `order` set, then put them in that planner's visiting order (logged as the "search order" decision)."""
 
-    def __init__(self, name: str = "Rank by expected utility"):
+    def __init__(self, name: str = "Rank by expected utility", order: str | None = None,
+                 truth: Collection[str] = ()):
         super().__init__(name, reads=[keys.SEARCH_SPACE, keys.SEARCHED], writes=[keys.CANDIDATES])
+        if order is not None and order not in ORDER_NAMES:
+            raise UnknownOrderNameError(order)
+        self.order, self.truth = order, tuple(truth)
 
     def update(self) -> Status:
         space: keys.SearchSpace = self.bb.get(keys.SEARCH_SPACE)
-        candidates = rank_candidates(self.context, space, self.context.robot.pose(), self.read(keys.SEARCHED, ()))
+        pose = self.context.robot.pose()
+        candidates = rank_candidates(self.context, space, pose, self.read(keys.SEARCHED, ()))
         self.context.events.emit("decision", leaf=self.name, decision="ranking", space=space.kind,
                                  candidates=[c.row() for c in candidates])
         if not candidates:
             return self.fail("no candidates", f"no reachable location to search for {space.object_class}")
+        if self.order is not None and space.kind == "places":
+            candidates, decision = order_candidates(self.context, space, pose, candidates, self.order,
+                                                   self.truth)
+            self.context.events.emit("decision", leaf=self.name, decision="search order", **decision)
         self.bb.set(keys.CANDIDATES, candidates)
         best = candidates[0]
-        self.feedback_message = f"{len(candidates)} ranked; best {best.name} (EU {best.expected_utility:.4f})"
+        if self.order is not None and self.order not in EU_ORDERS and space.kind == "places":
+            self.feedback_message = f"{len(candidates)} in {self.order} order; first {best.name}"
+        else:
+            self.feedback_message = f"{len(candidates)} ranked; best {best.name} (EU {best.expected_utility:.4f})"
         return Status.SUCCESS

@@ -4,6 +4,12 @@ Search = Selector(memory)[ known instances, commonsense ]; each strategy is
 Sequence[ query, rank, VisitInOrder(visit one candidate) ]. VisitInOrder hands the child one candidate
 at a time until the object is found; with `greedy` it re-ranks the rest from the robot's new pose after
 every unsuccessful visit (the paper's greedy variant, section V-C).
+
+The commonsense strategy's `order` names a belief-based planner of knowledge/search_strategies.py
+(paper-eu, greedy-eu, nearest, most-probable, optimal): its rank leaf puts the EU-ranked places in that
+planner's visiting order (greedy-eu is paper-eu re-ranked after each miss; with `greedy`, the other orders
+are planned again over what is left from each new pose); `oracle` goes first to the places facing where the
+simulator put the object (the simulation check's lower bound). The known-instances strategy ignores it.
 """
 from __future__ import annotations
 
@@ -17,7 +23,8 @@ from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, UsesContext
 from trees.motion import go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
-from trees.queries import QueryCommonsenseLocations, QueryKnownInstances, RankCandidates, rank_candidates
+from trees.queries import (EU_ORDERS, GREEDY_EU, QueryCommonsenseLocations, QueryKnownInstances, RankCandidates,
+                           UnknownOrderNameError, order_candidates, rank_candidates)
 
 log = logging.getLogger(__name__)
 
@@ -63,9 +70,10 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
     how many it searched.
     """
 
-    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, strategy: str, greedy: bool = False):
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, strategy: str, greedy: bool = False,
+                 order: str | None = None, truth: Sequence[str] = ()):
         super().__init__(name, child)
-        self.strategy, self.greedy = strategy, greedy
+        self.strategy, self.greedy, self.order, self.truth = strategy, greedy, order, tuple(truth)
         self.bb = self.attach_blackboard_client(name=name, namespace=keys.NAMESPACE)
         self.bb.register_key(keys.SEARCH_SPACE, access=Access.READ)
         self.bb.register_key(keys.SEARCHED, access=Access.READ)
@@ -134,8 +142,11 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
 
     def _rerank(self) -> None:
         """The greedy variant: rank what is left again from where the robot now stands."""
-        reranked = rank_candidates(self.context, self.bb.get(keys.SEARCH_SPACE), self.context.robot.pose(),
-                                   exclude={*self._visited, *self.bb.get(keys.SEARCHED)})
+        space, pose = self.bb.get(keys.SEARCH_SPACE), self.context.robot.pose()
+        reranked = rank_candidates(self.context, space, pose, exclude={*self._visited, *self.bb.get(keys.SEARCHED)})
+        if self.order is not None and space.kind == "places":
+            reranked, decision = order_candidates(self.context, space, pose, reranked, self.order, self.truth)
+            self.context.events.emit("decision", leaf=self.name, decision="search order", **decision)
         self._remaining = reranked
         self.bb.set(keys.CANDIDATES, reranked)
         self.context.events.emit("decision", leaf=self.name, decision="re-ranked", strategy=self.strategy,
@@ -158,24 +169,31 @@ def visit_subtree(label: str) -> py_trees.behaviour.Behaviour:
     ])
 
 
-def strategy_subtree(strategy: str, greedy: bool = False) -> py_trees.behaviour.Behaviour:
+def strategy_subtree(strategy: str, greedy: bool = False, order: str | None = None,
+                     truth: Sequence[str] = ()) -> py_trees.behaviour.Behaviour:
     if strategy == KNOWN_INSTANCES:
         label, query, rank = "Known instances", QueryKnownInstances(), RankCandidates("Rank instances by utility")
+        visit_order = None
     elif strategy == COMMONSENSE:
         label, query = "Commonsense", QueryCommonsenseLocations()
-        rank = RankCandidates("Rank places by expected utility")
+        greedy = greedy or order == GREEDY_EU
+        name = "Rank places by expected utility" if order is None or order in EU_ORDERS \
+            else f"Rank places, {order} order"
+        rank, visit_order = RankCandidates(name, order, truth), order
     else:
         raise UnknownStrategyNameError(strategy)
     visit = VisitInOrder(f"{label} / visit in order{' (greedy)' if greedy else ''}", visit_subtree(label),
-                         strategy, greedy)
+                         strategy, greedy, visit_order, truth)
     return py_trees.composites.Sequence(f"Strategy ({label.lower()})", memory=True, children=[query, rank, visit])
 
 
-def search_subtree(strategy: str = DEFAULT_STRATEGY, greedy: bool = False) -> py_trees.behaviour.Behaviour:
-    """The try-in-order selector over the named strategy's subtrees."""
+def search_subtree(strategy: str = DEFAULT_STRATEGY, greedy: bool = False, order: str | None = None,
+                   truth: Sequence[str] = ()) -> py_trees.behaviour.Behaviour:
+    """The try-in-order selector over the named strategy's subtrees (`order`: the commonsense visiting order;
+    `truth`: the places the oracle order goes to first)."""
     try:
         parts: Sequence[str] = STRATEGIES[strategy]
     except KeyError:
         raise UnknownStrategyNameError(strategy) from None
     return py_trees.composites.Selector(f"Search ({strategy})", memory=True,
-                                        children=[strategy_subtree(part, greedy) for part in parts])
+                                        children=[strategy_subtree(part, greedy, order, truth) for part in parts])

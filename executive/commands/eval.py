@@ -82,8 +82,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--half-weight", type=int, default=EXPERIENCE_HALF_WEIGHT, metavar="N",
                         help="observations at which experience gets weight 1/2 in --learn (default %(default)s)")
     parser.add_argument("--sim", type=int, metavar="K2",
-                        help="also run the first K2 trials as missions in the Drake simulation (paper-eu and "
-                             "greedy-eu, the strategies the mission tree executes)")
+                        help="also run the first K2 trials as missions in the Drake simulation, each evaluated "
+                             "strategy the mission tree executes (all but oracle) with its own visiting order")
     parser.add_argument("--sim-out", type=Path, default=Path("eval-sim"), metavar="DIR",
                         help="where the simulated missions write their scenarios and reports (default %(default)s)")
     parser.add_argument("--format", choices=("table", "json"), default="table")

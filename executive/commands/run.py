@@ -13,6 +13,7 @@ from pathlib import Path
 from executive.errors import EXIT_MISSION_FAILED, EXIT_OK, InputError
 from executive.runner import run_mission
 from executive.scenario import ScenarioError, load_scenario
+from trees.queries import ORDER_NAMES
 from trees.strategies import STRATEGIES
 
 
@@ -24,6 +25,9 @@ def add_mission_arguments(parser: argparse.ArgumentParser) -> None:
                         help="search strategy (default: the scenario's, else try-in-order)")
     parser.add_argument("--greedy", action=argparse.BooleanOptionalAction, default=None,
                         help="re-rank the candidates from the new pose after each unsuccessful visit")
+    parser.add_argument("--order", choices=list(ORDER_NAMES), metavar="NAME",
+                        help="the commonsense strategy's visiting order: " + ", ".join(ORDER_NAMES)
+                             + " (default: the scenario's, else paper-eu)")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -51,6 +55,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         scenario = load_scenario(args.scenario)
         report = run_mission(scenario, args.out, meshcat=args.meshcat, strategy=args.strategy, greedy=args.greedy,
+                             order=args.order,
                              progress=args.progress)
     except ScenarioError as error:
         raise InputError(str(error)) from None

@@ -22,6 +22,6 @@ def tree(args: argparse.Namespace) -> int:
         setup = resolve(scenario, open_knowledge(scenario))
     except ScenarioError as error:
         raise InputError(str(error)) from None
-    for path in dump_trees(setup.mission_spec(args.strategy, args.greedy), args.out):
+    for path in dump_trees(setup.mission_spec(args.strategy, args.greedy, args.order), args.out):
         print(path)
     return EXIT_OK
