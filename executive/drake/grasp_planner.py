@@ -34,14 +34,12 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.solvers import SnoptSolver, Solve, SolverOptions
 from pydrake.systems.framework import DiagramBuilder
 
-from executive.drake.models import add_pr2
+from executive.drake.models import ARM_JOINTS, add_pr2
 from executive.robot import FailureReason, GraspPlan
 from knowledge.model import Pose, Size
 
 LOG = logging.getLogger(__name__)
 
-ARM_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "upper_arm_roll_joint", "elbow_flex_joint",
-              "forearm_roll_joint", "wrist_flex_joint", "wrist_roll_joint")
 # The right arm's "arm forward" side-grasp posture (upper arm rolled so the elbow bends sideways),
 # taken from a solution for a cup 0.7 m ahead of the base at table height; the left arm mirrors it.
 NOMINAL_ARM = (-0.5, 0.45, -1.6, -1.45, 2.05, -0.4, -0.95)

@@ -23,6 +23,9 @@ LOG = logging.getLogger(__name__)
 
 PROJECT_MODELS = Path(__file__).resolve().parents[2] / "drake_models"
 PACKAGE_NAME = "objsearch_models"
+# One PR2 arm's joints from shoulder to wrist, without the "r_"/"l_" prefix (Drake's pr2_simplified names).
+ARM_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "upper_arm_roll_joint", "elbow_flex_joint",
+              "forearm_roll_joint", "wrist_flex_joint", "wrist_roll_joint")
 PROJECT_PR2 = PROJECT_MODELS / "pr2" / "pr2.urdf"
 DRAKE_PR2_RELATIVE = Path("pr2_description") / "urdf" / "pr2_simplified.urdf"
 

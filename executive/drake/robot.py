@@ -21,6 +21,7 @@ from pydrake.geometry import Meshcat
 from executive.drake.actions import ActionFailure, GeneratorAction, Steps, finished, move_joints, succeeded
 from executive.drake.camera import capture
 from executive.drake.elevator import ride
+from executive.drake.models import ARM_JOINTS
 from executive.drake.navigation import base_state, drive, follow, schedule_base, stop_base, wrap
 from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.world import TUCK, grasp_height
@@ -43,8 +44,6 @@ from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
 
-ARM_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "upper_arm_roll_joint", "elbow_flex_joint",
-              "forearm_roll_joint", "wrist_flex_joint", "wrist_roll_joint")
 ARM_SEGMENT_TIME = 1.5  # s per configuration of a planned arm trajectory
 GRIPPER_TIME = 0.6
 HOLD_DISTANCE = 0.06  # m: the closing gripper holds a body whose grasp point is this near its tool frame
