@@ -21,7 +21,7 @@ from knowledge.evaluation import EvaluationError, plan_visits
 from knowledge.model import Furniture, ObjectInstance, Place
 from knowledge.path_cost import RobotLocation
 from knowledge.ranking import RankedPlace
-from knowledge.search_strategies import ORDERS
+from knowledge.search_strategies import ORACLE, ORDERS, STRATEGY_NAMES
 from knowledge.semantic_map import UnknownTermError
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf
@@ -29,8 +29,9 @@ from trees.context import MissionContext
 
 PAPER_EU, GREEDY_EU = "paper-eu", "greedy-eu"
 EU_ORDERS = (PAPER_EU, GREEDY_EU)  # orders the EU ranking itself gives (greedy-eu: re-ranked after each miss)
-ORACLE = "oracle"  # straight to the places facing where the simulator put the object (the lower bound)
-ORDER_NAMES: tuple[str, ...] = (*ORDERS, ORACLE)  # the planners of knowledge/search_strategies.py
+# The planners of knowledge/search_strategies.py; the oracle goes straight to the places facing where the
+# simulator put the object (the lower bound).
+ORDER_NAMES: tuple[str, ...] = STRATEGY_NAMES
 DEFAULT_ORDER = PAPER_EU
 
 
@@ -134,9 +135,10 @@ def order_candidates(context: MissionContext, space: keys.SearchSpace, pose: Pla
         log_rows = [dict(c.row(), belief=None) for c in candidates]
         return candidates, {"order": order, "candidates": log_rows, "planned": False, "reason": str(error)}
     by_place = {visit.place: visit for visit in planned}
+    planner_order = order in ORDERS and order not in EU_ORDERS  # the planner's own order, with its costs
     if order == ORACLE:
         candidates = sorted(candidates, key=lambda c: c.place not in set(truth))
-    elif order not in EU_ORDERS:
+    elif planner_order:
         position = {visit.place: i for i, visit in enumerate(planned)}
         candidates = sorted(candidates, key=lambda c: position.get(c.place, len(position)))  # stable: EU after
     rows = []
@@ -145,13 +147,12 @@ def order_candidates(context: MissionContext, space: keys.SearchSpace, pose: Pla
         row = {"name": c.name, "room": c.room, "room_type": c.room_type,
                "belief": round(visit.belief, 6) if visit else None,
                "probability": round(c.probability, 6), "path_cost": round(c.path_cost, 3),
-               "planned_cost": round(visit.cumulative_cost, 3) if visit and order in ORDERS
-               and order not in EU_ORDERS else None}
+               "planned_cost": round(visit.cumulative_cost, 3) if visit and planner_order else None}
         if order in EU_ORDERS:
             row["expected_utility"] = round(c.expected_utility, 6)
         rows.append(row)
     decision = {"order": order, "candidates": rows,
-                "expected_cost": round(expected, 3) if order in ORDERS and order not in EU_ORDERS else None}
+                "expected_cost": round(expected, 3) if planner_order else None}
     if order == ORACLE:
         decision["truth"] = sorted(truth)
     return candidates, decision
