@@ -17,15 +17,11 @@ from typing import Iterable, Sequence
 
 from tqdm import tqdm
 
-from executive.commands.rank import INPUT_ERRORS, ELEVATORS, parse_floats, source_weights
+from executive.commands.knowledge_options import INPUT_ERRORS, add_knowledge_arguments, load_knowledge
 from executive.errors import InputError
-from knowledge.commonsense import DEFAULT_LAMBDA
 from knowledge.evaluation import (EXPERIENCE_HALF_WEIGHT, TRUTH_BELIEF, Evaluation, EvaluationError, Evaluator,
                                   LearningPoint, StrategyResult, TruthFormatError, evaluate, learning_curve,
                                   resolve_truth)
-from knowledge.location_model import PRIORS
-from knowledge.path_cost import RobotLocation
-from knowledge.predicates import PLANAR_KINDS, KnowledgeBase
 from knowledge.search_strategies import ORACLE, STRATEGY_NAMES, ProblemError
 
 EVAL_ERRORS = (*INPUT_ERRORS, TruthFormatError, EvaluationError, ProblemError)
@@ -34,24 +30,7 @@ LEARNING_BLOCK = 10  # trials per row of the learning table
 
 def add_problem_arguments(parser: argparse.ArgumentParser) -> None:
     """The options that define a search problem: map, knowledge sources, object, robot, truth."""
-    parser.add_argument("--map", metavar="FILE", help="building (YAML) or KnowRob map (.owl/.owl.in); "
-                                                      "default: the project's building")
-    parser.add_argument("--commonsense", metavar="FILE", help="location tuples (OMICS RDF or CSV); default: ours")
-    parser.add_argument("--experience", metavar="FILE", help="SQLite experience store (created if absent); "
-                                                             "required by --learn")
-    parser.add_argument("--weights", metavar="CS,EXP", type=parse_floats,
-                        help="fixed weights of commonsense and experience (default equal; --learn grows them)")
-    parser.add_argument("--prior", choices=PRIORS, default="uniform", help="room-type prior of Bayes' rule")
-    parser.add_argument("--lambda", dest="lam", type=float, default=DEFAULT_LAMBDA, help="Lidstone λ")
-    parser.add_argument("--terms", metavar="FILE", help="word -> concept table (YAML); default: the project's")
-    parser.add_argument("--path-cost", choices=PLANAR_KINDS, default="euclidean",
-                        help="planar cost: straight line (the paper's) or A* on each level's grid (one A* per "
-                             "pair of places: slow on big maps)")
-    parser.add_argument("--elevator", choices=ELEVATORS, default="levels",
-                        help="elevator cost: levels x storey height (the paper's) or expected waiting and ride time")
-    parser.add_argument("--object", required=True, metavar="TERM", help="what to look for, e.g. Cup or mug")
-    parser.add_argument("--robot-floor", required=True, type=int, metavar="N", help="the robot's floor number")
-    parser.add_argument("--robot-xy", required=True, type=parse_floats, metavar="X,Y", help="the robot's position (m)")
+    add_knowledge_arguments(parser)
     parser.add_argument("--truth", metavar="FILE", help=f"where objects really are: YAML or CSV of place or room "
                                                         f"weights, or '{TRUTH_BELIEF}' for the belief itself; "
                                                         f"default: derived from the map, unlike commonsense")
@@ -78,7 +57,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                                    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_problem_arguments(parser)
     add_trial_arguments(parser)
-    parser.add_argument("--learn", type=int, metavar="N", help="run N trials of the experience loop instead")
+    parser.add_argument("--learn", type=int, metavar="N", help="run N trials of the experience loop instead (needs --experience FILE)")
     parser.add_argument("--half-weight", type=int, default=EXPERIENCE_HALF_WEIGHT, metavar="N",
                         help="observations at which experience gets weight 1/2 in --learn (default %(default)s)")
     parser.add_argument("--sim", type=int, metavar="K2",
@@ -109,19 +88,13 @@ def progress_bar(total_trials: int, description: str):
 
 def build_evaluator(args: argparse.Namespace, learning: bool = False) -> Evaluator:
     """Knowledge base and search problem from the options; bad input -> InputError."""
-    if len(args.robot_xy) != 2:
-        raise InputError(f"--robot-xy needs two numbers X,Y, got {len(args.robot_xy)}")
-    if not args.lam > 0:
-        raise InputError(f"--lambda must be positive, got {args.lam:g}")
     if learning and args.experience is None:
         raise InputError("--learn needs --experience FILE to record into (and to continue from)")
     if learning and args.weights is not None:
         raise InputError("--learn grows the experience weight itself; leave out --weights")
+    kb, robot = load_knowledge(args)
     try:
-        kb = KnowledgeBase.load(args.map, args.commonsense, experience_path=args.experience,
-                                weights=source_weights(args), prior=args.prior, lam=args.lam, terms_path=args.terms,
-                                path_cost=args.path_cost, elevator=ELEVATORS[args.elevator])
-        return Evaluator.build(kb, args.object, RobotLocation(args.robot_floor, *args.robot_xy))
+        return Evaluator.build(kb, args.object, robot)
     except EVAL_ERRORS as error:
         raise InputError(str(error)) from None
 

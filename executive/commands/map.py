@@ -6,7 +6,7 @@ import logging
 from collections import Counter
 from pathlib import Path
 
-from executive.commands.rank import INPUT_ERRORS
+from executive.commands.knowledge_options import INPUT_ERRORS
 from executive.errors import InputError
 from knowledge.maps import load_map_with_store
 from knowledge.reasoning import InconsistentMap, ReasonerUnavailable, check_consistency

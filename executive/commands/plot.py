@@ -12,7 +12,7 @@ from pathlib import Path
 from executive import plots
 from executive.commands.eval import (add_problem_arguments, add_strategies_argument, add_trial_arguments,
                                      build_evaluator, run_evaluation, run_learning)
-from executive.commands.rank import INPUT_ERRORS
+from executive.commands.knowledge_options import INPUT_ERRORS
 from executive.errors import InputError
 from knowledge.evaluation import EXPERIENCE_HALF_WEIGHT
 from knowledge.predicates import KnowledgeBase
