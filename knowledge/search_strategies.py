@@ -77,10 +77,6 @@ class SearchProblem:
     def size(self) -> int:
         return len(self.places)
 
-    def with_belief(self, belief: np.ndarray, room_probability: np.ndarray) -> "SearchProblem":
-        """The same places and costs under another belief (the experience loop's update)."""
-        return SearchProblem(self.places, self.start_cost, self.cost, belief, room_probability, self.rooms)
-
 
 def order_costs(problem: SearchProblem, order: np.ndarray) -> np.ndarray:
     """Cumulative travel cost from the start to each position of `order`."""

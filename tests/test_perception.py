@@ -328,15 +328,3 @@ def test_look_points_cover_a_long_counter() -> None:
             assert seen, corner
     (single,) = look_points(eye, centre, (0.2, 0.2), yaw)  # a small table: one look, near its centre
     assert np.linalg.norm(np.array(single) - centre) < 0.02
-
-
-def test_views_that_overlap_report_each_object_once() -> None:
-    from executive.drake.perception import merge_views
-    from executive.robot import Detection
-
-    first = [Detection("Cup", 0.7, (1.0, 2.0, 0.8), None, 0.0), Detection("Sandwich", 0.8, (1.3, 2.0, 0.78))]
-    second = [Detection("Cup", 0.6, (1.01, 2.0, 0.8), "orbit", 24.0), Detection("Cup", 0.7, (1.2, 2.0, 0.8))]
-    merged = merge_views(first + second)
-    assert len(merged) == 3
-    cup = next(d for d in merged if d.position[0] < 1.1)
-    assert cup.logo == "orbit"  # the view that recognised the logo wins

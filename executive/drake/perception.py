@@ -415,14 +415,3 @@ class Perceiver:
         path.parent.mkdir(parents=True, exist_ok=True)
         cv2.imwrite(str(path), canvas)
         LOG.info("wrote perception picture %s", path)
-
-
-def merge_views(detections: Sequence[Detection], radius: float = 0.05) -> list[Detection]:
-    """One detection per object from several (overlapping) views: within `radius` of each other,
-    detections of a class are one object, and the one with the best logo evidence stands for it."""
-    kept: list[Detection] = []
-    for d in sorted(detections, key=lambda d: (d.logo_score, d.score), reverse=True):
-        if not any(k.object_class == d.object_class and
-                   float(np.linalg.norm(np.subtract(k.position, d.position))) < radius for k in kept):
-            kept.append(d)
-    return kept
