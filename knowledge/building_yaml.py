@@ -32,20 +32,22 @@ from knowledge.model import (
     Room,
     Size,
 )
+from knowledge.building_geometry import WALL_THICKNESS
 from knowledge.ontology import FURNITURE_ROOTS, ROOM_ROOT
 from knowledge.relations import assign_rooms, box_within, boxes_overlap, point_in_box
+from knowledge.robot_profile import PR2
 from knowledge.semantic_map import TypeHierarchy
 
 log = logging.getLogger(__name__)
 
-ROBOT_BASE_HALF = 0.334  # half the PR2 base's side
-ROBOT_CLEARANCE = 2 * ROBOT_BASE_HALF + 0.1  # the free square (side) the base needs where it stands
-PLACE_STANDOFF = 0.45  # base centre to the furniture's face: the base's front edge ~0.1 m off it
-PLACE_CLEAR_FLOOR = 1.2  # free floor needed in front of furniture where a place is
+# The robot's numbers (where places stand, the free floor it needs, the elevator panel) come from its profile.
+ROBOT = PR2
+ROBOT_CLEARANCE = ROBOT.stand_clearance  # the free square (side) the base needs where it stands
+PLACE_STANDOFF = ROBOT.place_standoff  # base centre to the furniture's face at a place
+PLACE_CLEAR_FLOOR = ROBOT.place_clear_floor  # free floor needed in front of furniture where a place is
 DOOR_CLEARANCE = 1.0  # furniture-free depth inside a doorway
 MIN_DOOR_WIDTH = 1.0  # the robot's inflated footprint
-DOOR_HEIGHT, WALL_THICKNESS = 2.1, 0.1
-PANEL_HEIGHT, PANEL_BESIDE_DOOR = 1.1, 0.3
+DOOR_HEIGHT = 2.1
 SIDES = {"north": (0.0, 1.0), "south": (0.0, -1.0), "east": (1.0, 0.0), "west": (-1.0, 0.0)}
 
 
@@ -417,9 +419,9 @@ class _Builder:
                 raise r.fail(node, f"{what}: its {side} door opens onto no room on floor {floor}")
             # the call panel: on the wall beside the doors, facing out of the shaft
             along_x, along_y = (0.0, 1.0) if nx else (1.0, 0.0)
-            beside = (depth if ny else width) / 2 + PANEL_BESIDE_DOOR
+            beside = (depth if ny else width) / 2 + ROBOT.panel_beside_door
             panel = Pose(door_x + nx * 0.05 + along_x * beside, door_y + ny * 0.05 + along_y * beside,
-                         level.pose.z + PANEL_HEIGHT, math.atan2(ny, nx))
+                         level.pose.z + ROBOT.panel_height, math.atan2(ny, nx))
             contents.elevators.append(Elevator(f"{shaft}-{level.name}", level.name, shaft, pose, size, panel))
 
     def object(self, node: Any, contents: MapContents) -> None:

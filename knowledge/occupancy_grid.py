@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from knowledge.building_geometry import HALLWAY_TYPES, Rect, furniture_corners, level_geometry, room_rect
+from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
@@ -47,7 +48,7 @@ class OccupancyGrid:
     _components: np.ndarray | None = field(default=None, repr=False)
 
     @classmethod
-    def from_map(cls, semantic_map: SemanticMap, level_name: str, resolution: float = 0.1,
+    def from_map(cls, semantic_map: SemanticMap, level_name: str, resolution: float = PR2.grid_resolution,
                  inflation: float = 0.45) -> "OccupancyGrid":
         geometry = level_geometry(semantic_map, level_name)
         b = geometry.bounds

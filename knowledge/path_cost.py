@@ -83,11 +83,10 @@ class GridCost:
         self._grids: dict[str, PathLengthGrid] = {}
 
     @classmethod
-    def from_map(cls, semantic_map: SemanticMap, resolution: float = 0.1, inflation: float = 0.45) -> "GridCost":
+    def from_map(cls, semantic_map: SemanticMap) -> "GridCost":
         from knowledge.occupancy_grid import OccupancyGrid  # the simulator engineer's module
 
-        return cls(lambda level: OccupancyGrid.from_map(semantic_map, level, resolution=resolution,
-                                                        inflation=inflation))
+        return cls(lambda level: OccupancyGrid.from_map(semantic_map, level))
 
     def grid(self, level: str) -> PathLengthGrid:
         if level not in self._grids:

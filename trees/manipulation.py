@@ -13,11 +13,12 @@ from py_trees.common import Status
 
 from executive.robot import ActionUpdate, FailureReason, GraspPlan, PlanarPose, RobotAction
 from knowledge.model import Pose
+from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap
 from trees import blackboard_keys as keys
 from trees.base import RobotActionLeaf
 
-DEFAULT_STANDOFF = 0.55  # metres from the base centre to the object after an approach: inside the PR2's reach
+DEFAULT_STANDOFF = PR2.grasp_standoff  # metres from the base centre to the object after an approach
 MIN_USEFUL_MOVE = 0.05  # metres: closer than this to the standoff, moving the base will not change the answer
 MIN_SIDEWAYS_MOVE = 0.25  # metres: an object ahead this far to the side of the base is first brought straight ahead
 MIN_AHEAD = 0.3  # metres: ... and at least this far ahead, i.e. on the furniture the base faces from its place

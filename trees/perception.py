@@ -9,13 +9,14 @@ from py_trees.common import Status
 
 from executive.robot import ActionUpdate, Detection, FailureReason, ObjectQuery, PlanarPose, RobotAction
 from knowledge.model import ObjectInstance, Pose, Size
+from knowledge.robot_profile import PR2
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
 from trees.manipulation import DEFAULT_STANDOFF, approach_pose, nearer_place
 
 SAME_OBJECT_RADIUS = 0.3  # metres: a detection this close to a known instance's last pose is that instance
 SAME_VIEW_RADIUS = 0.08  # metres: detections in two images this close are one object (cups are wider apart)
-LOGO_READING_DISTANCE = 0.9  # metres from the base: beyond this an unread logo is worth a closer look
+LOGO_READING_DISTANCE = PR2.camera.logo_reading_distance  # metres from the base: beyond, a closer look
 CLOSE_LOOK_STANDOFF = DEFAULT_STANDOFF  # metres from the base centre to the object for a closer look
 
 

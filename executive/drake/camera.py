@@ -8,6 +8,7 @@ at 1.1 m about 40% of logos, at 1.4 m most, go unrecognised. The price is a smal
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Sequence
@@ -27,6 +28,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import Context, DiagramBuilder
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
+
+from knowledge.robot_profile import PR2, CameraProfile
 
 RENDERER_NAME = "vtk"
 
@@ -52,20 +55,8 @@ class CameraIntrinsics:
 
 
 @dataclass(frozen=True)
-class HeadCameraSpec:
-    """Image size, vertical field of view and ranges (metres) of the head camera."""
-
-    width: int = 640
-    height: int = 480
-    fov_y: float = math.radians(26.0)
-    clip_near: float = 0.05
-    clip_far: float = 12.0
-    depth_min: float = 0.15
-    depth_max: float = 8.0
-
-    @property
-    def fov_x(self) -> float:
-        return 2 * math.atan(self.width / self.height * math.tan(self.fov_y / 2))
+class HeadCameraSpec(CameraProfile):
+    """The robot profile's head camera (image size, field of view, ranges) as Drake wants it."""
 
     def camera_info(self) -> CameraInfo:
         return CameraInfo(self.width, self.height, self.fov_y)
@@ -74,7 +65,7 @@ class HeadCameraSpec:
         return CameraIntrinsics.from_camera_info(self.camera_info())
 
 
-HEAD_CAMERA = HeadCameraSpec()
+HEAD_CAMERA = HeadCameraSpec(**dataclasses.asdict(PR2.camera))
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,7 @@ from executive.drake.world import TUCK, ElevatorCar
 from executive.robot import FailureReason
 from knowledge.building_geometry import Doorway, Rect, elevator_rect
 from knowledge.model import Elevator
+from knowledge.robot_profile import PR2
 
 if TYPE_CHECKING:
     from executive.drake.robot import DrakeRobot
@@ -28,11 +29,8 @@ if TYPE_CHECKING:
 LOG = logging.getLogger(__name__)
 
 CAR_SPEED = 0.6  # m/s
-PANEL_REACH = 0.85  # m from the panel's wall to the base centre while pressing
 PRESS_DEPTH = 0.08  # m the finger tips travel from in front of the panel onto it
-PANEL_HEIGHT = 1.1  # above the floor, where the map gives no panel
 WAIT_OUTSIDE = 1.1  # m in front of the entrance
-SHOULDER_Y = 0.188  # m from the base's centre line to each shoulder
 
 
 @dataclass(frozen=True)
@@ -56,9 +54,10 @@ class Approach:
         """Base pose facing the panel with the pressing arm's shoulder in line with it."""
         nx, ny = self.outward
         left = (ny, -nx)  # the robot faces -outward; its left is this
-        side = SHOULDER_Y if arm == "r" else -SHOULDER_Y
-        x = self.panel[0] + PANEL_REACH * nx + side * left[0]
-        y = self.panel[1] + PANEL_REACH * ny + side * left[1]
+        shoulder_y = abs(PR2.arm.shoulder_xy[1])  # from the base's centre line to each shoulder
+        side = shoulder_y if arm == "r" else -shoulder_y
+        x = self.panel[0] + PR2.panel_reach * nx + side * left[0]
+        y = self.panel[1] + PR2.panel_reach * ny + side * left[1]
         return (x, y, math.atan2(-ny, -nx))
 
 
@@ -73,9 +72,9 @@ def approach(robot: "DrakeRobot", elevator: Elevator) -> Approach:
         panel = (elevator.panel.x, elevator.panel.y, elevator.panel.z)
     else:  # beside the entrance on the outside wall
         along = (-outward[1], outward[0])
-        offset = entrance.width / 2 + 0.25
+        offset = entrance.width / 2 + PR2.panel_beside_door
         panel = (entrance.x + along[0] * offset + 0.02 * outward[0], entrance.y + along[1] * offset + 0.02 * outward[1],
-                 geometry.floor_z + PANEL_HEIGHT)
+                 geometry.floor_z + PR2.panel_height)
     return Approach(elevator, shaft, entrance, outward, panel)
 
 
