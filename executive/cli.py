@@ -1,44 +1,104 @@
-"""`python -m executive SUBCOMMAND ...`: the project's command line."""
+"""`python -m executive SUBCOMMAND ...`: the project's command line.
+
+Exit codes: 0 success, 1 the mission failed (its report says what was tried), 2 bad input (one line on
+stderr naming the file and line, the term or the option), 130 / 143 ended by SIGINT / SIGTERM.
+"""
 from __future__ import annotations
 
 import argparse
 import importlib
 import logging
+import re
 import signal
 import sys
+from typing import NoReturn, Sequence
 
 from executive.errors import EXIT_BAD_INPUT, InputError
+from executive.stop_signals import StopRequested, stop_signals
 
-# Subcommand modules under executive.commands, in the order `--help` lists them.
-SUBCOMMANDS = ("rank", "run", "tree", "eval", "plot", "map")
+# The subcommands (modules under executive.commands, each with `register(subparsers)`), in the order
+# `--help` lists them, with the summary it shows. Only the chosen one is imported, so that `--help` and
+# the light commands start fast (`rank` never loads Drake or matplotlib).
+SUBCOMMANDS: dict[str, str] = {
+    "rank": "rank rooms (or places) by the expected utility of looking there for an object (Table I)",
+    "run": "run a fetch-and-deliver mission in the simulation",
+    "tree": "dump a scenario's mission trees without running them",
+    "eval": "compare search strategies over sampled trials",
+    "plot": "write PNG figures (heatmap, strategies, learning)",
+    "map": "inspect a semantic map: what it holds, its OWL export, a HermiT check",
+}
+LONG_QUOTED = re.compile(r"'([^']{81,})'")  # a quoted name this long is shortened in error messages
+SHOWN_CHARACTERS = 60
+_NEGATIVE_NUMBERS = re.compile(r"-\d*\.?\d+(e[-+]?\d+)?(,[-+]?\d*\.?\d+(e[-+]?\d+)?)*", re.IGNORECASE)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m executive", description=__doc__)
+def shorten_names(message: str) -> str:
+    """Quoted names over 80 characters (a pasted file, a runaway argument) cut to their start and length."""
+    return LONG_QUOTED.sub(lambda m: f"'{m.group(1)[:SHOWN_CHARACTERS]}...' ({len(m.group(1))} characters)", message)
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse with its errors in one line on stderr and exit code 2 (the usage is in --help)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_BAD_INPUT, f"error: {self.prog}: {shorten_names(message)} (see {self.prog} --help)\n")
+
+
+def _chosen(argv: Sequence[str]) -> str | None:
+    """The subcommand named in argv (the first argument that is not an option), if it is one."""
+    for argument in argv:
+        if not argument.startswith("-"):
+            return argument if argument in SUBCOMMANDS else None
+    return None
+
+
+def join_negative_values(argv: Sequence[str]) -> list[str]:
+    """`--robot-xy -5,-5` as `--robot-xy=-5,-5`: argparse takes a value that starts with '-' and is not a
+    single number for an option of its own."""
+    joined: list[str] = []
+    for argument in argv:
+        previous = joined[-1] if joined else ""
+        if _NEGATIVE_NUMBERS.fullmatch(argument) and previous.startswith("--") and "=" not in previous:
+            joined[-1] = f"{previous}={argument}"
+        else:
+            joined.append(argument)
+    return joined
+
+
+def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
+    """The parser; only the subcommand `argv` names is registered in full, the others by name and summary."""
+    parser = OneLineParser(prog="python -m executive", description=__doc__,
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
-    subparsers = parser.add_subparsers(dest="command", required=True)
-    for name in SUBCOMMANDS:
-        try:
-            module = importlib.import_module(f"executive.commands.{name}")
-        except ModuleNotFoundError as error:
-            if error.name == f"executive.commands.{name}":
-                continue  # not built yet
-            raise
-        module.register(subparsers)
+    subparsers = parser.add_subparsers(dest="command", required=True, metavar="SUBCOMMAND")
+    chosen = _chosen(argv)
+    for name, summary in SUBCOMMANDS.items():
+        if name == chosen:
+            importlib.import_module(f"executive.commands.{name}").register(subparsers)
+        else:
+            subparsers.add_parser(name, help=summary)
     return parser
 
 
-def main(argv: list[str] | None = None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `... | head` ends quietly
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
-                        format="%(asctime)s %(levelname)s %(name)s: %(message)s", datefmt="%H:%M:%S")
-    try:
-        return int(args.func(args) or 0)
-    except InputError as error:
-        print(f"error: {error}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+    with stop_signals():  # first, so that a Ctrl-C during the imports below is a clean stop too
+        try:
+            arguments = join_negative_values(sys.argv[1:] if argv is None else argv)
+            parser = build_parser(arguments)
+            try:
+                args = parser.parse_args(arguments)
+            except SystemExit as exit_request:  # --help (0) or a usage error (2, already printed)
+                return int(exit_request.code or 0)
+            logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
+                                format="%(asctime)s %(levelname)s %(name)s: %(message)s", datefmt="%H:%M:%S")
+            return int(args.func(args) or 0)
+        except InputError as error:
+            print(f"error: {shorten_names(str(error))}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except StopRequested as stop:
+            print(f"stopped: {stop}", file=sys.stderr)
+            return stop.exit_code
 
 
 if __name__ == "__main__":

@@ -1,23 +1,30 @@
 """The mission runner: ticks the mission tree against a robot and records everything a user needs.
 
-Writes to the output directory: report.json (atomically, so a killed run never leaves half a report),
-events.jsonl (every status change and decision, one JSON object a line, flushed as it happens),
-trees/ (the mission trees as .dot, .png and .svg where graphviz is installed, and a Unicode snapshot of
-the tree at each change in trees/snapshots.txt), camera/ (the images behind each perception decision),
-semantic_map.owl (the robot's belief afterwards: the map's OWL individuals with every perception event of
-the mission, saved atomically; opens in Protégé) and, with meshcat, replay.html. Progress goes to stderr.
+Writes to the output directory, a run directory (executive/run_directory.py: locked while the run lasts,
+with a manifest of what it wrote, refused if it holds anything else): report.json (atomically, so a
+killed run never leaves half a report), events.jsonl (every status change and decision, one JSON object
+a line, flushed as it happens), trees/ (the mission trees as .dot, .png and .svg where graphviz is
+installed, and a Unicode snapshot of the tree at each change in trees/snapshots.txt), camera/ (the
+images behind each perception decision), semantic_map.owl (the robot's belief afterwards: the map's OWL
+individuals with every perception event of the mission, saved atomically; opens in Protégé), with meshcat
+replay.html, and experience.sqlite (kept and extended across runs into the same directory).
+
+Order of work: claim the directory, resolve and check the scenario, open the experience store; only then
+are the earlier run's outputs replaced. SIGINT and SIGTERM at any moment after the claim end the run
+with report.json (failure "interrupted" or "terminated") and the event log closed; the StopRequested is
+raised again afterwards, so the CLI exits 130 or 143. Robot, event log, experience store and lock are
+released on every path. The progress line goes to stderr on a terminal only.
 """
 from __future__ import annotations
 
 import json
 import logging
 import math
-import os
 import shutil
 import subprocess
 import sys
-import tempfile
 import time
+from contextlib import ExitStack, nullcontext
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Protocol, TextIO, runtime_checkable
@@ -27,8 +34,10 @@ from py_trees.common import Status
 from tqdm import tqdm
 from tqdm.contrib.logging import logging_redirect_tqdm
 
-from executive.robot import PlanarPose, Robot
-from executive.scenario import MissionSetup, Scenario, open_knowledge, resolve
+from executive.robot import FailureReason, PlanarPose, Robot, RobotStats
+from executive.run_directory import RunDirectory, write_atomic
+from executive.scenario import MissionSetup, Scenario, open_experience, open_knowledge, resolve
+from executive.stop_signals import StopRequested, StopSignals, stop_signals
 from knowledge.model import Pose
 from knowledge.relations import in_room
 from trees import blackboard_keys as keys
@@ -41,6 +50,19 @@ RobotFactory = Callable[[MissionSetup, Path, bool], Robot]
 PROGRESS_EVERY = 20  # ticks between progress-line refreshes (and on every status change)
 POSE_STEP = 0.5  # metres the robot moves before the event log gets another "pose" event
 TURN_STEP = 0.5  # radians it turns, likewise
+
+RUN_KIND = "run"  # the kind of run directory a mission writes (run_directory.RunDirectory.kind)
+EXPERIENCE_FILE = "experience.sqlite"
+RUN_OUTPUTS = ("report.json", "events.jsonl", "trees", "camera", "semantic_map.owl", "replay.html")
+KEPT_OUTPUTS = tuple(EXPERIENCE_FILE + suffix for suffix in ("", "-wal", "-shm", "-journal"))
+TREE_FORMATS = ("dot", "txt", "png", "svg")  # .png and .svg only where graphviz's dot is installed
+
+# Attempt outcomes by what they say about the candidate: looked at, or never got there.
+SEARCHED_OUTCOMES = (FailureReason.NOT_DETECTED.value, "logo mismatch")
+NOT_REACHED_OUTCOMES = tuple(reason.value for reason in (FailureReason.NO_PATH, FailureReason.BLOCKED,
+                                                         FailureReason.WRONG_FLOOR, FailureReason.ELEVATOR_FAILED,
+                                                         FailureReason.INVALID_GOAL))
+NAMES_SHOWN = 3  # candidate names a failure summary lists per outcome
 
 
 @runtime_checkable
@@ -67,7 +89,7 @@ class MissionReport:
     strategy: str
     greedy: bool
     attempts: list[dict[str, Any]]
-    failure: str | None  # why the mission failed: the failed phase and its last leaf failure, or why it stopped
+    failure: str | None  # why the mission failed: the failed phase and what its attempts came to, or why it stopped
     outputs: dict[str, str] = field(default_factory=dict)
     order: str = "paper-eu"  # the commonsense strategy's visiting order
 
@@ -75,46 +97,45 @@ class MissionReport:
         return json.dumps(asdict(self), indent=2)
 
 
-def write_atomic(path: Path, text: str) -> None:
-    """Write via a temporary file in the same directory and rename, so readers never see half a file."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        os.fchmod(fd, 0o644)  # mkstemp's 0600 would hide reports from other users
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 class EventLog(EventRecorder):
-    """The mission's events in memory and in events.jsonl, each stamped with tick, sim time and robot pose."""
+    """The mission's events in memory and in events.jsonl, each stamped with tick, sim time and robot pose.
 
-    def __init__(self, path: Path, robot: Robot):
+    Until the robot exists (set-up) events carry the start pose; a robot that fails to answer (it crashed)
+    is logged with its last known pose."""
+
+    def __init__(self, path: Path, start: PlanarPose | None):
         super().__init__()
         self.path = path
         self._handle: TextIO = path.open("w", encoding="utf-8")
-        self._robot = robot
-        self._last_pose: PlanarPose | None = None
+        self.robot: Robot | None = None
+        self._last_pose = start
+        self._last_time = 0.0
+        self._last_logged: PlanarPose | None = None
         self.tick = 0
+
+    def _robot_state(self) -> tuple[PlanarPose | None, float]:
+        if self.robot is not None:
+            try:
+                self._last_pose, self._last_time = self.robot.pose(), self.robot.stats().sim_time
+            except Exception:  # noqa: BLE001 - a crashed robot must not stop the log from recording the crash
+                log.debug("the robot did not report its pose", exc_info=True)
+        return self._last_pose, self._last_time
 
     def track_pose(self) -> None:
         """A "pose" event whenever the robot has moved on since the last event, so the log holds its path."""
-        pose, last = self._robot.pose(), self._last_pose
+        pose, last = self._robot_state()[0], self._last_logged
+        if pose is None:
+            return
         if last is None or pose.floor != last.floor or math.hypot(pose.x - last.x, pose.y - last.y) >= POSE_STEP \
                 or abs(math.remainder(pose.yaw - last.yaw, math.tau)) >= TURN_STEP:
             self.emit("pose")
 
     def emit(self, kind: str, /, **fields: Any) -> None:
-        pose = self._robot.pose()  # with every event, so that the log alone replays where the robot was
-        self._last_pose = pose
-        event = {"kind": kind, "tick": self.tick, "sim_time": round(self._robot.stats().sim_time, 4),
-                 "robot": {"floor": pose.floor, "x": round(pose.x, 3), "y": round(pose.y, 3),
-                           "yaw": round(pose.yaw, 3)}, **fields}
+        pose, sim_time = self._robot_state()  # with every event, so that the log alone replays where the robot was
+        self._last_logged = pose
+        robot = None if pose is None else {"floor": pose.floor, "x": round(pose.x, 3), "y": round(pose.y, 3),
+                                           "yaw": round(pose.yaw, 3)}
+        event = {"kind": kind, "tick": self.tick, "sim_time": round(sim_time, 4), "robot": robot, **fields}
         self.events.append(event)
         self._handle.write(json.dumps(event, default=str) + "\n")
         self._handle.flush()
@@ -123,8 +144,13 @@ class EventLog(EventRecorder):
         self._handle.close()
 
 
+def tree_files(spec: MissionSpec) -> list[str]:
+    """The names `dump_trees` may write for a spec (before anything is written, for the run directory)."""
+    return [f"{stem}.{fmt}" for stem in named_subtrees(spec) for fmt in TREE_FORMATS]
+
+
 def dump_trees(spec: MissionSpec, directory: Path) -> list[Path]:
-    """Each mission tree as .dot, plus .png and .svg where graphviz's `dot` is on PATH."""
+    """Each mission tree as .dot and .txt, plus .png and .svg where graphviz's `dot` is on PATH."""
     directory.mkdir(parents=True, exist_ok=True)
     dot = shutil.which("dot")
     if dot is None:
@@ -182,6 +208,14 @@ def drake_robot(setup: MissionSetup, out_dir: Path, meshcat: bool) -> Robot:
     return DrakeRobot.create(setup.kb.map, setup.world_objects, setup.start, output_dir=out_dir, meshcat=meshcat)
 
 
+def clear_mission_blackboard() -> None:
+    """Forget every value under the mission's namespace: py_trees' blackboard is process-global, and a
+    mission must not read what an earlier one in the same process (the evaluation, a sweep) left there."""
+    prefix = keys.NAMESPACE.rstrip("/") + "/"
+    for name in [name for name in py_trees.blackboard.Blackboard.storage if name.startswith(prefix)]:
+        py_trees.blackboard.Blackboard.unset(name)
+
+
 def _room_at(setup: MissionSetup, robot: Robot) -> str | None:
     pose = robot.pose()
     semantic_map = setup.kb.map
@@ -199,143 +233,290 @@ def _collect_images(events: EventLog, camera_dir: Path) -> None:
                 shutil.copy2(source, camera_dir / source.name)
 
 
-def _clear_previous_run(out_dir: Path) -> None:
-    """Remove what an earlier run into the same directory wrote, except the experience store, which is
-    meant to accumulate over runs, so that no stale image or report passes for this run's. A directory
-    without a run's event log is left alone: its trees/ or camera/ would be someone else's."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    if not (out_dir / "events.jsonl").exists():
-        return
-    for name in ("report.json", "events.jsonl", "replay.html", "semantic_map.owl"):
-        (out_dir / name).unlink(missing_ok=True)
-    for name in ("trees", "camera"):
-        shutil.rmtree(out_dir / name, ignore_errors=True)
-
-
 def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, strategy: str | None = None,
                 greedy: bool | None = None, order: str | None = None, robot_factory: RobotFactory | None = None,
                 progress: bool = True) -> MissionReport:
-    """Run the scenario's mission to the end (success, failure or an exhausted budget) and report."""
-    started = time.monotonic()
-    _clear_previous_run(out_dir)
-    kb = open_knowledge(scenario, scenario.experience_db or out_dir / "experience.sqlite")
-    setup = resolve(scenario, kb)
-    spec = setup.mission_spec(strategy, greedy, order)
-    trees_dir, camera_dir = out_dir / "trees", out_dir / "camera"
-    dump_trees(spec, trees_dir)
-    camera_dir.mkdir(parents=True, exist_ok=True)
-    robot = (robot_factory or drake_robot)(setup, out_dir, meshcat)
-    events = EventLog(out_dir / "events.jsonl", robot)
-    events.emit("scenario", name=scenario.name, path=str(scenario.path), start=asdict(setup.start),
-                delivery={"stand": asdict(setup.delivery.stand), "put_down": list(setup.delivery.put_down)},
-                removed_instances=list(setup.removed_instances), strategy=spec.strategy, greedy=spec.greedy,
-                order=spec.order)
-    root = build_mission_tree(spec)
-    tree = py_trees.trees.BehaviourTree(root)
-    watcher = StatusWatcher(root, events, trees_dir / "snapshots.txt")
-    tree.add_post_tick_handler(watcher)
-    tree.setup(context=MissionContext(robot, kb, events))
-    try:
-        stopped_because = _tick_to_end(tree, setup, robot, events, watcher, progress)
-    finally:
-        watcher.close()
-        tree.shutdown()
-    outputs = {"events": "events.jsonl", "trees": "trees", "camera": "camera"}
-    if kb.owl_store is not None:  # the robot's belief after the mission, perception events included
-        kb.owl_store.save(out_dir / "semantic_map.owl")
-        outputs["semantic_map"] = "semantic_map.owl"
-    if meshcat and isinstance(robot, Replayable):
-        robot.save_replay(out_dir / "replay.html")
-        outputs["replay"] = "replay.html"
-    report = _report(scenario, spec, root, robot, events, stopped_because, time.monotonic() - started, outputs)
-    _collect_images(events, camera_dir)
-    events.emit("report", success=report.success, failure=report.failure)
-    events.close()
-    close = getattr(robot, "close", None)
-    if callable(close):
-        close()
-    if kb.experience is not None:
-        kb.experience.close()
-    write_atomic(out_dir / "report.json", report.to_json() + "\n")
-    log.info("mission %s: %s after %d ticks, %.1f s simulated, %.1f s wall", scenario.name,
-             "succeeded" if report.success else "failed", report.ticks, report.sim_time, report.wall_time)
-    return report
+    """Run the scenario's mission to the end (success, failure or an exhausted budget) and report.
 
-
-def _tick_to_end(tree: py_trees.trees.BehaviourTree, setup: MissionSetup, robot: Robot, events: EventLog,
-                 watcher: StatusWatcher, progress: bool) -> str | None:
-    """Tick until the tree finishes; returns why it was stopped early (budget, Ctrl-C, an error), or None."""
-    root, budgets = tree.root, setup.scenario.budgets
-    stopped_because = None
-    bar = tqdm(total=None, unit="tick", file=sys.stderr, disable=not progress, mininterval=0.5, dynamic_ncols=True)
-    with logging_redirect_tqdm():  # log lines go above the progress line, not through it
+    Bad input (ScenarioError, RunDirectoryError) is raised before anything in `out_dir` changes. A signal
+    ends the run with a report and is then raised again as StopRequested. Signals are held throughout,
+    except while setting up (where they interrupt at once) and checked between ticks, so that the
+    clean-up itself is never cut short."""
+    with stop_signals() as signals, signals.held():
+        mission = _Mission(scenario, Path(out_dir), meshcat, robot_factory or drake_robot, progress, signals)
         try:
-            while root.status in (Status.INVALID, Status.RUNNING):
-                if events.tick >= budgets.max_ticks or robot.stats().sim_time > budgets.max_sim_time:
-                    stopped_because = (f"budget exhausted after {events.tick} ticks and "
-                                       f"{robot.stats().sim_time:.1f} s of simulated time")
-                    break
-                events.tick += 1
-                changes_before = watcher.changes
-                tree.tick()
-                events.track_pose()
-                bar.update(1)
-                if events.tick % PROGRESS_EVERY == 0 or watcher.changes != changes_before:
-                    tip = tree.tip()
-                    feedback = f"{tip.name}: {tip.feedback_message}" if tip is not None else root.status.value
-                    bar.set_postfix_str(f"{feedback[:70]} | {_room_at(setup, robot) or 'between rooms'} | "
-                                        f"sim {robot.stats().sim_time:.1f} s", refresh=False)
-        except KeyboardInterrupt:
-            stopped_because = f"interrupted by the user after {events.tick} ticks"
-        except Exception as error:  # a crash in the robot or a leaf: keep its traceback, still report the run
-            log.exception("tick %d raised", events.tick)
-            stopped_because = f"error at tick {events.tick}: {type(error).__name__}: {error}"
+            with signals.interruptible():
+                mission.prepare(strategy, greedy, order)
+                mission.start()
+            mission.tick_to_end()
+        except StopRequested as stop:
+            signals.acknowledge()
+            mission.stop = stop
+        except BaseException as error:
+            if not mission.begun or not isinstance(error, Exception):
+                mission.cleanup.close()  # bad input, found before anything was written: the directory is as it was
+                raise
+            log.exception("mission set-up failed")
+            mission.stopped_because = f"error during set-up: {type(error).__name__}: {error}"
+        report = mission.finish()
+        if mission.stop is not None:
+            where = f"report: {mission.out_dir / 'report.json'}" if report is not None else \
+                f"the run had not started; {mission.out_dir} is unchanged"
+            raise StopRequested(mission.stop.signum, where)
+        assert report is not None  # finish reports whenever the run began, and it began unless it was stopped
+        return report
+
+
+class _Mission:
+    """One mission's run, step by step; every resource it takes is released by `cleanup`."""
+
+    def __init__(self, scenario: Scenario, out_dir: Path, meshcat: bool, robot_factory: RobotFactory,
+                 progress: bool, signals: StopSignals):
+        self.scenario, self.out_dir, self.meshcat = scenario, out_dir, meshcat
+        self.robot_factory, self.progress, self.signals = robot_factory, progress, signals
+        self.started = time.monotonic()
+        self.cleanup = ExitStack()
+        self.run_dir: RunDirectory | None = None
+        self.setup: MissionSetup | None = None
+        self.spec: MissionSpec | None = None
+        self.events: EventLog | None = None
+        self.robot: Robot | None = None
+        self.root: py_trees.behaviour.Behaviour | None = None
+        self.watcher: StatusWatcher | None = None
+        self.tree: py_trees.trees.BehaviourTree | None = None
+        self.stage = "claiming the output directory"
+        self.stopped_because: str | None = None
+        self.stop: StopRequested | None = None
+        self.status = "incomplete"  # the manifest's status, set once the report is written
+
+    @property
+    def begun(self) -> bool:
+        return self.run_dir is not None and self.run_dir.begun
+
+    # --- before anything is written ---------------------------------------------------------
+    def prepare(self, strategy: str | None, greedy: bool | None, order: str | None) -> None:
+        """Claim the directory and check everything; then replace the earlier run's outputs."""
+        self.run_dir = RunDirectory.claim(self.out_dir, RUN_KIND, RUN_OUTPUTS, KEPT_OUTPUTS)
+        self.cleanup.callback(self._release_directory)
+        self.stage = "checking the scenario"
+        kb = open_knowledge(self.scenario)
+        self.setup = resolve(self.scenario, kb)
+        self.spec = self.setup.mission_spec(strategy, greedy, order)
+        self.stage = "opening the experience store"
+        open_experience(self.scenario, kb, self.out_dir / EXPERIENCE_FILE)
+        self.cleanup.callback(kb.experience.close)
+        self.begin()
+
+    def begin(self) -> None:
+        """Replace the earlier run's outputs with this run's event log, which starts with the scenario."""
+        assert self.run_dir is not None
+        with self.signals.held():
+            self.run_dir.begin()
+            setup, spec = self.setup, self.spec
+            self.events = EventLog(self.out_dir / "events.jsonl", setup.start if setup else None)
+            self.cleanup.callback(self.events.close)
+            details: dict[str, Any] = {}
+            if setup is not None and spec is not None:
+                details = dict(start=asdict(setup.start), delivery={"stand": asdict(setup.delivery.stand),
+                                                                    "put_down": list(setup.delivery.put_down)},
+                               removed_instances=list(setup.removed_instances), strategy=spec.strategy,
+                               greedy=spec.greedy, order=spec.order)
+            self.events.emit("scenario", name=self.scenario.name, path=str(self.scenario.path), **details)
+
+    # --- set-up and ticking ----------------------------------------------------------------
+    def start(self) -> None:
+        assert self.setup is not None and self.spec is not None and self.events is not None
+        clear_mission_blackboard()
+        self.stage = "writing the mission trees"
+        self.events.emit("setup", stage="trees")
+        dump_trees(self.spec, self.out_dir / "trees")
+        (self.out_dir / "camera").mkdir(exist_ok=True)
+        self.stage = "building the world"
+        self.events.emit("setup", stage="world")
+        self.robot = self.robot_factory(self.setup, self.out_dir, self.meshcat)
+        self.cleanup.callback(self._close_robot, self.robot)
+        self.events.robot = self.robot
+        self.stage = "setting up the tree"
+        self.root = build_mission_tree(self.spec)
+        tree = py_trees.trees.BehaviourTree(self.root)
+        self.watcher = StatusWatcher(self.root, self.events, self.out_dir / "trees" / "snapshots.txt")
+        self.cleanup.callback(self.watcher.close)
+        tree.add_post_tick_handler(self.watcher)
+        self.cleanup.callback(tree.shutdown)
+        tree.setup(context=MissionContext(self.robot, self.setup.kb, self.events))
+        self.tree = tree
+        self.events.emit("setup", stage="ready")
+        self.stage = "running the mission"
+
+    def tick_to_end(self) -> None:
+        """Tick until the tree finishes, the budget runs out or a leaf or the robot raises. Signals are held
+        (run_mission), so one that arrives during a tick stops the mission before the next (StopRequested)."""
+        assert self.setup is not None and self.robot is not None and self.events is not None
+        root, robot, events, watcher, tree = self.root, self.robot, self.events, self.watcher, self.tree
+        assert root is not None and watcher is not None and tree is not None
+        budgets = self.setup.scenario.budgets
+        show_bar = self.progress and sys.stderr.isatty()  # a progress line belongs on a terminal, not in a log file
+        bar = tqdm(total=None, unit="tick", file=sys.stderr, disable=not show_bar, mininterval=0.5, dynamic_ncols=True)
+        with logging_redirect_tqdm() if show_bar else nullcontext():  # log lines above the progress line
+            try:
+                while root.status in (Status.INVALID, Status.RUNNING):
+                    if self.signals.pending is not None:
+                        raise StopRequested(self.signals.pending)
+                    if events.tick >= budgets.max_ticks or robot.stats().sim_time > budgets.max_sim_time:
+                        self.stopped_because = (f"budget exhausted after {events.tick} ticks and "
+                                                f"{robot.stats().sim_time:.1f} s of simulated time")
+                        break
+                    events.tick += 1
+                    changes_before = watcher.changes
+                    tree.tick()
+                    events.track_pose()
+                    bar.update(1)
+                    if show_bar and (events.tick % PROGRESS_EVERY == 0 or watcher.changes != changes_before):
+                        tip = tree.tip()
+                        feedback = f"{tip.name}: {tip.feedback_message}" if tip is not None else root.status.value
+                        bar.set_postfix_str(f"{feedback[:70]} | {_room_at(self.setup, robot) or 'between rooms'}"
+                                            f" | sim {robot.stats().sim_time:.1f} s", refresh=False)
+            except Exception as error:  # a crash in the robot or a leaf: keep its traceback, still report the run
+                log.exception("tick %d raised", events.tick)
+                self.stopped_because = f"error at tick {events.tick}: {type(error).__name__}: {error}"
+            finally:
+                bar.close()
+
+    # --- the end, on every path --------------------------------------------------------------
+    def finish(self) -> MissionReport | None:
+        """Write the report (beginning the run first if a signal came before it began) and release everything.
+        None when the run never claimed its directory."""
+        with self.cleanup:
+            if self.run_dir is None:
+                return None
+            if self.stop is not None:
+                self.stopped_because = self.stop.reason
+                log.warning("mission %s %s (%s) while %s, after %d ticks", self.scenario.name, self.stop.reason,
+                            self.stop, self.stage, self.events.tick if self.events else 0)
+            if not self.begun:
+                self.begin()
+            assert self.events is not None
+            if self.stopped_because is not None:
+                if self.root is not None:
+                    self.root.stop(Status.INVALID)  # stops every running leaf, which cancels its robot action
+                self.events.emit("failure", leaf=self.root.name if self.root else "set-up", reason="stopped",
+                                 detail=self.stopped_because if self.stop is None else
+                                 f"{self.stop} while {self.stage}")
+            outputs = self._save_belief_and_replay()
+            report = self._report(outputs)
+            _collect_images(self.events, self.out_dir / "camera")
+            self.events.emit("report", success=report.success, failure=report.failure)
+            write_atomic(self.out_dir / "report.json", report.to_json() + "\n")
+            self.status = self.stop.reason if self.stop is not None else "finished"
+            log.info("mission %s: %s after %d ticks, %.1f s simulated, %.1f s wall", self.scenario.name,
+                     "succeeded" if report.success else "failed", report.ticks, report.sim_time, report.wall_time)
+            return report
+
+    def _save_belief_and_replay(self) -> dict[str, str]:
+        outputs = {"events": "events.jsonl", "trees": "trees", "camera": "camera"}
+        kb = self.setup.kb if self.setup is not None else None
+        if kb is not None and kb.owl_store is not None:  # the robot's belief after the mission, perception events included
+            kb.owl_store.save(self.out_dir / "semantic_map.owl")
+            outputs["semantic_map"] = "semantic_map.owl"
+        if self.meshcat and isinstance(self.robot, Replayable):
+            self.robot.save_replay(self.out_dir / "replay.html")
+            outputs["replay"] = "replay.html"
+        return outputs
+
+    def _release_directory(self) -> None:
+        assert self.run_dir is not None
+        try:
+            self.run_dir.finish(self.status)
         finally:
-            bar.close()
-    if stopped_because is not None:
-        root.stop(Status.INVALID)  # stops every running leaf, which cancels its robot action
-        events.emit("failure", leaf=root.name, reason="stopped", detail=stopped_because)
-    return stopped_because
+            self.run_dir.release()
+
+    @staticmethod
+    def _close_robot(robot: Robot) -> None:
+        close = getattr(robot, "close", None)
+        if callable(close):
+            close()
+
+    def _robot_stats(self) -> RobotStats:
+        if self.robot is not None:
+            try:
+                return self.robot.stats()
+            except Exception:  # noqa: BLE001 - a crashed robot still gets a report
+                log.debug("the robot did not report its statistics", exc_info=True)
+        return RobotStats()
+
+    def _report(self, outputs: dict[str, str]) -> MissionReport:
+        scenario, spec, root = self.scenario, self.spec, self.root
+        board = py_trees.blackboard.Client(name="Report")
+        for key in (keys.DESCRIPTION, keys.TARGET, keys.FOUND_IN, keys.ROOMS_VISITED, keys.ATTEMPTS):
+            board.register_key(f"{keys.NAMESPACE}/{key}", access=py_trees.common.Access.READ)
+
+        def value(key: str, default: Any = None) -> Any:
+            if root is None:  # the tree never ran: whatever the blackboard holds is an earlier mission's
+                return default
+            name = f"{keys.NAMESPACE}/{key}"
+            return board.get(name) if board.exists(name) else default
+
+        success = root is not None and root.status == Status.SUCCESS and self.stopped_because is None
+        target: keys.SeenObject | None = value(keys.TARGET)
+        description = value(keys.DESCRIPTION)
+        attempts: list[keys.Attempt] = value(keys.ATTEMPTS, [])
+        failure = None
+        if not success:
+            failure = self.stopped_because or _failure_text(root, self.events, attempts, description)
+        stats = self._robot_stats()
+        return MissionReport(
+            scenario=scenario.name, success=success, object=target.name if target and success else None,
+            object_class=spec.task.object_class if spec else scenario.task.object_class,
+            description=str(description) if description else None,
+            found_in=value(keys.FOUND_IN), rooms_visited=list(value(keys.ROOMS_VISITED, [])),
+            travel_distance=round(stats.travel_distance, 3), elevator_rides=stats.elevator_rides,
+            sim_time=round(stats.sim_time, 3), wall_time=round(time.monotonic() - self.started, 3),
+            ticks=self.events.tick if self.events else 0, strategy=spec.strategy if spec else scenario.strategy,
+            greedy=spec.greedy if spec else scenario.greedy, attempts=[asdict(a) for a in attempts],
+            failure=failure, outputs=outputs, order=spec.order if spec else scenario.order)
 
 
-def _report(scenario: Scenario, spec: MissionSpec, root: py_trees.behaviour.Behaviour, robot: Robot,
-            events: EventLog, stopped_because: str | None, wall_time: float, outputs: dict[str, str]) -> MissionReport:
-    board = py_trees.blackboard.Client(name="Report")
-    for key in (keys.DESCRIPTION, keys.TARGET, keys.FOUND_IN, keys.ROOMS_VISITED, keys.ATTEMPTS):
-        board.register_key(f"{keys.NAMESPACE}/{key}", access=py_trees.common.Access.READ)
-
-    def value(key: str, default: Any = None) -> Any:
-        name = f"{keys.NAMESPACE}/{key}"
-        return board.get(name) if board.exists(name) else default
-
-    success = root.status == Status.SUCCESS
-    target: keys.SeenObject | None = value(keys.TARGET)
-    description = value(keys.DESCRIPTION)
-    attempts: list[keys.Attempt] = value(keys.ATTEMPTS, [])
-    failure = None
-    if not success:
-        failure = stopped_because or _failure_text(root, events, attempts, description)
-    stats = robot.stats()
-    return MissionReport(
-        scenario=scenario.name, success=success, object=target.name if target and success else None,
-        object_class=spec.task.object_class, description=str(description) if description else None,
-        found_in=value(keys.FOUND_IN), rooms_visited=list(value(keys.ROOMS_VISITED, [])),
-        travel_distance=round(stats.travel_distance, 3), elevator_rides=stats.elevator_rides,
-        sim_time=round(stats.sim_time, 3), wall_time=round(wall_time, 3), ticks=events.tick,
-        strategy=spec.strategy, greedy=spec.greedy, attempts=[asdict(a) for a in attempts],
-        failure=failure, outputs=outputs, order=spec.order)
-
-
-def _failure_text(root: py_trees.behaviour.Behaviour, events: EventLog, attempts: list[keys.Attempt],
+def _failure_text(root: py_trees.behaviour.Behaviour | None, events: EventLog | None, attempts: list[keys.Attempt],
                   description: keys.ObjectDescription | None) -> str:
     """Which phase of the mission failed and why, in one line."""
+    if root is None:
+        return "the mission never started"
     phase = getattr(root, "current_child", None)
-    failures = events.of_kind("failure")
-    if phase is not None and phase.name.startswith("Search") and attempts:
-        places = ", ".join(a.candidate for a in attempts)
-        return f"{phase.name}: {description} not found after searching {len(attempts)} candidates ({places})"
+    failures = events.of_kind("failure") if events is not None else []
+    if phase is not None and phase.name.startswith("Search"):
+        return f"{phase.name}: {description or 'the object'} not found; {search_summary(attempts)}"
     if not failures:
         return f"{phase.name if phase else root.name} failed"
     last = failures[-1]
     detail = f" ({last['detail']})" if last["detail"] else ""
     return f"{phase.name if phase else root.name}: {last['leaf']}: {last['reason']}{detail}"
+
+
+def search_summary(attempts: list[keys.Attempt]) -> str:
+    """What the search's attempts came to: how many candidates were searched (looked at) and with what
+    outcome, and how many were never reached and why (the first such attempt's detail per reason)."""
+    if not attempts:
+        return "no candidate to search"
+    by_outcome: dict[str, list[keys.Attempt]] = {}
+    for attempt in attempts:
+        by_outcome.setdefault(attempt.outcome, []).append(attempt)
+
+    def names(group: list[keys.Attempt]) -> str:
+        shown = ", ".join(a.candidate for a in group[:NAMES_SHOWN])
+        return shown + (f" and {len(group) - NAMES_SHOWN} more" if len(group) > NAMES_SHOWN else "")
+
+    def why(group: list[keys.Attempt]) -> str:
+        first = next((a for a in group if a.detail), group[0])
+        return f"{len(group)}, e.g. {first.candidate}" + (f": {first.detail}" if first.detail else "")
+
+    searched = [(o, g) for o, g in by_outcome.items() if o in SEARCHED_OUTCOMES]
+    not_reached = [(o, g) for o, g in by_outcome.items() if o in NOT_REACHED_OUTCOMES]
+    other = [(o, g) for o, g in by_outcome.items() if o not in SEARCHED_OUTCOMES + NOT_REACHED_OUTCOMES]
+    count = sum(len(g) for _, g in searched)
+    parts = [f"searched {count} of {len(attempts)} candidates"
+             + (f" ({'; '.join(f'{o}: {names(g)}' for o, g in searched)})" if searched else "")]
+    if not_reached:
+        parts.append(f"not reached {sum(len(g) for _, g in not_reached)} "
+                     f"({'; '.join(f'{o} {why(g)}' for o, g in not_reached)})")
+    parts.extend(f"{o} {why(g)}" for o, g in other)
+    return "; ".join(parts)

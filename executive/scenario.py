@@ -28,6 +28,9 @@ Keys (`?` = optional; paths are relative to the scenario file; yaw in degrees):
     max_base_moves?     base moves toward an unreachable object before giving up the grasp (default 2)
     budgets?:           {max_ticks?: 20000, max_sim_time?: 3600 (s)}
 Every error names the file and line: `scenarios/x.yaml:12: unknown furniture 'tabel' (known: ...)`.
+Nothing impossible reaches the simulator: a key given twice, a number that is not finite, a start or
+delivery pose outside every room of its floor, inside furniture or too close to walls for the robot, an
+`at` offset off the furniture's top, and a `position` that rests on no furniture top are all refused.
 """
 from __future__ import annotations
 
@@ -41,9 +44,14 @@ import yaml
 
 from executive.robot import PlanarPose
 from executive.world_spec import WorldObject
+from knowledge.commonsense import CommonsenseFormatError
 from knowledge.experience import ExperienceStoreError
-from knowledge.model import Furniture, ObjectInstance, Place
+from knowledge.input_text import NotUtf8Error, check_unique_keys, read_utf8
+from knowledge.map_errors import MapError
+from knowledge.model import Furniture, ObjectInstance, Place, Pose, Size
+from knowledge.occupancy_grid import OccupancyGrid
 from knowledge.predicates import KnowledgeBase
+from knowledge.relations import in_room, point_in_box, supporting_furniture
 from knowledge.semantic_map import SemanticMap, UnknownTermError
 from trees.blackboard_keys import Delivery, Task
 from trees.mission import MissionSpec
@@ -73,6 +81,7 @@ class _Seq(list):
 
 class _LineLoader(yaml.SafeLoader):
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> _Map:
+        check_unique_keys(node)
         result = _Map(super().construct_mapping(node, deep=True))
         result.line = node.start_mark.line + 1
         result.lines = {key_node.value: key_node.start_mark.line + 1 for key_node, _ in node.value}
@@ -154,9 +163,11 @@ def load_scenario(path: Path | str) -> Scenario:
     """Parse and check a scenario file (syntax, keys, types); raises ScenarioError naming file and line."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_utf8(path)
     except OSError as error:
         raise ScenarioError(path, None, f"cannot read the scenario ({error.strerror})") from None
+    except NotUtf8Error as error:
+        raise ScenarioError(path, error.line, str(error)) from None
     try:
         doc = yaml.load(text, Loader=_LineLoader)
     except yaml.YAMLError as error:
@@ -208,14 +219,30 @@ def load_scenario(path: Path | str) -> Scenario:
                     file_key("experience_db"), task, strategy, greedy, int(max_base_moves), budgets, doc, order)
 
 
-def open_knowledge(scenario: Scenario, experience_db: Path | None = None) -> KnowledgeBase:
-    """The scenario's knowledge base (map, commonsense, experience), with its map errors located."""
+def open_knowledge(scenario: Scenario) -> KnowledgeBase:
+    """The scenario's map and commonsense (with the map's OWL store), errors located at the key that names
+    the file. The experience store is opened separately (`open_experience`), once the run is known to be valid."""
     try:
-        return KnowledgeBase.load(scenario.map_path, scenario.commonsense_path,
-                                  experience_path=experience_db or scenario.experience_db, with_owl_store=True)
-    except (ValueError, OSError, UnknownTermError, ExperienceStoreError) as error:
-        key = "map" if "map" in scenario.raw else None
-        raise scenario.error(f"cannot load the knowledge ({error})", scenario.raw, key) from None
+        return KnowledgeBase.load(scenario.map_path, scenario.commonsense_path, with_owl_store=True)
+    except (ValueError, OSError, UnknownTermError) as error:
+        key = "map" if isinstance(error, MapError) else \
+            "commonsense" if isinstance(error, (CommonsenseFormatError, FileNotFoundError)) else None
+        raise scenario.error(f"cannot load the knowledge ({error})", scenario.raw,
+                             key if key in scenario.raw else None) from None
+
+
+def open_experience(scenario: Scenario, kb: KnowledgeBase, default_path: Path) -> Path:
+    """Add the experience store to the knowledge base: the scenario's `experience_db`, else `default_path`.
+    Returns the store's path; an unusable store is a ScenarioError at the `experience_db` line (or names
+    the default path)."""
+    path = scenario.experience_db or default_path
+    try:
+        kb.open_experience(path)
+    except ExperienceStoreError as error:
+        if scenario.experience_db is None:
+            raise ScenarioError(default_path, None, f"cannot use the run's experience store ({error})") from None
+        raise scenario.error(f"cannot use the experience store ({error})", scenario.raw, "experience_db") from None
+    return path
 
 
 def resolve(scenario: Scenario, kb: KnowledgeBase) -> MissionSetup:
@@ -231,8 +258,10 @@ def resolve(scenario: Scenario, kb: KnowledgeBase) -> MissionSetup:
         raise scenario.error(f"unknown owner '{task.owner}' (known: {', '.join(p.name for p in semantic_map.people)})",
                              task_node, "owner")
     scenario = replace(scenario, task=task)
+    floors = _FreeFloor(semantic_map)
     start, start_place = _pose_or_place(scenario, semantic_map, doc["start"], doc, "start")
-    delivery = _delivery(scenario, semantic_map, start, start_place)
+    floors.check(scenario, start, doc["start"], "start")
+    delivery = _delivery(scenario, semantic_map, start, start_place, floors)
     world = tuple(_world_object(scenario, semantic_map, node, line)
                   for node, line in zip(doc["world_objects"], doc["world_objects"].lines))
     names = [o.name for o in world]
@@ -283,20 +312,17 @@ def _number(path: Path, node: _Map, key: str, default: float, integer: bool = Fa
 def _floats(scenario: Scenario, node: _Map, key: str, count: int) -> tuple[float, ...]:
     value = node.get(key)
     if not isinstance(value, list) or len(value) != count or \
-            not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
-        raise scenario.error(f"'{key}' must be a list of {count} numbers", node, key)
+            not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value):
+        raise scenario.error(f"'{key}' must be a list of {count} finite numbers", node, key)
     return tuple(float(v) for v in value)
 
 
 def _entity(scenario: Scenario, semantic_map: SemanticMap, node: _Map, key: str, kind: type, label: str) -> Any:
     name = _require_str(scenario.path, node, key)
-    known = [e.name for e in (semantic_map.places if kind is Place else semantic_map.furniture)]
-    try:
-        entity = semantic_map.entity(name)
-    except UnknownTermError:
-        entity = None
-    if not isinstance(entity, kind):
-        raise scenario.error(str(UnknownTermError(label, name, known)), node, key)
+    candidates = semantic_map.places if kind is Place else semantic_map.furniture
+    entity = next((e for e in candidates if e.name == name), None)  # a door is no furniture to put things on
+    if entity is None:
+        raise scenario.error(str(UnknownTermError(label, name, [e.name for e in candidates])), node, key)
     return entity
 
 
@@ -323,20 +349,52 @@ def _pose_or_place(scenario: Scenario, semantic_map: SemanticMap, node: Any, par
 
 def _signed(scenario: Scenario, node: _Map, key: str) -> float:
     value = node.get(key)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise scenario.error(f"'{key}' must be a number", node, key)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise scenario.error(f"'{key}' must be a finite number", node, key)
     return float(value)
 
 
-def _top_of(furniture: Furniture, offset: tuple[float, float]) -> tuple[float, float, float]:
-    """A point on the furniture's top, `offset` from its centre in the furniture's own frame."""
+class _FreeFloor:
+    """Where the robot can stand on each floor: inside a room, not inside furniture, and on floor the
+    navigation can start from (the level's occupancy grid: free, or within the planner's snap radius of
+    free space, as the places the building loader makes are). Grids are built once per floor."""
+
+    def __init__(self, semantic_map: SemanticMap):
+        self.map = semantic_map
+        self._grids: dict[str, OccupancyGrid] = {}
+
+    def check(self, scenario: Scenario, pose: PlanarPose, node: _Map, what: str) -> None:
+        """ScenarioError at the pose's line if the robot cannot stand at `pose`."""
+        level = self.map.level_by_floor(pose.floor)
+        key = "place" if "place" in node else "x"
+        where = f"{what} ({pose.x:g}, {pose.y:g}) on floor {pose.floor}"
+        if in_room(Pose(pose.x, pose.y, level.pose.z), level.name, self.map.rooms) is None:
+            raise scenario.error(f"{where} is in no room of {level.name}", node, key)
+        inside = next((f for f in self.map.furniture
+                       if f.level == level.name and point_in_box(pose.x, pose.y, f.pose, f.size)), None)
+        if inside is not None:
+            raise scenario.error(f"{where} stands inside furniture {inside.name}", node, key)
+        grid = self._grids.get(level.name) or self._grids.setdefault(level.name,
+                                                                     OccupancyGrid.from_map(self.map, level.name))
+        if not grid.reachable((pose.x, pose.y), (pose.x, pose.y)):
+            raise scenario.error(f"{where} is too close to a wall or furniture for the robot to stand", node, key)
+
+
+def _top_of(scenario: Scenario, furniture: Furniture, node: _Map) -> tuple[float, float, float]:
+    """The point on the furniture's top that `node`'s `at: [dx, dy]` names (offset from its centre in the
+    furniture's own frame; default the centre); an offset off the top is a ScenarioError at its line."""
+    dx, dy = _floats(scenario, node, "at", 2) if "at" in node else (0.0, 0.0)
+    if abs(dx) > furniture.size.depth / 2 or abs(dy) > furniture.size.width / 2:
+        raise scenario.error(f"'at' [{dx:g}, {dy:g}] is off the top of {furniture.name} "
+                             f"({furniture.size.depth:g} x {furniture.size.width:g} m, offsets within "
+                             f"±{furniture.size.depth / 2:g}, ±{furniture.size.width / 2:g})", node, "at")
     c, s = math.cos(furniture.pose.yaw), math.sin(furniture.pose.yaw)
-    dx, dy = offset
     return (furniture.pose.x + c * dx - s * dy, furniture.pose.y + s * dx + c * dy,
             furniture.pose.z + furniture.size.height / 2)
 
 
-def _delivery(scenario: Scenario, semantic_map: SemanticMap, start: PlanarPose, start_place: Place | None) -> Delivery:
+def _delivery(scenario: Scenario, semantic_map: SemanticMap, start: PlanarPose, start_place: Place | None,
+              floors: _FreeFloor) -> Delivery:
     doc = scenario.raw
     node = doc.get("deliver", _Map())
     if not isinstance(node, _Map):
@@ -344,6 +402,7 @@ def _delivery(scenario: Scenario, semantic_map: SemanticMap, start: PlanarPose, 
     stand, place = start, start_place
     if "place" in node or "floor" in node:
         stand, place = _pose_or_place(scenario, semantic_map, node, doc, "deliver")
+        floors.check(scenario, stand, node, "delivery pose")
     if "on" in node:
         furniture = _entity(scenario, semantic_map, node, "on", Furniture, "furniture")
     elif place is not None and place.in_front_of is not None:
@@ -351,8 +410,7 @@ def _delivery(scenario: Scenario, semantic_map: SemanticMap, start: PlanarPose, 
     else:
         raise scenario.error("say where to put the object down ('deliver: {on: <furniture>}'): the delivery "
                              "pose faces no furniture", doc, "deliver" if "deliver" in doc else "start")
-    offset = _floats(scenario, node, "at", 2) if "at" in node else (0.0, 0.0)
-    return Delivery(stand, _top_of(furniture, offset))
+    return Delivery(stand, _top_of(scenario, furniture, node))
 
 
 def _world_object(scenario: Scenario, semantic_map: SemanticMap, node: Any, line: int) -> WorldObject:
@@ -368,11 +426,19 @@ def _world_object(scenario: Scenario, semantic_map: SemanticMap, node: Any, line
     yaw = math.radians(_signed(scenario, node, "yaw")) if "yaw" in node else 0.0
     if "on" in node:
         furniture = _entity(scenario, semantic_map, node, "on", Furniture, "furniture")
-        offset = _floats(scenario, node, "at", 2) if "at" in node else (0.0, 0.0)
-        position = _top_of(furniture, offset)
+        position = _top_of(scenario, furniture, node)
         yaw += furniture.pose.yaw
     elif "position" in node:
+        if "at" in node:
+            raise scenario.error("'at' goes with 'on: <furniture>', not with 'position'", node, "at")
         position = _floats(scenario, node, "position", 3)
+        x, y, z = position
+        if supporting_furniture(Pose(x, y, z), Size(0.0, 0.0, 0.0), semantic_map.furniture) is None:
+            below = [f for f in semantic_map.furniture if point_in_box(x, y, f.pose, f.size)]
+            hint = ", ".join(f"{f.name} (top at z {f.pose.z + f.size.height / 2:.3f})" for f in below[:3])
+            raise scenario.error(f"world object '{name}' at ({x:g}, {y:g}, {z:g}) rests on no furniture top "
+                                 f"(objects stand on a support surface; " +
+                                 (f"under it: {hint})" if hint else "no furniture under it)"), node, "position")
     else:
         raise scenario.error(f"world object '{name}' needs 'on: <furniture>' or 'position: [x, y, z]'", node)
     return WorldObject(name, object_class, position, yaw, _optional_str(scenario.path, node, "logo"))

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import logging
 import math
+import multiprocessing
+import os
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,8 +30,10 @@ import yaml
 
 from executive.robot import Detection, GraspPlan, ObjectQuery, PlanarPose, Robot, RobotAction, RobotStats
 from executive import runner
+from executive.run_directory import RunDirectory
 from executive.runner import RobotFactory
 from executive.scenario import MissionSetup, load_scenario
+from executive.stop_signals import StopRequested, ignore_stop_signals
 from knowledge.evaluation import Evaluation, EvaluationError, Evaluator, StrategyResult, draw_places
 from knowledge.search_strategies import ORACLE
 from trees.queries import ORDER_NAMES
@@ -39,6 +43,8 @@ log = logging.getLogger(__name__)
 SIM_ORDERS: tuple[str, ...] = ORDER_NAMES  # strategies the mission tree executes (its commonsense `order`),
                                            # the oracle included
 SOUGHT = "sought-object"
+SIM_KIND = "eval-sim"  # the kind of run directory --sim-out is
+SCENARIOS = "scenarios"  # the trials' scenario files, beside their run directories
 
 
 class CostMeter(Robot):
@@ -105,6 +111,7 @@ class _Job:
     strategy: str
     place: str
     scenario: Path
+    out_dir: Path  # the mission's run directory
     model_cost: float
 
 
@@ -118,15 +125,15 @@ def _nearest_place(evaluator: Evaluator) -> str:
     return min(places, key=lambda p: math.hypot(p.pose.x - robot.x, p.pose.y - robot.y)).name
 
 
-def write_scenario(evaluator: Evaluator, place: str, strategy: str, directory: Path,
-                   map_path: Path | None, commonsense_path: Path | None) -> Path:
-    """A mission scenario for one trial: the object on the furniture the drawn place faces."""
+def write_scenario(evaluator: Evaluator, place: str, strategy: str, path: Path, map_path: Path | None,
+                   commonsense_path: Path | None) -> Path:
+    """A mission scenario for one trial (named after the file): the object on the furniture the drawn place faces."""
     furniture = evaluator.kb.map.entity(place).in_front_of  # type: ignore[union-attr]
     if furniture is None:
         raise EvaluationError(f"place '{place}' faces no furniture: the simulation cannot put the object there")
     robot = evaluator.robot
     document: dict[str, Any] = {
-        "name": f"{directory.name}",
+        "name": path.stem,
         "task": {"object": evaluator.concept},
         "start": {"floor": robot.floor, "x": robot.x, "y": robot.y},
         "deliver": {"place": _nearest_place(evaluator)},
@@ -139,8 +146,7 @@ def write_scenario(evaluator: Evaluator, place: str, strategy: str, directory: P
         document["map"] = str(Path(map_path).resolve())
     if commonsense_path is not None:
         document["commonsense"] = str(Path(commonsense_path).resolve())
-    directory.mkdir(parents=True, exist_ok=True)
-    path = directory / "scenario.yaml"
+    path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(yaml.safe_dump(document, sort_keys=False), encoding="utf-8")
     return path
 
@@ -153,40 +159,59 @@ def _run_job(job: _Job, robot_factory: RobotFactory | None = None) -> SimTrial:
         meters.append(CostMeter(base(setup, out_dir, meshcat), setup))
         return meters[-1]
 
-    out_dir = job.scenario.parent
-    report = runner.run_mission(load_scenario(job.scenario), out_dir, robot_factory=metered, progress=False)
+    report = runner.run_mission(load_scenario(job.scenario), job.out_dir, robot_factory=metered, progress=False)
     attempts = report.attempts
     found_at = next((i for i, attempt in enumerate(attempts) if attempt.get("outcome") == "found"), None)
     found = found_at is not None and bool(meters and meters[0].costs_at_perception)
     cost = meters[0].costs_at_perception[-1] if found else math.nan
     visits = found_at + 1 if found_at is not None else len(attempts)
     return SimTrial(job.trial, job.strategy, job.place, found, cost, visits, job.model_cost,
-                    None if found else report.failure, str(out_dir))
+                    None if found else report.failure, str(job.out_dir))
 
 
 def simulate(evaluator: Evaluator, evaluation: Evaluation, truth: np.ndarray, trials: int, seed: int,
              out_dir: Path, map_path: Path | None = None, commonsense_path: Path | None = None, workers: int = 1,
              robot_factory: RobotFactory | None = None,
              progress: Callable[[Iterable], Iterable] | None = None) -> list[SimTrial]:
-    """Run the first `trials` of the evaluation's draws as missions, for each strategy the tree can run."""
+    """Run the first `trials` of the evaluation's draws as missions, for each strategy the tree can run.
+
+    `out_dir` is a run directory of kind "eval-sim" (run_directory.RunDirectory; the option --sim-out):
+    scenarios/ holds each trial's scenario, trial-NNNN-STRATEGY/ each mission's run directory. A rerun
+    replaces them; a directory holding anything else, or busy with another evaluation, is refused."""
     strategies = [name for name in evaluation.routes if name in SIM_ORDERS]
     if not strategies:
         raise EvaluationError(f"--sim runs the mission tree's strategies ({', '.join(SIM_ORDERS)}); "
                               f"none of them is among the evaluated ones")
+    out_dir = Path(out_dir)
     places = draw_places(truth, 0, trials, seed)
-    jobs = []
-    for trial, index in enumerate(places.tolist()):
-        place = evaluator.candidates.names[index]
-        for name in strategies:
-            directory = Path(out_dir) / f"trial-{trial:04d}-{name}"
-            scenario = write_scenario(evaluator, place, name, directory, map_path, commonsense_path)
-            model_cost = float(evaluation.routes[name].cumulative[index])
-            jobs.append(_Job(trial, name, place, scenario, model_cost))
-    if workers > 1 and robot_factory is None:
-        with ProcessPoolExecutor(workers) as pool:
+    runs = [(trial, evaluator.candidates.names[index], index, name)
+            for trial, index in enumerate(places.tolist()) for name in strategies]
+    names = [f"trial-{trial:04d}-{name}" for trial, _, _, name in runs]
+    with RunDirectory.claim(out_dir, SIM_KIND, [SCENARIOS, *names], option="--sim-out") as directory:
+        directory.begin()
+        jobs = []
+        for (trial, place, index, name), run_name in zip(runs, names):
+            scenario = write_scenario(evaluator, place, name, out_dir / SCENARIOS / f"{run_name}.yaml", map_path,
+                                      commonsense_path)
+            jobs.append(_Job(trial, name, place, scenario, out_dir / run_name,
+                             float(evaluation.routes[name].cumulative[index])))
+        if workers > 1 and robot_factory is None:
+            return _in_workers(jobs, workers, progress)
+        return [_run_job(job, robot_factory) for job in (progress(jobs) if progress else jobs)]
+
+
+def _in_workers(jobs: list[_Job], workers: int, progress: Callable[[Iterable], Iterable] | None) -> list[SimTrial]:
+    """The jobs in a process pool. Workers ignore signals between missions; a signal to this process is
+    passed on to them, so each running mission ends with its report, and the jobs not started are dropped."""
+    with ProcessPoolExecutor(workers, initializer=ignore_stop_signals) as pool:
+        try:
             results: Iterable[SimTrial] = pool.map(_run_job, jobs)
             return list(progress(results) if progress else results)
-    return [_run_job(job, robot_factory) for job in (progress(jobs) if progress else jobs)]
+        except StopRequested as stop:
+            for child in multiprocessing.active_children():
+                os.kill(child.pid, stop.signum)
+            pool.shutdown(wait=True, cancel_futures=True)
+            raise
 
 
 def summarise_simulation(sim: Sequence[SimTrial], evaluation: Evaluation) -> list[StrategyResult]:

@@ -4,8 +4,9 @@ The schema is documented key by key in the header of knowledge/data/default_buil
 Everything inside a room is given relative to the room's centre; places can be computed from the
 furniture they face, so authors never hand-compute lookForAt poses. Every error names the file and
 the line of the offending entry (PyYAML's marks), and the building is checked for what the robot
-needs: known OWL classes, rooms that do not overlap, doors that open onto another room, free floor
-in front of every place and no furniture in a doorway.
+needs: known OWL classes, finite numbers, no key given twice, rooms that do not overlap and lie inside
+their level's footprint, elevator shafts that do not overlap, doors that open onto another room, free
+floor in front of every place and no furniture in a doorway.
 """
 from __future__ import annotations
 
@@ -18,6 +19,7 @@ from typing import Any, Callable, Iterable
 import numpy as np
 import yaml
 
+from knowledge.input_text import NotUtf8Error, check_unique_keys, read_utf8
 from knowledge.map_errors import MapError
 from knowledge.model import (
     Elevator,
@@ -64,6 +66,7 @@ class _MarkedLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyaml w
 
 
 def _mapping(loader: _MarkedLoader, node: yaml.MappingNode) -> _Mapping:
+    check_unique_keys(node)
     result = _Mapping(loader.construct_mapping(node, deep=True))
     result.line = node.start_mark.line + 1
     return result
@@ -140,16 +143,26 @@ def _names(value: Any) -> tuple[str, ...]:
     return tuple(items)
 
 
+def _finite(value: Any) -> float:
+    """A finite number (NaN or infinity in a pose would reach the physics engine)."""
+    if isinstance(value, bool):
+        raise ValueError("expected a number")
+    number = float(value)
+    if not math.isfinite(number):
+        raise ValueError("must be finite")
+    return number
+
+
 def _vector(length: int) -> Callable[[Any], tuple[float, ...]]:
     def convert(value: Any) -> tuple[float, ...]:
         if not isinstance(value, list) or len(value) != length:
             raise ValueError(f"expected a list of {length} numbers")
-        return tuple(float(v) for v in value)
+        return tuple(_finite(v) for v in value)
     return convert
 
 
 def _positive(value: Any) -> float:
-    number = float(value)
+    number = _finite(value)
     if number <= 0:
         raise ValueError("must be positive")
     return number
@@ -180,11 +193,13 @@ def load_building(path: Path | str, hierarchy: TypeHierarchy) -> MapContents:
     """Read a YAML building; `hierarchy` (the ontology's) validates every class name."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_utf8(path)
     except FileNotFoundError:
         raise MapError(path, "no such map file") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise MapError(path, f"cannot read map file ({error})") from None
+    except NotUtf8Error as error:
+        raise MapError(path, str(error), error.line) from None
+    except OSError as error:
+        raise MapError(path, f"cannot read map file ({error.strerror})") from None
     try:
         tree = yaml.load(text, Loader=_MarkedLoader)
     except yaml.MarkedYAMLError as error:
@@ -216,7 +231,7 @@ class _Builder:
         top = r.table(tree, "building", ("name", "storey_height", "observed_at", "levels", "elevators",
                                          "objects", "people"))
         self.storey = r.get(top, "storey_height", "building", _positive, 3.0)
-        self.observed_at = r.get(top, "observed_at", "building", float, 0.0)
+        self.observed_at = r.get(top, "observed_at", "building", _finite, 0.0)
         contents = MapContents(name=r.get(top, "name", "building", _text))
         level_nodes = r.items(top, "levels", "building")
         if not level_nodes:
@@ -243,7 +258,7 @@ class _Builder:
         floor = r.get(node, "floor_number", what, int)
         if any(l.floor_number == floor for l in contents.levels):
             raise r.fail(node, f"{what}: floor_number {floor} is used twice")
-        elevation = r.get(node, "elevation", what, float, (floor - 1) * self.storey)
+        elevation = r.get(node, "elevation", what, _finite, (floor - 1) * self.storey)
         rooms = [self.room(room_node, name, elevation, contents) for room_node in r.items(node, "rooms", what)]
         if not rooms:
             raise r.fail(node, f"{what}: no rooms")
@@ -251,6 +266,10 @@ class _Builder:
             fp = r.table(node["footprint"], f"{what} footprint", ("at", "size"))
             x, y = r.get(fp, "at", f"{what} footprint", _vector(2))
             depth, width = r.get(fp, "size", f"{what} footprint", _positive_vector(2))
+            for room in rooms:  # the simulator walls the footprint in: a room outside it would be cut off
+                if not box_within(room.pose, room.size, Pose(x, y, elevation), Size(depth, width, self.storey)):
+                    raise MapError(r.path, f"room {room.name} lies (partly) outside the footprint of {what}",
+                                   self.names.get(room.name))
         else:
             corners = np.array([[ro.pose.x + sx * ro.size.depth / 2, ro.pose.y + sy * ro.size.width / 2]
                                 for ro in rooms for sx in (-1, 1) for sy in (-1, 1)])
@@ -287,7 +306,7 @@ class _Builder:
         what = f"room {room.name} door"
         node = r.table(node, what, ("side", "offset", "width"))
         side = r.get(node, "side", what, _side)
-        offset = r.get(node, "offset", what, float, 0.0)
+        offset = r.get(node, "offset", what, _finite, 0.0)
         width = r.get(node, "width", what, _positive, 1.5)
         if width < MIN_DOOR_WIDTH:
             raise r.fail(node, f"{what}: {width} m is narrower than the robot needs ({MIN_DOOR_WIDTH} m)")
@@ -309,7 +328,7 @@ class _Builder:
         types = r.classes(node, what, FURNITURE_ROOTS, "furniture", (ROOM_ROOT, "Elevator"))
         dx, dy = r.get(node, "at", what, _vector(2), (0.0, 0.0))
         depth, width, height = r.get(node, "size", what, _positive_vector(3))
-        yaw = math.radians(r.get(node, "yaw", what, float, 0.0))
+        yaw = math.radians(r.get(node, "yaw", what, _finite, 0.0))
         piece = Furniture(name, types, room.name, room.level,
                           Pose(room.pose.x + dx, room.pose.y + dy, elevation + height / 2, yaw),
                           Size(depth, width, height))
@@ -329,7 +348,7 @@ class _Builder:
                                    f"{', '.join(sorted(by_name)) or 'none'})")
             target = by_name[target_name]
             side = r.get(node, "side", what, _side)
-            offset = r.get(node, "offset", what, float, 0.0)
+            offset = r.get(node, "offset", what, _finite, 0.0)
             name = self.claim(node, r.get(node, "name", what, _text, f"{target_name}-{side}"))
             pose, clear = _place_in_front(target, side, offset, elevation)
         else:
@@ -338,7 +357,7 @@ class _Builder:
             target = None
             name = self.claim(node, r.get(node, "name", what, _text))
             dx, dy = r.get(node, "at", f"place {name}", _vector(2))
-            yaw = math.radians(r.get(node, "yaw", f"place {name}", float, 0.0))
+            yaw = math.radians(r.get(node, "yaw", f"place {name}", _finite, 0.0))
             pose = Pose(room.pose.x + dx, room.pose.y + dy, elevation, yaw)
             clear = (pose, Size(ROBOT_CLEARANCE, ROBOT_CLEARANCE, 1.0))
         if not box_within(*clear, room.pose, room.size):
@@ -410,6 +429,10 @@ class _Builder:
             if level is None:
                 raise r.fail(node, f"{what}: no level with floor_number {floor}")
             pose = Pose(x, y, level.pose.z + height / 2)
+            for other in contents.elevators:
+                if other.level == level.name and boxes_overlap(pose, size, other.pose, other.size):
+                    raise r.fail(node, f"{what}: the shaft overlaps shaft {other.shaft} (line "
+                                       f"{self.names.get(other.shaft)}) on floor {floor}")
             rooms = [ro for ro in contents.rooms if ro.level == level.name]
             for room in rooms:
                 if boxes_overlap(pose, size, room.pose, room.size):
@@ -446,7 +469,7 @@ class _Builder:
             raise r.fail(node, f"{what}: unknown owner '{owner}'")
         contents.objects.append(ObjectInstance(name, types, Size(depth, width, height),
                                                r.get(node, "logo", what, _text, None), owner))
-        time = r.get(node, "seen_at", what, float, self.observed_at)
+        time = r.get(node, "seen_at", what, _finite, self.observed_at)
         contents.events.append(PerceptionEvent(f"SemanticMapPerception-{name}-0", name, pose, time))
 
     def people(self, nodes: list[Any], contents: MapContents) -> None:

@@ -9,6 +9,7 @@ read as the bare concept names, which the two releases share) or from a CSV with
 from __future__ import annotations
 
 import csv
+import io
 import logging
 from collections import Counter
 from dataclasses import dataclass, field
@@ -17,6 +18,8 @@ from typing import Iterable, Mapping
 from xml.parsers import expat
 
 import numpy as np
+
+from knowledge.input_text import NotUtf8Error, read_utf8
 
 log = logging.getLogger(__name__)
 
@@ -109,24 +112,27 @@ def _read_csv(path: Path) -> list[LocationTuple]:
     """Rows after the header `object_class,room_type[,count]`; blank lines and `#` comments are skipped."""
     tuples: list[LocationTuple] = []
     header: list[str] | None = None
-    with path.open(newline="", encoding="utf-8") as stream:
-        for number, line in enumerate(stream, start=1):
-            if not line.strip() or line.lstrip().startswith("#"):
-                continue
-            fields = [value.strip() for value in next(csv.reader([line]))]
-            if header is None:
-                if fields not in (["object_class", "room_type"], ["object_class", "room_type", "count"]):
-                    raise CommonsenseFormatError(path, f"header must be 'object_class,room_type[,count]', "
-                                                       f"got '{line.strip()}'", number)
-                header = fields
-                continue
-            if len(fields) != len(header) or not all(fields):
-                raise CommonsenseFormatError(path, f"expected {len(header)} non-empty fields, got '{line.strip()}'",
-                                             number)
-            count = int(fields[2]) if len(fields) == 3 and fields[2].isdigit() else (1 if len(fields) == 2 else 0)
-            if count < 1:
-                raise CommonsenseFormatError(path, f"count '{fields[2]}' is not a positive integer", number)
-            tuples.extend([LocationTuple(fields[0], fields[1])] * count)
+    try:
+        text = read_utf8(path)
+    except NotUtf8Error as error:
+        raise CommonsenseFormatError(path, str(error), error.line) from None
+    for number, line in enumerate(io.StringIO(text, newline=""), start=1):
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        fields = [value.strip() for value in next(csv.reader([line]))]
+        if header is None:
+            if fields not in (["object_class", "room_type"], ["object_class", "room_type", "count"]):
+                raise CommonsenseFormatError(path, f"header must be 'object_class,room_type[,count]', "
+                                                   f"got '{line.strip()}'", number)
+            header = fields
+            continue
+        if len(fields) != len(header) or not all(fields):
+            raise CommonsenseFormatError(path, f"expected {len(header)} non-empty fields, got '{line.strip()}'",
+                                         number)
+        count = int(fields[2]) if len(fields) == 3 and fields[2].isdigit() else (1 if len(fields) == 2 else 0)
+        if count < 1:
+            raise CommonsenseFormatError(path, f"count '{fields[2]}' is not a positive integer", number)
+        tuples.extend([LocationTuple(fields[0], fields[1])] * count)
     return tuples
 
 

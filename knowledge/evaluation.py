@@ -31,6 +31,7 @@ from typing import Callable, Collection, Iterable, Iterator, Mapping, Sequence
 import numpy as np
 import yaml
 
+from knowledge.input_text import NotUtf8Error, check_unique_keys_deep, read_utf8
 from knowledge.location_model import LocationModel
 from knowledge.path_cost import PathCostModel, RobotLocation
 from knowledge.predicates import KnowledgeBase
@@ -229,8 +230,13 @@ def default_truth(evaluator: Evaluator) -> np.ndarray:
 
 
 def _read_weights(path: Path) -> list[tuple[str, object, int | None]]:
-    """(name, weight, line) rows from a YAML mapping or a CSV `name,weight`."""
-    text = path.read_text(encoding="utf-8")
+    """(name, weight, line) rows from a YAML mapping or a CSV `name,weight`; a name given twice is refused."""
+    try:
+        text = read_utf8(path)
+    except NotUtf8Error as error:
+        raise TruthFormatError(path, str(error), error.line) from None
+    except OSError as error:
+        raise TruthFormatError(path, f"cannot read the truth file ({error.strerror})") from None
     if path.suffix.lower() == ".csv":
         rows = []
         for line, fields in enumerate(csv.reader(text.splitlines()), start=1):
@@ -241,15 +247,24 @@ def _read_weights(path: Path) -> list[tuple[str, object, int | None]]:
             if len(fields) != 2:
                 raise TruthFormatError(path, f"expected 'name,weight', got {len(fields)} fields", line)
             rows.append((fields[0].strip(), fields[1].strip(), line))
-        return rows
-    try:
-        data = yaml.compose(text)
-    except yaml.YAMLError as error:
-        mark = getattr(error, "problem_mark", None)
-        raise TruthFormatError(path, "not valid YAML", mark.line + 1 if mark else None) from None
-    if data is None or not isinstance(data, yaml.MappingNode):
-        raise TruthFormatError(path, "expected a mapping of place or room names to weights")
-    return [(key.value, value.value, key.start_mark.line + 1) for key, value in data.value]
+    else:
+        try:
+            data = yaml.compose(text)
+            if data is not None:
+                check_unique_keys_deep(data)
+        except yaml.YAMLError as error:
+            mark = getattr(error, "problem_mark", None)
+            raise TruthFormatError(path, f"not valid YAML ({getattr(error, 'problem', None) or error})",
+                                   mark.line + 1 if mark else None) from None
+        if data is None or not isinstance(data, yaml.MappingNode):
+            raise TruthFormatError(path, "expected a mapping of place or room names to weights")
+        rows = [(key.value, value.value, key.start_mark.line + 1) for key, value in data.value]
+    first_line: dict[str, int] = {}
+    for name, _, line in rows:
+        if name in first_line:
+            raise TruthFormatError(path, f"'{name}' is given twice (first on line {first_line[name]})", line)
+        first_line[name] = line
+    return rows
 
 
 def load_truth(path: Path | str, evaluator: Evaluator) -> np.ndarray:

@@ -45,16 +45,24 @@ class ExperienceStore:
     """Counts of observed (object class, room type) tuples, persisted transactionally."""
 
     def __init__(self, path: Path | str, initial_tuples: Iterable[LocationTuple] = (),
-                 lam: float = DEFAULT_LAMBDA):
+                 lam: float = DEFAULT_LAMBDA, read_only: bool = False):
+        """Open (or create and seed) the store; `read_only` opens an existing file without writing to it,
+        and a file that does not exist yet as the seed alone, in memory (what a new store would hold)."""
         self.path = Path(path)
         self.lam = lam
         self._revision = 0
         self._model: LidstoneModel | None = None
         try:
-            self._connection = sqlite3.connect(self.path, isolation_level=None)  # explicit transactions
-            self._connection.execute("PRAGMA journal_mode=WAL")
-            self._connection.executescript(_SCHEMA)
-            self._initialise(initial_tuples)
+            if read_only and self.path.exists():
+                self._connection = sqlite3.connect(f"{self.path.resolve().as_uri()}?mode=ro", uri=True,
+                                                   isolation_level=None)
+                self._connection.execute("SELECT count(*) FROM counts JOIN meta ON 1 = 0").fetchone()
+            else:
+                target = ":memory:" if read_only else self.path
+                self._connection = sqlite3.connect(target, isolation_level=None)  # explicit transactions
+                self._connection.execute("PRAGMA journal_mode=WAL")
+                self._connection.executescript(_SCHEMA)
+                self._initialise(initial_tuples)
         except sqlite3.DatabaseError as error:
             raise ExperienceStoreError(f"{self.path}: not a usable experience store ({error})") from None
 

@@ -17,9 +17,9 @@ import logging
 from pathlib import Path
 from typing import TYPE_CHECKING, Iterable, Literal, Mapping, Sequence
 
-from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, load_tuples
+from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple, load_tuples
 from knowledge.experience import ExperienceStore
-from knowledge.location_model import CountSource, LocationModel, Prior
+from knowledge.location_model import CountSource, LocationModel, Prior, check_weights
 from knowledge.model import Furniture, Level, ObjectInstance, Place, Pose, Room
 from knowledge.path_cost import ElevatorCost, EuclideanCost, GridCost, PathCostModel, RobotLocation
 from knowledge.ranking import RankedPlace, RankedRoom, Ranker
@@ -62,13 +62,14 @@ class KnowledgeBase:
              experience_path: Path | str | None = None, weights: Mapping[str, float] | None = None,
              prior: Prior = "uniform", lam: float = DEFAULT_LAMBDA, terms_path: Path | str | None = None,
              path_cost: PlanarKind = "euclidean", elevator: ElevatorCost | None = None,
-             with_owl_store: bool = False) -> "KnowledgeBase":
+             with_owl_store: bool = False, read_only_experience: bool = False) -> "KnowledgeBase":
         """Build from files; None means the project's default building, commonsense table and terms.
 
         Sources are named "commonsense" and, with an experience file, "experience" (seeded from the
-        same tuples); without weights, the sources share equal weight. `path_cost` picks the planar
-        part: the paper's straight line or A* on each level's occupancy grid. `with_owl_store` also
-        keeps the map's owlready2 store, which then records every observation (`owl_store.save`).
+        same tuples; see `open_experience`); without weights, the sources share equal weight. `path_cost`
+        picks the planar part: the paper's straight line or A* on each level's occupancy grid.
+        `with_owl_store` also keeps the map's owlready2 store, which then records every observation
+        (`owl_store.save`).
         """
         from knowledge.maps import load_map, load_map_with_store
 
@@ -79,16 +80,34 @@ class KnowledgeBase:
             semantic_map, owl_store = load_map_with_store(map_path)
         else:
             semantic_map = load_map(map_path)
-        tuples = load_tuples(commonsense_path)
-        sources: dict[str, CountSource] = {"commonsense": LidstoneModel.from_tuples(tuples, lam)}
-        experience = None
-        if experience_path is not None:
-            experience = ExperienceStore(experience_path, tuples, lam)
-            sources["experience"] = experience
-        model = LocationModel(sources, weights, prior, semantic_map.hierarchy)
+        commonsense = LidstoneModel.from_tuples(load_tuples(commonsense_path), lam)
+        model = LocationModel({"commonsense": commonsense}, None if experience_path is not None else weights,
+                              prior, semantic_map.hierarchy)
         planar = GridCost.from_map(semantic_map) if path_cost == "grid" else EuclideanCost()
-        return cls(semantic_map, model, PathCostModel(semantic_map, planar, elevator), TermTable.load(terms_path),
-                   experience=experience, owl_store=owl_store)
+        kb = cls(semantic_map, model, PathCostModel(semantic_map, planar, elevator), TermTable.load(terms_path),
+                 owl_store=owl_store)
+        if experience_path is not None:
+            kb.open_experience(experience_path, weights, read_only=read_only_experience)
+        return kb
+
+    def open_experience(self, path: Path | str, weights: Mapping[str, float] | None = None,
+                        read_only: bool = False) -> ExperienceStore:
+        """Add the robot's experience store at `path` as the source "experience" (a new store starts from
+        the commonsense tuples, as in the paper). Separate from `load` so that a caller can check all its
+        input before the store file is created (the mission runner opens it only once the run is valid)."""
+        if "experience" in self.location_model.sources:
+            raise RuntimeError("this knowledge base already has an experience store")
+        sources: dict[str, CountSource] = {**self.location_model.sources}
+        if weights is not None:
+            check_weights(weights, [*sources, "experience"])
+        commonsense = sources["commonsense"].lidstone()
+        seed = [LocationTuple(x, rho) for (x, rho), count in commonsense.counts.items() for _ in range(count)]
+        store = ExperienceStore(path, seed, commonsense.lam, read_only=read_only)
+        model = self.location_model
+        self.location_model = LocationModel({**sources, "experience": store}, weights, model.prior, model.hierarchy)
+        self.ranker = Ranker(self.map, self.location_model, self.cost_model, self.epsilon)
+        self.experience = store
+        return store
 
     # --- terms --------------------------------------------------------------------------
     def concept(self, term: str) -> str:

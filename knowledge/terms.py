@@ -11,6 +11,7 @@ from typing import Collection, Mapping
 
 import yaml
 
+from knowledge.input_text import NotUtf8Error, UniqueKeyLoader, read_utf8
 from knowledge.semantic_map import UnknownTermError
 
 DEFAULT_TERMS = Path(__file__).resolve().parent / "data" / "terms.yaml"
@@ -33,13 +34,17 @@ class TermTable:
         """Read a YAML mapping `word: Concept`; None reads the project's table."""
         path = Path(path) if path is not None else DEFAULT_TERMS
         try:
-            data = yaml.safe_load(path.read_text(encoding="utf-8"))
+            data = yaml.load(read_utf8(path), Loader=UniqueKeyLoader)
         except FileNotFoundError:
             raise FileNotFoundError(f"{path}: no such terms file") from None
+        except OSError as error:
+            raise TermsFormatError(f"{path}: cannot read the terms file ({error.strerror})") from None
+        except NotUtf8Error as error:
+            raise TermsFormatError(f"{path}:{error.line}: {error}") from None
         except yaml.YAMLError as error:
             mark = getattr(error, "problem_mark", None)
             where = f"{path}:{mark.line + 1}" if mark is not None else str(path)
-            raise TermsFormatError(f"{where}: not valid YAML") from None
+            raise TermsFormatError(f"{where}: not valid YAML ({getattr(error, 'problem', None) or error})") from None
         if not isinstance(data, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in data.items()):
             raise TermsFormatError(f"{path}: expected a mapping of words to concept names")
         return cls({_normalise(word): concept for word, concept in data.items()})

@@ -83,10 +83,9 @@ def test_bad_truth_line_is_named(capsys, tmp_path):
 
 
 def test_unknown_strategy_is_refused_by_the_parser(capsys):
-    with pytest.raises(SystemExit) as exit_info:
-        main(["eval", "--object", "Cup", *DEFAULT_START, "--strategies", "nearest,fastest"])
-    assert exit_info.value.code == 2
-    assert "unknown strategy 'fastest'" in capsys.readouterr().err
+    assert main(["eval", "--object", "Cup", *DEFAULT_START, "--strategies", "nearest,fastest"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown strategy 'fastest'" in err and len(err.strip().splitlines()) == 1
 
 
 def test_plots_are_written_as_png(capsys, tmp_path):
@@ -128,12 +127,11 @@ def test_sim_runs_missions_and_reports_the_same_figures(capsys, tmp_path, monkey
         assert row["expected_cost"] == model[row["strategy"]]["expected_cost"]
     sim = {row["strategy"]: row for row in simulated}
     assert sim["oracle"]["mean_visits"] == 1.0 and sim["oracle"]["mean_cost"] <= sim["paper-eu"]["mean_cost"]
-    scenarios = sorted(tmp_path.glob("trial-*/scenario.yaml"))
-    assert [p.parent.name for p in scenarios] == [f"trial-{t:04d}-{s}" for t in (0, 1)
-                                                  for s in ("optimal", "oracle", "paper-eu")]
+    scenarios = sorted((tmp_path / "scenarios").glob("trial-*.yaml"))
+    assert [p.stem for p in scenarios] == [f"trial-{t:04d}-{s}" for t in (0, 1) for s in ("optimal", "oracle", "paper-eu")]
     orders = [json.loads(line).get("order") for line in (tmp_path / "trial-0000-optimal" / "events.jsonl")
               .read_text().splitlines() if '"search order"' in line]
     assert orders and set(orders) == {"optimal"}
-    assert all((p.parent / "report.json").is_file() for p in scenarios)
+    assert all((tmp_path / p.stem / "report.json").is_file() for p in scenarios)
     assert main(["eval", "--object", "Cup", *DEFAULT_START, "--trials", "5", "--sim", "9"]) == 2
     assert "--sim must be between 1 and --trials (5)" in capsys.readouterr().err

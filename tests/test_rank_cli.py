@@ -61,7 +61,7 @@ def test_table_one_from_the_command_line(eng2_map_path: Path, omics_2011_path: P
     (["--object", "cup", *START, "--weights", "0.5,0.5"], "--weights 0.5,0.5: expected 1 value(s)"),
     (["--object", "cup", *START, "--lambda", "0"], "--lambda must be positive"),
     (["--object", "cup", "--robot-floor", "3", "--robot-xy", "300,3", "--path-cost", "grid"],
-     "start (300.00, 3.00) is outside the grid of level 'f3'"),
+     "--robot-xy 300,3: not inside any room of floor 3"),
 ])
 def test_bad_input_is_one_line_with_exit_code_2(args: list[str], culprit: str) -> None:
     result = rank(*args)

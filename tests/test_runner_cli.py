@@ -10,6 +10,7 @@ import pytest
 
 import executive.runner
 from executive.cli import main
+from executive.run_directory import RunDirectoryError
 from executive.runner import run_mission
 from executive.scenario import ScenarioError, load_scenario, open_knowledge, resolve
 from fake_robot import fake_robot_factory
@@ -70,7 +71,8 @@ def test_missing_cup_fails_with_exit_1_and_a_report_of_what_was_tried(tmp_path, 
     report = json.loads((out / "report.json").read_text())
     assert not report["success"] and report["object"] is None
     assert [a["candidate"] for a in report["attempts"]] == ["cup-f2-kitchen", "mug-f2-office", "cup-f3-office"]
-    assert "not found after searching 3 candidates" in report["failure"]
+    assert report["failure"] == ("Search (known-instances): HasLogo(Cup, orbit) not found; searched 3 of 3 candidates "
+                                 "(logo mismatch: cup-f2-kitchen, mug-f2-office; not detected: cup-f3-office)")
 
 
 def test_no_known_instances_falls_back_to_commonsense(tmp_path):
@@ -157,14 +159,15 @@ def test_exhausted_budget_stops_the_mission_cancels_the_action_and_reports_it(tm
 
 @pytest.mark.shared_data
 def test_cup_search_on_the_papers_eng2_map_with_omics_commonsense(tmp_path, eng2_map_path, omics_2011_path):
-    """The paper's cup experiment on its own map: the known cups carry no logo; the nearer one has another logo."""
+    """The paper's cup experiment on its own map: the known cups carry no logo; the nearer one has another logo.
+    (The map's cups stand 16 cm inside the kitchen unit's box; the simulated ones stand on its top.)"""
     scenario_text = (
         f"map: {eng2_map_path}\ncommonsense: {omics_2011_path}\n"
         "task: {object: Cup, logo: orbit}\n"
         "start: {place: eng2-7f-room73B2-table-front}\n"
         "world_objects:\n"
-        "  - {name: other-cup, class: Cup, logo: chevron, position: [0.5, 8.6673, 20.83]}\n"
-        "  - {name: wanted-cup, class: Cup, logo: orbit, position: [0.6, 10.2, 20.82]}\n")
+        "  - {name: other-cup, class: Cup, logo: chevron, position: [0.5, 8.6673, 20.979]}\n"
+        "  - {name: wanted-cup, class: Cup, logo: orbit, position: [0.6, 10.2, 20.979]}\n")
     scenario = load_scenario(write(tmp_path, scenario_text))
     report = run_mission(scenario, tmp_path / "out", robot_factory=fake_robot_factory, progress=False)
     assert report.success and report.found_in == "eng2-7f-73b2"
@@ -234,10 +237,11 @@ def test_permuted_cups_send_the_robot_upstairs_for_the_last_known_cup(tmp_path):
     assert report.elevator_rides == 2  # up to floor 3 and back down to the kitchen on floor 2
 
 
-def test_a_directory_that_holds_no_earlier_run_keeps_its_files(tmp_path):
+def test_a_directory_that_holds_no_earlier_run_is_refused_and_keeps_its_files(tmp_path):
     mine = tmp_path / "camera" / "holiday.png"
     mine.parent.mkdir()
     mine.write_bytes(b"")
-    run_mission(load_scenario(SCENARIOS / "cup_mission.yaml"), tmp_path, robot_factory=fake_robot_factory,
-                progress=False)
-    assert mine.exists()
+    with pytest.raises(RunDirectoryError, match="not empty and not a run directory"):
+        run_mission(load_scenario(SCENARIOS / "cup_mission.yaml"), tmp_path, robot_factory=fake_robot_factory,
+                    progress=False)
+    assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == [Path("camera"), Path("camera/holiday.png")]

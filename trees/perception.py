@@ -140,8 +140,9 @@ class Perceive(RobotActionLeaf):
 
 
 class RecordObservations(ContextLeaf):
-    """Record every detection as a perception event of a map instance, and the (class, room type) tuple
-    in the experience store, so that later rankings learn from what the robot saw."""
+    """Record every detection as a perception event of a map instance, and in the experience store through
+    KnowledgeBase.record_observation (a tuple per model room type the room is an instance of, the same rule
+    as `eval --learn`), so that later rankings learn from what the robot saw."""
 
     def __init__(self, name: str = "Record observations"):
         super().__init__(name, reads=[keys.DETECTIONS, keys.CANDIDATE], writes=[keys.SEEN])
@@ -150,14 +151,13 @@ class RecordObservations(ContextLeaf):
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         seen = [keys.SeenObject(self._instance_for(d), d) for d in self.bb.get(keys.DETECTIONS)]
         context = self.context
-        experience, room_type = context.kb.experience, candidate.room_type  # the room's best-matching type
+        learns = context.kb.experience is not None and candidate.room is not None
         for item in seen:
             x, y, z = item.detection.position
             context.semantic_map.record_observation(item.name, Pose(x, y, z), context.clock())
-            if experience is not None and room_type is not None:
-                experience.record(item.detection.object_class, room_type)
+            room_types = context.kb.record_observation(item.detection.object_class, candidate.room) if learns else []
             context.events.emit("observation", leaf=self.name, instance=item.name, room=candidate.room,
-                                room_type=room_type, logo=item.detection.logo, position=[x, y, z])
+                                room_types=room_types, logo=item.detection.logo, position=[x, y, z])
         self.bb.set(keys.SEEN, seen)
         self.feedback_message = f"recorded {', '.join(s.name for s in seen)}"
         return Status.SUCCESS

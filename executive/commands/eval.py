@@ -17,7 +17,8 @@ from typing import Iterable, Sequence
 
 from tqdm import tqdm
 
-from executive.commands.knowledge_options import INPUT_ERRORS, add_knowledge_arguments, load_knowledge
+from executive.cli import SUBCOMMANDS
+from executive.commands.knowledge_options import INPUT_ERRORS, add_knowledge_arguments, finite_float, load_knowledge
 from executive.errors import InputError
 from knowledge.evaluation import (EXPERIENCE_HALF_WEIGHT, TRUTH_BELIEF, Evaluation, EvaluationError, Evaluator,
                                   LearningPoint, StrategyResult, TruthFormatError, evaluate, learning_curve,
@@ -46,14 +47,14 @@ def add_strategies_argument(parser: argparse.ArgumentParser) -> None:
 def add_trial_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trials", type=int, default=1000, metavar="K", help="number of trials (default 1000)")
     add_strategies_argument(parser)
-    parser.add_argument("--budget", type=float, metavar="COST",
+    parser.add_argument("--budget", type=finite_float, metavar="COST",
                         help="travel budget of the success rate (default 3 x the oracle's mean cost)")
     parser.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1), metavar="N",
                         help="worker processes for planning, trials and simulated missions (figures do not depend on it)")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("eval", help="compare search strategies over sampled trials",
+    parser = subparsers.add_parser("eval", help=SUBCOMMANDS["eval"],
                                    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_problem_arguments(parser)
     add_trial_arguments(parser)

@@ -6,8 +6,10 @@ import logging
 from collections import Counter
 from pathlib import Path
 
+from executive.cli import SUBCOMMANDS
 from executive.commands.knowledge_options import INPUT_ERRORS
 from executive.errors import InputError
+from executive.run_directory import check_output_file
 from knowledge.maps import load_map_with_store
 from knowledge.reasoning import InconsistentMap, ReasonerUnavailable, check_consistency
 from knowledge.semantic_map import SemanticMap
@@ -16,7 +18,7 @@ log = logging.getLogger(__name__)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("map", help=__doc__, description=__doc__)
+    parser = subparsers.add_parser("map", help=SUBCOMMANDS["map"], description=__doc__)
     parser.add_argument("--map", metavar="FILE", help="building (YAML) or KnowRob map (.owl/.owl.in); "
                                                       "default: the project's building")
     parser.add_argument("--owl", metavar="OUT", type=Path,
@@ -27,16 +29,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.owl is not None:
+        check_output_file("--owl", args.owl)
     try:
         semantic_map, store = load_map_with_store(args.map)
         if args.check:
             report = check_consistency(store)
             print(f"consistent (HermiT); {len(report.inferred_types)} individual(s) gained inferred types")
-        if args.owl is not None:
-            store.save(args.owl)
-            log.info("wrote %s", args.owl)
     except (*INPUT_ERRORS, InconsistentMap, ReasonerUnavailable) as error:
         raise InputError(str(error)) from None
+    if args.owl is not None:
+        try:
+            store.save(args.owl)
+        except OSError as error:  # the message would name the store's temporary file, not the option
+            raise InputError(f"--owl {args.owl}: cannot write it ({error.strerror})") from None
+        log.info("wrote %s", args.owl)
     print(summary(semantic_map))
     return 0
 

@@ -9,17 +9,18 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from executive import plots
+from executive.cli import SUBCOMMANDS
 from executive.commands.eval import (add_problem_arguments, add_strategies_argument, add_trial_arguments,
                                      build_evaluator, run_evaluation, run_learning)
 from executive.commands.knowledge_options import INPUT_ERRORS
 from executive.errors import InputError
+from executive.run_directory import check_output_file
 from knowledge.evaluation import EXPERIENCE_HALF_WEIGHT
 from knowledge.predicates import KnowledgeBase
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("plot", help="write PNG figures (heatmap, strategies, learning)",
+    parser = subparsers.add_parser("plot", help=SUBCOMMANDS["plot"],
                                    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     kinds = parser.add_subparsers(dest="figure", required=True)
 
@@ -46,15 +47,24 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _check_out(path: Path) -> None:
+    """Before any work: a *.png whose directory exists and is writable."""
     if path.suffix.lower() != ".png":
         raise InputError(f"--out {path}: the figure is written as PNG, name it *.png")
+    check_output_file("--out", path)
+
+
+def _plots():
+    """The plotting module, imported only to draw (matplotlib takes a third of a second to import)."""
+    from executive import plots
+
+    return plots
 
 
 def run_heatmap(args: argparse.Namespace) -> int:
     _check_out(args.out)
     try:
         kb = KnowledgeBase.load(args.map)
-        plots.path_cost_heatmap(kb, args.from_room, args.out)
+        _plots().path_cost_heatmap(kb, args.from_room, args.out)
     except INPUT_ERRORS as error:
         raise InputError(str(error)) from None
     print(args.out)
@@ -68,7 +78,7 @@ def run_strategies(args: argparse.Namespace) -> int:
     truth = args.truth or "default truth"
     title = (f"{evaluator.kb.map.name}: {evaluator.concept} from floor {evaluator.robot.floor}, "
              f"{args.trials} trials, truth: {Path(truth).name}")
-    plots.strategy_comparison(evaluation, title, args.out)
+    _plots().strategy_comparison(evaluation, title, args.out)
     print(args.out)
     return 0
 
@@ -79,6 +89,6 @@ def run_learning_plot(args: argparse.Namespace) -> int:
     points = run_learning(args, evaluator)
     title = (f"{evaluator.kb.map.name}: learning where {evaluator.concept}s are "
              f"(truth: {Path(args.truth).name if args.truth else 'default'}, prior {args.prior})")
-    plots.learning_plot(points, title, args.out)
+    _plots().learning_plot(points, title, args.out)
     print(args.out)
     return 0

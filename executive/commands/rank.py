@@ -6,14 +6,16 @@ import json
 import math
 from typing import Sequence
 
+from executive.cli import SUBCOMMANDS
 from executive.commands.knowledge_options import INPUT_ERRORS, add_knowledge_arguments, load_knowledge
 from executive.errors import InputError
 from knowledge.ranking import RankedPlace, RankedRoom
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("rank", help=__doc__, description=__doc__)
-    add_knowledge_arguments(parser)
+    parser = subparsers.add_parser("rank", help=SUBCOMMANDS["rank"], description=__doc__)
+    add_knowledge_arguments(parser, experience_help="SQLite experience store to combine (only read; "
+                                                    "a missing one counts as the commonsense seed)")
     parser.add_argument("--places", action="store_true", help="rank places to stand instead of rooms")
     parser.add_argument("--limit", type=int, metavar="N", help="show only the best N rows")
     parser.add_argument("--format", choices=("table", "json"), default="table")
@@ -23,7 +25,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.limit is not None and args.limit < 1:
         raise InputError(f"--limit must be at least 1, got {args.limit}")
-    kb, robot = load_knowledge(args)
+    kb, robot = load_knowledge(args, read_only_experience=True)
     try:
         rank = kb.rank_places if args.places else kb.rank_rooms
         rows = rank(args.object, robot, args.limit)

@@ -1,7 +1,9 @@
 """`run SCENARIO.yaml --out DIR`: tick the mission tree against the Drake simulation and record it all.
 
 Exit 0 when the object was delivered, 1 when the mission failed (report.json says what was tried),
-2 on bad input.
+2 on bad input (nothing in DIR is changed), 130 / 143 when SIGINT / SIGTERM ended the run (report.json
+says "interrupted" / "terminated"). DIR belongs to the run: new, empty, or an earlier run's, whose outputs
+this run replaces (keeping experience.sqlite); anything else is refused, as is a DIR another run is using.
 """
 from __future__ import annotations
 
@@ -10,6 +12,7 @@ import os
 import sys
 from pathlib import Path
 
+from executive.cli import SUBCOMMANDS
 from executive.errors import EXIT_MISSION_FAILED, EXIT_OK, InputError
 from executive.runner import run_mission
 from executive.scenario import ScenarioError, load_scenario
@@ -31,8 +34,8 @@ def add_mission_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("run", help="run a fetch-and-deliver mission in the simulation",
-                                   description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = subparsers.add_parser("run", help=SUBCOMMANDS["run"], description=__doc__,
+                                   formatter_class=argparse.RawDescriptionHelpFormatter)
     add_mission_arguments(parser)
     parser.add_argument("--meshcat", action="store_true",
                         help="also record the mission in Meshcat and write DIR/replay.html")

@@ -1,0 +1,74 @@
+"""Reading the project's text inputs strictly: UTF-8 or a clear error, and YAML mappings without duplicate keys.
+
+Every loader (building, scenario, terms, truth, commonsense CSV) reads through these, so a file saved in
+another encoding is reported with the line of its first bad byte instead of a UnicodeDecodeError
+traceback, and a key written twice is refused instead of the last one silently winning.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+
+class NotUtf8Error(ValueError):
+    """A file that is not UTF-8 text; `line` is the line of the first byte that does not decode."""
+
+    def __init__(self, reason: str, line: int):
+        super().__init__(reason)
+        self.line = line
+
+
+def decode_utf8(data: bytes) -> str:
+    """The text of `data`, or NotUtf8Error naming the first bad byte and its line."""
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        line = data.count(b"\n", 0, error.start) + 1
+        raise NotUtf8Error(f"not UTF-8 text (byte 0x{data[error.start]:02x} on line {line})", line) from None
+
+
+def read_utf8(path: Path) -> str:
+    """The file's text; OSError as from open(), NotUtf8Error for bytes that are not UTF-8."""
+    return decode_utf8(Path(path).read_bytes())
+
+
+def duplicate_key(node: yaml.MappingNode) -> tuple[str, int, yaml.Mark] | None:
+    """The first key a YAML mapping repeats: the key, the line (1-based) of its first use, the mark of the repeat."""
+    first_line: dict[Any, int] = {}
+    for key_node, _ in node.value:
+        if not isinstance(key_node, yaml.ScalarNode) or key_node.tag == "tag:yaml.org,2002:merge":
+            continue
+        if key_node.value in first_line:
+            return key_node.value, first_line[key_node.value], key_node.start_mark
+        first_line[key_node.value] = key_node.start_mark.line + 1
+    return None
+
+
+def check_unique_keys(node: yaml.MappingNode) -> None:
+    """Raise a marked YAML error (at the repeated key) when the mapping repeats a key."""
+    repeated = duplicate_key(node)
+    if repeated is not None:
+        key, first, mark = repeated
+        raise yaml.constructor.ConstructorError(None, None, f"duplicate key '{key}' (first on line {first})", mark)
+
+
+def check_unique_keys_deep(node: yaml.Node) -> None:
+    """check_unique_keys on every mapping of a composed document (for readers that never construct it)."""
+    if isinstance(node, yaml.MappingNode):
+        check_unique_keys(node)
+        for key_node, value_node in node.value:
+            check_unique_keys_deep(key_node)
+            check_unique_keys_deep(value_node)
+    elif isinstance(node, yaml.SequenceNode):
+        for item in node.value:
+            check_unique_keys_deep(item)
+
+
+class UniqueKeyLoader(yaml.SafeLoader):
+    """yaml.SafeLoader that refuses a mapping with a repeated key."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        check_unique_keys(node)
+        return super().construct_mapping(node, deep=deep)
