@@ -82,7 +82,7 @@ def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `... | head` ends quietly
-    with stop_signals():  # first, so that a Ctrl-C during the imports below is a clean stop too
+    with stop_signals() as signals:  # first, so that a Ctrl-C during the imports below is a clean stop too
         try:
             arguments = join_negative_values(sys.argv[1:] if argv is None else argv)
             parser = build_parser(arguments)
@@ -97,6 +97,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"error: {shorten_names(str(error))}", file=sys.stderr)
             return EXIT_BAD_INPUT
         except StopRequested as stop:
+            print(f"stopped: {stop}", file=sys.stderr)
+            return stop.exit_code
+        except Exception:
+            if signals.pending is None:
+                raise
+            stop = StopRequested(signals.pending)  # the signal broke something on its way (an import): still a stop
             print(f"stopped: {stop}", file=sys.stderr)
             return stop.exit_code
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import errno
 import fcntl
+import glob
 import json
 import logging
 import os
@@ -190,7 +191,8 @@ class RunDirectory:
     def _check_ownership(path: Path, kind: str, planned: tuple[str, ...], kept: tuple[str, ...],
                          where: str) -> dict | None:
         try:
-            entries = sorted(entry.name for entry in path.iterdir() if entry.name not in OWN_FILES)
+            entries = sorted(entry.name for entry in path.iterdir()
+                             if entry.name not in OWN_FILES and not entry.name.startswith(f".{MANIFEST}."))
         except OSError as error:
             raise RunDirectoryError(f"{where}: cannot list the directory ({_reason(error)})") from None
         manifest_path = path / MANIFEST
@@ -226,8 +228,8 @@ class RunDirectory:
         self._write_manifest("running", [*dict.fromkeys([*earlier, *self.planned])])
         for name in earlier:
             self._remove(self.path / name)
-        for name in self.planned:
-            for stale in self.path.glob(f".{name}.*"):  # a temporary file a killed write left behind
+        for name in dict.fromkeys([*earlier, *self.planned, MANIFEST]):
+            for stale in self.path.glob(f".{glob.escape(name)}.*"):  # a temporary file a killed write left behind
                 if stale.is_file():
                     stale.unlink(missing_ok=True)
         self._write_manifest("running", list(self.planned))

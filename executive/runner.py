@@ -37,7 +37,7 @@ from tqdm.contrib.logging import logging_redirect_tqdm
 from executive.robot import FailureReason, PlanarPose, Robot, RobotStats
 from executive.run_directory import RunDirectory, write_atomic
 from executive.scenario import MissionSetup, Scenario, open_experience, open_knowledge, resolve
-from executive.stop_signals import StopRequested, StopSignals, stop_signals
+from executive.stop_signals import StopRequested, StopSignals, signal_name, stop_signals
 from knowledge.model import Pose
 from knowledge.relations import in_room
 from trees import blackboard_keys as keys
@@ -253,11 +253,15 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
             signals.acknowledge()
             mission.stop = stop
         except BaseException as error:
-            if not mission.begun or not isinstance(error, Exception):
+            if signals.pending is not None:  # what the signal broke on its way (a module import turns it into
+                signals.acknowledge()        # an ImportError): the run was stopped, not broken
+                mission.stop = StopRequested(signals.pending)
+            elif not mission.begun or not isinstance(error, Exception):
                 mission.cleanup.close()  # bad input, found before anything was written: the directory is as it was
                 raise
-            log.exception("mission set-up failed")
-            mission.stopped_because = f"error during set-up: {type(error).__name__}: {error}"
+            else:
+                log.exception("mission set-up failed")
+                mission.stopped_because = f"error during set-up: {type(error).__name__}: {error}"
         report = mission.finish()
         if mission.stop is not None:
             where = f"report: {mission.out_dir / 'report.json'}" if report is not None else \
@@ -333,9 +337,10 @@ class _Mission:
         (self.out_dir / "camera").mkdir(exist_ok=True)
         self.stage = "building the world"
         self.events.emit("setup", stage="world")
-        self.robot = self.robot_factory(self.setup, self.out_dir, self.meshcat)
-        self.cleanup.callback(self._close_robot, self.robot)
-        self.events.robot = self.robot
+        with self.signals.held():  # Drake's import and world building: C++ must not have an exception thrown into it
+            self.robot = self.robot_factory(self.setup, self.out_dir, self.meshcat)
+            self.cleanup.callback(self._close_robot, self.robot)
+            self.events.robot = self.robot
         self.stage = "setting up the tree"
         self.root = build_mission_tree(self.spec)
         tree = py_trees.trees.BehaviourTree(self.root)
@@ -391,8 +396,8 @@ class _Mission:
                 return None
             if self.stop is not None:
                 self.stopped_because = self.stop.reason
-                log.warning("mission %s %s (%s) while %s, after %d ticks", self.scenario.name, self.stop.reason,
-                            self.stop, self.stage, self.events.tick if self.events else 0)
+                log.warning("mission %s stopped by %s while %s, after %d ticks", self.scenario.name,
+                            signal_name(self.stop.signum), self.stage, self.events.tick if self.events else 0)
             if not self.begun:
                 self.begin()
             assert self.events is not None

@@ -29,7 +29,7 @@ Keys (`?` = optional; paths are relative to the scenario file; yaw in degrees):
     budgets?:           {max_ticks?: 20000, max_sim_time?: 3600 (s)}
 Every error names the file and line: `scenarios/x.yaml:12: unknown furniture 'tabel' (known: ...)`.
 Nothing impossible reaches the simulator: a key given twice, a number that is not finite, a start or
-delivery pose outside every room of its floor, inside furniture or too close to walls for the robot, an
+delivery pose outside every room of its floor or where the robot's footprint hits furniture or a wall, an
 `at` offset off the furniture's top, and a `position` that rests on no furniture top are all refused.
 """
 from __future__ import annotations
@@ -47,11 +47,13 @@ from executive.world_spec import WorldObject
 from knowledge.commonsense import CommonsenseFormatError
 from knowledge.experience import ExperienceStoreError
 from knowledge.input_text import NotUtf8Error, check_unique_keys, read_utf8
+from knowledge.building_geometry import level_geometry
 from knowledge.map_errors import MapError
 from knowledge.model import Furniture, ObjectInstance, Place, Pose, Size
 from knowledge.occupancy_grid import OccupancyGrid
 from knowledge.predicates import KnowledgeBase
-from knowledge.relations import in_room, point_in_box, supporting_furniture
+from knowledge.relations import boxes_overlap, in_room, point_in_box, supporting_furniture
+from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap, UnknownTermError
 from trees.blackboard_keys import Delivery, Task
 from trees.mission import MissionSpec
@@ -258,7 +260,7 @@ def resolve(scenario: Scenario, kb: KnowledgeBase) -> MissionSetup:
         raise scenario.error(f"unknown owner '{task.owner}' (known: {', '.join(p.name for p in semantic_map.people)})",
                              task_node, "owner")
     scenario = replace(scenario, task=task)
-    floors = _FreeFloor(semantic_map)
+    floors = FreeFloor(semantic_map)
     start, start_place = _pose_or_place(scenario, semantic_map, doc["start"], doc, "start")
     floors.check(scenario, start, doc["start"], "start")
     delivery = _delivery(scenario, semantic_map, start, start_place, floors)
@@ -354,30 +356,49 @@ def _signed(scenario: Scenario, node: _Map, key: str) -> float:
     return float(value)
 
 
-class _FreeFloor:
-    """Where the robot can stand on each floor: inside a room, not inside furniture, and on floor the
-    navigation can start from (the level's occupancy grid: free, or within the planner's snap radius of
-    free space, as the places the building loader makes are). Grids are built once per floor."""
+class FreeFloor:
+    """Where the robot can stand on each floor: inside a room, its footprint (knowledge/robot_profile.py) clear
+    of furniture and walls, and connected to the free space of the level's occupancy grid (the navigation
+    starts from a blocked cell within its snap radius of free space, as at the places the building loader
+    makes, which stand in the grid's inflation zone). Built once per floor."""
 
     def __init__(self, semantic_map: SemanticMap):
         self.map = semantic_map
-        self._grids: dict[str, OccupancyGrid] = {}
+        self._levels: dict[str, tuple[OccupancyGrid, list[tuple[Pose, Size]]]] = {}
+
+    def _level(self, name: str) -> tuple[OccupancyGrid, list[tuple[Pose, Size]]]:
+        if name not in self._levels:
+            walls = [wall.footprint() for wall in level_geometry(self.map, name).walls]
+            self._levels[name] = (OccupancyGrid.from_map(self.map, name),
+                                  [(Pose(*rect.centre, 0.0), Size(*rect.size, 0.0)) for rect in walls])
+        return self._levels[name]
+
+    def problem(self, pose: PlanarPose) -> str | None:
+        """Why the robot cannot stand at `pose`, or None if it can."""
+        level = self.map.level_by_floor(pose.floor)
+        if in_room(Pose(pose.x, pose.y, level.pose.z), level.name, self.map.rooms) is None:
+            return f"is in no room of {level.name}"
+        furniture = [f for f in self.map.furniture if f.level == level.name]
+        inside = next((f for f in furniture if point_in_box(pose.x, pose.y, f.pose, f.size)), None)
+        if inside is not None:
+            return f"stands inside furniture {inside.name}"
+        body = (Pose(pose.x, pose.y, level.pose.z, pose.yaw), Size(PR2.footprint.length, PR2.footprint.width, 0.0))
+        hit = next((f for f in furniture if boxes_overlap(*body, f.pose, f.size)), None)
+        if hit is not None:
+            return f"puts the robot's footprint on furniture {hit.name}"
+        grid, walls = self._level(level.name)
+        if any(boxes_overlap(*body, *wall) for wall in walls):
+            return "puts the robot's footprint across a wall"
+        if not grid.reachable((pose.x, pose.y), (pose.x, pose.y)):
+            return "has no free floor around it for the robot to move"
+        return None
 
     def check(self, scenario: Scenario, pose: PlanarPose, node: _Map, what: str) -> None:
         """ScenarioError at the pose's line if the robot cannot stand at `pose`."""
-        level = self.map.level_by_floor(pose.floor)
-        key = "place" if "place" in node else "x"
-        where = f"{what} ({pose.x:g}, {pose.y:g}) on floor {pose.floor}"
-        if in_room(Pose(pose.x, pose.y, level.pose.z), level.name, self.map.rooms) is None:
-            raise scenario.error(f"{where} is in no room of {level.name}", node, key)
-        inside = next((f for f in self.map.furniture
-                       if f.level == level.name and point_in_box(pose.x, pose.y, f.pose, f.size)), None)
-        if inside is not None:
-            raise scenario.error(f"{where} stands inside furniture {inside.name}", node, key)
-        grid = self._grids.get(level.name) or self._grids.setdefault(level.name,
-                                                                     OccupancyGrid.from_map(self.map, level.name))
-        if not grid.reachable((pose.x, pose.y), (pose.x, pose.y)):
-            raise scenario.error(f"{where} is too close to a wall or furniture for the robot to stand", node, key)
+        problem = self.problem(pose)
+        if problem is not None:
+            raise scenario.error(f"{what} ({pose.x:g}, {pose.y:g}) on floor {pose.floor} {problem}", node,
+                                 "place" if "place" in node else "x")
 
 
 def _top_of(scenario: Scenario, furniture: Furniture, node: _Map) -> tuple[float, float, float]:
@@ -394,7 +415,7 @@ def _top_of(scenario: Scenario, furniture: Furniture, node: _Map) -> tuple[float
 
 
 def _delivery(scenario: Scenario, semantic_map: SemanticMap, start: PlanarPose, start_place: Place | None,
-              floors: _FreeFloor) -> Delivery:
+              floors: FreeFloor) -> Delivery:
     doc = scenario.raw
     node = doc.get("deliver", _Map())
     if not isinstance(node, _Map):

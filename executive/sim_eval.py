@@ -32,7 +32,7 @@ from executive.robot import Detection, GraspPlan, ObjectQuery, PlanarPose, Robot
 from executive import runner
 from executive.run_directory import RunDirectory
 from executive.runner import RobotFactory
-from executive.scenario import MissionSetup, load_scenario
+from executive.scenario import FreeFloor, MissionSetup, load_scenario
 from executive.stop_signals import StopRequested, ignore_stop_signals
 from knowledge.evaluation import Evaluation, EvaluationError, Evaluator, StrategyResult, draw_places
 from knowledge.search_strategies import ORACLE
@@ -182,6 +182,11 @@ def simulate(evaluator: Evaluator, evaluation: Evaluation, truth: np.ndarray, tr
     if not strategies:
         raise EvaluationError(f"--sim runs the mission tree's strategies ({', '.join(SIM_ORDERS)}); "
                               f"none of them is among the evaluated ones")
+    robot = evaluator.robot
+    problem = FreeFloor(evaluator.kb.map).problem(PlanarPose(robot.floor, robot.x, robot.y))
+    if problem is not None:  # every trial's mission starts there: refuse it before writing anything
+        raise EvaluationError(f"--robot-xy {robot.x:g},{robot.y:g} on floor {robot.floor} cannot start a simulated "
+                              f"mission: it {problem}")
     out_dir = Path(out_dir)
     places = draw_places(truth, 0, trials, seed)
     runs = [(trial, evaluator.candidates.names[index], index, name)

@@ -23,6 +23,10 @@ STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 EXIT_SIGNAL_BASE = 128  # a process ended by signal N exits 128 + N, as a shell reports it
 
 
+def signal_name(signum: int) -> str:
+    return signal.Signals(signum).name
+
+
 class StopRequested(BaseException):
     """A signal asked the process to stop; `reason` is "interrupted" (SIGINT) or "terminated" (SIGTERM)."""
 
@@ -40,7 +44,7 @@ class StopRequested(BaseException):
         return EXIT_SIGNAL_BASE + self.signum
 
     def __str__(self) -> str:
-        text = f"{self.reason} ({signal.Signals(self.signum).name})"
+        text = f"{self.reason} ({signal_name(self.signum)})"
         return f"{text}; {self.where}" if self.where else text
 
 
