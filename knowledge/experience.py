@@ -54,9 +54,7 @@ class ExperienceStore:
         self._model: LidstoneModel | None = None
         try:
             if read_only and self.path.exists():
-                self._connection = sqlite3.connect(f"{self.path.resolve().as_uri()}?mode=ro", uri=True,
-                                                   isolation_level=None)
-                self._connection.execute("SELECT count(*) FROM counts JOIN meta ON 1 = 0").fetchone()
+                self._connection = self._open_read_only()
             else:
                 target = ":memory:" if read_only else self.path
                 self._connection = sqlite3.connect(target, isolation_level=None)  # explicit transactions
@@ -65,6 +63,17 @@ class ExperienceStore:
                 self._initialise(initial_tuples)
         except sqlite3.DatabaseError as error:
             raise ExperienceStoreError(f"{self.path}: not a usable experience store ({error})") from None
+
+    def _open_read_only(self) -> sqlite3.Connection:
+        """The file opened for reading only. A WAL-mode file needs its shared-memory index beside it; where that
+        cannot be created (a read-only directory) nobody can be writing the file, so it is read as immutable."""
+        uri = self.path.resolve().as_uri()
+        try:
+            return _connect_store(f"{uri}?mode=ro")
+        except sqlite3.OperationalError as error:
+            if "unable to open" not in str(error):
+                raise
+        return _connect_store(f"{uri}?mode=ro&immutable=1")
 
     def _initialise(self, tuples: Iterable[LocationTuple]) -> None:
         """Seed a fresh file with the commonsense counts, once, in one transaction."""
@@ -128,3 +137,13 @@ class ExperienceStore:
                  traceback: TracebackType | None) -> None:
         self.close()
 
+
+def _connect_store(uri: str) -> sqlite3.Connection:
+    """A connection to an existing store's URI, checked to hold the store's tables."""
+    connection = sqlite3.connect(uri, uri=True, isolation_level=None)
+    try:
+        connection.execute("SELECT count(*) FROM counts JOIN meta ON 1 = 0").fetchone()
+    except sqlite3.DatabaseError:
+        connection.close()
+        raise
+    return connection
