@@ -30,6 +30,15 @@ SCENARIO = PROJECT_ROOT / "scenarios" / "cup_mission.yaml"
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
+CHATTR = shutil.which("chattr")  # found before the fixture below narrows PATH
+
+
+@pytest.fixture(autouse=True)
+def without_graphviz(monkeypatch):
+    """Runs here write their trees as .dot only: drawing pictures costs seconds and is not what is tested."""
+    monkeypatch.setenv("PATH", str(Path(sys.executable).parent))
+
+
 def start(out: Path, *, build: float = 0.5, advance: float = 0.01, driver: bool = True,
           **popen: object) -> subprocess.Popen[str]:
     """`run cup_mission.yaml --out OUT` in a subprocess: the fake robot through the driver, or the real one."""
@@ -111,7 +120,6 @@ def test_kill_9_at_any_moment_leaves_valid_files_and_a_directory_the_next_run_ta
         wait_for(moment, out, process)
     process.kill()
     process.communicate()
-    time.sleep(1.0)  # graphviz, started by the killed run, finishes the picture it was drawing
     if out.exists():
         assert_all_files_valid(out)
     assert rerun_completes(out)["success"]
@@ -182,18 +190,18 @@ def read_only(*paths: Path) -> Iterator[None]:
             for path, mode in zip(paths, modes):
                 path.chmod(mode)
         return
-    if shutil.which("chattr") is None:
+    if CHATTR is None:
         pytest.skip("running as root without chattr: no way to make a directory read-only for this process")
     done = []
     try:
         for path in paths:
-            if subprocess.run(["chattr", "+i", str(path)], capture_output=True).returncode != 0:
+            if subprocess.run([CHATTR, "+i", str(path)], capture_output=True).returncode != 0:
                 pytest.skip(f"running as root and chattr +i does not work on {path}'s file system")
             done.append(path)
         yield
     finally:
         for path in done:
-            subprocess.run(["chattr", "-i", str(path)], check=True)
+            subprocess.run([CHATTR, "-i", str(path)], check=True)
 
 
 def test_a_read_only_output_directory_is_refused_before_anything_runs(tmp_path):

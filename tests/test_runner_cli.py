@@ -3,16 +3,20 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import shutil
+import signal
 from pathlib import Path
 
 import pytest
 
 import executive.runner
 from executive.cli import main
+from executive.robot import FailureReason
 from executive.run_directory import RunDirectoryError
 from executive.runner import run_mission
 from executive.scenario import ScenarioError, load_scenario, open_knowledge, resolve
+from executive.stop_signals import StopRequested
 from fake_robot import fake_robot_factory
 from knowledge.experience import ExperienceStore
 from knowledge.maps import load_map
@@ -245,3 +249,57 @@ def test_a_directory_that_holds_no_earlier_run_is_refused_and_keeps_its_files(tm
         run_mission(load_scenario(SCENARIOS / "cup_mission.yaml"), tmp_path, robot_factory=fake_robot_factory,
                     progress=False)
     assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == [Path("camera"), Path("camera/holiday.png")]
+
+
+def test_a_mission_reads_nothing_an_earlier_mission_in_the_process_left_on_the_blackboard(tmp_path):
+    assert run_mission(load_scenario(SCENARIOS / "cup_mission.yaml"), tmp_path / "first",
+                       robot_factory=fake_robot_factory, progress=False).success
+    text = (SCENARIOS / "cup_mission.yaml").read_text(encoding="utf-8") + "budgets: {max_ticks: 0}\n"
+    report = run_mission(load_scenario(write(tmp_path, text)), tmp_path / "second", robot_factory=fake_robot_factory,
+                         progress=False)
+    assert not report.success and report.ticks == 0
+    assert report.description is None and report.attempts == [] and report.rooms_visited == []
+
+
+def test_the_failure_summary_says_which_candidates_were_never_reached_and_why(tmp_path):
+    def stuck_fake(setup, out_dir, meshcat):
+        robot = fake_robot_factory(setup, out_dir, meshcat)
+        robot.fail_next("navigate_to", FailureReason.NO_PATH, times=1000)
+        return robot
+
+    report = run_mission(load_scenario(SCENARIOS / "cup_mission_missing.yaml"), tmp_path, robot_factory=stuck_fake,
+                         progress=False)
+    assert report.failure.startswith("Search (known-instances): HasLogo(Cup, orbit) not found; searched 0 of 3 "
+                                     "candidates; not reached 3 (no path 3, e.g. cup-f2-kitchen")
+
+
+def test_a_signal_during_a_tick_stops_the_mission_between_ticks_with_a_report(tmp_path):
+    robots = []
+
+    def signalling_fake(setup, out_dir, meshcat):
+        robot = fake_robot_factory(setup, out_dir, meshcat)
+        robot.steps = 10
+        drive = robot.navigate_to
+
+        def navigate_to(goal):
+            os.kill(os.getpid(), signal.SIGTERM)  # arrives while a leaf is ticking
+            return drive(goal)
+        robot.navigate_to = navigate_to
+        robots.append(robot)
+        return robot
+
+    with pytest.raises(StopRequested) as stopped:
+        run_mission(load_scenario(SCENARIOS / "cup_mission.yaml"), tmp_path, robot_factory=signalling_fake,
+                    progress=False)
+    assert stopped.value.exit_code == 143 and str(tmp_path / "report.json") in str(stopped.value)
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert report["failure"] == "terminated" and report["ticks"] >= 1
+    assert robots[0].cancelled == ["navigate_to"]  # the running drive was cancelled, not left behind
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # the runner's handlers are gone again
+
+
+def test_tree_dumps_replace_their_own_earlier_dumps_only(tmp_path, capsys):
+    assert main(["tree", str(SCENARIOS / "cup_mission.yaml"), "--out", str(tmp_path)]) == 0
+    (tmp_path / "mission.dot").write_text("stale")
+    assert main(["tree", str(SCENARIOS / "cup_mission.yaml"), "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "mission.dot").read_text().startswith("digraph")
