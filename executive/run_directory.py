@@ -81,7 +81,10 @@ def check_output_file(option: str, path: Path) -> None:
 
 
 def _command_line() -> str:
-    text = " ".join([Path(sys.argv[0]).name if sys.argv else "python", *sys.argv[1:]])
+    """This process's command as a user typed it (`python -m executive run ...`), for the lock and manifest."""
+    program = Path(sys.argv[0]) if sys.argv and sys.argv[0] else Path("python")
+    shown = f"python -m {program.parent.name}" if program.name == "__main__.py" else program.name
+    text = " ".join([shown, *sys.argv[1:]])
     return text if len(text) <= 200 else text[:197] + "..."
 
 

@@ -44,10 +44,10 @@ import yaml
 
 from executive.robot import PlanarPose
 from executive.world_spec import WorldObject
+from knowledge.building_geometry import level_geometry
 from knowledge.commonsense import CommonsenseFormatError
 from knowledge.experience import ExperienceStoreError
 from knowledge.input_text import NotUtf8Error, check_unique_keys, read_utf8
-from knowledge.building_geometry import level_geometry
 from knowledge.map_errors import MapError
 from knowledge.model import Furniture, ObjectInstance, Place, Pose, Size
 from knowledge.occupancy_grid import OccupancyGrid
@@ -233,18 +233,15 @@ def open_knowledge(scenario: Scenario) -> KnowledgeBase:
                              key if key in scenario.raw else None) from None
 
 
-def open_experience(scenario: Scenario, kb: KnowledgeBase, default_path: Path) -> Path:
+def open_experience(scenario: Scenario, kb: KnowledgeBase, default_path: Path) -> None:
     """Add the experience store to the knowledge base: the scenario's `experience_db`, else `default_path`.
-    Returns the store's path; an unusable store is a ScenarioError at the `experience_db` line (or names
-    the default path)."""
-    path = scenario.experience_db or default_path
+    An unusable store is a ScenarioError at the `experience_db` line (or naming the default path)."""
     try:
-        kb.open_experience(path)
+        kb.open_experience(scenario.experience_db or default_path)
     except ExperienceStoreError as error:
         if scenario.experience_db is None:
             raise ScenarioError(default_path, None, f"cannot use the run's experience store ({error})") from None
         raise scenario.error(f"cannot use the experience store ({error})", scenario.raw, "experience_db") from None
-    return path
 
 
 def resolve(scenario: Scenario, kb: KnowledgeBase) -> MissionSetup:
