@@ -34,9 +34,10 @@ from py_trees.common import Status
 from tqdm import tqdm
 from tqdm.contrib.logging import logging_redirect_tqdm
 
+from executive.errors import InputError
 from executive.robot import FailureReason, PlanarPose, Robot, RobotStats
 from executive.run_directory import RunDirectory, write_atomic
-from executive.scenario import MissionSetup, Scenario, open_experience, open_knowledge, resolve
+from executive.scenario import MissionSetup, Scenario, ScenarioError, open_experience, open_knowledge, resolve
 from executive.stop_signals import StopRequested, StopSignals, signal_name, stop_signals
 from knowledge.model import Pose
 from knowledge.relations import in_room
@@ -253,9 +254,9 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
             signals.acknowledge()
             mission.stop = stop
         except BaseException as error:
-            if signals.pending is not None:  # what the signal broke on its way (a module import turns it into
-                signals.acknowledge()        # an ImportError): the run was stopped, not broken
-                mission.stop = StopRequested(signals.pending)
+            if signals.pending is not None and not isinstance(error, (InputError, ScenarioError)):
+                signals.acknowledge()  # what the signal broke on its way (an import turns it into an ImportError):
+                mission.stop = StopRequested(signals.pending)  # the run was stopped, not broken
             elif not mission.begun or not isinstance(error, Exception):
                 mission.cleanup.close()  # bad input, found before anything was written: the directory is as it was
                 raise
