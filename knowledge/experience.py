@@ -45,18 +45,35 @@ class ExperienceStore:
     """Counts of observed (object class, room type) tuples, persisted transactionally."""
 
     def __init__(self, path: Path | str, initial_tuples: Iterable[LocationTuple] = (),
-                 lam: float = DEFAULT_LAMBDA):
+                 lam: float = DEFAULT_LAMBDA, read_only: bool = False):
+        """Open (or create and seed) the store; `read_only` opens an existing file without writing to it,
+        and a file that does not exist yet as the seed alone, in memory (what a new store would hold)."""
         self.path = Path(path)
         self.lam = lam
         self._revision = 0
         self._model: LidstoneModel | None = None
         try:
-            self._connection = sqlite3.connect(self.path, isolation_level=None)  # explicit transactions
-            self._connection.execute("PRAGMA journal_mode=WAL")
-            self._connection.executescript(_SCHEMA)
-            self._initialise(initial_tuples)
+            if read_only and self.path.exists():
+                self._connection = self._open_read_only()
+            else:
+                target = ":memory:" if read_only else self.path
+                self._connection = sqlite3.connect(target, isolation_level=None)  # explicit transactions
+                self._connection.execute("PRAGMA journal_mode=WAL")
+                self._connection.executescript(_SCHEMA)
+                self._initialise(initial_tuples)
         except sqlite3.DatabaseError as error:
             raise ExperienceStoreError(f"{self.path}: not a usable experience store ({error})") from None
+
+    def _open_read_only(self) -> sqlite3.Connection:
+        """The file opened for reading only. A WAL-mode file needs its shared-memory index beside it; where that
+        cannot be created (a read-only directory) nobody can be writing the file, so it is read as immutable."""
+        uri = self.path.resolve().as_uri()
+        try:
+            return _connect_store(f"{uri}?mode=ro")
+        except sqlite3.OperationalError as error:
+            if "unable to open" not in str(error):
+                raise
+        return _connect_store(f"{uri}?mode=ro&immutable=1")
 
     def _initialise(self, tuples: Iterable[LocationTuple]) -> None:
         """Seed a fresh file with the commonsense counts, once, in one transaction."""
@@ -120,3 +137,13 @@ class ExperienceStore:
                  traceback: TracebackType | None) -> None:
         self.close()
 
+
+def _connect_store(uri: str) -> sqlite3.Connection:
+    """A connection to an existing store's URI, checked to hold the store's tables."""
+    connection = sqlite3.connect(uri, uri=True, isolation_level=None)
+    try:
+        connection.execute("SELECT count(*) FROM counts JOIN meta ON 1 = 0").fetchone()
+    except sqlite3.DatabaseError:
+        connection.close()
+        raise
+    return connection
