@@ -120,7 +120,8 @@ def place_beliefs(candidates: MapCandidates, room_probability: np.ndarray) -> tu
 def _search_problem(candidates: MapCandidates, start: np.ndarray, ranker: Ranker, concept: str) -> SearchProblem:
     room_probability, _ = ranker.room_probabilities(concept)
     belief, per_place = place_beliefs(candidates, room_probability)
-    return SearchProblem(candidates.names, start, candidates.cost, belief, per_place, candidates.rooms)
+    return SearchProblem(candidates.names, start, candidates.cost, belief, per_place, candidates.rooms,
+                         candidates.floors)
 
 
 def reachable_problem(kb: KnowledgeBase, concept: str, robot: RobotLocation,

@@ -14,16 +14,18 @@ Strategies (names as the CLI spells them):
   paper-eu       Kunze et al.'s expected-utility order, EU = P(ρ|x)·U(r), fixed at the start
   greedy-eu      the same EU recomputed from each new pose
   optimal        the order that minimises the expected travel cost: exact dynamic programming over
-                 subsets up to EXACT_LIMIT places, beyond that local search (see `optimal_order`)
+                 subsets up to EXACT_LIMIT places, beyond that a hierarchical plan (floors, rooms,
+                 places) and local search on top (see `optimal_order`)
   oracle         straight to the object: the lower bound, not a searchable order
 """
 from __future__ import annotations
 
+import functools
 import logging
 import math
 import time
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Hashable, Sequence
 
 import numpy as np
 
@@ -32,9 +34,16 @@ from knowledge.utility import utility
 log = logging.getLogger(__name__)
 
 EXACT_LIMIT = 18  # places up to which `optimal` solves the subset DP exactly (n²·2ⁿ work)
-FULL_SEARCH_LIMIT = 400  # places up to which the approximation improves every seed and kicks
+FULL_SEARCH_LIMIT = 400  # nodes up to which the local search takes the best of all moves and kicks
 LARGE_PASSES = 3  # sweeps of the local search beyond FULL_SEARCH_LIMIT (each O(n²) work)
+LARGE_SEEDS = 1  # seeds beyond FULL_SEARCH_LIMIT that the local search improves (the best ones)
+KICKS = 10  # double-bridge kicks of the best local optimum up to FULL_SEARCH_LIMIT
+REFINE_ROUNDS = 2  # rounds of re-planning every room (floor) between its neighbours, once they are placed
 _SEGMENT_LENGTHS = (1, 2, 3, 4)  # segment lengths the local search moves (the sweep adds room runs)
+NEIGHBOURS = 24  # spots the large local search tries per segment: next to its ends' nearest nodes
+_SWEEP_BATCH = 64  # segment starts the large local search rates in one array pass
+_NEIGHBOUR_CHUNK = 512  # rows of the cost matrix ranked at a time for the nearest nodes
+_DP_STATES = 1 << 21  # (subset, last node) states of one batch of the subset DP: bounds its memory
 
 
 class ProblemError(ValueError):
@@ -47,7 +56,8 @@ class SearchProblem:
 
     `belief` is P(object at place), normalised over the candidates; `room_probability` is the
     paper's per-room figure P(ρ|x) of each place's room (not spread over places), which the
-    paper-style strategies rank by; `rooms` groups places so the optimiser can move whole rooms.
+    paper-style strategies rank by; `rooms` groups places so the optimiser can move whole rooms,
+    and `floors` (optional: floor numbers) groups rooms for its hierarchical plan.
     """
 
     places: tuple[str, ...]
@@ -56,12 +66,15 @@ class SearchProblem:
     belief: np.ndarray  # (n,) sums to 1
     room_probability: np.ndarray  # (n,)
     rooms: tuple[str | None, ...]
+    floors: np.ndarray | None = None  # (n,) floor numbers; None: all on one floor
 
     def __post_init__(self) -> None:
         n = len(self.places)
         if n == 0:
             raise ProblemError("a search problem needs at least one candidate place")
         shapes = {"start_cost": (n,), "cost": (n, n), "belief": (n,), "room_probability": (n,)}
+        if self.floors is not None:
+            shapes["floors"] = (n,)
         for name, shape in shapes.items():
             if np.shape(getattr(self, name)) != shape:
                 raise ProblemError(f"{name} has shape {np.shape(getattr(self, name))}, expected {shape}")
@@ -104,16 +117,16 @@ def oracle_expected_cost(problem: SearchProblem) -> float:
 Chooser = Callable[[np.ndarray, np.ndarray], int]  # (costs from here, unvisited mask) -> next place
 
 
-def _greedy_order(problem: SearchProblem, choose: Chooser) -> np.ndarray:
-    n = problem.size
+def _greedy_order(start_cost: np.ndarray, cost: np.ndarray, choose: Chooser) -> np.ndarray:
+    n = len(start_cost)
     unvisited = np.ones(n, dtype=bool)
     order = np.empty(n, dtype=int)
-    here = problem.start_cost
+    here = start_cost
     for k in range(n):
         nxt = choose(here, unvisited)
         order[k] = nxt
         unvisited[nxt] = False
-        here = problem.cost[nxt]
+        here = cost[nxt]
     return order
 
 
@@ -123,7 +136,7 @@ def _masked_argmin(values: np.ndarray, mask: np.ndarray) -> int:
 
 def nearest_order(problem: SearchProblem) -> np.ndarray:
     """Uninformed search: always the nearest unvisited place."""
-    return _greedy_order(problem, _masked_argmin)
+    return _greedy_order(problem.start_cost, problem.cost, _masked_argmin)
 
 
 def most_probable_order(problem: SearchProblem) -> np.ndarray:
@@ -132,9 +145,10 @@ def most_probable_order(problem: SearchProblem) -> np.ndarray:
 
     def choose(here: np.ndarray, unvisited: np.ndarray) -> int:
         best = prob[unvisited].max()
-        return _masked_argmin(here, unvisited & np.isclose(prob, best, rtol=1e-9, atol=0.0))
+        in_best_type = np.abs(prob - best) <= 1e-9 * abs(best)  # np.isclose(rtol=1e-9, atol=0), but cheaper
+        return _masked_argmin(here, unvisited & in_best_type)
 
-    return _greedy_order(problem, choose)
+    return _greedy_order(problem.start_cost, problem.cost, choose)
 
 
 def paper_eu_order(problem: SearchProblem) -> np.ndarray:
@@ -150,102 +164,182 @@ def greedy_eu_order(problem: SearchProblem) -> np.ndarray:
     def choose(here: np.ndarray, unvisited: np.ndarray) -> int:
         return int(np.argmax(np.where(unvisited, prob * np.asarray(utility(here)), -np.inf)))
 
-    return _greedy_order(problem, choose)
+    return _greedy_order(problem.start_cost, problem.cost, choose)
+
+
+def _ratio_order(start_cost: np.ndarray, cost: np.ndarray, mass: np.ndarray) -> np.ndarray:
+    scale = max(float(cost.max()), 1.0) * 1e-9
+
+    def choose(here: np.ndarray, unvisited: np.ndarray) -> int:
+        return int(np.argmax(np.where(unvisited, mass / (here + scale), -np.inf)))
+
+    return _greedy_order(start_cost, cost, choose)
 
 
 def ratio_order(problem: SearchProblem) -> np.ndarray:
     """Next the place with the most belief per unit of travel: a seed for the optimiser."""
-    belief = problem.belief
-    scale = max(float(problem.cost.max()), 1.0) * 1e-9
-
-    def choose(here: np.ndarray, unvisited: np.ndarray) -> int:
-        return int(np.argmax(np.where(unvisited, belief / (here + scale), -np.inf)))
-
-    return _greedy_order(problem, choose)
+    return _ratio_order(problem.start_cost, problem.cost, problem.belief)
 
 
-# --- the optimum ---------------------------------------------------------------------------------
-def exact_optimal_order(problem: SearchProblem) -> np.ndarray:
-    """The order of least expected cost by dynamic programming over (visited set, last place).
+# --- the form the optimiser works on ---------------------------------------------------------------
+@dataclass(frozen=True)
+class _Sequence:
+    """A visiting-order problem over nodes: places, or groups of places (rooms, floors) that are entered
+    at one place and left from another.
 
-    Entering place j after the set S costs d(last, j)·(1 − P(S)), so the objective is additive over
-    legs; subsets are processed a popcount layer at a time, vectorised over the layer.
+    Entering node j costs entry[j] first and cost[i, j] after node i, weighted by the belief not yet
+    searched: the mass of j and of every later node plus `tail`, the mass searched after this sequence,
+    which is reached from the last node at exit[last]. A SearchProblem is the sequence without tail; the
+    hierarchical planner makes one per room (floor) between its neighbours, and one whose nodes are the
+    rooms (cost[a, b]: room a's own route, then from its last place to b's first). `runs` labels nodes
+    the local search also moves as one block (a room's places, a floor's rooms).
     """
-    n = problem.size
-    if n > 22:
-        raise ProblemError(f"exact optimisation over {n} places is intractable; use optimal_order")
-    full = 1 << n
-    bits = 1 << np.arange(n)
+
+    entry: np.ndarray  # (m,)
+    cost: np.ndarray  # (m, m)
+    mass: np.ndarray  # (m,)
+    runs: np.ndarray  # (m,) integer labels
+    tail: float
+    exit: np.ndarray  # (m,)
+    symmetric: bool = True  # costs about the same both ways: where to try moves, nodes near either way
+
+    @classmethod
+    def of(cls, problem: SearchProblem) -> "_Sequence":
+        return cls(problem.start_cost, problem.cost, problem.belief, _labels(problem.rooms), 0.0,
+                   np.zeros(problem.size))
+
+    @property
+    def size(self) -> int:
+        return len(self.mass)
+
+    def objective(self, order: np.ndarray) -> float:
+        """The expected cost of visiting the nodes in `order` (the tail's share included)."""
+        legs, _, remaining = _order_sums(self, np.asarray(order, dtype=int))
+        return float(legs @ remaining[:-1] + self.tail * self.exit[order[-1]])
+
+    @functools.cached_property
+    def neighbours(self) -> tuple[np.ndarray, np.ndarray]:
+        """(successors, predecessors): for each node the NEIGHBOURS nodes cheapest to reach from it, and
+        those it is cheapest to reach it from (the same where costs are symmetric)."""
+        successors = _nearest_nodes(self.cost, NEIGHBOURS)
+        return successors, successors if self.symmetric else _nearest_nodes(self.cost.T, NEIGHBOURS)
+
+    def part(self, members: np.ndarray, entry: np.ndarray, tail: float, exit_cost: np.ndarray) -> "_Sequence":
+        """The sequence of `members` alone, entered at `entry` and left to `exit_cost`, `tail` after it."""
+        return _Sequence(entry, self.cost[np.ix_(members, members)], self.mass[members], self.runs[members],
+                         tail, exit_cost, self.symmetric)
+
+
+def _labels(values: Sequence[Hashable | None]) -> np.ndarray:
+    """An integer per value, equal for equal values; every None gets one of its own."""
+    ids: dict[Hashable, int] = {}
+    return np.array([ids.setdefault(object() if value is None else value, len(ids)) for value in values],
+                    dtype=int)
+
+
+def _order_sums(seq: _Sequence, order: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(the leg into each position, the legs' cumulative sums, the mass not yet searched before each
+    position and after the last, tail included): what the objective and the O(1) move deltas read."""
+    legs = np.empty(len(order))
+    legs[0] = seq.entry[order[0]]
+    legs[1:] = seq.cost[order[:-1], order[1:]]
+    remaining = np.concatenate((np.cumsum(seq.mass[order][::-1])[::-1], [0.0])) + seq.tail
+    return legs, np.cumsum(legs), remaining
+
+
+# --- the optimum of a small sequence ---------------------------------------------------------------
+def _exact_orders(entry: np.ndarray, cost: np.ndarray, mass: np.ndarray, tail: np.ndarray,
+                  exit_cost: np.ndarray) -> np.ndarray:
+    """The least-cost orders of a batch of same-size sequences (entry, mass, exit_cost (B, m); cost
+    (B, m, m); tail (B,)) by dynamic programming over (visited set, last node).
+
+    Entering node j after the set S costs cost[last, j]·(tail + mass not in S), so the objective is
+    additive over legs; subsets are processed a popcount layer at a time, vectorised over the layer
+    and the batch.
+    """
+    batch, m = entry.shape
+    full = 1 << m
+    bits = 1 << np.arange(m)
     subsets = np.arange(full)
     member = (subsets[:, None] & bits[None, :]) != 0
-    remaining = 1.0 - member.astype(float) @ problem.belief  # mass not yet searched after S
+    remaining = (tail + mass.sum(axis=1))[:, None] - mass @ member.T.astype(float)  # (B, 2^m): after S
     popcount = member.sum(axis=1)
-    best = np.full((full, n), np.inf)
-    parent = np.full((full, n), -1, dtype=np.int16)
-    best[bits, np.arange(n)] = problem.start_cost
-    for size in range(1, n):
+    best = np.full((batch, full, m), np.inf)
+    parent = np.full((batch, full, m), -1, dtype=np.int16)
+    best[:, bits, np.arange(m)] = entry
+    for size in range(1, m):
         layer = subsets[popcount == size]
-        values = best[layer]  # (m, n): cost of the layer's states by last place
-        weight = remaining[layer][:, None]
-        for j in range(n):
+        values = best[:, layer]  # (B, L, m): cost of the layer's states by last node
+        weight = remaining[:, layer]
+        for j in range(m):
             open_ = ~member[layer, j]
             if not open_.any():
                 continue
-            rows = layer[open_]
-            candidates = values[open_] + problem.cost[:, j][None, :] * weight[open_]
-            arg = np.argmin(candidates, axis=1)
-            best[rows | bits[j], j] = candidates[np.arange(len(rows)), arg]
-            parent[rows | bits[j], j] = arg
-    state, last = full - 1, int(np.argmin(best[full - 1]))
-    order = []
-    while last >= 0:
-        order.append(last)
-        previous = int(parent[state, last])
-        state ^= 1 << last
+            rows = layer[open_] | bits[j]
+            candidates = values[:, open_] + cost[:, None, :, j] * weight[:, open_, None]
+            arg = np.argmin(candidates, axis=2)
+            best[:, rows, j] = np.take_along_axis(candidates, arg[..., None], axis=2)[..., 0]
+            parent[:, rows, j] = arg
+    last = np.argmin(best[:, full - 1] + exit_cost * tail[:, None], axis=1)
+    state = np.full(batch, full - 1)
+    orders = np.empty((batch, m), dtype=int)
+    for position in range(m - 1, -1, -1):
+        orders[:, position] = last
+        previous = parent[np.arange(batch), state, last].astype(int)
+        state = state ^ (1 << last)
         last = previous
-    return np.array(order[::-1], dtype=int)
+    return orders
 
 
-def _block_swap_deltas(problem: SearchProblem, order: np.ndarray, legs: np.ndarray, cum: np.ndarray,
-                       suffix: np.ndarray, a: np.ndarray | int, b: np.ndarray | int,
+def _solve_exact(parts: Sequence[_Sequence]) -> list[np.ndarray]:
+    """The exact optimum of each sequence, batched by size within _DP_STATES states per batch."""
+    orders: list[np.ndarray] = [np.zeros(0, dtype=int)] * len(parts)
+    for m in sorted({part.size for part in parts}):
+        if m > 22:
+            raise ProblemError(f"exact optimisation over {m} places is intractable; use optimal_order")
+        same = [i for i, part in enumerate(parts) if part.size == m]
+        step = max(1, _DP_STATES // ((1 << m) * m))
+        for first in range(0, len(same), step):
+            chunk = [parts[i] for i in same[first:first + step]]
+            solved = _exact_orders(np.stack([p.entry for p in chunk]), np.stack([p.cost for p in chunk]),
+                                   np.stack([p.mass for p in chunk]), np.array([p.tail for p in chunk]),
+                                   np.stack([p.exit for p in chunk]))
+            for i, order in zip(same[first:first + step], solved):
+                orders[i] = order
+    return orders
+
+
+def exact_optimal_order(problem: SearchProblem) -> np.ndarray:
+    """The order of least expected cost by dynamic programming over (visited set, last place)."""
+    return _solve_exact([_Sequence.of(problem)])[0]
+
+
+# --- local search ------------------------------------------------------------------------------------
+def _block_swap_deltas(seq: _Sequence, order: np.ndarray, legs: np.ndarray, cum: np.ndarray,
+                       remaining: np.ndarray, a: np.ndarray | int, b: np.ndarray | int,
                        c: np.ndarray | int) -> np.ndarray:
     """Change in expected cost from swapping adjacent blocks X = order[a..b] and Y = order[b+1..c].
 
-    O(1) per move from the legs (cost into each position), their prefix sums and the belief's
-    suffix sums; vectorised over whichever of a, b, c is an array.
+    O(1) per move from the legs (cost into each position), their prefix sums and the mass not yet
+    searched; vectorised over whichever of a, b, c is an array.
     """
     n = len(order)
     x1, xe, y1, ye = order[a], order[b], order[b + 1], order[c]
     prev = order[np.maximum(a - 1, 0)]
-    d_prev_y1 = np.where(a > 0, problem.cost[prev, y1], problem.start_cost[y1])
+    d_prev_y1 = np.where(a > 0, seq.cost[prev, y1], seq.entry[y1])
     has_next = c < n - 1
     nxt = order[np.minimum(c + 1, n - 1)]
-    d_xe_next = np.where(has_next, problem.cost[xe, nxt], 0.0)
-    d_ye_next = np.where(has_next, legs[np.minimum(c + 1, n - 1)], 0.0)
+    d_xe_next = np.where(has_next, seq.cost[xe, nxt], seq.exit[xe])
+    d_ye_next = np.where(has_next, legs[np.minimum(c + 1, n - 1)], seq.exit[ye])
     d_prev_x1, d_xe_y1 = legs[a], legs[b + 1]
-    d_ye_x1 = problem.cost[ye, x1]
+    d_ye_x1 = seq.cost[ye, x1]
     len_x = cum[b] - cum[a]
     len_y = cum[c] - cum[b + 1]
-    p_x = suffix[a] - suffix[b + 1]
-    p_y = suffix[b + 1] - suffix[c + 1]
+    p_x = remaining[a] - remaining[b + 1]
+    p_y = remaining[b + 1] - remaining[c + 1]
     return (p_x * (d_prev_y1 + len_y + d_ye_x1 - d_prev_x1)
             + p_y * (d_prev_y1 - d_prev_x1 - len_x - d_xe_y1)
-            + suffix[c + 1] * (d_prev_y1 + d_ye_x1 + d_xe_next - d_prev_x1 - d_xe_y1 - d_ye_next))
-
-
-def _room_run_length(rooms: np.ndarray, order: np.ndarray, start: int) -> int:
-    room = rooms[order[start]]
-    end = start
-    while end + 1 < len(order) and rooms[order[end + 1]] == room:
-        end += 1
-    return end - start + 1
-
-
-def _order_sums(problem: SearchProblem, order: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(legs, cumulative cost, belief suffix sums) of an order: what the O(1) move deltas read."""
-    cum = order_costs(problem, order)
-    suffix = np.concatenate((np.cumsum(problem.belief[order][::-1])[::-1], [0.0]))
-    return np.diff(cum, prepend=0.0), cum, suffix
+            + remaining[c + 1] * (d_prev_y1 + d_ye_x1 + d_xe_next - d_prev_x1 - d_xe_y1 - d_ye_next))
 
 
 def _apply(order: np.ndarray, move: tuple[int, int, int]) -> None:
@@ -253,10 +347,10 @@ def _apply(order: np.ndarray, move: tuple[int, int, int]) -> None:
     order[lo:hi + 1] = np.concatenate((order[mid + 1:hi + 1], order[lo:mid + 1]))
 
 
-def _best_move(problem: SearchProblem, order: np.ndarray) -> tuple[float, tuple[int, int, int] | None]:
+def _best_move(seq: _Sequence, order: np.ndarray) -> tuple[float, tuple[int, int, int] | None]:
     """The best of all moves of a short segment behind or in front of any block, in one array pass."""
     n = len(order)
-    legs, cum, suffix = _order_sums(problem, order)
+    legs, cum, remaining = _order_sums(seq, order)
     best: tuple[float, tuple[int, int, int] | None] = (0.0, None)
     for length in _SEGMENT_LENGTHS:
         if length >= n:
@@ -264,14 +358,14 @@ def _best_move(problem: SearchProblem, order: np.ndarray) -> tuple[float, tuple[
         a = np.arange(0, n - length)[:, None]  # X = [a..a+len-1] goes behind [a+len..c]
         c = np.arange(n)[None, :]
         b = a + length - 1
-        deltas = np.where(c > b, _block_swap_deltas(problem, order, legs, cum, suffix, a, b, np.maximum(c, b + 1)),
+        deltas = np.where(c > b, _block_swap_deltas(seq, order, legs, cum, remaining, a, b, np.maximum(c, b + 1)),
                           np.inf)
         i, j = np.unravel_index(int(np.argmin(deltas)), deltas.shape)
         if deltas[i, j] < best[0]:
             best = (float(deltas[i, j]), (int(a[i, 0]), int(b[i, 0]), int(c[0, j])))
         a = np.arange(1, n - length + 1)[:, None]  # X goes in front of [h..a-1]
         h = np.arange(n)[None, :]
-        deltas = np.where(h < a, _block_swap_deltas(problem, order, legs, cum, suffix, np.minimum(h, a - 1), a - 1,
+        deltas = np.where(h < a, _block_swap_deltas(seq, order, legs, cum, remaining, np.minimum(h, a - 1), a - 1,
                                                     a + length - 1), np.inf)
         i, j = np.unravel_index(int(np.argmin(deltas)), deltas.shape)
         if deltas[i, j] < best[0]:
@@ -279,57 +373,100 @@ def _best_move(problem: SearchProblem, order: np.ndarray) -> tuple[float, tuple[
     return best
 
 
-def improve_order(problem: SearchProblem, order: np.ndarray, max_passes: int = 50,
-                  time_limit: float = 30.0) -> np.ndarray:
-    """Or-opt local search on the exact objective until no move of a short segment lowers the cost.
+def _improve(seq: _Sequence, order: np.ndarray, max_passes: int, deadline: float) -> np.ndarray:
+    """Or-opt on the exact objective until no move of a short segment (or a whole run) lowers the cost.
 
-    Up to FULL_SEARCH_LIMIT places each step takes the best move of all (one array pass); beyond,
-    a sweep moves each position's segment (1-4 places, or its room's whole run) to its best spot.
+    Up to FULL_SEARCH_LIMIT nodes each step takes the best move of all (one array pass); beyond, up to
+    `max_passes` sweeps move each position's segment (1-4 nodes, or its whole run) to its best spot.
     """
     order = np.array(order, dtype=int)
-    deadline = time.monotonic() + time_limit
-    tolerance = 1e-12 * max(1.0, float(problem.start_cost.max()))
-    if len(order) <= FULL_SEARCH_LIMIT:
-        while time.monotonic() < deadline:
-            delta, move = _best_move(problem, order)
-            if move is None or delta > -tolerance:
-                return order
-            _apply(order, move)
-        log.warning("local search stopped at its time limit (%.0f s)", time_limit)
-        return order
-    return _sweep(problem, order, max_passes, deadline, tolerance)
+    finite = seq.entry[np.isfinite(seq.entry)]
+    tolerance = 1e-12 * max(1.0, float(finite.max(initial=0.0)))
+    if len(order) > FULL_SEARCH_LIMIT:
+        return _sweep(seq, order, max_passes, deadline, tolerance)
+    while time.monotonic() < deadline:
+        delta, move = _best_move(seq, order)
+        if move is None or delta > -tolerance:
+            return order
+        _apply(order, move)
+    log.warning("local search stopped at its time limit")
+    return order
 
 
-def _sweep(problem: SearchProblem, order: np.ndarray, max_passes: int, deadline: float,
-           tolerance: float) -> np.ndarray:
+def improve_order(problem: SearchProblem, order: np.ndarray, max_passes: int = 50,
+                  time_limit: float = 30.0) -> np.ndarray:
+    """Or-opt local search on the exact objective until no move of a short segment lowers the cost
+    (beyond FULL_SEARCH_LIMIT places: at most `max_passes` sweeps, which also move whole rooms)."""
+    return _improve(_Sequence.of(problem), order, max_passes, time.monotonic() + time_limit)
+
+
+def _nearest_nodes(cost: np.ndarray, count: int) -> np.ndarray:
+    """(m, count): for each node the `count` other nodes cheapest to reach from it (ranked a chunk of
+    rows at a time, so no second m x m array is made)."""
+    m = len(cost)
+    count = min(count, m - 1)
+    nearest = np.empty((m, count), dtype=int)
+    for first in range(0, m, _NEIGHBOUR_CHUNK):
+        rows = np.arange(first, min(first + _NEIGHBOUR_CHUNK, m))
+        block = np.array(cost[rows])
+        block[np.arange(len(rows)), rows] = np.inf
+        nearest[rows] = np.argpartition(block, count - 1, axis=1)[:, :count]
+    return nearest
+
+
+def _run_ends(runs: np.ndarray, order: np.ndarray) -> np.ndarray:
+    """For each position of `order`, the last position of the run (equal labels in a row) it is in."""
+    labels = runs[order]
+    last = np.flatnonzero(np.append(labels[1:] != labels[:-1], True))
+    return last[np.searchsorted(last, np.arange(len(order)))]
+
+
+def _sweep(seq: _Sequence, order: np.ndarray, max_passes: int, deadline: float, tolerance: float) -> np.ndarray:
+    """Or-opt sweeps for large sequences. The segment starting at each position (1-4 nodes, or the rest
+    of its run) may move right after one of the NEIGHBOURS nodes it is cheapest to reach its first node
+    from, or right before one of those cheapest to reach from its last node, wherever they are in the
+    order: O(n·NEIGHBOURS) moves a pass instead of O(n²). The moves of _SWEEP_BATCH positions at a time
+    are rated in one array pass and the best taken, until none of them lowers the cost."""
     n = len(order)
-    room_ids = np.unique(np.array([r or "" for r in problem.rooms]), return_inverse=True)[1]
+    successors, predecessors = seq.neighbours
+    lengths = np.array(_SEGMENT_LENGTHS)
     for _ in range(max_passes):
-        improved, stale = False, True
-        for a in range(n):
+        improved, stale, first = False, True, 0
+        while first < n:
             if stale:
-                legs, cum, suffix = _order_sums(problem, order)
+                legs, cum, remaining = _order_sums(seq, order)
+                position = np.empty(n, dtype=int)
+                position[order] = np.arange(n)
+                run_ends = _run_ends(seq.runs, order)
                 stale = False
-            best_delta, best_move = -tolerance, None
-            for length in sorted(set(_SEGMENT_LENGTHS) | {_room_run_length(room_ids, order, a)}):
-                b = a + length - 1
-                if b >= n:
-                    break
-                if b + 1 < n:  # move X = [a..b] behind [b+1..c]
-                    later = np.arange(b + 1, n)
-                    deltas = _block_swap_deltas(problem, order, legs, cum, suffix, a, b, later)
-                    k = int(np.argmin(deltas))
-                    if deltas[k] < best_delta:
-                        best_delta, best_move = float(deltas[k]), (a, b, int(later[k]))
-                if a > 0:  # move X in front of [h..a-1]
-                    earlier = np.arange(0, a)
-                    deltas = _block_swap_deltas(problem, order, legs, cum, suffix, earlier, a - 1, b)
-                    k = int(np.argmin(deltas))
-                    if deltas[k] < best_delta:
-                        best_delta, best_move = float(deltas[k]), (int(earlier[k]), a - 1, b)
-            if best_move is not None:
-                _apply(order, best_move)
-                improved = stale = True
+            a = np.arange(first, min(first + _SWEEP_BATCH, n))[:, None, None]  # (B, 1, 1)
+            ends = np.minimum(np.concatenate((a[:, :, 0] + lengths - 1, run_ends[a[:, :, 0]]), axis=1),
+                              n - 1)[:, :, None]  # (B, L, 1): the segment's last position
+            after = np.broadcast_to(position[predecessors[order[a[:, :, 0]]]], ends.shape[:2] + (predecessors.shape[1],))
+            before = position[successors[order[ends[:, :, 0]]]]  # (B, L, K)
+            # X = [a..b] behind [b+1..c], c: a node X goes after, or the one before a node X goes before
+            c = np.concatenate((after, before - 1), axis=2)
+            valid = (c > ends) & (ends < n - 1)
+            b = np.minimum(ends, n - 2)
+            forward = np.where(valid, _block_swap_deltas(seq, order, legs, cum, remaining, np.minimum(a, b), b,
+                                                         np.where(valid, c, b + 1)), np.inf)
+            # X in front of [h..a-1], h: the position after a node X goes after, or a node X goes before
+            h = np.concatenate((after + 1, before), axis=2)
+            valid = h < a
+            backward = np.where(valid, _block_swap_deltas(seq, order, legs, cum, remaining, np.where(valid, h, 0),
+                                                          np.maximum(a - 1, 0), ends), np.inf)
+            i = int(np.argmin(forward)), int(np.argmin(backward))
+            if min(forward.flat[i[0]], backward.flat[i[1]]) >= -tolerance:
+                first += _SWEEP_BATCH
+                continue
+            if forward.flat[i[0]] <= backward.flat[i[1]]:
+                row, length, column = np.unravel_index(i[0], forward.shape)
+                move = (int(a[row, 0, 0]), int(ends[row, length, 0]), int(c[row, length, column]))
+            else:
+                row, length, column = np.unravel_index(i[1], backward.shape)
+                move = (int(h[row, length, column]), int(a[row, 0, 0]) - 1, int(ends[row, length, 0]))
+            _apply(order, move)
+            improved = stale = True
             if time.monotonic() > deadline:
                 log.warning("local search stopped at its time limit")
                 return order
@@ -344,35 +481,162 @@ def _double_bridge(order: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     return np.concatenate((order[:i], order[j:k], order[i:j], order[k:]))
 
 
-def optimal_order(problem: SearchProblem, time_limit: float = 600.0, kicks: int = 10) -> np.ndarray:
+def _local_optimum(seq: _Sequence, seeds: Sequence[np.ndarray], deadline: float, thorough: bool = True
+                   ) -> np.ndarray:
+    """The best of Or-opt from every seed (beyond FULL_SEARCH_LIMIT nodes or not `thorough`, from the
+    LARGE_SEEDS best), the best local optimum kicked (double bridge, fixed seed) and re-optimised KICKS
+    times (only small and thorough), and the seeds."""
+    seeds = sorted(seeds, key=seq.objective)
+    small = thorough and seq.size <= FULL_SEARCH_LIMIT
+    improved = [_improve(seq, seed, LARGE_PASSES, deadline) for seed in (seeds if small else seeds[:LARGE_SEEDS])]
+    best = min(improved + seeds, key=seq.objective)
+    rng = np.random.default_rng(0)
+    for _ in range(KICKS if small and seq.size >= 4 else 0):
+        if time.monotonic() > deadline:
+            break
+        candidate = _improve(seq, _double_bridge(best, rng), LARGE_PASSES, deadline)
+        if seq.objective(candidate) < seq.objective(best):
+            best = candidate
+    return best
+
+
+def _greedy_seeds(seq: _Sequence) -> list[np.ndarray]:
+    """The ratio and nearest orders of a sequence: the optimiser's own seeds."""
+    return [_ratio_order(seq.entry, seq.cost, seq.mass), _greedy_order(seq.entry, seq.cost, _masked_argmin)]
+
+
+def _solve(seq: _Sequence, deadline: float, seeds: Sequence[np.ndarray] = (), thorough: bool = True) -> np.ndarray:
+    """A good order of one sequence: exact up to EXACT_LIMIT nodes; beyond, local search from `seeds`
+    and its own ratio and nearest orders."""
+    if seq.size <= EXACT_LIMIT:
+        return _solve_exact([seq])[0]
+    return _local_optimum(seq, [*_greedy_seeds(seq), *seeds], deadline, thorough)
+
+
+def _solve_parts(parts: Sequence[_Sequence], deadline: float,
+                 current: Sequence[np.ndarray] | None = None) -> list[np.ndarray]:
+    """Orders of a level's groups: the small ones exact, in batches; the others improved from `current`
+    by local search or, without it, the better greedy seed (such a group is planned again in its context)."""
+    small = [i for i, part in enumerate(parts) if part.size <= EXACT_LIMIT]
+    orders = dict(zip(small, _solve_exact([parts[i] for i in small])))
+    for i, part in enumerate(parts):
+        if i not in orders:
+            orders[i] = (_improve(part, current[i], LARGE_PASSES, deadline) if current is not None
+                         else min(_greedy_seeds(part), key=part.objective))
+    return [orders[i] for i in range(len(parts))]
+
+
+# --- the hierarchical plan: floors, then rooms, then places --------------------------------------------
+def _groups(labels: np.ndarray) -> list[np.ndarray]:
+    """The nodes of each label, in index order; the groups ordered by their first node."""
+    _, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
+    rank = np.empty(len(first), dtype=int)
+    rank[np.argsort(first)] = np.arange(len(first))
+    keys = rank[inverse.reshape(-1)]
+    return np.split(np.argsort(keys, kind="stable"), np.cumsum(np.bincount(keys))[:-1])
+
+
+def _first_visits(labels: np.ndarray) -> np.ndarray:
+    """The labels in the order a sequence of them first reaches each: a place order's room order."""
+    _, first = np.unique(labels, return_index=True)
+    return labels[np.sort(first)]
+
+
+def _grouped(seq: _Sequence, blocks: Sequence[np.ndarray], runs: np.ndarray) -> _Sequence:
+    """The sequence whose nodes are `blocks`, each a route over seq's nodes: entered at its first node,
+    left from its last, and its own route's length paid on the way to the next block."""
+    flat = np.concatenate(blocks)
+    starts = np.cumsum([0] + [len(block) for block in blocks[:-1]])
+    ends = np.append(starts[1:], len(flat)) - 1
+    inner = np.append(seq.cost[flat[:-1], flat[1:]], 0.0)
+    inner[ends] = 0.0  # the leg out of a block's last node is not the block's own
+    lengths = np.add.reduceat(inner, starts)
+    first, last = flat[starts], flat[ends]
+    cost = lengths[:, None] + seq.cost[np.ix_(last, first)]
+    np.fill_diagonal(cost, 0.0)
+    return _Sequence(seq.entry[first], cost, np.add.reduceat(seq.mass[flat], starts), runs, seq.tail,
+                     lengths + seq.exit[last], symmetric=False)
+
+
+def _refine(seq: _Sequence, blocks: list[np.ndarray], deadline: float) -> list[np.ndarray]:
+    """Plan each block's route again between its neighbours: entered from the last node before it, left to
+    the first node after it, with the mass searched after it as tail. Every other block at a time, so each
+    plan is optimal (exact up to EXACT_LIMIT nodes) given fixed neighbours and the whole never gets worse."""
+    blocks = list(blocks)
+    masses = np.array([seq.mass[block].sum() for block in blocks])
+    after = seq.tail + np.maximum(masses.sum() - np.cumsum(masses), 0.0)  # searched after block k
+    for _ in range(REFINE_ROUNDS):
+        for parity in (0, 1):
+            chosen = [k for k in range(parity, len(blocks), 2) if len(blocks[k]) > 1]
+            parts = [seq.part(blocks[k], seq.cost[blocks[k - 1][-1], blocks[k]] if k > 0 else seq.entry[blocks[k]],
+                              float(after[k]),
+                              seq.cost[blocks[k], blocks[k + 1][0]] if k + 1 < len(blocks) else seq.exit[blocks[k]])
+                     for k in chosen]
+            orders = _solve_parts(parts, deadline, [np.arange(len(blocks[k])) for k in chosen])
+            for k, order in zip(chosen, orders):
+                blocks[k] = blocks[k][order]
+    return blocks
+
+
+def _hierarchical(seq: _Sequence, levels: Sequence[np.ndarray], deadline: float,
+                  seeds: Sequence[np.ndarray] = (), thorough: bool = True) -> np.ndarray:
+    """An order of `seq` planned top-down: `levels[0]` groups its nodes (places into rooms), `levels[1]`
+    labels the same nodes' next grouping (floors), and so on.
+
+    Each group is first ordered on its own, as if searched first; the groups then become the nodes of a
+    sequence one level up (a group's cost: its own route, then on to the next group's first node), which
+    is planned the same way, seeded with the groups in the order each of `seeds` first visits them. Each
+    group is then planned again between the groups before and after it, and the result and `seeds` seed
+    the local search at this level (which also moves whole groups).
+    """
+    if not levels:
+        return _solve(seq, deadline, seeds, thorough)
+    groups = _groups(levels[0])
+    if len(groups) in (1, seq.size):
+        return _hierarchical(seq, levels[1:], deadline, seeds, thorough)
+    outside = seq.tail + float(seq.mass.sum())
+    parts = [seq.part(group, seq.entry[group], outside - float(seq.mass[group].sum()), np.zeros(len(group)))
+             for group in groups]
+    groups = [group[order] for group, order in zip(groups, _solve_parts(parts, deadline))]
+    group_of = np.empty(seq.size, dtype=int)
+    for k, group in enumerate(groups):
+        group_of[group] = k
+    upper = [level[[group[0] for group in groups]] for level in levels[1:]]
+    nodes = _grouped(seq, groups, upper[0] if upper else np.arange(len(groups)))
+    group_order = _hierarchical(nodes, upper, deadline, [_first_visits(group_of[seed]) for seed in seeds],
+                                thorough=False)
+    blocks = _refine(seq, [groups[k] for k in group_order], deadline)
+    return _local_optimum(seq, [np.concatenate(blocks), *seeds], deadline, thorough)
+
+
+def _levels(problem: SearchProblem) -> list[np.ndarray]:
+    """The groupings of the hierarchical plan: places into rooms, and into floors."""
+    floors = problem.floors if problem.floors is not None else np.zeros(problem.size, dtype=int)
+    return [_labels(problem.rooms), _labels(floors.tolist())]
+
+
+def optimal_order(problem: SearchProblem, time_limit: float = 600.0) -> np.ndarray:
     """The order of least expected travel cost.
 
-    Exact (subset DP) up to EXACT_LIMIT places. Beyond, an approximation: every other strategy's
-    order and the belief-per-cost ratio order seed an Or-opt local search on the exact objective
-    (above FULL_SEARCH_LIMIT places only the two best seeds); the best local optimum is then kicked
-    (double bridge, fixed seed) and re-optimised `kicks` times. Every seed is itself a candidate, so
-    the result is never worse in expectation than paper-eu, greedy-eu, most-probable or nearest.
-    The work is bounded by counts (LARGE_PASSES sweeps on big problems), not by the clock, so the
-    order is reproducible; `time_limit` is only a safety net (logged when it cuts the search short).
+    Exact (subset DP) up to EXACT_LIMIT places. Beyond, a hierarchical plan (`_hierarchical`): each room's
+    places in their best order (exact), then the rooms of each floor, then the floors, each level a sequence
+    whose nodes are the groups below; then back down, every room (floor) planned again between its
+    neighbours. At every level the plan, and every other strategy's order (with the belief-per-cost ratio
+    order) as that level sees it, seed an Or-opt local search on the exact objective; up to
+    FULL_SEARCH_LIMIT nodes every seed is improved and the best local optimum kicked (double bridge, fixed
+    seed) and re-optimised KICKS times, beyond only the best seed, by sweeps over nearby spots. Every seed
+    is itself a candidate, so the result is never worse in expectation than paper-eu, greedy-eu,
+    most-probable or nearest. The work is bounded by counts, not by the clock, so the order is
+    reproducible; `time_limit` is only a safety net (logged when it cuts the search short).
     """
     if problem.size <= EXACT_LIMIT:
         return exact_optimal_order(problem)
     deadline = time.monotonic() + time_limit
-    cost = lambda order: expected_cost(problem, order)  # noqa: E731
-    seeds = sorted((build(problem) for build in (ratio_order, paper_eu_order, greedy_eu_order,
-                                                 most_probable_order, nearest_order)), key=cost)
-    small = problem.size <= FULL_SEARCH_LIMIT
-    share = time_limit / (len(seeds) if small else 2)
-    best = min([improve_order(problem, order, max_passes=LARGE_PASSES, time_limit=share)
-                for order in (seeds if small else seeds[:2])] + seeds, key=cost)
-    rng = np.random.default_rng(0)
-    for _ in range(kicks if small else 0):
-        remaining = deadline - time.monotonic()
-        if remaining <= 0:
-            break
-        candidate = improve_order(problem, _double_bridge(best, rng), time_limit=remaining)
-        if cost(candidate) < cost(best):
-            best = candidate
+    seeds = [build(problem) for build in (ratio_order, paper_eu_order, greedy_eu_order, most_probable_order,
+                                          nearest_order)]
+    best = _hierarchical(_Sequence.of(problem), _levels(problem), deadline, seeds)
+    if time.monotonic() > deadline:
+        log.warning("the optimal planner stopped at its time limit (%.0f s)", time_limit)
     return best
 
 
