@@ -1,12 +1,19 @@
 """Ranking speed on a generated building: prints JSON with load times and per-query medians.
 
     .venv/bin/python benchmarks/bench_rank.py [--floors 20 --rooms 50 --places 4 --queries 50]
+        [--mission-floors 10 --mission-rooms 30 --orders paper-eu,nearest,optimal --repeats 5]
 
 Measures: writing and loading the building (knowledge.maps.load_map), building the knowledge base
 (path-cost and ranking indices), and the median wall time of one full query — rank every room, and
 every place, for an object term from a random robot pose (term resolution, P(ρ|x), path costs,
 utilities, sort and result rows included). The first query per object class fills the probability
 cache; it is reported separately.
+
+`mission_rank` is the ranking as a mission does it: the commonsense RankCandidates leaf of the tree
+(py_trees, a Cup from a robot standing at the first place) on the project's building and on a generated
+one (--mission-floors x --mission-rooms x --places), per search order: `first_update_ms`, the median wall
+time of the leaf's first update() (what the tick that ranks waits for), `ranked_ms`, the median time until
+the leaf has its candidates in order (a planner's order may arrive ticks later), and `ticks`.
 """
 from __future__ import annotations
 
@@ -22,12 +29,57 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+import py_trees  # noqa: E402
+from py_trees.common import Access, Status  # noqa: E402
+
+from executive.robot import PlanarPose  # noqa: E402
 from knowledge.commonsense import LidstoneModel, load_tuples  # noqa: E402
 from knowledge.generated import write_generated_building  # noqa: E402
 from knowledge.location_model import LocationModel  # noqa: E402
 from knowledge.maps import load_map  # noqa: E402
 from knowledge.path_cost import RobotLocation  # noqa: E402
 from knowledge.predicates import KnowledgeBase  # noqa: E402
+from trees import blackboard_keys as keys  # noqa: E402
+from trees.context import EventRecorder, MissionContext  # noqa: E402
+from trees.queries import RankCandidates  # noqa: E402
+
+
+class StandingRobot:
+    """A robot that only stands somewhere: all the ranking leaf asks of one is its pose."""
+
+    def __init__(self, pose: PlanarPose):
+        self._pose = pose
+
+    def pose(self) -> PlanarPose:
+        return self._pose
+
+
+def time_rank_leaf(kb: KnowledgeBase, order: str, repeats: int) -> dict[str, float]:
+    """Median first-update and until-ranked wall times of the commonsense RankCandidates leaf, and its ticks."""
+    place = kb.map.places[0]
+    robot = StandingRobot(PlanarPose(kb.map.level(place.level).floor_number, place.pose.x, place.pose.y))
+    board = py_trees.blackboard.Client(name="bench")
+    for key in (keys.SEARCH_SPACE, keys.SEARCHED):
+        board.register_key(f"{keys.NAMESPACE}/{key}", access=Access.WRITE)
+    board.set(f"{keys.NAMESPACE}/{keys.SEARCH_SPACE}", keys.SearchSpace("places", kb.concept("Cup")))
+    board.set(f"{keys.NAMESPACE}/{keys.SEARCHED}", [])
+    first, ranked, ticks = [], [], []
+    for _ in range(repeats):
+        leaf = RankCandidates("Rank places", order)
+        leaf.setup(context=MissionContext(robot, kb, EventRecorder()))
+        started = time.perf_counter()
+        leaf.tick_once()
+        first.append(time.perf_counter() - started)
+        count = 1
+        while leaf.status == Status.RUNNING:
+            leaf.tick_once()
+            count += 1
+        ranked.append(time.perf_counter() - started)
+        ticks.append(count)
+        if leaf.status != Status.SUCCESS:
+            raise RuntimeError(f"ranking in {order} order ended {leaf.status}: {leaf.feedback_message}")
+    return {"first_update_ms": round(statistics.median(first) * 1000, 2),
+            "ranked_ms": round(statistics.median(ranked) * 1000, 2), "ticks": int(statistics.median(ticks))}
 
 
 def main() -> None:
@@ -37,6 +89,10 @@ def main() -> None:
     parser.add_argument("--places", type=int, default=4, help="places per room")
     parser.add_argument("--queries", type=int, default=50)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--mission-floors", type=int, default=10, help="floors of the mission ranking's building")
+    parser.add_argument("--mission-rooms", type=int, default=30, help="rooms per floor of that building")
+    parser.add_argument("--orders", default="paper-eu,nearest,optimal", help="search orders of the mission ranking")
+    parser.add_argument("--repeats", type=int, default=5, help="mission rankings per order (the median is reported)")
     args = parser.parse_args()
 
     with tempfile.TemporaryDirectory() as directory:
@@ -71,6 +127,17 @@ def main() -> None:
             query(term, pose)
             timings[name].append(time.perf_counter() - started)
 
+    mission_rank = {}
+    with tempfile.TemporaryDirectory() as directory:
+        mission_building = write_generated_building(Path(directory) / "mission.yaml", floors=args.mission_floors,
+                                                    rooms_per_floor=args.mission_rooms,
+                                                    places_per_room=args.places, seed=args.seed)
+        for name, building in (("default", None), ("generated", mission_building)):
+            mission_kb = KnowledgeBase.load(building)
+            mission_rank[name] = {"places": len(mission_kb.map.places),
+                                  **{order: time_rank_leaf(mission_kb, order, args.repeats)
+                                     for order in args.orders.split(",")}}
+
     print(json.dumps({
         "building": {"floors": args.floors, "rooms_per_floor": args.rooms, "places_per_room": args.places,
                      "rooms": len(semantic_map.rooms), "places": len(semantic_map.places),
@@ -83,6 +150,7 @@ def main() -> None:
         "median_rank_rooms_ms": round(statistics.median(timings["rank_rooms"]) * 1000, 2),
         "median_rank_places_ms": round(statistics.median(timings["rank_places"]) * 1000, 2),
         "max_rank_places_ms": round(max(timings["rank_places"]) * 1000, 2),
+        "mission_rank": mission_rank,
     }, indent=2))
 
 

@@ -20,11 +20,12 @@ of a tenth of the mean room probability (objects do turn up in unmodelled rooms)
 from __future__ import annotations
 
 import csv
+import functools
 import logging
 import math
 import zlib
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Callable, Collection, Iterable, Iterator, Mapping, Sequence
 
@@ -64,7 +65,10 @@ class TruthFormatError(ValueError):
 # --- the search problem on a map --------------------------------------------------------------------
 @dataclass(frozen=True)
 class MapCandidates:
-    """The candidate places to search, with the travel costs among them (robot-independent)."""
+    """The candidate places to search, with the travel costs among them (robot-independent).
+
+    The cost matrix is computed on first use (one one-to-many path-cost call per candidate), so a
+    subset taken before (`keep`) costs only its own, and a belief needs no costs at all."""
 
     names: tuple[str, ...]
     rooms: tuple[str | None, ...]
@@ -72,7 +76,26 @@ class MapCandidates:
     levels: np.ndarray  # (n,) level indices of the cost model
     xy: np.ndarray  # (n, 2)
     floors: np.ndarray  # (n,) floor numbers
-    cost: np.ndarray  # (n, n) place -> place
+    cost_model: PathCostModel = field(repr=False, compare=False)
+
+    @functools.cached_property
+    def cost(self) -> np.ndarray:
+        """(n, n) place -> place path costs."""
+        cost = np.empty((len(self.names), len(self.names)))
+        for i in range(len(self.names)):
+            cost[i] = self.cost_model.costs(RobotLocation(int(self.floors[i]), float(self.xy[i, 0]),
+                                                          float(self.xy[i, 1])), self.levels, self.xy)
+        return cost
+
+    def subset(self, keep: np.ndarray) -> "MapCandidates":
+        """The candidates where `keep` is true (with their part of the costs, if already computed)."""
+        index = np.flatnonzero(keep)
+        kept = MapCandidates(tuple(self.names[i] for i in index), tuple(self.rooms[i] for i in index),
+                             self.room_index[index], self.levels[index], self.xy[index], self.floors[index],
+                             self.cost_model)
+        if "cost" in self.__dict__:
+            kept.__dict__["cost"] = self.cost[np.ix_(index, index)]
+        return kept
 
 
 def map_candidates(kb: KnowledgeBase) -> MapCandidates:
@@ -89,19 +112,9 @@ def map_candidates(kb: KnowledgeBase) -> MapCandidates:
     levels = model.level_indices([level for _, _, level, _ in stands])
     xy = np.array([point for _, _, _, point in stands], dtype=float).reshape(-1, 2)
     floors = np.array([model.levels[i].floor_number for i in levels], dtype=int)
-    cost = np.empty((len(stands), len(stands)))
-    for i in range(len(stands)):
-        cost[i] = model.costs(RobotLocation(int(floors[i]), float(xy[i, 0]), float(xy[i, 1])), levels, xy)
     return MapCandidates(tuple(name for name, _, _, _ in stands), tuple(room for _, room, _, _ in stands),
                          np.array([room_position.get(room, -1) if room else -1 for _, room, _, _ in stands],
-                                  dtype=int), levels, xy, floors, cost)
-
-
-def _subset(candidates: MapCandidates, keep: np.ndarray) -> MapCandidates:
-    index = np.flatnonzero(keep)
-    return MapCandidates(tuple(candidates.names[i] for i in index), tuple(candidates.rooms[i] for i in index),
-                         candidates.room_index[index], candidates.levels[index], candidates.xy[index],
-                         candidates.floors[index], candidates.cost[np.ix_(index, index)])
+                                  dtype=int), levels, xy, floors, model)
 
 
 def place_beliefs(candidates: MapCandidates, room_probability: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -117,11 +130,34 @@ def place_beliefs(candidates: MapCandidates, room_probability: np.ndarray) -> tu
     return share / total, per_place
 
 
-def _search_problem(candidates: MapCandidates, start: np.ndarray, ranker: Ranker, concept: str) -> SearchProblem:
-    room_probability, _ = ranker.room_probabilities(concept)
+def _search_problem(candidates: MapCandidates, start: np.ndarray, room_probability: np.ndarray) -> SearchProblem:
     belief, per_place = place_beliefs(candidates, room_probability)
     return SearchProblem(candidates.names, start, candidates.cost, belief, per_place, candidates.rooms,
                          candidates.floors)
+
+
+def _kept(kb: KnowledgeBase, candidates: MapCandidates | None, keep: Collection[str] | None) -> MapCandidates:
+    candidates = candidates if candidates is not None else map_candidates(kb)
+    if keep is None:
+        return candidates
+    wanted = set(keep)
+    candidates = candidates.subset(np.array([name in wanted for name in candidates.names], dtype=bool))
+    if not candidates.names:
+        raise EvaluationError("none of the places to search is a candidate of the map")
+    return candidates
+
+
+def _reachable(candidates: MapCandidates, robot: RobotLocation, room_probability: np.ndarray,
+               map_name: str) -> tuple[MapCandidates, SearchProblem]:
+    start = candidates.cost_model.costs(robot, candidates.levels, candidates.xy)
+    reachable = np.isfinite(start)
+    if not reachable.any():
+        raise EvaluationError(f"no place of map '{map_name}' is reachable from floor {robot.floor}")
+    if not reachable.all():
+        log.warning("%d places are unreachable from floor %d and left out", (~reachable).sum(), robot.floor)
+        candidates = candidates.subset(reachable)
+        start = start[reachable]
+    return candidates, _search_problem(candidates, start, room_probability)
 
 
 def reachable_problem(kb: KnowledgeBase, concept: str, robot: RobotLocation,
@@ -132,21 +168,17 @@ def reachable_problem(kb: KnowledgeBase, concept: str, robot: RobotLocation,
 
     The evaluation plans with it, and so does the mission tree's commonsense strategy (from the
     robot's current pose, over the places it still has to search)."""
-    candidates = candidates if candidates is not None else map_candidates(kb)
-    if keep is not None:
-        wanted = set(keep)
-        candidates = _subset(candidates, np.array([name in wanted for name in candidates.names], dtype=bool))
-        if not candidates.names:
-            raise EvaluationError("none of the places to search is a candidate of the map")
-    start = kb.cost_model.costs(robot, candidates.levels, candidates.xy)
-    reachable = np.isfinite(start)
-    if not reachable.any():
-        raise EvaluationError(f"no place of map '{kb.map.name}' is reachable from floor {robot.floor}")
-    if not reachable.all():
-        log.warning("%d places are unreachable from floor %d and left out", (~reachable).sum(), robot.floor)
-        candidates = _subset(candidates, reachable)
-        start = start[reachable]
-    return candidates, _search_problem(candidates, start, kb.ranker, concept)
+    room_probability, _ = kb.ranker.room_probabilities(concept)
+    return _reachable(_kept(kb, candidates, keep), robot, room_probability, kb.map.name)
+
+
+def visit_beliefs(kb: KnowledgeBase, concept: str, places: Collection[str]) -> dict[str, float]:
+    """The evaluation's belief over `places` (map candidate names; others are left out), without any
+    travel cost: what a log of an EU-ordered search shows. Over places the robot can reach it is the
+    belief `plan_visits` plans with."""
+    candidates = _kept(kb, None, places)
+    belief, _ = place_beliefs(candidates, kb.ranker.room_probabilities(concept)[0])
+    return dict(zip(candidates.names, belief.tolist()))
 
 
 @dataclass(frozen=True)
@@ -161,19 +193,46 @@ class PlannedVisit:
     expected_utility: float
 
 
-def plan_visits(kb: KnowledgeBase, concept: str, robot: RobotLocation, strategy: str,
-                places: Collection[str], candidates: MapCandidates | None = None) -> tuple[list[PlannedVisit], float]:
-    """`strategy`'s visiting order over `places` (map candidate names) from `robot`, and its expected cost.
+@dataclass(frozen=True)
+class VisitRequest:
+    """What planning visits over some of the map's candidates takes from the knowledge base: the
+    candidates and their rooms' P(ρ|x). Made where the knowledge base lives (its experience store is
+    bound to that thread); `plan_request` then needs only the path-cost model, which is read-only
+    (its grids and A* results are idempotent caches), so it can run in a worker thread."""
 
-    Places the map does not hold as candidates or the robot cannot reach are left out (the caller visits
-    them after the planned ones, if at all)."""
-    _, problem = reachable_problem(kb, concept, robot, candidates, keep=places)
-    route = plan(strategy, problem)
+    candidates: MapCandidates
+    room_probability: np.ndarray  # per map room
+    map_name: str
+    epsilon: float
+
+
+def visit_request(kb: KnowledgeBase, concept: str, places: Collection[str],
+                  candidates: MapCandidates | None = None) -> VisitRequest:
+    """The request to plan visits over `places` (map candidate names; others are left out)."""
+    return VisitRequest(_kept(kb, candidates, places), kb.ranker.room_probabilities(concept)[0], kb.map.name,
+                        kb.epsilon)
+
+
+def plan_request(request: VisitRequest, robot: RobotLocation, strategy: str,
+                 cancelled: Callable[[], bool] | None = None) -> tuple[list[PlannedVisit], float]:
+    """`strategy`'s visiting order over the request's places from `robot`, and its expected cost.
+
+    Places the robot cannot reach are left out (the caller visits them after the planned ones, if at
+    all). `cancelled` withdraws the plan (knowledge.search_strategies.plan)."""
+    _, problem = _reachable(request.candidates, robot, request.room_probability, request.map_name)
+    route = plan(strategy, problem, cancelled)
     order = route.order if route.order is not None else np.argsort(problem.start_cost, kind="stable")
-    eu = problem.room_probability * np.asarray(utility(problem.start_cost, kb.epsilon), dtype=float)
+    eu = problem.room_probability * np.asarray(utility(problem.start_cost, request.epsilon), dtype=float)
     visits = [PlannedVisit(problem.places[i], float(problem.belief[i]), float(problem.room_probability[i]),
                            float(route.cumulative[i]), float(eu[i])) for i in order.tolist()]
     return visits, route.expected_cost
+
+
+def plan_visits(kb: KnowledgeBase, concept: str, robot: RobotLocation, strategy: str,
+                places: Collection[str], candidates: MapCandidates | None = None) -> tuple[list[PlannedVisit], float]:
+    """`strategy`'s visiting order over `places` (map candidate names) from `robot`, and its expected cost:
+    `plan_request` of `visit_request`, in the caller's thread."""
+    return plan_request(visit_request(kb, concept, places, candidates), robot, strategy)
 
 
 @dataclass
@@ -196,7 +255,7 @@ class Evaluator:
     def with_model(self, location_model: LocationModel) -> SearchProblem:
         """The same candidates and start under another location model (the learning loop's)."""
         ranker = Ranker(self.kb.map, location_model, self.kb.cost_model, self.kb.epsilon)
-        return _search_problem(self.candidates, self.problem.start_cost, ranker, self.concept)
+        return _search_problem(self.candidates, self.problem.start_cost, ranker.room_probabilities(self.concept)[0])
 
     def commonsense_rooms(self) -> tuple[np.ndarray, list[str | None]]:
         """Each map room's probability and best room type under the commonsense source alone

@@ -34,10 +34,11 @@ from knowledge.utility import utility
 log = logging.getLogger(__name__)
 
 EXACT_LIMIT = 18  # places up to which `optimal` solves the subset DP exactly (n²·2ⁿ work)
-FULL_SEARCH_LIMIT = 400  # nodes up to which the local search takes the best of all moves and kicks
-LARGE_PASSES = 3  # sweeps of the local search beyond FULL_SEARCH_LIMIT (each O(n²) work)
+FULL_SEARCH_LIMIT = 100  # nodes up to which the local search takes the best of all moves (O(n²) each)
+LARGE_PASSES = 3  # sweeps of the local search beyond FULL_SEARCH_LIMIT (each O(n·NEIGHBOURS) work)
 LARGE_SEEDS = 1  # seeds beyond FULL_SEARCH_LIMIT that the local search improves (the best ones)
-KICKS = 10  # double-bridge kicks of the best local optimum up to FULL_SEARCH_LIMIT
+KICKS = 10  # double-bridge kicks of the best local optimum, up to KICK_LIMIT nodes
+KICK_LIMIT = 1000  # nodes up to which the best local optimum is kicked (a kick costs a whole local search)
 REFINE_ROUNDS = 2  # rounds of re-planning every room (floor) between its neighbours, once they are placed
 _SEGMENT_LENGTHS = (1, 2, 3, 4)  # segment lengths the local search moves (the sweep adds room runs)
 NEIGHBOURS = 24  # spots the large local search tries per segment: next to its ends' nearest nodes
@@ -48,6 +49,24 @@ _DP_STATES = 1 << 21  # (subset, last node) states of one batch of the subset DP
 
 class ProblemError(ValueError):
     """A search problem whose arrays do not fit together (shapes, negative costs, empty belief)."""
+
+
+class PlanningCancelled(Exception):
+    """The caller withdrew a plan before it was done (the tree leaf that asked for it was interrupted)."""
+
+
+@dataclass(frozen=True)
+class _Budget:
+    """When a search stops: past its deadline (a safety net: it then returns the best so far, logged) or
+    at once, raising PlanningCancelled, when `cancelled` says the caller no longer wants the plan."""
+
+    deadline: float
+    cancelled: Callable[[], bool] | None = None
+
+    def exhausted(self) -> bool:
+        if self.cancelled is not None and self.cancelled():
+            raise PlanningCancelled("the plan was cancelled")
+        return time.monotonic() > self.deadline
 
 
 @dataclass(frozen=True)
@@ -373,7 +392,7 @@ def _best_move(seq: _Sequence, order: np.ndarray) -> tuple[float, tuple[int, int
     return best
 
 
-def _improve(seq: _Sequence, order: np.ndarray, max_passes: int, deadline: float) -> np.ndarray:
+def _improve(seq: _Sequence, order: np.ndarray, max_passes: int, budget: _Budget) -> np.ndarray:
     """Or-opt on the exact objective until no move of a short segment (or a whole run) lowers the cost.
 
     Up to FULL_SEARCH_LIMIT nodes each step takes the best move of all (one array pass); beyond, up to
@@ -383,8 +402,8 @@ def _improve(seq: _Sequence, order: np.ndarray, max_passes: int, deadline: float
     finite = seq.entry[np.isfinite(seq.entry)]
     tolerance = 1e-12 * max(1.0, float(finite.max(initial=0.0)))
     if len(order) > FULL_SEARCH_LIMIT:
-        return _sweep(seq, order, max_passes, deadline, tolerance)
-    while time.monotonic() < deadline:
+        return _sweep(seq, order, max_passes, budget, tolerance)
+    while not budget.exhausted():
         delta, move = _best_move(seq, order)
         if move is None or delta > -tolerance:
             return order
@@ -397,7 +416,7 @@ def improve_order(problem: SearchProblem, order: np.ndarray, max_passes: int = 5
                   time_limit: float = 30.0) -> np.ndarray:
     """Or-opt local search on the exact objective until no move of a short segment lowers the cost
     (beyond FULL_SEARCH_LIMIT places: at most `max_passes` sweeps, which also move whole rooms)."""
-    return _improve(_Sequence.of(problem), order, max_passes, time.monotonic() + time_limit)
+    return _improve(_Sequence.of(problem), order, max_passes, _Budget(time.monotonic() + time_limit))
 
 
 def _nearest_nodes(cost: np.ndarray, count: int) -> np.ndarray:
@@ -421,7 +440,7 @@ def _run_ends(runs: np.ndarray, order: np.ndarray) -> np.ndarray:
     return last[np.searchsorted(last, np.arange(len(order)))]
 
 
-def _sweep(seq: _Sequence, order: np.ndarray, max_passes: int, deadline: float, tolerance: float) -> np.ndarray:
+def _sweep(seq: _Sequence, order: np.ndarray, max_passes: int, budget: _Budget, tolerance: float) -> np.ndarray:
     """Or-opt sweeps for large sequences. The segment starting at each position (1-4 nodes, or the rest
     of its run) may move right after one of the NEIGHBOURS nodes it is cheapest to reach its first node
     from, or right before one of those cheapest to reach from its last node, wherever they are in the
@@ -433,6 +452,9 @@ def _sweep(seq: _Sequence, order: np.ndarray, max_passes: int, deadline: float, 
     for _ in range(max_passes):
         improved, stale, first = False, True, 0
         while first < n:
+            if budget.exhausted():
+                log.warning("local search stopped at its time limit")
+                return order
             if stale:
                 legs, cum, remaining = _order_sums(seq, order)
                 position = np.empty(n, dtype=int)
@@ -467,9 +489,6 @@ def _sweep(seq: _Sequence, order: np.ndarray, max_passes: int, deadline: float, 
                 move = (int(h[row, length, column]), int(a[row, 0, 0]) - 1, int(ends[row, length, 0]))
             _apply(order, move)
             improved = stale = True
-            if time.monotonic() > deadline:
-                log.warning("local search stopped at its time limit")
-                return order
         if not improved:
             break
     return order
@@ -481,20 +500,20 @@ def _double_bridge(order: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     return np.concatenate((order[:i], order[j:k], order[i:j], order[k:]))
 
 
-def _local_optimum(seq: _Sequence, seeds: Sequence[np.ndarray], deadline: float, thorough: bool = True
+def _local_optimum(seq: _Sequence, seeds: Sequence[np.ndarray], budget: _Budget, thorough: bool = True
                    ) -> np.ndarray:
-    """The best of Or-opt from every seed (beyond FULL_SEARCH_LIMIT nodes or not `thorough`, from the
-    LARGE_SEEDS best), the best local optimum kicked (double bridge, fixed seed) and re-optimised KICKS
-    times (only small and thorough), and the seeds."""
+    """The best of the seeds and of Or-opt from each (beyond FULL_SEARCH_LIMIT nodes, or not `thorough`:
+    from the LARGE_SEEDS best); if `thorough`, up to KICK_LIMIT nodes, the best local optimum is then kicked
+    (double bridge, fixed seed) and re-optimised KICKS times."""
     seeds = sorted(seeds, key=seq.objective)
-    small = thorough and seq.size <= FULL_SEARCH_LIMIT
-    improved = [_improve(seq, seed, LARGE_PASSES, deadline) for seed in (seeds if small else seeds[:LARGE_SEEDS])]
+    every = thorough and seq.size <= FULL_SEARCH_LIMIT
+    improved = [_improve(seq, seed, LARGE_PASSES, budget) for seed in (seeds if every else seeds[:LARGE_SEEDS])]
     best = min(improved + seeds, key=seq.objective)
     rng = np.random.default_rng(0)
-    for _ in range(KICKS if small and seq.size >= 4 else 0):
-        if time.monotonic() > deadline:
+    for _ in range(KICKS if thorough and 4 <= seq.size <= KICK_LIMIT else 0):
+        if budget.exhausted():
             break
-        candidate = _improve(seq, _double_bridge(best, rng), LARGE_PASSES, deadline)
+        candidate = _improve(seq, _double_bridge(best, rng), LARGE_PASSES, budget)
         if seq.objective(candidate) < seq.objective(best):
             best = candidate
     return best
@@ -505,15 +524,15 @@ def _greedy_seeds(seq: _Sequence) -> list[np.ndarray]:
     return [_ratio_order(seq.entry, seq.cost, seq.mass), _greedy_order(seq.entry, seq.cost, _masked_argmin)]
 
 
-def _solve(seq: _Sequence, deadline: float, seeds: Sequence[np.ndarray] = (), thorough: bool = True) -> np.ndarray:
+def _solve(seq: _Sequence, budget: _Budget, seeds: Sequence[np.ndarray] = (), thorough: bool = True) -> np.ndarray:
     """A good order of one sequence: exact up to EXACT_LIMIT nodes; beyond, local search from `seeds`
     and its own ratio and nearest orders."""
     if seq.size <= EXACT_LIMIT:
         return _solve_exact([seq])[0]
-    return _local_optimum(seq, [*_greedy_seeds(seq), *seeds], deadline, thorough)
+    return _local_optimum(seq, [*_greedy_seeds(seq), *seeds], budget, thorough)
 
 
-def _solve_parts(parts: Sequence[_Sequence], deadline: float,
+def _solve_parts(parts: Sequence[_Sequence], budget: _Budget,
                  current: Sequence[np.ndarray] | None = None) -> list[np.ndarray]:
     """Orders of a level's groups: the small ones exact, in batches; the others improved from `current`
     by local search or, without it, the better greedy seed (such a group is planned again in its context)."""
@@ -521,7 +540,7 @@ def _solve_parts(parts: Sequence[_Sequence], deadline: float,
     orders = dict(zip(small, _solve_exact([parts[i] for i in small])))
     for i, part in enumerate(parts):
         if i not in orders:
-            orders[i] = (_improve(part, current[i], LARGE_PASSES, deadline) if current is not None
+            orders[i] = (_improve(part, current[i], LARGE_PASSES, budget) if current is not None
                          else min(_greedy_seeds(part), key=part.objective))
     return [orders[i] for i in range(len(parts))]
 
@@ -558,7 +577,7 @@ def _grouped(seq: _Sequence, blocks: Sequence[np.ndarray], runs: np.ndarray) -> 
                      lengths + seq.exit[last], symmetric=False)
 
 
-def _refine(seq: _Sequence, blocks: list[np.ndarray], deadline: float) -> list[np.ndarray]:
+def _refine(seq: _Sequence, blocks: list[np.ndarray], budget: _Budget) -> list[np.ndarray]:
     """Plan each block's route again between its neighbours: entered from the last node before it, left to
     the first node after it, with the mass searched after it as tail. Every other block at a time, so each
     plan is optimal (exact up to EXACT_LIMIT nodes) given fixed neighbours and the whole never gets worse."""
@@ -566,19 +585,21 @@ def _refine(seq: _Sequence, blocks: list[np.ndarray], deadline: float) -> list[n
     masses = np.array([seq.mass[block].sum() for block in blocks])
     after = seq.tail + np.maximum(masses.sum() - np.cumsum(masses), 0.0)  # searched after block k
     for _ in range(REFINE_ROUNDS):
+        if budget.exhausted():
+            break
         for parity in (0, 1):
             chosen = [k for k in range(parity, len(blocks), 2) if len(blocks[k]) > 1]
             parts = [seq.part(blocks[k], seq.cost[blocks[k - 1][-1], blocks[k]] if k > 0 else seq.entry[blocks[k]],
                               float(after[k]),
                               seq.cost[blocks[k], blocks[k + 1][0]] if k + 1 < len(blocks) else seq.exit[blocks[k]])
                      for k in chosen]
-            orders = _solve_parts(parts, deadline, [np.arange(len(blocks[k])) for k in chosen])
+            orders = _solve_parts(parts, budget, [np.arange(len(blocks[k])) for k in chosen])
             for k, order in zip(chosen, orders):
                 blocks[k] = blocks[k][order]
     return blocks
 
 
-def _hierarchical(seq: _Sequence, levels: Sequence[np.ndarray], deadline: float,
+def _hierarchical(seq: _Sequence, levels: Sequence[np.ndarray], budget: _Budget,
                   seeds: Sequence[np.ndarray] = (), thorough: bool = True) -> np.ndarray:
     """An order of `seq` planned top-down: `levels[0]` groups its nodes (places into rooms), `levels[1]`
     labels the same nodes' next grouping (floors), and so on.
@@ -590,23 +611,23 @@ def _hierarchical(seq: _Sequence, levels: Sequence[np.ndarray], deadline: float,
     the local search at this level (which also moves whole groups).
     """
     if not levels:
-        return _solve(seq, deadline, seeds, thorough)
+        return _solve(seq, budget, seeds, thorough)
     groups = _groups(levels[0])
     if len(groups) in (1, seq.size):
-        return _hierarchical(seq, levels[1:], deadline, seeds, thorough)
+        return _hierarchical(seq, levels[1:], budget, seeds, thorough)
     outside = seq.tail + float(seq.mass.sum())
     parts = [seq.part(group, seq.entry[group], outside - float(seq.mass[group].sum()), np.zeros(len(group)))
              for group in groups]
-    groups = [group[order] for group, order in zip(groups, _solve_parts(parts, deadline))]
+    groups = [group[order] for group, order in zip(groups, _solve_parts(parts, budget))]
     group_of = np.empty(seq.size, dtype=int)
     for k, group in enumerate(groups):
         group_of[group] = k
     upper = [level[[group[0] for group in groups]] for level in levels[1:]]
     nodes = _grouped(seq, groups, upper[0] if upper else np.arange(len(groups)))
-    group_order = _hierarchical(nodes, upper, deadline, [_first_visits(group_of[seed]) for seed in seeds],
+    group_order = _hierarchical(nodes, upper, budget, [_first_visits(group_of[seed]) for seed in seeds],
                                 thorough=False)
-    blocks = _refine(seq, [groups[k] for k in group_order], deadline)
-    return _local_optimum(seq, [np.concatenate(blocks), *seeds], deadline, thorough)
+    blocks = _refine(seq, [groups[k] for k in group_order], budget)
+    return _local_optimum(seq, [np.concatenate(blocks), *seeds], budget, thorough)
 
 
 def _levels(problem: SearchProblem) -> list[np.ndarray]:
@@ -615,27 +636,31 @@ def _levels(problem: SearchProblem) -> list[np.ndarray]:
     return [_labels(problem.rooms), _labels(floors.tolist())]
 
 
-def optimal_order(problem: SearchProblem, time_limit: float = 600.0) -> np.ndarray:
+def optimal_order(problem: SearchProblem, time_limit: float = 600.0,
+                  cancelled: Callable[[], bool] | None = None) -> np.ndarray:
     """The order of least expected travel cost.
 
     Exact (subset DP) up to EXACT_LIMIT places. Beyond, a hierarchical plan (`_hierarchical`): each room's
     places in their best order (exact), then the rooms of each floor, then the floors, each level a sequence
     whose nodes are the groups below; then back down, every room (floor) planned again between its
     neighbours. At every level the plan, and every other strategy's order (with the belief-per-cost ratio
-    order) as that level sees it, seed an Or-opt local search on the exact objective; up to
-    FULL_SEARCH_LIMIT nodes every seed is improved and the best local optimum kicked (double bridge, fixed
-    seed) and re-optimised KICKS times, beyond only the best seed, by sweeps over nearby spots. Every seed
-    is itself a candidate, so the result is never worse in expectation than paper-eu, greedy-eu,
-    most-probable or nearest. The work is bounded by counts, not by the clock, so the order is
-    reproducible; `time_limit` is only a safety net (logged when it cuts the search short).
+    order) as that level sees it, seed an Or-opt local search on the exact objective: up to
+    FULL_SEARCH_LIMIT nodes from every seed by best moves, beyond from the best seed by sweeps over nearby
+    spots; at the top, up to KICK_LIMIT places, the best local optimum is then kicked (double bridge, fixed
+    seed) and re-optimised KICKS times. Every seed is itself a candidate, so the result is never worse in
+    expectation than paper-eu, greedy-eu, most-probable or nearest. The work is bounded by counts, not by
+    the clock, so the order is reproducible; `time_limit` is only a safety net (logged when it cuts the
+    search short). `cancelled` is asked now and then; once it says yes, PlanningCancelled is raised.
     """
     if problem.size <= EXACT_LIMIT:
         return exact_optimal_order(problem)
-    deadline = time.monotonic() + time_limit
-    seeds = [build(problem) for build in (ratio_order, paper_eu_order, greedy_eu_order, most_probable_order,
-                                          nearest_order)]
-    best = _hierarchical(_Sequence.of(problem), _levels(problem), deadline, seeds)
-    if time.monotonic() > deadline:
+    budget = _Budget(time.monotonic() + time_limit, cancelled)
+    seeds = []
+    for build in (ratio_order, paper_eu_order, greedy_eu_order, most_probable_order, nearest_order):
+        budget.exhausted()  # raises if cancelled
+        seeds.append(build(problem))
+    best = _hierarchical(_Sequence.of(problem), _levels(problem), budget, seeds)
+    if budget.exhausted():
         log.warning("the optimal planner stopped at its time limit (%.0f s)", time_limit)
     return best
 
@@ -676,8 +701,11 @@ class Route:
         return self.cumulative[truth], self.visits[truth]
 
 
-def plan(strategy: str, problem: SearchProblem) -> Route:
-    """Plan a strategy's route on a problem (the oracle's is the start cost of every place)."""
+def plan(strategy: str, problem: SearchProblem, cancelled: Callable[[], bool] | None = None) -> Route:
+    """Plan a strategy's route on a problem (the oracle's is the start cost of every place).
+
+    `cancelled` lets a caller that planned in the background withdraw the plan: the optimal planner asks
+    it as it goes, and every planner once it is done; PlanningCancelled says it said yes."""
     if strategy == ORACLE:
         return Route(strategy, None, problem.start_cost.copy(), np.ones(problem.size, dtype=int),
                      oracle_expected_cost(problem))
@@ -685,7 +713,9 @@ def plan(strategy: str, problem: SearchProblem) -> Route:
         build = ORDERS[strategy]
     except KeyError:
         raise UnknownStrategyError(strategy) from None
-    order = build(problem)
+    order = optimal_order(problem, cancelled=cancelled) if build is optimal_order else build(problem)
+    if cancelled is not None and cancelled():
+        raise PlanningCancelled(f"the {strategy} plan was cancelled")
     cumulative = np.empty(problem.size)
     cumulative[order] = order_costs(problem, order)
     visits = np.empty(problem.size, dtype=int)

@@ -7,23 +7,24 @@ are where the map says with equal probability, so their EU is the utility alone)
 
 The commonsense ranking can then be put in another planner's order (`order_candidates`: nearest,
 most-probable, optimal, ... of knowledge/search_strategies.py, planned by knowledge/evaluation.py's
-`plan_visits` with the evaluation's belief and costs).
+`plan_request` with the evaluation's belief and costs, in a worker thread so that no update() blocks).
 """
 from __future__ import annotations
 
 import math
-from typing import Collection
+from typing import Callable, Collection, Mapping
 
 from py_trees.common import Status
 
 from executive.robot import PlanarPose
-from knowledge.evaluation import EvaluationError, plan_visits
+from knowledge.evaluation import EvaluationError, PlannedVisit, plan_request, visit_beliefs, visit_request
 from knowledge.model import Furniture, ObjectInstance, Place
 from knowledge.path_cost import RobotLocation
 from knowledge.ranking import RankedPlace
 from knowledge.search_strategies import ORACLE, ORDERS, STRATEGY_NAMES
 from knowledge.semantic_map import UnknownTermError
 from trees import blackboard_keys as keys
+from trees.background import TICK_BUDGET, BackgroundTask
 from trees.base import ContextLeaf
 from trees.context import MissionContext
 
@@ -114,45 +115,94 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
     return sorted(candidates, key=lambda c: (c.name not in space.fulfilling, -c.expected_utility, c.name))
 
 
+Ordered = tuple[list[keys.Candidate], dict]  # the candidates in order, and the decision to log
+
+
+class PendingOrder:
+    """The EU-ranked commonsense candidates on their way into an order (`order_candidates`): there at once
+    for orders that need no plan, from a BackgroundTask for a planner's order."""
+
+    def __init__(self, outcome: Ordered | None = None,
+                 task: BackgroundTask[tuple[list[PlannedVisit], float]] | None = None,
+                 finish: Callable[[tuple[list[PlannedVisit], float] | None, str], Ordered] | None = None):
+        self._outcome, self._task, self._finish = outcome, task, finish
+
+    def result(self, timeout: float | None = TICK_BUDGET) -> Ordered | None:
+        """The candidates in order and the decision, waiting at most `timeout` s; None while planning."""
+        if self._outcome is None and self._task is not None and self._finish is not None:
+            try:
+                plan = self._task.result(timeout)
+            except EvaluationError as error:
+                self._outcome = self._finish(None, str(error))
+            else:
+                if plan is not None:
+                    self._outcome = self._finish(plan, "")
+        return self._outcome
+
+    def cancel(self) -> None:
+        """Withdraw a plan still being made."""
+        if self._task is not None and self._outcome is None:
+            self._task.cancel()
+
+
 def order_candidates(context: MissionContext, space: keys.SearchSpace, pose: PlanarPose,
-                     candidates: list[keys.Candidate], order: str,
-                     truth: Collection[str] = ()) -> tuple[list[keys.Candidate], dict]:
+                     candidates: list[keys.Candidate], order: str, truth: Collection[str] = ()) -> PendingOrder:
     """The EU-ranked commonsense candidates in `order`'s visiting order from `pose`, and the decision to log.
 
-    The plan is knowledge/evaluation.py's (`plan_visits`: the evaluation's candidates, belief and costs),
-    over the places still to search. EU orders keep the EU ranking (the tree's own, as before); the others
-    take the planner's order, and candidates the planner left out (unreachable in its cost model) follow
-    in EU order. The oracle (for the simulation check only) visits the places in `truth` first, the places
-    facing where the simulator put the object, then the rest in EU order."""
+    EU orders keep the EU ranking (the tree's own, as before), and the oracle (for the simulation check
+    only) visits the places in `truth` first, the places facing where the simulator put the object, then
+    the rest in EU order: neither plans; the log shows each candidate's belief (knowledge/evaluation.py's
+    `visit_beliefs`). The other orders take knowledge/evaluation.py's plan (`plan_request`: the evaluation's
+    candidates, belief and costs) over the places still to search, made in a worker thread; candidates the
+    planner left out (unreachable in its cost model) follow in EU order."""
     if order not in ORDER_NAMES:
         raise UnknownOrderNameError(order)
     if not candidates:
-        return candidates, {"order": order, "candidates": []}
+        return PendingOrder((candidates, {"order": order, "candidates": []}))
+    places, truth = [c.place for c in candidates], set(truth)
     try:
-        planned, expected = plan_visits(context.kb, space.object_class, robot_location(pose),
-                                        PAPER_EU if order == ORACLE else order, [c.place for c in candidates])
+        if order in ORDERS and order not in EU_ORDERS:
+            request = visit_request(context.kb, space.object_class, places)
+        else:
+            beliefs = visit_beliefs(context.kb, space.object_class, places)
+            return PendingOrder(_ordered(candidates, order, truth, beliefs))
     except EvaluationError as error:
+        return PendingOrder(_ordered(candidates, order, truth, reason=str(error)))
+    robot = robot_location(pose)
+    task = BackgroundTask(f"plan the {order} order", lambda cancelled: plan_request(request, robot, order, cancelled))
+
+    def finish(plan: tuple[list[PlannedVisit], float] | None, reason: str) -> Ordered:
+        return _ordered(candidates, order, truth, plan=plan, reason=reason)
+
+    return PendingOrder(task=task, finish=finish)
+
+
+def _ordered(candidates: list[keys.Candidate], order: str, truth: set[str],
+             beliefs: Mapping[str, float] | None = None, plan: tuple[list[PlannedVisit], float] | None = None,
+             reason: str = "") -> Ordered:
+    """The candidates in `order` and the decision to log: from a planner's `plan` (its visits and expected
+    cost), or for the orders that do not plan from the `beliefs`; with neither, unplanned for `reason`."""
+    if plan is None and beliefs is None:
         log_rows = [dict(c.row(), belief=None) for c in candidates]
-        return candidates, {"order": order, "candidates": log_rows, "planned": False, "reason": str(error)}
-    by_place = {visit.place: visit for visit in planned}
-    planner_order = order in ORDERS and order not in EU_ORDERS  # the planner's own order, with its costs
+        return candidates, {"order": order, "candidates": log_rows, "planned": False, "reason": reason}
+    visits = {visit.place: visit for visit in plan[0]} if plan is not None else {}
+    belief = {place: visit.belief for place, visit in visits.items()} if plan is not None else dict(beliefs or {})
     if order == ORACLE:
-        candidates = sorted(candidates, key=lambda c: c.place not in set(truth))
-    elif planner_order:
-        position = {visit.place: i for i, visit in enumerate(planned)}
+        candidates = sorted(candidates, key=lambda c: c.place not in truth)
+    elif plan is not None:
+        position = {place: i for i, place in enumerate(visits)}
         candidates = sorted(candidates, key=lambda c: position.get(c.place, len(position)))  # stable: EU after
     rows = []
     for c in candidates:
-        visit = by_place.get(c.place)
         row = {"name": c.name, "room": c.room, "room_type": c.room_type,
-               "belief": round(visit.belief, 6) if visit else None,
+               "belief": round(belief[c.place], 6) if c.place in belief else None,
                "probability": round(c.probability, 6), "path_cost": round(c.path_cost, 3),
-               "planned_cost": round(visit.cumulative_cost, 3) if visit and planner_order else None}
+               "planned_cost": round(visits[c.place].cumulative_cost, 3) if c.place in visits else None}
         if order in EU_ORDERS:
             row["expected_utility"] = round(c.expected_utility, 6)
         rows.append(row)
     decision = {"order": order, "candidates": rows,
-                "expected_cost": round(expected, 3) if planner_order else None}
+                "expected_cost": round(plan[1], 3) if plan is not None else None}
     if order == ORACLE:
         decision["truth"] = sorted(truth)
     return candidates, decision
@@ -226,7 +276,9 @@ class QueryCommonsenseLocations(ContextLeaf):
 
 class RankCandidates(ContextLeaf):
     """Rank the search space by expected utility from the robot's current pose; for commonsense places with
-    `order` set, then put them in that planner's visiting order (logged as the "search order" decision)."""
+    `order` set, then put them in that planner's visiting order (logged as the "search order" decision).
+    A planner's order is made in a worker thread: the leaf stays RUNNING until it is there (waiting at most
+    TICK_BUDGET per tick), and terminate() withdraws it."""
 
     def __init__(self, name: str = "Rank by expected utility", order: str | None = None,
                  truth: Collection[str] = ()):
@@ -234,23 +286,44 @@ class RankCandidates(ContextLeaf):
         if order is not None and order not in ORDER_NAMES:
             raise UnknownOrderNameError(order)
         self.order, self.truth = order, tuple(truth)
+        self._pending: PendingOrder | None = None
+
+    def initialise(self) -> None:
+        self._pending = None
 
     def update(self) -> Status:
-        space: keys.SearchSpace = self.bb.get(keys.SEARCH_SPACE)
-        pose = self.context.robot.pose()
-        candidates = rank_candidates(self.context, space, pose, self.read(keys.SEARCHED, ()))
-        self.context.events.emit("decision", leaf=self.name, decision="ranking", space=space.kind,
-                                 candidates=[c.row() for c in candidates])
-        if not candidates:
-            return self.fail("no candidates", f"no reachable location to search for {space.object_class}")
-        if self.order is not None and space.kind == "places":
-            candidates, decision = order_candidates(self.context, space, pose, candidates, self.order,
-                                                   self.truth)
-            self.context.events.emit("decision", leaf=self.name, decision="search order", **decision)
+        if self._pending is None:
+            space: keys.SearchSpace = self.bb.get(keys.SEARCH_SPACE)
+            pose = self.context.robot.pose()
+            candidates = rank_candidates(self.context, space, pose, self.read(keys.SEARCHED, ()))
+            self.context.events.emit("decision", leaf=self.name, decision="ranking", space=space.kind,
+                                     candidates=[c.row() for c in candidates])
+            if not candidates:
+                return self.fail("no candidates", f"no reachable location to search for {space.object_class}")
+            if self.order is None or space.kind != "places":
+                return self._ranked(candidates, in_order=False)
+            self._pending = order_candidates(self.context, space, pose, candidates, self.order, self.truth)
+        outcome = self._pending.result(TICK_BUDGET)
+        if outcome is None:
+            self.feedback_message = f"planning the {self.order} order"
+            return Status.RUNNING
+        self._pending = None
+        candidates, decision = outcome
+        self.context.events.emit("decision", leaf=self.name, decision="search order", **decision)
+        return self._ranked(candidates, in_order=self.order not in EU_ORDERS)
+
+    def _ranked(self, candidates: list[keys.Candidate], in_order: bool) -> Status:
         self.bb.set(keys.CANDIDATES, candidates)
         best = candidates[0]
-        if self.order is not None and self.order not in EU_ORDERS and space.kind == "places":
+        if in_order:
             self.feedback_message = f"{len(candidates)} in {self.order} order; first {best.name}"
         else:
             self.feedback_message = f"{len(candidates)} ranked; best {best.name} (EU {best.expected_utility:.4f})"
         return Status.SUCCESS
+
+    def terminate(self, new_status: Status) -> None:
+        if self._pending is not None:
+            self._pending.cancel()
+            self.feedback_message = f"cancelled while planning the {self.order} order"
+            self.context.events.emit("cancelled", leaf=self.name, action=f"plan the {self.order} order")
+            self._pending = None

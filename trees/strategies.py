@@ -20,11 +20,12 @@ import py_trees
 from py_trees.common import Access, Status
 
 from trees import blackboard_keys as keys
+from trees.background import TICK_BUDGET
 from trees.base import ContextLeaf, UsesContext
 from trees.motion import go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
-from trees.queries import (EU_ORDERS, GREEDY_EU, QueryCommonsenseLocations, QueryKnownInstances, RankCandidates,
-                           UnknownOrderNameError, order_candidates, rank_candidates)
+from trees.queries import (EU_ORDERS, GREEDY_EU, PendingOrder, QueryCommonsenseLocations, QueryKnownInstances,
+                           RankCandidates, UnknownOrderNameError, order_candidates, rank_candidates)
 
 log = logging.getLogger(__name__)
 
@@ -67,7 +68,8 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
     """Tick the visit subtree once per candidate, best first, until one visit succeeds.
 
     Each finished visit becomes an Attempt in the report; when the candidates run out, it fails and says
-    how many it searched.
+    how many it searched. With `greedy` a planner's order is made again in a worker thread after a miss:
+    meanwhile the decorator stays RUNNING without ticking the visit, and terminate() withdraws the plan.
     """
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, strategy: str, greedy: bool = False,
@@ -82,19 +84,25 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         self._remaining: list[keys.Candidate] = []
         self._visited: list[str] = []
         self._current: keys.Candidate | None = None
+        self._replanning: PendingOrder | None = None
 
     def initialise(self) -> None:
         self._remaining = list(self.bb.get(keys.CANDIDATES))
         self._visited = []
+        self._replanning = None
         self._select_next()
 
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
-        # As Decorator.tick, except that the child is not ticked once the candidates have run out.
+        # As Decorator.tick, except that the child is not ticked once the candidates have run out, nor
+        # while the rest is being planned again.
         if self.status != Status.RUNNING:
             self.initialise()
-        if self._current is not None:
-            yield from self.decorated.tick()
-        new_status = self.update()
+        if self._replanning is not None:
+            new_status = self._await_replanning()
+        else:
+            if self._current is not None:
+                yield from self.decorated.tick()
+            new_status = self.update()
         if new_status != Status.RUNNING:
             self.stop(new_status)
         self.status = new_status
@@ -118,6 +126,17 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         self._visited.append(self._current.name)
         if self.greedy:
             self._rerank()
+            if self._replanning is not None:
+                return self._await_replanning()
+        return self._next()
+
+    def terminate(self, new_status: Status) -> None:
+        if self._replanning is not None:
+            self._replanning.cancel()
+            self.context.events.emit("cancelled", leaf=self.name, action=f"plan the {self.order} order")
+            self._replanning = None
+
+    def _next(self) -> Status:
         self._select_next()
         if self._current is None:
             self.feedback_message = f"searched all {len(self._visited)} candidates"
@@ -141,12 +160,29 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
                                  candidate=self._current.row())
 
     def _rerank(self) -> None:
-        """The greedy variant: rank what is left again from where the robot now stands."""
+        """The greedy variant: rank what is left again from where the robot now stands (and, for a planner's
+        order, start planning it again)."""
         space, pose = self.bb.get(keys.SEARCH_SPACE), self.context.robot.pose()
         reranked = rank_candidates(self.context, space, pose, exclude={*self._visited, *self.bb.get(keys.SEARCHED)})
         if self.order is not None and space.kind == "places":
-            reranked, decision = order_candidates(self.context, space, pose, reranked, self.order, self.truth)
-            self.context.events.emit("decision", leaf=self.name, decision="search order", **decision)
+            self._replanning = order_candidates(self.context, space, pose, reranked, self.order, self.truth)
+        else:
+            self._use(reranked)
+
+    def _await_replanning(self) -> Status:
+        """RUNNING until the order planned again is there (waiting at most TICK_BUDGET), then the next visit."""
+        assert self._replanning is not None
+        outcome = self._replanning.result(TICK_BUDGET)
+        if outcome is None:
+            self.feedback_message = f"planning the {self.order} order again"
+            return Status.RUNNING
+        self._replanning = None
+        reranked, decision = outcome
+        self.context.events.emit("decision", leaf=self.name, decision="search order", **decision)
+        self._use(reranked)
+        return self._next()
+
+    def _use(self, reranked: list[keys.Candidate]) -> None:
         self._remaining = reranked
         self.bb.set(keys.CANDIDATES, reranked)
         self.context.events.emit("decision", leaf=self.name, decision="re-ranked", strategy=self.strategy,
