@@ -204,3 +204,26 @@ def test_strategies_on_the_hand_made_building_take_the_orders_one_expects(evalua
     costs = {name: plan(name, evaluator.problem).expected_cost for name in ("nearest", "most-probable", "paper-eu",
                                                                             "greedy-eu", "optimal")}
     assert costs["optimal"] == min(costs.values())
+
+
+def test_the_problem_knows_each_places_floor_for_the_hierarchical_planner(evaluator: ev.Evaluator):
+    floors = dict(zip(evaluator.problem.places, evaluator.problem.floors.tolist()))
+    assert floors["Kitchen1-p0"] == 1 and floors["OfficeB2-p1"] == 2
+
+
+def test_costs_are_computed_only_for_the_places_kept():
+    kb = knowledge_base()
+    everything = ev.map_candidates(kb)
+    keep = np.array(["2" in name for name in everything.names])
+    kept = everything.subset(keep)
+    assert "cost" not in kept.__dict__  # nothing computed yet: a belief needs no costs
+    np.testing.assert_array_equal(kept.cost, everything.cost[np.ix_(keep, keep)])
+
+
+def test_the_log_of_an_eu_search_shows_the_beliefs_a_plan_would_use():
+    kb = knowledge_base()
+    places = ["Kitchen1-p0", "Kitchen1-p1", "OfficeA2-p0", "Hall1-p0"]
+    visits, _ = ev.plan_visits(kb, "Cup", RobotLocation(1, 0.0, 0.0), "nearest", places)
+    beliefs = ev.visit_beliefs(kb, "Cup", places)
+    assert beliefs == pytest.approx({visit.place: visit.belief for visit in visits})
+    assert sum(beliefs.values()) == pytest.approx(1.0) and beliefs["Hall1-p0"] == 0.0

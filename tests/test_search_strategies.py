@@ -132,3 +132,100 @@ def test_malformed_problems_are_refused():
         SearchProblem(("a",), np.zeros(1), np.zeros((1, 1)), np.array([0.5]), np.ones(1), ("r",))
     with pytest.raises(ProblemError, match="cost has shape"):
         SearchProblem(("a", "b"), np.zeros(2), np.zeros((2, 3)), np.array([0.5, 0.5]), np.ones(2), ("r", "r"))
+    with pytest.raises(ProblemError, match="floors has shape"):
+        SearchProblem(("a", "b"), np.zeros(2), np.zeros((2, 2)), np.array([0.5, 0.5]), np.ones(2), ("r", "r"),
+                      np.array([1, 2, 3]))
+
+
+# --- the hierarchical planner and its parts ---------------------------------------------------------
+def floors_problem(floors: int, rooms: int, places: int = 4, seed: int = 0) -> SearchProblem:
+    """A building in the generated buildings' shape: per floor a row of rooms along a corridor, `places`
+    places round a table in each, an elevator at the west end (3 m per storey); beliefs per room."""
+    rng = np.random.default_rng(seed)
+    offsets = np.array([(-0.8, 0.0), (0.8, 0.0), (0.0, -0.6), (0.0, 0.6)])[:places]
+    xy = np.array([(6.0 * r + 3.0 + dx, 2.5 + dy) for _ in range(floors) for r in range(rooms) for dx, dy in offsets])
+    floor = np.repeat(np.arange(floors), rooms * places)
+    flat = np.linalg.norm(xy[:, None] - xy[None], axis=2)
+    to_lift = np.linalg.norm(xy, axis=1)
+    cost = np.where(floor[:, None] == floor[None], flat,
+                    to_lift[:, None] + 3.0 * np.abs(floor[:, None] - floor[None]) + to_lift[None])
+    start_cost = cost[0].copy()
+    room_p = rng.choice([0.02, 0.05, 0.3], size=floors * rooms)
+    room_probability = np.repeat(room_p, places)
+    belief = room_probability / room_probability.sum()
+    names = tuple(f"f{f}-r{r}-p{k}" for f in range(floors) for r in range(rooms) for k in range(places))
+    return SearchProblem(names, start_cost, cost, belief, room_probability,
+                         tuple(name.rsplit("-", 1)[0] for name in names), floor)
+
+
+def random_sequence(m: int, seed: int) -> ss._Sequence:
+    """A sub-problem as the hierarchical planner makes one: asymmetric costs, mass searched after it
+    (tail) reached from its last node (exit)."""
+    rng = np.random.default_rng(seed)
+    return ss._Sequence(rng.uniform(1, 10, m), rng.uniform(0.5, 10, (m, m)), rng.dirichlet(np.ones(m)) * 0.4,
+                        np.arange(m), 0.6, rng.uniform(1, 10, m), symmetric=False)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_exact_plan_between_neighbours_matches_brute_force(seed: int):
+    """The subset DP with what comes after a room (its tail mass, reached from the room's last place)."""
+    seq = random_sequence(6, seed)
+    brute = min(seq.objective(np.array(order)) for order in itertools.permutations(range(6)))
+    assert seq.objective(ss._solve_exact([seq])[0]) == pytest.approx(brute, rel=1e-12)
+
+
+def test_exact_optimum_at_seventeen_places_is_a_whole_order():
+    problem = random_problem(17, seed=5)
+    order = ss.exact_optimal_order(problem)
+    assert sorted(order.tolist()) == list(range(17))
+    assert ss.expected_cost(problem, order) <= ss.expected_cost(problem, ss.improve_order(problem, ss.ratio_order(problem)))
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_move_deltas_are_the_change_in_expected_cost(seed: int):
+    """The local search's O(1) deltas, with tail and exit, against recomputing the objective."""
+    seq = random_sequence(9, seed)
+    order = np.random.default_rng(seed).permutation(9)
+    legs, cum, remaining = ss._order_sums(seq, order)
+    for a, b, c in itertools.combinations(range(9), 3):
+        moved = order.copy()
+        ss._apply(moved, (a, b, c))
+        delta = float(ss._block_swap_deltas(seq, order, legs, cum, remaining, a, b, c))
+        assert delta == pytest.approx(seq.objective(moved) - seq.objective(order), abs=1e-9)
+
+
+def test_a_sequence_of_rooms_costs_what_its_places_do():
+    """Ordering rooms as nodes (own route, then on to the next room) changes the expected cost exactly as
+    ordering their places does."""
+    problem = floors_problem(2, 3)
+    seq = ss._Sequence.of(problem)
+    groups = ss._groups(ss._labels(problem.rooms))
+    rooms = ss._grouped(seq, groups, np.zeros(len(groups), dtype=int))
+    orders = [np.random.default_rng(k).permutation(len(groups)) for k in range(5)]
+    gaps = {round(seq.objective(np.concatenate([groups[g] for g in order])) - rooms.objective(order), 9)
+            for order in orders}
+    assert len(gaps) == 1
+
+
+def test_large_multi_floor_problems_are_planned_by_the_hierarchy_better_than_flat_local_search():
+    problem = floors_problem(3, 9)
+    assert problem.size > ss.FULL_SEARCH_LIMIT
+    optimal = ss.optimal_order(problem)
+    cost = ss.expected_cost(problem, optimal)
+    seeds = {name: build(problem) for name, build in ss.ORDERS.items() if name != "optimal"}
+    assert all(cost <= ss.expected_cost(problem, order) + 1e-9 for order in seeds.values())
+    flat = min(ss.expected_cost(problem, ss.improve_order(problem, order)) for order in seeds.values())
+    assert cost < flat
+    np.testing.assert_array_equal(optimal, ss.optimal_order(problem))  # the same input, the same order
+
+
+def test_a_cancelled_plan_stops():
+    problem = random_problem(ss.EXACT_LIMIT + 5, seed=1)
+    with pytest.raises(ss.PlanningCancelled):
+        ss.optimal_order(problem, cancelled=lambda: True)
+    asked = iter([False] * 3 + [True] * 1000)
+    with pytest.raises(ss.PlanningCancelled):
+        ss.plan("optimal", problem, cancelled=lambda: next(asked))
+    with pytest.raises(ss.PlanningCancelled):
+        ss.plan("nearest", problem, cancelled=lambda: True)
+    assert ss.plan("nearest", problem, cancelled=lambda: False).order is not None

@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import math
+import threading
+import time
 
 import py_trees
 import pytest
@@ -11,8 +13,12 @@ from executive.robot import FailureReason, PlanarPose
 from fake_robot import FakeRobot
 from tiny_world import (START, clean_blackboard, corridor_kb, on_top, read_board, set_up, tick_until_done,  # noqa: F401
                         tiny_kb, write_board)
+from knowledge.evaluation import plan_request
+from knowledge.search_strategies import PlanningCancelled
 from trees import blackboard_keys as keys
+from trees import queries
 from trees.context import EventRecorder, MissionContext
+from trees.queries import RankCandidates
 from trees.strategies import (COMMONSENSE, KNOWN_INSTANCES, UnknownStrategyNameError, search_subtree,
                               strategy_subtree)
 
@@ -223,3 +229,99 @@ def test_oracle_order_goes_to_the_true_place_first():
     assert status == Status.SUCCESS and visited() == ["table-2-south"]
     decision = [e for e in events.of_kind("decision") if e["decision"] == "search order"][0]
     assert decision["order"] == "oracle" and decision["truth"] == ["table-2-south"]
+
+
+# --- planning outside update(): a planner's order comes from a worker thread ----------------------------
+class SlowPlanner:
+    """knowledge.evaluation.plan_request in slow motion: `steps` waits of 20 ms, asking between them
+    whether the plan was cancelled, before it plans."""
+
+    def __init__(self, steps: int):
+        self.steps, self.calls = steps, 0
+        self.saw_cancel = threading.Event()
+
+    def __call__(self, request, robot, order, cancelled):
+        self.calls += 1
+        for _ in range(self.steps):
+            if cancelled():
+                self.saw_cancel.set()
+                raise PlanningCancelled("cancelled")
+            time.sleep(0.02)
+        return plan_request(request, robot, order, cancelled)
+
+
+def rank_leaf(order: str) -> tuple[RankCandidates, EventRecorder]:
+    events = EventRecorder()
+    write_board(search_space=keys.SearchSpace("places", "Cup"), searched=[], candidates=[])
+    context = MissionContext(FakeRobot(PlanarPose(1, 0.0, 0.0)), typed_corridor_kb(TYPED), events)
+    return set_up(RankCandidates("Rank places", order), context), events
+
+
+def test_a_slow_planner_leaves_the_ranking_running_for_ticks_and_its_order_arrives(monkeypatch):
+    monkeypatch.setattr(queries, "plan_request", SlowPlanner(steps=40))  # 0.8 s, many tick budgets
+    leaf, events = rank_leaf("optimal")
+    statuses, longest = [], 0.0
+    while leaf.status != Status.SUCCESS and len(statuses) < 200:
+        started = time.monotonic()
+        leaf.tick_once()
+        longest = max(longest, time.monotonic() - started)
+        statuses.append(leaf.status)
+    assert statuses.count(Status.RUNNING) >= 3 and statuses[-1] == Status.SUCCESS
+    assert longest < 0.4  # no tick waited for the whole plan
+    assert [c.place for c in read_board(keys.CANDIDATES)] == ["table-1-south", "table-0-south", "table-2-south",
+                                                              "table-3-south"]
+    orders = [e for e in events.of_kind("decision") if e["decision"] == "search order"]
+    assert len(orders) == 1 and orders[0]["expected_cost"] > 0
+
+
+def test_interrupting_the_ranking_cancels_its_plan(monkeypatch):
+    slow = SlowPlanner(steps=200)
+    monkeypatch.setattr(queries, "plan_request", slow)
+    leaf, events = rank_leaf("nearest")
+    leaf.tick_once()
+    assert leaf.status == Status.RUNNING
+    leaf.stop(Status.INVALID)  # what a parent does when it is interrupted
+    assert slow.saw_cancel.wait(2.0)
+    assert [e["leaf"] for e in events.of_kind("cancelled")] == ["Rank places"]
+    assert read_board(keys.CANDIDATES) == [] and not [e for e in events.of_kind("decision")
+                                                      if e["decision"] == "search order"]
+
+
+@pytest.mark.parametrize("order", ["paper-eu", "greedy-eu"])
+def test_eu_orders_rank_without_planning(monkeypatch, order):
+    monkeypatch.setattr(queries, "plan_request", lambda *args: pytest.fail("an EU order planned a route"))
+    status, events = run_ordered(order)
+    assert status == Status.SUCCESS and visited() == ["table-1-south", "table-3-south"]
+    rows = [e for e in events.of_kind("decision") if e["decision"] == "search order"][0]["candidates"]
+    assert math.isclose(sum(row["belief"] for row in rows), 1.0) and all(row["planned_cost"] is None for row in rows)
+
+
+def test_the_greedy_variant_plans_again_in_the_background_after_each_miss(monkeypatch):
+    slow = SlowPlanner(steps=5)  # 0.1 s a plan: longer than a tick's budget
+    monkeypatch.setattr(queries, "plan_request", slow)
+    status, events = run_ordered("nearest", greedy=True)
+    assert status == Status.SUCCESS
+    assert visited() == ["table-0-south", "table-2-south", "table-1-south", "table-3-south"]
+    assert slow.calls == 4  # the first ranking, then once after each of the three misses
+    assert len([e for e in events.of_kind("decision") if e["decision"] == "search order"]) == 4
+
+
+def test_interrupting_the_greedy_visits_cancels_the_plan_in_the_making(monkeypatch):
+    slow = SlowPlanner(steps=0)
+    monkeypatch.setattr(queries, "plan_request", slow)
+    kb = typed_corridor_kb(TYPED)
+    robot = FakeRobot(PlanarPose(1, 0.0, 0.0))
+    robot.put("cup", "Cup", 1, on_top(kb, "table-3"), logo="orbit")
+    events = EventRecorder()
+    write_board(description=ORBIT, attempts=[], rooms_visited=[], searched=[], failure=None)
+    tree = set_up(strategy_subtree(COMMONSENSE, True, "nearest"), MissionContext(robot, kb, events))
+    visit = next(node for node in tree.iterate() if "visit in order" in node.name)
+    for _ in range(500):
+        slow.steps = 200 if read_board(keys.ATTEMPTS) else 0  # plans after the first miss take 4 s
+        tree.tick_once()
+        if visit.feedback_message.startswith("planning the nearest order again"):
+            break
+    assert visit.status == Status.RUNNING and read_board(keys.ATTEMPTS)
+    tree.stop(Status.INVALID)
+    assert slow.saw_cancel.wait(2.0)
+    assert visit.name in [e["leaf"] for e in events.of_kind("cancelled")]
