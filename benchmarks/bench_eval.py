@@ -74,6 +74,7 @@ def main() -> None:
     kb, robot, load_seconds = load(args)
     started = time.perf_counter()
     candidates = map_candidates(kb)
+    places = len(candidates.cost)  # the place-to-place matrix (computed on first use)
     matrix_seconds = time.perf_counter() - started
     evaluator = Evaluator.build(kb, args.object, robot, candidates)
     truth = default_truth(evaluator)
@@ -95,7 +96,7 @@ def main() -> None:
             "expected_cost": round(route.expected_cost, 2),
         }
     print(json.dumps({
-        "building": kb.map.name, "places": evaluator.problem.size, "rooms": len(kb.map.rooms),
+        "building": kb.map.name, "candidates": places, "places": evaluator.problem.size, "rooms": len(kb.map.rooms),
         "object": evaluator.concept, "robot": vars(robot), "trials": args.trials,
         "load_seconds": round(load_seconds, 3), "cost_matrix_seconds": round(matrix_seconds, 3),
         "strategies": strategies,

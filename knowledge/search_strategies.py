@@ -40,7 +40,7 @@ LARGE_SEEDS = 1  # seeds beyond FULL_SEARCH_LIMIT that the local search improves
 KICKS = 10  # double-bridge kicks of the best local optimum, up to KICK_LIMIT nodes
 KICK_LIMIT = 1000  # nodes up to which the best local optimum is kicked (a kick costs a whole local search)
 REFINE_ROUNDS = 2  # rounds of re-planning every room (floor) between its neighbours, once they are placed
-_SEGMENT_LENGTHS = (1, 2, 3, 4)  # segment lengths the local search moves (the sweep adds room runs)
+_SEGMENT_LENGTHS = (1, 2, 3, 4)  # segment lengths the local search moves (the sweep adds whole runs)
 NEIGHBOURS = 24  # spots the large local search tries per segment: next to its ends' nearest nodes
 _SWEEP_BATCH = 64  # segment starts the large local search rates in one array pass
 _NEIGHBOUR_CHUNK = 512  # rows of the cost matrix ranked at a time for the nearest nodes
@@ -396,7 +396,8 @@ def _improve(seq: _Sequence, order: np.ndarray, max_passes: int, budget: _Budget
     """Or-opt on the exact objective until no move of a short segment (or a whole run) lowers the cost.
 
     Up to FULL_SEARCH_LIMIT nodes each step takes the best move of all (one array pass); beyond, up to
-    `max_passes` sweeps move each position's segment (1-4 nodes, or its whole run) to its best spot.
+    `max_passes` sweeps move each position's segment (1-4 nodes, or its whole run) to the best of its
+    nearby spots (`_sweep`).
     """
     order = np.array(order, dtype=int)
     finite = seq.entry[np.isfinite(seq.entry)]
