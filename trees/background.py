@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import logging
 import threading
+import time
 from typing import Callable, Generic, TypeVar
 
 log = logging.getLogger(__name__)
@@ -19,7 +20,12 @@ TICK_BUDGET = 0.05
 """Seconds of wall time one leaf's update() may spend: a tree ticked at 20 Hz, as robot executives
 commonly are, so that a finished robot action or a failure is acted on within a twentieth of a second.
 A computation that may take longer (planning a visiting order over a large building) runs in a
-`BackgroundTask`, whose result the leaf waits for at most this long per tick."""
+`BackgroundTask`, whose result the leaf waits for at most what is left of this per tick (`budget_left`)."""
+
+
+def budget_left(tick_started: float) -> float:
+    """Seconds of TICK_BUDGET left in a tick that started at `tick_started` (time.monotonic())."""
+    return max(0.0, TICK_BUDGET - (time.monotonic() - tick_started))
 
 
 class BackgroundTask(Generic[T]):

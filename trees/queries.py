@@ -12,6 +12,7 @@ most-probable, optimal, ... of knowledge/search_strategies.py, planned by knowle
 from __future__ import annotations
 
 import math
+import time
 from typing import Callable, Collection, Mapping
 
 from py_trees.common import Status
@@ -24,7 +25,7 @@ from knowledge.ranking import RankedPlace
 from knowledge.search_strategies import ORACLE, ORDERS, STRATEGY_NAMES
 from knowledge.semantic_map import UnknownTermError
 from trees import blackboard_keys as keys
-from trees.background import TICK_BUDGET, BackgroundTask
+from trees.background import BackgroundTask, budget_left
 from trees.base import ContextLeaf
 from trees.context import MissionContext
 
@@ -127,7 +128,7 @@ class PendingOrder:
                  finish: Callable[[tuple[list[PlannedVisit], float] | None, str], Ordered] | None = None):
         self._outcome, self._task, self._finish = outcome, task, finish
 
-    def result(self, timeout: float | None = TICK_BUDGET) -> Ordered | None:
+    def result(self, timeout: float | None = 0.0) -> Ordered | None:
         """The candidates in order and the decision, waiting at most `timeout` s; None while planning."""
         if self._outcome is None and self._task is not None and self._finish is not None:
             try:
@@ -277,8 +278,8 @@ class QueryCommonsenseLocations(ContextLeaf):
 class RankCandidates(ContextLeaf):
     """Rank the search space by expected utility from the robot's current pose; for commonsense places with
     `order` set, then put them in that planner's visiting order (logged as the "search order" decision).
-    A planner's order is made in a worker thread: the leaf stays RUNNING until it is there (waiting at most
-    TICK_BUDGET per tick), and terminate() withdraws it."""
+    A planner's order is made in a worker thread: the leaf stays RUNNING until it is there (no update()
+    takes longer than trees.background.TICK_BUDGET to wait for it), and terminate() withdraws it."""
 
     def __init__(self, name: str = "Rank by expected utility", order: str | None = None,
                  truth: Collection[str] = ()):
@@ -292,6 +293,7 @@ class RankCandidates(ContextLeaf):
         self._pending = None
 
     def update(self) -> Status:
+        started = time.monotonic()
         if self._pending is None:
             space: keys.SearchSpace = self.bb.get(keys.SEARCH_SPACE)
             pose = self.context.robot.pose()
@@ -303,7 +305,7 @@ class RankCandidates(ContextLeaf):
             if self.order is None or space.kind != "places":
                 return self._ranked(candidates, in_order=False)
             self._pending = order_candidates(self.context, space, pose, candidates, self.order, self.truth)
-        outcome = self._pending.result(TICK_BUDGET)
+        outcome = self._pending.result(budget_left(started))
         if outcome is None:
             self.feedback_message = f"planning the {self.order} order"
             return Status.RUNNING

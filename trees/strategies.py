@@ -14,13 +14,14 @@ simulator put the object (the simulation check's lower bound). The known-instanc
 from __future__ import annotations
 
 import logging
+import time
 from typing import Iterator, Sequence
 
 import py_trees
 from py_trees.common import Access, Status
 
 from trees import blackboard_keys as keys
-from trees.background import TICK_BUDGET
+from trees.background import budget_left
 from trees.base import ContextLeaf, UsesContext
 from trees.motion import go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
@@ -85,6 +86,7 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         self._visited: list[str] = []
         self._current: keys.Candidate | None = None
         self._replanning: PendingOrder | None = None
+        self._tick_started = 0.0
 
     def initialise(self) -> None:
         self._remaining = list(self.bb.get(keys.CANDIDATES))
@@ -95,6 +97,7 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         # As Decorator.tick, except that the child is not ticked once the candidates have run out, nor
         # while the rest is being planned again.
+        self._tick_started = time.monotonic()
         if self.status != Status.RUNNING:
             self.initialise()
         if self._replanning is not None:
@@ -170,9 +173,10 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
             self._use(reranked)
 
     def _await_replanning(self) -> Status:
-        """RUNNING until the order planned again is there (waiting at most TICK_BUDGET), then the next visit."""
+        """RUNNING until the order planned again is there (waiting at most what is left of the tick's budget),
+        then the next visit."""
         assert self._replanning is not None
-        outcome = self._replanning.result(TICK_BUDGET)
+        outcome = self._replanning.result(budget_left(self._tick_started))
         if outcome is None:
             self.feedback_message = f"planning the {self.order} order again"
             return Status.RUNNING
