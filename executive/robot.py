@@ -9,9 +9,12 @@ from __future__ import annotations
 
 import abc
 import enum
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from knowledge.model import Furniture
 
 
 class ActionState(enum.Enum):
@@ -66,10 +69,49 @@ class Detection:
 
 
 @dataclass(frozen=True)
+class Surface:
+    """A furniture top that objects stand on: where something is grasped from or put down.
+
+    `centre` is the top's centre, its z the top's height; `size` is (depth along `yaw`, width across),
+    KnowRob's convention for the furniture's box.
+    """
+
+    name: str | None
+    centre: tuple[float, float, float]
+    size: tuple[float, float]
+    yaw: float = 0.0
+
+    @classmethod
+    def from_furniture(cls, furniture: Furniture) -> "Surface":
+        pose, size = furniture.pose, furniture.size
+        return cls(furniture.name, (pose.x, pose.y, pose.z + size.height / 2), (size.depth, size.width), pose.yaw)
+
+    @property
+    def top(self) -> float:
+        return self.centre[2]
+
+    def to_local(self, xy: tuple[float, float]) -> tuple[float, float]:
+        """A point in the top's own frame: (along the depth, across the width) from its centre."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        dx, dy = xy[0] - self.centre[0], xy[1] - self.centre[1]
+        return (c * dx + s * dy, -s * dx + c * dy)
+
+    def to_world(self, uv: tuple[float, float]) -> tuple[float, float]:
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        return (self.centre[0] + c * uv[0] - s * uv[1], self.centre[1] + s * uv[0] + c * uv[1])
+
+    def contains(self, xy: tuple[float, float], inset: float = 0.0) -> bool:
+        """Is the point over the top, at least `inset` in from every edge?"""
+        u, v = self.to_local(xy)
+        return abs(u) <= self.size[0] / 2 - inset + 1e-9 and abs(v) <= self.size[1] / 2 - inset + 1e-9
+
+
+@dataclass(frozen=True)
 class GraspPlan:
     arm: str  # "r" or "l"
     object_position: tuple[float, float, float]
     joint_trajectory: tuple[tuple[float, ...], ...]  # arm joint positions, pre-grasp ... grasp
+    torso: float  # torso lift joint position (m) the trajectory was planned for; the robot moves there first
     solve_time: float = 0.0
 
 
@@ -130,13 +172,21 @@ class Robot(abc.ABC):
         """Point the head at `look_at`, render the camera and detect; result: list[Detection]."""
 
     @abc.abstractmethod
+    def find_stance(self, target: tuple[float, float, float], surface: Surface | None) -> RobotAction:
+        """Where the base can stand so that the arm reaches `target` (on `surface`, if given, else on
+        whatever the map says is under it); result: the PlanarPose nearest by path, or UNREACHABLE
+        with a message saying why no side of the furniture works."""
+
+    @abc.abstractmethod
     def plan_grasp(self, detection: Detection) -> RobotAction:
-        """Inverse kinematics for pre-grasp and grasp; result: GraspPlan, or UNREACHABLE."""
+        """Inverse kinematics for pre-grasp and grasp, the torso height included; result: GraspPlan,
+        or UNREACHABLE."""
 
     @abc.abstractmethod
     def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
         """Run the plan, close the gripper; the object then moves with the gripper."""
 
     @abc.abstractmethod
-    def place(self, position: tuple[float, float, float]) -> RobotAction:
-        """Put what the gripper holds down at `position` and let go."""
+    def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
+        """Put what the gripper holds down with its bottom at `position` (on `surface`, if given) and let go;
+        UNREACHABLE from where the base stands, INVALID_GOAL for a position off the surface."""

@@ -11,7 +11,8 @@ Keys (`?` = optional; paths are relative to the scenario file; yaw in degrees):
     start:              {place: a Place} or {floor, x, y, yaw?}
     deliver?:           {place?: a Place | floor, x, y, yaw?  (default: the start pose),
                          on?: furniture to put the object on (default: what the start place faces),
-                         at?: [dx, dy] from that furniture's centre}
+                         at?: [dx, dy] from that furniture's centre (default: wherever on its top is free
+                              and nearest to where the robot stands, within the arm's reach)}
     world_objects:      list of {name, class, logo?, yaw?, on: furniture, at?: [dx, dy]} or
                         {name, class, logo?, yaw?, position: [x, y, z]}  (the simulator's truth)
     remove_instances?:  names of known instances the map forgets, or `all` (every known instance of the
@@ -39,7 +40,7 @@ from typing import Any
 
 import yaml
 
-from executive.robot import PlanarPose
+from executive.robot import PlanarPose, Surface
 from executive.world_spec import WorldObject
 from knowledge.experience import ExperienceStoreError
 from knowledge.model import Furniture, ObjectInstance, Place
@@ -351,8 +352,8 @@ def _delivery(scenario: Scenario, semantic_map: SemanticMap, start: PlanarPose, 
     else:
         raise scenario.error("say where to put the object down ('deliver: {on: <furniture>}'): the delivery "
                              "pose faces no furniture", doc, "deliver" if "deliver" in doc else "start")
-    offset = _floats(scenario, node, "at", 2) if "at" in node else (0.0, 0.0)
-    return Delivery(stand, _top_of(furniture, offset))
+    at = _top_of(furniture, _floats(scenario, node, "at", 2)) if "at" in node else None
+    return Delivery(stand, Surface.from_furniture(furniture), at)
 
 
 def _world_object(scenario: Scenario, semantic_map: SemanticMap, node: Any, line: int) -> WorldObject:

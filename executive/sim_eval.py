@@ -26,7 +26,7 @@ from typing import Any, Callable, Iterable, Sequence
 import numpy as np
 import yaml
 
-from executive.robot import Detection, GraspPlan, ObjectQuery, PlanarPose, Robot, RobotAction, RobotStats
+from executive.robot import Detection, GraspPlan, ObjectQuery, PlanarPose, Robot, RobotAction, RobotStats, Surface
 from executive import runner
 from executive.runner import RobotFactory
 from executive.scenario import MissionSetup, load_scenario
@@ -74,14 +74,17 @@ class CostMeter(Robot):
         self.costs_at_perception.append(self._robot.stats().travel_distance + self.ride_cost)
         return self._robot.perceive(look_at, query)
 
+    def find_stance(self, target: tuple[float, float, float], surface: Surface | None) -> RobotAction:
+        return self._robot.find_stance(target, surface)
+
     def plan_grasp(self, detection: Detection) -> RobotAction:
         return self._robot.plan_grasp(detection)
 
     def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
         return self._robot.grasp(plan, object_name)
 
-    def place(self, position: tuple[float, float, float]) -> RobotAction:
-        return self._robot.place(position)
+    def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
+        return self._robot.place(position, surface)
 
 
 @dataclass(frozen=True)

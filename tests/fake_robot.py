@@ -3,7 +3,9 @@
 Every action takes `steps` calls of advance() before it finishes, so tests can tick a tree while an action is
 RUNNING and interrupt it. Tests put objects where the robot can "see" them (`put`), and script failures
 (`fail_next`). Grasp planning and putting down are UNREACHABLE while the base stands farther than `reach`
-from the target, which is what the tree's move-the-base-and-retry reacts to.
+from the target, which is what the tree's move-the-base-and-retry reacts to; `find_stance` answers a pose
+`stance_distance` from the target, on the line toward the base, unless that is beyond `reach` or the target
+was put out of any reach (`out_of_reach`).
 """
 from __future__ import annotations
 
@@ -26,6 +28,7 @@ from executive.robot import (
     Robot,
     RobotAction,
     RobotStats,
+    Surface,
 )
 from knowledge.relations import in_level
 
@@ -96,6 +99,7 @@ class FakeRobot(Robot):
     steps: int = 2
     dt: float = 0.5
     reach: float = 1.0  # grasp planning and putting down succeed within this planar distance of the base
+    stance_distance: float = 0.5  # how far from the target find_stance puts the base
     view_radius: float = 1.0  # perception sees objects this close to the look-at point
     logo_range: float | None = None  # logos farther than this from the base are unreadable, as SIFT's are
     image_dir: Path | None = None  # where perceive writes a (tiny) camera image, if set
@@ -110,6 +114,7 @@ class FakeRobot(Robot):
         self._stats = RobotStats()
         self._failures: dict[str, list[FailureReason]] = {}
         self._images = 0
+        self._out_of_reach: list[tuple[float, float, float]] = []
 
     # --- test controls --------------------------------------------------------------------
     def put(self, name: str, object_class: str, floor: int, position: tuple[float, float, float],
@@ -126,6 +131,14 @@ class FakeRobot(Robot):
 
     def teleport(self, pose: PlanarPose) -> None:
         self._pose = pose
+
+    def out_of_reach(self, position: tuple[float, float, float]) -> None:
+        """No stance reaches `position` (an object at the back of a counter against a wall)."""
+        self._out_of_reach.append(position)
+
+    def _reachable(self, target: tuple[float, float, float], within: float) -> bool:
+        blocked = any(math.dist(target, p) < 0.05 for p in self._out_of_reach)
+        return not blocked and math.hypot(target[0] - self._pose.x, target[1] - self._pose.y) <= within
 
     def action_names(self) -> list[str]:
         return [name for name, _ in self.calls]
@@ -189,12 +202,21 @@ class FakeRobot(Robot):
                               25.0 if o.logo and ok else 0.0, image) for o, ok in zip(seen, readable)]
         return self._action("perceive", (look_at, query), finish)
 
+    def find_stance(self, target: tuple[float, float, float], surface: Surface | None) -> RobotAction:
+        def finish() -> PlanarPose:
+            if self.stance_distance > self.reach or not self._reachable(target, math.inf):
+                raise _Fail(FailureReason.UNREACHABLE)
+            dx, dy = self._pose.x - target[0], self._pose.y - target[1]
+            distance = math.hypot(dx, dy) or 1.0
+            x, y = target[0] + dx / distance * self.stance_distance, target[1] + dy / distance * self.stance_distance
+            return PlanarPose(self._pose.floor, x, y, math.atan2(-dy, -dx))
+        return self._action("find_stance", (target, surface), finish)
+
     def plan_grasp(self, detection: Detection) -> RobotAction:
         def finish() -> GraspPlan:
-            distance = math.hypot(detection.position[0] - self._pose.x, detection.position[1] - self._pose.y)
-            if distance > self.reach:
+            if not self._reachable(detection.position, self.reach):
                 raise _Fail(FailureReason.UNREACHABLE)
-            return GraspPlan("r", detection.position, ((0.0,) * 7, (0.1,) * 7))
+            return GraspPlan("r", detection.position, ((0.0,) * 7, (0.1,) * 7), 0.0)
         return self._action("plan_grasp", detection, finish)
 
     def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
@@ -205,11 +227,11 @@ class FakeRobot(Robot):
             self._holding = target.name
         return self._action("grasp", (plan, object_name), finish)
 
-    def place(self, position: tuple[float, float, float]) -> RobotAction:
+    def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
         def finish() -> None:
             if self._holding is None:
                 raise _Fail(FailureReason.NOT_HOLDING)
-            if math.hypot(position[0] - self._pose.x, position[1] - self._pose.y) > self.reach:
+            if not self._reachable(position, self.reach):
                 raise _Fail(FailureReason.UNREACHABLE)
             held = self.objects[self._holding]
             held.position, held.floor = position, self._pose.floor

@@ -7,14 +7,15 @@ import math
 import pytest
 from py_trees.common import Status
 
-from executive.robot import Detection, FailureReason, ObjectQuery, PlanarPose
+from executive.robot import Detection, FailureReason, ObjectQuery, PlanarPose, Surface
 from knowledge.predicates import KnowledgeBase
 from fake_robot import FakeRobot
 from tiny_world import (DELIVERY, START, clean_blackboard, on_top, read_board, set_up, tick_until_done,  # noqa: F401
                         tiny_kb, write_board)
 from trees import blackboard_keys as keys
 from trees.context import EventRecorder, MissingContextError, MissionContext
-from trees.manipulation import PutDown, approach_pose, grasp_subtree, put_down_subtree
+from trees.manipulation import (PUT_DOWN_CLEARANCE, PutDown, approach_pose, fetch_subtree, footprint_radius,
+                                grasp_subtree, put_down_point, put_down_subtree)
 from trees.motion import DriveTo, RideElevator, go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
 from trees.queries import QueryCommonsenseLocations, QueryKnownInstances, RankCandidates, look_points
@@ -343,56 +344,104 @@ def test_approach_pose_slides_along_the_furniture_to_an_object_far_to_the_side()
     assert (closer.x, closer.y, closer.yaw) == pytest.approx((4.4, 1.65, -math.pi / 2))
 
 
-def test_unreachable_grasp_moves_the_base_and_retries(world):
+def test_unreachable_grasp_moves_the_base_to_the_stance_the_robot_finds_and_retries(world):
     kb, robot, events, context = world
     position = on_top(kb, "table-k1")
     robot.put("real-cup", "Cup", 1, position, logo="orbit")
     robot.teleport(PlanarPose(1, 5.0, -1.0))  # 2 m from the cup: out of the fake's 1 m reach
     write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), arm_failure=None)
     assert tick_until_done(set_up(grasp_subtree(max_base_moves=2), context))[0] == Status.SUCCESS
-    assert robot.action_names() == ["plan_grasp", "navigate_to", "plan_grasp", "grasp"]
+    assert robot.action_names() == ["plan_grasp", "find_stance", "navigate_to", "plan_grasp", "grasp"]
     assert robot.holding() == "real-cup"
-    place = kb.map.entity("table-k1-south")  # the room's place nearest the cup, free to stand on by construction
-    assert (robot.pose().x, robot.pose().y) == pytest.approx((place.pose.x, place.pose.y))
+    target, surface = robot.calls[1][1]
+    assert target == position and surface.name == "table-k1"  # the furniture the map says the cup is on
+    stance = [e for e in events.of_kind("decision") if e["decision"] == "stance"][0]["goal"]
+    assert (robot.pose().x, robot.pose().y) == pytest.approx((stance["x"], stance["y"]))
 
 
-def test_the_approach_goes_straight_toward_the_object_when_no_place_is_nearer(world):
+def test_a_stale_unreachable_from_an_earlier_grasp_does_not_move_the_base_first(world):
     kb, robot, events, context = world
     position = on_top(kb, "table-k1")
     robot.put("real-cup", "Cup", 1, position, logo="orbit")
-    place = kb.map.entity("table-k1-south")
-    robot.teleport(PlanarPose(1, place.pose.x, place.pose.y, place.pose.yaw))
-    robot.reach = 0.6  # the place, 0.85 m away, is not close enough
-    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), arm_failure=None)
-    assert tick_until_done(set_up(grasp_subtree(max_base_moves=2), context))[0] == Status.SUCCESS
-    assert math.hypot(robot.pose().x - position[0], robot.pose().y - position[1]) == pytest.approx(0.55)
+    robot.teleport(PlanarPose(1, position[0], position[1] - 0.6, math.pi / 2))
+    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)),
+                arm_failure=FailureReason.UNREACHABLE)
+    assert tick_until_done(set_up(grasp_subtree(), context))[0] == Status.SUCCESS
+    assert robot.action_names() == ["plan_grasp", "grasp"]
 
 
-def test_grasp_gives_up_when_moving_the_base_cannot_help(world):
+def test_grasp_fails_unreachable_at_once_when_no_stance_reaches(world):
     kb, robot, events, context = world
-    robot.reach = 0.1  # nothing is ever in reach
     position = on_top(kb, "table-k1")
-    robot.teleport(PlanarPose(1, 5.0, -1.0))
+    robot.put("real-cup", "Cup", 1, position, logo="orbit")
+    robot.out_of_reach(position)
     write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), arm_failure=None)
     assert tick_until_done(set_up(grasp_subtree(max_base_moves=2), context))[0] == Status.FAILURE
     assert failure().reason == "unreachable"
-    # far; from the nearest place; from 0.55 m straight in front; then no move is left to try
-    assert robot.action_names().count("plan_grasp") == 3
+    # from where it stands; then the robot finds no stance: the base does not move, nothing is asked again
+    assert robot.action_names() == ["plan_grasp", "find_stance"]
+
+
+def test_an_object_that_cannot_be_fetched_is_given_up_and_not_tried_again(world):
+    kb, robot, events, context = world
+    position = on_top(kb, "table-k1")
+    robot.out_of_reach(position)
+    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), arm_failure=None,
+                given_up=[], found_in="kitchen1")
+    fetch = set_up(fetch_subtree(max_base_moves=0), context)
+    assert tick_until_done(fetch)[0] == Status.FAILURE
+    assert failure().reason == "unreachable" and read_board(keys.GIVEN_UP) == ["cup-k1"]
+    assert read_board(keys.TARGET) is None and read_board(keys.FOUND_IN) is None
+    calls = len(robot.calls)
+    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)))
+    assert tick_until_done(fetch)[0] == Status.FAILURE  # seen again from another place: not tried again
+    assert len(robot.calls) == calls and failure().reason == "unreachable"
+
+
+def test_put_down_point_is_the_free_point_of_the_top_nearest_the_robot():
+    top = Surface("deep-table", (2.0, 0.0, 0.74), (1.2, 2.0))  # front edge at x = 1.4
+    point = put_down_point(top, (0.9, 0.3), radius=0.05)
+    assert point == pytest.approx((1.4 + 0.05 + PUT_DOWN_CLEARANCE, 0.3, 0.74), abs=0.006)
+    beside_a_cup = put_down_point(top, (0.9, 0.3), radius=0.05, occupied=[((1.5, 0.3), 0.05)])
+    assert math.dist(beside_a_cup[:2], (1.5, 0.3)) >= 0.1 + PUT_DOWN_CLEARANCE - 1e-9
+    assert math.dist(beside_a_cup[:2], (0.9, 0.3)) < 0.75
+    corner = put_down_point(top, (0.0, -3.0), radius=0.05)
+    assert corner == pytest.approx((1.4 + 0.07, -1.0 + 0.07, 0.74), abs=0.006)
+    assert put_down_point(Surface("stool", (0.0, 0.0, 0.5), (0.1, 0.1)), (0.0, 0.0), radius=0.05) is None
+
+
+def test_put_down_without_a_point_goes_where_the_top_is_free_near_the_robot(world):
+    kb, robot, events, context = world
+    robot.put("real-cup", "Cup", 1, (0.2, 0.0, 0.8))
+    robot.hand("real-cup")
+    table = kb.map.entity("table-k1")  # 0.8 x 0.8, its south edge at y = 0.6; the place is at y = 0.15
+    robot.teleport(PlanarPose(1, table.pose.x, 0.15, math.pi / 2))
+    delivery = keys.Delivery(robot.pose(), Surface.from_furniture(table))
+    write_board(target=keys.SeenObject("cup-o1", Detection("Cup", 0.9, (0.2, 0.0, 0.8))), delivery=delivery)
+    assert tick_until_done(set_up(put_down_subtree(), context))[0] == Status.SUCCESS
+    x, y, z = robot.objects["real-cup"].position
+    # cup-k1, which the map knows on this table's middle, is kept clear of; the south edge is nearest
+    assert z == pytest.approx(table.pose.z + table.size.height / 2)
+    assert y == pytest.approx(0.6 + footprint_radius(0.09, 0.09) + PUT_DOWN_CLEARANCE, abs=0.006)
+    assert x == pytest.approx(table.pose.x, abs=0.006)
+    assert robot.action_names() == ["place"]
 
 
 def test_put_down_places_the_held_object_at_the_delivery_position(world):
     kb, robot, events, context = world
     robot.put("real-cup", "Cup", 1, (0.2, 0.0, 0.8))
-    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, (0.2, 0.0, 0.8))), delivery=DELIVERY)
+    write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, (0.2, 0.0, 0.8))), delivery=DELIVERY,
+                put_down=DELIVERY.put_down)
     robot.fail_next("place", FailureReason.NOT_HOLDING)
     assert tick_until_done(set_up(PutDown(), context))[0] == Status.FAILURE
     assert failure().reason == "not holding"
     robot.hand("real-cup")
     assert tick_until_done(set_up(PutDown(), context))[0] == Status.SUCCESS
     assert robot.objects["real-cup"].position == DELIVERY.put_down and robot.holding() is None
+    assert robot.calls[-1][1] == DELIVERY.put_down  # with the surface, which the robot checks it against
 
 
-def test_put_down_out_of_reach_moves_the_base_and_retries(world):
+def test_put_down_out_of_reach_moves_the_base_to_a_stance_and_retries(world):
     kb, robot, events, context = world
     robot.put("real-cup", "Cup", 1, (0.2, 0.0, 0.8))
     robot.hand("real-cup")
@@ -400,9 +449,10 @@ def test_put_down_out_of_reach_moves_the_base_and_retries(world):
     write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, (0.2, 0.0, 0.8))), delivery=DELIVERY,
                 arm_failure=None)
     assert tick_until_done(set_up(put_down_subtree(), context))[0] == Status.SUCCESS
-    assert robot.action_names() == ["place", "navigate_to", "place"]
+    assert robot.action_names() == ["place", "find_stance", "navigate_to", "place"]
+    assert robot.calls[1][1] == (DELIVERY.put_down, DELIVERY.surface)
     assert robot.objects["real-cup"].position == DELIVERY.put_down
-    assert events.of_kind("decision")[0]["decision"] == "approach"
+    assert [e["decision"] for e in events.of_kind("decision")] == ["put-down point", "stance", "delivered"]
 
 
 def test_a_leaf_ticked_without_setup_names_itself():

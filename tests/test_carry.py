@@ -35,8 +35,8 @@ def test_carried_cup_moves_with_the_robot_across_floors_and_is_put_down(tmp_path
     assert robot.holding() == "the-orbit-cup"
 
     def tool_to_cup():
-        X_WT = robot.sim.plant.GetFrameByName("r_gripper_tool_frame", robot.sim.world.robot).CalcPoseInWorld(
-            robot.sim.plant_context)
+        X_WT = robot.sim.plant.GetFrameByName(f"{robot.holding_arm()}_gripper_tool_frame",
+                                              robot.sim.world.robot).CalcPoseInWorld(robot.sim.plant_context)
         return (X_WT.inverse() @ _cup_pose(robot)).translation()
 
     held = tool_to_cup()
@@ -46,7 +46,7 @@ def test_carried_cup_moves_with_the_robot_across_floors_and_is_put_down(tmp_path
     assert run(robot.use_elevator(2), lambda u: offsets.append(tool_to_cup())).state is ActionState.SUCCEEDED
     assert max(np.linalg.norm(o - held) for o in offsets) < 0.01  # rigidly in the gripper all the way
     cup = _cup_pose(robot).translation()
-    assert cup[2] > STOREY + 0.5  # up on the second floor, in the hand
+    assert STOREY + 0.36 < cup[2] < STOREY + 1.5  # up on the second floor, in the hand above the base
 
     assert run(robot.navigate_to(PlanarPose(2, 3.2, 5.75, math.pi / 2))).state is ActionState.SUCCEEDED
     delivery = (3.0, 6.6, STOREY + TABLE_TOP)

@@ -98,3 +98,20 @@ def test_grasp_failure_in_the_mission_retries_before_delivering():
     names = robot.action_names()
     assert names.count("grasp") == 2 and names[-1] == "place"
 
+
+
+def test_a_cup_out_of_any_reach_is_given_up_and_the_search_goes_on_to_the_next_candidate():
+    kb = tiny_kb()
+    robot = FakeRobot(START)
+    robot.put("cup-on-the-deep-counter", "Cup", 1, on_top(kb, "table-k1"), logo="orbit")
+    robot.put("michaels-cup", "Cup", 1, on_top(kb, "desk-o1"), logo="orbit")
+    robot.out_of_reach(on_top(kb, "table-k1"))
+    tree, events = mission(robot, kb)
+    assert tick_to_end(tree) == Status.SUCCESS
+    attempts = read_board(keys.ATTEMPTS)
+    assert [(a.candidate, a.outcome) for a in attempts] == [("cup-k1", "unreachable"), ("cup-o1", "found")]
+    assert "find_stance" in attempts[0].detail  # what the stance search said
+    assert robot.objects["michaels-cup"].position == DELIVERY.put_down
+    assert robot.objects["cup-on-the-deep-counter"].position == on_top(kb, "table-k1")  # never moved
+    assert [e["instance"] for e in events.of_kind("decision") if e["decision"] == "given up"] == ["cup-k1"]
+    assert read_board(keys.FOUND_IN) == "office1"

@@ -14,7 +14,7 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
-from executive.robot import PlanarPose
+from executive.robot import PlanarPose, Surface
 from knowledge.commonsense import LidstoneModel, LocationTuple
 from knowledge.experience import ExperienceStore
 from knowledge.location_model import LocationModel
@@ -120,7 +120,9 @@ def on_top(kb: KnowledgeBase, furniture: str, dx: float = 0.0) -> tuple[float, f
 
 
 START = PlanarPose(1, 0.0, 0.0, 0.0)
-DELIVERY = keys.Delivery(START, (0.5, 0.0, 0.75))
+# A side table in front of the start (not in the map: the delivery names a surface, the map need not know it)
+SIDE_TABLE = Surface("side-table", (0.7, 0.0, 0.75), (0.4, 0.6))
+DELIVERY = keys.Delivery(START, SIDE_TABLE, at=(0.5, 0.0, 0.75))
 
 
 def write_board(**values: object) -> None:

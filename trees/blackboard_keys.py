@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from executive.robot import Detection, PlanarPose
+from executive.robot import Detection, PlanarPose, Surface
 
 NAMESPACE = "/mission"
 
@@ -23,7 +23,10 @@ SEEN = "seen"  # list[SeenObject]: what the last perception found, with map name
 TARGET = "target"  # SeenObject: the object that fits the description
 GRASP_PLAN = "grasp_plan"  # GraspPlan
 ARM_FAILURE = "arm_failure"  # FailureReason | None: why the last grasp or put-down failed
+STANCE = "stance"  # PlanarPose: where the base stands to reach the arm's target (Robot.find_stance)
+GIVEN_UP = "given_up"  # list[str]: instances the robot could not grasp; the search goes on past them
 DELIVERY = "delivery"  # Delivery: where the object goes (input)
+PUT_DOWN = "put_down"  # tuple[float, float, float] | None: the chosen put-down point (the object's bottom)
 FAILURE = "failure"  # LeafFailure | None: why the last leaf failed
 SEARCHED = "searched"  # list[str]: places the robot has looked from during this mission
 ATTEMPTS = "attempts"  # list[Attempt]: every candidate visited and how it ended
@@ -54,10 +57,19 @@ class ObjectDescription:
 
 @dataclass(frozen=True)
 class Delivery:
-    """Where to bring the object: a base pose to stand at and a position to put it down."""
+    """Where to bring the object: a base pose to stand at and the surface to put it on, at `at` if the
+    user said where (the robot then goes where it must to reach that point), else at the point of the
+    surface nearest to where the robot stands that is free and within the arm's reach."""
 
     stand: PlanarPose
-    put_down: tuple[float, float, float]
+    surface: Surface
+    at: tuple[float, float, float] | None = None
+
+    @property
+    def put_down(self) -> tuple[float, float, float]:
+        """The point asked for, else the surface's centre: what the delivery names, before the robot
+        chooses where on the surface it goes."""
+        return self.at if self.at is not None else self.surface.centre
 
 
 @dataclass(frozen=True)

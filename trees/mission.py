@@ -1,8 +1,10 @@
 """The fetch-and-deliver mission tree (paper, section II):
 
-    Sequence[ Start mission, Resolve task description, Search (try in order),
-              Grasp (move the base and retry), Bring it back (go to, elevator where needed),
-              Put down (move the base and retry) ]
+    Sequence[ Start mission, Resolve task description,
+              Search (try in order; each visit that finds the object fetches it: grasp, moving the base
+                      to a stance that reaches, and if nothing reaches, give up on it and search on),
+              Bring it back (go to, elevator where needed),
+              Put down (on the delivery surface; move the base and retry) ]
 """
 from __future__ import annotations
 
@@ -13,7 +15,7 @@ from py_trees.common import Status
 
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf
-from trees.manipulation import DEFAULT_STANDOFF, grasp_subtree, put_down_subtree
+from trees.manipulation import fetch_subtree, grasp_subtree, put_down_subtree
 from trees.motion import go_to
 from trees.queries import DEFAULT_ORDER
 from trees.strategies import DEFAULT_STRATEGY, search_subtree
@@ -29,7 +31,6 @@ class MissionSpec:
     strategy: str = DEFAULT_STRATEGY
     greedy: bool = False
     max_base_moves: int = 2
-    standoff: float = DEFAULT_STANDOFF
     order: str = DEFAULT_ORDER  # the commonsense strategy's visiting order (trees.queries.ORDER_NAMES)
     truth_places: tuple[str, ...] = ()  # where the oracle order looks first: places facing the object
 
@@ -39,13 +40,15 @@ class StartMission(ContextLeaf):
 
     def __init__(self, spec: MissionSpec, name: str = "Start mission"):
         super().__init__(name, writes=[keys.TASK, keys.DELIVERY, keys.ATTEMPTS, keys.ROOMS_VISITED, keys.SEARCHED,
-                                       keys.FOUND_IN, keys.ARM_FAILURE, keys.TARGET])
+                                       keys.FOUND_IN, keys.ARM_FAILURE, keys.TARGET, keys.GIVEN_UP, keys.PUT_DOWN,
+                                       keys.STANCE])
         self.spec = spec
 
     def update(self) -> Status:
         for key, value in ((keys.TASK, self.spec.task), (keys.DELIVERY, self.spec.delivery), (keys.ATTEMPTS, []),
                            (keys.ROOMS_VISITED, []), (keys.SEARCHED, []), (keys.FOUND_IN, None),
-                           (keys.ARM_FAILURE, None), (keys.TARGET, None), (keys.FAILURE, None)):
+                           (keys.ARM_FAILURE, None), (keys.TARGET, None), (keys.FAILURE, None), (keys.GIVEN_UP, []),
+                           (keys.PUT_DOWN, None), (keys.STANCE, None)):
             self.bb.set(key, value)
         task = self.spec.task
         self.context.events.emit("mission", leaf=self.name, object_class=task.object_class, owner=task.owner,
@@ -70,19 +73,23 @@ def build_mission_tree(spec: MissionSpec) -> py_trees.behaviour.Behaviour:
     return py_trees.composites.Sequence(title, memory=True, children=[
         StartMission(spec),
         ResolveTaskDescription(),
-        search_subtree(spec.strategy, spec.greedy, spec.order, spec.truth_places),
-        grasp_subtree(spec.max_base_moves, spec.standoff),
+        search_subtree(spec.strategy, spec.greedy, spec.order, spec.truth_places, fetch(spec)),
         return_subtree(spec.delivery),
-        put_down_subtree(spec.max_base_moves, spec.standoff),
+        put_down_subtree(spec.max_base_moves),
     ])
+
+
+def fetch(spec: MissionSpec):
+    """What a visit does once it has found the object: fetch it (a fresh subtree for each strategy)."""
+    return lambda: fetch_subtree(spec.max_base_moves)
 
 
 def named_subtrees(spec: MissionSpec) -> dict[str, py_trees.behaviour.Behaviour]:
     """The mission and its reusable subtrees, by file stem, for the tree dumps."""
     return {
         "mission": build_mission_tree(spec),
-        "search": search_subtree(spec.strategy, spec.greedy, spec.order, spec.truth_places),
+        "search": search_subtree(spec.strategy, spec.greedy, spec.order, spec.truth_places, fetch(spec)),
         "go_to_with_elevator": go_to("Go to"),
-        "grasp_with_retry": grasp_subtree(spec.max_base_moves, spec.standoff),
-        "put_down_with_retry": put_down_subtree(spec.max_base_moves, spec.standoff),
+        "grasp_with_retry": grasp_subtree(spec.max_base_moves),
+        "put_down_with_retry": put_down_subtree(spec.max_base_moves),
     }

@@ -3,7 +3,9 @@
 Search = Selector(memory)[ known instances, commonsense ]; each strategy is
 Sequence[ query, rank, VisitInOrder(visit one candidate) ]. VisitInOrder hands the child one candidate
 at a time until the object is found; with `greedy` it re-ranks the rest from the robot's new pose after
-every unsuccessful visit (the paper's greedy variant, section V-C).
+every unsuccessful visit (the paper's greedy variant, section V-C). A visit may end with a subtree of the
+caller's (`then`: the mission grasps there), so that a found object that cannot be fetched fails the visit
+and the search goes on.
 
 The commonsense strategy's `order` names a belief-based planner of knowledge/search_strategies.py
 (paper-eu, greedy-eu, nearest, most-probable, optimal): its rank leaf puts the EU-ranked places in that
@@ -14,7 +16,7 @@ simulator put the object (the simulation check's lower bound). The known-instanc
 from __future__ import annotations
 
 import logging
-from typing import Iterator, Sequence
+from typing import Callable, Iterator, Sequence
 
 import py_trees
 from py_trees.common import Access, Status
@@ -158,19 +160,24 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         self.bb.set(keys.ATTEMPTS, attempts)
 
 
-def visit_subtree(label: str) -> py_trees.behaviour.Behaviour:
-    """Go to one candidate, look, record what was seen, check it against the description."""
+# Builds what a visit does once the object is found (a fresh subtree per strategy).
+ThenSubtree = Callable[[], py_trees.behaviour.Behaviour]
+
+
+def visit_subtree(label: str, then: ThenSubtree | None = None) -> py_trees.behaviour.Behaviour:
+    """Go to one candidate, look, record what was seen, check it against the description (and `then`)."""
     return py_trees.composites.Sequence(f"{label} / visit candidate", memory=True, children=[
         go_to(f"{label} / go to candidate"),
         NoteRoomVisited(f"{label} / note room visited"),
         Perceive(f"{label} / perceive"),
         RecordObservations(f"{label} / record observations"),
         CheckAttributes(f"{label} / check attributes"),
+        *([then()] if then is not None else []),
     ])
 
 
 def strategy_subtree(strategy: str, greedy: bool = False, order: str | None = None,
-                     truth: Sequence[str] = ()) -> py_trees.behaviour.Behaviour:
+                     truth: Sequence[str] = (), then: ThenSubtree | None = None) -> py_trees.behaviour.Behaviour:
     if strategy == KNOWN_INSTANCES:
         label, query, rank = "Known instances", QueryKnownInstances(), RankCandidates("Rank instances by utility")
         visit_order = None
@@ -182,18 +189,18 @@ def strategy_subtree(strategy: str, greedy: bool = False, order: str | None = No
         rank, visit_order = RankCandidates(name, order, truth), order
     else:
         raise UnknownStrategyNameError(strategy)
-    visit = VisitInOrder(f"{label} / visit in order{' (greedy)' if greedy else ''}", visit_subtree(label),
+    visit = VisitInOrder(f"{label} / visit in order{' (greedy)' if greedy else ''}", visit_subtree(label, then),
                          strategy, greedy, visit_order, truth)
     return py_trees.composites.Sequence(f"Strategy ({label.lower()})", memory=True, children=[query, rank, visit])
 
 
 def search_subtree(strategy: str = DEFAULT_STRATEGY, greedy: bool = False, order: str | None = None,
-                   truth: Sequence[str] = ()) -> py_trees.behaviour.Behaviour:
+                   truth: Sequence[str] = (), then: ThenSubtree | None = None) -> py_trees.behaviour.Behaviour:
     """The try-in-order selector over the named strategy's subtrees (`order`: the commonsense visiting order;
-    `truth`: the places the oracle order goes to first)."""
+    `truth`: the places the oracle order goes to first; `then`: what a visit does once the object is found)."""
     try:
         parts: Sequence[str] = STRATEGIES[strategy]
     except KeyError:
         raise UnknownStrategyNameError(strategy) from None
     return py_trees.composites.Selector(f"Search ({strategy})", memory=True,
-                                        children=[strategy_subtree(part, greedy, order, truth) for part in parts])
+                                        children=[strategy_subtree(part, greedy, order, truth, then) for part in parts])

@@ -16,6 +16,8 @@ from executive.robot import ActionState, ActionUpdate, FailureReason, RobotActio
 LOG = logging.getLogger(__name__)
 
 SLICE = 0.5  # simulated seconds per advance()
+SETTLE_STEP = 0.05  # s: how often a motion checks whether the joints have arrived
+SETTLE_LIMIT = 2.0  # s a motion waits at most for its joints to arrive after its reference has
 Steps = Generator[ActionUpdate, None, ActionUpdate]
 
 
@@ -84,8 +86,9 @@ def run(action: RobotAction, lo: float = 0.0, hi: float = 1.0) -> Steps:
 
 
 def move_joints(sim: Simulation, targets: Mapping[str, float], duration: float, lo: float = 0.0, hi: float = 1.0,
-                settle: float = 0.3, message: str = "moving") -> Steps:
-    """Drive the named robot joints linearly to `targets` and wait until they settle."""
+                settle: float = 0.3, message: str = "moving", tolerance: float | None = None) -> Steps:
+    """Drive the named robot joints linearly to `targets` and wait `settle`; with `tolerance`, then on
+    until every one of them is that near its target (for at most SETTLE_LIMIT more)."""
     reference = sim.robot_reference
     reference.start_at(sim.time)
     end = reference.append(duration, targets) + settle
@@ -93,5 +96,8 @@ def move_joints(sim: Simulation, targets: Mapping[str, float], duration: float, 
     while sim.time < end - 1e-9:
         sim.advance(min(SLICE, end - sim.time))
         yield running(lo + (hi - lo) * (sim.time - start) / (end - start), message)
+    while tolerance is not None and sim.time < end + SETTLE_LIMIT and \
+            max(abs(sim.joint_position(name) - q) for name, q in targets.items()) > tolerance:
+        sim.advance(SETTLE_STEP)
     return succeeded()
 

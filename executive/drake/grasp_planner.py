@@ -9,9 +9,20 @@ minimum-distance constraint only keeps the arm away from furniture.
 A plan is a side grasp: the tool frame at the object's centre, its x axis (the approach) within a
 cone around the horizontal line from the shoulder, its z axis vertical so the fingers close
 horizontally. The pre-grasp is the same orientation 10 cm back along the approach.
+
+The torso height is part of the plan (`plan_with_torso`): heights that put the shoulder level with or
+just above the target come first (the arm then reaches farthest, with the forearm level), then higher
+ones, then lower ones. Heights the arm cannot reach from at all, by the model's own arm length, are
+skipped without IK.
+
+The carry posture (`carry_configuration`) holds an object upright over the base: the arm and the object
+stay inside the footprint the navigation plans with (the footprint's sides are obstacles for that IK),
+clear of the base's top and of the torso (copies of their model geometry), as far back as they can be
+(out of the head camera's view, which looks ahead).
 """
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import time
@@ -23,6 +34,7 @@ import numpy as np
 from pydrake.geometry import (
     Box,
     CollisionFilterDeclaration,
+    Cylinder,
     GeometryInstance,
     GeometrySet,
     ProximityProperties,
@@ -37,23 +49,37 @@ from pydrake.systems.framework import DiagramBuilder
 from executive.drake.models import ARM_JOINTS, add_pr2
 from executive.robot import FailureReason, GraspPlan
 from knowledge.model import Pose, Size
+from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)
 
 # The right arm's "arm forward" side-grasp posture (upper arm rolled so the elbow bends sideways),
 # taken from a solution for a cup 0.7 m ahead of the base at table height; the left arm mirrors it.
 NOMINAL_ARM = (-0.5, 0.45, -1.6, -1.45, 2.05, -0.4, -0.95)
+# The right arm's carry postures, solutions of the carry IK: upper arm down and forward, rolled over so
+# that the elbow folds the forearm back along the base's side, the gripper upright near the rear corner;
+# for objects too wide to pass beside the torso, the gripper upright in front of it on the arm's side.
+CARRY_POSTURES = ((-0.18, 1.12, -3.44, -2.08, 3.1, -0.08, 3.06), (0.71, 0.92, -3.53, -2.32, -1.55, -2.09, 1.82))
 _MIRRORED = (True, False, True, False, True, False, True)  # joints whose sign flips for the left arm
 _ARM_LINK_SUFFIXES = ("upper_arm_link", "elbow_flex_link", "forearm_link", "wrist_flex_link",
                       "gripper_palm_link", "gripper_l_finger_link", "gripper_r_finger_link")
 _BASE_JOINTS = ("z", "x", "y", "theta")
+# Arm links that sit against the torso by construction (at the shoulder): the carry posture does not
+# keep them clear of it.
+_SHOULDER_LINK_SUFFIXES = ("upper_arm_link", "elbow_flex_link")
+_KEEP_OUT_WALL = 0.2  # m: thickness of the boxes that stand for the footprint's sides in the carry IK
+
+
+def for_arm(arm: str, right_arm_posture: Sequence[float]) -> tuple[float, ...]:
+    """A right-arm posture, mirrored for the left arm."""
+    if arm == "r":
+        return tuple(right_arm_posture)
+    return tuple(-q if flip else q for q, flip in zip(right_arm_posture, _MIRRORED))
 
 
 def nominal_arm(arm: str) -> tuple[float, ...]:
     """The initial guess of the first IK attempt for `arm`."""
-    if arm == "r":
-        return NOMINAL_ARM
-    return tuple(-q if flip else q for q, flip in zip(NOMINAL_ARM, _MIRRORED))
+    return for_arm(arm, NOMINAL_ARM)
 
 
 @dataclass(frozen=True)
@@ -64,8 +90,15 @@ class GraspPlanResult:
 
 
 @dataclass(frozen=True)
+class HeldShape:
+    """What the gripper holds, as the carry IK sees it: a cylinder about the tool frame's z axis."""
+
+    radius: float  # m: the object's footprint radius about the grasp point
+    height: float  # m: its height, centred on the tool frame (objects are held at their middle)
+
+
+@dataclass(frozen=True)
 class GraspSettings:
-    reach: float = 1.1  # shoulder -> object distance beyond which no IK is tried
     pregrasp_offset: float = 0.10  # metres back along the approach
     position_tolerance: float = 0.003
     approach_cone: float = 0.45  # rad between the tool's x axis and the horizontal shoulder->object line
@@ -74,6 +107,7 @@ class GraspSettings:
     restarts: int = 4  # random initial guesses tried after the nominal one
     major_iterations: int = 150  # SNOPT's limit per attempt
     approach_steps: int = 1  # IK points on the straight line between pre-grasp and grasp
+    torso_samples: int = 5  # torso heights tried across its travel, besides the one level with the target
 
 
 class GraspPlanner:
@@ -94,6 +128,12 @@ class GraspPlanner:
         self._sg_context = self.scene_graph.GetMyMutableContextFromRoot(self._context)
         self._plant_context = self.plant.GetMyMutableContextFromRoot(self._context)
         self._q_default = self.plant.GetPositions(self._plant_context).copy()
+        torso = self.plant.GetJointByName("torso_lift_joint", self._robot)
+        self.torso_range = (float(torso.position_lower_limits()[0]), float(torso.position_upper_limits()[0]))
+        self._lift_offset, self._arm_length = {}, {}
+        for arm in ("r", "l"):
+            self._lift_offset[arm], self._arm_length[arm] = self._measure_arm(arm)
+        self._carry_cache: dict[tuple, tuple[float, ...] | None] = {}
         # A restart from elsewhere beats a long struggle from a bad start.
         self._options = SolverOptions()
         self._options.SetOption(SnoptSolver.id(), "Major iterations limit", settings.major_iterations)
@@ -115,6 +155,17 @@ class GraspPlanner:
                     body, inspector.GetPoseInFrame(visual), inspector.GetShape(visual),
                     f"{body.name()}_planning_{k}", ProximityProperties()))
         return ids
+
+    def _measure_arm(self, arm: str) -> tuple[float, float]:
+        """Shoulder pan axis -> lift axis offset and lift axis -> tool frame length, the arm stretched
+        (all its joints at zero): the reach the planner's quick rejection uses, from the model itself."""
+        q = self._q_default.copy()
+        q[self._arm_indices(arm)] = 0.0
+        self.plant.SetPositions(self._plant_context, q)
+        at = lambda name: self.plant.GetFrameByName(f"{arm}_{name}", self._robot).CalcPoseInWorld(  # noqa: E731
+            self._plant_context).translation()
+        pan, lift, tool = at("shoulder_pan_link"), at("shoulder_lift_link"), at("gripper_tool_frame")
+        return float(np.linalg.norm((lift - pan)[:2])), float(np.linalg.norm(tool - lift))
 
     def _filter_robot_pairs(self) -> None:
         """Ignore robot-robot pairs, and drop the base's proximity role: it stands still while planning."""
@@ -166,9 +217,50 @@ class GraspPlanner:
 
     def shoulder_position(self, base_pose: tuple[float, float, float, float], torso_height: float,
                           arm: str = "r") -> np.ndarray:
+        """The shoulder pan axis's origin (the point the arm turns about) in the world."""
         self._set_fixed_joints(base_pose, torso_height)
         frame = self.plant.GetFrameByName(f"{arm}_shoulder_pan_link", self._robot)
         return frame.CalcPoseInWorld(self._plant_context).translation()
+
+    def reach_shortfall(self, base_pose: tuple[float, float, float, float], torso_height: float,
+                        target: Sequence[float], arm: str = "r") -> float:
+        """How far (m) `target` lies beyond the arm's reach; <= 0 when the stretched arm could get there.
+
+        The lift axis sits `lift_offset` out from the pan axis, turned toward the target at best, and the
+        tool frame is at most the stretched arm's length from it: a bound no configuration can beat.
+        """
+        shoulder = self.shoulder_position(base_pose, torso_height, arm)
+        d = np.asarray(target, dtype=float) - shoulder
+        return float(math.hypot(math.hypot(d[0], d[1]) - self._lift_offset[arm], d[2]) - self._arm_length[arm])
+
+    def torso_heights(self, base_pose: tuple[float, float, float, float], target: Sequence[float],
+                      arm: str = "r") -> list[float]:
+        """Torso heights to try for `target`, the most comfortable first: the shoulder level with the
+        target, then heights with the shoulder above it (nearest first), then below it (nearest first)."""
+        lo, hi = self.torso_range
+        shoulder_at_lo = self.shoulder_position(base_pose, lo, arm)[2]
+        level = float(np.clip(lo + target[2] - shoulder_at_lo, lo, hi))
+        samples = np.linspace(lo, hi, self.settings.torso_samples)
+        heights = [level] + [float(h) for h in samples if abs(h - level) > 1e-3]
+        above = sorted((h for h in heights if h >= level), key=lambda h: h - level)
+        below = sorted((h for h in heights if h < level), key=lambda h: level - h)
+        return above + below
+
+    def plan_with_torso(self, base_pose: tuple[float, float, float, float],
+                        object_position: tuple[float, float, float], obstacles: Sequence[tuple[Pose, Size]] = (),
+                        arm: str = "r") -> GraspPlanResult:
+        """`plan` at the first torso height (in `torso_heights` order) that works."""
+        start = time.perf_counter()
+        failures = []
+        for torso in self.torso_heights(base_pose, object_position, arm):
+            result = self.plan(base_pose, torso, object_position, obstacles, arm)
+            if result.plan is not None:
+                plan = dataclasses.replace(result.plan, solve_time=time.perf_counter() - start)
+                return GraspPlanResult(plan, None, f"{result.message} (torso {torso:.2f} m)")
+            failures.append((torso, result.message))
+        tried = ", ".join(f"{torso:.2f}" for torso, _ in failures)
+        return GraspPlanResult(None, FailureReason.UNREACHABLE,
+                               f"{failures[0][1]}; no torso height works either (tried {tried} m)")
 
     def plan(self, base_pose: tuple[float, float, float, float], torso_height: float,
              object_position: tuple[float, float, float], obstacles: Sequence[tuple[Pose, Size]] = (),
@@ -182,11 +274,13 @@ class GraspPlanner:
             raise ValueError(f"arm must be 'r' or 'l', not {arm!r}")
         start = time.perf_counter()
         target = np.asarray(object_position, dtype=float)
-        shoulder = self.shoulder_position(base_pose, torso_height, arm)
-        distance = float(np.linalg.norm(target - shoulder))
-        if distance > self.settings.reach:
+        where = f"({target[0]:.2f}, {target[1]:.2f}, {target[2]:.2f})"
+        shortfall = self.reach_shortfall(base_pose, torso_height, target, arm)
+        if shortfall > self.settings.position_tolerance:
             return GraspPlanResult(None, FailureReason.UNREACHABLE,
-                                   f"object {distance:.2f} m from the {arm} shoulder (reach {self.settings.reach:.2f} m)")
+                                   f"object at {where} is {shortfall:.2f} m beyond the {arm} arm's reach "
+                                   f"from the shoulder (arm {self._arm_length[arm]:.2f} m)")
+        shoulder = self.shoulder_position(base_pose, torso_height, arm)
         approach = target[:2] - shoulder[:2]
         if np.linalg.norm(approach) < 0.05:
             return GraspPlanResult(None, FailureReason.UNREACHABLE, "object directly above or below the shoulder")
@@ -203,8 +297,8 @@ class GraspPlanner:
         idx = self._arm_indices(arm)
         trajectory = tuple(tuple(float(v) for v in q[idx]) for q in path)
         LOG.debug("grasp planned for %s in %.1f ms", target, elapsed * 1e3)
-        return GraspPlanResult(GraspPlan(arm, tuple(float(v) for v in target), trajectory, elapsed), None,
-                               f"grasp planned in {elapsed * 1e3:.0f} ms")
+        return GraspPlanResult(GraspPlan(arm, tuple(float(v) for v in target), trajectory, float(torso_height), elapsed),
+                               None, f"grasp planned in {elapsed * 1e3:.0f} ms")
 
     def _grasp_path(self, q_fixed: np.ndarray, arm: str, target: np.ndarray,
                     approach: np.ndarray) -> tuple[list[np.ndarray] | None, str]:
@@ -225,6 +319,124 @@ class GraspPlanner:
             path.insert(0, q)
         return path, ""
 
+    # -- carrying ---------------------------------------------------------------------------------
+
+    def carry_configuration(self, arm: str, held: HeldShape, near: Sequence[float]) -> tuple[float, ...] | None:
+        """Arm joints that hold `held` upright over the base, as near `near` (where the arm is) as the
+        constraints allow, so that the move there sweeps little; None when no such posture exists.
+
+        Solved with the torso all the way down, where the base's top is nearest: the same joints then
+        keep the object clear of the base at any torso height, so the torso may move while carrying.
+        """
+        start = time.perf_counter()
+        q_fixed = self._set_fixed_joints((0.0, 0.0, 0.0, 0.0), self.torso_range[0])
+        keep_out = self._register_keep_out(arm)
+        held_id = self._register_held(arm, held)
+        try:
+            solution = self._solve_carry_ik(q_fixed, arm, np.asarray(near, dtype=float))
+        finally:
+            self._remove_obstacles([*keep_out, held_id])
+        LOG.info("carry posture of the %s arm: %s in %.0f ms", arm, "found" if solution is not None else "none",
+                 (time.perf_counter() - start) * 1e3)
+        return solution
+
+    def _world_copies(self, body_name: str) -> list[tuple[object, RigidTransform]]:
+        """A robot body's geometry (collision shapes, else its visuals) as shapes posed in the world."""
+        inspector = self.scene_graph.model_inspector()
+        body = self.plant.GetBodyByName(body_name, self._robot)
+        geometries = self.plant.GetCollisionGeometriesForBody(body) or self.plant.GetVisualGeometriesForBody(body)
+        X_WB = body.EvalPoseInWorld(self._plant_context)
+        return [(inspector.GetShape(g).Clone(), X_WB @ inspector.GetPoseInFrame(g)) for g in geometries]
+
+    def _register_keep_out(self, arm: str) -> list:
+        """What a carrying arm must stay clear of: the footprint's sides (as walls), the base, the torso."""
+        length, width = PR2.footprint.length, PR2.footprint.width
+        t, h = _KEEP_OUT_WALL, 3.0
+        walls = [((sx * (length + t) / 2, 0.0), (t, width + 2 * t)) for sx in (-1, 1)] + \
+                [((0.0, sy * (width + t) / 2), (length + 2 * t, t)) for sy in (-1, 1)]
+        shapes = [(Box(dx, dy, h), RigidTransform([cx, cy, h / 2])) for (cx, cy), (dx, dy) in walls]
+        torso = self._world_copies("torso_lift_link")
+        shapes += self._world_copies("base_link") + torso
+        source, world = self.plant.get_source_id(), self.scene_graph.world_frame_id()
+        ids = []
+        for k, (shape, X_WG) in enumerate(shapes):
+            instance = GeometryInstance(X_WG, shape, f"keep_out_{k}")
+            instance.set_proximity_properties(ProximityProperties())
+            ids.append(self.scene_graph.RegisterGeometry(self._sg_context, source, world, instance))
+        other = "l" if arm == "r" else "r"
+        shoulder = [g for suffix in _SHOULDER_LINK_SUFFIXES
+                    for g in self.plant.GetCollisionGeometriesForBody(self.plant.GetBodyByName(f"{arm}_{suffix}",
+                                                                                               self._robot))]
+        manager = self.scene_graph.collision_filter_manager(self._sg_context)
+        manager.Apply(CollisionFilterDeclaration().ExcludeBetween(GeometrySet(self._arm_geometries[other]),
+                                                                  GeometrySet(ids)))
+        manager.Apply(CollisionFilterDeclaration().ExcludeBetween(GeometrySet(shoulder),
+                                                                  GeometrySet(ids[-len(torso):] if torso else [])))
+        return ids
+
+    def _register_held(self, arm: str, held: HeldShape):
+        """The held object as a cylinder on the gripper, centred on the tool frame, clear of nothing on the arm."""
+        tool = self.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self._robot)
+        frame_id = self.plant.GetBodyFrameIdOrThrow(tool.body().index())
+        instance = GeometryInstance(tool.GetFixedPoseInBodyFrame(), Cylinder(held.radius, held.height), "held_object")
+        instance.set_proximity_properties(ProximityProperties())
+        held_id = self.scene_graph.RegisterGeometry(self._sg_context, self.plant.get_source_id(), frame_id, instance)
+        arms = [g for ids in self._arm_geometries.values() for g in ids]
+        self.scene_graph.collision_filter_manager(self._sg_context).Apply(
+            CollisionFilterDeclaration().ExcludeBetween(GeometrySet([held_id]), GeometrySet(arms)))
+        return held_id
+
+    def _solve_carry_ik(self, q_fixed: np.ndarray, arm: str, near: np.ndarray) -> tuple[float, ...] | None:
+        """The posture nearest `near` that meets the carry constraints, from `near`, then from CARRY_POSTURES,
+        then from random postures."""
+        lower, upper = self.arm_limits(arm)
+        arm_idx = self._arm_indices(arm)
+        prog, q = self._carry_ik(q_fixed, arm, near)
+        seeds = [near, *(np.asarray(for_arm(arm, posture)) for posture in CARRY_POSTURES),
+                 *(self._rng.uniform(lower, upper) for _ in range(self.settings.restarts))]
+        for seed in seeds:
+            guess = q_fixed.copy()
+            guess[arm_idx] = seed
+            result = Solve(prog, guess, self._options)
+            solution = result.GetSolution(q)
+            LOG.debug("carry IK: %s", result.get_solution_result())
+            # SNOPT sometimes stops short of its optimality tolerance at a point that meets every
+            # constraint: for a posture, meeting the constraints is what counts.
+            if result.is_success() or prog.CheckSatisfied(prog.GetAllConstraints(), solution, 1e-5):
+                return tuple(float(v) for v in solution[arm_idx])
+        return None
+
+    def _carry_ik(self, q_fixed: np.ndarray, arm: str, nominal: np.ndarray):
+        """The carry IK program: only the arm moves, the tool upright, everything clear of the keep-out
+        geometry, the posture near `nominal`."""
+        s = self.settings
+        ik = InverseKinematics(self.plant, self._plant_context, with_joint_limits=True)
+        q = ik.q()
+        prog = ik.get_mutable_prog()
+        arm_idx = self._arm_indices(arm)
+        fixed = np.ones(len(q_fixed), dtype=bool)
+        fixed[arm_idx] = False
+        prog.AddBoundingBoxConstraint(q_fixed[fixed], q_fixed[fixed], q[fixed])
+        lower, upper = self.arm_limits(arm)
+        prog.AddBoundingBoxConstraint(lower, upper, q[arm_idx])
+        tool = self.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self._robot)
+        world = self.plant.world_frame()
+        ik.AddAngleBetweenVectorsConstraint(tool, [0.0, 0.0, 1.0], world, [0.0, 0.0, 1.0], 0.0, s.vertical_tolerance)
+        prog.AddConstraint(MinimumDistanceLowerBoundConstraint(self.plant, s.clearance, self._plant_context), q)
+        prog.AddQuadraticErrorCost(np.eye(len(arm_idx)), nominal, q[arm_idx])
+        return prog, q
+
+    def waypoint(self, base_pose: tuple[float, float, float, float], torso_height: float, point: Sequence[float],
+                 seed: Sequence[float], arm: str = "r") -> tuple[float, ...] | None:
+        """Arm joints with the tool upright at `point` (any heading), solved from `seed` (where the arm
+        is coming from): the via points between a plan's ends and the carry posture."""
+        q_fixed = self._set_fixed_joints(base_pose, torso_height)
+        arm_idx = self._arm_indices(arm)
+        seed_q = q_fixed.copy()
+        seed_q[arm_idx] = seed
+        q, _ = self._solve(q_fixed, arm, np.asarray(point, dtype=float), None, seed_q)
+        return None if q is None else tuple(float(v) for v in q[arm_idx])
+
     def tool_position(self, base_pose: tuple[float, float, float, float], torso_height: float,
                       arm_configuration: Sequence[float], arm: str = "r") -> np.ndarray:
         """Forward kinematics: where the tool frame is for an arm configuration (for checks)."""
@@ -236,9 +448,10 @@ class GraspPlanner:
 
     # -- IK ---------------------------------------------------------------------------------------
 
-    def _ik(self, q_fixed: np.ndarray, arm: str, target: np.ndarray, approach: np.ndarray,
+    def _ik(self, q_fixed: np.ndarray, arm: str, target: np.ndarray, approach: np.ndarray | None,
             nominal: np.ndarray, weight: float, with_clearance: bool, level_forearm: bool):
-        """The IK program: fixed base, torso, head and other arm; tool pose constraints; posture cost."""
+        """The IK program: fixed base, torso, head and other arm; tool pose constraints (the approach
+        direction only where given); posture cost."""
         s = self.settings
         ik = InverseKinematics(self.plant, self._plant_context, with_joint_limits=True)
         q = ik.q()
@@ -253,7 +466,8 @@ class GraspPlanner:
         world = self.plant.world_frame()
         tol = np.full(3, s.position_tolerance)
         ik.AddPositionConstraint(tool, np.zeros(3), world, target - tol, target + tol)
-        ik.AddAngleBetweenVectorsConstraint(tool, [1.0, 0.0, 0.0], world, approach, 0.0, s.approach_cone)
+        if approach is not None:
+            ik.AddAngleBetweenVectorsConstraint(tool, [1.0, 0.0, 0.0], world, approach, 0.0, s.approach_cone)
         ik.AddAngleBetweenVectorsConstraint(tool, [0.0, 0.0, 1.0], world, [0.0, 0.0, 1.0], 0.0, s.vertical_tolerance)
         # Keep the elbow and wrist no lower than the tool: the forearm then runs level or slopes down
         # towards the object, the cheap kinematic way to stay clear of the surface the object is on.
@@ -280,7 +494,7 @@ class GraspPlanner:
         pairs = query.ComputeSignedDistancePairwiseClosestPoints(clearance)
         return all(pair.distance >= clearance for pair in pairs)
 
-    def _solve(self, q_fixed: np.ndarray, arm: str, target: np.ndarray, approach: np.ndarray,
+    def _solve(self, q_fixed: np.ndarray, arm: str, target: np.ndarray, approach: np.ndarray | None,
                seed_q: np.ndarray | None) -> tuple[np.ndarray | None, int]:
         """Solve from the seed (or the nominal posture), then from random postures.
 

@@ -11,6 +11,7 @@ import dataclasses
 import logging
 import math
 import os
+import time
 from pathlib import Path
 from typing import Sequence
 
@@ -18,13 +19,13 @@ import cv2
 import numpy as np
 from pydrake.geometry import Meshcat
 
-from executive.drake.actions import ActionFailure, GeneratorAction, Steps, finished, move_joints, succeeded
+from executive.drake.actions import ActionFailure, GeneratorAction, Steps, finished, move_joints, running, succeeded
 from executive.drake.camera import capture
 from executive.drake.elevator import ride
 from executive.drake.models import ARM_JOINTS
 from executive.drake.navigation import base_state, drive, follow, schedule_base, stop_base, wrap
 from executive.drake.simulation import Simulation, build_simulation
-from executive.drake.world import TUCK, grasp_height
+from executive.drake.world import TUCK, grasp_height, held_extent
 from executive.robot import (
     ActionState,
     ActionUpdate,
@@ -36,20 +37,34 @@ from executive.robot import (
     Robot,
     RobotAction,
     RobotStats,
+    Surface,
 )
+from executive.stance import SideStances, StanceCandidate, shoulder_xy, stance_candidates
 from executive.world_spec import WorldObject
-from knowledge.model import Pose, Size
+from knowledge.model import Furniture, Pose, Size
 from knowledge.occupancy_grid import OccupancyGrid
+from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
 
-ARM_SEGMENT_TIME = 1.5  # s per configuration of a planned arm trajectory
+ARM_SEGMENT_TIME = 1.5  # s per configuration of a planned arm trajectory, at least
+ARM_TOLERANCE = 0.01  # rad: an arm motion is over once every joint is this near its target
 GRIPPER_TIME = 0.6
 HOLD_DISTANCE = 0.06  # m: the closing gripper holds a body whose grasp point is this near its tool frame
 OBSTACLE_RADIUS = 1.5  # m: map furniture this near the target goes to the grasp planner
 HEAD_TIME = 0.8
 PLACE_CLEARANCE = 0.01  # m: an object is let go this high above its delivery pose
+SUPPORT_TOLERANCE = 0.05  # m: a point this near a top's height (above it) is on it
+STANCES_PER_SIDE = 3  # most comfortable free stances per side of the furniture that go to the IK check
+TORSO_JOINT = "torso_lift_joint"
+
+
+def _footprint_distance(furniture: Furniture, point: Sequence[float]) -> float:
+    """Planar distance from `point` to a piece of furniture's footprint (0 over it)."""
+    top = Surface.from_furniture(furniture)
+    u, v = top.to_local((point[0], point[1]))
+    return math.hypot(max(abs(u) - top.size[0] / 2, 0.0), max(abs(v) - top.size[1] / 2, 0.0))
 
 
 class ViewerUnavailable(RuntimeError):
@@ -224,33 +239,129 @@ class DrakeRobot(Robot):
             self._planner = GraspPlanner(self.drake_models)
         return self._planner
 
-    def _base_for_planner(self) -> tuple[tuple[float, float, float, float], float]:
+    def _base_pose(self) -> tuple[float, float, float, float]:
         state = base_state(self.sim)
-        return ((state.x, state.y, self.sim.joint_position("z"), state.theta), self.sim.joint_position("torso_lift_joint"))
+        return (state.x, state.y, self.sim.joint_position("z"), state.theta)
 
     def obstacles_near(self, point: Sequence[float]) -> list[tuple[Pose, Size]]:
-        """The map's furniture boxes around `point` (what the robot knows, not what the simulator holds)."""
+        """The map's furniture boxes whose footprint comes within OBSTACLE_RADIUS of `point` (what the
+        robot knows, not what the simulator holds): a long counter counts by its nearest part."""
         level = self.semantic_map.level_by_floor(self.floor).name
         return [(f.pose, f.size) for f in self.semantic_map.furniture
-                if f.level == level and math.hypot(f.pose.x - point[0], f.pose.y - point[1]) < OBSTACLE_RADIUS]
+                if f.level == level and _footprint_distance(f, point) < OBSTACLE_RADIUS]
 
-    def _plan(self, target: Sequence[float], obstacles: list[tuple[Pose, Size]], arm: str = "r") -> GraspPlan:
-        base, torso = self._base_for_planner()
-        result = self.planner().plan(base, torso, tuple(float(v) for v in target), obstacles, arm=arm)
-        plan = getattr(result, "plan", None)
-        if plan is None:
-            reason = getattr(result, "failure", None) or FailureReason.UNREACHABLE
-            raise ActionFailure(reason, getattr(result, "message", "") or f"no arm configuration reaches {target}")
-        return plan
+    def _arms_for(self, target: Sequence[float]) -> tuple[str, ...]:
+        """The arm holding something, else both, the one whose shoulder is nearer the target first."""
+        if self._held:
+            return (self._held[2],)
+        base = self._base_pose()
+        c, s = math.cos(base[3]), math.sin(base[3])
+
+        def distance(arm: str) -> float:
+            sx, sy = shoulder_xy(PR2, arm)
+            return math.hypot(base[0] + c * sx - s * sy - target[0], base[1] + s * sx + c * sy - target[1])
+        return tuple(sorted(("r", "l"), key=distance))
+
+    def _plan(self, target: Sequence[float], obstacles: list[tuple[Pose, Size]],
+              base: tuple[float, float, float, float] | None = None, arms: Sequence[str] | None = None) -> GraspPlan:
+        """A plan (torso height included) for the first of `arms` that reaches `target` from `base`."""
+        base = base or self._base_pose()
+        messages = []
+        for arm in arms or self._arms_for(target):
+            result = self.planner().plan_with_torso(base, tuple(float(v) for v in target), obstacles, arm=arm)
+            if result.plan is not None:
+                return result.plan
+            messages.append(f"{arm} arm: {result.message}")
+        raise ActionFailure(FailureReason.UNREACHABLE, "; ".join(messages) or f"no arm configuration reaches {target}")
 
     def plan_grasp(self, detection: Detection) -> RobotAction:
         return GeneratorAction("plan_grasp", self._plan_grasp(detection))
 
     def _plan_grasp(self, detection: Detection) -> Steps:
         plan = self._plan(detection.position, self.obstacles_near(detection.position))
-        return succeeded(f"grasp planned in {plan.solve_time * 1000:.0f} ms", plan)
+        return succeeded(f"grasp planned in {plan.solve_time * 1000:.0f} ms (torso {plan.torso:.2f} m)", plan)
         yield  # pragma: no cover  (a generator, so planning runs on the first advance())
 
+    # --- where to stand ---------------------------------------------------------------------------
+    def find_stance(self, target: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
+        """When holding something, `target` is where its bottom goes (as for place); else what to grasp."""
+        return GeneratorAction("find_stance", self._find_stance(target, surface))
+
+    def _find_stance(self, target: tuple[float, float, float], surface: Surface | None) -> Steps:
+        started = time.perf_counter()
+        level = self.semantic_map.level_by_floor(self.floor)
+        surface = surface or self.surface_under(target)
+        reach_for = self._reach_point(target)
+        arms = self._arms_for(reach_for)
+        floor_z = self.sim.joint_position("z")
+        lo, hi = self.planner().torso_range
+        shoulders = (floor_z + PR2.arm.shoulder_height + lo, floor_z + PR2.arm.shoulder_height + hi)
+        grid, here = self.grid(level.name), self.pose()
+        verdicts: dict[str, str] = {}
+        options: list[tuple[float, StanceCandidate]] = []
+        for side in stance_candidates(surface, reach_for, arms, shoulders, PR2):
+            verdicts[side.side] = self._side_options(grid, here, side, options)
+        options.sort(key=lambda option: option[0])
+        obstacles = self.obstacles_near(reach_for)
+        for k, (length, candidate) in enumerate(options):
+            yield running(k / len(options), f"checking the arm's reach from stance {k + 1} of {len(options)}")
+            try:
+                plan = self._plan(reach_for, obstacles, (candidate.x, candidate.y, floor_z, candidate.yaw),
+                                  (candidate.arm,))
+            except ActionFailure:
+                verdicts[candidate.side] = "the arm's inverse kinematics finds no grasp from any free stance"
+                continue
+            LOG.info("stance for %s: %s side, %.2f m away by path, %s arm, torso %.2f m (%d checked, %.0f ms)",
+                     target, candidate.side, length, candidate.arm, plan.torso, k + 1,
+                     (time.perf_counter() - started) * 1e3)
+            pose = PlanarPose(self.floor, candidate.x, candidate.y, wrap(candidate.yaw))
+            return succeeded(f"stand on the {candidate.side} side of {surface.name or 'the target'}, "
+                             f"{length:.1f} m away, {candidate.arm} arm", pose)
+        what = f"({target[0]:.2f}, {target[1]:.2f}, {target[2]:.2f})" + (f" on {surface.name}" if surface.name else "")
+        raise ActionFailure(FailureReason.UNREACHABLE, f"no stance reaches {what}: " +
+                            "; ".join(f"{side}: {why}" for side, why in verdicts.items()))
+
+    @staticmethod
+    def _side_options(grid: OccupancyGrid, here: PlanarPose, side: SideStances,
+                      options: list[tuple[float, StanceCandidate]]) -> str:
+        """Add a side's best stances (free floor, a path from here) to `options`; say what is wrong if none."""
+        if not side.candidates:
+            return "beyond the arm's reach"
+        free = [c for c in side.candidates if grid.is_free((c.x, c.y))]
+        if not free:
+            return "no free floor within reach"
+        kept = 0
+        for candidate in free:
+            if not grid.reachable((here.x, here.y), (candidate.x, candidate.y)):
+                continue
+            length = grid.path_length((here.x, here.y), (candidate.x, candidate.y))
+            if length is None:
+                continue
+            options.append((length, candidate))
+            kept += 1
+            if kept == STANCES_PER_SIDE:
+                break
+        return "checked by inverse kinematics" if kept else "no path from here"
+
+    def surface_under(self, point: Sequence[float]) -> Surface:
+        """The top of the map's furniture under `point` (the highest at or below it), else a top of no size
+        at the point itself, so that the robot stands around it."""
+        level = self.semantic_map.level_by_floor(self.floor).name
+        tops = [Surface.from_furniture(f) for f in self.semantic_map.furniture if f.level == level]
+        below = [t for t in tops if t.contains(point[:2]) and t.top <= point[2] + SUPPORT_TOLERANCE]
+        return max(below, key=lambda t: t.top, default=Surface(None, tuple(float(v) for v in point), (0.0, 0.0)))
+
+    def _reach_point(self, target: Sequence[float]) -> tuple[float, float, float]:
+        """Where the tool frame goes for `target`: the target itself, or, holding something, above the
+        point its bottom goes to by the height it is held at."""
+        if not self._held:
+            return tuple(float(v) for v in target)
+        return (float(target[0]), float(target[1]), float(target[2]) + self._held_offset())
+
+    def _held_offset(self) -> float:
+        return grasp_height(self.sim.world.object_specs[self._held[1]].object_class) + PLACE_CLEARANCE
+
+    # --- arm motions ---------------------------------------------------------------------------
     def _arm_targets(self, arm: str, configuration: Sequence[float]) -> dict[str, float]:
         return {f"{arm}_{name}": float(q) for name, q in zip(ARM_JOINTS, configuration)}
 
@@ -266,20 +377,78 @@ class DrakeRobot(Robot):
         return targets
 
     def _run_arm(self, arm: str, configurations: Sequence[Sequence[float]], lo: float, hi: float) -> Steps:
+        """Through each configuration in turn, each segment no faster than the joints' speed limits allow
+        and until the arm has settled there (what follows, a grasp or a drive, assumes it has)."""
         n = max(len(configurations), 1)
         for k, configuration in enumerate(configurations):
-            yield from move_joints(self.sim, self._arm_targets(arm, configuration), ARM_SEGMENT_TIME,
-                                   lo + (hi - lo) * k / n, lo + (hi - lo) * (k + 1) / n, message="moving the arm")
+            targets = self._arm_targets(arm, configuration)
+            duration = max([ARM_SEGMENT_TIME] + [abs(q - self.sim.joint_position(name)) / self._speed_limit(name)
+                                                 for name, q in targets.items()])
+            yield from move_joints(self.sim, targets, duration, lo + (hi - lo) * k / n, lo + (hi - lo) * (k + 1) / n,
+                                   message="moving the arm", tolerance=ARM_TOLERANCE)
         return succeeded()
+
+    def _speed_limit(self, joint_name: str) -> float:
+        return float(self.sim.plant.GetJointByName(joint_name, self.sim.world.robot).velocity_upper_limits()[0])
 
     def _tuck(self, arm: str, lo: float, hi: float) -> Steps:
         tuck = [TUCK[f"{arm}_{name}"] for name in ARM_JOINTS]
         return (yield from self._run_arm(arm, [tuck], lo, hi))
 
+    def _move_torso(self, height: float, lo: float, hi: float, also: dict[str, float] | None = None) -> Steps:
+        """Drive the torso to `height` at the lift joint's speed limit (the model's), with `also` meanwhile."""
+        duration = abs(height - self.sim.joint_position(TORSO_JOINT)) / self._speed_limit(TORSO_JOINT)
+        if also:
+            duration = max(duration, GRIPPER_TIME)
+        elif duration < 1e-3:
+            return succeeded()
+        return (yield from move_joints(self.sim, {TORSO_JOINT: height, **(also or {})}, duration, lo, hi,
+                                       message=f"moving the torso to {height:.2f} m"))
+
     def _tool_position(self, arm: str) -> np.ndarray:
         frame = self.sim.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self.sim.world.robot)
         return frame.CalcPoseInWorld(self.sim.plant_context).translation()
 
+    def _arm_configuration(self, arm: str) -> tuple[float, ...]:
+        return tuple(self.sim.joint_position(f"{arm}_{name}") for name in ARM_JOINTS)
+
+    def _over_front_edge(self, arm: str, z: float) -> tuple[float, float, float]:
+        """A tool point over the base's front edge, in line with `arm`'s shoulder, at height `z`: where the
+        held object passes between the furniture and the carry posture without sweeping the furniture."""
+        radius, _ = self._held_extent()
+        base = self._base_pose()
+        ahead = PR2.footprint.length / 2 - radius - self.planner().settings.clearance
+        _, sy = shoulder_xy(PR2, arm)
+        c, s = math.cos(base[3]), math.sin(base[3])
+        return (base[0] + c * ahead - s * sy, base[1] + s * ahead + c * sy, z)
+
+    def _held_extent(self) -> tuple[float, float]:
+        return held_extent(self.sim.world.object_specs[self._held[1]].object_class)
+
+    def _to_carry(self, arm: str, plan: GraspPlan, lo: float, hi: float) -> Steps:
+        """From the grasp, lift the object off its support, draw it back over the base and fold the arm
+        into the carry posture, inside the footprint the navigation plans with."""
+        from executive.drake.grasp_planner import HeldShape
+
+        planner, base = self.planner(), self._base_pose()
+        grasp, lift = plan.joint_trajectory[-1], self.planner().settings.pregrasp_offset / 2
+        raised = (plan.object_position[0], plan.object_position[1], plan.object_position[2] + lift)
+        path, seed = [], grasp
+        for point in (raised, self._over_front_edge(arm, raised[2])):
+            q = planner.waypoint(base, plan.torso, point, seed, arm)
+            if q is None:
+                LOG.warning("no arm configuration with the object at %s on the way to the carry posture", point)
+                continue
+            path.append(q)
+            seed = q
+        carry = planner.carry_configuration(arm, HeldShape(*self._held_extent()), seed)
+        if carry is None:
+            LOG.warning("no carry posture for the %s arm holding %s: the arm stays where it is", arm, self._held[0])
+        else:
+            path.append(carry)
+        return (yield from self._run_arm(arm, path, lo, hi))
+
+    # --- grasp and put down ----------------------------------------------------------------------
     def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
         if self._held:
             return finished("grasp", ActionUpdate(ActionState.FAILED, failure=FailureReason.GRASP_FAILED,
@@ -288,18 +457,17 @@ class DrakeRobot(Robot):
 
     def _grasp(self, plan: GraspPlan, object_name: str) -> Steps:
         sim, arm = self.sim, plan.arm
-        yield from move_joints(sim, self._gripper(arm, 1.0), GRIPPER_TIME, 0.0, 0.1, message="opening the gripper")
-        yield from self._run_arm(arm, plan.joint_trajectory, 0.1, 0.6)
-        yield from move_joints(sim, self._gripper(arm, 0.7), GRIPPER_TIME, 0.6, 0.7, message="closing the gripper")
+        yield from self._move_torso(plan.torso, 0.0, 0.15, also=self._gripper(arm, 1.0))
+        yield from self._run_arm(arm, plan.joint_trajectory, 0.15, 0.55)
+        yield from move_joints(sim, self._gripper(arm, 0.7), GRIPPER_TIME, 0.55, 0.65, message="closing the gripper")
         body_object, distance = self._nearest_object(arm)
         if body_object is None or distance > HOLD_DISTANCE:
-            yield from move_joints(sim, self._gripper(arm, 1.0), GRIPPER_TIME, 0.7, 0.8)
+            yield from move_joints(sim, self._gripper(arm, 1.0), GRIPPER_TIME, 0.65, 0.75)
             raise ActionFailure(FailureReason.GRASP_FAILED, f"nothing between the fingers "
                                                             f"(nearest object {distance:.2f} m from the tool frame)")
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], True)
         self._held = (object_name, body_object, arm)
-        lift = list(reversed(plan.joint_trajectory[:-1])) or [plan.joint_trajectory[-1]]
-        yield from self._run_arm(arm, lift, 0.7, 1.0)  # the arm stays there while carrying
+        yield from self._to_carry(arm, plan, 0.65, 1.0)
         return succeeded(f"holding {object_name}")
 
     def _nearest_object(self, arm: str) -> tuple[str | None, float]:
@@ -313,24 +481,32 @@ class DrakeRobot(Robot):
                 best, best_distance = name, distance
         return best, best_distance
 
-    def place(self, position: tuple[float, float, float]) -> RobotAction:
+    def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
         if not self._held:
             return finished("place", ActionUpdate(ActionState.FAILED, failure=FailureReason.NOT_HOLDING,
                                                   message="the gripper holds nothing"))
+        if surface is not None and not (surface.contains(position[:2])
+                                        and abs(position[2] - surface.top) <= SUPPORT_TOLERANCE):
+            return finished("place", ActionUpdate(ActionState.FAILED, failure=FailureReason.INVALID_GOAL,
+                                                  message=f"({position[0]:.2f}, {position[1]:.2f}, {position[2]:.2f}) "
+                                                          f"is not on the top of {surface.name or 'the surface'}"))
         return GeneratorAction("place", self._place(position))
 
     def _place(self, position: tuple[float, float, float]) -> Steps:
         sim = self.sim
         name, body_object, arm = self._held
-        offset = grasp_height(sim.world.object_specs[body_object].object_class) + PLACE_CLEARANCE
-        target = (position[0], position[1], position[2] + offset)
-        plan = self._plan(target, self.obstacles_near(target), arm)
-        yield from self._run_arm(arm, plan.joint_trajectory, 0.0, 0.5)
+        target = self._reach_point(position)
+        plan = self._plan(target, self.obstacles_near(target))
+        yield from self._move_torso(plan.torso, 0.0, 0.2)
+        base, lift = self._base_pose(), self.planner().settings.pregrasp_offset / 2
+        over_edge = self.planner().waypoint(base, plan.torso, self._over_front_edge(arm, target[2] + lift),
+                                            plan.joint_trajectory[0], arm)
+        yield from self._run_arm(arm, [q for q in (over_edge,) if q is not None] + list(plan.joint_trajectory), 0.2, 0.6)
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], False)
         self._held = None
-        yield from move_joints(sim, self._gripper(arm, 1.0), GRIPPER_TIME, 0.5, 0.6, message="releasing")
-        yield from self._run_arm(arm, list(reversed(plan.joint_trajectory[:-1])), 0.6, 0.8)
-        yield from self._tuck(arm, 0.8, 1.0)
+        yield from move_joints(sim, self._gripper(arm, 1.0), GRIPPER_TIME, 0.6, 0.7, message="releasing")
+        yield from self._run_arm(arm, list(reversed(plan.joint_trajectory[:-1])), 0.7, 0.85)
+        yield from self._tuck(arm, 0.85, 1.0)
         return succeeded(f"placed {name} at ({position[0]:.2f}, {position[1]:.2f}, {position[2]:.2f})")
 
     # --- replay -----------------------------------------------------------------------------

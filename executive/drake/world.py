@@ -12,6 +12,7 @@ Constraints are declared here because a plant cannot grow after Finalize():
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
@@ -75,6 +76,14 @@ def joint_gains(name: str) -> tuple[float, float]:
 def grasp_height(object_class: str) -> float:
     """Height above an object's bottom face where the gripper's tool frame holds it (its middle)."""
     return (CUP.height if object_class == "Cup" else SANDWICH.thickness) / 2
+
+
+def held_extent(object_class: str) -> tuple[float, float]:
+    """An object's radius about the point the gripper holds it at, and its height (for the carry posture).
+    The sandwich wedge is held at its footprint's centroid, two thirds of a leg from its far corners."""
+    if object_class == "Cup":
+        return CUP.radius, CUP.height
+    return SANDWICH.leg * math.sqrt(5) / 3, SANDWICH.thickness
 
 
 @dataclass
