@@ -8,7 +8,9 @@ Measures:
   (10 ms steps, SAP); and while it rides the elevator from floor 1 to floor 2;
 - A* on the 0.1 m occupancy grid: median plan time between places of one floor;
 - D2's figures on the tabletop scene: render time per 640x480 RGB-D frame, SIFT detection time,
-  IK solve time (median) and success rate over reachable cup poses.
+  IK solve time (median) and success rate over reachable cup poses, the torso height chosen by the plan;
+- stance search (`find_stance`): wall time and verdicts for cups drawn uniformly over the tops of the
+  first floor's furniture (5 cm in from the edges), the robot at the first place facing that furniture.
 """
 from __future__ import annotations
 
@@ -22,12 +24,15 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "none")
 
 from executive.drake.bench_support import benchmark_ik, benchmark_render, benchmark_sift  # noqa: E402
 from executive.drake.robot import DrakeRobot  # noqa: E402
-from executive.robot import ActionState, PlanarPose, RobotAction  # noqa: E402
+from executive.drake.navigation import stop_base  # noqa: E402
+from executive.robot import ActionState, PlanarPose, RobotAction, Surface  # noqa: E402
 from executive.world_spec import WorldObject  # noqa: E402
 from knowledge.maps import load_map  # noqa: E402
 from knowledge.semantic_map import SemanticMap  # noqa: E402
@@ -79,14 +84,60 @@ def bench_driving(n_objects: int) -> dict[str, object]:
             "grid_cells": grid.blocked.size}
 
 
+def _stand_at(robot: DrakeRobot, pose: PlanarPose) -> None:
+    """Put the base at `pose` at once (the benchmark times the search, not the drive)."""
+    plant, context = robot.sim.plant, robot.sim.plant_context
+    q = plant.GetPositions(context)
+    for name, value in (("x", pose.x), ("y", pose.y), ("theta", pose.yaw)):
+        q[plant.GetJointByName(name, robot.sim.world.robot).position_start()] = value
+    plant.SetPositions(context, q)
+    stop_base(robot.sim)
+
+
+def bench_stance(n_samples: int, seed: int = 0) -> dict[str, object]:
+    semantic_map = load_map(None)
+    level = semantic_map.level_by_floor(1)
+    places = {p.in_front_of: p for p in semantic_map.places if p.level == level.name and p.in_front_of}
+    tops = [f for f in semantic_map.furniture if f.name in places and 0.4 <= f.pose.z + f.size.height / 2 <= 1.25]
+    first = places[tops[0].name]
+    robot = DrakeRobot.create(semantic_map, [], PlanarPose(1, first.pose.x, first.pose.y, first.pose.yaw),
+                              output_dir=Path(tempfile.mkdtemp(prefix="bench-stance-")))
+    robot.planner()  # built once, outside the timing
+    rng = np.random.default_rng(seed)
+    times, found, verdicts = [], 0, {}
+    for k in range(n_samples):
+        furniture = tops[k % len(tops)]
+        surface = Surface.from_furniture(furniture)
+        u, v = (float(rng.uniform(-(side / 2 - 0.05), side / 2 - 0.05)) for side in surface.size)
+        target = (*surface.to_world((u, v)), surface.top + 0.065)
+        place = places[furniture.name]
+        _stand_at(robot, PlanarPose(1, place.pose.x, place.pose.y, place.pose.yaw))
+        start = time.perf_counter()
+        action = robot.find_stance(target, surface)
+        while (update := action.advance()).state is ActionState.RUNNING:
+            pass
+        times.append(time.perf_counter() - start)
+        found += update.state is ActionState.SUCCEEDED
+        verdict = "found" if update.state is ActionState.SUCCEEDED else update.failure.value
+        verdicts[verdict] = verdicts.get(verdict, 0) + 1
+    return {"samples": n_samples, "furniture": len(tops), "found_rate": found / n_samples,
+            "verdicts": verdicts, "stance_median_s": round(statistics.median(times), 4),
+            "stance_p90_s": round(float(np.percentile(times, 90)), 4), "stance_max_s": round(max(times), 4)}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--objects", type=int, default=4, help="cups on the first floor's tables")
     parser.add_argument("--ik-poses", type=int, default=50)
     parser.add_argument("--frames", type=int, default=20)
+    parser.add_argument("--stances", type=int, default=40, help="cups drawn on tops for the stance search")
+    parser.add_argument("--only", choices=("driving", "render", "sift", "ik", "stance"), action="append",
+                        help="run only these parts (repeatable)")
     args = parser.parse_args()
-    result = {"driving": bench_driving(args.objects), "render": benchmark_render(args.frames),
-              "sift": benchmark_sift(), "ik": benchmark_ik(args.ik_poses)}
+    parts = {"driving": lambda: bench_driving(args.objects), "render": lambda: benchmark_render(args.frames),
+             "sift": benchmark_sift, "ik": lambda: benchmark_ik(args.ik_poses),
+             "stance": lambda: bench_stance(args.stances)}
+    result = {name: run() for name, run in parts.items() if not args.only or name in args.only}
     print(json.dumps(result, indent=2))
 
 

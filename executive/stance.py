@@ -6,8 +6,10 @@ the target (PR2.arm.shoulder_xy), as close to the side as the footprint allows o
 that line where the floor in line is taken. Every candidate is within the arm's reach by geometry alone
 (the stretched arm from the shoulder, at the torso height that brings the shoulder nearest the target's
 height); whether the floor is free, the stance can be driven to, and the arm's inverse kinematics really
-reaches, is for the robot to check. Candidates come most comfortable first: the shoulder's horizontal
-distance to the target nearest to the one a straight approach leaves (PR2.grasp_standoff ahead).
+reaches, is for the robot to check. Candidates come most comfortable first: those far enough from the
+side for the base to turn on the spot without its corners touching it (the footprint's circumscribed
+radius plus its margin), then the rest; among each, the shoulder's horizontal distance to the target
+nearest to the one a straight approach leaves (PR2.grasp_standoff ahead).
 """
 from __future__ import annotations
 
@@ -28,6 +30,7 @@ class StanceCandidate:
     arm: str  # the arm that reaches from here ("r" or "l")
     side: str  # which side of the top, by the compass direction it faces
     reach: float  # horizontal distance (m) from that arm's shoulder to the target
+    depth: float  # base centre to the side's face (m)
 
 
 @dataclass(frozen=True)
@@ -62,6 +65,7 @@ def stance_candidates(surface: Surface, target: tuple[float, float, float], arms
                  for arm in arms}
     step = profile.grid_resolution / 2
     closest = profile.footprint.length / 2 + profile.footprint.margin  # base centre to the side's face
+    turning = profile.footprint.circumscribed_radius + profile.footprint.margin
     u, v = surface.to_local(target[:2])
     sides = []
     for k in range(4):
@@ -84,9 +88,10 @@ def stance_candidates(surface: Surface, target: tuple[float, float, float], arms
                     # Facing the side, the base's left is minus the tangent, so a shoulder `sy` to the base's
                     # left is in line with the target when the base centre is at `along + sy`.
                     x, y = _side_point(surface, k, half_depth + depth, along + sy + slide)
-                    candidates.append(StanceCandidate(x, y, yaw, arm, compass(normal), math.hypot(out, slide)))
+                    candidates.append(StanceCandidate(x, y, yaw, arm, compass(normal), math.hypot(out, slide),
+                                                      depth))
                 depth += step
-        candidates.sort(key=lambda c: (abs(c.reach - preferred[c.arm]), c.arm))
+        candidates.sort(key=lambda c: (c.depth < turning - 1e-9, abs(c.reach - preferred[c.arm]), c.arm))
         sides.append(SideStances(compass(normal), tuple(candidates)))
     return sides
 

@@ -1,11 +1,16 @@
-"""Helpers for the Drake integration tests: build a robot in the small building, run actions."""
+"""Helpers for the Drake integration tests: build a robot in the small building, run actions, and check
+where the arm and what it holds are (from the model's own geometry)."""
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Callable, Sequence
 
+import numpy as np
+
 from executive.robot import ActionState, ActionUpdate, PlanarPose, RobotAction
 from executive.world_spec import WorldObject
+from knowledge.robot_profile import PR2
 from tests.small_building import small_building
 
 
@@ -24,3 +29,51 @@ def run(action: RobotAction, every_slice: Callable[[ActionUpdate], None] = lambd
         if update.state is not ActionState.RUNNING:
             return update
     raise AssertionError(f"{action.name} still running after {max_slices} slices")
+
+
+def shape_points(shape, X_WG) -> np.ndarray:
+    """Points on the outside of a geometry (its box corners, its rims, its hull's vertices), in the world."""
+    from pydrake.geometry import Box, Convex, Cylinder, Mesh, Sphere
+
+    if isinstance(shape, Box):
+        half = np.array([shape.width(), shape.depth(), shape.height()]) / 2
+        local = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
+    elif isinstance(shape, Cylinder):
+        a = np.linspace(0, 2 * math.pi, 24, endpoint=False)
+        ring = np.stack([shape.radius() * np.cos(a), shape.radius() * np.sin(a)], axis=1)
+        local = np.concatenate([np.column_stack([ring, np.full(len(a), z)]) for z in (-shape.length() / 2,
+                                                                                        shape.length() / 2)])
+    elif isinstance(shape, Sphere):
+        local = np.vstack([np.eye(3), -np.eye(3)]) * shape.radius()
+    elif isinstance(shape, (Mesh, Convex)):
+        local = np.asarray([shape.GetConvexHull().vertex(i) for i in range(shape.GetConvexHull().num_vertices())])
+    else:
+        raise TypeError(f"no outline for {type(shape).__name__}")
+    return np.array([X_WG @ p for p in local])
+
+
+def carried_outline(robot, held: str, arm_too: bool = True) -> np.ndarray:
+    """Every point of the held world object (and of the holding arm's links), in the base frame (x, y, z)."""
+    sim = robot.sim
+    plant, context = sim.plant, sim.plant_context
+    inspector = plant.get_geometry_query_input_port().Eval(context).inspector()
+    arm = robot.holding_arm()
+    bodies = [plant.get_body(index) for index in plant.GetBodyIndices(sim.world.robot)
+              if arm_too and plant.get_body(index).name().startswith(f"{arm}_")]
+    bodies.append(sim.world.objects[held])
+    X_BW = plant.GetFrameByName("base_link", sim.world.robot).CalcPoseInWorld(context).inverse()
+    points = []
+    for body in bodies:
+        X_WB = body.EvalPoseInWorld(context)
+        for geometry in plant.GetCollisionGeometriesForBody(body) or plant.GetVisualGeometriesForBody(body):
+            points.append(shape_points(inspector.GetShape(geometry), X_BW @ X_WB @ inspector.GetPoseInFrame(geometry)))
+    return np.concatenate(points)
+
+
+def assert_carried_inside_the_footprint(robot, held: str = "cup", arm_too: bool = True) -> None:
+    """The held object (and the holding arm) lie over the footprint the navigation plans with, the object upright."""
+    outline = carried_outline(robot, held, arm_too)
+    assert np.abs(outline[:, 0]).max() <= PR2.footprint.length / 2 + 1e-3
+    assert np.abs(outline[:, 1]).max() <= PR2.footprint.width / 2 + 1e-3
+    pose = robot.sim.world.objects[held].EvalPoseInWorld(robot.sim.plant_context)
+    assert pose.rotation().matrix()[2, 2] > 0.98  # upright

@@ -9,7 +9,7 @@ import pytest
 pytest.importorskip("pydrake")
 from executive.robot import ActionState, FailureReason, ObjectQuery, PlanarPose  # noqa: E402
 from executive.world_spec import WorldObject  # noqa: E402
-from tests.drake_helpers import make_robot, run  # noqa: E402
+from tests.drake_helpers import assert_carried_inside_the_footprint, make_robot, run  # noqa: E402
 from tests.small_building import STOREY, TABLE_TOP  # noqa: E402
 
 pytestmark = pytest.mark.drake
@@ -40,6 +40,7 @@ def test_carried_cup_moves_with_the_robot_across_floors_and_is_put_down(tmp_path
         return (X_WT.inverse() @ _cup_pose(robot)).translation()
 
     held = tool_to_cup()
+    assert_carried_inside_the_footprint(robot, "cup-orbit")
     offsets = []
     assert run(robot.navigate_to(PlanarPose(1, 9.0, 5.0, math.pi / 2)),
                lambda u: offsets.append(tool_to_cup())).state is ActionState.SUCCEEDED
@@ -93,6 +94,9 @@ def test_drakes_own_pr2_grasps_and_carries_too(tmp_path, drake_models_path):
     planned = run(robot.plan_grasp(seen.result[0]))
     assert planned.state is ActionState.SUCCEEDED, planned.message
     assert run(robot.grasp(planned.result, "cup")).state is ActionState.SUCCEEDED
+    # Drake's PR2 has a base whose collision hull rises to 0.71 m over the whole footprint: no arm posture
+    # folds inside the footprint above it, so the arm holds the cup back over the base's front edge.
+    assert_carried_inside_the_footprint(robot, "cup-orbit", arm_too=False)
     assert run(robot.navigate_to(PlanarPose(1, 3.0, 1.5, 0.0))).state is ActionState.SUCCEEDED
     cup = _cup_pose(robot).translation()
     assert math.hypot(cup[0] - 3.0, cup[1] - 1.5) < 1.0 and cup[2] > 0.5  # came along, still in the hand

@@ -2,14 +2,16 @@
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
 
 from executive.drake.bench_support import benchmark_table, reachable_cup_positions
-from executive.drake.grasp_planner import GraspPlanner
+from executive.drake.grasp_planner import GraspPlanner, HeldShape
 from executive.robot import FailureReason
 from knowledge.model import Pose, Size
+from knowledge.robot_profile import PR2
 
 TORSO = 0.2
 AT_ORIGIN = (0.0, 0.0, 0.0, 0.0)
@@ -102,3 +104,55 @@ def test_plans_with_drakes_own_pr2_too(drake_models_path) -> None:
     result = drakes.plan(AT_ORIGIN, TORSO, CUP_ON_TABLE, [TABLE])
     assert result.plan is not None, result.message
     assert np.linalg.norm(drakes.tool_position(AT_ORIGIN, TORSO, result.plan.joint_trajectory[-1]) - CUP_ON_TABLE) < 0.01
+
+
+SHELF_FRONT = 0.45  # a 1.2 m shelf top, its front edge where a place leaves it
+SHELF = (Pose(SHELF_FRONT + 0.2, 0.0, 0.6), Size(0.4, 1.2, 1.2))
+
+
+def test_torso_heights_put_the_shoulder_level_with_the_target_first(planner: GraspPlanner) -> None:
+    lo, hi = planner.torso_range
+    shoulder_low = planner.shoulder_position(AT_ORIGIN, lo)[2]
+    heights = planner.torso_heights(AT_ORIGIN, (0.7, -0.2, shoulder_low + 0.1))
+    assert heights[0] == pytest.approx(lo + 0.1)  # level
+    first_below = next(k for k, h in enumerate(heights) if h < heights[0])
+    assert heights[:first_below] == sorted(heights[:first_below])  # then higher and higher
+    assert heights[first_below:] == sorted(heights[first_below:], reverse=True)  # then lower and lower
+    assert planner.torso_heights(AT_ORIGIN, (0.7, -0.2, 1.3))[0] == pytest.approx(hi)  # as high as it goes
+    assert planner.torso_heights(AT_ORIGIN, (0.7, -0.2, 0.5))[0] == pytest.approx(lo)  # as low as it goes
+
+
+def test_a_cup_on_a_high_shelf_needs_the_torso_up(planner: GraspPlanner) -> None:
+    cup = (SHELF_FRONT + 0.15, -0.19, 1.2 + 0.065)
+    assert planner.plan(AT_ORIGIN, planner.torso_range[0], cup, [SHELF]).plan is None
+    result = planner.plan_with_torso(AT_ORIGIN, cup, [SHELF])
+    assert result.plan is not None, result.message
+    assert result.plan.torso == pytest.approx(planner.torso_range[1])
+    grasp = planner.tool_position(AT_ORIGIN, result.plan.torso, result.plan.joint_trajectory[-1])
+    assert np.linalg.norm(grasp - cup) < 0.01
+
+
+def test_a_target_beyond_the_stretched_arm_is_refused_without_inverse_kinematics(planner: GraspPlanner) -> None:
+    """The bound comes from the model (lift axis to tool frame, the arm stretched): 0.90 m for the PR2."""
+    shoulder = planner.shoulder_position(AT_ORIGIN, 0.2)
+    just_beyond = (shoulder[0] + 0.1 + 0.91, shoulder[1], shoulder[2])
+    started = time.perf_counter()
+    result = planner.plan_with_torso(AT_ORIGIN, just_beyond, [])
+    assert result.plan is None and "beyond the r arm's reach" in result.message
+    assert time.perf_counter() - started < 0.05
+    assert planner.reach_shortfall(AT_ORIGIN, 0.2, (shoulder[0] + 0.1 + 0.85, shoulder[1], shoulder[2])) < 0
+
+
+@pytest.mark.parametrize("arm", ["r", "l"])
+@pytest.mark.parametrize("held", [HeldShape(0.045, 0.13), HeldShape(0.09, 0.05)], ids=["cup", "sandwich"])
+def test_the_carry_posture_is_over_the_footprint_and_upright(planner: GraspPlanner, arm: str, held: HeldShape) -> None:
+    """Found from an arm stretched ahead over a table; the tool (and so the object's axis) ends inside the
+    footprint by the object's radius, upright, at any torso height above the base's top."""
+    ahead = planner.plan_with_torso(AT_ORIGIN, (0.7, 0.2 if arm == "l" else -0.2, 0.815), [TABLE], arm=arm)
+    carry = planner.carry_configuration(arm, held, ahead.plan.joint_trajectory[0])
+    assert carry is not None
+    for torso in planner.torso_range:
+        tool = planner.tool_position(AT_ORIGIN, torso, carry, arm)
+        assert abs(tool[0]) <= PR2.footprint.length / 2 - held.radius
+        assert abs(tool[1]) <= PR2.footprint.width / 2 - held.radius
+        assert tool[2] - held.height / 2 > 0.36  # the base's top (drake_models/pr2/pr2.urdf)

@@ -169,16 +169,23 @@ def benchmark_table() -> tuple[Pose, Size]:
     return (Pose(0.55 + depth / 2, 0.0, TABLE_TOP / 2), Size(depth, width, TABLE_TOP))
 
 
-def benchmark_ik(n_poses: int = 50, seed: int = 0, torso_height: float = 0.2) -> dict[str, float]:
-    """IK solve time (pre-grasp and grasp) and success rate over reachable cup poses on a table."""
+def benchmark_ik(n_poses: int = 50, seed: int = 0, torso_height: float | None = None) -> dict[str, float]:
+    """IK solve time (pre-grasp and grasp) and success rate over reachable cup poses on a table, with the
+    torso height the plan chooses (`torso_height` None) or at a fixed height."""
     planner = GraspPlanner(seed=seed)
     table = benchmark_table()
-    times, successes = [], 0
+    times, torsos, successes = [], [], 0
     for position in reachable_cup_positions(n_poses, seed):
-        result = planner.plan((0.0, 0.0, 0.0, 0.0), torso_height, position, [table])
+        if torso_height is None:
+            result = planner.plan_with_torso((0.0, 0.0, 0.0, 0.0), position, [table])
+        else:
+            result = planner.plan((0.0, 0.0, 0.0, 0.0), torso_height, position, [table])
         if result.plan is not None:
             successes += 1
             times.append(result.plan.solve_time)
+            torsos.append(result.plan.torso)
     return {"ik_median_s": statistics.median(times) if times else math.nan,
             "ik_max_s": max(times) if times else math.nan,
-            "ik_success_rate": successes / n_poses, "ik_poses": n_poses}
+            "ik_success_rate": successes / n_poses, "ik_poses": n_poses,
+            "torso": "chosen" if torso_height is None else torso_height,
+            "torso_median_m": statistics.median(torsos) if torsos else math.nan}

@@ -68,6 +68,7 @@ _BASE_JOINTS = ("z", "x", "y", "theta")
 # keep them clear of it.
 _SHOULDER_LINK_SUFFIXES = ("upper_arm_link", "elbow_flex_link")
 _KEEP_OUT_WALL = 0.2  # m: thickness of the boxes that stand for the footprint's sides in the carry IK
+_FOLD_SAMPLES = 11  # configurations checked along a straight joint move into the carry posture
 
 
 def for_arm(arm: str, right_arm_posture: Sequence[float]) -> tuple[float, ...]:
@@ -340,6 +341,30 @@ class GraspPlanner:
                  (time.perf_counter() - start) * 1e3)
         return solution
 
+    def fold(self, base_pose: tuple[float, float, float, float], torso_height: float, start: Sequence[float],
+             end: Sequence[float], arm: str = "r") -> list[tuple[float, ...]]:
+        """Arm configurations from `start` (the tool over the base's front edge) to `end` (the carry posture)
+        that never take the tool farther ahead than it starts, so that what it holds stays over the base:
+        `[end]` when moving the joints straight there does, else via points on the straight line between
+        the two tool positions, each solved from the one before."""
+        X_WB = RigidTransform(RotationMatrix.MakeZRotation(base_pose[3]), [base_pose[0], base_pose[1], base_pose[2]])
+        ahead = lambda q: (X_WB.inverse() @ self.tool_position(base_pose, torso_height, q, arm))[0]  # noqa: E731
+        limit = ahead(start) + self.settings.position_tolerance
+        start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+        if all(ahead((1 - a) * start + a * end) <= limit for a in np.linspace(0.0, 1.0, _FOLD_SAMPLES)):
+            return [tuple(end)]
+        a, b = (self.tool_position(base_pose, torso_height, q, arm) for q in (start, end))
+        steps = max(2, int(math.ceil(np.linalg.norm(b - a) / self.settings.pregrasp_offset)))
+        path, seed = [], start
+        for k in range(1, steps):
+            q = self.waypoint(base_pose, torso_height, a + (b - a) * k / steps, seed, arm)
+            if q is None:
+                LOG.warning("no via point %d of %d while folding the %s arm", k, steps - 1, arm)
+                continue
+            path.append(q)
+            seed = q
+        return [*path, tuple(end)]
+
     def _world_copies(self, body_name: str) -> list[tuple[object, RigidTransform]]:
         """A robot body's geometry (collision shapes, else its visuals) as shapes posed in the world."""
         inspector = self.scene_graph.model_inspector()
@@ -422,6 +447,9 @@ class GraspPlanner:
         tool = self.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self._robot)
         world = self.plant.world_frame()
         ik.AddAngleBetweenVectorsConstraint(tool, [0.0, 0.0, 1.0], world, [0.0, 0.0, 1.0], 0.0, s.vertical_tolerance)
+        # on the arm's own side of the base, so that the arm never reaches across in front of the torso
+        side = [-np.inf, 0.0] if arm == "r" else [0.0, np.inf]
+        ik.AddPositionConstraint(tool, np.zeros(3), world, [-np.inf, side[0], -np.inf], [np.inf, side[1], np.inf])
         prog.AddConstraint(MinimumDistanceLowerBoundConstraint(self.plant, s.clearance, self._plant_context), q)
         prog.AddQuadraticErrorCost(np.eye(len(arm_idx)), nominal, q[arm_idx])
         return prog, q

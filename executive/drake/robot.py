@@ -22,6 +22,7 @@ from pydrake.geometry import Meshcat
 from executive.drake.actions import ActionFailure, GeneratorAction, Steps, finished, move_joints, running, succeeded
 from executive.drake.camera import capture
 from executive.drake.elevator import ride
+from executive.drake.grasp_planner import HeldShape
 from executive.drake.models import ARM_JOINTS
 from executive.drake.navigation import base_state, drive, follow, schedule_base, stop_base, wrap
 from executive.drake.simulation import Simulation, build_simulation
@@ -415,9 +416,12 @@ class DrakeRobot(Robot):
     def _over_front_edge(self, arm: str, z: float) -> tuple[float, float, float]:
         """A tool point over the base's front edge, in line with `arm`'s shoulder, at height `z`: where the
         held object passes between the furniture and the carry posture without sweeping the furniture."""
-        radius, _ = self._held_extent()
-        base = self._base_pose()
-        ahead = PR2.footprint.length / 2 - radius - self.planner().settings.clearance
+        radius, height = self._held_extent()
+        settings, base = self.planner().settings, self._base_pose()
+        # in from the front edge by the object's radius, the gripper's allowed tilt over its half-height
+        # and the planner's clearance
+        ahead = PR2.footprint.length / 2 - radius - height / 2 * math.sin(settings.vertical_tolerance) - \
+            settings.clearance
         _, sy = shoulder_xy(PR2, arm)
         c, s = math.cos(base[3]), math.sin(base[3])
         return (base[0] + c * ahead - s * sy, base[1] + s * ahead + c * sy, z)
@@ -426,27 +430,44 @@ class DrakeRobot(Robot):
         return held_extent(self.sim.world.object_specs[self._held[1]].object_class)
 
     def _to_carry(self, arm: str, plan: GraspPlan, lo: float, hi: float) -> Steps:
-        """From the grasp, lift the object off its support, draw it back over the base and fold the arm
-        into the carry posture, inside the footprint the navigation plans with."""
-        from executive.drake.grasp_planner import HeldShape
-
+        """From the grasp, lift the object off its support, draw it back over the base's front edge and fold
+        the arm into the carry posture, inside the footprint the navigation plans with."""
         planner, base = self.planner(), self._base_pose()
-        grasp, lift = plan.joint_trajectory[-1], self.planner().settings.pregrasp_offset / 2
+        lift = planner.settings.pregrasp_offset / 2
         raised = (plan.object_position[0], plan.object_position[1], plan.object_position[2] + lift)
-        path, seed = [], grasp
-        for point in (raised, self._over_front_edge(arm, raised[2])):
-            q = planner.waypoint(base, plan.torso, point, seed, arm)
+        path = self._via(arm, plan.torso, [raised, self._over_front_edge(arm, raised[2])], plan.joint_trajectory[-1])
+        carry = planner.carry_configuration(arm, HeldShape(*self._held_extent()), path[-1] if path else
+                                            plan.joint_trajectory[-1])
+        if carry is None:
+            LOG.warning("no carry posture for the %s arm holding %s: the arm stays where it is", arm, self._held[0])
+        elif path:
+            path += planner.fold(base, plan.torso, path[-1], carry, arm)
+        return (yield from self._run_arm(arm, path, lo, hi))
+
+    def _from_carry(self, arm: str, plan: GraspPlan) -> list[tuple[float, ...]]:
+        """Configurations from the carry posture to the put-down plan's start: out over the base's front edge
+        at the put-down height (lifted), the way `_to_carry` folds in, reversed."""
+        planner, base = self.planner(), self._base_pose()
+        target = plan.object_position
+        over_edge = self._via(arm, plan.torso, [self._over_front_edge(arm, target[2] + planner.settings.pregrasp_offset / 2)],
+                              plan.joint_trajectory[0])
+        if not over_edge:
+            return []
+        folding = planner.fold(base, plan.torso, over_edge[0], self._arm_configuration(arm), arm)
+        return [*reversed(folding[:-1]), over_edge[0]]
+
+    def _via(self, arm: str, torso: float, points: Sequence[Sequence[float]],
+             seed: Sequence[float]) -> list[tuple[float, ...]]:
+        """Arm configurations with the tool upright at each point in turn, each solved from the one before."""
+        path = []
+        for point in points:
+            q = self.planner().waypoint(self._base_pose(), torso, point, seed, arm)
             if q is None:
-                LOG.warning("no arm configuration with the object at %s on the way to the carry posture", point)
+                LOG.warning("no arm configuration with the tool at %s", tuple(round(v, 2) for v in point))
                 continue
             path.append(q)
             seed = q
-        carry = planner.carry_configuration(arm, HeldShape(*self._held_extent()), seed)
-        if carry is None:
-            LOG.warning("no carry posture for the %s arm holding %s: the arm stays where it is", arm, self._held[0])
-        else:
-            path.append(carry)
-        return (yield from self._run_arm(arm, path, lo, hi))
+        return path
 
     # --- grasp and put down ----------------------------------------------------------------------
     def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
@@ -498,10 +519,7 @@ class DrakeRobot(Robot):
         target = self._reach_point(position)
         plan = self._plan(target, self.obstacles_near(target))
         yield from self._move_torso(plan.torso, 0.0, 0.2)
-        base, lift = self._base_pose(), self.planner().settings.pregrasp_offset / 2
-        over_edge = self.planner().waypoint(base, plan.torso, self._over_front_edge(arm, target[2] + lift),
-                                            plan.joint_trajectory[0], arm)
-        yield from self._run_arm(arm, [q for q in (over_edge,) if q is not None] + list(plan.joint_trajectory), 0.2, 0.6)
+        yield from self._run_arm(arm, self._from_carry(arm, plan) + list(plan.joint_trajectory), 0.2, 0.6)
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], False)
         self._held = None
         yield from move_joints(sim, self._gripper(arm, 1.0), GRIPPER_TIME, 0.6, 0.7, message="releasing")

@@ -1,0 +1,128 @@
+"""Reaching what was found, in the simulation: stances by IK reachability, the torso, putting down, carrying.
+
+Each test builds the one-room world of tests/reach_world.py with a cup where a place in front of the
+furniture cannot reach it (or can only with the torso moved), and runs the mission's own grasp or
+put-down subtree against the Drake robot, or asks the robot directly where the mechanism is the robot's.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import pytest
+
+pytest.importorskip("pydrake")
+from executive.robot import ActionState, Detection, FailureReason, PlanarPose  # noqa: E402
+from executive.world_spec import WorldObject  # noqa: E402
+from knowledge.model import ObjectInstance, Pose, Size  # noqa: E402
+from knowledge.robot_profile import PR2  # noqa: E402
+from tests.drake_helpers import assert_carried_inside_the_footprint, run  # noqa: E402
+from tests.reach_world import FURNITURE, facing, reach_kb, reach_world, top  # noqa: E402
+from tests.tiny_world import clean_blackboard, set_up, tick_until_done, write_board  # noqa: E402, F401
+from trees import blackboard_keys as keys  # noqa: E402
+from trees.context import EventRecorder, MissionContext  # noqa: E402
+from trees.manipulation import grasp_subtree, put_down_subtree  # noqa: E402
+
+pytestmark = pytest.mark.drake
+
+CUP_SIZE = Size(0.09, 0.09, 0.13)
+CUP_MIDDLE = CUP_SIZE.height / 2  # where perception puts a cup's position: its middle
+
+
+def robot_with_cup(tmp_path, start: PlanarPose, furniture: str, xy: tuple[float, float]):
+    """The robot at `start` and a cup at `xy` on the furniture's top, seen there (as perception reports it)."""
+    from executive.drake.robot import DrakeRobot
+
+    semantic_map = reach_world()
+    surface = top(furniture)
+    robot = DrakeRobot.create(semantic_map, [WorldObject("cup", "Cup", (*xy, surface.top))], start,
+                              output_dir=tmp_path)
+    seen = (xy[0], xy[1], surface.top + CUP_MIDDLE)
+    semantic_map.add_object(ObjectInstance("cup-1", ("Cup",), CUP_SIZE))
+    semantic_map.record_observation("cup-1", Pose(*seen), 0.0)
+    return robot, keys.SeenObject("cup-1", Detection("Cup", 1.0, seen))
+
+
+def run_grasp_subtree(robot, target: keys.SeenObject) -> tuple[object, EventRecorder]:
+    events = EventRecorder()
+    context = MissionContext(robot, reach_kb(robot.semantic_map), events)
+    write_board(target=target, arm_failure=None)
+    status, _ = tick_until_done(set_up(grasp_subtree(max_base_moves=2), context), max_ticks=600)
+    return status, events
+
+
+@pytest.mark.parametrize("beyond_edge", [0.45, 0.6, 0.7])
+def test_a_cup_deep_on_a_table_is_grasped_from_the_side_that_reaches_it(tmp_path, beyond_edge):
+    """From the place in front, 0.6 and 0.7 m beyond the front edge are out of reach (0.2 and 0.1 m from
+    the far edge): the robot goes round to the far side, which is free, and grasps from there."""
+    (x, y), (_, width, _) = FURNITURE["table"]
+    front = y - width / 2
+    robot, target = robot_with_cup(tmp_path, facing("table"), "table", (x, front + beyond_edge))
+    status, events = run_grasp_subtree(robot, target)
+    assert status.name == "SUCCESS" and robot.holding() == "cup-1"
+    stances = [e for e in events.of_kind("decision") if e["decision"] == "stance"]
+    if beyond_edge > 0.5:
+        assert len(stances) == 1 and stances[0]["goal"]["y"] > y + width / 2  # beyond the far edge
+        assert stances[0]["goal"]["yaw"] == pytest.approx(-math.pi / 2)  # facing the table
+    assert_carried_inside_the_footprint(robot)
+
+
+def test_a_cup_at_a_far_corner_is_grasped(tmp_path):
+    (x, y), (depth, width, _) = FURNITURE["table"]
+    corner = (x + depth / 2 - 0.06, y + width / 2 - 0.06)
+    robot, target = robot_with_cup(tmp_path, facing("table"), "table", corner)
+    status, events = run_grasp_subtree(robot, target)
+    assert status.name == "SUCCESS" and robot.holding() == "cup-1"
+    assert [e["decision"] for e in events.of_kind("decision")] == ["stance", "grasped"]
+
+
+def test_a_cup_at_the_back_of_a_counter_against_the_wall_is_unreachable_at_once(tmp_path):
+    (x, y), (_, width, _) = FURNITURE["counter"]
+    robot, target = robot_with_cup(tmp_path, facing("counter"), "counter", (x, y + width / 2 - 0.06))
+    planned = run(robot.plan_grasp(target.detection))
+    assert planned.failure is FailureReason.UNREACHABLE
+    started = time.perf_counter()
+    stance = run(robot.find_stance(target.detection.position, top("counter")))
+    assert time.perf_counter() - started < 1.0
+    assert stance.failure is FailureReason.UNREACHABLE
+    assert "no stance reaches" in stance.message and "counter" in stance.message
+    assert "south: beyond the arm's reach" in stance.message  # each side says why
+    assert robot.stats().travel_distance == 0.0
+
+
+@pytest.mark.parametrize("furniture, torso", [("shelf", PR2.arm.torso_travel[1]), ("bench", PR2.arm.torso_travel[0])])
+def test_the_torso_goes_up_for_a_high_shelf_and_down_for_a_low_bench(tmp_path, furniture, torso):
+    """Shelf top 1.2 m: the shoulder cannot come level, so the torso goes all the way up; bench top
+    0.45 m: all the way down (the shoulder as near the cup's height as it gets)."""
+    (x, y), _ = FURNITURE[furniture]
+    robot, target = robot_with_cup(tmp_path, facing(furniture), furniture, (x, y))
+    planned = run(robot.plan_grasp(target.detection))
+    assert planned.state is ActionState.SUCCEEDED, planned.message
+    assert planned.result.torso == pytest.approx(torso, abs=1e-3)
+    started = robot.sim.time
+    assert run(robot.grasp(planned.result, "cup-1")).state is ActionState.SUCCEEDED
+    assert robot.sim.joint_position("torso_lift_joint") == pytest.approx(torso, abs=0.01)
+    assert robot.sim.time - started >= abs(torso - 0.1) / 0.013  # no faster than the lift's speed limit
+    assert_carried_inside_the_footprint(robot)
+
+
+def test_the_default_put_down_on_a_deep_table_lands_on_the_table_within_reach(tmp_path):
+    """Delivered to a 1.4 m deep table without a point: not its centre (0.7 m in, out of reach), but the
+    free point nearest the robot, near the front edge."""
+    (x, y), (depth, width, height) = FURNITURE["table"]
+    robot, target = robot_with_cup(tmp_path, facing("table"), "table", (x, y - width / 2 + 0.15))
+    assert run_grasp_subtree(robot, target)[0].name == "SUCCESS"
+    deep = top("deep-table")
+    stand = facing("deep-table")
+    assert run(robot.navigate_to(stand)).state is ActionState.SUCCEEDED
+    events = EventRecorder()
+    context = MissionContext(robot, reach_kb(robot.semantic_map), events)
+    write_board(delivery=keys.Delivery(stand, deep), target=target, arm_failure=None)
+    status, _ = tick_until_done(set_up(put_down_subtree(), context), max_ticks=600)
+    assert status.name == "SUCCESS" and robot.holding() is None
+    robot.sim.advance(1.0)  # let go and tucked: the cup stands by itself
+    cup = robot.sim.world.objects["cup"].EvalPoseInWorld(robot.sim.plant_context)
+    assert deep.contains(cup.translation()[:2], inset=CUP_SIZE.depth / 2)  # on the top, not over its edge
+    assert cup.translation()[2] == pytest.approx(deep.top, abs=0.01) and cup.rotation().matrix()[2, 2] > 0.99
+    assert deep.to_local(cup.translation()[:2])[1] < -deep.size[1] / 2 + 0.2  # near the front edge
+    assert [e["decision"] for e in events.of_kind("decision")] == ["put-down point", "delivered"]
