@@ -113,8 +113,8 @@ def supporting_surface(context: MissionContext, instance: str) -> Surface | None
     return Surface.from_furniture(furniture) if isinstance(furniture, Furniture) else None
 
 
-class ReachFailed(py_trees.behaviours.CheckBlackboardVariableValue):
-    """Condition: did the last plan or put-down fail UNREACHABLE? (Then the base must move.)"""
+class WithinReach(py_trees.behaviours.CheckBlackboardVariableValue):
+    """Condition: the last plan or put-down did not fail UNREACHABLE (else the base must move)."""
 
     def __init__(self, name: str):
         super().__init__(name, py_trees.common.ComparisonExpression(
@@ -165,7 +165,7 @@ class FindStance(RobotActionLeaf):
 def approach_subtree(label: str, reads: Sequence[str], target_of: TargetOf) -> py_trees.behaviour.Behaviour:
     """Nothing to do unless the arm last failed UNREACHABLE; then find a stance that reaches and drive there."""
     return py_trees.composites.Selector(f"{label} / approach if out of reach", memory=True, children=[
-        ReachFailed(f"{label} / within reach?"),
+        WithinReach(f"{label} / within reach?"),
         py_trees.composites.Sequence(f"{label} / move the base", memory=True, children=[
             FindStance(f"{label} / find a stance", reads, target_of),
             DriveTo(f"{label} / drive to the stance", keys.STANCE),
@@ -357,6 +357,6 @@ def put_down_subtree(max_base_moves: int = 2) -> py_trees.behaviour.Behaviour:
         ChoosePutDownPoint(),
         py_trees.behaviours.SetBlackboardVariable("Put down / forget arm failures",
                                                   f"{keys.NAMESPACE}/{keys.ARM_FAILURE}", None, overwrite=True),
-        _with_base_moves("Put down", [approach_subtree("Put down", [keys.PUT_DOWN, keys.DELIVERY], _put_down_target), PutDown()],
-                         max_base_moves),
+        _with_base_moves("Put down", [approach_subtree("Put down", [keys.PUT_DOWN, keys.DELIVERY], _put_down_target),
+                                      PutDown()], max_base_moves),
     ])

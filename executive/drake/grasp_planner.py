@@ -298,8 +298,8 @@ class GraspPlanner:
         idx = self._arm_indices(arm)
         trajectory = tuple(tuple(float(v) for v in q[idx]) for q in path)
         LOG.debug("grasp planned for %s in %.1f ms", target, elapsed * 1e3)
-        return GraspPlanResult(GraspPlan(arm, tuple(float(v) for v in target), trajectory, float(torso_height), elapsed),
-                               None, f"grasp planned in {elapsed * 1e3:.0f} ms")
+        plan = GraspPlan(arm, tuple(float(v) for v in target), trajectory, float(torso_height), elapsed)
+        return GraspPlanResult(plan, None, f"grasp planned in {elapsed * 1e3:.0f} ms")
 
     def _grasp_path(self, q_fixed: np.ndarray, arm: str, target: np.ndarray,
                     approach: np.ndarray) -> tuple[list[np.ndarray] | None, str]:

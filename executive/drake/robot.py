@@ -56,7 +56,7 @@ HOLD_DISTANCE = 0.06  # m: the closing gripper holds a body whose grasp point is
 OBSTACLE_RADIUS = 1.5  # m: map furniture this near the target goes to the grasp planner
 HEAD_TIME = 0.8
 PLACE_CLEARANCE = 0.01  # m: an object is let go this high above its delivery pose
-SUPPORT_TOLERANCE = 0.05  # m: a point this near a top's height (above it) is on it
+SUPPORT_TOLERANCE = 0.05  # m: a point this near a top's height is on it
 STANCES_PER_SIDE = 3  # most comfortable free stances per side of the furniture that go to the IK check
 TORSO_JOINT = "torso_lift_joint"
 
@@ -448,9 +448,8 @@ class DrakeRobot(Robot):
         """Configurations from the carry posture to the put-down plan's start: out over the base's front edge
         at the put-down height (lifted), the way `_to_carry` folds in, reversed."""
         planner, base = self.planner(), self._base_pose()
-        target = plan.object_position
-        over_edge = self._via(arm, plan.torso, [self._over_front_edge(arm, target[2] + planner.settings.pregrasp_offset / 2)],
-                              plan.joint_trajectory[0])
+        lifted = plan.object_position[2] + planner.settings.pregrasp_offset / 2
+        over_edge = self._via(arm, plan.torso, [self._over_front_edge(arm, lifted)], plan.joint_trajectory[0])
         if not over_edge:
             return []
         folding = planner.fold(base, plan.torso, over_edge[0], self._arm_configuration(arm), arm)
