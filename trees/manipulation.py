@@ -141,7 +141,8 @@ class FindStance(RobotActionLeaf):
 
     def start(self) -> RobotAction | Status:
         self._target, surface = self.target_of(self.context, self.bb.get)
-        if self._none_from is not None and self._none_from[:2] == (self._target, self.context.robot.pose()):
+        if self._none_from is not None and self._none_from[0] == self._target and \
+                _same_stance(self._none_from[1], self.context.robot.pose()):
             return self.fail(FailureReason.UNREACHABLE.value, self._none_from[2])
         self.doing = "finding where to stand to reach ({:.2f}, {:.2f}, {:.2f})".format(*self._target) + \
             (f" on {surface.name}" if surface is not None and surface.name else "")
@@ -160,6 +161,11 @@ class FindStance(RobotActionLeaf):
         if update.failure is FailureReason.UNREACHABLE:
             self._none_from = (self._target, self.context.robot.pose(), update.message)
         return super().failed(update)
+
+
+def _same_stance(a: PlanarPose, b: PlanarPose) -> bool:
+    """Too near each other for a stance search from one to answer differently from the other."""
+    return a.floor == b.floor and math.hypot(a.x - b.x, a.y - b.y) < MIN_USEFUL_MOVE
 
 
 def approach_subtree(label: str, reads: Sequence[str], target_of: TargetOf) -> py_trees.behaviour.Behaviour:

@@ -412,23 +412,38 @@ class GraspPlanner:
         return held_id
 
     def _solve_carry_ik(self, q_fixed: np.ndarray, arm: str, near: np.ndarray) -> tuple[float, ...] | None:
-        """The posture nearest `near` that meets the carry constraints, from `near`, then from CARRY_POSTURES,
-        then from random postures."""
+        """The posture nearest `near` that meets the carry constraints, solved toward `near` from `near` and
+        from each of CARRY_POSTURES; failing that, toward each of CARRY_POSTURES from itself (the one
+        nearest `near` wins); failing that, toward `near` from random postures."""
         lower, upper = self.arm_limits(arm)
+        postures = [np.asarray(for_arm(arm, posture)) for posture in CARRY_POSTURES]
+        toward_near = [(near, seed) for seed in (near, *postures)]
+        toward_postures = [(posture, posture) for posture in postures]
+        at_random = [(near, self._rng.uniform(lower, upper)) for _ in range(self.settings.restarts)]
+        for attempts, first_will_do in ((toward_near, True), (toward_postures, False), (at_random, True)):
+            found = []
+            for nominal, seed in attempts:
+                q = self._carry_attempt(q_fixed, arm, nominal, seed)
+                if q is not None:
+                    found.append(q)
+                    if first_will_do:
+                        break
+            if found:
+                return tuple(float(v) for v in min(found, key=lambda q: float(np.linalg.norm(q - near))))
+        return None
+
+    def _carry_attempt(self, q_fixed: np.ndarray, arm: str, nominal: np.ndarray, seed: np.ndarray) -> np.ndarray | None:
         arm_idx = self._arm_indices(arm)
-        prog, q = self._carry_ik(q_fixed, arm, near)
-        seeds = [near, *(np.asarray(for_arm(arm, posture)) for posture in CARRY_POSTURES),
-                 *(self._rng.uniform(lower, upper) for _ in range(self.settings.restarts))]
-        for seed in seeds:
-            guess = q_fixed.copy()
-            guess[arm_idx] = seed
-            result = Solve(prog, guess, self._options)
-            solution = result.GetSolution(q)
-            LOG.debug("carry IK: %s", result.get_solution_result())
-            # SNOPT sometimes stops short of its optimality tolerance at a point that meets every
-            # constraint: for a posture, meeting the constraints is what counts.
-            if result.is_success() or prog.CheckSatisfied(prog.GetAllConstraints(), solution, 1e-5):
-                return tuple(float(v) for v in solution[arm_idx])
+        prog, q = self._carry_ik(q_fixed, arm, nominal)
+        guess = q_fixed.copy()
+        guess[arm_idx] = seed
+        result = Solve(prog, guess, self._options)
+        solution = result.GetSolution(q)
+        LOG.debug("carry IK: %s", result.get_solution_result())
+        # SNOPT sometimes stops short of its optimality tolerance at a point that meets every constraint:
+        # for a posture, meeting the constraints is what counts.
+        if result.is_success() or prog.CheckSatisfied(prog.GetAllConstraints(), solution, 1e-5):
+            return solution[arm_idx]
         return None
 
     def _carry_ik(self, q_fixed: np.ndarray, arm: str, nominal: np.ndarray):
