@@ -156,3 +156,12 @@ def test_the_carry_posture_is_over_the_footprint_and_upright(planner: GraspPlann
         assert abs(tool[0]) <= PR2.footprint.length / 2 - held.radius
         assert abs(tool[1]) <= PR2.footprint.width / 2 - held.radius
         assert tool[2] - held.height / 2 > 0.36  # the base's top (drake_models/pr2/pr2.urdf)
+
+
+def test_the_torso_stays_put_when_the_shoulder_is_already_a_little_above_the_target(planner: GraspPlanner) -> None:
+    lo, _ = planner.torso_range
+    shoulder_low = planner.shoulder_position(AT_ORIGIN, lo)[2]
+    target = (0.7, -0.2, shoulder_low + 0.05)
+    assert planner.torso_heights(AT_ORIGIN, target, current=0.1)[0] == pytest.approx(0.1)  # shoulder 5 cm above
+    assert planner.torso_heights(AT_ORIGIN, target, current=0.0)[0] == pytest.approx(0.05)  # below: level it
+    assert planner.torso_heights(AT_ORIGIN, (0.7, -0.2, 0.5), current=0.1)[0] == pytest.approx(lo)  # far above

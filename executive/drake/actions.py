@@ -8,7 +8,7 @@ exactly one slice. Sub-actions compose with `yield from run(...)`, and a failure
 from __future__ import annotations
 
 import logging
-from typing import Callable, Generator, Mapping
+from typing import Callable, Collection, Generator, Mapping
 
 from executive.drake.simulation import Simulation
 from executive.robot import ActionState, ActionUpdate, FailureReason, RobotAction
@@ -16,7 +16,7 @@ from executive.robot import ActionState, ActionUpdate, FailureReason, RobotActio
 LOG = logging.getLogger(__name__)
 
 SLICE = 0.5  # simulated seconds per advance()
-SETTLE_STEP = 0.05  # s: how often a motion checks whether the joints have arrived
+SETTLE_STEP = 0.1  # s: how often a motion checks whether the joints have arrived
 SETTLE_LIMIT = 2.0  # s a motion waits at most for its joints to arrive after its reference has
 Steps = Generator[ActionUpdate, None, ActionUpdate]
 
@@ -86,9 +86,11 @@ def run(action: RobotAction, lo: float = 0.0, hi: float = 1.0) -> Steps:
 
 
 def move_joints(sim: Simulation, targets: Mapping[str, float], duration: float, lo: float = 0.0, hi: float = 1.0,
-                settle: float = 0.3, message: str = "moving", tolerance: float | None = None) -> Steps:
+                settle: float = 0.3, message: str = "moving", tolerance: float | None = None,
+                waited_for: Collection[str] | None = None) -> Steps:
     """Drive the named robot joints linearly to `targets` and wait `settle`; with `tolerance`, then on
-    until every one of them is that near its target (for at most SETTLE_LIMIT more)."""
+    until every one of them (of `waited_for`, if given) is that near its target (for at most SETTLE_LIMIT
+    more)."""
     reference = sim.robot_reference
     reference.start_at(sim.time)
     end = reference.append(duration, targets) + settle
@@ -96,8 +98,9 @@ def move_joints(sim: Simulation, targets: Mapping[str, float], duration: float, 
     while sim.time < end - 1e-9:
         sim.advance(min(SLICE, end - sim.time))
         yield running(lo + (hi - lo) * (sim.time - start) / (end - start), message)
-    while tolerance is not None and sim.time < end + SETTLE_LIMIT and \
-            max(abs(sim.joint_position(name) - q) for name, q in targets.items()) > tolerance:
+    watched = [(name, q) for name, q in targets.items() if waited_for is None or name in waited_for]
+    while tolerance is not None and watched and sim.time < end + SETTLE_LIMIT and \
+            max(abs(sim.joint_position(name) - q) for name, q in watched) > tolerance:
         sim.advance(SETTLE_STEP)
     return succeeded()
 

@@ -69,6 +69,7 @@ _BASE_JOINTS = ("z", "x", "y", "theta")
 _SHOULDER_LINK_SUFFIXES = ("upper_arm_link", "elbow_flex_link")
 _KEEP_OUT_WALL = 0.2  # m: thickness of the boxes that stand for the footprint's sides in the carry IK
 _FOLD_SAMPLES = 11  # configurations checked along a straight joint move into the carry posture
+_FOLD_HALVINGS = 3  # at most this many levels of via points on the way into the carry posture
 
 
 def for_arm(arm: str, right_arm_posture: Sequence[float]) -> tuple[float, ...]:
@@ -131,9 +132,12 @@ class GraspPlanner:
         self._q_default = self.plant.GetPositions(self._plant_context).copy()
         torso = self.plant.GetJointByName("torso_lift_joint", self._robot)
         self.torso_range = (float(torso.position_lower_limits()[0]), float(torso.position_upper_limits()[0]))
-        self._lift_offset, self._arm_length = {}, {}
+        self._lift_offset, self._arm_length, self._nominal_drop = {}, {}, {}
         for arm in ("r", "l"):
             self._lift_offset[arm], self._arm_length[arm] = self._measure_arm(arm)
+            origin = (0.0, 0.0, 0.0, 0.0)
+            self._nominal_drop[arm] = float(self.shoulder_position(origin, 0.0, arm)[2]
+                                            - self.tool_position(origin, 0.0, nominal_arm(arm), arm)[2])
         self._carry_cache: dict[tuple, tuple[float, ...] | None] = {}
         # A restart from elsewhere beats a long struggle from a bad start.
         self._options = SolverOptions()
@@ -235,25 +239,29 @@ class GraspPlanner:
         return float(math.hypot(math.hypot(d[0], d[1]) - self._lift_offset[arm], d[2]) - self._arm_length[arm])
 
     def torso_heights(self, base_pose: tuple[float, float, float, float], target: Sequence[float],
-                      arm: str = "r") -> list[float]:
+                      arm: str = "r", current: float | None = None) -> list[float]:
         """Torso heights to try for `target`, the most comfortable first: the shoulder level with the
-        target, then heights with the shoulder above it (nearest first), then below it (nearest first)."""
+        target, then heights with the shoulder above it (nearest first), then below it (nearest first).
+        The `current` height goes first when it already puts the shoulder above the target by no more
+        than the nominal posture drops the tool below the shoulder: the lift is slow, and not needed."""
         lo, hi = self.torso_range
-        shoulder_at_lo = self.shoulder_position(base_pose, lo, arm)[2]
-        level = float(np.clip(lo + target[2] - shoulder_at_lo, lo, hi))
+        exactly_level = lo + target[2] - self.shoulder_position(base_pose, lo, arm)[2]
+        level = float(np.clip(exactly_level, lo, hi))
         samples = np.linspace(lo, hi, self.settings.torso_samples)
         heights = [level] + [float(h) for h in samples if abs(h - level) > 1e-3]
         above = sorted((h for h in heights if h >= level), key=lambda h: h - level)
         below = sorted((h for h in heights if h < level), key=lambda h: level - h)
+        if current is not None and 0.0 <= current - exactly_level <= self._nominal_drop[arm]:
+            return [current] + [h for h in above + below if abs(h - current) > 1e-3]
         return above + below
 
     def plan_with_torso(self, base_pose: tuple[float, float, float, float],
                         object_position: tuple[float, float, float], obstacles: Sequence[tuple[Pose, Size]] = (),
-                        arm: str = "r") -> GraspPlanResult:
+                        arm: str = "r", current: float | None = None) -> GraspPlanResult:
         """`plan` at the first torso height (in `torso_heights` order) that works."""
         start = time.perf_counter()
         failures = []
-        for torso in self.torso_heights(base_pose, object_position, arm):
+        for torso in self.torso_heights(base_pose, object_position, arm, current):
             result = self.plan(base_pose, torso, object_position, obstacles, arm)
             if result.plan is not None:
                 plan = dataclasses.replace(result.plan, solve_time=time.perf_counter() - start)
@@ -345,25 +353,26 @@ class GraspPlanner:
              end: Sequence[float], arm: str = "r") -> list[tuple[float, ...]]:
         """Arm configurations from `start` (the tool over the base's front edge) to `end` (the carry posture)
         that never take the tool farther ahead than it starts, so that what it holds stays over the base:
-        `[end]` when moving the joints straight there does, else via points on the straight line between
-        the two tool positions, each solved from the one before."""
-        X_WB = RigidTransform(RotationMatrix.MakeZRotation(base_pose[3]), [base_pose[0], base_pose[1], base_pose[2]])
-        ahead = lambda q: (X_WB.inverse() @ self.tool_position(base_pose, torso_height, q, arm))[0]  # noqa: E731
+        `[end]` when moving the joints straight there does, else with via points, each halfway between its
+        neighbours' tool positions (the tool upright), as many halvings as it takes."""
+        X_BW = RigidTransform(RotationMatrix.MakeZRotation(base_pose[3]),
+                              [base_pose[0], base_pose[1], base_pose[2]]).inverse()
+        ahead = lambda q: (X_BW @ self.tool_position(base_pose, torso_height, q, arm))[0]  # noqa: E731
         limit = ahead(start) + self.settings.position_tolerance
-        start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
-        if all(ahead((1 - a) * start + a * end) <= limit for a in np.linspace(0.0, 1.0, _FOLD_SAMPLES)):
-            return [tuple(end)]
-        a, b = (self.tool_position(base_pose, torso_height, q, arm) for q in (start, end))
-        steps = max(2, int(math.ceil(np.linalg.norm(b - a) / self.settings.pregrasp_offset)))
-        path, seed = [], start
-        for k in range(1, steps):
-            q = self.waypoint(base_pose, torso_height, a + (b - a) * k / steps, seed, arm)
-            if q is None:
-                LOG.warning("no via point %d of %d while folding the %s arm", k, steps - 1, arm)
-                continue
-            path.append(q)
-            seed = q
-        return [*path, tuple(end)]
+
+        def between(a: np.ndarray, b: np.ndarray, depth: int) -> list[np.ndarray]:
+            if depth == _FOLD_HALVINGS or all(ahead((1 - t) * a + t * b) <= limit
+                                              for t in np.linspace(0.0, 1.0, _FOLD_SAMPLES)):
+                return [b]
+            middle = (self.tool_position(base_pose, torso_height, a, arm)
+                      + self.tool_position(base_pose, torso_height, b, arm)) / 2
+            via = self.waypoint(base_pose, torso_height, middle, a, arm)
+            if via is None:
+                LOG.warning("no via point while folding the %s arm at %s", arm, np.round(middle, 2))
+                return [b]
+            return between(a, np.asarray(via), depth + 1) + between(np.asarray(via), b, depth + 1)
+
+        return [tuple(float(v) for v in q) for q in between(np.asarray(start, float), np.asarray(end, float), 0)]
 
     def _world_copies(self, body_name: str) -> list[tuple[object, RigidTransform]]:
         """A robot body's geometry (collision shapes, else its visuals) as shapes posed in the world."""

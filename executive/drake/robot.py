@@ -50,6 +50,8 @@ from knowledge.semantic_map import SemanticMap
 LOG = logging.getLogger(__name__)
 
 ARM_SEGMENT_TIME = 1.5  # s per configuration of a planned arm trajectory, at least
+VIA_SEGMENT_TIME = 0.6  # s per via point between a plan and the carry posture, at least
+SETTLE_TIME = 0.3  # s a planned arm configuration is held before what follows
 ARM_TOLERANCE = 0.01  # rad: an arm motion is over once every joint is this near its target
 GRIPPER_TIME = 0.6
 HOLD_DISTANCE = 0.06  # m: the closing gripper holds a body whose grasp point is this near its tool frame
@@ -268,8 +270,9 @@ class DrakeRobot(Robot):
         """A plan (torso height included) for the first of `arms` that reaches `target` from `base`."""
         base = base or self._base_pose()
         messages = []
+        current = self.sim.joint_position(TORSO_JOINT)
         for arm in arms or self._arms_for(target):
-            result = self.planner().plan_with_torso(base, tuple(float(v) for v in target), obstacles, arm=arm)
+            result = self.planner().plan_with_torso(base, tuple(float(v) for v in target), obstacles, arm, current)
             if result.plan is not None:
                 return result.plan
             messages.append(f"{arm} arm: {result.message}")
@@ -377,17 +380,24 @@ class DrakeRobot(Robot):
                 targets[name] = lo + fraction * (hi - lo)
         return targets
 
-    def _run_arm(self, arm: str, configurations: Sequence[Sequence[float]], lo: float, hi: float) -> Steps:
-        """Through each configuration in turn, each segment no faster than the joints' speed limits allow
-        and until the arm has settled there (what follows, a grasp or a drive, assumes it has)."""
+    def _run_arm(self, arm: str, configurations: Sequence[Sequence[float]], lo: float, hi: float,
+                 via: bool = False) -> Steps:
+        """Through each configuration in turn, each segment taking ARM_SEGMENT_TIME (VIA_SEGMENT_TIME for
+        via points) or as long as the joints' speed limits need, and until the arm has arrived there (what
+        follows, a grasp or a drive, assumes it has); a plan's configurations are also given time to settle."""
         n = max(len(configurations), 1)
         for k, configuration in enumerate(configurations):
             targets = self._arm_targets(arm, configuration)
-            duration = max([ARM_SEGMENT_TIME] + [abs(q - self.sim.joint_position(name)) / self._speed_limit(name)
-                                                 for name, q in targets.items()])
+            duration = self._segment_time(targets, VIA_SEGMENT_TIME if via else ARM_SEGMENT_TIME)
             yield from move_joints(self.sim, targets, duration, lo + (hi - lo) * k / n, lo + (hi - lo) * (k + 1) / n,
-                                   message="moving the arm", tolerance=ARM_TOLERANCE)
+                                   settle=0.0 if via else SETTLE_TIME, message="moving the arm",
+                                   tolerance=ARM_TOLERANCE)
         return succeeded()
+
+    def _segment_time(self, targets: dict[str, float], at_least: float) -> float:
+        """How long moving the joints to `targets` takes at their speed limits, or `at_least`."""
+        return max([at_least] + [abs(q - self.sim.joint_position(name)) / self._speed_limit(name)
+                                 for name, q in targets.items()])
 
     def _speed_limit(self, joint_name: str) -> float:
         return float(self.sim.plant.GetJointByName(joint_name, self.sim.world.robot).velocity_upper_limits()[0])
@@ -396,15 +406,15 @@ class DrakeRobot(Robot):
         tuck = [TUCK[f"{arm}_{name}"] for name in ARM_JOINTS]
         return (yield from self._run_arm(arm, [tuck], lo, hi))
 
-    def _move_torso(self, height: float, lo: float, hi: float, also: dict[str, float] | None = None) -> Steps:
-        """Drive the torso to `height` at the lift joint's speed limit (the model's), with `also` meanwhile."""
-        duration = abs(height - self.sim.joint_position(TORSO_JOINT)) / self._speed_limit(TORSO_JOINT)
-        if also:
-            duration = max(duration, GRIPPER_TIME)
-        elif duration < 1e-3:
-            return succeeded()
-        return (yield from move_joints(self.sim, {TORSO_JOINT: height, **(also or {})}, duration, lo, hi,
-                                       message=f"moving the torso to {height:.2f} m"))
+    def _move_torso(self, height: float, lo: float, hi: float, also: dict[str, float],
+                    at_least: float = 0.0) -> Steps:
+        """Drive the torso to `height` at the lift joint's speed limit (the model's) while the joints in
+        `also` move to their targets; the lift is slow, so the arm's first move goes along with it."""
+        targets = {TORSO_JOINT: height, **also}
+        moving = [name for name in targets if "finger" not in name]  # fingers stop where the object is
+        return (yield from move_joints(self.sim, targets, self._segment_time(targets, at_least), lo, hi,
+                                       message=f"moving the torso to {height:.2f} m", tolerance=ARM_TOLERANCE,
+                                       waited_for=moving))
 
     def _tool_position(self, arm: str) -> np.ndarray:
         frame = self.sim.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self.sim.world.robot)
@@ -442,7 +452,7 @@ class DrakeRobot(Robot):
             LOG.warning("no carry posture for the %s arm holding %s: the arm stays where it is", arm, self._held[0])
         elif path:
             path += planner.fold(base, plan.torso, path[-1], carry, arm)
-        return (yield from self._run_arm(arm, path, lo, hi))
+        return (yield from self._run_arm(arm, path, lo, hi, via=True))
 
     def _from_carry(self, arm: str, plan: GraspPlan) -> list[tuple[float, ...]]:
         """Configurations from the carry posture to the put-down plan's start: out over the base's front edge
@@ -477,8 +487,10 @@ class DrakeRobot(Robot):
 
     def _grasp(self, plan: GraspPlan, object_name: str) -> Steps:
         sim, arm = self.sim, plan.arm
-        yield from self._move_torso(plan.torso, 0.0, 0.15, also=self._gripper(arm, 1.0))
-        yield from self._run_arm(arm, plan.joint_trajectory, 0.15, 0.55)
+        first, *approach = plan.joint_trajectory
+        yield from self._move_torso(plan.torso, 0.0, 0.25, {**self._gripper(arm, 1.0), **self._arm_targets(arm, first)},
+                                    ARM_SEGMENT_TIME)
+        yield from self._run_arm(arm, approach, 0.25, 0.55)
         yield from move_joints(sim, self._gripper(arm, 0.7), GRIPPER_TIME, 0.55, 0.65, message="closing the gripper")
         body_object, distance = self._nearest_object(arm)
         if body_object is None or distance > HOLD_DISTANCE:
@@ -517,8 +529,10 @@ class DrakeRobot(Robot):
         name, body_object, arm = self._held
         target = self._reach_point(position)
         plan = self._plan(target, self.obstacles_near(target))
-        yield from self._move_torso(plan.torso, 0.0, 0.2)
-        yield from self._run_arm(arm, self._from_carry(arm, plan) + list(plan.joint_trajectory), 0.2, 0.6)
+        vias = self._from_carry(arm, plan) or [plan.joint_trajectory[0]]
+        yield from self._move_torso(plan.torso, 0.0, 0.25, self._arm_targets(arm, vias[0]), VIA_SEGMENT_TIME)
+        yield from self._run_arm(arm, vias[1:], 0.25, 0.35, via=True)
+        yield from self._run_arm(arm, plan.joint_trajectory, 0.35, 0.6)
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], False)
         self._held = None
         yield from move_joints(sim, self._gripper(arm, 1.0), GRIPPER_TIME, 0.6, 0.7, message="releasing")
