@@ -48,7 +48,10 @@ from trees.mission import MissionSpec, build_mission_tree, named_subtrees
 log = logging.getLogger(__name__)
 
 RobotFactory = Callable[[MissionSetup, Path, bool], Robot]
+# Called with every event as events.jsonl gets it, and with "progress" records (below) that the file never sees.
+EventListener = Callable[[dict[str, Any]], None]
 PROGRESS_EVERY = 20  # ticks between progress-line refreshes (and on every status change)
+PROGRESS_INTERVAL = 0.25  # seconds of wall time between "progress" records to a listener (and on every status change)
 POSE_STEP = 0.5  # metres the robot moves before the event log gets another "pose" event
 TURN_STEP = 0.5  # radians it turns, likewise
 
@@ -93,6 +96,7 @@ class MissionReport:
     failure: str | None  # why the mission failed: the failed phase and what its attempts came to, or why it stopped
     outputs: dict[str, str] = field(default_factory=dict)
     order: str = "paper-eu"  # the commonsense strategy's visiting order
+    first: str | None = None  # the location searched before the strategy's order (the interactive mode's pick)
 
     def to_json(self) -> str:
         return json.dumps(asdict(self), indent=2)
@@ -102,11 +106,14 @@ class EventLog(EventRecorder):
     """The mission's events in memory and in events.jsonl, each stamped with tick, sim time and robot pose.
 
     Until the robot exists (set-up) events carry the start pose; a robot that fails to answer (it crashed)
-    is logged with its last known pose."""
+    is logged with its last known pose. A `listener` (the web server's pipe) is told every event once the
+    file has it, and `tell` sends it records that are not logged; a listener that raises is logged once
+    and dropped, so that a vanished listener never stops the mission."""
 
-    def __init__(self, path: Path, start: PlanarPose | None):
+    def __init__(self, path: Path, start: PlanarPose | None, listener: EventListener | None = None):
         super().__init__()
         self.path = path
+        self.listener = listener
         self._handle: TextIO = path.open("w", encoding="utf-8")
         self.robot: Robot | None = None
         self._last_pose = start
@@ -131,15 +138,33 @@ class EventLog(EventRecorder):
                 or abs(math.remainder(pose.yaw - last.yaw, math.tau)) >= TURN_STEP:
             self.emit("pose")
 
-    def emit(self, kind: str, /, **fields: Any) -> None:
+    def _stamped(self, kind: str, fields: dict[str, Any]) -> dict[str, Any]:
         pose, sim_time = self._robot_state()  # with every event, so that the log alone replays where the robot was
-        self._last_logged = pose
         robot = None if pose is None else {"floor": pose.floor, "x": round(pose.x, 3), "y": round(pose.y, 3),
                                            "yaw": round(pose.yaw, 3)}
-        event = {"kind": kind, "tick": self.tick, "sim_time": round(sim_time, 4), "robot": robot, **fields}
+        return {"kind": kind, "tick": self.tick, "sim_time": round(sim_time, 4), "robot": robot, **fields}
+
+    def emit(self, kind: str, /, **fields: Any) -> None:
+        event = self._stamped(kind, fields)
+        self._last_logged = self._last_pose
         self.events.append(event)
         self._handle.write(json.dumps(event, default=str) + "\n")
         self._handle.flush()
+        self._notify(event)
+
+    def tell(self, kind: str, /, **fields: Any) -> None:
+        """A stamped record for the listener only (the progress line's content), not for the log."""
+        if self.listener is not None:
+            self._notify(self._stamped(kind, fields))
+
+    def _notify(self, record: dict[str, Any]) -> None:
+        if self.listener is None:
+            return
+        try:
+            self.listener(record)
+        except Exception:  # noqa: BLE001 - the mission goes on without its listener
+            log.warning("the event listener failed; the mission goes on without it", exc_info=True)
+            self.listener = None
 
     def close(self) -> None:
         self._handle.close()
@@ -236,18 +261,24 @@ def _collect_images(events: EventLog, camera_dir: Path) -> None:
 
 def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, strategy: str | None = None,
                 greedy: bool | None = None, order: str | None = None, robot_factory: RobotFactory | None = None,
-                progress: bool = True) -> MissionReport:
+                progress: bool = True, first: str | None = None,
+                listener: EventListener | None = None) -> MissionReport:
     """Run the scenario's mission to the end (success, failure or an exhausted budget) and report.
 
-    Bad input (ScenarioError, RunDirectoryError) is raised before anything in `out_dir` changes. A signal
+    `first`: a place or known instance of the map to search before the strategy's order (MissionSpec.first).
+    `listener`: told every event as it is logged and, at most every PROGRESS_INTERVAL seconds and at each
+    status change, a "progress" record that is not logged: `action` (the running leaf), `feedback` (its
+    feedback message, e.g. "driving to ... (40%)"), `room`, with the usual tick, sim time and robot pose.
+
+    Bad input (ScenarioError, RunDirectoryError, InputError) is raised before anything in `out_dir` changes. A signal
     ends the run with a report and is then raised again as StopRequested. Signals are held throughout,
     except while setting up (where they interrupt at once) and checked between ticks, so that the
     clean-up itself is never cut short."""
     with stop_signals() as signals, signals.held():
-        mission = _Mission(scenario, Path(out_dir), meshcat, robot_factory or drake_robot, progress, signals)
+        mission = _Mission(scenario, Path(out_dir), meshcat, robot_factory or drake_robot, progress, signals, listener)
         try:
             with signals.interruptible():
-                mission.prepare(strategy, greedy, order)
+                mission.prepare(strategy, greedy, order, first)
                 mission.start()
             mission.tick_to_end()
         except StopRequested as stop:
@@ -276,9 +307,9 @@ class _Mission:
     """One mission's run, step by step; every resource it takes is released by `cleanup`."""
 
     def __init__(self, scenario: Scenario, out_dir: Path, meshcat: bool, robot_factory: RobotFactory,
-                 progress: bool, signals: StopSignals):
+                 progress: bool, signals: StopSignals, listener: EventListener | None = None):
         self.scenario, self.out_dir, self.meshcat = scenario, out_dir, meshcat
-        self.robot_factory, self.progress, self.signals = robot_factory, progress, signals
+        self.robot_factory, self.progress, self.signals, self.listener = robot_factory, progress, signals, listener
         self.started = time.monotonic()
         self.cleanup = ExitStack()
         self.run_dir: RunDirectory | None = None
@@ -299,14 +330,14 @@ class _Mission:
         return self.run_dir is not None and self.run_dir.begun
 
     # --- before anything is written ---------------------------------------------------------
-    def prepare(self, strategy: str | None, greedy: bool | None, order: str | None) -> None:
+    def prepare(self, strategy: str | None, greedy: bool | None, order: str | None, first: str | None) -> None:
         """Claim the directory and check everything; then replace the earlier run's outputs."""
         self.run_dir = RunDirectory.claim(self.out_dir, RUN_KIND, RUN_OUTPUTS, KEPT_OUTPUTS)
         self.cleanup.callback(self._release_directory)
         self.stage = "checking the scenario"
         kb = open_knowledge(self.scenario)
         self.setup = resolve(self.scenario, kb)
-        self.spec = self.setup.mission_spec(strategy, greedy, order)
+        self.spec = self.setup.mission_spec(strategy, greedy, order, first)
         self.stage = "opening the experience store"
         open_experience(self.scenario, kb, self.out_dir / EXPERIENCE_FILE)
         self.cleanup.callback(kb.experience.close)
@@ -318,14 +349,14 @@ class _Mission:
         with self.signals.held():
             self.run_dir.begin()
             setup, spec = self.setup, self.spec
-            self.events = EventLog(self.out_dir / "events.jsonl", setup.start if setup else None)
+            self.events = EventLog(self.out_dir / "events.jsonl", setup.start if setup else None, self.listener)
             self.cleanup.callback(self.events.close)
             details: dict[str, Any] = {}
             if setup is not None and spec is not None:
                 details = dict(start=asdict(setup.start), delivery={"stand": asdict(setup.delivery.stand),
                                                                     "put_down": list(setup.delivery.put_down)},
                                removed_instances=list(setup.removed_instances), strategy=spec.strategy,
-                               greedy=spec.greedy, order=spec.order)
+                               greedy=spec.greedy, order=spec.order, first=spec.first)
             self.events.emit("scenario", name=self.scenario.name, path=str(self.scenario.path), **details)
 
     # --- set-up and ticking ----------------------------------------------------------------
@@ -363,6 +394,7 @@ class _Mission:
         budgets = self.setup.scenario.budgets
         show_bar = self.progress and sys.stderr.isatty()  # a progress line belongs on a terminal, not in a log file
         bar = tqdm(total=None, unit="tick", file=sys.stderr, disable=not show_bar, mininterval=0.5, dynamic_ncols=True)
+        told = 0.0  # when the listener last had a progress record (wall time)
         with logging_redirect_tqdm() if show_bar else nullcontext():  # log lines above the progress line
             try:
                 while root.status in (Status.INVALID, Status.RUNNING):
@@ -377,11 +409,20 @@ class _Mission:
                     tree.tick()
                     events.track_pose()
                     bar.update(1)
-                    if show_bar and (events.tick % PROGRESS_EVERY == 0 or watcher.changes != changes_before):
+                    changed = watcher.changes != changes_before
+                    refresh_bar = show_bar and (events.tick % PROGRESS_EVERY == 0 or changed)
+                    tell = events.listener is not None and (changed or time.monotonic() - told >= PROGRESS_INTERVAL)
+                    if refresh_bar or tell:
                         tip = tree.tip()
-                        feedback = f"{tip.name}: {tip.feedback_message}" if tip is not None else root.status.value
-                        bar.set_postfix_str(f"{feedback[:70]} | {_room_at(self.setup, robot) or 'between rooms'}"
-                                            f" | sim {robot.stats().sim_time:.1f} s", refresh=False)
+                        action, feedback = (tip.name, tip.feedback_message) if tip is not None else \
+                            (root.name, root.status.value)
+                        room = _room_at(self.setup, robot)
+                        if tell:
+                            told = time.monotonic()
+                            events.tell("progress", action=action, feedback=feedback, room=room)
+                        if refresh_bar:
+                            bar.set_postfix_str(f"{f'{action}: {feedback}'[:70]} | {room or 'between rooms'}"
+                                                f" | sim {robot.stats().sim_time:.1f} s", refresh=False)
             except Exception as error:  # a crash in the robot or a leaf: keep its traceback, still report the run
                 log.exception("tick %d raised", events.tick)
                 self.stopped_because = f"error at tick {events.tick}: {type(error).__name__}: {error}"
@@ -479,7 +520,8 @@ class _Mission:
             sim_time=round(stats.sim_time, 3), wall_time=round(time.monotonic() - self.started, 3),
             ticks=self.events.tick if self.events else 0, strategy=spec.strategy if spec else scenario.strategy,
             greedy=spec.greedy if spec else scenario.greedy, attempts=[asdict(a) for a in attempts],
-            failure=failure, outputs=outputs, order=spec.order if spec else scenario.order)
+            failure=failure, outputs=outputs, order=spec.order if spec else scenario.order,
+            first=spec.first if spec else None)
 
 
 def _failure_text(root: py_trees.behaviour.Behaviour | None, events: EventLog | None, attempts: list[keys.Attempt],

@@ -42,6 +42,7 @@ from typing import Any
 
 import yaml
 
+from executive.errors import InputError
 from executive.robot import PlanarPose
 from executive.world_spec import WorldObject
 from knowledge.building_geometry import level_geometry
@@ -155,10 +156,21 @@ class MissionSetup:
     truth_places: tuple[str, ...] = ()  # places facing the furniture a world object of the task's class is on
 
     def mission_spec(self, strategy: str | None = None, greedy: bool | None = None,
-                     order: str | None = None) -> MissionSpec:
+                     order: str | None = None, first: str | None = None) -> MissionSpec:
+        """The mission; `first`: a place or known instance to search before the strategy's order (the
+        interactive mode's picked location), which must be one of the map's (InputError otherwise)."""
+        if first is not None:
+            check_location(self.kb.map, first)
         return MissionSpec(self.scenario.task, self.delivery, strategy or self.scenario.strategy,
                            self.scenario.greedy if greedy is None else greedy, self.scenario.max_base_moves,
-                           order=order or self.scenario.order, truth_places=self.truth_places)
+                           order=order or self.scenario.order, truth_places=self.truth_places, first=first)
+
+
+def check_location(semantic_map: SemanticMap, name: str) -> None:
+    """A location to search: one of the map's places or known object instances; InputError naming it if not."""
+    if not any(e.name == name for e in (*semantic_map.places, *semantic_map.objects)):
+        known = [e.name for e in (*semantic_map.places, *semantic_map.objects)]
+        raise InputError(f"location to search first: {UnknownTermError('location', name, known)}")
 
 
 def load_scenario(path: Path | str) -> Scenario:

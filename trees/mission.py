@@ -15,6 +15,7 @@ from trees import blackboard_keys as keys
 from trees.base import ContextLeaf
 from trees.manipulation import DEFAULT_STANDOFF, grasp_subtree, put_down_subtree
 from trees.motion import go_to
+from trees.picked import picked_subtree
 from trees.queries import DEFAULT_ORDER
 from trees.strategies import DEFAULT_STRATEGY, search_subtree
 from trees.task import ResolveTaskDescription
@@ -32,6 +33,7 @@ class MissionSpec:
     standoff: float = DEFAULT_STANDOFF
     order: str = DEFAULT_ORDER  # the commonsense strategy's visiting order (trees.queries.ORDER_NAMES)
     truth_places: tuple[str, ...] = ()  # where the oracle order looks first: places facing the object
+    first: str | None = None  # a place or known instance to search before the strategy's order (trees/picked.py)
 
 
 class StartMission(ContextLeaf):
@@ -50,7 +52,7 @@ class StartMission(ContextLeaf):
         task = self.spec.task
         self.context.events.emit("mission", leaf=self.name, object_class=task.object_class, owner=task.owner,
                                  logo=task.logo, strategy=self.spec.strategy, greedy=self.spec.greedy,
-                                 order=self.spec.order)
+                                 order=self.spec.order, first=self.spec.first)
         self.feedback_message = f"fetch {task.object_class}" + (f" of {task.owner}" if task.owner else "")
         return Status.SUCCESS
 
@@ -64,13 +66,22 @@ def return_subtree(delivery: keys.Delivery) -> py_trees.behaviour.Behaviour:
     ])
 
 
+def mission_search(spec: MissionSpec) -> py_trees.behaviour.Behaviour:
+    """The strategy's search selector, with the picked location's strategy in front where `first` names one."""
+    search = search_subtree(spec.strategy, spec.greedy, spec.order, spec.truth_places)
+    if spec.first is not None:
+        assert isinstance(search, py_trees.composites.Composite)
+        search.insert_child(picked_subtree(spec.first), 0)
+    return search
+
+
 def build_mission_tree(spec: MissionSpec) -> py_trees.behaviour.Behaviour:
     task = spec.task
     title = f"Fetch {task.object_class}" + (f" of {task.owner}" if task.owner else "")
     return py_trees.composites.Sequence(title, memory=True, children=[
         StartMission(spec),
         ResolveTaskDescription(),
-        search_subtree(spec.strategy, spec.greedy, spec.order, spec.truth_places),
+        mission_search(spec),
         grasp_subtree(spec.max_base_moves, spec.standoff),
         return_subtree(spec.delivery),
         put_down_subtree(spec.max_base_moves, spec.standoff),
@@ -81,7 +92,7 @@ def named_subtrees(spec: MissionSpec) -> dict[str, py_trees.behaviour.Behaviour]
     """The mission and its reusable subtrees, by file stem, for the tree dumps."""
     return {
         "mission": build_mission_tree(spec),
-        "search": search_subtree(spec.strategy, spec.greedy, spec.order, spec.truth_places),
+        "search": mission_search(spec),
         "go_to_with_elevator": go_to("Go to"),
         "grasp_with_retry": grasp_subtree(spec.max_base_moves, spec.standoff),
         "put_down_with_retry": put_down_subtree(spec.max_base_moves, spec.standoff),
