@@ -26,6 +26,7 @@ SUBCOMMANDS: dict[str, str] = {
     "eval": "compare search strategies over sampled trials",
     "plot": "write PNG figures (heatmap, strategies, learning)",
     "map": "inspect a semantic map: what it holds, its OWL export, a HermiT check",
+    "serve": "the interactive mode as a web app: ask for an object, pick a location, watch the robot fetch it",
 }
 LONG_QUOTED = re.compile(r"'([^']{81,})'")  # a quoted name this long is shortened in error messages
 SHOWN_CHARACTERS = 60

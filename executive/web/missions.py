@@ -1,0 +1,328 @@
+"""Missions of the web server: one at a time, each in a child process, its events fanned out to the browsers.
+
+A mission runs `executive.runner.run_mission` in a process of its own (forked from a forkserver that has the
+runner imported, so it starts in a fraction of a second with a main thread of its own): a crash, a signal or a
+hung simulation there never takes the server down. The child sends every event of the runner's listener hook
+(and the progress records) through a pipe; a reader thread in the server hands them to the event loop, which
+keeps them (for browsers that connect later) and passes them on to every subscriber (server-sent events).
+All mission state changes in the event loop's thread only.
+
+Run folders live under the server's runs directory, one per mission (`0007-cup`), each a run directory the
+runner claims (executive/run_directory.py). Missions of earlier servers on the same directory are listed too.
+"""
+from __future__ import annotations
+
+import asyncio
+import json
+import logging
+import multiprocessing
+import re
+import signal
+import threading
+import time
+from dataclasses import asdict, dataclass, field, replace
+from multiprocessing.connection import Connection
+from pathlib import Path
+from typing import Any, Callable, Literal
+
+from executive.errors import InputError
+from executive.robot import Robot
+from executive.runner import RobotFactory, drake_robot, run_mission
+from executive.scenario import MissionSetup, Scenario, ScenarioError, load_scenario
+from executive.stop_signals import StopRequested
+from trees.blackboard_keys import Task
+
+log = logging.getLogger(__name__)
+
+State = Literal["queued", "running", "succeeded", "failed"]
+FINISHED: tuple[State, ...] = ("succeeded", "failed")
+RUN_NAME = re.compile(r"^(\d{4,})-[a-z0-9-]+$")  # a mission's run folder: sequence number and object
+STOP_GRACE = 20.0  # seconds a stopped mission has to write its report before it is killed
+FORKSERVER_PRELOAD = ["executive.runner", "executive.web.missions"]
+
+
+@dataclass(frozen=True)
+class WorldSource:
+    """The server's world: the scenario file, the files that override its own, the experience store its
+    missions share (so that what one mission saw informs the next one's ranking)."""
+
+    scenario: Path
+    map_path: Path | None = None
+    commonsense_path: Path | None = None
+    experience: Path | None = None
+
+    def scenario_for(self, concept: str | None = None) -> Scenario:
+        """The scenario with the overrides, asking for `concept` instead of its own task (ScenarioError)."""
+        scenario = load_scenario(self.scenario)
+        scenario = replace(scenario, map_path=self.map_path or scenario.map_path,
+                           commonsense_path=self.commonsense_path or scenario.commonsense_path,
+                           experience_db=scenario.experience_db or self.experience)
+        return scenario if concept is None else replace(scenario, task=Task(concept))
+
+
+@dataclass(frozen=True)
+class ChildRequest:
+    """What the child process needs (pickled to it)."""
+
+    source: WorldSource
+    concept: str
+    out_dir: Path
+    order: str
+    first: str | None
+    meshcat: bool
+    robot_factory: RobotFactory | None  # None: the Drake robot; tests pass tests/fake_robot.py's (importable)
+
+
+def meshcat_url(robot: Robot) -> str | None:
+    """The Meshcat viewer's address of a Drake robot created with meshcat=True."""
+    viewer = getattr(getattr(robot, "sim", None), "meshcat", None)
+    return viewer.web_url() if viewer is not None else None
+
+
+def run_child(request: ChildRequest, connection: Connection) -> None:
+    """The child process: run the mission, sending every event, and finally its report or its error."""
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s",
+                        datefmt="%H:%M:%S")
+
+    def send(record: dict[str, Any]) -> None:
+        connection.send_bytes(json.dumps(record, default=str).encode("utf-8"))
+
+    factory = request.robot_factory or drake_robot
+
+    def robot_factory(setup: MissionSetup, out_dir: Path, meshcat: bool) -> Robot:
+        robot = factory(setup, out_dir, meshcat)
+        if (url := meshcat_url(robot)) is not None:
+            send({"kind": "meshcat", "url": url})
+        return robot
+
+    end: dict[str, Any] = {"kind": "end"}
+    try:
+        report = run_mission(request.source.scenario_for(request.concept), request.out_dir, meshcat=request.meshcat,
+                             order=request.order, first=request.first, robot_factory=robot_factory,
+                             progress=False, listener=send)
+        end["report"] = asdict(report)
+    except StopRequested as stop:
+        end["error"] = f"stopped: {stop}"
+    except (InputError, ScenarioError) as error:
+        end["error"] = str(error)
+    except Exception as error:  # noqa: BLE001 - reported to the server, which stays up
+        log.exception("the mission failed")
+        end["error"] = f"{type(error).__name__}: {error}"
+    try:
+        send(end)
+    except OSError:
+        log.warning("the server is gone; the mission's outputs are in %s", request.out_dir)
+    finally:
+        connection.close()
+
+
+def exit_text(code: int | None) -> str:
+    if code is not None and code < 0:
+        return f"the mission's process was killed by {signal.Signals(-code).name}"
+    return f"the mission's process ended with exit code {code} before reporting"
+
+
+@dataclass
+class Mission:
+    """One mission of the server (live, or found in the runs directory)."""
+
+    id: str
+    object: str
+    location: str | None
+    strategy: str
+    run_dir: Path
+    state: State = "queued"
+    created: float = field(default_factory=time.time)
+    report: dict[str, Any] | None = None
+    error: str | None = None
+    meshcat: str | None = None
+    tree: dict[str, Any] | None = None  # the mission tree's structure (name, type, children)
+    progress: dict[str, Any] | None = None  # the latest progress record
+    records: list[dict[str, Any]] | None = field(default_factory=list)  # None: in the run folder's events.jsonl
+    subscribers: set[asyncio.Queue] = field(default_factory=set)
+
+    @property
+    def finished(self) -> bool:
+        return self.state in FINISHED
+
+    def to_json(self) -> dict[str, Any]:
+        return {"id": self.id, "object": self.object, "location": self.location, "strategy": self.strategy,
+                "state": self.state, "created": self.created, "progress": self.progress, "report": self.report,
+                "error": self.error, "meshcat": self.meshcat, "tree": self.tree,
+                "events": f"/api/missions/{self.id}/events", "files": f"/runs/{self.id}/"}
+
+    def with_picture(self, record: dict[str, Any]) -> dict[str, Any]:
+        """A perception record with `picture`: the URL of its camera image with the detections drawn in (the
+        Drake robot's `<image>_detections.png`), else of the raw image."""
+        images = record.get("images") if record.get("kind") == "perception" else None
+        if not images:
+            return record
+        raw = Path(images[-1]).name
+        annotated = f"{Path(raw).stem}_detections.png"
+        chosen = annotated if (self.run_dir / "camera" / annotated).is_file() else raw
+        return {**record, "picture": f"/runs/{self.id}/camera/{chosen}"}
+
+    def backlog(self) -> list[dict[str, Any]]:
+        """Every record so far, numbered (`seq`), from memory or from the run folder."""
+        if self.records is not None:
+            return list(self.records)
+        records = []
+        try:
+            lines = (self.run_dir / "events.jsonl").read_text(encoding="utf-8").splitlines()
+        except OSError:
+            lines = []
+        for line in lines:
+            try:
+                records.append({**self.with_picture(json.loads(line)), "seq": len(records) + 1})
+            except json.JSONDecodeError:
+                continue  # a killed run's partial last line
+        return records + [self.end_record(len(records) + 1)]
+
+    def end_record(self, seq: int) -> dict[str, Any]:
+        return {"kind": "end", "seq": seq, "state": self.state, "report": self.report, "error": self.error}
+
+
+class MissionBusyError(RuntimeError):
+    def __init__(self, running: Mission):
+        super().__init__(f"mission {running.id} is {running.state}; one mission at a time")
+        self.running = running
+
+
+class MissionManager:
+    """Starts missions (one at a time), keeps their records, and streams them to subscribers.
+
+    `on_finished(mission)` runs in the event loop's thread when a mission has ended (the server reloads the
+    knowledge it shares with the mission and takes in its camera images)."""
+
+    def __init__(self, source: WorldSource, runs_dir: Path, *, meshcat: bool = False,
+                 robot_factory: RobotFactory | None = None,
+                 on_finished: Callable[[Mission], None] = lambda mission: None):
+        self.source, self.runs_dir, self.meshcat = source, runs_dir, meshcat
+        self.robot_factory, self.on_finished = robot_factory, on_finished
+        self._missions: dict[str, Mission] = {}
+        self._processes: dict[str, multiprocessing.process.BaseProcess] = {}
+        self._loop: asyncio.AbstractEventLoop | None = None
+        self._context = multiprocessing.get_context("forkserver")
+        self._context.set_forkserver_preload(FORKSERVER_PRELOAD)
+        self._load_earlier()
+
+    # --- the runs directory ---------------------------------------------------------------------
+    def _load_earlier(self) -> None:
+        """The missions an earlier server left in the runs directory."""
+        for run_dir in sorted(p for p in self.runs_dir.iterdir() if p.is_dir() and RUN_NAME.match(p.name)):
+            try:
+                report = json.loads((run_dir / "report.json").read_text(encoding="utf-8"))
+            except (OSError, json.JSONDecodeError):
+                report = None
+            mission = Mission(run_dir.name, report["object_class"] if report else run_dir.name.split("-", 1)[1],
+                              report.get("first") if report else None,
+                              report.get("order", "") if report else "", run_dir, records=None)
+            mission.created = run_dir.stat().st_mtime
+            mission.report = report
+            mission.state = "succeeded" if report and report.get("success") else "failed"
+            mission.error = None if report else "the run did not finish (no report.json)"
+            self._missions[mission.id] = mission
+
+    def _new_id(self, concept: str) -> str:
+        numbers = [int(m.group(1)) for p in self.runs_dir.iterdir() if (m := RUN_NAME.match(p.name))]
+        return f"{max(numbers, default=0) + 1:04d}-{re.sub(r'[^a-z0-9]+', '-', concept.lower()).strip('-')}"
+
+    # --- missions -------------------------------------------------------------------------------
+    def attach(self, loop: asyncio.AbstractEventLoop) -> None:
+        """The event loop the records are handed to (the server's)."""
+        self._loop = loop
+
+    def get(self, mission_id: str) -> Mission | None:
+        return self._missions.get(mission_id)
+
+    def missions(self) -> list[Mission]:
+        return sorted(self._missions.values(), key=lambda m: m.id)
+
+    def active(self) -> Mission | None:
+        return next((m for m in self._missions.values() if not m.finished), None)
+
+    def start(self, concept: str, location: str | None, order: str,
+              tree: dict[str, Any] | None = None) -> Mission:
+        """Start a mission for `concept` (searching `location` first, if given); MissionBusyError while one runs."""
+        if self._loop is None:
+            raise RuntimeError("the mission manager has no event loop (attach it first)")
+        if (running := self.active()) is not None:
+            raise MissionBusyError(running)
+        mission_id = self._new_id(concept)
+        mission = Mission(mission_id, concept, location, order, self.runs_dir / mission_id, tree=tree)
+        request = ChildRequest(self.source, concept, mission.run_dir, order, location, self.meshcat,
+                               self.robot_factory)
+        receiver, sender = self._context.Pipe(duplex=False)
+        process = self._context.Process(target=run_child, args=(request, sender), name=f"mission {mission_id}")
+        self._missions[mission_id] = mission
+        process.start()
+        sender.close()
+        self._processes[mission_id] = process
+        threading.Thread(target=self._read, args=(mission, process, receiver), name=f"reader {mission_id}",
+                         daemon=True).start()
+        log.info("mission %s: %s%s, %s order (pid %s)", mission_id, concept,
+                 f" at {location} first" if location else "", order, process.pid)
+        return mission
+
+    def _read(self, mission: Mission, process: multiprocessing.process.BaseProcess, receiver: Connection) -> None:
+        """The reader thread: the child's records to the event loop; the end only once the child has exited."""
+        assert self._loop is not None
+        end: dict[str, Any] | None = None
+        while True:
+            try:
+                record = json.loads(receiver.recv_bytes())
+            except (EOFError, OSError):
+                break
+            if record.get("kind") == "end":
+                end = record
+            else:
+                self._loop.call_soon_threadsafe(self._publish, mission, record)
+        receiver.close()
+        process.join(STOP_GRACE)
+        if process.is_alive():
+            process.kill()
+            process.join()
+        if end is None:
+            end = {"kind": "end", "error": exit_text(process.exitcode)}
+        self._loop.call_soon_threadsafe(self._finish, mission, end)
+
+    def _publish(self, mission: Mission, record: dict[str, Any]) -> None:
+        if mission.state == "queued":
+            mission.state = "running"
+            self._publish(mission, {"kind": "state", "state": "running"})
+        if record["kind"] == "progress":
+            mission.progress = record
+        elif record["kind"] == "meshcat":
+            mission.meshcat = record["url"]
+        assert mission.records is not None
+        if record["kind"] != "progress":  # the latest progress is kept apart: a late browser needs only that
+            record = {**mission.with_picture(record), "seq": len(mission.records) + 1}
+            mission.records.append(record)
+        for queue in mission.subscribers:
+            queue.put_nowait(record)
+
+    def _finish(self, mission: Mission, end: dict[str, Any]) -> None:
+        mission.report, mission.error = end.get("report"), end.get("error")
+        mission.state = "succeeded" if mission.report and mission.report.get("success") else "failed"
+        self._processes.pop(mission.id, None)
+        log.info("mission %s %s%s", mission.id, mission.state, f": {mission.error}" if mission.error else "")
+        try:
+            self.on_finished(mission)
+        except Exception:  # noqa: BLE001 - the mission's record stands whatever the server makes of it
+            log.exception("after mission %s", mission.id)
+        assert mission.records is not None
+        record = mission.end_record(len(mission.records) + 1)
+        mission.records.append(record)
+        for queue in mission.subscribers:
+            queue.put_nowait(record)
+
+    def stop_all(self) -> None:
+        """SIGTERM to a running mission (it writes its report, "terminated"), then wait for it."""
+        for mission_id, process in list(self._processes.items()):
+            if process.is_alive():
+                log.info("stopping mission %s", mission_id)
+                process.terminate()
+        for process in list(self._processes.values()):
+            process.join(STOP_GRACE)
+            if process.is_alive():
+                process.kill()
