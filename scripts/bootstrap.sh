@@ -1,9 +1,19 @@
 #!/usr/bin/env bash
 # Sets up everything the project needs on a fresh machine, idempotently:
-# Debian packages (graphviz for tree pictures, EGL/Mesa for headless rendering) where we are root,
+# Debian packages (graphviz for tree pictures, EGL/Mesa for headless rendering, Chromium for the web page's
+# browser tests, driven by Playwright with this browser: Playwright's own browser download is never used) where we are root,
 # a virtual environment in .venv, and the project installed into it with its test extra.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+apt_install() {  # apt_install WHAT PACKAGE...: install where missing; a failure only warns (WHAT may be unavailable)
+    local what=$1; shift
+    echo "[bootstrap] installing Debian packages: $*"
+    [ -n "${apt_updated:-}" ] || { apt-get update -qq >/dev/null || echo "[bootstrap] apt-get update failed; trying anyway"; }
+    apt_updated=1
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@" >/dev/null \
+        || echo "[bootstrap] could not install $*; $what may be unavailable"
+}
 
 if [ "$(id -u)" = "0" ] && command -v apt-get >/dev/null 2>&1; then
     missing=()
@@ -11,12 +21,8 @@ if [ "$(id -u)" = "0" ] && command -v apt-get >/dev/null 2>&1; then
     ldconfig -p | grep -q libEGL.so.1 || missing+=(libegl1)
     ldconfig -p | grep -q libOpenGL.so.0 || missing+=(libopengl0)
     ldconfig -p | grep -q libGLX_mesa.so.0 || missing+=(libglx-mesa0 libgl1-mesa-dri)
-    if [ ${#missing[@]} -gt 0 ]; then
-        echo "[bootstrap] installing Debian packages: ${missing[*]}"
-        apt-get update -qq >/dev/null || echo "[bootstrap] apt-get update failed; trying the install anyway"
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null \
-            || echo "[bootstrap] could not install ${missing[*]}; tree pictures or rendering may be unavailable"
-    fi
+    [ ${#missing[@]} -eq 0 ] || apt_install "tree pictures or rendering" "${missing[@]}"
+    [ -x /usr/bin/chromium ] || apt_install "the browser tests" chromium  # apart: a failure here spares the rest
 fi
 
 if [ ! -x .venv/bin/python ]; then

@@ -85,7 +85,7 @@ class Server:
         self.world = world
         self.knowledge_thread = ThreadPoolExecutor(1, thread_name_prefix="knowledge")
         self.instance_images = InstanceImages()
-        self.class_images = ClassImages(config.runs_dir / ".cache", world.kb.map.hierarchy)
+        self.class_images = ClassImages(world.kb.map.hierarchy)
         self.missions = MissionManager(config.source, config.runs_dir, meshcat=config.meshcat,
                                        robot_factory=config.robot_factory, on_finished=self._mission_finished)
         for mission in self.missions.missions():

@@ -20,7 +20,8 @@ import json
 import logging
 import math
 import multiprocessing
-from concurrent.futures import Future, ProcessPoolExecutor
+import threading
+from concurrent.futures import Future
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
@@ -28,7 +29,7 @@ from typing import Any, Iterable
 import cv2
 import numpy as np
 
-from executive.drake.object_models import ObjectModelError, object_model_sdf
+from executive.drake.object_models import ObjectModelError, model_cache_dir, object_model_sdf
 from executive.world_spec import WorldObject
 from knowledge.semantic_map import TypeHierarchy
 
@@ -164,21 +165,30 @@ def _model_digest() -> str:
     return hashlib.sha1(sources).hexdigest()[:12]
 
 
-def _render_in_child(object_class: str, out: Path) -> str:
+def _render_in_child(object_class: str, out: Path) -> None:
+    """The child process: render, or log why not (the parent sees no picture and says so)."""
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s",
+                        datefmt="%H:%M:%S")
     from executive.web.render_model import render_class_model
 
-    return str(render_class_model(object_class, out))
+    try:
+        render_class_model(object_class, out)
+    except Exception:  # noqa: BLE001 - the exit code tells the parent
+        log.exception("rendering the %s model failed", object_class)
+        raise SystemExit(1) from None
 
 
 class ClassImages:
-    """Rendered pictures of class models, one per class, cached in `cache_dir`; rendered in a child process."""
+    """Rendered pictures of class models, one per class, cached in `cache_dir` (by default beside the generated
+    meshes, executive/drake/object_models.py's cache, so that every server renders a class once); rendered in a
+    child process."""
 
-    def __init__(self, cache_dir: Path, hierarchy: TypeHierarchy):
-        self.cache_dir, self.hierarchy = cache_dir, hierarchy
+    def __init__(self, hierarchy: TypeHierarchy, cache_dir: Path | None = None):
+        self.cache_dir, self.hierarchy = cache_dir or model_cache_dir() / "pictures", hierarchy
         self._digest = _model_digest()
         self._modelled: dict[str, str | None] = {}
         self._renders: dict[str, Future] = {}
-        self._executor: ProcessPoolExecutor | None = None
+        self._children: set[multiprocessing.process.BaseProcess] = set()
 
     def modelled_class(self, concept: str) -> str | None:
         """The class whose model shows `concept`: itself, else its most specific ancestor with a model."""
@@ -205,18 +215,39 @@ class ClassImages:
         if target.is_file():
             return target
         future = self._renders.get(modelled)
-        if future is None or (future.done() and future.exception() is not None):
-            if self._executor is None:  # a fresh process per picture: a crash in VTK stays there
-                self._executor = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("forkserver"),
-                                                     max_tasks_per_child=1)
-            future = self._renders[modelled] = self._executor.submit(_render_in_child, modelled, target)
+        if future is None or future.cancelled() or (future.done() and future.exception() is not None):
+            future = self._renders[modelled] = self._render(modelled, target)
         try:
-            await asyncio.wait_for(asyncio.wrap_future(future), RENDER_TIMEOUT)
-        except Exception as error:  # noqa: BLE001 - a broken renderer leaves the list without the picture
+            await asyncio.shield(asyncio.wrap_future(future))  # a browser that leaves does not stop the render
+        except RuntimeError as error:  # a broken renderer leaves the list without the picture
             log.warning("rendering the %s model failed: %s", modelled, error)
             raise RuntimeError(f"rendering the {modelled} model failed: {error}") from None
         return target
 
+    def _render(self, modelled: str, target: Path) -> Future:
+        """Render in a fresh child process (a crash or a hang in VTK stays there), watched by a thread."""
+        future: Future = Future()
+        process = multiprocessing.get_context("forkserver").Process(target=_render_in_child, args=(modelled, target),
+                                                                     name=f"render {modelled}", daemon=True)
+
+        def watch() -> None:
+            process.join(RENDER_TIMEOUT)
+            if process.is_alive():
+                process.kill()
+                process.join()
+            self._children.discard(process)
+            if future.cancelled():
+                return
+            if target.is_file():
+                future.set_result(target)
+            else:
+                future.set_exception(RuntimeError(f"the renderer ended with exit code {process.exitcode}"))
+
+        process.start()
+        self._children.add(process)
+        threading.Thread(target=watch, name=f"render {modelled}", daemon=True).start()
+        return future
+
     def close(self) -> None:
-        if self._executor is not None:
-            self._executor.shutdown(wait=False, cancel_futures=True)
+        for process in list(self._children):
+            process.kill()
