@@ -84,6 +84,8 @@ class Server:
         self.config = config
         self.world = world
         self.knowledge_thread = ThreadPoolExecutor(1, thread_name_prefix="knowledge")
+        self._answers: dict[tuple[str, ...], Any] = {}
+        self._answers_of: World | None = None  # the world `_answers` hold answers of
         self.instance_images = InstanceImages()
         self.class_images = ClassImages(world.kb.map.hierarchy)
         self.missions = MissionManager(config.source, config.runs_dir, meshcat=config.meshcat,
@@ -99,7 +101,19 @@ class Server:
 
     async def knowledge(self, work: Callable[[World], T]) -> T:
         """Run `work(world)` in the knowledge thread."""
-        return await asyncio.get_running_loop().run_in_executor(self.knowledge_thread, lambda: work(self.world))
+        world = self.world
+        return await asyncio.get_running_loop().run_in_executor(self.knowledge_thread, lambda: work(world))
+
+    async def answer(self, key: tuple[str, ...], work: Callable[[World], T]) -> T:
+        """`work(world)`'s answer, computed once per world in the knowledge thread (a concept, a list): the
+        robot's start is fixed and the world changes only by a reload, so a repeated question costs no thread
+        hop (which, on a busy machine, is most of a request's time)."""
+        world = self.world
+        if self._answers_of is not world:
+            self._answers, self._answers_of = {}, world
+        if key not in self._answers:
+            self._answers[key] = await self.knowledge(work)
+        return self._answers[key]
 
     def _mission_finished(self, mission: Mission) -> None:
         self.instance_images.add_run(mission.run_dir)
@@ -153,7 +167,7 @@ def _order(value: str | None, field: str, default: str) -> str:
 
 async def _concept(server: Server, term: str, field: str, status: int) -> str:
     try:
-        return await server.knowledge(lambda world: world.concept(term))
+        return await server.answer(("concept", term), lambda world: world.concept(term))
     except UnknownObjectTermError as error:
         raise ApiError(status, str(error), field, suggestions=error.suggestions) from None
 
@@ -182,7 +196,7 @@ async def locations(request: Request) -> Response:
     assert term is not None
     order = _order(_query(request, "strategy", required=False), "strategy", server.default_order)
     concept = await _concept(server, term, "object", 404)
-    rows = await server.knowledge(lambda world: world.locations(concept, order))
+    rows = await server.answer(("locations", concept, order), lambda world: world.locations(concept, order))
     return JSONResponse([replace(row, image=server.image_url(row, concept)).to_json() for row in rows])
 
 
