@@ -85,9 +85,9 @@ function locationItem(location) {
   return element("li", { class: "location", "data-id": location.id },
     picture,
     element("div", {},
-      element("div", { class: "title" }, element("span", { class: "rank" }, `${location.rank}.`),
-        `${room || location.id} `, element("span", { class: "kind" }, location.kind === "instance"
-          ? `known ${page.concept}: ${location.id}` : `place ${location.id}`)),
+      element("div", { class: "title" }, element("span", { class: "rank" }, `${location.rank}.`), room || location.id),
+      element("div", { class: "kind" }, location.kind === "instance"
+        ? `known ${page.concept} ${location.id}` : `place ${location.id}`),
       element("div", { class: "facts" },
         fact("floor", String(location.floor)), fact("room type", location.room_type || "–"),
         fact("cost", `${number(location.path_cost, 1)} m`), fact("P", number(location.probability, 3)),
