@@ -71,10 +71,21 @@ class ApiError(Exception):
 
 
 def strategy_descriptions() -> dict[str, str]:
-    """One line per order, from knowledge/search_strategies.py's own list."""
-    lines = {line.split()[0]: " ".join(line.split()[1:]) for line in STRATEGIES_DOC.splitlines()
-             if line.startswith("  ") and line.split() and line.split()[0] in USER_ORDERS}
-    return {name: lines.get(name, "") for name in USER_ORDERS}
+    """Each order's description, from knowledge/search_strategies.py's own list (an entry's continuation
+    lines are indented further than its name)."""
+    descriptions: dict[str, list[str]] = {}
+    current: list[str] | None = None
+    for line in STRATEGIES_DOC.splitlines():
+        words = line.split()
+        if line.startswith("  ") and not line.startswith("   ") and words:
+            current = descriptions.setdefault(words[0], []) if words[0] in USER_ORDERS else None
+            if current is not None:
+                current.extend(words[1:])
+        elif line.startswith("   ") and current is not None:
+            current.extend(words)
+        else:
+            current = None
+    return {name: " ".join(descriptions.get(name, [])) for name in USER_ORDERS}
 
 
 class Server:
