@@ -276,7 +276,7 @@ class MissionManager:
             if record.get("kind") == "end":
                 end = record
             else:
-                self._loop.call_soon_threadsafe(self._publish, mission, record)
+                self._hand_over(self._publish, mission, record)
         receiver.close()
         process.join(STOP_GRACE)
         if process.is_alive():
@@ -284,7 +284,15 @@ class MissionManager:
             process.join()
         if end is None:
             end = {"kind": "end", "error": exit_text(process.exitcode)}
-        self._loop.call_soon_threadsafe(self._finish, mission, end)
+        self._hand_over(self._finish, mission, end)
+
+    def _hand_over(self, callback: Callable[..., None], *args: Any) -> None:
+        """Run `callback(*args)` in the event loop's thread; dropped if the loop has closed (the server is gone)."""
+        assert self._loop is not None
+        try:
+            self._loop.call_soon_threadsafe(callback, *args)
+        except RuntimeError:
+            log.debug("the event loop has closed; dropping a record of mission %s", args[0].id)
 
     def _publish(self, mission: Mission, record: dict[str, Any]) -> None:
         if mission.state == "queued":

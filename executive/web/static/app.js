@@ -311,6 +311,13 @@ function finish(record) {
   const files = element("dd", {},
     element("a", { href: `${page.mission.files}report.json`, target: "_blank" }, "report.json"), " · ",
     element("a", { href: `${page.mission.files}events.jsonl`, target: "_blank" }, "events.jsonl"));
+  if (report.outputs && report.outputs.replay) { // Meshcat's recording: the live viewer ended with the mission
+    const replay = `${page.mission.files}${report.outputs.replay}`;
+    files.append(" · ", element("a", { href: replay, target: "_blank" }, "3-D replay"));
+    $("meshcat").src = replay;
+    $("meshcat-link").href = replay;
+    $("meshcat-view").hidden = false;
+  }
   box.replaceChildren(element("h3", {}, report.success ? "Delivered" : "Failed"),
     element("dl", {}, ...rows.flatMap(([k, v]) => [element("dt", {}, k), element("dd", {}, v)]),
       element("dt", {}, "files"), files));
