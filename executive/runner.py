@@ -42,6 +42,7 @@ from executive.stop_signals import StopRequested, StopSignals, signal_name, stop
 from knowledge.model import Pose
 from knowledge.relations import in_room
 from trees import blackboard_keys as keys
+from trees.blackboard_keys import Task
 from trees.context import EventRecorder, MissionContext
 from trees.mission import MissionSpec, build_mission_tree, named_subtrees
 
@@ -261,11 +262,12 @@ def _collect_images(events: EventLog, camera_dir: Path) -> None:
 
 def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, strategy: str | None = None,
                 greedy: bool | None = None, order: str | None = None, robot_factory: RobotFactory | None = None,
-                progress: bool = True, first: str | None = None,
+                progress: bool = True, first: str | None = None, fetch: Task | None = None,
                 listener: EventListener | None = None) -> MissionReport:
     """Run the scenario's mission to the end (success, failure or an exhausted budget) and report.
 
     `first`: a place or known instance of the map to search before the strategy's order (MissionSpec.first).
+    `fetch`: another object to fetch in the scenario's world than its task's (scenario.resolve).
     `listener`: told every event as it is logged and, at most every PROGRESS_INTERVAL seconds and at each
     status change, a "progress" record that is not logged: `action` (the running leaf), `feedback` (its
     feedback message, e.g. "driving to ... (40%)"), `room`, with the usual tick, sim time and robot pose.
@@ -278,7 +280,7 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
         mission = _Mission(scenario, Path(out_dir), meshcat, robot_factory or drake_robot, progress, signals, listener)
         try:
             with signals.interruptible():
-                mission.prepare(strategy, greedy, order, first)
+                mission.prepare(strategy, greedy, order, first, fetch)
                 mission.start()
             mission.tick_to_end()
         except StopRequested as stop:
@@ -330,13 +332,14 @@ class _Mission:
         return self.run_dir is not None and self.run_dir.begun
 
     # --- before anything is written ---------------------------------------------------------
-    def prepare(self, strategy: str | None, greedy: bool | None, order: str | None, first: str | None) -> None:
+    def prepare(self, strategy: str | None, greedy: bool | None, order: str | None, first: str | None,
+                fetch: Task | None) -> None:
         """Claim the directory and check everything; then replace the earlier run's outputs."""
         self.run_dir = RunDirectory.claim(self.out_dir, RUN_KIND, RUN_OUTPUTS, KEPT_OUTPUTS)
         self.cleanup.callback(self._release_directory)
         self.stage = "checking the scenario"
         kb = open_knowledge(self.scenario)
-        self.setup = resolve(self.scenario, kb)
+        self.setup = resolve(self.scenario, kb, fetch)
         self.spec = self.setup.mission_spec(strategy, greedy, order, first)
         self.stage = "opening the experience store"
         open_experience(self.scenario, kb, self.out_dir / EXPERIENCE_FILE)

@@ -256,8 +256,12 @@ def open_experience(scenario: Scenario, kb: KnowledgeBase, default_path: Path) -
         raise scenario.error(f"cannot use the experience store ({error})", scenario.raw, "experience_db") from None
 
 
-def resolve(scenario: Scenario, kb: KnowledgeBase) -> MissionSetup:
-    """Resolve names against the map (the task's terms, places, furniture) and apply instance removals."""
+def resolve(scenario: Scenario, kb: KnowledgeBase, fetch: Task | None = None) -> MissionSetup:
+    """Resolve names against the map (the task's terms, places, furniture) and apply instance removals.
+
+    `fetch`: another object to fetch in the scenario's world (the interactive mode's request); the world, the
+    start, the delivery and the map's removed instances stay the scenario's (`remove_instances: all` is of the
+    scenario's own class). A term that names no concept is InputError."""
     doc, semantic_map = scenario.raw, kb.map
     task_node = doc["task"]
     try:
@@ -280,6 +284,11 @@ def resolve(scenario: Scenario, kb: KnowledgeBase) -> MissionSetup:
     if duplicates:
         raise scenario.error(f"world object names must be unique: {', '.join(duplicates)}", doc, "world_objects")
     removed = _remove_instances(scenario, kb)
+    if fetch is not None:
+        try:
+            scenario = replace(scenario, task=replace(fetch, object_class=kb.concept(fetch.object_class)))
+        except UnknownTermError as error:
+            raise InputError(f"object to fetch: {error}") from None
     return MissionSetup(scenario, kb, start, delivery, world, removed, _truth_places(scenario, semantic_map))
 
 

@@ -297,3 +297,21 @@ def test_serve_on_a_busy_port_is_one_line_and_exit_2(tmp_path, capsys):
 def test_serve_help_imports_no_web_or_numeric_module():
     loaded = top_level_modules_after("from executive.cli import build_parser\nbuild_parser(['serve', '--help'])")
     assert not loaded & {"starlette", "uvicorn", "numpy", "py_trees", "pydrake", "cv2"}
+
+
+def test_the_scenarios_forgotten_instances_stay_forgotten_whatever_is_asked_for(tmp_path):
+    """`remove_instances: all` forgets the scenario's own class (sandwiches here): asked for a cup, the mission
+    still knows the map's cups, as the list does, and fetches the picked one."""
+    scenario = tmp_path / "sandwich_world.yaml"
+    scenario.write_text("task: {object: Sandwich}\nstart: {place: f2-kitchen-counter-north}\n"
+                        "world_objects:\n  - {name: a-cup, class: Cup, on: f2-kitchen-table}\n"
+                        "remove_instances: all\n", encoding="utf-8")
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    with TestClient(web_app(runs, scenario=scenario)) as client:
+        rows = client.get("/api/locations", params={"object": "Cup"}).json()
+        assert "cup-f2-kitchen" in {row["id"] for row in rows}
+        created = client.post("/api/missions", json={"object": "Cup", "location": "cup-f2-kitchen"}).json()
+        done = wait_until_finished(client, created["id"])
+        assert done["state"] == "succeeded", done["error"] or done["report"]["failure"]
+        assert done["report"]["attempts"][0]["candidate"] == "cup-f2-kitchen"

@@ -51,13 +51,12 @@ class WorldSource:
     commonsense_path: Path | None = None
     experience: Path | None = None
 
-    def scenario_for(self, concept: str | None = None) -> Scenario:
-        """The scenario with the overrides, asking for `concept` instead of its own task (ScenarioError)."""
+    def load(self) -> Scenario:
+        """The scenario with the overrides (ScenarioError for bad input)."""
         scenario = load_scenario(self.scenario)
-        scenario = replace(scenario, map_path=self.map_path or scenario.map_path,
-                           commonsense_path=self.commonsense_path or scenario.commonsense_path,
-                           experience_db=scenario.experience_db or self.experience)
-        return scenario if concept is None else replace(scenario, task=Task(concept))
+        return replace(scenario, map_path=self.map_path or scenario.map_path,
+                       commonsense_path=self.commonsense_path or scenario.commonsense_path,
+                       experience_db=scenario.experience_db or self.experience)
 
 
 @dataclass(frozen=True)
@@ -97,8 +96,8 @@ def run_child(request: ChildRequest, connection: Connection) -> None:
 
     end: dict[str, Any] = {"kind": "end"}
     try:
-        report = run_mission(request.source.scenario_for(request.concept), request.out_dir, meshcat=request.meshcat,
-                             order=request.order, first=request.first, robot_factory=robot_factory,
+        report = run_mission(request.source.load(), request.out_dir, meshcat=request.meshcat, order=request.order,
+                             first=request.first, fetch=Task(request.concept), robot_factory=robot_factory,
                              progress=False, listener=send)
         end["report"] = asdict(report)
     except StopRequested as stop:

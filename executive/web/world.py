@@ -42,7 +42,7 @@ class World:
     @classmethod
     def load(cls, source: WorldSource) -> "World":
         """Load and check everything (ScenarioError naming the file and line for bad input)."""
-        scenario = source.scenario_for()
+        scenario = source.load()
         kb = KnowledgeBase.load(scenario.map_path, scenario.commonsense_path)
         setup = resolve(scenario, kb)
         assert source.experience is not None
