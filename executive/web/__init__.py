@@ -2,6 +2,8 @@
 
 `python -m executive serve` (executive/commands/serve.py) starts `app.create_app`: a Starlette application
 served by uvicorn with the page (static/), a JSON API and server-sent events of the running mission.
+    app.py         the routes, the API's errors, the server's state
+    world.py       the scenario resolved against its knowledge, in the server's knowledge thread
     locations.py   terms -> concepts, and the list of possible locations (the trees' own ranking)
     appearance.py  images of an object's appearance: camera crops from earlier missions, rendered models
     render_model.py  the class model's picture, rendered by Drake's VTK in a child process
