@@ -83,7 +83,7 @@ def test_the_locations_are_the_known_instances_then_the_places_with_the_papers_c
     kitchen = next(row for row in rows if row["id"] == "cup-f2-kitchen")
     assert (kitchen["floor"], kitchen["room"], kitchen["room_number"], kitchen["room_type"]) == \
         (2, "f2-kitchen", "201", "Kitchen")
-    assert all(row["image"] == "/images/classes/Cup.png" for row in rows)  # no camera image of a cup yet
+    assert all(row["image"].startswith("/images/classes/Cup.png?v=") for row in rows)  # no camera image yet
 
 
 def test_another_strategy_reorders_the_places(client):

@@ -145,7 +145,7 @@ class Server:
         if version is not None:
             return f"/images/instances/{location.id}.png?v={version}"
         modelled = self.class_images.modelled_class(concept)
-        return f"/images/classes/{modelled}.png" if modelled is not None else None
+        return f"/images/classes/{modelled}.png?v={self.class_images.digest}" if modelled is not None else None
 
     def close(self) -> None:
         self.missions.stop_all()

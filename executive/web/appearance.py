@@ -185,7 +185,7 @@ class ClassImages:
 
     def __init__(self, hierarchy: TypeHierarchy, cache_dir: Path | None = None):
         self.cache_dir, self.hierarchy = cache_dir or model_cache_dir() / "pictures", hierarchy
-        self._digest = _model_digest()
+        self.digest = _model_digest()  # in the pictures' names and URLs: a changed model is never served stale
         self._modelled: dict[str, str | None] = {}
         self._renders: dict[str, Future] = {}
         self._children: set[multiprocessing.process.BaseProcess] = set()
@@ -207,7 +207,7 @@ class ClassImages:
         return True
 
     def path(self, modelled: str) -> Path:
-        return self.cache_dir / f"model-{modelled}-{self._digest}.png"
+        return self.cache_dir / f"model-{modelled}-{self.digest}.png"
 
     async def rendered(self, modelled: str) -> Path:
         """The class's picture, rendering it first if it is not cached (RuntimeError if that fails)."""
