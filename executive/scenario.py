@@ -43,6 +43,7 @@ from typing import Any
 
 import yaml
 
+from executive.errors import InputError
 from executive.robot import PlanarPose, Surface
 from executive.world_spec import WorldObject
 from knowledge.building_geometry import level_geometry
@@ -156,10 +157,21 @@ class MissionSetup:
     truth_places: tuple[str, ...] = ()  # places facing the furniture a world object of the task's class is on
 
     def mission_spec(self, strategy: str | None = None, greedy: bool | None = None,
-                     order: str | None = None) -> MissionSpec:
+                     order: str | None = None, first: str | None = None) -> MissionSpec:
+        """The mission; `first`: a place or known instance to search before the strategy's order (the
+        interactive mode's picked location), which must be one of the map's (InputError otherwise)."""
+        if first is not None:
+            check_location(self.kb.map, first)
         return MissionSpec(self.scenario.task, self.delivery, strategy or self.scenario.strategy,
                            self.scenario.greedy if greedy is None else greedy, self.scenario.max_base_moves,
-                           order=order or self.scenario.order, truth_places=self.truth_places)
+                           order=order or self.scenario.order, truth_places=self.truth_places, first=first)
+
+
+def check_location(semantic_map: SemanticMap, name: str) -> None:
+    """A location to search: one of the map's places or known object instances; InputError naming it if not."""
+    if not any(e.name == name for e in (*semantic_map.places, *semantic_map.objects)):
+        known = [e.name for e in (*semantic_map.places, *semantic_map.objects)]
+        raise InputError(f"location to search first: {UnknownTermError('location', name, known)}")
 
 
 def load_scenario(path: Path | str) -> Scenario:
@@ -245,8 +257,12 @@ def open_experience(scenario: Scenario, kb: KnowledgeBase, default_path: Path) -
         raise scenario.error(f"cannot use the experience store ({error})", scenario.raw, "experience_db") from None
 
 
-def resolve(scenario: Scenario, kb: KnowledgeBase) -> MissionSetup:
-    """Resolve names against the map (the task's terms, places, furniture) and apply instance removals."""
+def resolve(scenario: Scenario, kb: KnowledgeBase, fetch: Task | None = None) -> MissionSetup:
+    """Resolve names against the map (the task's terms, places, furniture) and apply instance removals.
+
+    `fetch`: another object to fetch in the scenario's world (the interactive mode's request); the world, the
+    start, the delivery and the map's removed instances stay the scenario's (`remove_instances: all` is of the
+    scenario's own class). A term that names no concept is InputError."""
     doc, semantic_map = scenario.raw, kb.map
     task_node = doc["task"]
     try:
@@ -269,6 +285,11 @@ def resolve(scenario: Scenario, kb: KnowledgeBase) -> MissionSetup:
     if duplicates:
         raise scenario.error(f"world object names must be unique: {', '.join(duplicates)}", doc, "world_objects")
     removed = _remove_instances(scenario, kb)
+    if fetch is not None:
+        try:
+            scenario = replace(scenario, task=replace(fetch, object_class=kb.concept(fetch.object_class)))
+        except UnknownTermError as error:
+            raise InputError(f"object to fetch: {error}") from None
     return MissionSetup(scenario, kb, start, delivery, world, removed, _truth_places(scenario, semantic_map))
 
 
