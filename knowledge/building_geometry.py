@@ -6,15 +6,20 @@ One derivation serves both the Drake world (which builds these boxes) and the oc
 Rules:
 - Every room is an axis-aligned box (its yaw is rounded to a quarter turn); each of its four edges
   is a wall. Collinear, overlapping edges of neighbouring rooms merge into one wall.
-- A door (MapContents.doors, or an elevator's entrance) cuts a gap of its opening width out of
-  every wall that passes within DOOR_SNAP of its centre.
+- A door (MapContents.doors, or an elevator's entrance) cuts a gap of its opening width (its
+  extent along the wall, DEFAULT_DOOR_WIDTH where the map gives none) out of every wall that passes
+  within DOOR_SNAP of its centre.
+- Two Hallway rooms whose boxes share (part of) an edge are one corridor: no wall stands on the
+  shared part, so an L- or T-shaped corridor can be written as boxes that meet.
 - Imported maps often give few doors: a room (other than a Hallway/corridor) that no door touches
   gets a doorway in the middle of the edge that faces the nearest Hallway room. On a level without
   Hallway rooms (KnowRob's eng2 models offices, not corridors) every room gets one in the edge
   facing the level's centre unless a door is already there: its doors may only join it to a
   neighbour.
-- An elevator shaft is walled on three sides; its entrance is the side nearest its call panel
-  (else nearest the level's centre). Floor slabs have a hole where each shaft passes.
+- An elevator shaft is walled on three sides; its entrance is the side the map says
+  (Elevator.entrance, from a building's `door:`), else (imported maps) the side nearest its call
+  panel, else nearest the level's centre. The call panel, where the map gives none, is on the wall
+  beside the entrance (ShaftEntrance.call_panel). Floor slabs have a hole where each shaft passes.
 """
 from __future__ import annotations
 
@@ -23,6 +28,7 @@ from dataclasses import dataclass
 from typing import Iterable, Sequence
 
 from knowledge.model import Elevator, Furniture, Level, Pose, Room
+from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import SemanticMap
 
 WALL_THICKNESS = 0.1
@@ -67,7 +73,31 @@ class Doorway:
     x: float
     y: float
     width: float
-    source: str  # the door's individual, or "generated:<room>" / "elevator:<name>"
+    source: str  # the door's individual, or "generated:<room>" / "elevator:<name>" / "hallways:<a>+<b>"
+
+
+@dataclass(frozen=True)
+class ShaftEntrance:
+    """Where the car of one elevator door is entered: the doorway in the shaft's side, and that side's
+    unit normal pointing out of the shaft."""
+
+    doorway: Doorway
+    outward: tuple[float, float]
+
+    @property
+    def heading_out(self) -> float:
+        return math.atan2(self.outward[1], self.outward[0])
+
+    def call_panel(self, floor_z: float, robot: RobotProfile = PR2) -> Pose:
+        """The call panel on the outside face of the wall beside the doorway (to the left, looking out),
+        `robot.panel_beside_door` from the doorway's edge and `robot.panel_height` above the floor,
+        facing out of the shaft."""
+        nx, ny = self.outward
+        along = (-ny, nx)
+        beside = self.doorway.width / 2 + robot.panel_beside_door
+        face = WALL_THICKNESS / 2
+        return Pose(self.doorway.x + along[0] * beside + nx * face, self.doorway.y + along[1] * beside + ny * face,
+                    floor_z + robot.panel_height, self.heading_out)
 
 
 @dataclass(frozen=True)
@@ -132,10 +162,11 @@ def level_geometry(semantic_map: SemanticMap, level_name: str) -> LevelGeometry:
     shafts = [elevator_rect(e) for e in elevators]
     bounds = _bounds(level, [*rects, *shafts])
 
-    doorways = [Doorway(d.pose.x, d.pose.y, max(d.size.width, d.size.depth, 0.8), d.name) for d in doors]
-    shaft_doorways = [_shaft_entrance(e, r, bounds) for e, r in zip(elevators, shafts)]
-    doorways += shaft_doorways
+    doorways = [Doorway(d.pose.x, d.pose.y, max(d.size.width, d.size.depth) or DEFAULT_DOOR_WIDTH, d.name)
+                for d in doors]
+    doorways += [shaft_entrance(e, bounds).doorway for e in elevators]
     doorways += _generated_doorways(rooms, rects, doorways, bounds)
+    doorways += _hallway_junctions(rooms, rects)
 
     lines = [edge for r in (*rects, *shafts) for edge in r.edges()]
     walls = tuple(WallSegment(a, b, WALL_THICKNESS, level.pose.z, storey - SLAB_THICKNESS)
@@ -166,10 +197,22 @@ def _nearest_edge_midpoint(rect: Rect, toward: tuple[float, float]) -> tuple[tup
     return best[1], best[2]
 
 
-def _shaft_entrance(elevator: Elevator, shaft: Rect, bounds: Rect) -> Doorway:
-    toward = elevator.panel.xy() if elevator.panel is not None else bounds.centre
-    mid, length = _nearest_edge_midpoint(shaft, toward)
-    return Doorway(mid[0], mid[1], min(DEFAULT_DOOR_WIDTH, length - 0.2), f"elevator:{elevator.name}")
+def shaft_entrance(elevator: Elevator, bounds: Rect | None = None) -> ShaftEntrance:
+    """The entrance of an elevator door: on the side of its shaft the map names (`entrance`), else the
+    side nearest its call panel, else nearest the middle of `bounds` (the level's)."""
+    shaft = elevator_rect(elevator)
+    if elevator.entrance is not None:
+        toward = elevator.entrance.xy()
+    elif elevator.panel is not None:
+        toward = elevator.panel.xy()
+    elif bounds is not None:
+        toward = bounds.centre
+    else:
+        raise ValueError(f"elevator {elevator.name}: no entrance, no call panel and no level to face")
+    (x, y), length = _nearest_edge_midpoint(shaft, toward)
+    cx, cy = shaft.centre
+    outward = (math.copysign(1.0, x - cx), 0.0) if abs(x - cx) > abs(y - cy) else (0.0, math.copysign(1.0, y - cy))
+    return ShaftEntrance(Doorway(x, y, min(DEFAULT_DOOR_WIDTH, length - 0.2), f"elevator:{elevator.name}"), outward)
 
 
 def _touches(rect: Rect, doorway: Doorway) -> bool:
@@ -204,6 +247,24 @@ def _generated_doorways(rooms: Sequence[Room], rects: Sequence[Rect], doorways: 
             continue
         generated.append(Doorway(mid[0], mid[1], min(DEFAULT_DOOR_WIDTH, length - 0.2), f"generated:{room.name}"))
     return generated
+
+
+def _hallway_junctions(rooms: Sequence[Room], rects: Sequence[Rect]) -> list[Doorway]:
+    """Openings over the shared part of the edges of two Hallway rooms that meet: one corridor."""
+    halls = [(room.name, rect) for room, rect in zip(rooms, rects) if any(t in HALLWAY_TYPES for t in room.types)]
+    junctions = []
+    for k, (name_a, a) in enumerate(halls):
+        for name_b, b in halls[k + 1:]:
+            for across, lo_a, hi_a, lo_b, hi_b, along in (
+                    (0, a.x_min, a.x_max, b.x_min, b.x_max, (max(a.y_min, b.y_min), min(a.y_max, b.y_max))),
+                    (1, a.y_min, a.y_max, b.y_min, b.y_max, (max(a.x_min, b.x_min), min(a.x_max, b.x_max)))):
+                for edge_a, edge_b in ((hi_a, lo_b), (lo_a, hi_b)):
+                    if abs(edge_a - edge_b) > _MERGE_TOLERANCE or along[1] - along[0] < WALL_THICKNESS:
+                        continue
+                    middle, line = (along[0] + along[1]) / 2, (edge_a + edge_b) / 2
+                    x, y = (line, middle) if across == 0 else (middle, line)
+                    junctions.append(Doorway(x, y, along[1] - along[0], f"hallways:{name_a}+{name_b}"))
+    return junctions
 
 
 def _merge_collinear(edges: Iterable[tuple[tuple[float, float], tuple[float, float]]]
@@ -246,7 +307,8 @@ def _cut_doorways(segments, doorways: Sequence[Doorway]):
             dp = (d.x, d.y)
             if abs(dp[across] - a[across]) > DOOR_SNAP:
                 continue
-            gap_lo, gap_hi = dp[along] - d.width / 2, dp[along] + d.width / 2
+            # a wall box reaches half its thickness past its segment's end: the opening is the door's width
+            gap_lo, gap_hi = dp[along] - (d.width + WALL_THICKNESS) / 2, dp[along] + (d.width + WALL_THICKNESS) / 2
             pieces = [p for lo, hi in pieces for p in ((lo, min(hi, gap_lo)), (max(lo, gap_hi), hi))]
             pieces = [(lo, hi) for lo, hi in pieces if hi - lo > 1e-6]
         for lo, hi in pieces:

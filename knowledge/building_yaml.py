@@ -9,6 +9,7 @@ in front of every place and no furniture in a doorway.
 """
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 from dataclasses import dataclass
@@ -32,7 +33,7 @@ from knowledge.model import (
     Room,
     Size,
 )
-from knowledge.building_geometry import WALL_THICKNESS
+from knowledge.building_geometry import WALL_THICKNESS, shaft_entrance
 from knowledge.ontology import FURNITURE_ROOTS, ROOM_ROOT
 from knowledge.relations import assign_rooms, box_within, boxes_overlap, point_in_box
 from knowledge.robot_profile import PR2
@@ -46,7 +47,6 @@ ROBOT_CLEARANCE = ROBOT.stand_clearance  # the free square (side) the base needs
 PLACE_STANDOFF = ROBOT.place_standoff  # base centre to the furniture's face at a place
 PLACE_CLEAR_FLOOR = ROBOT.place_clear_floor  # free floor needed in front of furniture where a place is
 DOOR_CLEARANCE = 1.0  # furniture-free depth inside a doorway
-MIN_DOOR_WIDTH = 1.0  # the robot's inflated footprint
 DOOR_HEIGHT = 2.1
 SIDES = {"north": (0.0, 1.0), "south": (0.0, -1.0), "east": (1.0, 0.0), "west": (-1.0, 0.0)}
 
@@ -289,8 +289,9 @@ class _Builder:
         side = r.get(node, "side", what, _side)
         offset = r.get(node, "offset", what, float, 0.0)
         width = r.get(node, "width", what, _positive, 1.5)
-        if width < MIN_DOOR_WIDTH:
-            raise r.fail(node, f"{what}: {width} m is narrower than the robot needs ({MIN_DOOR_WIDTH} m)")
+        if width < ROBOT.min_door_width:  # allowed (people pass), but the robot will not get through
+            log.warning("%s:%s: %s is %.3g m wide, narrower than the robot can pass (%.3g m)", self.r.path,
+                        getattr(node, "line", "?"), what, width, ROBOT.min_door_width)
         nx, ny = SIDES[side]
         along = room.size.width if nx else room.size.depth
         if abs(offset) + width / 2 > along / 2:
@@ -417,12 +418,10 @@ class _Builder:
             door_x, door_y = x + nx * depth / 2, y + ny * width / 2
             if not any(point_in_box(door_x + nx * 0.3, door_y + ny * 0.3, ro.pose, ro.size) for ro in rooms):
                 raise r.fail(node, f"{what}: its {side} door opens onto no room on floor {floor}")
-            # the call panel: on the wall beside the doors, facing out of the shaft
-            along_x, along_y = (0.0, 1.0) if nx else (1.0, 0.0)
-            beside = (depth if ny else width) / 2 + ROBOT.panel_beside_door
-            panel = Pose(door_x + nx * 0.05 + along_x * beside, door_y + ny * 0.05 + along_y * beside,
-                         level.pose.z + ROBOT.panel_height, math.atan2(ny, nx))
-            contents.elevators.append(Elevator(f"{shaft}-{level.name}", level.name, shaft, pose, size, panel))
+            elevator = Elevator(f"{shaft}-{level.name}", level.name, shaft, pose, size,
+                                entrance=Pose(door_x, door_y, level.pose.z + DOOR_HEIGHT / 2, math.atan2(ny, nx)))
+            panel = shaft_entrance(elevator).call_panel(level.pose.z, ROBOT)  # beside the doors, facing out
+            contents.elevators.append(dataclasses.replace(elevator, panel=panel))
 
     def object(self, node: Any, contents: MapContents) -> None:
         r = self.r

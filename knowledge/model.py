@@ -76,6 +76,7 @@ class Elevator:
     pose: Pose
     size: Size
     panel: Pose | None = None  # where the call panel is, for the robot's arm
+    entrance: Pose | None = None  # the middle of the car's doorway on the shaft's side, yaw pointing out
 
 
 @dataclass(frozen=True)

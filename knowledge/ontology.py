@@ -7,7 +7,7 @@ differences: RestaurantSpace and Hallway are also RoomInAConstruction (KnowRob f
 MultiRoomUnit / SpaceInAHOC only), because the project searches them like any room; and OMICS's
 `Laboratory` is kept apart from the maps' `LaboratoryRoom`, as in the data.
 Properties the project adds beyond KnowRob's vocabulary (a person's logo, an object's owner,
-an elevator's call panel) live in the project namespace PROJECT_IRI.
+an elevator's call panel and doorway) live in the project namespace PROJECT_IRI.
 """
 from __future__ import annotations
 
@@ -82,6 +82,8 @@ CLASS_PARENTS: dict[str, tuple[str, ...]] = {
     "Elevator": ("MechanicalDevice", "ConstructionArtifact"),
     "CashRegister": ("MechanicalDevice",),
     "ElevatorCallPanel": ("MechanicalDevice",),  # project class (PROJECT_IRI)
+    "Doorway": ("SpaceInAHOC",),
+    "ElevatorDoorway": ("Doorway",),  # where an elevator's car is entered on one level
     # furniture
     "FurniturePiece": ("Artifact", "HumanScaleObject"),
     "Object-SupportingFurniture": ("FurniturePiece",),
@@ -170,6 +172,7 @@ PROJECT_DATA_PROPERTIES: dict[str, tuple[str | None, type | None]] = {
 PROJECT_OBJECT_PROPERTIES: dict[str, tuple[str | None, str | None]] = {
     "ownedBy": (None, "Person"),
     "callPanelOf": ("ElevatorCallPanel", "Elevator"),
+    "doorwayOf": ("ElevatorDoorway", "Elevator"),
 }
 
 

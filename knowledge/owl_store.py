@@ -183,6 +183,10 @@ class OwlStore:
                 panel = self._entity(b, f"{elevator.name}-panel", ("ElevatorCallPanel",), None)
                 b.link(panel, "callPanelOf", s)
                 self._perceive(b, panel, f"{elevator.name}-panel", elevator.panel, time)
+            if elevator.entrance is not None:
+                doorway = self._entity(b, f"{elevator.name}-doorway", ("ElevatorDoorway",), None)
+                b.link(doorway, "doorwayOf", s)
+                self._perceive(b, doorway, f"{elevator.name}-doorway", elevator.entrance, time)
         for place in contents.places:
             s = self._entity(b, place.name, ("Place",), None)
             self._locate(b, s, place.room, place.level)
@@ -348,7 +352,7 @@ class _Extractor:
 
     def _placed(self, contents: MapContents, kind_of: dict[Thing, str], poses: dict[Thing, Pose]) -> None:
         """Furniture, doors, places and elevators, with inRoom/inLevel computed from their poses."""
-        inds = [i for i, k in kind_of.items() if k in ("furniture", "door", "place", "elevator", "panel")
+        inds = [i for i, k in kind_of.items() if k in ("furniture", "door", "place", "elevator", "panel", "doorway")
                 and i in poses]
         known_levels = {l.name for l in contents.levels}
         known_rooms = {r.name for r in contents.rooms}
@@ -357,7 +361,7 @@ class _Extractor:
         computed_rooms = assign_rooms(np.array([[poses[i].x, poses[i].y] for i in inds]).reshape(-1, 2), levels,
                                       contents.rooms)
         rooms = [_asserted(i, "inRoom", known_rooms) or computed for i, computed in zip(inds, computed_rooms)]
-        panels = {}
+        panels, entrances = {}, {}
         for ind, level, room in zip(inds, levels, rooms):
             kind = kind_of[ind]
             if level is None:
@@ -366,6 +370,9 @@ class _Extractor:
             if kind == "panel":
                 for elevator in getattr(ind, "callPanelOf", []):
                     panels[elevator] = poses[ind]
+            elif kind == "doorway":
+                for elevator in getattr(ind, "doorwayOf", []):
+                    entrances[elevator] = poses[ind]
             elif kind == "place":
                 front = _first(getattr(ind, "inFrontOf-Generally", None))
                 contents.places.append(Place(ind.name, room, level, poses[ind], _name(front)))
@@ -379,7 +386,8 @@ class _Extractor:
             pose = poses[ind]
             key = (round(pose.x / SHAFT_GRID), round(pose.y / SHAFT_GRID))
             shaft = _first(getattr(ind, "elevatorShaft", None)) or shafts.setdefault(key, f"shaft-{len(shafts) + 1}")
-            contents.elevators.append(Elevator(ind.name, level, shaft, pose, self._size(ind), panels.get(ind)))
+            contents.elevators.append(Elevator(ind.name, level, shaft, pose, self._size(ind), panels.get(ind),
+                                               entrances.get(ind)))
         known = {p.name for p in contents.furniture}
         for place in contents.places:
             if place.in_front_of and place.in_front_of not in known:
@@ -389,7 +397,8 @@ class _Extractor:
         types = self._types(ind)
         is_a = self.hierarchy.any_is_a
         for kind, root in (("level", "LevelOfAConstruction"), ("room", ROOM_ROOT), ("elevator", "Elevator"),
-                           ("panel", "ElevatorCallPanel"), ("door", "Door"), ("place", "Place"),
+                           ("panel", "ElevatorCallPanel"), ("doorway", "ElevatorDoorway"), ("door", "Door"),
+                           ("place", "Place"),
                            ("person", "Person"), ("building", "Building"), ("other", "SemanticEnvironmentMap"),
                            ("other", "SemanticMapPerception"), ("other", "RotationMatrix3D"),
                            ("other", "TimePoint")):

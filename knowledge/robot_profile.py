@@ -23,6 +23,7 @@ class Footprint:
     length: float  # along the base's x axis (m)
     width: float  # along its y axis (m)
     margin: float  # clearance the planners keep between the outline and any obstacle (m)
+    height: float  # top of the base's collision box above the floor (m): what it can run into
 
     @property
     def circumscribed_radius(self) -> float:
@@ -37,6 +38,18 @@ class Footprint:
     def symmetry(self) -> float:
         """The smallest rotation that maps the outline onto itself (a square: a quarter turn)."""
         return math.pi / 2 if math.isclose(self.length, self.width) else math.pi
+
+    @property
+    def heading_step(self) -> float:
+        """The step between the heading classes the planner checks, dividing `symmetry` evenly.
+
+        Between two adjacent checked headings the outline's corners run along an arc of the
+        circumscribed circle and bulge out of both end outlines by at most its sagitta,
+        R (1 - cos(step / 2)). The step is the largest for which that bulge stays within half the
+        margin, so a turn between two free headings keeps half the margin for tracking error.
+        """
+        half_angle = math.acos(1.0 - self.margin / 2 / self.circumscribed_radius)
+        return self.symmetry / math.ceil(self.symmetry / (2 * half_angle))
 
     def min_passage(self, resolution: float) -> float:
         """The narrowest opening the grid planner can take the base through, head on.
@@ -88,6 +101,8 @@ class RobotProfile:
     panel_height: float = 1.1  # m above the floor, where a map gives no call panel
     panel_reach: float = 0.85  # m from the panel's wall to the base centre while pressing
     grid_resolution: float = 0.1  # m per occupancy-grid cell
+    base_speed: float = 0.8  # m/s the base drives at (the PR2's omnidirectional base tops out at 1.0 m/s)
+    base_turn_rate: float = 1.0  # rad/s it turns on the spot at
 
     @property
     def place_standoff(self) -> float:
@@ -106,6 +121,6 @@ class RobotProfile:
 
 
 PR2 = RobotProfile(
-    footprint=Footprint(length=0.668, width=0.668, margin=0.03),
+    footprint=Footprint(length=0.668, width=0.668, margin=0.03, height=0.36),
     arm=ArmProfile(shoulder_xy=(0.05, -0.188), shoulder_height=0.791, reach=0.90, torso_travel=(0.0, 0.31)),
 )

@@ -1,7 +1,8 @@
 """A two-storey building built by hand from knowledge.model, for the Drake and planning tests.
 
-Each floor: a corridor (Hallway) along y in [0, 3], two rooms north of it with a door each,
-an elevator shaft east of the corridor, and a table in the west room.
+Each floor: a corridor (Hallway) along y in [0, 3], two rooms north of it with a door each
+(`door_width` wide, centred `door_shift` east of the rooms' middles), an elevator shaft east of the
+corridor, and a table in the west room.
 """
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ STOREY = 3.0
 TABLE_TOP = 0.75
 
 
-def small_building(floors: int = 2) -> SemanticMap:
+def small_building(floors: int = 2, door_width: float = 1.4, door_shift: float = 0.0) -> SemanticMap:
     contents = MapContents(name="small-building")
     for floor in range(1, floors + 1):
         z = (floor - 1) * STOREY
@@ -26,8 +27,10 @@ def small_building(floors: int = 2) -> SemanticMap:
             Room(f"Office{floor}", ("OfficeRoom",), f"{floor}02", level, Pose(9.0, 6.0, z), Size(6.0, 6.0, STOREY)),
         ]
         contents.doors += [
-            Furniture(f"Door{floor}01", ("Door",), f"Kitchen{floor}", level, Pose(3.0, 3.0, z), Size(0.1, 1.4, 2.1)),
-            Furniture(f"Door{floor}02", ("Door",), f"Office{floor}", level, Pose(9.0, 3.0, z), Size(0.1, 1.4, 2.1)),
+            Furniture(f"Door{floor}01", ("Door",), f"Kitchen{floor}", level, Pose(3.0 + door_shift, 3.0, z),
+                      Size(0.1, door_width, 2.1)),
+            Furniture(f"Door{floor}02", ("Door",), f"Office{floor}", level, Pose(9.0 + door_shift, 3.0, z),
+                      Size(0.1, door_width, 2.1)),
         ]
         contents.elevators.append(Elevator(f"Elevator{floor}", level, "Shaft1", Pose(13.0, 1.0, z), Size(2.0, 2.0, STOREY),
                                            panel=Pose(11.95, 1.9, z + 1.1, math.pi)))

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import math
 
+import pytest
+
 from knowledge.building_geometry import WallSegment, level_geometry
 from tests.small_building import small_building
 
@@ -16,8 +18,9 @@ def test_shared_walls_merge_and_doors_cut_gaps():
     walls = list(geometry.walls)
     # the corridor's north wall is shared by both rooms: one line at y = 3 with two door gaps
     north = sorted((w for w in walls if w.start[1] == w.end[1] == 3.0), key=lambda w: w.start[0])
-    assert [(w.start[0], w.end[0]) for w in north] == [(0.0, 2.3), (3.7, 8.3), (9.7, 12.0)]
+    assert [v for w in north for v in (w.start[0], w.end[0])] == pytest.approx([0.0, 2.25, 3.75, 8.25, 9.75, 12.0])
     assert not _covers(walls, 3.0, 3.0) and not _covers(walls, 9.0, 3.0)
+    assert not _covers(walls, 3.0 - 0.699, 3.0) and _covers(walls, 3.0 - 0.701, 3.0)  # the opening is the door's 1.4 m
     assert _covers(walls, 6.0, 3.0) and _covers(walls, 6.0, 6.0)  # wall between the two rooms
     assert all(math.isclose(w.base_z, 0.0) and w.height > 2.5 for w in walls)
 

@@ -1,16 +1,19 @@
 """The YAML building schema, the default building the missions run in, and errors that name file and line."""
 from __future__ import annotations
 
+import logging
 import math
 from pathlib import Path
 
 import pytest
 
+from knowledge.building_geometry import WALL_THICKNESS, shaft_entrance
 from knowledge.building_yaml import PLACE_STANDOFF
 from knowledge.generated import write_generated_building
 from knowledge.map_errors import MapError
 from knowledge.maps import default_building_path, load_map
 from knowledge.relations import point_in_box
+from knowledge.robot_profile import PR2
 
 
 @pytest.fixture(scope="module")
@@ -30,6 +33,10 @@ def test_default_building_has_three_floors_joined_by_one_elevator_shaft(kestrel)
         assert elevator.panel is not None and elevator.panel.z == pytest.approx(level.pose.z + 1.1)
         corridor = kestrel.room_at(elevator.panel)
         assert corridor is not None and "Hallway" in corridor.types
+        entrance = shaft_entrance(elevator)  # the YAML's `door: south`, onto the corridor
+        assert entrance.outward == (0.0, -1.0)
+        beyond = type(elevator.pose)(entrance.doorway.x, entrance.doorway.y - 0.3, level.pose.z)
+        assert kestrel.room_at(beyond) == corridor
 
 
 def test_every_room_has_a_wide_door_onto_the_corridor_furniture_and_a_place(kestrel):
@@ -132,7 +139,6 @@ def test_a_minimal_building_loads(tmp_path):
                        "        places:", 17, "furniture bin blocks door office-door"),
     ("{in_front_of: desk, side: south}", "{in_front_of: desk, side: north}", 18, "walls of office are closer"),
     ("door: {side: south}", "door: {side: north}", 14, "door office-door opens onto no room"),
-    ("door: {side: south}", "door: {side: south, width: 0.7}", 14, "narrower than the robot needs"),
     ("size: [5.0, 6.0]", "size: [5.0, six]", 10, "room office: bad 'size'"),
     ("      - name: office\n", "      - name: hall\n", 10, "name 'hall' is already used (line 6)"),
     ("    floor_number: 1", "    floor_number: 1\n    colour: red", 3, "unknown key(s) colour"),
@@ -145,6 +151,39 @@ def test_bad_buildings_give_one_line_naming_file_and_line(tmp_path, old, new, li
     message = str(caught.value)
     assert "\n" not in message and words in message
     assert message.startswith(f"{path}:{line}:"), message
+
+
+def test_a_door_the_robot_cannot_pass_loads_with_a_warning_naming_file_line_and_both_widths(tmp_path, caplog):
+    path = _write(tmp_path, BASE.replace("door: {side: south}", "door: {side: south, width: 0.75}"))
+    with caplog.at_level(logging.WARNING, logger="knowledge.building_yaml"):
+        semantic_map = load_map(path)
+    (record,) = [r for r in caplog.records if r.levelno == logging.WARNING]
+    message = record.getMessage()
+    assert message.startswith(f"{path}:14:") and "room office door" in message
+    assert "0.75 m" in message and f"{PR2.min_door_width:.3g} m" in message
+    assert semantic_map.doors[0].size.depth == 0.75  # loaded as written
+
+
+@pytest.mark.parametrize("width", [0.85, 0.9])
+def test_doors_the_robot_can_pass_load_silently(tmp_path, caplog, width):
+    with caplog.at_level(logging.WARNING):
+        load_map(_write(tmp_path, BASE.replace("door: {side: south}", f"door: {{side: south, width: {width}}}")))
+    assert not [r for r in caplog.records if r.levelno >= logging.WARNING]
+
+
+def test_the_elevator_is_entered_from_the_side_its_door_names_with_the_panel_beside_it(tmp_path):
+    # a shaft north of the hall's east end, its door south onto the hall; the old rule (the side nearest
+    # the panel) would cut the entrance into the east side, where there is no room
+    semantic_map = load_map(_write(tmp_path, BASE + "elevators:\n  - {shaft: E, at: [9.0, 4.0], door: south}\n"))
+    (elevator,) = semantic_map.elevators
+    assert (elevator.entrance.x, elevator.entrance.y) == pytest.approx((9.0, 3.0))
+    assert elevator.entrance.yaw == pytest.approx(-math.pi / 2)
+    entrance = shaft_entrance(elevator)
+    assert entrance.outward == (0.0, -1.0) and (entrance.doorway.x, entrance.doorway.y) == pytest.approx((9.0, 3.0))
+    panel = elevator.panel
+    assert panel.y == pytest.approx(3.0 - WALL_THICKNESS / 2)  # on the hall's side of the wall ...
+    assert abs(panel.x - 9.0) == pytest.approx(entrance.doorway.width / 2 + PR2.panel_beside_door)  # ... beside the doors
+    assert semantic_map.room_at(panel).name == "hall"
 
 
 def test_objects_must_be_movable_things_on_known_furniture(tmp_path):

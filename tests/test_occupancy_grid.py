@@ -1,13 +1,20 @@
-"""Occupancy grid and A* on the walls the simulation builds."""
+"""The footprint planner on the walls the simulation builds: doors, turns, snapping, path lengths."""
 from __future__ import annotations
 
 import math
 
 import pytest
 
-from knowledge.building_geometry import level_geometry
+from knowledge.building_geometry import Rect, level_geometry
+from knowledge.model import Furniture, Level, MapContents, Pose, Room, Size
 from knowledge.occupancy_grid import OccupancyGrid, PlanningError
+from knowledge.robot_profile import PR2
+from knowledge.semantic_map import SemanticMap, TypeHierarchy
 from tests.small_building import small_building
+
+KITCHEN, OFFICE = (3.0, 5.0), (9.0, 5.0)  # the small building's two rooms, behind their doors at y = 3
+TABLE = Rect(2.6, 6.4, 3.4, 7.6)  # the kitchen table's footprint
+PLACE = (3.0, 5.7, math.pi / 2)  # the kitchen's place, facing the table from 0.7 m
 
 
 @pytest.fixture(scope="module")
@@ -15,14 +22,23 @@ def grid() -> OccupancyGrid:
     return OccupancyGrid.from_map(small_building(), "Level1")
 
 
+def _turns(path) -> list[tuple[float, float]]:
+    return [(b[0], b[1]) for a, b in zip(path.poses, path.poses[1:]) if a[2] != b[2]]
+
+
+def _distance_to(rect: Rect, xy: tuple[float, float]) -> float:
+    return math.hypot(max(rect.x_min - xy[0], 0.0, xy[0] - rect.x_max), max(rect.y_min - xy[1], 0.0, xy[1] - rect.y_max))
+
+
 def test_path_between_rooms_goes_through_both_doors(grid):
-    path = grid.plan((3.0, 5.0), (9.0, 5.0))
-    assert path is not None and path[0] == (3.0, 5.0) and path[-1] == (9.0, 5.0)
-    assert min(y for _, y in path) < 3.0  # it leaves through the corridor
-    for a, b in zip(path, path[1:]):
-        assert grid.segment_free(a, b) or a == path[0] or b == path[-1]
-    length = grid.path_length((3.0, 5.0), (9.0, 5.0))
-    assert 6.0 + 2 * 2.0 < length < 14.0  # longer than the straight line through the wall
+    path = grid.plan(KITCHEN, OFFICE)
+    points = path.points()
+    assert points[0] == KITCHEN and points[-1] == OFFICE
+    assert min(y for _, y in points) < 3.0  # it leaves through the corridor
+    for a, b in zip(path.poses, path.poses[1:]):
+        assert a[2] != b[2] or grid.segment_free(a[:2], b[:2], a[2])  # every translation is free at its heading
+    assert 6.0 + 2 * 2.0 < path.length < 14.0  # longer than the straight line through the wall
+    assert grid.path_length(KITCHEN, OFFICE) == pytest.approx(path.length)
 
 
 def test_every_wall_cell_is_blocked_and_doorways_stay_passable(grid):
@@ -31,26 +47,90 @@ def test_every_wall_cell_is_blocked_and_doorways_stay_passable(grid):
         assert grid.occupied[grid.cell(mid)]
     assert grid.is_free((3.0, 3.0)) and grid.is_free((12.0, 1.0))
     assert not grid.is_free((3.0, 7.0))  # the table
-    assert not grid.is_free((3.0, 6.4))  # within the robot's radius of the table
+    assert not grid.is_free((3.0, 6.4))  # its edge
+
+
+@pytest.mark.parametrize("width", [0.85, 0.9])
+@pytest.mark.parametrize("shift", [0.0, 0.025, 0.05, 0.075])  # wherever the door falls on the grid
+def test_a_doorway_the_robot_fits_through_has_a_path(width, shift):
+    grid = OccupancyGrid.from_map(small_building(door_width=width, door_shift=shift), "Level1")
+    assert grid.reachable((1.0, 1.5), KITCHEN)
+    path = grid.plan((1.0, 1.5), KITCHEN, 0.0, math.pi / 2)
+    assert path is not None and path.points()[-1] == KITCHEN
+
+
+def test_a_doorway_narrower_than_the_footprint_has_no_path():
+    width = PR2.footprint.width + 2 * PR2.footprint.margin - 0.01  # 0.72 m: the base would scrape both jambs
+    for shift in (0.0, 0.05):
+        grid = OccupancyGrid.from_map(small_building(door_width=width, door_shift=shift), "Level1")
+        assert not grid.reachable((1.0, 1.5), KITCHEN) and grid.plan((1.0, 1.5), KITCHEN) is None
+    grid = OccupancyGrid.from_map(small_building(door_width=0.75), "Level1")
+    assert grid.plan((1.0, 1.5), KITCHEN) is None  # the door the building loader warns about
+
+
+def test_the_base_fits_at_a_place_facing_the_table_but_not_turned_half_way(grid):
+    # 0.45 m between the base's centre and the table: the square fits squarely (0.33 m + margin), not at 45 deg
+    assert grid.is_free((3.0, 5.95), math.pi / 2) and grid.is_free((3.0, 5.95), 0.0)
+    assert not grid.is_free((3.0, 5.95), math.pi / 4)
+
+
+def test_turning_is_refused_where_the_swept_square_hits_furniture(grid):
+    # arriving facing east at a spot 0.45 m from the table: the base turns where it has room, then slides in
+    goal = (3.0, 5.95, 0.0)
+    path = grid.plan((1.0, 1.5), goal[:2], math.pi / 2, goal[2])
+    assert path is not None
+    assert path.poses[-1][:2] == goal[:2] and math.isclose(math.remainder(path.poses[-1][2] - goal[2], 2 * math.pi),
+                                                             0.0, abs_tol=1e-9)
+    sweep = PR2.footprint.circumscribed_radius + PR2.footprint.margin
+    assert _turns(path) and all(_distance_to(TABLE, xy) >= sweep for xy in _turns(path))
+    # the same from the spot itself facing north: it backs off to turn, and comes back
+    back = grid.plan(goal[:2], goal[:2], math.pi / 2, 0.0)
+    assert back is not None and all(_distance_to(TABLE, xy) >= sweep for xy in _turns(back))
+    assert max(math.dist(goal[:2], xy) for xy in back.points()) > 0.0
+
+
+def test_a_turn_in_the_open_happens_on_the_spot(grid):
+    path = grid.plan(KITCHEN, KITCHEN, 0.0, math.pi)
+    assert path.points() == [KITCHEN] and path.length == 0.0
+    assert path.poses[-1][2] == pytest.approx(math.pi) or path.poses[-1][2] == pytest.approx(-math.pi)
+
+
+def test_a_goal_just_inside_the_grown_zone_snaps_to_a_free_state(grid):
+    goal = (3.0, 6.0, math.pi / 2)  # 0.40 m from the table: 3 cm closer than the footprint's margin allows
+    assert not grid.is_free(goal[:2], goal[2])
+    path = grid.plan((1.0, 1.5), goal[:2], 0.0, goal[2])
+    assert path is not None and path.points()[-1] == goal[:2]  # the last bit is the robot's, as before
 
 
 def test_unreachable_goal_gives_none_and_outside_raises(grid):
-    sealed = small_building()
-    sealed.contents.doors[:] = [d for d in sealed.contents.doors if d.name != "Door101"]
-    sealed.contents.rooms[:] = [r if r.name != "Kitchen1" else r.__class__(
-        r.name, ("Hallway",), r.room_number, r.level, r.pose, r.size) for r in sealed.contents.rooms]
-    sealed_grid = OccupancyGrid.from_map(sealed, "Level1")  # a "hallway" gets no generated door
-    assert sealed_grid.plan((3.0, 5.0), (9.0, 5.0)) is None and not sealed_grid.reachable((3.0, 5.0), (9.0, 5.0))
-    assert sealed_grid.path_length((3.0, 5.0), (9.0, 5.0)) is None
+    blocked = small_building()  # a cupboard across the kitchen's doorway
+    blocked.contents.furniture.append(Furniture("Cupboard", ("Cupboard",), "Kitchen1", "Level1",
+                                                Pose(3.0, 3.5, 0.9), Size(2.0, 0.6, 1.8)))
+    blocked_grid = OccupancyGrid.from_map(blocked, "Level1")
+    assert blocked_grid.plan(KITCHEN, OFFICE) is None and not blocked_grid.reachable(KITCHEN, OFFICE)
+    assert blocked_grid.path_length(KITCHEN, OFFICE) is None
     with pytest.raises(PlanningError, match="outside the grid"):
-        grid.plan((3.0, 5.0), (100.0, 5.0))
+        grid.plan(KITCHEN, (100.0, 5.0))
 
 
 def test_straight_line_when_nothing_is_in_the_way(grid):
     assert math.isclose(grid.path_length((1.0, 1.5), (10.0, 1.5)), 9.0)
 
 
-def test_every_place_of_the_default_building_is_reachable_from_its_elevator():
+def test_two_hallways_that_share_an_edge_are_one_corridor():
+    # an L: a corridor along x and one north from its east end, meeting on y = 3 for x in [7, 10]
+    level = Level("L1", 1, Pose(5.0, 5.0, 0.0), Size(10.0, 10.0, 3.0))
+    rooms = [Room("along", ("Hallway",), None, "L1", Pose(5.0, 1.5, 1.5), Size(10.0, 3.0, 3.0)),
+             Room("north", ("Hallway",), None, "L1", Pose(8.5, 6.5, 1.5), Size(3.0, 7.0, 3.0))]
+    building = SemanticMap(MapContents("L", levels=[level], rooms=rooms), TypeHierarchy({}))
+    walls = level_geometry(building, "L1").walls
+    assert not any(w.footprint().contains(8.5, 3.0) for w in walls)  # no wall where they meet
+    assert any(w.footprint().contains(3.0, 3.0) for w in walls)  # the corridor's north wall west of it stays
+    grid = OccupancyGrid.from_map(building, "L1")
+    assert math.dist((1.0, 1.5), (8.5, 9.0)) < grid.path_length((1.0, 1.5), (8.5, 9.0)) < 7.5 + 7.5
+
+
+def test_every_place_of_the_default_building_is_reachable_from_its_elevator_facing_its_furniture():
     maps = pytest.importorskip("knowledge.maps")
     building = maps.load_map(None)
     for level in building.levels:
@@ -61,7 +141,8 @@ def test_every_place_of_the_default_building_is_reachable_from_its_elevator():
         outside = (2 * entrance.x - elevator.pose.x, 2 * entrance.y - elevator.pose.y)  # a car's depth out
         assert grid.is_free(outside)
         places = [p for p in building.places if p.level == level.name]
-        assert places and all(grid.reachable(outside, p.pose.xy()) for p in places), level.name
+        assert places and all(grid.is_free(p.pose.xy(), p.pose.yaw) for p in places), level.name
+        assert all(grid.plan(outside, p.pose.xy(), math.pi / 2, p.pose.yaw) is not None for p in places), level.name
     far = max(places, key=lambda p: math.dist(outside, p.pose.xy()))
     assert grid.path_length(outside, far.pose.xy()) >= math.dist(outside, far.pose.xy())
 

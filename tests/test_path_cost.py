@@ -15,6 +15,7 @@ from knowledge.path_cost import (
     RobotLocation,
     WaitingTimeElevator,
 )
+from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap, TypeHierarchy, UnknownTermError
 from tests.small_building import small_building
 
@@ -98,7 +99,10 @@ def test_grid_cost_walks_around_walls() -> None:
 def test_grid_cost_unreachable_goal_is_infinite() -> None:
     blocked = np.zeros((10, 30), dtype=bool)
     blocked[:, 15] = True  # a wall across the whole level
-    grid = OccupancyGrid("F1", (0.0, 0.0), 0.1, blocked.copy(), blocked)
+    blocked[[0, -1], :] = blocked[:, [0, -1]] = True  # and round it
+    step = PR2.footprint.heading_step
+    grid = OccupancyGrid("F1", (0.0, 0.0), 0.1, blocked, np.stack([~blocked] * round(PR2.footprint.symmetry / step)),
+                         ~blocked, step, 0.3)
     model = PathCostModel(three_levels({}), planar=GridCost(lambda level: grid))
     start = RobotLocation(1, 0.5, 0.5)
     assert model.cost(start, "F1", (1.2, 0.5)) == pytest.approx(0.7, abs=0.1)

@@ -13,9 +13,14 @@ URDF = Path(__file__).resolve().parents[1] / "drake_models" / "pr2" / "pr2.urdf"
 
 
 def test_footprint_is_the_base_collision_box():
-    base = next(link for link in ET.parse(URDF).getroot().iter("link") if link.get("name") == "base_link")
-    length, width, _ = (float(v) for v in base.find("collision/geometry/box").get("size").split())
+    root = ET.parse(URDF).getroot()
+    base = next(link for link in root.iter("link") if link.get("name") == "base_link")
+    length, width, height = (float(v) for v in base.find("collision/geometry/box").get("size").split())
     assert (PR2.footprint.length, PR2.footprint.width) == pytest.approx((length, width))
+    above_footprint = float(next(j for j in root.iter("joint") if j.get("name") == "base_footprint_joint")
+                            .find("origin").get("xyz").split()[2])
+    box_centre = float(base.find("collision/origin").get("xyz").split()[2])
+    assert PR2.footprint.height == pytest.approx(above_footprint + box_centre + height / 2, abs=0.005)
 
 
 def test_derived_figures():

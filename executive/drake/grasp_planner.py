@@ -34,7 +34,7 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.solvers import SnoptSolver, Solve, SolverOptions
 from pydrake.systems.framework import DiagramBuilder
 
-from executive.drake.models import ARM_JOINTS, add_pr2
+from executive.drake.models import ARM_JOINTS, add_arm_collision, add_pr2
 from executive.robot import FailureReason, GraspPlan
 from knowledge.model import Pose, Size
 
@@ -44,8 +44,6 @@ LOG = logging.getLogger(__name__)
 # taken from a solution for a cup 0.7 m ahead of the base at table height; the left arm mirrors it.
 NOMINAL_ARM = (-0.5, 0.45, -1.6, -1.45, 2.05, -0.4, -0.95)
 _MIRRORED = (True, False, True, False, True, False, True)  # joints whose sign flips for the left arm
-_ARM_LINK_SUFFIXES = ("upper_arm_link", "elbow_flex_link", "forearm_link", "wrist_flex_link",
-                      "gripper_palm_link", "gripper_l_finger_link", "gripper_r_finger_link")
 _BASE_JOINTS = ("z", "x", "y", "theta")
 
 
@@ -102,19 +100,7 @@ class GraspPlanner:
 
     def _add_arm_collision(self, arm: str) -> list:
         """Collision copies of the arm links' visuals, where a link has no collision geometry."""
-        inspector = self.scene_graph.model_inspector()
-        ids = []
-        for suffix in _ARM_LINK_SUFFIXES:
-            body = self.plant.GetBodyByName(f"{arm}_{suffix}", self._robot)
-            existing = self.plant.GetCollisionGeometriesForBody(body)
-            if existing:
-                ids += existing
-                continue
-            for k, visual in enumerate(self.plant.GetVisualGeometriesForBody(body)):
-                ids.append(self.plant.RegisterCollisionGeometry(
-                    body, inspector.GetPoseInFrame(visual), inspector.GetShape(visual),
-                    f"{body.name()}_planning_{k}", ProximityProperties()))
-        return ids
+        return add_arm_collision(self.plant, self.scene_graph.model_inspector(), self._robot, arm, ProximityProperties())
 
     def _filter_robot_pairs(self) -> None:
         """Ignore robot-robot pairs, and drop the base's proximity role: it stands still while planning."""

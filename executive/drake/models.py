@@ -15,6 +15,7 @@ import re
 from pathlib import Path
 from typing import Iterator
 
+from pydrake.geometry import GeometryId, ProximityProperties, SceneGraphInspector
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex
@@ -26,6 +27,9 @@ PACKAGE_NAME = "objsearch_models"
 # One PR2 arm's joints from shoulder to wrist, without the "r_"/"l_" prefix (Drake's pr2_simplified names).
 ARM_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "upper_arm_roll_joint", "elbow_flex_joint",
               "forearm_roll_joint", "wrist_flex_joint", "wrist_roll_joint")
+# One arm's links that reach beyond the torso (their collision shapes matter), without the prefix.
+ARM_LINKS = ("upper_arm_link", "elbow_flex_link", "forearm_link", "wrist_flex_link", "gripper_palm_link",
+             "gripper_l_finger_link", "gripper_r_finger_link")
 PROJECT_PR2 = PROJECT_MODELS / "pr2" / "pr2.urdf"
 DRAKE_PR2_RELATIVE = Path("pr2_description") / "urdf" / "pr2_simplified.urdf"
 
@@ -95,3 +99,20 @@ def add_pr2(plant: MultibodyPlant, drake_models: Path | None = None, name: str =
     if name != plant.GetModelInstanceName(instance):
         plant.RenameModelInstance(instance, name)
     return instance
+
+
+def add_arm_collision(plant: MultibodyPlant, inspector: SceneGraphInspector, robot: ModelInstanceIndex, arm: str,
+                      properties: ProximityProperties) -> list[GeometryId]:
+    """An arm's collision geometry: the links' own, or copies of their visuals where a link has none
+    (the project's PR2 gives collision geometry to its base only). Call before Finalize()."""
+    ids = []
+    for suffix in ARM_LINKS:
+        body = plant.GetBodyByName(f"{arm}_{suffix}", robot)
+        existing = plant.GetCollisionGeometriesForBody(body)
+        if existing:
+            ids += existing
+            continue
+        for k, visual in enumerate(plant.GetVisualGeometriesForBody(body)):
+            ids.append(plant.RegisterCollisionGeometry(body, inspector.GetPoseInFrame(visual), inspector.GetShape(visual),
+                                                       f"{body.name()}_collision_{k}", properties))
+    return ids

@@ -1,9 +1,11 @@
-"""Base navigation in the simulation: A* on the floor's occupancy grid, then path following.
+"""Base navigation in the simulation: plan on the floor's footprint grid, then follow holonomically.
 
-The path is turned into a timed reference for the base joints (turn on the spot towards the next
-waypoint, drive straight to it, turn to the goal's heading); the plant's PD actuators track it.
-The robot is BLOCKED when the base lags the reference by more than BLOCK_DISTANCE for BLOCK_TIME
-(e.g. pushing against furniture), and there is NO_PATH when A* finds none.
+The plan (knowledge.occupancy_grid.BasePath) is a list of base poses joined by translations at a fixed
+heading and turns on the spot; it becomes a timed reference for the base joints x, y, theta, which
+the plant's PD actuators track. The robot is BLOCKED when the base touches a wall, or what it holds
+does (the contact results, checked every slice), or when it lags the reference by more than
+BLOCK_DISTANCE for BLOCK_TIME (pushing against furniture the map does not know); there is NO_PATH
+when the planner finds none.
 """
 from __future__ import annotations
 
@@ -15,17 +17,19 @@ from typing import Callable, Sequence
 from executive.drake.actions import SLICE, ActionFailure, Steps, running, succeeded
 from executive.drake.simulation import Simulation
 from executive.robot import FailureReason
-from knowledge.occupancy_grid import OccupancyGrid, PlanningError
+from knowledge.occupancy_grid import BasePath, OccupancyGrid, PlanningError
+from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)
 
-LINEAR_SPEED = 0.8  # m/s
-ANGULAR_SPEED = 1.0  # rad/s
+LINEAR_SPEED = PR2.base_speed  # m/s
+ANGULAR_SPEED = PR2.base_turn_rate  # rad/s
 BLOCK_DISTANCE = 0.25  # m of tracking error ...
 BLOCK_TIME = 1.5  # ... for this long means blocked
 GOAL_TOLERANCE = (0.05, 0.05)  # m, rad: done as soon as the base is this close
 ACCEPT_TOLERANCE = (0.15, 0.25)  # m, rad: good enough once it has stopped (a corner against furniture)
 SETTLE_TIMEOUT = 3.0  # s after the reference ends
+LEG_SETTLE = (0.2, 0.1)  # s added to each translation and each turn, for the base to catch up
 
 
 def wrap(angle: float) -> float:
@@ -43,45 +47,47 @@ def base_state(sim: Simulation) -> BaseState:
     return BaseState(sim.joint_position("x"), sim.joint_position("y"), sim.joint_position("theta"))
 
 
-def plan_path(grid: OccupancyGrid, start: tuple[float, float], goal: tuple[float, float]) -> list[tuple[float, float]]:
+Pose = tuple[float, float, float]
+
+
+def plan_path(grid: OccupancyGrid, start: Pose, goal: tuple[float, float, float | None]) -> BasePath:
     try:
-        path = grid.plan(start, goal)
+        path = grid.plan(start[:2], goal[:2], start[2], goal[2])
     except PlanningError as error:
         raise ActionFailure(FailureReason.NO_PATH, str(error)) from None
     if path is None:
+        yaw = "" if goal[2] is None else f" facing {math.degrees(goal[2]):.0f} deg"
         raise ActionFailure(FailureReason.NO_PATH, f"no path on level '{grid.level}' from "
-                                                   f"({start[0]:.2f}, {start[1]:.2f}) to ({goal[0]:.2f}, {goal[1]:.2f})")
+                                                   f"({start[0]:.2f}, {start[1]:.2f}) to ({goal[0]:.2f}, {goal[1]:.2f}){yaw}")
     return path
 
 
-def schedule_base(sim: Simulation, waypoints: Sequence[tuple[float, float]], final_yaw: float | None,
-                  reverse_last: bool = False) -> float:
-    """Append the base reference for the path; returns the time it ends.
+def schedule_base(sim: Simulation, poses: Sequence[Pose]) -> float:
+    """Append the base reference for poses joined by translations and turns on the spot; returns its end.
 
-    reverse_last: drive the last leg backwards (leaving a lift car without turning inside it).
+    The poses' yaws are continuous (a turn's sign is its direction); they are taken relative to the
+    first pose, so the base turns by the planned amounts from whatever its joint angle is.
     """
     reference = sim.robot_reference
     reference.start_at(sim.time)
     state = base_state(sim)
-    x, y, theta = state.x, state.y, state.theta
-    reference.hold(sim.time, {"x": x, "y": y, "theta": theta})
+    reference.hold(sim.time, {"x": state.x, "y": state.y, "theta": state.theta})
     end = sim.time
-    legs = list(zip(waypoints, waypoints[1:]))
-    for k, ((x0, y0), (x1, y1)) in enumerate(legs):
+    theta = state.theta
+    for (x0, y0, yaw0), (x1, y1, yaw1) in zip(poses, poses[1:]):
         distance = math.hypot(x1 - x0, y1 - y0)
-        if distance < 1e-3:
-            continue
-        heading = math.atan2(y1 - y0, x1 - x0)
-        if reverse_last and k == len(legs) - 1:
-            heading = wrap(heading + math.pi)
-        turn = wrap(heading - theta)
-        theta += turn
-        end = reference.append(abs(turn) / ANGULAR_SPEED + 0.1, {"theta": theta})
-        end = reference.append(distance / LINEAR_SPEED + 0.2, {"x": x1, "y": y1})
-    if final_yaw is not None:
-        turn = wrap(final_yaw - theta)
-        end = reference.append(abs(turn) / ANGULAR_SPEED + 0.1, {"theta": theta + turn})
+        if distance > 1e-4:
+            end = reference.append(distance / LINEAR_SPEED + LEG_SETTLE[0], {"x": x1, "y": y1})
+        if abs(yaw1 - yaw0) > 1e-6:
+            theta += yaw1 - yaw0
+            end = reference.append(abs(yaw1 - yaw0) / ANGULAR_SPEED + LEG_SETTLE[1], {"theta": theta})
     return end
+
+
+def straight(state: "BaseState", goal: tuple[float, float, float | None]) -> list[Pose]:
+    """Translate to the goal at the present heading, then turn to its yaw (the shorter way)."""
+    turn = 0.0 if goal[2] is None else wrap(goal[2] - state.theta)
+    return [(state.x, state.y, state.theta), (goal[0], goal[1], state.theta), (goal[0], goal[1], state.theta + turn)]
 
 
 def follow(sim: Simulation, end: float, goal: tuple[float, float, float | None],
@@ -97,6 +103,11 @@ def follow(sim: Simulation, end: float, goal: tuple[float, float, float | None],
         now = base_state(sim)
         on_moved(math.hypot(now.x - previous.x, now.y - previous.y))
         previous = now
+        touching = sim.robot_wall_contacts()
+        if touching:
+            stop_base(sim)
+            raise ActionFailure(FailureReason.BLOCKED, f"base blocked at ({now.x:.2f}, {now.y:.2f}): "
+                                                       f"{', '.join(touching)} against a wall")
         desired = reference.value(sim.time)
         error = math.hypot(desired[index["x"]] - now.x, desired[index["y"]] - now.y)
         if error > BLOCK_DISTANCE:
@@ -132,16 +143,14 @@ def drive(sim: Simulation, grid: OccupancyGrid, goal: tuple[float, float, float 
           on_moved: Callable[[float], None], lo: float = 0.0, hi: float = 1.0) -> Steps:
     """Plan on `grid` and drive to goal (x, y, yaw or None)."""
     state = base_state(sim)
-    path = plan_path(grid, (state.x, state.y), goal[:2])
-    LOG.info("path on %s: %d waypoints, %.1f m", grid.level, len(path),
-             sum(math.dist(a, b) for a, b in zip(path, path[1:])))
-    end = schedule_base(sim, path, goal[2])
+    path = plan_path(grid, (state.x, state.y, state.theta), goal)
+    LOG.info("path on %s: %d poses, %.1f m", grid.level, len(path.poses), path.length)
+    end = schedule_base(sim, path.poses)
     return (yield from follow(sim, end, goal, on_moved, lo, hi))
 
 
 def drive_straight(sim: Simulation, goal: tuple[float, float, float | None], on_moved: Callable[[float], None],
-                   lo: float = 0.0, hi: float = 1.0, backwards: bool = False) -> Steps:
+                   lo: float = 0.0, hi: float = 1.0) -> Steps:
     """Drive straight to goal without planning: into and out of a lift car, where the path is known clear."""
-    state = base_state(sim)
-    end = schedule_base(sim, [(state.x, state.y), goal[:2]], goal[2], reverse_last=backwards)
+    end = schedule_base(sim, straight(base_state(sim), goal))
     return (yield from follow(sim, end, goal, on_moved, lo, hi))

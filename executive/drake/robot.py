@@ -22,7 +22,7 @@ from executive.drake.actions import ActionFailure, GeneratorAction, Steps, finis
 from executive.drake.camera import capture
 from executive.drake.elevator import ride
 from executive.drake.models import ARM_JOINTS
-from executive.drake.navigation import base_state, drive, follow, schedule_base, stop_base, wrap
+from executive.drake.navigation import base_state, drive, follow, schedule_base, stop_base, straight, wrap
 from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.world import TUCK, grasp_height
 from executive.robot import (
@@ -156,8 +156,9 @@ class DrakeRobot(Robot):
 
     def turn_to(self, yaw: float, lo: float, hi: float) -> Steps:
         state = base_state(self.sim)
-        end = schedule_base(self.sim, [(state.x, state.y)], yaw)
-        return (yield from follow(self.sim, end, (state.x, state.y, yaw), self.count_distance, lo, hi))
+        goal = (state.x, state.y, yaw)
+        end = schedule_base(self.sim, straight(state, goal))
+        return (yield from follow(self.sim, end, goal, self.count_distance, lo, hi))
 
     # --- perception -----------------------------------------------------------------------------
     def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:

@@ -170,6 +170,24 @@ class Simulation:
         self.simulator.AdvanceTo(self.time + duration)
         self.wall_time += time.perf_counter() - start
 
+    def robot_wall_contacts(self) -> list[str]:
+        """Names of the robot's links, and of what its grippers hold, that touch a wall now."""
+        plant, context, world = self.plant, self.plant_context, self.world
+        held = {world.objects[name].index(): name for (name, _), weld in world.welds.items()
+                if plant.GetConstraintActiveStatus(context, weld)}
+        query = plant.get_geometry_query_input_port().Eval(context)
+        touching = set()
+        for pair in query.ComputePointPairPenetration():
+            for wall, other in ((pair.id_A, pair.id_B), (pair.id_B, pair.id_A)):
+                if wall not in world.walls:
+                    continue
+                body = plant.GetBodyFromFrameId(query.inspector().GetFrameId(other))
+                if body.index() in held:
+                    touching.add(held[body.index()])
+                elif body.model_instance() == world.robot:
+                    touching.add(body.name())
+        return sorted(touching)
+
     def joint_position(self, name: str, instance=None) -> float:
         instance = self.world.robot if instance is None else instance
         return float(self.plant.GetJointByName(name, instance).GetOnePosition(self.plant_context))
@@ -187,8 +205,8 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
     config = MultibodyPlantConfig(time_step=TIME_STEP, discrete_contact_approximation="sap", contact_model="point",
                                   use_sampled_output_ports=False)
     plant, scene_graph = AddMultibodyPlant(config, builder)
-    world = build_world(plant, semantic_map, world_objects, drake_models)
-    _only_the_base_collides(plant, scene_graph, world)
+    world = build_world(plant, semantic_map, world_objects, drake_models, scene_graph.model_inspector())
+    _filter_robot_contact(plant, scene_graph, world)
 
     names = _actuated_joint_names(plant, world.robot)
     initial = _initial_robot_positions(world, names, floor_z, start_xy_yaw)
@@ -260,16 +278,19 @@ def _add_render_copy(builder: DiagramBuilder, plant, semantic_map: SemanticMap, 
     return sensor, render_world
 
 
-def _only_the_base_collides(plant, scene_graph: SceneGraph, world: World) -> None:
-    """Keep the robot's arm, head and wheel geometry out of contact (Drake's PR2 has collision meshes
-    on every link): the planners keep them clear, and contact there would only cost solver time."""
+def _filter_robot_contact(plant, scene_graph: SceneGraph, world: World) -> None:
+    """The robot's links other than the base (arms, head, wheels: Drake's PR2 has collision meshes on
+    every link) touch walls only: against furniture, objects and each other the planners keep them
+    clear (the grasp planner's minimum distance), and contact there would only cost solver time.
+    Held objects keep all their contacts."""
     base = plant.GetBodyByName("base_link", world.robot)
     others = [gid for index in plant.GetBodyIndices(world.robot) if index != base.index()
               for gid in plant.GetCollisionGeometriesForBody(plant.get_body(index))]
     if others:
-        everything = GeometrySet(scene_graph.model_inspector().GetAllGeometryIds(Role.kProximity))
+        all_but_walls = [g for g in scene_graph.model_inspector().GetAllGeometryIds(Role.kProximity)
+                         if g not in world.walls]
         scene_graph.collision_filter_manager().Apply(
-            CollisionFilterDeclaration().ExcludeBetween(GeometrySet(others), everything))
+            CollisionFilterDeclaration().ExcludeBetween(GeometrySet(others), GeometrySet(all_but_walls)))
 
 
 def _initial_robot_positions(world: World, names: Sequence[str], floor_z: float,

@@ -1,8 +1,10 @@
 """The Drake world generated from a semantic map: building, elevator cars, robot and free objects.
 
-Only what contact needs carries proximity geometry: floor slabs and furniture (objects rest on
-them), the objects themselves and the robot's base. Walls are illustration and perception only;
-the planner keeps the robot off them and navigation notices blocked tracking.
+What contact needs carries proximity geometry: floor slabs and furniture (objects rest on them),
+walls (the robot, its arms and what it carries cannot pass them), the objects themselves, the
+robot's base and, given the scene graph, its arms (the project's PR2 has collision geometry on the
+base only, so the arms get copies of their visuals). Which pairs may touch is the simulation's
+collision filter (executive.drake.simulation).
 
 Constraints are declared here because a plant cannot grow after Finalize():
 - a weld from each gripper to each free object, switched on at grasp time;
@@ -17,7 +19,7 @@ from pathlib import Path
 from typing import Sequence
 
 import numpy as np
-from pydrake.geometry import AddContactMaterial, Box, ProximityProperties, Rgba
+from pydrake.geometry import AddContactMaterial, Box, GeometryId, ProximityProperties, Rgba, SceneGraphInspector
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import (
@@ -31,7 +33,7 @@ from pydrake.multibody.tree import (
     UnitInertia,
 )
 
-from executive.drake.models import add_pr2, make_parser
+from executive.drake.models import add_arm_collision, add_pr2, make_parser
 from executive.drake.object_models import CUP, SANDWICH, object_model_sdf
 from executive.world_spec import WorldObject
 from knowledge.building_geometry import SLAB_THICKNESS, LevelGeometry, Rect, elevator_rect, level_geometry
@@ -50,6 +52,10 @@ _FRICTION = CoulombFriction(0.9, 0.7)
 # heaviest body (the PR2's 116 kg base), which is so stiff for a 0.25 kg cup that a cup falling on
 # the floor gains energy and flies off; 1e5 N/m (a cup sinks 0.03 mm) keeps drops sane at 10 ms.
 POINT_STIFFNESS = 1.0e5
+# Walls must stop a base whose PD actuators pull it on (kp 4e4 N/m, below) for the slice of driving
+# (0.4 m) before navigation sees the contact: 16 kN, which 1e7 N/m (in series with the base's own)
+# resists within a few millimetres of the 0.1 m wall; a softer wall lets the base through.
+WALL_STIFFNESS = 1.0e7
 
 # PD gains (kp, kd) per joint name pattern; the robot's gravity is off, so these only track.
 _GAINS = (
@@ -97,24 +103,29 @@ class World:
     objects: dict[str, RigidBody]
     object_specs: dict[str, WorldObject]
     welds: dict[tuple[str, str], object] = field(default_factory=dict)  # (object, arm) -> constraint id
+    walls: frozenset[GeometryId] = frozenset()  # the walls' proximity geometry
+    arms: frozenset[GeometryId] = frozenset()  # the arm collision geometry build_world added
 
 
-def _proximity() -> ProximityProperties:
+def _proximity(stiffness: float = POINT_STIFFNESS) -> ProximityProperties:
     props = ProximityProperties()
-    AddContactMaterial(friction=_FRICTION, point_stiffness=POINT_STIFFNESS, properties=props)
+    AddContactMaterial(friction=_FRICTION, point_stiffness=stiffness, properties=props)
     return props
 
 
 def _add_box(plant: MultibodyPlant, body: RigidBody, name: str, size: Sequence[float], X: RigidTransform,
-             rgba: Rgba, collide: bool) -> None:
+             rgba: Rgba, collide: bool, stiffness: float = POINT_STIFFNESS) -> GeometryId | None:
     shape = Box(*size)
     plant.RegisterVisualGeometry(body, X, shape, name, rgba.rgba)
     if collide:
-        plant.RegisterCollisionGeometry(body, X, shape, name, _proximity())
+        return plant.RegisterCollisionGeometry(body, X, shape, name, _proximity(stiffness))
+    return None
 
 
-def _add_level(plant: MultibodyPlant, geometry: LevelGeometry, semantic_map: SemanticMap) -> None:
+def _add_level(plant: MultibodyPlant, geometry: LevelGeometry, semantic_map: SemanticMap) -> list[GeometryId]:
+    """The level's slabs, walls and furniture; returns the walls' geometry."""
     world = plant.world_body()
+    walls = []
     z = geometry.floor_z
     for k, slab in enumerate(geometry.slabs):
         (cx, cy), (sx, sy) = slab.centre, slab.size
@@ -123,14 +134,16 @@ def _add_level(plant: MultibodyPlant, geometry: LevelGeometry, semantic_map: Sem
     for k, wall in enumerate(geometry.walls):
         fp = wall.footprint()
         (cx, cy), (sx, sy) = fp.centre, fp.size
-        _add_box(plant, world, f"{geometry.level}/wall{k}", (sx, sy, wall.height),
-                 RigidTransform([cx, cy, wall.base_z + wall.height / 2]), _WALL_RGBA, collide=False)
+        walls.append(_add_box(plant, world, f"{geometry.level}/wall{k}", (sx, sy, wall.height),
+                              RigidTransform([cx, cy, wall.base_z + wall.height / 2]), _WALL_RGBA, collide=True,
+                              stiffness=WALL_STIFFNESS))
     for item in semantic_map.furniture:
         if item.level != geometry.level:
             continue
         X = RigidTransform(RollPitchYaw(0, 0, item.pose.yaw), [item.pose.x, item.pose.y, item.pose.z])
         _add_box(plant, world, f"{geometry.level}/{item.name}", (item.size.depth, item.size.width, item.size.height),
                  X, _FURNITURE_RGBA, collide=True)
+    return walls
 
 
 def _add_car(plant: MultibodyPlant, shaft: str, rect: Rect, floor_z: dict[int, float]) -> tuple[PrismaticJoint, ModelInstanceIndex]:
@@ -165,13 +178,18 @@ def _set_robot_gains(plant: MultibodyPlant, robot: ModelInstanceIndex) -> None:
 
 
 def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects: Sequence[WorldObject],
-                drake_models: Path | None = None) -> World:
-    """Add building, cars, robot and objects to `plant` (discrete, SAP) and finalize it."""
+                drake_models: Path | None = None, inspector: SceneGraphInspector | None = None) -> World:
+    """Add building, cars, robot and objects to `plant` (discrete, SAP) and finalize it.
+
+    `inspector`: the plant's scene graph's, to give the arms collision geometry (the simulated world
+    needs it; the camera's render copy does not).
+    """
     levels = {level.name: level_geometry(semantic_map, level.name) for level in semantic_map.levels}
-    for level_name, geometry in levels.items():
-        _add_level(plant, geometry, semantic_map)
+    walls = [wall for geometry in levels.values() for wall in _add_level(plant, geometry, semantic_map)]
 
     robot = add_pr2(plant, drake_models)
+    arms = [] if inspector is None else \
+        [g for arm in ARMS for g in add_arm_collision(plant, inspector, robot, arm, _proximity())]
     _set_robot_gains(plant, robot)
     plant.set_gravity_enabled(robot, False)  # the base rides on PD-held joints, not on wheels
 
@@ -202,7 +220,8 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
             constraint = plant.AddWeldConstraint(tool.body(), X_AB, objects[obj.name], RigidTransform())
             welds[(obj.name, arm)] = constraint
     plant.Finalize()
-    world = World(plant, robot, levels, cars, objects, {o.name: o for o in world_objects}, welds)
+    world = World(plant, robot, levels, cars, objects, {o.name: o for o in world_objects}, welds, frozenset(walls),
+                  frozenset(arms))
     LOG.info("world: %d levels, %d cars, %d objects, %d positions", len(levels), len(cars), len(objects),
              plant.num_positions())
     return world
