@@ -122,8 +122,13 @@ class Robot(abc.ABC):
         """Drive to a pose on the current floor; fails with NO_PATH, BLOCKED or WRONG_FLOOR."""
 
     @abc.abstractmethod
-    def use_elevator(self, to_floor: int) -> RobotAction:
-        """Drive to the elevator, call it, enter, ride to `to_floor` and step out."""
+    def use_elevator(self, to_floor: int, goal: PlanarPose | None = None) -> RobotAction:
+        """Drive to an elevator, call it, enter, ride to `to_floor` and step out.
+
+        Of several shafts it takes the cheapest it can reach: the drive to it plus, given `goal` (a
+        pose on `to_floor`), the drive from its exit to the goal; it falls back to the next when one
+        cannot be boarded. Fails with ELEVATOR_FAILED (INVALID_GOAL for a floor the map lacks).
+        """
 
     @abc.abstractmethod
     def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:

@@ -64,11 +64,11 @@ class CostMeter(Robot):
     def navigate_to(self, goal: PlanarPose) -> RobotAction:
         return self._robot.navigate_to(goal)
 
-    def use_elevator(self, to_floor: int) -> RobotAction:
+    def use_elevator(self, to_floor: int, goal: PlanarPose | None = None) -> RobotAction:
         semantic_map, cost_model = self._setup.kb.map, self._setup.kb.cost_model
         here = semantic_map.level_by_floor(self._robot.pose().floor)
         self.ride_cost += cost_model.elevator.cost(here, semantic_map.level_by_floor(to_floor))
-        return self._robot.use_elevator(to_floor)
+        return self._robot.use_elevator(to_floor, goal)
 
     def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:
         self.costs_at_perception.append(self._robot.stats().travel_distance + self.ride_cost)

@@ -43,7 +43,7 @@ from typing import Sequence
 import numpy as np
 
 from knowledge.building_geometry import HALLWAY_TYPES, Rect, furniture_corners, level_geometry, room_rect
-from knowledge.robot_profile import PR2, RobotProfile
+from knowledge.robot_profile import PR2, Footprint, RobotProfile
 from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
@@ -124,7 +124,10 @@ class OccupancyGrid:
     _heuristics: dict = field(default_factory=dict, repr=False)
 
     @classmethod
-    def from_map(cls, semantic_map: SemanticMap, level_name: str, robot: RobotProfile = PR2) -> "OccupancyGrid":
+    def from_map(cls, semantic_map: SemanticMap, level_name: str, robot: RobotProfile = PR2,
+                 footprint: Footprint | None = None) -> "OccupancyGrid":
+        """The grid of one level for `footprint` (the robot's bare base by default)."""
+        footprint = robot.footprint if footprint is None else footprint
         geometry = level_geometry(semantic_map, level_name)
         resolution = robot.grid_resolution
         b = geometry.bounds
@@ -136,7 +139,7 @@ class OccupancyGrid:
         obstacles = [_rect_polygon(wall.footprint()) for wall in geometry.walls]
         floor_z = semantic_map.level(level_name).pose.z
         obstacles += [np.array(furniture_corners(item)) for item in semantic_map.furniture if item.level == level_name
-                      and item.pose.z - item.size.height / 2 - floor_z < robot.footprint.height]
+                      and item.pose.z - item.size.height / 2 - floor_z < footprint.height]
         inside = np.zeros((rows, cols), dtype=bool)
         if any(t in HALLWAY_TYPES for room in rooms for t in room.types):
             for rect in [room_rect(room) for room in rooms]:
@@ -152,16 +155,16 @@ class OccupancyGrid:
         occupied = ~inside
         for polygon in obstacles:  # grown by half a cell so that every thin wall marks a row of cells
             painter.grown(occupied, polygon, resolution / 2)
-        footprint = robot.footprint
         step = footprint.heading_step
         classes = int(round(footprint.symmetry / step))
         free = np.empty((classes, rows, cols), dtype=bool)
         for k in range(classes):
-            outline = _rect_polygon(Rect(-footprint.length / 2, -footprint.width / 2,
-                                         footprint.length / 2, footprint.width / 2), angle=k * step)
+            c, s = math.cos(k * step), math.sin(k * step)
+            # the base at p hits obstacle O where p is in O + (-outline): the outline reflected through its centre
+            reflected = -np.array(footprint.corners()) @ np.array([[c, s], [-s, c]])
             blocked = np.zeros((rows, cols), dtype=bool)
             for polygon in obstacles:
-                painter.grown(blocked, polygon, footprint.margin, outline)
+                painter.grown(blocked, polygon, footprint.margin, reflected)
             free[k] = inside & ~blocked
         swept = np.zeros((rows, cols), dtype=bool)
         for polygon in obstacles:
@@ -318,15 +321,14 @@ class OccupancyGrid:
         return self._components
 
     # --- search ---------------------------------------------------------------------------
-    def _search_tables(self) -> tuple[list[bool], list[int], list[list[int]], list[tuple[int, int, int, int]]]:
+    def _search_tables(self) -> tuple[list[bool], list[int], dict[int, list[int]], list[tuple[int, int, int, int]]]:
         """Flat per-cell lists for A*: turnable, the bit mask of free classes, the headings of each mask,
         and the moves to the 8 neighbours (offset, offsets of the two cells a diagonal passes, cost)."""
         if self._tables is None:
             bits = np.zeros(self.shape, dtype=np.int64)
             for k in range(self.classes):
                 bits |= self.free[k].astype(np.int64) << k
-            headings_of = [[h for h in range(self.headings) if mask >> (h % self.classes) & 1]
-                           for mask in range(1 << self.classes)]
+            headings_of = _HeadingsOf(self.headings, self.classes)
             cols = self.shape[1]
             moves = [(di * cols + dj, di * cols if dj else 0, dj if di else 0, step)
                      for di, dj, step in ((-1, 0, _STRAIGHT), (1, 0, _STRAIGHT), (0, -1, _STRAIGHT), (0, 1, _STRAIGHT),
@@ -583,16 +585,26 @@ def _fill_unreachable(distance: np.ndarray) -> np.ndarray:
     return distance
 
 
+class _HeadingsOf(dict):
+    """The headings whose class is set in a bit mask of classes, worked out once per mask met."""
+
+    def __init__(self, headings: int, classes: int):
+        super().__init__()
+        self.headings, self.classes = headings, classes
+
+    def __missing__(self, mask: int) -> list[int]:
+        self[mask] = [h for h in range(self.headings) if mask >> (h % self.classes) & 1]
+        return self[mask]
+
+
 def _wrap(angle: float) -> float:
     return (angle + math.pi) % _TWO_PI - math.pi
 
 
-def _rect_polygon(rect: Rect, grow: float = 0.0, angle: float = 0.0) -> np.ndarray:
-    """A rectangle's corners, counter-clockwise, grown by `grow` and turned by `angle` about the origin."""
-    corners = np.array([(rect.x_max + grow, rect.y_max + grow), (rect.x_min - grow, rect.y_max + grow),
-                        (rect.x_min - grow, rect.y_min - grow), (rect.x_max + grow, rect.y_min - grow)])
-    c, s = math.cos(angle), math.sin(angle)
-    return corners @ np.array([[c, s], [-s, c]])
+def _rect_polygon(rect: Rect, grow: float = 0.0) -> np.ndarray:
+    """A rectangle's corners, counter-clockwise, grown by `grow`."""
+    return np.array([(rect.x_max + grow, rect.y_max + grow), (rect.x_min - grow, rect.y_max + grow),
+                     (rect.x_min - grow, rect.y_min - grow), (rect.x_max + grow, rect.y_min - grow)])
 
 
 def _edge_normals(polygon: np.ndarray) -> np.ndarray:

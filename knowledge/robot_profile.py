@@ -13,35 +13,55 @@ properties, computed from the measured ones rather than stored beside them.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Iterable
 
 
 @dataclass(frozen=True)
 class Footprint:
-    """The base's outline on the floor: a rectangle centred on the base frame, x forward."""
+    """The robot's outline on the floor: a rectangle in the base frame (x forward), centred on the
+    base for the bare base, shifted while an arm holds something out beyond it."""
 
     length: float  # along the base's x axis (m)
     width: float  # along its y axis (m)
     margin: float  # clearance the planners keep between the outline and any obstacle (m)
     height: float  # top of the base's collision box above the floor (m): what it can run into
+    offset: tuple[float, float] = (0.0, 0.0)  # the rectangle's centre in the base frame (m)
+
+    def corners(self) -> list[tuple[float, float]]:
+        """The rectangle's corners in the base frame, counter-clockwise."""
+        (cx, cy), hx, hy = self.offset, self.length / 2, self.width / 2
+        return [(cx + hx, cy + hy), (cx - hx, cy + hy), (cx - hx, cy - hy), (cx + hx, cy - hy)]
+
+    def enclosing(self, points: Iterable[tuple[float, float]], step: float) -> "Footprint":
+        """The smallest outline holding this one and `points` (base frame), its sides moved out to
+        multiples of `step` so that nearly equal outlines are one; this one where nothing sticks out by
+        more than half the margin (an arm still settling into its tucked pose)."""
+        (cx, cy), points, play = self.offset, list(points), self.margin / 2
+        if all(abs(x - cx) <= self.length / 2 + play and abs(y - cy) <= self.width / 2 + play for x, y in points):
+            return self
+        xs, ys = zip(*self.corners(), *points)
+        x_min, x_max = step * math.floor(min(xs) / step), step * math.ceil(max(xs) / step)
+        y_min, y_max = step * math.floor(min(ys) / step), step * math.ceil(max(ys) / step)
+        return replace(self, length=x_max - x_min, width=y_max - y_min, offset=((x_min + x_max) / 2, (y_min + y_max) / 2))
 
     @property
     def circumscribed_radius(self) -> float:
-        """Half the diagonal: the circle the base sweeps turning on the spot."""
-        return math.hypot(self.length, self.width) / 2
-
-    @property
-    def inscribed_radius(self) -> float:
-        return min(self.length, self.width) / 2
+        """The farthest corner from the base's centre: the circle the outline sweeps turning on the spot."""
+        return max(math.hypot(x, y) for x, y in self.corners())
 
     @property
     def symmetry(self) -> float:
-        """The smallest rotation that maps the outline onto itself (a square: a quarter turn)."""
+        """The smallest rotation about the base's centre that maps the outline onto itself (a centred
+        square: a quarter turn; a centred rectangle: half a turn; one shifted off the centre: a full turn)."""
+        if self.offset != (0.0, 0.0):
+            return 2 * math.pi
         return math.pi / 2 if math.isclose(self.length, self.width) else math.pi
 
     @property
     def heading_step(self) -> float:
-        """The step between the heading classes the planner checks, dividing `symmetry` evenly.
+        """The step between the headings the planner checks, dividing a quarter turn evenly (so the
+        four axis headings, those of every wall and door of a building, are among them).
 
         Between two adjacent checked headings the outline's corners run along an arc of the
         circumscribed circle and bulge out of both end outlines by at most its sagitta,
@@ -49,7 +69,7 @@ class Footprint:
         margin, so a turn between two free headings keeps half the margin for tracking error.
         """
         half_angle = math.acos(1.0 - self.margin / 2 / self.circumscribed_radius)
-        return self.symmetry / math.ceil(self.symmetry / (2 * half_angle))
+        return (math.pi / 2) / math.ceil((math.pi / 2) / (2 * half_angle))
 
     def min_passage(self, resolution: float) -> float:
         """The narrowest opening the grid planner can take the base through, head on.

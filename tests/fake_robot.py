@@ -163,7 +163,7 @@ class FakeRobot(Robot):
             self._move_to(goal)
         return self._action("navigate_to", goal, finish, during=during)
 
-    def use_elevator(self, to_floor: int) -> RobotAction:
+    def use_elevator(self, to_floor: int, goal: PlanarPose | None = None) -> RobotAction:
         def arrive() -> None:  # like the simulation: the car reaches the floor before the robot steps out
             self._pose = PlanarPose(to_floor, self._pose.x, self._pose.y, self._pose.yaw)
 
@@ -171,7 +171,7 @@ class FakeRobot(Robot):
             arrive()
             self._stats.elevator_rides += 1
             self._carry()
-        return self._action("use_elevator", to_floor, finish, during=arrive)
+        return self._action("use_elevator", (to_floor, goal), finish, during=arrive)
 
     def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:
         def finish() -> list[Detection]:

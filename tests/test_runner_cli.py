@@ -200,7 +200,7 @@ def test_a_crashing_robot_still_leaves_a_report_naming_the_error(tmp_path):
     def crashing_fake(setup, out_dir, meshcat):
         robot = fake_robot_factory(setup, out_dir, meshcat)
 
-        def broken_elevator(to_floor):
+        def broken_elevator(to_floor, goal=None):
             raise RuntimeError("the simulated car left its shaft")
         robot.use_elevator = broken_elevator
         return robot

@@ -223,3 +223,29 @@ def test_oracle_order_goes_to_the_true_place_first():
     assert status == Status.SUCCESS and visited() == ["table-2-south"]
     decision = [e for e in events.of_kind("decision") if e["decision"] == "search order"][0]
     assert decision["order"] == "oracle" and decision["truth"] == ["table-2-south"]
+
+
+def test_a_candidate_the_elevator_failed_to_reach_is_tried_again_after_the_others():
+    kb = tiny_kb()
+    robot = FakeRobot(START)
+    robot.put("cup", "Cup", 2, on_top(kb, "counter-k2"))  # upstairs, where the first ride fails (twice: retried)
+    robot.fail_next("use_elevator", FailureReason.ELEVATOR_FAILED, times=2)
+    status, events = run_search(kb, robot, COMMONSENSE, description=keys.ObjectDescription("Cup"))
+    assert status == Status.SUCCESS
+    attempts = [(a.candidate, a.outcome) for a in read_board(keys.ATTEMPTS)]
+    assert attempts == [("table-k1-south", "not detected"), ("counter-k2-south", "elevator failed"),
+                        ("desk-o1-south", "not detected"), ("counter-r2-south", "not detected"),  # the others first
+                        ("counter-k2-south", "found")]
+    retry = [e for e in events.of_kind("decision") if e["decision"] == "retry later"]
+    assert [e["candidate"] for e in retry] == ["counter-k2-south"]
+
+
+def test_a_candidate_the_elevator_fails_to_reach_twice_is_given_up():
+    kb = tiny_kb()
+    robot = FakeRobot(START)
+    robot.put("cup", "Cup", 2, on_top(kb, "counter-k2"))
+    robot.fail_next("use_elevator", FailureReason.ELEVATOR_FAILED, times=100)
+    status, _ = run_search(kb, robot, COMMONSENSE, description=keys.ObjectDescription("Cup"))
+    assert status == Status.FAILURE
+    outcomes = [(a.candidate, a.outcome) for a in read_board(keys.ATTEMPTS)]
+    assert outcomes.count(("counter-k2-south", "elevator failed")) == 2  # once more, not for ever

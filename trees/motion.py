@@ -36,10 +36,10 @@ class RideElevator(RobotActionLeaf):
         self.goal_key = goal_key
 
     def start(self) -> RobotAction:
-        floor = self.bb.get(self.goal_key).floor
-        self.doing = f"riding the elevator from floor {self.context.robot.pose().floor} to floor {floor}"
-        self.context.events.emit("action", leaf=self.name, action="use_elevator", to_floor=floor)
-        return self.context.robot.use_elevator(floor)
+        goal: PlanarPose = self.bb.get(self.goal_key)
+        self.doing = f"riding the elevator from floor {self.context.robot.pose().floor} to floor {goal.floor}"
+        self.context.events.emit("action", leaf=self.name, action="use_elevator", to_floor=goal.floor)
+        return self.context.robot.use_elevator(goal.floor, goal)
 
     def failed(self, update) -> Status:
         return self.fail(FailureReason.ELEVATOR_FAILED.value, update.message)

@@ -19,6 +19,7 @@ from typing import Iterator, Sequence
 import py_trees
 from py_trees.common import Access, Status
 
+from executive.robot import FailureReason
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, UsesContext
 from trees.motion import go_to
@@ -67,7 +68,8 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
     """Tick the visit subtree once per candidate, best first, until one visit succeeds.
 
     Each finished visit becomes an Attempt in the report; when the candidates run out, it fails and says
-    how many it searched.
+    how many it searched. A candidate the robot could not get to because the elevator failed is not
+    searched: it is tried once more after the others (the car may come back, another shaft may do).
     """
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, strategy: str, greedy: bool = False,
@@ -80,11 +82,14 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         for key in (keys.CANDIDATES, keys.CANDIDATE, keys.GOAL, keys.FAILURE, keys.ATTEMPTS):
             self.bb.register_key(key, access=Access.WRITE)
         self._remaining: list[keys.Candidate] = []
+        self._deferred: list[keys.Candidate] = []  # elevator failed: tried again after the others
+        self._retried: set[str] = set()
         self._visited: list[str] = []
         self._current: keys.Candidate | None = None
 
     def initialise(self) -> None:
         self._remaining = list(self.bb.get(keys.CANDIDATES))
+        self._deferred, self._retried = [], set()
         self._visited = []
         self._select_next()
 
@@ -115,7 +120,14 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
             return Status.RUNNING
         failure: keys.LeafFailure | None = self.bb.get(keys.FAILURE)
         self._record(failure.reason if failure else "failed", failure.detail if failure else "")
-        self._visited.append(self._current.name)
+        if failure is not None and failure.reason == FailureReason.ELEVATOR_FAILED.value \
+                and self._current.name not in self._retried:
+            self._retried.add(self._current.name)
+            self._deferred.append(self._current)
+            self.context.events.emit("decision", leaf=self.name, decision="retry later", strategy=self.strategy,
+                                     candidate=self._current.name, reason=failure.reason)
+        else:
+            self._visited.append(self._current.name)
         if self.greedy:
             self._rerank()
         self._select_next()
@@ -127,9 +139,13 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         return Status.RUNNING
 
     def _select_next(self) -> None:
-        """The next candidate whose place has not been searched from yet (another visit may have)."""
+        """The next candidate whose place has not been searched from yet (another visit may have);
+        the deferred ones when no other is left."""
         searched = set(self.bb.get(keys.SEARCHED))
         self._remaining = [c for c in self._remaining if c.place not in searched]
+        self._deferred = [c for c in self._deferred if c.place not in searched]
+        if not self._remaining:
+            self._remaining, self._deferred = self._deferred, []
         self._current = self._remaining.pop(0) if self._remaining else None
         if self._current is None:
             return
@@ -143,7 +159,8 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
     def _rerank(self) -> None:
         """The greedy variant: rank what is left again from where the robot now stands."""
         space, pose = self.bb.get(keys.SEARCH_SPACE), self.context.robot.pose()
-        reranked = rank_candidates(self.context, space, pose, exclude={*self._visited, *self.bb.get(keys.SEARCHED)})
+        exclude = {*self._visited, *(c.name for c in self._deferred), *self.bb.get(keys.SEARCHED)}
+        reranked = rank_candidates(self.context, space, pose, exclude=exclude)
         if self.order is not None and space.kind == "places":
             reranked, decision = order_candidates(self.context, space, pose, reranked, self.order, self.truth)
             self.context.events.emit("decision", leaf=self.name, decision="search order", **decision)

@@ -1,4 +1,9 @@
-"""Riding an elevator: press the call panel, enter the car, ride on its joint, step out.
+"""Riding an elevator: pick a shaft, press the call panel, enter the car, ride on its joint, step out.
+
+With several shafts serving both floors, the ride takes the cheapest reachable one: the planned path
+to its press pose on this floor plus, when the caller says where it is going, the path from its exit
+to that goal on the other floor. A shaft whose approach fails before the robot is in the car (no
+path, blocked, the panel out of reach) gives way to the next.
 
 While the robot stands on a floor its vertical joint `z` is held there by its PD actuator. For the
 ride a coupler constraint ties it to the car's prismatic joint, so the car carries the robot (and
@@ -16,12 +21,12 @@ from typing import TYPE_CHECKING, Sequence
 import numpy as np
 
 from executive.drake.actions import SLICE, ActionFailure, Steps, move_joints, running, succeeded
-from executive.drake.navigation import drive, drive_straight
+from executive.drake.navigation import base_state, drive, drive_straight
 from executive.drake.world import TUCK, ElevatorCar
-from executive.robot import FailureReason
-from knowledge.building_geometry import Doorway, Rect, elevator_rect
+from executive.robot import FailureReason, PlanarPose
+from knowledge.building_geometry import Rect, ShaftEntrance, elevator_rect, shaft_entrance
 from knowledge.model import Elevator
-from knowledge.robot_profile import PR2
+from knowledge.robot_profile import PR2, Footprint
 
 if TYPE_CHECKING:
     from executive.drake.robot import DrakeRobot
@@ -39,43 +44,36 @@ class Approach:
 
     elevator: Elevator
     shaft: Rect
-    entrance: Doorway
-    outward: tuple[float, float]  # unit normal of the entrance side, pointing out of the shaft
+    entrance: ShaftEntrance
     panel: tuple[float, float, float]
 
     @property
     def heading_out(self) -> float:
-        return math.atan2(self.outward[1], self.outward[0])
+        return self.entrance.heading_out
 
     def outside(self, distance: float = WAIT_OUTSIDE) -> tuple[float, float]:
-        return (self.entrance.x + distance * self.outward[0], self.entrance.y + distance * self.outward[1])
+        (nx, ny), doorway = self.entrance.outward, self.entrance.doorway
+        return (doorway.x + distance * nx, doorway.y + distance * ny)
 
-    def press_pose(self, arm: str) -> tuple[float, float, float]:
-        """Base pose facing the panel with the pressing arm's shoulder in line with it."""
-        nx, ny = self.outward
+    def press_pose(self, arm: str, outline: Footprint = PR2.footprint) -> tuple[float, float, float]:
+        """Base pose facing the panel with the pressing arm's shoulder in line with it, `PR2.panel_reach`
+        from the wall, or farther where the robot's outline (an arm holding something out in front)
+        would not leave its margin to the wall."""
+        nx, ny = self.entrance.outward
         left = (ny, -nx)  # the robot faces -outward; its left is this
         shoulder_y = abs(PR2.arm.shoulder_xy[1])  # from the base's centre line to each shoulder
         side = shoulder_y if arm == "r" else -shoulder_y
-        x = self.panel[0] + PR2.panel_reach * nx + side * left[0]
-        y = self.panel[1] + PR2.panel_reach * ny + side * left[1]
+        reach = max(PR2.panel_reach, outline.offset[0] + outline.length / 2 + outline.margin)
+        x = self.panel[0] + reach * nx + side * left[0]
+        y = self.panel[1] + reach * ny + side * left[1]
         return (x, y, math.atan2(-ny, -nx))
 
 
 def approach(robot: "DrakeRobot", elevator: Elevator) -> Approach:
     geometry = robot.sim.world.levels[elevator.level]
-    entrance = next(d for d in geometry.doorways if d.source == f"elevator:{elevator.name}")
-    shaft = elevator_rect(elevator)
-    cx, cy = shaft.centre
-    dx, dy = entrance.x - cx, entrance.y - cy
-    outward = (float(np.sign(dx)), 0.0) if abs(dx) >= abs(dy) else (0.0, float(np.sign(dy)))
-    if elevator.panel is not None:
-        panel = (elevator.panel.x, elevator.panel.y, elevator.panel.z)
-    else:  # beside the entrance on the outside wall
-        along = (-outward[1], outward[0])
-        offset = entrance.width / 2 + PR2.panel_beside_door
-        panel = (entrance.x + along[0] * offset + 0.02 * outward[0], entrance.y + along[1] * offset + 0.02 * outward[1],
-                 geometry.floor_z + PR2.panel_height)
-    return Approach(elevator, shaft, entrance, outward, panel)
+    entrance = shaft_entrance(elevator, geometry.bounds)
+    panel = elevator.panel or entrance.call_panel(geometry.floor_z)
+    return Approach(elevator, elevator_rect(elevator), entrance, (panel.x, panel.y, panel.z))
 
 
 def press_configuration(robot: "DrakeRobot", point: Sequence[float], arm: str = "r",
@@ -145,9 +143,9 @@ def move_car(robot: "DrakeRobot", car: ElevatorCar, to_z: float, lo: float, hi: 
     return succeeded()
 
 
-def ride(robot: "DrakeRobot", to_floor: int) -> Steps:
-    """The use_elevator action."""
-    semantic_map, sim = robot.semantic_map, robot.sim
+def ride(robot: "DrakeRobot", to_floor: int, goal: PlanarPose | None = None) -> Steps:
+    """The use_elevator action: the cheapest reachable shaft first, the next when one cannot be boarded."""
+    semantic_map = robot.semantic_map
     here = semantic_map.level_by_floor(robot.floor)
     try:
         there = semantic_map.level_by_floor(to_floor)
@@ -155,28 +153,70 @@ def ride(robot: "DrakeRobot", to_floor: int) -> Steps:
         raise ActionFailure(FailureReason.INVALID_GOAL, str(error)) from None
     if to_floor == robot.floor:
         return succeeded(f"already on floor {to_floor}")
-    doors = semantic_map.elevators_on(here.name)
-    served = [e for e in doors if any(o.shaft == e.shaft and o.level == there.name for o in semantic_map.elevators)]
+    doors = {(e.shaft, e.level): e for e in semantic_map.elevators}
+    served = [(e, doors[(e.shaft, there.name)]) for e in semantic_map.elevators_on(here.name)
+              if (e.shaft, there.name) in doors]
     if not served:
         raise ActionFailure(FailureReason.ELEVATOR_FAILED, f"no elevator on {here.name} serves floor {to_floor}")
-    here_door = min(served, key=lambda e: math.hypot(e.pose.x - sim.joint_position("x"), e.pose.y - sim.joint_position("y")))
-    there_door = next(o for o in semantic_map.elevators if o.shaft == here_door.shaft and o.level == there.name)
-    car = sim.world.cars[here_door.shaft]
-    a_here, a_there = approach(robot, here_door), approach(robot, there_door)
-
-    grid = robot.grid(here.name)
     arm = "l" if robot.holding_arm() == "r" else "r"  # press with the free hand
-    yield from drive(sim, grid, a_here.press_pose(arm), robot.count_distance, 0.0, 0.2)
-    yield from press_panel(robot, a_here.panel, 0.2, 0.35, arm)
+    shafts, failures = _by_cost(robot, served, arm, goal)
+    for here_door, there_door in shafts:
+        try:
+            boarded = yield from _board(robot, approach(robot, here_door), arm)
+        except ActionFailure as failure:  # not in the car yet: another shaft may do
+            LOG.info("shaft %s: %s", here_door.shaft, failure)
+            failures.append(f"shaft {here_door.shaft}: {failure}")
+            continue
+        return (yield from _ride(robot, boarded, approach(robot, there_door), to_floor))
+    raise ActionFailure(FailureReason.ELEVATOR_FAILED, "; ".join(failures))
+
+
+def _by_cost(robot: "DrakeRobot", served: Sequence[tuple[Elevator, Elevator]], arm: str,
+             goal: PlanarPose | None) -> tuple[list[tuple[Elevator, Elevator]], list[str]]:
+    """The shafts the robot can reach, cheapest first (path to the press pose, plus the path from the
+    exit to `goal` on the other floor), and why the others cannot be used."""
+    state = base_state(robot.sim)
+    costed, failures = [], []
+    for here_door, there_door in served:
+        press = approach(robot, here_door).press_pose(arm, robot.outline())
+        path = robot.grid(here_door.level).plan((state.x, state.y), press[:2], state.theta, press[2])
+        if path is None:
+            failures.append(f"shaft {here_door.shaft}: no path to the press pose ({press[0]:.2f}, {press[1]:.2f})")
+            continue
+        cost = path.length
+        if goal is not None:
+            onward = robot.grid(there_door.level).path_length(approach(robot, there_door).outside(), (goal.x, goal.y))
+            if onward is None:
+                failures.append(f"shaft {here_door.shaft}: no path from its exit to the goal")
+                continue
+            cost += onward
+        costed.append((cost, here_door.shaft, here_door, there_door))
+    costed.sort(key=lambda c: c[:2])
+    LOG.info("elevator shafts by cost: %s", ", ".join(f"{shaft} {cost:.1f} m" for cost, shaft, _, _ in costed))
+    return [(here_door, there_door) for _, _, here_door, there_door in costed], failures
+
+
+def _board(robot: "DrakeRobot", at: Approach, arm: str) -> Steps:
+    """Drive to the press pose, call the car, and drive into it; returns the car."""
+    sim = robot.sim
+    car = sim.world.cars[at.elevator.shaft]
+    grid = robot.grid(at.elevator.level)
+    yield from drive(sim, grid, at.press_pose(arm, robot.outline()), robot.count_distance, 0.0, 0.2)
+    yield from press_panel(robot, at.panel, 0.2, 0.35, arm)
     yield from move_car(robot, car, car.floor_z[robot.floor], 0.35, 0.45, carry_robot=False)
-    yield from drive(sim, grid, (*a_here.outside(), a_here.heading_out + math.pi), robot.count_distance, 0.45, 0.5)
-    centre = a_here.shaft.centre
-    yield from drive_straight(sim, (*centre, a_here.heading_out + math.pi), robot.count_distance, 0.5, 0.55)
-    yield from robot.turn_to(a_here.heading_out, 0.55, 0.6)
-    yield from move_car(robot, car, car.floor_z[to_floor], 0.6, 0.9, carry_robot=True)
+    yield from drive(sim, grid, (*at.outside(), at.heading_out + math.pi), robot.count_distance, 0.45, 0.5)
+    yield from drive_straight(sim, (*at.shaft.centre, at.heading_out + math.pi), robot.count_distance, 0.5, 0.55)
+    return car
+
+
+def _ride(robot: "DrakeRobot", car: ElevatorCar, there: Approach, to_floor: int) -> Steps:
+    """Ride to `to_floor` and step out at `there` (the base is holonomic: it backs out, turning in the car
+    would sweep whatever an arm holds out round the car's walls)."""
+    sim = robot.sim
+    yield from move_car(robot, car, car.floor_z[to_floor], 0.55, 0.9, carry_robot=True)
     robot.arrive_on(to_floor)
-    yield from drive_straight(sim, (*a_there.outside(), a_there.heading_out), robot.count_distance, 0.9, 1.0)
-    z = sim.joint_position("z")
-    if abs(z - there.pose.z) > 0.02:
-        raise ActionFailure(FailureReason.ELEVATOR_FAILED, f"base at z={z:.2f} after the ride, floor is at {there.pose.z:.2f}")
-    return succeeded(f"rode {here_door.shaft} to floor {to_floor}")
+    yield from drive_straight(sim, (*there.outside(), None), robot.count_distance, 0.9, 1.0)
+    z, floor_z = sim.joint_position("z"), sim.world.levels[there.elevator.level].floor_z
+    if abs(z - floor_z) > 0.02:
+        raise ActionFailure(FailureReason.ELEVATOR_FAILED, f"base at z={z:.2f} after the ride, floor is at {floor_z:.2f}")
+    return succeeded(f"rode {car.shaft} to floor {to_floor}")

@@ -26,7 +26,8 @@ LINEAR_SPEED = PR2.base_speed  # m/s
 ANGULAR_SPEED = PR2.base_turn_rate  # rad/s
 BLOCK_DISTANCE = 0.25  # m of tracking error ...
 BLOCK_TIME = 1.5  # ... for this long means blocked
-GOAL_TOLERANCE = (0.05, 0.05)  # m, rad: done as soon as the base is this close
+GOAL_TOLERANCE = (0.05, 0.05)  # m, rad: done as soon as the base is this close ...
+SETTLED_SPEED = (0.02, 0.02)  # m/s, rad/s: ... and this slow (what comes next, e.g. arm IK, takes its pose)
 ACCEPT_TOLERANCE = (0.15, 0.25)  # m, rad: good enough once it has stopped (a corner against furniture)
 SETTLE_TIMEOUT = 3.0  # s after the reference ends
 LEG_SETTLE = (0.2, 0.1)  # s added to each translation and each turn, for the base to catch up
@@ -122,7 +123,9 @@ def follow(sim: Simulation, end: float, goal: tuple[float, float, float | None],
             gx, gy, gyaw = goal
             position_error = math.hypot(gx - now.x, gy - now.y)
             yaw_error = 0.0 if gyaw is None else abs(wrap(gyaw - now.theta))
-            if position_error < GOAL_TOLERANCE[0] and yaw_error < GOAL_TOLERANCE[1]:
+            speed = math.hypot(sim.joint_velocity("x"), sim.joint_velocity("y"))
+            if position_error < GOAL_TOLERANCE[0] and yaw_error < GOAL_TOLERANCE[1] and \
+                    speed < SETTLED_SPEED[0] and abs(sim.joint_velocity("theta")) < SETTLED_SPEED[1]:
                 return succeeded(f"reached ({now.x:.2f}, {now.y:.2f})")
             if sim.time > end + SETTLE_TIMEOUT:
                 stop_base(sim)

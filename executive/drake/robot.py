@@ -22,7 +22,7 @@ from executive.drake.actions import ActionFailure, GeneratorAction, Steps, finis
 from executive.drake.camera import capture
 from executive.drake.elevator import ride
 from executive.drake.models import ARM_JOINTS
-from executive.drake.navigation import base_state, drive, follow, schedule_base, stop_base, straight, wrap
+from executive.drake.navigation import base_state, drive, stop_base, wrap
 from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.world import TUCK, grasp_height
 from executive.robot import (
@@ -40,6 +40,7 @@ from executive.robot import (
 from executive.world_spec import WorldObject
 from knowledge.model import Pose, Size
 from knowledge.occupancy_grid import OccupancyGrid
+from knowledge.robot_profile import PR2, Footprint
 from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
@@ -50,6 +51,7 @@ HOLD_DISTANCE = 0.06  # m: the closing gripper holds a body whose grasp point is
 OBSTACLE_RADIUS = 1.5  # m: map furniture this near the target goes to the grasp planner
 HEAD_TIME = 0.8
 PLACE_CLEARANCE = 0.01  # m: an object is let go this high above its delivery pose
+OUTLINE_STEP = 0.05  # m: the robot's outline grows in steps of this (outlines that differ less share a grid)
 
 
 class ViewerUnavailable(RuntimeError):
@@ -88,7 +90,7 @@ class DrakeRobot(Robot):
         self.floor = floor
         self.output_dir = Path(output_dir)
         self._stats = RobotStats()
-        self._grids: dict[str, OccupancyGrid] = {}
+        self._grids: dict[tuple[str, Footprint], OccupancyGrid] = {}
         self._held: tuple[str, str, str] | None = None  # (name the caller gave, simulated body's object, arm)
         self._perceiver = None
         self._planner = None
@@ -124,10 +126,22 @@ class DrakeRobot(Robot):
         self._stats.sim_time = self.sim.time
         return dataclasses.replace(self._stats, camera_images=list(self._stats.camera_images))
 
+    def outline(self) -> Footprint:
+        """The robot's outline on the floor as it stands: its base's footprint, grown to what an arm
+        and its load hold out beyond it."""
+        return PR2.footprint.enclosing(self.sim.outline_points(), OUTLINE_STEP)
+
     def grid(self, level_name: str) -> OccupancyGrid:
-        if level_name not in self._grids:
-            self._grids[level_name] = OccupancyGrid.from_map(self.semantic_map, level_name)
-        return self._grids[level_name]
+        """The level's grid for the robot's present outline (kept per level and outline; the bare
+        base's is the usual one)."""
+        footprint = self.outline()
+        key = (level_name, footprint)
+        if key not in self._grids:
+            if footprint != PR2.footprint:
+                LOG.info("planning on %s for an outline of %.2f x %.2f m (an arm holds something out)", level_name,
+                         footprint.length, footprint.width)
+            self._grids[key] = OccupancyGrid.from_map(self.semantic_map, level_name, PR2, footprint)
+        return self._grids[key]
 
     def count_distance(self, metres: float) -> None:
         self._stats.travel_distance += metres
@@ -145,20 +159,14 @@ class DrakeRobot(Robot):
         steps = drive(self.sim, self.grid(level.name), (goal.x, goal.y, goal.yaw), self.count_distance)
         return GeneratorAction("navigate", steps, lambda: stop_base(self.sim))
 
-    def use_elevator(self, to_floor: int) -> RobotAction:
-        return GeneratorAction("use_elevator", ride(self, to_floor), self._stop_everything)
+    def use_elevator(self, to_floor: int, goal: PlanarPose | None = None) -> RobotAction:
+        return GeneratorAction("use_elevator", ride(self, to_floor, goal), self._stop_everything)
 
     def _stop_everything(self) -> None:
         """Cancel: the base and every car stop where they are (a robot cancelled mid-ride stays in its car)."""
         stop_base(self.sim)
         for reference in self.sim.car_references.values():
             reference.hold(self.sim.time)
-
-    def turn_to(self, yaw: float, lo: float, hi: float) -> Steps:
-        state = base_state(self.sim)
-        goal = (state.x, state.y, yaw)
-        end = schedule_base(self.sim, straight(state, goal))
-        return (yield from follow(self.sim, end, goal, self.count_distance, lo, hi))
 
     # --- perception -----------------------------------------------------------------------------
     def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:

@@ -173,8 +173,7 @@ class Simulation:
     def robot_wall_contacts(self) -> list[str]:
         """Names of the robot's links, and of what its grippers hold, that touch a wall now."""
         plant, context, world = self.plant, self.plant_context, self.world
-        held = {world.objects[name].index(): name for (name, _), weld in world.welds.items()
-                if plant.GetConstraintActiveStatus(context, weld)}
+        held = self.held_bodies()
         query = plant.get_geometry_query_input_port().Eval(context)
         touching = set()
         for pair in query.ComputePointPairPenetration():
@@ -188,9 +187,38 @@ class Simulation:
                     touching.add(body.name())
         return sorted(touching)
 
+    def held_bodies(self) -> dict:
+        """The bodies the grippers hold now (their welds are on), by body index, with their names."""
+        plant, context, world = self.plant, self.plant_context, self.world
+        return {world.objects[name].index(): name for (name, _), weld in world.welds.items()
+                if plant.GetConstraintActiveStatus(context, weld)}
+
+    def outline_points(self) -> list[tuple[float, float]]:
+        """Corners of the bounding boxes of the robot's collision geometry and of what it holds, in the
+        base frame's x, y: what the floor outline of the robot as it stands must cover."""
+        plant, context, world = self.plant, self.plant_context, self.world
+        query = plant.get_geometry_query_input_port().Eval(context)
+        X_BW = plant.GetFrameByName("base_link", world.robot).CalcPoseInWorld(context).inverse()
+        bodies = [plant.get_body(index) for index in plant.GetBodyIndices(world.robot)]
+        bodies += [plant.get_body(index) for index in self.held_bodies()]
+        points = []
+        for body in bodies:
+            for geometry in plant.GetCollisionGeometriesForBody(body):
+                box = query.ComputeObbInWorld(geometry)
+                if box is None:
+                    continue
+                corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * box.half_width()
+                in_base = (X_BW @ box.pose()).multiply(corners.T)
+                points += [(float(x), float(y)) for x, y in in_base[:2].T]
+        return points
+
     def joint_position(self, name: str, instance=None) -> float:
         instance = self.world.robot if instance is None else instance
         return float(self.plant.GetJointByName(name, instance).GetOnePosition(self.plant_context))
+
+    def joint_velocity(self, name: str, instance=None) -> float:
+        instance = self.world.robot if instance is None else instance
+        return float(self.plant.GetJointByName(name, instance).GetOneVelocity(self.plant_context))
 
 
 def _actuated_joint_names(plant, instance) -> list[str]:
