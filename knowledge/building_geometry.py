@@ -88,17 +88,24 @@ class ShaftEntrance:
     def heading_out(self) -> float:
         return math.atan2(self.outward[1], self.outward[0])
 
-    def call_panel(self, floor_z: float, robot: RobotProfile = PR2) -> Pose:
-        """The call panel on the outside face of the wall beside the doorway (to the left, looking out),
-        `robot.panel_beside_door` from the doorway's edge and `robot.panel_height` above the floor,
-        facing out of the shaft."""
+    def call_panel(self, floor_z: float, robot: RobotProfile = PR2, side: int = 1) -> Pose:
+        """The call panel on the outside face of the wall beside the doorway, to the left looking out
+        (side 1) or to the right (-1), `robot.panel_beside_door` from the doorway's edge and
+        `robot.panel_height` above the floor, facing out of the shaft."""
         nx, ny = self.outward
-        along = (-ny, nx)
+        along = (-ny * side, nx * side)
         beside = self.doorway.width / 2 + robot.panel_beside_door
         face = WALL_THICKNESS / 2
         return Pose(self.doorway.x + along[0] * beside + nx * face, self.doorway.y + along[1] * beside + ny * face,
                     floor_z + robot.panel_height, self.heading_out)
 
+    def press_pose(self, panel: tuple[float, float], shoulder: float, reach: float) -> tuple[float, float, float]:
+        """The base pose `reach` out from the panel's wall, facing it, with a shoulder `shoulder` to the
+        base's right (negative: its left) in line with the panel."""
+        nx, ny = self.outward
+        left = (ny, -nx)  # the base faces -outward; its left is this
+        return (panel[0] + reach * nx + shoulder * left[0], panel[1] + reach * ny + shoulder * left[1],
+                math.atan2(-ny, -nx))
 
 @dataclass(frozen=True)
 class WallSegment:

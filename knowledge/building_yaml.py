@@ -33,7 +33,7 @@ from knowledge.model import (
     Room,
     Size,
 )
-from knowledge.building_geometry import WALL_THICKNESS, shaft_entrance
+from knowledge.building_geometry import WALL_THICKNESS, ShaftEntrance, shaft_entrance
 from knowledge.ontology import FURNITURE_ROOTS, ROOM_ROOT
 from knowledge.relations import assign_rooms, box_within, boxes_overlap, point_in_box
 from knowledge.robot_profile import PR2
@@ -420,7 +420,7 @@ class _Builder:
                 raise r.fail(node, f"{what}: its {side} door opens onto no room on floor {floor}")
             elevator = Elevator(f"{shaft}-{level.name}", level.name, shaft, pose, size,
                                 entrance=Pose(door_x, door_y, level.pose.z + DOOR_HEIGHT / 2, math.atan2(ny, nx)))
-            panel = shaft_entrance(elevator).call_panel(level.pose.z, ROBOT)  # beside the doors, facing out
+            panel = _call_panel(shaft_entrance(elevator), level.pose.z, rooms)
             contents.elevators.append(dataclasses.replace(elevator, panel=panel))
 
     def object(self, node: Any, contents: MapContents) -> None:
@@ -457,6 +457,19 @@ class _Builder:
             if workplace is not None and workplace not in rooms:
                 raise self.r.fail(node, f"person {name}: unknown workplace room '{workplace}'")
             contents.people.append(Person(name, self.r.get(node, "logo", f"person {name}", _text, None), workplace))
+
+
+def _call_panel(entrance: ShaftEntrance, floor_z: float, rooms: list[Room]) -> Pose:
+    """The call panel beside the doors, on the side (left looking out, else right) where the robot has
+    room to stand pressing it with either hand."""
+    shoulder, room_for_base = abs(ROBOT.arm.shoulder_xy[1]), ROBOT_CLEARANCE + WALL_THICKNESS  # inside the walls
+    for side in (1, -1):
+        panel = entrance.call_panel(floor_z, ROBOT, side)
+        stances = [entrance.press_pose(panel.xy(), s, ROBOT.panel_reach) for s in (shoulder, -shoulder)]
+        if all(any(box_within(Pose(x, y), Size(room_for_base, room_for_base, 1.0), ro.pose, ro.size) for ro in rooms)
+               for x, y, _ in stances):
+            return panel
+    return entrance.call_panel(floor_z, ROBOT)
 
 
 def _place_in_front(target: Furniture, side: str, offset: float, elevation: float) -> tuple[Pose, tuple[Pose, Size]]:

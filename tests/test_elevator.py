@@ -2,14 +2,19 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 pytest.importorskip("pydrake")
 from executive.robot import ActionState, FailureReason, PlanarPose  # noqa: E402
+from knowledge.building_geometry import Rect  # noqa: E402
+from knowledge.maps import load_map  # noqa: E402
 from tests.drake_helpers import make_robot, run  # noqa: E402
 from tests.small_building import STOREY  # noqa: E402
+
+DATA = Path(__file__).resolve().parent / "data"
 
 pytestmark = pytest.mark.drake
 
@@ -57,3 +62,34 @@ def test_ride_in_the_imported_eng2_building(tmp_path, eng2_map_path):
     assert update.state is ActionState.SUCCEEDED, update.message
     assert robot.pose().floor == eighth.floor_number
     assert math.isclose(robot.sim.joint_position("z"), eighth.pose.z, abs_tol=0.02)
+
+
+def _ride_watching(robot, to_floor: int, goal: PlanarPose | None = None):
+    """Ride, noting every base pose at a slice's end."""
+    poses = []
+    update = run(robot.use_elevator(to_floor, goal), lambda u: poses.append(robot.pose()), max_slices=600)
+    return update, poses
+
+
+def test_the_car_is_entered_from_the_side_the_map_names(tmp_path):
+    # the lift's doors open south onto the hall; east of the shaft (its side nearest the call panel) is nothing
+    building = load_map(DATA / "side_door_lift.yaml")
+    robot = make_robot(tmp_path, PlanarPose(1, 2.0, 1.5, 0.0), semantic_map=building)
+    update, poses = _ride_watching(robot, 2)
+    assert update.state is ActionState.SUCCEEDED, update.message
+    assert robot.pose().floor == 2 and math.isclose(robot.sim.joint_position("z"), STOREY, abs_tol=0.02)
+    shaft = Rect(7.0, 3.0, 9.0, 5.0)
+    first_inside = next(k for k, p in enumerate(poses) if shaft.contains(p.x, p.y))
+    before = poses[first_inside - 1]
+    assert before.y < shaft.y_min and shaft.x_min < before.x < shaft.x_max  # came in through the south side
+    assert robot.pose().y < shaft.y_min  # and left through it upstairs
+
+
+def test_with_two_shafts_the_ride_takes_the_one_it_can_reach(tmp_path):
+    # shaft A is the nearer in a straight line, but opens into a closet behind a door too narrow for the base
+    building = load_map(DATA / "two_shafts.yaml")
+    robot = make_robot(tmp_path, PlanarPose(1, 5.0, 1.5, 0.0), semantic_map=building)
+    update, poses = _ride_watching(robot, 2, PlanarPose(2, 14.0, 5.5, math.pi / 2))
+    assert update.state is ActionState.SUCCEEDED, update.message
+    assert "rode B" in update.message and robot.pose().floor == 2
+    assert any(Rect(18.0, 3.0, 20.0, 5.0).contains(p.x, p.y) for p in poses)  # in B's car

@@ -2,11 +2,18 @@
 from __future__ import annotations
 
 import math
+from typing import Callable
 
 import pytest
 
 pytest.importorskip("pydrake")
+from pydrake.systems.framework import EventStatus  # noqa: E402
+
+from executive.drake.actions import GeneratorAction, move_joints  # noqa: E402
+from executive.drake.models import ARM_JOINTS  # noqa: E402
+from executive.drake.navigation import drive_straight  # noqa: E402
 from executive.robot import ActionState, FailureReason, PlanarPose  # noqa: E402
+from knowledge.robot_profile import PR2  # noqa: E402
 from knowledge.model import MapContents  # noqa: E402
 from knowledge.semantic_map import SemanticMap  # noqa: E402
 from tests.drake_helpers import make_robot, run  # noqa: E402
@@ -75,3 +82,69 @@ def test_replay_of_a_drive_is_a_self_contained_page(tmp_path, monkeypatch):
     text = page.read_text()
     assert text.startswith("<!DOCTYPE html>") or "<html" in text[:500]
     assert "animation" in text and len(text) > 100_000  # the recorded frames are embedded
+
+
+def _touching(robot, name_part: str) -> Callable[[], bool]:
+    """Whether the base touches the geometry whose name contains `name_part`, now."""
+    plant = robot.sim.plant
+    base = plant.GetBodyByName("base_link", robot.sim.world.robot)
+
+    def check() -> bool:
+        query = plant.get_geometry_query_input_port().Eval(robot.sim.plant_context)
+        for pair in query.ComputePointPairPenetration():
+            names = {query.inspector().GetName(pair.id_A), query.inspector().GetName(pair.id_B)}
+            bodies = {plant.GetBodyFromFrameId(query.inspector().GetFrameId(g)).index() for g in (pair.id_A, pair.id_B)}
+            if base.index() in bodies and any(name_part in n for n in names):
+                return True
+        return False
+    return check
+
+
+def _every_step(robot, check: Callable[[], bool]) -> list[float]:
+    """Run `check` after every simulation step; returns the times it held."""
+    hits = []
+
+    def monitor(context):
+        if check():
+            hits.append(context.get_time())
+        return EventStatus.Succeeded()
+    robot.sim.simulator.set_monitor(monitor)
+    return hits
+
+
+@pytest.mark.parametrize("width", [0.85, 0.9])
+def test_a_room_behind_a_narrow_door_is_reached(tmp_path, width):
+    robot = make_robot(tmp_path, PlanarPose(1, 1.0, 1.5, 0.0), semantic_map=small_building(1, door_width=width))
+    update = run(robot.navigate_to(PlanarPose(1, 3.0, 5.7, math.pi / 2)))  # the kitchen's place, behind its door
+    assert update.state is ActionState.SUCCEEDED, update.message
+    pose = robot.pose()
+    assert math.hypot(pose.x - 3.0, pose.y - 5.7) < 0.05 and abs(pose.yaw - math.pi / 2) < 0.05
+
+
+def test_turning_at_a_spot_near_furniture_does_not_touch_it(tmp_path):
+    # 0.45 m from the table, as a place stands; the goal faces east, 90 degrees from the table
+    robot = make_robot(tmp_path, PlanarPose(1, 3.0, 5.95, math.pi / 2))
+    hits = _every_step(robot, _touching(robot, "Table1"))
+    update = run(robot.navigate_to(PlanarPose(1, 3.0, 5.95, 0.0)))
+    assert update.state is ActionState.SUCCEEDED, update.message
+    pose = robot.pose()
+    assert math.hypot(pose.x - 3.0, pose.y - 5.95) < 0.05 and abs(pose.yaw) < 0.05
+    assert not hits, f"the base touched the table at t = {hits[:3]}"
+
+
+def test_a_straight_drive_into_a_wall_is_blocked(tmp_path):
+    robot = make_robot(tmp_path, PlanarPose(1, 3.0, 5.0, 0.0))
+    # straight east from the kitchen into the office: the wall between them stands at x = 6
+    update = run(GeneratorAction("drive", drive_straight(robot.sim, (9.0, 5.0, 0.0), robot.count_distance)))
+    assert update.state is ActionState.FAILED and update.failure is FailureReason.BLOCKED, update.message
+    assert "wall" in update.message
+    assert robot.pose().x < 6.0 - 0.05 - PR2.footprint.length / 2 + 0.02  # stopped at the wall's face
+
+
+def test_an_arm_reaching_through_a_wall_is_stopped_and_reported(tmp_path):
+    robot = make_robot(tmp_path, PlanarPose(1, 5.3, 5.0, 0.0))  # facing the kitchen's east wall, 0.32 m off
+    stretched = {f"r_{name}": 0.0 for name in ARM_JOINTS} | {"r_elbow_flex_joint": -0.15}
+    run(GeneratorAction("reach", move_joints(robot.sim, stretched, 2.0)))  # the hand would end 0.25 m into it
+    tool = robot._tool_position("r")
+    assert tool[0] < 5.95  # held at the wall's face
+    assert any(link.startswith("r_") for link in robot.sim.robot_wall_contacts())

@@ -59,14 +59,9 @@ class Approach:
         """Base pose facing the panel with the pressing arm's shoulder in line with it, `PR2.panel_reach`
         from the wall, or farther where the robot's outline (an arm holding something out in front)
         would not leave its margin to the wall."""
-        nx, ny = self.entrance.outward
-        left = (ny, -nx)  # the robot faces -outward; its left is this
-        shoulder_y = abs(PR2.arm.shoulder_xy[1])  # from the base's centre line to each shoulder
-        side = shoulder_y if arm == "r" else -shoulder_y
+        shoulder = abs(PR2.arm.shoulder_xy[1]) * (1 if arm == "r" else -1)
         reach = max(PR2.panel_reach, outline.offset[0] + outline.length / 2 + outline.margin)
-        x = self.panel[0] + reach * nx + side * left[0]
-        y = self.panel[1] + reach * ny + side * left[1]
-        return (x, y, math.atan2(-ny, -nx))
+        return self.entrance.press_pose(self.panel[:2], shoulder, reach)
 
 
 def approach(robot: "DrakeRobot", elevator: Elevator) -> Approach:
