@@ -6,7 +6,9 @@ Measures:
 - real-time factor (simulated / wall seconds) while the PR2 drives between the two places of the
   first floor that are farthest apart, with `--objects` cups standing on tables
   (10 ms steps, SAP); and while it rides the elevator from floor 1 to floor 2;
-- A* on the 0.1 m occupancy grid: median plan time between places of one floor;
+- footprint planning on the 0.1 m occupancy grid: the level's grid build, and the median and
+  slowest plan between places of one floor (from one place's pose to another's, cold: no search
+  or heuristic of an earlier plan reused);
 - D2's figures on the tabletop scene: render time per 640x480 RGB-D frame, SIFT detection time,
   IK solve time (median) and success rate over reachable cup poses.
 """
@@ -64,19 +66,24 @@ def bench_driving(n_objects: int) -> dict[str, object]:
     robot = DrakeRobot.create(semantic_map, objects, PlanarPose(1, a.pose.x, a.pose.y, a.pose.yaw),
                               output_dir=Path(tempfile.mkdtemp(prefix="bench-sim-")))
     build = time.perf_counter() - start
+    t = time.perf_counter()
     grid = robot.grid(level.name)
+    grid.components()
+    grid_build = time.perf_counter() - t
     plan_times = []
     for p, q in itertools.islice(itertools.combinations(places, 2), 30):
         grid._cache.clear()
+        grid._heuristics.clear()
         t = time.perf_counter()
-        grid.plan(p.pose.xy(), q.pose.xy())
+        grid.plan(p.pose.xy(), q.pose.xy(), p.pose.yaw, q.pose.yaw)
         plan_times.append(time.perf_counter() - t)
     drive = _timed(robot, robot.navigate_to(PlanarPose(1, b.pose.x, b.pose.y, b.pose.yaw)))
     ride = _timed(robot, robot.use_elevator(2))
     return {"build_world_s": round(build, 3), "objects": len(objects),
             "drive": {**drive, "distance_m": round(robot.stats().travel_distance, 1)},
-            "elevator_ride": ride, "astar_median_s": round(statistics.median(plan_times), 4),
-            "grid_cells": grid.blocked.size}
+            "elevator_ride": ride, "grid_build_s": round(grid_build, 3),
+            "astar_median_s": round(statistics.median(plan_times), 4), "astar_max_s": round(max(plan_times), 4),
+            "grid_cells": grid.occupied.size}
 
 
 def main() -> None:

@@ -18,11 +18,15 @@
 #       name            individual name
 #       types           OWL class name(s) below RoomInAConstruction, e.g. [LaboratoryRoom, Kitchen]
 #       number?         roomNumber
-#       at, size        centre [x, y] and [depth, width]; rooms of a level must not overlap
+#       at, size        centre [x, y] and [depth, width]; rooms of a level must not overlap. Every edge
+#                        of a room is a wall, except where two Hallway rooms share it: hallways that
+#                        meet are one corridor (an L- or T-shaped corridor is written as boxes that meet)
 #       height?         default storey_height
 #       door            {side: north|south|east|west, offset?: along the wall from its middle (0),
-#                        width?: opening in m (1.5)}; must open onto another room (the corridor).
-#                        Optional for a Hallway only.
+#                        width?: clear opening in m (1.5)}; must open onto another room (the corridor).
+#                        Optional for a Hallway only. A door narrower than the robot can pass (its
+#                        base's width, a margin either side and a grid cell: 0.828 m for the PR2) loads
+#                        with a warning naming it; the rooms behind it are out of the robot's reach.
 #       furniture?:     list of {name, types, at: [dx, dy] from the room centre, size: [d, w, h],
 #                        yaw?: degrees (0)}; stands on the floor, inside the room, out of doorways
 #       places?:        list of either
@@ -33,8 +37,10 @@
 #                         {name, at: [dx, dy] from the room centre, yaw?: degrees (0)}
 #   elevators?:         list of {shaft: name, at: [x, y], size?: [d, w] (2 x 2), height?: car (2.4),
 #                        door: side its doors open to, floors?: floor numbers (all)}; one Elevator
-#                        individual per floor, named "<shaft>-<level>", with its call panel 1.1 m up on
-#                        the wall beside the doors
+#                        individual per floor, named "<shaft>-<level>"; the car is entered through the
+#                        `door` side, which must open onto a room; its call panel is 1.1 m up on the wall
+#                        beside the doors (left of them looking out, unless only the right leaves the
+#                        robot room to stand and press it)
 #   objects?:           list of {name, types, size: [d, w, h], on_top_of: furniture, at?: [dx, dy] from the
 #                        furniture centre, logo?: hasLogo, owner?: person, seen_at?: timestamp}
 #                        -> rests on the furniture's top; one perception event at seen_at
