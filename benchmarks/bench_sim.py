@@ -47,13 +47,16 @@ def _objects_on_tables(semantic_map: SemanticMap, level: str, count: int) -> lis
 
 
 def _timed(robot: DrakeRobot, action: RobotAction) -> dict[str, float]:
-    sim_start, wall_start = robot.sim.time, robot.sim.wall_time
+    """Simulated seconds per wall second of stepping, and per CPU second of the whole action (which a
+    machine shared with other work disturbs less)."""
+    sim_start, wall_start, cpu_start = robot.sim.time, robot.sim.wall_time, time.process_time()
     while (update := action.advance()).state is ActionState.RUNNING:
         pass
     if update.state is not ActionState.SUCCEEDED:
         raise RuntimeError(f"{action.name} failed during the benchmark: {update.message}")
-    simulated, wall = robot.sim.time - sim_start, robot.sim.wall_time - wall_start
-    return {"sim_s": round(simulated, 2), "wall_s": round(wall, 3), "real_time_factor": round(simulated / wall, 1)}
+    simulated, wall, cpu = robot.sim.time - sim_start, robot.sim.wall_time - wall_start, time.process_time() - cpu_start
+    return {"sim_s": round(simulated, 2), "wall_s": round(wall, 3), "real_time_factor": round(simulated / wall, 1),
+            "sim_per_cpu_s": round(simulated / cpu, 1)}
 
 
 def bench_driving(n_objects: int) -> dict[str, object]:
