@@ -107,6 +107,7 @@ class ShaftEntrance:
         return (panel[0] + reach * nx + shoulder * left[0], panel[1] + reach * ny + shoulder * left[1],
                 math.atan2(-ny, -nx))
 
+
 @dataclass(frozen=True)
 class WallSegment:
     """A straight, axis-aligned wall piece standing on a level's floor."""

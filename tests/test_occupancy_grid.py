@@ -158,3 +158,15 @@ def test_imported_eng2_floor_has_corridors_between_its_rooms(eng2_map_path):
     # lead into the rooms; places jammed between the furniture of room 73b2 stay out of reach
     assert len(reachable) >= 2
     assert any(d.source.startswith("generated:") for d in level_geometry(building, level.name).doorways)
+
+
+def test_an_outline_held_out_in_front_counts_only_where_it_points():
+    # an arm holding a cup 0.35 m beyond the base's front edge: the robot cannot face the table from
+    # 0.45 m, but it can stand there with its back to the table
+    carrying = PR2.footprint.enclosing([(PR2.footprint.length / 2 + 0.35, 0.0)], 0.05)
+    assert carrying.offset[0] > 0 and carrying.symmetry == pytest.approx(2 * math.pi)
+    assert PR2.footprint.enclosing([(0.3, -0.3)], 0.05) is PR2.footprint  # nothing sticks out
+    grid = OccupancyGrid.from_map(small_building(), "Level1", footprint=carrying)
+    spot = (3.0, 5.95)  # 0.45 m south of the table
+    assert not grid.is_free(spot, math.pi / 2) and grid.is_free(spot, -math.pi / 2)
+    assert grid.plan((1.0, 1.5), spot, 0.0, -math.pi / 2) is not None

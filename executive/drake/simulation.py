@@ -187,7 +187,7 @@ class Simulation:
                     touching.add(body.name())
         return sorted(touching)
 
-    def held_bodies(self) -> dict:
+    def held_bodies(self) -> dict[BodyIndex, str]:
         """The bodies the grippers hold now (their welds are on), by body index, with their names."""
         plant, context, world = self.plant, self.plant_context, self.world
         return {world.objects[name].index(): name for (name, _), weld in world.welds.items()

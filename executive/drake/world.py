@@ -104,7 +104,6 @@ class World:
     object_specs: dict[str, WorldObject]
     welds: dict[tuple[str, str], object] = field(default_factory=dict)  # (object, arm) -> constraint id
     walls: frozenset[GeometryId] = frozenset()  # the walls' proximity geometry
-    arms: frozenset[GeometryId] = frozenset()  # the arm collision geometry build_world added
 
 
 def _proximity(stiffness: float = POINT_STIFFNESS) -> ProximityProperties:
@@ -188,8 +187,9 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     walls = [wall for geometry in levels.values() for wall in _add_level(plant, geometry, semantic_map)]
 
     robot = add_pr2(plant, drake_models)
-    arms = [] if inspector is None else \
-        [g for arm in ARMS for g in add_arm_collision(plant, inspector, robot, arm, _proximity())]
+    if inspector is not None:
+        for arm in ARMS:
+            add_arm_collision(plant, inspector, robot, arm, _proximity())
     _set_robot_gains(plant, robot)
     plant.set_gravity_enabled(robot, False)  # the base rides on PD-held joints, not on wheels
 
@@ -220,8 +220,7 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
             constraint = plant.AddWeldConstraint(tool.body(), X_AB, objects[obj.name], RigidTransform())
             welds[(obj.name, arm)] = constraint
     plant.Finalize()
-    world = World(plant, robot, levels, cars, objects, {o.name: o for o in world_objects}, welds, frozenset(walls),
-                  frozenset(arms))
+    world = World(plant, robot, levels, cars, objects, {o.name: o for o in world_objects}, welds, frozenset(walls))
     LOG.info("world: %d levels, %d cars, %d objects, %d positions", len(levels), len(cars), len(objects),
              plant.num_positions())
     return world
