@@ -15,6 +15,15 @@ from executive.run_directory import LOCK, RunDirectory
 from knowledge.maps import default_building_path
 
 BUILDING = default_building_path().read_text(encoding="utf-8")
+
+
+def building_line(text: str) -> int:
+    """The 1-based line of the default building that reads `text` (so the cases survive edits of its header)."""
+    return BUILDING.splitlines().index(text) + 1
+
+
+NAME_LINE = building_line("name: Kestrel Hall")
+ELEVATOR_A = "  - {shaft: A, at: [15.0, 10.5], size: [2.0, 2.0], door: south}"
 START_PLACE = "start: {place: f2-kitchen-counter-north}\n"
 CUP_ON_TABLE = "world_objects:\n  - {name: c, class: Cup, on: f2-kitchen-table}\n"
 SCENARIO = "task: {object: Cup}\n" + START_PLACE + CUP_ON_TABLE  # valid; the cases below break one thing
@@ -100,13 +109,14 @@ CASES: dict[str, Case] = {
     "run: map not UTF-8": lambda f: (
         f.run(f.scenario_naming("map", m := f.write("b.yaml", BUILDING.encode().replace(b"name: Kestrel",
                                                                                         b"name: K\xffstrel")))),
-        f"cannot load the knowledge ({m}:47: not UTF-8 text (byte 0xff on line 47))"),
+        f"cannot load the knowledge ({m}:{NAME_LINE}: not UTF-8 text (byte 0xff on line {NAME_LINE}))"),
     "run: commonsense not UTF-8": lambda f: (
         f.run(p := f.scenario_naming("commonsense", c := f.write("t.csv", b"object_class,room_type\nCup,K\xfc\n"))),
         f"{p}:5: cannot load the knowledge ({c}:2: not UTF-8"),
     "run: map key given twice": lambda f: (
         f.run(f.scenario_naming("map", m := f.building("storey_height: 3.0", "storey_height: 3.0\nstorey_height: 4.0"))),
-        f"{m}:49: malformed YAML: duplicate key 'storey_height' (first on line 48)"),
+        f"{m}:{building_line('storey_height: 3.0') + 1}: malformed YAML: duplicate key 'storey_height' "
+        f"(first on line {building_line('storey_height: 3.0')})"),
     "run: --out is a file": lambda f: (["run", f.scenario(SCENARIO), "--out", o := f.write("file", "x")],
                                        f"--out {o}: is a file, not a directory"),
     "run: --out under a file": lambda f: (["run", f.scenario(SCENARIO), "--out", o := f.write("file", "x") + "/sub"],
@@ -148,12 +158,13 @@ CASES: dict[str, Case] = {
                                         f"{t}:2: not UTF-8 text"),
     "rank: room outside its level's footprint": lambda f: (
         [*RANK, "--map", m := f.building("    elevation: 0.0\n", "    elevation: 0.0\n    footprint: {at: [15, 8], size: [10, 10]}\n")],
-        f"{m}:57: room f1-corridor lies (partly) outside the footprint of level f1"),
+        f"{m}:{building_line('      - name: f1-corridor') + 1}: room f1-corridor lies (partly) outside the footprint "
+        "of level f1"),
     "rank: two elevator shafts at one spot": lambda f: (
-        [*RANK, "--map", m := f.building("  - {shaft: A, at: [15.0, 10.5], size: [2.0, 2.0], door: south}\n",
-                                         "  - {shaft: A, at: [15.0, 10.5], size: [2.0, 2.0], door: south}\n"
+        [*RANK, "--map", m := f.building(ELEVATOR_A + "\n", ELEVATOR_A + "\n"
                                          "  - {shaft: B, at: [15.5, 10.5], size: [2.0, 2.0], door: south}\n")],
-        f"{m}:368: elevator B: the shaft overlaps shaft A (line 367) on floor 1"),
+        f"{m}:{building_line(ELEVATOR_A) + 1}: elevator B: the shaft overlaps shaft A "
+        f"(line {building_line(ELEVATOR_A)}) on floor 1"),
     "rank: a 100 KB object name": lambda f: ([*RANK[:1], "--object", "x" * 100_000, *RANK[3:]],
                                              "unknown object term 'xxxxxxxxxx"),
     "rank: unknown --format": lambda f: ([*RANK, "--format", "xml"], "argument --format: invalid choice: 'xml'"),
@@ -196,7 +207,7 @@ CASES: dict[str, Case] = {
                                      f"{m}:1: not UTF-8 text"),
     "map: key given twice": lambda f: (["map", "--map", m := f.building("name: Kestrel Hall\n",
                                                                         "name: Kestrel Hall\nname: Other Hall\n")],
-                                       f"{m}:48: malformed YAML: duplicate key 'name' (first on line 47)"),
+                                       f"{m}:{NAME_LINE + 1}: malformed YAML: duplicate key 'name' (first on line {NAME_LINE})"),
     # the command line itself
     "unknown subcommand": lambda f: (["fly"], "argument SUBCOMMAND: invalid choice: 'fly'"),
     "no subcommand": lambda f: ([], "the following arguments are required: SUBCOMMAND"),

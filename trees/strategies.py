@@ -22,6 +22,7 @@ from typing import Callable, Iterator, Sequence
 import py_trees
 from py_trees.common import Access, Status
 
+from executive.robot import FailureReason
 from trees import blackboard_keys as keys
 from trees.background import budget_left
 from trees.base import ContextLeaf, UsesContext
@@ -73,6 +74,8 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
     Each finished visit becomes an Attempt in the report; when the candidates run out, it fails and says
     how many it searched. With `greedy` a planner's order is made again in a worker thread after a miss:
     meanwhile the decorator stays RUNNING without ticking the visit, and terminate() withdraws the plan.
+    A candidate the robot could not get to because the elevator failed is not
+    searched: it is tried once more after the others (the car may come back, another shaft may do).
     """
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, strategy: str, greedy: bool = False,
@@ -85,6 +88,8 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         for key in (keys.CANDIDATES, keys.CANDIDATE, keys.GOAL, keys.FAILURE, keys.ATTEMPTS):
             self.bb.register_key(key, access=Access.WRITE)
         self._remaining: list[keys.Candidate] = []
+        self._deferred: list[keys.Candidate] = []  # elevator failed: tried again after the others
+        self._retried: set[str] = set()
         self._visited: list[str] = []
         self._current: keys.Candidate | None = None
         self._replanning: PendingOrder | None = None
@@ -92,6 +97,7 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
 
     def initialise(self) -> None:
         self._remaining = list(self.bb.get(keys.CANDIDATES))
+        self._deferred, self._retried = [], set()
         self._visited = []
         self._replanning = None
         self._select_next()
@@ -128,7 +134,14 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
             return Status.RUNNING
         failure: keys.LeafFailure | None = self.bb.get(keys.FAILURE)
         self._record(failure.reason if failure else "failed", failure.detail if failure else "")
-        self._visited.append(self._current.name)
+        if failure is not None and failure.reason == FailureReason.ELEVATOR_FAILED.value \
+                and self._current.name not in self._retried:
+            self._retried.add(self._current.name)
+            self._deferred.append(self._current)
+            self.context.events.emit("decision", leaf=self.name, decision="retry later", strategy=self.strategy,
+                                     candidate=self._current.name, reason=failure.reason)
+        else:
+            self._visited.append(self._current.name)
         if self.greedy:
             self._rerank()
             if self._replanning is not None:
@@ -151,9 +164,13 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         return Status.RUNNING
 
     def _select_next(self) -> None:
-        """The next candidate whose place has not been searched from yet (another visit may have)."""
+        """The next candidate whose place has not been searched from yet (another visit may have);
+        the deferred ones when no other is left."""
         searched = set(self.bb.get(keys.SEARCHED))
         self._remaining = [c for c in self._remaining if c.place not in searched]
+        self._deferred = [c for c in self._deferred if c.place not in searched]
+        if not self._remaining:
+            self._remaining, self._deferred = self._deferred, []
         self._current = self._remaining.pop(0) if self._remaining else None
         if self._current is None:
             return
@@ -168,7 +185,8 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         """The greedy variant: rank what is left again from where the robot now stands (and, for a planner's
         order, start planning it again)."""
         space, pose = self.bb.get(keys.SEARCH_SPACE), self.context.robot.pose()
-        reranked = rank_candidates(self.context, space, pose, exclude={*self._visited, *self.bb.get(keys.SEARCHED)})
+        exclude = {*self._visited, *(c.name for c in self._deferred), *self.bb.get(keys.SEARCHED)}
+        reranked = rank_candidates(self.context, space, pose, exclude=exclude)
         if self.order is not None and space.kind == "places":
             self._replanning = order_candidates(self.context, space, pose, reranked, self.order, self.truth)
         else:

@@ -46,7 +46,7 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.solvers import SnoptSolver, Solve, SolverOptions
 from pydrake.systems.framework import DiagramBuilder
 
-from executive.drake.models import ARM_JOINTS, add_pr2
+from executive.drake.models import ARM_JOINTS, add_arm_collision, add_pr2
 from executive.robot import FailureReason, GraspPlan
 from knowledge.model import Pose, Size
 from knowledge.robot_profile import PR2
@@ -61,8 +61,6 @@ NOMINAL_ARM = (-0.5, 0.45, -1.6, -1.45, 2.05, -0.4, -0.95)
 # for objects too wide to pass beside the torso, the gripper upright in front of it on the arm's side.
 CARRY_POSTURES = ((-0.18, 1.12, -3.44, -2.08, 3.1, -0.08, 3.06), (0.71, 0.92, -3.53, -2.32, -1.55, -2.09, 1.82))
 _MIRRORED = (True, False, True, False, True, False, True)  # joints whose sign flips for the left arm
-_ARM_LINK_SUFFIXES = ("upper_arm_link", "elbow_flex_link", "forearm_link", "wrist_flex_link",
-                      "gripper_palm_link", "gripper_l_finger_link", "gripper_r_finger_link")
 _BASE_JOINTS = ("z", "x", "y", "theta")
 # Arm links that sit against the torso by construction (at the shoulder): the carry posture does not
 # keep them clear of it.
@@ -147,19 +145,7 @@ class GraspPlanner:
 
     def _add_arm_collision(self, arm: str) -> list:
         """Collision copies of the arm links' visuals, where a link has no collision geometry."""
-        inspector = self.scene_graph.model_inspector()
-        ids = []
-        for suffix in _ARM_LINK_SUFFIXES:
-            body = self.plant.GetBodyByName(f"{arm}_{suffix}", self._robot)
-            existing = self.plant.GetCollisionGeometriesForBody(body)
-            if existing:
-                ids += existing
-                continue
-            for k, visual in enumerate(self.plant.GetVisualGeometriesForBody(body)):
-                ids.append(self.plant.RegisterCollisionGeometry(
-                    body, inspector.GetPoseInFrame(visual), inspector.GetShape(visual),
-                    f"{body.name()}_planning_{k}", ProximityProperties()))
-        return ids
+        return add_arm_collision(self.plant, self.scene_graph.model_inspector(), self._robot, arm, ProximityProperties())
 
     def _measure_arm(self, arm: str) -> tuple[float, float]:
         """Shoulder pan axis -> lift axis offset and lift axis -> tool frame length, the arm stretched
