@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import abc
 import enum
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable, Union
 
 
 class ActionState(enum.Enum):
@@ -66,6 +67,68 @@ class Detection:
 
 
 @dataclass(frozen=True)
+class Surface:
+    """A horizontal top to search (a table's, a counter's): the robot plans its own looks over it.
+
+    Depth runs along `yaw`, width across it (the map's convention for furniture boxes).
+    """
+
+    name: str | None
+    centre: tuple[float, float, float]  # x, y and the top's height z, building frame (m)
+    size: tuple[float, float]  # (depth, width), m
+    yaw: float = 0.0
+
+    def local(self, x: float, y: float) -> tuple[float, float]:
+        """A building-frame point in the surface's own frame (along its depth, along its width)."""
+        dx, dy = x - self.centre[0], y - self.centre[1]
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        return c * dx + s * dy, -s * dx + c * dy
+
+    def contains(self, x: float, y: float, inflate: float = 0.0) -> bool:
+        """Whether (x, y) lies over the top, grown by `inflate` on every side."""
+        u, v = self.local(x, y)
+        return abs(u) <= self.size[0] / 2 + inflate and abs(v) <= self.size[1] / 2 + inflate
+
+
+LookTarget = Union[Surface, tuple[float, float, float]]  # what perceive looks at: a whole top, or one point
+
+
+@dataclass(frozen=True)
+class View:
+    """One camera image of a perception: where the head was aimed, the image, what it showed."""
+
+    look_at: tuple[float, float, float]
+    image_path: Path | None
+    detections: tuple[Detection, ...]
+
+
+@dataclass(frozen=True)
+class PerceptionResult:
+    """What a perceive action saw: every object once (merged across views), and each view."""
+
+    detections: tuple[Detection, ...]
+    views: tuple[View, ...]
+
+
+SAME_OBJECT_RADIUS = 0.08  # m: detections in two images this close are one object (cups stand farther apart)
+
+
+def merge_detections(detections: Iterable[Detection], radius: float = SAME_OBJECT_RADIUS) -> tuple[Detection, ...]:
+    """One detection per object: of detections within `radius` of each other, the one with the best
+    logo evidence (then score) stands for the object, so a far view cannot overrule a close one."""
+    merged: list[Detection] = []
+    for detection in detections:
+        for i, known in enumerate(merged):
+            if known.object_class == detection.object_class and math.dist(known.position, detection.position) <= radius:
+                if (detection.logo_score, detection.score) > (known.logo_score, known.score):
+                    merged[i] = detection
+                break
+        else:
+            merged.append(detection)
+    return tuple(merged)
+
+
+@dataclass(frozen=True)
 class GraspPlan:
     arm: str  # "r" or "l"
     object_position: tuple[float, float, float]
@@ -79,7 +142,7 @@ class ActionUpdate:
     progress: float = 0.0  # 0..1
     message: str = ""
     failure: FailureReason | None = None
-    result: Any = None  # e.g. list[Detection] for perceive, GraspPlan for plan_grasp
+    result: Any = None  # e.g. PerceptionResult for perceive, GraspPlan for plan_grasp
 
 
 class RobotAction(abc.ABC):
@@ -126,8 +189,12 @@ class Robot(abc.ABC):
         """Drive to the elevator, call it, enter, ride to `to_floor` and step out."""
 
     @abc.abstractmethod
-    def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:
-        """Point the head at `look_at`, render the camera and detect; result: list[Detection]."""
+    def perceive(self, target: LookTarget, query: ObjectQuery) -> RobotAction:
+        """Look for `query`'s class; result: PerceptionResult.
+
+        A point: one look centred on it. A Surface: the robot plans its looks from its camera so that
+        an object of the class anywhere on the top is wholly inside at least one image.
+        """
 
     @abc.abstractmethod
     def plan_grasp(self, detection: Detection) -> RobotAction:

@@ -26,7 +26,8 @@ from typing import Any, Callable, Iterable, Sequence
 import numpy as np
 import yaml
 
-from executive.robot import Detection, GraspPlan, ObjectQuery, PlanarPose, Robot, RobotAction, RobotStats
+from executive.robot import (Detection, GraspPlan, LookTarget, ObjectQuery, PlanarPose, Robot, RobotAction,
+                             RobotStats)
 from executive import runner
 from executive.runner import RobotFactory
 from executive.scenario import MissionSetup, load_scenario
@@ -70,9 +71,9 @@ class CostMeter(Robot):
         self.ride_cost += cost_model.elevator.cost(here, semantic_map.level_by_floor(to_floor))
         return self._robot.use_elevator(to_floor)
 
-    def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:
+    def perceive(self, target: LookTarget, query: ObjectQuery) -> RobotAction:
         self.costs_at_perception.append(self._robot.stats().travel_distance + self.ride_cost)
-        return self._robot.perceive(look_at, query)
+        return self._robot.perceive(target, query)
 
     def plan_grasp(self, detection: Detection) -> RobotAction:
         return self._robot.plan_grasp(detection)

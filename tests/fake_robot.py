@@ -2,7 +2,8 @@
 
 Every action takes `steps` calls of advance() before it finishes, so tests can tick a tree while an action is
 RUNNING and interrupt it. Tests put objects where the robot can "see" them (`put`), and script failures
-(`fail_next`). Grasp planning and putting down are UNREACHABLE while the base stands farther than `reach`
+(`fail_next`). Perceiving a point sees objects within `view_radius` of it; perceiving a Surface sees the
+objects on it, in one image per `view_span` of its length (images overlap a little, as planned views do). Grasp planning and putting down are UNREACHABLE while the base stands farther than `reach`
 from the target, which is what the tree's move-the-base-and-retry reacts to.
 """
 from __future__ import annotations
@@ -21,11 +22,16 @@ from executive.robot import (
     Detection,
     FailureReason,
     GraspPlan,
+    LookTarget,
     ObjectQuery,
+    PerceptionResult,
     PlanarPose,
     Robot,
     RobotAction,
     RobotStats,
+    Surface,
+    View,
+    merge_detections,
 )
 from knowledge.relations import in_level
 
@@ -97,6 +103,7 @@ class FakeRobot(Robot):
     dt: float = 0.5
     reach: float = 1.0  # grasp planning and putting down succeed within this planar distance of the base
     view_radius: float = 1.0  # perception sees objects this close to the look-at point
+    view_span: float = 1.0  # metres of a surface's length one image of it covers
     logo_range: float | None = None  # logos farther than this from the base are unreadable, as SIFT's are
     image_dir: Path | None = None  # where perceive writes a (tiny) camera image, if set
     objects: dict[str, FakeObject] = field(default_factory=dict)
@@ -173,21 +180,47 @@ class FakeRobot(Robot):
             self._carry()
         return self._action("use_elevator", to_floor, finish, during=arrive)
 
-    def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:
-        def finish() -> list[Detection]:
-            image = self._write_image()
-            if image is not None:
-                self._stats.camera_images.append(image)
-            seen = [o for o in self.objects.values()
-                    if o.floor == self._pose.floor and o.object_class == query.object_class
-                    and o.name != self._holding
-                    and math.dist(o.position[:2], look_at[:2]) <= self.view_radius]
-            readable = [self.logo_range is None
-                        or math.hypot(o.position[0] - self._pose.x, o.position[1] - self._pose.y) <= self.logo_range
-                        for o in seen]
-            return [Detection(o.object_class, 0.9, o.position, o.logo if ok else None,
-                              25.0 if o.logo and ok else 0.0, image) for o, ok in zip(seen, readable)]
-        return self._action("perceive", (look_at, query), finish)
+    def perceive(self, target: LookTarget, query: ObjectQuery) -> RobotAction:
+        def finish() -> PerceptionResult:
+            candidates = [o for o in self.objects.values()
+                          if o.floor == self._pose.floor and o.object_class == query.object_class
+                          and o.name != self._holding]
+            views = []
+            for look_at, shows in self._views(target):
+                image = self._write_image()
+                if image is not None:
+                    self._stats.camera_images.append(image)
+                views.append(View(look_at, image, tuple(self._detection(o, image) for o in candidates if shows(o))))
+            return PerceptionResult(merge_detections(d for v in views for d in v.detections), tuple(views))
+        return self._action("perceive", (target, query), finish)
+
+    def _views(self, target: LookTarget) -> list[tuple[tuple[float, float, float], Callable[[FakeObject], bool]]]:
+        """(look-at point, which objects the image shows) per image."""
+        if not isinstance(target, Surface):
+            return [(tuple(target), lambda o: math.dist(o.position[:2], target[:2]) <= self.view_radius)]
+        along = 0 if target.size[0] >= target.size[1] else 1
+        length, overlap = target.size[along], 0.05
+        count = max(1, math.ceil(length / self.view_span - 1e-9))
+        views = []
+        for k in range(count):
+            lo, hi = -length / 2 + k * length / count, -length / 2 + (k + 1) * length / count
+            middle = [0.0, 0.0]
+            middle[along] = (lo + hi) / 2
+            c, s = math.cos(target.yaw), math.sin(target.yaw)
+            look_at = (target.centre[0] + c * middle[0] - s * middle[1], target.centre[1] + s * middle[0] + c * middle[1],
+                       target.centre[2])
+
+            def shows(o: FakeObject, lo: float = lo, hi: float = hi) -> bool:
+                local = target.local(o.position[0], o.position[1])
+                return target.contains(o.position[0], o.position[1], overlap) and lo - overlap <= local[along] <= hi + overlap
+            views.append((look_at, shows))
+        return views
+
+    def _detection(self, o: FakeObject, image: Path | None) -> Detection:
+        readable = self.logo_range is None or \
+            math.hypot(o.position[0] - self._pose.x, o.position[1] - self._pose.y) <= self.logo_range
+        return Detection(o.object_class, 0.9, o.position, o.logo if readable else None,
+                         25.0 if o.logo and readable else 0.0, image)
 
     def plan_grasp(self, detection: Detection) -> RobotAction:
         def finish() -> GraspPlan:

@@ -7,7 +7,7 @@ import math
 import pytest
 from py_trees.common import Status
 
-from executive.robot import Detection, FailureReason, ObjectQuery, PlanarPose
+from executive.robot import Detection, FailureReason, ObjectQuery, PlanarPose, Surface
 from knowledge.predicates import KnowledgeBase
 from fake_robot import FakeRobot
 from tiny_world import (DELIVERY, START, clean_blackboard, on_top, read_board, set_up, tick_until_done,  # noqa: F401
@@ -17,7 +17,7 @@ from trees.context import EventRecorder, MissingContextError, MissionContext
 from trees.manipulation import PutDown, approach_pose, grasp_subtree, put_down_subtree
 from trees.motion import DriveTo, RideElevator, go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
-from trees.queries import QueryCommonsenseLocations, QueryKnownInstances, RankCandidates, look_points
+from trees.queries import QueryCommonsenseLocations, QueryKnownInstances, RankCandidates, look_target
 from trees.strategies import NoteRoomVisited
 from trees.task import ResolveTaskDescription
 
@@ -38,12 +38,16 @@ def failure() -> keys.LeafFailure:
 
 
 def candidate_at(kb, place_name: str, instance: str | None = None) -> keys.Candidate:
+    """A commonsense candidate (the whole top the place faces), or a known instance's (its pose) if named."""
     place = kb.map.entity(place_name)
-    furniture = kb.map.entity(place.in_front_of)
     floor = kb.map.level(place.level).floor_number
-    look_at = (furniture.pose.x, furniture.pose.y, furniture.pose.z + furniture.size.height / 2)
+    if instance is None:
+        target = look_target(kb.map, place)
+    else:
+        pose = kb.map.pose_of(instance)
+        target = (pose.x, pose.y, pose.z)
     return keys.Candidate(instance or place_name, "instance" if instance else "place", place_name, place.room,
-                          PlanarPose(floor, place.pose.x, place.pose.y, place.pose.yaw), (look_at,), 1.0, 1.0, 1.0, 1.0,
+                          PlanarPose(floor, place.pose.x, place.pose.y, place.pose.yaw), target, 1.0, 1.0, 1.0, 1.0,
                           instance=instance, room_type=kb.map.entity(place.room).types[0])
 
 
@@ -201,22 +205,35 @@ def test_perceive_writes_detections_and_logs_the_camera_image(world):
     event = events.of_kind("perception")[0]
     assert event["images"] and event["images"][0].endswith(".png")
     assert read_board(keys.SEARCHED) == ["table-k1-south"]
-    # perception is asked for the class alone, so that cups with other logos are seen (and recorded) too
-    assert robot.calls[-1] == ("perceive", (candidate_at(kb, "table-k1-south").looks[0], ObjectQuery("Cup")))
+    # the robot is asked to search the table's whole top, for the class alone, so that cups with other
+    # logos are seen (and recorded) too
+    table = kb.map.entity("table-k1")
+    top = Surface("table-k1", (table.pose.x, table.pose.y, table.pose.z + table.size.height / 2),
+                  (table.size.depth, table.size.width), table.pose.yaw)
+    assert robot.calls[-1] == ("perceive", (top, ObjectQuery("Cup")))
 
 
-def test_perceive_looks_along_long_furniture_and_counts_an_object_seen_twice_once(world):
+def test_perceive_logs_every_image_and_counts_an_object_seen_in_two_once(world):
     kb, robot, events, context = world
-    robot.view_radius = 0.6
-    candidate = dataclasses.replace(candidate_at(kb, "table-k1-south"),
-                                    looks=((4.6, 1.0, 0.74), (5.0, 1.0, 0.74), (5.4, 1.0, 0.74)))
-    robot.put("left-cup", "Cup", 1, (4.3, 1.0, 0.795), logo="stripes")  # seen from the first look only
-    robot.put("middle-cup", "Cup", 1, (5.0, 1.0, 0.795), logo="orbit")  # seen from all three
+    robot.view_span = 0.3  # the 0.8 m table takes three images, overlapping a little
+    robot.put("left-cup", "Cup", 1, (4.7, 1.0, 0.795), logo="stripes")  # in the first image only
+    robot.put("right-cup", "Cup", 1, (5.13, 1.0, 0.795), logo="orbit")  # where the second and third overlap
+    write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT, searched=[])
+    assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
+    assert [name for name, _ in robot.calls] == ["perceive"]
+    assert sorted(d.logo for d in read_board(keys.DETECTIONS)) == ["orbit", "stripes"]
+    perceptions = events.of_kind("perception")
+    assert [len(e["detections"]) for e in perceptions] == [1, 1, 1]
+    assert len({e["images"][0] for e in perceptions}) == 3 and read_board(keys.SEARCHED) == ["table-k1-south"]
+
+
+def test_a_look_at_a_known_instance_marks_no_place_searched(world):
+    kb, robot, events, context = world
+    robot.put("real-cup", "Cup", 1, on_top(kb, "desk-o1"), logo="orbit")
+    candidate = candidate_at(kb, "desk-o1-south", instance="cup-o1")
     write_board(candidate=candidate, description=ORBIT, searched=[])
     assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
-    assert [name for name, _ in robot.calls] == ["perceive"] * 3
-    assert sorted(d.logo for d in read_board(keys.DETECTIONS)) == ["orbit", "stripes"]
-    assert len(events.of_kind("perception")) == 3 and read_board(keys.SEARCHED) == ["table-k1-south"]
+    assert robot.calls[-1][1][0] == candidate.target and read_board(keys.SEARCHED) == []
 
 
 def test_perceive_steps_up_for_a_closer_look_at_a_cup_whose_logo_it_cannot_read_from_afar(world):
@@ -255,16 +272,12 @@ def test_perceive_takes_no_closer_look_without_a_wanted_logo(world):
     assert [name for name, _ in robot.calls] == ["perceive"]
 
 
-def test_look_points_cover_long_furniture_middle_first():
+def test_a_place_is_searched_by_looking_at_the_whole_top_it_faces():
     kb = KnowledgeBase.load()  # the default building
-    context = MissionContext(FakeRobot(START), kb, EventRecorder())
-    table = kb.map.entity("f1-restaurant-table-1")  # 0.9 m: one look at its middle
-    assert look_points(context, kb.map.entity("f1-restaurant-table-1-west")) == (
-        (table.pose.x, table.pose.y, table.pose.z + table.size.height / 2),)
-    counter = kb.map.entity("f1-restaurant-counter")  # 3 m long: three looks, a metre apart
-    looks = look_points(context, kb.map.entity("f1-restaurant-counter-north"))
-    assert [x for x, _, _ in looks] == pytest.approx([counter.pose.x, counter.pose.x - 1.0, counter.pose.x + 1.0])
-    assert {(y, z) for _, y, z in looks} == {(counter.pose.y, counter.pose.z + counter.size.height / 2)}
+    counter = kb.map.entity("f1-restaurant-counter")  # 3 m long: the robot plans its own looks over it
+    assert look_target(kb.map, kb.map.entity("f1-restaurant-counter-north")) == Surface(
+        "f1-restaurant-counter", (counter.pose.x, counter.pose.y, counter.pose.z + counter.size.height / 2),
+        (counter.size.depth, counter.size.width), counter.pose.yaw)
 
 
 def test_perceive_nothing_fails_not_detected(world):

@@ -69,7 +69,8 @@ def test_mission_gives_up_after_every_candidate_and_says_what_was_tried():
     strategies = [a.strategy for a in attempts]
     assert strategies[:2] == ["known-instances"] * 2 and set(strategies[2:]) == {"commonsense"}
     searched = [a.candidate for a in attempts if a.strategy == "commonsense"]
-    assert sorted(searched) == ["counter-k2-south", "counter-r2-south"]  # the others were searched already
+    # the looks at the known cups' poses searched those views only: commonsense searches every place's top
+    assert sorted(searched) == ["counter-k2-south", "counter-r2-south", "desk-o1-south", "table-k1-south"]
     assert all(a.outcome != "found" for a in attempts)
     assert robot.holding() is None and "grasp" not in robot.action_names()
     exhausted = [e for e in events.of_kind("decision") if e["decision"] == "exhausted"]

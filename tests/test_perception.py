@@ -309,22 +309,25 @@ def test_cups_and_sandwiches_rest_still_on_a_table() -> None:
         assert np.linalg.norm(plant.EvalBodySpatialVelocityInWorld(plant_context, body).rotational()) < 0.01
 
 
-def test_look_points_cover_a_long_counter() -> None:
-    """Every corner of a counter lies in the image aimed at one of the look points."""
-    from executive.drake.camera import HEAD_CAMERA, look_at, look_points
+@pytest.mark.drake
+def test_a_cup_the_image_border_cuts_is_reported_cut_not_detected(perceiver: Perceiver, scene) -> None:
+    """Its size measured on the part in view would be wrong: the detector reports where the cut region is
+    (its 3-D centroid from depth) instead, for the robot to look again."""
+    from executive.drake.bench_support import head_view
+    from executive.drake.camera import HEAD_CAMERA
 
-    eye, centre, extent, yaw = (3.5, 1.9, 1.35), (3.5, 1.1, 0.9), (1.8, 0.6), 0.0  # long side across the view
-    points = look_points(eye, centre, extent, yaw)
-    assert 2 <= len(points) <= 8 and all(p[2] == centre[2] for p in points)
-    K = HEAD_CAMERA.intrinsics().K
-    for dx in (-extent[0] / 2, extent[0] / 2):
-        for dy in (-extent[1] / 2, extent[1] / 2):
-            corner = np.array([centre[0] + dx, centre[1] + dy, centre[2]])
-            seen = False
-            for target in points:
-                p_C = look_at(eye, target).inverse() @ corner
-                u, v, _ = K @ (p_C / p_C[2])
-                seen |= bool(p_C[2] > 0 and 0 <= u < HEAD_CAMERA.width and 0 <= v < HEAD_CAMERA.height)
-            assert seen, corner
-    (single,) = look_points(eye, centre, (0.2, 0.2), yaw)  # a small table: one look, near its centre
-    assert np.linalg.norm(np.array(single) - centre) < 0.02
+    centre, K = _centre(ORBIT_CUP), HEAD_CAMERA.intrinsics().K
+
+    def column(X_WC) -> float:  # where the cup's centre lands in the image
+        p = X_WC.inverse() @ centre
+        return float(K[0, 0] * p[0] / p[2] + K[0, 2])
+
+    # The camera looks along +x, its image's left is +y: aim to the cup's -y side until it sits on u = 0.
+    views = [head_view((0.8, -0.08 - d, TABLE_TOP + 0.06), 0.8) for d in np.linspace(0.0, 0.5, 101)]
+    X_WC = min(views, key=lambda X: abs(column(X)))
+    scene.point_camera(X_WC)
+    frame = scene.capture()
+    analysis = perceiver.analyse(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC, ObjectQuery("Cup"))
+    assert all(np.linalg.norm(np.array(d.position[:2]) - centre[:2]) > 0.05 for d in analysis.detections)
+    assert any(np.linalg.norm(np.array(c.centroid[:2]) - centre[:2]) < CUP.radius + 0.02 and c.object_class == "Cup"
+               for c in analysis.cut), analysis.cut

@@ -82,15 +82,18 @@ def test_selector_falls_through_to_commonsense_when_no_instance_fits():
     assert robot.stats().elevator_rides == 1 and read_board(keys.FOUND_IN) == "kitchen2"
 
 
-def test_commonsense_does_not_search_again_where_the_instances_were_looked_for():
+def test_after_a_known_instance_look_at_a_desk_the_commonsense_phase_still_searches_that_desk():
+    """The cup was moved along the office desk since the map saw it: the look at its stored pose shows only
+    that spot, so the desk's place is not searched yet, and the commonsense phase looks at the whole desk."""
     kb = tiny_kb()
-    robot = FakeRobot(START)
-    robot.put("cup", "Cup", 2, on_top(kb, "counter-r2"), logo="orbit")
+    robot = FakeRobot(START, view_radius=0.2)  # a look at a point shows 0.2 m around it
+    robot.put("cup", "Cup", 1, on_top(kb, "desk-o1", dx=0.3), logo="orbit")
     status, _ = run_search(kb, robot, "try-in-order")
     assert status == Status.SUCCESS
-    places = [a.candidate for a in read_board(keys.ATTEMPTS) if a.strategy == COMMONSENSE]
-    assert "table-k1-south" not in places and "desk-o1-south" not in places
-    assert places[-1] == "counter-r2-south"
+    attempts = [(a.strategy, a.candidate, a.outcome) for a in read_board(keys.ATTEMPTS)]
+    assert attempts[:2] == [(KNOWN_INSTANCES, "cup-k1", "not detected"), (KNOWN_INSTANCES, "cup-o1", "not detected")]
+    assert attempts[-1] == (COMMONSENSE, "desk-o1-south", "found") and read_board(keys.FOUND_IN) == "office1"
+    assert read_board(keys.SEARCHED)[-1] == "desk-o1-south"
 
 
 def test_a_candidate_without_path_is_skipped_for_the_next():

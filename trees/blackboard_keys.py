@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from executive.robot import Detection, PlanarPose
+from executive.robot import Detection, LookTarget, PlanarPose
 
 NAMESPACE = "/mission"
 
@@ -25,7 +25,8 @@ GRASP_PLAN = "grasp_plan"  # GraspPlan
 ARM_FAILURE = "arm_failure"  # FailureReason | None: why the last grasp or put-down failed
 DELIVERY = "delivery"  # Delivery: where the object goes (input)
 FAILURE = "failure"  # LeafFailure | None: why the last leaf failed
-SEARCHED = "searched"  # list[str]: places the robot has looked from during this mission
+SEARCHED = "searched"  # list[str]: places whose furniture the robot has searched whole (commonsense visits);
+                       # a look at a known instance's pose searches that view only and marks no place
 ATTEMPTS = "attempts"  # list[Attempt]: every candidate visited and how it ended
 ROOMS_VISITED = "rooms_visited"  # list[str]: rooms searched, in order
 FOUND_IN = "found_in"  # str | None: the room the object was found in
@@ -78,14 +79,15 @@ class SearchSpace:
 
 @dataclass(frozen=True)
 class Candidate:
-    """One location to search: where to stand, where to look, and why it ranks where it does."""
+    """One location to search: where to stand, what to look at, and why it ranks where it does."""
 
     name: str  # the instance (kind "instance") or the place (kind "place")
     kind: str
     place: str  # the lookForAt place the robot searches from
     room: str | None
     stand: PlanarPose
-    looks: tuple[tuple[float, float, float], ...]  # points to look at from there, one camera image each
+    target: LookTarget  # the top of the furniture the place faces (the robot plans its looks over it), or a
+                        # point: a known instance's pose, or ahead of a place that faces nothing
     probability: float
     utility: float
     expected_utility: float

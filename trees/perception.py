@@ -3,11 +3,11 @@ from __future__ import annotations
 
 import itertools
 import math
-from pathlib import Path
 
 from py_trees.common import Status
 
-from executive.robot import ActionUpdate, Detection, FailureReason, ObjectQuery, PlanarPose, RobotAction
+from executive.robot import (ActionUpdate, Detection, FailureReason, LookTarget, ObjectQuery, PerceptionResult,
+                             PlanarPose, RobotAction, Surface, merge_detections)
 from knowledge.model import ObjectInstance, Pose, Size
 from knowledge.robot_profile import PR2
 from trees import blackboard_keys as keys
@@ -15,7 +15,6 @@ from trees.base import ContextLeaf, RobotActionLeaf
 from trees.manipulation import DEFAULT_STANDOFF, approach_pose, nearer_place
 
 SAME_OBJECT_RADIUS = 0.3  # metres: a detection this close to a known instance's last pose is that instance
-SAME_VIEW_RADIUS = 0.08  # metres: detections in two images this close are one object (cups are wider apart)
 LOGO_READING_DISTANCE = PR2.camera.logo_reading_distance  # metres from the base: beyond, a closer look
 CLOSE_LOOK_STANDOFF = DEFAULT_STANDOFF  # metres from the base centre to the object for a closer look
 
@@ -27,76 +26,86 @@ def detection_row(detection: Detection) -> dict:
             "image": str(detection.image_path) if detection.image_path else None}
 
 
+def target_row(target: LookTarget) -> dict:
+    """A look target as an event-log field."""
+    if isinstance(target, Surface):
+        return {"surface": target.name, "centre": [round(v, 4) for v in target.centre],
+                "size": [round(v, 4) for v in target.size], "yaw": round(target.yaw, 4)}
+    return {"point": [round(v, 4) for v in target]}
+
+
 class Perceive(RobotActionLeaf):
-    """Look at each of the candidate's points in turn (one camera image each) and detect the described
-    class; fails "not detected" when no image shows one. An object seen in two images counts once.
+    """Look at the candidate's target and detect the described class: the whole top of the furniture a
+    place faces (the robot plans its own images over it) or one point (a known instance's pose). Fails
+    "not detected" when no image shows one; logs a "perception" event per image.
 
     When a logo is wanted and an object of the class was seen too far away for its logo to be read
     (SIFT needs a close view), the robot steps up to it — to the room's place nearest the object, or
     straight toward it — and takes a closer look, the paper's "more specialised perception routines",
     before the attributes are judged. If it cannot get closer (no path), the far view stands.
+
+    A commonsense visit has searched its place (the whole top), so it is marked SEARCHED; a look at a
+    known instance has searched that one view, and marks no place: the rest of the desk, where the
+    object may stand now, is still the commonsense phase's to search.
     """
+
+    LOOK, STEP_UP, CLOSER_LOOK = "look", "step up", "closer look"
 
     def __init__(self, name: str = "Perceive"):
         super().__init__(name, reads=[keys.CANDIDATE, keys.DESCRIPTION], writes=[keys.DETECTIONS, keys.SEARCHED])
-        self._looks: list[tuple[float, float, float]] = []
-        self._look = (0.0, 0.0, 0.0)
-        self._detections: list[Detection] = []
+        self._phase = self.LOOK
+        self._detections: tuple[Detection, ...] = ()
         self._close_look = (0.0, 0.0, 0.0)  # the object stepped up to for a closer look
         self._step_up_pose: PlanarPose | None = None
-        self._stepping_up = False
-        self._closer_looked = False
 
     def initialise(self) -> None:
-        self._looks = list(self.bb.get(keys.CANDIDATE).looks)
-        self._detections = []
-        self._stepping_up, self._closer_looked = False, False
+        self._phase, self._detections = self.LOOK, ()
         super().initialise()
 
     def start(self) -> RobotAction:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
-        if self._stepping_up:
+        if self._phase == self.STEP_UP:
             self.doing = f"stepping up to the {description.object_class} at {candidate.name} for a closer look"
             return self.context.robot.navigate_to(self._step_up_pose)
-        looks = len(candidate.looks)
-        self._look = self._looks.pop(0)
-        self.doing = f"looking for {description.object_class} at {candidate.name}" + \
-            (f" (look {looks - len(self._looks)} of {looks})" if looks > 1 else "") + \
-            (" (closer look)" if self._closer_looked else "")
+        closer = self._phase == self.CLOSER_LOOK
+        self.doing = f"looking for {description.object_class} at {candidate.name}" + (" (closer look)" if closer else "")
         # Ask for the class only: CheckAttributes judges the logo, and objects with another logo must be
         # seen too, so that they are recorded (a logo filter in perception would hide them).
-        return self.context.robot.perceive(self._look, ObjectQuery(description.object_class))
+        return self.context.robot.perceive(self._close_look if closer else candidate.target,
+                                           ObjectQuery(description.object_class))
 
-    def succeeded(self, result: list[Detection] | None) -> Status:
-        if self._stepping_up:  # arrived: look at the object from here
-            self._stepping_up = False
-            self._looks.append(self._close_look)
+    def succeeded(self, result: PerceptionResult | None) -> Status:
+        if self._phase == self.STEP_UP:  # arrived: look at the object from here
+            self._phase = self.CLOSER_LOOK
             return self.start_next()
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
-        seen = list(result or [])
-        images = sorted({str(d.image_path) for d in seen if d.image_path})
-        self.context.events.emit("perception", leaf=self.name, candidate=candidate.name, room=candidate.room,
-                                 look_at=list(self._look), detections=[detection_row(d) for d in seen],
-                                 images=images or self._latest_images(), closer_look=self._closer_looked)
-        for detection in seen:
-            self._merge(detection)
-        if self._looks or self._plan_closer_look():
+        views = result.views if result is not None else ()
+        for view in views:
+            self.context.events.emit("perception", leaf=self.name, candidate=candidate.name, room=candidate.room,
+                                     target=target_row(candidate.target), look_at=list(view.look_at),
+                                     detections=[detection_row(d) for d in view.detections],
+                                     images=[str(view.image_path)] if view.image_path else [],
+                                     closer_look=self._phase == self.CLOSER_LOOK)
+        self._detections = merge_detections([*self._detections, *(result.detections if result else ())])
+        if self._phase == self.LOOK and self._plan_closer_look():
+            self._phase = self.STEP_UP
             return self.start_next()
         return self._finish()
 
     def failed(self, update: ActionUpdate) -> Status:
-        if not self._stepping_up:
+        if self._phase != self.STEP_UP:
             return super().failed(update)
-        self._stepping_up = False  # could not get closer: judge what the far view showed
-        reason = update.failure.value if update.failure is not None else "failed"
-        self.context.events.emit("failure", leaf=self.name, reason=reason, detail=f"no closer look: {update.message}")
+        reason = update.failure.value if update.failure is not None else "failed"  # could not get closer:
+        self.context.events.emit("failure", leaf=self.name, reason=reason,  # judge what the far view showed
+                                 detail=f"no closer look: {update.message}")
         return self._finish()
 
     def _finish(self) -> Status:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
-        self.bb.set(keys.DETECTIONS, self._detections)
-        self.bb.set(keys.SEARCHED, [*self.bb.get(keys.SEARCHED), candidate.place])
+        self.bb.set(keys.DETECTIONS, list(self._detections))
+        if candidate.kind == "place":
+            self.bb.set(keys.SEARCHED, [*self.bb.get(keys.SEARCHED), candidate.place])
         if not self._detections:
             return self.fail(FailureReason.NOT_DETECTED.value, f"nothing seen at {candidate.name}")
         self.feedback_message = f"saw {len(self._detections)} at {candidate.name}"
@@ -105,9 +114,7 @@ class Perceive(RobotActionLeaf):
     def _plan_closer_look(self) -> bool:
         """Step up to an object of the class whose logo could not be read from afar, once per visit."""
         description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
-        if description.logo is None or self._closer_looked:
-            return False
-        if any(d.logo == description.logo for d in self._detections):
+        if description.logo is None or any(d.logo == description.logo for d in self._detections):
             return False
         base = self.context.robot.pose()
         unread = [d for d in self._detections if d.object_class == description.object_class and d.logo is None
@@ -120,23 +127,8 @@ class Perceive(RobotActionLeaf):
             or approach_pose(base, target, CLOSE_LOOK_STANDOFF)
         if pose is None:
             return False
-        self._closer_looked, self._stepping_up = True, True
         self._close_look, self._step_up_pose = target, pose
         return True
-
-    def _merge(self, detection: Detection) -> None:
-        """Add a detection, or keep the better view (the more certain logo) of an object already seen."""
-        for i, known in enumerate(self._detections):
-            if math.dist(known.position, detection.position) <= SAME_VIEW_RADIUS:
-                if (detection.logo_score, detection.score) > (known.logo_score, known.score):
-                    self._detections[i] = detection
-                return
-        self._detections.append(detection)
-
-    def _latest_images(self) -> list[str]:
-        """The camera image behind an empty result: the robot's newest one, if it keeps any."""
-        images: list[Path] = self.context.robot.stats().camera_images
-        return [str(images[-1])] if images else []
 
 
 class RecordObservations(ContextLeaf):

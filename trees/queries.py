@@ -16,13 +16,13 @@ from typing import Collection
 
 from py_trees.common import Status
 
-from executive.robot import PlanarPose
+from executive.robot import LookTarget, PlanarPose, Surface
 from knowledge.evaluation import EvaluationError, plan_visits
 from knowledge.model import Furniture, ObjectInstance, Place
 from knowledge.path_cost import RobotLocation
 from knowledge.ranking import RankedPlace
 from knowledge.search_strategies import ORACLE, ORDERS, STRATEGY_NAMES
-from knowledge.semantic_map import UnknownTermError
+from knowledge.semantic_map import SemanticMap, UnknownTermError
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf
 from trees.context import MissionContext
@@ -45,36 +45,27 @@ class UnknownOrderNameError(KeyError):
 
 LOOK_AHEAD = 0.8  # metres ahead of a place with no furniture in front: where the robot looks
 LOOK_HEIGHT = 0.8  # metres above the floor for that look
-LOOK_SPAN = 1.0  # metres of furniture top one camera image covers well from a place in front of it
 
 
 def robot_location(pose: PlanarPose) -> RobotLocation:
     return RobotLocation(pose.floor, pose.x, pose.y)
 
 
-def look_points(context: MissionContext, place: Place) -> tuple[tuple[float, float, float], ...]:
-    """Where to look from a place: along the top of the furniture it faces, one point per LOOK_SPAN of its
-    longer side (the paper's robot looks "at different angles"); ahead of the place if it faces nothing."""
-    furniture = context.semantic_map.entity(place.in_front_of) if place.in_front_of is not None else None
+def look_target(semantic_map: SemanticMap, place: Place) -> LookTarget:
+    """What to look at from a place: the top of the furniture it faces, as a Surface (the robot plans its
+    own looks over it, from its camera); a point ahead of the place if it faces nothing."""
+    furniture = semantic_map.entity(place.in_front_of) if place.in_front_of is not None else None
     if not isinstance(furniture, Furniture):
         p = place.pose
-        return ((p.x + LOOK_AHEAD * math.cos(p.yaw), p.y + LOOK_AHEAD * math.sin(p.yaw), p.z + LOOK_HEIGHT),)
+        return (p.x + LOOK_AHEAD * math.cos(p.yaw), p.y + LOOK_AHEAD * math.sin(p.yaw), p.z + LOOK_HEIGHT)
     f = furniture
-    if f.size.depth >= f.size.width:
-        length, axis = f.size.depth, f.pose.yaw
-    else:
-        length, axis = f.size.width, f.pose.yaw + math.pi / 2
-    count = max(1, math.ceil(length / LOOK_SPAN - 1e-9))
-    top = f.pose.z + f.size.height / 2
-    offsets = [((i + 0.5) / count - 0.5) * length for i in range(count)]
-    offsets.sort(key=abs)  # the middle first
-    return tuple((f.pose.x + d * math.cos(axis), f.pose.y + d * math.sin(axis), top) for d in offsets)
+    return Surface(f.name, (f.pose.x, f.pose.y, f.pose.z + f.size.height / 2), (f.size.depth, f.size.width), f.pose.yaw)
 
 
-def stand_pose(row: RankedPlace, look_at: tuple[float, float, float]) -> PlanarPose:
+def stand_pose(row: RankedPlace, target: LookTarget) -> PlanarPose:
     """Stand at the place, facing what is to be looked at."""
-    yaw = math.atan2(look_at[1] - row.pose.y, look_at[0] - row.pose.x)
-    return PlanarPose(row.floor, row.pose.x, row.pose.y, yaw)
+    x, y, _ = target.centre if isinstance(target, Surface) else target
+    return PlanarPose(row.floor, row.pose.x, row.pose.y, math.atan2(y - row.pose.y, x - row.pose.x))
 
 
 def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: PlanarPose,
@@ -91,8 +82,8 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
         for row in rows:
             if row.place in exclude or row.probability <= 0.0 or row.utility <= 0.0:
                 continue
-            looks = look_points(context, context.semantic_map.entity(row.place))
-            candidates.append(keys.Candidate(row.place, "place", row.place, row.room, stand_pose(row, looks[0]), looks,
+            target = look_target(context.semantic_map, context.semantic_map.entity(row.place))
+            candidates.append(keys.Candidate(row.place, "place", row.place, row.room, stand_pose(row, target), target,
                                              row.probability, row.utility, row.expected_utility, row.path_cost,
                                              room_type=row.room_type))
         return candidates
@@ -107,7 +98,7 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
         if best is None or best.utility <= 0.0 or pose_now is None:
             continue  # no place to see it from, or none the robot can reach
         look_at = (pose_now.x, pose_now.y, pose_now.z)
-        candidates.append(keys.Candidate(name, "instance", best.place, best.room, stand_pose(best, look_at), (look_at,),
+        candidates.append(keys.Candidate(name, "instance", best.place, best.room, stand_pose(best, look_at), look_at,
                                          1.0, best.utility, best.utility, best.path_cost,
                                          instance=name, room_type=best.room_type))
     # Instances that fulfil the description go before those that merely do not contradict it.

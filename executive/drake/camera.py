@@ -4,12 +4,11 @@ The field of view imitates the PR2's high-definition Prosilica rather than its w
 logo matching with SIFT needs the cup's 6.6 cm label to span about 75 px or more, which this
 camera gives up to about 0.9 m (the head's distance to a tabletop from a place in front of it);
 at 1.1 m about 40% of logos, at 1.4 m most, go unrecognised. The price is a small view
-(about 0.5 x 0.7 m at 1 m): look_points() tiles a tabletop with several looks.
+(about 0.5 x 0.7 m at 1 m): a tabletop takes several looks, planned in view_planning.py.
 """
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -123,38 +122,3 @@ def look_at(eye: Sequence[float], target: Sequence[float]) -> RigidTransform:
     x = np.cross(z, [0.0, 0.0, 1.0])
     x /= np.linalg.norm(x)
     return RigidTransform(RotationMatrix(np.column_stack([x, np.cross(z, x), z])), eye_v)
-
-
-def look_points(eye: Sequence[float], centre: Sequence[float], extent: tuple[float, float], yaw: float = 0.0,
-                spec: HeadCameraSpec = HEAD_CAMERA, overlap: float = 0.15) -> list[tuple[float, float, float]]:
-    """Points to aim the head at, one image each, so that the images together cover a tabletop.
-
-    The narrow head camera sees about 0.5 x 0.7 m of a table from a place in front of it, less
-    than most tables; this tiles the horizontal rectangle `centre`, `extent` (depth along yaw,
-    width across it) with views from `eye`: rows of equal depression angle, far row first, and
-    in each row as many views across as the row's nearest edge needs.
-    """
-    eye_v, c = np.asarray(eye, float), np.asarray(centre, float)
-    r0 = max(float(np.linalg.norm((c - eye_v)[:2])), 1e-6)
-    forward = (c - eye_v)[:2] / r0
-    across = np.array([-forward[1], forward[0]])
-    cy, sy = math.cos(yaw), math.sin(yaw)
-    corners = np.array([[cy * dx - sy * dy, sy * dx + cy * dy] for dx in (-extent[0] / 2, extent[0] / 2)
-                        for dy in (-extent[1] / 2, extent[1] / 2)])
-    a, b = corners @ across, corners @ forward
-    h = float(eye_v[2] - c[2])
-    near_r, far_r = max(r0 + float(b.min()), 0.1), max(r0 + float(b.max()), 0.1)
-    dep_near, dep_far = math.atan2(h, near_r), math.atan2(h, far_r)
-    rows = max(1, math.ceil((dep_near - dep_far) / (spec.fov_y * (1 - overlap))))
-    points = []
-    for k in range(rows):
-        depression = dep_far + (k + 0.5) * (dep_near - dep_far) / rows
-        row_r = h / math.tan(depression) if abs(depression) > 1e-6 else far_r
-        band_near_r = h / math.tan(depression + spec.fov_y / 2) if depression + spec.fov_y / 2 > 1e-6 else row_r
-        reach = math.hypot(h, max(min(band_near_r, row_r), 0.1))  # distance to the row's nearest edge
-        n = max(1, math.ceil((float(a.max() - a.min())) / (2 * reach * math.tan(spec.fov_x / 2) * (1 - overlap))))
-        for u in a.min() + (a.max() - a.min()) * (np.arange(n) + 0.5) / n:
-            v = row_r - r0
-            points.append((float(c[0] + u * across[0] + v * forward[0]),
-                           float(c[1] + u * across[1] + v * forward[1]), float(c[2])))
-    return points

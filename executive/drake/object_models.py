@@ -53,6 +53,15 @@ class SandwichAppearance:
 
 CUP = CupAppearance()
 SANDWICH = SandwichAppearance()
+
+
+@dataclass(frozen=True)
+class ObjectExtent:
+    """How far an object reaches from its footprint centre (its `position`): what one image must hold
+    to show it whole."""
+
+    radius: float  # horizontally, to the farthest point of its outline (m)
+    height: float  # above its bottom face (m)
 _CUP_SEGMENTS = 64
 _FRICTION = (1.0, 0.8)  # static, dynamic
 
@@ -200,6 +209,15 @@ def _wedge_corners() -> list[tuple[float, float]]:
     leg = SANDWICH.leg
     c = leg / 3
     return [(-c, -c), (leg - c, -c), (-c, leg - c)]
+
+
+def class_extent(object_class: str) -> ObjectExtent:
+    """The extent of the class's model: every object of the class in this project has this shape."""
+    if object_class == "Cup":
+        return ObjectExtent(CUP.radius, CUP.height)
+    if object_class == "Sandwich":
+        return ObjectExtent(max(math.hypot(x, y) for x, y in _wedge_corners()), SANDWICH.thickness)
+    raise ObjectModelError(f"no model of class {object_class!r} (known: Cup, Sandwich)")
 
 
 def _sandwich_mesh() -> _Mesh:

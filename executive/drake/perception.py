@@ -7,6 +7,10 @@ SIFT keypoints matched to each logo template (Lowe's ratio test), a RANSAC homog
 inlier count as the score, with a threshold that accepts the wanted logo and rejects the others.
 Positions are the object's centre in the building frame, back-projected from depth through K and
 the camera pose X_WC.
+
+A region of a class's colour that touches the image border may be an object partly out of view: it is
+not judged (its size would be wrong) but reported as cut, with its 3-D centroid, so that the robot can
+look again centred on it.
 """
 from __future__ import annotations
 
@@ -34,8 +38,11 @@ _BREAD = ((10, 35, 100), (30, 115, 255))
 _LETTUCE = ((45, 120, 40), (70, 255, 255))
 # The renderer's one light is carried by the camera and shines along its optical axis, so a surface's
 # brightness falls with the cosine between its normal and that axis; below this cosine (grazing) the
-# shading is not undone, so that dark noise is not blown up into a pale surface.
-_MIN_SHADING = 0.2
+# shading is not undone, so that dark noise is not blown up into a pale surface. View planning keeps the
+# camera's axis at least this steep against the tops it searches.
+MIN_SHADING = 0.2
+# A region with a pixel this near the image's edge may go on beyond it: it is cut, not judged.
+BORDER_PX = 2
 
 
 class PerceptionError(ValueError):
@@ -73,29 +80,43 @@ class _Image:
         return self.X_WC[:3, 3]
 
     @cached_property
-    def shading(self) -> np.ndarray:
-        """Per pixel, |cos| between the surface normal (from depth) and the optical axis, the light's
-        direction; 1 where depth is missing. A counter top seen obliquely from the head is lit at a
-        cosine of about 0.3, so its pale bread looks as dark as brown wood seen head-on."""
+    def _valid_depth(self) -> tuple[np.ndarray, np.ndarray]:
+        """Where depth holds a measurement, and the depth there (0 elsewhere), in float64."""
         d = self.depth.astype(np.float64)
         valid = np.isfinite(d) & (d > 0)
-        d = np.where(valid, d, 0.0)
-        h, w = d.shape
-        u, v = np.meshgrid(np.arange(w, dtype=np.float64), np.arange(h, dtype=np.float64))
-        K = self.K
-        xyz = np.stack([(u - K[0, 2]) * d / K[0, 0], (v - K[1, 2]) * d / K[1, 1], d], axis=2)
-        du, dv = np.gradient(xyz, axis=1), np.gradient(xyz, axis=0)
-        normal = np.cross(du, dv)
-        norm = np.linalg.norm(normal, axis=2)
-        cosine = np.abs(normal[:, :, 2]) / np.maximum(norm, 1e-12)
-        return np.where(valid & (norm > 0), cosine, 1.0).astype(np.float32)
+        return valid, np.where(valid, d, 0.0)
 
-    @cached_property
-    def unshaded_hsv(self) -> np.ndarray:
-        """`hsv` with V divided by the shading (hue and saturation do not change with it)."""
+    def _xyz(self, v: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Camera-frame points of pixels (row v, column u); the origin where depth is missing."""
+        d = self._valid_depth[1][v, u]
+        K = self.K
+        u, v = u.astype(np.float64), v.astype(np.float64)
+        return np.stack([(u - K[0, 2]) * d / K[0, 0], (v - K[1, 2]) * d / K[1, 1], d], axis=-1)
+
+    def shading(self, v: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """At pixels (row v, column u): |cos| between the surface normal (from depth, by central
+        differences, one-sided at the image's edge) and the optical axis, the light's direction; 1
+        where depth is missing. A counter top seen obliquely from the head is lit at a cosine of about
+        0.3, so its pale bread looks as dark as brown wood seen head-on."""
+        h, w = self.depth.shape
+        u0, u1 = np.maximum(u - 1, 0), np.minimum(u + 1, w - 1)
+        v0, v1 = np.maximum(v - 1, 0), np.minimum(v + 1, h - 1)
+        du = (self._xyz(v, u1) - self._xyz(v, u0)) / (u1 - u0).astype(np.float64)[:, None]
+        dv = (self._xyz(v1, u) - self._xyz(v0, u)) / (v1 - v0).astype(np.float64)[:, None]
+        normal = np.cross(du, dv)
+        norm = np.linalg.norm(normal, axis=-1)
+        cosine = np.abs(normal[:, 2]) / np.maximum(norm, 1e-12)
+        return np.where(self._valid_depth[0][v, u] & (norm > 0), cosine, 1.0).astype(np.float32)
+
+    def unshaded_hsv(self, band: tuple[tuple[int, int, int], tuple[int, int, int]]) -> np.ndarray:
+        """`hsv` with V divided by the shading where hue and saturation lie in `band` (they do not
+        change with shading, so elsewhere no correction could bring a pixel into the band)."""
         out = self.hsv.copy()
-        value = self.hsv[:, :, 2].astype(np.float32) / np.maximum(self.shading, _MIN_SHADING)
-        out[:, :, 2] = np.clip(np.rint(value), 0, 255).astype(np.uint8)
+        (h0, s0, _), (h1, s1, _) = band
+        hue, saturation = self.hsv[:, :, 0], self.hsv[:, :, 1]
+        v, u = np.nonzero((hue >= h0) & (hue <= h1) & (saturation >= s0) & (saturation <= s1))
+        value = self.hsv[v, u, 2].astype(np.float32) / np.maximum(self.shading(v, u), MIN_SHADING)
+        out[v, u, 2] = np.clip(np.rint(value), 0, 255).astype(np.uint8)
         return out
 
     def points(self, mask: np.ndarray) -> np.ndarray:
@@ -107,6 +128,23 @@ class _Image:
         K = self.K
         camera = np.stack([(u - K[0, 2]) * d / K[0, 0], (v - K[1, 2]) * d / K[1, 1], d], axis=1)
         return camera @ self.X_WC[:3, :3].T + self.X_WC[:3, 3]
+
+
+@dataclass(frozen=True)
+class CutRegion:
+    """Pixels of a class's colour cut by the image border: perhaps an object, partly in view."""
+
+    object_class: str
+    centroid: tuple[float, float, float]  # building frame, from depth (of the part in view)
+    pixels: int
+
+
+@dataclass(frozen=True)
+class ImageAnalysis:
+    """What one image shows: whole objects of the class, best first, and regions the border cuts."""
+
+    detections: list[Detection]
+    cut: list[CutRegion]
 
 
 @dataclass
@@ -144,7 +182,7 @@ class Perceiver:
         self._templates = [self._template(path) for path in sorted(Path(logo_dir).glob("logo_*.png"))]
         if not self._templates:
             raise PerceptionError(f"no logo templates (logo_<name>.png) in {logo_dir}")
-        self._detectors: dict[str, Callable[[_Image], list[_Candidate]]] = {
+        self._detectors: dict[str, Callable[[_Image], tuple[list[_Candidate], list[CutRegion]]]] = {
             "Cup": self._cups, "Sandwich": self._sandwiches}
 
     @property
@@ -161,30 +199,41 @@ class Perceiver:
 
     # -- public -----------------------------------------------------------------------------------
 
+    def check(self, query: ObjectQuery) -> None:
+        """Raise PerceptionError if the query names a class or logo perception cannot look for."""
+        if query.object_class not in self._detectors:
+            raise PerceptionError(f"no detector for class {query.object_class!r} (known: {', '.join(self._detectors)})")
+        if query.logo is not None and query.logo not in self.logos:
+            raise PerceptionError(f"unknown logo {query.logo!r} (known: {', '.join(self.logos)})")
+
     def detect(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: "np.ndarray | RigidTransform",
                query: ObjectQuery, debug_path: Path | None = None) -> list[Detection]:
-        """Every object of `query.object_class` in one RGB-D image, best first.
+        """Every whole object of `query.object_class` in one RGB-D image, best first (see `analyse`)."""
+        return self.analyse(rgb, depth, K, X_WC, query, debug_path).detections
+
+    def analyse(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: "np.ndarray | RigidTransform",
+                query: ObjectQuery, debug_path: Path | None = None) -> ImageAnalysis:
+        """Every whole object of `query.object_class` in one RGB-D image, best first, and the regions of
+        the class's colour that the image border cuts.
 
         Each cup carries the logo it matched (None if no logo matched clearly), so the caller can
         tell the wanted cup from the others and record those too; cups wearing `query.logo` come
         first. `debug_path`: write an annotated PNG there and reference it from every detection.
         """
-        detector = self._detectors.get(query.object_class)
-        if detector is None:
-            raise PerceptionError(f"no detector for class {query.object_class!r} (known: {', '.join(self._detectors)})")
-        if query.logo is not None and query.logo not in self.logos:
-            raise PerceptionError(f"unknown logo {query.logo!r} (known: {', '.join(self.logos)})")
+        self.check(query)
         rgb = np.ascontiguousarray(rgb[:, :, :3])
         depth = np.asarray(depth, dtype=np.float32).reshape(rgb.shape[:2])
         image = _Image(rgb, cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV), depth, np.asarray(K, dtype=float), _as_matrix(X_WC))
-        candidates = detector(image)
+        candidates, cut = self._detectors[query.object_class](image)
         candidates.sort(key=lambda c: (query.logo is not None and c.logo is not None and c.logo.logo == query.logo,
                                        c.score), reverse=True)
         if debug_path is not None:
             self._draw(rgb, candidates, debug_path)
-        return [Detection(object_class=c.object_class, score=round(c.score, 4), position=c.position,
-                          logo=c.logo.logo if c.logo else None, logo_score=float(c.logo.inliers) if c.logo else 0.0,
-                          image_path=debug_path) for c in candidates]
+        detections = [Detection(object_class=c.object_class, score=round(c.score, 4), position=c.position,
+                                logo=c.logo.logo if c.logo else None,
+                                logo_score=float(c.logo.inliers) if c.logo else 0.0, image_path=debug_path)
+                      for c in candidates]
+        return ImageAnalysis(detections, cut)
 
     def match_logos(self, gray: np.ndarray, mask: np.ndarray, label_px: float | None = None) -> list[LogoMatch]:
         """SIFT-match every logo template in `gray` within `mask`; sorted by inlier count.
@@ -249,6 +298,23 @@ class Perceiver:
         return [mask for mask, _, _ in groups]
 
     @staticmethod
+    def _split_cut(groups: list[np.ndarray], image: _Image, object_class: str) -> tuple[list[np.ndarray], list[CutRegion]]:
+        """Regions wholly inside the image, and those the border cuts (as CutRegions)."""
+        whole, cut = [], []
+        for group in groups:
+            band = np.zeros(group.shape, bool)
+            band[:BORDER_PX + 1, :] = band[-BORDER_PX - 1:, :] = band[:, :BORDER_PX + 1] = band[:, -BORDER_PX - 1:] = True
+            if not (group & band).any():
+                whole.append(group)
+                continue
+            xyz = image.points(group)
+            if len(xyz):
+                centroid = tuple(float(c) for c in np.median(xyz, axis=0))
+                cut.append(CutRegion(object_class, centroid, int(group.sum())))
+                LOG.debug("%s region cut by the image border: %d px, centroid %s", object_class, group.sum(), centroid)
+        return whole, cut
+
+    @staticmethod
     def _hull(mask: np.ndarray) -> np.ndarray:
         contours, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
         filled = np.zeros(mask.shape, np.uint8)
@@ -272,12 +338,14 @@ class Perceiver:
 
     # -- class detectors --------------------------------------------------------------------------
 
-    def _cups(self, image: _Image) -> list[_Candidate]:
+    def _cups(self, image: _Image) -> tuple[list[_Candidate], list[CutRegion]]:
         """Glaze-coloured regions of a cup's size and round shape; the label hole is closed by the hull."""
         gray = cv2.cvtColor(image.rgb, cv2.COLOR_RGB2GRAY)
         depth = image.depth
         out = []
-        for group in self._merge_nearby(self._regions(image.hsv, depth, _GLAZE), image, 1.5 * CUP.radius):
+        groups, cut = self._split_cut(self._merge_nearby(self._regions(image.hsv, depth, _GLAZE), image,
+                                                         1.5 * CUP.radius), image, "Cup")
+        for group in groups:
             if group.sum() < self.min_pixels:
                 continue
             region = self._hull(group)
@@ -311,9 +379,9 @@ class Perceiver:
             if best.inliers >= self.min_inliers and (runner_up is None or best.inliers >= 2 * runner_up.inliers):
                 candidate.logo = best
             out.append(candidate)
-        return out
+        return out, cut
 
-    def _sandwiches(self, image: _Image) -> list[_Candidate]:
+    def _sandwiches(self, image: _Image) -> tuple[list[_Candidate], list[CutRegion]]:
         """Pale bread-coloured regions whose top face has a sandwich's area, and that are flat.
 
         Paleness is judged on the unshaded image: from the head, a sandwich a metre along a counter is
@@ -323,8 +391,9 @@ class Perceiver:
         """
         lettuce = cv2.inRange(image.hsv, np.array(_LETTUCE[0], np.uint8), np.array(_LETTUCE[1], np.uint8)) > 0
         out = []
-        for group in self._merge_nearby(self._regions(image.unshaded_hsv, image.depth, _BREAD), image,
-                                        SANDWICH.leg):
+        groups, cut = self._split_cut(self._merge_nearby(self._regions(image.unshaded_hsv(_BREAD), image.depth, _BREAD),
+                                                         image, SANDWICH.leg), image, "Sandwich")
+        for group in groups:
             if group.sum() < self.min_pixels:
                 continue
             around = self._hull(cv2.dilate(group.astype(np.uint8), np.ones((15, 15), np.uint8)) > 0)
@@ -349,7 +418,7 @@ class Perceiver:
                       region.sum(), area, thickness, with_lettuce, score)
             if score > 0.0:
                 out.append(_Candidate("Sandwich", region, score, (centre[0], centre[1], top - SANDWICH.thickness / 2)))
-        return out
+        return out, cut
 
     # -- SIFT -------------------------------------------------------------------------------------
 

@@ -18,24 +18,33 @@ import cv2
 import numpy as np
 from pydrake.geometry import Meshcat
 
-from executive.drake.actions import ActionFailure, GeneratorAction, Steps, finished, move_joints, succeeded
-from executive.drake.camera import capture
+from executive.drake.actions import (ActionFailure, GeneratorAction, Steps, finished, move_joints, running,
+                                     succeeded)
+from executive.drake.camera import HEAD_CAMERA, capture
 from executive.drake.elevator import ride
 from executive.drake.models import ARM_JOINTS
 from executive.drake.navigation import base_state, drive, follow, schedule_base, stop_base, wrap
+from executive.drake.object_models import ObjectExtent, ObjectModelError, class_extent
 from executive.drake.simulation import Simulation, build_simulation
+from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner
 from executive.drake.world import TUCK, grasp_height
 from executive.robot import (
+    SAME_OBJECT_RADIUS,
     ActionState,
     ActionUpdate,
     Detection,
     FailureReason,
     GraspPlan,
+    LookTarget,
     ObjectQuery,
+    PerceptionResult,
     PlanarPose,
     Robot,
     RobotAction,
     RobotStats,
+    Surface,
+    View,
+    merge_detections,
 )
 from executive.world_spec import WorldObject
 from knowledge.model import Pose, Size
@@ -48,7 +57,8 @@ ARM_SEGMENT_TIME = 1.5  # s per configuration of a planned arm trajectory
 GRIPPER_TIME = 0.6
 HOLD_DISTANCE = 0.06  # m: the closing gripper holds a body whose grasp point is this near its tool frame
 OBSTACLE_RADIUS = 1.5  # m: map furniture this near the target goes to the grasp planner
-HEAD_TIME = 0.8
+SETTLE_STEP = 0.05  # s of simulated time between checks that the head (or torso) has come to rest
+SETTLE_LIMIT = 1.0  # s: a joint still off its target after this long is left where it is
 PLACE_CLEARANCE = 0.01  # m: an object is let go this high above its delivery pose
 
 
@@ -92,6 +102,7 @@ class DrakeRobot(Robot):
         self._held: tuple[str, str, str] | None = None  # (name the caller gave, simulated body's object, arm)
         self._perceiver = None
         self._planner = None
+        self._kinematics: HeadKinematics | None = None
         self._image_count = 0
 
     @classmethod
@@ -160,39 +171,107 @@ class DrakeRobot(Robot):
         return (yield from follow(self.sim, end, (state.x, state.y, yaw), self.count_distance, lo, hi))
 
     # --- perception -----------------------------------------------------------------------------
-    def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:
-        return GeneratorAction("perceive", self._perceive(look_at, query))
+    def perceive(self, target: LookTarget, query: ObjectQuery) -> RobotAction:
+        return GeneratorAction("perceive", self._perceive(target, query),
+                               lambda: self.sim.robot_reference.hold(self.sim.time))
+
+    def kinematics(self) -> HeadKinematics:
+        """The head's kinematics, synced to the robot's current state."""
+        if self._kinematics is None:
+            self._kinematics = HeadKinematics(self.sim.plant, self.sim.world.robot)
+        self._kinematics.sync(self.sim.plant_context)
+        return self._kinematics
 
     def head_angles(self, target: Sequence[float]) -> tuple[float, float]:
         """Pan and tilt that put `target` on the head camera's optical axis (from the robot's kinematics)."""
-        plant, context = self.sim.plant, self.sim.plant_context
-        robot = self.sim.world.robot
-        pan_frame = plant.GetFrameByName("head_pan_link", robot)
-        tilt_frame = plant.GetFrameByName("head_tilt_link", robot)
-        torso = plant.GetFrameByName("torso_lift_link", robot)
-        X_WT = torso.CalcPoseInWorld(context)
-        p = X_WT.inverse() @ np.asarray(target, dtype=float)
-        o = pan_frame.CalcPose(context, torso).translation()
-        camera = plant.GetFrameByName("high_def_optical_frame", robot).CalcPose(context, tilt_frame).translation()
-        tilt_offset = tilt_frame.CalcPose(context, pan_frame).translation()
-        dx, dy, dz = p - o
-        r = max(math.hypot(dx, dy), abs(camera[1]) + 1e-3)
-        pan = math.atan2(dy, dx) + math.asin(-camera[1] / r)
-        d = math.sqrt(max(r * r - camera[1] ** 2, 1e-6)) - tilt_offset[0] - camera[0]
-        tilt = math.atan2(-(dz - tilt_offset[2] - camera[2]), d)
-        return pan, tilt
+        return self.kinematics().aim(target)
 
-    def _perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> Steps:
+    def view_planner(self) -> ViewPlanner:
+        """The view planner for this robot's head camera and its detector, synced to the current state."""
+        from executive.drake.perception import BORDER_PX, MIN_SHADING
+
+        return ViewPlanner(self.kinematics(), HEAD_CAMERA.intrinsics(), near=HEAD_CAMERA.depth_min,
+                           border_px=BORDER_PX + 1, min_shading=MIN_SHADING, look_seconds=self.look_seconds())
+
+    def look_seconds(self) -> float:
+        """Simulated time a look costs, about: the head pans by a view's width at the joint's speed
+        limit, then settles."""
+        speed = self._joint("head_pan_joint").velocity_upper_limits()[0]
+        return HEAD_CAMERA.fov_x / speed + 2 * SETTLE_STEP
+
+    def _joint(self, name: str):
+        return self.sim.plant.GetJointByName(name, self.sim.world.robot)
+
+    def _perceive(self, target: LookTarget, query: ObjectQuery) -> Steps:
         sim = self.sim
         if sim.camera is None:
             raise ActionFailure(FailureReason.NOT_DETECTED, "this simulation has no camera")
+        try:
+            self.perceiver().check(query)
+            extent = class_extent(query.object_class)
+        except (ValueError, ObjectModelError) as error:  # PerceptionError: a class or logo the detector does not know
+            raise ActionFailure(FailureReason.INVALID_GOAL, str(error)) from None
+        sim.show_level(self.semantic_map.level_by_floor(self.floor).name)
+        if isinstance(target, Surface):
+            planning = self.view_planner().planning(target, extent)
+            while True:
+                try:
+                    next(planning)
+                except StopIteration as done:
+                    plan: ViewPlan = done.value
+                    break
+                yield running(0.01, "planning the looks")
+            LOG.info("perceive %s on %s: %d looks at torso %.3f m (%.0f%% of the top seen whole)", query,
+                     target.name, len(plan.looks), plan.torso, 100 * plan.coverage)
+            yield running(0.02, f"planned {len(plan.looks)} looks")
+            yield from self._lift_torso(plan)
+            looks = list(plan.looks)
+        else:
+            looks = [tuple(float(v) for v in target)]
+        views, cut = [], []
+        for k, look in enumerate(looks):
+            view, view_cut = yield from self._look(look, query, 0.1 + 0.8 * k / len(looks))
+            views.append(view)
+            cut += view_cut
+        for centroid in self._to_recentre(cut, views, target, extent):
+            LOG.info("perceive %s: looking again centred on a region the border cut at %s", query, centroid)
+            view, _ = yield from self._look(centroid, query, 0.9)
+            views.append(view)
+        detections = merge_detections(d for view in views for d in view.detections)
+        LOG.info("perceive %s: %d detections in %d images", query, len(detections), len(views))
+        return succeeded(f"{len(detections)} {query.object_class} detections in {len(views)} images",
+                         PerceptionResult(detections, tuple(views)))
+
+    def _lift_torso(self, plan: ViewPlan) -> Steps:
+        """Move the torso to the plan's height (at the joint's speed), if the plan needs another one."""
+        joint = self._joint("torso_lift_joint")
+        now = joint.get_translation(self.sim.plant_context)
+        if abs(plan.torso - now) < 1e-3:
+            return
+        duration = abs(plan.torso - now) / joint.velocity_upper_limits()[0]
+        yield from move_joints(self.sim, {"torso_lift_joint": plan.torso}, duration, 0.02, 0.1, settle=0.0,
+                               message="lifting the torso" if plan.torso > now else "lowering the torso")
+        yield from self._settle({"torso_lift_joint": plan.torso}, 1e-3, 0.1)
+
+    def _settle(self, targets: dict[str, float], tolerance: float, progress: float) -> Steps:
+        """Wait until the joints are within `tolerance` of their targets (or SETTLE_LIMIT has passed)."""
+        waited = 0.0
+        while waited < SETTLE_LIMIT and any(abs(self.sim.joint_position(n) - q) > tolerance for n, q in targets.items()):
+            self.sim.advance(SETTLE_STEP)
+            waited += SETTLE_STEP
+            yield running(progress, "settling")
+
+    def _look(self, look_at: tuple[float, float, float], query: ObjectQuery, progress: float) -> Steps:
+        """Point the head at `look_at`, render, detect: the View and the regions the border cut."""
+        sim = self.sim
         pan, tilt = self.head_angles(look_at)
-        plant = sim.plant
-        limits = {n: (plant.GetJointByName(n, sim.world.robot).position_lower_limits()[0],
-                      plant.GetJointByName(n, sim.world.robot).position_upper_limits()[0])
-                  for n in ("head_pan_joint", "head_tilt_joint")}
-        targets = {n: float(np.clip(v, *limits[n])) for n, v in (("head_pan_joint", pan), ("head_tilt_joint", tilt))}
-        yield from move_joints(sim, targets, HEAD_TIME, 0.0, 0.8, message="pointing the head")
+        targets = {"head_pan_joint": pan, "head_tilt_joint": tilt}
+        duration = max(abs(q - sim.joint_position(n)) / self._joint(n).velocity_upper_limits()[0]
+                       for n, q in targets.items())
+        yield from move_joints(sim, targets, duration, progress, progress, settle=SETTLE_STEP,
+                               message="pointing the head")
+        # Rest to within a pixel's angle, so that the image is the one the plan counted on.
+        yield from self._settle(targets, 1.0 / HEAD_CAMERA.intrinsics().fy, progress)
         frame = capture(sim.camera, sim.context)
         self._image_count += 1
         camera_dir = self.output_dir / "camera"
@@ -201,15 +280,33 @@ class DrakeRobot(Robot):
         image_path = camera_dir / f"{stem}.png"
         cv2.imwrite(str(image_path), cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2BGR))
         self._stats.camera_images.append(image_path)
-        try:
-            detections = self.perceiver().detect(frame.rgb, frame.depth, frame.intrinsics.K,
-                                                 frame.X_WC.GetAsMatrix4(), query,
-                                                 debug_path=camera_dir / f"{stem}_detections.png")
-        except ValueError as error:  # PerceptionError: a class or logo the detector does not know
-            raise ActionFailure(FailureReason.INVALID_GOAL, str(error)) from None
-        detections = [dataclasses.replace(d, image_path=image_path) for d in detections]
-        LOG.info("perceive %s at %s: %d detections (%s)", query, look_at, len(detections), image_path.name)
-        return succeeded(f"{len(detections)} {query.object_class} detections", detections)
+        analysis = self.perceiver().analyse(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC.GetAsMatrix4(),
+                                            query, debug_path=camera_dir / f"{stem}_detections.png")
+        detections = tuple(dataclasses.replace(d, image_path=image_path) for d in analysis.detections)
+        LOG.info("look at %s: %d detections, %d cut by the border (%s)", tuple(round(v, 3) for v in look_at),
+                 len(detections), len(analysis.cut), image_path.name)
+        yield running(progress, f"looked at ({look_at[0]:.2f}, {look_at[1]:.2f}, {look_at[2]:.2f})")
+        return View(look_at, image_path, detections), analysis.cut
+
+    @staticmethod
+    def _to_recentre(cut, views: list[View], target: LookTarget, extent: ObjectExtent) -> list[tuple[float, float, float]]:
+        """Centroids of cut regions worth a look of their own: where an object of the class could stand
+        (over the surface, or about as high as the point looked at), not already seen whole in some
+        view, one look per object."""
+        whole = [d.position for view in views for d in view.detections]
+        chosen: list[tuple[float, float, float]] = []
+        for region in cut:
+            x, y, z = region.centroid
+            if isinstance(target, Surface):
+                top = target.centre[2]
+                if not (target.contains(x, y, inflate=extent.radius) and top - extent.height <= z <= top + 2 * extent.height):
+                    continue
+            elif abs(z - target[2]) > extent.height:
+                continue
+            if any(math.hypot(x - p[0], y - p[1]) <= extent.radius + SAME_OBJECT_RADIUS for p in [*whole, *chosen]):
+                continue
+            chosen.append(region.centroid)
+        return chosen
 
     def perceiver(self):
         if self._perceiver is None:

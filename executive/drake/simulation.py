@@ -4,6 +4,10 @@ The head camera renders from a second scene graph that holds a copy of the world
 takes its poses from the simulated plant. A render engine in the simulated scene graph would
 have its poses updated at every step (a quarter of a driving step's cost); the copy is only
 brought up to date when an image is asked for, and renders exactly what the simulation shows.
+Of the building, the copy renders only the floor the robot is on (its slabs, walls and furniture, and
+the slabs above as its ceiling): the floors between shut everything else from the camera's view, and
+every piece of geometry costs the renderer time per image whether in view or not. `show_level`
+swaps the perception roles in the copy's context when the robot changes floors.
 
 Every actuated joint is PD-controlled by the plant itself (actuator gains, implicit in SAP, so stiff
 gains stay stable at 10 ms). What the joints should do comes from a `JointReference` per model
@@ -23,6 +27,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import (
     CollisionFilterDeclaration,
+    GeometryId,
     GeometrySet,
     Meshcat,
     MeshcatVisualizer,
@@ -144,6 +149,7 @@ class Simulation:
     meshcat: Meshcat | None
     visualizer: MeshcatVisualizer | None
     render_world: World | None = None  # the camera's copy of the world (never simulated)
+    render_levels: "RenderLevels | None" = None  # which of its geometry the camera renders
     wall_time: float = 0.0  # seconds spent in AdvanceTo
     _plant_context: Context | None = field(default=None, repr=False)
 
@@ -169,6 +175,11 @@ class Simulation:
         start = time.perf_counter()
         self.simulator.AdvanceTo(self.time + duration)
         self.wall_time += time.perf_counter() - start
+
+    def show_level(self, level: str) -> None:
+        """Let the camera render the building's geometry of `level` only (the robot's floor)."""
+        if self.render_levels is not None:
+            self.render_levels.show(self.simulator.get_mutable_context(), level)
 
     def joint_position(self, name: str, instance=None) -> float:
         instance = self.world.robot if instance is None else instance
@@ -202,9 +213,10 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
         builder.Connect(reference.get_output_port(), plant.get_desired_state_input_port(car.instance))
         car_references[shaft] = reference
 
-    sensor = render_world = None
+    sensor = render_world = render_levels = None
     if camera:
-        sensor, render_world = _add_render_copy(builder, plant, semantic_map, world_objects, drake_models)
+        sensor, render_world, render_levels = _add_render_copy(builder, plant, semantic_map, world_objects,
+                                                               drake_models)
     visualizer = None
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
@@ -212,12 +224,58 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
     diagram = builder.Build()
     simulator = Simulator(diagram)
     simulation = Simulation(diagram, simulator, world, robot_reference, car_references, sensor, meshcat, visualizer,
-                            render_world)
+                            render_world, render_levels)
     plant_context = simulation.plant_context
     set_initial_state(world, plant_context, floor_z, *start_xy_yaw)
     initial_constraint_status(world, plant_context)
     simulator.Initialize()
+    start_level = min(semantic_map.levels, key=lambda level: abs(level.pose.z - floor_z))
+    simulation.show_level(start_level.name)
     return simulation
+
+
+@dataclass
+class RenderLevels:
+    """The render copy's building geometry by level, and which level's is shown in the copy's context."""
+
+    scene_graph: SceneGraph
+    source_id: object  # the render plant's SourceId
+    geometry: dict[str, list[GeometryId]]  # level -> its perception geometry
+    ceiling: dict[str, list[GeometryId]]  # level -> the slabs above it
+    shown: set[GeometryId] = field(default_factory=set)
+    level: str | None = None
+
+    @classmethod
+    def of(cls, scene_graph: SceneGraph, source_id, semantic_map: SemanticMap) -> "RenderLevels":
+        """Sort the copy's perception geometry by the level whose name prefixes it (world.py names a
+        level's slabs, walls and furniture "<level>/..."); the robot, cars and objects belong to none."""
+        inspector = scene_graph.model_inspector()
+        names = sorted((level.name for level in semantic_map.levels), key=len, reverse=True)
+        geometry: dict[str, list[GeometryId]] = {name: [] for name in names}
+        slabs: dict[str, list[GeometryId]] = {name: [] for name in names}
+        for gid in inspector.GetGeometryIds(GeometrySet(inspector.GetAllGeometryIds()), Role.kPerception):
+            name = inspector.GetName(gid)
+            level = next((n for n in names if name.startswith(f"{n}/")), None)
+            if level is not None:
+                geometry[level].append(gid)
+                if name[len(level) + 1:].startswith("slab"):
+                    slabs[level].append(gid)
+        ordered = sorted(semantic_map.levels, key=lambda level: level.pose.z)
+        ceiling = {below.name: slabs[above.name] for below, above in zip(ordered, ordered[1:])}
+        return cls(scene_graph, source_id, geometry, ceiling, shown=set(gid for g in geometry.values() for gid in g))
+
+    def show(self, root_context: Context, level: str) -> None:
+        if level == self.level:
+            return
+        context = self.scene_graph.GetMyMutableContextFromRoot(root_context)
+        inspector = self.scene_graph.model_inspector()
+        wanted = {*self.geometry.get(level, []), *self.ceiling.get(level, [])}
+        for gid in self.shown - wanted:
+            self.scene_graph.RemoveRole(context, self.source_id, gid, Role.kPerception)
+        for gid in wanted - self.shown:
+            self.scene_graph.AssignRole(context, self.source_id, gid, inspector.GetPerceptionProperties(gid))
+        LOG.debug("camera renders level %s: %d of the building's pieces", level, len(wanted))
+        self.shown, self.level = wanted, level
 
 
 class _PoseCopy(LeafSystem):
@@ -238,7 +296,7 @@ class _PoseCopy(LeafSystem):
 
 
 def _add_render_copy(builder: DiagramBuilder, plant, semantic_map: SemanticMap, world_objects: Sequence[WorldObject],
-                     drake_models: Path | None) -> tuple[RgbdSensor, World]:
+                     drake_models: Path | None) -> tuple[RgbdSensor, World, RenderLevels]:
     """A scene graph with its own copy of the world for the head camera, posed from `plant`."""
     render_scene_graph = builder.AddSystem(SceneGraph())
     render_scene_graph.set_name("render_scene_graph")
@@ -257,7 +315,7 @@ def _add_render_copy(builder: DiagramBuilder, plant, semantic_map: SemanticMap, 
     builder.Connect(plant.get_geometry_pose_output_port(), copy.get_input_port())
     builder.Connect(copy.get_output_port(), render_scene_graph.get_source_pose_port(render_plant.get_source_id()))
     sensor = add_head_camera(builder, render_plant, render_scene_graph, add_renderer(render_scene_graph))
-    return sensor, render_world
+    return sensor, render_world, RenderLevels.of(render_scene_graph, render_plant.get_source_id(), semantic_map)
 
 
 def _only_the_base_collides(plant, scene_graph: SceneGraph, world: World) -> None:

@@ -1,0 +1,299 @@
+"""Where to aim the head camera, and how high to lift the torso, so that the images show a whole surface.
+
+The PR2's narrow head camera sees about 0.55 m of a tabletop from a place in front of it, less than most
+tops, so a look at a Surface takes several images. They are planned from the robot's own kinematics
+(head pan and tilt, torso lift, the camera's mounting, all read from the plant) and the camera's
+intrinsics, never from a fixed spacing:
+
+- the top is sampled on a grid; a sample stands for an object of the queried class centred there, and an
+  image shows that object when the object's bounding prism projects inside the image, clear of the band
+  along the border where the detector treats a region as cut. The prism's radius is grown by half the
+  grid's diagonal, so that the samples vouch for every point between them: any object whose centre lies
+  on the top is then inside the image that shows its nearest sample;
+- a candidate look aims the head at a point of a coarser grid over the top (the kinematics give pan and
+  tilt, and the camera pose that results, joint limits included); it shows nothing where its optical
+  axis meets the top so obliquely that the detector's shading correction no longer holds;
+- a greedy set cover picks looks until every sample that some look shows is shown, and orders them in
+  one sweep of the head;
+- the torso: its current height first, then other heights across its travel. The lift is slow (the
+  joint's velocity limit), so another height wins only if it shows more of the top, or if the looks it
+  saves take longer than the lift.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Generator, Sequence
+
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import ModelInstanceIndex
+from pydrake.systems.framework import Context
+
+from executive.drake.camera import CameraIntrinsics
+from executive.drake.object_models import ObjectExtent
+from executive.robot import Surface
+
+TORSO_HEIGHTS = 5  # heights tried across the torso's travel (its ends included) when the current one falls short
+
+
+@dataclass(frozen=True)
+class ViewPlan:
+    """The looks that together show a surface: the torso height to take them at, and where to aim."""
+
+    torso: float
+    looks: tuple[tuple[float, float, float], ...]  # aim points, in the order to take them
+    coverage: float  # fraction of the surface's samples that some look shows (1.0: all of it)
+    seconds: float  # what the plan costs the robot: lifting the torso and taking the looks
+
+
+class HeadKinematics:
+    """The head camera's pose for any torso height, pan and tilt, from the plant's own kinematics.
+
+    Works on a scratch context that `sync` copies the simulated robot's state into, so that planning
+    never moves the robot.
+    """
+
+    def __init__(self, plant: MultibodyPlant, robot: ModelInstanceIndex, camera_frame: str = "high_def_optical_frame"):
+        self._plant = plant
+        self._context = plant.CreateDefaultContext()
+        self._torso_joint = plant.GetJointByName("torso_lift_joint", robot)
+        self._pan_joint = plant.GetJointByName("head_pan_joint", robot)
+        self._tilt_joint = plant.GetJointByName("head_tilt_joint", robot)
+        self._torso_frame = plant.GetFrameByName("torso_lift_link", robot)
+        self._pan_frame = plant.GetFrameByName("head_pan_link", robot)
+        self._tilt_frame = plant.GetFrameByName("head_tilt_link", robot)
+        self._camera_frame = plant.GetFrameByName(camera_frame, robot)
+
+    @staticmethod
+    def _limits(joint) -> tuple[float, float]:
+        return float(joint.position_lower_limits()[0]), float(joint.position_upper_limits()[0])
+
+    @property
+    def torso_travel(self) -> tuple[float, float]:
+        return self._limits(self._torso_joint)
+
+    @property
+    def torso_speed(self) -> float:
+        """The torso lift's velocity limit (m/s)."""
+        return float(self._torso_joint.velocity_upper_limits()[0])
+
+    @property
+    def torso(self) -> float:
+        return float(self._torso_joint.get_translation(self._context))
+
+    @property
+    def pan(self) -> float:
+        return float(self._pan_joint.get_angle(self._context))
+
+    def sync(self, context: Context) -> None:
+        """Take the simulated robot's current state (base pose, torso, head) as the starting point."""
+        self._plant.SetPositions(self._context, self._plant.GetPositions(context))
+
+    def set_torso(self, height: float) -> None:
+        self._torso_joint.set_translation(self._context, float(np.clip(height, *self.torso_travel)))
+
+    def aim(self, target: Sequence[float]) -> tuple[float, float]:
+        """Pan and tilt that put `target` on the camera's optical axis, within the joints' limits.
+
+        The camera sits off the pan axis (to the side and ahead of the tilt axis), so the pan is turned
+        past the bearing by the angle the side offset subtends, and the tilt is taken from the camera's
+        distance ahead of the tilt axis.
+        """
+        context = self._context
+        X_WT = self._torso_frame.CalcPoseInWorld(context)
+        p = X_WT.inverse() @ np.asarray(target, dtype=float)
+        o = self._pan_frame.CalcPose(context, self._torso_frame).translation()
+        camera = self._camera_frame.CalcPose(context, self._tilt_frame).translation()
+        tilt_offset = self._tilt_frame.CalcPose(context, self._pan_frame).translation()
+        dx, dy, dz = p - o
+        r = max(math.hypot(dx, dy), abs(camera[1]) + 1e-3)
+        pan = math.atan2(dy, dx) + math.asin(-camera[1] / r)
+        d = math.sqrt(max(r * r - camera[1] ** 2, 1e-6)) - tilt_offset[0] - camera[0]
+        tilt = math.atan2(-(dz - tilt_offset[2] - camera[2]), d)
+        return (float(np.clip(pan, *self._limits(self._pan_joint))),
+                float(np.clip(tilt, *self._limits(self._tilt_joint))))
+
+    def camera_pose(self, pan: float, tilt: float) -> RigidTransform:
+        """X_WC of the optical frame (z forward, x right, y down) with the head at `pan`, `tilt`."""
+        self._pan_joint.set_angle(self._context, pan)
+        self._tilt_joint.set_angle(self._context, tilt)
+        return self._camera_frame.CalcPoseInWorld(self._context)
+
+
+def cells(surface: Surface, spacing: float) -> tuple[np.ndarray, tuple[float, float]]:
+    """Tile the top with equal cells at most `spacing` on a side: their centres (N x 3, at the top's
+    height) and the cells' half-sizes along the surface's depth and width."""
+    half_cells = []
+    axes = []
+    for length in surface.size:
+        n = max(1, math.ceil(length / spacing - 1e-9))
+        axes.append((np.arange(n) + 0.5) * length / n - length / 2)
+        half_cells.append(length / n / 2)
+    u, v = (a.ravel() for a in np.meshgrid(*axes, indexing="ij"))
+    return _to_building(surface, u, v, surface.centre[2]), (half_cells[0], half_cells[1])
+
+
+def grid(surface: Surface, spacing: float, grow: float = 0.0, z: float | None = None) -> np.ndarray:
+    """N x 3 points on the top (grown by `grow` on every side), edges and corners included, at most
+    `spacing` apart along either axis; at the top's height unless `z` is given."""
+    half = np.array(surface.size) / 2 + grow
+    us, vs = (np.linspace(-h, h, max(2, math.ceil(2 * h / spacing - 1e-9) + 1)) for h in half)
+    u, v = (a.ravel() for a in np.meshgrid(us, vs, indexing="ij"))
+    return _to_building(surface, u, v, surface.centre[2] if z is None else z)
+
+
+def _to_building(surface: Surface, u: np.ndarray, v: np.ndarray, z: float) -> np.ndarray:
+    c, s = math.cos(surface.yaw), math.sin(surface.yaw)
+    x, y, _ = surface.centre
+    return np.column_stack([x + c * u - s * v, y + s * u + c * v, np.full(u.shape, z)])
+
+
+def frustum(rotations: np.ndarray, positions: np.ndarray, intrinsics: CameraIntrinsics, border_px: float,
+            near: float) -> tuple[np.ndarray, np.ndarray]:
+    """For camera poses (rotations R_WC, P x 3 x 3, and positions, P x 3): the space each images at
+    least `border_px` inside its border, beyond `near`, as half-spaces n . p >= d: inward normals
+    (P x 5 x 3, building frame) and offsets (P x 5)."""
+    k = intrinsics
+    left, right = (border_px - k.cx) / k.fx, (k.width - 1 - border_px - k.cx) / k.fx
+    top, bottom = (border_px - k.cy) / k.fy, (k.height - 1 - border_px - k.cy) / k.fy
+    normals_C = np.array([[1.0, 0.0, -left], [-1.0, 0.0, right], [0.0, 1.0, -top], [0.0, -1.0, bottom],
+                          [0.0, 0.0, 1.0]])
+    normals = np.einsum("fj,pij->pfi", normals_C, rotations)
+    offsets = np.einsum("pfi,pi->pf", normals, positions) + np.array([0.0, 0.0, 0.0, 0.0, near])
+    return normals, offsets
+
+
+def in_image(X_WC: RigidTransform, intrinsics: CameraIntrinsics, points: np.ndarray, border_px: float = 0.0,
+             near: float = 0.0) -> np.ndarray:
+    """Per point (any leading shape, last axis xyz): in front of the camera beyond `near` and projected
+    at least `border_px` inside the image (a pinhole projection, for checking plans)."""
+    R = X_WC.rotation().matrix()
+    p = (points - X_WC.translation()) @ R  # camera frame: R^T (p - t), row-wise
+    z = p[..., 2]
+    ahead = z > near
+    z = np.where(ahead, z, 1.0)
+    u = intrinsics.fx * p[..., 0] / z + intrinsics.cx
+    v = intrinsics.fy * p[..., 1] / z + intrinsics.cy
+    return (ahead & (u >= border_px) & (u <= intrinsics.width - 1 - border_px)
+            & (v >= border_px) & (v <= intrinsics.height - 1 - border_px))
+
+
+class ViewPlanner:
+    """Plans the looks at a surface for one robot (its kinematics and camera) and one detector (the
+    border band it treats as cut, the most oblique view whose shading it can undo).
+
+    Whether a look shows every object centred in a cell of the top is decided exactly, with no sampling
+    inside the cell: the set of all such objects is the cell (a rectangle) swept by the object's
+    bounding cylinder, a convex body, and it lies inside the camera's frustum (an intersection of
+    half-spaces) exactly when, for each bounding plane, its point deepest outside does not cross it;
+    that point follows from the body's support function, a sum of the cell's and the cylinder's.
+    """
+
+    def __init__(self, kinematics: HeadKinematics, intrinsics: CameraIntrinsics, *, near: float,
+                 border_px: float, min_shading: float, look_seconds: float, cell: float = 0.025,
+                 aim_spacing: float = 0.05):
+        self.kinematics = kinematics
+        self.intrinsics = intrinsics
+        self.near = near
+        self.border_px = border_px
+        self.min_shading = min_shading
+        self.look_seconds = look_seconds
+        self.cell = cell
+        self.aim_spacing = aim_spacing
+
+    def shows(self, X_WC: RigidTransform, surface: Surface, extent: ObjectExtent) -> np.ndarray:
+        """Per cell of the top (as `cells` tiles it): does this camera pose show whole, and steeply
+        enough for the detector, every object of `extent` centred in the cell?"""
+        centres, (half_u, half_v) = cells(surface, self.cell)
+        return self._shows([X_WC], centres, self._axes(surface, half_u, half_v), extent)[0]
+
+    @staticmethod
+    def _axes(surface: Surface, half_u: float, half_v: float) -> np.ndarray:
+        c, s = math.cos(surface.yaw), math.sin(surface.yaw)
+        return np.array([[c * half_u, s * half_u, 0.0], [-s * half_v, c * half_v, 0.0]])
+
+    def _shows(self, poses: Sequence[RigidTransform], centres: np.ndarray, cell_axes: np.ndarray,
+               extent: ObjectExtent, chunk: int = 64) -> np.ndarray:
+        """P x N: which of the N cells each of the P camera poses shows (see `shows`)."""
+        rotations = np.array([X.rotation().matrix() for X in poses])
+        positions = np.array([X.translation() for X in poses])
+        normals, offsets = frustum(rotations, positions, self.intrinsics, self.border_px, self.near)
+        # The lowest n . o over the body's offsets o from a cell centre: the cell's corners, the
+        # cylinder's rim (radius |n_xy|), its bottom or its top face.
+        deepest = (-np.abs(normals @ cell_axes.T).sum(axis=2) - extent.radius * np.hypot(normals[..., 0], normals[..., 1])
+                   + np.minimum(0.0, normals[..., 2] * extent.height))
+        steep = -rotations[:, 2, 2] >= self.min_shading  # the optical axis against the top's normal
+        shown = np.zeros((len(poses), len(centres)), dtype=bool)
+        for k in range(0, len(poses), chunk):
+            n, d = normals[k:k + chunk], (offsets - deepest)[k:k + chunk]
+            inside = ((n.reshape(-1, 3) @ centres.T).reshape(len(n), 5, -1) >= d[:, :, None]).all(axis=1)
+            above = centres[None, :, 2] + extent.height < positions[k:k + chunk, None, 2]  # the top faces the camera
+            shown[k:k + chunk] = inside & above & steep[k:k + chunk, None]
+        return shown
+
+    def plan(self, surface: Surface, extent: ObjectExtent) -> ViewPlan:
+        """The plan `planning` arrives at, in one call."""
+        steps = self.planning(surface, extent)
+        while True:
+            try:
+                next(steps)
+            except StopIteration as done:
+                return done.value
+
+    def planning(self, surface: Surface, extent: ObjectExtent) -> Generator[None, None, ViewPlan]:
+        """Looks that show the whole top, at the current torso height if it can; otherwise at the height
+        that shows the most of it, the quickest such plan (lift included). Sync the kinematics first.
+
+        A generator that yields after each slice of the work, so that a robot action can spread the
+        planning over several of its steps; its return value is the plan.
+        """
+        centres, (half_u, half_v) = cells(surface, self.cell)
+        cell_axes = self._axes(surface, half_u, half_v)
+        aims = grid(surface, self.aim_spacing, grow=extent.radius, z=surface.centre[2] + extent.height / 2)
+        now, pan = self.kinematics.torso, self.kinematics.pan
+
+        def at(height: float) -> Generator[None, None, ViewPlan]:
+            lift = abs(height - now) / self.kinematics.torso_speed
+            return (yield from self._plan_at(height, lift, aims, pan, centres, cell_axes, extent))
+
+        best = yield from at(now)
+        if best.coverage < 1.0:
+            for height in np.linspace(*self.kinematics.torso_travel, TORSO_HEIGHTS):
+                plan = yield from at(height)
+                best = max(best, plan, key=lambda p: (p.coverage, -p.seconds))
+        self.kinematics.set_torso(now)
+        if not best.looks:  # nothing of the top can be seen whole (e.g. above the camera): look at it once
+            return ViewPlan(now, (tuple(surface.centre),), 0.0, self.look_seconds)
+        return best
+
+    def _plan_at(self, torso: float, lift_seconds: float, aims: np.ndarray, pan_now: float, centres: np.ndarray,
+                 cell_axes: np.ndarray, extent: ObjectExtent, chunk: int = 256) -> Generator[None, None, ViewPlan]:
+        """Greedy set cover over the candidate looks at one torso height, then drop looks that the
+        others have made redundant (the greedy's first picks often are)."""
+        kinematics = self.kinematics
+        kinematics.set_torso(torso)
+        angles = [kinematics.aim(a) for a in aims]
+        shown = np.zeros((len(aims), len(centres)), dtype=bool)
+        for k in range(0, len(aims), chunk):
+            poses = [kinematics.camera_pose(*pan_tilt) for pan_tilt in angles[k:k + chunk]]
+            shown[k:k + chunk] = self._shows(poses, centres, cell_axes, extent)
+            yield
+        coverable = shown.any(axis=0)
+        uncovered, chosen = coverable.copy(), []
+        weights = shown.astype(np.float32)
+        while uncovered.any():
+            best = int(np.argmax(weights @ uncovered.astype(np.float32)))  # the look showing most still unseen
+            chosen.append(best)
+            uncovered &= ~shown[best]
+        for k in sorted(chosen, key=lambda k: int(shown[k].sum())):
+            rest = [j for j in chosen if j != k]
+            if rest and not (coverable & ~shown[rest].any(axis=0)).any():
+                chosen = rest
+        # One sweep of the head: by pan, starting from the side nearer where the head points now.
+        chosen.sort(key=lambda k: angles[k][0])
+        if chosen and abs(angles[chosen[-1]][0] - pan_now) < abs(angles[chosen[0]][0] - pan_now):
+            chosen.reverse()
+        looks = tuple(tuple(float(c) for c in aims[k]) for k in chosen)
+        return ViewPlan(torso, looks, float(coverable.mean()), lift_seconds + len(looks) * self.look_seconds)

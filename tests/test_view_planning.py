@@ -1,0 +1,192 @@
+"""View planning from the head camera's frustum, re-centring on what the border cuts, and the camera
+rendering only the robot's floor.
+
+The coverage tests are geometric (the robot's kinematics and the camera's intrinsics, no rendering):
+every object of the class centred anywhere on a top must lie whole, clear of the border band, in one
+planned image. The others render in the default building: objects between where a fixed spacing of
+looks would aim are seen, on a long counter and on a low bench, and an object the border cuts is
+looked at again.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pydrake")
+from executive.robot import ActionState, ObjectQuery, PlanarPose, Surface  # noqa: E402
+from executive.world_spec import WorldObject  # noqa: E402
+from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size  # noqa: E402
+from knowledge.robot_profile import PR2  # noqa: E402
+from knowledge.semantic_map import SemanticMap, TypeHierarchy  # noqa: E402
+from tests.drake_helpers import make_robot, run  # noqa: E402
+
+pytestmark = pytest.mark.drake
+
+# (name, centre x, depth along x, width along y, height): each faced from its south side
+PIECES = [("long-counter", 2.0, 3.0, 0.7, 0.9), ("deep-table", 6.0, 1.2, 1.4, 0.74), ("high-shelf", 9.0, 1.2, 0.4, 1.2)]
+FURNITURE_Y = 4.0
+
+
+def furniture_room() -> SemanticMap:
+    """One room holding the three pieces, each with a place 0.45 m off its south side, facing it."""
+    contents = MapContents(name="furniture-room")
+    contents.levels.append(Level("L1", 1, Pose(6.0, 3.0, 0.0), Size(12.0, 6.0, 3.0)))
+    contents.rooms.append(Room("room", ("Kitchen",), "1", "L1", Pose(6.0, 3.0, 0.0), Size(12.0, 6.0, 3.0)))
+    for name, x, depth, width, height in PIECES:
+        contents.furniture.append(Furniture(name, ("Table",), "room", "L1", Pose(x, FURNITURE_Y, height / 2),
+                                            Size(depth, width, height)))
+        stand = FURNITURE_Y - width / 2 - PR2.place_standoff
+        contents.places.append(Place(f"{name}-south", "room", "L1", Pose(x, stand, 0.0, math.pi / 2), in_front_of=name))
+    return SemanticMap(contents, TypeHierarchy({}))
+
+
+def top_of(furniture: Furniture) -> Surface:
+    return Surface(furniture.name, (furniture.pose.x, furniture.pose.y, furniture.pose.z + furniture.size.height / 2),
+                   (furniture.size.depth, furniture.size.width), furniture.pose.yaw)
+
+
+@pytest.fixture(scope="module")
+def room_robot(tmp_path_factory):
+    semantic_map = furniture_room()
+    place = semantic_map.places[0]
+    robot = make_robot(tmp_path_factory.mktemp("room"), PlanarPose(1, place.pose.x, place.pose.y, place.pose.yaw),
+                       semantic_map=semantic_map)
+    return semantic_map, robot
+
+
+def _outline(centres: np.ndarray, radius: float, height: float, sides: int = 32) -> np.ndarray:
+    """Points on the bounding cylinder of objects standing at `centres`: rims of its bottom and top."""
+    angles = np.arange(sides) * 2 * math.pi / sides
+    rim = np.column_stack([radius * np.cos(angles), radius * np.sin(angles), np.zeros(sides)])
+    ring = np.vstack([rim, rim + [0.0, 0.0, height]])
+    return centres[:, None, :] + ring[None, :, :]
+
+
+@pytest.mark.parametrize("piece, object_class", [("long-counter", "Sandwich"), ("deep-table", "Sandwich"),
+                                                 ("high-shelf", "Sandwich"), ("high-shelf", "Cup")])
+def test_every_object_on_a_top_is_whole_in_some_planned_image(room_robot, piece, object_class):
+    """Object centres on a 1.5 cm grid and at random over the top (corners and edges included): each lies,
+    its whole bounding cylinder clear of the detector's border band, in one of the planned images (the
+    camera poses from the plant's kinematics at the planned torso height), each image steep enough."""
+    from executive.drake.camera import HEAD_CAMERA
+    from executive.drake.object_models import class_extent
+    from executive.drake.perception import BORDER_PX, MIN_SHADING
+    from executive.drake.view_planning import grid, in_image
+    from executive.drake.world import set_initial_state
+
+    semantic_map, robot = room_robot
+    furniture, place = semantic_map.entity(piece), semantic_map.entity(f"{piece}-south")
+    context = robot.sim.plant.CreateDefaultContext()
+    set_initial_state(robot.sim.world, context, 0.0, place.pose.x, place.pose.y, place.pose.yaw)
+    planner = robot.view_planner()
+    planner.kinematics.sync(context)
+    surface, extent = top_of(furniture), class_extent(object_class)
+    plan = planner.plan(surface, extent)
+    assert plan.coverage == 1.0 and plan.looks
+
+    kinematics = planner.kinematics
+    kinematics.set_torso(plan.torso)
+    poses = [kinematics.camera_pose(*kinematics.aim(look)) for look in plan.looks]
+    assert all(-X.rotation().matrix()[2, 2] >= MIN_SHADING for X in poses)
+    rng = np.random.default_rng(0)
+    half = np.array(surface.size) / 2
+    random_centres = np.column_stack([surface.centre[0] + rng.uniform(-half[0], half[0], 300),
+                                      surface.centre[1] + rng.uniform(-half[1], half[1], 300),
+                                      np.full(300, surface.centre[2])])
+    centres = np.vstack([grid(surface, 0.015), random_centres])
+    outline = _outline(centres, extent.radius, extent.height)
+    whole = np.zeros(len(centres), dtype=bool)
+    for X in poses:
+        todo = np.flatnonzero(~whole)
+        # a pixel at index BORDER_PX + 1 or more is outside the band the detector treats as cut
+        whole[todo] = in_image(X, HEAD_CAMERA.intrinsics(), outline[todo], border_px=BORDER_PX + 0.5,
+                               near=HEAD_CAMERA.depth_min).all(axis=1) \
+            & (X.translation()[2] > centres[todo, 2] + extent.height)
+    assert whole.all(), f"{(~whole).sum()} of {len(centres)} objects are whole in no image, e.g. {centres[~whole][:3]}"
+
+
+def test_the_torso_is_raised_for_a_high_top_only(room_robot):
+    """From the default torso height the camera is barely above a cup on the 1.2 m shelf top; the plan lifts
+    the torso there, and keeps it for the counter and the table, whose tops it already sees."""
+    from executive.drake.object_models import class_extent
+    from executive.drake.world import set_initial_state
+
+    semantic_map, robot = room_robot
+    heights = {}
+    for name, *_ in PIECES:
+        place = semantic_map.entity(f"{name}-south")
+        context = robot.sim.plant.CreateDefaultContext()
+        set_initial_state(robot.sim.world, context, 0.0, place.pose.x, place.pose.y, place.pose.yaw)
+        planner = robot.view_planner()
+        planner.kinematics.sync(context)
+        now = planner.kinematics.torso
+        heights[name] = planner.plan(top_of(semantic_map.entity(name)), class_extent("Cup")).torso - now
+    assert heights["long-counter"] == heights["deep-table"] == 0.0
+    assert heights["high-shelf"] > 0.0
+
+
+# --- rendered, in the default building -----------------------------------------------------------------
+
+def _perceive_on(tmp_path, furniture_name: str, offsets: list[float], object_class: str = "Sandwich"):
+    """Put objects `offsets` m along the furniture from its middle, stand at its place, perceive its top."""
+    from knowledge.maps import load_map
+
+    semantic_map = load_map(None)
+    furniture = semantic_map.entity(furniture_name)
+    place = next(p for p in semantic_map.places if p.in_front_of == furniture_name)
+    top = top_of(furniture)
+    along = furniture.pose.yaw if furniture.size.depth >= furniture.size.width else furniture.pose.yaw + math.pi / 2
+    objects = [WorldObject(f"{object_class.lower()}-{k}", object_class,
+                           (top.centre[0] + d * math.cos(along), top.centre[1] + d * math.sin(along), top.centre[2]),
+                           0.4 * k, "orbit" if object_class == "Cup" else None) for k, d in enumerate(offsets)]
+    floor = semantic_map.level(place.level).floor_number
+    robot = make_robot(tmp_path, PlanarPose(floor, place.pose.x, place.pose.y, place.pose.yaw), objects, semantic_map)
+    update = run(robot.perceive(top, ObjectQuery(object_class)), max_slices=2000)
+    assert update.state is ActionState.SUCCEEDED, update.message
+    return objects, update.result
+
+
+def _found(objects, result, tolerance: float = 0.03) -> list[bool]:
+    return [any(math.dist(d.position[:2], o.position[:2]) < tolerance for d in result.detections) for o in objects]
+
+
+@pytest.mark.parametrize("offsets", [[0.5], [0.3, -0.3]])
+def test_sandwiches_between_fixed_look_points_on_the_restaurant_counter_are_seen(tmp_path, offsets):
+    """0.3 and 0.5 m along the 3 m counter from its middle: where looks a metre apart cut them."""
+    objects, result = _perceive_on(tmp_path, "f1-restaurant-counter", offsets)
+    assert _found(objects, result) == [True] * len(objects)
+    assert len(result.detections) == len(objects)  # one detection per sandwich, however many images showed it
+    assert all(view.image_path.is_file() for view in result.views) and len(result.views) > 1
+
+
+def test_objects_on_the_low_locker_room_bench_are_seen(tmp_path):
+    """The 0.45 m bench, right below the head: cups in its middle, off-centre and near its ends."""
+    objects, result = _perceive_on(tmp_path, "f1-locker-room-bench", [-0.7, -0.25, 0.15, 0.65], "Cup")
+    assert _found(objects, result) == [True] * len(objects)
+
+
+def test_a_cup_the_image_border_cuts_is_looked_at_again_and_seen(tmp_path):
+    """Aimed beside a cup so that the image's left border cuts it: that image detects nothing, the robot
+    looks again centred on the region the border cut, and detects the cup there."""
+    from executive.drake.camera import HEAD_CAMERA
+    from tests.small_building import TABLE_TOP
+
+    cup = WorldObject("cup", "Cup", (3.0, 6.6, TABLE_TOP), 0.0, "orbit")
+    robot = make_robot(tmp_path, PlanarPose(1, 3.0, 5.75, math.pi / 2), [cup])
+    centre = np.array(cup.position) + [0.0, 0.0, 0.06]
+    kinematics, K = robot.kinematics(), HEAD_CAMERA.intrinsics().K
+
+    def column(aim) -> float:  # where the cup's centre lands in the image aimed at `aim`
+        p = kinematics.camera_pose(*kinematics.aim(aim)).inverse() @ centre
+        return float(K[0, 0] * p[0] / p[2] + K[0, 2])
+
+    # Aim to the cup's right (the robot faces +y), just so far that its centre lands on the left border.
+    aside = min((tuple(centre + [d, 0.0, 0.0]) for d in np.linspace(0.0, 0.8, 161)), key=lambda a: abs(column(a)))
+    update = run(robot.perceive(aside, ObjectQuery("Cup")))
+    assert update.state is ActionState.SUCCEEDED, update.message
+    first, *again = update.result.views
+    assert first.detections == () and len(again) == 1
+    (seen,) = update.result.detections
+    assert math.dist(seen.position[:2], cup.position[:2]) < 0.02 and seen.image_path == again[0].image_path
