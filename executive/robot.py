@@ -110,10 +110,10 @@ class PerceptionResult:
     views: tuple[View, ...]
 
 
-SAME_OBJECT_RADIUS = 0.08  # m: detections in two images this close are one object (cups stand farther apart)
+MERGE_RADIUS = 0.08  # m: detections in two images this close are one object (cups stand farther apart)
 
 
-def merge_detections(detections: Iterable[Detection], radius: float = SAME_OBJECT_RADIUS) -> tuple[Detection, ...]:
+def merge_detections(detections: Iterable[Detection], radius: float = MERGE_RADIUS) -> tuple[Detection, ...]:
     """One detection per object: of detections within `radius` of each other, the one with the best
     logo evidence (then score) stands for the object, so a far view cannot overrule a close one."""
     merged: list[Detection] = []

@@ -25,8 +25,8 @@ def _cup_pose(robot):
 def test_carried_cup_moves_with_the_robot_across_floors_and_is_put_down(tmp_path):
     robot = make_robot(tmp_path, IN_FRONT, [WorldObject("cup-orbit", "Cup", CUP_SPOT, logo="orbit")])
     seen = run(robot.perceive((3.0, 6.6, 0.8), ObjectQuery("Cup", "orbit")))
-    assert seen.state is ActionState.SUCCEEDED and seen.result, seen.message
-    detection = seen.result[0]
+    assert seen.state is ActionState.SUCCEEDED and seen.result.detections, seen.message
+    detection = seen.result.detections[0]
     assert detection.image_path.is_file() and detection.image_path in robot.stats().camera_images
     planned = run(robot.plan_grasp(detection))
     assert planned.state is ActionState.SUCCEEDED, planned.message
@@ -57,6 +57,10 @@ def test_carried_cup_moves_with_the_robot_across_floors_and_is_put_down(tmp_path
     cup = _cup_pose(robot)
     np.testing.assert_allclose(cup.translation(), delivery, atol=0.02)  # standing where it was put
     assert cup.rotation().matrix()[2, 2] > 0.99  # upright
+    # the camera renders the floor the robot is on now: it sees the cup where it was put
+    assert run(robot.navigate_to(PlanarPose(2, 3.2, 5.75, math.pi / 2))).state is ActionState.SUCCEEDED
+    seen = run(robot.perceive(tuple(delivery), ObjectQuery("Cup"))).result.detections
+    assert [d.logo for d in seen] == ["orbit"] and math.dist(seen[0].position[:2], delivery[:2]) < 0.02
 
 
 def test_grasp_of_an_empty_spot_fails_and_place_needs_something_held(tmp_path):
@@ -89,8 +93,8 @@ def test_drakes_own_pr2_grasps_and_carries_too(tmp_path, drake_models_path):
     robot = DrakeRobot.create(small_building(), [WorldObject("cup-orbit", "Cup", CUP_SPOT, logo="orbit")], IN_FRONT,
                               output_dir=tmp_path, drake_models=drake_models_path)
     seen = run(robot.perceive((3.0, 6.6, 0.8), ObjectQuery("Cup")))
-    assert seen.state is ActionState.SUCCEEDED and seen.result, seen.message
-    planned = run(robot.plan_grasp(seen.result[0]))
+    assert seen.state is ActionState.SUCCEEDED and seen.result.detections, seen.message
+    planned = run(robot.plan_grasp(seen.result.detections[0]))
     assert planned.state is ActionState.SUCCEEDED, planned.message
     assert run(robot.grasp(planned.result, "cup")).state is ActionState.SUCCEEDED
     assert run(robot.navigate_to(PlanarPose(1, 3.0, 1.5, 0.0))).state is ActionState.SUCCEEDED

@@ -56,6 +56,19 @@ def room_robot(tmp_path_factory):
     return semantic_map, robot
 
 
+def in_image(X_WC, intrinsics, points: np.ndarray, border_px: float, near: float) -> np.ndarray:
+    """Per point (last axis xyz): in front of the camera beyond `near`, and projected (pinhole) at least
+    `border_px` inside the image."""
+    p = (points - X_WC.translation()) @ X_WC.rotation().matrix()  # camera frame: R^T (p - t), row-wise
+    z = p[..., 2]
+    ahead = z > near
+    z = np.where(ahead, z, 1.0)
+    u = intrinsics.fx * p[..., 0] / z + intrinsics.cx
+    v = intrinsics.fy * p[..., 1] / z + intrinsics.cy
+    return (ahead & (u >= border_px) & (u <= intrinsics.width - 1 - border_px)
+            & (v >= border_px) & (v <= intrinsics.height - 1 - border_px))
+
+
 def _outline(centres: np.ndarray, radius: float, height: float, sides: int = 32) -> np.ndarray:
     """Points on the bounding cylinder of objects standing at `centres`: rims of its bottom and top."""
     angles = np.arange(sides) * 2 * math.pi / sides
@@ -73,7 +86,7 @@ def test_every_object_on_a_top_is_whole_in_some_planned_image(room_robot, piece,
     from executive.drake.camera import HEAD_CAMERA
     from executive.drake.object_models import class_extent
     from executive.drake.perception import BORDER_PX, MIN_SHADING
-    from executive.drake.view_planning import grid, in_image
+    from executive.drake.view_planning import grid
     from executive.drake.world import set_initial_state
 
     semantic_map, robot = room_robot
@@ -190,3 +203,29 @@ def test_a_cup_the_image_border_cuts_is_looked_at_again_and_seen(tmp_path):
     assert first.detections == () and len(again) == 1
     (seen,) = update.result.detections
     assert math.dist(seen.position[:2], cup.position[:2]) < 0.02 and seen.image_path == again[0].image_path
+
+
+def test_the_camera_renders_the_robots_floor_only_and_sees_what_it_saw_with_every_floor(tmp_path):
+    """On floor 1 the render copy holds floor 1's slabs, walls and furniture and the slabs above, nothing else
+    of the building; with floor 2's geometry added the image is the same, pixel for pixel."""
+    from pydrake.geometry import Role
+
+    from executive.drake.camera import capture
+
+    robot = make_robot(tmp_path, PlanarPose(1, 3.0, 5.75, math.pi / 2))
+    sim, levels = robot.sim, robot.sim.render_levels
+    assert run(robot.perceive((3.0, 6.6, 0.8), ObjectQuery("Cup"))).state is ActionState.SUCCEEDED
+    scene_graph = levels.scene_graph
+    context = scene_graph.GetMyMutableContextFromRoot(sim.simulator.get_mutable_context())
+    inspector = scene_graph.get_query_output_port().Eval(context).inspector()
+    rendered = {inspector.GetName(g) for g in inspector.GetAllGeometryIds(Role.kPerception)}
+    assert {n for n in rendered if n.startswith("Level1/")} == {inspector.GetName(g) for g in levels.geometry["Level1"]}
+    assert {n for n in rendered if n.startswith("Level2/")} == {inspector.GetName(g) for g in levels.ceiling["Level1"]}
+    assert levels.ceiling["Level1"] and all("/slab" in n for n in rendered if n.startswith("Level2/"))
+
+    floor_only = capture(sim.camera, sim.context)
+    hidden = [g for g in levels.geometry["Level2"] if g not in levels.shown]
+    for g in hidden:
+        scene_graph.AssignRole(context, levels.source_id, g, scene_graph.model_inspector().GetPerceptionProperties(g))
+    every_floor = capture(sim.camera, sim.context)
+    assert np.array_equal(floor_only.rgb, every_floor.rgb) and np.array_equal(floor_only.depth, every_floor.depth)

@@ -29,7 +29,7 @@ from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner
 from executive.drake.world import TUCK, grasp_height
 from executive.robot import (
-    SAME_OBJECT_RADIUS,
+    MERGE_RADIUS,
     ActionState,
     ActionUpdate,
     Detection,
@@ -283,7 +283,7 @@ class DrakeRobot(Robot):
         analysis = self.perceiver().analyse(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC.GetAsMatrix4(),
                                             query, debug_path=camera_dir / f"{stem}_detections.png")
         detections = tuple(dataclasses.replace(d, image_path=image_path) for d in analysis.detections)
-        LOG.info("look at %s: %d detections, %d cut by the border (%s)", tuple(round(v, 3) for v in look_at),
+        LOG.debug("look at %s: %d detections, %d cut by the border (%s)", tuple(round(v, 3) for v in look_at),
                  len(detections), len(analysis.cut), image_path.name)
         yield running(progress, f"looked at ({look_at[0]:.2f}, {look_at[1]:.2f}, {look_at[2]:.2f})")
         return View(look_at, image_path, detections), analysis.cut
@@ -303,7 +303,7 @@ class DrakeRobot(Robot):
                     continue
             elif abs(z - target[2]) > extent.height:
                 continue
-            if any(math.hypot(x - p[0], y - p[1]) <= extent.radius + SAME_OBJECT_RADIUS for p in [*whole, *chosen]):
+            if any(math.hypot(x - p[0], y - p[1]) <= extent.radius + MERGE_RADIUS for p in [*whole, *chosen]):
                 continue
             chosen.append(region.centroid)
         return chosen

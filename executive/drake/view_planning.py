@@ -5,19 +5,18 @@ tops, so a look at a Surface takes several images. They are planned from the rob
 (head pan and tilt, torso lift, the camera's mounting, all read from the plant) and the camera's
 intrinsics, never from a fixed spacing:
 
-- the top is sampled on a grid; a sample stands for an object of the queried class centred there, and an
-  image shows that object when the object's bounding prism projects inside the image, clear of the band
-  along the border where the detector treats a region as cut. The prism's radius is grown by half the
-  grid's diagonal, so that the samples vouch for every point between them: any object whose centre lies
-  on the top is then inside the image that shows its nearest sample;
+- the top is tiled with small cells; an image shows a cell when every object of the queried class
+  centred anywhere in it (its bounding cylinder, from the class's model) lies inside the image, clear of
+  the band along the border where the detector treats a region as cut; this is decided exactly (see
+  ViewPlanner), so the cells together vouch for every point of the top;
 - a candidate look aims the head at a point of a coarser grid over the top (the kinematics give pan and
   tilt, and the camera pose that results, joint limits included); it shows nothing where its optical
   axis meets the top so obliquely that the detector's shading correction no longer holds;
-- a greedy set cover picks looks until every sample that some look shows is shown, and orders them in
-  one sweep of the head;
-- the torso: its current height first, then other heights across its travel. The lift is slow (the
-  joint's velocity limit), so another height wins only if it shows more of the top, or if the looks it
-  saves take longer than the lift.
+- a greedy set cover picks looks until every cell that some look shows is shown, drops the looks the
+  others made redundant, and orders the rest in one sweep of the head;
+- the torso stays where it is if the top can be seen whole from there: it is slow (the joint's velocity
+  limit). Otherwise the plan takes the height across its travel that shows the most of the top, and of
+  equals the quickest, the lift included.
 """
 from __future__ import annotations
 
@@ -44,7 +43,7 @@ class ViewPlan:
 
     torso: float
     looks: tuple[tuple[float, float, float], ...]  # aim points, in the order to take them
-    coverage: float  # fraction of the surface's samples that some look shows (1.0: all of it)
+    coverage: float  # fraction of the surface's cells that some look shows (1.0: all of it)
     seconds: float  # what the plan costs the robot: lifting the torso and taking the looks
 
 
@@ -165,21 +164,6 @@ def frustum(rotations: np.ndarray, positions: np.ndarray, intrinsics: CameraIntr
     return normals, offsets
 
 
-def in_image(X_WC: RigidTransform, intrinsics: CameraIntrinsics, points: np.ndarray, border_px: float = 0.0,
-             near: float = 0.0) -> np.ndarray:
-    """Per point (any leading shape, last axis xyz): in front of the camera beyond `near` and projected
-    at least `border_px` inside the image (a pinhole projection, for checking plans)."""
-    R = X_WC.rotation().matrix()
-    p = (points - X_WC.translation()) @ R  # camera frame: R^T (p - t), row-wise
-    z = p[..., 2]
-    ahead = z > near
-    z = np.where(ahead, z, 1.0)
-    u = intrinsics.fx * p[..., 0] / z + intrinsics.cx
-    v = intrinsics.fy * p[..., 1] / z + intrinsics.cy
-    return (ahead & (u >= border_px) & (u <= intrinsics.width - 1 - border_px)
-            & (v >= border_px) & (v <= intrinsics.height - 1 - border_px))
-
-
 class ViewPlanner:
     """Plans the looks at a surface for one robot (its kinematics and camera) and one detector (the
     border band it treats as cut, the most oblique view whose shading it can undo).
@@ -203,20 +187,15 @@ class ViewPlanner:
         self.cell = cell
         self.aim_spacing = aim_spacing
 
-    def shows(self, X_WC: RigidTransform, surface: Surface, extent: ObjectExtent) -> np.ndarray:
-        """Per cell of the top (as `cells` tiles it): does this camera pose show whole, and steeply
-        enough for the detector, every object of `extent` centred in the cell?"""
-        centres, (half_u, half_v) = cells(surface, self.cell)
-        return self._shows([X_WC], centres, self._axes(surface, half_u, half_v), extent)[0]
-
     @staticmethod
     def _axes(surface: Surface, half_u: float, half_v: float) -> np.ndarray:
         c, s = math.cos(surface.yaw), math.sin(surface.yaw)
         return np.array([[c * half_u, s * half_u, 0.0], [-s * half_v, c * half_v, 0.0]])
 
-    def _shows(self, poses: Sequence[RigidTransform], centres: np.ndarray, cell_axes: np.ndarray,
+    def shows(self, poses: Sequence[RigidTransform], centres: np.ndarray, cell_axes: np.ndarray,
                extent: ObjectExtent, chunk: int = 64) -> np.ndarray:
-        """P x N: which of the N cells each of the P camera poses shows (see `shows`)."""
+        """P x N: which of the N cells (`cells`, with `cell_axes` their half-sides as vectors) each of the P
+        camera poses shows whole, and steeply enough for the detector, every object of `extent` in."""
         rotations = np.array([X.rotation().matrix() for X in poses])
         positions = np.array([X.translation() for X in poses])
         normals, offsets = frustum(rotations, positions, self.intrinsics, self.border_px, self.near)
@@ -278,7 +257,7 @@ class ViewPlanner:
         shown = np.zeros((len(aims), len(centres)), dtype=bool)
         for k in range(0, len(aims), chunk):
             poses = [kinematics.camera_pose(*pan_tilt) for pan_tilt in angles[k:k + chunk]]
-            shown[k:k + chunk] = self._shows(poses, centres, cell_axes, extent)
+            shown[k:k + chunk] = self.shows(poses, centres, cell_axes, extent)
             yield
         coverable = shown.any(axis=0)
         uncovered, chosen = coverable.copy(), []
