@@ -142,8 +142,9 @@ def test_the_torso_is_raised_for_a_high_top_only(room_robot):
 
 # --- rendered, in the default building -----------------------------------------------------------------
 
-def _perceive_on(tmp_path, furniture_name: str, offsets: list[float], object_class: str = "Sandwich"):
-    """Put objects `offsets` m along the furniture from its middle, stand at its place, perceive its top."""
+def _perceive_on(tmp_path, furniture_name: str, offsets: list[tuple[float, float]], object_class: str = "Sandwich"):
+    """Put objects at `offsets` (m along and across the furniture from its middle), stand at its place,
+    perceive its top."""
     from knowledge.maps import load_map
 
     semantic_map = load_map(None)
@@ -151,9 +152,10 @@ def _perceive_on(tmp_path, furniture_name: str, offsets: list[float], object_cla
     place = next(p for p in semantic_map.places if p.in_front_of == furniture_name)
     top = top_of(furniture)
     along = furniture.pose.yaw if furniture.size.depth >= furniture.size.width else furniture.pose.yaw + math.pi / 2
+    c, s = math.cos(along), math.sin(along)
     objects = [WorldObject(f"{object_class.lower()}-{k}", object_class,
-                           (top.centre[0] + d * math.cos(along), top.centre[1] + d * math.sin(along), top.centre[2]),
-                           0.4 * k, "orbit" if object_class == "Cup" else None) for k, d in enumerate(offsets)]
+                           (top.centre[0] + c * du - s * dv, top.centre[1] + s * du + c * dv, top.centre[2]),
+                           0.4 * k, "orbit" if object_class == "Cup" else None) for k, (du, dv) in enumerate(offsets)]
     floor = semantic_map.level(place.level).floor_number
     robot = make_robot(tmp_path, PlanarPose(floor, place.pose.x, place.pose.y, place.pose.yaw), objects, semantic_map)
     update = run(robot.perceive(top, ObjectQuery(object_class)), max_slices=2000)
@@ -165,7 +167,7 @@ def _found(objects, result, tolerance: float = 0.03) -> list[bool]:
     return [any(math.dist(d.position[:2], o.position[:2]) < tolerance for d in result.detections) for o in objects]
 
 
-@pytest.mark.parametrize("offsets", [[0.5], [0.3, -0.3]])
+@pytest.mark.parametrize("offsets", [[(0.5, 0.0)], [(0.3, 0.0), (-0.3, 0.0)]])
 def test_sandwiches_between_fixed_look_points_on_the_restaurant_counter_are_seen(tmp_path, offsets):
     """0.3 and 0.5 m along the 3 m counter from its middle: where looks a metre apart cut them."""
     objects, result = _perceive_on(tmp_path, "f1-restaurant-counter", offsets)
@@ -174,9 +176,12 @@ def test_sandwiches_between_fixed_look_points_on_the_restaurant_counter_are_seen
     assert all(view.image_path.is_file() for view in result.views) and len(result.views) > 1
 
 
-def test_objects_on_the_low_locker_room_bench_are_seen(tmp_path):
-    """The 0.45 m bench, right below the head: cups in its middle, off-centre and near its ends."""
-    objects, result = _perceive_on(tmp_path, "f1-locker-room-bench", [-0.7, -0.25, 0.15, 0.65], "Cup")
+@pytest.mark.parametrize("object_class, offsets", [
+    ("Cup", [(-0.7, 0.0), (0.0, 0.12), (0.0, -0.12), (0.65, 0.1)]), ("Sandwich", [(-0.65, 0.0), (0.0, 0.05), (0.6, -0.05)])])
+def test_objects_on_the_low_locker_room_bench_are_seen(tmp_path, object_class, offsets):
+    """The 0.45 m bench, right below the head: objects in its middle (between two looks 0.8 m apart), near
+    its front and back edges, and near its ends."""
+    objects, result = _perceive_on(tmp_path, "f1-locker-room-bench", offsets, object_class)
     assert _found(objects, result) == [True] * len(objects)
 
 
