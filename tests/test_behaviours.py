@@ -1,7 +1,6 @@
 """Each leaf of the mission tree in isolation, on the tiny two-floor world and the fake robot."""
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import pytest

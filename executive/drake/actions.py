@@ -8,7 +8,7 @@ exactly one slice. Sub-actions compose with `yield from run(...)`, and a failure
 from __future__ import annotations
 
 import logging
-from typing import Callable, Generator, Mapping
+from typing import Callable, Generator, Mapping, TypeVar
 
 from executive.drake.simulation import Simulation
 from executive.robot import ActionState, ActionUpdate, FailureReason, RobotAction
@@ -17,6 +17,7 @@ LOG = logging.getLogger(__name__)
 
 SLICE = 0.5  # simulated seconds per advance()
 Steps = Generator[ActionUpdate, None, ActionUpdate]
+T = TypeVar("T")
 
 
 class ActionFailure(Exception):
@@ -81,6 +82,16 @@ def run(action: RobotAction, lo: float = 0.0, hi: float = 1.0) -> Steps:
         if update.state is ActionState.SUCCEEDED:
             return update
         raise ActionFailure(update.failure or FailureReason.INVALID_GOAL, update.message)
+
+
+def in_slices(work: Generator[None, None, T], progress: float, message: str) -> Generator[ActionUpdate, None, T]:
+    """Run computation that yields between slices of itself, one slice per advance(); return its result."""
+    while True:
+        try:
+            next(work)
+        except StopIteration as done:
+            return done.value
+        yield running(progress, message)
 
 
 def move_joints(sim: Simulation, targets: Mapping[str, float], duration: float, lo: float = 0.0, hi: float = 1.0,

@@ -12,19 +12,19 @@ import logging
 import math
 import os
 from pathlib import Path
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import cv2
 import numpy as np
 from pydrake.geometry import Meshcat
 
-from executive.drake.actions import (ActionFailure, GeneratorAction, Steps, finished, move_joints, running,
-                                     succeeded)
+from executive.drake.actions import (ActionFailure, GeneratorAction, Steps, finished, in_slices, move_joints,
+                                     running, succeeded)
 from executive.drake.camera import HEAD_CAMERA, capture
 from executive.drake.elevator import ride
 from executive.drake.models import ARM_JOINTS
 from executive.drake.navigation import base_state, drive, follow, schedule_base, stop_base, wrap
-from executive.drake.object_models import ObjectExtent, ObjectModelError, class_extent
+from executive.drake.object_models import ObjectExtent, class_extent
 from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner
 from executive.drake.world import TUCK, grasp_height
@@ -50,6 +50,9 @@ from executive.world_spec import WorldObject
 from knowledge.model import Pose, Size
 from knowledge.occupancy_grid import OccupancyGrid
 from knowledge.semantic_map import SemanticMap
+
+if TYPE_CHECKING:
+    from executive.drake.perception import CutRegion
 
 LOG = logging.getLogger(__name__)
 
@@ -209,18 +212,11 @@ class DrakeRobot(Robot):
         try:
             self.perceiver().check(query)
             extent = class_extent(query.object_class)
-        except (ValueError, ObjectModelError) as error:  # PerceptionError: a class or logo the detector does not know
+        except ValueError as error:  # PerceptionError, ObjectModelError: a class or logo perception does not know
             raise ActionFailure(FailureReason.INVALID_GOAL, str(error)) from None
         sim.show_level(self.semantic_map.level_by_floor(self.floor).name)
         if isinstance(target, Surface):
-            planning = self.view_planner().planning(target, extent)
-            while True:
-                try:
-                    next(planning)
-                except StopIteration as done:
-                    plan: ViewPlan = done.value
-                    break
-                yield running(0.01, "planning the looks")
+            plan = yield from in_slices(self.view_planner().planning(target, extent), 0.01, "planning the looks")
             LOG.info("perceive %s on %s: %d looks at torso %.3f m (%.0f%% of the top seen whole)", query,
                      target.name, len(plan.looks), plan.torso, 100 * plan.coverage)
             yield running(0.02, f"planned {len(plan.looks)} looks")
@@ -284,12 +280,13 @@ class DrakeRobot(Robot):
                                             query, debug_path=camera_dir / f"{stem}_detections.png")
         detections = tuple(dataclasses.replace(d, image_path=image_path) for d in analysis.detections)
         LOG.debug("look at %s: %d detections, %d cut by the border (%s)", tuple(round(v, 3) for v in look_at),
-                 len(detections), len(analysis.cut), image_path.name)
+                  len(detections), len(analysis.cut), image_path.name)
         yield running(progress, f"looked at ({look_at[0]:.2f}, {look_at[1]:.2f}, {look_at[2]:.2f})")
         return View(look_at, image_path, detections), analysis.cut
 
     @staticmethod
-    def _to_recentre(cut, views: list[View], target: LookTarget, extent: ObjectExtent) -> list[tuple[float, float, float]]:
+    def _to_recentre(cut: Sequence["CutRegion"], views: list[View], target: LookTarget,
+                     extent: ObjectExtent) -> list[tuple[float, float, float]]:
         """Centroids of cut regions worth a look of their own: where an object of the class could stand
         (over the surface, or about as high as the point looked at), not already seen whole in some
         view, one look per object."""
