@@ -137,6 +137,7 @@ class CutRegion:
     object_class: str
     centroid: tuple[float, float, float]  # building frame, from depth (of the part in view)
     pixels: int
+    box: tuple[int, int, int, int]  # its pixels' bounds in the image: x0, y0, x1, y1
 
 
 @dataclass(frozen=True)
@@ -218,7 +219,8 @@ class Perceiver:
 
         Each cup carries the logo it matched (None if no logo matched clearly), so the caller can
         tell the wanted cup from the others and record those too; cups wearing `query.logo` come
-        first. `debug_path`: write an annotated PNG there and reference it from every detection.
+        first. `debug_path`: where to write an annotated PNG, if the image shows anything of the class
+        (whole or cut); every detection references it.
         """
         self.check(query)
         rgb = np.ascontiguousarray(rgb[:, :, :3])
@@ -227,8 +229,8 @@ class Perceiver:
         candidates, cut = self._detectors[query.object_class](image)
         candidates.sort(key=lambda c: (query.logo is not None and c.logo is not None and c.logo.logo == query.logo,
                                        c.score), reverse=True)
-        if debug_path is not None:
-            self._draw(rgb, candidates, debug_path)
+        if debug_path is not None and (candidates or cut):
+            self._draw(rgb, candidates, cut, debug_path)
         detections = [Detection(object_class=c.object_class, score=round(c.score, 4), position=c.position,
                                 logo=c.logo.logo if c.logo else None,
                                 logo_score=float(c.logo.inliers) if c.logo else 0.0, image_path=debug_path)
@@ -310,7 +312,9 @@ class Perceiver:
             xyz = image.points(group)
             if len(xyz):
                 centroid = tuple(float(c) for c in np.median(xyz, axis=0))
-                cut.append(CutRegion(object_class, centroid, int(group.sum())))
+                ys, xs = np.nonzero(group)
+                box = (int(xs.min()), int(ys.min()), int(xs.max()), int(ys.max()))
+                cut.append(CutRegion(object_class, centroid, int(group.sum()), box))
                 LOG.debug("%s region cut by the image border: %d px, centroid %s", object_class, group.sum(), centroid)
         return whole, cut
 
@@ -469,8 +473,13 @@ class Perceiver:
     # -- debug pictures ---------------------------------------------------------------------------
 
     @staticmethod
-    def _draw(rgb: np.ndarray, candidates: list[_Candidate], path: Path) -> None:
+    def _draw(rgb: np.ndarray, candidates: list[_Candidate], cut: list[CutRegion], path: Path) -> None:
         canvas = cv2.cvtColor(np.ascontiguousarray(rgb[:, :, :3]), cv2.COLOR_RGB2BGR)
+        for region in cut:
+            x0, y0, x1, y1 = region.box
+            cv2.rectangle(canvas, (x0, y0), (x1, y1), (0, 140, 255), 2)
+            cv2.putText(canvas, f"{region.object_class} cut", (x0, max(12, y0 - 6)), cv2.FONT_HERSHEY_SIMPLEX, 0.5,
+                        (0, 140, 255), 1, cv2.LINE_AA)
         for c in candidates:
             ys, xs = np.nonzero(c.mask)
             x0, y0, x1, y1 = int(xs.min()), int(ys.min()), int(xs.max()), int(ys.max())
