@@ -12,8 +12,8 @@ intrinsics, never from a fixed spacing:
 - a candidate look aims the head at a point of a coarser grid over the top (the kinematics give pan and
   tilt, and the camera pose that results, joint limits included); it shows nothing where its optical
   axis meets the top so obliquely that the detector's shading correction no longer holds;
-- a greedy set cover picks looks until every cell that some look shows is shown, drops the looks the
-  others made redundant, and orders the rest in one sweep of the head;
+- a greedy set cover, improved by a pass of local search (`cover`), picks few looks that together show
+  every cell some look shows, and they are taken in one sweep of the head;
 - the torso stays where it is if the top can be seen whole from there: it is slow (the joint's velocity
   limit). Otherwise the plan takes the height across its travel that shows the most of the top, and of
   equals the quickest, the lift included.
@@ -45,6 +45,53 @@ class ViewPlan:
     looks: tuple[tuple[float, float, float], ...]  # aim points, in the order to take them
     coverage: float  # fraction of the surface's cells that some look shows (1.0: all of it)
     seconds: float  # what the plan costs the robot: lifting the torso and taking the looks
+
+
+def _greedy(shown: np.ndarray, needed: np.ndarray) -> list[int]:
+    """Looks (rows of `shown`) that show every `needed` cell: each time the one showing most still unseen."""
+    columns = np.flatnonzero(needed)
+    if not len(columns):
+        return []
+    sub = shown[:, columns]
+    rows = np.flatnonzero(sub.any(axis=1))
+    sub = sub[rows]
+    weights, unseen, chosen = sub.astype(np.float32), np.ones(len(columns), dtype=bool), []
+    while unseen.any():
+        best = int(np.argmax(weights @ unseen.astype(np.float32)))
+        chosen.append(int(rows[best]))
+        unseen &= ~sub[best]
+    return chosen
+
+
+def _prune(shown: np.ndarray, chosen: list[int]) -> list[int]:
+    """Drop looks whose every cell another chosen look shows too, narrowest first."""
+    counts = shown[chosen].sum(axis=0)
+    for k in sorted(chosen, key=lambda k: int(shown[k].sum())):
+        if not (shown[k] & (counts == 1)).any():
+            chosen = [j for j in chosen if j != k]
+            counts -= shown[k]
+    return chosen
+
+
+def cover(shown: np.ndarray, coverable: np.ndarray) -> Generator[None, None, list[int]]:
+    """Few looks (rows of `shown`, looks x cells) that together show every coverable cell.
+
+    Greedy set cover, then one pass of local search: for each chosen look, take it and every chosen
+    look sharing a cell with it out, cover what they showed greedily again, and keep the result if it
+    needs fewer looks (the greedy's early, wide picks often force narrow ones to fill the gaps). Yields
+    between repairs, so that a robot action can spread the work.
+    """
+    best = _prune(shown, _greedy(shown, coverable))
+    for centre in list(best):
+        yield
+        if centre not in best:
+            continue
+        kept = [j for j in best if not (shown[j] & shown[centre]).any()]
+        seen = shown[kept].any(axis=0) if kept else np.zeros(shown.shape[1], dtype=bool)
+        candidate = _prune(shown, kept + _greedy(shown, coverable & ~seen))
+        if len(candidate) < len(best):
+            best = candidate
+    return best
 
 
 class HeadKinematics:
@@ -249,8 +296,7 @@ class ViewPlanner:
 
     def _plan_at(self, torso: float, lift_seconds: float, aims: np.ndarray, pan_now: float, centres: np.ndarray,
                  cell_axes: np.ndarray, extent: ObjectExtent, chunk: int = 256) -> Generator[None, None, ViewPlan]:
-        """Greedy set cover over the candidate looks at one torso height, then drop looks that the
-        others have made redundant (the greedy's first picks often are)."""
+        """The fewest looks `cover` finds among the candidate looks at one torso height."""
         kinematics = self.kinematics
         kinematics.set_torso(torso)
         angles = [kinematics.aim(a) for a in aims]
@@ -260,16 +306,7 @@ class ViewPlanner:
             shown[k:k + chunk] = self.shows(poses, centres, cell_axes, extent)
             yield
         coverable = shown.any(axis=0)
-        uncovered, chosen = coverable.copy(), []
-        weights = shown.astype(np.float32)
-        while uncovered.any():
-            best = int(np.argmax(weights @ uncovered.astype(np.float32)))  # the look showing most still unseen
-            chosen.append(best)
-            uncovered &= ~shown[best]
-        for k in sorted(chosen, key=lambda k: int(shown[k].sum())):
-            rest = [j for j in chosen if j != k]
-            if rest and not (coverable & ~shown[rest].any(axis=0)).any():
-                chosen = rest
+        chosen = yield from cover(shown, coverable)
         # One sweep of the head: by pan, starting from the side nearer where the head points now.
         chosen.sort(key=lambda k: angles[k][0])
         if chosen and abs(angles[chosen[-1]][0] - pan_now) < abs(angles[chosen[0]][0] - pan_now):
