@@ -48,18 +48,22 @@ class ViewPlan:
 
 
 def _greedy(shown: np.ndarray, needed: np.ndarray) -> list[int]:
-    """Looks (rows of `shown`) that show every `needed` cell: each time the one showing most still unseen."""
+    """Looks (rows of `shown`) that show every `needed` cell: each time the one showing most still unseen.
+    Each look's count of unseen cells is kept up to date as cells get seen, so every cell costs one update."""
     columns = np.flatnonzero(needed)
     if not len(columns):
         return []
     sub = shown[:, columns]
     rows = np.flatnonzero(sub.any(axis=1))
     sub = sub[rows]
-    weights, unseen, chosen = sub.astype(np.float32), np.ones(len(columns), dtype=bool), []
+    gains = sub.sum(axis=1)
+    unseen, chosen = np.ones(len(columns), dtype=bool), []
     while unseen.any():
-        best = int(np.argmax(weights @ unseen.astype(np.float32)))
+        best = int(np.argmax(gains))
         chosen.append(int(rows[best]))
-        unseen &= ~sub[best]
+        newly = sub[best] & unseen
+        gains -= sub[:, newly].sum(axis=1)
+        unseen &= ~newly
     return chosen
 
 
@@ -241,8 +245,9 @@ class ViewPlanner:
 
     def shows(self, poses: Sequence[RigidTransform], centres: np.ndarray, cell_axes: np.ndarray,
                extent: ObjectExtent, chunk: int = 64) -> np.ndarray:
-        """P x N: which of the N cells (`cells`, with `cell_axes` their half-sides as vectors) each of the P
-        camera poses shows whole, and steeply enough for the detector, every object of `extent` in."""
+        """P x N: which of the N cells of a top (`cells`: centres at the top's height, `cell_axes` their
+        half-sides as vectors) each of the P camera poses shows whole, and steeply enough for the
+        detector, every object of `extent` in."""
         rotations = np.array([X.rotation().matrix() for X in poses])
         positions = np.array([X.translation() for X in poses])
         normals, offsets = frustum(rotations, positions, self.intrinsics, self.border_px, self.near)
@@ -251,12 +256,20 @@ class ViewPlanner:
         deepest = (-np.abs(normals @ cell_axes.T).sum(axis=2) - extent.radius * np.hypot(normals[..., 0], normals[..., 1])
                    + np.minimum(0.0, normals[..., 2] * extent.height))
         steep = -rotations[:, 2, 2] >= self.min_shading  # the optical axis against the top's normal
+        # The cells lie in the top's plane: n . c = n_xy . c_xy + n_z z, a 2-D test per cell, in float32
+        # (the bounds hold by metres; float32 resolves micrometres here).
+        top = float(centres[0, 2]) if len(centres) else 0.0
+        bounds = (offsets - deepest - normals[..., 2] * top).astype(np.float32)
+        normals_xy = normals[..., :2].astype(np.float32)
+        centres_xy = np.ascontiguousarray(centres[:, :2].T, dtype=np.float32)
+        above = positions[:, 2] > top + extent.height  # the objects' tops face the camera
         shown = np.zeros((len(poses), len(centres)), dtype=bool)
-        for k in range(0, len(poses), chunk):
-            n, d = normals[k:k + chunk], (offsets - deepest)[k:k + chunk]
-            inside = ((n.reshape(-1, 3) @ centres.T).reshape(len(n), 5, -1) >= d[:, :, None]).all(axis=1)
-            above = centres[None, :, 2] + extent.height < positions[k:k + chunk, None, 2]  # the top faces the camera
-            shown[k:k + chunk] = inside & above & steep[k:k + chunk, None]
+        for k in range(0, len(poses), chunk):  # chunks small enough for a plane's products to stay in cache
+            n, d = normals_xy[k:k + chunk], bounds[k:k + chunk]
+            inside = (n[:, 0, :] @ centres_xy) >= d[:, 0, None]
+            for plane in range(1, n.shape[1]):
+                inside &= (n[:, plane, :] @ centres_xy) >= d[:, plane, None]
+            shown[k:k + chunk] = inside & (above & steep)[k:k + chunk, None]
         return shown
 
     def plan(self, surface: Surface, extent: ObjectExtent) -> ViewPlan:
