@@ -9,6 +9,9 @@ Measures:
 - footprint planning on the 0.1 m occupancy grid: the level's grid build, and the median and
   slowest plan between places of one floor (from one place's pose to another's, cold: no search
   or heuristic of an earlier plan reused);
+- the PR2's head camera in the default building: render time per 640x480 RGB-D frame, looking along the
+  restaurant counter (floor 1) and the lab-kitchen table (floor 3), the head set straight to each aim
+  (`head_camera`);
 - D2's figures on the tabletop scene: render time per 640x480 RGB-D frame, SIFT detection time,
   IK solve time (median) and success rate over reachable cup poses, the torso height chosen by the plan;
 - stance search (`find_stance`): wall time and verdicts for cups drawn uniformly over the tops of the
@@ -32,6 +35,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "none")
 
 from executive.drake.bench_support import benchmark_ik, benchmark_render, benchmark_sift  # noqa: E402
+from executive.drake.camera import capture  # noqa: E402
 from executive.drake.robot import DrakeRobot  # noqa: E402
 from executive.drake.navigation import stop_base  # noqa: E402
 from executive.robot import ActionState, PlanarPose, RobotAction, Surface  # noqa: E402
@@ -135,18 +139,43 @@ def bench_stance(n_samples: int, seed: int = 0) -> dict[str, object]:
             "stance_p90_s": round(float(np.percentile(times, 90)), 4), "stance_max_s": round(max(times), 4)}
 
 
+def bench_head_camera(n_frames: int) -> dict[str, float]:
+    """Wall time per frame of the robot's own head camera in the building, at two places on two floors."""
+    semantic_map = load_map(None)
+    times = []
+    for place_name in ("f1-restaurant-counter-north", "f3-lab-kitchen-table-north"):
+        place = semantic_map.entity(place_name)
+        furniture = semantic_map.entity(place.in_front_of)
+        floor = semantic_map.level(place.level).floor_number
+        robot = DrakeRobot.create(semantic_map, [], PlanarPose(floor, place.pose.x, place.pose.y, place.pose.yaw),
+                                  output_dir=Path(tempfile.mkdtemp(prefix="bench-camera-")))
+        plant, context = robot.sim.plant, robot.sim.plant_context
+        top = furniture.pose.z + furniture.size.height / 2
+        capture(robot.sim.camera, robot.sim.context)  # the first frame sets the renderer up
+        for k in range(n_frames):
+            along = (k / max(n_frames - 1, 1) - 0.5) * furniture.size.depth  # sweep the top along x
+            pan, tilt = robot.head_angles((furniture.pose.x + along, furniture.pose.y, top))
+            plant.GetJointByName("head_pan_joint", robot.sim.world.robot).set_angle(context, pan)
+            plant.GetJointByName("head_tilt_joint", robot.sim.world.robot).set_angle(context, tilt)
+            start = time.perf_counter()
+            capture(robot.sim.camera, robot.sim.context)
+            times.append(time.perf_counter() - start)
+    return {"render_median_s": round(statistics.median(times), 4), "render_max_s": round(max(times), 4),
+            "frames": len(times)}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--objects", type=int, default=4, help="cups on the first floor's tables")
     parser.add_argument("--ik-poses", type=int, default=50)
     parser.add_argument("--frames", type=int, default=20)
     parser.add_argument("--stances", type=int, default=40, help="cups drawn on tops for the stance search")
-    parser.add_argument("--only", choices=("driving", "render", "sift", "ik", "stance"), action="append",
+    parser.add_argument("--only", choices=("driving", "head_camera", "render", "sift", "ik", "stance"), action="append",
                         help="run only these parts (repeatable)")
     args = parser.parse_args()
-    parts = {"driving": lambda: bench_driving(args.objects), "render": lambda: benchmark_render(args.frames),
-             "sift": benchmark_sift, "ik": lambda: benchmark_ik(args.ik_poses),
-             "stance": lambda: bench_stance(args.stances)}
+    parts = {"driving": lambda: bench_driving(args.objects), "head_camera": lambda: bench_head_camera(args.frames),
+             "render": lambda: benchmark_render(args.frames), "sift": benchmark_sift,
+             "ik": lambda: benchmark_ik(args.ik_poses), "stance": lambda: bench_stance(args.stances)}
     result = {name: run() for name, run in parts.items() if not args.only or name in args.only}
     print(json.dumps(result, indent=2))
 

@@ -12,7 +12,7 @@ import enum
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable, Union
 
 from knowledge.model import Furniture
 
@@ -106,6 +106,44 @@ class Surface:
         return abs(u) <= self.size[0] / 2 - inset + 1e-9 and abs(v) <= self.size[1] / 2 - inset + 1e-9
 
 
+LookTarget = Union[Surface, tuple[float, float, float]]  # what perceive looks at: a whole top, or one point
+
+
+@dataclass(frozen=True)
+class View:
+    """One camera image of a perception: where the head was aimed, the image, what it showed."""
+
+    look_at: tuple[float, float, float]
+    image_path: Path | None
+    detections: tuple[Detection, ...]
+
+
+@dataclass(frozen=True)
+class PerceptionResult:
+    """What a perceive action saw: every object once (merged across views), and each view."""
+
+    detections: tuple[Detection, ...]
+    views: tuple[View, ...]
+
+
+MERGE_RADIUS = 0.08  # m: detections in two images this close are one object (cups stand farther apart)
+
+
+def merge_detections(detections: Iterable[Detection], radius: float = MERGE_RADIUS) -> tuple[Detection, ...]:
+    """One detection per object: of detections within `radius` of each other, the one with the best
+    logo evidence (then score) stands for the object, so a far view cannot overrule a close one."""
+    merged: list[Detection] = []
+    for detection in detections:
+        for i, known in enumerate(merged):
+            if known.object_class == detection.object_class and math.dist(known.position, detection.position) <= radius:
+                if (detection.logo_score, detection.score) > (known.logo_score, known.score):
+                    merged[i] = detection
+                break
+        else:
+            merged.append(detection)
+    return tuple(merged)
+
+
 @dataclass(frozen=True)
 class GraspPlan:
     arm: str  # "r" or "l"
@@ -121,7 +159,7 @@ class ActionUpdate:
     progress: float = 0.0  # 0..1
     message: str = ""
     failure: FailureReason | None = None
-    result: Any = None  # e.g. list[Detection] for perceive, GraspPlan for plan_grasp
+    result: Any = None  # e.g. PerceptionResult for perceive, GraspPlan for plan_grasp
 
 
 class RobotAction(abc.ABC):
@@ -173,8 +211,12 @@ class Robot(abc.ABC):
         """
 
     @abc.abstractmethod
-    def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:
-        """Point the head at `look_at`, render the camera and detect; result: list[Detection]."""
+    def perceive(self, target: LookTarget, query: ObjectQuery) -> RobotAction:
+        """Look for `query`'s class; result: PerceptionResult.
+
+        A point: one look centred on it. A Surface: the robot plans its looks from its camera so that
+        an object of the class anywhere on the top is wholly inside at least one image.
+        """
 
     @abc.abstractmethod
     def find_stance(self, target: tuple[float, float, float], surface: Surface | None) -> RobotAction:

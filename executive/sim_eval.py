@@ -28,7 +28,8 @@ from typing import Any, Callable, Iterable, Sequence
 import numpy as np
 import yaml
 
-from executive.robot import Detection, GraspPlan, ObjectQuery, PlanarPose, Robot, RobotAction, RobotStats, Surface
+from executive.robot import (Detection, GraspPlan, LookTarget, ObjectQuery, PlanarPose, Robot, RobotAction,
+                             RobotStats, Surface)
 from executive import runner
 from executive.run_directory import RunDirectory
 from executive.runner import RobotFactory
@@ -76,9 +77,9 @@ class CostMeter(Robot):
         self.ride_cost += cost_model.elevator.cost(here, semantic_map.level_by_floor(to_floor))
         return self._robot.use_elevator(to_floor, goal)
 
-    def perceive(self, look_at: tuple[float, float, float], query: ObjectQuery) -> RobotAction:
+    def perceive(self, target: LookTarget, query: ObjectQuery) -> RobotAction:
         self.costs_at_perception.append(self._robot.stats().travel_distance + self.ride_cost)
-        return self._robot.perceive(look_at, query)
+        return self._robot.perceive(target, query)
 
     def find_stance(self, target: tuple[float, float, float], surface: Surface | None) -> RobotAction:
         return self._robot.find_stance(target, surface)
