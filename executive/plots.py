@@ -3,7 +3,8 @@
 - `path_cost_heatmap`: every floor's rooms coloured by the path cost from one room, like
   Kunze et al.'s figure 4;
 - `strategy_comparison`: each strategy's distribution of travel costs over the same trials;
-- `learning_plot`: the cost of each strategy's route under the truth as experience accumulates.
+- `learning_plot`: each strategy's regret (its expected cost under the truth over the optimal order's on the
+  truth) as experience accumulates.
 """
 from __future__ import annotations
 
@@ -102,27 +103,25 @@ def strategy_comparison(evaluation: Evaluation, title: str, path: Path) -> Path:
     return _save(figure, path)
 
 
-def learning_plot(points: Sequence[LearningPoint], title: str, path: Path, window: int = 10) -> Path:
-    """Exact expected cost under the truth per trial (lines), a rolling mean of the sampled costs
-    (dashed), and the experience weight (right axis)."""
+def learning_plot(points: Sequence[LearningPoint], title: str, path: Path) -> Path:
+    """Regret per strategy against missions learned from: the exact expected cost under the truth of the
+    order planned on the learned belief, over that of the optimal order planned on the truth (1 = as good
+    as knowing the truth); the experience weight of the room-type model on the right axis."""
     trials = np.array([p.trial for p in points])
     figure, ax = plt.subplots(figsize=(7.0, 4.0))
-    for index, name in enumerate(points[0].costs if points else ()):
-        colour = f"C{index}"
-        ax.plot(trials, [p.true_expected_costs[name] for p in points], color=colour, label=f"{name}: E[cost | truth]")
-        sampled = np.array([p.costs[name] for p in points])
-        if len(sampled) >= window:
-            rolling = np.convolve(sampled, np.ones(window) / window, mode="valid")
-            ax.plot(trials[window - 1:], rolling, color=colour, linestyle="--", alpha=0.6,
-                    label=f"{name}: sampled, mean of {window}")
-    ax.set_xlabel("trial (observations recorded so far)")
-    ax.set_ylabel("travel cost until found")
+    for index, name in enumerate(points[0].regret if points else ()):
+        ax.plot(trials, [p.regret[name] for p in points], color=f"C{index}", label=name)
+    ax.axhline(1.0, color="grey", linestyle=":", linewidth=0.8)
+    ax.set_xlabel("missions learned from")
+    ax.set_ylabel("regret: E[cost | truth] / optimal on the truth")
+    ax.set_ylim(bottom=0.95)
     ax.legend(fontsize=7, loc="upper right")
     weight_axis = ax.twinx()
-    weight_axis.plot(trials, [p.experience_weight for p in points], color="black", linewidth=0.8, alpha=0.5)
+    weight_axis.plot(trials, [p.experience_weight for p in points], color="black", linewidth=0.8, alpha=0.4)
     weight_axis.set_ylim(0, 1)
-    weight_axis.set_ylabel("experience weight", fontsize=8)
-    ax.set_title(title, fontsize=9)
+    weight_axis.set_ylabel("experience weight (room types)", fontsize=8)
+    cost = points[0].truth_optimal_cost if points else math.nan
+    ax.set_title(f"{title}\noptimal order on the truth: expected cost {cost:.1f}", fontsize=9)
     return _save(figure, path)
 
 

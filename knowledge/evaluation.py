@@ -20,6 +20,7 @@ of a tenth of the mean room probability (objects do turn up in unmodelled rooms)
 from __future__ import annotations
 
 import csv
+import dataclasses
 import functools
 import logging
 import math
@@ -32,6 +33,7 @@ from typing import Callable, Collection, Iterable, Iterator, Mapping, Sequence
 import numpy as np
 import yaml
 
+from knowledge.building_model import SearchOutcome, Sighting, SiteBeliefs
 from knowledge.input_text import NotUtf8Error, check_unique_keys_deep, read_utf8
 from knowledge.location_model import LocationModel
 from knowledge.path_cost import PathCostModel, RobotLocation
@@ -47,6 +49,7 @@ TYPE_SPREAD = 1.0  # σ of the log-normal room-type factor of the default truth
 UNTYPED_FLOOR = 0.1  # untyped rooms' truth weight, as a fraction of the mean room probability
 DEFAULT_BUDGET_FACTOR = 3.0  # default travel budget: this many times the oracle's mean cost
 EXPERIENCE_HALF_WEIGHT = 20  # observations at which the experience model gets weight 1/2
+LEARNING_STRATEGIES = ("optimal", "paper-eu", "nearest")  # --learn's default; the first one searches
 TRIALS_PER_CHUNK = 2000
 
 
@@ -77,6 +80,7 @@ class MapCandidates:
     levels: np.ndarray  # (n,) level indices of the cost model
     xy: np.ndarray  # (n, 2)
     floors: np.ndarray  # (n,) floor numbers
+    site_index: np.ndarray  # (n,) index into the map's search sites (knowledge.building_model.search_sites)
     cost_model: PathCostModel = field(repr=False, compare=False)
 
     @functools.cached_property
@@ -93,46 +97,52 @@ class MapCandidates:
         index = np.flatnonzero(keep)
         kept = MapCandidates(tuple(self.names[i] for i in index), tuple(self.rooms[i] for i in index),
                              self.room_index[index], self.levels[index], self.xy[index], self.floors[index],
-                             self.cost_model)
+                             self.site_index[index], self.cost_model)
         if "cost" in self.__dict__:
             kept.__dict__["cost"] = self.cost[np.ix_(index, index)]
         return kept
 
 
 def map_candidates(kb: KnowledgeBase) -> MapCandidates:
-    """The map's places, plus the centre of every room that has none (named after the room: the
-    paper ranks rooms, and eng2 has places in 2 of its 77 rooms), with the costs among them."""
-    rooms = kb.map.rooms
-    room_position = {room.name: i for i, room in enumerate(rooms)}
-    with_places = {place.room for place in kb.map.places}
-    stands = [(p.name, p.room, p.level, p.pose.xy()) for p in kb.map.places]
-    stands += [(r.name, r.name, r.level, r.pose.xy()) for r in rooms if r.name not in with_places]
-    if not stands:
+    """The map's search sites (its places, plus the centre of every room that has none), with the costs
+    among them."""
+    sites = kb.ranker.sites
+    if not sites.size:
         raise EvaluationError(f"map '{kb.map.name}' has no places or rooms to search")
     model: PathCostModel = kb.cost_model
-    levels = model.level_indices([level for _, _, level, _ in stands])
-    xy = np.array([point for _, _, _, point in stands], dtype=float).reshape(-1, 2)
+    levels = model.level_indices(list(sites.levels))
     floors = np.array([model.levels[i].floor_number for i in levels], dtype=int)
-    return MapCandidates(tuple(name for name, _, _, _ in stands), tuple(room for _, room, _, _ in stands),
-                         np.array([room_position.get(room, -1) if room else -1 for _, room, _, _ in stands],
-                                  dtype=int), levels, xy, floors, model)
+    return MapCandidates(sites.names, sites.rooms, sites.room_index, levels, sites.xy, floors,
+                         np.arange(sites.size), model)
 
 
-def place_beliefs(candidates: MapCandidates, room_probability: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(belief over places, each place's room probability): a room's probability split over its places."""
+def split_over_places(candidates: MapCandidates, room_weight: np.ndarray) -> np.ndarray:
+    """A distribution over the candidates from weights per map room: each room's split evenly over its
+    candidates, normalised (the default truth's and the truth files' rooms)."""
     inside = candidates.room_index >= 0
-    per_place = np.where(inside, room_probability[np.maximum(candidates.room_index, 0)], 0.0)
-    places_in_room = np.bincount(candidates.room_index[inside], minlength=len(room_probability))
+    per_place = np.where(inside, room_weight[np.maximum(candidates.room_index, 0)], 0.0)
+    places_in_room = np.bincount(candidates.room_index[inside], minlength=len(room_weight))
     share = np.where(inside, per_place / np.maximum(places_in_room[np.maximum(candidates.room_index, 0)], 1), 0.0)
     total = share.sum()
     if total <= 0:
-        log.warning("the model gives no candidate room any probability: the belief is uniform")
-        return np.full(len(share), 1.0 / len(share)), per_place
-    return share / total, per_place
+        log.warning("no candidate room has any weight: the distribution is uniform")
+        return np.full(len(share), 1.0 / len(share))
+    return share / total
 
 
-def _search_problem(candidates: MapCandidates, start: np.ndarray, room_probability: np.ndarray) -> SearchProblem:
-    belief, per_place = place_beliefs(candidates, room_probability)
+def place_beliefs(candidates: MapCandidates, beliefs: SiteBeliefs) -> tuple[np.ndarray, np.ndarray]:
+    """(belief over the candidates, each candidate's probability for the EU ranking): the map's site beliefs
+    on the candidates, renormalised."""
+    belief = beliefs.belief[candidates.site_index]
+    total = belief.sum()
+    if total <= 0:
+        log.warning("the model gives no candidate any probability: the belief is uniform")
+        belief, total = np.ones(len(belief)), float(len(belief))
+    return belief / total, beliefs.site_probability[candidates.site_index]
+
+
+def _search_problem(candidates: MapCandidates, start: np.ndarray, beliefs: SiteBeliefs) -> SearchProblem:
+    belief, per_place = place_beliefs(candidates, beliefs)
     return SearchProblem(candidates.names, start, candidates.cost, belief, per_place, candidates.rooms,
                          candidates.floors)
 
@@ -148,7 +158,7 @@ def _kept(kb: KnowledgeBase, candidates: MapCandidates | None, keep: Collection[
     return candidates
 
 
-def _reachable(candidates: MapCandidates, robot: RobotLocation, room_probability: np.ndarray,
+def _reachable(candidates: MapCandidates, robot: RobotLocation, beliefs: SiteBeliefs,
                map_name: str) -> tuple[MapCandidates, SearchProblem]:
     start = candidates.cost_model.costs(robot, candidates.levels, candidates.xy)
     reachable = np.isfinite(start)
@@ -158,7 +168,7 @@ def _reachable(candidates: MapCandidates, robot: RobotLocation, room_probability
         log.warning("%d places are unreachable from floor %d and left out", (~reachable).sum(), robot.floor)
         candidates = candidates.subset(reachable)
         start = start[reachable]
-    return candidates, _search_problem(candidates, start, room_probability)
+    return candidates, _search_problem(candidates, start, beliefs)
 
 
 def reachable_problem(kb: KnowledgeBase, concept: str, robot: RobotLocation,
@@ -169,8 +179,7 @@ def reachable_problem(kb: KnowledgeBase, concept: str, robot: RobotLocation,
 
     The evaluation plans with it, and so does the mission tree's commonsense strategy (from the
     robot's current pose, over the places it still has to search)."""
-    room_probability, _ = kb.ranker.room_probabilities(concept)
-    return _reachable(_kept(kb, candidates, keep), robot, room_probability, kb.map.name)
+    return _reachable(_kept(kb, candidates, keep), robot, kb.ranker.beliefs(concept), kb.map.name)
 
 
 def visit_beliefs(kb: KnowledgeBase, concept: str, places: Collection[str]) -> dict[str, float]:
@@ -178,14 +187,14 @@ def visit_beliefs(kb: KnowledgeBase, concept: str, places: Collection[str]) -> d
     travel cost: what a log of an EU-ordered search shows. Over places the robot can reach it is the
     belief `plan_visits` plans with."""
     candidates = _kept(kb, None, places)
-    belief, _ = place_beliefs(candidates, kb.ranker.room_probabilities(concept)[0])
+    belief, _ = place_beliefs(candidates, kb.ranker.beliefs(concept))
     return dict(zip(candidates.names, belief.tolist()))
 
 
 @dataclass(frozen=True)
 class PlannedVisit:
-    """One place of a planned search order: its belief, its room's P(ρ|x), its cost from the start along
-    the order and the paper's EU from the start."""
+    """One place of a planned search order: its belief, its P for the EU ranking (its room's P(ρ|x),
+    re-weighted by what was learned), its cost from the start along the order and the paper's EU from the start."""
 
     place: str
     belief: float
@@ -197,12 +206,12 @@ class PlannedVisit:
 @dataclass(frozen=True)
 class VisitRequest:
     """What planning visits over some of the map's candidates takes from the knowledge base: the
-    candidates and their rooms' P(ρ|x). Made where the knowledge base lives (its experience store is
+    candidates and the map's site beliefs. Made where the knowledge base lives (its experience store is
     bound to that thread); `plan_request` then needs only the path-cost model, which is read-only
     (its grids and A* results are idempotent caches), so it can run in a worker thread."""
 
     candidates: MapCandidates
-    room_probability: np.ndarray  # per map room
+    beliefs: SiteBeliefs
     map_name: str
     epsilon: float
 
@@ -210,8 +219,7 @@ class VisitRequest:
 def visit_request(kb: KnowledgeBase, concept: str, places: Collection[str],
                   candidates: MapCandidates | None = None) -> VisitRequest:
     """The request to plan visits over `places` (map candidate names; others are left out)."""
-    return VisitRequest(_kept(kb, candidates, places), kb.ranker.room_probabilities(concept)[0], kb.map.name,
-                        kb.epsilon)
+    return VisitRequest(_kept(kb, candidates, places), kb.ranker.beliefs(concept), kb.map.name, kb.epsilon)
 
 
 def plan_request(request: VisitRequest, robot: RobotLocation, strategy: str,
@@ -220,7 +228,7 @@ def plan_request(request: VisitRequest, robot: RobotLocation, strategy: str,
 
     Places the robot cannot reach are left out (the caller visits them after the planned ones, if at
     all). `cancelled` withdraws the plan (knowledge.search_strategies.plan)."""
-    _, problem = _reachable(request.candidates, robot, request.room_probability, request.map_name)
+    _, problem = _reachable(request.candidates, robot, request.beliefs, request.map_name)
     route = plan(strategy, problem, cancelled)
     order = route.order if route.order is not None else np.argsort(problem.start_cost, kind="stable")
     eu = problem.room_probability * np.asarray(utility(problem.start_cost, request.epsilon), dtype=float)
@@ -254,9 +262,17 @@ class Evaluator:
         return cls(kb, concept, robot, candidates, problem)
 
     def with_model(self, location_model: LocationModel) -> SearchProblem:
-        """The same candidates and start under another location model (the learning loop's)."""
-        ranker = Ranker(self.kb.map, location_model, self.kb.cost_model, self.kb.epsilon)
-        return _search_problem(self.candidates, self.problem.start_cost, ranker.room_probabilities(self.concept)[0])
+        """The same candidates and start under another room-type model (the learning loop's), with the
+        knowledge base's evidence on this building's rooms and places."""
+        ranker = Ranker(self.kb.map, location_model, self.kb.cost_model, self.kb.epsilon, self.kb.experience,
+                        self.kb.learning)
+        return _search_problem(self.candidates, self.problem.start_cost, ranker.beliefs(self.concept))
+
+    def with_belief(self, belief: np.ndarray) -> SearchProblem:
+        """The same candidates and start with `belief` over them, and as each place's probability for the
+        orders that rank by it (the truth, for the optimal order planned on it: nothing learned enters)."""
+        belief = np.asarray(belief, dtype=float)
+        return dataclasses.replace(self.problem, belief=belief, room_probability=belief)
 
     def commonsense_rooms(self) -> tuple[np.ndarray, list[str | None]]:
         """Each map room's probability and best room type under the commonsense source alone
@@ -264,7 +280,7 @@ class Evaluator:
         sources = self.kb.location_model.sources
         model = LocationModel({"commonsense": sources["commonsense"]}, None, self.kb.location_model.prior,
                               self.kb.map.hierarchy) if "commonsense" in sources else self.kb.location_model
-        probability, type_index = Ranker(self.kb.map, model, self.kb.cost_model).room_probabilities(self.concept)
+        probability, type_index = Ranker(self.kb.map, model, self.kb.cost_model).type_probabilities(self.concept)
         return probability, [model.room_types[i] if i >= 0 else None for i in type_index.tolist()]
 
 
@@ -285,8 +301,7 @@ def default_truth(evaluator: Evaluator) -> np.ndarray:
     floor = UNTYPED_FLOOR * float(room_probability.mean()) if len(rooms) else 0.0
     base = np.where([t is not None for t in types], room_probability, floor)
     weights = base * np.array([type_factor[kind] for kind in kinds]) * room_factor
-    truth, _ = place_beliefs(evaluator.candidates, weights)
-    return truth
+    return split_over_places(evaluator.candidates, weights)
 
 
 def _read_weights(path: Path) -> list[tuple[str, object, int | None]]:
@@ -357,7 +372,7 @@ def load_truth(path: Path | str, evaluator: Evaluator) -> np.ndarray:
             raise TruthFormatError(path, f"room '{name}' has weight but no reachable place to search")
     weights = place_weight
     if room_weight.any():
-        weights = weights + room_weight.sum() * place_beliefs(evaluator.candidates, room_weight)[0]
+        weights = weights + room_weight.sum() * split_over_places(evaluator.candidates, room_weight)
     if weights.sum() <= 0:
         raise TruthFormatError(path, "the weights of the candidate places sum to zero")
     return weights / weights.sum()
@@ -528,25 +543,33 @@ def experience_weight(observations: int, half_weight: int = EXPERIENCE_HALF_WEIG
 
 @dataclass(frozen=True)
 class LearningPoint:
-    """One trial of the learning loop: the experience weight and each strategy's cost, planned before
-    this trial's observation was recorded."""
+    """The plans after `trial` missions were learned from, and how each does under the truth."""
 
-    trial: int  # counted over the store's whole history, so a second run continues the numbering
+    trial: int  # missions learned from so far (the store's whole history, so a second run continues), and the
+    # index of this point's draw
     experience_weight: float
     truth_place: str
     costs: dict[str, float]  # sampled: the travel cost to this trial's drawn place
-    true_expected_costs: dict[str, float]  # exact: the route's expected cost under the truth
+    true_expected_costs: dict[str, float]  # exact: the order's expected cost under the truth
+    truth_optimal_cost: float  # exact: the optimal order planned on the truth itself (a bound for fixed orders)
+    regret: dict[str, float]  # true_expected_costs / truth_optimal_cost
 
 
-def learning_curve(evaluator: Evaluator, truth: np.ndarray, trials: int, seed: int = 0,
-                   strategies: Sequence[str] = ("paper-eu", "optimal"),
+def learning_curve(evaluator: Evaluator, truth: np.ndarray, missions: int, seed: int = 0,
+                   strategies: Sequence[str] = LEARNING_STRATEGIES,
                    half_weight: int = EXPERIENCE_HALF_WEIGHT,
                    progress: Callable[[Iterable], Iterable] | None = None) -> Iterator[LearningPoint]:
-    """Search, find, record, repeat: each trial plans with commonsense and experience weighted by
-    `experience_weight`, then records what was found where in the knowledge base's experience store.
+    """Plan, search, record, repeat: `missions` + 1 points, the plans after 0, 1, ..., `missions` missions.
 
-    The trial numbering (and so the draws) continues from the store's observation count, so a
-    second run over the same file picks up where the first stopped.
+    Each point plans every strategy on the knowledge base's belief (the room-type model with commonsense and
+    experience weighted by `experience_weight`, updated by the store's evidence on this building's rooms
+    and places), draws where the object is from the truth and, but for the last point, records the
+    mission's outcome through `KnowledgeBase.record_outcome`, the call the mission tree makes: the object
+    seen at the drawn place, after misses at the places the first strategy visited before it. Perception
+    is taken as reliable here, as in the rest of the evaluation, so every mission finds the object.
+
+    The mission numbering (and so the draws) continues from the store's missions in this map, so a second
+    run over the same file picks up where the first stopped.
     """
     kb = evaluator.kb
     if kb.experience is None:
@@ -554,8 +577,11 @@ def learning_curve(evaluator: Evaluator, truth: np.ndarray, trials: int, seed: i
     sources = dict(kb.location_model.sources)
     if set(sources) != {"commonsense", "experience"}:
         raise EvaluationError(f"learning needs the sources commonsense and experience, not {', '.join(sources)}")
-    first = kb.experience.observation_count()
-    steps: Iterable[int] = range(first, first + trials)
+    names = evaluator.candidates.names
+    misses = [kb.miss_at(name, tuple(evaluator.candidates.xy[i]), evaluator.concept) for i, name in enumerate(names)]
+    truth_optimal = plan("optimal", evaluator.with_belief(truth)).expected_cost
+    first = kb.experience.mission_count(kb.map.name)
+    steps: Iterable[int] = range(first, first + missions + 1)
     for trial in progress(steps) if progress else steps:
         weight = experience_weight(kb.experience.observation_count(), half_weight)
         model = LocationModel(sources, {"commonsense": 1.0 - weight, "experience": weight},
@@ -563,9 +589,12 @@ def learning_curve(evaluator: Evaluator, truth: np.ndarray, trials: int, seed: i
         problem = evaluator.with_model(model)
         place = int(draw_places(truth, trial, 1, seed)[0])
         routes = {name: plan(name, problem) for name in strategies}
-        costs = {name: float(route.search(np.array([place]))[0][0]) for name, route in routes.items()}
-        room = evaluator.candidates.rooms[place]
-        if room is not None:
-            kb.record_observation(evaluator.concept, room)
-        yield LearningPoint(trial, weight, evaluator.candidates.names[place], costs,
-                            {name: float(truth @ route.cumulative) for name, route in routes.items()})
+        expected = {name: float(truth @ route.cumulative) for name, route in routes.items()}
+        yield LearningPoint(trial, weight, names[place],
+                            {name: float(route.search(np.array([place]))[0][0]) for name, route in routes.items()},
+                            expected, truth_optimal, {name: cost / truth_optimal for name, cost in expected.items()})
+        if trial < first + missions:
+            searcher = routes[strategies[0]]
+            before = [int(i) for i in searcher.order[:searcher.visits[place] - 1]]
+            kb.record_outcome(SearchOutcome(evaluator.concept, (Sighting(names[place], evaluator.candidates.rooms[place]),),
+                                            tuple(misses[i] for i in before)), mission=f"{kb.mission}-{trial}")

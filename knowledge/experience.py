@@ -1,9 +1,17 @@
-"""The robot's own experience Pexp(x|ρ): tuple counts in an embedded SQLite file.
+"""The robot's own experience in an embedded SQLite file: what it saw where, and where it looked in vain.
 
-Same Lidstone form as the commonsense model; the store starts from the commonsense tuples (as in the
-paper) and every observed (object class, room type) adds one. Each update is a single committed
-transaction in WAL mode, so a process killed at any instant leaves a consistent file holding every
-update that had returned.
+Two levels, written together:
+- Pexp(x|ρ), tuple counts of the same Lidstone form as the commonsense model (the paper's second model):
+  the store starts from the commonsense tuples, and every sighting adds one per room type of its room;
+- this building's record: per mission (a label, the map) the sites where an object of a class was seen
+  and the sites searched without seeing one, with the distance and the detector's reliability there
+  (knowledge/building_model.py learns room and place shares from them).
+
+Every outcome is one committed transaction in WAL mode, so a process killed at any instant leaves a
+consistent file holding every outcome that had returned. A store written by an older version of the
+project (schema 1: `counts` and `observations` only) is migrated when opened for writing, in one
+transaction; opened read-only it is read as it is (it holds no sightings). A store of a newer schema
+than this program's is refused.
 """
 from __future__ import annotations
 
@@ -14,35 +22,58 @@ from collections import Counter
 from contextlib import contextmanager
 from pathlib import Path
 from types import TracebackType
-from typing import Iterable, Iterator
+from typing import Iterable, Iterator, Sequence
 
+from knowledge.building_model import Miss, RoomEvidence, Sighting
 from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple
 
 log = logging.getLogger(__name__)
 
-_SCHEMA = """
-CREATE TABLE IF NOT EXISTS counts (
-    object_class TEXT NOT NULL,
-    room_type TEXT NOT NULL,
-    count INTEGER NOT NULL CHECK (count > 0),
-    PRIMARY KEY (object_class, room_type)
-);
-CREATE TABLE IF NOT EXISTS observations (
-    id INTEGER PRIMARY KEY AUTOINCREMENT,
-    object_class TEXT NOT NULL,
-    room_type TEXT NOT NULL,
-    time REAL NOT NULL
-);
-CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
-"""
+SCHEMA_VERSION = 2
+_TABLES = (
+    """CREATE TABLE IF NOT EXISTS counts (
+        object_class TEXT NOT NULL,
+        room_type TEXT NOT NULL,
+        count INTEGER NOT NULL CHECK (count > 0),
+        PRIMARY KEY (object_class, room_type))""",
+    """CREATE TABLE IF NOT EXISTS observations (
+        id INTEGER PRIMARY KEY AUTOINCREMENT,
+        object_class TEXT NOT NULL,
+        room_type TEXT NOT NULL,
+        time REAL NOT NULL)""",
+    "CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)",
+)
+_BUILDING_TABLES = (  # schema 2
+    """CREATE TABLE IF NOT EXISTS missions (
+        id INTEGER PRIMARY KEY AUTOINCREMENT,
+        label TEXT NOT NULL UNIQUE,
+        map TEXT NOT NULL,
+        time REAL NOT NULL)""",
+    """CREATE TABLE IF NOT EXISTS sightings (
+        id INTEGER PRIMARY KEY AUTOINCREMENT,
+        mission INTEGER NOT NULL REFERENCES missions (id),
+        object_class TEXT NOT NULL,
+        room TEXT,
+        site TEXT NOT NULL)""",
+    """CREATE TABLE IF NOT EXISTS misses (
+        id INTEGER PRIMARY KEY AUTOINCREMENT,
+        mission INTEGER NOT NULL REFERENCES missions (id),
+        object_class TEXT NOT NULL,
+        room TEXT,
+        site TEXT NOT NULL,
+        distance REAL NOT NULL CHECK (distance >= 0),
+        reliability REAL NOT NULL CHECK (reliability BETWEEN 0 AND 1))""",
+    "CREATE INDEX IF NOT EXISTS sightings_by_class ON sightings (object_class, mission)",
+    "CREATE INDEX IF NOT EXISTS misses_by_class ON misses (object_class, mission)",
+)
 
 
 class ExperienceStoreError(RuntimeError):
-    """The experience file cannot be opened or is not an experience store."""
+    """The experience file cannot be opened or is not an experience store this program can use."""
 
 
 class ExperienceStore:
-    """Counts of observed (object class, room type) tuples, persisted transactionally."""
+    """Room-type tuple counts and this building's sightings and misses, persisted transactionally."""
 
     def __init__(self, path: Path | str, initial_tuples: Iterable[LocationTuple] = (),
                  lam: float = DEFAULT_LAMBDA, read_only: bool = False):
@@ -55,14 +86,18 @@ class ExperienceStore:
         try:
             if read_only and self.path.exists():
                 self._connection = self._open_read_only()
+                self._check_version(self._schema_version())
             else:
                 target = ":memory:" if read_only else self.path
                 self._connection = sqlite3.connect(target, isolation_level=None)  # explicit transactions
-                self._connection.execute("PRAGMA journal_mode=WAL")
-                self._connection.executescript(_SCHEMA)
-                self._initialise(initial_tuples)
+                self._create_or_migrate(initial_tuples)
+            self._has_building = self._table_exists("missions")
         except sqlite3.DatabaseError as error:
+            self._close_quietly()
             raise ExperienceStoreError(f"{self.path}: not a usable experience store ({error})") from None
+        except ExperienceStoreError:
+            self._close_quietly()
+            raise
 
     def _open_read_only(self) -> sqlite3.Connection:
         """The file opened for reading only. A WAL-mode file needs its shared-memory index beside it; where that
@@ -75,16 +110,50 @@ class ExperienceStore:
                 raise
         return _connect_store(f"{uri}?mode=ro&immutable=1")
 
-    def _initialise(self, tuples: Iterable[LocationTuple]) -> None:
-        """Seed a fresh file with the commonsense counts, once, in one transaction."""
-        if self._connection.execute("SELECT 1 FROM meta WHERE key = 'initialised'").fetchone():
+    def _close_quietly(self) -> None:
+        connection = getattr(self, "_connection", None)
+        if connection is not None:
+            connection.close()
+
+    def _table_exists(self, name: str) -> bool:
+        return self._connection.execute("SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?",
+                                        (name,)).fetchone() is not None
+
+    def _schema_version(self) -> int:
+        """1 for a store of before the building record (no 'schema' entry), else the recorded version."""
+        row = self._connection.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()
+        return int(row[0]) if row is not None else 1
+
+    def _check_version(self, version: int) -> None:
+        if version > SCHEMA_VERSION:
+            raise ExperienceStoreError(f"{self.path}: experience store of schema {version}, newer than this "
+                                       f"program's {SCHEMA_VERSION}; open it with a newer objsearch or use another file")
+
+    def _create_or_migrate(self, tuples: Iterable[LocationTuple]) -> None:
+        """A new file gets every table and the commonsense seed, an older store the new tables; each in one
+        transaction, so a process killed meanwhile leaves the file as it was. A file this program cannot use
+        is refused before anything is written to it."""
+        tables = {row[0] for row in self._connection.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+        if tables and "meta" not in tables:
+            raise ExperienceStoreError(f"{self.path}: an SQLite file, but not an experience store "
+                                       f"(it has {', '.join(sorted(tables))})")
+        version = self._schema_version() if "meta" in tables else 0
+        self._check_version(version)
+        self._connection.execute("PRAGMA journal_mode=WAL")
+        if version == SCHEMA_VERSION:
             return
-        counts = Counter((t.object_class, t.room_type) for t in tuples)
+        counts = Counter((t.object_class, t.room_type) for t in tuples) if version == 0 else Counter()
         with self._transaction():
+            for statement in (*_TABLES, *_BUILDING_TABLES):
+                self._connection.execute(statement)
             self._connection.executemany("INSERT INTO counts VALUES (?, ?, ?)",
                                          [(x, rho, c) for (x, rho), c in counts.items()])
-            self._connection.execute("INSERT INTO meta VALUES ('initialised', ?)", (str(time.time()),))
-        log.info("initialised experience store %s with %d tuples", self.path, sum(counts.values()))
+            self._connection.execute("INSERT OR IGNORE INTO meta VALUES ('initialised', ?)", (str(time.time()),))
+            self._connection.execute("INSERT OR REPLACE INTO meta VALUES ('schema', ?)", (str(SCHEMA_VERSION),))
+        if version == 0:
+            log.info("initialised experience store %s with %d tuples", self.path, sum(counts.values()))
+        else:
+            log.info("migrated experience store %s from schema %d to %d", self.path, version, SCHEMA_VERSION)
 
     @contextmanager
     def _transaction(self) -> Iterator[None]:
@@ -97,28 +166,65 @@ class ExperienceStore:
             raise
         self._connection.execute("COMMIT")
 
-    def record(self, object_class: str, room_type: str, at_time: float | None = None) -> None:
-        """Add one observed tuple; returns only once the update is committed."""
+    def record_outcome(self, map_name: str, mission: str, object_class: str,
+                       sightings: Sequence[tuple[Sighting, Sequence[str]]], misses: Sequence[Miss] = (),
+                       at_time: float | None = None) -> None:
+        """Add one search outcome: each sighting with the room types it adds a Pexp tuple for, and the misses,
+        under `mission` (a label; created on its first outcome) in map `map_name`. Returns only once the
+        whole outcome is committed."""
+        now = time.time() if at_time is None else at_time
         with self._transaction():
-            self._connection.execute(
-                "INSERT INTO counts VALUES (?, ?, 1) "
-                "ON CONFLICT (object_class, room_type) DO UPDATE SET count = count + 1",
-                (object_class, room_type))
-            self._connection.execute("INSERT INTO observations (object_class, room_type, time) VALUES (?, ?, ?)",
-                                     (object_class, room_type, time.time() if at_time is None else at_time))
+            execute = self._connection.execute
+            execute("INSERT OR IGNORE INTO missions (label, map, time) VALUES (?, ?, ?)", (mission, map_name, now))
+            (mission_id,) = execute("SELECT id FROM missions WHERE label = ?", (mission,)).fetchone()
+            for sighting, room_types in sightings:
+                for rho in room_types:
+                    execute("INSERT INTO counts VALUES (?, ?, 1) "
+                            "ON CONFLICT (object_class, room_type) DO UPDATE SET count = count + 1", (object_class, rho))
+                    execute("INSERT INTO observations (object_class, room_type, time) VALUES (?, ?, ?)",
+                            (object_class, rho, now))
+                execute("INSERT INTO sightings (mission, object_class, room, site) VALUES (?, ?, ?, ?)",
+                        (mission_id, object_class, sighting.room, sighting.site))
+            self._connection.executemany(
+                "INSERT INTO misses (mission, object_class, room, site, distance, reliability) VALUES (?, ?, ?, ?, ?, ?)",
+                [(mission_id, object_class, miss.room, miss.site, miss.distance, miss.reliability) for miss in misses])
         self._revision += 1
         self._model = None
+
+    def room_evidence(self, map_name: str, object_class: str) -> RoomEvidence:
+        """The sightings of `object_class` in map `map_name`, and the misses of its missions that never saw one."""
+        if not self._has_building:
+            return RoomEvidence()
+        rows = self._connection.execute(
+            "SELECT s.room, s.site, COUNT(*) FROM sightings s JOIN missions m ON m.id = s.mission "
+            "WHERE m.map = ? AND s.object_class = ? GROUP BY s.room, s.site", (map_name, object_class))
+        sightings = {(room, site): count for room, site, count in rows}
+        unexplained: dict[int, list[tuple[str | None, str, float]]] = {}
+        for mission, room, site, reliability in self._connection.execute(
+                "SELECT x.mission, x.room, x.site, x.reliability FROM misses x JOIN missions m ON m.id = x.mission "
+                "WHERE m.map = ? AND x.object_class = ? AND NOT EXISTS (SELECT 1 FROM sightings s "
+                "WHERE s.mission = x.mission AND s.object_class = x.object_class) ORDER BY x.id",
+                (map_name, object_class)):
+            unexplained.setdefault(mission, []).append((room, site, reliability))
+        return RoomEvidence(sightings, list(unexplained.values()))
+
+    def mission_count(self, map_name: str) -> int:
+        """Missions recorded in map `map_name`."""
+        if not self._has_building:
+            return 0
+        return int(self._connection.execute("SELECT COUNT(*) FROM missions WHERE map = ?", (map_name,)).fetchone()[0])
 
     def counts(self) -> dict[tuple[str, str], int]:
         rows = self._connection.execute("SELECT object_class, room_type, count FROM counts")
         return {(x, rho): c for x, rho, c in rows}
 
     def observation_count(self) -> int:
+        """Pexp tuples recorded since the seed."""
         return int(self._connection.execute("SELECT COUNT(*) FROM observations").fetchone()[0])
 
     @property
     def revision(self) -> int:
-        """Bumped by every `record` in this process, so cached probabilities know to refresh."""
+        """Bumped by every `record_outcome` in this process, so cached probabilities know to refresh."""
         return self._revision
 
     def lidstone(self) -> LidstoneModel:

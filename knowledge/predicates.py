@@ -14,9 +14,11 @@ Object arguments accept natural-language terms ("mug") as well as concepts (Cup)
 from __future__ import annotations
 
 import logging
+import uuid
 from pathlib import Path
 from typing import TYPE_CHECKING, Iterable, Literal, Mapping, Sequence
 
+from knowledge.building_model import LearningParameters, Miss, SearchOutcome, miss_at
 from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple, load_tuples
 from knowledge.experience import ExperienceStore
 from knowledge.location_model import CountSource, LocationModel, Prior, check_weights
@@ -47,7 +49,7 @@ class KnowledgeBase:
     def __init__(self, semantic_map: SemanticMap, location_model: LocationModel,
                  cost_model: PathCostModel | None = None, terms: TermTable | None = None,
                  epsilon: float = EPSILON, experience: ExperienceStore | None = None,
-                 owl_store: OwlStore | None = None):
+                 owl_store: OwlStore | None = None, learning: LearningParameters = LearningParameters()):
         self.map = semantic_map
         self.owl_store = owl_store  # the OWL store of record, when the map was loaded with one
         self.location_model = location_model
@@ -55,14 +57,17 @@ class KnowledgeBase:
         self.terms = terms if terms is not None else TermTable.load()
         self.epsilon = epsilon
         self.experience = experience
-        self.ranker = Ranker(semantic_map, location_model, self.cost_model, epsilon)
+        self.learning = learning
+        self.mission = uuid.uuid4().hex  # the label this knowledge base's outcomes are recorded under
+        self.ranker = Ranker(semantic_map, location_model, self.cost_model, epsilon, experience, learning)
 
     @classmethod
     def load(cls, map_path: Path | str | None = None, commonsense_path: Path | str | None = None, *,
              experience_path: Path | str | None = None, weights: Mapping[str, float] | None = None,
              prior: Prior = "uniform", lam: float = DEFAULT_LAMBDA, terms_path: Path | str | None = None,
              path_cost: PlanarKind = "euclidean", elevator: ElevatorCost | None = None,
-             with_owl_store: bool = False, read_only_experience: bool = False) -> "KnowledgeBase":
+             with_owl_store: bool = False, read_only_experience: bool = False,
+             learning: LearningParameters = LearningParameters()) -> "KnowledgeBase":
         """Build from files; None means the project's default building, commonsense table and terms.
 
         Sources are named "commonsense" and, with an experience file, "experience" (seeded from the
@@ -85,7 +90,7 @@ class KnowledgeBase:
                               prior, semantic_map.hierarchy)
         planar = GridCost.from_map(semantic_map) if path_cost == "grid" else EuclideanCost()
         kb = cls(semantic_map, model, PathCostModel(semantic_map, planar, elevator), TermTable.load(terms_path),
-                 owl_store=owl_store)
+                 owl_store=owl_store, learning=learning)
         if experience_path is not None:
             kb.open_experience(experience_path, weights, read_only=read_only_experience)
         return kb
@@ -105,8 +110,8 @@ class KnowledgeBase:
         store = ExperienceStore(path, seed, commonsense.lam, read_only=read_only)
         model = self.location_model
         self.location_model = LocationModel({**sources, "experience": store}, weights, model.prior, model.hierarchy)
-        self.ranker = Ranker(self.map, self.location_model, self.cost_model, self.epsilon)
         self.experience = store
+        self.ranker = Ranker(self.map, self.location_model, self.cost_model, self.epsilon, store, self.learning)
         return store
 
     # --- terms --------------------------------------------------------------------------
@@ -231,19 +236,39 @@ class KnowledgeBase:
         return self.ranker.rank_places(self.concept(object_term), robot, limit)
 
     # --- learning -------------------------------------------------------------------------------
-    def record_observation(self, object_term: str, room_name: str) -> list[str]:
-        """Add to Pexp a tuple (object class, room type) per model room type the room is an instance of,
-        or, if it is none, per type asserted for the room (so the robot learns this building's types).
-        Returns the room types recorded."""
-        if self.experience is None:
-            raise RuntimeError("this knowledge base has no experience store to record into")
-        concept = self.concept(object_term)
+    def room_types_of(self, room_name: str) -> list[str]:
+        """The room types a sighting in the room adds Pexp tuples for: every model room type the room is an
+        instance of, or, if it is none, every type asserted for it (so the robot learns this building's types)."""
         room = self.map.entity(room_name)
         if not isinstance(room, Room):
             raise UnknownTermError("room", room_name, (r.name for r in self.map.rooms))
-        room_types = [rho for rho in self.location_model.room_types
-                      if self.map.hierarchy.any_is_a(room.types, rho)] or list(room.types)
-        for rho in room_types:
-            self.experience.record(concept, rho)
-        log.info("experience: %s seen in %s (%s)", concept, room_name, ", ".join(room_types))
-        return room_types
+        return [rho for rho in self.location_model.room_types
+                if self.map.hierarchy.any_is_a(room.types, rho)] or list(room.types)
+
+    def miss_at(self, site: str, stand_xy: tuple[float, float], object_term: str) -> Miss:
+        """What a search from `site` (a place, or a place-less room) that saw no object of the class says: the
+        detector's measured reliability over the surface searched, from the base at `stand_xy`."""
+        room = self.map.entity(site)
+        room_name = room.name if isinstance(room, Room) else getattr(room, "room", None)
+        return miss_at(self.map, site, room_name, stand_xy, self.concept(object_term))
+
+    def record_outcome(self, outcome: SearchOutcome, mission: str | None = None) -> dict[str, list[str]]:
+        """The one learning call: add a search's sightings and misses to the experience store, in one committed
+        transaction, under `mission` (default: this knowledge base's own label; outcomes of one mission may
+        come in several calls). Each sighting also adds Pexp tuples for its room's types (`room_types_of`).
+        Returns the room types recorded per room of a sighting."""
+        if self.experience is None:
+            raise RuntimeError("this knowledge base has no experience store to record into")
+        concept = self.concept(outcome.object_class)
+        recorded = {s.room: self.room_types_of(s.room) for s in outcome.sightings if s.room is not None}
+        self.experience.record_outcome(self.map.name, mission or self.mission, concept,
+                                       [(s, recorded.get(s.room, [])) for s in outcome.sightings],
+                                       outcome.misses)
+        seen = "; ".join(f"seen from {s.site} in {s.room} ({', '.join(recorded.get(s.room, []))})"
+                         for s in outcome.sightings)
+        log.info("experience: %s %s%s", concept, seen, f"{'; ' if seen else ''}{len(outcome.misses)} misses"
+                 if outcome.misses or not seen else "")
+        for miss in outcome.misses:
+            log.debug("experience: no %s from %s (%.1f m, reliability %.2f)", concept, miss.site, miss.distance,
+                      miss.reliability)
+        return recorded

@@ -4,13 +4,21 @@ The Ranker indexes a map once (room and place positions, levels, which model roo
 an instance of) so that a query is a handful of numpy operations over all rooms or places: the path
 costs per level, the utilities, one gather of the cached per-room probabilities and a sort. Ties in EU
 are broken by the higher utility (the nearer location), then by name, so rankings are deterministic.
+
+P is the room-type model's P(ρ|x) (the room's best matching type), re-weighted by what the robot has
+learned about this building's rooms and places (knowledge/building_model.py) when it has an experience
+store; without experience it is P(ρ|x) itself. The beliefs are cached per object class until the location
+model's or the store's revision changes.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
+from knowledge.building_model import (LearningParameters, RoomEvidence, SearchSites, SiteBeliefs, learned_beliefs,
+                                      search_sites)
 from knowledge.location_model import LocationModel, best_matching, type_match_matrix
 from knowledge.model import Pose
 from knowledge.path_cost import PathCostModel, RobotLocation
@@ -52,6 +60,15 @@ class RankedPlace:
     expected_utility: float
 
 
+class EvidenceSource(Protocol):
+    """Where the room- and place-level evidence comes from (the experience store)."""
+
+    @property
+    def revision(self) -> int: ...
+
+    def room_evidence(self, map_name: str, object_class: str) -> RoomEvidence: ...
+
+
 def _name_ranks(names: list[str]) -> np.ndarray:
     """Each name's position in sorted order: the last tie-breaker, computed once per map."""
     return np.argsort(np.argsort(np.array(names, dtype=object)))
@@ -61,8 +78,12 @@ class Ranker:
     """Expected-utility rankings over one map, for any object class and robot location."""
 
     def __init__(self, semantic_map: SemanticMap, location_model: LocationModel, cost_model: PathCostModel,
-                 epsilon: float = EPSILON):
+                 epsilon: float = EPSILON, evidence: EvidenceSource | None = None,
+                 learning: LearningParameters = LearningParameters()):
         self.map, self.location_model, self.cost_model, self.epsilon = semantic_map, location_model, cost_model, epsilon
+        self.evidence, self.learning = evidence, learning
+        self.sites: SearchSites = search_sites(semantic_map)
+        self._beliefs: dict[str, tuple[tuple[int, ...], SiteBeliefs]] = {}
         levels = cost_model.levels
         rooms = semantic_map.rooms
         self._rooms = rooms
@@ -78,6 +99,7 @@ class Ranker:
         self._place_xy = np.array([place.pose.xy() for place in places]).reshape(-1, 2)
         self._place_ranks = _name_ranks([place.name for place in places])
         self._place_room = np.array([room_index.get(place.room, -1) for place in places], dtype=int)
+        self._place_site = np.array([self.sites.index[place.name] for place in places], dtype=int)
         self._place_heads = [(place.name, place.room if place.room in room_index else None,
                               rooms[room_index[place.room]].room_number if place.room in room_index else None)
                              for place in places]
@@ -94,10 +116,31 @@ class Ranker:
             self._matches = (tuple(types), matrix)
         return types, self._matches[1]
 
-    def room_probabilities(self, object_class: str) -> tuple[np.ndarray, np.ndarray]:
-        """P per map room (its best matching room type's P(ρ|x), 0 if none) and that type's index."""
+    def type_probabilities(self, object_class: str) -> tuple[np.ndarray, np.ndarray]:
+        """P(ρ|x) per map room (its best matching room type's, 0 if none) and that type's index: the room-type
+        model alone, nothing learned about the rooms themselves."""
         _, matches = self._type_matches()
         return best_matching(matches, self.location_model.distribution_vector(object_class))
+
+    def beliefs(self, object_class: str) -> SiteBeliefs:
+        """The beliefs over the map's search sites: the room-type model, updated by this building's evidence."""
+        revisions = (*(source.revision for source in self.location_model.sources.values()),
+                     self.evidence.revision if self.evidence is not None else -1)
+        cached = self._beliefs.get(object_class)
+        if cached is not None and cached[0] == revisions:
+            return cached[1]
+        prior, _ = self.type_probabilities(object_class)
+        evidence = self.evidence.room_evidence(self.map.name, object_class) if self.evidence is not None \
+            else RoomEvidence()
+        beliefs = learned_beliefs(self.sites, prior, evidence, self.learning)
+        self._beliefs[object_class] = (revisions, beliefs)
+        return beliefs
+
+    def room_probabilities(self, object_class: str) -> tuple[np.ndarray, np.ndarray]:
+        """P per map room (its best matching type's P(ρ|x), re-weighted by the room's learned share; 0 for a
+        room of no known type the robot never saw the class in) and that type's index."""
+        _, type_index = self.type_probabilities(object_class)
+        return self.beliefs(object_class).room_probability, type_index
 
     def _ordered(self, robot: RobotLocation, level_index: np.ndarray, xy: np.ndarray, probability: np.ndarray,
                  type_index: np.ndarray, name_ranks: np.ndarray, asserted: list[str | None],
@@ -124,11 +167,11 @@ class Ranker:
                 for i, room_type, cost, p, u, eu in zip(*columns)]
 
     def rank_places(self, object_class: str, robot: RobotLocation, limit: int | None = None) -> list[RankedPlace]:
-        """Every map place, best expected utility first; a place has the probability of its room."""
-        room_probability, room_type = self.room_probabilities(object_class)
-        inside = self._place_room >= 0
-        probability = np.where(inside, room_probability[self._place_room], 0.0)
-        type_index = np.where(inside, room_type[self._place_room], -1)
+        """Every map place, best expected utility first; a place has the probability of its room, re-weighted
+        by its learned share of the room."""
+        _, room_type = self.type_probabilities(object_class)
+        probability = self.beliefs(object_class).site_probability[self._place_site]
+        type_index = np.where(self._place_room >= 0, room_type[np.maximum(self._place_room, 0)], -1)
         columns = self._ordered(robot, self._place_levels, self._place_xy, probability, type_index,
                                 self._place_ranks, self._place_asserted, limit)
         heads, floors, poses = self._place_heads, self._place_floors, self._place_poses

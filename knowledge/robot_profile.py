@@ -12,8 +12,10 @@ properties, computed from the measured ones rather than stored beside them.
 """
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass, field
+from typing import Mapping
 
 
 @dataclass(frozen=True)
@@ -77,6 +79,44 @@ class CameraProfile:
 
 
 @dataclass(frozen=True)
+class DetectionRates:
+    """How reliably the detector sees an object that is in a camera image, by class and by horizontal
+    distance from the base centre to the object: the rate of images in which an object of the class was
+    reported within 10 cm of where it stood, measured on rendered images of the simulated PR2
+    (`benchmarks/bench_sim.py --detection`; DETECTION_MEASURED says when and how).
+
+    Between measured distances the rate is interpolated linearly; nearer than the first it is the
+    first's, farther than the last the last's, and beyond the depth camera's range it is 0 (the
+    detector checks an object's metric size from depth). A class that was not measured gets the mean
+    of the measured ones."""
+
+    distances: tuple[float, ...]  # m, increasing
+    rates: Mapping[str, tuple[float, ...]]  # per object class, one rate per distance
+    depth_max: float  # m: the depth camera's range
+
+    def __post_init__(self) -> None:
+        if list(self.distances) != sorted(self.distances) or not self.distances:
+            raise ValueError("detection rates need increasing distances")
+        if any(len(rates) != len(self.distances) for rates in self.rates.values()):
+            raise ValueError("every class needs one detection rate per distance")
+
+    def rate(self, object_class: str, distance: float) -> float:
+        """P(detected | object of the class in the image, `distance` m from the base)."""
+        if distance > self.depth_max:
+            return 0.0
+        table = self.rates.get(object_class)
+        if table is None:
+            return sum(self.rate(name, distance) for name in self.rates) / len(self.rates)
+        k = bisect.bisect_right(self.distances, distance)
+        if k == 0:
+            return table[0]
+        if k == len(self.distances):
+            return table[-1]
+        d0, d1 = self.distances[k - 1], self.distances[k]
+        return table[k - 1] + (table[k] - table[k - 1]) * (distance - d0) / (d1 - d0)
+
+
+@dataclass(frozen=True)
 class RobotProfile:
     footprint: Footprint
     arm: ArmProfile
@@ -88,6 +128,7 @@ class RobotProfile:
     panel_height: float = 1.1  # m above the floor, where a map gives no call panel
     panel_reach: float = 0.85  # m from the panel's wall to the base centre while pressing
     grid_resolution: float = 0.1  # m per occupancy-grid cell
+    detection: DetectionRates = field(default_factory=lambda: DETECTION_MEASURED)
 
     @property
     def place_standoff(self) -> float:
@@ -104,6 +145,18 @@ class RobotProfile:
         """The narrowest door the robot can be planned through."""
         return self.footprint.min_passage(self.grid_resolution)
 
+
+# Measured on 2026-12-16 by `DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_sim.py --detection
+# --samples 40 --seed 0`: the project's PR2 and detector, 40 images per class and distance, the object on a
+# 0.75 m table at a random yaw and bearing, the head aimed up to half the image's half-width beside it.
+# A cup is found in every image out to 5 m and in none from 6 m (too few pixels for its size check); a
+# sandwich in every image out to 3 m, then seen edge-on it fades out by 5 m.
+DETECTION_MEASURED = DetectionRates(
+    distances=(0.6, 0.9, 1.2, 1.6, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0),
+    rates={"Cup": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0),
+           "Sandwich": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.3, 0.225, 0.0, 0.0, 0.0)},
+    depth_max=CameraProfile().depth_max,
+)
 
 PR2 = RobotProfile(
     footprint=Footprint(length=0.668, width=0.668, margin=0.03),

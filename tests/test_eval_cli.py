@@ -48,17 +48,25 @@ def test_table_names_the_run_and_the_budget(capsys):
     assert [line.split()[0] for line in out.splitlines()[3:]] == ["nearest", "optimal"]
 
 
-def test_learning_continues_from_the_persisted_experience(capsys, tmp_path):
+def test_learning_reports_regret_and_continues_from_the_persisted_experience(capsys, tmp_path):
     store = tmp_path / "exp.sqlite"
     args = ["eval", "--object", "Cup", *DEFAULT_START, "--experience", str(store), "--format", "json"]
     assert main([*args, "--learn", "12"]) == 0
     first = json.loads(capsys.readouterr().out)
-    assert [p["trial"] for p in first] == list(range(12))
-    assert set(first[0]["costs"]) == {"paper-eu", "optimal"}
+    assert [p["trial"] for p in first] == list(range(13))  # the plans after 0, 1, ..., 12 missions
+    assert set(first[0]["costs"]) == {"optimal", "paper-eu", "nearest"}
+    bound = first[0]["truth_optimal_cost"]
+    assert all(p["truth_optimal_cost"] == bound for p in first)
+    for point in first:
+        assert point["regret"] == pytest.approx({name: cost / bound for name, cost in point["true_expected_costs"].items()})
     assert main([*args, "--learn", "3"]) == 0
     second = json.loads(capsys.readouterr().out)
-    assert [p["trial"] for p in second] == [12, 13, 14]
-    assert second[0]["experience_weight"] > first[-1]["experience_weight"]
+    assert [p["trial"] for p in second] == [12, 13, 14, 15]
+    assert second[0]["true_expected_costs"] == first[-1]["true_expected_costs"]  # the same store, the same plan
+    assert second[0]["experience_weight"] > first[0]["experience_weight"]
+    assert main([*args, "--learn", "2", "--format", "table"]) == 0
+    table = capsys.readouterr().out
+    assert f"optimal order on the truth: expected cost {bound:.2f}" in table and "optimal regret" in table
 
 
 @pytest.mark.parametrize("args, message", [

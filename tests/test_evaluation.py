@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from knowledge import evaluation as ev
+from knowledge.building_model import LearningParameters
 from knowledge.commonsense import LidstoneModel
 from knowledge.experience import ExperienceStore
 from knowledge.location_model import LocationModel
@@ -37,8 +38,8 @@ def office_building(rooms_without_places: tuple[Room, ...] = ()) -> SemanticMap:
     return SemanticMap(contents, TypeHierarchy({}))
 
 
-def knowledge_base(tmp_path=None, prior: str = "uniform", rooms_without_places: tuple[Room, ...] = ()
-                   ) -> KnowledgeBase:
+def knowledge_base(tmp_path=None, prior: str = "uniform", rooms_without_places: tuple[Room, ...] = (),
+                   learning: LearningParameters = LearningParameters()) -> KnowledgeBase:
     commonsense = LidstoneModel(COUNTS)
     sources = {"commonsense": commonsense}
     experience = None
@@ -50,7 +51,7 @@ def knowledge_base(tmp_path=None, prior: str = "uniform", rooms_without_places: 
         sources["experience"] = experience
     semantic_map = office_building(rooms_without_places)
     return KnowledgeBase(semantic_map, LocationModel(sources, None, prior, semantic_map.hierarchy),
-                         terms=TermTable({"mug": "Cup"}), experience=experience)
+                         terms=TermTable({"mug": "Cup"}), experience=experience, learning=learning)
 
 
 @pytest.fixture
@@ -165,29 +166,36 @@ def test_oracle_visits_one_place_and_succeeds_within_any_budget_above_its_cost(e
     assert oracle.mean_visits == 1.0 and oracle.ratio_to_oracle == 1.0 and oracle.success_rate == 1.0
 
 
-@pytest.mark.parametrize("prior, learners", [("counts", ("paper-eu", "optimal")), ("uniform", ("optimal",))])
-def test_learning_lowers_the_cost_and_a_second_run_continues(tmp_path, prior, learners):
-    """The truth: cups live in offices (commonsense says kitchens). Learning should find that out.
-
-    With the uniform room prior, P(ρ|x) ∝ Pexp(x|ρ) tends to 1 for every type the cup is ever found
-    in, so experience can only make offices as likely as kitchens: enough for `optimal` to reorder,
-    not for paper-eu, whose flat utility keeps the kitchens of both floors first."""
-    kb = knowledge_base(tmp_path, prior)
+def test_learning_finds_the_one_room_commonsense_ranks_low_and_a_second_run_continues(tmp_path):
+    """The truth: the cup is always in OfficeB2, upstairs at the far end; commonsense says kitchens first,
+    and no room-type model can single out one office among four. Learning this building's rooms can."""
+    kb = knowledge_base(tmp_path)
     evaluator = ev.Evaluator.build(kb, "Cup", RobotLocation(1, 0.0, 0.0))
     truth_file = tmp_path / "truth.yaml"
-    truth_file.write_text("OfficeA1: 1\nOfficeB1: 1\nOfficeA2: 1\nOfficeB2: 1\n")
+    truth_file.write_text("OfficeB2: 1\n")
     truth = ev.load_truth(truth_file, evaluator)
-    first = list(ev.learning_curve(evaluator, truth, 30, seed=0))
-    assert [p.trial for p in first] == list(range(30))
-    assert first[0].experience_weight == 0.0 and first[-1].experience_weight > 0.5
-    for name in learners:
-        assert first[-1].true_expected_costs[name] < 0.8 * first[0].true_expected_costs[name], name
+    points = list(ev.learning_curve(evaluator, truth, 20, seed=0))
+    assert [p.trial for p in points] == list(range(21))
+    assert points[0].regret["optimal"] > 1.5
+    assert points[-1].regret["optimal"] < 1.2
+    assert points[-1].regret["optimal"] < points[-1].regret["nearest"]
     kb.experience.close()
 
-    resumed = ev.Evaluator.build(knowledge_base(tmp_path, prior), "Cup", RobotLocation(1, 0.0, 0.0))
-    second = list(ev.learning_curve(resumed, truth, 5, seed=0))
-    assert [p.trial for p in second] == list(range(30, 35))
-    assert second[0].experience_weight == pytest.approx(ev.experience_weight(30))
+    resumed = ev.Evaluator.build(knowledge_base(tmp_path), "Cup", RobotLocation(1, 0.0, 0.0))
+    second = list(ev.learning_curve(resumed, truth, 2, seed=0))
+    assert [p.trial for p in second] == [20, 21, 22]
+    assert second[0].true_expected_costs == points[-1].true_expected_costs
+
+
+def test_room_types_alone_cannot_learn_which_office(tmp_path):
+    """The same missions with the room level switched off (its prior weight so large that sightings never
+    move it): the room-type model learns offices over kitchens, but all four offices alike."""
+    kb = knowledge_base(tmp_path, learning=LearningParameters(room_prior=1e12))
+    evaluator = ev.Evaluator.build(kb, "Cup", RobotLocation(1, 0.0, 0.0))
+    truth_file = tmp_path / "truth.yaml"
+    truth_file.write_text("OfficeB2: 1\n")
+    points = list(ev.learning_curve(evaluator, ev.load_truth(truth_file, evaluator), 20, seed=0))
+    assert points[-1].regret["optimal"] > 1.5
 
 
 def test_strategies_on_the_hand_made_building_take_the_orders_one_expects(evaluator: ev.Evaluator):

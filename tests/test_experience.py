@@ -11,12 +11,19 @@ from pathlib import Path
 
 import pytest
 
+from knowledge.building_model import Miss, Sighting
 from knowledge.commonsense import LidstoneModel, LocationTuple
-from knowledge.experience import ExperienceStore, ExperienceStoreError
+from knowledge.experience import SCHEMA_VERSION, ExperienceStore, ExperienceStoreError
 from knowledge.location_model import LocationModel
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
 SEED = [LocationTuple("Cup", "Kitchen")] * 3 + [LocationTuple("Cup", "OfficeRoom"), LocationTuple("Pen", "OfficeRoom")]
+OFFICE_SIGHTING = (Sighting("desk-south", "office-1"), ["OfficeRoom"])
+
+
+def see(store: ExperienceStore, object_class: str, mission: str = "m1", room_types=("OfficeRoom",)) -> None:
+    """A sighting from the office desk, adding a Pexp tuple per room type."""
+    store.record_outcome("building", mission, object_class, [(Sighting("desk-south", "office-1"), list(room_types))])
 
 
 def test_store_starts_from_commonsense_and_counts_updates(tmp_path: Path) -> None:
@@ -24,9 +31,9 @@ def test_store_starts_from_commonsense_and_counts_updates(tmp_path: Path) -> Non
     with ExperienceStore(path, SEED) as store:
         assert store.counts() == {("Cup", "Kitchen"): 3, ("Cup", "OfficeRoom"): 1, ("Pen", "OfficeRoom"): 1}
         before = store.lidstone().likelihood("Cup", "OfficeRoom")
-        store.record("Cup", "OfficeRoom")
-        store.record("Stapler", "OfficeRoom")
-        assert store.revision == 2 and store.observation_count() == 2
+        see(store, "Cup")
+        see(store, "Stapler")
+        assert store.revision == 2 and store.observation_count() == 2 and store.mission_count("building") == 1
         after = store.lidstone()
         assert after.likelihood("Cup", "OfficeRoom") == pytest.approx((2 + 0.5) / (4 + 0.5 * 3))
         assert before == pytest.approx((1 + 0.5) / (2 + 0.5 * 2))  # the new class also raised n to 3
@@ -43,7 +50,7 @@ def test_location_model_sees_new_experience(tmp_path: Path) -> None:
         model = LocationModel({"cs": LidstoneModel.from_tuples(SEED), "exp": store}, {"cs": 0.5, "exp": 0.5})
         first = model.probability("OfficeRoom", "Cup")
         for _ in range(10):
-            store.record("Cup", "OfficeRoom")
+            see(store, "Cup")
         assert model.probability("OfficeRoom", "Cup") > first
 
 
@@ -58,10 +65,13 @@ WRITER = textwrap.dedent("""
     import sys
     from knowledge.commonsense import LocationTuple
     from knowledge.experience import ExperienceStore
+    from knowledge.building_model import Miss, Sighting
     store = ExperienceStore(sys.argv[1], [LocationTuple("Cup", "Kitchen")] * 3)
     i = 0
-    while True:
-        store.record(f"Object{i % 7}", "OfficeRoom")
+    while True:  # each outcome: a mission of its own, a sighting with two room types and three misses
+        misses = [Miss(f"shelf-{k}", "lab", 1.0, 0.9) for k in range(3)]
+        store.record_outcome("building", f"mission-{i}", f"Object{i % 7}",
+                             [(Sighting("desk-south", "office-1"), ["OfficeRoom", "LaboratoryRoom"])], misses)
         i += 1
         print(i, flush=True)
 """)
@@ -87,7 +97,82 @@ def test_killed_writer_leaves_a_consistent_store_with_every_committed_update(tmp
     with ExperienceStore(path, []) as store:
         observations = store.observation_count()
         counts = store.counts()
-    assert observations >= confirmed  # everything it had reported committed is there
-    # counts and the observation log were written in the same transactions: never one without the other
+        missions = store.mission_count("building")
+        sightings = store._connection.execute("SELECT COUNT(*) FROM sightings").fetchone()[0]
+        misses = store._connection.execute("SELECT COUNT(*) FROM misses").fetchone()[0]
+    assert missions >= confirmed  # everything it had reported committed is there
+    # every outcome was one transaction: its tuples, its sighting and its misses, never a part of them
     assert counts.pop(("Cup", "Kitchen")) == 3
-    assert sum(counts.values()) == observations
+    assert sum(counts.values()) == observations == 2 * missions
+    assert sightings == missions and misses == 3 * missions
+
+
+SCHEMA_1 = """
+CREATE TABLE counts (object_class TEXT NOT NULL, room_type TEXT NOT NULL, count INTEGER NOT NULL CHECK (count > 0),
+                     PRIMARY KEY (object_class, room_type));
+CREATE TABLE observations (id INTEGER PRIMARY KEY AUTOINCREMENT, object_class TEXT NOT NULL,
+                           room_type TEXT NOT NULL, time REAL NOT NULL);
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+INSERT INTO counts VALUES ('Cup', 'Kitchen', 4), ('Cup', 'OfficeRoom', 1);
+INSERT INTO observations (object_class, room_type, time) VALUES ('Cup', 'Kitchen', 1.0);
+INSERT INTO meta VALUES ('initialised', '0');
+"""
+
+
+def old_store(path: Path) -> Path:
+    """A store as the project wrote it before it learned rooms and places (schema 1)."""
+    connection = sqlite3.connect(path)
+    connection.executescript(SCHEMA_1)
+    connection.close()
+    return path
+
+
+def test_a_store_of_the_older_schema_opens_migrated_with_its_counts(tmp_path: Path) -> None:
+    path = old_store(tmp_path / "old.sqlite")
+    with ExperienceStore(path, read_only=True) as store:  # read as it is: counts, and no sightings yet
+        assert store.counts()[("Cup", "Kitchen")] == 4 and store.room_evidence("building", "Cup").empty
+    with ExperienceStore(path, SEED) as store:  # opened for writing: migrated, not seeded again
+        assert store.counts() == {("Cup", "Kitchen"): 4, ("Cup", "OfficeRoom"): 1}
+        assert store.observation_count() == 1
+        see(store, "Cup")
+        assert store.room_evidence("building", "Cup").sightings == {("office-1", "desk-south"): 1}
+    raw = sqlite3.connect(path)
+    assert raw.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()[0] == str(SCHEMA_VERSION)
+    raw.close()
+
+
+def test_a_store_of_a_newer_schema_is_refused_and_left_alone(tmp_path: Path) -> None:
+    path = old_store(tmp_path / "new.sqlite")
+    raw = sqlite3.connect(path)
+    raw.execute("INSERT INTO meta VALUES ('schema', ?)", (str(SCHEMA_VERSION + 1),))
+    raw.commit()
+    raw.close()
+    before = path.read_bytes()
+    for read_only in (False, True):
+        with pytest.raises(ExperienceStoreError, match=f"new.sqlite: experience store of schema {SCHEMA_VERSION + 1}, "
+                                                       f"newer than this program's {SCHEMA_VERSION}"):
+            ExperienceStore(path, SEED, read_only=read_only)
+    assert path.read_bytes() == before
+
+
+def test_another_programs_database_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "notes.sqlite"
+    raw = sqlite3.connect(path)
+    raw.execute("CREATE TABLE notes (text TEXT)")
+    raw.close()
+    with pytest.raises(ExperienceStoreError, match="notes.sqlite: an SQLite file, but not an experience store"):
+        ExperienceStore(path, SEED)
+
+
+def test_misses_count_only_for_missions_that_never_saw_the_class(tmp_path: Path) -> None:
+    with ExperienceStore(tmp_path / "exp.sqlite", SEED) as store:
+        shelf = Miss("shelf-south", "lab", 1.2, 1.0)
+        store.record_outcome("building", "found", "Cup", [], [shelf])
+        see(store, "Cup", mission="found")  # later in the same mission: the cup was seen, the miss is explained
+        store.record_outcome("building", "failed", "Cup", [], [shelf, Miss("bench-west", "lab", 2.0, 0.5)])
+        store.record_outcome("other building", "elsewhere", "Cup", [], [shelf])
+        evidence = store.room_evidence("building", "Cup")
+        assert evidence.sightings == {("office-1", "desk-south"): 1}
+        assert [list(misses) for misses in evidence.unexplained] == [[("lab", "shelf-south", 1.0),
+                                                                       ("lab", "bench-west", 0.5)]]
+        assert store.room_evidence("building", "Sandwich").empty

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from knowledge.building_model import SearchOutcome, Sighting
 from knowledge.commonsense import LidstoneModel, LocationTuple
 from knowledge.location_model import LocationModel
 from knowledge.model import Elevator, Level, MapContents, ObjectInstance, Place, Pose, Room, Size
@@ -189,9 +190,14 @@ def test_unknown_object_term_is_named(kb: KnowledgeBase) -> None:
 def test_recorded_experience_moves_the_ranking(tmp_path: Path) -> None:
     kb = KnowledgeBase.load(experience_path=tmp_path / "exp.sqlite", weights={"commonsense": 0.5, "experience": 0.5})
     before = {r.room: r.probability for r in kb.rank_rooms("Sandwich", START)}
+    place = next(p.name for p in kb.map.places if p.room == "f2-kitchen")
     for _ in range(20):
-        assert kb.record_observation("sandwich", "f2-kitchen") == ["Kitchen"]
+        assert kb.record_outcome(SearchOutcome("sandwich", (Sighting(place, "f2-kitchen"),))) == {"f2-kitchen": ["Kitchen"]}
     after = kb.rank_rooms("Sandwich", START)
-    assert after[1].room in {"f3-kitchen", "f2-kitchen"}  # kitchens now beat the far restaurant
-    assert {r.room: r.probability for r in after}["f2-kitchen"] > before["f2-kitchen"]
+    probability = {r.room: r.probability for r in after}
+    assert after[1].room == "f2-kitchen"  # now second only to the lab-kitchen the robot stands in
+    assert probability["f2-kitchen"] > before["f2-kitchen"]
+    assert probability["f2-kitchen"] > probability["f3-kitchen"]  # this kitchen, not every kitchen
+    places = {r.place: r.probability for r in kb.rank_places("Sandwich", START)}
+    assert places[place] == max(p for name, p in places.items() if name.startswith("f2-kitchen"))
     assert kb.experience is not None and kb.experience.observation_count() == 20

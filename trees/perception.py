@@ -12,6 +12,7 @@ from knowledge.model import ObjectInstance, Pose, Size
 from knowledge.robot_profile import PR2
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
+from trees.learning import record_sightings
 from trees.manipulation import DEFAULT_STANDOFF, approach_pose, nearer_place
 
 SAME_OBJECT_RADIUS = 0.3  # metres: a detection this close to a known instance's last pose is that instance
@@ -140,9 +141,9 @@ class Perceive(RobotActionLeaf):
 
 
 class RecordObservations(ContextLeaf):
-    """Record every detection as a perception event of a map instance, and in the experience store through
-    KnowledgeBase.record_observation (a tuple per model room type the room is an instance of, the same rule
-    as `eval --learn`), so that later rankings learn from what the robot saw."""
+    """Record every detection as a perception event of a map instance, and in the experience store as a
+    sighting from the candidate's place (`trees.learning.record_sightings`: KnowledgeBase.record_outcome, the
+    one learning call, which `eval --learn` makes too), so that later rankings learn from what the robot saw."""
 
     def __init__(self, name: str = "Record observations"):
         super().__init__(name, reads=[keys.DETECTIONS, keys.CANDIDATE], writes=[keys.SEEN])
@@ -151,11 +152,10 @@ class RecordObservations(ContextLeaf):
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         seen = [keys.SeenObject(self._instance_for(d), d) for d in self.bb.get(keys.DETECTIONS)]
         context = self.context
-        learns = context.kb.experience is not None and candidate.room is not None
+        room_types = record_sightings(context, candidate, [item.detection for item in seen])
         for item in seen:
             x, y, z = item.detection.position
             context.semantic_map.record_observation(item.name, Pose(x, y, z), context.clock())
-            room_types = context.kb.record_observation(item.detection.object_class, candidate.room) if learns else []
             context.events.emit("observation", leaf=self.name, instance=item.name, room=candidate.room,
                                 room_types=room_types, logo=item.detection.logo, position=[x, y, z])
         self.bb.set(keys.SEEN, seen)

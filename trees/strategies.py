@@ -23,6 +23,7 @@ from py_trees.common import Access, Status
 from trees import blackboard_keys as keys
 from trees.background import budget_left
 from trees.base import ContextLeaf, UsesContext
+from trees.learning import RecordMisses
 from trees.motion import go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
 from trees.queries import (EU_ORDERS, GREEDY_EU, PendingOrder, QueryCommonsenseLocations, QueryKnownInstances,
@@ -199,11 +200,12 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
 
 
 def visit_subtree(label: str) -> py_trees.behaviour.Behaviour:
-    """Go to one candidate, look, record what was seen, check it against the description."""
+    """Go to one candidate, look (recording a miss if nothing was seen), record what was seen, check it against
+    the description."""
     return py_trees.composites.Sequence(f"{label} / visit candidate", memory=True, children=[
         go_to(f"{label} / go to candidate"),
         NoteRoomVisited(f"{label} / note room visited"),
-        Perceive(f"{label} / perceive"),
+        RecordMisses(f"{label} / record misses", Perceive(f"{label} / perceive")),
         RecordObservations(f"{label} / record observations"),
         CheckAttributes(f"{label} / check attributes"),
     ])

@@ -2,8 +2,9 @@
 
 Every strategy searches the same trials; figures per strategy: success rate within a travel budget,
 mean and median travel cost until found, mean places visited, mean cost over the oracle's, and the
-exact expected cost of its order under the belief. With --learn N it instead runs N trials of the
-experience loop (plan, find, record) and prints how the cost falls as experience accumulates.
+exact expected cost of its order under the belief. With --learn N it instead runs N missions of the
+experience loop (plan, find, record) and prints, after 0..N missions, each strategy's exact expected cost
+under the truth, that of the optimal order planned on the truth itself, and their ratio, the regret.
 """
 from __future__ import annotations
 
@@ -20,13 +21,13 @@ from tqdm import tqdm
 from executive.cli import SUBCOMMANDS
 from executive.commands.knowledge_options import INPUT_ERRORS, add_knowledge_arguments, finite_float, load_knowledge
 from executive.errors import InputError
-from knowledge.evaluation import (EXPERIENCE_HALF_WEIGHT, TRUTH_BELIEF, Evaluation, EvaluationError, Evaluator,
-                                  LearningPoint, StrategyResult, TruthFormatError, evaluate, learning_curve,
-                                  resolve_truth)
+from knowledge.evaluation import (EXPERIENCE_HALF_WEIGHT, LEARNING_STRATEGIES, TRUTH_BELIEF, Evaluation,
+                                  EvaluationError, Evaluator, LearningPoint, StrategyResult, TruthFormatError, evaluate,
+                                  learning_curve, resolve_truth)
 from knowledge.search_strategies import ORACLE, STRATEGY_NAMES, ProblemError
 
 EVAL_ERRORS = (*INPUT_ERRORS, TruthFormatError, EvaluationError, ProblemError)
-LEARNING_BLOCK = 10  # trials per row of the learning table
+LEARNING_BLOCK = 10  # missions per row of the learning table
 
 
 def add_problem_arguments(parser: argparse.ArgumentParser) -> None:
@@ -41,7 +42,7 @@ def add_problem_arguments(parser: argparse.ArgumentParser) -> None:
 def add_strategies_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--strategies", type=_names, default=list(STRATEGY_NAMES), metavar="A,B,...",
                         help=f"strategies to compare (default all: {','.join(STRATEGY_NAMES)}; "
-                             f"--learn: paper-eu,optimal)")
+                             f"--learn: {','.join(LEARNING_STRATEGIES)}, the first searches the missions)")
 
 
 def add_trial_arguments(parser: argparse.ArgumentParser) -> None:
@@ -58,7 +59,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                                    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_problem_arguments(parser)
     add_trial_arguments(parser)
-    parser.add_argument("--learn", type=int, metavar="N", help="run N trials of the experience loop instead (needs --experience FILE)")
+    parser.add_argument("--learn", type=int, metavar="N", help="run N missions of the experience loop instead (needs --experience FILE)")
     parser.add_argument("--half-weight", type=int, default=EXPERIENCE_HALF_WEIGHT, metavar="N",
                         help="observations at which experience gets weight 1/2 in --learn (default %(default)s)")
     parser.add_argument("--sim", type=int, metavar="K2",
@@ -122,7 +123,9 @@ def run_learning(args: argparse.Namespace, evaluator: Evaluator) -> list[Learnin
         raise InputError(f"--half-weight must be at least 1, got {args.half_weight}")
     strategies = [name for name in args.strategies if name != ORACLE]
     if args.strategies == list(STRATEGY_NAMES):
-        strategies = ["paper-eu", "optimal"]
+        strategies = list(LEARNING_STRATEGIES)
+    if not strategies:
+        raise InputError("--learn needs a strategy that searches (the oracle does not)")
     try:
         truth = resolve_truth(args.truth, evaluator)
         return list(learning_curve(evaluator, truth, args.learn, args.seed, strategies, args.half_weight,
@@ -171,7 +174,8 @@ def run_simulation(args: argparse.Namespace, evaluator: Evaluator, evaluation: E
 
 def _point_json(point: LearningPoint) -> dict[str, object]:
     return {"trial": point.trial, "experience_weight": point.experience_weight, "truth_place": point.truth_place,
-            "costs": point.costs, "true_expected_costs": point.true_expected_costs}
+            "costs": point.costs, "true_expected_costs": point.true_expected_costs,
+            "truth_optimal_cost": point.truth_optimal_cost, "regret": point.regret}
 
 
 def _layout(header: Sequence[str], body: Sequence[Sequence[str]]) -> str:
@@ -199,16 +203,21 @@ def comparison_table(evaluation: Evaluation, evaluator: Evaluator) -> str:
 
 
 def learning_table(points: Sequence[LearningPoint]) -> str:
-    """Blocks of LEARNING_BLOCK trials: the experience weight, the mean sampled cost and the exact
-    expected cost under the truth of each strategy's route at the block's first trial."""
+    """A row every LEARNING_BLOCK missions and one for the last point: the experience weight, the mean
+    sampled cost of the block's draws, and at the row's point each strategy's exact expected cost under the
+    truth and its regret (over the optimal order planned on the truth, whose cost the header gives)."""
     if not points:
-        return "(no trials)"
+        return "(no missions)"
     names = list(points[0].costs)
-    header = ["trials", "exp. weight", *[f"{n} mean" for n in names], *[f"{n} E[truth]" for n in names]]
+    header = ["missions", "exp. weight", *[f"{n} mean" for n in names], *[f"{n} E[truth]" for n in names],
+              *[f"{n} regret" for n in names]]
+    rows = list(range(0, len(points), LEARNING_BLOCK))
+    if rows[-1] != len(points) - 1:
+        rows.append(len(points) - 1)
     body = []
-    for first in range(0, len(points), LEARNING_BLOCK):
-        block = points[first:first + LEARNING_BLOCK]
-        body.append([f"{block[0].trial}-{block[-1].trial}", f"{block[0].experience_weight:.2f}",
+    for first in rows:
+        block, point = points[first:first + LEARNING_BLOCK], points[first]
+        body.append([str(point.trial), f"{point.experience_weight:.2f}",
                      *[f"{sum(p.costs[n] for p in block) / len(block):.2f}" for n in names],
-                     *[f"{block[0].true_expected_costs[n]:.2f}" for n in names]])
-    return _layout(header, body)
+                     *[f"{point.true_expected_costs[n]:.2f}" for n in names], *[f"{point.regret[n]:.3f}" for n in names]])
+    return f"optimal order on the truth: expected cost {points[0].truth_optimal_cost:.2f}\n" + _layout(header, body)

@@ -2,7 +2,7 @@
 
   plot heatmap --from-room ROOM --out FILE              path costs from a room on every floor (paper fig. 4)
   plot strategies --object ... --out FILE               cost distributions of the strategies over trials
-  plot learning --object ... --experience DB --learn N --out FILE   the cost falling with experience
+  plot learning --object ... --experience DB --learn N --out FILE   regret falling with experience
 """
 from __future__ import annotations
 
@@ -36,10 +36,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     strategies.add_argument("--out", required=True, type=Path, metavar="FILE", help="PNG to write")
     strategies.set_defaults(func=run_strategies)
 
-    learning = kinds.add_parser("learning", help="expected cost as the experience model grows")
+    learning = kinds.add_parser("learning", help="each strategy's regret as the robot learns the building")
     add_problem_arguments(learning)
     add_strategies_argument(learning)
-    learning.add_argument("--learn", type=int, default=100, metavar="N", help="trials of the loop (default 100)")
+    learning.add_argument("--learn", type=int, default=60, metavar="N", help="missions of the loop (default 60)")
     learning.add_argument("--half-weight", type=int, default=EXPERIENCE_HALF_WEIGHT, metavar="N",
                           help="observations at which experience gets weight 1/2 (default %(default)s)")
     learning.add_argument("--out", required=True, type=Path, metavar="FILE", help="PNG to write")
@@ -87,8 +87,8 @@ def run_learning_plot(args: argparse.Namespace) -> int:
     _check_out(args.out)
     evaluator = build_evaluator(args, learning=True)
     points = run_learning(args, evaluator)
-    title = (f"{evaluator.kb.map.name}: learning where {evaluator.concept}s are "
-             f"(truth: {Path(args.truth).name if args.truth else 'default'}, prior {args.prior})")
+    title = (f"{evaluator.kb.map.name}: learning where {evaluator.concept}s are from floor {evaluator.robot.floor} "
+             f"(truth: {Path(args.truth).name if args.truth else 'default'}, seed {args.seed})")
     _plots().learning_plot(points, title, args.out)
     print(args.out)
     return 0

@@ -1,0 +1,273 @@
+"""The location model that learns this building: where objects of a class are, room by room and place by place.
+
+The room-type model (P(ρ|x), commonsense and experience combined, knowledge/location_model.py) says how
+likely a room of each type is; it cannot say that in *this* building cups are in Anna's office and never
+in the lab. This model takes it as the prior of a hierarchical Dirichlet-multinomial (a Dirichlet tree)
+over the building's search sites — its places, and the centre of every room that has none:
+
+    room shares   θ ~ Dirichlet(α·R·m),   m_r = the room's type probability, normalised over the R rooms
+    site shares   φ_r ~ Dirichlet(β, ..., β)   over the room's |r| sites
+
+and each sighting of an object of the class at site s of room r is one draw (r, s). The belief the
+planners use is the posterior mean, in closed form:
+
+    P(s) = (α·R·m_r + n_r) / (α·R + N) · (β + n_s) / (β·|r| + Σ_{s' in r} n_s')
+
+α (`room_prior`) is the type model's weight in sightings per room: a room of average probability keeps
+its type's share until about α sightings say otherwise; β (`site_prior`) the even split's weight in
+sightings per site. With no sightings the belief is exactly the room-type model's (each room's
+probability split evenly over its sites), so rankings without experience are unchanged.
+
+A search that looked and missed: if the mission saw an object of the class somewhere, its location is
+known and the misses say nothing more about the building's distribution (each mission's object is a
+fresh draw); a mission that never saw one still had it somewhere, so it counts as one sighting of
+uncertain site, shared over the sites in proportion to P(s)·Π(1 − reliability) of the views that
+missed there (EM: its share and the posterior mean are iterated to their fixed point). A view's
+reliability is the detector's measured rate by distance (PR2.detection) averaged over the surface the
+robot searched from there (the top of the furniture a place faces, else the room's floor).
+
+The ranking's per-room probability is the type probability re-weighted by the learned room share
+(θ_r / m_r), which is θ_r times the type probabilities' total; a site's, its room's re-weighted by its
+learned share of the room (|r|·φ_rs). Both equal P(ρ|x) without experience (the paper's Table I).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from knowledge.model import Furniture, Room
+from knowledge.robot_profile import PR2, RobotProfile
+from knowledge.semantic_map import SemanticMap
+
+EM_ROUNDS = 50  # at most this many rounds for missions that never saw the object (it converges in a few)
+EM_TOLERANCE = 1e-12
+SURFACE_SAMPLES = 9  # points per side of the grid a searched surface is averaged over
+
+
+@dataclass(frozen=True)
+class LearningParameters:
+    """The model's two prior weights (docs/evaluation.md says how they were chosen)."""
+
+    room_prior: float = 1.0  # α: sightings per room the room-type model's room shares are worth
+    site_prior: float = 1.0  # β: sightings per site the even split of a room over its sites is worth
+
+    def __post_init__(self) -> None:
+        for name in ("room_prior", "site_prior"):
+            value = getattr(self, name)
+            if not (value > 0 and math.isfinite(value)):
+                raise ValueError(f"{name} must be positive and finite, got {value}")
+
+
+@dataclass(frozen=True)
+class Sighting:
+    """An object of the class was seen from `site` (a place, or a place-less room's centre)."""
+
+    site: str
+    room: str | None
+
+
+@dataclass(frozen=True)
+class Miss:
+    """The robot searched from `site` and saw no object of the class; an object there would have been seen
+    with probability `reliability` (from the detector's rate at `distance`, m, the mean from the base to the
+    searched surface)."""
+
+    site: str
+    room: str | None
+    distance: float
+    reliability: float
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.reliability <= 1.0:
+            raise ValueError(f"a miss's reliability must be in [0, 1], got {self.reliability}")
+
+
+@dataclass(frozen=True)
+class SearchOutcome:
+    """What one search (a mission, or a part of one) learned about where objects of a class are."""
+
+    object_class: str
+    sightings: tuple[Sighting, ...] = ()
+    misses: tuple[Miss, ...] = ()
+
+
+@dataclass(frozen=True)
+class RoomEvidence:
+    """The experience store's evidence on one class in one map.
+
+    `sightings`: (room, site) -> number of sightings there; `unexplained`: per mission that never saw an
+    object of the class, its misses as (room, site, reliability)."""
+
+    sightings: Mapping[tuple[str | None, str], int] = field(default_factory=dict)
+    unexplained: Sequence[Sequence[tuple[str | None, str, float]]] = ()
+
+    @property
+    def empty(self) -> bool:
+        return not self.sightings and not self.unexplained
+
+
+@dataclass(frozen=True)
+class SearchSites:
+    """The sites a map is searched from: its places, and the centre of every room without one (named after
+    the room: the paper ranks rooms, and eng2 has places in 2 of its 77 rooms)."""
+
+    names: tuple[str, ...]
+    rooms: tuple[str | None, ...]
+    room_index: np.ndarray  # (n,) index into semantic_map.rooms, -1 for a place in no room
+    levels: tuple[str, ...]
+    xy: np.ndarray  # (n, 2)
+    group: np.ndarray  # (n,) the site's room index; a site in no room is a group of its own (index >= rooms)
+    group_size: np.ndarray  # (groups,) sites per group
+    room_count: int
+    index: Mapping[str, int] = field(repr=False)
+
+    @property
+    def size(self) -> int:
+        return len(self.names)
+
+
+def search_sites(semantic_map: SemanticMap) -> SearchSites:
+    rooms = semantic_map.rooms
+    room_position = {room.name: i for i, room in enumerate(rooms)}
+    with_places = {place.room for place in semantic_map.places}
+    stands = [(p.name, p.room, p.level, p.pose.xy()) for p in semantic_map.places]
+    stands += [(r.name, r.name, r.level, r.pose.xy()) for r in rooms if r.name not in with_places]
+    room_index = np.array([room_position.get(room, -1) if room else -1 for _, room, _, _ in stands], dtype=int)
+    group = room_index.copy()
+    outside = np.flatnonzero(room_index < 0)
+    group[outside] = len(rooms) + np.arange(len(outside))
+    return SearchSites(tuple(name for name, _, _, _ in stands), tuple(room for _, room, _, _ in stands), room_index,
+                       tuple(level for _, _, level, _ in stands),
+                       np.array([xy for _, _, _, xy in stands], dtype=float).reshape(-1, 2), group,
+                       np.bincount(group, minlength=len(rooms) + len(outside)), len(rooms),
+                       {name: i for i, (name, _, _, _) in enumerate(stands)})
+
+
+@dataclass(frozen=True)
+class SiteBeliefs:
+    """One class's beliefs over a map's search sites (read-only arrays)."""
+
+    belief: np.ndarray  # (sites,) P(the object is at the site), sums to 1
+    site_probability: np.ndarray  # (sites,) the ranking's P: its room's, re-weighted by the site's learned share
+    room_probability: np.ndarray  # (rooms,) the ranking's P: the type probability re-weighted by the room's share
+    evidence: float  # missions' worth of evidence behind it (sightings plus missions that saw nothing)
+
+
+def _split_evenly(sites: SearchSites, room_weight: np.ndarray) -> np.ndarray:
+    """Each room's weight split evenly over its sites, normalised; uniform if no room has any."""
+    per_site = np.where(sites.room_index >= 0, room_weight[np.maximum(sites.room_index, 0)], 0.0)
+    share = per_site / sites.group_size[sites.group]
+    total = share.sum()
+    return share / total if total > 0 else np.full(sites.size, 1.0 / sites.size)
+
+
+def _counts(sites: SearchSites, evidence: RoomEvidence) -> tuple[np.ndarray, np.ndarray]:
+    """(sightings per site, sightings per group at sites this map does not have: they tell the room only)."""
+    at_site = np.zeros(sites.size)
+    room_only = np.zeros(len(sites.group_size))
+    room_position = {sites.rooms[i]: int(sites.room_index[i]) for i in range(sites.size) if sites.room_index[i] >= 0}
+    for (room, site), count in evidence.sightings.items():
+        i = sites.index.get(site)
+        if i is not None and sites.rooms[i] == room:
+            at_site[i] += count
+        elif room in room_position:
+            room_only[room_position[room]] += count
+    return at_site, room_only
+
+
+def _miss_factors(sites: SearchSites, evidence: RoomEvidence) -> np.ndarray:
+    """(missions, sites): per mission that saw nothing, Π(1 − reliability) of its misses at each site."""
+    factors = np.ones((len(evidence.unexplained), sites.size))
+    for k, misses in enumerate(evidence.unexplained):
+        for _, site, reliability in misses:
+            i = sites.index.get(site)
+            if i is not None:
+                factors[k, i] *= 1.0 - reliability
+    return factors
+
+
+def _posterior(sites: SearchSites, prior_share: np.ndarray, at_site: np.ndarray, room_only: np.ndarray,
+               parameters: LearningParameters) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(belief per site, room share per group, site share within its group) of the Dirichlet tree's mean."""
+    kappa, beta = parameters.room_prior * len(prior_share), parameters.site_prior
+    group_counts = np.bincount(sites.group, at_site, minlength=len(prior_share)) + room_only
+    placed = np.bincount(sites.group, at_site, minlength=len(prior_share))
+    room_share = (kappa * prior_share + group_counts) / (kappa + group_counts.sum())
+    site_share = (beta + at_site) / (beta * sites.group_size[sites.group] + placed[sites.group])
+    return room_share[sites.group] * site_share, room_share, site_share
+
+
+def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEvidence,
+                    parameters: LearningParameters) -> SiteBeliefs:
+    """The posterior beliefs over `sites` given each room's type probability `room_prior` and the evidence."""
+    room_prior = np.asarray(room_prior, dtype=float)
+    groups = len(sites.group_size)
+    site_prior = np.where(sites.room_index >= 0, room_prior[np.maximum(sites.room_index, 0)], 0.0)
+    if evidence.empty:
+        return _frozen(SiteBeliefs(_split_evenly(sites, room_prior), site_prior, room_prior.copy(), 0.0))
+    group_prior = np.zeros(groups)
+    group_prior[:sites.room_count] = room_prior
+    total = group_prior.sum()
+    prior_share = group_prior / total if total > 0 else sites.group_size / sites.size
+    scale = total if total > 0 else 1.0
+    at_site, room_only = _counts(sites, evidence)
+    factors = _miss_factors(sites, evidence)
+    imputed = np.zeros(sites.size)
+    for _ in range(EM_ROUNDS if len(factors) else 1):
+        belief, room_share, site_share = _posterior(sites, prior_share, at_site + imputed, room_only, parameters)
+        if not len(factors):
+            break
+        weights = factors * belief[np.newaxis, :]
+        totals = weights.sum(axis=1, keepdims=True)
+        updated = (weights / np.where(totals > 0, totals, 1.0)).sum(axis=0)
+        converged = np.abs(updated - imputed).max() <= EM_TOLERANCE
+        imputed = updated
+        if converged:
+            break
+    belief, room_share, site_share = _posterior(sites, prior_share, at_site + imputed, room_only, parameters)
+    room_probability = room_share[:sites.room_count] * scale
+    site_probability = room_share[sites.group] * scale * sites.group_size[sites.group] * site_share
+    evidence_total = float(at_site.sum() + room_only.sum() + len(factors))
+    return _frozen(SiteBeliefs(belief, site_probability, room_probability, evidence_total))
+
+
+def _frozen(beliefs: SiteBeliefs) -> SiteBeliefs:
+    for array in (beliefs.belief, beliefs.site_probability, beliefs.room_probability):
+        array.setflags(write=False)
+    return beliefs
+
+
+# --- how reliable a view was ------------------------------------------------------------------------------
+def searched_surface(semantic_map: SemanticMap, site: str) -> tuple[float, float, float, float, float]:
+    """(x, y, depth, width, yaw) of what a search from `site` covers: the top of the furniture the place
+    faces; for a place facing nothing or a room's centre, the room's floor."""
+    entity = semantic_map.entity(site)
+    holder = getattr(entity, "in_front_of", None)
+    furniture = semantic_map.entity(holder) if holder is not None else None
+    if isinstance(furniture, Furniture):
+        box = furniture
+    else:
+        room = entity if isinstance(entity, Room) else semantic_map.entity(entity.room) \
+            if getattr(entity, "room", None) else None
+        if not isinstance(room, Room):
+            pose = entity.pose
+            return pose.x, pose.y, 0.0, 0.0, 0.0
+        box = room
+    return box.pose.x, box.pose.y, box.size.depth, box.size.width, box.pose.yaw
+
+
+def miss_at(semantic_map: SemanticMap, site: str, room: str | None, stand_xy: tuple[float, float],
+            object_class: str, profile: RobotProfile = PR2) -> Miss:
+    """The miss of a search from `site` with the base at `stand_xy`: the detector's measured rate by distance,
+    averaged over a grid on the searched surface (an object there is equally likely anywhere on it)."""
+    x, y, depth, width, yaw = searched_surface(semantic_map, site)
+    steps = (np.arange(SURFACE_SAMPLES) + 0.5) / SURFACE_SAMPLES - 0.5
+    u, v = np.meshgrid(steps * depth, steps * width)
+    px = x + u * math.cos(yaw) - v * math.sin(yaw)
+    py = y + u * math.sin(yaw) + v * math.cos(yaw)
+    distances = np.hypot(px - stand_xy[0], py - stand_xy[1]).ravel()
+    rates = [profile.detection.rate(object_class, float(d)) for d in distances]
+    return Miss(site, room, float(distances.mean()), float(np.mean(rates)))
