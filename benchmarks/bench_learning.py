@@ -69,7 +69,7 @@ def regrets(case: Case, parameters: LearningParameters, checkpoints: list[int], 
                                 learning=parameters)
         evaluator = ev.Evaluator.build(kb, case.object, RobotLocation(case.floor, *case.xy))
         truth = ev.default_truth(evaluator)
-        bound = plan("optimal", evaluator.with_belief(truth)).expected_cost
+        bound = evaluator.truth_optimal_cost(truth)
         sources = dict(kb.location_model.sources)
         result = {}
         for mission in range(max(checkpoints) + 1):

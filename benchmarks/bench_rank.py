@@ -1,13 +1,19 @@
 """Ranking speed on a generated building: prints JSON with load times and per-query medians.
 
     .venv/bin/python benchmarks/bench_rank.py [--floors 20 --rooms 50 --places 4 --queries 50]
-        [--mission-floors 10 --mission-rooms 30 --orders paper-eu,nearest,optimal --repeats 5]
+        [--mission-floors 10 --mission-rooms 30 --orders paper-eu,nearest,optimal --repeats 5] [--missions 100]
 
 Measures: writing and loading the building (knowledge.maps.load_map), building the knowledge base
 (path-cost and ranking indices), and the median wall time of one full query — rank every room, and
 every place, for an object term from a random robot pose (term resolution, P(ρ|x), path costs,
 utilities, sort and result rows included). The first query per object class fills the probability
 cache; it is reported separately.
+
+`learned` is the same query once the robot has learned the building: an experience store holding
+--missions missions (a sighting of the object at a random place each; every tenth mission saw nothing and
+left 20 misses): `cached_rank_places_ms`, the median query while nothing new is recorded, and
+`after_update_rank_places_ms`, the median query right after a mission's outcome was recorded (the store's
+evidence read again and the posterior, its EM for the missions that saw nothing included, recomputed).
 
 `mission_rank` is the ranking as a mission does it: the commonsense RankCandidates leaf of the tree
 (py_trees, a Cup from a robot standing at the first place) on the project's building and on a generated
@@ -33,6 +39,7 @@ import py_trees  # noqa: E402
 from py_trees.common import Access, Status  # noqa: E402
 
 from executive.robot import PlanarPose  # noqa: E402
+from knowledge.building_model import Miss, SearchOutcome, Sighting  # noqa: E402
 from knowledge.commonsense import LidstoneModel, load_tuples  # noqa: E402
 from knowledge.generated import write_generated_building  # noqa: E402
 from knowledge.location_model import LocationModel  # noqa: E402
@@ -82,6 +89,36 @@ def time_rank_leaf(kb: KnowledgeBase, order: str, repeats: int) -> dict[str, flo
             "ranked_ms": round(statistics.median(ranked) * 1000, 2), "ticks": int(statistics.median(ticks))}
 
 
+def time_learned_queries(building: Path, missions: int, poses: list[RobotLocation], seed: int) -> dict[str, float]:
+    """Median rank_places times with an experience store of `missions` missions: cached, and after an update."""
+    rng = np.random.default_rng(seed)
+    with tempfile.TemporaryDirectory() as directory:
+        kb = KnowledgeBase.load(building, experience_path=Path(directory) / "experience.sqlite")
+        places = kb.map.places
+
+        def outcome(k: int) -> SearchOutcome:
+            picks = [places[int(i)] for i in rng.integers(len(places), size=20)]
+            if k % 10 == 9:
+                return SearchOutcome("Cup", misses=tuple(Miss(p.name, p.room, 1.0, 0.9) for p in picks))
+            return SearchOutcome("Cup", (Sighting(picks[0].name, picks[0].room),))
+
+        for k in range(missions):
+            kb.record_outcome(outcome(k), mission=f"mission-{k}")
+        cached, updated = [], []
+        for k, pose in enumerate(poses):
+            started = time.perf_counter()
+            kb.rank_places("cup", pose)
+            cached.append(time.perf_counter() - started)
+            kb.record_outcome(outcome(k), mission=f"mission-{missions + k}")
+            started = time.perf_counter()
+            kb.rank_places("cup", pose)
+            updated.append(time.perf_counter() - started)
+        kb.experience.close()
+    return {"missions": missions, "cached_rank_places_ms": round(statistics.median(cached) * 1000, 2),
+            "after_update_rank_places_ms": round(statistics.median(updated) * 1000, 2),
+            "max_after_update_rank_places_ms": round(max(updated) * 1000, 2)}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--floors", type=int, default=20)
@@ -93,17 +130,18 @@ def main() -> None:
     parser.add_argument("--mission-rooms", type=int, default=30, help="rooms per floor of that building")
     parser.add_argument("--orders", default="paper-eu,nearest,optimal", help="search orders of the mission ranking")
     parser.add_argument("--repeats", type=int, default=5, help="mission rankings per order (the median is reported)")
+    parser.add_argument("--missions", type=int, default=100, help="missions in the experience store of `learned`")
     args = parser.parse_args()
 
-    with tempfile.TemporaryDirectory() as directory:
-        path = Path(directory) / "generated.yaml"
-        started = time.perf_counter()
-        write_generated_building(path, floors=args.floors, rooms_per_floor=args.rooms,
-                                 places_per_room=args.places, seed=args.seed)
-        write_s = time.perf_counter() - started
-        started = time.perf_counter()
-        semantic_map = load_map(path)
-        load_s = time.perf_counter() - started
+    directory = tempfile.TemporaryDirectory()
+    path = Path(directory.name) / "generated.yaml"
+    started = time.perf_counter()
+    write_generated_building(path, floors=args.floors, rooms_per_floor=args.rooms,
+                             places_per_room=args.places, seed=args.seed)
+    write_s = time.perf_counter() - started
+    started = time.perf_counter()
+    semantic_map = load_map(path)
+    load_s = time.perf_counter() - started
 
     started = time.perf_counter()
     model = LocationModel({"commonsense": LidstoneModel.from_tuples(load_tuples())}, hierarchy=semantic_map.hierarchy)
@@ -126,6 +164,9 @@ def main() -> None:
             started = time.perf_counter()
             query(term, pose)
             timings[name].append(time.perf_counter() - started)
+
+    learned = time_learned_queries(path, args.missions, poses, args.seed)
+    directory.cleanup()
 
     mission_rank = {}
     with tempfile.TemporaryDirectory() as directory:
@@ -150,6 +191,7 @@ def main() -> None:
         "median_rank_rooms_ms": round(statistics.median(timings["rank_rooms"]) * 1000, 2),
         "median_rank_places_ms": round(statistics.median(timings["rank_places"]) * 1000, 2),
         "max_rank_places_ms": round(max(timings["rank_places"]) * 1000, 2),
+        "learned": learned,
         "mission_rank": mission_rank,
     }, indent=2))
 

@@ -5,16 +5,16 @@ likely a room of each type is; it cannot say that in *this* building cups are in
 in the lab. This model takes it as the prior of a hierarchical Dirichlet-multinomial (a Dirichlet tree)
 over the building's search sites — its places, and the centre of every room that has none:
 
-    room shares   θ ~ Dirichlet(α·R·m),   m_r = the room's type probability, normalised over the R rooms
+    room shares   θ ~ Dirichlet(κ·m),   m_r = the room's type probability, normalised over the rooms
     site shares   φ_r ~ Dirichlet(β, ..., β)   over the room's |r| sites
 
 and each sighting of an object of the class at site s of room r is one draw (r, s). The belief the
 planners use is the posterior mean, in closed form:
 
-    P(s) = (α·R·m_r + n_r) / (α·R + N) · (β + n_s) / (β·|r| + Σ_{s' in r} n_s')
+    P(s) = (κ·m_r + n_r) / (κ + N) · (β + n_s) / (β·|r| + Σ_{s' in r} n_s')
 
-α (`room_prior`) is the type model's weight in sightings per room: a room of average probability keeps
-its type's share until about α sightings say otherwise; β (`site_prior`) the even split's weight in
+κ (`room_prior`) is the room-type model's weight in missions: after κ sightings of the class the
+building's own counts and the type model weigh the same; β (`site_prior`) the even split's weight in
 sightings per site. With no sightings the belief is exactly the room-type model's (each room's
 probability split evenly over its sites), so rankings without experience are unchanged.
 
@@ -51,7 +51,7 @@ SURFACE_SAMPLES = 9  # points per side of the grid a searched surface is average
 class LearningParameters:
     """The model's two prior weights (docs/evaluation.md says how they were chosen)."""
 
-    room_prior: float = 1.0  # α: sightings per room the room-type model's room shares are worth
+    room_prior: float = 20.0  # κ: missions' worth of evidence the room-type model's room shares are
     site_prior: float = 1.0  # β: sightings per site the even split of a room over its sites is worth
 
     def __post_init__(self) -> None:
@@ -192,7 +192,7 @@ def _miss_factors(sites: SearchSites, evidence: RoomEvidence) -> np.ndarray:
 def _posterior(sites: SearchSites, prior_share: np.ndarray, at_site: np.ndarray, room_only: np.ndarray,
                parameters: LearningParameters) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(belief per site, room share per group, site share within its group) of the Dirichlet tree's mean."""
-    kappa, beta = parameters.room_prior * len(prior_share), parameters.site_prior
+    kappa, beta = parameters.room_prior, parameters.site_prior
     group_counts = np.bincount(sites.group, at_site, minlength=len(prior_share)) + room_only
     placed = np.bincount(sites.group, at_site, minlength=len(prior_share))
     room_share = (kappa * prior_share + group_counts) / (kappa + group_counts.sum())
@@ -201,15 +201,19 @@ def _posterior(sites: SearchSites, prior_share: np.ndarray, at_site: np.ndarray,
 
 
 def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEvidence,
-                    parameters: LearningParameters) -> SiteBeliefs:
-    """The posterior beliefs over `sites` given each room's type probability `room_prior` and the evidence."""
+                    parameters: LearningParameters, learning_prior: np.ndarray | None = None) -> SiteBeliefs:
+    """The posterior beliefs over `sites` given each room's type probability `room_prior` and the evidence.
+
+    `learning_prior` (default `room_prior`) is the room prior once there is evidence: the room-type model's
+    probabilities with rooms of no type it knows given the Lidstone probability of a type without tuples
+    (LocationModel.unknown_type_probability) instead of 0, so that such rooms can be learned."""
     room_prior = np.asarray(room_prior, dtype=float)
     groups = len(sites.group_size)
     site_prior = np.where(sites.room_index >= 0, room_prior[np.maximum(sites.room_index, 0)], 0.0)
     if evidence.empty:
         return _frozen(SiteBeliefs(_split_evenly(sites, room_prior), site_prior, room_prior.copy(), 0.0))
     group_prior = np.zeros(groups)
-    group_prior[:sites.room_count] = room_prior
+    group_prior[:sites.room_count] = room_prior if learning_prior is None else learning_prior
     total = group_prior.sum()
     prior_share = group_prior / total if total > 0 else sites.group_size / sites.size
     scale = total if total > 0 else 1.0
@@ -243,19 +247,17 @@ def _frozen(beliefs: SiteBeliefs) -> SiteBeliefs:
 # --- how reliable a view was ------------------------------------------------------------------------------
 def searched_surface(semantic_map: SemanticMap, site: str) -> tuple[float, float, float, float, float]:
     """(x, y, depth, width, yaw) of what a search from `site` covers: the top of the furniture the place
-    faces; for a place facing nothing or a room's centre, the room's floor."""
+    faces; for a place facing nothing, or a room's centre, the room's floor (a point if in no room)."""
     entity = semantic_map.entity(site)
     holder = getattr(entity, "in_front_of", None)
-    furniture = semantic_map.entity(holder) if holder is not None else None
-    if isinstance(furniture, Furniture):
-        box = furniture
+    if holder is not None and isinstance(furniture := semantic_map.entity(holder), Furniture):
+        box: Furniture | Room = furniture
+    elif isinstance(entity, Room):
+        box = entity
+    elif getattr(entity, "room", None) is not None:
+        box = semantic_map.entity(entity.room)
     else:
-        room = entity if isinstance(entity, Room) else semantic_map.entity(entity.room) \
-            if getattr(entity, "room", None) else None
-        if not isinstance(room, Room):
-            pose = entity.pose
-            return pose.x, pose.y, 0.0, 0.0, 0.0
-        box = room
+        return entity.pose.x, entity.pose.y, 0.0, 0.0, 0.0
     return box.pose.x, box.pose.y, box.size.depth, box.size.width, box.pose.yaw
 
 

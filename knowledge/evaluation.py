@@ -268,11 +268,16 @@ class Evaluator:
                         self.kb.learning)
         return _search_problem(self.candidates, self.problem.start_cost, ranker.beliefs(self.concept))
 
-    def with_belief(self, belief: np.ndarray) -> SearchProblem:
-        """The same candidates and start with `belief` over them, and as each place's probability for the
-        orders that rank by it (the truth, for the optimal order planned on it: nothing learned enters)."""
-        belief = np.asarray(belief, dtype=float)
-        return dataclasses.replace(self.problem, belief=belief, room_probability=belief)
+    def truth_optimal_cost(self, truth: np.ndarray) -> float:
+        """The expected cost of the optimal order planned on the truth itself: the bound a fixed order is
+        measured against (for the evaluation only). The planner is seeded by the other strategies' orders,
+        which rank by each place's probability; it is planned with the truth and with the room-type model's
+        probabilities (nothing learned enters either), and the better plan is the bound."""
+        truth = np.asarray(truth, dtype=float)
+        place_probability = self.commonsense_rooms()[0][np.maximum(self.candidates.room_index, 0)]
+        place_probability = np.where(self.candidates.room_index >= 0, place_probability, 0.0)
+        return min(plan("optimal", dataclasses.replace(self.problem, belief=truth, room_probability=seeding))
+                   .expected_cost for seeding in (truth, place_probability))
 
     def commonsense_rooms(self) -> tuple[np.ndarray, list[str | None]]:
         """Each map room's probability and best room type under the commonsense source alone
@@ -579,7 +584,7 @@ def learning_curve(evaluator: Evaluator, truth: np.ndarray, missions: int, seed:
         raise EvaluationError(f"learning needs the sources commonsense and experience, not {', '.join(sources)}")
     names = evaluator.candidates.names
     misses = [kb.miss_at(name, tuple(evaluator.candidates.xy[i]), evaluator.concept) for i, name in enumerate(names)]
-    truth_optimal = plan("optimal", evaluator.with_belief(truth)).expected_cost
+    truth_optimal = evaluator.truth_optimal_cost(truth)
     first = kb.experience.mission_count(kb.map.name)
     steps: Iterable[int] = range(first, first + missions + 1)
     for trial in progress(steps) if progress else steps:

@@ -130,6 +130,20 @@ class LocationModel:
         self._cache[key] = combined
         return combined
 
+    def unknown_type_probability(self, object_class: str) -> float:
+        """What P(ρ|x) would be for a room type no source has a tuple for, by each source's own Lidstone law
+        (P(x|ρ) = λ/(0 + λ·n) = 1/n, then Bayes' rule with the sources' type prior, the known types'
+        normaliser kept): a small positive figure under the uniform prior, 0 under the counts prior (such
+        a type has no counts). The rankings give such rooms 0; the learning model (building_model) uses this."""
+        if self.prior == "counts":
+            return 0.0
+        concept = self.concept_for(object_class)
+        total = 0.0
+        for name, source in self.sources.items():
+            model = source.lidstone()
+            total += self.weights[name] * (1.0 / len(model.object_classes)) / model.likelihoods(concept).sum()
+        return total
+
     def distribution(self, object_class: str) -> dict[str, float]:
         """locationOf(ρ, x, P) for every room type ρ, most likely first."""
         pairs = zip(self.room_types, self.distribution_vector(object_class).tolist())

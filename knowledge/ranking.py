@@ -129,10 +129,12 @@ class Ranker:
         cached = self._beliefs.get(object_class)
         if cached is not None and cached[0] == revisions:
             return cached[1]
-        prior, _ = self.type_probabilities(object_class)
+        prior, type_index = self.type_probabilities(object_class)
         evidence = self.evidence.room_evidence(self.map.name, object_class) if self.evidence is not None \
             else RoomEvidence()
-        beliefs = learned_beliefs(self.sites, prior, evidence, self.learning)
+        untyped = self.location_model.unknown_type_probability(object_class) if not evidence.empty else 0.0
+        beliefs = learned_beliefs(self.sites, prior, evidence, self.learning,
+                                  np.where(type_index < 0, untyped, prior))
         self._beliefs[object_class] = (revisions, beliefs)
         return beliefs
 

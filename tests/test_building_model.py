@@ -23,7 +23,7 @@ def three_rooms() -> SemanticMap:
 
 SITES = search_sites(three_rooms())
 PRIOR = np.array([0.5, 0.3, 0.2])  # the rooms' type probabilities
-ONE = LearningParameters(room_prior=1.0, site_prior=1.0)
+ONE = LearningParameters(room_prior=3.0, site_prior=1.0)  # the room-type model is worth three missions
 
 
 def test_sites_are_the_places_and_the_centres_of_rooms_without_one():
@@ -40,7 +40,7 @@ def test_without_evidence_the_belief_is_the_room_type_models():
 
 
 def test_sightings_give_the_dirichlet_trees_posterior_mean():
-    """Three rooms, α = 1: the prior is worth 3 sightings; two sightings at A-2 and one in B."""
+    """The prior is worth 3 missions; two sightings at A-2 and one in B."""
     evidence = RoomEvidence({("A", "A-2"): 2, ("B", "B-1"): 1})
     beliefs = learned_beliefs(SITES, PRIOR, evidence, ONE)
     rooms = (3 * PRIOR + [2, 1, 0]) / (3 + 3)
