@@ -200,8 +200,7 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
 
 
 def visit_subtree(label: str) -> py_trees.behaviour.Behaviour:
-    """Go to one candidate, look (recording a miss if nothing was seen), record what was seen, check it against
-    the description."""
+    """Go to one candidate, look, record what was seen, check it against the description."""
     return py_trees.composites.Sequence(f"{label} / visit candidate", memory=True, children=[
         go_to(f"{label} / go to candidate"),
         NoteRoomVisited(f"{label} / note room visited"),
