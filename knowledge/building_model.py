@@ -26,6 +26,11 @@ missed there (EM: its share and the posterior mean are iterated to their fixed p
 reliability is the detector's measured rate by distance (PR2.detection) averaged over the surface the
 robot searched from there (the top of the furniture a place faces, else the room's floor).
 
+A room of no type the room-type model knows has prior 0 there (it never outranks a known room). Once
+there is evidence on the class, such a room takes instead what Lidstone's law gives a type without
+tuples (LocationModel.unknown_type_probability): otherwise it could never be learned, and the planners,
+to whom a room of belief 0 is worth nothing, would leave it for last in any order.
+
 The ranking's per-room probability is the type probability re-weighted by the learned room share
 (θ_r / m_r), which is θ_r times the type probabilities' total; a site's, its room's re-weighted by its
 learned share of the room (|r|·φ_rs). Both equal P(ρ|x) without experience (the paper's Table I).
@@ -219,11 +224,9 @@ def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEv
     scale = total if total > 0 else 1.0
     at_site, room_only = _counts(sites, evidence)
     factors = _miss_factors(sites, evidence)
-    imputed = np.zeros(sites.size)
-    for _ in range(EM_ROUNDS if len(factors) else 1):
-        belief, room_share, site_share = _posterior(sites, prior_share, at_site + imputed, room_only, parameters)
-        if not len(factors):
-            break
+    imputed = np.zeros(sites.size)  # the sightings the missions that saw nothing stand for, shared by EM
+    for _ in range(EM_ROUNDS if len(factors) else 0):
+        belief, _, _ = _posterior(sites, prior_share, at_site + imputed, room_only, parameters)
         weights = factors * belief[np.newaxis, :]
         totals = weights.sum(axis=1, keepdims=True)
         updated = (weights / np.where(totals > 0, totals, 1.0)).sum(axis=0)

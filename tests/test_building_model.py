@@ -105,3 +105,20 @@ def test_a_miss_takes_the_measured_rate_over_the_searched_top():
     assert 0.4 < far.reliability < 0.9 and far.distance > near.distance
     assert miss_at(semantic_map, "at-long", "R", (5.0, 7.2), "Cup").reliability == 1.0  # cups: seen out to 5 m
     assert PR2.detection.rate("Sandwich", 3.0) == 1.0 > PR2.detection.rate("Sandwich", 4.0)
+
+
+def test_rooms_of_unknown_type_are_learnable_once_there_is_evidence():
+    """The room-type model gives a room of a type it has no tuples for 0; with evidence, Lidstone's 1/n."""
+    from knowledge.commonsense import LidstoneModel
+    from knowledge.location_model import LocationModel
+
+    table = LidstoneModel({("Cup", "Kitchen"): 6, ("Cup", "OfficeRoom"): 2, ("Pen", "OfficeRoom"): 4})
+    uniform = LocationModel({"commonsense": table})
+    unknown = uniform.unknown_type_probability("Cup")
+    assert unknown == pytest.approx((1 / 2) / table.likelihoods("Cup").sum())  # P(x|ρ) = λ/(λ·n) = 1/n, n = 2
+    assert LocationModel({"commonsense": table}, prior="counts").unknown_type_probability("Cup") == 0.0
+    prior = np.array([0.5, 0.3, 0.0])  # room C is of a type the model does not know
+    learning = np.array([0.5, 0.3, unknown])
+    assert learned_beliefs(SITES, prior, RoomEvidence(), ONE, learning).belief[3] == 0.0
+    seen_in_a = learned_beliefs(SITES, prior, RoomEvidence({("A", "A-1"): 1}), ONE, learning)
+    assert seen_in_a.belief[3] == pytest.approx(ONE.room_prior * unknown / learning.sum() / (ONE.room_prior + 1))
