@@ -87,7 +87,7 @@ def run_learning_plot(args: argparse.Namespace) -> int:
     _check_out(args.out)
     evaluator = build_evaluator(args, learning=True)
     points = run_learning(args, evaluator)
-    title = (f"{evaluator.kb.map.name}: learning where {evaluator.concept}s are from floor {evaluator.robot.floor} "
+    title = (f"{evaluator.kb.map.name}: learning where to find {evaluator.concept}, from floor {evaluator.robot.floor} "
              f"(truth: {Path(args.truth).name if args.truth else 'default'}, seed {args.seed})")
     _plots().learning_plot(points, title, args.out)
     print(args.out)
