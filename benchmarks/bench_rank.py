@@ -6,8 +6,8 @@
 Measures: writing and loading the building (knowledge.maps.load_map), building the knowledge base
 (path-cost and ranking indices), and the median wall time of one full query — rank every room, and
 every place, for an object term from a random robot pose (term resolution, P(ρ|x), path costs,
-utilities, sort and result rows included). The first query per object class fills the probability
-cache; it is reported separately.
+utilities, sort and result rows included; `_cpu_ms`: the process's CPU time, which a loaded machine
+disturbs less). The first query per object class fills the probability cache; it is reported separately.
 
 `learned` is the same query once the robot has learned the building: an experience store holding
 --missions missions (a sighting of the object at a random place each; every tenth mission saw nothing and
@@ -104,18 +104,20 @@ def time_learned_queries(building: Path, missions: int, poses: list[RobotLocatio
 
         for k in range(missions):
             kb.record_outcome(outcome(k), mission=f"mission-{k}")
-        cached, updated = [], []
+        cached, updated, updated_cpu = [], [], []
         for k, pose in enumerate(poses):
             started = time.perf_counter()
             kb.rank_places("cup", pose)
             cached.append(time.perf_counter() - started)
             kb.record_outcome(outcome(k), mission=f"mission-{missions + k}")
-            started = time.perf_counter()
+            started, started_cpu = time.perf_counter(), time.process_time()
             kb.rank_places("cup", pose)
             updated.append(time.perf_counter() - started)
+            updated_cpu.append(time.process_time() - started_cpu)
         kb.experience.close()
     return {"missions": missions, "cached_rank_places_ms": round(statistics.median(cached) * 1000, 2),
             "after_update_rank_places_ms": round(statistics.median(updated) * 1000, 2),
+            "after_update_rank_places_cpu_ms": round(statistics.median(updated_cpu) * 1000, 2),
             "max_after_update_rank_places_ms": round(max(updated) * 1000, 2)}
 
 
@@ -158,12 +160,14 @@ def main() -> None:
     started = time.perf_counter()
     kb.rank_rooms("sandwich", poses[0])
     first_s = time.perf_counter() - started
-    timings: dict[str, list[float]] = {"rank_rooms": [], "rank_places": []}
+    timings: dict[str, list[float]] = {"rank_rooms": [], "rank_places": [], "rank_places_cpu": []}
     for term, pose in zip(["sandwich", "mug", "cup"] * args.queries, poses):
         for name, query in (("rank_rooms", kb.rank_rooms), ("rank_places", kb.rank_places)):
-            started = time.perf_counter()
+            started, started_cpu = time.perf_counter(), time.process_time()
             query(term, pose)
             timings[name].append(time.perf_counter() - started)
+            if name == "rank_places":
+                timings["rank_places_cpu"].append(time.process_time() - started_cpu)
 
     learned = time_learned_queries(path, args.missions, poses, args.seed)
     directory.cleanup()
@@ -190,6 +194,7 @@ def main() -> None:
         "queries": args.queries,
         "median_rank_rooms_ms": round(statistics.median(timings["rank_rooms"]) * 1000, 2),
         "median_rank_places_ms": round(statistics.median(timings["rank_places"]) * 1000, 2),
+        "median_rank_places_cpu_ms": round(statistics.median(timings["rank_places_cpu"]) * 1000, 2),
         "max_rank_places_ms": round(max(timings["rank_places"]) * 1000, 2),
         "learned": learned,
         "mission_rank": mission_rank,
