@@ -1,10 +1,11 @@
 """How the learning model's two prior weights change its regret: prints JSON.
 
-    .venv/bin/python benchmarks/bench_learning.py [--room-priors 0.25,0.5,1,2,4] [--site-priors 0.5,1,2,4]
-        [--checkpoints 20,60] [--seed 0] [--cases default|held-out|must-show]
+    .venv/bin/python benchmarks/bench_learning.py [--room-priors 10,20,40] [--site-priors 0.5,1,2,4]
+        [--checkpoints 20,60] [--seed 0] [--cases held-out|must-show|quick]
 
 For every case (building, start, object: by default the held-out ones, objects other than the Cup and
-the Sandwich of the must-show runs) and every pair (α = room prior, β = site prior), missions are drawn
+the Sandwich of the must-show runs; `quick`: Kestrel Hall's Cup alone) and every pair (κ = room prior,
+β = site prior, knowledge/building_model.py's LearningParameters), missions are drawn
 from the case's default truth and recorded in a fresh experience store, as `eval --learn` records them;
 at each checkpoint the optimal order is planned on the learned belief and its regret is its exact
 expected cost under the truth over that of the optimal order planned on the truth. The missions record
@@ -59,7 +60,7 @@ def _cases(which: str) -> list[Case]:
     held_out += [heron(obj) for obj in ("Paper", "Towel", "Bottle", "Telephone")]
     if ENG2.is_dir():
         held_out += [eng2(obj) for obj in ("Telephone", "LaptopComputer", "DrinkingGlass", "Bottle")]
-    return held_out if which == "held-out" else [kestrel("Cup")]
+    return held_out if which == "held-out" else [kestrel("Cup")]  # quick
 
 
 def regrets(case: Case, parameters: LearningParameters, checkpoints: list[int], seed: int) -> dict[int, float]:
@@ -90,13 +91,13 @@ def regrets(case: Case, parameters: LearningParameters, checkpoints: list[int], 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     floats = lambda text: [float(v) for v in text.split(",")]  # noqa: E731
-    parser.add_argument("--room-priors", type=floats, default=[0.25, 0.5, 1.0, 2.0, 4.0])
+    parser.add_argument("--room-priors", type=floats, default=[10.0, 20.0, 40.0])
     parser.add_argument("--site-priors", type=floats, default=[0.5, 1.0, 2.0, 4.0])
     parser.add_argument("--checkpoints", type=lambda text: [int(v) for v in text.split(",")], default=[20, 60])
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--cases", choices=("held-out", "must-show", "quick"), default="held-out")
     args = parser.parse_args()
-    cases = _cases(args.cases if args.cases != "quick" else "default")
+    cases = _cases(args.cases)
     started = time.perf_counter()
     rows = []
     for alpha in args.room_priors:
