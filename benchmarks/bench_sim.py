@@ -225,8 +225,7 @@ def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = 
                 action = robot.perceive(aim, ObjectQuery(object_class))
                 while (update := action.advance()).state is ActionState.RUNNING:
                     pass
-                result = update.result if update.state is ActionState.SUCCEEDED else None
-                seen = getattr(result, "detections", result) or []  # a list of detections, or a result holding them
+                seen = update.result.detections if update.state is ActionState.SUCCEEDED else []
                 hits += any(d.object_class == object_class and math.hypot(d.position[0] - x, d.position[1] - y)
                             <= HIT_RADIUS for d in seen)
             rates[object_class].append(round(hits / samples, 3))

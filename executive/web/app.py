@@ -91,14 +91,19 @@ def strategy_descriptions() -> dict[str, str]:
 class Server:
     """The application's state: the world's knowledge (in its own thread), the missions, the images."""
 
-    def __init__(self, config: ServeConfig, world: World):
+    def __init__(self, config: ServeConfig):
+        """Loads the world in the knowledge thread, where its SQLite connection must stay (bad input raises)."""
         self.config = config
-        self.world = world
         self.knowledge_thread = ThreadPoolExecutor(1, thread_name_prefix="knowledge")
+        try:
+            self.world = self.knowledge_thread.submit(World.load, config.source).result()
+        except BaseException:
+            self.knowledge_thread.shutdown()
+            raise
         self._answers: dict[tuple[str, ...], Any] = {}
         self._answers_of: World | None = None  # the world `_answers` hold answers of
         self.instance_images = InstanceImages()
-        self.class_images = ClassImages(world.kb.map.hierarchy)
+        self.class_images = ClassImages(self.world.kb.map.hierarchy)
         self.missions = MissionManager(config.source, config.runs_dir, meshcat=config.meshcat,
                                        robot_factory=config.robot_factory, on_finished=self._mission_finished)
         for mission in self.missions.missions():
@@ -365,10 +370,9 @@ def create_app(config: ServeConfig) -> Starlette:
 
     config.runs_dir.mkdir(parents=True, exist_ok=True)
     try:
-        world = World.load(config.source)
+        server = Server(config)
     except ScenarioError as error:
         raise InputError(str(error)) from None
-    server = Server(config, world)
 
     @contextlib.asynccontextmanager
     async def lifespan(app: Starlette) -> AsyncIterator[None]:
