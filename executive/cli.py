@@ -10,7 +10,7 @@ import sys
 from executive.errors import EXIT_BAD_INPUT, InputError
 
 # Subcommand modules under executive.commands, in the order `--help` lists them.
-SUBCOMMANDS = ("rank", "run", "tree", "eval", "plot", "map")
+SUBCOMMANDS = ("rank", "run", "tree", "eval", "sweep", "plot", "map")
 
 
 def build_parser() -> argparse.ArgumentParser:

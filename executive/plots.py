@@ -3,7 +3,8 @@
 - `path_cost_heatmap`: every floor's rooms coloured by the path cost from one room, like
   Kunze et al.'s figure 4;
 - `strategy_comparison`: each strategy's distribution of travel costs over the same trials;
-- `learning_plot`: the cost of each strategy's route under the truth as experience accumulates.
+- `learning_plot`: the cost of each strategy's route under the truth as experience accumulates;
+- `sweep_floors`: a placement sweep's sampled object poses on each floor, coloured by outcome.
 """
 from __future__ import annotations
 
@@ -17,10 +18,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
+from executive import outcomes  # noqa: E402
 from knowledge.evaluation import Evaluation, LearningPoint  # noqa: E402
-from knowledge.model import Room  # noqa: E402
+from knowledge.model import Pose, Room, Size  # noqa: E402
+from knowledge.semantic_map import SemanticMap  # noqa: E402
 from knowledge.path_cost import RobotLocation  # noqa: E402
 from knowledge.predicates import KnowledgeBase  # noqa: E402
 from knowledge.semantic_map import UnknownTermError  # noqa: E402
@@ -124,6 +128,55 @@ def learning_plot(points: Sequence[LearningPoint], title: str, path: Path, windo
     weight_axis.set_ylabel("experience weight", fontsize=8)
     ax.set_title(title, fontsize=9)
     return _save(figure, path)
+
+
+OUTCOME_COLOURS = {outcomes.DELIVERED: "tab:green", outcomes.NOT_DETECTED: "tab:orange",
+                   outcomes.UNREACHABLE: "tab:purple", outcomes.BLOCKED: "tab:red", outcomes.NO_PATH: "tab:brown",
+                   outcomes.ELEVATOR: "tab:blue", outcomes.BUDGET: "tab:grey", outcomes.CRASH: "black"}
+
+
+def sweep_floors(semantic_map: SemanticMap, samples: Sequence[tuple[dict, str]], out_dir: Path,
+                 title: str) -> list[Path]:
+    """DIR/floor-<n>.png for every floor: rooms, furniture, elevators and the sampled object poses
+    (`samples`: each sample's object record, with its floor and position, and its outcome class)."""
+    written = []
+    for level in sorted(semantic_map.levels, key=lambda l: l.floor_number):
+        rooms = semantic_map.rooms_on(level.name)
+        boxes = [(r.pose, r.size) for r in rooms] or [(level.pose, level.size)]
+        low = np.min([(p.x - s.depth / 2, p.y - s.width / 2) for p, s in boxes], axis=0) - 0.5
+        high = np.max([(p.x + s.depth / 2, p.y + s.width / 2) for p, s in boxes], axis=0) + 0.5
+        scale = 12.0 / max(high[0] - low[0], high[1] - low[1])
+        figure, ax = plt.subplots(figsize=((high[0] - low[0]) * scale + 2.5, (high[1] - low[1]) * scale + 1.0))
+        for room in rooms:
+            ax.add_patch(_box(room.pose, room.size, facecolor="whitesmoke", edgecolor="dimgrey", linewidth=0.8))
+            ax.text(room.pose.x, room.pose.y, room.name, ha="center", va="center", fontsize=5, color="dimgrey")
+        for piece in semantic_map.furniture:
+            if piece.level == level.name:
+                ax.add_patch(_box(piece.pose, piece.size, facecolor="tan", edgecolor="saddlebrown", linewidth=0.5))
+        for door in semantic_map.elevators_on(level.name):
+            ax.add_patch(_box(door.pose, door.size, facecolor="gold", edgecolor="black", linewidth=0.5))
+        counts: dict[str, int] = {}
+        for record, outcome in samples:
+            if record["floor"] == level.floor_number:
+                counts[outcome] = counts.get(outcome, 0) + 1
+                ax.plot(*record["position"][:2], "o", markersize=4, markeredgewidth=0.4, markeredgecolor="white",
+                        color=OUTCOME_COLOURS.get(outcome, "black"))
+        handles = [Line2D([], [], marker="o", linestyle="", color=colour, label=f"{outcome} ({counts.get(outcome, 0)})")
+                   for outcome, colour in OUTCOME_COLOURS.items()]
+        ax.legend(handles=handles, fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0), title="outcome",
+                  title_fontsize=7)
+        ax.set_aspect("equal")
+        ax.set_xlim(low[0], high[0])
+        ax.set_ylim(low[1], high[1])
+        ax.tick_params(labelsize=6)
+        ax.set_title(f"{title} - floor {level.floor_number} ({level.name})", fontsize=8)
+        written.append(_save(figure, Path(out_dir) / f"floor-{level.floor_number}.png"))
+    return written
+
+
+def _box(pose: Pose, size: Size, **style) -> Rectangle:
+    return Rectangle((pose.x - size.depth / 2, pose.y - size.width / 2), size.depth, size.width,
+                     angle=math.degrees(pose.yaw), rotation_point="center", **style)
 
 
 def _save(figure: plt.Figure, path: Path) -> Path:

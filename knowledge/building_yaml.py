@@ -468,9 +468,16 @@ def _place_in_front(target: Furniture, side: str, offset: float, elevation: floa
     face_x = x1 if nx > 0 else x0 if nx < 0 else (x0 + x1) / 2 + offset
     face_y = y1 if ny > 0 else y0 if ny < 0 else (y0 + y1) / 2 + offset
     pose = Pose(face_x + nx * PLACE_STANDOFF, face_y + ny * PLACE_STANDOFF, elevation, math.atan2(-ny, -nx))
-    centre = Pose(face_x + nx * PLACE_CLEAR_FLOOR / 2, face_y + ny * PLACE_CLEAR_FLOOR / 2, elevation)
-    clear_size = Size(PLACE_CLEAR_FLOOR if nx else ROBOT_CLEARANCE, ROBOT_CLEARANCE if nx else PLACE_CLEAR_FLOOR, 1.0)
-    return pose, (centre, clear_size)
+    return pose, clear_floor((face_x, face_y), (nx, ny), elevation)
+
+
+def clear_floor(face: tuple[float, float], outward: tuple[float, float],
+                elevation: float = 0.0) -> tuple[Pose, Size]:
+    """The free floor the robot needs to stand before a face (midpoint `face`, unit normal `outward`):
+    PLACE_CLEAR_FLOOR out from the face and ROBOT_CLEARANCE along it (knowledge.placement uses it too)."""
+    nx, ny = outward
+    return (Pose(face[0] + nx * PLACE_CLEAR_FLOOR / 2, face[1] + ny * PLACE_CLEAR_FLOOR / 2, elevation,
+                 math.atan2(ny, nx)), Size(PLACE_CLEAR_FLOOR, ROBOT_CLEARANCE, 1.0))
 
 
 def _footprint_extent(piece: Furniture) -> tuple[tuple[float, float], tuple[float, float]]:

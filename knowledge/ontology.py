@@ -74,6 +74,7 @@ CLASS_PARENTS: dict[str, tuple[str, ...]] = {
     "ServerRoom": ("RoomInAConstruction",),
     "ControlRoom": ("RoomInAConstruction",),
     "BedRoom": ("RoomInAConstruction",),
+    "LivingRoom": ("RoomInAConstruction",),
     "Bathroom": ("RoomInAConstruction",),
     "HospitalRoom": ("RoomInAConstruction",),
     "PortalCovering": ("EnduringThing-Localized",),

@@ -56,6 +56,23 @@ class ArmProfile:
     shoulder_height: float  # shoulder-lift axis above the floor with the torso down (m)
     reach: float  # shoulder-lift axis to the tool frame, arm stretched (m)
     torso_travel: tuple[float, float]  # torso lift joint range (m)
+    upper_arm: float  # shoulder-lift axis to the elbow-flex axis (m)
+    forearm: float  # elbow-flex axis to the wrist-flex axis (m)
+    elbow_flex_limit: float  # how far the elbow folds from straight (rad; the joint's range is [-limit, 0])
+
+    @property
+    def hand(self) -> float:
+        """Wrist-flex axis to the tool frame: what the stretched arm reaches beyond the forearm."""
+        return self.reach - self.upper_arm - self.forearm
+
+    @property
+    def folded_reach(self) -> float:
+        """The nearest the tool frame comes to the shoulder with the elbow folded to its limit and the
+        wrist straight: inside it, a grasp pointing away from the shoulder cannot be held."""
+        inner_angle = math.pi - self.elbow_flex_limit  # between the upper arm and the forearm
+        wrist = math.sqrt(self.upper_arm ** 2 + self.forearm ** 2
+                          - 2 * self.upper_arm * self.forearm * math.cos(inner_angle))
+        return wrist + self.hand
 
 
 @dataclass(frozen=True)
@@ -107,5 +124,6 @@ class RobotProfile:
 
 PR2 = RobotProfile(
     footprint=Footprint(length=0.668, width=0.668, margin=0.03),
-    arm=ArmProfile(shoulder_xy=(0.05, -0.188), shoulder_height=0.791, reach=0.90, torso_travel=(0.0, 0.31)),
+    arm=ArmProfile(shoulder_xy=(0.05, -0.188), shoulder_height=0.791, reach=0.90, torso_travel=(0.0, 0.31),
+                   upper_arm=0.4, forearm=0.321, elbow_flex_limit=2.3213),
 )

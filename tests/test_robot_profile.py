@@ -45,5 +45,11 @@ def test_arm_and_camera_numbers_match_the_kinematics():
     assert tuple(shoulder[:2]) == pytest.approx(PR2.arm.shoulder_xy, abs=1e-3)
     assert shoulder[2] == pytest.approx(PR2.arm.shoulder_height, abs=1e-3)
     assert float(np.linalg.norm(tool - shoulder)) == pytest.approx(PR2.arm.reach, abs=2e-3)
+    elbow, wrist = at("r_elbow_flex_link"), at("r_wrist_flex_link")
+    assert float(np.linalg.norm(elbow - shoulder)) == pytest.approx(PR2.arm.upper_arm, abs=1e-3)
+    assert float(np.linalg.norm(wrist - elbow)) == pytest.approx(PR2.arm.forearm, abs=1e-3)
+    elbow_flex = plant.GetJointByName("r_elbow_flex_joint")
+    assert (elbow_flex.position_lower_limits()[0], elbow_flex.position_upper_limits()[0]) == \
+        pytest.approx((-PR2.arm.elbow_flex_limit, 0.0), abs=1e-4)
     torso = plant.GetJointByName("torso_lift_joint")
     assert (torso.position_lower_limits()[0], torso.position_upper_limits()[0]) == pytest.approx(PR2.arm.torso_travel)

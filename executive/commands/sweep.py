@@ -1,0 +1,100 @@
+"""`sweep --object CLASS --samples N --seed S --out DIR`: the placement sweep, the measure of mission robustness.
+
+Each sample puts the object at a point drawn uniformly by area over the tops the robot can reach
+(knowledge/placement.py documents the rule), starts the robot at a drawn place, asks it to deliver
+to another drawn point, runs the mission in Drake and classifies the outcome (delivered, not
+detected, unreachable, blocked, no path, elevator, budget, crash). Writes DIR/sweep.json, a run
+directory per sample (DIR/sample-0007/) and a picture per floor (DIR/floor-<n>.png). Sample k
+depends only on the seed and k: the same options always draw the same samples, with any --workers.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Iterable
+
+from tqdm import tqdm
+
+from executive.commands.knowledge_options import INPUT_ERRORS
+from executive.errors import InputError
+from executive.sweep import SampleResult, SweepSettings, run_sweep
+from knowledge.placement import PlacementError, PlacementSampler
+from knowledge.predicates import KnowledgeBase
+from knowledge.semantic_map import UnknownTermError
+from trees.queries import ORDER_NAMES
+from trees.strategies import STRATEGIES
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser("sweep", help="run missions over sampled object placements and classify them",
+                                   description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--object", required=True, metavar="CLASS", help="what to fetch: Cup or Sandwich (or a term)")
+    parser.add_argument("--samples", required=True, type=int, metavar="N", help="number of missions")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the draws (default 0)")
+    parser.add_argument("--map", type=Path, metavar="FILE", help="building (YAML); default: the project's building")
+    parser.add_argument("--commonsense", type=Path, metavar="FILE",
+                        help="location tuples: OMICS RDF export or CSV; default: the project's table")
+    parser.add_argument("--workers", type=int, default=1, metavar="W", help="missions run at once (default 1)")
+    parser.add_argument("--strategy", choices=list(STRATEGIES), help="search strategy (default try-in-order)")
+    parser.add_argument("--order", choices=list(ORDER_NAMES), metavar="NAME",
+                        help="the commonsense strategy's visiting order: " + ", ".join(ORDER_NAMES)
+                             + " (default paper-eu)")
+    parser.add_argument("--greedy", action=argparse.BooleanOptionalAction, default=None,
+                        help="re-rank the candidates from the new pose after each unsuccessful visit")
+    parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="output directory")
+    parser.set_defaults(func=run)
+
+
+def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBase, PlacementSampler]:
+    """Check the options and load what the sweep samples from; bad input -> InputError naming it."""
+    if args.samples < 1:
+        raise InputError(f"--samples must be at least 1, got {args.samples}")
+    if args.seed < 0:
+        raise InputError(f"--seed must be a non-negative integer, got {args.seed}")
+    if args.workers < 1:
+        raise InputError(f"--workers must be at least 1, got {args.workers}")
+    if args.out.exists() and not args.out.is_dir():
+        raise InputError(f"--out {args.out}: exists and is not a directory")
+    try:
+        kb = KnowledgeBase.load(args.map, args.commonsense)
+        concept = kb.concept(args.object)
+    except (*INPUT_ERRORS, UnknownTermError) as error:
+        raise InputError(str(error)) from None
+    from executive.drake.grasp_planner import GraspSettings  # Drake: only once the options are known good
+    from executive.drake.object_models import ObjectModelError, object_model_sdf
+    from executive.drake.world import grasp_height
+    from executive.world_spec import WorldObject
+
+    try:
+        object_model_sdf(WorldObject("probe", concept, (0.0, 0.0, 0.0)))
+    except ObjectModelError:
+        raise InputError(f"--object {args.object}: the simulation has no model of {concept} (it models Cup and "
+                         f"Sandwich)") from None
+    try:
+        sampler = PlacementSampler(kb.map, grasp_height(concept), GraspSettings().pregrasp_offset)
+    except PlacementError as error:
+        raise InputError(f"--map {args.map or 'default'}: {error}") from None
+    settings = SweepSettings(concept, args.samples, args.seed, args.out, args.map, args.commonsense, args.workers,
+                             args.strategy, args.order, args.greedy)
+    return settings, kb, sampler
+
+
+def progress_bar(results: Iterable[SampleResult], total: int) -> Iterable[SampleResult]:
+    """Results as they come, with a bar on a terminal only (tqdm's disable=None)."""
+    delivered = 0
+    with tqdm(results, total=total, desc="missions", unit="mission", disable=None, file=sys.stderr) as bar:
+        for result in bar:
+            delivered += result.outcome == "delivered"
+            bar.set_postfix_str(f"delivered {delivered}/{bar.n + 1}, last: {result.outcome}")
+            yield result
+
+
+def run(args: argparse.Namespace) -> int:
+    settings, kb, sampler = settings_from(args)
+    summary = run_sweep(settings, kb.map, sampler, progress_bar)
+    outcomes = ", ".join(f"{kind} {count}" for kind, count in summary.outcomes.items() if count)
+    print(f"{summary.object_class} on {kb.map.name}: {summary.delivered} of {summary.samples} delivered "
+          f"({summary.delivery_rate:.0%}); {outcomes}; {summary.missions_per_hour:.0f} missions/h with "
+          f"{summary.workers} worker(s); {args.out / 'sweep.json'}")
+    return 0

@@ -1,0 +1,406 @@
+"""Where an object may be placed for a mission the robot can physically complete: the sweep's sampling rule.
+
+A *support surface* is the top of a piece of furniture that holds objects — by OWL class, through
+the map's type hierarchy: below Table-PieceOfFurniture (tables, desks, eating and kitchen tables),
+CounterTop, ShelfInABuilding or Cupboard — whose top is 0.4-1.25 m above its floor. An *admissible
+point* of such a top is
+
+- at least EDGE_INSET (5 cm) in from every edge of the top, and
+- within the arm's reach from a *stance*: a base pose in front of one face of the piece, facing it,
+  where the robot can stand.
+
+Stances are found from the map the way the building loader checks its places
+(knowledge/building_yaml.py::clear_floor): the base centre `PR2.place_standoff` off the face, facing
+it, anywhere along the face's span where the free floor in front of the face (`PR2.place_clear_floor`
+deep, `PR2.stand_clearance` wide) lies inside the piece's room and off every other piece of furniture.
+The free offsets along a face are computed exactly (separating axes), so a face yields intervals of
+stances, and each arm's shoulder sweeps a straight segment parallel to the face.
+
+Reach comes from the robot profile (`PR2.arm`), not from a tuned number: the shoulder-lift axis
+sits at `shoulder_xy` in the base frame (the left arm mirrors the right in y) and
+`shoulder_height + torso` above the floor, with the torso anywhere in `torso_travel`. An object is
+grasped at its middle, `grasp_height` above the top, so the torso that brings the shoulder nearest
+that height leaves a vertical offset dz (zero where the torso can make up the difference). The tool
+frame reaches at most `reach` from the shoulder (the arm stretched) and at least `folded_reach` (the
+elbow folded to its limit) plus the grasp's straight approach (the pre-grasp lies `approach` nearer
+the shoulder), so the arm grasps at horizontal distances between sqrt(inner² - dz²) and
+sqrt(reach² - dz²). A point is admissible when some stance puts a shoulder within that band: within
+the outer distance of a shoulder segment, and, where it is nearer than the inner one, with the base
+stepped back from the face (the loader's free floor leaves room for that). (tests/test_placement.py
+checks the rule against Drake's grasp IK.)
+
+Sampling is uniform by area over the admissible points of all support surfaces of the building:
+a top is chosen with probability proportional to its inset area and a point uniformly on it, and
+the draw is repeated until the point is admissible (rejection sampling, exact). Every draw takes
+its own generator from (seed, index), so sample k is the same whoever draws it and in whatever order.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from knowledge.building_yaml import clear_floor
+from knowledge.model import Furniture, Place, Pose, Room
+from knowledge.relations import box_corners
+from knowledge.robot_profile import PR2
+from knowledge.semantic_map import SemanticMap
+
+SUPPORT_CLASSES = ("Table-PieceOfFurniture", "CounterTop", "ShelfInABuilding", "Cupboard")
+TOP_HEIGHTS = (0.4, 1.25)  # m above the floor: the tops that count as support surfaces
+EDGE_INSET = 0.05  # m: admissible points keep this far from every edge of a top
+MAX_DRAWS = 100_000  # rejection draws before a sampler gives up (a building whose tops are all but unreachable)
+ARMS = {"r": 1.0, "l": -1.0}  # the sign of the shoulder's y offset, relative to the profile's (right) arm
+_TOLERANCE = 1e-6
+
+
+class PlacementError(ValueError):
+    """No admissible surface to sample from (the message names the building and what is missing)."""
+
+
+@dataclass(frozen=True)
+class Interval:
+    low: float
+    high: float
+
+
+@dataclass(frozen=True)
+class ShoulderTrack:
+    """One arm's shoulder while the base stands anywhere along an interval of stances before one face."""
+
+    arm: str
+    normal: tuple[float, float]  # the face's outward normal in the building frame
+    base_start: tuple[float, float]  # base centre at the interval's two ends (building frame)
+    base_end: tuple[float, float]
+    start: tuple[float, float]  # the shoulder at those ends
+    end: tuple[float, float]
+
+    @property
+    def base_yaw(self) -> float:
+        return math.atan2(-self.normal[1], -self.normal[0])
+
+    def nearest(self, x: float, y: float) -> tuple[float, float]:
+        """(fraction along the segment, distance) of the shoulder position nearest (x, y).
+
+        Plain floats, not numpy: the sampler asks this for every draw and every track."""
+        (ax, ay), (bx, by) = self.start, self.end
+        sx, sy = bx - ax, by - ay
+        length2 = sx * sx + sy * sy
+        fraction = 0.0 if length2 < _TOLERANCE ** 2 else min(max(((x - ax) * sx + (y - ay) * sy) / length2, 0.0), 1.0)
+        return fraction, math.hypot(ax + fraction * sx - x, ay + fraction * sy - y)
+
+
+@dataclass(frozen=True)
+class Stance:
+    """Where the robot stands to reach a point: base pose, torso lift and the arm to use."""
+
+    floor: int
+    x: float
+    y: float
+    yaw: float
+    torso: float
+    arm: str
+
+
+@dataclass(frozen=True)
+class SupportSurface:
+    """A support surface and what of it the robot reaches."""
+
+    furniture: Furniture
+    floor: int
+    elevation: float  # z of the level's floor
+    torso: float  # the torso lift that brings the shoulder nearest the grasp height
+    reach: Interval  # horizontal shoulder-to-object distances the arm can grasp at, at that torso lift (m)
+    tracks: tuple[ShoulderTrack, ...]
+
+    @property
+    def top(self) -> float:
+        """z of the top in the building frame."""
+        return self.furniture.pose.z + self.furniture.size.height / 2
+
+    @property
+    def half_extents(self) -> tuple[float, float]:
+        """Half depth and half width of the inset top (where admissible points may lie)."""
+        size = self.furniture.size
+        return max(size.depth / 2 - EDGE_INSET, 0.0), max(size.width / 2 - EDGE_INSET, 0.0)
+
+    @property
+    def inset_area(self) -> float:
+        hx, hy = self.half_extents
+        return 4 * hx * hy
+
+    def to_building(self, dx: float, dy: float) -> tuple[float, float]:
+        """A point `(dx, dy)` from the top's centre in the furniture's frame, in the building frame."""
+        pose = self.furniture.pose
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        return pose.x + c * dx - s * dy, pose.y + s * dx + c * dy
+
+    def stance_for(self, dx: float, dy: float) -> Stance | None:
+        """A stance that reaches the point, if any (None: the point is not admissible).
+
+        Of each track, the shoulder position nearest the point; where that is nearer than the arm can
+        grasp, the base steps back from the face (within the free floor) until the point is far enough.
+        Of the stances that reach, the one with the nearest shoulder.
+        """
+        hx, hy = self.half_extents
+        if abs(dx) > hx + _TOLERANCE or abs(dy) > hy + _TOLERANCE:
+            return None
+        x, y = self.to_building(dx, dy)
+        best: tuple[float, Stance] | None = None
+        for track in self.tracks:
+            fraction, distance = track.nearest(x, y)
+            if distance > self.reach.high or (best is not None and distance >= best[0]):
+                continue
+            (ax, ay), (bx, by) = track.start, track.end
+            nx, ny = track.normal
+            ahead = -((x - ax - fraction * (bx - ax)) * nx + (y - ay - fraction * (by - ay)) * ny)  # base's x axis
+            aside = math.sqrt(max(distance ** 2 - ahead ** 2, 0.0))
+            back = max(math.sqrt(max(self.reach.low ** 2 - aside ** 2, 0.0)) - ahead, 0.0)
+            if back > max_step_back() or math.hypot(ahead + back, aside) > self.reach.high:
+                continue
+            (x0, y0), (x1, y1) = track.base_start, track.base_end
+            best = (distance, Stance(self.floor, x0 + fraction * (x1 - x0) + back * nx,
+                                     y0 + fraction * (y1 - y0) + back * ny, track.base_yaw, self.torso, track.arm))
+        return best[1] if best else None
+
+    def admits(self, dx: float, dy: float) -> bool:
+        return self.stance_for(dx, dy) is not None
+
+
+@dataclass(frozen=True)
+class SurfacePoint:
+    """A point drawn on a support surface: what a scenario needs (`on:` furniture, `at:` offset) and more."""
+
+    furniture: str
+    room: str | None
+    floor: int
+    at: tuple[float, float]  # from the top's centre, in the furniture's frame
+    position: tuple[float, float, float]  # building frame, on the top
+    yaw: float  # the object's yaw relative to the furniture (radians)
+
+
+def is_support_furniture(semantic_map: SemanticMap, piece: Furniture) -> bool:
+    """Furniture whose top holds objects, by OWL class (tables, desks, counters, shelves, cupboards)."""
+    return any(semantic_map.hierarchy.any_is_a(piece.types, cls) for cls in SUPPORT_CLASSES)
+
+
+def torso_and_reach(top_above_floor: float, grasp_height: float, approach: float) -> tuple[float, Interval]:
+    """The torso lift that brings the shoulder nearest the grasp point, and the horizontal distances from
+    the shoulder at which the arm grasps there: out to its stretched reach, in to its folded reach plus
+    the straight approach (the pre-grasp lies `approach` nearer the shoulder than the grasp)."""
+    arm = PR2.arm
+    low, high = arm.torso_travel
+    wanted = top_above_floor + grasp_height - arm.shoulder_height
+    torso = min(max(wanted, low), high)
+    dz = abs(wanted - torso)
+
+    def horizontal(distance: float) -> float:
+        return math.sqrt(max(distance ** 2 - dz ** 2, 0.0))
+
+    return torso, Interval(horizontal(arm.folded_reach + approach), horizontal(arm.reach))
+
+
+def max_step_back() -> float:
+    """How far the base may stand back from a place's pose and stay on the free floor the loader checked
+    (its rear edge, with the margin, inside PR2.place_clear_floor)."""
+    footprint = PR2.footprint
+    return PR2.place_clear_floor - footprint.length / 2 - footprint.margin - PR2.place_standoff
+
+
+def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: float) -> list[SupportSurface]:
+    """Every support surface of the building with at least one stance (map order); `grasp_height`: where the
+    gripper holds the object above its bottom, `approach`: the length of the grasp's straight approach."""
+    surfaces = []
+    for piece in semantic_map.furniture:
+        if not is_support_furniture(semantic_map, piece):
+            continue
+        level = semantic_map.level(piece.level)
+        top_above_floor = piece.pose.z + piece.size.height / 2 - level.pose.z
+        if not TOP_HEIGHTS[0] <= top_above_floor <= TOP_HEIGHTS[1]:
+            continue
+        room = _room_of(semantic_map, piece)
+        if room is None:
+            continue
+        others = [f for f in semantic_map.furniture if f.level == piece.level and f is not piece]
+        tracks = tuple(track for face in _faces(piece)
+                       for interval in _free_stances(face, room, others)
+                       for track in _shoulder_tracks(face, interval))
+        if tracks:
+            torso, reach = torso_and_reach(top_above_floor, grasp_height, approach)
+            surfaces.append(SupportSurface(piece, level.floor_number, level.pose.z, torso, reach, tracks))
+    return surfaces
+
+
+def _room_of(semantic_map: SemanticMap, piece: Furniture) -> Room | None:
+    if piece.room is not None:
+        room = semantic_map.entity(piece.room)
+        return room if isinstance(room, Room) else None
+    return semantic_map.room_at(Pose(piece.pose.x, piece.pose.y, piece.pose.z))
+
+
+@dataclass(frozen=True)
+class _Face:
+    """One side of a piece, in the building frame: its midpoint, outward normal, direction along it, half length."""
+
+    middle: np.ndarray
+    outward: np.ndarray
+    along: np.ndarray
+    half_span: float
+
+
+def _faces(piece: Furniture) -> list[_Face]:
+    pose, size = piece.pose, piece.size
+    c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+    axes = (np.array((c, s)), np.array((-s, c)))  # the piece's x (depth) and y (width) axes
+    faces = []
+    for axis, other, half_depth, half_span in ((0, 1, size.depth / 2, size.width / 2),
+                                               (1, 0, size.width / 2, size.depth / 2)):
+        for sign in (1.0, -1.0):
+            outward = sign * axes[axis]
+            faces.append(_Face(np.array(pose.xy()) + outward * half_depth, outward,
+                               np.array((-outward[1], outward[0])), half_span))
+    return faces
+
+
+def _free_stances(face: _Face, room: Room, others: Sequence[Furniture]) -> list[Interval]:
+    """Offsets along the face (from its middle) where the base can stand: its free floor inside the room
+    and off every other piece. Exact: each bound and each obstacle is one interval of offsets."""
+    corners = box_corners(*clear_floor(tuple(face.middle), tuple(face.outward)))
+    allowed = [Interval(-face.half_span, face.half_span)]
+    c, s = math.cos(room.pose.yaw), math.sin(room.pose.yaw)
+    centre = np.array(room.pose.xy())
+    for axis, half in ((np.array((c, s)), room.size.depth / 2), (np.array((-s, c)), room.size.width / 2)):
+        projected, step, middle = corners @ axis, float(face.along @ axis), float(centre @ axis)
+        allowed = _intersect(allowed, _within(projected.min(), projected.max(), step, middle - half, middle + half))
+    for other in others:
+        blocked = _blocking(corners, face.along, other)
+        if blocked is not None:
+            allowed = _subtract(allowed, blocked)
+    return allowed
+
+
+def _within(low: float, high: float, step: float, bound_low: float, bound_high: float) -> list[Interval]:
+    """Offsets u with [low, high] + u * step inside [bound_low, bound_high]."""
+    if abs(step) < _TOLERANCE:
+        inside = low >= bound_low - _TOLERANCE and high <= bound_high + _TOLERANCE
+        return [Interval(-math.inf, math.inf)] if inside else []
+    ends = sorted(((bound_low - _TOLERANCE - low) / step, (bound_high + _TOLERANCE - high) / step))
+    return [Interval(ends[0], ends[1])] if ends[0] <= ends[1] else []
+
+
+def _blocking(corners: np.ndarray, along: np.ndarray, other: Furniture) -> Interval | None:
+    """The open interval of offsets at which the moving free floor overlaps `other` (separating axes,
+    as knowledge.relations.boxes_overlap: touching is not overlapping)."""
+    other_corners = box_corners(other.pose, other.size)
+    low, high = -math.inf, math.inf
+    for edge in (corners[1] - corners[0], corners[3] - corners[0],
+                 other_corners[1] - other_corners[0], other_corners[3] - other_corners[0]):
+        axis = edge / np.linalg.norm(edge)
+        mine, theirs, step = corners @ axis, other_corners @ axis, float(along @ axis)
+        gap_low, gap_high = theirs.min() - mine.max() + _TOLERANCE, theirs.max() - mine.min() - _TOLERANCE
+        if abs(step) < _TOLERANCE:
+            if not gap_low < 0.0 < gap_high:
+                return None  # separated on this axis at every offset
+            continue
+        ends = sorted((gap_low / step, gap_high / step))
+        low, high = max(low, ends[0]), min(high, ends[1])
+    return Interval(low, high) if low < high else None
+
+
+def _intersect(intervals: list[Interval], others: list[Interval]) -> list[Interval]:
+    result = []
+    for a in intervals:
+        for b in others:
+            low, high = max(a.low, b.low), min(a.high, b.high)
+            if low <= high:
+                result.append(Interval(low, high))
+    return result
+
+
+def _subtract(intervals: list[Interval], blocked: Interval) -> list[Interval]:
+    """`intervals` without the open interval `blocked` (its ends stay allowed)."""
+    result = []
+    for a in intervals:
+        if blocked.high <= a.low or blocked.low >= a.high:
+            result.append(a)
+            continue
+        if blocked.low > a.low:
+            result.append(Interval(a.low, blocked.low))
+        if blocked.high < a.high:
+            result.append(Interval(blocked.high, a.high))
+    return result
+
+
+def _shoulder_tracks(face: _Face, interval: Interval) -> list[ShoulderTrack]:
+    """Each arm's shoulder segment while the base stands along `interval` of the face, facing it."""
+    forward = -face.outward
+    left = np.array((-forward[1], forward[0]))  # the base's y axis
+    standing = face.middle + face.outward * PR2.place_standoff
+    ends = [standing + face.along * offset for offset in (interval.low, interval.high)]
+    tracks = []
+    for arm, sign in ARMS.items():
+        shoulder = forward * PR2.arm.shoulder_xy[0] + left * PR2.arm.shoulder_xy[1] * sign
+        tracks.append(ShoulderTrack(arm, _pair(face.outward), _pair(ends[0]), _pair(ends[1]),
+                                    _pair(ends[0] + shoulder), _pair(ends[1] + shoulder)))
+    return tracks
+
+
+def _pair(vector: np.ndarray) -> tuple[float, float]:
+    return float(vector[0]), float(vector[1])
+
+
+def sample_generator(seed: int, index: int) -> np.random.Generator:
+    """The generator of sample `index` of a sweep seeded `seed`: independent of every other sample's."""
+    return np.random.default_rng(np.random.SeedSequence((seed, index)))
+
+
+class PlacementSampler:
+    """Draws admissible points uniformly by area over a building's support surfaces."""
+
+    def __init__(self, semantic_map: SemanticMap, grasp_height: float, approach: float):
+        self.surfaces = [s for s in support_surfaces(semantic_map, grasp_height, approach) if s.inset_area > 0]
+        if not self.surfaces:
+            raise PlacementError(f"{semantic_map.name}: no support furniture (tables, desks, counters, shelves, "
+                                 f"cupboards with tops {TOP_HEIGHTS[0]}-{TOP_HEIGHTS[1]} m high) has a face "
+                                 f"the robot can stand at")
+        areas = np.array([s.inset_area for s in self.surfaces])
+        self._weights = areas / areas.sum()
+
+    def draw(self, rng: np.random.Generator) -> SurfacePoint:
+        """One admissible point (and a uniform yaw for what stands there)."""
+        for _ in range(MAX_DRAWS):
+            surface = self.surfaces[int(rng.choice(len(self.surfaces), p=self._weights))]
+            hx, hy = surface.half_extents
+            dx, dy = float(rng.uniform(-hx, hx)), float(rng.uniform(-hy, hy))
+            if surface.admits(dx, dy):
+                x, y = surface.to_building(dx, dy)
+                piece = surface.furniture
+                return SurfacePoint(piece.name, piece.room, surface.floor, (dx, dy), (x, y, surface.top),
+                                    float(rng.uniform(0.0, 2 * math.pi)))
+        raise PlacementError(f"no admissible point in {MAX_DRAWS} draws: the robot reaches almost nothing of "
+                             f"{', '.join(s.furniture.name for s in self.surfaces)}")
+
+    def surface(self, furniture: str) -> SupportSurface:
+        return next(s for s in self.surfaces if s.furniture.name == furniture)
+
+
+@dataclass(frozen=True)
+class PlacementDraw:
+    """Sample `index` of a sweep: where the object stands, where the robot starts, where it delivers."""
+
+    index: int
+    object: SurfacePoint
+    start: Place
+    delivery: SurfacePoint
+
+
+def draw_sample(sampler: PlacementSampler, places: Sequence[Place], seed: int, index: int) -> PlacementDraw:
+    """Sample `index`: the object's point, a start place (uniform over `places`), the delivery point."""
+    if not places:
+        raise PlacementError("the building has no places to start from")
+    rng = sample_generator(seed, index)
+    point = sampler.draw(rng)
+    start = places[int(rng.integers(len(places)))]
+    return PlacementDraw(index, point, start, sampler.draw(rng))

@@ -1,0 +1,229 @@
+"""The sweep's sampling rule (knowledge/placement.py): which tops count, which points of them the arm reaches
+from where the robot can stand, uniform and reproducible draws; and the rule checked against Drake's grasp IK."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from knowledge.building_yaml import clear_floor
+from knowledge.maps import load_map
+from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size
+from knowledge.owl_store import project_hierarchy
+from knowledge.placement import (EDGE_INSET, TOP_HEIGHTS, PlacementError, PlacementSampler, draw_sample,
+                                 is_support_furniture, max_step_back, sample_generator, support_surfaces,
+                                 torso_and_reach)
+from knowledge.relations import box_within, boxes_overlap
+from knowledge.robot_profile import PR2
+from knowledge.semantic_map import SemanticMap
+
+CUP_GRASP = 0.065  # a cup's middle above its bottom (executive.drake.world.grasp_height("Cup"), checked below)
+APPROACH = 0.10  # the grasp's straight approach (executive.drake.grasp_planner.GraspSettings().pregrasp_offset)
+
+
+def one_room(*pieces: tuple[str, str, tuple[float, float], tuple[float, float, float], float]) -> SemanticMap:
+    """A 10 x 6 m room centred at (5, 3) on floor 1, holding `pieces` (name, class, centre, size, yaw in degrees)."""
+    room = Room("room", ("OfficeRoom",), None, "L1", Pose(5.0, 3.0, 1.5), Size(10.0, 6.0, 3.0))
+    furniture = [Furniture(name, (cls,), "room", "L1", Pose(x, y, size[2] / 2, math.radians(yaw)), Size(*size))
+                 for name, cls, (x, y), size, yaw in pieces]
+    contents = MapContents("one room", levels=[Level("L1", 1, Pose(5.0, 3.0, 0.0), Size(10.0, 6.0, 3.0))],
+                           rooms=[room], furniture=furniture,
+                           places=[Place("middle", "room", "L1", Pose(5.0, 3.0, 0.0))])
+    return SemanticMap(contents, project_hierarchy())
+
+
+@pytest.fixture(scope="module")
+def kestrel() -> SemanticMap:
+    return load_map()
+
+
+def test_support_furniture_is_chosen_by_class_and_top_height(kestrel):
+    names = {s.furniture.name for s in support_surfaces(kestrel, CUP_GRASP, APPROACH)}
+    assert {"f1-restaurant-counter", "f2-office-michael-desk", "f1-locker-room-bench", "f1-corridor-shelf"} <= names
+    assert "f1-restaurant-fridge" not in names  # a Refrigerator holds things inside, not on top
+    assert "f1-storage-shelf-1" not in names and "f1-lockers" not in names  # tops 1.8 and 1.9 m high
+    for piece in kestrel.furniture:
+        top = piece.pose.z + piece.size.height / 2 - kestrel.level(piece.level).pose.z
+        if piece.name in names:
+            assert is_support_furniture(kestrel, piece) and TOP_HEIGHTS[0] <= top <= TOP_HEIGHTS[1]
+
+
+def test_torso_brings_the_shoulder_to_the_grasp_height_within_its_travel():
+    torso, reach = torso_and_reach(0.74, CUP_GRASP, APPROACH)
+    assert PR2.arm.shoulder_height + torso == pytest.approx(0.74 + CUP_GRASP)
+    assert reach.high == pytest.approx(PR2.arm.reach)  # no height left to make up: the whole reach is horizontal
+    assert reach.low == pytest.approx(PR2.arm.folded_reach + APPROACH)
+    torso, reach = torso_and_reach(1.25, CUP_GRASP, APPROACH)  # above what the torso makes up
+    assert torso == PR2.arm.torso_travel[1]
+    dz = 1.25 + CUP_GRASP - PR2.arm.shoulder_height - torso
+    assert reach.high == pytest.approx(math.sqrt(PR2.arm.reach ** 2 - dz ** 2))
+
+
+def test_a_deep_table_is_reached_only_as_deep_as_the_arm():
+    # 2.0 m deep along y, its north side against the room's wall and cupboards close against its east and
+    # west sides: the robot stands only at the south face.
+    semantic_map = one_room(("table", "Table-PieceOfFurniture", (5.0, 5.0), (1.0, 2.0, 0.74), 0.0),
+                            ("west", "Cupboard", (4.2, 5.0), (0.6, 2.0, 1.9), 0.0),
+                            ("east", "Cupboard", (5.8, 5.0), (0.6, 2.0, 1.9), 0.0))
+    surfaces = support_surfaces(semantic_map, CUP_GRASP, APPROACH)
+    assert [s.furniture.name for s in surfaces] == ["table"]  # cupboard tops (1.9 m) are out
+    surface = surfaces[0]
+    assert {track.normal for track in surface.tracks} == {(0.0, -1.0)}
+    shoulder_to_face = PR2.place_standoff - PR2.arm.shoulder_xy[0]
+    deepest = surface.reach.high - shoulder_to_face  # straight ahead of a shoulder
+    south_face = 4.0 - 5.0  # from the table's centre
+    assert surface.admits(0.0, south_face + deepest - 0.01)
+    assert not surface.admits(0.0, south_face + deepest + 0.01)
+    assert not surface.admits(0.0, 0.9)
+    near = surface.stance_for(0.0, south_face + EDGE_INSET)  # nearer than the folded arm grasps: step back
+    assert near is not None and 4.0 - near.y > PR2.place_standoff
+
+
+def test_free_stances_match_a_brute_force_scan_of_the_loaders_check():
+    """The exact intervals of free stances agree with testing the loader's free floor at 1 mm steps, with
+    an obstacle turned by an odd angle and the room's walls limiting the face."""
+    semantic_map = one_room(("table", "Table-PieceOfFurniture", (2.0, 1.6), (0.8, 2.4, 0.74), 0.0),
+                            ("bin", "TrashContainer", (1.2, 2.4), (0.5, 0.5, 0.8), 30.0),
+                            ("stool", "Chair-PieceOfFurniture", (3.0, 2.2), (0.4, 0.4, 0.45), 0.0))
+    surface = support_surfaces(semantic_map, CUP_GRASP, APPROACH)[0]
+    room, table = semantic_map.rooms[0], semantic_map.entity("table")
+    others = [f for f in semantic_map.furniture if f is not table]
+    for outward, middle, span in (((1.0, 0.0), (2.4, 1.6), 1.2), ((-1.0, 0.0), (1.6, 1.6), 1.2)):
+        along = np.array((-outward[1], outward[0]))
+        free = []
+        for offset in np.arange(-span, span + 1e-9, 0.002):
+            face = tuple(np.array(middle) + along * offset)
+            box = clear_floor(face, outward)
+            free.append(box_within(*box, room.pose, room.size)
+                        and not any(boxes_overlap(*box, f.pose, f.size) for f in others))
+        tracks = [t for t in surface.tracks if t.normal == outward and t.arm == "r"]
+        covered = []
+        for offset in np.arange(-span, span + 1e-9, 0.002):
+            base = np.array(middle) + np.array(outward) * PR2.place_standoff + along * offset
+            covered.append(any(_on_segment(base, t.base_start, t.base_end) for t in tracks))
+        mismatches = sum(a != b for a, b in zip(free, covered))
+        assert mismatches <= 6, f"face {outward}: {mismatches} offsets disagree"  # the scan's 2 mm steps at the ends
+        assert not all(free) and any(free)  # the scan tests something on both faces
+
+
+def _on_segment(point: np.ndarray, start: tuple[float, float], end: tuple[float, float]) -> bool:
+    a, b = np.array(start), np.array(end)
+    span = b - a
+    t = 0.0 if not span.any() else float(np.clip((point - a) @ span / (span @ span), 0.0, 1.0))
+    return bool(np.linalg.norm(a + t * span - point) < 1e-6)
+
+
+def test_every_sample_lies_on_an_admissible_point(kestrel):
+    sampler = PlacementSampler(kestrel, CUP_GRASP, APPROACH)
+    for index in range(300):
+        draw = draw_sample(sampler, kestrel.places, 3, index)
+        for point in (draw.object, draw.delivery):
+            piece = kestrel.entity(point.furniture)
+            assert is_support_furniture(kestrel, piece)
+            dx, dy = point.at
+            assert abs(dx) <= piece.size.depth / 2 - EDGE_INSET and abs(dy) <= piece.size.width / 2 - EDGE_INSET
+            assert point.position[2] == pytest.approx(piece.pose.z + piece.size.height / 2)
+            stance = sampler.surface(point.furniture).stance_for(dx, dy)
+            assert stance is not None
+            shoulder = (stance.x + math.cos(stance.yaw) * PR2.arm.shoulder_xy[0]
+                        - math.sin(stance.yaw) * PR2.arm.shoulder_xy[1] * (1 if stance.arm == "r" else -1),
+                        stance.y + math.sin(stance.yaw) * PR2.arm.shoulder_xy[0]
+                        + math.cos(stance.yaw) * PR2.arm.shoulder_xy[1] * (1 if stance.arm == "r" else -1))
+            reach = sampler.surface(point.furniture).reach
+            distance = math.hypot(point.position[0] - shoulder[0], point.position[1] - shoulder[1])
+            assert reach.low - 1e-6 <= distance <= reach.high + 1e-6
+            _assert_on_free_floor(kestrel, piece, stance)
+        assert draw.start in kestrel.places
+
+
+def _assert_on_free_floor(semantic_map: SemanticMap, piece: Furniture, stance) -> None:
+    """The base's outline (with its margin) stands inside the piece's room and off all furniture."""
+    room = semantic_map.entity(piece.room)
+    side = PR2.stand_clearance
+    outline = (Pose(stance.x, stance.y, 0.0, stance.yaw), Size(side, side, 1.0))
+    assert box_within(*outline, room.pose, room.size)
+    assert not any(boxes_overlap(*outline, f.pose, f.size) for f in semantic_map.furniture if f.level == piece.level)
+
+
+def test_samples_are_reproducible_per_index_whatever_the_order(kestrel):
+    sampler = PlacementSampler(kestrel, CUP_GRASP, APPROACH)
+    forward = [draw_sample(sampler, kestrel.places, 11, k) for k in range(12)]
+    backward = [draw_sample(sampler, kestrel.places, 11, k) for k in reversed(range(12))][::-1]
+    assert forward == backward
+    assert draw_sample(sampler, kestrel.places, 11, 7) == forward[7]
+    assert draw_sample(sampler, kestrel.places, 12, 7) != forward[7]
+    assert len({d.object.position for d in forward}) == 12
+
+
+def test_sampling_is_uniform_by_area_over_the_admissible_points():
+    """Two free-standing tables of different sizes and a desk whose far part nobody reaches: the share of
+    draws on each top follows its admissible area, and draws spread evenly over a top."""
+    semantic_map = one_room(("small", "Table-PieceOfFurniture", (2.0, 3.0), (0.6, 0.6, 0.74), 0.0),
+                            ("large", "Table-PieceOfFurniture", (5.0, 3.0), (1.2, 1.0, 0.74), 0.0),
+                            ("deep", "Desk", (8.5, 4.5), (1.6, 3.0, 0.74), 0.0))  # its north and east sides at walls
+    sampler = PlacementSampler(semantic_map, CUP_GRASP, APPROACH)
+    areas = {}
+    for surface in sampler.surfaces:  # admissible area by a fine grid, independently of the sampler
+        hx, hy = surface.half_extents
+        xs, ys = np.linspace(-hx, hx, 80), np.linspace(-hy, hy, 80)
+        areas[surface.furniture.name] = surface.inset_area * np.mean([surface.admits(x, y) for x in xs for y in ys])
+    assert areas["deep"] < 0.9 * sampler.surface("deep").inset_area  # the rule cuts it
+    rng = sample_generator(5, 0)
+    draws = [sampler.draw(rng) for _ in range(6000)]
+    total = sum(areas.values())
+    for name, area in areas.items():
+        share = sum(d.furniture == name for d in draws) / len(draws)
+        expected = area / total
+        assert share == pytest.approx(expected, abs=4 * math.sqrt(expected * (1 - expected) / len(draws)))
+    large = [d.at for d in draws if d.furniture == "large"]
+    quadrants = np.histogram2d([a[0] for a in large], [a[1] for a in large], bins=2)[0].ravel() / len(large)
+    assert quadrants == pytest.approx(np.full(4, 0.25), abs=4 * math.sqrt(0.25 * 0.75 / len(large)))
+    assert all(sampler.surface("deep").admits(*d.at) for d in draws if d.furniture == "deep")
+
+
+def test_a_building_without_a_reachable_top_is_refused():
+    fridge_only = one_room(("fridge", "Refrigerator", (5.0, 3.0), (0.7, 0.7, 1.8), 0.0),
+                           ("high shelf", "ShelfInABuilding", (2.0, 3.0), (0.4, 1.2, 1.8), 0.0))
+    with pytest.raises(PlacementError, match="no support furniture"):
+        PlacementSampler(fridge_only, CUP_GRASP, APPROACH)
+
+
+def test_stepping_back_stays_on_the_free_floor_the_loader_checked():
+    assert max_step_back() > 0
+    assert PR2.place_standoff + max_step_back() + PR2.footprint.length / 2 + PR2.footprint.margin == \
+        pytest.approx(PR2.place_clear_floor)
+
+
+@pytest.mark.drake
+@pytest.mark.parametrize("object_class", [
+    "Cup",
+    pytest.param("Sandwich", marks=pytest.mark.xfail(strict=True, reason=(
+        "the side grasp holds a 5 cm sandwich 2.5 cm above the top: the 3 cm fingers keep just the planner's "
+        "1 cm clearance and the 5 cm palm behind them reaches below the top, so the IK finds a grasp only "
+        "for some tilted approaches (about 2 points in 3); a flat object wants a grasp from above"))),
+])
+def test_the_rule_agrees_with_the_grasp_ik(kestrel, object_class):
+    """From the stance the rule gives, Drake's grasp IK (with the map's furniture as obstacles, as the robot
+    plans) finds a grasp at every sampled point. The IK restarts from random postures, so a point it misses
+    is tried once more with a planner seeded differently before it counts against the rule."""
+    from executive.drake.grasp_planner import GraspPlanner, GraspSettings
+    from executive.drake.world import grasp_height
+
+    assert GraspSettings().pregrasp_offset == APPROACH and grasp_height("Cup") == CUP_GRASP
+    grasp = grasp_height(object_class)
+    sampler = PlacementSampler(kestrel, grasp, APPROACH)
+    planners = [GraspPlanner(seed=0), GraspPlanner(seed=1)]
+    misses = []
+    for index in range(40):
+        point = sampler.draw(sample_generator(1, index))
+        stance = sampler.surface(point.furniture).stance_for(*point.at)
+        level = kestrel.level(kestrel.entity(point.furniture).level)
+        target = (point.position[0], point.position[1], point.position[2] + grasp)
+        obstacles = [(f.pose, f.size) for f in kestrel.furniture
+                     if f.level == level.name and math.hypot(f.pose.x - target[0], f.pose.y - target[1]) < 1.5]
+        results = (planner.plan((stance.x, stance.y, level.pose.z, stance.yaw), stance.torso, target, obstacles,
+                                arm=stance.arm) for planner in planners)
+        if not any(result.plan is not None for result in results):
+            misses.append((point.furniture, point.at))
+    assert not misses

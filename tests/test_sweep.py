@@ -1,0 +1,127 @@
+"""The placement sweep (`python -m executive sweep`): its options, its outputs, its independence from the number
+of workers, crash isolation; the plumbing with the fake robot, and a small sweep in Drake."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+from pathlib import Path
+
+import pytest
+import yaml
+
+from executive.cli import main
+from executive.commands.sweep import settings_from
+from executive.cli import build_parser
+from executive.outcomes import CRASH, DELIVERED, OUTCOMES
+from executive.sweep import SweepSettings, run_sweep, sample_directory
+from fake_robot import fake_robot_factory
+from knowledge.maps import load_map
+from knowledge.placement import PlacementSampler
+
+CUP_GRASP, APPROACH = 0.065, 0.10
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--samples", "0"], "--samples must be at least 1, got 0"),
+    (["--samples", "2", "--workers", "0"], "--workers must be at least 1, got 0"),
+    (["--samples", "2", "--seed", "-1"], "--seed must be a non-negative integer, got -1"),
+    (["--samples", "2", "--object", "flux capacitor"], "unknown object term 'flux capacitor'"),
+    (["--samples", "2", "--object", "Knife"], "--object Knife: the simulation has no model of Knife"),
+    (["--samples", "2", "--map", "no/such/building.yaml"], "no/such/building.yaml"),
+    (["--samples", "2", "--commonsense", "no/such/table.csv"], "no/such/table.csv"),
+])
+def test_bad_options_are_one_line_with_exit_code_2(tmp_path, capsys, args, message):
+    options = {"--object": "Cup", "--out": str(tmp_path / "out")}
+    for key, value in zip(args[::2], args[1::2]):
+        options[key] = value
+    assert main(["sweep", *[part for item in options.items() for part in item]]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("error: ") and message in err, err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_map_without_reachable_tops_is_bad_input(tmp_path, capsys):
+    building = tmp_path / "bare.yaml"
+    building.write_text(yaml.safe_dump({"name": "bare", "levels": [{"name": "g", "floor_number": 1, "rooms": [
+        {"name": "hall", "types": ["Hallway"], "at": [5, 5], "size": [10, 4]}]}]}))
+    assert main(["sweep", "--object", "Cup", "--samples", "1", "--map", str(building), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and f"--map {building}: bare: no support furniture" in err
+
+
+def test_out_must_be_a_directory(tmp_path, capsys):
+    target = tmp_path / "file"
+    target.write_text("")
+    assert main(["sweep", "--object", "Cup", "--samples", "1", "--out", str(target)]) == 2
+    assert "exists and is not a directory" in capsys.readouterr().err
+
+
+def test_a_term_names_the_modelled_class(tmp_path):
+    args = build_parser().parse_args(["sweep", "--object", "cup", "--samples", "1", "--out", str(tmp_path)])
+    settings, _, _ = settings_from(args)
+    assert settings.object_class == "Cup"
+
+
+def _sweep(tmp_path: Path, workers: int, samples: int = 3, robot_factory=fake_robot_factory):
+    semantic_map = load_map()
+    settings = SweepSettings("Cup", samples, 7, tmp_path / f"sweep-{workers}", workers=workers, order="oracle")
+    return run_sweep(settings, semantic_map, PlacementSampler(semantic_map, CUP_GRASP, APPROACH),
+                     robot_factory=robot_factory), settings
+
+
+def test_a_sweep_writes_scenarios_runs_results_and_pictures_whatever_the_workers(tmp_path):
+    """With the fake robot (the plumbing, not a claim about the robot): the same samples and outcomes with
+    one worker and with two, a scenario and a run per sample, sweep.json and a picture per floor."""
+    one, settings = _sweep(tmp_path, 1)
+    two, _ = _sweep(tmp_path, 2)
+    strip = ("wall_time", "run_dir")
+    assert [{k: v for k, v in vars(r).items() if k not in strip} for r in one.results] == \
+        [{k: v for k, v in vars(r).items() if k not in strip} for r in two.results]
+    summary = json.loads((settings.out_dir / "sweep.json").read_text())
+    for key in ("samples", "delivered", "delivery_rate", "outcomes", "missions_per_hour", "results"):
+        assert key in summary
+    assert summary["samples"] == 3 and set(summary["outcomes"]) == set(OUTCOMES)
+    assert sum(summary["outcomes"].values()) == 3
+    assert summary["delivered"] == summary["outcomes"][DELIVERED] == 3  # the fake sees and reaches everything
+    first = summary["results"][0]
+    for key in ("sample", "object", "start", "delivery", "outcome", "failure", "travel_distance", "sim_time",
+                "wall_time", "run_dir"):
+        assert key in first
+    run = sample_directory(settings.out_dir, 0)
+    assert first["run_dir"] == str(run) and (run / "report.json").is_file() and (run / "mission.log").is_file()
+    scenario = yaml.safe_load((run / "scenario.yaml").read_text())
+    assert scenario["remove_instances"] == "all" and scenario["order"] == "oracle"
+    assert scenario["world_objects"][0]["on"] == first["object"]["furniture"]
+    assert scenario["world_objects"][0]["at"] == first["object"]["at"]
+    assert scenario["deliver"]["on"] == first["delivery"]["furniture"]
+    for floor in (1, 2, 3):
+        assert (settings.out_dir / f"floor-{floor}.png").stat().st_size > 0
+
+
+def _dies(setup, out_dir, meshcat):
+    os.kill(os.getpid(), signal.SIGKILL)
+
+
+def test_a_mission_that_kills_its_process_is_a_crash_and_the_sweep_goes_on(tmp_path):
+    summary, _ = _sweep(tmp_path, 2, samples=2, robot_factory=_dies)
+    assert [r.outcome for r in summary.results] == [CRASH, CRASH]
+    assert "killed by signal 9" in summary.results[0].cause
+    assert summary.outcomes[CRASH] == 2 and summary.delivered == 0
+
+
+@pytest.mark.drake
+def test_a_small_sweep_in_drake(tmp_path, capsys):
+    """Two samples on the default building with the oracle's order (the search goes straight to the object,
+    so the test runs the whole mission without searching the building)."""
+    out = tmp_path / "sweep"
+    assert main(["sweep", "--object", "Cup", "--samples", "2", "--seed", "0", "--order", "oracle",
+                 "--workers", "2", "--out", str(out)]) == 0
+    summary = json.loads((out / "sweep.json").read_text())
+    assert summary["samples"] == 2 and sum(summary["outcomes"].values()) == 2
+    for result in summary["results"]:
+        assert result["outcome"] in OUTCOMES and result["sim_time"] > 0
+        report = json.loads((Path(result["run_dir"]) / "report.json").read_text())
+        assert report["success"] == (result["outcome"] == DELIVERED)
+    assert all((out / f"floor-{floor}.png").stat().st_size > 0 for floor in (1, 2, 3))
+    assert "of 2 delivered" in capsys.readouterr().out
