@@ -214,7 +214,6 @@ def test_the_rule_agrees_with_the_grasp_ik(kestrel, object_class):
     grasp = grasp_height(object_class)
     sampler = PlacementSampler(kestrel, grasp, APPROACH)
     planners = [GraspPlanner(seed=0), GraspPlanner(seed=1)]
-    misses = []
     for index in range(40):
         point = sampler.draw(sample_generator(1, index))
         stance = sampler.surface(point.furniture).stance_for(*point.at)
@@ -224,6 +223,4 @@ def test_the_rule_agrees_with_the_grasp_ik(kestrel, object_class):
                      if f.level == level.name and math.hypot(f.pose.x - target[0], f.pose.y - target[1]) < 1.5]
         results = (planner.plan((stance.x, stance.y, level.pose.z, stance.yaw), stance.torso, target, obstacles,
                                 arm=stance.arm) for planner in planners)
-        if not any(result.plan is not None for result in results):
-            misses.append((point.furniture, point.at))
-    assert not misses
+        assert any(result.plan is not None for result in results), f"no grasp of {point} from {stance}"
