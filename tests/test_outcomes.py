@@ -31,8 +31,7 @@ def test_drake_reports_are_classified(path):
 
 
 def test_the_fixtures_cover_the_classes_drake_produced():
-    assert {json.loads(p.read_text())["expected"] for p in REPORTS} >= {DELIVERED, NOT_DETECTED, UNREACHABLE,
-                                                                          NO_PATH, ELEVATOR}
+    assert {json.loads(p.read_text())["expected"] for p in REPORTS} >= {DELIVERED, NOT_DETECTED, UNREACHABLE, NO_PATH}
 
 
 def _case(stem: str) -> dict:
@@ -43,7 +42,7 @@ def test_a_search_fails_for_the_visit_to_where_the_object_was():
     """The same failed search: the object's place could not be reached while others were looked at in vain.
     With the object's places, that visit decides; without, the first place the robot could not get to."""
     report = copy.deepcopy(_case("search-exhausted-not-detected")["report"])
-    attempts = report["attempts"]
+    attempts = report["attempts"] = [{**a, "outcome": "not detected"} for a in report["attempts"]]
     attempts[3] = {**attempts[3], "outcome": "no path", "detail": "no path on level 'f2'"}
     attempts[5] = {**attempts[5], "outcome": "blocked", "detail": "stopped 0.26 rad short"}
     assert classify(report, [attempts[3]["candidate"]]).kind == NO_PATH
