@@ -58,6 +58,7 @@ class SweepSettings:
     strategy: str | None = None
     order: str | None = None
     greedy: bool | None = None
+    max_sim_time: float | None = None  # s of simulated time before a mission stops as "budget" (None: the scenario's)
 
 
 @dataclass(frozen=True)
@@ -131,6 +132,8 @@ def write_sample_scenario(settings: SweepSettings, draw: PlacementDraw, stand: d
     for key in ("strategy", "order", "greedy"):
         if getattr(settings, key) is not None:
             document[key] = getattr(settings, key)
+    if settings.max_sim_time is not None:
+        document["budgets"] = {"max_sim_time": settings.max_sim_time}
     directory.mkdir(parents=True, exist_ok=True)
     path = directory / "scenario.yaml"
     write_atomic(path, yaml.safe_dump(document, sort_keys=False))
@@ -160,10 +163,10 @@ def run_sample(job: SampleJob, draw_record: dict[str, Any], robot_factory: Robot
 def _child(job: SampleJob, draw_record: dict[str, Any], robot_factory: RobotFactory | None) -> None:
     """A worker process: everything it writes to stdout and stderr (its log lines, Drake's warnings) goes to
     the run directory's mission.log, not through the parent's progress bar."""
-    with (job.run_dir / "mission.log").open("w", encoding="utf-8") as log_file:
-        for stream in (sys.stdout, sys.stderr):
-            stream.flush()
-            os.dup2(log_file.fileno(), stream.fileno())
+    log_file = (job.run_dir / "mission.log").open("w", encoding="utf-8", buffering=1)
+    for descriptor in (1, 2):  # what Drake's C++ prints, too
+        os.dup2(log_file.fileno(), descriptor)
+    sys.stdout = sys.stderr = log_file
     root = logging.getLogger()
     for handler in list(root.handlers):
         root.removeHandler(handler)

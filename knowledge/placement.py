@@ -62,6 +62,8 @@ class PlacementError(ValueError):
 
 @dataclass(frozen=True)
 class Interval:
+    """A closed interval of reals (offsets along a face, distances from a shoulder)."""
+
     low: float
     high: float
 
@@ -110,7 +112,6 @@ class SupportSurface:
 
     furniture: Furniture
     floor: int
-    elevation: float  # z of the level's floor
     torso: float  # the torso lift that brings the shoulder nearest the grasp height
     reach: Interval  # horizontal shoulder-to-object distances the arm can grasp at, at that torso lift (m)
     tracks: tuple[ShoulderTrack, ...]
@@ -229,7 +230,7 @@ def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: f
                        for track in _shoulder_tracks(face, interval))
         if tracks:
             torso, reach = torso_and_reach(top_above_floor, grasp_height, approach)
-            surfaces.append(SupportSurface(piece, level.floor_number, level.pose.z, torso, reach, tracks))
+            surfaces.append(SupportSurface(piece, level.floor_number, torso, reach, tracks))
     return surfaces
 
 
@@ -253,12 +254,10 @@ class _Face:
 def _faces(piece: Furniture) -> list[_Face]:
     pose, size = piece.pose, piece.size
     c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-    axes = (np.array((c, s)), np.array((-s, c)))  # the piece's x (depth) and y (width) axes
     faces = []
-    for axis, other, half_depth, half_span in ((0, 1, size.depth / 2, size.width / 2),
-                                               (1, 0, size.width / 2, size.depth / 2)):
-        for sign in (1.0, -1.0):
-            outward = sign * axes[axis]
+    for axis, half_depth, half_span in ((np.array((c, s)), size.depth / 2, size.width / 2),  # the piece's x axis
+                                        (np.array((-s, c)), size.width / 2, size.depth / 2)):  # and its y axis
+        for outward in (axis, -axis):
             faces.append(_Face(np.array(pose.xy()) + outward * half_depth, outward,
                                np.array((-outward[1], outward[0])), half_span))
     return faces

@@ -26,6 +26,7 @@ CUP_GRASP, APPROACH = 0.065, 0.10
     (["--samples", "0"], "--samples must be at least 1, got 0"),
     (["--samples", "2", "--workers", "0"], "--workers must be at least 1, got 0"),
     (["--samples", "2", "--seed", "-1"], "--seed must be a non-negative integer, got -1"),
+    (["--samples", "2", "--max-sim-time", "0"], "--max-sim-time must be a positive number of seconds, got 0"),
     (["--samples", "2", "--object", "flux capacitor"], "unknown object term 'flux capacitor'"),
     (["--samples", "2", "--object", "Knife"], "--object Knife: the simulation has no model of Knife"),
     (["--samples", "2", "--map", "no/such/building.yaml"], "no/such/building.yaml"),
@@ -112,16 +113,18 @@ def test_a_mission_that_kills_its_process_is_a_crash_and_the_sweep_goes_on(tmp_p
 
 @pytest.mark.drake
 def test_a_small_sweep_in_drake(tmp_path, capsys):
-    """Two samples on the default building with the oracle's order (the search goes straight to the object,
-    so the test runs the whole mission without searching the building)."""
+    """Two samples on the default building, each mission cut at 90 s of simulated time (a whole search of
+    the building takes half an hour): the sweep runs them in Drake, classifies and draws them."""
     out = tmp_path / "sweep"
     assert main(["sweep", "--object", "Cup", "--samples", "2", "--seed", "0", "--order", "oracle",
-                 "--workers", "2", "--out", str(out)]) == 0
+                 "--max-sim-time", "90", "--workers", "2", "--out", str(out)]) == 0
     summary = json.loads((out / "sweep.json").read_text())
     assert summary["samples"] == 2 and sum(summary["outcomes"].values()) == 2
     for result in summary["results"]:
-        assert result["outcome"] in OUTCOMES and result["sim_time"] > 0
+        assert result["outcome"] in OUTCOMES and result["outcome"] != CRASH, result["cause"]
+        assert 0 < result["sim_time"] <= 90 + 5  # the budget is checked between ticks
         report = json.loads((Path(result["run_dir"]) / "report.json").read_text())
         assert report["success"] == (result["outcome"] == DELIVERED)
+        assert yaml.safe_load((Path(result["run_dir"]) / "scenario.yaml").read_text())["budgets"] == {"max_sim_time": 90.0}
     assert all((out / f"floor-{floor}.png").stat().st_size > 0 for floor in (1, 2, 3))
     assert "of 2 delivered" in capsys.readouterr().out

@@ -10,6 +10,7 @@ depends only on the seed and k: the same options always draw the same samples, w
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 from typing import Iterable
@@ -42,6 +43,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              + " (default paper-eu)")
     parser.add_argument("--greedy", action=argparse.BooleanOptionalAction, default=None,
                         help="re-rank the candidates from the new pose after each unsuccessful visit")
+    parser.add_argument("--max-sim-time", type=float, metavar="S",
+                        help="simulated seconds after which a mission stops, classified 'budget' (default 3600)")
     parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="output directory")
     parser.set_defaults(func=run)
 
@@ -54,6 +57,8 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
         raise InputError(f"--seed must be a non-negative integer, got {args.seed}")
     if args.workers < 1:
         raise InputError(f"--workers must be at least 1, got {args.workers}")
+    if args.max_sim_time is not None and not (math.isfinite(args.max_sim_time) and args.max_sim_time > 0):
+        raise InputError(f"--max-sim-time must be a positive number of seconds, got {args.max_sim_time:g}")
     if args.out.exists() and not args.out.is_dir():
         raise InputError(f"--out {args.out}: exists and is not a directory")
     try:
@@ -76,7 +81,7 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
     except PlacementError as error:
         raise InputError(f"--map {args.map or 'default'}: {error}") from None
     settings = SweepSettings(concept, args.samples, args.seed, args.out, args.map, args.commonsense, args.workers,
-                             args.strategy, args.order, args.greedy)
+                             args.strategy, args.order, args.greedy, args.max_sim_time)
     return settings, kb, sampler
 
 
