@@ -13,8 +13,16 @@ from executive.errors import EXIT_BAD_INPUT, InputError
 SUBCOMMANDS = ("rank", "run", "tree", "eval", "sweep", "plot", "map")
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """Bad options are bad input: one line naming the option and exit code 2, not argparse's usage dump.
+    Subcommands' parsers are of the same class."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(EXIT_BAD_INPUT, f"error: {self.prog}: {message}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m executive", description=__doc__)
+    parser = OneLineParser(prog="python -m executive", description=__doc__)
     parser.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
     subparsers = parser.add_subparsers(dest="command", required=True)
     for name in SUBCOMMANDS:

@@ -42,6 +42,18 @@ def test_bad_options_are_one_line_with_exit_code_2(tmp_path, capsys, args, messa
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.parametrize("args, message", [
+    (["--object", "Cup"], "the following arguments are required: --samples"),
+    (["--object", "Cup", "--samples", "many"], "argument --samples: invalid int value: 'many'"),
+    (["--object", "Cup", "--samples", "2", "--order", "fastest"], "argument --order: invalid choice: 'fastest'"),
+])
+def test_options_argparse_refuses_are_one_line_too(tmp_path, capsys, args, message):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["sweep", *args, "--out", str(tmp_path)])
+    err = capsys.readouterr().err.strip()
+    assert exit_info.value.code == 2 and len(err.splitlines()) == 1 and message in err, err
+
+
 def test_a_map_without_reachable_tops_is_bad_input(tmp_path, capsys):
     building = tmp_path / "bare.yaml"
     building.write_text(yaml.safe_dump({"name": "bare", "levels": [{"name": "g", "floor_number": 1, "rooms": [
