@@ -22,6 +22,7 @@ import math
 import multiprocessing
 import multiprocessing.connection
 import os
+import shutil
 import sys
 import time
 from dataclasses import asdict, dataclass, field
@@ -113,7 +114,7 @@ def delivery_stand(semantic_map: SemanticMap, sampler: PlacementSampler, point: 
 
 
 def write_sample_scenario(settings: SweepSettings, draw: PlacementDraw, stand: dict[str, Any]) -> Path:
-    """DIR/sample-000k/scenario.yaml for one draw; `run` runs it again by itself."""
+    """DIR/sample-000k/scenario.yaml for one draw, in a fresh directory; `run` runs it again by itself."""
     directory = sample_directory(settings.out_dir, draw.index)
     point, delivery = draw.object, draw.delivery
     document: dict[str, Any] = {"name": directory.name}
@@ -134,7 +135,8 @@ def write_sample_scenario(settings: SweepSettings, draw: PlacementDraw, stand: d
             document[key] = getattr(settings, key)
     if settings.max_sim_time is not None:
         document["budgets"] = {"max_sim_time": settings.max_sim_time}
-    directory.mkdir(parents=True, exist_ok=True)
+    shutil.rmtree(directory, ignore_errors=True)  # an earlier sweep's run: its experience store would carry over
+    directory.mkdir(parents=True)
     path = directory / "scenario.yaml"
     write_atomic(path, yaml.safe_dump(document, sort_keys=False))
     return path
@@ -186,7 +188,6 @@ def _in_processes(jobs: Sequence[tuple[SampleJob, dict[str, Any]]], workers: int
     while pending or running:
         while pending and len(running) < workers:
             job, record = pending.pop(0)
-            (job.run_dir / SAMPLE_RESULT).unlink(missing_ok=True)
             process = context.Process(target=_child, args=(job, record, robot_factory), name=f"sample-{job.index}")
             process.start()
             running[process.sentinel] = (process, job, record, time.monotonic())
