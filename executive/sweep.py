@@ -68,7 +68,7 @@ class SampleJob:
 
     index: int
     scenario: Path
-    object_places: tuple[str, ...]  # the places facing the object's furniture (for the classification)
+    object_places: tuple[str, ...]  # the places facing the object's furniture, else those in its room
 
     @property
     def run_dir(self) -> Path:
@@ -235,7 +235,8 @@ def prepare(settings: SweepSettings, semantic_map: SemanticMap,
         draw = draw_sample(sampler, semantic_map.places, settings.seed, index)
         stand = delivery_stand(semantic_map, sampler, draw.delivery)
         scenario = write_sample_scenario(settings, draw, stand)
-        places = tuple(p.name for p in semantic_map.places if p.in_front_of == draw.object.furniture)
+        places = tuple(p.name for p in semantic_map.places if p.in_front_of == draw.object.furniture) or \
+            tuple(p.name for p in semantic_map.places if p.room == draw.object.room)  # where it could be seen from
         record = {"object": _point_json(draw.object), "start": draw.start.name,
                   "delivery": {**_point_json(draw.delivery), "stand": stand}}
         jobs.append((SampleJob(index, scenario, places), record))
