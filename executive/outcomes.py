@@ -50,8 +50,9 @@ REASON_CLASSES: dict[str, str] = {
     FailureReason.INVALID_GOAL.value: NO_PATH,  # a goal off the grid or inside an obstacle
     FailureReason.ELEVATOR_FAILED.value: ELEVATOR,
     FailureReason.WRONG_FLOOR.value: ELEVATOR,
+    "no candidates": NO_PATH,  # trees/queries.py::RankCandidates: no location to search that the robot can reach
 }
-_SEEN = {reason for reason, outcome in REASON_CLASSES.items() if outcome == NOT_DETECTED}
+_LOOKED_IN_VAIN = {reason for reason, outcome in REASON_CLASSES.items() if outcome == NOT_DETECTED}
 # How the runner words a mission it stopped (executive/runner.py::_tick_to_end).
 _STOPPED = ((re.compile(r"^budget exhausted"), BUDGET), (re.compile(r"^(error at tick|interrupted)"), CRASH))
 # "<phase>: <leaf>: <reason> (<detail>)", the runner's failure line for any phase but the search.
@@ -88,7 +89,7 @@ def _search_outcome(attempts: list[Mapping[str, Any]], object_places: set[str]) 
     """Why a search that never found the object failed (see the module docstring)."""
     decisive = [a for a in attempts if a.get("candidate") in object_places]
     if not decisive:
-        decisive = [a for a in attempts if a.get("outcome") not in _SEEN][:1] or attempts[-1:]
+        decisive = [a for a in attempts if a.get("outcome") not in _LOOKED_IN_VAIN][:1] or attempts[-1:]
     attempt = decisive[-1]
     reason = attempt.get("outcome", "")
     detail = attempt.get("detail") or ""
