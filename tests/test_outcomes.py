@@ -31,7 +31,8 @@ def test_drake_reports_are_classified(path):
 
 
 def test_the_fixtures_cover_the_classes_drake_produced():
-    assert {json.loads(p.read_text())["expected"] for p in REPORTS} >= {DELIVERED, NOT_DETECTED, UNREACHABLE, NO_PATH}
+    assert {json.loads(p.read_text())["expected"] for p in REPORTS} >= {DELIVERED, NOT_DETECTED, UNREACHABLE, NO_PATH,
+                                                                          BLOCKED}
 
 
 def _case(stem: str) -> dict:
