@@ -2,15 +2,17 @@
 
 Sample k is drawn from (seed, k) alone (knowledge/placement.py: the object's pose uniformly by area
 over the admissible points of the building's support surfaces, a start place among all places, a
-delivery point drawn the same way), written as a scenario (DIR/sample-000k/scenario.yaml: the object
+delivery point drawn the same way), written as a scenario (DIR/scenarios/sample-000k.yaml: the object
 `on:` its furniture `at:` its offset, `remove_instances: all` so the robot must search, `deliver:`
 the point and a place to stand), run through executive.runner.run_mission in its own process, and
-classified (executive/outcomes.py). The sample's result goes to DIR/sample-000k/sample.json, and the
-sweep aggregates those into DIR/sweep.json and a picture per floor (DIR/floor-<n>.png). Because each
+classified (executive/outcomes.py). The mission's run directory is DIR/sample-000k (what `run` writes),
+the sample's result DIR/results/sample-000k.json, and the sweep aggregates those into DIR/sweep.json and a picture per floor (DIR/floor-<n>.png). Because each
 sample depends on nothing but (seed, k), results do not depend on the number of workers or on the
 order in which samples finish.
 
-Each mission runs in a forked process that logs to its run directory (mission.log), so a mission
+DIR is a run directory of its own (executive/run_directory.py): locked while the sweep runs, its earlier
+sweep's outputs removed when a new one begins (so no sample inherits an earlier one's experience store).
+Each mission runs in a forked process that logs to DIR/logs/sample-000k.log, so a mission
 that takes its process down (a crash in the physics or the renderer) costs that sample, classified
 "crash", and not the sweep.
 """
@@ -22,7 +24,6 @@ import math
 import multiprocessing
 import multiprocessing.connection
 import os
-import shutil
 import sys
 import time
 from dataclasses import asdict, dataclass, field
@@ -33,6 +34,7 @@ import yaml
 
 from executive import runner
 from executive.outcomes import CRASH, DELIVERED, OUTCOMES, Outcome, classify
+from executive.run_directory import RunDirectory
 from executive.runner import RobotFactory, write_atomic
 from executive.scenario import load_scenario
 from knowledge.placement import PlacementDraw, PlacementSampler, SurfacePoint, draw_sample
@@ -41,7 +43,8 @@ from knowledge.semantic_map import SemanticMap
 log = logging.getLogger(__name__)
 
 SOUGHT = "sought-object"  # the world object's name in every sample's scenario
-SAMPLE_RESULT = "sample.json"
+SWEEP_KIND = "sweep"
+SCENARIOS, RESULTS, LOGS, SUMMARY = "scenarios", "results", "logs", "sweep.json"
 
 
 @dataclass(frozen=True)
@@ -71,8 +74,20 @@ class SampleJob:
     object_places: tuple[str, ...]  # the places facing the object's furniture, else those in its room
 
     @property
+    def out_dir(self) -> Path:
+        return self.scenario.parent.parent
+
+    @property
     def run_dir(self) -> Path:
-        return self.scenario.parent
+        return sample_directory(self.out_dir, self.index)
+
+    @property
+    def result_path(self) -> Path:
+        return self.out_dir / RESULTS / f"{self.run_dir.name}.json"
+
+    @property
+    def log_path(self) -> Path:
+        return self.out_dir / LOGS / f"{self.run_dir.name}.log"
 
 
 @dataclass
@@ -114,7 +129,7 @@ def delivery_stand(semantic_map: SemanticMap, sampler: PlacementSampler, point: 
 
 
 def write_sample_scenario(settings: SweepSettings, draw: PlacementDraw, stand: dict[str, Any]) -> Path:
-    """DIR/sample-000k/scenario.yaml for one draw, in a fresh directory; `run` runs it again by itself."""
+    """DIR/scenarios/sample-000k.yaml for one draw; `run` runs it again by itself."""
     directory = sample_directory(settings.out_dir, draw.index)
     point, delivery = draw.object, draw.delivery
     document: dict[str, Any] = {"name": directory.name}
@@ -135,9 +150,7 @@ def write_sample_scenario(settings: SweepSettings, draw: PlacementDraw, stand: d
             document[key] = getattr(settings, key)
     if settings.max_sim_time is not None:
         document["budgets"] = {"max_sim_time": settings.max_sim_time}
-    shutil.rmtree(directory, ignore_errors=True)  # an earlier sweep's run: its experience store would carry over
-    directory.mkdir(parents=True)
-    path = directory / "scenario.yaml"
+    path = Path(settings.out_dir) / SCENARIOS / f"{directory.name}.yaml"
     write_atomic(path, yaml.safe_dump(document, sort_keys=False))
     return path
 
@@ -158,14 +171,15 @@ def run_sample(job: SampleJob, draw_record: dict[str, Any], robot_factory: Robot
         failure=report.failure if report else outcome.cause,
         travel_distance=report.travel_distance if report else None, sim_time=report.sim_time if report else None,
         wall_time=round(report.wall_time if report else time.monotonic() - started, 3), run_dir=str(job.run_dir))
-    write_atomic(job.run_dir / SAMPLE_RESULT, json.dumps(asdict(result), indent=2) + "\n")
+    write_atomic(job.result_path, json.dumps(asdict(result), indent=2) + "\n")
     return result
 
 
 def _child(job: SampleJob, draw_record: dict[str, Any], robot_factory: RobotFactory | None) -> None:
     """A worker process: everything it writes to stdout and stderr (its log lines, Drake's warnings) goes to
-    the run directory's mission.log, not through the parent's progress bar."""
-    log_file = (job.run_dir / "mission.log").open("w", encoding="utf-8", buffering=1)
+    the sample's log file, not through the parent's progress bar."""
+    job.log_path.parent.mkdir(parents=True, exist_ok=True)
+    log_file = job.log_path.open("w", encoding="utf-8", buffering=1)
     for descriptor in (1, 2):  # what Drake's C++ prints, too
         os.dup2(log_file.fileno(), descriptor)
     sys.stdout = sys.stderr = log_file
@@ -199,11 +213,11 @@ def _in_processes(jobs: Sequence[tuple[SampleJob, dict[str, Any]]], workers: int
 
 def _collect(job: SampleJob, record: dict[str, Any], exit_code: int | None, wall_time: float) -> SampleResult:
     """The result a worker wrote, or a crash when it died before writing one."""
-    path = job.run_dir / SAMPLE_RESULT
+    path = job.result_path
     if path.is_file():
         return SampleResult(**json.loads(path.read_text(encoding="utf-8")))
     how = f"killed by signal {-exit_code}" if exit_code is not None and exit_code < 0 else f"exit code {exit_code}"
-    cause = f"the mission's process died ({how}); see {job.run_dir / 'mission.log'}"
+    cause = f"the mission's process died ({how}); see {job.log_path}"
     log.error("sample %d: %s", job.index, cause)
     return SampleResult(job.index, **record, outcome=CRASH, cause=cause, failure=cause, travel_distance=None,
                         sim_time=None, wall_time=round(wall_time, 3), run_dir=str(job.run_dir))
@@ -248,18 +262,23 @@ def run_sweep(settings: SweepSettings, semantic_map: SemanticMap, sampler: Place
               robot_factory: RobotFactory | None = None) -> SweepSummary:
     """Draw, run and classify every sample; write sweep.json and the floor pictures; return the summary."""
     started = time.monotonic()
-    jobs = prepare(settings, semantic_map, sampler)
-    results = sorted(progress(_in_processes(jobs, settings.workers, robot_factory), len(jobs)),
-                     key=lambda r: r.sample)
-    wall_time = time.monotonic() - started
-    counts = {kind: sum(r.outcome == kind for r in results) for kind in OUTCOMES}
-    summary = SweepSummary(settings.object_class, str(settings.map_path or "default building"), settings.seed,
-                           len(results), settings.workers, counts[DELIVERED],
-                           round(counts[DELIVERED] / len(results), 4) if results else 0.0, counts,
-                           round(len(results) / wall_time * 3600, 1), round(wall_time, 1), results)
-    write_atomic(Path(settings.out_dir) / "sweep.json", summary.to_json() + "\n")
-    from executive.plots import sweep_floors  # matplotlib only once there is something to draw
+    out_dir = Path(settings.out_dir)
+    floors = [f"floor-{level.floor_number}.png" for level in semantic_map.levels]
+    samples = [sample_directory(out_dir, index).name for index in range(settings.samples)]
+    with RunDirectory.claim(out_dir, SWEEP_KIND, [SCENARIOS, RESULTS, LOGS, SUMMARY, *floors, *samples]) as directory:
+        directory.begin()
+        jobs = prepare(settings, semantic_map, sampler)
+        results = sorted(progress(_in_processes(jobs, settings.workers, robot_factory), len(jobs)),
+                         key=lambda r: r.sample)
+        wall_time = time.monotonic() - started
+        counts = {kind: sum(r.outcome == kind for r in results) for kind in OUTCOMES}
+        summary = SweepSummary(settings.object_class, str(settings.map_path or "default building"), settings.seed,
+                               len(results), settings.workers, counts[DELIVERED],
+                               round(counts[DELIVERED] / len(results), 4) if results else 0.0, counts,
+                               round(len(results) / wall_time * 3600, 1), round(wall_time, 1), results)
+        write_atomic(out_dir / SUMMARY, summary.to_json() + "\n")
+        from executive.plots import sweep_floors  # matplotlib only once there is something to draw
 
-    sweep_floors(semantic_map, [(r.object, r.outcome) for r in results], settings.out_dir,
-                 f"{semantic_map.name}: {settings.object_class}, {len(results)} samples from seed {settings.seed}")
+        sweep_floors(semantic_map, [(r.object, r.outcome) for r in results], out_dir,
+                     f"{semantic_map.name}: {settings.object_class}, {len(results)} samples from seed {settings.seed}")
     return summary

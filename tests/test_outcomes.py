@@ -63,12 +63,12 @@ def _run(tmp_path: Path, extra: str = "", robot_factory=fake_robot_factory, obje
     path = tmp_path / "scenario.yaml"
     path.write_text(f"task: {{object: Cup}}\nstart: {{place: f3-lab-kitchen-table-north}}\n"
                     f"world_objects: {objects}\nremove_instances: all\n{extra}")
-    return run_mission(load_scenario(path), tmp_path, robot_factory=robot_factory, progress=False)
+    return run_mission(load_scenario(path), tmp_path / "run", robot_factory=robot_factory, progress=False)
 
 
 def test_a_mission_report_object_is_classified_like_its_json(tmp_path):
     report = _run(tmp_path)
-    assert classify(report).kind == DELIVERED == classify(json.loads((tmp_path / "report.json").read_text())).kind
+    assert classify(report).kind == DELIVERED == classify(json.loads((tmp_path / "run" / "report.json").read_text())).kind
 
 
 def _failing(action: str, reason: FailureReason, times: int = 100):

@@ -48,10 +48,9 @@ def test_bad_options_are_one_line_with_exit_code_2(tmp_path, capsys, args, messa
     (["--object", "Cup", "--samples", "2", "--order", "fastest"], "argument --order: invalid choice: 'fastest'"),
 ])
 def test_options_argparse_refuses_are_one_line_too(tmp_path, capsys, args, message):
-    with pytest.raises(SystemExit) as exit_info:
-        main(["sweep", *args, "--out", str(tmp_path)])
+    assert main(["sweep", *args, "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip()
-    assert exit_info.value.code == 2 and len(err.splitlines()) == 1 and message in err, err
+    assert len(err.splitlines()) == 1 and message in err, err
 
 
 def test_a_map_without_reachable_tops_is_bad_input(tmp_path, capsys):
@@ -71,7 +70,7 @@ def test_out_must_be_a_directory(tmp_path, capsys):
 
 
 def test_a_term_names_the_modelled_class(tmp_path):
-    args = build_parser().parse_args(["sweep", "--object", "cup", "--samples", "1", "--out", str(tmp_path)])
+    args = build_parser(["sweep"]).parse_args(["sweep", "--object", "cup", "--samples", "1", "--out", str(tmp_path)])
     settings, _, _ = settings_from(args)
     assert settings.object_class == "Cup"
 
@@ -102,8 +101,9 @@ def test_a_sweep_writes_scenarios_runs_results_and_pictures_whatever_the_workers
                 "wall_time", "run_dir"):
         assert key in first
     run = sample_directory(settings.out_dir, 0)
-    assert first["run_dir"] == str(run) and (run / "report.json").is_file() and (run / "mission.log").is_file()
-    scenario = yaml.safe_load((run / "scenario.yaml").read_text())
+    assert first["run_dir"] == str(run) and (run / "report.json").is_file()
+    assert (settings.out_dir / "logs" / f"{run.name}.log").is_file()
+    scenario = yaml.safe_load((settings.out_dir / "scenarios" / f"{run.name}.yaml").read_text())
     assert scenario["remove_instances"] == "all" and scenario["order"] == "oracle"
     assert scenario["world_objects"][0]["on"] == first["object"]["furniture"]
     assert scenario["world_objects"][0]["at"] == first["object"]["at"]
@@ -137,6 +137,7 @@ def test_a_small_sweep_in_drake(tmp_path, capsys):
         assert 0 < result["sim_time"] <= 90 + 5  # the budget is checked between ticks
         report = json.loads((Path(result["run_dir"]) / "report.json").read_text())
         assert report["success"] == (result["outcome"] == DELIVERED)
-        assert yaml.safe_load((Path(result["run_dir"]) / "scenario.yaml").read_text())["budgets"] == {"max_sim_time": 90.0}
+        scenario = out / "scenarios" / f"{Path(result['run_dir']).name}.yaml"
+        assert yaml.safe_load(scenario.read_text())["budgets"] == {"max_sim_time": 90.0}
     assert all((out / f"floor-{floor}.png").stat().st_size > 0 for floor in (1, 2, 3))
     assert "of 2 delivered" in capsys.readouterr().out
