@@ -93,6 +93,8 @@ class ArmProfile:
     upper_arm: float  # shoulder-lift axis to the elbow-flex axis (m)
     forearm: float  # elbow-flex axis to the wrist-flex axis (m)
     elbow_flex_limit: float  # how far the elbow folds from straight (rad; the joint's range is [-limit, 0])
+    palm_height: float  # the gripper palm's height about the tool frame's level (m; r_gripper_palm_link's box):
+    #                     what must clear the surface under an object grasped from the side
 
     @property
     def hand(self) -> float:
@@ -212,5 +214,5 @@ DETECTION_MEASURED = DetectionRates(
 PR2 = RobotProfile(
     footprint=Footprint(length=0.668, width=0.668, margin=0.03, height=0.36),
     arm=ArmProfile(shoulder_xy=(0.05, -0.188), shoulder_height=0.791, reach=0.90, torso_travel=(0.0, 0.31),
-                   upper_arm=0.4, forearm=0.321, elbow_flex_limit=2.3213),
+                   upper_arm=0.4, forearm=0.321, elbow_flex_limit=2.3213, palm_height=0.05),
 )

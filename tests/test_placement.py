@@ -198,10 +198,9 @@ def test_stepping_back_stays_on_the_free_floor_the_loader_checked():
 @pytest.mark.drake
 @pytest.mark.parametrize("object_class", [
     "Cup",
-    pytest.param("Sandwich", marks=pytest.mark.xfail(strict=True, reason=(
-        "the side grasp holds a 5 cm sandwich 2.5 cm above the top: the 3 cm fingers keep just the planner's "
-        "1 cm clearance and the 5 cm palm behind them reaches below the top, so the IK finds a grasp only "
-        "for some tilted approaches (about 2 points in 3); a flat object wants a grasp from above"))),
+    # a 5 cm sandwich held at its middle, 2.5 cm above the top, puts the 5 cm palm into the top: the IK then
+    # found a grasp only for some tilted approaches (about 2 points in 3); held at the lowest side grasp, always
+    "Sandwich",
 ])
 def test_the_rule_agrees_with_the_grasp_ik(kestrel, object_class):
     """From the stance the rule gives, Drake's grasp IK (with the map's furniture as obstacles, as the robot

@@ -58,3 +58,11 @@ def test_arm_and_camera_numbers_match_the_kinematics():
         pytest.approx((-PR2.arm.elbow_flex_limit, 0.0), abs=1e-4)
     torso = plant.GetJointByName("torso_lift_joint")
     assert (torso.position_lower_limits()[0], torso.position_upper_limits()[0]) == pytest.approx(PR2.arm.torso_travel)
+
+
+def test_palm_height_is_the_models():
+    """The side grasp's lowest hold (executive.drake.world.lowest_side_grasp) depends on the palm's height."""
+    urdf = ET.parse(URDF)
+    for arm in ("r", "l"):
+        box = urdf.find(f"./link[@name='{arm}_gripper_palm_link']/visual/geometry/box")
+        assert float(box.get("size").split()[2]) == pytest.approx(PR2.arm.palm_height)

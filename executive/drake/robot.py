@@ -29,7 +29,7 @@ from executive.drake.navigation import base_state, drive, stop_base, wrap
 from executive.drake.object_models import ObjectExtent, class_extent
 from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner
-from executive.drake.world import TUCK, grasp_height, held_extent
+from executive.drake.world import TUCK, grasp_height, held_extent, lowest_side_grasp
 from executive.robot import (
     MERGE_RADIUS,
     ActionState,
@@ -383,7 +383,8 @@ class DrakeRobot(Robot):
         return GeneratorAction("plan_grasp", self._plan_grasp(detection))
 
     def _plan_grasp(self, detection: Detection) -> Steps:
-        plan = self._plan(detection.position, self.obstacles_near(detection.position))
+        target = self._reach_point(detection.position)
+        plan = self._plan(target, self.obstacles_near(target))
         return succeeded(f"grasp planned in {plan.solve_time * 1000:.0f} ms (torso {plan.torso:.2f} m)", plan)
         yield  # pragma: no cover  (a generator, so planning runs on the first advance())
 
@@ -396,7 +397,7 @@ class DrakeRobot(Robot):
         started = time.perf_counter()
         level = self.semantic_map.level_by_floor(self.floor)
         surface = surface or self.surface_under(target)
-        reach_for = self._reach_point(target)
+        reach_for = self._reach_point(target, surface)
         arms = self._arms_for(reach_for)
         floor_z = self.sim.joint_position("z")
         lo, hi = self.planner().torso_range
@@ -456,12 +457,17 @@ class DrakeRobot(Robot):
         below = [t for t in tops if t.contains(point[:2]) and t.top <= point[2] + SUPPORT_TOLERANCE]
         return max(below, key=lambda t: t.top, default=Surface(None, tuple(float(v) for v in point), (0.0, 0.0)))
 
-    def _reach_point(self, target: Sequence[float]) -> tuple[float, float, float]:
-        """Where the tool frame goes for `target`: the target itself, or, holding something, above the
-        point its bottom goes to by the height it is held at."""
-        if not self._held:
-            return tuple(float(v) for v in target)
-        return (float(target[0]), float(target[1]), float(target[2]) + self._held_offset())
+    def _reach_point(self, target: Sequence[float], surface: Surface | None = None) -> tuple[float, float, float]:
+        """Where the tool frame goes for `target`: holding something, above the point its bottom goes to by
+        the height it is held at; else the object's middle (`target`, as perception reports it), raised to
+        the lowest side grasp above the top it stands on (`surface`, else the map's top under it)."""
+        x, y, z = (float(v) for v in target)
+        if self._held:
+            return (x, y, z + self._held_offset())
+        surface = surface or self.surface_under(target)
+        if surface.name is None:
+            return (x, y, z)
+        return (x, y, max(z, surface.top + lowest_side_grasp()))
 
     def _held_offset(self) -> float:
         return grasp_height(self.sim.world.object_specs[self._held[1]].object_class) + PLACE_CLEARANCE

@@ -34,10 +34,12 @@ from pydrake.multibody.tree import (
     UnitInertia,
 )
 
+from executive.drake.grasp_planner import GraspSettings
 from executive.drake.models import add_arm_collision, add_pr2, make_parser
 from executive.drake.object_models import CUP, SANDWICH, object_model_sdf
 from executive.world_spec import WorldObject
 from knowledge.building_geometry import SLAB_THICKNESS, LevelGeometry, Rect, elevator_rect, level_geometry
+from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
@@ -79,17 +81,33 @@ def joint_gains(name: str) -> tuple[float, float]:
     raise KeyError(f"no PD gains for joint {name!r}")
 
 
+def _object_height(object_class: str) -> float:
+    return CUP.height if object_class == "Cup" else SANDWICH.thickness
+
+
+def lowest_side_grasp() -> float:
+    """The lowest the tool frame can hold anything above the surface it stands on: the side grasp's palm,
+    centred on the tool frame's level, then keeps the grasp planner's clearance above the top. An object
+    lower than the palm (a sandwich) is held there, by its upper part; at its middle no grasp exists."""
+    return PR2.arm.palm_height / 2 + GraspSettings().clearance
+
+
 def grasp_height(object_class: str) -> float:
-    """Height above an object's bottom face where the gripper's tool frame holds it (its middle)."""
-    return (CUP.height if object_class == "Cup" else SANDWICH.thickness) / 2
+    """Height above an object's bottom face where the gripper's tool frame holds it: its middle, or the
+    lowest side grasp for an object lower than the palm."""
+    return max(_object_height(object_class) / 2, lowest_side_grasp())
 
 
 def held_extent(object_class: str) -> tuple[float, float]:
-    """An object's radius about the point the gripper holds it at, and its height (for the carry posture).
+    """An object's radius about the point the gripper holds it at, and the height of a cylinder centred on
+    that point that holds it (for the carry posture: twice its larger part above or below the grasp).
     The sandwich wedge is held at its footprint's centroid, two thirds of a leg from its far corners."""
+    height = _object_height(object_class)
+    grasp = grasp_height(object_class)
+    extent = 2 * max(grasp, height - grasp)
     if object_class == "Cup":
-        return CUP.radius, CUP.height
-    return SANDWICH.leg * math.sqrt(5) / 3, SANDWICH.thickness
+        return CUP.radius, extent
+    return SANDWICH.leg * math.sqrt(5) / 3, extent
 
 
 @dataclass
