@@ -29,18 +29,21 @@ CUP_SIZE = Size(0.09, 0.09, 0.13)
 CUP_MIDDLE = CUP_SIZE.height / 2  # where perception puts a cup's position: its middle
 
 
-def robot_with_cup(tmp_path, start: PlanarPose, furniture: str, xy: tuple[float, float]):
-    """The robot at `start` and a cup at `xy` on the furniture's top, seen there (as perception reports it)."""
+def robot_with_cup(tmp_path, start: PlanarPose, furniture: str, xy: tuple[float, float],
+                   object_class: str = "Cup", size: Size = CUP_SIZE):
+    """The robot at `start` and a cup (or another object) at `xy` on the furniture's top, seen there (at its
+    middle, as perception reports it)."""
     from executive.drake.robot import DrakeRobot
 
     semantic_map = reach_world()
     surface = top(furniture)
-    robot = DrakeRobot.create(semantic_map, [WorldObject("cup", "Cup", (*xy, surface.top))], start,
+    name = object_class.lower()
+    robot = DrakeRobot.create(semantic_map, [WorldObject(name, object_class, (*xy, surface.top))], start,
                               output_dir=tmp_path)
-    seen = (xy[0], xy[1], surface.top + CUP_MIDDLE)
-    semantic_map.add_object(ObjectInstance("cup-1", ("Cup",), CUP_SIZE))
-    semantic_map.record_observation("cup-1", Pose(*seen), 0.0)
-    return robot, keys.SeenObject("cup-1", Detection("Cup", 1.0, seen))
+    seen = (xy[0], xy[1], surface.top + size.height / 2)
+    semantic_map.add_object(ObjectInstance(f"{name}-1", (object_class,), size))
+    semantic_map.record_observation(f"{name}-1", Pose(*seen), 0.0)
+    return robot, keys.SeenObject(f"{name}-1", Detection(object_class, 1.0, seen))
 
 
 def run_grasp_subtree(robot, target: keys.SeenObject) -> tuple[object, EventRecorder]:
@@ -74,6 +77,26 @@ def test_a_cup_at_a_far_corner_is_grasped(tmp_path):
     status, events = run_grasp_subtree(robot, target)
     assert status.name == "SUCCESS" and robot.holding() == "cup-1"
     assert [e["decision"] for e in events.of_kind("decision")] == ["stance", "grasped"]
+
+
+def test_a_sandwich_is_grasped_by_its_upper_part_where_the_palm_clears_the_top(tmp_path):
+    """A sandwich is lower (5 cm) than the palm: perception reports its middle, 2.5 cm above the top, and a
+    side grasp there puts the palm into the table (the IK then finds a grasp only slowly, tilted, or not at
+    all). The plan holds it higher, with the palm clear of the top, and the grasp takes it."""
+    from executive.drake.grasp_planner import GraspSettings
+    from executive.drake.object_models import SANDWICH
+
+    (x, y), (_, width, _) = FURNITURE["bench"]
+    size = Size(SANDWICH.leg, SANDWICH.leg, SANDWICH.thickness)
+    robot, target = robot_with_cup(tmp_path, facing("bench"), "bench", (x, y - width / 2 + 0.2), "Sandwich", size)
+    planned = run(robot.plan_grasp(target.detection))
+    assert planned.state is ActionState.SUCCEEDED, planned.message
+    palm_bottom = planned.result.object_position[2] - PR2.arm.palm_height / 2
+    assert palm_bottom >= top("bench").top + GraspSettings().clearance - 1e-9
+    assert palm_bottom < top("bench").top + SANDWICH.thickness  # the fingers still hold it
+    assert run(robot.grasp(planned.result, "sandwich-1")).state is ActionState.SUCCEEDED
+    assert robot.holding() == "sandwich-1"
+    assert_carried_inside_the_footprint(robot, "sandwich")
 
 
 def test_a_cup_at_the_back_of_a_counter_against_the_wall_is_unreachable_at_once(tmp_path):
