@@ -19,7 +19,7 @@ from trees import blackboard_keys as keys
 from trees import queries
 from trees.context import EventRecorder, MissionContext
 from trees.queries import RankCandidates
-from trees.strategies import (COMMONSENSE, KNOWN_INSTANCES, UnknownStrategyNameError, search_subtree,
+from trees.strategies import (COMMONSENSE, KNOWN_INSTANCES, REMAINING, UnknownStrategyNameError, search_subtree,
                               strategy_subtree)
 
 ORBIT = keys.ObjectDescription("Cup", "orbit", "Michael")
@@ -62,6 +62,24 @@ def test_greedy_variant_reranks_from_the_new_pose():
     assert status == Status.FAILURE and visited() == ["table-0-south", "table-2-south", "table-1-south"]
     reranked = [e for e in events.of_kind("decision") if e["decision"] == "re-ranked"]
     assert [row["name"] for row in reranked[0]["candidates"]] == ["table-2-south", "table-1-south"]
+
+
+def test_try_in_order_ends_with_the_places_commonsense_never_ranks_nearest_first():
+    """A bedroom is a room type the commonsense tuples never name: P = 0, so commonsense never ranks its places,
+    and a cup there used to end the search "not found" after the kitchens. Try-in-order then searches the
+    remaining places, nearest first from wherever the robot stands (from the kitchen at x = 2: x = -3 is 5 m,
+    x = 6 is 4 m, then x = -9)."""
+    kb = corridor_kb([2.0], bedrooms=(-3.0, 6.0, -9.0))
+    robot = FakeRobot(PlanarPose(1, 0.0, 0.0))
+    robot.put("cup", "Cup", 1, on_top(kb, "nightstand-2"))
+    status, events = run_search(kb, robot, "try-in-order", description=keys.ObjectDescription("Cup"))
+    assert status == Status.SUCCESS and read_board(keys.FOUND_IN) == "bedroom-2"
+    attempts = read_board(keys.ATTEMPTS)
+    assert [(a.strategy, a.candidate) for a in attempts] == [
+        (COMMONSENSE, "table-0-south"), (REMAINING, "nightstand-1-south"), (REMAINING, "nightstand-0-south"),
+        (REMAINING, "nightstand-2-south")]
+    commonsense = [e for e in events.of_kind("decision") if e["decision"] == "ranking" and e["space"] == "places"]
+    assert [row["name"] for row in commonsense[0]["candidates"]] == ["table-0-south"]
 
 
 def test_known_instances_come_before_commonsense():

@@ -34,6 +34,7 @@ def _hierarchy() -> TypeHierarchy:
     chains = {
         "Cup": ["Container"], "Sandwich": ["FoodOrDrink"], "Kitchen": ["RoomInAConstruction"],
         "OfficeRoom": ["RoomInAConstruction"], "RestaurantSpace": ["RoomInAConstruction"],
+        "BedRoom": ["RoomInAConstruction"],
         "FastFoodRestaurantSpace": ["RestaurantSpace", "RoomInAConstruction"], "Table": ["Furniture"],
         "Desk": ["Furniture"], "CounterTop": ["Furniture"], "RoomInAConstruction": [], "Furniture": [],
         "Container": [], "FoodOrDrink": [], "Pen": [], "Place": [], "Person": [], "Elevator": [],
@@ -86,10 +87,13 @@ TUPLES = ([LocationTuple("Cup", "Kitchen")] * 6 + [LocationTuple("Cup", "OfficeR
           + [LocationTuple("Pen", "OfficeRoom")] * 6)
 
 
-def corridor_map(xs: list[float]) -> SemanticMap:
-    """One floor with a kitchen (table, place) centred at each x: room-0, room-1, ..."""
+def corridor_map(xs: list[float], bedrooms: tuple[float, ...] = ()) -> SemanticMap:
+    """One floor with a kitchen (table, place) centred at each x: room-0, room-1, ...; and a bedroom (a room type
+    the commonsense tuples never name; nightstand, place) at each of `bedrooms`: bedroom-0, ..."""
     level = Level("L1", 1, Pose(0.0, 0.0, 0.0), Size(60.0, 10.0, 3.0))
     parts = [_room_with(f"room-{i}", ("Kitchen",), "L1", 0.0, x, f"table-{i}", "Table") for i, x in enumerate(xs)]
+    parts += [_room_with(f"bedroom-{i}", ("BedRoom",), "L1", 0.0, x, f"nightstand-{i}", "Table")
+              for i, x in enumerate(bedrooms)]
     contents = MapContents("corridor", levels=[level], rooms=[p[0] for p in parts], furniture=[p[1] for p in parts],
                            places=[p[2] for p in parts])
     return SemanticMap(contents, _hierarchy())
@@ -109,8 +113,8 @@ def tiny_kb(with_cups: bool = True, experience_path: Path | None = None) -> Know
     return _kb(tiny_map(with_cups), experience_path)
 
 
-def corridor_kb(xs: list[float]) -> KnowledgeBase:
-    return _kb(corridor_map(xs), None)
+def corridor_kb(xs: list[float], bedrooms: tuple[float, ...] = ()) -> KnowledgeBase:
+    return _kb(corridor_map(xs, bedrooms), None)
 
 
 def on_top(kb: KnowledgeBase, furniture: str, dx: float = 0.0) -> tuple[float, float, float]:

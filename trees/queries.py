@@ -76,19 +76,21 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
 
     `exclude` names candidates already visited or places already searched from: neither is searched again.
     Places the robot cannot reach (U = 0) are dropped, and so are, for commonsense, places in rooms of no
-    type the location model knows (P = 0): commonsense gives no reason to look there.
+    type the location model knows (P = 0): commonsense gives no reason to look there. Those are the
+    "remaining" space's, nearest by path first.
     """
     rows = context.kb.rank_places(space.object_class, robot_location(pose))
-    if space.kind == "places":
+    if space.kind in ("places", "remaining"):
+        expected = space.kind == "places"
         candidates = []
         for row in rows:
-            if row.place in exclude or row.probability <= 0.0 or row.utility <= 0.0:
+            if row.place in exclude or (row.probability > 0.0) != expected or row.utility <= 0.0:
                 continue
             target = look_target(context.semantic_map, context.semantic_map.entity(row.place))
             candidates.append(keys.Candidate(row.place, "place", row.place, row.room, stand_pose(row, target), target,
                                              row.probability, row.utility, row.expected_utility, row.path_cost,
                                              room_type=row.room_type))
-        return candidates
+        return candidates if expected else sorted(candidates, key=lambda c: (c.path_cost, c.name))
     by_place = {row.place: row for row in rows}
     candidates = []
     for name in space.instances:
@@ -263,6 +265,21 @@ class QueryCommonsenseLocations(ContextLeaf):
                                  room_types=[{"room_type": t, "probability": round(p, 6)} for t, p in room_types])
         best, p = room_types[0]
         self.feedback_message = f"P(ρ|{description.object_class}) highest for {best} ({p:.3f})"
+        return Status.SUCCESS
+
+
+class QueryRemainingPlaces(ContextLeaf):
+    """The places the location model gives no reason to look at (rooms of types it does not know: a
+    bedroom, when the commonsense table knows none): searched last, so that an object where no model
+    expects it is still found before the robot gives up."""
+
+    def __init__(self, name: str = "Query remaining places"):
+        super().__init__(name, reads=[keys.DESCRIPTION], writes=[keys.SEARCH_SPACE])
+
+    def update(self) -> Status:
+        description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
+        self.bb.set(keys.SEARCH_SPACE, keys.SearchSpace("remaining", description.object_class))
+        self.feedback_message = f"every place no model expects a {description.object_class} at"
         return Status.SUCCESS
 
 

@@ -1,6 +1,6 @@
 """Try-in-order search: a memory selector of strategy subtrees, each visiting its candidates in order.
 
-Search = Selector(memory)[ known instances, commonsense ]; each strategy is
+Search = Selector(memory)[ known instances, commonsense, remaining ]; each strategy is
 Sequence[ query, rank, VisitInOrder(visit one candidate) ]. VisitInOrder hands the child one candidate
 at a time until the object is found; with `greedy` it re-ranks the rest from the robot's new pose after
 every unsuccessful visit (the paper's greedy variant, section V-C). A visit may end with a subtree of the
@@ -12,6 +12,11 @@ The commonsense strategy's `order` names a belief-based planner of knowledge/sea
 planner's visiting order (greedy-eu is paper-eu re-ranked after each miss; with `greedy`, the other orders
 are planned again over what is left from each new pose); `oracle` goes first to the places facing where the
 simulator put the object (the simulation check's lower bound). The known-instances strategy ignores it.
+
+Try-in-order ends with the remaining places: those in rooms of types no location model knows (P = 0, so
+commonsense never ranks them), visited nearest first from wherever the robot stands. A building written
+from the schema may have rooms the commonsense table never heard of (a bedroom, a bathroom); an object
+there is found last rather than never.
 """
 from __future__ import annotations
 
@@ -30,14 +35,16 @@ from trees.learning import RecordMisses
 from trees.motion import go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
 from trees.queries import (EU_ORDERS, GREEDY_EU, PendingOrder, QueryCommonsenseLocations, QueryKnownInstances,
-                           RankCandidates, UnknownOrderNameError, order_candidates, rank_candidates)
+                           QueryRemainingPlaces, RankCandidates, UnknownOrderNameError, order_candidates,
+                           rank_candidates)
 
 log = logging.getLogger(__name__)
 
 KNOWN_INSTANCES = "known-instances"
 COMMONSENSE = "commonsense"
+REMAINING = "remaining"  # try-in-order's last resort: the places commonsense gives no reason to look at
 STRATEGIES: dict[str, tuple[str, ...]] = {
-    "try-in-order": (KNOWN_INSTANCES, COMMONSENSE),
+    "try-in-order": (KNOWN_INSTANCES, COMMONSENSE, REMAINING),
     KNOWN_INSTANCES: (KNOWN_INSTANCES,),
     COMMONSENSE: (COMMONSENSE,),
 }
@@ -246,6 +253,10 @@ def strategy_subtree(strategy: str, greedy: bool = False, order: str | None = No
         name = "Rank places by expected utility" if order is None or order in EU_ORDERS \
             else f"Rank places, {order} order"
         rank, visit_order = RankCandidates(name, order, truth), order
+    elif strategy == REMAINING:
+        # nearest first, and again from each new pose: a tour of what is left, not an order of belief
+        label, query, rank = "Remaining", QueryRemainingPlaces(), RankCandidates("Rank remaining places by path cost")
+        greedy, visit_order = True, None
     else:
         raise UnknownStrategyNameError(strategy)
     visit = VisitInOrder(f"{label} / visit in order{' (greedy)' if greedy else ''}", visit_subtree(label, then),
