@@ -64,12 +64,14 @@ def test_greedy_variant_reranks_from_the_new_pose():
     assert [row["name"] for row in reranked[0]["candidates"]] == ["table-2-south", "table-1-south"]
 
 
-def test_try_in_order_ends_with_the_places_commonsense_never_ranks_nearest_first():
+@pytest.mark.parametrize("learning", [False, True])
+def test_try_in_order_ends_with_the_places_commonsense_never_ranks_nearest_first(tmp_path, learning):
     """A bedroom is a room type the commonsense tuples never name: P = 0, so commonsense never ranks its places,
     and a cup there used to end the search "not found" after the kitchens. Try-in-order then searches the
     remaining places, nearest first from wherever the robot stands (from the kitchen at x = 2: x = -3 is 5 m,
-    x = 6 is 4 m, then x = -9)."""
-    kb = corridor_kb([2.0], bedrooms=(-3.0, 6.0, -9.0))
+    x = 6 is 4 m, then x = -9). With an experience store the misses recorded on the way teach the model the
+    bedroom type (P > 0 by the time commonsense is done): they are still left to search."""
+    kb = corridor_kb([2.0], bedrooms=(-3.0, 6.0, -9.0), experience_path=tmp_path / "exp.sqlite" if learning else None)
     robot = FakeRobot(PlanarPose(1, 0.0, 0.0))
     robot.put("cup", "Cup", 1, on_top(kb, "nightstand-2"))
     status, events = run_search(kb, robot, "try-in-order", description=keys.ObjectDescription("Cup"))

@@ -113,8 +113,8 @@ def tiny_kb(with_cups: bool = True, experience_path: Path | None = None) -> Know
     return _kb(tiny_map(with_cups), experience_path)
 
 
-def corridor_kb(xs: list[float], bedrooms: tuple[float, ...] = ()) -> KnowledgeBase:
-    return _kb(corridor_map(xs, bedrooms), None)
+def corridor_kb(xs: list[float], bedrooms: tuple[float, ...] = (), experience_path: Path | None = None) -> KnowledgeBase:
+    return _kb(corridor_map(xs, bedrooms), experience_path)
 
 
 def on_top(kb: KnowledgeBase, furniture: str, dx: float = 0.0) -> tuple[float, float, float]:

@@ -78,8 +78,8 @@ class SearchSpace:
     """What a strategy's query yields before ranking.
 
     kind "instances": known instances that fit the description (`instances`), with the ones that contradict
-    it in `skipped`; kind "places": P(room type | object class) in `room_types`; kind "remaining": the places
-    of rooms no location model gives a probability (searched last, nearest first).
+    it in `skipped`; kind "places": P(room type | object class) in `room_types`; kind "remaining": every place
+    not searched yet (searched last, nearest first: those of rooms no location model gave a probability).
     """
 
     kind: str

@@ -76,15 +76,16 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
 
     `exclude` names candidates already visited or places already searched from: neither is searched again.
     Places the robot cannot reach (U = 0) are dropped, and so are, for commonsense, places in rooms of no
-    type the location model knows (P = 0): commonsense gives no reason to look there. Those are the
-    "remaining" space's, nearest by path first.
+    type the location model knows (P = 0): commonsense gives no reason to look there. The "remaining"
+    space is every place not searched yet, whatever its P (the model learns during the mission: a miss
+    teaches it a room type it did not know), nearest by path first.
     """
     rows = context.kb.rank_places(space.object_class, robot_location(pose))
     if space.kind in ("places", "remaining"):
         expected = space.kind == "places"
         candidates = []
         for row in rows:
-            if row.place in exclude or (row.probability > 0.0) != expected or row.utility <= 0.0:
+            if row.place in exclude or (expected and row.probability <= 0.0) or row.utility <= 0.0:
                 continue
             target = look_target(context.semantic_map, context.semantic_map.entity(row.place))
             candidates.append(keys.Candidate(row.place, "place", row.place, row.room, stand_pose(row, target), target,
@@ -269,9 +270,9 @@ class QueryCommonsenseLocations(ContextLeaf):
 
 
 class QueryRemainingPlaces(ContextLeaf):
-    """The places the location model gives no reason to look at (rooms of types it does not know: a
-    bedroom, when the commonsense table knows none): searched last, so that an object where no model
-    expects it is still found before the robot gives up."""
+    """Every place not searched yet, above all those the location model gave no reason to look at (rooms of
+    types it did not know: a bedroom, when the commonsense table knows none): searched last, so that an
+    object where no model expects it is still found before the robot gives up."""
 
     def __init__(self, name: str = "Query remaining places"):
         super().__init__(name, reads=[keys.DESCRIPTION], writes=[keys.SEARCH_SPACE])

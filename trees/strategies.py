@@ -13,10 +13,12 @@ planner's visiting order (greedy-eu is paper-eu re-ranked after each miss; with 
 are planned again over what is left from each new pose); `oracle` goes first to the places facing where the
 simulator put the object (the simulation check's lower bound). The known-instances strategy ignores it.
 
-Try-in-order ends with the remaining places: those in rooms of types no location model knows (P = 0, so
-commonsense never ranks them), visited nearest first from wherever the robot stands. A building written
-from the schema may have rooms the commonsense table never heard of (a bedroom, a bathroom); an object
-there is found last rather than never.
+Try-in-order ends with the remaining places: every place not searched yet, above all those in rooms of
+types no location model knew (P = 0, so commonsense never ranked them), visited nearest first from wherever
+the robot stands. A building written from the schema may have rooms the commonsense table never heard of
+(a bedroom, a bathroom); an object there is found last rather than never. Which places are left is decided
+from what was searched, not from P: the misses the robot records teach the model those room types during
+the mission.
 """
 from __future__ import annotations
 
@@ -42,7 +44,7 @@ log = logging.getLogger(__name__)
 
 KNOWN_INSTANCES = "known-instances"
 COMMONSENSE = "commonsense"
-REMAINING = "remaining"  # try-in-order's last resort: the places commonsense gives no reason to look at
+REMAINING = "remaining"  # try-in-order's last resort: every place not searched yet
 STRATEGIES: dict[str, tuple[str, ...]] = {
     "try-in-order": (KNOWN_INSTANCES, COMMONSENSE, REMAINING),
     KNOWN_INSTANCES: (KNOWN_INSTANCES,),
