@@ -17,9 +17,8 @@ import math
 from dataclasses import dataclass
 
 from executive.robot import Surface
+from knowledge.places import compass
 from knowledge.robot_profile import RobotProfile
-
-COMPASS = ("east", "north-east", "north", "north-west", "west", "south-west", "south", "south-east")
 
 
 @dataclass(frozen=True)
@@ -37,10 +36,6 @@ class StanceCandidate:
 class SideStances:
     side: str
     candidates: tuple[StanceCandidate, ...]  # within reach by geometry, most comfortable first
-
-
-def compass(angle: float) -> str:
-    return COMPASS[round((angle % math.tau) / (math.tau / len(COMPASS))) % len(COMPASS)]
 
 
 def shoulder_xy(profile: RobotProfile, arm: str) -> tuple[float, float]:

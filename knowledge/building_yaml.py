@@ -2,7 +2,8 @@
 
 The schema is documented key by key in the header of knowledge/data/default_building.yaml.
 Everything inside a room is given relative to the room's centre; places can be computed from the
-furniture they face, so authors never hand-compute lookForAt poses. Every error names the file and
+furniture they face, so authors never hand-compute lookForAt poses, and a room given none gets the
+places knowledge.places generates for any map. Every error names the file and
 the line of the offending entry (PyYAML's marks), and the building is checked for what the robot
 needs: known OWL classes, finite numbers, no key given twice, rooms that do not overlap and lie inside
 their level's footprint, elevator shafts that do not overlap, doors that open onto another room, free
@@ -37,6 +38,7 @@ from knowledge.model import (
 )
 from knowledge.building_geometry import WALL_THICKNESS, ShaftEntrance, shaft_entrance
 from knowledge.ontology import FURNITURE_ROOTS, ROOM_ROOT
+from knowledge.places import SIDES, floor_problem, generated_places, in_the_way, place_in_front, side_facing
 from knowledge.relations import assign_rooms, box_within, boxes_overlap, point_in_box
 from knowledge.robot_profile import PR2
 from knowledge.semantic_map import TypeHierarchy
@@ -46,11 +48,8 @@ log = logging.getLogger(__name__)
 # The robot's numbers (where places stand, the free floor it needs, the elevator panel) come from its profile.
 ROBOT = PR2
 ROBOT_CLEARANCE = ROBOT.stand_clearance  # the free square (side) the base needs where it stands
-PLACE_STANDOFF = ROBOT.place_standoff  # base centre to the furniture's face at a place
-PLACE_CLEAR_FLOOR = ROBOT.place_clear_floor  # free floor needed in front of furniture where a place is
 DOOR_CLEARANCE = 1.0  # furniture-free depth inside a doorway
 DOOR_HEIGHT = 2.1
-SIDES = {"north": (0.0, 1.0), "south": (0.0, -1.0), "east": (1.0, 0.0), "west": (-1.0, 0.0)}
 
 
 class _Mapping(dict):
@@ -245,6 +244,7 @@ class _Builder:
             self.elevator(node, contents)
         for node in r.items(top, "objects", "building"):
             self.object(node, contents)
+        contents.places.extend(generated_places(contents, r.hierarchy, ROBOT))  # rooms given none (knowledge.places)
         log.debug("building %s: %d levels, %d rooms, %d places", contents.name, len(contents.levels),
                   len(contents.rooms), len(contents.places))
         return contents
@@ -348,10 +348,15 @@ class _Builder:
                 raise r.fail(node, f"{what}: unknown furniture '{target_name}' (in this room: "
                                    f"{', '.join(sorted(by_name)) or 'none'})")
             target = by_name[target_name]
-            side = r.get(node, "side", what, _side)
+            side_name = r.get(node, "side", what, _side)
             offset = r.get(node, "offset", what, _finite, 0.0)
-            name = self.claim(node, r.get(node, "name", what, _text, f"{target_name}-{side}"))
-            pose, clear = _place_in_front(target, side, offset, elevation)
+            name = self.claim(node, r.get(node, "name", what, _text, f"{target_name}-{side_name}"))
+            nx, ny = SIDES[side_name]
+            side = side_facing(target, math.atan2(ny, nx))
+            # `offset` runs along +x on a north or south side and along +y on an east or west one
+            tangent = (math.sin(side.normal), -math.cos(side.normal))
+            spot = place_in_front(target, side, offset * (tangent[0] if ny else tangent[1]), elevation, ROBOT)
+            pose, clear = spot.pose, (spot.clear_pose, spot.clear_size)
         else:
             if "side" in node or "offset" in node:
                 raise r.fail(node, f"{what}: 'side' and 'offset' go with 'in_front_of'")
@@ -361,12 +366,9 @@ class _Builder:
             yaw = math.radians(r.get(node, "yaw", f"place {name}", _finite, 0.0))
             pose = Pose(room.pose.x + dx, room.pose.y + dy, elevation, yaw)
             clear = (pose, Size(ROBOT_CLEARANCE, ROBOT_CLEARANCE, 1.0))
-        if not box_within(*clear, room.pose, room.size):
-            raise r.fail(node, f"place {name}: needs {PLACE_CLEAR_FLOOR} m of free floor but the walls of "
-                               f"{room.name} are closer")
-        for piece in furniture:
-            if piece is not target and boxes_overlap(*clear, piece.pose, piece.size):
-                raise r.fail(node, f"place {name}: the robot's footprint there hits furniture {piece.name}")
+        problem = floor_problem(*clear, room, [p for p in furniture if in_the_way(p, elevation, ROBOT.footprint.height)], target)
+        if problem is not None:
+            raise r.fail(node, f"place {name}: {problem}")
         return Place(name, room.name, room.level, pose, target.name if target else None)
 
     def check_rooms(self, contents: MapContents) -> None:
@@ -493,24 +495,3 @@ def _call_panel(entrance: ShaftEntrance, floor_z: float, rooms: list[Room]) -> P
                for x, y, _ in stances):
             return panel
     return entrance.call_panel(floor_z, ROBOT)
-
-
-def _place_in_front(target: Furniture, side: str, offset: float, elevation: float) -> tuple[Pose, tuple[Pose, Size]]:
-    """The lookForAt pose facing `side` of a piece, and the free floor the robot needs there."""
-    corners = _footprint_extent(target)
-    nx, ny = SIDES[side]
-    (x0, y0), (x1, y1) = corners
-    face_x = x1 if nx > 0 else x0 if nx < 0 else (x0 + x1) / 2 + offset
-    face_y = y1 if ny > 0 else y0 if ny < 0 else (y0 + y1) / 2 + offset
-    pose = Pose(face_x + nx * PLACE_STANDOFF, face_y + ny * PLACE_STANDOFF, elevation, math.atan2(-ny, -nx))
-    centre = Pose(face_x + nx * PLACE_CLEAR_FLOOR / 2, face_y + ny * PLACE_CLEAR_FLOOR / 2, elevation)
-    clear_size = Size(PLACE_CLEAR_FLOOR if nx else ROBOT_CLEARANCE, ROBOT_CLEARANCE if nx else PLACE_CLEAR_FLOOR, 1.0)
-    return pose, (centre, clear_size)
-
-
-def _footprint_extent(piece: Furniture) -> tuple[tuple[float, float], tuple[float, float]]:
-    """The axis-aligned box round a piece's footprint (exact for yaws in steps of 90 degrees)."""
-    c, s = abs(math.cos(piece.pose.yaw)), abs(math.sin(piece.pose.yaw))
-    hx = (c * piece.size.depth + s * piece.size.width) / 2
-    hy = (s * piece.size.depth + c * piece.size.width) / 2
-    return (piece.pose.x - hx, piece.pose.y - hy), (piece.pose.x + hx, piece.pose.y + hy)

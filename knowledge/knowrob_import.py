@@ -12,21 +12,44 @@ widthOfObject along y, both turned by the pose's yaw (room 73b2's 50-odd `room73
 places fall inside its box only that way round); a level is posed at the centre of its 3 m box
 (z 1.47, 11.5, 21.48, 31.48 for floors at about 0, 10, 20, 30), so Level.pose.z = z - height / 2;
 1 mm ConstructionArtifacts named after rooms are floor plates and are not furniture.
+
+What KnowRob maps leave implicit is inferred on import (`complete_map`), the same for every map, and the
+places and elevator links are written into the store, so `map --owl` exports them:
+- Tops from what lies inside: a piece's box bounds it with whatever stands above its working surface
+  (eng2's sink unit is 0.98 m high with its tap; the cups and the kettle stand in it at 0.84 m). Where
+  the map perceives objects inside a piece that is not a closed container (Box-Container, Drawer),
+  resting above its bottom, the piece's top is taken to be where the highest of them rests.
+- Call panels: a map's panel is a thin plate on a wall (thinner than THIN_ARTIFACT, at most
+  PANEL_MAX_SIZE across), at a height the arm reaches, facing away from a shaft within one car's size of
+  it on the same level (an elevator's inside panel faces into the car); the nearest such plate is that
+  elevator's call panel. An elevator without one gets the default beside its doors
+  (knowledge.building_geometry.ShaftEntrance.call_panel).
+- Car entrances (`Elevator.entrance`): the side of the shaft a Door individual of the map lies on, else
+  the side facing the call panel the map gives (as knowledge.building_geometry decides); the doors of a
+  shaft open on the same side on every level unless the map says otherwise.
+- Places where the map has none, and for pieces holding the map's objects: knowledge.places.
 """
 from __future__ import annotations
 
 import io
 import logging
+import math
 import re
 import xml.parsers.expat
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from owlready2 import OwlReadyError
 
+from knowledge.building_geometry import DOOR_SNAP, elevator_rect, shaft_entrance
 from knowledge.map_errors import MapError
-from knowledge.model import MapContents
+from knowledge.model import Elevator, Furniture, MapContents, Place, Pose, Size
 from knowledge.ontology import KNOWROB_IRI, file_unknown_classes
-from knowledge.owl_store import OwlStore
+from knowledge.owl_store import THIN_ARTIFACT, OwlStore
+from knowledge.places import generated_places
+from knowledge.relations import SUPPORT_BELOW, containing_furniture
+from knowledge.robot_profile import PR2
+from knowledge.semantic_map import TypeHierarchy
 
 log = logging.getLogger(__name__)
 
@@ -34,6 +57,8 @@ _KNOWROB_BASE = KNOWROB_IRI.rsplit("/", 1)[0] + "/"  # http://ias.cs.tum.edu/kb/
 _LOCAL_PATH = re.compile(rb'(<!ENTITY\s+local_path\s+")[^"]*(")')
 _PLACEHOLDER = re.compile(rb"file://@[A-Z_]+@/owl/")
 _LINE = re.compile(r"line (\d+)")
+CLOSED_CONTAINERS = ("Box-Container", "Drawer")  # what is inside is behind a door: its box stays whole
+PANEL_MAX_SIZE = 0.5  # m: a call panel's largest extent (eng2's is 0.10 x 0.24 m), not a notice board
 
 
 def _rewrite_imports(data: bytes) -> bytes:
@@ -78,7 +103,8 @@ def load_knowrob_store(path: Path | str) -> OwlStore:
 
 
 def load_knowrob_map(path: Path | str) -> tuple[MapContents, OwlStore]:
-    """MapContents of a KnowRob map file, and the store holding its individuals."""
+    """MapContents of a KnowRob map file, completed (`complete_map`), and the store holding its individuals
+    with what was inferred."""
     store = load_knowrob_store(path)
     try:
         contents = store.contents()
@@ -88,4 +114,119 @@ def load_knowrob_map(path: Path | str) -> tuple[MapContents, OwlStore]:
         raise MapError(path, str(error)) from None
     if not contents.levels:
         raise MapError(path, "the map has no LevelOfAConstruction individual with a floorNumber")
+    inferred = complete_map(contents, store.hierarchy())
+    store.add_inferred(inferred.places, inferred.entrances, inferred.panels)
+    log.info("%s: %d place(s) generated, %d call panel(s) linked, %d car entrance(s) placed", path,
+             len(inferred.places), len(inferred.panels), len(inferred.entrances))
     return contents, store
+
+
+@dataclass(frozen=True)
+class Inferred:
+    """What `complete_map` added to a map: for the store of record."""
+
+    places: list[Place]
+    entrances: list[Elevator]  # elevators whose entrance was inferred
+    panels: dict[str, str]  # elevator name -> the map's individual that is its call panel
+
+
+def complete_map(contents: MapContents, hierarchy: TypeHierarchy) -> Inferred:
+    """Infer what the map leaves implicit (the module docstring), in place."""
+    contents.furniture[:] = tops_from_contents(contents, hierarchy)
+    panels = link_call_panels(contents)
+    before = {e.name for e in contents.elevators if e.entrance is not None}
+    contents.elevators[:] = with_entrances(contents)
+    places = generated_places(contents, hierarchy)
+    contents.places.extend(places)
+    return Inferred(places, [e for e in contents.elevators if e.entrance is not None and e.name not in before], panels)
+
+
+def tops_from_contents(contents: MapContents, hierarchy: TypeHierarchy) -> list[Furniture]:
+    """The furniture with each open piece's top lowered to where the highest object inside it rests."""
+    latest: dict[str, Pose] = {}
+    for event in sorted(contents.events, key=lambda e: e.time):
+        latest[event.object_name] = event.pose
+    rests: dict[str, float] = {}  # piece -> the highest bottom of an object inside it
+    for instance in contents.objects:
+        pose = latest.get(instance.name)
+        holder = containing_furniture(pose, contents.furniture) if pose is not None else None
+        if holder is None or any(hierarchy.any_is_a(holder.types, c) for c in CLOSED_CONTAINERS):
+            continue
+        bottom = pose.z - instance.size.height / 2
+        if bottom > holder.pose.z - holder.size.height / 2 + SUPPORT_BELOW:  # not standing on the floor under it
+            rests[holder.name] = max(rests.get(holder.name, bottom), bottom)
+    pieces = []
+    for piece in contents.furniture:
+        if piece.name in rests:
+            low = piece.pose.z - piece.size.height / 2
+            height = rests[piece.name] - low
+            log.info("furniture %s: top at %.3f m, where the objects inside it rest (its box reaches %.3f m)",
+                     piece.name, rests[piece.name], low + piece.size.height)
+            piece = replace(piece, pose=replace(piece.pose, z=low + height / 2),
+                            size=Size(piece.size.depth, piece.size.width, height))
+        pieces.append(piece)
+    return pieces
+
+
+def link_call_panels(contents: MapContents) -> dict[str, str]:
+    """Give each elevator without a call panel the map's plate that is one (the module docstring); the
+    plates become panels, no longer furniture. Returns elevator name -> panel individual."""
+    floor_z = {level.name: level.pose.z for level in contents.levels}
+    arm = PR2.arm
+    lowest, highest = arm.shoulder_height - arm.reach, arm.shoulder_height + arm.torso_travel[1] + arm.reach
+    panels: dict[str, str] = {}
+    elevators = []
+    for elevator in contents.elevators:
+        if elevator.panel is None:
+            shaft = elevator_rect(elevator)
+            cx, cy = shaft.centre
+            lobby = max(shaft.size)
+            best: tuple[float, Furniture] | None = None
+            for piece in contents.furniture:
+                normal = _plate_normal(piece)
+                facing = math.cos(normal) * (piece.pose.x - cx) + math.sin(normal) * (piece.pose.y - cy)
+                if piece.level != elevator.level or piece.name in panels.values() or \
+                        min(piece.size.depth, piece.size.width) >= THIN_ARTIFACT or \
+                        max(piece.size.depth, piece.size.width, piece.size.height) > PANEL_MAX_SIZE or \
+                        not lowest <= piece.pose.z - floor_z[piece.level] <= highest:
+                    continue
+                distance = math.hypot(max(shaft.x_min - piece.pose.x, 0.0, piece.pose.x - shaft.x_max),
+                                      max(shaft.y_min - piece.pose.y, 0.0, piece.pose.y - shaft.y_max))
+                if facing > 0 and distance <= lobby and (best is None or distance < best[0]):
+                    best = (distance, piece)
+            if best is not None:
+                piece = best[1]
+                panels[elevator.name] = piece.name
+                elevator = replace(elevator, panel=replace(piece.pose, yaw=_plate_normal(piece)))
+        elevators.append(elevator)
+    contents.elevators[:] = elevators
+    contents.furniture[:] = [p for p in contents.furniture if p.name not in panels.values()]
+    return panels
+
+
+def _plate_normal(piece: Furniture) -> float:
+    """The direction a thin plate faces: along its thin axis, the pose's x axis when that is its depth."""
+    return math.remainder(piece.pose.yaw + (0.0 if piece.size.depth <= piece.size.width else math.pi / 2), math.tau)
+
+
+def with_entrances(contents: MapContents) -> list[Elevator]:
+    """The elevators with the car's entrance where the map shows it (the module docstring)."""
+    sides: dict[str, tuple[float, float]] = {}  # elevator name -> the outward normal of its entrance's side
+    for elevator in contents.elevators:
+        shaft = elevator_rect(elevator)
+        door = next((d for d in contents.doors if d.level == elevator.level and shaft.contains(d.pose.x, d.pose.y, DOOR_SNAP)
+                     and not shaft.contains(d.pose.x, d.pose.y, -DOOR_SNAP)), None)
+        if elevator.entrance is not None or door is not None or elevator.panel is not None:
+            hint = elevator if door is None else replace(elevator, entrance=door.pose)
+            sides[elevator.name] = shaft_entrance(hint).outward
+    by_shaft = {e.shaft: sides[e.name] for e in contents.elevators if e.name in sides}
+    elevators = []
+    for elevator in contents.elevators:
+        outward = sides.get(elevator.name, by_shaft.get(elevator.shaft))
+        if elevator.entrance is None and outward is not None:
+            cx, cy = elevator_rect(elevator).centre
+            entrance = shaft_entrance(replace(elevator, entrance=Pose(cx + outward[0] * 1e3, cy + outward[1] * 1e3)))
+            elevator = replace(elevator, entrance=Pose(entrance.doorway.x, entrance.doorway.y, elevator.pose.z,
+                                                       entrance.heading_out))
+        elevators.append(elevator)
+    return elevators

@@ -45,6 +45,7 @@ from typing import Sequence
 import numpy as np
 
 from knowledge.building_geometry import HALLWAY_TYPES, Rect, furniture_corners, level_geometry, room_rect
+from knowledge.places import in_the_way
 from knowledge.robot_profile import PR2, Footprint, RobotProfile
 from knowledge.semantic_map import SemanticMap
 
@@ -141,7 +142,7 @@ class OccupancyGrid:
         obstacles = [_rect_polygon(wall.footprint()) for wall in geometry.walls]
         floor_z = semantic_map.level(level_name).pose.z
         obstacles += [np.array(furniture_corners(item)) for item in semantic_map.furniture if item.level == level_name
-                      and item.pose.z - item.size.height / 2 - floor_z < footprint.height]
+                      and in_the_way(item, floor_z, footprint.height)]
         inside = np.zeros((rows, cols), dtype=bool)
         if any(t in HALLWAY_TYPES for room in rooms for t in room.types):
             for rect in [room_rect(room) for room in rooms]:

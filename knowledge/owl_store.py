@@ -183,16 +183,9 @@ class OwlStore:
                 panel = self._entity(b, f"{elevator.name}-panel", ("ElevatorCallPanel",), None)
                 b.link(panel, "callPanelOf", s)
                 self._perceive(b, panel, f"{elevator.name}-panel", elevator.panel, time)
-            if elevator.entrance is not None:
-                doorway = self._entity(b, f"{elevator.name}-doorway", ("ElevatorDoorway",), None)
-                b.link(doorway, "doorwayOf", s)
-                self._perceive(b, doorway, f"{elevator.name}-doorway", elevator.entrance, time)
+            self._doorway(b, elevator, time)
         for place in contents.places:
-            s = self._entity(b, place.name, ("Place",), None)
-            self._locate(b, s, place.room, place.level)
-            if place.in_front_of:
-                b.link(s, "inFrontOf-Generally", self._storids[place.in_front_of])
-            self._perceive(b, s, place.name, place.pose, time)
+            self._place(b, place, time)
         for person in contents.people:
             s = b.individual(person.name, ("Person",))
             self._storids[person.name] = s
@@ -207,6 +200,49 @@ class OwlStore:
                            event.name)
         b.flush()
 
+    def add_inferred(self, places: Iterable[Place], elevators: Iterable[Elevator],
+                     panels: dict[str, str]) -> None:
+        """Write what an importer inferred about a map's own individuals: generated places, the doorways of
+        elevators (`Elevator.entrance`), and the map's individuals found to be call panels (`panels`:
+        elevator name -> the panel individual's name), which become ElevatorCallPanels of those elevators."""
+        events = self.world.sparql(f"SELECT ?t WHERE {{ ?e <{KNOWROB_IRI}startTime> ?t . }}")
+        time = min((_time_of(_local_name(t)) for (t,) in events if t is not None), default=0.0)
+        b = _Batch(self)
+        maps = list(self._class("SemanticEnvironmentMap").instances())
+        self._map_storid = maps[0].storid if maps else None
+        for place in places:
+            self._place(b, place, time)
+        for elevator in elevators:
+            self._doorway(b, elevator, time)
+        for elevator_name, panel_name in panels.items():
+            panel = self._storid(panel_name)
+            b.objs.append((b.c, panel, rdf_type, self._term("ElevatorCallPanel")))
+            b.link(panel, "callPanelOf", self._storid(elevator_name))
+        b.flush()
+
+    def _storid(self, name: str) -> int:
+        """The storid of a named individual of the map (written by this store or loaded from a file)."""
+        if name not in self._storids:
+            individual = self.map_onto[_iri_safe(name)]
+            if individual is None:
+                raise MapError(None, f"no individual '{name}' in the map")
+            self._storids[name] = individual.storid
+        return self._storids[name]
+
+    def _place(self, b: _Batch, place: Place, time: float) -> None:
+        s = self._entity(b, place.name, ("Place",), None)
+        self._locate(b, s, place.room, place.level)
+        if place.in_front_of:
+            b.link(s, "inFrontOf-Generally", self._storid(place.in_front_of))
+        self._perceive(b, s, place.name, place.pose, time)
+
+    def _doorway(self, b: _Batch, elevator: Elevator, time: float) -> None:
+        """The ElevatorDoorway where the car of `elevator` is entered, if the map says where."""
+        if elevator.entrance is not None:
+            doorway = self._entity(b, f"{elevator.name}-doorway", ("ElevatorDoorway",), None)
+            b.link(doorway, "doorwayOf", self._storid(elevator.name))
+            self._perceive(b, doorway, f"{elevator.name}-doorway", elevator.entrance, time)
+
     def _entity(self, b: _Batch, name: str, types: Iterable[str], size: Size | None) -> int:
         s = b.individual(name, types)
         if size is not None:
@@ -220,9 +256,9 @@ class OwlStore:
 
     def _locate(self, b: _Batch, s: int, room: str | None, level: str | None) -> None:
         if room:
-            b.link(s, "inRoom", self._storids[room])
+            b.link(s, "inRoom", self._storid(room))
         if level:
-            b.link(s, "inLevel", self._storids[level])
+            b.link(s, "inLevel", self._storid(level))
 
     def _perceive(self, b: _Batch, s: int, name: str, pose: Pose, time: float, event_name: str | None = None) -> None:
         stamp = _time_name(time)

@@ -8,12 +8,13 @@ from pathlib import Path
 import pytest
 
 from knowledge.building_geometry import WALL_THICKNESS, shaft_entrance
-from knowledge.building_yaml import PLACE_STANDOFF
 from knowledge.generated import write_generated_building
 from knowledge.map_errors import MapError
 from knowledge.maps import default_building_path, load_map
 from knowledge.relations import point_in_box
 from knowledge.robot_profile import PR2
+
+PLACE_STANDOFF = PR2.place_standoff
 
 
 @pytest.fixture(scope="module")

@@ -71,10 +71,14 @@ def test_eng2_objects_furniture_and_their_latest_poses(eng2):
     assert eng2.events_of("room73b2-cup")[0].time == 1327447158.0
     assert "73b1" not in {f.name for f in eng2.furniture}  # 1 mm floor plates are not furniture
     assert len(eng2.doors) == 5
-    # computed relations on the published poses: the bowl stands on the desk, the cups sit in the sink unit
+    # computed relations on the published poses: the bowl stands on the desk, the bowl above the sink is in
+    # the wall shelf; the mug and the cup stand on the sink unit, whose top is where the things in its box rest
     assert eng2.furniture_under("room73b2-sushi-cup2").name == "room73b2-x-leg-desk"
-    assert eng2.furniture_around("room73b2-mug-cup").name == "room73b2-kitchen"
     assert eng2.furniture_around("room73b2-sushi-cup").name == "room73b2-kitchen-shelf"
+    assert {eng2.furniture_under(name).name for name in ("room73b2-mug-cup", "room73b2-cup", "room73b2-kettle")} \
+        == {"room73b2-kitchen"}
+    sink = eng2.entity("room73b2-kitchen")
+    assert sink.pose.z + sink.size.height / 2 == pytest.approx(20.832, abs=1e-3)  # the map's box reaches 20.979
 
 
 def test_unknown_classes_are_filed_under_a_root_with_a_warning(tmp_path, caplog):

@@ -35,6 +35,10 @@
 #                          -> a lookForAt pose 0.45 m off that side, facing the furniture
 #                          (the PR2 base's front edge ~0.1 m from it), with 1.2 m free floor
 #                         {name, at: [dx, dy] from the room centre, yaw?: degrees (0)}
+#                        (the 1.2 m free floor is clear of furniture the base can run into: one that
+#                        starts below its top, 0.36 m; a wall shelf above may overhang it). A room
+#                        without places gets one in front of each table, desk, counter, shelf and
+#                        cupboard, as for imported maps (knowledge/places.py)
 #   elevators?:         list of {shaft: name, at: [x, y], size?: [d, w] (2 x 2), height?: car (2.4),
 #                        door: side its doors open to, floors?: floor numbers (all)}; one Elevator
 #                        individual per floor, named "<shaft>-<level>"; the car is entered through the
