@@ -12,10 +12,12 @@ Rules:
 - Two Hallway rooms whose boxes share (part of) an edge are one corridor: no wall stands on the
   shared part, so an L- or T-shaped corridor can be written as boxes that meet.
 - Imported maps often give few doors: a room (other than a Hallway/corridor) that no door touches
-  gets a doorway in the middle of the edge that faces the nearest Hallway room. On a level without
-  Hallway rooms (KnowRob's eng2 models offices, not corridors) every room gets one in the edge
-  facing the level's centre unless a door is already there: its doors may only join it to a
-  neighbour.
+  gets a doorway in the edge that faces the nearest Hallway room. On a level without Hallway rooms
+  (KnowRob's eng2 models offices, not corridors) every room gets one in the edge facing the level's
+  centre unless a door is already there: its doors may only join it to a neighbour. The doorway is
+  at the point of that edge nearest its middle where no furniture the base can run into stands
+  within DOOR_CLEARANCE of the opening on either side (eng2's 73b2 has desks and shelves along the
+  middle of that wall), in the middle where the whole edge is furnished.
 - An elevator shaft is walled on three sides; its entrance is the side the map says
   (Elevator.entrance, from a building's `door:`), else (imported maps) the side nearest its call
   panel, else nearest the level's centre. The call panel, where the map gives none, is on the wall
@@ -27,7 +29,9 @@ import math
 from dataclasses import dataclass
 from typing import Iterable, Sequence
 
-from knowledge.model import Elevator, Furniture, Level, Pose, Room
+from knowledge.model import Elevator, Furniture, Level, Pose, Room, Size
+from knowledge.places import in_the_way
+from knowledge.relations import boxes_overlap
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import SemanticMap
 
@@ -35,6 +39,7 @@ WALL_THICKNESS = 0.1
 SLAB_THICKNESS = 0.1
 DOOR_SNAP = 0.3  # a door this close to a wall's line opens that wall
 DEFAULT_DOOR_WIDTH = 1.4
+DOOR_CLEARANCE = 1.0  # m of floor kept free of furniture on either side of a doorway
 HALLWAY_TYPES = ("Hallway", "Corridor")
 _MERGE_TOLERANCE = 0.05
 
@@ -173,7 +178,8 @@ def level_geometry(semantic_map: SemanticMap, level_name: str) -> LevelGeometry:
     doorways = [Doorway(d.pose.x, d.pose.y, max(d.size.width, d.size.depth) or DEFAULT_DOOR_WIDTH, d.name)
                 for d in doors]
     doorways += [shaft_entrance(e, bounds).doorway for e in elevators]
-    doorways += _generated_doorways(rooms, rects, doorways, bounds)
+    in_the_way_here = [f for f in semantic_map.furniture if f.level == level_name and in_the_way(f, level.pose.z)]
+    doorways += _generated_doorways(rooms, rects, doorways, bounds, in_the_way_here)
     doorways += _hallway_junctions(rooms, rects)
 
     lines = [edge for r in (*rects, *shafts) for edge in r.edges()]
@@ -239,7 +245,7 @@ def _on_edge(rect: Rect, mid: tuple[float, float], length: float, doorway: Doorw
 
 
 def _generated_doorways(rooms: Sequence[Room], rects: Sequence[Rect], doorways: Sequence[Doorway],
-                        bounds: Rect) -> list[Doorway]:
+                        bounds: Rect, furniture: Sequence[Furniture]) -> list[Doorway]:
     hallways = [rect for room, rect in zip(rooms, rects) if any(t in HALLWAY_TYPES for t in room.types)]
     generated = []
     for room, rect in zip(rooms, rects):
@@ -253,8 +259,27 @@ def _generated_doorways(rooms: Sequence[Room], rects: Sequence[Rect], doorways: 
         mid, length = _nearest_edge_midpoint(rect, target)
         if not hallways and any(_on_edge(rect, mid, length, d) for d in doorways):
             continue
-        generated.append(Doorway(mid[0], mid[1], min(DEFAULT_DOOR_WIDTH, length - 0.2), f"generated:{room.name}"))
+        width = min(DEFAULT_DOOR_WIDTH, length - 0.2)
+        x, y = _clear_of_furniture(rect, mid, length, width, furniture)
+        generated.append(Doorway(x, y, width, f"generated:{room.name}"))
     return generated
+
+
+def _clear_of_furniture(rect: Rect, mid: tuple[float, float], length: float, width: float,
+                        furniture: Sequence[Furniture]) -> tuple[float, float]:
+    """The point of the edge of `rect` at `mid` nearest `mid` where an opening `width` wide has no furniture
+    within DOOR_CLEARANCE of it on either side (in half-cell steps, 0.1 m from the corners); `mid` if none."""
+    horizontal = math.isclose(mid[1], rect.y_min) or math.isclose(mid[1], rect.y_max)
+    step = PR2.grid_resolution / 2
+    room_to_slide = max(0.0, (length - 0.2 - width) / 2)
+    for k in range(int(room_to_slide / step) + 1):
+        for along in ((k * step,) if k == 0 else (k * step, -k * step)):
+            x, y = (mid[0] + along, mid[1]) if horizontal else (mid[0], mid[1] + along)
+            zone = Pose(x, y, 0.0, 0.0 if horizontal else math.pi / 2)
+            size = Size(width, 2 * DOOR_CLEARANCE, 1.0)
+            if not any(boxes_overlap(zone, size, f.pose, f.size) for f in furniture):
+                return (x, y)
+    return mid
 
 
 def _hallway_junctions(rooms: Sequence[Room], rects: Sequence[Rect]) -> list[Doorway]:

@@ -36,7 +36,7 @@ from knowledge.model import (
     Room,
     Size,
 )
-from knowledge.building_geometry import WALL_THICKNESS, ShaftEntrance, shaft_entrance
+from knowledge.building_geometry import DOOR_CLEARANCE, WALL_THICKNESS, ShaftEntrance, shaft_entrance
 from knowledge.ontology import FURNITURE_ROOTS, ROOM_ROOT
 from knowledge.places import SIDES, floor_problem, generated_places, in_the_way, place_in_front, side_facing
 from knowledge.relations import assign_rooms, box_within, boxes_overlap, point_in_box
@@ -48,7 +48,6 @@ log = logging.getLogger(__name__)
 # The robot's numbers (where places stand, the free floor it needs, the elevator panel) come from its profile.
 ROBOT = PR2
 ROBOT_CLEARANCE = ROBOT.stand_clearance  # the free square (side) the base needs where it stands
-DOOR_CLEARANCE = 1.0  # furniture-free depth inside a doorway
 DOOR_HEIGHT = 2.1
 
 

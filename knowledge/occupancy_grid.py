@@ -214,6 +214,33 @@ class OccupancyGrid:
             return bool(self.free[:, c[0], c[1]].any())
         return all(self.free[h % self.classes][c] for h in self._headings_around(yaw))
 
+    def nearest_free(self, xy: XY, region: Rect) -> XY | None:
+        """Where the base can stand nearest `xy` within `region` (a room's box): the centre of the nearest cell
+        free at some heading in the largest connected free area inside the region (a pocket walled in by
+        furniture does not count); None where the region holds no free cell.
+
+        Path costs start and end here when a pose itself is taken (a robot pose inside a fridge's box, the
+        centre of a room full of desks): the nearest free floor of the same room, however far, not of the
+        room next door."""
+        (i0, j0), (i1, j1) = self.cell((region.x_min, region.y_min)), self.cell((region.x_max, region.y_max))
+        i0, j0 = max(i0, 0), max(j0, 0)
+        i1, j1 = min(i1 + 1, self.shape[0]), min(j1 + 1, self.shape[1])
+        labels = self.components()[:, i0:i1, j0:j1]
+        found = labels[labels >= 0]
+        if found.size == 0:
+            return None
+        values, counts = np.unique(found, return_counts=True)
+        cells = np.argwhere((labels == values[int(np.argmax(counts))]).any(axis=0)) + [i0, j0]
+        centres = np.stack([self.origin[0] + (cells[:, 1] + 0.5) * self.resolution,
+                            self.origin[1] + (cells[:, 0] + 0.5) * self.resolution], axis=1)
+        inside = ((centres[:, 0] >= region.x_min) & (centres[:, 0] <= region.x_max)
+                  & (centres[:, 1] >= region.y_min) & (centres[:, 1] <= region.y_max))
+        if not inside.any():
+            return None
+        centres = centres[inside]
+        best = int(np.argmin(np.hypot(centres[:, 0] - xy[0], centres[:, 1] - xy[1])))
+        return (float(centres[best, 0]), float(centres[best, 1]))
+
     def _headings_around(self, yaw: float) -> list[int]:
         """The checked heading at `yaw`, or the two either side of it, nearest first."""
         f = (yaw % _TWO_PI) / self.heading_step

@@ -19,7 +19,9 @@ from typing import Callable, Protocol, Sequence
 
 import numpy as np
 
-from knowledge.model import Level
+from knowledge.building_geometry import Rect, room_rect
+from knowledge.model import Level, Pose
+from knowledge.relations import in_room
 from knowledge.semantic_map import SemanticMap, UnknownTermError
 
 log = logging.getLogger(__name__)
@@ -69,24 +71,37 @@ class PathLengthGrid(Protocol):
 
     def path_length(self, start_xy: tuple[float, float], goal_xy: tuple[float, float]) -> float | None: ...
 
+    def is_free(self, xy: tuple[float, float]) -> bool: ...
+
+    def nearest_free(self, xy: tuple[float, float], region: Rect) -> tuple[float, float] | None: ...
+
 
 class GridCost:
     """A* path length on each level's occupancy grid; goals without a path cost inf.
 
-    Grids are built on first use per level (`grid_for(level_name)`), since a building's floors are
-    rarely all visited. One A* per goal: meant for the few candidates of a search, not for ranking a
+    A start or goal where the base cannot stand (inside a piece of furniture's box) is moved to the nearest
+    free floor of its own room first (`OccupancyGrid.nearest_free`), so that a room is reachable whenever
+    its door is, wherever its centre or the robot's pose falls; one in no room is left to the planner's
+    own snapping. Grids are built on first use per level (`grid_for(level_name)`), since a building's floors
+    are rarely all visited. One A* per goal: meant for the few candidates of a search, not for ranking a
     whole generated building.
     """
 
-    def __init__(self, grid_for: Callable[[str], PathLengthGrid]):
+    def __init__(self, grid_for: Callable[[str], PathLengthGrid],
+                 room_at: Callable[[str, tuple[float, float]], Rect | None] = lambda level, xy: None):
         self._grid_for = grid_for
+        self._room_at = room_at
         self._grids: dict[str, PathLengthGrid] = {}
 
     @classmethod
     def from_map(cls, semantic_map: SemanticMap) -> "GridCost":
         from knowledge.occupancy_grid import OccupancyGrid  # the simulator engineer's module
 
-        return cls(lambda level: OccupancyGrid.from_map(semantic_map, level))
+        def room_at(level: str, xy: tuple[float, float]) -> Rect | None:
+            name = in_room(Pose(*xy), level, semantic_map.rooms)
+            return room_rect(semantic_map.entity(name)) if name is not None else None
+
+        return cls(lambda level: OccupancyGrid.from_map(semantic_map, level), room_at)
 
     def grid(self, level: str) -> PathLengthGrid:
         if level not in self._grids:
@@ -94,10 +109,23 @@ class GridCost:
             self._grids[level] = self._grid_for(level)
         return self._grids[level]
 
+    def standing_point(self, level: str, xy: tuple[float, float]) -> tuple[float, float] | None:
+        """Where the base stands for a pose on `level`: the pose itself where it is free, else the nearest
+        free floor of its room (None if the room has none); a pose in no room is left as it is."""
+        grid = self.grid(level)
+        if grid.is_free(xy):
+            return xy
+        region = self._room_at(level, xy)
+        return xy if region is None else grid.nearest_free(xy, region)
+
     def distances(self, level: str, start_xy: tuple[float, float], goals_xy: np.ndarray) -> np.ndarray:
         grid = self.grid(level)
         goals = np.asarray(goals_xy, dtype=float).reshape(-1, 2)
-        lengths = [grid.path_length(tuple(start_xy), (float(gx), float(gy))) for gx, gy in goals]
+        start = self.standing_point(level, (float(start_xy[0]), float(start_xy[1])))
+        lengths = []
+        for gx, gy in goals:
+            goal = self.standing_point(level, (float(gx), float(gy)))
+            lengths.append(None if start is None or goal is None else grid.path_length(start, goal))
         return np.array([math.inf if length is None else length for length in lengths], dtype=float)
 
 
