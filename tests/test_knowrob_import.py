@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import logging
+import math
 
 import pytest
 
@@ -159,3 +160,54 @@ TINY_MAP = """<?xml version="1.0"?>
     <knowrob:startTime rdf:resource="#timepoint_100"/></owl:NamedIndividual>
 </rdf:RDF>
 """
+
+
+@pytest.mark.shared_data
+def test_eng2_call_panel_is_the_maps_plate_and_every_car_opens_towards_it(eng2):
+    """The 7th floor's plate beside the shaft is its call panel (no longer furniture); the shaft's car
+    entrance is the side facing it, on every level (the map has no door individual at the shaft)."""
+    elevators = {e.level: e for e in eng2.elevators}
+    panel = elevators["eng2-7f"].panel
+    assert panel is not None and (panel.x, panel.y) == pytest.approx((3.2, -31.95))
+    assert not any((f.pose.x, f.pose.y) == pytest.approx((panel.x, panel.y)) for f in eng2.furniture)
+    for elevator in elevators.values():
+        shaft_north = elevator.pose.y + elevator.size.width / 2
+        assert elevator.entrance is not None and elevator.entrance.y == pytest.approx(shaft_north)
+        assert elevator.entrance.z == pytest.approx(elevator.pose.z)
+
+
+@pytest.mark.shared_data
+def test_eng2_places_are_generated_in_front_of_support_furniture_where_the_map_has_none(eng2):
+    from knowledge.places import is_support
+    from knowledge.robot_profile import PR2
+
+    shop = [p for p in eng2.places if p.room == "eng2-2f-subway-shop"]
+    tables = {f.name for f in eng2.furniture if f.room == "eng2-2f-subway-shop" and is_support(f, eng2.hierarchy)}
+    assert len(tables) == 10 and {p.in_front_of for p in shop} == tables
+    for place in shop:
+        table = eng2.entity(place.in_front_of)
+        room = eng2.entity(place.room)
+        assert point_in_box(place.pose.x, place.pose.y, room.pose, room.size)
+        # facing a side of the table (a quarter turn of its yaw) from the standoff (half the base and its gap)
+        assert abs(math.remainder(place.pose.yaw - table.pose.yaw, math.pi / 2)) < 1e-6
+        # on the line of that face, the base's outline overlapping the face (slid along it, past chairs)
+        normal = (-math.cos(place.pose.yaw), -math.sin(place.pose.yaw))
+        dx, dy = place.pose.x - table.pose.x, place.pose.y - table.pose.y
+        assert dx * normal[0] + dy * normal[1] == pytest.approx(table.size.depth / 2 + PR2.place_standoff)
+        assert abs(dx * normal[1] - dy * normal[0]) < table.size.width / 2 + PR2.footprint.width / 2
+    # 73b2 keeps the map's own places, and the sink unit, holding the map's cups, gets one facing it
+    assert eng2.entity("room73b2-kitchen-east").in_front_of == "room73b2-kitchen"
+    assert len([p for p in eng2.places if p.room == "eng2-7f-73b2"]) == 14 + 1
+
+
+@pytest.mark.shared_data
+def test_eng2_generated_places_and_panel_links_are_in_the_owl_export(tmp_path):
+    from conftest import shared_file
+    semantic_map, store = load_map_with_store(shared_file("knowrob/eng2.owl.in"))
+    path = tmp_path / "eng2.owl"
+    store.save(path)
+    text = path.read_text()
+    assert "subway-table-54-north" in text and "callPanelOf" in text and "eng2-7f-elevator-doorway" in text
+    again = load_map(path)  # the export loads back with the same places and no new ones
+    assert sorted(p.name for p in again.places) == sorted(p.name for p in semantic_map.places)
+    assert again.entity("subway-table-54-north").in_front_of == "subway-table-54"

@@ -2,11 +2,12 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from knowledge.model import Elevator, Level, MapContents, Pose, Size
+from knowledge.model import Elevator, Furniture, Level, MapContents, Pose, Size
 from knowledge.occupancy_grid import OccupancyGrid
 from knowledge.path_cost import (
     GridCost,
@@ -107,3 +108,21 @@ def test_grid_cost_unreachable_goal_is_infinite() -> None:
     start = RobotLocation(1, 0.5, 0.5)
     assert model.cost(start, "F1", (1.2, 0.5)) == pytest.approx(0.7, abs=0.1)
     assert model.cost(start, "F1", (2.5, 0.5)) == math.inf
+
+
+def test_grid_cost_from_inside_furniture_starts_at_the_nearest_free_floor_of_the_same_room() -> None:
+    """A pose in a cabinet's box against the wall to the office is nearer the office's floor than the kitchen's;
+    the cost starts from the kitchen's, and a goal in the middle of the table counts from beside it."""
+    building = small_building()
+    cabinet = Furniture("Cabinet1", ("Cupboard",), "Kitchen1", "Level1", Pose(5.45, 6.0, 0.5), Size(1.1, 2.0, 1.0))
+    building = SemanticMap(replace(building.contents, furniture=[*building.contents.furniture, cabinet]),
+                           TypeHierarchy({}))
+    grid_cost = GridCost.from_map(building)
+    inside = (5.9, 6.0)
+    standing = grid_cost.standing_point("Level1", inside)
+    assert standing is not None and standing[0] < 4.9  # the kitchen's floor west of the cabinet, not the office's
+    model = PathCostModel(building, planar=grid_cost)
+    to_office, to_table = model.cost(RobotLocation(1, *inside), "Level1", (9.0, 6.0)), \
+        model.cost(RobotLocation(1, *inside), "Level1", (3.0, 7.0))
+    assert math.isfinite(to_office) and to_office > 6.0  # out by the kitchen's door, in at the office's
+    assert to_table < 4.0

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -50,6 +51,38 @@ def test_table_one_from_the_command_line(eng2_map_path: Path, omics_2011_path: P
     table = ["73b2", "shop", "kitchen", "21a", "22a", "73a3", "73a2", "71d1"]
     positions = [numbers.index(n) for n in table]  # "kitchen" is the first: 7a's, ahead of 8a's
     assert positions == sorted(positions) and positions[0] == 0
+
+
+PAPER_START = ["--robot-floor", "7", "--robot-xy", "1.4307,10.5582"]  # Table I's robot pose, in 73b2
+
+
+@pytest.mark.shared_data
+def test_places_on_eng2_list_the_subway_shop_right_after_73b2(eng2_map_path: Path, omics_2011_path: Path) -> None:
+    """The map has places in 73b2 only; the subway shop's are generated in front of its tables, and rank next."""
+    result = rank("--map", str(eng2_map_path), "--commonsense", str(omics_2011_path), "--object", "Sandwich",
+                  *PAPER_START, "--places", "--format", "json")
+    assert result.returncode == 0, result.stderr
+    rooms = [row["room_number"] for row in json.loads(result.stdout)]
+    in_73b2, in_shop = rooms.count("73b2"), rooms.count("shop")
+    assert in_73b2 >= 10 and in_shop >= 10
+    assert rooms[:in_73b2 + in_shop] == ["73b2"] * in_73b2 + ["shop"] * in_shop
+
+
+@pytest.mark.shared_data
+def test_grid_path_costs_on_eng2_reach_every_room_from_the_papers_pose(eng2_map_path: Path,
+                                                                     omics_2011_path: Path) -> None:
+    """The pose lies in a refrigerator's box and many room centres in furniture: each is moved to the nearest
+    free floor of its own room, so every room of the map (all have doors) gets a path cost, and Table I's
+    order of its first rows holds on the grid too."""
+    common = ("--map", str(eng2_map_path), "--commonsense", str(omics_2011_path), "--object", "Sandwich",
+              *PAPER_START, "--format", "json")
+    walked = json.loads(rank(*common, "--path-cost", "grid").stdout)
+    straight = {row["room"]: row["path_cost"] for row in json.loads(rank(*common).stdout)}
+    assert len(walked) == len(straight) == 77
+    assert all(math.isfinite(row["path_cost"]) for row in walked)
+    assert [row["room_number"] for row in walked[:4]] == ["73b2", "shop", "kitchen", "kitchen"]
+    # other rooms are never nearer than in a straight line (to within the snapping of a centre in furniture)
+    assert all(row["path_cost"] >= straight[row["room"]] - 1.5 for row in walked)
 
 
 @pytest.mark.parametrize("args, culprit", [
