@@ -101,6 +101,7 @@ CLASS_PARENTS: dict[str, tuple[str, ...]] = {
     "ShelfInABuilding": ("StorageConstructInABuilding",),
     "Box-Container": ("StorageConstruct",),
     "Cupboard": ("Box-Container",),
+    "Cabinet-PieceOfFurniture": ("Box-Container",),
     "Refrigerator": ("Box-Container",),
     "Drawer": ("StorageConstruct",),
     "TrashContainer": ("StorageConstruct",),

@@ -14,9 +14,9 @@ One rule puts a place in front of a side of a piece of furniture, for the buildi
   yaw is exactly that face.
 
 Generated places (`generated_places`), the same for every map: a room with no place gets one in
-front of each piece of support furniture in it — tables and desks, counters, shelves, cupboards (by
-OWL class, through the hierarchy: SUPPORT_CLASSES), and any piece on or in which the map perceives an
-object — and a piece holding one of the map's objects that no place faces gets one wherever it is,
+front of each piece of support furniture in it — tables and desks, counters, shelves, cupboards and
+cabinets (by OWL class, through the hierarchy: SUPPORT_CLASSES), and any piece on or in which the map
+perceives an object — and a piece holding one of the map's objects that no place faces gets one wherever it is,
 so that every known object has a place to be looked at from. Per piece: in front of the longest of its
 faces that has free floor (the most of the top in front of the robot, within its arm's reach), as near
 the face's middle as the floor is free (sliding along it in half-cell steps, as long as the base's
@@ -35,8 +35,9 @@ from knowledge.relations import box_within, boxes_overlap, containing_furniture,
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import TypeHierarchy
 
-# Furniture that objects are put on, by OWL class (Desk is a Table-PieceOfFurniture).
-SUPPORT_CLASSES = ("Table-PieceOfFurniture", "CounterTop", "ShelfInABuilding", "Cupboard")
+# Furniture that objects are put on, by OWL class (Desk is a Table-PieceOfFurniture); not all of
+# Object-SupportingFurniture, whose Person-SupportingFurniture are chairs and beds.
+SUPPORT_CLASSES = ("Table-PieceOfFurniture", "CounterTop", "ShelfInABuilding", "Cupboard", "Cabinet-PieceOfFurniture")
 COMPASS = ("east", "north-east", "north", "north-west", "west", "south-west", "south", "south-east")
 SIDES = {"north": (0.0, 1.0), "south": (0.0, -1.0), "east": (1.0, 0.0), "west": (-1.0, 0.0)}
 
