@@ -163,23 +163,24 @@ def test_exhausted_budget_stops_the_mission_cancels_the_action_and_reports_it(tm
 
 @pytest.mark.shared_data
 def test_cup_search_on_the_papers_eng2_map_with_omics_commonsense(tmp_path, eng2_map_path, omics_2011_path):
-    """The paper's cup experiment on its own map: the known cups carry no logo; the nearer one has another logo.
-    (The sink unit's top is where the map's cups rest, inside its box.)"""
+    """The paper's cup experiment on its own map: the known cups carry no logo; both are looked at from the place
+    generated in front of the sink unit they stand on (its top is where the map's objects in it rest), the
+    first has another logo."""
     scenario_text = (
         f"map: {eng2_map_path}\ncommonsense: {omics_2011_path}\n"
         "task: {object: Cup, logo: orbit}\n"
         "start: {place: eng2-7f-room73B2-table-front}\n"
         "world_objects:\n"
-        "  - {name: other-cup, class: Cup, logo: chevron, position: [0.5, 8.6673, 20.832]}\n"
-        "  - {name: wanted-cup, class: Cup, logo: orbit, position: [0.6, 10.2, 20.832]}\n")
+        "  - {name: other-cup, class: Cup, logo: chevron, position: [0.6, 10.2, 20.832]}\n"
+        "  - {name: wanted-cup, class: Cup, logo: orbit, position: [0.5, 8.6673, 20.832]}\n")
     scenario = load_scenario(write(tmp_path, scenario_text))
     report = run_mission(scenario, tmp_path / "out", robot_factory=fake_robot_factory, progress=False)
     assert report.success and report.found_in == "eng2-7f-73b2"
     assert [(a["candidate"], a["outcome"]) for a in report.attempts] == [
-        ("room73b2-mug-cup", "logo mismatch"), ("room73b2-cup", "found")]
+        ("room73b2-cup", "logo mismatch"), ("room73b2-mug-cup", "found")]
     events = [json.loads(line) for line in (tmp_path / "out" / "events.jsonl").read_text().splitlines()]
     ranking = next(e for e in events if e.get("decision") == "ranking")
-    assert [row["place"] for row in ranking["candidates"]] == ["cook-spot-1", "eng2-7f-room73B2-front-of-sink"]
+    assert [row["place"] for row in ranking["candidates"]] == ["room73b2-kitchen-east"] * 2
 
 
 def test_meshcat_refused_by_the_network_setting_is_bad_input(tmp_path, monkeypatch, capsys):
