@@ -224,8 +224,10 @@ def with_entrances(contents: MapContents) -> list[Elevator]:
     for elevator in contents.elevators:
         outward = sides.get(elevator.name, by_shaft.get(elevator.shaft))
         if elevator.entrance is None and outward is not None:
-            cx, cy = elevator_rect(elevator).centre
-            entrance = shaft_entrance(replace(elevator, entrance=Pose(cx + outward[0] * 1e3, cy + outward[1] * 1e3)))
+            shaft = elevator_rect(elevator)
+            beyond = max(shaft.size)  # this far out from the centre, the point lies beyond that side's middle
+            toward = Pose(shaft.centre[0] + outward[0] * beyond, shaft.centre[1] + outward[1] * beyond)
+            entrance = shaft_entrance(replace(elevator, entrance=toward))
             elevator = replace(elevator, entrance=Pose(entrance.doorway.x, entrance.doorway.y, elevator.pose.z,
                                                        entrance.heading_out))
         elevators.append(elevator)

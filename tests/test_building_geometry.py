@@ -44,3 +44,21 @@ def test_room_without_a_door_gets_one_facing_the_hallway():
     assert len(generated) == 1
     assert math.isclose(generated[0].y, 3.0)  # the edge facing the corridor
     assert not _covers(list(geometry.walls), generated[0].x, 3.0)
+
+
+def test_a_generated_doorway_moves_along_the_wall_to_where_no_furniture_stands_in_it():
+    """A desk against the middle of the wall that faces the corridor: the opening is cut beside it, where
+    DOOR_CLEARANCE of floor on either side is free, not behind the desk; a shelf above the base is no bar."""
+    from knowledge.building_geometry import DOOR_CLEARANCE
+    from knowledge.model import Furniture, Pose, Size
+
+    building = small_building()
+    building.contents.doors[:] = [d for d in building.contents.doors if d.name != "Door102"]
+    desk = Furniture("Desk1", ("Desk",), "Office1", "Level1", Pose(9.0, 3.4, 0.375), Size(1.6, 0.8, 0.75))
+    shelf = Furniture("Shelf1", ("ShelfInABuilding",), "Office1", "Level1", Pose(10.4, 3.2, 1.8), Size(1.0, 0.3, 0.4))
+    building.contents.furniture.extend([desk, shelf])
+    generated = next(d for d in level_geometry(building, "Level1").doorways if d.source == "generated:Office1")
+    assert math.isclose(generated.y, 3.0)
+    # beside the desk, as near the middle as that, under the shelf (the other side would be as near)
+    assert generated.x == pytest.approx(9.0 + desk.size.depth / 2 + generated.width / 2)
+    assert DOOR_CLEARANCE > desk.pose.y + desk.size.width / 2 - 3.0  # the desk stood within the clearance
