@@ -211,3 +211,33 @@ def test_eng2_generated_places_and_panel_links_are_in_the_owl_export(tmp_path):
     again = load_map(path)  # the export loads back with the same places and no new ones
     assert sorted(p.name for p in again.places) == sorted(p.name for p in semantic_map.places)
     assert again.entity("subway-table-54-north").in_front_of == "subway-table-54"
+
+
+def test_a_maps_call_panel_is_the_nearest_thin_plate_facing_away_from_the_shaft_at_arm_height():
+    """Only a plate thin and small enough, within reach of the arm and facing the lobby, is a call panel; the
+    car's own panel (facing into the shaft), a notice board and a plate out of reach stay furniture. The car
+    then opens on the panel's side, on every level of the shaft."""
+    from knowledge.knowrob_import import link_call_panels, with_entrances
+    from knowledge.model import Elevator, Furniture, Level, MapContents, Pose, Size
+
+    levels = [Level(f"L{k}", k, Pose(0.0, 0.0, 3.0 * k), Size(20.0, 20.0, 3.0)) for k in (1, 2)]
+    elevators = [Elevator(f"lift-{k}", f"L{k}", "shaft", Pose(0.0, 0.0, 3.0 * k + 1.2), Size(2.0, 2.0, 2.4))
+                 for k in (1, 2)]
+
+    def plate(name: str, x: float, y: float, z: float, yaw: float, size: Size) -> Furniture:
+        return Furniture(name, ("ConstructionArtifact",), None, "L1", Pose(x, y, 3.0 + z, yaw), size)
+
+    plates = [
+        plate("panel", 1.1, 0.7, 1.1, 0.0, Size(0.01, 0.1, 0.24)),  # east of the shaft, facing east
+        plate("car-panel", 0.95, 0.5, 1.1, math.pi, Size(0.01, 0.1, 0.24)),  # inside the car, facing in
+        plate("notice", 1.02, -0.2, 1.4, 0.0, Size(0.01, 0.8, 0.6)),  # nearer, but too large for a panel
+        plate("vent", 1.02, 0.2, 2.6, 0.0, Size(0.01, 0.2, 0.2)),  # nearer, but out of the arm's reach
+    ]
+    contents = MapContents("lifts", levels=levels, elevators=elevators, furniture=list(plates))
+    assert link_call_panels(contents) == {"lift-1": "panel"}
+    assert {f.name for f in contents.furniture} == {"car-panel", "notice", "vent"}
+    assert (contents.elevators[0].panel.x, contents.elevators[0].panel.yaw) == pytest.approx((1.1, 0.0))
+    assert contents.elevators[1].panel is None
+    entrances = [e.entrance for e in with_entrances(contents)]
+    assert all(e is not None and e.x == pytest.approx(1.0) and e.y == pytest.approx(0.0) for e in entrances)
+    assert [e.z for e in entrances] == pytest.approx([4.2, 7.2])
