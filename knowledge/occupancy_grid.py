@@ -120,6 +120,7 @@ class OccupancyGrid:
     turnable: np.ndarray  # bool [rows, cols]
     heading_step: float
     turn_cost: float  # metres of driving that turning by one heading step is worth (their durations)
+    margin: float = 0.0  # the footprint's margin (Footprint.margin): how far into it a goal may lie (see plan)
     _cache: dict = field(default_factory=dict, repr=False)
     _components: np.ndarray | None = field(default=None, repr=False)
     _tables: tuple | None = field(default=None, repr=False)
@@ -176,7 +177,7 @@ class OccupancyGrid:
         turn_cost = robot.base_speed / robot.base_turn_rate * step
         LOG.debug("grid %s: %dx%d cells x %d headings, %.0f%% free, %.0f%% turnable", level_name, rows, cols,
                   classes, 100 * free.any(axis=0).mean(), 100 * turnable.mean())
-        return cls(level_name, (x0, y0), resolution, occupied, free, turnable, step, turn_cost)
+        return cls(level_name, (x0, y0), resolution, occupied, free, turnable, step, turn_cost, footprint.margin)
 
     # --- coordinates ----------------------------------------------------------------------
     @property
@@ -258,7 +259,11 @@ class OccupancyGrid:
 
         Without `start_yaw` the base may leave at any heading (path costs); without `goal_yaw` it may
         arrive at any. A goal whose yaw there is no room to turn to at the goal is reached by turning
-        where there is room and translating in.
+        where there is room and translating in. A goal where the base does not fit is snapped to the
+        nearest state within SNAP_RADIUS where it does; the path drives the last bit to the goal itself
+        only where that is within the footprint's margin (plus a cell, the grid's rounding), and else ends
+        at that state: a map's place that overlaps a chair is looked from beside the chair instead of
+        pushing the base into it.
         """
         start = self._endpoint(start_xy, start_yaw, "start")
         goal = self._endpoint(goal_xy, goal_yaw, "goal")
@@ -542,6 +547,8 @@ class OccupancyGrid:
         for k, h in enumerate(headings):  # ... or, with none to come, keep the heading
             headings[k] = current = (current if current is not None else 0) if h is None else h
         cells = [cell for cell, _ in states]
+        if goal_snapped and math.dist(goal_xy, self.point(divmod(cells[-1], cols))) > self.margin + self.resolution:
+            goal_xy = self.point(divmod(cells[-1], cols))  # the goal itself is in furniture: stop where the base fits
         arriving = len(cells) - 1  # from here on the base is in the goal's cell
         while arriving > 0 and cells[arriving - 1] == cells[-1]:
             arriving -= 1

@@ -40,6 +40,15 @@ def test_goal_inside_furniture_has_no_path(tmp_path):
     assert "no path" in update.message
 
 
+def test_a_goal_overlapping_furniture_is_reached_as_near_as_the_base_fits(tmp_path):
+    """A place whose base would overlap the table by 0.23 m (eng2's map has such places by chairs): the robot
+    stops in front of it, facing the table, rather than pushing into it until it is blocked."""
+    robot = make_robot(tmp_path, PlanarPose(1, 3.0, 5.0, 0.0))
+    update = run(robot.navigate_to(PlanarPose(1, 3.0, 6.3, math.pi / 2)))
+    assert update.state is ActionState.SUCCEEDED, update.message
+    pose = robot.pose()
+    assert 5.9 < pose.y < 6.1 and abs(pose.x - 3.0) < 0.06 and abs(pose.yaw - math.pi / 2) < 0.05
+
 def test_goal_on_another_floor_is_the_wrong_floor(tmp_path):
     robot = make_robot(tmp_path, PlanarPose(1, 3.0, 5.0, 0.0))
     update = run(robot.navigate_to(PlanarPose(2, 3.0, 5.0, 0.0)))

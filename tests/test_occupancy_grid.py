@@ -102,6 +102,17 @@ def test_a_goal_just_inside_the_grown_zone_snaps_to_a_free_state(grid):
     assert path is not None and path.points()[-1] == goal[:2]  # the last bit is the robot's, as before
 
 
+def test_a_goal_deep_in_the_grown_zone_ends_the_path_where_the_base_fits(grid):
+    """A place 0.25 m from the table (its base would overlap the table): the path stops at the nearest state
+    where the base fits at the goal's yaw instead of driving the last bit into the table."""
+    goal = (3.0, 6.15, math.pi / 2)
+    path = grid.plan((1.0, 1.5), goal[:2], 0.0, goal[2])
+    end = path.poses[-1]
+    assert end[:2] != goal[:2] and grid.is_free(end[:2], end[2])
+    assert math.remainder(end[2] - goal[2], math.tau) == pytest.approx(0.0)
+    assert end[1] < goal[1] and math.dist(end[:2], goal[:2]) < 0.6  # backed off from the table, not far
+    assert _distance_to(TABLE, end[:2]) >= PR2.footprint.length / 2 + PR2.footprint.margin - 1e-9
+
 def test_unreachable_goal_gives_none_and_outside_raises(grid):
     blocked = small_building()  # a cupboard across the kitchen's doorway
     blocked.contents.furniture.append(Furniture("Cupboard", ("Cupboard",), "Kitchen1", "Level1",

@@ -144,12 +144,17 @@ def stop_base(sim: Simulation) -> None:
 
 def drive(sim: Simulation, grid: OccupancyGrid, goal: tuple[float, float, float | None],
           on_moved: Callable[[float], None], lo: float = 0.0, hi: float = 1.0) -> Steps:
-    """Plan on `grid` and drive to goal (x, y, yaw or None)."""
+    """Plan on `grid` and drive to goal (x, y, yaw or None), or as near as the base fits (the plan's end:
+    OccupancyGrid.plan stops short of a goal that lies in furniture)."""
     state = base_state(sim)
     path = plan_path(grid, (state.x, state.y, state.theta), goal)
     LOG.info("path on %s: %d poses, %.1f m", grid.level, len(path.poses), path.length)
+    arrival = (path.poses[-1][0], path.poses[-1][1], goal[2])
+    if math.dist(arrival[:2], goal[:2]) > 1e-6:
+        LOG.info("goal (%.2f, %.2f) is where the base does not fit: stopping %.2f m from it, at (%.2f, %.2f)",
+                 goal[0], goal[1], math.dist(arrival[:2], goal[:2]), arrival[0], arrival[1])
     end = schedule_base(sim, path.poses)
-    return (yield from follow(sim, end, goal, on_moved, lo, hi))
+    return (yield from follow(sim, end, arrival, on_moved, lo, hi))
 
 
 def drive_straight(sim: Simulation, goal: tuple[float, float, float | None], on_moved: Callable[[float], None],
