@@ -2,9 +2,10 @@
 # and the OMICS location tuples of 2011, read from ../shared/data/knowrob/. The robot starts in room 73b2 on
 # the 7th floor (a LaboratoryRoom and a Kitchen), at the map's place in front of the x-leg desk. No sandwich
 # is known, so it ranks places by EU = P(room type | Sandwich) x U(path cost): the 15 places of 73b2 come
-# first (Table I's first row; a few of the map's own overlap chairs and shelves, so the robot finds no path
-# to them and goes on); next come the places of the subway shop on the 2nd floor, two elevator floors away
-# (the second row), generated in front of its tables (the map has none there). The sandwich lies on the
+# first (Table I's first row; 3 of the map's own have no path: one lies in the x-leg desk, two in the gap
+# between the sink unit and the shelves, narrower than the base; 2 overlap a chair or a shelf and are looked
+# from as near as the base fits); next come the places of the subway shop on the 2nd floor, two elevator
+# floors away (the second row), generated in front of its tables (the map has none there). The sandwich lies on the
 # table nearest the elevator; the robot brings it back up and puts it on the desk it started at.
 name: eng2_sandwich_mission
 map: ../../shared/data/knowrob/eng2.owl.in
