@@ -5,8 +5,8 @@
 # first (Table I's first row; 3 of the map's own have no path: one lies in the x-leg desk, two in the gap
 # between the sink unit and the shelves, narrower than the base; 2 overlap a chair or a shelf and are looked
 # from as near as the base fits); next come the places of the subway shop on the 2nd floor, two elevator
-# floors away (the second row), generated in front of its tables (the map has none there). The sandwich lies on the
-# table nearest the elevator; the robot brings it back up and puts it on the desk it started at.
+# floors away (the second row), generated in front of its tables (the map has none there). The sandwich
+# lies on the table nearest the elevator; the robot brings it back up and puts it on the desk it started at.
 name: eng2_sandwich_mission
 map: ../../shared/data/knowrob/eng2.owl.in
 commonsense: ../../shared/data/knowrob/omics_locations_2011.rdf
