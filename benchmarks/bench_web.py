@@ -49,7 +49,7 @@ def start_server(runs: Path) -> tuple[subprocess.Popen, str, float]:
 
 
 def main() -> None:
-    import httpx
+    import httpx2 as httpx  # what starlette.testclient uses too (the test extra installs it)
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=50, help="warm requests per (object, strategy)")
