@@ -90,10 +90,19 @@ def place_in_front(piece: Furniture, side: Side, along: float, floor_z: float,
     tx, ty = ny, -nx  # along the face, to the left of a base that faces the piece
     face_x = piece.pose.x + side.half_depth * nx + along * tx
     face_y = piece.pose.y + side.half_depth * ny + along * ty
-    standoff, clear = robot.place_standoff, robot.place_clear_floor
+    standoff = robot.place_standoff
     pose = Pose(face_x + standoff * nx, face_y + standoff * ny, floor_z, math.remainder(side.normal + math.pi, math.tau))
-    clear_pose = Pose(face_x + clear / 2 * nx, face_y + clear / 2 * ny, floor_z, side.normal)
-    return PlaceSpot(pose, clear_pose, Size(clear, robot.stand_clearance, 1.0), side)
+    return PlaceSpot(pose, *clear_floor((face_x, face_y), (nx, ny), floor_z, robot), side)
+
+
+def clear_floor(face: tuple[float, float], outward: tuple[float, float], floor_z: float = 0.0,
+                robot: RobotProfile = PR2) -> tuple[Pose, Size]:
+    """The free floor the robot needs to stand before a face (midpoint `face`, unit normal `outward`): a box
+    `place_clear_floor` out from the face and `stand_clearance` along it (knowledge.placement uses it too)."""
+    nx, ny = outward
+    clear = robot.place_clear_floor
+    return (Pose(face[0] + nx * clear / 2, face[1] + ny * clear / 2, floor_z, math.atan2(ny, nx)),
+            Size(clear, robot.stand_clearance, 1.0))
 
 
 def in_the_way(piece: Furniture, floor_z: float, base_top: float = PR2.footprint.height) -> bool:
