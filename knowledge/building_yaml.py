@@ -365,7 +365,8 @@ class _Builder:
             yaw = math.radians(r.get(node, "yaw", f"place {name}", _finite, 0.0))
             pose = Pose(room.pose.x + dx, room.pose.y + dy, elevation, yaw)
             clear = (pose, Size(ROBOT_CLEARANCE, ROBOT_CLEARANCE, 1.0))
-        problem = floor_problem(*clear, room, [p for p in furniture if in_the_way(p, elevation, ROBOT.footprint.height)], target)
+        in_the_base_way = [p for p in furniture if in_the_way(p, elevation, ROBOT.footprint.height)]
+        problem = floor_problem(*clear, room, in_the_base_way, target)
         if problem is not None:
             raise r.fail(node, f"place {name}: {problem}")
         return Place(name, room.name, room.level, pose, target.name if target else None)

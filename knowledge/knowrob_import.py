@@ -214,7 +214,8 @@ def with_entrances(contents: MapContents) -> list[Elevator]:
     sides: dict[str, tuple[float, float]] = {}  # elevator name -> the outward normal of its entrance's side
     for elevator in contents.elevators:
         shaft = elevator_rect(elevator)
-        door = next((d for d in contents.doors if d.level == elevator.level and shaft.contains(d.pose.x, d.pose.y, DOOR_SNAP)
+        door = next((d for d in contents.doors if d.level == elevator.level
+                     and shaft.contains(d.pose.x, d.pose.y, DOOR_SNAP)
                      and not shaft.contains(d.pose.x, d.pose.y, -DOOR_SNAP)), None)
         if elevator.entrance is not None or door is not None or elevator.panel is not None:
             hint = elevator if door is None else replace(elevator, entrance=door.pose)

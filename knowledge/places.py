@@ -91,7 +91,8 @@ def place_in_front(piece: Furniture, side: Side, along: float, floor_z: float,
     face_x = piece.pose.x + side.half_depth * nx + along * tx
     face_y = piece.pose.y + side.half_depth * ny + along * ty
     standoff = robot.place_standoff
-    pose = Pose(face_x + standoff * nx, face_y + standoff * ny, floor_z, math.remainder(side.normal + math.pi, math.tau))
+    facing = math.remainder(side.normal + math.pi, math.tau)
+    pose = Pose(face_x + standoff * nx, face_y + standoff * ny, floor_z, facing)
     return PlaceSpot(pose, *clear_floor((face_x, face_y), (nx, ny), floor_z, robot), side)
 
 

@@ -1,4 +1,5 @@
-"""Fetch the orbit-logo cup from room 73b2 on the paper's own map (eng2): loads eng2_cup_mission.yaml beside this file and runs it.
+"""Fetch the orbit-logo cup from room 73b2 on the paper's own map (eng2): loads eng2_cup_mission.yaml
+beside this file and runs it.
 
     python scenarios/eng2_cup_mission.py [--out DIR] [--meshcat]
 

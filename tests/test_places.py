@@ -23,7 +23,7 @@ def piece(name: str, types: tuple[str, ...], room_name: str, x: float, y: float,
 
 def test_a_room_without_places_gets_one_in_front_of_each_support_piece_on_its_free_side():
     kitchen = room("kitchen", 2.0)  # x 0..4, y 0..4
-    table = piece("table", ("KitchenTable",), "kitchen", 2.0, 0.4, Size(1.2, 0.8, 0.75))  # its long south side at the wall
+    table = piece("table", ("KitchenTable",), "kitchen", 2.0, 0.4, Size(1.2, 0.8, 0.75))  # long south side at the wall
     cabinet = piece("cabinet", ("Cabinet-PieceOfFurniture",), "kitchen", 0.3, 3.0, Size(0.6, 0.8, 0.9))
     chair = piece("chair", ("Chair-PieceOfFurniture",), "kitchen", 3.0, 3.0, Size(0.5, 0.5, 0.9))
     contents = MapContents("m", levels=[LEVEL], rooms=[kitchen], furniture=[table, cabinet, chair])
