@@ -38,6 +38,9 @@ class FailureReason(enum.Enum):
     INVALID_GOAL = "invalid goal"
 
 
+SEARCH, NARROW = "search", "narrow"  # a robot's head cameras: the wide one it searches with, the narrow one it reads with
+
+
 @dataclass(frozen=True)
 class PlanarPose:
     """Where the robot's base stands: floor number and a pose on that floor (metres, radians)."""
@@ -111,19 +114,24 @@ LookTarget = Union[Surface, tuple[float, float, float]]  # what perceive looks a
 
 @dataclass(frozen=True)
 class View:
-    """One camera image of a perception: where the head was aimed, the image, what it showed."""
+    """One camera image of a perception: the camera, where it was aimed, the image, what it showed."""
 
     look_at: tuple[float, float, float]
     image_path: Path | None
     detections: tuple[Detection, ...]
+    camera: str = SEARCH  # SEARCH: the wide camera that finds objects; NARROW: the one that reads their logos
 
 
 @dataclass(frozen=True)
 class PerceptionResult:
-    """What a perceive action saw: every object once (merged across views), and each view."""
+    """What a perceive action saw: every object once (merged across views), and each view.
+
+    `complete`: every look the robot planned was taken. A perceive of a Surface stops once the object
+    the query describes is found, and then says False: the rest of the top was not looked at."""
 
     detections: tuple[Detection, ...]
     views: tuple[View, ...]
+    complete: bool = True
 
 
 MERGE_RADIUS = 0.08  # m: detections in two images this close are one object (cups stand farther apart)
@@ -212,10 +220,13 @@ class Robot(abc.ABC):
 
     @abc.abstractmethod
     def perceive(self, target: LookTarget, query: ObjectQuery) -> RobotAction:
-        """Look for `query`'s class; result: PerceptionResult.
+        """Look for `query`'s class; result: PerceptionResult, every object of the class seen.
 
-        A point: one look centred on it. A Surface: the robot plans its looks from its camera so that
-        an object of the class anywhere on the top is wholly inside at least one image.
+        A point: one look centred on it. A Surface: the robot plans its looks from its search camera so
+        that an object of the class anywhere on the top is wholly inside at least one image, and stops
+        once an object the query describes is found (`complete` False). With `query.logo`, the robot
+        reads the logo of each object of the class it finds within its narrow camera's reading
+        distance (one more image each), until it finds the wanted one; objects farther away keep no logo.
         """
 
     @abc.abstractmethod

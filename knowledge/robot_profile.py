@@ -2,8 +2,8 @@
 
 Everything that depends on the robot's body reads it from here — the building loader (where places
 stand, which doors the robot can pass), the occupancy grid (the footprint it plans with), the trees
-(how close to stand, when a logo is worth a closer look) and the simulation (the camera it renders,
-where it presses the elevator's call panel). Values are those of the project's PR2
+(how close to stand, when a logo is worth a closer look) and the simulation (the two head cameras it
+renders, where it presses the elevator's call panel). Values are those of the project's PR2
 (drake_models/pr2/pr2.urdf); tests/test_robot_profile.py checks them against the model's kinematics,
 so a changed model cannot silently disagree with the numbers the planners use.
 
@@ -13,7 +13,7 @@ properties, computed from the measured ones rather than stored beside them.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Iterable
 
 
@@ -93,27 +93,53 @@ class ArmProfile:
 
 @dataclass(frozen=True)
 class CameraProfile:
-    """The head camera: image size, field of view, ranges, and what its images can resolve."""
+    """A head camera: the optical frame it is mounted on, image size, field of view, ranges, and what its
+    images can resolve."""
 
-    width: int = 640  # pixels
-    height: int = 480
-    fov_y: float = math.radians(26.0)  # vertical field of view
-    clip_near: float = 0.05  # m
-    clip_far: float = 12.0
-    depth_min: float = 0.15
-    depth_max: float = 8.0
-    logo_reading_distance: float = 0.9  # m from the base: farther, SIFT cannot read a cup's 6.6 cm logo
+    frame: str  # its optical frame in the robot model (z forward, x right, y down)
+    width: int  # pixels
+    height: int
+    fov_y: float  # vertical field of view (rad)
+    clip_near: float  # m: the renderer draws nothing nearer
+    clip_far: float
+    depth_min: float  # m: the depth image holds no measurement nearer than this, nor beyond depth_max
+    depth_max: float
+    logo_reading_distance: float | None  # m from the base: farther, SIFT cannot read a cup's 6.6 cm logo
+                                         # in its images (None: it reads none at any distance the head sees)
 
     @property
     def fov_x(self) -> float:
         return 2 * math.atan(self.width / self.height * math.tan(self.fov_y / 2))
+
+    @property
+    def focal_px(self) -> float:
+        """Focal length in pixels (square pixels): how many pixels one metre spans one metre away."""
+        return self.height / 2 / math.tan(self.fov_y / 2)
+
+
+PROSILICA = CameraProfile(
+    frame="high_def_optical_frame", width=640, height=480, fov_y=math.radians(26.0), clip_near=0.05, clip_far=12.0,
+    depth_min=0.15, depth_max=8.0, logo_reading_distance=0.9)
+"""The PR2's high-definition head camera (the Prosilica GC2450 beside the stereo pair), read at 640 x 480 with
+a narrow field, for details: SIFT needs a cup's 6.6 cm logo to span about 75 px, which this camera gives up to
+about 0.9 m from the base (the head's distance to a tabletop from a place in front of it); at 1.1 m about 40 %
+of logos, at 1.4 m most, go unrecognised. Too narrow to search with: a tabletop takes 13-26 of its images."""
+
+KINECT = CameraProfile(
+    frame="head_mount_kinect_rgb_optical_frame", width=640, height=480, fov_y=math.radians(43.0), clip_near=0.05,
+    clip_far=12.0, depth_min=0.5, depth_max=4.5, logo_reading_distance=None)
+"""The head-mounted Kinect that TUM's PR2 carried on top of its head in the paper's time (registered RGB-D,
+640 x 480, 57 x 43 deg; depth from about 0.5 to 4.5 m): the camera the robot searches with. Its field
+holds a tabletop in a few images, and a 9 x 13 cm cup still spans 37 x 53 px at 1.5 m, enough for colour
+and shape; a logo spans under 70 px even at 0.6 m, too few for SIFT: logos are read with `PROSILICA`."""
 
 
 @dataclass(frozen=True)
 class RobotProfile:
     footprint: Footprint
     arm: ArmProfile
-    camera: CameraProfile = field(default_factory=CameraProfile)
+    camera: CameraProfile = PROSILICA  # reads details (a cup's logo) where a search found an object
+    search_camera: CameraProfile = KINECT  # searches: finds objects of a class anywhere on a top
     place_gap: float = 0.116  # m between the base's front edge and the furniture at a place
     place_clear_floor: float = 1.2  # m of free floor a place needs in front of the furniture
     grasp_standoff: float = 0.55  # m from the base centre to an object after a straight approach

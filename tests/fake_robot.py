@@ -198,13 +198,17 @@ class FakeRobot(Robot):
             candidates = [o for o in self.objects.values()
                           if o.floor == self._pose.floor and o.object_class == query.object_class
                           and o.name != self._holding]
-            views = []
-            for look_at, shows in self._views(target):
+            views, planned = [], self._views(target)
+            for k, (look_at, shows) in enumerate(planned):
                 image = self._write_image()
                 if image is not None:
                     self._stats.camera_images.append(image)
                 views.append(View(look_at, image, tuple(self._detection(o, image) for o in candidates if shows(o))))
-            return PerceptionResult(merge_detections(d for v in views for d in v.detections), tuple(views))
+                found = any(query.logo is None or d.logo == query.logo for d in views[-1].detections)
+                if found and k + 1 < len(planned):  # as the interface allows: stop at the object found
+                    break
+            return PerceptionResult(merge_detections(d for v in views for d in v.detections), tuple(views),
+                                    complete=len(views) == len(planned))
         return self._action("perceive", (target, query), finish)
 
     def _views(self, target: LookTarget) -> list[tuple[tuple[float, float, float], Callable[[FakeObject], bool]]]:

@@ -205,26 +205,39 @@ def test_perceive_writes_detections_and_logs_the_camera_image(world):
     event = events.of_kind("perception")[0]
     assert event["images"] and event["images"][0].endswith(".png")
     assert read_board(keys.SEARCHED) == ["table-k1-south"]
-    # the robot is asked to search the table's whole top, for the class alone, so that cups with other
-    # logos are seen (and recorded) too
+    # the robot is asked to search the table's whole top for the class with the wanted logo, and reports
+    # the cup with another logo too
     table = kb.map.entity("table-k1")
     top = Surface("table-k1", (table.pose.x, table.pose.y, table.pose.z + table.size.height / 2),
                   (table.size.depth, table.size.width), table.pose.yaw)
-    assert robot.calls[-1] == ("perceive", (top, ObjectQuery("Cup")))
+    assert robot.calls[-1] == ("perceive", (top, ObjectQuery("Cup", "orbit")))
 
 
 def test_perceive_logs_every_image_and_counts_an_object_seen_in_two_once(world):
     kb, robot, events, context = world
     robot.view_span = 0.3  # the 0.8 m table takes three images, overlapping a little
     robot.put("left-cup", "Cup", 1, (4.7, 1.0, 0.795), logo="stripes")  # in the first image only
-    robot.put("right-cup", "Cup", 1, (5.13, 1.0, 0.795), logo="orbit")  # where the second and third overlap
+    robot.put("right-cup", "Cup", 1, (5.13, 1.0, 0.795), logo="chevron")  # where the second and third overlap
     write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT, searched=[])
     assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
     assert [name for name, _ in robot.calls] == ["perceive"]
-    assert sorted(d.logo for d in read_board(keys.DETECTIONS)) == ["orbit", "stripes"]
+    assert sorted(d.logo for d in read_board(keys.DETECTIONS)) == ["chevron", "stripes"]
     perceptions = events.of_kind("perception")
     assert [len(e["detections"]) for e in perceptions] == [1, 1, 1]
     assert len({e["images"][0] for e in perceptions}) == 3 and read_board(keys.SEARCHED) == ["table-k1-south"]
+
+
+def test_a_search_that_stopped_at_the_wanted_cup_marks_its_place_unsearched(world):
+    """The robot stops looking once it has found the wanted cup: what it saw is reported and recorded, but
+    the rest of the top was not looked at, so the place is not searched."""
+    kb, robot, events, context = world
+    robot.view_span = 0.3  # the 0.8 m table takes three images
+    robot.put("left-cup", "Cup", 1, (4.7, 1.0, 0.795), logo="orbit")  # in the first image
+    robot.put("right-cup", "Cup", 1, (5.3, 1.0, 0.795), logo="stripes")  # in the third, never taken
+    write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT, searched=[])
+    assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
+    assert [d.logo for d in read_board(keys.DETECTIONS)] == ["orbit"]
+    assert len(events.of_kind("perception")) == 1 and read_board(keys.SEARCHED) == []
 
 
 def test_a_look_at_a_known_instance_marks_no_place_searched(world):

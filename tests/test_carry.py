@@ -112,7 +112,7 @@ def test_head_centres_the_camera_on_what_it_is_told_to_look_at(tmp_path):
     robot = make_robot(tmp_path, IN_FRONT)
     for target in [(3.0, 6.6, 0.8), (2.5, 7.2, 0.75), (3.6, 6.5, 1.2)]:
         assert run(robot.perceive(target, ObjectQuery("Cup"))).state is ActionState.SUCCEEDED
-        frame = capture(robot.sim.camera, robot.sim.context)
+        frame = capture(robot.sim.search_camera, robot.sim.context)
         p = frame.X_WC.inverse() @ np.array(target)
         u, v, _ = frame.intrinsics.K @ (p / p[2])
         assert abs(u - frame.intrinsics.cx) < 10 and abs(v - frame.intrinsics.cy) < 10, (target, u, v)

@@ -314,9 +314,9 @@ def test_a_cup_the_image_border_cuts_is_reported_cut_not_detected(perceiver: Per
     """Its size measured on the part in view would be wrong: the detector reports where the cut region is
     (its 3-D centroid from depth) instead, for the robot to look again."""
     from executive.drake.bench_support import head_view
-    from executive.drake.camera import HEAD_CAMERA
+    from executive.drake.camera import NARROW_CAMERA
 
-    centre, K = _centre(ORBIT_CUP), HEAD_CAMERA.intrinsics().K
+    centre, K = _centre(ORBIT_CUP), NARROW_CAMERA.intrinsics().K
 
     def column(X_WC) -> float:  # where the cup's centre lands in the image
         p = X_WC.inverse() @ centre

@@ -20,6 +20,7 @@ from executive.world_spec import WorldObject  # noqa: E402
 from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size  # noqa: E402
 from knowledge.robot_profile import PR2  # noqa: E402
 from knowledge.semantic_map import SemanticMap, TypeHierarchy  # noqa: E402
+from executive.drake.object_models import class_extent  # noqa: E402
 from tests.drake_helpers import make_robot, run  # noqa: E402
 
 pytestmark = pytest.mark.drake
@@ -83,8 +84,7 @@ def test_every_object_on_a_top_is_whole_in_some_planned_image(room_robot, piece,
     """Object centres on a 1.5 cm grid and at random over the top (corners and edges included): each lies,
     its whole bounding cylinder clear of the detector's border band, in one of the planned images (the
     camera poses from the plant's kinematics at the planned torso height), each image steep enough."""
-    from executive.drake.camera import HEAD_CAMERA
-    from executive.drake.object_models import class_extent
+    from executive.drake.camera import SEARCH_CAMERA
     from executive.drake.perception import BORDER_PX, MIN_SHADING
     from executive.drake.view_planning import grid
     from executive.drake.world import set_initial_state
@@ -114,87 +114,120 @@ def test_every_object_on_a_top_is_whole_in_some_planned_image(room_robot, piece,
     for X in poses:
         todo = np.flatnonzero(~whole)
         # a pixel at index BORDER_PX + 1 or more is outside the band the detector treats as cut
-        whole[todo] = in_image(X, HEAD_CAMERA.intrinsics(), outline[todo], border_px=BORDER_PX + 0.5,
-                               near=HEAD_CAMERA.depth_min).all(axis=1) \
+        whole[todo] = in_image(X, SEARCH_CAMERA.intrinsics(), outline[todo], border_px=BORDER_PX + 0.5,
+                               near=SEARCH_CAMERA.depth_min).all(axis=1) \
             & (X.translation()[2] > centres[todo, 2] + extent.height)
     assert whole.all(), f"{(~whole).sum()} of {len(centres)} objects are whole in no image, e.g. {centres[~whole][:3]}"
 
 
 def test_the_torso_is_raised_for_a_high_top_only(room_robot):
-    """From the default torso height the camera is barely above a cup on the 1.2 m shelf top; the plan lifts
-    the torso there, and keeps it for the counter and the table, whose tops it already sees."""
-    from executive.drake.object_models import class_extent
+    """From the default torso height the search camera on top of the head sees the counter, the table and
+    the 1.2 m shelf whole, and the plan keeps the torso there; the same shelf 1.4 m high, a cup on it barely
+    below the camera, needs the torso lifted."""
     from executive.drake.world import set_initial_state
 
     semantic_map, robot = room_robot
+    shelf = top_of(semantic_map.entity("high-shelf"))
+    tops = {name: (top_of(semantic_map.entity(name)), name) for name, *_ in PIECES}
+    tops["higher-shelf"] = (Surface(shelf.name, (*shelf.centre[:2], 1.4), shelf.size, shelf.yaw), "high-shelf")
     heights = {}
-    for name, *_ in PIECES:
-        place = semantic_map.entity(f"{name}-south")
+    for name, (top, piece) in tops.items():
+        place = semantic_map.entity(f"{piece}-south")
         context = robot.sim.plant.CreateDefaultContext()
         set_initial_state(robot.sim.world, context, 0.0, place.pose.x, place.pose.y, place.pose.yaw)
         planner = robot.view_planner()
         planner.kinematics.sync(context)
         now = planner.kinematics.torso
-        heights[name] = planner.plan(top_of(semantic_map.entity(name)), class_extent("Cup")).torso - now
-    assert heights["long-counter"] == heights["deep-table"] == 0.0
-    assert heights["high-shelf"] > 0.0
+        heights[name] = planner.plan(top, class_extent("Cup")).torso - now
+    assert heights["long-counter"] == heights["deep-table"] == heights["high-shelf"] == 0.0
+    assert heights["higher-shelf"] > 0.0
 
 
 # --- rendered, in the default building -----------------------------------------------------------------
 
-def _perceive_on(tmp_path, furniture_name: str, offsets: list[tuple[float, float]], object_class: str = "Sandwich"):
-    """Put objects at `offsets` (m along and across the furniture from its middle), stand at its place,
-    perceive its top."""
+def _on_top(furniture, offset: tuple[float, float]) -> tuple[float, float, float]:
+    """The point `offset` (m along and across the furniture from its middle) on its top."""
+    top = top_of(furniture)
+    along = furniture.pose.yaw if furniture.size.depth >= furniture.size.width else furniture.pose.yaw + math.pi / 2
+    (c, s), (du, dv) = (math.cos(along), math.sin(along)), offset
+    return (top.centre[0] + c * du - s * dv, top.centre[1] + s * du + c * dv, top.centre[2])
+
+
+def _robot_at(tmp_path, furniture_name: str, objects: list[WorldObject]):
+    """The robot at the furniture's place in the default building, with `objects` in the world."""
     from knowledge.maps import load_map
 
     semantic_map = load_map(None)
     furniture = semantic_map.entity(furniture_name)
     place = next(p for p in semantic_map.places if p.in_front_of == furniture_name)
-    top = top_of(furniture)
-    along = furniture.pose.yaw if furniture.size.depth >= furniture.size.width else furniture.pose.yaw + math.pi / 2
-    c, s = math.cos(along), math.sin(along)
-    objects = [WorldObject(f"{object_class.lower()}-{k}", object_class,
-                           (top.centre[0] + c * du - s * dv, top.centre[1] + s * du + c * dv, top.centre[2]),
-                           0.4 * k, "orbit" if object_class == "Cup" else None) for k, (du, dv) in enumerate(offsets)]
     floor = semantic_map.level(place.level).floor_number
     robot = make_robot(tmp_path, PlanarPose(floor, place.pose.x, place.pose.y, place.pose.yaw), objects, semantic_map)
-    update = run(robot.perceive(top, ObjectQuery(object_class)), max_slices=2000)
+    return robot, furniture
+
+
+def _perceive(robot, furniture, query: ObjectQuery):
+    update = run(robot.perceive(top_of(furniture), query), max_slices=2000)
     assert update.state is ActionState.SUCCEEDED, update.message
-    return objects, update.result
+    return update.result
 
 
-def _found(objects, result, tolerance: float = 0.03) -> list[bool]:
-    return [any(math.dist(d.position[:2], o.position[:2]) < tolerance for d in result.detections) for o in objects]
+def _seen_at_each(tmp_path, furniture_name: str, offsets: list[tuple[float, float]], object_class: str) -> list[bool]:
+    """One object of the class, moved to each offset in turn (the robot at the place): is it detected there?
+    One at a time, since a search stops at the first object it finds."""
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    robot, furniture = _robot_at(tmp_path, furniture_name, [
+        WorldObject("object", object_class, (0.0, 0.0, 0.0), 0.0, "orbit" if object_class == "Cup" else None)])
+    sim, body = robot.sim, robot.sim.world.objects["object"]
+    seen = []
+    for k, offset in enumerate(offsets):
+        position = _on_top(furniture, offset)
+        sim.plant.SetFreeBodyPose(sim.plant_context, body, RigidTransform(RotationMatrix.MakeZRotation(0.4 * k), position))
+        result = _perceive(robot, furniture, ObjectQuery(object_class))
+        seen.append(any(math.dist(d.position[:2], position[:2]) < 0.03 for d in result.detections))
+        assert len(result.detections) <= 1  # one detection of the object, however many images showed it
+        assert all(view.image_path.is_file() for view in result.views)
+    return seen
 
 
-@pytest.mark.parametrize("offsets", [[(0.5, 0.0)], [(0.3, 0.0), (-0.3, 0.0)]])
-def test_sandwiches_between_fixed_look_points_on_the_restaurant_counter_are_seen(tmp_path, offsets):
+def test_sandwiches_between_fixed_look_points_on_the_restaurant_counter_are_seen(tmp_path):
     """0.3 and 0.5 m along the 3 m counter from its middle: where looks a metre apart cut them."""
-    objects, result = _perceive_on(tmp_path, "f1-restaurant-counter", offsets)
-    assert _found(objects, result) == [True] * len(objects)
-    assert len(result.detections) == len(objects)  # one detection per sandwich, however many images showed it
-    assert all(view.image_path.is_file() for view in result.views) and len(result.views) > 1
+    offsets = [(0.5, 0.0), (0.3, 0.0), (-0.3, 0.0)]
+    assert _seen_at_each(tmp_path, "f1-restaurant-counter", offsets, "Sandwich") == [True] * len(offsets)
 
 
 @pytest.mark.parametrize("object_class, offsets", [
     ("Cup", [(-0.7, 0.0), (0.0, 0.12), (0.0, -0.12), (0.65, 0.1)]), ("Sandwich", [(-0.65, 0.0), (0.0, 0.05), (0.6, -0.05)])])
 def test_objects_on_the_low_locker_room_bench_are_seen(tmp_path, object_class, offsets):
-    """The 0.45 m bench, right below the head: objects in its middle (between two looks 0.8 m apart), near
-    its front and back edges, and near its ends."""
-    objects, result = _perceive_on(tmp_path, "f1-locker-room-bench", offsets, object_class)
-    assert _found(objects, result) == [True] * len(objects)
+    """The 0.45 m bench, right below the head: objects in its middle, near its front and back edges, and
+    near its ends."""
+    assert _seen_at_each(tmp_path, "f1-locker-room-bench", offsets, object_class) == [True] * len(offsets)
+
+
+def test_the_search_of_a_top_stops_at_the_object_it_finds(tmp_path):
+    """Sandwiches at both ends of the 3 m counter: the sweep of the head starts at one end, finds the sandwich
+    there and stops, saying so; the other end is never looked at."""
+    from knowledge.maps import load_map
+
+    counter = load_map(None).entity("f1-restaurant-counter")
+    ends = [WorldObject(f"sandwich-{k}", "Sandwich", _on_top(counter, (u, 0.0)), 0.0) for k, u in enumerate((-1.3, 1.3))]
+    robot, counter = _robot_at(tmp_path, "f1-restaurant-counter", ends)
+    planned = robot.view_planner().plan(top_of(counter), class_extent("Sandwich"))
+    result = _perceive(robot, counter, ObjectQuery("Sandwich"))
+    assert len(result.detections) == 1 and not result.complete
+    assert len(result.views) < len(planned.looks)
 
 
 def test_a_cup_the_image_border_cuts_is_looked_at_again_and_seen(tmp_path):
     """Aimed beside a cup so that the image's left border cuts it: that image detects nothing, the robot
     looks again centred on the region the border cut, and detects the cup there."""
-    from executive.drake.camera import HEAD_CAMERA
+    from executive.drake.camera import SEARCH_CAMERA
     from tests.small_building import TABLE_TOP
 
     cup = WorldObject("cup", "Cup", (3.0, 6.6, TABLE_TOP), 0.0, "orbit")
     robot = make_robot(tmp_path, PlanarPose(1, 3.0, 5.75, math.pi / 2), [cup])
     centre = np.array(cup.position) + [0.0, 0.0, 0.06]
-    kinematics, K = robot.kinematics(), HEAD_CAMERA.intrinsics().K
+    kinematics, K = robot.kinematics(), SEARCH_CAMERA.intrinsics().K
 
     def column(aim) -> float:  # where the cup's centre lands in the image aimed at `aim`
         p = kinematics.camera_pose(*kinematics.aim(aim)).inverse() @ centre
@@ -228,9 +261,9 @@ def test_the_camera_renders_the_robots_floor_only_and_sees_what_it_saw_with_ever
     assert {n for n in rendered if n.startswith("Level2/")} == {inspector.GetName(g) for g in levels.ceiling["Level1"]}
     assert levels.ceiling["Level1"] and all("/slab" in n for n in rendered if n.startswith("Level2/"))
 
-    floor_only = capture(sim.camera, sim.context)
+    floor_only = capture(sim.search_camera, sim.context)
     hidden = [g for g in levels.geometry["Level2"] if g not in levels.shown]
     for g in hidden:
         scene_graph.AssignRole(context, levels.source_id, g, scene_graph.model_inspector().GetPerceptionProperties(g))
-    every_floor = capture(sim.camera, sim.context)
+    every_floor = capture(sim.search_camera, sim.context)
     assert np.array_equal(floor_only.rgb, every_floor.rgb) and np.array_equal(floor_only.depth, every_floor.depth)

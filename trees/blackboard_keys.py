@@ -28,7 +28,8 @@ GIVEN_UP = "given_up"  # list[str]: instances the robot could not grasp; the sea
 DELIVERY = "delivery"  # Delivery: where the object goes (input)
 PUT_DOWN = "put_down"  # tuple[float, float, float] | None: the chosen put-down point (the object's bottom)
 FAILURE = "failure"  # LeafFailure | None: why the last leaf failed
-SEARCHED = "searched"  # list[str]: places whose furniture the robot has searched whole (commonsense visits);
+SEARCHED = "searched"  # list[str]: places whose furniture the robot has searched whole (commonsense visits
+                       # whose looks covered the top, not those that stopped at the object found);
                        # a look at a known instance's pose searches that view only and marks no place
 ATTEMPTS = "attempts"  # list[Attempt]: every candidate visited and how it ended
 ROOMS_VISITED = "rooms_visited"  # list[str]: rooms searched, in order

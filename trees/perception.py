@@ -37,15 +37,19 @@ def target_row(target: LookTarget) -> dict:
 class Perceive(RobotActionLeaf):
     """Look at the candidate's target and detect the described class: the whole top of the furniture a
     place faces (the robot plans its own images over it) or one point (a known instance's pose). Fails
-    "not detected" when no image shows one; logs a "perception" event per image.
+    "not detected" when no image shows one; logs a "perception" event per image, of either camera.
 
-    When a logo is wanted and an object of the class was seen too far away for its logo to be read
-    (SIFT needs a close view), the robot steps up to it — to the room's place nearest the object, or
-    straight toward it — and takes a closer look, the paper's "more specialised perception routines",
-    before the attributes are judged. If it cannot get closer (no path), the far view stands.
+    The query carries the wanted logo, so the robot reads the logos of the objects it finds (with its
+    narrow camera) and may stop looking at a top once it has found the wanted one; it still reports every
+    object of the class it saw, whatever its logo, and all of them are recorded. When an object of the
+    class was seen too far away for its logo to be read (SIFT needs a close view), the robot steps up to
+    it — to the room's place nearest the object, or straight toward it — and takes a closer look, the
+    paper's "more specialised perception routines", before the attributes are judged. If it cannot get
+    closer (no path), the far view stands.
 
-    A commonsense visit has searched its place (the whole top), so it is marked SEARCHED; a look at a
-    known instance has searched that one view, and marks no place: the rest of the desk, where the
+    A commonsense visit whose looks covered the top has searched its place, so it is marked SEARCHED; one
+    that stopped at the object it found has not (the object is there, the rest of the top unseen); a look
+    at a known instance has searched that one view, and marks no place: the rest of the desk, where the
     object may stand now, is still the commonsense phase's to search.
     """
 
@@ -57,9 +61,10 @@ class Perceive(RobotActionLeaf):
         self._detections: tuple[Detection, ...] = ()
         self._close_look = (0.0, 0.0, 0.0)  # the object stepped up to for a closer look
         self._step_up_pose: PlanarPose | None = None
+        self._covered = False  # the first look's planned images were all taken
 
     def initialise(self) -> None:
-        self._phase, self._detections = self.LOOK, ()
+        self._phase, self._detections, self._covered = self.LOOK, (), False
         super().initialise()
 
     def start(self) -> RobotAction:
@@ -70,10 +75,10 @@ class Perceive(RobotActionLeaf):
             return self.context.robot.navigate_to(self._step_up_pose)
         closer = self._phase == self.CLOSER_LOOK
         self.doing = f"looking for {description.object_class} at {candidate.name}" + (" (closer look)" if closer else "")
-        # Ask for the class only: CheckAttributes judges the logo, and objects with another logo must be
-        # seen too, so that they are recorded (a logo filter in perception would hide them).
+        # With the logo, so that the robot reads logos; it reports objects with another logo too
+        # (they are recorded), and CheckAttributes judges which fits.
         return self.context.robot.perceive(self._close_look if closer else candidate.target,
-                                           ObjectQuery(description.object_class))
+                                           ObjectQuery(description.object_class, description.logo))
 
     def succeeded(self, result: PerceptionResult | None) -> Status:
         if self._phase == self.STEP_UP:  # arrived: look at the object from here
@@ -84,9 +89,11 @@ class Perceive(RobotActionLeaf):
         for view in views:
             self.context.events.emit("perception", leaf=self.name, candidate=candidate.name, room=candidate.room,
                                      target=target_row(candidate.target), look_at=list(view.look_at),
-                                     detections=[detection_row(d) for d in view.detections],
+                                     camera=view.camera, detections=[detection_row(d) for d in view.detections],
                                      images=[str(view.image_path)] if view.image_path else [],
                                      closer_look=self._phase == self.CLOSER_LOOK)
+        if self._phase == self.LOOK:
+            self._covered = result is None or result.complete
         self._detections = merge_detections([*self._detections, *(result.detections if result else ())])
         if self._phase == self.LOOK and self._plan_closer_look():
             self._phase = self.STEP_UP
@@ -104,7 +111,7 @@ class Perceive(RobotActionLeaf):
     def _finish(self) -> Status:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         self.bb.set(keys.DETECTIONS, list(self._detections))
-        if candidate.kind == "place":
+        if candidate.kind == "place" and self._covered:
             self.bb.set(keys.SEARCHED, [*self.bb.get(keys.SEARCHED), candidate.place])
         if not self._detections:
             return self.fail(FailureReason.NOT_DETECTED.value, f"nothing seen at {candidate.name}")

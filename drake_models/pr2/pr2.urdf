@@ -211,6 +211,39 @@
   </joint>
   <link name="high_def_optical_frame">
   </link>
+  <!-- The head plate (as in pr2_simplified.urdf) and the Kinect that TUM's PR2 carried on a mount on top of
+       its head: its RGB camera about 0.2 m behind and 0.17 m above the plate, looking along the head. -->
+  <joint name="head_plate_frame_joint" type="fixed">
+    <parent link="head_tilt_link"/>
+    <child link="head_plate_frame"/>
+    <origin xyz="0.0232 0 0.0645" rpy="0 0 0"/>
+  </joint>
+  <link name="head_plate_frame">
+  </link>
+  <joint name="head_mount_kinect_rgb_joint" type="fixed">
+    <parent link="head_plate_frame"/>
+    <child link="head_mount_kinect_rgb_link"/>
+    <origin xyz="-0.2 0 0.17" rpy="0 0 0"/>
+  </joint>
+  <link name="head_mount_kinect_rgb_link">
+    <visual>
+      <origin xyz="-0.02 0.0125 0" rpy="0 0 0"/>
+      <geometry><box size="0.038 0.28 0.064"/></geometry>
+      <material name="Dark"/>
+    </visual>
+    <visual>  <!-- the mount, down to the back of the head, out of the camera's view -->
+      <origin xyz="0.002 0.0125 -0.0885" rpy="0 0 0"/>
+      <geometry><box size="0.08 0.05 0.112"/></geometry>
+      <material name="Grey"/>
+    </visual>
+  </link>
+  <joint name="head_mount_kinect_rgb_optical_frame_joint" type="fixed">
+    <parent link="head_mount_kinect_rgb_link"/>
+    <child link="head_mount_kinect_rgb_optical_frame"/>
+    <origin xyz="0 0 0" rpy="-1.57079632679 0.0 -1.57079632679"/>
+  </joint>
+  <link name="head_mount_kinect_rgb_optical_frame">
+  </link>
   <joint name="r_shoulder_pan_joint" type="revolute">
     <parent link="torso_lift_link"/>
     <child link="r_shoulder_pan_link"/>

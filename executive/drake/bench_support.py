@@ -1,10 +1,10 @@
-"""A small tabletop scene (table, wall, objects, a free-standing head camera) and benchmarks on it.
+"""A small tabletop scene (table, wall, objects, free-standing head cameras) and benchmarks on it.
 
 benchmark_render, benchmark_sift and benchmark_ik return dicts for benchmarks/bench_sim.py.
 
 Tests and benchmarks/bench_sim.py use it to exercise rendering, detection and grasp planning
-without building the whole building: the camera looks at the table the way the PR2's head does
-from a place in front of it.
+without building the whole building: the cameras (the robot's search and narrow cameras, on one free
+body) look at the table the way the PR2's head does from a place in front of it.
 """
 from __future__ import annotations
 
@@ -22,12 +22,13 @@ from pydrake.multibody.tree import FixedOffsetFrame, RigidBody, SpatialInertia, 
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.sensors import RgbdSensor
 
-from executive.drake.camera import CameraFrame, add_head_camera, add_renderer, capture, look_at
+from executive.drake.camera import (NARROW_CAMERA, SEARCH_CAMERA, CameraFrame, add_head_camera, add_renderer, capture,
+                                    look_at)
 from executive.drake.grasp_planner import GraspPlanner
 from executive.drake.models import make_parser
 from executive.drake.object_models import CUP, object_model_sdf
 from executive.drake.perception import Perceiver
-from executive.robot import ObjectQuery
+from executive.robot import NARROW, SEARCH, ObjectQuery
 from executive.world_spec import WorldObject
 from knowledge.model import Pose, Size
 
@@ -51,7 +52,7 @@ class TabletopScene:
     diagram: Diagram
     context: Context
     plant: MultibodyPlant
-    sensor: RgbdSensor
+    sensors: dict[str, RgbdSensor]  # SEARCH and NARROW, both at the camera body's optical frame
     bodies: dict[str, RigidBody]
     camera_body: RigidBody
 
@@ -65,8 +66,8 @@ class TabletopScene:
         plant_context = self.plant.GetMyMutableContextFromRoot(self.context)
         self.plant.SetFreeBodyPose(plant_context, self.camera_body, X_WC)
 
-    def capture(self) -> CameraFrame:
-        return capture(self.sensor, self.context)
+    def capture(self, camera: str = NARROW) -> CameraFrame:
+        return capture(self.sensors[camera], self.context)
 
 
 def build_tabletop_scene(objects: Sequence[WorldObject],
@@ -98,9 +99,10 @@ def build_tabletop_scene(objects: Sequence[WorldObject],
                                     SpatialInertia.SolidSphereWithMass(0.1, 0.05))
     plant.AddFrame(FixedOffsetFrame("camera_optical_frame", camera_body.body_frame(), RigidTransform()))
     plant.Finalize()
-    sensor = add_head_camera(builder, plant, scene_graph, renderer, "camera_optical_frame")
+    sensors = {camera: add_head_camera(builder, plant, scene_graph, renderer, spec, "camera_optical_frame")
+               for camera, spec in ((SEARCH, SEARCH_CAMERA), (NARROW, NARROW_CAMERA))}
     diagram = builder.Build()
-    scene = TabletopScene(diagram, diagram.CreateDefaultContext(), plant, sensor, bodies, camera_body)
+    scene = TabletopScene(diagram, diagram.CreateDefaultContext(), plant, sensors, bodies, camera_body)
     for obj in objects:
         scene.place(obj.name, obj.position, obj.yaw)
     scene.point_camera(head_view((tx - 0.2, ty, TABLE_TOP + 0.06), 0.8))

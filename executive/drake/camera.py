@@ -1,10 +1,10 @@
-"""The PR2's head camera in Drake: a headless VTK renderer and a narrow-field RGB-D sensor.
+"""The PR2's head cameras in Drake: a headless VTK renderer and an RGB-D sensor per camera of the robot profile.
 
-The field of view imitates the PR2's high-definition Prosilica rather than its wide stereo pair:
-logo matching with SIFT needs the cup's 6.6 cm label to span about 75 px or more, which this
-camera gives up to about 0.9 m (the head's distance to a tabletop from a place in front of it);
-at 1.1 m about 40% of logos, at 1.4 m most, go unrecognised. The price is a small view
-(about 0.5 x 0.7 m at 1 m): a tabletop takes several looks, planned in view_planning.py.
+As on TUM's PR2, the robot searches with a wide camera (the Kinect on its head, `SEARCH_CAMERA`) and
+reads details with a narrow one (the high-definition Prosilica, `NARROW_CAMERA`): SIFT needs a cup's
+6.6 cm logo to span about 75 px, which only the narrow camera gives at the head's distance to a
+tabletop, but its view (about 0.5 x 0.7 m at 1 m) would take 13-26 images to search one top. The numbers
+are knowledge/robot_profile.py's; each sensor renders only when an image is asked of it.
 """
 from __future__ import annotations
 
@@ -55,7 +55,7 @@ class CameraIntrinsics:
 
 @dataclass(frozen=True)
 class HeadCameraSpec(CameraProfile):
-    """The robot profile's head camera (image size, field of view, ranges) as Drake wants it."""
+    """A head camera of the robot profile (image size, field of view, ranges) as Drake wants it."""
 
     def camera_info(self) -> CameraInfo:
         return CameraInfo(self.width, self.height, self.fov_y)
@@ -64,7 +64,8 @@ class HeadCameraSpec(CameraProfile):
         return CameraIntrinsics.from_camera_info(self.camera_info())
 
 
-HEAD_CAMERA = HeadCameraSpec(**dataclasses.asdict(PR2.camera))
+SEARCH_CAMERA = HeadCameraSpec(**dataclasses.asdict(PR2.search_camera))
+NARROW_CAMERA = HeadCameraSpec(**dataclasses.asdict(PR2.camera))
 
 
 @dataclass(frozen=True)
@@ -85,12 +86,13 @@ def add_renderer(scene_graph: SceneGraph, name: str = RENDERER_NAME) -> str:
 
 
 def add_head_camera(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneGraph,
-                    renderer_name: str, frame_name: str = "high_def_optical_frame",
-                    spec: HeadCameraSpec = HEAD_CAMERA) -> RgbdSensor:
-    """Mount an RGB-D sensor on `frame_name` (optical convention: z forward, x right, y down).
+                    renderer_name: str, spec: HeadCameraSpec, frame_name: str | None = None) -> RgbdSensor:
+    """Mount an RGB-D sensor with `spec`'s intrinsics on `frame_name` (default: the spec's own frame;
+    optical convention: z forward, x right, y down).
 
     Call after plant.Finalize(); wires the sensor to the scene graph's query port.
     """
+    frame_name = frame_name or spec.frame
     frame = plant.GetFrameByName(frame_name)
     parent_id = plant.GetBodyFrameIdOrThrow(frame.body().index())
     X_PB = frame.GetFixedPoseInBodyFrame()

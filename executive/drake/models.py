@@ -4,21 +4,27 @@ Both load offline: the project's package `objsearch_models` is registered from t
 Drake's `package://drake_models` is pointed at the folder the user names, so the Parser never
 reaches for the network. Drake's PR2 welds its base to the world; to let it ride an elevator the
 one fixed joint is rewritten in memory into a vertical prismatic joint `z`, the same root chain
-(world -> z -> x -> y -> theta) as the project's own model.
+(world -> z -> x -> y -> theta) as the project's own model. It has no Kinect: a head camera frame of the
+robot profile that it lacks is mounted where the project's model has it, relative to the nearest link
+the two models share (the head plate).
 """
 from __future__ import annotations
 
 import contextlib
+import functools
 import logging
 import os
 import re
 from pathlib import Path
-from typing import Iterator
+from typing import Callable, Iterator
 
 from pydrake.geometry import GeometryId, ProximityProperties, SceneGraphInspector
+from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import ModelInstanceIndex
+from pydrake.multibody.tree import FixedOffsetFrame, ModelInstanceIndex
+
+from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)
 
@@ -96,9 +102,45 @@ def add_pr2(plant: MultibodyPlant, drake_models: Path | None = None, name: str =
     else:
         LOG.info("loading Drake's PR2 from %s", drake_models)
         (instance,) = parser.AddModelsFromString(drake_pr2_urdf_text(drake_models), "urdf")
+        _mount_missing_cameras(plant, instance)
     if name != plant.GetModelInstanceName(instance):
         plant.RenameModelInstance(instance, name)
     return instance
+
+
+def _mount_missing_cameras(plant: MultibodyPlant, instance: ModelInstanceIndex) -> None:
+    """Give the model a frame for each head camera of the robot profile it lacks, placed as in the project's model."""
+    for camera in (PR2.search_camera, PR2.camera):
+        if plant.HasFrameNamed(camera.frame, instance):
+            continue
+        parent, X_PC = project_mount(camera.frame, lambda body: plant.HasBodyNamed(body, instance))
+        plant.AddFrame(FixedOffsetFrame(camera.frame, plant.GetFrameByName(parent, instance), X_PC))
+        LOG.info("mounted %s on %s as in the project's PR2", camera.frame, parent)
+
+
+def project_mount(frame_name: str, has_body: Callable[[str], bool]) -> tuple[str, RigidTransform]:
+    """Where the project's PR2 has `frame_name`: the nearest link up its kinematic chain for which
+    `has_body` holds, and the frame's pose in that link."""
+    for body, X_BF in _project_chain(frame_name):
+        if has_body(body):
+            return body, X_BF
+    raise ModelError(f"no link of the project's PR2 above {frame_name} is in the other model")
+
+
+@functools.lru_cache(maxsize=None)
+def _project_chain(frame_name: str) -> tuple[tuple[str, RigidTransform], ...]:
+    """The links from `frame_name`'s own up to the root of the project's PR2, each with the frame's pose in it."""
+    plant = MultibodyPlant(0.0)
+    (instance,) = make_parser(plant).AddModels(file_name=str(PROJECT_PR2))
+    plant.Finalize()
+    context = plant.CreateDefaultContext()
+    frame = plant.GetFrameByName(frame_name, instance)
+    chain, body = [], frame.body()
+    while body.index() != plant.world_body().index():
+        chain.append((body.name(), frame.CalcPose(context, body.body_frame())))
+        body = plant.get_joint(next(j for j in plant.GetJointIndices(instance)
+                                    if plant.get_joint(j).child_body().index() == body.index())).parent_body()
+    return tuple(chain)
 
 
 def add_arm_collision(plant: MultibodyPlant, inspector: SceneGraphInspector, robot: ModelInstanceIndex, arm: str,

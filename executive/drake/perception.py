@@ -43,6 +43,7 @@ _LETTUCE = ((45, 120, 40), (70, 255, 255))
 MIN_SHADING = 0.2
 # A region with a pixel this near the image's edge may go on beyond it: it is cut, not judged.
 BORDER_PX = 2
+LOGO_CLASSES = frozenset({"Cup"})  # classes whose objects wear a logo (object_models.py prints it on cups)
 
 
 class PerceptionError(ValueError):
@@ -154,6 +155,7 @@ class _Candidate:
     mask: np.ndarray  # bool, image-sized
     score: float
     position: tuple[float, float, float]
+    label_px: float | None = None  # the height its printed logo would span in the image, if it wears one
     logo: LogoMatch | None = None
     matches: list[LogoMatch] = field(default_factory=list)
 
@@ -207,19 +209,24 @@ class Perceiver:
         if query.logo is not None and query.logo not in self.logos:
             raise PerceptionError(f"unknown logo {query.logo!r} (known: {', '.join(self.logos)})")
 
+    def reads_logos(self, object_class: str) -> bool:
+        """Whether objects of the class wear a logo that `analyse` can read (a cup's)."""
+        return object_class in LOGO_CLASSES
+
     def detect(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: "np.ndarray | RigidTransform",
-               query: ObjectQuery, debug_path: Path | None = None) -> list[Detection]:
+               query: ObjectQuery, debug_path: Path | None = None, read_logos: bool = True) -> list[Detection]:
         """Every whole object of `query.object_class` in one RGB-D image, best first (see `analyse`)."""
-        return self.analyse(rgb, depth, K, X_WC, query, debug_path).detections
+        return self.analyse(rgb, depth, K, X_WC, query, debug_path, read_logos).detections
 
     def analyse(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: "np.ndarray | RigidTransform",
-                query: ObjectQuery, debug_path: Path | None = None) -> ImageAnalysis:
+                query: ObjectQuery, debug_path: Path | None = None, read_logos: bool = True) -> ImageAnalysis:
         """Every whole object of `query.object_class` in one RGB-D image, best first, and the regions of
         the class's colour that the image border cuts.
 
-        Each cup carries the logo it matched (None if no logo matched clearly), so the caller can
-        tell the wanted cup from the others and record those too; cups wearing `query.logo` come
-        first. `debug_path`: where to write an annotated PNG, if the image shows anything of the class
+        With `read_logos`, each cup carries the logo it matched (None if no logo matched clearly), so the
+        caller can tell the wanted cup from the others and record those too; cups wearing `query.logo`
+        come first. Without, no logo is read (an image of the wide search camera, too coarse for SIFT).
+        `debug_path`: where to write an annotated PNG, if the image shows anything of the class
         (whole or cut); every detection references it.
         """
         self.check(query)
@@ -227,6 +234,11 @@ class Perceiver:
         depth = np.asarray(depth, dtype=np.float32).reshape(rgb.shape[:2])
         image = _Image(rgb, cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV), depth, np.asarray(K, dtype=float), _as_matrix(X_WC))
         candidates, cut = self._detectors[query.object_class](image)
+        if read_logos and any(c.label_px for c in candidates):
+            gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+            for candidate in candidates:
+                if candidate.label_px:
+                    self._read_logo(gray, candidate)
         candidates.sort(key=lambda c: (query.logo is not None and c.logo is not None and c.logo.logo == query.logo,
                                        c.score), reverse=True)
         if debug_path is not None and (candidates or cut):
@@ -344,7 +356,6 @@ class Perceiver:
 
     def _cups(self, image: _Image) -> tuple[list[_Candidate], list[CutRegion]]:
         """Glaze-coloured regions of a cup's size and round shape; the label hole is closed by the hull."""
-        gray = cv2.cvtColor(image.rgb, cv2.COLOR_RGB2GRAY)
         depth = image.depth
         out = []
         groups, cut = self._split_cut(self._merge_nearby(self._regions(image.hsv, depth, _GLAZE), image,
@@ -372,18 +383,19 @@ class Perceiver:
                       group.sum(), width, height, roundness, score)
             if score <= 0.0:
                 continue
-            candidate = _Candidate("Cup", region, score,
-                                   (float(centre[0]), float(centre[1]), top - CUP.height / 2))
             distance = float(np.median(depth[group & np.isfinite(depth)]))
-            label_px = CUP.label_height * float(image.K[1, 1]) / distance
-            candidate.matches = self.match_logos(
-                gray, cv2.dilate(region.astype(np.uint8), np.ones((9, 9), np.uint8)) > 0, label_px)
-            best, runner_up = candidate.matches[0], candidate.matches[1] if len(candidate.matches) > 1 else None
-            # Accept a logo that is matched well and clearly better than any other logo.
-            if best.inliers >= self.min_inliers and (runner_up is None or best.inliers >= 2 * runner_up.inliers):
-                candidate.logo = best
-            out.append(candidate)
+            out.append(_Candidate("Cup", region, score, (float(centre[0]), float(centre[1]), top - CUP.height / 2),
+                                  label_px=CUP.label_height * float(image.K[1, 1]) / distance))
         return out, cut
+
+    def _read_logo(self, gray: np.ndarray, candidate: _Candidate) -> None:
+        """Match the logos on the candidate's region; accept one that is matched well and clearly better
+        than any other logo."""
+        candidate.matches = self.match_logos(
+            gray, cv2.dilate(candidate.mask.astype(np.uint8), np.ones((9, 9), np.uint8)) > 0, candidate.label_px)
+        best, runner_up = candidate.matches[0], candidate.matches[1] if len(candidate.matches) > 1 else None
+        if best.inliers >= self.min_inliers and (runner_up is None or best.inliers >= 2 * runner_up.inliers):
+            candidate.logo = best
 
     def _sandwiches(self, image: _Image) -> tuple[list[_Candidate], list[CutRegion]]:
         """Pale bread-coloured regions whose top face has a sandwich's area, and that are flat.

@@ -21,7 +21,7 @@ from pydrake.geometry import Meshcat
 
 from executive.drake.actions import (ActionFailure, GeneratorAction, Steps, finished, in_slices, move_joints,
                                      running, succeeded)
-from executive.drake.camera import HEAD_CAMERA, capture
+from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA, HeadCameraSpec, capture
 from executive.drake.elevator import ride
 from executive.drake.grasp_planner import HeldShape
 from executive.drake.models import ARM_JOINTS
@@ -32,6 +32,8 @@ from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner
 from executive.drake.world import TUCK, grasp_height, held_extent
 from executive.robot import (
     MERGE_RADIUS,
+    NARROW,
+    SEARCH,
     ActionState,
     ActionUpdate,
     Detection,
@@ -74,6 +76,13 @@ SUPPORT_TOLERANCE = 0.05  # m: a point this near a top's height is on it
 STANCES_PER_SIDE = 3  # most comfortable free stances per side of the furniture that go to the IK check
 TORSO_JOINT = "torso_lift_joint"
 OUTLINE_STEP = 0.05  # m: the robot's outline grows in steps of this (outlines that differ less share a grid)
+CAMERAS: dict[str, HeadCameraSpec] = {SEARCH: SEARCH_CAMERA, NARROW: NARROW_CAMERA}
+
+
+def _found(views: Sequence[View], query: ObjectQuery) -> bool:
+    """Whether some view shows an object the query describes (its class, and its logo if it names one)."""
+    return any(d.object_class == query.object_class and (query.logo is None or d.logo == query.logo)
+               for view in views for d in view.detections)
 
 
 def _footprint_distance(furniture: Furniture, point: Sequence[float]) -> float:
@@ -123,7 +132,7 @@ class DrakeRobot(Robot):
         self._held: tuple[str, str, str] | None = None  # (name the caller gave, simulated body's object, arm)
         self._perceiver = None
         self._planner = None
-        self._kinematics: HeadKinematics | None = None
+        self._kinematics: dict[str, HeadKinematics] = {}
         self._image_count = 0
 
     @classmethod
@@ -203,36 +212,41 @@ class DrakeRobot(Robot):
         return GeneratorAction("perceive", self._perceive(target, query),
                                lambda: self.sim.robot_reference.hold(self.sim.time))
 
-    def kinematics(self) -> HeadKinematics:
-        """The head's kinematics, synced to the robot's current state."""
-        if self._kinematics is None:
-            self._kinematics = HeadKinematics(self.sim.plant, self.sim.world.robot)
-        self._kinematics.sync(self.sim.plant_context)
-        return self._kinematics
+    def kinematics(self, camera: str = SEARCH) -> HeadKinematics:
+        """The head's kinematics for one of its cameras (SEARCH or NARROW), synced to the robot's current state."""
+        kinematics = self._kinematics.get(camera)
+        if kinematics is None:
+            kinematics = self._kinematics[camera] = HeadKinematics(self.sim.plant, self.sim.world.robot,
+                                                                   CAMERAS[camera].frame)
+        kinematics.sync(self.sim.plant_context)
+        return kinematics
 
-    def head_angles(self, target: Sequence[float]) -> tuple[float, float]:
-        """Pan and tilt that put `target` on the head camera's optical axis (from the robot's kinematics)."""
-        return self.kinematics().aim(target)
+    def head_angles(self, target: Sequence[float], camera: str = SEARCH) -> tuple[float, float]:
+        """Pan and tilt that put `target` on a head camera's optical axis (from the robot's kinematics)."""
+        return self.kinematics(camera).aim(target)
 
     def view_planner(self) -> ViewPlanner:
-        """The view planner for this robot's head camera and its detector, synced to the current state."""
+        """The view planner for this robot's search camera and its detector, synced to the current state."""
         from executive.drake.perception import BORDER_PX, MIN_SHADING
 
-        return ViewPlanner(self.kinematics(), HEAD_CAMERA.intrinsics(), near=HEAD_CAMERA.depth_min,
+        return ViewPlanner(self.kinematics(SEARCH), SEARCH_CAMERA.intrinsics(), near=SEARCH_CAMERA.depth_min,
                            border_px=BORDER_PX + 1, min_shading=MIN_SHADING, look_seconds=self.look_seconds())
 
     def look_seconds(self) -> float:
-        """Simulated time a look costs, about: the head pans by a view's width at the joint's speed
-        limit, then settles."""
+        """Simulated time a look of the search camera costs, about: the head pans by a view's width at the
+        joint's speed limit, then settles."""
         speed = self._joint("head_pan_joint").velocity_upper_limits()[0]
-        return HEAD_CAMERA.fov_x / speed + 2 * SETTLE_STEP
+        return SEARCH_CAMERA.fov_x / speed + 2 * SETTLE_STEP
 
     def _joint(self, name: str):
         return self.sim.plant.GetJointByName(name, self.sim.world.robot)
 
     def _perceive(self, target: LookTarget, query: ObjectQuery) -> Steps:
+        """Search with the wide camera (the planned looks at a Surface, or one look at a point, and a look
+        again at what an image's border cut), reading the wanted attribute of each object found with the
+        narrow camera as it goes; a Surface's looks stop once the wanted object is found."""
         sim = self.sim
-        if sim.camera is None:
+        if sim.search_camera is None:
             raise ActionFailure(FailureReason.NOT_DETECTED, "this simulation has no camera")
         try:
             self.perceiver().check(query)
@@ -251,17 +265,48 @@ class DrakeRobot(Robot):
             looks = [tuple(float(v) for v in target)]
         views, cut = [], []
         for k, look in enumerate(looks):
-            view, view_cut = yield from self._look(look, query, 0.1 + 0.8 * k / len(looks))
+            progress = 0.1 + 0.8 * k / len(looks)
+            view, view_cut = yield from self._look(SEARCH, look, query, progress)
             views.append(view)
             cut += view_cut
-        for centroid in self._to_recentre(cut, views, target, extent):
-            LOG.info("perceive %s: looking again centred on a region the border cut at %s", query, centroid)
-            view, _ = yield from self._look(centroid, query, 0.9)
-            views.append(view)
+            views += yield from self._read_attributes(views, query, progress)
+            if k + 1 < len(looks) and _found(views, query):
+                LOG.info("perceive %s: found after %d of %d looks, the rest not taken", query, k + 1, len(looks))
+                return self._perceived(query, views, complete=False)
+        if not _found(views, query):
+            for centroid in self._to_recentre(cut, views, target, extent):
+                LOG.info("perceive %s: looking again centred on a region the border cut at %s", query, centroid)
+                view, _ = yield from self._look(SEARCH, centroid, query, 0.9)
+                views.append(view)
+                views += yield from self._read_attributes(views, query, 0.9)
+        return self._perceived(query, views, complete=True)
+
+    @staticmethod
+    def _perceived(query: ObjectQuery, views: list[View], complete: bool) -> ActionUpdate:
         detections = merge_detections(d for view in views for d in view.detections)
         LOG.info("perceive %s: %d detections in %d images", query, len(detections), len(views))
         return succeeded(f"{len(detections)} {query.object_class} detections in {len(views)} images",
-                         PerceptionResult(detections, tuple(views)))
+                         PerceptionResult(detections, tuple(views), complete))
+
+    def _read_attributes(self, views: list[View], query: ObjectQuery, progress: float) -> Steps:
+        """Narrow looks at the objects found so far whose logo the query wants read and nothing has read
+        yet, nearest first, until the wanted one is found; returns their views. An object farther from
+        the base than the narrow camera reads logos is left unread: the tree steps up to it."""
+        if query.logo is None or not self.perceiver().reads_logos(query.object_class):
+            return []
+        base, reach = self.pose(), PR2.camera.logo_reading_distance
+        looked = [view.look_at for view in views if view.camera == NARROW]
+        unread = [d for d in merge_detections(d for view in views for d in view.detections)
+                  if d.object_class == query.object_class and d.logo is None
+                  and math.hypot(d.position[0] - base.x, d.position[1] - base.y) <= reach
+                  and all(math.dist(d.position, p) > MERGE_RADIUS for p in looked)]
+        read: list[View] = []
+        for detection in sorted(unread, key=lambda d: math.hypot(d.position[0] - base.x, d.position[1] - base.y)):
+            view, _ = yield from self._look(NARROW, detection.position, query, progress)
+            read.append(view)
+            if _found(read, query):
+                break
+        return read
 
     def _lift_torso(self, plan: ViewPlan) -> Steps:
         """Move the torso to the plan's height (at the joint's speed), if the plan needs another one."""
@@ -282,32 +327,34 @@ class DrakeRobot(Robot):
             waited += SETTLE_STEP
             yield running(progress, "settling")
 
-    def _look(self, look_at: tuple[float, float, float], query: ObjectQuery, progress: float) -> Steps:
-        """Point the head at `look_at`, render, detect: the View and the regions the border cut."""
-        sim = self.sim
-        pan, tilt = self.head_angles(look_at)
+    def _look(self, camera: str, look_at: tuple[float, float, float], query: ObjectQuery, progress: float) -> Steps:
+        """Point `camera` (SEARCH or NARROW) at `look_at`, render, detect (reading logos where the camera
+        can): the View and the regions the border cut."""
+        sim, spec = self.sim, CAMERAS[camera]
+        pan, tilt = self.head_angles(look_at, camera)
         targets = {"head_pan_joint": pan, "head_tilt_joint": tilt}
         duration = max(abs(q - sim.joint_position(n)) / self._joint(n).velocity_upper_limits()[0]
                        for n, q in targets.items())
         yield from move_joints(sim, targets, duration, progress, progress, settle=SETTLE_STEP,
                                message="pointing the head")
         # Rest to within a pixel's angle, so that the image is the one the plan counted on.
-        yield from self._settle(targets, 1.0 / HEAD_CAMERA.intrinsics().fy, progress)
-        frame = capture(sim.camera, sim.context)
+        yield from self._settle(targets, 1.0 / spec.intrinsics().fy, progress)
+        frame = capture(sim.search_camera if camera == SEARCH else sim.narrow_camera, sim.context)
         self._image_count += 1
         camera_dir = self.output_dir / "camera"
         camera_dir.mkdir(parents=True, exist_ok=True)
-        stem = f"{self._image_count:03d}_{query.object_class.lower()}{'_' + query.logo if query.logo else ''}"
+        stem = f"{self._image_count:03d}_{camera}_{query.object_class.lower()}{'_' + query.logo if query.logo else ''}"
         image_path = camera_dir / f"{stem}.png"
         cv2.imwrite(str(image_path), cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2BGR))
         self._stats.camera_images.append(image_path)
         analysis = self.perceiver().analyse(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC.GetAsMatrix4(),
-                                            query, debug_path=camera_dir / f"{stem}_detections.png")
+                                            query, debug_path=camera_dir / f"{stem}_detections.png",
+                                            read_logos=spec.logo_reading_distance is not None)
         detections = tuple(dataclasses.replace(d, image_path=image_path) for d in analysis.detections)
-        LOG.debug("look at %s: %d detections, %d cut by the border (%s)", tuple(round(v, 3) for v in look_at),
-                  len(detections), len(analysis.cut), image_path.name)
+        LOG.debug("%s look at %s: %d detections, %d cut by the border (%s)", camera,
+                  tuple(round(v, 3) for v in look_at), len(detections), len(analysis.cut), image_path.name)
         yield running(progress, f"looked at ({look_at[0]:.2f}, {look_at[1]:.2f}, {look_at[2]:.2f})")
-        return View(look_at, image_path, detections), analysis.cut
+        return View(look_at, image_path, detections, camera), analysis.cut
 
     @staticmethod
     def _to_recentre(cut: Sequence["CutRegion"], views: list[View], target: LookTarget,

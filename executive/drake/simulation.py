@@ -1,9 +1,11 @@
-"""The simulation diagram: plant (10 ms steps, SAP), scene graph, joint references, camera, Meshcat.
+"""The simulation diagram: plant (10 ms steps, SAP), scene graph, joint references, head cameras, Meshcat.
 
-The head camera renders from a second scene graph that holds a copy of the world's geometry and
-takes its poses from the simulated plant. A render engine in the simulated scene graph would
+The head cameras (the wide search camera and the narrow one, executive/drake/camera.py) render from a
+second scene graph that holds a copy of the world's geometry and takes its poses from the simulated
+plant. A render engine in the simulated scene graph would
 have its poses updated at every step (a quarter of a driving step's cost); the copy is only
-brought up to date when an image is asked for, and renders exactly what the simulation shows.
+brought up to date when an image is asked for, and renders exactly what the simulation shows. Each
+camera renders only when an image is asked of it (nothing else reads its output ports).
 Of the building, the copy renders only the floor the robot is on (its slabs, walls and furniture, and
 the slabs above as its ceiling): the floors between shut everything else from the camera's view, and
 every piece of geometry costs the renderer time per image whether in view or not. `show_level`
@@ -42,7 +44,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.sensors import RgbdSensor
 
-from executive.drake.camera import add_head_camera, add_renderer
+from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA, add_head_camera, add_renderer
 from executive.drake.world import World, build_world, initial_constraint_status, set_initial_state
 from executive.world_spec import WorldObject
 from knowledge.semantic_map import SemanticMap
@@ -145,7 +147,8 @@ class Simulation:
     world: World
     robot_reference: JointReference
     car_references: dict[str, JointReference]
-    camera: RgbdSensor | None
+    search_camera: RgbdSensor | None  # the wide camera the robot searches with
+    narrow_camera: RgbdSensor | None  # the narrow one it reads details (logos) with
     meshcat: Meshcat | None
     visualizer: MeshcatVisualizer | None
     render_world: World | None = None  # the camera's copy of the world (never simulated)
@@ -259,18 +262,18 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
         builder.Connect(reference.get_output_port(), plant.get_desired_state_input_port(car.instance))
         car_references[shaft] = reference
 
-    sensor = render_world = render_levels = None
+    search_camera = narrow_camera = render_world = render_levels = None
     if camera:
-        sensor, render_world, render_levels = _add_render_copy(builder, plant, semantic_map, world_objects,
-                                                               drake_models)
+        (search_camera, narrow_camera), render_world, render_levels = _add_render_copy(
+            builder, plant, semantic_map, world_objects, drake_models)
     visualizer = None
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
                                                     MeshcatVisualizerParams(role=Role.kIllustration, publish_period=0.1))
     diagram = builder.Build()
     simulator = Simulator(diagram)
-    simulation = Simulation(diagram, simulator, world, robot_reference, car_references, sensor, meshcat, visualizer,
-                            render_world, render_levels)
+    simulation = Simulation(diagram, simulator, world, robot_reference, car_references, search_camera, narrow_camera,
+                            meshcat, visualizer, render_world, render_levels)
     plant_context = simulation.plant_context
     set_initial_state(world, plant_context, floor_z, *start_xy_yaw)
     initial_constraint_status(world, plant_context)
@@ -342,8 +345,8 @@ class _PoseCopy(LeafSystem):
 
 
 def _add_render_copy(builder: DiagramBuilder, plant, semantic_map: SemanticMap, world_objects: Sequence[WorldObject],
-                     drake_models: Path | None) -> tuple[RgbdSensor, World, RenderLevels]:
-    """A scene graph with its own copy of the world for the head camera, posed from `plant`."""
+                     drake_models: Path | None) -> tuple[tuple[RgbdSensor, RgbdSensor], World, RenderLevels]:
+    """A scene graph with its own copy of the world for the head cameras (search, narrow), posed from `plant`."""
     render_scene_graph = builder.AddSystem(SceneGraph())
     render_scene_graph.set_name("render_scene_graph")
     render_plant = MultibodyPlant(TIME_STEP)  # only registers the geometry; never part of the diagram
@@ -360,8 +363,10 @@ def _add_render_copy(builder: DiagramBuilder, plant, semantic_map: SemanticMap, 
     copy.set_name("render_pose_copy")
     builder.Connect(plant.get_geometry_pose_output_port(), copy.get_input_port())
     builder.Connect(copy.get_output_port(), render_scene_graph.get_source_pose_port(render_plant.get_source_id()))
-    sensor = add_head_camera(builder, render_plant, render_scene_graph, add_renderer(render_scene_graph))
-    return sensor, render_world, RenderLevels.of(render_scene_graph, render_plant.get_source_id(), semantic_map)
+    renderer = add_renderer(render_scene_graph)
+    sensors = tuple(add_head_camera(builder, render_plant, render_scene_graph, renderer, spec)
+                    for spec in (SEARCH_CAMERA, NARROW_CAMERA))
+    return sensors, render_world, RenderLevels.of(render_scene_graph, render_plant.get_source_id(), semantic_map)
 
 
 def _filter_robot_contact(plant, scene_graph: SceneGraph, world: World) -> None:

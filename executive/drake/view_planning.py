@@ -1,7 +1,7 @@
-"""Where to aim the head camera, and how high to lift the torso, so that the images show a whole surface.
+"""Where to aim the search camera, and how high to lift the torso, so that the images show a whole surface.
 
-The PR2's narrow head camera sees about 0.55 m of a tabletop from a place in front of it, less than most
-tops, so a look at a Surface takes several images. They are planned from the robot's own kinematics
+Even the PR2's wide head camera (the Kinect the robot searches with) sees less than a long counter from a
+place in front of it, so a look at a Surface may take several images. They are planned from the robot's own kinematics
 (head pan and tilt, torso lift, the camera's mounting, all read from the plant) and the camera's
 intrinsics, never from a fixed spacing:
 
@@ -99,13 +99,14 @@ def cover(shown: np.ndarray, coverable: np.ndarray) -> Generator[None, None, lis
 
 
 class HeadKinematics:
-    """The head camera's pose for any torso height, pan and tilt, from the plant's own kinematics.
+    """A head camera's pose for any torso height, pan and tilt, from the plant's own kinematics.
 
     Works on a scratch context that `sync` copies the simulated robot's state into, so that planning
-    never moves the robot.
+    never moves the robot. The camera (its optical frame) may sit anywhere on the tilting head, looking
+    along the head: its optical axis parallel to the tilt link's x axis, as both PR2 head cameras do.
     """
 
-    def __init__(self, plant: MultibodyPlant, robot: ModelInstanceIndex, camera_frame: str = "high_def_optical_frame"):
+    def __init__(self, plant: MultibodyPlant, robot: ModelInstanceIndex, camera_frame: str):
         self._plant = plant
         self._context = plant.CreateDefaultContext()
         self._torso_joint = plant.GetJointByName("torso_lift_joint", robot)
@@ -115,6 +116,9 @@ class HeadKinematics:
         self._pan_frame = plant.GetFrameByName("head_pan_link", robot)
         self._tilt_frame = plant.GetFrameByName("head_tilt_link", robot)
         self._camera_frame = plant.GetFrameByName(camera_frame, robot)
+        axis = self._camera_frame.CalcPose(self._context, self._tilt_frame).rotation().matrix()[:, 2]
+        if not np.allclose(axis, [1.0, 0.0, 0.0], atol=1e-6):
+            raise ValueError(f"{camera_frame} does not look along the head (optical axis {axis} in head_tilt_link)")
 
     @staticmethod
     def _limits(joint) -> tuple[float, float]:
@@ -147,21 +151,26 @@ class HeadKinematics:
     def aim(self, target: Sequence[float]) -> tuple[float, float]:
         """Pan and tilt that put `target` on the camera's optical axis, within the joints' limits.
 
-        The camera sits off the pan axis (to the side and ahead of the tilt axis), so the pan is turned
-        past the bearing by the angle the side offset subtends, and the tilt is taken from the camera's
-        distance ahead of the tilt axis.
+        The camera sits off the pan axis (to the side, and ahead of or behind and above the tilt axis).
+        The side offset is the same at any tilt, so the pan is turned past the bearing by the angle it
+        subtends. Then, in the plane of the tilt, the target q (from the tilt axis) lies on the optical
+        axis when its height over the axis in the tilted frame, q_x sin(tilt) + q_z cos(tilt), is the
+        camera's own height c_z over the axis: tilt = asin(c_z / |q|) - atan2(q_z, q_x).
         """
         context = self._context
         X_WT = self._torso_frame.CalcPoseInWorld(context)
         p = X_WT.inverse() @ np.asarray(target, dtype=float)
         o = self._pan_frame.CalcPose(context, self._torso_frame).translation()
         camera = self._camera_frame.CalcPose(context, self._tilt_frame).translation()
-        tilt_offset = self._tilt_frame.CalcPose(context, self._pan_frame).translation()
+        tilt_axis = self._tilt_frame.CalcPose(context, self._pan_frame).translation()
         dx, dy, dz = p - o
-        r = max(math.hypot(dx, dy), abs(camera[1]) + 1e-3)
-        pan = math.atan2(dy, dx) + math.asin(-camera[1] / r)
-        d = math.sqrt(max(r * r - camera[1] ** 2, 1e-6)) - tilt_offset[0] - camera[0]
-        tilt = math.atan2(-(dz - tilt_offset[2] - camera[2]), d)
+        side = camera[1] + tilt_axis[1]
+        r = max(math.hypot(dx, dy), abs(side) + 1e-3)
+        pan = math.atan2(dy, dx) + math.asin(-side / r)
+        q_x = math.sqrt(max(r * r - side ** 2, 1e-6)) - tilt_axis[0]
+        q_z = dz - tilt_axis[2]
+        reach = max(math.hypot(q_x, q_z), abs(camera[2]) + 1e-3)
+        tilt = math.asin(camera[2] / reach) - math.atan2(q_z, q_x)
         return (float(np.clip(pan, *self._limits(self._pan_joint))),
                 float(np.clip(tilt, *self._limits(self._tilt_joint))))
 
