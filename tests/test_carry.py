@@ -58,9 +58,10 @@ def test_carried_cup_moves_with_the_robot_across_floors_and_is_put_down(tmp_path
     cup = _cup_pose(robot)
     np.testing.assert_allclose(cup.translation(), delivery, atol=0.02)  # standing where it was put
     assert cup.rotation().matrix()[2, 2] > 0.99  # upright
-    # the camera renders the floor the robot is on now: it sees the cup where it was put
+    # the cameras render the floor the robot is on now: the search camera sees the cup where it was put,
+    # the narrow one reads its logo
     assert run(robot.navigate_to(PlanarPose(2, 3.2, 5.75, math.pi / 2))).state is ActionState.SUCCEEDED
-    seen = run(robot.perceive(tuple(delivery), ObjectQuery("Cup"))).result.detections
+    seen = run(robot.perceive(tuple(delivery), ObjectQuery("Cup", "orbit"))).result.detections
     assert [d.logo for d in seen] == ["orbit"] and math.dist(seen[0].position[:2], delivery[:2]) < 0.02
 
 

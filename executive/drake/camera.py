@@ -100,7 +100,7 @@ def add_head_camera(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph:
                             RigidTransform())
     sensor = RgbdSensor(parent_id, X_PB, ColorRenderCamera(core, False),
                         DepthRenderCamera(core, DepthRange(spec.depth_min, spec.depth_max)))
-    sensor.set_name(f"head_camera_{frame_name}")
+    sensor.set_name(f"head_camera_{spec.frame}")
     builder.AddSystem(sensor)
     builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
     return sensor
