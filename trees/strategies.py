@@ -26,6 +26,7 @@ from executive.robot import FailureReason
 from trees import blackboard_keys as keys
 from trees.background import budget_left
 from trees.base import ContextLeaf, UsesContext
+from trees.learning import RecordMisses
 from trees.motion import go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
 from trees.queries import (EU_ORDERS, GREEDY_EU, PendingOrder, QueryCommonsenseLocations, QueryKnownInstances,
@@ -227,7 +228,7 @@ def visit_subtree(label: str, then: ThenSubtree | None = None) -> py_trees.behav
     return py_trees.composites.Sequence(f"{label} / visit candidate", memory=True, children=[
         go_to(f"{label} / go to candidate"),
         NoteRoomVisited(f"{label} / note room visited"),
-        Perceive(f"{label} / perceive"),
+        RecordMisses(f"{label} / record misses", Perceive(f"{label} / perceive")),
         RecordObservations(f"{label} / record observations"),
         CheckAttributes(f"{label} / check attributes"),
         *([then()] if then is not None else []),
