@@ -10,18 +10,20 @@ Measures:
 - footprint planning on the 0.1 m occupancy grid: the level's grid build, and the median and
   slowest plan between places of one floor (from one place's pose to another's, cold: no search
   or heuristic of an earlier plan reused);
-- the PR2's head camera in the default building: render time per 640x480 RGB-D frame, looking along the
-  restaurant counter (floor 1) and the lab-kitchen table (floor 3), the head set straight to each aim
-  (`head_camera`);
+- the PR2's two head cameras in the default building (the wide search camera and the narrow one): render
+  time per 640x480 RGB-D frame of each, looking along the restaurant counter (floor 1) and the lab-kitchen
+  table (floor 3), the head set straight to each aim (`head_camera`);
 - D2's figures on the tabletop scene: render time per 640x480 RGB-D frame, SIFT detection time,
   IK solve time (median) and success rate over reachable cup poses, the torso height chosen by the plan;
 - stance search (`find_stance`): wall time and verdicts for cups drawn uniformly over the tops of the
   first floor's furniture (5 cm in from the edges), the robot at the first place facing that furniture.
 
-`--detection` measures instead how often the PR2's own perception (head pointed by its kinematics, the
-head camera rendered, the detector on the image alone) reports a cup and a sandwich standing on a table
-at each horizontal distance from the base (`bench_detection`): the table that knowledge/robot_profile.py
-keeps as DETECTION_MEASURED, from which the learning model takes how much a miss says.
+`--detection` measures instead, for each head camera, how often the PR2's own perception (head pointed by
+its kinematics, the camera rendered, the detector on the image alone) reports a cup and a sandwich
+standing on a table at each horizontal distance from the base, how far off it puts them and how often it
+calls them the other class (`bench_detection`). The search camera's rates are the table that
+knowledge/robot_profile.py keeps as DETECTION_MEASURED, from which the learning model takes how much a
+miss says (a search looks with that camera).
 """
 from __future__ import annotations
 
@@ -44,10 +46,10 @@ os.environ.setdefault("DRAKE_ALLOW_NETWORK", "none")
 from pydrake.math import RigidTransform, RollPitchYaw  # noqa: E402
 
 from executive.drake.bench_support import benchmark_ik, benchmark_render, benchmark_sift  # noqa: E402
-from executive.drake.camera import capture  # noqa: E402
+from executive.drake.camera import CameraFrame, capture  # noqa: E402
 from executive.drake.robot import DrakeRobot  # noqa: E402
 from executive.drake.navigation import stop_base  # noqa: E402
-from executive.robot import ActionState, ObjectQuery, PlanarPose, RobotAction, Surface  # noqa: E402
+from executive.robot import NARROW, SEARCH, ActionState, ObjectQuery, PlanarPose, RobotAction, Surface  # noqa: E402
 from executive.world_spec import WorldObject  # noqa: E402
 from knowledge.maps import load_map  # noqa: E402
 from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size  # noqa: E402
@@ -150,32 +152,42 @@ def bench_stance(n_samples: int, seed: int = 0) -> dict[str, object]:
             "stance_p90_s": round(float(np.percentile(times, 90)), 4), "stance_max_s": round(max(times), 4)}
 
 
-def bench_head_camera(n_frames: int) -> dict[str, float]:
-    """Wall time per frame of the robot's own head camera in the building, at two places on two floors."""
+def bench_head_camera(n_frames: int) -> dict[str, dict[str, float]]:
+    """Wall time per frame of each of the robot's own head cameras in the building, at two places on two floors."""
     semantic_map = load_map(None)
-    times = []
+    times: dict[str, list[float]] = {SEARCH: [], NARROW: []}
     for place_name in ("f1-restaurant-counter-north", "f3-lab-kitchen-table-north"):
         place = semantic_map.entity(place_name)
         furniture = semantic_map.entity(place.in_front_of)
         floor = semantic_map.level(place.level).floor_number
         robot = DrakeRobot.create(semantic_map, [], PlanarPose(floor, place.pose.x, place.pose.y, place.pose.yaw),
                                   output_dir=Path(tempfile.mkdtemp(prefix="bench-camera-")))
-        plant, context = robot.sim.plant, robot.sim.plant_context
         top = furniture.pose.z + furniture.size.height / 2
-        capture(robot.sim.camera, robot.sim.context)  # the first frame sets the renderer up
-        for k in range(n_frames):
-            along = (k / max(n_frames - 1, 1) - 0.5) * furniture.size.depth  # sweep the top along x
-            pan, tilt = robot.head_angles((furniture.pose.x + along, furniture.pose.y, top))
-            plant.GetJointByName("head_pan_joint", robot.sim.world.robot).set_angle(context, pan)
-            plant.GetJointByName("head_tilt_joint", robot.sim.world.robot).set_angle(context, tilt)
-            start = time.perf_counter()
-            capture(robot.sim.camera, robot.sim.context)
-            times.append(time.perf_counter() - start)
-    return {"render_median_s": round(statistics.median(times), 4), "render_max_s": round(max(times), 4),
-            "frames": len(times)}
+        for camera in times:
+            _render(robot, camera)  # the first frame sets the renderer up
+            for k in range(n_frames):
+                along = (k / max(n_frames - 1, 1) - 0.5) * furniture.size.depth  # sweep the top along x
+                _aim(robot, camera, (furniture.pose.x + along, furniture.pose.y, top))
+                start = time.perf_counter()
+                _render(robot, camera)
+                times[camera].append(time.perf_counter() - start)
+    return {camera: {"render_median_s": round(statistics.median(t), 4), "render_max_s": round(max(t), 4),
+                     "frames": len(t)} for camera, t in times.items()}
 
 
-DETECTION_DISTANCES = (0.6, 0.9, 1.2, 1.6, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0)  # m, base centre to object
+def _aim(robot: DrakeRobot, camera: str, target: tuple[float, float, float]) -> None:
+    """Set the head at once to the pan and tilt that put `target` on `camera`'s optical axis."""
+    plant, context = robot.sim.plant, robot.sim.plant_context
+    pan, tilt = robot.head_angles(target, camera)
+    plant.GetJointByName("head_pan_joint", robot.sim.world.robot).set_angle(context, pan)
+    plant.GetJointByName("head_tilt_joint", robot.sim.world.robot).set_angle(context, tilt)
+
+
+def _render(robot: DrakeRobot, camera: str) -> CameraFrame:
+    return capture(robot.sim.search_camera if camera == SEARCH else robot.sim.narrow_camera, robot.sim.context)
+
+
+DETECTION_DISTANCES = (0.6, 0.9, 1.2, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0)  # m, base centre to object
 DETECTION_TABLE_TOP = 0.75  # m: the height of the project's tables and desks
 AIM_SPREAD = 0.5  # the head's aim is off the object by up to this fraction of the image's half-width
 HIT_RADIUS = 0.10  # m: a detection this close to where the object stood (in the plane) reports it
@@ -194,13 +206,17 @@ def _detection_hall(depth: float, width: float) -> tuple[SemanticMap, PlanarPose
 
 
 def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = DETECTION_DISTANCES) -> dict[str, object]:
-    """Detection rate of a cup and of a sandwich per horizontal distance from the PR2's base.
+    """Per head camera, how the detector does on a cup and on a sandwich by horizontal distance from the
+    PR2's base: the rate of images that report the object (within HIT_RADIUS of where it stood), the
+    median and 90th-percentile error of the reported position, and the rate of images that report it as
+    the other class.
 
     Per sample the object stands on the table at that distance, on a bearing within the middle of the
     camera's horizontal field of view and at a random yaw; the head is aimed near it (off by up to
-    AIM_SPREAD of the image's half-width, as the looks over a table top leave it) and the robot's perceive
-    action renders and detects. The other object waits on the table behind the robot's back."""
-    rng = np.random.default_rng(seed)
+    AIM_SPREAD of the image's half-width, as the looks over a table top leave it) by the robot's own
+    kinematics, the camera renders and the detector works on the image alone, once for each class. The
+    other object waits on the table behind the robot's back. Both cameras get the same draws (the bearing
+    and aim scaled to each one's field)."""
     far = distances[-1]
     semantic_map, start = _detection_hall(depth=far + 3.0, width=2 * far + 2.0)
     classes = {"Cup": WorldObject("cup", "Cup", (0.0, 0.0, 0.0), logo="orbit"),
@@ -209,29 +225,49 @@ def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = 
     objects = [WorldObject(o.name, o.object_class, parked[o.name], logo=o.logo) for o in classes.values()]
     robot = DrakeRobot.create(semantic_map, objects, start, output_dir=Path(tempfile.mkdtemp(prefix="bench-detect-")))
     plant, context, bodies = robot.sim.plant, robot.sim.plant_context, robot.sim.world.objects
-    half_fov = PR2.camera.fov_x / 2
-    rates: dict[str, list[float]] = {}
-    for object_class, obj in classes.items():
-        rates[object_class] = []
-        for distance in distances:
-            hits = 0
-            for _ in range(samples):
-                bearing = float(rng.uniform(-0.5, 0.5)) * half_fov
-                x, y = start.x + distance * np.cos(bearing), start.y + distance * np.sin(bearing)
-                plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(
-                    RollPitchYaw(0.0, 0.0, float(rng.uniform(0, 2 * np.pi))), [x, y, DETECTION_TABLE_TOP]))
-                aside = float(rng.uniform(-AIM_SPREAD, AIM_SPREAD)) * distance * np.tan(half_fov)
-                aim = (x - aside * np.sin(bearing), y + aside * np.cos(bearing), DETECTION_TABLE_TOP + 0.05)
-                action = robot.perceive(aim, ObjectQuery(object_class))
-                while (update := action.advance()).state is ActionState.RUNNING:
-                    pass
-                seen = update.result.detections if update.state is ActionState.SUCCEEDED else []
-                hits += any(d.object_class == object_class and math.hypot(d.position[0] - x, d.position[1] - y)
-                            <= HIT_RADIUS for d in seen)
-            rates[object_class].append(round(hits / samples, 3))
-        plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(list(parked[obj.name])))
-    return {"distances_m": list(distances), "samples_per_distance": samples, "seed": seed,
-            "detection_rate": rates, "date": time.strftime("%Y-%m-%d")}
+    perceiver = robot.perceiver()
+    result: dict[str, object] = {"distances_m": list(distances), "samples_per_distance": samples, "seed": seed,
+                                 "date": time.strftime("%Y-%m-%d")}
+    for camera, profile in ((SEARCH, PR2.search_camera), (NARROW, PR2.camera)):
+        half_fov = profile.fov_x / 2
+        rates: dict[str, list[float]] = {}
+        errors: dict[str, list[list[float | None]]] = {}
+        wrong: dict[str, list[float]] = {}
+        for object_class, obj in classes.items():
+            other = next(c for c in classes if c != object_class)
+            rates[object_class], errors[object_class], wrong[object_class] = [], [], []
+            rng = np.random.default_rng(seed)
+            for distance in distances:
+                misses, hit_errors, wrong_class = 0, [], 0
+                for _ in range(samples):
+                    bearing = float(rng.uniform(-0.5, 0.5)) * half_fov
+                    x, y = start.x + distance * np.cos(bearing), start.y + distance * np.sin(bearing)
+                    plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(
+                        RollPitchYaw(0.0, 0.0, float(rng.uniform(0, 2 * np.pi))), [x, y, DETECTION_TABLE_TOP]))
+                    aside = float(rng.uniform(-AIM_SPREAD, AIM_SPREAD)) * distance * np.tan(half_fov)
+                    _aim(robot, camera, (x - aside * np.sin(bearing), y + aside * np.cos(bearing),
+                                         DETECTION_TABLE_TOP + 0.05))
+                    frame = _render(robot, camera)
+
+                    def reported(query_class: str) -> list[float]:
+                        found = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC.GetAsMatrix4(),
+                                                 ObjectQuery(query_class), read_logos=False)
+                        return [e for d in found if (e := math.hypot(d.position[0] - x, d.position[1] - y)) <= HIT_RADIUS]
+
+                    if hits := reported(object_class):
+                        hit_errors.append(min(hits))
+                    else:
+                        misses += 1
+                    wrong_class += bool(reported(other))
+                rates[object_class].append(round(1 - misses / samples, 3))
+                errors[object_class].append([round(float(np.percentile(hit_errors, q)), 4) for q in (50, 90)]
+                                            if hit_errors else None)
+                wrong[object_class].append(round(wrong_class / samples, 3))
+            plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(list(parked[obj.name])))
+        result[camera] = {"frame": profile.frame, "fov_deg": [round(math.degrees(profile.fov_x), 1),
+                                                              round(math.degrees(profile.fov_y), 1)],
+                          "detection_rate": rates, "position_error_m_p50_p90": errors, "wrong_class_rate": wrong}
+    return result
 
 
 def main() -> None:

@@ -109,22 +109,25 @@ def build_tabletop_scene(objects: Sequence[WorldObject],
     return scene
 
 
-def benchmark_render(n_frames: int = 20) -> dict[str, float]:
-    """Wall time per 640x480 RGB-D frame of the tabletop scene (first frame reported separately)."""
+def benchmark_render(n_frames: int = 20) -> dict[str, dict[str, float]]:
+    """Wall time per 640x480 RGB-D frame of the tabletop scene, per head camera (first frame reported separately)."""
     cups = [WorldObject(f"cup_{i}", "Cup", (0.8, -0.15 + 0.15 * i, TABLE_TOP), 0.5 * i, logo)
             for i, logo in enumerate(("orbit", "stripes", "chevron"))]
     scene = build_tabletop_scene(cups + [WorldObject("sandwich", "Sandwich", (0.7, 0.25, TABLE_TOP))])
-    start = time.perf_counter()
-    scene.capture()
-    first = time.perf_counter() - start
-    times = []
-    for i in range(n_frames):
-        scene.place("cup_0", (0.8, -0.15, TABLE_TOP), 0.05 * i)  # invalidate the cached image
+    result = {}
+    for camera in scene.sensors:
         start = time.perf_counter()
-        scene.capture()
-        times.append(time.perf_counter() - start)
-    return {"render_first_s": first, "render_median_s": statistics.median(times), "render_max_s": max(times),
-            "frames": n_frames, "width": 640, "height": 480}
+        scene.capture(camera)
+        first = time.perf_counter() - start
+        times = []
+        for i in range(n_frames):
+            scene.place("cup_0", (0.8, -0.15, TABLE_TOP), 0.05 * i)  # invalidate the cached image
+            start = time.perf_counter()
+            scene.capture(camera)
+            times.append(time.perf_counter() - start)
+        result[camera] = {"render_first_s": first, "render_median_s": statistics.median(times),
+                          "render_max_s": max(times), "frames": n_frames, "width": 640, "height": 480}
+    return result
 
 
 def benchmark_sift(n_views: int = 12, seed: int = 0) -> dict[str, float]:
