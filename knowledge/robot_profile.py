@@ -137,13 +137,13 @@ and shape; a logo spans under 70 px even at 0.6 m, too few for SIFT: logos are r
 
 @dataclass(frozen=True)
 class DetectionRates:
-    """How reliably the detector sees an object that is in a camera image, by class and by horizontal
+    """How reliably the detector sees an object that is in an image of the search camera, by class and by horizontal
     distance from the base centre to the object: the rate of images in which an object of the class was
     reported within 10 cm of where it stood, measured on rendered images of the simulated PR2
     (`benchmarks/bench_sim.py --detection`; DETECTION_MEASURED says when and how).
 
     Between measured distances the rate is interpolated linearly; nearer than the first it is the
-    first's, farther than the last the last's, and beyond the depth camera's range it is 0 (the
+    first's, farther than the last the last's, and beyond the camera's depth range it is 0 (the
     detector checks an object's metric size from depth). A class that was not measured gets the mean
     of the measured ones."""
 
@@ -188,7 +188,7 @@ class RobotProfile:
     grid_resolution: float = 0.1  # m per occupancy-grid cell
     base_speed: float = 0.8  # m/s the base drives at (the PR2's omnidirectional base tops out at 1.0 m/s)
     base_turn_rate: float = 1.0  # rad/s it turns on the spot at
-    detection: DetectionRates = field(default_factory=lambda: DETECTION_MEASURED)
+    detection: DetectionRates = field(default_factory=lambda: DETECTION_MEASURED)  # the search camera's
 
     @property
     def place_standoff(self) -> float:
@@ -206,15 +206,18 @@ class RobotProfile:
         return self.footprint.min_passage(self.grid_resolution)
 
 
-# Measured on 2026-12-16 by `DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_sim.py --detection
-# --samples 40 --seed 0`: the project's PR2 and detector, 40 images per class and distance, the object on a
-# 0.75 m table at a random yaw and bearing, the head aimed up to half the image's half-width beside it.
-# A cup is found in every image out to 5 m and in none from 6 m (too few pixels for its size check); a
-# sandwich in every image out to 3 m, then seen edge-on it fades out by 5 m.
+# The search camera's (the robot searches a top with it, so a miss is its miss; benchmarks/bench_sim.py
+# --detection measures the narrow camera's beside it). Measured on 2026-12-16 by `DRAKE_ALLOW_NETWORK=none
+# .venv/bin/python benchmarks/bench_sim.py --detection --samples 40 --seed 0`: the project's PR2 and detector,
+# 40 images per class and distance, the object on a 0.75 m table at a random yaw and bearing, the head aimed by
+# the robot's kinematics up to half the image's half-width beside it, the detector on the image alone. A cup is
+# found in every image out to 2.5 m, 88 % at 3 m and none from 3.5 m, a sandwich in every image out to 2 m,
+# 90 % at 2.5 m and none from 3 m: farther, the object covers fewer pixels than the detector's size check needs
+# (the narrow camera, 1.7 times the focal length, sees a cup to 5 m and a sandwich to 3 m). Never a wrong class.
 DETECTION_MEASURED = DetectionRates(
-    distances=(0.6, 0.9, 1.2, 1.6, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0),
-    rates={"Cup": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0),
-           "Sandwich": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.3, 0.225, 0.0, 0.0, 0.0)},
+    distances=(0.6, 0.9, 1.2, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0),
+    rates={"Cup": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.875, 0.0, 0.0, 0.0, 0.0),
+           "Sandwich": (1.0, 1.0, 1.0, 1.0, 1.0, 0.9, 0.0, 0.0, 0.0, 0.0, 0.0)},
     depth_max=KINECT.depth_max,
 )
 

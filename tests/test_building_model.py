@@ -90,7 +90,8 @@ def test_detection_rates_interpolate_by_distance_and_stop_at_the_depth_range():
 
 
 def test_a_miss_takes_the_measured_rate_over_the_searched_top():
-    """A sandwich on a 6 m counter: from its middle the far ends are beyond what the detector sees (3 m)."""
+    """A 9 m counter: from its middle its far ends are beyond what the search camera's detector sees (a
+    sandwich to 2.5 m, a cup to 3 m); a short counter is seen whole."""
     level = Level("L1", 1, Pose(5, 5, 0), Size(10, 10, 3))
     room = Room("R", ("Kitchen",), None, "L1", Pose(5, 5, 1.5), Size(10, 10, 3))
     counters = [Furniture("short", ("CounterTop",), "R", "L1", Pose(5, 2, 0.45), Size(1.0, 0.6, 0.9)),
@@ -103,8 +104,8 @@ def test_a_miss_takes_the_measured_rate_over_the_searched_top():
     far = miss_at(semantic_map, "at-long", "R", (5.0, 7.2), "Sandwich")
     assert near == Miss("at-short", "R", pytest.approx(near.distance), 1.0) and near.distance < 1.0
     assert 0.4 < far.reliability < 0.9 and far.distance > near.distance
-    assert miss_at(semantic_map, "at-long", "R", (5.0, 7.2), "Cup").reliability == 1.0  # cups: seen out to 5 m
-    assert PR2.detection.rate("Sandwich", 3.0) == 1.0 > PR2.detection.rate("Sandwich", 4.0)
+    assert far.reliability < miss_at(semantic_map, "at-long", "R", (5.0, 7.2), "Cup").reliability < 1.0
+    assert PR2.detection.rate("Sandwich", 2.0) == 1.0 > PR2.detection.rate("Sandwich", 3.0)
 
 
 def test_rooms_of_unknown_type_are_learnable_once_there_is_evidence():
