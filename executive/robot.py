@@ -227,6 +227,8 @@ class Robot(abc.ABC):
         once an object the query describes is found (`complete` False). With `query.logo`, the robot
         reads the logo of each object of the class it finds within its narrow camera's reading
         distance (one more image each), until it finds the wanted one; objects farther away keep no logo.
+        A point within that distance is looked at with the narrow camera (which reads the logo in the
+        same image), and with the search camera only if that image shows nothing of the class.
         """
 
     @abc.abstractmethod

@@ -243,6 +243,34 @@ def test_a_cup_the_image_border_cuts_is_looked_at_again_and_seen(tmp_path):
     assert math.dist(seen.position[:2], cup.position[:2]) < 0.02 and seen.image_path == again[0].image_path
 
 
+def test_a_logo_within_reading_distance_takes_one_narrow_image_and_the_wide_one_only_where_that_shows_no_cup(tmp_path):
+    """Asked for a cup's logo at a point 0.85 m ahead, within the narrow camera's reading distance, the robot
+    takes one image, with the narrow camera, which finds the cup and reads its logo. Asked at a point 0.36 m
+    beside the cup, which puts it wholly outside the narrow image and whole inside the wide one, the narrow
+    image shows nothing, the search camera finds the cup and a narrow look at it reads the logo."""
+    from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA
+    from executive.robot import NARROW, SEARCH
+    from tests.small_building import TABLE_TOP
+
+    cup = WorldObject("cup", "Cup", (3.0, 6.6, TABLE_TOP), 0.0, "orbit")
+    robot = make_robot(tmp_path, PlanarPose(1, 3.0, 5.75, math.pi / 2), [cup])
+    query = ObjectQuery("Cup", "orbit")
+    at_cup = run(robot.perceive((3.0, 6.6, TABLE_TOP + 0.06), query)).result
+    assert [view.camera for view in at_cup.views] == [NARROW] and [d.logo for d in at_cup.detections] == ["orbit"]
+
+    aside = (3.0 - 0.36, 6.45, TABLE_TOP + 0.06)
+    centre = np.array(cup.position) + [0.0, 0.0, 0.06]
+    for camera, spec, inside in ((NARROW, NARROW_CAMERA, False), (SEARCH, SEARCH_CAMERA, True)):
+        kinematics, K = robot.kinematics(camera), spec.intrinsics().K
+        p = kinematics.camera_pose(*kinematics.aim(aside)).inverse() @ centre
+        column, radius = K[0, 0] * p[0] / p[2] + K[0, 2], K[0, 0] * class_extent("Cup").radius / p[2]
+        assert (column + radius < spec.width) if inside else (column - radius > spec.width)
+    beside = run(robot.perceive(aside, query)).result
+    assert [(view.camera, len(view.detections)) for view in beside.views] == [(NARROW, 0), (SEARCH, 1), (NARROW, 1)]
+    (seen,) = beside.detections
+    assert seen.logo == "orbit" and math.dist(seen.position[:2], cup.position[:2]) < 0.02
+
+
 def test_the_camera_renders_the_robots_floor_only_and_sees_what_it_saw_with_every_floor(tmp_path):
     """On floor 1 the render copy holds floor 1's slabs, walls and furniture and the slabs above, nothing else
     of the building; with floor 2's geometry added the image is the same, pixel for pixel."""

@@ -243,8 +243,10 @@ class DrakeRobot(Robot):
 
     def _perceive(self, target: LookTarget, query: ObjectQuery) -> Steps:
         """Search with the wide camera (the planned looks at a Surface, or one look at a point, and a look
-        again at what an image's border cut), reading the wanted attribute of each object found with the
-        narrow camera as it goes; a Surface's looks stop once the wanted object is found."""
+        again at what an image's border cut), reading the wanted logo of each object found with the
+        narrow camera as it goes; a Surface's looks stop once the wanted object is found. A point whose
+        logo the narrow camera can read from here is looked at with the narrow camera alone, the wide one
+        only if that image shows nothing of the class (the object stands elsewhere than the point)."""
         sim = self.sim
         if sim.search_camera is None:
             raise ActionFailure(FailureReason.NOT_DETECTED, "this simulation has no camera")
@@ -260,26 +262,38 @@ class DrakeRobot(Robot):
                      target.name, len(plan.looks), plan.torso, 100 * plan.coverage)
             yield running(0.02, f"planned {len(plan.looks)} looks")
             yield from self._lift_torso(plan)
-            looks = list(plan.looks)
+            looks, cameras = list(plan.looks), (SEARCH,)
         else:
             looks = [tuple(float(v) for v in target)]
-        views, cut = [], []
+            cameras = (NARROW, SEARCH) if self._reads_logo_at(looks[0], query) else (SEARCH,)
+        views: list[View] = []
+        for camera in cameras:
+            complete = yield from self._sweep(camera, looks, target, extent, query, views)
+            if any(d.object_class == query.object_class for view in views for d in view.detections):
+                break
+        return self._perceived(query, views, complete)
+
+    def _sweep(self, camera: str, looks: Sequence[tuple[float, float, float]], target: LookTarget,
+               extent: ObjectExtent, query: ObjectQuery, views: list[View]) -> Steps:
+        """Take `looks` with `camera`, reading logos after each, then look again at what the borders cut;
+        appends the views, stops early at the object the query describes, returns whether every look was taken."""
+        cut = []
         for k, look in enumerate(looks):
             progress = 0.1 + 0.8 * k / len(looks)
-            view, view_cut = yield from self._look(SEARCH, look, query, progress)
+            view, view_cut = yield from self._look(camera, look, query, progress)
             views.append(view)
             cut += view_cut
             views += yield from self._read_attributes(views, query, progress)
             if k + 1 < len(looks) and _found(views, query):
                 LOG.info("perceive %s: found after %d of %d looks, the rest not taken", query, k + 1, len(looks))
-                return self._perceived(query, views, complete=False)
+                return False
         if not _found(views, query):
             for centroid in self._to_recentre(cut, views, target, extent):
                 LOG.info("perceive %s: looking again centred on a region the border cut at %s", query, centroid)
-                view, _ = yield from self._look(SEARCH, centroid, query, 0.9)
+                view, _ = yield from self._look(camera, centroid, query, 0.9)
                 views.append(view)
                 views += yield from self._read_attributes(views, query, 0.9)
-        return self._perceived(query, views, complete=True)
+        return True
 
     @staticmethod
     def _perceived(query: ObjectQuery, views: list[View], complete: bool) -> ActionUpdate:
@@ -288,18 +302,22 @@ class DrakeRobot(Robot):
         return succeeded(f"{len(detections)} {query.object_class} detections in {len(views)} images",
                          PerceptionResult(detections, tuple(views), complete))
 
+    def _reads_logo_at(self, point: Sequence[float], query: ObjectQuery) -> bool:
+        """Whether the query wants a logo read and the narrow camera can read one at `point` from here."""
+        base = self.pose()
+        return query.logo is not None and self.perceiver().reads_logos(query.object_class) \
+            and math.hypot(point[0] - base.x, point[1] - base.y) <= PR2.camera.logo_reading_distance
+
     def _read_attributes(self, views: list[View], query: ObjectQuery, progress: float) -> Steps:
-        """Narrow looks at the objects found so far whose logo the query wants read and nothing has read
-        yet, nearest first, until the wanted one is found; returns their views. An object farther from
+        """Narrow looks at the objects found so far whose logo the query wants read and no narrow image has
+        shown yet, nearest first, until the wanted one is found; returns their views. An object farther from
         the base than the narrow camera reads logos is left unread: the tree steps up to it."""
-        if query.logo is None or not self.perceiver().reads_logos(query.object_class):
-            return []
-        base, reach = self.pose(), PR2.camera.logo_reading_distance
-        looked = [view.look_at for view in views if view.camera == NARROW]
+        narrow = [p for view in views if view.camera == NARROW
+                  for p in (view.look_at, *(d.position for d in view.detections))]
+        base = self.pose()
         unread = [d for d in merge_detections(d for view in views for d in view.detections)
-                  if d.object_class == query.object_class and d.logo is None
-                  and math.hypot(d.position[0] - base.x, d.position[1] - base.y) <= reach
-                  and all(math.dist(d.position, p) > MERGE_RADIUS for p in looked)]
+                  if d.object_class == query.object_class and d.logo is None and self._reads_logo_at(d.position, query)
+                  and all(math.dist(d.position, p) > MERGE_RADIUS for p in narrow)]
         read: list[View] = []
         for detection in sorted(unread, key=lambda d: math.hypot(d.position[0] - base.x, d.position[1] - base.y)):
             view, _ = yield from self._look(NARROW, detection.position, query, progress)
