@@ -24,6 +24,7 @@ SUBCOMMANDS: dict[str, str] = {
     "run": "run a fetch-and-deliver mission in the simulation",
     "tree": "dump a scenario's mission trees without running them",
     "eval": "compare search strategies over sampled trials",
+    "sweep": "run many missions with the object, start and delivery drawn anew: how robust is a mission?",
     "plot": "write PNG figures (heatmap, strategies, learning)",
     "map": "inspect a semantic map: what it holds, its OWL export, a HermiT check",
     "serve": "the interactive mode as a web app: ask for an object, pick a location, watch the robot fetch it",
