@@ -45,6 +45,7 @@ from typing import Sequence
 import numpy as np
 
 from knowledge.building_geometry import HALLWAY_TYPES, Rect, furniture_corners, level_geometry, room_rect
+from knowledge.places import in_the_way
 from knowledge.robot_profile import PR2, Footprint, RobotProfile
 from knowledge.semantic_map import SemanticMap
 
@@ -119,6 +120,7 @@ class OccupancyGrid:
     turnable: np.ndarray  # bool [rows, cols]
     heading_step: float
     turn_cost: float  # metres of driving that turning by one heading step is worth (their durations)
+    margin: float = 0.0  # the footprint's margin (Footprint.margin): how far into it a goal may lie (see plan)
     _cache: dict = field(default_factory=dict, repr=False)
     _components: np.ndarray | None = field(default=None, repr=False)
     _tables: tuple | None = field(default=None, repr=False)
@@ -141,7 +143,7 @@ class OccupancyGrid:
         obstacles = [_rect_polygon(wall.footprint()) for wall in geometry.walls]
         floor_z = semantic_map.level(level_name).pose.z
         obstacles += [np.array(furniture_corners(item)) for item in semantic_map.furniture if item.level == level_name
-                      and item.pose.z - item.size.height / 2 - floor_z < footprint.height]
+                      and in_the_way(item, floor_z, footprint.height)]
         inside = np.zeros((rows, cols), dtype=bool)
         if any(t in HALLWAY_TYPES for room in rooms for t in room.types):
             for rect in [room_rect(room) for room in rooms]:
@@ -175,7 +177,7 @@ class OccupancyGrid:
         turn_cost = robot.base_speed / robot.base_turn_rate * step
         LOG.debug("grid %s: %dx%d cells x %d headings, %.0f%% free, %.0f%% turnable", level_name, rows, cols,
                   classes, 100 * free.any(axis=0).mean(), 100 * turnable.mean())
-        return cls(level_name, (x0, y0), resolution, occupied, free, turnable, step, turn_cost)
+        return cls(level_name, (x0, y0), resolution, occupied, free, turnable, step, turn_cost, footprint.margin)
 
     # --- coordinates ----------------------------------------------------------------------
     @property
@@ -213,6 +215,33 @@ class OccupancyGrid:
             return bool(self.free[:, c[0], c[1]].any())
         return all(self.free[h % self.classes][c] for h in self._headings_around(yaw))
 
+    def nearest_free(self, xy: XY, region: Rect) -> XY | None:
+        """Where the base can stand nearest `xy` within `region` (a room's box): the centre of the nearest cell
+        free at some heading in the largest connected free area inside the region (a pocket walled in by
+        furniture does not count); None where the region holds no free cell.
+
+        Path costs start and end here when a pose itself is taken (a robot pose inside a fridge's box, the
+        centre of a room full of desks): the nearest free floor of the same room, however far, not of the
+        room next door."""
+        (i0, j0), (i1, j1) = self.cell((region.x_min, region.y_min)), self.cell((region.x_max, region.y_max))
+        i0, j0 = max(i0, 0), max(j0, 0)
+        i1, j1 = min(i1 + 1, self.shape[0]), min(j1 + 1, self.shape[1])
+        labels = self.components()[:, i0:i1, j0:j1]
+        found = labels[labels >= 0]
+        if found.size == 0:
+            return None
+        values, counts = np.unique(found, return_counts=True)
+        cells = np.argwhere((labels == values[int(np.argmax(counts))]).any(axis=0)) + [i0, j0]
+        centres = np.stack([self.origin[0] + (cells[:, 1] + 0.5) * self.resolution,
+                            self.origin[1] + (cells[:, 0] + 0.5) * self.resolution], axis=1)
+        inside = ((centres[:, 0] >= region.x_min) & (centres[:, 0] <= region.x_max)
+                  & (centres[:, 1] >= region.y_min) & (centres[:, 1] <= region.y_max))
+        if not inside.any():
+            return None
+        centres = centres[inside]
+        best = int(np.argmin(np.hypot(centres[:, 0] - xy[0], centres[:, 1] - xy[1])))
+        return (float(centres[best, 0]), float(centres[best, 1]))
+
     def _headings_around(self, yaw: float) -> list[int]:
         """The checked heading at `yaw`, or the two either side of it, nearest first."""
         f = (yaw % _TWO_PI) / self.heading_step
@@ -230,7 +259,11 @@ class OccupancyGrid:
 
         Without `start_yaw` the base may leave at any heading (path costs); without `goal_yaw` it may
         arrive at any. A goal whose yaw there is no room to turn to at the goal is reached by turning
-        where there is room and translating in.
+        where there is room and translating in. A goal where the base does not fit is snapped to the
+        nearest state within SNAP_RADIUS where it does; the path drives the last bit to the goal itself
+        only where that is within the footprint's margin (plus a cell, the grid's rounding), and else ends
+        at that state: a map's place that overlaps a chair is looked from beside the chair instead of
+        pushing the base into it.
         """
         start = self._endpoint(start_xy, start_yaw, "start")
         goal = self._endpoint(goal_xy, goal_yaw, "goal")
@@ -514,6 +547,8 @@ class OccupancyGrid:
         for k, h in enumerate(headings):  # ... or, with none to come, keep the heading
             headings[k] = current = (current if current is not None else 0) if h is None else h
         cells = [cell for cell, _ in states]
+        if goal_snapped and math.dist(goal_xy, self.point(divmod(cells[-1], cols))) > self.margin + self.resolution:
+            goal_xy = self.point(divmod(cells[-1], cols))  # the goal itself is in furniture: stop where the base fits
         arriving = len(cells) - 1  # from here on the base is in the goal's cell
         while arriving > 0 and cells[arriving - 1] == cells[-1]:
             arriving -= 1
