@@ -225,19 +225,37 @@ class RunDirectory:
         return manifest
 
     # --- the run's life -------------------------------------------------------------------------
+    @property
+    def earlier_run(self) -> dict | None:
+        """The manifest of the earlier run of this kind in the directory (None: the directory was empty)."""
+        return self._previous
+
     def begin(self) -> None:
         """Remove the earlier run's outputs (not the kept ones) and record this run as running."""
         earlier = [n for n in (self._previous or {}).get("outputs", []) if n not in self.kept]
         self._write_manifest("running", [*dict.fromkeys([*earlier, *self.planned])])
         for name in earlier:
             self._remove(self.path / name)
-        for name in dict.fromkeys([*earlier, *self.planned, MANIFEST]):
-            for stale in self.path.glob(f".{glob.escape(name)}.*"):  # a temporary file a killed write left behind
-                if stale.is_file():
-                    stale.unlink(missing_ok=True)
+        self._remove_temporaries([*earlier, *self.planned])
         self._write_manifest("running", list(self.planned))
         self.begun = True
         self._previous = None
+
+    def resume(self) -> None:
+        """Continue the earlier run (a campaign's --resume): its outputs stay, this run records itself as running
+        and claims them with its own."""
+        earlier = (self._previous or {}).get("outputs", [])
+        self.planned = tuple(dict.fromkeys([*earlier, *self.planned]))
+        self._write_manifest("running", list(self.planned))
+        self._remove_temporaries(self.planned)
+        self.begun = True
+        self._previous = None
+
+    def _remove_temporaries(self, names: Iterable[str]) -> None:
+        for name in dict.fromkeys([*names, MANIFEST]):
+            for stale in self.path.glob(f".{glob.escape(name)}.*"):  # a temporary file a killed write left behind
+                if stale.is_file():
+                    stale.unlink(missing_ok=True)
 
     def add_outputs(self, names: Iterable[str]) -> None:
         """Outputs named only once the run knows them (one directory per trial): claimed before they are written."""

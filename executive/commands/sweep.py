@@ -4,23 +4,22 @@ Each sample puts the object at a point drawn uniformly by area over the tops the
 (knowledge/placement.py documents the rule), starts the robot at a drawn place, asks it to deliver
 to another drawn point, runs the mission in Drake and classifies the outcome (delivered, not
 detected, unreachable, blocked, no path, elevator, budget, crash). Writes DIR/sweep.json, a run
-directory per sample (DIR/sample-0007/) and a picture per floor (DIR/floor-<n>.png). Sample k
-depends only on the seed and k: the same options always draw the same samples, with any --workers.
+directory per sample (DIR/sample-0007/), a picture per floor (DIR/floor-<n>.png) and the campaign
+store DIR/campaign.sqlite, one transaction per finished mission, from which --resume continues a
+stopped sweep. Sample k depends only on the seed and k: the same options always draw the same
+samples, with any --workers, locally or on Ray (--ray).
 """
 from __future__ import annotations
 
 import argparse
 import math
-import sys
 from pathlib import Path
-from typing import Iterable
-
-from tqdm import tqdm
 
 from executive.cli import SUBCOMMANDS
+from executive.commands.campaign_options import add_campaign_arguments
 from executive.commands.knowledge_options import INPUT_ERRORS
 from executive.errors import InputError
-from executive.sweep import SampleResult, SweepSettings, run_sweep
+from executive.sweep import SweepSettings, run_sweep
 from knowledge.placement import PlacementError, PlacementSampler
 from knowledge.predicates import KnowledgeBase
 from knowledge.semantic_map import UnknownTermError
@@ -37,7 +36,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--map", type=Path, metavar="FILE", help="building (YAML); default: the project's building")
     parser.add_argument("--commonsense", type=Path, metavar="FILE",
                         help="location tuples: OMICS RDF export or CSV; default: the project's table")
-    parser.add_argument("--workers", type=int, default=1, metavar="W", help="missions run at once (default 1)")
+    parser.add_argument("--workers", type=int, metavar="W",
+                        help="missions run at once (default 1; with --ray auto, the local Ray instance's CPUs)")
     parser.add_argument("--strategy", choices=list(STRATEGIES), help="search strategy (default try-in-order)")
     parser.add_argument("--order", choices=list(ORDER_NAMES), metavar="NAME",
                         help="the commonsense strategy's visiting order: " + ", ".join(ORDER_NAMES)
@@ -47,6 +47,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--max-sim-time", type=float, metavar="S",
                         help="simulated seconds after which a mission stops, classified 'budget' (default 3600)")
     parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="output directory")
+    add_campaign_arguments(parser, "DIR")
     parser.set_defaults(func=run)
 
 
@@ -56,7 +57,7 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
         raise InputError(f"--samples must be at least 1, got {args.samples}")
     if args.seed < 0:
         raise InputError(f"--seed must be a non-negative integer, got {args.seed}")
-    if args.workers < 1:
+    if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers must be at least 1, got {args.workers}")
     if args.max_sim_time is not None and not (math.isfinite(args.max_sim_time) and args.max_sim_time > 0):
         raise InputError(f"--max-sim-time must be a positive number of seconds, got {args.max_sim_time:g}")
@@ -82,25 +83,15 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
     except PlacementError as error:
         raise InputError(f"--map {args.map or 'default'}: {error}") from None
     settings = SweepSettings(concept, args.samples, args.seed, args.out, args.map, args.commonsense, args.workers,
-                             args.strategy, args.order, args.greedy, args.max_sim_time)
+                             args.strategy, args.order, args.greedy, args.max_sim_time, args.ray)
     return settings, kb, sampler
-
-
-def progress_bar(results: Iterable[SampleResult], total: int) -> Iterable[SampleResult]:
-    """Results as they come, with a bar on a terminal only (tqdm's disable=None)."""
-    delivered = 0
-    with tqdm(results, total=total, desc="missions", unit="mission", disable=None, file=sys.stderr) as bar:
-        for result in bar:
-            delivered += result.outcome == "delivered"
-            bar.set_postfix_str(f"delivered {delivered}/{bar.n + 1}, last: {result.outcome}")
-            yield result
 
 
 def run(args: argparse.Namespace) -> int:
     settings, kb, sampler = settings_from(args)
-    summary = run_sweep(settings, kb.map, sampler, progress_bar)
+    summary = run_sweep(settings, kb.map, sampler, resume=args.resume)
     outcomes = ", ".join(f"{kind} {count}" for kind, count in summary.outcomes.items() if count)
     print(f"{summary.object_class} on {kb.map.name}: {summary.delivered} of {summary.samples} delivered "
-          f"({summary.delivery_rate:.0%}); {outcomes}; {summary.missions_per_hour:.0f} missions/h with "
-          f"{summary.workers} worker(s); {args.out / 'sweep.json'}")
+          f"({summary.delivery_rate:.0%}); {outcomes}; {summary.missions_per_hour:.0f} missions/h on "
+          f"{' then '.join(summary.backends)}; {args.out / 'sweep.json'}")
     return 0

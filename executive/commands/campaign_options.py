@@ -1,0 +1,14 @@
+"""The options of a campaign (`sweep`, `eval --sim`): where its missions run and whether it resumes."""
+from __future__ import annotations
+
+import argparse
+
+
+def add_campaign_arguments(parser: argparse.ArgumentParser, directory_option: str) -> None:
+    parser.add_argument("--ray", metavar="ADDRESS",
+                        help="run the missions as Ray tasks: 'auto' starts a local Ray instance (with --workers "
+                             "CPUs, default all), an address such as 10.0.0.5:6379 joins a running cluster "
+                             "(`ray start --head`); needs the cluster extra (pip install '.[cluster]')")
+    parser.add_argument("--resume", action="store_true",
+                        help=f"continue the campaign in {directory_option} where it stopped: finished missions are "
+                             f"kept, the others run (again) from scratch; the options must be those it was begun with")
