@@ -13,17 +13,19 @@ tree goes first to the places facing the furniture the object was put on).
 The simulated travel cost until found is measured the way the model counts it: metres driven by the
 base up to the perception that found the object, plus the cost model's elevator cost of every ride
 taken before then. That makes the simulation's figures directly comparable with the model's.
+
+The missions are a campaign (executive/campaign.py) in the --sim-out directory, as the sweep's are:
+one store transaction per finished mission, local processes or Ray, resumable. Trial t's place depends
+on (seed, t) alone (knowledge/evaluation.py::draw_places), so the figures do not depend on the backend.
 """
 from __future__ import annotations
 
+import functools
 import logging
 import math
-import multiprocessing
-import os
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 import yaml
@@ -31,10 +33,9 @@ import yaml
 from executive.robot import (Detection, GraspPlan, LookTarget, ObjectQuery, PlanarPose, Robot, RobotAction,
                              RobotStats, Surface)
 from executive import runner
-from executive.run_directory import RunDirectory
+from executive.campaign import Campaign, MissionTask, backend_for
 from executive.runner import RobotFactory
 from executive.scenario import FreeFloor, MissionSetup, load_scenario
-from executive.stop_signals import StopRequested, ignore_stop_signals
 from knowledge.evaluation import Evaluation, EvaluationError, Evaluator, StrategyResult, draw_places
 from knowledge.search_strategies import ORACLE
 from trees.queries import ORDER_NAMES
@@ -45,7 +46,7 @@ SIM_ORDERS: tuple[str, ...] = ORDER_NAMES  # strategies the mission tree execute
                                            # the oracle included
 SOUGHT = "sought-object"
 SIM_KIND = "eval-sim"  # the kind of run directory --sim-out is
-SCENARIOS = "scenarios"  # the trials' scenario files, beside their run directories
+FOUND, NOT_FOUND, CRASHED = "found", "not found", "crash"  # a simulated trial's outcome
 
 
 class CostMeter(Robot):
@@ -109,16 +110,6 @@ class SimTrial:
     out_dir: str
 
 
-@dataclass(frozen=True)
-class _Job:
-    trial: int
-    strategy: str
-    place: str
-    scenario: Path
-    out_dir: Path  # the mission's run directory
-    model_cost: float
-
-
 def _nearest_place(evaluator: Evaluator) -> str:
     """The place on the robot's floor nearest its start that faces furniture: where it delivers."""
     robot = evaluator.robot
@@ -129,15 +120,15 @@ def _nearest_place(evaluator: Evaluator) -> str:
     return min(places, key=lambda p: math.hypot(p.pose.x - robot.x, p.pose.y - robot.y)).name
 
 
-def write_scenario(evaluator: Evaluator, place: str, strategy: str, path: Path, map_path: Path | None,
-                   commonsense_path: Path | None) -> Path:
-    """A mission scenario for one trial (named after the file): the object on the furniture the drawn place faces."""
+def trial_scenario(evaluator: Evaluator, place: str, strategy: str, name: str, map_path: Path | None,
+                   commonsense_path: Path | None) -> str:
+    """The mission scenario of one trial: the object on the furniture the drawn place faces."""
     furniture = evaluator.kb.map.entity(place).in_front_of  # type: ignore[union-attr]
     if furniture is None:
         raise EvaluationError(f"place '{place}' faces no furniture: the simulation cannot put the object there")
     robot = evaluator.robot
     document: dict[str, Any] = {
-        "name": path.stem,
+        "name": name,
         "task": {"object": evaluator.concept},
         "start": {"floor": robot.floor, "x": robot.x, "y": robot.y},
         "deliver": {"place": _nearest_place(evaluator)},
@@ -150,12 +141,12 @@ def write_scenario(evaluator: Evaluator, place: str, strategy: str, path: Path, 
         document["map"] = str(Path(map_path).resolve())
     if commonsense_path is not None:
         document["commonsense"] = str(Path(commonsense_path).resolve())
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(yaml.safe_dump(document, sort_keys=False), encoding="utf-8")
-    return path
+    return yaml.safe_dump(document, sort_keys=False)
 
 
-def _run_job(job: _Job, robot_factory: RobotFactory | None = None) -> SimTrial:
+def run_trial(scenario: Path, run_dir: Path, *, robot_factory: RobotFactory | None = None) -> dict[str, Any]:
+    """One trial's mission (in a campaign's worker): whether, after how many visits and at what cost it found
+    the object."""
     meters: list[CostMeter] = []
     base = robot_factory or runner.drake_robot  # looked up per call, so tests can swap in a fake
 
@@ -163,25 +154,31 @@ def _run_job(job: _Job, robot_factory: RobotFactory | None = None) -> SimTrial:
         meters.append(CostMeter(base(setup, out_dir, meshcat), setup))
         return meters[-1]
 
-    report = runner.run_mission(load_scenario(job.scenario), job.out_dir, robot_factory=metered, progress=False)
+    report = runner.run_mission(load_scenario(scenario), run_dir, robot_factory=metered, progress=False)
     attempts = report.attempts
     found_at = next((i for i, attempt in enumerate(attempts) if attempt.get("outcome") == "found"), None)
     found = found_at is not None and bool(meters and meters[0].costs_at_perception)
-    cost = meters[0].costs_at_perception[-1] if found else math.nan
-    visits = found_at + 1 if found_at is not None else len(attempts)
-    return SimTrial(job.trial, job.strategy, job.place, found, cost, visits, job.model_cost,
-                    None if found else report.failure, str(job.out_dir))
+    return {"outcome": FOUND if found else NOT_FOUND, "found": found,
+            "cost": meters[0].costs_at_perception[-1] if found else math.nan,
+            "visits": found_at + 1 if found_at is not None else len(attempts),
+            "failure": None if found else report.failure}
+
+
+def crash_figures(task: MissionTask, cause: str, wall_time: float) -> dict[str, Any]:
+    """A trial whose mission's process died (every retry) or that raised: not found, for that reason."""
+    return {"outcome": CRASHED, "found": False, "cost": math.nan, "visits": 0, "failure": cause}
 
 
 def simulate(evaluator: Evaluator, evaluation: Evaluation, truth: np.ndarray, trials: int, seed: int,
-             out_dir: Path, map_path: Path | None = None, commonsense_path: Path | None = None, workers: int = 1,
-             robot_factory: RobotFactory | None = None,
-             progress: Callable[[Iterable], Iterable] | None = None) -> list[SimTrial]:
+             out_dir: Path, map_path: Path | None = None, commonsense_path: Path | None = None,
+             workers: int | None = 1, robot_factory: RobotFactory | None = None, ray: str | None = None,
+             resume: bool = False, options: Mapping[str, Any] | None = None) -> list[SimTrial]:
     """Run the first `trials` of the evaluation's draws as missions, for each strategy the tree can run.
 
-    `out_dir` is a run directory of kind "eval-sim" (run_directory.RunDirectory; the option --sim-out):
-    scenarios/ holds each trial's scenario, trial-NNNN-STRATEGY/ each mission's run directory. A rerun
-    replaces them; a directory holding anything else, or busy with another evaluation, is refused."""
+    `out_dir` is a campaign directory of kind "eval-sim" (the option --sim-out): scenarios/ holds each
+    trial's scenario, trial-NNNN-STRATEGY/ each mission's run directory, campaign.sqlite the finished ones.
+    A rerun replaces them, `resume` continues them (`options`, the command's, must be those it was begun
+    with); a directory holding anything else, or busy with another evaluation, is refused."""
     strategies = [name for name in evaluation.routes if name in SIM_ORDERS]
     if not strategies:
         raise EvaluationError(f"--sim runs the mission tree's strategies ({', '.join(SIM_ORDERS)}); "
@@ -191,36 +188,21 @@ def simulate(evaluator: Evaluator, evaluation: Evaluation, truth: np.ndarray, tr
     if problem is not None:  # every trial's mission starts there: refuse it before writing anything
         raise EvaluationError(f"--robot-xy {robot.x:g},{robot.y:g} on floor {robot.floor} cannot start a simulated "
                               f"mission: it {problem}")
-    out_dir = Path(out_dir)
     places = draw_places(truth, 0, trials, seed)
-    runs = [(trial, evaluator.candidates.names[index], index, name)
-            for trial, index in enumerate(places.tolist()) for name in strategies]
-    names = [f"trial-{trial:04d}-{name}" for trial, _, _, name in runs]
-    with RunDirectory.claim(out_dir, SIM_KIND, [SCENARIOS, *names], option="--sim-out") as directory:
-        directory.begin()
-        jobs = []
-        for (trial, place, index, name), run_name in zip(runs, names):
-            scenario = write_scenario(evaluator, place, name, out_dir / SCENARIOS / f"{run_name}.yaml", map_path,
-                                      commonsense_path)
-            jobs.append(_Job(trial, name, place, scenario, out_dir / run_name,
-                             float(evaluation.routes[name].cumulative[index])))
-        if workers > 1 and robot_factory is None:
-            return _in_workers(jobs, workers, progress)
-        return [_run_job(job, robot_factory) for job in (progress(jobs) if progress else jobs)]
-
-
-def _in_workers(jobs: list[_Job], workers: int, progress: Callable[[Iterable], Iterable] | None) -> list[SimTrial]:
-    """The jobs in a process pool. Workers ignore signals between missions; a signal to this process is
-    passed on to them, so each running mission ends with its report, and the jobs not started are dropped."""
-    with ProcessPoolExecutor(workers, initializer=ignore_stop_signals) as pool:
-        try:
-            results: Iterable[SimTrial] = pool.map(_run_job, jobs)
-            return list(progress(results) if progress else results)
-        except StopRequested as stop:
-            for child in multiprocessing.active_children():
-                os.kill(child.pid, stop.signum)
-            pool.shutdown(wait=True, cancel_futures=True)
-            raise
+    mission = functools.partial(run_trial, robot_factory=robot_factory)
+    tasks = []
+    for trial, index in enumerate(places.tolist()):
+        place = evaluator.candidates.names[index]
+        for name in strategies:
+            key = f"trial-{trial:04d}-{name}"
+            inputs = {"trial": trial, "strategy": name, "place": place,
+                      "model_cost": float(evaluation.routes[name].cumulative[index])}
+            tasks.append(MissionTask(key, inputs, trial_scenario(evaluator, place, name, key, map_path,
+                                                                 commonsense_path), mission))
+    with Campaign.open(Path(out_dir), SIM_KIND, options or {}, tasks, resume=resume, option="--sim-out") as campaign:
+        records = campaign.run(backend_for(workers, ray), crash_figures)
+    return [SimTrial(**record.inputs, **{k: v for k, v in record.figures.items() if k != "outcome"},
+                     out_dir=record.run_dir) for record in records]
 
 
 def summarise_simulation(sim: Sequence[SimTrial], evaluation: Evaluation) -> list[StrategyResult]:

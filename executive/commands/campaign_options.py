@@ -2,6 +2,10 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
+from typing import Any, Collection
+
+NOT_COMPARED = ("func", "command", "verbose", "workers", "ray", "resume")  # where and how, not what, it runs
 
 
 def add_campaign_arguments(parser: argparse.ArgumentParser, directory_option: str) -> None:
@@ -12,3 +16,10 @@ def add_campaign_arguments(parser: argparse.ArgumentParser, directory_option: st
     parser.add_argument("--resume", action="store_true",
                         help=f"continue the campaign in {directory_option} where it stopped: finished missions are "
                              f"kept, the others run (again) from scratch; the options must be those it was begun with")
+
+
+def compared_options(args: argparse.Namespace, renamed: dict[str, str], ignored: Collection[str]) -> dict[str, Any]:
+    """The command's options a resumed campaign must share with the one it continues (option -> value as given):
+    all but where the missions run and the `ignored` ones; `renamed` maps a dest to its option (lam: --lambda)."""
+    return {renamed.get(dest, "--" + dest.replace("_", "-")): str(value) if isinstance(value, Path) else value
+            for dest, value in sorted(vars(args).items()) if dest not in (*NOT_COMPARED, *ignored)}

@@ -19,6 +19,7 @@ from typing import Iterable, Sequence
 from tqdm import tqdm
 
 from executive.cli import SUBCOMMANDS
+from executive.commands.campaign_options import add_campaign_arguments, compared_options
 from executive.commands.knowledge_options import INPUT_ERRORS, add_knowledge_arguments, finite_float, load_knowledge
 from executive.errors import InputError
 from knowledge.evaluation import (EXPERIENCE_HALF_WEIGHT, LEARNING_STRATEGIES, TRUTH_BELIEF, Evaluation,
@@ -67,6 +68,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "strategy the mission tree executes (all but oracle) with its own visiting order")
     parser.add_argument("--sim-out", type=Path, default=Path("eval-sim"), metavar="DIR",
                         help="where the simulated missions write their scenarios and reports (default %(default)s)")
+    add_campaign_arguments(parser, "--sim-out")
     parser.add_argument("--format", choices=("table", "json"), default="table")
     parser.set_defaults(func=run)
 
@@ -141,6 +143,8 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps([_point_json(p) for p in points], indent=2) if args.format == "json"
               else learning_table(points))
         return 0
+    if args.sim is None and (args.ray is not None or args.resume):
+        raise InputError(f"{'--ray' if args.ray is not None else '--resume'} is for the simulated missions; give --sim K2")
     if args.sim is not None and not 1 <= args.sim <= args.trials:
         raise InputError(f"--sim must be between 1 and --trials ({args.trials}), got {args.sim}")
     evaluation = run_evaluation(args, evaluator)
@@ -160,8 +164,9 @@ def run_simulation(args: argparse.Namespace, evaluator: Evaluator, evaluation: E
 
     try:
         truth = resolve_truth(args.truth, evaluator)
+        options = compared_options(args, {"lam": "--lambda"}, ("format", "sim_out", "learn", "half_weight", "budget"))
         trials = sim_eval.simulate(evaluator, evaluation, truth, args.sim, args.seed, args.sim_out, args.map,
-                                   args.commonsense, args.workers, progress=progress_bar(1, "missions"))
+                                   args.commonsense, args.workers, ray=args.ray, resume=args.resume, options=options)
     except EVAL_ERRORS as error:
         raise InputError(str(error)) from None
     for trial in trials:
