@@ -454,7 +454,8 @@ class RayCluster:
 
     def describe(self) -> str:
         if self.address == "auto":
-            return f"Ray, a local instance ({self.cpus or os.cpu_count()} CPUs)"
+            cpus = self.cpus or os.cpu_count()
+            return f"Ray, a local instance ({cpus} CPU{'s' if cpus != 1 else ''})"
         return f"Ray at {self.address}"
 
     def connect(self) -> None:
@@ -593,6 +594,8 @@ class Campaign:
             else:
                 self.directory.resume()
             done = self.store.records()
+            for record in done.values():  # a session killed between its commit and the record's file
+                self._write_record(record, only_if_missing=True)
             jobs = []
             for task in self.tasks:
                 job = Job(task, self.path)
@@ -608,14 +611,18 @@ class Campaign:
                 for finished in finishing:
                     record = self._record_of(finished, crash)
                     self.store.record(finished.job.task, record)
-                    write_atomic(self.path / RESULTS / f"{record.key}.json",
-                                 json.dumps(asdict(record), indent=2) + "\n")
+                    self._write_record(record)
                     done[record.key] = record
                     bar.add(record.outcome)
             self.store.end_session()
         finally:
             backend.close()
         return [done[task.key] for task in self.tasks]
+
+    def _write_record(self, record: MissionRecord, only_if_missing: bool = False) -> None:
+        path = self.path / RESULTS / f"{record.key}.json"
+        if not (only_if_missing and path.is_file()):
+            write_atomic(path, json.dumps(asdict(record), indent=2) + "\n")
 
     def _record_of(self, finished: Finished, crash: CrashFigures) -> MissionRecord:
         task = finished.job.task
@@ -627,6 +634,7 @@ class Campaign:
                 f"the mission raised {finished.result.error if finished.result else '?'}; see {finished.job.log_path}"
             log.error("%s: %s", task.key, cause)
             figures = crash(task, cause, finished.wall_time)
+        figures = json.loads(json.dumps(figures))  # as the store gives them back to a resumed campaign
         return MissionRecord(task.key, json.loads(_canonical(task.inputs)), str(figures["outcome"]), figures,
                              str(finished.job.run_dir), finished.attempts)
 

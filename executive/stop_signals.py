@@ -135,12 +135,3 @@ def stop_signals() -> Iterator[StopSignals]:
     finally:
         _active = outer
         active.restore()
-
-
-def ignore_stop_signals() -> None:
-    """For worker processes: ignore both signals between jobs (each mission installs its own handlers), so a
-    worker waiting for work never dies with a traceback; the parent forwards a signal to busy workers."""
-    global _active
-    _active = None
-    for signum in STOP_SIGNALS:
-        signal.signal(signum, signal.SIG_IGN)

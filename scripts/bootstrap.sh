@@ -2,7 +2,8 @@
 # Sets up everything the project needs on a fresh machine, idempotently:
 # Debian packages (graphviz for tree pictures, EGL/Mesa for headless rendering, Chromium for the web page's
 # browser tests, driven by Playwright with this browser: Playwright's own browser download is never used) where we are root,
-# a virtual environment in .venv, and the project installed into it with its test extra.
+# a virtual environment in .venv, and the project installed into it with its test extra (which includes the
+# cluster extra, Ray, for campaigns on a Ray cluster).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

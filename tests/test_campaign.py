@@ -159,6 +159,23 @@ def test_without_resume_an_earlier_campaign_is_replaced(fake_sweep):
     assert not (fake_sweep / "sample-0001").exists()
 
 
+def test_eval_sim_is_a_campaign_too(tmp_path, monkeypatch, capsys):
+    """`eval --sim` on the tests' robot: a resume runs nothing again and gives the same figures; another --seed
+    is refused."""
+    monkeypatch.setattr(executive.runner, "drake_robot", fake_robot_factory)
+    args = ["eval", "--object", "Cup", "--robot-floor", "3", "--robot-xy", "3.75,3.5", "--trials", "20", "--sim", "2",
+            "--strategies", "paper-eu,oracle", "--format", "json", "--sim-out", str(tmp_path)]
+    assert main(args) == 0
+    first = [row for row in json.loads(capsys.readouterr().out) if row.get("source") == "simulation"]
+    assert [key for key, _, _ in store_rows(tmp_path)] == [f"trial-000{t}-{s}" for t in (0, 1)
+                                                            for s in ("oracle", "paper-eu")]
+    assert main([*args, "--resume"]) == 0
+    assert [row for row in json.loads(capsys.readouterr().out) if row.get("source") == "simulation"] == first
+    assert {session for _, session, _ in store_rows(tmp_path)} == {1}
+    assert main([*args, "--resume", "--seed", "4"]) == 2
+    assert "was begun with --seed 0, not --seed 4" in capsys.readouterr().err
+
+
 # --- backends: generic missions, no robot ---------------------------------------------------------
 
 def _writes_its_run_directory(scenario: Path, run_dir: Path) -> dict:

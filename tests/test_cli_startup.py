@@ -27,6 +27,11 @@ def test_building_the_parser_for_help_imports_none_of_the_heavy_modules():
     assert not loaded & {"numpy", "matplotlib", "pydrake", "py_trees", "owlready2", "cv2", "tqdm"}
 
 
+def test_campaigns_import_ray_only_when_asked_to():
+    loaded = top_level_modules_after("import executive.commands.sweep, executive.commands.eval, executive.sim_eval")
+    assert "ray" not in loaded
+
+
 def test_rank_imports_neither_drake_nor_matplotlib():
     loaded = top_level_modules_after(
         "from executive.cli import main\n"
