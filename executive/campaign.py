@@ -57,7 +57,7 @@ from executive.run_directory import RunDirectory, write_atomic
 log = logging.getLogger(__name__)
 
 STORE = "campaign.sqlite"
-STORE_FILES = (STORE, f"{STORE}-wal", f"{STORE}-shm")  # SQLite's write-ahead log beside it, until it closes
+STORE_FILES = (STORE, f"{STORE}-journal")  # SQLite's rollback journal is there while a commit is under way
 SCENARIOS, RESULTS, LOGS = "scenarios", "results", "logs"
 STORE_FORMAT = "objsearch-campaign"
 STORE_VERSION = 1
@@ -215,7 +215,9 @@ class CampaignStore:
 
     @staticmethod
     def _configure(connection: sqlite3.Connection) -> None:
-        connection.execute("PRAGMA journal_mode = WAL")  # a process killed mid-commit leaves the last commit
+        # A rollback journal, not WAL: a process killed mid-commit leaves the last commit all the same, and a
+        # reader watching the campaign (the sqlite3 shell) leaves no -wal/-shm files behind in DIR.
+        connection.execute("PRAGMA journal_mode = DELETE")
         connection.execute("PRAGMA synchronous = FULL")
 
     @staticmethod
