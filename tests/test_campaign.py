@@ -223,7 +223,7 @@ def test_local_processes_retry_a_dying_worker_once_then_record_a_crash(tmp_path)
 @pytest.mark.ray
 def test_ray_tasks_return_their_run_directory_and_retry_a_dying_worker_once(tmp_path):
     """A Ray task runs in a scratch directory of its node; its files come back to DIR, paths in them too."""
-    from ray import cloudpickle  # Ray's workers cannot import this test module: its missions go by value
+    cloudpickle = pytest.importorskip("ray.cloudpickle")  # Ray's workers cannot import this module: by value
 
     cloudpickle.register_pickle_by_value(sys.modules[__name__])
     try:
@@ -244,6 +244,7 @@ def test_the_backend_follows_the_options():
 def test_a_small_sweep_on_ray_equals_the_local_processes_one(tmp_path):
     """Four real Drake missions, each cut at 30 s of simulated time, on a local Ray instance the test starts
     (2 CPUs) and on 2 local processes: the same results, sample by sample."""
+    pytest.importorskip("ray")
     sweep = ["sweep", "--object", "Cup", "--samples", "4", "--seed", "0", "--order", "oracle", "--max-sim-time",
              "30", "--workers", "2"]
     assert main([*sweep, "--out", str(tmp_path / "local")]) == 0
