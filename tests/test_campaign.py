@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import sqlite3
 import subprocess
@@ -97,13 +98,21 @@ def test_a_sweep_killed_half_way_resumes_to_the_same_results(tmp_path, monkeypat
     assert len(resumed["backends"]) == 2 and resumed["samples"] == 6
 
 
-@pytest.fixture
-def fake_sweep(tmp_path, monkeypatch):
-    monkeypatch.setattr(executive.runner, "drake_robot", fake_robot_factory)
-    out = tmp_path / "sweep"
-    assert main(["sweep", "--object", "Cup", "--samples", "2", "--seed", "1", "--order", "oracle",
-                 "--out", str(out)]) == 0
+@pytest.fixture(scope="module")
+def finished_fake_sweep(tmp_path_factory):
+    out = tmp_path_factory.mktemp("finished") / "sweep"
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(executive.runner, "drake_robot", fake_robot_factory)
+        assert main(["sweep", "--object", "Cup", "--samples", "2", "--seed", "1", "--order", "oracle",
+                     "--out", str(out)]) == 0
     return out
+
+
+@pytest.fixture
+def fake_sweep(finished_fake_sweep, tmp_path, monkeypatch):
+    """A finished two-sample sweep of the tests' robot, a copy of its own for each test."""
+    monkeypatch.setattr(executive.runner, "drake_robot", fake_robot_factory)
+    return Path(shutil.copytree(finished_fake_sweep, tmp_path / "sweep", symlinks=True))
 
 
 @pytest.mark.parametrize("change, message", [
