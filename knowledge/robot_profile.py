@@ -2,8 +2,8 @@
 
 Everything that depends on the robot's body reads it from here — the building loader (where places
 stand, which doors the robot can pass), the occupancy grid (the footprint it plans with), the trees
-(how close to stand, when a logo is worth a closer look) and the simulation (the camera it renders,
-where it presses the elevator's call panel). Values are those of the project's PR2
+(how close to stand, when a logo is worth a closer look) and the simulation (the two head cameras it
+renders, where it presses the elevator's call panel). Values are those of the project's PR2
 (drake_models/pr2/pr2.urdf); tests/test_robot_profile.py checks them against the model's kinematics,
 so a changed model cannot silently disagree with the numbers the planners use.
 
@@ -111,31 +111,56 @@ class ArmProfile:
 
 @dataclass(frozen=True)
 class CameraProfile:
-    """The head camera: image size, field of view, ranges, and what its images can resolve."""
+    """A head camera: the optical frame it is mounted on, image size, field of view, ranges, and what its
+    images can resolve."""
 
-    width: int = 640  # pixels
-    height: int = 480
-    fov_y: float = math.radians(26.0)  # vertical field of view
-    clip_near: float = 0.05  # m
-    clip_far: float = 12.0
-    depth_min: float = 0.15
-    depth_max: float = 8.0
-    logo_reading_distance: float = 0.9  # m from the base: farther, SIFT cannot read a cup's 6.6 cm logo
+    frame: str  # its optical frame in the robot model (z forward, x right, y down)
+    width: int  # pixels
+    height: int
+    fov_y: float  # vertical field of view (rad)
+    clip_near: float  # m: the renderer draws nothing nearer
+    clip_far: float
+    depth_min: float  # m: the depth image holds no measurement nearer than this, nor beyond depth_max
+    depth_max: float
+    logo_reading_distance: float | None  # m from the base: farther, SIFT cannot read a cup's 6.6 cm logo
+                                         # in its images (None: it reads none at any distance the head sees)
 
     @property
     def fov_x(self) -> float:
         return 2 * math.atan(self.width / self.height * math.tan(self.fov_y / 2))
 
+    @property
+    def focal_px(self) -> float:
+        """Focal length in pixels (square pixels): how many pixels one metre spans one metre away."""
+        return self.height / 2 / math.tan(self.fov_y / 2)
+
+
+PROSILICA = CameraProfile(
+    frame="high_def_optical_frame", width=640, height=480, fov_y=math.radians(26.0), clip_near=0.05, clip_far=12.0,
+    depth_min=0.15, depth_max=8.0, logo_reading_distance=0.9)
+"""The PR2's high-definition head camera (the Prosilica GC2450 beside the stereo pair), read at 640 x 480 with
+a narrow field, for details: SIFT needs a cup's 6.6 cm logo to span about 75 px, which this camera gives up to
+about 0.9 m from the base (the head's distance to a tabletop from a place in front of it); at 1.1 m about 40 %
+of logos, at 1.4 m most, go unrecognised. Too narrow to search with: a tabletop takes 13-26 of its images."""
+
+KINECT = CameraProfile(
+    frame="head_mount_kinect_rgb_optical_frame", width=640, height=480, fov_y=math.radians(43.0), clip_near=0.05,
+    clip_far=12.0, depth_min=0.5, depth_max=4.5, logo_reading_distance=None)
+"""The head-mounted Kinect that TUM's PR2 carried on top of its head in the paper's time (registered RGB-D,
+640 x 480, 57 x 43 deg; depth from about 0.5 to 4.5 m): the camera the robot searches with. Its field
+holds a tabletop in a few images, and a 9 x 13 cm cup still spans 37 x 53 px at 1.5 m, enough for colour
+and shape; a logo spans under 70 px even at 0.6 m, too few for SIFT: logos are read with `PROSILICA`."""
+
 
 @dataclass(frozen=True)
 class DetectionRates:
-    """How reliably the detector sees an object that is in a camera image, by class and by horizontal
+    """How reliably the detector sees an object that is in an image of the search camera, by class and by horizontal
     distance from the base centre to the object: the rate of images in which an object of the class was
     reported within 10 cm of where it stood, measured on rendered images of the simulated PR2
     (`benchmarks/bench_sim.py --detection`; DETECTION_MEASURED says when and how).
 
     Between measured distances the rate is interpolated linearly; nearer than the first it is the
-    first's, farther than the last the last's, and beyond the depth camera's range it is 0 (the
+    first's, farther than the last the last's, and beyond the camera's depth range it is 0 (the
     detector checks an object's metric size from depth). A class that was not measured gets the mean
     of the measured ones."""
 
@@ -169,7 +194,8 @@ class DetectionRates:
 class RobotProfile:
     footprint: Footprint
     arm: ArmProfile
-    camera: CameraProfile = field(default_factory=CameraProfile)
+    camera: CameraProfile = PROSILICA  # reads details (a cup's logo) where a search found an object
+    search_camera: CameraProfile = KINECT  # searches: finds objects of a class anywhere on a top
     place_gap: float = 0.116  # m between the base's front edge and the furniture at a place
     place_clear_floor: float = 1.2  # m of free floor a place needs in front of the furniture
     grasp_standoff: float = 0.55  # m from the base centre to an object after a straight approach
@@ -179,7 +205,7 @@ class RobotProfile:
     grid_resolution: float = 0.1  # m per occupancy-grid cell
     base_speed: float = 0.8  # m/s the base drives at (the PR2's omnidirectional base tops out at 1.0 m/s)
     base_turn_rate: float = 1.0  # rad/s it turns on the spot at
-    detection: DetectionRates = field(default_factory=lambda: DETECTION_MEASURED)
+    detection: DetectionRates = field(default_factory=lambda: DETECTION_MEASURED)  # the search camera's
 
     @property
     def place_standoff(self) -> float:
@@ -197,16 +223,19 @@ class RobotProfile:
         return self.footprint.min_passage(self.grid_resolution)
 
 
-# Measured on 2026-12-16 by `DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_sim.py --detection
-# --samples 40 --seed 0`: the project's PR2 and detector, 40 images per class and distance, the object on a
-# 0.75 m table at a random yaw and bearing, the head aimed up to half the image's half-width beside it.
-# A cup is found in every image out to 5 m and in none from 6 m (too few pixels for its size check); a
-# sandwich in every image out to 3 m, then seen edge-on it fades out by 5 m.
+# The search camera's (the robot searches a top with it, so a miss is its miss; benchmarks/bench_sim.py
+# --detection measures the narrow camera's beside it). Measured on 2026-12-16 by `DRAKE_ALLOW_NETWORK=none
+# .venv/bin/python benchmarks/bench_sim.py --detection --samples 40 --seed 0`: the project's PR2 and detector,
+# 40 images per class and distance, the object on a 0.75 m table at a random yaw and bearing, the head aimed by
+# the robot's kinematics up to half the image's half-width beside it, the detector on the image alone. A cup is
+# found in every image out to 2.5 m, 88 % at 3 m and none from 3.5 m, a sandwich in every image out to 2 m,
+# 90 % at 2.5 m and none from 3 m: farther, the object covers fewer pixels than the detector's size check needs
+# (the narrow camera, 1.7 times the focal length, sees a cup to 5 m and a sandwich to 3 m). Never a wrong class.
 DETECTION_MEASURED = DetectionRates(
-    distances=(0.6, 0.9, 1.2, 1.6, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0),
-    rates={"Cup": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0),
-           "Sandwich": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.3, 0.225, 0.0, 0.0, 0.0)},
-    depth_max=CameraProfile().depth_max,
+    distances=(0.6, 0.9, 1.2, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0),
+    rates={"Cup": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.875, 0.0, 0.0, 0.0, 0.0),
+           "Sandwich": (1.0, 1.0, 1.0, 1.0, 1.0, 0.9, 0.0, 0.0, 0.0, 0.0, 0.0)},
+    depth_max=KINECT.depth_max,
 )
 
 PR2 = RobotProfile(
