@@ -230,10 +230,12 @@ class Robot(abc.ABC):
         """
 
     @abc.abstractmethod
-    def find_stance(self, target: tuple[float, float, float], surface: Surface | None) -> RobotAction:
+    def find_stance(self, target: tuple[float, float, float], surface: Surface | None,
+                    object_class: str | None = None) -> RobotAction:
         """Where the base can stand so that the arm reaches `target` (on `surface`, if given, else on
-        whatever the map says is under it); result: the PlanarPose nearest by path, or UNREACHABLE
-        with a message saying why no side of the furniture works."""
+        whatever the map says is under it): a detection's position of an `object_class` to grasp there, or,
+        holding something (`object_class` None), where its bottom goes; result: the PlanarPose nearest by
+        path, or UNREACHABLE with a message saying why no side of the furniture works."""
 
     @abc.abstractmethod
     def plan_grasp(self, detection: Detection) -> RobotAction:

@@ -81,8 +81,9 @@ class CostMeter(Robot):
         self.costs_at_perception.append(self._robot.stats().travel_distance + self.ride_cost)
         return self._robot.perceive(target, query)
 
-    def find_stance(self, target: tuple[float, float, float], surface: Surface | None) -> RobotAction:
-        return self._robot.find_stance(target, surface)
+    def find_stance(self, target: tuple[float, float, float], surface: Surface | None,
+                    object_class: str | None = None) -> RobotAction:
+        return self._robot.find_stance(target, surface, object_class)
 
     def plan_grasp(self, detection: Detection) -> RobotAction:
         return self._robot.plan_grasp(detection)

@@ -26,8 +26,11 @@ elbow folded to its limit) plus the grasp's straight approach (the pre-grasp lie
 the shoulder), so the arm grasps at horizontal distances between sqrt(inner² - dz²) and
 sqrt(reach² - dz²). A point is admissible when some stance puts a shoulder within that band: within
 the outer distance of a shoulder segment, and, where it is nearer than the inner one, with the base
-stepped back from the face (the loader's free floor leaves room for that). (tests/test_placement.py
-checks the rule against Drake's grasp IK.)
+stepped back from the face (the loader's free floor leaves room for that). An object grasped from above
+(`from_above`: flat objects, knobs) is reached by the wrist, the hand's length above the grasp point, its
+pre-grasp `approach` higher still: the torso brings the shoulder nearest the middle of the two, the band is
+that of the arm without its hand, with dz the larger of the two offsets. (tests/test_placement.py checks
+the rule against Drake's grasp IK.)
 
 Sampling is uniform by area over the admissible points of all support surfaces of the building:
 a top is chosen with probability proportional to its inset area and a point uniformly on it, and
@@ -187,19 +190,24 @@ def is_support_furniture(semantic_map: SemanticMap, piece: Furniture) -> bool:
     return any(semantic_map.hierarchy.any_is_a(piece.types, cls) for cls in SUPPORT_CLASSES)
 
 
-def torso_and_reach(top_above_floor: float, grasp_height: float, approach: float) -> tuple[float, Interval]:
+def torso_and_reach(top_above_floor: float, grasp_height: float, approach: float,
+                    from_above: bool = False) -> tuple[float, Interval]:
     """The torso lift that brings the shoulder nearest the grasp point, and the horizontal distances from
     the shoulder at which the arm grasps there: out to its stretched reach, in to its folded reach plus
-    the straight approach (the pre-grasp lies `approach` nearer the shoulder than the grasp)."""
+    the straight approach (the pre-grasp lies `approach` nearer the shoulder than the grasp). From above,
+    the wrist's point between grasp and pre-grasp stands for the grasp point, and the hand is not reach."""
     arm = PR2.arm
     low, high = arm.torso_travel
-    wanted = top_above_floor + grasp_height - arm.shoulder_height
+    raised = arm.hand + approach / 2 if from_above else 0.0
+    wanted = top_above_floor + grasp_height + raised - arm.shoulder_height
     torso = min(max(wanted, low), high)
-    dz = abs(wanted - torso)
+    dz = abs(wanted - torso) + (approach / 2 if from_above else 0.0)
 
     def horizontal(distance: float) -> float:
         return math.sqrt(max(distance ** 2 - dz ** 2, 0.0))
 
+    if from_above:
+        return torso, Interval(horizontal(arm.folded_reach - arm.hand), horizontal(arm.reach - arm.hand))
     return torso, Interval(horizontal(arm.folded_reach + approach), horizontal(arm.reach))
 
 
@@ -210,9 +218,11 @@ def max_step_back() -> float:
     return PR2.place_clear_floor - footprint.length / 2 - footprint.margin - PR2.place_standoff
 
 
-def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: float) -> list[SupportSurface]:
+def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: float,
+                     from_above: bool = False) -> list[SupportSurface]:
     """Every support surface of the building with at least one stance (map order); `grasp_height`: where the
-    gripper holds the object above its bottom, `approach`: the length of the grasp's straight approach."""
+    gripper holds the object above its bottom, `approach`: the length of the grasp's straight approach,
+    `from_above`: whether the grasp comes from above."""
     surfaces = []
     for piece in semantic_map.furniture:
         if not is_support_furniture(semantic_map, piece):
@@ -229,7 +239,7 @@ def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: f
                        for interval in _free_stances(face, room, others)
                        for track in _shoulder_tracks(face, interval))
         if tracks:
-            torso, reach = torso_and_reach(top_above_floor, grasp_height, approach)
+            torso, reach = torso_and_reach(top_above_floor, grasp_height, approach, from_above)
             surfaces.append(SupportSurface(piece, level.floor_number, torso, reach, tracks))
     return surfaces
 
@@ -358,8 +368,9 @@ def sample_generator(seed: int, index: int) -> np.random.Generator:
 class PlacementSampler:
     """Draws admissible points uniformly by area over a building's support surfaces."""
 
-    def __init__(self, semantic_map: SemanticMap, grasp_height: float, approach: float):
-        self.surfaces = [s for s in support_surfaces(semantic_map, grasp_height, approach) if s.inset_area > 0]
+    def __init__(self, semantic_map: SemanticMap, grasp_height: float, approach: float, from_above: bool = False):
+        self.surfaces = [s for s in support_surfaces(semantic_map, grasp_height, approach, from_above)
+                         if s.inset_area > 0]
         if not self.surfaces:
             raise PlacementError(f"{semantic_map.name}: no support furniture (tables, desks, counters, shelves, "
                                  f"cupboards with tops {TOP_HEIGHTS[0]}-{TOP_HEIGHTS[1]} m high) has a face "

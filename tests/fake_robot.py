@@ -239,7 +239,8 @@ class FakeRobot(Robot):
         return Detection(o.object_class, 0.9, o.position, o.logo if readable else None,
                          25.0 if o.logo and readable else 0.0, image)
 
-    def find_stance(self, target: tuple[float, float, float], surface: Surface | None) -> RobotAction:
+    def find_stance(self, target: tuple[float, float, float], surface: Surface | None,
+                    object_class: str | None = None) -> RobotAction:
         def finish() -> PlanarPose:
             if self.stance_distance > self.reach or not self._reachable(target, math.inf):
                 raise _Fail(FailureReason.UNREACHABLE)

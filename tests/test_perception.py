@@ -12,7 +12,8 @@ import cv2
 import numpy as np
 import pytest
 
-from executive.drake.object_models import CUP, SANDWICH, TEXTURE_DIR, ObjectModelError, object_model_sdf
+from executive.drake.object_classes import object_model_sdf
+from executive.drake.object_models import CUP, SANDWICH, TEXTURE_DIR, ObjectModelError
 from executive.drake.perception import PerceptionError, Perceiver
 from executive.robot import ObjectQuery
 from executive.world_spec import WorldObject

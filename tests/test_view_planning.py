@@ -20,7 +20,7 @@ from executive.world_spec import WorldObject  # noqa: E402
 from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size  # noqa: E402
 from knowledge.robot_profile import PR2  # noqa: E402
 from knowledge.semantic_map import SemanticMap, TypeHierarchy  # noqa: E402
-from executive.drake.object_models import class_extent  # noqa: E402
+from executive.drake.object_classes import class_extent  # noqa: E402
 from tests.drake_helpers import make_robot, run  # noqa: E402
 
 pytestmark = pytest.mark.drake

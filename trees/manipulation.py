@@ -122,8 +122,10 @@ class WithinReach(py_trees.behaviours.CheckBlackboardVariableValue):
 
 
 # What the arm reaches for, from the mission context and a reader of the blackboard keys a leaf reads:
-# the point, and the surface it is on (None: whatever the map says is under it).
-TargetOf = Callable[[MissionContext, Callable[[str], Any]], tuple[tuple[float, float, float], Surface | None]]
+# the point, the surface it is on (None: whatever the map says is under it) and the class of the object
+# to grasp there (None: putting down what the gripper holds).
+TargetOf = Callable[[MissionContext, Callable[[str], Any]],
+                    tuple[tuple[float, float, float], Surface | None, str | None]]
 
 
 class FindStance(RobotActionLeaf):
@@ -140,13 +142,13 @@ class FindStance(RobotActionLeaf):
         self._none_from: tuple[tuple[float, float, float], PlanarPose, str] | None = None  # target, pose, why
 
     def start(self) -> RobotAction | Status:
-        self._target, surface = self.target_of(self.context, self.bb.get)
+        self._target, surface, object_class = self.target_of(self.context, self.bb.get)
         if self._none_from is not None and self._none_from[0] == self._target and \
                 _same_stance(self._none_from[1], self.context.robot.pose()):
             return self.fail(FailureReason.UNREACHABLE.value, self._none_from[2])
         self.doing = "finding where to stand to reach ({:.2f}, {:.2f}, {:.2f})".format(*self._target) + \
             (f" on {surface.name}" if surface is not None and surface.name else "")
-        return self.context.robot.find_stance(self._target, surface)
+        return self.context.robot.find_stance(self._target, surface, object_class)
 
     def succeeded(self, result: PlanarPose) -> Status:
         self.bb.set(keys.STANCE, result)
@@ -320,14 +322,14 @@ class PutDown(RobotActionLeaf):
 
 
 def _grasp_target(context: MissionContext, read: Callable[[str], Any]) -> tuple[tuple[float, float, float],
-                                                                               Surface | None]:
+                                                                               Surface | None, str | None]:
     target: keys.SeenObject = read(keys.TARGET)
-    return target.detection.position, supporting_surface(context, target.name)
+    return target.detection.position, supporting_surface(context, target.name), target.detection.object_class
 
 
 def _put_down_target(context: MissionContext, read: Callable[[str], Any]) -> tuple[tuple[float, float, float],
-                                                                                  Surface | None]:
-    return read(keys.PUT_DOWN), read(keys.DELIVERY).surface
+                                                                                  Surface | None, str | None]:
+    return read(keys.PUT_DOWN), read(keys.DELIVERY).surface, None
 
 
 def _with_base_moves(name: str, attempt: Sequence[py_trees.behaviour.Behaviour],

@@ -31,7 +31,7 @@ from trees.strategies import STRATEGIES
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("sweep", help=SUBCOMMANDS["sweep"],
                                    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--object", required=True, metavar="CLASS", help="what to fetch: Cup or Sandwich (or a term)")
+    parser.add_argument("--object", required=True, metavar="CLASS", help="what to fetch: a class the simulation models (executive/drake/object_classes.py) or a term")
     parser.add_argument("--samples", required=True, type=int, metavar="N", help="number of missions")
     parser.add_argument("--seed", type=int, default=0, help="seed of the draws (default 0)")
     parser.add_argument("--map", type=Path, metavar="FILE", help="building (YAML); default: the project's building")
@@ -68,17 +68,15 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
     except (*INPUT_ERRORS, UnknownTermError) as error:
         raise InputError(str(error)) from None
     from executive.drake.grasp_planner import GraspSettings  # Drake: only once the options are known good
-    from executive.drake.object_models import ObjectModelError, object_model_sdf
-    from executive.drake.world import grasp_height
-    from executive.world_spec import WorldObject
+    from executive.drake.object_classes import CLASSES, TOP
 
+    entry = CLASSES.get(concept)
+    if entry is None:
+        raise InputError(f"--object {args.object}: the simulation has no model of {concept} (it models "
+                         f"{', '.join(CLASSES)})")
     try:
-        object_model_sdf(WorldObject("probe", concept, (0.0, 0.0, 0.0)))
-    except ObjectModelError:
-        raise InputError(f"--object {args.object}: the simulation has no model of {concept} (it models Cup and "
-                         f"Sandwich)") from None
-    try:
-        sampler = PlacementSampler(kb.map, grasp_height(concept), GraspSettings().pregrasp_offset)
+        sampler = PlacementSampler(kb.map, entry.grasp.height, GraspSettings().pregrasp_offset,
+                                   from_above=entry.grasp.kind == TOP)
     except PlacementError as error:
         raise InputError(f"--map {args.map or 'default'}: {error}") from None
     settings = SweepSettings(concept, args.samples, args.seed, args.out, args.map, args.commonsense, args.workers,

@@ -26,7 +26,8 @@ from executive.drake.camera import (NARROW_CAMERA, SEARCH_CAMERA, CameraFrame, a
                                     look_at)
 from executive.drake.grasp_planner import GraspPlanner
 from executive.drake.models import make_parser
-from executive.drake.object_models import CUP, object_model_sdf
+from executive.drake.object_classes import object_model_sdf
+from executive.drake.object_models import CUP
 from executive.drake.perception import Perceiver
 from executive.robot import NARROW, SEARCH, ObjectQuery
 from executive.world_spec import WorldObject

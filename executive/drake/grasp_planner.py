@@ -6,9 +6,12 @@ shapes copied from their visuals, because the simulation model gives collision g
 base only; the robot's own pairs are filtered out (in the nominal pose many of them touch), so the
 minimum-distance constraint only keeps the arm away from furniture.
 
-A plan is a side grasp: the tool frame at the object's centre, its x axis (the approach) within a
-cone around the horizontal line from the shoulder, its z axis vertical so the fingers close
-horizontally. The pre-grasp is the same orientation 10 cm back along the approach.
+A plan is a side or a top grasp (the object's class says which, executive/drake/object_classes.py), the
+tool frame at the class's grasp point. A side grasp's x axis (the approach) lies within a cone around the
+horizontal line from the shoulder, its z axis vertical so the fingers close horizontally; the pre-grasp is
+the same orientation 10 cm back along the approach. A top grasp's x axis points down (the fingers still
+close horizontally, at any heading), the pre-grasp 10 cm above: what the arm must reach is then the wrist,
+the hand's length above the tool frame.
 
 The torso height is part of the plan (`plan_with_torso`): heights that put the shoulder level with or
 just above the target come first (the arm then reaches farthest, with the forearm level), then higher
@@ -47,6 +50,7 @@ from pydrake.solvers import SnoptSolver, Solve, SolverOptions
 from pydrake.systems.framework import DiagramBuilder
 
 from executive.drake.models import ARM_JOINTS, add_arm_collision, add_pr2
+from executive.drake.object_classes import SIDE, TOP, up_in_tool
 from executive.robot import FailureReason, GraspPlan
 from knowledge.model import Pose, Size
 from knowledge.robot_profile import PR2
@@ -91,10 +95,20 @@ class GraspPlanResult:
 
 @dataclass(frozen=True)
 class HeldShape:
-    """What the gripper holds, as the carry IK sees it: a cylinder about the tool frame's z axis."""
+    """What the gripper holds, as the carry IK sees it: an upright cylinder about the grasp point."""
 
     radius: float  # m: the object's footprint radius about the grasp point
-    height: float  # m: its height, centred on the tool frame (objects are held at their middle)
+    height: float  # m: its height
+    grasp_height: float | None = None  # m: the tool frame above its bottom (None: at its middle)
+    kind: str = SIDE  # the grasp that holds it
+
+    def in_tool(self) -> RigidTransform:
+        """The cylinder's pose in the tool frame: its axis along the tool's up axis, its middle
+        `height / 2 - grasp_height` above the tool frame."""
+        above = self.height / 2 - (self.height / 2 if self.grasp_height is None else self.grasp_height)
+        if self.kind == SIDE:
+            return RigidTransform([0.0, 0.0, above])
+        return RigidTransform(RotationMatrix.MakeYRotation(math.pi / 2), [-above, 0.0, 0.0])
 
 
 @dataclass(frozen=True)
@@ -130,9 +144,9 @@ class GraspPlanner:
         self._q_default = self.plant.GetPositions(self._plant_context).copy()
         torso = self.plant.GetJointByName("torso_lift_joint", self._robot)
         self.torso_range = (float(torso.position_lower_limits()[0]), float(torso.position_upper_limits()[0]))
-        self._lift_offset, self._arm_length, self._nominal_drop = {}, {}, {}
+        self._lift_offset, self._arm_length, self._hand, self._nominal_drop = {}, {}, {}, {}
         for arm in ("r", "l"):
-            self._lift_offset[arm], self._arm_length[arm] = self._measure_arm(arm)
+            self._lift_offset[arm], self._arm_length[arm], self._hand[arm] = self._measure_arm(arm)
             origin = (0.0, 0.0, 0.0, 0.0)
             self._nominal_drop[arm] = float(self.shoulder_position(origin, 0.0, arm)[2]
                                             - self.tool_position(origin, 0.0, nominal_arm(arm), arm)[2])
@@ -147,16 +161,18 @@ class GraspPlanner:
         """Collision copies of the arm links' visuals, where a link has no collision geometry."""
         return add_arm_collision(self.plant, self.scene_graph.model_inspector(), self._robot, arm, ProximityProperties())
 
-    def _measure_arm(self, arm: str) -> tuple[float, float]:
-        """Shoulder pan axis -> lift axis offset and lift axis -> tool frame length, the arm stretched
-        (all its joints at zero): the reach the planner's quick rejection uses, from the model itself."""
+    def _measure_arm(self, arm: str) -> tuple[float, float, float]:
+        """Shoulder pan axis -> lift axis offset, lift axis -> tool frame length and wrist flex axis -> tool
+        frame length, the arm stretched (all its joints at zero): the reach the planner's quick rejection
+        uses, from the model itself."""
         q = self._q_default.copy()
         q[self._arm_indices(arm)] = 0.0
         self.plant.SetPositions(self._plant_context, q)
         at = lambda name: self.plant.GetFrameByName(f"{arm}_{name}", self._robot).CalcPoseInWorld(  # noqa: E731
             self._plant_context).translation()
         pan, lift, tool = at("shoulder_pan_link"), at("shoulder_lift_link"), at("gripper_tool_frame")
-        return float(np.linalg.norm((lift - pan)[:2])), float(np.linalg.norm(tool - lift))
+        wrist = at("wrist_flex_link")
+        return float(np.linalg.norm((lift - pan)[:2])), float(np.linalg.norm(tool - lift)), float(np.linalg.norm(tool - wrist))
 
     def _filter_robot_pairs(self) -> None:
         """Ignore robot-robot pairs, and drop the base's proximity role: it stands still while planning."""
@@ -214,24 +230,31 @@ class GraspPlanner:
         return frame.CalcPoseInWorld(self._plant_context).translation()
 
     def reach_shortfall(self, base_pose: tuple[float, float, float, float], torso_height: float,
-                        target: Sequence[float], arm: str = "r") -> float:
+                        target: Sequence[float], arm: str = "r", kind: str = SIDE) -> float:
         """How far (m) `target` lies beyond the arm's reach; <= 0 when the stretched arm could get there.
 
         The lift axis sits `lift_offset` out from the pan axis, turned toward the target at best, and the
-        tool frame is at most the stretched arm's length from it: a bound no configuration can beat.
+        tool frame is at most the stretched arm's length from it: a bound no configuration can beat. For a
+        top grasp the wrist, the hand's length above the target, must be within the arm's length without it.
         """
         shoulder = self.shoulder_position(base_pose, torso_height, arm)
         d = np.asarray(target, dtype=float) - shoulder
-        return float(math.hypot(math.hypot(d[0], d[1]) - self._lift_offset[arm], d[2]) - self._arm_length[arm])
+        length = self._arm_length[arm]
+        if kind == TOP:
+            d[2] += self._hand[arm]
+            length -= self._hand[arm]
+        return float(math.hypot(math.hypot(d[0], d[1]) - self._lift_offset[arm], d[2]) - length)
 
     def torso_heights(self, base_pose: tuple[float, float, float, float], target: Sequence[float],
-                      arm: str = "r", current: float | None = None) -> list[float]:
+                      arm: str = "r", current: float | None = None, kind: str = SIDE) -> list[float]:
         """Torso heights to try for `target`, the most comfortable first: the shoulder level with the
         target, then heights with the shoulder above it (nearest first), then below it (nearest first).
         The `current` height goes first when it already puts the shoulder above the target by no more
-        than the nominal posture drops the tool below the shoulder: the lift is slow, and not needed."""
+        than the nominal posture drops the tool below the shoulder: the lift is slow, and not needed. For a
+        top grasp, the wrist (the hand's length above the target) stands for the target."""
         lo, hi = self.torso_range
-        exactly_level = lo + target[2] - self.shoulder_position(base_pose, lo, arm)[2]
+        reach_z = target[2] + (self._hand[arm] if kind == TOP else 0.0)
+        exactly_level = lo + reach_z - self.shoulder_position(base_pose, lo, arm)[2]
         level = float(np.clip(exactly_level, lo, hi))
         samples = np.linspace(lo, hi, self.settings.torso_samples)
         heights = [level] + [float(h) for h in samples if abs(h - level) > 1e-3]
@@ -243,12 +266,12 @@ class GraspPlanner:
 
     def plan_with_torso(self, base_pose: tuple[float, float, float, float],
                         object_position: tuple[float, float, float], obstacles: Sequence[tuple[Pose, Size]] = (),
-                        arm: str = "r", current: float | None = None) -> GraspPlanResult:
+                        arm: str = "r", current: float | None = None, kind: str = SIDE) -> GraspPlanResult:
         """`plan` at the first torso height (in `torso_heights` order) that works."""
         start = time.perf_counter()
         failures = []
-        for torso in self.torso_heights(base_pose, object_position, arm, current):
-            result = self.plan(base_pose, torso, object_position, obstacles, arm)
+        for torso in self.torso_heights(base_pose, object_position, arm, current, kind):
+            result = self.plan(base_pose, torso, object_position, obstacles, arm, kind)
             if result.plan is not None:
                 plan = dataclasses.replace(result.plan, solve_time=time.perf_counter() - start)
                 return GraspPlanResult(plan, None, f"{result.message} (torso {torso:.2f} m)")
@@ -259,8 +282,8 @@ class GraspPlanner:
 
     def plan(self, base_pose: tuple[float, float, float, float], torso_height: float,
              object_position: tuple[float, float, float], obstacles: Sequence[tuple[Pose, Size]] = (),
-             arm: str = "r") -> GraspPlanResult:
-        """Pre-grasp and grasp configurations of `arm` for an object centred at `object_position`.
+             arm: str = "r", kind: str = SIDE) -> GraspPlanResult:
+        """Pre-grasp and grasp configurations of `arm` for a `kind` grasp with the tool at `object_position`.
 
         base_pose: (x, y, z, theta) of the base joints; torso_height: the torso lift joint.
         Fails with UNREACHABLE (and says why) so that the caller can move the base and retry.
@@ -270,20 +293,23 @@ class GraspPlanner:
         start = time.perf_counter()
         target = np.asarray(object_position, dtype=float)
         where = f"({target[0]:.2f}, {target[1]:.2f}, {target[2]:.2f})"
-        shortfall = self.reach_shortfall(base_pose, torso_height, target, arm)
+        shortfall = self.reach_shortfall(base_pose, torso_height, target, arm, kind)
         if shortfall > self.settings.position_tolerance:
             return GraspPlanResult(None, FailureReason.UNREACHABLE,
                                    f"object at {where} is {shortfall:.2f} m beyond the {arm} arm's reach "
                                    f"from the shoulder (arm {self._arm_length[arm]:.2f} m)")
         shoulder = self.shoulder_position(base_pose, torso_height, arm)
-        approach = target[:2] - shoulder[:2]
-        if np.linalg.norm(approach) < 0.05:
-            return GraspPlanResult(None, FailureReason.UNREACHABLE, "object directly above or below the shoulder")
-        approach = np.append(approach / np.linalg.norm(approach), 0.0)
+        if kind == TOP:
+            approach = np.array([0.0, 0.0, -1.0])
+        else:
+            approach = target[:2] - shoulder[:2]
+            if np.linalg.norm(approach) < 0.05:
+                return GraspPlanResult(None, FailureReason.UNREACHABLE, "object directly above or below the shoulder")
+            approach = np.append(approach / np.linalg.norm(approach), 0.0)
         q_fixed = self.plant.GetPositions(self._plant_context).copy()
         obstacle_ids = self._add_obstacles(obstacles, arm)
         try:
-            path, failure = self._grasp_path(q_fixed, arm, target, approach)
+            path, failure = self._grasp_path(q_fixed, arm, target, approach, kind)
         finally:
             self._remove_obstacles(obstacle_ids)
         elapsed = time.perf_counter() - start
@@ -295,11 +321,13 @@ class GraspPlanner:
         plan = GraspPlan(arm, tuple(float(v) for v in target), trajectory, float(torso_height), elapsed)
         return GraspPlanResult(plan, None, f"grasp planned in {elapsed * 1e3:.0f} ms")
 
-    def _grasp_path(self, q_fixed: np.ndarray, arm: str, target: np.ndarray,
-                    approach: np.ndarray) -> tuple[list[np.ndarray] | None, str]:
-        """Full configurations pre-grasp ... grasp, or None and why not."""
+    def _grasp_path(self, q_fixed: np.ndarray, arm: str, target: np.ndarray, approach: np.ndarray,
+                    kind: str) -> tuple[list[np.ndarray] | None, str]:
+        """Full configurations pre-grasp ... grasp, or None and why not. A side grasp's approach keeps to a
+        cone about its horizontal line; a top grasp's is the tool's up axis, which every pose keeps."""
         where = f"({target[0]:.2f}, {target[1]:.2f}, {target[2]:.2f})"
-        q_grasp, attempts = self._solve(q_fixed, arm, target, approach, seed_q=None)
+        cone, up = (approach if kind == SIDE else None), up_in_tool(kind)
+        q_grasp, attempts = self._solve(q_fixed, arm, target, cone, seed_q=None, up=up)
         if q_grasp is None:
             return None, f"no collision-free grasp pose of the {arm} arm for an object at {where} ({attempts} IK attempts)"
         # Pre-grasp, then points along the straight approach, each seeded by its neighbour.
@@ -307,7 +335,7 @@ class GraspPlanner:
         path = [q_grasp]
         for k in range(1, steps + 1):
             point = target - self.settings.pregrasp_offset * k / steps * approach
-            q, _ = self._solve(q_fixed, arm, point, approach, seed_q=path[0])
+            q, _ = self._solve(q_fixed, arm, point, cone, seed_q=path[0], up=up)
             if q is None:
                 stage = "pre-grasp pose" if k == steps else "straight approach"
                 return None, f"no collision-free {stage} of the {arm} arm for an object at {where}"
@@ -318,7 +346,8 @@ class GraspPlanner:
 
     def carry_configuration(self, arm: str, held: HeldShape, near: Sequence[float]) -> tuple[float, ...] | None:
         """Arm joints that hold `held` upright over the base, as near `near` (where the arm is) as the
-        constraints allow, so that the move there sweeps little; None when no such posture exists.
+        constraints allow, so that the move there sweeps little; None when no such posture exists. Upright:
+        the tool's up axis for the grasp that holds it (`held.kind`) vertical.
 
         Solved with the torso all the way down, where the base's top is nearest: the same joints then
         keep the object clear of the base at any torso height, so the torso may move while carrying.
@@ -328,7 +357,7 @@ class GraspPlanner:
         keep_out = self._register_keep_out(arm)
         held_id = self._register_held(arm, held)
         try:
-            solution = self._solve_carry_ik(q_fixed, arm, np.asarray(near, dtype=float))
+            solution = self._solve_carry_ik(q_fixed, arm, np.asarray(near, dtype=float), up_in_tool(held.kind))
         finally:
             self._remove_obstacles([*keep_out, held_id])
         LOG.info("carry posture of the %s arm: %s in %.0f ms", arm, "found" if solution is not None else "none",
@@ -336,7 +365,7 @@ class GraspPlanner:
         return solution
 
     def fold(self, base_pose: tuple[float, float, float, float], torso_height: float, start: Sequence[float],
-             end: Sequence[float], arm: str = "r") -> list[tuple[float, ...]]:
+             end: Sequence[float], arm: str = "r", kind: str = SIDE) -> list[tuple[float, ...]]:
         """Arm configurations from `start` (the tool over the base's front edge) to `end` (the carry posture)
         that never take the tool farther ahead than it starts, so that what it holds stays over the base:
         `[end]` when moving the joints straight there does, else with via points, each halfway between its
@@ -352,7 +381,7 @@ class GraspPlanner:
                 return [b]
             middle = (self.tool_position(base_pose, torso_height, a, arm)
                       + self.tool_position(base_pose, torso_height, b, arm)) / 2
-            via = self.waypoint(base_pose, torso_height, middle, a, arm)
+            via = self.waypoint(base_pose, torso_height, middle, a, arm, kind)
             if via is None:
                 LOG.warning("no via point while folding the %s arm at %s", arm, np.round(middle, 2))
                 return [b]
@@ -398,7 +427,8 @@ class GraspPlanner:
         """The held object as a cylinder on the gripper, centred on the tool frame, clear of nothing on the arm."""
         tool = self.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self._robot)
         frame_id = self.plant.GetBodyFrameIdOrThrow(tool.body().index())
-        instance = GeometryInstance(tool.GetFixedPoseInBodyFrame(), Cylinder(held.radius, held.height), "held_object")
+        instance = GeometryInstance(tool.GetFixedPoseInBodyFrame() @ held.in_tool(), Cylinder(held.radius, held.height),
+                                    "held_object")
         instance.set_proximity_properties(ProximityProperties())
         held_id = self.scene_graph.RegisterGeometry(self._sg_context, self.plant.get_source_id(), frame_id, instance)
         arms = [g for ids in self._arm_geometries.values() for g in ids]
@@ -406,7 +436,8 @@ class GraspPlanner:
             CollisionFilterDeclaration().ExcludeBetween(GeometrySet([held_id]), GeometrySet(arms)))
         return held_id
 
-    def _solve_carry_ik(self, q_fixed: np.ndarray, arm: str, near: np.ndarray) -> tuple[float, ...] | None:
+    def _solve_carry_ik(self, q_fixed: np.ndarray, arm: str, near: np.ndarray,
+                        up: tuple[float, float, float]) -> tuple[float, ...] | None:
         """The posture nearest `near` that meets the carry constraints, solved toward `near` from `near` and
         from each of CARRY_POSTURES; failing that, toward each of CARRY_POSTURES from itself (the one
         nearest `near` wins); failing that, toward `near` from random postures."""
@@ -418,7 +449,7 @@ class GraspPlanner:
         for attempts, first_will_do in ((toward_near, True), (toward_postures, False), (at_random, True)):
             found = []
             for nominal, seed in attempts:
-                q = self._carry_attempt(q_fixed, arm, nominal, seed)
+                q = self._carry_attempt(q_fixed, arm, nominal, seed, up)
                 if q is not None:
                     found.append(q)
                     if first_will_do:
@@ -427,9 +458,10 @@ class GraspPlanner:
                 return tuple(float(v) for v in min(found, key=lambda q: float(np.linalg.norm(q - near))))
         return None
 
-    def _carry_attempt(self, q_fixed: np.ndarray, arm: str, nominal: np.ndarray, seed: np.ndarray) -> np.ndarray | None:
+    def _carry_attempt(self, q_fixed: np.ndarray, arm: str, nominal: np.ndarray, seed: np.ndarray,
+                       up: tuple[float, float, float]) -> np.ndarray | None:
         arm_idx = self._arm_indices(arm)
-        prog, q = self._carry_ik(q_fixed, arm, nominal)
+        prog, q = self._carry_ik(q_fixed, arm, nominal, up)
         guess = q_fixed.copy()
         guess[arm_idx] = seed
         result = Solve(prog, guess, self._options)
@@ -441,7 +473,7 @@ class GraspPlanner:
             return solution[arm_idx]
         return None
 
-    def _carry_ik(self, q_fixed: np.ndarray, arm: str, nominal: np.ndarray):
+    def _carry_ik(self, q_fixed: np.ndarray, arm: str, nominal: np.ndarray, up: tuple[float, float, float]):
         """The carry IK program: only the arm moves, the tool upright, everything clear of the keep-out
         geometry, the posture near `nominal`."""
         s = self.settings
@@ -456,7 +488,7 @@ class GraspPlanner:
         prog.AddBoundingBoxConstraint(lower, upper, q[arm_idx])
         tool = self.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self._robot)
         world = self.plant.world_frame()
-        ik.AddAngleBetweenVectorsConstraint(tool, [0.0, 0.0, 1.0], world, [0.0, 0.0, 1.0], 0.0, s.vertical_tolerance)
+        ik.AddAngleBetweenVectorsConstraint(tool, up, world, [0.0, 0.0, 1.0], 0.0, s.vertical_tolerance)
         # on the arm's own side of the base, so that the arm never reaches across in front of the torso
         side = [-np.inf, 0.0] if arm == "r" else [0.0, np.inf]
         ik.AddPositionConstraint(tool, np.zeros(3), world, [-np.inf, side[0], -np.inf], [np.inf, side[1], np.inf])
@@ -465,14 +497,14 @@ class GraspPlanner:
         return prog, q
 
     def waypoint(self, base_pose: tuple[float, float, float, float], torso_height: float, point: Sequence[float],
-                 seed: Sequence[float], arm: str = "r") -> tuple[float, ...] | None:
-        """Arm joints with the tool upright at `point` (any heading), solved from `seed` (where the arm
-        is coming from): the via points between a plan's ends and the carry posture."""
+                 seed: Sequence[float], arm: str = "r", kind: str = SIDE) -> tuple[float, ...] | None:
+        """Arm joints with the tool at `point` (any heading), its up axis for a `kind` grasp vertical, solved
+        from `seed` (where the arm is coming from): the via points between a plan's ends and the carry posture."""
         q_fixed = self._set_fixed_joints(base_pose, torso_height)
         arm_idx = self._arm_indices(arm)
         seed_q = q_fixed.copy()
         seed_q[arm_idx] = seed
-        q, _ = self._solve(q_fixed, arm, np.asarray(point, dtype=float), None, seed_q)
+        q, _ = self._solve(q_fixed, arm, np.asarray(point, dtype=float), None, seed_q, up_in_tool(kind))
         return None if q is None else tuple(float(v) for v in q[arm_idx])
 
     def tool_position(self, base_pose: tuple[float, float, float, float], torso_height: float,
@@ -487,9 +519,10 @@ class GraspPlanner:
     # -- IK ---------------------------------------------------------------------------------------
 
     def _ik(self, q_fixed: np.ndarray, arm: str, target: np.ndarray, approach: np.ndarray | None,
-            nominal: np.ndarray, weight: float, with_clearance: bool, level_forearm: bool):
+            nominal: np.ndarray, weight: float, with_clearance: bool, level_forearm: bool,
+            up: tuple[float, float, float]):
         """The IK program: fixed base, torso, head and other arm; tool pose constraints (the approach
-        direction only where given); posture cost."""
+        cone only where given, the tool's `up` axis vertical); posture cost."""
         s = self.settings
         ik = InverseKinematics(self.plant, self._plant_context, with_joint_limits=True)
         q = ik.q()
@@ -506,7 +539,7 @@ class GraspPlanner:
         ik.AddPositionConstraint(tool, np.zeros(3), world, target - tol, target + tol)
         if approach is not None:
             ik.AddAngleBetweenVectorsConstraint(tool, [1.0, 0.0, 0.0], world, approach, 0.0, s.approach_cone)
-        ik.AddAngleBetweenVectorsConstraint(tool, [0.0, 0.0, 1.0], world, [0.0, 0.0, 1.0], 0.0, s.vertical_tolerance)
+        ik.AddAngleBetweenVectorsConstraint(tool, up, world, [0.0, 0.0, 1.0], 0.0, s.vertical_tolerance)
         # Keep the elbow and wrist no lower than the tool: the forearm then runs level or slopes down
         # towards the object, the cheap kinematic way to stay clear of the surface the object is on.
         for link in ("elbow_flex_link", "wrist_flex_link") if level_forearm else ():
@@ -533,7 +566,7 @@ class GraspPlanner:
         return all(pair.distance >= clearance for pair in pairs)
 
     def _solve(self, q_fixed: np.ndarray, arm: str, target: np.ndarray, approach: np.ndarray | None,
-               seed_q: np.ndarray | None) -> tuple[np.ndarray | None, int]:
+               seed_q: np.ndarray | None, up: tuple[float, float, float]) -> tuple[np.ndarray | None, int]:
         """Solve from the seed (or the nominal posture), then from random postures.
 
         Each attempt first solves without the (expensive) clearance constraint and adds it only
@@ -547,7 +580,7 @@ class GraspPlanner:
         lower, upper = self.arm_limits(arm)
         attempt = 0
         for level_forearm in (True, False):
-            prog, q = self._ik(q_fixed, arm, target, approach, nominal, weight, False, level_forearm)
+            prog, q = self._ik(q_fixed, arm, target, approach, nominal, weight, False, level_forearm, up)
             guarded = None
             guess = nominal
             for _ in range(self.settings.restarts + 1):
@@ -559,7 +592,7 @@ class GraspPlanner:
                     if self._clear(solution, self.settings.clearance):
                         return solution, attempt
                     if guarded is None:
-                        guarded = self._ik(q_fixed, arm, target, approach, nominal, weight, True, level_forearm)
+                        guarded = self._ik(q_fixed, arm, target, approach, nominal, weight, True, level_forearm, up)
                     result = Solve(guarded[0], solution, self._options)
                     LOG.debug("IK attempt %d with clearance: %s", attempt, result.get_solution_result())
                     if result.is_success():

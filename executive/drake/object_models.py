@@ -1,4 +1,4 @@
-"""SDF models of the searchable objects: cups wearing a logo, and a sandwich.
+"""SDF models of the cups (wearing a logo) and the sandwich; the registry of classes is object_classes.py.
 
 Visuals are textured OBJ meshes generated here (geometry, UVs and texture atlas) into a cache
 directory, because VTK textures meshes reliably through an .mtl diffuse map and a cup needs its
@@ -204,26 +204,17 @@ def _sandwich_texture() -> np.ndarray:
     return atlas
 
 
-def _wedge_corners() -> list[tuple[float, float]]:
+def wedge_corners() -> list[tuple[float, float]]:
     """The wedge's footprint corners, counter-clockwise, about the footprint's centroid."""
     leg = SANDWICH.leg
     c = leg / 3
     return [(-c, -c), (leg - c, -c), (-c, leg - c)]
 
 
-def class_extent(object_class: str) -> ObjectExtent:
-    """The extent of the class's model: every object of the class in this project has this shape."""
-    if object_class == "Cup":
-        return ObjectExtent(CUP.radius, CUP.height)
-    if object_class == "Sandwich":
-        return ObjectExtent(max(math.hypot(x, y) for x, y in _wedge_corners()), SANDWICH.thickness)
-    raise ObjectModelError(f"no model of class {object_class!r} (known: Cup, Sandwich)")
-
-
 def _sandwich_mesh() -> _Mesh:
     """Right-triangle wedge; origin at the bottom face's centroid so `position` is the footprint centre."""
     t = SANDWICH.thickness
-    corners = _wedge_corners()
+    corners = wedge_corners()
     verts: list[tuple[float, float, float]] = []
     uvs: list[tuple[float, float]] = []
     normals: list[tuple[float, float, float]] = []
@@ -277,19 +268,19 @@ def sandwich_mesh_path() -> Path:
     return _sandwich_mesh().write(_cached("sandwich", [repr(SANDWICH).encode()]), _sandwich_texture())
 
 
-def _inertia_xml(mass: float, ixx: float, iyy: float, izz: float, com_z: float, ixy: float = 0.0) -> str:
+def inertia_xml(mass: float, ixx: float, iyy: float, izz: float, com_z: float, ixy: float = 0.0) -> str:
     return (f"<inertial><pose>0 0 {com_z:.5f} 0 0 0</pose><mass>{mass}</mass><inertia>"
             f"<ixx>{ixx:.3e}</ixx><iyy>{iyy:.3e}</iyy><izz>{izz:.3e}</izz>"
             f"<ixy>{ixy:.3e}</ixy><ixz>0</ixz><iyz>0</iyz></inertia></inertial>")
 
 
-_PROXIMITY = (f"<drake:proximity_properties><drake:mu_static>{_FRICTION[0]}</drake:mu_static>"
+PROXIMITY = (f"<drake:proximity_properties><drake:mu_static>{_FRICTION[0]}</drake:mu_static>"
               f"<drake:mu_dynamic>{_FRICTION[1]}</drake:mu_dynamic></drake:proximity_properties>")
 _FOOT_RADIUS = 0.005
 _FOOT_DROP = 0.001  # how far the feet reach below the bottom face
 
 
-def _feet(points: list[tuple[float, float]]) -> str:
+def feet(points: list[tuple[float, float]]) -> str:
     """Small collision spheres under the bottom face.
 
     Point contact gives a flat face on a table a single contact point, on which the body rocks
@@ -297,44 +288,61 @@ def _feet(points: list[tuple[float, float]]) -> str:
     """
     z = _FOOT_RADIUS - _FOOT_DROP
     return "".join(f"<collision name='foot_{k}'><pose>{x:.5f} {y:.5f} {z:.5f} 0 0 0</pose><geometry><sphere>"
-                   f"<radius>{_FOOT_RADIUS}</radius></sphere></geometry>{_PROXIMITY}</collision>"
+                   f"<radius>{_FOOT_RADIUS}</radius></sphere></geometry>{PROXIMITY}</collision>"
                    for k, (x, y) in enumerate(points))
 
 
-def object_model_sdf(obj: WorldObject) -> str:
-    """SDF of `obj` as a free body (model `obj.name`, link "body", frame at the bottom-face centre).
+@dataclass(frozen=True)
+class BodyModel:
+    """A class's body as SDF fragments of its link: inertial, visual(s), collision(s)."""
 
-    Place it by setting the body pose to (obj.position, yaw about z).
-    """
-    if obj.object_class == "Cup":
-        mesh = cup_mesh_path(obj.logo)
-        m, r, h = CUP.mass, CUP.radius, CUP.height
-        inertial = _inertia_xml(m, m * (3 * r * r + h * h) / 12, m * (3 * r * r + h * h) / 12, m * r * r / 2, h / 2)
-        rim = r - _FOOT_RADIUS
-        feet = [(rim * math.cos(2 * math.pi * k / 3), rim * math.sin(2 * math.pi * k / 3)) for k in range(3)]  # a tripod
-        collision = (f"<collision name='collision'><pose>0 0 {h / 2:.5f} 0 0 0</pose><geometry><cylinder>"
-                     f"<radius>{r}</radius><length>{h}</length></cylinder></geometry>{_PROXIMITY}</collision>"
-                     + _feet(feet))
-    elif obj.object_class == "Sandwich":
-        mesh = sandwich_mesh_path()
-        m, a, t = SANDWICH.mass, SANDWICH.leg, SANDWICH.thickness
-        # A right-triangle plate of legs a about its centroid: Ixx = Iyy = m a^2/18 (+ thickness), Ixy = m a^2/36.
-        ixx = m * a * a / 18 + m * t * t / 12
-        inertial = _inertia_xml(m, ixx, ixx, m * a * a / 9, t / 2, ixy=m * a * a / 36)
-        inset = 2 * _FOOT_RADIUS / a  # pull each corner towards the centroid by about a foot's diameter
-        feet = [(x * (1 - 3 * inset), y * (1 - 3 * inset)) for x, y in _wedge_corners()]
-        collision = (f"<collision name='collision'><geometry><mesh><uri>{mesh.as_uri()}</uri>"
-                     f"<drake:declare_convex/></mesh></geometry>{_PROXIMITY}</collision>" + _feet(feet))
-    else:
-        raise ObjectModelError(f"object {obj.name!r}: no model for class {obj.object_class!r} (known: Cup, Sandwich)")
-    return f"""<?xml version="1.0"?>
-<sdf version="1.9" xmlns:drake="http://drake.mit.edu">
-  <model name="{obj.name}">
-    <link name="body">
-      {inertial}
-      <visual name="visual"><geometry><mesh><uri>{mesh.as_uri()}</uri></mesh></geometry></visual>
-      {collision}
-    </link>
-  </model>
-</sdf>
-"""
+    inertial: str
+    visual: str
+    collision: str
+
+
+def mesh_visual(mesh: Path, rgba: tuple[float, float, float, float] | None = None) -> str:
+    """A visual of an OBJ mesh; `rgba`: its colour when the mesh has no material of its own."""
+    material = "" if rgba is None else f"<material><diffuse>{' '.join(f'{c:g}' for c in rgba)}</diffuse></material>"
+    return f"<visual name='visual'><geometry><mesh><uri>{mesh.as_uri()}</uri></mesh></geometry>{material}</visual>"
+
+
+def convex_collision(mesh: Path, name: str = "collision") -> str:
+    return (f"<collision name='{name}'><geometry><mesh><uri>{mesh.as_uri()}</uri>"
+            f"<drake:declare_convex/></mesh></geometry>{PROXIMITY}</collision>")
+
+
+def cylinder_collision(name: str, radius: float, length: float, z: float) -> str:
+    """A collision cylinder about the body's z axis, centred `z` above its bottom face."""
+    return (f"<collision name='{name}'><pose>0 0 {z:.5f} 0 0 0</pose><geometry><cylinder><radius>{radius}</radius>"
+            f"<length>{length}</length></cylinder></geometry>{PROXIMITY}</collision>")
+
+
+def cylinder_inertial(mass: float, radius: float, height: float) -> str:
+    """A solid cylinder's inertia, standing on the body's bottom face."""
+    lateral = mass * (3 * radius * radius + height * height) / 12
+    return inertia_xml(mass, lateral, lateral, mass * radius * radius / 2, height / 2)
+
+
+def tripod(radius: float) -> list[tuple[float, float]]:
+    """Three feet just inside a round bottom of `radius`."""
+    rim = radius - _FOOT_RADIUS
+    return [(rim * math.cos(2 * math.pi * k / 3), rim * math.sin(2 * math.pi * k / 3)) for k in range(3)]
+
+
+def cup_body(obj: WorldObject) -> BodyModel:
+    mesh = cup_mesh_path(obj.logo)
+    r, h = CUP.radius, CUP.height
+    return BodyModel(cylinder_inertial(CUP.mass, r, h), mesh_visual(mesh),
+                     cylinder_collision("collision", r, h, h / 2) + feet(tripod(r)))
+
+
+def sandwich_body(obj: WorldObject) -> BodyModel:
+    mesh = sandwich_mesh_path()
+    m, a, t = SANDWICH.mass, SANDWICH.leg, SANDWICH.thickness
+    # A right-triangle plate of legs a about its centroid: Ixx = Iyy = m a^2/18 (+ thickness), Ixy = m a^2/36.
+    ixx = m * a * a / 18 + m * t * t / 12
+    inertial = inertia_xml(m, ixx, ixx, m * a * a / 9, t / 2, ixy=m * a * a / 36)
+    inset = 2 * _FOOT_RADIUS / a  # pull each corner towards the centroid by about a foot's diameter
+    corners = [(x * (1 - 3 * inset), y * (1 - 3 * inset)) for x, y in wedge_corners()]
+    return BodyModel(inertial, mesh_visual(mesh), convex_collision(mesh) + feet(corners))

@@ -43,7 +43,11 @@ _LETTUCE = ((45, 120, 40), (70, 255, 255))
 MIN_SHADING = 0.2
 # A region with a pixel this near the image's edge may go on beyond it: it is cut, not judged.
 BORDER_PX = 2
-LOGO_CLASSES = frozenset({"Cup"})  # classes whose objects wear a logo (object_models.py prints it on cups)
+
+
+Detector = Callable[["Perceiver", "_Image"], "tuple[list[_Candidate], list[CutRegion]]"]
+"""A class's detector (executive/drake/object_classes.py names one per class): whole objects of the class in
+one image, and the regions of its colour the border cuts."""
 
 
 class PerceptionError(ValueError):
@@ -185,8 +189,9 @@ class Perceiver:
         self._templates = [self._template(path) for path in sorted(Path(logo_dir).glob("logo_*.png"))]
         if not self._templates:
             raise PerceptionError(f"no logo templates (logo_<name>.png) in {logo_dir}")
-        self._detectors: dict[str, Callable[[_Image], tuple[list[_Candidate], list[CutRegion]]]] = {
-            "Cup": self._cups, "Sandwich": self._sandwiches}
+        from executive.drake.object_classes import CLASSES  # the registry refers to this module's detectors
+
+        self._classes = CLASSES
 
     @property
     def logos(self) -> list[str]:
@@ -204,14 +209,14 @@ class Perceiver:
 
     def check(self, query: ObjectQuery) -> None:
         """Raise PerceptionError if the query names a class or logo perception cannot look for."""
-        if query.object_class not in self._detectors:
-            raise PerceptionError(f"no detector for class {query.object_class!r} (known: {', '.join(self._detectors)})")
+        if query.object_class not in self._classes:
+            raise PerceptionError(f"no detector for class {query.object_class!r} (known: {', '.join(self._classes)})")
         if query.logo is not None and query.logo not in self.logos:
             raise PerceptionError(f"unknown logo {query.logo!r} (known: {', '.join(self.logos)})")
 
     def reads_logos(self, object_class: str) -> bool:
         """Whether objects of the class wear a logo that `analyse` can read (a cup's)."""
-        return object_class in LOGO_CLASSES
+        return self._classes[object_class].wears_logo
 
     def detect(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: "np.ndarray | RigidTransform",
                query: ObjectQuery, debug_path: Path | None = None, read_logos: bool = True) -> list[Detection]:
@@ -233,7 +238,13 @@ class Perceiver:
         rgb = np.ascontiguousarray(rgb[:, :, :3])
         depth = np.asarray(depth, dtype=np.float32).reshape(rgb.shape[:2])
         image = _Image(rgb, cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV), depth, np.asarray(K, dtype=float), _as_matrix(X_WC))
-        candidates, cut = self._detectors[query.object_class](image)
+        from executive.drake.object_classes import detected_classes
+
+        candidates, cut = [], []
+        for object_class in detected_classes(query.object_class):  # the class and its subclasses (a mug is a cup)
+            found, found_cut = self._classes[object_class].detector(self, image)
+            candidates += found
+            cut += found_cut
         if read_logos and any(c.label_px for c in candidates):
             gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
             for candidate in candidates:

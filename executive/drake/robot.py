@@ -26,10 +26,11 @@ from executive.drake.elevator import ride
 from executive.drake.grasp_planner import HeldShape
 from executive.drake.models import ARM_JOINTS
 from executive.drake.navigation import base_state, drive, stop_base, wrap
-from executive.drake.object_models import ObjectExtent, class_extent
+from executive.drake.object_classes import SIDE, ObjectClass, object_class
+from executive.drake.object_models import ObjectExtent
 from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner
-from executive.drake.world import TUCK, grasp_height, held_extent
+from executive.drake.world import TUCK
 from executive.robot import (
     MERGE_RADIUS,
     NARROW,
@@ -250,7 +251,7 @@ class DrakeRobot(Robot):
             raise ActionFailure(FailureReason.NOT_DETECTED, "this simulation has no camera")
         try:
             self.perceiver().check(query)
-            extent = class_extent(query.object_class)
+            extent = object_class(query.object_class).extent
         except ValueError as error:  # PerceptionError, ObjectModelError: a class or logo perception does not know
             raise ActionFailure(FailureReason.INVALID_GOAL, str(error)) from None
         sim.show_level(self.semantic_map.level_by_floor(self.floor).name)
@@ -414,13 +415,16 @@ class DrakeRobot(Robot):
         return tuple(sorted(("r", "l"), key=distance))
 
     def _plan(self, target: Sequence[float], obstacles: list[tuple[Pose, Size]],
-              base: tuple[float, float, float, float] | None = None, arms: Sequence[str] | None = None) -> GraspPlan:
-        """A plan (torso height included) for the first of `arms` that reaches `target` from `base`."""
+              base: tuple[float, float, float, float] | None = None, arms: Sequence[str] | None = None,
+              kind: str = SIDE) -> GraspPlan:
+        """A plan (torso height included) of a `kind` grasp for the first of `arms` that reaches `target`
+        (the tool frame's point) from `base`."""
         base = base or self._base_pose()
         messages = []
         current = self.sim.joint_position(TORSO_JOINT)
         for arm in arms or self._arms_for(target):
-            result = self.planner().plan_with_torso(base, tuple(float(v) for v in target), obstacles, arm, current)
+            result = self.planner().plan_with_torso(base, tuple(float(v) for v in target), obstacles, arm, current,
+                                                    kind)
             if result.plan is not None:
                 return result.plan
             messages.append(f"{arm} arm: {result.message}")
@@ -430,20 +434,27 @@ class DrakeRobot(Robot):
         return GeneratorAction("plan_grasp", self._plan_grasp(detection))
 
     def _plan_grasp(self, detection: Detection) -> Steps:
-        plan = self._plan(detection.position, self.obstacles_near(detection.position))
+        grasped = object_class(detection.object_class)
+        plan = self._plan(grasped.grasp_point(detection.position), self.obstacles_near(detection.position),
+                          kind=grasped.grasp.kind)
         return succeeded(f"grasp planned in {plan.solve_time * 1000:.0f} ms (torso {plan.torso:.2f} m)", plan)
         yield  # pragma: no cover  (a generator, so planning runs on the first advance())
 
     # --- where to stand ---------------------------------------------------------------------------
-    def find_stance(self, target: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
-        """When holding something, `target` is where its bottom goes (as for place); else what to grasp."""
-        return GeneratorAction("find_stance", self._find_stance(target, surface))
+    def find_stance(self, target: tuple[float, float, float], surface: Surface | None = None,
+                    object_class: str | None = None) -> RobotAction:
+        """When holding something, `target` is where its bottom goes (as for place); else the detected
+        position of an `object_class` to grasp (None: the tool's point, for a side grasp)."""
+        return GeneratorAction("find_stance", self._find_stance(target, surface, object_class))
 
-    def _find_stance(self, target: tuple[float, float, float], surface: Surface | None) -> Steps:
+    def _find_stance(self, target: tuple[float, float, float], surface: Surface | None,
+                     grasped_class: str | None) -> Steps:
         started = time.perf_counter()
         level = self.semantic_map.level_by_floor(self.floor)
         surface = surface or self.surface_under(target)
-        reach_for = self._reach_point(target)
+        grasped = None if self._held or grasped_class is None else object_class(grasped_class)
+        reach_for = self._reach_point(target, grasped)
+        kind = self._held_class().grasp.kind if self._held else grasped.grasp.kind if grasped else SIDE
         arms = self._arms_for(reach_for)
         floor_z = self.sim.joint_position("z")
         lo, hi = self.planner().torso_range
@@ -459,7 +470,7 @@ class DrakeRobot(Robot):
             yield running(k / len(options), f"checking the arm's reach from stance {k + 1} of {len(options)}")
             try:
                 plan = self._plan(reach_for, obstacles, (candidate.x, candidate.y, floor_z, candidate.yaw),
-                                  (candidate.arm,))
+                                  (candidate.arm,), kind)
             except ActionFailure:
                 verdicts[candidate.side] = "the arm's inverse kinematics finds no grasp from any free stance"
                 continue
@@ -503,15 +514,19 @@ class DrakeRobot(Robot):
         below = [t for t in tops if t.contains(point[:2]) and t.top <= point[2] + SUPPORT_TOLERANCE]
         return max(below, key=lambda t: t.top, default=Surface(None, tuple(float(v) for v in point), (0.0, 0.0)))
 
-    def _reach_point(self, target: Sequence[float]) -> tuple[float, float, float]:
-        """Where the tool frame goes for `target`: the target itself, or, holding something, above the
-        point its bottom goes to by the height it is held at."""
-        if not self._held:
-            return tuple(float(v) for v in target)
-        return (float(target[0]), float(target[1]), float(target[2]) + self._held_offset())
+    def _reach_point(self, target: Sequence[float], grasped: ObjectClass | None) -> tuple[float, float, float]:
+        """Where the tool frame goes for `target`: holding something, above the point its bottom goes to by
+        the height it is held at; else the grasp point of the `grasped` class's object detected at `target`
+        (None: the target itself)."""
+        if self._held:
+            return (float(target[0]), float(target[1]), float(target[2]) + self._held_class().grasp.height
+                    + PLACE_CLEARANCE)
+        if grasped is not None:
+            return grasped.grasp_point(tuple(float(v) for v in target))
+        return tuple(float(v) for v in target)
 
-    def _held_offset(self) -> float:
-        return grasp_height(self.sim.world.object_specs[self._held[1]].object_class) + PLACE_CLEARANCE
+    def _held_class(self) -> ObjectClass:
+        return object_class(self.sim.world.object_specs[self._held[1]].object_class)
 
     # --- arm motions ---------------------------------------------------------------------------
     def _arm_targets(self, arm: str, configuration: Sequence[float]) -> dict[str, float]:
@@ -574,7 +589,8 @@ class DrakeRobot(Robot):
     def _over_front_edge(self, arm: str, z: float) -> tuple[float, float, float]:
         """A tool point over the base's front edge, in line with `arm`'s shoulder, at height `z`: where the
         held object passes between the furniture and the carry posture without sweeping the furniture."""
-        radius, height = self._held_extent()
+        held = self._held_shape()
+        radius, height = held.radius, held.height
         settings, base = self.planner().settings, self._base_pose()
         # in from the front edge by the object's radius, the gripper's allowed tilt over its half-height
         # and the planner's clearance
@@ -584,8 +600,9 @@ class DrakeRobot(Robot):
         c, s = math.cos(base[3]), math.sin(base[3])
         return (base[0] + c * ahead - s * sy, base[1] + s * ahead + c * sy, z)
 
-    def _held_extent(self) -> tuple[float, float]:
-        return held_extent(self.sim.world.object_specs[self._held[1]].object_class)
+    def _held_shape(self) -> HeldShape:
+        entry = self._held_class()
+        return HeldShape(entry.grasp.held_radius, entry.extent.height, entry.grasp.height, entry.grasp.kind)
 
     def _to_carry(self, arm: str, plan: GraspPlan, lo: float, hi: float) -> Steps:
         """From the grasp, lift the object off its support, draw it back over the base's front edge and fold
@@ -594,12 +611,12 @@ class DrakeRobot(Robot):
         lift = planner.settings.pregrasp_offset / 2
         raised = (plan.object_position[0], plan.object_position[1], plan.object_position[2] + lift)
         path = self._via(arm, plan.torso, [raised, self._over_front_edge(arm, raised[2])], plan.joint_trajectory[-1])
-        carry = planner.carry_configuration(arm, HeldShape(*self._held_extent()), path[-1] if path else
-                                            plan.joint_trajectory[-1])
+        held = self._held_shape()
+        carry = planner.carry_configuration(arm, held, path[-1] if path else plan.joint_trajectory[-1])
         if carry is None:
             LOG.warning("no carry posture for the %s arm holding %s: the arm stays where it is", arm, self._held[0])
         elif path:
-            path += planner.fold(base, plan.torso, path[-1], carry, arm)
+            path += planner.fold(base, plan.torso, path[-1], carry, arm, held.kind)
         return (yield from self._run_arm(arm, path, lo, hi, via=True))
 
     def _from_carry(self, arm: str, plan: GraspPlan) -> list[tuple[float, ...]]:
@@ -610,15 +627,16 @@ class DrakeRobot(Robot):
         over_edge = self._via(arm, plan.torso, [self._over_front_edge(arm, lifted)], plan.joint_trajectory[0])
         if not over_edge:
             return []
-        folding = planner.fold(base, plan.torso, over_edge[0], self._arm_configuration(arm), arm)
+        folding = planner.fold(base, plan.torso, over_edge[0], self._arm_configuration(arm), arm, self._held_shape().kind)
         return [*reversed(folding[:-1]), over_edge[0]]
 
     def _via(self, arm: str, torso: float, points: Sequence[Sequence[float]],
              seed: Sequence[float]) -> list[tuple[float, ...]]:
-        """Arm configurations with the tool upright at each point in turn, each solved from the one before."""
-        path = []
+        """Arm configurations with the tool upright (for the held object's grasp) at each point in turn, each
+        solved from the one before."""
+        path, kind = [], self._held_shape().kind if self._held else SIDE
         for point in points:
-            q = self.planner().waypoint(self._base_pose(), torso, point, seed, arm)
+            q = self.planner().waypoint(self._base_pose(), torso, point, seed, arm, kind)
             if q is None:
                 LOG.warning("no arm configuration with the tool at %s", tuple(round(v, 2) for v in point))
                 continue
@@ -655,7 +673,7 @@ class DrakeRobot(Robot):
         best, best_distance = None, math.inf
         for name, body in self.sim.world.objects.items():
             p = body.EvalPoseInWorld(self.sim.plant_context).translation()
-            grasp_point = p + [0, 0, grasp_height(self.sim.world.object_specs[name].object_class)]
+            grasp_point = p + [0, 0, object_class(self.sim.world.object_specs[name].object_class).grasp.height]
             distance = float(np.linalg.norm(grasp_point - tool))
             if distance < best_distance:
                 best, best_distance = name, distance
@@ -675,8 +693,8 @@ class DrakeRobot(Robot):
     def _place(self, position: tuple[float, float, float]) -> Steps:
         sim = self.sim
         name, body_object, arm = self._held
-        target = self._reach_point(position)
-        plan = self._plan(target, self.obstacles_near(target))
+        target = self._reach_point(position, None)
+        plan = self._plan(target, self.obstacles_near(target), kind=self._held_class().grasp.kind)
         vias = self._from_carry(arm, plan) or [plan.joint_trajectory[0]]
         yield from self._move_torso(plan.torso, 0.0, 0.25, self._arm_targets(arm, vias[0]), VIA_SEGMENT_TIME)
         yield from self._run_arm(arm, vias[1:], 0.25, 0.35, via=True)

@@ -14,7 +14,6 @@ Constraints are declared here because a plant cannot grow after Finalize():
 from __future__ import annotations
 
 import logging
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
@@ -35,7 +34,7 @@ from pydrake.multibody.tree import (
 )
 
 from executive.drake.models import add_arm_collision, add_pr2, make_parser
-from executive.drake.object_models import CUP, SANDWICH, object_model_sdf
+from executive.drake.object_classes import object_class, object_model_sdf
 from executive.world_spec import WorldObject
 from knowledge.building_geometry import SLAB_THICKNESS, LevelGeometry, Rect, elevator_rect, level_geometry
 from knowledge.semantic_map import SemanticMap
@@ -77,19 +76,6 @@ def joint_gains(name: str) -> tuple[float, float]:
         if name in patterns or any(p.startswith("_") and p in name for p in patterns):
             return gains
     raise KeyError(f"no PD gains for joint {name!r}")
-
-
-def grasp_height(object_class: str) -> float:
-    """Height above an object's bottom face where the gripper's tool frame holds it (its middle)."""
-    return (CUP.height if object_class == "Cup" else SANDWICH.thickness) / 2
-
-
-def held_extent(object_class: str) -> tuple[float, float]:
-    """An object's radius about the point the gripper holds it at, and its height (for the carry posture).
-    The sandwich wedge is held at its footprint's centroid, two thirds of a leg from its far corners."""
-    if object_class == "Cup":
-        return CUP.radius, CUP.height
-    return SANDWICH.leg * math.sqrt(5) / 3, SANDWICH.thickness
 
 
 @dataclass
@@ -224,8 +210,9 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     for obj in world_objects:
         for arm in ARMS:
             tool = plant.GetFrameByName(f"{arm}_gripper_tool_frame", robot)
-            # held with the tool frame at the object's middle, the object upright in the gripper's frame
-            X_AB = tool.GetFixedPoseInBodyFrame() @ RigidTransform([0, 0, -grasp_height(obj.object_class)])
+            # held where its class's grasp holds it, upright
+            rpy, offset = object_class(obj.object_class).grasp.object_in_tool()
+            X_AB = tool.GetFixedPoseInBodyFrame() @ RigidTransform(RollPitchYaw(*rpy), list(offset))
             constraint = plant.AddWeldConstraint(tool.body(), X_AB, objects[obj.name], RigidTransform())
             welds[(obj.name, arm)] = constraint
     plant.Finalize()

@@ -29,8 +29,8 @@ from typing import Any, Iterable
 import cv2
 import numpy as np
 
-from executive.drake.object_models import ObjectModelError, model_cache_dir, object_model_sdf
-from executive.world_spec import WorldObject
+from executive.drake.object_classes import CLASSES
+from executive.drake.object_models import model_cache_dir
 from knowledge.semantic_map import TypeHierarchy
 
 log = logging.getLogger(__name__)
@@ -158,10 +158,11 @@ class InstanceImages:
 
 def _model_digest() -> str:
     """Changes whenever the models or the way they are drawn change, so no stale picture is served."""
-    from executive.drake import object_models
+    from executive.drake import kitchenware_models, object_classes, object_models
     from executive.web import render_model
 
-    sources = b"".join(Path(module.__file__).read_bytes() for module in (object_models, render_model))
+    sources = b"".join(Path(module.__file__).read_bytes()
+                       for module in (object_classes, object_models, kitchenware_models, render_model))
     return hashlib.sha1(sources).hexdigest()[:12]
 
 
@@ -200,11 +201,7 @@ class ClassImages:
 
     @staticmethod
     def _has_model(object_class: str) -> bool:
-        try:
-            object_model_sdf(WorldObject("probe", object_class, (0.0, 0.0, 0.0)))
-        except ObjectModelError:
-            return False
-        return True
+        return object_class in CLASSES
 
     def path(self, modelled: str) -> Path:
         return self.cache_dir / f"model-{modelled}-{self.digest}.png"

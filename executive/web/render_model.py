@@ -14,7 +14,7 @@ from urllib.parse import unquote, urlparse
 import cv2
 import numpy as np
 
-from executive.drake.object_models import object_model_sdf
+from executive.drake.object_classes import object_model_sdf
 from executive.world_spec import WorldObject
 
 IMAGE_SIZE = 240  # pixels, square

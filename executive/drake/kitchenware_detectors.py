@@ -1,0 +1,137 @@
+"""Detectors of the eng2 map's kitchenware on one rendered RGB-D image (no simulator truth).
+
+As the cup's detector (perception.py): segment the image by the class's glaze (its own hue band, apart from
+every other class's and from the building's greys and browns), cut regions apart at depth jumps, merge a
+class's fragments, set aside regions the border cuts, then judge each region's shape in metres from its
+depth pixels: how tall it stands above its lowest point and how wide it is across the line of sight (round
+bodies) or its top's rectangle (the tray). A region of the right colour but the wrong shape (the PR2's
+violet-free, teal-free arm; a magenta box) scores 0 and is dropped.
+
+Centres: a round body's centre is fitted to its wall points as a circle of the known radius (perception's
+Gauss-Newton fit), started behind the nearest points; the tray's is the middle of the rectangle of its rim.
+Positions are reported as every detector reports them: the object's centre, half its height above its
+bottom (the registry turns that into the grasp point).
+"""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import cv2
+import numpy as np
+
+from executive.drake.kitchenware_models import BOWL, KETTLE, MUG, TRAY
+
+if TYPE_CHECKING:
+    from executive.drake.perception import CutRegion, Perceiver, _Candidate, _Image
+
+Band = tuple[tuple[int, int, int], tuple[int, int, int]]
+
+# HSV bands (OpenCV: H in [0, 180)) of the glazes under the renderer's camera-borne light.
+MUG_GLAZE: Band = ((130, 120, 30), (148, 255, 255))  # violet (the cups' blue ends at 127)
+BOWL_GLAZE: Band = ((83, 120, 30), (98, 255, 255))  # teal
+KETTLE_GLAZE: Band = ((150, 120, 30), (170, 255, 255))  # magenta
+TRAY_GLAZE: Band = ((24, 170, 40), (36, 255, 255))  # yellow, more saturated than bread (S <= 115) or wood
+
+
+def _size_score(measured: float, nominal: float, tolerance: float) -> float:
+    return max(0.0, 1.0 - abs(measured - nominal) / (tolerance * nominal))
+
+
+def _groups(perceiver: "Perceiver", image: "_Image", band: Band, merge_radius: float,
+            object_class: str) -> tuple[list[np.ndarray], list["CutRegion"]]:
+    """Whole regions of the band's colour (a class's fragments merged) and the ones the border cuts."""
+    regions = perceiver._regions(image.hsv, image.depth, band)
+    return perceiver._split_cut(perceiver._merge_nearby(regions, image, merge_radius), image, object_class)
+
+
+def _view_axes(points: np.ndarray, camera: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vectors in the floor plane: along the line of sight to the points, and across it."""
+    view = points[:, :2].mean(axis=0) - camera[:2]
+    view /= max(float(np.linalg.norm(view)), 1e-6)
+    return view, np.array([-view[1], view[0]])
+
+
+def _round_bodies(perceiver: "Perceiver", image: "_Image", object_class: str, band: Band, radius: float,
+                  height: float, width: float, wall: tuple[float, float]) -> tuple[list["_Candidate"], list["CutRegion"]]:
+    """Regions of a round body of `radius` standing `height` tall, `width` across at its widest (handle or
+    spout included, seen side on); its circle is fitted to the points `wall` (fractions of the height above
+    the region's lowest point) up its wall."""
+    from executive.drake.perception import _Candidate
+
+    groups, cut = _groups(perceiver, image, band, 1.5 * radius + (width / 2 - radius), object_class)
+    out = []
+    for group in groups:
+        if group.sum() < perceiver.min_pixels:
+            continue
+        points = image.points(group)
+        if len(points) < perceiver.min_pixels // 2:
+            continue
+        top, bottom = float(np.percentile(points[:, 2], 99)), float(np.percentile(points[:, 2], 1))
+        view, across = _view_axes(points, image.camera)
+        extent = points[:, :2] @ across
+        seen_width = float(np.percentile(extent, 99) - np.percentile(extent, 1))
+        lo, hi = bottom + wall[0] * height, bottom + wall[1] * height
+        body = points[(points[:, 2] >= lo) & (points[:, 2] <= hi)]
+        if len(body) < 10:
+            continue
+        nearest = float(np.percentile(body[:, :2] @ view, 2))
+        middle = float(np.median(body[:, :2] @ across))
+        start = view * (nearest + radius) + across * middle
+        centre = perceiver._fit_circle_centre(body[:, :2], radius, start)
+        # a handle or spout stands out of the circle: judge the fit by the nearer half of the residuals
+        residuals = np.abs(np.linalg.norm(body[:, :2] - centre, axis=1) - radius)
+        roundness = float(np.sqrt(np.mean(np.sort(residuals)[:max(1, len(residuals) // 2)] ** 2)))
+        score = (_size_score(top - bottom, height, 0.35)
+                 * max(_size_score(seen_width, 2 * radius, 0.3), _size_score(seen_width, width, 0.3))
+                 * max(0.0, 1.0 - roundness / (0.1 * radius)))
+        if score <= 0.0:
+            continue
+        region = perceiver._hull(group)
+        out.append(_Candidate(object_class, region, score, (float(centre[0]), float(centre[1]), bottom + height / 2)))
+    return out, cut
+
+
+def mugs(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], list["CutRegion"]]:
+    """Violet mugs: a round body as tall as a mug, its circle fitted below the handle's top bar."""
+    return _round_bodies(perceiver, image, "DrinkingMug", MUG_GLAZE, MUG.radius, MUG.height,
+                         2 * MUG.radius + MUG.handle_reach, (0.05, 0.95))
+
+
+def bowls(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], list["CutRegion"]]:
+    """Teal bowls: low and open, their circle fitted to the rim (the top tenth of the height)."""
+    return _round_bodies(perceiver, image, "Bowl-Eating", BOWL_GLAZE, BOWL.rim_radius, BOWL.height,
+                         2 * BOWL.rim_radius, (0.85, 1.0))
+
+
+def kettles(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], list["CutRegion"]]:
+    """Magenta kettles: a round body with a knob on top, its circle fitted to the wall below the spout."""
+    return _round_bodies(perceiver, image, "Kettle", KETTLE_GLAZE, KETTLE.radius, KETTLE.height,
+                         2 * KETTLE.radius + KETTLE.spout_reach, (0.1, 0.3))
+
+
+def trays(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], list["CutRegion"]]:
+    """Yellow trays: a flat rectangle of the tray's length and width, rim-high, with its knob above it."""
+    from executive.drake.perception import _Candidate
+
+    groups, cut = _groups(perceiver, image, TRAY_GLAZE, np.hypot(TRAY.length, TRAY.width) / 2, "Tray")
+    out = []
+    for group in groups:
+        if group.sum() < perceiver.min_pixels:
+            continue
+        points = image.points(group)
+        if len(points) < perceiver.min_pixels // 2:
+            continue
+        bottom = float(np.percentile(points[:, 2], 1))
+        top = float(np.percentile(points[:, 2], 99.5))
+        flat = points[points[:, 2] <= bottom + TRAY.rim + 0.005]
+        if len(flat) < 10:
+            continue
+        (cx, cy), (a, b), _ = cv2.minAreaRect(np.float32(flat[:, :2] * 1000.0))  # millimetres
+        length, width = max(a, b) / 1000.0, min(a, b) / 1000.0
+        score = (_size_score(length, TRAY.length, 0.25) * _size_score(width, TRAY.width, 0.25)
+                 * _size_score(top - bottom, TRAY.height, 0.4))
+        if score <= 0.0:
+            continue
+        out.append(_Candidate("Tray", perceiver._hull(group), score,
+                              (cx / 1000.0, cy / 1000.0, bottom + TRAY.height / 2)))
+    return out, cut

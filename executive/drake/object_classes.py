@@ -1,0 +1,157 @@
+"""The registry of object classes the robot can look for: one entry per class, so that adding a class
+touches one place.
+
+An entry holds what the simulation and the robot need to know about every object of the class (class
+knowledge, which perception may use; where a particular object stands is ground truth, which it may not):
+
+- its **appearance model**: the body's SDF parts (visual mesh, colours, inertia, collision) and its extent;
+- its **detector**: a function of the Perceiver and one RGB-D image (executive/drake/perception.py) that
+  finds whole objects of the class from colour, shape and depth alone and reports their centres;
+- its **grasp**: side (the tool's x axis horizontal, towards the object, fingers closing horizontally) or
+  top (the tool's x axis pointing down, the fingers closing horizontally around what sticks up), the
+  height above the bottom face where the tool frame holds it, and what the held object occupies about the
+  tool (for the carry posture).
+
+Cup and Sandwich keep their models in object_models.py and their detectors in perception.py; the eng2
+map's kitchenware (DrinkingMug, Bowl-Eating, Kettle, Tray) has its models in kitchenware_models.py and its
+detectors in kitchenware_detectors.py. A class with no entry is refused with one line (ObjectModelError).
+
+Queries and the class hierarchy: an object is of its entry's class and of every ancestor (DrinkingMug is
+a Cup), so a query for a class accepts objects of its registered subclasses (`detected_classes`): a
+search for Cup runs the cup's and the mug's detectors and reports each detection as its own class.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Callable
+
+import numpy as np
+
+from executive.drake import kitchenware_detectors as kd
+from executive.drake import kitchenware_models as km
+from executive.drake.object_models import (CUP, SANDWICH, BodyModel, ObjectExtent, ObjectModelError, cup_body,
+                                           sandwich_body, wedge_corners)
+from executive.drake.perception import Perceiver
+from executive.world_spec import WorldObject
+from knowledge.ontology import CLASS_PARENTS
+
+if TYPE_CHECKING:
+    from executive.drake.perception import Detector
+
+SIDE = "side"
+TOP = "top"
+
+
+def up_in_tool(kind: str) -> tuple[float, float, float]:
+    """The tool-frame axis that points up while a grasp of `kind` holds an object upright: a side grasp's
+    fingers close horizontally with the tool's z axis vertical; a top grasp's tool x axis points down."""
+    return (0.0, 0.0, 1.0) if kind == SIDE else (-1.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Grasp:
+    """How the gripper holds an object of the class."""
+
+    kind: str  # SIDE or TOP
+    height: float  # m: the tool frame above the object's bottom face
+    held_radius: float  # m: the object's horizontal reach about the tool frame's vertical line
+
+    def object_in_tool(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """The held object's bottom-face frame in the tool frame: (roll, pitch, yaw), translation. Upright:
+        its z axis along `up_in_tool(kind)`, its bottom `height` below the tool frame."""
+        if self.kind == SIDE:
+            return (0.0, 0.0, 0.0), (0.0, 0.0, -self.height)
+        return (0.0, -math.pi / 2, 0.0), (self.height, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class ObjectClass:
+    name: str  # the ontology's class (knowledge/ontology.py)
+    extent: ObjectExtent
+    grasp: Grasp
+    body: Callable[[WorldObject], BodyModel]
+    detector: "Detector"
+    wears_logo: bool = False  # objects of the class wear a logo the narrow camera reads (SIFT)
+
+    def grasp_point(self, centre: tuple[float, float, float]) -> tuple[float, float, float]:
+        """Where the tool frame goes for an object whose detection reports `centre` (bottom + height / 2)."""
+        return (centre[0], centre[1], centre[2] - self.extent.height / 2 + self.grasp.height)
+
+
+def _wedge_radius() -> float:
+    return max(math.hypot(x, y) for x, y in wedge_corners())
+
+
+CLASSES: dict[str, ObjectClass] = {entry.name: entry for entry in (
+    ObjectClass("Cup", ObjectExtent(CUP.radius, CUP.height), Grasp(SIDE, CUP.height / 2, CUP.radius), cup_body,
+                Perceiver._cups, wears_logo=True),
+    # Flat: held from above at its middle, the palm clear of the counter (a side grasp's palm is not).
+    ObjectClass("Sandwich", ObjectExtent(_wedge_radius(), SANDWICH.thickness),
+                Grasp(TOP, SANDWICH.thickness / 2, _wedge_radius()), sandwich_body, Perceiver._sandwiches),
+    ObjectClass("DrinkingMug", ObjectExtent(km.MUG.radius + km.MUG.handle_reach, km.MUG.height),
+                Grasp(SIDE, km.MUG.grasp_height, km.MUG.radius + km.MUG.handle_reach), km.mug_body, kd.mugs),
+    ObjectClass("Bowl-Eating", ObjectExtent(km.BOWL.rim_radius, km.BOWL.height),
+                Grasp(TOP, km.BOWL.height - km.BOWL.pinch_depth, km.BOWL.rim_radius), km.bowl_body, kd.bowls),
+    ObjectClass("Kettle", ObjectExtent(km.KETTLE.radius + km.KETTLE.spout_reach, km.KETTLE.height),
+                Grasp(TOP, km.KETTLE.height - km.KETTLE.knob_height / 2, km.KETTLE.radius + km.KETTLE.spout_reach),
+                km.kettle_body, kd.kettles),
+    ObjectClass("Tray", ObjectExtent(math.hypot(km.TRAY.length, km.TRAY.width) / 2, km.TRAY.height),
+                Grasp(TOP, km.TRAY.height - km.TRAY.knob_height / 2, math.hypot(km.TRAY.length, km.TRAY.width) / 2),
+                km.tray_body, kd.trays),
+)}
+
+
+def object_class(name: str) -> ObjectClass:
+    """The registry's entry for `name`; ObjectModelError (one line) for a class with none."""
+    entry = CLASSES.get(name)
+    if entry is None:
+        raise ObjectModelError(f"no model of class {name!r} (known: {', '.join(CLASSES)})")
+    return entry
+
+
+def _is_a(name: str, ancestor: str) -> bool:
+    """Whether `name` is `ancestor` or below it in the project ontology's hierarchy."""
+    seen, frontier = set(), [name]
+    while frontier:
+        current = frontier.pop()
+        if current == ancestor:
+            return True
+        if current not in seen:
+            seen.add(current)
+            frontier.extend(CLASS_PARENTS.get(current, ()))
+    return False
+
+
+def detected_classes(query_class: str) -> list[str]:
+    """The registered classes whose objects a query for `query_class` accepts: itself and its subclasses."""
+    object_class(query_class)
+    return [name for name in CLASSES if _is_a(name, query_class)]
+
+
+def object_model_sdf(obj: WorldObject) -> str:
+    """SDF of `obj` as a free body (model `obj.name`, link "body", frame at the bottom-face centre).
+
+    Place it by setting the body pose to (obj.position, yaw about z).
+    """
+    try:
+        entry = object_class(obj.object_class)
+    except ObjectModelError as error:
+        raise ObjectModelError(f"object {obj.name!r}: {error}") from None
+    body = entry.body(obj)
+    return f"""<?xml version="1.0"?>
+<sdf version="1.9" xmlns:drake="http://drake.mit.edu">
+  <model name="{obj.name}">
+    <link name="body">
+      {body.inertial}
+      {body.visual}
+      {body.collision}
+    </link>
+  </model>
+</sdf>
+"""
+
+
+def class_extent(name: str) -> ObjectExtent:
+    """The extent of the class's model: every object of the class in this project has this shape."""
+    return object_class(name).extent
