@@ -29,8 +29,10 @@ the outer distance of a shoulder segment, and, where it is nearer than the inner
 stepped back from the face (the loader's free floor leaves room for that). An object grasped from above
 (`from_above`: flat objects, knobs) is reached by the wrist, the hand's length above the grasp point, its
 pre-grasp `approach` higher still: the torso brings the shoulder nearest the middle of the two, the band is
-that of the arm without its hand, with dz the larger of the two offsets. (tests/test_placement.py checks
-the rule against Drake's grasp IK.)
+that of the arm without its hand, with dz the larger of the two offsets; and the hand can point down only
+where the forearm rises no steeper than the wrist bends beyond a right angle, so a wrist more than
+`forearm * sin(wrist_flex_limit - pi/2)` above the shoulder reaches nothing (a 1.2 m shelf, from above).
+(tests/test_placement.py checks the rule against Drake's grasp IK.)
 
 Sampling is uniform by area over the admissible points of all support surfaces of the building:
 a top is chosen with probability proportional to its inset area and a point uniformly on it, and
@@ -207,6 +209,8 @@ def torso_and_reach(top_above_floor: float, grasp_height: float, approach: float
         return math.sqrt(max(distance ** 2 - dz ** 2, 0.0))
 
     if from_above:
+        if wanted - torso - approach / 2 > arm.forearm * math.sin(arm.wrist_flex_limit - math.pi / 2):
+            return torso, Interval(0.0, 0.0)  # the hand cannot point down at that height
         return torso, Interval(horizontal(arm.folded_reach - arm.hand), horizontal(arm.reach - arm.hand))
     return torso, Interval(horizontal(arm.folded_reach + approach), horizontal(arm.reach))
 
@@ -238,8 +242,8 @@ def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: f
         tracks = tuple(track for face in _faces(piece)
                        for interval in _free_stances(face, room, others)
                        for track in _shoulder_tracks(face, interval))
-        if tracks:
-            torso, reach = torso_and_reach(top_above_floor, grasp_height, approach, from_above)
+        torso, reach = torso_and_reach(top_above_floor, grasp_height, approach, from_above)
+        if tracks and reach.high > reach.low:
             surfaces.append(SupportSurface(piece, level.floor_number, torso, reach, tracks))
     return surfaces
 

@@ -93,6 +93,9 @@ class ArmProfile:
     upper_arm: float  # shoulder-lift axis to the elbow-flex axis (m)
     forearm: float  # elbow-flex axis to the wrist-flex axis (m)
     elbow_flex_limit: float  # how far the elbow folds from straight (rad; the joint's range is [-limit, 0])
+    wrist_flex_limit: float = 2.094  # how far the wrist bends from straight (rad; pr2.urdf's range [-limit, 0])
+    fingertip_reach: float = 0.02  # m the fingertips reach beyond the tool frame along the approach
+                                   # (drake_models/pr2/pr2.urdf: fingers out to 0.20 m, the tool frame at 0.18 m)
 
     @property
     def hand(self) -> float:

@@ -18,7 +18,7 @@ from knowledge.relations import box_within, boxes_overlap
 from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap
 
-CUP_GRASP = 0.065  # a cup's middle above its bottom (executive.drake.world.grasp_height("Cup"), checked below)
+CUP_GRASP = 0.065  # a cup's middle above its bottom (the registry's Cup grasp, executive/drake/object_classes.py, checked below)
 APPROACH = 0.10  # the grasp's straight approach (executive.drake.grasp_planner.GraspSettings().pregrasp_offset)
 
 
@@ -196,31 +196,27 @@ def test_stepping_back_stays_on_the_free_floor_the_loader_checked():
 
 
 @pytest.mark.drake
-@pytest.mark.parametrize("object_class", [
-    "Cup",
-    pytest.param("Sandwich", marks=pytest.mark.xfail(strict=True, reason=(
-        "the side grasp holds a 5 cm sandwich 2.5 cm above the top: the 3 cm fingers keep just the planner's "
-        "1 cm clearance and the 5 cm palm behind them reaches below the top, so the IK finds a grasp only "
-        "for some tilted approaches (about 2 points in 3); a flat object wants a grasp from above"))),
-])
+@pytest.mark.parametrize("object_class", ["Cup", "Sandwich", "DrinkingMug", "Bowl-Eating", "Kettle", "Tray"])
 def test_the_rule_agrees_with_the_grasp_ik(kestrel, object_class):
     """From the stance the rule gives, Drake's grasp IK (with the map's furniture as obstacles, as the robot
-    plans) finds a grasp at every sampled point. The IK restarts from random postures, so a point it misses
-    is tried once more with a planner seeded differently before it counts against the rule."""
+    plans) finds a grasp of the class's kind at every sampled point. The IK restarts from random postures, so
+    a point it misses is tried once more with a planner seeded differently before it counts against the rule.
+    (The sandwich's side grasp found one for only about 2 points in 3: its palm reached below the counter's
+    top; flat objects are grasped from above.)"""
     from executive.drake.grasp_planner import GraspPlanner, GraspSettings
-    from executive.drake.world import grasp_height
+    from executive.drake.object_classes import TOP, object_class as registry_entry
 
-    assert GraspSettings().pregrasp_offset == APPROACH and grasp_height("Cup") == CUP_GRASP
-    grasp = grasp_height(object_class)
-    sampler = PlacementSampler(kestrel, grasp, APPROACH)
+    assert GraspSettings().pregrasp_offset == APPROACH and registry_entry("Cup").grasp.height == CUP_GRASP
+    grasp = registry_entry(object_class).grasp
+    sampler = PlacementSampler(kestrel, grasp.height, APPROACH, from_above=grasp.kind == TOP)
     planners = [GraspPlanner(seed=0), GraspPlanner(seed=1)]
     for index in range(40):
         point = sampler.draw(sample_generator(1, index))
         stance = sampler.surface(point.furniture).stance_for(*point.at)
         level = kestrel.level(kestrel.entity(point.furniture).level)
-        target = (point.position[0], point.position[1], point.position[2] + grasp)
+        target = (point.position[0], point.position[1], point.position[2] + grasp.height)
         obstacles = [(f.pose, f.size) for f in kestrel.furniture
                      if f.level == level.name and math.hypot(f.pose.x - target[0], f.pose.y - target[1]) < 1.5]
         results = (planner.plan((stance.x, stance.y, level.pose.z, stance.yaw), stance.torso, target, obstacles,
-                                arm=stance.arm) for planner in planners)
+                                arm=stance.arm, kind=grasp.kind) for planner in planners)
         assert any(result.plan is not None for result in results), f"no grasp of {point} from {stance}"

@@ -9,6 +9,7 @@ import numpy as np
 
 from executive.web.appearance import ClassImages, InstanceImages, detection_boxes
 from knowledge.maps import load_map
+from knowledge.semantic_map import TypeHierarchy
 
 BOXES = [(60, 90, 150, 230), (300, 80, 380, 250)]  # left cup, right cup (x0, y0, x1, y1)
 
@@ -61,7 +62,9 @@ def test_a_known_instance_gets_the_crop_of_its_own_detection(tmp_path):
 
 def test_a_concept_without_a_model_of_its_own_shows_its_nearest_modelled_ancestor(tmp_path):
     hierarchy = load_map(None).hierarchy
-    images = ClassImages(hierarchy, tmp_path)
+    espresso = {"EspressoCup": frozenset({"EspressoCup", *hierarchy.ancestors["Cup"]})}  # a Cup with no model
+    images = ClassImages(TypeHierarchy({**hierarchy.ancestors, **espresso}), tmp_path)
     assert images.modelled_class("Cup") == "Cup" and images.modelled_class("Sandwich") == "Sandwich"
-    assert images.modelled_class("DrinkingMug") == "Cup"
+    assert images.modelled_class("DrinkingMug") == "DrinkingMug"  # the registry models mugs of their own
+    assert images.modelled_class("EspressoCup") == "Cup"
     assert images.modelled_class("Pen") is None

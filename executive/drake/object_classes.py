@@ -35,6 +35,7 @@ from executive.drake.object_models import (CUP, SANDWICH, BodyModel, ObjectExten
 from executive.drake.perception import Perceiver
 from executive.world_spec import WorldObject
 from knowledge.ontology import CLASS_PARENTS
+from knowledge.robot_profile import PR2
 
 if TYPE_CHECKING:
     from executive.drake.perception import Detector
@@ -79,6 +80,13 @@ class ObjectClass:
         return (centre[0], centre[1], centre[2] - self.extent.height / 2 + self.grasp.height)
 
 
+# How far above the support a top grasp's fingertips stay: the grasp planner's clearance (1 cm) and position
+# tolerance (3 mm), and the 0.15 rad the tool may tilt over the finger's 1.5 cm half-width (2 mm).
+TOP_GRASP_CLEARANCE = 0.015
+# A flat object held from above: the tool frame as low as the fingertips, which reach below it, allow.
+FLAT_GRASP_HEIGHT = PR2.arm.fingertip_reach + TOP_GRASP_CLEARANCE
+
+
 def _wedge_radius() -> float:
     return max(math.hypot(x, y) for x, y in wedge_corners())
 
@@ -88,7 +96,7 @@ CLASSES: dict[str, ObjectClass] = {entry.name: entry for entry in (
                 Perceiver._cups, wears_logo=True),
     # Flat: held from above at its middle, the palm clear of the counter (a side grasp's palm is not).
     ObjectClass("Sandwich", ObjectExtent(_wedge_radius(), SANDWICH.thickness),
-                Grasp(TOP, SANDWICH.thickness / 2, _wedge_radius()), sandwich_body, Perceiver._sandwiches),
+                Grasp(TOP, FLAT_GRASP_HEIGHT, _wedge_radius()), sandwich_body, Perceiver._sandwiches),
     ObjectClass("DrinkingMug", ObjectExtent(km.MUG.radius + km.MUG.handle_reach, km.MUG.height),
                 Grasp(SIDE, km.MUG.grasp_height, km.MUG.radius + km.MUG.handle_reach), km.mug_body, kd.mugs),
     ObjectClass("Bowl-Eating", ObjectExtent(km.BOWL.rim_radius, km.BOWL.height),
