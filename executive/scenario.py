@@ -464,6 +464,11 @@ def _world_object(scenario: Scenario, semantic_map: SemanticMap, node: Any, line
     name, object_class = (_require_str(scenario.path, node, k) for k in ("name", "class"))
     if not semantic_map.hierarchy.knows(object_class):
         raise scenario.error(f"unknown class '{object_class}'", node, "class")
+    from executive.drake.object_classes import CLASSES  # the simulation's classes (no Drake needed to list them)
+
+    if object_class not in CLASSES:
+        raise scenario.error(f"class '{object_class}' has no model in the simulation (modelled: {', '.join(CLASSES)})",
+                             node, "class")
     yaw = math.radians(_signed(scenario, node, "yaw")) if "yaw" in node else 0.0
     if "on" in node:
         furniture = _entity(scenario, semantic_map, node, "on", Furniture, "furniture")

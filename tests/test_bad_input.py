@@ -91,6 +91,9 @@ CASES: dict[str, Case] = {
     "run: 'at' off the furniture": lambda f: (f.run(p := f.scenario(SCENARIO.replace(
         "on: f2-kitchen-table", "on: f2-kitchen-table, at: [2.0, 0]"))), f"{p}:4: 'at' [2, 0] is off the top of "
                                                                           f"f2-kitchen-table"),
+    "run: a class the simulation has no model of": lambda f: (f.run(p := f.scenario(SCENARIO.replace(
+        "class: Cup", "class: Knife"))), f"{p}:4: class 'Knife' has no model in the simulation (modelled: Cup, "
+                                          f"Sandwich, DrinkingMug, Bowl-Eating, Kettle, Tray)"),
     "run: object in mid-air": lambda f: (f.run(p := f.scenario(SCENARIO.replace(
         "on: f2-kitchen-table", "position: [5.25, 3.5, 4.5]"))), f"{p}:4: world object 'c' at (5.25, 3.5, 4.5) rests "
                                                                   f"on no furniture top"),

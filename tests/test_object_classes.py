@@ -1,0 +1,154 @@
+"""The object-class registry (executive/drake/object_classes.py): one entry per class; every class detected
+on rendered images alone and told apart from the others; grasps of the class's kind planned by Drake's IK."""
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+import pytest
+
+from executive.drake.object_classes import CLASSES, SIDE, TOP, detected_classes, object_class, up_in_tool
+from executive.drake.object_models import ObjectModelError
+from executive.world_spec import WorldObject
+from knowledge.ontology import CLASS_PARENTS
+
+TABLE_TOP = 0.75
+OBJECTS = [WorldObject("cup", "Cup", (0.80, -0.30, TABLE_TOP), 0.4, "orbit"),
+           WorldObject("mug", "DrinkingMug", (0.80, -0.12, TABLE_TOP), 1.0),
+           WorldObject("bowl", "Bowl-Eating", (0.80, 0.05, TABLE_TOP), 0.0),
+           WorldObject("kettle", "Kettle", (0.95, 0.25, TABLE_TOP), 2.0),
+           WorldObject("tray", "Tray", (1.10, -0.20, TABLE_TOP), 0.3),
+           WorldObject("sandwich", "Sandwich", (0.70, 0.30, TABLE_TOP), 0.7)]
+
+
+def test_every_registered_class_is_an_ontology_class_with_one_entry():
+    assert set(CLASSES) == {"Cup", "Sandwich", "DrinkingMug", "Bowl-Eating", "Kettle", "Tray"}
+    assert set(CLASSES) <= set(CLASS_PARENTS)
+    assert {o.object_class for o in OBJECTS} == set(CLASSES)  # the scenes below show every class
+
+
+def test_a_class_with_no_entry_is_refused_in_one_line():
+    with pytest.raises(ObjectModelError) as error:
+        object_class("Knife")
+    assert str(error.value) == ("no model of class 'Knife' (known: Cup, Sandwich, DrinkingMug, Bowl-Eating, "
+                                "Kettle, Tray)")
+
+
+def test_a_query_accepts_the_registered_subclasses_by_the_ontology():
+    assert detected_classes("Cup") == ["Cup", "DrinkingMug"]  # DrinkingMug is a Cup
+    assert detected_classes("DrinkingMug") == ["DrinkingMug"]  # a cup is no mug
+    assert detected_classes("Bowl-Eating") == ["Bowl-Eating"]
+
+
+def test_flat_and_knobbed_classes_are_grasped_from_above_upright():
+    assert {name for name, entry in CLASSES.items() if entry.grasp.kind == TOP} == {"Sandwich", "Bowl-Eating",
+                                                                                     "Kettle", "Tray"}
+    for entry in CLASSES.values():
+        rpy, offset = entry.grasp.object_in_tool()
+        roll, pitch, _ = rpy
+        # the object's z axis, expressed in the tool frame, is the tool's up axis
+        z_in_tool = np.array([math.sin(pitch) * math.cos(roll), -math.sin(roll), math.cos(pitch) * math.cos(roll)])
+        np.testing.assert_allclose(z_in_tool, up_in_tool(entry.grasp.kind), atol=1e-12)
+        # the bottom is the grasp height below the tool frame, along that axis
+        np.testing.assert_allclose(offset, -entry.grasp.height * np.asarray(up_in_tool(entry.grasp.kind)), atol=1e-12)
+        assert 0.0 < entry.grasp.height <= entry.extent.height
+
+
+# -- rendered scenes ---------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def scene():
+    from executive.drake import bench_support
+
+    assert bench_support.TABLE_TOP == TABLE_TOP
+    return bench_support.build_tabletop_scene(OBJECTS)
+
+
+@pytest.fixture(scope="module")
+def perceiver():
+    from executive.drake.perception import Perceiver
+
+    return Perceiver()
+
+
+def _centre(obj: WorldObject) -> np.ndarray:
+    return np.array(obj.position) + [0.0, 0.0, object_class(obj.object_class).extent.height / 2]
+
+
+@pytest.mark.drake
+@pytest.mark.parametrize("distance,azimuth", [(0.9, 0.0), (1.3, 0.35), (1.6, -0.3)])
+@pytest.mark.parametrize("query_class", list(CLASSES))
+def test_each_class_is_found_where_it_stands_and_no_other_is_taken_for_it(scene, perceiver, query_class, distance,
+                                                                           azimuth):
+    """All six classes on one table: a query finds the objects of its class (and, for Cup, the mug, which is a
+    Cup) within 2 cm of where they stand, and nothing else: the others are not mistaken for it."""
+    from executive.drake.bench_support import head_view
+    from executive.robot import SEARCH, ObjectQuery
+
+    scene.point_camera(head_view((0.9, 0.0, TABLE_TOP + 0.06), distance, azimuth=azimuth))
+    frame = scene.capture(SEARCH)
+    detections = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC, ObjectQuery(query_class),
+                                  read_logos=False)
+    wanted = [o for o in OBJECTS if o.object_class in detected_classes(query_class)]
+    assert sorted(d.object_class for d in detections) == sorted(o.object_class for o in wanted)
+    for obj in wanted:
+        (found,) = [d for d in detections if d.object_class == obj.object_class]
+        assert math.dist(found.position[:2], obj.position[:2]) < 0.02, (obj.name, found.position)
+        assert abs(found.position[2] - _centre(obj)[2]) < 0.02, (obj.name, found.position)
+
+
+@pytest.mark.drake
+def test_a_class_coloured_box_of_the_wrong_shape_is_not_the_class(perceiver):
+    """Shape, not colour alone: boxes in each new class's glaze, a hand's size, are no objects of the class."""
+    from executive.drake import bench_support, kitchenware_detectors as kd, kitchenware_models as km
+    from executive.drake.bench_support import head_view
+    from executive.robot import SEARCH, ObjectQuery
+    from knowledge.model import Pose, Size
+
+    glazes = {"DrinkingMug": km.MUG.glaze_rgb, "Bowl-Eating": km.BOWL.glaze_rgb, "Kettle": km.KETTLE.glaze_rgb,
+              "Tray": km.TRAY.glaze_rgb}
+    decoys = [(Pose(0.85, -0.3 + 0.2 * k, TABLE_TOP + 0.03), Size(0.12, 0.12, 0.06), (*(c / 255 for c in rgb), 1.0))
+              for k, rgb in enumerate(glazes.values())]
+    boxes = bench_support.build_tabletop_scene([], decoys)
+    boxes.point_camera(head_view((0.85, 0.0, TABLE_TOP + 0.03), 1.0))
+    frame = boxes.capture(SEARCH)
+    hsv = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2HSV)
+    for band in (kd.MUG_GLAZE, kd.BOWL_GLAZE, kd.KETTLE_GLAZE, kd.TRAY_GLAZE):  # each box is in view, in its band
+        assert cv2.inRange(hsv, np.array(band[0], np.uint8), np.array(band[1], np.uint8)).sum() / 255 > 500, band
+    for object_class_name in glazes:
+        assert perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC,
+                                ObjectQuery(object_class_name)) == [], object_class_name
+
+
+@pytest.mark.drake
+@pytest.mark.parametrize("name", list(CLASSES))
+def test_the_grasp_ik_holds_each_class_its_own_way(name):
+    """Drake's IK plans the class's grasp at its grasp point on the benchmark table: a side grasp with the tool's
+    z axis up and its x axis level, a top grasp with the tool's x axis pointing down, the pre-grasp above."""
+    from executive.drake import bench_support
+    from executive.drake.grasp_planner import GraspPlanner
+
+    planner = GraspPlanner(seed=0)
+    entry = object_class(name)
+    centre = (0.7, -0.2, TABLE_TOP + entry.extent.height / 2)
+    target = entry.grasp_point(centre)
+    result = planner.plan_with_torso((0.0, 0.0, 0.0, 0.0), target, [bench_support.benchmark_table()], "r",
+                                     kind=entry.grasp.kind)
+    assert result.plan is not None, result.message
+    plan = result.plan
+    tool = planner.plant.GetFrameByName("r_gripper_tool_frame")
+    poses = []
+    for q in plan.joint_trajectory:
+        planner.tool_position((0.0, 0.0, 0.0, 0.0), plan.torso, q, "r")  # sets the planner's context
+        poses.append(tool.CalcPoseInWorld(planner._plant_context))
+    grasp, pregrasp = poses[-1], poses[0]
+    np.testing.assert_allclose(grasp.translation(), target, atol=0.005)
+    up = grasp.rotation().matrix() @ np.asarray(up_in_tool(entry.grasp.kind))
+    assert up[2] > math.cos(planner.settings.vertical_tolerance) - 1e-3
+    if entry.grasp.kind == SIDE:
+        assert abs(grasp.rotation().matrix()[2, 0]) < 0.2  # the approach is level
+    else:
+        assert pregrasp.translation()[2] - grasp.translation()[2] == pytest.approx(planner.settings.pregrasp_offset,
+                                                                                   abs=0.01)
