@@ -2,6 +2,7 @@
 
     DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_sim.py [--objects 4] [--ik-poses 50]
     DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_sim.py --detection [--samples 24] [--seed 0]
+        [--classes Cup,Kettle] [--distances 0.6,0.9,1.2]
 
 Measures:
 - real-time factor (simulated / wall seconds) while the PR2 drives between the two places of the
@@ -19,9 +20,13 @@ Measures:
   first floor's furniture (5 cm in from the edges), the robot at the first place facing that furniture.
 
 `--detection` measures instead how often the PR2's own perception (head pointed by its kinematics, the
-head camera rendered, the detector on the image alone) reports a cup and a sandwich standing on a table
-at each horizontal distance from the base (`bench_detection`): the table that knowledge/robot_profile.py
-keeps as DETECTION_MEASURED, from which the learning model takes how much a miss says.
+head camera rendered, the detector on the image alone) reports an object of each registered class
+(executive/drake/object_classes.py; `--classes` to choose) standing on a table at each horizontal distance
+from the base (`bench_detection`): the table that knowledge/robot_profile.py keeps as DETECTION_MEASURED,
+from which the learning model takes how much a miss says. With it, the confusion: on the last image of
+each look, every class's query; `confusion[true][reported]` counts detections of class `reported` within
+HIT_RADIUS of an object of class `true` (off the diagonal: one class taken for another; a Cup query reports
+a mug as DrinkingMug, so that is no confusion).
 """
 from __future__ import annotations
 
@@ -44,6 +49,7 @@ os.environ.setdefault("DRAKE_ALLOW_NETWORK", "none")
 from pydrake.math import RigidTransform, RollPitchYaw  # noqa: E402
 
 from executive.drake.bench_support import benchmark_ik, benchmark_render, benchmark_sift  # noqa: E402
+from executive.drake.object_classes import CLASSES  # noqa: E402
 from executive.drake.camera import capture  # noqa: E402
 from executive.drake.robot import DrakeRobot  # noqa: E402
 from executive.drake.navigation import stop_base  # noqa: E402
@@ -193,25 +199,29 @@ def _detection_hall(depth: float, width: float) -> tuple[SemanticMap, PlanarPose
     return SemanticMap(contents, TypeHierarchy({})), PlanarPose(1, stand_x, width / 2, 0.0)
 
 
-def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = DETECTION_DISTANCES) -> dict[str, object]:
-    """Detection rate of a cup and of a sandwich per horizontal distance from the PR2's base.
+def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = DETECTION_DISTANCES,
+                    classes: tuple[str, ...] = tuple(CLASSES)) -> dict[str, object]:
+    """Detection rate of an object of each class per horizontal distance from the PR2's base, and the confusion
+    between the classes on the same images.
 
     Per sample the object stands on the table at that distance, on a bearing within the middle of the
     camera's horizontal field of view and at a random yaw; the head is aimed near it (off by up to
     AIM_SPREAD of the image's half-width, as the looks over a table top leave it) and the robot's perceive
-    action renders and detects. The other object waits on the table behind the robot's back."""
+    action renders and detects. The other objects wait on the table behind the robot's back."""
     rng = np.random.default_rng(seed)
     far = distances[-1]
     semantic_map, start = _detection_hall(depth=far + 3.0, width=2 * far + 2.0)
-    classes = {"Cup": WorldObject("cup", "Cup", (0.0, 0.0, 0.0), logo="orbit"),
-               "Sandwich": WorldObject("sandwich", "Sandwich", (0.0, 0.0, 0.0))}
-    parked = {name: (start.x - 1.5, start.y + offset, 0.0) for name, offset in (("cup", -0.5), ("sandwich", 0.5))}
-    objects = [WorldObject(o.name, o.object_class, parked[o.name], logo=o.logo) for o in classes.values()]
-    robot = DrakeRobot.create(semantic_map, objects, start, output_dir=Path(tempfile.mkdtemp(prefix="bench-detect-")))
+    objects = {name: WorldObject(name.lower(), name, (start.x - 1.5, start.y - 1.0 + 0.45 * k, 0.0),
+                                 logo="orbit" if CLASSES[name].wears_logo else None)
+               for k, name in enumerate(classes)}
+    robot = DrakeRobot.create(semantic_map, list(objects.values()), start,
+                              output_dir=Path(tempfile.mkdtemp(prefix="bench-detect-")))
     plant, context, bodies = robot.sim.plant, robot.sim.plant_context, robot.sim.world.objects
+    perceiver = robot.perceiver()
     half_fov = PR2.camera.fov_x / 2
     rates: dict[str, list[float]] = {}
-    for object_class, obj in classes.items():
+    confusion = {true: {reported: 0 for reported in classes} for true in classes}
+    for object_class, obj in objects.items():
         rates[object_class] = []
         for distance in distances:
             hits = 0
@@ -226,12 +236,19 @@ def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = 
                 while (update := action.advance()).state is ActionState.RUNNING:
                     pass
                 seen = update.result.detections if update.state is ActionState.SUCCEEDED else []
-                hits += any(d.object_class == object_class and math.hypot(d.position[0] - x, d.position[1] - y)
-                            <= HIT_RADIUS for d in seen)
+                near = lambda d: math.hypot(d.position[0] - x, d.position[1] - y) <= HIT_RADIUS  # noqa: E731
+                hits += any(d.object_class == object_class and near(d) for d in seen)
+                frame = capture(robot.sim.search_camera, robot.sim.context)
+                for query in classes:
+                    for d in perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC.GetAsMatrix4(),
+                                              ObjectQuery(query), read_logos=False):
+                        if near(d) and d.object_class == query:
+                            confusion[object_class][query] += 1
             rates[object_class].append(round(hits / samples, 3))
-        plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(list(parked[obj.name])))
+        plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(list(obj.position)))
+    mistaken = sum(n for true, row in confusion.items() for reported, n in row.items() if reported != true)
     return {"distances_m": list(distances), "samples_per_distance": samples, "seed": seed,
-            "detection_rate": rates, "date": time.strftime("%Y-%m-%d")}
+            "detection_rate": rates, "confusion": confusion, "mistaken": mistaken, "date": time.strftime("%Y-%m-%d")}
 
 
 def main() -> None:
@@ -245,9 +262,17 @@ def main() -> None:
     parser.add_argument("--detection", action="store_true", help="measure the detection rate by distance instead")
     parser.add_argument("--samples", type=int, default=24, help="--detection: images per class and distance")
     parser.add_argument("--seed", type=int, default=0, help="--detection: seed of the object and aim draws")
+    parser.add_argument("--classes", default=",".join(CLASSES), help="--detection: the classes, comma-separated")
+    parser.add_argument("--distances", default=",".join(f"{d:g}" for d in DETECTION_DISTANCES),
+                        help="--detection: base-to-object distances (m), comma-separated")
     args = parser.parse_args()
     if args.detection:
-        result = {"detection": bench_detection(args.samples, args.seed)}
+        classes = tuple(args.classes.split(","))
+        unknown = [c for c in classes if c not in CLASSES]
+        if unknown:
+            parser.error(f"--classes: no model of {', '.join(unknown)} (known: {', '.join(CLASSES)})")
+        distances = tuple(float(d) for d in args.distances.split(","))
+        result = {"detection": bench_detection(args.samples, args.seed, distances, classes)}
     else:
         parts = {"driving": lambda: bench_driving(args.objects), "head_camera": lambda: bench_head_camera(args.frames),
                  "render": lambda: benchmark_render(args.frames), "sift": benchmark_sift,

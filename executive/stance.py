@@ -49,18 +49,23 @@ def shoulder_xy(profile: RobotProfile, arm: str) -> tuple[float, float]:
     return (x, y if arm == "r" else -y)
 
 
-def horizontal_reach(profile: RobotProfile, target_z: float, shoulder_z_range: tuple[float, float]) -> float:
+def horizontal_reach(profile: RobotProfile, target_z: float, shoulder_z_range: tuple[float, float],
+                     from_above: bool = False) -> float:
     """How far from the shoulder, horizontally, the stretched arm gets at the target's height, with the
-    torso at the height that brings the shoulder nearest to it; 0 when the height is out of reach."""
+    torso at the height that brings the shoulder nearest to it; 0 when the height is out of reach. From
+    above (a top grasp), the wrist, the hand's length over the target, is what the arm without its hand reaches."""
     low, high = shoulder_z_range
-    dz = max(0.0, target_z - high, low - target_z)
-    return math.sqrt(max(profile.arm.reach ** 2 - dz ** 2, 0.0))
+    hand = profile.arm.hand if from_above else 0.0
+    dz = max(0.0, target_z + hand - high, low - target_z - hand)
+    return math.sqrt(max((profile.arm.reach - hand) ** 2 - dz ** 2, 0.0))
 
 
 def stance_candidates(surface: Surface, target: tuple[float, float, float], arms: tuple[str, ...],
-                      shoulder_z_range: tuple[float, float], profile: RobotProfile) -> list[SideStances]:
-    """Candidate stances on each side of `surface` for reaching `target` with one of `arms`."""
-    reach = horizontal_reach(profile, target[2], shoulder_z_range)
+                      shoulder_z_range: tuple[float, float], profile: RobotProfile,
+                      from_above: bool = False) -> list[SideStances]:
+    """Candidate stances on each side of `surface` for reaching `target` with one of `arms` (`from_above`: by
+    a top grasp)."""
+    reach = horizontal_reach(profile, target[2], shoulder_z_range, from_above)
     preferred = {arm: math.hypot(profile.grasp_standoff - shoulder_xy(profile, arm)[0], shoulder_xy(profile, arm)[1])
                  for arm in arms}
     step = profile.grid_resolution / 2

@@ -26,7 +26,7 @@ from executive.drake.elevator import ride
 from executive.drake.grasp_planner import HeldShape
 from executive.drake.models import ARM_JOINTS
 from executive.drake.navigation import base_state, drive, stop_base, wrap
-from executive.drake.object_classes import SIDE, ObjectClass, object_class
+from executive.drake.object_classes import SIDE, TOP, ObjectClass, object_class
 from executive.drake.object_models import ObjectExtent
 from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner
@@ -462,7 +462,7 @@ class DrakeRobot(Robot):
         grid, here = self.grid(level.name), self.pose()
         verdicts: dict[str, str] = {}
         options: list[tuple[float, StanceCandidate]] = []
-        for side in stance_candidates(surface, reach_for, arms, shoulders, PR2):
+        for side in stance_candidates(surface, reach_for, arms, shoulders, PR2, from_above=kind == TOP):
             verdicts[side.side] = self._side_options(grid, here, side, options)
         options.sort(key=lambda option: option[0])
         obstacles = self.obstacles_near(reach_for)
