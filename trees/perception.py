@@ -191,7 +191,8 @@ class CheckAttributes(ContextLeaf):
         description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         seen: list[keys.SeenObject] = self.bb.get(keys.SEEN)
-        of_class = [s for s in seen if s.detection.object_class == description.object_class]
+        hierarchy = self.context.kb.map.hierarchy  # a mug is a Cup: a query for a class accepts its subclasses
+        of_class = [s for s in seen if hierarchy.is_a(s.detection.object_class, description.object_class)]
         fitting = [s for s in of_class if description.logo is None or s.detection.logo == description.logo]
         if not fitting:
             if of_class:

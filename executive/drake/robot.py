@@ -26,7 +26,7 @@ from executive.drake.elevator import ride
 from executive.drake.grasp_planner import HeldShape
 from executive.drake.models import ARM_JOINTS
 from executive.drake.navigation import base_state, drive, stop_base, wrap
-from executive.drake.object_classes import SIDE, TOP, ObjectClass, object_class
+from executive.drake.object_classes import SIDE, TOP, ObjectClass, detected_classes, object_class
 from executive.drake.object_models import ObjectExtent
 from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner
@@ -81,8 +81,10 @@ CAMERAS: dict[str, HeadCameraSpec] = {SEARCH: SEARCH_CAMERA, NARROW: NARROW_CAME
 
 
 def _found(views: Sequence[View], query: ObjectQuery) -> bool:
-    """Whether some view shows an object the query describes (its class, and its logo if it names one)."""
-    return any(d.object_class == query.object_class and (query.logo is None or d.logo == query.logo)
+    """Whether some view shows an object the query describes (its class or a subclass, and its logo if it names
+    one)."""
+    accepted = detected_classes(query.object_class)
+    return any(d.object_class in accepted and (query.logo is None or d.logo == query.logo)
                for view in views for d in view.detections)
 
 
@@ -270,7 +272,7 @@ class DrakeRobot(Robot):
         views: list[View] = []
         for camera in cameras:
             complete = yield from self._sweep(camera, looks, target, extent, query, views)
-            if any(d.object_class == query.object_class for view in views for d in view.detections):
+            if any(d.object_class in detected_classes(query.object_class) for view in views for d in view.detections):
                 break
         return self._perceived(query, views, complete)
 
