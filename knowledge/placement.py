@@ -1,8 +1,9 @@
 """Where an object may be placed for a mission the robot can physically complete: the sweep's sampling rule.
 
 A *support surface* is the top of a piece of furniture that holds objects — by OWL class, through
-the map's type hierarchy: below Table-PieceOfFurniture (tables, desks, eating and kitchen tables),
-CounterTop, ShelfInABuilding or Cupboard — whose top is 0.4-1.25 m above its floor. An *admissible
+the map's type hierarchy, as for generated places (knowledge.places.SUPPORT_CLASSES: below
+Table-PieceOfFurniture — tables, desks, eating and kitchen tables —, CounterTop, ShelfInABuilding,
+Cupboard or Cabinet-PieceOfFurniture) — whose top is 0.4-1.25 m above its floor. An *admissible
 point* of such a top is
 
 - at least EDGE_INSET (5 cm) in from every edge of the top, and
@@ -10,7 +11,7 @@ point* of such a top is
   where the robot can stand.
 
 Stances are found from the map the way the building loader checks its places
-(knowledge/building_yaml.py::clear_floor): the base centre `PR2.place_standoff` off the face, facing
+(knowledge/places.py::clear_floor): the base centre `PR2.place_standoff` off the face, facing
 it, anywhere along the face's span where the free floor in front of the face (`PR2.place_clear_floor`
 deep, `PR2.stand_clearance` wide) lies inside the piece's room and off every other piece of furniture.
 The free offsets along a face are computed exactly (separating axes), so a face yields intervals of
@@ -47,13 +48,12 @@ from typing import Sequence
 
 import numpy as np
 
-from knowledge.building_yaml import clear_floor
+from knowledge.places import clear_floor, is_support
 from knowledge.model import Furniture, Place, Pose, Room
 from knowledge.relations import box_corners
 from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap
 
-SUPPORT_CLASSES = ("Table-PieceOfFurniture", "CounterTop", "ShelfInABuilding", "Cupboard")
 TOP_HEIGHTS = (0.4, 1.25)  # m above the floor: the tops that count as support surfaces
 EDGE_INSET = 0.05  # m: admissible points keep this far from every edge of a top
 MAX_DRAWS = 100_000  # rejection draws before a sampler gives up (a building whose tops are all but unreachable)
@@ -187,11 +187,6 @@ class SurfacePoint:
     yaw: float  # the object's yaw relative to the furniture (radians)
 
 
-def is_support_furniture(semantic_map: SemanticMap, piece: Furniture) -> bool:
-    """Furniture whose top holds objects, by OWL class (tables, desks, counters, shelves, cupboards)."""
-    return any(semantic_map.hierarchy.any_is_a(piece.types, cls) for cls in SUPPORT_CLASSES)
-
-
 def torso_and_reach(top_above_floor: float, grasp_height: float, approach: float,
                     from_above: bool = False) -> tuple[float, Interval]:
     """The torso lift that brings the shoulder nearest the grasp point, and the horizontal distances from
@@ -229,7 +224,7 @@ def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: f
     `from_above`: whether the grasp comes from above."""
     surfaces = []
     for piece in semantic_map.furniture:
-        if not is_support_furniture(semantic_map, piece):
+        if not is_support(piece, semantic_map.hierarchy):
             continue
         level = semantic_map.level(piece.level)
         top_above_floor = piece.pose.z + piece.size.height / 2 - level.pose.z

@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from knowledge.building_yaml import clear_floor
+from knowledge.places import clear_floor, is_support
 from knowledge.maps import load_map
 from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size
 from knowledge.owl_store import project_hierarchy
 from knowledge.placement import (EDGE_INSET, TOP_HEIGHTS, PlacementError, PlacementSampler, draw_sample,
-                                 is_support_furniture, max_step_back, sample_generator, support_surfaces,
+                                 max_step_back, sample_generator, support_surfaces,
                                  torso_and_reach)
 from knowledge.relations import box_within, boxes_overlap
 from knowledge.robot_profile import PR2
@@ -46,7 +46,7 @@ def test_support_furniture_is_chosen_by_class_and_top_height(kestrel):
     for piece in kestrel.furniture:
         top = piece.pose.z + piece.size.height / 2 - kestrel.level(piece.level).pose.z
         if piece.name in names:
-            assert is_support_furniture(kestrel, piece) and TOP_HEIGHTS[0] <= top <= TOP_HEIGHTS[1]
+            assert is_support(piece, kestrel.hierarchy) and TOP_HEIGHTS[0] <= top <= TOP_HEIGHTS[1]
 
 
 def test_torso_brings_the_shoulder_to_the_grasp_height_within_its_travel():
@@ -120,7 +120,7 @@ def test_every_sample_lies_on_an_admissible_point(kestrel):
         draw = draw_sample(sampler, kestrel.places, 3, index)
         for point in (draw.object, draw.delivery):
             piece = kestrel.entity(point.furniture)
-            assert is_support_furniture(kestrel, piece)
+            assert is_support(piece, kestrel.hierarchy)
             dx, dy = point.at
             assert abs(dx) <= piece.size.depth / 2 - EDGE_INSET and abs(dy) <= piece.size.width / 2 - EDGE_INSET
             assert point.position[2] == pytest.approx(piece.pose.z + piece.size.height / 2)
