@@ -42,8 +42,7 @@ def test_a_query_accepts_the_registered_subclasses_by_the_ontology():
 
 
 def test_flat_and_knobbed_classes_are_grasped_from_above_upright():
-    assert {name for name, entry in CLASSES.items() if entry.grasp.kind == TOP} == {"Sandwich", "Bowl-Eating",
-                                                                                     "Kettle", "Tray"}
+    assert {name for name, entry in CLASSES.items() if entry.grasp.kind == TOP} == {"Bowl-Eating", "Kettle", "Tray"}
     for entry in CLASSES.values():
         rpy, offset = entry.grasp.object_in_tool()
         roll, pitch, _ = rpy

@@ -94,9 +94,11 @@ def _wedge_radius() -> float:
 CLASSES: dict[str, ObjectClass] = {entry.name: entry for entry in (
     ObjectClass("Cup", ObjectExtent(CUP.radius, CUP.height), Grasp(SIDE, CUP.height / 2, CUP.radius), cup_body,
                 Perceiver._cups, wears_logo=True),
-    # Flat: held from above at its middle, the palm clear of the counter (a side grasp's palm is not).
+    # Flat, but still held from the side at its middle (its palm reaches below the counter's top, so the IK
+    # finds a grasp for about 2 points in 3): held from above (FLAT_GRASP_HEIGHT) it has no carry posture yet
+    # (see the grasp planner), and the eng2 sandwich mission needs one to put it down.
     ObjectClass("Sandwich", ObjectExtent(_wedge_radius(), SANDWICH.thickness),
-                Grasp(TOP, FLAT_GRASP_HEIGHT, _wedge_radius()), sandwich_body, Perceiver._sandwiches),
+                Grasp(SIDE, SANDWICH.thickness / 2, _wedge_radius()), sandwich_body, Perceiver._sandwiches),
     ObjectClass("DrinkingMug", ObjectExtent(km.MUG.radius + km.MUG.handle_reach, km.MUG.height),
                 Grasp(SIDE, km.MUG.grasp_height, km.MUG.radius + km.MUG.handle_reach), km.mug_body, kd.mugs),
     ObjectClass("Bowl-Eating", ObjectExtent(km.BOWL.rim_radius, km.BOWL.height),
