@@ -2,6 +2,7 @@
 
     DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_sim.py [--objects 4] [--ik-poses 50]
     DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_sim.py --detection [--samples 24] [--seed 0]
+        [--classes Cup,Kettle] [--distances 0.6,0.9,1.2]
 
 Measures:
 - real-time factor (simulated / wall seconds) while the PR2 drives between the two places of the
@@ -19,9 +20,11 @@ Measures:
   first floor's furniture (5 cm in from the edges), the robot at the first place facing that furniture.
 
 `--detection` measures instead, for each head camera, how often the PR2's own perception (head pointed by
-its kinematics, the camera rendered, the detector on the image alone) reports a cup and a sandwich
-standing on a table at each horizontal distance from the base, how far off it puts them and how often it
-calls them the other class (`bench_detection`). The search camera's rates are the table that
+its kinematics, the camera rendered, the detector on the image alone) reports an object of each registered
+class (executive/drake/object_classes.py; `--classes` to choose) standing on a table at each horizontal
+distance from the base, how far off it puts them and how often it calls them another class: `confusion`
+[true][reported] counts the images in which a query for `reported` reports an object of that very class
+where the `true` one stands (a Cup query reports a mug as DrinkingMug: no confusion) (`bench_detection`). The search camera's rates are the table that
 knowledge/robot_profile.py keeps as DETECTION_MEASURED, from which the learning model takes how much a
 miss says (a search looks with that camera).
 """
@@ -47,6 +50,7 @@ from pydrake.math import RigidTransform, RollPitchYaw  # noqa: E402
 
 from executive.drake.bench_support import benchmark_ik, benchmark_render, benchmark_sift  # noqa: E402
 from executive.drake.camera import CameraFrame, capture  # noqa: E402
+from executive.drake.object_classes import CLASSES  # noqa: E402
 from executive.drake.robot import DrakeRobot  # noqa: E402
 from executive.drake.navigation import stop_base  # noqa: E402
 from executive.robot import NARROW, SEARCH, ActionState, ObjectQuery, PlanarPose, RobotAction, Surface  # noqa: E402
@@ -205,25 +209,26 @@ def _detection_hall(depth: float, width: float) -> tuple[SemanticMap, PlanarPose
     return SemanticMap(contents, TypeHierarchy({})), PlanarPose(1, stand_x, width / 2, 0.0)
 
 
-def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = DETECTION_DISTANCES) -> dict[str, object]:
-    """Per head camera, how the detector does on a cup and on a sandwich by horizontal distance from the
+def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = DETECTION_DISTANCES,
+                    object_classes: tuple[str, ...] = tuple(CLASSES)) -> dict[str, object]:
+    """Per head camera, how the detector does on an object of each class by horizontal distance from the
     PR2's base: the rate of images that report the object (within HIT_RADIUS of where it stood), the
-    median and 90th-percentile error of the reported position, and the rate of images that report it as
-    the other class.
+    median and 90th-percentile error of the reported position, and in how many images each other class's
+    query reports an object of its class there (the confusion).
 
     Per sample the object stands on the table at that distance, on a bearing within the middle of the
     camera's horizontal field of view and at a random yaw; the head is aimed near it (off by up to
     AIM_SPREAD of the image's half-width, as the looks over a table top leave it) by the robot's own
     kinematics, the camera renders and the detector works on the image alone, once for each class. The
-    other object waits on the table behind the robot's back. Both cameras get the same draws (the bearing
+    other objects wait on the table behind the robot's back. Both cameras get the same draws (the bearing
     and aim scaled to each one's field)."""
     far = distances[-1]
     semantic_map, start = _detection_hall(depth=far + 3.0, width=2 * far + 2.0)
-    classes = {"Cup": WorldObject("cup", "Cup", (0.0, 0.0, 0.0), logo="orbit"),
-               "Sandwich": WorldObject("sandwich", "Sandwich", (0.0, 0.0, 0.0))}
-    parked = {name: (start.x - 1.5, start.y + offset, 0.0) for name, offset in (("cup", -0.5), ("sandwich", 0.5))}
-    objects = [WorldObject(o.name, o.object_class, parked[o.name], logo=o.logo) for o in classes.values()]
-    robot = DrakeRobot.create(semantic_map, objects, start, output_dir=Path(tempfile.mkdtemp(prefix="bench-detect-")))
+    classes = {name: WorldObject(name.lower(), name, (start.x - 1.5, start.y - 1.2 + 0.45 * k, 0.0),
+                                 logo="orbit" if CLASSES[name].wears_logo else None)
+               for k, name in enumerate(object_classes)}
+    robot = DrakeRobot.create(semantic_map, list(classes.values()), start,
+                              output_dir=Path(tempfile.mkdtemp(prefix="bench-detect-")))
     plant, context, bodies = robot.sim.plant, robot.sim.plant_context, robot.sim.world.objects
     perceiver = robot.perceiver()
     result: dict[str, object] = {"distances_m": list(distances), "samples_per_distance": samples, "seed": seed,
@@ -232,13 +237,12 @@ def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = 
         half_fov = profile.fov_x / 2
         rates: dict[str, list[float]] = {}
         errors: dict[str, list[list[float | None]]] = {}
-        wrong: dict[str, list[float]] = {}
+        confusion = {true: {reported: 0 for reported in classes} for true in classes}
         for object_class, obj in classes.items():
-            other = next(c for c in classes if c != object_class)
-            rates[object_class], errors[object_class], wrong[object_class] = [], [], []
+            rates[object_class], errors[object_class] = [], []
             rng = np.random.default_rng(seed)
             for distance in distances:
-                misses, hit_errors, wrong_class = 0, [], 0
+                misses, hit_errors = 0, []
                 for _ in range(samples):
                     bearing = float(rng.uniform(-0.5, 0.5)) * half_fov
                     x, y = start.x + distance * np.cos(bearing), start.y + distance * np.sin(bearing)
@@ -252,21 +256,26 @@ def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = 
                     def reported(query_class: str) -> list[float]:
                         found = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC.GetAsMatrix4(),
                                                  ObjectQuery(query_class), read_logos=False)
-                        return [e for d in found if (e := math.hypot(d.position[0] - x, d.position[1] - y)) <= HIT_RADIUS]
+                        return [e for d in found if d.object_class == query_class
+                                and (e := math.hypot(d.position[0] - x, d.position[1] - y)) <= HIT_RADIUS]
 
                     if hits := reported(object_class):
                         hit_errors.append(min(hits))
                     else:
                         misses += 1
-                    wrong_class += bool(reported(other))
+                    for other in classes:
+                        if other != object_class:
+                            confusion[object_class][other] += bool(reported(other))
                 rates[object_class].append(round(1 - misses / samples, 3))
                 errors[object_class].append([round(float(np.percentile(hit_errors, q)), 4) for q in (50, 90)]
                                             if hit_errors else None)
-                wrong[object_class].append(round(wrong_class / samples, 3))
-            plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(list(parked[obj.name])))
+            confusion[object_class][object_class] = round(sum(rates[object_class]) * samples)
+            plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(list(obj.position)))
         result[camera] = {"frame": profile.frame, "fov_deg": [round(math.degrees(profile.fov_x), 1),
                                                               round(math.degrees(profile.fov_y), 1)],
-                          "detection_rate": rates, "position_error_m_p50_p90": errors, "wrong_class_rate": wrong}
+                          "detection_rate": rates, "position_error_m_p50_p90": errors, "confusion": confusion,
+                          "mistaken": sum(n for true, row in confusion.items() for reported, n in row.items()
+                                          if reported != true)}
     return result
 
 
@@ -281,9 +290,17 @@ def main() -> None:
     parser.add_argument("--detection", action="store_true", help="measure the detection rate by distance instead")
     parser.add_argument("--samples", type=int, default=24, help="--detection: images per class and distance")
     parser.add_argument("--seed", type=int, default=0, help="--detection: seed of the object and aim draws")
+    parser.add_argument("--classes", default=",".join(CLASSES), help="--detection: the classes, comma-separated")
+    parser.add_argument("--distances", default=",".join(f"{d:g}" for d in DETECTION_DISTANCES),
+                        help="--detection: base-to-object distances (m), comma-separated")
     args = parser.parse_args()
     if args.detection:
-        result = {"detection": bench_detection(args.samples, args.seed)}
+        classes = tuple(args.classes.split(","))
+        unknown = [c for c in classes if c not in CLASSES]
+        if unknown:
+            parser.error(f"--classes: no model of {', '.join(unknown)} (known: {', '.join(CLASSES)})")
+        distances = tuple(float(d) for d in args.distances.split(","))
+        result = {"detection": bench_detection(args.samples, args.seed, distances, classes)}
     else:
         parts = {"driving": lambda: bench_driving(args.objects), "head_camera": lambda: bench_head_camera(args.frames),
                  "render": lambda: benchmark_render(args.frames), "sift": benchmark_sift,
