@@ -87,20 +87,32 @@ TOP_GRASP_CLEARANCE = 0.015
 FLAT_GRASP_HEIGHT = PR2.arm.fingertip_reach + TOP_GRASP_CLEARANCE
 
 
+# The lowest a side grasp holds anything above the surface it stands on: the palm, centred on the tool frame's
+# level, keeps the grasp planner's clearance (GraspSettings.clearance, 1 cm) above the top. An object lower than
+# the palm (a sandwich) is held there, by its upper part: at its middle the palm would be in the top.
+SIDE_GRASP_CLEARANCE = 0.01
+LOWEST_SIDE_GRASP = PR2.arm.palm_height / 2 + SIDE_GRASP_CLEARANCE
+
+
+def side_grasp(height: float, held_radius: float, at: float | None = None) -> Grasp:
+    """A side grasp of an object `height` tall at `at` above its bottom (default: its middle), raised to the
+    lowest side grasp for an object lower than the palm."""
+    return Grasp(SIDE, max(height / 2 if at is None else at, LOWEST_SIDE_GRASP), held_radius)
+
+
 def _wedge_radius() -> float:
     return max(math.hypot(x, y) for x, y in wedge_corners())
 
 
 CLASSES: dict[str, ObjectClass] = {entry.name: entry for entry in (
-    ObjectClass("Cup", ObjectExtent(CUP.radius, CUP.height), Grasp(SIDE, CUP.height / 2, CUP.radius), cup_body,
+    ObjectClass("Cup", ObjectExtent(CUP.radius, CUP.height), side_grasp(CUP.height, CUP.radius), cup_body,
                 Perceiver._cups, wears_logo=True),
-    # Flat, but still held from the side at its middle (its palm reaches below the counter's top, so the IK
-    # finds a grasp for about 2 points in 3): held from above (FLAT_GRASP_HEIGHT) it has no carry posture yet
-    # (see the grasp planner), and the eng2 sandwich mission needs one to put it down.
+    # Flat, held from the side at the lowest side grasp: held from above (FLAT_GRASP_HEIGHT) it would have no
+    # carry posture yet (see the grasp planner), and the eng2 sandwich mission needs one to put it down.
     ObjectClass("Sandwich", ObjectExtent(_wedge_radius(), SANDWICH.thickness),
-                Grasp(SIDE, SANDWICH.thickness / 2, _wedge_radius()), sandwich_body, Perceiver._sandwiches),
+                side_grasp(SANDWICH.thickness, _wedge_radius()), sandwich_body, Perceiver._sandwiches),
     ObjectClass("DrinkingMug", ObjectExtent(km.MUG.radius + km.MUG.handle_reach, km.MUG.height),
-                Grasp(SIDE, km.MUG.grasp_height, km.MUG.radius + km.MUG.handle_reach), km.mug_body, kd.mugs),
+                side_grasp(km.MUG.height, km.MUG.radius + km.MUG.handle_reach, at=km.MUG.grasp_height), km.mug_body, kd.mugs),
     ObjectClass("Bowl-Eating", ObjectExtent(km.BOWL.rim_radius, km.BOWL.height),
                 Grasp(TOP, km.BOWL.height - km.BOWL.pinch_depth, km.BOWL.rim_radius), km.bowl_body, kd.bowls),
     ObjectClass("Kettle", ObjectExtent(km.KETTLE.radius + km.KETTLE.spout_reach, km.KETTLE.height),
