@@ -71,7 +71,7 @@ def test_a_mission_report_object_is_classified_like_its_json(tmp_path):
     assert classify(report).kind == DELIVERED == classify(json.loads((tmp_path / "run" / "report.json").read_text())).kind
 
 
-def _failing(action: str, reason: FailureReason, times: int = 100):
+def _failing(action: str, reason: FailureReason, times: int = 100_000):  # "always", for any search length
     def factory(setup, out_dir, meshcat):
         robot = fake_robot_factory(setup, out_dir, meshcat)
         robot.fail_next(action, reason, times)
