@@ -2,6 +2,7 @@
 
     DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_sim.py [--objects 4] [--ik-poses 50]
     DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_sim.py --detection [--samples 24] [--seed 0]
+        [--classes Cup,Kettle] [--distances 0.6,0.9,1.2]
 
 Measures:
 - real-time factor (simulated / wall seconds) while the PR2 drives between the two places of the
@@ -10,18 +11,22 @@ Measures:
 - footprint planning on the 0.1 m occupancy grid: the level's grid build, and the median and
   slowest plan between places of one floor (from one place's pose to another's, cold: no search
   or heuristic of an earlier plan reused);
-- the PR2's head camera in the default building: render time per 640x480 RGB-D frame, looking along the
-  restaurant counter (floor 1) and the lab-kitchen table (floor 3), the head set straight to each aim
-  (`head_camera`);
+- the PR2's two head cameras in the default building (the wide search camera and the narrow one): render
+  time per 640x480 RGB-D frame of each, looking along the restaurant counter (floor 1) and the lab-kitchen
+  table (floor 3), the head set straight to each aim (`head_camera`);
 - D2's figures on the tabletop scene: render time per 640x480 RGB-D frame, SIFT detection time,
   IK solve time (median) and success rate over reachable cup poses, the torso height chosen by the plan;
 - stance search (`find_stance`): wall time and verdicts for cups drawn uniformly over the tops of the
   first floor's furniture (5 cm in from the edges), the robot at the first place facing that furniture.
 
-`--detection` measures instead how often the PR2's own perception (head pointed by its kinematics, the
-head camera rendered, the detector on the image alone) reports a cup and a sandwich standing on a table
-at each horizontal distance from the base (`bench_detection`): the table that knowledge/robot_profile.py
-keeps as DETECTION_MEASURED, from which the learning model takes how much a miss says.
+`--detection` measures instead, for each head camera, how often the PR2's own perception (head pointed by
+its kinematics, the camera rendered, the detector on the image alone) reports an object of each registered
+class (executive/drake/object_classes.py; `--classes` to choose) standing on a table at each horizontal
+distance from the base, how far off it puts them and how often it calls them another class: `confusion`
+[true][reported] counts the images in which a query for `reported` reports an object of that very class
+where the `true` one stands (a Cup query reports a mug as DrinkingMug: no confusion) (`bench_detection`). The search camera's rates are the table that
+knowledge/robot_profile.py keeps as DETECTION_MEASURED, from which the learning model takes how much a
+miss says (a search looks with that camera).
 """
 from __future__ import annotations
 
@@ -44,10 +49,11 @@ os.environ.setdefault("DRAKE_ALLOW_NETWORK", "none")
 from pydrake.math import RigidTransform, RollPitchYaw  # noqa: E402
 
 from executive.drake.bench_support import benchmark_ik, benchmark_render, benchmark_sift  # noqa: E402
-from executive.drake.camera import capture  # noqa: E402
+from executive.drake.camera import CameraFrame, capture  # noqa: E402
+from executive.drake.object_classes import CLASSES  # noqa: E402
 from executive.drake.robot import DrakeRobot  # noqa: E402
 from executive.drake.navigation import stop_base  # noqa: E402
-from executive.robot import ActionState, ObjectQuery, PlanarPose, RobotAction, Surface  # noqa: E402
+from executive.robot import NARROW, SEARCH, ActionState, ObjectQuery, PlanarPose, RobotAction, Surface  # noqa: E402
 from executive.world_spec import WorldObject  # noqa: E402
 from knowledge.maps import load_map  # noqa: E402
 from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size  # noqa: E402
@@ -150,32 +156,42 @@ def bench_stance(n_samples: int, seed: int = 0) -> dict[str, object]:
             "stance_p90_s": round(float(np.percentile(times, 90)), 4), "stance_max_s": round(max(times), 4)}
 
 
-def bench_head_camera(n_frames: int) -> dict[str, float]:
-    """Wall time per frame of the robot's own head camera in the building, at two places on two floors."""
+def bench_head_camera(n_frames: int) -> dict[str, dict[str, float]]:
+    """Wall time per frame of each of the robot's own head cameras in the building, at two places on two floors."""
     semantic_map = load_map(None)
-    times = []
+    times: dict[str, list[float]] = {SEARCH: [], NARROW: []}
     for place_name in ("f1-restaurant-counter-north", "f3-lab-kitchen-table-north"):
         place = semantic_map.entity(place_name)
         furniture = semantic_map.entity(place.in_front_of)
         floor = semantic_map.level(place.level).floor_number
         robot = DrakeRobot.create(semantic_map, [], PlanarPose(floor, place.pose.x, place.pose.y, place.pose.yaw),
                                   output_dir=Path(tempfile.mkdtemp(prefix="bench-camera-")))
-        plant, context = robot.sim.plant, robot.sim.plant_context
         top = furniture.pose.z + furniture.size.height / 2
-        capture(robot.sim.camera, robot.sim.context)  # the first frame sets the renderer up
-        for k in range(n_frames):
-            along = (k / max(n_frames - 1, 1) - 0.5) * furniture.size.depth  # sweep the top along x
-            pan, tilt = robot.head_angles((furniture.pose.x + along, furniture.pose.y, top))
-            plant.GetJointByName("head_pan_joint", robot.sim.world.robot).set_angle(context, pan)
-            plant.GetJointByName("head_tilt_joint", robot.sim.world.robot).set_angle(context, tilt)
-            start = time.perf_counter()
-            capture(robot.sim.camera, robot.sim.context)
-            times.append(time.perf_counter() - start)
-    return {"render_median_s": round(statistics.median(times), 4), "render_max_s": round(max(times), 4),
-            "frames": len(times)}
+        for camera in times:
+            _render(robot, camera)  # the first frame sets the renderer up
+            for k in range(n_frames):
+                along = (k / max(n_frames - 1, 1) - 0.5) * furniture.size.depth  # sweep the top along x
+                _aim(robot, camera, (furniture.pose.x + along, furniture.pose.y, top))
+                start = time.perf_counter()
+                _render(robot, camera)
+                times[camera].append(time.perf_counter() - start)
+    return {camera: {"render_median_s": round(statistics.median(t), 4), "render_max_s": round(max(t), 4),
+                     "frames": len(t)} for camera, t in times.items()}
 
 
-DETECTION_DISTANCES = (0.6, 0.9, 1.2, 1.6, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0)  # m, base centre to object
+def _aim(robot: DrakeRobot, camera: str, target: tuple[float, float, float]) -> None:
+    """Set the head at once to the pan and tilt that put `target` on `camera`'s optical axis."""
+    plant, context = robot.sim.plant, robot.sim.plant_context
+    pan, tilt = robot.head_angles(target, camera)
+    plant.GetJointByName("head_pan_joint", robot.sim.world.robot).set_angle(context, pan)
+    plant.GetJointByName("head_tilt_joint", robot.sim.world.robot).set_angle(context, tilt)
+
+
+def _render(robot: DrakeRobot, camera: str) -> CameraFrame:
+    return capture(robot.sim.search_camera if camera == SEARCH else robot.sim.narrow_camera, robot.sim.context)
+
+
+DETECTION_DISTANCES = (0.6, 0.9, 1.2, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0)  # m, base centre to object
 DETECTION_TABLE_TOP = 0.75  # m: the height of the project's tables and desks
 AIM_SPREAD = 0.5  # the head's aim is off the object by up to this fraction of the image's half-width
 HIT_RADIUS = 0.10  # m: a detection this close to where the object stood (in the plane) reports it
@@ -193,45 +209,74 @@ def _detection_hall(depth: float, width: float) -> tuple[SemanticMap, PlanarPose
     return SemanticMap(contents, TypeHierarchy({})), PlanarPose(1, stand_x, width / 2, 0.0)
 
 
-def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = DETECTION_DISTANCES) -> dict[str, object]:
-    """Detection rate of a cup and of a sandwich per horizontal distance from the PR2's base.
+def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = DETECTION_DISTANCES,
+                    object_classes: tuple[str, ...] = tuple(CLASSES)) -> dict[str, object]:
+    """Per head camera, how the detector does on an object of each class by horizontal distance from the
+    PR2's base: the rate of images that report the object (within HIT_RADIUS of where it stood), the
+    median and 90th-percentile error of the reported position, and in how many images each other class's
+    query reports an object of its class there (the confusion).
 
     Per sample the object stands on the table at that distance, on a bearing within the middle of the
     camera's horizontal field of view and at a random yaw; the head is aimed near it (off by up to
-    AIM_SPREAD of the image's half-width, as the looks over a table top leave it) and the robot's perceive
-    action renders and detects. The other object waits on the table behind the robot's back."""
-    rng = np.random.default_rng(seed)
+    AIM_SPREAD of the image's half-width, as the looks over a table top leave it) by the robot's own
+    kinematics, the camera renders and the detector works on the image alone, once for each class. The
+    other objects wait on the table behind the robot's back. Both cameras get the same draws (the bearing
+    and aim scaled to each one's field)."""
     far = distances[-1]
     semantic_map, start = _detection_hall(depth=far + 3.0, width=2 * far + 2.0)
-    classes = {"Cup": WorldObject("cup", "Cup", (0.0, 0.0, 0.0), logo="orbit"),
-               "Sandwich": WorldObject("sandwich", "Sandwich", (0.0, 0.0, 0.0))}
-    parked = {name: (start.x - 1.5, start.y + offset, 0.0) for name, offset in (("cup", -0.5), ("sandwich", 0.5))}
-    objects = [WorldObject(o.name, o.object_class, parked[o.name], logo=o.logo) for o in classes.values()]
-    robot = DrakeRobot.create(semantic_map, objects, start, output_dir=Path(tempfile.mkdtemp(prefix="bench-detect-")))
+    classes = {name: WorldObject(name.lower(), name, (start.x - 1.5, start.y - 1.2 + 0.45 * k, 0.0),
+                                 logo="orbit" if CLASSES[name].wears_logo else None)
+               for k, name in enumerate(object_classes)}
+    robot = DrakeRobot.create(semantic_map, list(classes.values()), start,
+                              output_dir=Path(tempfile.mkdtemp(prefix="bench-detect-")))
     plant, context, bodies = robot.sim.plant, robot.sim.plant_context, robot.sim.world.objects
-    half_fov = PR2.camera.fov_x / 2
-    rates: dict[str, list[float]] = {}
-    for object_class, obj in classes.items():
-        rates[object_class] = []
-        for distance in distances:
-            hits = 0
-            for _ in range(samples):
-                bearing = float(rng.uniform(-0.5, 0.5)) * half_fov
-                x, y = start.x + distance * np.cos(bearing), start.y + distance * np.sin(bearing)
-                plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(
-                    RollPitchYaw(0.0, 0.0, float(rng.uniform(0, 2 * np.pi))), [x, y, DETECTION_TABLE_TOP]))
-                aside = float(rng.uniform(-AIM_SPREAD, AIM_SPREAD)) * distance * np.tan(half_fov)
-                aim = (x - aside * np.sin(bearing), y + aside * np.cos(bearing), DETECTION_TABLE_TOP + 0.05)
-                action = robot.perceive(aim, ObjectQuery(object_class))
-                while (update := action.advance()).state is ActionState.RUNNING:
-                    pass
-                seen = update.result.detections if update.state is ActionState.SUCCEEDED else []
-                hits += any(d.object_class == object_class and math.hypot(d.position[0] - x, d.position[1] - y)
-                            <= HIT_RADIUS for d in seen)
-            rates[object_class].append(round(hits / samples, 3))
-        plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(list(parked[obj.name])))
-    return {"distances_m": list(distances), "samples_per_distance": samples, "seed": seed,
-            "detection_rate": rates, "date": time.strftime("%Y-%m-%d")}
+    perceiver = robot.perceiver()
+    result: dict[str, object] = {"distances_m": list(distances), "samples_per_distance": samples, "seed": seed,
+                                 "date": time.strftime("%Y-%m-%d")}
+    for camera, profile in ((SEARCH, PR2.search_camera), (NARROW, PR2.camera)):
+        half_fov = profile.fov_x / 2
+        rates: dict[str, list[float]] = {}
+        errors: dict[str, list[list[float | None]]] = {}
+        confusion = {true: {reported: 0 for reported in classes} for true in classes}
+        for object_class, obj in classes.items():
+            rates[object_class], errors[object_class] = [], []
+            rng = np.random.default_rng(seed)
+            for distance in distances:
+                misses, hit_errors = 0, []
+                for _ in range(samples):
+                    bearing = float(rng.uniform(-0.5, 0.5)) * half_fov
+                    x, y = start.x + distance * np.cos(bearing), start.y + distance * np.sin(bearing)
+                    plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(
+                        RollPitchYaw(0.0, 0.0, float(rng.uniform(0, 2 * np.pi))), [x, y, DETECTION_TABLE_TOP]))
+                    aside = float(rng.uniform(-AIM_SPREAD, AIM_SPREAD)) * distance * np.tan(half_fov)
+                    _aim(robot, camera, (x - aside * np.sin(bearing), y + aside * np.cos(bearing),
+                                         DETECTION_TABLE_TOP + 0.05))
+                    frame = _render(robot, camera)
+
+                    def reported(query_class: str) -> list[float]:
+                        found = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC.GetAsMatrix4(),
+                                                 ObjectQuery(query_class), read_logos=False)
+                        return [e for d in found if d.object_class == query_class
+                                and (e := math.hypot(d.position[0] - x, d.position[1] - y)) <= HIT_RADIUS]
+
+                    if hits := reported(object_class):
+                        hit_errors.append(min(hits))
+                    else:
+                        misses += 1
+                    for other in classes:
+                        if other != object_class:
+                            confusion[object_class][other] += bool(reported(other))
+                rates[object_class].append(round(1 - misses / samples, 3))
+                errors[object_class].append([round(float(np.percentile(hit_errors, q)), 4) for q in (50, 90)]
+                                            if hit_errors else None)
+            confusion[object_class][object_class] = round(sum(rates[object_class]) * samples)
+            plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(list(obj.position)))
+        result[camera] = {"frame": profile.frame, "fov_deg": [round(math.degrees(profile.fov_x), 1),
+                                                              round(math.degrees(profile.fov_y), 1)],
+                          "detection_rate": rates, "position_error_m_p50_p90": errors, "confusion": confusion,
+                          "mistaken": sum(n for true, row in confusion.items() for reported, n in row.items()
+                                          if reported != true)}
+    return result
 
 
 def main() -> None:
@@ -245,9 +290,17 @@ def main() -> None:
     parser.add_argument("--detection", action="store_true", help="measure the detection rate by distance instead")
     parser.add_argument("--samples", type=int, default=24, help="--detection: images per class and distance")
     parser.add_argument("--seed", type=int, default=0, help="--detection: seed of the object and aim draws")
+    parser.add_argument("--classes", default=",".join(CLASSES), help="--detection: the classes, comma-separated")
+    parser.add_argument("--distances", default=",".join(f"{d:g}" for d in DETECTION_DISTANCES),
+                        help="--detection: base-to-object distances (m), comma-separated")
     args = parser.parse_args()
     if args.detection:
-        result = {"detection": bench_detection(args.samples, args.seed)}
+        classes = tuple(args.classes.split(","))
+        unknown = [c for c in classes if c not in CLASSES]
+        if unknown:
+            parser.error(f"--classes: no model of {', '.join(unknown)} (known: {', '.join(CLASSES)})")
+        distances = tuple(float(d) for d in args.distances.split(","))
+        result = {"detection": bench_detection(args.samples, args.seed, distances, classes)}
     else:
         parts = {"driving": lambda: bench_driving(args.objects), "head_camera": lambda: bench_head_camera(args.frames),
                  "render": lambda: benchmark_render(args.frames), "sift": benchmark_sift,

@@ -58,9 +58,10 @@ def test_carried_cup_moves_with_the_robot_across_floors_and_is_put_down(tmp_path
     cup = _cup_pose(robot)
     np.testing.assert_allclose(cup.translation(), delivery, atol=0.02)  # standing where it was put
     assert cup.rotation().matrix()[2, 2] > 0.99  # upright
-    # the camera renders the floor the robot is on now: it sees the cup where it was put
+    # the cameras render the floor the robot is on now: the search camera sees the cup where it was put,
+    # the narrow one reads its logo
     assert run(robot.navigate_to(PlanarPose(2, 3.2, 5.75, math.pi / 2))).state is ActionState.SUCCEEDED
-    seen = run(robot.perceive(tuple(delivery), ObjectQuery("Cup"))).result.detections
+    seen = run(robot.perceive(tuple(delivery), ObjectQuery("Cup", "orbit"))).result.detections
     assert [d.logo for d in seen] == ["orbit"] and math.dist(seen[0].position[:2], delivery[:2]) < 0.02
 
 
@@ -112,7 +113,7 @@ def test_head_centres_the_camera_on_what_it_is_told_to_look_at(tmp_path):
     robot = make_robot(tmp_path, IN_FRONT)
     for target in [(3.0, 6.6, 0.8), (2.5, 7.2, 0.75), (3.6, 6.5, 1.2)]:
         assert run(robot.perceive(target, ObjectQuery("Cup"))).state is ActionState.SUCCEEDED
-        frame = capture(robot.sim.camera, robot.sim.context)
+        frame = capture(robot.sim.search_camera, robot.sim.context)
         p = frame.X_WC.inverse() @ np.array(target)
         u, v, _ = frame.intrinsics.K @ (p / p[2])
         assert abs(u - frame.intrinsics.cx) < 10 and abs(v - frame.intrinsics.cy) < 10, (target, u, v)

@@ -61,7 +61,7 @@ def test_arm_and_camera_numbers_match_the_kinematics():
 
 
 def test_palm_height_is_the_models():
-    """The side grasp's lowest hold (executive.drake.world.lowest_side_grasp) depends on the palm's height."""
+    """The side grasp's lowest hold (executive.drake.object_classes.LOWEST_SIDE_GRASP) depends on the palm's height."""
     urdf = ET.parse(URDF)
     for arm in ("r", "l"):
         box = urdf.find(f"./link[@name='{arm}_gripper_palm_link']/visual/geometry/box")

@@ -45,6 +45,11 @@ MIN_SHADING = 0.2
 BORDER_PX = 2
 
 
+Detector = Callable[["Perceiver", "_Image"], "tuple[list[_Candidate], list[CutRegion]]"]
+"""A class's detector (executive/drake/object_classes.py names one per class): whole objects of the class in
+one image, and the regions of its colour the border cuts."""
+
+
 class PerceptionError(ValueError):
     """The query asks for something perception cannot look for (unknown class or logo)."""
 
@@ -154,6 +159,7 @@ class _Candidate:
     mask: np.ndarray  # bool, image-sized
     score: float
     position: tuple[float, float, float]
+    label_px: float | None = None  # the height its printed logo would span in the image, if it wears one
     logo: LogoMatch | None = None
     matches: list[LogoMatch] = field(default_factory=list)
 
@@ -183,8 +189,9 @@ class Perceiver:
         self._templates = [self._template(path) for path in sorted(Path(logo_dir).glob("logo_*.png"))]
         if not self._templates:
             raise PerceptionError(f"no logo templates (logo_<name>.png) in {logo_dir}")
-        self._detectors: dict[str, Callable[[_Image], tuple[list[_Candidate], list[CutRegion]]]] = {
-            "Cup": self._cups, "Sandwich": self._sandwiches}
+        from executive.drake.object_classes import CLASSES  # the registry refers to this module's detectors
+
+        self._classes = CLASSES
 
     @property
     def logos(self) -> list[str]:
@@ -202,31 +209,47 @@ class Perceiver:
 
     def check(self, query: ObjectQuery) -> None:
         """Raise PerceptionError if the query names a class or logo perception cannot look for."""
-        if query.object_class not in self._detectors:
-            raise PerceptionError(f"no detector for class {query.object_class!r} (known: {', '.join(self._detectors)})")
+        if query.object_class not in self._classes:
+            raise PerceptionError(f"no detector for class {query.object_class!r} (known: {', '.join(self._classes)})")
         if query.logo is not None and query.logo not in self.logos:
             raise PerceptionError(f"unknown logo {query.logo!r} (known: {', '.join(self.logos)})")
 
+    def reads_logos(self, object_class: str) -> bool:
+        """Whether objects of the class wear a logo that `analyse` can read (a cup's)."""
+        return self._classes[object_class].wears_logo
+
     def detect(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: "np.ndarray | RigidTransform",
-               query: ObjectQuery, debug_path: Path | None = None) -> list[Detection]:
+               query: ObjectQuery, debug_path: Path | None = None, read_logos: bool = True) -> list[Detection]:
         """Every whole object of `query.object_class` in one RGB-D image, best first (see `analyse`)."""
-        return self.analyse(rgb, depth, K, X_WC, query, debug_path).detections
+        return self.analyse(rgb, depth, K, X_WC, query, debug_path, read_logos).detections
 
     def analyse(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: "np.ndarray | RigidTransform",
-                query: ObjectQuery, debug_path: Path | None = None) -> ImageAnalysis:
+                query: ObjectQuery, debug_path: Path | None = None, read_logos: bool = True) -> ImageAnalysis:
         """Every whole object of `query.object_class` in one RGB-D image, best first, and the regions of
         the class's colour that the image border cuts.
 
-        Each cup carries the logo it matched (None if no logo matched clearly), so the caller can
-        tell the wanted cup from the others and record those too; cups wearing `query.logo` come
-        first. `debug_path`: where to write an annotated PNG, if the image shows anything of the class
+        With `read_logos`, each cup carries the logo it matched (None if no logo matched clearly), so the
+        caller can tell the wanted cup from the others and record those too; cups wearing `query.logo`
+        come first. Without, no logo is read (an image of the wide search camera, too coarse for SIFT).
+        `debug_path`: where to write an annotated PNG, if the image shows anything of the class
         (whole or cut); every detection references it.
         """
         self.check(query)
         rgb = np.ascontiguousarray(rgb[:, :, :3])
         depth = np.asarray(depth, dtype=np.float32).reshape(rgb.shape[:2])
         image = _Image(rgb, cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV), depth, np.asarray(K, dtype=float), _as_matrix(X_WC))
-        candidates, cut = self._detectors[query.object_class](image)
+        from executive.drake.object_classes import detected_classes
+
+        candidates, cut = [], []
+        for object_class in detected_classes(query.object_class):  # the class and its subclasses (a mug is a cup)
+            found, found_cut = self._classes[object_class].detector(self, image)
+            candidates += found
+            cut += found_cut
+        if read_logos and any(c.label_px for c in candidates):
+            gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+            for candidate in candidates:
+                if candidate.label_px:
+                    self._read_logo(gray, candidate)
         candidates.sort(key=lambda c: (query.logo is not None and c.logo is not None and c.logo.logo == query.logo,
                                        c.score), reverse=True)
         if debug_path is not None and (candidates or cut):
@@ -344,7 +367,6 @@ class Perceiver:
 
     def _cups(self, image: _Image) -> tuple[list[_Candidate], list[CutRegion]]:
         """Glaze-coloured regions of a cup's size and round shape; the label hole is closed by the hull."""
-        gray = cv2.cvtColor(image.rgb, cv2.COLOR_RGB2GRAY)
         depth = image.depth
         out = []
         groups, cut = self._split_cut(self._merge_nearby(self._regions(image.hsv, depth, _GLAZE), image,
@@ -372,18 +394,19 @@ class Perceiver:
                       group.sum(), width, height, roundness, score)
             if score <= 0.0:
                 continue
-            candidate = _Candidate("Cup", region, score,
-                                   (float(centre[0]), float(centre[1]), top - CUP.height / 2))
             distance = float(np.median(depth[group & np.isfinite(depth)]))
-            label_px = CUP.label_height * float(image.K[1, 1]) / distance
-            candidate.matches = self.match_logos(
-                gray, cv2.dilate(region.astype(np.uint8), np.ones((9, 9), np.uint8)) > 0, label_px)
-            best, runner_up = candidate.matches[0], candidate.matches[1] if len(candidate.matches) > 1 else None
-            # Accept a logo that is matched well and clearly better than any other logo.
-            if best.inliers >= self.min_inliers and (runner_up is None or best.inliers >= 2 * runner_up.inliers):
-                candidate.logo = best
-            out.append(candidate)
+            out.append(_Candidate("Cup", region, score, (float(centre[0]), float(centre[1]), top - CUP.height / 2),
+                                  label_px=CUP.label_height * float(image.K[1, 1]) / distance))
         return out, cut
+
+    def _read_logo(self, gray: np.ndarray, candidate: _Candidate) -> None:
+        """Match the logos on the candidate's region; accept one that is matched well and clearly better
+        than any other logo."""
+        candidate.matches = self.match_logos(
+            gray, cv2.dilate(candidate.mask.astype(np.uint8), np.ones((9, 9), np.uint8)) > 0, candidate.label_px)
+        best, runner_up = candidate.matches[0], candidate.matches[1] if len(candidate.matches) > 1 else None
+        if best.inliers >= self.min_inliers and (runner_up is None or best.inliers >= 2 * runner_up.inliers):
+            candidate.logo = best
 
     def _sandwiches(self, image: _Image) -> tuple[list[_Candidate], list[CutRegion]]:
         """Pale bread-coloured regions whose top face has a sandwich's area, and that are flat.

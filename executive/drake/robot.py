@@ -21,17 +21,20 @@ from pydrake.geometry import Meshcat
 
 from executive.drake.actions import (ActionFailure, GeneratorAction, Steps, finished, in_slices, move_joints,
                                      running, succeeded)
-from executive.drake.camera import HEAD_CAMERA, capture
+from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA, HeadCameraSpec, capture
 from executive.drake.elevator import ride
 from executive.drake.grasp_planner import HeldShape
 from executive.drake.models import ARM_JOINTS
 from executive.drake.navigation import base_state, drive, stop_base, wrap
-from executive.drake.object_models import ObjectExtent, class_extent
+from executive.drake.object_classes import SIDE, TOP, ObjectClass, detected_classes, object_class
+from executive.drake.object_models import ObjectExtent
 from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner
-from executive.drake.world import TUCK, grasp_height, held_extent, lowest_side_grasp
+from executive.drake.world import TUCK
 from executive.robot import (
     MERGE_RADIUS,
+    NARROW,
+    SEARCH,
     ActionState,
     ActionUpdate,
     Detection,
@@ -74,6 +77,15 @@ SUPPORT_TOLERANCE = 0.05  # m: a point this near a top's height is on it
 STANCES_PER_SIDE = 3  # most comfortable free stances per side of the furniture that go to the IK check
 TORSO_JOINT = "torso_lift_joint"
 OUTLINE_STEP = 0.05  # m: the robot's outline grows in steps of this (outlines that differ less share a grid)
+CAMERAS: dict[str, HeadCameraSpec] = {SEARCH: SEARCH_CAMERA, NARROW: NARROW_CAMERA}
+
+
+def _found(views: Sequence[View], query: ObjectQuery) -> bool:
+    """Whether some view shows an object the query describes (its class or a subclass, and its logo if it names
+    one)."""
+    accepted = detected_classes(query.object_class)
+    return any(d.object_class in accepted and (query.logo is None or d.logo == query.logo)
+               for view in views for d in view.detections)
 
 
 def _footprint_distance(furniture: Furniture, point: Sequence[float]) -> float:
@@ -123,7 +135,7 @@ class DrakeRobot(Robot):
         self._held: tuple[str, str, str] | None = None  # (name the caller gave, simulated body's object, arm)
         self._perceiver = None
         self._planner = None
-        self._kinematics: HeadKinematics | None = None
+        self._kinematics: dict[str, HeadKinematics] = {}
         self._image_count = 0
 
     @classmethod
@@ -203,40 +215,47 @@ class DrakeRobot(Robot):
         return GeneratorAction("perceive", self._perceive(target, query),
                                lambda: self.sim.robot_reference.hold(self.sim.time))
 
-    def kinematics(self) -> HeadKinematics:
-        """The head's kinematics, synced to the robot's current state."""
-        if self._kinematics is None:
-            self._kinematics = HeadKinematics(self.sim.plant, self.sim.world.robot)
-        self._kinematics.sync(self.sim.plant_context)
-        return self._kinematics
+    def kinematics(self, camera: str = SEARCH) -> HeadKinematics:
+        """The head's kinematics for one of its cameras (SEARCH or NARROW), synced to the robot's current state."""
+        kinematics = self._kinematics.get(camera)
+        if kinematics is None:
+            kinematics = self._kinematics[camera] = HeadKinematics(self.sim.plant, self.sim.world.robot,
+                                                                   CAMERAS[camera].frame)
+        kinematics.sync(self.sim.plant_context)
+        return kinematics
 
-    def head_angles(self, target: Sequence[float]) -> tuple[float, float]:
-        """Pan and tilt that put `target` on the head camera's optical axis (from the robot's kinematics)."""
-        return self.kinematics().aim(target)
+    def head_angles(self, target: Sequence[float], camera: str = SEARCH) -> tuple[float, float]:
+        """Pan and tilt that put `target` on a head camera's optical axis (from the robot's kinematics)."""
+        return self.kinematics(camera).aim(target)
 
     def view_planner(self) -> ViewPlanner:
-        """The view planner for this robot's head camera and its detector, synced to the current state."""
+        """The view planner for this robot's search camera and its detector, synced to the current state."""
         from executive.drake.perception import BORDER_PX, MIN_SHADING
 
-        return ViewPlanner(self.kinematics(), HEAD_CAMERA.intrinsics(), near=HEAD_CAMERA.depth_min,
+        return ViewPlanner(self.kinematics(SEARCH), SEARCH_CAMERA.intrinsics(), near=SEARCH_CAMERA.depth_min,
                            border_px=BORDER_PX + 1, min_shading=MIN_SHADING, look_seconds=self.look_seconds())
 
     def look_seconds(self) -> float:
-        """Simulated time a look costs, about: the head pans by a view's width at the joint's speed
-        limit, then settles."""
+        """Simulated time a look of the search camera costs, about: the head pans by a view's width at the
+        joint's speed limit, then settles."""
         speed = self._joint("head_pan_joint").velocity_upper_limits()[0]
-        return HEAD_CAMERA.fov_x / speed + 2 * SETTLE_STEP
+        return SEARCH_CAMERA.fov_x / speed + 2 * SETTLE_STEP
 
     def _joint(self, name: str):
         return self.sim.plant.GetJointByName(name, self.sim.world.robot)
 
     def _perceive(self, target: LookTarget, query: ObjectQuery) -> Steps:
+        """Search with the wide camera (the planned looks at a Surface, or one look at a point, and a look
+        again at what an image's border cut), reading the wanted logo of each object found with the
+        narrow camera as it goes; a Surface's looks stop once the wanted object is found. A point whose
+        logo the narrow camera can read from here is looked at with the narrow camera alone, the wide one
+        only if that image shows nothing of the class (the object stands elsewhere than the point)."""
         sim = self.sim
-        if sim.camera is None:
+        if sim.search_camera is None:
             raise ActionFailure(FailureReason.NOT_DETECTED, "this simulation has no camera")
         try:
             self.perceiver().check(query)
-            extent = class_extent(query.object_class)
+            extent = object_class(query.object_class).extent
         except ValueError as error:  # PerceptionError, ObjectModelError: a class or logo perception does not know
             raise ActionFailure(FailureReason.INVALID_GOAL, str(error)) from None
         sim.show_level(self.semantic_map.level_by_floor(self.floor).name)
@@ -246,22 +265,69 @@ class DrakeRobot(Robot):
                      target.name, len(plan.looks), plan.torso, 100 * plan.coverage)
             yield running(0.02, f"planned {len(plan.looks)} looks")
             yield from self._lift_torso(plan)
-            looks = list(plan.looks)
+            looks, cameras = list(plan.looks), (SEARCH,)
         else:
             looks = [tuple(float(v) for v in target)]
-        views, cut = [], []
+            cameras = (NARROW, SEARCH) if self._reads_logo_at(looks[0], query) else (SEARCH,)
+        views: list[View] = []
+        for camera in cameras:
+            complete = yield from self._sweep(camera, looks, target, extent, query, views)
+            if any(d.object_class in detected_classes(query.object_class) for view in views for d in view.detections):
+                break
+        return self._perceived(query, views, complete)
+
+    def _sweep(self, camera: str, looks: Sequence[tuple[float, float, float]], target: LookTarget,
+               extent: ObjectExtent, query: ObjectQuery, views: list[View]) -> Steps:
+        """Take `looks` with `camera`, reading logos after each, then look again at what the borders cut;
+        appends the views, stops early at the object the query describes, returns whether every look was taken."""
+        cut = []
         for k, look in enumerate(looks):
-            view, view_cut = yield from self._look(look, query, 0.1 + 0.8 * k / len(looks))
+            progress = 0.1 + 0.8 * k / len(looks)
+            view, view_cut = yield from self._look(camera, look, query, progress)
             views.append(view)
             cut += view_cut
-        for centroid in self._to_recentre(cut, views, target, extent):
-            LOG.info("perceive %s: looking again centred on a region the border cut at %s", query, centroid)
-            view, _ = yield from self._look(centroid, query, 0.9)
-            views.append(view)
+            views += yield from self._read_attributes(views, query, progress)
+            if k + 1 < len(looks) and _found(views, query):
+                LOG.info("perceive %s: found after %d of %d looks, the rest not taken", query, k + 1, len(looks))
+                return False
+        if not _found(views, query):
+            for centroid in self._to_recentre(cut, views, target, extent):
+                LOG.info("perceive %s: looking again centred on a region the border cut at %s", query, centroid)
+                view, _ = yield from self._look(camera, centroid, query, 0.9)
+                views.append(view)
+                views += yield from self._read_attributes(views, query, 0.9)
+        return True
+
+    @staticmethod
+    def _perceived(query: ObjectQuery, views: list[View], complete: bool) -> ActionUpdate:
         detections = merge_detections(d for view in views for d in view.detections)
         LOG.info("perceive %s: %d detections in %d images", query, len(detections), len(views))
         return succeeded(f"{len(detections)} {query.object_class} detections in {len(views)} images",
-                         PerceptionResult(detections, tuple(views)))
+                         PerceptionResult(detections, tuple(views), complete))
+
+    def _reads_logo_at(self, point: Sequence[float], query: ObjectQuery) -> bool:
+        """Whether the query wants a logo read and the narrow camera can read one at `point` from here."""
+        base = self.pose()
+        return query.logo is not None and self.perceiver().reads_logos(query.object_class) \
+            and math.hypot(point[0] - base.x, point[1] - base.y) <= PR2.camera.logo_reading_distance
+
+    def _read_attributes(self, views: list[View], query: ObjectQuery, progress: float) -> Steps:
+        """Narrow looks at the objects found so far whose logo the query wants read and no narrow image has
+        shown yet, nearest first, until the wanted one is found; returns their views. An object farther from
+        the base than the narrow camera reads logos is left unread: the tree steps up to it."""
+        narrow = [p for view in views if view.camera == NARROW
+                  for p in (view.look_at, *(d.position for d in view.detections))]
+        base = self.pose()
+        unread = [d for d in merge_detections(d for view in views for d in view.detections)
+                  if d.object_class == query.object_class and d.logo is None and self._reads_logo_at(d.position, query)
+                  and all(math.dist(d.position, p) > MERGE_RADIUS for p in narrow)]
+        read: list[View] = []
+        for detection in sorted(unread, key=lambda d: math.hypot(d.position[0] - base.x, d.position[1] - base.y)):
+            view, _ = yield from self._look(NARROW, detection.position, query, progress)
+            read.append(view)
+            if _found(read, query):
+                break
+        return read
 
     def _lift_torso(self, plan: ViewPlan) -> Steps:
         """Move the torso to the plan's height (at the joint's speed), if the plan needs another one."""
@@ -282,32 +348,34 @@ class DrakeRobot(Robot):
             waited += SETTLE_STEP
             yield running(progress, "settling")
 
-    def _look(self, look_at: tuple[float, float, float], query: ObjectQuery, progress: float) -> Steps:
-        """Point the head at `look_at`, render, detect: the View and the regions the border cut."""
-        sim = self.sim
-        pan, tilt = self.head_angles(look_at)
+    def _look(self, camera: str, look_at: tuple[float, float, float], query: ObjectQuery, progress: float) -> Steps:
+        """Point `camera` (SEARCH or NARROW) at `look_at`, render, detect (reading logos where the camera
+        can): the View and the regions the border cut."""
+        sim, spec = self.sim, CAMERAS[camera]
+        pan, tilt = self.head_angles(look_at, camera)
         targets = {"head_pan_joint": pan, "head_tilt_joint": tilt}
         duration = max(abs(q - sim.joint_position(n)) / self._joint(n).velocity_upper_limits()[0]
                        for n, q in targets.items())
         yield from move_joints(sim, targets, duration, progress, progress, settle=SETTLE_STEP,
                                message="pointing the head")
         # Rest to within a pixel's angle, so that the image is the one the plan counted on.
-        yield from self._settle(targets, 1.0 / HEAD_CAMERA.intrinsics().fy, progress)
-        frame = capture(sim.camera, sim.context)
+        yield from self._settle(targets, 1.0 / spec.intrinsics().fy, progress)
+        frame = capture(sim.search_camera if camera == SEARCH else sim.narrow_camera, sim.context)
         self._image_count += 1
         camera_dir = self.output_dir / "camera"
         camera_dir.mkdir(parents=True, exist_ok=True)
-        stem = f"{self._image_count:03d}_{query.object_class.lower()}{'_' + query.logo if query.logo else ''}"
+        stem = f"{self._image_count:03d}_{camera}_{query.object_class.lower()}{'_' + query.logo if query.logo else ''}"
         image_path = camera_dir / f"{stem}.png"
         cv2.imwrite(str(image_path), cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2BGR))
         self._stats.camera_images.append(image_path)
         analysis = self.perceiver().analyse(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC.GetAsMatrix4(),
-                                            query, debug_path=camera_dir / f"{stem}_detections.png")
+                                            query, debug_path=camera_dir / f"{stem}_detections.png",
+                                            read_logos=spec.logo_reading_distance is not None)
         detections = tuple(dataclasses.replace(d, image_path=image_path) for d in analysis.detections)
-        LOG.debug("look at %s: %d detections, %d cut by the border (%s)", tuple(round(v, 3) for v in look_at),
-                  len(detections), len(analysis.cut), image_path.name)
+        LOG.debug("%s look at %s: %d detections, %d cut by the border (%s)", camera,
+                  tuple(round(v, 3) for v in look_at), len(detections), len(analysis.cut), image_path.name)
         yield running(progress, f"looked at ({look_at[0]:.2f}, {look_at[1]:.2f}, {look_at[2]:.2f})")
-        return View(look_at, image_path, detections), analysis.cut
+        return View(look_at, image_path, detections, camera), analysis.cut
 
     @staticmethod
     def _to_recentre(cut: Sequence["CutRegion"], views: list[View], target: LookTarget,
@@ -367,13 +435,16 @@ class DrakeRobot(Robot):
         return tuple(sorted(("r", "l"), key=distance))
 
     def _plan(self, target: Sequence[float], obstacles: list[tuple[Pose, Size]],
-              base: tuple[float, float, float, float] | None = None, arms: Sequence[str] | None = None) -> GraspPlan:
-        """A plan (torso height included) for the first of `arms` that reaches `target` from `base`."""
+              base: tuple[float, float, float, float] | None = None, arms: Sequence[str] | None = None,
+              kind: str = SIDE) -> GraspPlan:
+        """A plan (torso height included) of a `kind` grasp for the first of `arms` that reaches `target`
+        (the tool frame's point) from `base`."""
         base = base or self._base_pose()
         messages = []
         current = self.sim.joint_position(TORSO_JOINT)
         for arm in arms or self._arms_for(target):
-            result = self.planner().plan_with_torso(base, tuple(float(v) for v in target), obstacles, arm, current)
+            result = self.planner().plan_with_torso(base, tuple(float(v) for v in target), obstacles, arm, current,
+                                                    kind)
             if result.plan is not None:
                 return result.plan
             messages.append(f"{arm} arm: {result.message}")
@@ -383,21 +454,27 @@ class DrakeRobot(Robot):
         return GeneratorAction("plan_grasp", self._plan_grasp(detection))
 
     def _plan_grasp(self, detection: Detection) -> Steps:
-        target = self._reach_point(detection.position)
-        plan = self._plan(target, self.obstacles_near(target))
+        grasped = object_class(detection.object_class)
+        plan = self._plan(grasped.grasp_point(detection.position), self.obstacles_near(detection.position),
+                          kind=grasped.grasp.kind)
         return succeeded(f"grasp planned in {plan.solve_time * 1000:.0f} ms (torso {plan.torso:.2f} m)", plan)
         yield  # pragma: no cover  (a generator, so planning runs on the first advance())
 
     # --- where to stand ---------------------------------------------------------------------------
-    def find_stance(self, target: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
-        """When holding something, `target` is where its bottom goes (as for place); else what to grasp."""
-        return GeneratorAction("find_stance", self._find_stance(target, surface))
+    def find_stance(self, target: tuple[float, float, float], surface: Surface | None = None,
+                    object_class: str | None = None) -> RobotAction:
+        """When holding something, `target` is where its bottom goes (as for place); else the detected
+        position of an `object_class` to grasp (None: the tool's point, for a side grasp)."""
+        return GeneratorAction("find_stance", self._find_stance(target, surface, object_class))
 
-    def _find_stance(self, target: tuple[float, float, float], surface: Surface | None) -> Steps:
+    def _find_stance(self, target: tuple[float, float, float], surface: Surface | None,
+                     grasped_class: str | None) -> Steps:
         started = time.perf_counter()
         level = self.semantic_map.level_by_floor(self.floor)
         surface = surface or self.surface_under(target)
-        reach_for = self._reach_point(target, surface)
+        grasped = None if self._held or grasped_class is None else object_class(grasped_class)
+        reach_for = self._reach_point(target, grasped)
+        kind = self._held_class().grasp.kind if self._held else grasped.grasp.kind if grasped else SIDE
         arms = self._arms_for(reach_for)
         floor_z = self.sim.joint_position("z")
         lo, hi = self.planner().torso_range
@@ -405,7 +482,7 @@ class DrakeRobot(Robot):
         grid, here = self.grid(level.name), self.pose()
         verdicts: dict[str, str] = {}
         options: list[tuple[float, StanceCandidate]] = []
-        for side in stance_candidates(surface, reach_for, arms, shoulders, PR2):
+        for side in stance_candidates(surface, reach_for, arms, shoulders, PR2, from_above=kind == TOP):
             verdicts[side.side] = self._side_options(grid, here, side, options)
         options.sort(key=lambda option: option[0])
         obstacles = self.obstacles_near(reach_for)
@@ -413,7 +490,7 @@ class DrakeRobot(Robot):
             yield running(k / len(options), f"checking the arm's reach from stance {k + 1} of {len(options)}")
             try:
                 plan = self._plan(reach_for, obstacles, (candidate.x, candidate.y, floor_z, candidate.yaw),
-                                  (candidate.arm,))
+                                  (candidate.arm,), kind)
             except ActionFailure:
                 verdicts[candidate.side] = "the arm's inverse kinematics finds no grasp from any free stance"
                 continue
@@ -457,20 +534,19 @@ class DrakeRobot(Robot):
         below = [t for t in tops if t.contains(point[:2]) and t.top <= point[2] + SUPPORT_TOLERANCE]
         return max(below, key=lambda t: t.top, default=Surface(None, tuple(float(v) for v in point), (0.0, 0.0)))
 
-    def _reach_point(self, target: Sequence[float], surface: Surface | None = None) -> tuple[float, float, float]:
+    def _reach_point(self, target: Sequence[float], grasped: ObjectClass | None) -> tuple[float, float, float]:
         """Where the tool frame goes for `target`: holding something, above the point its bottom goes to by
-        the height it is held at; else the object's middle (`target`, as perception reports it), raised to
-        the lowest side grasp above the top it stands on (`surface`, else the map's top under it)."""
-        x, y, z = (float(v) for v in target)
+        the height it is held at; else the grasp point of the `grasped` class's object detected at `target`
+        (None: the target itself)."""
         if self._held:
-            return (x, y, z + self._held_offset())
-        surface = surface or self.surface_under(target)
-        if surface.name is None:
-            return (x, y, z)
-        return (x, y, max(z, surface.top + lowest_side_grasp()))
+            return (float(target[0]), float(target[1]), float(target[2]) + self._held_class().grasp.height
+                    + PLACE_CLEARANCE)
+        if grasped is not None:
+            return grasped.grasp_point(tuple(float(v) for v in target))
+        return tuple(float(v) for v in target)
 
-    def _held_offset(self) -> float:
-        return grasp_height(self.sim.world.object_specs[self._held[1]].object_class) + PLACE_CLEARANCE
+    def _held_class(self) -> ObjectClass:
+        return object_class(self.sim.world.object_specs[self._held[1]].object_class)
 
     # --- arm motions ---------------------------------------------------------------------------
     def _arm_targets(self, arm: str, configuration: Sequence[float]) -> dict[str, float]:
@@ -533,7 +609,8 @@ class DrakeRobot(Robot):
     def _over_front_edge(self, arm: str, z: float) -> tuple[float, float, float]:
         """A tool point over the base's front edge, in line with `arm`'s shoulder, at height `z`: where the
         held object passes between the furniture and the carry posture without sweeping the furniture."""
-        radius, height = self._held_extent()
+        held = self._held_shape()
+        radius, height = held.radius, held.height
         settings, base = self.planner().settings, self._base_pose()
         # in from the front edge by the object's radius, the gripper's allowed tilt over its half-height
         # and the planner's clearance
@@ -543,8 +620,9 @@ class DrakeRobot(Robot):
         c, s = math.cos(base[3]), math.sin(base[3])
         return (base[0] + c * ahead - s * sy, base[1] + s * ahead + c * sy, z)
 
-    def _held_extent(self) -> tuple[float, float]:
-        return held_extent(self.sim.world.object_specs[self._held[1]].object_class)
+    def _held_shape(self) -> HeldShape:
+        entry = self._held_class()
+        return HeldShape(entry.grasp.held_radius, entry.extent.height, entry.grasp.height, entry.grasp.kind)
 
     def _to_carry(self, arm: str, plan: GraspPlan, lo: float, hi: float) -> Steps:
         """From the grasp, lift the object off its support, draw it back over the base's front edge and fold
@@ -553,12 +631,12 @@ class DrakeRobot(Robot):
         lift = planner.settings.pregrasp_offset / 2
         raised = (plan.object_position[0], plan.object_position[1], plan.object_position[2] + lift)
         path = self._via(arm, plan.torso, [raised, self._over_front_edge(arm, raised[2])], plan.joint_trajectory[-1])
-        carry = planner.carry_configuration(arm, HeldShape(*self._held_extent()), path[-1] if path else
-                                            plan.joint_trajectory[-1])
+        held = self._held_shape()
+        carry = planner.carry_configuration(arm, held, path[-1] if path else plan.joint_trajectory[-1])
         if carry is None:
             LOG.warning("no carry posture for the %s arm holding %s: the arm stays where it is", arm, self._held[0])
         elif path:
-            path += planner.fold(base, plan.torso, path[-1], carry, arm)
+            path += planner.fold(base, plan.torso, path[-1], carry, arm, held.kind)
         return (yield from self._run_arm(arm, path, lo, hi, via=True))
 
     def _from_carry(self, arm: str, plan: GraspPlan) -> list[tuple[float, ...]]:
@@ -569,15 +647,16 @@ class DrakeRobot(Robot):
         over_edge = self._via(arm, plan.torso, [self._over_front_edge(arm, lifted)], plan.joint_trajectory[0])
         if not over_edge:
             return []
-        folding = planner.fold(base, plan.torso, over_edge[0], self._arm_configuration(arm), arm)
+        folding = planner.fold(base, plan.torso, over_edge[0], self._arm_configuration(arm), arm, self._held_shape().kind)
         return [*reversed(folding[:-1]), over_edge[0]]
 
     def _via(self, arm: str, torso: float, points: Sequence[Sequence[float]],
              seed: Sequence[float]) -> list[tuple[float, ...]]:
-        """Arm configurations with the tool upright at each point in turn, each solved from the one before."""
-        path = []
+        """Arm configurations with the tool upright (for the held object's grasp) at each point in turn, each
+        solved from the one before."""
+        path, kind = [], self._held_shape().kind if self._held else SIDE
         for point in points:
-            q = self.planner().waypoint(self._base_pose(), torso, point, seed, arm)
+            q = self.planner().waypoint(self._base_pose(), torso, point, seed, arm, kind)
             if q is None:
                 LOG.warning("no arm configuration with the tool at %s", tuple(round(v, 2) for v in point))
                 continue
@@ -614,7 +693,7 @@ class DrakeRobot(Robot):
         best, best_distance = None, math.inf
         for name, body in self.sim.world.objects.items():
             p = body.EvalPoseInWorld(self.sim.plant_context).translation()
-            grasp_point = p + [0, 0, grasp_height(self.sim.world.object_specs[name].object_class)]
+            grasp_point = p + [0, 0, object_class(self.sim.world.object_specs[name].object_class).grasp.height]
             distance = float(np.linalg.norm(grasp_point - tool))
             if distance < best_distance:
                 best, best_distance = name, distance
@@ -634,8 +713,8 @@ class DrakeRobot(Robot):
     def _place(self, position: tuple[float, float, float]) -> Steps:
         sim = self.sim
         name, body_object, arm = self._held
-        target = self._reach_point(position)
-        plan = self._plan(target, self.obstacles_near(target))
+        target = self._reach_point(position, None)
+        plan = self._plan(target, self.obstacles_near(target), kind=self._held_class().grasp.kind)
         vias = self._from_carry(arm, plan) or [plan.joint_trajectory[0]]
         yield from self._move_torso(plan.torso, 0.0, 0.25, self._arm_targets(arm, vias[0]), VIA_SEGMENT_TIME)
         yield from self._run_arm(arm, vias[1:], 0.25, 0.35, via=True)
