@@ -4,7 +4,7 @@
 
 A finished sweep (SWEEP_DIR/sweep.json) is copied with each result's `run_dir` dropped (a path on the
 machine that ran it), beside its floor pictures. A sweep stopped before its end has no sweep.json: its
-summary is rebuilt from the samples that finished (SWEEP_DIR/results/*.json), marked `"partial": true`
+summary is rebuilt from the samples that finished (SWEEP_DIR/results/*.json, the campaign's records), marked `"partial": true`
 with the number of samples the sweep was started for, its missions per hour taken from the sweep's start
 (its manifest) to the last result written, and the floor pictures drawn anew for those samples.
 """
@@ -32,7 +32,8 @@ def _partial_summary(sweep_dir: Path) -> tuple[dict, list[SampleResult]]:
     files = sorted((sweep_dir / RESULTS).glob("*.json"))
     if not files:
         raise SystemExit(f"{sweep_dir}: no sample has finished yet")
-    results = [SampleResult(**json.loads(f.read_text(encoding="utf-8"))) for f in files]
+    records = [json.loads(f.read_text(encoding="utf-8")) for f in files]  # the campaign's records (executive/campaign.py)
+    results = [SampleResult(**r["inputs"], **r["figures"], run_dir=r["run_dir"]) for r in records]
     started = datetime.datetime.fromisoformat(manifest["started"]).timestamp()
     wall_time = max(f.stat().st_mtime for f in files) - started
     command = manifest["command"].split()
