@@ -20,7 +20,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from executive.outcomes import DELIVERED, OUTCOMES  # noqa: E402
-from executive.sweep import RESULTS, SUMMARY, SampleResult, SweepSummary  # noqa: E402
+from executive.campaign import RESULTS  # noqa: E402
+from executive.sweep import SUMMARY, SampleResult, SweepSummary  # noqa: E402
 
 
 def _without_run_dirs(summary: dict) -> dict:
@@ -39,10 +40,13 @@ def _partial_summary(sweep_dir: Path) -> tuple[dict, list[SampleResult]]:
     command = manifest["command"].split()
     option = lambda name, default=None: command[command.index(name) + 1] if name in command else default  # noqa: E731
     counts = {kind: sum(r.outcome == kind for r in results) for kind in OUTCOMES}
-    summary = SweepSummary(option("--object"), option("--map", "default building"), int(option("--seed", "0")),
-                           len(results), int(option("--workers", "1")), counts[DELIVERED],
-                           round(counts[DELIVERED] / len(results), 4), counts,
-                           round(len(results) / wall_time * 3600, 1), round(wall_time, 1), results)
+    workers = option("--workers")
+    summary = SweepSummary(
+        object_class=option("--object"), map=option("--map", "default building"), seed=int(option("--seed", "0")),
+        samples=len(results), workers=int(workers) if workers else None,
+        backends=[f"ray {option('--ray')}" if option("--ray") else f"{workers or 1} local processes"],
+        delivered=counts[DELIVERED], delivery_rate=round(counts[DELIVERED] / len(results), 4), outcomes=counts,
+        missions_per_hour=round(len(results) / wall_time * 3600, 1), wall_time=round(wall_time, 1), results=results)
     record = json.loads(summary.to_json())
     record.update(partial=True, samples_planned=int(option("--samples")), command=manifest["command"])
     return record, results
