@@ -473,10 +473,9 @@ class GraspPlanner:
             return solution[arm_idx]
         return None
 
-    def _carry_ik(self, q_fixed: np.ndarray, arm: str, nominal: np.ndarray, up: tuple[float, float, float]):
-        """The carry IK program: only the arm moves, the tool upright, everything clear of the keep-out
-        geometry, the posture near `nominal`."""
-        s = self.settings
+    def _arm_program(self, q_fixed: np.ndarray, arm: str):
+        """An IK program in which only `arm` moves (base, torso, head and the other arm held at `q_fixed`),
+        within its joint limits (continuous rolls: one turn is enough); with its tool frame and the world's."""
         ik = InverseKinematics(self.plant, self._plant_context, with_joint_limits=True)
         q = ik.q()
         prog = ik.get_mutable_prog()
@@ -487,7 +486,13 @@ class GraspPlanner:
         lower, upper = self.arm_limits(arm)
         prog.AddBoundingBoxConstraint(lower, upper, q[arm_idx])
         tool = self.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self._robot)
-        world = self.plant.world_frame()
+        return ik, prog, q, arm_idx, tool, self.plant.world_frame()
+
+    def _carry_ik(self, q_fixed: np.ndarray, arm: str, nominal: np.ndarray, up: tuple[float, float, float]):
+        """The carry IK program: only the arm moves, the tool upright, everything clear of the keep-out
+        geometry, the posture near `nominal`."""
+        s = self.settings
+        ik, prog, q, arm_idx, tool, world = self._arm_program(q_fixed, arm)
         ik.AddAngleBetweenVectorsConstraint(tool, up, world, [0.0, 0.0, 1.0], 0.0, s.vertical_tolerance)
         # on the arm's own side of the base, so that the arm never reaches across in front of the torso
         side = [-np.inf, 0.0] if arm == "r" else [0.0, np.inf]
@@ -524,17 +529,7 @@ class GraspPlanner:
         """The IK program: fixed base, torso, head and other arm; tool pose constraints (the approach
         cone only where given, the tool's `up` axis vertical); posture cost."""
         s = self.settings
-        ik = InverseKinematics(self.plant, self._plant_context, with_joint_limits=True)
-        q = ik.q()
-        prog = ik.get_mutable_prog()
-        arm_idx = self._arm_indices(arm)
-        fixed = np.ones(len(q_fixed), dtype=bool)
-        fixed[arm_idx] = False
-        prog.AddBoundingBoxConstraint(q_fixed[fixed], q_fixed[fixed], q[fixed])
-        lower, upper = self.arm_limits(arm)
-        prog.AddBoundingBoxConstraint(lower, upper, q[arm_idx])  # continuous rolls: one turn is enough
-        tool = self.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self._robot)
-        world = self.plant.world_frame()
+        ik, prog, q, arm_idx, tool, world = self._arm_program(q_fixed, arm)
         tol = np.full(3, s.position_tolerance)
         ik.AddPositionConstraint(tool, np.zeros(3), world, target - tol, target + tol)
         if approach is not None:
