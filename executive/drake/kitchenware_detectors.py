@@ -14,7 +14,7 @@ bottom (the registry turns that into the grasp point).
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Iterator
 
 import cv2
 import numpy as np
@@ -51,6 +51,16 @@ def _view_axes(points: np.ndarray, camera: np.ndarray) -> tuple[np.ndarray, np.n
     return view, np.array([-view[1], view[0]])
 
 
+def _measurable(perceiver: "Perceiver", image: "_Image", groups: list[np.ndarray]) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """The groups large enough to measure, each with its points in the world (where it has depth)."""
+    for group in groups:
+        if group.sum() < perceiver.min_pixels:
+            continue
+        points = image.points(group)
+        if len(points) >= perceiver.min_pixels // 2:
+            yield group, points
+
+
 def _round_bodies(perceiver: "Perceiver", image: "_Image", object_class: str, band: Band, radius: float,
                   height: float, width: float, wall: tuple[float, float]) -> tuple[list["_Candidate"], list["CutRegion"]]:
     """Regions of a round body of `radius` standing `height` tall, `width` across at its widest (handle or
@@ -60,12 +70,7 @@ def _round_bodies(perceiver: "Perceiver", image: "_Image", object_class: str, ba
 
     groups, cut = _groups(perceiver, image, band, 1.5 * radius + (width / 2 - radius), object_class)
     out = []
-    for group in groups:
-        if group.sum() < perceiver.min_pixels:
-            continue
-        points = image.points(group)
-        if len(points) < perceiver.min_pixels // 2:
-            continue
+    for group, points in _measurable(perceiver, image, groups):
         top, bottom = float(np.percentile(points[:, 2], 99)), float(np.percentile(points[:, 2], 1))
         view, across = _view_axes(points, image.camera)
         extent = points[:, :2] @ across
@@ -115,12 +120,7 @@ def trays(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], 
 
     groups, cut = _groups(perceiver, image, TRAY_GLAZE, np.hypot(TRAY.length, TRAY.width) / 2, "Tray")
     out = []
-    for group in groups:
-        if group.sum() < perceiver.min_pixels:
-            continue
-        points = image.points(group)
-        if len(points) < perceiver.min_pixels // 2:
-            continue
+    for group, points in _measurable(perceiver, image, groups):
         bottom = float(np.percentile(points[:, 2], 1))
         top = float(np.percentile(points[:, 2], 99.5))
         flat = points[points[:, 2] <= bottom + TRAY.rim + 0.005]
