@@ -9,6 +9,7 @@ import pytest
 
 from executive.drake.bench_support import benchmark_table, reachable_cup_positions
 from executive.drake.grasp_planner import GraspPlanner, HeldShape
+from executive.drake.object_classes import TOP, object_class
 from executive.robot import FailureReason
 from knowledge.model import Pose, Size
 from knowledge.robot_profile import PR2
@@ -150,9 +151,9 @@ def test_the_carry_posture_is_over_the_footprint_and_upright(planner: GraspPlann
     footprint by the object's radius, upright, at any torso height above the base's top."""
     ahead = planner.plan_with_torso(AT_ORIGIN, (0.7, 0.2 if arm == "l" else -0.2, 0.815), [TABLE], arm=arm)
     carry = planner.carry_configuration(arm, held, ahead.plan.joint_trajectory[0])
-    assert carry is not None
+    assert carry is not None and carry.held_out == 0.0
     for torso in planner.torso_range:
-        tool = planner.tool_position(AT_ORIGIN, torso, carry, arm)
+        tool = planner.tool_position(AT_ORIGIN, torso, carry.joints, arm)
         assert abs(tool[0]) <= PR2.footprint.length / 2 - held.radius
         assert abs(tool[1]) <= PR2.footprint.width / 2 - held.radius
         assert tool[2] - held.height / 2 > 0.36  # the base's top (drake_models/pr2/pr2.urdf)
@@ -165,3 +166,22 @@ def test_the_torso_stays_put_when_the_shoulder_is_already_a_little_above_the_tar
     assert planner.torso_heights(AT_ORIGIN, target, current=0.1)[0] == pytest.approx(0.1)  # shoulder 5 cm above
     assert planner.torso_heights(AT_ORIGIN, target, current=0.0)[0] == pytest.approx(0.05)  # below: level it
     assert planner.torso_heights(AT_ORIGIN, (0.7, -0.2, 0.5), current=0.1)[0] == pytest.approx(lo)  # far above
+
+
+def test_an_object_too_wide_for_the_footprint_is_carried_out_ahead_as_little_as_it_takes(planner: GraspPlanner) -> None:
+    """The tray (held from above by its knob) has no posture beside or in front of the torso inside the
+    footprint: it is held out ahead, upright, clear of the base's top, reaching past the footprint's front by
+    no more than its diameter, on the arm's own side of the base."""
+    entry = object_class("Tray")
+    held = HeldShape(entry.grasp.held_radius, entry.extent.height, entry.grasp.height, entry.grasp.kind)
+    ahead = planner.plan_with_torso(AT_ORIGIN, (0.7, -0.2, 0.75 + entry.grasp.height), [TABLE], arm="r", kind=TOP)
+    assert ahead.plan is not None, ahead.message
+    carry = planner.carry_configuration("r", held, ahead.plan.joint_trajectory[0])
+    assert carry is not None and 0.0 < carry.held_out <= 2 * held.radius + planner.settings.clearance
+    tool = planner.tool_position(AT_ORIGIN, planner.torso_range[0], carry.joints, "r")
+    front = PR2.footprint.length / 2
+    assert tool[0] + held.radius <= front + carry.held_out
+    assert tool[0] + held.radius > front  # it does stick out: inside there is no room
+    assert tool[1] <= 1e-6
+    assert tool[2] - entry.grasp.height > 0.36  # the tray's bottom over the base's top
+    assert tool[0] < front - held.radius / 2  # pulled back against the torso: it sticks out by less than half of it

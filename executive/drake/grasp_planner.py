@@ -21,7 +21,9 @@ skipped without IK.
 The carry posture (`carry_configuration`) holds an object upright over the base: the arm and the object
 stay inside the footprint the navigation plans with (the footprint's sides are obstacles for that IK),
 clear of the base's top and of the torso (copies of their model geometry), as far back as they can be
-(out of the head camera's view, which looks ahead).
+(out of the head camera's view, which looks ahead). An object too wide to pass beside or in front of the torso
+inside the footprint (a tray) is held out ahead instead, as little as it takes: the footprint's front side then
+moves ahead by the object's diameter for that IK, and the navigation plans with the outline the held object makes.
 """
 from __future__ import annotations
 
@@ -72,6 +74,7 @@ _SHOULDER_LINK_SUFFIXES = ("upper_arm_link", "elbow_flex_link")
 _KEEP_OUT_WALL = 0.2  # m: thickness of the boxes that stand for the footprint's sides in the carry IK
 _FOLD_SAMPLES = 11  # configurations checked along a straight joint move into the carry posture
 _FOLD_HALVINGS = 3  # at most this many levels of via points on the way into the carry posture
+_PULL_BACK_WEIGHT = 1e3  # per m^2 of the tool ahead of the base's centre, against 1 per rad^2 of the posture cost
 
 
 def for_arm(arm: str, right_arm_posture: Sequence[float]) -> tuple[float, ...]:
@@ -109,6 +112,15 @@ class HeldShape:
         if self.kind == SIDE:
             return RigidTransform([0.0, 0.0, above])
         return RigidTransform(RotationMatrix.MakeYRotation(math.pi / 2), [-above, 0.0, 0.0])
+
+
+@dataclass(frozen=True)
+class CarryPosture:
+    """Arm joints that carry an object, and how far ahead of the footprint's front the object may then reach
+    (0 when it is held inside the footprint)."""
+
+    joints: tuple[float, ...]
+    held_out: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -344,25 +356,33 @@ class GraspPlanner:
 
     # -- carrying ---------------------------------------------------------------------------------
 
-    def carry_configuration(self, arm: str, held: HeldShape, near: Sequence[float]) -> tuple[float, ...] | None:
+    def carry_configuration(self, arm: str, held: HeldShape, near: Sequence[float]) -> CarryPosture | None:
         """Arm joints that hold `held` upright over the base, as near `near` (where the arm is) as the
         constraints allow, so that the move there sweeps little; None when no such posture exists. Upright:
-        the tool's up axis for the grasp that holds it (`held.kind`) vertical.
+        the tool's up axis for the grasp that holds it (`held.kind`) vertical. When no posture holds it inside
+        the footprint, one that holds it out ahead by at most its diameter.
 
         Solved with the torso all the way down, where the base's top is nearest: the same joints then
         keep the object clear of the base at any torso height, so the torso may move while carrying.
         """
         start = time.perf_counter()
         q_fixed = self._set_fixed_joints((0.0, 0.0, 0.0, 0.0), self.torso_range[0])
-        keep_out = self._register_keep_out(arm)
-        held_id = self._register_held(arm, held)
-        try:
-            solution = self._solve_carry_ik(q_fixed, arm, np.asarray(near, dtype=float), up_in_tool(held.kind))
-        finally:
-            self._remove_obstacles([*keep_out, held_id])
-        LOG.info("carry posture of the %s arm: %s in %.0f ms", arm, "found" if solution is not None else "none",
+        posture = None
+        for held_out in (0.0, 2 * held.radius + self.settings.clearance):
+            keep_out = self._register_keep_out(arm, held_out)
+            held_id = self._register_held(arm, held)
+            try:
+                solution = self._solve_carry_ik(q_fixed, arm, np.asarray(near, dtype=float), up_in_tool(held.kind),
+                                                pull_back=held_out > 0)
+            finally:
+                self._remove_obstacles([*keep_out, held_id])
+            if solution is not None:
+                posture = CarryPosture(solution, held_out)
+                break
+        LOG.info("carry posture of the %s arm: %s in %.0f ms", arm,
+                 "none" if posture is None else "held out ahead" if posture.held_out else "found",
                  (time.perf_counter() - start) * 1e3)
-        return solution
+        return posture
 
     def fold(self, base_pose: tuple[float, float, float, float], torso_height: float, start: Sequence[float],
              end: Sequence[float], arm: str = "r", kind: str = SIDE) -> list[tuple[float, ...]]:
@@ -397,12 +417,13 @@ class GraspPlanner:
         X_WB = body.EvalPoseInWorld(self._plant_context)
         return [(inspector.GetShape(g).Clone(), X_WB @ inspector.GetPoseInFrame(g)) for g in geometries]
 
-    def _register_keep_out(self, arm: str) -> list:
-        """What a carrying arm must stay clear of: the footprint's sides (as walls), the base, the torso."""
+    def _register_keep_out(self, arm: str, held_out: float = 0.0) -> list:
+        """What a carrying arm must stay clear of: the footprint's sides (as walls; the front one `held_out`
+        ahead of the footprint), the base, the torso."""
         length, width = PR2.footprint.length, PR2.footprint.width
         t, h = _KEEP_OUT_WALL, 3.0
-        walls = [((sx * (length + t) / 2, 0.0), (t, width + 2 * t)) for sx in (-1, 1)] + \
-                [((0.0, sy * (width + t) / 2), (length + 2 * t, t)) for sy in (-1, 1)]
+        walls = [((-(length + t) / 2, 0.0), (t, width + 2 * t)), (((length + t) / 2 + held_out, 0.0), (t, width + 2 * t))]
+        walls += [((held_out / 2, sy * (width + t) / 2), (length + held_out + 2 * t, t)) for sy in (-1, 1)]
         shapes = [(Box(dx, dy, h), RigidTransform([cx, cy, h / 2])) for (cx, cy), (dx, dy) in walls]
         torso = self._world_copies("torso_lift_link")
         shapes += self._world_copies("base_link") + torso
@@ -436,11 +457,12 @@ class GraspPlanner:
             CollisionFilterDeclaration().ExcludeBetween(GeometrySet([held_id]), GeometrySet(arms)))
         return held_id
 
-    def _solve_carry_ik(self, q_fixed: np.ndarray, arm: str, near: np.ndarray,
-                        up: tuple[float, float, float]) -> tuple[float, ...] | None:
+    def _solve_carry_ik(self, q_fixed: np.ndarray, arm: str, near: np.ndarray, up: tuple[float, float, float],
+                        pull_back: bool = False) -> tuple[float, ...] | None:
         """The posture nearest `near` that meets the carry constraints, solved toward `near` from `near` and
         from each of CARRY_POSTURES; failing that, toward each of CARRY_POSTURES from itself (the one
-        nearest `near` wins); failing that, toward `near` from random postures."""
+        nearest `near` wins); failing that, toward `near` from random postures. With `pull_back`, the tool
+        as far back over the base as the constraints allow comes before nearness to `near`."""
         lower, upper = self.arm_limits(arm)
         postures = [np.asarray(for_arm(arm, posture)) for posture in CARRY_POSTURES]
         toward_near = [(near, seed) for seed in (near, *postures)]
@@ -449,7 +471,7 @@ class GraspPlanner:
         for attempts, first_will_do in ((toward_near, True), (toward_postures, False), (at_random, True)):
             found = []
             for nominal, seed in attempts:
-                q = self._carry_attempt(q_fixed, arm, nominal, seed, up)
+                q = self._carry_attempt(q_fixed, arm, nominal, seed, up, pull_back)
                 if q is not None:
                     found.append(q)
                     if first_will_do:
@@ -459,9 +481,9 @@ class GraspPlanner:
         return None
 
     def _carry_attempt(self, q_fixed: np.ndarray, arm: str, nominal: np.ndarray, seed: np.ndarray,
-                       up: tuple[float, float, float]) -> np.ndarray | None:
+                       up: tuple[float, float, float], pull_back: bool) -> np.ndarray | None:
         arm_idx = self._arm_indices(arm)
-        prog, q = self._carry_ik(q_fixed, arm, nominal, up)
+        prog, q = self._carry_ik(q_fixed, arm, nominal, up, pull_back)
         guess = q_fixed.copy()
         guess[arm_idx] = seed
         result = Solve(prog, guess, self._options)
@@ -488,9 +510,11 @@ class GraspPlanner:
         tool = self.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self._robot)
         return ik, prog, q, arm_idx, tool, self.plant.world_frame()
 
-    def _carry_ik(self, q_fixed: np.ndarray, arm: str, nominal: np.ndarray, up: tuple[float, float, float]):
+    def _carry_ik(self, q_fixed: np.ndarray, arm: str, nominal: np.ndarray, up: tuple[float, float, float],
+                  pull_back: bool):
         """The carry IK program: only the arm moves, the tool upright, everything clear of the keep-out
-        geometry, the posture near `nominal`."""
+        geometry, the posture near `nominal` (with `pull_back`, the tool first of all near the base's centre
+        line across its front, so that what it holds out ahead sticks out as little as it can)."""
         s = self.settings
         ik, prog, q, arm_idx, tool, world = self._arm_program(q_fixed, arm)
         ik.AddAngleBetweenVectorsConstraint(tool, up, world, [0.0, 0.0, 1.0], 0.0, s.vertical_tolerance)
@@ -499,6 +523,8 @@ class GraspPlanner:
         ik.AddPositionConstraint(tool, np.zeros(3), world, [-np.inf, side[0], -np.inf], [np.inf, side[1], np.inf])
         prog.AddConstraint(MinimumDistanceLowerBoundConstraint(self.plant, s.clearance, self._plant_context), q)
         prog.AddQuadraticErrorCost(np.eye(len(arm_idx)), nominal, q[arm_idx])
+        if pull_back:  # the base stands at the origin facing +x in this program
+            ik.AddPositionCost(world, np.zeros(3), tool, np.zeros(3), np.diag([_PULL_BACK_WEIGHT, 0.0, 0.0]))
         return prog, q
 
     def waypoint(self, base_pose: tuple[float, float, float, float], torso_height: float, point: Sequence[float],

@@ -133,6 +133,7 @@ class DrakeRobot(Robot):
         self._stats = RobotStats()
         self._grids: dict[tuple[str, Footprint], OccupancyGrid] = {}
         self._held: tuple[str, str, str] | None = None  # (name the caller gave, simulated body's object, arm)
+        self._held_out = 0.0  # m: how far ahead of the footprint the carry posture may hold what the arm holds
         self._perceiver = None
         self._planner = None
         self._kinematics: dict[str, HeadKinematics] = {}
@@ -606,15 +607,16 @@ class DrakeRobot(Robot):
     def _arm_configuration(self, arm: str) -> tuple[float, ...]:
         return tuple(self.sim.joint_position(f"{arm}_{name}") for name in ARM_JOINTS)
 
-    def _over_front_edge(self, arm: str, z: float) -> tuple[float, float, float]:
-        """A tool point over the base's front edge, in line with `arm`'s shoulder, at height `z`: where the
-        held object passes between the furniture and the carry posture without sweeping the furniture."""
+    def _over_front_edge(self, arm: str, z: float, held_out: float = 0.0) -> tuple[float, float, float]:
+        """A tool point over the base's front edge (or `held_out` ahead of it, for an object carried out
+        ahead), in line with `arm`'s shoulder, at height `z`: where the held object passes between the
+        furniture and the carry posture without sweeping the furniture."""
         held = self._held_shape()
         radius, height = held.radius, held.height
         settings, base = self.planner().settings, self._base_pose()
         # in from the front edge by the object's radius, the gripper's allowed tilt over its half-height
         # and the planner's clearance
-        ahead = PR2.footprint.length / 2 - radius - height / 2 * math.sin(settings.vertical_tolerance) - \
+        ahead = PR2.footprint.length / 2 + held_out - radius - height / 2 * math.sin(settings.vertical_tolerance) - \
             settings.clearance
         _, sy = shoulder_xy(PR2, arm)
         c, s = math.cos(base[3]), math.sin(base[3])
@@ -635,8 +637,13 @@ class DrakeRobot(Robot):
         carry = planner.carry_configuration(arm, held, path[-1] if path else plan.joint_trajectory[-1])
         if carry is None:
             LOG.warning("no carry posture for the %s arm holding %s: the arm stays where it is", arm, self._held[0])
-        elif path:
-            path += planner.fold(base, plan.torso, path[-1], carry, arm, held.kind)
+        else:
+            self._held_out = carry.held_out
+            if carry.held_out:
+                path = self._via(arm, plan.torso, [raised, self._over_front_edge(arm, raised[2], carry.held_out)],
+                                 plan.joint_trajectory[-1])
+            if path:
+                path += planner.fold(base, plan.torso, path[-1], carry.joints, arm, held.kind)
         return (yield from self._run_arm(arm, path, lo, hi, via=True))
 
     def _from_carry(self, arm: str, plan: GraspPlan) -> list[tuple[float, ...]]:
@@ -644,7 +651,8 @@ class DrakeRobot(Robot):
         at the put-down height (lifted), the way `_to_carry` folds in, reversed."""
         planner, base = self.planner(), self._base_pose()
         lifted = plan.object_position[2] + planner.settings.pregrasp_offset / 2
-        over_edge = self._via(arm, plan.torso, [self._over_front_edge(arm, lifted)], plan.joint_trajectory[0])
+        over_edge = self._via(arm, plan.torso, [self._over_front_edge(arm, lifted, self._held_out)],
+                              plan.joint_trajectory[0])
         if not over_edge:
             return []
         folding = planner.fold(base, plan.torso, over_edge[0], self._arm_configuration(arm), arm, self._held_shape().kind)
@@ -685,6 +693,7 @@ class DrakeRobot(Robot):
                                                             f"(nearest object {distance:.2f} m from the tool frame)")
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], True)
         self._held = (object_name, body_object, arm)
+        self._held_out = 0.0
         yield from self._to_carry(arm, plan, 0.65, 1.0)
         return succeeded(f"holding {object_name}")
 
