@@ -6,6 +6,7 @@ The room (Kitchen) spans x 0..8, y 0..6 on one floor. Furniture (x = depth, y = 
 - shelf:      0.8 x 0.4, top 1.2 m,  centre (5.5, 1.0)
 - deep-table: 1.4 x 1.4, top 0.74 m, centre (6.0, 3.0)
 - counter:    1.6 x 1.0, top 0.9 m,  centre (6.0, 5.5), its back against the north wall
+- console:    0.9 x 0.4, top 0.8 m,  centre (0.6, 3.0), its west end 0.15 m from the west wall
 `facing(name)` is the pose a place in front of a piece's south side would have.
 """
 from __future__ import annotations
@@ -23,6 +24,7 @@ FURNITURE = {  # name: ((x, y), (depth, width, height))
     "shelf": ((5.5, 1.0), (0.8, 0.4, 1.2)),
     "deep-table": ((6.0, 3.0), (1.4, 1.4, 0.74)),
     "counter": ((6.0, 5.5), (1.6, 1.0, 0.9)),
+    "console": ((0.6, 3.0), (0.9, 0.4, 0.8)),
 }
 
 

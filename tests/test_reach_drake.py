@@ -99,6 +99,36 @@ def test_a_sandwich_is_grasped_by_its_upper_part_where_the_palm_clears_the_top(t
     assert_carried_inside_the_footprint(robot, "sandwich")
 
 
+def test_an_object_at_a_top_s_end_by_a_wall_is_grasped_with_the_arm_clear_of_the_wall(tmp_path):
+    """A sandwich 0.23 m from the west wall at the console's end (Wren Cottage's hall, sweep sample 38): the
+    arm planned without the walls bent its elbow out through the wall, the simulation stopped it there and
+    the fingers closed 0.3 m from the sandwich. The planner now has the map's walls near the target."""
+    from executive.drake.object_models import SANDWICH
+
+    size = Size(SANDWICH.leg, SANDWICH.leg, SANDWICH.thickness)
+    robot, target = robot_with_cup(tmp_path, facing("console"), "console", (0.23, 3.0), "Sandwich", size)
+    planned = run(robot.plan_grasp(target.detection))
+    assert planned.state is ActionState.SUCCEEDED, planned.message
+    grasped = run(robot.grasp(planned.result, "sandwich-1"))
+    assert grasped.state is ActionState.SUCCEEDED, grasped.message
+    assert robot.holding() == "sandwich-1" and robot.sim.robot_wall_contacts() == []
+
+
+def test_after_a_failed_grasp_the_arm_is_tucked_and_the_robot_fits_its_footprint(tmp_path):
+    """Nothing where the detection said (the object is elsewhere): the fingers close on nothing, and the
+    arm backs out and tucks, so that the robot can drive on with its bare footprint (an arm left out over
+    the top made every later drive 'no path')."""
+    (x, y), (_, width, _) = FURNITURE["table"]
+    robot, _ = robot_with_cup(tmp_path, facing("table"), "table", (x + 0.5, y))
+    ghost = Detection("Cup", 1.0, (x, y - width / 2 + 0.15, top("table").top + CUP_MIDDLE))
+    planned = run(robot.plan_grasp(ghost))
+    assert planned.state is ActionState.SUCCEEDED, planned.message
+    grasped = run(robot.grasp(planned.result, "cup-1"))
+    assert grasped.failure is FailureReason.GRASP_FAILED and "nothing between the fingers" in grasped.message
+    assert robot.holding() is None
+    assert robot.outline() == PR2.footprint
+
+
 def test_a_cup_at_the_back_of_a_counter_against_the_wall_is_unreachable_at_once(tmp_path):
     (x, y), (_, width, _) = FURNITURE["counter"]
     robot, target = robot_with_cup(tmp_path, facing("counter"), "counter", (x, y + width / 2 - 0.06))

@@ -53,6 +53,7 @@ from executive.robot import (
 )
 from executive.stance import SideStances, StanceCandidate, shoulder_xy, stance_candidates
 from executive.world_spec import WorldObject
+from knowledge.building_geometry import WallSegment, level_geometry
 from knowledge.model import Furniture, Pose, Size
 from knowledge.occupancy_grid import OccupancyGrid
 from knowledge.robot_profile import PR2, Footprint
@@ -132,6 +133,7 @@ class DrakeRobot(Robot):
         self.output_dir = Path(output_dir)
         self._stats = RobotStats()
         self._grids: dict[tuple[str, Footprint], OccupancyGrid] = {}
+        self._walls: dict[str, tuple[WallSegment, ...]] = {}  # per level, from the map
         self._held: tuple[str, str, str] | None = None  # (name the caller gave, simulated body's object, arm)
         self._held_out = 0.0  # m: how far ahead of the footprint the carry posture may hold what the arm holds
         self._perceiver = None
@@ -417,11 +419,24 @@ class DrakeRobot(Robot):
         return (state.x, state.y, self.sim.joint_position("z"), state.theta)
 
     def obstacles_near(self, point: Sequence[float]) -> list[tuple[Pose, Size]]:
-        """The map's furniture boxes whose footprint comes within OBSTACLE_RADIUS of `point` (what the
-        robot knows, not what the simulator holds): a long counter counts by its nearest part."""
+        """The map's furniture boxes and the walls its rooms make whose footprint comes within
+        OBSTACLE_RADIUS of `point` (what the robot knows, not what the simulator holds): a long counter or
+        wall counts by its nearest part. An arm planned without the walls reaches through one beside a
+        top's end and is stopped there."""
         level = self.semantic_map.level_by_floor(self.floor).name
-        return [(f.pose, f.size) for f in self.semantic_map.furniture
-                if f.level == level and _footprint_distance(f, point) < OBSTACLE_RADIUS]
+        furniture = [(f.pose, f.size) for f in self.semantic_map.furniture
+                     if f.level == level and _footprint_distance(f, point) < OBSTACLE_RADIUS]
+        if level not in self._walls:
+            self._walls[level] = level_geometry(self.semantic_map, level).walls
+        walls = []
+        for wall in self._walls[level]:
+            box = wall.footprint()
+            gap = math.hypot(max(box.x_min - point[0], 0.0, point[0] - box.x_max),
+                             max(box.y_min - point[1], 0.0, point[1] - box.y_max))
+            if gap < OBSTACLE_RADIUS:
+                (cx, cy), (dx, dy) = box.centre, box.size
+                walls.append((Pose(cx, cy, wall.base_z + wall.height / 2), Size(dx, dy, wall.height)))
+        return furniture + walls
 
     def _arms_for(self, target: Sequence[float]) -> tuple[str, ...]:
         """The arm holding something, else both, the one whose shoulder is nearer the target first."""
@@ -682,20 +697,34 @@ class DrakeRobot(Robot):
     def _grasp(self, plan: GraspPlan, object_name: str) -> Steps:
         sim, arm = self.sim, plan.arm
         first, *approach = plan.joint_trajectory
-        yield from self._move_torso(plan.torso, 0.0, 0.25, {**self._gripper(arm, 1.0), **self._arm_targets(arm, first)},
-                                    ARM_SEGMENT_TIME)
-        yield from self._run_arm(arm, approach, 0.25, 0.55)
-        yield from move_joints(sim, self._gripper(arm, 0.7), GRIPPER_TIME, 0.55, 0.65, message="closing the gripper")
-        body_object, distance = self._nearest_object(arm)
-        if body_object is None or distance > HOLD_DISTANCE:
-            yield from move_joints(sim, self._gripper(arm, 1.0), GRIPPER_TIME, 0.65, 0.75)
-            raise ActionFailure(FailureReason.GRASP_FAILED, f"nothing between the fingers "
-                                                            f"(nearest object {distance:.2f} m from the tool frame)")
+        try:
+            yield from self._move_torso(plan.torso, 0.0, 0.25,
+                                        {**self._gripper(arm, 1.0), **self._arm_targets(arm, first)}, ARM_SEGMENT_TIME)
+            yield from self._run_arm(arm, approach, 0.25, 0.55)
+            yield from move_joints(sim, self._gripper(arm, 0.7), GRIPPER_TIME, 0.55, 0.65, message="closing the gripper")
+            body_object, distance = self._nearest_object(arm)
+            if body_object is None or distance > HOLD_DISTANCE:
+                raise ActionFailure(FailureReason.GRASP_FAILED, f"nothing between the fingers "
+                                                                f"(nearest object {distance:.2f} m from the tool frame)")
+        except ActionFailure:
+            yield from self._withdraw(arm, plan)
+            raise
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], True)
         self._held = (object_name, body_object, arm)
         self._held_out = 0.0
         yield from self._to_carry(arm, plan, 0.65, 1.0)
         return succeeded(f"holding {object_name}")
+
+    def _withdraw(self, arm: str, plan: GraspPlan) -> Steps:
+        """After a grasp that failed: open the gripper, back out along the approach and tuck the arm, so that
+        the robot fits its footprint again and can drive on (an arm left out over the furniture grows the
+        outline until no path leads anywhere)."""
+        try:
+            yield from move_joints(self.sim, self._gripper(arm, 1.0), GRIPPER_TIME, 0.65, 0.75, message="opening")
+            yield from self._run_arm(arm, list(reversed(plan.joint_trajectory[:-1])), 0.75, 0.85)
+            yield from self._tuck(arm, 0.85, 1.0)
+        except ActionFailure as failure:
+            LOG.warning("the %s arm could not withdraw after the failed grasp: %s", arm, failure)
 
     def _nearest_object(self, arm: str) -> tuple[str | None, float]:
         tool = self._tool_position(arm)
