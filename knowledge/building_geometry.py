@@ -64,6 +64,10 @@ class Rect:
     def contains(self, x: float, y: float, margin: float = 0.0) -> bool:
         return (self.x_min - margin <= x <= self.x_max + margin) and (self.y_min - margin <= y <= self.y_max + margin)
 
+    def distance_to(self, x: float, y: float) -> float:
+        """Planar distance from (x, y) to the rectangle (0 inside it)."""
+        return math.hypot(max(self.x_min - x, 0.0, x - self.x_max), max(self.y_min - y, 0.0, y - self.y_max))
+
     def edges(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
         """The four edges, counter-clockwise from the bottom."""
         a, b = (self.x_min, self.y_min), (self.x_max, self.y_min)
@@ -162,6 +166,28 @@ def furniture_corners(item: Furniture) -> list[tuple[float, float]]:
     hd, hw = item.size.depth / 2, item.size.width / 2
     return [(item.pose.x + c * u - s * v, item.pose.y + s * u + c * v)
             for u, v in ((hd, hw), (-hd, hw), (-hd, -hw), (hd, -hw))]
+
+
+def footprint_distance(item: Furniture, x: float, y: float) -> float:
+    """Planar distance from (x, y) to a (possibly rotated) furniture box's footprint (0 over it)."""
+    c, s = math.cos(item.pose.yaw), math.sin(item.pose.yaw)
+    u, v = c * (x - item.pose.x) + s * (y - item.pose.y), -s * (x - item.pose.x) + c * (y - item.pose.y)
+    return math.hypot(max(abs(u) - item.size.depth / 2, 0.0), max(abs(v) - item.size.width / 2, 0.0))
+
+
+def obstacles_near(semantic_map: SemanticMap, level_name: str, x: float, y: float, radius: float,
+                   walls: Sequence[WallSegment]) -> list[tuple[Pose, Size]]:
+    """The level's furniture boxes and `walls` (the level's, from `level_geometry`) whose footprint comes
+    within `radius` of (x, y), as (centre pose, size) boxes: what an arm planned there must keep clear of.
+    A long counter or wall counts by its nearest part."""
+    boxes = [(f.pose, f.size) for f in semantic_map.furniture
+             if f.level == level_name and footprint_distance(f, x, y) < radius]
+    for wall in walls:
+        box = wall.footprint()
+        if box.distance_to(x, y) < radius:
+            (cx, cy), (dx, dy) = box.centre, box.size
+            boxes.append((Pose(cx, cy, wall.base_z + wall.height / 2), Size(dx, dy, wall.height)))
+    return boxes
 
 
 def level_geometry(semantic_map: SemanticMap, level_name: str) -> LevelGeometry:

@@ -6,7 +6,10 @@ Table-PieceOfFurniture — tables, desks, eating and kitchen tables —, Counter
 Cupboard or Cabinet-PieceOfFurniture) — whose top is 0.4-1.25 m above its floor. An *admissible
 point* of such a top is
 
-- at least EDGE_INSET (5 cm) in from every edge of the top, and
+- at least EDGE_INSET (5 cm) in from every edge of the top,
+- with the object's outline (its `radius` about the point) clear of every wall: a piece standing at its
+  room's edge reaches into the wall the building derives there (knowledge/building_geometry.py: walls are
+  centred on the room boxes' edges), and an object drawn on that part stands in the wall, and
 - within the arm's reach from a *stance*: a base pose in front of one face of the piece, facing it,
   where the robot can stand.
 
@@ -48,6 +51,7 @@ from typing import Sequence
 
 import numpy as np
 
+from knowledge.building_geometry import Rect, level_geometry
 from knowledge.places import clear_floor, is_support
 from knowledge.model import Furniture, Place, Pose, Room
 from knowledge.relations import box_corners
@@ -120,6 +124,8 @@ class SupportSurface:
     torso: float  # the torso lift that brings the shoulder nearest the grasp height
     reach: Interval  # horizontal shoulder-to-object distances the arm can grasp at, at that torso lift (m)
     tracks: tuple[ShoulderTrack, ...]
+    walls: tuple[Rect, ...] = ()  # footprints of the walls near the piece
+    radius: float = 0.0  # the object's outline about its point, which must stay clear of the walls
 
     @property
     def top(self) -> float:
@@ -154,6 +160,8 @@ class SupportSurface:
         if abs(dx) > hx + _TOLERANCE or abs(dy) > hy + _TOLERANCE:
             return None
         x, y = self.to_building(dx, dy)
+        if any(wall.distance_to(x, y) < self.radius + _TOLERANCE for wall in self.walls):
+            return None
         best: tuple[float, Stance] | None = None
         for track in self.tracks:
             fraction, distance = track.nearest(x, y)
@@ -218,11 +226,12 @@ def max_step_back() -> float:
 
 
 def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: float,
-                     from_above: bool = False) -> list[SupportSurface]:
+                     from_above: bool = False, radius: float = 0.0) -> list[SupportSurface]:
     """Every support surface of the building with at least one stance (map order); `grasp_height`: where the
     gripper holds the object above its bottom, `approach`: the length of the grasp's straight approach,
-    `from_above`: whether the grasp comes from above."""
+    `from_above`: whether the grasp comes from above, `radius`: the object's outline about its point."""
     surfaces = []
+    walls: dict[str, list[Rect]] = {}
     for piece in semantic_map.furniture:
         if not is_support(piece, semantic_map.hierarchy):
             continue
@@ -239,7 +248,11 @@ def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: f
                        for track in _shoulder_tracks(face, interval))
         torso, reach = torso_and_reach(top_above_floor, grasp_height, approach, from_above)
         if tracks and reach.high > reach.low:
-            surfaces.append(SupportSurface(piece, level.floor_number, torso, reach, tracks))
+            if piece.level not in walls:
+                walls[piece.level] = [wall.footprint() for wall in level_geometry(semantic_map, piece.level).walls]
+            reach_out = math.hypot(piece.size.depth, piece.size.width) / 2 + radius
+            near = tuple(w for w in walls[piece.level] if w.distance_to(piece.pose.x, piece.pose.y) < reach_out)
+            surfaces.append(SupportSurface(piece, level.floor_number, torso, reach, tracks, near, radius))
     return surfaces
 
 
@@ -367,8 +380,9 @@ def sample_generator(seed: int, index: int) -> np.random.Generator:
 class PlacementSampler:
     """Draws admissible points uniformly by area over a building's support surfaces."""
 
-    def __init__(self, semantic_map: SemanticMap, grasp_height: float, approach: float, from_above: bool = False):
-        self.surfaces = [s for s in support_surfaces(semantic_map, grasp_height, approach, from_above)
+    def __init__(self, semantic_map: SemanticMap, grasp_height: float, approach: float, from_above: bool = False,
+                 radius: float = 0.0):
+        self.surfaces = [s for s in support_surfaces(semantic_map, grasp_height, approach, from_above, radius)
                          if s.inset_area > 0]
         if not self.surfaces:
             raise PlacementError(f"{semantic_map.name}: no support furniture (tables, desks, counters, shelves, "

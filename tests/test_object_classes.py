@@ -28,6 +28,15 @@ def test_every_registered_class_is_an_ontology_class_with_one_entry():
     assert {o.object_class for o in OBJECTS} == set(CLASSES)  # the scenes below show every class
 
 
+def test_every_registered_class_has_its_measured_detection_rates_in_the_robot_profile():
+    """The miss model (how much a look that saw nothing says) reads the class's own rates, not the mean of
+    the others'."""
+    from knowledge.robot_profile import PR2
+
+    assert set(CLASSES) <= set(PR2.detection.rates)
+    assert PR2.detection.rate("Bowl-Eating", 2.0) == 0.0 < PR2.detection.rate("Kettle", 3.5)
+
+
 def test_a_class_with_no_entry_is_refused_in_one_line():
     with pytest.raises(ObjectModelError) as error:
         object_class("Knife")

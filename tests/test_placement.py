@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from knowledge.building_geometry import level_geometry, obstacles_near
 from knowledge.places import clear_floor, is_support
 from knowledge.maps import load_map
 from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size
@@ -137,6 +138,29 @@ def test_every_sample_lies_on_an_admissible_point(kestrel):
         assert draw.start in kestrel.places
 
 
+@pytest.mark.parametrize("building", ["wren_cottage", "heron_institute", None])
+def test_an_object_s_outline_never_reaches_into_a_wall(kestrel, building):
+    """A shelf at its room's edge reaches half a wall's thickness into the wall the building derives there:
+    an object drawn on that strip stood in the wall, and the simulation tilted it (Wren Cottage, seed 0,
+    sample 55: a sandwich 1 cm from the study's west wall, never detected). With the object's radius, every
+    draw keeps its outline clear of every wall, and the study shelf's strip by the wall is never drawn."""
+    from pathlib import Path
+
+    semantic_map = kestrel if building is None else load_map(Path("scenarios/buildings") / f"{building}.yaml")
+    radius = 0.07  # about a sandwich's
+    sampler = PlacementSampler(semantic_map, CUP_GRASP, APPROACH, radius=radius)
+    walls = {level.name: [w.footprint() for w in level_geometry(semantic_map, level.name).walls]
+             for level in semantic_map.levels}
+    for index in range(300):
+        point = sampler.draw(sample_generator(0, index))
+        level = semantic_map.entity(point.furniture).level
+        assert min(w.distance_to(*point.position[:2]) for w in walls[level]) >= radius - 1e-6, point
+    if building == "wren_cottage":
+        shelf = sampler.surface("study-shelf")  # its back (x 0.0) in the west wall (x -0.05 .. 0.05)
+        back = -shelf.furniture.size.depth / 2 + EDGE_INSET  # the inset top's back edge, 1 cm from the wall
+        assert not shelf.admits(back, 0.0) and not shelf.admits(back + radius - 0.02, 0.0)
+
+
 def _assert_on_free_floor(semantic_map: SemanticMap, piece: Furniture, stance) -> None:
     """The base's outline (with its margin) stands inside the piece's room and off all furniture."""
     room = semantic_map.entity(piece.room)
@@ -202,10 +226,12 @@ def test_stepping_back_stays_on_the_free_floor_the_loader_checked():
     ("Cup", None), ("Sandwich", None),
     ("Sandwich", True), ("DrinkingMug", None), ("Bowl-Eating", None), ("Kettle", None), ("Tray", None)])
 def test_the_rule_agrees_with_the_grasp_ik(kestrel, object_class, from_above):
-    """From the stance the rule gives, Drake's grasp IK (with the map's furniture as obstacles, as the robot
-    plans) finds a grasp of the class's kind at every sampled point. The IK restarts from random postures, so
+    """From the stance the rule gives, Drake's grasp IK (with the map's furniture and walls as obstacles, as
+    the robot plans, and either arm, the rule's first, as the robot tries them) finds a grasp of the class's
+    kind at every sampled point (by a wall at a counter's end the rule's arm may bend its elbow into the wall). The IK restarts from random postures, so
     a point it misses is tried once more with a planner seeded differently before it counts against the rule."""
     from executive.drake.grasp_planner import GraspPlanner, GraspSettings
+    from executive.drake.robot import OBSTACLE_RADIUS
     from executive.drake.object_classes import (FLAT_GRASP_HEIGHT, SIDE_GRASP_CLEARANCE, TOP, Grasp,
                                                 object_class as registry_entry)
 
@@ -221,8 +247,9 @@ def test_the_rule_agrees_with_the_grasp_ik(kestrel, object_class, from_above):
         stance = sampler.surface(point.furniture).stance_for(*point.at)
         level = kestrel.level(kestrel.entity(point.furniture).level)
         target = (point.position[0], point.position[1], point.position[2] + grasp.height)
-        obstacles = [(f.pose, f.size) for f in kestrel.furniture
-                     if f.level == level.name and math.hypot(f.pose.x - target[0], f.pose.y - target[1]) < 1.5]
+        obstacles = obstacles_near(kestrel, level.name, target[0], target[1], OBSTACLE_RADIUS,
+                                   level_geometry(kestrel, level.name).walls)  # as the robot plans
+        arms = (stance.arm, "l" if stance.arm == "r" else "r")  # the robot tries both, the rule's first
         results = (planner.plan((stance.x, stance.y, level.pose.z, stance.yaw), stance.torso, target, obstacles,
-                                arm=stance.arm, kind=grasp.kind) for planner in planners)
+                                arm=arm, kind=grasp.kind) for arm in arms for planner in planners)
         assert any(result.plan is not None for result in results), f"no grasp of {point} from {stance}"

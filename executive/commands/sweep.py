@@ -77,7 +77,7 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
                          f"{', '.join(CLASSES)})")
     try:
         sampler = PlacementSampler(kb.map, entry.grasp.height, GraspSettings().pregrasp_offset,
-                                   from_above=entry.grasp.kind == TOP)
+                                   from_above=entry.grasp.kind == TOP, radius=entry.extent.radius)
     except PlacementError as error:
         raise InputError(f"--map {args.map or 'default'}: {error}") from None
     settings = SweepSettings(concept, args.samples, args.seed, args.out, args.map, args.commonsense, args.workers,

@@ -53,8 +53,8 @@ from executive.robot import (
 )
 from executive.stance import SideStances, StanceCandidate, shoulder_xy, stance_candidates
 from executive.world_spec import WorldObject
-from knowledge.building_geometry import WallSegment, level_geometry
-from knowledge.model import Furniture, Pose, Size
+from knowledge.building_geometry import WallSegment, level_geometry, obstacles_near
+from knowledge.model import Pose, Size
 from knowledge.occupancy_grid import OccupancyGrid
 from knowledge.robot_profile import PR2, Footprint
 from knowledge.semantic_map import SemanticMap
@@ -87,13 +87,6 @@ def _found(views: Sequence[View], query: ObjectQuery) -> bool:
     accepted = detected_classes(query.object_class)
     return any(d.object_class in accepted and (query.logo is None or d.logo == query.logo)
                for view in views for d in view.detections)
-
-
-def _footprint_distance(furniture: Furniture, point: Sequence[float]) -> float:
-    """Planar distance from `point` to a piece of furniture's footprint (0 over it)."""
-    top = Surface.from_furniture(furniture)
-    u, v = top.to_local((point[0], point[1]))
-    return math.hypot(max(abs(u) - top.size[0] / 2, 0.0), max(abs(v) - top.size[1] / 2, 0.0))
 
 
 class ViewerUnavailable(RuntimeError):
@@ -419,24 +412,13 @@ class DrakeRobot(Robot):
         return (state.x, state.y, self.sim.joint_position("z"), state.theta)
 
     def obstacles_near(self, point: Sequence[float]) -> list[tuple[Pose, Size]]:
-        """The map's furniture boxes and the walls its rooms make whose footprint comes within
-        OBSTACLE_RADIUS of `point` (what the robot knows, not what the simulator holds): a long counter or
-        wall counts by its nearest part. An arm planned without the walls reaches through one beside a
-        top's end and is stopped there."""
+        """The map's furniture boxes and the walls its rooms make that come within OBSTACLE_RADIUS of `point`
+        (what the robot knows, not what the simulator holds). An arm planned without the walls reaches through
+        one beside a top's end and is stopped there."""
         level = self.semantic_map.level_by_floor(self.floor).name
-        furniture = [(f.pose, f.size) for f in self.semantic_map.furniture
-                     if f.level == level and _footprint_distance(f, point) < OBSTACLE_RADIUS]
         if level not in self._walls:
             self._walls[level] = level_geometry(self.semantic_map, level).walls
-        walls = []
-        for wall in self._walls[level]:
-            box = wall.footprint()
-            gap = math.hypot(max(box.x_min - point[0], 0.0, point[0] - box.x_max),
-                             max(box.y_min - point[1], 0.0, point[1] - box.y_max))
-            if gap < OBSTACLE_RADIUS:
-                (cx, cy), (dx, dy) = box.centre, box.size
-                walls.append((Pose(cx, cy, wall.base_z + wall.height / 2), Size(dx, dy, wall.height)))
-        return furniture + walls
+        return obstacles_near(self.semantic_map, level, point[0], point[1], OBSTACLE_RADIUS, self._walls[level])
 
     def _arms_for(self, target: Sequence[float]) -> tuple[str, ...]:
         """The arm holding something, else both, the one whose shoulder is nearer the target first."""
