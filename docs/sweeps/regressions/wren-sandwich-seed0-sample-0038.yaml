@@ -1,5 +1,5 @@
 name: sample-0038
-map: /tmp/rb/snap-d/scenarios/buildings/wren_cottage.yaml
+map: ../../../scenarios/buildings/wren_cottage.yaml
 task:
   object: Sandwich
 start:
