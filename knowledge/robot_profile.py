@@ -237,15 +237,16 @@ class RobotProfile:
 # 90 % at 2.5 m and none from 3 m: farther, the object covers fewer pixels than the detector's size check needs
 # (the narrow camera, 1.7 times the focal length, sees a cup to 5 m and a sandwich to 3 m). Never a wrong class.
 # The eng2 map's classes (issue 10), the same way with 20 images per class and distance (`--classes
-# DrinkingMug,Bowl-Eating,Kettle,Tray --samples 20`, same day): a mug in every image to 2.5 m, a bowl to 1.5 m
-# (none from 2 m), a kettle to 3.5 m, a tray to 2.5 m; 531 detections, none of a wrong class.
+# DrinkingMug,Bowl-Eating,Kettle,Tray --samples 20`, same day, after the round bodies' sizes were judged with a
+# pixel's slack): a mug in every image to 2.5 m, a bowl to 1.5 m and 80 % at 2 m (none from 2.5 m: fewer pixels than
+# the size check needs), a kettle to 4 m, a tray to 2.5 m; none of a wrong class.
 DETECTION_MEASURED = DetectionRates(
     distances=(0.6, 0.9, 1.2, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0),
     rates={"Cup": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.875, 0.0, 0.0, 0.0, 0.0),
            "Sandwich": (1.0, 1.0, 1.0, 1.0, 1.0, 0.9, 0.0, 0.0, 0.0, 0.0, 0.0),
-           "DrinkingMug": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.85, 0.5, 0.0, 0.0, 0.0),
-           "Bowl-Eating": (1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-           "Kettle": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.8, 0.0, 0.0),
+           "DrinkingMug": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.95, 0.7, 0.0, 0.0, 0.0),
+           "Bowl-Eating": (1.0, 1.0, 1.0, 1.0, 0.8, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+           "Kettle": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0),
            "Tray": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.4, 0.0, 0.0, 0.0, 0.0)},
     depth_max=KINECT.depth_max,
 )

@@ -34,7 +34,7 @@ def test_every_registered_class_has_its_measured_detection_rates_in_the_robot_pr
     from knowledge.robot_profile import PR2
 
     assert set(CLASSES) <= set(PR2.detection.rates)
-    assert PR2.detection.rate("Bowl-Eating", 2.0) == 0.0 < PR2.detection.rate("Kettle", 3.5)
+    assert PR2.detection.rate("Bowl-Eating", 2.5) == 0.0 < PR2.detection.rate("Kettle", 3.5)
 
 
 def test_a_class_with_no_entry_is_refused_in_one_line():
@@ -86,11 +86,12 @@ def _centre(obj: WorldObject) -> np.ndarray:
 
 
 @pytest.mark.drake
-@pytest.mark.parametrize("distance,azimuth", [(0.9, 0.0), (1.3, 0.35), (1.6, -0.3)])
+@pytest.mark.parametrize("distance,azimuth", [(0.9, 0.0), (1.3, 0.35), (1.6, -0.3), (2.1, 0.2)])
 @pytest.mark.parametrize("query_class", list(CLASSES))
 def test_each_class_is_found_where_it_stands_and_no_other_is_taken_for_it(scene, perceiver, query_class, distance,
                                                                            azimuth):
-    """All six classes on one table: a query finds the objects of its class (and, for Cup, the mug, which is a
+    """All six classes on one table, seen from 0.9 to 2.1 m (at 2.1 m the bowl measured too small before its size
+    was judged with a pixel's slack): a query finds the objects of its class (and, for Cup, the mug, which is a
     Cup) within 2 cm of where they stand, and nothing else: the others are not mistaken for it."""
     from executive.drake.bench_support import head_view
     from executive.robot import SEARCH, ObjectQuery

@@ -31,10 +31,17 @@ MUG_GLAZE: Band = ((130, 120, 30), (148, 255, 255))  # violet (the cups' blue en
 BOWL_GLAZE: Band = ((83, 120, 30), (98, 255, 255))  # teal
 KETTLE_GLAZE: Band = ((150, 120, 30), (170, 255, 255))  # magenta
 TRAY_GLAZE: Band = ((24, 170, 40), (36, 255, 255))  # yellow, more saturated than bread (S <= 115) or wood
+_BAND_PIXELS = 3  # pixel footprints: the thinnest band of a wall a circle is fitted to
+# Pixels at each silhouette edge of a glazed body that fall out of its hue band: the colour pass's
+# anti-aliasing (Drake's VTK colour pipeline runs FXAA) blends them with what is behind, and the camera-borne
+# light leaves the grazing surface there dark. A size measured from the region comes out up to two of them
+# short at each end (a bowl 8.4 cm across measured 6.2 cm at 2 m, 3.6 mm per pixel there).
+_EDGE_PIXELS = 2
 
 
-def _size_score(measured: float, nominal: float, tolerance: float) -> float:
-    return max(0.0, 1.0 - abs(measured - nominal) / (tolerance * nominal))
+def _size_score(measured: float, nominal: float, tolerance: float, slack: float = 0.0) -> float:
+    """1 at the nominal size, 0 from `tolerance` (a fraction of it) plus `slack` (metres) away."""
+    return max(0.0, 1.0 - abs(measured - nominal) / (tolerance * nominal + slack))
 
 
 def _groups(perceiver: "Perceiver", image: "_Image", band: Band, merge_radius: float,
@@ -62,10 +69,19 @@ def _measurable(perceiver: "Perceiver", image: "_Image", groups: list[np.ndarray
 
 
 def _round_bodies(perceiver: "Perceiver", image: "_Image", object_class: str, band: Band, radius: float,
-                  height: float, width: float, wall: tuple[float, float]) -> tuple[list["_Candidate"], list["CutRegion"]]:
+                  height: float, width: float, wall: tuple[float, float],
+                  wall_thickness: float = 0.0) -> tuple[list["_Candidate"], list["CutRegion"]]:
     """Regions of a round body of `radius` standing `height` tall, `width` across at its widest (handle or
     spout included, seen side on); its circle is fitted to the points `wall` (fractions of the height above
-    the region's lowest point) up its wall."""
+    the region's lowest point) up its wall.
+
+    What one pixel covers at the object's distance (its footprint, range / focal length) sets how fine the
+    points are: the width seen is from the outermost points, a footprint added for the half pixel at each
+    edge (percentiles would trim a far object's few edge pixels, and more the farther it is), and sizes are
+    judged with `_EDGE_PIXELS` footprints of slack at each end; a band of the wall thinner than `_BAND_PIXELS` footprints is widened to that (downwards from
+    the highest point seen, when it would reach above it: a far bowl's rim band would hold no point), and a
+    circle fits when its residuals are within a tenth of the radius or, farther away, a pixel's footprint
+    plus the wall's thickness (a pixel on the rim sees its inside or its outside)."""
     from executive.drake.perception import _Candidate
 
     groups, cut = _groups(perceiver, image, band, 1.5 * radius + (width / 2 - radius), object_class)
@@ -73,9 +89,14 @@ def _round_bodies(perceiver: "Perceiver", image: "_Image", object_class: str, ba
     for group, points in _measurable(perceiver, image, groups):
         top, bottom = float(np.percentile(points[:, 2], 99)), float(np.percentile(points[:, 2], 1))
         view, across = _view_axes(points, image.camera)
+        pixel = float(np.median(np.linalg.norm(points - image.camera, axis=1))) / float(image.K[1, 1])
         extent = points[:, :2] @ across
-        seen_width = float(np.percentile(extent, 99) - np.percentile(extent, 1))
+        seen_width = float(extent.max() - extent.min()) + pixel  # the edge pixels' centres lie half one in
+        lost = 2 * _EDGE_PIXELS * pixel  # what the glaze's region loses of a size seen across it
         lo, hi = bottom + wall[0] * height, bottom + wall[1] * height
+        if hi - lo < _BAND_PIXELS * pixel:
+            hi = min(hi, top)
+            lo = min(lo, hi - _BAND_PIXELS * pixel)
         body = points[(points[:, 2] >= lo) & (points[:, 2] <= hi)]
         if len(body) < 10:
             continue
@@ -86,9 +107,10 @@ def _round_bodies(perceiver: "Perceiver", image: "_Image", object_class: str, ba
         # a handle or spout stands out of the circle: judge the fit by the nearer half of the residuals
         residuals = np.abs(np.linalg.norm(body[:, :2] - centre, axis=1) - radius)
         roundness = float(np.sqrt(np.mean(np.sort(residuals)[:max(1, len(residuals) // 2)] ** 2)))
-        score = (_size_score(top - bottom, height, 0.35)
-                 * max(_size_score(seen_width, 2 * radius, 0.3), _size_score(seen_width, width, 0.3))
-                 * max(0.0, 1.0 - roundness / (0.1 * radius)))
+        tolerance = max(0.1 * radius, pixel + wall_thickness)
+        score = (_size_score(top - bottom, height, 0.35, lost)
+                 * max(_size_score(seen_width, 2 * radius, 0.3, lost), _size_score(seen_width, width, 0.3, lost))
+                 * max(0.0, 1.0 - roundness / tolerance))
         if score <= 0.0:
             continue
         region = perceiver._hull(group)
@@ -105,7 +127,7 @@ def mugs(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], l
 def bowls(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], list["CutRegion"]]:
     """Teal bowls: low and open, their circle fitted to the rim (the top tenth of the height)."""
     return _round_bodies(perceiver, image, "Bowl-Eating", BOWL_GLAZE, BOWL.rim_radius, BOWL.height,
-                         2 * BOWL.rim_radius, (0.85, 1.0))
+                         2 * BOWL.rim_radius, (0.85, 1.0), BOWL.wall)
 
 
 def kettles(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], list["CutRegion"]]:
