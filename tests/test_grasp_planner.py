@@ -185,3 +185,24 @@ def test_an_object_too_wide_for_the_footprint_is_carried_out_ahead_as_little_as_
     assert tool[1] <= 1e-6
     assert tool[2] - entry.grasp.height > 0.36  # the tray's bottom over the base's top
     assert tool[0] < front - held.radius / 2  # pulled back against the torso: it sticks out by less than half of it
+
+
+@pytest.mark.parametrize("arm", ["r", "l"])
+@pytest.mark.parametrize("name", ["Bowl-Eating", "Kettle"])
+def test_an_object_held_from_above_is_carried_inside_the_footprint_with_the_torso_high_enough(planner: GraspPlanner,
+                                                                                             name: str, arm: str):
+    """With the hand pointing down, the bowl and the kettle find room beside the torso only with the shoulder
+    above its lowest: the posture says from which torso height it holds them clear of the base, and there the
+    object stays inside the footprint, upright, above the base's top (it was held out ahead before, and the
+    grown outline left no stance to put it down from)."""
+    entry = object_class(name)
+    held = HeldShape(entry.grasp.held_radius, entry.extent.height, entry.grasp.height, entry.grasp.kind)
+    ahead = planner.plan_with_torso(AT_ORIGIN, (0.7, 0.2 if arm == "l" else -0.2, 0.75 + entry.grasp.height),
+                                    [TABLE], arm=arm, kind=TOP)
+    carry = planner.carry_configuration(arm, held, ahead.plan.joint_trajectory[0])
+    assert carry is not None and carry.held_out == 0.0
+    assert planner.torso_range[0] < carry.min_torso <= planner.torso_range[1]
+    tool = planner.tool_position(AT_ORIGIN, carry.min_torso, carry.joints, arm)
+    assert abs(tool[0]) <= PR2.footprint.length / 2 - held.radius + 0.01
+    assert abs(tool[1]) <= PR2.footprint.width / 2 - held.radius + 0.01
+    assert tool[2] - entry.grasp.height > 0.36  # the object's bottom over the base's top

@@ -64,8 +64,10 @@ LOG = logging.getLogger(__name__)
 NOMINAL_ARM = (-0.5, 0.45, -1.6, -1.45, 2.05, -0.4, -0.95)
 # The right arm's carry postures, solutions of the carry IK: upper arm down and forward, rolled over so
 # that the elbow folds the forearm back along the base's side, the gripper upright near the rear corner;
-# for objects too wide to pass beside the torso, the gripper upright in front of it on the arm's side.
-CARRY_POSTURES = ((-0.18, 1.12, -3.44, -2.08, 3.1, -0.08, 3.06), (0.71, 0.92, -3.53, -2.32, -1.55, -2.09, 1.82))
+# for objects too wide to pass beside the torso, the gripper upright in front of it on the arm's side; for a
+# hand pointing down (a top grasp: the kettle, at a torso of 0.21 m), the forearm across the base's side.
+CARRY_POSTURES = ((-0.18, 1.12, -3.44, -2.08, 3.1, -0.08, 3.06), (0.71, 0.92, -3.53, -2.32, -1.55, -2.09, 1.82),
+                  (-0.27, 1.03, -1.8, -2.17, -2.43, -2.04, -0.95))
 _MIRRORED = (True, False, True, False, True, False, True)  # joints whose sign flips for the left arm
 _BASE_JOINTS = ("z", "x", "y", "theta")
 # Arm links that sit against the torso by construction (at the shoulder): the carry posture does not
@@ -74,6 +76,7 @@ _SHOULDER_LINK_SUFFIXES = ("upper_arm_link", "elbow_flex_link")
 _KEEP_OUT_WALL = 0.2  # m: thickness of the boxes that stand for the footprint's sides in the carry IK
 _FOLD_SAMPLES = 11  # configurations checked along a straight joint move into the carry posture
 _FOLD_HALVINGS = 3  # at most this many levels of via points on the way into the carry posture
+_CARRY_TORSO_HEIGHTS = 4  # torso heights across its travel (the lowest first) a carry posture is looked for at
 _PULL_BACK_WEIGHT = 1e3  # per m^2 of the tool ahead of the base's centre, against 1 per rad^2 of the posture cost
 
 
@@ -116,11 +119,13 @@ class HeldShape:
 
 @dataclass(frozen=True)
 class CarryPosture:
-    """Arm joints that carry an object, and how far ahead of the footprint's front the object may then reach
-    (0 when it is held inside the footprint)."""
+    """Arm joints that carry an object, how far ahead of the footprint's front the object may then reach
+    (0 when it is held inside the footprint), and the lowest torso height from which the posture holds it
+    clear of the base (it does from any height above: the arm and the torso rise together)."""
 
     joints: tuple[float, ...]
     held_out: float = 0.0
+    min_torso: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -362,13 +367,18 @@ class GraspPlanner:
         the tool's up axis for the grasp that holds it (`held.kind`) vertical. When no posture holds it inside
         the footprint, one that holds it out ahead by at most its diameter.
 
-        Solved with the torso all the way down, where the base's top is nearest: the same joints then
-        keep the object clear of the base at any torso height, so the torso may move while carrying.
+        Solved with the torso all the way down first, where the base's top is nearest: the same joints then
+        keep the object clear of the base at any torso height. A hand pointing down (a top grasp) may find
+        room beside the torso only with the shoulder higher: then at the lowest of a few heights up the travel
+        where it does, which the torso must not go below while carrying (`min_torso`).
         """
         start = time.perf_counter()
-        q_fixed = self._set_fixed_joints((0.0, 0.0, 0.0, 0.0), self.torso_range[0])
+        lowest, highest = self.torso_range
+        attempts = [(0.0, float(h)) for h in np.linspace(lowest, highest, _CARRY_TORSO_HEIGHTS)]
+        attempts.append((2 * held.radius + self.settings.clearance, lowest))
         posture = None
-        for held_out in (0.0, 2 * held.radius + self.settings.clearance):
+        for held_out, torso in attempts:
+            q_fixed = self._set_fixed_joints((0.0, 0.0, 0.0, 0.0), torso)
             keep_out = self._register_keep_out(arm, held_out)
             held_id = self._register_held(arm, held)
             try:
@@ -377,11 +387,11 @@ class GraspPlanner:
             finally:
                 self._remove_obstacles([*keep_out, held_id])
             if solution is not None:
-                posture = CarryPosture(solution, held_out)
+                posture = CarryPosture(solution, held_out, torso)
                 break
         LOG.info("carry posture of the %s arm: %s in %.0f ms", arm,
-                 "none" if posture is None else "held out ahead" if posture.held_out else "found",
-                 (time.perf_counter() - start) * 1e3)
+                 "none" if posture is None else "held out ahead" if posture.held_out else
+                 f"found (torso at least {posture.min_torso:.2f} m)", (time.perf_counter() - start) * 1e3)
         return posture
 
     def fold(self, base_pose: tuple[float, float, float, float], torso_height: float, start: Sequence[float],

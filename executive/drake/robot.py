@@ -23,7 +23,7 @@ from executive.drake.actions import (ActionFailure, GeneratorAction, Steps, fini
                                      running, succeeded)
 from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA, HeadCameraSpec, capture
 from executive.drake.elevator import ride
-from executive.drake.grasp_planner import HeldShape
+from executive.drake.grasp_planner import CarryPosture, HeldShape
 from executive.drake.models import ARM_JOINTS
 from executive.drake.navigation import base_state, drive, stop_base, wrap
 from executive.drake.object_classes import SIDE, TOP, ObjectClass, detected_classes, object_class
@@ -128,7 +128,7 @@ class DrakeRobot(Robot):
         self._grids: dict[tuple[str, Footprint], OccupancyGrid] = {}
         self._walls: dict[str, tuple[WallSegment, ...]] = {}  # per level, from the map
         self._held: tuple[str, str, str] | None = None  # (name the caller gave, simulated body's object, arm)
-        self._held_out = 0.0  # m: how far ahead of the footprint the carry posture may hold what the arm holds
+        self._carry: CarryPosture | None = None  # how the arm holds what it holds
         self._perceiver = None
         self._planner = None
         self._kinematics: dict[str, HeadKinematics] = {}
@@ -505,15 +505,17 @@ class DrakeRobot(Robot):
     @staticmethod
     def _side_options(grid: OccupancyGrid, here: PlanarPose, side: SideStances,
                       options: list[tuple[float, StanceCandidate]]) -> str:
-        """Add a side's best stances (free floor, a path from here) to `options`; say what is wrong if none."""
+        """Add a side's best stances (free floor, a path from here) to `options`; say what is wrong if none.
+        Free and reachable at the stance's own heading: an outline grown ahead by what an arm holds may fit
+        a cell facing along the furniture but not facing it (the drive would stop short, out of reach)."""
         if not side.candidates:
             return "beyond the arm's reach"
-        free = [c for c in side.candidates if grid.is_free((c.x, c.y))]
+        free = [c for c in side.candidates if grid.is_free((c.x, c.y), c.yaw)]
         if not free:
             return "no free floor within reach"
         kept = 0
         for candidate in free:
-            if not grid.reachable((here.x, here.y), (candidate.x, candidate.y)):
+            if not grid.reachable((here.x, here.y), (candidate.x, candidate.y), here.yaw, candidate.yaw):
                 continue
             length = grid.path_length((here.x, here.y), (candidate.x, candidate.y))
             if length is None:
@@ -625,7 +627,8 @@ class DrakeRobot(Robot):
 
     def _to_carry(self, arm: str, plan: GraspPlan, lo: float, hi: float) -> Steps:
         """From the grasp, lift the object off its support, draw it back over the base's front edge and fold
-        the arm into the carry posture, inside the footprint the navigation plans with."""
+        the arm into the carry posture, inside the footprint the navigation plans with (the torso raised
+        first where the posture needs it higher)."""
         planner, base = self.planner(), self._base_pose()
         lift = planner.settings.pregrasp_offset / 2
         raised = (plan.object_position[0], plan.object_position[1], plan.object_position[2] + lift)
@@ -634,21 +637,28 @@ class DrakeRobot(Robot):
         carry = planner.carry_configuration(arm, held, path[-1] if path else plan.joint_trajectory[-1])
         if carry is None:
             LOG.warning("no carry posture for the %s arm holding %s: the arm stays where it is", arm, self._held[0])
-        else:
-            self._held_out = carry.held_out
-            if carry.held_out:
-                path = self._via(arm, plan.torso, [raised, self._over_front_edge(arm, raised[2], carry.held_out)],
-                                 plan.joint_trajectory[-1])
-            if path:
-                path += planner.fold(base, plan.torso, path[-1], carry.joints, arm, held.kind)
-        return (yield from self._run_arm(arm, path, lo, hi, via=True))
+            return (yield from self._run_arm(arm, path, lo, hi, via=True))
+        self._carry = carry
+        if carry.held_out:
+            path = self._via(arm, plan.torso, [raised, self._over_front_edge(arm, raised[2], carry.held_out)],
+                             plan.joint_trajectory[-1])
+        if not path:
+            return (yield from self._run_arm(arm, path, lo, hi, via=True))
+        torso = max(plan.torso, carry.min_torso)
+        folding = planner.fold(base, torso, path[-1], carry.joints, arm, held.kind)
+        middle = (lo + hi) / 2
+        yield from self._run_arm(arm, path, lo, middle, via=True)
+        if torso > plan.torso:
+            yield from self._move_torso(torso, middle, middle, {})
+        return (yield from self._run_arm(arm, folding, middle, hi, via=True))
 
     def _from_carry(self, arm: str, plan: GraspPlan) -> list[tuple[float, ...]]:
         """Configurations from the carry posture to the put-down plan's start: out over the base's front edge
         at the put-down height (lifted), the way `_to_carry` folds in, reversed."""
         planner, base = self.planner(), self._base_pose()
         lifted = plan.object_position[2] + planner.settings.pregrasp_offset / 2
-        over_edge = self._via(arm, plan.torso, [self._over_front_edge(arm, lifted, self._held_out)],
+        held_out = self._carry.held_out if self._carry else 0.0
+        over_edge = self._via(arm, plan.torso, [self._over_front_edge(arm, lifted, held_out)],
                               plan.joint_trajectory[0])
         if not over_edge:
             return []
@@ -693,7 +703,7 @@ class DrakeRobot(Robot):
             raise
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], True)
         self._held = (object_name, body_object, arm)
-        self._held_out = 0.0
+        self._carry = None
         yield from self._to_carry(arm, plan, 0.65, 1.0)
         return succeeded(f"holding {object_name}")
 
@@ -736,11 +746,16 @@ class DrakeRobot(Robot):
         target = self._reach_point(position, None)
         plan = self._plan(target, self.obstacles_near(target), kind=self._held_class().grasp.kind)
         vias = self._from_carry(arm, plan) or [plan.joint_trajectory[0]]
-        yield from self._move_torso(plan.torso, 0.0, 0.25, self._arm_targets(arm, vias[0]), VIA_SEGMENT_TIME)
-        yield from self._run_arm(arm, vias[1:], 0.25, 0.35, via=True)
+        if self._carry is not None and plan.torso < self._carry.min_torso:
+            # below the height the posture holds it clear of the base from: out over the front edge first
+            yield from self._run_arm(arm, vias, 0.0, 0.25, via=True)
+            yield from self._move_torso(plan.torso, 0.25, 0.35, {})
+        else:
+            yield from self._move_torso(plan.torso, 0.0, 0.25, self._arm_targets(arm, vias[0]), VIA_SEGMENT_TIME)
+            yield from self._run_arm(arm, vias[1:], 0.25, 0.35, via=True)
         yield from self._run_arm(arm, plan.joint_trajectory, 0.35, 0.6)
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], False)
-        self._held = None
+        self._held, self._carry = None, None
         yield from move_joints(sim, self._gripper(arm, 1.0), GRIPPER_TIME, 0.6, 0.7, message="releasing")
         yield from self._run_arm(arm, list(reversed(plan.joint_trajectory[:-1])), 0.7, 0.85)
         yield from self._tuck(arm, 0.85, 1.0)
