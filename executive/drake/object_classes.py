@@ -107,8 +107,8 @@ def _wedge_radius() -> float:
 CLASSES: dict[str, ObjectClass] = {entry.name: entry for entry in (
     ObjectClass("Cup", ObjectExtent(CUP.radius, CUP.height), side_grasp(CUP.height, CUP.radius), cup_body,
                 Perceiver._cups, wears_logo=True),
-    # Flat, held from the side at the lowest side grasp: held from above (FLAT_GRASP_HEIGHT) it would have no
-    # carry posture yet (see the grasp planner), and the eng2 sandwich mission needs one to put it down.
+    # Flat, held from the side at the lowest side grasp: held from above (FLAT_GRASP_HEIGHT, an experiment) the
+    # eng2 sandwich mission could not put it down within reach.
     ObjectClass("Sandwich", ObjectExtent(_wedge_radius(), SANDWICH.thickness),
                 side_grasp(SANDWICH.thickness, _wedge_radius()), sandwich_body, Perceiver._sandwiches),
     ObjectClass("DrinkingMug", ObjectExtent(km.MUG.radius + km.MUG.handle_reach, km.MUG.height),

@@ -637,12 +637,11 @@ class DrakeRobot(Robot):
         carry = planner.carry_configuration(arm, held, path[-1] if path else plan.joint_trajectory[-1])
         if carry is None:
             LOG.warning("no carry posture for the %s arm holding %s: the arm stays where it is", arm, self._held[0])
-            return (yield from self._run_arm(arm, path, lo, hi, via=True))
-        self._carry = carry
-        if carry.held_out:
+        elif carry.held_out:
             path = self._via(arm, plan.torso, [raised, self._over_front_edge(arm, raised[2], carry.held_out)],
                              plan.joint_trajectory[-1])
-        if not path:
+        self._carry = carry
+        if carry is None or not path:
             return (yield from self._run_arm(arm, path, lo, hi, via=True))
         torso = max(plan.torso, carry.min_torso)
         folding = planner.fold(base, torso, path[-1], carry.joints, arm, held.kind)
@@ -712,11 +711,16 @@ class DrakeRobot(Robot):
         the robot fits its footprint again and can drive on (an arm left out over the furniture grows the
         outline until no path leads anywhere)."""
         try:
-            yield from move_joints(self.sim, self._gripper(arm, 1.0), GRIPPER_TIME, 0.65, 0.75, message="opening")
-            yield from self._run_arm(arm, list(reversed(plan.joint_trajectory[:-1])), 0.75, 0.85)
-            yield from self._tuck(arm, 0.85, 1.0)
+            yield from self._open_and_back_out(arm, plan, 0.65, 1.0, "opening")
         except ActionFailure as failure:
             LOG.warning("the %s arm could not withdraw after the failed grasp: %s", arm, failure)
+
+    def _open_and_back_out(self, arm: str, plan: GraspPlan, lo: float, hi: float, message: str) -> Steps:
+        """Open the gripper, back out along the plan's approach to its pre-grasp and tuck the arm."""
+        opened, backed = lo + (hi - lo) / 4, lo + (hi - lo) * 5 / 8
+        yield from move_joints(self.sim, self._gripper(arm, 1.0), GRIPPER_TIME, lo, opened, message=message)
+        yield from self._run_arm(arm, list(reversed(plan.joint_trajectory[:-1])), opened, backed)
+        yield from self._tuck(arm, backed, hi)
 
     def _nearest_object(self, arm: str) -> tuple[str | None, float]:
         tool = self._tool_position(arm)
@@ -756,9 +760,7 @@ class DrakeRobot(Robot):
         yield from self._run_arm(arm, plan.joint_trajectory, 0.35, 0.6)
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], False)
         self._held, self._carry = None, None
-        yield from move_joints(sim, self._gripper(arm, 1.0), GRIPPER_TIME, 0.6, 0.7, message="releasing")
-        yield from self._run_arm(arm, list(reversed(plan.joint_trajectory[:-1])), 0.7, 0.85)
-        yield from self._tuck(arm, 0.85, 1.0)
+        yield from self._open_and_back_out(arm, plan, 0.6, 1.0, "releasing")
         return succeeded(f"placed {name} at ({position[0]:.2f}, {position[1]:.2f}, {position[2]:.2f})")
 
     # --- replay -----------------------------------------------------------------------------
