@@ -6,7 +6,10 @@ Table-PieceOfFurniture — tables, desks, eating and kitchen tables —, Counter
 Cupboard or Cabinet-PieceOfFurniture) — whose top is 0.4-1.25 m above its floor. An *admissible
 point* of such a top is
 
-- at least EDGE_INSET (5 cm) in from every edge of the top,
+- at least EDGE_INSET (5 cm) in from every edge of the top, with the object's outline, at the yaw drawn for
+  it, on the top: an object overhanging an edge stands on part of its base only, and in the simulation a
+  heavy one creeps off the edge over a long mission (a kettle, 8 cm in but its body 0.5 cm over the edge,
+  fell after 740 s simulated),
 - with the object's outline (its `radius` about the point) clear of every wall: a piece standing at its
   room's edge reaches into the wall the building derives there (knowledge/building_geometry.py: walls are
   centred on the room boxes' edges), and an object drawn on that part stands in the wall, and
@@ -40,7 +43,8 @@ where the forearm rises no steeper than the wrist bends beyond a right angle, so
 
 Sampling is uniform by area over the admissible points of all support surfaces of the building:
 a top is chosen with probability proportional to its inset area and a point uniformly on it, and
-the draw is repeated until the point is admissible (rejection sampling, exact). Every draw takes
+the draw is repeated until the point is admissible and the outline, at a uniform yaw, lies on the top
+(rejection sampling, exact). Every draw takes
 its own generator from (seed, index), so sample k is the same whoever draws it and in whatever order.
 """
 from __future__ import annotations
@@ -63,6 +67,26 @@ EDGE_INSET = 0.05  # m: admissible points keep this far from every edge of a top
 MAX_DRAWS = 100_000  # rejection draws before a sampler gives up (a building whose tops are all but unreachable)
 ARMS = {"r": 1.0, "l": -1.0}  # the sign of the shoulder's y offset, relative to the profile's (right) arm
 _TOLERANCE = 1e-6
+
+
+@dataclass(frozen=True)
+class Outline:
+    """An object's footprint about its position, in its own frame: a convex polygon's `corners` (a sandwich's
+    wedge, a tray), or, with none, the circle of `radius`, the farthest any part reaches (a mug's handle swept
+    about its body). `radius` is also what must stay clear of the walls."""
+
+    radius: float = 0.0
+    corners: tuple[tuple[float, float], ...] = ()
+
+    def on_top(self, dx: float, dy: float, yaw: float, half_depth: float, half_width: float) -> bool:
+        """Whether the outline about `(dx, dy)` from a top's centre, turned by `yaw` in the top's frame, lies on
+        the top (half sizes `half_depth` along its x axis, `half_width` along y)."""
+        if not self.corners:
+            return (abs(dx) + self.radius <= half_depth + _TOLERANCE
+                    and abs(dy) + self.radius <= half_width + _TOLERANCE)
+        c, s = math.cos(yaw), math.sin(yaw)
+        return all(abs(dx + c * x - s * y) <= half_depth + _TOLERANCE and abs(dy + s * x + c * y) <= half_width + _TOLERANCE
+                   for x, y in self.corners)
 
 
 class PlacementError(ValueError):
@@ -125,7 +149,7 @@ class SupportSurface:
     reach: Interval  # horizontal shoulder-to-object distances the arm can grasp at, at that torso lift (m)
     tracks: tuple[ShoulderTrack, ...]
     walls: tuple[Rect, ...] = ()  # footprints of the walls near the piece
-    radius: float = 0.0  # the object's outline about its point, which must stay clear of the walls
+    outline: Outline = Outline()  # the object's, about its point: on the top, its radius clear of the walls
 
     @property
     def top(self) -> float:
@@ -160,7 +184,7 @@ class SupportSurface:
         if abs(dx) > hx + _TOLERANCE or abs(dy) > hy + _TOLERANCE:
             return None
         x, y = self.to_building(dx, dy)
-        if any(wall.distance_to(x, y) < self.radius + _TOLERANCE for wall in self.walls):
+        if any(wall.distance_to(x, y) < self.outline.radius + _TOLERANCE for wall in self.walls):
             return None
         best: tuple[float, Stance] | None = None
         for track in self.tracks:
@@ -181,6 +205,11 @@ class SupportSurface:
 
     def admits(self, dx: float, dy: float) -> bool:
         return self.stance_for(dx, dy) is not None
+
+    def holds(self, dx: float, dy: float, yaw: float) -> bool:
+        """Whether the object's outline, at `yaw` about `(dx, dy)`, lies on the top."""
+        size = self.furniture.size
+        return self.outline.on_top(dx, dy, yaw, size.depth / 2, size.width / 2)
 
 
 @dataclass(frozen=True)
@@ -226,10 +255,10 @@ def max_step_back() -> float:
 
 
 def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: float,
-                     from_above: bool = False, radius: float = 0.0) -> list[SupportSurface]:
+                     from_above: bool = False, outline: Outline = Outline()) -> list[SupportSurface]:
     """Every support surface of the building with at least one stance (map order); `grasp_height`: where the
     gripper holds the object above its bottom, `approach`: the length of the grasp's straight approach,
-    `from_above`: whether the grasp comes from above, `radius`: the object's outline about its point."""
+    `from_above`: whether the grasp comes from above, `outline`: the object's about its point."""
     surfaces = []
     walls: dict[str, list[Rect]] = {}
     for piece in semantic_map.furniture:
@@ -250,9 +279,9 @@ def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: f
         if tracks and reach.high > reach.low:
             if piece.level not in walls:
                 walls[piece.level] = [wall.footprint() for wall in level_geometry(semantic_map, piece.level).walls]
-            reach_out = math.hypot(piece.size.depth, piece.size.width) / 2 + radius
+            reach_out = math.hypot(piece.size.depth, piece.size.width) / 2 + outline.radius
             near = tuple(w for w in walls[piece.level] if w.distance_to(piece.pose.x, piece.pose.y) < reach_out)
-            surfaces.append(SupportSurface(piece, level.floor_number, torso, reach, tracks, near, radius))
+            surfaces.append(SupportSurface(piece, level.floor_number, torso, reach, tracks, near, outline))
     return surfaces
 
 
@@ -381,8 +410,8 @@ class PlacementSampler:
     """Draws admissible points uniformly by area over a building's support surfaces."""
 
     def __init__(self, semantic_map: SemanticMap, grasp_height: float, approach: float, from_above: bool = False,
-                 radius: float = 0.0):
-        self.surfaces = [s for s in support_surfaces(semantic_map, grasp_height, approach, from_above, radius)
+                 outline: Outline = Outline()):
+        self.surfaces = [s for s in support_surfaces(semantic_map, grasp_height, approach, from_above, outline)
                          if s.inset_area > 0]
         if not self.surfaces:
             raise PlacementError(f"{semantic_map.name}: no support furniture (tables, desks, counters, shelves, "
@@ -392,16 +421,19 @@ class PlacementSampler:
         self._weights = areas / areas.sum()
 
     def draw(self, rng: np.random.Generator) -> SurfacePoint:
-        """One admissible point (and a uniform yaw for what stands there)."""
+        """One admissible point and a uniform yaw for what stands there, its outline on the top (the yaw
+        drawn after the point, so that a rule on the outline changes only the draws it rejects)."""
         for _ in range(MAX_DRAWS):
             surface = self.surfaces[int(rng.choice(len(self.surfaces), p=self._weights))]
             hx, hy = surface.half_extents
             dx, dy = float(rng.uniform(-hx, hx)), float(rng.uniform(-hy, hy))
-            if surface.admits(dx, dy):
+            if not surface.admits(dx, dy):
+                continue
+            yaw = float(rng.uniform(0.0, 2 * math.pi))
+            if surface.holds(dx, dy, yaw):
                 x, y = surface.to_building(dx, dy)
                 piece = surface.furniture
-                return SurfacePoint(piece.name, piece.room, surface.floor, (dx, dy), (x, y, surface.top),
-                                    float(rng.uniform(0.0, 2 * math.pi)))
+                return SurfacePoint(piece.name, piece.room, surface.floor, (dx, dy), (x, y, surface.top), yaw)
         raise PlacementError(f"no admissible point in {MAX_DRAWS} draws: the robot reaches almost nothing of "
                              f"{', '.join(s.furniture.name for s in self.surfaces)}")
 

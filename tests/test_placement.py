@@ -12,7 +12,7 @@ from knowledge.places import clear_floor, is_support
 from knowledge.maps import load_map
 from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size
 from knowledge.owl_store import project_hierarchy
-from knowledge.placement import (EDGE_INSET, TOP_HEIGHTS, PlacementError, PlacementSampler, draw_sample,
+from knowledge.placement import (EDGE_INSET, TOP_HEIGHTS, Outline, PlacementError, PlacementSampler, draw_sample,
                                  max_step_back, sample_generator, support_surfaces,
                                  torso_and_reach)
 from knowledge.relations import box_within, boxes_overlap
@@ -148,7 +148,7 @@ def test_an_object_s_outline_never_reaches_into_a_wall(kestrel, building):
 
     semantic_map = kestrel if building is None else load_map(Path("scenarios/buildings") / f"{building}.yaml")
     radius = 0.07  # about a sandwich's
-    sampler = PlacementSampler(semantic_map, CUP_GRASP, APPROACH, radius=radius)
+    sampler = PlacementSampler(semantic_map, CUP_GRASP, APPROACH, outline=Outline(radius))
     walls = {level.name: [w.footprint() for w in level_geometry(semantic_map, level.name).walls]
              for level in semantic_map.levels}
     for index in range(300):
@@ -159,6 +159,38 @@ def test_an_object_s_outline_never_reaches_into_a_wall(kestrel, building):
         shelf = sampler.surface("study-shelf")  # its back (x 0.0) in the west wall (x -0.05 .. 0.05)
         back = -shelf.furniture.size.depth / 2 + EDGE_INSET  # the inset top's back edge, 1 cm from the wall
         assert not shelf.admits(back, 0.0) and not shelf.admits(back + radius - 0.02, 0.0)
+
+
+def test_an_outline_turned_by_its_yaw_is_on_the_top_or_not():
+    tray = Outline(0.186, ((0.15, 0.11), (-0.15, 0.11), (-0.15, -0.11), (0.15, -0.11)))
+    assert tray.on_top(0.0, 0.0, 0.0, 0.16, 0.12)  # 0.30 x 0.22 m on a 0.32 x 0.24 m top
+    assert not tray.on_top(0.0, 0.0, math.pi / 2, 0.16, 0.12)  # turned, its length sticks out across
+    assert tray.on_top(0.0, 0.0, math.pi, 0.16, 0.12)
+    assert not tray.on_top(0.02, 0.0, 0.0, 0.16, 0.12)
+    kettle = Outline(0.115)  # round: the circle of its radius (the spout swept about the body)
+    assert kettle.on_top(0.045, 0.0, 1.0, 0.16, 0.12) and not kettle.on_top(0.05, 0.0, 1.0, 0.16, 0.12)
+
+
+@pytest.mark.parametrize("outline", [Outline(0.115), Outline(0.186, ((0.15, 0.11), (-0.15, 0.11), (-0.15, -0.11),
+                                                                        (0.15, -0.11)))], ids=["kettle", "tray"])
+def test_an_object_s_outline_at_its_yaw_stands_on_the_top_and_only_overhanging_draws_change(kestrel, outline):
+    """The pose 5 cm in from the edges let a kettle's body overhang a table's edge by 0.5 cm (the Kettle
+    sweep's sample 10, 8 cm in): over 740 s simulated it crept off and the physics diverged. Every draw now
+    has the outline, at the drawn yaw, on the top; a draw whose outline fitted anyway is the one drawn before
+    (the yaw comes after the point), so a sweep changes only in the samples that overhung."""
+    with_outline = PlacementSampler(kestrel, CUP_GRASP, APPROACH, outline=Outline(outline.radius, outline.corners))
+    without = PlacementSampler(kestrel, CUP_GRASP, APPROACH, outline=Outline(outline.radius, ((0.0, 0.0),)))
+    changed = 0
+    for index in range(200):
+        point, before = (s.draw(sample_generator(0, index)) for s in (with_outline, without))
+        surface = with_outline.surface(point.furniture)
+        assert surface.holds(*point.at, point.yaw), point
+        if surface.holds(*before.at, before.yaw) if before.furniture == point.furniture else \
+                with_outline.surface(before.furniture).holds(*before.at, before.yaw):
+            assert point == before
+        else:
+            changed += 1
+    assert 0 < changed < 200
 
 
 def _assert_on_free_floor(semantic_map: SemanticMap, piece: Furniture, stance) -> None:

@@ -20,7 +20,7 @@ from executive.commands.campaign_options import add_campaign_arguments
 from executive.commands.knowledge_options import INPUT_ERRORS
 from executive.errors import InputError
 from executive.sweep import SweepSettings, run_sweep
-from knowledge.placement import PlacementError, PlacementSampler
+from knowledge.placement import Outline, PlacementError, PlacementSampler
 from knowledge.predicates import KnowledgeBase
 from knowledge.semantic_map import UnknownTermError
 from trees.queries import ORDER_NAMES
@@ -77,7 +77,8 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
                          f"{', '.join(CLASSES)})")
     try:
         sampler = PlacementSampler(kb.map, entry.grasp.height, GraspSettings().pregrasp_offset,
-                                   from_above=entry.grasp.kind == TOP, radius=entry.extent.radius)
+                                   from_above=entry.grasp.kind == TOP,
+                                   outline=Outline(entry.extent.radius, entry.extent.corners))
     except PlacementError as error:
         raise InputError(f"--map {args.map or 'default'}: {error}") from None
     settings = SweepSettings(concept, args.samples, args.seed, args.out, args.map, args.commonsense, args.workers,

@@ -109,7 +109,7 @@ CLASSES: dict[str, ObjectClass] = {entry.name: entry for entry in (
                 Perceiver._cups, wears_logo=True),
     # Flat, held from the side at the lowest side grasp: held from above (FLAT_GRASP_HEIGHT, an experiment) the
     # eng2 sandwich mission could not put it down within reach.
-    ObjectClass("Sandwich", ObjectExtent(_wedge_radius(), SANDWICH.thickness),
+    ObjectClass("Sandwich", ObjectExtent(_wedge_radius(), SANDWICH.thickness, tuple(wedge_corners())),
                 side_grasp(SANDWICH.thickness, _wedge_radius()), sandwich_body, Perceiver._sandwiches),
     ObjectClass("DrinkingMug", ObjectExtent(km.MUG.radius + km.MUG.handle_reach, km.MUG.height),
                 side_grasp(km.MUG.height, km.MUG.radius + km.MUG.handle_reach, at=km.MUG.grasp_height), km.mug_body, kd.mugs),
@@ -118,7 +118,9 @@ CLASSES: dict[str, ObjectClass] = {entry.name: entry for entry in (
     ObjectClass("Kettle", ObjectExtent(km.KETTLE.radius + km.KETTLE.spout_reach, km.KETTLE.height),
                 Grasp(TOP, km.KETTLE.height - km.KETTLE.knob_height / 2, km.KETTLE.radius + km.KETTLE.spout_reach),
                 km.kettle_body, kd.kettles),
-    ObjectClass("Tray", ObjectExtent(math.hypot(km.TRAY.length, km.TRAY.width) / 2, km.TRAY.height),
+    ObjectClass("Tray", ObjectExtent(math.hypot(km.TRAY.length, km.TRAY.width) / 2, km.TRAY.height,
+                                     tuple((sx * km.TRAY.length / 2, sy * km.TRAY.width / 2)
+                                           for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1)))),
                 Grasp(TOP, km.TRAY.height - km.TRAY.knob_height / 2, math.hypot(km.TRAY.length, km.TRAY.width) / 2),
                 km.tray_body, kd.trays),
 )}

@@ -62,6 +62,7 @@ class ObjectExtent:
 
     radius: float  # horizontally, to the farthest point of its outline (m)
     height: float  # above its bottom face (m)
+    corners: tuple[tuple[float, float], ...] = ()  # its outline in its own frame, for a polygon (else round)
 _CUP_SEGMENTS = 64
 _FRICTION = (1.0, 0.8)  # static, dynamic
 
