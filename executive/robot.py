@@ -69,6 +69,7 @@ class Detection:
     logo: str | None = None  # the best-matching logo template, if any matched
     logo_score: float = 0.0  # e.g. the number of SIFT inlier matches for `logo`
     image_path: Path | None = None
+    yaw: float | None = None  # its heading about the vertical (rad), for a class whose detector measures it
 
 
 @dataclass(frozen=True)
@@ -159,6 +160,7 @@ class GraspPlan:
     joint_trajectory: tuple[tuple[float, ...], ...]  # arm joint positions, pre-grasp ... grasp
     torso: float  # torso lift joint position (m) the trajectory was planned for; the robot moves there first
     solve_time: float = 0.0
+    heading: float | None = None  # the object's heading the hand was turned to (an aligned grasp), if any
 
 
 @dataclass

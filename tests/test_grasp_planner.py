@@ -173,7 +173,7 @@ def test_an_object_too_wide_for_the_footprint_is_carried_out_ahead_as_little_as_
     footprint: it is held out ahead, upright, clear of the base's top, reaching past the footprint's front by
     no more than its diameter, on the arm's own side of the base."""
     entry = object_class("Tray")
-    held = HeldShape(entry.grasp.held_radius, entry.extent.height, entry.grasp.height, entry.grasp.kind)
+    held = HeldShape.of(entry)
     ahead = planner.plan_with_torso(AT_ORIGIN, (0.7, -0.2, 0.75 + entry.grasp.height), [TABLE], arm="r", kind=TOP)
     assert ahead.plan is not None, ahead.message
     carry = planner.carry_configuration("r", held, ahead.plan.joint_trajectory[0])
@@ -182,7 +182,7 @@ def test_an_object_too_wide_for_the_footprint_is_carried_out_ahead_as_little_as_
     front = PR2.footprint.length / 2
     assert tool[0] + held.radius <= front + carry.held_out
     assert tool[0] + held.radius > front  # it does stick out: inside there is no room
-    assert tool[1] <= 1e-6
+    assert tool[1] <= 1e-4  # on its own side, to the solver's feasibility tolerance
     assert tool[2] - entry.grasp.height > 0.36  # the tray's bottom over the base's top
     assert tool[0] < front - held.radius / 2  # pulled back against the torso: it sticks out by less than half of it
 
@@ -196,7 +196,7 @@ def test_an_object_held_from_above_is_carried_inside_the_footprint_with_the_tors
     object stays inside the footprint, upright, above the base's top (it was held out ahead before, and the
     grown outline left no stance to put it down from)."""
     entry = object_class(name)
-    held = HeldShape(entry.grasp.held_radius, entry.extent.height, entry.grasp.height, entry.grasp.kind)
+    held = HeldShape.of(entry)
     ahead = planner.plan_with_torso(AT_ORIGIN, (0.7, 0.2 if arm == "l" else -0.2, 0.75 + entry.grasp.height),
                                     [TABLE], arm=arm, kind=TOP)
     carry = planner.carry_configuration(arm, held, ahead.plan.joint_trajectory[0])
@@ -206,3 +206,28 @@ def test_an_object_held_from_above_is_carried_inside_the_footprint_with_the_tors
     assert abs(tool[0]) <= PR2.footprint.length / 2 - held.radius + 0.01
     assert abs(tool[1]) <= PR2.footprint.width / 2 - held.radius + 0.01
     assert tool[2] - entry.grasp.height > 0.36  # the object's bottom over the base's top
+
+
+@pytest.mark.parametrize("heading", [0.0, 0.7, math.pi / 2])
+def test_a_tray_held_at_its_heading_is_carried_inside_the_footprint(planner: GraspPlanner, heading: float) -> None:
+    """Grasped with the hand turned to the heading its detector measured, the tray sits in the hand as the weld
+    holds it, so the carry IK sees its 0.30 x 0.22 m box (not the 0.37 m circle round its knob, which fits
+    nowhere and was held out ahead below the table's top, leaving no stance to put it down from): the box,
+    turned by the wrist, fits in front of the torso, inside the footprint."""
+    entry = object_class("Tray")
+    held = HeldShape.of(entry, aligned=True)
+    assert held.box == pytest.approx((0.30, 0.22))
+    ahead = planner.plan_with_torso(AT_ORIGIN, (0.7, -0.2, 0.75 + entry.grasp.height), [TABLE], arm="r", kind=TOP,
+                                    heading=heading)
+    assert ahead.plan is not None and ahead.plan.heading == heading, ahead.message
+    carry = planner.carry_configuration("r", held, ahead.plan.joint_trajectory[0])
+    assert carry is not None and carry.held_out == 0.0
+    planner.tool_position(AT_ORIGIN, carry.min_torso, carry.joints, "r")  # sets the planner's context
+    X_WT = planner.plant.GetFrameByName("r_gripper_tool_frame").CalcPoseInWorld(planner._plant_context)
+    length, width = held.box
+    corners = np.array([[sx * length / 2, sy * width / 2, sz * held.height / 2]
+                        for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]).T
+    in_world = (X_WT @ held.in_tool()).multiply(corners)
+    assert np.abs(in_world[0]).max() <= PR2.footprint.length / 2 + 1e-3
+    assert np.abs(in_world[1]).max() <= PR2.footprint.width / 2 + 1e-3
+    assert in_world[2].min() > 0.36  # over the base's top

@@ -106,6 +106,13 @@ def test_each_class_is_found_where_it_stands_and_no_other_is_taken_for_it(scene,
         (found,) = [d for d in detections if d.object_class == obj.object_class]
         assert math.dist(found.position[:2], obj.position[:2]) < 0.02, (obj.name, found.position)
         assert abs(found.position[2] - _centre(obj)[2]) < 0.02, (obj.name, found.position)
+        if object_class(obj.object_class).grasp.aligned:  # its heading, which the hand turns to (a tray's length)
+            assert _half_turn_apart(found.yaw, obj.yaw) < 0.05, (obj.name, found.yaw, obj.yaw)
+
+
+def _half_turn_apart(a: float, b: float) -> float:
+    """How far apart two headings of a shape that looks the same turned half a turn are (rad)."""
+    return abs(math.remainder(a - b, math.pi))
 
 
 @pytest.mark.drake
@@ -135,7 +142,11 @@ def test_a_class_coloured_box_of_the_wrong_shape_is_not_the_class(perceiver):
 @pytest.mark.parametrize("name", list(CLASSES))
 def test_the_grasp_ik_holds_each_class_its_own_way(name):
     """Drake's IK plans the class's grasp at its grasp point on the benchmark table: a side grasp with the tool's
-    z axis up and its x axis level, a top grasp with the tool's x axis pointing down, the pre-grasp above."""
+    z axis up and its x axis level, a top grasp with the tool's x axis pointing down, the pre-grasp above; an
+    aligned grasp (the tray) with the hand turned so that the object, held as the weld holds it, lies along
+    the heading its detector measured."""
+    from pydrake.math import RollPitchYaw, RotationMatrix
+
     from executive.drake import bench_support
     from executive.drake.grasp_planner import GraspPlanner
 
@@ -143,8 +154,9 @@ def test_the_grasp_ik_holds_each_class_its_own_way(name):
     entry = object_class(name)
     centre = (0.7, -0.2, TABLE_TOP + entry.extent.height / 2)
     target = entry.grasp_point(centre)
+    heading = 0.7 if entry.grasp.aligned else None  # as the detector measured it
     result = planner.plan_with_torso((0.0, 0.0, 0.0, 0.0), target, [bench_support.benchmark_table()], "r",
-                                     kind=entry.grasp.kind)
+                                     kind=entry.grasp.kind, heading=heading)
     assert result.plan is not None, result.message
     plan = result.plan
     tool = planner.plant.GetFrameByName("r_gripper_tool_frame")
@@ -161,3 +173,9 @@ def test_the_grasp_ik_holds_each_class_its_own_way(name):
     else:
         assert pregrasp.translation()[2] - grasp.translation()[2] == pytest.approx(planner.settings.pregrasp_offset,
                                                                                    abs=0.01)
+    if heading is not None:  # the hand turned to it: the object, held as the weld holds it, lies along it
+        rpy, _ = entry.grasp.object_in_tool()
+        x_in_tool = RotationMatrix(RollPitchYaw(*rpy)).matrix()[:, 0]
+        along = grasp.rotation().matrix() @ x_in_tool
+        # within the hand's allowed turn from the heading, plus what its allowed tilt adds to the projection
+        assert _half_turn_apart(math.atan2(along[1], along[0]), heading) < 2 * planner.settings.vertical_tolerance

@@ -30,20 +30,22 @@ CUP_MIDDLE = CUP_SIZE.height / 2  # where perception puts a cup's position: its 
 
 
 def robot_with_cup(tmp_path, start: PlanarPose, furniture: str, xy: tuple[float, float],
-                   object_class: str = "Cup", size: Size = CUP_SIZE):
-    """The robot at `start` and a cup (or another object) at `xy` on the furniture's top, seen there (at its
-    middle, as perception reports it)."""
+                   object_class: str = "Cup", size: Size = CUP_SIZE, yaw: float = 0.0):
+    """The robot at `start` and a cup (or another object, turned by `yaw`) at `xy` on the furniture's top, seen
+    there (at its middle, as perception reports it; with its heading where its class's detector measures one)."""
+    from executive.drake.object_classes import object_class as registry_entry
     from executive.drake.robot import DrakeRobot
 
     semantic_map = reach_world()
     surface = top(furniture)
     name = object_class.lower()
-    robot = DrakeRobot.create(semantic_map, [WorldObject(name, object_class, (*xy, surface.top))], start,
+    robot = DrakeRobot.create(semantic_map, [WorldObject(name, object_class, (*xy, surface.top), yaw)], start,
                               output_dir=tmp_path)
     seen = (xy[0], xy[1], surface.top + size.height / 2)
     semantic_map.add_object(ObjectInstance(f"{name}-1", (object_class,), size))
     semantic_map.record_observation(f"{name}-1", Pose(*seen), 0.0)
-    return robot, keys.SeenObject(f"{name}-1", Detection(object_class, 1.0, seen))
+    heading = yaw % math.pi if registry_entry(object_class).grasp.aligned else None
+    return robot, keys.SeenObject(f"{name}-1", Detection(object_class, 1.0, seen, yaw=heading))
 
 
 def run_grasp_subtree(robot, target: keys.SeenObject) -> tuple[object, EventRecorder]:
@@ -179,3 +181,32 @@ def test_the_default_put_down_on_a_deep_table_lands_on_the_table_within_reach(tm
     assert cup.translation()[2] == pytest.approx(deep.top, abs=0.01) and cup.rotation().matrix()[2, 2] > 0.99
     assert deep.to_local(cup.translation()[:2])[1] < -deep.size[1] / 2 + 0.2  # near the front edge
     assert [e["decision"] for e in events.of_kind("decision")] == ["put-down point", "delivered"]
+
+
+def test_a_tray_is_grasped_at_its_heading_carried_inside_the_footprint_and_put_down(tmp_path):
+    """Issue 10's per-class sweep, Tray: 6 of 20 "put down: no stance reaches ...: no free floor within reach".
+    Held by its knob at an unknown heading, the tray was carried as a 0.37 m circle, which fits nowhere over the
+    base, so 0.38 m out ahead below a table's top, and no stance facing a table left room for that outline.
+    Grasped with the hand turned to its measured heading, it is a 0.30 x 0.22 m box in the hand, carried inside
+    the footprint (the robot drives with its bare outline) and put down on the deep table, upright."""
+    from executive.drake.kitchenware_models import TRAY
+
+    (x, y), (_, width, _) = FURNITURE["table"]
+    size = Size(TRAY.length, TRAY.width, TRAY.height)
+    robot, target = robot_with_cup(tmp_path, facing("table"), "table", (x, y - width / 2 + 0.2), "Tray", size,
+                                   yaw=0.7)
+    assert run_grasp_subtree(robot, target)[0].name == "SUCCESS"
+    assert robot.holding() == "tray-1"
+    assert_carried_inside_the_footprint(robot, "tray", arm_too=False)
+    assert robot.outline() == PR2.footprint
+    deep = top("deep-table")
+    stand = facing("deep-table")
+    assert run(robot.navigate_to(stand)).state is ActionState.SUCCEEDED
+    context = MissionContext(robot, reach_kb(robot.semantic_map), EventRecorder())
+    write_board(delivery=keys.Delivery(stand, deep), target=target, arm_failure=None)
+    status, _ = tick_until_done(set_up(put_down_subtree(), context), max_ticks=600)
+    assert status.name == "SUCCESS" and robot.holding() is None
+    robot.sim.advance(1.0)
+    tray = robot.sim.world.objects["tray"].EvalPoseInWorld(robot.sim.plant_context)
+    assert deep.contains(tray.translation()[:2])
+    assert tray.translation()[2] == pytest.approx(deep.top, abs=0.01) and tray.rotation().matrix()[2, 2] > 0.99

@@ -11,7 +11,8 @@ tool frame at the class's grasp point. A side grasp's x axis (the approach) lies
 horizontal line from the shoulder, its z axis vertical so the fingers close horizontally; the pre-grasp is
 the same orientation 10 cm back along the approach. A top grasp's x axis points down (the fingers still
 close horizontally, at any heading), the pre-grasp 10 cm above: what the arm must reach is then the wrist,
-the hand's length above the tool frame.
+the hand's length above the tool frame. An aligned grasp (a tray) turns the hand to the object's measured
+heading as well, so that the object sits in the hand as the weld holds it (object_classes.Grasp.aligned).
 
 The torso height is part of the plan (`plan_with_torso`): heights that put the shoulder level with or
 just above the target come first (the arm then reaches farthest, with the forearm level), then higher
@@ -22,8 +23,10 @@ The carry posture (`carry_configuration`) holds an object upright over the base:
 stay inside the footprint the navigation plans with (the footprint's sides are obstacles for that IK),
 clear of the base's top and of the torso (copies of their model geometry), as far back as they can be
 (out of the head camera's view, which looks ahead). An object too wide to pass beside or in front of the torso
-inside the footprint (a tray) is held out ahead instead, as little as it takes: the footprint's front side then
-moves ahead by the object's diameter for that IK, and the navigation plans with the outline the held object makes.
+inside the footprint is held out ahead instead, as little as it takes: the footprint's front side then moves ahead
+by the object's diameter for that IK, and the navigation plans with the outline the held object makes. An object
+held at a known heading (an aligned grasp) is a box of its outline, which the IK turns to fit (a 0.30 x 0.22 m tray
+fits lengthwise across the 0.32 m in front of the torso, where its 0.37 m circle would not).
 """
 from __future__ import annotations
 
@@ -52,7 +55,7 @@ from pydrake.solvers import SnoptSolver, Solve, SolverOptions
 from pydrake.systems.framework import DiagramBuilder
 
 from executive.drake.models import ARM_JOINTS, add_arm_collision, add_pr2
-from executive.drake.object_classes import SIDE, TOP, up_in_tool
+from executive.drake.object_classes import SIDE, TOP, ObjectClass, up_in_tool
 from executive.robot import FailureReason, GraspPlan
 from knowledge.model import Pose, Size
 from knowledge.robot_profile import PR2
@@ -78,6 +81,8 @@ _FOLD_SAMPLES = 11  # configurations checked along a straight joint move into th
 _FOLD_HALVINGS = 3  # at most this many levels of via points on the way into the carry posture
 _CARRY_TORSO_HEIGHTS = 4  # torso heights across its travel (the lowest first) a carry posture is looked for at
 _PULL_BACK_WEIGHT = 1e3  # per m^2 of the tool ahead of the base's centre, against 1 per rad^2 of the posture cost
+_BOX_TURNS = (0.0, math.pi / 2)  # wrist rolls tried for a held box (its outline is the same turned half a turn)
+_WRIST_ROLL = ARM_JOINTS.index("wrist_roll_joint")
 
 
 def for_arm(arm: str, right_arm_posture: Sequence[float]) -> tuple[float, ...]:
@@ -85,6 +90,16 @@ def for_arm(arm: str, right_arm_posture: Sequence[float]) -> tuple[float, ...]:
     if arm == "r":
         return tuple(right_arm_posture)
     return tuple(-q if flip else q for q, flip in zip(right_arm_posture, _MIRRORED))
+
+
+def _turned(posture: np.ndarray, turns: Sequence[float]) -> list[np.ndarray]:
+    """`posture` with the wrist rolled by each of `turns` (the hand turned about its own axis)."""
+    out = []
+    for turn in turns:
+        turned = np.array(posture, dtype=float)
+        turned[_WRIST_ROLL] = math.remainder(turned[_WRIST_ROLL] + turn, 2 * math.pi)
+        out.append(turned)
+    return out
 
 
 def nominal_arm(arm: str) -> tuple[float, ...]:
@@ -101,20 +116,49 @@ class GraspPlanResult:
 
 @dataclass(frozen=True)
 class HeldShape:
-    """What the gripper holds, as the carry IK sees it: an upright cylinder about the grasp point."""
+    """What the gripper holds, as the carry IK sees it, upright about the grasp point: a box of `box` (length
+    along the object's x axis, width along its y) when the object sits in the hand at a known heading (an
+    aligned grasp), else a cylinder of `radius`."""
 
     radius: float  # m: the object's footprint radius about the grasp point
     height: float  # m: its height
     grasp_height: float | None = None  # m: the tool frame above its bottom (None: at its middle)
     kind: str = SIDE  # the grasp that holds it
+    box: tuple[float, float] | None = None  # m: its outline's length and width, at a known heading in the hand
 
     def in_tool(self) -> RigidTransform:
-        """The cylinder's pose in the tool frame: its axis along the tool's up axis, its middle
-        `height / 2 - grasp_height` above the tool frame."""
+        """The shape's middle in the tool frame, oriented as the weld holds the object (object_classes.Grasp.
+        object_in_tool): its z axis along the tool's up axis, its middle `height / 2 - grasp_height` above the
+        tool frame; a top grasp holds its x axis along the tool's z axis."""
         above = self.height / 2 - (self.height / 2 if self.grasp_height is None else self.grasp_height)
         if self.kind == SIDE:
             return RigidTransform([0.0, 0.0, above])
-        return RigidTransform(RotationMatrix.MakeYRotation(math.pi / 2), [-above, 0.0, 0.0])
+        return RigidTransform(RotationMatrix.MakeYRotation(-math.pi / 2), [-above, 0.0, 0.0])
+
+    @classmethod
+    def of(cls, entry: ObjectClass, aligned: bool = False) -> "HeldShape":
+        """An object of the registry's class `entry` in the hand; `aligned`: the hand was turned to its heading,
+        so its outline (the box round its corners, for a class with a polygon outline) is known there."""
+        box = None
+        if aligned and entry.extent.corners:
+            xs, ys = zip(*entry.extent.corners)
+            box = (max(xs) - min(xs), max(ys) - min(ys))
+        return cls(entry.grasp.held_radius, entry.extent.height, entry.grasp.height, entry.grasp.kind, box)
+
+    def ahead(self) -> float:
+        """How far it reaches from the grasp point toward the base's front while it passes over the front edge:
+        a box is held across the base there (`across`), the half of its width; a cylinder, its radius."""
+        return self.radius if self.box is None else min(self.box) / 2
+
+    def across(self, base_yaw: float) -> float | None:
+        """The heading (for the hand) that holds a box's length across a base facing `base_yaw`; None for a
+        cylinder, which looks the same at any."""
+        if self.box is None:
+            return None
+        return base_yaw + (math.pi / 2 if self.box[0] >= self.box[1] else 0.0)
+
+    def geometry(self) -> Box | Cylinder:
+        return Cylinder(self.radius, self.height) if self.box is None else Box(*self.box, self.height)
 
 
 @dataclass(frozen=True)
@@ -283,12 +327,13 @@ class GraspPlanner:
 
     def plan_with_torso(self, base_pose: tuple[float, float, float, float],
                         object_position: tuple[float, float, float], obstacles: Sequence[tuple[Pose, Size]] = (),
-                        arm: str = "r", current: float | None = None, kind: str = SIDE) -> GraspPlanResult:
+                        arm: str = "r", current: float | None = None, kind: str = SIDE,
+                        heading: float | None = None) -> GraspPlanResult:
         """`plan` at the first torso height (in `torso_heights` order) that works."""
         start = time.perf_counter()
         failures = []
         for torso in self.torso_heights(base_pose, object_position, arm, current, kind):
-            result = self.plan(base_pose, torso, object_position, obstacles, arm, kind)
+            result = self.plan(base_pose, torso, object_position, obstacles, arm, kind, heading)
             if result.plan is not None:
                 plan = dataclasses.replace(result.plan, solve_time=time.perf_counter() - start)
                 return GraspPlanResult(plan, None, f"{result.message} (torso {torso:.2f} m)")
@@ -299,8 +344,9 @@ class GraspPlanner:
 
     def plan(self, base_pose: tuple[float, float, float, float], torso_height: float,
              object_position: tuple[float, float, float], obstacles: Sequence[tuple[Pose, Size]] = (),
-             arm: str = "r", kind: str = SIDE) -> GraspPlanResult:
-        """Pre-grasp and grasp configurations of `arm` for a `kind` grasp with the tool at `object_position`.
+             arm: str = "r", kind: str = SIDE, heading: float | None = None) -> GraspPlanResult:
+        """Pre-grasp and grasp configurations of `arm` for a `kind` grasp with the tool at `object_position`
+        (with a `heading`: the hand turned so that the object's x axis in the hand lies along it, either way).
 
         base_pose: (x, y, z, theta) of the base joints; torso_height: the torso lift joint.
         Fails with UNREACHABLE (and says why) so that the caller can move the base and retry.
@@ -326,7 +372,7 @@ class GraspPlanner:
         q_fixed = self.plant.GetPositions(self._plant_context).copy()
         obstacle_ids = self._add_obstacles(obstacles, arm)
         try:
-            path, failure = self._grasp_path(q_fixed, arm, target, approach, kind)
+            path, failure = self._grasp_path(q_fixed, arm, target, approach, kind, heading)
         finally:
             self._remove_obstacles(obstacle_ids)
         elapsed = time.perf_counter() - start
@@ -335,16 +381,16 @@ class GraspPlanner:
         idx = self._arm_indices(arm)
         trajectory = tuple(tuple(float(v) for v in q[idx]) for q in path)
         LOG.debug("grasp planned for %s in %.1f ms", target, elapsed * 1e3)
-        plan = GraspPlan(arm, tuple(float(v) for v in target), trajectory, float(torso_height), elapsed)
+        plan = GraspPlan(arm, tuple(float(v) for v in target), trajectory, float(torso_height), elapsed, heading)
         return GraspPlanResult(plan, None, f"grasp planned in {elapsed * 1e3:.0f} ms")
 
     def _grasp_path(self, q_fixed: np.ndarray, arm: str, target: np.ndarray, approach: np.ndarray,
-                    kind: str) -> tuple[list[np.ndarray] | None, str]:
+                    kind: str, heading: float | None = None) -> tuple[list[np.ndarray] | None, str]:
         """Full configurations pre-grasp ... grasp, or None and why not. A side grasp's approach keeps to a
         cone about its horizontal line; a top grasp's is the tool's up axis, which every pose keeps."""
         where = f"({target[0]:.2f}, {target[1]:.2f}, {target[2]:.2f})"
         cone, up = (approach if kind == SIDE else None), up_in_tool(kind)
-        q_grasp, attempts = self._solve(q_fixed, arm, target, cone, seed_q=None, up=up)
+        q_grasp, attempts = self._solve(q_fixed, arm, target, cone, seed_q=None, up=up, heading=heading)
         if q_grasp is None:
             return None, f"no collision-free grasp pose of the {arm} arm for an object at {where} ({attempts} IK attempts)"
         # Pre-grasp, then points along the straight approach, each seeded by its neighbour.
@@ -352,7 +398,7 @@ class GraspPlanner:
         path = [q_grasp]
         for k in range(1, steps + 1):
             point = target - self.settings.pregrasp_offset * k / steps * approach
-            q, _ = self._solve(q_fixed, arm, point, cone, seed_q=path[0], up=up)
+            q, _ = self._solve(q_fixed, arm, point, cone, seed_q=path[0], up=up, heading=heading)
             if q is None:
                 stage = "pre-grasp pose" if k == steps else "straight approach"
                 return None, f"no collision-free {stage} of the {arm} arm for an object at {where}"
@@ -383,7 +429,7 @@ class GraspPlanner:
             held_id = self._register_held(arm, held)
             try:
                 solution = self._solve_carry_ik(q_fixed, arm, np.asarray(near, dtype=float), up_in_tool(held.kind),
-                                                pull_back=held_out > 0)
+                                                pull_back=held_out > 0, turns=_BOX_TURNS if held.box else (0.0,))
             finally:
                 self._remove_obstacles([*keep_out, held_id])
             if solution is not None:
@@ -395,7 +441,8 @@ class GraspPlanner:
         return posture
 
     def fold(self, base_pose: tuple[float, float, float, float], torso_height: float, start: Sequence[float],
-             end: Sequence[float], arm: str = "r", kind: str = SIDE) -> list[tuple[float, ...]]:
+             end: Sequence[float], arm: str = "r", kind: str = SIDE,
+             heading: float | None = None) -> list[tuple[float, ...]]:
         """Arm configurations from `start` (the tool over the base's front edge) to `end` (the carry posture)
         that never take the tool farther ahead than it starts, so that what it holds stays over the base:
         `[end]` when moving the joints straight there does, else with via points, each halfway between its
@@ -411,7 +458,7 @@ class GraspPlanner:
                 return [b]
             middle = (self.tool_position(base_pose, torso_height, a, arm)
                       + self.tool_position(base_pose, torso_height, b, arm)) / 2
-            via = self.waypoint(base_pose, torso_height, middle, a, arm, kind)
+            via = self.waypoint(base_pose, torso_height, middle, a, arm, kind, heading)
             if via is None:
                 LOG.warning("no via point while folding the %s arm at %s", arm, np.round(middle, 2))
                 return [b]
@@ -455,11 +502,10 @@ class GraspPlanner:
         return ids
 
     def _register_held(self, arm: str, held: HeldShape):
-        """The held object as a cylinder on the gripper, centred on the tool frame, clear of nothing on the arm."""
+        """The held object's shape on the gripper, clear of nothing on the arm."""
         tool = self.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self._robot)
         frame_id = self.plant.GetBodyFrameIdOrThrow(tool.body().index())
-        instance = GeometryInstance(tool.GetFixedPoseInBodyFrame() @ held.in_tool(), Cylinder(held.radius, held.height),
-                                    "held_object")
+        instance = GeometryInstance(tool.GetFixedPoseInBodyFrame() @ held.in_tool(), held.geometry(), "held_object")
         instance.set_proximity_properties(ProximityProperties())
         held_id = self.scene_graph.RegisterGeometry(self._sg_context, self.plant.get_source_id(), frame_id, instance)
         arms = [g for ids in self._arm_geometries.values() for g in ids]
@@ -468,14 +514,16 @@ class GraspPlanner:
         return held_id
 
     def _solve_carry_ik(self, q_fixed: np.ndarray, arm: str, near: np.ndarray, up: tuple[float, float, float],
-                        pull_back: bool = False) -> tuple[float, ...] | None:
+                        pull_back: bool = False, turns: Sequence[float] = (0.0,)) -> tuple[float, ...] | None:
         """The posture nearest `near` that meets the carry constraints, solved toward `near` from `near` and
         from each of CARRY_POSTURES; failing that, toward each of CARRY_POSTURES from itself (the one
         nearest `near` wins); failing that, toward `near` from random postures. With `pull_back`, the tool
-        as far back over the base as the constraints allow comes before nearness to `near`."""
+        as far back over the base as the constraints allow comes before nearness to `near`. Each posture is
+        also tried with the hand turned by each of `turns` (for a box, which fits one way round and not the
+        other, and which the local solver does not turn through the keep-out walls by itself)."""
         lower, upper = self.arm_limits(arm)
-        postures = [np.asarray(for_arm(arm, posture)) for posture in CARRY_POSTURES]
-        toward_near = [(near, seed) for seed in (near, *postures)]
+        postures = [turned for posture in CARRY_POSTURES for turned in _turned(np.asarray(for_arm(arm, posture)), turns)]
+        toward_near = [(near, seed) for seed in (*_turned(near, turns), *postures)]
         toward_postures = [(posture, posture) for posture in postures]
         at_random = [(near, self._rng.uniform(lower, upper)) for _ in range(self.settings.restarts)]
         for attempts, first_will_do in ((toward_near, True), (toward_postures, False), (at_random, True)):
@@ -538,14 +586,16 @@ class GraspPlanner:
         return prog, q
 
     def waypoint(self, base_pose: tuple[float, float, float, float], torso_height: float, point: Sequence[float],
-                 seed: Sequence[float], arm: str = "r", kind: str = SIDE) -> tuple[float, ...] | None:
-        """Arm joints with the tool at `point` (any heading), its up axis for a `kind` grasp vertical, solved
-        from `seed` (where the arm is coming from): the via points between a plan's ends and the carry posture."""
+                 seed: Sequence[float], arm: str = "r", kind: str = SIDE,
+                 heading: float | None = None) -> tuple[float, ...] | None:
+        """Arm joints with the tool at `point` (at any heading, or turned to `heading`), its up axis for a `kind`
+        grasp vertical, solved from `seed` (where the arm is coming from): the via points between a plan's ends
+        and the carry posture."""
         q_fixed = self._set_fixed_joints(base_pose, torso_height)
         arm_idx = self._arm_indices(arm)
         seed_q = q_fixed.copy()
         seed_q[arm_idx] = seed
-        q, _ = self._solve(q_fixed, arm, np.asarray(point, dtype=float), None, seed_q, up_in_tool(kind))
+        q, _ = self._solve(q_fixed, arm, np.asarray(point, dtype=float), None, seed_q, up_in_tool(kind), heading)
         return None if q is None else tuple(float(v) for v in q[arm_idx])
 
     def tool_position(self, base_pose: tuple[float, float, float, float], torso_height: float,
@@ -561,9 +611,10 @@ class GraspPlanner:
 
     def _ik(self, q_fixed: np.ndarray, arm: str, target: np.ndarray, approach: np.ndarray | None,
             nominal: np.ndarray, weight: float, with_clearance: bool, level_forearm: bool,
-            up: tuple[float, float, float]):
+            up: tuple[float, float, float], heading: float | None = None):
         """The IK program: fixed base, torso, head and other arm; tool pose constraints (the approach
-        cone only where given, the tool's `up` axis vertical); posture cost."""
+        cone only where given, the tool's `up` axis vertical, the hand turned to a `heading` where given);
+        posture cost."""
         s = self.settings
         ik, prog, q, arm_idx, tool, world = self._arm_program(q_fixed, arm)
         tol = np.full(3, s.position_tolerance)
@@ -571,6 +622,12 @@ class GraspPlanner:
         if approach is not None:
             ik.AddAngleBetweenVectorsConstraint(tool, [1.0, 0.0, 0.0], world, approach, 0.0, s.approach_cone)
         ik.AddAngleBetweenVectorsConstraint(tool, up, world, [0.0, 0.0, 1.0], 0.0, s.vertical_tolerance)
+        if heading is not None:
+            # the object's x axis in the hand along the heading, either way (the outline looks the same turned
+            # half a turn): its y axis in the hand, the tool's y axis for either grasp, across the heading
+            across = [math.cos(heading), math.sin(heading), 0.0]
+            ik.AddAngleBetweenVectorsConstraint(tool, [0.0, 1.0, 0.0], world, across, math.pi / 2 - s.vertical_tolerance,
+                                                math.pi / 2 + s.vertical_tolerance)
         # Keep the elbow and wrist no lower than the tool: the forearm then runs level or slopes down
         # towards the object, the cheap kinematic way to stay clear of the surface the object is on.
         for link in ("elbow_flex_link", "wrist_flex_link") if level_forearm else ():
@@ -597,7 +654,8 @@ class GraspPlanner:
         return all(pair.distance >= clearance for pair in pairs)
 
     def _solve(self, q_fixed: np.ndarray, arm: str, target: np.ndarray, approach: np.ndarray | None,
-               seed_q: np.ndarray | None, up: tuple[float, float, float]) -> tuple[np.ndarray | None, int]:
+               seed_q: np.ndarray | None, up: tuple[float, float, float],
+               heading: float | None = None) -> tuple[np.ndarray | None, int]:
         """Solve from the seed (or the nominal posture), then from random postures.
 
         Each attempt first solves without the (expensive) clearance constraint and adds it only
@@ -611,7 +669,7 @@ class GraspPlanner:
         lower, upper = self.arm_limits(arm)
         attempt = 0
         for level_forearm in (True, False):
-            prog, q = self._ik(q_fixed, arm, target, approach, nominal, weight, False, level_forearm, up)
+            prog, q = self._ik(q_fixed, arm, target, approach, nominal, weight, False, level_forearm, up, heading)
             guarded = None
             guess = nominal
             for _ in range(self.settings.restarts + 1):
@@ -623,7 +681,8 @@ class GraspPlanner:
                     if self._clear(solution, self.settings.clearance):
                         return solution, attempt
                     if guarded is None:
-                        guarded = self._ik(q_fixed, arm, target, approach, nominal, weight, True, level_forearm, up)
+                        guarded = self._ik(q_fixed, arm, target, approach, nominal, weight, True, level_forearm, up,
+                                           heading)
                     result = Solve(guarded[0], solution, self._options)
                     LOG.debug("IK attempt %d with clearance: %s", attempt, result.get_solution_result())
                     if result.is_success():

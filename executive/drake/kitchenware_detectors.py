@@ -14,6 +14,7 @@ bottom (the registry turns that into the grasp point).
 """
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Iterator
 
 import cv2
@@ -136,6 +137,15 @@ def kettles(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"]
                          2 * KETTLE.radius + KETTLE.spout_reach, (0.1, 0.3))
 
 
+def _long_side_heading(rectangle) -> float:
+    """The heading (rad, in [0, pi): a rectangle looks the same turned half a turn) of a rotated rectangle's
+    longer side, from its corners (not OpenCV's angle convention, which has changed between versions)."""
+    corners = cv2.boxPoints(rectangle)
+    sides = [corners[1] - corners[0], corners[2] - corners[1]]
+    longer = max(sides, key=lambda side: float(np.hypot(*side)))
+    return float(math.atan2(longer[1], longer[0]) % math.pi)
+
+
 def trays(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], list["CutRegion"]]:
     """Yellow trays: a flat rectangle of the tray's length and width, rim-high, with its knob above it."""
     from executive.drake.perception import _Candidate
@@ -148,12 +158,13 @@ def trays(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], 
         flat = points[points[:, 2] <= bottom + TRAY.rim + 0.005]
         if len(flat) < 10:
             continue
-        (cx, cy), (a, b), _ = cv2.minAreaRect(np.float32(flat[:, :2] * 1000.0))  # millimetres
+        rectangle = cv2.minAreaRect(np.float32(flat[:, :2] * 1000.0))  # millimetres
+        (cx, cy), (a, b), _ = rectangle
         length, width = max(a, b) / 1000.0, min(a, b) / 1000.0
         score = (_size_score(length, TRAY.length, 0.25) * _size_score(width, TRAY.width, 0.25)
                  * _size_score(top - bottom, TRAY.height, 0.4))
         if score <= 0.0:
             continue
         out.append(_Candidate("Tray", perceiver._hull(group), score,
-                              (cx / 1000.0, cy / 1000.0, bottom + TRAY.height / 2)))
+                              (cx / 1000.0, cy / 1000.0, bottom + TRAY.height / 2), yaw=_long_side_heading(rectangle)))
     return out, cut

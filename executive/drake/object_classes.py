@@ -57,6 +57,10 @@ class Grasp:
     kind: str  # SIDE or TOP
     height: float  # m: the tool frame above the object's bottom face
     held_radius: float  # m: the object's horizontal reach about the tool frame's vertical line
+    # The hand turns to the object's measured heading (Detection.yaw), so that the object sits in the hand as
+    # `object_in_tool` says, as it stood: the carry then knows its outline there (a tray's box), not only a
+    # circle of `held_radius` round the grasp point.
+    aligned: bool = False
 
     def object_in_tool(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """The held object's bottom-face frame in the tool frame: (roll, pitch, yaw), translation. Upright:
@@ -121,7 +125,8 @@ CLASSES: dict[str, ObjectClass] = {entry.name: entry for entry in (
     ObjectClass("Tray", ObjectExtent(math.hypot(km.TRAY.length, km.TRAY.width) / 2, km.TRAY.height,
                                      tuple((sx * km.TRAY.length / 2, sy * km.TRAY.width / 2)
                                            for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1)))),
-                Grasp(TOP, km.TRAY.height - km.TRAY.knob_height / 2, math.hypot(km.TRAY.length, km.TRAY.width) / 2),
+                Grasp(TOP, km.TRAY.height - km.TRAY.knob_height / 2, math.hypot(km.TRAY.length, km.TRAY.width) / 2,
+                      aligned=True),
                 km.tray_body, kd.trays),
 )}
 

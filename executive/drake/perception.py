@@ -162,6 +162,7 @@ class _Candidate:
     label_px: float | None = None  # the height its printed logo would span in the image, if it wears one
     logo: LogoMatch | None = None
     matches: list[LogoMatch] = field(default_factory=list)
+    yaw: float | None = None  # heading about the vertical, where the shape shows one (a tray's length)
 
 
 def _as_matrix(X_WC: "np.ndarray | RigidTransform") -> np.ndarray:
@@ -256,7 +257,8 @@ class Perceiver:
             self._draw(rgb, candidates, cut, debug_path)
         detections = [Detection(object_class=c.object_class, score=round(c.score, 4), position=c.position,
                                 logo=c.logo.logo if c.logo else None,
-                                logo_score=float(c.logo.inliers) if c.logo else 0.0, image_path=debug_path)
+                                logo_score=float(c.logo.inliers) if c.logo else 0.0, image_path=debug_path,
+                                yaw=c.yaw)
                       for c in candidates]
         return ImageAnalysis(detections, cut)
 

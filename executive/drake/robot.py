@@ -129,6 +129,7 @@ class DrakeRobot(Robot):
         self._walls: dict[str, tuple[WallSegment, ...]] = {}  # per level, from the map
         self._held: tuple[str, str, str] | None = None  # (name the caller gave, simulated body's object, arm)
         self._carry: CarryPosture | None = None  # how the arm holds what it holds
+        self._held_aligned = False  # the hand was turned to the held object's heading: its outline there is known
         self._perceiver = None
         self._planner = None
         self._kinematics: dict[str, HeadKinematics] = {}
@@ -434,15 +435,15 @@ class DrakeRobot(Robot):
 
     def _plan(self, target: Sequence[float], obstacles: list[tuple[Pose, Size]],
               base: tuple[float, float, float, float] | None = None, arms: Sequence[str] | None = None,
-              kind: str = SIDE) -> GraspPlan:
+              kind: str = SIDE, heading: float | None = None) -> GraspPlan:
         """A plan (torso height included) of a `kind` grasp for the first of `arms` that reaches `target`
-        (the tool frame's point) from `base`."""
+        (the tool frame's point) from `base`, the hand turned to `heading` where given."""
         base = base or self._base_pose()
         messages = []
         current = self.sim.joint_position(TORSO_JOINT)
         for arm in arms or self._arms_for(target):
             result = self.planner().plan_with_torso(base, tuple(float(v) for v in target), obstacles, arm, current,
-                                                    kind)
+                                                    kind, heading)
             if result.plan is not None:
                 return result.plan
             messages.append(f"{arm} arm: {result.message}")
@@ -454,7 +455,7 @@ class DrakeRobot(Robot):
     def _plan_grasp(self, detection: Detection) -> Steps:
         grasped = object_class(detection.object_class)
         plan = self._plan(grasped.grasp_point(detection.position), self.obstacles_near(detection.position),
-                          kind=grasped.grasp.kind)
+                          kind=grasped.grasp.kind, heading=detection.yaw if grasped.grasp.aligned else None)
         return succeeded(f"grasp planned in {plan.solve_time * 1000:.0f} ms (torso {plan.torso:.2f} m)", plan)
         yield  # pragma: no cover  (a generator, so planning runs on the first advance())
 
@@ -611,19 +612,19 @@ class DrakeRobot(Robot):
         ahead), in line with `arm`'s shoulder, at height `z`: where the held object passes between the
         furniture and the carry posture without sweeping the furniture."""
         held = self._held_shape()
-        radius, height = held.radius, held.height
         settings, base = self.planner().settings, self._base_pose()
-        # in from the front edge by the object's radius, the gripper's allowed tilt over its half-height
-        # and the planner's clearance
-        ahead = PR2.footprint.length / 2 + held_out - radius - height / 2 * math.sin(settings.vertical_tolerance) - \
+        # in from the front edge by how far the object reaches ahead of the grasp point, the gripper's allowed
+        # tilt over its half-height and the planner's clearance
+        ahead = PR2.footprint.length / 2 + held_out - held.ahead() - held.height / 2 * math.sin(settings.vertical_tolerance) - \
             settings.clearance
         _, sy = shoulder_xy(PR2, arm)
         c, s = math.cos(base[3]), math.sin(base[3])
         return (base[0] + c * ahead - s * sy, base[1] + s * ahead + c * sy, z)
 
     def _held_shape(self) -> HeldShape:
+        """What the arm holds: a box of its outline where the hand was turned to it, else a cylinder."""
         entry = self._held_class()
-        return HeldShape(entry.grasp.held_radius, entry.extent.height, entry.grasp.height, entry.grasp.kind)
+        return HeldShape.of(entry, self._held_aligned)
 
     def _to_carry(self, arm: str, plan: GraspPlan, lo: float, hi: float) -> Steps:
         """From the grasp, lift the object off its support, draw it back over the base's front edge and fold
@@ -632,19 +633,20 @@ class DrakeRobot(Robot):
         planner, base = self.planner(), self._base_pose()
         lift = planner.settings.pregrasp_offset / 2
         raised = (plan.object_position[0], plan.object_position[1], plan.object_position[2] + lift)
-        path = self._via(arm, plan.torso, [raised, self._over_front_edge(arm, raised[2])], plan.joint_trajectory[-1])
+        lifted = self._via(arm, plan.torso, [raised], plan.joint_trajectory[-1])
+        seed = lifted[-1] if lifted else plan.joint_trajectory[-1]
+        path = lifted + self._front_edge(arm, plan.torso, raised[2], seed)
         held = self._held_shape()
         carry = planner.carry_configuration(arm, held, path[-1] if path else plan.joint_trajectory[-1])
         if carry is None:
             LOG.warning("no carry posture for the %s arm holding %s: the arm stays where it is", arm, self._held[0])
         elif carry.held_out:
-            path = self._via(arm, plan.torso, [raised, self._over_front_edge(arm, raised[2], carry.held_out)],
-                             plan.joint_trajectory[-1])
+            path = lifted + self._front_edge(arm, plan.torso, raised[2], seed, carry.held_out)
         self._carry = carry
         if carry is None or not path:
             return (yield from self._run_arm(arm, path, lo, hi, via=True))
         torso = max(plan.torso, carry.min_torso)
-        folding = planner.fold(base, torso, path[-1], carry.joints, arm, held.kind)
+        folding = planner.fold(base, torso, path[-1], carry.joints, arm, held.kind, held.across(base[3]))
         middle = (lo + hi) / 2
         yield from self._run_arm(arm, path, lo, middle, via=True)
         if torso > plan.torso:
@@ -657,20 +659,49 @@ class DrakeRobot(Robot):
         planner, base = self.planner(), self._base_pose()
         lifted = plan.object_position[2] + planner.settings.pregrasp_offset / 2
         held_out = self._carry.held_out if self._carry else 0.0
-        over_edge = self._via(arm, plan.torso, [self._over_front_edge(arm, lifted, held_out)],
-                              plan.joint_trajectory[0])
+        over_edge = self._front_edge(arm, plan.torso, lifted, plan.joint_trajectory[0], held_out)
         if not over_edge:
             return []
-        folding = planner.fold(base, plan.torso, over_edge[0], self._arm_configuration(arm), arm, self._held_shape().kind)
+        held = self._held_shape()
+        folding = planner.fold(base, plan.torso, over_edge[0], self._arm_configuration(arm), arm, held.kind,
+                               held.across(base[3]))
         return [*reversed(folding[:-1]), over_edge[0]]
+
+    def _front_edge(self, arm: str, torso: float, z: float, seed: Sequence[float],
+                    held_out: float = 0.0) -> list[tuple[float, ...]]:
+        """Arm joints with the held object over the base's front edge (`_over_front_edge`) at height `z`, or as
+        little higher as the arm's kinematics need, in steps of the lift (a hand pointing down reaches in near
+        the body only about as high as its shoulder), up to the highest the tool can be: the stretched arm
+        above the shoulder (for a hand pointing down, the tool a hand's length below the wrist so stretched);
+        [] when none is reachable."""
+        planner, base = self.planner(), self._base_pose()
+        held = self._held_shape()
+        heading = held.across(base[3])
+        shoulder = planner.shoulder_position(base, torso, arm)[2]
+        highest = shoulder + PR2.arm.reach - (2 * PR2.arm.hand if held.kind == TOP else 0.0)
+        step = planner.settings.pregrasp_offset / 2
+        for height in np.arange(z, max(highest, z) + 1e-9, step):
+            point = self._over_front_edge(arm, float(height), held_out)
+            q = planner.waypoint(base, torso, point, seed, arm, held.kind, heading)
+            if q is not None:
+                if height > z:
+                    LOG.info("over the front edge at %.2f m, %.2f m above the lift (the arm reaches no lower there)",
+                             height, height - z)
+                return [q]
+        LOG.warning("no arm configuration holds %s over the front edge from %.2f m up to %.2f m", self._held[0], z,
+                    highest)
+        return []
 
     def _via(self, arm: str, torso: float, points: Sequence[Sequence[float]],
              seed: Sequence[float]) -> list[tuple[float, ...]]:
         """Arm configurations with the tool upright (for the held object's grasp) at each point in turn, each
         solved from the one before."""
-        path, kind = [], self._held_shape().kind if self._held else SIDE
+        base = self._base_pose()
+        held = self._held_shape() if self._held else None
+        kind, heading = (held.kind, held.across(base[3])) if held else (SIDE, None)
+        path = []
         for point in points:
-            q = self.planner().waypoint(self._base_pose(), torso, point, seed, arm, kind)
+            q = self.planner().waypoint(base, torso, point, seed, arm, kind, heading)
             if q is None:
                 LOG.warning("no arm configuration with the tool at %s", tuple(round(v, 2) for v in point))
                 continue
@@ -702,7 +733,7 @@ class DrakeRobot(Robot):
             raise
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], True)
         self._held = (object_name, body_object, arm)
-        self._carry = None
+        self._carry, self._held_aligned = None, plan.heading is not None
         yield from self._to_carry(arm, plan, 0.65, 1.0)
         return succeeded(f"holding {object_name}")
 
@@ -759,7 +790,7 @@ class DrakeRobot(Robot):
             yield from self._run_arm(arm, vias[1:], 0.25, 0.35, via=True)
         yield from self._run_arm(arm, plan.joint_trajectory, 0.35, 0.6)
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], False)
-        self._held, self._carry = None, None
+        self._held, self._carry, self._held_aligned = None, None, False
         yield from self._open_and_back_out(arm, plan, 0.6, 1.0, "releasing")
         return succeeded(f"placed {name} at ({position[0]:.2f}, {position[1]:.2f}, {position[2]:.2f})")
 
