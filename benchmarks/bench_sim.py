@@ -19,6 +19,9 @@ Measures:
 - stance search (`find_stance`): wall time and verdicts for cups drawn uniformly over the tops of the
   first floor's furniture (5 cm in from the edges), the robot at the first place facing that furniture.
 
+The cameras render with the engine executive/drake/camera.py picks (Drake's RenderEngineGl where an X display
+or Xvfb is at hand, reported as `render_engine`); `OBJSEARCH_RENDER_ENGINE=vtk` measures RenderEngineVtk (EGL).
+
 `--detection` measures instead, for each head camera, how often the PR2's own perception (head pointed by
 its kinematics, the camera rendered, the detector on the image alone) reports an object of each registered
 class (executive/drake/object_classes.py; `--classes` to choose) standing on a table at each horizontal
@@ -49,7 +52,7 @@ os.environ.setdefault("DRAKE_ALLOW_NETWORK", "none")
 from pydrake.math import RigidTransform, RollPitchYaw  # noqa: E402
 
 from executive.drake.bench_support import benchmark_ik, benchmark_render, benchmark_sift  # noqa: E402
-from executive.drake.camera import CameraFrame, capture  # noqa: E402
+from executive.drake.camera import CameraFrame, capture, render_engine  # noqa: E402
 from executive.drake.object_classes import CLASSES  # noqa: E402
 from executive.drake.robot import DrakeRobot  # noqa: E402
 from executive.drake.navigation import stop_base  # noqa: E402
@@ -306,7 +309,7 @@ def main() -> None:
                  "render": lambda: benchmark_render(args.frames), "sift": benchmark_sift,
                  "ik": lambda: benchmark_ik(args.ik_poses), "stance": lambda: bench_stance(args.stances)}
         result = {name: run() for name, run in parts.items() if not args.only or name in args.only}
-    print(json.dumps(result, indent=2))
+    print(json.dumps({"render_engine": render_engine(), **result}, indent=2))
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Sets up everything the project needs on a fresh machine, idempotently:
-# Debian packages (graphviz for tree pictures, EGL/Mesa for headless rendering, Chromium for the web page's
+# Debian packages (graphviz for tree pictures, EGL/Mesa and Xvfb for headless rendering, Chromium for the web page's
 # browser tests, driven by Playwright with this browser: Playwright's own browser download is never used) where we are root,
 # a virtual environment in .venv, and the project installed into it with its test extra (which includes the
 # cluster extra, Ray, for campaigns on a Ray cluster).
@@ -22,6 +22,7 @@ if [ "$(id -u)" = "0" ] && command -v apt-get >/dev/null 2>&1; then
     ldconfig -p | grep -q libEGL.so.1 || missing+=(libegl1)
     ldconfig -p | grep -q libOpenGL.so.0 || missing+=(libopengl0)
     ldconfig -p | grep -q libGLX_mesa.so.0 || missing+=(libglx-mesa0 libgl1-mesa-dri)
+    command -v Xvfb >/dev/null 2>&1 || missing+=(xvfb)  # the cameras' GL renderer (VTK without it, slower)
     [ ${#missing[@]} -eq 0 ] || apt_install "tree pictures or rendering" "${missing[@]}"
     [ -x /usr/bin/chromium ] || apt_install "the browser tests" chromium  # apart: a failure here spares the rest
 fi

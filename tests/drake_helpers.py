@@ -2,7 +2,11 @@
 where the arm and what it holds are (from the model's own geometry)."""
 from __future__ import annotations
 
+import inspect
 import math
+import os
+import subprocess
+import sys
 from pathlib import Path
 from typing import Callable, Sequence
 
@@ -18,6 +22,30 @@ def make_robot(tmp_path: Path, start: PlanarPose, objects: Sequence[WorldObject]
     from executive.drake.robot import DrakeRobot
 
     return DrakeRobot.create(semantic_map or small_building(), list(objects), start, output_dir=tmp_path)
+
+
+PROJECT_ROOT = Path(__file__).resolve().parents[1]
+
+
+def run_in_child(function: Callable[..., None], *args: Path, timeout_s: float = 600.0,
+                 **env: str | None) -> subprocess.CompletedProcess:
+    """Call the test module's `function(*args)` (paths) in a fresh interpreter with `env` changed (None:
+    unset): for what must not share a process with the other tests (a render engine of its own)."""
+    environment = {**os.environ, "PYTHONPATH": str(PROJECT_ROOT)}
+    for name, value in env.items():
+        environment.pop(name, None) if value is None else environment.__setitem__(name, value)
+    module = ".".join(Path(inspect.getfile(function)).resolve().relative_to(PROJECT_ROOT).with_suffix("").parts)
+    call = (f"import sys; from pathlib import Path; from {module} import {function.__name__} as f; "
+            f"f(*(Path(a) for a in sys.argv[1:]))")
+    return subprocess.run([sys.executable, "-c", call, *map(str, args)], env=environment, capture_output=True,
+                          text=True, timeout=timeout_s)
+
+
+def run_executive(*args: str, timeout_s: float = 900.0) -> subprocess.CompletedProcess:
+    """`python -m executive ARGS` in a process of its own, as a user runs it: a command that forks Drake
+    missions cannot fork them from this test process once it has rendered with OpenGL (executive/drake/display.py)."""
+    return subprocess.run([sys.executable, "-m", "executive", *args], cwd=PROJECT_ROOT, capture_output=True,
+                          text=True, timeout=timeout_s)
 
 
 def run(action: RobotAction, every_slice: Callable[[ActionUpdate], None] = lambda update: None,

@@ -20,6 +20,7 @@ from executive.campaign import (STORE, Campaign, LocalProcesses, MissionTask, Ra
 from executive.cli import main
 from executive.outcomes import CRASH, OUTCOMES
 from fake_robot import fake_robot_factory
+from tests.drake_helpers import run_executive
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
 TIMES = ("wall_time", "missions_per_hour")  # the only figures of sweep.json that depend on when it ran
@@ -256,7 +257,8 @@ def test_a_small_sweep_on_ray_equals_the_local_processes_one(tmp_path):
     pytest.importorskip("ray")
     sweep = ["sweep", "--object", "Cup", "--samples", "4", "--seed", "0", "--order", "oracle", "--max-sim-time",
              "30", "--workers", "2"]
-    assert main([*sweep, "--out", str(tmp_path / "local")]) == 0
+    local_sweep = run_executive(*sweep, "--out", str(tmp_path / "local"))  # forks: not from this process
+    assert local_sweep.returncode == 0, local_sweep.stderr
     assert main([*sweep, "--ray", "auto", "--out", str(tmp_path / "ray")]) == 0
     local, ray = (json.loads((tmp_path / name / "sweep.json").read_text()) for name in ("local", "ray"))
     assert comparable(ray) == comparable(local)

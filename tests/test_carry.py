@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -9,7 +10,7 @@ import pytest
 pytest.importorskip("pydrake")
 from executive.robot import ActionState, FailureReason, ObjectQuery, PlanarPose  # noqa: E402
 from executive.world_spec import WorldObject  # noqa: E402
-from tests.drake_helpers import assert_carried_inside_the_footprint, make_robot, run  # noqa: E402
+from tests.drake_helpers import assert_carried_inside_the_footprint, make_robot, run, run_in_child  # noqa: E402
 from tests.small_building import STOREY, TABLE_TOP  # noqa: E402
 
 pytestmark = pytest.mark.drake
@@ -89,6 +90,17 @@ def test_object_out_of_reach_is_unreachable(tmp_path):
 
 
 def test_drakes_own_pr2_grasps_and_carries_too(tmp_path, drake_models_path):
+    """In a process of its own: Drake's PR2 has glTF meshes RenderEngineGl refuses, so that process renders with
+    VTK (executive/drake/camera.add_renderer), which cannot share a process with the Gl scenes of other tests."""
+    from executive.drake.camera import GL, render_engine
+
+    child = run_in_child(grasp_and_carry_with_drakes_pr2, tmp_path, drake_models_path)
+    assert child.returncode == 0, child.stdout + child.stderr
+    if render_engine() == GL:
+        assert "RenderEngineGl refuses this world" in child.stderr
+
+
+def grasp_and_carry_with_drakes_pr2(tmp_path: Path, drake_models_path: Path) -> None:
     from executive.drake.robot import DrakeRobot
     from tests.small_building import small_building
 

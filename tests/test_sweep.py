@@ -18,6 +18,7 @@ from executive.sweep import SweepSettings, run_sweep, sample_directory
 from fake_robot import fake_robot_factory
 from knowledge.maps import load_map
 from knowledge.placement import PlacementSampler
+from tests.drake_helpers import run_executive
 
 CUP_GRASP, APPROACH = 0.065, 0.10
 
@@ -124,12 +125,13 @@ def test_a_mission_that_kills_its_process_is_a_crash_and_the_sweep_goes_on(tmp_p
 
 
 @pytest.mark.drake
-def test_a_small_sweep_in_drake(tmp_path, capsys):
+def test_a_small_sweep_in_drake(tmp_path):
     """Two samples on the default building, each mission cut at 90 s of simulated time (a whole search of
     the building takes half an hour): the sweep runs them in Drake, classifies and draws them."""
     out = tmp_path / "sweep"
-    assert main(["sweep", "--object", "Cup", "--samples", "2", "--seed", "0", "--order", "oracle",
-                 "--max-sim-time", "90", "--workers", "2", "--out", str(out)]) == 0
+    command = run_executive("sweep", "--object", "Cup", "--samples", "2", "--seed", "0", "--order", "oracle",
+                            "--max-sim-time", "90", "--workers", "2", "--out", str(out))
+    assert command.returncode == 0, command.stderr
     summary = json.loads((out / "sweep.json").read_text())
     assert summary["samples"] == 2 and sum(summary["outcomes"].values()) == 2
     for result in summary["results"]:
@@ -140,4 +142,4 @@ def test_a_small_sweep_in_drake(tmp_path, capsys):
         scenario = out / "scenarios" / f"{Path(result['run_dir']).name}.yaml"
         assert yaml.safe_load(scenario.read_text())["budgets"] == {"max_sim_time": 90.0}
     assert all((out / f"floor-{floor}.png").stat().st_size > 0 for floor in (1, 2, 3))
-    assert "of 2 delivered" in capsys.readouterr().out
+    assert "of 2 delivered" in command.stdout

@@ -72,14 +72,17 @@ class TabletopScene:
 
 
 def build_tabletop_scene(objects: Sequence[WorldObject],
-                         decoys: Sequence[tuple[Pose, Size, tuple[float, float, float, float]]] = ()) -> TabletopScene:
+                         decoys: Sequence[tuple[Pose, Size, tuple[float, float, float, float]]] = (),
+                         engine: str | None = None) -> TabletopScene:
     """A table with `objects` on it and a movable camera; objects start at their `position`/`yaw`.
+
+    engine: the render engine (executive/drake/camera.render_engine's choice by default).
 
     decoys: visual-only boxes (centre pose, size, RGBA), e.g. things coloured like an object class.
     """
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
-    renderer = add_renderer(scene_graph)
+    renderer = add_renderer(scene_graph, engine=engine)
     world = plant.world_body()
     (tx, ty), (depth, width) = TABLE_CENTRE, TABLE_SIZE
     plant.RegisterVisualGeometry(world, RigidTransform([tx, ty, TABLE_TOP - 0.02]), Box(depth, width, 0.04),

@@ -1,14 +1,24 @@
-"""The PR2's head cameras in Drake: a headless VTK renderer and an RGB-D sensor per camera of the robot profile.
+"""The PR2's head cameras in Drake: a headless renderer and an RGB-D sensor per camera of the robot profile.
 
 As on TUM's PR2, the robot searches with a wide camera (the Kinect on its head, `SEARCH_CAMERA`) and
 reads details with a narrow one (the high-definition Prosilica, `NARROW_CAMERA`): SIFT needs a cup's
 6.6 cm logo to span about 75 px, which only the narrow camera gives at the head's distance to a
 tabletop, but its view (about 0.5 x 0.7 m at 1 m) would take 13-26 images to search one top. The numbers
 are knowledge/robot_profile.py's; each sensor renders only when an image is asked of it.
+
+The renderer is Drake's RenderEngineGl where an X display can be had (executive/drake/display.py starts a
+private Xvfb on a headless machine), else RenderEngineVtk on EGL. Both shade with the same camera-borne
+light and the same materials; Gl's frame is the cheaper (Mesa's llvmpipe, 640x480 RGB-D, quiet machine:
+about 21 against 26 ms in the building, 17-20 against 27-30 ms on the tabletop; benchmarks/bench_sim.py),
+because VTK's colour pass always runs FXAA and its depth pass encodes depth in colour and decodes it on the
+CPU. Gl's images differ from VTK's only at silhouette edges (no FXAA): the detectors are checked on both
+(tests/test_render_engines.py). `OBJSEARCH_RENDER_ENGINE=vtk` (or `gl`) forces one.
 """
 from __future__ import annotations
 
 import dataclasses
+import logging
+import os
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -18,8 +28,10 @@ from pydrake.geometry import (
     ColorRenderCamera,
     DepthRange,
     DepthRenderCamera,
+    MakeRenderEngineGl,
     MakeRenderEngineVtk,
     RenderCameraCore,
+    RenderEngineGlParams,
     RenderEngineVtkParams,
     SceneGraph,
 )
@@ -28,9 +40,17 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import Context, DiagramBuilder
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
+from executive.drake.display import note_gl_engine, x_display
+from executive.errors import InputError
 from knowledge.robot_profile import PR2, CameraProfile
 
-RENDERER_NAME = "vtk"
+log = logging.getLogger(__name__)
+
+RENDERER_NAME = "head_cameras"
+GL, VTK = "gl", "vtk"
+RENDER_ENGINES = (GL, VTK)
+RENDER_ENGINE_VARIABLE = "OBJSEARCH_RENDER_ENGINE"
+_process_engine: str | None = None  # the engine this process renders with, once it has chosen (render_engine)
 
 
 @dataclass(frozen=True)
@@ -78,11 +98,60 @@ class CameraFrame:
     X_WC: RigidTransform  # camera pose: z forward, x right, y down
 
 
-def add_renderer(scene_graph: SceneGraph, name: str = RENDERER_NAME) -> str:
-    """Register a VTK render engine that works without a display (EGL); returns its name."""
-    if not scene_graph.HasRenderer(name):
-        scene_graph.AddRenderer(name, MakeRenderEngineVtk(RenderEngineVtkParams(backend="EGL")))
+def render_engine(requested: str | None = None) -> str:
+    """The engine this process renders with: `requested`, else $OBJSEARCH_RENDER_ENGINE, else Gl where an X
+    display can be had and VTK (EGL) where not. Gl asked for where no display can be had is an InputError.
+
+    The first answer holds for the whole process: VTK's EGL context and Gl's GLX one cannot both be current
+    in one process (VTK then fails to make its context current), so asking for the other is a ValueError."""
+    choice = requested or os.environ.get(RENDER_ENGINE_VARIABLE) or None
+    if choice is not None and choice not in RENDER_ENGINES:
+        raise InputError(f"{RENDER_ENGINE_VARIABLE}={choice}: not a render engine (one of {', '.join(RENDER_ENGINES)})")
+    global _process_engine
+    if _process_engine is None:
+        _process_engine = _available_engine(choice)
+    if choice is not None and choice != _process_engine:
+        raise ValueError(f"this process renders with {_process_engine}; {choice} needs a process of its own")
+    return _process_engine
+
+
+def _available_engine(choice: str | None) -> str:
+    if choice == VTK:
+        return VTK
+    if x_display() is not None:
+        return GL
+    if choice == GL:
+        raise InputError(f"{RENDER_ENGINE_VARIABLE}=gl: no X display answers and Xvfb is not installed "
+                         "(apt-get install xvfb, or unset it to render with VTK)")
+    log.warning("no X display and no Xvfb (apt-get install xvfb): the cameras render with VTK (EGL), "
+                "1.3 to 1.7 times as long per frame")
+    return VTK
+
+
+def add_renderer(scene_graph: SceneGraph, name: str = RENDERER_NAME, engine: str | None = None) -> str:
+    """Register the cameras' render engine (render_engine(engine)) on `scene_graph`; returns its name.
+
+    Gl refuses some geometry VTK draws (a glTF mesh without normals: Drake's own PR2 description); a world
+    with such geometry renders with VTK, and so does the rest of the process (one engine per process)."""
+    if scene_graph.HasRenderer(name):
+        return name
+    if render_engine(engine) == GL:
+        note_gl_engine()
+        try:
+            scene_graph.AddRenderer(name, MakeRenderEngineGl(RenderEngineGlParams()))
+            return name
+        except RuntimeError as refusal:
+            if scene_graph.HasRenderer(name):
+                scene_graph.RemoveRenderer(name)
+            _fall_back_to_vtk(str(refusal).splitlines()[0])
+    scene_graph.AddRenderer(name, MakeRenderEngineVtk(RenderEngineVtkParams(backend="EGL")))
     return name
+
+
+def _fall_back_to_vtk(reason: str) -> None:
+    global _process_engine
+    log.warning("the cameras render with VTK (EGL): RenderEngineGl refuses this world (%s)", reason)
+    _process_engine = VTK
 
 
 def add_head_camera(builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneGraph,

@@ -33,8 +33,8 @@ BOWL_GLAZE: Band = ((83, 120, 30), (98, 255, 255))  # teal
 KETTLE_GLAZE: Band = ((150, 120, 30), (170, 255, 255))  # magenta
 TRAY_GLAZE: Band = ((24, 170, 40), (36, 255, 255))  # yellow, more saturated than bread (S <= 115) or wood
 _BAND_PIXELS = 3  # pixel footprints: the thinnest band of a wall a circle is fitted to
-# Pixels at each silhouette edge of a glazed body that fall out of its hue band: the colour pass's
-# anti-aliasing (Drake's VTK colour pipeline runs FXAA) blends them with what is behind, and the camera-borne
+# Pixels at each silhouette edge of a glazed body that fall out of its hue band: the pixel grid (and, where the
+# cameras render with VTK, its FXAA) blends them with what is behind, and the camera-borne
 # light leaves the grazing surface there dark. A size measured from the region comes out up to two of them
 # short at each end (a bowl 8.4 cm across measured 6.2 cm at 2 m, 3.6 mm per pixel there).
 _EDGE_PIXELS = 2
