@@ -22,6 +22,7 @@ import cv2
 import numpy as np
 
 from executive.world_spec import WorldObject
+from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)
 
@@ -134,7 +135,7 @@ def _cup_texture(logo: np.ndarray | None) -> np.ndarray:
     atlas[:] = _bgr(CUP.glaze_rgb)
     if logo is not None:
         side = int(round(CUP.label_height * px_per_m))
-        label = cv2.resize(logo, (side, side), interpolation=cv2.INTER_AREA)
+        label = _prefiltered(cv2.resize(logo, (side, side), interpolation=cv2.INTER_AREA), px_per_m)
         y0 = (wall_h - side) // 2
         for k in range(CUP.logos_around):
             x0 = k * tile_w + (tile_w - side) // 2
@@ -143,6 +144,16 @@ def _cup_texture(logo: np.ndarray | None) -> np.ndarray:
     cv2.circle(atlas, centre, cap // 2 - 2, _bgr(CUP.coffee_rgb), -1, cv2.LINE_AA)
     cv2.circle(atlas, centre, cap // 2 - 2, _bgr(CUP.glaze_rgb), max(2, cap // 16), cv2.LINE_AA)
     return atlas
+
+
+def _prefiltered(image: np.ndarray, texels_per_m: float) -> np.ndarray:
+    """`image` (a texture of `texels_per_m`) low-passed to what the narrow camera resolves of it at the
+    farthest distance it reads logos from: Drake's RenderEngineGl samples textures at the nearest texel,
+    without mipmaps, so finer detail would alias into the image as noise the SIFT matcher does not expect
+    (a Gaussian of half the texels one of the camera's pixels spans there)."""
+    texels_per_pixel = texels_per_m * PR2.camera.logo_reading_distance / PR2.camera.focal_px
+    sigma = texels_per_pixel / 2
+    return cv2.GaussianBlur(image, (0, 0), sigma, borderType=cv2.BORDER_REPLICATE) if sigma > 0.5 else image
 
 
 def _cup_mesh(atlas_shape: tuple[int, ...]) -> _Mesh:
