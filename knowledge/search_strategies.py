@@ -37,6 +37,10 @@ EXACT_LIMIT = 18  # places up to which `optimal` solves the subset DP exactly (n
 FULL_SEARCH_LIMIT = 100  # nodes up to which the local search takes the best of all moves (O(n²) each)
 LARGE_PASSES = 3  # sweeps of the local search beyond FULL_SEARCH_LIMIT (each O(n·NEIGHBOURS) work)
 LARGE_SEEDS = 1  # seeds beyond FULL_SEARCH_LIMIT that the local search improves (the best ones)
+# Seeds the top-level search improves from FULL_SEARCH_LIMIT to KICK_LIMIT nodes: the two best strategy orders,
+# which the flat planner before the hierarchical one improved there, cannot both be displaced by the plan
+# (eng2's 112 places: 123.9 instead of 128.9 from the plan alone; Heron's 106: 215.3 instead of 233.1).
+MID_SEEDS = 3
 KICKS = 10  # double-bridge kicks of the best local optimum, up to KICK_LIMIT nodes
 KICK_LIMIT = 1000  # nodes up to which the best local optimum is kicked (a kick costs a whole local search)
 REFINE_ROUNDS = 2  # rounds of re-planning every room (floor) between its neighbours, once they are placed
@@ -503,12 +507,18 @@ def _double_bridge(order: np.ndarray, rng: np.random.Generator) -> np.ndarray:
 
 def _local_optimum(seq: _Sequence, seeds: Sequence[np.ndarray], budget: _Budget, thorough: bool = True
                    ) -> np.ndarray:
-    """The best of the seeds and of Or-opt from each (beyond FULL_SEARCH_LIMIT nodes, or not `thorough`:
-    from the LARGE_SEEDS best); if `thorough`, up to KICK_LIMIT nodes, the best local optimum is then kicked
+    """The best of the seeds and of Or-opt from each (if `thorough`, beyond FULL_SEARCH_LIMIT nodes from the
+    MID_SEEDS best and beyond KICK_LIMIT from the LARGE_SEEDS best; not `thorough`, from the LARGE_SEEDS best
+    beyond FULL_SEARCH_LIMIT); if `thorough`, up to KICK_LIMIT nodes, the best local optimum is then kicked
     (double bridge, fixed seed) and re-optimised KICKS times."""
     seeds = sorted(seeds, key=seq.objective)
-    every = thorough and seq.size <= FULL_SEARCH_LIMIT
-    improved = [_improve(seq, seed, LARGE_PASSES, budget) for seed in (seeds if every else seeds[:LARGE_SEEDS])]
+    if seq.size <= FULL_SEARCH_LIMIT and thorough:
+        starts = seeds
+    elif seq.size <= KICK_LIMIT and thorough:
+        starts = seeds[:MID_SEEDS]
+    else:
+        starts = seeds[:LARGE_SEEDS]
+    improved = [_improve(seq, seed, LARGE_PASSES, budget) for seed in starts]
     best = min(improved + seeds, key=seq.objective)
     rng = np.random.default_rng(0)
     for _ in range(KICKS if thorough and 4 <= seq.size <= KICK_LIMIT else 0):
@@ -647,8 +657,8 @@ def optimal_order(problem: SearchProblem, time_limit: float = 600.0,
     neighbours. At every level the plan, and every other strategy's order (with the belief-per-cost ratio
     order) as that level sees it, seed an Or-opt local search on the exact objective: up to
     FULL_SEARCH_LIMIT nodes from every seed by best moves, beyond from the best seed by sweeps over nearby
-    spots; at the top, up to KICK_LIMIT places, the best local optimum is then kicked (double bridge, fixed
-    seed) and re-optimised KICKS times. Every seed is itself a candidate, so the result is never worse in
+    spots (at the top, up to KICK_LIMIT places, from the MID_SEEDS best), where the best local optimum is
+    then kicked (double bridge, fixed seed) and re-optimised KICKS times. Every seed is itself a candidate, so the result is never worse in
     expectation than paper-eu, greedy-eu, most-probable or nearest. The work is bounded by counts, not by
     the clock, so the order is reproducible; `time_limit` is only a safety net (logged when it cuts the
     search short). `cancelled` is asked now and then; once it says yes, PlanningCancelled is raised.

@@ -229,3 +229,25 @@ def test_a_cancelled_plan_stops():
     with pytest.raises(ss.PlanningCancelled):
         ss.plan("nearest", problem, cancelled=lambda: True)
     assert ss.plan("nearest", problem, cancelled=lambda: False).order is not None
+
+
+@pytest.mark.shared_data
+def test_the_optimal_order_on_eng2_is_no_worse_than_the_flat_search_it_replaced(eng2_map_path, omics_2011_path):
+    """eng2 for a cup from the paper's start: 112 candidate places, between FULL_SEARCH_LIMIT and KICK_LIMIT.
+    The flat planner before the hierarchical one improved the two best strategy orders there; the hierarchical
+    plan alone ended at 128.9 where that search reaches 127.5, so the top level improves those two as well."""
+    from knowledge.evaluation import Evaluator, map_candidates
+    from knowledge.path_cost import RobotLocation
+    from knowledge.predicates import KnowledgeBase
+
+    kb = KnowledgeBase.load(eng2_map_path, omics_2011_path)
+    problem = Evaluator.build(kb, "Cup", RobotLocation(7, 5.94, 7.34), map_candidates(kb)).problem
+    assert ss.FULL_SEARCH_LIMIT < problem.size <= ss.KICK_LIMIT
+
+    def cost(order: np.ndarray) -> float:
+        return ss.expected_cost(problem, order)
+
+    seeds = sorted((build(problem) for build in (ss.ratio_order, ss.paper_eu_order, ss.greedy_eu_order,
+                                                  ss.most_probable_order, ss.nearest_order)), key=cost)
+    flat = min(cost(ss.improve_order(problem, seed, max_passes=ss.LARGE_PASSES)) for seed in seeds[:2])
+    assert cost(ss.optimal_order(problem)) <= flat + 1e-9
