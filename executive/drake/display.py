@@ -8,9 +8,9 @@ it, however they end (a crash or a kill included), and it runs in a session of i
 terminal's Ctrl-C reaches the robot's stop handling and not the display under it.
 
 Mesa's OpenGL state (Drake's engines share one context, served by llvmpipe's threads) does not survive a
-fork: a process forked from one that has made a Gl engine hangs in its first Gl call. `gl_in_use()` tells a
-process that starts renderers whether it may fork them (executive/campaign.py forks from a clean server
-instead); a forked child that tries anyway gets `GlAfterFork`, not a hang.
+fork: a process forked from one that has made a Gl engine would hang in its first Gl call, so it gets
+`GlAfterFork` instead. A process that forks renderers (a sweep forks its missions) must not render itself
+first: the CLI's commands never do, and the tests run such commands in a process of their own.
 """
 from __future__ import annotations
 
@@ -59,11 +59,6 @@ def note_gl_engine() -> None:
                           "state does not survive a fork: start renderers with multiprocessing's forkserver "
                           "or spawn")
     _gl_made = True
-
-
-def gl_in_use() -> bool:
-    """Whether this process has made a Gl engine: a child it forks cannot make one."""
-    return _gl_made
 
 
 def _after_fork_in_child() -> None:

@@ -152,8 +152,7 @@ def _prefiltered(image: np.ndarray, texels_per_m: float) -> np.ndarray:
     without mipmaps, so finer detail would alias into the image as noise the SIFT matcher does not expect
     (a Gaussian of half the texels one of the camera's pixels spans there)."""
     texels_per_pixel = texels_per_m * PR2.camera.logo_reading_distance / PR2.camera.focal_px
-    sigma = texels_per_pixel / 2
-    return cv2.GaussianBlur(image, (0, 0), sigma, borderType=cv2.BORDER_REPLICATE) if sigma > 0.5 else image
+    return cv2.GaussianBlur(image, (0, 0), texels_per_pixel / 2, borderType=cv2.BORDER_REPLICATE)
 
 
 def _cup_mesh(atlas_shape: tuple[int, ...]) -> _Mesh:
