@@ -124,7 +124,7 @@ def _available_engine(choice: str | None) -> str:
         raise InputError(f"{RENDER_ENGINE_VARIABLE}=gl: no X display answers and Xvfb is not installed "
                          "(apt-get install xvfb, or unset it to render with VTK)")
     log.warning("no X display and no Xvfb (apt-get install xvfb): the cameras render with VTK (EGL), "
-                "1.3 to 1.7 times as long per frame")
+                "1.3 to 1.6 times as long per frame")
     return VTK
 
 
