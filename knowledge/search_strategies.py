@@ -658,8 +658,8 @@ def optimal_order(problem: SearchProblem, time_limit: float = 600.0,
     order) as that level sees it, seed an Or-opt local search on the exact objective: up to
     FULL_SEARCH_LIMIT nodes from every seed by best moves, beyond from the best seed by sweeps over nearby
     spots (at the top, up to KICK_LIMIT places, from the MID_SEEDS best), where the best local optimum is
-    then kicked (double bridge, fixed seed) and re-optimised KICKS times. Every seed is itself a candidate, so the result is never worse in
-    expectation than paper-eu, greedy-eu, most-probable or nearest. The work is bounded by counts, not by
+    then kicked (double bridge, fixed seed) and re-optimised KICKS times. Every seed is itself a candidate,
+    so the result is never worse in expectation than paper-eu, greedy-eu, most-probable or nearest. The work is bounded by counts, not by
     the clock, so the order is reproducible; `time_limit` is only a safety net (logged when it cuts the
     search short). `cancelled` is asked now and then; once it says yes, PlanningCancelled is raised.
     """

@@ -25,6 +25,14 @@ def make_robot(tmp_path: Path, start: PlanarPose, objects: Sequence[WorldObject]
 
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
+TABLETOP_HEIGHT = 0.75  # executive/drake/bench_support.TABLE_TOP, the tabletop scene's table
+# One object of every registered class on the tabletop scene's table, apart enough to be seen one by one.
+EVERY_CLASS_ON_A_TABLE = [WorldObject("cup", "Cup", (0.80, -0.30, TABLETOP_HEIGHT), 0.4, "orbit"),
+                          WorldObject("mug", "DrinkingMug", (0.80, -0.12, TABLETOP_HEIGHT), 1.0),
+                          WorldObject("bowl", "Bowl-Eating", (0.80, 0.05, TABLETOP_HEIGHT), 0.0),
+                          WorldObject("kettle", "Kettle", (0.95, 0.25, TABLETOP_HEIGHT), 2.0),
+                          WorldObject("tray", "Tray", (1.10, -0.20, TABLETOP_HEIGHT), 0.3),
+                          WorldObject("sandwich", "Sandwich", (0.70, 0.30, TABLETOP_HEIGHT), 0.7)]
 
 
 def run_in_child(function: Callable[..., None], *args: Path, timeout_s: float = 600.0,

@@ -12,16 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from executive.world_spec import WorldObject
-from tests.drake_helpers import run_in_child
+from tests.drake_helpers import EVERY_CLASS_ON_A_TABLE as OBJECTS, TABLETOP_HEIGHT as TABLE_TOP, run_in_child
 
-TABLE_TOP = 0.75
-OBJECTS = [WorldObject("cup", "Cup", (0.80, -0.30, TABLE_TOP), 0.4, "orbit"),
-           WorldObject("mug", "DrinkingMug", (0.80, -0.12, TABLE_TOP), 1.0),
-           WorldObject("bowl", "Bowl-Eating", (0.80, 0.05, TABLE_TOP), 0.0),
-           WorldObject("kettle", "Kettle", (0.95, 0.25, TABLE_TOP), 2.0),
-           WorldObject("tray", "Tray", (1.10, -0.20, TABLE_TOP), 0.3),
-           WorldObject("sandwich", "Sandwich", (0.70, 0.30, TABLE_TOP), 0.7)]
 
 needs_xvfb = pytest.mark.skipif(shutil.which("Xvfb") is None,
                                 reason="Xvfb is not installed (scripts/bootstrap.sh installs it as root)")
