@@ -40,11 +40,13 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from owlready2 import OwlReadyError
+from owlready2.base import owl_imports
 
 from knowledge.building_geometry import DOOR_SNAP, elevator_rect, shaft_entrance
 from knowledge.map_errors import MapError
 from knowledge.model import Elevator, Furniture, MapContents, Place, Pose, Size
-from knowledge.ontology import KNOWROB_IRI, file_unknown_classes
+from knowledge.import_notes import ImportNotes
+from knowledge.ontology import KNOWROB_IRI, KNOWROB_LATER_IRI, file_unknown_classes
 from knowledge.owl_store import THIN_ARTIFACT, OwlStore
 from knowledge.places import generated_places
 from knowledge.relations import SUPPORT_BELOW, containing_furniture
@@ -53,42 +55,76 @@ from knowledge.semantic_map import TypeHierarchy
 
 log = logging.getLogger(__name__)
 
-_KNOWROB_BASE = KNOWROB_IRI.rsplit("/", 1)[0] + "/"  # http://ias.cs.tum.edu/kb/
-_LOCAL_PATH = re.compile(rb'(<!ENTITY\s+local_path\s+")[^"]*(")')
-_PLACEHOLDER = re.compile(rb"file://@[A-Z_]+@/owl/")
 _LINE = re.compile(r"line (\d+)")
+_OWL = "http://www.w3.org/2002/07/owl#"
+_RDF = "http://www.w3.org/1999/02/22-rdf-syntax-ns#"
+# The ontologies the store holds, by file name: the project's, which carries KnowRob's knowrob.owl IRIs
+HELD_ONTOLOGIES = frozenset({"knowrob.owl"})
 CLOSED_CONTAINERS = ("Box-Container", "Drawer")  # what is inside is behind a door: its box stays whole
 PANEL_MAX_SIZE = 0.5  # m: a call panel's largest extent (eng2's is 0.10 x 0.24 m), not a notice board
 
 
-def _rewrite_imports(data: bytes) -> bytes:
-    """Point the knowrob.owl import at the ontology the store already holds."""
-    data = _LOCAL_PATH.sub(rb"\g<1>" + _KNOWROB_BASE.encode() + rb"\g<2>", data)
-    return _PLACEHOLDER.sub(_KNOWROB_BASE.encode(), data)
+@dataclass(frozen=True)
+class Import:
+    """One `owl:imports` of a map, with its line."""
+
+    iri: str
+    line: int
+
+    @property
+    def held(self) -> bool:
+        """Whether the store already holds it: KnowRob's knowrob.owl wherever a map says it lies (a ROS
+        `package://`, a `file://` path, its IRI in either release)."""
+        return self.iri.rstrip("#/").rsplit("/", 1)[-1] in HELD_ONTOLOGIES
 
 
-def _check_well_formed(path: Path, data: bytes) -> None:
-    """Reject malformed XML with its line before owlready2's parser thread prints a traceback."""
-    parser = xml.parsers.expat.ParserCreate()
+def _scan(path: Path, data: bytes) -> list[Import]:
+    """The map's imports; malformed XML is rejected with its line before owlready2's parser thread prints a
+    traceback."""
+    parser = xml.parsers.expat.ParserCreate(namespace_separator=" ")
     parser.UseForeignDTD(False)
+    imports: list[Import] = []
+
+    def start(tag: str, attributes: dict[str, str]) -> None:
+        if tag == f"{_OWL} imports" and f"{_RDF} resource" in attributes:
+            imports.append(Import(attributes[f"{_RDF} resource"], parser.CurrentLineNumber))
+
+    parser.StartElementHandler = start
     try:
         parser.Parse(data, True)
     except xml.parsers.expat.ExpatError as error:
         raise MapError(path, f"malformed XML: {xml.parsers.expat.ErrorString(error.code)}", error.lineno) from None
+    return imports
 
 
-def load_knowrob_store(path: Path | str) -> OwlStore:
-    """Parse a KnowRob map file into a fresh store (ontology + the map's individuals)."""
+def load_knowrob_store(path: Path | str, notes: ImportNotes | None = None) -> OwlStore:
+    """Parse a KnowRob map file into a fresh store (ontology + the map's individuals).
+
+    KnowRob's vocabulary is read under either of its IRIs (ias.cs.tum.edu until 2014, knowrob.org since): the
+    later is read as the earlier, the project's, before parsing (no line moves, so errors name the lines of the
+    file). Nothing is fetched: an import of knowrob.owl is the ontology the store holds, any other import is a
+    warning naming its line (the map's terms from it are read as the map uses them). Classes the map uses that
+    the project does not define are filed under one of its classes (ontology.file_unknown_classes).
+    """
     path = Path(path)
+    notes = notes if notes is not None else ImportNotes()
     try:
         data = path.read_bytes()
     except FileNotFoundError:
         raise MapError(path, "no such map file") from None
     except OSError as error:
         raise MapError(path, f"cannot read map file ({error})") from None
-    data = _rewrite_imports(data)
-    _check_well_formed(path, data)
+    imports = _scan(path, data)
+    data = data.replace(KNOWROB_LATER_IRI.encode(), KNOWROB_IRI.encode())
     store = OwlStore.empty()
+    stand_ins = {}
+    for imported in imports:
+        stand_in = store.world.get_ontology(imported.iri)  # loaded already: owlready2 fetches nothing for it
+        stand_in.loaded = True
+        stand_ins[imported.iri] = stand_in
+        if not imported.held:
+            notes.warn(f"owl:imports {imported.iri} is no ontology the store holds (only knowrob.owl is); nothing "
+                       "is fetched, the map's terms from it are read as the map uses them", line=imported.line)
     try:
         store.map_onto = store.world.get_ontology(f"file://{path.resolve()}").load(
             fileobj=io.BytesIO(data), reload=True)
@@ -96,28 +132,45 @@ def load_knowrob_store(path: Path | str) -> OwlStore:
         message = str(error).strip().splitlines()[-1] if str(error).strip() else type(error).__name__
         match = _LINE.search(message) or _LINE.search(str(error))
         raise MapError(path, f"malformed OWL/RDF: {message}", int(match.group(1)) if match else None) from None
-    filed = file_unknown_classes(store.map_onto)
-    if filed:
-        log.warning("%s: %d class(es) unknown to the project ontology: %s", path, len(filed), ", ".join(filed))
+    # the export imports the ontology it holds, and nothing it does not (owlready2 may not have seen an import:
+    # eng2's ontology is `jsk_map.owl#` while its base is `jsk_map.owl`)
+    for stand_in in stand_ins.values():
+        store.world.graph.db.execute("DELETE FROM objs WHERE p=? AND o=?", (owl_imports, stand_in.storid))
+        if stand_in in store.map_onto.imported_ontologies:
+            store.map_onto.imported_ontologies.remove(stand_in)
+        stand_in.destroy()
+    if any(imported.held for imported in imports):
+        store.map_onto.imported_ontologies.append(store.kb)
+    for filed in file_unknown_classes(store.map_onto):
+        if filed.how == "name":
+            log.debug("%s: class %s read as the project's %s", path, filed.iri, filed.under)
+        else:
+            notes.warn(f"classes not in the project ontology, filed by {filed.how}", f"{filed.name} under {filed.under}")
     return store
 
 
-def load_knowrob_map(path: Path | str) -> tuple[MapContents, OwlStore]:
+def load_knowrob_map(path: Path | str, room_type: str | None = None) -> tuple[MapContents, OwlStore]:
     """MapContents of a KnowRob map file, completed (`complete_map`), and the store holding its individuals
-    with what was inferred."""
-    store = load_knowrob_store(path)
+    with what was inferred. `room_type` names the type of the room made for a map that has none
+    (knowledge.map_layout). Each distinct warning is logged once, and kept in `MapContents.warnings`."""
+    notes = ImportNotes()
+    store = load_knowrob_store(path, notes)
     try:
-        contents = store.contents()
+        contents = store.contents(room_type=room_type, notes=notes)
     except MapError as error:
         if error.path is not None:
             raise
         raise MapError(path, str(error)) from None
-    if not contents.levels:
-        raise MapError(path, "the map has no LevelOfAConstruction individual with a floorNumber")
     inferred = complete_map(contents, store.hierarchy())
-    store.add_inferred(inferred.places, inferred.entrances, inferred.panels)
+    store.add_inferred(inferred.places, inferred.entrances, inferred.panels,
+                       [e for e in (*contents.levels, *contents.rooms) if e.name in contents.inferred],
+                       contents.furniture)
+    contents.inferred.update({place.name: f"generated in front of {place.in_front_of}" for place in inferred.places})
     log.info("%s: %d place(s) generated, %d call panel(s) linked, %d car entrance(s) placed", path,
              len(inferred.places), len(inferred.panels), len(inferred.entrances))
+    contents.warnings = notes.lines(path)
+    for line in contents.warnings:
+        log.warning("%s", line)
     return contents, store
 
 

@@ -7,6 +7,7 @@ from pathlib import Path
 from knowledge.building_yaml import load_building
 from knowledge.knowrob_import import load_knowrob_map
 from knowledge.map_errors import MapError
+from knowledge.map_layout import unused_room_type
 from knowledge.owl_store import OwlStore, project_hierarchy
 from knowledge.semantic_map import SemanticMap
 
@@ -30,26 +31,32 @@ def _kind(path: Path) -> str:
     raise MapError(path, f"unknown map format (expected one of {', '.join(YAML_SUFFIXES + OWL_SUFFIXES)})")
 
 
-def load_map(path: Path | str | None = None) -> SemanticMap:
-    """The semantic map in `path` (None: the default building). Raises MapError naming file and line."""
-    path = Path(path) if path is not None else default_building_path()
-    if _kind(path) == "yaml":
-        return SemanticMap(load_building(path, project_hierarchy()), project_hierarchy())
-    contents, store = load_knowrob_map(path)
-    semantic_map = SemanticMap(contents, store.hierarchy())
-    store.attach(semantic_map)
-    return semantic_map
+def load_map(path: Path | str | None = None, room_type: str | None = None) -> SemanticMap:
+    """The semantic map in `path` (None: the default building). Raises MapError naming file and line.
+
+    `room_type` names the type of the room made for a KnowRob map without rooms (knowledge.map_layout)."""
+    return _load(path, room_type, with_store=False)[0]
 
 
-def load_map_with_store(path: Path | str | None = None) -> tuple[SemanticMap, OwlStore]:
+def load_map_with_store(path: Path | str | None = None, room_type: str | None = None) -> tuple[SemanticMap, OwlStore]:
     """The map and its OWL store of record, kept in step with every new observation."""
+    semantic_map, store = _load(path, room_type, with_store=True)
+    assert store is not None
+    return semantic_map, store
+
+
+def _load(path: Path | str | None, room_type: str | None, with_store: bool) -> tuple[SemanticMap, OwlStore | None]:
+    """A building YAML is written into a store only when one is asked for; a KnowRob map is read from one."""
     path = Path(path) if path is not None else default_building_path()
     if _kind(path) == "yaml":
         contents = load_building(path, project_hierarchy())
-        store = OwlStore.from_contents(contents)
-        semantic_map = SemanticMap(contents, store.hierarchy())
+        if room_type is not None:
+            raise MapError(path, unused_room_type(room_type, contents.rooms))
+        store = OwlStore.from_contents(contents) if with_store else None
+        semantic_map = SemanticMap(contents, project_hierarchy() if store is None else store.hierarchy())
     else:
-        contents, store = load_knowrob_map(path)
+        contents, store = load_knowrob_map(path, room_type)
         semantic_map = SemanticMap(contents, store.hierarchy())
-    store.attach(semantic_map)
+    if store is not None:
+        store.attach(semantic_map)
     return semantic_map, store

@@ -11,16 +11,17 @@ an elevator's call panel and doorway) live in the project namespace PROJECT_IRI.
 """
 from __future__ import annotations
 
-import logging
+import re
 import types
+from dataclasses import dataclass
 from pathlib import Path
 
 from owlready2 import AllDisjoint, DataProperty, FunctionalProperty, ObjectProperty, Ontology, Thing, ThingClass, World
 from owlready2.base import owl_class, rdf_type, rdfs_subclassof
 
-log = logging.getLogger(__name__)
-
 KNOWROB_IRI = "http://ias.cs.tum.edu/kb/knowrob.owl#"
+# The same vocabulary under the IRI KnowRob has used since 2014 (maps and OMICS exports name the same terms).
+KNOWROB_LATER_IRI = "http://knowrob.org/kb/knowrob.owl#"
 PROJECT_IRI = "http://objsearch.example.org/kb/objsearch.owl#"
 
 # Class name -> parent class names, parents before children ("Thing" = owl:Thing).
@@ -44,11 +45,19 @@ CLASS_PARENTS: dict[str, tuple[str, ...]] = {
     "InformationBearingThing": ("Thing",),
     "Map": ("InformationBearingThing",),
     "SemanticEnvironmentMap": ("Map",),
+    "Transformation": ("MathematicalThing",),  # a translation and a rotation (URDF-to-semantic-map poses)
+    "Vector": ("MathematicalThing",),  # a joint's direction
     "Place": ("SpatialThing-Localized",),
     "Person": ("EnduringThing-Localized",),
+    # how parts of furniture are connected: a door's hinge, a drawer's slide
+    "Connection-Physical": ("EnduringThing-Localized",),
+    "Joint-Physical": ("Connection-Physical",),
+    "HingedJoint": ("Joint-Physical",),
+    "PrismaticJoint": ("Joint-Physical",),
     # constructions
     "ConstructionArtifact": ("Artifact", "HumanScaleObject"),
     "Building": ("ConstructionArtifact",),
+    "WallOfAConstruction": ("ConstructionArtifact",),
     "SpaceInAHOC": ("ConstructionArtifact",),
     "LevelOfAConstruction": ("SpaceInAHOC",),
     "MultiRoomUnit": ("SpaceInAHOC",),
@@ -104,10 +113,15 @@ CLASS_PARENTS: dict[str, tuple[str, ...]] = {
     "Cupboard": ("Box-Container",),
     "Cabinet-PieceOfFurniture": ("Box-Container",),
     "Refrigerator": ("Box-Container",),
+    "Oven": ("Box-Container", "FurniturePiece"),
+    "Dishwasher": ("Box-Container",),
     "Drawer": ("StorageConstruct",),
     "TrashContainer": ("StorageConstruct",),
     # movable objects
     "PhysicalDevice": ("Artifact",),
+    "Handle": ("PhysicalDevice",),  # on a door or a drawer: what a hand pulls
+    "ControlDevice": ("PhysicalDevice",),
+    "ControlKnob": ("ControlDevice",),
     "FoodVessel": ("ContainerArtifact",),
     "DrinkingVessel": ("FoodVessel",),
     "Cup": ("DrinkingVessel",),
@@ -152,6 +166,9 @@ DATA_PROPERTIES: dict[str, tuple[str | None, type | None]] = {
     "heightOfObject": (None, None),
     "hasLogo": (None, str),
     **{f"m{i}{j}": ("RotationMatrix3D", None) for i in range(4) for j in range(4)},
+    "minJointValue": ("Joint-Physical", None),  # rad for a hinge, m for a slide, from closed
+    "maxJointValue": ("Joint-Physical", None),
+    **{f"vector{axis}": ("Vector", None) for axis in "XYZ"},
 }
 OBJECT_PROPERTIES: dict[str, tuple[str | None, str | None]] = {
     "hasLevels": ("ConstructionArtifact", "LevelOfAConstruction"),
@@ -166,6 +183,11 @@ OBJECT_PROPERTIES: dict[str, tuple[str | None, str | None]] = {
     "inFrontOf-Generally": (None, None),
     "in-ContGeneric": (None, None),
     "on-Physical": (None, None),
+    "properPhysicalParts": (None, None),  # a cupboard's doors, a door's handle and hinge
+    "hingedTo": (None, None),  # between a door and what it is hinged to (maps write it either way round)
+    "prismaticallyConnectedTo": (None, None),  # between a drawer and what it slides in
+    "connectedTo-Rigidly": ("Joint-Physical", None),  # a joint's two ends
+    "direction": ("Joint-Physical", "Vector"),
 }
 PROJECT_DATA_PROPERTIES: dict[str, tuple[str | None, type | None]] = {
     "personalLogo": ("Person", str),  # the logo on a person's things: Owns(P, Cup) -> HasLogo(Cup, logo)
@@ -211,6 +233,24 @@ def build_ontology(world: World | None = None) -> Ontology:
     return onto
 
 
+# Other vocabularies' names for the project's classes (SOMA, URDF, srdl2 and KnowRob's own later ones): a class
+# of that local name in any namespace is read as the project's class. A class named like one of the project's
+# needs no entry (SOMA's Drawer is KnowRob's Drawer); the descriptions SOMA gives a thing (its shape, its
+# localization, colour or joint limits) are mathematical things, never things in the map.
+CLASS_ALIASES: dict[str, str] = {
+    "Countertop": "CounterTop", "DesignedHandle": "Handle", "Wall": "WallOfAConstruction", "Stove": "Oven",
+    "Fridge": "Refrigerator", "Room": ROOM_ROOT,
+    "RevoluteJoint": "HingedJoint", "ContinuousJoint": "HingedJoint", "RevoluteUrdfJoint": "HingedJoint",
+    "ContinuousUrdfJoint": "HingedJoint", "PrismaticUrdfJoint": "PrismaticJoint", "Joint": "Joint-Physical",
+    "FixedJoint": "Joint-Physical", "FixedUrdfJoint": "Joint-Physical",
+    "6DPose": "Transformation", "Pose": "Transformation",
+    **{name: "MathematicalThing" for name in ("Localization", "Shape", "BoxShape", "Color", "ColorRegion",
+                                              "JointLimits")},
+    "UrdfLink": "SpatialThing-Localized",  # a link of a URDF model: placed, but of no kind of its own
+}
+_CAMEL_WORDS = re.compile(r"[A-Z]+(?=[A-Z][a-z])|[A-Z]?[a-z]+|[A-Z]+|\d+")
+
+
 def guess_root(class_name: str) -> str:
     """Where an unknown class from an imported map goes: a room, furniture or a movable object."""
     lowered = class_name.lower()
@@ -221,37 +261,82 @@ def guess_root(class_name: str) -> str:
     return "HumanScaleObject"
 
 
+def project_class_named(name: str) -> str | None:
+    """The project class a class of another vocabulary called `name` is (CLASS_ALIASES), if any."""
+    return name if name in CLASS_PARENTS else CLASS_ALIASES.get(name)
+
+
+def head_word_class(name: str) -> str | None:
+    """The project class a compound class name ends in: its head word (IAIFridgeDoorHandle is a Handle,
+    IAIFridge a Fridge, that is a Refrigerator); the longest such ending wins."""
+    words = _CAMEL_WORDS.findall(name)
+    for start in range(1, len(words)):
+        found = project_class_named("".join(words[start:]))
+        if found is not None:
+            return found
+    return None
+
+
 def known_iris() -> frozenset[str]:
     """IRIs of every class the project ontology defines."""
-    return frozenset((PROJECT_IRI if name in PROJECT_CLASSES else KNOWROB_IRI) + name for name in CLASS_PARENTS)
+    return frozenset(_class_iri(name) for name in CLASS_PARENTS)
 
 
-def file_unknown_classes(onto: Ontology) -> list[str]:
-    """Put classes an imported map (`onto`) uses but nobody defines under a root, warning for each.
+def _class_iri(name: str) -> str:
+    return (PROJECT_IRI if name in PROJECT_CLASSES else KNOWROB_IRI) + name
 
-    The root is RoomInAConstruction when the map uses an instance as a room (a level hasRooms it, or it
-    has a roomNumber), else guess_root() from the name. owlready2 makes an undeclared rdf:type object a
-    bare class under owl:Thing; it is declared here, in the map's ontology, below that root. Classes a
-    map defines under one of ours are left alone.
+
+@dataclass(frozen=True)
+class FiledClass:
+    """A class an imported map uses that the project ontology does not define, and where it was put."""
+
+    name: str
+    iri: str
+    under: str  # the project class it was made a subclass of
+    how: str  # "name": another vocabulary's name for that class (read as it, silently); else "room use",
+    #           "head word" or "guess", each worth a warning
+
+
+def file_unknown_classes(onto: Ontology) -> list[FiledClass]:
+    """Put classes an imported map (`onto`) uses but nobody defines under a project class.
+
+    A class named like a project class (or by CLASS_ALIASES) in another namespace is read as that class.
+    Else the root is RoomInAConstruction when the map uses an instance as a room (a level hasRooms it, or
+    it has a roomNumber), else the class its head word names (head_word_class), else guess_root() from the
+    name. owlready2 makes an undeclared rdf:type object a bare class under owl:Thing; it is declared here,
+    in the map's ontology, below that class. Classes a map defines under another class are left alone.
     """
     world = onto.world
     known = known_iris()
     used = {row[0] for row in world.sparql("SELECT DISTINCT ?t WHERE { ?s a ?t . }")}
     rooms = {row[0] for row in world.sparql(f"SELECT DISTINCT ?r WHERE {{ ?l <{KNOWROB_IRI}hasRooms> ?r . }}")}
     rooms |= {row[0] for row in world.sparql(f"SELECT DISTINCT ?r WHERE {{ ?r <{KNOWROB_IRI}roomNumber> ?n . }}")}
+    candidates = used | set(world.classes())
+    candidates |= {parent for cls in list(candidates) if isinstance(cls, ThingClass)
+                   for parent in cls.is_a if isinstance(parent, ThingClass)}  # undeclared superclasses too
     filed = []
-    for cls in used | set(world.classes()):
+    for cls in candidates:
         if (not isinstance(cls, ThingClass) or cls.iri in known or cls.is_a != [Thing]
                 or cls.iri.startswith(_W3C_PREFIXES)):
             continue
-        used_as_room = any(cls in getattr(ind, "is_a", ()) for ind in rooms)
-        root = ROOM_ROOT if used_as_room else guess_root(cls.name)
-        log.warning("class %s is not in the project ontology; filing it under %s", cls.iri, root)
+        named = project_class_named(cls.name)
+        if named is not None:
+            under, how = named, "name"
+        elif any(cls in getattr(ind, "is_a", ()) for ind in rooms):
+            under, how = ROOM_ROOT, "room use"
+        elif (head := head_word_class(cls.name)) is not None:
+            under, how = head, "head word"
+        else:
+            under, how = guess_root(cls.name), "guess"
         onto._add_obj_triple_spo(cls.storid, rdf_type, owl_class)
-        onto._add_obj_triple_spo(cls.storid, rdfs_subclassof, world[KNOWROB_IRI + root].storid)
-        world._entities.pop(cls.storid, None)  # owlready2 rebuilds the class from the new triples
-        filed.append(cls.name)
-    return sorted(filed)
+        onto._add_obj_triple_spo(cls.storid, rdfs_subclassof, world[_class_iri(under)].storid)
+        filed.append(FiledClass(cls.name, cls.iri, under, how))
+    changed = {f.iri for f in filed}
+    for cls in candidates:  # owlready2 rebuilds these classes, and those below them, from the new triples
+        if isinstance(cls, ThingClass) and (cls.iri in changed or any(getattr(p, "iri", None) in changed
+                                                                      for p in cls.is_a)):
+            world._entities.pop(cls.storid, None)
+    return sorted(filed, key=lambda f: (f.name, f.iri))
 
 
 def save_ontology(path: Path | str, world: World | None = None) -> None:

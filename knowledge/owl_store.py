@@ -11,8 +11,7 @@ from __future__ import annotations
 import logging
 import os
 import tempfile
-from collections import defaultdict
-from dataclasses import dataclass
+from dataclasses import astuple, dataclass
 from functools import lru_cache
 from pathlib import Path
 from typing import Iterable
@@ -21,9 +20,14 @@ import numpy as np
 from owlready2 import Ontology, Thing, ThingClass, World
 from owlready2.base import owl_named_individual, rdf_type, to_literal
 
+from knowledge.articulation import Articulation, articulate
+from knowledge.import_notes import ImportNotes
+from knowledge.knowrob_conventions import TIMEPOINT_PREFIX, ConventionReading, read_conventions, time_of
 from knowledge.map_errors import MapError
+from knowledge.map_layout import SHAFT_GRID, WALL_CLASS, Layout, Placed, lay_out
 from knowledge.model import (
     Elevator,
+    Fixture,
     Furniture,
     Level,
     MapContents,
@@ -34,17 +38,15 @@ from knowledge.model import (
     Pose,
     Room,
     Size,
+    upright_box,
 )
 from knowledge.ontology import FURNITURE_ROOTS, KNOWROB_IRI, PROJECT_IRI, ROOM_ROOT, build_ontology
-from knowledge.relations import assign_levels, assign_rooms
 from knowledge.semantic_map import SemanticMap, TypeHierarchy
 
 log = logging.getLogger(__name__)
 
 DEFAULT_MAP_IRI = "http://objsearch.example.org/maps/"
-TIMEPOINT_PREFIX = "timepoint_"
 THIN_ARTIFACT = 0.02  # ConstructionArtifacts thinner than this are floor plates, not furniture
-SHAFT_GRID = 0.5  # elevator doors whose x, y agree to this grid belong to one shaft
 
 
 def hierarchy_from_world(world: World) -> TypeHierarchy:
@@ -63,14 +65,6 @@ def project_hierarchy() -> TypeHierarchy:
 
 def _time_name(time: float) -> str:
     return f"{TIMEPOINT_PREFIX}{int(time)}" if float(time).is_integer() else f"{TIMEPOINT_PREFIX}{time:.3f}"
-
-
-def _time_of(name: str) -> float:
-    """KnowRob names time points `timepoint_<seconds since the epoch>`."""
-    try:
-        return float(name[len(TIMEPOINT_PREFIX):]) if name.startswith(TIMEPOINT_PREFIX) else 0.0
-    except ValueError:
-        return 0.0
 
 
 class _Batch:
@@ -119,6 +113,7 @@ class OwlStore:
         self._semantic_map: SemanticMap | None = None
         self._map_storid: int | None = None
         self._terms: dict[str, int] = {}  # class/property name -> storid
+        self._loaded: dict[str, int] | None = None  # name -> storid of the individuals of a loaded map
 
     @classmethod
     def empty(cls, map_iri: str = DEFAULT_MAP_IRI + "map.owl#") -> "OwlStore":
@@ -157,23 +152,18 @@ class OwlStore:
         self._map_storid = b.individual(f"SemanticEnvironmentMap-{contents.name}", ("SemanticEnvironmentMap",))
         building = b.individual(contents.name, ("Building",))
         for level in contents.levels:
-            s = self._entity(b, level.name, ("LevelOfAConstruction",), level.size)
-            b.value(s, "floorNumber", str(level.floor_number))
-            b.link(building, "hasLevels", s)
-            # KnowRob poses a level at its box centre; Level.pose.z is the floor
-            self._perceive(b, s, level.name, Pose(level.pose.x, level.pose.y,
-                                                  level.pose.z + level.size.height / 2, level.pose.yaw), time)
+            b.link(building, "hasLevels", self._level(b, level, time))
         for room in contents.rooms:
-            s = self._entity(b, room.name, room.types, room.size)
-            if room.room_number is not None:
-                b.value(s, "roomNumber", room.room_number)
-            b.link(self._storids[room.level], "hasRooms", s)
-            self._locate(b, s, None, room.level)
-            self._perceive(b, s, room.name, room.pose, time)
+            self._room(b, room, time)
         for piece in (*contents.furniture, *contents.doors):
             s = self._entity(b, piece.name, piece.types, piece.size)
             self._locate(b, s, piece.room, piece.level)
             self._perceive(b, s, piece.name, piece.pose, time)
+            for thing in (*piece.fixtures, *piece.parts, *(f for part in piece.parts for f in part.fixtures)):
+                part = self._entity(b, thing.name, thing.types, thing.size)
+                self._perceive(b, part, thing.name, thing.pose, time)
+        for piece in contents.furniture:
+            self._articulation(b, piece, time)
         for elevator in contents.elevators:
             s = self._entity(b, elevator.name, ("Elevator",), elevator.size)
             b.value(s, "elevatorShaft", elevator.shaft)
@@ -200,16 +190,19 @@ class OwlStore:
                            event.name)
         b.flush()
 
-    def add_inferred(self, places: Iterable[Place], elevators: Iterable[Elevator],
-                     panels: dict[str, str]) -> None:
+    def add_inferred(self, places: Iterable[Place], elevators: Iterable[Elevator], panels: dict[str, str],
+                     made: Iterable[Level | Room] = (), furniture: Iterable[Furniture] = ()) -> None:
         """Write what an importer inferred about a map's own individuals: generated places, the doorways of
-        elevators (`Elevator.entrance`), and the map's individuals found to be call panels (`panels`:
-        elevator name -> the panel individual's name), which become ElevatorCallPanels of those elevators."""
+        elevators (`Elevator.entrance`), the map's individuals found to be call panels (`panels`: elevator name
+        -> the panel individual's name), which become ElevatorCallPanels of those elevators, the level and room
+        made for a map without them, and how the doors and drawers of `furniture` move (`_articulation`)."""
         events = self.world.sparql(f"SELECT ?t WHERE {{ ?e <{KNOWROB_IRI}startTime> ?t . }}")
-        time = min((_time_of(_local_name(t)) for (t,) in events if t is not None), default=0.0)
+        time = min((time_of(_local_name(t)) for (t,) in events if t is not None), default=0.0)
         b = _Batch(self)
         maps = list(self._class("SemanticEnvironmentMap").instances())
         self._map_storid = maps[0].storid if maps else None
+        for entity in sorted(made, key=lambda e: not isinstance(e, Level)):
+            (self._level if isinstance(entity, Level) else self._room)(b, entity, time)
         for place in places:
             self._place(b, place, time)
         for elevator in elevators:
@@ -218,15 +211,89 @@ class OwlStore:
             panel = self._storid(panel_name)
             b.objs.append((b.c, panel, rdf_type, self._term("ElevatorCallPanel")))
             b.link(panel, "callPanelOf", self._storid(elevator_name))
+        for piece in furniture:
+            self._articulation(b, piece, time)
         b.flush()
 
+    def _level(self, b: _Batch, level: Level, time: float) -> int:
+        s = self._entity(b, level.name, ("LevelOfAConstruction",), level.size)
+        b.value(s, "floorNumber", str(level.floor_number))
+        # KnowRob poses a level at its box centre; Level.pose.z is the floor
+        self._perceive(b, s, level.name, Pose(level.pose.x, level.pose.y, level.pose.z + level.size.height / 2,
+                                              level.pose.yaw), time)
+        return s
+
+    def _room(self, b: _Batch, room: Room, time: float) -> None:
+        s = self._entity(b, room.name, room.types, room.size)
+        if room.room_number is not None:
+            b.value(s, "roomNumber", room.room_number)
+        b.link(self._storid(room.level), "hasRooms", s)
+        self._locate(b, s, None, room.level)
+        self._perceive(b, s, room.name, room.pose, time)
+
+    def _articulation(self, b: _Batch, piece: Furniture, time: float) -> None:
+        """A piece's fixtures, doors and drawers as its properPhysicalParts, and their joints in KnowRob's terms:
+        a HingedJoint or PrismaticJoint `connectedTo-Rigidly` to both ends (the piece alone for a piece that moves
+        itself), `hingedTo` / `prismaticallyConnectedTo` from the piece to the part, the map's limits, and the axis as
+        a `direction` Vector and the origin as the joint's pose where the map gives neither (so that the export
+        reads back with the same joints). The individuals of a loaded map are its own, in whatever namespace."""
+        body = self._storid(piece.name)
+        for fixture in piece.fixtures:
+            b.link(body, "properPhysicalParts", self._storid(fixture.name))
+        moves = [(part.joint, self._storid(part.name)) for part in piece.parts]
+        moves += [(piece.joint, None)] if piece.joint is not None else []
+        for part in piece.parts:
+            for fixture in part.fixtures:
+                b.link(self._storid(part.name), "properPhysicalParts", self._storid(fixture.name))
+        for joint, part in moves:
+            kind = "HingedJoint" if joint.kind == "hinged" else "PrismaticJoint"
+            s = self._find(joint.name)
+            if s is None:
+                s = self._entity(b, joint.name, (kind,), None)
+            else:
+                b.objs.append((b.c, s, rdf_type, self._term(kind)))
+            b.link(s, "connectedTo-Rigidly", body)
+            if part is not None:
+                b.link(s, "connectedTo-Rigidly", part)
+                b.link(body, "properPhysicalParts", part)
+                b.link(body, "hingedTo" if joint.kind == "hinged" else "prismaticallyConnectedTo", part)
+            for prop, value in (("minJointValue", joint.lower), ("maxJointValue", joint.upper)):
+                if value is not None and not self._has(s, prop):
+                    b.value(s, prop, float(value))
+            if not self._has(s, "direction"):
+                vector = self._entity(b, f"{joint.name}-direction", ("Vector",), None)
+                for axis, value in zip("XYZ", joint.axis):
+                    b.value(vector, f"vector{axis}", float(value))
+                b.link(s, "direction", vector)
+            if not self.world._has_obj_triple_spo(None, self._term("objectActedOn"), s):
+                self._perceive(b, s, joint.name, Pose(*joint.origin), time)
+
+    def _has(self, s: int, prop: str) -> bool:
+        """Does individual `s` have a value of the property (an object or a literal)?"""
+        p = self._term(prop)
+        return self.world._has_obj_triple_spo(s, p) or self.world._has_data_triple_spod(s, p)
+
     def _storid(self, name: str) -> int:
-        """The storid of a named individual of the map (written by this store or loaded from a file)."""
+        """The storid of a named individual of the map (written by this store or loaded from a file), in
+        whatever namespace the map names it (the CCRL kitchen's are in knowrob.owl's)."""
+        storid = self._find(name)
+        if storid is None:
+            raise MapError(None, f"no individual '{name}' in the map")
+        return storid
+
+    def _find(self, name: str) -> int | None:
         if name not in self._storids:
             individual = self.map_onto[_iri_safe(name)]
             if individual is None:
-                raise MapError(None, f"no individual '{name}' in the map")
-            self._storids[name] = individual.storid
+                if self._loaded is None:  # the map's own individuals, in any namespace, indexed once
+                    self._loaded = {}
+                    for ind in self.world.individuals():
+                        self._loaded.setdefault(ind.name, ind.storid)
+                if name not in self._loaded:
+                    return None
+                self._storids[name] = self._loaded[name]
+            else:
+                self._storids[name] = individual.storid
         return self._storids[name]
 
     def _place(self, b: _Batch, place: Place, time: float) -> None:
@@ -289,11 +356,8 @@ class OwlStore:
 
         An object the map learnt of after the store was filled is written first.
         """
-        if event.object_name not in self._storids:
-            ind = self.map_onto[_iri_safe(event.object_name)]
-            if ind is not None:
-                self._storids[event.object_name] = ind.storid
-            elif self._semantic_map is not None and isinstance(
+        if self._find(event.object_name) is None:
+            if self._semantic_map is not None and isinstance(
                     instance := self._semantic_map.entity(event.object_name), ObjectInstance):
                 self.add_object(instance)
             else:
@@ -327,57 +391,85 @@ class OwlStore:
     def hierarchy(self) -> TypeHierarchy:
         return hierarchy_from_world(self.world)
 
-    def contents(self, name: str | None = None) -> MapContents:
-        """Individuals -> MapContents (any KnowRob-style map in this world)."""
-        return _Extractor(self).run(name)
+    def contents(self, name: str | None = None, room_type: str | None = None,
+                 notes: ImportNotes | None = None) -> MapContents:
+        """Individuals -> MapContents (any KnowRob-style map in this world); `notes` gathers the warnings, and
+        `room_type` is the type of the room made for a map with none (knowledge.map_layout)."""
+        return _Extractor(self, notes if notes is not None else ImportNotes()).run(name, room_type)
 
 
 def _iri_safe(name: str) -> str:
     return name.replace(" ", "_")
 
 
-class _Extractor:
-    """Reads KnowRob-style individuals back into plain map data."""
+_PLACED_KINDS = ("furniture", "door", "place", "elevator", "panel", "doorway", "wall", "thing")
 
-    def __init__(self, store: OwlStore):
+
+class _Extractor:
+    """Reads KnowRob-style individuals back into plain map data (the conventions: knowledge.knowrob_conventions;
+    what moves: knowledge.articulation; where things are: knowledge.map_layout)."""
+
+    def __init__(self, store: OwlStore, notes: ImportNotes):
         self.store = store
         self.world = store.world
         self.hierarchy = store.hierarchy()
+        self.notes = notes
 
-    def run(self, name: str | None) -> MapContents:
-        poses, events = self._poses()
+    def run(self, name: str | None, room_type: str | None) -> MapContents:
+        reading = read_conventions(self.world, self.hierarchy)
         building = next(iter(self.store._class("Building").instances()), None)
         contents = MapContents(name=name or (building.name if building else self.store.map_onto.name))
-        kind_of: dict[Thing, str] = {}
-        for ind in self.world.individuals():
-            kind_of[ind] = self._kind(ind)
-        # levels first: everything else is placed on them
-        for ind in (i for i, k in kind_of.items() if k == "level"):
-            contents.levels.append(self._level(ind, poses))
-        contents.levels.sort(key=lambda l: l.floor_number)
-        level_of_room: dict[Thing, str] = {}
-        has_rooms = self.store._prop("hasRooms")
-        for level_ind in (i for i, k in kind_of.items() if k == "level"):
-            for room in has_rooms[level_ind]:
-                level_of_room[room] = level_ind.name
-        rooms = [i for i, k in kind_of.items() if k == "room"]
-        for ind in (r for r in rooms if r not in poses):
-            log.warning("room %s has no pose (no SemanticMapPerception); skipped", ind.name)
-        rooms = [r for r in rooms if r in poses]
-        room_levels = assign_levels([poses[r].z for r in rooms], contents.levels)
-        for ind, computed in zip(rooms, room_levels):
-            level = level_of_room.get(ind) or computed
-            if level is None:
-                log.warning("room %s is on no level; skipped", ind.name)
+        individuals = list(self.world.individuals())
+        kind_of = {ind: self._kind(ind, reading) for ind in individuals}
+        for ind in individuals:
+            if ind.storid in reading.not_rotations:
+                self.notes.warn("region matrices that are no rotation (the nearest rotation is used)", ind.name)
+        boxes: dict[Thing, tuple[Pose, Size]] = {}
+        for ind, kind in kind_of.items():
+            event = reading.latest(ind.storid)
+            if event is not None and kind in (*_PLACED_KINDS, "level", "room", "fixture"):
+                boxes[ind] = upright_box(event.matrix, reading.sizes.get(ind.storid, Size(0.0, 0.0, 0.0)))
+            elif event is None and kind in ("room", "furniture", "door", "place", "elevator", "fixture"):
+                self.notes.warn("individuals with no pose (no SemanticMapPerception, no localization), skipped",
+                                ind.name)
+        levels = [self._level(ind, boxes.get(ind)) for ind, kind in kind_of.items() if kind == "level"]
+        level_names = {level.name for level in levels}
+        level_of_room = {room.name: level_ind.name for level_ind, kind in kind_of.items() if kind == "level"
+                         for room in self.store._prop("hasRooms")[level_ind]}
+        rooms = [Room(ind.name, self._types(ind), _first(getattr(ind, "roomNumber", None)),
+                      level_of_room.get(ind.name) or _asserted(ind, "inLevel", level_names) or "", *boxes[ind])
+                 for ind, kind in kind_of.items() if kind == "room" and ind in boxes]
+        room_names = {room.name for room in rooms}
+        with_box = {ind: kind for ind, kind in kind_of.items() if ind in boxes and max(astuple(boxes[ind][1])) > 0}
+        articulation = articulate({ind.name: Fixture(ind.name, self._types(ind), *boxes[ind])
+                                   for ind, kind in with_box.items() if kind in ("furniture", "door", "fixture")},
+                                  {ind.name for ind in boxes}, reading, self.hierarchy, self.notes)
+        placed_inds = []
+        for ind, kind in kind_of.items():
+            if ind not in boxes or ind.name in articulation.taken or kind not in _PLACED_KINDS:
                 continue
-            contents.rooms.append(Room(ind.name, self._types(ind), _first(getattr(ind, "roomNumber", None)), level,
-                                       poses[ind], self._size(ind)))
-        self._placed(contents, kind_of, poses)
-        for ind in (i for i, k in kind_of.items() if k == "object"):
-            contents.objects.append(ObjectInstance(ind.name, self._types(ind), self._size(ind),
+            if kind == "furniture" and ind not in with_box:
+                kind = "thing"
+                self.notes.warn("pieces the map gives no box (a mesh only): not furniture", ind.name)
+            elif kind == "thing":
+                self.notes.warn("placed individuals of no kind the project knows and no box (URDF links with a mesh "
+                                "only): not furniture, they only bound a room the map does not give", ind.name)
+            placed_inds.append((ind, kind))
+        placed = [Placed(ind.name, kind, self._types(ind), *boxes[ind], _asserted(ind, "inLevel", level_names),
+                         _asserted(ind, "inRoom", room_names)) for ind, kind in placed_inds]
+        objects = [(ind, reading.poses.get(ind.storid, [])) for ind, kind in kind_of.items() if kind == "object"]
+        placed += [Placed(ind.name, "object", self._types(ind), Pose.from_matrix(events[-1].matrix), Size(0, 0, 0))
+                   for ind, events in objects if events]
+        layout = lay_out(contents.name, levels, rooms, placed, self.hierarchy, self.notes, room_type)
+        contents.levels = sorted(layout.levels, key=lambda l: l.floor_number)
+        contents.rooms = layout.rooms
+        contents.inferred.update(layout.inferred)
+        self._placed(contents, placed_inds, boxes, layout, articulation)
+        for ind, events in objects:
+            contents.objects.append(ObjectInstance(ind.name, self._types(ind), reading.sizes.get(ind.storid, Size(0, 0, 0)),
                                                    _first(getattr(ind, "hasLogo", None)),
                                                    _name(_first(getattr(ind, "ownedBy", None)))))
-            contents.events.extend(events.get(ind, ()))
+            contents.events.extend(PerceptionEvent(e.name, ind.name, Pose.from_matrix(e.matrix), e.time) for e in events)
         workplace = {}
         for room in (i for i, k in kind_of.items() if k == "room"):
             for person in getattr(room, "workplaceOf", []):
@@ -386,104 +478,82 @@ class _Extractor:
             contents.people.append(Person(ind.name, _first(getattr(ind, "personalLogo", None)), workplace.get(ind)))
         return contents
 
-    def _placed(self, contents: MapContents, kind_of: dict[Thing, str], poses: dict[Thing, Pose]) -> None:
-        """Furniture, doors, places and elevators, with inRoom/inLevel computed from their poses."""
-        inds = [i for i, k in kind_of.items() if k in ("furniture", "door", "place", "elevator", "panel", "doorway")
-                and i in poses]
-        known_levels = {l.name for l in contents.levels}
-        known_rooms = {r.name for r in contents.rooms}
-        computed_levels = assign_levels([poses[i].z for i in inds], contents.levels)
-        levels = [_asserted(i, "inLevel", known_levels) or computed for i, computed in zip(inds, computed_levels)]
-        computed_rooms = assign_rooms(np.array([[poses[i].x, poses[i].y] for i in inds]).reshape(-1, 2), levels,
-                                      contents.rooms)
-        rooms = [_asserted(i, "inRoom", known_rooms) or computed for i, computed in zip(inds, computed_rooms)]
+    def _placed(self, contents: MapContents, placed: list[tuple[Thing, str]], boxes: dict[Thing, tuple[Pose, Size]],
+                layout: Layout, articulation: Articulation) -> None:
+        """Furniture (with its doors, drawers and fixtures), doors, places and elevators, where layout puts them."""
         panels, entrances = {}, {}
-        for ind, level, room in zip(inds, levels, rooms):
-            kind = kind_of[ind]
+        elevators = []
+        for ind, kind in placed:
+            pose, size = boxes[ind]
+            level, room = layout.where[ind.name]
+            if kind in ("wall", "thing"):
+                continue
             if level is None:
-                log.warning("%s %s is on no level; skipped", kind, ind.name)
+                self.notes.warn("individuals on no level of the map, skipped", ind.name)
                 continue
             if kind == "panel":
                 for elevator in getattr(ind, "callPanelOf", []):
-                    panels[elevator] = poses[ind]
+                    panels[elevator] = pose
             elif kind == "doorway":
                 for elevator in getattr(ind, "doorwayOf", []):
-                    entrances[elevator] = poses[ind]
+                    entrances[elevator] = pose
             elif kind == "place":
                 front = _first(getattr(ind, "inFrontOf-Generally", None))
-                contents.places.append(Place(ind.name, room, level, poses[ind], _name(front)))
-            elif kind in ("furniture", "door"):
-                piece = Furniture(ind.name, self._types(ind), room, level, poses[ind], self._size(ind))
-                (contents.doors if kind == "door" else contents.furniture).append(piece)
-        shafts: dict[tuple[float, float], str] = {}
-        for ind, level in zip(inds, levels):
-            if kind_of[ind] != "elevator" or level is None:
-                continue
-            pose = poses[ind]
-            key = (round(pose.x / SHAFT_GRID), round(pose.y / SHAFT_GRID))
+                contents.places.append(Place(ind.name, room, level, pose, _name(front)))
+            elif kind == "door":
+                contents.doors.append(Furniture(ind.name, self._types(ind), room, level, pose, size))
+            elif kind == "furniture":
+                contents.furniture.append(Furniture(
+                    ind.name, self._types(ind), room, level, pose, size,
+                    tuple(sorted(articulation.parts.get(ind.name, ()), key=lambda p: p.name)),
+                    tuple(articulation.fixtures.get(ind.name, ())), articulation.joints.get(ind.name)))
+            elif kind == "elevator":
+                elevators.append((ind, level))
+        offsets = {level.name: level.offset for level in contents.levels}
+        shafts: dict[tuple[int, int], str] = {}
+        for ind, level in elevators:
+            pose, size = boxes[ind]
+            dx, dy, _ = offsets[level]
+            key = (round((pose.x + dx) / SHAFT_GRID), round((pose.y + dy) / SHAFT_GRID))  # in the building's frame
             shaft = _first(getattr(ind, "elevatorShaft", None)) or shafts.setdefault(key, f"shaft-{len(shafts) + 1}")
-            contents.elevators.append(Elevator(ind.name, level, shaft, pose, self._size(ind), panels.get(ind),
-                                               entrances.get(ind)))
+            contents.elevators.append(Elevator(ind.name, level, shaft, pose, size, panels.get(ind), entrances.get(ind)))
         known = {p.name for p in contents.furniture}
         for place in contents.places:
             if place.in_front_of and place.in_front_of not in known:
-                log.warning("place %s is in front of %s, which is not furniture", place.name, place.in_front_of)
+                self.notes.warn("places in front of something that is not furniture", f"{place.name} ({place.in_front_of})")
 
-    def _kind(self, ind: Thing) -> str:
+    def _kind(self, ind: Thing, reading: ConventionReading) -> str:
         types = self._types(ind)
         is_a = self.hierarchy.any_is_a
         for kind, root in (("level", "LevelOfAConstruction"), ("room", ROOM_ROOT), ("elevator", "Elevator"),
-                           ("panel", "ElevatorCallPanel"), ("doorway", "ElevatorDoorway"), ("door", "Door"),
-                           ("place", "Place"),
+                           ("panel", "ElevatorCallPanel"), ("doorway", "ElevatorDoorway"), ("wall", WALL_CLASS),
+                           ("door", "Door"), ("place", "Place"), ("fixture", "Handle"), ("fixture", "ControlDevice"),
                            ("person", "Person"), ("building", "Building"), ("other", "SemanticEnvironmentMap"),
-                           ("other", "SemanticMapPerception"), ("other", "RotationMatrix3D"),
-                           ("other", "TimePoint")):
+                           ("other", "Event"), ("other", "MathematicalThing"), ("other", "TemporalThing"),
+                           ("other", "Connection-Physical")):
             if is_a(types, root):
                 return kind
         if any(is_a(types, root) for root in FURNITURE_ROOTS):
-            height = _first(getattr(ind, "heightOfObject", None))
-            if is_a(types, "ConstructionArtifact") and height is not None and height < THIN_ARTIFACT:
+            size = reading.sizes.get(ind.storid)
+            if is_a(types, "ConstructionArtifact") and size is not None and 0 < size.height < THIN_ARTIFACT:
                 return "other"  # eng2's floor plates
             return "furniture"
-        return "object" if types else "other"
+        if is_a(types, "EnduringThing-Localized"):
+            return "object"
+        return "thing" if types else "other"
 
     def _types(self, ind: Thing) -> tuple[str, ...]:
         return tuple(c.name for c in ind.is_a if isinstance(c, ThingClass) and c is not Thing)
 
-    def _size(self, ind: Thing) -> Size:
-        return Size(*(float(_first(getattr(ind, p, None)) or 0.0)
-                      for p in ("depthOfObject", "widthOfObject", "heightOfObject")))
-
-    def _level(self, ind: Thing, poses: dict[Thing, Pose]) -> Level:
+    def _level(self, ind: Thing, box: tuple[Pose, Size] | None) -> Level:
         raw = _first(getattr(ind, "floorNumber", None))
         try:
             floor = int(str(raw).strip())
         except ValueError:
             raise MapError(None, f"level {ind.name} has floorNumber {raw!r}, not an integer") from None
-        size = self._size(ind)
-        centre = poses.get(ind, Pose(0.0, 0.0, 0.0))
+        centre, size = box if box is not None else (Pose(0.0, 0.0, 0.0), Size(0.0, 0.0, 0.0))
         # KnowRob poses a level at its box centre; the project's Level.pose.z is the floor elevation
         return Level(ind.name, floor, Pose(centre.x, centre.y, centre.z - size.height / 2, centre.yaw), size)
-
-    def _poses(self) -> tuple[dict[Thing, Pose], dict[Thing, list[PerceptionEvent]]]:
-        """Latest pose of every perceived individual, and all events (SPARQL over the quadstore)."""
-        kr = KNOWROB_IRI
-        cells = " ".join(f"?m <{kr}m{i}{j}> ?m{i}{j} ." for i in range(3) for j in range(4))
-        query = (f"SELECT ?e ?o ?t {' '.join(f'?m{i}{j}' for i in range(3) for j in range(4))} WHERE {{ "
-                 f"?e <{kr}objectActedOn> ?o . ?e <{kr}eventOccursAt> ?m . {cells} "
-                 f"OPTIONAL {{ ?e <{kr}startTime> ?t . }} }}")
-        latest: dict[Thing, tuple[float, Pose]] = {}
-        events: dict[Thing, list[PerceptionEvent]] = defaultdict(list)
-        for row in self.world.sparql(query):
-            event, obj, timepoint, *cells_ = row
-            # KnowRob maps leave their time points undeclared: the query then yields the bare IRI
-            time = _time_of(_local_name(timepoint)) if timepoint is not None else 0.0
-            matrix = np.vstack([np.array(cells_, dtype=float).reshape(3, 4), [0.0, 0.0, 0.0, 1.0]])
-            pose = Pose.from_matrix(matrix)
-            events[obj].append(PerceptionEvent(event.name, obj.name, pose, time))
-            if obj not in latest or time >= latest[obj][0]:
-                latest[obj] = (time, pose)
-        return {obj: pose for obj, (_, pose) in latest.items()}, events
 
 
 def _first(values: object) -> object:

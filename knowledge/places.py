@@ -192,13 +192,14 @@ def generated_places(contents: MapContents, hierarchy: TypeHierarchy, robot: Rob
         spot = best_place(piece, room, in_the_way_by_level.get(piece.level, []), floor_z[piece.level], robot)
         if spot is None:
             continue
-        name = _unique(f"{piece.name}-{spot.side.name}", taken)
+        name = unique_name(f"{piece.name}-{spot.side.name}", taken)
         taken.add(name)
         places.append(Place(name, room.name, piece.level, spot.pose, piece.name))
     return places
 
 
-def _unique(name: str, taken: set[str]) -> str:
+def unique_name(name: str, taken: set[str]) -> str:
+    """`name`, or `name-2`, `name-3`, ... if it is taken."""
     if name not in taken:
         return name
     return next(f"{name}-{k}" for k in range(2, len(taken) + 3) if f"{name}-{k}" not in taken)

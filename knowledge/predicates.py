@@ -25,7 +25,7 @@ from knowledge.location_model import CountSource, LocationModel, Prior, check_we
 from knowledge.model import Furniture, Level, ObjectInstance, Place, Pose, Room
 from knowledge.path_cost import ElevatorCost, EuclideanCost, GridCost, PathCostModel, RobotLocation
 from knowledge.ranking import RankedPlace, RankedRoom, Ranker
-from knowledge.relations import containing_furniture, in_level, in_room, supporting_furniture
+from knowledge.relations import containing_furniture, in_room, supporting_furniture
 from knowledge.semantic_map import Entity, SemanticMap, UnknownTermError
 from knowledge.terms import TermTable
 from knowledge.utility import EPSILON, utility
@@ -67,14 +67,14 @@ class KnowledgeBase:
              prior: Prior = "uniform", lam: float = DEFAULT_LAMBDA, terms_path: Path | str | None = None,
              path_cost: PlanarKind = "euclidean", elevator: ElevatorCost | None = None,
              with_owl_store: bool = False, read_only_experience: bool = False,
-             learning: LearningParameters = LearningParameters()) -> "KnowledgeBase":
+             learning: LearningParameters = LearningParameters(), room_type: str | None = None) -> "KnowledgeBase":
         """Build from files; None means the project's default building, commonsense table and terms.
 
         Sources are named "commonsense" and, with an experience file, "experience" (seeded from the
         same tuples; see `open_experience`); without weights, the sources share equal weight. `path_cost`
         picks the planar part: the paper's straight line or A* on each level's occupancy grid.
         `with_owl_store` also keeps the map's owlready2 store, which then records every observation
-        (`owl_store.save`).
+        (`owl_store.save`). `room_type`: the type of the room made for a KnowRob map without rooms.
         """
         from knowledge.maps import load_map, load_map_with_store
 
@@ -82,9 +82,9 @@ class KnowledgeBase:
             raise ValueError(f"unknown path cost '{path_cost}' (use {' or '.join(PLANAR_KINDS)})")
         owl_store = None
         if with_owl_store:
-            semantic_map, owl_store = load_map_with_store(map_path)
+            semantic_map, owl_store = load_map_with_store(map_path, room_type)
         else:
-            semantic_map = load_map(map_path)
+            semantic_map = load_map(map_path, room_type)
         commonsense = LidstoneModel.from_tuples(load_tuples(commonsense_path), lam)
         model = LocationModel({"commonsense": commonsense}, None if experience_path is not None else weights,
                               prior, semantic_map.hierarchy)
@@ -150,7 +150,7 @@ class KnowledgeBase:
         if level_name is not None:
             return self.map.level(level_name)
         pose = self.map.pose_of(name)
-        level = in_level(pose.z, self.map.levels) if pose is not None else None
+        level = self.map.level_at(pose) if pose is not None else None
         if level is None:
             raise NotLocatedError(f"'{name}' has no known level")
         return level

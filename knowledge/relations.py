@@ -48,24 +48,58 @@ def points_in_boxes(points: np.ndarray, poses: Sequence[Pose], sizes: Sequence[S
     return (np.abs(u) <= half[None, :, 0] + 1e-9) & (np.abs(v) <= half[None, :, 1] + 1e-9)
 
 
-def in_level(z: float, levels: Iterable[Level]) -> Level | None:
-    """The level whose storey [floor, floor + height) holds elevation z."""
-    for level in levels:
-        if level.pose.z - LEVEL_FLOOR_TOLERANCE <= z < level.pose.z + level.size.height - LEVEL_FLOOR_TOLERANCE:
-            return level
-    return None
-
-
-def assign_levels(zs: Sequence[float], levels: Sequence[Level]) -> list[str | None]:
-    """Level names for many elevations at once."""
-    if not levels:
-        return [None] * len(zs)
+def storeys(zs: np.ndarray, levels: Sequence[Level]) -> np.ndarray:
+    """(N, L) booleans: does level l's storey [floor, floor + height) hold elevation n."""
     floors = np.array([l.pose.z for l in levels]) - LEVEL_FLOOR_TOLERANCE
     tops = floors + np.array([l.size.height for l in levels])
-    z = np.asarray(zs, dtype=float)[:, None]
-    inside = (z >= floors[None, :]) & (z < tops[None, :])
+    z = np.asarray(zs, dtype=float).reshape(-1, 1)
+    return (z >= floors[None, :]) & (z < tops[None, :])
+
+
+def levels_at(points: np.ndarray, levels: Sequence[Level]) -> list[str | None]:
+    """inLevel for points (N, 3) in no room: the level whose box holds the point (its footprint, where it has one,
+    and its storey), else the level whose storey holds the elevation. The footprint tells floors apart that a
+    map lays side by side at one elevation; elevation alone decides for stacked floors."""
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    if not levels:
+        return [None] * len(points)
+    storey = storeys(points[:, 2], levels)
+    flat = [l for l in levels if l.size.depth > 0 and l.size.width > 0]
+    footprint = np.ones_like(storey)
+    if flat:
+        inside = points_in_boxes(points[:, :2], [l.pose for l in flat], [l.size for l in flat])
+        columns = {l.name: k for k, l in enumerate(flat)}
+        for j, level in enumerate(levels):
+            if level.name in columns:
+                footprint[:, j] = inside[:, columns[level.name]]
     names = [l.name for l in levels]
-    return [names[int(row.argmax())] if row.any() else None for row in inside]
+    result: list[str | None] = []
+    for held, stored in zip(storey & footprint, storey):
+        row = held if held.any() else stored
+        result.append(names[int(row.argmax())] if row.any() else None)
+    return result
+
+
+def locate(points: np.ndarray, levels: Sequence[Level], rooms: Sequence[Room]) -> list[tuple[str | None, str | None]]:
+    """inLevel and inRoom for points (N, 3): the smallest room whose footprint holds the point, on a level whose
+    storey holds its elevation, gives both (a room drawn inside a larger one, a kitchenette in a hall, wins);
+    a point in no room is on `levels_at`'s level."""
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    result: list[tuple[str | None, str | None]] = [(None, None)] * len(points)
+    index = {l.name: j for j, l in enumerate(levels)}
+    placed = [r for r in rooms if r.level in index]
+    if placed and len(points):
+        inside = points_in_boxes(points[:, :2], [r.pose for r in placed], [r.size for r in placed])
+        inside &= storeys(points[:, 2], levels)[:, [index[r.level] for r in placed]]
+        areas = np.array([r.size.depth * r.size.width for r in placed])
+        best = np.where(inside, areas[None, :], np.inf).argmin(axis=1)
+        for n, k in enumerate(best):
+            if inside[n, k]:
+                result[n] = (placed[k].level, placed[k].name)
+    unplaced = [n for n, (level, _) in enumerate(result) if level is None]
+    for n, level in zip(unplaced, levels_at(points[unplaced], levels)):
+        result[n] = (level, None)
+    return result
 
 
 def assign_rooms(points: np.ndarray, point_levels: Sequence[str | None], rooms: Sequence[Room]) -> list[str | None]:

@@ -10,6 +10,8 @@ import bisect
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Union
 
+import numpy as np
+
 from knowledge import relations
 from knowledge.model import (
     Elevator,
@@ -212,14 +214,14 @@ class SemanticMap:
 
     # --- computed relations (knowledge.relations) ------------------------------------------
     def level_at(self, pose: Pose) -> Level | None:
-        """inLevel for a pose: the level whose storey holds pose.z."""
-        return relations.in_level(pose.z, self.levels)
+        """inLevel for a pose (knowledge.relations.locate: its room's level, else the level holding it)."""
+        level, _ = relations.locate(np.array([[pose.x, pose.y, pose.z]]), self.levels, self.rooms)[0]
+        return self._by_name[level] if level else None  # type: ignore[return-value]
 
     def room_at(self, pose: Pose) -> Room | None:
         """inRoom for a pose (None in no room, e.g. in an elevator car)."""
-        level = self.level_at(pose)
-        name = relations.in_room(pose, level.name, self.rooms) if level else None
-        return self._by_name[name] if name else None  # type: ignore[return-value]
+        _, room = relations.locate(np.array([[pose.x, pose.y, pose.z]]), self.levels, self.rooms)[0]
+        return self._by_name[room] if room else None  # type: ignore[return-value]
 
     def furniture_under(self, object_name: str, at_time: float | None = None) -> Furniture | None:
         """on-Physical(Obj, F): the furniture the object stood on when last seen (by `at_time`)."""

@@ -36,7 +36,7 @@ from executive.robot import (
     View,
     merge_detections,
 )
-from knowledge.relations import in_level
+from knowledge.model import Pose
 
 if TYPE_CHECKING:
     from executive.scenario import MissionSetup
@@ -307,6 +307,6 @@ def fake_robot_factory(setup: "MissionSetup", out_dir: Path, meshcat: bool) -> F
     """A runner robot_factory: the fake robot at the scenario's start, seeing the scenario's world objects."""
     robot = FakeRobot(setup.start, image_dir=out_dir / "camera")
     for obj in setup.world_objects:
-        level = in_level(obj.position[2], setup.kb.map.levels)
+        level = setup.kb.map.level_at(Pose(*obj.position))
         robot.put(obj.name, obj.object_class, level.floor_number, obj.position, obj.logo)
     return robot

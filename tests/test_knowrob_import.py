@@ -87,7 +87,7 @@ def test_unknown_classes_are_filed_under_a_root_with_a_warning(tmp_path, caplog)
     path.write_text(TINY_MAP.replace("@ROOMTYPE@", "Sauna"))
     with caplog.at_level(logging.WARNING):
         semantic_map = load_map(path)
-    assert "Sauna" in caplog.text and "filing it under RoomInAConstruction" in caplog.text
+    assert "Sauna under RoomInAConstruction" in caplog.text
     assert [r.name for r in semantic_map.rooms] == ["sauna-1"]
     assert semantic_map.has_type("sauna-1", "RoomInAConstruction")
     assert semantic_map.rooms[0].level == "lvl-1"

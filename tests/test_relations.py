@@ -9,11 +9,11 @@ import pytest
 from knowledge.maps import load_map
 from knowledge.model import Furniture, Level, Pose, Room, Size
 from knowledge.relations import (
-    assign_levels,
     assign_rooms,
     boxes_overlap,
     in_container,
-    in_level,
+    levels_at,
+    locate,
     on_physical,
     point_in_box,
     supporting_furniture,
@@ -30,10 +30,18 @@ def test_point_in_box_follows_the_yaw():
 
 def test_levels_span_their_storey_from_the_floor_up():
     levels = [Level("a", 1, Pose(0, 0, 0.0), Size(10, 10, 3.0)), Level("b", 2, Pose(0, 0, 3.0), Size(10, 10, 3.0))]
-    assert in_level(0.0, levels).name == "a" and in_level(2.8, levels).name == "a"
-    assert in_level(3.0, levels).name == "b" and in_level(-0.05, levels).name == "a"  # floors sit a little off
-    assert in_level(7.0, levels) is None
-    assert assign_levels([0.5, 4.0, 9.0], levels) == ["a", "b", None]
+    points = [[0, 0, 0.0], [0, 0, 2.8], [0, 0, 3.0], [0, 0, -0.05], [0, 0, 7.0]]  # floors sit a little off
+    assert levels_at(np.array(points), levels) == ["a", "a", "b", "a", None]
+
+
+def test_footprints_tell_floors_laid_side_by_side_apart_and_rooms_come_first():
+    """eng2 of 2011 draws its floors beside each other at one elevation: elevation alone puts everything on the
+    first; the levels' footprints and, first of all, the rooms say which floor a point is on."""
+    beside = [Level("left", 2, Pose(5, 5, 0.0), Size(10, 10, 3.0)), Level("right", 7, Pose(15, 5, 0.0), Size(10, 10, 3.0))]
+    points = np.array([[2, 5, 1.0], [12, 5, 1.0], [40, 5, 1.0], [9.5, 5, 1.0]])
+    assert levels_at(points, beside) == ["left", "right", "left", "left"]  # off every footprint: elevation alone
+    rooms = [Room("wide", ("Kitchen",), None, "right", Pose(9, 5, 1.5), Size(2, 2, 3))]  # reaches across the seam
+    assert locate(points, beside, rooms) == [("left", None), ("right", None), ("left", None), ("right", "wide")]
 
 
 def test_rooms_are_assigned_per_level_and_the_smallest_box_wins():
