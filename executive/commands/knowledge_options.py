@@ -28,8 +28,7 @@ INPUT_ERRORS = (OSError, MapError, CommonsenseFormatError, TermsFormatError, Wei
 def add_knowledge_arguments(parser: argparse.ArgumentParser,
                             experience_help: str = "SQLite experience store to combine (created if absent)") -> None:
     """Map, knowledge sources, cost model, the object term and the robot's position."""
-    parser.add_argument("--map", metavar="FILE", help="building (YAML) or KnowRob map (.owl/.owl.in); "
-                                                      "default: the project's building")
+    add_map_arguments(parser)
     parser.add_argument("--commonsense", metavar="FILE", help="location tuples: OMICS RDF export or CSV; "
                                                               "default: the project's table")
     parser.add_argument("--experience", metavar="FILE", help=experience_help)
@@ -47,6 +46,23 @@ def add_knowledge_arguments(parser: argparse.ArgumentParser,
     parser.add_argument("--robot-xy", required=True, type=parse_floats, metavar="X,Y", help="the robot's position (m)")
 
 
+def add_map_arguments(parser: argparse.ArgumentParser) -> None:
+    """The map, and the type of the room made for a KnowRob map that has none."""
+    parser.add_argument("--map", metavar="FILE", help="building (YAML) or KnowRob map (.owl/.owl.in); "
+                                                      "default: the project's building")
+    parser.add_argument("--room-type", metavar="TYPE",
+                        help="type of the room made for a KnowRob map without rooms (a kitchen: one room's contents), "
+                             "e.g. Kitchen; default: inferred from what it holds (an oven, a dishwasher, a "
+                             "refrigerator make a kitchen)")
+
+
+def input_error(error: Exception) -> InputError:
+    """A load error as the one line the CLI prints; an unknown room type names its option."""
+    if isinstance(error, UnknownTermError) and error.kind == "room type":
+        return InputError(f"--room-type {error.term}: {error}")
+    return InputError(str(error))
+
+
 def load_knowledge(args: argparse.Namespace, read_only_experience: bool = False) -> tuple[KnowledgeBase, RobotLocation]:
     """The knowledge base and robot location the options name; bad input -> InputError.
 
@@ -60,9 +76,9 @@ def load_knowledge(args: argparse.Namespace, read_only_experience: bool = False)
         kb = KnowledgeBase.load(args.map, args.commonsense, experience_path=args.experience,
                                 weights=source_weights(args), prior=args.prior, lam=args.lam, terms_path=args.terms,
                                 path_cost=args.path_cost, elevator=ELEVATORS[args.elevator],
-                                read_only_experience=read_only_experience)
+                                read_only_experience=read_only_experience, room_type=args.room_type)
     except INPUT_ERRORS as error:
-        raise InputError(str(error)) from None
+        raise input_error(error) from None
     return kb, robot_location(kb, args.robot_floor, args.robot_xy)
 
 
