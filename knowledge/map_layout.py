@@ -38,7 +38,15 @@ from knowledge.map_errors import MapError
 from knowledge.model import Level, Pose, Room, Size
 from knowledge.ontology import ROOM_ROOT
 from knowledge.places import unique_name
-from knowledge.relations import LEVEL_FLOOR_TOLERANCE, assign_rooms, levels_at, locate, points_in_boxes, storeys
+from knowledge.relations import (
+    LEVEL_FLOOR_TOLERANCE,
+    assign_rooms,
+    box_corners,
+    levels_at,
+    locate,
+    points_in_boxes,
+    storeys,
+)
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import TypeHierarchy, UnknownTermError
 
@@ -71,11 +79,6 @@ class Placed:
     def top(self) -> float:
         return self.pose.z + self.size.height / 2
 
-    def corners(self) -> np.ndarray:
-        c, s = math.cos(self.pose.yaw), math.sin(self.pose.yaw)
-        half = np.array([[1, 1], [1, -1], [-1, -1], [-1, 1]]) * np.array([self.size.depth / 2, self.size.width / 2])
-        return half @ np.array([[c, -s], [s, c]]).T + np.array([self.pose.x, self.pose.y])
-
 
 @dataclass
 class Layout:
@@ -91,8 +94,7 @@ def lay_out(map_name: str, levels: Sequence[Level], rooms: Sequence[Room], place
             hierarchy: TypeHierarchy, notes: ImportNotes, room_type: str | None = None,
             robot: RobotProfile = PR2) -> Layout:
     """The module docstring's rules. `rooms` carry the level the map gives them ("" where it gives none)."""
-    if room_type is not None and not hierarchy.is_a(room_type, ROOM_ROOT):
-        raise UnknownTermError("room type", room_type, hierarchy.subclasses_of(ROOM_ROOT))
+    check_room_type(room_type, hierarchy)
     taken = {e.name for e in (*levels, *rooms, *placed)}
     inferred: dict[str, str] = {}
     levels = list(levels)
@@ -114,6 +116,12 @@ def lay_out(map_name: str, levels: Sequence[Level], rooms: Sequence[Room], place
     doors = [(where[p.name][0], p.pose.x, p.pose.y) for p in placed if p.kind == "elevator"]
     levels = side_by_side(levels, rooms, doors, notes)
     return Layout(levels, rooms, where, inferred)
+
+
+def check_room_type(room_type: str | None, hierarchy: TypeHierarchy) -> None:
+    """A room type given must be a room class of the ontology."""
+    if room_type is not None and not hierarchy.is_a(room_type, ROOM_ROOT):
+        raise UnknownTermError("room type", room_type, hierarchy.subclasses_of(ROOM_ROOT))
 
 
 def unused_room_type(room_type: str, rooms: Sequence[Room]) -> str:
@@ -144,6 +152,8 @@ def _where(levels: Sequence[Level], rooms: Sequence[Room], placed: Sequence[Plac
     points = np.array([[p.pose.x, p.pose.y, p.pose.z] for p in placed]).reshape(-1, 3)
     where = {}
     for thing, (level, room) in zip(placed, locate(points, levels, rooms)):
+        if level is None and len(levels) == 1:
+            level = levels[0].name  # a map of one level has everything on it (a link's origin below its floor)
         if thing.room in rooms_by_name:
             level, room = rooms_by_name[thing.room].level, thing.room
         elif thing.level in level_names and thing.level != level:
@@ -153,11 +163,20 @@ def _where(levels: Sequence[Level], rooms: Sequence[Room], placed: Sequence[Plac
     return where
 
 
+def _levels_of(placed: Sequence[Placed], levels: Sequence[Level]) -> list[str | None]:
+    """The level each thing is on: the map's word, else where it stands; a map of one level has all on it."""
+    if len(levels) == 1:
+        return [levels[0].name] * len(placed)
+    known = {l.name for l in levels}
+    points = np.array([[p.pose.x, p.pose.y, p.pose.z] for p in placed]).reshape(-1, 3)
+    return [p.level if p.level in known else at for p, at in zip(placed, levels_at(points, levels))]
+
+
 def _box_of(things: Sequence[Room | Placed]) -> tuple[float, float, float, float] | None:
     """x_min, y_min, x_max, y_max of the things' footprints."""
     if not things:
         return None
-    corners = np.vstack([Placed(t.name, "", (), t.pose, t.size).corners() for t in things])
+    corners = np.vstack([box_corners(t.pose, t.size) for t in things])
     return (float(corners[:, 0].min()), float(corners[:, 1].min()), float(corners[:, 0].max()),
             float(corners[:, 1].max()))
 
@@ -190,9 +209,7 @@ def _made_rooms(map_name: str, levels: Sequence[Level], placed: Sequence[Placed]
                 room_type: str | None, taken: set[str], inferred: dict[str, str], robot: RobotProfile,
                 notes: ImportNotes) -> list[Room]:
     """One room per level for a map with no rooms (the module docstring)."""
-    points = np.array([[p.pose.x, p.pose.y, p.pose.z] for p in placed]).reshape(-1, 3)
-    known = {l.name for l in levels}
-    on = [p.level if p.level in known else at for p, at in zip(placed, levels_at(points, levels))]
+    on = _levels_of(placed, levels)
     rooms = []
     for level in levels:
         things = [p for p, at in zip(placed, on) if at == level.name]

@@ -7,7 +7,7 @@ from pathlib import Path
 from knowledge.building_yaml import load_building
 from knowledge.knowrob_import import load_knowrob_map
 from knowledge.map_errors import MapError
-from knowledge.map_layout import unused_room_type
+from knowledge.map_layout import check_room_type, unused_room_type
 from knowledge.owl_store import OwlStore, project_hierarchy
 from knowledge.semantic_map import SemanticMap
 
@@ -51,6 +51,7 @@ def _load(path: Path | str | None, room_type: str | None, with_store: bool) -> t
     if _kind(path) == "yaml":
         contents = load_building(path, project_hierarchy())
         if room_type is not None:
+            check_room_type(room_type, project_hierarchy())
             raise MapError(path, unused_room_type(room_type, contents.rooms))
         store = OwlStore.from_contents(contents) if with_store else None
         semantic_map = SemanticMap(contents, project_hierarchy() if store is None else store.hierarchy())

@@ -27,7 +27,7 @@ _HEADER = """<?xml version="1.0"?>
 """
 
 
-def owl_map(*individuals: str, knowrob: str = IAS, imports: tuple[str, ...] = ("package://ias_knowledge_base/owl/knowrob.owl",)) -> str:
+def owl_map(*individuals: str, knowrob: str = IAS, imports: tuple[str, ...] = ()) -> str:
     """A whole map file: the header (KnowRob's vocabulary under `knowrob`), then the individuals."""
     lines = "".join(f'\n    <owl:imports rdf:resource="{iri}"/>' for iri in imports)
     return _HEADER.format(knowrob=knowrob, imports=lines) + "".join(individuals) + "</rdf:RDF>\n"

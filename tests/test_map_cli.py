@@ -1,6 +1,7 @@
 """`python -m executive map`: what a map holds, its OWL export, and the HermiT check, as a user calls them."""
 from __future__ import annotations
 
+import logging
 import shutil
 
 import pytest
@@ -41,3 +42,39 @@ def test_check_rejects_a_room_that_is_also_a_refrigerator_in_one_line(tmp_path, 
     assert main(["map", "--map", str(path), "--check"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("error: ") and "inconsistent" in err and "r1" in err and "\n" not in err
+
+
+@pytest.mark.shared_data
+def test_the_tum_kitchens_summary_shows_its_made_room_containers_and_joints_and_each_warning_once(capsys, caplog):
+    from conftest import shared_file
+
+    assert main(["map", "--map", str(shared_file("knowrob/maps/ias_semantic_map.2014-06.iasIRI.owl"))]) == 0
+    out = capsys.readouterr().out
+    assert "21 pieces of furniture (21 containers: 14 doors, 0 drawers, 8 drawers sliding themselves)" in out
+    assert "; made: the map has no level): 1 Kitchen" in out
+    assert "(Kitchen): made: the map has no room; outline from its walls; type Kitchen inferred from oven0, dishwasher0" in out
+    assert "  furniture: 11 Cupboard, 8 Drawer, 1 Oven, 1 Dishwasher" in out
+    assert "  Cupboard cupboard7: door door10 (hinged, joint hinge_104: axis (+0.00, +0.00, +1.00) through " \
+           "(0.60, 3.89, 0.69), limits not in the map) with handle17011" in out
+    assert "  Oven oven0: door door9 (hinged, joint hinge_99: axis (-0.00, +1.00, +0.00)" in out  # flaps down
+    assert "  Drawer drawer0: slides itself (prismatic, joint drawer0-joint: axis (+1.00, +0.00, +0.00)" in out
+    assert "places: 0 given, 7 generated (in front of closet0, cupboard4" in out
+    logged = [r.getMessage() for r in caplog.records if r.levelno == logging.WARNING]
+    assert len(logged) == 1 and "region matrices that are no rotation" in logged[0] and "1 warning(s)" in out
+
+
+@pytest.mark.shared_data
+def test_the_2011_eng2_summary_stacks_the_floors_it_lays_side_by_side(capsys, caplog):
+    from conftest import shared_file
+
+    assert main(["map", "--map", str(shared_file("knowrob/maps/eng2.2011-08-02.owl.in"))]) == 0
+    out = capsys.readouterr().out
+    assert "floor 7 (eng2-7f, z -0.00 m; laid beside another floor: stacked by (-60.00, +0.00, +15.00) m): " in out
+    assert "elevator shaft-1: " in out and out.count("elevator shaft-") == 1
+    assert sum("lie side by side at one elevation" in r.getMessage() for r in caplog.records) == 1
+
+
+def test_a_room_type_needs_a_map_without_rooms(capsys):
+    assert main(["map", "--room-type", "Kitchen"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "room type 'Kitchen' given, but the map has 25 room(s) of its own" in err and "\n" not in err

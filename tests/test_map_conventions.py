@@ -29,21 +29,23 @@ KITCHEN = (  # no level, no room: one room's contents, as KnowRob's kitchens are
     placed("cupboard-handle", "&knowrob;Handle", (0.02, 0.02, 0.2), 0.73, 0.75, 0.7),  # near the door's -y edge
     placed("oven", "&knowrob;Oven", (0.6, 0.6, 0.6), 0.4, 2.0, 0.4),
 )
+FURNITURE = KITCHEN[2:]
+ROOM = (level("floor", 1, 2.5, 2.0, 0.0, (5.0, 4.0, 3.0), "kitchen-1"),  # for the conventions that need no made room
+        placed("kitchen-1", "&knowrob;Kitchen", (5.0, 4.0, 3.0), 2.5, 2.0, 1.5))
 
 
 def test_the_later_knowrob_namespace_reads_as_the_earlier(tmp_path):
     """Maps since 2014 name KnowRob's vocabulary http://knowrob.org/kb/knowrob.owl#: the same terms."""
-    old = load_map(write(tmp_path / "ias.owl", *KITCHEN))
-    new = load_map(write(tmp_path / "org.owl", *KITCHEN, knowrob=KNOWROB_ORG))
+    old = load_map(write(tmp_path / "ias.owl", *ROOM, *FURNITURE))
+    new = load_map(write(tmp_path / "org.owl", *ROOM, *FURNITURE, knowrob=KNOWROB_ORG))
     assert [f.name for f in new.furniture] == [f.name for f in old.furniture] == ["cupboard", "oven"]
-    assert [replace(f, room=None, level=None) for f in new.furniture] == \
-        [replace(f, room=None, level=None) for f in old.furniture]  # the made room is named after the file
-    assert new.rooms[0].types == ("Kitchen",) and new.rooms[0].size == old.rooms[0].size
+    assert new.contents.furniture == old.contents.furniture and new.contents.levels == old.contents.levels
+    assert new.entity("floor").floor_number == 1 and new.entity("cupboard").room == "kitchen-1"
 
 
 def test_imports_resolve_to_the_ontology_held_and_others_are_one_warning_with_their_line(tmp_path, caplog):
     imports = ("package://knowrob_common/owl/knowrob.owl", "package://knowrob_srdl/owl/srdl2-comp.owl")
-    path = write(tmp_path / "imports.owl", *KITCHEN, imports=imports)
+    path = write(tmp_path / "imports.owl", *ROOM, *FURNITURE, imports=imports)
     with caplog.at_level(logging.WARNING):
         semantic_map, store = load_map_with_store(path)
     line = next(n for n, text in enumerate(path.read_text().splitlines(), 1) if "imports rdf:resource=\"package://knowrob_srdl" in text)
@@ -61,7 +63,7 @@ def test_individuals_named_in_another_namespace_are_the_maps(tmp_path):
     generated in front of them are written into the store against them."""
     top = thing("CounterTop205", "&knowrob;CounterTop", (2.0, 0.6, 0.04), about="&knowrob;") + \
         perceived("CounterTop205", 2.5, 1.0, 0.86, about="&knowrob;")
-    semantic_map, store = load_map_with_store(write(tmp_path / "ns.owl", top, *KITCHEN))
+    semantic_map, store = load_map_with_store(write(tmp_path / "ns.owl", *ROOM, top, *FURNITURE))
     assert "CounterTop205" in {f.name for f in semantic_map.furniture}
     place = next(p for p in semantic_map.places if p.in_front_of == "CounterTop205")
     store.save(tmp_path / "export.owl")
@@ -129,14 +131,21 @@ def test_floors_laid_side_by_side_are_the_maps_floors_and_are_stacked_over_their
 
 
 def test_soma_poses_and_box_shapes_are_individuals_of_their_own(tmp_path):
-    """SOMA's quaternion is x y z w: "0 0 0.7071 0.7071" turns the wall a quarter, so it closes the room's north."""
+    """SOMA's quaternion is x y z w: "0 0 0.7071 0.7071" turns the counter top a quarter about z (read w first, it
+    would stand on its side)."""
+    top = soma_thing("top", "&SOMA;Countertop", "2.5 2.0 0.85", "0.0 0.0 0.7071067811865475 0.7071067811865476",
+                     (0.8, 1.6, 0.05))
+    kitchen = load_map(write(tmp_path / "soma.owl", *ROOM, top))
+    counter = kitchen.entity("top")
+    assert kitchen.has_type("top", "CounterTop") and counter.room == "kitchen-1"
+    assert (counter.size.depth, counter.size.width, counter.size.height) == (0.8, 1.6, 0.05)
+    assert counter.pose.yaw == pytest.approx(math.pi / 2) and counter.pose.z == pytest.approx(0.85)
+
+
+def test_soma_walls_bound_the_room_made_for_a_map_without_one(tmp_path):
     wall = soma_thing("north", "&SOMA;Wall", "2.5 4.0 1.0", "0.0 0.0 0.7071067811865475 0.7071067811865476",
                       (0.01, 5.0, 2.0))
-    table = soma_thing("table", "&SOMA;Countertop", "2.5 2.0 0.85", "0.0 0.0 0.0 1.0", (0.8, 1.6, 0.05))
-    kitchen = load_map(write(tmp_path / "soma.owl", wall, table, *KITCHEN))
-    top = kitchen.entity("table")
-    assert kitchen.has_type("table", "CounterTop") and (top.size.depth, top.size.width) == (0.8, 1.6)
-    room = kitchen.rooms[0]
+    room = load_map(write(tmp_path / "soma.owl", wall, *KITCHEN)).rooms[0]
     assert room.pose.y + room.size.width / 2 == pytest.approx(4.005)  # the turned wall's far face
 
 
@@ -148,13 +157,18 @@ def test_urdf_links_are_posed_by_their_transformations_and_a_mesh_alone_is_no_fu
                        relative_to="fridge"),
              urdf_link("chair-mesh", "3.0 3.0 0.0", "1.0 0.0 0.0 0.0"))
     with caplog.at_level(logging.WARNING):
-        room = load_map(write(tmp_path / "urdf.owl", *links))
+        room = load_map(write(tmp_path / "urdf.owl", *ROOM, *links))
     fridge, shelf = room.entity("fridge"), room.entity("shelf")
     assert room.has_type("fridge", "Refrigerator") and fridge.pose.yaw == pytest.approx(math.pi / 2)
     assert (shelf.pose.x, shelf.pose.y, shelf.pose.z) == pytest.approx((1.0, 2.5, 0.9))  # 0.5 along the fridge's x
-    assert "chair-mesh" not in {f.name for f in room.furniture}
+    assert {f.name for f in room.furniture} == {"fridge", "shelf"} and fridge.room == "kitchen-1"
     assert sum("no box" in r.getMessage() and "chair-mesh" in r.getMessage() for r in caplog.records) == 1
-    assert room.rooms[0].pose.x + room.rooms[0].size.depth / 2 >= 3.0  # the mesh-only link still bounds the room
+
+
+def test_a_link_with_a_mesh_only_still_bounds_the_room_made_for_a_map_without_one(tmp_path):
+    made = load_map(write(tmp_path / "links.owl", *FURNITURE, urdf_link("chair-mesh", "3.0 3.0 0.0", "1.0 0.0 0.0 0.0")))
+    room = made.rooms[0]
+    assert room.pose.y + room.size.width / 2 == pytest.approx(3.0 + PR2.place_clear_floor)
 
 
 def test_parts_knobs_joints_and_vectors_are_never_searchable_objects(tmp_path):
@@ -170,7 +184,7 @@ def test_parts_knobs_joints_and_vectors_are_never_searchable_objects(tmp_path):
               placed("front", "&knowrob;Door", (0.01, 0.5, 0.2), 2.745, 1.0, 0.6, 0.0,
                      link("knowrob:properPhysicalParts", "knob")),
               placed("knob", "&knowrob;ControlKnob", (0.03, 0.03, 0.03), 2.72, 1.0, 0.6), joint, vector)
-    kitchen = load_map(write(tmp_path / "parts.owl", *KITCHEN, *drawer))
+    kitchen = load_map(write(tmp_path / "parts.owl", *ROOM, *FURNITURE, *drawer))
     assert kitchen.objects == [] and not kitchen.doors
     assert {f.name for f in kitchen.furniture} == {"cupboard", "oven", "drawer"}
     (front,) = kitchen.entity("drawer").parts
@@ -180,7 +194,7 @@ def test_parts_knobs_joints_and_vectors_are_never_searchable_objects(tmp_path):
 
 
 def test_a_door_is_hinged_on_the_edge_away_from_its_handle_and_opens_out(tmp_path):
-    (door,) = load_map(write(tmp_path / "door.owl", *KITCHEN)).entity("cupboard").parts
+    (door,) = load_map(write(tmp_path / "door.owl", *ROOM, *FURNITURE)).entity("cupboard").parts
     assert door.kind == "door" and [f.name for f in door.fixtures] == ["cupboard-handle"]
     assert door.joint.origin == pytest.approx((0.7, 1.3, 0.55))  # the +y edge: the handle is near the -y one
     # turning by a positive angle swings the free edge (at -y of the hinge) out of the cupboard's front (+x)

@@ -137,3 +137,56 @@ def test_grid_path_cost_and_waiting_elevator_options() -> None:
     # the waiting-time elevator only changes the cost of other floors
     assert waiting["f3-office-1"] == straight["f3-office-1"]
     assert waiting["f1-restaurant"] > straight["f1-restaurant"]
+
+
+KITCHENS = ["ias_semantic_map.2014-06.iasIRI.owl", "ias_semantic_map.2014-09.knowrobIRI.owl",
+            "ccrl2_semantic_map.2014-06.iasIRI.owl", "iai_room_v1.2020.owl", "room73b2.2017-09.owl"]
+
+
+@pytest.mark.shared_data
+@pytest.mark.parametrize("name", KITCHENS)
+def test_every_public_kitchen_map_ranks_its_one_room_and_its_places(name: str) -> None:
+    """A map of one room's contents is one room on floor 0; from its middle, the cup is looked for there, at
+    the places generated in front of its cupboards and counters (room 73B2's links give none)."""
+    from conftest import shared_file
+    from knowledge.maps import load_map
+
+    path = shared_file(f"knowrob/maps/{name}")
+    room = load_map(path).rooms[0]
+    start = ["--map", str(path), "--object", "Cup", "--robot-floor", "0", "--robot-xy", f"{room.pose.x},{room.pose.y}"]
+    result = rank(*start, "--format", "json")
+    assert result.returncode == 0, result.stderr
+    (row,) = json.loads(result.stdout)
+    assert row["room"] == room.name and row["room_type"] == "Kitchen" and row["path_cost"] < 0.01
+    places = json.loads(rank(*start, "--places", "--format", "json").stdout)
+    assert all(p["room"] == room.name and math.isfinite(p["path_cost"]) for p in places)
+    assert (len(places) > 0) == (name != "room73b2.2017-09.owl")
+    typed = rank(*start, "--room-type", "LaboratoryRoom", "--format", "json")
+    assert json.loads(typed.stdout)[0]["room_type"] == "LaboratoryRoom"
+
+
+@pytest.mark.shared_data
+def test_eng2_of_2011_ranks_the_subway_shop_two_floors_down_as_the_2012_map_does(omics_2011_path: Path) -> None:
+    """Its floors lie side by side, 60 m apart in x: Table I's pose in 73b2 is 60 m further in x there, and the
+    shop is reached over the one shaft, at the 2012 map's cost."""
+    from conftest import shared_file
+
+    def rows(path: Path, x: float) -> list[dict]:
+        result = rank("--map", str(path), "--commonsense", str(omics_2011_path), "--object", "Sandwich",
+                      "--robot-floor", "7", "--robot-xy", f"{x},10.5582", "--format", "json")
+        assert result.returncode == 0, result.stderr
+        return json.loads(result.stdout)
+
+    old = rows(shared_file("knowrob/maps/eng2.2011-08-02.owl.in"), 61.4307)
+    new = {row["room"]: row for row in rows(shared_file("knowrob/eng2.owl.in"), 1.4307)}
+    assert [row["room_number"] for row in old[:3]] == ["73b2", "shop", "kitchen"]
+    shop = old[1]
+    assert shop["floor"] == 2 and math.isfinite(shop["path_cost"])
+    assert shop["path_cost"] == pytest.approx(new["eng2-2f-subway-shop"]["path_cost"], rel=0.1)
+
+
+def test_a_room_type_for_a_building_with_rooms_or_unknown_is_one_line_with_exit_code_2() -> None:
+    result = rank("--object", "cup", *START, "--room-type", "Kitchen")
+    assert result.returncode == 2 and "room type 'Kitchen' given, but the map has 25 room(s)" in result.stderr
+    result = rank("--object", "cup", *START, "--room-type", "Sauna")
+    assert result.returncode == 2 and result.stderr.startswith("error: --room-type Sauna: unknown room type")
