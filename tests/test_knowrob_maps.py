@@ -3,8 +3,7 @@ the TUM kitchen in both namespaces, the CCRL kitchen, the SOMA-era IAI kitchen, 
 and eng2 of 2011 with its floors side by side (the 2012 eng2 is tests/test_knowrob_import.py's)."""
 from __future__ import annotations
 
-import logging
-import math
+import functools
 from dataclasses import replace
 
 import numpy as np
@@ -18,24 +17,14 @@ pytestmark = pytest.mark.shared_data
 MAPS = "knowrob/maps/"
 
 
-@pytest.fixture(scope="module")
-def tum():
-    return load_map(shared_file(MAPS + "ias_semantic_map.2014-06.iasIRI.owl"))
+TUM, CCRL2, IAI, ENG2_2011 = ("ias_semantic_map.2014-06.iasIRI.owl", "ccrl2_semantic_map.2014-06.iasIRI.owl",
+                               "iai_room_v1.2020.owl", "eng2.2011-08-02.owl.in")
 
 
-@pytest.fixture(scope="module")
-def ccrl2():
-    return load_map(shared_file(MAPS + "ccrl2_semantic_map.2014-06.iasIRI.owl"))
-
-
-@pytest.fixture(scope="module")
-def iai():
-    return load_map(shared_file(MAPS + "iai_room_v1.2020.owl"))
-
-
-@pytest.fixture(scope="module")
-def eng2_2011():
-    return load_map(shared_file(MAPS + "eng2.2011-08-02.owl.in"))
+@functools.cache
+def public(name: str):
+    """A public map, loaded once for the module's tests (they only read it)."""
+    return load_map(shared_file(MAPS + name))
 
 
 def _without_names(semantic_map):
@@ -44,12 +33,14 @@ def _without_names(semantic_map):
     return [replace(f, room=None if f.room in made else f.room, level=None) for f in semantic_map.furniture]
 
 
-def test_the_tum_kitchen_reads_the_same_in_both_namespaces(tum):
+def test_the_tum_kitchen_reads_the_same_in_both_namespaces():
+    tum = public(TUM)
     later = load_map(shared_file(MAPS + "ias_semantic_map.2014-09.knowrobIRI.owl"))
     assert _without_names(later) == _without_names(tum) and len(tum.furniture) == 21
 
 
-def test_the_tum_kitchen_is_one_kitchen_walled_by_its_walls_with_its_cupboards_doors_and_drawers(tum):
+def test_the_tum_kitchen_is_one_kitchen_walled_by_its_walls_with_its_cupboards_doors_and_drawers():
+    tum = public(TUM)
     (level,), (room,) = tum.levels, tum.rooms
     assert room.types == ("Kitchen",) and "inferred from oven0, dishwasher0" in tum.contents.inferred[room.name]
     assert level.pose.z == pytest.approx(0.168, abs=1e-3)  # its walls' bottom, not the map's origin
@@ -63,13 +54,13 @@ def test_the_tum_kitchen_is_one_kitchen_walled_by_its_walls_with_its_cupboards_d
     assert tum.objects == [] and not tum.doors  # handles, knobs, hinges, doors of cupboards: no objects, no doorways
 
 
-def test_the_tum_kitchens_hinges_are_where_the_map_poses_them(tum):
+def test_the_tum_kitchens_hinges_are_where_the_map_poses_them():
     """Each derived hinge line passes through the map's own hinge individual (which lies on a corner of its door),
     and every door swings out of its container's front."""
+    tum = public(TUM)
     from knowledge.knowrob_conventions import read_conventions
-    from knowledge.maps import load_map_with_store
 
-    _, store = load_map_with_store(shared_file(MAPS + "ias_semantic_map.2014-06.iasIRI.owl"))
+    _, store = load_map_with_store(shared_file(MAPS + TUM))
     hinges = {j.name: j.position for j in read_conventions(store.world, store.hierarchy()).joints}
     checked = 0
     for piece in tum.furniture:
@@ -86,7 +77,8 @@ def test_the_tum_kitchens_hinges_are_where_the_map_poses_them(tum):
     assert abs(oven.joint.axis[2]) < 1e-6 and oven.joint.origin[2] == pytest.approx(0.442, abs=1e-3)  # flaps down
 
 
-def test_the_ccrl_kitchens_drawers_slide_on_their_joints_within_the_maps_limits(ccrl2):
+def test_the_ccrl_kitchens_drawers_slide_on_their_joints_within_the_maps_limits():
+    ccrl2 = public(CCRL2)
     drawers = [p for f in ccrl2.furniture for p in f.parts if p.kind == "drawer"]
     doors = {p.name: p for f in ccrl2.furniture for p in f.parts if p.kind == "door"}
     assert len(drawers) == 18 and all((p.joint.lower, p.joint.upper) == (0.0, 0.48) for p in drawers)
@@ -101,7 +93,8 @@ def test_the_ccrl_kitchens_drawers_slide_on_their_joints_within_the_maps_limits(
     assert ccrl2.objects == [] and ccrl2.rooms[0].types == ("Kitchen",)
 
 
-def test_the_soma_kitchens_poses_shapes_joints_and_handles(iai, caplog):
+def test_the_soma_kitchens_poses_shapes_joints_and_handles():
+    iai = public(IAI)
     sink = iai.entity("kitchen_sink_block")
     assert (sink.pose.x, sink.size.width) == pytest.approx((1.51594, 2.06))
     assert sorted(p.name for p in sink.parts) == ["drawer_sinkblock_lower", "drawer_sinkblock_middle",
@@ -128,7 +121,8 @@ def test_room_73b2_from_a_urdf_imports_with_its_links_bounding_one_room():
     assert sum("owl:imports" in w for w in warnings) == 2 and any("mesh only" in w for w in warnings)
 
 
-def test_eng2_of_2011_lays_its_floors_side_by_side_and_the_map_says_which_floor_things_are_on(eng2_2011):
+def test_eng2_of_2011_lays_its_floors_side_by_side_and_the_map_says_which_floor_things_are_on():
+    eng2_2011 = public(ENG2_2011)
     offsets = {"eng2-2f": (0, 0, 0), "eng2-3f": (-180, 0, 3), "eng2-7f": (-60, 0, 15), "eng2-8f": (-120, 0, 18)}
     assert all(eng2_2011.level(name).offset == pytest.approx(offset) for name, offset in offsets.items())
     assert len(eng2_2011.furniture) == 161 and len(eng2_2011.rooms) == 84
@@ -141,7 +135,7 @@ def test_eng2_of_2011_lays_its_floors_side_by_side_and_the_map_says_which_floor_
 
 
 def test_a_kitchens_export_reads_back_with_the_same_containers_and_joints(tmp_path):
-    for name in ("ias_semantic_map.2014-06.iasIRI.owl", "iai_room_v1.2020.owl", "ccrl2_semantic_map.2014-06.iasIRI.owl"):
+    for name in (TUM, IAI, CCRL2):
         semantic_map, store = load_map_with_store(shared_file(MAPS + name))
         store.save(tmp_path / name)
         again = load_map(tmp_path / name)
