@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from conftest import shared_file
+from knowledge.knowrob_conventions import read_conventions
 from knowledge.maps import load_map, load_map_with_store
 from knowledge.relations import point_in_box
 
@@ -58,8 +59,6 @@ def test_the_tum_kitchens_hinges_are_where_the_map_poses_them():
     """Each derived hinge line passes through the map's own hinge individual (which lies on a corner of its door),
     and every door swings out of its container's front."""
     tum = public(TUM)
-    from knowledge.knowrob_conventions import read_conventions
-
     _, store = load_map_with_store(shared_file(MAPS + TUM))
     hinges = {j.name: j.position for j in read_conventions(store.world, store.hierarchy()).joints}
     checked = 0
