@@ -68,83 +68,44 @@ class _Moving:
     reading: JointReading | None
 
 
+class _Map:
+    """The map's things with a box, their kinds through the ontology and the map's part-of relation."""
+
+    def __init__(self, boxes: Mapping[str, Fixture], reading: ConventionReading, hierarchy: TypeHierarchy):
+        self.boxes, self.hierarchy = boxes, hierarchy
+        self.whole_of: dict[str, str] = {}
+        for whole in sorted(reading.parts):
+            for part in reading.parts[whole]:
+                self.whole_of.setdefault(part, whole)
+
+    def is_a(self, name: str, cls: str) -> bool:
+        return name in self.boxes and self.hierarchy.any_is_a(self.boxes[name].types, cls)
+
+    def is_fixture(self, name: str) -> bool:
+        return any(self.is_a(name, cls) for cls in FIXTURE_CLASSES)
+
+    def movable(self, name: str) -> bool:
+        return self.is_a(name, "Door") or self.is_a(name, "Drawer")
+
+    def mover(self, a: str, b: str) -> tuple[str, str]:
+        """(the end that moves, the other) of two ends."""
+        whole_of = self.whole_of
+        if whole_of.get(a) == b or whole_of.get(b) == a:
+            return (a, b) if whole_of.get(a) == b else (b, a)
+        if self.movable(a) != self.movable(b):
+            return (a, b) if self.movable(a) else (b, a)
+        volume = [self.boxes[e].size.depth * self.boxes[e].size.width * self.boxes[e].size.height for e in (a, b)]
+        return (a, b) if volume[0] <= volume[1] else (b, a)
+
+
 def articulate(boxes: Mapping[str, Fixture], placed: set[str], reading: ConventionReading,
                hierarchy: TypeHierarchy, notes: ImportNotes) -> Articulation:
     """The module docstring's rules, over every named thing with a box (`boxes`, by name); `placed`: the names of
     everything the map gives a pose, box or none (a joint's end that is none of these is not in the map)."""
-    def is_a(name: str, cls: str) -> bool:
-        return name in boxes and hierarchy.any_is_a(boxes[name].types, cls)
-
-    def is_fixture(name: str) -> bool:
-        return any(is_a(name, cls) for cls in FIXTURE_CLASSES)
-
-    whole_of: dict[str, str] = {}
-    for whole in sorted(reading.parts):
-        for part in reading.parts[whole]:
-            whole_of.setdefault(part, whole)
-
-    def mover(a: str, b: str) -> tuple[str, str]:
-        """(the end that moves, the other) of two ends."""
-        if whole_of.get(a) == b or whole_of.get(b) == a:
-            return (a, b) if whole_of.get(a) == b else (b, a)
-        movable = [is_a(e, "Door") or is_a(e, "Drawer") for e in (a, b)]
-        if movable[0] != movable[1]:
-            return (a, b) if movable[0] else (b, a)
-        volume = [boxes[e].size.depth * boxes[e].size.width * boxes[e].size.height for e in (a, b)]
-        return (a, b) if volume[0] <= volume[1] else (b, a)
-
-    moving: dict[str, _Moving] = {}
-    fronts: set[str] = set()
-    for joint in reading.joints:
-        ends = list(dict.fromkeys(whole_of.get(e, e) if is_fixture(e) else e for e in joint.ends if e in placed))
-        boxed = [e for e in ends if e in boxes]
-        if not boxed:
-            notes.warn("joints between things with no box, left out", joint.name or "an anonymous joint")
-            continue
-        if len(boxed) >= 2:
-            part, container = mover(boxed[0], boxed[1])
-        elif len(ends) >= 2:
-            part, container = boxed[0], next(e for e in ends if e != boxed[0])  # a container with no box
-        else:
-            part = boxed[0]
-            partner = next((other for pair in reading.connected if part in pair for other in pair if other != part),
-                           None)
-            container = whole_of.get(part, partner)
-        earlier = moving.get(part)
-        moving[part] = _Moving(container, joint.kind, joint) if earlier is None else \
-            _Moving(earlier.container, earlier.kind, _merged(earlier.reading, joint))
-    for pair, kind in reading.connected.items():
-        a, b = sorted(pair)
-        if a in boxes and b in boxes and a not in moving and b not in moving:
-            part, container = mover(a, b)
-            moving[part] = _Moving(container, kind, None)
-    for whole in sorted(reading.parts):
-        for part in sorted(reading.parts[whole]):
-            if part in moving or is_fixture(part) or not (is_a(part, "Door") or is_a(part, "Drawer")):
-                continue
-            if is_a(part, "Door") and is_a(whole, "Drawer"):
-                fronts.add(part)
-            elif whole in boxes:
-                moving[part] = _Moving(whole, "prismatic" if is_a(part, "Drawer") else "hinged", None)
-    containers = {m.container for m in moving.values()}
-    shown = {whole_of.get(name) for name in fronts} | {whole_of.get(name) for name in boxes if is_fixture(name)}
-    for name in sorted(boxes):
-        if is_a(name, "Drawer") and name not in moving and name not in containers and name in shown and \
-                whole_of.get(name) not in boxes:
-            moving[name] = _Moving(None, "prismatic", None)
-    dropped = {name for name, move in moving.items()
-               if move.container is not None and move.container not in boxes or move.container is None and move.kind == "hinged"}
-    for name in sorted(dropped):
-        notes.warn("doors and drawers whose container has no box (a mesh only), left out with their fixtures", name)
-    apart = {name for name, move in moving.items() if name not in dropped and move.container is not None
-             and not _touching(boxes[name], boxes[move.container])}
-    for name in sorted(apart):
-        notes.warn("doors and drawers the map places away from their container (its pose for them is another "
-                   "part's?), left out with their fixtures", f"{name} of {moving[name].container}")
-    dropped |= apart
-    for name in dropped:
-        del moving[name]
-    holders = _holders(boxes, whole_of, is_fixture, fronts, notes)
+    things = _Map(boxes, reading, hierarchy)
+    moving, fronts = _moving(things, placed, reading, notes)
+    dropped = _unplaceable(moving, boxes, notes)
+    holders = _holders(boxes, things.whole_of, things.is_fixture, fronts, notes)
     fixed: dict[str, list[Fixture]] = {}
     for fixture, holder in sorted(holders.items()):
         if holder not in dropped:
@@ -164,6 +125,69 @@ def articulate(boxes: Mapping[str, Fixture], placed: set[str], reading: Conventi
                                                                     own[name]))
     result.fixtures.update(fixed)
     return result
+
+
+def _moving(things: _Map, placed: set[str], reading: ConventionReading,
+            notes: ImportNotes) -> tuple[dict[str, _Moving], set[str]]:
+    """What moves against what (the module docstring), and the drawers' front panels."""
+    boxes, whole_of = things.boxes, things.whole_of
+    moving: dict[str, _Moving] = {}
+    for joint in reading.joints:
+        ends = list(dict.fromkeys(whole_of.get(e, e) if things.is_fixture(e) else e for e in joint.ends if e in placed))
+        boxed = [e for e in ends if e in boxes]
+        if not boxed:
+            notes.warn("joints between things with no box, left out", joint.name or "an anonymous joint")
+            continue
+        if len(boxed) >= 2:
+            part, container = things.mover(boxed[0], boxed[1])
+        elif len(ends) >= 2:
+            part, container = boxed[0], next(e for e in ends if e != boxed[0])  # a container with no box
+        else:
+            part = boxed[0]
+            partner = next((other for pair in reading.connected if part in pair for other in pair if other != part),
+                           None)
+            container = whole_of.get(part, partner)
+        earlier = moving.get(part)
+        moving[part] = _Moving(container, joint.kind, joint) if earlier is None else \
+            _Moving(earlier.container, earlier.kind, _merged(earlier.reading, joint))
+    for pair, kind in reading.connected.items():
+        a, b = sorted(pair)
+        if a in boxes and b in boxes and a not in moving and b not in moving:
+            part, container = things.mover(a, b)
+            moving[part] = _Moving(container, kind, None)
+    fronts: set[str] = set()
+    for whole in sorted(reading.parts):
+        for part in sorted(reading.parts[whole]):
+            if part in moving or things.is_fixture(part) or not things.movable(part):
+                continue
+            if things.is_a(part, "Door") and things.is_a(whole, "Drawer"):
+                fronts.add(part)
+            elif whole in boxes:
+                moving[part] = _Moving(whole, "prismatic" if things.is_a(part, "Drawer") else "hinged", None)
+    containers = {m.container for m in moving.values()}
+    shown = {whole_of.get(name) for name in fronts} | {whole_of.get(name) for name in boxes if things.is_fixture(name)}
+    for name in sorted(boxes):
+        if things.is_a(name, "Drawer") and name not in moving and name not in containers and name in shown and \
+                whole_of.get(name) not in boxes:
+            moving[name] = _Moving(None, "prismatic", None)
+    return moving, fronts
+
+
+def _unplaceable(moving: dict[str, _Moving], boxes: Mapping[str, Fixture], notes: ImportNotes) -> set[str]:
+    """Take out of `moving` the doors and drawers that cannot be built: on a container with no box, a door on
+    nothing, or one the map places away from its container. Returns their names."""
+    dropped = {name for name, move in moving.items() if move.container is not None and move.container not in boxes
+               or move.container is None and move.kind == "hinged"}
+    for name in sorted(dropped):
+        notes.warn("doors and drawers whose container has no box (a mesh only), left out with their fixtures", name)
+    apart = {name for name, move in moving.items() if name not in dropped and move.container is not None
+             and not _touching(boxes[name], boxes[move.container])}
+    for name in sorted(apart):
+        notes.warn("doors and drawers the map places away from their container (its pose for them is another "
+                   "part's?), left out with their fixtures", f"{name} of {moving[name].container}")
+    for name in dropped | apart:
+        del moving[name]
+    return dropped | apart
 
 
 def _merged(first: JointReading | None, second: JointReading) -> JointReading:
