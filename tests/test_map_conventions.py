@@ -209,3 +209,23 @@ def test_a_box_turned_out_of_the_horizontal_is_held_upright():
     assert pose.yaw == pytest.approx(0.0) and (size.depth, size.width, size.height) == pytest.approx((0.02, 0.4, 0.03))
     planar = Pose(1.0, 2.0, 0.5, 0.3)
     assert upright_box(planar.matrix(), Size(1, 2, 3)) == (Pose.from_matrix(planar.matrix()), Size(1, 2, 3))
+
+
+def test_containers_written_by_the_project_read_back_the_same(tmp_path):
+    """A store made from plain map data writes doors, drawers, joints and fixtures in KnowRob's own terms."""
+    from knowledge.model import Fixture, Furniture, Joint, Level, MapContents, Part, Room
+    from knowledge.owl_store import OwlStore
+
+    floor = Level("l1", 1, Pose(2, 2, 0), Size(4, 4, 3))
+    room = Room("r1", ("Kitchen",), None, "l1", Pose(2, 2, 1.5), Size(4, 4, 3))
+    handle = Fixture("handle", ("Handle",), Pose(0.73, 0.75, 0.7), Size(0.02, 0.02, 0.2))
+    door = Part("door", ("Door",), Pose(0.7, 1.0, 0.55), Size(0.0, 0.6, 0.9),
+                Joint("hinge", "hinged", (0.0, 0.0, 1.0), (0.7, 1.3, 0.55), 0.0, 1.6), (handle,))
+    front = Fixture("front", ("Door",), Pose(0.7, 2.0, 0.8), Size(0.0, 0.6, 0.2))
+    cupboard = Furniture("cupboard", ("Cupboard",), "r1", "l1", Pose(0.4, 1.0, 0.55), Size(0.6, 0.6, 0.9), (door,))
+    drawer = Furniture("drawer", ("Drawer",), "r1", "l1", Pose(0.4, 2.0, 0.8), Size(0.6, 0.6, 0.2), (), (front,),
+                       Joint("drawer-joint", "prismatic", (1.0, 0.0, 0.0), (0.4, 2.0, 0.8), None, None))
+    path = tmp_path / "written.owl"
+    OwlStore.from_contents(MapContents("Written", [floor], [room], furniture=[cupboard, drawer])).save(path)
+    again = load_map(path)
+    assert again.entity("cupboard") == cupboard and again.entity("drawer") == drawer
