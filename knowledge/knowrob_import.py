@@ -1,11 +1,13 @@
-"""Import KnowRob-style semantic maps (OWL, RDF/XML) such as eng2.owl.in, as they are.
+"""Import KnowRob-style semantic maps (OWL, RDF/XML) as they are: eng2.owl.in, KnowRob's kitchens, SOMA-era
+and URDF-generated maps, one importer for all.
 
-The file is parsed into an OwlStore that already holds the project ontology. KnowRob maps import
-`knowrob.owl` through a DOCTYPE entity (`&local_path;`, a build-time `@OWL_PATH_PREFIX@` placeholder
-in eng2.owl.in); the entity is pointed at KnowRob's own IRI, which the store already holds, so
-nothing is fetched and line numbers stay as in the file. Classes the map uses that the project does
-not define are filed under a sensible root with a warning. Then the individuals are read back as
-MapContents (owl_store), with inRoom/inLevel computed where the map does not assert them.
+The file is parsed into an OwlStore that already holds the project ontology (`load_knowrob_store`: KnowRob's
+vocabulary under either of its IRIs; an import of knowrob.owl, whether `package://`, `file://` or eng2's
+`&local_path;` with its build-time `@OWL_PATH_PREFIX@`, is the ontology the store holds; any other import is a
+warning naming its line; nothing is fetched). Classes the map uses that the project does not define are filed
+under one of its classes. Then the individuals are read back as MapContents (owl_store: the conventions in
+knowledge.knowrob_conventions, what moves in knowledge.articulation, levels and rooms, made where the map has
+none, in knowledge.map_layout), and every warning is logged once.
 
 What the data says about eng2 (and so about KnowRob's conventions): depthOfObject runs along x and
 widthOfObject along y, both turned by the pose's yaw (room 73b2's 50-odd `room73b2-*` pieces and its
