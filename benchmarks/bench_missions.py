@@ -3,7 +3,7 @@
     DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_missions.py [SCENARIO.yaml ...]
 
 Default: scenarios/cup_mission.yaml and scenarios/sandwich_mission.yaml. Each runs once through
-executive.runner.run_mission into a temporary directory (world building, tree dumps and the report
+executive.mission.runner.run_mission into a temporary directory (world building, tree dumps and the report
 included); reported: success, wall time, simulated time, their ratio, ticks, travel and elevator rides.
 """
 from __future__ import annotations
@@ -18,8 +18,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from executive.runner import run_mission  # noqa: E402
-from executive.scenario import load_scenario  # noqa: E402
+from executive.mission.runner import run_mission  # noqa: E402
+from executive.mission.scenario import load_scenario  # noqa: E402
 
 
 def main() -> None:

@@ -38,7 +38,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import py_trees  # noqa: E402
 from py_trees.common import Access, Status  # noqa: E402
 
-from executive.robot import PlanarPose  # noqa: E402
+from executive.contract.robot import PlanarPose  # noqa: E402
 from knowledge.building_model import Miss, SearchOutcome, Sighting  # noqa: E402
 from knowledge.commonsense import LidstoneModel, load_tuples  # noqa: E402
 from knowledge.generated import write_generated_building  # noqa: E402

@@ -51,13 +51,13 @@ os.environ.setdefault("DRAKE_ALLOW_NETWORK", "none")
 
 from pydrake.math import RigidTransform, RollPitchYaw  # noqa: E402
 
-from executive.drake.bench_support import benchmark_ik, benchmark_render, benchmark_sift  # noqa: E402
+from benchmarks.support import benchmark_ik, benchmark_render, benchmark_sift  # noqa: E402
 from executive.drake.camera import CameraFrame, capture, render_engine  # noqa: E402
 from executive.drake.object_classes import CLASSES  # noqa: E402
 from executive.drake.robot import DrakeRobot  # noqa: E402
 from executive.drake.navigation import stop_base  # noqa: E402
-from executive.robot import NARROW, SEARCH, ActionState, ObjectQuery, PlanarPose, RobotAction, Surface  # noqa: E402
-from executive.world_spec import WorldObject  # noqa: E402
+from executive.contract.robot import NARROW, SEARCH, ActionState, ObjectQuery, PlanarPose, RobotAction, Surface  # noqa: E402
+from executive.contract.world_spec import WorldObject  # noqa: E402
 from knowledge.maps import load_map  # noqa: E402
 from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size  # noqa: E402
 from knowledge.robot_profile import PR2  # noqa: E402

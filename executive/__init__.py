@@ -1,1 +1,2 @@
-"""The task executive: robot interface, its Drake implementation, the mission runner and the CLI."""
+"""The task executive, by concern: the robot contract (contract/), its Drake body (drake/), the mission runtime
+(mission/), batch experiments (batch/) and the front-ends (commands/, web/, cli.py); README, "How it is built"."""

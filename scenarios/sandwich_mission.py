@@ -9,7 +9,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # for a checkout where the project is not installed
 
-from executive.scenario_script import run_scenario_script  # noqa: E402
+from executive.mission.scenario_script import run_scenario_script  # noqa: E402
 
 if __name__ == "__main__":
     raise SystemExit(run_scenario_script(__file__, __doc__))

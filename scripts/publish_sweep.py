@@ -19,9 +19,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from executive.outcomes import DELIVERED, OUTCOMES  # noqa: E402
-from executive.campaign import RESULTS  # noqa: E402
-from executive.sweep import SUMMARY, SampleResult, SweepSummary  # noqa: E402
+from executive.batch.outcomes import DELIVERED, OUTCOMES  # noqa: E402
+from executive.batch.campaign import RESULTS  # noqa: E402
+from executive.batch.sweep import SUMMARY, SampleResult, SweepSummary  # noqa: E402
 
 
 def _without_run_dirs(summary: dict) -> dict:
@@ -33,7 +33,7 @@ def _partial_summary(sweep_dir: Path) -> tuple[dict, list[SampleResult]]:
     files = sorted((sweep_dir / RESULTS).glob("*.json"))
     if not files:
         raise SystemExit(f"{sweep_dir}: no sample has finished yet")
-    records = [json.loads(f.read_text(encoding="utf-8")) for f in files]  # the campaign's records (executive/campaign.py)
+    records = [json.loads(f.read_text(encoding="utf-8")) for f in files]  # the campaign's records (executive/batch/campaign.py)
     results = [SampleResult(**r["inputs"], **r["figures"], run_dir=r["run_dir"]) for r in records]
     started = datetime.datetime.fromisoformat(manifest["started"]).timestamp()
     wall_time = max(f.stat().st_mtime for f in files) - started
@@ -65,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
         for picture in args.sweep_dir.glob("floor-*.png"):
             shutil.copy2(picture, args.out_dir / picture.name)
     else:
-        from executive.plots import sweep_floors
+        from executive.batch.plots import sweep_floors
         from knowledge.maps import load_map
 
         record, results = _partial_summary(args.sweep_dir)

@@ -12,8 +12,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from executive.robot import ActionState, ActionUpdate, PlanarPose, RobotAction
-from executive.world_spec import WorldObject
+from executive.contract.robot import ActionState, ActionUpdate, PlanarPose, RobotAction
+from executive.contract.world_spec import WorldObject
 from knowledge.robot_profile import PR2
 from tests.small_building import small_building
 

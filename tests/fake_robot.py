@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any, Callable
 import cv2
 import numpy as np
 
-from executive.robot import (
+from executive.contract.robot import (
     ActionState,
     ActionUpdate,
     Detection,
@@ -39,7 +39,7 @@ from executive.robot import (
 from knowledge.relations import in_level
 
 if TYPE_CHECKING:
-    from executive.scenario import MissionSetup
+    from executive.mission.scenario import MissionSetup
 
 
 @dataclass

@@ -15,7 +15,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path[:0] = [str(HERE), str(HERE.parent)]
 
-import executive.runner  # noqa: E402
+import executive.mission.runner  # noqa: E402
 import fake_robot  # noqa: E402
 from executive.cli import main  # noqa: E402
 
@@ -43,6 +43,6 @@ if __name__ == "__main__":
     parser.add_argument("--advance-delay", type=float, default=0.0)
     split = sys.argv.index("--")
     options = parser.parse_args(sys.argv[1:split])
-    executive.runner.drake_robot = slow_fake(options.build_delay, options.advance_delay)
+    executive.mission.runner.drake_robot = slow_fake(options.build_delay, options.advance_delay)
     sys.argv = [sys.argv[0], *sys.argv[split + 1:]]
     raise SystemExit(main())

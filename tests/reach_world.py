@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from executive.robot import PlanarPose, Surface
+from executive.contract.robot import PlanarPose, Surface
 from knowledge.model import Furniture, Level, MapContents, Pose, Room, Size
 from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap, TypeHierarchy

@@ -9,7 +9,7 @@ from typing import Callable
 
 import pytest
 
-import executive.runner
+import executive.mission.runner
 from executive.cli import main
 from executive.run_directory import LOCK, RunDirectory
 from knowledge.maps import default_building_path
@@ -234,7 +234,7 @@ def no_simulator(monkeypatch):
     """Bad input must never reach the simulator."""
     def refuse(*args):
         raise AssertionError("the simulator was built for bad input")
-    monkeypatch.setattr(executive.runner, "drake_robot", refuse)
+    monkeypatch.setattr(executive.mission.runner, "drake_robot", refuse)
 
 
 @pytest.mark.parametrize("name", list(CASES))

@@ -6,7 +6,7 @@ import math
 import pytest
 from py_trees.common import Status
 
-from executive.robot import Detection, FailureReason, ObjectQuery, PlanarPose, Surface
+from executive.contract.robot import Detection, FailureReason, ObjectQuery, PlanarPose, Surface
 from knowledge.predicates import KnowledgeBase
 from fake_robot import FakeRobot
 from tiny_world import (DELIVERY, START, clean_blackboard, on_top, read_board, set_up, tick_until_done,  # noqa: F401

@@ -1,4 +1,4 @@
-"""Campaigns (executive/campaign.py): the store, resuming a killed sweep, refusing a mismatched resume or a
+"""Campaigns (executive/batch/campaign.py): the store, resuming a killed sweep, refusing a mismatched resume or a
 foreign store, a dying worker retried once, and the same results on Ray as on local processes."""
 from __future__ import annotations
 
@@ -15,10 +15,10 @@ from pathlib import Path
 
 import pytest
 
-import executive.runner
-from executive.campaign import (STORE, Campaign, LocalProcesses, MissionTask, RayCluster, backend_for)
+import executive.mission.runner
+from executive.batch.campaign import (STORE, Campaign, LocalProcesses, MissionTask, RayCluster, backend_for)
 from executive.cli import main
-from executive.outcomes import CRASH, OUTCOMES
+from executive.batch.outcomes import CRASH, OUTCOMES
 from fake_robot import fake_robot_factory
 from tests.drake_helpers import run_executive
 
@@ -48,14 +48,14 @@ SWEEP = ["sweep", "--object", "Cup", "--samples", "6", "--seed", "3", "--order",
 SLOW_FAKE_SWEEP = f"""
 import sys, time
 sys.path.insert(0, {str(PROJECT_ROOT / 'tests')!r})
-import executive.runner
+import executive.mission.runner
 from fake_robot import fake_robot_factory
 
 def slow_fake(setup, out_dir, meshcat):  # the tests' robot, a mission long enough to be killed in the middle
     time.sleep(1.0)
     return fake_robot_factory(setup, out_dir, meshcat)
 
-executive.runner.drake_robot = slow_fake
+executive.mission.runner.drake_robot = slow_fake
 from executive.cli import main
 raise SystemExit(main(sys.argv[1:]))
 """
@@ -82,7 +82,7 @@ def test_a_sweep_killed_half_way_resumes_to_the_same_results(tmp_path, monkeypat
     finished_report = killed / done[0][0] / "report.json"
     before = finished_report.stat().st_mtime_ns
 
-    monkeypatch.setattr(executive.runner, "drake_robot", fake_robot_factory)
+    monkeypatch.setattr(executive.mission.runner, "drake_robot", fake_robot_factory)
     assert main([*SWEEP, "--workers", "2", "--out", str(killed), "--resume"]) == 0
     whole = tmp_path / "whole"
     assert main([*SWEEP, "--workers", "1", "--out", str(whole)]) == 0
@@ -103,7 +103,7 @@ def test_a_sweep_killed_half_way_resumes_to_the_same_results(tmp_path, monkeypat
 def finished_fake_sweep(tmp_path_factory):
     out = tmp_path_factory.mktemp("finished") / "sweep"
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(executive.runner, "drake_robot", fake_robot_factory)
+        patch.setattr(executive.mission.runner, "drake_robot", fake_robot_factory)
         assert main(["sweep", "--object", "Cup", "--samples", "2", "--seed", "1", "--order", "oracle",
                      "--out", str(out)]) == 0
     return out
@@ -112,7 +112,7 @@ def finished_fake_sweep(tmp_path_factory):
 @pytest.fixture
 def fake_sweep(finished_fake_sweep, tmp_path, monkeypatch):
     """A finished two-sample sweep of the tests' robot, a copy of its own for each test."""
-    monkeypatch.setattr(executive.runner, "drake_robot", fake_robot_factory)
+    monkeypatch.setattr(executive.mission.runner, "drake_robot", fake_robot_factory)
     return Path(shutil.copytree(finished_fake_sweep, tmp_path / "sweep", symlinks=True))
 
 
@@ -172,7 +172,7 @@ def test_without_resume_an_earlier_campaign_is_replaced(fake_sweep):
 def test_eval_sim_is_a_campaign_too(tmp_path, monkeypatch, capsys):
     """`eval --sim` on the tests' robot: a resume runs nothing again and gives the same figures; another --seed
     is refused."""
-    monkeypatch.setattr(executive.runner, "drake_robot", fake_robot_factory)
+    monkeypatch.setattr(executive.mission.runner, "drake_robot", fake_robot_factory)
     args = ["eval", "--object", "Cup", "--robot-floor", "3", "--robot-xy", "3.75,3.5", "--trials", "20", "--sim", "2",
             "--strategies", "paper-eu,oracle", "--format", "json", "--sim-out", str(tmp_path)]
     assert main(args) == 0

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 pytest.importorskip("pydrake")
-from executive.robot import ActionState, FailureReason, ObjectQuery, PlanarPose  # noqa: E402
-from executive.world_spec import WorldObject  # noqa: E402
+from executive.contract.robot import ActionState, FailureReason, ObjectQuery, PlanarPose  # noqa: E402
+from executive.contract.world_spec import WorldObject  # noqa: E402
 from tests.drake_helpers import assert_carried_inside_the_footprint, make_robot, run, run_in_child  # noqa: E402
 from tests.small_building import STOREY, TABLE_TOP  # noqa: E402
 
@@ -68,7 +68,7 @@ def test_carried_cup_moves_with_the_robot_across_floors_and_is_put_down(tmp_path
 
 def test_grasp_of_an_empty_spot_fails_and_place_needs_something_held(tmp_path):
     robot = make_robot(tmp_path, IN_FRONT, [WorldObject("cup-orbit", "Cup", (2.6, 7.3, TABLE_TOP), logo="orbit")])
-    from executive.robot import Detection
+    from executive.contract.robot import Detection
 
     ghost = Detection("Cup", 1.0, (3.0, 6.6, TABLE_TOP + 0.065))  # nothing is there
     planned = run(robot.plan_grasp(ghost))
@@ -82,7 +82,7 @@ def test_grasp_of_an_empty_spot_fails_and_place_needs_something_held(tmp_path):
 
 def test_object_out_of_reach_is_unreachable(tmp_path):
     robot = make_robot(tmp_path, IN_FRONT)
-    from executive.robot import Detection
+    from executive.contract.robot import Detection
 
     far = Detection("Cup", 1.0, (3.0, 8.9, TABLE_TOP + 0.065))  # 3 m ahead
     update = run(robot.plan_grasp(far))

@@ -28,7 +28,7 @@ def test_building_the_parser_for_help_imports_none_of_the_heavy_modules():
 
 
 def test_campaigns_import_ray_only_when_asked_to():
-    loaded = top_level_modules_after("import executive.commands.sweep, executive.commands.eval, executive.sim_eval")
+    loaded = top_level_modules_after("import executive.commands.sweep, executive.commands.eval, executive.batch.sim_eval")
     assert "ray" not in loaded
 
 

@@ -14,7 +14,7 @@ from pydrake.systems.framework import DiagramBuilder  # noqa: E402
 
 from executive.drake.models import ModelError, add_pr2  # noqa: E402
 from executive.drake.world import build_world  # noqa: E402
-from executive.world_spec import WorldObject  # noqa: E402
+from executive.contract.world_spec import WorldObject  # noqa: E402
 from tests.small_building import small_building  # noqa: E402
 
 pytestmark = pytest.mark.drake

@@ -6,7 +6,7 @@ import json
 import pytest
 from fake_robot import fake_robot_factory
 
-import executive.runner
+import executive.mission.runner
 from executive.cli import main
 from knowledge.search_strategies import STRATEGY_NAMES
 
@@ -122,7 +122,7 @@ def test_eng2_with_the_omics_table(capsys, eng2_map_path, omics_2011_path):
 
 def test_sim_runs_missions_and_reports_the_same_figures(capsys, tmp_path, monkeypatch):
     """--sim plumbing on the tests' fake robot (the Drake run is the same code with the real robot)."""
-    monkeypatch.setattr(executive.runner, "drake_robot", fake_robot_factory)
+    monkeypatch.setattr(executive.mission.runner, "drake_robot", fake_robot_factory)
     rows = run_json(capsys, "--object", "Cup", *DEFAULT_START, "--trials", "50", "--sim", "2", "--workers", "1",
                     "--sim-out", str(tmp_path), "--strategies", "paper-eu,optimal,oracle")
     simulated = [row for row in rows if row.get("source") == "simulation"]

@@ -19,8 +19,8 @@ from xml.parsers import expat
 import pytest
 
 from executive.run_directory import LOCK, MANIFEST
-from executive.runner import run_mission
-from executive.scenario import load_scenario
+from executive.mission.runner import run_mission
+from executive.mission.scenario import load_scenario
 from fake_robot import fake_robot_factory
 from tiny_world import clean_blackboard  # noqa: F401
 

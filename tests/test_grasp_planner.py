@@ -7,10 +7,10 @@ import time
 import numpy as np
 import pytest
 
-from executive.drake.bench_support import benchmark_table, reachable_cup_positions
+from benchmarks.support import benchmark_table, reachable_cup_positions
 from executive.drake.grasp_planner import GraspPlanner, HeldShape
 from executive.drake.object_classes import TOP, object_class
-from executive.robot import FailureReason
+from executive.contract.robot import FailureReason
 from knowledge.model import Pose, Size
 from knowledge.robot_profile import PR2
 

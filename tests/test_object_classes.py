@@ -10,7 +10,7 @@ import pytest
 
 from executive.drake.object_classes import CLASSES, SIDE, TOP, detected_classes, object_class, up_in_tool
 from executive.drake.object_models import ObjectModelError
-from executive.world_spec import WorldObject
+from executive.contract.world_spec import WorldObject
 from knowledge.ontology import CLASS_PARENTS
 from tests.drake_helpers import EVERY_CLASS_ON_A_TABLE as OBJECTS, TABLETOP_HEIGHT as TABLE_TOP
 
@@ -62,7 +62,7 @@ def test_flat_and_knobbed_classes_are_grasped_from_above_upright():
 
 @pytest.fixture(scope="module")
 def scene():
-    from executive.drake import bench_support
+    from benchmarks import support as bench_support
 
     assert bench_support.TABLE_TOP == TABLE_TOP
     return bench_support.build_tabletop_scene(OBJECTS)
@@ -87,8 +87,8 @@ def test_each_class_is_found_where_it_stands_and_no_other_is_taken_for_it(scene,
     """All six classes on one table, seen from 0.9 to 2.1 m (at 2.1 m the bowl measured too small before its size
     was judged with a pixel's slack): a query finds the objects of its class (and, for Cup, the mug, which is a
     Cup) within 2 cm of where they stand, and nothing else: the others are not mistaken for it."""
-    from executive.drake.bench_support import head_view
-    from executive.robot import SEARCH, ObjectQuery
+    from benchmarks.support import head_view
+    from executive.contract.robot import SEARCH, ObjectQuery
 
     scene.point_camera(head_view((0.9, 0.0, TABLE_TOP + 0.06), distance, azimuth=azimuth))
     frame = scene.capture(SEARCH)
@@ -112,9 +112,9 @@ def _half_turn_apart(a: float, b: float) -> float:
 @pytest.mark.drake
 def test_a_class_coloured_box_of_the_wrong_shape_is_not_the_class(perceiver):
     """Shape, not colour alone: boxes in each new class's glaze, a hand's size, are no objects of the class."""
-    from executive.drake import bench_support, kitchenware_detectors as kd, kitchenware_models as km
-    from executive.drake.bench_support import head_view
-    from executive.robot import SEARCH, ObjectQuery
+    from benchmarks import support as bench_support, kitchenware_detectors as kd, kitchenware_models as km
+    from benchmarks.support import head_view
+    from executive.contract.robot import SEARCH, ObjectQuery
     from knowledge.model import Pose, Size
 
     glazes = {"DrinkingMug": km.MUG.glaze_rgb, "Bowl-Eating": km.BOWL.glaze_rgb, "Kettle": km.KETTLE.glaze_rgb,
@@ -141,7 +141,7 @@ def test_the_grasp_ik_holds_each_class_its_own_way(name):
     the heading its detector measured."""
     from pydrake.math import RollPitchYaw, RotationMatrix
 
-    from executive.drake import bench_support
+    from benchmarks import support as bench_support
     from executive.drake.grasp_planner import GraspPlanner
 
     planner = GraspPlanner(seed=0)

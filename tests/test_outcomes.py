@@ -1,4 +1,4 @@
-"""The outcome classes of a mission report (executive/outcomes.py), on reports the runner really wrote: from
+"""The outcome classes of a mission report (executive/batch/outcomes.py), on reports the runner really wrote: from
 Drake missions of the placement sweep (tests/data/reports/, with what happened in each), and from the runner
 with the fake robot for the ways a mission stops that Drake runs rarely show (budget, crash, scripted
 navigation and elevator failures)."""
@@ -10,11 +10,11 @@ from pathlib import Path
 
 import pytest
 
-from executive.outcomes import (BLOCKED, BUDGET, CRASH, DELIVERED, ELEVATOR, NO_PATH, NOT_DETECTED, OUTCOMES,
+from executive.batch.outcomes import (BLOCKED, BUDGET, CRASH, DELIVERED, ELEVATOR, NO_PATH, NOT_DETECTED, OUTCOMES,
                                 UNREACHABLE, classify)
-from executive.robot import FailureReason
-from executive.runner import run_mission
-from executive.scenario import load_scenario
+from executive.contract.robot import FailureReason
+from executive.mission.runner import run_mission
+from executive.mission.scenario import load_scenario
 from fake_robot import fake_robot_factory
 from tiny_world import clean_blackboard  # noqa: F401
 

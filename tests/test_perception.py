@@ -15,8 +15,8 @@ import pytest
 from executive.drake.object_classes import object_model_sdf
 from executive.drake.object_models import CUP, SANDWICH, TEXTURE_DIR, ObjectModelError
 from executive.drake.perception import PerceptionError, Perceiver
-from executive.robot import ObjectQuery
-from executive.world_spec import WorldObject
+from executive.contract.robot import ObjectQuery
+from executive.contract.world_spec import WorldObject
 
 LOGOS = ("orbit", "stripes", "chevron")
 
@@ -116,14 +116,14 @@ def _centre(obj: WorldObject) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def scene():
-    from executive.drake import bench_support
+    from benchmarks import support as bench_support
 
     assert bench_support.TABLE_TOP == TABLE_TOP
     return bench_support.build_tabletop_scene([ORBIT_CUP, STRIPES_CUP, SANDWICH_OBJ])
 
 
 def _look(scene, distance: float, target=(0.78, 0.05, TABLE_TOP + 0.06), azimuth: float = 0.0):
-    from executive.drake.bench_support import head_view
+    from benchmarks.support import head_view
 
     scene.point_camera(head_view(target, distance, azimuth=azimuth))
     return scene.capture()
@@ -173,7 +173,7 @@ def test_cups_without_a_logo_query_come_with_their_logos(perceiver: Perceiver, s
 @pytest.mark.parametrize("elevation_deg", [40, 80])
 def test_finds_the_sandwich_and_only_the_sandwich(perceiver: Perceiver, scene, tmp_path: Path,
                                                   elevation_deg: int) -> None:
-    from executive.drake.bench_support import head_view
+    from benchmarks.support import head_view
 
     scene.point_camera(head_view((0.72, 0.15, TABLE_TOP + 0.03), 0.8, elevation=math.radians(elevation_deg)))
     frame = scene.capture()
@@ -198,7 +198,7 @@ def test_finds_a_sandwich_far_along_a_counter_and_no_decoy(perceiver: Perceiver,
     obliquely that the camera-borne light leaves its top face darker than the bread band. Beside it:
     a box of the sandwich's footprint and thickness in a dark tan of the bread's hue (only unshading
     tells it from bread in shadow), a pale bread-coloured tray (too large) and block (too thick)."""
-    from executive.drake.bench_support import build_tabletop_scene, head_view
+    from benchmarks.support import build_tabletop_scene, head_view
     from executive.drake.camera import look_at
     from knowledge.model import Pose, Size
 
@@ -244,7 +244,7 @@ def test_a_far_view_is_too_coarse_for_logos_but_still_sees_cups(perceiver: Perce
 @pytest.mark.drake
 def test_blue_boxes_are_no_cups_and_a_plain_cup_has_no_logo(perceiver: Perceiver) -> None:
     """The PR2's arms are painted in a blue close to the cups' glaze; a cup must also be round."""
-    from executive.drake.bench_support import build_tabletop_scene, head_view
+    from benchmarks.support import build_tabletop_scene, head_view
     from knowledge.model import Pose, Size
 
     arm_blue = (0.2, 0.35, 0.75, 1.0)
@@ -262,7 +262,7 @@ def test_blue_boxes_are_no_cups_and_a_plain_cup_has_no_logo(perceiver: Perceiver
 @pytest.mark.drake
 def test_three_cups_in_a_row_are_three_cups(perceiver: Perceiver) -> None:
     """Slivers of glaze between two labels must not glue neighbouring cups into one."""
-    from executive.drake.bench_support import build_tabletop_scene, head_view
+    from benchmarks.support import build_tabletop_scene, head_view
 
     row = [WorldObject(f"cup_{logo}", "Cup", (0.8, y, TABLE_TOP), 2.36, logo)
            for logo, y in zip(LOGOS, (-0.12, 0.0, 0.12))]
@@ -314,7 +314,7 @@ def test_cups_and_sandwiches_rest_still_on_a_table() -> None:
 def test_a_cup_the_image_border_cuts_is_reported_cut_not_detected(perceiver: Perceiver, scene) -> None:
     """Its size measured on the part in view would be wrong: the detector reports where the cut region is
     (its 3-D centroid from depth) instead, for the robot to look again."""
-    from executive.drake.bench_support import head_view
+    from benchmarks.support import head_view
     from executive.drake.camera import NARROW_CAMERA
 
     centre, K = _centre(ORBIT_CUP), NARROW_CAMERA.intrinsics().K

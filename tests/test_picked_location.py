@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from executive.errors import InputError
-from executive.runner import run_mission
-from executive.scenario import load_scenario
+from executive.mission.runner import run_mission
+from executive.mission.scenario import load_scenario
 from fake_robot import fake_robot_factory
 from tiny_world import clean_blackboard  # noqa: F401
 from trees.picked import PICKED

@@ -5,8 +5,8 @@ from pathlib import Path
 
 import pytest
 
-from executive.runner import run_mission
-from executive.scenario import load_scenario
+from executive.mission.runner import run_mission
+from executive.mission.scenario import load_scenario
 from tiny_world import clean_blackboard  # noqa: F401
 
 REGRESSIONS = Path(__file__).resolve().parents[1] / "docs" / "sweeps" / "regressions"

@@ -71,7 +71,7 @@ def test_a_forked_child_renders_on_its_parent_s_display(tmp_path):
 
 def fork_after_gl(out: Path) -> None:
     """Make a Gl scene, fork, and in the child make another: write what the child reports."""
-    from executive.drake import bench_support
+    from benchmarks import support as bench_support
 
     bench_support.build_tabletop_scene([]).capture()
     reader, writer = os.pipe()
@@ -141,7 +141,7 @@ CAMERAS = ("search", "narrow")
 
 def render_views(out: Path) -> None:
     """Each view of OBJECTS through each head camera, rendered by this process's engine, saved to the .npz `out`."""
-    from executive.drake import bench_support
+    from benchmarks import support as bench_support
 
     scene = bench_support.build_tabletop_scene(OBJECTS)
     frames = {}
@@ -187,7 +187,7 @@ def test_gl_and_vtk_render_a_scene_alike(frames, view, camera):
 def test_the_detectors_find_the_same_objects_on_either_engine_s_images(frames, view):
     from executive.drake.object_classes import CLASSES
     from executive.drake.perception import Perceiver
-    from executive.robot import ObjectQuery
+    from executive.contract.robot import ObjectQuery
 
     perceiver = Perceiver()
     key = f"{view}_search"

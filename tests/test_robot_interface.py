@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 
-from executive.robot import Detection, Surface, merge_detections
+from executive.contract.robot import Detection, Surface, merge_detections
 
 
 def test_an_object_seen_in_two_images_is_one_detection_with_the_better_logo_evidence():

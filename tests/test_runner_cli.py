@@ -10,12 +10,12 @@ from pathlib import Path
 
 import pytest
 
-import executive.runner
+import executive.mission.runner
 from executive.cli import main
-from executive.robot import FailureReason
+from executive.contract.robot import FailureReason
 from executive.run_directory import RunDirectoryError
-from executive.runner import run_mission
-from executive.scenario import ScenarioError, load_scenario, open_knowledge, resolve
+from executive.mission.runner import run_mission
+from executive.mission.scenario import ScenarioError, load_scenario, open_knowledge, resolve
 from executive.stop_signals import StopRequested
 from fake_robot import fake_robot_factory
 from knowledge.experience import ExperienceStore
@@ -28,7 +28,7 @@ SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 @pytest.fixture
 def fake_drake(monkeypatch):
     """The CLI's default robot replaced by the fake, so `run` runs in a second."""
-    monkeypatch.setattr(executive.runner, "drake_robot", fake_robot_factory)
+    monkeypatch.setattr(executive.mission.runner, "drake_robot", fake_robot_factory)
 
 
 def write(tmp_path: Path, text: str) -> Path:

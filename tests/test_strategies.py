@@ -9,7 +9,7 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
-from executive.robot import FailureReason, PlanarPose
+from executive.contract.robot import FailureReason, PlanarPose
 from fake_robot import FakeRobot
 from tiny_world import (START, clean_blackboard, corridor_kb, on_top, read_board, set_up, tick_until_done,  # noqa: F401
                         tiny_kb, write_board)
@@ -228,8 +228,8 @@ def test_unknown_order_in_a_scenario_is_one_line_with_file_line_and_exit_2(tmp_p
 def test_order_option_reaches_the_tree_report_and_events(tmp_path, monkeypatch):
     import json
     from pathlib import Path
-    from executive.runner import run_mission
-    from executive.scenario import load_scenario
+    from executive.mission.runner import run_mission
+    from executive.mission.scenario import load_scenario
     from fake_robot import fake_robot_factory
     scenarios = Path(__file__).resolve().parents[1] / "scenarios"
     report = run_mission(load_scenario(scenarios / "sandwich_mission.yaml"), tmp_path, order="optimal",

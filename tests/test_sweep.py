@@ -13,8 +13,8 @@ import yaml
 from executive.cli import main
 from executive.commands.sweep import settings_from
 from executive.cli import build_parser
-from executive.outcomes import CRASH, DELIVERED, OUTCOMES
-from executive.sweep import SweepSettings, run_sweep, sample_directory
+from executive.batch.outcomes import CRASH, DELIVERED, OUTCOMES
+from executive.batch.sweep import SweepSettings, run_sweep, sample_directory
 from fake_robot import fake_robot_factory
 from knowledge.maps import load_map
 from knowledge.placement import PlacementSampler

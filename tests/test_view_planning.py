@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 pytest.importorskip("pydrake")
-from executive.robot import ActionState, ObjectQuery, PlanarPose, Surface  # noqa: E402
-from executive.world_spec import WorldObject  # noqa: E402
+from executive.contract.robot import ActionState, ObjectQuery, PlanarPose, Surface  # noqa: E402
+from executive.contract.world_spec import WorldObject  # noqa: E402
 from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size  # noqa: E402
 from knowledge.robot_profile import PR2  # noqa: E402
 from knowledge.semantic_map import SemanticMap, TypeHierarchy  # noqa: E402
@@ -249,7 +249,7 @@ def test_a_logo_within_reading_distance_takes_one_narrow_image_and_the_wide_one_
     beside the cup, which puts it wholly outside the narrow image and whole inside the wide one, the narrow
     image shows nothing, the search camera finds the cup and a narrow look at it reads the logo."""
     from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA
-    from executive.robot import NARROW, SEARCH
+    from executive.contract.robot import NARROW, SEARCH
     from tests.small_building import TABLE_TOP
 
     cup = WorldObject("cup", "Cup", (3.0, 6.6, TABLE_TOP), 0.0, "orbit")

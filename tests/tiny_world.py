@@ -14,7 +14,7 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
-from executive.robot import PlanarPose, Surface
+from executive.contract.robot import PlanarPose, Surface
 from knowledge.commonsense import LidstoneModel, LocationTuple
 from knowledge.experience import ExperienceStore
 from knowledge.location_model import LocationModel

@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from executive.scenario import MissionSetup
+from executive.mission.scenario import MissionSetup
 from executive.web.app import ServeConfig, create_app
 from executive.web.missions import WorldSource
 from fake_robot import FakeRobot, fake_robot_factory

@@ -1,6 +1,6 @@
 """Computations that may outlast a tick, run outside update(): a worker thread behind a non-blocking handle.
 
-As with a robot action (executive/robot.py::RobotAction), a leaf starts the work in initialise() or
+As with a robot action (executive/contract/robot.py::RobotAction), a leaf starts the work in initialise() or
 update(), polls it in update() (RUNNING while it goes on, never waiting longer than TICK_BUDGET) and
 cancels it in terminate(), so the tree keeps ticking meanwhile. The work gets a `cancelled()` callable
 to ask now and then; a cancelled task's result is dropped.

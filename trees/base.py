@@ -11,7 +11,7 @@ from typing import Any, Iterable
 import py_trees
 from py_trees.common import Access, Status
 
-from executive.robot import ActionState, ActionUpdate, RobotAction
+from executive.contract.robot import ActionState, ActionUpdate, RobotAction
 from trees import blackboard_keys as keys
 from trees.context import MissingContextError, MissionContext
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from executive.robot import Detection, LookTarget, PlanarPose, Surface
+from executive.contract.robot import Detection, LookTarget, PlanarPose, Surface
 
 NAMESPACE = "/mission"
 

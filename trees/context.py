@@ -9,7 +9,7 @@ import time
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Callable, Protocol
 
-from executive.robot import Robot
+from executive.contract.robot import Robot
 from knowledge.semantic_map import SemanticMap
 
 if TYPE_CHECKING:

@@ -12,7 +12,7 @@ from typing import Sequence
 import py_trees
 from py_trees.common import Access, Status
 
-from executive.robot import Detection, FailureReason
+from executive.contract.robot import Detection, FailureReason
 from knowledge.building_model import SearchOutcome, Sighting
 from trees import blackboard_keys as keys
 from trees.base import UsesContext

@@ -20,7 +20,7 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
-from executive.robot import ActionUpdate, FailureReason, GraspPlan, PlanarPose, RobotAction, Surface
+from executive.contract.robot import ActionUpdate, FailureReason, GraspPlan, PlanarPose, RobotAction, Surface
 from knowledge.model import Furniture
 from knowledge.relations import SUPPORT_ABOVE, SUPPORT_BELOW
 from knowledge.robot_profile import PR2

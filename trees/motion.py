@@ -7,7 +7,7 @@ from __future__ import annotations
 import py_trees
 from py_trees.common import Status
 
-from executive.robot import FailureReason, PlanarPose, RobotAction
+from executive.contract.robot import FailureReason, PlanarPose, RobotAction
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
 

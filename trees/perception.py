@@ -6,7 +6,7 @@ import math
 
 from py_trees.common import Status
 
-from executive.robot import (ActionUpdate, Detection, FailureReason, LookTarget, ObjectQuery, PerceptionResult,
+from executive.contract.robot import (ActionUpdate, Detection, FailureReason, LookTarget, ObjectQuery, PerceptionResult,
                              PlanarPose, RobotAction, Surface, merge_detections)
 from knowledge.model import ObjectInstance, Pose, Size
 from knowledge.robot_profile import PR2

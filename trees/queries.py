@@ -17,7 +17,7 @@ from typing import Callable, Collection, Mapping
 
 from py_trees.common import Status
 
-from executive.robot import LookTarget, PlanarPose, Surface
+from executive.contract.robot import LookTarget, PlanarPose, Surface
 from knowledge.evaluation import EvaluationError, PlannedVisit, plan_request, visit_beliefs, visit_request
 from knowledge.model import Furniture, ObjectInstance, Place
 from knowledge.path_cost import RobotLocation

@@ -29,7 +29,7 @@ from typing import Callable, Iterator, Sequence
 import py_trees
 from py_trees.common import Access, Status
 
-from executive.robot import FailureReason
+from executive.contract.robot import FailureReason
 from trees import blackboard_keys as keys
 from trees.background import budget_left
 from trees.base import ContextLeaf, UsesContext

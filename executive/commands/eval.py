@@ -160,7 +160,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def run_simulation(args: argparse.Namespace, evaluator: Evaluator, evaluation: Evaluation) -> list[StrategyResult]:
-    from executive import sim_eval  # the runner pulls in py_trees and, per mission, Drake
+    from executive.batch import sim_eval  # the runner pulls in py_trees and, per mission, Drake
 
     try:
         truth = resolve_truth(args.truth, evaluator)

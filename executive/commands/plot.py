@@ -55,7 +55,7 @@ def _check_out(path: Path) -> None:
 
 def _plots():
     """The plotting module, imported only to draw (matplotlib takes a third of a second to import)."""
-    from executive import plots
+    from executive.batch import plots
 
     return plots
 

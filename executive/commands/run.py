@@ -14,8 +14,8 @@ from pathlib import Path
 
 from executive.cli import SUBCOMMANDS
 from executive.errors import EXIT_MISSION_FAILED, EXIT_OK, InputError
-from executive.runner import run_mission
-from executive.scenario import ScenarioError, load_scenario
+from executive.mission.runner import run_mission
+from executive.mission.scenario import ScenarioError, load_scenario
 from trees.queries import ORDER_NAMES
 from trees.strategies import STRATEGIES
 

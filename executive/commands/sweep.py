@@ -19,7 +19,7 @@ from executive.cli import SUBCOMMANDS
 from executive.commands.campaign_options import add_campaign_arguments
 from executive.commands.knowledge_options import INPUT_ERRORS
 from executive.errors import InputError
-from executive.sweep import SweepSettings, run_sweep
+from executive.batch.sweep import SweepSettings, run_sweep
 from knowledge.placement import Outline, PlacementError, PlacementSampler
 from knowledge.predicates import KnowledgeBase
 from knowledge.semantic_map import UnknownTermError

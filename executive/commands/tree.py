@@ -10,8 +10,8 @@ from executive.cli import SUBCOMMANDS
 from executive.commands.run import add_mission_arguments
 from executive.errors import EXIT_OK, InputError
 from executive.run_directory import RunDirectory
-from executive.runner import dump_trees, tree_files
-from executive.scenario import ScenarioError, load_scenario, open_knowledge, resolve
+from executive.mission.runner import dump_trees, tree_files
+from executive.mission.scenario import ScenarioError, load_scenario, open_knowledge, resolve
 
 TREES_KIND = "trees"
 

@@ -11,7 +11,7 @@ import logging
 from typing import Callable, Collection, Generator, Mapping, TypeVar
 
 from executive.drake.simulation import Simulation
-from executive.robot import ActionState, ActionUpdate, FailureReason, RobotAction
+from executive.contract.robot import ActionState, ActionUpdate, FailureReason, RobotAction
 
 LOG = logging.getLogger(__name__)
 

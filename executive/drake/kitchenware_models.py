@@ -25,7 +25,7 @@ import numpy as np
 
 from executive.drake.object_models import (PROXIMITY, BodyModel, cylinder_collision, cylinder_inertial, feet,
                                            inertia_xml, mesh_visual, model_cache_dir, tripod)
-from executive.world_spec import WorldObject
+from executive.contract.world_spec import WorldObject
 
 RGB = tuple[int, int, int]
 _SEGMENTS = 48

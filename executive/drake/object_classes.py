@@ -33,7 +33,7 @@ from executive.drake import kitchenware_models as km
 from executive.drake.object_models import (CUP, SANDWICH, BodyModel, ObjectExtent, ObjectModelError, cup_body,
                                            sandwich_body, wedge_corners)
 from executive.drake.perception import Perceiver
-from executive.world_spec import WorldObject
+from executive.contract.world_spec import WorldObject
 from knowledge.ontology import CLASS_PARENTS
 from knowledge.robot_profile import PR2
 

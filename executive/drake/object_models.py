@@ -21,7 +21,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from executive.world_spec import WorldObject
+from executive.contract.world_spec import WorldObject
 from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)

@@ -24,7 +24,7 @@ import cv2
 import numpy as np
 
 from executive.drake.object_models import CUP, SANDWICH, TEXTURE_DIR
-from executive.robot import Detection, ObjectQuery
+from executive.contract.robot import Detection, ObjectQuery
 
 if TYPE_CHECKING:  # perception itself needs only OpenCV and numpy
     from pydrake.math import RigidTransform

@@ -31,7 +31,7 @@ from executive.drake.object_models import ObjectExtent
 from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner
 from executive.drake.world import TUCK
-from executive.robot import (
+from executive.contract.robot import (
     MERGE_RADIUS,
     NARROW,
     SEARCH,
@@ -51,8 +51,8 @@ from executive.robot import (
     View,
     merge_detections,
 )
-from executive.stance import SideStances, StanceCandidate, shoulder_xy, stance_candidates
-from executive.world_spec import WorldObject
+from executive.drake.stance import SideStances, StanceCandidate, shoulder_xy, stance_candidates
+from executive.contract.world_spec import WorldObject
 from knowledge.building_geometry import WallSegment, level_geometry, obstacles_near
 from knowledge.model import Pose, Size
 from knowledge.occupancy_grid import OccupancyGrid

@@ -46,7 +46,7 @@ from pydrake.systems.sensors import RgbdSensor
 
 from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA, add_head_camera, add_renderer
 from executive.drake.world import World, build_world, initial_constraint_status, set_initial_state
-from executive.world_spec import WorldObject
+from executive.contract.world_spec import WorldObject
 from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)

@@ -32,7 +32,7 @@ from pydrake.systems.framework import Context
 
 from executive.drake.camera import CameraIntrinsics
 from executive.drake.object_models import ObjectExtent
-from executive.robot import Surface
+from executive.contract.robot import Surface
 
 TORSO_HEIGHTS = 5  # heights tried across the torso's travel (its ends included) when the current one falls short
 

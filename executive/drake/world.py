@@ -35,7 +35,7 @@ from pydrake.multibody.tree import (
 
 from executive.drake.models import add_arm_collision, add_pr2, make_parser
 from executive.drake.object_classes import object_class, object_model_sdf
-from executive.world_spec import WorldObject
+from executive.contract.world_spec import WorldObject
 from knowledge.building_geometry import SLAB_THICKNESS, LevelGeometry, Rect, elevator_rect, level_geometry
 from knowledge.semantic_map import SemanticMap
 

@@ -34,7 +34,7 @@ from starlette.routing import Mount, Route
 from starlette.staticfiles import StaticFiles
 
 from executive.errors import InputError
-from executive.runner import RobotFactory
+from executive.mission.runner import RobotFactory
 from executive.web.appearance import ClassImages, InstanceImages
 from executive.web.floor_plan import floor_plan_svg
 from executive.web.locations import USER_ORDERS, Location, UnknownObjectTermError
@@ -366,7 +366,7 @@ async def _http_error(request: Request, error: Exception) -> Response:
 
 def create_app(config: ServeConfig) -> Starlette:
     """The application; the world is loaded (and checked: InputError for bad input) before it is returned."""
-    from executive.scenario import ScenarioError
+    from executive.mission.scenario import ScenarioError
 
     config.runs_dir.mkdir(parents=True, exist_ok=True)
     try:

@@ -12,7 +12,7 @@ import difflib
 from dataclasses import asdict, dataclass
 from typing import Any, cast
 
-from executive.robot import PlanarPose, Robot
+from executive.contract.robot import PlanarPose, Robot
 from knowledge.model import ObjectInstance
 from knowledge.predicates import KnowledgeBase
 from knowledge.search_strategies import ORACLE

@@ -1,6 +1,6 @@
 """Missions of the web server: one at a time, each in a child process, its events fanned out to the browsers.
 
-A mission runs `executive.runner.run_mission` in a process of its own (forked from a forkserver that has the
+A mission runs `executive.mission.runner.run_mission` in a process of its own (forked from a forkserver that has the
 runner imported, so it starts in a fraction of a second with a main thread of its own): a crash, a signal or a
 hung simulation there never takes the server down. The child sends every event of the runner's listener hook
 (and the progress records) through a pipe; a reader thread in the server hands them to the event loop, which
@@ -26,9 +26,9 @@ from pathlib import Path
 from typing import Any, Callable, Literal
 
 from executive.errors import InputError
-from executive.robot import Robot
-from executive.runner import RobotFactory, drake_robot, run_mission
-from executive.scenario import MissionSetup, Scenario, ScenarioError, load_scenario
+from executive.contract.robot import Robot
+from executive.mission.runner import RobotFactory, drake_robot, run_mission
+from executive.mission.scenario import MissionSetup, Scenario, ScenarioError, load_scenario
 from executive.stop_signals import StopRequested
 from trees.blackboard_keys import Task
 
@@ -38,7 +38,7 @@ State = Literal["queued", "running", "succeeded", "failed"]
 FINISHED: tuple[State, ...] = ("succeeded", "failed")
 RUN_NAME = re.compile(r"^(\d{4,})-[a-z0-9-]+$")  # a mission's run folder: sequence number and object
 STOP_GRACE = 20.0  # seconds a stopped mission has to write its report before it is killed
-FORKSERVER_PRELOAD = ["executive.runner", "executive.web.missions"]
+FORKSERVER_PRELOAD = ["executive.mission.runner", "executive.web.missions"]
 
 
 @dataclass(frozen=True)

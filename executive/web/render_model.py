@@ -15,7 +15,7 @@ import cv2
 import numpy as np
 
 from executive.drake.object_classes import object_model_sdf
-from executive.world_spec import WorldObject
+from executive.contract.world_spec import WorldObject
 
 IMAGE_SIZE = 240  # pixels, square
 FOV_Y = math.radians(30.0)

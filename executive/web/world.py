@@ -13,8 +13,8 @@ from typing import Any
 
 import py_trees
 
-from executive.robot import PlanarPose
-from executive.scenario import MissionSetup, check_location, open_experience, resolve
+from executive.contract.robot import PlanarPose
+from executive.mission.scenario import MissionSetup, check_location, open_experience, resolve
 from executive.web.locations import Location, possible_locations, resolve_object
 from executive.web.missions import WorldSource
 from knowledge.predicates import KnowledgeBase

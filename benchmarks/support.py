@@ -29,8 +29,8 @@ from executive.drake.models import make_parser
 from executive.drake.object_classes import object_model_sdf
 from executive.drake.object_models import CUP
 from executive.drake.perception import Perceiver
-from executive.robot import NARROW, SEARCH, ObjectQuery
-from executive.world_spec import WorldObject
+from executive.contract.robot import NARROW, SEARCH, ObjectQuery
+from executive.contract.world_spec import WorldObject
 from knowledge.model import Pose, Size
 
 TABLE_TOP = 0.75

@@ -44,8 +44,8 @@ from typing import Any
 import yaml
 
 from executive.errors import InputError
-from executive.robot import PlanarPose, Surface
-from executive.world_spec import WorldObject
+from executive.contract.robot import PlanarPose, Surface
+from executive.contract.world_spec import WorldObject
 from knowledge.building_geometry import level_geometry
 from knowledge.commonsense import CommonsenseFormatError
 from knowledge.experience import ExperienceStoreError

@@ -1,6 +1,6 @@
 """What became of a mission, in one word: the classes the placement sweep counts.
 
-`classify(report)` reads a mission report (executive.runner.MissionReport, or report.json as a dict)
+`classify(report)` reads a mission report (executive.mission.runner.MissionReport, or report.json as a dict)
 and names the class of its outcome together with the failure that decided it:
 
     delivered      the object was put down at the delivery point
@@ -25,7 +25,7 @@ import re
 from dataclasses import dataclass
 from typing import Any, Iterable, Mapping
 
-from executive.robot import FailureReason
+from executive.contract.robot import FailureReason
 
 DELIVERED = "delivered"
 NOT_DETECTED = "not detected"
@@ -53,7 +53,7 @@ REASON_CLASSES: dict[str, str] = {
     "no candidates": NO_PATH,  # trees/queries.py::RankCandidates: no location to search that the robot can reach
 }
 _LOOKED_IN_VAIN = {reason for reason, outcome in REASON_CLASSES.items() if outcome == NOT_DETECTED}
-# How the runner words a mission it stopped (executive/runner.py::_tick_to_end).
+# How the runner words a mission it stopped (executive/mission/runner.py::_tick_to_end).
 _STOPPED = ((re.compile(r"^budget exhausted"), BUDGET), (re.compile(r"^(error at tick|interrupted)"), CRASH))
 # "<phase>: <leaf>: <reason> (<detail>)", the runner's failure line for any phase but the search.
 _LEAF_FAILURE = re.compile(r": (?P<reason>" + "|".join(map(re.escape, sorted(REASON_CLASSES, key=len, reverse=True)))

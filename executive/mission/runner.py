@@ -35,9 +35,9 @@ from tqdm import tqdm
 from tqdm.contrib.logging import logging_redirect_tqdm
 
 from executive.errors import InputError
-from executive.robot import FailureReason, PlanarPose, Robot, RobotStats
+from executive.contract.robot import FailureReason, PlanarPose, Robot, RobotStats
 from executive.run_directory import RunDirectory, write_atomic
-from executive.scenario import MissionSetup, Scenario, ScenarioError, open_experience, open_knowledge, resolve
+from executive.mission.scenario import MissionSetup, Scenario, ScenarioError, open_experience, open_knowledge, resolve
 from executive.stop_signals import StopRequested, StopSignals, signal_name, stop_signals
 from knowledge.model import Pose
 from knowledge.relations import in_room

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from executive.robot import Surface
+from executive.contract.robot import Surface
 from knowledge.places import compass
 from knowledge.robot_profile import RobotProfile
 

@@ -2,7 +2,7 @@
 
 Each simulated trial puts the object on the furniture that the trial's drawn place faces, forgets every
 known instance of its class (so the robot must search by commonsense) and runs the mission tree
-(executive.runner.run_mission). The tree's commonsense strategy visits places in the order of any
+(executive.mission.runner.run_mission). The tree's commonsense strategy visits places in the order of any
 belief-based planner (scenario key `order`: paper-eu, greedy-eu, nearest, most-probable, optimal), so each
 of those strategies is simulated with its own order. The tree plans from the start pose over the places it
 searches (places with P > 0 the robot can reach), with the evaluation's belief and costs
@@ -14,7 +14,7 @@ The simulated travel cost until found is measured the way the model counts it: m
 base up to the perception that found the object, plus the cost model's elevator cost of every ride
 taken before then. That makes the simulation's figures directly comparable with the model's.
 
-The missions are a campaign (executive/campaign.py) in the --sim-out directory, as the sweep's are:
+The missions are a campaign (executive/batch/campaign.py) in the --sim-out directory, as the sweep's are:
 one store transaction per finished mission, local processes or Ray, resumable. Trial t's place depends
 on (seed, t) alone (knowledge/evaluation.py::draw_places), so the figures do not depend on the backend.
 """
@@ -30,12 +30,12 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import yaml
 
-from executive.robot import (Detection, GraspPlan, LookTarget, ObjectQuery, PlanarPose, Robot, RobotAction,
+from executive.contract.robot import (Detection, GraspPlan, LookTarget, ObjectQuery, PlanarPose, Robot, RobotAction,
                              RobotStats, Surface)
-from executive import runner
-from executive.campaign import Campaign, MissionTask, backend_for
-from executive.runner import RobotFactory
-from executive.scenario import FreeFloor, MissionSetup, load_scenario
+from executive.mission import runner
+from executive.batch.campaign import Campaign, MissionTask, backend_for
+from executive.mission.runner import RobotFactory
+from executive.mission.scenario import FreeFloor, MissionSetup, load_scenario
 from knowledge.evaluation import Evaluation, EvaluationError, Evaluator, StrategyResult, draw_places
 from knowledge.search_strategies import ORACLE
 from trees.queries import ORDER_NAMES

@@ -12,8 +12,8 @@ from executive.errors import EXIT_BAD_INPUT, InputError
 def run_scenario_script(script: str, description: str | None) -> int:
     """Run the scenario `<script>.yaml` beside `script` (a script's `__file__`), options --out and --meshcat;
     print the report, return 0 on success, 1 for a failed mission, 2 for bad input (one line)."""
-    from executive.runner import run_mission
-    from executive.scenario import ScenarioError, load_scenario
+    from executive.mission.runner import run_mission
+    from executive.mission.scenario import ScenarioError, load_scenario
 
     path = Path(script).with_suffix(".yaml")
     parser = argparse.ArgumentParser(description=description, formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -4,8 +4,8 @@ Sample k is drawn from (seed, k) alone (knowledge/placement.py: the object's pos
 over the admissible points of the building's support surfaces, a start place among all places, a
 delivery point drawn the same way), written as a scenario (DIR/scenarios/sample-000k.yaml: the object
 `on:` its furniture `at:` its offset, `remove_instances: all` so the robot must search, `deliver:`
-the point and a place to stand), run through executive.runner.run_mission and classified
-(executive/outcomes.py). The samples are a campaign (executive/campaign.py): each finished mission is
+the point and a place to stand), run through executive.mission.runner.run_mission and classified
+(executive/batch/outcomes.py). The samples are a campaign (executive/batch/campaign.py): each finished mission is
 one transaction in DIR/campaign.sqlite, the mission's run directory is DIR/sample-000k (what `run`
 writes), its log DIR/logs/sample-000k.log, and a campaign stopped at any moment resumes where it
 stopped (`resume`). The sweep aggregates the records into DIR/sweep.json and a picture per floor
@@ -25,12 +25,12 @@ from typing import Any
 
 import yaml
 
-from executive import runner
-from executive.campaign import Campaign, MissionTask, backend_for, missions_per_hour
-from executive.outcomes import CRASH, DELIVERED, OUTCOMES, Outcome, classify
+from executive.mission import runner
+from executive.batch.campaign import Campaign, MissionTask, backend_for, missions_per_hour
+from executive.batch.outcomes import CRASH, DELIVERED, OUTCOMES, Outcome, classify
 from executive.run_directory import write_atomic
-from executive.runner import RobotFactory
-from executive.scenario import load_scenario
+from executive.mission.runner import RobotFactory
+from executive.mission.scenario import load_scenario
 from knowledge.placement import PlacementDraw, PlacementSampler, SurfacePoint, draw_sample
 from knowledge.semantic_map import SemanticMap
 
@@ -209,7 +209,7 @@ def run_sweep(settings: SweepSettings, semantic_map: SemanticMap, sampler: Place
                                round(counts[DELIVERED] / len(results), 4) if results else 0.0, counts,
                                missions_per_hour(len(results), wall_time), round(wall_time, 1), results)
         write_atomic(out_dir / SUMMARY, summary.to_json() + "\n")
-        from executive.plots import sweep_floors  # matplotlib only once there is something to draw
+        from executive.batch.plots import sweep_floors  # matplotlib only once there is something to draw
 
         sweep_floors(semantic_map, [(r.object, r.outcome) for r in results], out_dir,
                      f"{semantic_map.name}: {settings.object_class}, {len(results)} samples from seed {settings.seed}")

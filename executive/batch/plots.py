@@ -22,7 +22,7 @@ import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-from executive import outcomes  # noqa: E402
+from executive.batch import outcomes  # noqa: E402
 from knowledge.evaluation import Evaluation, LearningPoint  # noqa: E402
 from knowledge.model import Pose, Room, Size  # noqa: E402
 from knowledge.semantic_map import SemanticMap  # noqa: E402
