@@ -247,3 +247,26 @@ def test_a_signal_while_drake_builds_the_world_ends_the_run_with_a_report(tmp_pa
     failure = [json.loads(line) for line in events_text(out).splitlines()][-2]
     assert failure["kind"] == "failure" and failure["detail"].endswith("while building the world")
     assert assert_all_files_valid(out) == []
+
+
+def test_a_signal_while_the_directory_is_being_claimed_still_ends_with_a_report(tmp_path, monkeypatch):
+    """The lock file exists from the first moment of the claim: a signal then must not leave a claimed directory
+    with no report (it was a race of test_a_signal_at_any_moment_...[claimed] on a loaded machine)."""
+    from executive.mission import runner
+    from executive.stop_signals import StopRequested
+
+    claim = runner.RunDirectory.claim
+
+    def claim_then_signal(*args, **kwargs):
+        directory = claim(*args, **kwargs)
+        os.kill(os.getpid(), signal.SIGTERM)  # arrives before the runner holds the claimed directory
+        return directory
+
+    monkeypatch.setattr(runner.RunDirectory, "claim", claim_then_signal)
+    out = tmp_path / "run"
+    with pytest.raises(StopRequested) as stop:
+        run_mission(load_scenario(SCENARIO), out, robot_factory=fake_robot_factory, progress=False)
+    assert str(out / "report.json") in stop.value.where
+    report = json.loads((out / "report.json").read_text())
+    assert report["success"] is False and "terminated" in json.dumps(report["failure"])
+    assert json.loads((out / MANIFEST).read_text())["status"] != "running"

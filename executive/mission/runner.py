@@ -306,8 +306,9 @@ class _Mission:
     def prepare(self, strategy: str | None, greedy: bool | None, order: str | None, first: str | None,
                 fetch: Task | None) -> None:
         """Claim the directory and check everything; then replace the earlier run's outputs."""
-        self.run_dir = RunDirectory.claim(self.out_dir, RUN_KIND, RUN_OUTPUTS, KEPT_OUTPUTS)
-        self.cleanup.callback(self._release_directory)
+        with self.signals.held():  # a signal while claiming stops the run once the claim is whole: with a report
+            self.run_dir = RunDirectory.claim(self.out_dir, RUN_KIND, RUN_OUTPUTS, KEPT_OUTPUTS)
+            self.cleanup.callback(self._release_directory)
         self.stage = "checking the scenario"
         kb = open_knowledge(self.scenario)
         self.setup = resolve(self.scenario, kb, fetch)
