@@ -36,7 +36,7 @@ def main() -> None:
         results[path.stem] = {"success": report.success, "wall_time_s": round(wall, 2),
                               "sim_time_s": report.sim_time, "sim_per_wall": round(report.sim_time / wall, 2),
                               "ticks": report.ticks, "travel_distance_m": report.travel_distance,
-                              "elevator_rides": report.elevator_rides, "failure": report.failure}
+                              "elevator_rides": report.elevator_rides, "failure": str(report.failure) if report.failure else None}
     print(json.dumps(results, indent=2))
 
 

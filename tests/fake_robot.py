@@ -19,23 +19,10 @@ from typing import TYPE_CHECKING, Any, Callable
 import cv2
 import numpy as np
 
-from executive.contract.robot import (
-    ActionState,
-    ActionUpdate,
-    Detection,
-    FailureReason,
-    GraspPlan,
-    LookTarget,
-    ObjectQuery,
-    PerceptionResult,
-    PlanarPose,
-    Robot,
-    RobotAction,
-    RobotStats,
-    Surface,
-    View,
-    merge_detections,
-)
+from executive.contract.robot import (ActionState, ActionUpdate, Detection, GraspPlan, LookTarget, ObjectQuery,
+                                      PerceptionResult, PlanarPose, Robot, RobotAction, RobotStats, Surface, View,
+                                      merge_detections)
+from executive.contract.results import FailureReason
 from knowledge.relations import in_level
 
 if TYPE_CHECKING:

@@ -6,7 +6,8 @@ import math
 import pytest
 from py_trees.common import Status
 
-from executive.contract.robot import Detection, FailureReason, ObjectQuery, PlanarPose, Surface
+from executive.contract.robot import Detection, ObjectQuery, PlanarPose, Surface
+from executive.contract.results import FailureReason, LeafFailure
 from knowledge.predicates import KnowledgeBase
 from fake_robot import FakeRobot
 from tiny_world import (DELIVERY, START, clean_blackboard, on_top, read_board, set_up, tick_until_done,  # noqa: F401
@@ -33,7 +34,7 @@ def world(tmp_path):
     kb.experience.close()
 
 
-def failure() -> keys.LeafFailure:
+def failure() -> LeafFailure:
     return read_board(keys.FAILURE)
 
 
@@ -67,7 +68,7 @@ def test_unknown_owner_fails_naming_the_owner(world):
     write_board(task=keys.Task("Cup", owner="Zaphod"))
     leaf = set_up(ResolveTaskDescription(), context)
     assert tick_until_done(leaf)[0] == Status.FAILURE
-    assert failure().reason == "unknown owner" and "Zaphod" in failure().detail
+    assert failure().reason is FailureReason.UNKNOWN_OWNER and "Zaphod" in failure().detail
 
 
 # --- queries and ranking ---------------------------------------------------------------------------
@@ -88,7 +89,7 @@ def test_known_instances_fail_when_none_fits(tmp_path):
     write_board(description=ORBIT)
     leaf = set_up(QueryKnownInstances(), context)
     assert tick_until_done(leaf)[0] == Status.FAILURE
-    assert failure().reason == "no known instances"
+    assert failure().reason is FailureReason.NO_KNOWN_INSTANCES
 
 
 def test_commonsense_query_gives_room_types_most_likely_first(world):
@@ -147,7 +148,7 @@ def test_drive_failure_says_no_path(world):
     write_board(goal=PlanarPose(1, 5.0, 0.15))
     robot.fail_next("navigate_to", FailureReason.NO_PATH)
     assert tick_until_done(set_up(DriveTo(), context))[0] == Status.FAILURE
-    assert failure().reason == "no path"
+    assert failure().reason is FailureReason.NO_PATH
 
 
 def test_interrupting_a_drive_cancels_the_robot_action(world):
@@ -166,7 +167,7 @@ def test_elevator_failure_is_reported_as_such(world):
     write_board(goal=PlanarPose(2, 5.0, 0.15))
     robot.fail_next("use_elevator", FailureReason.BLOCKED)
     assert tick_until_done(set_up(RideElevator(), context))[0] == Status.FAILURE
-    assert failure().reason == "elevator failed"
+    assert failure().reason is FailureReason.ELEVATOR_FAILED
 
 
 def test_go_to_on_the_same_floor_does_not_ride_the_elevator(world):
@@ -190,7 +191,7 @@ def test_go_to_gives_up_after_the_elevator_fails_twice(world):
     write_board(goal=PlanarPose(2, 5.0, 0.15))
     robot.fail_next("use_elevator", FailureReason.ELEVATOR_FAILED, times=2)
     assert tick_until_done(set_up(go_to("Go"), context))[0] == Status.FAILURE
-    assert failure().reason == "elevator failed" and "navigate_to" not in robot.action_names()
+    assert failure().reason is FailureReason.ELEVATOR_FAILED and "navigate_to" not in robot.action_names()
 
 
 # --- perception ------------------------------------------------------------------------------------
@@ -297,7 +298,7 @@ def test_perceive_nothing_fails_not_detected(world):
     kb, robot, events, context = world
     write_board(candidate=candidate_at(kb, "desk-o1-south"), description=ORBIT, searched=[])
     assert tick_until_done(set_up(Perceive(), context))[0] == Status.FAILURE
-    assert failure().reason == "not detected"
+    assert failure().reason is FailureReason.NOT_DETECTED
     assert events.of_kind("perception")[0]["images"], "the image behind an empty result is logged too"
 
 
@@ -330,7 +331,7 @@ def test_check_attributes_rejects_another_logo(world):
     write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT,
                 seen=[keys.SeenObject("cup-k1", Detection("Cup", 0.9, (5.0, 1.0, 0.8), "chevron", 30.0))])
     assert tick_until_done(set_up(CheckAttributes(), context))[0] == Status.FAILURE
-    assert failure().reason == "logo mismatch" and "chevron" in failure().detail
+    assert failure().reason is FailureReason.LOGO_MISMATCH and "chevron" in failure().detail
 
 
 def test_check_attributes_accepts_the_wanted_logo(world):
@@ -402,7 +403,7 @@ def test_grasp_fails_unreachable_at_once_when_no_stance_reaches(world):
     robot.out_of_reach(position)
     write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)), arm_failure=None)
     assert tick_until_done(set_up(grasp_subtree(max_base_moves=2), context))[0] == Status.FAILURE
-    assert failure().reason == "unreachable"
+    assert failure().reason is FailureReason.UNREACHABLE
     # from where it stands; then the robot finds no stance: the base does not move, nothing is asked again
     assert robot.action_names() == ["plan_grasp", "find_stance"]
 
@@ -415,12 +416,12 @@ def test_an_object_that_cannot_be_fetched_is_given_up_and_not_tried_again(world)
                 given_up=[], found_in="kitchen1")
     fetch = set_up(fetch_subtree(max_base_moves=0), context)
     assert tick_until_done(fetch)[0] == Status.FAILURE
-    assert failure().reason == "unreachable" and read_board(keys.GIVEN_UP) == ["cup-k1"]
+    assert failure().reason is FailureReason.UNREACHABLE and read_board(keys.GIVEN_UP) == ["cup-k1"]
     assert read_board(keys.TARGET) is None and read_board(keys.FOUND_IN) is None
     calls = len(robot.calls)
     write_board(target=keys.SeenObject("cup-k1", Detection("Cup", 0.9, position, "orbit", 30.0)))
     assert tick_until_done(fetch)[0] == Status.FAILURE  # seen again from another place: not tried again
-    assert len(robot.calls) == calls and failure().reason == "unreachable"
+    assert len(robot.calls) == calls and failure().reason is FailureReason.UNREACHABLE
 
 
 def test_put_down_point_is_the_free_point_of_the_top_nearest_the_robot():
@@ -459,7 +460,7 @@ def test_put_down_places_the_held_object_at_the_delivery_position(world):
                 put_down=DELIVERY.put_down)
     robot.fail_next("place", FailureReason.NOT_HOLDING)
     assert tick_until_done(set_up(PutDown(), context))[0] == Status.FAILURE
-    assert failure().reason == "not holding"
+    assert failure().reason is FailureReason.NOT_HOLDING
     robot.hand("real-cup")
     assert tick_until_done(set_up(PutDown(), context))[0] == Status.SUCCESS
     assert robot.objects["real-cup"].position == DELIVERY.put_down and robot.holding() is None

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 pytest.importorskip("pydrake")
-from executive.contract.robot import ActionState, FailureReason, ObjectQuery, PlanarPose  # noqa: E402
+from executive.contract.robot import ActionState, ObjectQuery, PlanarPose  # noqa: E402
+from executive.contract.results import FailureReason  # noqa: E402
 from executive.contract.world_spec import WorldObject  # noqa: E402
 from tests.drake_helpers import assert_carried_inside_the_footprint, make_robot, run, run_in_child  # noqa: E402
 from tests.small_building import STOREY, TABLE_TOP  # noqa: E402

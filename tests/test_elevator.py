@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 pytest.importorskip("pydrake")
-from executive.contract.robot import ActionState, FailureReason, PlanarPose  # noqa: E402
+from executive.contract.robot import ActionState, PlanarPose  # noqa: E402
+from executive.contract.results import FailureReason  # noqa: E402
 from knowledge.building_geometry import Rect  # noqa: E402
 from knowledge.maps import load_map  # noqa: E402
 from tests.drake_helpers import make_robot, run  # noqa: E402

@@ -26,7 +26,7 @@ def test_eng2_sandwich_mission_searches_73b2_rides_to_the_subway_shop_and_back(t
     assert report.success, report.failure
     assert report.rooms_visited == ["eng2-7f-73b2", "eng2-2f-subway-shop"]  # Table I's first two rows
     assert report.found_in == "eng2-2f-subway-shop" and report.elevator_rides == 2
-    assert report.attempts[-1]["candidate"] == "subway-table-54-north"  # a place generated for the shop
+    assert report.attempts[-1].candidate == "subway-table-54-north"  # a place generated for the shop
     delivered = next(e for e in events(tmp_path) if e.get("decision") == "delivered")
     assert delivered["position"][2] > 20.0  # back on the 7th floor, on the desk it started at
 
@@ -36,7 +36,7 @@ def test_eng2_cup_mission_reads_the_logo_on_the_maps_own_mug(tmp_path, eng2_map_
     (no closer look has a path), the second's is read: orbit."""
     report = run_mission(load_scenario(SCENARIOS / "eng2_cup_mission.yaml"), tmp_path, progress=False)
     assert report.success, report.failure
-    assert [(a["strategy"], a["candidate"], a["outcome"]) for a in report.attempts] == [
+    assert [(a.strategy, a.candidate, a.outcome) for a in report.attempts] == [
         ("known-instances", "room73b2-cup", "logo mismatch"), ("known-instances", "room73b2-mug-cup", "found")]
     assert report.found_in == "eng2-7f-73b2" and report.elevator_rides == 0
     found = next(e for e in events(tmp_path) if e.get("decision") == "found")

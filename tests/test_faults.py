@@ -139,9 +139,9 @@ def test_a_signal_at_any_moment_ends_the_run_with_a_report_and_exit_128_plus_n(t
     assert "Traceback" not in stderr
     assert stderr.strip().splitlines()[-1] == f"stopped: {reason} ({signal.Signals(signum).name}); report: {out}/report.json"
     report = json.loads((out / "report.json").read_text())
-    assert report["success"] is False and report["failure"] == reason
+    assert report["success"] is False and report["failure"]["reason"] == reason == report["failure"]["summary"]
     events = [json.loads(line) for line in events_text(out).splitlines()]
-    assert events[-1] == {**events[-1], "kind": "report", "failure": reason}
+    assert events[-1]["kind"] == "report" and events[-1]["failure"] == report["failure"]
     assert [e["kind"] for e in events].count("scenario") == 1
     assert json.loads((out / MANIFEST).read_text())["status"] == reason
     assert assert_all_files_valid(out) == []
@@ -243,7 +243,7 @@ def test_a_signal_while_drake_builds_the_world_ends_the_run_with_a_report(tmp_pa
     reason = "interrupted" if signum == signal.SIGINT else "terminated"
     assert process.returncode == 128 + signum and "Traceback" not in stderr, stderr
     report = json.loads((out / "report.json").read_text())
-    assert report["failure"] == reason and report["ticks"] == 0
+    assert report["failure"]["reason"] == reason and report["ticks"] == 0
     failure = [json.loads(line) for line in events_text(out).splitlines()][-2]
     assert failure["kind"] == "failure" and failure["detail"].endswith("while building the world")
     assert assert_all_files_valid(out) == []

@@ -10,7 +10,7 @@ import pytest
 from benchmarks.support import benchmark_table, reachable_cup_positions
 from executive.drake.grasp_planner import GraspPlanner, HeldShape
 from executive.drake.object_classes import TOP, object_class
-from executive.contract.robot import FailureReason
+from executive.contract.results import FailureReason
 from knowledge.model import Pose, Size
 from knowledge.robot_profile import PR2
 

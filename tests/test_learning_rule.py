@@ -7,7 +7,8 @@ import sqlite3
 from py_trees.common import Status
 
 from executive.cli import main
-from executive.contract.robot import Detection, FailureReason, PlanarPose
+from executive.contract.robot import Detection, PlanarPose
+from executive.contract.results import FailureReason
 from fake_robot import FakeRobot
 from knowledge.building_model import SearchOutcome, Sighting
 from knowledge.predicates import KnowledgeBase

@@ -4,7 +4,7 @@ from __future__ import annotations
 import py_trees
 from py_trees.common import Status
 
-from executive.contract.robot import FailureReason
+from executive.contract.results import FailureReason
 from fake_robot import FakeRobot
 from tiny_world import DELIVERY, START, clean_blackboard, on_top, read_board, tiny_kb  # noqa: F401
 from trees import blackboard_keys as keys

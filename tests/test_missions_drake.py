@@ -23,7 +23,7 @@ def perception_images(out: Path) -> list[Path]:
 def test_cup_mission_finds_michaels_cup_by_its_logo_and_brings_it_back(tmp_path):
     report = run_mission(load_scenario(SCENARIOS / "cup_mission.yaml"), tmp_path, progress=False)
     assert report.success, report.failure
-    assert [(a["candidate"], a["outcome"]) for a in report.attempts] == [
+    assert [(a.candidate, a.outcome) for a in report.attempts] == [
         ("cup-f2-kitchen", "logo mismatch"), ("mug-f2-office", "found")]
     assert report.object == "mug-f2-office" and report.found_in == "f2-office-michael"
     assert report.rooms_visited == ["f2-kitchen", "f2-office-michael"]
@@ -45,24 +45,24 @@ def test_sandwich_mission_rides_to_the_restaurant_and_back(tmp_path):
     report = run_mission(load_scenario(SCENARIOS / "sandwich_mission.yaml"), tmp_path, progress=False)
     assert report.success, report.failure
     assert report.rooms_visited[0] == "f3-lab-kitchen" and report.found_in == "f1-restaurant"
-    assert report.attempts[-1]["candidate"] == "f1-restaurant-counter-north"
+    assert report.attempts[-1].candidate == "f1-restaurant-counter-north"
     assert report.elevator_rides == 2
 
 
 def test_a_sandwich_far_along_the_counter_is_seen_obliquely_and_reached_by_sliding(tmp_path):
     report = run_mission(load_scenario(SCENARIOS / "sandwich_mission_offcentre.yaml"), tmp_path, progress=False)
     assert report.success, report.failure
-    assert report.found_in == "f1-restaurant" and report.attempts[-1]["candidate"] == "f1-restaurant-counter-north"
+    assert report.found_in == "f1-restaurant" and report.attempts[-1].candidate == "f1-restaurant-counter-north"
 
 
 def test_without_known_cups_the_search_falls_back_to_commonsense_and_still_delivers(tmp_path):
     report = run_mission(load_scenario(SCENARIOS / "cup_mission_no_instances.yaml"), tmp_path, progress=False)
     assert report.success, report.failure
-    assert report.attempts[0]["strategy"] == "commonsense" and report.found_in == "f2-kitchen"
+    assert report.attempts[0].strategy == "commonsense" and report.found_in == "f2-kitchen"
 
 
 def test_a_missing_cup_fails_cleanly_after_every_known_candidate(tmp_path):
     report = run_mission(load_scenario(SCENARIOS / "cup_mission_missing.yaml"), tmp_path, progress=False)
     assert not report.success and report.object is None
-    assert [a["candidate"] for a in report.attempts] == ["cup-f2-kitchen", "mug-f2-office", "cup-f3-office"]
+    assert [a.candidate for a in report.attempts] == ["cup-f2-kitchen", "mug-f2-office", "cup-f3-office"]
     assert json.loads((tmp_path / "report.json").read_text())["success"] is False

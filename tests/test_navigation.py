@@ -12,7 +12,8 @@ from pydrake.systems.framework import EventStatus  # noqa: E402
 from executive.drake.actions import GeneratorAction, move_joints  # noqa: E402
 from executive.drake.models import ARM_JOINTS  # noqa: E402
 from executive.drake.navigation import drive_straight  # noqa: E402
-from executive.contract.robot import ActionState, FailureReason, PlanarPose  # noqa: E402
+from executive.contract.robot import ActionState, PlanarPose  # noqa: E402
+from executive.contract.results import FailureReason  # noqa: E402
 from knowledge.robot_profile import PR2  # noqa: E402
 from knowledge.model import MapContents  # noqa: E402
 from knowledge.semantic_map import SemanticMap  # noqa: E402

@@ -12,7 +12,7 @@ import pytest
 
 from executive.batch.outcomes import (BLOCKED, BUDGET, CRASH, DELIVERED, ELEVATOR, NO_PATH, NOT_DETECTED, OUTCOMES,
                                 UNREACHABLE, classify)
-from executive.contract.robot import FailureReason
+from executive.contract.results import FailureReason
 from executive.mission.runner import run_mission
 from executive.mission.scenario import load_scenario
 from fake_robot import fake_robot_factory

@@ -18,7 +18,7 @@ CUP_MISSION = Path(__file__).resolve().parents[1] / "scenarios" / "cup_mission.y
 
 
 def attempts(report) -> list[tuple[str, str, str]]:
-    return [(a["strategy"], a["candidate"], a["outcome"]) for a in report.attempts]
+    return [(a.strategy, a.candidate, a.outcome) for a in report.attempts]
 
 
 def test_a_picked_place_is_searched_before_the_known_instances_and_not_again_after(tmp_path):

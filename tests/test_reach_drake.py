@@ -12,7 +12,8 @@ import time
 import pytest
 
 pytest.importorskip("pydrake")
-from executive.contract.robot import ActionState, Detection, FailureReason, PlanarPose  # noqa: E402
+from executive.contract.robot import ActionState, Detection, PlanarPose  # noqa: E402
+from executive.contract.results import FailureReason  # noqa: E402
 from executive.contract.world_spec import WorldObject  # noqa: E402
 from knowledge.model import ObjectInstance, Pose, Size  # noqa: E402
 from knowledge.robot_profile import PR2  # noqa: E402

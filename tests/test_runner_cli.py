@@ -12,7 +12,7 @@ import pytest
 
 import executive.mission.runner
 from executive.cli import main
-from executive.contract.robot import FailureReason
+from executive.contract.results import FailureReason
 from executive.run_directory import RunDirectoryError
 from executive.mission.runner import run_mission
 from executive.mission.scenario import ScenarioError, load_scenario, open_knowledge, resolve
@@ -75,15 +75,19 @@ def test_missing_cup_fails_with_exit_1_and_a_report_of_what_was_tried(tmp_path, 
     report = json.loads((out / "report.json").read_text())
     assert not report["success"] and report["object"] is None
     assert [a["candidate"] for a in report["attempts"]] == ["cup-f2-kitchen", "mug-f2-office", "cup-f3-office"]
-    assert report["failure"] == ("Search (known-instances): HasLogo(Cup, orbit) not found; searched 3 of 3 candidates "
-                                 "(logo mismatch: cup-f2-kitchen, mug-f2-office; not detected: cup-f3-office)")
+    assert report["failure"] == {
+        "reason": "not found", "phase": "Search (known-instances)", "leaf": "", "candidate": "cup-f3-office",
+        "detail": "searched 3 of 3 candidates (logo mismatch: cup-f2-kitchen, mug-f2-office; not detected: cup-f3-office)",
+        "summary": "Search (known-instances): HasLogo(Cup, orbit) not found; searched 3 of 3 candidates "
+                   "(logo mismatch: cup-f2-kitchen, mug-f2-office; not detected: cup-f3-office)"}
+    assert [(a["outcome"], a["leaf"]) for a in report["attempts"]][-1] == ("not detected", "Known instances / perceive")
 
 
 def test_no_known_instances_falls_back_to_commonsense(tmp_path):
     report = run_mission(load_scenario(SCENARIOS / "cup_mission_no_instances.yaml"), tmp_path,
                          robot_factory=fake_robot_factory, progress=False)
     assert report.success and report.found_in == "f2-kitchen"
-    assert {a["strategy"] for a in report.attempts} == {"commonsense"}
+    assert {a.strategy for a in report.attempts} == {"commonsense"}
 
 
 def test_sandwich_mission_tries_the_own_kitchen_then_rides_to_the_restaurant(tmp_path):
@@ -91,14 +95,14 @@ def test_sandwich_mission_tries_the_own_kitchen_then_rides_to_the_restaurant(tmp
                          robot_factory=fake_robot_factory, progress=False)
     assert report.success and report.found_in == "f1-restaurant"
     assert report.rooms_visited == ["f3-lab-kitchen", "f1-restaurant"]
-    assert report.attempts[-1]["candidate"] == "f1-restaurant-counter-north"
+    assert report.attempts[-1].candidate == "f1-restaurant-counter-north"
     assert report.elevator_rides == 2
 
 
 def test_strategy_option_overrides_the_scenario(tmp_path):
     report = run_mission(load_scenario(SCENARIOS / "cup_mission.yaml"), tmp_path, strategy="commonsense",
                          robot_factory=fake_robot_factory, progress=False)
-    assert report.strategy == "commonsense" and {a["strategy"] for a in report.attempts} == {"commonsense"}
+    assert report.strategy == "commonsense" and {a.strategy for a in report.attempts} == {"commonsense"}
 
 
 @pytest.mark.parametrize("text, where, what", [
@@ -156,9 +160,10 @@ def test_exhausted_budget_stops_the_mission_cancels_the_action_and_reports_it(tm
     report = run_mission(load_scenario(write(tmp_path, text)), tmp_path / "out", robot_factory=slow_fake,
                          progress=False)
     assert not report.success and report.ticks == 3
-    assert report.failure.startswith("budget exhausted after 3 ticks")
+    assert report.failure.reason is FailureReason.BUDGET_EXHAUSTED
+    assert report.failure.summary.startswith("budget exhausted after 3 ticks")
     assert robots[0].cancelled == ["navigate_to"]
-    assert json.loads((tmp_path / "out" / "report.json").read_text())["failure"] == report.failure
+    assert json.loads((tmp_path / "out" / "report.json").read_text())["failure"] == report.failure.to_json()
 
 
 @pytest.mark.shared_data
@@ -176,7 +181,7 @@ def test_cup_search_on_the_papers_eng2_map_with_omics_commonsense(tmp_path, eng2
     scenario = load_scenario(write(tmp_path, scenario_text))
     report = run_mission(scenario, tmp_path / "out", robot_factory=fake_robot_factory, progress=False)
     assert report.success and report.found_in == "eng2-7f-73b2"
-    assert [(a["candidate"], a["outcome"]) for a in report.attempts] == [
+    assert [(a.candidate, a.outcome) for a in report.attempts] == [
         ("room73b2-cup", "logo mismatch"), ("room73b2-mug-cup", "found")]
     events = [json.loads(line) for line in (tmp_path / "out" / "events.jsonl").read_text().splitlines()]
     ranking = next(e for e in events if e.get("decision") == "ranking")
@@ -216,8 +221,9 @@ def test_a_crashing_robot_still_leaves_a_report_naming_the_error(tmp_path):
     report = run_mission(load_scenario(SCENARIOS / "cup_mission_permuted.yaml"), tmp_path, robot_factory=crashing_fake,
                          progress=False)
     assert not report.success
-    assert "RuntimeError: the simulated car left its shaft" in report.failure
-    assert json.loads((tmp_path / "report.json").read_text())["failure"] == report.failure
+    assert report.failure.reason is FailureReason.ERROR
+    assert report.failure.detail == "RuntimeError: the simulated car left its shaft"
+    assert json.loads((tmp_path / "report.json").read_text())["failure"] == report.failure.to_json()
 
 
 def test_the_event_log_holds_the_robots_path(tmp_path):
@@ -238,7 +244,7 @@ def test_permuted_cups_send_the_robot_upstairs_for_the_last_known_cup(tmp_path):
     report = run_mission(load_scenario(SCENARIOS / "cup_mission_permuted.yaml"), tmp_path,
                          robot_factory=fake_robot_factory, progress=False)
     assert report.success and report.object == "cup-f3-office" and report.found_in == "f3-office-2"
-    assert [a["outcome"] for a in report.attempts] == ["logo mismatch", "logo mismatch", "found"]
+    assert [a.outcome for a in report.attempts] == ["logo mismatch", "logo mismatch", "found"]
     assert report.elevator_rides == 2  # up to floor 3 and back down to the kitchen on floor 2
 
 
@@ -270,7 +276,7 @@ def test_the_failure_summary_says_which_candidates_were_never_reached_and_why(tm
 
     report = run_mission(load_scenario(SCENARIOS / "cup_mission_missing.yaml"), tmp_path, robot_factory=stuck_fake,
                          progress=False)
-    assert report.failure.startswith("Search (known-instances): HasLogo(Cup, orbit) not found; searched 0 of 3 "
+    assert report.failure.summary.startswith("Search (known-instances): HasLogo(Cup, orbit) not found; searched 0 of 3 "
                                      "candidates; not reached 3 (no path 3, e.g. cup-f2-kitchen")
 
 
@@ -294,7 +300,7 @@ def test_a_signal_during_a_tick_stops_the_mission_between_ticks_with_a_report(tm
                     progress=False)
     assert stopped.value.exit_code == 143 and str(tmp_path / "report.json") in str(stopped.value)
     report = json.loads((tmp_path / "report.json").read_text())
-    assert report["failure"] == "terminated" and report["ticks"] >= 1
+    assert report["failure"]["reason"] == "terminated" and report["ticks"] >= 1
     assert robots[0].cancelled == ["navigate_to"]  # the running drive was cancelled, not left behind
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # the runner's handlers are gone again
 

@@ -9,7 +9,8 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
-from executive.contract.robot import FailureReason, PlanarPose
+from executive.contract.robot import PlanarPose
+from executive.contract.results import FailureReason
 from fake_robot import FakeRobot
 from tiny_world import (START, clean_blackboard, corridor_kb, on_top, read_board, set_up, tick_until_done,  # noqa: F401
                         tiny_kb, write_board)
@@ -238,7 +239,7 @@ def test_order_option_reaches_the_tree_report_and_events(tmp_path, monkeypatch):
     events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
     orders = [e for e in events if e.get("decision") == "search order"]
     assert orders and orders[0]["order"] == "optimal" and orders[0]["expected_cost"] > 0
-    assert report.attempts[0]["candidate"] == orders[0]["candidates"][0]["name"]
+    assert report.attempts[0].candidate == orders[0]["candidates"][0]["name"]
 
 
 def test_oracle_order_goes_to_the_true_place_first():

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import time
 import xml.etree.ElementTree as ElementTree
@@ -220,7 +221,7 @@ def test_a_robot_that_crashes_fails_the_mission_and_the_server_stays_up(runs):
     with TestClient(web_app(runs, crashing_robot_factory)) as client:
         created = client.post("/api/missions", json={"object": "Cup", "location": None}).json()
         done = wait_until_finished(client, created["id"])
-        assert done["state"] == "failed" and "could not be built" in done["report"]["failure"]
+        assert done["state"] == "failed" and "could not be built" in done["report"]["failure"]["detail"]
         assert client.get("/api/objects", params={"q": "mug"}).status_code == 200
 
 
@@ -315,3 +316,18 @@ def test_the_scenarios_forgotten_instances_stay_forgotten_whatever_is_asked_for(
         done = wait_until_finished(client, created["id"])
         assert done["state"] == "succeeded", done["error"] or done["report"]["failure"]
         assert done["report"]["attempts"][0]["candidate"] == "cup-f2-kitchen"
+
+
+def test_a_run_folder_of_todays_report_json_is_listed_with_its_failure_as_fields(runs):
+    """A run of 0da4e17 (report.json version 1) in the runs folder: the page gets its failure's fields."""
+    folder = runs / "0001-cup"
+    folder.mkdir(parents=True)
+    shutil.copy(Path(__file__).parent / "data" / "reports_0da4e17" / "cup_mission_missing.json", folder / "report.json")
+    (runs / "0002-cup").mkdir()
+    (runs / "0002-cup" / "report.json").write_text(json.dumps({"version": 99, "object_class": "Cup"}))
+    with TestClient(web_app(runs)) as client:
+        old = client.get("/api/missions/0001-cup").json()
+        newer = client.get("/api/missions/0002-cup").json()
+    assert old["state"] == "failed" and old["report"]["failure"]["reason"] == "not found"
+    assert old["report"]["attempts"][0]["outcome"] == "logo mismatch"
+    assert newer["report"] is None and newer["error"] == "report.json of version 99: this objsearch reads versions 1 and 2"

@@ -22,7 +22,7 @@ def test_a_picked_known_cup_is_fetched_by_the_simulated_robot_and_its_crop_joins
         report = done["report"]
         assert done["state"] == "succeeded", report and report["failure"] or done["error"]
         assert report["attempts"] == [{"strategy": "picked location", "candidate": "cup-f2-kitchen",
-                                       "room": "f2-kitchen", "outcome": "found", "detail": ""}]
+                                       "room": "f2-kitchen", "outcome": "found", "leaf": "", "detail": ""}]
         assert report["elevator_rides"] == 0 and report["travel_distance"] > 0
         after = next(row for row in client.get("/api/locations", params={"object": "mug"}).json()
                      if row["id"] == "cup-f2-kitchen")

@@ -11,6 +11,7 @@ from typing import Any, Iterable
 import py_trees
 from py_trees.common import Access, Status
 
+from executive.contract.results import FailureReason, LeafFailure
 from executive.contract.robot import ActionState, ActionUpdate, RobotAction
 from trees import blackboard_keys as keys
 from trees.context import MissingContextError, MissionContext
@@ -52,11 +53,11 @@ class ContextLeaf(UsesContext, py_trees.behaviour.Behaviour):
         """A blackboard value, or `default` where no leaf has written it yet."""
         return self.bb.get(key) if self.bb.exists(key) else default
 
-    def fail(self, reason: str, detail: str = "") -> Status:
+    def fail(self, reason: FailureReason, detail: str = "") -> Status:
         """Fail saying why: the feedback message, the FAILURE key and an event all carry the reason."""
-        self.feedback_message = f"{reason}: {detail}" if detail else reason
-        self.bb.set(keys.FAILURE, keys.LeafFailure(self.name, reason, detail))
-        self.context.events.emit("failure", leaf=self.name, reason=reason, detail=detail)
+        self.feedback_message = f"{reason.value}: {detail}" if detail else reason.value
+        self.bb.set(keys.FAILURE, LeafFailure(self.name, reason, detail))
+        self.context.events.emit("failure", leaf=self.name, reason=reason.value, detail=detail)
         log.info("%s failed: %s", self.name, self.feedback_message)
         return Status.FAILURE
 
@@ -83,8 +84,7 @@ class RobotActionLeaf(ContextLeaf):
         return Status.SUCCESS
 
     def failed(self, update: ActionUpdate) -> Status:
-        reason = update.failure.value if update.failure is not None else "failed"
-        return self.fail(reason, update.message)
+        return self.fail(update.failure or FailureReason.UNEXPLAINED, update.message)
 
     def initialise(self) -> None:
         self._action = None
@@ -113,7 +113,7 @@ class RobotActionLeaf(ContextLeaf):
         if update.state is ActionState.SUCCEEDED:
             return self.succeeded(update.result)
         if update.state is ActionState.CANCELLED:
-            return self.fail("cancelled", update.message)
+            return self.fail(FailureReason.CANCELLED, update.message)
         return self.failed(update)
 
     def terminate(self, new_status: Status) -> None:

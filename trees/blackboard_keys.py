@@ -27,11 +27,11 @@ STANCE = "stance"  # PlanarPose: where the base stands to reach the arm's target
 GIVEN_UP = "given_up"  # list[str]: instances the robot could not grasp; the search goes on past them
 DELIVERY = "delivery"  # Delivery: where the object goes (input)
 PUT_DOWN = "put_down"  # tuple[float, float, float] | None: the chosen put-down point (the object's bottom)
-FAILURE = "failure"  # LeafFailure | None: why the last leaf failed
+FAILURE = "failure"  # results.LeafFailure | None: why the last leaf failed
 SEARCHED = "searched"  # list[str]: places whose furniture the robot has searched whole (commonsense visits
                        # whose looks covered the top, not those that stopped at the object found);
                        # a look at a known instance's pose searches that view only and marks no place
-ATTEMPTS = "attempts"  # list[Attempt]: every candidate visited and how it ended
+ATTEMPTS = "attempts"  # list[results.Attempt]: every candidate visited and how it ended
 ROOMS_VISITED = "rooms_visited"  # list[str]: rooms searched, in order
 FOUND_IN = "found_in"  # str | None: the room the object was found in
 
@@ -123,23 +123,3 @@ class SeenObject:
 
     name: str
     detection: Detection
-
-
-@dataclass(frozen=True)
-class LeafFailure:
-    """Why a leaf failed, in the words a user would use ("no path", "logo mismatch", ...)."""
-
-    leaf: str
-    reason: str
-    detail: str = ""
-
-
-@dataclass
-class Attempt:
-    """One candidate visit in the mission report."""
-
-    strategy: str
-    candidate: str
-    room: str | None
-    outcome: str  # "found" or a LeafFailure.reason
-    detail: str = ""

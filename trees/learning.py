@@ -12,7 +12,8 @@ from typing import Sequence
 import py_trees
 from py_trees.common import Access, Status
 
-from executive.contract.robot import Detection, FailureReason
+from executive.contract.robot import Detection
+from executive.contract.results import FailureReason, LeafFailure
 from knowledge.building_model import SearchOutcome, Sighting
 from trees import blackboard_keys as keys
 from trees.base import UsesContext
@@ -54,10 +55,10 @@ class RecordMisses(UsesContext, py_trees.decorators.Decorator):
         return status
 
     def _record_miss(self) -> None:
-        failure: keys.LeafFailure | None = self.bb.get(keys.FAILURE)
+        failure: LeafFailure | None = self.bb.get(keys.FAILURE)
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         kb = self.context.kb
-        if failure is None or failure.reason != FailureReason.NOT_DETECTED.value or candidate.kind != "place" \
+        if failure is None or failure.reason is not FailureReason.NOT_DETECTED or candidate.kind != "place" \
                 or kb.experience is None:
             return
         description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)

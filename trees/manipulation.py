@@ -20,7 +20,8 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
-from executive.contract.robot import ActionUpdate, FailureReason, GraspPlan, PlanarPose, RobotAction, Surface
+from executive.contract.robot import ActionUpdate, GraspPlan, PlanarPose, RobotAction, Surface
+from executive.contract.results import FailureReason, LeafFailure
 from knowledge.model import Furniture
 from knowledge.relations import SUPPORT_ABOVE, SUPPORT_BELOW
 from knowledge.robot_profile import PR2
@@ -145,7 +146,7 @@ class FindStance(RobotActionLeaf):
         self._target, surface, object_class = self.target_of(self.context, self.bb.get)
         if self._none_from is not None and self._none_from[0] == self._target and \
                 _same_stance(self._none_from[1], self.context.robot.pose()):
-            return self.fail(FailureReason.UNREACHABLE.value, self._none_from[2])
+            return self.fail(FailureReason.UNREACHABLE, self._none_from[2])
         self.doing = "finding where to stand to reach ({:.2f}, {:.2f}, {:.2f})".format(*self._target) + \
             (f" on {surface.name}" if surface is not None and surface.name else "")
         return self.context.robot.find_stance(self._target, surface, object_class)
@@ -235,7 +236,7 @@ class NotGivenUp(ContextLeaf):
     def update(self) -> Status:
         target: keys.SeenObject = self.bb.get(keys.TARGET)
         if target.name in self.read(keys.GIVEN_UP, []):
-            return self.fail(FailureReason.UNREACHABLE.value, f"{target.name} could not be grasped before")
+            return self.fail(FailureReason.UNREACHABLE, f"{target.name} could not be grasped before")
         return Status.SUCCESS
 
 
@@ -252,10 +253,10 @@ class GiveUpOnTarget(ContextLeaf):
         self.bb.set(keys.GIVEN_UP, [*given_up, target.name] if target.name not in given_up else given_up)
         self.bb.set(keys.TARGET, None)
         self.bb.set(keys.FOUND_IN, None)
-        failure: keys.LeafFailure | None = self.read(keys.FAILURE)
+        failure: LeafFailure | None = self.read(keys.FAILURE)
         self.context.events.emit("decision", leaf=self.name, decision="given up", instance=target.name,
-                                 reason=failure.reason if failure else None)
-        self.feedback_message = f"gave up on {target.name}" + (f" ({failure.reason})" if failure else "")
+                                 reason=failure.reason.value if failure else None)
+        self.feedback_message = f"gave up on {target.name}" + (f" ({failure.reason.value})" if failure else "")
         return Status.FAILURE
 
 
@@ -278,7 +279,7 @@ class ChoosePutDownPoint(ContextLeaf):
             point = put_down_point(delivery.surface, (base.x, base.y), radius,
                                    self._occupied(delivery.surface, held.name if held else None))
             if point is None:
-                return self.fail("no room", f"no free spot on {delivery.surface.name or 'the surface'} for the object")
+                return self.fail(FailureReason.NO_ROOM, f"no free spot on {delivery.surface.name or 'the surface'} for the object")
         self.bb.set(keys.PUT_DOWN, point)
         self.context.events.emit("decision", leaf=self.name, decision="put-down point", position=list(point),
                                  surface=delivery.surface.name, asked=delivery.at is not None)

@@ -7,7 +7,8 @@ from __future__ import annotations
 import py_trees
 from py_trees.common import Status
 
-from executive.contract.robot import FailureReason, PlanarPose, RobotAction
+from executive.contract.robot import PlanarPose, RobotAction
+from executive.contract.results import FailureReason
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
 
@@ -42,7 +43,7 @@ class RideElevator(RobotActionLeaf):
         return self.context.robot.use_elevator(goal.floor, goal)
 
     def failed(self, update) -> Status:
-        return self.fail(FailureReason.ELEVATOR_FAILED.value, update.message)
+        return self.fail(FailureReason.ELEVATOR_FAILED, update.message)
 
 
 class DriveTo(RobotActionLeaf):

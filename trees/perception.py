@@ -6,8 +6,9 @@ import math
 
 from py_trees.common import Status
 
-from executive.contract.robot import (ActionUpdate, Detection, FailureReason, LookTarget, ObjectQuery, PerceptionResult,
-                             PlanarPose, RobotAction, Surface, merge_detections)
+from executive.contract.robot import (ActionUpdate, Detection, LookTarget, ObjectQuery, PerceptionResult, PlanarPose,
+                                      RobotAction, Surface, merge_detections)
+from executive.contract.results import FailureReason
 from knowledge.model import ObjectInstance, Pose, Size
 from knowledge.robot_profile import PR2
 from trees import blackboard_keys as keys
@@ -104,7 +105,7 @@ class Perceive(RobotActionLeaf):
     def failed(self, update: ActionUpdate) -> Status:
         if self._phase != self.STEP_UP:
             return super().failed(update)
-        reason = update.failure.value if update.failure is not None else "failed"  # could not get closer:
+        reason = (update.failure or FailureReason.UNEXPLAINED).value  # could not get closer:
         self.context.events.emit("failure", leaf=self.name, reason=reason,  # judge what the far view showed
                                  detail=f"no closer look: {update.message}")
         return self._finish()
@@ -115,7 +116,7 @@ class Perceive(RobotActionLeaf):
         if candidate.kind == "place" and self._covered:
             self.bb.set(keys.SEARCHED, [*self.bb.get(keys.SEARCHED), candidate.place])
         if not self._detections:
-            return self.fail(FailureReason.NOT_DETECTED.value, f"nothing seen at {candidate.name}")
+            return self.fail(FailureReason.NOT_DETECTED, f"nothing seen at {candidate.name}")
         self.feedback_message = f"saw {len(self._detections)} at {candidate.name}"
         return Status.SUCCESS
 
@@ -197,9 +198,9 @@ class CheckAttributes(ContextLeaf):
         if not fitting:
             if of_class:
                 logos = ", ".join(sorted({s.detection.logo or "no recognised logo" for s in of_class}))
-                return self.fail("logo mismatch", f"saw {description.object_class} with {logos} at "
+                return self.fail(FailureReason.LOGO_MISMATCH, f"saw {description.object_class} with {logos} at "
                                                   f"{candidate.name}, wanted {description.logo}")
-            return self.fail(FailureReason.NOT_DETECTED.value, f"no {description.object_class} at {candidate.name}")
+            return self.fail(FailureReason.NOT_DETECTED, f"no {description.object_class} at {candidate.name}")
         target = max(fitting, key=lambda s: (s.detection.logo_score, s.detection.score))
         self.bb.set(keys.TARGET, target)
         self.bb.set(keys.FOUND_IN, candidate.room)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import py_trees
 from py_trees.common import Status
 
+from executive.contract.results import FailureReason
 from knowledge.model import ObjectInstance, Place
 from knowledge.semantic_map import UnknownTermError
 from trees import blackboard_keys as keys
@@ -38,19 +39,19 @@ class RankPickedLocation(ContextLeaf):
         try:
             entity = self.context.semantic_map.entity(self.location)
         except UnknownTermError as error:
-            return self.fail("not a candidate", str(error))
+            return self.fail(FailureReason.NOT_A_CANDIDATE, str(error))
         if isinstance(entity, Place):
             space = keys.SearchSpace("places", wanted)
         elif isinstance(entity, ObjectInstance) and self.context.kb.has_type(entity.name, wanted):
             space = keys.SearchSpace("instances", wanted, (entity.name,))
         else:
-            return self.fail("not a candidate", f"{self.location} is neither a place nor a known {wanted}")
+            return self.fail(FailureReason.NOT_A_CANDIDATE, f"{self.location} is neither a place nor a known {wanted}")
         ranked = rank_candidates(self.context, space, self.context.robot.pose(), self.read(keys.SEARCHED, ()))
         candidates = [c for c in ranked if c.name == self.location]
         self.context.events.emit("decision", leaf=self.name, decision="picked location", location=self.location,
                                  candidates=[c.row() for c in candidates])
         if not candidates:
-            return self.fail("not a candidate", f"{self.location}: out of reach, or in a room of no type where "
+            return self.fail(FailureReason.NOT_A_CANDIDATE, f"{self.location}: out of reach, or in a room of no type where "
                                                 f"{wanted} is expected")
         self.bb.set(keys.SEARCH_SPACE, space)
         self.bb.set(keys.CANDIDATES, candidates)

@@ -18,6 +18,7 @@ from typing import Callable, Collection, Mapping
 from py_trees.common import Status
 
 from executive.contract.robot import LookTarget, PlanarPose, Surface
+from executive.contract.results import FailureReason
 from knowledge.evaluation import EvaluationError, PlannedVisit, plan_request, visit_beliefs, visit_request
 from knowledge.model import Furniture, ObjectInstance, Place
 from knowledge.path_cost import RobotLocation
@@ -229,8 +230,8 @@ class QueryKnownInstances(ContextLeaf):
                                  contradicting=skipped)
         if not fitting:
             if not skipped:
-                return self.fail("no known instances", f"the map knows no {description.object_class}")
-            return self.fail("no known instances",
+                return self.fail(FailureReason.NO_KNOWN_INSTANCES, f"the map knows no {description.object_class}")
+            return self.fail(FailureReason.NO_KNOWN_INSTANCES,
                              f"no known {description.object_class} fits {description} ({len(skipped)} contradict it)")
         self.bb.set(keys.SEARCH_SPACE, keys.SearchSpace("instances", description.object_class, tuple(fitting),
                                                         frozenset(fulfilling), tuple(skipped)))
@@ -258,7 +259,7 @@ class QueryCommonsenseLocations(ContextLeaf):
         try:
             distribution = self.context.kb.location_of(description.object_class)
         except UnknownTermError as error:
-            return self.fail("no commonsense", str(error))
+            return self.fail(FailureReason.NO_COMMONSENSE, str(error))
         room_types = tuple(sorted(distribution.items(), key=lambda item: (-item[1], item[0])))
         self.bb.set(keys.SEARCH_SPACE, keys.SearchSpace("places", description.object_class, room_types=room_types))
         self.context.events.emit("decision", leaf=self.name, decision="room types",
@@ -310,7 +311,7 @@ class RankCandidates(ContextLeaf):
             self.context.events.emit("decision", leaf=self.name, decision="ranking", space=space.kind,
                                      candidates=[c.row() for c in candidates])
             if not candidates:
-                return self.fail("no candidates", f"no reachable location to search for {space.object_class}")
+                return self.fail(FailureReason.NO_CANDIDATES, f"no reachable location to search for {space.object_class}")
             if self.order is None or space.kind != "places":
                 return self._ranked(candidates, in_order=False)
             self._pending = order_candidates(self.context, space, pose, candidates, self.order, self.truth)

@@ -29,7 +29,7 @@ from typing import Callable, Iterator, Sequence
 import py_trees
 from py_trees.common import Access, Status
 
-from executive.contract.robot import FailureReason
+from executive.contract.results import Attempt, FailureReason, LeafFailure
 from trees import blackboard_keys as keys
 from trees.background import budget_left
 from trees.base import ContextLeaf, UsesContext
@@ -135,21 +135,21 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
             return Status.FAILURE
         status = self.decorated.status
         if status == Status.SUCCESS:
-            self._record("found")
+            self._record(None)
             self.feedback_message = f"found at {self._current.name}"
             return Status.SUCCESS
         if status != Status.FAILURE:
             self.feedback_message = f"visiting {self._current.name} ({len(self._visited) + 1} of " \
                                     f"{len(self._visited) + 1 + len(self._remaining)})"
             return Status.RUNNING
-        failure: keys.LeafFailure | None = self.bb.get(keys.FAILURE)
-        self._record(failure.reason if failure else "failed", failure.detail if failure else "")
-        if failure is not None and failure.reason == FailureReason.ELEVATOR_FAILED.value \
+        failure: LeafFailure | None = self.bb.get(keys.FAILURE)
+        self._record(failure or LeafFailure(self.decorated.name, FailureReason.UNEXPLAINED))
+        if failure is not None and failure.reason is FailureReason.ELEVATOR_FAILED \
                 and self._current.name not in self._retried:
             self._retried.add(self._current.name)
             self._deferred.append(self._current)
             self.context.events.emit("decision", leaf=self.name, decision="retry later", strategy=self.strategy,
-                                     candidate=self._current.name, reason=failure.reason)
+                                     candidate=self._current.name, reason=failure.reason.value)
         else:
             self._visited.append(self._current.name)
         if self.greedy:
@@ -222,9 +222,11 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         self.context.events.emit("decision", leaf=self.name, decision="re-ranked", strategy=self.strategy,
                                  candidates=[c.row() for c in reranked])
 
-    def _record(self, outcome: str, detail: str = "") -> None:
-        attempts: list[keys.Attempt] = self.bb.get(keys.ATTEMPTS)
-        attempts.append(keys.Attempt(self.strategy, self._current.name, self._current.room, outcome, detail))
+    def _record(self, failure: LeafFailure | None) -> None:
+        """The visit's attempt: found (no failure), or the failure that ended it."""
+        attempts: list[Attempt] = self.bb.get(keys.ATTEMPTS)
+        attempts.append(Attempt(self.strategy, self._current.name, self._current.room,
+                                *((failure.reason, failure.leaf, failure.detail) if failure else ())))
         self.bb.set(keys.ATTEMPTS, attempts)
 
 

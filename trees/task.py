@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
+from executive.contract.results import FailureReason
 from knowledge.model import Person
 from knowledge.semantic_map import UnknownTermError
 from trees import blackboard_keys as keys
@@ -22,17 +23,17 @@ class ResolveTaskDescription(ContextLeaf):
         task: keys.Task = self.bb.get(keys.TASK)
         semantic_map = self.context.semantic_map
         if not semantic_map.hierarchy.knows(task.object_class):
-            return self.fail("unknown class", task.object_class)
+            return self.fail(FailureReason.UNKNOWN_CLASS, task.object_class)
         logo = task.logo
         if task.owner is not None:
             try:
                 person = semantic_map.entity(task.owner)
             except UnknownTermError as error:
-                return self.fail("unknown owner", str(error))
+                return self.fail(FailureReason.UNKNOWN_OWNER, str(error))
             if not isinstance(person, Person):
-                return self.fail("unknown owner", f"'{task.owner}' is not a person")
+                return self.fail(FailureReason.UNKNOWN_OWNER, f"'{task.owner}' is not a person")
             if person.logo is None and logo is None:
-                return self.fail("no perceptual attribute", f"the map knows no logo of {task.owner}")
+                return self.fail(FailureReason.NO_PERCEPTUAL_ATTRIBUTE, f"the map knows no logo of {task.owner}")
             logo = logo or person.logo
         description = keys.ObjectDescription(task.object_class, logo, task.owner)
         self.bb.set(keys.DESCRIPTION, description)

@@ -135,7 +135,8 @@ def learning_plot(points: Sequence[LearningPoint], title: str, path: Path) -> Pa
 
 OUTCOME_COLOURS = {outcomes.DELIVERED: "tab:green", outcomes.NOT_DETECTED: "tab:orange",
                    outcomes.UNREACHABLE: "tab:purple", outcomes.BLOCKED: "tab:red", outcomes.NO_PATH: "tab:brown",
-                   outcomes.ELEVATOR: "tab:blue", outcomes.BUDGET: "tab:grey", outcomes.CRASH: "black"}
+                   outcomes.ELEVATOR: "tab:blue", outcomes.BAD_TASK: "tab:olive", outcomes.BUDGET: "tab:grey",
+                   outcomes.CRASH: "black"}
 
 
 def sweep_floors(semantic_map: SemanticMap, samples: Sequence[tuple[dict, str]], out_dir: Path,

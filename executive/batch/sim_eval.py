@@ -157,12 +157,12 @@ def run_trial(scenario: Path, run_dir: Path, *, robot_factory: RobotFactory | No
 
     report = runner.run_mission(load_scenario(scenario), run_dir, robot_factory=metered, progress=False)
     attempts = report.attempts
-    found_at = next((i for i, attempt in enumerate(attempts) if attempt.get("outcome") == "found"), None)
+    found_at = next((i for i, attempt in enumerate(attempts) if attempt.found), None)
     found = found_at is not None and bool(meters and meters[0].costs_at_perception)
     return {"outcome": FOUND if found else NOT_FOUND, "found": found,
             "cost": meters[0].costs_at_perception[-1] if found else math.nan,
             "visits": found_at + 1 if found_at is not None else len(attempts),
-            "failure": None if found else report.failure}
+            "failure": None if found else str(report.failure)}
 
 
 def crash_figures(task: MissionTask, cause: str, wall_time: float) -> dict[str, Any]:

@@ -27,7 +27,7 @@ import yaml
 
 from executive.mission import runner
 from executive.batch.campaign import Campaign, MissionTask, backend_for, missions_per_hour
-from executive.batch.outcomes import CRASH, DELIVERED, OUTCOMES, Outcome, classify
+from executive.batch.outcomes import CRASH, DELIVERED, OUTCOMES, Classified, classify
 from executive.run_directory import write_atomic
 from executive.mission.runner import RobotFactory
 from executive.mission.scenario import load_scenario
@@ -143,8 +143,8 @@ def run_sample(scenario: Path, run_dir: Path, *, object_places: tuple[str, ...],
         outcome = classify(report, object_places)
     except Exception as error:  # the mission could not even be set up or reported: that sample crashed
         log.exception("%s crashed", run_dir.name)
-        outcome = Outcome(CRASH, f"{type(error).__name__}: {error}")
-    return {"outcome": outcome.kind, "cause": outcome.cause, "failure": report.failure if report else outcome.cause,
+        outcome = Classified(CRASH, f"{type(error).__name__}: {error}")
+    return {"outcome": outcome.kind, "cause": outcome.cause, "failure": report.failure.summary if report and report.failure else None if report else outcome.cause,
             "travel_distance": report.travel_distance if report else None,
             "sim_time": report.sim_time if report else None,
             "wall_time": round(report.wall_time if report else time.monotonic() - started, 3)}

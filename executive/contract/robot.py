@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Union
 
+from executive.contract.results import FailureReason
 from knowledge.model import Furniture
 
 
@@ -22,20 +23,6 @@ class ActionState(enum.Enum):
     SUCCEEDED = "succeeded"
     FAILED = "failed"
     CANCELLED = "cancelled"
-
-
-class FailureReason(enum.Enum):
-    """Why an action failed, in terms the tree can react to."""
-
-    NO_PATH = "no path"
-    BLOCKED = "blocked"
-    WRONG_FLOOR = "wrong floor"
-    ELEVATOR_FAILED = "elevator failed"
-    NOT_DETECTED = "not detected"
-    UNREACHABLE = "unreachable"
-    GRASP_FAILED = "grasp failed"
-    NOT_HOLDING = "not holding"
-    INVALID_GOAL = "invalid goal"
 
 
 SEARCH, NARROW = "search", "narrow"  # a robot's head cameras: the wide one it searches with, the narrow one it reads with
@@ -168,7 +155,7 @@ class ActionUpdate:
     state: ActionState
     progress: float = 0.0  # 0..1
     message: str = ""
-    failure: FailureReason | None = None
+    failure: FailureReason | None = None  # why it FAILED (executive/contract/results.py)
     result: Any = None  # e.g. PerceptionResult for perceive, GraspPlan for plan_grasp
 
 

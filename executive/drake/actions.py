@@ -11,7 +11,8 @@ import logging
 from typing import Callable, Collection, Generator, Mapping, TypeVar
 
 from executive.drake.simulation import Simulation
-from executive.contract.robot import ActionState, ActionUpdate, FailureReason, RobotAction
+from executive.contract.robot import ActionState, ActionUpdate, RobotAction
+from executive.contract.results import FailureReason
 
 LOG = logging.getLogger(__name__)
 

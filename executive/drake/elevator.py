@@ -23,7 +23,8 @@ import numpy as np
 from executive.drake.actions import SLICE, ActionFailure, Steps, move_joints, running, succeeded
 from executive.drake.navigation import base_state, drive, drive_straight
 from executive.drake.world import TUCK, ElevatorCar
-from executive.contract.robot import FailureReason, PlanarPose
+from executive.contract.robot import PlanarPose
+from executive.contract.results import FailureReason
 from knowledge.building_geometry import Rect, ShaftEntrance, elevator_rect, shaft_entrance
 from knowledge.model import Elevator
 from knowledge.robot_profile import PR2, Footprint

@@ -56,7 +56,8 @@ from pydrake.systems.framework import DiagramBuilder
 
 from executive.drake.models import ARM_JOINTS, add_arm_collision, add_pr2
 from executive.drake.object_classes import SIDE, TOP, ObjectClass, up_in_tool
-from executive.contract.robot import FailureReason, GraspPlan
+from executive.contract.robot import GraspPlan
+from executive.contract.results import FailureReason
 from knowledge.model import Pose, Size
 from knowledge.robot_profile import PR2
 

@@ -16,7 +16,7 @@ from typing import Callable, Sequence
 
 from executive.drake.actions import SLICE, ActionFailure, Steps, running, succeeded
 from executive.drake.simulation import Simulation
-from executive.contract.robot import FailureReason
+from executive.contract.results import FailureReason
 from knowledge.occupancy_grid import BasePath, OccupancyGrid, PlanningError
 from knowledge.robot_profile import PR2
 

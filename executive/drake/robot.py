@@ -31,26 +31,10 @@ from executive.drake.object_models import ObjectExtent
 from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner
 from executive.drake.world import TUCK
-from executive.contract.robot import (
-    MERGE_RADIUS,
-    NARROW,
-    SEARCH,
-    ActionState,
-    ActionUpdate,
-    Detection,
-    FailureReason,
-    GraspPlan,
-    LookTarget,
-    ObjectQuery,
-    PerceptionResult,
-    PlanarPose,
-    Robot,
-    RobotAction,
-    RobotStats,
-    Surface,
-    View,
-    merge_detections,
-)
+from executive.contract.robot import (MERGE_RADIUS, NARROW, SEARCH, ActionState, ActionUpdate, Detection, GraspPlan,
+                                      LookTarget, ObjectQuery, PerceptionResult, PlanarPose, Robot, RobotAction,
+                                      RobotStats, Surface, View, merge_detections)
+from executive.contract.results import FailureReason
 from executive.drake.stance import SideStances, StanceCandidate, shoulder_xy, stance_candidates
 from executive.contract.world_spec import WorldObject
 from knowledge.building_geometry import WallSegment, level_geometry, obstacles_near

@@ -25,7 +25,7 @@ import subprocess
 import sys
 import time
 from contextlib import ExitStack, nullcontext
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any, Callable, Protocol, TextIO, runtime_checkable
 
@@ -35,7 +35,8 @@ from tqdm import tqdm
 from tqdm.contrib.logging import logging_redirect_tqdm
 
 from executive.errors import InputError
-from executive.contract.robot import FailureReason, PlanarPose, Robot, RobotStats
+from executive.contract.results import NOT_REACHED, SEARCHED, Attempt, Failure, FailureReason, MissionReport
+from executive.contract.robot import PlanarPose, Robot, RobotStats
 from executive.run_directory import RunDirectory, write_atomic
 from executive.mission.scenario import MissionSetup, Scenario, ScenarioError, open_experience, open_knowledge, resolve
 from executive.stop_signals import StopRequested, StopSignals, signal_name, stop_signals
@@ -62,11 +63,6 @@ RUN_OUTPUTS = ("report.json", "events.jsonl", "trees", "camera", "semantic_map.o
 KEPT_OUTPUTS = tuple(EXPERIENCE_FILE + suffix for suffix in ("", "-wal", "-shm", "-journal"))
 TREE_FORMATS = ("dot", "txt", "png", "svg")  # .png and .svg only where graphviz's dot is installed
 
-# Attempt outcomes by what they say about the candidate: looked at, or never got there.
-SEARCHED_OUTCOMES = (FailureReason.NOT_DETECTED.value, "logo mismatch")
-NOT_REACHED_OUTCOMES = tuple(reason.value for reason in (FailureReason.NO_PATH, FailureReason.BLOCKED,
-                                                         FailureReason.WRONG_FLOOR, FailureReason.ELEVATOR_FAILED,
-                                                         FailureReason.INVALID_GOAL))
 NAMES_SHOWN = 3  # candidate names a failure summary lists per outcome
 
 
@@ -75,32 +71,6 @@ class Replayable(Protocol):
     """A robot that can write its Meshcat recording (the Drake robot with meshcat=True)."""
 
     def save_replay(self, path: Path) -> Path: ...
-
-
-@dataclass
-class MissionReport:
-    scenario: str
-    success: bool
-    object: str | None  # the instance fetched, if any
-    object_class: str
-    description: str | None
-    found_in: str | None
-    rooms_visited: list[str]
-    travel_distance: float
-    elevator_rides: int
-    sim_time: float
-    wall_time: float
-    ticks: int
-    strategy: str
-    greedy: bool
-    attempts: list[dict[str, Any]]
-    failure: str | None  # why the mission failed: the failed phase and what its attempts came to, or why it stopped
-    outputs: dict[str, str] = field(default_factory=dict)
-    order: str = "paper-eu"  # the commonsense strategy's visiting order
-    first: str | None = None  # the location searched before the strategy's order (the interactive mode's pick)
-
-    def to_json(self) -> str:
-        return json.dumps(asdict(self), indent=2)
 
 
 class EventLog(EventRecorder):
@@ -295,7 +265,8 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
                 raise
             else:
                 log.exception("mission set-up failed")
-                mission.stopped_because = f"error during set-up: {type(error).__name__}: {error}"
+                what = f"{type(error).__name__}: {error}"
+                mission.stopped = Failure(FailureReason.ERROR, f"error during set-up: {what}", "set-up", detail=what)
         report = mission.finish()
         if mission.stop is not None:
             where = f"report: {mission.out_dir / 'report.json'}" if report is not None else \
@@ -323,7 +294,7 @@ class _Mission:
         self.watcher: StatusWatcher | None = None
         self.tree: py_trees.trees.BehaviourTree | None = None
         self.stage = "claiming the output directory"
-        self.stopped_because: str | None = None
+        self.stopped: Failure | None = None  # why the runner stopped the mission, if it did
         self.stop: StopRequested | None = None
         self.status = "incomplete"  # the manifest's status, set once the report is written
 
@@ -404,8 +375,9 @@ class _Mission:
                     if self.signals.pending is not None:
                         raise StopRequested(self.signals.pending)
                     if events.tick >= budgets.max_ticks or robot.stats().sim_time > budgets.max_sim_time:
-                        self.stopped_because = (f"budget exhausted after {events.tick} ticks and "
-                                                f"{robot.stats().sim_time:.1f} s of simulated time")
+                        spent = f"after {events.tick} ticks and {robot.stats().sim_time:.1f} s of simulated time"
+                        self.stopped = Failure(FailureReason.BUDGET_EXHAUSTED, f"budget exhausted {spent}",
+                                               _phase_name(root), detail=spent)
                         break
                     events.tick += 1
                     changes_before = watcher.changes
@@ -428,7 +400,10 @@ class _Mission:
                                                 f" | sim {robot.stats().sim_time:.1f} s", refresh=False)
             except Exception as error:  # a crash in the robot or a leaf: keep its traceback, still report the run
                 log.exception("tick %d raised", events.tick)
-                self.stopped_because = f"error at tick {events.tick}: {type(error).__name__}: {error}"
+                what = f"{type(error).__name__}: {error}"
+                tip = tree.tip()
+                self.stopped = Failure(FailureReason.ERROR, f"error at tick {events.tick}: {what}", _phase_name(root),
+                                       tip.name if tip is not None else "", detail=what)
             finally:
                 bar.close()
 
@@ -440,22 +415,24 @@ class _Mission:
             if self.run_dir is None:
                 return None
             if self.stop is not None:
-                self.stopped_because = self.stop.reason
+                self.stopped = Failure(FailureReason(self.stop.reason), self.stop.reason,
+                                       _phase_name(self.root) if self.root else self.stage, detail=self.stage)
                 log.warning("mission %s stopped by %s while %s, after %d ticks", self.scenario.name,
                             signal_name(self.stop.signum), self.stage, self.events.tick if self.events else 0)
             if not self.begun:
                 self.begin()
             assert self.events is not None
-            if self.stopped_because is not None:
+            if self.stopped is not None:
                 if self.root is not None:
                     self.root.stop(Status.INVALID)  # stops every running leaf, which cancels its robot action
-                self.events.emit("failure", leaf=self.root.name if self.root else "set-up", reason="stopped",
-                                 detail=self.stopped_because if self.stop is None else
-                                 f"{self.stop} while {self.stage}")
+                self.events.emit("failure", leaf=self.root.name if self.root else "set-up",
+                                 reason=self.stopped.reason.value,
+                                 detail=self.stopped.summary if self.stop is None else f"{self.stop} while {self.stage}")
             outputs = self._save_belief_and_replay()
             report = self._report(outputs)
             _collect_images(self.events, self.out_dir / "camera")
-            self.events.emit("report", success=report.success, failure=report.failure)
+            self.events.emit("report", success=report.success,
+                             failure=report.failure.to_json() if report.failure else None)
             write_atomic(self.out_dir / "report.json", report.to_json() + "\n")
             self.status = self.stop.reason if self.stop is not None else "finished"
             log.info("mission %s: %s after %d ticks, %.1f s simulated, %.1f s wall", self.scenario.name,
@@ -506,13 +483,13 @@ class _Mission:
             name = f"{keys.NAMESPACE}/{key}"
             return board.get(name) if board.exists(name) else default
 
-        success = root is not None and root.status == Status.SUCCESS and self.stopped_because is None
+        success = root is not None and root.status == Status.SUCCESS and self.stopped is None
         target: keys.SeenObject | None = value(keys.TARGET)
         description = value(keys.DESCRIPTION)
-        attempts: list[keys.Attempt] = value(keys.ATTEMPTS, [])
+        attempts: list[Attempt] = value(keys.ATTEMPTS, [])
         failure = None
         if not success:
-            failure = self.stopped_because or _failure_text(root, self.events, attempts, description)
+            failure = self.stopped or _failure(root, self.events, attempts, description)
         stats = self._robot_stats()
         return MissionReport(
             scenario=scenario.name, success=success, object=target.name if target and success else None,
@@ -522,47 +499,61 @@ class _Mission:
             travel_distance=round(stats.travel_distance, 3), elevator_rides=stats.elevator_rides,
             sim_time=round(stats.sim_time, 3), wall_time=round(time.monotonic() - self.started, 3),
             ticks=self.events.tick if self.events else 0, strategy=spec.strategy if spec else scenario.strategy,
-            greedy=spec.greedy if spec else scenario.greedy, attempts=[asdict(a) for a in attempts],
+            greedy=spec.greedy if spec else scenario.greedy, attempts=list(attempts),
             failure=failure, outputs=outputs, order=spec.order if spec else scenario.order,
             first=spec.first if spec else None)
 
 
-def _failure_text(root: py_trees.behaviour.Behaviour | None, events: EventLog | None, attempts: list[keys.Attempt],
-                  description: keys.ObjectDescription | None) -> str:
-    """Which phase of the mission failed and why, in one line."""
-    if root is None:
-        return "the mission never started"
+def _phase_name(root: py_trees.behaviour.Behaviour) -> str:
+    """The mission's phase now running (or that ended it): the root's current child."""
     phase = getattr(root, "current_child", None)
+    return phase.name if phase is not None else root.name
+
+
+def _failure(root: py_trees.behaviour.Behaviour | None, events: EventLog | None, attempts: list[Attempt],
+             description: keys.ObjectDescription | None) -> Failure:
+    """Which phase of the mission failed, why, and the line that says so."""
+    if root is None:
+        return Failure(FailureReason.NEVER_STARTED, "the mission never started")
+    phase = _phase_name(root)
     failures = events.of_kind("failure") if events is not None else []
-    if phase is not None and phase.name.startswith("Search"):
-        return f"{phase.name}: {description or 'the object'} not found; {search_summary(attempts)}"
+    if phase.startswith("Search") and (attempts or not failures):
+        return Failure(FailureReason.NOT_FOUND, f"{phase}: {description or 'the object'} not found; "
+                                                f"{search_summary(attempts)}", phase,
+                       candidate=attempts[-1].candidate if attempts else None, detail=search_summary(attempts))
+    if phase.startswith("Search"):  # nothing to visit: the leaf that found nothing to search says why
+        last = failures[-1]
+        return Failure(FailureReason(last["reason"]), f"{phase}: {description or 'the object'} not found; "
+                                                      f"{search_summary(attempts)}", phase, last["leaf"],
+                       detail=last["detail"])
     if not failures:
-        return f"{phase.name if phase else root.name} failed"
+        return Failure(FailureReason.UNEXPLAINED, f"{phase} failed", phase)
     last = failures[-1]
     detail = f" ({last['detail']})" if last["detail"] else ""
-    return f"{phase.name if phase else root.name}: {last['leaf']}: {last['reason']}{detail}"
+    return Failure(FailureReason(last["reason"]), f"{phase}: {last['leaf']}: {last['reason']}{detail}", phase,
+                   last["leaf"], detail=last["detail"])
 
 
-def search_summary(attempts: list[keys.Attempt]) -> str:
+def search_summary(attempts: list[Attempt]) -> str:
     """What the search's attempts came to: how many candidates were searched (looked at) and with what
     outcome, and how many were never reached and why (the first such attempt's detail per reason)."""
     if not attempts:
         return "no candidate to search"
-    by_outcome: dict[str, list[keys.Attempt]] = {}
+    by_reason: dict[FailureReason | None, list[Attempt]] = {}
     for attempt in attempts:
-        by_outcome.setdefault(attempt.outcome, []).append(attempt)
+        by_reason.setdefault(attempt.reason, []).append(attempt)
 
-    def names(group: list[keys.Attempt]) -> str:
+    def names(group: list[Attempt]) -> str:
         shown = ", ".join(a.candidate for a in group[:NAMES_SHOWN])
         return shown + (f" and {len(group) - NAMES_SHOWN} more" if len(group) > NAMES_SHOWN else "")
 
-    def why(group: list[keys.Attempt]) -> str:
+    def why(group: list[Attempt]) -> str:
         first = next((a for a in group if a.detail), group[0])
         return f"{len(group)}, e.g. {first.candidate}" + (f": {first.detail}" if first.detail else "")
 
-    searched = [(o, g) for o, g in by_outcome.items() if o in SEARCHED_OUTCOMES]
-    not_reached = [(o, g) for o, g in by_outcome.items() if o in NOT_REACHED_OUTCOMES]
-    other = [(o, g) for o, g in by_outcome.items() if o not in SEARCHED_OUTCOMES + NOT_REACHED_OUTCOMES]
+    searched = [(g[0].outcome, g) for r, g in by_reason.items() if r in SEARCHED]
+    not_reached = [(g[0].outcome, g) for r, g in by_reason.items() if r in NOT_REACHED]
+    other = [(g[0].outcome, g) for r, g in by_reason.items() if r not in SEARCHED | NOT_REACHED]
     count = sum(len(g) for _, g in searched)
     parts = [f"searched {count} of {len(attempts)} candidates"
              + (f" ({'; '.join(f'{o}: {names(g)}' for o, g in searched)})" if searched else "")]

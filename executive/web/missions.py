@@ -20,13 +20,14 @@ import re
 import signal
 import threading
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any, Callable, Literal
 
-from executive.errors import InputError
+from executive.contract.results import MissionReport, ReportVersionError
 from executive.contract.robot import Robot
+from executive.errors import InputError
 from executive.mission.runner import RobotFactory, drake_robot, run_mission
 from executive.mission.scenario import MissionSetup, Scenario, ScenarioError, load_scenario
 from executive.stop_signals import StopRequested
@@ -99,7 +100,7 @@ def run_child(request: ChildRequest, connection: Connection) -> None:
         report = run_mission(request.source.load(), request.out_dir, meshcat=request.meshcat, order=request.order,
                              first=request.first, fetch=Task(request.concept), robot_factory=robot_factory,
                              progress=False, listener=send)
-        end["report"] = asdict(report)
+        end["report"] = report.to_dict()
     except StopRequested as stop:
         end["error"] = f"stopped: {stop}"
     except (InputError, ScenarioError) as error:
@@ -209,17 +210,21 @@ class MissionManager:
     def _load_earlier(self) -> None:
         """The missions an earlier server left in the runs directory."""
         for run_dir in sorted(p for p in self.runs_dir.iterdir() if p.is_dir() and RUN_NAME.match(p.name)):
-            try:
-                report = json.loads((run_dir / "report.json").read_text(encoding="utf-8"))
+            report, error = None, "the run did not finish (no report.json)"
+            try:  # the page reads the report's fields: one of an earlier version is read into this one's
+                record = json.loads((run_dir / "report.json").read_text(encoding="utf-8"))
+                report = MissionReport.from_json(record).to_dict()
             except (OSError, json.JSONDecodeError):
-                report = None
+                pass
+            except ReportVersionError as refused:
+                error = str(refused)
             mission = Mission(run_dir.name, report["object_class"] if report else run_dir.name.split("-", 1)[1],
                               report.get("first") if report else None,
                               report.get("order", "") if report else "", run_dir, records=None)
             mission.created = run_dir.stat().st_mtime
             mission.report = report
             mission.state = "succeeded" if report and report.get("success") else "failed"
-            mission.error = None if report else "the run did not finish (no report.json)"
+            mission.error = None if report else error
             self._missions[mission.id] = mission
 
     def _new_id(self, concept: str) -> str:

@@ -307,7 +307,11 @@ function finish(record) {
     ["time", `${number(report.sim_time, 1)} s simulated, ${number(report.wall_time, 1)} s wall`],
     ["searched", report.attempts.map((a) => `${a.candidate}: ${a.outcome}`).join("; ") || "nothing"],
   ];
-  if (report.failure) rows.push(["why", report.failure]);
+  if (report.failure) { // the report's fields: the reason, where in the mission, and what else it said
+    const failure = report.failure;
+    rows.push(["why", failure.reason + (failure.detail ? ` (${failure.detail})` : "")]);
+    if (failure.phase) rows.push(["failed in", [failure.phase, failure.leaf].filter(Boolean).join(" / ")]);
+  }
   const files = element("dd", {},
     element("a", { href: `${page.mission.files}report.json`, target: "_blank" }, "report.json"), " · ",
     element("a", { href: `${page.mission.files}events.jsonl`, target: "_blank" }, "events.jsonl"));
