@@ -99,7 +99,7 @@ def bench_driving(n_objects: int) -> dict[str, object]:
                               output_dir=Path(tempfile.mkdtemp(prefix="bench-sim-")))
     build = time.perf_counter() - start
     t = time.perf_counter()
-    grid = robot.grid(level.name)
+    grid = robot.base.grid(level.name)
     grid.components()
     grid_build = time.perf_counter() - t
     plan_times = []
@@ -136,7 +136,7 @@ def bench_stance(n_samples: int, seed: int = 0) -> dict[str, object]:
     first = places[tops[0].name]
     robot = DrakeRobot.create(semantic_map, [], PlanarPose(1, first.pose.x, first.pose.y, first.pose.yaw),
                               output_dir=Path(tempfile.mkdtemp(prefix="bench-stance-")))
-    robot.planner()  # built once, outside the timing
+    robot.arm.planner()  # built once, outside the timing
     rng = np.random.default_rng(seed)
     times, found, verdicts = [], 0, {}
     for k in range(n_samples):
@@ -185,7 +185,7 @@ def bench_head_camera(n_frames: int) -> dict[str, dict[str, float]]:
 def _aim(robot: DrakeRobot, camera: str, target: tuple[float, float, float]) -> None:
     """Set the head at once to the pan and tilt that put `target` on `camera`'s optical axis."""
     plant, context = robot.sim.plant, robot.sim.plant_context
-    pan, tilt = robot.head_angles(target, camera)
+    pan, tilt = robot.head.head_angles(target, camera)
     plant.GetJointByName("head_pan_joint", robot.sim.world.robot).set_angle(context, pan)
     plant.GetJointByName("head_tilt_joint", robot.sim.world.robot).set_angle(context, tilt)
 
@@ -233,7 +233,7 @@ def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = 
     robot = DrakeRobot.create(semantic_map, list(classes.values()), start,
                               output_dir=Path(tempfile.mkdtemp(prefix="bench-detect-")))
     plant, context, bodies = robot.sim.plant, robot.sim.plant_context, robot.sim.world.objects
-    perceiver = robot.perceiver()
+    perceiver = robot.head.perceiver()
     result: dict[str, object] = {"distances_m": list(distances), "samples_per_distance": samples, "seed": seed,
                                  "date": time.strftime("%Y-%m-%d")}
     for camera, profile in ((SEARCH, PR2.search_camera), (NARROW, PR2.camera)):

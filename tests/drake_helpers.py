@@ -93,7 +93,7 @@ def carried_outline(robot, held: str, arm_too: bool = True) -> np.ndarray:
     sim = robot.sim
     plant, context = sim.plant, sim.plant_context
     inspector = plant.get_geometry_query_input_port().Eval(context).inspector()
-    arm = robot.holding_arm()
+    arm = robot.arm.holding_arm()
     bodies = [plant.get_body(index) for index in plant.GetBodyIndices(sim.world.robot)
               if arm_too and plant.get_body(index).name().startswith(f"{arm}_")]
     bodies.append(sim.world.objects[held])

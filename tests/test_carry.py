@@ -37,7 +37,7 @@ def test_carried_cup_moves_with_the_robot_across_floors_and_is_put_down(tmp_path
     assert robot.holding() == "the-orbit-cup"
 
     def tool_to_cup():
-        X_WT = robot.sim.plant.GetFrameByName(f"{robot.holding_arm()}_gripper_tool_frame",
+        X_WT = robot.sim.plant.GetFrameByName(f"{robot.arm.holding_arm()}_gripper_tool_frame",
                                               robot.sim.world.robot).CalcPoseInWorld(robot.sim.plant_context)
         return (X_WT.inverse() @ _cup_pose(robot)).translation()
 

@@ -28,7 +28,7 @@ def test_ride_ends_on_the_target_floor_at_its_height(tmp_path):
     samples = []
 
     def record(update):
-        tool = robot._tool_position("r")
+        tool = robot.arm.motion.tool_position("r")
         samples.append((sim.joint_position("z"), car.joint.get_translation(sim.plant_context),
                         float(np.linalg.norm(tool - panel)), robot.pose()))
 

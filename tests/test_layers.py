@@ -172,10 +172,5 @@ def cycles() -> list[list[str]]:
     return found
 
 
-# The Drake body's two cycles, which the body's split into parts removes (the next commit).
-REMAINING_CYCLES = [["executive.drake.kitchenware_detectors", "executive.drake.object_classes", "executive.drake.perception"],
-                    ["executive.drake.elevator", "executive.drake.robot"]]
-
-
 def test_no_module_imports_one_that_imports_it_back():
-    assert cycles() == REMAINING_CYCLES, "import cycles: " + "; ".join(" <-> ".join(c) for c in cycles())
+    assert cycles() == [], "import cycles: " + "; ".join(" <-> ".join(c) for c in cycles())

@@ -12,6 +12,7 @@ from pydrake.systems.framework import EventStatus  # noqa: E402
 from executive.drake.actions import GeneratorAction, move_joints  # noqa: E402
 from executive.drake.models import ARM_JOINTS  # noqa: E402
 from executive.drake.navigation import drive_straight  # noqa: E402
+from executive.drake.robot import DrakeRobot  # noqa: E402
 from executive.contract.robot import ActionState, PlanarPose  # noqa: E402
 from executive.contract.results import FailureReason  # noqa: E402
 from knowledge.robot_profile import PR2  # noqa: E402
@@ -57,11 +58,12 @@ def test_goal_on_another_floor_is_the_wrong_floor(tmp_path):
 
 
 def test_furniture_the_map_does_not_know_blocks_the_base(tmp_path):
-    robot = make_robot(tmp_path, PlanarPose(1, 3.0, 5.0, 0.0))
-    truth = robot.semantic_map.contents
+    world = make_robot(tmp_path, PlanarPose(1, 3.0, 5.0, 0.0))
+    truth = world.semantic_map.contents
     # the robot's map lacks the table the world has, so it plans straight through it
-    robot.semantic_map = SemanticMap(MapContents(truth.name, truth.levels, truth.rooms, truth.elevators, [],
-                                                 truth.places, doors=truth.doors), robot.semantic_map.hierarchy)
+    belief = SemanticMap(MapContents(truth.name, truth.levels, truth.rooms, truth.elevators, [], truth.places,
+                                     doors=truth.doors), world.semantic_map.hierarchy)
+    robot = DrakeRobot(belief, world.sim, 1, tmp_path)
     update = run(robot.navigate_to(PlanarPose(1, 3.0, 8.5, math.pi / 2)))
     assert update.state is ActionState.FAILED and update.failure is FailureReason.BLOCKED, update.message
     assert robot.pose().y < 6.12  # stopped at the table's edge (y = 6.4), base half-width 0.33
@@ -145,7 +147,7 @@ def test_turning_at_a_spot_near_furniture_does_not_touch_it(tmp_path):
 def test_a_straight_drive_into_a_wall_is_blocked(tmp_path):
     robot = make_robot(tmp_path, PlanarPose(1, 3.0, 5.0, 0.0))
     # straight east from the kitchen into the office: the wall between them stands at x = 6
-    update = run(GeneratorAction("drive", drive_straight(robot.sim, (9.0, 5.0, 0.0), robot.count_distance)))
+    update = run(GeneratorAction("drive", drive_straight(robot.sim, (9.0, 5.0, 0.0), robot.base.count_distance)))
     assert update.state is ActionState.FAILED and update.failure is FailureReason.BLOCKED, update.message
     assert "wall" in update.message
     assert robot.pose().x < 6.0 - 0.05 - PR2.footprint.length / 2 + 0.02  # stopped at the wall's face
@@ -155,6 +157,6 @@ def test_an_arm_reaching_through_a_wall_is_stopped_and_reported(tmp_path):
     robot = make_robot(tmp_path, PlanarPose(1, 5.3, 5.0, 0.0))  # facing the kitchen's east wall, 0.32 m off
     stretched = {f"r_{name}": 0.0 for name in ARM_JOINTS} | {"r_elbow_flex_joint": -0.15}
     run(GeneratorAction("reach", move_joints(robot.sim, stretched, 2.0)))  # the hand would end 0.25 m into it
-    tool = robot._tool_position("r")
+    tool = robot.arm.motion.tool_position("r")
     assert tool[0] < 5.95  # held at the wall's face
     assert any(link.startswith("r_") for link in robot.sim.robot_wall_contacts())

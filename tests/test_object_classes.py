@@ -112,7 +112,8 @@ def _half_turn_apart(a: float, b: float) -> float:
 @pytest.mark.drake
 def test_a_class_coloured_box_of_the_wrong_shape_is_not_the_class(perceiver):
     """Shape, not colour alone: boxes in each new class's glaze, a hand's size, are no objects of the class."""
-    from benchmarks import support as bench_support, kitchenware_detectors as kd, kitchenware_models as km
+    from benchmarks import support as bench_support
+    from executive.drake import kitchenware_detectors as kd, kitchenware_models as km
     from benchmarks.support import head_view
     from executive.contract.robot import SEARCH, ObjectQuery
     from knowledge.model import Pose, Size

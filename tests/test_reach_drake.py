@@ -129,7 +129,7 @@ def test_after_a_failed_grasp_the_arm_is_tucked_and_the_robot_fits_its_footprint
     grasped = run(robot.grasp(planned.result, "cup-1"))
     assert grasped.failure is FailureReason.GRASP_FAILED and "nothing between the fingers" in grasped.message
     assert robot.holding() is None
-    assert robot.outline() == PR2.footprint
+    assert robot.base.outline() == PR2.footprint
 
 
 def test_a_cup_at_the_back_of_a_counter_against_the_wall_is_unreachable_at_once(tmp_path):
@@ -199,7 +199,7 @@ def test_a_tray_is_grasped_at_its_heading_carried_inside_the_footprint_and_put_d
     assert run_grasp_subtree(robot, target)[0].name == "SUCCESS"
     assert robot.holding() == "tray-1"
     assert_carried_inside_the_footprint(robot, "tray", arm_too=False)
-    assert robot.outline() == PR2.footprint
+    assert robot.base.outline() == PR2.footprint
     deep = top("deep-table")
     stand = facing("deep-table")
     assert run(robot.navigate_to(stand)).state is ActionState.SUCCEEDED

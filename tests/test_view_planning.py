@@ -85,7 +85,7 @@ def test_every_object_on_a_top_is_whole_in_some_planned_image(room_robot, piece,
     its whole bounding cylinder clear of the detector's border band, in one of the planned images (the
     camera poses from the plant's kinematics at the planned torso height), each image steep enough."""
     from executive.drake.camera import SEARCH_CAMERA
-    from executive.drake.perception import BORDER_PX, MIN_SHADING
+    from executive.drake.vision import BORDER_PX, MIN_SHADING
     from executive.drake.view_planning import grid
     from executive.drake.world import set_initial_state
 
@@ -93,7 +93,7 @@ def test_every_object_on_a_top_is_whole_in_some_planned_image(room_robot, piece,
     furniture, place = semantic_map.entity(piece), semantic_map.entity(f"{piece}-south")
     context = robot.sim.plant.CreateDefaultContext()
     set_initial_state(robot.sim.world, context, 0.0, place.pose.x, place.pose.y, place.pose.yaw)
-    planner = robot.view_planner()
+    planner = robot.head.view_planner()
     planner.kinematics.sync(context)
     surface, extent = top_of(furniture), class_extent(object_class)
     plan = planner.plan(surface, extent)
@@ -135,7 +135,7 @@ def test_the_torso_is_raised_for_a_high_top_only(room_robot):
         place = semantic_map.entity(f"{piece}-south")
         context = robot.sim.plant.CreateDefaultContext()
         set_initial_state(robot.sim.world, context, 0.0, place.pose.x, place.pose.y, place.pose.yaw)
-        planner = robot.view_planner()
+        planner = robot.head.view_planner()
         planner.kinematics.sync(context)
         now = planner.kinematics.torso
         heights[name] = planner.plan(top, class_extent("Cup")).torso - now
@@ -212,7 +212,7 @@ def test_the_search_of_a_top_stops_at_the_object_it_finds(tmp_path):
     counter = load_map(None).entity("f1-restaurant-counter")
     ends = [WorldObject(f"sandwich-{k}", "Sandwich", _on_top(counter, (u, 0.0)), 0.0) for k, u in enumerate((-1.3, 1.3))]
     robot, counter = _robot_at(tmp_path, "f1-restaurant-counter", ends)
-    planned = robot.view_planner().plan(top_of(counter), class_extent("Sandwich"))
+    planned = robot.head.view_planner().plan(top_of(counter), class_extent("Sandwich"))
     result = _perceive(robot, counter, ObjectQuery("Sandwich"))
     assert len(result.detections) == 1 and not result.complete
     assert len(result.views) < len(planned.looks)
@@ -227,7 +227,7 @@ def test_a_cup_the_image_border_cuts_is_looked_at_again_and_seen(tmp_path):
     cup = WorldObject("cup", "Cup", (3.0, 6.6, TABLE_TOP), 0.0, "orbit")
     robot = make_robot(tmp_path, PlanarPose(1, 3.0, 5.75, math.pi / 2), [cup])
     centre = np.array(cup.position) + [0.0, 0.0, 0.06]
-    kinematics, K = robot.kinematics(), SEARCH_CAMERA.intrinsics().K
+    kinematics, K = robot.head.kinematics(), SEARCH_CAMERA.intrinsics().K
 
     def column(aim) -> float:  # where the cup's centre lands in the image aimed at `aim`
         p = kinematics.camera_pose(*kinematics.aim(aim)).inverse() @ centre
@@ -261,7 +261,7 @@ def test_a_logo_within_reading_distance_takes_one_narrow_image_and_the_wide_one_
     aside = (3.0 - 0.36, 6.45, TABLE_TOP + 0.06)
     centre = np.array(cup.position) + [0.0, 0.0, 0.06]
     for camera, spec, inside in ((NARROW, NARROW_CAMERA, False), (SEARCH, SEARCH_CAMERA, True)):
-        kinematics, K = robot.kinematics(camera), spec.intrinsics().K
+        kinematics, K = robot.head.kinematics(camera), spec.intrinsics().K
         p = kinematics.camera_pose(*kinematics.aim(aside)).inverse() @ centre
         column, radius = K[0, 0] * p[0] / p[2] + K[0, 2], K[0, 0] * class_extent("Cup").radius / p[2]
         assert (column + radius < spec.width) if inside else (column - radius > spec.width)

@@ -1,13 +1,13 @@
 """Detectors of the eng2 map's kitchenware on one rendered RGB-D image (no simulator truth).
 
-As the cup's detector (perception.py): segment the image by the class's glaze (its own hue band, apart from
+As the cup's detector (detectors.py), on the segmentation steps of vision.py: segment the image by the class's glaze (its own hue band, apart from
 every other class's and from the building's greys and browns), cut regions apart at depth jumps, merge a
 class's fragments, set aside regions the border cuts, then judge each region's shape in metres from its
 depth pixels: how tall it stands above its lowest point and how wide it is across the line of sight (round
 bodies) or its top's rectangle (the tray). A region of the right colour but the wrong shape (the PR2's
 violet-free, teal-free arm; a magenta box) scores 0 and is dropped.
 
-Centres: a round body's centre is fitted to its wall points as a circle of the known radius (perception's
+Centres: a round body's centre is fitted to its wall points as a circle of the known radius (vision's
 Gauss-Newton fit), started behind the nearest points; the tray's is the middle of the rectangle of its rim.
 Positions are reported as every detector reports them: the object's centre, half its height above its
 bottom (the registry turns that into the grasp point).
@@ -15,17 +15,14 @@ bottom (the registry turns that into the grasp point).
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Iterator
+from typing import Iterator
 
 import cv2
 import numpy as np
 
 from executive.drake.kitchenware_models import BOWL, KETTLE, MUG, TRAY
-
-if TYPE_CHECKING:
-    from executive.drake.perception import CutRegion, Perceiver, _Candidate, _Image
-
-Band = tuple[tuple[int, int, int], tuple[int, int, int]]
+from executive.drake.vision import (Band, Candidate, Detected, RGBDImage, colour_regions, fit_circle_centre, hull,
+                                    merge_nearby, size_score, split_cut)
 
 # HSV bands (OpenCV: H in [0, 180)) of the glazes under the renderer's camera-borne light.
 MUG_GLAZE: Band = ((130, 120, 30), (148, 255, 255))  # violet (the cups' blue ends at 127)
@@ -40,16 +37,10 @@ _BAND_PIXELS = 3  # pixel footprints: the thinnest band of a wall a circle is fi
 _EDGE_PIXELS = 2
 
 
-def _size_score(measured: float, nominal: float, tolerance: float, slack: float = 0.0) -> float:
-    """1 at the nominal size, 0 from `tolerance` (a fraction of it) plus `slack` (metres) away."""
-    return max(0.0, 1.0 - abs(measured - nominal) / (tolerance * nominal + slack))
-
-
-def _groups(perceiver: "Perceiver", image: "_Image", band: Band, merge_radius: float,
-            object_class: str) -> tuple[list[np.ndarray], list["CutRegion"]]:
+def _groups(image: RGBDImage, min_pixels: int, band: Band, merge_radius: float, object_class: str) -> Detected:
     """Whole regions of the band's colour (a class's fragments merged) and the ones the border cuts."""
-    regions = perceiver._regions(image.hsv, image.depth, band)
-    return perceiver._split_cut(perceiver._merge_nearby(regions, image, merge_radius), image, object_class)
+    regions = colour_regions(image.hsv, image.depth, band, min_pixels)
+    return split_cut(merge_nearby(regions, image, merge_radius), image, object_class)
 
 
 def _view_axes(points: np.ndarray, camera: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -59,19 +50,19 @@ def _view_axes(points: np.ndarray, camera: np.ndarray) -> tuple[np.ndarray, np.n
     return view, np.array([-view[1], view[0]])
 
 
-def _measurable(perceiver: "Perceiver", image: "_Image", groups: list[np.ndarray]) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+def _measurable(image: RGBDImage, min_pixels: int,
+                groups: list[np.ndarray]) -> Iterator[tuple[np.ndarray, np.ndarray]]:
     """The groups large enough to measure, each with its points in the world (where it has depth)."""
     for group in groups:
-        if group.sum() < perceiver.min_pixels:
+        if group.sum() < min_pixels:
             continue
         points = image.points(group)
-        if len(points) >= perceiver.min_pixels // 2:
+        if len(points) >= min_pixels // 2:
             yield group, points
 
 
-def _round_bodies(perceiver: "Perceiver", image: "_Image", object_class: str, band: Band, radius: float,
-                  height: float, width: float, wall: tuple[float, float],
-                  wall_thickness: float = 0.0) -> tuple[list["_Candidate"], list["CutRegion"]]:
+def _round_bodies(image: RGBDImage, min_pixels: int, object_class: str, band: Band, radius: float,
+                  height: float, width: float, wall: tuple[float, float], wall_thickness: float = 0.0) -> Detected:
     """Regions of a round body of `radius` standing `height` tall, `width` across at its widest (handle or
     spout included, seen side on); its circle is fitted to the points `wall` (fractions of the height above
     the region's lowest point) up its wall.
@@ -83,11 +74,9 @@ def _round_bodies(perceiver: "Perceiver", image: "_Image", object_class: str, ba
     the highest point seen, when it would reach above it: a far bowl's rim band would hold no point), and a
     circle fits when its residuals are within a tenth of the radius or, farther away, a pixel's footprint
     plus the wall's thickness (a pixel on the rim sees its inside or its outside)."""
-    from executive.drake.perception import _Candidate
-
-    groups, cut = _groups(perceiver, image, band, 1.5 * radius + (width / 2 - radius), object_class)
+    groups, cut = _groups(image, min_pixels, band, 1.5 * radius + (width / 2 - radius), object_class)
     out = []
-    for group, points in _measurable(perceiver, image, groups):
+    for group, points in _measurable(image, min_pixels, groups):
         top, bottom = float(np.percentile(points[:, 2], 99)), float(np.percentile(points[:, 2], 1))
         view, across = _view_axes(points, image.camera)
         pixel = float(np.median(np.linalg.norm(points - image.camera, axis=1))) / float(image.K[1, 1])
@@ -104,36 +93,36 @@ def _round_bodies(perceiver: "Perceiver", image: "_Image", object_class: str, ba
         nearest = float(np.percentile(body[:, :2] @ view, 2))
         middle = float(np.median(body[:, :2] @ across))
         start = view * (nearest + radius) + across * middle
-        centre = perceiver._fit_circle_centre(body[:, :2], radius, start)
+        centre = fit_circle_centre(body[:, :2], radius, start)
         # a handle or spout stands out of the circle: judge the fit by the nearer half of the residuals
         residuals = np.abs(np.linalg.norm(body[:, :2] - centre, axis=1) - radius)
         roundness = float(np.sqrt(np.mean(np.sort(residuals)[:max(1, len(residuals) // 2)] ** 2)))
         tolerance = max(0.1 * radius, pixel + wall_thickness)
-        score = (_size_score(top - bottom, height, 0.35, lost)
-                 * max(_size_score(seen_width, 2 * radius, 0.3, lost), _size_score(seen_width, width, 0.3, lost))
+        score = (size_score(top - bottom, height, 0.35, lost)
+                 * max(size_score(seen_width, 2 * radius, 0.3, lost), size_score(seen_width, width, 0.3, lost))
                  * max(0.0, 1.0 - roundness / tolerance))
         if score <= 0.0:
             continue
-        region = perceiver._hull(group)
-        out.append(_Candidate(object_class, region, score, (float(centre[0]), float(centre[1]), bottom + height / 2)))
+        out.append(Candidate(object_class, hull(group), score,
+                             (float(centre[0]), float(centre[1]), bottom + height / 2)))
     return out, cut
 
 
-def mugs(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], list["CutRegion"]]:
+def mugs(image: RGBDImage, min_pixels: int) -> Detected:
     """Violet mugs: a round body as tall as a mug, its circle fitted below the handle's top bar."""
-    return _round_bodies(perceiver, image, "DrinkingMug", MUG_GLAZE, MUG.radius, MUG.height,
+    return _round_bodies(image, min_pixels, "DrinkingMug", MUG_GLAZE, MUG.radius, MUG.height,
                          2 * MUG.radius + MUG.handle_reach, (0.05, 0.95))
 
 
-def bowls(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], list["CutRegion"]]:
+def bowls(image: RGBDImage, min_pixels: int) -> Detected:
     """Teal bowls: low and open, their circle fitted to the rim (the top tenth of the height)."""
-    return _round_bodies(perceiver, image, "Bowl-Eating", BOWL_GLAZE, BOWL.rim_radius, BOWL.height,
+    return _round_bodies(image, min_pixels, "Bowl-Eating", BOWL_GLAZE, BOWL.rim_radius, BOWL.height,
                          2 * BOWL.rim_radius, (0.85, 1.0), BOWL.wall)
 
 
-def kettles(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], list["CutRegion"]]:
+def kettles(image: RGBDImage, min_pixels: int) -> Detected:
     """Magenta kettles: a round body with a knob on top, its circle fitted to the wall below the spout."""
-    return _round_bodies(perceiver, image, "Kettle", KETTLE_GLAZE, KETTLE.radius, KETTLE.height,
+    return _round_bodies(image, min_pixels, "Kettle", KETTLE_GLAZE, KETTLE.radius, KETTLE.height,
                          2 * KETTLE.radius + KETTLE.spout_reach, (0.1, 0.3))
 
 
@@ -146,13 +135,11 @@ def _long_side_heading(rectangle) -> float:
     return float(math.atan2(longer[1], longer[0]) % math.pi)
 
 
-def trays(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], list["CutRegion"]]:
+def trays(image: RGBDImage, min_pixels: int) -> Detected:
     """Yellow trays: a flat rectangle of the tray's length and width, rim-high, with its knob above it."""
-    from executive.drake.perception import _Candidate
-
-    groups, cut = _groups(perceiver, image, TRAY_GLAZE, np.hypot(TRAY.length, TRAY.width) / 2, "Tray")
+    groups, cut = _groups(image, min_pixels, TRAY_GLAZE, np.hypot(TRAY.length, TRAY.width) / 2, "Tray")
     out = []
-    for group, points in _measurable(perceiver, image, groups):
+    for group, points in _measurable(image, min_pixels, groups):
         bottom = float(np.percentile(points[:, 2], 1))
         top = float(np.percentile(points[:, 2], 99.5))
         flat = points[points[:, 2] <= bottom + TRAY.rim + 0.005]
@@ -161,10 +148,10 @@ def trays(perceiver: "Perceiver", image: "_Image") -> tuple[list["_Candidate"], 
         rectangle = cv2.minAreaRect(np.float32(flat[:, :2] * 1000.0))  # millimetres
         (cx, cy), (a, b), _ = rectangle
         length, width = max(a, b) / 1000.0, min(a, b) / 1000.0
-        score = (_size_score(length, TRAY.length, 0.25) * _size_score(width, TRAY.width, 0.25)
-                 * _size_score(top - bottom, TRAY.height, 0.4))
+        score = (size_score(length, TRAY.length, 0.25) * size_score(width, TRAY.width, 0.25)
+                 * size_score(top - bottom, TRAY.height, 0.4))
         if score <= 0.0:
             continue
-        out.append(_Candidate("Tray", perceiver._hull(group), score,
-                              (cx / 1000.0, cy / 1000.0, bottom + TRAY.height / 2), yaw=_long_side_heading(rectangle)))
+        out.append(Candidate("Tray", hull(group), score,
+                             (cx / 1000.0, cy / 1000.0, bottom + TRAY.height / 2), yaw=_long_side_heading(rectangle)))
     return out, cut

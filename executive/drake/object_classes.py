@@ -5,14 +5,14 @@ An entry holds what the simulation and the robot need to know about every object
 knowledge, which perception may use; where a particular object stands is ground truth, which it may not):
 
 - its **appearance model**: the body's SDF parts (visual mesh, colours, inertia, collision) and its extent;
-- its **detector**: a function of the Perceiver and one RGB-D image (executive/drake/perception.py) that
-  finds whole objects of the class from colour, shape and depth alone and reports their centres;
+- its **detector** (vision.Detector, the public interface perception calls): a function of one RGB-D image
+  that finds whole objects of the class from colour, shape and depth alone and reports their centres;
 - its **grasp**: side (the tool's x axis horizontal, towards the object, fingers closing horizontally) or
   top (the tool's x axis pointing down, the fingers closing horizontally around what sticks up), the
   height above the bottom face where the tool frame holds it, and what the held object occupies about the
   tool (for the carry posture).
 
-Cup and Sandwich keep their models in object_models.py and their detectors in perception.py; the eng2
+Cup and Sandwich keep their models in object_models.py and their detectors in detectors.py; the eng2
 map's kitchenware (DrinkingMug, Bowl-Eating, Kettle, Tray) has its models in kitchenware_models.py and its
 detectors in kitchenware_detectors.py. A class with no entry is refused with one line (ObjectModelError).
 
@@ -24,21 +24,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Callable
+from typing import Callable
 
 import numpy as np
 
+from executive.drake import detectors
 from executive.drake import kitchenware_detectors as kd
 from executive.drake import kitchenware_models as km
 from executive.drake.object_models import (CUP, SANDWICH, BodyModel, ObjectExtent, ObjectModelError, cup_body,
                                            sandwich_body, wedge_corners)
-from executive.drake.perception import Perceiver
+from executive.drake.vision import Detector
 from executive.contract.world_spec import WorldObject
 from knowledge.ontology import CLASS_PARENTS
 from knowledge.robot_profile import PR2
-
-if TYPE_CHECKING:
-    from executive.drake.perception import Detector
 
 SIDE = "side"
 TOP = "top"
@@ -76,7 +74,7 @@ class ObjectClass:
     extent: ObjectExtent
     grasp: Grasp
     body: Callable[[WorldObject], BodyModel]
-    detector: "Detector"
+    detector: Detector
     wears_logo: bool = False  # objects of the class wear a logo the narrow camera reads (SIFT)
 
     def grasp_point(self, centre: tuple[float, float, float]) -> tuple[float, float, float]:
@@ -110,11 +108,11 @@ def _wedge_radius() -> float:
 
 CLASSES: dict[str, ObjectClass] = {entry.name: entry for entry in (
     ObjectClass("Cup", ObjectExtent(CUP.radius, CUP.height), side_grasp(CUP.height, CUP.radius), cup_body,
-                Perceiver._cups, wears_logo=True),
+                detectors.cups, wears_logo=True),
     # Flat, held from the side at the lowest side grasp: held from above (FLAT_GRASP_HEIGHT, an experiment) the
     # eng2 sandwich mission could not put it down within reach.
     ObjectClass("Sandwich", ObjectExtent(_wedge_radius(), SANDWICH.thickness, tuple(wedge_corners())),
-                side_grasp(SANDWICH.thickness, _wedge_radius()), sandwich_body, Perceiver._sandwiches),
+                side_grasp(SANDWICH.thickness, _wedge_radius()), sandwich_body, detectors.sandwiches),
     ObjectClass("DrinkingMug", ObjectExtent(km.MUG.radius + km.MUG.handle_reach, km.MUG.height),
                 side_grasp(km.MUG.height, km.MUG.radius + km.MUG.handle_reach, at=km.MUG.grasp_height), km.mug_body, kd.mugs),
     ObjectClass("Bowl-Eating", ObjectExtent(km.BOWL.rim_radius, km.BOWL.height),

@@ -1,0 +1,145 @@
+"""Carrying what the gripper holds: from the grasp up and back over the base into the carry posture, and from
+the carry posture out to a put-down, inside the footprint the navigation plans with (an object that fits
+nowhere over the base is held out ahead as little as it takes).
+
+`Held` is what the arm holds and how; `Carry` plans and runs the motions between a grasp or put-down plan and
+the carry posture, on the grasp planner's inverse kinematics, for one held object.
+"""
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+import numpy as np
+
+from executive.contract.robot import GraspPlan
+from executive.drake.actions import Steps
+from executive.drake.arm_motion import ArmMotion
+from executive.drake.base import Base
+from executive.drake.grasp_planner import CarryPosture, GraspPlanner, HeldShape
+from executive.drake.object_classes import TOP, ObjectClass
+from executive.drake.stance import shoulder_xy
+from knowledge.robot_profile import PR2
+
+LOG = logging.getLogger(__name__)
+
+
+@dataclass
+class Held:
+    """What the gripper holds: the name the caller gave it, the simulated body, the arm, the object's class,
+    whether the hand was turned to its heading (its outline there is known), and the carry posture."""
+
+    name: str
+    body: str
+    arm: str
+    entry: ObjectClass
+    aligned: bool = False
+    posture: CarryPosture | None = None
+
+    def shape(self) -> HeldShape:
+        """What the arm holds: a box of its outline where the hand was turned to it, else a cylinder."""
+        return HeldShape.of(self.entry, self.aligned)
+
+
+class Carry:
+    def __init__(self, base: Base, motion: ArmMotion, planner: Callable[[], GraspPlanner], held: Held):
+        self.base, self.motion, self.planner, self.held = base, motion, planner, held
+
+    def over_front_edge(self, arm: str, z: float, held_out: float = 0.0) -> tuple[float, float, float]:
+        """A tool point over the base's front edge (or `held_out` ahead of it, for an object carried out
+        ahead), in line with `arm`'s shoulder, at height `z`: where the held object passes between the
+        furniture and the carry posture without sweeping the furniture."""
+        held = self.held.shape()
+        settings, base = self.planner().settings, self.base.planning_pose()
+        # in from the front edge by how far the object reaches ahead of the grasp point, the gripper's allowed
+        # tilt over its half-height and the planner's clearance
+        ahead = PR2.footprint.length / 2 + held_out - held.ahead() - held.height / 2 * math.sin(settings.vertical_tolerance) - \
+            settings.clearance
+        _, sy = shoulder_xy(PR2, arm)
+        c, s = math.cos(base[3]), math.sin(base[3])
+        return (base[0] + c * ahead - s * sy, base[1] + s * ahead + c * sy, z)
+
+    def to_carry(self, arm: str, plan: GraspPlan, lo: float, hi: float) -> Steps:
+        """From the grasp, lift the object off its support, draw it back over the base's front edge and fold
+        the arm into the carry posture, inside the footprint the navigation plans with (the torso raised
+        first where the posture needs it higher)."""
+        planner, base = self.planner(), self.base.planning_pose()
+        lift = planner.settings.pregrasp_offset / 2
+        raised = (plan.object_position[0], plan.object_position[1], plan.object_position[2] + lift)
+        lifted = self.via(arm, plan.torso, [raised], plan.joint_trajectory[-1])
+        seed = lifted[-1] if lifted else plan.joint_trajectory[-1]
+        path = lifted + self.front_edge(arm, plan.torso, raised[2], seed)
+        held = self.held.shape()
+        carry = planner.carry_configuration(arm, held, path[-1] if path else plan.joint_trajectory[-1])
+        if carry is None:
+            LOG.warning("no carry posture for the %s arm holding %s: the arm stays where it is", arm, self.held.name)
+        elif carry.held_out:
+            path = lifted + self.front_edge(arm, plan.torso, raised[2], seed, carry.held_out)
+        self.held.posture = carry
+        if carry is None or not path:
+            return (yield from self.motion.run_arm(arm, path, lo, hi, via=True))
+        torso = max(plan.torso, carry.min_torso)
+        folding = planner.fold(base, torso, path[-1], carry.joints, arm, held.kind, held.across(base[3]))
+        middle = (lo + hi) / 2
+        yield from self.motion.run_arm(arm, path, lo, middle, via=True)
+        if torso > plan.torso:
+            yield from self.motion.move_torso(torso, middle, middle, {})
+        return (yield from self.motion.run_arm(arm, folding, middle, hi, via=True))
+
+    def from_carry(self, arm: str, plan: GraspPlan) -> list[tuple[float, ...]]:
+        """Configurations from the carry posture to the put-down plan's start: out over the base's front edge
+        at the put-down height (lifted), the way `to_carry` folds in, reversed."""
+        planner, base = self.planner(), self.base.planning_pose()
+        lifted = plan.object_position[2] + planner.settings.pregrasp_offset / 2
+        held_out = self.held.posture.held_out if self.held.posture else 0.0
+        over_edge = self.front_edge(arm, plan.torso, lifted, plan.joint_trajectory[0], held_out)
+        if not over_edge:
+            return []
+        held = self.held.shape()
+        folding = planner.fold(base, plan.torso, over_edge[0], self.motion.configuration(arm), arm, held.kind,
+                               held.across(base[3]))
+        return [*reversed(folding[:-1]), over_edge[0]]
+
+    def front_edge(self, arm: str, torso: float, z: float, seed: Sequence[float],
+                    held_out: float = 0.0) -> list[tuple[float, ...]]:
+        """Arm joints with the held object over the base's front edge (`over_front_edge`) at height `z`, or as
+        little higher as the arm's kinematics need, in steps of the lift (a hand pointing down reaches in near
+        the body only about as high as its shoulder), up to the highest the tool can be: the stretched arm
+        above the shoulder (for a hand pointing down, the tool a hand's length below the wrist so stretched);
+        [] when none is reachable."""
+        planner, base = self.planner(), self.base.planning_pose()
+        held = self.held.shape()
+        heading = held.across(base[3])
+        shoulder = planner.shoulder_position(base, torso, arm)[2]
+        highest = shoulder + PR2.arm.reach - (2 * PR2.arm.hand if held.kind == TOP else 0.0)
+        step = planner.settings.pregrasp_offset / 2
+        for height in np.arange(z, max(highest, z) + 1e-9, step):
+            point = self.over_front_edge(arm, float(height), held_out)
+            q = planner.waypoint(base, torso, point, seed, arm, held.kind, heading)
+            if q is not None:
+                if height > z:
+                    LOG.info("over the front edge at %.2f m, %.2f m above the lift (the arm reaches no lower there)",
+                             height, height - z)
+                return [q]
+        LOG.warning("no arm configuration holds %s over the front edge from %.2f m up to %.2f m", self.held.name, z,
+                    highest)
+        return []
+
+    def via(self, arm: str, torso: float, points: Sequence[Sequence[float]],
+             seed: Sequence[float]) -> list[tuple[float, ...]]:
+        """Arm configurations with the tool upright (for the held object's grasp) at each point in turn, each
+        solved from the one before."""
+        base = self.base.planning_pose()
+        held = self.held.shape()
+        kind, heading = held.kind, held.across(base[3])
+        path = []
+        for point in points:
+            q = self.planner().waypoint(base, torso, point, seed, arm, kind, heading)
+            if q is None:
+                LOG.warning("no arm configuration with the tool at %s", tuple(round(v, 2) for v in point))
+                continue
+            path.append(q)
+            seed = q
+        return path
