@@ -11,6 +11,7 @@ target, on the line toward the base, unless that is beyond `reach` or the target
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -145,7 +146,8 @@ class FakeRobot(Robot):
         return self._holding
 
     def stats(self) -> RobotStats:
-        return self._stats
+        """A snapshot, as the Drake robot's (tests/test_robot_contract.py): later actions do not change it."""
+        return dataclasses.replace(self._stats, camera_images=list(self._stats.camera_images))
 
     def _action(self, name: str, args: Any, finish: Callable[[], Any],
                 during: Callable[[], None] | None = None) -> FakeAction:
