@@ -19,9 +19,8 @@ from pathlib import Path
 from typing import Any, Callable, Iterable
 
 import numpy as np
-import yaml
 
-from knowledge.input_text import NotUtf8Error, check_unique_keys, read_utf8
+from knowledge.input_text import LineMap, NotUtf8Error, YamlSyntaxError, load_yaml, read_utf8
 from knowledge.map_errors import MapError
 from knowledge.model import (
     Elevator,
@@ -51,34 +50,6 @@ ROBOT_CLEARANCE = ROBOT.stand_clearance  # the free square (side) the base needs
 DOOR_HEIGHT = 2.1
 
 
-class _Mapping(dict):
-    line: int = 0
-
-
-class _Sequence(list):
-    line: int = 0
-
-
-class _MarkedLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyaml where present: 3x faster
-    """A safe loader whose mappings and lists remember the line they start on."""
-
-
-def _mapping(loader: _MarkedLoader, node: yaml.MappingNode) -> _Mapping:
-    check_unique_keys(node)
-    result = _Mapping(loader.construct_mapping(node, deep=True))
-    result.line = node.start_mark.line + 1
-    return result
-
-
-def _sequence(loader: _MarkedLoader, node: yaml.SequenceNode) -> _Sequence:
-    result = _Sequence(loader.construct_sequence(node, deep=True))
-    result.line = node.start_mark.line + 1
-    return result
-
-
-_MarkedLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping)
-_MarkedLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _sequence)
-
 _REQUIRED = object()
 
 
@@ -92,7 +63,7 @@ class _Reader:
     def fail(self, node: Any, message: str) -> MapError:
         return MapError(self.path, message, getattr(node, "line", None))
 
-    def table(self, node: Any, what: str, allowed: Iterable[str]) -> _Mapping:
+    def table(self, node: Any, what: str, allowed: Iterable[str]) -> LineMap:
         if not isinstance(node, dict):
             raise self.fail(node, f"{what} must be a mapping, not {type(node).__name__}")
         unknown = set(node) - set(allowed)
@@ -101,7 +72,7 @@ class _Reader:
                                   f"(allowed: {', '.join(allowed)})")
         return node
 
-    def get(self, node: _Mapping, key: str, what: str, convert: Callable[[Any], Any], default: Any = _REQUIRED) -> Any:
+    def get(self, node: LineMap, key: str, what: str, convert: Callable[[Any], Any], default: Any = _REQUIRED) -> Any:
         if key not in node or node[key] is None:
             if default is _REQUIRED:
                 raise self.fail(node, f"{what}: missing '{key}'")
@@ -112,13 +83,13 @@ class _Reader:
         except (TypeError, ValueError) as error:
             raise self.fail(node, f"{what}: bad '{key}' {value!r} ({error})") from None
 
-    def items(self, node: _Mapping, key: str, what: str) -> list[Any]:
+    def items(self, node: LineMap, key: str, what: str) -> list[Any]:
         value = node.get(key) or []
         if not isinstance(value, list):
             raise self.fail(node, f"{what}: '{key}' must be a list")
         return value
 
-    def classes(self, node: _Mapping, what: str, roots: tuple[str, ...], kind: str,
+    def classes(self, node: LineMap, what: str, roots: tuple[str, ...], kind: str,
                 forbidden: tuple[str, ...] = ()) -> tuple[str, ...]:
         """The entry's OWL classes: known, each below one of `roots` and none below `forbidden`.
 
@@ -199,13 +170,9 @@ def load_building(path: Path | str, hierarchy: TypeHierarchy) -> MapContents:
     except OSError as error:
         raise MapError(path, f"cannot read map file ({error.strerror})") from None
     try:
-        tree = yaml.load(text, Loader=_MarkedLoader)
-    except yaml.MarkedYAMLError as error:
-        mark = error.problem_mark or error.context_mark
-        raise MapError(path, f"malformed YAML: {error.problem or error.context}",
-                       mark.line + 1 if mark else None) from None
-    except yaml.YAMLError as error:
-        raise MapError(path, f"malformed YAML: {error}") from None
+        tree = load_yaml(text)
+    except YamlSyntaxError as error:
+        raise MapError(path, str(error), error.line) from None
     return _Builder(_Reader(path, hierarchy)).build(tree)
 
 

@@ -1,4 +1,6 @@
-"""Reading the project's text inputs strictly: UTF-8 or a clear error, and YAML mappings without duplicate keys.
+"""Reading the project's text inputs strictly: UTF-8 or a clear error, and YAML mappings without duplicate keys;
+buildings and scenarios through one line-aware YAML reader (LineLoader, load_yaml), so that both have the same
+boolean rules, refuse a repeated key the same way and name the line of whatever they refuse.
 
 Every loader (building, scenario, terms, truth, commonsense CSV) reads through these, so a file saved in
 another encoding is reported with the line of its first bad byte instead of a UnicodeDecodeError
@@ -6,6 +8,7 @@ traceback, and a key written twice is refused instead of the last one silently w
 """
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
@@ -72,3 +75,65 @@ class UniqueKeyLoader(yaml.SafeLoader):
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
         check_unique_keys(node)
         return super().construct_mapping(node, deep=deep)
+
+
+class LineMap(dict):
+    """A YAML mapping that remembers the line (1-based) it starts on and the line of each of its keys."""
+
+    line: int = 0
+    lines: dict[Any, int]
+
+
+class LineList(list):
+    """A YAML sequence that remembers the line it starts on and the line of each item."""
+
+    line: int = 0
+    lines: list[int]
+
+
+class LineLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyaml where present: 3x faster
+    """The one YAML reader of buildings and scenarios: safe, YAML 1.2 booleans (only true/false: `on: table`
+    and a room named `no` stay strings, as YAML 1.1 would not have them), a key given twice refused at its
+    line, and every mapping and sequence a LineMap or LineList."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> LineMap:
+        check_unique_keys(node)
+        result = LineMap(super().construct_mapping(node, deep=True))
+        result.line = node.start_mark.line + 1
+        result.lines = {key_node.value: key_node.start_mark.line + 1 for key_node, _ in node.value}
+        return result
+
+    def construct_sequence(self, node: yaml.SequenceNode, deep: bool = False) -> LineList:
+        result = LineList(super().construct_sequence(node, deep=True))
+        result.line = node.start_mark.line + 1
+        result.lines = [item.start_mark.line + 1 for item in node.value]
+        return result
+
+
+_BOOL = "tag:yaml.org,2002:bool"
+LineLoader.yaml_implicit_resolvers = {
+    first: [(tag, regexp) for tag, regexp in resolvers if tag != _BOOL]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+LineLoader.add_implicit_resolver(_BOOL, re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
+LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, LineLoader.construct_mapping)
+LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, LineLoader.construct_sequence)
+
+
+class YamlSyntaxError(ValueError):
+    """Text that is not valid YAML (or repeats a key); `line` is where the parser noticed, where it says."""
+
+    def __init__(self, reason: str, line: int | None):
+        super().__init__(reason)
+        self.line = line
+
+
+def load_yaml(text: str) -> Any:
+    """The document in `text`, read by LineLoader; YamlSyntaxError with the line for anything it refuses."""
+    try:
+        return yaml.load(text, Loader=LineLoader)
+    except yaml.MarkedYAMLError as error:
+        mark = error.problem_mark or error.context_mark
+        raise YamlSyntaxError(f"not valid YAML ({error.problem or error.context})",
+                              mark.line + 1 if mark else None) from None
+    except yaml.YAMLError as error:
+        raise YamlSyntaxError(f"not valid YAML ({error})", None) from None

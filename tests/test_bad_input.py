@@ -118,7 +118,7 @@ CASES: dict[str, Case] = {
         f"{p}:5: cannot load the knowledge ({c}:2: not UTF-8"),
     "run: map key given twice": lambda f: (
         f.run(f.scenario_naming("map", m := f.building("storey_height: 3.0", "storey_height: 3.0\nstorey_height: 4.0"))),
-        f"{m}:{building_line('storey_height: 3.0') + 1}: malformed YAML: duplicate key 'storey_height' "
+        f"{m}:{building_line('storey_height: 3.0') + 1}: not valid YAML (duplicate key 'storey_height' "
         f"(first on line {building_line('storey_height: 3.0')})"),
     "run: --out is a file": lambda f: (["run", f.scenario(SCENARIO), "--out", o := f.write("file", "x")],
                                        f"--out {o}: is a file, not a directory"),
@@ -210,7 +210,7 @@ CASES: dict[str, Case] = {
                                      f"{m}:1: not UTF-8 text"),
     "map: key given twice": lambda f: (["map", "--map", m := f.building("name: Kestrel Hall\n",
                                                                         "name: Kestrel Hall\nname: Other Hall\n")],
-                                       f"{m}:{NAME_LINE + 1}: malformed YAML: duplicate key 'name' (first on line {NAME_LINE})"),
+                                       f"{m}:{NAME_LINE + 1}: not valid YAML (duplicate key 'name' (first on line {NAME_LINE})"),
     # the command line itself
     "unknown subcommand": lambda f: (["fly"], "argument SUBCOMMAND: invalid choice: 'fly'"),
     "no subcommand": lambda f: ([], "the following arguments are required: SUBCOMMAND"),

@@ -143,7 +143,7 @@ def test_a_minimal_building_loads(tmp_path):
     ("size: [5.0, 6.0]", "size: [5.0, six]", 10, "room office: bad 'size'"),
     ("      - name: office\n", "      - name: hall\n", 10, "name 'hall' is already used (line 6)"),
     ("    floor_number: 1", "    floor_number: 1\n    colour: red", 3, "unknown key(s) colour"),
-    ("        at: [2.5, 6.0]", "        at: [2.5, 6.0\n", 14, "malformed YAML"),  # where libyaml notices
+    ("        at: [2.5, 6.0]", "        at: [2.5, 6.0\n", 14, "not valid YAML"),  # where libyaml notices
 ])
 def test_bad_buildings_give_one_line_naming_file_and_line(tmp_path, old, new, line, words):
     path = _write(tmp_path, BASE.replace(old, new, 1))

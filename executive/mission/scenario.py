@@ -36,12 +36,9 @@ delivery pose outside every room of its floor or where the robot's footprint hit
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
-
-import yaml
 
 from executive.errors import InputError
 from executive.contract.robot import PlanarPose, Surface
@@ -49,7 +46,7 @@ from executive.contract.world_spec import WorldObject
 from knowledge.building_geometry import level_geometry
 from knowledge.commonsense import CommonsenseFormatError
 from knowledge.experience import ExperienceStoreError
-from knowledge.input_text import NotUtf8Error, check_unique_keys, read_utf8
+from knowledge.input_text import LineList, LineMap, NotUtf8Error, YamlSyntaxError, load_yaml, read_utf8
 from knowledge.map_errors import MapError
 from knowledge.model import Furniture, ObjectInstance, Place, Pose, Size
 from knowledge.occupancy_grid import OccupancyGrid
@@ -70,42 +67,6 @@ class ScenarioError(ValueError):
         super().__init__(f"{path}:{line}: {message}" if line is not None else f"{path}: {message}")
         self.path, self.line = path, line
 
-
-class _Map(dict):
-    """A YAML mapping that remembers the line of each key (1-based) and of itself."""
-
-    line: int = 0
-    lines: dict[str, int]
-
-
-class _Seq(list):
-    line: int = 0
-    lines: list[int]
-
-
-class _LineLoader(yaml.SafeLoader):
-    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> _Map:
-        check_unique_keys(node)
-        result = _Map(super().construct_mapping(node, deep=True))
-        result.line = node.start_mark.line + 1
-        result.lines = {key_node.value: key_node.start_mark.line + 1 for key_node, _ in node.value}
-        return result
-
-    def construct_sequence(self, node: yaml.SequenceNode, deep: bool = False) -> _Seq:
-        result = _Seq(super().construct_sequence(node, deep=True))
-        result.line = node.start_mark.line + 1
-        result.lines = [item.start_mark.line + 1 for item in node.value]
-        return result
-
-
-# YAML 1.2 booleans only: `on: table` must stay the key "on", not become True as YAML 1.1 would have it.
-_BOOL = "tag:yaml.org,2002:bool"
-_LineLoader.yaml_implicit_resolvers = {
-    first: [(tag, regexp) for tag, regexp in resolvers if tag != _BOOL]
-    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
-_LineLoader.add_implicit_resolver(_BOOL, re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
-_LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _LineLoader.construct_mapping)
-_LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _LineLoader.construct_sequence)
 
 _TOP_KEYS = {"name", "map", "commonsense", "experience_db", "task", "start", "deliver", "world_objects",
              "remove_instances", "strategy", "greedy", "order", "max_base_moves", "budgets"}
@@ -131,15 +92,15 @@ class Scenario:
     greedy: bool
     max_base_moves: int
     budgets: Budgets
-    raw: _Map  # the parsed document, with line numbers, for resolution errors
+    raw: LineMap  # the parsed document, with line numbers, for resolution errors
     order: str = DEFAULT_ORDER
 
     def error(self, message: str, node: Any = None, key: str | None = None) -> ScenarioError:
         """An error at `node[key]`'s line (or `node`'s, or the file's)."""
         line = None
-        if isinstance(node, _Map):
+        if isinstance(node, LineMap):
             line = node.lines.get(key, node.line) if key is not None else node.line
-        elif isinstance(node, _Seq):
+        elif isinstance(node, LineList):
             line = node.line
         return ScenarioError(self.path, line, message)
 
@@ -184,12 +145,10 @@ def load_scenario(path: Path | str) -> Scenario:
     except NotUtf8Error as error:
         raise ScenarioError(path, error.line, str(error)) from None
     try:
-        doc = yaml.load(text, Loader=_LineLoader)
-    except yaml.YAMLError as error:
-        mark = getattr(error, "problem_mark", None)
-        raise ScenarioError(path, mark.line + 1 if mark else None,
-                            f"not valid YAML ({getattr(error, 'problem', None) or error})") from None
-    if not isinstance(doc, _Map):
+        doc = load_yaml(text)
+    except YamlSyntaxError as error:
+        raise ScenarioError(path, error.line, str(error)) from None
+    if not isinstance(doc, LineMap):
         raise ScenarioError(path, None, "a scenario is a mapping of keys (task, start, world_objects, ...)")
     for key in doc:
         if key not in _TOP_KEYS:
@@ -221,14 +180,14 @@ def load_scenario(path: Path | str) -> Scenario:
     if order not in ORDER_NAMES:
         raise ScenarioError(path, doc.lines["order"], f"unknown order '{order}' (known: {', '.join(ORDER_NAMES)})")
     max_base_moves = _number(path, doc, "max_base_moves", 2, integer=True)
-    budgets_node = doc.get("budgets", _Map())
-    if not isinstance(budgets_node, _Map):
+    budgets_node = doc.get("budgets", LineMap())
+    if not isinstance(budgets_node, LineMap):
         raise ScenarioError(path, doc.lines["budgets"], "'budgets' must be a mapping (max_ticks, max_sim_time)")
     defaults = Budgets()
     budgets = Budgets(int(_number(path, budgets_node, "max_ticks", defaults.max_ticks, integer=True)),
                       float(_number(path, budgets_node, "max_sim_time", defaults.max_sim_time)))
     _require_map(path, doc, "start")
-    if not isinstance(doc.get("world_objects"), _Seq):
+    if not isinstance(doc.get("world_objects"), LineList):
         raise ScenarioError(path, doc.lines.get("world_objects", doc.line), "'world_objects' must be a list")
     return Scenario(path, _optional_str(path, doc, "name") or path.stem, file_key("map"), file_key("commonsense"),
                     file_key("experience_db"), task, strategy, greedy, int(max_base_moves), budgets, doc, order)
@@ -298,30 +257,30 @@ def _truth_places(scenario: Scenario, semantic_map: SemanticMap) -> tuple[str, .
     order (the simulation check's lower bound) looks first. Only that order reads the simulator's truth."""
     hierarchy, wanted = semantic_map.hierarchy, scenario.task.object_class
     furniture = {node["on"] for node in scenario.raw["world_objects"]
-                 if isinstance(node, _Map) and isinstance(node.get("on"), str) and isinstance(node.get("class"), str)
+                 if isinstance(node, LineMap) and isinstance(node.get("on"), str) and isinstance(node.get("class"), str)
                  and (node["class"] == wanted or hierarchy.is_a(node["class"], wanted))}
     return tuple(p.name for p in semantic_map.places if p.in_front_of in furniture)
 
 
-def _require_map(path: Path, node: _Map, key: str) -> _Map:
+def _require_map(path: Path, node: LineMap, key: str) -> LineMap:
     value = node.get(key)
-    if not isinstance(value, _Map):
+    if not isinstance(value, LineMap):
         raise ScenarioError(path, node.lines.get(key, node.line), f"'{key}' must be a mapping")
     return value
 
 
-def _require_str(path: Path, node: _Map, key: str) -> str:
+def _require_str(path: Path, node: LineMap, key: str) -> str:
     value = node.get(key)
     if not isinstance(value, str) or not value:
         raise ScenarioError(path, node.lines.get(key, node.line), f"'{key}' must be a non-empty string")
     return value
 
 
-def _optional_str(path: Path, node: _Map, key: str) -> str | None:
+def _optional_str(path: Path, node: LineMap, key: str) -> str | None:
     return _require_str(path, node, key) if node.get(key) is not None else None
 
 
-def _number(path: Path, node: _Map, key: str, default: float, integer: bool = False) -> float:
+def _number(path: Path, node: LineMap, key: str, default: float, integer: bool = False) -> float:
     value = node.get(key, default)
     kinds = (int,) if integer else (int, float)
     if isinstance(value, bool) or not isinstance(value, kinds) or not math.isfinite(value) or value < 0:
@@ -330,7 +289,7 @@ def _number(path: Path, node: _Map, key: str, default: float, integer: bool = Fa
     return value
 
 
-def _floats(scenario: Scenario, node: _Map, key: str, count: int) -> tuple[float, ...]:
+def _floats(scenario: Scenario, node: LineMap, key: str, count: int) -> tuple[float, ...]:
     value = node.get(key)
     if not isinstance(value, list) or len(value) != count or \
             not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value):
@@ -338,7 +297,7 @@ def _floats(scenario: Scenario, node: _Map, key: str, count: int) -> tuple[float
     return tuple(float(v) for v in value)
 
 
-def _entity(scenario: Scenario, semantic_map: SemanticMap, node: _Map, key: str, kind: type, label: str) -> Any:
+def _entity(scenario: Scenario, semantic_map: SemanticMap, node: LineMap, key: str, kind: type, label: str) -> Any:
     name = _require_str(scenario.path, node, key)
     candidates = semantic_map.places if kind is Place else semantic_map.furniture
     entity = next((e for e in candidates if e.name == name), None)  # a door is no furniture to put things on
@@ -347,9 +306,9 @@ def _entity(scenario: Scenario, semantic_map: SemanticMap, node: _Map, key: str,
     return entity
 
 
-def _pose_or_place(scenario: Scenario, semantic_map: SemanticMap, node: Any, parent: _Map,
+def _pose_or_place(scenario: Scenario, semantic_map: SemanticMap, node: Any, parent: LineMap,
                    key: str) -> tuple[PlanarPose, Place | None]:
-    if not isinstance(node, _Map):
+    if not isinstance(node, LineMap):
         raise scenario.error(f"'{key}' must be a mapping ({{place: ...}} or {{floor, x, y, yaw}})", parent, key)
     if "place" in node:
         place: Place = _entity(scenario, semantic_map, node, "place", Place, "place")
@@ -368,7 +327,7 @@ def _pose_or_place(scenario: Scenario, semantic_map: SemanticMap, node: Any, par
     return PlanarPose(floor, x, y, yaw), None
 
 
-def _signed(scenario: Scenario, node: _Map, key: str) -> float:
+def _signed(scenario: Scenario, node: LineMap, key: str) -> float:
     value = node.get(key)
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise scenario.error(f"'{key}' must be a finite number", node, key)
@@ -412,7 +371,7 @@ class FreeFloor:
             return "has no free floor around it for the robot to move"
         return None
 
-    def check(self, scenario: Scenario, pose: PlanarPose, node: _Map, what: str) -> None:
+    def check(self, scenario: Scenario, pose: PlanarPose, node: LineMap, what: str) -> None:
         """ScenarioError at the pose's line if the robot cannot stand at `pose`."""
         problem = self.problem(pose)
         if problem is not None:
@@ -420,7 +379,7 @@ class FreeFloor:
                                  "place" if "place" in node else "x")
 
 
-def _top_of(scenario: Scenario, furniture: Furniture, node: _Map) -> tuple[float, float, float]:
+def _top_of(scenario: Scenario, furniture: Furniture, node: LineMap) -> tuple[float, float, float]:
     """The point on the furniture's top that `node`'s `at: [dx, dy]` names (offset from its centre in the
     furniture's own frame; default the centre); an offset off the top is a ScenarioError at its line."""
     dx, dy = _floats(scenario, node, "at", 2) if "at" in node else (0.0, 0.0)
@@ -436,8 +395,8 @@ def _top_of(scenario: Scenario, furniture: Furniture, node: _Map) -> tuple[float
 def _delivery(scenario: Scenario, semantic_map: SemanticMap, start: PlanarPose, start_place: Place | None,
               floors: FreeFloor) -> Delivery:
     doc = scenario.raw
-    node = doc.get("deliver", _Map())
-    if not isinstance(node, _Map):
+    node = doc.get("deliver", LineMap())
+    if not isinstance(node, LineMap):
         raise scenario.error("'deliver' must be a mapping", doc, "deliver")
     stand, place = start, start_place
     if "place" in node or "floor" in node:
@@ -455,7 +414,7 @@ def _delivery(scenario: Scenario, semantic_map: SemanticMap, start: PlanarPose, 
 
 
 def _world_object(scenario: Scenario, semantic_map: SemanticMap, node: Any, line: int) -> WorldObject:
-    if not isinstance(node, _Map):
+    if not isinstance(node, LineMap):
         raise ScenarioError(scenario.path, line, "a world object is a mapping {name, class, on | position, ...}")
     for key in node:
         if key not in ("name", "class", "logo", "yaw", "on", "at", "position"):
@@ -498,7 +457,7 @@ def _remove_instances(scenario: Scenario, kb: KnowledgeBase) -> tuple[str, ...]:
     semantic_map = kb.map
     if value == "all":
         names = [e.name for e in semantic_map.instances_of(scenario.task.object_class) if isinstance(e, ObjectInstance)]
-    elif isinstance(value, _Seq) and all(isinstance(v, str) for v in value):
+    elif isinstance(value, LineList) and all(isinstance(v, str) for v in value):
         names = list(value)
     else:
         raise scenario.error("'remove_instances' must be a list of instance names or 'all'", doc, "remove_instances")
@@ -506,6 +465,6 @@ def _remove_instances(scenario: Scenario, kb: KnowledgeBase) -> tuple[str, ...]:
         try:
             semantic_map.remove_object(name)
         except UnknownTermError as error:
-            line = value.lines[i] if isinstance(value, _Seq) else doc.lines["remove_instances"]
+            line = value.lines[i] if isinstance(value, LineList) else doc.lines["remove_instances"]
             raise ScenarioError(scenario.path, line, str(error)) from None
     return tuple(names)
