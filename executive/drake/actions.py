@@ -1,7 +1,7 @@
 """Building blocks for the Drake robot's non-blocking actions.
 
-An action is written as a generator that advances the simulation a slice at a time and yields an
-ActionUpdate after each slice; `GeneratorAction` turns it into a RobotAction whose advance() runs
+An action is written as a generator that advances the simulation a slice at a time (the simulator
+settings' `slice`) and yields an ActionUpdate after each slice; `GeneratorAction` turns it into a RobotAction whose advance() runs
 exactly one slice. Sub-actions compose with `yield from run(...)`, and a failure anywhere raises
 `ActionFailure`, which ends the action with that reason.
 """
@@ -16,7 +16,6 @@ from executive.contract.results import FailureReason
 
 LOG = logging.getLogger(__name__)
 
-SLICE = 0.5  # simulated seconds per advance()
 SETTLE_STEP = 0.1  # s: how often a motion checks whether the joints have arrived
 SETTLE_LIMIT = 2.0  # s a motion waits at most for its joints to arrive after its reference has
 Steps = Generator[ActionUpdate, None, ActionUpdate]
@@ -108,7 +107,7 @@ def move_joints(sim: Simulation, targets: Mapping[str, float], duration: float, 
     end = reference.append(duration, targets) + settle
     start = sim.time
     while sim.time < end - 1e-9:
-        sim.advance(min(SLICE, end - sim.time))
+        sim.advance(min(sim.settings.simulator.slice, end - sim.time))
         yield running(lo + (hi - lo) * (sim.time - start) / (end - start), message)
     watched = [(name, q) for name, q in targets.items() if waited_for is None or name in waited_for]
     while tolerance is not None and watched and sim.time < end + SETTLE_LIMIT and \

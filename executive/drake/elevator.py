@@ -22,7 +22,7 @@ from typing import Sequence
 
 from executive.contract.results import FailureReason
 from executive.contract.robot import PlanarPose
-from executive.drake.actions import SLICE, ActionFailure, Steps, running, succeeded
+from executive.drake.actions import ActionFailure, Steps, running, succeeded
 from executive.drake.base import Base
 from executive.drake.panel import PanelPresser
 from executive.drake.simulation import Simulation
@@ -34,7 +34,6 @@ from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
 
-CAR_SPEED = 0.6  # m/s
 WAIT_OUTSIDE = 1.1  # m in front of the entrance
 
 
@@ -86,7 +85,7 @@ class ElevatorRider:
         plant, context = sim.plant, sim.plant_context
         reference = sim.car_references[car.shaft]
         start_z = car.joint.get_translation(context)
-        duration = abs(to_z - start_z) / CAR_SPEED + 0.5
+        duration = abs(to_z - start_z) / sim.settings.simulator.car_speed + 0.5
         reference.start_at(sim.time)
         end = reference.append(duration, {car.joint.name(): to_z}) + 0.5
         if carry_robot:
@@ -95,7 +94,7 @@ class ElevatorRider:
             plant.SetConstraintActiveStatus(context, car.coupler, True)
         start = sim.time
         while sim.time < end:
-            sim.advance(min(SLICE, end - sim.time))
+            sim.advance(min(sim.settings.simulator.slice, end - sim.time))
             yield running(lo + (hi - lo) * (sim.time - start) / (end - start),
                           f"car at z={car.joint.get_translation(context):.2f}")
         if carry_robot:

@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
-from executive.drake.actions import SLICE, ActionFailure, Steps, running, succeeded
+from executive.drake.actions import ActionFailure, Steps, running, succeeded
 from executive.drake.simulation import Simulation
 from executive.contract.results import FailureReason
 from knowledge.occupancy_grid import BasePath, OccupancyGrid, PlanningError
@@ -100,7 +100,7 @@ def follow(sim: Simulation, end: float, goal: tuple[float, float, float | None],
     reference = sim.robot_reference
     index = reference.index
     while True:
-        sim.advance(SLICE)
+        sim.advance(sim.settings.simulator.slice)
         now = base_state(sim)
         on_moved(math.hypot(now.x - previous.x, now.y - previous.y))
         previous = now

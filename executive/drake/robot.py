@@ -26,6 +26,7 @@ from executive.drake.base import Base
 from executive.drake.elevator import ElevatorRider
 from executive.drake.head import Head
 from executive.drake.panel import PanelPresser
+from executive.drake.settings import DEFAULT_SETTINGS, SimulationSettings
 from executive.drake.simulation import Simulation, build_simulation
 from executive.drake.stance_search import StanceSearch
 from knowledge.semantic_map import SemanticMap
@@ -73,12 +74,14 @@ class DrakeRobot(Robot):
 
     @classmethod
     def create(cls, semantic_map: SemanticMap, world_objects: Sequence[WorldObject], start: PlanarPose, *,
-               output_dir: Path, meshcat: bool = False, drake_models: Path | None = None) -> "DrakeRobot":
-        """Build the world from the map and put the robot at `start`."""
+               output_dir: Path, meshcat: bool = False, drake_models: Path | None = None,
+               settings: SimulationSettings = DEFAULT_SETTINGS) -> "DrakeRobot":
+        """Build the world from the map (with the plant's and simulator's `settings`) and put the robot at `start`."""
         level = semantic_map.level_by_floor(start.floor)
         viewer = _start_meshcat() if meshcat else None
         sim = build_simulation(semantic_map, world_objects, floor_z=level.pose.z,
-                               start_xy_yaw=(start.x, start.y, start.yaw), drake_models=drake_models, meshcat=viewer)
+                               start_xy_yaw=(start.x, start.y, start.yaw), drake_models=drake_models, meshcat=viewer,
+                               settings=settings)
         if viewer is not None:
             LOG.info("Meshcat: %s", viewer.web_url())
             _frame_building(viewer, semantic_map)

@@ -44,15 +44,13 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.sensors import RgbdSensor
 
-from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA, add_head_camera, add_renderer
-from executive.drake.world import World, build_world, initial_constraint_status, set_initial_state
 from executive.contract.world_spec import WorldObject
+from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA, add_head_camera, add_renderer
+from executive.drake.settings import DEFAULT_SETTINGS, PlantSettings, SimulationSettings
+from executive.drake.world import World, build_world, initial_constraint_status, set_initial_state
 from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
-
-TIME_STEP = 0.01
-
 
 class JointReference(LeafSystem):
     """Desired [q; v] for a model instance's actuated joints, from piecewise-linear knots."""
@@ -153,6 +151,7 @@ class Simulation:
     visualizer: MeshcatVisualizer | None
     render_world: World | None = None  # the camera's copy of the world (never simulated)
     render_levels: "RenderLevels | None" = None  # which of its geometry the camera renders
+    settings: SimulationSettings = DEFAULT_SETTINGS  # what the world was built with and is run by
     wall_time: float = 0.0  # seconds spent in AdvanceTo
     _plant_context: Context | None = field(default=None, repr=False)
 
@@ -241,13 +240,17 @@ def _actuated_joint_names(plant, instance) -> list[str]:
 
 def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObject], *, floor_z: float,
                      start_xy_yaw: tuple[float, float, float], drake_models: Path | None = None,
-                     camera: bool = True, meshcat: Meshcat | None = None) -> Simulation:
+                     camera: bool = True, meshcat: Meshcat | None = None,
+                     settings: SimulationSettings = DEFAULT_SETTINGS) -> Simulation:
     """Build the diagram with the robot standing at `start_xy_yaw` on the floor at `floor_z`."""
     builder = DiagramBuilder()
-    config = MultibodyPlantConfig(time_step=TIME_STEP, discrete_contact_approximation="sap", contact_model="point",
-                                  use_sampled_output_ports=False)
+    plant_settings = settings.plant
+    config = MultibodyPlantConfig(time_step=plant_settings.time_step,
+                                  discrete_contact_approximation=plant_settings.contact_approximation,
+                                  contact_model=plant_settings.contact_model, use_sampled_output_ports=False)
     plant, scene_graph = AddMultibodyPlant(config, builder)
-    world = build_world(plant, semantic_map, world_objects, drake_models, scene_graph.model_inspector())
+    world = build_world(plant, semantic_map, world_objects, drake_models, scene_graph.model_inspector(),
+                        plant_settings)
     _filter_robot_contact(plant, scene_graph, world)
 
     names = _actuated_joint_names(plant, world.robot)
@@ -265,7 +268,7 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
     search_camera = narrow_camera = render_world = render_levels = None
     if camera:
         (search_camera, narrow_camera), render_world, render_levels = _add_render_copy(
-            builder, plant, semantic_map, world_objects, drake_models)
+            builder, plant, semantic_map, world_objects, drake_models, plant_settings)
     visualizer = None
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
@@ -273,7 +276,7 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
     diagram = builder.Build()
     simulator = Simulator(diagram)
     simulation = Simulation(diagram, simulator, world, robot_reference, car_references, search_camera, narrow_camera,
-                            meshcat, visualizer, render_world, render_levels)
+                            meshcat, visualizer, render_world, render_levels, settings)
     plant_context = simulation.plant_context
     set_initial_state(world, plant_context, floor_z, *start_xy_yaw)
     initial_constraint_status(world, plant_context)
@@ -345,14 +348,15 @@ class _PoseCopy(LeafSystem):
 
 
 def _add_render_copy(builder: DiagramBuilder, plant, semantic_map: SemanticMap, world_objects: Sequence[WorldObject],
-                     drake_models: Path | None) -> tuple[tuple[RgbdSensor, RgbdSensor], World, RenderLevels]:
+                     drake_models: Path | None,
+                     settings: PlantSettings) -> tuple[tuple[RgbdSensor, RgbdSensor], World, RenderLevels]:
     """A scene graph with its own copy of the world for the head cameras (search, narrow), posed from `plant`."""
     render_scene_graph = builder.AddSystem(SceneGraph())
     render_scene_graph.set_name("render_scene_graph")
-    render_plant = MultibodyPlant(TIME_STEP)  # only registers the geometry; never part of the diagram
+    render_plant = MultibodyPlant(settings.time_step)  # only registers the geometry; never part of the diagram
     render_plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
     render_plant.RegisterAsSourceForSceneGraph(render_scene_graph)
-    render_world = build_world(render_plant, semantic_map, world_objects, drake_models)
+    render_world = build_world(render_plant, semantic_map, world_objects, drake_models, settings=settings)
     frame_map = {}
     for k in range(plant.num_bodies()):
         index = plant.get_body(BodyIndex(k)).index()

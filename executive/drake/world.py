@@ -33,9 +33,10 @@ from pydrake.multibody.tree import (
     UnitInertia,
 )
 
+from executive.contract.world_spec import WorldObject
 from executive.drake.models import add_arm_collision, add_pr2, make_parser
 from executive.drake.object_classes import object_class, object_model_sdf
-from executive.contract.world_spec import WorldObject
+from executive.drake.settings import DEFAULT_SETTINGS, PlantSettings
 from knowledge.building_geometry import SLAB_THICKNESS, LevelGeometry, Rect, elevator_rect, level_geometry
 from knowledge.semantic_map import SemanticMap
 
@@ -47,35 +48,6 @@ _WALL_RGBA = Rgba(0.85, 0.84, 0.80, 1.0)
 _SLAB_RGBA = Rgba(0.55, 0.56, 0.58, 1.0)
 _FURNITURE_RGBA = Rgba(0.55, 0.40, 0.25, 1.0)
 _CAR_RGBA = Rgba(0.70, 0.72, 0.78, 1.0)
-_FRICTION = CoulombFriction(0.9, 0.7)
-# Point-contact stiffness of the building's surfaces. Left to Drake, it is estimated from the
-# heaviest body (the PR2's 116 kg base), which is so stiff for a 0.25 kg cup that a cup falling on
-# the floor gains energy and flies off; 1e5 N/m (a cup sinks 0.03 mm) keeps drops sane at 10 ms.
-POINT_STIFFNESS = 1.0e5
-# Walls must stop a base whose PD actuators pull it on (kp 4e4 N/m, below) for the slice of driving
-# (0.4 m) before navigation sees the contact: 16 kN, which 1e7 N/m (in series with the base's own)
-# resists within a few millimetres of the 0.1 m wall; a softer wall lets the base through.
-WALL_STIFFNESS = 1.0e7
-
-# PD gains (kp, kd) per joint name pattern; the robot's gravity is off, so these only track.
-_GAINS = (
-    (("x", "y"), (4.0e4, 6.0e3)),
-    (("theta",), (8.0e3, 1.2e3)),
-    (("z",), (2.0e5, 2.0e4)),
-    (("torso_lift_joint",), (2.0e4, 3.0e3)),
-    (("head_pan_joint", "head_tilt_joint"), (60.0, 4.0)),
-    (("_finger",), (400.0, 15.0)),
-    (("_wrist_", "_forearm_roll"), (150.0, 10.0)),
-    (("_shoulder_", "_upper_arm_roll", "_elbow_"), (1500.0, 120.0)),
-)
-CAR_GAINS = (2.0e5, 4.0e4)
-
-
-def joint_gains(name: str) -> tuple[float, float]:
-    for patterns, gains in _GAINS:
-        if name in patterns or any(p.startswith("_") and p in name for p in patterns):
-            return gains
-    raise KeyError(f"no PD gains for joint {name!r}")
 
 
 @dataclass
@@ -101,22 +73,26 @@ class World:
     walls: frozenset[GeometryId] = frozenset()  # the walls' proximity geometry
 
 
-def _proximity(stiffness: float = POINT_STIFFNESS) -> ProximityProperties:
+def _proximity(settings: PlantSettings, stiffness: float | None = None) -> ProximityProperties:
+    """The contact material of the building's surfaces (point stiffness `stiffness`, else the settings')."""
     props = ProximityProperties()
-    AddContactMaterial(friction=_FRICTION, point_stiffness=stiffness, properties=props)
+    AddContactMaterial(friction=CoulombFriction(*settings.friction),
+                       point_stiffness=settings.point_stiffness if stiffness is None else stiffness, properties=props)
     return props
 
 
 def _add_box(plant: MultibodyPlant, body: RigidBody, name: str, size: Sequence[float], X: RigidTransform,
-             rgba: Rgba, collide: bool, stiffness: float = POINT_STIFFNESS) -> GeometryId | None:
+             rgba: Rgba, contact: ProximityProperties | None) -> GeometryId | None:
+    """A box that is seen, and that collides where it has `contact`."""
     shape = Box(*size)
     plant.RegisterVisualGeometry(body, X, shape, name, rgba.rgba)
-    if collide:
-        return plant.RegisterCollisionGeometry(body, X, shape, name, _proximity(stiffness))
+    if contact is not None:
+        return plant.RegisterCollisionGeometry(body, X, shape, name, contact)
     return None
 
 
-def _add_level(plant: MultibodyPlant, geometry: LevelGeometry, semantic_map: SemanticMap) -> list[GeometryId]:
+def _add_level(plant: MultibodyPlant, geometry: LevelGeometry, semantic_map: SemanticMap,
+               settings: PlantSettings) -> list[GeometryId]:
     """The level's slabs, walls and furniture; returns the walls' geometry."""
     world = plant.world_body()
     walls = []
@@ -124,23 +100,24 @@ def _add_level(plant: MultibodyPlant, geometry: LevelGeometry, semantic_map: Sem
     for k, slab in enumerate(geometry.slabs):
         (cx, cy), (sx, sy) = slab.centre, slab.size
         _add_box(plant, world, f"{geometry.level}/slab{k}", (sx, sy, SLAB_THICKNESS),
-                 RigidTransform([cx, cy, z - SLAB_THICKNESS / 2]), _SLAB_RGBA, collide=True)
+                 RigidTransform([cx, cy, z - SLAB_THICKNESS / 2]), _SLAB_RGBA, _proximity(settings))
     for k, wall in enumerate(geometry.walls):
         fp = wall.footprint()
         (cx, cy), (sx, sy) = fp.centre, fp.size
         walls.append(_add_box(plant, world, f"{geometry.level}/wall{k}", (sx, sy, wall.height),
-                              RigidTransform([cx, cy, wall.base_z + wall.height / 2]), _WALL_RGBA, collide=True,
-                              stiffness=WALL_STIFFNESS))
+                              RigidTransform([cx, cy, wall.base_z + wall.height / 2]), _WALL_RGBA,
+                              _proximity(settings, settings.wall_stiffness)))
     for item in semantic_map.furniture:
         if item.level != geometry.level:
             continue
         X = RigidTransform(RollPitchYaw(0, 0, item.pose.yaw), [item.pose.x, item.pose.y, item.pose.z])
         _add_box(plant, world, f"{geometry.level}/{item.name}", (item.size.depth, item.size.width, item.size.height),
-                 X, _FURNITURE_RGBA, collide=True)
+                 X, _FURNITURE_RGBA, _proximity(settings))
     return walls
 
 
-def _add_car(plant: MultibodyPlant, shaft: str, rect: Rect, floor_z: dict[int, float]) -> tuple[PrismaticJoint, ModelInstanceIndex]:
+def _add_car(plant: MultibodyPlant, shaft: str, rect: Rect, floor_z: dict[int, float],
+             gains: tuple[float, float]) -> tuple[PrismaticJoint, ModelInstanceIndex]:
     """A car on a vertical prismatic joint at the shaft's x, y; joint position = its floor's elevation."""
     instance = plant.AddModelInstance(f"elevator_{shaft}")
     (cx, cy), (sx, sy) = rect.centre, rect.size
@@ -148,44 +125,45 @@ def _add_car(plant: MultibodyPlant, shaft: str, rect: Rect, floor_z: dict[int, f
                               SpatialInertia(400.0, np.zeros(3), UnitInertia.SolidBox(sx, sy, 0.3)))
     inner = (sx - 0.12, sy - 0.12)
     _add_box(plant, body, f"car_{shaft}/floor", (*inner, CAR_FLOOR_THICKNESS),
-             RigidTransform([0, 0, -CAR_FLOOR_THICKNESS / 2]), _CAR_RGBA, collide=False)
+             RigidTransform([0, 0, -CAR_FLOOR_THICKNESS / 2]), _CAR_RGBA, None)
     _add_box(plant, body, f"car_{shaft}/ceiling", (*inner, CAR_FLOOR_THICKNESS),
-             RigidTransform([0, 0, 2.6]), _CAR_RGBA, collide=False)
+             RigidTransform([0, 0, 2.6]), _CAR_RGBA, None)
     rail = plant.AddFrame(FixedOffsetFrame(f"shaft_{shaft}", plant.world_frame(), RigidTransform([cx, cy, 0.0])))
     lo, hi = min(floor_z.values()), max(floor_z.values())
     joint = plant.AddJoint(PrismaticJoint(f"car_{shaft}_joint", rail, body.body_frame(), [0, 0, 1],
                                           pos_lower_limit=lo - 0.05, pos_upper_limit=hi + 0.05))
     joint.set_default_translation(lo)
     actuator = plant.AddJointActuator(f"car_{shaft}_motor", joint)
-    actuator.set_controller_gains(PdControllerGains(p=CAR_GAINS[0], d=CAR_GAINS[1]))
+    actuator.set_controller_gains(PdControllerGains(p=gains[0], d=gains[1]))
     plant.set_gravity_enabled(instance, False)
     return joint, instance
 
 
-def _set_robot_gains(plant: MultibodyPlant, robot: ModelInstanceIndex) -> None:
+def _set_robot_gains(plant: MultibodyPlant, robot: ModelInstanceIndex, settings: PlantSettings) -> None:
     for k in range(plant.num_actuators()):  # GetJointActuatorIndices() is empty before Finalize()
         actuator = plant.get_mutable_joint_actuator(JointActuatorIndex(k))
         if actuator.model_instance() != robot:
             continue
-        kp, kd = joint_gains(actuator.joint().name())
+        kp, kd = settings.gains_of(actuator.joint().name())
         actuator.set_controller_gains(PdControllerGains(p=kp, d=kd))
 
 
 def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects: Sequence[WorldObject],
-                drake_models: Path | None = None, inspector: SceneGraphInspector | None = None) -> World:
+                drake_models: Path | None = None, inspector: SceneGraphInspector | None = None,
+                settings: PlantSettings = DEFAULT_SETTINGS.plant) -> World:
     """Add building, cars, robot and objects to `plant` (discrete, SAP) and finalize it.
 
     `inspector`: the plant's scene graph's, to give the arms collision geometry (the simulated world
     needs it; the camera's render copy does not).
     """
     levels = {level.name: level_geometry(semantic_map, level.name) for level in semantic_map.levels}
-    walls = [wall for geometry in levels.values() for wall in _add_level(plant, geometry, semantic_map)]
+    walls = [wall for geometry in levels.values() for wall in _add_level(plant, geometry, semantic_map, settings)]
 
     robot = add_pr2(plant, drake_models)
     if inspector is not None:
         for arm in ARMS:
-            add_arm_collision(plant, inspector, robot, arm, _proximity())
-    _set_robot_gains(plant, robot)
+            add_arm_collision(plant, inspector, robot, arm, _proximity(settings))
+    _set_robot_gains(plant, robot, settings)
     plant.set_gravity_enabled(robot, False)  # the base rides on PD-held joints, not on wheels
 
     floor_of = {level.name: level.floor_number for level in semantic_map.levels}
@@ -196,7 +174,7 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     z_joint = plant.GetJointByName("z", robot)
     for shaft, doors in shafts.items():
         floor_z = {floor_of[e.level]: semantic_map.level(e.level).pose.z for e in doors}
-        joint, instance = _add_car(plant, shaft, elevator_rect(doors[0]), floor_z)
+        joint, instance = _add_car(plant, shaft, elevator_rect(doors[0]), floor_z, settings.car_gains)
         coupler = plant.AddCouplerConstraint(z_joint, joint, gear_ratio=1.0, offset=0.0)
         cars[shaft] = ElevatorCar(shaft, joint, instance, floor_z, coupler)
 
