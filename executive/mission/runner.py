@@ -11,7 +11,7 @@ replay.html, and experience.sqlite (kept and extended across runs into the same 
 
 Order of work: claim the directory, resolve and check the scenario, open the experience store; only then
 are the earlier run's outputs replaced. SIGINT and SIGTERM at any moment after the claim end the run
-with report.json (failure "interrupted" or "terminated") and the event log closed; the StopRequested is
+with report.json (failure reason "interrupted" or "terminated") and the event log closed; the StopRequested is
 raised again afterwards, so the CLI exits 130 or 143. Robot, event log, experience store and lock are
 released on every path. The progress line goes to stderr on a terminal only.
 """
