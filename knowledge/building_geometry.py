@@ -212,7 +212,7 @@ def level_geometry(semantic_map: SemanticMap, level_name: str) -> LevelGeometry:
     walls = tuple(WallSegment(a, b, WALL_THICKNESS, level.pose.z, storey - SLAB_THICKNESS)
                   for a, b in _cut_doorways(_merge_collinear(lines), doorways))
     return LevelGeometry(level_name, level.pose.z, storey, walls, tuple(doorways),
-                         tuple(_subtract_holes(bounds, shafts)), tuple(shafts), bounds)
+                         tuple(subtract_rects(bounds, shafts)), tuple(shafts), bounds)
 
 
 def _bounds(level: Level, rects: Sequence[Rect]) -> Rect:
@@ -380,8 +380,9 @@ def _cut_doorways(segments, doorways: Sequence[Doorway]):
     return out
 
 
-def _subtract_holes(area: Rect, holes: Sequence[Rect]) -> list[Rect]:
-    """Cover `area` minus `holes` with rectangles (grid decomposition, merged along x)."""
+def subtract_rects(area: Rect, holes: Sequence[Rect]) -> list[Rect]:
+    """Cover `area` minus `holes` with rectangles (grid decomposition, merged along x): a floor slab less its shafts,
+    a container's front less its doors (knowledge.furniture_bodies)."""
     xs = sorted({area.x_min, area.x_max, *(min(max(v, area.x_min), area.x_max) for h in holes for v in (h.x_min, h.x_max))})
     ys = sorted({area.y_min, area.y_max, *(min(max(v, area.y_min), area.y_max) for h in holes for v in (h.y_min, h.y_max))})
     pieces = []

@@ -1,5 +1,12 @@
 """The Drake world generated from a semantic map: building, elevator cars, robot and free objects.
 
+Furniture is built as knowledge.furniture_bodies derives it: a piece without doors or drawers is its box on the
+world body; a container is a body welded where the map puts it, made of its boards, with each door on a revolute
+and each drawer on a prismatic joint (the map's axis, origin and limits), and a drawer that moves itself slides on
+the world. Every such joint is held closed: locked in the Context (`set_initial_state`), so nothing moves until a
+robot unlocks it. A door does not collide with its own container (Drake filters the bodies a joint connects; the
+joint's limits are its stops), but with everything else.
+
 What contact needs carries proximity geometry: floor slabs and furniture (objects rest on them),
 walls (the robot, its arms and what it carries cannot pass them), the objects themselves, the
 robot's base and, given the scene graph, its arms (the project's PR2 has collision geometry on the
@@ -23,11 +30,14 @@ from pydrake.geometry import AddContactMaterial, Box, GeometryId, ProximityPrope
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import (
+    Frame,
+    Joint,
     ModelInstanceIndex,
     FixedOffsetFrame,
     JointActuatorIndex,
     PdControllerGains,
     PrismaticJoint,
+    RevoluteJoint,
     RigidBody,
     SpatialInertia,
     UnitInertia,
@@ -38,6 +48,8 @@ from executive.drake.models import add_arm_collision, add_pr2, make_parser
 from executive.drake.object_classes import object_class, object_model_sdf
 from executive.drake.settings import DEFAULT_SETTINGS, PlantSettings
 from knowledge.building_geometry import SLAB_THICKNESS, LevelGeometry, Rect, elevator_rect, level_geometry
+from knowledge.furniture_bodies import Board, MovingBody, piece_bodies
+from knowledge.model import Furniture, Pose
 from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
@@ -47,6 +59,8 @@ ARMS = ("r", "l")
 _WALL_RGBA = Rgba(0.85, 0.84, 0.80, 1.0)
 _SLAB_RGBA = Rgba(0.55, 0.56, 0.58, 1.0)
 _FURNITURE_RGBA = Rgba(0.55, 0.40, 0.25, 1.0)
+_FRONT_RGBA = Rgba(0.62, 0.47, 0.31, 1.0)  # doors and drawers: a shade lighter than their cabinet
+_FIXTURE_RGBA = Rgba(0.35, 0.36, 0.38, 1.0)  # handles and knobs
 _CAR_RGBA = Rgba(0.70, 0.72, 0.78, 1.0)
 
 
@@ -71,6 +85,7 @@ class World:
     object_specs: dict[str, WorldObject]
     welds: dict[tuple[str, str], object] = field(default_factory=dict)  # (object, arm) -> constraint id
     walls: frozenset[GeometryId] = frozenset()  # the walls' proximity geometry
+    furniture_joints: dict[str, Joint] = field(default_factory=dict)  # door or drawer -> its joint (held closed)
 
 
 def _proximity(settings: PlantSettings, stiffness: float | None = None) -> ProximityProperties:
@@ -91,29 +106,82 @@ def _add_box(plant: MultibodyPlant, body: RigidBody, name: str, size: Sequence[f
     return None
 
 
-def _add_level(plant: MultibodyPlant, geometry: LevelGeometry, semantic_map: SemanticMap,
-               settings: PlantSettings) -> list[GeometryId]:
-    """The level's slabs, walls and furniture; returns the walls' geometry."""
-    world = plant.world_body()
+def _add_level(plant: MultibodyPlant, building: RigidBody, geometry: LevelGeometry, semantic_map: SemanticMap,
+               settings: PlantSettings, joints: dict[str, Joint]) -> list[GeometryId]:
+    """The level's slabs, walls and furniture on the `building` body; returns the walls' geometry and adds the
+    doors' and drawers' joints to `joints`."""
     walls = []
     z = geometry.floor_z
     for k, slab in enumerate(geometry.slabs):
         (cx, cy), (sx, sy) = slab.centre, slab.size
-        _add_box(plant, world, f"{geometry.level}/slab{k}", (sx, sy, SLAB_THICKNESS),
+        _add_box(plant, building, f"{geometry.level}/slab{k}", (sx, sy, SLAB_THICKNESS),
                  RigidTransform([cx, cy, z - SLAB_THICKNESS / 2]), _SLAB_RGBA, _proximity(settings))
     for k, wall in enumerate(geometry.walls):
         fp = wall.footprint()
         (cx, cy), (sx, sy) = fp.centre, fp.size
-        walls.append(_add_box(plant, world, f"{geometry.level}/wall{k}", (sx, sy, wall.height),
+        walls.append(_add_box(plant, building, f"{geometry.level}/wall{k}", (sx, sy, wall.height),
                               RigidTransform([cx, cy, wall.base_z + wall.height / 2]), _WALL_RGBA,
                               _proximity(settings, settings.wall_stiffness)))
-    for item in semantic_map.furniture:
-        if item.level != geometry.level:
-            continue
-        X = RigidTransform(RollPitchYaw(0, 0, item.pose.yaw), [item.pose.x, item.pose.y, item.pose.z])
-        _add_box(plant, world, f"{geometry.level}/{item.name}", (item.size.depth, item.size.width, item.size.height),
-                 X, _FURNITURE_RGBA, _proximity(settings))
+    here = [item for item in semantic_map.furniture if item.level == geometry.level]
+    for item in here:
+        joints.update(_add_furniture(plant, building, f"{geometry.level}/{item.name}", item, here, settings))
     return walls
+
+
+def _transform(pose: Pose) -> RigidTransform:
+    return RigidTransform(RollPitchYaw(0, 0, pose.yaw), [pose.x, pose.y, pose.z])
+
+
+def _add_furniture(plant: MultibodyPlant, building: RigidBody, name: str, item: Furniture,
+                   others: Sequence[Furniture], settings: PlantSettings) -> dict[str, Joint]:
+    """One piece as knowledge.furniture_bodies builds it (geometry named "<level>/<piece>..."): what is fixed on the
+    `building` body, or on a body of its own where doors or drawers hang on it; returns its joints."""
+    bodies = piece_bodies(item, others)
+    X_WP = _transform(item.pose)
+    if bodies.solid:
+        _add_box(plant, building, name, (item.size.depth, item.size.width, item.size.height), X_WP,
+                 _FURNITURE_RGBA, _proximity(settings))
+        return {}
+    if not bodies.moving:  # fittings on a plain box
+        _add_boards(plant, building, name, bodies.boards, X_WP, _FURNITURE_RGBA, settings)
+        return {}
+    instance = plant.AddModelInstance(name)
+    if item.joint is None:  # a container: its shell a body of its own, so that its doors do not collide with it
+        parent = plant.AddRigidBody(item.name, instance, SpatialInertia.SolidBoxWithMass(
+            1.0, item.size.depth, item.size.width, item.size.height))
+        plant.WeldFrames(plant.world_frame(), parent.body_frame(), X_WP)
+        _add_boards(plant, parent, name, bodies.boards, RigidTransform(), _FURNITURE_RGBA, settings)
+        X_WParent = X_WP
+    else:  # a drawer that moves itself, against the room
+        parent, X_WParent = plant.world_body(), RigidTransform()
+    return {part.name: _add_moving(plant, instance, name, part, parent.body_frame(), X_WParent, settings)
+            for part in bodies.moving}
+
+
+def _add_boards(plant: MultibodyPlant, body: RigidBody, name: str, boards: Sequence[Board], X_BF: RigidTransform,
+                rgba: Rgba, settings: PlantSettings) -> None:
+    """Boards given in frame F (posed X_BF in `body`), fittings in their own colour."""
+    for board in boards:
+        _add_box(plant, body, f"{name}/{board.name}", board.size, X_BF @ RigidTransform(list(board.centre)),
+                 _FIXTURE_RGBA if board.fixture else rgba, _proximity(settings))
+
+
+def _add_moving(plant: MultibodyPlant, instance: ModelInstanceIndex, name: str, part: MovingBody, parent: Frame,
+                X_WParent: RigidTransform, settings: PlantSettings) -> Joint:
+    """A door or drawer body on its joint: the joint's frame at the map's origin, axes as the parent's."""
+    extents = np.max([np.abs(b.centre) + np.asarray(b.size) / 2 for b in part.boards], axis=0) * 2
+    body = plant.AddRigidBody(part.name, instance, SpatialInertia.SolidBoxWithMass(part.mass, *extents))
+    _add_boards(plant, body, f"{name}/{part.name}", part.boards, RigidTransform(), _FRONT_RGBA, settings)
+    X_ParentF = RigidTransform(X_WParent.inverse().multiply(np.asarray(part.joint.origin)))
+    X_WF = X_WParent @ X_ParentF
+    on_parent = plant.AddFrame(FixedOffsetFrame(f"{part.name}_hinge" if part.kind == "door" else f"{part.name}_slide",
+                                                parent, X_ParentF))
+    on_child = plant.AddFrame(FixedOffsetFrame(f"{part.name}_closed", body.body_frame(),
+                                               _transform(part.pose).inverse() @ X_WF))
+    axis = X_WParent.rotation().inverse().multiply(np.asarray(part.joint.axis))
+    kind = RevoluteJoint if part.joint.kind == "hinged" else PrismaticJoint
+    return plant.AddJoint(kind(part.joint.name, on_parent, on_child, axis, pos_lower_limit=part.joint.lower,
+                               pos_upper_limit=part.joint.upper))
 
 
 def _add_car(plant: MultibodyPlant, shaft: str, rect: Rect, floor_z: dict[int, float],
@@ -157,7 +225,13 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     needs it; the camera's render copy does not).
     """
     levels = {level.name: level_geometry(semantic_map, level.name) for level in semantic_map.levels}
-    walls = [wall for geometry in levels.values() for wall in _add_level(plant, geometry, semantic_map, settings)]
+    # The building's geometry on a body welded to the world, not on the world body: Drake 1.51 crashes computing
+    # contact with geometry on the world body once any joint is locked (the closed doors' and drawers' are).
+    building = plant.AddRigidBody("building", SpatialInertia.SolidBoxWithMass(1.0, 1.0, 1.0, 1.0))
+    plant.WeldFrames(plant.world_frame(), building.body_frame(), RigidTransform())
+    furniture_joints: dict[str, Joint] = {}
+    walls = [wall for geometry in levels.values()
+             for wall in _add_level(plant, building, geometry, semantic_map, settings, furniture_joints)]
 
     robot = add_pr2(plant, drake_models)
     if inspector is not None:
@@ -194,9 +268,10 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
             constraint = plant.AddWeldConstraint(tool.body(), X_AB, objects[obj.name], RigidTransform())
             welds[(obj.name, arm)] = constraint
     plant.Finalize()
-    world = World(plant, robot, levels, cars, objects, {o.name: o for o in world_objects}, welds, frozenset(walls))
-    LOG.info("world: %d levels, %d cars, %d objects, %d positions", len(levels), len(cars), len(objects),
-             plant.num_positions())
+    world = World(plant, robot, levels, cars, objects, {o.name: o for o in world_objects}, welds, frozenset(walls),
+                  furniture_joints)
+    LOG.info("world: %d levels, %d cars, %d doors and drawers, %d objects, %d positions", len(levels), len(cars),
+             len(furniture_joints), len(objects), plant.num_positions())
     return world
 
 
@@ -207,7 +282,8 @@ def initial_constraint_status(world: World, plant_context) -> None:
 
 
 def set_initial_state(world: World, plant_context, floor_z: float, x: float, y: float, yaw: float) -> None:
-    """Robot at (x, y, yaw) on the floor at `floor_z`, arms tucked; objects where the scenario puts them."""
+    """Robot at (x, y, yaw) on the floor at `floor_z`, arms tucked; objects where the scenario puts them; every door
+    and drawer closed and locked."""
     plant = world.plant
     q = plant.GetPositions(plant_context)
     values = {"z": floor_z, "x": x, "y": y, "theta": yaw, "torso_lift_joint": 0.1, **TUCK}
@@ -218,6 +294,8 @@ def set_initial_state(world: World, plant_context, floor_z: float, x: float, y: 
     for name, body in world.objects.items():
         spec = world.object_specs[name]
         plant.SetFreeBodyPose(plant_context, body, RigidTransform(RollPitchYaw(0, 0, spec.yaw), list(spec.position)))
+    for joint in world.furniture_joints.values():
+        joint.Lock(plant_context)  # at its default position, 0: closed as the map has it
 
 
 # The PR2's classic tucked-arms posture (pr2_tuck_arms), both arms folded in front of the torso.
