@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from typing import Iterable, Sequence
 
 from knowledge.model import Elevator, Furniture, Level, Pose, Room, Size
-from knowledge.places import in_the_way
+from knowledge.places import in_the_way, with_protrusions
 from knowledge.relations import boxes_overlap
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import SemanticMap
@@ -204,7 +204,8 @@ def level_geometry(semantic_map: SemanticMap, level_name: str) -> LevelGeometry:
     doorways = [Doorway(d.pose.x, d.pose.y, max(d.size.width, d.size.depth) or DEFAULT_DOOR_WIDTH, d.name)
                 for d in doors]
     doorways += [shaft_entrance(e, bounds).doorway for e in elevators]
-    in_the_way_here = [f for f in semantic_map.furniture if f.level == level_name and in_the_way(f, level.pose.z)]
+    in_the_way_here = [f for f in with_protrusions(semantic_map.furniture)
+                       if f.level == level_name and in_the_way(f, level.pose.z)]
     doorways += _generated_doorways(rooms, rects, doorways, bounds, in_the_way_here)
     doorways += _hallway_junctions(rooms, rects)
 

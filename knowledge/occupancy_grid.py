@@ -18,7 +18,8 @@ a larger outline while an arm holds something out beyond the base):
   stays within both outlines plus the arc its corners bulge by, which the heading step keeps inside
   the margin. It translates at a fixed heading.
 - Furniture counts where the base can run into it: a box that starts above the base's top (a call
-  panel on the wall, an overhanging board) is no obstacle to it, as in the simulation.
+  panel on the wall, an overhanging board) is no obstacle to it, as in the simulation; so do the closed
+  doors, drawers and handles that stand out of a piece's box (knowledge.places.with_protrusions).
 - Where a level has Hallway rooms, cells outside every room and shaft are blocked: the robot never
   plans around the building's outside. Imported maps (KnowRob's eng2) often model the offices but
   not the corridors between them; on a level without Hallway rooms the free space between rooms is
@@ -45,7 +46,7 @@ from typing import Sequence
 import numpy as np
 
 from knowledge.building_geometry import HALLWAY_TYPES, Rect, furniture_corners, level_geometry, room_rect
-from knowledge.places import in_the_way
+from knowledge.places import in_the_way, with_protrusions
 from knowledge.robot_profile import PR2, Footprint, RobotProfile
 from knowledge.semantic_map import SemanticMap
 
@@ -142,8 +143,8 @@ class OccupancyGrid:
         rooms = semantic_map.rooms_on(level_name)
         obstacles = [_rect_polygon(wall.footprint()) for wall in geometry.walls]
         floor_z = semantic_map.level(level_name).pose.z
-        obstacles += [np.array(furniture_corners(item)) for item in semantic_map.furniture if item.level == level_name
-                      and in_the_way(item, floor_z, footprint.height)]
+        obstacles += [np.array(furniture_corners(item)) for item in with_protrusions(semantic_map.furniture)
+                      if item.level == level_name and in_the_way(item, floor_z, footprint.height)]
         inside = np.zeros((rows, cols), dtype=bool)
         if any(t in HALLWAY_TYPES for room in rooms for t in room.types):
             for rect in [room_rect(room) for room in rooms]:

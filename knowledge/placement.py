@@ -12,7 +12,10 @@ point* of such a top is
   fell after 740 s simulated),
 - with the object's outline (its `radius` about the point) clear of every wall: a piece standing at its
   room's edge reaches into the wall the building derives there (knowledge/building_geometry.py: walls are
-  centred on the room boxes' edges), and an object drawn on that part stands in the wall, and
+  centred on the room boxes' edges), and an object drawn on that part stands in the wall,
+- with that outline clear of the pieces that stand on the top or reach through it (their box starts no
+  higher than SUPPORT_ABOVE over the top, and ends above it): the TUM kitchen's drawer0 stands on cupboard8,
+  the IAI island's counter top covers the island; a top they cover whole is no support surface, and
 - within the arm's reach from a *stance*: a base pose in front of one face of the piece, facing it,
   where the robot can stand.
 
@@ -56,9 +59,9 @@ from typing import Sequence
 import numpy as np
 
 from knowledge.building_geometry import Rect, level_geometry
-from knowledge.places import clear_floor, is_support
-from knowledge.model import Furniture, Place, Pose, Room
-from knowledge.relations import box_corners
+from knowledge.places import Side, clear_floor, is_support, reaching_out, with_protrusions
+from knowledge.model import Furniture, Place, Pose, Room, Size
+from knowledge.relations import SUPPORT_ABOVE, box_corners, box_within, boxes_overlap, point_in_box
 from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap
 
@@ -150,6 +153,7 @@ class SupportSurface:
     tracks: tuple[ShoulderTrack, ...]
     walls: tuple[Rect, ...] = ()  # footprints of the walls near the piece
     outline: Outline = Outline()  # the object's, about its point: on the top, its radius clear of the walls
+    covered: tuple[tuple[Pose, Size], ...] = ()  # footprints of the pieces standing on the top or through it
 
     @property
     def top(self) -> float:
@@ -185,6 +189,8 @@ class SupportSurface:
             return None
         x, y = self.to_building(dx, dy)
         if any(wall.distance_to(x, y) < self.outline.radius + _TOLERANCE for wall in self.walls):
+            return None
+        if any(point_in_box(x, y, pose, size, self.outline.radius) for pose, size in self.covered):
             return None
         best: tuple[float, Stance] | None = None
         for track in self.tracks:
@@ -264,6 +270,7 @@ def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: f
     for piece in semantic_map.furniture:
         if not is_support(piece, semantic_map.hierarchy):
             continue
+        own = {box.name for box in with_protrusions([piece])}
         level = semantic_map.level(piece.level)
         top_above_floor = piece.pose.z + piece.size.height / 2 - level.pose.z
         if not TOP_HEIGHTS[0] <= top_above_floor <= TOP_HEIGHTS[1]:
@@ -271,8 +278,10 @@ def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: f
         room = _room_of(semantic_map, piece)
         if room is None:
             continue
-        others = [f for f in semantic_map.furniture if f.level == piece.level and f is not piece]
-        tracks = tuple(track for face in _faces(piece)
+        others = [f for f in with_protrusions(semantic_map.furniture) if f.level == piece.level and f is not piece
+                  and f.name not in own]
+        around = [f for f in semantic_map.furniture if f.level == piece.level]
+        tracks = tuple(track for face in _faces(piece, level.pose.z, around)
                        for interval in _free_stances(face, room, others)
                        for track in _shoulder_tracks(face, interval))
         torso, reach = torso_and_reach(top_above_floor, grasp_height, approach, from_above)
@@ -281,8 +290,20 @@ def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: f
                 walls[piece.level] = [wall.footprint() for wall in level_geometry(semantic_map, piece.level).walls]
             reach_out = math.hypot(piece.size.depth, piece.size.width) / 2 + outline.radius
             near = tuple(w for w in walls[piece.level] if w.distance_to(piece.pose.x, piece.pose.y) < reach_out)
-            surfaces.append(SupportSurface(piece, level.floor_number, torso, reach, tracks, near, outline))
+            covered = _covering(piece, others)
+            surface = SupportSurface(piece, level.floor_number, torso, reach, tracks, near, outline, covered)
+            inset = Size(2 * surface.half_extents[0], 2 * surface.half_extents[1], 0.0)
+            if not any(box_within(piece.pose, inset, pose, size) for pose, size in covered):
+                surfaces.append(surface)
     return surfaces
+
+
+def _covering(piece: Furniture, others: Sequence[Furniture]) -> tuple[tuple[Pose, Size], ...]:
+    """The footprints of the pieces that stand on `piece`'s top or reach through it (the module docstring)."""
+    top = piece.pose.z + piece.size.height / 2
+    return tuple((other.pose, other.size) for other in others
+                 if other.pose.z - other.size.height / 2 <= top + SUPPORT_ABOVE and other.pose.z + other.size.height / 2 > top
+                 and boxes_overlap(piece.pose, piece.size, other.pose, other.size))
 
 
 def _room_of(semantic_map: SemanticMap, piece: Furniture) -> Room | None:
@@ -302,14 +323,17 @@ class _Face:
     half_span: float
 
 
-def _faces(piece: Furniture) -> list[_Face]:
+def _faces(piece: Furniture, floor_z: float, around: Sequence[Furniture]) -> list[_Face]:
+    """The piece's four faces, each as far out as the closed drawers and handles in the base's way stand there, of
+    the piece and of what stands under or against it (knowledge.places.reaching_out)."""
     pose, size = piece.pose, piece.size
     c, s = math.cos(pose.yaw), math.sin(pose.yaw)
     faces = []
     for axis, half_depth, half_span in ((np.array((c, s)), size.depth / 2, size.width / 2),  # the piece's x axis
                                         (np.array((-s, c)), size.width / 2, size.depth / 2)):  # and its y axis
         for outward in (axis, -axis):
-            faces.append(_Face(np.array(pose.xy()) + outward * half_depth, outward,
+            side = reaching_out(piece, Side(math.atan2(outward[1], outward[0]), half_span, half_depth), floor_z, around)
+            faces.append(_Face(np.array(pose.xy()) + outward * side.half_depth, outward,
                                np.array((-outward[1], outward[0])), half_span))
     return faces
 

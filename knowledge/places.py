@@ -12,6 +12,10 @@ One rule puts a place in front of a side of a piece of furniture, for the buildi
 - A piece's sides are its own (its yaw turned by quarter turns); a YAML side (north, ...) is the
   side whose outward normal is nearest that compass direction, which for furniture at a quarter-turn
   yaw is exactly that face.
+- A piece is where its box is and where its closed doors, drawers and fixtures stand out of it (the map's
+  boxes are not hollow: the IAI sink block's drawers stand 8 cm out of its box, their handles 15 cm;
+  `with_protrusions`): they are obstacles on the floor as any piece is, and a side's face is as far out as
+  what of the piece stands in the base's way there.
 
 Generated places (`generated_places`), the same for every map: a room with no place gets one in
 front of each piece of support furniture in it — tables and desks, counters, shelves, cupboards and
@@ -27,11 +31,13 @@ no free side gets none. A generated place is named
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Iterable, Sequence
 
+import numpy as np
+
 from knowledge.model import Furniture, MapContents, Place, Pose, Room, Size
-from knowledge.relations import box_within, boxes_overlap, containing_furniture, supporting_furniture
+from knowledge.relations import box_corners, box_within, boxes_overlap, containing_furniture, supporting_furniture
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import TypeHierarchy
 
@@ -111,6 +117,43 @@ def in_the_way(piece: Furniture, floor_z: float, base_top: float = PR2.footprint
     return piece.pose.z - piece.size.height / 2 - floor_z < base_top
 
 
+def with_protrusions(pieces: Iterable[Furniture]) -> list[Furniture]:
+    """The pieces and, each as a box of its own (a Furniture of its name on the piece's level and in its room),
+    whatever of their closed doors, drawers and fixtures stands out of their box: where the floor is taken."""
+    result = []
+    for piece in pieces:
+        result.append(piece)
+        boxes = [*((f.name, f.types, f.pose, f.size) for f in piece.fixtures),
+                 *((p.name, p.types, p.pose, p.size) for p in piece.parts),
+                 *((f.name, f.types, f.pose, f.size) for p in piece.parts for f in p.fixtures)]
+        result += [Furniture(name, types, piece.room, piece.level, pose, size) for name, types, pose, size in boxes
+                   if not _inside(pose, size, piece)]
+    return result
+
+
+def _inside(pose: Pose, size: Size, piece: Furniture) -> bool:
+    """Whether a box lies within the piece's box (its footprint and its height)."""
+    return box_within(pose, size, piece.pose, piece.size) and \
+        piece.pose.z - piece.size.height / 2 - 1e-6 <= pose.z - size.height / 2 and \
+        pose.z + size.height / 2 <= piece.pose.z + piece.size.height / 2 + 1e-6
+
+
+def reaching_out(piece: Furniture, side: Side, floor_z: float, around: Sequence[Furniture] = (),
+                 base_top: float = PR2.footprint.height) -> Side:
+    """The side with its face as far out as the closed parts and fixtures in the base's way stand there: the
+    piece's, and those of the pieces `around` it that stand under or against it (their box overlaps its footprint:
+    the CCRL counter tops' drawer stacks)."""
+    nx, ny = math.cos(side.normal), math.sin(side.normal)
+    reach = side.half_depth
+    holders = [piece, *(other for other in around if other is not piece and other.name != piece.name
+                        and boxes_overlap(piece.pose, piece.size, other.pose, other.size))]
+    for box in (box for holder in holders for box in with_protrusions([holder])[1:]):
+        if in_the_way(box, floor_z, base_top):
+            corners = box_corners(box.pose, box.size) - np.array(piece.pose.xy())
+            reach = max(reach, float((corners @ np.array([nx, ny])).max()))
+    return replace(side, half_depth=reach)
+
+
 def floor_problem(clear_pose: Pose, clear_size: Size, room: Room, obstacles: Iterable[Furniture],
                   target: Furniture | None = None) -> str | None:
     """Why the floor a place needs (a box) is not free: the room's walls, or the first piece in the way
@@ -124,14 +167,15 @@ def floor_problem(clear_pose: Pose, clear_size: Size, room: Room, obstacles: Ite
 
 
 def best_place(piece: Furniture, room: Room, obstacles: Sequence[Furniture], floor_z: float,
-               robot: RobotProfile = PR2) -> PlaceSpot | None:
+               robot: RobotProfile = PR2, around: Sequence[Furniture] = ()) -> PlaceSpot | None:
     """The spot in front of the longest of the piece's faces that has free floor, nearest that face's middle:
     each face is tried sliding along it in half-cell steps, as far as the base's outline still overlaps the
-    face. None when no side has free floor."""
+    face (a face as far out as the closed parts in the base's way stand there, of the piece and of the pieces
+    `around` it that stand under or against it: `reaching_out`). None when no side has free floor."""
     step = robot.grid_resolution / 2
     reach = robot.footprint.width / 2
     best: tuple[tuple[float, float], PlaceSpot] | None = None
-    for side in sides(piece):
+    for side in (reaching_out(piece, side, floor_z, around, robot.footprint.height) for side in sides(piece)):
         slides = [0.0] + [sign * n * step for n in range(1, int((side.half_length + reach) / step))
                           for sign in (1, -1)]
         for along in slides:
@@ -178,7 +222,7 @@ def generated_places(contents: MapContents, hierarchy: TypeHierarchy, robot: Rob
     taken = {entity.name for entity in (*contents.levels, *contents.rooms, *contents.elevators, *contents.furniture,
                                         *contents.places, *contents.objects, *contents.people, *contents.doors)}
     in_the_way_by_level: dict[str, list[Furniture]] = {}
-    for piece in contents.furniture:
+    for piece in with_protrusions(contents.furniture):
         if in_the_way(piece, floor_z[piece.level], robot.footprint.height):
             in_the_way_by_level.setdefault(piece.level, []).append(piece)
     places = []
@@ -189,7 +233,8 @@ def generated_places(contents: MapContents, hierarchy: TypeHierarchy, robot: Rob
         wanted = piece.name in holders or (room.name not in with_places and is_support(piece, hierarchy))
         if not wanted:
             continue
-        spot = best_place(piece, room, in_the_way_by_level.get(piece.level, []), floor_z[piece.level], robot)
+        spot = best_place(piece, room, in_the_way_by_level.get(piece.level, []), floor_z[piece.level], robot,
+                          [other for other in contents.furniture if other.level == piece.level])
         if spot is None:
             continue
         name = unique_name(f"{piece.name}-{spot.side.name}", taken)

@@ -50,6 +50,7 @@ from knowledge.input_text import LineList, LineMap, NotUtf8Error, YamlSyntaxErro
 from knowledge.map_errors import MapError
 from knowledge.model import Furniture, ObjectInstance, Place, Pose, Size
 from knowledge.occupancy_grid import OccupancyGrid
+from knowledge.places import with_protrusions
 from knowledge.predicates import KnowledgeBase
 from knowledge.relations import boxes_overlap, in_room, point_in_box, supporting_furniture
 from knowledge.robot_profile import PR2
@@ -356,7 +357,7 @@ class FreeFloor:
         level = self.map.level_by_floor(pose.floor)
         if in_room(Pose(pose.x, pose.y, level.pose.z), level.name, self.map.rooms) is None:
             return f"is in no room of {level.name}"
-        furniture = [f for f in self.map.furniture if f.level == level.name]
+        furniture = [f for f in with_protrusions(self.map.furniture) if f.level == level.name]
         inside = next((f for f in furniture if point_in_box(pose.x, pose.y, f.pose, f.size)), None)
         if inside is not None:
             return f"stands inside furniture {inside.name}"
