@@ -8,6 +8,7 @@ from py_trees.common import Status
 
 from executive.contract.robot import Detection, ObjectQuery, PlanarPose, Surface
 from executive.contract.results import FailureReason, LeafFailure
+from knowledge.model import Size
 from knowledge.predicates import KnowledgeBase
 from fake_robot import FakeRobot
 from tiny_world import (DELIVERY, START, clean_blackboard, on_top, read_board, set_up, tick_until_done,  # noqa: F401
@@ -324,6 +325,18 @@ def test_recording_an_unknown_object_adds_it_to_the_map(world):
     name = read_board(keys.SEEN)[0].name
     assert name == "cup-seen-1"
     assert kb.map.entity(name).logo == "orbit" and kb.map.pose_of(name).x == 5.0
+
+
+def test_an_object_of_a_class_the_map_knows_none_of_is_as_big_as_the_detector_took_it_to_be(world):
+    """Without it, a put-down kept only its clearance from a top's edge: a cup on a KnowRob kitchen's counter (the maps
+    know no cups) went down 2 cm from the edge, hung over it and fell to the floor."""
+    kb, robot, events, context = world
+    assert not kb.map.instances_of("Sandwich")
+    write_board(candidate=candidate_at(kb, "table-k1-south"),
+                detections=[Detection("Sandwich", 0.9, on_top(kb, "table-k1"), size=(0.14, 0.14, 0.05))])
+    set_up(RecordObservations(), context).tick_once()
+    (seen,) = read_board(keys.SEEN)
+    assert kb.map.entity(seen.name).size == Size(0.14, 0.14, 0.05)  # what the put-down keeps on the top
 
 
 def test_check_attributes_rejects_another_logo(world):

@@ -12,7 +12,7 @@ import cv2
 import numpy as np
 import pytest
 
-from executive.drake.object_classes import object_model_sdf
+from executive.drake.object_classes import class_extent, object_model_sdf
 from executive.drake.object_models import CUP, SANDWICH, TEXTURE_DIR, ObjectModelError
 from executive.drake.perception import PerceptionError, Perceiver
 from executive.contract.robot import ObjectQuery
@@ -167,6 +167,8 @@ def test_cups_without_a_logo_query_come_with_their_logos(perceiver: Perceiver, s
     detections = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC, ObjectQuery("Cup"))
     assert sorted(d.logo for d in detections) == ["orbit", "stripes"]
     assert all(d.object_class == "Cup" and 0.5 < d.score <= 1.0 for d in detections)
+    cup = class_extent("Cup")  # each as big as the detector takes a cup to be: its model's reach and height
+    assert all(d.size == (2 * cup.radius, 2 * cup.radius, cup.height) for d in detections)
 
 
 @pytest.mark.drake

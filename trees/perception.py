@@ -173,8 +173,9 @@ class RecordObservations(ContextLeaf):
                 nearest, best = instance.name, d
         if nearest is not None:
             return nearest
-        # Size of the class as the map knows it; a class never seen before has unknown (zero) extent.
-        size = same_class[0].size if same_class else Size(0.0, 0.0, 0.0)
+        # Size of the class as the map knows it; of a class the map knows no object of, as the detector took it to be
+        # (unknown, zero, where it says nothing).
+        size = same_class[0].size if same_class else Size(*(detection.size or (0.0, 0.0, 0.0)))
         known = {o.name for o in semantic_map.objects}
         name = next(n for k in itertools.count(1) if (n := f"{detection.object_class.lower()}-seen-{k}") not in known)
         semantic_map.add_object(ObjectInstance(name, (detection.object_class,), size, logo=detection.logo))

@@ -57,6 +57,9 @@ class Detection:
     logo_score: float = 0.0  # e.g. the number of SIFT inlier matches for `logo`
     image_path: Path | None = None
     yaw: float | None = None  # its heading about the vertical (rad), for a class whose detector measures it
+    # Its box (depth, width, height) as the detector takes an object of its class to be (the class's model, the
+    # detector's own template): what a put-down must keep on a top where the map knows no object of the class.
+    size: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True)

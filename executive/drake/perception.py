@@ -137,9 +137,14 @@ class Perceiver:
         detections = [Detection(object_class=c.object_class, score=round(c.score, 4), position=c.position,
                                 logo=c.logo.logo if c.logo else None,
                                 logo_score=float(c.logo.inliers) if c.logo else 0.0, image_path=debug_path,
-                                yaw=c.yaw)
+                                yaw=c.yaw, size=self._box_of(c.object_class))
                       for c in candidates]
         return ImageAnalysis(detections, cut)
+
+    def _box_of(self, object_class: str) -> tuple[float, float, float]:
+        """The box an object of the class fills whatever its heading: as wide as its outline's farthest reach."""
+        extent = self._classes[object_class].extent
+        return (2 * extent.radius, 2 * extent.radius, extent.height)
 
     def match_logos(self, gray: np.ndarray, mask: np.ndarray, label_px: float | None = None) -> list[LogoMatch]:
         """SIFT-match every logo template in `gray` within `mask`; sorted by inlier count.
