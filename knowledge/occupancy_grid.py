@@ -216,14 +216,14 @@ class OccupancyGrid:
             return bool(self.free[:, c[0], c[1]].any())
         return all(self.free[h % self.classes][c] for h in self._headings_around(yaw))
 
-    def nearest_free(self, xy: XY, region: Rect) -> XY | None:
+    def nearest_free(self, xy: XY, region: Rect, yaw: float | None = None) -> XY | None:
         """Where the base can stand nearest `xy` within `region` (a room's box): the centre of the nearest cell
-        free at some heading in the largest connected free area inside the region (a pocket walled in by
-        furniture does not count); None where the region holds no free cell.
+        free at some heading (at `yaw`, if given) in the largest connected free area inside the region (a pocket
+        walled in by furniture does not count); None where the region holds no such cell.
 
         Path costs start and end here when a pose itself is taken (a robot pose inside a fridge's box, the
         centre of a room full of desks): the nearest free floor of the same room, however far, not of the
-        room next door."""
+        room next door; so does a mission's start or delivery at a map's place that overlaps furniture."""
         (i0, j0), (i1, j1) = self.cell((region.x_min, region.y_min)), self.cell((region.x_max, region.y_max))
         i0, j0 = max(i0, 0), max(j0, 0)
         i1, j1 = min(i1 + 1, self.shape[0]), min(j1 + 1, self.shape[1])
@@ -232,7 +232,11 @@ class OccupancyGrid:
         if found.size == 0:
             return None
         values, counts = np.unique(found, return_counts=True)
-        cells = np.argwhere((labels == values[int(np.argmax(counts))]).any(axis=0)) + [i0, j0]
+        largest = labels == values[int(np.argmax(counts))]
+        if yaw is None:
+            cells = np.argwhere(largest.any(axis=0)) + [i0, j0]
+        else:
+            cells = np.argwhere(largest[[h % self.classes for h in self._headings_around(yaw)]].all(axis=0)) + [i0, j0]
         centres = np.stack([self.origin[0] + (cells[:, 1] + 0.5) * self.resolution,
                             self.origin[1] + (cells[:, 0] + 0.5) * self.resolution], axis=1)
         inside = ((centres[:, 0] >= region.x_min) & (centres[:, 0] <= region.x_max)

@@ -181,3 +181,27 @@ def test_an_outline_held_out_in_front_counts_only_where_it_points():
     spot = (3.0, 5.95)  # 0.45 m south of the table
     assert not grid.is_free(spot, math.pi / 2) and grid.is_free(spot, -math.pi / 2)
     assert grid.plan((1.0, 1.5), spot, 0.0, -math.pi / 2) is not None
+
+
+def test_closed_drawers_and_handles_that_stand_out_of_a_piece_block_the_base_and_its_free_floor():
+    """The IAI sink block's handles stand 15 cm out of its box, 0.35 m above the floor: the base ran into them."""
+    from executive.mission.scenario import FreeFloor
+    from executive.contract.robot import PlanarPose
+    from knowledge.model import Fixture, Joint, Part
+    from knowledge.owl_store import project_hierarchy
+
+    handle = Fixture("handle", ("Handle",), Pose(0.74, 2.0, 0.3), Size(0.02, 0.5, 0.01))  # its face at x 0.75
+    drawer = Part("drawer", ("Drawer",), Pose(0.35, 2.0, 0.3), Size(0.5, 0.8, 0.2),
+                  Joint("slide", "prismatic", (1.0, 0.0, 0.0), (0.35, 2.0, 0.3)), (handle,))
+    cabinet = Furniture("cabinet", ("Cabinet-PieceOfFurniture",), "kitchen", "L1", Pose(0.3, 2.0, 0.45),
+                        Size(0.6, 1.2, 0.9), (drawer,))
+    contents = MapContents("m", levels=[Level("L1", 1, Pose(2.0, 2.0, 0.0), Size(4.0, 4.0, 3.0))],
+                           rooms=[Room("kitchen", ("Kitchen",), None, "L1", Pose(2.0, 2.0, 0.0), Size(4.0, 4.0, 3.0))],
+                           furniture=[cabinet])
+    semantic_map = SemanticMap(contents, project_hierarchy())
+    grid = OccupancyGrid.from_map(semantic_map, "L1")
+    front_at_the_box = 0.6 + PR2.footprint.length / 2 + PR2.footprint.margin  # clear of the box, not of the handle
+    assert not grid.is_free((front_at_the_box + 0.05, 2.0), math.pi)
+    assert grid.is_free((0.75 + PR2.footprint.length / 2 + PR2.footprint.margin + 0.1, 2.0), math.pi)
+    problem = FreeFloor(semantic_map).problem(PlanarPose(1, 0.6 + PR2.footprint.length / 2 + 0.02, 2.0, math.pi))
+    assert problem == "puts the robot's footprint on furniture handle"

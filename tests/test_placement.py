@@ -3,6 +3,7 @@ from where the robot can stand, uniform and reproducible draws; and the rule che
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -285,3 +286,32 @@ def test_the_rule_agrees_with_the_grasp_ik(kestrel, object_class, from_above):
         results = (planner.plan((stance.x, stance.y, level.pose.z, stance.yaw), stance.torso, target, obstacles,
                                 arm=arm, kind=grasp.kind) for arm in arms for planner in planners)
         assert any(result.plan is not None for result in results), f"no grasp of {point} from {stance}"
+
+
+def test_a_top_another_piece_stands_on_is_sampled_only_off_that_piece():
+    """A box standing on a table takes its part of the top: no point under it is admissible (an object drawn there
+    would stand inside the box)."""
+    table = ("table", "Table-PieceOfFurniture", (5.0, 3.0), (0.8, 1.6, 0.74), 0.0)
+    semantic_map = one_room(table)
+    box = Furniture("box", ("Box-Container",), "room", "L1", Pose(5.0, 2.6, 0.74 + 0.15), Size(0.8, 0.8, 0.3))
+    semantic_map = SemanticMap(replace(semantic_map.contents, furniture=[*semantic_map.contents.furniture, box]),
+                               semantic_map.hierarchy)
+    (surface,) = support_surfaces(semantic_map, CUP_GRASP, APPROACH, outline=Outline(0.05))
+    under, beside = surface.stance_for(0.0, -0.3), surface.stance_for(0.0, 0.3)  # y 2.7 under the box, 3.3 free
+    assert under is None and beside is not None
+    covering = Furniture("lid", ("Box-Container",), "room", "L1", Pose(5.0, 3.0, 0.76), Size(0.8, 1.6, 0.04))
+    covered = SemanticMap(replace(semantic_map.contents, furniture=[*one_room(table).contents.furniture, covering]),
+                          semantic_map.hierarchy)
+    assert support_surfaces(covered, CUP_GRASP, APPROACH) == []  # covered whole: no support surface
+
+
+@pytest.mark.shared_data
+def test_the_public_kitchens_tops_that_others_cover_are_no_support_surfaces():
+    """TUM's cupboard8 carries drawer0; the IAI island and sink block carry their counter tops."""
+    from conftest import shared_file
+
+    tum = load_map(shared_file("knowrob/maps/ias_semantic_map.2014-06.iasIRI.owl"))
+    assert {s.furniture.name for s in support_surfaces(tum, CUP_GRASP, APPROACH)} == {"cupboard7", "cupboard9"}
+    iai = load_map(shared_file("knowrob/maps/iai_room_v1.2020.owl"))
+    assert {s.furniture.name for s in support_surfaces(iai, CUP_GRASP, APPROACH)} == \
+        {"pancake_table", "kitchen_island_counter_top", "kitchen_sink_block_counter_top"}

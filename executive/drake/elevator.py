@@ -116,10 +116,14 @@ class ElevatorRider:
         if to_floor == floor:
             return succeeded(f"already on floor {to_floor}")
         doors = {(e.shaft, e.level): e for e in semantic_map.elevators}
+        cars = self.sim.world.cars
         served = [(e, doors[(e.shaft, there.name)]) for e in semantic_map.elevators_on(here.name)
-                  if (e.shaft, there.name) in doors]
+                  if (e.shaft, there.name) in doors and {floor, to_floor} <= cars[e.shaft].floor_z.keys()]
         if not served:
-            raise ActionFailure(FailureReason.ELEVATOR_FAILED, f"no elevator on {here.name} serves floor {to_floor}")
+            unrun = [e.shaft for e in semantic_map.elevators_on(here.name) if (e.shaft, there.name) in doors]
+            raise ActionFailure(FailureReason.ELEVATOR_FAILED, f"no elevator on {here.name} serves floor {to_floor}"
+                                + (f" (shaft {', '.join(unrun)}: its doors there do not stand over its car, the map "
+                                   "lays the floors side by side)" if unrun else ""))
         arm = self.panel.free_arm()  # press with the free hand
         shafts, failures = self._by_cost(served, arm, goal)
         for here_door, there_door in shafts:

@@ -79,7 +79,7 @@ class DrakeRobot(Robot):
         """Build the world from the map (with the plant's and simulator's `settings`) and put the robot at `start`."""
         level = semantic_map.level_by_floor(start.floor)
         viewer = _start_meshcat() if meshcat else None
-        sim = build_simulation(semantic_map, world_objects, floor_z=level.pose.z,
+        sim = build_simulation(semantic_map, world_objects, start_level=level.name,
                                start_xy_yaw=(start.x, start.y, start.yaw), drake_models=drake_models, meshcat=viewer,
                                settings=settings)
         if viewer is not None:

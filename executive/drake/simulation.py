@@ -238,11 +238,13 @@ def _actuated_joint_names(plant, instance) -> list[str]:
     return [plant.get_joint_actuator(a).joint().name() for a in plant.GetJointActuatorIndices(instance)]
 
 
-def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObject], *, floor_z: float,
+def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObject], *, start_level: str,
                      start_xy_yaw: tuple[float, float, float], drake_models: Path | None = None,
                      camera: bool = True, meshcat: Meshcat | None = None,
                      settings: SimulationSettings = DEFAULT_SETTINGS) -> Simulation:
-    """Build the diagram with the robot standing at `start_xy_yaw` on the floor at `floor_z`."""
+    """Build the diagram with the robot standing at `start_xy_yaw` on the level named `start_level` (by name: a
+    map may lay its floors side by side at one elevation, eng2 of 2011)."""
+    floor_z = semantic_map.level(start_level).pose.z
     builder = DiagramBuilder()
     plant_settings = settings.plant
     config = MultibodyPlantConfig(time_step=plant_settings.time_step,
@@ -281,8 +283,7 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
     set_initial_state(world, plant_context, floor_z, *start_xy_yaw)
     initial_constraint_status(world, plant_context)
     simulator.Initialize()
-    start_level = min(semantic_map.levels, key=lambda level: abs(level.pose.z - floor_z))
-    simulation.show_level(start_level.name)
+    simulation.show_level(start_level)
     return simulation
 
 
@@ -312,7 +313,7 @@ class RenderLevels:
                 geometry[level].append(gid)
                 if name[len(level) + 1:].startswith("slab"):
                     slabs[level].append(gid)
-        ordered = sorted(semantic_map.levels, key=lambda level: level.pose.z)
+        ordered = sorted(semantic_map.levels, key=lambda level: level.pose.z + level.offset[2])  # stacked
         ceiling = {below.name: slabs[above.name] for below, above in zip(ordered, ordered[1:])}
         return cls(scene_graph, source_id, geometry, ceiling, shown=set(gid for g in geometry.values() for gid in g))
 

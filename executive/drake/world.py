@@ -21,6 +21,7 @@ Constraints are declared here because a plant cannot grow after Finalize():
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
@@ -49,6 +50,7 @@ from executive.drake.object_classes import object_class, object_model_sdf
 from executive.drake.settings import DEFAULT_SETTINGS, PlantSettings
 from knowledge.building_geometry import SLAB_THICKNESS, LevelGeometry, Rect, elevator_rect, level_geometry
 from knowledge.furniture_bodies import Board, MovingBody, piece_bodies
+from knowledge.map_layout import SHAFT_GRID
 from knowledge.model import Furniture, Pose
 from knowledge.semantic_map import SemanticMap
 
@@ -247,8 +249,14 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     cars: dict[str, ElevatorCar] = {}
     z_joint = plant.GetJointByName("z", robot)
     for shaft, doors in shafts.items():
-        floor_z = {floor_of[e.level]: semantic_map.level(e.level).pose.z for e in doors}
-        joint, instance = _add_car(plant, shaft, elevator_rect(doors[0]), floor_z, settings.car_gains)
+        rect = elevator_rect(doors[0])
+        over = [e for e in doors if math.dist(elevator_rect(e).centre, rect.centre) <= SHAFT_GRID]
+        if len(over) < len(doors):
+            LOG.warning("shaft %s: the doors on %s do not stand over the car at %s's (the map lays its floors side "
+                        "by side): no car serves them", shaft, ", ".join(e.level for e in doors if e not in over),
+                        doors[0].level)
+        floor_z = {floor_of[e.level]: semantic_map.level(e.level).pose.z for e in over}
+        joint, instance = _add_car(plant, shaft, rect, floor_z, settings.car_gains)
         coupler = plant.AddCouplerConstraint(z_joint, joint, gear_ratio=1.0, offset=0.0)
         cars[shaft] = ElevatorCar(shaft, joint, instance, floor_z, coupler)
 

@@ -31,10 +31,13 @@ Keys (`?` = optional; paths are relative to the scenario file; yaw in degrees):
 Every error names the file and line: `scenarios/x.yaml:12: unknown furniture 'tabel' (known: ...)`.
 Nothing impossible reaches the simulator: a key given twice, a number that is not finite, a start or
 delivery pose outside every room of its floor or where the robot's footprint hits furniture or a wall, an
-`at` offset off the furniture's top, and a `position` that rests on no furniture top are all refused.
+`at` offset off the furniture's top, and a `position` that rests on no furniture top are all refused. A map's
+place where the robot's footprint hits furniture (eng2's table-spot-60 lies inside the x-leg desk) is used as
+near as the base fits, in its room, with one warning (`FreeFloor.check`); refused only where nothing near fits.
 """
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -43,12 +46,12 @@ from typing import Any
 from executive.errors import InputError
 from executive.contract.robot import PlanarPose, Surface
 from executive.contract.world_spec import WorldObject
-from knowledge.building_geometry import level_geometry
+from knowledge.building_geometry import level_geometry, room_rect
 from knowledge.commonsense import CommonsenseFormatError
 from knowledge.experience import ExperienceStoreError
 from knowledge.input_text import LineList, LineMap, NotUtf8Error, YamlSyntaxError, load_yaml, read_utf8
 from knowledge.map_errors import MapError
-from knowledge.model import Furniture, ObjectInstance, Place, Pose, Size
+from knowledge.model import Furniture, ObjectInstance, Place, Pose, Room, Size
 from knowledge.occupancy_grid import OccupancyGrid
 from knowledge.places import with_protrusions
 from knowledge.predicates import KnowledgeBase
@@ -59,6 +62,9 @@ from trees.blackboard_keys import Delivery, Task
 from trees.mission import MissionSpec
 from trees.queries import DEFAULT_ORDER, ORDER_NAMES
 from trees.strategies import DEFAULT_STRATEGY, STRATEGIES
+
+
+LOG = logging.getLogger(__name__)
 
 
 class ScenarioError(ValueError):
@@ -236,7 +242,7 @@ def resolve(scenario: Scenario, kb: KnowledgeBase, fetch: Task | None = None) ->
     scenario = replace(scenario, task=task)
     floors = FreeFloor(semantic_map)
     start, start_place = _pose_or_place(scenario, semantic_map, doc["start"], doc, "start")
-    floors.check(scenario, start, doc["start"], "start")
+    start = floors.check(scenario, start, doc["start"], "start", start_place)
     delivery = _delivery(scenario, semantic_map, start, start_place, floors)
     world = tuple(_world_object(scenario, semantic_map, node, line)
                   for node, line in zip(doc["world_objects"], doc["world_objects"].lines))
@@ -372,12 +378,49 @@ class FreeFloor:
             return "has no free floor around it for the robot to move"
         return None
 
-    def check(self, scenario: Scenario, pose: PlanarPose, node: LineMap, what: str) -> None:
-        """ScenarioError at the pose's line if the robot cannot stand at `pose`."""
+    def check(self, scenario: Scenario, pose: PlanarPose, node: LineMap, what: str,
+              place: Place | None = None) -> PlanarPose:
+        """The pose the robot stands at for `pose`: `pose` itself, or, for a map's `place` where the robot cannot
+        stand (eng2's table-spot-60 lies inside the x-leg desk), the nearest pose in the place's room where its base
+        fits, at the place's heading if it fits so (the occupancy grid's `nearest_free`: where the search's path
+        costs stand for such a place), with one warning. A ScenarioError at the pose's line where there is none,
+        or where a pose the scenario gives itself is one the robot cannot stand at."""
         problem = self.problem(pose)
-        if problem is not None:
-            raise scenario.error(f"{what} ({pose.x:g}, {pose.y:g}) on floor {pose.floor} {problem}", node,
-                                 "place" if "place" in node else "x")
+        if problem is None:
+            return pose
+        where = f"{what} ({pose.x:g}, {pose.y:g}) on floor {pose.floor} {problem}"
+        key = "place" if "place" in node else "x"
+        if place is None:
+            raise scenario.error(where, node, key)
+        stand = self._nearest_standing(pose, place)
+        if stand is None:
+            raise scenario.error(f"{where}, and no pose in {place.room or 'its room'} lets the robot stand near it",
+                                 node, key)
+        LOG.warning("%s:%s: %s (place %s): the robot stands at (%.2f, %.2f, %.0f°) instead, %.2f m away, the "
+                    "nearest in %s where its base fits", scenario.path, node.lines.get(key, node.line), where,
+                    place.name, stand.x, stand.y, math.degrees(stand.yaw),
+                    math.hypot(stand.x - pose.x, stand.y - pose.y), place.room)
+        return stand
+
+    def _nearest_standing(self, pose: PlanarPose, place: Place) -> PlanarPose | None:
+        """The nearest pose in the place's room where the robot stands: at the place's heading where it fits so,
+        else at the free heading nearest it."""
+        room = self.map.entity(place.room) if place.room is not None else None
+        if not isinstance(room, Room):
+            return None
+        grid, _ = self._level(place.level)
+        region = room_rect(room)
+        for yaw in (pose.yaw, None):
+            xy = grid.nearest_free((pose.x, pose.y), region, yaw)
+            if xy is None:
+                continue
+            heading = pose.yaw if yaw is not None else min(
+                (k * grid.heading_step for k in range(grid.headings) if grid.is_free(xy, k * grid.heading_step)),
+                key=lambda h: abs(math.remainder(h - pose.yaw, math.tau)))
+            stand = PlanarPose(pose.floor, xy[0], xy[1], heading)
+            if self.problem(stand) is None:
+                return stand
+        return None
 
 
 def _top_of(scenario: Scenario, furniture: Furniture, node: LineMap) -> tuple[float, float, float]:
@@ -402,7 +445,7 @@ def _delivery(scenario: Scenario, semantic_map: SemanticMap, start: PlanarPose, 
     stand, place = start, start_place
     if "place" in node or "floor" in node:
         stand, place = _pose_or_place(scenario, semantic_map, node, doc, "deliver")
-        floors.check(scenario, stand, node, "delivery pose")
+        stand = floors.check(scenario, stand, node, "delivery pose", place)
     if "on" in node:
         furniture = _entity(scenario, semantic_map, node, "on", Furniture, "furniture")
     elif place is not None and place.in_front_of is not None:
