@@ -11,7 +11,8 @@ While the robot stands on a floor its vertical joint `z` is held there by its PD
 ride a coupler constraint ties it to the car's prismatic joint, so the car carries the robot (and
 whatever the gripper holds) through the shaft; the robot's own z reference follows the same
 schedule so its actuator never pulls against the constraint. (Joint locking would be the natural
-alternative, but drake 1.51 crashes stepping SAP with locked joints while contacts are present.)
+alternative; drake 1.51 crashes stepping SAP with a locked joint while anything touches geometry on the world
+body, which is why the building stands on a body of its own: executive/drake/world.py.)
 """
 from __future__ import annotations
 
