@@ -264,7 +264,7 @@ def test_the_rule_agrees_with_the_grasp_ik(kestrel, object_class, from_above):
     kind at every sampled point (by a wall at a counter's end the rule's arm may bend its elbow into the wall). The IK restarts from random postures, so
     a point it misses is tried once more with a planner seeded differently before it counts against the rule."""
     from executive.drake.grasp_planner import GraspPlanner, GraspSettings
-    from executive.drake.robot import OBSTACLE_RADIUS
+    from executive.drake.arm import OBSTACLE_RADIUS
     from executive.drake.object_classes import (FLAT_GRASP_HEIGHT, SIDE_GRASP_CLEARANCE, TOP, Grasp,
                                                 object_class as registry_entry)
 
