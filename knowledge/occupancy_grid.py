@@ -18,7 +18,8 @@ a larger outline while an arm holds something out beyond the base):
   stays within both outlines plus the arc its corners bulge by, which the heading step keeps inside
   the margin. It translates at a fixed heading.
 - Furniture counts where the base can run into it: a box that starts above the base's top (a call
-  panel on the wall, an overhanging board) is no obstacle to it, as in the simulation.
+  panel on the wall, an overhanging board) is no obstacle to it, as in the simulation; so do the closed
+  doors, drawers and handles that stand out of a piece's box (knowledge.places.with_protrusions).
 - Where a level has Hallway rooms, cells outside every room and shaft are blocked: the robot never
   plans around the building's outside. Imported maps (KnowRob's eng2) often model the offices but
   not the corridors between them; on a level without Hallway rooms the free space between rooms is
@@ -45,7 +46,7 @@ from typing import Sequence
 import numpy as np
 
 from knowledge.building_geometry import HALLWAY_TYPES, Rect, furniture_corners, level_geometry, room_rect
-from knowledge.places import in_the_way
+from knowledge.places import in_the_way, with_protrusions
 from knowledge.robot_profile import PR2, Footprint, RobotProfile
 from knowledge.semantic_map import SemanticMap
 
@@ -142,8 +143,8 @@ class OccupancyGrid:
         rooms = semantic_map.rooms_on(level_name)
         obstacles = [_rect_polygon(wall.footprint()) for wall in geometry.walls]
         floor_z = semantic_map.level(level_name).pose.z
-        obstacles += [np.array(furniture_corners(item)) for item in semantic_map.furniture if item.level == level_name
-                      and in_the_way(item, floor_z, footprint.height)]
+        obstacles += [np.array(furniture_corners(item)) for item in with_protrusions(semantic_map.furniture)
+                      if item.level == level_name and in_the_way(item, floor_z, footprint.height)]
         inside = np.zeros((rows, cols), dtype=bool)
         if any(t in HALLWAY_TYPES for room in rooms for t in room.types):
             for rect in [room_rect(room) for room in rooms]:
@@ -215,14 +216,14 @@ class OccupancyGrid:
             return bool(self.free[:, c[0], c[1]].any())
         return all(self.free[h % self.classes][c] for h in self._headings_around(yaw))
 
-    def nearest_free(self, xy: XY, region: Rect) -> XY | None:
+    def nearest_free(self, xy: XY, region: Rect, yaw: float | None = None) -> XY | None:
         """Where the base can stand nearest `xy` within `region` (a room's box): the centre of the nearest cell
-        free at some heading in the largest connected free area inside the region (a pocket walled in by
-        furniture does not count); None where the region holds no free cell.
+        free at some heading (at `yaw`, if given) in the largest connected free area inside the region (a pocket
+        walled in by furniture does not count); None where the region holds no such cell.
 
         Path costs start and end here when a pose itself is taken (a robot pose inside a fridge's box, the
         centre of a room full of desks): the nearest free floor of the same room, however far, not of the
-        room next door."""
+        room next door; so does a mission's start or delivery at a map's place that overlaps furniture."""
         (i0, j0), (i1, j1) = self.cell((region.x_min, region.y_min)), self.cell((region.x_max, region.y_max))
         i0, j0 = max(i0, 0), max(j0, 0)
         i1, j1 = min(i1 + 1, self.shape[0]), min(j1 + 1, self.shape[1])
@@ -231,7 +232,11 @@ class OccupancyGrid:
         if found.size == 0:
             return None
         values, counts = np.unique(found, return_counts=True)
-        cells = np.argwhere((labels == values[int(np.argmax(counts))]).any(axis=0)) + [i0, j0]
+        largest = labels == values[int(np.argmax(counts))]
+        if yaw is None:
+            cells = np.argwhere(largest.any(axis=0)) + [i0, j0]
+        else:
+            cells = np.argwhere(largest[[h % self.classes for h in self._headings_around(yaw)]].all(axis=0)) + [i0, j0]
         centres = np.stack([self.origin[0] + (cells[:, 1] + 0.5) * self.resolution,
                             self.origin[1] + (cells[:, 0] + 0.5) * self.resolution], axis=1)
         inside = ((centres[:, 0] >= region.x_min) & (centres[:, 0] <= region.x_max)
