@@ -20,6 +20,7 @@ from typing import Any, Callable, Iterable
 
 import numpy as np
 
+from knowledge.insides import container_insides
 from knowledge.input_text import LineMap, NotUtf8Error, YamlSyntaxError, load_yaml, read_utf8
 from knowledge.map_errors import MapError
 from knowledge.model import (
@@ -211,6 +212,7 @@ class _Builder:
         for node in r.items(top, "objects", "building"):
             self.object(node, contents)
         contents.places.extend(generated_places(contents, r.hierarchy, ROBOT))  # rooms given none (knowledge.places)
+        contents.insides.extend(container_insides(contents, r.hierarchy, ROBOT))
         log.debug("building %s: %d levels, %d rooms, %d places", contents.name, len(contents.levels),
                   len(contents.rooms), len(contents.places))
         return contents

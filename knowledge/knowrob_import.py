@@ -50,6 +50,7 @@ from knowledge.model import Elevator, Furniture, MapContents, Place, Pose, Size
 from knowledge.import_notes import ImportNotes
 from knowledge.ontology import KNOWROB_IRI, KNOWROB_LATER_IRI, file_unknown_classes
 from knowledge.owl_store import THIN_ARTIFACT, OwlStore
+from knowledge.insides import container_insides
 from knowledge.places import generated_places
 from knowledge.relations import SUPPORT_BELOW, containing_furniture
 from knowledge.robot_profile import PR2
@@ -193,6 +194,7 @@ def complete_map(contents: MapContents, hierarchy: TypeHierarchy) -> Inferred:
     contents.elevators[:] = with_entrances(contents)
     places = generated_places(contents, hierarchy)
     contents.places.extend(places)
+    contents.insides.extend(container_insides(contents, hierarchy))
     return Inferred(places, [e for e in contents.elevators if e.entrance is not None and e.name not in before], panels)
 
 

@@ -160,8 +160,10 @@ class Part:
 
 @dataclass(frozen=True)
 class Furniture:
-    """A piece of furniture; a container also has its doors and drawers (`parts`). A drawer the map places in
-    no container moves itself (`joint`: it slides out of whatever the map leaves it fitted in)."""
+    """A piece of furniture; a container also has its doors and drawers (`parts`) and the shelf boards inside it
+    (`shelves`: the heights of their top faces above the piece's bottom, upwards; a YAML building gives them, a KnowRob
+    map none, since none of its containers places a board inside). A drawer the map places in no container moves
+    itself (`joint`: it slides out of whatever the map leaves it fitted in)."""
 
     name: str
     types: tuple[str, ...]
@@ -172,6 +174,35 @@ class Furniture:
     parts: tuple[Part, ...] = ()
     fixtures: tuple[Fixture, ...] = ()
     joint: Joint | None = None
+    shelves: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
+class Shelf:
+    """A surface inside a container that objects rest on: a compartment's floor (index 0: the bottom board, the
+    board under a door set above the bottom, a drawer's bottom) or a shelf board above it (1, 2, ... upwards)."""
+
+    index: int
+    pose: Pose  # the middle of the surface, z its height; yaw the container's (a drawer's own)
+    size: Size  # the surface's depth and width along the pose's axes, and the clear height above it
+
+
+@dataclass(frozen=True)
+class Inside:
+    """A container's inside as a location of its own (KnowRob's in-ContGeneric): what one door uncovers, between
+    the container's boards, or what one drawer holds; searched after opening `part`, from `places`
+    (knowledge.insides)."""
+
+    name: str  # "<part>-inside"
+    container: str  # the piece the part belongs to (for a drawer that moves itself, that drawer)
+    part: str  # the door or drawer to open: a Part's name, or the drawer piece's
+    kind: str  # "door" or "drawer"
+    room: str | None
+    level: str
+    pose: Pose  # the box of the inside, all its shelves (yaw the container's)
+    size: Size
+    shelves: tuple[Shelf, ...]
+    places: tuple["Place", ...] = ()  # where the robot stands to open it (knowledge.opening), best first
 
 
 @dataclass(frozen=True)
@@ -227,6 +258,7 @@ class MapContents:
     events: list[PerceptionEvent] = field(default_factory=list)
     people: list[Person] = field(default_factory=list)
     doors: list[Furniture] = field(default_factory=list)
+    insides: list[Inside] = field(default_factory=list)  # the containers' insides (knowledge.insides)
     # What an importer decided that the map does not say, by entity name (a level or room it made, a room type
     # it inferred, a place it generated): for the map summary; and its warnings, each once.
     inferred: dict[str, str] = field(default_factory=dict)

@@ -98,6 +98,13 @@ class ArmProfile:
     wrist_flex_limit: float = 2.094  # how far the wrist bends from straight (rad; pr2.urdf's range [-limit, 0])
     fingertip_reach: float = 0.02  # m the fingertips reach beyond the tool frame along the approach
                                    # (drake_models/pr2/pr2.urdf: fingers out to 0.20 m, the tool frame at 0.18 m)
+    # The model's speed limits (pr2.urdf): the slowest of the arm's joints (the shoulder lift), the elbow flex, a
+    # finger's slide and the torso lift, with the finger's travel; what a motion at the limits takes follows from them.
+    slowest_joint_speed: float = 2.082  # rad/s
+    elbow_flex_speed: float = 3.3  # rad/s
+    finger_speed: float = 0.2  # m/s
+    finger_travel: float = 0.06  # m a finger slides from closed to open
+    torso_speed: float = 0.013  # m/s
 
     @property
     def hand(self) -> float:
@@ -196,6 +203,27 @@ class DetectionRates:
 
 
 @dataclass(frozen=True)
+class InspectionTimes:
+    """Seconds the robot takes to open a container's door or drawer and to close it again, by the container's kind
+    (its OWL class) and the part's kind ("door" or "drawer"), as measured in the simulation; a piece of several
+    measured classes takes the most specific one's (the one with most ancestors), a kind that was not measured the
+    time derived from the part's geometry and the joints' speed limits (knowledge.opening.derived_inspection)."""
+
+    measured: Mapping[tuple[str, str], tuple[float, float]]  # (container class, "door" | "drawer") -> (open s, close s)
+    provenance: str  # how and when the figures were measured
+
+    def __post_init__(self) -> None:
+        for key, times in self.measured.items():
+            if len(times) != 2 or any(not (math.isfinite(t) and t >= 0) for t in times):
+                raise ValueError(f"inspection times of {key} must be two finite non-negative seconds, got {times}")
+
+
+# Nothing is measured yet: every container takes the derived time (knowledge.opening.derived_inspection) until the
+# simulation's opening and closing are timed per kind (the Drake robot's Robot.open / Robot.close) and entered here.
+INSPECTION_MEASURED = InspectionTimes(measured={}, provenance="not measured: every kind takes the derived time")
+
+
+@dataclass(frozen=True)
 class RobotProfile:
     footprint: Footprint
     arm: ArmProfile
@@ -211,6 +239,7 @@ class RobotProfile:
     base_speed: float = 0.8  # m/s the base drives at (the PR2's omnidirectional base tops out at 1.0 m/s)
     base_turn_rate: float = 1.0  # rad/s it turns on the spot at
     detection: DetectionRates = field(default_factory=lambda: DETECTION_MEASURED)  # the search camera's
+    inspection: InspectionTimes = field(default_factory=lambda: INSPECTION_MEASURED)  # opening and closing containers
 
     @property
     def place_standoff(self) -> float:

@@ -16,6 +16,7 @@ from knowledge import relations
 from knowledge.model import (
     Elevator,
     Furniture,
+    Inside,
     Level,
     MapContents,
     ObjectInstance,
@@ -26,7 +27,7 @@ from knowledge.model import (
     Room,
 )
 
-Entity = Union[Level, Room, Elevator, Furniture, Place, ObjectInstance, Person]
+Entity = Union[Level, Room, Elevator, Furniture, Place, ObjectInstance, Person, Inside]
 
 
 class UnknownTermError(KeyError):
@@ -72,7 +73,8 @@ class SemanticMap:
     def __post_init__(self) -> None:
         c = self.contents
         self._by_name = {}
-        for entity in (*c.levels, *c.rooms, *c.elevators, *c.furniture, *c.places, *c.objects, *c.people, *c.doors):
+        for entity in (*c.levels, *c.rooms, *c.elevators, *c.furniture, *c.places, *c.objects, *c.people, *c.doors,
+                       *c.insides, *(place for inside in c.insides for place in inside.places)):
             self._by_name[entity.name] = entity
         self._events = {}
         for event in sorted(c.events, key=lambda e: e.time):
@@ -112,6 +114,11 @@ class SemanticMap:
         return self.contents.people
 
     @property
+    def insides(self) -> list[Inside]:
+        """The containers' insides (knowledge.insides), each a location searched after opening its door or drawer."""
+        return self.contents.insides
+
+    @property
     def doors(self) -> list[Furniture]:
         """Doorways (Furniture typed Door): pose at the opening's centre, size.depth its width."""
         return self.contents.doors
@@ -142,6 +149,8 @@ class SemanticMap:
             return ("Elevator",)
         if isinstance(entity, Place):
             return ("Place",)
+        if isinstance(entity, Inside):
+            return self.types_of(entity.container)
         if isinstance(entity, Person):
             return ("Person",)
         return entity.types
