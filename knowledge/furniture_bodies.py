@@ -11,15 +11,7 @@ least extent where that is less; no two boards of a piece overlap, so that none 
   but for gaps narrower than a board (the slits between a cabinet's fronts stay open). Behind the front is the
   carcass: a bottom and a top board over it, the back and the sides between them. The top is flat at the box's top
   (objects rest on it as on the box): over the carcass and the fronts where they reach the box's face, over the
-  whole box where the front is set back.
-- Inside the carcass: a shelf board at each of the piece's shelf heights (Furniture.shelves: its top face there),
-  across the whole inside, and under a door whose lower edge stands above the inside's bottom by more than a board
-  a board across the door's width, on that edge (what the door closes onto, and what lies behind it rests on).
-  A KnowRob map places no board inside a container, so its containers have the bottom board alone.
-- A door uncovers its compartment: the inside across the door's width and height (to the middle where the
-  container opens on the opposite face too), its levels the compartment's floor (the bottom board, or the board
-  under the door) and the shelves above it, each up to the next board's underside or the door's upper edge
-  (`Compartment`). A drawer's inside is its tray: above its bottom, between its walls, up to its top edge.
+  whole box where the front is set back. Nothing is built inside (no shelves: the maps give none).
 - A door is its box; one the map makes thinner than a board (the TUM kitchen's doors are planes, 0 m thick) is a
   board thick, its outer face where the map puts it.
 - A drawer is a tray in its box: front, back, two sides and a bottom, open at the top; a drawer no deeper along its
@@ -77,27 +69,13 @@ class MovingBody:
 
 
 @dataclass(frozen=True)
-class Compartment:
-    """What opening one door or drawer uncovers, in the frame of what holds it (the piece's for a door, the drawer's
-    own for a drawer): its box, and its levels, each (the height of the surface objects rest on, the height of what
-    is above it), upwards."""
-
-    part: str
-    low: tuple[float, float, float]
-    high: tuple[float, float, float]
-    levels: tuple[tuple[float, float], ...]
-
-
-@dataclass(frozen=True)
 class PieceBodies:
     """A piece as built: its boards fixed to the room, in the piece's frame (its pose), and what moves: doors and
-    drawers on the piece, or, for a drawer that moves itself, the piece itself on the room (`boards` empty); and
-    the compartments its doors and drawers uncover."""
+    drawers on the piece, or, for a drawer that moves itself, the piece itself on the room (`boards` empty)."""
 
     piece: Furniture
     boards: tuple[Board, ...]
     moving: tuple[MovingBody, ...] = ()
-    compartments: tuple[Compartment, ...] = ()
 
     @property
     def solid(self) -> bool:
@@ -109,8 +87,8 @@ def piece_bodies(piece: Furniture, others: Sequence[Furniture] = ()) -> PieceBod
     """The module docstring's rules for `piece`; `others`: the furniture around it (the pieces placed inside a
     container close their part of its front)."""
     if piece.joint is not None:
-        drawer = _drawer(piece.name, piece.pose, piece.size, piece.joint, piece.fixtures, None)
-        return PieceBodies(piece, (), (drawer,), _tray(drawer))
+        return PieceBodies(piece, (), (_drawer(piece.name, piece.pose, piece.size, piece.joint, piece.fixtures,
+                                               None),))
     box = _Frame(piece.pose)
     fittings = tuple(_fixture(f, box) for f in piece.fixtures)
     if not piece.parts:
@@ -118,9 +96,7 @@ def piece_bodies(piece: Furniture, others: Sequence[Furniture] = ()) -> PieceBod
     moving = tuple(_door(part) if part.kind == "door" else
                    _drawer(part.name, part.pose, part.size, part.joint, part.fixtures, piece) for part in piece.parts)
     inside = [o for o in others if o is not piece and box.holds(o.pose, piece.size)]
-    boards, compartments = _shell(piece, moving, inside)
-    compartments += [tray for body in moving if body.kind == "drawer" for tray in _tray(body)]
-    return PieceBodies(piece, (*boards, *fittings), moving, tuple(compartments))
+    return PieceBodies(piece, (*_shell(piece, moving, inside), *fittings), moving)
 
 
 class _Frame:
@@ -182,10 +158,8 @@ def _thickness(extents: np.ndarray) -> float:
     return min(PANEL_THICKNESS, float(extents.min()) / 4)
 
 
-def _shell(piece: Furniture, moving: Sequence[MovingBody],
-           inside: Sequence[Furniture]) -> tuple[list[Board], list[Compartment]]:
-    """A container's boards (the module docstring): its fronts' fill, the carcass behind them, the boards inside;
-    and the compartments of its doors."""
+def _shell(piece: Furniture, moving: Sequence[MovingBody], inside: Sequence[Furniture]) -> list[Board]:
+    """A container's boards (the module docstring): its fronts' fill, the carcass behind them."""
     frame = _Frame(piece.pose)
     half = _extents(piece.size) / 2
     t = _thickness(2 * half)
@@ -231,63 +205,7 @@ def _shell(piece: Furniture, moving: Sequence[MovingBody],
         face = sign * plane
         closing = [*covers[(axis, sign)], *(box for o in inside if _crosses(box := frame.box(o.pose, o.size), axis, face))]
         boards += _front_boards(f"{'xyz'[axis]}-{'high' if sign > 0 else 'low'}", low, high, axis, closing)
-    interior_low = np.array([carcass_low[a] + (0.0 if (a, -1.0) in planes else t) for a in range(3)])
-    interior_high = np.array([carcass_high[a] - (0.0 if (a, 1.0) in planes else t) for a in range(3)])
-    interior_low[2], interior_high[2] = bottom, under_top
-    inner, compartments = _inside_boards(piece, moving, frame, planes, interior_low, interior_high, t)
-    return boards + inner, compartments
-
-
-def _inside_boards(piece: Furniture, moving: Sequence[MovingBody], frame: _Frame, planes: dict[tuple[int, float], float],
-                   low: np.ndarray, high: np.ndarray, t: float) -> tuple[list[Board], list[Compartment]]:
-    """The shelf boards across the inside (`low`..`high`, the piece's frame), the boards under raised doors, and the
-    doors' compartments (the module docstring)."""
-    half_height = piece.size.height / 2
-    shelf_tops = sorted(-half_height + h for h in piece.shelves)
-    boards = [_board(f"shelf{k}", np.array([low[0], low[1], top - t]), np.array([high[0], high[1], top]))
-              for k, top in enumerate(shelf_tops, start=1)]
-    compartments = []
-    for part, body in zip(piece.parts, moving):
-        if body.kind != "door":
-            continue
-        axis, sign = _face(frame.vector(_opening(part)))
-        centre, extents = _box_of_boards(body, frame)
-        box_low, box_high = low.copy(), high.copy()
-        if (axis, -sign) in planes:  # opening on the opposite face too: this door's half of the depth
-            middle = (low[axis] + high[axis]) / 2
-            (box_low if sign > 0 else box_high)[axis] = middle
-        for other in range(3):
-            if other != axis:
-                box_low[other] = max(box_low[other], centre[other] - extents[other] / 2)
-                box_high[other] = min(box_high[other], centre[other] + extents[other] / 2)
-        if np.any(box_high - box_low <= 2 * t):
-            continue  # a door in front of no inside (a front panel over a drawer stack)
-        floor = box_low[2]
-        if axis != 2 and floor > low[2] + t and not any(abs(top - floor - t) < t for top in shelf_tops):
-            divider_low, divider_high = box_low.copy(), box_high.copy()
-            divider_high[2] = floor + t
-            boards.append(_board(f"{part.name}-floor", divider_low, divider_high))
-            floor += t
-        surfaces = [floor] + [top for top in shelf_tops if floor + t < top < box_high[2]]
-        ceilings = [top - t for top in surfaces[1:]] + [float(box_high[2])]
-        compartments.append(Compartment(part.name, _tuple(np.array([*box_low[:2], floor])), _tuple(box_high),
-                                        tuple((float(z), float(c)) for z, c in zip(surfaces, ceilings))))
-    return boards, compartments
-
-
-def _tray(drawer: MovingBody) -> tuple[Compartment, ...]:
-    """A drawer's inside, in its own frame: above its bottom board, between its walls (none for a drawer that is its
-    front alone)."""
-    bottom = next((b for b in drawer.boards if b.name == "bottom"), None)
-    if bottom is None:
-        return ()
-    centre, size = np.asarray(bottom.centre), np.asarray(bottom.size)
-    walls = [b for b in drawer.boards if not b.fixture]
-    top = max(b.centre[2] + b.size[2] / 2 for b in walls)
-    surface = centre[2] + size[2] / 2
-    low, high = centre - size / 2, centre + size / 2
-    return (Compartment(drawer.name, (float(low[0]), float(low[1]), float(surface)),
-                        (float(high[0]), float(high[1]), float(top)), ((float(surface), float(top)),)),)
+    return boards
 
 
 def _board(name: str, low: np.ndarray, high: np.ndarray) -> Board:

@@ -1,8 +1,11 @@
 """Opening a container's door or drawer: the floor its motion takes, where the robot stands to open it, and what
 opening and closing cost in time. One rule for every map (the Drake robot's stance uses `open_from` too).
 
-- The motion: the part's joint from closed (its lower limit) to `opening` (default its upper limit: the limits are
-  knowledge.furniture_bodies', the map's where it gives them), the part's boards and fixtures moved along it; its
+- The motion: the part's joint from closed (its lower limit) to `opening`, by default as far as leaves the opening
+  clear: a door to a right angle (square to the front, its free edge out of the opening's way) or its upper limit
+  if that is less, a drawer to its upper limit (its tray out); the limits are knowledge.furniture_bodies', the map's
+  where it gives them. The Drake robot may open less, as far as its camera needs. The part's boards and fixtures
+  are moved along the motion; its
   sweep is the hull of their footprints over that motion (sampled every SWEEP_STEP of the joint's travel, a hinge's
   arc under-drawn by its sagitta, under 3 mm for a 0.6 m door), an obstacle to the whole robot: its arm and torso
   stand over its base, so a door swinging above the base's top (an oven's, a wall cupboard's) is in the way too.
@@ -39,6 +42,7 @@ from knowledge.relations import box_corners
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import TypeHierarchy
 
+CLEAR_ANGLE = math.pi / 2  # rad: a door this far open stands square to the front, out of the opening's way
 SWEEP_STEP = 0.1  # of the joint's travel between the sampled positions of the motion
 _EDGE = 1e-9
 
@@ -155,12 +159,15 @@ def _hull(points: np.ndarray) -> np.ndarray:
 
 def motion(piece: Furniture, part: str, hierarchy: TypeHierarchy, opening: float | None = None,
            others: Sequence[Furniture] = ()) -> Motion:
-    """The part's motion from closed to `opening` (rad or m; default its upper limit), per the module docstring."""
+    """The part's motion from closed to `opening` (rad or m; default: as far as leaves the opening clear), per the
+    module docstring."""
     body = moving_body(piece, part, others)
+    if opening is None:
+        opening = float(body.joint.upper) if body.kind == "drawer" else min(float(body.joint.upper), CLEAR_ANGLE)
     fixtures = piece.fixtures if piece.joint is not None else next(p.fixtures for p in piece.parts if p.name == part)
     handles = {f.name for f in fixtures if hierarchy.any_is_a(f.types, "Handle")}
     joint = body.joint
-    lower, upper = float(joint.lower), float(joint.upper if opening is None else opening)
+    lower, upper = float(joint.lower), float(opening)
     steps = max(2, int(math.ceil(abs(upper - lower) / max(abs(float(joint.upper) - lower), 1e-9) / SWEEP_STEP)) + 1)
     values = np.linspace(lower, upper, steps)
     corners, handle = _body_points(body, handles)
