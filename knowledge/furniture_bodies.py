@@ -11,18 +11,25 @@ least extent where that is less; no two boards of a piece overlap, so that none 
   but for gaps narrower than a board (the slits between a cabinet's fronts stay open). Behind the front is the
   carcass: a bottom and a top board over it, the back and the sides between them. The top is flat at the box's top
   (objects rest on it as on the box): over the carcass and the fronts where they reach the box's face, over the
-  whole box where the front is set back. Nothing is built inside (no shelves: the maps give none).
+  whole box where the front is set back. Inside, a shelf board for each of the piece's shelves (Furniture.shelves:
+  its top face that high above the box's bottom; a YAML building gives them, a KnowRob map none), across the carcass
+  between its back and sides, where it lies between the bottom and the top.
 - A door is its box; one the map makes thinner than a board (the TUM kitchen's doors are planes, 0 m thick) is a
   board thick, its outer face where the map puts it.
-- A drawer is a tray in its box: front, back, two sides and a bottom, open at the top; a drawer no deeper along its
-  axis than two boards is its front alone (the CCRL kitchen's drawers are their fronts). A drawer the map places in
-  no container (Furniture.joint) is such a tray itself, sliding against the room.
+- A drawer is a tray in its box: front, back, two sides and a bottom, open at the top. A drawer no deeper along its
+  axis than two boards (the CCRL kitchen's drawers are their fronts) is that front with a tray behind it, filling its
+  container's inside across the front's outline (a DRAWER_PLAY from the carcass all round) back to the back board:
+  what the map shows of it is its front, and a drawer holds things. A drawer the map places in no container
+  (Furniture.joint) is a tray itself, sliding against the room; one of those no deeper than two boards is its front
+  alone.
 - Fixtures (handles, knobs, a drawer's front panel) are boxes on what they are fixed to, at least FIXTURE_MIN on
   every side, grown away from it (a TUM handle is 0 mm deep in the map; a TUM drawer's front panel is a plane on its
   front).
 - Joints are the map's axis and origin (knowledge.model.Joint); where the map gives no limit, a hinge opens from 0 to
   a right angle (the door then stands square to the front, clear of the opening) and a slide from 0 to the drawer's
-  depth along its axis (its container's where the drawer is its front alone).
+  depth along its axis (its tray's, its container's where it is its front alone).
+The spaces inside (behind a door, in a drawer's tray) that objects stand in are knowledge.insides', derived from
+these boards.
 """
 from __future__ import annotations
 
@@ -40,6 +47,7 @@ FIXTURE_MIN = 0.005  # m: the least extent of a handle or knob
 DENSITY = 600.0  # kg/m³ of a board (chipboard), for the moving bodies' inertia
 HINGE_OPEN = math.pi / 2  # rad: how far a door opens where the map gives no limit
 _FLUSH = 0.005  # m: parts this near the box's face close it at the face
+DRAWER_PLAY = 0.005  # m between a drawer's tray (behind a front the map gives alone) and the carcass round it
 
 
 @dataclass(frozen=True)
@@ -197,6 +205,12 @@ def _shell(piece: Furniture, moving: Sequence[MovingBody], inside: Sequence[Furn
                 low[0] += t * ((0, -1.0) not in planes)
                 high[0] -= t * ((0, 1.0) not in planes)
             boards.append(_board(f"{'xy'[axis]}-{name}", low, high))
+    inner_low = np.array([carcass_low[a] + t * ((a, -1.0) not in planes) for a in (0, 1)])
+    inner_high = np.array([carcass_high[a] - t * ((a, 1.0) not in planes) for a in (0, 1)])
+    for k, height in enumerate(sorted(piece.shelves)):
+        face = -half[2] + height
+        if bottom + t <= face - t and face <= under_top - t:
+            boards.append(_board(f"shelf{k}", np.array([*inner_low, face - t]), np.array([*inner_high, face])))
     for (axis, sign), plane in planes.items():
         low, high = -half.copy(), half.copy()
         low[axis], high[axis] = sorted((sign * plane, sign * (plane - t)))
@@ -286,11 +300,13 @@ def _drawer(name: str, pose: Pose, size: Size, joint: Joint, fixtures: Sequence[
     t = _thickness(extents)
     fittings = tuple(_fixture(f, frame) for f in fixtures)
     depth = extents[axis]
-    if depth <= 2 * PANEL_THICKNESS or axis == 2:
-        travel = depth if container is None else _extents(container.size)[_face(_Frame(container.pose).vector(outward))[0]]
+    front_alone = depth <= 2 * PANEL_THICKNESS
+    if axis == 2 or (front_alone and container is None):
         return MovingBody(name, "drawer", pose, (Board("front", (0.0, 0.0, 0.0), _tuple(extents)), *fittings),
-                          _limited(joint, travel))
+                          _limited(joint, depth))
     side = 1 - axis  # the other horizontal axis
+    if front_alone:
+        return _tray_behind(name, pose, extents, axis, sign, joint, fittings, container, frame)
     half = extents / 2
     boards = []
     for label, along, offset in (("front", axis, sign), ("back", axis, -sign), ("side-a", side, 1.0),
@@ -304,6 +320,36 @@ def _drawer(name: str, pose: Pose, size: Size, joint: Joint, fixtures: Sequence[
         low[along], high[along] = sorted((face, face - offset * t))
         boards.append(_board(label, low, high))
     return MovingBody(name, "drawer", pose, (*boards, *fittings), _limited(joint, depth))
+
+
+def _tray_behind(name: str, pose: Pose, extents: np.ndarray, axis: int, sign: float, joint: Joint,
+                 fittings: Sequence[Board], container: Furniture, frame: _Frame) -> MovingBody:
+    """A drawer the map gives as its front alone: that front, and a tray behind it in its container's inside (the
+    module docstring), in the drawer's frame (the front's)."""
+    c, e = frame.box(container.pose, container.size)
+    t = _thickness(e)
+    inner_low, inner_high = c - e / 2 + t + DRAWER_PLAY, c + e / 2 - t - DRAWER_PLAY
+    low, high = np.maximum(-extents / 2, inner_low), np.minimum(extents / 2, inner_high)
+    inner_face = -sign * extents[axis] / 2
+    back = inner_low[axis] if sign > 0 else inner_high[axis]
+    low[axis], high[axis] = sorted((inner_face, back))
+    boards = [Board("front", (0.0, 0.0, 0.0), _tuple(extents))]
+    side = 1 - axis
+    for label, along, offset in (("back", axis, -sign), ("side-a", side, 1.0), ("side-b", side, -1.0),
+                                 ("bottom", 2, -1.0)):
+        a, b = low.copy(), high.copy()
+        face = (b if offset > 0 else a)[along]
+        a[along], b[along] = sorted((face, face - offset * t))
+        if along != axis:  # the sides and the bottom between the front's inner face and the back
+            if sign > 0:
+                a[axis] += t
+            else:
+                b[axis] -= t
+        if along == 2:
+            a[side], b[side] = a[side] + t, b[side] - t
+        boards.append(_board(label, a, b))
+    travel = high[axis] - low[axis] + extents[axis]
+    return MovingBody(name, "drawer", pose, (*boards, *fittings), _limited(joint, travel))
 
 
 def _limited(joint: Joint, travel: float | None) -> Joint:

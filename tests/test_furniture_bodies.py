@@ -6,12 +6,13 @@ from __future__ import annotations
 import functools
 import itertools
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from conftest import shared_file
-from knowledge.furniture_bodies import FIXTURE_MIN, HINGE_OPEN, PANEL_THICKNESS, PieceBodies, piece_bodies
+from knowledge.furniture_bodies import DRAWER_PLAY, FIXTURE_MIN, HINGE_OPEN, PANEL_THICKNESS, PieceBodies, piece_bodies
 from knowledge.maps import load_map
 from knowledge.model import Fixture, Furniture, Joint, Part, Pose, Size
 
@@ -100,8 +101,23 @@ def test_drawers_are_trays_open_at_the_top_or_their_front_alone():
     assert names == ["front", "back", "side-a", "side-b", "bottom"]  # no lid
     bottom = next(b for b in tray.boards if b.name == "bottom")
     assert bottom.centre[2] - bottom.size[2] / 2 == pytest.approx(-0.1)
-    (front_only,) = piece_bodies(cupboard((drawer(0.01, 0.7),))).moving  # the CCRL kitchen's drawers
-    assert [b.name for b in front_only.boards] == ["front"] and front_only.boards[0].size[0] == pytest.approx(T)
+    (front_only,) = piece_bodies(cupboard((drawer(0.01, 0.7),))).moving  # the CCRL kitchen's drawers: their fronts
+    parts = {b.name: b for b in front_only.boards}
+    assert list(parts) == ["front", "back", "side-a", "side-b", "bottom"] and parts["front"].size[0] == pytest.approx(T)
+    # a tray behind the front, inside the carcass (back board at x = -0.3 + T) with its play all round
+    back_face = front_only.pose.x + parts["back"].centre[0] - parts["back"].size[0] / 2
+    assert back_face == pytest.approx(-0.3 + T + DRAWER_PLAY)
+    assert parts["bottom"].size[1] == pytest.approx(0.8 - 2 * T - 2 * DRAWER_PLAY - 2 * T)  # between its sides
+
+
+def test_shelf_boards_stand_at_the_pieces_shelves_across_the_carcass_between_bottom_and_top():
+    piece = replace(cupboard((door(),)), shelves=(0.3, 0.6, 0.95))  # 0.95: above the top, no board
+    fixed = boards(piece_bodies(piece))
+    assert sorted(n for n in fixed if n.startswith("shelf")) == ["shelf0", "shelf1"]
+    low, high = fixed["shelf1"]
+    assert high[2] == pytest.approx(-0.45 + 0.6) and low[2] == pytest.approx(-0.45 + 0.6 - T)
+    assert (low[1], high[1]) == pytest.approx((-0.4 + T, 0.4 - T))  # between the sides
+    assert low[0] == pytest.approx(-0.3 + T)  # in front of the back board, up to the door
 
 
 def test_limits_are_the_maps_and_where_it_gives_none_a_right_angle_or_the_drawers_depth():
@@ -112,7 +128,7 @@ def test_limits_are_the_maps_and_where_it_gives_none_a_right_angle_or_the_drawer
     (deep,) = piece_bodies(cupboard((drawer(0.5, 0.7),))).moving
     assert deep.joint.upper == pytest.approx(0.5)  # its own depth along the axis
     (front_only,) = piece_bodies(cupboard((drawer(0.01, 0.7),))).moving
-    assert front_only.joint.upper == pytest.approx(0.6)  # its container's: the drawer is only its front
+    assert front_only.joint.upper == pytest.approx(0.6 - T - DRAWER_PLAY)  # its tray's depth and front
     assert hinged.joint.axis == (0.0, 0.0, -1.0) and hinged.joint.origin == (0.3, -0.4, 0.45)  # the map's
 
 
