@@ -130,8 +130,10 @@ class OccupancyGrid:
 
     @classmethod
     def from_map(cls, semantic_map: SemanticMap, level_name: str, robot: RobotProfile = PR2,
-                 footprint: Footprint | None = None) -> "OccupancyGrid":
-        """The grid of one level for `footprint` (the robot's bare base by default)."""
+                 footprint: Footprint | None = None,
+                 extra_obstacles: Sequence[np.ndarray] = ()) -> "OccupancyGrid":
+        """The grid of one level for `footprint` (the robot's bare base by default), with `extra_obstacles` (footprint
+        polygons, N x 2: doors and drawers a robot left open) besides what the map has."""
         footprint = robot.footprint if footprint is None else footprint
         geometry = level_geometry(semantic_map, level_name)
         resolution = robot.grid_resolution
@@ -145,6 +147,7 @@ class OccupancyGrid:
         floor_z = semantic_map.level(level_name).pose.z
         obstacles += [np.array(furniture_corners(item)) for item in with_protrusions(semantic_map.furniture)
                       if item.level == level_name and in_the_way(item, floor_z, footprint.height)]
+        obstacles += [np.asarray(polygon, dtype=float) for polygon in extra_obstacles]
         inside = np.zeros((rows, cols), dtype=bool)
         if any(t in HALLWAY_TYPES for room in rooms for t in room.types):
             for rect in [room_rect(room) for room in rooms]:

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any, Callable
 import cv2
 import numpy as np
 
-from executive.contract.robot import (ActionState, ActionUpdate, Detection, GraspPlan, LookTarget, ObjectQuery,
+from executive.contract.robot import (ActionState, ActionUpdate, Detection, GraspPlan, LookTarget, ObjectQuery, Opening,
                                       PerceptionResult, PlanarPose, Robot, RobotAction, RobotStats, Surface, View,
                                       merge_detections)
 from executive.contract.results import FailureReason
@@ -99,6 +99,7 @@ class FakeRobot(Robot):
     logo_range: float | None = None  # logos farther than this from the base are unreadable, as SIFT's are
     image_dir: Path | None = None  # where perceive writes a (tiny) camera image, if set
     objects: dict[str, FakeObject] = field(default_factory=dict)
+    openings: dict[str, float] = field(default_factory=dict)  # door or drawer -> how far open (1.0: as needed)
     calls: list[tuple[str, Any]] = field(default_factory=list)
     cancelled: list[str] = field(default_factory=list)
     advances: int = 0
@@ -253,6 +254,18 @@ class FakeRobot(Robot):
                 raise _Fail(FailureReason.GRASP_FAILED)
             self._holding = target.name
         return self._action("grasp", (plan, object_name), finish)
+
+    def open(self, part: str) -> RobotAction:
+        def finish() -> Opening:
+            self.openings[part] = 1.0
+            return Opening(part, 1.0, 1.0, self._pose)
+        return self._action("open", part, finish)
+
+    def close(self, part: str) -> RobotAction:
+        def finish() -> Opening:
+            self.openings.pop(part, None)
+            return Opening(part, 0.0, 0.0)
+        return self._action("close", part, finish)
 
     def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
         def finish() -> None:

@@ -90,7 +90,7 @@ def test_replay_of_a_drive_is_a_self_contained_page(tmp_path, monkeypatch):
     robot = DrakeRobot.create(small_building(), [], PlanarPose(1, 3.0, 1.5, 0.0), output_dir=tmp_path, meshcat=True)
     assert run(robot.navigate_to(PlanarPose(1, 6.0, 1.5, 0.0))).state is ActionState.SUCCEEDED
     page = robot.save_replay(tmp_path / "replay.html")
-    robot.close()
+    robot.release()
     text = page.read_text()
     assert text.startswith("<!DOCTYPE html>") or "<html" in text[:500]
     assert "animation" in text and len(text) > 100_000  # the recorded frames are embedded

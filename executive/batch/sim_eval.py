@@ -57,7 +57,7 @@ class CostMeter(Robot):
         self.ride_cost = 0.0
         self.costs_at_perception: list[float] = []
 
-    def __getattr__(self, name: str) -> Any:  # close(), save_replay(), ...: the wrapped robot's
+    def __getattr__(self, name: str) -> Any:  # release(), save_replay(), ...: the wrapped robot's
         return getattr(self._robot, name)
 
     def pose(self) -> PlanarPose:
@@ -91,6 +91,12 @@ class CostMeter(Robot):
 
     def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
         return self._robot.grasp(plan, object_name)
+
+    def open(self, part: str) -> RobotAction:
+        return self._robot.open(part)
+
+    def close(self, part: str) -> RobotAction:
+        return self._robot.close(part)
 
     def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
         return self._robot.place(position, surface)

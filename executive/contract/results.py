@@ -24,7 +24,7 @@ class Outcome(enum.Enum):
 
     DELIVERED = "delivered"  # the object was put down at the delivery point
     NOT_DETECTED = "not detected"  # the robot looked where the object was, or everywhere it could, and did not see it
-    UNREACHABLE = "unreachable"  # the arm could not reach or hold the object, or put it down
+    UNREACHABLE = "unreachable"  # the arm could not reach or hold the object, open its container, or put it down
     BLOCKED = "blocked"  # a drive stopped short
     NO_PATH = "no path"  # navigation found no way to a goal, or no location to search was reachable
     ELEVATOR = "elevator"  # a ride failed
@@ -46,6 +46,8 @@ class FailureReason(enum.Enum):
     GRASP_FAILED = "grasp failed"
     NOT_HOLDING = "not holding"
     INVALID_GOAL = "invalid goal"
+    HANDLE_UNREACHABLE = "handle unreachable"  # a door or drawer with nothing to hold, or none the arm can follow
+    STUCK = "stuck"  # a door or drawer that did not move as far as the robot pulled it
     # what the trees' own leaves fail with
     UNKNOWN_CLASS = "unknown class"  # the task's class is not in the ontology
     UNKNOWN_OWNER = "unknown owner"  # Owns(owner, ...) names no person the map knows
@@ -88,6 +90,8 @@ OUTCOME_OF: dict[FailureReason, Outcome] = {
     FailureReason.GRASP_FAILED: Outcome.UNREACHABLE,
     FailureReason.NOT_HOLDING: Outcome.UNREACHABLE,
     FailureReason.INVALID_GOAL: Outcome.NO_PATH,  # a goal off the grid or inside an obstacle
+    FailureReason.HANDLE_UNREACHABLE: Outcome.UNREACHABLE,  # the inside could not be opened: never searched
+    FailureReason.STUCK: Outcome.UNREACHABLE,
     FailureReason.UNKNOWN_CLASS: Outcome.BAD_TASK,
     FailureReason.UNKNOWN_OWNER: Outcome.BAD_TASK,
     FailureReason.NO_PERCEPTUAL_ATTRIBUTE: Outcome.BAD_TASK,
@@ -111,7 +115,8 @@ STOPS = frozenset({FailureReason.BUDGET_EXHAUSTED, FailureReason.ERROR, FailureR
 # Attempt outcomes by what they say about the candidate: looked at, or never got there.
 SEARCHED = frozenset({FailureReason.NOT_DETECTED, FailureReason.LOGO_MISMATCH})
 NOT_REACHED = frozenset({FailureReason.NO_PATH, FailureReason.BLOCKED, FailureReason.WRONG_FLOOR,
-                         FailureReason.ELEVATOR_FAILED, FailureReason.INVALID_GOAL})
+                         FailureReason.ELEVATOR_FAILED, FailureReason.INVALID_GOAL, FailureReason.HANDLE_UNREACHABLE,
+                         FailureReason.STUCK})
 FOUND = "found"  # an Attempt's outcome when the visit found the object
 
 

@@ -100,6 +100,18 @@ class Surface:
         return abs(u) <= self.size[0] / 2 - inset + 1e-9 and abs(v) <= self.size[1] / 2 - inset + 1e-9
 
 
+@dataclass(frozen=True)
+class Opening:
+    """What an open or a close came to: how far the part stands (joint value from closed: rad for a door, m for a
+    drawer, as the robot's own kinematics measured it when the hand let go), how far the search camera needs it
+    open to see the inside from `look_from` (0 for a close), and where the robot stands to look in."""
+
+    part: str
+    value: float
+    needed: float
+    look_from: PlanarPose | None = None
+
+
 LookTarget = Union[Surface, tuple[float, float, float]]  # what perceive looks at: a whole top, or one point
 
 
@@ -239,6 +251,20 @@ class Robot(abc.ABC):
     @abc.abstractmethod
     def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
         """Run the plan, close the gripper; the object then moves with the gripper."""
+
+    @abc.abstractmethod
+    def open(self, part: str) -> RobotAction:
+        """Open a door or drawer of the map (`part`) as far as the search camera needs to see the inside it closes:
+        the robot stands outside the part's sweep, where it will look in from, derives the opening that view needs
+        (from the camera's frustum and the inside's geometry), grasps the handle (inverse kinematics at the handle's
+        pose), follows the joint's path (an arc, a line) with the arm and lets go. Result: Opening. Fails with
+        HANDLE_UNREACHABLE (nothing to hold, or no stance from which the arm reaches the handle and follows it far
+        enough), STUCK (the part does not move as far as needed)."""
+
+    @abc.abstractmethod
+    def close(self, part: str) -> RobotAction:
+        """Close a door or drawer the robot opened (from where it opened it: grasp the handle, follow the path back,
+        let go); result: Opening with how far from closed it came. Fails as open does."""
 
     @abc.abstractmethod
     def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:

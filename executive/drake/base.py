@@ -11,6 +11,7 @@ import logging
 from executive.contract.results import FailureReason
 from executive.contract.robot import ActionState, ActionUpdate, PlanarPose, RobotAction
 from executive.drake.actions import GeneratorAction, Steps, finished
+from executive.drake.containers import Containers
 from executive.drake.navigation import base_state, drive, drive_straight, stop_base, wrap
 from executive.drake.simulation import Simulation
 from knowledge.model import Level
@@ -25,10 +26,10 @@ BasePose = tuple[float, float, float, float]  # x, y, z (the floor's height), he
 
 
 class Base:
-    def __init__(self, sim: Simulation, semantic_map: SemanticMap, floor: int):
-        self.sim, self.semantic_map, self.floor = sim, semantic_map, floor
+    def __init__(self, sim: Simulation, semantic_map: SemanticMap, floor: int, containers: Containers):
+        self.sim, self.semantic_map, self.floor, self.containers = sim, semantic_map, floor, containers
         self.travelled = 0.0  # metres driven
-        self._grids: dict[tuple[str, Footprint], OccupancyGrid] = {}
+        self._grids: dict[tuple, OccupancyGrid] = {}
 
     def pose(self) -> PlanarPose:
         state = base_state(self.sim)
@@ -52,15 +53,19 @@ class Base:
         return PR2.footprint.enclosing(self.sim.outline_points(), OUTLINE_STEP)
 
     def grid(self, level_name: str) -> OccupancyGrid:
-        """The level's grid for the robot's present outline (kept per level and outline; the bare
-        base's is the usual one)."""
+        """The level's grid for the robot's present outline and the doors and drawers it left open there (kept per
+        level, outline and openings; the bare base's with everything closed is the usual one)."""
         footprint = self.outline()
-        key = (level_name, footprint)
+        opened = tuple(sorted((part, round(self.containers.opening(part), 3))
+                              for part in self.containers.open_parts(level_name)))
+        key = (level_name, footprint, opened)
         if key not in self._grids:
             if footprint != PR2.footprint:
                 LOG.info("planning on %s for an outline of %.2f x %.2f m (an arm holds something out)", level_name,
                          footprint.length, footprint.width)
-            self._grids[key] = OccupancyGrid.from_map(self.semantic_map, level_name, PR2, footprint)
+            extra = self.containers.floor_polygons(level_name, self.semantic_map.level(level_name).pose.z,
+                                                   footprint.height) if opened else ()
+            self._grids[key] = OccupancyGrid.from_map(self.semantic_map, level_name, PR2, footprint, extra)
         return self._grids[key]
 
     def count_distance(self, metres: float) -> None:

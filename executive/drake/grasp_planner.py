@@ -599,6 +599,55 @@ class GraspPlanner:
         q, _ = self._solve(q_fixed, arm, np.asarray(point, dtype=float), None, seed_q, up_in_tool(kind), heading)
         return None if q is None else tuple(float(v) for v in q[arm_idx])
 
+    def follow(self, base_poses: Sequence[tuple[float, float, float, float]], torso_height: float,
+               tool_poses: Sequence[RigidTransform], seed: Sequence[float] | None,
+               obstacles: Sequence[tuple[Pose, Size]] = (), arm: str = "r",
+               angle_tolerance: float = 0.05) -> list[tuple[float, ...]]:
+        """Arm joints that put the tool frame at each of `tool_poses` in turn (position within the position
+        tolerance, orientation within `angle_tolerance` rad), the base at the matching one of `base_poses` (one pose:
+        the base stands still), clear of `obstacles`: each solved from the one before (the first from `seed`, else
+        from the nominal posture and random ones), so that the arm moves little between them. The configurations of
+        the poses reached, in order, up to the first that none reaches (all of them when the path is followed)."""
+        ids = self._add_obstacles(obstacles, arm)
+        path: list[tuple[float, ...]] = []
+        try:
+            for k, X_WT in enumerate(tool_poses):
+                base = base_poses[min(k, len(base_poses) - 1)]
+                q_fixed = self._set_fixed_joints(base, torso_height)
+                previous = path[-1] if path else seed
+                q = self._pose_solve(q_fixed, arm, X_WT, previous, angle_tolerance, restarts=0 if path else None)
+                if q is None:
+                    break
+                path.append(q)
+        finally:
+            self._remove_obstacles(ids)
+        return path
+
+    def _pose_solve(self, q_fixed: np.ndarray, arm: str, X_WT: RigidTransform, seed: Sequence[float] | None,
+                    angle_tolerance: float, restarts: int | None = None) -> tuple[float, ...] | None:
+        """One full-pose IK, from `seed` (then, with `restarts` None, the nominal and random postures)."""
+        s = self.settings
+        arm_idx = self._arm_indices(arm)
+        lower, upper = self.arm_limits(arm)
+        ik, prog, q, _, tool, world = self._arm_program(q_fixed, arm)
+        tol = np.full(3, s.position_tolerance)
+        ik.AddPositionConstraint(tool, np.zeros(3), world, X_WT.translation() - tol, X_WT.translation() + tol)
+        ik.AddOrientationConstraint(tool, RotationMatrix(), world, X_WT.rotation(), angle_tolerance)
+        nominal = np.asarray(seed if seed is not None else nominal_arm(arm), dtype=float)
+        prog.AddQuadraticErrorCost(np.eye(len(arm_idx)), nominal, q[arm_idx])
+        guarded = MinimumDistanceLowerBoundConstraint(self.plant, s.clearance, self._plant_context)
+        prog.AddConstraint(guarded, q)
+        seeds = [nominal] + ([] if restarts == 0 else
+                             [np.asarray(nominal_arm(arm))] + [self._rng.uniform(lower, upper)
+                                                               for _ in range(s.restarts if restarts is None else restarts)])
+        for start in seeds:
+            guess = q_fixed.copy()
+            guess[arm_idx] = start
+            result = Solve(prog, guess, self._options)
+            if result.is_success():
+                return tuple(float(v) for v in result.GetSolution(q)[arm_idx])
+        return None
+
     def tool_position(self, base_pose: tuple[float, float, float, float], torso_height: float,
                       arm_configuration: Sequence[float], arm: str = "r") -> np.ndarray:
         """Forward kinematics: where the tool frame is for an arm configuration (for checks)."""

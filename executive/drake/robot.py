@@ -2,8 +2,9 @@
 
 The body is made of parts, each owned here once and handed to whoever needs it: the base (driving, the
 floor, the grids; base.py), the elevator rider (given the base and the panel presser; elevator.py,
-panel.py), the head (cameras, view planning, perception; head.py), the arm (grasp, carry, put down; arm.py)
-and the stance search (given the base and the arm; stance_search.py). This class builds the world,
+panel.py), the head (cameras, view planning, perception; head.py), the arm (grasp, carry, put down; arm.py),
+the stance search (given the base and the arm; stance_search.py) and the opener of doors and drawers (given the base,
+the arm, the head and the robot's record of the containers; opener.py, containers.py). This class builds the world,
 composes the parts and implements the contract by delegating to them. Each action's advance() runs one
 slice (0.5 s) of simulated time.
 """
@@ -23,8 +24,10 @@ from executive.contract.world_spec import WorldObject
 from executive.drake.actions import GeneratorAction
 from executive.drake.arm import Arm
 from executive.drake.base import Base
+from executive.drake.containers import Containers
 from executive.drake.elevator import ElevatorRider
 from executive.drake.head import Head
+from executive.drake.opener import Opener
 from executive.drake.panel import PanelPresser
 from executive.drake.settings import DEFAULT_SETTINGS, SimulationSettings
 from executive.drake.simulation import Simulation, build_simulation
@@ -66,10 +69,12 @@ class DrakeRobot(Robot):
                  drake_models: Path | None = None):
         self.semantic_map, self.sim = semantic_map, sim
         Path(output_dir).mkdir(parents=True, exist_ok=True)
-        self.base = Base(sim, semantic_map, floor)
+        self.containers = Containers(semantic_map)
+        self.base = Base(sim, semantic_map, floor, self.containers)
         self.arm = Arm(sim, semantic_map, self.base, drake_models)
         self.rider = ElevatorRider(sim, semantic_map, self.base, PanelPresser(sim, self.arm.holding_arm))
         self.head = Head(sim, self.base, output_dir)
+        self.opener = Opener(sim, semantic_map, self.base, self.arm, self.head, self.containers)
         self.stances = StanceSearch(semantic_map, self.base, self.arm)
 
     @classmethod
@@ -128,6 +133,12 @@ class DrakeRobot(Robot):
     def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
         return self.arm.grasp(plan, object_name)
 
+    def open(self, part: str) -> RobotAction:
+        return GeneratorAction("open", self.opener.open(part), self.base.stop)
+
+    def close(self, part: str) -> RobotAction:
+        return GeneratorAction("close", self.opener.close(part), self.base.stop)
+
     def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
         return self.arm.place(position, surface)
 
@@ -142,7 +153,7 @@ class DrakeRobot(Robot):
         path.write_text(self.sim.meshcat.StaticHtml())
         return path
 
-    def close(self) -> None:
+    def release(self) -> None:
         """Release the simulator (and the Meshcat server)."""
         self.sim.meshcat = None
         self.sim.visualizer = None

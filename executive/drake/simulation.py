@@ -47,7 +47,7 @@ from pydrake.systems.sensors import RgbdSensor
 from executive.contract.world_spec import WorldObject
 from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA, add_head_camera, add_renderer
 from executive.drake.settings import DEFAULT_SETTINGS, PlantSettings, SimulationSettings
-from executive.drake.world import World, build_world, initial_constraint_status, set_initial_state
+from executive.drake.world import World, build_world, filter_fitted_fronts, initial_constraint_status, set_initial_state
 from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
@@ -276,6 +276,7 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
         visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
                                                     MeshcatVisualizerParams(role=Role.kIllustration, publish_period=0.1))
     diagram = builder.Build()
+    filter_fitted_fronts(world, scene_graph, diagram)
     simulator = Simulator(diagram)
     simulation = Simulation(diagram, simulator, world, robot_reference, car_references, search_camera, narrow_camera,
                             meshcat, visualizer, render_world, render_levels, settings)

@@ -17,6 +17,14 @@ intrinsics, never from a fixed spacing:
 - the torso stays where it is if the top can be seen whole from there: it is slow (the joint's velocity
   limit). Otherwise the plan takes the height across its travel that shows the most of the top, and of
   equals the quickest, the lift included.
+
+Inside a container (a cupboard's bottom behind its open door, a drawer's bottom once it is pulled out) a surface is
+seen through a `Window`: every line of sight must pass through its aperture (the front opening between the
+carcass's boards, the part of a tray's open top clear of what covers it), and none through an occluder (the open
+door). Both are exact conditions on the same convex body as the frustum's: through the aperture means inside the
+pyramid from the camera's centre over the aperture's edges (more half-spaces, one per edge); clear of an occluder
+means outside the shadow it casts (the cone from the camera over its edges, beyond its plane), which a convex body
+is when it lies beyond at least one of the shadow's planes (sufficient, so a cell counted seen is seen).
 """
 from __future__ import annotations
 
@@ -35,6 +43,38 @@ from executive.drake.object_models import ObjectExtent
 from executive.contract.robot import Surface
 
 TORSO_HEIGHTS = 5  # heights tried across the torso's travel (its ends included) when the current one falls short
+
+
+@dataclass(frozen=True)
+class Window:
+    """What a surface inside a container is seen through: the aperture every line of sight passes (a convex planar
+    polygon, K x 3 corners in order) and what may hide it (convex planar polygons: an open door)."""
+
+    aperture: np.ndarray
+    occluders: tuple[np.ndarray, ...] = ()
+
+
+def _edge_planes(camera: np.ndarray, polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For camera positions (P x 3) and a convex polygon (K x 3): the K planes through each camera and each edge,
+    normals towards the polygon's middle (P x K x 3), and their offsets (P x K), as n . p >= d."""
+    a, b = polygon, np.roll(polygon, -1, axis=0)
+    middle = polygon.mean(axis=0)
+    normals = np.cross(a[None] - camera[:, None], b[None] - camera[:, None])
+    flip = np.einsum("pki,pi->pk", normals, middle[None] - camera) < 0
+    normals[flip] *= -1
+    return normals, np.einsum("pki,pi->pk", normals, camera)
+
+
+def _shadow_planes(camera: np.ndarray, polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The planes bounding what a convex polygon hides from cameras at `camera` (P x 3), normals into the shadow:
+    its edge planes and its own plane (the far side from the camera): (P x (K+1) x 3, P x (K+1))."""
+    normals, offsets = _edge_planes(camera, polygon)
+    own = np.cross(polygon[1] - polygon[0], polygon[2] - polygon[0])
+    own = np.broadcast_to(own, camera.shape).copy()
+    flip = np.einsum("pi,pi->p", own, polygon[0][None] - camera) < 0
+    own[flip] *= -1
+    own_offsets = own @ polygon[0]
+    return (np.concatenate([normals, own[:, None]], axis=1), np.concatenate([offsets, own_offsets[:, None]], axis=1))
 
 
 @dataclass(frozen=True)
@@ -145,6 +185,13 @@ class HeadKinematics:
         """Take the simulated robot's current state (base pose, torso, head) as the starting point."""
         self._plant.SetPositions(self._context, self._plant.GetPositions(context))
 
+    def stand_at(self, x: float, y: float, theta: float) -> None:
+        """Put the base at (x, y) facing `theta` (the robot's floor kept): to plan looks from where it is not yet."""
+        q = self._plant.GetPositions(self._context)
+        for name, value in (("x", x), ("y", y), ("theta", theta)):
+            q[self._plant.GetJointByName(name, self._torso_joint.model_instance()).position_start()] = value
+        self._plant.SetPositions(self._context, q)
+
     def set_torso(self, height: float) -> None:
         self._torso_joint.set_translation(self._context, float(np.clip(height, *self.torso_travel)))
 
@@ -253,46 +300,65 @@ class ViewPlanner:
         return np.array([[c * half_u, s * half_u, 0.0], [-s * half_v, c * half_v, 0.0]])
 
     def shows(self, poses: Sequence[RigidTransform], centres: np.ndarray, cell_axes: np.ndarray,
-               extent: ObjectExtent, chunk: int = 64) -> np.ndarray:
+               extent: ObjectExtent, chunk: int = 64, window: Window | None = None) -> np.ndarray:
         """P x N: which of the N cells of a top (`cells`: centres at the top's height, `cell_axes` their
         half-sides as vectors) each of the P camera poses shows whole, and steeply enough for the
-        detector, every object of `extent` in."""
+        detector, every object of `extent` in; through `window`'s aperture and clear of its occluders, if given."""
         rotations = np.array([X.rotation().matrix() for X in poses])
         positions = np.array([X.translation() for X in poses])
         normals, offsets = frustum(rotations, positions, self.intrinsics, self.border_px, self.near)
+        if window is not None:
+            through, through_offsets = _edge_planes(positions, np.asarray(window.aperture, dtype=float))
+            normals, offsets = np.concatenate([normals, through], axis=1), np.concatenate([offsets, through_offsets], axis=1)
+        steep = -rotations[:, 2, 2] >= self.min_shading  # the optical axis against the top's normal
+        top = float(centres[0, 2]) if len(centres) else 0.0
+        above = positions[:, 2] > top + extent.height  # the objects' tops face the camera
+        shown = self._within(normals, offsets, centres, cell_axes, extent, chunk, all_of=True) & (above & steep)[:, None]
+        for occluder in window.occluders if window is not None else ():
+            shadow, shadow_offsets = _shadow_planes(positions, np.asarray(occluder, dtype=float))
+            shown &= self._within(-shadow, -shadow_offsets, centres, cell_axes, extent, chunk, all_of=False)
+        return shown
+
+    @staticmethod
+    def _within(normals: np.ndarray, offsets: np.ndarray, centres: np.ndarray, cell_axes: np.ndarray,
+                extent: ObjectExtent, chunk: int, all_of: bool) -> np.ndarray:
+        """P x N: whether every object centred in each cell lies in all (`all_of`) or in one of each pose's
+        half-spaces n . p >= d (normals P x F x 3, offsets P x F)."""
         # The lowest n . o over the body's offsets o from a cell centre: the cell's corners, the
         # cylinder's rim (radius |n_xy|), its bottom or its top face.
         deepest = (-np.abs(normals @ cell_axes.T).sum(axis=2) - extent.radius * np.hypot(normals[..., 0], normals[..., 1])
                    + np.minimum(0.0, normals[..., 2] * extent.height))
-        steep = -rotations[:, 2, 2] >= self.min_shading  # the optical axis against the top's normal
         # The cells lie in the top's plane: n . c = n_xy . c_xy + n_z z, a 2-D test per cell, in float32
         # (the bounds hold by metres; float32 resolves micrometres here).
         top = float(centres[0, 2]) if len(centres) else 0.0
         bounds = (offsets - deepest - normals[..., 2] * top).astype(np.float32)
         normals_xy = normals[..., :2].astype(np.float32)
         centres_xy = np.ascontiguousarray(centres[:, :2].T, dtype=np.float32)
-        above = positions[:, 2] > top + extent.height  # the objects' tops face the camera
-        shown = np.zeros((len(poses), len(centres)), dtype=bool)
-        for k in range(0, len(poses), chunk):  # chunks small enough for a plane's products to stay in cache
+        result = np.zeros((len(normals), len(centres)), dtype=bool)
+        for k in range(0, len(normals), chunk):  # chunks small enough for a plane's products to stay in cache
             n, d = normals_xy[k:k + chunk], bounds[k:k + chunk]
             inside = (n[:, 0, :] @ centres_xy) >= d[:, 0, None]
             for plane in range(1, n.shape[1]):
-                inside &= (n[:, plane, :] @ centres_xy) >= d[:, plane, None]
-            shown[k:k + chunk] = inside & (above & steep)[k:k + chunk, None]
-        return shown
+                test = (n[:, plane, :] @ centres_xy) >= d[:, plane, None]
+                inside = inside & test if all_of else inside | test
+            result[k:k + chunk] = inside
+        return result
 
-    def plan(self, surface: Surface, extent: ObjectExtent) -> ViewPlan:
+    def plan(self, surface: Surface, extent: ObjectExtent, window: Window | None = None,
+             torso_heights: bool = True) -> ViewPlan:
         """The plan `planning` arrives at, in one call."""
-        steps = self.planning(surface, extent)
+        steps = self.planning(surface, extent, window, torso_heights)
         while True:
             try:
                 next(steps)
             except StopIteration as done:
                 return done.value
 
-    def planning(self, surface: Surface, extent: ObjectExtent) -> Generator[None, None, ViewPlan]:
-        """Looks that show the whole top, at the current torso height if it can; otherwise at the height
-        that shows the most of it, the quickest such plan (lift included). Sync the kinematics first.
+    def planning(self, surface: Surface, extent: ObjectExtent, window: Window | None = None,
+                 torso_heights: bool = True) -> Generator[None, None, ViewPlan]:
+        """Looks that show the whole top (through `window`, inside a container), at the current torso height if it
+        can; otherwise (with `torso_heights`) at the height that shows the most of it, the quickest such plan (lift
+        included). Sync the kinematics first.
 
         A generator that yields after each slice of the work, so that a robot action can spread the
         planning over several of its steps; its return value is the plan.
@@ -304,10 +370,10 @@ class ViewPlanner:
 
         def at(height: float) -> Generator[None, None, ViewPlan]:
             lift = abs(height - now) / self.kinematics.torso_speed
-            return (yield from self._plan_at(height, lift, aims, pan, centres, cell_axes, extent))
+            return (yield from self._plan_at(height, lift, aims, pan, centres, cell_axes, extent, window))
 
         best = yield from at(now)
-        if best.coverage < 1.0:
+        if best.coverage < 1.0 and torso_heights:
             for height in np.linspace(*self.kinematics.torso_travel, TORSO_HEIGHTS):
                 plan = yield from at(height)
                 best = max(best, plan, key=lambda p: (p.coverage, -p.seconds))
@@ -317,7 +383,8 @@ class ViewPlanner:
         return best
 
     def _plan_at(self, torso: float, lift_seconds: float, aims: np.ndarray, pan_now: float, centres: np.ndarray,
-                 cell_axes: np.ndarray, extent: ObjectExtent, chunk: int = 256) -> Generator[None, None, ViewPlan]:
+                 cell_axes: np.ndarray, extent: ObjectExtent, window: Window | None = None,
+                 chunk: int = 256) -> Generator[None, None, ViewPlan]:
         """The fewest looks `cover` finds among the candidate looks at one torso height."""
         kinematics = self.kinematics
         kinematics.set_torso(torso)
@@ -325,7 +392,7 @@ class ViewPlanner:
         shown = np.zeros((len(aims), len(centres)), dtype=bool)
         for k in range(0, len(aims), chunk):
             poses = [kinematics.camera_pose(*pan_tilt) for pan_tilt in angles[k:k + chunk]]
-            shown[k:k + chunk] = self.shows(poses, centres, cell_axes, extent)
+            shown[k:k + chunk] = self.shows(poses, centres, cell_axes, extent, window=window)
             yield
         coverable = shown.any(axis=0)
         chosen = yield from cover(shown, coverable)

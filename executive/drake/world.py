@@ -27,7 +27,8 @@ from pathlib import Path
 from typing import Sequence
 
 import numpy as np
-from pydrake.geometry import AddContactMaterial, Box, GeometryId, ProximityProperties, Rgba, SceneGraphInspector
+from pydrake.geometry import (AddContactMaterial, Box, CollisionFilterDeclaration, GeometryId, GeometrySet,
+                             ProximityProperties, Rgba, SceneGraphInspector)
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import (
@@ -49,6 +50,7 @@ from executive.drake.models import add_arm_collision, add_pr2, make_parser
 from executive.drake.object_classes import object_class, object_model_sdf
 from executive.drake.settings import DEFAULT_SETTINGS, PlantSettings
 from knowledge.building_geometry import SLAB_THICKNESS, LevelGeometry, Rect, elevator_rect, level_geometry
+from executive.drake.handles import Hold, hold_of
 from knowledge.furniture_bodies import Board, MovingBody, piece_bodies
 from knowledge.map_layout import SHAFT_GRID
 from knowledge.model import Furniture, Pose
@@ -88,6 +90,8 @@ class World:
     welds: dict[tuple[str, str], object] = field(default_factory=dict)  # (object, arm) -> constraint id
     walls: frozenset[GeometryId] = frozenset()  # the walls' proximity geometry
     furniture_joints: dict[str, Joint] = field(default_factory=dict)  # door or drawer -> its joint (held closed)
+    holds: dict[str, Hold] = field(default_factory=dict)  # door or drawer -> where the gripper holds it
+    handle_welds: dict[tuple[str, str], object] = field(default_factory=dict)  # (part, arm) -> constraint id
 
 
 def _proximity(settings: PlantSettings, stiffness: float | None = None) -> ProximityProperties:
@@ -109,7 +113,7 @@ def _add_box(plant: MultibodyPlant, body: RigidBody, name: str, size: Sequence[f
 
 
 def _add_level(plant: MultibodyPlant, building: RigidBody, geometry: LevelGeometry, semantic_map: SemanticMap,
-               settings: PlantSettings, joints: dict[str, Joint]) -> list[GeometryId]:
+               settings: PlantSettings, joints: dict[str, Joint], holds: dict[str, Hold]) -> list[GeometryId]:
     """The level's slabs, walls and furniture on the `building` body; returns the walls' geometry and adds the
     doors' and drawers' joints to `joints`."""
     walls = []
@@ -126,7 +130,7 @@ def _add_level(plant: MultibodyPlant, building: RigidBody, geometry: LevelGeomet
                               _proximity(settings, settings.wall_stiffness)))
     here = [item for item in semantic_map.furniture if item.level == geometry.level]
     for item in here:
-        joints.update(_add_furniture(plant, building, f"{geometry.level}/{item.name}", item, here, settings))
+        joints.update(_add_furniture(plant, building, f"{geometry.level}/{item.name}", item, here, settings, holds))
     return walls
 
 
@@ -135,7 +139,7 @@ def _transform(pose: Pose) -> RigidTransform:
 
 
 def _add_furniture(plant: MultibodyPlant, building: RigidBody, name: str, item: Furniture,
-                   others: Sequence[Furniture], settings: PlantSettings) -> dict[str, Joint]:
+                   others: Sequence[Furniture], settings: PlantSettings, holds: dict[str, Hold]) -> dict[str, Joint]:
     """One piece as knowledge.furniture_bodies builds it (geometry named "<level>/<piece>..."): what is fixed on the
     `building` body, or on a body of its own where doors or drawers hang on it; returns its joints."""
     bodies = piece_bodies(item, others)
@@ -156,6 +160,10 @@ def _add_furniture(plant: MultibodyPlant, building: RigidBody, name: str, item: 
         X_WParent = X_WP
     else:  # a drawer that moves itself, against the room
         parent, X_WParent = plant.world_body(), RigidTransform()
+    for part in bodies.moving:
+        hold = hold_of(part, bodies)
+        if hold is not None:
+            holds[part.name] = hold
     return {part.name: _add_moving(plant, instance, name, part, parent.body_frame(), X_WParent, settings)
             for part in bodies.moving}
 
@@ -232,8 +240,9 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     building = plant.AddRigidBody("building", SpatialInertia.SolidBoxWithMass(1.0, 1.0, 1.0, 1.0))
     plant.WeldFrames(plant.world_frame(), building.body_frame(), RigidTransform())
     furniture_joints: dict[str, Joint] = {}
+    holds: dict[str, Hold] = {}
     walls = [wall for geometry in levels.values()
-             for wall in _add_level(plant, building, geometry, semantic_map, settings, furniture_joints)]
+             for wall in _add_level(plant, building, geometry, semantic_map, settings, furniture_joints, holds)]
 
     robot = add_pr2(plant, drake_models)
     if inspector is not None:
@@ -275,17 +284,47 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
             X_AB = tool.GetFixedPoseInBodyFrame() @ RigidTransform(RollPitchYaw(*rpy), list(offset))
             constraint = plant.AddWeldConstraint(tool.body(), X_AB, objects[obj.name], RigidTransform())
             welds[(obj.name, arm)] = constraint
+    handle_welds = {}
+    for part, hold in holds.items():
+        body = furniture_joints[part].child_body()
+        for arm in ARMS:
+            tool = plant.GetFrameByName(f"{arm}_gripper_tool_frame", robot)
+            handle_welds[(part, arm)] = plant.AddWeldConstraint(tool.body(), tool.GetFixedPoseInBodyFrame(), body,
+                                                                hold.X_PT)
     plant.Finalize()
     world = World(plant, robot, levels, cars, objects, {o.name: o for o in world_objects}, welds, frozenset(walls),
-                  furniture_joints)
+                  furniture_joints, holds, handle_welds)
     LOG.info("world: %d levels, %d cars, %d doors and drawers, %d objects, %d positions", len(levels), len(cars),
              len(furniture_joints), len(objects), plant.num_positions())
     return world
 
 
+def filter_fitted_fronts(world: World, scene_graph, diagram) -> None:
+    """Let each door and drawer pass the furniture its closed box overlaps: a map draws neighbouring fronts edge to
+    edge or a centimetre into each other (the TUM kitchen's cupboard and dishwasher doors), where a real kitchen
+    leaves them a gap to open by; the map's overlap would jam them shut. Declared on the scene graph's model, from a
+    context of the built `diagram` (every part closed), before the simulator's context is made."""
+    plant = world.plant
+    context = plant.GetMyContextFromRoot(diagram.CreateDefaultContext())
+    query = plant.get_geometry_query_input_port().Eval(context)
+    inspector = query.inspector()
+    moving = {joint.child_body().index() for joint in world.furniture_joints.values()}
+    robot_and_objects = {index for index in plant.GetBodyIndices(world.robot)} | \
+        {body.index() for body in world.objects.values()}
+    pairs = []
+    for pair in query.ComputePointPairPenetration():
+        a, b = (plant.GetBodyFromFrameId(inspector.GetFrameId(g)).index() for g in (pair.id_A, pair.id_B))
+        if (a in moving or b in moving) and not {a, b} & robot_and_objects:
+            pairs.append((pair.id_A, pair.id_B))
+    manager = scene_graph.collision_filter_manager()
+    for first, second in pairs:
+        manager.Apply(CollisionFilterDeclaration().ExcludeBetween(GeometrySet(first), GeometrySet(second)))
+    LOG.debug("%d pairs of fronts fitted edge to edge pass each other", len(pairs))
+
+
 def initial_constraint_status(world: World, plant_context) -> None:
     """Grippers hold nothing and no robot rides a car: every weld and coupler starts off."""
-    for constraint in [*world.welds.values(), *(car.coupler for car in world.cars.values())]:
+    for constraint in [*world.welds.values(), *world.handle_welds.values(), *(car.coupler for car in world.cars.values())]:
         world.plant.SetConstraintActiveStatus(plant_context, constraint, False)
 
 

@@ -460,9 +460,9 @@ class _Mission:
 
     @staticmethod
     def _close_robot(robot: Robot) -> None:
-        close = getattr(robot, "close", None)
-        if callable(close):
-            close()
+        release = getattr(robot, "release", None)
+        if callable(release):
+            release()
 
     def _robot_stats(self) -> RobotStats:
         if self.robot is not None:

@@ -1,0 +1,255 @@
+"""Opening and closing a container's door or drawer with the arm, as one part of the body (given the base, the arm's
+planner and motions, the head's view planner and the robot's record of the containers).
+
+Opening a part:
+1. Where from: the stance knowledge.opening finds (knowledge.insides.access): the base clear of the part's sweep,
+   facing its front, the handle's whole path within one arm's reach; the base drives there.
+2. How far: the opening the search camera needs to see the inside from that stance, derived from its frustum and
+   the inside's geometry, not a constant: the view planner (view_planning.py) covers each of the inside's shelves
+   through the window the part leaves at an opening (the front opening past the doors where they stand, or a
+   drawer's open top out from under its container); the needed opening is the least that shows as much as the
+   part's limit does, found by bisection to OPENING_STEPS halvings of the joint's range.
+3. The motion, planned whole before anything moves: Drake IK for the tool frame at the handle's hold (handles.py)
+   backed off along its approach, at the hold, then along the joint's path (an arc for a door, a line for a drawer)
+   every PATH_STEP of the handle's travel, each from the one before; a path the arm cannot follow as far as needed
+   fails HANDLE_UNREACHABLE before the arm moves.
+4. The run: the fingers close on the handle and the gripper holds it (a weld from the tool frame to the part, the
+   world's handle welds); the joint, locked closed until now, is free; the arm follows the path; how far the part
+   came is what the robot's own kinematics say of the tool frame (Hold.joint_value). The arm lags its reference under
+   the part's load, so it aims past the end by what the part lacks of it, up to CORRECTIONS times; still short of the
+   goal by more than the bisection's resolution: STUCK. The joint is locked where it stands (a door stays where it is left),
+   the gripper lets go, backs off and the arm tucks; the robot's record of the part is what it measured.
+Closing is the same motion back to closed from the stance the opening used.
+"""
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from pydrake.math import RigidTransform
+
+from executive.contract.results import FailureReason
+from executive.contract.robot import Opening, PlanarPose
+from executive.drake.actions import ActionFailure, Steps, move_joints, succeeded
+from executive.drake.arm import Arm
+from executive.drake.arm_motion import ARM_SEGMENT_TIME, GRIPPER_TIME
+from executive.drake.base import Base
+from executive.drake.containers import OPEN, Containers
+from executive.drake.handles import Hold
+from executive.drake.head import Head
+from executive.drake.object_models import ObjectExtent
+from executive.drake.simulation import Simulation
+from knowledge.model import Inside
+from knowledge.opening import Stance, motion, open_from
+from knowledge.semantic_map import SemanticMap
+
+LOG = logging.getLogger(__name__)
+
+PATH_STEP = 0.03  # m of the handle's travel between IK points along the joint's path
+OPENING_STEPS = 6  # halvings of the joint's range in the search for the needed opening
+GRIP = 0.3  # the gripper's opening (of its range) round a handle: the gripper's weld holds it, not the fingers
+HOLD_DISTANCE = 0.02  # m: the tool frame this near the hold when the fingers close, or the handle is not between them
+STANCES_TRIED = 12  # of the reaching stances, best first, tried for an arm path that follows the handle
+CORRECTIONS = 3  # times the arm aims past the path's end by what the part lacks of it
+ANGLE_TOLERANCE = 0.01  # rad the hand's orientation may stray from the hold's along the path
+POINT = ObjectExtent(0.0, 0.0)  # the needed opening shows every point of the inside's floors
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """An opening or closing motion planned whole: the stance, the arm, the torso height, the joint value it goes
+    to and the arm's configurations (backed off from the handle, at it, then along the path)."""
+
+    stance: Stance
+    arm: str
+    torso: float
+    last: float
+    path: list[tuple[float, ...]]
+
+
+class Opener:
+    def __init__(self, sim: Simulation, semantic_map: SemanticMap, base: Base, arm: Arm, head: Head,
+                 containers: Containers):
+        self.sim, self.semantic_map, self.base, self.arm, self.head = sim, semantic_map, base, arm, head
+        self.containers = containers
+        self._opened_from: dict[str, Stance] = {}  # part -> the stance the robot opened it from
+
+    # --- what and from where ------------------------------------------------------------------
+    def _part(self, part: str) -> tuple[Inside, Hold, list[Stance], np.ndarray]:
+        """The part's inside, hold, the stances knowledge.opening finds that reach its handle's path (best first) and
+        its front's outward normal."""
+        containers = self.containers
+        if not containers.knows(part):
+            raise ActionFailure(FailureReason.INVALID_GOAL, f"{part!r} is no door or drawer of the map")
+        inside, hold = containers.inside(part), containers.hold(part)
+        if inside is None:
+            raise ActionFailure(FailureReason.INVALID_GOAL, f"{part} closes nothing hollow")
+        if hold is None:
+            raise ActionFailure(FailureReason.HANDLE_UNREACHABLE, f"{part} has no handle or knob to hold")
+        piece = containers.piece_of(part)
+        if piece.level != self.base.level().name:
+            raise ActionFailure(FailureReason.WRONG_FLOOR, f"{part} is on {piece.level}")
+        others = containers.level_furniture(piece.level)
+        move = motion(piece, part, self.semantic_map.hierarchy, others=others)
+        room = next((r for r in self.semantic_map.rooms if r.name == inside.room), None)
+        stances = [] if room is None else [s for s in open_from(move, room, others, self.base.level().pose.z)
+                                           if s.reaches]
+        if not stances:
+            raise ActionFailure(FailureReason.HANDLE_UNREACHABLE,
+                                f"no stance clear of {part}'s sweep has its handle's path within an arm's reach")
+        return inside, hold, stances[:STANCES_TRIED], move.outward
+
+    def _base_pose(self, stance: Stance) -> tuple[float, float, float, float]:
+        return (stance.pose.x, stance.pose.y, stance.pose.z, stance.pose.yaw)
+
+    def needed(self, inside: Inside, hold: Hold, outward: np.ndarray, stance: Stance) -> tuple[float, float, float]:
+        """(the least opening that shows as much of the inside from `stance` as the part's limit does, that much
+        as a fraction of the worst-seen shelf, the search's resolution) per the module docstring."""
+        upper = float(hold.joint.upper)
+        best = self._coverage(inside, outward, stance, upper)
+        low, high = 0.0, upper
+        for _ in range(OPENING_STEPS):
+            middle = (low + high) / 2
+            if self._coverage(inside, outward, stance, middle) >= best - 1e-9:
+                high = middle
+            else:
+                low = middle
+        return high, best, upper / 2 ** OPENING_STEPS
+
+    def _coverage(self, inside: Inside, outward: np.ndarray, stance: Stance, value: float) -> float:
+        """The least coverage over the inside's shelves, the part at `value`, seen from `stance`."""
+        view = self.containers.view(inside, outward, value)
+        planner = self.head.view_planner()
+        planner.kinematics.stand_at(stance.pose.x, stance.pose.y, stance.pose.yaw)
+        return min(planner.plan(surface, POINT, view.window).coverage for surface in view.surfaces)
+
+    def _path(self, hold: Hold, stance: Stance, values: np.ndarray, arm: str, torso: float) -> list[tuple[float, ...]]:
+        """IK configurations: backed off from the hold at values[0], at it, then along the path through `values`."""
+        planner = self.arm.planner()
+        grasp = hold.tool_pose(float(values[0]))
+        backed = grasp @ RigidTransform([-planner.settings.pregrasp_offset, 0.0, 0.0])
+        piece = self.containers.piece_of(hold.part)
+        obstacles = [box for box in self.arm.obstacles_near(grasp.translation())
+                     if not _same_box(box, piece)]
+        poses = [backed, grasp] + [hold.tool_pose(float(q)) for q in values[1:]]
+        return planner.follow([self._base_pose(stance)], torso, poses, None, obstacles, arm, ANGLE_TOLERANCE)
+
+    def _values(self, hold: Hold, first: float, last: float) -> np.ndarray:
+        steps = max(1, math.ceil(hold.path_length(first, last) / PATH_STEP))
+        return np.linspace(first, last, steps + 1)
+
+    # --- the actions ----------------------------------------------------------------------------
+    def _plan(self, hold: Hold, stances: list[Stance], first: float, last_of: Callable[[Stance], float]) -> _Plan:
+        """The first of `stances` from which the arm follows the handle from `first` to `last_of(stance)`."""
+        low, high = self.arm.planner().torso_range
+        short = []
+        for stance in stances:
+            last = last_of(stance)
+            arm = "r" if stance.arm == "right" else "l"
+            torso = float(np.clip(stance.torso_lift, low, high))
+            values = self._values(hold, first, last)
+            path = self._path(hold, stance, values, arm, torso)
+            if len(path) == len(values) + 1:
+                return _Plan(stance, arm, torso, last, path)
+            short.append(f"({stance.pose.x:.2f}, {stance.pose.y:.2f}): "
+                         f"{values[len(path) - 2]:.3f}" if len(path) >= 2 else "not held")
+        raise ActionFailure(FailureReason.HANDLE_UNREACHABLE, f"no arm path follows {hold.part}'s handle from "
+                                                              f"{first:.3f}; as far as it comes from {'; '.join(short)}")
+
+    def open(self, part: str) -> Steps:
+        inside, hold, stances, outward = self._part(part)
+        needs: dict[Stance, tuple[float, float, float]] = {}
+
+        def needed(stance: Stance) -> float:
+            needs[stance] = self.needed(inside, hold, outward, stance)
+            return needs[stance][0]
+        plan = self._plan(hold, stances, self.containers.opening(part), needed)
+        needed_value, coverage, resolution = needs[plan.stance]
+        stance = plan.stance
+        LOG.info("open %s: %.3f %s of %.3f shows %.0f%% of its inside from (%.2f, %.2f)", part, needed_value,
+                 "rad" if hold.kind == "door" else "m", hold.joint.upper, 100 * coverage, stance.pose.x, stance.pose.y)
+        yield from self._drive(stance)
+        reached = yield from self._move(hold, plan, resolution, 0.3, 1.0)
+        self._opened_from[part] = stance
+        look_from = PlanarPose(self.base.floor, stance.pose.x, stance.pose.y, stance.pose.yaw)
+        return succeeded(f"opened {part} to {reached:.3f} (needed {needed_value:.3f})",
+                         Opening(part, reached, needed_value, look_from))
+
+    def close(self, part: str) -> Steps:
+        start = self.containers.opening(part)
+        if abs(start) <= OPEN:
+            return succeeded(f"{part} is closed", Opening(part, start, 0.0))
+        _, hold, stances, _ = self._part(part)
+        opened_from = self._opened_from.get(part)
+        plan = self._plan(hold, [opened_from] if opened_from is not None else stances, start, lambda stance: 0.0)
+        yield from self._drive(plan.stance)
+        reached = yield from self._move(hold, plan, float(hold.joint.upper) / 2 ** OPENING_STEPS, 0.3, 1.0)
+        return succeeded(f"closed {part} ({reached:.3f} from closed)", Opening(part, reached, 0.0))
+
+    def _drive(self, stance: Stance) -> Steps:
+        return (yield from self.base.drive(self.base.grid(self.base.level().name),
+                                           (stance.pose.x, stance.pose.y, stance.pose.yaw), 0.0, 0.3))
+
+    def _move(self, hold: Hold, plan: _Plan, resolution: float, lo: float, hi: float) -> Steps:
+        """Grasp the handle, take the part along the plan's path, let go: the value it came to."""
+        sim, motion, part = self.sim, self.arm.motion, hold.part
+        arm, path, stance, torso = plan.arm, plan.path, plan.stance, plan.torso
+        first = self.containers.opening(part)
+        span = hi - lo
+        yield from motion.move_torso(torso, lo, lo + 0.15 * span, {**motion.gripper(arm, 1.0),
+                                                                   **motion.arm_targets(arm, path[0])}, ARM_SEGMENT_TIME)
+        yield from motion.run_arm(arm, [path[1]], lo + 0.15 * span, lo + 0.25 * span)
+        yield from move_joints(sim, motion.gripper(arm, GRIP), GRIPPER_TIME, lo + 0.25 * span, lo + 0.3 * span,
+                               message=f"closing the gripper on {part}'s handle")
+        off = float(np.linalg.norm(self._tool(arm).translation() - hold.tool_pose(first).translation()))
+        if off > HOLD_DISTANCE:
+            yield from self._let_go(arm, hold, first, stance, torso, lo + 0.3 * span, hi)
+            raise ActionFailure(FailureReason.HANDLE_UNREACHABLE, f"{part}'s handle is {off:.3f} m from the fingers")
+        joint = sim.world.furniture_joints[part]
+        weld = sim.world.handle_welds[(part, arm)]
+        sim.plant.SetConstraintActiveStatus(sim.plant_context, weld, True)
+        joint.Unlock(sim.plant_context)
+        yield from motion.run_arm(arm, path[2:], lo + 0.3 * span, lo + 0.7 * span, via=True)
+        reached = hold.joint_value(self._tool(arm))
+        aim = plan.last
+        for _ in range(CORRECTIONS):  # the arm lags under the part's load: aim past the goal by what it lacks
+            if abs(reached - plan.last) <= resolution / 2:
+                break
+            aim += plan.last - reached
+            further = self.arm.planner().follow([self._base_pose(stance)], torso, [hold.tool_pose(aim)],
+                                                motion.configuration(arm), (), arm, ANGLE_TOLERANCE)
+            if not further:
+                break
+            yield from motion.run_arm(arm, further, lo + 0.7 * span, lo + 0.8 * span, via=True)
+            reached = hold.joint_value(self._tool(arm))
+        joint.Lock(sim.plant_context)
+        sim.plant.SetConstraintActiveStatus(sim.plant_context, weld, False)
+        self.containers.set_opening(part, reached)
+        yield from self._let_go(arm, hold, reached, stance, torso, lo + 0.8 * span, hi)
+        if abs(reached - plan.last) > resolution:
+            raise ActionFailure(FailureReason.STUCK, f"{part} came to {reached:.3f} of {plan.last:.3f}")
+        return reached
+
+    def _let_go(self, arm: str, hold: Hold, value: float, stance: Stance, torso: float, lo: float, hi: float) -> Steps:
+        """Open the fingers, back off along the approach and tuck the arm."""
+        motion = self.arm.motion
+        yield from move_joints(self.sim, motion.gripper(arm, 1.0), GRIPPER_TIME, lo, lo + (hi - lo) / 4,
+                               message="letting go")
+        backed = hold.tool_pose(value) @ RigidTransform([-self.arm.planner().settings.pregrasp_offset, 0.0, 0.0])
+        back = self.arm.planner().follow([self._base_pose(stance)], torso, [backed], motion.configuration(arm), (), arm)
+        if back:
+            yield from motion.run_arm(arm, back, lo + (hi - lo) / 4, lo + (hi - lo) / 2)
+        yield from motion.tuck(arm, lo + (hi - lo) / 2, hi)
+
+    def _tool(self, arm: str) -> RigidTransform:
+        """Where the tool frame is, from the robot's own joint positions."""
+        frame = self.sim.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self.sim.world.robot)
+        return frame.CalcPoseInWorld(self.sim.plant_context)
+
+
+def _same_box(box, piece) -> bool:
+    pose, size = box
+    return (pose, size) == (piece.pose, piece.size)
