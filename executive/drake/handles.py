@@ -1,5 +1,5 @@
 """Where the gripper holds a door or a drawer, and where that hold is at any opening: the geometry the world's
-handle welds (world.py) and the opening and closing motions (opening.py) share, from the map alone.
+handle welds (world.py) and the opening and closing motions (opener.py) share, from the map alone.
 
 A part is held by its handle (a fixture of type Handle), else by a knob on it (a ControlDevice), else by nothing:
 such a part cannot be opened. Of several, a door's is the one farthest from its hinge line (the longest lever), a
@@ -162,15 +162,4 @@ def hold_of(body: MovingBody, piece: PieceBodies) -> Hold | None:
     X_PT = RigidTransform(R_PT, np.asarray(handle.centre, dtype=float))
     container = piece.piece.name
     return Hold(body.name, body.kind, container, X_PT, _transform(body.pose), body.joint, handle)
-
-
-def holds(pieces: list[PieceBodies]) -> dict[str, Hold]:
-    """Every part's hold, by part name, of the pieces as built (those with nothing to hold are left out)."""
-    out = {}
-    for piece in pieces:
-        for body in piece.moving:
-            hold = hold_of(body, piece)
-            if hold is not None:
-                out[body.name] = hold
-    return out
 

@@ -109,17 +109,17 @@ class Opener:
         """(the least opening that shows as much of the inside from `stance` as the part's limit does, that much
         as a fraction of the worst-seen shelf, the search's resolution) per the module docstring."""
         upper = float(hold.joint.upper)
-        best = self._coverage(inside, outward, stance, upper)
+        best = self.coverage(inside, outward, stance, upper)
         low, high = 0.0, upper
         for _ in range(OPENING_STEPS):
             middle = (low + high) / 2
-            if self._coverage(inside, outward, stance, middle) >= best - 1e-9:
+            if self.coverage(inside, outward, stance, middle) >= best - 1e-9:
                 high = middle
             else:
                 low = middle
         return high, best, upper / 2 ** OPENING_STEPS
 
-    def _coverage(self, inside: Inside, outward: np.ndarray, stance: Stance, value: float) -> float:
+    def coverage(self, inside: Inside, outward: np.ndarray, stance: Stance, value: float) -> float:
         """The least coverage over the inside's shelves, the part at `value`, seen from `stance`."""
         view = self.containers.view(inside, outward, value)
         planner = self.head.view_planner()
