@@ -1,7 +1,8 @@
 """Opening and closing containers in Drake (Robot.open / Robot.close, executive/drake/opener.py) on the public KnowRob
 kitchens (../shared/data/knowrob/maps, built as the missions build them): a TUM kitchen cupboard door on its hinge
 and a CCRL kitchen drawer on its slide, each opened as far as the search camera needs from a stance clear of its
-sweep, then closed again. Real Drake backend (slow): one robot per kitchen, shared by its tests."""
+sweep, looked into (perceive on the inside, a cup standing in it, among a mug and a bowl behind the door), then
+closed again. Real Drake backend (slow): one robot per kitchen, shared by its tests."""
 from __future__ import annotations
 
 import math
@@ -11,8 +12,11 @@ import numpy as np
 import pytest
 
 pytest.importorskip("pydrake")
+from pydrake.math import RigidTransform  # noqa: E402
+
 from conftest import shared_file  # noqa: E402
-from executive.contract.robot import ActionState, PlanarPose  # noqa: E402
+from executive.contract.robot import ActionState, ContainerInside, ObjectQuery, PlanarPose  # noqa: E402
+from executive.contract.world_spec import WorldObject  # noqa: E402
 from executive.drake.opener import OPENING_STEPS  # noqa: E402
 from knowledge.maps import load_map  # noqa: E402
 from knowledge.opening import _polygon_hits_boxes, motion  # noqa: E402
@@ -21,9 +25,11 @@ from knowledge.robot_profile import PR2  # noqa: E402
 pytestmark = [pytest.mark.drake, pytest.mark.shared_data]
 
 # kitchen -> (map file, a start on its free floor, the part opened: a door of the TUM kitchen's cupboard7, under the
-# counter the cup missions use, and a drawer of the CCRL kitchen's)
-KITCHENS = {"tum": ("ias_semantic_map.2014-06.iasIRI.owl", (3.0, 2.5), "door10"),
-            "ccrl2": ("ccrl2_semantic_map.2014-06.iasIRI.owl", (-0.4, 1.1), "Door118")}
+# counter the cup missions use, and a drawer of the CCRL kitchen's; what stands inside: (name, class, offset across
+# the inside's floor from its middle), the cup among a mug and a bowl behind the door)
+KITCHENS = {"tum": ("ias_semantic_map.2014-06.iasIRI.owl", (3.0, 2.5), "door10",
+                    (("cup", "Cup", 0.0), ("mug", "DrinkingMug", 0.15), ("bowl", "Bowl-Eating", -0.17))),
+            "ccrl2": ("ccrl2_semantic_map.2014-06.iasIRI.owl", (-0.4, 1.1), "Door118", (("cup", "Cup", 0.0),))}
 
 
 def _run(action):
@@ -40,17 +46,29 @@ class Trial:
     def __init__(self, tmp: Path, kitchen: str):
         from executive.drake.robot import DrakeRobot
 
-        map_file, start, self.part = KITCHENS[kitchen]
+        map_file, start, self.part, inside = KITCHENS[kitchen]
         self.semantic_map = load_map(shared_file("knowrob/maps/" + map_file))
-        self.robot = DrakeRobot.create(self.semantic_map, [], PlanarPose(0, *start, 0.0), output_dir=tmp)
+        floor = next(i for i in self.semantic_map.insides if i.part == self.part).shelves[0].pose
+        across = (-math.sin(floor.yaw), math.cos(floor.yaw))
+        self.objects = [WorldObject(name, cls, (floor.x + v * across[0], floor.y + v * across[1], floor.z))
+                        for name, cls, v in inside]
+        self.robot = DrakeRobot.create(self.semantic_map, self.objects, PlanarPose(0, *start, 0.0), output_dir=tmp)
         sim = self.robot.sim
         self.joint = sim.world.furniture_joints[self.part]
         self.body = self.joint.child_body()
-        self.opened = _run(self.robot.open(self.part))
+        self.while_moving = []  # where the base stood while the part moved
+        action, value = self.robot.open(self.part), 0.0
+        while (update := action.advance()).state is ActionState.RUNNING:
+            now = self.joint.GetOnePosition(sim.plant_context)
+            if abs(now - value) > 1e-6:
+                self.while_moving.append(self.robot.pose())
+            value = now
+        self.opened = update
         self.stood = self.robot.pose()
         self.opened_pose = self.body.EvalPoseInWorld(sim.plant_context)
         self.opened_value = self.joint.GetOnePosition(sim.plant_context)
         self.record_open = dict(self.robot.containers.openings)
+        self.seen = _run(self.robot.perceive(ContainerInside(self.part), ObjectQuery("Cup")))
         self.closed = _run(self.robot.close(self.part))
 
     @property
@@ -97,28 +115,25 @@ def test_the_part_opens_on_the_maps_joint_within_its_limits(trial):
 def test_the_opening_is_the_least_that_shows_the_camera_what_the_parts_limit_does(trial):
     opening = trial.opened.result
     assert abs(opening.value - opening.needed) <= trial.resolution
-    opener, containers = trial.robot.opener, trial.robot.containers
-    inside = containers.inside(trial.part)
-    piece = containers.piece_of(trial.part)
-    outward = motion(piece, trial.part, trial.semantic_map.hierarchy,
-                     others=containers.level_furniture(piece.level)).outward
-    stance = opener._opened_from[trial.part]
-    full = opener.coverage(inside, outward, stance, float(trial.hold.joint.upper))
+    opener = trial.robot.opener
+    stance = opening.look_from
+    full = opener.coverage(trial.part, stance, float(trial.hold.joint.upper))
     assert full > 0.5
-    assert opener.coverage(inside, outward, stance, opening.needed) >= full - 1e-9
+    assert opener.coverage(trial.part, stance, opening.needed) >= full - 1e-9
     less = opening.needed - 2 * trial.resolution  # opened less, the camera sees less of the inside
-    assert opener.coverage(inside, outward, stance, less) < full
+    assert opener.coverage(trial.part, stance, less) < full
     assert opening.needed < float(trial.hold.joint.upper) or trial.hold.kind == "drawer"
 
 
-def test_the_robot_opens_from_outside_the_parts_sweep(trial):
+def test_the_robot_opens_from_outside_the_parts_sweep_and_looks_in_from_where_it_said(trial):
     opening = trial.opened.result
     piece = trial.robot.containers.piece_of(trial.part)
     move = motion(piece, trial.part, trial.semantic_map.hierarchy, opening.value,
                   others=trial.robot.containers.level_furniture(piece.level))
     half = (PR2.footprint.length / 2, PR2.footprint.width / 2)
-    stood = np.array([[trial.stood.x, trial.stood.y, trial.stood.yaw]])
-    assert not _polygon_hits_boxes(move.sweep, stood, half)[0]
+    assert len(trial.while_moving) > 3
+    stood = np.array([[p.x, p.y, p.yaw] for p in [*trial.while_moving, trial.stood]])
+    assert not _polygon_hits_boxes(move.sweep, stood, half).any()
     assert math.dist((trial.stood.x, trial.stood.y), (opening.look_from.x, opening.look_from.y)) < 0.1
 
 
@@ -130,3 +145,16 @@ def test_what_the_robot_opened_it_closes_again(trial):
     assert trial.joint.is_locked(context)  # held where it was left
     assert trial.robot.containers.open_parts() == [] or \
         abs(trial.robot.containers.opening(trial.part)) <= trial.resolution
+
+
+def test_looking_into_the_opened_part_finds_the_cup_among_what_stands_beside_it(trial):
+    assert trial.seen.state is ActionState.SUCCEEDED, trial.seen.message
+    detections = trial.seen.result.detections
+    cups = [d for d in detections if d.object_class == "Cup"]
+    assert len(cups) == 1  # the mug is told from the cup (its own class), the bowl is none
+    # where the cup stood, moved as the part moved it (a drawer's tray carries what stands in it)
+    moved = trial.hold.part_pose(trial.opened.result.value) @ trial.hold.part_pose(0.0).inverse() \
+        if trial.hold.kind == "drawer" else RigidTransform()
+    truth = moved.multiply(np.asarray(trial.objects[0].position, dtype=float))
+    assert math.dist(cups[0].position[:2], truth[:2]) < 0.03
+    assert all(d.object_class in ("Cup", "DrinkingMug") for d in detections)

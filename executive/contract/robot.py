@@ -112,7 +112,15 @@ class Opening:
     look_from: PlanarPose | None = None
 
 
-LookTarget = Union[Surface, tuple[float, float, float]]  # what perceive looks at: a whole top, or one point
+@dataclass(frozen=True)
+class ContainerInside:
+    """What a door or drawer of the map (`part`) closes, as perceive looks at it once the robot opened the part: each
+    of its shelves (a drawer's bottom), through the opening."""
+
+    part: str
+
+
+LookTarget = Union[Surface, ContainerInside, tuple[float, float, float]]  # a whole top, an inside, or one point
 
 
 @dataclass(frozen=True)
@@ -228,7 +236,9 @@ class Robot(abc.ABC):
 
         A point: one look centred on it. A Surface: the robot plans its looks from its search camera so
         that an object of the class anywhere on the top is wholly inside at least one image, and stops
-        once an object the query describes is found (`complete` False). With `query.logo`, the robot
+        once an object the query describes is found (`complete` False). A ContainerInside: as a Surface, each of its
+        shelves in turn, every line of sight through the opening its part leaves where it stands (an inside whose part
+        is closed shows nothing). With `query.logo`, the robot
         reads the logo of each object of the class it finds within its narrow camera's reading
         distance (one more image each), until it finds the wanted one; objects farther away keep no logo.
         A point within that distance is looked at with the narrow camera (which reads the logo in the

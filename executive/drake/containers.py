@@ -21,6 +21,7 @@ from executive.drake.view_planning import Window
 from knowledge.furniture_bodies import MovingBody, PieceBodies, piece_bodies
 from knowledge.model import Furniture, Inside
 from knowledge.opening import _hull as hull  # the sweep's hull rule, for a board's footprint
+from knowledge.opening import motion
 from knowledge.semantic_map import SemanticMap
 
 OPEN = 1e-3  # a part this far from closed (rad or m) counts as open
@@ -126,13 +127,22 @@ class Containers:
                     polygons.append(hull(corners[:, :2]))
         return polygons
 
-    def view(self, inside: Inside, outward: np.ndarray, value: float) -> InsideView:
-        """The inside with its part at `value`: its shelves as surfaces and the window they are seen through (the
-        view_planning module docstring). Behind a door the window is the inside's front face (`outward`: the front's
-        outward normal in the plane), past the piece's doors where they stand (this one at `value`); a drawer's tray
-        is seen through its open top where it is out from under its container (or, for a drawer that moves itself,
-        under nothing)."""
-        part, body = inside.part, self.moving(inside.part)
+    def outward(self, part: str) -> np.ndarray:
+        """The outward normal (in the plane) of the front the part closes (knowledge.opening's)."""
+        piece = self.piece_of(part)
+        return motion(piece, part, self.semantic_map.hierarchy, others=self.level_furniture(piece.level)).outward
+
+    def view(self, part: str, value: float | None = None) -> InsideView:
+        """The inside the part closes, the part at `value` (where it stands, by default): its shelves as surfaces and
+        the window they are seen through (the view_planning module docstring). Behind a door the window is the
+        inside's front face, past the piece's doors where they stand (this one at `value`); a drawer's tray is seen
+        through its open top where it is out from under its container (or, for a drawer that moves itself, under
+        nothing)."""
+        inside = self.inside(part)
+        if inside is None:
+            raise KeyError(f"{part} closes nothing hollow")
+        value = self.opening(part) if value is None else value
+        body = self.moving(part)
         shift = moved(body.kind, body.joint, value) if body.kind == "drawer" else RigidTransform()
         surfaces = []
         for shelf in inside.shelves:
@@ -143,6 +153,7 @@ class Containers:
         centre = np.array([inside.pose.x, inside.pose.y, inside.pose.z])
         half = np.array([inside.size.depth, inside.size.width, inside.size.height]) / 2
         if body.kind == "door":
+            outward = self.outward(part)
             local = R.T @ np.array([outward[0], outward[1], 0.0])
             axis = int(np.argmax(np.abs(local[:2])))
             other = 1 - axis

@@ -1,7 +1,8 @@
 """The PR2's head as one part of the body: its two cameras, the view planning over a furniture top, and
 perception on the images alone (executive/drake/perception.py, detectors behind vision.Detector).
 
-The head asks the base where the robot stands and lifts the torso where a view plan needs it higher.
+The head asks the base where the robot stands and lifts the torso where a view plan needs it higher; an inside of
+a container it sees through the opening its door or drawer leaves (the robot's record of the containers).
 """
 from __future__ import annotations
 
@@ -14,16 +15,17 @@ from typing import Sequence
 import cv2
 
 from executive.contract.results import FailureReason
-from executive.contract.robot import (MERGE_RADIUS, NARROW, SEARCH, ActionUpdate, LookTarget, ObjectQuery,
-                                      PerceptionResult, Surface, View, merge_detections)
+from executive.contract.robot import (MERGE_RADIUS, NARROW, SEARCH, ActionUpdate, ContainerInside, LookTarget,
+                                      ObjectQuery, PerceptionResult, Surface, View, merge_detections)
 from executive.drake.actions import ActionFailure, Steps, in_slices, move_joints, running, succeeded
 from executive.drake.base import Base
+from executive.drake.containers import Containers
 from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA, HeadCameraSpec, capture
 from executive.drake.object_classes import detected_classes, object_class
 from executive.drake.object_models import ObjectExtent
 from executive.drake.perception import Perceiver
 from executive.drake.simulation import Simulation
-from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner
+from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner, Window
 from executive.drake.vision import BORDER_PX, MIN_SHADING, CutRegion
 from knowledge.robot_profile import PR2
 
@@ -44,8 +46,8 @@ def _found(views: Sequence[View], query: ObjectQuery) -> bool:
 
 
 class Head:
-    def __init__(self, sim: Simulation, base: Base, output_dir: Path):
-        self.sim, self.base, self.output_dir = sim, base, Path(output_dir)
+    def __init__(self, sim: Simulation, base: Base, output_dir: Path, containers: Containers):
+        self.sim, self.base, self.output_dir, self.containers = sim, base, Path(output_dir), containers
         self.images: list[Path] = []  # every camera image it took
         self._perceiver: Perceiver | None = None
         self._kinematics: dict[str, HeadKinematics] = {}
@@ -96,22 +98,39 @@ class Head:
         except ValueError as error:  # PerceptionError, ObjectModelError: a class or logo perception does not know
             raise ActionFailure(FailureReason.INVALID_GOAL, str(error)) from None
         sim.show_level(self.base.level().name)
+        if isinstance(target, ContainerInside):
+            inside = self.containers.view(target.part)
+            views: list[View] = []
+            complete = True
+            for surface in inside.surfaces:  # shelf by shelf, through the opening
+                complete &= yield from self._cover(surface, extent, query, views, inside.window)
+                if _found(views, query):
+                    break
+            return self._perceived(query, views, complete)
         if isinstance(target, Surface):
-            plan = yield from in_slices(self.view_planner().planning(target, extent), 0.01, "planning the looks")
-            LOG.info("perceive %s on %s: %d looks at torso %.3f m (%.0f%% of the top seen whole)", query,
-                     target.name, len(plan.looks), plan.torso, 100 * plan.coverage)
-            yield running(0.02, f"planned {len(plan.looks)} looks")
-            yield from self._lift_torso(plan)
-            looks, cameras = list(plan.looks), (SEARCH,)
+            views = []
+            complete = yield from self._cover(target, extent, query, views)
+            return self._perceived(query, views, complete)
         else:
             looks = [tuple(float(v) for v in target)]
             cameras = (NARROW, SEARCH) if self._reads_logo_at(looks[0], query) else (SEARCH,)
-        views: list[View] = []
+        views = []
         for camera in cameras:
             complete = yield from self._sweep(camera, looks, target, extent, query, views)
             if any(d.object_class in detected_classes(query.object_class) for view in views for d in view.detections):
                 break
         return self._perceived(query, views, complete)
+
+    def _cover(self, surface: Surface, extent: ObjectExtent, query: ObjectQuery, views: list[View],
+               window: Window | None = None) -> Steps:
+        """Plan the looks that show `surface` (through `window`), lift the torso to the plan's height and take them;
+        appends the views, returns whether every look was taken."""
+        plan = yield from in_slices(self.view_planner().planning(surface, extent, window), 0.01, "planning the looks")
+        LOG.info("perceive %s on %s: %d looks at torso %.3f m (%.0f%% of the top seen whole)", query,
+                 surface.name, len(plan.looks), plan.torso, 100 * plan.coverage)
+        yield running(0.02, f"planned {len(plan.looks)} looks")
+        yield from self._lift_torso(plan)
+        return (yield from self._sweep(SEARCH, list(plan.looks), surface, extent, query, views))
 
     def _sweep(self, camera: str, looks: Sequence[tuple[float, float, float]], target: LookTarget,
                extent: ObjectExtent, query: ObjectQuery, views: list[View]) -> Steps:

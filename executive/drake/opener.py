@@ -2,31 +2,34 @@
 planner and motions, the head's view planner and the robot's record of the containers).
 
 Opening a part:
-1. Where from: the stance knowledge.opening finds (knowledge.insides.access): the base clear of the part's sweep,
-   facing its front, the handle's whole path within one arm's reach; the base drives there.
-2. How far: the opening the search camera needs to see the inside from that stance, derived from its frustum and
-   the inside's geometry, not a constant: the view planner (view_planning.py) covers each of the inside's shelves
-   through the window the part leaves at an opening (the front opening past the doors where they stand, or a
-   drawer's open top out from under its container); the needed opening is the least that shows as much as the
-   part's limit does, found by bisection to OPENING_STEPS halvings of the joint's range.
-3. The motion, planned whole before anything moves: Drake IK for the tool frame at the handle's hold (handles.py)
+1. Where to look in from: of the stances knowledge.opening finds clear of the part's sweep (knowledge.opening
+   .open_from, facing its front), the one from which the search camera sees the most of the inside with the part at
+   its limit (view_planning.py: each of the inside's shelves covered through the window the part leaves at an
+   opening, the front opening past the doors where they stand or a drawer's open top out from under its container),
+   of equals the nearest.
+2. How far: the least opening that shows from there as much as the part's limit does, found by bisection to
+   OPENING_STEPS halvings of the joint's range: derived from the camera's frustum and the inside's geometry, not a
+   constant.
+3. Where from to open: the first of those stances that has the handle's whole path within an arm's reach and from
+   which the motion, planned whole before anything moves, follows it: Drake IK for the tool frame at the handle's hold (handles.py)
    backed off along its approach, at the hold, then along the joint's path (an arc for a door, a line for a drawer)
-   every PATH_STEP of the handle's travel, each from the one before; a path the arm cannot follow as far as needed
+   every PATH_STEP of the handle's travel, each from the one before; where none follows as far as needed, the open
    fails HANDLE_UNREACHABLE before the arm moves.
 4. The run: the fingers close on the handle and the gripper holds it (a weld from the tool frame to the part, the
    world's handle welds); the joint, locked closed until now, is free; the arm follows the path; how far the part
    came is what the robot's own kinematics say of the tool frame (Hold.joint_value). The arm lags its reference under
    the part's load, so it aims past the end by what the part lacks of it, up to CORRECTIONS times; still short of the
    goal by more than the bisection's resolution: STUCK. The joint is locked where it stands (a door stays where it is left),
-   the gripper lets go, backs off and the arm tucks; the robot's record of the part is what it measured.
-Closing is the same motion back to closed from the stance the opening used.
+   the gripper lets go, backs off and the arm tucks; the robot's record of the part is what it measured. The base
+   drives to the look stance (the grid round the open part).
+Closing is the same motion back to closed, from the stance the opening used if the arm follows the handle from there,
+else from the first of the others that does.
 """
 from __future__ import annotations
 
 import logging
 import math
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from pydrake.math import RigidTransform
@@ -42,7 +45,6 @@ from executive.drake.handles import Hold
 from executive.drake.head import Head
 from executive.drake.object_models import ObjectExtent
 from executive.drake.simulation import Simulation
-from knowledge.model import Inside
 from knowledge.opening import Stance, motion, open_from
 from knowledge.semantic_map import SemanticMap
 
@@ -52,6 +54,7 @@ PATH_STEP = 0.03  # m of the handle's travel between IK points along the joint's
 OPENING_STEPS = 6  # halvings of the joint's range in the search for the needed opening
 GRIP = 0.3  # the gripper's opening (of its range) round a handle: the gripper's weld holds it, not the fingers
 HOLD_DISTANCE = 0.02  # m: the tool frame this near the hold when the fingers close, or the handle is not between them
+LOOK_CANDIDATES = 32  # of the stances clear of the sweep, spread over them, compared for the view they give
 STANCES_TRIED = 12  # of the reaching stances, best first, tried for an arm path that follows the handle
 CORRECTIONS = 3  # times the arm aims past the path's end by what the part lacks of it
 ANGLE_TOLERANCE = 0.01  # rad the hand's orientation may stray from the hold's along the path
@@ -78,9 +81,9 @@ class Opener:
         self._opened_from: dict[str, Stance] = {}  # part -> the stance the robot opened it from
 
     # --- what and from where ------------------------------------------------------------------
-    def _part(self, part: str) -> tuple[Inside, Hold, list[Stance], np.ndarray]:
-        """The part's inside, hold, the stances knowledge.opening finds that reach its handle's path (best first) and
-        its front's outward normal."""
+    def _part(self, part: str) -> tuple[Hold, list[Stance]]:
+        """The part's hold and the stances knowledge.opening finds clear of its sweep (those that reach the handle's
+        path first, best first)."""
         containers = self.containers
         if not containers.knows(part):
             raise ActionFailure(FailureReason.INVALID_GOAL, f"{part!r} is no door or drawer of the map")
@@ -95,35 +98,48 @@ class Opener:
         others = containers.level_furniture(piece.level)
         move = motion(piece, part, self.semantic_map.hierarchy, others=others)
         room = next((r for r in self.semantic_map.rooms if r.name == inside.room), None)
-        stances = [] if room is None else [s for s in open_from(move, room, others, self.base.level().pose.z)
-                                           if s.reaches]
-        if not stances:
+        stances = [] if room is None else open_from(move, room, others, self.base.level().pose.z)
+        if not any(s.reaches for s in stances):
             raise ActionFailure(FailureReason.HANDLE_UNREACHABLE,
                                 f"no stance clear of {part}'s sweep has its handle's path within an arm's reach")
-        return inside, hold, stances[:STANCES_TRIED], move.outward
+        return hold, stances
 
     def _base_pose(self, stance: Stance) -> tuple[float, float, float, float]:
         return (stance.pose.x, stance.pose.y, stance.pose.z, stance.pose.yaw)
 
-    def needed(self, inside: Inside, hold: Hold, outward: np.ndarray, stance: Stance) -> tuple[float, float, float]:
+    def look_stance(self, hold: Hold, stances: list[Stance]) -> tuple[Stance, float]:
+        """Where to look in from, and how much of the inside it shows: of LOOK_CANDIDATES of `stances` (all clear of
+        the part's sweep, spread over them), the one that shows the most of the inside with the part at its limit,
+        of equals the nearest the inside (the detectors see better near)."""
+        inside = self.containers.inside(hold.part)
+        step = max(1, len(stances) // LOOK_CANDIDATES)
+        scored = [(self.coverage(hold.part, stance, float(hold.joint.upper)),
+                   -math.hypot(stance.pose.x - inside.pose.x, stance.pose.y - inside.pose.y), k)
+                  for k, stance in enumerate(stances[::step])]
+        coverage, _, k = max(scored)
+        return stances[::step][k], coverage
+
+    def needed(self, hold: Hold, stance: Stance) -> tuple[float, float, float]:
         """(the least opening that shows as much of the inside from `stance` as the part's limit does, that much
         as a fraction of the worst-seen shelf, the search's resolution) per the module docstring."""
         upper = float(hold.joint.upper)
-        best = self.coverage(inside, outward, stance, upper)
+        best = self.coverage(hold.part, stance, upper)
         low, high = 0.0, upper
         for _ in range(OPENING_STEPS):
             middle = (low + high) / 2
-            if self.coverage(inside, outward, stance, middle) >= best - 1e-9:
+            if self.coverage(hold.part, stance, middle) >= best - 1e-9:
                 high = middle
             else:
                 low = middle
         return high, best, upper / 2 ** OPENING_STEPS
 
-    def coverage(self, inside: Inside, outward: np.ndarray, stance: Stance, value: float) -> float:
-        """The least coverage over the inside's shelves, the part at `value`, seen from `stance`."""
-        view = self.containers.view(inside, outward, value)
+    def coverage(self, part: str, at: Stance | PlanarPose, value: float) -> float:
+        """The least coverage over the shelves of the inside `part` closes, the part at `value`, seen from a stance
+        or a base pose `at`."""
+        view = self.containers.view(part, value)
         planner = self.head.view_planner()
-        planner.kinematics.stand_at(stance.pose.x, stance.pose.y, stance.pose.yaw)
+        pose = at.pose if isinstance(at, Stance) else at
+        planner.kinematics.stand_at(pose.x, pose.y, pose.yaw)
         return min(planner.plan(surface, POINT, view.window).coverage for surface in view.surfaces)
 
     def _path(self, hold: Hold, stance: Stance, values: np.ndarray, arm: str, torso: float) -> list[tuple[float, ...]]:
@@ -141,13 +157,12 @@ class Opener:
         steps = max(1, math.ceil(hold.path_length(first, last) / PATH_STEP))
         return np.linspace(first, last, steps + 1)
 
-    # --- the actions ----------------------------------------------------------------------------
-    def _plan(self, hold: Hold, stances: list[Stance], first: float, last_of: Callable[[Stance], float]) -> _Plan:
-        """The first of `stances` from which the arm follows the handle from `first` to `last_of(stance)`."""
+    def _plan(self, hold: Hold, stances: list[Stance], first: float, last: float) -> _Plan:
+        """From the first of the reaching `stances` (of STANCES_TRIED) whose arm follows the handle from `first` to
+        `last`: the motion."""
         low, high = self.arm.planner().torso_range
         short = []
-        for stance in stances:
-            last = last_of(stance)
+        for stance in [s for s in stances if s.reaches][:STANCES_TRIED]:
             arm = "r" if stance.arm == "right" else "l"
             torso = float(np.clip(stance.torso_lift, low, high))
             values = self._values(hold, first, last)
@@ -155,43 +170,42 @@ class Opener:
             if len(path) == len(values) + 1:
                 return _Plan(stance, arm, torso, last, path)
             short.append(f"({stance.pose.x:.2f}, {stance.pose.y:.2f}): "
-                         f"{values[len(path) - 2]:.3f}" if len(path) >= 2 else "not held")
+                         + (f"{values[len(path) - 2]:.3f}" if len(path) >= 2 else "not held"))
         raise ActionFailure(FailureReason.HANDLE_UNREACHABLE, f"no arm path follows {hold.part}'s handle from "
-                                                              f"{first:.3f}; as far as it comes from {'; '.join(short)}")
+                                                              f"{first:.3f} to {last:.3f}; it comes from "
+                                                              f"{'; '.join(short)}")
 
+    # --- the actions ----------------------------------------------------------------------------
     def open(self, part: str) -> Steps:
-        inside, hold, stances, outward = self._part(part)
-        needs: dict[Stance, tuple[float, float, float]] = {}
-
-        def needed(stance: Stance) -> float:
-            needs[stance] = self.needed(inside, hold, outward, stance)
-            return needs[stance][0]
+        hold, stances = self._part(part)
+        look, _ = self.look_stance(hold, stances)
+        needed, coverage, resolution = self.needed(hold, look)
         plan = self._plan(hold, stances, self.containers.opening(part), needed)
-        needed_value, coverage, resolution = needs[plan.stance]
-        stance = plan.stance
-        LOG.info("open %s: %.3f %s of %.3f shows %.0f%% of its inside from (%.2f, %.2f)", part, needed_value,
-                 "rad" if hold.kind == "door" else "m", hold.joint.upper, 100 * coverage, stance.pose.x, stance.pose.y)
-        yield from self._drive(stance)
-        reached = yield from self._move(hold, plan, resolution, 0.3, 1.0)
-        self._opened_from[part] = stance
-        look_from = PlanarPose(self.base.floor, stance.pose.x, stance.pose.y, stance.pose.yaw)
-        return succeeded(f"opened {part} to {reached:.3f} (needed {needed_value:.3f})",
-                         Opening(part, reached, needed_value, look_from))
+        LOG.info("open %s from (%.2f, %.2f): %.3f %s of %.3f shows %.0f%% of its inside from (%.2f, %.2f)", part,
+                 plan.stance.pose.x, plan.stance.pose.y, needed, "rad" if hold.kind == "door" else "m",
+                 hold.joint.upper, 100 * coverage, look.pose.x, look.pose.y)
+        yield from self._drive(plan.stance, 0.0, 0.2)
+        reached = yield from self._move(hold, plan, resolution, 0.2, 0.9)
+        self._opened_from[part] = plan.stance
+        yield from self._drive(look, 0.9, 1.0)
+        look_from = PlanarPose(self.base.floor, look.pose.x, look.pose.y, look.pose.yaw)
+        return succeeded(f"opened {part} to {reached:.3f} (needed {needed:.3f})",
+                         Opening(part, reached, needed, look_from))
 
     def close(self, part: str) -> Steps:
         start = self.containers.opening(part)
         if abs(start) <= OPEN:
             return succeeded(f"{part} is closed", Opening(part, start, 0.0))
-        _, hold, stances, _ = self._part(part)
+        hold, stances = self._part(part)
         opened_from = self._opened_from.get(part)
-        plan = self._plan(hold, [opened_from] if opened_from is not None else stances, start, lambda stance: 0.0)
-        yield from self._drive(plan.stance)
+        plan = self._plan(hold, ([opened_from] if opened_from is not None else []) + stances, start, 0.0)
+        yield from self._drive(plan.stance, 0.0, 0.3)
         reached = yield from self._move(hold, plan, float(hold.joint.upper) / 2 ** OPENING_STEPS, 0.3, 1.0)
         return succeeded(f"closed {part} ({reached:.3f} from closed)", Opening(part, reached, 0.0))
 
-    def _drive(self, stance: Stance) -> Steps:
+    def _drive(self, stance: Stance, lo: float, hi: float) -> Steps:
         return (yield from self.base.drive(self.base.grid(self.base.level().name),
-                                           (stance.pose.x, stance.pose.y, stance.pose.yaw), 0.0, 0.3))
+                                           (stance.pose.x, stance.pose.y, stance.pose.yaw), lo, hi))
 
     def _move(self, hold: Hold, plan: _Plan, resolution: float, lo: float, hi: float) -> Steps:
         """Grasp the handle, take the part along the plan's path, let go: the value it came to."""
