@@ -20,6 +20,7 @@ from executive.drake.actions import ActionFailure, GeneratorAction, Steps, finis
 from executive.drake.arm_motion import ARM_SEGMENT_TIME, GRIPPER_TIME, TORSO_JOINT, VIA_SEGMENT_TIME, ArmMotion
 from executive.drake.base import Base, BasePose
 from executive.drake.carry import Carry, Held
+from executive.drake.containers import Containers
 from executive.drake.grasp_planner import GraspPlanner
 from executive.drake.object_classes import SIDE, ObjectClass, object_class
 from executive.drake.simulation import Simulation
@@ -38,8 +39,10 @@ SUPPORT_TOLERANCE = 0.05  # m: a point this near a top's height is on it
 
 
 class Arm:
-    def __init__(self, sim: Simulation, semantic_map: SemanticMap, base: Base, drake_models: Path | None = None):
+    def __init__(self, sim: Simulation, semantic_map: SemanticMap, base: Base, containers: Containers,
+                 drake_models: Path | None = None):
         self.sim, self.semantic_map, self.base, self.drake_models = sim, semantic_map, base, drake_models
+        self.containers = containers
         self.motion = ArmMotion(sim)
         self.held: Held | None = None
         self._planner: GraspPlanner | None = None
@@ -59,11 +62,19 @@ class Arm:
     def obstacles_near(self, point: Sequence[float]) -> list[tuple[Pose, Size]]:
         """The map's furniture boxes and the walls its rooms make that come within OBSTACLE_RADIUS of `point`
         (what the robot knows, not what the simulator holds). An arm planned without the walls reaches through
-        one beside a top's end and is stopped there."""
+        one beside a top's end and is stopped there. A piece with a door or drawer the robot left open is its boards
+        and parts where they stand (Containers.boxes), so that the arm may reach in through the opening."""
         level = self.base.level().name
         if level not in self._walls:
             self._walls[level] = level_geometry(self.semantic_map, level).walls
-        return obstacles_near(self.semantic_map, level, point[0], point[1], OBSTACLE_RADIUS, self._walls[level])
+        boxes = obstacles_near(self.semantic_map, level, point[0], point[1], OBSTACLE_RADIUS, self._walls[level])
+        opened = {self.containers.piece_of(part).name: self.containers.piece_of(part)
+                  for part in self.containers.open_parts(level)}
+        for piece in opened.values():  # reaching in through the opening: the piece as it is built, not its box
+            if (piece.pose, piece.size) in boxes:
+                boxes.remove((piece.pose, piece.size))
+                boxes += self.containers.boxes(piece)
+        return boxes
 
     def arms_for(self, target: Sequence[float]) -> tuple[str, ...]:
         """The arm holding something, else both, the one whose shoulder is nearer the target first."""

@@ -13,13 +13,13 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 
 from executive.contract.robot import Surface
 from executive.drake.handles import Hold, hold_of, moved, part_frame
 from executive.drake.view_planning import Window
 from knowledge.furniture_bodies import MovingBody, PieceBodies, piece_bodies
-from knowledge.model import Furniture, Inside
+from knowledge.model import Furniture, Inside, Pose, Size
 from knowledge.opening import _hull as hull  # the sweep's hull rule, for a board's footprint
 from knowledge.opening import motion
 from knowledge.semantic_map import SemanticMap
@@ -43,6 +43,24 @@ def _corners(centre: np.ndarray, size: np.ndarray) -> np.ndarray:
 def _planar(yaw: float) -> np.ndarray:
     c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _piece_frame(piece: Furniture) -> RigidTransform:
+    """The piece's frame in the world (its boards are given in it)."""
+    return RigidTransform(RotationMatrix.MakeZRotation(piece.pose.yaw), [piece.pose.x, piece.pose.y, piece.pose.z])
+
+
+def _box(X: RigidTransform, board, piece: Furniture) -> tuple[Pose, Size]:
+    """A board posed by X as a box in the world (Containers.boxes)."""
+    R = X.rotation().matrix()
+    if abs(R[2, 2] - 1.0) < 1e-9:
+        x, y, z = X.multiply(np.asarray(board.centre, dtype=float))
+        return Pose(float(x), float(y), float(z), math.atan2(R[1, 0], R[0, 0])), Size(*board.size)
+    corners = X.multiply(_corners(np.asarray(board.centre), np.asarray(board.size)).T).T
+    local = (corners - [piece.pose.x, piece.pose.y, 0.0]) @ _planar(piece.pose.yaw)
+    low, high = local.min(axis=0), local.max(axis=0)
+    x, y, z = _planar(piece.pose.yaw) @ ((low + high) / 2) + [piece.pose.x, piece.pose.y, 0.0]
+    return Pose(float(x), float(y), float(z), piece.pose.yaw), Size(*(high - low))
 
 
 def clip(polygon: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarray:
@@ -126,6 +144,20 @@ class Containers:
                 if corners[:, 2].min() - floor_z < base_top:
                     polygons.append(hull(corners[:, :2]))
         return polygons
+
+    def boxes(self, piece: Furniture) -> list[tuple[Pose, Size]]:
+        """The piece as what it is built of, its doors and drawers where they stand, as boxes in the world: what an
+        arm reaching into it keeps clear of (the shelf above, the sides), where the closed box would bar the way. A
+        board a part's joint tilts out of the horizontal is the box round it, turned as the piece."""
+        bodies = self.bodies(piece.name)
+        fixed = [_box(_piece_frame(piece), b, piece) for b in bodies.boards]
+        return fixed + [box for body in bodies.moving for box in self.part_boxes(body.name)]
+
+    def part_boxes(self, part: str) -> list[tuple[Pose, Size]]:
+        """A door's or drawer's boards where it stands, as Containers.boxes gives them."""
+        body, piece = self.moving(part), self.piece_of(part)
+        X = part_frame(body, self.opening(part))
+        return [_box(X, b, piece) for b in body.boards]
 
     def outward(self, part: str) -> np.ndarray:
         """The outward normal (in the plane) of the front the part closes (knowledge.opening's)."""

@@ -148,8 +148,9 @@ class Opener:
         grasp = hold.tool_pose(float(values[0]))
         backed = grasp @ RigidTransform([-planner.settings.pregrasp_offset, 0.0, 0.0])
         piece = self.containers.piece_of(hold.part)
+        held = self.containers.part_boxes(hold.part)  # what the hand holds moves with it
         obstacles = [box for box in self.arm.obstacles_near(grasp.translation())
-                     if not _same_box(box, piece)]
+                     if box != (piece.pose, piece.size) and box not in held]
         poses = [backed, grasp] + [hold.tool_pose(float(q)) for q in values[1:]]
         return planner.follow([self._base_pose(stance)], torso, poses, None, obstacles, arm, ANGLE_TOLERANCE)
 
@@ -158,19 +159,23 @@ class Opener:
         return np.linspace(first, last, steps + 1)
 
     def _plan(self, hold: Hold, stances: list[Stance], first: float, last: float) -> _Plan:
-        """From the first of the reaching `stances` (of STANCES_TRIED) whose arm follows the handle from `first` to
+        """From the first of the reaching `stances` (of STANCES_TRIED; those whose better arm holds nothing first)
+        from which an arm that holds nothing (the stance's better one first) follows the handle from `first` to
         `last`: the motion."""
         low, high = self.arm.planner().torso_range
         short = []
-        for stance in [s for s in stances if s.reaches][:STANCES_TRIED]:
-            arm = "r" if stance.arm == "right" else "l"
+        held = self.arm.holding_arm()
+        values = self._values(hold, first, last)
+        reaching = sorted((s for s in stances if s.reaches), key=lambda s: _letter(s.arm) == held)  # a free arm's first
+        for stance in reaching[:STANCES_TRIED]:
+            better = _letter(stance.arm)
             torso = float(np.clip(stance.torso_lift, low, high))
-            values = self._values(hold, first, last)
-            path = self._path(hold, stance, values, arm, torso)
-            if len(path) == len(values) + 1:
-                return _Plan(stance, arm, torso, last, path)
-            short.append(f"({stance.pose.x:.2f}, {stance.pose.y:.2f}): "
-                         + (f"{values[len(path) - 2]:.3f}" if len(path) >= 2 else "not held"))
+            for arm in [a for a in (better, "l" if better == "r" else "r") if a != held]:
+                path = self._path(hold, stance, values, arm, torso)
+                if len(path) == len(values) + 1:
+                    return _Plan(stance, arm, torso, last, path)
+                short.append(f"({stance.pose.x:.2f}, {stance.pose.y:.2f}) {arm}: "
+                             + (f"{values[len(path) - 2]:.3f}" if len(path) >= 2 else "not held"))
         raise ActionFailure(FailureReason.HANDLE_UNREACHABLE, f"no arm path follows {hold.part}'s handle from "
                                                               f"{first:.3f} to {last:.3f}; it comes from "
                                                               f"{'; '.join(short)}")
@@ -264,6 +269,7 @@ class Opener:
         return frame.CalcPoseInWorld(self.sim.plant_context)
 
 
-def _same_box(box, piece) -> bool:
-    pose, size = box
-    return (pose, size) == (piece.pose, piece.size)
+def _letter(arm: str) -> str:
+    """The Drake model's prefix of knowledge.opening's arm name ("right", "left")."""
+    return arm[0]
+

@@ -71,7 +71,7 @@ class DrakeRobot(Robot):
         Path(output_dir).mkdir(parents=True, exist_ok=True)
         self.containers = Containers(semantic_map)
         self.base = Base(sim, semantic_map, floor, self.containers)
-        self.arm = Arm(sim, semantic_map, self.base, drake_models)
+        self.arm = Arm(sim, semantic_map, self.base, self.containers, drake_models)
         self.rider = ElevatorRider(sim, semantic_map, self.base, PanelPresser(sim, self.arm.holding_arm))
         self.head = Head(sim, self.base, output_dir, self.containers)
         self.opener = Opener(sim, semantic_map, self.base, self.arm, self.head, self.containers)
