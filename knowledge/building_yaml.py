@@ -26,18 +26,21 @@ from knowledge.map_errors import MapError
 from knowledge.model import (
     Elevator,
     Furniture,
+    Joint,
     Level,
     MapContents,
     ObjectInstance,
     PerceptionEvent,
     Person,
     Place,
+    Part,
     Pose,
     Room,
     Size,
 )
 from knowledge.building_geometry import DOOR_CLEARANCE, WALL_THICKNESS, ShaftEntrance, shaft_entrance
-from knowledge.ontology import FURNITURE_ROOTS, ROOM_ROOT
+from knowledge.furniture_bodies import PANEL_THICKNESS
+from knowledge.ontology import CLOSED_CONTAINERS, FURNITURE_ROOTS, ROOM_ROOT
 from knowledge.places import SIDES, floor_problem, generated_places, in_the_way, place_in_front, side_facing
 from knowledge.relations import assign_rooms, box_within, boxes_overlap, point_in_box
 from knowledge.robot_profile import PR2
@@ -52,6 +55,47 @@ DOOR_HEIGHT = 2.1
 
 
 _REQUIRED = object()
+_FIT = 1e-6  # m: a part's outline may touch the front's edge or its neighbour's
+HINGES = ("left", "right", "bottom")  # the edge a door turns about, seen from the front
+
+
+def _front_frame(piece: Furniture, across: float, up: float, out: float) -> tuple[float, float, float]:
+    """A point given on the piece's front (its local +x face, the way its yaw points): `across` from the front's
+    left edge seen from in front of it, `up` from the piece's bottom, `out` from the front face outwards."""
+    c, s = math.cos(piece.pose.yaw), math.sin(piece.pose.yaw)
+    x, y = piece.size.depth / 2 + out, across - piece.size.width / 2  # the viewer's left is the piece's -y
+    return (piece.pose.x + c * x - s * y, piece.pose.y + s * x + c * y, piece.pose.z - piece.size.height / 2 + up)
+
+
+def _turned(piece: Furniture, local: tuple[float, float, float]) -> tuple[float, float, float]:
+    c, s = math.cos(piece.pose.yaw), math.sin(piece.pose.yaw)
+    return (c * local[0] - s * local[1], s * local[0] + c * local[1], local[2])
+
+
+def front_door(piece: Furniture, name: str, outline: tuple[float, float, float, float], hinge: str,
+               opens: float | None) -> Part:
+    """A door closing `outline` (left, right, bottom, top on the front, m), one board thick, its outer face the
+    front's, turning about its `hinge` edge so that a positive angle swings its free edge out (model.Joint)."""
+    left, right, bottom, top = outline
+    centre = _front_frame(piece, (left + right) / 2, (bottom + top) / 2, -PANEL_THICKNESS / 2)
+    if hinge == "bottom":  # an oven's: the free top edge falls out towards the viewer
+        origin, axis = _front_frame(piece, (left + right) / 2, bottom, 0.0), _turned(piece, (0.0, 1.0, 0.0))
+    else:
+        edge = left if hinge == "left" else right
+        origin = _front_frame(piece, edge, (bottom + top) / 2, 0.0)
+        axis = _turned(piece, (0.0, 0.0, -1.0 if hinge == "left" else 1.0))
+    return Part(name, ("Door",), Pose(*centre, piece.pose.yaw), Size(PANEL_THICKNESS, right - left, top - bottom),
+                Joint(f"{name}-joint", "hinged", axis, origin, 0.0, opens))
+
+
+def front_drawer(piece: Furniture, name: str, outline: tuple[float, float, float, float], depth: float,
+                 slides: float | None) -> Part:
+    """A drawer `depth` deep behind `outline` on the front, its front flush with it, sliding out along the front's
+    normal (`slides` m at most; None: knowledge.furniture_bodies' default, its depth)."""
+    left, right, bottom, top = outline
+    centre = _front_frame(piece, (left + right) / 2, (bottom + top) / 2, -depth / 2)
+    return Part(name, ("Drawer",), Pose(*centre, piece.pose.yaw), Size(depth, right - left, top - bottom),
+                Joint(f"{name}-joint", "prismatic", _turned(piece, (1.0, 0.0, 0.0)), centre, 0.0, slides))
 
 
 @dataclass
@@ -63,6 +107,10 @@ class _Reader:
 
     def fail(self, node: Any, message: str) -> MapError:
         return MapError(self.path, message, getattr(node, "line", None))
+
+    def fail_at(self, node: LineMap, key: str, message: str) -> MapError:
+        """An error on the line of `node`'s `key` (the entry's, where the key has none of its own)."""
+        return MapError(self.path, message, getattr(node, "lines", {}).get(key, getattr(node, "line", None)))
 
     def table(self, node: Any, what: str, allowed: Iterable[str]) -> LineMap:
         if not isinstance(node, dict):
@@ -142,6 +190,37 @@ def _side(value: Any) -> str:
     if value not in SIDES:
         raise ValueError(f"expected one of {', '.join(SIDES)}")
     return str(value)
+
+
+def _non_negative(value: Any) -> float:
+    number = _finite(value)
+    if number < 0:
+        raise ValueError("must not be negative")
+    return number
+
+
+def _hinge(value: Any) -> str:
+    if value not in HINGES:
+        raise ValueError(f"expected one of {', '.join(HINGES)}")
+    return str(value)
+
+
+def _opening_angle(value: Any) -> float:
+    """`opens`: degrees a door opens to, in (0, 180]; radians in the model."""
+    degrees = _finite(value)
+    if not 0 < degrees <= 180:
+        raise ValueError("must be more than 0 and at most 180 degrees")
+    return math.radians(degrees)
+
+
+def _heights(value: Any) -> tuple[float, ...]:
+    """`shelves`: heights above the piece's bottom, positive and rising."""
+    if not isinstance(value, list) or not value:
+        raise ValueError("expected a list of heights in m")
+    heights = tuple(_positive(v) for v in value)
+    if any(b <= a for a, b in zip(heights, heights[1:])):
+        raise ValueError("heights must rise from the bottom up")
+    return heights
 
 
 def _text(value: Any) -> str:
@@ -291,7 +370,8 @@ class _Builder:
 
     def furniture(self, node: Any, room: Room, elevation: float) -> Furniture:
         r = self.r
-        node = r.table(node, f"furniture in {room.name}", ("name", "types", "at", "size", "yaw"))
+        node = r.table(node, f"furniture in {room.name}", ("name", "types", "at", "size", "yaw", "doors", "drawers",
+                                                           "shelves"))
         name = self.claim(node, r.get(node, "name", f"furniture in {room.name}", _text))
         what = f"furniture {name}"
         types = r.classes(node, what, FURNITURE_ROOTS, "furniture", (ROOM_ROOT, "Elevator"))
@@ -303,7 +383,63 @@ class _Builder:
                           Size(depth, width, height))
         if not box_within(piece.pose, piece.size, room.pose, room.size):
             raise r.fail(node, f"{what}: does not fit inside room {room.name}")
-        return piece
+        return self.container(node, piece)
+
+    def container(self, node: LineMap, piece: Furniture) -> Furniture:
+        """The piece with the doors, drawers and shelves its entry gives (CONTAINER_KEYS in the schema header)."""
+        r = self.r
+        what = f"furniture {piece.name}"
+        doors, drawers = r.items(node, "doors", what), r.items(node, "drawers", what)
+        try:
+            shelves = _heights(node["shelves"]) if node.get("shelves") is not None else ()
+        except (TypeError, ValueError) as error:
+            raise r.fail_at(node, "shelves", f"{what}: bad 'shelves' {node['shelves']!r} ({error})") from None
+        if not (doors or drawers or shelves):
+            return piece
+        if not any(r.hierarchy.any_is_a(piece.types, root) for root in CLOSED_CONTAINERS):
+            raise r.fail(node, f"{what}: doors, drawers and shelves need a container class (one below "
+                               f"{' or '.join(CLOSED_CONTAINERS)}), not {', '.join(piece.types)}")
+        if shelves and shelves[-1] >= piece.size.height:
+            raise r.fail_at(node, "shelves", f"{what}: shelf at {shelves[-1]:g} m is not below the piece's top "
+                               f"({piece.size.height:g} m)")
+        parts: list[Part] = []
+        taken: list[tuple[str, tuple[float, float, float, float], int | None]] = []
+        for kind, items in (("door", doors), ("drawer", drawers)):
+            for number, item in enumerate(items, start=1):
+                keys = ("name", "left", "width", "bottom", "height") + (("hinge", "opens") if kind == "door" else
+                                                                        ("depth", "slides"))
+                item = r.table(item, f"{what} {kind} {number}", keys)
+                part_what = f"{what} {kind} {number}"
+                left = r.get(item, "left", part_what, _non_negative, 0.0)
+                bottom = r.get(item, "bottom", part_what, _non_negative, 0.0)
+                width = r.get(item, "width", part_what, _positive, piece.size.width - left)
+                height = r.get(item, "height", part_what, _positive, piece.size.height - bottom)
+                outline = (left, left + width, bottom, bottom + height)
+                if width <= 0 or height <= 0 or outline[1] > piece.size.width + _FIT or \
+                        outline[3] > piece.size.height + _FIT:
+                    raise r.fail(item, f"{part_what}: {width:g} x {height:g} m at {left:g} m from the left and "
+                                       f"{bottom:g} m up does not fit the front ({piece.size.width:g} x "
+                                       f"{piece.size.height:g} m)")
+                for other, other_outline, line in taken:
+                    if min(outline[1], other_outline[1]) - max(outline[0], other_outline[0]) > _FIT and \
+                            min(outline[3], other_outline[3]) - max(outline[2], other_outline[2]) > _FIT:
+                        raise r.fail(item, f"{part_what}: overlaps {other} (line {line}) on the front")
+                part_name = self.claim(item, r.get(item, "name", part_what, _text, f"{piece.name}-{kind}-{number}"))
+                taken.append((part_name, outline, getattr(item, "line", None)))
+                if kind == "door":
+                    hinge = r.get(item, "hinge", part_what, _hinge)
+                    opens = r.get(item, "opens", part_what, _opening_angle, None)
+                    parts.append(front_door(piece, part_name, outline, hinge, opens))
+                else:
+                    depth = r.get(item, "depth", part_what, _positive, piece.size.depth - PANEL_THICKNESS)
+                    if depth > piece.size.depth + _FIT:
+                        raise r.fail(item, f"{part_what}: depth {depth:g} m is more than the piece's "
+                                           f"{piece.size.depth:g} m")
+                    slides = r.get(item, "slides", part_what, _positive, None)
+                    if slides is not None and slides > depth + _FIT:
+                        raise r.fail(item, f"{part_what}: slides {slides:g} m, more than its depth {depth:g} m")
+                    parts.append(front_drawer(piece, part_name, outline, depth, slides))
+        return dataclasses.replace(piece, parts=tuple(parts), shelves=shelves)
 
     def place(self, node: Any, room: Room, elevation: float, furniture: list[Furniture]) -> Place:
         r = self.r

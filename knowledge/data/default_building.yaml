@@ -29,6 +29,17 @@
 #                        with a warning naming it; the rooms behind it are out of the robot's reach.
 #       furniture?:     list of {name, types, at: [dx, dy] from the room centre, size: [d, w, h],
 #                        yaw?: degrees (0)}; stands on the floor, inside the room, out of doorways
+#                       A container (a class below Box-Container or Drawer) may also have, on its front (the
+#                        face its yaw points to, across its depth; left and right as seen from in front):
+#         doors?:       list of {hinge: left|right|bottom, left?: m from the front's left edge (0),
+#                        width?: m (to the right edge), bottom?: m above the piece's bottom (0), height?: m
+#                        (to the top), opens?: degrees it may open to (a right angle), name?: default
+#                        "<piece>-door-<n>"}: a board-thick door on a hinge along that edge
+#         drawers?:     list of {depth?: m (the piece's depth less a board), left?, width?, bottom?, height?
+#                        as for doors, slides?: m it may slide out (its depth), name?: "<piece>-drawer-<n>"}
+#         shelves?:     heights in m above the piece's bottom of the shelf boards' top faces, rising
+#                        Parts must fit the front without overlapping; each door's and drawer's inside is a
+#                        location searched after opening it (knowledge/insides.py)
 #       places?:        list of either
 #                         {in_front_of: furniture in this room, side: north|south|east|west,
 #                          offset?: along that side (0), name?: default "<furniture>-<side>"}
