@@ -3,20 +3,24 @@
 The room-type model (P(ρ|x), commonsense and experience combined, knowledge/location_model.py) says how
 likely a room of each type is; it cannot say that in *this* building cups are in Anna's office and never
 in the lab. This model takes it as the prior of a hierarchical Dirichlet-multinomial (a Dirichlet tree)
-over the building's search sites — its places, and the centre of every room that has none:
+over the building's search sites — its places, the insides of its containers that have a place to open them
+from (knowledge.insides), and the centre of every room that has no place:
 
     room shares   θ ~ Dirichlet(κ·m),   m_r = the room's type probability, normalised over the rooms
-    site shares   φ_r ~ Dirichlet(β, ..., β)   over the room's |r| sites
+    site shares   φ_r ~ Dirichlet(β·|r|·f_r)   over the room's |r| sites, f_r their furniture-level shares
 
-and each sighting of an object of the class at site s of room r is one draw (r, s). The belief the
-planners use is the posterior mean, in closed form:
+and each sighting of an object of the class at site s of room r is one draw (r, s). A site's furniture-level
+share f_rs is its kind's P(κ|x) (the location model's furniture level: the kind of the piece a place faces, or
+of the container or drawer an inside is in), normalised over the room's sites; where the furniture level says
+nothing of the class it is 1/|r|, the even split. The belief the planners use is the posterior mean, in closed
+form:
 
-    P(s) = (κ·m_r + n_r) / (κ + N) · (β + n_s) / (β·|r| + Σ_{s' in r} n_s')
+    P(s) = (κ·m_r + n_r) / (κ + N) · (β·|r|·f_rs + n_s) / (β·|r| + Σ_{s' in r} n_s')
 
 κ (`room_prior`) is the room-type model's weight in missions: after κ sightings of the class the
-building's own counts and the type model weigh the same; β (`site_prior`) the even split's weight in
-sightings per site. With no sightings the belief is exactly the room-type model's (each room's
-probability split evenly over its sites), so rankings without experience are unchanged.
+building's own counts and the type model weigh the same; β (`site_prior`) the furniture-level split's weight
+in sightings per site. With no sightings the belief is exactly the two levels' (each room's probability split
+over its sites by their furniture-level shares).
 
 A search that looked and missed: if the mission saw an object of the class somewhere, its location is
 known and the misses say nothing more about the building's distribution (each mission's object is a
@@ -33,7 +37,9 @@ to whom a room of belief 0 is worth nothing, would leave it for last in any orde
 
 The ranking's per-room probability is the type probability re-weighted by the learned room share
 (θ_r / m_r), which is θ_r times the type probabilities' total; a site's, its room's re-weighted by its
-learned share of the room (|r|·φ_rs). Both equal P(ρ|x) without experience (the paper's Table I).
+learned share of the room against its prior share (φ_rs / f_rs). Both equal P(ρ|x) without experience (the
+paper's Table I, and the EU ranking of places the paper's strategies use): the furniture level enters the
+belief, which the `optimal` planner plans with.
 """
 from __future__ import annotations
 
@@ -43,7 +49,8 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from knowledge.model import Furniture, Room
+from knowledge.model import Furniture, Inside, Room
+from knowledge.ontology import CLOSED_CONTAINERS
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import SemanticMap
 
@@ -116,8 +123,10 @@ class RoomEvidence:
 
 @dataclass(frozen=True)
 class SearchSites:
-    """The sites a map is searched from: its places, and the centre of every room without one (named after
-    the room: the paper ranks rooms, and eng2 has places in 2 of its 77 rooms)."""
+    """The sites a map is searched from: its places, the insides of its containers that have a place to open them
+    from (named after the inside, at that place), and the centre of every room without a place (named after the
+    room: the paper ranks rooms, and eng2 has places in 2 of its 77 rooms). `kinds`: the types the furniture level
+    knows a site by (`site_kinds`)."""
 
     names: tuple[str, ...]
     rooms: tuple[str | None, ...]
@@ -127,6 +136,7 @@ class SearchSites:
     group: np.ndarray  # (n,) the site's room index; a site in no room is a group of its own (index >= rooms)
     group_size: np.ndarray  # (groups,) sites per group
     room_count: int
+    kinds: tuple[tuple[str, ...], ...]  # (n,) per site; () where it has no kind
     index: Mapping[str, int] = field(repr=False)
 
     @property
@@ -134,11 +144,29 @@ class SearchSites:
         return len(self.names)
 
 
+def site_kinds(semantic_map: SemanticMap, site: str) -> tuple[str, ...]:
+    """The types of what a search from `site` looks in or on, as the furniture level knows it: for an inside, its
+    drawer's (a drawer of a cupboard is a Drawer) or its container's; for a place, the piece it faces, unless that
+    is a closed container (knowledge.ontology.CLOSED_CONTAINERS: its tuples are about its inside, and the place
+    looks at its top); nothing for a place facing nothing or a room's centre."""
+    entity = semantic_map.entity(site)
+    hierarchy = semantic_map.hierarchy
+    if isinstance(entity, Inside):
+        container = semantic_map.entity(entity.container)
+        part = next((p for p in getattr(container, "parts", ()) if p.name == entity.part), None)
+        return part.types if part is not None and entity.kind == "drawer" else container.types
+    holder = getattr(entity, "in_front_of", None)
+    if holder is None or not isinstance(piece := semantic_map.entity(holder), Furniture):
+        return ()
+    return () if any(hierarchy.any_is_a(piece.types, root) for root in CLOSED_CONTAINERS) else piece.types
+
+
 def search_sites(semantic_map: SemanticMap) -> SearchSites:
     rooms = semantic_map.rooms
     room_position = {room.name: i for i, room in enumerate(rooms)}
     with_places = {place.room for place in semantic_map.places}
     stands = [(p.name, p.room, p.level, p.pose.xy()) for p in semantic_map.places]
+    stands += [(i.name, i.room, i.level, i.places[0].pose.xy()) for i in semantic_map.insides if i.places]
     stands += [(r.name, r.name, r.level, r.pose.xy()) for r in rooms if r.name not in with_places]
     room_index = np.array([room_position.get(room, -1) if room else -1 for _, room, _, _ in stands], dtype=int)
     group = room_index.copy()
@@ -148,6 +176,7 @@ def search_sites(semantic_map: SemanticMap) -> SearchSites:
                        tuple(level for _, _, level, _ in stands),
                        np.array([xy for _, _, _, xy in stands], dtype=float).reshape(-1, 2), group,
                        np.bincount(group, minlength=len(rooms) + len(outside)), len(rooms),
+                       tuple(site_kinds(semantic_map, name) for name, _, _, _ in stands),
                        {name: i for i, (name, _, _, _) in enumerate(stands)})
 
 
@@ -161,10 +190,38 @@ class SiteBeliefs:
     evidence: float  # missions' worth of evidence behind it (sightings plus missions that saw nothing)
 
 
-def _split_evenly(sites: SearchSites, room_weight: np.ndarray) -> np.ndarray:
-    """Each room's weight split evenly over its sites, normalised; uniform if no room has any."""
+@dataclass(frozen=True)
+class SiteSplit:
+    """How a room's share is split over its sites: site s gets 1/divisor_s of it a priori (|r| for an even split,
+    1/f_s for a furniture-level share f_s), and β·fraction_s of the β·|r| pseudo-sightings (1, or |r|·f_s). A group
+    whose sites the furniture level weighs alike keeps the even split's own arithmetic, so that beliefs without
+    furniture knowledge are the very numbers they were before it."""
+
+    divisor: np.ndarray  # (sites,)
+    fraction: np.ndarray  # (sites,)
+
+
+def site_split(sites: SearchSites, site_weight: np.ndarray | None) -> SiteSplit:
+    """The split by each site's furniture-level weight (None: every room evenly)."""
+    size = sites.group_size[sites.group].astype(float)
+    if site_weight is None:
+        return SiteSplit(size, np.ones(sites.size))
+    weight = np.asarray(site_weight, dtype=float)
+    groups = len(sites.group_size)
+    high, low = np.full(groups, -np.inf), np.full(groups, np.inf)
+    np.maximum.at(high, sites.group, weight)
+    np.minimum.at(low, sites.group, weight)
+    even = (high == low)[sites.group]
+    totals = np.bincount(sites.group, weight, minlength=groups)[sites.group]
+    share = np.divide(weight, totals, out=np.zeros(sites.size), where=totals > 0)
+    even |= totals <= 0
+    return SiteSplit(np.where(even, size, 1.0 / np.where(even, 1.0, share)), np.where(even, 1.0, size * share))
+
+
+def _split(sites: SearchSites, room_weight: np.ndarray, split: SiteSplit) -> np.ndarray:
+    """Each room's weight split over its sites (`split`), normalised; uniform if no room has any."""
     per_site = np.where(sites.room_index >= 0, room_weight[np.maximum(sites.room_index, 0)], 0.0)
-    share = per_site / sites.group_size[sites.group]
+    share = per_site / split.divisor
     total = share.sum()
     return share / total if total > 0 else np.full(sites.size, 1.0 / sites.size)
 
@@ -194,29 +251,32 @@ def _miss_factors(sites: SearchSites, evidence: RoomEvidence) -> np.ndarray:
     return factors
 
 
-def _posterior(sites: SearchSites, prior_share: np.ndarray, at_site: np.ndarray, room_only: np.ndarray,
-               parameters: LearningParameters) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _posterior(sites: SearchSites, prior_share: np.ndarray, split: SiteSplit, at_site: np.ndarray,
+               room_only: np.ndarray, parameters: LearningParameters) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(belief per site, room share per group, site share within its group) of the Dirichlet tree's mean."""
     kappa, beta = parameters.room_prior, parameters.site_prior
     group_counts = np.bincount(sites.group, at_site, minlength=len(prior_share)) + room_only
     placed = np.bincount(sites.group, at_site, minlength=len(prior_share))
     room_share = (kappa * prior_share + group_counts) / (kappa + group_counts.sum())
-    site_share = (beta + at_site) / (beta * sites.group_size[sites.group] + placed[sites.group])
+    site_share = (beta * split.fraction + at_site) / (beta * sites.group_size[sites.group] + placed[sites.group])
     return room_share[sites.group] * site_share, room_share, site_share
 
 
 def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEvidence,
-                    parameters: LearningParameters, learning_prior: np.ndarray | None = None) -> SiteBeliefs:
+                    parameters: LearningParameters, learning_prior: np.ndarray | None = None,
+                    site_weight: np.ndarray | None = None) -> SiteBeliefs:
     """The posterior beliefs over `sites` given each room's type probability `room_prior` and the evidence.
 
     `learning_prior` (default `room_prior`) is the room prior once there is evidence: the room-type model's
     probabilities with rooms of no type it knows given the Lidstone probability of a type without tuples
-    (LocationModel.unknown_type_probability) instead of 0, so that such rooms can be learned."""
+    (LocationModel.unknown_type_probability) instead of 0, so that such rooms can be learned. `site_weight`:
+    each site's furniture-level weight, P(κ|x) of its kind (None: the furniture level says nothing, even split)."""
     room_prior = np.asarray(room_prior, dtype=float)
     groups = len(sites.group_size)
     site_prior = np.where(sites.room_index >= 0, room_prior[np.maximum(sites.room_index, 0)], 0.0)
+    split = site_split(sites, site_weight)
     if evidence.empty:
-        return _frozen(SiteBeliefs(_split_evenly(sites, room_prior), site_prior, room_prior.copy(), 0.0))
+        return _frozen(SiteBeliefs(_split(sites, room_prior, split), site_prior, room_prior.copy(), 0.0))
     group_prior = np.zeros(groups)
     group_prior[:sites.room_count] = room_prior if learning_prior is None else learning_prior
     total = group_prior.sum()
@@ -226,7 +286,7 @@ def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEv
     factors = _miss_factors(sites, evidence)
     imputed = np.zeros(sites.size)  # the sightings the missions that saw nothing stand for, shared by EM
     for _ in range(EM_ROUNDS if len(factors) else 0):
-        belief, _, _ = _posterior(sites, prior_share, at_site + imputed, room_only, parameters)
+        belief, _, _ = _posterior(sites, prior_share, split, at_site + imputed, room_only, parameters)
         weights = factors * belief[np.newaxis, :]
         totals = weights.sum(axis=1, keepdims=True)
         updated = (weights / np.where(totals > 0, totals, 1.0)).sum(axis=0)
@@ -234,9 +294,10 @@ def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEv
         imputed = updated
         if converged:
             break
-    belief, room_share, site_share = _posterior(sites, prior_share, at_site + imputed, room_only, parameters)
+    belief, room_share, site_share = _posterior(sites, prior_share, split, at_site + imputed, room_only,
+                                                parameters)
     room_probability = room_share[:sites.room_count] * scale
-    site_probability = room_share[sites.group] * scale * sites.group_size[sites.group] * site_share
+    site_probability = room_share[sites.group] * scale * split.divisor * site_share
     evidence_total = float(at_site.sum() + room_only.sum() + len(factors))
     return _frozen(SiteBeliefs(belief, site_probability, room_probability, evidence_total))
 
@@ -250,11 +311,14 @@ def _frozen(beliefs: SiteBeliefs) -> SiteBeliefs:
 # --- how reliable a view was ------------------------------------------------------------------------------
 def searched_surface(semantic_map: SemanticMap, site: str) -> tuple[float, float, float, float, float]:
     """(x, y, depth, width, yaw) of what a search from `site` covers: the top of the furniture the place
-    faces; for a place facing nothing, or a room's centre, the room's floor (a point if in no room)."""
+    faces; for an inside, its box; for a place facing nothing, or a room's centre, the room's floor (a point if in
+    no room)."""
     entity = semantic_map.entity(site)
     holder = getattr(entity, "in_front_of", None)
-    if holder is not None and isinstance(furniture := semantic_map.entity(holder), Furniture):
-        box: Furniture | Room = furniture
+    if isinstance(entity, Inside):
+        box: Furniture | Room | Inside = entity
+    elif holder is not None and isinstance(furniture := semantic_map.entity(holder), Furniture):
+        box = furniture
     elif isinstance(entity, Room):
         box = entity
     elif getattr(entity, "room", None) is not None:

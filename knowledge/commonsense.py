@@ -1,10 +1,24 @@
-"""Commonsense knowledge about object locations: (object class, room type) tuples and the Lidstone model.
+"""Commonsense knowledge about object locations: (object class, location) tuples and the Lidstone model.
 
 Pcs(x|ρ) = (C(x, ρ) + λ) / (C(ρ) + λ·n) (Kunze et al. 2012, eq. 1), with C counting tuples, n the number
 of object classes and λ = 0.5 (Jeffrey-Perks) by default. Tuples come from KnowRob's export of the OMICS
 `locations` table (RDF, in either the 2011 ias.cs.tum.edu or the 2014 knowrob.org namespace; both are
 read as the bare concept names, which the two releases share) or from a CSV with the header
-`object_class,room_type[,count]`, like the project's own table in knowledge/data/commonsense_locations.csv.
+`object_class,location[,count]` (or, as before, `object_class,room_type[,count]`), like the project's own
+table in knowledge/data/commonsense_locations.csv.
+
+A tuple's location is a room type or a kind of furniture or container (`split_levels`, by the ontology): a
+known class below the furniture roots (a Cupboard, a Refrigerator, a Table-PieceOfFurniture) is furniture, any
+other a room type, as every location was before. The two levels are two models: room tuples make P(x|ρ)
+(the paper's, Table I), furniture tuples P(x|κ) (knowledge.location_model's furniture level); a tuple of one
+level says nothing about the other (a cup in a Kitchen says nothing of which piece in it, a cup in a Cupboard
+nothing of which room). KnowRob's OMICS exports (2011: 448 tuples, 2014: 460) name room types alone as
+locations (Kitchen, OfficeRoom, Hallway, RestaurantSpace, Classroom, LockerRoom, ConferenceRoom,
+AuditoriumRoom, Laboratory; 2014 also HospitalRoom): the furniture they name (Refrigerator, Sink,
+CookingRange, FileCabinet-PieceOfFurniture, Table-PieceOfFurniture, Cupboard, Dishwasher) is there only as
+something found in a room, so they are all room tuples. A file without furniture tuples (those exports, the
+project's room table) takes the furniture level from the project's own furniture table,
+knowledge/data/commonsense_furniture.csv (`load_levels`); one with furniture tuples of its own, those alone.
 """
 from __future__ import annotations
 
@@ -20,10 +34,13 @@ from xml.parsers import expat
 import numpy as np
 
 from knowledge.input_text import NotUtf8Error, read_utf8
+from knowledge.ontology import FURNITURE_ROOTS, ROOM_ROOT
+from knowledge.semantic_map import TypeHierarchy
 
 log = logging.getLogger(__name__)
 
 DEFAULT_TABLE = Path(__file__).resolve().parent / "data" / "commonsense_locations.csv"
+DEFAULT_FURNITURE_TABLE = Path(__file__).resolve().parent / "data" / "commonsense_furniture.csv"
 DEFAULT_LAMBDA = 0.5
 
 _RDF = "http://www.w3.org/1999/02/22-rdf-syntax-ns#"
@@ -42,10 +59,43 @@ class CommonsenseFormatError(ValueError):
 
 @dataclass(frozen=True)
 class LocationTuple:
-    """One observation that objects of `object_class` are found in rooms of `room_type`."""
+    """One observation that objects of `object_class` are found in rooms of `room_type`, or in or on pieces of
+    that kind of furniture (`split_levels`)."""
 
     object_class: str
     room_type: str
+
+
+def is_furniture_kind(location: str, hierarchy: TypeHierarchy) -> bool:
+    """Whether a tuple's location is a kind of furniture or container (the module docstring), not a room type."""
+    return hierarchy.knows(location) and not hierarchy.is_a(location, ROOM_ROOT) and \
+        any(hierarchy.is_a(location, root) for root in FURNITURE_ROOTS)
+
+
+def split_levels(tuples: Iterable[LocationTuple],
+                 hierarchy: TypeHierarchy) -> tuple[list[LocationTuple], list[LocationTuple]]:
+    """(room tuples, furniture tuples): the two levels of a tuple file (the module docstring)."""
+    rooms: list[LocationTuple] = []
+    furniture: list[LocationTuple] = []
+    for item in tuples:
+        (furniture if is_furniture_kind(item.room_type, hierarchy) else rooms).append(item)
+    return rooms, furniture
+
+
+def load_levels(path: Path | str | None,
+                hierarchy: TypeHierarchy) -> tuple[list[LocationTuple], list[LocationTuple]]:
+    """(room tuples, furniture tuples) of a tuple file (None: the project's room table); a file with no furniture
+    tuples takes the project's furniture table's (the module docstring)."""
+    rooms, furniture = split_levels(load_tuples(path), hierarchy)
+    if not rooms:
+        raise CommonsenseFormatError(Path(path) if path is not None else DEFAULT_TABLE,
+                                     "no (object, room type) tuples found: every location is a kind of furniture")
+    if not furniture:
+        own_rooms, furniture = split_levels(load_tuples(DEFAULT_FURNITURE_TABLE), hierarchy)
+        if own_rooms:
+            raise CommonsenseFormatError(DEFAULT_FURNITURE_TABLE, f"'{own_rooms[0].room_type}' is not a kind of "
+                                                                  "furniture or container the ontology knows")
+    return rooms, furniture
 
 
 def load_tuples(path: Path | str | None = None) -> list[LocationTuple]:
@@ -109,7 +159,8 @@ def _read_rdf(path: Path) -> list[LocationTuple]:
 
 
 def _read_csv(path: Path) -> list[LocationTuple]:
-    """Rows after the header `object_class,room_type[,count]`; blank lines and `#` comments are skipped."""
+    """Rows after the header `object_class,location[,count]` (`room_type` for `location` as before); blank lines and
+    `#` comments are skipped."""
     tuples: list[LocationTuple] = []
     header: list[str] | None = None
     try:
@@ -121,8 +172,9 @@ def _read_csv(path: Path) -> list[LocationTuple]:
             continue
         fields = [value.strip() for value in next(csv.reader([line]))]
         if header is None:
-            if fields not in (["object_class", "room_type"], ["object_class", "room_type", "count"]):
-                raise CommonsenseFormatError(path, f"header must be 'object_class,room_type[,count]', "
+            if fields[:2] not in (["object_class", "room_type"], ["object_class", "location"]) or \
+                    fields[2:] not in ([], ["count"]):
+                raise CommonsenseFormatError(path, f"header must be 'object_class,location[,count]', "
                                                    f"got '{line.strip()}'", number)
             header = fields
             continue

@@ -589,8 +589,7 @@ def learning_curve(evaluator: Evaluator, truth: np.ndarray, missions: int, seed:
     steps: Iterable[int] = range(first, first + missions + 1)
     for trial in progress(steps) if progress else steps:
         weight = experience_weight(kb.experience.observation_count(), half_weight)
-        model = LocationModel(sources, {"commonsense": 1.0 - weight, "experience": weight},
-                              kb.location_model.prior, kb.map.hierarchy)
+        model = kb.location_model.reweighted({"commonsense": 1.0 - weight, "experience": weight})
         problem = evaluator.with_model(model)
         place = int(draw_places(truth, trial, 1, seed)[0])
         routes = {name: plan(name, problem) for name in strategies}

@@ -1,17 +1,21 @@
 """The robot's own experience in an embedded SQLite file: what it saw where, and where it looked in vain.
 
-Two levels, written together:
+Three levels, written together:
 - Pexp(x|ρ), tuple counts of the same Lidstone form as the commonsense model (the paper's second model):
   the store starts from the commonsense tuples, and every sighting adds one per room type of its room;
+- Pexp(x|κ), the furniture level's counts (knowledge.location_model), the same way: the store starts from the
+  commonsense furniture tuples, and every sighting adds one per kind of furniture of the piece it was seen on
+  or in (none for a sighting at a place facing nothing, or a room's centre);
 - this building's record: per mission (a label, the map) the sites where an object of a class was seen
   and the sites searched without seeing one, with the distance and the detector's reliability there
   (knowledge/building_model.py learns room and place shares from them).
 
 Every outcome is one committed transaction in WAL mode, so a process killed at any instant leaves a
 consistent file holding every outcome that had returned. A store written by an older version of the
-project (schema 1: `counts` and `observations` only) is migrated when opened for writing, in one
-transaction; opened read-only it is read as it is (it holds no sightings). A store of a newer schema
-than this program's is refused.
+project (schema 1: `counts` and `observations` only; schema 2: no furniture counts) is migrated when opened for
+writing, in one transaction, the furniture counts seeded from the commonsense furniture tuples; opened read-only
+it is read as it is (schema 1 holds no sightings, neither holds furniture counts: the furniture level then has
+the commonsense source alone). A store of a newer schema than this program's is refused.
 """
 from __future__ import annotations
 
@@ -29,7 +33,7 @@ from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple
 
 log = logging.getLogger(__name__)
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 _TABLES = (
     """CREATE TABLE IF NOT EXISTS counts (
         object_class TEXT NOT NULL,
@@ -66,6 +70,13 @@ _BUILDING_TABLES = (  # schema 2
     "CREATE INDEX IF NOT EXISTS sightings_by_class ON sightings (object_class, mission)",
     "CREATE INDEX IF NOT EXISTS misses_by_class ON misses (object_class, mission)",
 )
+_FURNITURE_TABLES = (  # schema 3
+    """CREATE TABLE IF NOT EXISTS furniture_counts (
+        object_class TEXT NOT NULL,
+        furniture_type TEXT NOT NULL,
+        count INTEGER NOT NULL CHECK (count > 0),
+        PRIMARY KEY (object_class, furniture_type))""",
+)
 
 
 class ExperienceStoreError(RuntimeError):
@@ -76,13 +87,17 @@ class ExperienceStore:
     """Room-type tuple counts and this building's sightings and misses, persisted transactionally."""
 
     def __init__(self, path: Path | str, initial_tuples: Iterable[LocationTuple] = (),
-                 lam: float = DEFAULT_LAMBDA, read_only: bool = False):
+                 lam: float = DEFAULT_LAMBDA, read_only: bool = False,
+                 initial_furniture: Iterable[LocationTuple] = ()):
         """Open (or create and seed) the store; `read_only` opens an existing file without writing to it,
-        and a file that does not exist yet as the seed alone, in memory (what a new store would hold)."""
+        and a file that does not exist yet as the seed alone, in memory (what a new store would hold).
+        `initial_furniture`: the furniture tuples a new store's (or a migrated one's) furniture counts start from."""
         self.path = Path(path)
         self.lam = lam
         self._revision = 0
         self._model: LidstoneModel | None = None
+        self._furniture_model: LidstoneModel | None = None
+        furniture = list(initial_furniture)
         try:
             if read_only and self.path.exists():
                 self._connection = self._open_read_only()
@@ -90,8 +105,9 @@ class ExperienceStore:
             else:
                 target = ":memory:" if read_only else self.path
                 self._connection = sqlite3.connect(target, isolation_level=None)  # explicit transactions
-                self._create_or_migrate(initial_tuples)
+                self._create_or_migrate(initial_tuples, furniture)
             self._has_building = self._table_exists("missions")
+            self._has_furniture = self._table_exists("furniture_counts")
         except sqlite3.DatabaseError as error:
             self._close_quietly()
             raise ExperienceStoreError(f"{self.path}: not a usable experience store ({error})") from None
@@ -129,10 +145,10 @@ class ExperienceStore:
             raise ExperienceStoreError(f"{self.path}: experience store of schema {version}, newer than this "
                                        f"program's {SCHEMA_VERSION}; open it with a newer objsearch or use another file")
 
-    def _create_or_migrate(self, tuples: Iterable[LocationTuple]) -> None:
-        """A new file gets every table and the commonsense seed, an older store the new tables; each in one
-        transaction, so a process killed meanwhile leaves the file as it was. A file this program cannot use
-        is refused before anything is written to it."""
+    def _create_or_migrate(self, tuples: Iterable[LocationTuple], furniture: Iterable[LocationTuple]) -> None:
+        """A new file gets every table and the commonsense seed, an older store the new tables (and the furniture
+        seed); each in one transaction, so a process killed meanwhile leaves the file as it was. A file this program
+        cannot use is refused before anything is written to it."""
         tables = {row[0] for row in self._connection.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
         if tables and "meta" not in tables:
             raise ExperienceStoreError(f"{self.path}: an SQLite file, but not an experience store "
@@ -143,11 +159,14 @@ class ExperienceStore:
         if version == SCHEMA_VERSION:
             return
         counts = Counter((t.object_class, t.room_type) for t in tuples) if version == 0 else Counter()
+        kinds = Counter((t.object_class, t.room_type) for t in furniture)
         with self._transaction():
-            for statement in (*_TABLES, *_BUILDING_TABLES):
+            for statement in (*_TABLES, *_BUILDING_TABLES, *_FURNITURE_TABLES):
                 self._connection.execute(statement)
             self._connection.executemany("INSERT INTO counts VALUES (?, ?, ?)",
                                          [(x, rho, c) for (x, rho), c in counts.items()])
+            self._connection.executemany("INSERT INTO furniture_counts VALUES (?, ?, ?)",
+                                         [(x, kind, c) for (x, kind), c in kinds.items()])
             self._connection.execute("INSERT OR IGNORE INTO meta VALUES ('initialised', ?)", (str(time.time()),))
             self._connection.execute("INSERT OR REPLACE INTO meta VALUES ('schema', ?)", (str(SCHEMA_VERSION),))
         if version == 0:
@@ -167,17 +186,20 @@ class ExperienceStore:
         self._connection.execute("COMMIT")
 
     def record_outcome(self, map_name: str, mission: str, object_class: str,
-                       sightings: Sequence[tuple[Sighting, Sequence[str]]], misses: Sequence[Miss] = (),
-                       at_time: float | None = None) -> None:
-        """Add one search outcome: each sighting with the room types it adds a Pexp tuple for, and the misses,
-        under `mission` (a label; created on its first outcome) in map `map_name`. Returns only once the
-        whole outcome is committed."""
+                       sightings: Sequence[tuple[Sighting, Sequence[str]] | tuple[Sighting, Sequence[str], Sequence[str]]],
+                       misses: Sequence[Miss] = (), at_time: float | None = None) -> None:
+        """Add one search outcome: each sighting with the room types it adds a Pexp tuple for (and, as a third item,
+        the kinds of furniture it adds a furniture tuple for), and the misses, under `mission` (a label; created on
+        its first outcome) in map `map_name`. Returns only once the whole outcome is committed."""
         now = time.time() if at_time is None else at_time
         with self._transaction():
             execute = self._connection.execute
             execute("INSERT OR IGNORE INTO missions (label, map, time) VALUES (?, ?, ?)", (mission, map_name, now))
             (mission_id,) = execute("SELECT id FROM missions WHERE label = ?", (mission,)).fetchone()
-            for sighting, room_types in sightings:
+            for sighting, room_types, *furniture in sightings:
+                for kind in (furniture[0] if furniture else ()):
+                    execute("INSERT INTO furniture_counts VALUES (?, ?, 1) ON CONFLICT (object_class, furniture_type) "
+                            "DO UPDATE SET count = count + 1", (object_class, kind))
                 for rho in room_types:
                     execute("INSERT INTO counts VALUES (?, ?, 1) "
                             "ON CONFLICT (object_class, room_type) DO UPDATE SET count = count + 1", (object_class, rho))
@@ -190,6 +212,7 @@ class ExperienceStore:
                 [(mission_id, object_class, miss.room, miss.site, miss.distance, miss.reliability) for miss in misses])
         self._revision += 1
         self._model = None
+        self._furniture_model = None
 
     def room_evidence(self, map_name: str, object_class: str) -> RoomEvidence:
         """The sightings of `object_class` in map `map_name`, and the misses of its missions that never saw one."""
@@ -233,6 +256,24 @@ class ExperienceStore:
             self._model = LidstoneModel(self.counts(), self.lam)
         return self._model
 
+    def furniture_counts(self) -> dict[tuple[str, str], int]:
+        if not self._has_furniture:
+            return {}
+        rows = self._connection.execute("SELECT object_class, furniture_type, count FROM furniture_counts")
+        return {(x, kind): c for x, kind, c in rows}
+
+    def furniture_lidstone(self) -> LidstoneModel:
+        """The furniture counts as a Lidstone model Pexp(x|κ) (rebuilt only after an update)."""
+        if self._furniture_model is None:
+            self._furniture_model = LidstoneModel(self.furniture_counts(), self.lam)
+        return self._furniture_model
+
+    @property
+    def furniture(self) -> "FurnitureCounts | None":
+        """The furniture level's source (knowledge.location_model), None for a store that holds no furniture counts
+        (an older one opened read-only, or one whose seed had none)."""
+        return FurnitureCounts(self) if self.furniture_counts() else None
+
     def close(self) -> None:
         self._connection.close()
 
@@ -242,6 +283,20 @@ class ExperienceStore:
     def __exit__(self, kind: type[BaseException] | None, value: BaseException | None,
                  traceback: TracebackType | None) -> None:
         self.close()
+
+
+class FurnitureCounts:
+    """The store's furniture counts as a source of the location model's furniture level."""
+
+    def __init__(self, store: ExperienceStore):
+        self._store = store
+
+    @property
+    def revision(self) -> int:
+        return self._store.revision
+
+    def lidstone(self) -> LidstoneModel:
+        return self._store.furniture_lidstone()
 
 
 def _connect_store(uri: str) -> sqlite3.Connection:

@@ -48,7 +48,7 @@ from knowledge.building_geometry import DOOR_SNAP, elevator_rect, shaft_entrance
 from knowledge.map_errors import MapError
 from knowledge.model import Elevator, Furniture, MapContents, Place, Pose, Size
 from knowledge.import_notes import ImportNotes
-from knowledge.ontology import KNOWROB_IRI, KNOWROB_LATER_IRI, file_unknown_classes
+from knowledge.ontology import CLOSED_CONTAINERS, KNOWROB_IRI, KNOWROB_LATER_IRI, file_unknown_classes
 from knowledge.owl_store import THIN_ARTIFACT, OwlStore
 from knowledge.insides import container_insides
 from knowledge.places import generated_places
@@ -63,7 +63,6 @@ _OWL = "http://www.w3.org/2002/07/owl#"
 _RDF = "http://www.w3.org/1999/02/22-rdf-syntax-ns#"
 # The ontologies the store holds, by file name: the project's, which carries KnowRob's knowrob.owl IRIs
 HELD_ONTOLOGIES = frozenset({"knowrob.owl"})
-CLOSED_CONTAINERS = ("Box-Container", "Drawer")  # what is inside is behind a door: its box stays whole
 PANEL_MAX_SIZE = 0.5  # m: a call panel's largest extent (eng2's is 0.10 x 0.24 m), not a notice board
 
 

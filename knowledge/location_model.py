@@ -13,6 +13,17 @@ gets probability 0: the model says nothing about it, so it never outranks a room
 still appears in rankings (after every known room, nearest first), so an exhaustive search reaches it.
 An object class no source has tuples for backs off to its most specific ancestor that one has
 (DrinkingMug -> Cup) when a hierarchy is given; otherwise it is an unknown term.
+
+The furniture level (the paper's future work: P(object | kind of furniture or container)): sources may also
+give furniture tuples (knowledge.commonsense.split_levels), a Lidstone model Pi(x|κ) over kinds of furniture
+κ; with the kinds equally likely a priori (a building's pieces are its own prior: how often people mention a
+kind says nothing of how much one piece holds), Pi(κ|x) = Pi(x|κ) / Σκ' Pi(x|κ'), combined with the same
+weights, P(κ|x) = Σ wi Pi(κ|x), over the sources that have furniture tuples (renormalised). A kind no source has
+a tuple for takes what Lidstone's law gives one (λ / (0 + λ·n), each source's own n), a small positive figure.
+An object class no furniture source has tuples for backs off like the room level; with none for any ancestor
+either, the furniture level says nothing (`kind_probabilities` is None) and a room's share is split evenly
+over its locations, as without it. How a location meets a kind (the piece it faces or is the inside of, and
+whether the kind is a closed container) is knowledge.ranking's.
 """
 from __future__ import annotations
 
@@ -73,20 +84,30 @@ class LocationModel:
     """P(ρ|x) from weighted sources, cached per object class until a source's counts change."""
 
     def __init__(self, sources: Mapping[str, CountSource], weights: Mapping[str, float] | None = None,
-                 prior: Prior = "uniform", hierarchy: TypeHierarchy | None = None):
+                 prior: Prior = "uniform", hierarchy: TypeHierarchy | None = None,
+                 furniture: Mapping[str, CountSource] | None = None):
         if not sources:
             raise ValueError("a location model needs at least one source")
         self.sources = dict(sources)
+        self.furniture = dict(furniture or {})  # the furniture level's sources, named as (some of) `sources`
+        unknown = set(self.furniture) - set(self.sources)
+        if unknown:
+            raise ValueError(f"furniture sources {', '.join(sorted(unknown))} are not sources of the model")
         self.weights = dict(weights) if weights is not None else {name: 1 / len(sources) for name in sources}
         check_weights(self.weights, list(self.sources))
         check_prior(prior)
         self.prior: Prior = prior
         self.hierarchy = hierarchy
         self._cache: dict[tuple[str, tuple[int, ...]], np.ndarray] = {}
+        self._kinds: dict[tuple[str, str, tuple[int, ...]], tuple[np.ndarray, float] | None] = {}
         self._room_types: tuple[tuple[int, ...], list[str]] | None = None
 
+    def reweighted(self, weights: Mapping[str, float] | None) -> "LocationModel":
+        """The same sources (both levels), prior and hierarchy under other weights."""
+        return LocationModel(self.sources, weights, self.prior, self.hierarchy, self.furniture)
+
     def _revisions(self) -> tuple[int, ...]:
-        return tuple(source.revision for source in self.sources.values())
+        return tuple(source.revision for source in (*self.sources.values(), *self.furniture.values()))
 
     @property
     def room_types(self) -> list[str]:
@@ -143,6 +164,50 @@ class LocationModel:
             model = source.lidstone()
             total += self.weights[name] * (1.0 / len(model.object_classes)) / model.likelihoods(concept).sum()
         return total
+
+    # --- the furniture level -------------------------------------------------------------------------
+    @property
+    def furniture_kinds(self) -> list[str]:
+        """Every kind of furniture a furniture source knows, sorted; the order of `kind_probabilities`."""
+        return sorted({kind for source in self.furniture.values() for kind in source.lidstone().room_types})
+
+    def furniture_concept(self, object_class: str) -> str | None:
+        """The class whose furniture tuples stand for `object_class`: itself, else its most specific ancestor a
+        furniture source knows; None if there is none."""
+        known = {x for source in self.furniture.values() for x in source.lidstone().object_classes}
+        if object_class in known:
+            return object_class
+        if self.hierarchy is not None and self.hierarchy.knows(object_class):
+            candidates = [a for a in self.hierarchy.ancestors[object_class] if a in known]
+            if candidates:
+                return max(candidates, key=lambda a: (len(self.hierarchy.ancestors.get(a, ())), a))
+        return None
+
+    def kind_probabilities(self, object_class: str) -> tuple[np.ndarray, float] | None:
+        """(P(κ|x) aligned with `furniture_kinds`, the figure of a kind no source knows), or None where the
+        furniture level says nothing about the class (the module docstring)."""
+        key = ("furniture", object_class, self._revisions())
+        if key in self._kinds:
+            return self._kinds[key]
+        concept = self.furniture_concept(object_class)
+        result = None
+        if concept is not None:
+            kinds = self.furniture_kinds
+            index = {kind: j for j, kind in enumerate(kinds)}
+            total_weight = math.fsum(self.weights[name] for name in self.furniture)
+            combined, unknown = np.zeros(len(kinds)), 0.0
+            for name, source in self.furniture.items():
+                weight = self.weights[name] / total_weight if total_weight > 0 else 1.0 / len(self.furniture)
+                model = source.lidstone()
+                likelihoods = model.likelihoods(concept)
+                normaliser = float(likelihoods.sum())
+                combined[[index[kind] for kind in model.room_types]] += weight * likelihoods / normaliser
+                unknown += weight * (1.0 / len(model.object_classes)) / normaliser
+            combined.setflags(write=False)
+            result = (combined, unknown)
+        self._kinds = {k: v for k, v in self._kinds.items() if k[2] == key[2]}
+        self._kinds[key] = result
+        return result
 
     def distribution(self, object_class: str) -> dict[str, float]:
         """locationOf(ρ, x, P) for every room type ρ, most likely first."""

@@ -117,6 +117,9 @@ CLASS_PARENTS: dict[str, tuple[str, ...]] = {
     "Dishwasher": ("Box-Container",),
     "Drawer": ("StorageConstruct",),
     "TrashContainer": ("StorageConstruct",),
+    "FileCabinet-PieceOfFurniture": ("Cabinet-PieceOfFurniture",),
+    "Sink": ("FurniturePiece",),
+    "CookingRange": ("FurniturePiece",),
     # movable objects
     "PhysicalDevice": ("Artifact",),
     "Handle": ("PhysicalDevice",),  # on a door or a drawer: what a hand pulls
@@ -153,6 +156,8 @@ DISJOINT_GROUPS: tuple[tuple[str, ...], ...] = (
 # Roots that decide what an individual is in a map (see owl_store.contents_from_world).
 ROOM_ROOT = "RoomInAConstruction"
 FURNITURE_ROOTS = ("FurniturePiece", "StorageConstruct", "ConstructionArtifact", "MechanicalDevice")
+# What is in one of these is behind a door or in a drawer: it is in the container's inside, not on its top.
+CLOSED_CONTAINERS = ("Box-Container", "Drawer")
 
 # name -> (domain, range); range is a Python type for data properties, a class name for object ones.
 # Data properties are functional (one value each); object properties may take several. Numeric

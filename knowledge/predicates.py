@@ -18,8 +18,8 @@ import uuid
 from pathlib import Path
 from typing import TYPE_CHECKING, Iterable, Literal, Mapping, Sequence
 
-from knowledge.building_model import LearningParameters, Miss, SearchOutcome, miss_at
-from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple, load_tuples
+from knowledge.building_model import LearningParameters, Miss, SearchOutcome, miss_at, site_kinds
+from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple, load_levels
 from knowledge.experience import ExperienceStore
 from knowledge.location_model import CountSource, LocationModel, Prior, check_weights
 from knowledge.model import Furniture, Level, ObjectInstance, Place, Pose, Room
@@ -37,6 +37,11 @@ log = logging.getLogger(__name__)
 
 PlanarKind = Literal["euclidean", "grid"]
 PLANAR_KINDS: tuple[PlanarKind, ...] = ("euclidean", "grid")
+
+
+def _seed(model: LidstoneModel) -> list[LocationTuple]:
+    """A Lidstone model's counts as the tuples they count (an experience store's seed)."""
+    return [LocationTuple(x, location) for (x, location), count in model.counts.items() for _ in range(count)]
 
 
 class NotLocatedError(LookupError):
@@ -85,9 +90,10 @@ class KnowledgeBase:
             semantic_map, owl_store = load_map_with_store(map_path, room_type)
         else:
             semantic_map = load_map(map_path, room_type)
-        commonsense = LidstoneModel.from_tuples(load_tuples(commonsense_path), lam)
+        rooms, furniture = load_levels(commonsense_path, semantic_map.hierarchy)
+        commonsense = LidstoneModel.from_tuples(rooms, lam)
         model = LocationModel({"commonsense": commonsense}, None if experience_path is not None else weights,
-                              prior, semantic_map.hierarchy)
+                              prior, semantic_map.hierarchy, {"commonsense": LidstoneModel.from_tuples(furniture, lam)})
         planar = GridCost.from_map(semantic_map) if path_cost == "grid" else EuclideanCost()
         kb = cls(semantic_map, model, PathCostModel(semantic_map, planar, elevator), TermTable.load(terms_path),
                  owl_store=owl_store, learning=learning)
@@ -106,10 +112,13 @@ class KnowledgeBase:
         if weights is not None:
             check_weights(weights, [*sources, "experience"])
         commonsense = sources["commonsense"].lidstone()
-        seed = [LocationTuple(x, rho) for (x, rho), count in commonsense.counts.items() for _ in range(count)]
-        store = ExperienceStore(path, seed, commonsense.lam, read_only=read_only)
         model = self.location_model
-        self.location_model = LocationModel({**sources, "experience": store}, weights, model.prior, model.hierarchy)
+        furniture = model.furniture.get("commonsense")
+        store = ExperienceStore(path, _seed(commonsense), commonsense.lam, read_only=read_only,
+                                initial_furniture=_seed(furniture.lidstone()) if furniture is not None else ())
+        furniture_sources = {**model.furniture, **({"experience": store.furniture} if store.furniture else {})}
+        self.location_model = LocationModel({**sources, "experience": store}, weights, model.prior, model.hierarchy,
+                                            furniture_sources)
         self.experience = store
         self.ranker = Ranker(self.map, self.location_model, self.cost_model, self.epsilon, store, self.learning)
         return store
@@ -245,6 +254,14 @@ class KnowledgeBase:
         return [rho for rho in self.location_model.room_types
                 if self.map.hierarchy.any_is_a(room.types, rho)] or list(room.types)
 
+    def furniture_kinds_of(self, site: str) -> list[str]:
+        """The kinds of furniture a sighting from `site` adds furniture tuples for: every kind the furniture level
+        knows that what the site looks in or on is an instance of (knowledge.building_model.site_kinds). Unlike a
+        room's types, a kind the level does not know is not learnt: the level is about containers' insides, and a
+        top the room level covers (a desk, a table) would only take a room's share from its other sites."""
+        types = site_kinds(self.map, site) if site in self.ranker.sites.index else ()
+        return [kind for kind in self.location_model.furniture_kinds if self.map.hierarchy.any_is_a(types, kind)]
+
     def miss_at(self, site: str, stand_xy: tuple[float, float], object_term: str) -> Miss:
         """What a search from `site` (a place, or a place-less room) that saw no object of the class says: the
         detector's measured reliability over the surface searched, from the base at `stand_xy`."""
@@ -262,8 +279,8 @@ class KnowledgeBase:
         concept = self.concept(outcome.object_class)
         recorded = {s.room: self.room_types_of(s.room) for s in outcome.sightings if s.room is not None}
         self.experience.record_outcome(self.map.name, mission or self.mission, concept,
-                                       [(s, recorded.get(s.room, [])) for s in outcome.sightings],
-                                       outcome.misses)
+                                       [(s, recorded.get(s.room, []), self.furniture_kinds_of(s.site))
+                                        for s in outcome.sightings], outcome.misses)
         seen = "; ".join(f"seen from {s.site} in {s.room} ({', '.join(recorded.get(s.room, []))})"
                          for s in outcome.sightings)
         log.info("experience: %s %s%s", concept, seen, f"{'; ' if seen else ''}{len(outcome.misses)} misses"

@@ -7,8 +7,9 @@ are broken by the higher utility (the nearer location), then by name, so ranking
 
 P is the room-type model's P(ρ|x) (the room's best matching type), re-weighted by what the robot has
 learned about this building's rooms and places (knowledge/building_model.py) when it has an experience
-store; without experience it is P(ρ|x) itself. The beliefs are cached per object class until the location
-model's or the store's revision changes.
+store; without experience it is P(ρ|x) itself. The belief over the search sites the planners use also splits
+each room by the furniture level, P(κ|x) of what each site looks in or on (`site_weights`). The beliefs are
+cached per object class until the location model's or the store's revision changes.
 """
 from __future__ import annotations
 
@@ -107,6 +108,7 @@ class Ranker:
         self._place_poses = [place.pose for place in places]
         self._place_asserted = [self._room_asserted[r] if r >= 0 else None for r in self._place_room.tolist()]
         self._matches: tuple[tuple[str, ...], np.ndarray] | None = None
+        self._kind_matches: tuple[tuple[str, ...], np.ndarray] | None = None
 
     def _type_matches(self) -> tuple[list[str], np.ndarray]:
         """Which model room types each room is an instance of (recomputed only if the types change)."""
@@ -122,6 +124,20 @@ class Ranker:
         _, matches = self._type_matches()
         return best_matching(matches, self.location_model.distribution_vector(object_class))
 
+    def site_weights(self, object_class: str) -> np.ndarray | None:
+        """Each search site's furniture-level weight P(κ|x), its kind's (the best of the kinds its types are
+        instances of; a site of no kind the level knows, the figure of a kind without tuples), or None where the
+        furniture level says nothing about the class (knowledge.location_model)."""
+        kinds = self.location_model.kind_probabilities(object_class)
+        if kinds is None:
+            return None
+        probabilities, unknown = kinds
+        names = tuple(self.location_model.furniture_kinds)
+        if self._kind_matches is None or self._kind_matches[0] != names:
+            self._kind_matches = (names, type_match_matrix(self.map.hierarchy, self.sites.kinds, names))
+        best, index = best_matching(self._kind_matches[1], probabilities)
+        return np.where(index < 0, unknown, best)
+
     def beliefs(self, object_class: str) -> SiteBeliefs:
         """The beliefs over the map's search sites: the room-type model, updated by this building's evidence."""
         revisions = (*(source.revision for source in self.location_model.sources.values()),
@@ -134,7 +150,7 @@ class Ranker:
             else RoomEvidence()
         untyped = self.location_model.unknown_type_probability(object_class) if not evidence.empty else 0.0
         beliefs = learned_beliefs(self.sites, prior, evidence, self.learning,
-                                  np.where(type_index < 0, untyped, prior))
+                                  np.where(type_index < 0, untyped, prior), self.site_weights(object_class))
         self._beliefs[object_class] = (revisions, beliefs)
         return beliefs
 

@@ -33,6 +33,7 @@ levels:
             shelves: [0.6, 1.2]
         places:
           - {in_front_of: counter, side: north}
+          - {in_front_of: cupboard, side: east}
       - name: office
         types: [OfficeRoom]
         at: [7.5, 3.0]
