@@ -39,7 +39,7 @@ from knowledge.location_model import LocationModel
 from knowledge.path_cost import PathCostModel, RobotLocation
 from knowledge.predicates import KnowledgeBase
 from knowledge.ranking import Ranker
-from knowledge.search_strategies import ORACLE, Route, SearchProblem, plan
+from knowledge.search_strategies import ORACLE, Route, SearchProblem, plan, route_of
 from knowledge.utility import utility
 
 log = logging.getLogger(__name__)
@@ -81,6 +81,7 @@ class MapCandidates:
     xy: np.ndarray  # (n, 2)
     floors: np.ndarray  # (n,) floor numbers
     site_index: np.ndarray  # (n,) index into the map's search sites (knowledge.building_model.search_sites)
+    inspection: np.ndarray  # (n,) metres of opening and closing a candidate (an inside's; 0 elsewhere)
     cost_model: PathCostModel = field(repr=False, compare=False)
 
     @functools.cached_property
@@ -97,7 +98,7 @@ class MapCandidates:
         index = np.flatnonzero(keep)
         kept = MapCandidates(tuple(self.names[i] for i in index), tuple(self.rooms[i] for i in index),
                              self.room_index[index], self.levels[index], self.xy[index], self.floors[index],
-                             self.site_index[index], self.cost_model)
+                             self.site_index[index], self.inspection[index], self.cost_model)
         if "cost" in self.__dict__:
             kept.__dict__["cost"] = self.cost[np.ix_(index, index)]
         return kept
@@ -113,7 +114,7 @@ def map_candidates(kb: KnowledgeBase) -> MapCandidates:
     levels = model.level_indices(list(sites.levels))
     floors = np.array([model.levels[i].floor_number for i in levels], dtype=int)
     return MapCandidates(sites.names, sites.rooms, sites.room_index, levels, sites.xy, floors,
-                         np.arange(sites.size), model)
+                         np.arange(sites.size), kb.ranker.inspection.copy(), model)
 
 
 def split_over_places(candidates: MapCandidates, room_weight: np.ndarray) -> np.ndarray:
@@ -141,10 +142,16 @@ def place_beliefs(candidates: MapCandidates, beliefs: SiteBeliefs) -> tuple[np.n
     return belief / total, beliefs.site_probability[candidates.site_index]
 
 
-def _search_problem(candidates: MapCandidates, start: np.ndarray, beliefs: SiteBeliefs) -> SearchProblem:
+def _search_problem(candidates: MapCandidates, start: np.ndarray, beliefs: SiteBeliefs,
+                    inspection: bool = True) -> SearchProblem:
+    """The problem over the candidates; with `inspection`, reaching a candidate costs its opening and closing too
+    (added to every leg that ends there, so each strategy and the optimal planner count it, and the paper's
+    utility U(path cost + inspection cost)); without, travel alone (what a planner ignoring it sees)."""
     belief, per_place = place_beliefs(candidates, beliefs)
-    return SearchProblem(candidates.names, start, candidates.cost, belief, per_place, candidates.rooms,
-                         candidates.floors)
+    start_cost, cost = start, candidates.cost
+    if inspection and candidates.inspection.any():
+        start_cost, cost = start + candidates.inspection, cost + candidates.inspection[np.newaxis, :]
+    return SearchProblem(candidates.names, start_cost, cost, belief, per_place, candidates.rooms, candidates.floors)
 
 
 def _kept(kb: KnowledgeBase, candidates: MapCandidates | None, keep: Collection[str] | None) -> MapCandidates:
@@ -266,7 +273,16 @@ class Evaluator:
         knowledge base's evidence on this building's rooms and places."""
         ranker = Ranker(self.kb.map, location_model, self.kb.cost_model, self.kb.epsilon, self.kb.experience,
                         self.kb.learning)
-        return _search_problem(self.candidates, self.problem.start_cost, ranker.beliefs(self.concept))
+        return _search_problem(self.candidates, self.travel_from_start(), ranker.beliefs(self.concept))
+
+    def travel_from_start(self) -> np.ndarray:
+        """The path cost from the start to each candidate (no inspection)."""
+        return self.candidates.cost_model.costs(self.robot, self.candidates.levels, self.candidates.xy)
+
+    def ignoring_inspection(self) -> SearchProblem:
+        """The same problem with travel alone: what a planner that does not count opening and closing sees."""
+        return _search_problem(self.candidates, self.travel_from_start(), self.kb.ranker.beliefs(self.concept),
+                               inspection=False)
 
     def truth_optimal_cost(self, truth: np.ndarray) -> float:
         """The expected cost of the optimal order planned on the truth itself: the bound a fixed order is
@@ -507,6 +523,7 @@ class Evaluation:
     outcomes: TrialOutcomes
     budget: float
     routes: dict[str, Route]
+    inspection: str = "counted"  # whether the strategies planned with the inspection costs ("counted", "ignored")
 
 
 def _plan_in_worker(strategy: str) -> Route:
@@ -525,19 +542,25 @@ def plan_routes(problem: SearchProblem, strategies: Sequence[str], workers: int 
 
 def evaluate(evaluator: Evaluator, truth: np.ndarray, strategies: Sequence[str], trials: int, seed: int = 0,
              budget: float | None = None, workers: int = 1,
-             progress: Callable[[Iterable], Iterable] | None = None) -> Evaluation:
+             progress: Callable[[Iterable], Iterable] | None = None, plan_inspection: bool = True) -> Evaluation:
     """Plan every strategy once (a route from a fixed start is a fixed order) and run the trials;
     both in `workers` processes.
 
-    The oracle is always run, as the reference of `ratio_to_oracle`, but reported only if asked for.
+    The oracle is always run, as the reference of `ratio_to_oracle`, but reported only if asked for. Trials
+    always count the containers' inspection costs; with `plan_inspection` false the strategies plan as if
+    opening and closing were free (their orders then cost what they cost, inspection included).
     """
     wanted = list(dict.fromkeys(strategies))
     planned = wanted if ORACLE in wanted else [*wanted, ORACLE]
-    routes = plan_routes(evaluator.problem, planned, workers)
+    if plan_inspection:
+        routes = plan_routes(evaluator.problem, planned, workers)
+    else:
+        routes = {name: route_of(name, route.order, evaluator.problem)
+                  for name, route in plan_routes(evaluator.ignoring_inspection(), planned, workers).items()}
     outcomes = run_trials(routes, truth, trials, seed, workers, progress)
     results, budget = summarise(routes, outcomes, budget)
     return Evaluation([r for r in results if r.strategy in wanted], outcomes, budget,
-                      {name: routes[name] for name in wanted})
+                      {name: routes[name] for name in wanted}, "counted" if plan_inspection else "ignored")
 
 
 # --- learning from experience ---------------------------------------------------------------------

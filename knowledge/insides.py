@@ -178,6 +178,15 @@ def inspection_time(piece: Furniture, inside: Inside, contents: MapContents, hie
     return inspection(piece, move, stance, hierarchy, robot)
 
 
+def searched_insides_times(contents: MapContents, hierarchy: TypeHierarchy,
+                           robot: RobotProfile = PR2) -> dict[str, InspectionTime]:
+    """Per inside that has a place to open it from (a search site, knowledge.building_model.search_sites), the
+    seconds to open and close it (`inspection_time`)."""
+    pieces = {piece.name: piece for piece in contents.furniture}
+    return {inside.name: inspection_time(pieces[inside.container], inside, contents, hierarchy, robot)
+            for inside in contents.insides if inside.places}
+
+
 def inside_holding(pose: Pose, insides: Iterable[Inside]) -> Inside | None:
     """in-ContGeneric: the inside whose box holds the point (the smallest, if boxes nest)."""
     holders = [i for i in insides if point_in_box(pose.x, pose.y, i.pose, i.size)

@@ -24,7 +24,7 @@ from knowledge.experience import ExperienceStore
 from knowledge.location_model import CountSource, LocationModel, Prior, check_weights
 from knowledge.model import Furniture, Level, ObjectInstance, Place, Pose, Room
 from knowledge.path_cost import ElevatorCost, EuclideanCost, GridCost, PathCostModel, RobotLocation
-from knowledge.ranking import RankedPlace, RankedRoom, Ranker
+from knowledge.ranking import RankedInside, RankedPlace, RankedRoom, Ranker
 from knowledge.relations import containing_furniture, in_room, supporting_furniture
 from knowledge.semantic_map import Entity, SemanticMap, UnknownTermError
 from knowledge.terms import TermTable
@@ -243,6 +243,10 @@ class KnowledgeBase:
 
     def rank_places(self, object_term: str, robot: RobotLocation, limit: int | None = None) -> list[RankedPlace]:
         return self.ranker.rank_places(self.concept(object_term), robot, limit)
+
+    def rank_insides(self, object_term: str, robot: RobotLocation, limit: int | None = None) -> list[RankedInside]:
+        """The containers' insides, best expected utility first, their opening and closing counted."""
+        return self.ranker.rank_insides(self.concept(object_term), robot, limit)
 
     # --- learning -------------------------------------------------------------------------------
     def room_types_of(self, room_name: str) -> list[str]:

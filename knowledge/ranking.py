@@ -21,8 +21,11 @@ import numpy as np
 from knowledge.building_model import (LearningParameters, RoomEvidence, SearchSites, SiteBeliefs, learned_beliefs,
                                       search_sites)
 from knowledge.location_model import LocationModel, best_matching, type_match_matrix
+from knowledge.insides import searched_insides_times
 from knowledge.model import Pose
+from knowledge.opening import InspectionTime, inspection_cost
 from knowledge.path_cost import PathCostModel, RobotLocation
+from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import SemanticMap
 from knowledge.utility import EPSILON, utility
 
@@ -61,6 +64,31 @@ class RankedPlace:
     expected_utility: float
 
 
+@dataclass(slots=True)
+class RankedInside:
+    """A container's inside, searched after opening its door or drawer from its place: `probability` is its room's
+    P(ρ|x) times the inside's share of the room's belief (the furniture level's split, re-weighted by what was
+    learned), `utility` U(path cost + inspection cost), the inspection cost being the opening and closing time as
+    metres driven (knowledge.opening.inspection_cost; `timing`: "measured" or "derived")."""
+
+    inside: str
+    container: str
+    part: str
+    place: str
+    room: str | None
+    room_number: str | None
+    room_type: str | None
+    floor: int
+    level: str
+    pose: Pose
+    path_cost: float
+    inspection_cost: float
+    timing: str
+    probability: float
+    utility: float
+    expected_utility: float
+
+
 class EvidenceSource(Protocol):
     """Where the room- and place-level evidence comes from (the experience store)."""
 
@@ -80,10 +108,17 @@ class Ranker:
 
     def __init__(self, semantic_map: SemanticMap, location_model: LocationModel, cost_model: PathCostModel,
                  epsilon: float = EPSILON, evidence: EvidenceSource | None = None,
-                 learning: LearningParameters = LearningParameters()):
+                 learning: LearningParameters = LearningParameters(), robot: RobotProfile = PR2):
         self.map, self.location_model, self.cost_model, self.epsilon = semantic_map, location_model, cost_model, epsilon
         self.evidence, self.learning = evidence, learning
         self.sites: SearchSites = search_sites(semantic_map)
+        self.inspection_times: dict[str, InspectionTime] = searched_insides_times(semantic_map.contents,
+                                                                                  semantic_map.hierarchy, robot)
+        # (sites,) metres of opening and closing what a search from the site looks in: 0 but at an inside
+        self.inspection = np.zeros(self.sites.size)
+        for name, time in self.inspection_times.items():
+            self.inspection[self.sites.index[name]] = inspection_cost(time, robot)
+        self.inspection.setflags(write=False)
         self._beliefs: dict[str, tuple[tuple[int, ...], SiteBeliefs]] = {}
         levels = cost_model.levels
         rooms = semantic_map.rooms
@@ -195,3 +230,40 @@ class Ranker:
         heads, floors, poses = self._place_heads, self._place_floors, self._place_poses
         return [RankedPlace(*heads[i], room_type, *floors[i], poses[i], cost, p, u, eu)
                 for i, room_type, cost, p, u, eu in zip(*columns)]
+
+    def rank_insides(self, object_class: str, robot: RobotLocation, limit: int | None = None) -> list[RankedInside]:
+        """Every inside with a place to open it from, best expected utility first (RankedInside); ties as for
+        places (the higher utility, then the name)."""
+        insides = [inside for inside in self.map.insides if inside.places]
+        if not insides:
+            return []
+        beliefs = self.beliefs(object_class)
+        room_total = np.bincount(self.sites.group, beliefs.belief, minlength=len(self.sites.group_size))
+        index = np.array([self.sites.index[inside.name] for inside in insides], dtype=int)
+        group_total = room_total[self.sites.group[index]]
+        share = np.divide(beliefs.belief[index], group_total, out=np.zeros(len(index)), where=group_total > 0)
+        probability = beliefs.site_probability[index] * share
+        levels = self.cost_model.level_indices([inside.level for inside in insides])
+        xy = np.array([inside.places[0].pose.xy() for inside in insides]).reshape(-1, 2)
+        costs = self.cost_model.costs(robot, levels, xy)
+        extra = self.inspection[index]
+        utilities = np.asarray(utility(costs + extra, self.epsilon), dtype=float).reshape(-1)
+        expected = probability * utilities
+        order = np.lexsort((_name_ranks([inside.name for inside in insides]), -utilities, -expected))[:limit]
+        _, room_type = self.type_probabilities(object_class)
+        rooms = {room.name: (i, room) for i, room in enumerate(self._rooms)}
+        rows = []
+        for k in order.tolist():
+            inside = insides[k]
+            position, room = rooms.get(inside.room, (-1, None))
+            t = int(room_type[position]) if position >= 0 else -1
+            level = self.cost_model.levels[int(levels[k])]
+            rows.append(RankedInside(inside.name, inside.container, inside.part, inside.places[0].name,
+                                     inside.room if room is not None else None,
+                                     room.room_number if room is not None else None,
+                                     self.location_model.room_types[t] if t >= 0 else
+                                     (room.types[0] if room is not None and room.types else None),
+                                     level.floor_number, level.name, inside.places[0].pose, float(costs[k]),
+                                     float(extra[k]), self.inspection_times[inside.name].source,
+                                     float(probability[k]), float(utilities[k]), float(expected[k])))
+        return rows

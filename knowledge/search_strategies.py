@@ -718,8 +718,7 @@ def plan(strategy: str, problem: SearchProblem, cancelled: Callable[[], bool] | 
     `cancelled` lets a caller that planned in the background withdraw the plan: the optimal planner asks
     it as it goes, and every planner once it is done; PlanningCancelled says it said yes."""
     if strategy == ORACLE:
-        return Route(strategy, None, problem.start_cost.copy(), np.ones(problem.size, dtype=int),
-                     oracle_expected_cost(problem))
+        return route_of(strategy, None, problem)
     try:
         build = ORDERS[strategy]
     except KeyError:
@@ -727,6 +726,15 @@ def plan(strategy: str, problem: SearchProblem, cancelled: Callable[[], bool] | 
     order = optimal_order(problem, cancelled=cancelled) if build is optimal_order else build(problem)
     if cancelled is not None and cancelled():
         raise PlanningCancelled(f"the {strategy} plan was cancelled")
+    return route_of(strategy, order, problem)
+
+
+def route_of(strategy: str, order: np.ndarray | None, problem: SearchProblem) -> Route:
+    """The route that visits `problem`'s places in `order` (planned on this problem or on another over the same
+    places, e.g. one that ignores some costs), with its costs on this problem; None: the oracle's."""
+    if order is None:
+        return Route(strategy, None, problem.start_cost.copy(), np.ones(problem.size, dtype=int),
+                     oracle_expected_cost(problem))
     cumulative = np.empty(problem.size)
     cumulative[order] = order_costs(problem, order)
     visits = np.empty(problem.size, dtype=int)

@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 from typing import Iterable, Sequence
 
+import numpy as np
 from tqdm import tqdm
 
 from executive.cli import SUBCOMMANDS
@@ -51,6 +52,9 @@ def add_trial_arguments(parser: argparse.ArgumentParser) -> None:
     add_strategies_argument(parser)
     parser.add_argument("--budget", type=finite_float, metavar="COST",
                         help="travel budget of the success rate (default 3 x the oracle's mean cost)")
+    parser.add_argument("--inspection", choices=("counted", "ignored"), default="counted",
+                        help="whether the strategies plan with the cost of opening and closing containers "
+                             "(default counted); the trials always count it")
     parser.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1), metavar="N",
                         help="worker processes for planning, trials and simulated missions (figures do not depend on it)")
 
@@ -113,7 +117,7 @@ def run_evaluation(args: argparse.Namespace, evaluator: Evaluator) -> Evaluation
     try:
         truth = resolve_truth(args.truth, evaluator)
         return evaluate(evaluator, truth, args.strategies, args.trials, args.seed, args.budget, args.workers,
-                        progress_bar(args.trials, "trials"))
+                        progress_bar(args.trials, "trials"), args.inspection == "counted")
     except EVAL_ERRORS as error:
         raise InputError(str(error)) from None
 
@@ -204,6 +208,13 @@ def comparison_table(evaluation: Evaluation, evaluator: Evaluator) -> str:
     note = (f"{evaluator.kb.map.name}: {evaluator.concept} from floor {evaluator.robot.floor} "
             f"({evaluator.robot.x:g}, {evaluator.robot.y:g}), {evaluator.problem.size} places, {trials} trials, "
             f"success within a budget of {evaluation.budget:.2f}")
+    inspected = evaluator.candidates.inspection > 0
+    if inspected.any():
+        timing = sorted({evaluator.kb.ranker.inspection_times[evaluator.candidates.names[i]].source
+                         for i in np.flatnonzero(inspected)})
+        note += (f"; {int(inspected.sum())} of them containers' insides, opening and closing "
+                 f"{evaluator.candidates.inspection[inspected].min():.2f}-{evaluator.candidates.inspection[inspected].max():.2f} "
+                 f"m ({', '.join(timing)}), {evaluation.inspection} in planning")
     return note + "\n" + _layout(_HEADER, [_cells(r) for r in evaluation.results])
 
 

@@ -1,4 +1,5 @@
-"""`rank`: rooms (or places) ranked by the expected utility of looking there for an object (Table I)."""
+"""`rank`: rooms (or places, or containers' insides) ranked by the expected utility of looking there for an object
+(Table I). An inside's utility counts the opening and closing of its door or drawer as metres driven."""
 from __future__ import annotations
 
 import argparse
@@ -9,14 +10,17 @@ from typing import Sequence
 from executive.cli import SUBCOMMANDS
 from executive.commands.knowledge_options import INPUT_ERRORS, add_knowledge_arguments, load_knowledge
 from executive.errors import InputError
-from knowledge.ranking import RankedPlace, RankedRoom
+from knowledge.ranking import RankedInside, RankedPlace, RankedRoom
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("rank", help=SUBCOMMANDS["rank"], description=__doc__)
     add_knowledge_arguments(parser, experience_help="SQLite experience store to combine (only read; "
                                                     "a missing one counts as the commonsense seed)")
-    parser.add_argument("--places", action="store_true", help="rank places to stand instead of rooms")
+    which = parser.add_mutually_exclusive_group()
+    which.add_argument("--places", action="store_true", help="rank places to stand instead of rooms")
+    which.add_argument("--insides", action="store_true",
+                       help="rank containers' insides (opened from their places; inspection cost counted)")
     parser.add_argument("--limit", type=int, metavar="N", help="show only the best N rows")
     parser.add_argument("--format", choices=("table", "json"), default="table")
     parser.set_defaults(func=run)
@@ -27,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--limit must be at least 1, got {args.limit}")
     kb, robot = load_knowledge(args, read_only_experience=True)
     try:
-        rank = kb.rank_places if args.places else kb.rank_rooms
+        rank = kb.rank_places if args.places else kb.rank_insides if args.insides else kb.rank_rooms
         rows = rank(args.object, robot, args.limit)
     except INPUT_ERRORS as error:
         raise InputError(str(error)) from None
@@ -35,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _json_row(row: RankedRoom | RankedPlace) -> dict[str, object]:
+def _json_row(row: RankedRoom | RankedPlace | RankedInside) -> dict[str, object]:
     data: dict[str, object] = {
         "room": row.room, "room_number": row.room_number, "room_type": row.room_type, "floor": row.floor,
         "path_cost": _finite(row.path_cost), "probability": row.probability, "utility": row.utility,
@@ -43,6 +47,10 @@ def _json_row(row: RankedRoom | RankedPlace) -> dict[str, object]:
     }
     if isinstance(row, RankedPlace):
         data = {"place": row.place, **data, "x": row.pose.x, "y": row.pose.y}
+    if isinstance(row, RankedInside):
+        data = {"inside": row.inside, "container": row.container, "part": row.part, "place": row.place, **data,
+                "inspection_cost": row.inspection_cost, "inspection_timing": row.timing, "x": row.pose.x,
+                "y": row.pose.y}
     return data
 
 
@@ -51,16 +59,21 @@ def _finite(value: float) -> float | None:
     return value if math.isfinite(value) else None
 
 
-def _table(rows: Sequence[RankedRoom | RankedPlace]) -> str:
-    """The layout of the paper's Table I (plus the place column when ranking places)."""
+def _table(rows: Sequence[RankedRoom | RankedPlace | RankedInside]) -> str:
+    """The layout of the paper's Table I (plus the place column when ranking places, the inside and its inspection
+    cost when ranking insides)."""
     places = bool(rows) and isinstance(rows[0], RankedPlace)
-    header = ["EU(r)", "P(ρ|x)", "U(r)", "path cost", "f", "r", "ρ"] + (["place"] if places else [])
+    insides = bool(rows) and isinstance(rows[0], RankedInside)
+    header = ["EU(r)", "P(ρ|x)", "U(r)", "path cost", "f", "r", "ρ"] + (["place"] if places else []) + \
+        (["inspection", "inside"] if insides else [])
     body = []
     for row in rows:
         cells = [f"{row.expected_utility:.4f}", f"{row.probability:.4f}", f"{row.utility:.4f}",
                  f"{row.path_cost:.4f}" if math.isfinite(row.path_cost) else "unreachable", f"{row.floor}f",
                  row.room_number or row.room or "-", row.room_type or "-"]
-        body.append(cells + ([row.place] if isinstance(row, RankedPlace) else []))
+        body.append(cells + ([row.place] if isinstance(row, RankedPlace) else []) +
+                    ([f"{row.inspection_cost:.4f} ({row.timing})", row.inside] if isinstance(row, RankedInside)
+                     else []))
     widths = [max(len(cells[i]) for cells in [header, *body]) for i in range(len(header))]
     lines = ["  ".join(cell.ljust(width) for cell, width in zip(cells, widths)).rstrip()
              for cells in [header, *body]]

@@ -1,0 +1,101 @@
+"""Opening and closing containers cost time: the utility, every strategy and the `optimal` planner count a
+location's inspection cost, so a closed container is searched when its probability is worth its cost."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from executive.cli import main
+from knowledge.evaluation import Evaluator, evaluate
+from knowledge.insides import inspection_time
+from knowledge.opening import inspection_cost
+from knowledge.path_cost import RobotLocation
+from knowledge.predicates import KnowledgeBase
+from knowledge.search_strategies import SearchProblem, expected_cost, plan, route_of
+from knowledge.utility import utility
+
+BUILDING = Path(__file__).resolve().parent / "data" / "container_kitchen.yaml"
+START = RobotLocation(1, 5.0, 7.0)  # in the hall between the kitchen and the office
+CLI_START = ["--map", str(BUILDING), "--robot-floor", "1", "--robot-xy", "5,7"]
+
+
+@pytest.fixture(scope="module")
+def kb():
+    return KnowledgeBase.load(BUILDING)
+
+
+def test_each_inside_costs_its_opening_and_closing_and_nothing_else_does(kb):
+    sites, inspection = kb.ranker.sites, kb.ranker.inspection
+    insides = {inside.name: inside for inside in kb.map.insides if inside.places}
+    assert insides and set(kb.ranker.inspection_times) == set(insides)
+    for name, inside in insides.items():
+        time = inspection_time(kb.map.entity(inside.container), inside, kb.map.contents, kb.map.hierarchy)
+        assert time.source == "derived" and time.open > 0 and time.close > 0  # nothing measured yet
+        assert inspection[sites.index[name]] == pytest.approx(inspection_cost(time))
+    assert all(inspection[sites.index[place.name]] == 0.0 for place in kb.map.places)
+
+
+def test_the_search_problem_adds_the_inspection_to_every_leg_that_reaches_an_inside(kb):
+    evaluator = Evaluator.build(kb, "Sandwich", START)
+    travel = evaluator.ignoring_inspection()
+    extra = evaluator.candidates.inspection
+    assert extra.any()
+    assert np.allclose(evaluator.problem.start_cost, travel.start_cost + extra)
+    assert np.allclose(evaluator.problem.cost, travel.cost + extra[np.newaxis, :])
+    rows = kb.rank_insides("Sandwich", START)
+    assert rows[0].inside == "fridge-door-1-inside"  # the sandwich's container
+    for row in rows:
+        assert row.utility == pytest.approx(float(utility(row.path_cost + row.inspection_cost)))
+        assert row.expected_utility == pytest.approx(row.probability * row.utility)
+
+
+def test_a_container_is_opened_first_only_when_its_probability_is_worth_its_cost():
+    # two places as near as each other, equally likely; opening the first costs 4 m: it is searched second
+    problem = SearchProblem(("cupboard", "table"), np.array([2.0, 2.0]), np.array([[0.0, 1.0], [1.0, 0.0]]),
+                            np.array([0.5, 0.5]), np.array([0.5, 0.5]), ("kitchen", "kitchen"))
+    inspected = SearchProblem(problem.places, problem.start_cost + [4.0, 0.0],
+                              problem.cost + np.array([[4.0, 0.0]]), problem.belief, problem.room_probability,
+                              problem.rooms)
+    assert plan("optimal", inspected).order.tolist() == [1, 0]
+    blind = plan("optimal", problem).order  # a planner ignoring the cost may open it first: it pays for it
+    assert route_of("optimal", blind, inspected).expected_cost >= plan("optimal", inspected).expected_cost
+    # ... but a cupboard that holds the object nine times in ten is opened first all the same
+    likely = SearchProblem(inspected.places, inspected.start_cost, inspected.cost, np.array([0.9, 0.1]),
+                           np.array([0.9, 0.1]), inspected.rooms)
+    assert plan("optimal", likely).order.tolist() == [0, 1]
+    assert expected_cost(likely, np.array([0, 1])) < expected_cost(likely, np.array([1, 0]))
+
+
+def test_planning_with_the_inspection_costs_is_never_worse_than_ignoring_them(kb):
+    for concept in ("Sandwich", "Cup", "Pen"):
+        evaluator = Evaluator.build(kb, concept, START)
+        truth = evaluator.problem.belief
+        counted = evaluate(evaluator, truth, ["optimal", "paper-eu"], 200)
+        ignored = evaluate(evaluator, truth, ["optimal", "paper-eu"], 200, plan_inspection=False)
+        assert ignored.inspection == "ignored"
+        best = {r.strategy: r.expected_cost for r in counted.results}
+        blind = {r.strategy: r.expected_cost for r in ignored.results}
+        assert best["optimal"] <= blind["optimal"] + 1e-9
+        assert best["optimal"] <= best["paper-eu"] + 1e-9
+
+
+def test_eval_names_the_insides_and_the_choice(capsys):
+    assert main(["eval", "--object", "Sandwich", *CLI_START, "--trials", "50", "--strategies", "optimal",
+                 "--inspection", "ignored"]) == 0
+    out = capsys.readouterr().out
+    assert "4 of them containers' insides" in out and "(derived), ignored in planning" in out
+
+
+def test_without_containers_the_choice_changes_nothing(capsys):
+    args = ["eval", "--object", "Cup", "--robot-floor", "3", "--robot-xy", "3.75,3.5", "--trials", "100",
+            "--strategies", "optimal,nearest", "--format", "json", "--workers", "1"]
+    assert main(args) == 0
+    counted = json.loads(capsys.readouterr().out)
+    assert main([*args, "--inspection", "ignored"]) == 0
+    assert json.loads(capsys.readouterr().out) == counted
+    assert main(["rank", "--object", "cup", "--robot-floor", "3", "--robot-xy", "3.75,3.5", "--insides",
+                 "--format", "json"]) == 0
+    assert json.loads(capsys.readouterr().out) == []
