@@ -93,3 +93,31 @@ def test_sightings_in_a_container_are_learnt_at_both_levels(tmp_path):
     assert kb.experience.furniture_counts()[("Cup", "Refrigerator")] == counts.get(("Cup", "Refrigerator"), 0) + 1
     assert kb.ranker.beliefs("Cup").belief[fridge] > 2 * before
     kb.experience.close()
+
+
+def test_an_older_store_gains_the_furniture_counts_when_opened_for_writing(tmp_path):
+    from test_experience import SEED, old_store
+
+    from knowledge.commonsense import LocationTuple
+    from knowledge.experience import ExperienceStore
+
+    path = old_store(tmp_path / "old.sqlite")
+    with ExperienceStore(path, read_only=True) as store:  # read as it is: no furniture counts, no furniture source
+        assert store.furniture_counts() == {} and store.furniture is None
+    seed = [LocationTuple("Cup", "Cupboard")] * 2
+    with ExperienceStore(path, SEED, initial_furniture=seed) as store:  # migrated: room counts kept, kinds seeded
+        assert store.counts()[("Cup", "Kitchen")] == 4 and store.furniture_counts() == {("Cup", "Cupboard"): 2}
+        assert store.furniture is not None and store.furniture.lidstone().likelihood("Cup", "Cupboard") > 0.5
+    with ExperienceStore(path, SEED, initial_furniture=seed) as store:  # not seeded twice
+        assert store.furniture_counts() == {("Cup", "Cupboard"): 2}
+
+
+def test_the_eval_figures_building_has_its_containers(tmp_path):
+    import subprocess
+    import sys
+
+    out = tmp_path / "kestrel_containers.yaml"
+    script = Path(__file__).resolve().parents[1] / "scripts" / "kestrel_with_containers.py"
+    subprocess.run([sys.executable, str(script), str(out)], check=True)
+    building = load_map(out)
+    assert len([i for i in building.insides if i.places]) == 12 and len(building.insides) == 12

@@ -99,3 +99,13 @@ def test_without_containers_the_choice_changes_nothing(capsys):
     assert main(["rank", "--object", "cup", "--robot-floor", "3", "--robot-xy", "3.75,3.5", "--insides",
                  "--format", "json"]) == 0
     assert json.loads(capsys.readouterr().out) == []
+
+
+def test_a_simulated_trial_drawn_inside_a_container_is_refused_clearly(kb):
+    from executive.batch.sim_eval import trial_scenario
+    from knowledge.evaluation import EvaluationError
+
+    evaluator = Evaluator.build(kb, "Sandwich", START)
+    with pytest.raises(EvaluationError, match="'fridge-door-1-inside' is inside fridge: the simulated trials put"):
+        trial_scenario(evaluator, "fridge-door-1-inside", "optimal", "t", None, None)
+    assert "'on': counter" in trial_scenario(evaluator, "counter-north", "optimal", "t", None, None)

@@ -37,6 +37,7 @@ from executive.batch.campaign import Campaign, MissionTask, backend_for
 from executive.mission.runner import RobotFactory
 from executive.mission.scenario import FreeFloor, MissionSetup, load_scenario
 from knowledge.evaluation import Evaluation, EvaluationError, Evaluator, StrategyResult, draw_places
+from knowledge.model import Inside
 from knowledge.search_strategies import ORACLE
 from trees.queries import ORDER_NAMES
 
@@ -124,7 +125,11 @@ def _nearest_place(evaluator: Evaluator) -> str:
 def trial_scenario(evaluator: Evaluator, place: str, strategy: str, name: str, map_path: Path | None,
                    commonsense_path: Path | None) -> str:
     """The mission scenario of one trial: the object on the furniture the drawn place faces."""
-    furniture = evaluator.kb.map.entity(place).in_front_of  # type: ignore[union-attr]
+    entity = evaluator.kb.map.entity(place)
+    if isinstance(entity, Inside):
+        raise EvaluationError(f"trial place '{place}' is inside {entity.container}: the simulated trials put the "
+                              "object on furniture tops only, not yet inside containers")
+    furniture = entity.in_front_of  # type: ignore[union-attr]
     if furniture is None:
         raise EvaluationError(f"place '{place}' faces no furniture: the simulation cannot put the object there")
     robot = evaluator.robot
