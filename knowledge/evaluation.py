@@ -272,7 +272,7 @@ class Evaluator:
         """The same candidates and start under another room-type model (the learning loop's), with the
         knowledge base's evidence on this building's rooms and places."""
         ranker = Ranker(self.kb.map, location_model, self.kb.cost_model, self.kb.epsilon, self.kb.experience,
-                        self.kb.learning)
+                        self.kb.learning, inspection_times=self.kb.ranker.inspection_times)
         return _search_problem(self.candidates, self.travel_from_start(), ranker.beliefs(self.concept))
 
     def travel_from_start(self) -> np.ndarray:
@@ -301,7 +301,8 @@ class Evaluator:
         sources = self.kb.location_model.sources
         model = LocationModel({"commonsense": sources["commonsense"]}, None, self.kb.location_model.prior,
                               self.kb.map.hierarchy) if "commonsense" in sources else self.kb.location_model
-        probability, type_index = Ranker(self.kb.map, model, self.kb.cost_model).type_probabilities(self.concept)
+        ranker = Ranker(self.kb.map, model, self.kb.cost_model, inspection_times=self.kb.ranker.inspection_times)
+        probability, type_index = ranker.type_probabilities(self.concept)
         return probability, [model.room_types[i] if i >= 0 else None for i in type_index.tolist()]
 
 

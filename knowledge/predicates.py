@@ -120,7 +120,8 @@ class KnowledgeBase:
         self.location_model = LocationModel({**sources, "experience": store}, weights, model.prior, model.hierarchy,
                                             furniture_sources)
         self.experience = store
-        self.ranker = Ranker(self.map, self.location_model, self.cost_model, self.epsilon, store, self.learning)
+        self.ranker = Ranker(self.map, self.location_model, self.cost_model, self.epsilon, store, self.learning,
+                             inspection_times=self.ranker.inspection_times)
         return store
 
     # --- terms --------------------------------------------------------------------------

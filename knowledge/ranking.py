@@ -14,7 +14,7 @@ cached per object class until the location model's or the store's revision chang
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Mapping, Protocol
 
 import numpy as np
 
@@ -108,12 +108,15 @@ class Ranker:
 
     def __init__(self, semantic_map: SemanticMap, location_model: LocationModel, cost_model: PathCostModel,
                  epsilon: float = EPSILON, evidence: EvidenceSource | None = None,
-                 learning: LearningParameters = LearningParameters(), robot: RobotProfile = PR2):
+                 learning: LearningParameters = LearningParameters(), robot: RobotProfile = PR2,
+                 inspection_times: Mapping[str, InspectionTime] | None = None):
+        """`inspection_times`: another ranker's over the same map and robot (they rest on a search for a stance per
+        door or drawer, knowledge.opening.open_from, not worth repeating per ranker); None works them out."""
         self.map, self.location_model, self.cost_model, self.epsilon = semantic_map, location_model, cost_model, epsilon
         self.evidence, self.learning = evidence, learning
         self.sites: SearchSites = search_sites(semantic_map)
-        self.inspection_times: dict[str, InspectionTime] = searched_insides_times(semantic_map.contents,
-                                                                                  semantic_map.hierarchy, robot)
+        self.inspection_times: Mapping[str, InspectionTime] = inspection_times if inspection_times is not None else \
+            searched_insides_times(semantic_map.contents, semantic_map.hierarchy, robot)
         # (sites,) metres of opening and closing what a search from the site looks in: 0 but at an inside
         self.inspection = np.zeros(self.sites.size)
         for name, time in self.inspection_times.items():
