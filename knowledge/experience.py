@@ -4,8 +4,8 @@ Three levels, written together:
 - Pexp(x|ρ), tuple counts of the same Lidstone form as the commonsense model (the paper's second model):
   the store starts from the commonsense tuples, and every sighting adds one per room type of its room;
 - Pexp(x|κ), the furniture level's counts (knowledge.location_model), the same way: the store starts from the
-  commonsense furniture tuples, and every sighting adds one per kind of furniture of the piece it was seen on
-  or in (none for a sighting at a place facing nothing, or a room's centre);
+  commonsense furniture tuples, and every sighting adds one per kind the level knows of what it was seen in
+  (KnowledgeBase.furniture_kinds_of; none for a top, a room's centre or a kind the level does not know);
 - this building's record: per mission (a label, the map) the sites where an object of a class was seen
   and the sites searched without seeing one, with the distance and the detector's reliability there
   (knowledge/building_model.py learns room and place shares from them).
@@ -257,6 +257,7 @@ class ExperienceStore:
         return self._model
 
     def furniture_counts(self) -> dict[tuple[str, str], int]:
+        """(object class, kind of furniture) -> tuples counted; empty for a store older than schema 3 read as it is."""
         if not self._has_furniture:
             return {}
         rows = self._connection.execute("SELECT object_class, furniture_type, count FROM furniture_counts")

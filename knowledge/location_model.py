@@ -22,8 +22,9 @@ weights, P(κ|x) = Σ wi Pi(κ|x), over the sources that have furniture tuples (
 a tuple for takes what Lidstone's law gives one (λ / (0 + λ·n), each source's own n), a small positive figure.
 An object class no furniture source has tuples for backs off like the room level; with none for any ancestor
 either, the furniture level says nothing (`kind_probabilities` is None) and a room's share is split evenly
-over its locations, as without it. How a location meets a kind (the piece it faces or is the inside of, and
-whether the kind is a closed container) is knowledge.ranking's.
+over its locations, as without it. What kind a search site is (the piece a place faces, unless a closed
+container, whose top is not its inside; an inside's container or drawer) is knowledge.building_model.site_kinds,
+the weight it takes knowledge.ranking.Ranker.site_weights.
 """
 from __future__ import annotations
 
