@@ -7,21 +7,25 @@ are broken by the higher utility (the nearer location), then by name, so ranking
 
 P is the room-type model's P(ρ|x) (the room's best matching type), re-weighted by what the robot has
 learned about this building's rooms and places (knowledge/building_model.py) when it has an experience
-store; without experience it is P(ρ|x) itself. The beliefs are cached per object class until the location
-model's or the store's revision changes.
+store; without experience it is P(ρ|x) itself. The belief over the search sites the planners use also splits
+each room by the furniture level, P(κ|x) of what each site looks in or on (`site_weights`). The beliefs are
+cached per object class until the location model's or the store's revision changes.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Mapping, Protocol
 
 import numpy as np
 
 from knowledge.building_model import (LearningParameters, RoomEvidence, SearchSites, SiteBeliefs, learned_beliefs,
                                       search_sites)
 from knowledge.location_model import LocationModel, best_matching, type_match_matrix
+from knowledge.insides import searched_insides_times
 from knowledge.model import Pose
+from knowledge.opening import InspectionTime, inspection_cost
 from knowledge.path_cost import PathCostModel, RobotLocation
+from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import SemanticMap
 from knowledge.utility import EPSILON, utility
 
@@ -60,6 +64,31 @@ class RankedPlace:
     expected_utility: float
 
 
+@dataclass(slots=True)
+class RankedInside:
+    """A container's inside, searched after opening its door or drawer from its place: `probability` is its room's
+    P(ρ|x) times the inside's share of the room's belief (the furniture level's split, re-weighted by what was
+    learned), `utility` U(path cost + inspection cost), the inspection cost being the opening and closing time as
+    metres driven (knowledge.opening.inspection_cost; `timing`: "measured" or "derived")."""
+
+    inside: str
+    container: str
+    part: str
+    place: str
+    room: str | None
+    room_number: str | None
+    room_type: str | None
+    floor: int
+    level: str
+    pose: Pose
+    path_cost: float
+    inspection_cost: float
+    timing: str
+    probability: float
+    utility: float
+    expected_utility: float
+
+
 class EvidenceSource(Protocol):
     """Where the room- and place-level evidence comes from (the experience store)."""
 
@@ -79,10 +108,20 @@ class Ranker:
 
     def __init__(self, semantic_map: SemanticMap, location_model: LocationModel, cost_model: PathCostModel,
                  epsilon: float = EPSILON, evidence: EvidenceSource | None = None,
-                 learning: LearningParameters = LearningParameters()):
+                 learning: LearningParameters = LearningParameters(), robot: RobotProfile = PR2,
+                 inspection_times: Mapping[str, InspectionTime] | None = None):
+        """`inspection_times`: another ranker's over the same map and robot (they rest on a search for a stance per
+        door or drawer, knowledge.opening.open_from, not worth repeating per ranker); None works them out."""
         self.map, self.location_model, self.cost_model, self.epsilon = semantic_map, location_model, cost_model, epsilon
         self.evidence, self.learning = evidence, learning
         self.sites: SearchSites = search_sites(semantic_map)
+        self.inspection_times: Mapping[str, InspectionTime] = inspection_times if inspection_times is not None else \
+            searched_insides_times(semantic_map.contents, semantic_map.hierarchy, robot)
+        # (sites,) metres of opening and closing what a search from the site looks in: 0 but at an inside
+        self.inspection = np.zeros(self.sites.size)
+        for name, time in self.inspection_times.items():
+            self.inspection[self.sites.index[name]] = inspection_cost(time, robot)
+        self.inspection.setflags(write=False)
         self._beliefs: dict[str, tuple[tuple[int, ...], SiteBeliefs]] = {}
         levels = cost_model.levels
         rooms = semantic_map.rooms
@@ -107,6 +146,7 @@ class Ranker:
         self._place_poses = [place.pose for place in places]
         self._place_asserted = [self._room_asserted[r] if r >= 0 else None for r in self._place_room.tolist()]
         self._matches: tuple[tuple[str, ...], np.ndarray] | None = None
+        self._kind_matches: tuple[tuple[str, ...], np.ndarray] | None = None
 
     def _type_matches(self) -> tuple[list[str], np.ndarray]:
         """Which model room types each room is an instance of (recomputed only if the types change)."""
@@ -122,6 +162,20 @@ class Ranker:
         _, matches = self._type_matches()
         return best_matching(matches, self.location_model.distribution_vector(object_class))
 
+    def site_weights(self, object_class: str) -> np.ndarray | None:
+        """Each search site's furniture-level weight P(κ|x), its kind's (the best of the kinds its types are
+        instances of; a site of no kind the level knows, the figure of a kind without tuples), or None where the
+        furniture level says nothing about the class (knowledge.location_model)."""
+        kinds = self.location_model.kind_probabilities(object_class)
+        if kinds is None:
+            return None
+        probabilities, unknown = kinds
+        names = tuple(self.location_model.furniture_kinds)
+        if self._kind_matches is None or self._kind_matches[0] != names:
+            self._kind_matches = (names, type_match_matrix(self.map.hierarchy, self.sites.kinds, names))
+        best, index = best_matching(self._kind_matches[1], probabilities)
+        return np.where(index < 0, unknown, best)
+
     def beliefs(self, object_class: str) -> SiteBeliefs:
         """The beliefs over the map's search sites: the room-type model, updated by this building's evidence."""
         revisions = (*(source.revision for source in self.location_model.sources.values()),
@@ -134,7 +188,7 @@ class Ranker:
             else RoomEvidence()
         untyped = self.location_model.unknown_type_probability(object_class) if not evidence.empty else 0.0
         beliefs = learned_beliefs(self.sites, prior, evidence, self.learning,
-                                  np.where(type_index < 0, untyped, prior))
+                                  np.where(type_index < 0, untyped, prior), self.site_weights(object_class))
         self._beliefs[object_class] = (revisions, beliefs)
         return beliefs
 
@@ -179,3 +233,40 @@ class Ranker:
         heads, floors, poses = self._place_heads, self._place_floors, self._place_poses
         return [RankedPlace(*heads[i], room_type, *floors[i], poses[i], cost, p, u, eu)
                 for i, room_type, cost, p, u, eu in zip(*columns)]
+
+    def rank_insides(self, object_class: str, robot: RobotLocation, limit: int | None = None) -> list[RankedInside]:
+        """Every inside with a place to open it from, best expected utility first (RankedInside); ties as for
+        places (the higher utility, then the name)."""
+        insides = [inside for inside in self.map.insides if inside.places]
+        if not insides:
+            return []
+        beliefs = self.beliefs(object_class)
+        room_total = np.bincount(self.sites.group, beliefs.belief, minlength=len(self.sites.group_size))
+        index = np.array([self.sites.index[inside.name] for inside in insides], dtype=int)
+        group_total = room_total[self.sites.group[index]]
+        share = np.divide(beliefs.belief[index], group_total, out=np.zeros(len(index)), where=group_total > 0)
+        probability = beliefs.site_probability[index] * share
+        levels = self.cost_model.level_indices([inside.level for inside in insides])
+        xy = np.array([inside.places[0].pose.xy() for inside in insides]).reshape(-1, 2)
+        costs = self.cost_model.costs(robot, levels, xy)
+        extra = self.inspection[index]
+        utilities = np.asarray(utility(costs + extra, self.epsilon), dtype=float).reshape(-1)
+        expected = probability * utilities
+        order = np.lexsort((_name_ranks([inside.name for inside in insides]), -utilities, -expected))[:limit]
+        _, room_type = self.type_probabilities(object_class)
+        rooms = {room.name: (i, room) for i, room in enumerate(self._rooms)}
+        rows = []
+        for k in order.tolist():
+            inside = insides[k]
+            position, room = rooms.get(inside.room, (-1, None))
+            t = int(room_type[position]) if position >= 0 else -1
+            level = self.cost_model.levels[int(levels[k])]
+            rows.append(RankedInside(inside.name, inside.container, inside.part, inside.places[0].name,
+                                     inside.room if room is not None else None,
+                                     room.room_number if room is not None else None,
+                                     self.location_model.room_types[t] if t >= 0 else
+                                     (room.types[0] if room is not None and room.types else None),
+                                     level.floor_number, level.name, inside.places[0].pose, float(costs[k]),
+                                     float(extra[k]), self.inspection_times[inside.name].source,
+                                     float(probability[k]), float(utilities[k]), float(expected[k])))
+        return rows
