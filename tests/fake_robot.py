@@ -20,9 +20,9 @@ from typing import TYPE_CHECKING, Any, Callable
 import cv2
 import numpy as np
 
-from executive.contract.robot import (ActionState, ActionUpdate, Detection, GraspPlan, LookTarget, ObjectQuery, Opening,
-                                      PerceptionResult, PlanarPose, Robot, RobotAction, RobotStats, Surface, View,
-                                      merge_detections)
+from executive.contract.robot import (ActionState, ActionUpdate, ContainerInside, Detection, GraspPlan, LookTarget,
+                                      ObjectQuery, Opening, PerceptionResult, PlanarPose, Robot, RobotAction,
+                                      RobotStats, Surface, View, merge_detections)
 from executive.contract.results import FailureReason
 from knowledge.model import Pose
 
@@ -37,6 +37,7 @@ class FakeObject:
     floor: int
     position: tuple[float, float, float]
     logo: str | None = None
+    inside: str | None = None  # the door or drawer it stands behind: seen only while that stands open
 
 
 class FakeAction(RobotAction):
@@ -114,8 +115,8 @@ class FakeRobot(Robot):
 
     # --- test controls --------------------------------------------------------------------
     def put(self, name: str, object_class: str, floor: int, position: tuple[float, float, float],
-            logo: str | None = None) -> None:
-        self.objects[name] = FakeObject(name, object_class, floor, position, logo)
+            logo: str | None = None, inside: str | None = None) -> None:
+        self.objects[name] = FakeObject(name, object_class, floor, position, logo, inside)
 
     def fail_next(self, action: str, reason: FailureReason, times: int = 1) -> None:
         """Make the next `times` calls of `action` (e.g. "navigate_to") fail with `reason`."""
@@ -203,6 +204,9 @@ class FakeRobot(Robot):
 
     def _views(self, target: LookTarget) -> list[tuple[tuple[float, float, float], Callable[[FakeObject], bool]]]:
         """(look-at point, which objects the image shows) per image."""
+        if isinstance(target, ContainerInside):  # one look in, if the part stands open
+            return [((self._pose.x, self._pose.y, 0.0),
+                     lambda o: o.inside == target.part and target.part in self.openings)]
         if not isinstance(target, Surface):
             return [(tuple(target), lambda o: math.dist(o.position[:2], target[:2]) <= self.view_radius)]
         along = 0 if target.size[0] >= target.size[1] else 1

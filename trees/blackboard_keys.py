@@ -89,6 +89,7 @@ class SearchSpace:
     fulfilling: frozenset[str] = frozenset()
     skipped: tuple[str, ...] = ()
     room_types: tuple[tuple[str, float], ...] = ()
+    insides: bool = False  # commonsense: the containers' insides are candidates too (opened to be searched)
 
 
 @dataclass(frozen=True)

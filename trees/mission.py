@@ -35,6 +35,7 @@ class MissionSpec:
     order: str = DEFAULT_ORDER  # the commonsense strategy's visiting order (trees.queries.ORDER_NAMES)
     truth_places: tuple[str, ...] = ()  # where the oracle order looks first: places facing the object
     first: str | None = None  # a place or known instance to search before the strategy's order (trees/picked.py)
+    insides: bool = False  # commonsense searches the containers' insides too, opening and closing them
 
 
 class StartMission(ContextLeaf):
@@ -71,7 +72,7 @@ def return_subtree(delivery: keys.Delivery) -> py_trees.behaviour.Behaviour:
 
 def mission_search(spec: MissionSpec) -> py_trees.behaviour.Behaviour:
     """The strategy's search selector, with the picked location's strategy in front where `first` names one."""
-    search = search_subtree(spec.strategy, spec.greedy, spec.order, spec.truth_places, fetch(spec))
+    search = search_subtree(spec.strategy, spec.greedy, spec.order, spec.truth_places, fetch(spec), spec.insides)
     if spec.first is not None:
         assert isinstance(search, py_trees.composites.Composite)
         search.insert_child(picked_subtree(spec.first, fetch(spec)), 0)

@@ -6,8 +6,8 @@ import math
 
 from py_trees.common import Status
 
-from executive.contract.robot import (ActionUpdate, Detection, LookTarget, ObjectQuery, PerceptionResult, PlanarPose,
-                                      RobotAction, Surface, merge_detections)
+from executive.contract.robot import (ActionUpdate, ContainerInside, Detection, LookTarget, ObjectQuery,
+                                      PerceptionResult, PlanarPose, RobotAction, Surface, merge_detections)
 from executive.contract.results import FailureReason
 from knowledge.model import ObjectInstance, Pose, Size
 from knowledge.robot_profile import PR2
@@ -33,6 +33,8 @@ def target_row(target: LookTarget) -> dict:
     if isinstance(target, Surface):
         return {"surface": target.name, "centre": [round(v, 4) for v in target.centre],
                 "size": [round(v, 4) for v in target.size], "yaw": round(target.yaw, 4)}
+    if isinstance(target, ContainerInside):
+        return {"inside_of": target.part}
     return {"point": [round(v, 4) for v in target]}
 
 

@@ -17,7 +17,7 @@ from typing import Callable, Collection, Mapping
 
 from py_trees.common import Status
 
-from executive.contract.robot import LookTarget, PlanarPose, Surface
+from executive.contract.robot import ContainerInside, LookTarget, PlanarPose, Surface
 from executive.contract.results import FailureReason
 from knowledge.evaluation import EvaluationError, PlannedVisit, plan_request, visit_beliefs, visit_request
 from knowledge.model import Furniture, ObjectInstance, Place
@@ -92,6 +92,9 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
             candidates.append(keys.Candidate(row.place, "place", row.place, row.room, stand_pose(row, target), target,
                                              row.probability, row.utility, row.expected_utility, row.path_cost,
                                              room_type=row.room_type))
+        if expected and space.insides:
+            candidates = sorted(candidates + inside_candidates(context, space, pose, exclude),
+                                key=lambda c: (-c.expected_utility, -c.utility, c.name))
         return candidates if expected else sorted(candidates, key=lambda c: (c.path_cost, c.name))
     by_place = {row.place: row for row in rows}
     candidates = []
@@ -109,6 +112,23 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
                                          instance=name, room_type=best.room_type))
     # Instances that fulfil the description go before those that merely do not contradict it.
     return sorted(candidates, key=lambda c: (c.name not in space.fulfilling, -c.expected_utility, c.name))
+
+
+def inside_candidates(context: MissionContext, space: keys.SearchSpace, pose: PlanarPose,
+                      exclude: Collection[str] = ()) -> list[keys.Candidate]:
+    """The containers' insides as commonsense candidates (knowledge.ranking.RankedInside: P shared with the room's
+    other sites by the furniture level, U counting the opening and closing), searched from the place to open each
+    from, looking in once its door or drawer is open (ContainerInside). The search site is the inside itself."""
+    candidates = []
+    for row in context.kb.rank_insides(space.object_class, robot_location(pose)):
+        if row.inside in exclude or row.probability <= 0.0 or row.utility <= 0.0:
+            continue
+        stand = context.semantic_map.entity(row.place).pose
+        candidates.append(keys.Candidate(row.inside, "inside", row.inside, row.room,
+                                         PlanarPose(row.floor, stand.x, stand.y, stand.yaw), ContainerInside(row.part),
+                                         row.probability, row.utility, row.expected_utility, row.path_cost,
+                                         room_type=row.room_type))
+    return candidates
 
 
 Ordered = tuple[list[keys.Candidate], dict]  # the candidates in order, and the decision to log
@@ -251,8 +271,9 @@ def _judge(instance: ObjectInstance, description: keys.ObjectDescription) -> str
 class QueryCommonsenseLocations(ContextLeaf):
     """locationOf(RoomType, Class, P): P(ρ|x) over the model's room types."""
 
-    def __init__(self, name: str = "Query commonsense locations"):
+    def __init__(self, name: str = "Query commonsense locations", insides: bool = False):
         super().__init__(name, reads=[keys.DESCRIPTION], writes=[keys.SEARCH_SPACE])
+        self.insides = insides  # the containers' insides are candidates too
 
     def update(self) -> Status:
         description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
@@ -261,7 +282,8 @@ class QueryCommonsenseLocations(ContextLeaf):
         except UnknownTermError as error:
             return self.fail(FailureReason.NO_COMMONSENSE, str(error))
         room_types = tuple(sorted(distribution.items(), key=lambda item: (-item[1], item[0])))
-        self.bb.set(keys.SEARCH_SPACE, keys.SearchSpace("places", description.object_class, room_types=room_types))
+        self.bb.set(keys.SEARCH_SPACE, keys.SearchSpace("places", description.object_class, room_types=room_types,
+                                                        insides=self.insides))
         self.context.events.emit("decision", leaf=self.name, decision="room types",
                                  object_class=description.object_class,
                                  room_types=[{"room_type": t, "probability": round(p, 6)} for t, p in room_types])

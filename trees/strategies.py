@@ -32,6 +32,7 @@ from py_trees.common import Access, Status
 from executive.contract.results import Attempt, FailureReason, LeafFailure
 from trees import blackboard_keys as keys
 from trees.background import budget_left
+from trees.containers import inside_visit
 from trees.base import ContextLeaf, UsesContext
 from trees.learning import RecordMisses
 from trees.motion import go_to
@@ -235,24 +236,28 @@ ThenSubtree = Callable[[], py_trees.behaviour.Behaviour]
 
 
 def visit_subtree(label: str, then: ThenSubtree | None = None) -> py_trees.behaviour.Behaviour:
-    """Go to one candidate, look, record what was seen, check it against the description (and `then`)."""
+    """Go to one candidate, look (opening the container first where it is an inside, trees/containers.py), record
+    what was seen, check it against the description (and `then`), and close what was opened."""
     return py_trees.composites.Sequence(f"{label} / visit candidate", memory=True, children=[
         go_to(f"{label} / go to candidate"),
         NoteRoomVisited(f"{label} / note room visited"),
-        RecordMisses(f"{label} / record misses", Perceive(f"{label} / perceive")),
-        RecordObservations(f"{label} / record observations"),
-        CheckAttributes(f"{label} / check attributes"),
-        *([then()] if then is not None else []),
+        *inside_visit(label, [
+            RecordMisses(f"{label} / record misses", Perceive(f"{label} / perceive")),
+            RecordObservations(f"{label} / record observations"),
+            CheckAttributes(f"{label} / check attributes"),
+            *([then()] if then is not None else []),
+        ]),
     ])
 
 
 def strategy_subtree(strategy: str, greedy: bool = False, order: str | None = None,
-                     truth: Sequence[str] = (), then: ThenSubtree | None = None) -> py_trees.behaviour.Behaviour:
+                     truth: Sequence[str] = (), then: ThenSubtree | None = None,
+                     insides: bool = False) -> py_trees.behaviour.Behaviour:
     if strategy == KNOWN_INSTANCES:
         label, query, rank = "Known instances", QueryKnownInstances(), RankCandidates("Rank instances by utility")
         visit_order = None
     elif strategy == COMMONSENSE:
-        label, query = "Commonsense", QueryCommonsenseLocations()
+        label, query = "Commonsense", QueryCommonsenseLocations(insides=insides)
         greedy = greedy or order == GREEDY_EU
         name = "Rank places by expected utility" if order is None or order in EU_ORDERS \
             else f"Rank places, {order} order"
@@ -269,12 +274,15 @@ def strategy_subtree(strategy: str, greedy: bool = False, order: str | None = No
 
 
 def search_subtree(strategy: str = DEFAULT_STRATEGY, greedy: bool = False, order: str | None = None,
-                   truth: Sequence[str] = (), then: ThenSubtree | None = None) -> py_trees.behaviour.Behaviour:
+                   truth: Sequence[str] = (), then: ThenSubtree | None = None,
+                   insides: bool = False) -> py_trees.behaviour.Behaviour:
     """The try-in-order selector over the named strategy's subtrees (`order`: the commonsense visiting order;
-    `truth`: the places the oracle order goes to first; `then`: what a visit does once the object is found)."""
+    `truth`: the places the oracle order goes to first; `then`: what a visit does once the object is found;
+    `insides`: commonsense searches the containers' insides too)."""
     try:
         parts: Sequence[str] = STRATEGIES[strategy]
     except KeyError:
         raise UnknownStrategyNameError(strategy) from None
     return py_trees.composites.Selector(f"Search ({strategy})", memory=True,
-                                        children=[strategy_subtree(part, greedy, order, truth, then) for part in parts])
+                                        children=[strategy_subtree(part, greedy, order, truth, then, insides)
+                                                  for part in parts])

@@ -11,17 +11,17 @@ Opening a part:
    OPENING_STEPS halvings of the joint's range: derived from the camera's frustum and the inside's geometry, not a
    constant.
 3. Where from to open: the first of those stances that has the handle's whole path within an arm's reach and from
-   which the motion, planned whole before anything moves, follows it: Drake IK for the tool frame at the handle's hold (handles.py)
-   backed off along its approach, at the hold, then along the joint's path (an arc for a door, a line for a drawer)
-   every PATH_STEP of the handle's travel, each from the one before; where none follows as far as needed, the open
-   fails HANDLE_UNREACHABLE before the arm moves.
+   which the motion, planned whole before anything moves, follows it: Drake IK for the tool frame at the handle's
+   hold (handles.py) backed off along its approach, at the hold, then along the joint's path (an arc for a door, a
+   line for a drawer) every PATH_STEP of the handle's travel, each from the one before; where none follows as far as
+   needed, the open fails HANDLE_UNREACHABLE before the arm moves.
 4. The run: the fingers close on the handle and the gripper holds it (a weld from the tool frame to the part, the
    world's handle welds); the joint, locked closed until now, is free; the arm follows the path; how far the part
    came is what the robot's own kinematics say of the tool frame (Hold.joint_value). The arm lags its reference under
    the part's load, so it aims past the end by what the part lacks of it, up to CORRECTIONS times; still short of the
-   goal by more than the bisection's resolution: STUCK. The joint is locked where it stands (a door stays where it is left),
-   the gripper lets go, backs off and the arm tucks; the robot's record of the part is what it measured. The base
-   drives to the look stance (the grid round the open part).
+   goal by more than the bisection's resolution: STUCK. The joint is locked where it stands (a door stays where it
+   is left), the gripper lets go, backs off and the arm tucks; the robot's record of the part is what it measured.
+   The base drives to the look stance (the grid round the open part).
 Closing is the same motion back to closed, from the stance the opening used if the arm follows the handle from there,
 else from the first of the others that does.
 """

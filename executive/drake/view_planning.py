@@ -309,11 +309,13 @@ class ViewPlanner:
         normals, offsets = frustum(rotations, positions, self.intrinsics, self.border_px, self.near)
         if window is not None:
             through, through_offsets = _edge_planes(positions, np.asarray(window.aperture, dtype=float))
-            normals, offsets = np.concatenate([normals, through], axis=1), np.concatenate([offsets, through_offsets], axis=1)
+            normals = np.concatenate([normals, through], axis=1)
+            offsets = np.concatenate([offsets, through_offsets], axis=1)
         steep = -rotations[:, 2, 2] >= self.min_shading  # the optical axis against the top's normal
         top = float(centres[0, 2]) if len(centres) else 0.0
         above = positions[:, 2] > top + extent.height  # the objects' tops face the camera
-        shown = self._within(normals, offsets, centres, cell_axes, extent, chunk, all_of=True) & (above & steep)[:, None]
+        shown = self._within(normals, offsets, centres, cell_axes, extent, chunk, all_of=True)
+        shown &= (above & steep)[:, None]
         for occluder in window.occluders if window is not None else ():
             shadow, shadow_offsets = _shadow_planes(positions, np.asarray(occluder, dtype=float))
             shown &= self._within(-shadow, -shadow_offsets, centres, cell_axes, extent, chunk, all_of=False)

@@ -324,7 +324,8 @@ def filter_fitted_fronts(world: World, scene_graph, diagram) -> None:
 
 def initial_constraint_status(world: World, plant_context) -> None:
     """Grippers hold nothing and no robot rides a car: every weld and coupler starts off."""
-    for constraint in [*world.welds.values(), *world.handle_welds.values(), *(car.coupler for car in world.cars.values())]:
+    for constraint in [*world.welds.values(), *world.handle_welds.values(),
+                       *(car.coupler for car in world.cars.values())]:
         world.plant.SetConstraintActiveStatus(plant_context, constraint, False)
 
 

@@ -13,12 +13,16 @@ Keys (`?` = optional; paths are relative to the scenario file; yaw in degrees):
                          on?: furniture to put the object on (default: what the start place faces),
                          at?: [dx, dy] from that furniture's centre (default: wherever on its top is free
                               and nearest to where the robot stands, within the arm's reach)}
-    world_objects:      list of {name, class, logo?, yaw?, on: furniture, at?: [dx, dy]} or
+    world_objects:      list of {name, class, logo?, yaw?, on: furniture, at?: [dx, dy]},
+                        {name, class, logo?, yaw?, in: a container's inside ("<door or drawer>-inside"),
+                         shelf?: its shelf (0, the floor, by default), at?: [dx, dy] from the shelf's middle} or
                         {name, class, logo?, yaw?, position: [x, y, z]}  (the simulator's truth)
     remove_instances?:  names of known instances the map forgets, or `all` (every known instance of the
                         task's class)
     strategy?           try-in-order (default), known-instances or commonsense
     greedy?             re-rank after each unsuccessful visit (default false)
+    search_insides?     commonsense searches the containers' insides too, opening each door or drawer and
+                        closing it again (default false: the tops alone, as before containers opened)
     order?              the commonsense strategy's visiting order, a belief-based planner of
                         knowledge/search_strategies.py: paper-eu (default: the paper's EU ranking),
                         greedy-eu (= paper-eu with greedy), nearest, most-probable or optimal (minimum
@@ -51,7 +55,7 @@ from knowledge.commonsense import CommonsenseFormatError
 from knowledge.experience import ExperienceStoreError
 from knowledge.input_text import LineList, LineMap, NotUtf8Error, YamlSyntaxError, load_yaml, read_utf8
 from knowledge.map_errors import MapError
-from knowledge.model import Furniture, ObjectInstance, Place, Pose, Room, Size
+from knowledge.model import Furniture, ObjectInstance, Place, Pose, Room, Shelf, Size
 from knowledge.occupancy_grid import OccupancyGrid
 from knowledge.places import with_protrusions
 from knowledge.predicates import KnowledgeBase
@@ -76,7 +80,7 @@ class ScenarioError(ValueError):
 
 
 _TOP_KEYS = {"name", "map", "commonsense", "experience_db", "task", "start", "deliver", "world_objects",
-             "remove_instances", "strategy", "greedy", "order", "max_base_moves", "budgets"}
+             "remove_instances", "strategy", "greedy", "order", "max_base_moves", "budgets", "search_insides"}
 
 
 @dataclass(frozen=True)
@@ -101,6 +105,7 @@ class Scenario:
     budgets: Budgets
     raw: LineMap  # the parsed document, with line numbers, for resolution errors
     order: str = DEFAULT_ORDER
+    search_insides: bool = False
 
     def error(self, message: str, node: Any = None, key: str | None = None) -> ScenarioError:
         """An error at `node[key]`'s line (or `node`'s, or the file's)."""
@@ -132,7 +137,8 @@ class MissionSetup:
             check_location(self.kb.map, first)
         return MissionSpec(self.scenario.task, self.delivery, strategy or self.scenario.strategy,
                            self.scenario.greedy if greedy is None else greedy, self.scenario.max_base_moves,
-                           order=order or self.scenario.order, truth_places=self.truth_places, first=first)
+                           order=order or self.scenario.order, truth_places=self.truth_places, first=first,
+                           insides=self.scenario.search_insides)
 
 
 def check_location(semantic_map: SemanticMap, name: str) -> None:
@@ -183,6 +189,9 @@ def load_scenario(path: Path | str) -> Scenario:
     greedy = doc.get("greedy", False)
     if not isinstance(greedy, bool):
         raise ScenarioError(path, doc.lines["greedy"], "'greedy' must be true or false")
+    search_insides = doc.get("search_insides", False)
+    if not isinstance(search_insides, bool):
+        raise ScenarioError(path, doc.lines["search_insides"], "'search_insides' must be true or false")
     order = _optional_str(path, doc, "order") or DEFAULT_ORDER
     if order not in ORDER_NAMES:
         raise ScenarioError(path, doc.lines["order"], f"unknown order '{order}' (known: {', '.join(ORDER_NAMES)})")
@@ -197,7 +206,8 @@ def load_scenario(path: Path | str) -> Scenario:
     if not isinstance(doc.get("world_objects"), LineList):
         raise ScenarioError(path, doc.lines.get("world_objects", doc.line), "'world_objects' must be a list")
     return Scenario(path, _optional_str(path, doc, "name") or path.stem, file_key("map"), file_key("commonsense"),
-                    file_key("experience_db"), task, strategy, greedy, int(max_base_moves), budgets, doc, order)
+                    file_key("experience_db"), task, strategy, greedy, int(max_base_moves), budgets, doc, order,
+                    search_insides)
 
 
 def open_knowledge(scenario: Scenario) -> KnowledgeBase:
@@ -260,13 +270,16 @@ def resolve(scenario: Scenario, kb: KnowledgeBase, fetch: Task | None = None) ->
 
 
 def _truth_places(scenario: Scenario, semantic_map: SemanticMap) -> tuple[str, ...]:
-    """The places facing furniture that a world object of the task's class stands `on`: where the oracle
+    """The places facing furniture that a world object of the task's class stands `on`, and the insides it is `in`:
+    where the oracle
     order (the simulation check's lower bound) looks first. Only that order reads the simulator's truth."""
     hierarchy, wanted = semantic_map.hierarchy, scenario.task.object_class
-    furniture = {node["on"] for node in scenario.raw["world_objects"]
-                 if isinstance(node, LineMap) and isinstance(node.get("on"), str) and isinstance(node.get("class"), str)
-                 and (node["class"] == wanted or hierarchy.is_a(node["class"], wanted))}
-    return tuple(p.name for p in semantic_map.places if p.in_front_of in furniture)
+    sought = [node for node in scenario.raw["world_objects"]
+              if isinstance(node, LineMap) and isinstance(node.get("class"), str)
+              and (node["class"] == wanted or hierarchy.is_a(node["class"], wanted))]
+    furniture = {node["on"] for node in sought if isinstance(node.get("on"), str)}
+    insides = tuple(node["in"] for node in sought if isinstance(node.get("in"), str))  # an inside is its own site
+    return tuple(p.name for p in semantic_map.places if p.in_front_of in furniture) + insides
 
 
 def _require_map(path: Path, node: LineMap, key: str) -> LineMap:
@@ -436,6 +449,28 @@ def _top_of(scenario: Scenario, furniture: Furniture, node: LineMap) -> tuple[fl
             furniture.pose.z + furniture.size.height / 2)
 
 
+def _shelf(scenario: Scenario, semantic_map: SemanticMap, node: LineMap) -> Shelf:
+    """The shelf `node`'s `in: <inside>` and `shelf?: k` name; a ScenarioError at its line if there is none."""
+    name = _require_str(scenario.path, node, "in")
+    inside = next((i for i in semantic_map.insides if i.name == name), None)
+    if inside is None:
+        raise scenario.error(str(UnknownTermError("inside", name, [i.name for i in semantic_map.insides])), node, "in")
+    index = int(_number(scenario.path, node, "shelf", 0, integer=True))
+    if not 0 <= index < len(inside.shelves):
+        raise scenario.error(f"{name} has shelves 0 to {len(inside.shelves) - 1}, not {index}", node, "shelf")
+    return inside.shelves[index]
+
+
+def _on_shelf(scenario: Scenario, shelf: Shelf, node: LineMap) -> tuple[float, float, float]:
+    """The point on the shelf that `at: [dx, dy]` names (from its middle, in its frame; default the middle)."""
+    dx, dy = _floats(scenario, node, "at", 2) if "at" in node else (0.0, 0.0)
+    if abs(dx) > shelf.size.depth / 2 or abs(dy) > shelf.size.width / 2:
+        raise scenario.error(f"'at' [{dx:g}, {dy:g}] is off the shelf ({shelf.size.depth:g} x {shelf.size.width:g} m, "
+                             f"offsets within ±{shelf.size.depth / 2:g}, ±{shelf.size.width / 2:g})", node, "at")
+    c, s = math.cos(shelf.pose.yaw), math.sin(shelf.pose.yaw)
+    return (shelf.pose.x + c * dx - s * dy, shelf.pose.y + s * dx + c * dy, shelf.pose.z)
+
+
 def _delivery(scenario: Scenario, semantic_map: SemanticMap, start: PlanarPose, start_place: Place | None,
               floors: FreeFloor) -> Delivery:
     doc = scenario.raw
@@ -461,9 +496,9 @@ def _world_object(scenario: Scenario, semantic_map: SemanticMap, node: Any, line
     if not isinstance(node, LineMap):
         raise ScenarioError(scenario.path, line, "a world object is a mapping {name, class, on | position, ...}")
     for key in node:
-        if key not in ("name", "class", "logo", "yaw", "on", "at", "position"):
-            raise scenario.error(f"unknown world object key '{key}' (known: at, class, logo, name, on, position, yaw)",
-                                 node, key)
+        if key not in ("name", "class", "logo", "yaw", "on", "in", "shelf", "at", "position"):
+            raise scenario.error(f"unknown world object key '{key}' (known: at, class, in, logo, name, on, position, "
+                                 f"shelf, yaw)", node, key)
     name, object_class = (_require_str(scenario.path, node, k) for k in ("name", "class"))
     if not semantic_map.hierarchy.knows(object_class):
         raise scenario.error(f"unknown class '{object_class}'", node, "class")
@@ -477,6 +512,10 @@ def _world_object(scenario: Scenario, semantic_map: SemanticMap, node: Any, line
         furniture = _entity(scenario, semantic_map, node, "on", Furniture, "furniture")
         position = _top_of(scenario, furniture, node)
         yaw += furniture.pose.yaw
+    elif "in" in node:
+        shelf = _shelf(scenario, semantic_map, node)
+        position = _on_shelf(scenario, shelf, node)
+        yaw += shelf.pose.yaw
     elif "position" in node:
         if "at" in node:
             raise scenario.error("'at' goes with 'on: <furniture>', not with 'position'", node, "at")
@@ -489,7 +528,8 @@ def _world_object(scenario: Scenario, semantic_map: SemanticMap, node: Any, line
                                  f"(objects stand on a support surface; " +
                                  (f"under it: {hint})" if hint else "no furniture under it)"), node, "position")
     else:
-        raise scenario.error(f"world object '{name}' needs 'on: <furniture>' or 'position: [x, y, z]'", node)
+        raise scenario.error(f"world object '{name}' needs 'on: <furniture>', 'in: <inside>' or 'position: [x, y, z]'",
+                             node)
     return WorldObject(name, object_class, position, yaw, _optional_str(scenario.path, node, "logo"))
 
 

@@ -1,0 +1,61 @@
+"""The cup mission with the cup inside a closed cupboard of the TUM kitchen (scenarios/tum_kitchen_cupboard_cup_
+mission.yaml, the map read from ../shared/data/knowrob/maps): no cup is known; commonsense searches the tops and then
+the containers' insides (search_insides), opening each door as far as the camera needs; the cup is found on the floor
+behind door10 between a mug and a bowl, taken out, the door closed again, and the cup put down on cupboard9 across the
+kitchen. Every door the robot opened stands closed at the end. Real Drake backend (slow)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pydrake")
+from executive.drake.opener import OPENING_STEPS  # noqa: E402
+from executive.mission.runner import drake_robot, run_mission  # noqa: E402
+from executive.mission.scenario import load_scenario  # noqa: E402
+from knowledge.relations import point_in_box  # noqa: E402
+from tiny_world import clean_blackboard  # noqa: F401, E402
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+
+pytestmark = [pytest.mark.drake, pytest.mark.shared_data]
+
+
+def test_the_cup_in_a_closed_cupboard_is_found_after_opening_taken_out_delivered_and_the_door_closed(tmp_path):
+    from conftest import shared_file
+
+    scenario = load_scenario(SCENARIOS / "tum_kitchen_cupboard_cup_mission.yaml")
+    shared_file("knowrob/maps/" + scenario.map_path.name)
+    robots = []
+
+    def keep(setup, out_dir, meshcat):
+        robots.append(drake_robot(setup, out_dir, meshcat))
+        return robots[0]
+
+    report = run_mission(scenario, tmp_path, robot_factory=keep, progress=False)
+    assert report.success, report.failure
+    (found,) = [a for a in report.attempts if a.outcome == "found"]
+    assert found.candidate == "door10-inside"
+    events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
+    opened = [e for e in events if e.get("decision") == "opened"]
+    closed = [e for e in events if e.get("decision") == "closed"]
+    assert [e["part"] for e in opened if e["candidate"] == "door10-inside"] == ["door10"]
+    assert {e["part"] for e in opened} <= {e["part"] for e in closed}  # what it opened it closed again
+    robot = robots[0]
+    sim, containers = robot.sim, robot.containers
+    for part, joint in sim.world.furniture_joints.items():  # every door and drawer stands closed again
+        resolution = joint.position_upper_limits()[0] / 2 ** OPENING_STEPS
+        assert abs(joint.GetOnePosition(sim.plant_context)) <= resolution, part
+    assert containers.open_parts() == [] or all(abs(containers.opening(p)) <= 0.03 for p in containers.open_parts())
+    cup = sim.world.objects["cup"]
+    rest = cup.EvalPoseInWorld(sim.plant_context).translation()
+    delivered = next(e for e in events if e.get("decision") == "delivered")
+    np.testing.assert_allclose(rest, delivered["position"], atol=0.01)
+    top = robot.semantic_map.entity("cupboard9")
+    assert point_in_box(rest[0], rest[1], top.pose, top.size)
+    for other in ("mug", "bowl"):  # the others stay where they stood, in the cupboard
+        spec = sim.world.object_specs[other]
+        at = sim.world.objects[other].EvalPoseInWorld(sim.plant_context).translation()
+        np.testing.assert_allclose(at, spec.position, atol=0.02)

@@ -1,0 +1,57 @@
+"""The visit subtree's "open, look, take, close" (trees/containers.py) against the fake robot: a candidate inside a
+container is opened before the looks and closed again when the robot leaves it, after a miss and after an open that
+stopped short too; a candidate on a top opens nothing."""
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from executive.contract.results import FailureReason
+from executive.contract.robot import ContainerInside, ObjectQuery, PlanarPose
+from fake_robot import FakeRobot
+from tiny_world import START, clean_blackboard, read_board, set_up, tick_until_done, tiny_kb, write_board  # noqa: F401
+from trees import blackboard_keys as keys
+from trees.context import EventRecorder, MissionContext
+from trees.strategies import visit_subtree
+
+
+def _visit(robot: FakeRobot, target) -> tuple[Status, list[str]]:
+    stand = PlanarPose(START.floor, START.x + 1.0, START.y, 0.0)
+    candidate = keys.Candidate("door-inside", "inside", "door-inside", None, stand, target, 0.5, 0.9, 0.45, 1.0)
+    write_board(**{keys.CANDIDATE: candidate, keys.GOAL: stand, keys.DESCRIPTION: keys.ObjectDescription("Cup"),
+                   keys.SEARCHED: [], keys.ROOMS_VISITED: [], keys.FAILURE: None, keys.DETECTIONS: (),
+                   keys.SEEN: []})
+    visit = set_up(visit_subtree("Commonsense"), MissionContext(robot, tiny_kb(), EventRecorder()))
+    status, _ = tick_until_done(visit)
+    return status, [name for name, _ in robot.calls]
+
+
+def test_an_inside_is_opened_before_the_looks_and_closed_after_a_miss():
+    robot = FakeRobot(START)
+    status, calls = _visit(robot, ContainerInside("door"))
+    assert status == Status.FAILURE  # nothing there
+    assert calls == ["navigate_to", "open", "perceive", "close"]
+    assert robot.openings == {}
+    assert read_board(keys.FAILURE).reason is FailureReason.NOT_DETECTED  # the miss, not the close, is the reason
+
+
+def test_a_part_that_stuck_half_way_is_closed_again_and_the_visit_fails_with_stuck():
+    robot = FakeRobot(START)
+    robot.fail_next("open", FailureReason.STUCK)
+    status, calls = _visit(robot, ContainerInside("door"))
+    assert status == Status.FAILURE and calls == ["navigate_to", "open", "close"]
+    assert read_board(keys.FAILURE).reason is FailureReason.STUCK
+
+
+def test_a_top_opens_nothing():
+    robot = FakeRobot(START)
+    status, calls = _visit(robot, (START.x + 1.5, START.y, 0.8))
+    assert status == Status.FAILURE and calls == ["navigate_to", "perceive"]
+
+
+def test_what_is_found_inside_is_looked_at_with_the_part_open_and_the_part_closed_after_taking_it():
+    robot = FakeRobot(START)
+    robot.put("cup", "Cup", START.floor, (START.x + 1.4, START.y, 0.5), inside="door")
+    status, calls = _visit(robot, ContainerInside("door"))
+    assert status == Status.SUCCESS  # seen, and it fits the description (no `then`: nothing to take here)
+    assert calls == ["navigate_to", "open", "perceive", "close"]
+    assert robot.openings == {}
