@@ -18,6 +18,20 @@ from knowledge.robot_profile import PR2
 from tests.small_building import small_building
 
 
+def run_keeping_robot(scenario, out_dir: Path):
+    """Run a scenario's mission with the Drake robot and keep the robot: (the report, the robot)."""
+    from executive.mission.runner import drake_robot, run_mission
+
+    robots = []
+
+    def keep(setup, directory, meshcat):
+        robots.append(drake_robot(setup, directory, meshcat))
+        return robots[0]
+
+    report = run_mission(scenario, out_dir, robot_factory=keep, progress=False)
+    return report, robots[0]
+
+
 def make_robot(tmp_path: Path, start: PlanarPose, objects: Sequence[WorldObject] = (), semantic_map=None):
     from executive.drake.robot import DrakeRobot
 

@@ -13,7 +13,7 @@ import pytest
 
 pytest.importorskip("pydrake")
 from executive.drake.opener import OPENING_STEPS  # noqa: E402
-from executive.mission.runner import drake_robot, run_mission  # noqa: E402
+from tests.drake_helpers import run_keeping_robot  # noqa: E402
 from executive.mission.scenario import load_scenario  # noqa: E402
 from knowledge.relations import point_in_box  # noqa: E402
 from tiny_world import clean_blackboard  # noqa: F401, E402
@@ -28,13 +28,7 @@ def test_the_cup_in_a_closed_cupboard_is_found_after_opening_taken_out_delivered
 
     scenario = load_scenario(SCENARIOS / "tum_kitchen_cupboard_cup_mission.yaml")
     shared_file("knowrob/maps/" + scenario.map_path.name)
-    robots = []
-
-    def keep(setup, out_dir, meshcat):
-        robots.append(drake_robot(setup, out_dir, meshcat))
-        return robots[0]
-
-    report = run_mission(scenario, tmp_path, robot_factory=keep, progress=False)
+    report, robot = run_keeping_robot(scenario, tmp_path)
     assert report.success, report.failure
     (found,) = [a for a in report.attempts if a.outcome == "found"]
     assert found.candidate == "door10-inside"
@@ -43,7 +37,6 @@ def test_the_cup_in_a_closed_cupboard_is_found_after_opening_taken_out_delivered
     closed = [e for e in events if e.get("decision") == "closed"]
     assert [e["part"] for e in opened if e["candidate"] == "door10-inside"] == ["door10"]
     assert {e["part"] for e in opened} <= {e["part"] for e in closed}  # what it opened it closed again
-    robot = robots[0]
     sim, containers = robot.sim, robot.containers
     for part, joint in sim.world.furniture_joints.items():  # every door and drawer stands closed again
         resolution = joint.position_upper_limits()[0] / 2 ** OPENING_STEPS

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from executive.mission.runner import drake_robot, run_mission
+from tests.drake_helpers import run_keeping_robot
 from executive.mission.scenario import load_scenario
 from knowledge.relations import point_in_box
 from tiny_world import clean_blackboard  # noqa: F401
@@ -31,23 +31,17 @@ def test_the_cup_is_found_on_one_counter_of_a_kitchen_grasped_and_delivered_on_a
 
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
     shared_file("knowrob/maps/" + scenario.map_path.name)
-    robots = []
-
-    def keep(setup, out_dir, meshcat):
-        robots.append(drake_robot(setup, out_dir, meshcat))
-        return robots[0]
-
-    report = run_mission(scenario, tmp_path, robot_factory=keep, progress=False)
+    report, robot = run_keeping_robot(scenario, tmp_path)
     assert report.success, report.failure
     source, target = KITCHENS[name]
     found = [a for a in report.attempts if a.outcome == "found"]
     assert found and report.elevator_rides == 0
     events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
     delivered = next(e for e in events if e.get("decision") == "delivered")
-    semantic_map = robots[0].semantic_map
+    semantic_map = robot.semantic_map
     top = semantic_map.entity(target)
     assert delivered["position"][2] == pytest.approx(top.pose.z + top.size.height / 2)
-    sim = robots[0].sim
+    sim = robot.sim
     (cup,) = sim.world.objects.values()
     rest = cup.EvalPoseInWorld(sim.plant_context).translation()  # where it stands once the robot has let go
     np.testing.assert_allclose(rest, delivered["position"], atol=0.01)
