@@ -48,8 +48,9 @@ from knowledge.building_geometry import DOOR_SNAP, elevator_rect, shaft_entrance
 from knowledge.map_errors import MapError
 from knowledge.model import Elevator, Furniture, MapContents, Place, Pose, Size
 from knowledge.import_notes import ImportNotes
-from knowledge.ontology import KNOWROB_IRI, KNOWROB_LATER_IRI, file_unknown_classes
+from knowledge.ontology import CLOSED_CONTAINERS, KNOWROB_IRI, KNOWROB_LATER_IRI, file_unknown_classes
 from knowledge.owl_store import THIN_ARTIFACT, OwlStore
+from knowledge.insides import container_insides
 from knowledge.places import generated_places
 from knowledge.relations import SUPPORT_BELOW, containing_furniture
 from knowledge.robot_profile import PR2
@@ -62,7 +63,6 @@ _OWL = "http://www.w3.org/2002/07/owl#"
 _RDF = "http://www.w3.org/1999/02/22-rdf-syntax-ns#"
 # The ontologies the store holds, by file name: the project's, which carries KnowRob's knowrob.owl IRIs
 HELD_ONTOLOGIES = frozenset({"knowrob.owl"})
-CLOSED_CONTAINERS = ("Box-Container", "Drawer")  # what is inside is behind a door: its box stays whole
 PANEL_MAX_SIZE = 0.5  # m: a call panel's largest extent (eng2's is 0.10 x 0.24 m), not a notice board
 
 
@@ -193,6 +193,7 @@ def complete_map(contents: MapContents, hierarchy: TypeHierarchy) -> Inferred:
     contents.elevators[:] = with_entrances(contents)
     places = generated_places(contents, hierarchy)
     contents.places.extend(places)
+    contents.insides.extend(container_insides(contents, hierarchy))
     return Inferred(places, [e for e in contents.elevators if e.entrance is not None and e.name not in before], panels)
 
 

@@ -37,6 +37,7 @@ from executive.batch.campaign import Campaign, MissionTask, backend_for
 from executive.mission.runner import RobotFactory
 from executive.mission.scenario import FreeFloor, MissionSetup, load_scenario
 from knowledge.evaluation import Evaluation, EvaluationError, Evaluator, StrategyResult, draw_places
+from knowledge.model import Inside
 from knowledge.search_strategies import ORACLE
 from trees.queries import ORDER_NAMES
 
@@ -57,7 +58,7 @@ class CostMeter(Robot):
         self.ride_cost = 0.0
         self.costs_at_perception: list[float] = []
 
-    def __getattr__(self, name: str) -> Any:  # close(), save_replay(), ...: the wrapped robot's
+    def __getattr__(self, name: str) -> Any:  # release(), save_replay(), ...: the wrapped robot's
         return getattr(self._robot, name)
 
     def pose(self) -> PlanarPose:
@@ -92,6 +93,12 @@ class CostMeter(Robot):
     def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
         return self._robot.grasp(plan, object_name)
 
+    def open(self, part: str) -> RobotAction:
+        return self._robot.open(part)
+
+    def close(self, part: str) -> RobotAction:
+        return self._robot.close(part)
+
     def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
         return self._robot.place(position, surface)
 
@@ -124,7 +131,11 @@ def _nearest_place(evaluator: Evaluator) -> str:
 def trial_scenario(evaluator: Evaluator, place: str, strategy: str, name: str, map_path: Path | None,
                    commonsense_path: Path | None) -> str:
     """The mission scenario of one trial: the object on the furniture the drawn place faces."""
-    furniture = evaluator.kb.map.entity(place).in_front_of  # type: ignore[union-attr]
+    entity = evaluator.kb.map.entity(place)
+    if isinstance(entity, Inside):
+        raise EvaluationError(f"trial place '{place}' is inside {entity.container}: the simulated trials put the "
+                              "object on furniture tops only, not yet inside containers")
+    furniture = entity.in_front_of  # type: ignore[union-attr]
     if furniture is None:
         raise EvaluationError(f"place '{place}' faces no furniture: the simulation cannot put the object there")
     robot = evaluator.robot

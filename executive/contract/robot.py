@@ -100,7 +100,27 @@ class Surface:
         return abs(u) <= self.size[0] / 2 - inset + 1e-9 and abs(v) <= self.size[1] / 2 - inset + 1e-9
 
 
-LookTarget = Union[Surface, tuple[float, float, float]]  # what perceive looks at: a whole top, or one point
+@dataclass(frozen=True)
+class Opening:
+    """What an open or a close came to: how far the part stands (joint value from closed: rad for a door, m for a
+    drawer, as the robot's own kinematics measured it when the hand let go), how far the search camera needs it
+    open to see the inside from `look_from` (0 for a close), and where the robot stands to look in."""
+
+    part: str
+    value: float
+    needed: float
+    look_from: PlanarPose | None = None
+
+
+@dataclass(frozen=True)
+class ContainerInside:
+    """What a door or drawer of the map (`part`) closes, as perceive looks at it once the robot opened the part: each
+    of its shelves (a drawer's bottom), through the opening."""
+
+    part: str
+
+
+LookTarget = Union[Surface, ContainerInside, tuple[float, float, float]]  # a whole top, an inside, or one point
 
 
 @dataclass(frozen=True)
@@ -216,7 +236,9 @@ class Robot(abc.ABC):
 
         A point: one look centred on it. A Surface: the robot plans its looks from its search camera so
         that an object of the class anywhere on the top is wholly inside at least one image, and stops
-        once an object the query describes is found (`complete` False). With `query.logo`, the robot
+        once an object the query describes is found (`complete` False). A ContainerInside: as a Surface, each of its
+        shelves in turn, every line of sight through the opening its part leaves where it stands (an inside whose part
+        is closed shows nothing). With `query.logo`, the robot
         reads the logo of each object of the class it finds within its narrow camera's reading
         distance (one more image each), until it finds the wanted one; objects farther away keep no logo.
         A point within that distance is looked at with the narrow camera (which reads the logo in the
@@ -239,6 +261,20 @@ class Robot(abc.ABC):
     @abc.abstractmethod
     def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
         """Run the plan, close the gripper; the object then moves with the gripper."""
+
+    @abc.abstractmethod
+    def open(self, part: str) -> RobotAction:
+        """Open a door or drawer of the map (`part`) as far as the search camera needs to see the inside it closes:
+        the robot stands outside the part's sweep, where it will look in from, derives the opening that view needs
+        (from the camera's frustum and the inside's geometry), grasps the handle (inverse kinematics at the handle's
+        pose), follows the joint's path (an arc, a line) with the arm and lets go. Result: Opening. Fails with
+        HANDLE_UNREACHABLE (nothing to hold, or no stance from which the arm reaches the handle and follows it far
+        enough), STUCK (the part does not move as far as needed)."""
+
+    @abc.abstractmethod
+    def close(self, part: str) -> RobotAction:
+        """Close a door or drawer the robot opened (from where it opened it: grasp the handle, follow the path back,
+        let go); result: Opening with how far from closed it came. Fails as open does."""
 
     @abc.abstractmethod
     def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
