@@ -90,3 +90,31 @@ def test_bad_container_specs_are_one_line_errors_naming_file_and_line(name, tmp_
     assert main(["map", "--map", str(path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0]
+
+
+def _separated(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether two convex polygons (vertices in order) are disjoint: some edge normal separates them."""
+    for polygon in (a, b):
+        for p, q in zip(polygon, np.roll(polygon, -1, axis=0)):
+            normal = np.array([q[1] - p[1], p[0] - q[0]])
+            if (a @ normal).max() < (b @ normal).min() or (b @ normal).max() < (a @ normal).min():
+                return True
+    return False
+
+
+def test_each_place_to_open_from_stands_outside_the_sweep_with_the_handle_in_reach(kitchen):
+    from knowledge.insides import access
+    from knowledge.robot_profile import PR2
+
+    footprint = PR2.footprint
+    half = np.array([footprint.length / 2 + footprint.margin, footprint.width / 2 + footprint.margin])
+    opened = [inside for inside in kitchen.insides if inside.places]
+    assert len(opened) == 4  # the lowest drawer's handle, 0.2 m up, is 6 cm beyond the arm's reach: no place
+    for inside in opened:
+        piece = kitchen.entity(inside.container)
+        move, stance = access(piece, inside, kitchen.contents, kitchen.hierarchy)
+        assert stance is not None and stance.reaches and stance.pose == inside.places[0].pose
+        c, s = math.cos(stance.pose.yaw), math.sin(stance.pose.yaw)
+        corners = np.array([[sx * half[0], sy * half[1]] for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
+        base = corners @ np.array([[c, s], [-s, c]]) + [stance.pose.x, stance.pose.y]
+        assert _separated(base, move.sweep), inside.name
