@@ -118,3 +118,20 @@ def test_each_place_to_open_from_stands_outside_the_sweep_with_the_handle_in_rea
         corners = np.array([[sx * half[0], sy * half[1]] for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
         base = corners @ np.array([[c, s], [-s, c]]) + [stance.pose.x, stance.pose.y]
         assert _separated(base, move.sweep), inside.name
+
+
+@pytest.mark.drake
+def test_the_drake_world_builds_a_yaml_containers_parts_on_their_joints(kitchen):
+    from pydrake.all import AddMultibodyPlant, DiagramBuilder, MultibodyPlantConfig
+
+    from executive.drake.world import build_world
+
+    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=0.01, discrete_contact_approximation="sap"),
+                                 DiagramBuilder())
+    build_world(plant, kitchen, [])
+    for piece in (kitchen.entity(name) for name in ("cupboard", "fridge", "drawers")):
+        for part in piece.parts:
+            joint = plant.GetJointByName(part.joint.name)
+            assert joint.type_name() == ("revolute" if part.kind == "door" else "prismatic")
+            assert joint.position_lower_limits()[0] == pytest.approx(0.0)
+            assert joint.position_upper_limits()[0] == pytest.approx(math.pi / 2 if part.kind == "door" else 0.45)
