@@ -23,7 +23,7 @@ from fake_robot import fake_robot_factory
 from tests.drake_helpers import run_executive
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
-TIMES = ("wall_time", "missions_per_hour")  # the only figures of sweep.json that depend on when it ran
+TIMES = ("wall_time", "missions_per_hour", "wall_profile")  # the only figures of sweep.json that depend on when it ran
 SESSION = ("workers", "backends")  # how it ran, not what came out
 
 

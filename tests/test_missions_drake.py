@@ -47,6 +47,14 @@ def test_sandwich_mission_rides_to_the_restaurant_and_back(tmp_path):
     assert report.rooms_visited[0] == "f3-lab-kitchen" and report.found_in == "f1-restaurant"
     assert report.attempts[-1].candidate == "f1-restaurant-counter-north"
     assert report.elevator_rides == 2
+    # Where its wall time went: every activity's physics, the cameras and the planners timed, adding up to it.
+    profile = report.wall_profile
+    for component in ("world building", "physics: driving", "physics: riding", "physics: looking",
+                      "physics: grasping", "physics: placing", "rendering", "detection", "view planning",
+                      "inverse kinematics", "path planning", "occupancy grids", "tree ticking"):
+        assert profile.get(component, 0) > 0, component
+    assert sum(profile.values()) == pytest.approx(report.wall_time, abs=0.02)
+    assert profile["other"] < 0.05 * report.wall_time
 
 
 def test_a_sandwich_far_along_the_counter_is_seen_obliquely_and_reached_by_sliding(tmp_path):

@@ -15,6 +15,7 @@ from executive.commands.sweep import settings_from
 from executive.cli import build_parser
 from executive.batch.outcomes import CRASH, DELIVERED, OUTCOMES
 from executive.batch.sweep import SweepSettings, run_sweep, sample_directory
+from executive.contract.profile import summed
 from fake_robot import fake_robot_factory
 from knowledge.maps import load_map
 from knowledge.placement import PlacementSampler
@@ -88,18 +89,20 @@ def test_a_sweep_writes_scenarios_runs_results_and_pictures_whatever_the_workers
     one worker and with two, a scenario and a run per sample, sweep.json and a picture per floor."""
     one, settings = _sweep(tmp_path, 1)
     two, _ = _sweep(tmp_path, 2)
-    strip = ("wall_time", "run_dir")
+    strip = ("wall_time", "wall_profile", "run_dir")
     assert [{k: v for k, v in vars(r).items() if k not in strip} for r in one.results] == \
         [{k: v for k, v in vars(r).items() if k not in strip} for r in two.results]
     summary = json.loads((settings.out_dir / "sweep.json").read_text())
-    for key in ("samples", "delivered", "delivery_rate", "outcomes", "missions_per_hour", "results"):
+    for key in ("samples", "delivered", "delivery_rate", "outcomes", "missions_per_hour", "wall_profile", "results"):
         assert key in summary
+    assert summary["wall_profile"] == summed(r["wall_profile"] for r in summary["results"])  # each sample's, added
+    assert summary["wall_profile"]["world building"] > 0
     assert summary["samples"] == 3 and set(summary["outcomes"]) == set(OUTCOMES)
     assert sum(summary["outcomes"].values()) == 3
     assert summary["delivered"] == summary["outcomes"][DELIVERED] == 3  # the fake sees and reaches everything
     first = summary["results"][0]
     for key in ("sample", "object", "start", "delivery", "outcome", "failure", "travel_distance", "sim_time",
-                "wall_time", "run_dir"):
+                "wall_time", "wall_profile", "run_dir"):
         assert key in first
     run = sample_directory(settings.out_dir, 0)
     assert first["run_dir"] == str(run) and (run / "report.json").is_file()

@@ -27,6 +27,7 @@ import yaml
 
 from executive.mission import runner
 from executive.batch.campaign import Campaign, MissionTask, backend_for, missions_per_hour
+from executive.contract.profile import summed
 from executive.batch.outcomes import CRASH, DELIVERED, OUTCOMES, Classified, classify
 from executive.run_directory import write_atomic
 from executive.mission.runner import RobotFactory
@@ -84,6 +85,7 @@ class SampleResult:
     sim_time: float | None
     wall_time: float
     run_dir: str
+    wall_profile: dict[str, float] = field(default_factory=dict)  # the mission's wall s by component
 
 
 def sample_directory(out_dir: Path, index: int) -> Path:
@@ -147,7 +149,8 @@ def run_sample(scenario: Path, run_dir: Path, *, object_places: tuple[str, ...],
     return {"outcome": outcome.kind, "cause": outcome.cause, "failure": report.failure.summary if report and report.failure else None if report else outcome.cause,
             "travel_distance": report.travel_distance if report else None,
             "sim_time": report.sim_time if report else None,
-            "wall_time": round(report.wall_time if report else time.monotonic() - started, 3)}
+            "wall_time": round(report.wall_time if report else time.monotonic() - started, 3),
+            "wall_profile": report.wall_profile if report else {}}
 
 
 def crash_figures(task: MissionTask, cause: str, wall_time: float) -> dict[str, Any]:
@@ -169,6 +172,7 @@ class SweepSummary:
     outcomes: dict[str, int]
     missions_per_hour: float
     wall_time: float  # s, over the campaign's sessions
+    wall_profile: dict[str, float]  # the samples' wall s by component, summed (executive/contract/profile.py)
     results: list[SampleResult] = field(default_factory=list)
 
     def to_json(self) -> str:
@@ -207,7 +211,8 @@ def run_sweep(settings: SweepSettings, semantic_map: SemanticMap, sampler: Place
         summary = SweepSummary(settings.object_class, str(settings.map_path or "default building"), settings.seed,
                                len(results), settings.workers, campaign.backends(), counts[DELIVERED],
                                round(counts[DELIVERED] / len(results), 4) if results else 0.0, counts,
-                               missions_per_hour(len(results), wall_time), round(wall_time, 1), results)
+                               missions_per_hour(len(results), wall_time), round(wall_time, 1),
+                               summed(r.wall_profile for r in results), results)
         write_atomic(out_dir / SUMMARY, summary.to_json() + "\n")
         from executive.batch.plots import sweep_floors  # matplotlib only once there is something to draw
 

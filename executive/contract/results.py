@@ -210,6 +210,7 @@ class MissionReport:
     outputs: dict[str, str] = field(default_factory=dict)
     order: str = "paper-eu"  # the commonsense strategy's visiting order
     first: str | None = None  # the location searched before the strategy's order (the interactive mode's pick)
+    wall_profile: dict[str, float] = field(default_factory=dict)  # wall s by component (executive/contract/profile.py)
 
     def to_dict(self) -> dict[str, Any]:
         """report.json's content: the version, then every field (attempts and failure as their records)."""

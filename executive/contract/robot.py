@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Union
 
+from executive.contract.profile import WallProfile
 from executive.contract.results import FailureReason
 from knowledge.model import Furniture
 
@@ -196,6 +197,12 @@ class Robot(abc.ABC):
 
     @abc.abstractmethod
     def stats(self) -> RobotStats: ...
+
+    def wall_profile(self) -> WallProfile | None:
+        """Where the robot times its own work (physics, rendering, planning; executive/contract/profile.py), or
+        None if it times none. The runner times its own components into the same profile, so that the robot's
+        work inside a tick counts as the robot's, not twice."""
+        return None
 
     @abc.abstractmethod
     def navigate_to(self, goal: PlanarPose) -> RobotAction:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import logging
 from typing import Callable, Collection, Generator, Mapping, TypeVar
 
+from executive.contract.profile import WallProfile
 from executive.drake.simulation import Simulation
 from executive.contract.robot import ActionState, ActionUpdate, RobotAction
 from executive.contract.results import FailureReason
@@ -56,6 +57,22 @@ class GeneratorAction(RobotAction):
             self._final = ActionUpdate(ActionState.CANCELLED, message=f"{self.name} cancelled")
 
 
+class Activity(RobotAction):
+    """An action whose slices of physics the simulation's profile counts as `activity` (profile.physics)."""
+
+    def __init__(self, sim: Simulation, activity: str, action: RobotAction):
+        self.sim, self.activity, self.action = sim, activity, action
+        self.name = action.name
+
+    def advance(self) -> ActionUpdate:
+        self.sim.activity = self.activity
+        return self.action.advance()
+
+    def cancel(self) -> None:
+        self.sim.activity = self.activity
+        self.action.cancel()
+
+
 def finished(name: str, update: ActionUpdate) -> RobotAction:
     """An action that is over before it starts (e.g. a goal on another floor)."""
     return GeneratorAction(name, _immediately(update))
@@ -86,11 +103,14 @@ def run(action: RobotAction, lo: float = 0.0, hi: float = 1.0) -> Steps:
         raise ActionFailure(update.failure or FailureReason.INVALID_GOAL, update.message)
 
 
-def in_slices(work: Generator[None, None, T], progress: float, message: str) -> Generator[ActionUpdate, None, T]:
-    """Run computation that yields between slices of itself, one slice per advance(); return its result."""
+def in_slices(work: Generator[None, None, T], progress: float, message: str, profile: WallProfile,
+              component: str) -> Generator[ActionUpdate, None, T]:
+    """Run computation that yields between slices of itself, one slice per advance(), each slice counted as
+    `component` in `profile`; return its result."""
     while True:
         try:
-            next(work)
+            with profile.timing(component):
+                next(work)
         except StopIteration as done:
             return done.value
         yield running(progress, message)

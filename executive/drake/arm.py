@@ -53,7 +53,7 @@ class Arm:
 
     def planner(self) -> GraspPlanner:
         if self._planner is None:
-            self._planner = GraspPlanner(self.drake_models)
+            self._planner = GraspPlanner(self.drake_models, profile=self.sim.profile)
         return self._planner
 
     def obstacles_near(self, point: Sequence[float]) -> list[tuple[Pose, Size]]:

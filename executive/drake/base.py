@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 
+from executive.contract.profile import GRIDS
 from executive.contract.results import FailureReason
 from executive.contract.robot import ActionState, ActionUpdate, PlanarPose, RobotAction
 from executive.drake.actions import GeneratorAction, Steps, finished
@@ -60,7 +61,8 @@ class Base:
             if footprint != PR2.footprint:
                 LOG.info("planning on %s for an outline of %.2f x %.2f m (an arm holds something out)", level_name,
                          footprint.length, footprint.width)
-            self._grids[key] = OccupancyGrid.from_map(self.semantic_map, level_name, PR2, footprint)
+            with self.sim.profile.timing(GRIDS):
+                self._grids[key] = OccupancyGrid.from_map(self.semantic_map, level_name, PR2, footprint)
         return self._grids[key]
 
     def count_distance(self, metres: float) -> None:

@@ -21,6 +21,7 @@ import math
 from dataclasses import dataclass
 from typing import Sequence
 
+from executive.contract.profile import PATH_PLANNING
 from executive.contract.results import FailureReason
 from executive.contract.robot import PlanarPose
 from executive.drake.actions import ActionFailure, Steps, running, succeeded
@@ -141,6 +142,11 @@ class ElevatorRider:
                  goal: PlanarPose | None) -> tuple[list[tuple[Elevator, Elevator]], list[str]]:
         """The shafts the robot can reach, cheapest first (path to the press pose, plus the path from the
         exit to `goal` on the other floor), and why the others cannot be used."""
+        with self.sim.profile.timing(PATH_PLANNING):
+            return self._costed(served, arm, goal)
+
+    def _costed(self, served: Sequence[tuple[Elevator, Elevator]], arm: str,
+                goal: PlanarPose | None) -> tuple[list[tuple[Elevator, Elevator]], list[str]]:
         x, y, _, heading = self.base.planning_pose()
         costed, failures = [], []
         for here_door, there_door in served:

@@ -35,6 +35,7 @@ import logging
 import math
 import time
 from dataclasses import dataclass
+from functools import wraps
 from pathlib import Path
 from typing import Sequence
 
@@ -54,6 +55,7 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.solvers import SnoptSolver, Solve, SolverOptions
 from pydrake.systems.framework import DiagramBuilder
 
+from executive.contract.profile import INVERSE_KINEMATICS, WallProfile
 from executive.drake.models import ARM_JOINTS, add_arm_collision, add_pr2
 from executive.drake.object_classes import SIDE, TOP, ObjectClass, up_in_tool
 from executive.contract.robot import GraspPlan
@@ -62,6 +64,17 @@ from knowledge.model import Pose, Size
 from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)
+
+
+def _solves(method):
+    """A planner method whose wall time the planner's profile counts as inverse kinematics."""
+    @wraps(method)
+    def timed(self: "GraspPlanner", *args, **kwargs):
+        if self.profile is None:
+            return method(self, *args, **kwargs)
+        with self.profile.timing(INVERSE_KINEMATICS):
+            return method(self, *args, **kwargs)
+    return timed
 
 # The right arm's "arm forward" side-grasp posture (upper arm rolled so the elbow bends sideways),
 # taken from a solution for a cup 0.7 m ahead of the base at table height; the left arm mirrors it.
@@ -190,8 +203,9 @@ class GraspPlanner:
     """Plans pre-grasp and grasp configurations of one PR2 arm for an object at a point."""
 
     def __init__(self, drake_models: Path | None = None, settings: GraspSettings = GraspSettings(),
-                 seed: int = 0) -> None:
+                 seed: int = 0, profile: WallProfile | None = None) -> None:
         self.settings = settings
+        self.profile = profile  # where its solves are timed (a robot's), if anywhere
         self._rng = np.random.default_rng(seed)
         builder = DiagramBuilder()
         self.plant, self.scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
@@ -326,6 +340,7 @@ class GraspPlanner:
             return [current] + [h for h in above + below if abs(h - current) > 1e-3]
         return above + below
 
+    @_solves
     def plan_with_torso(self, base_pose: tuple[float, float, float, float],
                         object_position: tuple[float, float, float], obstacles: Sequence[tuple[Pose, Size]] = (),
                         arm: str = "r", current: float | None = None, kind: str = SIDE,
@@ -343,6 +358,7 @@ class GraspPlanner:
         return GraspPlanResult(None, FailureReason.UNREACHABLE,
                                f"{failures[0][1]}; no torso height works either (tried {tried} m)")
 
+    @_solves
     def plan(self, base_pose: tuple[float, float, float, float], torso_height: float,
              object_position: tuple[float, float, float], obstacles: Sequence[tuple[Pose, Size]] = (),
              arm: str = "r", kind: str = SIDE, heading: float | None = None) -> GraspPlanResult:
@@ -408,6 +424,7 @@ class GraspPlanner:
 
     # -- carrying ---------------------------------------------------------------------------------
 
+    @_solves
     def carry_configuration(self, arm: str, held: HeldShape, near: Sequence[float]) -> CarryPosture | None:
         """Arm joints that hold `held` upright over the base, as near `near` (where the arm is) as the
         constraints allow, so that the move there sweeps little; None when no such posture exists. Upright:
@@ -441,6 +458,7 @@ class GraspPlanner:
                  f"found (torso at least {posture.min_torso:.2f} m)", (time.perf_counter() - start) * 1e3)
         return posture
 
+    @_solves
     def fold(self, base_pose: tuple[float, float, float, float], torso_height: float, start: Sequence[float],
              end: Sequence[float], arm: str = "r", kind: str = SIDE,
              heading: float | None = None) -> list[tuple[float, ...]]:
@@ -586,6 +604,7 @@ class GraspPlanner:
             ik.AddPositionCost(world, np.zeros(3), tool, np.zeros(3), np.diag([_PULL_BACK_WEIGHT, 0.0, 0.0]))
         return prog, q
 
+    @_solves
     def waypoint(self, base_pose: tuple[float, float, float, float], torso_height: float, point: Sequence[float],
                  seed: Sequence[float], arm: str = "r", kind: str = SIDE,
                  heading: float | None = None) -> tuple[float, ...] | None:

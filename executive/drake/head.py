@@ -13,6 +13,7 @@ from typing import Sequence
 
 import cv2
 
+from executive.contract.profile import DETECTION, RENDERING, VIEW_PLANNING
 from executive.contract.results import FailureReason
 from executive.contract.robot import (MERGE_RADIUS, NARROW, SEARCH, ActionUpdate, LookTarget, ObjectQuery,
                                       PerceptionResult, Surface, View, merge_detections)
@@ -97,7 +98,8 @@ class Head:
             raise ActionFailure(FailureReason.INVALID_GOAL, str(error)) from None
         sim.show_level(self.base.level().name)
         if isinstance(target, Surface):
-            plan = yield from in_slices(self.view_planner().planning(target, extent), 0.01, "planning the looks")
+            plan = yield from in_slices(self.view_planner().planning(target, extent), 0.01, "planning the looks",
+                                          sim.profile, VIEW_PLANNING)
             LOG.info("perceive %s on %s: %d looks at torso %.3f m (%.0f%% of the top seen whole)", query,
                      target.name, len(plan.looks), plan.torso, 100 * plan.coverage)
             yield running(0.02, f"planned {len(plan.looks)} looks")
@@ -197,16 +199,19 @@ class Head:
                                message="pointing the head")
         # Rest to within a pixel's angle, so that the image is the one the plan counted on.
         yield from self._settle(targets, 1.0 / spec.intrinsics().fy, progress)
-        frame = capture(sim.search_camera if camera == SEARCH else sim.narrow_camera, sim.context)
+        with sim.profile.timing(RENDERING):
+            frame = capture(sim.search_camera if camera == SEARCH else sim.narrow_camera, sim.context)
         camera_dir = self.output_dir / "camera"
         camera_dir.mkdir(parents=True, exist_ok=True)
         stem = f"{len(self.images) + 1:03d}_{camera}_{query.object_class.lower()}{'_' + query.logo if query.logo else ''}"
         image_path = camera_dir / f"{stem}.png"
         cv2.imwrite(str(image_path), cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2BGR))
         self.images.append(image_path)
-        analysis = self.perceiver().analyse(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC.GetAsMatrix4(),
-                                            query, debug_path=camera_dir / f"{stem}_detections.png",
-                                            read_logos=spec.logo_reading_distance is not None)
+        with sim.profile.timing(DETECTION):
+            analysis = self.perceiver().analyse(frame.rgb, frame.depth, frame.intrinsics.K,
+                                                frame.X_WC.GetAsMatrix4(), query,
+                                                debug_path=camera_dir / f"{stem}_detections.png",
+                                                read_logos=spec.logo_reading_distance is not None)
         detections = tuple(dataclasses.replace(d, image_path=image_path) for d in analysis.detections)
         LOG.debug("%s look at %s: %d detections, %d cut by the border (%s)", camera,
                   tuple(round(v, 3) for v in look_at), len(detections), len(analysis.cut), image_path.name)

@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
+from executive.contract.profile import PATH_PLANNING
 from executive.drake.actions import ActionFailure, Steps, running, succeeded
 from executive.drake.simulation import Simulation
 from executive.contract.results import FailureReason
@@ -51,9 +52,10 @@ def base_state(sim: Simulation) -> BaseState:
 Pose = tuple[float, float, float]
 
 
-def plan_path(grid: OccupancyGrid, start: Pose, goal: tuple[float, float, float | None]) -> BasePath:
+def plan_path(sim: Simulation, grid: OccupancyGrid, start: Pose, goal: tuple[float, float, float | None]) -> BasePath:
     try:
-        path = grid.plan(start[:2], goal[:2], start[2], goal[2])
+        with sim.profile.timing(PATH_PLANNING):
+            path = grid.plan(start[:2], goal[:2], start[2], goal[2])
     except PlanningError as error:
         raise ActionFailure(FailureReason.NO_PATH, str(error)) from None
     if path is None:
@@ -147,7 +149,7 @@ def drive(sim: Simulation, grid: OccupancyGrid, goal: tuple[float, float, float 
     """Plan on `grid` and drive to goal (x, y, yaw or None), or as near as the base fits (the plan's end:
     OccupancyGrid.plan stops short of a goal that lies in furniture)."""
     state = base_state(sim)
-    path = plan_path(grid, (state.x, state.y, state.theta), goal)
+    path = plan_path(sim, grid, (state.x, state.y, state.theta), goal)
     LOG.info("path on %s: %d poses, %.1f m", grid.level, len(path.poses), path.length)
     arrival = (path.poses[-1][0], path.poses[-1][1], goal[2])
     if math.dist(arrival[:2], goal[:2]) > 1e-6:

@@ -20,7 +20,8 @@ from pydrake.geometry import Meshcat
 from executive.contract.robot import (Detection, GraspPlan, LookTarget, ObjectQuery, PlanarPose, Robot, RobotAction,
                                       RobotStats, Surface)
 from executive.contract.world_spec import WorldObject
-from executive.drake.actions import GeneratorAction
+from executive.contract.profile import DRIVING, GRASPING, LOOKING, PLACING, RIDING, WallProfile
+from executive.drake.actions import Activity, GeneratorAction
 from executive.drake.arm import Arm
 from executive.drake.base import Base
 from executive.drake.elevator import ElevatorRider
@@ -102,11 +103,15 @@ class DrakeRobot(Robot):
     def stats(self) -> RobotStats:
         return RobotStats(self.base.travelled, self.rider.rides, self.sim.time, list(self.head.images))
 
+    def wall_profile(self) -> WallProfile:
+        return self.sim.profile
+
     def navigate_to(self, goal: PlanarPose) -> RobotAction:
-        return self.base.navigate_to(goal)
+        return Activity(self.sim, DRIVING, self.base.navigate_to(goal))
 
     def use_elevator(self, to_floor: int, goal: PlanarPose | None = None) -> RobotAction:
-        return GeneratorAction("use_elevator", self.rider.ride(to_floor, goal), self._stop_everything)
+        return Activity(self.sim, RIDING, GeneratorAction("use_elevator", self.rider.ride(to_floor, goal),
+                                                          self._stop_everything))
 
     def _stop_everything(self) -> None:
         """Cancel: the base and every car stop where they are (a robot cancelled mid-ride stays in its car)."""
@@ -114,7 +119,7 @@ class DrakeRobot(Robot):
         self.rider.hold_cars()
 
     def perceive(self, target: LookTarget, query: ObjectQuery) -> RobotAction:
-        return GeneratorAction("perceive", self.head.perceive(target, query), self.head.hold)
+        return Activity(self.sim, LOOKING, GeneratorAction("perceive", self.head.perceive(target, query), self.head.hold))
 
     def find_stance(self, target: tuple[float, float, float], surface: Surface | None = None,
                     object_class: str | None = None) -> RobotAction:
@@ -126,10 +131,10 @@ class DrakeRobot(Robot):
         return self.arm.plan_grasp(detection)
 
     def grasp(self, plan: GraspPlan, object_name: str) -> RobotAction:
-        return self.arm.grasp(plan, object_name)
+        return Activity(self.sim, GRASPING, self.arm.grasp(plan, object_name))
 
     def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
-        return self.arm.place(position, surface)
+        return Activity(self.sim, PLACING, self.arm.place(position, surface))
 
     # --- replay -----------------------------------------------------------------------------
     def save_replay(self, path: Path) -> Path:

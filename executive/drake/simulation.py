@@ -44,6 +44,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.sensors import RgbdSensor
 
+from executive.contract.profile import DRIVING, WallProfile, physics
 from executive.contract.world_spec import WorldObject
 from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA, add_head_camera, add_renderer
 from executive.drake.settings import DEFAULT_SETTINGS, PlantSettings, SimulationSettings
@@ -153,6 +154,8 @@ class Simulation:
     render_levels: "RenderLevels | None" = None  # which of its geometry the camera renders
     settings: SimulationSettings = DEFAULT_SETTINGS  # what the world was built with and is run by
     wall_time: float = 0.0  # seconds spent in AdvanceTo
+    profile: WallProfile = field(default_factory=WallProfile)  # wall time per component, the robot's parts' too
+    activity: str = DRIVING  # what the physics is stepped for now (the running action's; profile.physics)
     _plant_context: Context | None = field(default=None, repr=False)
 
     @property
@@ -175,7 +178,8 @@ class Simulation:
 
     def advance(self, duration: float) -> None:
         start = time.perf_counter()
-        self.simulator.AdvanceTo(self.time + duration)
+        with self.profile.timing(physics(self.activity)):
+            self.simulator.AdvanceTo(self.time + duration)
         self.wall_time += time.perf_counter() - start
 
     def robot_wall_contacts(self) -> list[str]:

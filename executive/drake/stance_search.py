@@ -7,6 +7,7 @@ import logging
 import time
 from typing import Sequence
 
+from executive.contract.profile import PATH_PLANNING
 from executive.contract.results import FailureReason
 from executive.contract.robot import PlanarPose, Surface
 from executive.drake.actions import ActionFailure, Steps, running, succeeded
@@ -44,8 +45,9 @@ class StanceSearch:
         grid, here = self.base.grid(level.name), self.base.pose()
         verdicts: dict[str, str] = {}
         options: list[tuple[float, StanceCandidate]] = []
-        for side in stance_candidates(surface, reach_for, arms, shoulders, PR2, from_above=kind == TOP):
-            verdicts[side.side] = self._side_options(grid, here, side, options)
+        with self.base.sim.profile.timing(PATH_PLANNING):
+            for side in stance_candidates(surface, reach_for, arms, shoulders, PR2, from_above=kind == TOP):
+                verdicts[side.side] = self._side_options(grid, here, side, options)
         options.sort(key=lambda option: option[0])
         obstacles = self.arm.obstacles_near(reach_for)
         for k, (length, candidate) in enumerate(options):

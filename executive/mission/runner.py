@@ -36,6 +36,7 @@ from tqdm.contrib.logging import logging_redirect_tqdm
 
 from executive.errors import InputError
 from executive.contract.results import NOT_REACHED, SEARCHED, Attempt, Failure, FailureReason, MissionReport
+from executive.contract.profile import OTHER, SETUP, TREE_TICKING, WORLD, WRITING, WallProfile
 from executive.contract.robot import PlanarPose, Robot, RobotStats
 from executive.run_directory import RunDirectory, write_atomic
 from executive.mission.scenario import MissionSetup, Scenario, ScenarioError, open_experience, open_knowledge, resolve
@@ -250,7 +251,8 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
         mission = _Mission(scenario, Path(out_dir), meshcat, robot_factory or drake_robot, progress, signals, listener)
         try:
             with signals.interruptible():
-                mission.prepare(strategy, greedy, order, first, fetch)
+                with mission.profile.timing(SETUP):
+                    mission.prepare(strategy, greedy, order, first, fetch)
                 mission.start()
             mission.tick_to_end()
         except StopRequested as stop:
@@ -284,6 +286,7 @@ class _Mission:
         self.scenario, self.out_dir, self.meshcat = scenario, out_dir, meshcat
         self.robot_factory, self.progress, self.signals, self.listener = robot_factory, progress, signals, listener
         self.started = time.monotonic()
+        self.profile = WallProfile()  # the mission's; the robot's once it is built (start)
         self.cleanup = ExitStack()
         self.run_dir: RunDirectory | None = None
         self.setup: MissionSetup | None = None
@@ -340,12 +343,17 @@ class _Mission:
         clear_mission_blackboard()
         self.stage = "writing the mission trees"
         self.events.emit("setup", stage="trees")
-        dump_trees(self.spec, self.out_dir / "trees")
+        with self.profile.timing(WRITING):
+            dump_trees(self.spec, self.out_dir / "trees")
         (self.out_dir / "camera").mkdir(exist_ok=True)
         self.stage = "building the world"
         self.events.emit("setup", stage="world")
         with self.signals.held():  # Drake's import and world building: C++ must not have an exception thrown into it
-            self.robot = self.robot_factory(self.setup, self.out_dir, self.meshcat)
+            with self.profile.timing(WORLD):
+                self.robot = self.robot_factory(self.setup, self.out_dir, self.meshcat)
+            robot_profile = self.robot.wall_profile()
+            if robot_profile is not None:  # one profile from here on, so that the robot's work counts once
+                self.profile = robot_profile.take_over(self.profile)
             self.cleanup.callback(self._close_robot, self.robot)
             self.events.robot = self.robot
         self.stage = "setting up the tree"
@@ -382,7 +390,8 @@ class _Mission:
                         break
                     events.tick += 1
                     changes_before = watcher.changes
-                    tree.tick()
+                    with self.profile.timing(TREE_TICKING):  # less the robot's timed work inside the tick
+                        tree.tick()
                     events.track_pose()
                     bar.update(1)
                     changed = watcher.changes != changes_before
@@ -429,7 +438,8 @@ class _Mission:
                 self.events.emit("failure", leaf=self.root.name if self.root else "set-up",
                                  reason=self.stopped.reason.value,
                                  detail=self.stopped.summary if self.stop is None else f"{self.stop} while {self.stage}")
-            outputs = self._save_belief_and_replay()
+            with self.profile.timing(WRITING):
+                outputs = self._save_belief_and_replay()
             report = self._report(outputs)
             _collect_images(self.events, self.out_dir / "camera")
             self.events.emit("report", success=report.success,
@@ -492,17 +502,24 @@ class _Mission:
         if not success:
             failure = self.stopped or _failure(root, self.events, attempts, description)
         stats = self._robot_stats()
+        wall_time = round(time.monotonic() - self.started, 3)
         return MissionReport(
             scenario=scenario.name, success=success, object=target.name if target and success else None,
             object_class=spec.task.object_class if spec else scenario.task.object_class,
             description=str(description) if description else None,
             found_in=value(keys.FOUND_IN), rooms_visited=list(value(keys.ROOMS_VISITED, [])),
             travel_distance=round(stats.travel_distance, 3), elevator_rides=stats.elevator_rides,
-            sim_time=round(stats.sim_time, 3), wall_time=round(time.monotonic() - self.started, 3),
+            sim_time=round(stats.sim_time, 3), wall_time=wall_time,
             ticks=self.events.tick if self.events else 0, strategy=spec.strategy if spec else scenario.strategy,
             greedy=spec.greedy if spec else scenario.greedy, attempts=list(attempts),
             failure=failure, outputs=outputs, order=spec.order if spec else scenario.order,
-            first=spec.first if spec else None)
+            first=spec.first if spec else None, wall_profile=self._wall_profile(wall_time))
+
+    def _wall_profile(self, wall_time: float) -> dict[str, float]:
+        """The mission's wall time by component, with what no timer covered as "other"."""
+        profile = WallProfile(dict(self.profile.seconds))
+        profile.add(OTHER, max(wall_time - profile.total(), 0.0))
+        return profile.rounded()
 
 
 def _phase_name(root: py_trees.behaviour.Behaviour) -> str:
