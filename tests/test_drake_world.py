@@ -103,6 +103,18 @@ def test_default_building_world_loads_offline():
     assert all(g.walls and g.slabs for g in world.levels.values())
 
 
+def test_a_building_without_doors_or_drawers_is_anchored_to_the_world():
+    """Its slabs, walls and furniture on the world body, where SceneGraph neither re-poses them at each step nor
+    tests them against each other (the cost of a driving step in the default building); a building with doors
+    or drawers keeps them on a welded body (tests/test_knowrob_worlds_drake.py: Drake's locking crash)."""
+    maps = pytest.importorskip("knowledge.maps")
+    world = _build(maps.load_map(None))
+    plant = world.plant
+    assert not plant.HasBodyNamed("building")
+    anchored = plant.GetCollisionGeometriesForBody(plant.world_body())
+    assert set(world.walls) <= set(anchored) and len(anchored) > len(world.walls)  # the furniture's too
+
+
 def test_imported_knowrob_map_world_loads(eng2_map_path):
     maps = pytest.importorskip("knowledge.maps")
     semantic_map = maps.load_map(eng2_map_path)

@@ -51,6 +51,17 @@ def _moving(semantic_map):
 
 
 @pytest.mark.parametrize("name", KITCHENS)
+def test_a_kitchen_with_doors_keeps_its_building_on_a_body_welded_to_the_world(name):
+    """Not on the world body, whose geometry Drake 1.51 cannot compute contact with once a joint is locked: the
+    kitchen was simulated with its doors and drawers held (_kitchen), so this is the body that made that work."""
+    plant = _kitchen(name).world.plant
+    if not _moving(_map(name)):
+        pytest.skip(f"{name} has no doors or drawers")
+    building = plant.GetBodyByName("building")
+    assert plant.GetCollisionGeometriesForBody(building) and not plant.GetCollisionGeometriesForBody(plant.world_body())
+
+
+@pytest.mark.parametrize("name", KITCHENS)
 def test_every_door_and_drawer_of_a_kitchen_is_on_its_joint_with_the_maps_axis_origin_and_limits(name):
     semantic_map, sim = _map(name), _kitchen(name)
     plant, context = sim.plant, sim.plant_context

@@ -13,8 +13,8 @@ swaps the perception roles in the copy's context when the robot changes floors.
 
 Every actuated joint is PD-controlled by the plant itself (actuator gains, implicit in SAP, so stiff
 gains stay stable at 10 ms). What the joints should do comes from a `JointReference` per model
-instance: a piecewise-linear trajectory of knots that the actions append to, evaluated at each
-step, so a slice of simulated time needs no Python callbacks beyond that cheap lookup.
+instance: a piecewise-linear trajectory of knots that the actions append to, handed to a TrajectorySource
+and evaluated by it at each step, so a slice of simulated time runs no Python at all.
 """
 from __future__ import annotations
 
@@ -41,8 +41,10 @@ from pydrake.geometry import (
 from pydrake.multibody.plant import AddMultibodyPlant, DiscreteContactApproximation, MultibodyPlant, MultibodyPlantConfig
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import BasicVector, Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import TrajectorySource
 from pydrake.systems.sensors import RgbdSensor
+from pydrake.trajectories import PiecewisePolynomial
 
 from executive.contract.profile import DRIVING, WallProfile, physics
 from executive.contract.world_spec import WorldObject
@@ -53,18 +55,20 @@ from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
 
-class JointReference(LeafSystem):
-    """Desired [q; v] for a model instance's actuated joints, from piecewise-linear knots."""
+class JointReference:
+    """Desired [q; v] for a model instance's actuated joints, from piecewise-linear knots.
+
+    The knots are kept here (the actions append to them and ask for values) and handed, whenever they change, to a
+    TrajectorySource in the diagram as a first-order hold with its derivative: the plant's desired state is then
+    evaluated in C++ at every step, with no Python on the step's path. Knots wholly in the past are dropped when
+    the actions restart the reference at the present (start_at, hold), so the hold handed over stays short."""
 
     def __init__(self, joint_names: Sequence[str], initial: np.ndarray):
-        super().__init__()
         self.joint_names = list(joint_names)
         self.index = {name: k for k, name in enumerate(self.joint_names)}
         self._times = [0.0]
         self._knots = [np.asarray(initial, dtype=float).copy()]
-        self._segment = None  # what _output computed for the current segment
-        n = len(self.joint_names)
-        self.DeclareVectorOutputPort("desired_state", BasicVector(2 * n), self._output)
+        self.source = TrajectorySource(self._hold(), output_derivative_order=1, zero_derivatives_beyond_limits=True)
 
     # --- the actions' side -------------------------------------------------------------
     def value(self, t: float) -> np.ndarray:
@@ -84,6 +88,8 @@ class JointReference(LeafSystem):
         self._times, self._knots = self._times[:k], self._knots[:k]
         self._times.append(t)
         self._knots.append(current)
+        self._forget_before(t)
+        self._changed()
 
     def append(self, duration: float, targets: Mapping[str, float]) -> float:
         """Move the named joints linearly to `targets` over `duration` after the last knot; returns its time."""
@@ -92,6 +98,7 @@ class JointReference(LeafSystem):
             last[self.index[name]] = q
         self._times.append(self._times[-1] + max(duration, 1e-3))
         self._knots.append(last)
+        self._changed()
         return self._times[-1]
 
     def start_at(self, t: float) -> None:
@@ -99,6 +106,8 @@ class JointReference(LeafSystem):
         if t > self._times[-1]:
             self._times.append(t)
             self._knots.append(self._knots[-1].copy())
+            self._forget_before(t)
+            self._changed()
         elif t < self._times[-1]:
             self.hold(t)
 
@@ -106,37 +115,29 @@ class JointReference(LeafSystem):
         return float(self._knots[-1][self.index[name]])
 
     # --- the diagram's side --------------------------------------------------------------
-    def _output(self, context: Context, output: BasicVector) -> None:
-        # Evaluated at every 10 ms step, so kept lean: bisect on the (sorted) knot times, and the
-        # constant parts (the rest state past the last knot, a segment's velocity) computed once
-        # per segment. The knot lists are only ever replaced or appended to, never changed in place.
-        t = context.get_time()
-        times = self._times
-        k = bisect.bisect_right(times, t)
-        n = len(times)
-        cached = self._segment
-        if cached is None or cached[0] is not times or cached[1] != k or cached[2] != n:
-            if k >= n:
-                q = self._knots[-1]
-                cached = (times, k, n, np.concatenate([q, np.zeros_like(q)]), None)
+    def _forget_before(self, t: float) -> None:
+        """Drop the knots of segments that ended before `t` (nothing evaluates the reference in the past)."""
+        k = bisect.bisect_right(self._times, t) - 1
+        if k > 0:
+            self._times, self._knots = self._times[k:], self._knots[k:]
+
+    def _hold(self) -> PiecewisePolynomial:
+        """The knots as a first-order hold. Knots at one time (a hold at a knot's time) keep the last: the value
+        from that time on, as `value` gives it; a single knot is held constant."""
+        times, knots = [], []
+        for t, q in zip(self._times, self._knots):
+            if times and t <= times[-1]:
+                knots[-1] = q
             else:
-                t0, t1 = times[k - 1], times[k]
-                k0, k1 = self._knots[k - 1], self._knots[k]
-                v = (k1 - k0) / (t1 - t0) if t1 > t0 else np.zeros_like(k0)
-                cached = (times, k, n, np.concatenate([k0, v]), (t0, t1, k0, k1, np.empty_like(k1)))
-            self._segment = cached
-        segment = cached[4]
-        if segment is None:
-            output.SetFromVector(cached[3])
-            return
-        t0, t1, k0, k1, scratch = segment
-        a = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
-        state = cached[3]  # [q; v], v fixed for the segment, q = (1 - a) k0 + a k1 written in place
-        q = state[:len(k0)]
-        np.multiply(k0, 1 - a, out=q)
-        np.multiply(k1, a, out=scratch)
-        q += scratch
-        output.SetFromVector(state)
+                times.append(t)
+                knots.append(q)
+        if len(times) == 1:
+            times.append(times[0] + 1.0)
+            knots.append(knots[0])
+        return PiecewisePolynomial.FirstOrderHold(times, np.column_stack(knots))
+
+    def _changed(self) -> None:
+        self.source.UpdateTrajectory(self._hold())
 
 
 @dataclass
@@ -261,14 +262,14 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
 
     names = _actuated_joint_names(plant, world.robot)
     initial = _initial_robot_positions(world, names, floor_z, start_xy_yaw)
-    robot_reference = builder.AddSystem(JointReference(names, initial))
-    robot_reference.set_name("robot_reference")
-    builder.Connect(robot_reference.get_output_port(), plant.get_desired_state_input_port(world.robot))
+    robot_reference = JointReference(names, initial)
+    builder.AddNamedSystem("robot_reference", robot_reference.source)
+    builder.Connect(robot_reference.source.get_output_port(), plant.get_desired_state_input_port(world.robot))
     car_references = {}
     for shaft, car in world.cars.items():
-        reference = builder.AddSystem(JointReference([car.joint.name()], np.array([min(car.floor_z.values())])))
-        reference.set_name(f"car_reference_{shaft}")
-        builder.Connect(reference.get_output_port(), plant.get_desired_state_input_port(car.instance))
+        reference = JointReference([car.joint.name()], np.array([min(car.floor_z.values())]))
+        builder.AddNamedSystem(f"car_reference_{shaft}", reference.source)
+        builder.Connect(reference.source.get_output_port(), plant.get_desired_state_input_port(car.instance))
         car_references[shaft] = reference
 
     search_camera = narrow_camera = render_world = render_levels = None

@@ -218,6 +218,27 @@ def _set_robot_gains(plant: MultibodyPlant, robot: ModelInstanceIndex, settings:
         actuator.set_controller_gains(PdControllerGains(p=kp, d=kd))
 
 
+def has_articulated_furniture(semantic_map: SemanticMap) -> bool:
+    """Whether any piece of the map has doors or drawers (or moves itself): joints the world locks closed."""
+    return any(piece_bodies(item, [f for f in semantic_map.furniture if f.level == item.level]).moving
+               for item in semantic_map.furniture)
+
+
+def _building_body(plant: MultibodyPlant, semantic_map: SemanticMap) -> RigidBody:
+    """The body the building's slabs, walls and furniture are fixed to.
+
+    The world body where nothing is ever locked: geometry there is anchored, which SceneGraph neither re-poses
+    at every step nor tests against itself, nearly half of a driving step's cost in a building of a few hundred
+    boxes (docs/performance.md). Where the map has doors or drawers (held closed by locked joints), a body
+    welded to the world instead: Drake 1.51 crashes computing contact with the world body's geometry once any
+    joint is locked (its joint-locking contact filter takes the world's invalid tree index; Drake issue 24773)."""
+    if not has_articulated_furniture(semantic_map):
+        return plant.world_body()
+    building = plant.AddRigidBody("building", SpatialInertia.SolidBoxWithMass(1.0, 1.0, 1.0, 1.0))
+    plant.WeldFrames(plant.world_frame(), building.body_frame(), RigidTransform())
+    return building
+
+
 def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects: Sequence[WorldObject],
                 drake_models: Path | None = None, inspector: SceneGraphInspector | None = None,
                 settings: PlantSettings = DEFAULT_SETTINGS.plant) -> World:
@@ -227,10 +248,7 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     needs it; the camera's render copy does not).
     """
     levels = {level.name: level_geometry(semantic_map, level.name) for level in semantic_map.levels}
-    # The building's geometry on a body welded to the world, not on the world body: Drake 1.51 crashes computing
-    # contact with geometry on the world body once any joint is locked (the closed doors' and drawers' are).
-    building = plant.AddRigidBody("building", SpatialInertia.SolidBoxWithMass(1.0, 1.0, 1.0, 1.0))
-    plant.WeldFrames(plant.world_frame(), building.body_frame(), RigidTransform())
+    building = _building_body(plant, semantic_map)
     furniture_joints: dict[str, Joint] = {}
     walls = [wall for geometry in levels.values()
              for wall in _add_level(plant, building, geometry, semantic_map, settings, furniture_joints)]
