@@ -40,6 +40,7 @@ log = logging.getLogger(__name__)
 SOUGHT = "sought-object"  # the world object's name in every sample's scenario
 SWEEP_KIND = "sweep"
 SUMMARY = "sweep.json"
+DRAWN_TREES = "drawn_trees"  # the mission trees' pictures, drawn by the first sample and copied by the others
 
 
 @dataclass(frozen=True)
@@ -136,12 +137,14 @@ def sample_scenario(settings: SweepSettings, draw: PlacementDraw, stand: dict[st
 
 
 def run_sample(scenario: Path, run_dir: Path, *, object_places: tuple[str, ...],
-               robot_factory: RobotFactory | None = None) -> dict[str, Any]:
-    """Run one sample's mission (in a campaign's worker) and classify it: the sample's figures."""
+               robot_factory: RobotFactory | None = None, drawn_trees: Path | None = None) -> dict[str, Any]:
+    """Run one sample's mission (in a campaign's worker) and classify it: the sample's figures. `drawn_trees`:
+    the sweep's pictures of the mission trees, drawn once for all samples (runner.dump_trees)."""
     started = time.monotonic()
     report = None
     try:
-        report = runner.run_mission(load_scenario(scenario), run_dir, robot_factory=robot_factory, progress=False)
+        report = runner.run_mission(load_scenario(scenario), run_dir, robot_factory=robot_factory, progress=False,
+                                    drawn_trees=drawn_trees)
         outcome = classify(report, object_places)
     except Exception as error:  # the mission could not even be set up or reported: that sample crashed
         log.exception("%s crashed", run_dir.name)
@@ -192,7 +195,8 @@ def sample_tasks(settings: SweepSettings, semantic_map: SemanticMap, sampler: Pl
                   "delivery": {**_point_json(draw.delivery), "stand": stand}}
         tasks.append(MissionTask(sample_directory(settings.out_dir, index).name, inputs,
                                  sample_scenario(settings, draw, stand),
-                                 functools.partial(run_sample, object_places=places, robot_factory=robot_factory)))
+                                 functools.partial(run_sample, object_places=places, robot_factory=robot_factory,
+                                                   drawn_trees=settings.out_dir / DRAWN_TREES)))
     return tasks
 
 

@@ -17,12 +17,15 @@ released on every path. The progress line goes to stderr on a terminal only.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
 import math
+import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from contextlib import ExitStack, nullcontext
 from dataclasses import asdict
@@ -147,8 +150,11 @@ def tree_files(spec: MissionSpec) -> list[str]:
     return [f"{stem}.{fmt}" for stem in named_subtrees(spec) for fmt in TREE_FORMATS]
 
 
-def dump_trees(spec: MissionSpec, directory: Path) -> list[Path]:
-    """Each mission tree as .dot and .txt, plus .png and .svg where graphviz's `dot` is on PATH."""
+def dump_trees(spec: MissionSpec, directory: Path, drawn: Path | None = None) -> list[Path]:
+    """Each mission tree as .dot and .txt, plus .png and .svg where graphviz's `dot` is on PATH.
+
+    `drawn`: a directory of pictures drawn before, by their dot source's digest (a sweep's: its missions have the
+    same trees); a picture of a tree drawn there is copied, not drawn again, as drawing costs seconds a mission."""
     directory.mkdir(parents=True, exist_ok=True)
     dot = shutil.which("dot")
     if dot is None:
@@ -162,12 +168,28 @@ def dump_trees(spec: MissionSpec, directory: Path) -> list[Path]:
         write_atomic(directory / f"{stem}.txt", py_trees.display.unicode_tree(root) + "\n")
         written.append(directory / f"{stem}.txt")
         if dot is not None:
+            digest = hashlib.sha256(source.encode("utf-8")).hexdigest()
             for fmt in ("png", "svg"):
                 target = directory / f"{stem}.{fmt}"
-                subprocess.run([dot, f"-T{fmt}", str(dot_path), "-o", str(target)], check=True,
-                               capture_output=True, timeout=60)
+                _draw(dot, dot_path, target, None if drawn is None else drawn / f"{digest}.{fmt}")
                 written.append(target)
     return written
+
+
+def _draw(dot: str, dot_path: Path, target: Path, drawn: Path | None) -> None:
+    """Draw the tree of `dot_path` into `target`, or copy `drawn` if the same tree was drawn there before (else
+    keep the drawing there too; by rename, so that another worker never copies half a picture)."""
+    if drawn is not None and drawn.is_file():
+        shutil.copyfile(drawn, target)
+        return
+    subprocess.run([dot, f"-T{target.suffix[1:]}", str(dot_path), "-o", str(target)], check=True,
+                   capture_output=True, timeout=60)
+    if drawn is not None:
+        drawn.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{drawn.name}.", dir=drawn.parent)
+        os.close(fd)
+        shutil.copyfile(target, tmp)
+        os.replace(tmp, drawn)
 
 
 class StatusWatcher:
@@ -234,7 +256,7 @@ def _collect_images(events: EventLog, camera_dir: Path) -> None:
 def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, strategy: str | None = None,
                 greedy: bool | None = None, order: str | None = None, robot_factory: RobotFactory | None = None,
                 progress: bool = True, first: str | None = None, fetch: Task | None = None,
-                listener: EventListener | None = None) -> MissionReport:
+                listener: EventListener | None = None, drawn_trees: Path | None = None) -> MissionReport:
     """Run the scenario's mission to the end (success, failure or an exhausted budget) and report.
 
     `first`: a place or known instance of the map to search before the strategy's order (MissionSpec.first).
@@ -242,13 +264,15 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
     `listener`: told every event as it is logged and, at most every PROGRESS_INTERVAL seconds and at each
     status change, a "progress" record that is not logged: `action` (the running leaf), `feedback` (its
     feedback message, e.g. "driving to ... (40%)"), `room`, with the usual tick, sim time and robot pose.
+    `drawn_trees`: where pictures of trees drawn before are kept, to copy rather than draw again (dump_trees).
 
     Bad input (ScenarioError, RunDirectoryError, InputError) is raised before anything in `out_dir` changes. A signal
     ends the run with a report and is then raised again as StopRequested. Signals are held throughout,
     except while setting up (where they interrupt at once) and checked between ticks, so that the
     clean-up itself is never cut short."""
     with stop_signals() as signals, signals.held():
-        mission = _Mission(scenario, Path(out_dir), meshcat, robot_factory or drake_robot, progress, signals, listener)
+        mission = _Mission(scenario, Path(out_dir), meshcat, robot_factory or drake_robot, progress, signals, listener,
+                           drawn_trees)
         try:
             with signals.interruptible():
                 with mission.profile.timing(SETUP):
@@ -282,8 +306,9 @@ class _Mission:
     """One mission's run, step by step; every resource it takes is released by `cleanup`."""
 
     def __init__(self, scenario: Scenario, out_dir: Path, meshcat: bool, robot_factory: RobotFactory,
-                 progress: bool, signals: StopSignals, listener: EventListener | None = None):
-        self.scenario, self.out_dir, self.meshcat = scenario, out_dir, meshcat
+                 progress: bool, signals: StopSignals, listener: EventListener | None = None,
+                 drawn_trees: Path | None = None):
+        self.scenario, self.out_dir, self.meshcat, self.drawn_trees = scenario, out_dir, meshcat, drawn_trees
         self.robot_factory, self.progress, self.signals, self.listener = robot_factory, progress, signals, listener
         self.started = time.monotonic()
         self.profile = WallProfile()  # the mission's; the robot's once it is built (start)
@@ -344,7 +369,7 @@ class _Mission:
         self.stage = "writing the mission trees"
         self.events.emit("setup", stage="trees")
         with self.profile.timing(WRITING):
-            dump_trees(self.spec, self.out_dir / "trees")
+            dump_trees(self.spec, self.out_dir / "trees", self.drawn_trees)
         (self.out_dir / "camera").mkdir(exist_ok=True)
         self.stage = "building the world"
         self.events.emit("setup", stage="world")
