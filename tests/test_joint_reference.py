@@ -21,13 +21,16 @@ def test_the_source_follows_the_knots_through_appends_holds_and_restarts():
     reference = JointReference(["x", "z"], np.array([0.0, 1.0]))
     np.testing.assert_allclose(_desired(reference, 0.5), [0.0, 1.0, 0.0, 0.0])  # one knot: held, at rest
     end = reference.append(2.0, {"x": 4.0})
-    np.testing.assert_allclose(_desired(reference, 0.5), [1.0, 1.0, 2.0, 0.0])  # halfway... a quarter, at 2 m/s
+    np.testing.assert_allclose(_desired(reference, 0.5), [1.0, 1.0, 2.0, 0.0])  # a quarter of the way, at 2 m/s
     np.testing.assert_allclose(_desired(reference, end + 1.0), [4.0, 1.0, 0.0, 0.0])  # past the end: at rest there
+    np.testing.assert_allclose(_desired(reference, end), [4.0, 1.0, 0.0, 0.0])  # at rest from the end's instant
     reference.hold(1.0, {"z": 2.0})  # stop at t = 1 (x 2 m) and raise z at once
+    np.testing.assert_allclose(_desired(reference, 1.0), [2.0, 2.0, 0.0, 0.0])  # stopped at once, not next step
     np.testing.assert_allclose(_desired(reference, 1.5), [2.0, 2.0, 0.0, 0.0])
     reference.start_at(3.0)
     reference.append(1.0, {"z": 0.0})
     for t in (3.0, 3.25, 4.0, 5.0):
         np.testing.assert_allclose(_desired(reference, t)[:2], reference.value(t))
+    np.testing.assert_allclose(_desired(reference, 3.0)[2:], [0.0, -2.0])  # a knot starts the segment after it
     np.testing.assert_allclose(_desired(reference, 3.5)[2:], [0.0, -2.0])
     assert reference.target("z") == 0.0

@@ -123,7 +123,9 @@ class JointReference:
 
     def _hold(self) -> PiecewisePolynomial:
         """The knots as a first-order hold. Knots at one time (a hold at a knot's time) keep the last: the value
-        from that time on, as `value` gives it; a single knot is held constant."""
+        from that time on, as `value` gives it. The last knot is held by a segment of its own, so that from its
+        time on, that time included, the desired velocity is zero (a hold at the present stops at once; the
+        trajectory's own last segment would still give its slope at its end)."""
         times, knots = [], []
         for t, q in zip(self._times, self._knots):
             if times and t <= times[-1]:
@@ -131,9 +133,8 @@ class JointReference:
             else:
                 times.append(t)
                 knots.append(q)
-        if len(times) == 1:
-            times.append(times[0] + 1.0)
-            knots.append(knots[0])
+        times.append(times[-1] + 1.0)
+        knots.append(knots[-1])
         return PiecewisePolynomial.FirstOrderHold(times, np.column_stack(knots))
 
     def _changed(self) -> None:
