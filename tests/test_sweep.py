@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import signal
+import shutil
 from pathlib import Path
 
 import pytest
@@ -14,7 +15,7 @@ from executive.cli import main
 from executive.commands.sweep import settings_from
 from executive.cli import build_parser
 from executive.batch.outcomes import CRASH, DELIVERED, OUTCOMES
-from executive.batch.sweep import SweepSettings, run_sweep, sample_directory
+from executive.batch.sweep import DRAWN_TREES, SweepSettings, run_sweep, sample_directory
 from executive.contract.profile import summed
 from fake_robot import fake_robot_factory
 from knowledge.maps import load_map
@@ -106,6 +107,9 @@ def test_a_sweep_writes_scenarios_runs_results_and_pictures_whatever_the_workers
         assert key in first
     run = sample_directory(settings.out_dir, 0)
     assert first["run_dir"] == str(run) and (run / "report.json").is_file()
+    if shutil.which("dot"):  # the trees drawn once, for every sample
+        drawn = {p.read_bytes() for p in (settings.out_dir / DRAWN_TREES).iterdir()}
+        assert {p.read_bytes() for p in (run / "trees").glob("*.png")} <= drawn
     assert (settings.out_dir / "logs" / f"{run.name}.log").is_file()
     scenario = yaml.safe_load((settings.out_dir / "scenarios" / f"{run.name}.yaml").read_text())
     assert scenario["remove_instances"] == "all" and scenario["order"] == "oracle"

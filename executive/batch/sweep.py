@@ -207,7 +207,8 @@ def run_sweep(settings: SweepSettings, semantic_map: SemanticMap, sampler: Place
     out_dir = Path(settings.out_dir)
     floors = [f"floor-{level.floor_number}.png" for level in semantic_map.levels]
     tasks = sample_tasks(settings, semantic_map, sampler, robot_factory)
-    with Campaign.open(out_dir, SWEEP_KIND, settings.options(), tasks, [SUMMARY, *floors], resume) as campaign:
+    outputs = [SUMMARY, DRAWN_TREES, *floors]
+    with Campaign.open(out_dir, SWEEP_KIND, settings.options(), tasks, outputs, resume) as campaign:
         records = campaign.run(backend_for(settings.workers, settings.ray), crash_figures)
         results = [SampleResult(**record.inputs, **record.figures, run_dir=record.run_dir) for record in records]
         wall_time = campaign.wall_time()
