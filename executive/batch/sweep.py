@@ -27,6 +27,7 @@ import yaml
 
 from executive.mission import runner
 from executive.batch.campaign import Campaign, MissionTask, backend_for, missions_per_hour
+from executive.contract.profile import summed
 from executive.batch.outcomes import CRASH, DELIVERED, OUTCOMES, Classified, classify
 from executive.run_directory import write_atomic
 from executive.mission.runner import RobotFactory
@@ -39,6 +40,7 @@ log = logging.getLogger(__name__)
 SOUGHT = "sought-object"  # the world object's name in every sample's scenario
 SWEEP_KIND = "sweep"
 SUMMARY = "sweep.json"
+DRAWN_TREES = "drawn_trees"  # the mission trees' pictures, drawn by the first sample and copied by the others
 
 
 @dataclass(frozen=True)
@@ -84,6 +86,7 @@ class SampleResult:
     sim_time: float | None
     wall_time: float
     run_dir: str
+    wall_profile: dict[str, float] = field(default_factory=dict)  # the mission's wall s by component
 
 
 def sample_directory(out_dir: Path, index: int) -> Path:
@@ -134,12 +137,14 @@ def sample_scenario(settings: SweepSettings, draw: PlacementDraw, stand: dict[st
 
 
 def run_sample(scenario: Path, run_dir: Path, *, object_places: tuple[str, ...],
-               robot_factory: RobotFactory | None = None) -> dict[str, Any]:
-    """Run one sample's mission (in a campaign's worker) and classify it: the sample's figures."""
+               robot_factory: RobotFactory | None = None, drawn_trees: Path | None = None) -> dict[str, Any]:
+    """Run one sample's mission (in a campaign's worker) and classify it: the sample's figures. `drawn_trees`:
+    the sweep's pictures of the mission trees, drawn once for all samples (runner.dump_trees)."""
     started = time.monotonic()
     report = None
     try:
-        report = runner.run_mission(load_scenario(scenario), run_dir, robot_factory=robot_factory, progress=False)
+        report = runner.run_mission(load_scenario(scenario), run_dir, robot_factory=robot_factory, progress=False,
+                                    drawn_trees=drawn_trees)
         outcome = classify(report, object_places)
     except Exception as error:  # the mission could not even be set up or reported: that sample crashed
         log.exception("%s crashed", run_dir.name)
@@ -147,7 +152,8 @@ def run_sample(scenario: Path, run_dir: Path, *, object_places: tuple[str, ...],
     return {"outcome": outcome.kind, "cause": outcome.cause, "failure": report.failure.summary if report and report.failure else None if report else outcome.cause,
             "travel_distance": report.travel_distance if report else None,
             "sim_time": report.sim_time if report else None,
-            "wall_time": round(report.wall_time if report else time.monotonic() - started, 3)}
+            "wall_time": round(report.wall_time if report else time.monotonic() - started, 3),
+            "wall_profile": report.wall_profile if report else {}}
 
 
 def crash_figures(task: MissionTask, cause: str, wall_time: float) -> dict[str, Any]:
@@ -169,6 +175,7 @@ class SweepSummary:
     outcomes: dict[str, int]
     missions_per_hour: float
     wall_time: float  # s, over the campaign's sessions
+    wall_profile: dict[str, float]  # the samples' wall s by component, summed (executive/contract/profile.py)
     results: list[SampleResult] = field(default_factory=list)
 
     def to_json(self) -> str:
@@ -188,7 +195,8 @@ def sample_tasks(settings: SweepSettings, semantic_map: SemanticMap, sampler: Pl
                   "delivery": {**_point_json(draw.delivery), "stand": stand}}
         tasks.append(MissionTask(sample_directory(settings.out_dir, index).name, inputs,
                                  sample_scenario(settings, draw, stand),
-                                 functools.partial(run_sample, object_places=places, robot_factory=robot_factory)))
+                                 functools.partial(run_sample, object_places=places, robot_factory=robot_factory,
+                                                   drawn_trees=settings.out_dir / DRAWN_TREES)))
     return tasks
 
 
@@ -199,7 +207,8 @@ def run_sweep(settings: SweepSettings, semantic_map: SemanticMap, sampler: Place
     out_dir = Path(settings.out_dir)
     floors = [f"floor-{level.floor_number}.png" for level in semantic_map.levels]
     tasks = sample_tasks(settings, semantic_map, sampler, robot_factory)
-    with Campaign.open(out_dir, SWEEP_KIND, settings.options(), tasks, [SUMMARY, *floors], resume) as campaign:
+    outputs = [SUMMARY, DRAWN_TREES, *floors]
+    with Campaign.open(out_dir, SWEEP_KIND, settings.options(), tasks, outputs, resume) as campaign:
         records = campaign.run(backend_for(settings.workers, settings.ray), crash_figures)
         results = [SampleResult(**record.inputs, **record.figures, run_dir=record.run_dir) for record in records]
         wall_time = campaign.wall_time()
@@ -207,7 +216,8 @@ def run_sweep(settings: SweepSettings, semantic_map: SemanticMap, sampler: Place
         summary = SweepSummary(settings.object_class, str(settings.map_path or "default building"), settings.seed,
                                len(results), settings.workers, campaign.backends(), counts[DELIVERED],
                                round(counts[DELIVERED] / len(results), 4) if results else 0.0, counts,
-                               missions_per_hour(len(results), wall_time), round(wall_time, 1), results)
+                               missions_per_hour(len(results), wall_time), round(wall_time, 1),
+                               summed(r.wall_profile for r in results), results)
         write_atomic(out_dir / SUMMARY, summary.to_json() + "\n")
         from executive.batch.plots import sweep_floors  # matplotlib only once there is something to draw
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 
+from executive.contract.profile import GRIDS
 from executive.contract.results import FailureReason
 from executive.contract.robot import ActionState, ActionUpdate, PlanarPose, RobotAction
 from executive.drake.actions import GeneratorAction, Steps, finished
@@ -65,7 +66,8 @@ class Base:
                          footprint.length, footprint.width)
             extra = self.containers.floor_polygons(level_name, self.semantic_map.level(level_name).pose.z,
                                                    footprint.height) if opened else ()
-            self._grids[key] = OccupancyGrid.from_map(self.semantic_map, level_name, PR2, footprint, extra)
+            with self.sim.profile.timing(GRIDS):
+                self._grids[key] = OccupancyGrid.from_map(self.semantic_map, level_name, PR2, footprint, extra)
         return self._grids[key]
 
     def count_distance(self, metres: float) -> None:

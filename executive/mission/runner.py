@@ -17,12 +17,15 @@ released on every path. The progress line goes to stderr on a terminal only.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
 import math
+import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from contextlib import ExitStack, nullcontext
 from dataclasses import asdict
@@ -36,6 +39,7 @@ from tqdm.contrib.logging import logging_redirect_tqdm
 
 from executive.errors import InputError
 from executive.contract.results import NOT_REACHED, SEARCHED, Attempt, Failure, FailureReason, MissionReport
+from executive.contract.profile import OTHER, SETUP, TREE_TICKING, WORLD, WRITING, WallProfile
 from executive.contract.robot import PlanarPose, Robot, RobotStats
 from executive.run_directory import RunDirectory, write_atomic
 from executive.mission.scenario import MissionSetup, Scenario, ScenarioError, open_experience, open_knowledge, resolve
@@ -146,8 +150,11 @@ def tree_files(spec: MissionSpec) -> list[str]:
     return [f"{stem}.{fmt}" for stem in named_subtrees(spec) for fmt in TREE_FORMATS]
 
 
-def dump_trees(spec: MissionSpec, directory: Path) -> list[Path]:
-    """Each mission tree as .dot and .txt, plus .png and .svg where graphviz's `dot` is on PATH."""
+def dump_trees(spec: MissionSpec, directory: Path, drawn: Path | None = None) -> list[Path]:
+    """Each mission tree as .dot and .txt, plus .png and .svg where graphviz's `dot` is on PATH.
+
+    `drawn`: a directory of pictures drawn before, by their dot source's digest (a sweep's: its missions have the
+    same trees); a picture of a tree drawn there is copied, not drawn again, as drawing costs seconds a mission."""
     directory.mkdir(parents=True, exist_ok=True)
     dot = shutil.which("dot")
     if dot is None:
@@ -161,12 +168,28 @@ def dump_trees(spec: MissionSpec, directory: Path) -> list[Path]:
         write_atomic(directory / f"{stem}.txt", py_trees.display.unicode_tree(root) + "\n")
         written.append(directory / f"{stem}.txt")
         if dot is not None:
+            digest = hashlib.sha256(source.encode("utf-8")).hexdigest()
             for fmt in ("png", "svg"):
                 target = directory / f"{stem}.{fmt}"
-                subprocess.run([dot, f"-T{fmt}", str(dot_path), "-o", str(target)], check=True,
-                               capture_output=True, timeout=60)
+                _draw(dot, dot_path, target, None if drawn is None else drawn / f"{digest}.{fmt}")
                 written.append(target)
     return written
+
+
+def _draw(dot: str, dot_path: Path, target: Path, drawn: Path | None) -> None:
+    """Draw the tree of `dot_path` into `target`, or copy `drawn` if the same tree was drawn there before (else
+    keep the drawing there too; by rename, so that another worker never copies half a picture)."""
+    if drawn is not None and drawn.is_file():
+        shutil.copyfile(drawn, target)
+        return
+    subprocess.run([dot, f"-T{target.suffix[1:]}", str(dot_path), "-o", str(target)], check=True,
+                   capture_output=True, timeout=60)
+    if drawn is not None:
+        drawn.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{drawn.name}.", dir=drawn.parent)
+        os.close(fd)
+        shutil.copyfile(target, tmp)
+        os.replace(tmp, drawn)
 
 
 class StatusWatcher:
@@ -233,7 +256,7 @@ def _collect_images(events: EventLog, camera_dir: Path) -> None:
 def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, strategy: str | None = None,
                 greedy: bool | None = None, order: str | None = None, robot_factory: RobotFactory | None = None,
                 progress: bool = True, first: str | None = None, fetch: Task | None = None,
-                listener: EventListener | None = None) -> MissionReport:
+                listener: EventListener | None = None, drawn_trees: Path | None = None) -> MissionReport:
     """Run the scenario's mission to the end (success, failure or an exhausted budget) and report.
 
     `first`: a place or known instance of the map to search before the strategy's order (MissionSpec.first).
@@ -241,16 +264,19 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
     `listener`: told every event as it is logged and, at most every PROGRESS_INTERVAL seconds and at each
     status change, a "progress" record that is not logged: `action` (the running leaf), `feedback` (its
     feedback message, e.g. "driving to ... (40%)"), `room`, with the usual tick, sim time and robot pose.
+    `drawn_trees`: where pictures of trees drawn before are kept, to copy rather than draw again (dump_trees).
 
     Bad input (ScenarioError, RunDirectoryError, InputError) is raised before anything in `out_dir` changes. A signal
     ends the run with a report and is then raised again as StopRequested. Signals are held throughout,
     except while setting up (where they interrupt at once) and checked between ticks, so that the
     clean-up itself is never cut short."""
     with stop_signals() as signals, signals.held():
-        mission = _Mission(scenario, Path(out_dir), meshcat, robot_factory or drake_robot, progress, signals, listener)
+        mission = _Mission(scenario, Path(out_dir), meshcat, robot_factory or drake_robot, progress, signals, listener,
+                           drawn_trees)
         try:
             with signals.interruptible():
-                mission.prepare(strategy, greedy, order, first, fetch)
+                with mission.profile.timing(SETUP):
+                    mission.prepare(strategy, greedy, order, first, fetch)
                 mission.start()
             mission.tick_to_end()
         except StopRequested as stop:
@@ -280,10 +306,12 @@ class _Mission:
     """One mission's run, step by step; every resource it takes is released by `cleanup`."""
 
     def __init__(self, scenario: Scenario, out_dir: Path, meshcat: bool, robot_factory: RobotFactory,
-                 progress: bool, signals: StopSignals, listener: EventListener | None = None):
-        self.scenario, self.out_dir, self.meshcat = scenario, out_dir, meshcat
+                 progress: bool, signals: StopSignals, listener: EventListener | None = None,
+                 drawn_trees: Path | None = None):
+        self.scenario, self.out_dir, self.meshcat, self.drawn_trees = scenario, out_dir, meshcat, drawn_trees
         self.robot_factory, self.progress, self.signals, self.listener = robot_factory, progress, signals, listener
         self.started = time.monotonic()
+        self.profile = WallProfile()  # the mission's; the robot's once it is built (start)
         self.cleanup = ExitStack()
         self.run_dir: RunDirectory | None = None
         self.setup: MissionSetup | None = None
@@ -340,12 +368,17 @@ class _Mission:
         clear_mission_blackboard()
         self.stage = "writing the mission trees"
         self.events.emit("setup", stage="trees")
-        dump_trees(self.spec, self.out_dir / "trees")
+        with self.profile.timing(WRITING):
+            dump_trees(self.spec, self.out_dir / "trees", self.drawn_trees)
         (self.out_dir / "camera").mkdir(exist_ok=True)
         self.stage = "building the world"
         self.events.emit("setup", stage="world")
         with self.signals.held():  # Drake's import and world building: C++ must not have an exception thrown into it
-            self.robot = self.robot_factory(self.setup, self.out_dir, self.meshcat)
+            with self.profile.timing(WORLD):
+                self.robot = self.robot_factory(self.setup, self.out_dir, self.meshcat)
+            robot_profile = self.robot.wall_profile()
+            if robot_profile is not None:  # one profile from here on, so that the robot's work counts once
+                self.profile = robot_profile.take_over(self.profile)
             self.cleanup.callback(self._close_robot, self.robot)
             self.events.robot = self.robot
         self.stage = "setting up the tree"
@@ -382,7 +415,8 @@ class _Mission:
                         break
                     events.tick += 1
                     changes_before = watcher.changes
-                    tree.tick()
+                    with self.profile.timing(TREE_TICKING):  # less the robot's timed work inside the tick
+                        tree.tick()
                     events.track_pose()
                     bar.update(1)
                     changed = watcher.changes != changes_before
@@ -429,7 +463,8 @@ class _Mission:
                 self.events.emit("failure", leaf=self.root.name if self.root else "set-up",
                                  reason=self.stopped.reason.value,
                                  detail=self.stopped.summary if self.stop is None else f"{self.stop} while {self.stage}")
-            outputs = self._save_belief_and_replay()
+            with self.profile.timing(WRITING):
+                outputs = self._save_belief_and_replay()
             report = self._report(outputs)
             _collect_images(self.events, self.out_dir / "camera")
             self.events.emit("report", success=report.success,
@@ -492,17 +527,24 @@ class _Mission:
         if not success:
             failure = self.stopped or _failure(root, self.events, attempts, description)
         stats = self._robot_stats()
+        wall_time = round(time.monotonic() - self.started, 3)
         return MissionReport(
             scenario=scenario.name, success=success, object=target.name if target and success else None,
             object_class=spec.task.object_class if spec else scenario.task.object_class,
             description=str(description) if description else None,
             found_in=value(keys.FOUND_IN), rooms_visited=list(value(keys.ROOMS_VISITED, [])),
             travel_distance=round(stats.travel_distance, 3), elevator_rides=stats.elevator_rides,
-            sim_time=round(stats.sim_time, 3), wall_time=round(time.monotonic() - self.started, 3),
+            sim_time=round(stats.sim_time, 3), wall_time=wall_time,
             ticks=self.events.tick if self.events else 0, strategy=spec.strategy if spec else scenario.strategy,
             greedy=spec.greedy if spec else scenario.greedy, attempts=list(attempts),
             failure=failure, outputs=outputs, order=spec.order if spec else scenario.order,
-            first=spec.first if spec else None)
+            first=spec.first if spec else None, wall_profile=self._wall_profile(wall_time))
+
+    def _wall_profile(self, wall_time: float) -> dict[str, float]:
+        """The mission's wall time by component, with what no timer covered as "other"."""
+        profile = WallProfile(dict(self.profile.seconds))
+        profile.add(OTHER, max(wall_time - profile.total(), 0.0))
+        return profile.rounded()
 
 
 def _phase_name(root: py_trees.behaviour.Behaviour) -> str:
