@@ -23,7 +23,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 from executive import outcomes  # noqa: E402
-from knowledge.evaluation import Evaluation, LearningPoint  # noqa: E402
+from knowledge.evaluation import REGRET_WINDOW, Evaluation, LearningPoint, pooled_regret  # noqa: E402
 from knowledge.model import Pose, Room, Size  # noqa: E402
 from knowledge.semantic_map import SemanticMap  # noqa: E402
 from knowledge.path_cost import RobotLocation  # noqa: E402
@@ -113,8 +113,13 @@ def learning_plot(points: Sequence[LearningPoint], title: str, path: Path) -> Pa
     as knowing the truth); the experience weight of the room-type model on the right axis."""
     trials = np.array([p.trial for p in points])
     figure, ax = plt.subplots(figsize=(7.0, 4.0))
+    moving = any(p.target is not None for p in points)
     for index, name in enumerate(points[0].regret if points else ()):
-        ax.plot(trials, [p.regret[name] for p in points], color=f"C{index}", label=name)
+        if moving:  # each moment's truth: the regret pooled over the last REGRET_WINDOW missions
+            windows = [points[max(0, k - REGRET_WINDOW + 1):k + 1] for k in range(len(points))]
+            ax.plot(trials, [pooled_regret(window, name) for window in windows], color=f"C{index}", label=name)
+        else:
+            ax.plot(trials, [p.regret[name] for p in points], color=f"C{index}", label=name)
     ax.axhline(1.0, color="grey", linestyle=":", linewidth=0.8)
     ax.set_xlabel("missions learned from")
     ax.set_ylabel("regret: E[cost | truth] / optimal on the truth (log scale)")
@@ -129,7 +134,9 @@ def learning_plot(points: Sequence[LearningPoint], title: str, path: Path) -> Pa
     weight_axis.set_ylim(0, 1)
     weight_axis.set_ylabel("experience weight (room types)", fontsize=8)
     cost = points[0].truth_optimal_cost if points else math.nan
-    ax.set_title(f"{title}\noptimal order on the truth: expected cost {cost:.1f}", fontsize=9)
+    bound = (f"objects moving; regret over the last {REGRET_WINDOW} missions against each mission's truth" if moving
+             else f"optimal order on the truth: expected cost {cost:.1f}")
+    ax.set_title(f"{title}\n{bound}", fontsize=9)
     return _save(figure, path)
 
 

@@ -68,10 +68,14 @@ class LearningParameters:
 
 @dataclass(frozen=True)
 class Sighting:
-    """An object of the class was seen from `site` (a place, or a place-less room's centre)."""
+    """An object of the class was seen from `site` (a place, or a place-less room's centre); `instance` names it
+    when the robot knows which object it was (then `site` is the one it stands at: knowledge/instance_belief.py),
+    `logo` the logo read on it."""
 
     site: str
     room: str | None
+    instance: str | None = None
+    logo: str | None = None
 
 
 @dataclass(frozen=True)
@@ -92,11 +96,13 @@ class Miss:
 
 @dataclass(frozen=True)
 class SearchOutcome:
-    """What one search (a mission, or a part of one) learned about where objects of a class are."""
+    """What one search (a mission, or a part of one) learned about where objects of a class are, at `time` (s, the
+    mission's clock: the persistence model needs it; None where it is not known)."""
 
     object_class: str
     sightings: tuple[Sighting, ...] = ()
     misses: tuple[Miss, ...] = ()
+    time: float | None = None
 
 
 @dataclass(frozen=True)

@@ -35,11 +35,13 @@ import yaml
 
 from knowledge.building_model import SearchOutcome, Sighting, SiteBeliefs
 from knowledge.input_text import NotUtf8Error, check_unique_keys_deep, read_utf8
+from knowledge.instance_belief import TRY_IN_ORDER, UNIFIED, InstanceBelief
 from knowledge.location_model import LocationModel
+from knowledge.moving_world import MovingWorld, Observation
 from knowledge.path_cost import PathCostModel, RobotLocation
 from knowledge.predicates import KnowledgeBase
 from knowledge.ranking import Ranker
-from knowledge.search_strategies import ORACLE, Route, SearchProblem, plan
+from knowledge.search_strategies import ORACLE, STRATEGY_NAMES, Route, SearchProblem, plan, route_of
 from knowledge.utility import utility
 
 log = logging.getLogger(__name__)
@@ -50,6 +52,11 @@ UNTYPED_FLOOR = 0.1  # untyped rooms' truth weight, as a fraction of the mean ro
 DEFAULT_BUDGET_FACTOR = 3.0  # default travel budget: this many times the oracle's mean cost
 EXPERIENCE_HALF_WEIGHT = 20  # observations at which the experience model gets weight 1/2
 LEARNING_STRATEGIES = ("optimal", "paper-eu", "nearest")  # --learn's default; the first one searches
+MOVING_STRATEGIES = (UNIFIED, TRY_IN_ORDER, "optimal", "nearest")  # --learn --moving's default
+# What --learn compares: the planners, and the two that also know objects: the unified belief (planned in the optimal
+# order) and the paper's try-in-order (the known objects' sites first, nearest first, then the optimal order).
+LEARNING_STRATEGY_NAMES: tuple[str, ...] = (UNIFIED, TRY_IN_ORDER, *(n for n in STRATEGY_NAMES if n != ORACLE))
+REGRET_WINDOW = 10  # missions a moving world's regret is pooled over (`pooled_regret`): each one's truth differs
 TRIALS_PER_CHUNK = 2000
 
 
@@ -261,12 +268,19 @@ class Evaluator:
         candidates, problem = reachable_problem(kb, concept, robot, candidates)
         return cls(kb, concept, robot, candidates, problem)
 
+    def ranker_with(self, location_model: LocationModel) -> Ranker:
+        """The knowledge base's ranking under another room-type model (the learning loop's), with the knowledge
+        base's evidence on this building's rooms and places."""
+        return Ranker(self.kb.map, location_model, self.kb.cost_model, self.kb.epsilon, self.kb.experience,
+                      self.kb.learning)
+
+    def problem_with(self, beliefs: SiteBeliefs) -> SearchProblem:
+        """The same candidates and start under other beliefs over the map's sites."""
+        return _search_problem(self.candidates, self.problem.start_cost, beliefs)
+
     def with_model(self, location_model: LocationModel) -> SearchProblem:
-        """The same candidates and start under another room-type model (the learning loop's), with the
-        knowledge base's evidence on this building's rooms and places."""
-        ranker = Ranker(self.kb.map, location_model, self.kb.cost_model, self.kb.epsilon, self.kb.experience,
-                        self.kb.learning)
-        return _search_problem(self.candidates, self.problem.start_cost, ranker.beliefs(self.concept))
+        """The same candidates and start under another room-type model (`ranker_with`)."""
+        return self.problem_with(self.ranker_with(location_model).beliefs(self.concept))
 
     def truth_optimal_cost(self, truth: np.ndarray) -> float:
         """The expected cost of the optimal order planned on the truth itself: the bound a fixed order is
@@ -558,20 +572,104 @@ class LearningPoint:
     true_expected_costs: dict[str, float]  # exact: the order's expected cost under the truth
     truth_optimal_cost: float  # exact: the optimal order planned on the truth itself (a bound for fixed orders)
     regret: dict[str, float]  # true_expected_costs / truth_optimal_cost
+    target: str | None = None  # in a moving world: the object this mission asks for
+    time: float | None = None  # in a moving world: the mission's time (s)
+    still_there: float | None = None  # in a moving world: the robot's P(the target is still where it saw it last)
+
+
+def pooled_regret(points: Sequence[LearningPoint], strategy: str) -> float:
+    """The regret of a stretch of missions whose truths differ (a moving world's): the sum of the strategy's exact
+    expected costs over the sum of the bounds."""
+    return sum(p.true_expected_costs[strategy] for p in points) / sum(p.truth_optimal_cost for p in points)
+
+
+def world_objects(evaluator: Evaluator, world: MovingWorld) -> list[str]:
+    """The names the moving world's objects are known by (none of them the map's)."""
+    names = [f"moving-{evaluator.concept.lower()}-{j + 1}" for j in range(world.objects)]
+    taken = {o.name for o in evaluator.kb.map.objects}
+    if taken.intersection(names):
+        clash = ", ".join(sorted(taken.intersection(names)))
+        raise EvaluationError(f"the map has an object named like the moving world's ({clash})")
+    return names
+
+
+def try_in_order(problem: SearchProblem, known: Sequence[int], order: str = "optimal") -> Route:
+    """The paper's try-in-order on `problem`: the places `known` objects were last seen at, by utility from the
+    start (nearest first, as the tree ranks known instances), then the others in `order`, planned from the last of
+    those (as the tree's commonsense phase ranks from where the robot then stands)."""
+    first = sorted(dict.fromkeys(known), key=lambda i: (problem.start_cost[i], i))
+    if not first:
+        return dataclasses.replace(plan(order, problem), strategy=TRY_IN_ORDER)
+    rest = np.array([i for i in range(problem.size) if i not in set(first)], dtype=int)
+    if not len(rest):
+        return route_of(TRY_IN_ORDER, problem, np.array(first, dtype=int))
+    belief = problem.belief[rest]
+    belief = belief / belief.sum() if belief.sum() > 0 else np.full(len(rest), 1.0 / len(rest))
+    remaining = SearchProblem(tuple(problem.places[i] for i in rest), problem.cost[first[-1], rest],
+                              problem.cost[np.ix_(rest, rest)], belief, problem.room_probability[rest],
+                              tuple(problem.rooms[i] for i in rest),
+                              problem.floors[rest] if problem.floors is not None else None)
+    return route_of(TRY_IN_ORDER, problem, np.array([*first, *rest[plan(order, remaining).order]], dtype=int))
+
+
+def stored_observations(evaluator: Evaluator, world: MovingWorld, objects: Sequence[str], missions: int
+                        ) -> list[Observation]:
+    """What the robot saw at the moving world's first `missions` missions, read back from the experience store (a
+    second run continues the first): per mission time, the candidates it searched (its sightings' and its misses'
+    sites) and where it saw which object."""
+    kb = evaluator.kb
+    mission_at = {world.state(m).time: m for m in range(missions)}
+    candidate = {evaluator.candidates.names[i]: i for i in range(len(evaluator.candidates.names))}
+    index = {name: j for j, name in enumerate(objects)}
+    searched: list[set[int]] = [set() for _ in range(missions)]
+    seen: list[dict[int, int]] = [{} for _ in range(missions)]
+    for miss in kb.experience.timed_misses(kb.map.name):
+        if miss.time in mission_at and miss.site in candidate:
+            searched[mission_at[miss.time]].add(candidate[miss.site])
+    for sighting in kb.experience.instance_sightings(kb.map.name):
+        if sighting.time in mission_at and sighting.site in candidate and sighting.instance in index:
+            m = mission_at[sighting.time]
+            searched[m].add(candidate[sighting.site])
+            seen[m][index[sighting.instance]] = candidate[sighting.site]
+    return [Observation(frozenset(s), v) for s, v in zip(searched, seen)]
+
+
+def learning_routes(strategies: Sequence[str], problem: SearchProblem, unified: SearchProblem,
+                    known: Sequence[int]) -> dict[str, Route]:
+    """Each strategy's route: the planners on the class's `problem`, UNIFIED in the optimal order on the `unified`
+    problem (the known objects joined to the class's belief), TRY_IN_ORDER (`try_in_order`) from the candidates
+    `known` objects were last seen at."""
+    routes = {}
+    for name in strategies:
+        if name == UNIFIED:
+            routes[name] = dataclasses.replace(plan("optimal", unified), strategy=UNIFIED)
+        elif name == TRY_IN_ORDER:
+            routes[name] = try_in_order(problem, known)
+        else:
+            routes[name] = plan(name, problem)
+    return routes
 
 
 def learning_curve(evaluator: Evaluator, truth: np.ndarray, missions: int, seed: int = 0,
                    strategies: Sequence[str] = LEARNING_STRATEGIES,
                    half_weight: int = EXPERIENCE_HALF_WEIGHT,
-                   progress: Callable[[Iterable], Iterable] | None = None) -> Iterator[LearningPoint]:
+                   progress: Callable[[Iterable], Iterable] | None = None,
+                   world: MovingWorld | None = None) -> Iterator[LearningPoint]:
     """Plan, search, record, repeat: `missions` + 1 points, the plans after 0, 1, ..., `missions` missions.
 
     Each point plans every strategy on the knowledge base's belief (the room-type model with commonsense and
     experience weighted by `experience_weight`, updated by the store's evidence on this building's rooms
-    and places), draws where the object is from the truth and, but for the last point, records the
-    mission's outcome through `KnowledgeBase.record_outcome`, the call the mission tree makes: the object
-    seen at the drawn place, after misses at the places the first strategy visited before it. Perception
-    is taken as reliable here, as in the rest of the evaluation, so every mission finds the object.
+    and places), and, for UNIFIED, on that belief joined to what is believed of the sought object if it is known
+    (knowledge/instance_belief.py); it draws where the object is and, but for the last point, records the
+    mission's outcome through `KnowledgeBase.record_outcome`, the call the mission tree makes: what the first
+    strategy saw at the places it visited until it reached the object. Perception is taken as reliable here,
+    as in the rest of the evaluation, so every mission finds the object.
+
+    Without a `world`, each mission's object is a fresh draw from the truth (seeded by trial), seen at the drawn
+    place after misses at the places visited before it; no object is known. In a moving `world`
+    (knowledge/moving_world.py) each mission asks for one of its objects, each object seen on the way is recorded
+    as itself at the mission's time and every place visited without one as a miss, and the truth each point is
+    measured against is that of the mission's moment.
 
     The mission numbering (and so the draws) continues from the store's missions in this map, so a second
     run over the same file picks up where the first stopped.
@@ -582,24 +680,49 @@ def learning_curve(evaluator: Evaluator, truth: np.ndarray, missions: int, seed:
     sources = dict(kb.location_model.sources)
     if set(sources) != {"commonsense", "experience"}:
         raise EvaluationError(f"learning needs the sources commonsense and experience, not {', '.join(sources)}")
-    names = evaluator.candidates.names
+    names, rooms = evaluator.candidates.names, evaluator.candidates.rooms
+    objects = world_objects(evaluator, world) if world is not None else []
+    candidate_of = {int(site): i for i, site in enumerate(evaluator.candidates.site_index)}
     misses = [kb.miss_at(name, tuple(evaluator.candidates.xy[i]), evaluator.concept) for i, name in enumerate(names)]
-    truth_optimal = evaluator.truth_optimal_cost(truth)
+    truth_optimal = evaluator.truth_optimal_cost(truth) if world is None else math.nan
     first = kb.experience.mission_count(kb.map.name)
+    observed = stored_observations(evaluator, world, objects, first) if world is not None else []
     steps: Iterable[int] = range(first, first + missions + 1)
     for trial in progress(steps) if progress else steps:
         weight = experience_weight(kb.experience.observation_count(), half_weight)
-        model = LocationModel(sources, {"commonsense": 1.0 - weight, "experience": weight},
-                              kb.location_model.prior, kb.map.hierarchy)
-        problem = evaluator.with_model(model)
-        place = int(draw_places(truth, trial, 1, seed)[0])
-        routes = {name: plan(name, problem) for name in strategies}
-        expected = {name: float(truth @ route.cumulative) for name, route in routes.items()}
+        ranker = evaluator.ranker_with(LocationModel(sources, {"commonsense": 1.0 - weight, "experience": weight},
+                                                     kb.location_model.prior, kb.map.hierarchy))
+        known: list[InstanceBelief] = []
+        target: str | None = None
+        now: float | None = None
+        if world is None:
+            place, point_truth, bound = int(draw_places(truth, trial, 1, seed)[0]), truth, truth_optimal
+        else:
+            state, sought = world.state(trial), world.target(trial)
+            place, target, now = state.sites[sought], objects[sought], state.time
+            point_truth = world.observed_truth(trial, sought, observed)
+            bound = evaluator.truth_optimal_cost(point_truth)
+            known = kb.instance_beliefs(evaluator.concept, now, lambda name: name == target, ranker)
+        unified = kb.unified_beliefs(evaluator.concept, known, ranker)
+        routes = learning_routes(strategies, evaluator.problem_with(ranker.beliefs(evaluator.concept)),
+                                 evaluator.problem_with(unified),
+                                 [candidate_of[ranker.sites.index[k.site]] for k in known
+                                  if ranker.sites.index[k.site] in candidate_of])
+        expected = {name: float(point_truth @ route.cumulative) for name, route in routes.items()}
         yield LearningPoint(trial, weight, names[place],
                             {name: float(route.search(np.array([place]))[0][0]) for name, route in routes.items()},
-                            expected, truth_optimal, {name: cost / truth_optimal for name, cost in expected.items()})
+                            expected, bound, {name: cost / bound for name, cost in expected.items()}, target, now,
+                            known[0].still_there if known else None)
         if trial < first + missions:
             searcher = routes[strategies[0]]
-            before = [int(i) for i in searcher.order[:searcher.visits[place] - 1]]
-            kb.record_outcome(SearchOutcome(evaluator.concept, (Sighting(names[place], evaluator.candidates.rooms[place]),),
-                                            tuple(misses[i] for i in before)), mission=f"{kb.mission}-{trial}")
+            visited = [int(i) for i in searcher.order[:searcher.visits[place]]]
+            if world is None:
+                outcome = SearchOutcome(evaluator.concept, (Sighting(names[place], rooms[place]),),
+                                        tuple(misses[i] for i in visited[:-1]))
+            else:
+                here = {i: [j for j, site in enumerate(state.sites) if site == i] for i in visited}
+                seen = tuple(Sighting(names[i], rooms[i], objects[j]) for i in visited for j in here[i])
+                outcome = SearchOutcome(evaluator.concept, seen, tuple(misses[i] for i in visited if not here[i]),
+                                        time=now)
+                observed.append(Observation(frozenset(visited), {j: i for i in visited for j in here[i]}))
+            kb.record_outcome(outcome, mission=f"{kb.mission}-{trial}")

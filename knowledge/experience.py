@@ -4,13 +4,15 @@ Two levels, written together:
 - Pexp(x|ρ), tuple counts of the same Lidstone form as the commonsense model (the paper's second model):
   the store starts from the commonsense tuples, and every sighting adds one per room type of its room;
 - this building's record: per mission (a label, the map) the sites where an object of a class was seen
-  and the sites searched without seeing one, with the distance and the detector's reliability there
-  (knowledge/building_model.py learns room and place shares from them).
+  (and which object, when the robot knew it) and the sites searched without seeing one, with the distance and
+  the detector's reliability there, each at the mission clock's time (knowledge/building_model.py learns room
+  and place shares from them, knowledge/persistence.py how long objects stay).
 
 Every outcome is one committed transaction in WAL mode, so a process killed at any instant leaves a
 consistent file holding every outcome that had returned. A store written by an older version of the
-project (schema 1: `counts` and `observations` only) is migrated when opened for writing, in one
-transaction; opened read-only it is read as it is (it holds no sightings). A store of a newer schema
+project (schema 1: `counts` and `observations` only; schema 2: sightings and misses without objects and
+times, which then take their mission's time) is migrated when opened for writing, in one transaction; opened
+read-only it is read as it is (schema 1 holds no sightings, schema 2 no objects). A store of a newer schema
 than this program's is refused.
 """
 from __future__ import annotations
@@ -26,10 +28,11 @@ from typing import Iterable, Iterator, Sequence
 
 from knowledge.building_model import Miss, RoomEvidence, Sighting
 from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple
+from knowledge.instance_belief import InstanceSighting, TimedMiss
 
 log = logging.getLogger(__name__)
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 _TABLES = (
     """CREATE TABLE IF NOT EXISTS counts (
         object_class TEXT NOT NULL,
@@ -43,7 +46,7 @@ _TABLES = (
         time REAL NOT NULL)""",
     "CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)",
 )
-_BUILDING_TABLES = (  # schema 2
+_BUILDING_TABLES = (  # schema 2, with schema 3's columns (instance, time) for a new store
     """CREATE TABLE IF NOT EXISTS missions (
         id INTEGER PRIMARY KEY AUTOINCREMENT,
         label TEXT NOT NULL UNIQUE,
@@ -54,7 +57,10 @@ _BUILDING_TABLES = (  # schema 2
         mission INTEGER NOT NULL REFERENCES missions (id),
         object_class TEXT NOT NULL,
         room TEXT,
-        site TEXT NOT NULL)""",
+        site TEXT NOT NULL,
+        instance TEXT,
+        logo TEXT,
+        time REAL)""",
     """CREATE TABLE IF NOT EXISTS misses (
         id INTEGER PRIMARY KEY AUTOINCREMENT,
         mission INTEGER NOT NULL REFERENCES missions (id),
@@ -62,9 +68,18 @@ _BUILDING_TABLES = (  # schema 2
         room TEXT,
         site TEXT NOT NULL,
         distance REAL NOT NULL CHECK (distance >= 0),
-        reliability REAL NOT NULL CHECK (reliability BETWEEN 0 AND 1))""",
+        reliability REAL NOT NULL CHECK (reliability BETWEEN 0 AND 1),
+        time REAL)""",
     "CREATE INDEX IF NOT EXISTS sightings_by_class ON sightings (object_class, mission)",
     "CREATE INDEX IF NOT EXISTS misses_by_class ON misses (object_class, mission)",
+)
+_SCHEMA_3 = (  # from schema 2: which object a sighting was of and its logo, and when each sighting and miss was
+    "ALTER TABLE sightings ADD COLUMN instance TEXT",
+    "ALTER TABLE sightings ADD COLUMN logo TEXT",
+    "ALTER TABLE sightings ADD COLUMN time REAL",
+    "ALTER TABLE misses ADD COLUMN time REAL",
+    "UPDATE sightings SET time = (SELECT time FROM missions WHERE missions.id = sightings.mission)",
+    "UPDATE misses SET time = (SELECT time FROM missions WHERE missions.id = misses.mission)",
 )
 
 
@@ -92,6 +107,7 @@ class ExperienceStore:
                 self._connection = sqlite3.connect(target, isolation_level=None)  # explicit transactions
                 self._create_or_migrate(initial_tuples)
             self._has_building = self._table_exists("missions")
+            self._has_instances = self._has_building and "instance" in self._columns("sightings")
         except sqlite3.DatabaseError as error:
             self._close_quietly()
             raise ExperienceStoreError(f"{self.path}: not a usable experience store ({error})") from None
@@ -119,6 +135,9 @@ class ExperienceStore:
         return self._connection.execute("SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?",
                                         (name,)).fetchone() is not None
 
+    def _columns(self, table: str) -> set[str]:
+        return {row[1] for row in self._connection.execute(f"PRAGMA table_info({table})")}
+
     def _schema_version(self) -> int:
         """1 for a store of before the building record (no 'schema' entry), else the recorded version."""
         row = self._connection.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()
@@ -144,7 +163,7 @@ class ExperienceStore:
             return
         counts = Counter((t.object_class, t.room_type) for t in tuples) if version == 0 else Counter()
         with self._transaction():
-            for statement in (*_TABLES, *_BUILDING_TABLES):
+            for statement in (*_TABLES, *_BUILDING_TABLES, *(_SCHEMA_3 if version == 2 else ())):
                 self._connection.execute(statement)
             self._connection.executemany("INSERT INTO counts VALUES (?, ?, ?)",
                                          [(x, rho, c) for (x, rho), c in counts.items()])
@@ -168,36 +187,55 @@ class ExperienceStore:
 
     def record_outcome(self, map_name: str, mission: str, object_class: str,
                        sightings: Sequence[tuple[Sighting, Sequence[str]]], misses: Sequence[Miss] = (),
-                       at_time: float | None = None) -> None:
+                       at_time: float | None = None) -> list[bool]:
         """Add one search outcome: each sighting with the room types it adds a Pexp tuple for, and the misses,
-        under `mission` (a label; created on its first outcome) in map `map_name`. Returns only once the
-        whole outcome is committed."""
+        under `mission` (a label; created on its first outcome) in map `map_name`, at `at_time` (the mission's
+        clock; None: unknown, and the mission's record takes the time of writing). A sighting of a known object at
+        the site it was last seen at adds no tuples: it is no new draw of where objects of the class are (as
+        `room_evidence` counts it). Returns, once the whole outcome is committed, which sightings were draws."""
         now = time.time() if at_time is None else at_time
+        drawn = []
         with self._transaction():
             execute = self._connection.execute
             execute("INSERT OR IGNORE INTO missions (label, map, time) VALUES (?, ?, ?)", (mission, map_name, now))
             (mission_id,) = execute("SELECT id FROM missions WHERE label = ?", (mission,)).fetchone()
             for sighting, room_types in sightings:
-                for rho in room_types:
+                last = execute("SELECT s.site FROM sightings s JOIN missions m ON m.id = s.mission WHERE m.map = ? "
+                               "AND s.instance = ? ORDER BY s.time DESC, s.id DESC LIMIT 1",
+                               (map_name, sighting.instance)).fetchone() if sighting.instance is not None else None
+                drawn.append(last is None or last[0] != sighting.site)
+                for rho in room_types if drawn[-1] else ():
                     execute("INSERT INTO counts VALUES (?, ?, 1) "
                             "ON CONFLICT (object_class, room_type) DO UPDATE SET count = count + 1", (object_class, rho))
                     execute("INSERT INTO observations (object_class, room_type, time) VALUES (?, ?, ?)",
                             (object_class, rho, now))
-                execute("INSERT INTO sightings (mission, object_class, room, site) VALUES (?, ?, ?, ?)",
-                        (mission_id, object_class, sighting.room, sighting.site))
+                execute("INSERT INTO sightings (mission, object_class, room, site, instance, logo, time) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?)", (mission_id, object_class, sighting.room, sighting.site,
+                                                          sighting.instance, sighting.logo, at_time))
             self._connection.executemany(
-                "INSERT INTO misses (mission, object_class, room, site, distance, reliability) VALUES (?, ?, ?, ?, ?, ?)",
-                [(mission_id, object_class, miss.room, miss.site, miss.distance, miss.reliability) for miss in misses])
+                "INSERT INTO misses (mission, object_class, room, site, distance, reliability, time) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?)",
+                [(mission_id, object_class, miss.room, miss.site, miss.distance, miss.reliability, at_time)
+                 for miss in misses])
         self._revision += 1
         self._model = None
+        return drawn
 
     def room_evidence(self, map_name: str, object_class: str) -> RoomEvidence:
-        """The sightings of `object_class` in map `map_name`, and the misses of its missions that never saw one."""
+        """The sightings of `object_class` in map `map_name`, and the misses of its missions that never saw one.
+
+        A sighting of a known object at the site it was last seen at is no new draw of where objects of the class
+        are (it only stayed: knowledge/persistence.py learns from that); its first sighting and one elsewhere are."""
         if not self._has_building:
             return RoomEvidence()
+        previous = ("LAG(s.site) OVER (PARTITION BY s.instance ORDER BY s.time, s.id)" if self._has_instances
+                    else "NULL")
+        instance = "s.instance" if self._has_instances else "NULL"
         rows = self._connection.execute(
-            "SELECT s.room, s.site, COUNT(*) FROM sightings s JOIN missions m ON m.id = s.mission "
-            "WHERE m.map = ? AND s.object_class = ? GROUP BY s.room, s.site", (map_name, object_class))
+            f"SELECT room, site, COUNT(*) FROM (SELECT s.room, s.site, s.object_class, {instance} AS instance, "
+            f"{previous} AS previous FROM sightings s JOIN missions m ON m.id = s.mission WHERE m.map = ?) "
+            "WHERE object_class = ? AND (instance IS NULL OR previous IS NULL OR previous != site) "
+            "GROUP BY room, site", (map_name, object_class))
         sightings = {(room, site): count for room, site, count in rows}
         unexplained: dict[int, list[tuple[str | None, str, float]]] = {}
         for mission, room, site, reliability in self._connection.execute(
@@ -207,6 +245,24 @@ class ExperienceStore:
                 (map_name, object_class)):
             unexplained.setdefault(mission, []).append((room, site, reliability))
         return RoomEvidence(sightings, list(unexplained.values()))
+
+    def instance_sightings(self, map_name: str) -> list[InstanceSighting]:
+        """Every sighting of a known object in map `map_name` whose time is known, in time order."""
+        if not self._has_instances:
+            return []
+        rows = self._connection.execute(
+            "SELECT s.instance, s.object_class, s.site, s.time FROM sightings s JOIN missions m ON m.id = s.mission "
+            "WHERE m.map = ? AND s.instance IS NOT NULL AND s.time IS NOT NULL ORDER BY s.time, s.id", (map_name,))
+        return [InstanceSighting(*row) for row in rows]
+
+    def timed_misses(self, map_name: str) -> list[TimedMiss]:
+        """Every miss in map `map_name` whose time is known, in time order."""
+        if not self._has_instances:
+            return []
+        rows = self._connection.execute(
+            "SELECT x.site, x.object_class, x.time, x.reliability FROM misses x JOIN missions m ON m.id = x.mission "
+            "WHERE m.map = ? AND x.time IS NOT NULL ORDER BY x.time, x.id", (map_name,))
+        return [TimedMiss(*row) for row in rows]
 
     def mission_count(self, map_name: str) -> int:
         """Missions recorded in map `map_name`."""

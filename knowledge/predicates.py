@@ -16,14 +16,17 @@ from __future__ import annotations
 import logging
 import uuid
 from pathlib import Path
-from typing import TYPE_CHECKING, Iterable, Literal, Mapping, Sequence
+from typing import TYPE_CHECKING, Callable, Iterable, Literal, Mapping, Sequence
 
-from knowledge.building_model import LearningParameters, Miss, SearchOutcome, miss_at
+from knowledge.building_model import LearningParameters, Miss, SearchOutcome, SiteBeliefs, miss_at
 from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple, load_tuples
 from knowledge.experience import ExperienceStore
+from knowledge.instance_belief import (InstanceBelief, InstanceSighting, instance_beliefs, map_sightings, merged,
+                                       unified_beliefs)
 from knowledge.location_model import CountSource, LocationModel, Prior, check_weights
 from knowledge.model import Furniture, Level, ObjectInstance, Place, Pose, Room
 from knowledge.path_cost import ElevatorCost, EuclideanCost, GridCost, PathCostModel, RobotLocation
+from knowledge.persistence import PersistencePrior
 from knowledge.ranking import RankedPlace, RankedRoom, Ranker
 from knowledge.relations import containing_furniture, in_level, in_room, supporting_furniture
 from knowledge.semantic_map import Entity, SemanticMap, UnknownTermError
@@ -49,7 +52,8 @@ class KnowledgeBase:
     def __init__(self, semantic_map: SemanticMap, location_model: LocationModel,
                  cost_model: PathCostModel | None = None, terms: TermTable | None = None,
                  epsilon: float = EPSILON, experience: ExperienceStore | None = None,
-                 owl_store: OwlStore | None = None, learning: LearningParameters = LearningParameters()):
+                 owl_store: OwlStore | None = None, learning: LearningParameters = LearningParameters(),
+                 persistence: PersistencePrior = PersistencePrior()):
         self.map = semantic_map
         self.owl_store = owl_store  # the OWL store of record, when the map was loaded with one
         self.location_model = location_model
@@ -58,6 +62,8 @@ class KnowledgeBase:
         self.epsilon = epsilon
         self.experience = experience
         self.learning = learning
+        self.persistence = persistence  # the prior of every class's moving rate (knowledge/persistence.py)
+        self._view_reliability: dict[tuple[str, str], float] = {}
         self.mission = uuid.uuid4().hex  # the label this knowledge base's outcomes are recorded under
         self.ranker = Ranker(semantic_map, location_model, self.cost_model, epsilon, experience, learning)
 
@@ -255,15 +261,17 @@ class KnowledgeBase:
     def record_outcome(self, outcome: SearchOutcome, mission: str | None = None) -> dict[str, list[str]]:
         """The one learning call: add a search's sightings and misses to the experience store, in one committed
         transaction, under `mission` (default: this knowledge base's own label; outcomes of one mission may
-        come in several calls). Each sighting also adds Pexp tuples for its room's types (`room_types_of`).
-        Returns the room types recorded per room of a sighting."""
+        come in several calls). Each sighting also adds Pexp tuples for its room's types (`room_types_of`), but
+        one of a known object where it was last seen (it stayed: no new draw). Returns the room types recorded per
+        room of a sighting."""
         if self.experience is None:
             raise RuntimeError("this knowledge base has no experience store to record into")
         concept = self.concept(outcome.object_class)
-        recorded = {s.room: self.room_types_of(s.room) for s in outcome.sightings if s.room is not None}
-        self.experience.record_outcome(self.map.name, mission or self.mission, concept,
-                                       [(s, recorded.get(s.room, [])) for s in outcome.sightings],
-                                       outcome.misses)
+        types = {s.room: self.room_types_of(s.room) for s in outcome.sightings if s.room is not None}
+        drawn = self.experience.record_outcome(self.map.name, mission or self.mission, concept,
+                                               [(s, types.get(s.room, [])) for s in outcome.sightings],
+                                               outcome.misses, outcome.time)
+        recorded = {s.room: types[s.room] for s, new in zip(outcome.sightings, drawn) if new and s.room is not None}
         seen = "; ".join(f"seen from {s.site} in {s.room} ({', '.join(recorded.get(s.room, []))})"
                          for s in outcome.sightings)
         log.info("experience: %s %s%s", concept, seen, f"{'; ' if seen else ''}{len(outcome.misses)} misses"
@@ -272,3 +280,40 @@ class KnowledgeBase:
             log.debug("experience: no %s from %s (%.1f m, reliability %.2f)", concept, miss.site, miss.distance,
                       miss.reliability)
         return recorded
+
+    # --- beliefs about individual objects ----------------------------------------------------------------
+    def instance_sightings(self) -> list[InstanceSighting]:
+        """Every sighting of a known object: the map's perception events and the experience store's sightings
+        (from this and earlier missions), each once, in time order."""
+        stored = self.experience.instance_sightings(self.map.name) if self.experience is not None else []
+        return merged(map_sightings(self.map, self.ranker.sites), stored)
+
+    def instance_beliefs(self, object_term: str, now: float, fits: Callable[[str], bool] = lambda name: True,
+                         ranker: Ranker | None = None) -> list[InstanceBelief]:
+        """What is believed now (`now`: the mission's clock, s) of each known object of the class (or below) that
+        `fits` accepts by name: its last site, P(still there), where it is if it moved (knowledge/instance_belief.py),
+        with the class beliefs of `ranker` (default: this knowledge base's)."""
+        concept = self.concept(object_term)
+        ranker = ranker or self.ranker
+        hierarchy = self.map.hierarchy
+        misses = self.experience.timed_misses(self.map.name) if self.experience is not None else []
+        return instance_beliefs(ranker.sites, self.instance_sightings(), misses, now, hierarchy.is_a, ranker.beliefs,
+                                self.view_reliability, self.persistence,
+                                lambda s: hierarchy.is_a(s.object_class, concept) and fits(s.instance))
+
+    def view_reliability(self, site: str, object_class: str) -> float:
+        """P(a search from `site`, standing there, sees an object of the class on what it searches) (`miss_at`;
+        computed once per site and class)."""
+        key = (site, object_class)
+        if key not in self._view_reliability:
+            i = self.ranker.sites.index[site]
+            self._view_reliability[key] = self.miss_at(site, tuple(self.ranker.sites.xy[i]), object_class).reliability
+        return self._view_reliability[key]
+
+    def unified_beliefs(self, object_term: str, instances: Sequence[InstanceBelief],
+                        ranker: Ranker | None = None) -> SiteBeliefs:
+        """The class's beliefs over the sites (`ranker`'s, default this knowledge base's) joined with those of the
+        known objects `instances` (which fit the search): what the unified strategy plans with; with none, the
+        class's own."""
+        ranker = ranker or self.ranker
+        return unified_beliefs(ranker.sites, ranker.beliefs(self.concept(object_term)), instances)

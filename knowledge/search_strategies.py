@@ -727,6 +727,11 @@ def plan(strategy: str, problem: SearchProblem, cancelled: Callable[[], bool] | 
     order = optimal_order(problem, cancelled=cancelled) if build is optimal_order else build(problem)
     if cancelled is not None and cancelled():
         raise PlanningCancelled(f"the {strategy} plan was cancelled")
+    return route_of(strategy, problem, order)
+
+
+def route_of(strategy: str, problem: SearchProblem, order: np.ndarray) -> Route:
+    """The route that visits the problem's places in `order` (every place once), named `strategy`."""
     cumulative = np.empty(problem.size)
     cumulative[order] = order_costs(problem, order)
     visits = np.empty(problem.size, dtype=int)

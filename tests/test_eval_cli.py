@@ -69,6 +69,37 @@ def test_learning_reports_regret_and_continues_from_the_persisted_experience(cap
     assert f"optimal order on the truth: expected cost {bound:.2f}" in table and "optimal regret" in table
 
 
+def test_learning_with_moving_objects_asks_for_one_each_mission_and_measures_each_moments_truth(capsys, tmp_path):
+    store = tmp_path / "exp.sqlite"
+    args = ["eval", "--object", "Cup", *DEFAULT_START, "--experience", str(store), "--moving", "--objects", "2",
+            "--mission-interval", "3"]
+    assert main([*args, "--learn", "3", "--format", "json"]) == 0
+    points = json.loads(capsys.readouterr().out)
+    assert set(points[0]["costs"]) == {"belief", "try-in-order", "optimal", "nearest"}
+    assert {p["target"] for p in points} <= {"moving-cup-1", "moving-cup-2"}
+    assert all(b["time"] > a["time"] for a, b in zip(points, points[1:]))
+    assert points[0]["still_there"] is None and any(p["still_there"] is not None for p in points[1:])
+    assert main([*args, "--learn", "1"]) == 0
+    table = capsys.readouterr().out
+    assert table.startswith("2 objects that move 0.125 times an hour each, a mission every 3 h")
+    assert "belief regret" in table
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--object", "Cup", *DEFAULT_START, "--moving"], "--moving is for --learn N"),
+    (["--object", "Cup", *DEFAULT_START, "--learn", "2", "--objects", "2"], "--objects is for --learn --moving"),
+    (["--object", "Cup", *DEFAULT_START, "--learn", "2", "--moving", "--objects", "0"], "--objects must be at least 1"),
+    (["--object", "Cup", *DEFAULT_START, "--learn", "2", "--moving", "--mission-interval", "0"],
+     "--mission-interval must be positive"),
+    (["--object", "Cup", *DEFAULT_START, "--strategies", "belief"], "--strategies belief is for --learn"),
+])
+def test_moving_options_out_of_place_are_refused_before_anything_is_written(capsys, tmp_path, args, message):
+    store = tmp_path / "exp.sqlite"
+    assert main(["eval", *args, "--experience", str(store)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and len(err.splitlines()) == 1 and not store.exists()
+
+
 @pytest.mark.parametrize("args, message", [
     (["--object", "Cupp", *DEFAULT_START], "unknown object term 'Cupp'"),
     (["--object", "Cup", "--robot-floor", "9", "--robot-xy", "1,1"], "unknown floor '9'"),

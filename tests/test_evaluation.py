@@ -12,6 +12,7 @@ from knowledge.commonsense import LidstoneModel
 from knowledge.experience import ExperienceStore
 from knowledge.location_model import LocationModel
 from knowledge.model import Elevator, Level, MapContents, Place, Pose, Room, Size
+from knowledge.moving_world import HOUR, MovingWorld
 from knowledge.path_cost import RobotLocation
 from knowledge.predicates import KnowledgeBase
 from knowledge.semantic_map import SemanticMap, TypeHierarchy
@@ -235,3 +236,49 @@ def test_the_log_of_an_eu_search_shows_the_beliefs_a_plan_would_use():
     beliefs = ev.visit_beliefs(kb, "Cup", places)
     assert beliefs == pytest.approx({visit.place: visit.belief for visit in visits})
     assert sum(beliefs.values()) == pytest.approx(1.0) and beliefs["Hall1-p0"] == 0.0
+
+
+def test_the_unified_belief_and_try_in_order_are_todays_optimal_order_when_no_object_is_known(tmp_path):
+    """Fresh objects every mission (nothing moves, none is known): both give the optimal order's figures exactly,
+    whichever of them searches the missions."""
+    truth_file = tmp_path / "truth.yaml"
+    truth_file.write_text("OfficeB2: 1\nKitchen1: 1\n")
+    runs = {}
+    for first in ("optimal", ev.UNIFIED):
+        directory = tmp_path / first
+        directory.mkdir()
+        evaluator = ev.Evaluator.build(knowledge_base(directory), "Cup", RobotLocation(1, 0.0, 0.0))
+        strategies = ("optimal", "paper-eu", "nearest") if first == "optimal" else (ev.UNIFIED, ev.TRY_IN_ORDER,
+                                                                                     "optimal", "nearest")
+        runs[first] = list(ev.learning_curve(evaluator, ev.load_truth(truth_file, evaluator), 12, seed=0,
+                                             strategies=strategies))
+    for today, unified in zip(runs["optimal"], runs[ev.UNIFIED]):
+        assert today.truth_place == unified.truth_place and today.truth_optimal_cost == unified.truth_optimal_cost
+        for name in (ev.UNIFIED, ev.TRY_IN_ORDER, "optimal"):
+            assert unified.true_expected_costs[name] == today.true_expected_costs["optimal"]
+            assert unified.costs[name] == today.costs["optimal"]
+        assert unified.regret["nearest"] == today.regret["nearest"] and unified.target is None
+
+
+def test_in_a_moving_world_the_unified_belief_beats_trusting_the_last_sighting(tmp_path):
+    """Cups moved every 3 hours on average, a mission every 2: try-in-order walks to where it last saw the cup it
+    is asked for, the unified belief only when that is worth it; a second run continues the world."""
+    kb = knowledge_base(tmp_path)
+    evaluator = ev.Evaluator.build(kb, "Cup", RobotLocation(1, 0.0, 0.0))
+    truth = ev.default_truth(evaluator)
+    world = MovingWorld(truth, 1 / (3 * HOUR), objects=2, seed=0)
+    points = list(ev.learning_curve(evaluator, truth, 30, 0, ev.MOVING_STRATEGIES, world=world))
+    assert {p.target for p in points} == {"moving-cup-1", "moving-cup-2"}
+    assert points[0].still_there is None and any(p.still_there is not None and p.still_there < 0.5 for p in points)
+    assert len({round(p.truth_optimal_cost, 6) for p in points}) > 10  # the truth is each moment's
+    later = points[11:]
+    regret = {name: sum(p.true_expected_costs[name] for p in later) / sum(p.truth_optimal_cost for p in later)
+              for name in ev.MOVING_STRATEGIES}
+    assert regret[ev.UNIFIED] < regret[ev.TRY_IN_ORDER] and regret[ev.UNIFIED] < regret["nearest"]
+    kb.experience.close()
+
+    resumed = ev.Evaluator.build(knowledge_base(tmp_path), "Cup", RobotLocation(1, 0.0, 0.0))
+    second = list(ev.learning_curve(resumed, truth, 2, 0, ev.MOVING_STRATEGIES, world=MovingWorld(
+        truth, 1 / (3 * HOUR), objects=2, seed=0)))
+    assert second[0].trial == 30 and second[0].true_expected_costs == points[-1].true_expected_costs
+    assert second[0].truth_optimal_cost == points[-1].truth_optimal_cost

@@ -14,6 +14,7 @@ import pytest
 from knowledge.building_model import Miss, Sighting
 from knowledge.commonsense import LidstoneModel, LocationTuple
 from knowledge.experience import SCHEMA_VERSION, ExperienceStore, ExperienceStoreError
+from knowledge.instance_belief import InstanceSighting, TimedMiss
 from knowledge.location_model import LocationModel
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
@@ -176,3 +177,52 @@ def test_misses_count_only_for_missions_that_never_saw_the_class(tmp_path: Path)
         assert [list(misses) for misses in evidence.unexplained] == [[("lab", "shelf-south", 1.0),
                                                                        ("lab", "bench-west", 0.5)]]
         assert store.room_evidence("building", "Sandwich").empty
+
+
+SCHEMA_2 = SCHEMA_1 + """
+CREATE TABLE missions (id INTEGER PRIMARY KEY AUTOINCREMENT, label TEXT NOT NULL UNIQUE, map TEXT NOT NULL,
+                       time REAL NOT NULL);
+CREATE TABLE sightings (id INTEGER PRIMARY KEY AUTOINCREMENT, mission INTEGER NOT NULL REFERENCES missions (id),
+                        object_class TEXT NOT NULL, room TEXT, site TEXT NOT NULL);
+CREATE TABLE misses (id INTEGER PRIMARY KEY AUTOINCREMENT, mission INTEGER NOT NULL REFERENCES missions (id),
+                     object_class TEXT NOT NULL, room TEXT, site TEXT NOT NULL,
+                     distance REAL NOT NULL CHECK (distance >= 0),
+                     reliability REAL NOT NULL CHECK (reliability BETWEEN 0 AND 1));
+INSERT INTO meta VALUES ('schema', '2');
+INSERT INTO missions (label, map, time) VALUES ('m1', 'building', 1000.0), ('m2', 'building', 2000.0);
+INSERT INTO sightings (mission, object_class, room, site) VALUES (1, 'Cup', 'office-1', 'desk-south');
+INSERT INTO misses (mission, object_class, room, site, distance, reliability)
+    VALUES (2, 'Cup', 'lab', 'shelf-south', 1.2, 1.0);
+"""
+
+
+def test_a_store_of_schema_2_opens_migrated_its_rows_at_their_missions_time(tmp_path: Path) -> None:
+    path = tmp_path / "two.sqlite"
+    connection = sqlite3.connect(path)
+    connection.executescript(SCHEMA_2)
+    connection.close()
+    with ExperienceStore(path, read_only=True) as store:  # read as it is: no objects, no times
+        assert store.room_evidence("building", "Cup").sightings == {("office-1", "desk-south"): 1}
+        assert store.instance_sightings("building") == [] and store.timed_misses("building") == []
+    with ExperienceStore(path, SEED) as store:
+        assert store.room_evidence("building", "Cup").sightings == {("office-1", "desk-south"): 1}
+        assert store.timed_misses("building") == [TimedMiss("shelf-south", "Cup", 2000.0, 1.0)]
+        store.record_outcome("building", "m3", "Cup", [(Sighting("desk-south", "office-1", "cup-1"), [])], (), 3000.0)
+        assert store.instance_sightings("building") == [InstanceSighting("cup-1", "Cup", "desk-south", 3000.0)]
+    raw = sqlite3.connect(path)
+    assert raw.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()[0] == str(SCHEMA_VERSION) == "3"
+    raw.close()
+
+
+def test_a_known_object_seen_again_where_it_was_is_no_new_draw_of_where_cups_are(tmp_path: Path) -> None:
+    with ExperienceStore(tmp_path / "exp.sqlite", SEED) as store:
+        def sight(mission: str, site: str, instance: str | None, time: float) -> None:
+            store.record_outcome("building", mission, "Cup", [(Sighting(site, "office-1", instance), [])], (), time)
+
+        sight("m1", "desk-south", "cup-1", 10.0)  # first seen: a draw
+        sight("m2", "desk-south", "cup-1", 20.0)  # still there: it stayed, no new draw
+        sight("m3", "desk-north", "cup-1", 30.0)  # moved: a new draw
+        sight("m4", "desk-south", None, 40.0)  # an object the robot cannot tell apart: a draw, as before
+        assert store.room_evidence("building", "Cup").sightings == {("office-1", "desk-south"): 2,
+                                                                     ("office-1", "desk-north"): 1}
+        assert [s.time for s in store.instance_sightings("building")] == [10.0, 20.0, 30.0]

@@ -10,8 +10,9 @@ import argparse
 from pathlib import Path
 
 from executive.cli import SUBCOMMANDS
-from executive.commands.eval import (add_problem_arguments, add_strategies_argument, add_trial_arguments,
-                                     build_evaluator, run_evaluation, run_learning)
+from executive.commands.eval import (add_moving_arguments, add_problem_arguments, add_strategies_argument,
+                                     add_trial_arguments, build_evaluator, check_learning_options, run_evaluation,
+                                     run_learning)
 from executive.commands.knowledge_options import INPUT_ERRORS
 from executive.errors import InputError
 from executive.run_directory import check_output_file
@@ -42,6 +43,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     learning.add_argument("--learn", type=int, default=60, metavar="N", help="missions of the loop (default 60)")
     learning.add_argument("--half-weight", type=int, default=EXPERIENCE_HALF_WEIGHT, metavar="N",
                           help="observations at which experience gets weight 1/2 (default %(default)s)")
+    add_moving_arguments(learning)
     learning.add_argument("--out", required=True, type=Path, metavar="FILE", help="PNG to write")
     learning.set_defaults(func=run_learning_plot)
 
@@ -73,6 +75,7 @@ def run_heatmap(args: argparse.Namespace) -> int:
 
 def run_strategies(args: argparse.Namespace) -> int:
     _check_out(args.out)
+    check_learning_options(args)
     evaluator = build_evaluator(args)
     evaluation = run_evaluation(args, evaluator)
     truth = args.truth or "default truth"
@@ -85,6 +88,7 @@ def run_strategies(args: argparse.Namespace) -> int:
 
 def run_learning_plot(args: argparse.Namespace) -> int:
     _check_out(args.out)
+    check_learning_options(args)
     evaluator = build_evaluator(args, learning=True)
     points = run_learning(args, evaluator)
     title = (f"{evaluator.kb.map.name}: learning where to find {evaluator.concept}, from floor {evaluator.robot.floor} "
