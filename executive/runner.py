@@ -383,7 +383,9 @@ class _Mission:
         self.cleanup.callback(self.watcher.close)
         tree.add_post_tick_handler(self.watcher)
         self.cleanup.callback(tree.shutdown)
-        tree.setup(context=MissionContext(self.robot, self.setup.kb, self.events))
+        start, robot = self.scenario.time if self.scenario.time is not None else time.time(), self.robot
+        # the mission's clock: its start, and the simulated time since (a replay stamps every event alike)
+        tree.setup(context=MissionContext(robot, self.setup.kb, self.events, lambda: start + robot.stats().sim_time))
         self.tree = tree
         self.events.emit("setup", stage="ready")
         self.stage = "running the mission"

@@ -27,6 +27,10 @@ Keys (`?` = optional; paths are relative to the scenario file; yaw in degrees):
                         or oracle: first the places facing the furniture the sought world object is on
                         (reads the simulator's truth: the lower bound for `eval --sim`)
     max_base_moves?     base moves toward an unreachable object before giving up the grasp (default 2)
+    time?               when the mission starts on its clock: seconds since the epoch, or an ISO 8601 date and
+                        time (UTC unless it names a zone); its perception events, sightings, misses and beliefs
+                        about known objects are stamped by that clock (start + simulated time). Default: the
+                        wall clock when the run starts
     budgets?:           {max_ticks?: 20000, max_sim_time?: 3600 (s)}
 Every error names the file and line: `scenarios/x.yaml:12: unknown furniture 'tabel' (known: ...)`.
 Nothing impossible reaches the simulator: a key given twice, a number that is not finite, a start or
@@ -53,6 +57,7 @@ from knowledge.input_text import NotUtf8Error, check_unique_keys, read_utf8
 from knowledge.map_errors import MapError
 from knowledge.model import Furniture, ObjectInstance, Place, Pose, Size
 from knowledge.occupancy_grid import OccupancyGrid
+from knowledge.persistence import moment
 from knowledge.predicates import KnowledgeBase
 from knowledge.relations import boxes_overlap, in_room, point_in_box, supporting_furniture
 from knowledge.robot_profile import PR2
@@ -108,7 +113,7 @@ _LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _Lin
 _LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _LineLoader.construct_sequence)
 
 _TOP_KEYS = {"name", "map", "commonsense", "experience_db", "task", "start", "deliver", "world_objects",
-             "remove_instances", "strategy", "greedy", "order", "max_base_moves", "budgets"}
+             "remove_instances", "strategy", "greedy", "order", "max_base_moves", "budgets", "time"}
 
 
 @dataclass(frozen=True)
@@ -133,6 +138,7 @@ class Scenario:
     budgets: Budgets
     raw: _Map  # the parsed document, with line numbers, for resolution errors
     order: str = DEFAULT_ORDER
+    time: float | None = None  # the mission's start on its clock (s since the epoch); None: the wall clock's
 
     def error(self, message: str, node: Any = None, key: str | None = None) -> ScenarioError:
         """An error at `node[key]`'s line (or `node`'s, or the file's)."""
@@ -231,7 +237,18 @@ def load_scenario(path: Path | str) -> Scenario:
     if not isinstance(doc.get("world_objects"), _Seq):
         raise ScenarioError(path, doc.lines.get("world_objects", doc.line), "'world_objects' must be a list")
     return Scenario(path, _optional_str(path, doc, "name") or path.stem, file_key("map"), file_key("commonsense"),
-                    file_key("experience_db"), task, strategy, greedy, int(max_base_moves), budgets, doc, order)
+                    file_key("experience_db"), task, strategy, greedy, int(max_base_moves), budgets, doc, order,
+                    _start_time(path, doc))
+
+
+def _start_time(path: Path, doc: _Map) -> float | None:
+    """The `time` key: seconds since the epoch, or an ISO 8601 date and time (UTC unless it names a zone)."""
+    if doc.get("time") is None:
+        return None
+    try:
+        return moment(doc["time"])
+    except ValueError as error:
+        raise ScenarioError(path, doc.lines["time"], f"'time': {error}") from None
 
 
 def open_knowledge(scenario: Scenario) -> KnowledgeBase:

@@ -189,12 +189,13 @@ def reachable_problem(kb: KnowledgeBase, concept: str, robot: RobotLocation,
     return _reachable(_kept(kb, candidates, keep), robot, kb.ranker.beliefs(concept), kb.map.name)
 
 
-def visit_beliefs(kb: KnowledgeBase, concept: str, places: Collection[str]) -> dict[str, float]:
+def visit_beliefs(kb: KnowledgeBase, concept: str, places: Collection[str],
+                  beliefs: SiteBeliefs | None = None) -> dict[str, float]:
     """The evaluation's belief over `places` (map candidate names; others are left out), without any
     travel cost: what a log of an EU-ordered search shows. Over places the robot can reach it is the
-    belief `plan_visits` plans with."""
+    belief `plan_visits` plans with (`beliefs`, default the class's)."""
     candidates = _kept(kb, None, places)
-    belief, _ = place_beliefs(candidates, kb.ranker.beliefs(concept))
+    belief, _ = place_beliefs(candidates, beliefs or kb.ranker.beliefs(concept))
     return dict(zip(candidates.names, belief.tolist()))
 
 
@@ -224,9 +225,11 @@ class VisitRequest:
 
 
 def visit_request(kb: KnowledgeBase, concept: str, places: Collection[str],
-                  candidates: MapCandidates | None = None) -> VisitRequest:
-    """The request to plan visits over `places` (map candidate names; others are left out)."""
-    return VisitRequest(_kept(kb, candidates, places), kb.ranker.beliefs(concept), kb.map.name, kb.epsilon)
+                  candidates: MapCandidates | None = None, beliefs: SiteBeliefs | None = None) -> VisitRequest:
+    """The request to plan visits over `places` (map candidate names; others are left out) with `beliefs`
+    (default the class's)."""
+    return VisitRequest(_kept(kb, candidates, places), beliefs or kb.ranker.beliefs(concept), kb.map.name,
+                        kb.epsilon)
 
 
 def plan_request(request: VisitRequest, robot: RobotLocation, strategy: str,

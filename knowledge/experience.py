@@ -255,6 +255,15 @@ class ExperienceStore:
             "WHERE m.map = ? AND s.instance IS NOT NULL AND s.time IS NOT NULL ORDER BY s.time, s.id", (map_name,))
         return [InstanceSighting(*row) for row in rows]
 
+    def instance_logos(self, map_name: str) -> dict[str, str]:
+        """The last logo read on each known object in map `map_name`."""
+        if not self._has_instances:
+            return {}
+        rows = self._connection.execute(
+            "SELECT s.instance, s.logo FROM sightings s JOIN missions m ON m.id = s.mission WHERE m.map = ? "
+            "AND s.instance IS NOT NULL AND s.logo IS NOT NULL ORDER BY s.time, s.id", (map_name,))
+        return dict(rows.fetchall())
+
     def timed_misses(self, map_name: str) -> list[TimedMiss]:
         """Every miss in map `map_name` whose time is known, in time order."""
         if not self._has_instances:

@@ -34,6 +34,7 @@ mission's or the evaluation's), so figures replay exactly.
 """
 from __future__ import annotations
 
+import datetime
 import logging
 import math
 from dataclasses import dataclass
@@ -48,6 +49,32 @@ RATE_GRID = np.logspace(-12.5, 0.0, 501)  # moves per second: from once in ~10^5
 _LOG_STEP = float(np.log(RATE_GRID[1] / RATE_GRID[0]))
 
 Ending = Literal["stayed", "moved", "open"]
+
+
+def moment(value: object) -> float:
+    """A time as seconds since the epoch, from a number, a datetime or an ISO 8601 text (UTC unless it names a
+    zone): how scenarios and commands give the clock beliefs are computed at. ValueError for anything else."""
+    if isinstance(value, str):
+        try:
+            value = datetime.datetime.fromisoformat(value.strip())
+        except ValueError:
+            try:
+                value = float(value)
+            except ValueError:
+                raise ValueError(f"{value!r} is no time: give seconds since the epoch or an ISO 8601 date and time "
+                                 f"such as 2026-01-05T09:00:00Z") from None
+    if isinstance(value, datetime.datetime):
+        return (value if value.tzinfo else value.replace(tzinfo=datetime.timezone.utc)).timestamp()
+    if isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value):
+        return float(value)
+    raise ValueError(f"{value!r} is no time: give seconds since the epoch or an ISO 8601 date and time "
+                     f"such as 2026-01-05T09:00:00Z")
+
+
+def when(time: float) -> str:
+    """A clock time as ISO 8601 in UTC, to the second."""
+    return datetime.datetime.fromtimestamp(time, datetime.timezone.utc).isoformat(timespec="seconds").replace(
+        "+00:00", "Z")
 
 
 @dataclass(frozen=True)

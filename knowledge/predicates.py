@@ -22,9 +22,9 @@ from knowledge.building_model import LearningParameters, Miss, SearchOutcome, Si
 from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple, load_tuples
 from knowledge.experience import ExperienceStore
 from knowledge.instance_belief import (InstanceBelief, InstanceSighting, instance_beliefs, map_sightings, merged,
-                                       unified_beliefs)
+                                       site_of_pose, unified_beliefs)
 from knowledge.location_model import CountSource, LocationModel, Prior, check_weights
-from knowledge.model import Furniture, Level, ObjectInstance, Place, Pose, Room
+from knowledge.model import Furniture, Level, ObjectInstance, Place, Pose, Room, Size
 from knowledge.path_cost import ElevatorCost, EuclideanCost, GridCost, PathCostModel, RobotLocation
 from knowledge.persistence import PersistencePrior
 from knowledge.ranking import RankedPlace, RankedRoom, Ranker
@@ -238,8 +238,9 @@ class KnowledgeBase:
     def rank_rooms(self, object_term: str, robot: RobotLocation, limit: int | None = None) -> list[RankedRoom]:
         return self.ranker.rank_rooms(self.concept(object_term), robot, limit)
 
-    def rank_places(self, object_term: str, robot: RobotLocation, limit: int | None = None) -> list[RankedPlace]:
-        return self.ranker.rank_places(self.concept(object_term), robot, limit)
+    def rank_places(self, object_term: str, robot: RobotLocation, limit: int | None = None,
+                    beliefs: SiteBeliefs | None = None) -> list[RankedPlace]:
+        return self.ranker.rank_places(self.concept(object_term), robot, limit, beliefs)
 
     # --- learning -------------------------------------------------------------------------------
     def room_types_of(self, room_name: str) -> list[str]:
@@ -300,6 +301,19 @@ class KnowledgeBase:
         return instance_beliefs(ranker.sites, self.instance_sightings(), misses, now, hierarchy.is_a, ranker.beliefs,
                                 self.view_reliability, self.persistence,
                                 lambda s: hierarchy.is_a(s.object_class, concept) and fits(s.instance))
+
+    def site_of(self, pose: Pose, size: Size | None) -> str | None:
+        """The search site an object at `pose` is searched from (`instance_belief.site_of_pose`)."""
+        index = site_of_pose(self.map, self.ranker.sites, pose, size)
+        return self.ranker.sites.names[index] if index is not None else None
+
+    def logo_of(self, instance: str) -> str | None:
+        """The logo of a known object: the map's, else the last one read on it (the experience store's)."""
+        entity = next((o for o in self.map.objects if o.name == instance), None)
+        logo = entity.logo if entity is not None else None
+        if logo is None and self.experience is not None:
+            logo = self.experience.instance_logos(self.map.name).get(instance)
+        return logo
 
     def view_reliability(self, site: str, object_class: str) -> float:
         """P(a search from `site`, standing there, sees an object of the class on what it searches) (`miss_at`;

@@ -168,11 +168,13 @@ class Ranker:
         return [RankedRoom(*heads[i], room_type, *floors[i], cost, p, u, eu)
                 for i, room_type, cost, p, u, eu in zip(*columns)]
 
-    def rank_places(self, object_class: str, robot: RobotLocation, limit: int | None = None) -> list[RankedPlace]:
+    def rank_places(self, object_class: str, robot: RobotLocation, limit: int | None = None,
+                    beliefs: SiteBeliefs | None = None) -> list[RankedPlace]:
         """Every map place, best expected utility first; a place has the probability of its room, re-weighted
-        by its learned share of the room."""
+        by its learned share of the room (of `beliefs`, default the class's: the unified belief's for a search
+        that knows objects, knowledge/instance_belief.py)."""
         _, room_type = self.type_probabilities(object_class)
-        probability = self.beliefs(object_class).site_probability[self._place_site]
+        probability = (beliefs or self.beliefs(object_class)).site_probability[self._place_site]
         type_index = np.where(self._place_room >= 0, room_type[np.maximum(self._place_room, 0)], -1)
         columns = self._ordered(robot, self._place_levels, self._place_xy, probability, type_index,
                                 self._place_ranks, self._place_asserted, limit)

@@ -33,9 +33,10 @@ def test_json_rows_best_first_on_the_default_building() -> None:
 def test_table_layout_and_places(tmp_path: Path) -> None:
     result = rank("--object", "mug", *START, "--limit", "3")
     assert result.returncode == 0, result.stderr
-    lines = result.stdout.splitlines()
+    ranking, known = result.stdout.split("\n\n")  # the ranking, then the known cups' beliefs
+    lines = ranking.splitlines()
     assert lines[0].split() == ["EU(r)", "P(ρ|x)", "U(r)", "path", "cost", "f", "r", "ρ"]
-    assert len(lines) == 2 + 3
+    assert len(lines) == 2 + 3 and known.startswith("known objects at ")
     assert lines[2].split()[4:] == ["3f", "301", "Kitchen"]
     places = rank("--object", "mug", *START, "--places", "--limit", "2", "--format", "json")
     rows = json.loads(places.stdout)
@@ -137,3 +138,37 @@ def test_grid_path_cost_and_waiting_elevator_options() -> None:
     # the waiting-time elevator only changes the cost of other floors
     assert waiting["f3-office-1"] == straight["f3-office-1"]
     assert waiting["f1-restaurant"] > straight["f1-restaurant"]
+
+
+def test_the_known_objects_beliefs_follow_the_clock_and_the_misses_there(tmp_path) -> None:
+    """The default building's cups were seen on 2026-01-01 (its `observed_at`); a miss at the kitchen table
+    six hours later all but rules out the kitchen cup."""
+    from knowledge.building_model import SearchOutcome
+    from knowledge.predicates import KnowledgeBase
+
+    store = tmp_path / "experience.sqlite"
+    kb = KnowledgeBase.load(experience_path=store)
+    [kitchen_cup] = kb.instance_beliefs("Cup", 1767225600.0 + 60, lambda name: name == "cup-f2-kitchen")
+    place = kb.map.entity(kitchen_cup.site)
+    kb.record_outcome(SearchOutcome("Cup", misses=(kb.miss_at(place.name, place.pose.xy(), "Cup"),),
+                                    time=1767225600.0 + 6 * 3600))
+    kb.experience.close()
+
+    def known(*options: str) -> dict[str, list[str]]:
+        result = rank("--object", "Cup", *START, "--limit", "1", *options)
+        assert result.returncode == 0, result.stderr
+        lines = result.stdout.split("known objects at ")[1].splitlines()
+        return {cells[1]: cells for cells in (line.split() for line in lines[3:])}
+
+    early = known("--at", "2026-01-01T06:00:00Z")
+    assert set(early) == {"cup-f2-kitchen", "cup-f2-lab", "cup-f3-office", "mug-f2-office"}
+    assert {cells[0] for cells in early.values()} == {"0.800"}  # 1 / (1 + 6 h / 1 day), the prior's
+    later = known("--at", "2026-01-02T00:00:00Z")
+    assert float(later["cup-f2-lab"][0]) == pytest.approx(0.5, abs=1e-3) and later["cup-f2-lab"][5] == "24.0"
+    missed = known("--at", "2026-01-01T07:00:00Z", "--experience", str(store))
+    assert missed["cup-f2-kitchen"][-1] == "1" and float(missed["cup-f2-kitchen"][0]) < 0.05
+    # the others were not missed; that one cup moved makes cups likelier to move (one rate per class)
+    assert missed["cup-f2-lab"][-1] == "0" and 0.5 < float(missed["cup-f2-lab"][0]) < 1 / (1 + 7 / 24)
+    assert "known objects" not in rank("--object", "Sandwich", *START, "--limit", "1").stdout  # none known
+    bad = rank("--object", "Cup", *START, "--at", "yesterday")
+    assert bad.returncode == 2 and "'yesterday' is no time" in bad.stderr

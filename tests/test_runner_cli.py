@@ -201,7 +201,8 @@ def test_a_second_run_into_the_same_directory_leaves_nothing_stale_but_keeps_the
     events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
     assert [e["kind"] for e in events].count("scenario") == 1
     with ExperienceStore(tmp_path / "experience.sqlite") as store:
-        assert store.observation_count() == 4  # two cups seen per run
+        # two known cups seen per run, and the second time where they were: they stayed, no new Pexp draws
+        assert len(store.instance_sightings("Kestrel Hall")) == 4 and store.observation_count() == 2
 
 
 def test_a_crashing_robot_still_leaves_a_report_naming_the_error(tmp_path):

@@ -84,6 +84,11 @@ def test_the_locations_are_the_known_instances_then_the_places_with_the_papers_c
     assert (kitchen["floor"], kitchen["room"], kitchen["room_number"], kitchen["room_type"]) == \
         (2, "f2-kitchen", "201", "Kitchen")
     assert all(row["image"].startswith("/images/classes/Cup.png?v=") for row in rows)  # no camera image yet
+    # what is believed of each known cup now: seen when the map says (2026-01-01), so surely not still there
+    observed_at = 1767225600.0
+    assert all(row["known"] == row["id"] and row["last_seen"] == observed_at and row["misses_since"] == 0
+               and 0 < row["still_there"] < 1 for row in instances)
+    assert len({row["still_there"] for row in instances}) == 1  # seen at the same time, nothing else known
 
 
 def test_another_strategy_reorders_the_places(client):

@@ -80,7 +80,8 @@ class SearchSpace:
 
     kind "instances": known instances that fit the description (`instances`), with the ones that contradict
     it in `skipped`; kind "places": P(room type | object class) in `room_types`; kind "remaining": every place
-    not searched yet (searched last, nearest first: those of rooms no location model gave a probability).
+    not searched yet (searched last, nearest first: those of rooms no location model gave a probability);
+    kind "belief": the places by the unified belief, with the known objects that fit in `instances`.
     """
 
     kind: str

@@ -7,13 +7,14 @@ explains (knowledge/building_model.py).
 from __future__ import annotations
 
 import logging
-from typing import Sequence
+from typing import Collection, Sequence
 
 import py_trees
 from py_trees.common import Access, Status
 
-from executive.robot import Detection, FailureReason
+from executive.robot import FailureReason
 from knowledge.building_model import SearchOutcome, Sighting
+from knowledge.model import Pose
 from trees import blackboard_keys as keys
 from trees.base import UsesContext
 from trees.context import MissionContext
@@ -21,17 +22,31 @@ from trees.context import MissionContext
 log = logging.getLogger(__name__)
 
 
-def record_sightings(context: MissionContext, candidate: keys.Candidate, detections: Sequence[Detection]) -> list[str]:
-    """Record each detection as a sighting from the candidate's place; returns the room types Pexp learned
-    (none without an experience store or a room)."""
+def record_sightings(context: MissionContext, candidate: keys.Candidate, seen: Sequence[keys.SeenObject],
+                     known: Collection[str], now: float) -> list[str]:
+    """Record each object seen as a sighting at `now` (the mission's clock): of the object itself, at the site it
+    stands at, for the `known` ones (the map's, or identified by their logo); from the candidate's place for
+    the others. Returns the room types Pexp learned (none without an experience store or a room)."""
     kb = context.kb
-    if kb.experience is None or candidate.room is None or not detections:
+    if kb.experience is None or candidate.room is None or not seen:
         return []
     recorded: list[str] = []
-    for object_class in dict.fromkeys(d.object_class for d in detections):
-        sightings = tuple(Sighting(candidate.place, candidate.room) for d in detections if d.object_class == object_class)
-        recorded = kb.record_outcome(SearchOutcome(object_class, sightings)).get(candidate.room, [])
+    for object_class in dict.fromkeys(item.detection.object_class for item in seen):
+        sightings = tuple(_sighting(context, candidate, item, item.name in known) for item in seen
+                          if item.detection.object_class == object_class)
+        recorded = kb.record_outcome(SearchOutcome(object_class, sightings, time=now)).get(candidate.room, [])
     return recorded
+
+
+def _sighting(context: MissionContext, candidate: keys.Candidate, item: keys.SeenObject, known: bool) -> Sighting:
+    kb = context.kb
+    if known:
+        x, y, z = item.detection.position
+        site = kb.site_of(Pose(x, y, z), getattr(kb.map.entity(item.name), "size", None))
+        if site is not None:
+            sites = kb.ranker.sites
+            return Sighting(site, sites.rooms[sites.index[site]], item.name, item.detection.logo)
+    return Sighting(candidate.place, candidate.room)
 
 
 class RecordMisses(UsesContext, py_trees.decorators.Decorator):
@@ -63,7 +78,7 @@ class RecordMisses(UsesContext, py_trees.decorators.Decorator):
         description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
         pose = self.context.robot.pose()
         miss = kb.miss_at(candidate.place, (pose.x, pose.y), description.object_class)
-        kb.record_outcome(SearchOutcome(description.object_class, misses=(miss,)))
+        kb.record_outcome(SearchOutcome(description.object_class, misses=(miss,), time=self.context.clock()))
         self.context.events.emit("miss", leaf=self.name, candidate=candidate.name, room=candidate.room,
                                  object_class=description.object_class, distance=round(miss.distance, 3),
                                  reliability=round(miss.reliability, 4))

@@ -141,43 +141,50 @@ class Perceive(RobotActionLeaf):
 
 class RecordObservations(ContextLeaf):
     """Record every detection as a perception event of a map instance, and in the experience store as a
-    sighting from the candidate's place (`trees.learning.record_sightings`: KnowledgeBase.record_outcome, the
-    one learning call, which `eval --learn` makes too), so that later rankings learn from what the robot saw."""
+    sighting (`trees.learning.record_sightings`: KnowledgeBase.record_outcome, the one learning call, which
+    `eval --learn` makes too): of the known object it is, or from the candidate's place for one the map did
+    not know, so that later rankings and beliefs learn from what the robot saw, at the mission's clock."""
 
     def __init__(self, name: str = "Record observations"):
         super().__init__(name, reads=[keys.DETECTIONS, keys.CANDIDATE], writes=[keys.SEEN])
 
     def update(self) -> Status:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
-        seen = [keys.SeenObject(self._instance_for(d), d) for d in self.bb.get(keys.DETECTIONS)]
-        context = self.context
-        room_types = record_sightings(context, candidate, [item.detection for item in seen])
+        identified = [(self._instance_for(d), d) for d in self.bb.get(keys.DETECTIONS)]
+        seen = [keys.SeenObject(name, d) for (name, _), d in identified]
+        context, now = self.context, self.context.clock()
+        room_types = record_sightings(context, candidate, seen, {name for (name, known), _ in identified if known}, now)
         for item in seen:
             x, y, z = item.detection.position
-            context.semantic_map.record_observation(item.name, Pose(x, y, z), context.clock())
+            context.semantic_map.record_observation(item.name, Pose(x, y, z), now)
             context.events.emit("observation", leaf=self.name, instance=item.name, room=candidate.room,
                                 room_types=room_types, logo=item.detection.logo, position=[x, y, z])
         self.bb.set(keys.SEEN, seen)
         self.feedback_message = f"recorded {', '.join(s.name for s in seen)}"
         return Status.SUCCESS
 
-    def _instance_for(self, detection: Detection) -> str:
-        """The known instance at the detection's position, or a new instance the map learns about."""
-        semantic_map = self.context.semantic_map
+    def _instance_for(self, detection: Detection) -> tuple[str, bool]:
+        """The known instance the detection is, and True: the one of the class with its logo (as the map or an
+        earlier mission read it), else the one at its position; or a new instance the map learns about, and False."""
+        semantic_map, kb = self.context.semantic_map, self.context.kb
         same_class = [o for o in semantic_map.objects if semantic_map.has_type(o.name, detection.object_class)]
+        if detection.logo is not None:
+            with_logo = [o.name for o in same_class if kb.logo_of(o.name) == detection.logo]
+            if len(with_logo) == 1:
+                return with_logo[0], True
         nearest, best = None, SAME_OBJECT_RADIUS
         for instance in same_class:
             pose = semantic_map.pose_of(instance.name)
             if pose is not None and (d := math.dist((pose.x, pose.y, pose.z), detection.position)) <= best:
                 nearest, best = instance.name, d
         if nearest is not None:
-            return nearest
+            return nearest, True
         # Size of the class as the map knows it; a class never seen before has unknown (zero) extent.
         size = same_class[0].size if same_class else Size(0.0, 0.0, 0.0)
         known = {o.name for o in semantic_map.objects}
         name = next(n for k in itertools.count(1) if (n := f"{detection.object_class.lower()}-seen-{k}") not in known)
         semantic_map.add_object(ObjectInstance(name, (detection.object_class,), size, logo=detection.logo))
-        return name
+        return name, False
 
 
 class CheckAttributes(ContextLeaf):

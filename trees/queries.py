@@ -8,6 +8,11 @@ are where the map says with equal probability, so their EU is the utility alone)
 The commonsense ranking can then be put in another planner's order (`order_candidates`: nearest,
 most-probable, optimal, ... of knowledge/search_strategies.py, planned by knowledge/evaluation.py's
 `plan_request` with the evaluation's belief and costs, in a worker thread so that no update() blocks).
+
+The unified strategy's space ("belief", `QueryBelief`) ranks the places the same way, by the unified belief
+(knowledge/instance_belief.py): the known objects that fit the description, each at its last site with its
+P(still there) at the mission's clock, joined to the class's belief; so a known object's place is one candidate
+among the others, first only when that is worth it.
 """
 from __future__ import annotations
 
@@ -18,6 +23,7 @@ from typing import Callable, Collection, Mapping
 from py_trees.common import Status
 
 from executive.robot import LookTarget, PlanarPose, Surface
+from knowledge.building_model import SiteBeliefs
 from knowledge.evaluation import EvaluationError, PlannedVisit, plan_request, visit_beliefs, visit_request
 from knowledge.model import Furniture, ObjectInstance, Place
 from knowledge.path_cost import RobotLocation
@@ -80,9 +86,9 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
     space is every place not searched yet, whatever its P (the model learns during the mission: a miss
     teaches it a room type it did not know), nearest by path first.
     """
-    rows = context.kb.rank_places(space.object_class, robot_location(pose))
-    if space.kind in ("places", "remaining"):
-        expected = space.kind == "places"
+    rows = context.kb.rank_places(space.object_class, robot_location(pose), beliefs=space_beliefs(context, space))
+    if space.kind in ("places", "remaining", "belief"):
+        expected = space.kind != "remaining"
         candidates = []
         for row in rows:
             if row.place in exclude or (expected and row.probability <= 0.0) or row.utility <= 0.0:
@@ -108,6 +114,16 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
                                          instance=name, room_type=best.room_type))
     # Instances that fulfil the description go before those that merely do not contradict it.
     return sorted(candidates, key=lambda c: (c.name not in space.fulfilling, -c.expected_utility, c.name))
+
+
+def space_beliefs(context: MissionContext, space: keys.SearchSpace) -> SiteBeliefs | None:
+    """The unified belief of a "belief" space at the mission's clock (its known objects joined to the class's);
+    None for the other spaces, which take the class's."""
+    if space.kind != "belief":
+        return None
+    kb = context.kb
+    known = kb.instance_beliefs(space.object_class, context.clock(), lambda name: name in space.instances)
+    return kb.unified_beliefs(space.object_class, known)
 
 
 Ordered = tuple[list[keys.Candidate], dict]  # the candidates in order, and the decision to log
@@ -154,12 +170,12 @@ def order_candidates(context: MissionContext, space: keys.SearchSpace, pose: Pla
         raise UnknownOrderNameError(order)
     if not candidates:
         return PendingOrder((candidates, {"order": order, "candidates": []}))
-    places, truth = [c.place for c in candidates], set(truth)
+    places, truth, unified = [c.place for c in candidates], set(truth), space_beliefs(context, space)
     try:
         if order in ORDERS and order not in EU_ORDERS:
-            request = visit_request(context.kb, space.object_class, places)
+            request = visit_request(context.kb, space.object_class, places, beliefs=unified)
         else:
-            beliefs = visit_beliefs(context.kb, space.object_class, places)
+            beliefs = visit_beliefs(context.kb, space.object_class, places, unified)
             return PendingOrder(_ordered(candidates, order, truth, beliefs))
     except EvaluationError as error:
         return PendingOrder(_ordered(candidates, order, truth, reason=str(error)))
@@ -238,13 +254,39 @@ class QueryKnownInstances(ContextLeaf):
         return Status.SUCCESS
 
 
-def _judge(instance: ObjectInstance, description: keys.ObjectDescription) -> str:
-    """What the map says about an instance against the description: fulfils, contradicts or unknown."""
-    checks = [(instance.logo, description.logo), (instance.owner, description.owner)]
+def _judge(instance: ObjectInstance, description: keys.ObjectDescription, logo: str | None = None) -> str:
+    """What the map says about an instance against the description (with `logo` if the map knows none: the one
+    the robot read on it): fulfils, contradicts or unknown."""
+    checks = [(instance.logo or logo, description.logo), (instance.owner, description.owner)]
     known = [(have, want) for have, want in checks if have is not None and want is not None]
     if any(have != want for have, want in known):
         return "contradicts"
     return "fulfils" if known else "unknown"
+
+
+class QueryBelief(ContextLeaf):
+    """The unified strategy's query: the known objects of the class that do not contradict the description (their
+    logo as the map or an earlier mission read it), with what is believed of each now (P(still there), when it was
+    last seen: logged), as one "belief" space with the class's places. Never fails: with no object known, it is the
+    class's belief alone."""
+
+    def __init__(self, name: str = "Query belief"):
+        super().__init__(name, reads=[keys.DESCRIPTION], writes=[keys.SEARCH_SPACE])
+
+    def update(self) -> Status:
+        description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
+        kb = self.context.kb
+        fitting = tuple(instance.name for instance in kb.instances_of(description.object_class)
+                        if isinstance(instance, ObjectInstance)
+                        and _judge(instance, description, kb.logo_of(instance.name)) != "contradicts")
+        known = kb.instance_beliefs(description.object_class, self.context.clock(), lambda name: name in fitting)
+        self.context.events.emit("decision", leaf=self.name, decision="instance beliefs",
+                                 description=str(description), instances=[belief.row() for belief in known])
+        self.bb.set(keys.SEARCH_SPACE, keys.SearchSpace("belief", description.object_class, fitting))
+        best = max(known, key=lambda belief: belief.still_there, default=None)
+        self.feedback_message = (f"{best.instance} still at {best.site} with P {best.still_there:.2f}" if best
+                                 else f"no {description.object_class} known: the class's belief")
+        return Status.SUCCESS
 
 
 class QueryCommonsenseLocations(ContextLeaf):
@@ -311,7 +353,7 @@ class RankCandidates(ContextLeaf):
                                      candidates=[c.row() for c in candidates])
             if not candidates:
                 return self.fail("no candidates", f"no reachable location to search for {space.object_class}")
-            if self.order is None or space.kind != "places":
+            if self.order is None or space.kind not in ("places", "belief"):
                 return self._ranked(candidates, in_order=False)
             self._pending = order_candidates(self.context, space, pose, candidates, self.order, self.truth)
         outcome = self._pending.result(budget_left(started))

@@ -13,6 +13,10 @@ planner's visiting order (greedy-eu is paper-eu re-ranked after each miss; with 
 are planned again over what is left from each new pose); `oracle` goes first to the places facing where the
 simulator put the object (the simulation check's lower bound). The known-instances strategy ignores it.
 
+The unified strategy (`belief`, knowledge/instance_belief.py) is one subtree instead of the first two: the known
+objects' places and the class's ranked by one belief, each object at its last site with P(still there), in the
+same `order`; then the remaining places.
+
 Try-in-order ends with the remaining places: every place not searched yet, above all those in rooms of
 types no location model knew (P = 0, so commonsense never ranked them), visited nearest first from wherever
 the robot stands. A building written from the schema may have rooms the commonsense table never heard of
@@ -36,9 +40,10 @@ from trees.base import ContextLeaf, UsesContext
 from trees.learning import RecordMisses
 from trees.motion import go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
-from trees.queries import (EU_ORDERS, GREEDY_EU, PendingOrder, QueryCommonsenseLocations, QueryKnownInstances,
-                           QueryRemainingPlaces, RankCandidates, UnknownOrderNameError, order_candidates,
-                           rank_candidates)
+from knowledge.instance_belief import TRY_IN_ORDER, UNIFIED
+from trees.queries import (EU_ORDERS, GREEDY_EU, PendingOrder, QueryBelief, QueryCommonsenseLocations,
+                           QueryKnownInstances, QueryRemainingPlaces, RankCandidates, UnknownOrderNameError,
+                           order_candidates, rank_candidates)
 
 log = logging.getLogger(__name__)
 
@@ -46,11 +51,12 @@ KNOWN_INSTANCES = "known-instances"
 COMMONSENSE = "commonsense"
 REMAINING = "remaining"  # try-in-order's last resort: every place not searched yet
 STRATEGIES: dict[str, tuple[str, ...]] = {
-    "try-in-order": (KNOWN_INSTANCES, COMMONSENSE, REMAINING),
+    TRY_IN_ORDER: (KNOWN_INSTANCES, COMMONSENSE, REMAINING),
+    UNIFIED: (UNIFIED, REMAINING),  # known objects' places and the class's in one belief, then the rest
     KNOWN_INSTANCES: (KNOWN_INSTANCES,),
     COMMONSENSE: (COMMONSENSE,),
 }
-DEFAULT_STRATEGY = "try-in-order"
+DEFAULT_STRATEGY = TRY_IN_ORDER
 
 
 class UnknownStrategyNameError(KeyError):
@@ -197,7 +203,7 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         space, pose = self.bb.get(keys.SEARCH_SPACE), self.context.robot.pose()
         exclude = {*self._visited, *(c.name for c in self._deferred), *self.bb.get(keys.SEARCHED)}
         reranked = rank_candidates(self.context, space, pose, exclude=exclude)
-        if self.order is not None and space.kind == "places":
+        if self.order is not None and space.kind in ("places", "belief"):
             self._replanning = order_candidates(self.context, space, pose, reranked, self.order, self.truth)
         else:
             self._use(reranked)
@@ -254,6 +260,11 @@ def strategy_subtree(strategy: str, greedy: bool = False, order: str | None = No
         greedy = greedy or order == GREEDY_EU
         name = "Rank places by expected utility" if order is None or order in EU_ORDERS \
             else f"Rank places, {order} order"
+        rank, visit_order = RankCandidates(name, order, truth), order
+    elif strategy == UNIFIED:
+        label, query = "Belief", QueryBelief()
+        greedy = greedy or order == GREEDY_EU
+        name = "Rank places by belief" if order is None or order in EU_ORDERS else f"Rank places by belief, {order} order"
         rank, visit_order = RankCandidates(name, order, truth), order
     elif strategy == REMAINING:
         # nearest first, and again from each new pose: a tour of what is left, not an order of belief

@@ -1,14 +1,19 @@
-"""`rank`: rooms (or places) ranked by the expected utility of looking there for an object (Table I)."""
+"""`rank`: rooms (or places) ranked by the expected utility of looking there for an object (Table I), and what
+is believed of each known object of the class: where it was last seen, when, the misses there since and
+P(still there) at `--at` (knowledge/instance_belief.py)."""
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import time
 from typing import Sequence
 
 from executive.cli import SUBCOMMANDS
 from executive.commands.knowledge_options import INPUT_ERRORS, add_knowledge_arguments, load_knowledge
 from executive.errors import InputError
+from knowledge.instance_belief import InstanceBelief
+from knowledge.persistence import moment, when
 from knowledge.ranking import RankedPlace, RankedRoom
 
 
@@ -19,20 +24,44 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--places", action="store_true", help="rank places to stand instead of rooms")
     parser.add_argument("--limit", type=int, metavar="N", help="show only the best N rows")
     parser.add_argument("--format", choices=("table", "json"), default="table")
+    parser.add_argument("--at", type=_moment, metavar="TIME",
+                        help="the time the known objects' beliefs are for: seconds since the epoch or ISO 8601, "
+                             "e.g. 2026-01-05T09:00:00Z (default: now)")
     parser.set_defaults(func=run)
+
+
+def _moment(text: str) -> float:
+    try:
+        return moment(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def run(args: argparse.Namespace) -> int:
     if args.limit is not None and args.limit < 1:
         raise InputError(f"--limit must be at least 1, got {args.limit}")
     kb, robot = load_knowledge(args, read_only_experience=True)
+    now = args.at if args.at is not None else time.time()  # the command's clock: the moment it is asked
     try:
         rank = kb.rank_places if args.places else kb.rank_rooms
         rows = rank(args.object, robot, args.limit)
+        known = kb.instance_beliefs(args.object, now)
     except INPUT_ERRORS as error:
         raise InputError(str(error)) from None
-    print(json.dumps([_json_row(row) for row in rows], indent=2) if args.format == "json" else _table(rows))
+    if args.format == "json":
+        print(json.dumps([_json_row(row) for row in rows], indent=2))
+    else:
+        print(_table(rows) + (f"\n\n{_known_table(known, now)}" if known else ""))
     return 0
+
+
+def _known_table(known: Sequence[InstanceBelief], now: float) -> str:
+    """What is believed of each known object at `now`, likeliest to be where it was seen first."""
+    header = ["P(still there)", "object", "last seen at", "room", "when", "hours ago", "misses there since"]
+    body = [[f"{b.still_there:.3f}", b.instance, b.site, b.room or "-", when(b.last_seen),
+             f"{(now - b.last_seen) / 3600:.1f}", str(b.misses_since)]
+            for b in sorted(known, key=lambda b: (-b.still_there, b.instance))]
+    return f"known objects at {when(now)}:\n" + _layout(header, body)
 
 
 def _json_row(row: RankedRoom | RankedPlace) -> dict[str, object]:
@@ -61,6 +90,10 @@ def _table(rows: Sequence[RankedRoom | RankedPlace]) -> str:
                  f"{row.path_cost:.4f}" if math.isfinite(row.path_cost) else "unreachable", f"{row.floor}f",
                  row.room_number or row.room or "-", row.room_type or "-"]
         body.append(cells + ([row.place] if isinstance(row, RankedPlace) else []))
+    return _layout(header, body)
+
+
+def _layout(header: Sequence[str], body: Sequence[Sequence[str]]) -> str:
     widths = [max(len(cells[i]) for cells in [header, *body]) for i in range(len(header))]
     lines = ["  ".join(cell.ljust(width) for cell, width in zip(cells, widths)).rstrip()
              for cells in [header, *body]]

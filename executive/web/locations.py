@@ -3,8 +3,11 @@
 The list is the mission's own ranking from the robot's start (trees/queries.py): known instances of the class
 by utility (P = 1), then the places to search by expected utility, put in the selected order by the planners
 of knowledge/search_strategies.py (`order_candidates`, planned by knowledge/evaluation.py::plan_visits), as
-the try-in-order search would visit them. Places of rooms where the class is never expected (P = 0) and
-places the robot cannot reach are not listed, as the tree does not visit them either.
+the try-in-order search would visit them; with the unified strategy (`belief`), the places by the one belief
+that joins the known objects to the class's. Places of rooms where the class is never expected (P = 0) and
+places the robot cannot reach are not listed, as the tree does not visit them either. Each known object's row
+(and with `belief`, the row of the place it was last seen at) says what is believed of it at the list's time:
+P(still there), when it was last seen, the misses there since (knowledge/instance_belief.py).
 """
 from __future__ import annotations
 
@@ -13,6 +16,7 @@ from dataclasses import asdict, dataclass
 from typing import Any, cast
 
 from executive.robot import PlanarPose, Robot
+from knowledge.instance_belief import UNIFIED
 from knowledge.model import ObjectInstance
 from knowledge.predicates import KnowledgeBase
 from knowledge.search_strategies import ORACLE
@@ -57,6 +61,10 @@ class Location:
     x: float  # where the robot stands (building frame, metres), for the floor plan
     y: float
     image: str | None = None  # URL of the object's appearance, filled in by the server
+    known: str | None = None  # the known object of the row (an instance's own, a place's last seen there)
+    still_there: float | None = None  # P(it is still there) at the list's time
+    last_seen: float | None = None  # when it was last seen (s since the epoch)
+    misses_since: int | None = None  # searches there since that did not see it
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -78,32 +86,49 @@ def near_terms(kb: KnowledgeBase, term: str) -> list[str]:
     return [words[word] for word in close]
 
 
-def _ranking_context(kb: KnowledgeBase) -> MissionContext:
-    """The trees' ranking functions read the knowledge base only; no robot is asked anything."""
-    return MissionContext(cast(Robot, None), kb, EventRecorder())
+def _ranking_context(kb: KnowledgeBase, now: float) -> MissionContext:
+    """The trees' ranking functions read the knowledge base (at the clock `now`) only; no robot is asked anything."""
+    return MissionContext(cast(Robot, None), kb, EventRecorder(), clock=lambda: now)
 
 
-def possible_locations(kb: KnowledgeBase, concept: str, start: PlanarPose, order: str,
+def possible_locations(kb: KnowledgeBase, concept: str, start: PlanarPose, order: str, now: float,
                        strategy: str = "try-in-order") -> list[Location]:
-    """The locations the mission's `strategy` would search for `concept` from `start`, in its visiting order."""
+    """The locations the mission's `strategy` would search for `concept` from `start`, in its visiting order, with
+    what is believed at `now` (s since the epoch) of the known objects among them."""
     if order not in USER_ORDERS:
         raise ValueError(f"unknown strategy '{order}' (known: {', '.join(USER_ORDERS)})")
-    context = _ranking_context(kb)
+    context = _ranking_context(kb, now)
     candidates: list[keys.Candidate] = []
+    if UNIFIED in STRATEGIES[strategy]:
+        known = tuple(o.name for o in kb.instances_of(concept) if isinstance(o, ObjectInstance))
+        space = keys.SearchSpace("belief", concept, known)
+        candidates += _in_order(context, space, start, order)
     if KNOWN_INSTANCES in STRATEGIES[strategy]:
         known = tuple(o.name for o in kb.instances_of(concept)
                       if isinstance(o, ObjectInstance) and kb.located_at(o.name) is not None)
         candidates += rank_candidates(context, keys.SearchSpace("instances", concept, known), start)
     if COMMONSENSE in STRATEGIES[strategy]:
-        space = keys.SearchSpace("places", concept)
-        places = rank_candidates(context, space, start)
-        if order not in EU_ORDERS:  # EU orders keep the EU ranking (order_candidates' contract): no plan needed
-            ordered = order_candidates(context, space, start, places, order).result(timeout=None)
-            assert ordered is not None  # waited for without a timeout
-            places = ordered[0]
-        candidates += places
+        candidates += _in_order(context, keys.SearchSpace("places", concept), start, order)
     room_numbers = {room.name: room.room_number for room in kb.map.rooms}
-    return [Location(c.name, c.kind, rank, c.stand.floor, c.room, room_numbers.get(c.room or ""), c.room_type,
-                     round(c.path_cost, 3), round(c.probability, 6), round(c.expected_utility, 6), c.place,
-                     round(c.stand.x, 3), round(c.stand.y, 3))
-            for rank, c in enumerate(candidates, start=1)]
+    beliefs = kb.instance_beliefs(concept, now)
+    by_name = {b.instance: b for b in beliefs}
+    by_site = {b.site: b for b in sorted(beliefs, key=lambda b: b.still_there)}  # a place: its likeliest object
+    rows = []
+    for rank, c in enumerate(candidates, start=1):
+        belief = by_name.get(c.instance) if c.kind == "instance" else by_site.get(c.place)
+        rows.append(Location(c.name, c.kind, rank, c.stand.floor, c.room, room_numbers.get(c.room or ""), c.room_type,
+                             round(c.path_cost, 3), round(c.probability, 6), round(c.expected_utility, 6), c.place,
+                             round(c.stand.x, 3), round(c.stand.y, 3), None,
+                             *((belief.instance, round(belief.still_there, 6), belief.last_seen, belief.misses_since)
+                               if belief is not None else (None, None, None, None))))
+    return rows
+
+
+def _in_order(context: MissionContext, space: keys.SearchSpace, start: PlanarPose, order: str) -> list[keys.Candidate]:
+    """The space's places ranked from `start`, in `order` (EU orders keep the EU ranking: no plan needed)."""
+    places = rank_candidates(context, space, start)
+    if order in EU_ORDERS:
+        return places
+    ordered = order_candidates(context, space, start, places, order).result(timeout=None)
+    assert ordered is not None  # waited for without a timeout
+    return ordered[0]

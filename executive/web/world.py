@@ -8,6 +8,7 @@ the next list reflects what the robot saw.
 from __future__ import annotations
 
 import logging
+import time
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -37,6 +38,7 @@ class World:
     source: WorldSource
     kb: KnowledgeBase
     setup: MissionSetup
+    clock: float  # when the knowledge was loaded (s since the epoch): the time the lists' beliefs are for
     lists: dict[tuple[str, str], list[Location]] = field(default_factory=dict, repr=False)
 
     @classmethod
@@ -48,7 +50,7 @@ class World:
         assert source.experience is not None
         open_experience(scenario, kb, source.experience)
         kb.location_model.object_classes()  # read the store now: later queries need no SQLite
-        return cls(source, kb, setup)
+        return cls(source, kb, setup, time.time())
 
     def close(self) -> None:
         if self.kb.experience is not None:
@@ -62,10 +64,12 @@ class World:
         return resolve_object(self.kb, term)
 
     def locations(self, concept: str, order: str) -> list[Location]:
-        """The list from the start (cached: the start is fixed, and the knowledge changes only by a reload)."""
+        """The list from the start, with the beliefs at the load's time (cached: the start is fixed, and the
+        knowledge changes only by a reload, after every mission)."""
         key = (concept, order)
         if key not in self.lists:
-            self.lists[key] = possible_locations(self.kb, concept, self.start, order, self.setup.scenario.strategy)
+            self.lists[key] = possible_locations(self.kb, concept, self.start, order, self.clock,
+                                                 self.setup.scenario.strategy)
         return self.lists[key]
 
     def mission_tree(self, concept: str, location: str | None, order: str) -> dict[str, Any]:

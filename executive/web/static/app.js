@@ -91,8 +91,20 @@ function locationItem(location) {
       element("div", { class: "facts" },
         fact("floor", String(location.floor)), fact("room type", location.room_type || "–"),
         fact("cost", `${number(location.path_cost, 1)} m`), fact("P", number(location.probability, 3)),
-        fact("EU", number(location.expected_utility, 4)))),
+        fact("EU", number(location.expected_utility, 4))),
+      ...(location.known ? [belief(location)] : [])),
     element("button", { type: "button", class: "fetch", onclick: () => start(location.id) }, "Fetch from here"));
+}
+
+function belief(location) {
+  // What is believed of the known object of the row (at the list's time): P(still there), when last seen, misses
+  const hours = (Date.now() / 1000 - location.last_seen) / 3600;
+  const ago = hours < 1 ? `${Math.round(hours * 60)} min` : hours < 48 ? `${number(hours, 1)} h` : `${number(hours / 24, 1)} days`;
+  const who = location.kind === "instance" ? "" : `${location.known} `;
+  const misses = location.misses_since ? `, missed here ${location.misses_since}× since` : "";
+  return element("div", { class: "belief" },
+    `${who}still here: P `, element("b", {}, number(location.still_there, 2)),
+    ` · last seen ${ago} ago${misses}`);
 }
 
 async function start(locationId) {
