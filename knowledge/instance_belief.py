@@ -38,7 +38,7 @@ import numpy as np
 from knowledge.building_model import SearchSites, SiteBeliefs
 from knowledge.model import Furniture, Pose, Size
 from knowledge.persistence import MovingRate, PersistencePrior, Stretch, learn
-from knowledge.relations import containing_furniture, in_level, supporting_furniture
+from knowledge.relations import containing_furniture, supporting_furniture
 from knowledge.semantic_map import SemanticMap
 
 UNIFIED = "belief"  # the strategy that searches known objects' sites and the class's in one belief (trees, eval)
@@ -100,7 +100,7 @@ def site_of_pose(semantic_map: SemanticMap, sites: SearchSites, pose: Pose, size
     holder = holder or containing_furniture(pose, semantic_map.furniture)
     facing = [sites.index[p.name] for p in semantic_map.places if holder is not None and p.in_front_of == holder.name]
     if not facing:
-        level = in_level(pose.z, semantic_map.levels)
+        level = semantic_map.level_at(pose)
         if level is None:
             return None
         facing = [i for i, name in enumerate(sites.levels) if name == level.name]

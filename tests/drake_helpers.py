@@ -12,8 +12,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from executive.robot import ActionState, ActionUpdate, PlanarPose, RobotAction
-from executive.world_spec import WorldObject
+from executive.contract.robot import ActionState, ActionUpdate, PlanarPose, RobotAction
+from executive.contract.world_spec import WorldObject
 from knowledge.robot_profile import PR2
 from tests.small_building import small_building
 
@@ -93,7 +93,7 @@ def carried_outline(robot, held: str, arm_too: bool = True) -> np.ndarray:
     sim = robot.sim
     plant, context = sim.plant, sim.plant_context
     inspector = plant.get_geometry_query_input_port().Eval(context).inspector()
-    arm = robot.holding_arm()
+    arm = robot.arm.holding_arm()
     bodies = [plant.get_body(index) for index in plant.GetBodyIndices(sim.world.robot)
               if arm_too and plant.get_body(index).name().startswith(f"{arm}_")]
     bodies.append(sim.world.objects[held])

@@ -11,6 +11,7 @@ target, on the line toward the base, unless that is beyond `reach` or the target
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,27 +20,14 @@ from typing import TYPE_CHECKING, Any, Callable
 import cv2
 import numpy as np
 
-from executive.robot import (
-    ActionState,
-    ActionUpdate,
-    Detection,
-    FailureReason,
-    GraspPlan,
-    LookTarget,
-    ObjectQuery,
-    PerceptionResult,
-    PlanarPose,
-    Robot,
-    RobotAction,
-    RobotStats,
-    Surface,
-    View,
-    merge_detections,
-)
-from knowledge.relations import in_level
+from executive.contract.robot import (ActionState, ActionUpdate, Detection, GraspPlan, LookTarget, ObjectQuery,
+                                      PerceptionResult, PlanarPose, Robot, RobotAction, RobotStats, Surface, View,
+                                      merge_detections)
+from executive.contract.results import FailureReason
+from knowledge.model import Pose
 
 if TYPE_CHECKING:
-    from executive.scenario import MissionSetup
+    from executive.mission.scenario import MissionSetup
 
 
 @dataclass
@@ -158,7 +146,8 @@ class FakeRobot(Robot):
         return self._holding
 
     def stats(self) -> RobotStats:
-        return self._stats
+        """A snapshot, as the Drake robot's (tests/test_robot_contract.py): later actions do not change it."""
+        return dataclasses.replace(self._stats, camera_images=list(self._stats.camera_images))
 
     def _action(self, name: str, args: Any, finish: Callable[[], Any],
                 during: Callable[[], None] | None = None) -> FakeAction:
@@ -307,6 +296,6 @@ def fake_robot_factory(setup: "MissionSetup", out_dir: Path, meshcat: bool) -> F
     """A runner robot_factory: the fake robot at the scenario's start, seeing the scenario's world objects."""
     robot = FakeRobot(setup.start, image_dir=out_dir / "camera")
     for obj in setup.world_objects:
-        level = in_level(obj.position[2], setup.kb.map.levels)
+        level = setup.kb.map.level_at(Pose(*obj.position))
         robot.put(obj.name, obj.object_class, level.floor_number, obj.position, obj.logo)
     return robot

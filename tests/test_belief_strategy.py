@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from py_trees.common import Status
 
-from executive.robot import Detection, PlanarPose
+from executive.contract.robot import Detection, PlanarPose
 from fake_robot import FakeRobot
 from knowledge.instance_belief import UNIFIED
 from tiny_world import (clean_blackboard, on_top, read_board, set_up, tick_until_done, tiny_kb,  # noqa: F401

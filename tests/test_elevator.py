@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 pytest.importorskip("pydrake")
-from executive.robot import ActionState, FailureReason, PlanarPose  # noqa: E402
+from executive.contract.robot import ActionState, PlanarPose  # noqa: E402
+from executive.contract.results import FailureReason  # noqa: E402
 from knowledge.building_geometry import Rect  # noqa: E402
 from knowledge.maps import load_map  # noqa: E402
 from tests.drake_helpers import make_robot, run  # noqa: E402
@@ -27,7 +28,7 @@ def test_ride_ends_on_the_target_floor_at_its_height(tmp_path):
     samples = []
 
     def record(update):
-        tool = robot._tool_position("r")
+        tool = robot.arm.motion.tool_position("r")
         samples.append((sim.joint_position("z"), car.joint.get_translation(sim.plant_context),
                         float(np.linalg.norm(tool - panel)), robot.pose()))
 

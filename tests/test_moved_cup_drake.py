@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from executive.runner import EXPERIENCE_FILE, run_mission
-from executive.scenario import load_scenario
+from executive.mission.runner import EXPERIENCE_FILE, run_mission
+from executive.mission.scenario import load_scenario
 from knowledge.predicates import KnowledgeBase
 from knowledge.persistence import moment
 from tiny_world import clean_blackboard  # noqa: F401

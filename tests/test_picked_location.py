@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from executive.errors import InputError
-from executive.runner import run_mission
-from executive.scenario import load_scenario
+from executive.mission.runner import run_mission
+from executive.mission.scenario import load_scenario
 from fake_robot import fake_robot_factory
 from tiny_world import clean_blackboard  # noqa: F401
 from trees.picked import PICKED
@@ -18,7 +18,7 @@ CUP_MISSION = Path(__file__).resolve().parents[1] / "scenarios" / "cup_mission.y
 
 
 def attempts(report) -> list[tuple[str, str, str]]:
-    return [(a["strategy"], a["candidate"], a["outcome"]) for a in report.attempts]
+    return [(a.strategy, a.candidate, a.outcome) for a in report.attempts]
 
 
 def test_a_picked_place_is_searched_before_the_known_instances_and_not_again_after(tmp_path):

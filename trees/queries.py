@@ -22,7 +22,8 @@ from typing import Callable, Collection, Mapping
 
 from py_trees.common import Status
 
-from executive.robot import LookTarget, PlanarPose, Surface
+from executive.contract.robot import LookTarget, PlanarPose, Surface
+from executive.contract.results import FailureReason
 from knowledge.building_model import SiteBeliefs
 from knowledge.evaluation import EvaluationError, PlannedVisit, plan_request, visit_beliefs, visit_request
 from knowledge.model import Furniture, ObjectInstance, Place
@@ -245,8 +246,8 @@ class QueryKnownInstances(ContextLeaf):
                                  contradicting=skipped)
         if not fitting:
             if not skipped:
-                return self.fail("no known instances", f"the map knows no {description.object_class}")
-            return self.fail("no known instances",
+                return self.fail(FailureReason.NO_KNOWN_INSTANCES, f"the map knows no {description.object_class}")
+            return self.fail(FailureReason.NO_KNOWN_INSTANCES,
                              f"no known {description.object_class} fits {description} ({len(skipped)} contradict it)")
         self.bb.set(keys.SEARCH_SPACE, keys.SearchSpace("instances", description.object_class, tuple(fitting),
                                                         frozenset(fulfilling), tuple(skipped)))
@@ -300,7 +301,7 @@ class QueryCommonsenseLocations(ContextLeaf):
         try:
             distribution = self.context.kb.location_of(description.object_class)
         except UnknownTermError as error:
-            return self.fail("no commonsense", str(error))
+            return self.fail(FailureReason.NO_COMMONSENSE, str(error))
         room_types = tuple(sorted(distribution.items(), key=lambda item: (-item[1], item[0])))
         self.bb.set(keys.SEARCH_SPACE, keys.SearchSpace("places", description.object_class, room_types=room_types))
         self.context.events.emit("decision", leaf=self.name, decision="room types",
@@ -352,7 +353,7 @@ class RankCandidates(ContextLeaf):
             self.context.events.emit("decision", leaf=self.name, decision="ranking", space=space.kind,
                                      candidates=[c.row() for c in candidates])
             if not candidates:
-                return self.fail("no candidates", f"no reachable location to search for {space.object_class}")
+                return self.fail(FailureReason.NO_CANDIDATES, f"no reachable location to search for {space.object_class}")
             if self.order is None or space.kind not in ("places", "belief"):
                 return self._ranked(candidates, in_order=False)
             self._pending = order_candidates(self.context, space, pose, candidates, self.order, self.truth)

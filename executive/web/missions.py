@@ -1,6 +1,6 @@
 """Missions of the web server: one at a time, each in a child process, its events fanned out to the browsers.
 
-A mission runs `executive.runner.run_mission` in a process of its own (forked from a forkserver that has the
+A mission runs `executive.mission.runner.run_mission` in a process of its own (forked from a forkserver that has the
 runner imported, so it starts in a fraction of a second with a main thread of its own): a crash, a signal or a
 hung simulation there never takes the server down. The child sends every event of the runner's listener hook
 (and the progress records) through a pipe; a reader thread in the server hands them to the event loop, which
@@ -20,15 +20,16 @@ import re
 import signal
 import threading
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any, Callable, Literal
 
+from executive.contract.results import MissionReport, ReportVersionError
+from executive.contract.robot import Robot
 from executive.errors import InputError
-from executive.robot import Robot
-from executive.runner import RobotFactory, drake_robot, run_mission
-from executive.scenario import MissionSetup, Scenario, ScenarioError, load_scenario
+from executive.mission.runner import RobotFactory, drake_robot, run_mission
+from executive.mission.scenario import MissionSetup, Scenario, ScenarioError, load_scenario
 from executive.stop_signals import StopRequested
 from trees.blackboard_keys import Task
 
@@ -38,7 +39,7 @@ State = Literal["queued", "running", "succeeded", "failed"]
 FINISHED: tuple[State, ...] = ("succeeded", "failed")
 RUN_NAME = re.compile(r"^(\d{4,})-[a-z0-9-]+$")  # a mission's run folder: sequence number and object
 STOP_GRACE = 20.0  # seconds a stopped mission has to write its report before it is killed
-FORKSERVER_PRELOAD = ["executive.runner", "executive.web.missions"]
+FORKSERVER_PRELOAD = ["executive.mission.runner", "executive.web.missions"]
 
 
 @dataclass(frozen=True)
@@ -99,7 +100,7 @@ def run_child(request: ChildRequest, connection: Connection) -> None:
         report = run_mission(request.source.load(), request.out_dir, meshcat=request.meshcat, order=request.order,
                              first=request.first, fetch=Task(request.concept), robot_factory=robot_factory,
                              progress=False, listener=send)
-        end["report"] = asdict(report)
+        end["report"] = report.to_dict()
     except StopRequested as stop:
         end["error"] = f"stopped: {stop}"
     except (InputError, ScenarioError) as error:
@@ -209,17 +210,21 @@ class MissionManager:
     def _load_earlier(self) -> None:
         """The missions an earlier server left in the runs directory."""
         for run_dir in sorted(p for p in self.runs_dir.iterdir() if p.is_dir() and RUN_NAME.match(p.name)):
-            try:
-                report = json.loads((run_dir / "report.json").read_text(encoding="utf-8"))
+            report, error = None, "the run did not finish (no report.json)"
+            try:  # the page reads the report's fields: one of an earlier version is read into this one's
+                record = json.loads((run_dir / "report.json").read_text(encoding="utf-8"))
+                report = MissionReport.from_json(record).to_dict()
             except (OSError, json.JSONDecodeError):
-                report = None
+                pass
+            except ReportVersionError as refused:
+                error = str(refused)
             mission = Mission(run_dir.name, report["object_class"] if report else run_dir.name.split("-", 1)[1],
                               report.get("first") if report else None,
                               report.get("order", "") if report else "", run_dir, records=None)
             mission.created = run_dir.stat().st_mtime
             mission.report = report
             mission.state = "succeeded" if report and report.get("success") else "failed"
-            mission.error = None if report else "the run did not finish (no report.json)"
+            mission.error = None if report else error
             self._missions[mission.id] = mission
 
     def _new_id(self, concept: str) -> str:

@@ -22,7 +22,7 @@ import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-from executive import outcomes  # noqa: E402
+from executive.batch import outcomes  # noqa: E402
 from knowledge.evaluation import REGRET_WINDOW, Evaluation, LearningPoint, pooled_regret  # noqa: E402
 from knowledge.model import Pose, Room, Size  # noqa: E402
 from knowledge.semantic_map import SemanticMap  # noqa: E402
@@ -142,7 +142,8 @@ def learning_plot(points: Sequence[LearningPoint], title: str, path: Path) -> Pa
 
 OUTCOME_COLOURS = {outcomes.DELIVERED: "tab:green", outcomes.NOT_DETECTED: "tab:orange",
                    outcomes.UNREACHABLE: "tab:purple", outcomes.BLOCKED: "tab:red", outcomes.NO_PATH: "tab:brown",
-                   outcomes.ELEVATOR: "tab:blue", outcomes.BUDGET: "tab:grey", outcomes.CRASH: "black"}
+                   outcomes.ELEVATOR: "tab:blue", outcomes.BAD_TASK: "tab:olive", outcomes.BUDGET: "tab:grey",
+                   outcomes.CRASH: "black"}
 
 
 def sweep_floors(semantic_map: SemanticMap, samples: Sequence[tuple[dict, str]], out_dir: Path,
