@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from executive.contract.results import FailureReason
 from executive.mission.runner import EXPERIENCE_FILE, run_mission
 from executive.mission.scenario import load_scenario
 from knowledge.predicates import KnowledgeBase
@@ -22,11 +23,11 @@ def test_a_moved_cup_is_looked_for_where_it_was_seen_only_while_that_is_worth_it
     assert earlier.success
     later = run_mission(load_scenario(SCENARIOS / "moved_cup_later_3h.yaml"), tmp_path, progress=False)
     assert later.success and later.found_in == "f2-office-anna"
-    visits = [(a["candidate"], a["outcome"]) for a in later.attempts]
-    assert ("f2-kitchen-table-north", "not detected") in visits  # where it was seen three hours before
+    visits = [(a.candidate, a.reason) for a in later.attempts]
+    assert ("f2-kitchen-table-north", FailureReason.NOT_DETECTED) in visits  # where it was seen three hours before
     first_downstairs = next(place for place, _ in visits if place.startswith("f2-"))
     assert first_downstairs == "f2-kitchen-table-north"  # worth the ride down first
-    assert visits[-1] == ("f2-office-anna-desk-south", "found")
+    assert visits[-1] == ("f2-office-anna-desk-south", None)  # found
 
     kb = KnowledgeBase.load(experience_path=tmp_path / EXPERIENCE_FILE, read_only_experience=True)
     [anna] = kb.instance_beliefs("Cup", moment("2026-01-05T13:00:00Z"), lambda name: name == "cup-f2-kitchen")
