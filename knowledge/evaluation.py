@@ -587,9 +587,14 @@ def pooled_regret(points: Sequence[LearningPoint], strategy: str) -> float:
 
 
 def world_objects(evaluator: Evaluator, world: MovingWorld) -> list[str]:
-    """The names the moving world's objects are known by (none of them the map's)."""
+    """The names the moving world's objects are known by. They are the building's only objects of the class: the
+    map's known ones of it (and below) are forgotten, as a scenario's `remove_instances: all` forgets them, so that
+    no object the world does not hold is believed in, nor its stays and misses learned from."""
+    semantic_map = evaluator.kb.map
+    for instance in [o for o in semantic_map.objects if semantic_map.has_type(o.name, evaluator.concept)]:
+        semantic_map.remove_object(instance.name)
     names = [f"moving-{evaluator.concept.lower()}-{j + 1}" for j in range(world.objects)]
-    taken = {o.name for o in evaluator.kb.map.objects}
+    taken = {o.name for o in semantic_map.objects}
     if taken.intersection(names):
         clash = ", ".join(sorted(taken.intersection(names)))
         raise EvaluationError(f"the map has an object named like the moving world's ({clash})")
@@ -672,7 +677,8 @@ def learning_curve(evaluator: Evaluator, truth: np.ndarray, missions: int, seed:
     place after misses at the places visited before it; no object is known. In a moving `world`
     (knowledge/moving_world.py) each mission asks for one of its objects, each object seen on the way is recorded
     as itself at the mission's time and every place visited without one as a miss, and the truth each point is
-    measured against is that of the mission's moment.
+    measured against is that of the mission's moment; the map's own known objects of the class are forgotten
+    (`world_objects`).
 
     The mission numbering (and so the draws) continues from the store's missions in this map, so a second
     run over the same file picks up where the first stopped.

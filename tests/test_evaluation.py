@@ -282,3 +282,18 @@ def test_in_a_moving_world_the_unified_belief_beats_trusting_the_last_sighting(t
         truth, 1 / (3 * HOUR), objects=2, seed=0)))
     assert second[0].trial == 30 and second[0].true_expected_costs == points[-1].true_expected_costs
     assert second[0].truth_optimal_cost == points[-1].truth_optimal_cost
+
+
+def test_a_moving_world_holds_the_buildings_only_objects_of_the_class(tmp_path):
+    """The map's own known cup is no object of the moving world: it is forgotten, not believed in."""
+    from knowledge.model import ObjectInstance
+
+    kb = knowledge_base(tmp_path)
+    kb.map.add_object(ObjectInstance("old-cup", ("Cup",), Size(0.09, 0.09, 0.11)))
+    kb.map.record_observation("old-cup", Pose(5.0, 5.0, 0.0), 0.0)
+    kb.map.add_object(ObjectInstance("book", ("Book",), Size(0.2, 0.1, 0.03)))
+    evaluator = ev.Evaluator.build(kb, "Cup", RobotLocation(1, 0.0, 0.0))
+    assert [s.instance for s in kb.instance_sightings()] == ["old-cup"]
+    names = ev.world_objects(evaluator, MovingWorld(ev.default_truth(evaluator), 1 / HOUR, objects=2))
+    assert names == ["moving-cup-1", "moving-cup-2"]
+    assert [o.name for o in kb.map.objects] == ["book"] and kb.instance_sightings() == []
