@@ -56,6 +56,9 @@ MOVING_STRATEGIES = (UNIFIED, TRY_IN_ORDER, "optimal", "nearest")  # --learn --m
 # What --learn compares: the planners, and the two that also know objects: the unified belief (planned in the optimal
 # order) and the paper's try-in-order (the known objects' sites first, nearest first, then the optimal order).
 LEARNING_STRATEGY_NAMES: tuple[str, ...] = (UNIFIED, TRY_IN_ORDER, *(n for n in STRATEGY_NAMES if n != ORACLE))
+# The evaluation's perception: a visit of the place the object is at sees it (the truth, the bound and every expected
+# cost assume it), so a search there that did not see an object is certain that it was not there.
+RELIABLE_VIEW = 1.0
 REGRET_WINDOW = 10  # missions a moving world's regret is pooled over (`pooled_regret`): each one's truth differs
 TRIALS_PER_CHUNK = 2000
 
@@ -671,7 +674,11 @@ def learning_curve(evaluator: Evaluator, truth: np.ndarray, missions: int, seed:
     (knowledge/instance_belief.py); it draws where the object is and, but for the last point, records the
     mission's outcome through `KnowledgeBase.record_outcome`, the call the mission tree makes: what the first
     strategy saw at the places it visited until it reached the object. Perception is taken as reliable here,
-    as in the rest of the evaluation, so every mission finds the object.
+    as in the rest of the evaluation, so every mission finds the object, and the robot's model of its views is
+    told so: its misses, and the searches that saw other objects and not the one believed in, are certain
+    (RELIABLE_VIEW). With the detector's measured rates instead (as low as 0.1 from a place-less room's centre on
+    eng2) the robot would keep believing in places this world had shown empty and explain every re-sighting after
+    a miss as a miss, not as a move and a return, learning too low a moving rate.
 
     Without a `world`, each mission's object is a fresh draw from the truth (seeded by trial), seen at the drawn
     place after misses at the places visited before it; no object is known. In a moving `world`
@@ -692,7 +699,8 @@ def learning_curve(evaluator: Evaluator, truth: np.ndarray, missions: int, seed:
     names, rooms = evaluator.candidates.names, evaluator.candidates.rooms
     objects = world_objects(evaluator, world) if world is not None else []
     candidate_of = {int(site): i for i, site in enumerate(evaluator.candidates.site_index)}
-    misses = [kb.miss_at(name, tuple(evaluator.candidates.xy[i]), evaluator.concept) for i, name in enumerate(names)]
+    misses = [dataclasses.replace(kb.miss_at(name, tuple(evaluator.candidates.xy[i]), evaluator.concept),
+                                  reliability=RELIABLE_VIEW) for i, name in enumerate(names)]
     truth_optimal = evaluator.truth_optimal_cost(truth) if world is None else math.nan
     first = kb.experience.mission_count(kb.map.name)
     observed = stored_observations(evaluator, world, objects, first) if world is not None else []
@@ -711,7 +719,8 @@ def learning_curve(evaluator: Evaluator, truth: np.ndarray, missions: int, seed:
             place, target, now = state.sites[sought], objects[sought], state.time
             point_truth = world.observed_truth(trial, sought, observed)
             bound = evaluator.truth_optimal_cost(point_truth)
-            known = kb.instance_beliefs(evaluator.concept, now, lambda name: name == target, ranker)
+            known = kb.instance_beliefs(evaluator.concept, now, lambda name: name == target, ranker,
+                                        lambda site, object_class: RELIABLE_VIEW)
         unified = kb.unified_beliefs(evaluator.concept, known, ranker)
         routes = learning_routes(strategies, evaluator.problem_with(ranker.beliefs(evaluator.concept)),
                                  evaluator.problem_with(unified),

@@ -21,8 +21,8 @@ from typing import TYPE_CHECKING, Callable, Iterable, Literal, Mapping, Sequence
 from knowledge.building_model import LearningParameters, Miss, SearchOutcome, SiteBeliefs, miss_at
 from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple, load_tuples
 from knowledge.experience import ExperienceStore
-from knowledge.instance_belief import (InstanceBelief, InstanceSighting, instance_beliefs, map_sightings, merged,
-                                       site_of_pose, unified_beliefs)
+from knowledge.instance_belief import (InstanceBelief, InstanceSighting, Reliability, instance_beliefs, map_sightings,
+                                       merged, site_of_pose, unified_beliefs)
 from knowledge.location_model import CountSource, LocationModel, Prior, check_weights
 from knowledge.model import Furniture, Level, ObjectInstance, Place, Pose, Room, Size
 from knowledge.path_cost import ElevatorCost, EuclideanCost, GridCost, PathCostModel, RobotLocation
@@ -290,16 +290,17 @@ class KnowledgeBase:
         return merged(map_sightings(self.map, self.ranker.sites), stored)
 
     def instance_beliefs(self, object_term: str, now: float, fits: Callable[[str], bool] = lambda name: True,
-                         ranker: Ranker | None = None) -> list[InstanceBelief]:
+                         ranker: Ranker | None = None, reliability: Reliability | None = None) -> list[InstanceBelief]:
         """What is believed now (`now`: the mission's clock, s) of each known object of the class (or below) that
         `fits` accepts by name: its last site, P(still there), where it is if it moved (knowledge/instance_belief.py),
-        with the class beliefs of `ranker` (default: this knowledge base's)."""
+        with the class beliefs of `ranker` (default: this knowledge base's) and the reliability of a view that saw
+        other objects and not it (default: the robot's detector's, `view_reliability`)."""
         concept = self.concept(object_term)
         ranker = ranker or self.ranker
         hierarchy = self.map.hierarchy
         misses = self.experience.timed_misses(self.map.name) if self.experience is not None else []
         return instance_beliefs(ranker.sites, self.instance_sightings(), misses, now, hierarchy.is_a, ranker.beliefs,
-                                self.view_reliability, self.persistence,
+                                reliability or self.view_reliability, self.persistence,
                                 lambda s: hierarchy.is_a(s.object_class, concept) and fits(s.instance))
 
     def site_of(self, pose: Pose, size: Size | None) -> str | None:

@@ -297,3 +297,29 @@ def test_a_moving_world_holds_the_buildings_only_objects_of_the_class(tmp_path):
     names = ev.world_objects(evaluator, MovingWorld(ev.default_truth(evaluator), 1 / HOUR, objects=2))
     assert names == ["moving-cup-1", "moving-cup-2"]
     assert [o.name for o in kb.map.objects] == ["book"] and kb.instance_sightings() == []
+
+
+def test_in_a_moving_world_a_place_searched_in_vain_is_believed_empty_as_this_worlds_perception_has_it(tmp_path):
+    """The evaluation's perception never misses (the truth, the bound and the expected costs assume it), so the
+    robot's model of its views is told so: its misses are certain, though the detector's rate from these places over
+    a whole room's floor is not, and a sought cup whose place was searched in vain since it was seen there is
+    believed gone (with the detector's rates it kept a part of the belief there and went back)."""
+    kb = knowledge_base(tmp_path)
+    evaluator = ev.Evaluator.build(kb, "Cup", RobotLocation(1, 0.0, 0.0))
+    truth = ev.default_truth(evaluator)
+    points = list(ev.learning_curve(evaluator, truth, 20, 0, ev.MOVING_STRATEGIES,
+                                    world=MovingWorld(truth, 1 / (3 * HOUR), objects=2, seed=0)))
+    place = kb.map.entity("Kitchen1-p0")
+    assert kb.miss_at(place.name, place.pose.xy(), "Cup").reliability < 1.0
+    misses = kb.experience.timed_misses(kb.map.name)
+    sightings = kb.experience.instance_sightings(kb.map.name)
+    checked = 0
+    for point in points[1:]:
+        before = [s for s in sightings if s.instance == point.target and s.time < point.time]
+        if not before:
+            continue
+        last = before[-1]
+        if any(m.site == last.site and last.time < m.time < point.time for m in misses):
+            assert point.still_there == 0.0
+            checked += 1
+    assert checked > 0 and {m.reliability for m in misses} == {ev.RELIABLE_VIEW}
