@@ -83,6 +83,7 @@ class Sighting:
     room: str | None
     instance: str | None = None
     logo: str | None = None
+    sought: bool = True  # the search was looking for it; an object seen on the way to another is no draw (below)
 
 
 @dataclass(frozen=True)

@@ -36,7 +36,7 @@ from knowledge.instance_belief import InstanceSighting, TimedMiss
 
 log = logging.getLogger(__name__)
 
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 _TABLES = (
     """CREATE TABLE IF NOT EXISTS counts (
         object_class TEXT NOT NULL,
@@ -50,7 +50,7 @@ _TABLES = (
         time REAL NOT NULL)""",
     "CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)",
 )
-_BUILDING_TABLES = (  # schema 2, with schema 3's columns (instance, time) for a new store
+_BUILDING_TABLES = (  # schema 2, with schema 3's columns (instance, time) and schema 4's (sought) for a new store
     """CREATE TABLE IF NOT EXISTS missions (
         id INTEGER PRIMARY KEY AUTOINCREMENT,
         label TEXT NOT NULL UNIQUE,
@@ -64,7 +64,8 @@ _BUILDING_TABLES = (  # schema 2, with schema 3's columns (instance, time) for a
         site TEXT NOT NULL,
         instance TEXT,
         logo TEXT,
-        time REAL)""",
+        time REAL,
+        sought INTEGER NOT NULL DEFAULT 1)""",
     """CREATE TABLE IF NOT EXISTS misses (
         id INTEGER PRIMARY KEY AUTOINCREMENT,
         mission INTEGER NOT NULL REFERENCES missions (id),
@@ -91,6 +92,9 @@ _INSTANCE_COLUMNS = (  # from schema 2: which object a sighting was of and its l
     "ALTER TABLE misses ADD COLUMN time REAL",
     "UPDATE sightings SET time = (SELECT time FROM missions WHERE missions.id = sightings.mission)",
     "UPDATE misses SET time = (SELECT time FROM missions WHERE missions.id = misses.mission)",
+)
+_SOUGHT_COLUMN = (  # from schema 3: whether the search was looking for the object it saw (every older one: it was)
+    "ALTER TABLE sightings ADD COLUMN sought INTEGER NOT NULL DEFAULT 1",
 )
 
 
@@ -124,6 +128,7 @@ class ExperienceStore:
             self._has_building = self._table_exists("missions")
             self._has_furniture = self._table_exists("furniture_counts")
             self._has_instances = self._has_building and "instance" in self._columns("sightings")
+            self._has_sought = self._has_building and "sought" in self._columns("sightings")
         except sqlite3.DatabaseError as error:
             self._close_quietly()
             raise ExperienceStoreError(f"{self.path}: not a usable experience store ({error})") from None
@@ -181,7 +186,7 @@ class ExperienceStore:
         kinds = Counter((t.object_class, t.room_type) for t in furniture)
         with self._transaction():
             for statement in (*_TABLES, *_BUILDING_TABLES, *(_INSTANCE_COLUMNS if version == 2 else ()),
-                              *_FURNITURE_TABLES):
+                              *(_SOUGHT_COLUMN if version in (2, 3) else ()), *_FURNITURE_TABLES):
                 self._connection.execute(statement)
             self._connection.executemany("INSERT INTO counts VALUES (?, ?, ?)",
                                          [(x, rho, c) for (x, rho), c in counts.items()])
@@ -224,7 +229,7 @@ class ExperienceStore:
                 last = execute("SELECT s.site FROM sightings s JOIN missions m ON m.id = s.mission WHERE m.map = ? "
                                "AND s.instance = ? ORDER BY s.time DESC, s.id DESC LIMIT 1",
                                (map_name, sighting.instance)).fetchone() if sighting.instance is not None else None
-                drawn.append(last is None or last[0] != sighting.site)
+                drawn.append(sighting.sought and (last is None or last[0] != sighting.site))
                 for kind in (furniture[0] if furniture and drawn[-1] else ()):
                     execute("INSERT INTO furniture_counts VALUES (?, ?, 1) ON CONFLICT (object_class, furniture_type) "
                             "DO UPDATE SET count = count + 1", (object_class, kind))
@@ -233,9 +238,10 @@ class ExperienceStore:
                             "ON CONFLICT (object_class, room_type) DO UPDATE SET count = count + 1", (object_class, rho))
                     execute("INSERT INTO observations (object_class, room_type, time) VALUES (?, ?, ?)",
                             (object_class, rho, now))
-                execute("INSERT INTO sightings (mission, object_class, room, site, instance, logo, time) "
-                        "VALUES (?, ?, ?, ?, ?, ?, ?)", (mission_id, object_class, sighting.room, sighting.site,
-                                                          sighting.instance, sighting.logo, at_time))
+                execute("INSERT INTO sightings (mission, object_class, room, site, instance, logo, time, sought) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?)", (mission_id, object_class, sighting.room, sighting.site,
+                                                             sighting.instance, sighting.logo, at_time,
+                                                             int(sighting.sought)))
             self._connection.executemany(
                 "INSERT INTO misses (mission, object_class, room, site, distance, reliability, time) "
                 "VALUES (?, ?, ?, ?, ?, ?, ?)",
@@ -256,11 +262,12 @@ class ExperienceStore:
         previous = ("LAG(s.site) OVER (PARTITION BY s.instance ORDER BY s.time, s.id)" if self._has_instances
                     else "NULL")
         instance = "s.instance" if self._has_instances else "NULL"
+        sought = "s.sought" if self._has_sought else "1"
         rows = self._connection.execute(
             f"SELECT room, site, COUNT(*) FROM (SELECT s.room, s.site, s.object_class, {instance} AS instance, "
-            f"{previous} AS previous FROM sightings s JOIN missions m ON m.id = s.mission WHERE m.map = ?) "
-            "WHERE object_class = ? AND (instance IS NULL OR previous IS NULL OR previous != site) "
-            "GROUP BY room, site", (map_name, object_class))
+            f"{previous} AS previous, {sought} AS sought FROM sightings s JOIN missions m ON m.id = s.mission "
+            "WHERE m.map = ?) WHERE object_class = ? AND sought AND (instance IS NULL OR previous IS NULL OR "
+            "previous != site) GROUP BY room, site", (map_name, object_class))
         sightings = {(room, site): count for room, site, count in rows}
         unexplained: dict[int, list[tuple[str | None, str, float]]] = {}
         for mission, room, site, reliability in self._connection.execute(
