@@ -7,14 +7,16 @@ Three levels, written together:
   commonsense furniture tuples, and every sighting adds one per kind the level knows of what it was seen in
   (KnowledgeBase.furniture_kinds_of; none for a top, a room's centre or a kind the level does not know);
 - this building's record: per mission (a label, the map) the sites where an object of a class was seen
-  (and which object, when the robot knew it) and the sites searched without seeing one, with the distance and
-  the detector's reliability there, each at the mission clock's time (knowledge/building_model.py learns room
-  and place shares from them, knowledge/persistence.py how long objects stay).
+  (and which object, when the robot knew it, and whether the search was looking for it) and the sites searched
+  without seeing one, with the distance and the detector's reliability there, each at the mission clock's time
+  (knowledge/building_model.py learns room and place shares from them, knowledge/persistence.py how long objects
+  stay).
 
 Every outcome is one committed transaction in WAL mode, so a process killed at any instant leaves a
 consistent file holding every outcome that had returned. A store written by an older version of the
 project (schema 1: `counts` and `observations` only; schema 2: no furniture counts, and sightings and misses
-without objects and times, which then take their mission's time) is migrated when opened for writing, in one
+without objects and times, which then take their mission's time; schema 3: no sought flag, every sighting was
+sought) is migrated when opened for writing, in one
 transaction, the furniture counts seeded from the commonsense furniture tuples; opened read-only it is read as it
 is (schema 1 holds no sightings, schema 2 no objects, neither holds furniture counts: the furniture level then has
 the commonsense source alone). A store of a newer schema than this program's is refused.
@@ -217,7 +219,9 @@ class ExperienceStore:
         the kinds of furniture it adds a furniture tuple for), and the misses, under `mission` (a label; created on
         its first outcome) in map `map_name`, at `at_time` (the mission's clock; None: unknown, and the mission's
         record takes the time of writing). A sighting of a known object at the site it was last seen at adds no
-        tuples: it is no new draw of where objects of the class are (as `room_evidence` counts it). Returns, once the
+        tuples: it is no new draw of where objects of the class are (as `room_evidence` counts it); nor does one of an
+        object the search was not looking for (`Sighting.sought`): it was seen because it stood where the search
+        went, which favours the places searched first. Returns, once the
         whole outcome is committed, which sightings were draws."""
         now = time.time() if at_time is None else at_time
         drawn = []
@@ -256,7 +260,8 @@ class ExperienceStore:
         """The sightings of `object_class` in map `map_name`, and the misses of its missions that never saw one.
 
         A sighting of a known object at the site it was last seen at is no new draw of where objects of the class
-        are (it only stayed: knowledge/persistence.py learns from that); its first sighting and one elsewhere are."""
+        are (it only stayed: knowledge/persistence.py learns from that); its first sighting and one elsewhere are,
+        if the search was looking for it (`Sighting.sought`)."""
         if not self._has_building:
             return RoomEvidence()
         previous = ("LAG(s.site) OVER (PARTITION BY s.instance ORDER BY s.time, s.id)" if self._has_instances

@@ -235,9 +235,9 @@ def test_an_object_seen_on_the_way_to_another_is_no_draw_of_where_its_class_is(t
     ended a search for it, or a first one, is a draw."""
     with ExperienceStore(tmp_path / "exp.sqlite", SEED) as store:
         before = store.counts()
+        on_the_way = Sighting("desk-north", "office-1", "cup-2", sought=False)
         drawn = store.record_outcome("building", "m1", "Cup", [(Sighting("desk-south", "office-1", "cup-1"), ["Kitchen"]),
-                                                               (Sighting("desk-north", "office-1", "cup-2", sought=False),
-                                                                ["OfficeRoom"])], (), 10.0)
+                                                               (on_the_way, ["OfficeRoom"])], (), 10.0)
         assert drawn == [True, False]
         assert store.counts() == {**before, ("Cup", "Kitchen"): before[("Cup", "Kitchen")] + 1}
         assert store.observation_count() == 1
