@@ -253,8 +253,10 @@ def test_an_object_seen_on_the_way_to_another_is_no_draw_of_where_its_class_is(t
 
 def test_a_store_of_schema_3_opens_its_sightings_sought(tmp_path: Path) -> None:
     path = tmp_path / "three.sqlite"
-    with ExperienceStore(path, SEED) as store:
-        store.record_outcome("building", "m1", "Cup", [(Sighting("desk-south", "office-1", "cup-1"), [])], (), 10.0)
+    furniture = [LocationTuple("Cup", "Table")] * 2
+    with ExperienceStore(path, SEED, initial_furniture=furniture) as store:
+        store.record_outcome("building", "m1", "Cup", [(Sighting("desk-south", "office-1", "cup-1"), [], ["Table"])],
+                             (), 10.0)
     raw = sqlite3.connect(path)
     raw.execute("ALTER TABLE sightings DROP COLUMN sought")
     raw.execute("UPDATE meta SET value = '3' WHERE key = 'schema'")
@@ -262,8 +264,9 @@ def test_a_store_of_schema_3_opens_its_sightings_sought(tmp_path: Path) -> None:
     raw.close()
     with ExperienceStore(path, read_only=True) as store:  # read as it is: every sighting was sought
         assert store.room_evidence("building", "Cup").sightings == {("office-1", "desk-south"): 1}
-    with ExperienceStore(path, SEED) as store:
+    with ExperienceStore(path, SEED, initial_furniture=furniture) as store:  # its furniture counts kept, not re-seeded
         assert store.room_evidence("building", "Cup").sightings == {("office-1", "desk-south"): 1}
+        assert store.furniture_counts() == {("Cup", "Table"): 3}
     raw = sqlite3.connect(path)
     assert raw.execute("SELECT sought FROM sightings").fetchall() == [(1,)]
     assert raw.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()[0] == "4"
