@@ -9,11 +9,9 @@ from (knowledge.insides), and the centre of every room that has no place:
     room shares   θ ~ Dirichlet(κ·m),   m_r = the room's type probability, normalised over the rooms
     site shares   φ_r ~ Dirichlet(β·|r|·f_r)   over the room's |r| sites, f_r their furniture-level shares
 
-and each sighting of an object of the class at site s of room r is one draw (r, s), if the search was looking for
-it: an object seen on the way to another stood where the search's path went (`Sighting.sought`). A site's
-furniture-level share f_rs is its kind's P(κ|x) (the location model's furniture level: the kind of the piece a
-place faces, or of the container or drawer an inside is in), normalised over the room's sites; where the
-furniture level says
+and each sighting of an object of the class at site s of room r is one draw (r, s). A site's furniture-level
+share f_rs is its kind's P(κ|x) (the location model's furniture level: the kind of the piece a place faces, or
+of the container or drawer an inside is in), normalised over the room's sites; where the furniture level says
 nothing of the class it is 1/|r|, the even split. The belief the planners use is the posterior mean, in closed
 form:
 
@@ -85,7 +83,6 @@ class Sighting:
     room: str | None
     instance: str | None = None
     logo: str | None = None
-    sought: bool = True  # the search was looking for it (one seen on the way to another is no draw: module docstring)
 
 
 @dataclass(frozen=True)

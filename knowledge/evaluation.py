@@ -763,8 +763,7 @@ def learning_curve(evaluator: Evaluator, truth: np.ndarray, missions: int, seed:
                                         tuple(misses[i] for i in visited[:-1]))
             else:
                 here = {i: [j for j, site in enumerate(state.sites) if site == i] for i in visited}
-                seen = tuple(Sighting(names[i], rooms[i], objects[j], sought=j == sought)
-                             for i in visited for j in here[i])
+                seen = tuple(Sighting(names[i], rooms[i], objects[j]) for i in visited for j in here[i])
                 outcome = SearchOutcome(evaluator.concept, seen, tuple(misses[i] for i in visited if not here[i]),
                                         time=now)
                 observed.append(Observation(frozenset(visited), {j: i for i in visited for j in here[i]}))

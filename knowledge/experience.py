@@ -7,16 +7,14 @@ Three levels, written together:
   commonsense furniture tuples, and every sighting adds one per kind the level knows of what it was seen in
   (KnowledgeBase.furniture_kinds_of; none for a top, a room's centre or a kind the level does not know);
 - this building's record: per mission (a label, the map) the sites where an object of a class was seen
-  (and which object, when the robot knew it, and whether the search was looking for it) and the sites searched
-  without seeing one, with the distance and the detector's reliability there, each at the mission clock's time
-  (knowledge/building_model.py learns room and place shares from them, knowledge/persistence.py how long objects
-  stay).
+  (and which object, when the robot knew it) and the sites searched without seeing one, with the distance and
+  the detector's reliability there, each at the mission clock's time (knowledge/building_model.py learns room
+  and place shares from them, knowledge/persistence.py how long objects stay).
 
 Every outcome is one committed transaction in WAL mode, so a process killed at any instant leaves a
 consistent file holding every outcome that had returned. A store written by an older version of the
 project (schema 1: `counts` and `observations` only; schema 2: no furniture counts, and sightings and misses
-without objects and times, which then take their mission's time; schema 3: no sought flag, every sighting was
-sought) is migrated when opened for writing, in one
+without objects and times, which then take their mission's time) is migrated when opened for writing, in one
 transaction, the furniture counts seeded from the commonsense furniture tuples; opened read-only it is read as it
 is (schema 1 holds no sightings, schema 2 no objects, neither holds furniture counts: the furniture level then has
 the commonsense source alone). A store of a newer schema than this program's is refused.
@@ -38,7 +36,7 @@ from knowledge.instance_belief import InstanceSighting, TimedMiss
 
 log = logging.getLogger(__name__)
 
-SCHEMA_VERSION = 4
+SCHEMA_VERSION = 3
 _TABLES = (
     """CREATE TABLE IF NOT EXISTS counts (
         object_class TEXT NOT NULL,
@@ -52,7 +50,7 @@ _TABLES = (
         time REAL NOT NULL)""",
     "CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)",
 )
-_BUILDING_TABLES = (  # schema 2, with schema 3's columns (instance, time) and schema 4's (sought) for a new store
+_BUILDING_TABLES = (  # schema 2, with schema 3's columns (instance, time) for a new store
     """CREATE TABLE IF NOT EXISTS missions (
         id INTEGER PRIMARY KEY AUTOINCREMENT,
         label TEXT NOT NULL UNIQUE,
@@ -66,8 +64,7 @@ _BUILDING_TABLES = (  # schema 2, with schema 3's columns (instance, time) and s
         site TEXT NOT NULL,
         instance TEXT,
         logo TEXT,
-        time REAL,
-        sought INTEGER NOT NULL DEFAULT 1)""",
+        time REAL)""",
     """CREATE TABLE IF NOT EXISTS misses (
         id INTEGER PRIMARY KEY AUTOINCREMENT,
         mission INTEGER NOT NULL REFERENCES missions (id),
@@ -94,9 +91,6 @@ _INSTANCE_COLUMNS = (  # from schema 2: which object a sighting was of and its l
     "ALTER TABLE misses ADD COLUMN time REAL",
     "UPDATE sightings SET time = (SELECT time FROM missions WHERE missions.id = sightings.mission)",
     "UPDATE misses SET time = (SELECT time FROM missions WHERE missions.id = misses.mission)",
-)
-_SOUGHT_COLUMN = (  # from schema 3: whether the search was looking for the object it saw (every older one: it was)
-    "ALTER TABLE sightings ADD COLUMN sought INTEGER NOT NULL DEFAULT 1",
 )
 
 
@@ -130,7 +124,6 @@ class ExperienceStore:
             self._has_building = self._table_exists("missions")
             self._has_furniture = self._table_exists("furniture_counts")
             self._has_instances = self._has_building and "instance" in self._columns("sightings")
-            self._has_sought = self._has_building and "sought" in self._columns("sightings")
         except sqlite3.DatabaseError as error:
             self._close_quietly()
             raise ExperienceStoreError(f"{self.path}: not a usable experience store ({error})") from None
@@ -185,10 +178,10 @@ class ExperienceStore:
         if version == SCHEMA_VERSION:
             return
         counts = Counter((t.object_class, t.room_type) for t in tuples) if version == 0 else Counter()
-        kinds = Counter((t.object_class, t.room_type) for t in furniture) if version < 3 else Counter()
+        kinds = Counter((t.object_class, t.room_type) for t in furniture)
         with self._transaction():
             for statement in (*_TABLES, *_BUILDING_TABLES, *(_INSTANCE_COLUMNS if version == 2 else ()),
-                              *(_SOUGHT_COLUMN if version in (2, 3) else ()), *_FURNITURE_TABLES):
+                              *_FURNITURE_TABLES):
                 self._connection.execute(statement)
             self._connection.executemany("INSERT INTO counts VALUES (?, ?, ?)",
                                          [(x, rho, c) for (x, rho), c in counts.items()])
@@ -219,9 +212,7 @@ class ExperienceStore:
         the kinds of furniture it adds a furniture tuple for), and the misses, under `mission` (a label; created on
         its first outcome) in map `map_name`, at `at_time` (the mission's clock; None: unknown, and the mission's
         record takes the time of writing). A sighting of a known object at the site it was last seen at adds no
-        tuples: it is no new draw of where objects of the class are (as `room_evidence` counts it); nor does one of an
-        object the search was not looking for (`Sighting.sought`): it was seen because it stood where the search
-        went, which favours the places searched first. Returns, once the
+        tuples: it is no new draw of where objects of the class are (as `room_evidence` counts it). Returns, once the
         whole outcome is committed, which sightings were draws."""
         now = time.time() if at_time is None else at_time
         drawn = []
@@ -233,7 +224,7 @@ class ExperienceStore:
                 last = execute("SELECT s.site FROM sightings s JOIN missions m ON m.id = s.mission WHERE m.map = ? "
                                "AND s.instance = ? ORDER BY s.time DESC, s.id DESC LIMIT 1",
                                (map_name, sighting.instance)).fetchone() if sighting.instance is not None else None
-                drawn.append(sighting.sought and (last is None or last[0] != sighting.site))
+                drawn.append(last is None or last[0] != sighting.site)
                 for kind in (furniture[0] if furniture and drawn[-1] else ()):
                     execute("INSERT INTO furniture_counts VALUES (?, ?, 1) ON CONFLICT (object_class, furniture_type) "
                             "DO UPDATE SET count = count + 1", (object_class, kind))
@@ -242,10 +233,9 @@ class ExperienceStore:
                             "ON CONFLICT (object_class, room_type) DO UPDATE SET count = count + 1", (object_class, rho))
                     execute("INSERT INTO observations (object_class, room_type, time) VALUES (?, ?, ?)",
                             (object_class, rho, now))
-                execute("INSERT INTO sightings (mission, object_class, room, site, instance, logo, time, sought) "
-                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?)", (mission_id, object_class, sighting.room, sighting.site,
-                                                             sighting.instance, sighting.logo, at_time,
-                                                             int(sighting.sought)))
+                execute("INSERT INTO sightings (mission, object_class, room, site, instance, logo, time) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?)", (mission_id, object_class, sighting.room, sighting.site,
+                                                          sighting.instance, sighting.logo, at_time))
             self._connection.executemany(
                 "INSERT INTO misses (mission, object_class, room, site, distance, reliability, time) "
                 "VALUES (?, ?, ?, ?, ?, ?, ?)",
@@ -260,19 +250,17 @@ class ExperienceStore:
         """The sightings of `object_class` in map `map_name`, and the misses of its missions that never saw one.
 
         A sighting of a known object at the site it was last seen at is no new draw of where objects of the class
-        are (it only stayed: knowledge/persistence.py learns from that); its first sighting and one elsewhere are,
-        if the search was looking for it (`Sighting.sought`)."""
+        are (it only stayed: knowledge/persistence.py learns from that); its first sighting and one elsewhere are."""
         if not self._has_building:
             return RoomEvidence()
         previous = ("LAG(s.site) OVER (PARTITION BY s.instance ORDER BY s.time, s.id)" if self._has_instances
                     else "NULL")
         instance = "s.instance" if self._has_instances else "NULL"
-        sought = "s.sought" if self._has_sought else "1"
         rows = self._connection.execute(
             f"SELECT room, site, COUNT(*) FROM (SELECT s.room, s.site, s.object_class, {instance} AS instance, "
-            f"{previous} AS previous, {sought} AS sought FROM sightings s JOIN missions m ON m.id = s.mission "
-            "WHERE m.map = ?) WHERE object_class = ? AND sought AND (instance IS NULL OR previous IS NULL OR "
-            "previous != site) GROUP BY room, site", (map_name, object_class))
+            f"{previous} AS previous FROM sightings s JOIN missions m ON m.id = s.mission WHERE m.map = ?) "
+            "WHERE object_class = ? AND (instance IS NULL OR previous IS NULL OR previous != site) "
+            "GROUP BY room, site", (map_name, object_class))
         sightings = {(room, site): count for room, site, count in rows}
         unexplained: dict[int, list[tuple[str | None, str, float]]] = {}
         for mission, room, site, reliability in self._connection.execute(

@@ -323,24 +323,3 @@ def test_in_a_moving_world_a_place_searched_in_vain_is_believed_empty_as_this_wo
             assert point.still_there == 0.0
             checked += 1
     assert checked > 0 and {m.reliability for m in misses} == {ev.RELIABLE_VIEW}
-
-
-def test_in_a_moving_world_only_the_sought_objects_sighting_is_a_draw_of_where_its_class_is(tmp_path):
-    """The objects a mission sees on its way to the one it was asked for stood where its path went: recorded (their
-    record is where they were last seen), but as not sought, so that the class's belief learns only from where the
-    searches' targets were found, which no path chose."""
-    import sqlite3
-
-    kb = knowledge_base(tmp_path)
-    evaluator = ev.Evaluator.build(kb, "Cup", RobotLocation(1, 0.0, 0.0))
-    truth = ev.default_truth(evaluator)
-    points = list(ev.learning_curve(evaluator, truth, 20, 0, ev.MOVING_STRATEGIES,
-                                    world=MovingWorld(truth, 1 / (3 * HOUR), objects=3, seed=0)))
-    raw = sqlite3.connect(tmp_path / "experience.sqlite")
-    rows = raw.execute("SELECT m.label, s.instance, s.sought FROM sightings s JOIN missions m ON m.id = s.mission").fetchall()
-    raw.close()
-    sought = {label: instance for label, instance, flag in rows if flag}
-    assert len(sought) == sum(flag for _, _, flag in rows) == 20  # one sought sighting a mission
-    assert all(sought[f"{kb.mission}-{p.trial}"] == p.target for p in points[:-1])
-    assert any(not flag for _, _, flag in rows)  # and objects seen on the way
-    kb.experience.close()

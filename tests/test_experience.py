@@ -210,7 +210,7 @@ def test_a_store_of_schema_2_opens_migrated_its_rows_at_their_missions_time(tmp_
         store.record_outcome("building", "m3", "Cup", [(Sighting("desk-south", "office-1", "cup-1"), [])], (), 3000.0)
         assert store.instance_sightings("building") == [InstanceSighting("cup-1", "Cup", "desk-south", 3000.0)]
     raw = sqlite3.connect(path)
-    assert raw.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()[0] == str(SCHEMA_VERSION) == "4"
+    assert raw.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()[0] == str(SCHEMA_VERSION) == "3"
     raw.close()
 
 
@@ -226,48 +226,3 @@ def test_a_known_object_seen_again_where_it_was_is_no_new_draw_of_where_cups_are
         assert store.room_evidence("building", "Cup").sightings == {("office-1", "desk-south"): 2,
                                                                      ("office-1", "desk-north"): 1}
         assert [s.time for s in store.instance_sightings("building")] == [10.0, 20.0, 30.0]
-
-
-def test_an_object_seen_on_the_way_to_another_is_no_draw_of_where_its_class_is(tmp_path: Path) -> None:
-    """A search sees the objects it was not looking for only where its path went, which is where it believed most:
-    counted as draws they would pull the belief towards the places it searches first. Such a sighting is kept
-    (the object's record: where it was last seen), but adds no tuples and no site count; only the sighting that
-    ended a search for it, or a first one, is a draw."""
-    with ExperienceStore(tmp_path / "exp.sqlite", SEED) as store:
-        before = store.counts()
-        on_the_way = Sighting("desk-north", "office-1", "cup-2", sought=False)
-        drawn = store.record_outcome("building", "m1", "Cup", [(Sighting("desk-south", "office-1", "cup-1"), ["Kitchen"]),
-                                                               (on_the_way, ["OfficeRoom"])], (), 10.0)
-        assert drawn == [True, False]
-        assert store.counts() == {**before, ("Cup", "Kitchen"): before[("Cup", "Kitchen")] + 1}
-        assert store.observation_count() == 1
-        assert store.room_evidence("building", "Cup").sightings == {("office-1", "desk-south"): 1}
-        assert [s.instance for s in store.instance_sightings("building")] == ["cup-1", "cup-2"]
-        # sought later where it was seen on the way: it stayed, no draw; sought elsewhere: it moved, a draw
-        assert store.record_outcome("building", "m2", "Cup", [(Sighting("desk-north", "office-1", "cup-2"), [])],
-                                    (), 20.0) == [False]
-        assert store.record_outcome("building", "m3", "Cup", [(Sighting("desk-south", "office-1", "cup-2"), [])],
-                                    (), 30.0) == [True]
-        assert store.room_evidence("building", "Cup").sightings == {("office-1", "desk-south"): 2}
-
-
-def test_a_store_of_schema_3_opens_its_sightings_sought(tmp_path: Path) -> None:
-    path = tmp_path / "three.sqlite"
-    furniture = [LocationTuple("Cup", "Table")] * 2
-    with ExperienceStore(path, SEED, initial_furniture=furniture) as store:
-        store.record_outcome("building", "m1", "Cup", [(Sighting("desk-south", "office-1", "cup-1"), [], ["Table"])],
-                             (), 10.0)
-    raw = sqlite3.connect(path)
-    raw.execute("ALTER TABLE sightings DROP COLUMN sought")
-    raw.execute("UPDATE meta SET value = '3' WHERE key = 'schema'")
-    raw.commit()
-    raw.close()
-    with ExperienceStore(path, read_only=True) as store:  # read as it is: every sighting was sought
-        assert store.room_evidence("building", "Cup").sightings == {("office-1", "desk-south"): 1}
-    with ExperienceStore(path, SEED, initial_furniture=furniture) as store:  # its furniture counts kept, not re-seeded
-        assert store.room_evidence("building", "Cup").sightings == {("office-1", "desk-south"): 1}
-        assert store.furniture_counts() == {("Cup", "Table"): 3}
-    raw = sqlite3.connect(path)
-    assert raw.execute("SELECT sought FROM sightings").fetchall() == [(1,)]
-    assert raw.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()[0] == "4"
-    raw.close()
