@@ -186,10 +186,16 @@ def _positive(value: Any) -> float:
     return number
 
 
-def _side(value: Any) -> str:
-    if value not in SIDES:
-        raise ValueError(f"expected one of {', '.join(SIDES)}")
-    return str(value)
+def _one_of(options: Iterable[str]) -> Callable[[Any], str]:
+    """A reader of a value that must be one of `options`."""
+    def read(value: Any) -> str:
+        if value not in options:
+            raise ValueError(f"expected one of {', '.join(options)}")
+        return str(value)
+    return read
+
+
+_side = _one_of(SIDES)
 
 
 def _non_negative(value: Any) -> float:
@@ -199,10 +205,7 @@ def _non_negative(value: Any) -> float:
     return number
 
 
-def _hinge(value: Any) -> str:
-    if value not in HINGES:
-        raise ValueError(f"expected one of {', '.join(HINGES)}")
-    return str(value)
+_hinge = _one_of(HINGES)
 
 
 def _opening_angle(value: Any) -> float:

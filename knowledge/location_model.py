@@ -125,13 +125,20 @@ class LocationModel:
     def concept_for(self, object_class: str) -> str:
         """The class whose tuples stand for `object_class`: itself, else its most specific known ancestor."""
         known = self.object_classes()
+        concept = self._most_specific(object_class, known)
+        if concept is None:
+            raise UnknownTermError("object class", object_class, known)
+        return concept
+
+    def _most_specific(self, object_class: str, known: set[str]) -> str | None:
+        """`object_class` if `known` holds it, else its most specific ancestor there; None if there is none."""
         if object_class in known:
             return object_class
         if self.hierarchy is not None and self.hierarchy.knows(object_class):
             candidates = [a for a in self.hierarchy.ancestors[object_class] if a in known]
             if candidates:
                 return max(candidates, key=lambda a: (len(self.hierarchy.ancestors.get(a, ())), a))
-        raise UnknownTermError("object class", object_class, known)
+        return None
 
     def distribution_vector(self, object_class: str) -> np.ndarray:
         """P(ρ|x) aligned with `room_types` (read-only array)."""
@@ -175,14 +182,8 @@ class LocationModel:
     def furniture_concept(self, object_class: str) -> str | None:
         """The class whose furniture tuples stand for `object_class`: itself, else its most specific ancestor a
         furniture source knows; None if there is none."""
-        known = {x for source in self.furniture.values() for x in source.lidstone().object_classes}
-        if object_class in known:
-            return object_class
-        if self.hierarchy is not None and self.hierarchy.knows(object_class):
-            candidates = [a for a in self.hierarchy.ancestors[object_class] if a in known]
-            if candidates:
-                return max(candidates, key=lambda a: (len(self.hierarchy.ancestors.get(a, ())), a))
-        return None
+        return self._most_specific(object_class,
+                                   {x for source in self.furniture.values() for x in source.lidstone().object_classes})
 
     def kind_probabilities(self, object_class: str) -> tuple[np.ndarray, float] | None:
         """(P(κ|x) aligned with `furniture_kinds`, the figure of a kind no source knows), or None where the
