@@ -7,8 +7,8 @@ What a piece is built of is knowledge.furniture_bodies'; an inside is a space in
   places none, so a KnowRob cupboard's bottom board is its one surface) that lie within the door's height are its
   shelves, each up to the next board's underside or the inside's top. A door in front of nothing hollow (a front
   panel) has none.
-- Each drawer's tray: above its bottom, between its walls, up to their top (a drawer that is its front alone has
-  none); it moves with the drawer.
+- Each drawer's tray: above its bottom, between its walls, up to their top (a drawer a map gives as its front
+  alone gets a tray behind it from knowledge.furniture_bodies); it moves with the drawer.
 Each is an `Inside` named "<part>-inside". Its place to open it from is the best stance knowledge.opening finds clear
 of the part's sweep with the handle's whole path within the arm's reach, named "<part>-open", facing the part's
 front; an inside no stance reaches (a wall cupboard 1.9 m up, a door that only swings into a wall) has no place,
@@ -83,7 +83,7 @@ def _door_box(piece: Furniture, body: MovingBody, bodies: PieceBodies) -> tuple[
 
 
 def _tray_box(body: MovingBody) -> tuple[np.ndarray, np.ndarray] | None:
-    """A drawer's tray in its own frame: inside its walls, above its bottom (None for a front alone)."""
+    """A drawer's tray in its own frame: inside its walls, above its bottom (None for a body without one)."""
     bottom = next((b for b in body.boards if b.name == "bottom"), None)
     if bottom is None:
         return None

@@ -138,7 +138,7 @@ def _body_points(body: MovingBody, handle_names: set[str]) -> tuple[np.ndarray, 
     return corners @ rotation.T + origin, handle
 
 
-def _hull(points: np.ndarray) -> np.ndarray:
+def convex_hull(points: np.ndarray) -> np.ndarray:
     """The convex hull (counter-clockwise) of planar points (Andrew's monotone chain)."""
     pts = sorted(set(map(tuple, np.round(points, 9))))
     if len(pts) <= 2:
@@ -176,7 +176,7 @@ def motion(piece: Furniture, part: str, hierarchy: TypeHierarchy, opening: float
     outward = _outward(body)
     inner = corners @ np.append(outward, 0.0)
     front = corners[inner >= inner.max() - 1e-6][:, :2].mean(axis=0)
-    return Motion(part, body.kind, values, path, _hull(footprints), outward, front)
+    return Motion(part, body.kind, values, path, convex_hull(footprints), outward, front)
 
 
 def _outward(body: MovingBody) -> np.ndarray:

@@ -20,7 +20,7 @@ from executive.drake.handles import Hold, hold_of, moved, part_frame
 from executive.drake.view_planning import Window
 from knowledge.furniture_bodies import MovingBody, PieceBodies, piece_bodies
 from knowledge.model import Furniture, Inside, Pose, Size
-from knowledge.opening import _hull as hull  # the sweep's hull rule, for a board's footprint
+from knowledge.opening import convex_hull as hull  # the sweep's hull rule, for a board's footprint
 from knowledge.opening import motion
 from knowledge.semantic_map import SemanticMap
 
