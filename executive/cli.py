@@ -1,4 +1,4 @@
-"""`python -m executive SUBCOMMAND ...`: the project's command line.
+"""`objsearch SUBCOMMAND ...` (or `python -m executive SUBCOMMAND ...`): the project's command line.
 
 Exit codes: 0 success, 1 the mission failed (its report says what was tried), 2 bad input (one line on
 stderr naming the file and line, the term or the option), 130 / 143 ended by SIGINT / SIGTERM.
@@ -13,6 +13,7 @@ import signal
 import sys
 from typing import NoReturn, Sequence
 
+from executive import __version__
 from executive.errors import EXIT_BAD_INPUT, InputError
 from executive.stop_signals import StopRequested, stop_signals
 
@@ -31,6 +32,7 @@ SUBCOMMANDS: dict[str, str] = {
 }
 LONG_QUOTED = re.compile(r"'([^']{81,})'")  # a quoted name this long is shortened in error messages
 SHOWN_CHARACTERS = 60
+LOG_LEVELS = ("debug", "info", "warning", "error")  # what --log-level takes; -v is debug, -q warning
 _NEGATIVE_NUMBERS = re.compile(r"-\d*\.?\d+(e[-+]?\d+)?(,[-+]?\d*\.?\d+(e[-+]?\d+)?)*", re.IGNORECASE)
 
 
@@ -69,9 +71,16 @@ def join_negative_values(argv: Sequence[str]) -> list[str]:
 
 def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
     """The parser; only the subcommand `argv` names is registered in full, the others by name and summary."""
-    parser = OneLineParser(prog="python -m executive", description=__doc__,
-                           formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
+    parser = OneLineParser(prog="objsearch", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"objsearch {__version__}")
+    verbosity = parser.add_mutually_exclusive_group()
+    verbosity.add_argument("-v", "--verbose", dest="log_level", action="store_const", const="debug",
+                           help="log debug messages (--log-level debug)")
+    verbosity.add_argument("-q", "--quiet", dest="log_level", action="store_const", const="warning",
+                           help="log warnings and errors only (--log-level warning)")
+    verbosity.add_argument("--log-level", choices=LOG_LEVELS, help="what to log, the web server's access log "
+                                                                   "included (default info)")
+    parser.set_defaults(log_level="info")
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="SUBCOMMAND")
     chosen = _chosen(argv)
     for name, summary in SUBCOMMANDS.items():
@@ -92,7 +101,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 args = parser.parse_args(arguments)
             except SystemExit as exit_request:  # --help (0) or a usage error (2, already printed)
                 return int(exit_request.code or 0)
-            logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
+            logging.basicConfig(level=args.log_level.upper(),
                                 format="%(asctime)s %(levelname)s %(name)s: %(message)s", datefmt="%H:%M:%S")
             return int(args.func(args) or 0)
         except InputError as error:

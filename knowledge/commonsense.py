@@ -35,12 +35,13 @@ import numpy as np
 
 from knowledge.input_text import NotUtf8Error, read_utf8
 from knowledge.ontology import FURNITURE_ROOTS, ROOM_ROOT
+from knowledge.package_data import shipped_path
 from knowledge.semantic_map import TypeHierarchy
 
 log = logging.getLogger(__name__)
 
-DEFAULT_TABLE = Path(__file__).resolve().parent / "data" / "commonsense_locations.csv"
-DEFAULT_FURNITURE_TABLE = Path(__file__).resolve().parent / "data" / "commonsense_furniture.csv"
+DEFAULT_TABLE = shipped_path("knowledge", "data", "commonsense_locations.csv")
+DEFAULT_FURNITURE_TABLE = shipped_path("knowledge", "data", "commonsense_furniture.csv")
 DEFAULT_LAMBDA = 0.5
 
 _RDF = "http://www.w3.org/1999/02/22-rdf-syntax-ns#"

@@ -1,7 +1,6 @@
 """One entry point for semantic maps: `load_map(path)` for YAML buildings and KnowRob OWL maps alike."""
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 
 from knowledge.building_yaml import load_building
@@ -9,6 +8,7 @@ from knowledge.knowrob_import import load_knowrob_map
 from knowledge.map_errors import MapError
 from knowledge.map_layout import check_room_type, unused_room_type
 from knowledge.owl_store import OwlStore, project_hierarchy
+from knowledge.package_data import shipped_path
 from knowledge.semantic_map import SemanticMap
 
 YAML_SUFFIXES = (".yaml", ".yml")
@@ -19,7 +19,7 @@ __all__ = ["MapError", "load_map", "load_map_with_store", "default_building_path
 
 def default_building_path() -> Path:
     """The project's own building, Kestrel Hall."""
-    return Path(str(resources.files("knowledge") / "data" / "default_building.yaml"))
+    return shipped_path("knowledge", "data", "default_building.yaml")
 
 
 def _kind(path: Path) -> str:

@@ -12,9 +12,10 @@ from typing import Collection, Mapping
 import yaml
 
 from knowledge.input_text import NotUtf8Error, UniqueKeyLoader, read_utf8
+from knowledge.package_data import shipped_path
 from knowledge.semantic_map import UnknownTermError
 
-DEFAULT_TERMS = Path(__file__).resolve().parent / "data" / "terms.yaml"
+DEFAULT_TERMS = shipped_path("knowledge", "data", "terms.yaml")
 
 
 class TermsFormatError(ValueError):

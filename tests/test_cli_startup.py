@@ -42,7 +42,7 @@ def test_rank_imports_neither_drake_nor_matplotlib():
 @pytest.mark.parametrize("subcommand", list(SUBCOMMANDS))
 def test_every_subcommand_has_its_help(subcommand, capsys):
     assert main([subcommand, "--help"]) == 0
-    assert capsys.readouterr().out.startswith(f"usage: python -m executive {subcommand}")
+    assert capsys.readouterr().out.startswith(f"usage: objsearch {subcommand}")
 
 
 def test_a_negative_value_list_is_taken_as_the_options_value():

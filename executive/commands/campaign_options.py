@@ -5,7 +5,7 @@ import argparse
 from pathlib import Path
 from typing import Any, Collection
 
-NOT_COMPARED = ("func", "command", "verbose", "workers", "ray", "resume")  # where and how, not what, it runs
+NOT_COMPARED = ("func", "command", "log_level", "workers", "ray", "resume")  # where and how, not what, it runs
 
 
 def add_campaign_arguments(parser: argparse.ArgumentParser, directory_option: str) -> None:

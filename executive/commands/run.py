@@ -16,13 +16,16 @@ from executive.cli import SUBCOMMANDS
 from executive.errors import EXIT_MISSION_FAILED, EXIT_OK, InputError
 from executive.mission.runner import run_mission
 from executive.mission.scenario import ScenarioError, load_scenario
+from knowledge.package_data import scenario_path, shipped_scenarios
 from trees.queries import ORDER_NAMES
 from trees.strategies import STRATEGIES
 
 
 def add_mission_arguments(parser: argparse.ArgumentParser) -> None:
     """The arguments `run` and `tree` share: the scenario, the output directory and the strategy."""
-    parser.add_argument("scenario", type=Path, help="mission scenario (YAML), e.g. scenarios/cup_mission.yaml")
+    parser.add_argument("scenario", type=scenario_path,
+                        help="mission scenario: a YAML file (e.g. scenarios/cup_mission.yaml) or the name of one "
+                             "shipped with the project: " + ", ".join(shipped_scenarios()))
     parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
     parser.add_argument("--strategy", choices=list(STRATEGIES),
                         help="search strategy (default: the scenario's, else try-in-order)")

@@ -4,7 +4,7 @@ Open the printed address in a browser (desktop, tablet or phone): ask for an obj
 be (floor, room, path cost, probability, expected utility, an image), pick a location or "search in order",
 and watch the mission: the behaviour tree, the current action, the camera, the floor plan and the report.
 The scenario gives the world (objects, the robot's start); the object comes from the request. One mission
-runs at a time, in a process of its own; its run folder is DIR/NNNN-object (see the README for the JSON API).
+runs at a time, in a process of its own; its run folder is DIR/NNNN-object (docs/interactive.md has the JSON API).
 """
 from __future__ import annotations
 
@@ -15,10 +15,11 @@ from pathlib import Path
 
 from executive.cli import SUBCOMMANDS
 from executive.errors import InputError
+from knowledge.package_data import SCENARIOS_PACKAGE, scenario_path, shipped_path
 
 log = logging.getLogger(__name__)
 
-DEFAULT_SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "sandwich_mission.yaml"
+DEFAULT_SCENARIO = shipped_path(SCENARIOS_PACKAGE, "sandwich_mission.yaml")
 EXPERIENCE_FILE = "experience.sqlite"
 SHUTDOWN_GRACE = 3  # seconds open event streams get when the server stops
 
@@ -26,8 +27,9 @@ SHUTDOWN_GRACE = 3  # seconds open event streams get when the server stops
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("serve", help=SUBCOMMANDS["serve"], description=__doc__,
                                    formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--scenario", type=Path, default=DEFAULT_SCENARIO, metavar="FILE",
-                        help="the world: a mission scenario (YAML); default: the sandwich mission's")
+    parser.add_argument("--scenario", type=scenario_path, default=DEFAULT_SCENARIO, metavar="FILE",
+                        help="the world: a mission scenario (a YAML file or a shipped scenario's name, as `run` "
+                             "takes it); default: the sandwich mission's")
     parser.add_argument("--map", type=Path, metavar="FILE", help="building (YAML) or KnowRob map instead of the "
                                                                  "scenario's")
     parser.add_argument("--commonsense", type=Path, metavar="FILE", help="location tuples instead of the scenario's")
@@ -95,6 +97,6 @@ def run(args: argparse.Namespace) -> int:
     shown = f"[{host}]" if ":" in host else host
     print(f"objsearch: serving {source.scenario.name} on http://{shown}:{port}/ (runs in {runs}; "
           f"Meshcat {'on' if meshcat else 'off'}); Ctrl-C stops", flush=True)
-    server = uvicorn.Server(uvicorn.Config(app, log_level="info", timeout_graceful_shutdown=SHUTDOWN_GRACE))
+    server = uvicorn.Server(uvicorn.Config(app, log_level=args.log_level, timeout_graceful_shutdown=SHUTDOWN_GRACE))
     server.run(sockets=[sock])
     return 0

@@ -24,12 +24,13 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import FixedOffsetFrame, ModelInstanceIndex
 
+from knowledge.package_data import MODELS_PACKAGE, shipped_path
 from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)
 
-PROJECT_MODELS = Path(__file__).resolve().parents[2] / "drake_models"
-PACKAGE_NAME = "objsearch_models"
+PROJECT_MODELS = shipped_path(MODELS_PACKAGE)
+PACKAGE_NAME = MODELS_PACKAGE  # its package.xml names the Drake package as the Python package is named
 # One PR2 arm's joints from shoulder to wrist, without the "r_"/"l_" prefix (Drake's pr2_simplified names).
 ARM_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "upper_arm_roll_joint", "elbow_flex_joint",
               "forearm_roll_joint", "wrist_flex_joint", "wrist_roll_joint")

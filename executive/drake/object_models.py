@@ -22,12 +22,12 @@ import cv2
 import numpy as np
 
 from executive.contract.world_spec import WorldObject
+from knowledge.package_data import MODELS_PACKAGE, shipped_path
 from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)
 
-PROJECT_ROOT = Path(__file__).resolve().parents[2]
-TEXTURE_DIR = PROJECT_ROOT / "drake_models" / "textures"
+TEXTURE_DIR = shipped_path(MODELS_PACKAGE, "textures")
 
 
 @dataclass(frozen=True)

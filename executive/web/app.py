@@ -40,12 +40,13 @@ from executive.web.floor_plan import floor_plan_svg
 from executive.web.locations import USER_ORDERS, Location, UnknownObjectTermError
 from executive.web.missions import Mission, MissionBusyError, MissionManager, WorldSource
 from executive.web.world import World
+from knowledge.package_data import shipped_path
 from knowledge.search_strategies import __doc__ as STRATEGIES_DOC
 from knowledge.semantic_map import UnknownTermError
 
 log = logging.getLogger(__name__)
 
-STATIC = Path(__file__).resolve().parent / "static"
+STATIC = shipped_path("executive.web", "static")
 KEEP_ALIVE = 15.0  # seconds between comments on an idle event stream (proxies close silent connections)
 MISSION_FIELDS = ("object", "location", "strategy")
 T = TypeVar("T")
