@@ -1,46 +1,75 @@
 #!/usr/bin/env bash
-# Sets up everything the project needs on a fresh machine, idempotently:
-# Debian packages (graphviz for tree pictures, EGL/Mesa and Xvfb for headless rendering, Chromium for the web page's
-# browser tests, driven by Playwright with this browser: Playwright's own browser download is never used) where we are root,
-# a virtual environment in .venv, and the project installed into it with its test extra (which includes the
-# cluster extra, Ray, for campaigns on a Ray cluster).
+# Sets up what a command needs on a fresh machine, idempotently. `bash scripts/bootstrap.sh` (what a mission
+# needs: scripts/sandwich_mission.sh) or `bash scripts/bootstrap.sh --test` (that and the test stack:
+# scripts/test.sh). Then a virtual environment in .venv with the project installed into it (editable) from the
+# tested dependency set, constraints.txt (scripts/freeze_constraints.sh makes it): the mission needs the project
+# alone; --test adds the test extra (pytest, Playwright, Ray for the cluster tests, ruff and mypy).
+# Debian packages are installed where we are root; elsewhere each missing one is named on one line with what
+# its absence costs, and the commands still work without it. Playwright drives the Debian Chromium (its own
+# browser download is never used).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-apt_install() {  # apt_install WHAT PACKAGE...: install where missing; a failure only warns (WHAT may be unavailable)
-    local what=$1; shift
-    echo "[bootstrap] installing Debian packages: $*"
-    [ -n "${apt_updated:-}" ] || { apt-get update -qq >/dev/null || echo "[bootstrap] apt-get update failed; trying anyway"; }
-    apt_updated=1
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@" >/dev/null \
-        || echo "[bootstrap] could not install $*; $what may be unavailable"
-}
+mode=mission
+case "${1:-}" in
+    "") ;;
+    --test) mode=test ;;
+    *) echo "usage: bash scripts/bootstrap.sh [--test]" >&2; exit 2 ;;
+esac
 
-if [ "$(id -u)" = "0" ] && command -v apt-get >/dev/null 2>&1; then
-    missing=()
-    command -v dot >/dev/null 2>&1 || missing+=(graphviz)
-    ldconfig -p | grep -q libEGL.so.1 || missing+=(libegl1)
-    ldconfig -p | grep -q libOpenGL.so.0 || missing+=(libopengl0)
-    ldconfig -p | grep -q libGLX_mesa.so.0 || missing+=(libglx-mesa0 libgl1-mesa-dri)
-    command -v Xvfb >/dev/null 2>&1 || missing+=(xvfb)  # the cameras' GL renderer (VTK without it, slower)
-    [ ${#missing[@]} -eq 0 ] || apt_install "tree pictures or rendering" "${missing[@]}"
-    [ -x /usr/bin/chromium ] || apt_install "the browser tests" chromium  # apart: a failure here spares the rest
+has_library() { ldconfig -p 2>/dev/null | grep -q "$1"; }
+
+# Debian packages: name|present when|what its absence costs|the commands that need it ("mission" or "test")
+packages=(
+    "graphviz|command -v dot|no tree pictures (the mission trees as .dot and .txt only)|mission"
+    "libegl1|has_library libEGL.so.1|no camera rendering (Drake's renderers need EGL)|mission"
+    "libopengl0|has_library libOpenGL.so.0|no camera rendering (Drake's renderers need OpenGL)|mission"
+    "libglx-mesa0|has_library libGLX_mesa.so.0|slower rendering (VTK instead of the GL renderer)|mission"
+    "libgl1-mesa-dri|test -d /usr/lib/x86_64-linux-gnu/dri -o -d /usr/lib/dri|slower rendering (VTK instead of the GL renderer)|mission"
+    "xvfb|command -v Xvfb|slower rendering (the GL renderer needs an X display; VTK on EGL instead)|mission"
+    "chromium|test -x /usr/bin/chromium|the browser tests are skipped|test"
+    "default-jre-headless|command -v java|no HermiT check (map --check and its tests need Java)|test"
+)
+
+missing=() costs=()
+for entry in "${packages[@]}"; do
+    IFS="|" read -r name present cost needed_by <<<"$entry"
+    [ "$needed_by" = mission ] || [ "$mode" = test ] || continue
+    eval "$present" >/dev/null 2>&1 || { missing+=("$name"); costs+=("$cost"); }
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+    if [ "$(id -u)" = "0" ] && command -v apt-get >/dev/null 2>&1; then
+        echo "[bootstrap] installing Debian packages: ${missing[*]}"
+        apt-get update -qq >/dev/null || echo "[bootstrap] apt-get update failed; trying anyway"
+        for i in "${!missing[@]}"; do  # one at a time: a package that cannot be had spares the others
+            DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[$i]}" >/dev/null \
+                || echo "[bootstrap] could not install ${missing[$i]}: ${costs[$i]}"
+        done
+    else
+        why=$([ "$(id -u)" = "0" ] && echo "no apt-get" || echo "not root")
+        for i in "${!missing[@]}"; do
+            echo "[bootstrap] missing Debian package ${missing[$i]} ($why, not installed): ${costs[$i]}"
+        done
+    fi
 fi
 
 if [ ! -x .venv/bin/python ]; then
     echo "[bootstrap] creating .venv"
     python3 -m venv .venv
 fi
-stamp=.venv/.installed-$(sha1sum pyproject.toml | cut -c1-12)
-if [ ! -f "$stamp" ]; then
-    echo "[bootstrap] installing the project and its dependencies into .venv (first run takes a few minutes)"
+target=$([ "$mode" = test ] && echo ".[test]" || echo ".")
+digest=$(cat pyproject.toml constraints.txt | sha1sum | cut -c1-12)
+# A test set-up holds everything a mission needs, so its stamp serves both.
+if [ ! -f ".venv/.installed-test-$digest" ] && [ ! -f ".venv/.installed-$mode-$digest" ]; then
+    echo "[bootstrap] installing the project ($mode set, constraints.txt) into .venv (the first run takes a few minutes)"
     log=$(mktemp)
-    if ! { .venv/bin/python -m pip install -q --upgrade pip && .venv/bin/python -m pip install -q -e ".[test]"; } >"$log" 2>&1; then
+    if ! { .venv/bin/python -m pip install -q --upgrade pip \
+           && .venv/bin/python -m pip install -q -c constraints.txt -e "$target"; } >"$log" 2>&1; then
         grep -v "^WARNING: Location" "$log" >&2
         echo "[bootstrap] pip install failed (full log: $log)" >&2
         exit 1
     fi
-    rm -f "$log"
-    rm -f .venv/.installed-*
-    touch "$stamp"
+    rm -f "$log" .venv/.installed-*
+    touch ".venv/.installed-$mode-$digest"
 fi

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Sets up the project (scripts/bootstrap.sh) and runs the main job: the sandwich mission on the
+# Sets up what a mission needs (scripts/bootstrap.sh) and runs the main job: the sandwich mission on the
 # project's default building, in the Drake simulation. Results go to runs/sandwich (or the first argument);
-# further arguments go to `python -m executive run`, e.g. `bash scripts/sandwich_mission.sh runs/s --meshcat`.
+# further arguments go to `objsearch run`, e.g. `bash scripts/sandwich_mission.sh runs/s --meshcat`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/bootstrap.sh
@@ -12,4 +12,4 @@ case " $* " in
     *" --meshcat "*) export DRAKE_ALLOW_NETWORK=meshcat ;;
     *) export DRAKE_ALLOW_NETWORK=none ;;
 esac
-exec .venv/bin/python -m executive run scenarios/sandwich_mission.yaml --out "$out" "$@"
+exec .venv/bin/objsearch run scenarios/sandwich_mission.yaml --out "$out" "$@"
