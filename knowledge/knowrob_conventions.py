@@ -36,6 +36,7 @@ from typing import Literal
 import numpy as np
 from owlready2 import World
 
+from knowledge import owlready_internals as owl
 from knowledge.model import Size, nearest_rotation
 from knowledge.ontology import KNOWROB_IRI
 from knowledge.semantic_map import TypeHierarchy
@@ -68,23 +69,22 @@ class Triples:
 
     def __init__(self, world: World):
         self.world = world
-        self._db = world.graph.db
         self._names: dict[int, str] = {}
 
     def term(self, iri: str) -> int | None:
-        return self.world._abbreviate(iri, False)
+        return owl.known_storid(self.world, iri)
 
     def pairs(self, iri: str) -> list[tuple[int, int]]:
         """(subject, object) of every triple of an object property."""
         p = self.term(iri)
-        return [] if p is None else list(self._db.execute("SELECT s, o FROM objs WHERE p=?", (p,)))
+        return [] if p is None else owl.object_pairs(self.world, p)
 
     def values(self, iri: str) -> dict[int, object]:
         """subject -> the (first) literal of a data property."""
         p = self.term(iri)
         values: dict[int, object] = {}
         if p is not None:
-            for s, o in self._db.execute("SELECT s, o FROM datas WHERE p=?", (p,)):
+            for s, o in owl.data_values(self.world, p):
                 values.setdefault(s, o)
         return values
 
@@ -93,7 +93,7 @@ class Triples:
         if storid < 0:
             return ""
         if storid not in self._names:
-            self._names[storid] = self.world._unabbreviate(storid).rsplit("#", 1)[-1].rsplit("/", 1)[-1]
+            self._names[storid] = owl.iri_of(self.world, storid).rsplit("#", 1)[-1].rsplit("/", 1)[-1]
         return self._names[storid]
 
     def types(self) -> dict[int, list[int]]:
@@ -276,7 +276,7 @@ def _read_joints(triples: Triples, types: dict[int, list[int]], classes: dict[in
             add_end(part, whole)
     for door, joint in triples.pairs(KNOWROB_IRI + "doorHingedWith"):
         add_end(joint, door)
-    for body, joint in triples.pairs(URDF + "hasJoint"):
+    for _body, joint in triples.pairs(URDF + "hasJoint"):
         ends.setdefault(joint, [])
     for prop in (URDF + "hasParentLink", URDF + "hasChildLink"):
         for joint, link in triples.pairs(prop):

@@ -42,8 +42,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from owlready2 import OwlReadyError
-from owlready2.base import owl_imports
 
+from knowledge import owlready_internals as owl
 from knowledge.building_geometry import DOOR_SNAP, elevator_rect, shaft_entrance
 from knowledge.map_errors import MapError
 from knowledge.model import Elevator, Furniture, MapContents, Place, Pose, Size
@@ -137,7 +137,7 @@ def load_knowrob_store(path: Path | str, notes: ImportNotes | None = None) -> Ow
     # the export imports the ontology it holds, and nothing it does not (owlready2 may not have seen an import:
     # eng2's ontology is `jsk_map.owl#` while its base is `jsk_map.owl`)
     for stand_in in stand_ins.values():
-        store.world.graph.db.execute("DELETE FROM objs WHERE p=? AND o=?", (owl_imports, stand_in.storid))
+        owl.drop_imports_of(store.world, stand_in.storid)
         if stand_in in store.map_onto.imported_ontologies:
             store.map_onto.imported_ontologies.remove(stand_in)
         stand_in.destroy()

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from owlready2 import AllDisjoint, DataProperty, FunctionalProperty, ObjectProperty, Ontology, Thing, ThingClass, World
-from owlready2.base import owl_class, rdf_type, rdfs_subclassof
+
+from knowledge import owlready_internals as owl
 
 KNOWROB_IRI = "http://ias.cs.tum.edu/kb/knowrob.owl#"
 # The same vocabulary under the IRI KnowRob has used since 2014 (maps and OMICS exports name the same terms).
@@ -333,14 +334,13 @@ def file_unknown_classes(onto: Ontology) -> list[FiledClass]:
             under, how = head, "head word"
         else:
             under, how = guess_root(cls.name), "guess"
-        onto._add_obj_triple_spo(cls.storid, rdf_type, owl_class)
-        onto._add_obj_triple_spo(cls.storid, rdfs_subclassof, world[_class_iri(under)].storid)
+        owl.add_subclass(onto, cls.storid, world[_class_iri(under)].storid)
         filed.append(FiledClass(cls.name, cls.iri, under, how))
     changed = {f.iri for f in filed}
     for cls in candidates:  # owlready2 rebuilds these classes, and those below them, from the new triples
         if isinstance(cls, ThingClass) and (cls.iri in changed or any(getattr(p, "iri", None) in changed
                                                                       for p in cls.is_a)):
-            world._entities.pop(cls.storid, None)
+            owl.forget_class(world, cls.storid)
     return sorted(filed, key=lambda f: (f.name, f.iri))
 
 

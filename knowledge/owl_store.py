@@ -18,13 +18,13 @@ from typing import Iterable
 
 import numpy as np
 from owlready2 import Ontology, Thing, ThingClass, World
-from owlready2.base import owl_named_individual, rdf_type, to_literal
 
 from knowledge.articulation import Articulation, articulate
 from knowledge.import_notes import ImportNotes
 from knowledge.knowrob_conventions import TIMEPOINT_PREFIX, ConventionReading, read_conventions, time_of
 from knowledge.map_errors import MapError
 from knowledge.map_layout import SHAFT_GRID, WALL_CLASS, Layout, Placed, lay_out
+from knowledge import owlready_internals as owl
 from knowledge.model import (
     Elevator,
     Fixture,
@@ -77,26 +77,24 @@ class _Batch:
     def __init__(self, store: "OwlStore"):
         self.store = store
         self.onto = store.map_onto
-        self.c = self.onto.graph.c
-        self.objs: list[tuple[int, int, int, int]] = []
-        self.datas: list[tuple[int, int, int, object, object]] = []
+        self.c = owl.context_of(self.onto)
+        self.objs: list[owl.ObjectTriple] = []
+        self.datas: list[owl.DataTriple] = []
 
     def individual(self, name: str, classes: Iterable[str]) -> int:
-        s = self.onto._abbreviate(self.onto.base_iri + _iri_safe(name))
-        self.objs.append((self.c, s, rdf_type, owl_named_individual))
-        self.objs.extend((self.c, s, rdf_type, self.store._term(t)) for t in classes)
+        s = owl.storid(self.onto, self.onto.base_iri + _iri_safe(name))
+        self.objs.append((self.c, s, owl.rdf_type, owl.owl_named_individual))
+        self.objs.extend((self.c, s, owl.rdf_type, self.store._term(t)) for t in classes)
         return s
 
     def link(self, s: int, prop: str, o: int) -> None:
         self.objs.append((self.c, s, self.store._term(prop), o))
 
     def value(self, s: int, prop: str, value: object) -> None:
-        self.datas.append((self.c, s, self.store._term(prop), *to_literal(value)))
+        self.datas.append((self.c, s, self.store._term(prop), *owl.literal(value)))
 
     def flush(self) -> None:
-        db = self.onto.world.graph.db
-        db.executemany("INSERT OR IGNORE INTO objs VALUES (?, ?, ?, ?)", self.objs)
-        db.executemany("INSERT OR IGNORE INTO datas VALUES (?, ?, ?, ?, ?)", self.datas)
+        owl.insert_triples(self.onto.world, self.objs, self.datas)
         self.objs, self.datas = [], []
 
 
@@ -209,7 +207,7 @@ class OwlStore:
             self._doorway(b, elevator, time)
         for elevator_name, panel_name in panels.items():
             panel = self._storid(panel_name)
-            b.objs.append((b.c, panel, rdf_type, self._term("ElevatorCallPanel")))
+            b.objs.append((b.c, panel, owl.rdf_type, self._term("ElevatorCallPanel")))
             b.link(panel, "callPanelOf", self._storid(elevator_name))
         for piece in furniture:
             self._articulation(b, piece, time)
@@ -251,7 +249,7 @@ class OwlStore:
             if s is None:
                 s = self._entity(b, joint.name, (kind,), None)
             else:
-                b.objs.append((b.c, s, rdf_type, self._term(kind)))
+                b.objs.append((b.c, s, owl.rdf_type, self._term(kind)))
             b.link(s, "connectedTo-Rigidly", body)
             if part is not None:
                 b.link(s, "connectedTo-Rigidly", part)
@@ -265,13 +263,13 @@ class OwlStore:
                 for axis, value in zip("XYZ", joint.axis):
                     b.value(vector, f"vector{axis}", float(value))
                 b.link(s, "direction", vector)
-            if not self.world._has_obj_triple_spo(None, self._term("objectActedOn"), s):
+            if not owl.has_object_triple(self.world, None, self._term("objectActedOn"), s):
                 self._perceive(b, s, joint.name, Pose(*joint.origin), time)
 
     def _has(self, s: int, prop: str) -> bool:
         """Does individual `s` have a value of the property (an object or a literal)?"""
         p = self._term(prop)
-        return self.world._has_obj_triple_spo(s, p) or self.world._has_data_triple_spod(s, p)
+        return owl.has_object_triple(self.world, s, p) or owl.has_data_triple(self.world, s, p)
 
     def _storid(self, name: str) -> int:
         """The storid of a named individual of the map (written by this store or loaded from a file), in
