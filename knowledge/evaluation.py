@@ -346,7 +346,7 @@ def default_truth(evaluator: Evaluator) -> np.ndarray:
     return split_over_places(evaluator.candidates, weights)
 
 
-def _read_weights(path: Path) -> list[tuple[str, object, int | None]]:
+def _read_weights(path: Path) -> list[tuple[str, object, int]]:
     """(name, weight, line) rows from a YAML mapping or a CSV `name,weight`; a name given twice is refused."""
     try:
         text = read_utf8(path)
@@ -354,6 +354,7 @@ def _read_weights(path: Path) -> list[tuple[str, object, int | None]]:
         raise TruthFormatError(path, str(error), error.line) from None
     except OSError as error:
         raise TruthFormatError(path, f"cannot read the truth file ({error.strerror})") from None
+    rows: list[tuple[str, object, int]]
     if path.suffix.lower() == ".csv":
         rows = []
         for line, fields in enumerate(csv.reader(text.splitlines()), start=1):

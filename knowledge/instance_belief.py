@@ -125,7 +125,7 @@ def map_sightings(semantic_map: SemanticMap, sites: SearchSites) -> list[Instanc
 def merged(first: Iterable[InstanceSighting], second: Iterable[InstanceSighting]) -> list[InstanceSighting]:
     """Both lists of sightings in time order, a sighting in both (the same object, within SAME_TIME) once."""
     result = sorted(first, key=lambda s: (s.time, s.instance))
-    seen = {}
+    seen: dict[str, list[float]] = {}
     for sighting in result:
         seen.setdefault(sighting.instance, []).append(sighting.time)
     for sighting in second:

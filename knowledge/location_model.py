@@ -134,10 +134,11 @@ class LocationModel:
         """`object_class` if `known` holds it, else its most specific ancestor there; None if there is none."""
         if object_class in known:
             return object_class
-        if self.hierarchy is not None and self.hierarchy.knows(object_class):
-            candidates = [a for a in self.hierarchy.ancestors[object_class] if a in known]
+        hierarchy = self.hierarchy
+        if hierarchy is not None and hierarchy.knows(object_class):
+            candidates = [a for a in hierarchy.ancestors[object_class] if a in known]
             if candidates:
-                return max(candidates, key=lambda a: (len(self.hierarchy.ancestors.get(a, ())), a))
+                return max(candidates, key=lambda a: (len(hierarchy.ancestors.get(a, ())), a))
         return None
 
     def distribution_vector(self, object_class: str) -> np.ndarray:

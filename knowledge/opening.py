@@ -205,7 +205,7 @@ def _polygon_hits_boxes(polygon: np.ndarray, poses: np.ndarray, half: tuple[floa
         projection = relative[..., 0] * ux[:, None] + relative[..., 1] * uy[:, None]
         hit &= (projection.min(axis=1) < extent) & (projection.max(axis=1) > -extent)
     edges = np.roll(polygon, -1, axis=0) - polygon
-    for (ex, ey), (px, py) in zip(edges, polygon):
+    for ex, ey in edges:
         nx, ny = ey, -ex
         length = math.hypot(nx, ny)
         if length < 1e-12:

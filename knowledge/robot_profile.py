@@ -269,7 +269,7 @@ class RobotProfile:
 # DrinkingMug,Bowl-Eating,Kettle,Tray --samples 20`, same day, after the round bodies' sizes were judged with a
 # pixel's slack): a mug in every image to 2.5 m, a bowl to 1.5 m and 80 % at 2 m (none from 2.5 m: fewer pixels than
 # the size check needs), a kettle to 4 m, a tray to 2.5 m; none of a wrong class.
-DETECTION_MEASURED = DetectionRates(
+DETECTION_MEASURED: DetectionRates = DetectionRates(
     distances=(0.6, 0.9, 1.2, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0),
     rates={"Cup": (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.875, 0.0, 0.0, 0.0, 0.0),
            "Sandwich": (1.0, 1.0, 1.0, 1.0, 1.0, 0.9, 0.0, 0.0, 0.0, 0.0, 0.0),

@@ -17,7 +17,8 @@ case "${1:-}" in
     *) echo "usage: bash scripts/bootstrap.sh [--test]" >&2; exit 2 ;;
 esac
 
-has_library() { ldconfig -p 2>/dev/null | grep -q "$1"; }
+# ldconfig lives in /sbin, which a user's PATH often lacks
+has_library() { "$(command -v ldconfig || echo /sbin/ldconfig)" -p 2>/dev/null | grep -q "$1"; }
 
 # Debian packages: name|present when|what its absence costs|the commands that need it ("mission" or "test")
 packages=(

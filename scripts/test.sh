@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
-# Sets up the project (scripts/bootstrap.sh) and runs the whole test suite, Drake integration tests included.
-# Extra arguments go to pytest, e.g. `bash scripts/test.sh -m "not drake"` for the fast tests only.
+# Sets up the project with its test extra (scripts/bootstrap.sh --test), checks the code (ruff on everything,
+# mypy on knowledge/; configuration in pyproject.toml) and runs the whole test suite, Drake integration tests and
+# the wheel test included. Extra arguments go to pytest, e.g. `bash scripts/test.sh -m "not drake"` for the fast
+# tests only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/bootstrap.sh
+bash scripts/bootstrap.sh --test
+echo "[test] ruff check"
+.venv/bin/ruff check --quiet
+echo "[test] mypy knowledge"
+.venv/bin/mypy
 export DRAKE_ALLOW_NETWORK=none
 exec .venv/bin/python -m pytest "$@"

@@ -6,7 +6,7 @@ from __future__ import annotations
 from py_trees.common import Status
 
 from executive.contract.results import FailureReason
-from executive.contract.robot import ContainerInside, ObjectQuery, PlanarPose
+from executive.contract.robot import ContainerInside, PlanarPose
 from fake_robot import FakeRobot
 from tiny_world import START, clean_blackboard, read_board, set_up, tick_until_done, tiny_kb, write_board  # noqa: F401
 from trees import blackboard_keys as keys

@@ -7,8 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from knowledge.building_model import LearningParameters, RoomEvidence, Sighting, SearchOutcome, learned_beliefs, \
-    search_sites
+from knowledge.building_model import RoomEvidence, Sighting, SearchOutcome, learned_beliefs
 from knowledge.commonsense import DEFAULT_FURNITURE_TABLE, is_furniture_kind, load_levels, load_tuples
 from knowledge.maps import load_map
 from knowledge.ontology import CLOSED_CONTAINERS

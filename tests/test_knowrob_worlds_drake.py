@@ -64,7 +64,7 @@ def test_a_kitchen_with_doors_keeps_its_building_on_a_body_welded_to_the_world(n
 @pytest.mark.parametrize("name", KITCHENS)
 def test_every_door_and_drawer_of_a_kitchen_is_on_its_joint_with_the_maps_axis_origin_and_limits(name):
     semantic_map, sim = _map(name), _kitchen(name)
-    plant, context = sim.plant, sim.plant_context
+    context = sim.plant_context
     parts = {part.name: part for piece in semantic_map.furniture for part in piece.parts}
     moving_pieces = {piece.name: piece for piece in semantic_map.furniture if piece.joint is not None}
     assert set(sim.world.furniture_joints) == set(parts) | set(moving_pieces)

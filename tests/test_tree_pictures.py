@@ -38,7 +38,7 @@ def test_a_tree_drawn_before_is_copied_byte_for_byte_not_drawn_again(tmp_path, m
     assert [p.name for p in second] == [p.name for p in first]
     for picture in pictures:
         assert (tmp_path / "second" / picture.name).read_bytes() == picture.read_bytes()
-    uncached = runner.dump_trees(spec, tmp_path / "uncached")  # and what the copies replace: the same drawings
+    runner.dump_trees(spec, tmp_path / "uncached")  # and what the copies replace: the same drawings
     assert len(drawings) == 2 * len(pictures)
     for picture in pictures:
         assert (tmp_path / "uncached" / picture.name).read_bytes() == picture.read_bytes()

@@ -43,8 +43,7 @@ from trees.motion import go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
 from knowledge.instance_belief import TRY_IN_ORDER, UNIFIED
 from trees.queries import (EU_ORDERS, GREEDY_EU, PendingOrder, QueryBelief, QueryCommonsenseLocations,
-                           QueryKnownInstances, QueryRemainingPlaces, RankCandidates, UnknownOrderNameError,
-                           order_candidates, rank_candidates)
+                           QueryKnownInstances, QueryRemainingPlaces, RankCandidates, order_candidates, rank_candidates)
 
 log = logging.getLogger(__name__)
 

@@ -26,7 +26,6 @@ import math
 from dataclasses import dataclass
 from typing import Callable
 
-import numpy as np
 
 from executive.drake import detectors
 from executive.drake import kitchenware_detectors as kd

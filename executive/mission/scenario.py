@@ -217,7 +217,7 @@ def load_scenario(path: Path | str) -> Scenario:
                     search_insides, _start_time(path, doc))
 
 
-def _start_time(path: Path, doc: _Map) -> float | None:
+def _start_time(path: Path, doc: LineMap) -> float | None:
     """The `time` key: seconds since the epoch, or an ISO 8601 date and time (UTC unless it names a zone)."""
     if doc.get("time") is None:
         return None
