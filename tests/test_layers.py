@@ -1,7 +1,7 @@
 """The architecture as the imports show it: every module's imports (read with ast, lazy and TYPE_CHECKING ones
 included) point down the layers, never up or across, and no module imports one that imports it back.
 
-The layers, lowest first (README, "How it is built"):
+The layers, lowest first (docs/architecture.md):
 
     knowledge         knowledge/                          ontology, maps, models, costs, search
     contract          executive/contract/, errors.py      the Robot contract, the world's truth, the results
@@ -105,7 +105,7 @@ def test_imports_point_down_the_layers():
 
 
 def test_the_allowed_arrows_between_groups_are_the_ones_used():
-    """The arrows between groups that the code uses, printed with -s: the picture README draws."""
+    """The arrows between groups that the code uses, printed with -s: the picture docs/architecture.md draws."""
     arrows = sorted({(group_of(m)[0], group_of(t)[0]) for m, ts in GRAPH.items() for t in ts
                      if group_of(m)[0] != group_of(t)[0]})
     print("\n".join(f"{a} -> {b}" for a, b in arrows))

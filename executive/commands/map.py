@@ -24,7 +24,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--owl", metavar="OUT", type=Path,
                         help="write ontology and individuals to one RDF/XML file that Protégé opens")
     parser.add_argument("--check", action="store_true",
-                        help="run the HermiT reasoner (needs Java): reject a map that contradicts the ontology")
+                        help="run the HermiT reasoner: reject a map that contradicts the ontology (needs Java: "
+                             "`bash scripts/bootstrap.sh --test` installs it as root, else apt-get install "
+                             "default-jre-headless)")
     parser.set_defaults(func=run)
 
 
