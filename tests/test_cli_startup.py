@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from executive.cli import SUBCOMMANDS, join_negative_values, main
+from executive.cli import SUBCOMMANDS, build_parser, join_negative_values, main
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
 
@@ -48,3 +48,14 @@ def test_every_subcommand_has_its_help(subcommand, capsys):
 def test_a_negative_value_list_is_taken_as_the_options_value():
     assert join_negative_values(["rank", "--robot-xy", "-5,-5.5", "--lambda", "-1e-3", "-v"]) == \
         ["rank", "--robot-xy=-5,-5.5", "--lambda=-1e-3", "-v"]
+
+
+@pytest.mark.parametrize("flags, level", [([], "info"), (["-v"], "debug"), (["-q"], "warning"),
+                                          (["--log-level", "error"], "error")])
+def test_the_log_level_flags_set_one_level(flags, level):
+    assert build_parser([*flags, "map"]).parse_args([*flags, "map"]).log_level == level
+
+
+def test_quiet_and_verbose_together_are_refused(capsys):
+    assert main(["-q", "-v", "map"]) == 2
+    assert "not allowed with" in capsys.readouterr().err

@@ -100,3 +100,16 @@ def test_the_installed_wheel_runs_a_shipped_mission_outside_the_checkout(install
          timeout=900)
     report = json.loads((tmp_path / "run" / "report.json").read_text())
     assert report["success"], report.get("failure")
+
+
+def test_a_shipped_scenario_is_named_by_its_name_and_a_file_by_its_path(tmp_path, monkeypatch):
+    from knowledge.package_data import scenario_path, shipped_scenarios
+
+    shipped = scenario_path("sandwich_mission")
+    assert shipped.is_file() and shipped == scenario_path("sandwich_mission.yaml")
+    assert "sandwich_mission" in shipped_scenarios() and "cup_mission" in shipped_scenarios()
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "sandwich_mission.yaml").write_text("task: {object: Cup}\n")
+    assert scenario_path("sandwich_mission.yaml") == Path("sandwich_mission.yaml")  # a file here comes first
+    assert scenario_path("no_such_mission") == Path("no_such_mission")  # load_scenario reports it, naming it
+    assert scenario_path("elsewhere/sandwich_mission.yaml") == Path("elsewhere/sandwich_mission.yaml")
