@@ -37,7 +37,7 @@ def write_generated_building(path: Path | str, floors: int = 20, rooms_per_floor
     levels, objects = [], []
     for floor in range(1, floors + 1):
         prefix = f"g{floor}"
-        rooms = [{
+        rooms: list[dict[str, object]] = [{
             "name": f"{prefix}-corridor", "types": ["Hallway"], "at": [length / 2, corridor_y],
             "size": [length, CORRIDOR_WIDTH],
             "furniture": [{"name": f"{prefix}-corridor-shelf", "types": ["ShelfInABuilding"],

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
@@ -91,7 +91,13 @@ class LineList(list):
     lines: list[int]
 
 
-class LineLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyaml where present: 3x faster
+if TYPE_CHECKING:
+    from yaml import SafeLoader as _SafeLoader
+else:
+    _SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml where present: 3x faster
+
+
+class LineLoader(_SafeLoader):
     """The one YAML reader of buildings and scenarios: safe, YAML 1.2 booleans (only true/false: `on: table`
     and a room named `no` stay strings, as YAML 1.1 would not have them), a key given twice refused at its
     line, and every mapping and sequence a LineMap or LineList."""

@@ -43,7 +43,7 @@ def _to_map(frame: Pose, local: Sequence[float]) -> tuple[float, float, float]:
     return (frame.x + c * x - s * y, frame.y + s * x + c * y, frame.z + z)
 
 
-def _frame_vector(frame: Pose, vector: Sequence[float]) -> np.ndarray:
+def _frame_vector(frame: Pose, vector: Sequence[float] | np.ndarray) -> np.ndarray:
     c, s = math.cos(frame.yaw), math.sin(frame.yaw)
     return np.array([c * vector[0] + s * vector[1], -s * vector[0] + c * vector[1], vector[2]])
 

@@ -55,11 +55,12 @@ def moment(value: object) -> float:
     """A time as seconds since the epoch, from a number, a datetime or an ISO 8601 text (UTC unless it names a
     zone): how scenarios and commands give the clock beliefs are computed at. ValueError for anything else."""
     if isinstance(value, str):
+        text = value
         try:
-            value = datetime.datetime.fromisoformat(value.strip())
+            value = datetime.datetime.fromisoformat(text.strip())
         except ValueError:
             try:
-                value = float(value)
+                value = float(text)
             except ValueError:
                 raise ValueError(f"{value!r} is no time: give seconds since the epoch or an ISO 8601 date and time "
                                  f"such as 2026-01-05T09:00:00Z") from None

@@ -290,12 +290,14 @@ class KnowledgeBase:
         if self.experience is None:
             raise RuntimeError("this knowledge base has no experience store to record into")
         concept = self.concept(outcome.object_class)
-        types = {s.room: self.room_types_of(s.room) for s in outcome.sightings if s.room is not None}
+        types: dict[str | None, list[str]] = {s.room: self.room_types_of(s.room) for s in outcome.sightings
+                                              if s.room is not None}
         drawn = self.experience.record_outcome(self.map.name, mission or self.mission, concept,
                                                [(s, types.get(s.room, []), self.furniture_kinds_of(s.site))
                                                 for s in outcome.sightings], outcome.misses, outcome.time)
         recorded = {s.room: types[s.room] for s, new in zip(outcome.sightings, drawn) if new and s.room is not None}
-        seen = "; ".join(f"seen from {s.site} in {s.room} ({', '.join(recorded.get(s.room, []))})"
+        seen = "; ".join(f"seen from {s.site} in {s.room} "
+                         f"({', '.join(recorded.get(s.room, []) if s.room is not None else [])})"
                          for s in outcome.sightings)
         log.info("experience: %s %s%s", concept, seen, f"{'; ' if seen else ''}{len(outcome.misses)} misses"
                  if outcome.misses or not seen else "")
