@@ -65,7 +65,7 @@ def top_of_tree(graph: pydot.Dot, depth: int) -> pydot.Dot:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("dot_file", type=Path)
-    parser.add_argument("--depth", type=int, default=3)
+    parser.add_argument("--depth", type=int, default=2)
     parser.add_argument("--dpi", type=int, default=80)
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args()
