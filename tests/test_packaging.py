@@ -47,6 +47,13 @@ def test_every_folder_the_code_loads_from_is_a_listed_package():
     assert all(folder.is_dir() for folder in listed)
 
 
+def test_every_file_of_a_shipped_folder_is_package_data():
+    patterns = SETUPTOOLS["package-data"]["*"]
+    left_out = [path.relative_to(ROOT) for folder in _shipped_folders() for path in folder.iterdir()
+                if path.is_file() and path.suffix not in (".py", ".pyc") and not any(path.match(p) for p in patterns)]
+    assert not left_out, f"files the wheel would leave out: add their pattern to pyproject's package-data: {left_out}"
+
+
 def test_version_is_the_packages_and_the_commands():
     result = subprocess.run([sys.executable, "-m", "executive", "--version"], capture_output=True, text=True,
                             cwd=ROOT, check=True)
