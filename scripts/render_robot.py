@@ -42,7 +42,7 @@ def main() -> None:
     scenario = load_scenario(args.scenario)
     mission = resolve(scenario, open_knowledge(scenario))
     semantic_map, start = mission.kb.map, mission.start
-    level = next(level for level in semantic_map.levels if level.floor_number == start.floor)
+    level = semantic_map.level_by_floor(start.floor)
     room = room_rect(semantic_map.room_at(Pose(start.x, start.y, level.pose.z + 0.5)))
 
     builder = DiagramBuilder()
