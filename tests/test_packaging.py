@@ -25,6 +25,7 @@ PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())
 SETUPTOOLS = PYPROJECT["tool"]["setuptools"]
 CONSTRAINTS = ROOT / "constraints.txt"
 CODE_PACKAGES = ("knowledge", "trees", "executive")
+NOT_SOURCES = (".git", ".venv", "build", "runs", "*.egg-info", "__pycache__", ".pytest_cache")
 WHEEL_MISSION = "cup_mission"  # a short one: Michael's cup on his floor
 
 
@@ -75,8 +76,12 @@ def _cached_venv() -> Path:
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory) -> Path:
     """A virtual environment outside the checkout with the wheel built from it installed."""
+    # built from a copy of the tree without setuptools' build/ folder, whose stale copies of deleted modules a build
+    # in place would pack
+    source = tmp_path_factory.mktemp("source") / "objsearch"
+    shutil.copytree(ROOT, source, ignore=shutil.ignore_patterns(*NOT_SOURCES))
     dist = tmp_path_factory.mktemp("dist")
-    _run(sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", dist, ROOT)
+    _run(sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", dist, source)
     (wheel,) = dist.glob("*.whl")
     environment = _cached_venv()
     python = environment / "bin" / "python"
