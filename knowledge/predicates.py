@@ -311,6 +311,12 @@ class KnowledgeBase:
         stored = self.experience.instance_sightings(self.map.name) if self.experience is not None else []
         return merged(map_sightings(self.map, self.ranker.sites), stored)
 
+    def latest_record(self) -> float | None:
+        """When the latest sighting or miss this knowledge holds was made (s, the recording clocks'), or None."""
+        misses = self.experience.timed_misses(self.map.name) if self.experience is not None else []
+        times = [s.time for s in self.instance_sightings()] + [m.time for m in misses]
+        return max(times, default=None)
+
     def instance_beliefs(self, object_term: str, now: float, fits: Callable[[str], bool] = lambda name: True,
                          ranker: Ranker | None = None, reliability: Reliability | None = None) -> list[InstanceBelief]:
         """What is believed now (`now`: the mission's clock, s) of each known object of the class (or below) that

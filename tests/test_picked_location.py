@@ -68,3 +68,10 @@ def test_a_listener_that_fails_is_dropped_and_the_mission_goes_on(tmp_path):
                          listener=broken)
     assert report.success and len(calls) == 1
     assert json.loads((tmp_path / "events.jsonl").read_text().splitlines()[-1])["kind"] == "report"
+
+
+def test_a_picked_known_instance_that_is_not_the_one_is_not_looked_at_again_by_the_known_instances(tmp_path):
+    report = run_mission(load_scenario(CUP_MISSION), tmp_path, robot_factory=fake_robot_factory, progress=False,
+                         first="cup-f2-kitchen")  # Anna's cup stands there, not Michael's
+    assert report.success and attempts(report)[0][:2] == (PICKED, "cup-f2-kitchen")
+    assert [a for a in attempts(report)[1:] if a[1] == "cup-f2-kitchen"] == []

@@ -38,7 +38,7 @@ def wait_until_finished(client, mission_id: str, timeout: float = 60.0) -> dict:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         mission = client.get(f"/api/missions/{mission_id}").json()
-        if mission["state"] in ("succeeded", "failed"):
+        if mission["state"] in ("succeeded", "failed", "cancelled"):
             return mission
         time.sleep(0.1)
     raise AssertionError(f"mission {mission_id} still {mission['state']} after {timeout} s")

@@ -30,7 +30,8 @@ PUT_DOWN = "put_down"  # tuple[float, float, float] | None: the chosen put-down 
 FAILURE = "failure"  # results.LeafFailure | None: why the last leaf failed
 SEARCHED = "searched"  # list[str]: places whose furniture the robot has searched whole (commonsense visits
                        # whose looks covered the top, not those that stopped at the object found);
-                       # a look at a known instance's pose searches that view only and marks no place
+                       # a look at a known instance's pose searches that view only: it marks the
+                       # instance's name, and no place
 ATTEMPTS = "attempts"  # list[results.Attempt]: every candidate visited and how it ended
 ROOMS_VISITED = "rooms_visited"  # list[str]: rooms searched, in order
 FOUND_IN = "found_in"  # str | None: the room the object was found in

@@ -53,8 +53,9 @@ class Perceive(RobotActionLeaf):
 
     A commonsense visit whose looks covered the top has searched its place, so it is marked SEARCHED; one
     that stopped at the object it found has not (the object is there, the rest of the top unseen); a look
-    at a known instance has searched that one view, and marks no place: the rest of the desk, where the
-    object may stand now, is still the commonsense phase's to search.
+    at a known instance has searched that one view: it marks the instance (no strategy after it, the picked
+    location's, looks at it again) and no place: the rest of the desk, where the object may stand now, is
+    still the commonsense phase's to search.
     """
 
     LOOK, STEP_UP, CLOSER_LOOK = "look", "step up", "closer look"
@@ -117,6 +118,8 @@ class Perceive(RobotActionLeaf):
         self.bb.set(keys.DETECTIONS, list(self._detections))
         if candidate.kind == "place" and self._covered:
             self.bb.set(keys.SEARCHED, [*self.bb.get(keys.SEARCHED), candidate.place])
+        elif candidate.kind == "instance":  # its one view is taken: no later strategy looks at it again
+            self.bb.set(keys.SEARCHED, [*self.bb.get(keys.SEARCHED), candidate.name])
         if not self._detections:
             return self.fail(FailureReason.NOT_DETECTED, f"nothing seen at {candidate.name}")
         self.feedback_message = f"saw {len(self._detections)} at {candidate.name}"

@@ -42,7 +42,8 @@ from executive.contract.results import NOT_REACHED, SEARCHED, Attempt, Failure, 
 from executive.contract.profile import OTHER, SETUP, TREE_TICKING, WORLD, WRITING, WallProfile
 from executive.contract.robot import PlanarPose, Robot, RobotStats
 from executive.run_directory import RunDirectory, write_atomic
-from executive.mission.scenario import MissionSetup, Scenario, ScenarioError, open_experience, open_knowledge, resolve
+from executive.mission.scenario import (MissionSetup, Scenario, ScenarioError, mission_start, open_experience,
+                                        open_knowledge, resolve)
 from executive.stop_signals import StopRequested, StopSignals, signal_name, stop_signals
 from knowledge.model import Pose
 from knowledge.relations import in_room
@@ -388,7 +389,7 @@ class _Mission:
         self.cleanup.callback(self.watcher.close)
         tree.add_post_tick_handler(self.watcher)
         self.cleanup.callback(tree.shutdown)
-        start, robot = self.scenario.time if self.scenario.time is not None else time.time(), self.robot
+        start, robot = mission_start(self.scenario, self.setup.kb), self.robot
         # the mission's clock: its start, and the simulated time since (a replay stamps every event alike)
         tree.setup(context=MissionContext(robot, self.setup.kb, self.events, lambda: start + robot.stats().sim_time))
         self.tree = tree

@@ -19,6 +19,10 @@ Keys (`?` = optional; paths are relative to the scenario file; yaw in degrees):
                         {name, class, logo?, yaw?, position: [x, y, z]}  (the simulator's truth)
     remove_instances?:  names of known instances the map forgets, or `all` (every known instance of the
                         task's class)
+    map_objects?        the map's known objects are in the world too, where the map last saw them (default
+                        false: the world holds `world_objects` alone); a world object standing where the map
+                        saw one is that one (moved or replaced), a removed instance is not there. The
+                        interactive mode's world (`serve`), so that what its list offers is there to find
     strategy?           try-in-order (default), known-instances or commonsense
     greedy?             re-rank after each unsuccessful visit (default false)
     search_insides?     commonsense searches the containers' insides too, opening each door or drawer and
@@ -47,6 +51,7 @@ from __future__ import annotations
 
 import logging
 import math
+import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -86,7 +91,7 @@ class ScenarioError(ValueError):
 
 _TOP_KEYS = {"name", "map", "commonsense", "experience_db", "task", "start", "deliver", "world_objects",
              "remove_instances", "strategy", "greedy", "order", "max_base_moves", "budgets", "search_insides",
-             "time"}
+             "time", "map_objects"}
 
 
 @dataclass(frozen=True)
@@ -113,6 +118,7 @@ class Scenario:
     order: str = DEFAULT_ORDER
     search_insides: bool = False
     time: float | None = None  # the mission's start on its clock (s since the epoch); None: the wall clock's
+    map_objects: bool = False  # the map's known objects are in the world too (`with_map_objects`)
 
     def error(self, message: str, node: Any = None, key: str | None = None) -> ScenarioError:
         """An error at `node[key]`'s line (or `node`'s, or the file's)."""
@@ -146,6 +152,31 @@ class MissionSetup:
                            self.scenario.greedy if greedy is None else greedy, self.scenario.max_base_moves,
                            order=order or self.scenario.order, truth_places=self.truth_places, first=first,
                            insides=self.scenario.search_insides)
+
+
+def mission_start(scenario: Scenario, kb: KnowledgeBase) -> float:
+    """When a mission of `scenario` starts on its clock: the scenario's `time`, else the wall clock, but never
+    before the latest record of the knowledge (a simulated mission runs ahead of the wall clock; the next one
+    must not start in its past, or its sightings would come before the misses that came before them)."""
+    if scenario.time is not None:
+        return scenario.time
+    return max(time.time(), kb.latest_record() or 0.0)
+
+
+def with_places(scenario: Scenario, start: str | None = None, deliver: str | None = None) -> Scenario:
+    """The scenario with the robot starting at place `start` and delivering at place `deliver` (to the furniture
+    that place faces) instead of its own, where given: the interactive mode's choice. Resolved (and refused, as
+    the scenario's own would be) by `resolve`; an error points at the scenario's `start` or `deliver` line."""
+    raw = LineMap(scenario.raw)
+    raw.line, raw.lines = scenario.raw.line, dict(scenario.raw.lines)
+    for key, place in (("start", start), ("deliver", deliver)):
+        if place is not None:
+            line = raw.lines.get(key, raw.line)
+            node = LineMap({"place": place})
+            node.line, node.lines = line, {"place": line}
+            raw[key] = node
+            raw.lines.setdefault(key, line)
+    return replace(scenario, raw=raw)
 
 
 def check_location(semantic_map: SemanticMap, name: str) -> None:
@@ -203,6 +234,9 @@ def load_scenario(path: Path | str) -> Scenario:
     if order not in ORDER_NAMES:
         raise ScenarioError(path, doc.lines["order"], f"unknown order '{order}' (known: {', '.join(ORDER_NAMES)})")
     max_base_moves = _number(path, doc, "max_base_moves", 2, integer=True)
+    map_objects = doc.get("map_objects", False)
+    if not isinstance(map_objects, bool):
+        raise ScenarioError(path, doc.lines["map_objects"], "'map_objects' must be true or false")
     budgets_node = doc.get("budgets", LineMap())
     if not isinstance(budgets_node, LineMap):
         raise ScenarioError(path, doc.lines["budgets"], "'budgets' must be a mapping (max_ticks, max_sim_time)")
@@ -214,7 +248,7 @@ def load_scenario(path: Path | str) -> Scenario:
         raise ScenarioError(path, doc.lines.get("world_objects", doc.line), "'world_objects' must be a list")
     return Scenario(path, _optional_str(path, doc, "name") or path.stem, file_key("map"), file_key("commonsense"),
                     file_key("experience_db"), task, strategy, greedy, int(max_base_moves), budgets, doc, order,
-                    search_insides, _start_time(path, doc))
+                    search_insides, _start_time(path, doc), map_objects)
 
 
 def _start_time(path: Path, doc: _Map) -> float | None:
@@ -278,12 +312,36 @@ def resolve(scenario: Scenario, kb: KnowledgeBase, fetch: Task | None = None) ->
     if duplicates:
         raise scenario.error(f"world object names must be unique: {', '.join(duplicates)}", doc, "world_objects")
     removed = _remove_instances(scenario, kb)
+    if scenario.map_objects:
+        world = with_map_objects(world, kb)
     if fetch is not None:
         try:
             scenario = replace(scenario, task=replace(fetch, object_class=kb.concept(fetch.object_class)))
         except UnknownTermError as error:
             raise InputError(f"object to fetch: {error}") from None
     return MissionSetup(scenario, kb, start, delivery, world, removed, _truth_places(scenario, semantic_map))
+
+
+def with_map_objects(world: tuple[WorldObject, ...], kb: KnowledgeBase) -> tuple[WorldObject, ...]:
+    """`world` and the map's known objects where the map last saw them (`located_at`), of the classes the
+    simulation models. A world object whose bottom lies within a known object's box stands where the map saw
+    that one (two objects cannot share the spot): the world object is the truth there, the known one is not
+    added (it was moved or replaced). Names the world already uses are the world's."""
+    from executive.drake.object_classes import CLASSES  # the simulation's classes (no Drake needed to list them)
+
+    added = []
+    names = {o.name for o in world}
+    for instance in kb.map.objects:
+        pose = kb.located_at(instance.name)
+        modelled = next((t for t in instance.types if t in CLASSES), None)
+        if pose is None or modelled is None or instance.name in names:
+            continue
+        bottom = pose.z - instance.size.height / 2
+        if any(point_in_box(o.position[0], o.position[1], pose, instance.size)
+               and abs(o.position[2] - bottom) < instance.size.height for o in world):
+            continue
+        added.append(WorldObject(instance.name, modelled, (pose.x, pose.y, bottom), pose.yaw, instance.logo))
+    return world + tuple(added)
 
 
 def _truth_places(scenario: Scenario, semantic_map: SemanticMap) -> tuple[str, ...]:

@@ -4,8 +4,10 @@
     GET  /api/world                      the scenario: building, floors, the robot's start, strategies
     GET  /api/objects?q=mug              the concept a word names (404 with near terms if none)
     GET  /api/locations?object=Cup&strategy=paper-eu   the possible locations, in the strategy's order
-    POST /api/missions {"object", "location": ID | null, "strategy"?}   201 with the mission; 409 while one runs
-    GET  /api/missions                   every mission of this runs directory
+    POST /api/missions {"object", "location": ID | null, "strategy"?, "start"?, "deliver"?, "queue"?}
+                                         201 with the mission; 409 while one runs, unless "queue": true
+    GET  /api/missions                   every mission of this runs directory (earlier servers' too), queued ones
+    POST /api/missions/{id}/cancel       stop it (its report says interrupted; state cancelled) or unqueue it
     GET  /api/missions/{id}              state (queued, running, succeeded, failed), progress, report, tree
     GET  /api/missions/{id}/events       text/event-stream: every event so far, then live, then "end"
     GET  /api/floors/{floor}.svg         the floor plan
@@ -21,7 +23,7 @@ import asyncio
 import contextlib
 import json
 import logging
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, AsyncIterator, Callable, TypeVar
@@ -38,7 +40,7 @@ from executive.mission.runner import RobotFactory
 from executive.web.appearance import ClassImages, InstanceImages
 from executive.web.floor_plan import floor_plan_svg
 from executive.web.locations import USER_ORDERS, Location, UnknownObjectTermError
-from executive.web.missions import Mission, MissionBusyError, MissionManager, WorldSource
+from executive.web.missions import Mission, MissionBusyError, MissionManager, MissionOverError, WorldSource
 from executive.web.world import World
 from knowledge.search_strategies import __doc__ as STRATEGIES_DOC
 from knowledge.semantic_map import UnknownTermError
@@ -47,7 +49,7 @@ log = logging.getLogger(__name__)
 
 STATIC = Path(__file__).resolve().parent / "static"
 KEEP_ALIVE = 15.0  # seconds between comments on an idle event stream (proxies close silent connections)
-MISSION_FIELDS = ("object", "location", "strategy")
+MISSION_FIELDS = ("object", "location", "strategy", "start", "deliver", "queue")
 T = TypeVar("T")
 
 
@@ -102,6 +104,7 @@ class Server:
             raise
         self._answers: dict[tuple[str, ...], Any] = {}
         self._answers_of: World | None = None  # the world `_answers` hold answers of
+        self._reloading: Future | None = None  # the reload after the latest mission, until it is done
         self.instance_images = InstanceImages()
         self.class_images = ClassImages(self.world.kb.map.hierarchy)
         self.missions = MissionManager(config.source, config.runs_dir, meshcat=config.meshcat,
@@ -124,6 +127,8 @@ class Server:
         """`work(world)`'s answer, computed once per world in the knowledge thread (a concept, a list): the
         robot's start is fixed and the world changes only by a reload, so a repeated question costs no thread
         hop (which, on a busy machine, is most of a request's time)."""
+        if self._reloading is not None and not self._reloading.done():  # a mission's knowledge on its way in
+            await asyncio.wrap_future(self._reloading)
         world = self.world
         if self._answers_of is not world:
             self._answers, self._answers_of = {}, world
@@ -133,7 +138,7 @@ class Server:
 
     def _mission_finished(self, mission: Mission) -> None:
         self.instance_images.add_run(mission.run_dir)
-        self.knowledge_thread.submit(self._reload)
+        self._reloading = self.knowledge_thread.submit(self._reload)
 
     def _reload(self) -> None:
         """What the mission learnt (the shared experience store) into the next lists; the old store closed."""
@@ -212,12 +217,32 @@ async def locations(request: Request) -> Response:
     assert term is not None
     order = _order(_query(request, "strategy", required=False), "strategy", server.default_order)
     concept = await _concept(server, term, "object", 404)
-    rows = await server.answer(("locations", concept, order), lambda world: world.locations(concept, order))
+    start = await _place(server, _query(request, "start", required=False), "start")
+    rows = await server.answer(("locations", concept, order, start or ""),
+                               lambda world: world.locations(concept, order, start))
     return JSONResponse([replace(row, image=server.image_url(row, concept)).to_json() for row in rows])
 
 
 async def list_missions(request: Request) -> Response:
     return JSONResponse([mission.to_json() for mission in _server(request).missions.missions()])
+
+
+async def _place(server: Server, name: str | None, field: str) -> str | None:
+    """A place of the map the user chose (to start or deliver at); 400 naming the field if it is none."""
+    if name is None:
+        return None
+    if not isinstance(name, str) or name not in await server.answer(("places",), lambda world: world.place_names()):
+        raise ApiError(400, f"'{field}' must be a place of the map (see /api/world's places), got {name!r}", field)
+    return name
+
+
+async def cancel_mission(request: Request) -> Response:
+    mission = _mission(request)
+    try:
+        _server(request).missions.cancel(mission.id)
+    except MissionOverError as over:
+        raise ApiError(409, str(over), "id") from None
+    return JSONResponse(mission.to_json(), status_code=202)
 
 
 async def create_mission(request: Request) -> Response:
@@ -240,17 +265,21 @@ async def create_mission(request: Request) -> Response:
     if strategy is not None and not isinstance(strategy, str):
         raise ApiError(400, "'strategy' must be a string", "strategy")
     order = _order(strategy, "strategy", server.default_order)
+    queue = body.get("queue", False)
+    if not isinstance(queue, bool):
+        raise ApiError(400, "'queue' must be true or false", "queue")
+    start, deliver = await _place(server, body.get("start"), "start"), await _place(server, body.get("deliver"), "deliver")
     concept = await _concept(server, term, "object", 400)
 
     def plan(world: World) -> dict[str, Any]:
-        if location is not None and location not in {row.id for row in world.locations(concept, order)}:
+        if location is not None and location not in {row.id for row in world.locations(concept, order, start)}:
             raise ApiError(400, f"'{location}' is not a possible location of {concept} "
                                 f"(see /api/locations?object={concept})", "location")
         return world.mission_tree(concept, location, order)
 
     tree = await server.knowledge(plan)
     try:
-        mission = server.missions.start(concept, location, order, tree)
+        mission = server.missions.start(concept, location, order, tree, start=start, deliver=deliver, queue=queue)
     except MissionBusyError as busy:
         raise ApiError(409, str(busy), None, running=busy.running.id) from None
     return JSONResponse(mission.to_json(), status_code=201, headers={"Location": f"/api/missions/{mission.id}"})
@@ -390,6 +419,7 @@ def create_app(config: ServeConfig) -> Starlette:
         Route("/api/missions", list_missions, methods=["GET"]),
         Route("/api/missions", create_mission, methods=["POST"]),
         Route("/api/missions/{id}", mission_detail),
+        Route("/api/missions/{id}/cancel", cancel_mission, methods=["POST"]),
         Route("/api/missions/{id}/events", mission_events),
         Route("/api/floors/{floor}.svg", floor_plan),
         Route("/images/instances/{name}.png", instance_image),

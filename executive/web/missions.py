@@ -13,9 +13,12 @@ runner claims (executive/run_directory.py). Missions of earlier servers on the s
 from __future__ import annotations
 
 import asyncio
+import collections
+import contextlib
 import json
 import logging
 import multiprocessing
+import os
 import re
 import signal
 import threading
@@ -29,14 +32,15 @@ from executive.contract.results import MissionReport, ReportVersionError
 from executive.contract.robot import Robot
 from executive.errors import InputError
 from executive.mission.runner import RobotFactory, drake_robot, run_mission
-from executive.mission.scenario import MissionSetup, Scenario, ScenarioError, load_scenario
+from executive.mission.scenario import MissionSetup, Scenario, ScenarioError, load_scenario, with_places
 from executive.stop_signals import StopRequested
 from trees.blackboard_keys import Task
 
 log = logging.getLogger(__name__)
 
-State = Literal["queued", "running", "succeeded", "failed"]
-FINISHED: tuple[State, ...] = ("succeeded", "failed")
+State = Literal["queued", "running", "succeeded", "failed", "cancelled"]
+FINISHED: tuple[State, ...] = ("succeeded", "failed", "cancelled")
+CANCEL_SIGNAL = signal.SIGINT  # what a user's cancel sends the mission: its report says "interrupted" (SIGINT)
 RUN_NAME = re.compile(r"^(\d{4,})-[a-z0-9-]+$")  # a mission's run folder: sequence number and object
 STOP_GRACE = 20.0  # seconds a stopped mission has to write its report before it is killed
 FORKSERVER_PRELOAD = ["executive.mission.runner", "executive.web.missions"]
@@ -45,7 +49,9 @@ FORKSERVER_PRELOAD = ["executive.mission.runner", "executive.web.missions"]
 @dataclass(frozen=True)
 class WorldSource:
     """The server's world: the scenario file, the files that override its own, the experience store its
-    missions share (so that what one mission saw informs the next one's ranking)."""
+    missions share (so that what one mission saw informs the next one's ranking). The map's known objects are
+    in the world where the map last saw them (the scenario's `map_objects`), so that every known object the
+    list offers is there to be found, unless the scenario moved or removed it."""
 
     scenario: Path
     map_path: Path | None = None
@@ -57,7 +63,7 @@ class WorldSource:
         scenario = load_scenario(self.scenario)
         return replace(scenario, map_path=self.map_path or scenario.map_path,
                        commonsense_path=self.commonsense_path or scenario.commonsense_path,
-                       experience_db=scenario.experience_db or self.experience)
+                       experience_db=scenario.experience_db or self.experience, map_objects=True)
 
 
 @dataclass(frozen=True)
@@ -71,6 +77,8 @@ class ChildRequest:
     first: str | None
     meshcat: bool
     robot_factory: RobotFactory | None  # None: the Drake robot; tests pass tests/fake_robot.py's (importable)
+    start: str | None = None  # the place the robot starts at instead of the scenario's
+    deliver: str | None = None  # the place it delivers at instead of the scenario's
 
 
 def meshcat_url(robot: Robot) -> str | None:
@@ -97,12 +105,16 @@ def run_child(request: ChildRequest, connection: Connection) -> None:
 
     end: dict[str, Any] = {"kind": "end"}
     try:
-        report = run_mission(request.source.load(), request.out_dir, meshcat=request.meshcat, order=request.order,
+        scenario = with_places(request.source.load(), request.start, request.deliver)
+        report = run_mission(scenario, request.out_dir, meshcat=request.meshcat, order=request.order,
                              first=request.first, fetch=Task(request.concept), robot_factory=robot_factory,
                              progress=False, listener=send)
         end["report"] = report.to_dict()
     except StopRequested as stop:
-        end["error"] = f"stopped: {stop}"
+        end["error"] = f"stopped: {stop.reason} ({signal.Signals(stop.signum).name})"
+        with contextlib.suppress(OSError, ValueError, ReportVersionError):  # the report the stop wrote
+            report_json = json.loads((request.out_dir / "report.json").read_text(encoding="utf-8"))
+            end["report"] = MissionReport.from_json(report_json).to_dict()
     except (InputError, ScenarioError) as error:
         end["error"] = str(error)
     except Exception as error:  # noqa: BLE001 - reported to the server, which stays up
@@ -114,6 +126,15 @@ def run_child(request: ChildRequest, connection: Connection) -> None:
         log.warning("the server is gone; the mission's outputs are in %s", request.out_dir)
     finally:
         connection.close()
+
+
+def ended_state(report: dict[str, Any] | None) -> State:
+    """How a mission with `report` ended: succeeded, failed, or cancelled (stopped by SIGINT, `CANCEL_SIGNAL`;
+    the server's own stop sends SIGTERM, a failure "terminated")."""
+    if report and report.get("success"):
+        return "succeeded"
+    failure = (report or {}).get("failure") or {}
+    return "cancelled" if failure.get("reason") == "interrupted" else "failed"
 
 
 def exit_text(code: int | None) -> str:
@@ -131,6 +152,8 @@ class Mission:
     location: str | None
     strategy: str
     run_dir: Path
+    start: str | None = None  # the place the robot starts at (None: the scenario's)
+    deliver: str | None = None  # the place it delivers at (None: the scenario's)
     state: State = "queued"
     created: float = field(default_factory=time.time)
     report: dict[str, Any] | None = None
@@ -140,6 +163,7 @@ class Mission:
     progress: dict[str, Any] | None = None  # the latest progress record
     records: list[dict[str, Any]] | None = field(default_factory=list)  # None: in the run folder's events.jsonl
     subscribers: set[asyncio.Queue] = field(default_factory=set)
+    cancel_requested: bool = False  # the user cancelled it: it ends "cancelled", whatever its report says
 
     @property
     def finished(self) -> bool:
@@ -147,7 +171,7 @@ class Mission:
 
     def to_json(self) -> dict[str, Any]:
         return {"id": self.id, "object": self.object, "location": self.location, "strategy": self.strategy,
-                "state": self.state, "created": self.created, "progress": self.progress, "report": self.report,
+                "start": self.start, "deliver": self.deliver, "state": self.state, "created": self.created, "progress": self.progress, "report": self.report,
                 "error": self.error, "meshcat": self.meshcat, "tree": self.tree,
                 "events": f"/api/missions/{self.id}/events", "files": f"/runs/{self.id}/"}
 
@@ -184,8 +208,12 @@ class Mission:
 
 class MissionBusyError(RuntimeError):
     def __init__(self, running: Mission):
-        super().__init__(f"mission {running.id} is {running.state}; one mission at a time")
+        super().__init__(f"mission {running.id} is {running.state}; one mission at a time (or ask to queue it)")
         self.running = running
+
+
+class MissionOverError(RuntimeError):
+    """A cancel for a mission that has already ended."""
 
 
 class MissionManager:
@@ -200,6 +228,8 @@ class MissionManager:
         self.source, self.runs_dir, self.meshcat = source, runs_dir, meshcat
         self.robot_factory, self.on_finished = robot_factory, on_finished
         self._missions: dict[str, Mission] = {}
+        self._queue: collections.deque[Mission] = collections.deque()
+        self._stopping = False  # the server is stopping: nothing queued starts
         self._processes: dict[str, multiprocessing.process.BaseProcess] = {}
         self._loop: asyncio.AbstractEventLoop | None = None
         self._context = multiprocessing.get_context("forkserver")
@@ -223,12 +253,13 @@ class MissionManager:
                               report.get("order", "") if report else "", run_dir, records=None)
             mission.created = run_dir.stat().st_mtime
             mission.report = report
-            mission.state = "succeeded" if report and report.get("success") else "failed"
+            mission.state = ended_state(report)
             mission.error = None if report else error
             self._missions[mission.id] = mission
 
     def _new_id(self, concept: str) -> str:
-        numbers = [int(m.group(1)) for p in self.runs_dir.iterdir() if (m := RUN_NAME.match(p.name))]
+        names = {p.name for p in self.runs_dir.iterdir()} | set(self._missions)
+        numbers = [int(m.group(1)) for name in names if (m := RUN_NAME.match(name))]
         return f"{max(numbers, default=0) + 1:04d}-{re.sub(r'[^a-z0-9]+', '-', concept.lower()).strip('-')}"
 
     # --- missions -------------------------------------------------------------------------------
@@ -243,22 +274,60 @@ class MissionManager:
         return sorted(self._missions.values(), key=lambda m: m.id)
 
     def active(self) -> Mission | None:
-        return next((m for m in self._missions.values() if not m.finished), None)
+        """The mission running (its process started, not yet finished), else the first one queued."""
+        return next((self._missions[i] for i in self._processes), None) or next(iter(self._queue), None)
 
-    def start(self, concept: str, location: str | None, order: str,
-              tree: dict[str, Any] | None = None) -> Mission:
-        """Start a mission for `concept` (searching `location` first, if given); MissionBusyError while one runs."""
+    def queued(self) -> list[Mission]:
+        """The missions waiting for the running one, in the order they will run."""
+        return list(self._queue)
+
+    def start(self, concept: str, location: str | None, order: str, tree: dict[str, Any] | None = None, *,
+              start: str | None = None, deliver: str | None = None, queue: bool = False) -> Mission:
+        """A mission for `concept` (searching `location` first, if given; from place `start`, delivering at place
+        `deliver`, if given), started now; while one runs, queued behind it with `queue`, else MissionBusyError."""
         if self._loop is None:
             raise RuntimeError("the mission manager has no event loop (attach it first)")
-        if (running := self.active()) is not None:
+        running = self.active()
+        if running is not None and not queue:
             raise MissionBusyError(running)
         mission_id = self._new_id(concept)
-        mission = Mission(mission_id, concept, location, order, self.runs_dir / mission_id, tree=tree)
+        mission = Mission(mission_id, concept, location, order, self.runs_dir / mission_id, start, deliver, tree=tree)
+        self._missions[mission_id] = mission
+        if running is not None:
+            self._queue.append(mission)
+            log.info("mission %s: %s queued behind %s", mission_id, concept, running.id)
+            return mission
+        self._launch(mission)
+        return mission
+
+    def cancel(self, mission_id: str) -> Mission:
+        """Stop a running mission (it writes its report, "interrupted", and ends "cancelled") or take a queued
+        one off the queue; MissionOverError for one that has ended."""
+        mission = self._missions[mission_id]
+        if mission.finished:
+            raise MissionOverError(f"mission {mission_id} has already ended ({mission.state})")
+        mission.cancel_requested = True
+        if mission in self._queue:
+            self._queue.remove(mission)
+            self._finish(mission, {"kind": "end", "error": "cancelled before it started"})
+            return mission
+        if mission.state == "running":  # else its first record sends the signal: the run's handlers are in place
+            self._send_cancel(mission)
+        return mission
+
+    def _send_cancel(self, mission: Mission) -> None:
+        process = self._processes.get(mission.id)
+        if process is not None and process.is_alive():
+            log.info("cancelling mission %s", mission.id)
+            os.kill(process.pid, CANCEL_SIGNAL)
+
+    def _launch(self, mission: Mission) -> None:
+        """The mission's child process and the thread that reads its records."""
+        mission_id, concept, location, order = mission.id, mission.object, mission.location, mission.strategy
         request = ChildRequest(self.source, concept, mission.run_dir, order, location, self.meshcat,
-                               self.robot_factory)
+                               self.robot_factory, mission.start, mission.deliver)
         receiver, sender = self._context.Pipe(duplex=False)
         process = self._context.Process(target=run_child, args=(request, sender), name=f"mission {mission_id}")
-        self._missions[mission_id] = mission
         process.start()
         sender.close()
         self._processes[mission_id] = process
@@ -266,7 +335,6 @@ class MissionManager:
                          daemon=True).start()
         log.info("mission %s: %s%s, %s order (pid %s)", mission_id, concept,
                  f" at {location} first" if location else "", order, process.pid)
-        return mission
 
     def _read(self, mission: Mission, process: multiprocessing.process.BaseProcess, receiver: Connection) -> None:
         """The reader thread: the child's records to the event loop; the end only once the child has exited."""
@@ -302,6 +370,8 @@ class MissionManager:
         if mission.state == "queued":
             mission.state = "running"
             self._publish(mission, {"kind": "state", "state": "running"})
+            if mission.cancel_requested:
+                self._send_cancel(mission)
         if record["kind"] == "progress":
             mission.progress = record
         elif record["kind"] == "meshcat":
@@ -315,7 +385,7 @@ class MissionManager:
 
     def _finish(self, mission: Mission, end: dict[str, Any]) -> None:
         mission.report, mission.error = end.get("report"), end.get("error")
-        mission.state = "succeeded" if mission.report and mission.report.get("success") else "failed"
+        mission.state = "cancelled" if mission.cancel_requested else ended_state(mission.report)
         self._processes.pop(mission.id, None)
         log.info("mission %s %s%s", mission.id, mission.state, f": {mission.error}" if mission.error else "")
         try:
@@ -327,13 +397,22 @@ class MissionManager:
         mission.records.append(record)
         for queue in mission.subscribers:
             queue.put_nowait(record)
+        if self._queue and self.active() is self._queue[0] and not self._stopping:
+            self._launch(self._queue.popleft())
 
-    def stop_all(self) -> None:
-        """SIGTERM to a running mission (it writes its report, "terminated"), then wait for it."""
+    def signal_stop(self) -> None:
+        """The server is stopping: SIGTERM to a running mission, at once (it stops between two ticks and writes
+        its report, "terminated"); nothing queued starts. Does not wait."""
+        self._stopping = True
         for mission_id, process in list(self._processes.items()):
             if process.is_alive():
                 log.info("stopping mission %s", mission_id)
                 process.terminate()
+
+    def stop_all(self) -> None:
+        """SIGTERM to a running mission (it writes its report, "terminated"), then wait for it; nothing queued
+        starts."""
+        self.signal_stop()
         for process in list(self._processes.values()):
             process.join(STOP_GRACE)
             if process.is_alive():
