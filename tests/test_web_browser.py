@@ -76,7 +76,7 @@ def test_ask_for_a_mug_pick_a_location_and_watch_the_mission_deliver_it(browser,
     kitchen.locator("button.fetch").click()
     page.wait_for_selector("#state.succeeded", timeout=MISSION_TIMEOUT)
     report = page.inner_text("#report")
-    assert "Delivered" in report and "cup-f2-kitchen: found" in report
+    assert "Delivered" in report and "found: cup-f2-kitchen" in report
     root = page.locator("#tree .node").first  # the tree's root, coloured by its status
     assert root.inner_text().startswith("Fetch Cup") and root.get_attribute("class") == "node SUCCESS"
     assert page.locator("#plan svg .place.found").count() == 1  # the floor plan marks where it was found

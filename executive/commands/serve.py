@@ -77,6 +77,7 @@ def run(args: argparse.Namespace) -> int:
     from executive.commands.run import meshcat_blocked
     from executive.web.app import ServeConfig, create_app
     from executive.web.missions import WorldSource
+    from executive.web.serving import StoppingServer
 
     for option, path in (("--scenario", args.scenario), ("--map", args.map), ("--commonsense", args.commonsense)):
         if path is not None and not path.is_file():
@@ -95,6 +96,8 @@ def run(args: argparse.Namespace) -> int:
     shown = f"[{host}]" if ":" in host else host
     print(f"objsearch: serving {source.scenario.name} on http://{shown}:{port}/ (runs in {runs}; "
           f"Meshcat {'on' if meshcat else 'off'}); Ctrl-C stops", flush=True)
-    server = uvicorn.Server(uvicorn.Config(app, log_level="info", timeout_graceful_shutdown=SHUTDOWN_GRACE))
+    server = StoppingServer(uvicorn.Config(app, log_level="info", timeout_graceful_shutdown=SHUTDOWN_GRACE),
+                            app.state.server.stopping)
     server.run(sockets=[sock])
     return 0
+

@@ -8,6 +8,7 @@ served by uvicorn with the page (static/), a JSON API and server-sent events of 
     appearance.py  images of an object's appearance: camera crops from earlier missions, rendered models
     render_model.py  the class model's picture, rendered by Drake's VTK in a child process
     floor_plan.py  a floor of the map as SVG
-    missions.py    one mission at a time in a child process; its events fanned out to the browsers
+    missions.py    one mission at a time in a child process (others queued); its events fanned out to the browsers
+    serving.py     uvicorn's server, stopping the running mission at SIGINT or SIGTERM itself
 Nothing here is imported by knowledge/ or trees/.
 """

@@ -12,6 +12,7 @@
     GET  /api/missions/{id}/events       text/event-stream: every event so far, then live, then "end"
     GET  /api/floors/{floor}.svg         the floor plan
     GET  /images/instances/{name}.png    the latest camera crop of a known instance
+    GET  /images/places/{name}.png       the latest camera view from a place
     GET  /images/classes/{name}.png      the rendered model of an object class
     GET  /runs/{id}/{file}               a mission's run folder (camera images, report.json, events.jsonl)
 A bad request gets a 4xx answer {"error": "...", "field": "..."} naming what was wrong. Nothing outside the
@@ -23,6 +24,7 @@ import asyncio
 import contextlib
 import json
 import logging
+import re
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -87,7 +89,15 @@ def strategy_descriptions() -> dict[str, str]:
             current.extend(words)
         else:
             current = None
-    return {name: " ".join(descriptions.get(name, [])) for name in USER_ORDERS}
+    return {name: in_words(" ".join(descriptions.get(name, []))) for name in USER_ORDERS}
+
+
+def in_words(text: str) -> str:
+    """A description for the page: the module's constants it names by their values, no references to code."""
+    import knowledge.search_strategies as strategies
+
+    text = re.sub(r"\s*\(see `[^`]*`\)", "", text)
+    return re.sub(r"\b[A-Z][A-Z_]+\b", lambda m: str(getattr(strategies, m.group(0), m.group(0))), text)
 
 
 class Server:
@@ -105,6 +115,7 @@ class Server:
         self._answers: dict[tuple[str, ...], Any] = {}
         self._answers_of: World | None = None  # the world `_answers` hold answers of
         self._reloading: Future | None = None  # the reload after the latest mission, until it is done
+        self.closing = False
         self.instance_images = InstanceImages()
         self.class_images = ClassImages(self.world.kb.map.hierarchy)
         self.missions = MissionManager(config.source, config.runs_dir, meshcat=config.meshcat,
@@ -136,9 +147,15 @@ class Server:
             self._answers[key] = await self.knowledge(work)
         return self._answers[key]
 
+    def stopping(self) -> None:
+        """The server is about to stop (a signal): the running mission stops now; nothing is reloaded after it."""
+        self.closing = True
+        self.missions.signal_stop()
+
     def _mission_finished(self, mission: Mission) -> None:
         self.instance_images.add_run(mission.run_dir)
-        self._reloading = self.knowledge_thread.submit(self._reload)
+        if not self.closing:  # a mission stopped with the server: the knowledge thread is going away
+            self._reloading = self.knowledge_thread.submit(self._reload)
 
     def _reload(self) -> None:
         """What the mission learnt (the shared experience store) into the next lists; the old store closed."""
@@ -151,13 +168,16 @@ class Server:
         old.close()
 
     def image_url(self, location: Location, concept: str) -> str | None:
-        version = self.instance_images.version(location.id) if location.kind == "instance" else None
+        """A known instance's latest crop, else a place's latest view, else the class's model."""
+        place = location.kind != "instance"
+        version = self.instance_images.version(location.id, place)
         if version is not None:
-            return f"/images/instances/{location.id}.png?v={version}"
+            return f"/images/{'places' if place else 'instances'}/{location.id}.png?v={version}"
         modelled = self.class_images.modelled_class(concept)
         return f"/images/classes/{modelled}.png?v={self.class_images.digest}" if modelled is not None else None
 
     def close(self) -> None:
+        self.closing = True
         self.missions.stop_all()
         self.class_images.close()
         self.knowledge_thread.submit(self.world.close)
@@ -352,8 +372,9 @@ async def floor_plan(request: Request) -> Response:
 
 
 async def instance_image(request: Request) -> Response:
-    name = request.path_params["name"]
-    png = _server(request).instance_images.png(name)
+    """A known instance's latest crop, or (under /images/places/) a place's latest camera view."""
+    name, place = request.path_params["name"], request.url.path.startswith("/images/places/")
+    png = _server(request).instance_images.png(name, place)
     if png is None:
         raise ApiError(404, f"no camera image of '{name}' yet", "name")
     return Response(png, media_type="image/png", headers={"Cache-Control": "max-age=3600"})
@@ -423,6 +444,7 @@ def create_app(config: ServeConfig) -> Starlette:
         Route("/api/missions/{id}/events", mission_events),
         Route("/api/floors/{floor}.svg", floor_plan),
         Route("/images/instances/{name}.png", instance_image),
+        Route("/images/places/{name}.png", instance_image),
         Route("/images/classes/{name}.png", class_image),
         Route("/runs/{id}/{path:path}", run_file),
         Mount("/static", StaticFiles(directory=STATIC), name="static"),

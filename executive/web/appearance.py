@@ -86,6 +86,18 @@ def sightings(run_dir: Path, events: Iterable[dict[str, Any]]) -> dict[str, Sigh
     return found
 
 
+def place_views(run_dir: Path, events: Iterable[dict[str, Any]]) -> dict[str, Sighting]:
+    """The last camera image a run took of each place it searched (the robot's view of what the place faces):
+    the picture of the place's row in the list, whole (no detection to cut out)."""
+    found: dict[str, Sighting] = {}
+    for event in events:
+        if event.get("kind") == "perception" and event.get("images") and event.get("candidate"):
+            image = run_dir / "camera" / Path(event["images"][-1]).name
+            found[event["candidate"]] = Sighting(image, image.with_name(f"{image.stem}_detections.png"), 0, 0,
+                                                 f"{run_dir.name}-{event.get('tick', 0)}")
+    return found
+
+
 def detection_boxes(raw: np.ndarray, annotated: np.ndarray) -> list[tuple[int, int, int, int]]:
     """The detection boxes drawn into `annotated` over `raw`, as (x0, y0, x1, y1), left to right."""
     drawn = np.all(annotated == BOX_COLOUR, axis=2) & np.any(raw != BOX_COLOUR, axis=2)
@@ -107,7 +119,7 @@ def crop_png(sighting: Sighting) -> bytes:
     picture = raw
     if annotated is not None and annotated.shape == raw.shape:
         boxes = detection_boxes(raw, annotated)
-        if len(boxes) == sighting.count or len(boxes) == 1:
+        if sighting.count and (len(boxes) == sighting.count or len(boxes) == 1):
             x0, y0, x1, y1 = boxes[sighting.index if len(boxes) == sighting.count else 0]
             mx, my = int(CROP_MARGIN * (x1 - x0)), int(CROP_MARGIN * (y1 - y0))
             height, width = raw.shape[:2]
@@ -122,10 +134,12 @@ def crop_png(sighting: Sighting) -> bytes:
 
 
 class InstanceImages:
-    """The latest sighting of each known instance over the server's missions, and their crops (cached)."""
+    """The latest sighting of each known instance over the server's missions, and their crops (cached); and the
+    latest view of each place searched (`place_views`), which stands for a place's row."""
 
     def __init__(self) -> None:
         self._sightings: dict[str, Sighting] = {}
+        self._places: dict[str, Sighting] = {}
         self._crops: dict[Sighting, bytes] = {}
 
     def add_run(self, run_dir: Path) -> None:
@@ -142,13 +156,17 @@ class InstanceImages:
             except json.JSONDecodeError:  # a run killed mid-line leaves a partial last line
                 log.debug("%s: skipping a partial line", path)
         self._sightings.update(sightings(run_dir, events))
+        self._places.update(place_views(run_dir, events))
 
-    def version(self, instance: str) -> str | None:
-        sighting = self._sightings.get(instance)
+    def _of(self, name: str, place: bool) -> Sighting | None:
+        return (self._places if place else self._sightings).get(name)
+
+    def version(self, name: str, place: bool = False) -> str | None:
+        sighting = self._of(name, place)
         return sighting.version if sighting is not None and sighting.image.is_file() else None
 
-    def png(self, instance: str) -> bytes | None:
-        sighting = self._sightings.get(instance)
+    def png(self, name: str, place: bool = False) -> bytes | None:
+        sighting = self._of(name, place)
         if sighting is None or not sighting.image.is_file():
             return None
         if sighting not in self._crops:

@@ -402,7 +402,9 @@ class MissionManager:
 
     def signal_stop(self) -> None:
         """The server is stopping: SIGTERM to a running mission, at once (it stops between two ticks and writes
-        its report, "terminated"); nothing queued starts. Does not wait."""
+        its report, "terminated"); nothing queued starts. Does not wait; once is enough."""
+        if self._stopping:
+            return
         self._stopping = True
         for mission_id, process in list(self._processes.items()):
             if process.is_alive():
