@@ -32,3 +32,78 @@ def test_a_picked_known_cup_is_fetched_by_the_simulated_robot_and_its_crop_joins
         assert crop.shape[:2] != (120, 160)  # a cut-out, not the whole 640 x 480 camera image scaled down
         model = cv2.imdecode(np.frombuffer(client.get("/images/classes/Cup.png").content, np.uint8), cv2.IMREAD_COLOR)
         assert model.shape[:2] == (240, 240) and ((model[:, :, 0] > 120) & (model[:, :, 2] < 80)).mean() > 0.1
+
+
+def test_the_cup_is_fetched_from_the_page_on_the_default_world(tmp_path):
+    """serve's default world (the sandwich mission's, with the map's known cups in it): "cup" on the page, the
+    first row fetched by the simulated PR2, delivered."""
+    from test_web_browser import CHROMIUM, CHROMIUM_FLAGS, TABLET
+
+    if not CHROMIUM.is_file():
+        pytest.skip(f"{CHROMIUM} is absent")
+    sync_api = pytest.importorskip("playwright.sync_api", reason="Playwright is not installed")
+    from test_web_interactive import FIGURES, Served
+
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    served = Served(runs, robot_factory=None)  # None: the Drake simulation
+    served.start()
+    try:
+        with sync_api.sync_playwright() as playwright:
+            browser = playwright.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_FLAGS)
+            page = browser.new_page(viewport=TABLET)
+            page.goto(served.url)
+            page.fill("#term", "cup")
+            page.click("#search button[type=submit]")
+            first = page.locator("#locations li.location").first
+            first.wait_for()
+            picked = first.get_attribute("data-id")
+            first.locator("button.fetch").click()
+            page.wait_for_selector("#state.succeeded, #state.failed", timeout=600_000)
+            report = page.inner_text("#report")
+            page.screenshot(path=str(FIGURES / "interactive_drake_cup.png"))
+            browser.close()
+    finally:
+        served.stop()
+    assert "Delivered" in report and f"found: {picked}" in report, report
+
+
+def test_a_served_mission_stops_with_the_server_without_a_traceback(tmp_path):
+    """SIGTERM to `serve` while the Drake mission runs: the mission stops at once with its report, the server exits
+    within its grace period, and nothing on stderr is a traceback."""
+    import json
+    import re
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    import httpx2 as httpx
+
+    root = Path(__file__).resolve().parents[1]
+    process = subprocess.Popen([sys.executable, "-m", "executive", "serve", "--port", "0", "--runs", str(tmp_path),
+                                "--no-meshcat"], cwd=root, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        url = re.search(r"http://[^/]+/", process.stdout.readline()).group(0)
+        with httpx.Client(base_url=url, timeout=60) as client:
+            mission = client.post("/api/missions", json={"object": "cup"}).json()
+            deadline = time.monotonic() + 300
+            while time.monotonic() < deadline:
+                progress = client.get(f"/api/missions/{mission['id']}").json()["progress"]
+                if progress and progress.get("tick", 0) > 3:
+                    break
+                time.sleep(0.3)
+        signalled = time.monotonic()
+        process.send_signal(signal.SIGTERM)
+        _, stderr = process.communicate(timeout=60)
+        took = time.monotonic() - signalled
+    finally:
+        if process.poll() is None:
+            process.kill()
+    from executive.commands.serve import SHUTDOWN_GRACE
+
+    assert "Traceback" not in stderr, stderr
+    assert took < SHUTDOWN_GRACE + 2, took
+    report = json.loads((tmp_path / mission["id"] / "report.json").read_text())
+    assert report["failure"]["reason"] == "terminated"

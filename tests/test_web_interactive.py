@@ -26,8 +26,8 @@ EMPTY_PLACE = "f3-lab-kitchen-table-north"  # where the robot starts: no cup on 
 class Served:
     """uvicorn serving the app in a thread of this process, on one port for the module (stop, start again)."""
 
-    def __init__(self, runs: Path):
-        self.runs = runs
+    def __init__(self, runs: Path, robot_factory=held_robot_factory):
+        self.runs, self.robot_factory = runs, robot_factory
         probe = socket.socket()
         probe.bind(("127.0.0.1", 0))
         self.port = probe.getsockname()[1]
@@ -41,7 +41,7 @@ class Served:
         sock = socket.socket()
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         sock.bind(("127.0.0.1", self.port))
-        app = web_app(self.runs, held_robot_factory, scenario=SCENARIOS / "sandwich_mission.yaml")
+        app = web_app(self.runs, self.robot_factory, scenario=SCENARIOS / "sandwich_mission.yaml")
         self.server = uvicorn.Server(uvicorn.Config(app, log_level="warning", timeout_graceful_shutdown=1))
         self.thread = threading.Thread(target=self.server.run, kwargs={"sockets": [sock]}, daemon=True)
         self.thread.start()

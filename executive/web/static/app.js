@@ -515,7 +515,8 @@ function decision(record) {
   const mission = page.mission;
   if (record.decision === "ranking" || record.decision === "picked location" || record.decision === "re-ranked") {
     for (const row of record.candidates) mission.candidates.add(row.place);
-    if (record.decision !== "re-ranked") note(record, `${record.leaf.split(" / ").pop()}: ${record.candidates.length} candidates`);
+    const count = record.candidates.length;
+    if (record.decision !== "re-ranked") note(record, `${record.leaf.split(" / ").pop()}: ${count} candidate${count === 1 ? "" : "s"}`);
   } else if (record.decision === "visit") {
     if (mission.visiting) mission.searched.add(mission.visiting);
     mission.visiting = record.candidate.place;
@@ -555,7 +556,7 @@ function finish(record) {
   $("cancel").hidden = true;
   $("bar-fill").style.width = "0";
   refreshHistory().catch(() => {});
-  if (page.concept && !record.replayed) listLocations(); // what the mission saw and missed, in the list
+  if (page.concept) listLocations(); // what the mission saw and missed, in the list
   const report = record.report;
   page.mission.report = report;
   const box = $("report");
@@ -569,7 +570,7 @@ function finish(record) {
   }
   const title = report.success ? "Delivered" : record.state === "cancelled" ? "Cancelled" : "Failed";
   $("action").textContent = report.success ? `delivered ${report.object}` : title.toLowerCase();
-  note(record, title.toLowerCase());
+  note({ sim_time: report.sim_time }, title.toLowerCase());
   const rows = [
     ["object", report.object || report.object_class], ["found in", report.found_in || "–"],
     ["rooms visited", report.rooms_visited.join(", ") || "none"],
