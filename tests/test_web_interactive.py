@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from test_web_browser import CHROMIUM_FLAGS, PHONE, browser  # noqa: F401 - the module's browser fixture
+from test_web_browser import PHONE, browser  # noqa: F401 - the browser fixture, shared
 from web_helpers import HOLD, SCENARIOS, held_robot_factory, web_app
 
 pytestmark = pytest.mark.browser

@@ -288,7 +288,8 @@ async def create_mission(request: Request) -> Response:
     queue = body.get("queue", False)
     if not isinstance(queue, bool):
         raise ApiError(400, "'queue' must be true or false", "queue")
-    start, deliver = await _place(server, body.get("start"), "start"), await _place(server, body.get("deliver"), "deliver")
+    start = await _place(server, body.get("start"), "start")
+    deliver = await _place(server, body.get("deliver"), "deliver")
     concept = await _concept(server, term, "object", 400)
 
     def plan(world: World) -> dict[str, Any]:

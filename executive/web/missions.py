@@ -1,4 +1,5 @@
-"""Missions of the web server: one at a time, each in a child process, its events fanned out to the browsers.
+"""Missions of the web server: one at a time (others queued behind it on request), each in a child process, its
+events fanned out to the browsers; a user's cancel stops it as Ctrl-C stops `run`.
 
 A mission runs `executive.mission.runner.run_mission` in a process of its own (forked from a forkserver that has the
 runner imported, so it starts in a fraction of a second with a main thread of its own): a crash, a signal or a
@@ -171,9 +172,9 @@ class Mission:
 
     def to_json(self) -> dict[str, Any]:
         return {"id": self.id, "object": self.object, "location": self.location, "strategy": self.strategy,
-                "start": self.start, "deliver": self.deliver, "state": self.state, "created": self.created, "progress": self.progress, "report": self.report,
-                "error": self.error, "meshcat": self.meshcat, "tree": self.tree,
-                "events": f"/api/missions/{self.id}/events", "files": f"/runs/{self.id}/"}
+                "start": self.start, "deliver": self.deliver, "state": self.state, "created": self.created,
+                "progress": self.progress, "report": self.report, "error": self.error, "meshcat": self.meshcat,
+                "tree": self.tree, "events": f"/api/missions/{self.id}/events", "files": f"/runs/{self.id}/"}
 
     def with_picture(self, record: dict[str, Any]) -> dict[str, Any]:
         """A perception record with `picture`: the URL of its camera image with the detections drawn in (the
@@ -217,7 +218,8 @@ class MissionOverError(RuntimeError):
 
 
 class MissionManager:
-    """Starts missions (one at a time), keeps their records, and streams them to subscribers.
+    """Starts missions (one at a time; queued ones in order as the running one ends), cancels them, keeps their
+    records, and streams them to subscribers.
 
     `on_finished(mission)` runs in the event loop's thread when a mission has ended (the server reloads the
     knowledge it shares with the mission and takes in its camera images)."""
@@ -276,10 +278,6 @@ class MissionManager:
     def active(self) -> Mission | None:
         """The mission running (its process started, not yet finished), else the first one queued."""
         return next((self._missions[i] for i in self._processes), None) or next(iter(self._queue), None)
-
-    def queued(self) -> list[Mission]:
-        """The missions waiting for the running one, in the order they will run."""
-        return list(self._queue)
 
     def start(self, concept: str, location: str | None, order: str, tree: dict[str, Any] | None = None, *,
               start: str | None = None, deliver: str | None = None, queue: bool = False) -> Mission:
