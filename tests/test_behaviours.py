@@ -242,13 +242,13 @@ def test_a_search_that_stopped_at_the_wanted_cup_marks_its_place_unsearched(worl
     assert len(events.of_kind("perception")) == 1 and read_board(keys.SEARCHED) == []
 
 
-def test_a_look_at_a_known_instance_marks_no_place_searched(world):
+def test_a_look_at_a_known_instance_marks_the_instance_searched_and_no_place(world):
     kb, robot, events, context = world
     robot.put("real-cup", "Cup", 1, on_top(kb, "desk-o1"), logo="orbit")
     candidate = candidate_at(kb, "desk-o1-south", instance="cup-o1")
     write_board(candidate=candidate, description=ORBIT, searched=[])
     assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
-    assert robot.calls[-1][1][0] == candidate.target and read_board(keys.SEARCHED) == []
+    assert robot.calls[-1][1][0] == candidate.target and read_board(keys.SEARCHED) == ["cup-o1"]
 
 
 def test_perceive_steps_up_for_a_closer_look_at_a_cup_whose_logo_it_cannot_read_from_afar(world):
