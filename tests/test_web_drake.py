@@ -42,7 +42,7 @@ def test_the_cup_is_fetched_from_the_page_on_the_default_world(tmp_path):
     if not CHROMIUM.is_file():
         pytest.skip(f"{CHROMIUM} is absent")
     sync_api = pytest.importorskip("playwright.sync_api", reason="Playwright is not installed")
-    from test_web_interactive import FIGURES, Served
+    from test_web_interactive import Served, shoot
 
     runs = tmp_path / "runs"
     runs.mkdir()
@@ -61,7 +61,7 @@ def test_the_cup_is_fetched_from_the_page_on_the_default_world(tmp_path):
             first.locator("button.fetch").click()
             page.wait_for_selector("#state.succeeded, #state.failed", timeout=600_000)
             report = page.inner_text("#report")
-            page.screenshot(path=str(FIGURES / "interactive_drake_cup.png"))
+            shoot(page, "drake_cup")
             browser.close()
     finally:
         served.stop()

@@ -1,11 +1,15 @@
 """The interactive mode as a user meets it, in a real browser (Debian's Chromium driven by Playwright) on serve's
 default world (the sandwich mission's, with the map's known cups in it), the fake robot in the missions' child
 processes; one server for the module, restarted once on the same runs directory and port. Desktop and phone
-sizes; each test saves the screenshot docs/interactive.md shows (docs/figures/interactive_*.png)."""
+sizes. Each test saves a screenshot, interactive_*.png, into $OBJSEARCH_SCREENSHOTS where that is set (the
+pictures of docs/interactive.md: OBJSEARCH_SCREENSHOTS=docs/figures), else into the system's temporary folder,
+so that a test run leaves the checkout as it was."""
 from __future__ import annotations
 
 import json
+import os
 import socket
+import tempfile
 import threading
 import time
 from pathlib import Path
@@ -18,7 +22,7 @@ from web_helpers import HOLD, SCENARIOS, held_robot_factory, web_app
 pytestmark = pytest.mark.browser
 
 DESKTOP = {"width": 1280, "height": 900}
-FIGURES = Path(__file__).resolve().parents[1] / "docs" / "figures"
+SCREENSHOTS = Path(os.environ.get("OBJSEARCH_SCREENSHOTS") or Path(tempfile.gettempdir()) / "objsearch-screenshots")
 MISSION_TIMEOUT = 90_000  # ms
 EMPTY_PLACE = "f3-lab-kitchen-table-north"  # where the robot starts: no cup on that table
 
@@ -105,8 +109,8 @@ def probability(page, location: str) -> float:
 
 
 def shoot(page, name: str) -> None:
-    FIGURES.mkdir(parents=True, exist_ok=True)
-    page.screenshot(path=str(FIGURES / f"interactive_{name}.png"), full_page=False)
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(SCREENSHOTS / f"interactive_{name}.png"), full_page=False)
 
 
 def no_sideways_scroll(page) -> bool:
