@@ -4,12 +4,15 @@
     GET  /api/world                      the scenario: building, floors, the robot's start, strategies
     GET  /api/objects?q=mug              the concept a word names (404 with near terms if none)
     GET  /api/locations?object=Cup&strategy=paper-eu   the possible locations, in the strategy's order
-    POST /api/missions {"object", "location": ID | null, "strategy"?}   201 with the mission; 409 while one runs
-    GET  /api/missions                   every mission of this runs directory
+    POST /api/missions {"object", "location": ID | null, "strategy"?, "start"?, "deliver"?, "queue"?}
+                                         201 with the mission; 409 while one runs, unless "queue": true
+    GET  /api/missions                   every mission of this runs directory (earlier servers' too), queued ones
+    POST /api/missions/{id}/cancel       stop it (its report says interrupted; state cancelled) or unqueue it
     GET  /api/missions/{id}              state (queued, running, succeeded, failed), progress, report, tree
     GET  /api/missions/{id}/events       text/event-stream: every event so far, then live, then "end"
     GET  /api/floors/{floor}.svg         the floor plan
     GET  /images/instances/{name}.png    the latest camera crop of a known instance
+    GET  /images/places/{name}.png       the latest camera view from a place
     GET  /images/classes/{name}.png      the rendered model of an object class
     GET  /runs/{id}/{file}               a mission's run folder (camera images, report.json, events.jsonl)
 A bad request gets a 4xx answer {"error": "...", "field": "..."} naming what was wrong. Nothing outside the
@@ -21,7 +24,8 @@ import asyncio
 import contextlib
 import json
 import logging
-from concurrent.futures import ThreadPoolExecutor
+import re
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, AsyncIterator, Callable, TypeVar
@@ -38,7 +42,7 @@ from executive.mission.runner import RobotFactory
 from executive.web.appearance import ClassImages, InstanceImages
 from executive.web.floor_plan import floor_plan_svg
 from executive.web.locations import USER_ORDERS, Location, UnknownObjectTermError
-from executive.web.missions import Mission, MissionBusyError, MissionManager, WorldSource
+from executive.web.missions import Mission, MissionBusyError, MissionManager, MissionOverError, WorldSource
 from executive.web.world import World
 from knowledge.package_data import shipped_path
 from knowledge.search_strategies import __doc__ as STRATEGIES_DOC
@@ -48,7 +52,7 @@ log = logging.getLogger(__name__)
 
 STATIC = shipped_path("executive.web", "static")
 KEEP_ALIVE = 15.0  # seconds between comments on an idle event stream (proxies close silent connections)
-MISSION_FIELDS = ("object", "location", "strategy")
+MISSION_FIELDS = ("object", "location", "strategy", "start", "deliver", "queue")
 T = TypeVar("T")
 
 
@@ -86,7 +90,15 @@ def strategy_descriptions() -> dict[str, str]:
             current.extend(words)
         else:
             current = None
-    return {name: " ".join(descriptions.get(name, [])) for name in USER_ORDERS}
+    return {name: in_words(" ".join(descriptions.get(name, []))) for name in USER_ORDERS}
+
+
+def in_words(text: str) -> str:
+    """A description for the page: the module's constants it names by their values, no references to code."""
+    import knowledge.search_strategies as strategies
+
+    text = re.sub(r"\s*\(see `[^`]*`\)", "", text)
+    return re.sub(r"\b[A-Z][A-Z_]+\b", lambda m: str(getattr(strategies, m.group(0), m.group(0))), text)
 
 
 class Server:
@@ -103,6 +115,8 @@ class Server:
             raise
         self._answers: dict[tuple[str, ...], Any] = {}
         self._answers_of: World | None = None  # the world `_answers` hold answers of
+        self._reloading: Future | None = None  # the reload after the latest mission, until it is done
+        self.closing = False
         self.instance_images = InstanceImages()
         self.class_images = ClassImages(self.world.kb.map.hierarchy)
         self.missions = MissionManager(config.source, config.runs_dir, meshcat=config.meshcat,
@@ -125,6 +139,8 @@ class Server:
         """`work(world)`'s answer, computed once per world in the knowledge thread (a concept, a list): the
         robot's start is fixed and the world changes only by a reload, so a repeated question costs no thread
         hop (which, on a busy machine, is most of a request's time)."""
+        if self._reloading is not None and not self._reloading.done():  # a mission's knowledge on its way in
+            await asyncio.wrap_future(self._reloading)
         world = self.world
         if self._answers_of is not world:
             self._answers, self._answers_of = {}, world
@@ -132,9 +148,15 @@ class Server:
             self._answers[key] = await self.knowledge(work)
         return self._answers[key]
 
+    def stopping(self) -> None:
+        """The server is about to stop (a signal): the running mission stops now; nothing is reloaded after it."""
+        self.closing = True
+        self.missions.signal_stop()
+
     def _mission_finished(self, mission: Mission) -> None:
         self.instance_images.add_run(mission.run_dir)
-        self.knowledge_thread.submit(self._reload)
+        if not self.closing:  # a mission stopped with the server: the knowledge thread is going away
+            self._reloading = self.knowledge_thread.submit(self._reload)
 
     def _reload(self) -> None:
         """What the mission learnt (the shared experience store) into the next lists; the old store closed."""
@@ -147,13 +169,16 @@ class Server:
         old.close()
 
     def image_url(self, location: Location, concept: str) -> str | None:
-        version = self.instance_images.version(location.id) if location.kind == "instance" else None
+        """A known instance's latest crop, else a place's latest view, else the class's model."""
+        place = location.kind != "instance"
+        version = self.instance_images.version(location.id, place)
         if version is not None:
-            return f"/images/instances/{location.id}.png?v={version}"
+            return f"/images/{'places' if place else 'instances'}/{location.id}.png?v={version}"
         modelled = self.class_images.modelled_class(concept)
         return f"/images/classes/{modelled}.png?v={self.class_images.digest}" if modelled is not None else None
 
     def close(self) -> None:
+        self.closing = True
         self.missions.stop_all()
         self.class_images.close()
         self.knowledge_thread.submit(self.world.close)
@@ -213,12 +238,32 @@ async def locations(request: Request) -> Response:
     assert term is not None
     order = _order(_query(request, "strategy", required=False), "strategy", server.default_order)
     concept = await _concept(server, term, "object", 404)
-    rows = await server.answer(("locations", concept, order), lambda world: world.locations(concept, order))
+    start = await _place(server, _query(request, "start", required=False), "start")
+    rows = await server.answer(("locations", concept, order, start or ""),
+                               lambda world: world.locations(concept, order, start))
     return JSONResponse([replace(row, image=server.image_url(row, concept)).to_json() for row in rows])
 
 
 async def list_missions(request: Request) -> Response:
     return JSONResponse([mission.to_json() for mission in _server(request).missions.missions()])
+
+
+async def _place(server: Server, name: str | None, field: str) -> str | None:
+    """A place of the map the user chose (to start or deliver at); 400 naming the field if it is none."""
+    if name is None:
+        return None
+    if not isinstance(name, str) or name not in await server.answer(("places",), lambda world: world.place_names()):
+        raise ApiError(400, f"'{field}' must be a place of the map (see /api/world's places), got {name!r}", field)
+    return name
+
+
+async def cancel_mission(request: Request) -> Response:
+    mission = _mission(request)
+    try:
+        _server(request).missions.cancel(mission.id)
+    except MissionOverError as over:
+        raise ApiError(409, str(over), "id") from None
+    return JSONResponse(mission.to_json(), status_code=202)
 
 
 async def create_mission(request: Request) -> Response:
@@ -241,17 +286,22 @@ async def create_mission(request: Request) -> Response:
     if strategy is not None and not isinstance(strategy, str):
         raise ApiError(400, "'strategy' must be a string", "strategy")
     order = _order(strategy, "strategy", server.default_order)
+    queue = body.get("queue", False)
+    if not isinstance(queue, bool):
+        raise ApiError(400, "'queue' must be true or false", "queue")
+    start = await _place(server, body.get("start"), "start")
+    deliver = await _place(server, body.get("deliver"), "deliver")
     concept = await _concept(server, term, "object", 400)
 
     def plan(world: World) -> dict[str, Any]:
-        if location is not None and location not in {row.id for row in world.locations(concept, order)}:
+        if location is not None and location not in {row.id for row in world.locations(concept, order, start)}:
             raise ApiError(400, f"'{location}' is not a possible location of {concept} "
                                 f"(see /api/locations?object={concept})", "location")
         return world.mission_tree(concept, location, order)
 
     tree = await server.knowledge(plan)
     try:
-        mission = server.missions.start(concept, location, order, tree)
+        mission = server.missions.start(concept, location, order, tree, start=start, deliver=deliver, queue=queue)
     except MissionBusyError as busy:
         raise ApiError(409, str(busy), None, running=busy.running.id) from None
     return JSONResponse(mission.to_json(), status_code=201, headers={"Location": f"/api/missions/{mission.id}"})
@@ -324,8 +374,9 @@ async def floor_plan(request: Request) -> Response:
 
 
 async def instance_image(request: Request) -> Response:
-    name = request.path_params["name"]
-    png = _server(request).instance_images.png(name)
+    """A known instance's latest crop, or (under /images/places/) a place's latest camera view."""
+    name, place = request.path_params["name"], request.url.path.startswith("/images/places/")
+    png = _server(request).instance_images.png(name, place)
     if png is None:
         raise ApiError(404, f"no camera image of '{name}' yet", "name")
     return Response(png, media_type="image/png", headers={"Cache-Control": "max-age=3600"})
@@ -391,9 +442,11 @@ def create_app(config: ServeConfig) -> Starlette:
         Route("/api/missions", list_missions, methods=["GET"]),
         Route("/api/missions", create_mission, methods=["POST"]),
         Route("/api/missions/{id}", mission_detail),
+        Route("/api/missions/{id}/cancel", cancel_mission, methods=["POST"]),
         Route("/api/missions/{id}/events", mission_events),
         Route("/api/floors/{floor}.svg", floor_plan),
         Route("/images/instances/{name}.png", instance_image),
+        Route("/images/places/{name}.png", instance_image),
         Route("/images/classes/{name}.png", class_image),
         Route("/runs/{id}/{path:path}", run_file),
         Mount("/static", StaticFiles(directory=STATIC), name="static"),
