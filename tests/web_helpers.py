@@ -7,6 +7,7 @@ from pathlib import Path
 
 from executive.mission.scenario import MissionSetup
 from executive.web.app import ServeConfig, create_app
+from executive.web.auth import AccessPolicy
 from executive.web.missions import WorldSource
 from fake_robot import FakeRobot, fake_robot_factory
 
@@ -16,9 +17,10 @@ RELEASE = "release"  # a file in the runs directory that lets a gated robot go o
 GATE_TIMEOUT = 60.0
 
 
-def web_app(runs: Path, robot_factory=fake_robot_factory, scenario: Path = CUP_MISSION):
+def web_app(runs: Path, robot_factory=fake_robot_factory, scenario: Path = CUP_MISSION,
+            access: AccessPolicy = AccessPolicy()):
     source = WorldSource(scenario, experience=runs / "experience.sqlite")
-    return create_app(ServeConfig(source, runs, robot_factory=robot_factory))
+    return create_app(ServeConfig(source, runs, robot_factory=robot_factory, access=access))
 
 
 def gated_robot_factory(setup: MissionSetup, out_dir: Path, meshcat: bool) -> FakeRobot:

@@ -12,9 +12,13 @@ import argparse
 import logging
 import socket
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from executive.cli import SUBCOMMANDS
 from executive.errors import InputError
+
+if TYPE_CHECKING:
+    from executive.web.auth import AccessPolicy
 
 log = logging.getLogger(__name__)
 
@@ -35,6 +39,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="where the missions' run folders go (default: runs/serve)")
     parser.add_argument("--host", default="127.0.0.1", help="address to listen on (default: 127.0.0.1, this "
                                                             "machine only; 0.0.0.0 for a tablet on the network)")
+    parser.add_argument("--token", metavar="TOKEN",
+                        help="the token clients must show (header, or ?token= in the first address, then a cookie); "
+                             "required beyond loopback: made at start and printed once where not given")
     parser.add_argument("--port", type=int, default=8000, help="port (default 8000; 0: any free port)")
     parser.add_argument("--no-meshcat", dest="meshcat", action="store_false",
                         help="no 3-D Meshcat panel (it is on where DRAKE_ALLOW_NETWORK allows Meshcat)")
@@ -54,6 +61,7 @@ def listening_socket(host: str, port: int) -> socket.socket:
     sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
     try:
         sock.bind(address)
+        sock.listen(socket.SOMAXCONN)  # clients of the printed address wait in the backlog until uvicorn runs
     except OSError as error:
         sock.close()
         raise InputError(f"--host {host} --port {port}: cannot listen there ({error.strerror})") from None
@@ -70,6 +78,15 @@ def runs_directory(path: Path) -> Path:
     return path
 
 
+def access_policy(token: str | None, host: str) -> AccessPolicy:
+    """`--token` if given; else none on loopback and a new one beyond it (web/auth.py)."""
+    from executive.web.auth import AccessPolicy, is_loopback, new_token
+
+    if token is None and not is_loopback(host):
+        token = new_token()
+    return AccessPolicy(token)
+
+
 def run(args: argparse.Namespace) -> int:
     import uvicorn
 
@@ -81,19 +98,23 @@ def run(args: argparse.Namespace) -> int:
     for option, path in (("--scenario", args.scenario), ("--map", args.map), ("--commonsense", args.commonsense)):
         if path is not None and not path.is_file():
             raise InputError(f"{option} {path}: no such file")
+    if args.token is not None and not args.token.strip():
+        raise InputError("--token: must not be empty")
     sock = listening_socket(args.host, args.port)
     runs = runs_directory(args.runs)
     meshcat = args.meshcat and meshcat_blocked() is None
     source = WorldSource(args.scenario.resolve(), args.map.resolve() if args.map else None,
                          args.commonsense.resolve() if args.commonsense else None, (runs / EXPERIENCE_FILE).resolve())
+    access = access_policy(args.token, sock.getsockname()[0])
     try:
-        app = create_app(ServeConfig(source, runs.resolve(), meshcat=meshcat))
+        app = create_app(ServeConfig(source, runs.resolve(), meshcat=meshcat, access=access))
     except INPUT_ERRORS as error:
         sock.close()
         raise InputError(str(error)) from None
     host, port = sock.getsockname()[:2]
     shown = f"[{host}]" if ":" in host else host
-    print(f"objsearch: serving {source.scenario.name} on http://{shown}:{port}/ (runs in {runs}; "
+    address = f"http://{shown}:{port}/" + (f"?token={access.token}" if access.token else "")
+    print(f"objsearch: serving {source.scenario.name} on {address} (runs in {runs}; "
           f"Meshcat {'on' if meshcat else 'off'}); Ctrl-C stops", flush=True)
     server = uvicorn.Server(uvicorn.Config(app, log_level="info", timeout_graceful_shutdown=SHUTDOWN_GRACE))
     server.run(sockets=[sock])

@@ -13,7 +13,8 @@
     GET  /images/classes/{name}.png      the rendered model of an object class
     GET  /runs/{id}/{file}               a mission's run folder (camera images, report.json, events.jsonl)
 A bad request gets a 4xx answer {"error": "...", "field": "..."} naming what was wrong. Nothing outside the
-static assets and the missions' run folders is ever served.
+static assets and the missions' run folders is ever served. Beyond loopback every route needs the server's
+token, and no page of another origin may change state (executive/web/auth.py).
 """
 from __future__ import annotations
 
@@ -28,6 +29,7 @@ from typing import Any, AsyncIterator, Callable, TypeVar
 
 from starlette.applications import Starlette
 from starlette.exceptions import HTTPException
+from starlette.middleware import Middleware
 from starlette.requests import Request
 from starlette.responses import FileResponse, JSONResponse, Response, StreamingResponse
 from starlette.routing import Mount, Route
@@ -36,6 +38,7 @@ from starlette.staticfiles import StaticFiles
 from executive.errors import InputError
 from executive.mission.runner import RobotFactory
 from executive.web.appearance import ClassImages, InstanceImages
+from executive.web.auth import AccessControl, AccessPolicy
 from executive.web.floor_plan import floor_plan_svg
 from executive.web.locations import USER_ORDERS, Location, UnknownObjectTermError
 from executive.web.missions import Mission, MissionBusyError, MissionManager, WorldSource
@@ -57,6 +60,7 @@ class ServeConfig:
     runs_dir: Path
     meshcat: bool = False  # Meshcat for each mission (the 3-D panel); only where DRAKE_ALLOW_NETWORK allows it
     robot_factory: RobotFactory | None = None  # None: the Drake simulation; tests pass the fake robot's
+    access: AccessPolicy = AccessPolicy()  # open (loopback); a token for any other address (web/auth.py)
 
 
 class ApiError(Exception):
@@ -397,7 +401,7 @@ def create_app(config: ServeConfig) -> Starlette:
         Route("/runs/{id}/{path:path}", run_file),
         Mount("/static", StaticFiles(directory=STATIC), name="static"),
     ]
-    app = Starlette(routes=routes, lifespan=lifespan,
+    app = Starlette(routes=routes, lifespan=lifespan, middleware=[Middleware(AccessControl, policy=config.access)],
                     exception_handlers={ApiError: _api_error, HTTPException: _http_error})
     app.state.server = server
     return app
