@@ -30,12 +30,16 @@ SUBCOMMANDS: dict[str, str] = {
     "serve": "the interactive mode as a web app: ask for an object, pick a location, watch the robot fetch it",
 }
 LONG_QUOTED = re.compile(r"'([^']{81,})'")  # a quoted name this long is shortened in error messages
+LONG_NUMBER = re.compile(r"\d{81,}")  # and so is a number of this many digits (YAML reads any, as an int)
 SHOWN_CHARACTERS = 60
 _NEGATIVE_NUMBERS = re.compile(r"-\d*\.?\d+(e[-+]?\d+)?(,[-+]?\d*\.?\d+(e[-+]?\d+)?)*", re.IGNORECASE)
 
 
 def shorten_names(message: str) -> str:
-    """Quoted names over 80 characters (a pasted file, a runaway argument) cut to their start and length."""
+    """Quoted names over 80 characters (a pasted file, a runaway argument) and numbers over 80 digits cut to
+    their start and length; a message of several lines (a parser's, with its context) joined into one."""
+    message = " ".join(line.strip() for line in message.splitlines() if line.strip())
+    message = LONG_NUMBER.sub(lambda m: f"{m.group(0)[:SHOWN_CHARACTERS]}... ({len(m.group(0))} digits)", message)
     return LONG_QUOTED.sub(lambda m: f"'{m.group(1)[:SHOWN_CHARACTERS]}...' ({len(m.group(1))} characters)", message)
 
 

@@ -21,7 +21,7 @@ from typing import Any, Callable, Iterable
 import numpy as np
 
 from knowledge.insides import container_insides
-from knowledge.input_text import LineMap, NotUtf8Error, YamlSyntaxError, load_yaml, read_utf8
+from knowledge.input_text import LineMap, NotUtf8Error, YamlSyntaxError, finite_number, load_yaml, read_utf8
 from knowledge.map_errors import MapError
 from knowledge.model import (
     Elevator,
@@ -130,7 +130,7 @@ class _Reader:
         try:
             return convert(value)
         except (TypeError, ValueError) as error:
-            raise self.fail(node, f"{what}: bad '{key}' {value!r} ({error})") from None
+            raise self.fail_at(node, key, f"{what}: bad '{key}' {value!r} ({error})") from None
 
     def items(self, node: LineMap, key: str, what: str) -> list[Any]:
         value = node.get(key) or []
@@ -165,9 +165,9 @@ def _finite(value: Any) -> float:
     """A finite number (NaN or infinity in a pose would reach the physics engine)."""
     if isinstance(value, bool):
         raise ValueError("expected a number")
-    number = float(value)
-    if not math.isfinite(number):
-        raise ValueError("must be finite")
+    number = finite_number(float(value) if isinstance(value, str) else value)
+    if number is None:
+        raise ValueError("must be a finite number")
     return number
 
 

@@ -8,6 +8,7 @@ traceback, and a key written twice is refused instead of the last one silently w
 """
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 from typing import Any
@@ -35,6 +36,18 @@ def decode_utf8(data: bytes) -> str:
 def read_utf8(path: Path) -> str:
     """The file's text; OSError as from open(), NotUtf8Error for bytes that are not UTF-8."""
     return decode_utf8(Path(path).read_bytes())
+
+
+def finite_number(value: Any) -> float | None:
+    """`value` as a finite float, or None: not a number (a boolean is none), NaN, infinite, or an integer too
+    large for a float (YAML reads 1e999 as infinity but 1000...0 as an int that float() cannot hold)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    try:
+        number = float(value)
+    except OverflowError:
+        return None
+    return number if math.isfinite(number) else None
 
 
 def duplicate_key(node: yaml.MappingNode) -> tuple[str, int, yaml.Mark] | None:
@@ -135,5 +148,9 @@ def load_yaml(text: str) -> Any:
         mark = error.problem_mark or error.context_mark
         raise YamlSyntaxError(f"not valid YAML ({error.problem or error.context})",
                               mark.line + 1 if mark else None) from None
+    except yaml.reader.ReaderError as error:  # a character YAML forbids (a control character): its line
+        line = text.count("\n", 0, error.position) + 1
+        code = error.character if isinstance(error.character, int) else ord(error.character)
+        raise YamlSyntaxError(f"not valid YAML (character #x{code:04x} on line {line}: {error.reason})", line) from None
     except yaml.YAMLError as error:
         raise YamlSyntaxError(f"not valid YAML ({error})", None) from None

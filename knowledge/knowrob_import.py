@@ -37,9 +37,12 @@ import io
 import logging
 import math
 import re
+import sys
 import xml.parsers.expat
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any, Iterator
 
 from owlready2 import OwlReadyError
 from owlready2.base import owl_imports
@@ -78,6 +81,26 @@ class Import:
         """Whether the store already holds it: KnowRob's knowrob.owl wherever a map says it lies (a ROS
         `package://`, a `file://` path, its IRI in either release)."""
         return self.iri.rstrip("#/").rsplit("/", 1)[-1] in HELD_ONTOLOGIES
+
+
+_POSITION = re.compile(r"line \d+, column \d+")
+
+
+@contextmanager
+def _parser_errors_kept(kept: list[BaseException]) -> Iterator[None]:
+    """owlready2's RDF/XML parser prints its error's traceback through sys.excepthook before it raises its own
+    error: for the stretch of a load, what it would print is kept (and logged at debug level) instead."""
+    printing = sys.excepthook
+
+    def keep(kind: type[BaseException], error: BaseException, trace: Any) -> None:
+        kept.append(error)
+        log.debug("the OWL parser met %s", error, exc_info=(kind, error, trace))
+
+    sys.excepthook = keep
+    try:
+        yield
+    finally:
+        sys.excepthook = printing
 
 
 def _scan(path: Path, data: bytes) -> list[Import]:
@@ -127,12 +150,20 @@ def load_knowrob_store(path: Path | str, notes: ImportNotes | None = None) -> Ow
         if not imported.held:
             notes.warn(f"owl:imports {imported.iri} is no ontology the store holds (only knowrob.owl is); nothing "
                        "is fetched, the map's terms from it are read as the map uses them", line=imported.line)
+    parser_errors: list[BaseException] = []
     try:
-        store.map_onto = store.world.get_ontology(f"file://{path.resolve()}").load(
-            fileobj=io.BytesIO(data), reload=True)
+        with _parser_errors_kept(parser_errors):
+            store.map_onto = store.world.get_ontology(f"file://{path.resolve()}").load(
+                fileobj=io.BytesIO(data), reload=True)
     except (OwlReadyError, SyntaxError, ValueError) as error:
         message = str(error).strip().splitlines()[-1] if str(error).strip() else type(error).__name__
         match = _LINE.search(message) or _LINE.search(str(error))
+        if parser_errors:  # owlready2's parser reports its own error as a tuple; what it met is its cause
+            cause = parser_errors[-1]
+            while cause.__cause__ is not None:
+                cause = cause.__cause__
+            where = _POSITION.search(message)
+            message = f"{cause}" + (f" (at {where.group(0)})" if where else "")
         raise MapError(path, f"malformed OWL/RDF: {message}", int(match.group(1)) if match else None) from None
     # the export imports the ontology it holds, and nothing it does not (owlready2 may not have seen an import:
     # eng2's ontology is `jsk_map.owl#` while its base is `jsk_map.owl`)

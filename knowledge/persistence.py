@@ -42,6 +42,8 @@ from typing import Literal, Sequence
 
 import numpy as np
 
+from knowledge.input_text import finite_number
+
 log = logging.getLogger(__name__)
 
 DAY = 86400.0  # seconds
@@ -65,7 +67,7 @@ def moment(value: object) -> float:
                                  f"such as 2026-01-05T09:00:00Z") from None
     if isinstance(value, datetime.datetime):
         return (value if value.tzinfo else value.replace(tzinfo=datetime.timezone.utc)).timestamp()
-    if isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value):
+    if finite_number(value) is not None:
         return float(value)
     raise ValueError(f"{value!r} is no time: give seconds since the epoch or an ISO 8601 date and time "
                      f"such as 2026-01-05T09:00:00Z")

@@ -13,6 +13,7 @@ import executive.mission.runner
 from executive.cli import main
 from executive.run_directory import LOCK, RunDirectory
 from knowledge.maps import default_building_path
+from knowrob_maps import owl_map, thing
 
 BUILDING = default_building_path().read_text(encoding="utf-8")
 
@@ -63,6 +64,13 @@ class Files:
         return ["run", scenario, "--out", self.out, "--no-progress", *options]
 
 
+BAD_LITERAL_MAP = owl_map(thing("cupboard", "&knowrob;Cupboard", ("wide", 0.5, 0.8)))  # type: ignore[arg-type]
+
+
+def _line_holding(text: str, word: str) -> int:
+    return next(number for number, line in enumerate(text.splitlines(), 1) if word in line)
+
+
 Case = Callable[[Files], tuple[list[str], str]]  # the arguments and the text the one error line must hold
 
 CASES: dict[str, Case] = {
@@ -77,6 +85,11 @@ CASES: dict[str, Case] = {
         START_PLACE, "start: {floor: 2, x: .nan, y: 3}\n"))), f"{p}:2: 'x' must be a finite number"),
     "run: infinity in a position": lambda f: (f.run(p := f.scenario(SCENARIO.replace(
         "on: f2-kitchen-table", "position: [1, .inf, 3]"))), f"{p}:4: 'position' must be a list of 3 finite numbers"),
+    "run: an integer beyond any float in the start pose": lambda f: (f.run(p := f.scenario(SCENARIO.replace(
+        START_PLACE, "start: {floor: 2, x: 1%s, y: 3}\n" % ("0" * 400)))), f"{p}:2: 'x' must be a finite number"),
+    "run: a control character in the scenario": lambda f: (f.run(p := f.scenario(SCENARIO.replace("Cup}", "Cup\x00}"))),
+                                                           f"{p}:1: not valid YAML (character #x0000 on line 1: "
+                                                           "control characters are not allowed)"),
     "run: start outside the building": lambda f: (f.run(p := f.scenario(SCENARIO.replace(
         START_PLACE, "start: {floor: 2, x: 500, y: 500}\n"))), f"{p}:2: start (500, 500) on floor 2 is in no room"),
     "run: start inside furniture": lambda f: (f.run(p := f.scenario(SCENARIO.replace(
@@ -163,6 +176,9 @@ CASES: dict[str, Case] = {
         [*RANK, "--map", m := f.building("    elevation: 0.0\n", "    elevation: 0.0\n    footprint: {at: [15, 8], size: [10, 10]}\n")],
         f"{m}:{building_line('      - name: f1-corridor') + 1}: room f1-corridor lies (partly) outside the footprint "
         "of level f1"),
+    "rank: a building number beyond any float": lambda f: (
+        [*RANK, "--map", m := f.building("storey_height: 3.0", "storey_height: 1" + "0" * 400)],
+        f"{m}:{building_line('storey_height: 3.0')}: building: bad 'storey_height' 1000000000"),  # its own line
     "rank: two elevator shafts at one spot": lambda f: (
         [*RANK, "--map", m := f.building(ELEVATOR_A + "\n", ELEVATOR_A + "\n"
                                          "  - {shaft: B, at: [15.5, 10.5], size: [2.0, 2.0], door: south}\n")],
@@ -211,6 +227,9 @@ CASES: dict[str, Case] = {
     "map: key given twice": lambda f: (["map", "--map", m := f.building("name: Kestrel Hall\n",
                                                                         "name: Kestrel Hall\nname: Other Hall\n")],
                                        f"{m}:{NAME_LINE + 1}: not valid YAML (duplicate key 'name' (first on line {NAME_LINE})"),
+    "map: an OWL literal its datatype cannot hold": lambda f: (
+        ["map", "--map", m := f.write("m.owl", BAD_LITERAL_MAP)],
+        f"{m}:{_line_holding(BAD_LITERAL_MAP, 'wide')}: malformed OWL/RDF: could not convert string to float: 'wide'"),
     # the command line itself
     "unknown subcommand": lambda f: (["fly"], "argument SUBCOMMAND: invalid choice: 'fly'"),
     "no subcommand": lambda f: ([], "the following arguments are required: SUBCOMMAND"),

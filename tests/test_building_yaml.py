@@ -130,7 +130,7 @@ def test_a_minimal_building_loads(tmp_path):
     assert semantic_map.places[0].pose.y == pytest.approx(8.0 - 0.35 - PLACE_STANDOFF)
 
 
-@pytest.mark.parametrize("old, new, line, words", [  # lines: where the offending entry starts
+@pytest.mark.parametrize("old, new, line, words", [  # lines: where the offending entry starts (a bad value: its key's)
     ("types: [OfficeRoom]", "types: [Ofice]", 10, "room office: unknown OWL class 'Ofice'"),
     ("types: [OfficeRoom]", "types: [Desk]", 10, "class 'Desk' is not a RoomInAConstruction"),
     ("types: [Desk]", "types: [DrinkingMug]", 16, "furniture desk: class 'DrinkingMug' is not furniture"),
@@ -140,7 +140,7 @@ def test_a_minimal_building_loads(tmp_path):
                        "        places:", 17, "furniture bin blocks door office-door"),
     ("{in_front_of: desk, side: south}", "{in_front_of: desk, side: north}", 18, "walls of office are closer"),
     ("door: {side: south}", "door: {side: north}", 14, "door office-door opens onto no room"),
-    ("size: [5.0, 6.0]", "size: [5.0, six]", 10, "room office: bad 'size'"),
+    ("size: [5.0, 6.0]", "size: [5.0, six]", 13, "room office: bad 'size'"),
     ("      - name: office\n", "      - name: hall\n", 10, "name 'hall' is already used (line 6)"),
     ("    floor_number: 1", "    floor_number: 1\n    colour: red", 3, "unknown key(s) colour"),
     ("        at: [2.5, 6.0]", "        at: [2.5, 6.0\n", 14, "not valid YAML"),  # where libyaml notices

@@ -57,7 +57,8 @@ from executive.contract.world_spec import WorldObject
 from knowledge.building_geometry import level_geometry, room_rect
 from knowledge.commonsense import CommonsenseFormatError
 from knowledge.experience import ExperienceStoreError
-from knowledge.input_text import LineList, LineMap, NotUtf8Error, YamlSyntaxError, load_yaml, read_utf8
+from knowledge.input_text import (LineList, LineMap, NotUtf8Error, YamlSyntaxError, finite_number, load_yaml,
+                                   read_utf8)
 from knowledge.map_errors import MapError
 from knowledge.model import Furniture, ObjectInstance, Place, Pose, Room, Shelf, Size
 from knowledge.occupancy_grid import OccupancyGrid
@@ -320,7 +321,7 @@ def _optional_str(path: Path, node: LineMap, key: str) -> str | None:
 def _number(path: Path, node: LineMap, key: str, default: float, integer: bool = False) -> float:
     value = node.get(key, default)
     kinds = (int,) if integer else (int, float)
-    if isinstance(value, bool) or not isinstance(value, kinds) or not math.isfinite(value) or value < 0:
+    if not isinstance(value, kinds) or finite_number(value) is None or value < 0:
         what = "a non-negative integer" if integer else "a non-negative number"
         raise ScenarioError(path, node.lines.get(key, node.line), f"'{key}' must be {what}")
     return value
@@ -329,7 +330,7 @@ def _number(path: Path, node: LineMap, key: str, default: float, integer: bool =
 def _floats(scenario: Scenario, node: LineMap, key: str, count: int) -> tuple[float, ...]:
     value = node.get(key)
     if not isinstance(value, list) or len(value) != count or \
-            not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value):
+            not all(finite_number(v) is not None for v in value):
         raise scenario.error(f"'{key}' must be a list of {count} finite numbers", node, key)
     return tuple(float(v) for v in value)
 
@@ -366,9 +367,10 @@ def _pose_or_place(scenario: Scenario, semantic_map: SemanticMap, node: Any, par
 
 def _signed(scenario: Scenario, node: LineMap, key: str) -> float:
     value = node.get(key)
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    number = finite_number(value)
+    if number is None:
         raise scenario.error(f"'{key}' must be a finite number", node, key)
-    return float(value)
+    return number
 
 
 class FreeFloor:
