@@ -33,11 +33,13 @@ STRATEGIES = ("paper-eu", "nearest", "most-probable", "optimal")
 DEFAULT_OBJECTS = "Cup,Sandwich,Bowl-Eating,Kettle,LaptopComputer,Pen,BookCopy,Stapler"
 
 
-def start_server(runs: Path) -> tuple[subprocess.Popen, str, float]:
-    """`serve` on a free port; its address from the line it prints, and how long it took to print it."""
+def start_server(runs: Path, *options: str, log: Path | None = None) -> tuple[subprocess.Popen, str, float]:
+    """`serve` on a free port (with more `options`, its log into `log`); its address from the line it prints, and
+    how long it took."""
     started = time.perf_counter()
     process = subprocess.Popen([sys.executable, "-m", "executive", "serve", "--port", "0", "--runs", str(runs),
-                                "--no-meshcat"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+                                "--no-meshcat", *options], cwd=ROOT, stdout=subprocess.PIPE,
+                               stderr=log.open("w") if log else subprocess.DEVNULL, text=True)
     assert process.stdout is not None
     line = process.stdout.readline()
     match = re.search(r"http://[^/]+/", line)
