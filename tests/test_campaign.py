@@ -6,6 +6,7 @@ import json
 import os
 import shutil
 import signal
+import socket
 import sqlite3
 import subprocess
 import sys
@@ -97,6 +98,49 @@ def test_a_sweep_killed_half_way_resumes_to_the_same_results(tmp_path, monkeypat
     assert not (killed / unfinished[0] / "left-by-the-killed-run").exists()
     assert (killed / unfinished[0] / "report.json").is_file()
     assert len(resumed["backends"]) == 2 and resumed["samples"] == 6
+
+
+def unfinished_rows(out: Path) -> list[tuple]:
+    with closing(sqlite3.connect(f"{(out / STORE).as_uri()}?mode=ro", uri=True)) as connection:
+        return connection.execute("SELECT key, session, reason FROM unfinished ORDER BY key").fetchall()
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["Ctrl-C", "SIGTERM"])
+def test_a_stopped_sweep_records_its_running_missions_unfinished_and_resume_runs_them(tmp_path, monkeypatch, signum):
+    """Ctrl-C or SIGTERM mid-sweep (2 workers): the project's clean stop (one 'stopped:' line, 130 / 143), the
+    missions that were running end with their reports and are recorded unfinished; --resume runs them (and the
+    rest) and the results equal an uninterrupted sweep's."""
+    stopped = tmp_path / "stopped"
+    process = subprocess.Popen([sys.executable, "-c", SLOW_FAKE_SWEEP, *SWEEP, "--workers", "2", "--out",
+                                str(stopped)], cwd=PROJECT_ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                               text=True)
+    deadline = time.monotonic() + 240
+    while len(store_rows(stopped)) < 2:
+        assert process.poll() is None, process.stderr.read()
+        assert time.monotonic() < deadline, "the sweep did not get going"
+        time.sleep(0.05)
+    process.send_signal(signum)
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == 128 + signum, stderr
+    assert stderr.strip().splitlines()[-1].startswith(f"stopped: {'interrupted' if signum == signal.SIGINT else 'terminated'}")
+    assert "Traceback" not in stderr
+    done = {key for key, _, _ in store_rows(stopped)}
+    unfinished = unfinished_rows(stopped)
+    assert unfinished and all(reason in ("interrupted", "terminated") and session == 1
+                              for _, session, reason in unfinished)
+    for key, _, _ in unfinished:
+        assert key not in done
+        assert (stopped / key / "report.json").is_file()  # each ended with its report (or had just finished)
+
+    monkeypatch.setattr(executive.mission.runner, "drake_robot", fake_robot_factory)
+    assert main([*SWEEP, "--workers", "2", "--out", str(stopped), "--resume"]) == 0
+    whole = tmp_path / "whole"
+    assert main([*SWEEP, "--workers", "1", "--out", str(whole)]) == 0
+    assert comparable(json.loads((stopped / "sweep.json").read_text())) == \
+        comparable(json.loads((whole / "sweep.json").read_text()))
+    rows = store_rows(stopped)
+    assert [key for key, _, _ in rows] == [f"sample-{k:04d}" for k in range(6)]
+    assert {session for key, session, _ in rows if key in {k for k, _, _ in unfinished}} == {2}
 
 
 @pytest.fixture(scope="module")
@@ -242,12 +286,76 @@ def test_ray_tasks_return_their_run_directory_and_retry_a_dying_worker_once(tmp_
         cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
 
 
+@pytest.mark.parametrize("listening", [False, True], ids=["closed port", "a port that is not a Ray head's"])
+@pytest.mark.parametrize("command", [["sweep", "--object", "Cup", "--samples", "2"],
+                                     ["eval", "--object", "Cup", "--robot-floor", "3", "--robot-xy", "3.75,3.5",
+                                      "--trials", "2", "--sim", "1"]], ids=["sweep", "eval"])
+def test_an_unreachable_ray_address_is_one_line_within_15_s(tmp_path, capsys, listening, command):
+    """Ray's own connect waits minutes, then ends the process with its log line; this is bad input at once."""
+    pytest.importorskip("ray")
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        if listening:
+            sock.listen(1)  # accepts connections, never answers: not Ray's GCS
+        address = f"127.0.0.1:{sock.getsockname()[1]}"
+        out = "--out" if command[0] == "sweep" else "--sim-out"
+        started = time.monotonic()
+        assert main([*command, "--ray", address, out, str(tmp_path / "c")]) == 2
+        took = time.monotonic() - started
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"error: --ray {address}: "), lines
+    assert ("no Ray cluster answers" if listening else "Connection refused") in lines[0]
+    assert took < 15 and not (tmp_path / "c").exists()
+
+
 def test_the_backend_follows_the_options():
     assert isinstance(backend_for(None, None), LocalProcesses) and backend_for(None, None).workers == 1
     assert backend_for(3, "auto").cpus == 3 and backend_for(None, "10.0.0.5:6379").address == "10.0.0.5:6379"
 
 
 # --- the must-show: real missions on Ray --------------------------------------------------------
+
+@pytest.mark.drake
+@pytest.mark.ray
+@pytest.mark.parametrize("signum, whom", [(signal.SIGTERM, "the driver"), (signal.SIGINT, "its process group")],
+                         ids=["SIGTERM", "Ctrl-C"])
+def test_a_stopped_ray_sweep_stops_cleanly_and_resume_reruns_its_missions(tmp_path, monkeypatch, signum, whom):
+    """A `--ray auto` sweep stopped while its missions run on Ray: the project's clean stop (one 'stopped:' line,
+    130 / 143, in seconds, not Ray's 'cannot connect to GCS' minute), the missions recorded unfinished; a resume
+    (here on local processes, with the tests' robot: where missions run is not compared) reruns them."""
+    pytest.importorskip("ray")
+    out, scratch = tmp_path / "ray", tmp_path / "scratch"
+    scratch.mkdir()
+    sweep = [*SWEEP[:4], "2", *SWEEP[5:], "--max-sim-time", "30"]
+    process = subprocess.Popen([sys.executable, "-m", "executive", *sweep, "--ray", "auto", "--workers", "2",
+                                "--out", str(out)], cwd=PROJECT_ROOT, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, text=True, start_new_session=True,
+                               env={**os.environ, "TMPDIR": str(scratch), "RAY_USAGE_STATS_ENABLED": "0"})
+    deadline = time.monotonic() + 300
+    while not list(scratch.glob("objsearch-campaign-*/sample-*/events.jsonl")):  # a mission under way on Ray
+        assert process.poll() is None, process.stderr.read()
+        assert time.monotonic() < deadline, "no mission started on Ray"
+        time.sleep(0.2)
+    signalled = time.monotonic()
+    if whom == "the driver":
+        process.send_signal(signum)
+    else:
+        os.killpg(process.pid, signum)  # what Ctrl-C in a terminal does: the whole foreground group
+    _, stderr = process.communicate(timeout=120)
+    stop_seconds = time.monotonic() - signalled
+    assert process.returncode == 128 + signum, stderr[-2000:]
+    last = stderr.strip().splitlines()[-1]
+    assert last.startswith(f"stopped: {'interrupted' if signum == signal.SIGINT else 'terminated'}"), stderr[-2000:]
+    assert "GCS" not in stderr and stop_seconds < 60, (stop_seconds, stderr[-2000:])
+    unfinished = {key for key, _, _ in unfinished_rows(out)}
+    assert unfinished and not unfinished & {key for key, _, _ in store_rows(out)}
+
+    monkeypatch.setattr(executive.mission.runner, "drake_robot", fake_robot_factory)
+    assert main([*sweep, "--workers", "2", "--out", str(out), "--resume"]) == 0
+    rows = store_rows(out)
+    assert [key for key, _, _ in rows] == ["sample-0000", "sample-0001"]
+    assert {session for key, session, _ in rows if key in unfinished} == {2}
+
 
 @pytest.mark.drake
 @pytest.mark.ray

@@ -38,7 +38,9 @@ import multiprocessing.connection
 import os
 import shutil
 import signal
+import socket
 import sqlite3
+import subprocess
 import sys
 import tarfile
 import tempfile
@@ -53,6 +55,7 @@ from typing import Any, Callable, Iterator, Mapping, Protocol, Sequence
 
 from executive.errors import InputError
 from executive.run_directory import RunDirectory, write_atomic
+from executive.stop_signals import StopRequested, stop_signals
 
 log = logging.getLogger(__name__)
 
@@ -63,6 +66,8 @@ STORE_FORMAT = "objsearch-campaign"
 STORE_VERSION = 1
 STOP_GRACE = 60.0  # s a stopped local mission has to write its report before it is killed
 RETRIES = 1  # a mission whose worker died runs once more before it is recorded as a crash
+CONNECT_TIMEOUT = 10.0  # s until an unreachable `--ray ADDRESS` is bad input (the program's start on top)
+RAY_DEFAULT_PORT = 6379  # a Ray head's GCS port where an address gives none
 RELOCATED_SUFFIXES = (".json", ".jsonl", ".txt", ".log", ".yaml")  # text files that may name a Ray scratch path
 
 Figures = dict[str, Any]  # what a mission measured, JSON; "outcome" names its class
@@ -125,6 +130,13 @@ class WorkerResult:
 
 
 @dataclass(frozen=True)
+class Started:
+    """A mission handed to a worker (a local process started, a Ray task submitted)."""
+
+    job: Job
+
+
+@dataclass(frozen=True)
 class Finished:
     """A mission's end as a backend reports it: a worker's result, or `died` (after every retry)."""
 
@@ -145,8 +157,17 @@ def _canonical(value: Any) -> str:
 
 # --- the store --------------------------------------------------------------------------------
 
+_UNFINISHED = """CREATE TABLE IF NOT EXISTS unfinished (
+            key TEXT NOT NULL,
+            session INTEGER NOT NULL REFERENCES sessions (id),
+            reason TEXT NOT NULL,
+            stopped REAL NOT NULL,
+            PRIMARY KEY (key, session))"""  # added to version 1 (an older store gets it when it is resumed)
+
+
 class CampaignStore:
-    """The SQLite store in the campaign directory; every finished mission one committed transaction."""
+    """The SQLite store in the campaign directory; every finished mission one committed transaction, and the
+    missions a stopped session left running (`unfinished`: the next session runs them again)."""
 
     _SCHEMA = (
         "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)",
@@ -160,6 +181,7 @@ class CampaignStore:
             attempts INTEGER NOT NULL,
             session INTEGER NOT NULL REFERENCES sessions (id),
             finished REAL NOT NULL)""",
+        _UNFINISHED,
         """CREATE TABLE sessions (
             id INTEGER PRIMARY KEY AUTOINCREMENT,
             backend TEXT NOT NULL,
@@ -205,6 +227,7 @@ class CampaignStore:
             connection.close()
             raise CampaignStoreError(f"{path}: a '{meta.get('kind')}' campaign, not '{kind}'")
         cls._configure(connection)
+        connection.execute(_UNFINISHED)
         return cls(path, connection, json.loads(meta["options"]))
 
     @classmethod
@@ -256,6 +279,21 @@ class CampaignStore:
                 (record.key, task.digest, _canonical(record.inputs), record.outcome, json.dumps(record.figures),
                  record.run_dir, record.attempts, self.session, now))
             self._connection.execute("UPDATE sessions SET updated = ? WHERE id = ?", (now, self.session))
+
+    def record_unfinished(self, keys: Sequence[str], reason: str) -> None:
+        """The missions that were running when the session stopped, and why it stopped, in one transaction."""
+        assert self.session is not None, "begin_session first"
+        now = time.time()
+        with self._transaction(self._connection):
+            self._connection.executemany("INSERT INTO unfinished VALUES (?, ?, ?, ?)",
+                                         [(key, self.session, reason, now) for key in keys])
+            self._connection.execute("UPDATE sessions SET updated = ? WHERE id = ?", (now, self.session))
+
+    def unfinished(self) -> dict[str, str]:
+        """Each mission a stopped session left running and that no later session finished: key -> reason."""
+        rows = self._connection.execute("SELECT key, reason FROM unfinished WHERE key NOT IN (SELECT key FROM "
+                                        "missions) ORDER BY session, key")
+        return dict(rows.fetchall())
 
     def end_session(self) -> None:
         if self.session is not None:
@@ -339,8 +377,9 @@ class Backend(Protocol):
 
     def close(self) -> None: ...
 
-    def run(self, jobs: Sequence[Job]) -> Iterator[Finished]:
-        """Run every job (its files laid out under the job's root, which is DIR), yield each as it finishes."""
+    def run(self, jobs: Sequence[Job]) -> Iterator[Started | Finished]:
+        """Run every job (its files laid out under the job's root, which is DIR), yield each as it is handed to
+        a worker and as it finishes."""
 
 
 def _die_with_parent(parent: int) -> None:
@@ -354,8 +393,12 @@ def _die_with_parent(parent: int) -> None:
 
 def _local_child(job: Job, writer: multiprocessing.connection.Connection, parent: int) -> None:
     _die_with_parent(parent)
-    writer.send(execute(job))
-    writer.close()
+    try:
+        writer.send(execute(job))
+    except StopRequested as stop:  # the driver stopped the mission; its report is written, and nothing is sent
+        sys.exit(stop.exit_code)  # quietly (multiprocessing would print a StopRequested's traceback)
+    finally:
+        writer.close()
 
 
 class LocalProcesses:
@@ -374,7 +417,7 @@ class LocalProcesses:
     def close(self) -> None:
         pass
 
-    def run(self, jobs: Sequence[Job]) -> Iterator[Finished]:
+    def run(self, jobs: Sequence[Job]) -> Iterator[Started | Finished]:
         context = multiprocessing.get_context("fork")
         pending = deque((job, 1) for job in jobs)
         running: dict[Any, tuple[multiprocessing.Process, Job, int, float]] = {}
@@ -385,9 +428,11 @@ class LocalProcesses:
                     reader, writer = context.Pipe(duplex=False)
                     process = context.Process(target=_local_child, args=(job, writer, os.getpid()),
                                               name=job.task.key)
-                    process.start()
+                    with stop_signals() as signals, signals.held():  # not in fork's own hooks; the child is known
+                        process.start()
+                        running[reader] = (process, job, attempt, time.monotonic())
                     writer.close()  # the child's end: EOF here once the child is gone
-                    running[reader] = (process, job, attempt, time.monotonic())
+                    yield Started(job)
                 for reader in multiprocessing.connection.wait(list(running)):
                     process, job, attempt, started = running.pop(reader)
                     try:
@@ -446,6 +491,46 @@ def unpack(job: Job, packed: bytes, scratch: str) -> None:
                 path.write_text(text.replace(scratch, str(job.root)), encoding="utf-8", errors="surrogateescape")
 
 
+def _host_and_port(address: str) -> tuple[str, int]:
+    """A Ray address's host and port: "10.0.0.5:6379", "[::1]:6379", "ray://head:10001" or a bare host."""
+    rest = address.removeprefix("ray://")
+    host, colon, port = rest.rpartition(":")
+    if not colon or "]" in port:
+        host, port = rest, str(RAY_DEFAULT_PORT)
+    host = host.strip("[]")
+    if not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise InputError(f"--ray {address}: not an address (HOST:PORT, e.g. 10.0.0.5:6379, or auto)")
+    return host, int(port)
+
+
+GCS_PROBE = "import sys\nfrom ray._raylet import GcsClient\nGcsClient(address=sys.argv[1])\n"
+
+
+def check_reachable(address: str) -> None:
+    """InputError (one line) unless a Ray cluster answers at `address` within CONNECT_TIMEOUT: ray.init itself
+    waits minutes for a head that does not answer and then ends the process with a log line of its own. A TCP
+    connect first (a wrong host or port fails here at once), then Ray's handshake with the head's GCS in a child
+    process that is killed when its time is up (a port that is not a Ray head's)."""
+    host, port = _host_and_port(address)
+    started = time.monotonic()
+    try:
+        socket.create_connection((host, port), timeout=CONNECT_TIMEOUT / 3).close()
+    except OSError as error:
+        reason = error.strerror or str(error) or type(error).__name__
+        raise InputError(f"--ray {address}: cannot connect ({reason})") from None
+    if address.startswith("ray://"):
+        return  # the Ray Client server speaks its own protocol; ray.init reports what it says
+    left = max(CONNECT_TIMEOUT - (time.monotonic() - started), 1.0)
+    try:
+        probe = subprocess.run([sys.executable, "-c", GCS_PROBE, f"{host}:{port}"], stdin=subprocess.DEVNULL,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=left)
+    except subprocess.TimeoutExpired:
+        raise InputError(f"--ray {address}: no Ray cluster answers there within {CONNECT_TIMEOUT:.0f} s "
+                         f"(is it the head's GCS port, `ray start --head --port`?)") from None
+    if probe.returncode != 0:
+        raise InputError(f"--ray {address}: no Ray cluster answers there (the handshake failed)")
+
+
 class RayCluster:
     """One Ray task per mission (one CPU each) on a local instance (`address` "auto", with `cpus` CPUs or all
     of them) or a running cluster (`ray start --head`'s address). Ray is imported only here."""
@@ -487,13 +572,15 @@ class RayCluster:
             ray.shutdown()
             self._started = False
 
-    def run(self, jobs: Sequence[Job]) -> Iterator[Finished]:
+    def run(self, jobs: Sequence[Job]) -> Iterator[Started | Finished]:
         import ray
         from ray.exceptions import RayTaskError
 
         remote = ray.remote(num_cpus=1, max_retries=RETRIES)(_ray_mission)
         submitted = {remote.remote(job.task): (job, time.monotonic()) for job in jobs}
         try:
+            for job, _ in submitted.values():
+                yield Started(job)
             while submitted:
                 done, _ = ray.wait(list(submitted), num_returns=1)
                 for ref in done:
@@ -609,13 +696,25 @@ class Campaign:
                 log.info("%s: %d of %d missions are done; running the other %d on %s", self.path, len(done),
                          len(self.tasks), len(jobs), backend.describe())
             self.store.begin_session(backend.describe())
-            with closing(backend.run(jobs)) as finishing, ProgressBar(len(self.tasks), len(done)) as bar:
-                for finished in finishing:
-                    record = self._record_of(finished, crash)
-                    self.store.record(finished.job.task, record)
-                    self._write_record(record)
-                    done[record.key] = record
-                    bar.add(record.outcome)
+            running: dict[str, Job] = {}
+            try:
+                with closing(backend.run(jobs)) as events, ProgressBar(len(self.tasks), len(done)) as bar:
+                    for event in events:
+                        if isinstance(event, Started):
+                            running[event.job.task.key] = event.job
+                            continue
+                        record = self._record_of(event, crash)
+                        with stop_signals() as signals, signals.held():  # recorded and no longer running, at once
+                            self.store.record(event.job.task, record)
+                            running.pop(record.key, None)
+                            done[record.key] = record
+                        self._write_record(record)
+                        bar.add(record.outcome)
+            except StopRequested as stop:  # the backend has stopped its workers (each mission wrote its report)
+                self.store.record_unfinished(sorted(running), stop.reason)
+                log.warning("%s: stopped (%s); %d mission(s) left unfinished, run again by --resume: %s", self.path,
+                            stop.reason, len(running), ", ".join(sorted(running)) or "none")
+                raise
             self.store.end_session()
         finally:
             backend.close()

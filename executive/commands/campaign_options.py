@@ -18,6 +18,14 @@ def add_campaign_arguments(parser: argparse.ArgumentParser, directory_option: st
                              f"kept, the others run (again) from scratch; the options must be those it was begun with")
 
 
+def check_ray_address(address: str | None) -> None:
+    """First of all (before the knowledge loads): a cluster that does not answer is bad input within seconds."""
+    if address is not None and address != "auto":
+        from executive.batch.campaign import check_reachable
+
+        check_reachable(address)
+
+
 def compared_options(args: argparse.Namespace, renamed: dict[str, str], ignored: Collection[str]) -> dict[str, Any]:
     """The command's options a resumed campaign must share with the one it continues (option -> value as given):
     all but where the missions run and the `ignored` ones; `renamed` maps a dest to its option (lam: --lambda)."""

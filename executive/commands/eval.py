@@ -23,7 +23,7 @@ import numpy as np
 from tqdm import tqdm
 
 from executive.cli import SUBCOMMANDS
-from executive.commands.campaign_options import add_campaign_arguments, compared_options
+from executive.commands.campaign_options import add_campaign_arguments, check_ray_address, compared_options
 from executive.commands.knowledge_options import INPUT_ERRORS, add_knowledge_arguments, finite_float, load_knowledge
 from executive.errors import InputError
 from knowledge.evaluation import (EXPERIENCE_HALF_WEIGHT, LEARNING_STRATEGIES, LEARNING_STRATEGY_NAMES,
@@ -192,6 +192,8 @@ def check_learning_options(args: argparse.Namespace) -> None:
 
 def run(args: argparse.Namespace) -> int:
     check_learning_options(args)
+    if args.sim is not None:
+        check_ray_address(args.ray)  # before the knowledge loads
     evaluator = build_evaluator(args, learning=args.learn is not None)
     if args.learn is not None:
         points = run_learning(args, evaluator)

@@ -16,7 +16,7 @@ import math
 from pathlib import Path
 
 from executive.cli import SUBCOMMANDS
-from executive.commands.campaign_options import add_campaign_arguments
+from executive.commands.campaign_options import add_campaign_arguments, check_ray_address
 from executive.commands.knowledge_options import INPUT_ERRORS
 from executive.errors import InputError
 from executive.batch.sweep import SweepSettings, run_sweep
@@ -63,6 +63,7 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
         raise InputError(f"--max-sim-time must be a positive number of seconds, got {args.max_sim_time:g}")
     if args.out.exists() and not args.out.is_dir():
         raise InputError(f"--out {args.out}: exists and is not a directory")
+    check_ray_address(args.ray)
     try:
         kb = KnowledgeBase.load(args.map, args.commonsense)
         concept = kb.concept(args.object)
