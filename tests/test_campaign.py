@@ -143,6 +143,19 @@ def test_a_stopped_sweep_records_its_running_missions_unfinished_and_resume_runs
     assert {session for key, session, _ in rows if key in {k for k, _, _ in unfinished}} == {2}
 
 
+def test_run_directories_are_stored_resolved_whichever_way_out_was_typed(tmp_path, monkeypatch):
+    monkeypatch.setattr(executive.mission.runner, "drake_robot", fake_robot_factory)
+    monkeypatch.chdir(tmp_path)
+    sweep = ["sweep", "--object", "Cup", "--samples", "2", "--seed", "1", "--order", "oracle"]
+    assert main([*sweep, "--out", "relative/sweep"]) == 0
+    assert main([*sweep, "--out", str(tmp_path / "relative" / "sweep"), "--resume"]) == 0
+    out = tmp_path / "relative" / "sweep"
+    with closing(sqlite3.connect(f"{(out / STORE).as_uri()}?mode=ro", uri=True)) as connection:
+        stored = [row[0] for row in connection.execute("SELECT run_dir FROM missions ORDER BY key")]
+    assert stored == [str(out / "sample-0000"), str(out / "sample-0001")]
+    assert [r["run_dir"] for r in json.loads((out / "sweep.json").read_text())["results"]] == stored
+
+
 @pytest.fixture(scope="module")
 def finished_fake_sweep(tmp_path_factory):
     out = tmp_path_factory.mktemp("finished") / "sweep"

@@ -687,7 +687,7 @@ class Campaign:
                 self._write_record(record, only_if_missing=True)
             jobs = []
             for task in self.tasks:
-                job = Job(task, self.path)
+                job = Job(task, self.path.resolve())  # stored resolved: a resume by another path names the same
                 write_atomic(job.scenario_path, task.scenario)
                 if task.key not in done:
                     clear_mission(job)  # the mission that was running when the campaign stopped starts again
