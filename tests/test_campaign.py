@@ -10,6 +10,7 @@ import socket
 import sqlite3
 import subprocess
 import sys
+import tempfile
 import time
 from contextlib import closing
 from pathlib import Path
@@ -332,13 +333,15 @@ def test_the_backend_follows_the_options():
 @pytest.mark.ray
 @pytest.mark.parametrize("signum, whom", [(signal.SIGTERM, "the driver"), (signal.SIGINT, "its process group")],
                          ids=["SIGTERM", "Ctrl-C"])
-def test_a_stopped_ray_sweep_stops_cleanly_and_resume_reruns_its_missions(tmp_path, monkeypatch, signum, whom):
+def test_a_stopped_ray_sweep_stops_cleanly_and_resume_reruns_its_missions(tmp_path, monkeypatch, request, signum,
+                                                                         whom):
     """A `--ray auto` sweep stopped while its missions run on Ray: the project's clean stop (one 'stopped:' line,
     130 / 143, in seconds, not Ray's 'cannot connect to GCS' minute), the missions recorded unfinished; a resume
     (here on local processes, with the tests' robot: where missions run is not compared) reruns them."""
     pytest.importorskip("ray")
-    out, scratch = tmp_path / "ray", tmp_path / "scratch"
-    scratch.mkdir()
+    out = tmp_path / "ray"
+    scratch = Path(tempfile.mkdtemp(prefix="osr-", dir="/tmp"))  # Ray's sockets go under TMPDIR: 107 bytes at most
+    request.addfinalizer(lambda: shutil.rmtree(scratch, ignore_errors=True))
     sweep = [*SWEEP[:4], "2", *SWEEP[5:], "--max-sim-time", "30"]
     process = subprocess.Popen([sys.executable, "-m", "executive", *sweep, "--ray", "auto", "--workers", "2",
                                 "--out", str(out)], cwd=PROJECT_ROOT, stdout=subprocess.DEVNULL,

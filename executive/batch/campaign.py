@@ -558,8 +558,8 @@ class RayCluster:
                          configure_logging=False)
             else:
                 ray.init(address=self.address, log_to_driver=False, configure_logging=False)
-        except (ConnectionError, ValueError, RuntimeError) as error:
-            raise InputError(f"--ray {self.address}: cannot connect ({str(error).splitlines()[0]})") from None
+        except (ConnectionError, ValueError, RuntimeError, OSError) as error:  # OSError: a TMPDIR too long for
+            raise InputError(f"--ray {self.address}: cannot connect ({str(error).splitlines()[0]})") from None  # sockets
         finally:
             for signum, handler in handlers.items():  # ray.init takes SIGTERM over; the campaign stops cleanly
                 signal.signal(signum, handler)  # type: ignore[arg-type]
@@ -710,10 +710,12 @@ class Campaign:
                             done[record.key] = record
                         self._write_record(record)
                         bar.add(record.outcome)
-            except StopRequested as stop:  # the backend has stopped its workers (each mission wrote its report)
-                self.store.record_unfinished(sorted(running), stop.reason)
-                log.warning("%s: stopped (%s); %d mission(s) left unfinished, run again by --resume: %s", self.path,
-                            stop.reason, len(running), ", ".join(sorted(running)) or "none")
+            except BaseException as error:  # the backend has stopped its workers (each mission wrote its report)
+                stop = _stop_of(error)
+                if stop is not None:
+                    self.store.record_unfinished(sorted(running), stop.reason)
+                    log.warning("%s: stopped (%s); %d mission(s) left unfinished, run again by --resume: %s",
+                                self.path, stop.reason, len(running), ", ".join(sorted(running)) or "none")
                 raise
             self.store.end_session()
         finally:
@@ -746,6 +748,15 @@ class Campaign:
     def backends(self) -> list[str]:
         assert self.store is not None
         return self.store.backends()
+
+
+def _stop_of(error: BaseException) -> StopRequested | None:
+    """The stop an error is, or stands for: Ray turns the StopRequested a signal raised inside its calls into
+    an error of its own, so a pending signal counts as the stop whatever arrived."""
+    if isinstance(error, StopRequested):
+        return error
+    with stop_signals() as signals:
+        return StopRequested(signals.pending) if signals.pending is not None else None
 
 
 def _shown(name: str, value: Any) -> str:
