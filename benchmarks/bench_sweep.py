@@ -7,7 +7,8 @@ Runs `python -m executive sweep` once per backend into a temporary directory (th
 missions): `local:N` is `--workers N`, `ray:N` is `--ray auto --workers N` (a local Ray instance with N
 CPUs, started by the sweep). Prints sweep.json's figures per backend as JSON: missions_per_hour and
 wall_time (the campaign's: from its first mission on, so without Python's start-up, the draws and Ray's
-start), the command's whole elapsed time beside it, delivery rate and outcome counts, whether the
+start), seconds per mission and their ratio to the first backend's (Ray's per-mission overhead with
+`--backends local:1,ray:1`), the command's whole elapsed time beside it, delivery rate and outcome counts, whether the
 results equal the first backend's (wall times aside), and the machine's load average before and after each run (the
 machine is shared: the figures are only comparable within one session). The oracle order and the budget
 (simulated seconds per mission) by default keep each mission to going for the object, so that the
@@ -25,7 +26,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-TIMES = ("wall_time",)  # the figures of a result that depend on when it ran
+TIMES = ("wall_time", "wall_profile")  # the figures of a result that depend on when it ran
 
 
 def backend_options(backend: str) -> list[str]:
@@ -54,6 +55,7 @@ def main() -> None:
     args = parser.parse_args()
     figures: dict[str, dict] = {}
     first: list[dict] | None = None
+    first_per_mission = 0.0  # s of campaign wall time per mission on the first backend (the overhead's measure)
     for backend in args.backends.split(","):
         load_before, started = os.getloadavg(), time.monotonic()
         with tempfile.TemporaryDirectory() as out:
@@ -65,8 +67,12 @@ def main() -> None:
             summary = json.loads((Path(out) / "sweep.json").read_text())
         results = comparable(summary["results"])
         first = first if first is not None else results
+        per_mission = summary["wall_time"] / summary["samples"]
+        first_per_mission = first_per_mission if figures else per_mission
         figures[backend] = {**{key: summary[key] for key in ("missions_per_hour", "wall_time", "samples",
                                                             "delivery_rate", "outcomes", "backends")},
+                            "seconds_per_mission": round(per_mission, 2),
+                            "per_mission_vs_first": round(per_mission / first_per_mission, 3),
                             "command_elapsed": round(elapsed, 1), "same_results_as_first": results == first,
                             "load_average_before_after": [round(load_before[0], 2), round(os.getloadavg()[0], 2)]}
     print(json.dumps({"max_sim_time": float(args.max_sim_time), "cpus": os.cpu_count(), **figures}, indent=2))
