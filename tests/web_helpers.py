@@ -8,6 +8,7 @@ from pathlib import Path
 from executive.contract.robot import ActionState, ActionUpdate
 from executive.mission.scenario import MissionSetup
 from executive.web.app import ServeConfig, create_app
+from executive.web.auth import AccessPolicy
 from executive.web.missions import WorldSource
 from fake_robot import FakeRobot, fake_robot_factory
 
@@ -18,9 +19,10 @@ HOLD = "hold"  # while this file is in the runs directory, a held robot's drives
 GATE_TIMEOUT = 60.0
 
 
-def web_app(runs: Path, robot_factory=fake_robot_factory, scenario: Path = CUP_MISSION):
+def web_app(runs: Path, robot_factory=fake_robot_factory, scenario: Path = CUP_MISSION,
+            access: AccessPolicy = AccessPolicy()):
     source = WorldSource(scenario, experience=runs / "experience.sqlite")
-    return create_app(ServeConfig(source, runs, robot_factory=robot_factory))
+    return create_app(ServeConfig(source, runs, robot_factory=robot_factory, access=access))
 
 
 def gated_robot_factory(setup: MissionSetup, out_dir: Path, meshcat: bool) -> FakeRobot:
