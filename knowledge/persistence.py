@@ -68,8 +68,9 @@ def moment(value: object) -> float:
                                  f"such as 2026-01-05T09:00:00Z") from None
     if isinstance(value, datetime.datetime):
         return (value if value.tzinfo else value.replace(tzinfo=datetime.timezone.utc)).timestamp()
-    if finite_number(value) is not None:
-        return float(value)
+    number = finite_number(value)
+    if number is not None:
+        return number
     raise ValueError(f"{value!r} is no time: give seconds since the epoch or an ISO 8601 date and time "
                      f"such as 2026-01-05T09:00:00Z")
 

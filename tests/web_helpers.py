@@ -20,9 +20,10 @@ GATE_TIMEOUT = 60.0
 
 
 def web_app(runs: Path, robot_factory=fake_robot_factory, scenario: Path = CUP_MISSION,
-            access: AccessPolicy = AccessPolicy()):
+            access: AccessPolicy | None = None):
     source = WorldSource(scenario, experience=runs / "experience.sqlite")
-    return create_app(ServeConfig(source, runs, robot_factory=robot_factory, access=access))
+    return create_app(ServeConfig(source, runs, robot_factory=robot_factory,
+                                  access=access or AccessPolicy()))
 
 
 def gated_robot_factory(setup: MissionSetup, out_dir: Path, meshcat: bool) -> FakeRobot:
