@@ -43,7 +43,6 @@ belief, which the `optimal` planner plans with.
 """
 from __future__ import annotations
 
-import logging
 import math
 from dataclasses import dataclass, field
 from typing import Mapping, Sequence
@@ -52,17 +51,11 @@ import numpy as np
 
 from knowledge.model import Furniture, Inside, Room
 from knowledge.ontology import CLOSED_CONTAINERS
-from knowledge.persistence import RATE_GRID, PersistencePrior
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import SemanticMap
 
-log = logging.getLogger(__name__)
-
 EM_ROUNDS = 50  # at most this many rounds for missions that never saw the object (it converges in a few)
 EM_TOLERANCE = 1e-12
-TRACK_ROUNDS = 200  # at most this many rounds once known objects' tracks are imputed too (they converge slower)
-TRACK_TOLERANCE = 1e-9  # sightings' worth: the imputed draws' largest change at the fixed point
-TRACK_RATES = RATE_GRID[::10]  # the moving rates a track's moves are averaged over: 4 a decade (persistence's grid)
 SURFACE_SAMPLES = 9  # points per side of the grid a searched surface is averaged over
 
 
@@ -120,39 +113,18 @@ class SearchOutcome:
 
 
 @dataclass(frozen=True)
-class TrackStep:
-    """A search after a known object's first sighting: `gap` seconds after the step before (or that sighting), the
-    site it saw the object at (None: it did not see it), and the views that did not see it as (site, reliability)."""
-
-    gap: float
-    seen: str | None = None
-    missed: tuple[tuple[str, float], ...] = ()
-
-
-@dataclass(frozen=True)
-class Track:
-    """A known object's record: the site of its first sighting (itself a draw of where objects of its class are) and
-    every later search of its class, in time order (`Track.steps`)."""
-
-    first: str
-    steps: tuple[TrackStep, ...]
-
-
-@dataclass(frozen=True)
 class RoomEvidence:
     """The experience store's evidence on one class in one map.
 
-    `sightings`: (room, site) -> number of sightings there (a known object's first one only: its later ones are in
-    its track); `unexplained`: per mission that never saw an object of the class, its misses as (room, site,
-    reliability); `tracks`: per known object, its record after its first sighting."""
+    `sightings`: (room, site) -> number of sightings there; `unexplained`: per mission that never saw an
+    object of the class, its misses as (room, site, reliability)."""
 
     sightings: Mapping[tuple[str | None, str], int] = field(default_factory=dict)
     unexplained: Sequence[Sequence[tuple[str | None, str, float]]] = ()
-    tracks: Sequence[Track] = ()
 
     @property
     def empty(self) -> bool:
-        return not self.sightings and not self.unexplained and not self.tracks
+        return not self.sightings and not self.unexplained
 
 
 @dataclass(frozen=True)
@@ -298,15 +270,13 @@ def _posterior(sites: SearchSites, prior_share: np.ndarray, split: SiteSplit, at
 
 def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEvidence,
                     parameters: LearningParameters, learning_prior: np.ndarray | None = None,
-                    site_weight: np.ndarray | None = None,
-                    persistence: PersistencePrior = PersistencePrior()) -> SiteBeliefs:
+                    site_weight: np.ndarray | None = None) -> SiteBeliefs:
     """The posterior beliefs over `sites` given each room's type probability `room_prior` and the evidence.
 
     `learning_prior` (default `room_prior`) is the room prior once there is evidence: the room-type model's
     probabilities with rooms of no type it knows given the Lidstone probability of a type without tuples
     (LocationModel.unknown_type_probability) instead of 0, so that such rooms can be learned. `site_weight`:
-    each site's furniture-level weight, P(κ|x) of its kind (None: the furniture level says nothing, even split).
-    `persistence`: the prior of the class's moving rate, which the known objects' tracks are read with."""
+    each site's furniture-level weight, P(κ|x) of its kind (None: the furniture level says nothing, even split)."""
     room_prior = np.asarray(room_prior, dtype=float)
     groups = len(sites.group_size)
     site_prior = np.where(sites.room_index >= 0, room_prior[np.maximum(sites.room_index, 0)], 0.0)
@@ -320,17 +290,13 @@ def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEv
     scale = total if total > 0 else 1.0
     at_site, room_only = _counts(sites, evidence)
     factors = _miss_factors(sites, evidence)
-    tracks = _indexed_tracks(sites, evidence.tracks)
-    imputed = np.zeros(sites.size)  # the draws the missions that saw nothing and the tracks stand for, shared by EM
-    rounds, tolerance = (TRACK_ROUNDS, TRACK_TOLERANCE) if tracks else (EM_ROUNDS if len(factors) else 0, EM_TOLERANCE)
-    for _ in range(rounds):
+    imputed = np.zeros(sites.size)  # the sightings the missions that saw nothing stand for, shared by EM
+    for _ in range(EM_ROUNDS if len(factors) else 0):
         belief, _, _ = _posterior(sites, prior_share, split, at_site + imputed, room_only, parameters)
         weights = factors * belief[np.newaxis, :]
         totals = weights.sum(axis=1, keepdims=True)
         updated = (weights / np.where(totals > 0, totals, 1.0)).sum(axis=0)
-        if tracks:
-            updated = updated + track_draws(tracks, belief, persistence)
-        converged = np.abs(updated - imputed).max() <= tolerance
+        converged = np.abs(updated - imputed).max() <= EM_TOLERANCE
         imputed = updated
         if converged:
             break
@@ -338,87 +304,8 @@ def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEv
                                                 parameters)
     room_probability = room_share[:sites.room_count] * scale
     site_probability = room_share[sites.group] * scale * split.divisor * site_share
-    evidence_total = float(at_site.sum() + room_only.sum() + len(factors)) + \
-        (float(imputed.sum()) - len(factors) if tracks else 0.0)
+    evidence_total = float(at_site.sum() + room_only.sum() + len(factors))
     return _frozen(SiteBeliefs(belief, site_probability, room_probability, evidence_total))
-
-
-# --- known objects' tracks: the draws their moves made ----------------------------------------------------
-@dataclass(frozen=True)
-class _IndexedTrack:
-    first: int
-    gaps: np.ndarray  # (steps,) s
-    likelihood: np.ndarray  # (steps, sites) P(what the step's search showed | the object at the site)
-
-
-def _indexed_tracks(sites: SearchSites, tracks: Sequence[Track]) -> list[_IndexedTrack]:
-    """The tracks over `sites` (a track whose first site the map does not have is left out; so is a step's view
-    from a site it does not have, and a sighting there makes the step say nothing)."""
-    result = []
-    for track in tracks:
-        if track.first not in sites.index or not track.steps:
-            continue
-        likelihood = np.ones((len(track.steps), sites.size))
-        for k, step in enumerate(track.steps):
-            if step.seen is not None:
-                if step.seen in sites.index:
-                    likelihood[k] = 0.0
-                    likelihood[k, sites.index[step.seen]] = 1.0
-                continue
-            for site, reliability in step.missed:
-                if site in sites.index:
-                    likelihood[k, sites.index[site]] *= 1.0 - reliability
-        result.append(_IndexedTrack(sites.index[track.first], np.array([s.gap for s in track.steps]), likelihood))
-    return result
-
-
-def track_draws(tracks: Sequence[_IndexedTrack], belief: np.ndarray,
-                persistence: PersistencePrior = PersistencePrior()) -> np.ndarray:
-    """(sites,) the draws of where objects of the class are that the known objects' moves made, as far as their
-    tracks show them: Σ over every step of every track of P(the object moved since the step before and is at s at
-    this one | the track), the moves a Poisson process of the class's rate, each to a site drawn from `belief`.
-
-    An object's track is a hidden Markov chain over the sites (knowledge/persistence.py's model): it stays with
-    e^{-λ·gap}, else a move takes it to a site drawn from the class's belief; a search that saw it puts it there, one
-    that did not keeps 1 − r of what was believed at each site it viewed. So a move seen (a sighting elsewhere) is
-    one draw at its site; a move inferred from searches in vain is one draw shared over the sites not searched since,
-    and none goes to the sites the robot happened to look at, whose sightings of objects it was not looking for
-    alone would pull the class's belief towards its own routes. Forward-backward per track for every rate of
-    TRACK_RATES, weighed by the rate's posterior given every track (its prior `persistence`). Moves that a later
-    one overwrote before any search are no evidence and are not counted (they would add the belief itself)."""
-    rates = TRACK_RATES
-    log_posterior = persistence.log_weights(rates)
-    draws, posterior_terms = [], []
-    for track in tracks:
-        alpha = np.zeros((len(rates), belief.size))
-        alpha[:, track.first] = 1.0
-        stays = np.exp(-np.outer(track.gaps, rates))  # (steps, rates)
-        scales = np.empty((len(track.gaps), len(rates)))
-        for k in range(len(track.gaps)):
-            stay = stays[k][:, None]
-            alpha = (stay * alpha + (1.0 - stay) * belief[None, :]) * track.likelihood[k][None, :]
-            scales[k] = alpha.sum(axis=1)
-            alpha /= np.where(scales[k] > 0, scales[k], 1.0)[:, None]
-        possible = (scales > 0).all(axis=0)
-        if not possible.any():
-            log.warning("a track no moving rate explains is left out (first seen at site %d)", track.first)
-            continue
-        beta = np.ones((len(rates), belief.size))
-        moved = np.zeros((len(rates), belief.size))
-        safe = np.where(scales > 0, scales, 1.0)
-        for k in reversed(range(len(track.gaps))):
-            stay = stays[k][:, None]
-            seen = track.likelihood[k][None, :] * beta / safe[k][:, None]
-            moved += (1.0 - stay) * belief[None, :] * seen
-            beta = stay * seen + (1.0 - stay) * (seen @ belief)[:, None]
-        with np.errstate(divide="ignore"):
-            log_posterior = log_posterior + np.where(possible, np.log(safe).sum(axis=0), -np.inf)
-        draws.append(np.where(possible[:, None], moved, 0.0))
-    if not draws or not np.isfinite(log_posterior.max()):
-        return np.zeros(belief.size)
-    weights = np.exp(log_posterior - log_posterior.max())
-    weights /= weights.sum()
-    return weights @ np.sum(draws, axis=0)
 
 
 def _frozen(beliefs: SiteBeliefs) -> SiteBeliefs:

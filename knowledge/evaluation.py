@@ -285,8 +285,7 @@ class Evaluator:
         """The knowledge base's ranking under another room-type model (the learning loop's), with the knowledge
         base's evidence on this building's rooms and places."""
         return Ranker(self.kb.map, location_model, self.kb.cost_model, self.kb.epsilon, self.kb.experience,
-                      self.kb.learning, inspection_times=self.kb.ranker.inspection_times,
-                      persistence=self.kb.persistence)
+                      self.kb.learning, inspection_times=self.kb.ranker.inspection_times)
 
     def problem_with(self, beliefs: SiteBeliefs) -> SearchProblem:
         """The same candidates and start under other beliefs over the map's sites."""

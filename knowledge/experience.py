@@ -30,7 +30,7 @@ from pathlib import Path
 from types import TracebackType
 from typing import Iterable, Iterator, Sequence
 
-from knowledge.building_model import Miss, RoomEvidence, Sighting, Track, TrackStep
+from knowledge.building_model import Miss, RoomEvidence, Sighting
 from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple
 from knowledge.instance_belief import InstanceSighting, TimedMiss
 
@@ -256,12 +256,11 @@ class ExperienceStore:
         previous = ("LAG(s.site) OVER (PARTITION BY s.instance ORDER BY s.time, s.id)" if self._has_instances
                     else "NULL")
         instance = "s.instance" if self._has_instances else "NULL"
-        timed = "s.time" if self._has_instances else "NULL"
         rows = self._connection.execute(
             f"SELECT room, site, COUNT(*) FROM (SELECT s.room, s.site, s.object_class, {instance} AS instance, "
-            f"{timed} AS time, {previous} AS previous FROM sightings s JOIN missions m ON m.id = s.mission "
-            "WHERE m.map = ?) WHERE object_class = ? AND (instance IS NULL OR previous IS NULL "
-            "OR (time IS NULL AND previous != site)) GROUP BY room, site", (map_name, object_class))
+            f"{previous} AS previous FROM sightings s JOIN missions m ON m.id = s.mission WHERE m.map = ?) "
+            "WHERE object_class = ? AND (instance IS NULL OR previous IS NULL OR previous != site) "
+            "GROUP BY room, site", (map_name, object_class))
         sightings = {(room, site): count for room, site, count in rows}
         unexplained: dict[int, list[tuple[str | None, str, float]]] = {}
         for mission, room, site, reliability in self._connection.execute(
@@ -270,36 +269,7 @@ class ExperienceStore:
                 "WHERE s.mission = x.mission AND s.object_class = x.object_class) ORDER BY x.id",
                 (map_name, object_class)):
             unexplained.setdefault(mission, []).append((room, site, reliability))
-        return RoomEvidence(sightings, list(unexplained.values()), self._tracks(map_name, object_class))
-
-    def _tracks(self, map_name: str, object_class: str) -> list[Track]:
-        """Every known object of the class with its first sighting and, after it, every search of its class whose
-        time is known: where it saw the object, or the misses it made (the sites where it saw other objects of the
-        class are left out: the store keeps no reliability for them, and leaving a view out only says less)."""
-        if not self._has_instances:
-            return []
-        seen: dict[str, dict[float, str]] = {}
-        for name, site, at in self._connection.execute(
-                "SELECT s.instance, s.site, s.time FROM sightings s JOIN missions m ON m.id = s.mission WHERE m.map = ? "
-                "AND s.object_class = ? AND s.instance IS NOT NULL AND s.time IS NOT NULL ORDER BY s.time, s.id",
-                (map_name, object_class)):
-            seen.setdefault(name, {})[at] = site
-        missed: dict[float, list[tuple[str, float]]] = {}
-        for site, at, reliability in self._connection.execute(
-                "SELECT x.site, x.time, x.reliability FROM misses x JOIN missions m ON m.id = x.mission WHERE m.map = ? "
-                "AND x.object_class = ? AND x.time IS NOT NULL ORDER BY x.time, x.id", (map_name, object_class)):
-            missed.setdefault(at, []).append((site, reliability))
-        tracks = []
-        for sightings in seen.values():
-            start = min(sightings)
-            steps, before = [], start
-            for at in sorted({*sightings, *missed}):
-                if at > start:
-                    site = sightings.get(at)
-                    steps.append(TrackStep(at - before, site, () if site is not None else tuple(missed[at])))
-                    before = at
-            tracks.append(Track(sightings[start], tuple(steps)))
-        return tracks
+        return RoomEvidence(sightings, list(unexplained.values()))
 
     def instance_sightings(self, map_name: str) -> list[InstanceSighting]:
         """Every sighting of a known object in map `map_name` whose time is known, in time order."""

@@ -98,11 +98,6 @@ class PersistencePrior:
         """log of the Gamma density at `rates`, up to a constant."""
         return (self.moves - 1.0) * np.log(rates) - self.watched * rates
 
-    def log_weights(self, rates: np.ndarray) -> np.ndarray:
-        """log of the prior's mass at the points of a log-spaced grid of `rates`, up to a constant (the density
-        times the grid's Jacobian)."""
-        return self.log_density(rates) + np.log(rates)
-
 
 @dataclass(frozen=True)
 class Stretch:
@@ -221,7 +216,7 @@ class MovingRate:
 
 def learn(stretches: Sequence[Stretch], prior: PersistencePrior = PersistencePrior()) -> MovingRate:
     """The posterior over a class's moving rate given its objects' stretches."""
-    log_weights = prior.log_weights(RATE_GRID) + _LOG_STEP
+    log_weights = prior.log_density(RATE_GRID) + np.log(RATE_GRID) + _LOG_STEP  # a log-spaced grid's Jacobian
     used = 0
     for stretch in stretches:
         likelihood = stretch_log_likelihood(stretch)

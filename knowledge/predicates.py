@@ -70,8 +70,7 @@ class KnowledgeBase:
         self.persistence = persistence  # the prior of every class's moving rate (knowledge/persistence.py)
         self._view_reliability: dict[tuple[str, str], float] = {}
         self.mission = uuid.uuid4().hex  # the label this knowledge base's outcomes are recorded under
-        self.ranker = Ranker(semantic_map, location_model, self.cost_model, epsilon, experience, learning,
-                             persistence=persistence)
+        self.ranker = Ranker(semantic_map, location_model, self.cost_model, epsilon, experience, learning)
 
     @classmethod
     def load(cls, map_path: Path | str | None = None, commonsense_path: Path | str | None = None, *,
@@ -128,7 +127,7 @@ class KnowledgeBase:
                                             furniture_sources)
         self.experience = store
         self.ranker = Ranker(self.map, self.location_model, self.cost_model, self.epsilon, store, self.learning,
-                             inspection_times=self.ranker.inspection_times, persistence=self.persistence)
+                             inspection_times=self.ranker.inspection_times)
         return store
 
     # --- terms --------------------------------------------------------------------------

@@ -25,7 +25,6 @@ from knowledge.insides import searched_insides_times
 from knowledge.model import Pose
 from knowledge.opening import InspectionTime, inspection_cost
 from knowledge.path_cost import PathCostModel, RobotLocation
-from knowledge.persistence import PersistencePrior
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import SemanticMap
 from knowledge.utility import EPSILON, utility
@@ -110,13 +109,11 @@ class Ranker:
     def __init__(self, semantic_map: SemanticMap, location_model: LocationModel, cost_model: PathCostModel,
                  epsilon: float = EPSILON, evidence: EvidenceSource | None = None,
                  learning: LearningParameters = LearningParameters(), robot: RobotProfile = PR2,
-                 inspection_times: Mapping[str, InspectionTime] | None = None,
-                 persistence: PersistencePrior = PersistencePrior()):
+                 inspection_times: Mapping[str, InspectionTime] | None = None):
         """`inspection_times`: another ranker's over the same map and robot (they rest on a search for a stance per
-        door or drawer, knowledge.opening.open_from, not worth repeating per ranker); None works them out.
-        `persistence`: the prior of every class's moving rate (the known objects' tracks are read with it)."""
+        door or drawer, knowledge.opening.open_from, not worth repeating per ranker); None works them out."""
         self.map, self.location_model, self.cost_model, self.epsilon = semantic_map, location_model, cost_model, epsilon
-        self.evidence, self.learning, self.persistence = evidence, learning, persistence
+        self.evidence, self.learning = evidence, learning
         self.sites: SearchSites = search_sites(semantic_map)
         self.inspection_times: Mapping[str, InspectionTime] = inspection_times if inspection_times is not None else \
             searched_insides_times(semantic_map.contents, semantic_map.hierarchy, robot)
@@ -191,8 +188,7 @@ class Ranker:
             else RoomEvidence()
         untyped = self.location_model.unknown_type_probability(object_class) if not evidence.empty else 0.0
         beliefs = learned_beliefs(self.sites, prior, evidence, self.learning,
-                                  np.where(type_index < 0, untyped, prior), self.site_weights(object_class),
-                                  self.persistence)
+                                  np.where(type_index < 0, untyped, prior), self.site_weights(object_class))
         self._beliefs[object_class] = (revisions, beliefs)
         return beliefs
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from knowledge.building_model import (LearningParameters, Miss, RoomEvidence, Track, TrackStep, learned_beliefs,
-                                      miss_at, search_sites)
+from knowledge.building_model import (LearningParameters, Miss, RoomEvidence, learned_beliefs, miss_at,
+                                      search_sites)
 from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size
 from knowledge.robot_profile import PR2, DetectionRates
 from knowledge.semantic_map import SemanticMap, TypeHierarchy
@@ -73,42 +73,6 @@ def test_a_mission_that_saw_nothing_counts_once_where_it_did_not_look():
                                                         ("C", "C"): share[3] / share.sum()}), ONE)
     np.testing.assert_allclose(again.belief, beliefs.belief, atol=1e-9)
 
-
-
-DAY = 86400.0
-
-
-def test_a_known_objects_move_seen_is_one_draw_where_it_went_and_a_stay_none():
-    """Cup 1 first seen at A-1, seen there again a second later (it stayed), then a day later at B-1 (it moved)."""
-    track = Track("A-1", (TrackStep(1.0, "A-1"), TrackStep(DAY, "B-1")))
-    tracked = learned_beliefs(SITES, PRIOR, RoomEvidence({("A", "A-1"): 1}, tracks=[track]), ONE)
-    counted = learned_beliefs(SITES, PRIOR, RoomEvidence({("A", "A-1"): 1, ("B", "B-1"): 1}), ONE)
-    np.testing.assert_allclose(tracked.belief, counted.belief, atol=1e-4)
-    assert tracked.evidence == pytest.approx(2.0, abs=1e-4)
-
-
-def test_a_known_object_missed_where_it_was_went_where_the_robot_did_not_look():
-    """Cup 1 first seen at A-1; a day later searches of A-1 and B-1 that could not have missed it did not see it: it
-    moved, and that move's draw is at A-2 or C, in proportion to the belief there, never at the sites searched. Without
-    the track (the sightings alone, as before) the misses of a search that saw an object say nothing."""
-    track = Track("A-1", (TrackStep(DAY, None, (("A-1", 1.0), ("B-1", 1.0))),))
-    first = RoomEvidence({("A", "A-1"): 1})
-    tracked = learned_beliefs(SITES, PRIOR, RoomEvidence(first.sightings, tracks=[track]), ONE)
-    alone = learned_beliefs(SITES, PRIOR, first, ONE)
-    assert tracked.evidence == pytest.approx(2.0)
-    assert tracked.belief[1] > alone.belief[1] and tracked.belief[3] > alone.belief[3]  # not searched: raised
-    assert tracked.belief[2] < alone.belief[2]  # searched in vain: lowered
-    share = tracked.belief * np.array([0.0, 1.0, 0.0, 1.0])
-    again = learned_beliefs(SITES, PRIOR, RoomEvidence({("A", "A-1"): 1, ("A", "A-2"): share[1] / share.sum(),
-                                                        ("C", "C"): share[3] / share.sum()}), ONE)
-    np.testing.assert_allclose(again.belief, tracked.belief, atol=1e-8)
-
-
-def test_a_known_object_missed_soon_after_by_a_blind_view_most_likely_stayed():
-    """A view that sees one object in ten, a minute after the sighting: the move it would show is unlikely."""
-    track = Track("A-1", (TrackStep(60.0, None, (("A-1", 0.1),)),))
-    tracked = learned_beliefs(SITES, PRIOR, RoomEvidence({("A", "A-1"): 1}, tracks=[track]), ONE)
-    assert tracked.evidence - 1.0 < 0.01
 
 def test_an_unreliable_view_says_less_than_a_reliable_one():
     blind = learned_beliefs(SITES, PRIOR, RoomEvidence(unexplained=[[("B", "B-1", 0.1)]]), ONE)

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from knowledge.building_model import Miss, Sighting, Track, TrackStep
+from knowledge.building_model import Miss, Sighting
 from knowledge.commonsense import LidstoneModel, LocationTuple
 from knowledge.experience import SCHEMA_VERSION, ExperienceStore, ExperienceStoreError
 from knowledge.instance_belief import InstanceSighting, TimedMiss
@@ -66,7 +66,7 @@ WRITER = textwrap.dedent("""
     import sys
     from knowledge.commonsense import LocationTuple
     from knowledge.experience import ExperienceStore
-    from knowledge.building_model import Miss, Sighting, Track, TrackStep
+    from knowledge.building_model import Miss, Sighting
     store = ExperienceStore(sys.argv[1], [LocationTuple("Cup", "Kitchen")] * 3)
     i = 0
     while True:  # each outcome: a mission of its own, a sighting with two room types and three misses
@@ -223,10 +223,6 @@ def test_a_known_object_seen_again_where_it_was_is_no_new_draw_of_where_cups_are
         sight("m2", "desk-south", "cup-1", 20.0)  # still there: it stayed, no new draw
         sight("m3", "desk-north", "cup-1", 30.0)  # moved: a new draw
         sight("m4", "desk-south", None, 40.0)  # an object the robot cannot tell apart: a draw, as before
-        store.record_outcome("building", "m5", "Cup", [], [Miss("desk-north", "office-1", 1.0, 1.0)], 50.0)
-        evidence = store.room_evidence("building", "Cup")
-        # the first sighting and the one it cannot tell apart are draws; the rest is the object's track
-        assert evidence.sightings == {("office-1", "desk-south"): 2}
-        assert evidence.tracks == [Track("desk-south", (TrackStep(10.0, "desk-south"), TrackStep(10.0, "desk-north"),
-                                                        TrackStep(20.0, None, (("desk-north", 1.0),))))]
+        assert store.room_evidence("building", "Cup").sightings == {("office-1", "desk-south"): 2,
+                                                                     ("office-1", "desk-north"): 1}
         assert [s.time for s in store.instance_sightings("building")] == [10.0, 20.0, 30.0]
