@@ -234,6 +234,26 @@ def type_match_matrix(hierarchy: TypeHierarchy, entity_types: Sequence[Sequence[
     return matrix
 
 
+def most_specific(hierarchy: TypeHierarchy, types: Sequence[str]) -> list[str]:
+    """Those of `types` that none of the others is a kind of: a kitchen's Kitchen, not also the RoomInAConstruction
+    every room of a KnowRob map is (a source that knows both says more of kitchens by the first)."""
+    return [t for t in types if not any(u != t and hierarchy.is_a(u, t) for u in types)]
+
+
+def specific_match_matrix(hierarchy: TypeHierarchy, entity_types: Sequence[Sequence[str]],
+                          room_types: Sequence[str]) -> np.ndarray:
+    """matrix[i, j] is True when room type j is one of the most specific of the types entity i is an instance of
+    (`most_specific`): a room is described by the most specific types the model knows for it. Taking the best of all
+    its types instead would give every room the probability of a type all rooms are, as soon as a source learns it."""
+    matrix = type_match_matrix(hierarchy, entity_types, room_types)
+    for i in range(len(matrix)):
+        matched = [room_types[j] for j in np.flatnonzero(matrix[i])]
+        if len(matched) > 1:
+            keep = set(most_specific(hierarchy, matched))
+            matrix[i] = [matrix[i, j] and room_types[j] in keep for j in range(len(room_types))]
+    return matrix
+
+
 def best_matching(matches: np.ndarray, distribution: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Per entity: the best probability among its matching room types and that type's index (-1: none)."""
     masked = np.where(matches, distribution[np.newaxis, :], -1.0)

@@ -23,7 +23,7 @@ from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple, 
 from knowledge.experience import ExperienceStore
 from knowledge.instance_belief import (InstanceBelief, InstanceSighting, Reliability, instance_beliefs, map_sightings,
                                        merged, site_of_pose, unified_beliefs)
-from knowledge.location_model import CountSource, LocationModel, Prior, check_weights
+from knowledge.location_model import CountSource, LocationModel, Prior, check_weights, most_specific
 from knowledge.model import Furniture, Level, ObjectInstance, Place, Pose, Room, Size
 from knowledge.path_cost import ElevatorCost, EuclideanCost, GridCost, PathCostModel, RobotLocation
 from knowledge.persistence import PersistencePrior
@@ -258,13 +258,15 @@ class KnowledgeBase:
 
     # --- learning -------------------------------------------------------------------------------
     def room_types_of(self, room_name: str) -> list[str]:
-        """The room types a sighting in the room adds Pexp tuples for: every model room type the room is an
-        instance of, or, if it is none, every type asserted for it (so the robot learns this building's types)."""
+        """The room types a sighting in the room adds Pexp tuples for: the most specific model room types the room
+        is an instance of (those its probability is read from, location_model.specific_match_matrix), or, if it is
+        none, every type asserted for it (so the robot learns this building's types)."""
         room = self.map.entity(room_name)
         if not isinstance(room, Room):
             raise UnknownTermError("room", room_name, (r.name for r in self.map.rooms))
-        return [rho for rho in self.location_model.room_types
-                if self.map.hierarchy.any_is_a(room.types, rho)] or list(room.types)
+        hierarchy = self.map.hierarchy
+        return most_specific(hierarchy, [rho for rho in self.location_model.room_types
+                                         if hierarchy.any_is_a(room.types, rho)]) or list(room.types)
 
     def furniture_kinds_of(self, site: str) -> list[str]:
         """The kinds of furniture a sighting from `site` adds furniture tuples for: every kind the furniture level

@@ -5,7 +5,7 @@ an instance of) so that a query is a handful of numpy operations over all rooms 
 costs per level, the utilities, one gather of the cached per-room probabilities and a sort. Ties in EU
 are broken by the higher utility (the nearer location), then by name, so rankings are deterministic.
 
-P is the room-type model's P(ρ|x) (the room's best matching type), re-weighted by what the robot has
+P is the room-type model's P(ρ|x) (the best of the most specific types the room is an instance of), re-weighted by what the robot has
 learned about this building's rooms and places (knowledge/building_model.py) when it has an experience
 store; without experience it is P(ρ|x) itself. The belief over the search sites the planners use also splits
 each room by the furniture level, P(κ|x) of what each site looks in or on (`site_weights`). The beliefs are
@@ -20,7 +20,7 @@ import numpy as np
 
 from knowledge.building_model import (LearningParameters, RoomEvidence, SearchSites, SiteBeliefs, learned_beliefs,
                                       search_sites)
-from knowledge.location_model import LocationModel, best_matching, type_match_matrix
+from knowledge.location_model import LocationModel, best_matching, specific_match_matrix, type_match_matrix
 from knowledge.insides import searched_insides_times
 from knowledge.model import Pose
 from knowledge.opening import InspectionTime, inspection_cost
@@ -152,12 +152,12 @@ class Ranker:
         """Which model room types each room is an instance of (recomputed only if the types change)."""
         types = self.location_model.room_types
         if self._matches is None or self._matches[0] != tuple(types):
-            matrix = type_match_matrix(self.map.hierarchy, [room.types for room in self._rooms], types)
+            matrix = specific_match_matrix(self.map.hierarchy, [room.types for room in self._rooms], types)
             self._matches = (tuple(types), matrix)
         return types, self._matches[1]
 
     def type_probabilities(self, object_class: str) -> tuple[np.ndarray, np.ndarray]:
-        """P(ρ|x) per map room (its best matching room type's, 0 if none) and that type's index: the room-type
+        """P(ρ|x) per map room (the best of its most specific matching room types, 0 if none) and that type's index: the room-type
         model alone, nothing learned about the rooms themselves."""
         _, matches = self._type_matches()
         return best_matching(matches, self.location_model.distribution_vector(object_class))

@@ -201,3 +201,24 @@ def test_recorded_experience_moves_the_ranking(tmp_path: Path) -> None:
     places = {r.place: r.probability for r in kb.rank_places("Sandwich", START)}
     assert places[place] == max(p for name, p in places.items() if name.startswith("f2-kitchen"))
     assert kb.experience is not None and kb.experience.observation_count() == 20
+
+
+def test_a_room_is_read_by_its_most_specific_type_not_by_one_every_room_is() -> None:
+    """Every room of a KnowRob map is a RoomInAConstruction, and some are typed only so; once a source has cups in
+    that type (the experience store learns it from a cup seen in such a room), the best of all a room's types would
+    give every room that type's probability, and the room-type prior would no longer tell a kitchen from an office.
+    Each room keeps its most specific types' probability, and a sighting adds tuples for those alone."""
+    levels = [Level("L1", 1, Pose(0, 0, 0), Size(40, 40, 3))]
+    rooms = [Room("k1", ("Kitchen",), "101", "L1", Pose(10, 0), BOX),
+             Room("o1", ("OfficeRoom",), "102", "L1", Pose(0, 3), BOX),
+             Room("g1", ("RoomInAConstruction",), "103", "L1", Pose(0, -3), BOX)]
+    semantic_map = SemanticMap(MapContents("generic", levels, rooms, [], [], []), HIERARCHY)
+    tuples = [LocationTuple("Cup", "Kitchen")] * 4 + [LocationTuple("Cup", "OfficeRoom"), LocationTuple("Pen", "OfficeRoom")] \
+        + [LocationTuple("Cup", "RoomInAConstruction")] * 6
+    model = LocationModel({"cs": LidstoneModel.from_tuples(tuples)}, hierarchy=HIERARCHY)
+    p = model.distribution("Cup")
+    assert p["RoomInAConstruction"] > p["Kitchen"] > p["OfficeRoom"]
+    probability, _ = Ranker(semantic_map, model, PathCostModel(semantic_map)).type_probabilities("Cup")
+    assert probability.tolist() == pytest.approx([p["Kitchen"], p["OfficeRoom"], p["RoomInAConstruction"]])
+    kb = KnowledgeBase(semantic_map, model)
+    assert kb.room_types_of("k1") == ["Kitchen"] and kb.room_types_of("g1") == ["RoomInAConstruction"]
