@@ -5,10 +5,10 @@ an instance of) so that a query is a handful of numpy operations over all rooms 
 costs per level, the utilities, one gather of the cached per-room probabilities and a sort. Ties in EU
 are broken by the higher utility (the nearer location), then by name, so rankings are deterministic.
 
-P is the room-type model's P(ρ|x) (the best of the most specific types the room is an instance of), re-weighted by what the robot has
-learned about this building's rooms and places (knowledge/building_model.py) when it has an experience
-store; without experience it is P(ρ|x) itself. The belief over the search sites the planners use also splits
-each room by the furniture level, P(κ|x) of what each site looks in or on (`site_weights`). The beliefs are
+P is the room-type model's P(ρ|x) (the best of the most specific types the room is an instance of), re-weighted by
+what the robot has learned about this building's rooms and places (knowledge/building_model.py) when it has an
+experience store; without experience it is P(ρ|x) itself. The belief over the search sites the planners use also
+splits each room by the furniture level, P(κ|x) of what each site looks in or on (`site_weights`). The beliefs are
 cached per object class until the location model's or the store's revision changes.
 """
 from __future__ import annotations
@@ -157,8 +157,8 @@ class Ranker:
         return types, self._matches[1]
 
     def type_probabilities(self, object_class: str) -> tuple[np.ndarray, np.ndarray]:
-        """P(ρ|x) per map room (the best of its most specific matching room types, 0 if none) and that type's index: the room-type
-        model alone, nothing learned about the rooms themselves."""
+        """P(ρ|x) per map room (the best of its most specific matching room types, 0 if none) and that type's index:
+        the room-type model alone, nothing learned about the rooms themselves."""
         _, matches = self._type_matches()
         return best_matching(matches, self.location_model.distribution_vector(object_class))
 

@@ -213,7 +213,8 @@ def test_a_room_is_read_by_its_most_specific_type_not_by_one_every_room_is() -> 
              Room("o1", ("OfficeRoom",), "102", "L1", Pose(0, 3), BOX),
              Room("g1", ("RoomInAConstruction",), "103", "L1", Pose(0, -3), BOX)]
     semantic_map = SemanticMap(MapContents("generic", levels, rooms, [], [], []), HIERARCHY)
-    tuples = [LocationTuple("Cup", "Kitchen")] * 4 + [LocationTuple("Cup", "OfficeRoom"), LocationTuple("Pen", "OfficeRoom")] \
+    tuples = [LocationTuple("Cup", "Kitchen")] * 4 + [LocationTuple("Cup", "OfficeRoom"),
+                                                       LocationTuple("Pen", "OfficeRoom")] \
         + [LocationTuple("Cup", "RoomInAConstruction")] * 6
     model = LocationModel({"cs": LidstoneModel.from_tuples(tuples)}, hierarchy=HIERARCHY)
     p = model.distribution("Cup")
