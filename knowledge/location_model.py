@@ -248,7 +248,7 @@ def specific_match_matrix(hierarchy: TypeHierarchy, entity_types: Sequence[Seque
     its types instead would give every room the probability of a type all rooms are, as soon as a source learns it."""
     matrix = type_match_matrix(hierarchy, entity_types, room_types)
     for i in range(len(matrix)):
-        matched = [room_types[j] for j in np.flatnonzero(matrix[i])]
+        matched = [room_types[int(j)] for j in np.flatnonzero(matrix[i])]
         if len(matched) > 1:
             keep = set(most_specific(hierarchy, matched))
             matrix[i] = [matrix[i, j] and room_types[j] in keep for j in range(len(room_types))]
