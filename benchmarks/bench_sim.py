@@ -282,6 +282,62 @@ def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = 
     return result
 
 
+LEGIBILITY_DISTANCES = (0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.2, 1.4, 1.6, 1.8, 2.0, 2.3, 2.6, 3.0)  # m, base to cup
+
+
+def bench_legibility(samples: int, seed: int = 0, distances: tuple[float, ...] = LEGIBILITY_DISTANCES,
+                     torsos: tuple[float, ...] = (0.0, 0.31)) -> dict[str, object]:
+    """How the narrow camera reads a cup's logo by the logo's image height and the obliquity of the line of sight
+    (executive/drake/legibility.py: what the camera's reading limits in the robot profile are measured from).
+
+    Per torso height and base-to-cup distance, `samples` images of a cup of each logo on the detection hall's
+    table (random yaw and bearing), the narrow camera aimed at the logo's centre by the robot's kinematics,
+    perception on the image alone with the wanted logo the cup's own: the image height and obliquity the
+    camera pose predicts (legibility.logo_view), how many images read the right logo, how many another (false
+    reads), how many none."""
+    from executive.drake.legibility import logo_view
+
+    far = max(distances)
+    semantic_map, start = _detection_hall(depth=far + 3.0, width=2 * far + 2.0)
+    cups = {logo: WorldObject(f"cup-{logo}", "Cup", (start.x - 1.5, start.y - 0.6 + 0.4 * k, 0.0), logo=logo)
+            for k, logo in enumerate(LOGOS)}
+    robot = DrakeRobot.create(semantic_map, list(cups.values()), start,
+                              output_dir=Path(tempfile.mkdtemp(prefix="bench-legibility-")))
+    plant, context, bodies = robot.sim.plant, robot.sim.plant_context, robot.sim.world.objects
+    perceiver, cup = robot.head.perceiver(), CLASSES["Cup"]
+    torso_joint = plant.GetJointByName("torso_lift_joint", robot.sim.world.robot)
+    rng = np.random.default_rng(seed)
+    rows = []
+    for torso in torsos:
+        torso_joint.set_translation(context, torso)
+        for distance in distances:
+            read = wrong = none = 0
+            heights, obliquities = [], []
+            for logo, obj in cups.items():
+                for _ in range(samples):
+                    bearing = float(rng.uniform(-0.3, 0.3))
+                    x, y = start.x + distance * np.cos(bearing), start.y + distance * np.sin(bearing)
+                    plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(
+                        RollPitchYaw(0.0, 0.0, float(rng.uniform(0, 2 * np.pi))), [x, y, DETECTION_TABLE_TOP]))
+                    centre = (x, y, DETECTION_TABLE_TOP + cup.extent.height / 2)
+                    _aim(robot, NARROW, centre)
+                    frame = _render(robot, NARROW)
+                    view = logo_view(frame.X_WC.translation(), centre, cup.logo_height, frame.intrinsics.K[1, 1])
+                    heights.append(view.image_height)
+                    obliquities.append(math.degrees(view.obliquity))
+                    found = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC.GetAsMatrix4(),
+                                             ObjectQuery("Cup", logo))
+                    got = found[0].logo if found else None
+                    read += got == logo
+                    wrong += got is not None and got != logo
+                    none += got is None
+                plant.SetFreeBodyPose(context, bodies[obj.name], RigidTransform(list(obj.position)))
+            rows.append({"torso_m": torso, "distance_m": distance, "logo_px": round(statistics.median(heights), 1),
+                         "obliquity_deg": round(statistics.median(obliquities), 1), "images": 3 * samples,
+                         "read": read, "wrong_logo": wrong, "unread": none})
+    return {"samples_per_logo": samples, "seed": seed, "date": time.strftime("%Y-%m-%d"), "rows": rows}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--objects", type=int, default=4, help="cups on the first floor's tables")
@@ -291,13 +347,18 @@ def main() -> None:
     parser.add_argument("--only", choices=("driving", "head_camera", "render", "sift", "ik", "stance"), action="append",
                         help="run only these parts (repeatable)")
     parser.add_argument("--detection", action="store_true", help="measure the detection rate by distance instead")
-    parser.add_argument("--samples", type=int, default=24, help="--detection: images per class and distance")
+    parser.add_argument("--legibility", action="store_true",
+                        help="measure how the narrow camera reads logos by image height and obliquity instead")
+    parser.add_argument("--samples", type=int, default=24, help="--detection: images per class and distance "
+                        "(--legibility: per logo, torso height and distance)")
     parser.add_argument("--seed", type=int, default=0, help="--detection: seed of the object and aim draws")
     parser.add_argument("--classes", default=",".join(CLASSES), help="--detection: the classes, comma-separated")
     parser.add_argument("--distances", default=",".join(f"{d:g}" for d in DETECTION_DISTANCES),
                         help="--detection: base-to-object distances (m), comma-separated")
     args = parser.parse_args()
-    if args.detection:
+    if args.legibility:
+        result = {"legibility": bench_legibility(args.samples, args.seed)}
+    elif args.detection:
         classes = tuple(args.classes.split(","))
         unknown = [c for c in classes if c not in CLASSES]
         if unknown:

@@ -134,8 +134,10 @@ class CameraProfile:
     clip_far: float
     depth_min: float  # m: the depth image holds no measurement nearer than this, nor beyond depth_max
     depth_max: float
-    logo_reading_distance: float | None  # m from the base: farther, SIFT cannot read a cup's 6.6 cm logo
-                                         # in its images (None: it reads none at any distance the head sees)
+    # What its images let SIFT read of a printed logo (executive/drake/legibility.py): the least image height
+    # (px; None: it reads no logo at any distance the head sees) and the steepest line of sight (rad).
+    logo_min_px: float | None = None
+    logo_max_obliquity: float = 0.0
 
     @property
     def fov_x(self) -> float:
@@ -149,15 +151,19 @@ class CameraProfile:
 
 PROSILICA = CameraProfile(
     frame="high_def_optical_frame", width=640, height=480, fov_y=math.radians(26.0), clip_near=0.05, clip_far=12.0,
-    depth_min=0.15, depth_max=8.0, logo_reading_distance=0.9)
+    depth_min=0.15, depth_max=8.0, logo_min_px=40.0, logo_max_obliquity=math.radians(40.0))
 """The PR2's high-definition head camera (the Prosilica GC2450 beside the stereo pair), read at 640 x 480 with
-a narrow field, for details: SIFT needs a cup's 6.6 cm logo to span about 75 px, which this camera gives up to
-about 0.9 m from the base (the head's distance to a tabletop from a place in front of it); at 1.1 m about 40 %
-of logos, at 1.4 m most, go unrecognised. Too narrow to search with: a tabletop takes 13-26 of its images."""
+a narrow field, for details. Its reading limits, measured on 2026-12-23 by `DRAKE_ALLOW_NETWORK=none .venv/bin/python
+benchmarks/bench_sim.py --legibility --samples 4 --seed 0` (12 images per torso height and distance, a cup of each
+logo at a random yaw): SIFT reads a logo in at least 11 of 12 images where it spans 40 px or more and the line of
+sight drops at most 40 degrees (at 46 degrees 4-5 of 12, from 50 none; below 34 px fewer than 9 of 12), and never
+reads the wrong logo. A cup's 6.6 cm logo spans 40 px up to about 1.7 m from the camera, and the steepest line of
+sight keeps it about as far away as the camera is high above it (executive/drake/legibility.py). Too narrow to
+search with: a tabletop takes 13-26 of its images."""
 
 KINECT = CameraProfile(
     frame="head_mount_kinect_rgb_optical_frame", width=640, height=480, fov_y=math.radians(43.0), clip_near=0.05,
-    clip_far=12.0, depth_min=0.5, depth_max=4.5, logo_reading_distance=None)
+    clip_far=12.0, depth_min=0.5, depth_max=4.5)
 """The head-mounted Kinect that TUM's PR2 carried on top of its head in the paper's time (registered RGB-D,
 640 x 480, 57 x 43 deg; depth from about 0.5 to 4.5 m): the camera the robot searches with. Its field
 holds a tabletop in a few images, and a 9 x 13 cm cup still spans 37 x 53 px at 1.5 m, enough for colour

@@ -229,9 +229,21 @@ class FakeRobot(Robot):
 
     def _detection(self, o: FakeObject, image: Path | None) -> Detection:
         readable = self.logo_range is None or \
-            math.hypot(o.position[0] - self._pose.x, o.position[1] - self._pose.y) <= self.logo_range
+            math.hypot(o.position[0] - self._pose.x, o.position[1] - self._pose.y) <= self.logo_range + 1e-9
         return Detection(o.object_class, 0.9, o.position, o.logo if readable else None,
-                         25.0 if o.logo and readable else 0.0, image)
+                         25.0 if o.logo and readable else 0.0, image, legible=readable)
+
+    def find_reading_stance(self, target: tuple[float, float, float], object_class: str) -> RobotAction:
+        """A stance `logo_range` short of the target on the line from here (NOT_LEGIBLE where it is unreachable)."""
+        def finish() -> PlanarPose:
+            standoff = min(self.stance_distance, self.logo_range if self.logo_range is not None else math.inf)
+            if not self._reachable(target, math.inf):
+                raise _Fail(FailureReason.NOT_LEGIBLE)
+            dx, dy = self._pose.x - target[0], self._pose.y - target[1]
+            distance = math.hypot(dx, dy) or 1.0
+            x, y = target[0] + dx / distance * standoff, target[1] + dy / distance * standoff
+            return PlanarPose(self._pose.floor, x, y, math.atan2(-dy, -dx))
+        return self._action("find_reading_stance", (target, object_class), finish)
 
     def find_stance(self, target: tuple[float, float, float], surface: Surface | None,
                     object_class: str | None = None) -> RobotAction:

@@ -15,7 +15,7 @@ from tiny_world import (DELIVERY, START, clean_blackboard, on_top, read_board, s
                         tiny_kb, write_board)
 from trees import blackboard_keys as keys
 from trees.context import EventRecorder, MissingContextError, MissionContext
-from trees.manipulation import (PUT_DOWN_CLEARANCE, PutDown, approach_pose, fetch_subtree, footprint_radius,
+from trees.manipulation import (PUT_DOWN_CLEARANCE, PutDown, fetch_subtree, footprint_radius,
                                 grasp_subtree, put_down_point, put_down_subtree)
 from trees.motion import DriveTo, RideElevator, go_to
 from trees.perception import CheckAttributes, Perceive, RecordObservations
@@ -258,11 +258,29 @@ def test_perceive_steps_up_for_a_closer_look_at_a_cup_whose_logo_it_cannot_read_
     robot.teleport(PlanarPose(1, 5.0, -0.5, math.pi / 2))  # 1.3 m from the cup: too far to read its logo
     write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT, searched=[])
     assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
-    assert [name for name, _ in robot.calls] == ["perceive", "navigate_to", "perceive"]
-    place = kb.map.entity("table-k1-south")  # the room's place nearest the cup, 0.85 m from it
-    assert (robot.pose().x, robot.pose().y) == pytest.approx((place.pose.x, place.pose.y))
+    assert [name for name, _ in robot.calls] == ["perceive", "find_reading_stance", "navigate_to", "perceive"]
+    cup = robot.objects["far-cup"].position  # the robot's reading stance: where the logo is legible
+    assert math.hypot(robot.pose().x - cup[0], robot.pose().y - cup[1]) <= robot.logo_range + 1e-9
     assert [d.logo for d in read_board(keys.DETECTIONS)] == ["stripes"], "the closer view replaces the far one"
     assert [e["closer_look"] for e in events.of_kind("perception")] == [False, True]
+
+
+def test_a_logo_legible_from_no_stance_is_judged_not_legible_and_the_place_stays_unsearched(world):
+    """Seen but legible from no stance: not a logo mismatch (the cup may be the wanted one), and the place's top,
+    though covered, is not searched, so that the search may come back to it."""
+    kb, robot, events, context = world
+    robot.logo_range = 0.9
+    robot.put("far-cup", "Cup", 1, on_top(kb, "table-k1"), logo="orbit")
+    robot.teleport(PlanarPose(1, 5.0, -0.5, math.pi / 2))
+    robot.fail_next("find_reading_stance", FailureReason.NOT_LEGIBLE)
+    write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT, searched=[])
+    assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
+    assert [name for name, _ in robot.calls] == ["perceive", "find_reading_stance"]
+    assert read_board(keys.SEARCHED) == []
+    (detection,) = read_board(keys.DETECTIONS)
+    write_board(seen=[keys.SeenObject("cup-k1", detection)])
+    assert tick_until_done(set_up(CheckAttributes(), context))[0] == Status.FAILURE
+    assert failure().reason is FailureReason.NOT_LEGIBLE
 
 
 def test_perceive_keeps_the_far_view_when_it_cannot_get_closer(world):
@@ -367,22 +385,6 @@ def test_note_room_visited_collapses_repeats(world):
 
 
 # --- manipulation ------------------------------------------------------------------------------------
-def test_approach_pose_stops_at_the_standoff_facing_the_object():
-    goal = approach_pose(PlanarPose(1, 0.0, 0.0), (2.0, 0.0, 0.8), standoff=0.5)
-    assert (goal.x, goal.y, goal.yaw) == pytest.approx((1.5, 0.0, 0.0))
-    assert approach_pose(PlanarPose(1, 1.5, 0.0), (2.0, 0.0, 0.8), standoff=0.5) is None
-
-
-def test_approach_pose_slides_along_the_furniture_to_an_object_far_to_the_side():
-    """From a place facing a counter (south), an object 0.9 m along it: slide east, keep facing south,
-    then (still out of reach) close in facing it."""
-    base = PlanarPose(1, 3.5, 1.9, -math.pi / 2)
-    slide = approach_pose(base, (4.4, 1.1, 0.93), standoff=0.55)
-    assert (slide.x, slide.y, slide.yaw) == pytest.approx((4.4, 1.9, -math.pi / 2))
-    closer = approach_pose(slide, (4.4, 1.1, 0.93), standoff=0.55)
-    assert (closer.x, closer.y, closer.yaw) == pytest.approx((4.4, 1.65, -math.pi / 2))
-
-
 def test_unreachable_grasp_moves_the_base_to_the_stance_the_robot_finds_and_retries(world):
     kb, robot, events, context = world
     position = on_top(kb, "table-k1")

@@ -366,6 +366,21 @@ def test_a_candidate_the_elevator_failed_to_reach_is_tried_again_after_the_other
     assert [e["candidate"] for e in retry] == ["counter-k2-south"]
 
 
+def test_a_candidate_whose_logo_was_legible_from_no_stance_stays_pending_and_is_tried_again():
+    """The first visit sees the cup but reads its logo from no stance ("not legible", not "logo mismatch"); the
+    place is not searched, and the search comes back to it, this time from a stance that reads the logo."""
+    kb = tiny_kb()
+    robot = FakeRobot(START)
+    robot.logo_range = 0.3  # nearer than the place in front of the table
+    robot.put("cup", "Cup", 1, on_top(kb, "table-k1"), logo="orbit")
+    robot.fail_next("find_reading_stance", FailureReason.NOT_LEGIBLE)
+    status, events = run_search(kb, robot, COMMONSENSE)
+    assert status == Status.SUCCESS
+    attempts = [(a.candidate, a.outcome) for a in read_board(keys.ATTEMPTS)]
+    assert attempts[0] == ("table-k1-south", "not legible") and attempts[-1] == ("table-k1-south", "found")
+    assert [e["candidate"] for e in events.of_kind("decision") if e["decision"] == "retry later"] == ["table-k1-south"]
+
+
 def test_a_candidate_the_elevator_fails_to_reach_twice_is_given_up():
     kb = tiny_kb()
     robot = FakeRobot(START)

@@ -8,7 +8,6 @@ Approach:         Selector[ Reached? (no UNREACHABLE arm failure), Sequence[ Fin
 The stance comes from the robot (`Robot.find_stance`): a pose on a free side of the furniture from which
 the arm's inverse kinematics reaches the target, nearest by path. Without an explicit point the object goes
 on the delivery surface where it is free and nearest to where the robot stands (`put_down_point`).
-`nearer_place` and `approach_pose` are the closer look's way to step up to an object (trees/perception.py).
 """
 from __future__ import annotations
 
@@ -24,60 +23,16 @@ from executive.contract.robot import ActionUpdate, GraspPlan, PlanarPose, RobotA
 from executive.contract.results import FailureReason, LeafFailure
 from knowledge.model import Furniture
 from knowledge.relations import SUPPORT_ABOVE, SUPPORT_BELOW
-from knowledge.robot_profile import PR2
-from knowledge.semantic_map import SemanticMap
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
 from trees.context import MissionContext
 from trees.motion import DriveTo
 
-DEFAULT_STANDOFF = PR2.grasp_standoff  # metres from the base centre to the object after an approach
-MIN_USEFUL_MOVE = 0.05  # metres: closer than this to the standoff, moving the base will not change the answer
-MIN_SIDEWAYS_MOVE = 0.25  # metres: an object ahead this far to the side of the base is first brought straight ahead
-MIN_AHEAD = 0.3  # metres: ... and at least this far ahead, i.e. on the furniture the base faces from its place
-MIN_PLACE_GAIN = 0.2  # metres: another place must be at least this much nearer the target to be worth going to
+MIN_USEFUL_MOVE = 0.05  # metres: closer than this, moving the base will not change the answer
 # metres kept between a put-down object and the top's edges or another object: the arm's placing error
 # (IK tolerance, joint tracking, the release) with room to spare
 PUT_DOWN_CLEARANCE = 0.02
 PUT_DOWN_STEP = 0.01  # metres between the candidate put-down points on a top
-
-
-def nearer_place(semantic_map: SemanticMap, base: PlanarPose, target: tuple[float, float, float],
-                 room: str | None) -> PlanarPose | None:
-    """The map's place in `room` nearest the target, if clearly nearer than the base is.
-
-    Places are kept free to stand on (the building checks the floor in front of each), whereas a pose
-    merely closer to an object on a deep table may lie inside the table's footprint.
-    """
-    places = [p for p in semantic_map.places if room is not None and p.room == room]
-    if not places:
-        return None
-    nearest = min(places, key=lambda p: math.hypot(p.pose.x - target[0], p.pose.y - target[1]))
-    here = math.hypot(base.x - target[0], base.y - target[1])
-    if math.hypot(nearest.pose.x - target[0], nearest.pose.y - target[1]) > here - MIN_PLACE_GAIN:
-        return None
-    return PlanarPose(base.floor, nearest.pose.x, nearest.pose.y, nearest.pose.yaw)
-
-
-def approach_pose(base: PlanarPose, target: tuple[float, float, float], standoff: float) -> PlanarPose | None:
-    """Where to move the base so that the arm can reach `target`; None when it is already close enough.
-
-    An object ahead of the base but well off to the side (far along a counter the robot faces from its
-    place) is first brought straight ahead by sliding sideways, keeping the heading and so the distance
-    to the furniture in front; cutting the corner would drive the base into it. Otherwise: the pose on
-    the line from the object to the base, `standoff` from the object, facing it.
-    """
-    dx, dy = target[0] - base.x, target[1] - base.y
-    ahead = dx * math.cos(base.yaw) + dy * math.sin(base.yaw)
-    lateral = -dx * math.sin(base.yaw) + dy * math.cos(base.yaw)  # to the base's left
-    if ahead >= MIN_AHEAD and abs(lateral) >= MIN_SIDEWAYS_MOVE:
-        return PlanarPose(base.floor, base.x - lateral * math.sin(base.yaw), base.y + lateral * math.cos(base.yaw),
-                          base.yaw)
-    distance = math.hypot(dx, dy)
-    if distance - standoff < MIN_USEFUL_MOVE:
-        return None
-    scale = (distance - standoff) / distance
-    return PlanarPose(base.floor, base.x + dx * scale, base.y + dy * scale, math.atan2(dy, dx))
 
 
 def put_down_point(surface: Surface, near: tuple[float, float], radius: float,

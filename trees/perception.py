@@ -6,19 +6,15 @@ import math
 
 from py_trees.common import Status
 
-from executive.contract.robot import (ActionUpdate, ContainerInside, Detection, LookTarget, ObjectQuery,
-                                      PerceptionResult, PlanarPose, RobotAction, Surface, merge_detections)
+from executive.contract.robot import (MERGE_RADIUS, ActionUpdate, ContainerInside, Detection, LookTarget,
+                                      ObjectQuery, PlanarPose, RobotAction, Surface, merge_detections)
 from executive.contract.results import FailureReason
 from knowledge.model import ObjectInstance, Pose, Size
-from knowledge.robot_profile import PR2
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
 from trees.learning import record_sightings
-from trees.manipulation import DEFAULT_STANDOFF, approach_pose, nearer_place
 
 SAME_OBJECT_RADIUS = 0.3  # metres: a detection this close to a known instance's last pose is that instance
-LOGO_READING_DISTANCE = PR2.camera.logo_reading_distance  # metres from the base: beyond, a closer look
-CLOSE_LOOK_STANDOFF = DEFAULT_STANDOFF  # metres from the base centre to the object for a closer look
 
 
 def detection_row(detection: Detection) -> dict:
@@ -44,20 +40,22 @@ class Perceive(RobotActionLeaf):
     "not detected" when no image shows one; logs a "perception" event per image, of either camera.
 
     The query carries the wanted logo, so the robot reads the logos of the objects it finds (with its
-    narrow camera) and may stop looking at a top once it has found the wanted one; it still reports every
-    object of the class it saw, whatever its logo, and all of them are recorded. When an object of the
-    class was seen too far away for its logo to be read (SIFT needs a close view), the robot steps up to
-    it — to the room's place nearest the object, or straight toward it — and takes a closer look, the
-    paper's "more specialised perception routines", before the attributes are judged. If it cannot get
-    closer (no path), the far view stands.
+    narrow camera, where the logo is legible from where it stands) and may stop looking at a top once it has
+    found the wanted one; it still reports every object of the class it saw, whatever its logo, and all of
+    them are recorded. A logo too far or too oblique to read is not a different logo: for each object of the
+    class no view showed legibly, nearest first, the robot asks for a stance from which its logo is legible
+    (Robot.find_reading_stance: the stance search aimed at reading), steps there and takes a closer look, the
+    paper's "more specialised perception routines", until the wanted logo is read or none is left. An object
+    legible from no stance the robot can reach keeps its unread logo (CheckAttributes judges it "not legible").
 
     A commonsense visit whose looks covered the top has searched its place, so it is marked SEARCHED; one
-    that stopped at the object it found has not (the object is there, the rest of the top unseen); a look
-    at a known instance has searched that one view, and marks no place: the rest of the desk, where the
-    object may stand now, is still the commonsense phase's to search.
+    that stopped at the object it found has not (the object is there, the rest of the top unseen), nor one that
+    left an object of the class unread (it may be the one); a look at a known instance has searched that one
+    view, and marks no place: the rest of the desk, where the object may stand now, is still the commonsense
+    phase's to search.
     """
 
-    LOOK, STEP_UP, CLOSER_LOOK = "look", "step up", "closer look"
+    LOOK, READING_STANCE, STEP_UP, CLOSER_LOOK = "look", "reading stance", "step up", "closer look"
 
     def __init__(self, name: str = "Perceive"):
         super().__init__(name, reads=[keys.CANDIDATE, keys.DESCRIPTION], writes=[keys.DETECTIONS, keys.SEARCHED])
@@ -65,15 +63,19 @@ class Perceive(RobotActionLeaf):
         self._detections: tuple[Detection, ...] = ()
         self._close_look = (0.0, 0.0, 0.0)  # the object stepped up to for a closer look
         self._step_up_pose: PlanarPose | None = None
+        self._tried: list[tuple[float, float, float]] = []  # objects a reading stance was looked for
         self._covered = False  # the first look's planned images were all taken
 
     def initialise(self) -> None:
-        self._phase, self._detections, self._covered = self.LOOK, (), False
+        self._phase, self._detections, self._covered, self._tried = self.LOOK, (), False, []
         super().initialise()
 
     def start(self) -> RobotAction:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
+        if self._phase == self.READING_STANCE:
+            self.doing = f"looking for a stance to read the {description.object_class} at {candidate.name} from"
+            return self.context.robot.find_reading_stance(self._close_look, description.object_class)
         if self._phase == self.STEP_UP:
             self.doing = f"stepping up to the {description.object_class} at {candidate.name} for a closer look"
             return self.context.robot.navigate_to(self._step_up_pose)
@@ -84,7 +86,10 @@ class Perceive(RobotActionLeaf):
         return self.context.robot.perceive(self._close_look if closer else candidate.target,
                                            ObjectQuery(description.object_class, description.logo))
 
-    def succeeded(self, result: PerceptionResult | None) -> Status:
+    def succeeded(self, result) -> Status:
+        if self._phase == self.READING_STANCE:  # a stance found: go there
+            self._step_up_pose, self._phase = result, self.STEP_UP
+            return self.start_next()
         if self._phase == self.STEP_UP:  # arrived: look at the object from here
             self._phase = self.CLOSER_LOOK
             return self.start_next()
@@ -99,46 +104,49 @@ class Perceive(RobotActionLeaf):
         if self._phase == self.LOOK:
             self._covered = result is None or result.complete
         self._detections = merge_detections([*self._detections, *(result.detections if result else ())])
-        if self._phase == self.LOOK and self._plan_closer_look():
-            self._phase = self.STEP_UP
-            return self.start_next()
-        return self._finish()
+        return self._next_closer_look()
 
     def failed(self, update: ActionUpdate) -> Status:
-        if self._phase != self.STEP_UP:
+        if self._phase not in (self.READING_STANCE, self.STEP_UP):
             return super().failed(update)
         reason = (update.failure or FailureReason.UNEXPLAINED).value  # could not get closer:
         self.context.events.emit("failure", leaf=self.name, reason=reason,  # judge what the far view showed
                                  detail=f"no closer look: {update.message}")
+        return self._next_closer_look()
+
+    def _next_closer_look(self) -> Status:
+        if self._plan_closer_look():
+            self._phase = self.READING_STANCE
+            return self.start_next()
         return self._finish()
 
     def _finish(self) -> Status:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         self.bb.set(keys.DETECTIONS, list(self._detections))
-        if candidate.kind == "place" and self._covered:
+        if candidate.kind == "place" and self._covered and not self._unread():
             self.bb.set(keys.SEARCHED, [*self.bb.get(keys.SEARCHED), candidate.place])
         if not self._detections:
             return self.fail(FailureReason.NOT_DETECTED, f"nothing seen at {candidate.name}")
         self.feedback_message = f"saw {len(self._detections)} at {candidate.name}"
         return Status.SUCCESS
 
-    def _plan_closer_look(self) -> bool:
-        """Step up to an object of the class whose logo could not be read from afar, once per visit."""
+    def _unread(self) -> list[Detection]:
+        """Objects of the class whose logo the task wants and no view showed legibly, while the wanted one is unseen."""
         description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
         if description.logo is None or any(d.logo == description.logo for d in self._detections):
-            return False
+            return []
+        hierarchy = self.context.kb.map.hierarchy
+        return [d for d in self._detections if hierarchy.is_a(d.object_class, description.object_class)
+                and d.logo is None and not d.legible]
+
+    def _plan_closer_look(self) -> bool:
+        """The nearest object whose logo no view showed legibly and no reading stance was looked for yet."""
         base = self.context.robot.pose()
-        unread = [d for d in self._detections if d.object_class == description.object_class and d.logo is None
-                  and math.hypot(d.position[0] - base.x, d.position[1] - base.y) > LOGO_READING_DISTANCE]
-        if not unread:
+        untried = [d for d in self._unread() if all(math.dist(d.position, p) > MERGE_RADIUS for p in self._tried)]
+        if not untried:
             return False
-        target = min(unread, key=lambda d: math.hypot(d.position[0] - base.x, d.position[1] - base.y)).position
-        candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
-        pose = nearer_place(self.context.kb.map, base, target, candidate.room) \
-            or approach_pose(base, target, CLOSE_LOOK_STANDOFF)
-        if pose is None:
-            return False
-        self._close_look, self._step_up_pose = target, pose
+        self._close_look = min(untried, key=lambda d: math.hypot(d.position[0] - base.x, d.position[1] - base.y)).position
+        self._tried.append(self._close_look)
         return True
 
 
@@ -206,6 +214,11 @@ class CheckAttributes(ContextLeaf):
         of_class = [s for s in seen if hierarchy.is_a(s.detection.object_class, description.object_class)]
         fitting = [s for s in of_class if description.logo is None or s.detection.logo == description.logo]
         if not fitting:
+            unread = [s for s in of_class if s.detection.logo is None and not s.detection.legible]
+            if unread:
+                return self.fail(FailureReason.NOT_LEGIBLE, f"saw {len(unread)} {description.object_class} at "
+                                 f"{candidate.name} whose logo is legible from no stance the robot reached, wanted "
+                                 f"{description.logo}")
             if of_class:
                 logos = ", ".join(sorted({s.detection.logo or "no recognised logo" for s in of_class}))
                 return self.fail(FailureReason.LOGO_MISMATCH, f"saw {description.object_class} with {logos} at "

@@ -58,6 +58,9 @@ STRATEGIES: dict[str, tuple[str, ...]] = {
     COMMONSENSE: (COMMONSENSE,),
 }
 DEFAULT_STRATEGY = TRY_IN_ORDER
+# Visits that did not search their candidate, tried once more: the elevator failed on the way, or the object seen
+# there could not be told apart (its logo legible from no stance the robot reached from where it came).
+RETRIED_LATER = frozenset({FailureReason.ELEVATOR_FAILED, FailureReason.NOT_LEGIBLE})
 
 
 class UnknownStrategyNameError(KeyError):
@@ -92,7 +95,9 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
     how many it searched. With `greedy` a planner's order is made again in a worker thread after a miss:
     meanwhile the decorator stays RUNNING without ticking the visit, and terminate() withdraws the plan.
     A candidate the robot could not get to because the elevator failed is not
-    searched: it is tried once more after the others (the car may come back, another shaft may do).
+    searched: it is tried once more after the others (the car may come back, another shaft may do). Nor is
+    one where an object of the class was seen whose logo no stance showed legibly: it stays pending, tried once
+    more when the search comes back to its room (the next candidate is there) or after the others.
     """
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, strategy: str, greedy: bool = False,
@@ -151,8 +156,7 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
             return Status.RUNNING
         failure: LeafFailure | None = self.bb.get(keys.FAILURE)
         self._record(failure or LeafFailure(self.decorated.name, FailureReason.UNEXPLAINED))
-        if failure is not None and failure.reason is FailureReason.ELEVATOR_FAILED \
-                and self._current.name not in self._retried:
+        if failure is not None and failure.reason in RETRIED_LATER and self._current.name not in self._retried:
             self._retried.add(self._current.name)
             self._deferred.append(self._current)
             self.context.events.emit("decision", leaf=self.name, decision="retry later", strategy=self.strategy,
@@ -188,6 +192,10 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         self._deferred = [c for c in self._deferred if c.place not in searched]
         if not self._remaining:
             self._remaining, self._deferred = self._deferred, []
+        elif (back := next((c for c in self._deferred if c.room is not None and c.room == self._remaining[0].room),
+                           None)) is not None:  # the search comes back to a pending candidate's room
+            self._deferred.remove(back)
+            self._remaining.insert(0, back)
         self._current = self._remaining.pop(0) if self._remaining else None
         if self._current is None:
             return

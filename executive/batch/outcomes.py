@@ -16,7 +16,7 @@ from typing import Any, Iterable, Mapping
 from executive.contract.results import Attempt, MissionReport, Outcome
 
 OUTCOMES = tuple(outcome.value for outcome in Outcome)
-DELIVERED, NOT_DETECTED, UNREACHABLE, BLOCKED, NO_PATH, ELEVATOR, BAD_TASK, BUDGET, CRASH = OUTCOMES
+DELIVERED, NOT_DETECTED, NOT_LEGIBLE, UNREACHABLE, BLOCKED, NO_PATH, ELEVATOR, BAD_TASK, BUDGET, CRASH = OUTCOMES
 
 
 @dataclass(frozen=True)

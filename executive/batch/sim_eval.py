@@ -87,6 +87,9 @@ class CostMeter(Robot):
                     object_class: str | None = None) -> RobotAction:
         return self._robot.find_stance(target, surface, object_class)
 
+    def find_reading_stance(self, target: tuple[float, float, float], object_class: str) -> RobotAction:
+        return self._robot.find_reading_stance(target, object_class)
+
     def plan_grasp(self, detection: Detection) -> RobotAction:
         return self._robot.plan_grasp(detection)
 

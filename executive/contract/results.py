@@ -24,6 +24,7 @@ class Outcome(enum.Enum):
 
     DELIVERED = "delivered"  # the object was put down at the delivery point
     NOT_DETECTED = "not detected"  # the robot looked where the object was, or everywhere it could, and did not see it
+    NOT_LEGIBLE = "not legible"  # objects of the class seen, the wanted attribute (logo) legible from no stance
     UNREACHABLE = "unreachable"  # the arm could not reach or hold the object, open its container, or put it down
     BLOCKED = "blocked"  # a drive stopped short
     NO_PATH = "no path"  # navigation found no way to a goal, or no location to search was reachable
@@ -57,6 +58,7 @@ class FailureReason(enum.Enum):
     NO_KNOWN_INSTANCES = "no known instances"  # the map knows no instance that fits the description
     NO_CANDIDATES = "no candidates"  # no location to search that the robot can reach
     LOGO_MISMATCH = "logo mismatch"  # objects of the class seen, none with the wanted logo
+    NOT_LEGIBLE = "not legible"  # objects of the class seen whose logo no stance the robot reaches shows legibly
     NO_ROOM = "no room"  # no free spot on the delivery surface for the object
     CANCELLED = "cancelled"  # the robot cancelled an action the leaf had not
     UNEXPLAINED = "failed"  # an action that failed and gave no reason
@@ -100,6 +102,7 @@ OUTCOME_OF: dict[FailureReason, Outcome] = {
     FailureReason.NO_KNOWN_INSTANCES: Outcome.NOT_DETECTED,  # nothing known to look at: it was nowhere to be seen
     FailureReason.NO_CANDIDATES: Outcome.NO_PATH,
     FailureReason.LOGO_MISMATCH: Outcome.NOT_DETECTED,
+    FailureReason.NOT_LEGIBLE: Outcome.NOT_LEGIBLE,
     FailureReason.NO_ROOM: Outcome.UNREACHABLE,  # the object could not be put down
     FailureReason.CANCELLED: Outcome.CRASH,
     FailureReason.UNEXPLAINED: Outcome.CRASH,

@@ -61,6 +61,9 @@ class Detection:
     # Its box (depth, width, height) as the detector takes an object of its class to be (the class's model, the
     # detector's own template): what a put-down must keep on a top where the map knows no object of the class.
     size: tuple[float, float, float] | None = None
+    # Whether an image showed its logo where the narrow camera can read it (executive/drake/legibility.py): then
+    # `logo` None means it wears none the robot knows; from any other view, `logo` None says nothing about it.
+    legible: bool = False
 
 
 @dataclass(frozen=True)
@@ -151,12 +154,14 @@ MERGE_RADIUS = 0.08  # m: detections in two images this close are one object (cu
 
 def merge_detections(detections: Iterable[Detection], radius: float = MERGE_RADIUS) -> tuple[Detection, ...]:
     """One detection per object: of detections within `radius` of each other, the one with the best
-    logo evidence (then score) stands for the object, so a far view cannot overrule a close one."""
+    logo evidence (a logo matched, then a legible view, then the score) stands for the object, so a far view
+    cannot overrule a close one."""
     merged: list[Detection] = []
     for detection in detections:
         for i, known in enumerate(merged):
             if known.object_class == detection.object_class and math.dist(known.position, detection.position) <= radius:
-                if (detection.logo_score, detection.score) > (known.logo_score, known.score):
+                if (detection.logo_score, detection.legible, detection.score) > \
+                        (known.logo_score, known.legible, known.score):
                     merged[i] = detection
                 break
         else:
@@ -246,11 +251,18 @@ class Robot(abc.ABC):
         once an object the query describes is found (`complete` False). A ContainerInside: as a Surface, each of its
         shelves in turn, every line of sight through the opening its part leaves where it stands (an inside whose part
         is closed shows nothing). With `query.logo`, the robot
-        reads the logo of each object of the class it finds within its narrow camera's reading
-        distance (one more image each), until it finds the wanted one; objects farther away keep no logo.
-        A point within that distance is looked at with the narrow camera (which reads the logo in the
-        same image), and with the search camera only if that image shows nothing of the class.
+        reads the logo of each object of the class it finds whose logo is legible from where it stands (one more
+        image each, of the narrow camera), until it finds the wanted one; the others keep no logo and are not
+        `legible`. A point whose logo is legible from here is looked at with the narrow camera (which reads the
+        logo in the same image), and with the search camera only if that image shows nothing of the class.
         """
+
+    @abc.abstractmethod
+    def find_reading_stance(self, target: tuple[float, float, float], object_class: str) -> RobotAction:
+        """Where the base can stand so that the narrow camera reads the logo of the `object_class` object detected
+        at `target`: on a free side of the furniture under it, a path away, the logo legible from the head
+        (range and obliquity from the camera's intrinsics and the class's printed logo size); result: the
+        PlanarPose nearest by path, or NOT_LEGIBLE with a message saying why no side works."""
 
     @abc.abstractmethod
     def find_stance(self, target: tuple[float, float, float], surface: Surface | None,

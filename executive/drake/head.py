@@ -16,25 +16,26 @@ import cv2
 
 from executive.contract.profile import DETECTION, RENDERING, VIEW_PLANNING
 from executive.contract.results import FailureReason
-from executive.contract.robot import (MERGE_RADIUS, NARROW, SEARCH, ActionUpdate, ContainerInside, LookTarget,
+from executive.contract.robot import (MERGE_RADIUS, NARROW, SEARCH, ActionUpdate, ContainerInside, Detection, LookTarget,
                                       ObjectQuery, PerceptionResult, Surface, View, merge_detections)
 from executive.drake.actions import ActionFailure, Steps, in_slices, move_joints, running, succeeded
 from executive.drake.base import Base
 from executive.drake.containers import Containers
 from executive.drake.camera import NARROW_CAMERA, SEARCH_CAMERA, HeadCameraSpec, capture
+from executive.drake.legibility import logo_view
 from executive.drake.object_classes import detected_classes, object_class
 from executive.drake.object_models import ObjectExtent
 from executive.drake.perception import Perceiver
 from executive.drake.simulation import Simulation
 from executive.drake.view_planning import HeadKinematics, ViewPlan, ViewPlanner, Window
 from executive.drake.vision import BORDER_PX, MIN_SHADING, CutRegion
-from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)
 
 SETTLE_STEP = 0.05  # s of simulated time between checks that the head (or torso) has come to rest
 SETTLE_LIMIT = 1.0  # s: a joint still off its target after this long is left where it is
 CAMERAS: dict[str, HeadCameraSpec] = {SEARCH: SEARCH_CAMERA, NARROW: NARROW_CAMERA}
+READING_TORSO_STEP = 0.05  # m between the torso heights tried for a legible view of a logo
 
 
 def _found(views: Sequence[View], query: ObjectQuery) -> bool:
@@ -114,7 +115,10 @@ class Head:
             return self._perceived(query, views, complete)
         else:
             looks = [tuple(float(v) for v in target)]
-            cameras = (NARROW, SEARCH) if self._reads_logo_at(looks[0], query) else (SEARCH,)
+            torso = self.reading_torso(looks[0], query.object_class) if self._reads_logos(query) else None
+            if torso is not None:
+                yield from self._move_torso(torso)
+            cameras = (NARROW, SEARCH) if torso is not None else (SEARCH,)
         views = []
         for camera in cameras:
             complete = yield from self._sweep(camera, looks, target, extent, query, views)
@@ -163,40 +167,73 @@ class Head:
         return succeeded(f"{len(detections)} {query.object_class} detections in {len(views)} images",
                          PerceptionResult(detections, tuple(views), complete))
 
-    def _reads_logo_at(self, point: Sequence[float], query: ObjectQuery) -> bool:
-        """Whether the query wants a logo read and the narrow camera can read one at `point` from here."""
-        base = self.base.pose()
-        return query.logo is not None and self.perceiver().reads_logos(query.object_class) \
-            and math.hypot(point[0] - base.x, point[1] - base.y) <= PR2.camera.logo_reading_distance
+    def _reads_logos(self, query: ObjectQuery) -> bool:
+        """Whether the query wants a logo read of a class that wears one."""
+        return query.logo is not None and self.perceiver().reads_logos(query.object_class)
+
+    def legible_from(self, base_xy_yaw: tuple[float, float, float] | None, torso: float, point: Sequence[float],
+                     class_name: str) -> bool:
+        """Whether the narrow camera, the base at `base_xy_yaw` (None: where it stands) and the torso at `torso`,
+        the head aimed at `point`, sees the logo of a `class_name` object detected there legibly."""
+        kinematics = self.kinematics(NARROW)
+        if base_xy_yaw is not None:
+            kinematics.stand_at(*base_xy_yaw)
+        kinematics.set_torso(torso)
+        camera = kinematics.camera_pose(*kinematics.aim(point)).translation()
+        logo_height = object_class(class_name).logo_height
+        if logo_height is None:
+            return False
+        return logo_view(camera, point, logo_height, NARROW_CAMERA.intrinsics().fy).legible(NARROW_CAMERA)
+
+    def reading_torso(self, point: Sequence[float], class_name: str,
+                      base_xy_yaw: tuple[float, float, float] | None = None) -> float | None:
+        """The torso height, nearest the current one, from which the logo of the `class_name` object detected at
+        `point` is legible (the base where it stands, or at `base_xy_yaw`); None if it is from none."""
+        kinematics = self.kinematics(NARROW)
+        (low, high), now = kinematics.torso_travel, kinematics.torso
+        steps = int(math.floor((high - low) / READING_TORSO_STEP + 1e-9))
+        heights = sorted({now, *(low + k * READING_TORSO_STEP for k in range(steps + 1)), high},
+                         key=lambda h: abs(h - now))
+        return next((h for h in heights if self.legible_from(base_xy_yaw, h, point, class_name)), None)
 
     def _read_attributes(self, views: list[View], query: ObjectQuery, progress: float) -> Steps:
         """Narrow looks at the objects found so far whose logo the query wants read and no narrow image has
-        shown yet, nearest first, until the wanted one is found; returns their views. An object farther from
-        the base than the narrow camera reads logos is left unread: the tree steps up to it."""
+        shown yet, nearest first, until the wanted one is found; returns their views. An object whose logo is
+        legible from no torso height here is left unread (not `legible`): the tree looks for a stance nearer."""
+        if not self._reads_logos(query):
+            return []
         narrow = [p for view in views if view.camera == NARROW
                   for p in (view.look_at, *(d.position for d in view.detections))]
         base = self.base.pose()
         unread = [d for d in merge_detections(d for view in views for d in view.detections)
-                  if d.object_class == query.object_class and d.logo is None and self._reads_logo_at(d.position, query)
+                  if d.object_class == query.object_class and d.logo is None
                   and all(math.dist(d.position, p) > MERGE_RADIUS for p in narrow)]
         read: list[View] = []
         for detection in sorted(unread, key=lambda d: math.hypot(d.position[0] - base.x, d.position[1] - base.y)):
+            torso = self.reading_torso(detection.position, detection.object_class)
+            if torso is None:
+                continue
+            yield from self._move_torso(torso)
             view, _ = yield from self._look(NARROW, detection.position, query, progress)
             read.append(view)
             if _found(read, query):
                 break
         return read
 
-    def _lift_torso(self, plan: ViewPlan) -> Steps:
-        """Move the torso to the plan's height (at the joint's speed), if the plan needs another one."""
+    def _move_torso(self, height: float) -> Steps:
+        """Move the torso to `height` (at the joint's speed), if it is not there."""
         joint = self._joint("torso_lift_joint")
         now = joint.get_translation(self.sim.plant_context)
-        if abs(plan.torso - now) < 1e-3:
+        if abs(height - now) < 1e-3:
             return
-        duration = abs(plan.torso - now) / joint.velocity_upper_limits()[0]
-        yield from move_joints(self.sim, {"torso_lift_joint": plan.torso}, duration, 0.02, 0.1, settle=0.0,
-                               message="lifting the torso" if plan.torso > now else "lowering the torso")
-        yield from self._settle({"torso_lift_joint": plan.torso}, 1e-3, 0.1)
+        duration = abs(height - now) / joint.velocity_upper_limits()[0]
+        yield from move_joints(self.sim, {"torso_lift_joint": height}, duration, 0.02, 0.1, settle=0.0,
+                               message="lifting the torso" if height > now else "lowering the torso")
+        yield from self._settle({"torso_lift_joint": height}, 1e-3, 0.1)
+
+    def _lift_torso(self, plan: ViewPlan) -> Steps:
+        """Move the torso to the plan's height, if the plan needs another one."""
+        yield from self._move_torso(plan.torso)
 
     def _settle(self, targets: dict[str, float], tolerance: float, progress: float) -> Steps:
         """Wait until the joints are within `tolerance` of their targets (or SETTLE_LIMIT has passed)."""
@@ -230,12 +267,22 @@ class Head:
             analysis = self.perceiver().analyse(frame.rgb, frame.depth, frame.intrinsics.K,
                                                 frame.X_WC.GetAsMatrix4(), query,
                                                 debug_path=camera_dir / f"{stem}_detections.png",
-                                                read_logos=spec.logo_reading_distance is not None)
-        detections = tuple(dataclasses.replace(d, image_path=image_path) for d in analysis.detections)
+                                                read_logos=spec.logo_min_px is not None)
+        camera_xyz = frame.X_WC.translation()
+        detections = tuple(dataclasses.replace(d, image_path=image_path, legible=self._legible_in(d, camera_xyz, spec))
+                           for d in analysis.detections)
         LOG.debug("%s look at %s: %d detections, %d cut by the border (%s)", camera,
                   tuple(round(v, 3) for v in look_at), len(detections), len(analysis.cut), image_path.name)
         yield running(progress, f"looked at ({look_at[0]:.2f}, {look_at[1]:.2f}, {look_at[2]:.2f})")
         return View(look_at, image_path, detections, camera), analysis.cut
+
+    @staticmethod
+    def _legible_in(detection: Detection, camera_xyz: Sequence[float], spec: HeadCameraSpec) -> bool:
+        """Whether the image, taken from `camera_xyz`, showed the detected object's logo legibly."""
+        logo_height = object_class(detection.object_class).logo_height
+        if logo_height is None:
+            return False
+        return logo_view(camera_xyz, detection.position, logo_height, spec.intrinsics().fy).legible(spec)
 
     @staticmethod
     def _to_recentre(cut: Sequence[CutRegion], views: list[View], target: LookTarget,

@@ -75,7 +75,12 @@ class ObjectClass:
     grasp: Grasp
     body: Callable[[WorldObject], BodyModel]
     detector: Detector
-    wears_logo: bool = False  # objects of the class wear a logo the narrow camera reads (SIFT)
+    logo_height: float | None = None  # m: the printed height of the logo objects of the class wear (None: no logo),
+    #                                   which the narrow camera reads (SIFT) where it is legible (legibility.py)
+
+    @property
+    def wears_logo(self) -> bool:
+        return self.logo_height is not None
 
     def grasp_point(self, centre: tuple[float, float, float]) -> tuple[float, float, float]:
         """Where the tool frame goes for an object whose detection reports `centre` (bottom + height / 2)."""
@@ -108,7 +113,7 @@ def _wedge_radius() -> float:
 
 CLASSES: dict[str, ObjectClass] = {entry.name: entry for entry in (
     ObjectClass("Cup", ObjectExtent(CUP.radius, CUP.height), side_grasp(CUP.height, CUP.radius), cup_body,
-                detectors.cups, wears_logo=True),
+                detectors.cups, logo_height=CUP.label_height),
     # Flat, held from the side at the lowest side grasp: held from above (FLAT_GRASP_HEIGHT, an experiment) the
     # eng2 sandwich mission could not put it down within reach.
     ObjectClass("Sandwich", ObjectExtent(_wedge_radius(), SANDWICH.thickness, tuple(wedge_corners())),

@@ -146,12 +146,17 @@ def _cup_texture(logo: np.ndarray | None) -> np.ndarray:
     return atlas
 
 
+# m: the range the logo textures are low-passed for, the narrow camera's distance to a tabletop from a place in
+# front of it (the legible views are measured on textures so filtered: benchmarks/bench_sim.py --legibility)
+PREFILTER_RANGE = 0.9
+
+
 def _prefiltered(image: np.ndarray, texels_per_m: float) -> np.ndarray:
-    """`image` (a texture of `texels_per_m`) low-passed to what the narrow camera resolves of it at the
-    farthest distance it reads logos from: Drake's RenderEngineGl samples textures at the nearest texel,
-    without mipmaps, so finer detail would alias into the image as noise the SIFT matcher does not expect
-    (a Gaussian of half the texels one of the camera's pixels spans there)."""
-    texels_per_pixel = texels_per_m * PR2.camera.logo_reading_distance / PR2.camera.focal_px
+    """`image` (a texture of `texels_per_m`) low-passed to what the narrow camera resolves of it at
+    PREFILTER_RANGE: Drake's RenderEngineGl samples textures at the nearest texel, without mipmaps, so finer
+    detail would alias into the image as noise the SIFT matcher does not expect (a Gaussian of half the texels
+    one of the camera's pixels spans there)."""
+    texels_per_pixel = texels_per_m * PREFILTER_RANGE / PR2.camera.focal_px
     return cv2.GaussianBlur(image, (0, 0), texels_per_pixel / 2, borderType=cv2.BORDER_REPLICATE)
 
 

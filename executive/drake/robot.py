@@ -76,7 +76,7 @@ class DrakeRobot(Robot):
         self.rider = ElevatorRider(sim, semantic_map, self.base, PanelPresser(sim, self.arm.holding_arm))
         self.head = Head(sim, self.base, output_dir, self.containers)
         self.opener = Opener(sim, semantic_map, self.base, self.arm, self.head, self.containers)
-        self.stances = StanceSearch(semantic_map, self.base, self.arm)
+        self.stances = StanceSearch(semantic_map, self.base, self.arm, self.head)
 
     @classmethod
     def create(cls, semantic_map: SemanticMap, world_objects: Sequence[WorldObject], start: PlanarPose, *,
@@ -131,6 +131,9 @@ class DrakeRobot(Robot):
         """When holding something, `target` is where its bottom goes (as for place); else the detected
         position of an `object_class` to grasp (None: the tool's point, for a side grasp)."""
         return GeneratorAction("find_stance", self.stances.find(target, surface, object_class))
+
+    def find_reading_stance(self, target: tuple[float, float, float], object_class: str) -> RobotAction:
+        return GeneratorAction("find_reading_stance", self.stances.find_reading(target, object_class))
 
     def plan_grasp(self, detection: Detection) -> RobotAction:
         return self.arm.plan_grasp(detection)

@@ -101,3 +101,31 @@ def _side_point(surface: Surface, k: int, out: float, along: float) -> tuple[flo
     normal = surface.yaw + k * math.pi / 2
     nx, ny = math.cos(normal), math.sin(normal)
     return (surface.centre[0] + out * nx - along * ny, surface.centre[1] + out * ny + along * nx)
+
+
+def reading_candidates(surface: Surface, target: tuple[float, float, float], farthest: float,
+                       profile: RobotProfile) -> list[SideStances]:
+    """Candidate stances on each side of `surface` from which the head might read a logo at `target`: facing the
+    side, from as close as the footprint allows out to `farthest` from the target (horizontally, base centre to
+    target), slid along the side within that distance; nearest the target first (whether the logo is legible from
+    one, the floor free and a path there, is for the robot to check)."""
+    step = profile.grid_resolution
+    closest = profile.footprint.length / 2 + profile.footprint.margin
+    u, v = surface.to_local(target[:2])
+    sides = []
+    for k in range(4):
+        normal = surface.yaw + k * math.pi / 2
+        half_depth = (surface.size[0] if k % 2 == 0 else surface.size[1]) / 2
+        inward, along = half_depth - (u, v, -u, -v)[k], (v, -u, -v, u)[k]
+        candidates, depth = [], closest
+        while depth + inward <= farthest:
+            out = depth + inward
+            slide_room = math.sqrt(max(farthest ** 2 - out ** 2, 0.0))
+            for slide in [0.0] + [sign * n * step for n in range(1, int(slide_room / step) + 1) for sign in (1, -1)]:
+                x, y = _side_point(surface, k, half_depth + depth, along + slide)
+                candidates.append(StanceCandidate(x, y, normal + math.pi, "", compass(normal), math.hypot(out, slide),
+                                                  depth))
+            depth += step
+        candidates.sort(key=lambda c: c.reach)
+        sides.append(SideStances(compass(normal), tuple(candidates)))
+    return sides
