@@ -34,6 +34,9 @@ CUP_GRASP, APPROACH = 0.065, 0.10
     (["--samples", "2", "--object", "Knife"], "--object Knife: the simulation has no model of Knife"),
     (["--samples", "2", "--map", "no/such/building.yaml"], "no/such/building.yaml"),
     (["--samples", "2", "--commonsense", "no/such/table.csv"], "no/such/table.csv"),
+    (["--samples", "2", "--logo", "zigzag"], "--logo zigzag: no such logo (known: chevron, orbit, stripes)"),
+    (["--samples", "2", "--object", "Sandwich", "--logo", "orbit"], "--logo orbit: objects of Sandwich wear no logo"),
+    (["--samples", "2", "--clutter", "-1"], "--clutter must be a non-negative number of objects, got -1"),
 ])
 def test_bad_options_are_one_line_with_exit_code_2(tmp_path, capsys, args, message):
     options = {"--object": "Cup", "--out": str(tmp_path / "out")}
@@ -150,3 +153,56 @@ def test_a_small_sweep_in_drake(tmp_path):
         assert yaml.safe_load(scenario.read_text())["budgets"] == {"max_sim_time": 90.0}
     assert all((out / f"floor-{floor}.png").stat().st_size > 0 for floor in (1, 2, 3))
     assert "of 2 delivered" in command.stdout
+
+
+def clutter_sweep(tmp_path: Path, logo: str | None, clutter: int = 3) -> SweepSettings:
+    argv = ["sweep", "--object", "Cup", "--samples", "12", "--seed", "0", "--clutter", str(clutter),
+            *(["--logo", logo] if logo else []), "--out", str(tmp_path)]
+    return settings_from(build_parser(argv).parse_args(argv))
+
+
+def test_clutter_stands_on_the_sought_objects_top_apart_from_it_reproducibly_and_the_draws_stay_those_without(tmp_path):
+    """--clutter N: N other objects on the same top (fewer where it has no room), of classes a Cup query neither
+    accepts nor is accepted by (no mug: a mug is a cup), clear of the sought cup; the first partly hides it from the
+    stance that reaches it where the top has room; the same seed draws the same clutter; the sought object, the start
+    and the delivery are those the sweep without clutter draws; with --logo the task and the cup wear it, and cups
+    wearing the other logos are among the clutter."""
+    import math
+
+    from executive.batch.sweep import sample_tasks
+    from executive.drake.object_classes import CLASSES
+
+    settings, kb, sampler = clutter_sweep(tmp_path / "a", None)
+    tasks = sample_tasks(settings, kb.map, sampler)
+    plain_settings, _, _ = clutter_sweep(tmp_path / "b", None, clutter=0)
+    plain = sample_tasks(plain_settings, kb.map, sampler)
+    assert [t.inputs["object"] for t in tasks] == [t.inputs["object"] for t in plain]
+    assert [t.inputs["clutter"] for t in plain] == [[]] * 12
+    assert [t.inputs["clutter"] for t in tasks] == [t.inputs["clutter"] for t in sample_tasks(settings, kb.map, sampler)]
+    hiding = 0
+    for task in tasks:
+        sought, clutter = task.inputs["object"], task.inputs["clutter"]
+        assert 1 <= len(clutter) <= 3
+        assert {c["class"] for c in clutter} <= set(CLASSES) - {"Cup", "DrinkingMug"}
+        document = yaml.safe_load(task.scenario)
+        assert document["world_objects"][1:] == clutter and "logo" not in document["task"]
+        for item in clutter:
+            assert item["on"] == sought["furniture"]
+            gap = math.dist(item["at"], sought["at"]) - CLASSES["Cup"].extent.radius - CLASSES[item["class"]].extent.radius
+            assert gap >= 0.02 - 1e-3
+        hiding += gap_of_first(clutter[0], sought) < 0.03
+    assert hiding >= 4, "the first clutter object stands right beside the sought one where the top has room"
+
+    settings, kb, sampler = clutter_sweep(tmp_path / "c", "stripes")
+    tasks = sample_tasks(settings, kb.map, sampler)
+    document = yaml.safe_load(tasks[0].scenario)
+    assert document["task"]["logo"] == "stripes" and document["world_objects"][0]["logo"] == "stripes"
+    assert {c.get("logo") for t in tasks for c in t.inputs["clutter"] if c["class"] == "Cup"} == {"orbit", "chevron"}
+
+
+def gap_of_first(item: dict, sought: dict) -> float:
+    import math
+
+    from executive.drake.object_classes import CLASSES
+
+    return math.dist(item["at"], sought["at"]) - CLASSES["Cup"].extent.radius - CLASSES[item["class"]].extent.radius

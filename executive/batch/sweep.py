@@ -27,6 +27,7 @@ import yaml
 
 from executive.mission import runner
 from executive.batch.campaign import Campaign, MissionTask, backend_for, missions_per_hour
+from executive.batch.clutter import clutter_generator, clutter_kinds, draw_clutter
 from executive.contract.profile import summed
 from executive.batch.outcomes import CRASH, DELIVERED, OUTCOMES, Classified, classify
 from executive.run_directory import write_atomic
@@ -61,6 +62,8 @@ class SweepSettings:
     greedy: bool | None = None
     max_sim_time: float | None = None  # s of simulated time before a mission stops as "budget" (None: the scenario's)
     ray: str | None = None
+    logo: str | None = None  # the task's logo, which the sought object wears
+    clutter: int = 0  # other objects drawn on the sought one's top (executive/batch/clutter.py)
 
     def options(self) -> dict[str, Any]:
         """The options that decide what the samples are and how they run: a resumed sweep must have the same."""
@@ -70,7 +73,8 @@ class SweepSettings:
         return {"--object": self.object_class, "--samples": self.samples, "--seed": self.seed,
                 "--map": path(self.map_path), "--commonsense": path(self.commonsense_path),
                 "--strategy": self.strategy, "--order": self.order, "--greedy": self.greedy,
-                "--max-sim-time": self.max_sim_time}
+                "--max-sim-time": self.max_sim_time,
+                **({"--logo": self.logo} if self.logo else {}), **({"--clutter": self.clutter} if self.clutter else {})}
 
 
 @dataclass
@@ -87,6 +91,7 @@ class SampleResult:
     wall_time: float
     run_dir: str
     wall_profile: dict[str, float] = field(default_factory=dict)  # the mission's wall s by component
+    clutter: list[dict[str, Any]] = field(default_factory=list)  # the other objects on its top (world objects)
 
 
 def sample_directory(out_dir: Path, index: int) -> Path:
@@ -112,8 +117,9 @@ def delivery_stand(semantic_map: SemanticMap, sampler: PlacementSampler, point: 
             "yaw": round(math.degrees(stance.yaw), 2)}
 
 
-def sample_scenario(settings: SweepSettings, draw: PlacementDraw, stand: dict[str, Any]) -> str:
-    """The scenario of one draw (DIR/scenarios/sample-000k.yaml); `run` runs it again by itself."""
+def sample_scenario(settings: SweepSettings, draw: PlacementDraw, stand: dict[str, Any],
+                    clutter: list[dict[str, Any]] = ()) -> str:
+    """The scenario of one draw and its clutter (DIR/scenarios/sample-000k.yaml); `run` runs it again by itself."""
     point, delivery = draw.object, draw.delivery
     document: dict[str, Any] = {"name": sample_directory(settings.out_dir, draw.index).name}
     if settings.map_path is not None:
@@ -121,11 +127,13 @@ def sample_scenario(settings: SweepSettings, draw: PlacementDraw, stand: dict[st
     if settings.commonsense_path is not None:
         document["commonsense"] = str(Path(settings.commonsense_path).resolve())
     document.update({
-        "task": {"object": settings.object_class},
+        "task": {"object": settings.object_class, **({"logo": settings.logo} if settings.logo else {})},
         "start": {"place": draw.start.name},
         "deliver": {**stand, "on": delivery.furniture, "at": [round(v, 4) for v in delivery.at]},
-        "world_objects": [{"name": SOUGHT, "class": settings.object_class, "on": point.furniture,
-                           "at": [round(v, 4) for v in point.at], "yaw": round(math.degrees(point.yaw), 2)}],
+        "world_objects": [{"name": SOUGHT, "class": settings.object_class,
+                           **({"logo": settings.logo} if settings.logo else {}), "on": point.furniture,
+                           "at": [round(v, 4) for v in point.at], "yaw": round(math.degrees(point.yaw), 2)},
+                          *clutter],
         "remove_instances": "all",
     })
     for key in ("strategy", "order", "greedy"):
@@ -186,15 +194,19 @@ def sample_tasks(settings: SweepSettings, semantic_map: SemanticMap, sampler: Pl
                  robot_factory: RobotFactory | None = None) -> list[MissionTask]:
     """Draw every sample: its scenario, what its record keeps of the draw, and how to run it."""
     tasks = []
+    kinds = clutter_kinds(settings.object_class, settings.logo) if settings.clutter else []
     for index in range(settings.samples):
         draw = draw_sample(sampler, semantic_map.places, settings.seed, index)
         stand = delivery_stand(semantic_map, sampler, draw.delivery)
+        surface = sampler.surface(draw.object.furniture)
+        clutter = draw_clutter(surface, draw.object, surface.outline.radius, settings.clutter, kinds,
+                               clutter_generator(settings.seed, index)) if kinds else []
         places = tuple(p.name for p in semantic_map.places if p.in_front_of == draw.object.furniture) or \
             tuple(p.name for p in semantic_map.places if p.room == draw.object.room)  # where it could be seen from
         inputs = {"sample": index, "object": _point_json(draw.object), "start": draw.start.name,
-                  "delivery": {**_point_json(draw.delivery), "stand": stand}}
+                  "delivery": {**_point_json(draw.delivery), "stand": stand}, "clutter": clutter}
         tasks.append(MissionTask(sample_directory(settings.out_dir, index).name, inputs,
-                                 sample_scenario(settings, draw, stand),
+                                 sample_scenario(settings, draw, stand, clutter),
                                  functools.partial(run_sample, object_places=places, robot_factory=robot_factory,
                                                    drawn_trees=settings.out_dir / DRAWN_TREES)))
     return tasks

@@ -1,9 +1,10 @@
 """`sweep --object CLASS --samples N --seed S --out DIR`: the placement sweep, the measure of mission robustness.
 
 Each sample puts the object at a point drawn uniformly by area over the tops the robot can reach
-(knowledge/placement.py documents the rule), starts the robot at a drawn place, asks it to deliver
-to another drawn point, runs the mission in Drake and classifies the outcome (delivered, not
-detected, unreachable, blocked, no path, elevator, budget, crash). Writes DIR/sweep.json, a run
+(knowledge/placement.py documents the rule), with --logo wearing that logo (the task asks for it), with
+--clutter N other objects beside it on the same top (executive/batch/clutter.py), starts the robot at a drawn
+place, asks it to deliver to another drawn point, runs the mission in Drake and classifies the outcome
+(delivered, not detected, not legible, unreachable, blocked, no path, elevator, budget, crash). Writes DIR/sweep.json, a run
 directory per sample (DIR/sample-0007/), a picture per floor (DIR/floor-<n>.png) and the campaign
 store DIR/campaign.sqlite, one transaction per finished mission, from which --resume continues a
 stopped sweep. Sample k depends only on the seed and k: the same options always draw the same
@@ -31,6 +32,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("sweep", help=SUBCOMMANDS["sweep"],
                                    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--object", required=True, metavar="CLASS", help="what to fetch: a class the simulation models (executive/drake/object_classes.py) or a term")
+    parser.add_argument("--logo", metavar="NAME", help="the logo the sought object wears and the task asks for "
+                        "(a class that wears logos: executive/drake/object_models.py's textures)")
+    parser.add_argument("--clutter", type=int, default=0, metavar="N",
+                        help="N other objects drawn on the sought one's top from the seed: other classes, and with "
+                             "--logo the same class with other logos; the first partly hides it (default 0)")
     parser.add_argument("--samples", required=True, type=int, metavar="N", help="number of missions")
     parser.add_argument("--seed", type=int, default=0, help="seed of the draws (default 0)")
     parser.add_argument("--map", type=Path, metavar="FILE", help="building (YAML); default: the project's building")
@@ -57,6 +63,8 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
         raise InputError(f"--samples must be at least 1, got {args.samples}")
     if args.seed < 0:
         raise InputError(f"--seed must be a non-negative integer, got {args.seed}")
+    if args.clutter < 0:
+        raise InputError(f"--clutter must be a non-negative number of objects, got {args.clutter}")
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers must be at least 1, got {args.workers}")
     if args.max_sim_time is not None and not (math.isfinite(args.max_sim_time) and args.max_sim_time > 0):
@@ -70,11 +78,17 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
         raise InputError(str(error)) from None
     from executive.drake.grasp_planner import GraspSettings  # Drake: only once the options are known good
     from executive.drake.object_classes import CLASSES, TOP
+    from executive.drake.object_models import logo_names
 
     entry = CLASSES.get(concept)
     if entry is None:
         raise InputError(f"--object {args.object}: the simulation has no model of {concept} (it models "
                          f"{', '.join(CLASSES)})")
+    if args.logo is not None and not entry.wears_logo:
+        raise InputError(f"--logo {args.logo}: objects of {concept} wear no logo "
+                         f"(those of {', '.join(n for n, e in CLASSES.items() if e.wears_logo)} do)")
+    if args.logo is not None and args.logo not in logo_names():
+        raise InputError(f"--logo {args.logo}: no such logo (known: {', '.join(logo_names())})")
     try:
         sampler = PlacementSampler(kb.map, entry.grasp.height, GraspSettings().pregrasp_offset,
                                    from_above=entry.grasp.kind == TOP,
@@ -82,7 +96,8 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
     except PlacementError as error:
         raise InputError(f"--map {args.map or 'default'}: {error}") from None
     settings = SweepSettings(concept, args.samples, args.seed, args.out, args.map, args.commonsense, args.workers,
-                             args.strategy, args.order, args.greedy, args.max_sim_time, args.ray)
+                             args.strategy, args.order, args.greedy, args.max_sim_time, args.ray, args.logo,
+                             args.clutter)
     return settings, kb, sampler
 
 

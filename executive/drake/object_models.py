@@ -80,11 +80,16 @@ def model_cache_dir() -> Path:
     return path
 
 
+def logo_names(texture_dir: Path = TEXTURE_DIR) -> list[str]:
+    """The logos an object may wear: one texture logo_<name>.png each."""
+    return sorted(p.stem.removeprefix("logo_") for p in texture_dir.glob("logo_*.png"))
+
+
 def logo_path(name: str, texture_dir: Path = TEXTURE_DIR) -> Path:
     path = texture_dir / f"logo_{name}.png"
     if not path.is_file():
-        known = sorted(p.stem.removeprefix("logo_") for p in texture_dir.glob("logo_*.png"))
-        raise ObjectModelError(f"no logo texture {path.name} in {texture_dir} (known logos: {', '.join(known)})")
+        raise ObjectModelError(f"no logo texture {path.name} in {texture_dir} (known logos: "
+                               f"{', '.join(logo_names(texture_dir))})")
     return path
 
 
