@@ -258,7 +258,8 @@ def bench_detection(samples: int, seed: int = 0, distances: tuple[float, ...] = 
 
                     def reported(query_class: str) -> list[float]:
                         found = perceiver.detect(frame.rgb, frame.depth, frame.intrinsics.K, frame.X_WC.GetAsMatrix4(),
-                                                 ObjectQuery(query_class), read_logos=False)
+                                                 ObjectQuery(query_class), read_logos=False,
+                                                 max_range=profile.depth_max)
                         return [e for d in found if d.object_class == query_class
                                 and (e := math.hypot(d.position[0] - x, d.position[1] - y)) <= HIT_RADIUS]
 

@@ -267,7 +267,7 @@ class Head:
             analysis = self.perceiver().analyse(frame.rgb, frame.depth, frame.intrinsics.K,
                                                 frame.X_WC.GetAsMatrix4(), query,
                                                 debug_path=camera_dir / f"{stem}_detections.png",
-                                                read_logos=spec.logo_min_px is not None)
+                                                read_logos=spec.logo_min_px is not None, max_range=spec.depth_max)
         camera_xyz = frame.X_WC.translation()
         detections = tuple(dataclasses.replace(d, image_path=image_path, legible=self._legible_in(d, camera_xyz, spec))
                            for d in analysis.detections)

@@ -24,13 +24,44 @@ import numpy as np
 
 from executive.contract.robot import Detection, ObjectQuery
 from executive.drake.object_classes import CLASSES, detected_classes
-from executive.drake.object_models import TEXTURE_DIR
+from executive.drake.object_models import TEXTURE_DIR, ObjectExtent
 from executive.drake.vision import Candidate, CutRegion, LogoMatch, RGBDImage
+from knowledge.robot_profile import PR2
 
 if TYPE_CHECKING:  # perception itself needs only OpenCV and numpy
     from pydrake.math import RigidTransform
 
 LOG = logging.getLogger(__name__)
+
+# Of an object's smallest silhouette, the part an image must show for its detector to judge it (the rest may stand
+# behind another object); and the fewest pixels whose depth points still give a size (the detectors' check).
+VISIBLE_FRACTION = 0.5
+MEASURABLE_PX = 20
+
+
+def smallest_silhouette(extent: ObjectExtent) -> float:
+    """The least area (m^2) an object of `extent` shows a camera level with it, over every heading: its narrowest
+    width (a round body's diameter; a polygon's least width across) times its height."""
+    if not extent.corners:
+        return 2 * extent.radius * extent.height
+    corners = np.asarray(extent.corners, dtype=float)
+    widths = []
+    for a, b in zip(corners, np.roll(corners, -1, axis=0)):
+        edge = b - a
+        normal = np.array([-edge[1], edge[0]]) / max(float(np.linalg.norm(edge)), 1e-12)
+        projected = corners @ normal
+        widths.append(float(projected.max() - projected.min()))
+    return min(widths) * extent.height
+
+
+def min_pixels(extent: ObjectExtent, focal_px: float, max_range: float) -> int:
+    """The fewest pixels a region needs to be judged as an object of `extent`: VISIBLE_FRACTION of its smallest
+    silhouette at `max_range` (the farthest the camera measures depth, so the farthest the view planner's looks can
+    size an object at), in an image of focal length `focal_px`; never fewer than MEASURABLE_PX."""
+    return max(MEASURABLE_PX, int(VISIBLE_FRACTION * smallest_silhouette(extent) * (focal_px / max_range) ** 2))
+
+SEARCH_DEPTH_MAX = PR2.search_camera.depth_max  # m: what an image's region sizes are judged for, unless told
+
 
 class PerceptionError(ValueError):
     """The query asks for something perception cannot look for (unknown class or logo)."""
@@ -62,11 +93,10 @@ class Perceiver:
     """Detects cups (with their logos) and sandwiches in RGB-D images."""
 
     def __init__(self, logo_dir: Path = TEXTURE_DIR, min_inliers: int = 10, ratio: float = 0.8,
-                 reprojection_px: float = 4.0, min_pixels: int = 150) -> None:
+                 reprojection_px: float = 4.0) -> None:
         self.min_inliers = min_inliers
         self.ratio = ratio
         self.reprojection_px = reprojection_px
-        self.min_pixels = min_pixels
         self._sift = cv2.SIFT_create()
         self._matcher = cv2.BFMatcher(cv2.NORM_L2)
         self._templates = [self._template(path) for path in sorted(Path(logo_dir).glob("logo_*.png"))]
@@ -100,12 +130,14 @@ class Perceiver:
         return self._classes[object_class].wears_logo
 
     def detect(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: "np.ndarray | RigidTransform",
-               query: ObjectQuery, debug_path: Path | None = None, read_logos: bool = True) -> list[Detection]:
+               query: ObjectQuery, debug_path: Path | None = None, read_logos: bool = True,
+               max_range: float = SEARCH_DEPTH_MAX) -> list[Detection]:
         """Every whole object of `query.object_class` in one RGB-D image, best first (see `analyse`)."""
-        return self.analyse(rgb, depth, K, X_WC, query, debug_path, read_logos).detections
+        return self.analyse(rgb, depth, K, X_WC, query, debug_path, read_logos, max_range).detections
 
     def analyse(self, rgb: np.ndarray, depth: np.ndarray, K: np.ndarray, X_WC: "np.ndarray | RigidTransform",
-                query: ObjectQuery, debug_path: Path | None = None, read_logos: bool = True) -> ImageAnalysis:
+                query: ObjectQuery, debug_path: Path | None = None, read_logos: bool = True,
+                max_range: float = SEARCH_DEPTH_MAX) -> ImageAnalysis:
         """Every whole object of `query.object_class` in one RGB-D image, best first, and the regions of
         the class's colour that the image border cuts.
 
@@ -113,7 +145,8 @@ class Perceiver:
         caller can tell the wanted cup from the others and record those too; cups wearing `query.logo`
         come first. Without, no logo is read (an image of the wide search camera, too coarse for SIFT).
         `debug_path`: where to write an annotated PNG, if the image shows anything of the class
-        (whole or cut); every detection references it.
+        (whole or cut); every detection references it. `max_range`: the camera's depth range, which sets the
+        fewest pixels each class's region needs (`min_pixels`).
         """
         self.check(query)
         rgb = np.ascontiguousarray(rgb[:, :, :3])
@@ -122,7 +155,8 @@ class Perceiver:
                           _as_matrix(X_WC))
         candidates, cut = [], []
         for object_class in detected_classes(query.object_class):  # the class and its subclasses (a mug is a cup)
-            found, found_cut = self._classes[object_class].detector(image, self.min_pixels)
+            entry = self._classes[object_class]
+            found, found_cut = entry.detector(image, min_pixels(entry.extent, float(image.K[1, 1]), max_range))
             candidates += found
             cut += found_cut
         if read_logos and any(c.label_px for c in candidates):
