@@ -32,8 +32,8 @@ def test_eng2_sandwich_mission_searches_73b2_rides_to_the_subway_shop_and_back(t
 
 
 def test_eng2_cup_mission_reads_the_logo_on_the_maps_own_mug(tmp_path, eng2_map_path, omics_2011_path):
-    """The first known cup's logo is not legible from the one place the base fits in front of the sink unit
-    (no closer look has a path), the second's is read: orbit."""
+    """The first known cup's logo is legible from where the base fits in front of the sink unit (the narrow camera's
+    numbers, not a fixed reading distance) and is chevron; the second's is read: orbit."""
     report = run_mission(load_scenario(SCENARIOS / "eng2_cup_mission.yaml"), tmp_path, progress=False)
     assert report.success, report.failure
     assert [(a.strategy, a.candidate, a.outcome) for a in report.attempts] == [

@@ -10,7 +10,7 @@ import pytest
 
 pytest.importorskip("pydrake")
 from executive.contract.results import FailureReason  # noqa: E402
-from executive.contract.robot import NARROW, ActionState, ObjectQuery, PlanarPose  # noqa: E402
+from executive.contract.robot import NARROW, ActionState, ObjectQuery, PlanarPose, Surface  # noqa: E402
 from executive.contract.world_spec import WorldObject  # noqa: E402
 from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size  # noqa: E402
 from knowledge.robot_profile import PR2  # noqa: E402
@@ -95,3 +95,33 @@ def test_the_far_edge_cup_mission_reads_the_logo_where_it_is_legible_and_deliver
     assert report.success and report.found_in == "f2-office-anna", report.failure
     assert report.attempts[-1].candidate == "f2-office-anna-desk-south"
     assert not any(a.outcome == "logo mismatch" for a in report.attempts)
+
+
+def test_the_grasp_keeps_clear_of_the_other_objects_the_robot_saw_beside_the_one_it_reaches_for(tmp_path):
+    """On a cluttered top the arm is planned around what the robot saw there: a kettle it recorded 25 cm beside the
+    cup, between the cup and the stance, is among the grasp planner's obstacles, the cup itself not; the cup is
+    grasped and the kettle stands where it stood. On main the planner knew only furniture and walls (the first
+    assertion fails; this kettle, 25 cm off, the arm missed there too)."""
+    from knowledge.model import ObjectInstance
+
+    cup = WorldObject("cup", "Cup", (4.0, 3.85, TOP), 0.0, "stripes")
+    kettle = WorldObject("kettle", "Kettle", (4.2, 3.62, TOP), 0.5)
+    semantic_map = hall()
+    robot = make_robot(tmp_path, PlanarPose(1, BENCH_PLACE.x, BENCH_PLACE.y, BENCH_PLACE.yaw), [cup, kettle],
+                       semantic_map=semantic_map)
+    seen = {d.object_class: d for name in ("Cup", "Kettle")
+            for d in run(robot.perceive(Surface.from_furniture(BENCH), ObjectQuery(name))).result.detections}
+    for name, detection in seen.items():
+        semantic_map.add_object(ObjectInstance(f"{name.lower()}-seen", (name,), Size(*detection.size)))
+        semantic_map.record_observation(f"{name.lower()}-seen", Pose(*detection.position), 0.0)
+    boxes = robot.arm.obstacles_near(seen["Cup"].position)
+    assert any(math.dist((p.x, p.y), seen["Kettle"].position[:2]) < 1e-6 for p, _ in boxes)
+    assert not any(math.dist((p.x, p.y), seen["Cup"].position[:2]) < 0.05 for p, _ in boxes)
+    stance = run(robot.find_stance(seen["Cup"].position, Surface.from_furniture(BENCH), "Cup"))
+    assert stance.state is ActionState.SUCCEEDED, stance.message
+    assert run(robot.navigate_to(stance.result)).state is ActionState.SUCCEEDED
+    plan = run(robot.plan_grasp(seen["Cup"]))
+    assert plan.state is ActionState.SUCCEEDED, plan.message
+    assert run(robot.grasp(plan.result, "cup"), max_slices=2000).state is ActionState.SUCCEEDED
+    moved = robot.sim.world.objects["kettle"].EvalPoseInWorld(robot.sim.plant_context).translation()
+    assert math.dist(moved[:2], kettle.position[:2]) < 0.01 and robot.holding() == "cup"

@@ -15,7 +15,7 @@ from typing import Sequence
 import numpy as np
 
 from executive.contract.results import FailureReason
-from executive.contract.robot import ActionState, ActionUpdate, Detection, GraspPlan, RobotAction, Surface
+from executive.contract.robot import MERGE_RADIUS, ActionState, ActionUpdate, Detection, GraspPlan, RobotAction, Surface
 from executive.drake.actions import ActionFailure, GeneratorAction, Steps, finished, move_joints, succeeded
 from executive.drake.arm_motion import ARM_SEGMENT_TIME, GRIPPER_TIME, TORSO_JOINT, VIA_SEGMENT_TIME, ArmMotion
 from executive.drake.base import Base, BasePose
@@ -61,19 +61,35 @@ class Arm:
 
     def obstacles_near(self, point: Sequence[float]) -> list[tuple[Pose, Size]]:
         """The map's furniture boxes and the walls its rooms make that come within OBSTACLE_RADIUS of `point`
-        (what the robot knows, not what the simulator holds). An arm planned without the walls reaches through
+        (what the robot knows, not what the simulator holds), and the objects the map knows standing there (as the
+        robot last saw them: on a cluttered top, the others beside the one it reaches for, which stands at `point`
+        itself; not what it holds). An arm planned without the walls reaches through
         one beside a top's end and is stopped there. A piece with a door or drawer the robot left open is its boards
         and parts where they stand (Containers.boxes), so that the arm may reach in through the opening."""
         level = self.base.level().name
         if level not in self._walls:
             self._walls[level] = level_geometry(self.semantic_map, level).walls
         boxes = obstacles_near(self.semantic_map, level, point[0], point[1], OBSTACLE_RADIUS, self._walls[level])
+        boxes += self._objects_near(point, level)
         opened = {self.containers.piece_of(part).name: self.containers.piece_of(part)
                   for part in self.containers.open_parts(level)}
         for piece in opened.values():  # reaching in through the opening: the piece as it is built, not its box
             if (piece.pose, piece.size) in boxes:
                 boxes.remove((piece.pose, piece.size))
                 boxes += self.containers.boxes(piece)
+        return boxes
+
+    def _objects_near(self, point: Sequence[float], level: str) -> list[tuple[Pose, Size]]:
+        """Boxes of the map's objects on `level` within OBSTACLE_RADIUS of `point` but not at it (MERGE_RADIUS),
+        except the one held: centred where the robot saw them (a detection's position is the object's centre)."""
+        boxes = []
+        for instance in self.semantic_map.objects:
+            pose = self.semantic_map.pose_of(instance.name)
+            if pose is None or instance.name == self.holding() or min(instance.size.depth, instance.size.height) <= 0:
+                continue
+            if MERGE_RADIUS < math.hypot(pose.x - point[0], pose.y - point[1]) < OBSTACLE_RADIUS \
+                    and (where := self.semantic_map.level_at(pose)) is not None and where.name == level:
+                boxes.append((pose, instance.size))
         return boxes
 
     def arms_for(self, target: Sequence[float]) -> tuple[str, ...]:
