@@ -28,14 +28,14 @@ def test_cup_mission_finds_michaels_cup_by_its_logo_and_brings_it_back(tmp_path)
     assert report.object == "mug-f2-office" and report.found_in == "f2-office-michael"
     assert report.rooms_visited == ["f2-kitchen", "f2-office-michael"]
     assert report.travel_distance > 10.0 and report.elevator_rides == 0
-    # Anna's cup, at its known pose, is too far from the first place for its logo to be read: the search
-    # camera finds it, the robot steps up and, in a closer look with the narrow camera, reads "stripes",
-    # records it and goes on; Michael's cup, within reading distance, takes one narrow image that reads "orbit".
+    # Anna's cup, at its known pose, is legible from the first place (the narrow camera's numbers, not a fixed
+    # reading distance): one narrow image reads "stripes", the robot records it and goes on; Michael's cup takes
+    # one narrow image that reads "orbit".
     images = perception_images(tmp_path)
     assert all(image.is_file() and image.parent == tmp_path / "camera" for image in images)
     events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
     assert [(e["candidate"], e["camera"], e["closer_look"]) for e in events if e["kind"] == "perception"] == [
-        ("cup-f2-kitchen", "search", False), ("cup-f2-kitchen", "narrow", True), ("mug-f2-office", "narrow", False)]
+        ("cup-f2-kitchen", "narrow", False), ("mug-f2-office", "narrow", False)]
     assert [e["logo"] for e in events if e["kind"] == "observation" and e["instance"] == "cup-f2-kitchen"][-1] == \
         "stripes"
     assert json.loads((tmp_path / "report.json").read_text())["success"] is True
