@@ -33,9 +33,11 @@ if TYPE_CHECKING:  # perception itself needs only OpenCV and numpy
 
 LOG = logging.getLogger(__name__)
 
-# Of an object's smallest silhouette, the part an image must show for its detector to judge it (the rest may stand
-# behind another object); and the fewest pixels whose depth points still give a size (the detectors' check).
-VISIBLE_FRACTION = 0.5
+# Of an object's smallest silhouette, the part an image must show for its detector to judge it: the rest may stand
+# behind another object or fall outside its colour band (shaded, or a part of another colour; the silhouette is
+# taken at the class's farthest reach, a kettle's spout, a tray's handles); and the fewest pixels whose depth points
+# still give a size (the detectors' check).
+VISIBLE_FRACTION = 0.25
 MEASURABLE_PX = 20
 
 
