@@ -4,7 +4,15 @@ opening and closing cost in time. One rule for every map (the Drake robot's stan
 - The motion: the part's joint from closed (its lower limit) to `opening`, by default as far as leaves the opening
   clear: a door to a right angle (square to the front, its free edge out of the opening's way) or its upper limit
   if that is less, a drawer to its upper limit (its tray out); the limits are knowledge.furniture_bodies', the map's
-  where it gives them. The Drake robot may open less, as far as its camera needs. The part's boards and fixtures
+  where it gives them. The Drake robot may open less, as far as its camera needs.
+- What stops it (`free_travel`): the part moves no further than its boards and fixtures go before they meet a fixed
+  body — a board or fixture of the level's pieces (its own piece's carcass, the other parts closed, their handles:
+  the TUM cupboard9's door21 swings into drawer7's handle) — that it clears when closed; each body is an oriented
+  box, tested exactly (separating axes) at the joint's values every FREE_STEP of its travel, the first contact found
+  to 1/2^FREE_HALVINGS of that by bisection, and the part stops FREE_GAP short of it. The motion goes as far as that
+  at most. A part whose handle comes out less than the palm's height (ArmProfile.palm_height) before it stops is
+  blocked: not even the hand gets into the gap, so knowledge.insides gives its inside no place; one that comes out
+  further is opened as far as it goes, and the Drake robot looks in if its camera sees anything through that. The part's boards and fixtures
   are moved along the motion; its
   sweep is the hull of their footprints over that motion (sampled every SWEEP_STEP of the joint's travel, a hinge's
   arc under-drawn by its sagitta, under 3 mm for a 0.6 m door), an obstacle to the whole robot: its arm and torso
@@ -44,6 +52,9 @@ from knowledge.semantic_map import TypeHierarchy
 
 CLEAR_ANGLE = math.pi / 2  # rad: a door this far open stands square to the front, out of the opening's way
 SWEEP_STEP = 0.1  # of the joint's travel between the sampled positions of the motion
+FREE_STEP = 0.02  # of the joint's travel between the values a part's boards are tested for contact at
+FREE_HALVINGS = 6  # bisections of a step to the first contact
+FREE_GAP = 0.005  # m the boards keep from what they would meet (their boxes grown by it), and from the closed contact
 _EDGE = 1e-9
 
 
@@ -59,6 +70,12 @@ class Motion:
     sweep: np.ndarray  # (m, 2)
     outward: np.ndarray  # (2,) the front's outward normal (map frame, unit)
     front: np.ndarray  # (2,) the middle of the part's front face, closed
+    free: float  # the joint's value the part comes to before it meets a fixed body (`free_travel`; its limit if none)
+    free_gap: float  # m the handle comes out by then
+
+    def blocked(self, robot: RobotProfile = PR2) -> bool:
+        """The module docstring's: the handle comes out less than the palm's height before the part stops."""
+        return self.free_gap < robot.arm.palm_height
 
 
 @dataclass(frozen=True)
@@ -162,8 +179,10 @@ def motion(piece: Furniture, part: str, hierarchy: TypeHierarchy, opening: float
     """The part's motion from closed to `opening` (rad or m; default: as far as leaves the opening clear), per the
     module docstring."""
     body = moving_body(piece, part, others)
+    free = free_travel(piece, body, others)
     if opening is None:
         opening = float(body.joint.upper) if body.kind == "drawer" else min(float(body.joint.upper), CLEAR_ANGLE)
+        opening = min(opening, free)
     fixtures = piece.fixtures if piece.joint is not None else next(p.fixtures for p in piece.parts if p.name == part)
     handles = {f.name for f in fixtures if hierarchy.any_is_a(f.types, "Handle")}
     joint = body.joint
@@ -176,7 +195,116 @@ def motion(piece: Furniture, part: str, hierarchy: TypeHierarchy, opening: float
     outward = _outward(body)
     inner = corners @ np.append(outward, 0.0)
     front = corners[inner >= inner.max() - 1e-6][:, :2].mean(axis=0)
-    return Motion(part, body.kind, values, path, convex_hull(footprints), outward, front)
+    free_gap = float(np.linalg.norm(_moved(handle[None, :], body, free)[0] - handle))
+    return Motion(part, body.kind, values, path, convex_hull(footprints), outward, front, free, free_gap)
+
+
+@dataclass(frozen=True)
+class _Boxes:
+    """Oriented boxes in the map frame: centres (n, 3), rotations (n, 3, 3: columns the box's axes), half extents (n, 3)."""
+
+    centres: np.ndarray
+    rotations: np.ndarray
+    halves: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.centres)
+
+    def select(self, keep: np.ndarray) -> "_Boxes":
+        return _Boxes(self.centres[keep], self.rotations[keep], self.halves[keep])
+
+
+def _yaw_rotation(yaw: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _boxes(frame: Pose, boards: Sequence, grow: float = 0.0) -> _Boxes:
+    """The boards (knowledge.furniture_bodies.Board, in `frame`) as map-frame boxes, each grown by `grow`."""
+    rotation = _yaw_rotation(frame.yaw)
+    origin = np.array([frame.x, frame.y, frame.z])
+    centres = np.array([rotation @ np.asarray(b.centre) + origin for b in boards]).reshape(-1, 3)
+    halves = np.array([np.asarray(b.size) / 2 + grow for b in boards]).reshape(-1, 3)
+    return _Boxes(centres, np.repeat(rotation[None], len(boards), axis=0), halves)
+
+
+def _fixed_boxes(piece: Furniture, part: str, others: Sequence[Furniture]) -> _Boxes:
+    """Every board and fixture of the level's pieces (`others`, `piece` among them or not) but the part's own, the
+    other parts closed."""
+    pieces = [piece, *(o for o in others if o is not piece and o.name != piece.name)]
+    parts = []
+    for other in pieces:
+        built = piece_bodies(other, others)
+        if built.boards:
+            parts.append(_boxes(other.pose, built.boards))
+        parts.extend(_boxes(body.pose, body.boards) for body in built.moving if body.name != part)
+    parts = [b for b in parts if len(b)]
+    if not parts:
+        return _Boxes(np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, 3)))
+    return _Boxes(*(np.concatenate([getattr(b, f) for b in parts]) for f in ("centres", "rotations", "halves")))
+
+
+def _overlap(a: _Boxes, b: _Boxes) -> np.ndarray:
+    """(len(a), len(b)) whether each pair of oriented boxes overlaps (the separating-axis theorem, 15 axes)."""
+    ra, rb = a.rotations[:, None], b.rotations[None, :]  # (na, 1, 3, 3), (1, nb, 3, 3)
+    shape = (len(a), len(b), 3)
+    axes = [ra[..., :, i] for i in range(3)] + [rb[..., :, i] for i in range(3)]
+    axes += [np.cross(ra[..., :, i], rb[..., :, j]) for i in range(3) for j in range(3)]
+    offset = b.centres[None, :, :] - a.centres[:, None, :]
+    hit = np.ones(shape[:2], dtype=bool)
+    for axis in axes:
+        axis = np.broadcast_to(axis, shape)
+        radius_a = np.einsum("abj,aj->ab", np.abs(np.einsum("abk,akj->abj", axis, a.rotations)), a.halves)
+        radius_b = np.einsum("abj,bj->ab", np.abs(np.einsum("abk,bkj->abj", axis, b.rotations)), b.halves)
+        separated = np.abs(np.einsum("abk,abk->ab", axis, offset)) >= radius_a + radius_b
+        hit &= ~(separated & (np.linalg.norm(axis, axis=-1) > 1e-9))
+    return hit
+
+
+def _moved_boxes(boxes: _Boxes, body: MovingBody, value: float) -> _Boxes:
+    """The part's boxes with its joint at `value`."""
+    joint = body.joint
+    if joint.kind == "prismatic":
+        return _Boxes(boxes.centres + value * np.asarray(joint.axis), boxes.rotations, boxes.halves)
+    turn = _rotation(np.asarray(joint.axis), value)
+    origin = np.asarray(joint.origin)
+    return _Boxes((boxes.centres - origin) @ turn.T + origin, turn[None] @ boxes.rotations, boxes.halves)
+
+
+def free_travel(piece: Furniture, body: MovingBody, others: Sequence[Furniture] = ()) -> float:
+    """How far the part's joint goes from closed before its boards meet a fixed body (the module docstring): its
+    upper limit where nothing is in the way, the closed value where it cannot move at all."""
+    joint = body.joint
+    lower, upper = float(joint.lower), float(joint.upper)
+    own = _boxes(body.pose, body.boards, FREE_GAP)
+    fixed = _fixed_boxes(piece, body.name, others)
+    if not len(fixed) or upper <= lower:
+        return upper
+    reach = float(np.linalg.norm(own.halves, axis=1).max())  # what may come near: within the part's sweep's ball
+    pivot = np.asarray(joint.origin) if joint.kind != "prismatic" else own.centres.mean(axis=0)
+    span = float(np.linalg.norm(own.centres - pivot, axis=1).max()) + reach
+    if joint.kind == "prismatic":
+        span += upper - lower
+    near = np.linalg.norm(fixed.centres - pivot, axis=1) - np.linalg.norm(fixed.halves, axis=1) < span
+    fixed = fixed.select(near)
+    fixed = fixed.select(~_overlap(own, fixed).any(axis=0))  # what touches it closed holds it (its carcass, hinges)
+    if not len(fixed):
+        return upper
+
+    def hits(value: float) -> bool:
+        return bool(_overlap(_moved_boxes(own, body, value), fixed).any())
+
+    step = (upper - lower) * FREE_STEP
+    previous = lower
+    for value in np.append(np.arange(lower + step, upper, step), upper):
+        if hits(float(value)):
+            low, high = previous, float(value)
+            for _ in range(FREE_HALVINGS):
+                middle = (low + high) / 2
+                low, high = (low, middle) if hits(middle) else (middle, high)
+            return low
+        previous = float(value)
+    return upper
 
 
 def _outward(body: MovingBody) -> np.ndarray:

@@ -9,7 +9,10 @@ Opening a part:
    of equals the nearest.
 2. How far: the least opening that shows from there as much as the part's limit does, found by bisection to
    OPENING_STEPS halvings of the joint's range: derived from the camera's frustum and the inside's geometry, not a
-   constant.
+   constant. The limit is as far as the part goes before it meets a fixed body (knowledge.opening.free_travel: the
+   TUM cupboard9's door21 swings into drawer7's handle): a part that goes nowhere near far enough for the hand
+   (knowledge.opening: blocked), or whose furthest opening shows the camera nothing of the inside, fails BLOCKED
+   before the robot moves; one that shows some is opened that far and no further.
 3. Where from to open: the first of those stances that has the handle's whole path within an arm's reach and from
    which the motion, planned whole before anything moves, follows it: Drake IK for the tool frame at the handle's
    hold (handles.py) backed off along its approach, at the hold, then along the joint's path (an arc for a door, a
@@ -81,9 +84,9 @@ class Opener:
         self._opened_from: dict[str, Stance] = {}  # part -> the stance the robot opened it from
 
     # --- what and from where ------------------------------------------------------------------
-    def _part(self, part: str) -> tuple[Hold, list[Stance]]:
-        """The part's hold and the stances knowledge.opening finds clear of its sweep (those that reach the handle's
-        path first, best first)."""
+    def _part(self, part: str) -> tuple[Hold, list[Stance], float]:
+        """The part's hold, the stances knowledge.opening finds clear of its sweep (those that reach the handle's
+        path first, best first) and how far it goes (its limit, or short of the fixed body it would meet)."""
         containers = self.containers
         if not containers.knows(part):
             raise ActionFailure(FailureReason.INVALID_GOAL, f"{part!r} is no door or drawer of the map")
@@ -97,34 +100,37 @@ class Opener:
             raise ActionFailure(FailureReason.WRONG_FLOOR, f"{part} is on {piece.level}")
         others = containers.level_furniture(piece.level)
         move = motion(piece, part, self.semantic_map.hierarchy, others=others)
+        if move.blocked():
+            raise ActionFailure(FailureReason.BLOCKED, f"{part} meets a fixed body {move.free_gap:.3f} m out "
+                                                       f"(at {move.free:.3f} of {float(hold.joint.upper):.3f})")
         room = next((r for r in self.semantic_map.rooms if r.name == inside.room), None)
         stances = [] if room is None else open_from(move, room, others, self.base.level().pose.z)
         if not any(s.reaches for s in stances):
             raise ActionFailure(FailureReason.HANDLE_UNREACHABLE,
                                 f"no stance clear of {part}'s sweep has its handle's path within an arm's reach")
-        return hold, stances
+        return hold, stances, min(float(hold.joint.upper), move.free)
 
     def _base_pose(self, stance: Stance) -> tuple[float, float, float, float]:
         return (stance.pose.x, stance.pose.y, stance.pose.z, stance.pose.yaw)
 
-    def look_stance(self, hold: Hold, stances: list[Stance]) -> tuple[Stance, float]:
+    def look_stance(self, hold: Hold, stances: list[Stance], limit: float) -> tuple[Stance, float]:
         """Where to look in from, and how much of the inside it shows: of LOOK_CANDIDATES of `stances` (all clear of
-        the part's sweep, spread over them), the one that shows the most of the inside with the part at its limit,
+        the part's sweep, spread over them), the one that shows the most of the inside with the part at `limit`,
         of equals the nearest the inside (the detectors see better near)."""
         inside = self.containers.inside(hold.part)
         step = max(1, len(stances) // LOOK_CANDIDATES)
-        scored = [(self.coverage(hold.part, stance, float(hold.joint.upper)),
+        scored = [(self.coverage(hold.part, stance, limit),
                    -math.hypot(stance.pose.x - inside.pose.x, stance.pose.y - inside.pose.y), k)
                   for k, stance in enumerate(stances[::step])]
         coverage, _, k = max(scored)
         return stances[::step][k], coverage
 
-    def needed(self, hold: Hold, stance: Stance) -> tuple[float, float, float]:
-        """(the least opening that shows as much of the inside from `stance` as the part's limit does, that much
+    def needed(self, hold: Hold, stance: Stance, limit: float) -> tuple[float, float, float]:
+        """(the least opening that shows as much of the inside from `stance` as the part at `limit` does, that much
         as a fraction of the worst-seen shelf, the search's resolution) per the module docstring."""
         upper = float(hold.joint.upper)
-        best = self.coverage(hold.part, stance, upper)
-        low, high = 0.0, upper
+        best = self.coverage(hold.part, stance, limit)
+        low, high = 0.0, limit
         for _ in range(OPENING_STEPS):
             middle = (low + high) / 2
             if self.coverage(hold.part, stance, middle) >= best - 1e-9:
@@ -182,9 +188,12 @@ class Opener:
 
     # --- the actions ----------------------------------------------------------------------------
     def open(self, part: str) -> Steps:
-        hold, stances = self._part(part)
-        look, _ = self.look_stance(hold, stances)
-        needed, coverage, resolution = self.needed(hold, look)
+        hold, stances, limit = self._part(part)
+        look, coverage = self.look_stance(hold, stances, limit)
+        if coverage <= 0.0:
+            raise ActionFailure(FailureReason.BLOCKED, f"{part} goes to {limit:.3f} of {float(hold.joint.upper):.3f} "
+                                                       f"before it meets a fixed body; the camera sees nothing in")
+        needed, coverage, resolution = self.needed(hold, look, limit)
         plan = self._plan(hold, stances, self.containers.opening(part), needed)
         LOG.info("open %s from (%.2f, %.2f): %.3f %s of %.3f shows %.0f%% of its inside from (%.2f, %.2f)", part,
                  plan.stance.pose.x, plan.stance.pose.y, needed, "rad" if hold.kind == "door" else "m",
@@ -201,7 +210,7 @@ class Opener:
         start = self.containers.opening(part)
         if abs(start) <= OPEN:
             return succeeded(f"{part} is closed", Opening(part, start, 0.0))
-        hold, stances = self._part(part)
+        hold, stances, _ = self._part(part)
         opened_from = self._opened_from.get(part)
         plan = self._plan(hold, ([opened_from] if opened_from is not None else []) + stances, start, 0.0)
         yield from self._drive(plan.stance, 0.0, 0.3)
