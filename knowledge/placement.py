@@ -44,6 +44,20 @@ where the forearm rises no steeper than the wrist bends beyond a right angle, so
 `forearm * sin(wrist_flex_limit - pi/2)` above the shoulder reaches nothing (a 1.2 m shelf, from above).
 (tests/test_placement.py checks the rule against Drake's grasp IK.)
 
+Inside containers (a sweep with `--search-insides`), every shelf of an inside a search visits (knowledge.insides:
+a cupboard's floor and shelf boards behind a door, a drawer's bottom) is a support surface too, whatever its height:
+- its inside has a place to open it from (a stance whose arm reaches the handle's whole path; an inside without one
+  is never searched, so nothing is placed there),
+- the object fits under what is above the shelf (the next board, the carcass's top, a drawer's walls) and so does
+  the hand holding it from the side: the shelf's clear height is at least the object's height and at least the
+  grasp height plus half the palm's height (`ArmProfile.palm_height`),
+- an admissible point is EDGE_INSET in from the shelf's edges with the object's outline on it, as on a top, and
+- within the arm's reach from the place the inside is opened from, with the part closed (a drawer only comes nearer
+  as it opens): its horizontal distance from either shoulder is within the stretched reach at the torso lift that
+  brings the shoulder nearest the grasp height (`torso_and_reach`, as for a top; nearer than the folded reach, the
+  base steps back as it does at a top).
+Deliveries are drawn on tops alone (the robot puts an object down on a top, never into a container).
+
 Sampling is uniform by area over the admissible points of all support surfaces of the building:
 a top is chosen with probability proportional to its inset area and a point uniformly on it, and
 the draw is repeated until the point is admissible and the outline, at a uniform yaw, lies on the top
@@ -60,7 +74,7 @@ import numpy as np
 
 from knowledge.building_geometry import Rect, level_geometry
 from knowledge.places import Side, clear_floor, is_support, reaching_out, with_protrusions
-from knowledge.model import Furniture, Place, Pose, Room, Size
+from knowledge.model import Furniture, Inside, Place, Pose, Room, Shelf, Size
 from knowledge.relations import SUPPORT_ABOVE, box_corners, box_within, boxes_overlap, point_in_box
 from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap
@@ -217,6 +231,82 @@ class SupportSurface:
         size = self.furniture.size
         return self.outline.on_top(dx, dy, yaw, size.depth / 2, size.width / 2)
 
+    def point(self, dx: float, dy: float, yaw: float) -> "SurfacePoint":
+        x, y = self.to_building(dx, dy)
+        piece = self.furniture
+        return SurfacePoint(piece.name, piece.room, self.floor, (dx, dy), (x, y, self.top), yaw)
+
+
+@dataclass(frozen=True)
+class ShelfSurface:
+    """A shelf inside a container as a support surface (the module docstring): what of it the robot reaches from
+    the place the inside is opened from."""
+
+    inside: Inside
+    shelf: Shelf
+    floor: int
+    reach: Interval  # horizontal shoulder-to-object distances the arm grasps at (torso_and_reach)
+    shoulders: tuple[tuple[float, float], ...]  # both arms' shoulders at the place (building frame)
+    outline: Outline = Outline()
+
+    @property
+    def top(self) -> float:
+        return self.shelf.pose.z
+
+    @property
+    def half_extents(self) -> tuple[float, float]:
+        size = self.shelf.size
+        return max(size.depth / 2 - EDGE_INSET, 0.0), max(size.width / 2 - EDGE_INSET, 0.0)
+
+    @property
+    def inset_area(self) -> float:
+        hx, hy = self.half_extents
+        return 4 * hx * hy
+
+    def to_building(self, dx: float, dy: float) -> tuple[float, float]:
+        pose = self.shelf.pose
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        return pose.x + c * dx - s * dy, pose.y + s * dx + c * dy
+
+    def admits(self, dx: float, dy: float) -> bool:
+        hx, hy = self.half_extents
+        if abs(dx) > hx + _TOLERANCE or abs(dy) > hy + _TOLERANCE:
+            return False
+        x, y = self.to_building(dx, dy)
+        return any(math.hypot(x - sx, y - sy) <= self.reach.high for sx, sy in self.shoulders)
+
+    def holds(self, dx: float, dy: float, yaw: float) -> bool:
+        size = self.shelf.size
+        return self.outline.on_top(dx, dy, yaw, size.depth / 2, size.width / 2)
+
+    def point(self, dx: float, dy: float, yaw: float) -> "SurfacePoint":
+        x, y = self.to_building(dx, dy)
+        return SurfacePoint(self.inside.container, self.inside.room, self.floor, (dx, dy), (x, y, self.top), yaw,
+                            self.inside.name, self.shelf.index)
+
+
+def shelf_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: float, height: float,
+                   from_above: bool = False, outline: Outline = Outline()) -> list[ShelfSurface]:
+    """Every shelf of the insides a search visits that holds an object `height` tall and is within the arm's reach
+    from the place the inside is opened from (the module docstring; map order)."""
+    arm = PR2.arm
+    surfaces = []
+    for inside in semantic_map.insides:
+        if not inside.places:
+            continue
+        level = semantic_map.level(inside.level)
+        stance = inside.places[0].pose
+        c, s = math.cos(stance.yaw), math.sin(stance.yaw)
+        sx, sy = arm.shoulder_xy
+        shoulders = tuple((stance.x + c * sx - s * sign * sy, stance.y + s * sx + c * sign * sy) for sign in ARMS.values())
+        for shelf in inside.shelves:
+            if shelf.size.height < max(height, grasp_height + arm.palm_height / 2):
+                continue
+            _, reach = torso_and_reach(shelf.pose.z - level.pose.z, grasp_height, approach, from_above)
+            if reach.high > reach.low:
+                surfaces.append(ShelfSurface(inside, shelf, level.floor_number, reach, shoulders, outline))
+    return surfaces
+
 
 @dataclass(frozen=True)
 class SurfacePoint:
@@ -225,9 +315,11 @@ class SurfacePoint:
     furniture: str
     room: str | None
     floor: int
-    at: tuple[float, float]  # from the top's centre, in the furniture's frame
+    at: tuple[float, float]  # from the top's centre, in the furniture's frame (from the shelf's middle, in its frame)
     position: tuple[float, float, float]  # building frame, on the top
     yaw: float  # the object's yaw relative to the furniture (radians)
+    inside: str | None = None  # the container's inside the point is in (None: on the furniture's top)
+    shelf: int = 0  # which of the inside's shelves
 
 
 def torso_and_reach(top_above_floor: float, grasp_height: float, approach: float,
@@ -431,38 +523,47 @@ def sample_generator(seed: int, index: int) -> np.random.Generator:
 
 
 class PlacementSampler:
-    """Draws admissible points uniformly by area over a building's support surfaces."""
+    """Draws admissible points uniformly by area over a building's support surfaces (objects: with `insides`, the
+    shelves inside its containers too; deliveries: the tops)."""
 
     def __init__(self, semantic_map: SemanticMap, grasp_height: float, approach: float, from_above: bool = False,
-                 outline: Outline = Outline()):
+                 outline: Outline = Outline(), insides: bool = False, height: float = 0.0):
         self.surfaces = [s for s in support_surfaces(semantic_map, grasp_height, approach, from_above, outline)
                          if s.inset_area > 0]
         if not self.surfaces:
             raise PlacementError(f"{semantic_map.name}: no support furniture (tables, desks, counters, shelves, "
                                  f"cupboards with tops {TOP_HEIGHTS[0]}-{TOP_HEIGHTS[1]} m high) has a face "
                                  f"the robot can stand at")
-        areas = np.array([s.inset_area for s in self.surfaces])
-        self._weights = areas / areas.sum()
+        shelves = [s for s in shelf_surfaces(semantic_map, grasp_height, approach, height, from_above, outline)
+                   if s.inset_area > 0] if insides else []
+        self.object_surfaces: list[SupportSurface | ShelfSurface] = [*self.surfaces, *shelves]
+        self._weights = _area_weights(self.surfaces)
+        self._object_weights = _area_weights(self.object_surfaces)
 
-    def draw(self, rng: np.random.Generator) -> SurfacePoint:
+    def draw(self, rng: np.random.Generator, objects: bool = False) -> SurfacePoint:
         """One admissible point and a uniform yaw for what stands there, its outline on the top (the yaw
-        drawn after the point, so that a rule on the outline changes only the draws it rejects)."""
+        drawn after the point, so that a rule on the outline changes only the draws it rejects); `objects`:
+        among the object surfaces (the shelves inside containers too, where the sampler has them)."""
+        surfaces, weights = (self.object_surfaces, self._object_weights) if objects else (self.surfaces, self._weights)
         for _ in range(MAX_DRAWS):
-            surface = self.surfaces[int(rng.choice(len(self.surfaces), p=self._weights))]
+            surface = surfaces[int(rng.choice(len(surfaces), p=weights))]
             hx, hy = surface.half_extents
             dx, dy = float(rng.uniform(-hx, hx)), float(rng.uniform(-hy, hy))
             if not surface.admits(dx, dy):
                 continue
             yaw = float(rng.uniform(0.0, 2 * math.pi))
             if surface.holds(dx, dy, yaw):
-                x, y = surface.to_building(dx, dy)
-                piece = surface.furniture
-                return SurfacePoint(piece.name, piece.room, surface.floor, (dx, dy), (x, y, surface.top), yaw)
+                return surface.point(dx, dy, yaw)
         raise PlacementError(f"no admissible point in {MAX_DRAWS} draws: the robot reaches almost nothing of "
-                             f"{', '.join(s.furniture.name for s in self.surfaces)}")
+                             f"{', '.join(s.point(0.0, 0.0, 0.0).furniture for s in surfaces)}")
 
     def surface(self, furniture: str) -> SupportSurface:
         return next(s for s in self.surfaces if s.furniture.name == furniture)
+
+
+def _area_weights(surfaces: Sequence[SupportSurface | ShelfSurface]) -> np.ndarray:
+    areas = np.array([s.inset_area for s in surfaces])
+    return areas / areas.sum()
 
 
 @dataclass(frozen=True)
@@ -480,6 +581,6 @@ def draw_sample(sampler: PlacementSampler, places: Sequence[Place], seed: int, i
     if not places:
         raise PlacementError("the building has no places to start from")
     rng = sample_generator(seed, index)
-    point = sampler.draw(rng)
+    point = sampler.draw(rng, objects=True)
     start = places[int(rng.integers(len(places)))]
     return PlacementDraw(index, point, start, sampler.draw(rng))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,7 +15,7 @@ from knowledge.maps import load_map
 from knowledge.model import Furniture, Level, MapContents, Place, Pose, Room, Size
 from knowledge.owl_store import project_hierarchy
 from knowledge.placement import (EDGE_INSET, TOP_HEIGHTS, Outline, PlacementError, PlacementSampler, draw_sample,
-                                 max_step_back, sample_generator, support_surfaces,
+                                 ShelfSurface, max_step_back, sample_generator, support_surfaces,
                                  torso_and_reach)
 from knowledge.relations import box_within, boxes_overlap
 from knowledge.robot_profile import PR2
@@ -315,3 +316,53 @@ def test_the_public_kitchens_tops_that_others_cover_are_no_support_surfaces():
     iai = load_map(shared_file("knowrob/maps/iai_room_v1.2020.owl"))
     assert {s.furniture.name for s in support_surfaces(iai, CUP_GRASP, APPROACH)} == \
         {"pancake_table", "kitchen_island_counter_top", "kitchen_sink_block_counter_top"}
+
+
+CONTAINER_KITCHEN = Path(__file__).resolve().parent / "data" / "container_kitchen.yaml"
+CUP_HEIGHT = 0.13  # the cup model's height (executive/drake/object_models.py CUP)
+
+
+@pytest.fixture(scope="module")
+def container_kitchen() -> SemanticMap:
+    return load_map(CONTAINER_KITCHEN)
+
+
+def test_objects_are_drawn_inside_containers_on_shelves_the_arm_reaches_from_where_each_is_opened(container_kitchen):
+    sampler = PlacementSampler(container_kitchen, CUP_GRASP, APPROACH, insides=True, height=CUP_HEIGHT,
+                               outline=Outline(0.05))
+    shelves = [s for s in sampler.object_surfaces if isinstance(s, ShelfSurface)]
+    assert shelves and all(s.inside.places for s in shelves)
+    assert all(s.shelf.size.height >= max(CUP_HEIGHT, CUP_GRASP + PR2.arm.palm_height / 2) for s in shelves)
+    draws = [draw_sample(sampler, container_kitchen.places, 0, k) for k in range(200)]
+    inside = [d.object for d in draws if d.object.inside is not None]
+    assert inside and len(inside) < len(draws)  # tops and shelves, uniformly by area
+    assert all(d.delivery.inside is None for d in draws)  # deliveries go on tops
+    insides = {i.name: i for i in container_kitchen.insides}
+    for point in inside:
+        held = insides[point.inside]
+        shelf = held.shelves[point.shelf]
+        assert abs(point.at[0]) + 0.05 <= shelf.size.depth / 2 + 1e-9 and abs(point.at[1]) + 0.05 <= shelf.size.width / 2 + 1e-9
+        assert point.position[2] == pytest.approx(shelf.pose.z)
+        place = held.places[0].pose
+        level = container_kitchen.level(held.level)
+        _, reach = torso_and_reach(shelf.pose.z - level.pose.z, CUP_GRASP, APPROACH)
+        shoulders = [(place.x + math.cos(place.yaw) * PR2.arm.shoulder_xy[0] - math.sin(place.yaw) * sign * PR2.arm.shoulder_xy[1],
+                      place.y + math.sin(place.yaw) * PR2.arm.shoulder_xy[0] + math.cos(place.yaw) * sign * PR2.arm.shoulder_xy[1])
+                     for sign in (1.0, -1.0)]
+        assert min(math.hypot(point.position[0] - x, point.position[1] - y) for x, y in shoulders) <= reach.high + 1e-9
+    # a shelf too low for the object and the hand holding it is never drawn
+    tall = PlacementSampler(container_kitchen, CUP_GRASP, APPROACH, insides=True, height=2.0)
+    assert not any(isinstance(s, ShelfSurface) for s in tall.object_surfaces)
+
+
+def test_without_insides_the_draws_are_those_of_the_tops_alone(container_kitchen, kestrel):
+    for semantic_map in (container_kitchen, kestrel):
+        tops = PlacementSampler(semantic_map, CUP_GRASP, APPROACH)
+        assert tops.object_surfaces == tops.surfaces
+        assert [draw_sample(tops, semantic_map.places, 5, k) for k in range(10)] == \
+            [draw_sample(PlacementSampler(semantic_map, CUP_GRASP, APPROACH), semantic_map.places, 5, k)
+             for k in range(10)]
+    # a building without containers draws the same samples whether insides are asked for or not
+    with_insides = PlacementSampler(kestrel, CUP_GRASP, APPROACH, insides=True, height=CUP_HEIGHT)
+    assert [draw_sample(with_insides, kestrel.places, 5, k) for k in range(10)] == \
+        [draw_sample(PlacementSampler(kestrel, CUP_GRASP, APPROACH), kestrel.places, 5, k) for k in range(10)]

@@ -150,3 +150,34 @@ def test_a_small_sweep_in_drake(tmp_path):
         assert yaml.safe_load(scenario.read_text())["budgets"] == {"max_sim_time": 90.0}
     assert all((out / f"floor-{floor}.png").stat().st_size > 0 for floor in (1, 2, 3))
     assert "of 2 delivered" in command.stdout
+
+
+def test_with_search_insides_samples_inside_containers_are_scenarios_that_put_the_object_there(tmp_path):
+    """`sweep --search-insides`: an object drawn on a shelf inside a container is `in:` that inside on that shelf in
+    its scenario, which searches the insides and is classified by whether the robot visited the inside."""
+    from executive.batch.sweep import sample_tasks
+    from executive.mission.scenario import load_scenario, resolve
+
+    building = Path(__file__).resolve().parent / "data" / "container_kitchen.yaml"
+    args = build_parser(["sweep"]).parse_args(["sweep", "--object", "Cup", "--samples", "30", "--map", str(building),
+                                               "--search-insides", "--out", str(tmp_path / "sweep")])
+    settings, kb, sampler = settings_from(args)
+    assert settings.search_insides and settings.options()["--search-insides"]
+    tasks = sample_tasks(settings, kb.map, sampler)
+    inside = [t for t in tasks if "inside" in t.inputs["object"]]
+    assert inside and len(inside) < len(tasks)
+    for task in inside[:3]:
+        document = yaml.safe_load(task.scenario)
+        node = document["world_objects"][0]
+        assert document["search_insides"] is True and "on" not in node
+        assert node["in"] == task.inputs["object"]["inside"] and node["shelf"] == task.inputs["object"]["shelf"]
+        path = tmp_path / f"{task.key}.yaml"
+        path.write_text(task.scenario, encoding="utf-8")
+        resolved = resolve(load_scenario(path), kb)
+        placed = next(o for o in resolved.world_objects if o.name == "sought-object")
+        assert placed.position == pytest.approx(task.inputs["object"]["position"], abs=1e-3)
+        assert task.mission.keywords["object_places"] == (node["in"],)
+    plain = build_parser(["sweep"]).parse_args(["sweep", "--object", "Cup", "--samples", "30", "--map", str(building),
+                                                "--out", str(tmp_path / "plain")])
+    settings, kb, sampler = settings_from(plain)
+    assert not any("inside" in t.inputs["object"] for t in sample_tasks(settings, kb.map, sampler))

@@ -61,6 +61,7 @@ class SweepSettings:
     greedy: bool | None = None
     max_sim_time: float | None = None  # s of simulated time before a mission stops as "budget" (None: the scenario's)
     ray: str | None = None
+    search_insides: bool = False  # objects drawn inside containers too, and the search opens them
 
     def options(self) -> dict[str, Any]:
         """The options that decide what the samples are and how they run: a resumed sweep must have the same."""
@@ -70,7 +71,7 @@ class SweepSettings:
         return {"--object": self.object_class, "--samples": self.samples, "--seed": self.seed,
                 "--map": path(self.map_path), "--commonsense": path(self.commonsense_path),
                 "--strategy": self.strategy, "--order": self.order, "--greedy": self.greedy,
-                "--max-sim-time": self.max_sim_time}
+                "--max-sim-time": self.max_sim_time, **({"--search-insides": True} if self.search_insides else {})}
 
 
 @dataclass
@@ -94,7 +95,8 @@ def sample_directory(out_dir: Path, index: int) -> Path:
 
 
 def _point_json(point: SurfacePoint) -> dict[str, Any]:
-    return {"furniture": point.furniture, "room": point.room, "floor": point.floor,
+    inside = {"inside": point.inside, "shelf": point.shelf} if point.inside is not None else {}
+    return {"furniture": point.furniture, "room": point.room, "floor": point.floor, **inside,
             "at": [round(v, 4) for v in point.at], "position": [round(v, 4) for v in point.position],
             "yaw": round(math.degrees(point.yaw), 2)}
 
@@ -124,10 +126,13 @@ def sample_scenario(settings: SweepSettings, draw: PlacementDraw, stand: dict[st
         "task": {"object": settings.object_class},
         "start": {"place": draw.start.name},
         "deliver": {**stand, "on": delivery.furniture, "at": [round(v, 4) for v in delivery.at]},
-        "world_objects": [{"name": SOUGHT, "class": settings.object_class, "on": point.furniture,
+        "world_objects": [{"name": SOUGHT, "class": settings.object_class,
+                           **({"on": point.furniture} if point.inside is None else {"in": point.inside, "shelf": point.shelf}),
                            "at": [round(v, 4) for v in point.at], "yaw": round(math.degrees(point.yaw), 2)}],
         "remove_instances": "all",
     })
+    if settings.search_insides:
+        document["search_insides"] = True
     for key in ("strategy", "order", "greedy"):
         if getattr(settings, key) is not None:
             document[key] = getattr(settings, key)
@@ -189,7 +194,8 @@ def sample_tasks(settings: SweepSettings, semantic_map: SemanticMap, sampler: Pl
     for index in range(settings.samples):
         draw = draw_sample(sampler, semantic_map.places, settings.seed, index)
         stand = delivery_stand(semantic_map, sampler, draw.delivery)
-        places = tuple(p.name for p in semantic_map.places if p.in_front_of == draw.object.furniture) or \
+        places = (draw.object.inside,) if draw.object.inside is not None else \
+            tuple(p.name for p in semantic_map.places if p.in_front_of == draw.object.furniture) or \
             tuple(p.name for p in semantic_map.places if p.room == draw.object.room)  # where it could be seen from
         inputs = {"sample": index, "object": _point_json(draw.object), "start": draw.start.name,
                   "delivery": {**_point_json(draw.delivery), "stand": stand}}

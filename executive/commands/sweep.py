@@ -46,6 +46,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="re-rank the candidates from the new pose after each unsuccessful visit")
     parser.add_argument("--max-sim-time", type=float, metavar="S",
                         help="simulated seconds after which a mission stops, classified 'budget' (default 3600)")
+    parser.add_argument("--search-insides", action="store_true",
+                        help="draw objects on the shelves inside containers too (knowledge/placement.py) and search "
+                             "the insides, opening each door or drawer (the scenarios' search_insides)")
     parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="output directory")
     add_campaign_arguments(parser, "DIR")
     parser.set_defaults(func=run)
@@ -78,11 +81,13 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
     try:
         sampler = PlacementSampler(kb.map, entry.grasp.height, GraspSettings().pregrasp_offset,
                                    from_above=entry.grasp.kind == TOP,
-                                   outline=Outline(entry.extent.radius, entry.extent.corners))
+                                   outline=Outline(entry.extent.radius, entry.extent.corners),
+                                   insides=args.search_insides, height=entry.extent.height)
     except PlacementError as error:
         raise InputError(f"--map {args.map or 'default'}: {error}") from None
     settings = SweepSettings(concept, args.samples, args.seed, args.out, args.map, args.commonsense, args.workers,
-                             args.strategy, args.order, args.greedy, args.max_sim_time, args.ray)
+                             args.strategy, args.order, args.greedy, args.max_sim_time, args.ray,
+                             args.search_insides)
     return settings, kb, sampler
 
 
