@@ -15,6 +15,12 @@ left 20 misses): `cached_rank_places_ms`, the median query while nothing new is 
 `after_update_rank_places_ms`, the median query right after a mission's outcome was recorded (the store's
 evidence read again and the posterior, its EM for the missions that saw nothing included, recomputed).
 
+`container_map` is a kitchen with containers (--container-map, default the TUM kitchen's KnowRob map where
+../shared/data holds it; --container-only measures it alone): `knowledge_base_ms`, the median wall time of building
+the knowledge base over the loaded map (the ranker's indices; the insides' inspection times where they are
+worked out eagerly), `rank_places_ms`, one `rank` of the places for a Cup after that, and `rank_insides_ms`, the first
+ranking of the insides (what works the inspection times out where they are lazy), each over --repeats fresh bases.
+
 `mission_rank` is the ranking as a mission does it: the commonsense RankCandidates leaf of the tree
 (py_trees, a Cup from a robot standing at the first place) on the project's building and on a generated
 one (--mission-floors x --mission-rooms x --places), per search order: `first_update_ms`, the median wall
@@ -121,6 +127,31 @@ def time_learned_queries(building: Path, missions: int, poses: list[RobotLocatio
             "max_after_update_rank_places_ms": round(max(updated) * 1000, 2)}
 
 
+CONTAINER_MAP = Path(__file__).resolve().parents[2] / "shared" / "data" / "knowrob" / "maps" / \
+    "ias_semantic_map.2014-06.iasIRI.owl"
+
+
+def time_container_map(path: Path, repeats: int) -> dict[str, float]:
+    """The container_map figures of the module docstring (medians over `repeats` fresh knowledge bases)."""
+    semantic_map = load_map(path)
+    model = LocationModel({"commonsense": LidstoneModel.from_tuples(load_tuples())}, hierarchy=semantic_map.hierarchy)
+    place = semantic_map.places[0]
+    robot = RobotLocation(semantic_map.level(place.level).floor_number, place.pose.x, place.pose.y)
+    timings: dict[str, list[float]] = {"knowledge_base_ms": [], "rank_places_ms": [], "rank_insides_ms": []}
+    for _ in range(repeats):
+        started = time.perf_counter()
+        kb = KnowledgeBase(semantic_map, model)
+        timings["knowledge_base_ms"].append(time.perf_counter() - started)
+        started = time.perf_counter()
+        kb.rank_places("cup", robot)
+        timings["rank_places_ms"].append(time.perf_counter() - started)
+        started = time.perf_counter()
+        kb.rank_insides("cup", robot)
+        timings["rank_insides_ms"].append(time.perf_counter() - started)
+    return {"map": path.name, "insides": len(semantic_map.insides), "repeats": repeats,
+            **{name: round(1000 * statistics.median(values), 1) for name, values in timings.items()}}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--floors", type=int, default=20)
@@ -133,7 +164,13 @@ def main() -> None:
     parser.add_argument("--orders", default="paper-eu,nearest,optimal", help="search orders of the mission ranking")
     parser.add_argument("--repeats", type=int, default=5, help="mission rankings per order (the median is reported)")
     parser.add_argument("--missions", type=int, default=100, help="missions in the experience store of `learned`")
+    parser.add_argument("--container-map", type=Path, default=CONTAINER_MAP, help="a map with containers")
+    parser.add_argument("--container-only", action="store_true", help="measure the container map alone")
     args = parser.parse_args()
+    container = time_container_map(args.container_map, args.repeats) if args.container_map.exists() else None
+    if args.container_only:
+        print(json.dumps({"container_map": container}, indent=2))
+        return
 
     directory = tempfile.TemporaryDirectory()
     path = Path(directory.name) / "generated.yaml"
@@ -198,6 +235,7 @@ def main() -> None:
         "max_rank_places_ms": round(max(timings["rank_places"]) * 1000, 2),
         "learned": learned,
         "mission_rank": mission_rank,
+        "container_map": container,
     }, indent=2))
 
 

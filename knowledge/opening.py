@@ -37,6 +37,7 @@ opening and closing cost in time. One rule for every map (the Drake robot's stan
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Sequence
@@ -228,37 +229,49 @@ def _boxes(frame: Pose, boards: Sequence, grow: float = 0.0) -> _Boxes:
     return _Boxes(centres, np.repeat(rotation[None], len(boards), axis=0), halves)
 
 
+@functools.lru_cache(maxsize=8)
+def _level_boxes(pieces: tuple[Furniture, ...]) -> tuple[_Boxes, tuple[str, ...]]:
+    """Every board and fixture of the pieces (the parts closed) as boxes, with the moving part each belongs to ("" for
+    a piece's fixed boards). A pure function of the level's furniture, memoised: each of its parts asks for it."""
+    parts, owners = [], []
+    for other in pieces:
+        built = piece_bodies(other, pieces)
+        if built.boards:
+            parts.append(_boxes(other.pose, built.boards))
+            owners += [""] * len(built.boards)
+        for body in built.moving:
+            parts.append(_boxes(body.pose, body.boards))
+            owners += [body.name] * len(body.boards)
+    if not parts:
+        return _Boxes(np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, 3))), ()
+    return _Boxes(*(np.concatenate([getattr(b, f) for b in parts]) for f in ("centres", "rotations", "halves"))), \
+        tuple(owners)
+
+
 def _fixed_boxes(piece: Furniture, part: str, others: Sequence[Furniture]) -> _Boxes:
     """Every board and fixture of the level's pieces (`others`, `piece` among them or not) but the part's own, the
     other parts closed."""
-    pieces = [piece, *(o for o in others if o is not piece and o.name != piece.name)]
-    parts = []
-    for other in pieces:
-        built = piece_bodies(other, others)
-        if built.boards:
-            parts.append(_boxes(other.pose, built.boards))
-        parts.extend(_boxes(body.pose, body.boards) for body in built.moving if body.name != part)
-    parts = [b for b in parts if len(b)]
-    if not parts:
-        return _Boxes(np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, 3)))
-    return _Boxes(*(np.concatenate([getattr(b, f) for b in parts]) for f in ("centres", "rotations", "halves")))
+    pieces = tuple(others) if any(o is piece for o in others) else (piece, *others)
+    boxes, owners = _level_boxes(pieces)
+    return boxes.select(np.array([owner != part for owner in owners], dtype=bool))
+
+
+def _overlap_pairs(a: _Boxes, b: _Boxes) -> np.ndarray:
+    """(n,) whether box k of `a` overlaps box k of `b` (the separating-axis theorem: the 15 axes of two boxes)."""
+    ra, rb = a.rotations, b.rotations  # (n, 3, 3): columns the boxes' axes
+    crossed = np.cross(ra[:, :, :, None], rb[:, :, None, :], axis=1).reshape(len(a), 3, 9)
+    axes = np.concatenate([ra, rb, crossed], axis=2)  # (n, 3, 15)
+    radius_a = np.einsum("nja,nj->na", np.abs(np.einsum("nkj,nka->nja", ra, axes)), a.halves)
+    radius_b = np.einsum("nja,nj->na", np.abs(np.einsum("nkj,nka->nja", rb, axes)), b.halves)
+    distance = np.abs(np.einsum("nk,nka->na", b.centres - a.centres, axes))
+    usable = np.linalg.norm(axes, axis=1) > 1e-9
+    return ~np.any(usable & (distance >= radius_a + radius_b), axis=1)
 
 
 def _overlap(a: _Boxes, b: _Boxes) -> np.ndarray:
-    """(len(a), len(b)) whether each pair of oriented boxes overlaps (the separating-axis theorem, 15 axes)."""
-    ra, rb = a.rotations[:, None], b.rotations[None, :]  # (na, 1, 3, 3), (1, nb, 3, 3)
-    shape = (len(a), len(b), 3)
-    axes = [ra[..., :, i] for i in range(3)] + [rb[..., :, i] for i in range(3)]
-    axes += [np.cross(ra[..., :, i], rb[..., :, j]) for i in range(3) for j in range(3)]
-    offset = b.centres[None, :, :] - a.centres[:, None, :]
-    hit = np.ones(shape[:2], dtype=bool)
-    for axis in axes:
-        axis = np.broadcast_to(axis, shape)
-        radius_a = np.einsum("abj,aj->ab", np.abs(np.einsum("abk,akj->abj", axis, a.rotations)), a.halves)
-        radius_b = np.einsum("abj,bj->ab", np.abs(np.einsum("abk,bkj->abj", axis, b.rotations)), b.halves)
-        separated = np.abs(np.einsum("abk,abk->ab", axis, offset)) >= radius_a + radius_b
-        hit &= ~(separated & (np.linalg.norm(axis, axis=-1) > 1e-9))
-    return hit
+    """(len(a), len(b)) whether each pair of oriented boxes overlaps."""
+    i, j = (grid.ravel() for grid in np.meshgrid(np.arange(len(a)), np.arange(len(b)), indexing="ij"))
+    return _overlap_pairs(a.select(i), b.select(j)).reshape(len(a), len(b))
 
 
 def _moved_boxes(boxes: _Boxes, body: MovingBody, value: float) -> _Boxes:
@@ -291,20 +304,33 @@ def free_travel(piece: Furniture, body: MovingBody, others: Sequence[Furniture] 
     if not len(fixed):
         return upper
 
-    def hits(value: float) -> bool:
-        return bool(_overlap(_moved_boxes(own, body, value), fixed).any())
+    fixed_radius = np.linalg.norm(fixed.halves, axis=1)
+    own_radius = np.linalg.norm(own.halves, axis=1)
+
+    def hitting(values: np.ndarray) -> np.ndarray:
+        """(len(values),) whether the part at each value overlaps a fixed body (bounding spheres first)."""
+        moved = [_moved_boxes(own, body, float(q)) for q in values]
+        centres = np.stack([m.centres for m in moved])  # (k, own, 3)
+        distance = np.linalg.norm(centres[:, :, None, :] - fixed.centres[None, None, :, :], axis=-1)
+        k, i, j = np.nonzero(distance < own_radius[None, :, None] + fixed_radius[None, None, :])
+        result = np.zeros(len(values), dtype=bool)
+        if len(k):
+            rotations = np.stack([m.rotations for m in moved])
+            pairs = _overlap_pairs(_Boxes(centres[k, i], rotations[k, i], own.halves[i]), fixed.select(j))
+            result[np.unique(k[pairs])] = True
+        return result
 
     step = (upper - lower) * FREE_STEP
-    previous = lower
-    for value in np.append(np.arange(lower + step, upper, step), upper):
-        if hits(float(value)):
-            low, high = previous, float(value)
-            for _ in range(FREE_HALVINGS):
-                middle = (low + high) / 2
-                low, high = (low, middle) if hits(middle) else (middle, high)
-            return low
-        previous = float(value)
-    return upper
+    values = np.append(np.arange(lower + step, upper, step), upper)
+    hit = hitting(values)
+    if not hit.any():
+        return upper
+    first = int(np.argmax(hit))
+    low, high = (float(values[first - 1]) if first else lower), float(values[first])
+    for _ in range(FREE_HALVINGS):
+        middle = (low + high) / 2
+        low, high = (low, middle) if hitting(np.array([middle]))[0] else (middle, high)
+    return low
 
 
 def _outward(body: MovingBody) -> np.ndarray:
