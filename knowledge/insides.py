@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from typing import Iterable, Sequence
+from typing import Iterable, Iterator, Mapping, Sequence
 
 import numpy as np
 
@@ -186,6 +186,29 @@ def searched_insides_times(contents: MapContents, hierarchy: TypeHierarchy,
     pieces = {piece.name: piece for piece in contents.furniture}
     return {inside.name: inspection_time(pieces[inside.container], inside, contents, hierarchy, robot)
             for inside in contents.insides if inside.places}
+
+
+class InsideTimes(Mapping[str, InspectionTime]):
+    """`searched_insides_times`, worked out on first use: each rests on a search for a stance per door or drawer
+    (knowledge.opening.open_from), which a ranking that never weighs an inside need not wait for."""
+
+    def __init__(self, contents: MapContents, hierarchy: TypeHierarchy, robot: RobotProfile = PR2):
+        self._source = (contents, hierarchy, robot)
+        self._times: dict[str, InspectionTime] | None = None
+
+    def _all(self) -> dict[str, InspectionTime]:
+        if self._times is None:
+            self._times = searched_insides_times(*self._source)
+        return self._times
+
+    def __getitem__(self, name: str) -> InspectionTime:
+        return self._all()[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._all())
+
+    def __len__(self) -> int:
+        return len(self._all())
 
 
 def inside_holding(pose: Pose, insides: Iterable[Inside]) -> Inside | None:

@@ -13,6 +13,7 @@ cached per object class until the location model's or the store's revision chang
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Mapping, Protocol
 
@@ -21,7 +22,7 @@ import numpy as np
 from knowledge.building_model import (LearningParameters, RoomEvidence, SearchSites, SiteBeliefs, learned_beliefs,
                                       search_sites)
 from knowledge.location_model import LocationModel, best_matching, type_match_matrix
-from knowledge.insides import searched_insides_times
+from knowledge.insides import InsideTimes
 from knowledge.model import Pose
 from knowledge.opening import InspectionTime, inspection_cost
 from knowledge.path_cost import PathCostModel, RobotLocation
@@ -111,17 +112,14 @@ class Ranker:
                  learning: LearningParameters = LearningParameters(), robot: RobotProfile = PR2,
                  inspection_times: Mapping[str, InspectionTime] | None = None):
         """`inspection_times`: another ranker's over the same map and robot (they rest on a search for a stance per
-        door or drawer, knowledge.opening.open_from, not worth repeating per ranker); None works them out."""
+        door or drawer, knowledge.opening.open_from, not worth repeating per ranker); None works them out the first
+        time an inside is weighed (knowledge.insides.InsideTimes)."""
         self.map, self.location_model, self.cost_model, self.epsilon = semantic_map, location_model, cost_model, epsilon
         self.evidence, self.learning = evidence, learning
         self.sites: SearchSites = search_sites(semantic_map)
         self.inspection_times: Mapping[str, InspectionTime] = inspection_times if inspection_times is not None else \
-            searched_insides_times(semantic_map.contents, semantic_map.hierarchy, robot)
-        # (sites,) metres of opening and closing what a search from the site looks in: 0 but at an inside
-        self.inspection = np.zeros(self.sites.size)
-        for name, time in self.inspection_times.items():
-            self.inspection[self.sites.index[name]] = inspection_cost(time, robot)
-        self.inspection.setflags(write=False)
+            InsideTimes(semantic_map.contents, semantic_map.hierarchy, robot)  # worked out when an inside is weighed
+        self._robot = robot
         self._beliefs: dict[str, tuple[tuple[int, ...], SiteBeliefs]] = {}
         levels = cost_model.levels
         rooms = semantic_map.rooms
@@ -147,6 +145,15 @@ class Ranker:
         self._place_asserted = [self._room_asserted[r] if r >= 0 else None for r in self._place_room.tolist()]
         self._matches: tuple[tuple[str, ...], np.ndarray] | None = None
         self._kind_matches: tuple[tuple[str, ...], np.ndarray] | None = None
+
+    @functools.cached_property
+    def inspection(self) -> np.ndarray:
+        """(sites,) metres of opening and closing what a search from the site looks in: 0 but at an inside."""
+        inspection = np.zeros(self.sites.size)
+        for name, time in self.inspection_times.items():
+            inspection[self.sites.index[name]] = inspection_cost(time, self._robot)
+        inspection.setflags(write=False)
+        return inspection
 
     def _type_matches(self) -> tuple[list[str], np.ndarray]:
         """Which model room types each room is an instance of (recomputed only if the types change)."""

@@ -109,3 +109,24 @@ def test_a_simulated_trial_drawn_inside_a_container_is_refused_clearly(kb):
     with pytest.raises(EvaluationError, match="'fridge-door-1-inside' is inside fridge: the simulated trials put"):
         trial_scenario(evaluator, "fridge-door-1-inside", "optimal", "t", None, None)
     assert "'on': counter" in trial_scenario(evaluator, "counter-north", "optimal", "t", None, None)
+
+
+def test_inspection_times_are_worked_out_only_when_an_inside_is_weighed_and_then_once(monkeypatch):
+    import knowledge.insides as insides_module
+    from knowledge.ranking import Ranker
+
+    calls = []
+    eager = insides_module.searched_insides_times
+    monkeypatch.setattr(insides_module, "searched_insides_times", lambda *args: calls.append(args) or eager(*args))
+    kb = KnowledgeBase.load(BUILDING)
+    places = kb.rank_places("Sandwich", START)
+    assert places and not calls  # ranking the places needs no stance search per door or drawer
+    rows = kb.rank_insides("Sandwich", START)
+    assert len(calls) == 1
+    kb.rank_insides("Cup", START)
+    Ranker(kb.map, kb.location_model, kb.cost_model, inspection_times=kb.ranker.inspection_times).rank_insides("Cup", START)
+    assert len(calls) == 1  # once per map and robot, shared with the rankers built over it
+    # the same figures as worked out eagerly
+    worked_out = eager(kb.map.contents, kb.map.hierarchy)
+    assert rows == Ranker(kb.map, kb.location_model, kb.cost_model, inspection_times=worked_out).rank_insides("Sandwich", START)
+    assert dict(kb.ranker.inspection_times) == worked_out
