@@ -11,6 +11,7 @@ from fake_robot import FakeRobot
 from tiny_world import START, clean_blackboard, read_board, set_up, tick_until_done, tiny_kb, write_board  # noqa: F401
 from trees import blackboard_keys as keys
 from trees.context import EventRecorder, MissionContext
+from knowledge.path_cost import RobotLocation
 from trees.strategies import visit_subtree
 
 
@@ -55,3 +56,37 @@ def test_what_is_found_inside_is_looked_at_with_the_part_open_and_the_part_close
     assert status == Status.SUCCESS  # seen, and it fits the description (no `then`: nothing to take here)
     assert calls == ["navigate_to", "open", "perceive", "close"]
     assert robot.openings == {}
+
+
+def test_a_known_instance_stored_in_a_container_is_looked_for_in_there_first():
+    """A cup the map last saw on the refrigerator's shelf (knowledge.insides.inside_holding) is an instance candidate
+    whose visit opens the refrigerator's door and looks in, stood at the place to open it from; one on the counter
+    is looked for on the counter as before."""
+    from pathlib import Path
+
+    from knowledge.model import ObjectInstance, Pose, Size
+    from knowledge.predicates import KnowledgeBase
+    from trees.queries import rank_candidates
+
+    kb = KnowledgeBase.load(Path(__file__).resolve().parent / "data" / "container_kitchen.yaml")
+    fridge = next(i for i in kb.map.insides if i.container == "fridge")
+    shelf = fridge.shelves[1]
+    cup = Size(0.09, 0.09, 0.13)
+    counter = kb.map.entity("counter")
+    for name, pose in (("cup-in-fridge", Pose(shelf.pose.x, shelf.pose.y, shelf.pose.z + cup.height / 2)),
+                       ("cup-on-counter", Pose(counter.pose.x, counter.pose.y,
+                                               counter.pose.z + counter.size.height / 2 + cup.height / 2))):
+        kb.map.add_object(ObjectInstance(name, ("Cup",), cup))
+        kb.map.record_observation(name, pose, 1.0e9)
+    robot = FakeRobot(START)
+    context = MissionContext(robot, kb, EventRecorder())
+    start = PlanarPose(1, 5.0, 7.0, 0.0)
+    space = keys.SearchSpace("instances", "Cup", ("cup-in-fridge", "cup-on-counter"))
+    candidates = {c.name: c for c in rank_candidates(context, space, start)}
+    inside = candidates["cup-in-fridge"]
+    assert inside.target == ContainerInside(fridge.part) and inside.place == fridge.name
+    assert (inside.stand.x, inside.stand.y) == (fridge.places[0].pose.x, fridge.places[0].pose.y)
+    row = next(r for r in kb.rank_insides("Cup", RobotLocation(1, 5.0, 7.0)) if r.inside == fridge.name)
+    assert inside.utility == row.utility and row.inspection_cost > 0  # its utility counts the opening and closing
+    on_top = candidates["cup-on-counter"]
+    assert not isinstance(on_top.target, ContainerInside) and on_top.place.startswith("counter")

@@ -26,9 +26,10 @@ from executive.contract.robot import ContainerInside, LookTarget, PlanarPose, Su
 from executive.contract.results import FailureReason
 from knowledge.building_model import SiteBeliefs
 from knowledge.evaluation import EvaluationError, PlannedVisit, plan_request, visit_beliefs, visit_request
+from knowledge.insides import inside_holding
 from knowledge.model import Furniture, ObjectInstance, Place
 from knowledge.path_cost import RobotLocation
-from knowledge.ranking import RankedPlace
+from knowledge.ranking import RankedInside, RankedPlace
 from knowledge.search_strategies import ORACLE, ORDERS, STRATEGY_NAMES
 from knowledge.semantic_map import SemanticMap, UnknownTermError
 from trees import blackboard_keys as keys
@@ -85,7 +86,10 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
     Places the robot cannot reach (U = 0) are dropped, and so are, for commonsense, places in rooms of no
     type the location model knows (P = 0): commonsense gives no reason to look there. The "remaining"
     space is every place not searched yet, whatever its P (the model learns during the mission: a miss
-    teaches it a room type it did not know), nearest by path first.
+    teaches it a room type it did not know), nearest by path first. A known instance whose last pose lies in a
+    container's inside (knowledge.insides.inside_holding: stored "in" it) is looked for in there, from the place to
+    open it from, its door or drawer opened first (ContainerInside), the inside's utility counting the opening and
+    closing (one in an inside no search opens, without a place, is looked for from outside as before).
     """
     rows = context.kb.rank_places(space.object_class, robot_location(pose), beliefs=space_beliefs(context, space))
     if space.kind in ("places", "remaining", "belief"):
@@ -104,11 +108,25 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
         return candidates if expected else sorted(candidates, key=lambda c: (c.path_cost, c.name))
     by_place = {row.place: row for row in rows}
     candidates = []
+    inside_rows: dict[str, RankedInside] | None = None
     for name in space.instances:
         if name in exclude:
             continue
-        views = [by_place[p.name] for p in context.kb.look_for_at(name) if p.name in by_place and p.name not in exclude]
         pose_now = context.kb.located_at(name)
+        inside = inside_holding(pose_now, context.semantic_map.insides) if pose_now is not None else None
+        if inside is not None and inside.places:  # stored in a container: looked for in there, its part opened
+            if inside_rows is None:
+                inside_rows = {row.inside: row for row in context.kb.rank_insides(space.object_class,
+                                                                                 robot_location(pose))}
+            row = inside_rows.get(inside.name)
+            if row is not None and row.utility > 0.0 and row.inside not in exclude:
+                stand = inside.places[0].pose
+                candidates.append(keys.Candidate(name, "instance", row.inside, row.room,
+                                                 PlanarPose(row.floor, stand.x, stand.y, stand.yaw),
+                                                 ContainerInside(row.part), 1.0, row.utility, row.utility,
+                                                 row.path_cost, instance=name, room_type=row.room_type))
+                continue
+        views = [by_place[p.name] for p in context.kb.look_for_at(name) if p.name in by_place and p.name not in exclude]
         best = max(views, key=lambda row: row.utility, default=None)
         if best is None or best.utility <= 0.0 or pose_now is None:
             continue  # no place to see it from, or none the robot can reach
