@@ -109,7 +109,7 @@ def test_each_place_to_open_from_stands_outside_the_sweep_with_the_handle_in_rea
     footprint = PR2.footprint
     half = np.array([footprint.length / 2 + footprint.margin, footprint.width / 2 + footprint.margin])
     opened = [inside for inside in kitchen.insides if inside.places]
-    assert len(opened) == 4  # the lowest drawer's handle, 0.2 m up, is 6 cm beyond the arm's reach: no place
+    assert len(opened) == 5  # the lowest drawer's handle too, 0.2 m up: its bar stands out of the front, within reach
     for inside in opened:
         piece = kitchen.entity(inside.container)
         move, stance = access(piece, inside, kitchen.contents, kitchen.hierarchy)
@@ -135,3 +135,34 @@ def test_the_drake_world_builds_a_yaml_containers_parts_on_their_joints(kitchen)
             assert joint.type_name() == ("revolute" if part.kind == "door" else "prismatic")
             assert joint.position_lower_limits()[0] == pytest.approx(0.0)
             assert joint.position_upper_limits()[0] == pytest.approx(math.pi / 2 if part.kind == "door" else 0.45)
+
+
+def test_every_door_and_drawer_has_a_handle_the_robot_can_hold(kitchen):
+    """A YAML building's parts get a bar handle each (knowledge.building_yaml: a KnowRob map gives its own): off the
+    front, a side-hinged door's upright near its free edge, a drawer's across its front; Drake's hold finds it."""
+    from knowledge.building_yaml import HANDLE_BAR, HANDLE_GAP, HANDLE_INSET
+
+    for piece in (kitchen.entity(name) for name in ("cupboard", "fridge", "drawers")):
+        for part in piece.parts:
+            (handle,) = part.fixtures
+            assert handle.types == ("Handle",)
+            outward = np.array([math.cos(piece.pose.yaw), math.sin(piece.pose.yaw)])
+            front = np.array(piece.pose.xy()) + outward * piece.size.depth / 2
+            out = float((np.array(handle.pose.xy()) - front) @ outward)
+            assert out == pytest.approx(HANDLE_GAP + HANDLE_BAR / 2)
+            if part.kind == "door":
+                hinge = np.array(part.joint.origin[:2])
+                lever = float(np.hypot(*(np.array(handle.pose.xy()) - hinge)))
+                assert lever == pytest.approx(np.hypot(part.size.width - HANDLE_INSET, out), abs=1e-6)
+                assert handle.size.height > handle.size.width  # upright
+            else:
+                assert handle.pose.xy() == pytest.approx((front + outward * out).tolist())
+                assert handle.size.width > handle.size.height  # across
+    handles = pytest.importorskip("executive.drake.handles")
+    from knowledge.furniture_bodies import piece_bodies
+
+    for name in ("cupboard", "fridge", "drawers"):
+        built = piece_bodies(kitchen.entity(name), kitchen.furniture)
+        for body in built.moving:
+            hold = handles.hold_of(body, built)
+            assert hold is not None and hold.handle.name == f"{body.name}-handle"

@@ -120,4 +120,7 @@ def test_the_eval_figures_building_has_its_containers(tmp_path):
     script = Path(__file__).resolve().parents[1] / "scripts" / "kestrel_with_containers.py"
     subprocess.run([sys.executable, str(script), str(out)], check=True)
     building = load_map(out)
-    assert len([i for i in building.insides if i.places]) == 12 and len(building.insides) == 12
+    assert len(building.insides) == 12
+    # the restaurant's refrigerator stands 0.35 m from its room's south edge: with its door's handle (a bar 3 cm off
+    # the front, 5 cm in from the free edge) swung to a right angle, no stance has the whole path in reach
+    assert {i.name for i in building.insides if not i.places} == {"f1-restaurant-fridge-door-1-inside"}

@@ -86,7 +86,7 @@ def test_eval_names_the_insides_and_the_choice(capsys):
     assert main(["eval", "--object", "Sandwich", *CLI_START, "--trials", "50", "--strategies", "optimal",
                  "--inspection", "ignored"]) == 0
     out = capsys.readouterr().out
-    assert "4 of them containers' insides" in out and "(derived), ignored in planning" in out
+    assert "5 of them containers' insides" in out and "ignored in planning" in out
 
 
 def test_without_containers_the_choice_changes_nothing(capsys):

@@ -61,7 +61,7 @@ def test_a_door_opens_only_until_it_meets_what_stands_in_its_swing(tmp_path):
 
 
 def test_a_part_its_neighbour_blocks_has_no_place_to_open_it_from(tmp_path):
-    kb = _kitchen_with_post(tmp_path, 0.01, 0.0)
+    kb = _kitchen_with_post(tmp_path, 0.045, 0.0)  # just beyond the doors' handles, between them
     cupboard = kb.map.entity("cupboard")
     for part in cupboard.parts:
         swing = motion(cupboard, part.name, kb.map.hierarchy, others=_level(kb, cupboard))
