@@ -156,8 +156,45 @@ class Stance:
     arm: str
 
 
+class _Rectangle:
+    """What a top and a shelf share: a rectangle objects stand on (`frame`: its middle and heading, `extent`: its
+    depth and width along them), with the object's `outline`."""
+
+    outline: Outline
+
+    @property
+    def frame(self) -> Pose:
+        raise NotImplementedError
+
+    @property
+    def extent(self) -> Size:
+        raise NotImplementedError
+
+    @property
+    def half_extents(self) -> tuple[float, float]:
+        """Half depth and half width of the inset rectangle (where admissible points may lie)."""
+        size = self.extent
+        return max(size.depth / 2 - EDGE_INSET, 0.0), max(size.width / 2 - EDGE_INSET, 0.0)
+
+    @property
+    def inset_area(self) -> float:
+        hx, hy = self.half_extents
+        return 4 * hx * hy
+
+    def to_building(self, dx: float, dy: float) -> tuple[float, float]:
+        """A point `(dx, dy)` from the rectangle's middle in its frame, in the building frame."""
+        pose = self.frame
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        return pose.x + c * dx - s * dy, pose.y + s * dx + c * dy
+
+    def holds(self, dx: float, dy: float, yaw: float) -> bool:
+        """Whether the object's outline, at `yaw` about `(dx, dy)`, lies on the rectangle."""
+        size = self.extent
+        return self.outline.on_top(dx, dy, yaw, size.depth / 2, size.width / 2)
+
+
 @dataclass(frozen=True)
-class SupportSurface:
+class SupportSurface(_Rectangle):
     """A support surface and what of it the robot reaches."""
 
     furniture: Furniture
@@ -175,21 +212,12 @@ class SupportSurface:
         return self.furniture.pose.z + self.furniture.size.height / 2
 
     @property
-    def half_extents(self) -> tuple[float, float]:
-        """Half depth and half width of the inset top (where admissible points may lie)."""
-        size = self.furniture.size
-        return max(size.depth / 2 - EDGE_INSET, 0.0), max(size.width / 2 - EDGE_INSET, 0.0)
+    def frame(self) -> Pose:
+        return self.furniture.pose
 
     @property
-    def inset_area(self) -> float:
-        hx, hy = self.half_extents
-        return 4 * hx * hy
-
-    def to_building(self, dx: float, dy: float) -> tuple[float, float]:
-        """A point `(dx, dy)` from the top's centre in the furniture's frame, in the building frame."""
-        pose = self.furniture.pose
-        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-        return pose.x + c * dx - s * dy, pose.y + s * dx + c * dy
+    def extent(self) -> Size:
+        return self.furniture.size
 
     def stance_for(self, dx: float, dy: float) -> Stance | None:
         """A stance that reaches the point, if any (None: the point is not admissible).
@@ -226,11 +254,6 @@ class SupportSurface:
     def admits(self, dx: float, dy: float) -> bool:
         return self.stance_for(dx, dy) is not None
 
-    def holds(self, dx: float, dy: float, yaw: float) -> bool:
-        """Whether the object's outline, at `yaw` about `(dx, dy)`, lies on the top."""
-        size = self.furniture.size
-        return self.outline.on_top(dx, dy, yaw, size.depth / 2, size.width / 2)
-
     def point(self, dx: float, dy: float, yaw: float) -> "SurfacePoint":
         x, y = self.to_building(dx, dy)
         piece = self.furniture
@@ -238,7 +261,7 @@ class SupportSurface:
 
 
 @dataclass(frozen=True)
-class ShelfSurface:
+class ShelfSurface(_Rectangle):
     """A shelf inside a container as a support surface (the module docstring): what of it the robot reaches from
     the place the inside is opened from."""
 
@@ -254,19 +277,12 @@ class ShelfSurface:
         return self.shelf.pose.z
 
     @property
-    def half_extents(self) -> tuple[float, float]:
-        size = self.shelf.size
-        return max(size.depth / 2 - EDGE_INSET, 0.0), max(size.width / 2 - EDGE_INSET, 0.0)
+    def frame(self) -> Pose:
+        return self.shelf.pose
 
     @property
-    def inset_area(self) -> float:
-        hx, hy = self.half_extents
-        return 4 * hx * hy
-
-    def to_building(self, dx: float, dy: float) -> tuple[float, float]:
-        pose = self.shelf.pose
-        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-        return pose.x + c * dx - s * dy, pose.y + s * dx + c * dy
+    def extent(self) -> Size:
+        return self.shelf.size
 
     def admits(self, dx: float, dy: float) -> bool:
         hx, hy = self.half_extents
@@ -274,10 +290,6 @@ class ShelfSurface:
             return False
         x, y = self.to_building(dx, dy)
         return any(math.hypot(x - sx, y - sy) <= self.reach.high for sx, sy in self.shoulders)
-
-    def holds(self, dx: float, dy: float, yaw: float) -> bool:
-        size = self.shelf.size
-        return self.outline.on_top(dx, dy, yaw, size.depth / 2, size.width / 2)
 
     def point(self, dx: float, dy: float, yaw: float) -> "SurfacePoint":
         x, y = self.to_building(dx, dy)
