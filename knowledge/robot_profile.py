@@ -13,8 +13,10 @@ properties, computed from the measured ones rather than stored beside them.
 from __future__ import annotations
 
 import bisect
+import json
 import math
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 from typing import Iterable, Mapping
 
 
@@ -218,9 +220,27 @@ class InspectionTimes:
                 raise ValueError(f"inspection times of {key} must be two finite non-negative seconds, got {times}")
 
 
-# Nothing is measured yet: every container takes the derived time (knowledge.opening.derived_inspection) until the
-# simulation's opening and closing are timed per kind (the Drake robot's Robot.open / Robot.close) and entered here.
-INSPECTION_MEASURED = InspectionTimes(measured={}, provenance="not measured: every kind takes the derived time")
+INSPECTION_FILE = Path(__file__).resolve().parent / "data" / "inspection_times.json"
+
+
+def load_inspection_times(path: Path = INSPECTION_FILE) -> InspectionTimes:
+    """The opening and closing times the simulation measured per kind (benchmarks/bench_inspection.py writes the file:
+    {"provenance": ..., "measured": [{"class", "kind", "open_s", "close_s", ...}]}); none where there is no file, so
+    every kind takes the derived time (knowledge.opening.derived_inspection). A file that does not read so is a
+    ValueError naming it."""
+    if not path.exists():
+        return InspectionTimes(measured={}, provenance=f"not measured ({path.name} absent): every kind takes the derived time")
+    try:
+        document = json.loads(path.read_text(encoding="utf-8"))
+        measured = {(str(row["class"]), str(row["kind"])): (float(row["open_s"]), float(row["close_s"]))
+                    for row in document["measured"]}
+        return InspectionTimes(measured=measured, provenance=str(document["provenance"]))
+    except (ValueError, KeyError, TypeError) as error:
+        raise ValueError(f"{path}: not a table of measured inspection times ({error})") from None
+
+
+# What the simulation measured (knowledge/data/inspection_times.json); a kind it did not measure takes the derived time.
+INSPECTION_MEASURED = load_inspection_times()
 
 
 @dataclass(frozen=True)

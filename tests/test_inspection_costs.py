@@ -33,7 +33,7 @@ def test_each_inside_costs_its_opening_and_closing_and_nothing_else_does(kb):
     assert insides and set(kb.ranker.inspection_times) == set(insides)
     for name, inside in insides.items():
         time = inspection_time(kb.map.entity(inside.container), inside, kb.map.contents, kb.map.hierarchy)
-        assert time.source == "derived" and time.open > 0 and time.close > 0  # nothing measured yet
+        assert time.open > 0 and time.close > 0 and time.source in ("measured", "derived")
         assert inspection[sites.index[name]] == pytest.approx(inspection_cost(time))
     assert all(inspection[sites.index[place.name]] == 0.0 for place in kb.map.places)
 
@@ -130,3 +130,43 @@ def test_inspection_times_are_worked_out_only_when_an_inside_is_weighed_and_then
     worked_out = eager(kb.map.contents, kb.map.hierarchy)
     assert rows == Ranker(kb.map, kb.location_model, kb.cost_model, inspection_times=worked_out).rank_insides("Sandwich", START)
     assert dict(kb.ranker.inspection_times) == worked_out
+
+
+def test_the_simulations_measured_times_are_what_a_container_costs_and_derived_ones_stand_in_for_the_rest(tmp_path):
+    """knowledge/data/inspection_times.json (benchmarks/bench_inspection.py) is the robot profile's measured table: a
+    kind it has takes its figures (the most specific class: a refrigerator's door its own, any other door the
+    container's), a kind it lacks the time derived from the joints' speed limits; a broken file is an error naming it."""
+    from dataclasses import replace
+
+    from knowledge.opening import inspection, motion
+    from knowledge.robot_profile import INSPECTION_FILE, INSPECTION_MEASURED, PR2, load_inspection_times
+
+    assert INSPECTION_FILE.exists() and INSPECTION_MEASURED == load_inspection_times(INSPECTION_FILE)
+    shipped = json.loads(INSPECTION_FILE.read_text(encoding="utf-8"))
+    assert {(row["class"], row["kind"]) for row in shipped["measured"]} >= {("ContainerArtifact", "door"),
+                                                                            ("ContainerArtifact", "drawer")}
+    table = tmp_path / "times.json"
+    table.write_text(json.dumps({"provenance": "test", "measured": [
+        {"class": "ContainerArtifact", "kind": "door", "open_s": 30.0, "close_s": 20.0},
+        {"class": "Refrigerator", "kind": "door", "open_s": 50.0, "close_s": 40.0}]}), encoding="utf-8")
+    robot = replace(PR2, inspection=load_inspection_times(table))
+    kb = KnowledgeBase.load(BUILDING)
+    for name, expected in (("cupboard", (30.0, 20.0)), ("fridge", (50.0, 40.0)), ("drawers", None)):
+        piece = kb.map.entity(name)
+        move = motion(piece, piece.parts[-1].name, kb.map.hierarchy)
+        time = inspection(piece, move, None, kb.map.hierarchy, robot)
+        if expected is None:
+            assert time.source == "derived"  # no drawer in the table
+        else:
+            assert time.source == "measured" and (time.open, time.close) == expected
+    # the knowledge base's costs are the shipped table's: the refrigerator's door, not measured on its own, takes the
+    # container door's figure, the drawer unit's drawers the drawer's
+    measured = {(row["class"], row["kind"]): (row["open_s"], row["close_s"]) for row in shipped["measured"]}
+    times = kb.ranker.inspection_times
+    for inside in (i for i in kb.map.insides if i.places):
+        kind = measured.get(("Refrigerator", inside.kind)) if inside.container == "fridge" else None
+        assert (times[inside.name].open, times[inside.name].close) == (kind or measured[("ContainerArtifact", inside.kind)])
+        assert times[inside.name].source == "measured"
+    table.write_text("{not json", encoding="utf-8")
+    with pytest.raises(ValueError, match=str(table)):
+        load_inspection_times(table)
