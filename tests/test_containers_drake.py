@@ -158,3 +158,27 @@ def test_looking_into_the_opened_part_finds_the_cup_among_what_stands_beside_it(
     truth = moved.multiply(np.asarray(trial.objects[0].position, dtype=float))
     assert math.dist(cups[0].position[:2], truth[:2]) < 0.03
     assert all(d.object_class in ("Cup", "DrinkingMug") for d in detections)
+
+
+def test_a_door_the_arm_follows_only_part_way_is_opened_that_far_when_the_camera_sees_in(tmp_path):
+    """The TUM kitchen's wall cupboard5 (its inside 1.35 m up): no stance's arm follows door7's handle as far as the
+    camera would need (1.3 rad), the furthest one follows to about 1 rad: the door is opened that far, the inside looked
+    into through it, and closed again (before, the open failed "handle unreachable" and the cupboard went unsearched)."""
+    from executive.drake.robot import DrakeRobot
+
+    semantic_map = load_map(shared_file("knowrob/maps/ias_semantic_map.2014-06.iasIRI.owl"))
+    inside = next(i for i in semantic_map.insides if i.part == "door7")
+    stand = inside.places[0].pose
+    robot = DrakeRobot.create(semantic_map, [], PlanarPose(0, stand.x, stand.y, stand.yaw), output_dir=tmp_path)
+    try:
+        opened = _run(robot.open("door7"))
+        assert opened.state is ActionState.SUCCEEDED, opened.message
+        opening = opened.result
+        assert opening.value < opening.needed - 0.1  # short of what the camera would need, as far as the arm goes
+        assert robot.opener.coverage("door7", opening.look_from, opening.value) > 0.0
+        looked = _run(robot.perceive(ContainerInside("door7"), ObjectQuery("Cup")))
+        assert looked.state in (ActionState.SUCCEEDED, ActionState.FAILED)  # nothing is in it: a miss, not a crash
+        closed = _run(robot.close("door7"))
+        assert closed.state is ActionState.SUCCEEDED, closed.message
+    finally:
+        robot.release()

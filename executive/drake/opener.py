@@ -17,7 +17,8 @@ Opening a part:
    which the motion, planned whole before anything moves, follows it: Drake IK for the tool frame at the handle's
    hold (handles.py) backed off along its approach, at the hold, then along the joint's path (an arc for a door, a
    line for a drawer) every PATH_STEP of the handle's travel, each from the one before; where none follows as far as
-   needed, the open fails HANDLE_UNREACHABLE before the arm moves.
+   needed, it opens as far as the furthest of them follows if the camera sees into the inside through that (the arm's
+   reach stops it: a wall cupboard's door), else the open fails HANDLE_UNREACHABLE before the arm moves.
 4. The run: the fingers close on the handle and the gripper holds it (a weld from the tool frame to the part, the
    world's handle welds); the joint, locked closed until now, is free; the arm follows the path; how far the part
    came is what the robot's own kinematics say of the tool frame (Hold.joint_value). The arm lags its reference under
@@ -25,14 +26,16 @@ Opening a part:
    goal by more than the bisection's resolution: STUCK. The joint is locked where it stands (a door stays where it
    is left), the gripper lets go, backs off and the arm tucks; the robot's record of the part is what it measured.
    The base drives to the look stance (the grid round the open part).
-Closing is the same motion back to closed, from the stance the opening used if the arm follows the handle from there,
-else from the first of the others that does.
+Closing is the opening's own arm path run backwards, from the stance that opened it (the configurations that held the
+handle on the way out); where the part is not where that path left it, a motion back to closed planned from that
+stance if the arm follows the handle from there, else from the first of the others that does.
 """
 from __future__ import annotations
 
 import logging
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 from pydrake.math import RigidTransform
@@ -74,6 +77,7 @@ class _Plan:
     torso: float
     last: float
     path: list[tuple[float, ...]]
+    values: tuple[float, ...] = ()  # the joint's value at each configuration from the hold on (path[1:])
 
 
 class Opener:
@@ -81,7 +85,7 @@ class Opener:
                  containers: Containers):
         self.sim, self.semantic_map, self.base, self.arm, self.head = sim, semantic_map, base, arm, head
         self.containers = containers
-        self._opened_from: dict[str, Stance] = {}  # part -> the stance the robot opened it from
+        self._opened_with: dict[str, _Plan] = {}  # part -> the plan that opened it
 
     # --- what and from where ------------------------------------------------------------------
     def _part(self, part: str) -> tuple[Hold, list[Stance], float]:
@@ -164,12 +168,15 @@ class Opener:
         steps = max(1, math.ceil(hold.path_length(first, last) / PATH_STEP))
         return np.linspace(first, last, steps + 1)
 
-    def _plan(self, hold: Hold, stances: list[Stance], first: float, last: float) -> _Plan:
+    def _plan(self, hold: Hold, stances: list[Stance], first: float, last: float,
+              enough: Callable[[float], bool] | None = None) -> _Plan:
         """From the first of the reaching `stances` (of STANCES_TRIED; those whose better arm holds nothing first)
         from which an arm that holds nothing (the stance's better one first) follows the handle from `first` to
-        `last`: the motion."""
+        `last`: the motion. Where none follows all the way, the one that follows furthest if `enough` says that far
+        will do (an opening the camera sees into: the arm's reach, not the part, is what stops it)."""
         low, high = self.arm.planner().torso_range
         short = []
+        furthest: _Plan | None = None
         held = self.arm.holding_arm()
         values = self._values(hold, first, last)
         reaching = sorted((s for s in stances if s.reaches), key=lambda s: _letter(s.arm) == held)  # a free arm's first
@@ -179,9 +186,17 @@ class Opener:
             for arm in [a for a in (better, "l" if better == "r" else "r") if a != held]:
                 path = self._path(hold, stance, values, arm, torso)
                 if len(path) == len(values) + 1:
-                    return _Plan(stance, arm, torso, last, path)
+                    return _Plan(stance, arm, torso, last, path, tuple(map(float, values)))
+                came = abs(values[len(path) - 2] - first) if len(path) >= 3 else 0.0
+                if came > 0.0 and (furthest is None or came > abs(furthest.last - first)):
+                    furthest = _Plan(stance, arm, torso, float(values[len(path) - 2]), path,
+                                     tuple(map(float, values[:len(path) - 1])))
                 short.append(f"({stance.pose.x:.2f}, {stance.pose.y:.2f}) {arm}: "
                              + (f"{values[len(path) - 2]:.3f}" if len(path) >= 2 else "not held"))
+        if furthest is not None and enough is not None and enough(furthest.last):
+            LOG.info("%s: the arm follows its handle to %.3f of %.3f; the camera sees into that", hold.part,
+                     furthest.last, last)
+            return furthest
         raise ActionFailure(FailureReason.HANDLE_UNREACHABLE, f"no arm path follows {hold.part}'s handle from "
                                                               f"{first:.3f} to {last:.3f}; it comes from "
                                                               f"{'; '.join(short)}")
@@ -194,13 +209,14 @@ class Opener:
             raise ActionFailure(FailureReason.BLOCKED, f"{part} goes to {limit:.3f} of {float(hold.joint.upper):.3f} "
                                                        f"before it meets a fixed body; the camera sees nothing in")
         needed, coverage, resolution = self.needed(hold, look, limit)
-        plan = self._plan(hold, stances, self.containers.opening(part), needed)
+        plan = self._plan(hold, stances, self.containers.opening(part), needed,
+                          enough=lambda value: self.coverage(part, look, value) > 0.0)
         LOG.info("open %s from (%.2f, %.2f): %.3f %s of %.3f shows %.0f%% of its inside from (%.2f, %.2f)", part,
                  plan.stance.pose.x, plan.stance.pose.y, needed, "rad" if hold.kind == "door" else "m",
                  hold.joint.upper, 100 * coverage, look.pose.x, look.pose.y)
         yield from self._drive(plan.stance, 0.0, 0.2)
         reached = yield from self._move(hold, plan, resolution, 0.2, 0.9)
-        self._opened_from[part] = plan.stance
+        self._opened_with[part] = plan
         yield from self._drive(look, 0.9, 1.0)
         look_from = PlanarPose(self.base.floor, look.pose.x, look.pose.y, look.pose.yaw)
         return succeeded(f"opened {part} to {reached:.3f} (needed {needed:.3f})",
@@ -211,11 +227,36 @@ class Opener:
         if abs(start) <= OPEN:
             return succeeded(f"{part} is closed", Opening(part, start, 0.0))
         hold, stances, _ = self._part(part)
-        opened_from = self._opened_from.get(part)
-        plan = self._plan(hold, ([opened_from] if opened_from is not None else []) + stances, start, 0.0)
+        opened = self._opened_with.pop(part, None)
+        plan = self._back(hold, opened, start) if opened is not None else None
+        if plan is None:
+            plan = self._plan(hold, ([opened.stance] if opened is not None else []) + stances, start, 0.0)
         yield from self._drive(plan.stance, 0.0, 0.3)
         reached = yield from self._move(hold, plan, float(hold.joint.upper) / 2 ** OPENING_STEPS, 0.3, 1.0)
         return succeeded(f"closed {part} ({reached:.3f} from closed)", Opening(part, reached, 0.0))
+
+    def _back(self, hold: Hold, opened: _Plan, start: float) -> _Plan | None:
+        """The opening's own arm path run backwards from where the part stands (`start`), from the stance that opened
+        it: the hand takes the handle there (IK from the opening's configuration nearest it, from its approach where
+        that is in reach, else straight) and then goes through
+        the configurations that held it on the way out (a path planned afresh from the open end may take another
+        branch of the IK that does not come all the way back). None where the hand cannot take it there."""
+        first = opened.values[0]
+        within = [k for k, value in enumerate(opened.values) if abs(value - first) < abs(start - first) - 1e-9]
+        nearest = min(range(len(opened.values)), key=lambda k: abs(opened.values[k] - start))
+        offset = RigidTransform([-self.arm.planner().settings.pregrasp_offset, 0.0, 0.0])
+        grasp = hold.tool_pose(start)
+        base, planner = [self._base_pose(opened.stance)], self.arm.planner()
+        taken = planner.follow(base, opened.torso, [grasp @ offset, grasp], opened.path[1 + nearest], (), opened.arm,
+                               ANGLE_TOLERANCE)
+        if len(taken) < 2:  # the backed-off approach is out of reach at that opening: straight to the handle
+            taken = planner.follow(base, opened.torso, [grasp], opened.path[1 + nearest], (), opened.arm,
+                                   ANGLE_TOLERANCE) * 2
+        if len(taken) < 2:
+            return None
+        values = (start, *(opened.values[k] for k in within[::-1]))
+        return _Plan(opened.stance, opened.arm, opened.torso, values[-1],
+                     [*taken, *(opened.path[1 + k] for k in within[::-1])], values)
 
     def _drive(self, stance: Stance, lo: float, hi: float) -> Steps:
         return (yield from self.base.drive(self.base.grid(self.base.level().name),
