@@ -6,8 +6,9 @@ opening and closing cost in time. One rule for every map (the Drake robot's stan
   if that is less, a drawer to its upper limit (its tray out); the limits are knowledge.furniture_bodies', the map's
   where it gives them. The Drake robot may open less, as far as its camera needs.
 - What stops it (`free_travel`): the part moves no further than its boards and fixtures go before they meet a fixed
-  body — a board or fixture of the level's pieces (its own piece's carcass, the other parts closed, their handles:
-  the TUM cupboard9's door21 swings into drawer7's handle) — that it clears when closed; each body is an oriented
+  body — a board or fixture of the level's pieces (the other parts closed, their handles: the TUM cupboard9's door21
+  swings into drawer7's handle; not its own piece's carcass, which its joint connects it to: the simulation lets it
+  pass that, its limits are its stops) — that it clears when closed; each body is an oriented
   box, tested exactly (separating axes) at the joint's values every FREE_STEP of its travel, the first contact found
   to 1/2^FREE_HALVINGS of that by bisection, and the part stops FREE_GAP short of it. The motion goes as far as that
   at most. A part whose handle comes out less than the palm's height (ArmProfile.palm_height) before it stops is
@@ -230,30 +231,35 @@ def _boxes(frame: Pose, boards: Sequence, grow: float = 0.0) -> _Boxes:
 
 
 @functools.lru_cache(maxsize=8)
-def _level_boxes(pieces: tuple[Furniture, ...]) -> tuple[_Boxes, tuple[str, ...]]:
-    """Every board and fixture of the pieces (the parts closed) as boxes, with the moving part each belongs to ("" for
-    a piece's fixed boards). A pure function of the level's furniture, memoised: each of its parts asks for it."""
-    parts, owners = [], []
+def _level_boxes(pieces: tuple[Furniture, ...]) -> tuple[_Boxes, tuple[str, ...], tuple[str, ...]]:
+    """Every board and fixture of the pieces (the parts closed) as boxes, with the piece and the moving part ("" for
+    the piece's fixed boards) each belongs to. A pure function of the level's furniture, memoised: each of its parts
+    asks for it."""
+    parts, owners, wholes = [], [], []
     for other in pieces:
         built = piece_bodies(other, pieces)
         if built.boards:
             parts.append(_boxes(other.pose, built.boards))
             owners += [""] * len(built.boards)
+            wholes += [other.name] * len(built.boards)
         for body in built.moving:
             parts.append(_boxes(body.pose, body.boards))
             owners += [body.name] * len(body.boards)
+            wholes += [other.name] * len(body.boards)
     if not parts:
-        return _Boxes(np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, 3))), ()
+        return _Boxes(np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, 3))), (), ()
     return _Boxes(*(np.concatenate([getattr(b, f) for b in parts]) for f in ("centres", "rotations", "halves"))), \
-        tuple(owners)
+        tuple(owners), tuple(wholes)
 
 
 def _fixed_boxes(piece: Furniture, part: str, others: Sequence[Furniture]) -> _Boxes:
-    """Every board and fixture of the level's pieces (`others`, `piece` among them or not) but the part's own, the
-    other parts closed."""
+    """Every board and fixture of the level's pieces (`others`, `piece` among them or not) that the part can meet:
+    not its own, nor its own piece's fixed ones (the body its joint connects it to: the simulation lets it pass
+    them, the joint's limits being its stops); the other parts closed."""
     pieces = tuple(others) if any(o is piece for o in others) else (piece, *others)
-    boxes, owners = _level_boxes(pieces)
-    return boxes.select(np.array([owner != part for owner in owners], dtype=bool))
+    boxes, owners, wholes = _level_boxes(pieces)
+    return boxes.select(np.array([owner != part and not (owner == "" and whole == piece.name)
+                                  for owner, whole in zip(owners, wholes)], dtype=bool))
 
 
 def _overlap_pairs(a: _Boxes, b: _Boxes) -> np.ndarray:
