@@ -11,7 +11,8 @@ What a piece is built of is knowledge.furniture_bodies'; an inside is a space in
   alone gets a tray behind it from knowledge.furniture_bodies); it moves with the drawer.
 Each is an `Inside` named "<part>-inside". Its place to open it from is the best stance knowledge.opening finds clear
 of the part's sweep with the handle's whole path within the arm's reach, named "<part>-open", facing the part's
-front; an inside no stance reaches (a wall cupboard 1.9 m up, a door that only swings into a wall) or whose part is
+front; an inside no stance reaches (a wall cupboard 1.9 m up, a door that only swings into a wall), whose part has
+nothing to hold (no handle or knob: the TUM closet0's door0; knowledge.opening.holdable) or whose part is
 blocked (knowledge.opening: it meets a fixed body before the hand gets into the gap, as the TUM cupboard9's door21
 meets drawer7's handle) has no place, and no search visits it, though objects may be known to be in it.
 
@@ -28,7 +29,7 @@ import numpy as np
 
 from knowledge.furniture_bodies import PANEL_THICKNESS, MovingBody, PieceBodies, piece_bodies
 from knowledge.model import Furniture, Inside, MapContents, Place, Pose, Shelf, Size
-from knowledge.opening import InspectionTime, Motion, Stance, inspection, motion, open_from
+from knowledge.opening import InspectionTime, Motion, Stance, holdable, inspection, motion, open_from
 from knowledge.relations import SUPPORT_ABOVE, SUPPORT_BELOW, point_in_box
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import TypeHierarchy
@@ -163,12 +164,13 @@ def _level_furniture(contents: MapContents, level: str) -> list[Furniture]:
 def access(piece: Furniture, inside: Inside, contents: MapContents, hierarchy: TypeHierarchy,
            robot: RobotProfile = PR2) -> tuple[Motion, Stance | None]:
     """The motion that opens an inside and the stance it is opened from: the first of knowledge.opening.open_from's
-    that reaches (None if none does, the part is blocked, or the piece is in no room)."""
+    that reaches (None if none does, the part has nothing to hold or is blocked, or the piece is in no room)."""
     others = _level_furniture(contents, piece.level)
     move = motion(piece, inside.part, hierarchy, others=others)
     room = next((r for r in contents.rooms if r.name == inside.room), None)
     floor_z = next(l.pose.z for l in contents.levels if l.name == inside.level)
-    stances = [] if room is None or move.blocked(robot) else open_from(move, room, others, floor_z, robot)
+    openable = room is not None and holdable(piece, inside.part) and not move.blocked(robot)
+    stances = open_from(move, room, others, floor_z, robot) if openable else []
     return move, next((s for s in stances if s.reaches), None)
 
 

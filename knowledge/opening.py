@@ -185,7 +185,7 @@ def motion(piece: Furniture, part: str, hierarchy: TypeHierarchy, opening: float
     if opening is None:
         opening = float(body.joint.upper) if body.kind == "drawer" else min(float(body.joint.upper), CLEAR_ANGLE)
         opening = min(opening, free)
-    fixtures = piece.fixtures if piece.joint is not None else next(p.fixtures for p in piece.parts if p.name == part)
+    fixtures = part_fixtures(piece, part)
     handles = {f.name for f in fixtures if hierarchy.any_is_a(f.types, "Handle")}
     joint = body.joint
     lower, upper = float(joint.lower), float(opening)
@@ -337,6 +337,17 @@ def free_travel(piece: Furniture, body: MovingBody, others: Sequence[Furniture] 
         middle = (low + high) / 2
         low, high = (low, middle) if hitting(np.array([middle]))[0] else (middle, high)
     return low
+
+
+def part_fixtures(piece: Furniture, part: str) -> tuple:
+    """The fixtures on a door or drawer (a drawer that moves itself: its piece's)."""
+    return piece.fixtures if piece.joint is not None else next(p.fixtures for p in piece.parts if p.name == part)
+
+
+def holdable(piece: Furniture, part: str) -> bool:
+    """Whether the part has something a hand holds: a fixture that is no front panel (a Door), a handle or a knob (the
+    Drake robot's rule, executive/drake/handles.py); a part with none is opened by no robot here."""
+    return any("Door" not in fixture.types for fixture in part_fixtures(piece, part))
 
 
 def _outward(body: MovingBody) -> np.ndarray:

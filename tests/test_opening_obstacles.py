@@ -92,3 +92,16 @@ def test_tum_cupboard9_door_is_blocked_by_drawer7s_handle():
     inside = next(i for i in kb.map.insides if i.part == "door21")
     assert not inside.places  # not searched: nothing to discover as "stuck"
     assert next(i for i in kb.map.insides if i.part == "door10").places  # cupboard7's door swings free
+
+
+@pytest.mark.skipif(not TUM.exists(), reason=f"the TUM kitchen's map is not at {TUM}")
+def test_a_part_with_nothing_to_hold_has_no_place_to_open_it_from():
+    """The TUM closet0's door0 has no handle or knob in the map: the Drake robot holds nothing there ("no handle or
+    knob to hold", every sweep sample paid a visit for it), so no search plans to open it; its twin door1 has a knob."""
+    from knowledge.opening import holdable
+
+    kb = KnowledgeBase.load(TUM)
+    closet = kb.map.entity("closet0")
+    assert not holdable(closet, "door0") and holdable(closet, "door1")
+    places = {i.part: i.places for i in kb.map.insides if i.container == "closet0"}
+    assert not places["door0"] and places["door1"]
