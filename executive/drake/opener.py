@@ -27,7 +27,8 @@ Opening a part:
    is left), the gripper lets go, backs off and the arm tucks; the robot's record of the part is what it measured.
    The base drives to the look stance (the grid round the open part).
 Closing is the opening's own arm path run backwards, from the stance that opened it (the configurations that held the
-handle on the way out); where the part is not where that path left it, a motion back to closed planned from that
+handle on the way out), where that arm holds nothing (it may hold what the robot took out); else, or where the hand
+cannot take the handle where the part stands, a motion back to closed planned from that
 stance if the arm follows the handle from there, else from the first of the others that does.
 """
 from __future__ import annotations
@@ -228,7 +229,8 @@ class Opener:
             return succeeded(f"{part} is closed", Opening(part, start, 0.0))
         hold, stances, _ = self._part(part)
         opened = self._opened_with.pop(part, None)
-        plan = self._back(hold, opened, start) if opened is not None else None
+        free = opened is not None and opened.arm != self.arm.holding_arm()  # that arm may hold what was taken out
+        plan = self._back(hold, opened, start) if free else None
         if plan is None:
             plan = self._plan(hold, ([opened.stance] if opened is not None else []) + stances, start, 0.0)
         yield from self._drive(plan.stance, 0.0, 0.3)
