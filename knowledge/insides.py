@@ -11,8 +11,10 @@ What a piece is built of is knowledge.furniture_bodies'; an inside is a space in
   alone gets a tray behind it from knowledge.furniture_bodies); it moves with the drawer.
 Each is an `Inside` named "<part>-inside". Its place to open it from is the best stance knowledge.opening finds clear
 of the part's sweep with the handle's whole path within the arm's reach, named "<part>-open", facing the part's
-front; an inside no stance reaches (a wall cupboard 1.9 m up, a door that only swings into a wall) has no place,
-and no search visits it, though objects may be known to be in it.
+front; an inside no stance reaches (a wall cupboard 1.9 m up, a door that only swings into a wall), whose part has
+nothing to hold (no handle or knob: the TUM closet0's door0; knowledge.opening.holdable) or whose part is
+blocked (knowledge.opening: it meets a fixed body before the hand gets into the gap, as the TUM cupboard9's door21
+meets drawer7's handle) has no place, and no search visits it, though objects may be known to be in it.
 
 An object is in an inside where its centre lies in the inside's box (`inside_holding`); it rests on the highest of
 its shelves under its bottom (`shelf_under`).
@@ -21,13 +23,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from typing import Iterable, Sequence
+from typing import Iterable, Iterator, Mapping, Sequence
 
 import numpy as np
 
 from knowledge.furniture_bodies import PANEL_THICKNESS, MovingBody, PieceBodies, piece_bodies
 from knowledge.model import Furniture, Inside, MapContents, Place, Pose, Shelf, Size
-from knowledge.opening import InspectionTime, Motion, Stance, inspection, motion, open_from
+from knowledge.opening import InspectionTime, Motion, Stance, holdable, inspection, motion, open_from
 from knowledge.relations import SUPPORT_ABOVE, SUPPORT_BELOW, point_in_box
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import TypeHierarchy
@@ -162,12 +164,14 @@ def _level_furniture(contents: MapContents, level: str) -> list[Furniture]:
 def access(piece: Furniture, inside: Inside, contents: MapContents, hierarchy: TypeHierarchy,
            robot: RobotProfile = PR2) -> tuple[Motion, Stance | None]:
     """The motion that opens an inside and the stance it is opened from: the first of knowledge.opening.open_from's
-    that reaches (None if none does, or the piece is in no room)."""
+    that reaches (None if none does, the part has nothing to hold or is blocked, or the piece is in no room)."""
     others = _level_furniture(contents, piece.level)
     move = motion(piece, inside.part, hierarchy, others=others)
     room = next((r for r in contents.rooms if r.name == inside.room), None)
     floor_z = next(l.pose.z for l in contents.levels if l.name == inside.level)
-    stances = [] if room is None else open_from(move, room, others, floor_z, robot)
+    if room is None or not holdable(piece, inside.part) or move.blocked(robot):
+        return move, None
+    stances = open_from(move, room, others, floor_z, robot)
     return move, next((s for s in stances if s.reaches), None)
 
 
@@ -185,6 +189,29 @@ def searched_insides_times(contents: MapContents, hierarchy: TypeHierarchy,
     pieces = {piece.name: piece for piece in contents.furniture}
     return {inside.name: inspection_time(pieces[inside.container], inside, contents, hierarchy, robot)
             for inside in contents.insides if inside.places}
+
+
+class InsideTimes(Mapping[str, InspectionTime]):
+    """`searched_insides_times`, worked out on first use: each rests on a search for a stance per door or drawer
+    (knowledge.opening.open_from), which a ranking that never weighs an inside need not wait for."""
+
+    def __init__(self, contents: MapContents, hierarchy: TypeHierarchy, robot: RobotProfile = PR2):
+        self._source = (contents, hierarchy, robot)
+        self._times: dict[str, InspectionTime] | None = None
+
+    def _all(self) -> dict[str, InspectionTime]:
+        if self._times is None:
+            self._times = searched_insides_times(*self._source)
+        return self._times
+
+    def __getitem__(self, name: str) -> InspectionTime:
+        return self._all()[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._all())
+
+    def __len__(self) -> int:
+        return len(self._all())
 
 
 def inside_holding(pose: Pose, insides: Iterable[Inside]) -> Inside | None:
