@@ -265,15 +265,22 @@ def test_perceive_steps_up_for_a_closer_look_at_a_cup_whose_logo_it_cannot_read_
     assert [e["closer_look"] for e in events.of_kind("perception")] == [False, True]
 
 
-def test_a_logo_legible_from_no_stance_is_judged_not_legible_and_the_place_stays_unsearched(world):
-    """Seen but legible from no stance: not a logo mismatch (the cup may be the wanted one), and the place's top,
-    though covered, is not searched, so that the search may come back to it."""
+def far_orbit_cup_seen_from_the_south(world, failing: str, reason: FailureReason):
+    """A cup with the orbit logo beyond reading range of the robot at table-k1's south place, which is looking for
+    an orbit cup there; the robot's next `failing` action fails with `reason`."""
     kb, robot, events, context = world
     robot.logo_range = 0.9
     robot.put("far-cup", "Cup", 1, on_top(kb, "table-k1"), logo="orbit")
     robot.teleport(PlanarPose(1, 5.0, -0.5, math.pi / 2))
-    robot.fail_next("find_reading_stance", FailureReason.NOT_LEGIBLE)
+    robot.fail_next(failing, reason)
     write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT, searched=[])
+    return robot, events, context
+
+
+def test_a_logo_legible_from_no_stance_is_judged_not_legible_and_the_place_stays_unsearched(world):
+    """Seen but legible from no stance: not a logo mismatch (the cup may be the wanted one), and the place's top,
+    though covered, is not searched, so that the search may come back to it."""
+    robot, events, context = far_orbit_cup_seen_from_the_south(world, "find_reading_stance", FailureReason.NOT_LEGIBLE)
     assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
     assert [name for name, _ in robot.calls] == ["perceive", "find_reading_stance"]
     assert read_board(keys.SEARCHED) == []
@@ -284,12 +291,7 @@ def test_a_logo_legible_from_no_stance_is_judged_not_legible_and_the_place_stays
 
 
 def test_perceive_keeps_the_far_view_when_it_cannot_get_closer(world):
-    kb, robot, events, context = world
-    robot.logo_range = 0.9
-    robot.put("far-cup", "Cup", 1, on_top(kb, "table-k1"), logo="orbit")
-    robot.teleport(PlanarPose(1, 5.0, -0.5, math.pi / 2))
-    robot.fail_next("navigate_to", FailureReason.NO_PATH)
-    write_board(candidate=candidate_at(kb, "table-k1-south"), description=ORBIT, searched=[])
+    robot, events, context = far_orbit_cup_seen_from_the_south(world, "navigate_to", FailureReason.NO_PATH)
     assert tick_until_done(set_up(Perceive(), context))[0] == Status.SUCCESS
     assert [d.logo for d in read_board(keys.DETECTIONS)] == [None]
     assert any("no closer look" in e["detail"] for e in events.of_kind("failure"))
