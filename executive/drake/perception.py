@@ -62,6 +62,7 @@ def min_pixels(extent: ObjectExtent, focal_px: float, max_range: float) -> int:
     size an object at), in an image of focal length `focal_px`; never fewer than MEASURABLE_PX."""
     return max(MEASURABLE_PX, int(VISIBLE_FRACTION * smallest_silhouette(extent) * (focal_px / max_range) ** 2))
 
+
 SEARCH_DEPTH_MAX = PR2.search_camera.depth_max  # m: what an image's region sizes are judged for, unless told
 
 
