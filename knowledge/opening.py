@@ -230,36 +230,52 @@ def _boxes(frame: Pose, boards: Sequence, grow: float = 0.0) -> _Boxes:
     return _Boxes(centres, np.repeat(rotation[None], len(boards), axis=0), halves)
 
 
+BoardKey = tuple[str, str, str]  # a board of a level: (its piece, its door or drawer, "" for the piece's own, its name)
+
+
 @functools.lru_cache(maxsize=8)
-def _level_boxes(pieces: tuple[Furniture, ...]) -> tuple[_Boxes, tuple[str, ...], tuple[str, ...]]:
-    """Every board and fixture of the pieces (the parts closed) as boxes, with the piece and the moving part ("" for
-    the piece's fixed boards) each belongs to. A pure function of the level's furniture, memoised: each of its parts
-    asks for it."""
-    parts, owners, wholes = [], [], []
+def _level_boxes(pieces: tuple[Furniture, ...]) -> tuple[_Boxes, tuple[BoardKey, ...]]:
+    """Every board and fixture of the pieces (the parts closed) as boxes, with the key of each. A pure function of
+    the level's furniture, memoised: each of its parts asks for it."""
+    parts, keys = [], []
     for other in pieces:
         built = piece_bodies(other, pieces)
         if built.boards:
             parts.append(_boxes(other.pose, built.boards))
-            owners += [""] * len(built.boards)
-            wholes += [other.name] * len(built.boards)
+            keys += [(other.name, "", b.name) for b in built.boards]
         for body in built.moving:
             parts.append(_boxes(body.pose, body.boards))
-            owners += [body.name] * len(body.boards)
-            wholes += [other.name] * len(body.boards)
+            keys += [(other.name, body.name, b.name) for b in body.boards]
     if not parts:
-        return _Boxes(np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, 3))), (), ()
+        return _Boxes(np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, 3))), ()
     return _Boxes(*(np.concatenate([getattr(b, f) for b in parts]) for f in ("centres", "rotations", "halves"))), \
-        tuple(owners), tuple(wholes)
+        tuple(keys)
 
 
-def _fixed_boxes(piece: Furniture, part: str, others: Sequence[Furniture]) -> _Boxes:
-    """Every board and fixture of the level's pieces (`others`, `piece` among them or not) that the part can meet:
-    not its own, nor its own piece's fixed ones (the body its joint connects it to: the simulation lets it pass
-    them, the joint's limits being its stops); the other parts closed."""
+def _fixed_boxes(piece: Furniture, part: str, others: Sequence[Furniture]) -> tuple[_Boxes, tuple[BoardKey, ...]]:
+    """Every board and fixture of the level's pieces (`others`, `piece` among them or not) that the part can meet,
+    with their keys: not its own, nor its own piece's fixed ones (the body its joint connects it to: the simulation
+    lets it pass them, the joint's limits being its stops); the other parts closed."""
     pieces = tuple(others) if any(o is piece for o in others) else (piece, *others)
-    boxes, owners, wholes = _level_boxes(pieces)
-    return boxes.select(np.array([owner != part and not (owner == "" and whole == piece.name)
-                                  for owner, whole in zip(owners, wholes)], dtype=bool))
+    boxes, keys = _level_boxes(pieces)
+    keep = np.array([owner != part and not (owner == "" and whole == piece.name) for whole, owner, _ in keys],
+                    dtype=bool).reshape(-1)
+    return boxes.select(keep), tuple(k for k, kept in zip(keys, keep) if kept)
+
+
+def _holding(own: _Boxes, fixed: _Boxes) -> np.ndarray:
+    """(len(fixed),) whether each fixed box touches the part's boxes (grown by FREE_GAP) closed."""
+    return _overlap(own, fixed).any(axis=0) if len(fixed) else np.zeros(0, dtype=bool)
+
+
+def holding_boards(piece: Furniture, body: MovingBody, others: Sequence[Furniture] = ()) -> tuple[BoardKey, ...]:
+    """The boards of other bodies that the part touches closed (FREE_GAP): they hold it, so it passes them as it
+    moves. A map draws neighbours edge to edge or a centimetre into each other (the TUM kitchen's drawer0 is 18 mm
+    into the oven and the dishwasher beside it), where a real kitchen leaves a gap to open by. `free_travel` counts
+    none of them in the way, and the Drake world lets each of the part's boards pass each of them: one rule."""
+    own = _boxes(body.pose, body.boards, FREE_GAP)
+    fixed, keys = _fixed_boxes(piece, body.name, others)
+    return tuple(key for key, held in zip(keys, _holding(own, fixed)) if held)
 
 
 def _overlap_pairs(a: _Boxes, b: _Boxes) -> np.ndarray:
@@ -296,7 +312,7 @@ def free_travel(piece: Furniture, body: MovingBody, others: Sequence[Furniture] 
     joint = body.joint
     lower, upper = float(joint.lower), float(joint.upper)
     own = _boxes(body.pose, body.boards, FREE_GAP)
-    fixed = _fixed_boxes(piece, body.name, others)
+    fixed, _ = _fixed_boxes(piece, body.name, others)
     if not len(fixed) or upper <= lower:
         return upper
     reach = float(np.linalg.norm(own.halves, axis=1).max())  # what may come near: within the part's sweep's ball
@@ -306,7 +322,7 @@ def free_travel(piece: Furniture, body: MovingBody, others: Sequence[Furniture] 
         span += upper - lower
     near = np.linalg.norm(fixed.centres - pivot, axis=1) - np.linalg.norm(fixed.halves, axis=1) < span
     fixed = fixed.select(near)
-    fixed = fixed.select(~_overlap(own, fixed).any(axis=0))  # what touches it closed holds it (its carcass, hinges)
+    fixed = fixed.select(~_holding(own, fixed))  # what touches it closed holds it (holding_boards)
     if not len(fixed):
         return upper
 

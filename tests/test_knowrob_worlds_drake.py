@@ -19,6 +19,7 @@ from executive.drake.simulation import Simulation, build_simulation  # noqa: E40
 from knowledge.building_geometry import level_geometry  # noqa: E402
 from knowledge.furniture_bodies import HINGE_OPEN, piece_bodies  # noqa: E402
 from knowledge.maps import load_map  # noqa: E402
+from knowledge.opening import free_travel  # noqa: E402
 from knowledge.placement import support_surfaces  # noqa: E402
 
 pytestmark = [pytest.mark.drake, pytest.mark.shared_data]
@@ -123,6 +124,44 @@ def test_a_kitchens_containers_are_hollow_its_tops_flat_and_its_walls_built(name
     walls = level_geometry(semantic_map, level.name).walls
     assert len(walls) >= 4 and len(sim.world.walls) == len(walls)
     assert all(inspector.GetName(g).startswith(f"{level.name}/wall") for g in sim.world.walls)
+
+
+FREE_SAMPLES = 8  # joint values tested from closed to the free travel (the first a seventh of it out)
+# the kitchens it is tested on: the CCRL kitchen's free travels take 9 s to plan (its 21 parts), the other TUM map's
+# kitchen is this one's
+FREE_KITCHENS = ("ias_semantic_map.2014-06.iasIRI.owl", "iai_room_v1.2020.owl")
+
+
+@pytest.mark.parametrize("name", FREE_KITCHENS)
+def test_nothing_in_a_kitchens_world_stops_a_part_before_its_planned_free_travel(name):
+    """What the opener plans with (knowledge.opening.free_travel: the part passes what it touches closed, the map
+    drawing neighbours into each other) is what the world lets it do: from closed to its free travel no door or
+    drawer meets anything in the world but the robot. The TUM kitchen's drawer0, its back board against the ends of
+    the oven's and the dishwasher's side boards that it overlaps by 18 mm, stuck 1 mm out before the world let it
+    pass them (its free travel is its whole depth)."""
+    semantic_map, sim = _map(name), _kitchen(name)
+    plant = sim.plant
+    context = plant.GetMyMutableContextFromRoot(sim.diagram.CreateDefaultContext())  # every part closed
+    robot = set(plant.GetBodyIndices(sim.world.robot))
+    met = {}
+    for piece in semantic_map.furniture:
+        for body in piece_bodies(piece, semantic_map.furniture).moving:
+            joint = sim.world.furniture_joints[body.name]
+            free = free_travel(piece, body, semantic_map.furniture)
+            for value in np.linspace(0.0, free, FREE_SAMPLES):
+                (joint.set_angle if isinstance(joint, RevoluteJoint) else joint.set_translation)(context, value)
+                query = plant.get_geometry_query_input_port().Eval(context)
+                inspector = query.inspector()
+                hits = [inspector.GetName(pair.id_B if body_a == joint.child_body().index() else pair.id_A)
+                        for pair in query.ComputePointPairPenetration()
+                        for body_a, body_b in [tuple(plant.GetBodyFromFrameId(inspector.GetFrameId(g)).index()
+                                                     for g in (pair.id_A, pair.id_B))]
+                        if joint.child_body().index() in (body_a, body_b) and not {body_a, body_b} & robot]
+                if hits:
+                    met[body.name] = (round(float(value), 4), round(free, 4), hits[0])
+                    break
+            (joint.set_angle if isinstance(joint, RevoluteJoint) else joint.set_translation)(context, 0.0)
+    assert not met, met
 
 
 def test_room_73b2_whose_links_are_meshes_is_a_world_of_walls_and_a_floor():

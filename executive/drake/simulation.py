@@ -282,7 +282,7 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
         visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
                                                     MeshcatVisualizerParams(role=Role.kIllustration, publish_period=0.1))
     diagram = builder.Build()
-    filter_fitted_fronts(world, scene_graph, diagram)
+    filter_fitted_fronts(world, scene_graph, diagram, semantic_map)
     simulator = Simulator(diagram)
     simulation = Simulation(diagram, simulator, world, robot_reference, car_references, search_camera, narrow_camera,
                             meshcat, visualizer, render_world, render_levels, settings)

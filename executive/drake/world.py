@@ -54,6 +54,7 @@ from executive.drake.handles import Hold, hold_of
 from knowledge.furniture_bodies import Board, MovingBody, piece_bodies
 from knowledge.map_layout import SHAFT_GRID
 from knowledge.model import Furniture, Pose
+from knowledge.opening import BoardKey, holding_boards
 from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
@@ -92,6 +93,7 @@ class World:
     furniture_joints: dict[str, Joint] = field(default_factory=dict)  # door or drawer -> its joint (held closed)
     holds: dict[str, Hold] = field(default_factory=dict)  # door or drawer -> where the gripper holds it
     handle_welds: dict[tuple[str, str], object] = field(default_factory=dict)  # (part, arm) -> constraint id
+    boards: dict[BoardKey, GeometryId] = field(default_factory=dict)  # the furniture's boards' proximity geometry
 
 
 def _proximity(settings: PlantSettings, stiffness: float | None = None) -> ProximityProperties:
@@ -113,9 +115,10 @@ def _add_box(plant: MultibodyPlant, body: RigidBody, name: str, size: Sequence[f
 
 
 def _add_level(plant: MultibodyPlant, building: RigidBody, geometry: LevelGeometry, semantic_map: SemanticMap,
-               settings: PlantSettings, joints: dict[str, Joint], holds: dict[str, Hold]) -> list[GeometryId]:
+               settings: PlantSettings, joints: dict[str, Joint], holds: dict[str, Hold],
+               boards: dict[BoardKey, GeometryId]) -> list[GeometryId]:
     """The level's slabs, walls and furniture on the `building` body; returns the walls' geometry and adds the
-    doors' and drawers' joints to `joints`."""
+    doors' and drawers' joints to `joints`, the furniture's boards' geometry to `boards`."""
     walls = []
     z = geometry.floor_z
     for k, slab in enumerate(geometry.slabs):
@@ -130,7 +133,8 @@ def _add_level(plant: MultibodyPlant, building: RigidBody, geometry: LevelGeomet
                               _proximity(settings, settings.wall_stiffness)))
     here = [item for item in semantic_map.furniture if item.level == geometry.level]
     for item in here:
-        joints.update(_add_furniture(plant, building, f"{geometry.level}/{item.name}", item, here, settings, holds))
+        joints.update(_add_furniture(plant, building, f"{geometry.level}/{item.name}", item, here, settings, holds,
+                                     boards))
     return walls
 
 
@@ -139,24 +143,29 @@ def _transform(pose: Pose) -> RigidTransform:
 
 
 def _add_furniture(plant: MultibodyPlant, building: RigidBody, name: str, item: Furniture,
-                   others: Sequence[Furniture], settings: PlantSettings, holds: dict[str, Hold]) -> dict[str, Joint]:
+                   others: Sequence[Furniture], settings: PlantSettings, holds: dict[str, Hold],
+                   boards: dict[BoardKey, GeometryId]) -> dict[str, Joint]:
     """One piece as knowledge.furniture_bodies builds it (geometry named "<level>/<piece>..."): what is fixed on the
-    `building` body, or on a body of its own where doors or drawers hang on it; returns its joints."""
+    `building` body, or on a body of its own where doors or drawers hang on it; returns its joints and adds its
+    boards' geometry to `boards` (keyed as knowledge.opening keys them)."""
     bodies = piece_bodies(item, others)
     X_WP = _transform(item.pose)
     if bodies.solid:
-        _add_box(plant, building, name, (item.size.depth, item.size.width, item.size.height), X_WP,
-                 _FURNITURE_RGBA, _proximity(settings))
+        (box,) = bodies.boards
+        boards[(item.name, "", box.name)] = _add_box(plant, building, name, (item.size.depth, item.size.width,
+                                                                           item.size.height), X_WP,
+                                                     _FURNITURE_RGBA, _proximity(settings))
         return {}
     if not bodies.moving:  # fittings on a plain box
-        _add_boards(plant, building, name, bodies.boards, X_WP, _FURNITURE_RGBA, settings)
+        _add_boards(plant, building, name, bodies.boards, X_WP, _FURNITURE_RGBA, settings, boards, (item.name, ""))
         return {}
     instance = plant.AddModelInstance(name)
     if item.joint is None:  # a container: its shell a body of its own, so that its doors do not collide with it
         parent = plant.AddRigidBody(item.name, instance, SpatialInertia.SolidBoxWithMass(
             1.0, item.size.depth, item.size.width, item.size.height))
         plant.WeldFrames(plant.world_frame(), parent.body_frame(), X_WP)
-        _add_boards(plant, parent, name, bodies.boards, RigidTransform(), _FURNITURE_RGBA, settings)
+        _add_boards(plant, parent, name, bodies.boards, RigidTransform(), _FURNITURE_RGBA, settings, boards,
+                    (item.name, ""))
         X_WParent = X_WP
     else:  # a drawer that moves itself, against the room
         parent, X_WParent = plant.world_body(), RigidTransform()
@@ -164,24 +173,29 @@ def _add_furniture(plant: MultibodyPlant, building: RigidBody, name: str, item: 
         hold = hold_of(part, bodies)
         if hold is not None:
             holds[part.name] = hold
-    return {part.name: _add_moving(plant, instance, name, part, parent.body_frame(), X_WParent, settings)
-            for part in bodies.moving}
+    return {part.name: _add_moving(plant, instance, name, item.name, part, parent.body_frame(), X_WParent, settings,
+                                   boards) for part in bodies.moving}
 
 
 def _add_boards(plant: MultibodyPlant, body: RigidBody, name: str, boards: Sequence[Board], X_BF: RigidTransform,
-                rgba: Rgba, settings: PlantSettings) -> None:
-    """Boards given in frame F (posed X_BF in `body`), fittings in their own colour."""
+                rgba: Rgba, settings: PlantSettings, geometry: dict[BoardKey, GeometryId],
+                owner: tuple[str, str]) -> None:
+    """Boards given in frame F (posed X_BF in `body`), fittings in their own colour; each one's geometry goes to
+    `geometry` under (*owner, its name): owner is (the piece, its door or drawer or "")."""
     for board in boards:
-        _add_box(plant, body, f"{name}/{board.name}", board.size, X_BF @ RigidTransform(list(board.centre)),
-                 _FIXTURE_RGBA if board.fixture else rgba, _proximity(settings))
+        geometry[(*owner, board.name)] = _add_box(plant, body, f"{name}/{board.name}", board.size,
+                                                  X_BF @ RigidTransform(list(board.centre)),
+                                                  _FIXTURE_RGBA if board.fixture else rgba, _proximity(settings))
 
 
-def _add_moving(plant: MultibodyPlant, instance: ModelInstanceIndex, name: str, part: MovingBody, parent: Frame,
-                X_WParent: RigidTransform, settings: PlantSettings) -> Joint:
+def _add_moving(plant: MultibodyPlant, instance: ModelInstanceIndex, name: str, piece: str, part: MovingBody,
+                parent: Frame, X_WParent: RigidTransform, settings: PlantSettings,
+                boards: dict[BoardKey, GeometryId]) -> Joint:
     """A door or drawer body on its joint: the joint's frame at the map's origin, axes as the parent's."""
     extents = np.max([np.abs(b.centre) + np.asarray(b.size) / 2 for b in part.boards], axis=0) * 2
     body = plant.AddRigidBody(part.name, instance, SpatialInertia.SolidBoxWithMass(part.mass, *extents))
-    _add_boards(plant, body, f"{name}/{part.name}", part.boards, RigidTransform(), _FRONT_RGBA, settings)
+    _add_boards(plant, body, f"{name}/{part.name}", part.boards, RigidTransform(), _FRONT_RGBA, settings, boards,
+                (piece, part.name))
     X_ParentF = RigidTransform(X_WParent.inverse().multiply(np.asarray(part.joint.origin)))
     X_WF = X_WParent @ X_ParentF
     on_parent = plant.AddFrame(FixedOffsetFrame(f"{part.name}_hinge" if part.kind == "door" else f"{part.name}_slide",
@@ -259,8 +273,10 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     building = _building_body(plant, semantic_map)
     furniture_joints: dict[str, Joint] = {}
     holds: dict[str, Hold] = {}
+    boards: dict[BoardKey, GeometryId] = {}
     walls = [wall for geometry in levels.values()
-             for wall in _add_level(plant, building, geometry, semantic_map, settings, furniture_joints, holds)]
+             for wall in _add_level(plant, building, geometry, semantic_map, settings, furniture_joints, holds,
+                                    boards)]
 
     robot = add_pr2(plant, drake_models)
     if inspector is not None:
@@ -311,17 +327,20 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
                                                                 hold.X_PT)
     plant.Finalize()
     world = World(plant, robot, levels, cars, objects, {o.name: o for o in world_objects}, welds, frozenset(walls),
-                  furniture_joints, holds, handle_welds)
+                  furniture_joints, holds, handle_welds, boards)
     LOG.info("world: %d levels, %d cars, %d doors and drawers, %d objects, %d positions", len(levels), len(cars),
              len(furniture_joints), len(objects), plant.num_positions())
     return world
 
 
-def filter_fitted_fronts(world: World, scene_graph, diagram) -> None:
-    """Let each door and drawer pass the furniture its closed box overlaps: a map draws neighbouring fronts edge to
-    edge or a centimetre into each other (the TUM kitchen's cupboard and dishwasher doors), where a real kitchen
-    leaves them a gap to open by; the map's overlap would jam them shut. Declared on the scene graph's model, from a
-    context of the built `diagram` (every part closed), before the simulator's context is made."""
+def filter_fitted_fronts(world: World, scene_graph, diagram, semantic_map: SemanticMap) -> None:
+    """Let each door and drawer pass the boards it touches closed (knowledge.opening.holding_boards, the rule its
+    free travel is planned by) and the walls and slabs its closed boards overlap: a map draws neighbouring pieces edge
+    to edge or a centimetre into each other (the TUM kitchen's cupboard and dishwasher doors; its drawer0 18 mm into
+    the oven and the dishwasher beside it, whose side boards its back board, touching their ends, pushed back as it
+    slid out) and into the walls, where a real kitchen leaves a gap to open by; the map's overlap would jam them
+    shut. Declared on the scene graph's model, from a context of the built `diagram` (every part closed), before the
+    simulator's context is made."""
     plant = world.plant
     context = plant.GetMyContextFromRoot(diagram.CreateDefaultContext())
     query = plant.get_geometry_query_input_port().Eval(context)
@@ -329,15 +348,26 @@ def filter_fitted_fronts(world: World, scene_graph, diagram) -> None:
     moving = {joint.child_body().index() for joint in world.furniture_joints.values()}
     robot_and_objects = {index for index in plant.GetBodyIndices(world.robot)} | \
         {body.index() for body in world.objects.values()}
-    pairs = []
-    for pair in query.ComputePointPairPenetration():
-        a, b = (plant.GetBodyFromFrameId(inspector.GetFrameId(g)).index() for g in (pair.id_A, pair.id_B))
-        if (a in moving or b in moving) and not {a, b} & robot_and_objects:
-            pairs.append((pair.id_A, pair.id_B))
-    manager = scene_graph.collision_filter_manager()
-    for first, second in pairs:
-        manager.Apply(CollisionFilterDeclaration().ExcludeBetween(GeometrySet(first), GeometrySet(second)))
-    LOG.debug("%d pairs of fronts fitted edge to edge pass each other", len(pairs))
+    boards = set(world.boards.values())
+    excluded = [(GeometrySet(pair.id_A), GeometrySet(pair.id_B)) for pair in query.ComputePointPairPenetration()
+                if (pair.id_A in boards) != (pair.id_B in boards)  # the building's own geometry: walls and slabs
+                and _bodies(plant, inspector, pair) & moving and not _bodies(plant, inspector, pair) & robot_and_objects]
+    for piece in semantic_map.furniture:
+        others = [f for f in semantic_map.furniture if f.level == piece.level]
+        for body in piece_bodies(piece, others).moving:
+            own = [g for (p, part, _), g in world.boards.items() if p == piece.name and part == body.name]
+            held = [world.boards[key] for key in holding_boards(piece, body, others) if key in world.boards]
+            if own and held:
+                excluded.append((GeometrySet(own), GeometrySet(held)))
+    manager = scene_graph.collision_filter_manager()  # taken after the context is made: it is the model's
+    for first, second in excluded:
+        manager.Apply(CollisionFilterDeclaration().ExcludeBetween(first, second))
+    LOG.debug("%d sets of a part's boards and what they touch closed pass each other", len(excluded))
+
+
+def _bodies(plant: MultibodyPlant, inspector: SceneGraphInspector, pair) -> set:
+    """The indices of the bodies a penetration pair's geometries are on."""
+    return {plant.GetBodyFromFrameId(inspector.GetFrameId(g)).index() for g in (pair.id_A, pair.id_B)}
 
 
 def initial_constraint_status(world: World, plant_context) -> None:
