@@ -352,7 +352,7 @@ def filter_fitted_fronts(world: World, scene_graph, diagram, semantic_map: Seman
     excluded = [(GeometrySet(pair.id_A), GeometrySet(pair.id_B)) for pair in query.ComputePointPairPenetration()
                 if (pair.id_A in boards) != (pair.id_B in boards)  # the building's own geometry: walls and slabs
                 and _bodies(plant, inspector, pair) & moving and not _bodies(plant, inspector, pair) & robot_and_objects]
-    for piece in semantic_map.furniture:
+    for piece in (p for p in semantic_map.furniture if p.parts or p.joint is not None):  # those with doors or drawers
         others = [f for f in semantic_map.furniture if f.level == piece.level]
         for body in piece_bodies(piece, others).moving:
             own = [g for (p, part, _), g in world.boards.items() if p == piece.name and part == body.name]
