@@ -265,7 +265,9 @@ def _fixed_boxes(piece: Furniture, part: str, others: Sequence[Furniture]) -> tu
 
 def _holding(own: _Boxes, fixed: _Boxes) -> np.ndarray:
     """(len(fixed),) whether each fixed box touches the part's boxes (grown by FREE_GAP) closed."""
-    return _overlap(own, fixed).any(axis=0) if len(fixed) else np.zeros(0, dtype=bool)
+    if not len(fixed):
+        return np.zeros(0, dtype=bool)
+    return np.asarray(_overlap(own, fixed).any(axis=0), dtype=bool)
 
 
 def holding_boards(piece: Furniture, body: MovingBody, others: Sequence[Furniture] = ()) -> tuple[BoardKey, ...]:
