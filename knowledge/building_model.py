@@ -4,23 +4,34 @@ The room-type model (P(ρ|x), commonsense and experience combined, knowledge/loc
 likely a room of each type is; it cannot say that in *this* building cups are in Anna's office and never
 in the lab. This model takes it as the prior of a hierarchical Dirichlet-multinomial (a Dirichlet tree)
 over the building's search sites — its places, the insides of its containers that have a place to open them
-from (knowledge.insides), and the centre of every room that has no place:
+from (knowledge.insides), and the centre of every room that has no place — with three levels, the room types
+of the building (each room counted under the type its probability is read from; rooms of no type the model
+knows under their own most specific types), the rooms of a type, the sites of a room:
 
-    room shares   θ ~ Dirichlet(κ·m),   m_r = the room's type probability, normalised over the rooms
+    type shares   ψ ~ Dirichlet(κ·M),   M_t = Σ_{r of type t} m_r, m_r = the room's type probability, normalised
+                                        over the rooms (a type's prior share grows with its rooms)
+    room shares   θ_t ~ Dirichlet(γ·|t|·m_r/M_t)   over the type's |t| rooms (an even split: m_r/M_t = 1/|t|)
     site shares   φ_r ~ Dirichlet(β·|r|·f_r)   over the room's |r| sites, f_r their furniture-level shares
 
-and each sighting of an object of the class at site s of room r is one draw (r, s). A site's furniture-level
+and each sighting of an object of the class at site s of room r of type t is one draw (t, r, s). A site's furniture-level
 share f_rs is its kind's P(κ|x) (the location model's furniture level: the kind of the piece a place faces, or
 of the container or drawer an inside is in), normalised over the room's sites; where the furniture level says
 nothing of the class it is 1/|r|, the even split. The belief the planners use is the posterior mean, in closed
 form:
 
-    P(s) = (κ·m_r + n_r) / (κ + N) · (β·|r|·f_rs + n_s) / (β·|r| + Σ_{s' in r} n_s')
+    P(s) = (κ·M_t + n_t) / (κ + N) · (γ·|t|·m_r/M_t + n_r) / (γ·|t| + n_t) · (β·|r|·f_rs + n_s) / (β·|r| + n_r)
 
 κ (`room_prior`) is the room-type model's weight in missions: after κ sightings of the class the
-building's own counts and the type model weigh the same; β (`site_prior`) the furniture-level split's weight
-in sightings per site. With no sightings the belief is exactly the two levels' (each room's probability split
-over its sites by their furniture-level shares).
+building's own counts and the type model weigh the same; γ (`room_split_prior`) the even split of a type over
+its rooms' weight in sightings per room, β (`site_prior`) the furniture-level split's weight in sightings per
+site (γ = β = 1: Laplace's rule at both levels). With no sightings the belief is exactly the two levels' (each
+room's probability split over its sites by their furniture-level shares). The type level is what makes one
+sighting weigh as it should: a sandwich seen in one of 32 rooms of a type raises that type by one draw in N,
+shared by its 32 rooms (the room seen most), and every sighting elsewhere lowers it; without it (each room a type
+of its own: the flat Dirichlet(κ·m) over rooms, the same arithmetic) a type could be learned only through its
+prior m, as the room-type model learns Pexp tuples, which count neither its rooms nor the sightings elsewhere. So
+the room-type model this model starts from must not hold this building's own tuples
+(knowledge.experience.ExperienceStore.without_map): they are counted here.
 
 A search that looked and missed: if the mission saw an object of the class somewhere, its location is
 known and the misses say nothing more about the building's distribution (each mission's object is a
@@ -63,11 +74,12 @@ SURFACE_SAMPLES = 9  # points per side of the grid a searched surface is average
 class LearningParameters:
     """The model's two prior weights (docs/evaluation.md says how they were chosen)."""
 
-    room_prior: float = 20.0  # κ: missions' worth of evidence the room-type model's room shares are
+    room_prior: float = 20.0  # κ: missions' worth of evidence the room-type model's type shares are
     site_prior: float = 1.0  # β: sightings per site the even split of a room over its sites is worth
+    room_split_prior: float = 1.0  # γ: sightings per room the even split of a type over its rooms is worth
 
     def __post_init__(self) -> None:
-        for name in ("room_prior", "site_prior"):
+        for name in ("room_prior", "site_prior", "room_split_prior"):
             value = getattr(self, name)
             if not (value > 0 and math.isfinite(value)):
                 raise ValueError(f"{name} must be positive and finite, got {value}")
@@ -257,26 +269,44 @@ def _miss_factors(sites: SearchSites, evidence: RoomEvidence) -> np.ndarray:
     return factors
 
 
-def _posterior(sites: SearchSites, prior_share: np.ndarray, split: SiteSplit, at_site: np.ndarray,
+def type_groups(sites: SearchSites, room_types: np.ndarray | None) -> np.ndarray:
+    """(groups,) the type level's node of each site group: `room_types` (rooms,) for the rooms (None: each room a
+    type of its own), a node of its own for each site in no room."""
+    groups = len(sites.group_size)
+    if room_types is None:
+        return np.arange(groups)
+    _, rooms = np.unique(np.asarray(room_types), return_inverse=True)
+    return np.concatenate([rooms, rooms.max(initial=-1) + 1 + np.arange(groups - sites.room_count)])
+
+
+def _posterior(sites: SearchSites, prior_share: np.ndarray, types: np.ndarray, split: SiteSplit, at_site: np.ndarray,
                room_only: np.ndarray, parameters: LearningParameters) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(belief per site, room share per group, site share within its group) of the Dirichlet tree's mean."""
-    kappa, beta = parameters.room_prior, parameters.site_prior
+    """(belief per site, room share per group, site share within its group) of the Dirichlet tree's mean; `types`:
+    each group's type node (`type_groups`)."""
+    kappa, beta, gamma = parameters.room_prior, parameters.site_prior, parameters.room_split_prior
     group_counts = np.bincount(sites.group, at_site, minlength=len(prior_share)) + room_only
     placed = np.bincount(sites.group, at_site, minlength=len(prior_share))
-    room_share = (kappa * prior_share + group_counts) / (kappa + group_counts.sum())
+    type_prior = np.bincount(types, prior_share)[types]
+    type_counts = np.bincount(types, group_counts)[types]
+    rooms_of_type = np.bincount(types)[types].astype(float)
+    within = np.divide(prior_share, type_prior, out=1.0 / rooms_of_type, where=type_prior > 0)
+    room_share = (kappa * type_prior + type_counts) / (kappa + group_counts.sum()) \
+        * (gamma * rooms_of_type * within + group_counts) / (gamma * rooms_of_type + type_counts)
     site_share = (beta * split.fraction + at_site) / (beta * sites.group_size[sites.group] + placed[sites.group])
     return room_share[sites.group] * site_share, room_share, site_share
 
 
 def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEvidence,
                     parameters: LearningParameters, learning_prior: np.ndarray | None = None,
-                    site_weight: np.ndarray | None = None) -> SiteBeliefs:
+                    site_weight: np.ndarray | None = None, room_types: np.ndarray | None = None) -> SiteBeliefs:
     """The posterior beliefs over `sites` given each room's type probability `room_prior` and the evidence.
 
     `learning_prior` (default `room_prior`) is the room prior once there is evidence: the room-type model's
     probabilities with rooms of no type it knows given the Lidstone probability of a type without tuples
     (LocationModel.unknown_type_probability) instead of 0, so that such rooms can be learned. `site_weight`:
-    each site's furniture-level weight, P(κ|x) of its kind (None: the furniture level says nothing, even split)."""
+    each site's furniture-level weight, P(κ|x) of its kind (None: the furniture level says nothing, even split).
+    `room_types`: (rooms,) each room's node of the type level, rooms of one type sharing a type share (any labels;
+    None: each room a type of its own, the flat Dirichlet over rooms)."""
     room_prior = np.asarray(room_prior, dtype=float)
     groups = len(sites.group_size)
     site_prior = np.where(sites.room_index >= 0, room_prior[np.maximum(sites.room_index, 0)], 0.0)
@@ -288,11 +318,12 @@ def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEv
     total = group_prior.sum()
     prior_share = group_prior / total if total > 0 else sites.group_size / sites.size
     scale = total if total > 0 else 1.0
+    types = type_groups(sites, room_types)
     at_site, room_only = _counts(sites, evidence)
     factors = _miss_factors(sites, evidence)
     imputed = np.zeros(sites.size)  # the sightings the missions that saw nothing stand for, shared by EM
     for _ in range(EM_ROUNDS if len(factors) else 0):
-        belief, _, _ = _posterior(sites, prior_share, split, at_site + imputed, room_only, parameters)
+        belief, _, _ = _posterior(sites, prior_share, types, split, at_site + imputed, room_only, parameters)
         weights = factors * belief[np.newaxis, :]
         totals = weights.sum(axis=1, keepdims=True)
         updated = (weights / np.where(totals > 0, totals, 1.0)).sum(axis=0)
@@ -300,7 +331,7 @@ def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEv
         imputed = updated
         if converged:
             break
-    belief, room_share, site_share = _posterior(sites, prior_share, split, at_site + imputed, room_only,
+    belief, room_share, site_share = _posterior(sites, prior_share, types, split, at_site + imputed, room_only,
                                                 parameters)
     room_probability = room_share[:sites.room_count] * scale
     site_probability = room_share[sites.group] * scale * split.divisor * site_share

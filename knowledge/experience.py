@@ -2,7 +2,9 @@
 
 Three levels, written together:
 - Pexp(x|ρ), tuple counts of the same Lidstone form as the commonsense model (the paper's second model):
-  the store starts from the commonsense tuples, and every sighting adds one per room type of its room;
+  the store starts from the commonsense tuples, and every sighting adds one per room type of its room, noted with
+  its map (`without_map`: the counts a building's own learning model starts from, which must not count that
+  building's sightings a second time: knowledge/building_model.py counts them, type by type and room by room);
 - Pexp(x|κ), the furniture level's counts (knowledge.location_model), the same way: the store starts from the
   commonsense furniture tuples, and every sighting adds one per kind the level knows of what it was seen in
   (KnowledgeBase.furniture_kinds_of; none for a top, a room's centre or a kind the level does not know);
@@ -14,7 +16,8 @@ Three levels, written together:
 Every outcome is one committed transaction in WAL mode, so a process killed at any instant leaves a
 consistent file holding every outcome that had returned. A store written by an older version of the
 project (schema 1: `counts` and `observations` only; schema 2: no furniture counts, and sightings and misses
-without objects and times, which then take their mission's time) is migrated when opened for writing, in one
+without objects and times, which then take their mission's time; schema 3: tuples without their map, which then
+count as another building's) is migrated when opened for writing, in one
 transaction, the furniture counts seeded from the commonsense furniture tuples; opened read-only it is read as it
 is (schema 1 holds no sightings, schema 2 no objects, neither holds furniture counts: the furniture level then has
 the commonsense source alone). A store of a newer schema than this program's is refused.
@@ -36,7 +39,7 @@ from knowledge.instance_belief import InstanceSighting, TimedMiss
 
 log = logging.getLogger(__name__)
 
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 _TABLES = (
     """CREATE TABLE IF NOT EXISTS counts (
         object_class TEXT NOT NULL,
@@ -47,7 +50,8 @@ _TABLES = (
         id INTEGER PRIMARY KEY AUTOINCREMENT,
         object_class TEXT NOT NULL,
         room_type TEXT NOT NULL,
-        time REAL NOT NULL)""",
+        time REAL NOT NULL,
+        map TEXT)""",
     "CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)",
 )
 _BUILDING_TABLES = (  # schema 2, with schema 3's columns (instance, time) for a new store
@@ -92,6 +96,9 @@ _INSTANCE_COLUMNS = (  # from schema 2: which object a sighting was of and its l
     "UPDATE sightings SET time = (SELECT time FROM missions WHERE missions.id = sightings.mission)",
     "UPDATE misses SET time = (SELECT time FROM missions WHERE missions.id = misses.mission)",
 )
+_TUPLE_MAP_COLUMN = (  # from schema 3: the map of the sighting each Pexp tuple came from (NULL: not known)
+    "ALTER TABLE observations ADD COLUMN map TEXT",
+)
 
 
 class ExperienceStoreError(RuntimeError):
@@ -112,6 +119,7 @@ class ExperienceStore:
         self._revision = 0
         self._model: LidstoneModel | None = None
         self._furniture_model: LidstoneModel | None = None
+        self._elsewhere: dict[str, LidstoneModel] = {}
         furniture = list(initial_furniture)
         try:
             if read_only and self.path.exists():
@@ -124,6 +132,7 @@ class ExperienceStore:
             self._has_building = self._table_exists("missions")
             self._has_furniture = self._table_exists("furniture_counts")
             self._has_instances = self._has_building and "instance" in self._columns("sightings")
+            self._has_tuple_maps = "map" in self._columns("observations")
         except sqlite3.DatabaseError as error:
             self._close_quietly()
             raise ExperienceStoreError(f"{self.path}: not a usable experience store ({error})") from None
@@ -181,7 +190,7 @@ class ExperienceStore:
         kinds = Counter((t.object_class, t.room_type) for t in furniture)
         with self._transaction():
             for statement in (*_TABLES, *_BUILDING_TABLES, *(_INSTANCE_COLUMNS if version == 2 else ()),
-                              *_FURNITURE_TABLES):
+                              *_FURNITURE_TABLES, *(_TUPLE_MAP_COLUMN if 0 < version < SCHEMA_VERSION else ())):
                 self._connection.execute(statement)
             self._connection.executemany("INSERT INTO counts VALUES (?, ?, ?)",
                                          [(x, rho, c) for (x, rho), c in counts.items()])
@@ -231,8 +240,8 @@ class ExperienceStore:
                 for rho in room_types if drawn[-1] else ():
                     execute("INSERT INTO counts VALUES (?, ?, 1) "
                             "ON CONFLICT (object_class, room_type) DO UPDATE SET count = count + 1", (object_class, rho))
-                    execute("INSERT INTO observations (object_class, room_type, time) VALUES (?, ?, ?)",
-                            (object_class, rho, now))
+                    execute("INSERT INTO observations (object_class, room_type, time, map) VALUES (?, ?, ?, ?)",
+                            (object_class, rho, now, map_name))
                 execute("INSERT INTO sightings (mission, object_class, room, site, instance, logo, time) "
                         "VALUES (?, ?, ?, ?, ?, ?, ?)", (mission_id, object_class, sighting.room, sighting.site,
                                                           sighting.instance, sighting.logo, at_time))
@@ -244,6 +253,7 @@ class ExperienceStore:
         self._revision += 1
         self._model = None
         self._furniture_model = None
+        self._elsewhere = {}
         return drawn
 
     def room_evidence(self, map_name: str, object_class: str) -> RoomEvidence:
@@ -308,6 +318,29 @@ class ExperienceStore:
         rows = self._connection.execute("SELECT object_class, room_type, count FROM counts")
         return {(x, rho): c for x, rho, c in rows}
 
+    def counts_without_map(self, map_name: str) -> dict[tuple[str, str], int]:
+        """`counts` less the tuples the sightings in map `map_name` added (those of a store older than schema 4 read as
+        it is, whose tuples name no map, are all kept)."""
+        counts = self.counts()
+        if self._has_tuple_maps:
+            for x, rho, count in self._connection.execute(
+                    "SELECT object_class, room_type, COUNT(*) FROM observations WHERE map = ? "
+                    "GROUP BY object_class, room_type", (map_name,)):
+                counts[(x, rho)] -= count
+        return {pair: count for pair, count in counts.items() if count > 0}
+
+    def without_map(self, map_name: str) -> "CountsElsewhere":
+        """The store as a room-type source that has not seen map `map_name`: what a building's learning model starts
+        from (knowledge.ranking.Ranker.beliefs), its own sightings being counted by the model itself."""
+        return CountsElsewhere(self, map_name)
+
+    def lidstone_without_map(self, map_name: str) -> LidstoneModel:
+        """`counts_without_map` as a Lidstone model (rebuilt only after an update)."""
+        model = self._elsewhere.get(map_name)
+        if model is None:
+            model = self._elsewhere[map_name] = LidstoneModel(self.counts_without_map(map_name), self.lam)
+        return model
+
     def observation_count(self) -> int:
         """Pexp tuples recorded since the seed."""
         return int(self._connection.execute("SELECT COUNT(*) FROM observations").fetchone()[0])
@@ -351,6 +384,20 @@ class ExperienceStore:
     def __exit__(self, kind: type[BaseException] | None, value: BaseException | None,
                  traceback: TracebackType | None) -> None:
         self.close()
+
+
+class CountsElsewhere:
+    """The store's room-type counts less those of one map's sightings, as a source of the location model."""
+
+    def __init__(self, store: ExperienceStore, map_name: str):
+        self._store, self.map_name = store, map_name
+
+    @property
+    def revision(self) -> int:
+        return self._store.revision
+
+    def lidstone(self) -> LidstoneModel:
+        return self._store.lidstone_without_map(self.map_name)
 
 
 class FurnitureCounts:

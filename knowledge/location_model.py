@@ -107,6 +107,14 @@ class LocationModel:
         """The same sources (both levels), prior and hierarchy under other weights."""
         return LocationModel(self.sources, weights, self.prior, self.hierarchy, self.furniture)
 
+    def with_sources(self, replaced: Mapping[str, CountSource]) -> "LocationModel":
+        """The same model with the room-type sources named in `replaced` replaced (weights, prior, hierarchy and
+        furniture level kept)."""
+        unknown = set(replaced) - set(self.sources)
+        if unknown:
+            raise ValueError(f"sources {', '.join(sorted(unknown))} are not sources of the model")
+        return LocationModel({**self.sources, **replaced}, self.weights, self.prior, self.hierarchy, self.furniture)
+
     def _revisions(self) -> tuple[int, ...]:
         return tuple(source.revision for source in (*self.sources.values(), *self.furniture.values()))
 

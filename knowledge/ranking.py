@@ -7,7 +7,9 @@ are broken by the higher utility (the nearer location), then by name, so ranking
 
 P is the room-type model's P(ρ|x) (the best of the most specific types the room is an instance of), re-weighted by
 what the robot has learned about this building's rooms and places (knowledge/building_model.py) when it has an
-experience store; without experience it is P(ρ|x) itself. The belief over the search sites the planners use also
+experience store; without experience it is P(ρ|x) itself. The learning model starts from the room-type model
+without this building's own Pexp tuples (its sightings are counted by the model, at the levels of its room types,
+rooms and sites) and groups the rooms by the type their probability is read from. The belief over the search sites the planners use also
 splits each room by the furniture level, P(κ|x) of what each site looks in or on (`site_weights`). The beliefs are
 cached per object class until the location model's or the store's revision changes.
 """
@@ -21,7 +23,9 @@ import numpy as np
 
 from knowledge.building_model import (LearningParameters, RoomEvidence, SearchSites, SiteBeliefs, learned_beliefs,
                                       search_sites)
-from knowledge.location_model import LocationModel, best_matching, specific_match_matrix, type_match_matrix
+from knowledge.location_model import (CountSource, LocationModel, best_matching, most_specific, specific_match_matrix,
+                                      type_match_matrix)
+from knowledge.semantic_map import UnknownTermError
 from knowledge.insides import InsideTimes
 from knowledge.model import Pose
 from knowledge.opening import InspectionTime, inspection_cost
@@ -98,6 +102,10 @@ class EvidenceSource(Protocol):
 
     def room_evidence(self, map_name: str, object_class: str) -> RoomEvidence: ...
 
+    def without_map(self, map_name: str) -> CountSource:
+        """The source's room-type counts less those the sightings in `map_name` added."""
+        ...
+
 
 def _name_ranks(names: list[str]) -> np.ndarray:
     """Each name's position in sorted order: the last tie-breaker, computed once per map."""
@@ -143,7 +151,10 @@ class Ranker:
         self._place_floors = [(levels[i].floor_number, levels[i].name) for i in self._place_levels.tolist()]
         self._place_poses = [place.pose for place in places]
         self._place_asserted = [self._room_asserted[r] if r >= 0 else None for r in self._place_room.tolist()]
-        self._matches: tuple[tuple[str, ...], np.ndarray] | None = None
+        self._matches: dict[tuple[str, ...], np.ndarray] = {}
+        hierarchy = semantic_map.hierarchy
+        self._own_types = np.array(["|".join(sorted(most_specific(hierarchy, list(room.types)))) for room in rooms],
+                                   dtype=object)  # the type level's node of a room of no model type
         self._kind_matches: tuple[tuple[str, ...], np.ndarray] | None = None
 
     @functools.cached_property
@@ -155,19 +166,34 @@ class Ranker:
         inspection.setflags(write=False)
         return inspection
 
-    def _type_matches(self) -> tuple[list[str], np.ndarray]:
-        """Which model room types each room is an instance of (recomputed only if the types change)."""
-        types = self.location_model.room_types
-        if self._matches is None or self._matches[0] != tuple(types):
-            matrix = specific_match_matrix(self.map.hierarchy, [room.types for room in self._rooms], types)
-            self._matches = (tuple(types), matrix)
-        return types, self._matches[1]
+    def _type_matches(self, types: list[str]) -> np.ndarray:
+        """Which of the model room types `types` each room is most specifically an instance of (once per list)."""
+        key = tuple(types)
+        if key not in self._matches:
+            self._matches[key] = specific_match_matrix(self.map.hierarchy, [room.types for room in self._rooms], types)
+        return self._matches[key]
 
-    def type_probabilities(self, object_class: str) -> tuple[np.ndarray, np.ndarray]:
+    def type_probabilities(self, object_class: str, model: LocationModel | None = None) -> tuple[np.ndarray, np.ndarray]:
         """P(ρ|x) per map room (the best of its most specific matching room types, 0 if none) and that type's index:
-        the room-type model alone, nothing learned about the rooms themselves."""
-        _, matches = self._type_matches()
-        return best_matching(matches, self.location_model.distribution_vector(object_class))
+        the room-type model (`model`, default this ranker's) alone, nothing learned about the rooms themselves."""
+        model = model or self.location_model
+        return best_matching(self._type_matches(model.room_types), model.distribution_vector(object_class))
+
+    def building_prior_model(self, object_class: str) -> LocationModel:
+        """The room-type model the learning model starts from: this ranker's, its evidence source's own counts
+        less those of this map's sightings (EvidenceSource.without_map), which the learning model counts itself.
+        A class that only this building's tuples name keeps the whole model (it has no prior from elsewhere)."""
+        evidence = self.evidence
+        if evidence is None or not any(source is evidence for source in self.location_model.sources.values()):
+            return self.location_model
+        model = self.location_model.with_sources({name: evidence.without_map(self.map.name)
+                                                  for name, source in self.location_model.sources.items()
+                                                  if source is evidence})
+        try:
+            model.concept_for(object_class)
+        except UnknownTermError:
+            return self.location_model
+        return model
 
     def site_weights(self, object_class: str) -> np.ndarray | None:
         """Each search site's furniture-level weight P(κ|x), its kind's (the best of the kinds its types are
@@ -190,12 +216,16 @@ class Ranker:
         cached = self._beliefs.get(object_class)
         if cached is not None and cached[0] == revisions:
             return cached[1]
-        prior, type_index = self.type_probabilities(object_class)
         evidence = self.evidence.room_evidence(self.map.name, object_class) if self.evidence is not None \
             else RoomEvidence()
-        untyped = self.location_model.unknown_type_probability(object_class) if not evidence.empty else 0.0
+        model = self.building_prior_model(object_class)
+        prior, type_index = self.type_probabilities(object_class, model)
+        untyped = model.unknown_type_probability(object_class) if not evidence.empty else 0.0
+        names = np.array(model.room_types + [""], dtype=object)
+        room_types = np.where(type_index >= 0, names[type_index], self._own_types)
         beliefs = learned_beliefs(self.sites, prior, evidence, self.learning,
-                                  np.where(type_index < 0, untyped, prior), self.site_weights(object_class))
+                                  np.where(type_index < 0, untyped, prior), self.site_weights(object_class),
+                                  room_types)
         self._beliefs[object_class] = (revisions, beliefs)
         return beliefs
 

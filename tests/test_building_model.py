@@ -51,6 +51,41 @@ def test_sightings_give_the_dirichlet_trees_posterior_mean():
     assert beliefs.belief.sum() == pytest.approx(1.0) and beliefs.evidence == 3
 
 
+def thirty_rooms_of_a_type_and_a_kitchen() -> SemanticMap:
+    """Rooms g0 ... g29 of one type (as the generic rooms of a KnowRob map), each searched from its centre, and a
+    kitchen k with two places."""
+    level = Level("L1", 1, Pose(50, 5, 0), Size(200, 10, 3))
+    rooms = [Room(f"g{i}", ("RoomInAConstruction",), None, "L1", Pose(5 + 6 * i, 5, 1.5), Size(6, 6, 3))
+             for i in range(30)] + [Room("k", ("Kitchen",), None, "L1", Pose(190, 5, 1.5), Size(6, 6, 3))]
+    places = [Place("k-1", "k", "L1", Pose(189, 5, 0)), Place("k-2", "k", "L1", Pose(191, 5, 0))]
+    return SemanticMap(MapContents("thirty", levels=[level], rooms=rooms, places=places), TypeHierarchy({}))
+
+
+def test_a_sighting_in_one_room_of_a_type_is_one_draw_of_the_type_shared_by_its_rooms():
+    """The type level of the tree: one sandwich seen in one of 30 rooms of a type, 19 in the kitchen. The type takes
+    one draw in 20 against its prior share (κ·M + 1)/(κ + 20), split over its 30 rooms by Laplace's rule, the room
+    seen (γ + 1)/(30γ + 1) of it; the kitchen's type the rest. Each room a type of its own is the flat Dirichlet."""
+    sites = search_sites(thirty_rooms_of_a_type_and_a_kitchen())
+    prior = np.array([0.01] * 30 + [0.2])  # each generic room's probability, the kitchen's
+    types = np.array(["RoomInAConstruction"] * 30 + ["Kitchen"], dtype=object)
+    evidence = RoomEvidence({("g7", "g7"): 1, ("k", "k-1"): 19})
+    parameters = LearningParameters(room_prior=20.0, site_prior=1.0, room_split_prior=1.0)
+    beliefs = learned_beliefs(sites, prior, evidence, parameters, room_types=types)
+    share = prior / prior.sum()
+    generic = (20 * share[:30].sum() + 1) / (20 + 20)
+    room = {name: beliefs.belief[sites.index[name]] for name in sites.names}
+    assert sum(room[f"g{i}"] for i in range(30)) == pytest.approx(generic)
+    assert room["g7"] == pytest.approx(generic * 2 / 31) and room["g0"] == pytest.approx(generic / 31)
+    assert room["k-1"] + room["k-2"] == pytest.approx(1 - generic)
+    flat = learned_beliefs(sites, prior, evidence, parameters)  # each room its own type
+    assert flat.belief[sites.index["g0"]] == pytest.approx(20 * share[0] / 40)  # the unseen rooms keep κ·m_r alone
+    np.testing.assert_array_equal(flat.belief, learned_beliefs(sites, prior, evidence, parameters,
+                                                               room_types=np.arange(31)).belief)
+    # without evidence the type level changes nothing
+    np.testing.assert_array_equal(learned_beliefs(sites, prior, RoomEvidence(), parameters, room_types=types).belief,
+                                  learned_beliefs(sites, prior, RoomEvidence(), parameters).belief)
+
+
 def test_a_room_the_model_cannot_type_is_learned_from_sightings_alone():
     prior = np.array([0.5, 0.3, 0.0])
     assert learned_beliefs(SITES, prior, RoomEvidence(), ONE).belief[3] == 0.0

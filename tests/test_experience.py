@@ -128,6 +128,25 @@ def old_store(path: Path) -> Path:
     return path
 
 
+def test_a_buildings_own_tuples_are_told_from_those_of_other_buildings(tmp_path: Path) -> None:
+    """A building's learning model counts its own sightings itself, so the room-type model it starts from holds the
+    tuples the store learned elsewhere and not those of its own sightings (nor does a store opened again forget it)."""
+    path = tmp_path / "exp.sqlite"
+    with ExperienceStore(path, SEED) as store:
+        see(store, "Cup")  # in "building"
+        store.record_outcome("other building", "m2", "Cup", [OFFICE_SIGHTING])
+        assert store.counts()[("Cup", "OfficeRoom")] == 3
+        assert store.counts_without_map("building") == {("Cup", "Kitchen"): 3, ("Cup", "OfficeRoom"): 2,
+                                                        ("Pen", "OfficeRoom"): 1}
+        elsewhere = store.without_map("building")
+        revision = elsewhere.revision
+        see(store, "Stapler", mission="m3")  # a class only this building has: no tuple of it elsewhere
+        assert elsewhere.revision == revision + 1
+        assert "Stapler" not in elsewhere.lidstone().object_classes and "Stapler" in store.lidstone().object_classes
+    with ExperienceStore(path, read_only=True) as store:
+        assert store.counts_without_map("other building")[("Cup", "OfficeRoom")] == 2
+
+
 def test_a_store_of_the_older_schema_opens_migrated_with_its_counts(tmp_path: Path) -> None:
     path = old_store(tmp_path / "old.sqlite")
     with ExperienceStore(path, read_only=True) as store:  # read as it is: counts, and no sightings yet
@@ -210,7 +229,7 @@ def test_a_store_of_schema_2_opens_migrated_its_rows_at_their_missions_time(tmp_
         store.record_outcome("building", "m3", "Cup", [(Sighting("desk-south", "office-1", "cup-1"), [])], (), 3000.0)
         assert store.instance_sightings("building") == [InstanceSighting("cup-1", "Cup", "desk-south", 3000.0)]
     raw = sqlite3.connect(path)
-    assert raw.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()[0] == str(SCHEMA_VERSION) == "3"
+    assert raw.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()[0] == str(SCHEMA_VERSION) == "4"
     raw.close()
 
 

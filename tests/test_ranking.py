@@ -203,6 +203,41 @@ def test_recorded_experience_moves_the_ranking(tmp_path: Path) -> None:
     assert kb.experience is not None and kb.experience.observation_count() == 20
 
 
+def test_a_sighting_in_a_generic_room_counts_once_for_its_type_not_again_through_the_room_type_model(
+        tmp_path: Path) -> None:
+    """A cup seen in one of ten rooms typed only RoomInAConstruction teaches the store that type; read back into the
+    learning model's prior, all ten rooms would take the type's P(ρ|x) from Pexp tuples, which count neither its
+    rooms nor the nine sightings in the kitchen, and the sighting would count twice. The learning model starts from
+    the room-type model without this building's own tuples and counts the sighting once, at its type, room and site:
+    the ten rooms together hold (κ·M + 1)/(κ + N), M their prior share, the room seen (γ + 1)/(10γ + 1) of it."""
+    levels = [Level("L1", 1, Pose(0, 0, 0), Size(80, 40, 3))]
+    rooms = [Room("k1", ("Kitchen",), "101", "L1", Pose(10, 0), BOX),
+             Room("o1", ("OfficeRoom",), "102", "L1", Pose(0, 3), BOX)]
+    rooms += [Room(f"g{i}", ("RoomInAConstruction",), f"2{i:02}", "L1", Pose(-5 - 5 * i, -3), BOX) for i in range(10)]
+    semantic_map = SemanticMap(MapContents("generic", levels, rooms, [], [], []), HIERARCHY)
+    tuples = [LocationTuple("Cup", "Kitchen")] * 4 + [LocationTuple("Cup", "OfficeRoom"),
+                                                       LocationTuple("Pen", "OfficeRoom")]
+    commonsense = LidstoneModel.from_tuples(tuples)
+    kb = KnowledgeBase(semantic_map, LocationModel({"commonsense": commonsense}, hierarchy=HIERARCHY))
+    kb.open_experience(tmp_path / "exp.sqlite")
+    assert kb.record_outcome(SearchOutcome("Cup", (Sighting("g3", "g3"),))) == {"g3": ["RoomInAConstruction"]}
+    for _ in range(9):
+        kb.record_outcome(SearchOutcome("Cup", (Sighting("k1", "k1"),)))
+    assert "RoomInAConstruction" in kb.location_model.room_types  # the store learned the type
+    alone = LocationModel({"commonsense": commonsense}, hierarchy=HIERARCHY)  # the commonsense the store started from
+    p = alone.distribution("Cup")
+    untyped = alone.unknown_type_probability("Cup")
+    generic_prior = 10 * untyped / (p["Kitchen"] + p["OfficeRoom"] + 10 * untyped)
+    kappa = kb.learning.room_prior
+    generic = (kappa * generic_prior + 1) / (kappa + 10)
+    belief = kb.ranker.beliefs("Cup").belief
+    index = kb.ranker.sites.index
+    assert sum(belief[index[f"g{i}"]] for i in range(10)) == pytest.approx(generic)
+    gamma = kb.learning.room_split_prior
+    assert belief[index["g3"]] == pytest.approx(generic * (gamma + 1) / (10 * gamma + 1))
+    assert belief[index["g0"]] == pytest.approx(generic * gamma / (10 * gamma + 1))
+
+
 def test_a_room_is_read_by_its_most_specific_type_not_by_one_every_room_is() -> None:
     """Every room of a KnowRob map is a RoomInAConstruction, and some are typed only so; once a source has cups in
     that type (the experience store learns it from a cup seen in such a room), the best of all a room's types would
