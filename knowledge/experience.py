@@ -187,7 +187,7 @@ class ExperienceStore:
         if version == SCHEMA_VERSION:
             return
         counts = Counter((t.object_class, t.room_type) for t in tuples) if version == 0 else Counter()
-        kinds = Counter((t.object_class, t.room_type) for t in furniture)
+        kinds = Counter((t.object_class, t.room_type) for t in furniture) if version < 3 else Counter()
         with self._transaction():
             for statement in (*_TABLES, *_BUILDING_TABLES, *(_INSTANCE_COLUMNS if version == 2 else ()),
                               *_FURNITURE_TABLES, *(_TUPLE_MAP_COLUMN if 0 < version < SCHEMA_VERSION else ())):

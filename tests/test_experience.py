@@ -233,6 +233,26 @@ def test_a_store_of_schema_2_opens_migrated_its_rows_at_their_missions_time(tmp_
     raw.close()
 
 
+def test_a_store_of_schema_3_opens_migrated_its_tuples_another_buildings(tmp_path: Path) -> None:
+    """Schema 3 did not note which map a tuple came from: migrated, its tuples count as learned elsewhere."""
+    path = tmp_path / "three.sqlite"
+    with ExperienceStore(path, SEED, initial_furniture=[LocationTuple("Cup", "Cupboard")]) as store:
+        see(store, "Cup")
+    raw = sqlite3.connect(path)
+    raw.executescript("ALTER TABLE observations DROP COLUMN map; UPDATE meta SET value = '3' WHERE key = 'schema';")
+    raw.close()
+    with ExperienceStore(path, read_only=True) as store:
+        assert store.counts_without_map("building") == store.counts()
+    with ExperienceStore(path, SEED, initial_furniture=[LocationTuple("Cup", "Cupboard")]) as store:
+        assert store.counts_without_map("building") == store.counts() and store.counts()[("Cup", "OfficeRoom")] == 2
+        assert store.furniture_counts() == {("Cup", "Cupboard"): 1}  # not seeded again
+        see(store, "Cup", mission="m2")
+        assert store.counts_without_map("building")[("Cup", "OfficeRoom")] == 2
+    raw = sqlite3.connect(path)
+    assert raw.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()[0] == str(SCHEMA_VERSION)
+    raw.close()
+
+
 def test_a_known_object_seen_again_where_it_was_is_no_new_draw_of_where_cups_are(tmp_path: Path) -> None:
     with ExperienceStore(tmp_path / "exp.sqlite", SEED) as store:
         def sight(mission: str, site: str, instance: str | None, time: float) -> None:
