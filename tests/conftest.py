@@ -33,3 +33,14 @@ def omics_2011_path() -> Path:
 @pytest.fixture
 def drake_models_path() -> Path:
     return shared_file("drake_models")
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Group the tests for pytest-xdist's `--dist loadgroup` (scripts/test.sh): a module's tests run in one
+    worker, so the worlds its module-scoped fixtures build are built once; the tests that start Ray share one
+    group, so two local Ray instances never start side by side."""
+    for item in items:
+        if item.get_closest_marker("xdist_group"):
+            continue
+        group = "ray" if item.get_closest_marker("ray") else item.module.__name__ if item.module else item.nodeid
+        item.add_marker(pytest.mark.xdist_group(group))
