@@ -1,11 +1,13 @@
 """How the learning model's two prior weights change its regret: prints JSON.
 
     .venv/bin/python benchmarks/bench_learning.py [--room-priors 10,20,40] [--site-priors 0.5,1,2,4]
-        [--room-split-priors 1] [--checkpoints 20,60] [--seed 0] [--cases held-out|must-show|quick]
+        [--room-split-priors 1] [--room-prior-modes learned,fixed] [--checkpoints 20,60] [--seed 0]
+        [--cases held-out|must-show|quick]
 
 For every case (building, start, object: by default the held-out ones, objects other than the Cup and
 the Sandwich of the must-show runs; `quick`: Kestrel Hall's Cup alone) and every triple (κ = room prior,
-β = site prior, γ = room split prior, knowledge/building_model.py's LearningParameters), missions are drawn
+β = site prior, γ = room split prior, knowledge/building_model.py's LearningParameters; κ the median of κ's
+prior where κ is learned, `--room-prior-modes learned`, the default, else κ itself), missions are drawn
 from the case's default truth and recorded in a fresh experience store, as `eval --learn` records them;
 at each checkpoint the optimal order is planned on the learned belief and its regret is its exact
 expected cost under the truth over that of the optimal order planned on the truth. The missions record
@@ -95,6 +97,8 @@ def main() -> None:
     parser.add_argument("--room-priors", type=floats, default=[10.0, 20.0, 40.0])
     parser.add_argument("--site-priors", type=floats, default=[0.5, 1.0, 2.0, 4.0])
     parser.add_argument("--room-split-priors", type=floats, default=[1.0])
+    parser.add_argument("--room-prior-modes", type=lambda text: text.split(","), default=["learned"],
+                        help="learned (κ from its posterior, prior median κ) and/or fixed (κ itself)")
     parser.add_argument("--checkpoints", type=lambda text: [int(v) for v in text.split(",")], default=[20, 60])
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--cases", choices=("held-out", "must-show", "quick"), default="held-out")
@@ -102,17 +106,21 @@ def main() -> None:
     cases = _cases(args.cases)
     started = time.perf_counter()
     rows = []
-    for alpha, beta, gamma in itertools.product(args.room_priors, args.site_priors, args.room_split_priors):
-        parameters = LearningParameters(alpha, beta, gamma)
+    for alpha, beta, gamma, mode in itertools.product(args.room_priors, args.site_priors, args.room_split_priors,
+                                                      args.room_prior_modes):
+        if mode not in ("learned", "fixed"):
+            parser.error(f"--room-prior-modes: {mode!r} is neither learned nor fixed")
+        parameters = LearningParameters(alpha, beta, gamma, learn_room_prior=mode == "learned")
         per_case = {case.name: regrets(case, parameters, args.checkpoints, args.seed) for case in cases}
-        rows.append({"room_prior": alpha, "site_prior": beta, "room_split_prior": gamma,
+        rows.append({"room_prior": alpha, "site_prior": beta, "room_split_prior": gamma, "room_prior_mode": mode,
                      "mean_regret": {str(k): round(float(np.mean([r[k] for r in per_case.values()])), 4)
                                      for k in args.checkpoints},
                      "regret": {name: {str(k): round(v, 4) for k, v in r.items()} for name, r in per_case.items()}})
         print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
     best = {str(k): min(rows, key=lambda row: row["mean_regret"][str(k)]) for k in args.checkpoints}
     print(json.dumps({"cases": [case.name for case in cases], "seed": args.seed, "rows": rows,
-                      "best": {k: {"room_prior": row["room_prior"], "site_prior": row["site_prior"],
+                      "best": {k: {"room_prior": row["room_prior"], "room_prior_mode": row["room_prior_mode"],
+                                   "site_prior": row["site_prior"],
                                    "room_split_prior": row["room_split_prior"], "mean_regret": row["mean_regret"][k]}
                                for k, row in best.items()},
                       "seconds": round(time.perf_counter() - started, 1)}, indent=2))

@@ -21,8 +21,14 @@ form:
 
     P(s) = (κ·M_t + n_t) / (κ + N) · (γ·|t|·m_r/M_t + n_r) / (γ·|t| + n_t) · (β·|r|·f_rs + n_s) / (β·|r| + n_r)
 
-κ (`room_prior`) is the room-type model's weight in missions: after κ sightings of the class the
-building's own counts and the type model weigh the same; γ (`room_split_prior`) the even split of a type over
+κ is the room-type model's weight in missions: after κ sightings of the class the building's own counts and
+the type model weigh the same. How much the type model should weigh is itself learned: κ has a prior of median κ₀
+(`room_prior`), p(κ) ∝ κ₀/(κ₀ + κ)², and the posterior over κ given the sightings' type counts n (the
+Dirichlet-multinomial's marginal likelihood, Γ(κ)/Γ(κ+N)·Π_t Γ(κM_t + n_t)/Γ(κM_t)) weighs the posterior means of
+a grid of κ over six decades around κ₀ (`room_prior_grid`): sightings that keep to the type model keep κ high,
+sightings in types the model thought unlikely lower it, and the building's own counts then weigh sooner (a
+building whose objects are not where commonsense puts them, or have moved). With no sightings κ does not matter.
+Below, the closed form is that of one κ; γ (`room_split_prior`) the even split of a type over
 its rooms' weight in sightings per room, β (`site_prior`) the furniture-level split's weight in sightings per
 site (γ = β = 1: Laplace's rule at both levels). With no sightings the belief is exactly the two levels' (each
 room's probability split over its sites by their furniture-level shares). The type level is what makes one
@@ -67,6 +73,7 @@ from knowledge.semantic_map import SemanticMap
 
 EM_ROUNDS = 50  # at most this many rounds for missions that never saw the object (it converges in a few)
 EM_TOLERANCE = 1e-12
+KAPPA_GRID_POINTS = 49  # κ's posterior is taken on this many points, evenly spaced in log κ over six decades
 SURFACE_SAMPLES = 9  # points per side of the grid a searched surface is averaged over
 
 
@@ -74,9 +81,10 @@ SURFACE_SAMPLES = 9  # points per side of the grid a searched surface is average
 class LearningParameters:
     """The model's two prior weights (docs/evaluation.md says how they were chosen)."""
 
-    room_prior: float = 20.0  # κ: missions' worth of evidence the room-type model's type shares are
+    room_prior: float = 20.0  # κ₀: the median of κ's prior, missions' worth of evidence the type shares are
     site_prior: float = 1.0  # β: sightings per site the even split of a room over its sites is worth
     room_split_prior: float = 1.0  # γ: sightings per room the even split of a type over its rooms is worth
+    learn_room_prior: bool = True  # κ from its posterior given the sightings (False: κ = κ₀, one Dirichlet)
 
     def __post_init__(self) -> None:
         for name in ("room_prior", "site_prior", "room_split_prior"):
@@ -269,6 +277,26 @@ def _miss_factors(sites: SearchSites, evidence: RoomEvidence) -> np.ndarray:
     return factors
 
 
+def kappa_posterior(prior_share: np.ndarray, types: np.ndarray, group_counts: np.ndarray,
+                    median: float) -> tuple[np.ndarray, np.ndarray]:
+    """(grid of κ, posterior weights) given the sightings per group (`group_counts`, those of missions that saw the
+    object: the misses' imputed sightings would make κ follow its own estimate) under the prior of median `median`
+    (the module docstring). Types of prior share 0 say nothing about κ (every κ gives their sightings the same
+    share) and are left out of the likelihood."""
+    kappas = median * np.logspace(-3.0, 3.0, KAPPA_GRID_POINTS)
+    shares = np.bincount(types, prior_share)
+    counts = np.bincount(types, group_counts, minlength=len(shares))
+    seen = (counts > 0) & (shares > 0)
+    total = counts[seen].sum()
+    lgamma = np.vectorize(math.lgamma, otypes=[float])
+    log_weight = np.log(kappas * median / (median + kappas) ** 2)  # the prior, on the log grid (its Jacobian κ)
+    if total > 0:
+        alpha = kappas[:, np.newaxis] * shares[seen]
+        log_weight += lgamma(kappas) - lgamma(kappas + total) + (lgamma(alpha + counts[seen]) - lgamma(alpha)).sum(1)
+    weights = np.exp(log_weight - log_weight.max())
+    return kappas, weights / weights.sum()
+
+
 def type_groups(sites: SearchSites, room_types: np.ndarray | None) -> np.ndarray:
     """(groups,) the type level's node of each site group: `room_types` (rooms,) for the rooms (None: each room a
     type of its own), a node of its own for each site in no room."""
@@ -280,18 +308,21 @@ def type_groups(sites: SearchSites, room_types: np.ndarray | None) -> np.ndarray
 
 
 def _posterior(sites: SearchSites, prior_share: np.ndarray, types: np.ndarray, split: SiteSplit, at_site: np.ndarray,
-               room_only: np.ndarray, parameters: LearningParameters) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(belief per site, room share per group, site share within its group) of the Dirichlet tree's mean; `types`:
-    each group's type node (`type_groups`)."""
-    kappa, beta, gamma = parameters.room_prior, parameters.site_prior, parameters.room_split_prior
+               room_only: np.ndarray, parameters: LearningParameters,
+               kappa: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(belief per site, room share per group, site share within its group) of the Dirichlet tree's mean, averaged
+    over κ's posterior `kappa` (grid, weights: `kappa_posterior`); `types`: each group's type node (`type_groups`)."""
+    kappas, kappa_weights = kappa
+    beta, gamma = parameters.site_prior, parameters.room_split_prior
     group_counts = np.bincount(sites.group, at_site, minlength=len(prior_share)) + room_only
     placed = np.bincount(sites.group, at_site, minlength=len(prior_share))
     type_prior = np.bincount(types, prior_share)[types]
     type_counts = np.bincount(types, group_counts)[types]
     rooms_of_type = np.bincount(types)[types].astype(float)
     within = np.divide(prior_share, type_prior, out=1.0 / rooms_of_type, where=type_prior > 0)
-    room_share = (kappa * type_prior + type_counts) / (kappa + group_counts.sum()) \
-        * (gamma * rooms_of_type * within + group_counts) / (gamma * rooms_of_type + type_counts)
+    type_share = kappa_weights @ ((kappas[:, np.newaxis] * type_prior + type_counts)
+                                  / (kappas[:, np.newaxis] + group_counts.sum()))
+    room_share = type_share * (gamma * rooms_of_type * within + group_counts) / (gamma * rooms_of_type + type_counts)
     site_share = (beta * split.fraction + at_site) / (beta * sites.group_size[sites.group] + placed[sites.group])
     return room_share[sites.group] * site_share, room_share, site_share
 
@@ -320,10 +351,13 @@ def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEv
     scale = total if total > 0 else 1.0
     types = type_groups(sites, room_types)
     at_site, room_only = _counts(sites, evidence)
+    kappa = kappa_posterior(prior_share, types, np.bincount(sites.group, at_site, minlength=groups) + room_only,
+                            parameters.room_prior) if parameters.learn_room_prior \
+        else (np.array([parameters.room_prior]), np.ones(1))
     factors = _miss_factors(sites, evidence)
     imputed = np.zeros(sites.size)  # the sightings the missions that saw nothing stand for, shared by EM
     for _ in range(EM_ROUNDS if len(factors) else 0):
-        belief, _, _ = _posterior(sites, prior_share, types, split, at_site + imputed, room_only, parameters)
+        belief, _, _ = _posterior(sites, prior_share, types, split, at_site + imputed, room_only, parameters, kappa)
         weights = factors * belief[np.newaxis, :]
         totals = weights.sum(axis=1, keepdims=True)
         updated = (weights / np.where(totals > 0, totals, 1.0)).sum(axis=0)
@@ -332,7 +366,7 @@ def learned_beliefs(sites: SearchSites, room_prior: np.ndarray, evidence: RoomEv
         if converged:
             break
     belief, room_share, site_share = _posterior(sites, prior_share, types, split, at_site + imputed, room_only,
-                                                parameters)
+                                                parameters, kappa)
     room_probability = room_share[:sites.room_count] * scale
     site_probability = room_share[sites.group] * scale * split.divisor * site_share
     evidence_total = float(at_site.sum() + room_only.sum() + len(factors))
