@@ -7,7 +7,7 @@
 For every case (building, start, object: by default the held-out ones, objects other than the Cup and
 the Sandwich of the must-show runs; `quick`: Kestrel Hall's Cup alone) and every triple (κ = room prior,
 β = site prior, γ = room split prior, knowledge/building_model.py's LearningParameters; κ the median of κ's
-prior where κ is learned, `--room-prior-modes learned`, the default, else κ itself), missions are drawn
+prior where κ is learned, `--room-prior-modes learned`, else κ itself, the default), missions are drawn
 from the case's default truth and recorded in a fresh experience store, as `eval --learn` records them;
 at each checkpoint the optimal order is planned on the learned belief and its regret is its exact
 expected cost under the truth over that of the optimal order planned on the truth. The missions record
@@ -97,7 +97,7 @@ def main() -> None:
     parser.add_argument("--room-priors", type=floats, default=[10.0, 20.0, 40.0])
     parser.add_argument("--site-priors", type=floats, default=[0.5, 1.0, 2.0, 4.0])
     parser.add_argument("--room-split-priors", type=floats, default=[1.0])
-    parser.add_argument("--room-prior-modes", type=lambda text: text.split(","), default=["learned"],
+    parser.add_argument("--room-prior-modes", type=lambda text: text.split(","), default=["fixed"],
                         help="learned (κ from its posterior, prior median κ) and/or fixed (κ itself)")
     parser.add_argument("--checkpoints", type=lambda text: [int(v) for v in text.split(",")], default=[20, 60])
     parser.add_argument("--seed", type=int, default=0)

@@ -21,16 +21,15 @@ form:
 
     P(s) = (κ·M_t + n_t) / (κ + N) · (γ·|t|·m_r/M_t + n_r) / (γ·|t| + n_t) · (β·|r|·f_rs + n_s) / (β·|r| + n_r)
 
-κ is the room-type model's weight in missions: after κ sightings of the class the building's own counts and
-the type model weigh the same. How much the type model should weigh is itself learned: κ has a prior of median κ₀
-(`room_prior`), p(κ) ∝ κ₀/(κ₀ + κ)², and the posterior over κ given the sightings' type counts n (the
+κ (`room_prior`) is the room-type model's weight in missions: after κ sightings of the class the building's own
+counts and the type model weigh the same. Optionally (`learn_room_prior`, off by default: on the must-show runs it
+helps where objects move and hurts eng2's static Cup, docs/evaluation.md) κ is learned: a prior of median κ₀ =
+`room_prior`, p(κ) ∝ κ₀/(κ₀ + κ)², and the posterior over κ given the sightings' type counts n (the
 Dirichlet-multinomial's marginal likelihood, Γ(κ)/Γ(κ+N)·Π_t Γ(κM_t + n_t)/Γ(κM_t)) weighs the posterior means of
-a grid of κ over six decades around κ₀ (`room_prior_grid`): sightings that keep to the type model keep κ high,
-sightings in types the model thought unlikely lower it, and the building's own counts then weigh sooner (a
-building whose objects are not where commonsense puts them, or have moved). With no sightings κ does not matter.
-Below, the closed form is that of one κ; γ (`room_split_prior`) the even split of a type over
-its rooms' weight in sightings per room, β (`site_prior`) the furniture-level split's weight in sightings per
-site (γ = β = 1: Laplace's rule at both levels). With no sightings the belief is exactly the two levels' (each
+a grid of κ over six decades around κ₀: sightings that keep to the type model keep κ high, sightings in types it
+thought unlikely lower it, and the building's own counts then weigh sooner. γ (`room_split_prior`) is the even
+split of a type over its rooms' weight in sightings per room, β (`site_prior`) the furniture-level split's weight
+in sightings per site (γ = β = 1: Laplace's rule at both levels). With no sightings the belief is exactly the two levels' (each
 room's probability split over its sites by their furniture-level shares). The type level is what makes one
 sighting weigh as it should: a sandwich seen in one of 32 rooms of a type raises that type by one draw in N,
 shared by its 32 rooms (the room seen most), and every sighting elsewhere lowers it; without it (each room a type
@@ -84,7 +83,7 @@ class LearningParameters:
     room_prior: float = 20.0  # κ₀: the median of κ's prior, missions' worth of evidence the type shares are
     site_prior: float = 1.0  # β: sightings per site the even split of a room over its sites is worth
     room_split_prior: float = 1.0  # γ: sightings per room the even split of a type over its rooms is worth
-    learn_room_prior: bool = True  # κ from its posterior given the sightings (False: κ = κ₀, one Dirichlet)
+    learn_room_prior: bool = False  # True: κ from its posterior given the sightings (docs/evaluation.md: mixed)
 
     def __post_init__(self) -> None:
         for name in ("room_prior", "site_prior", "room_split_prior"):

@@ -23,7 +23,7 @@ def three_rooms() -> SemanticMap:
 
 SITES = search_sites(three_rooms())
 PRIOR = np.array([0.5, 0.3, 0.2])  # the rooms' type probabilities
-ONE = LearningParameters(room_prior=3.0, site_prior=1.0, learn_room_prior=False)  # the type model: three missions
+ONE = LearningParameters(room_prior=3.0, site_prior=1.0)  # the room-type model is worth three missions
 
 
 def test_sites_are_the_places_and_the_centres_of_rooms_without_one():
@@ -69,7 +69,7 @@ def test_a_sighting_in_one_room_of_a_type_is_one_draw_of_the_type_shared_by_its_
     prior = np.array([0.01] * 30 + [0.2])  # each generic room's probability, the kitchen's
     types = np.array(["RoomInAConstruction"] * 30 + ["Kitchen"], dtype=object)
     evidence = RoomEvidence({("g7", "g7"): 1, ("k", "k-1"): 19})
-    parameters = LearningParameters(room_prior=20.0, site_prior=1.0, room_split_prior=1.0, learn_room_prior=False)
+    parameters = LearningParameters(room_prior=20.0, site_prior=1.0, room_split_prior=1.0)
     beliefs = learned_beliefs(sites, prior, evidence, parameters, room_types=types)
     share = prior / prior.sum()
     generic = (20 * share[:30].sum() + 1) / (20 + 20)
@@ -102,8 +102,8 @@ def test_how_much_the_type_model_weighs_is_learned_from_how_well_it_predicted_th
     _, broken = kappa_posterior(shares, types, np.array([0.0, 0.0, 20.0]), 20.0)
     assert kappa_median(grid, kept) >= 20.0 > 2.0 > kappa_median(grid, broken)
     evidence = RoomEvidence({("C", "C"): 10})  # ten sightings in C, the room the prior gave 0.2
-    learned = learned_beliefs(SITES, PRIOR, evidence, LearningParameters(room_prior=20.0))
-    fixed = learned_beliefs(SITES, PRIOR, evidence, LearningParameters(room_prior=20.0, learn_room_prior=False))
+    learned = learned_beliefs(SITES, PRIOR, evidence, LearningParameters(room_prior=20.0, learn_room_prior=True))
+    fixed = learned_beliefs(SITES, PRIOR, evidence, LearningParameters(room_prior=20.0))
     assert fixed.belief[3] == pytest.approx((20 * 0.2 + 10) / 30)
     assert learned.belief[3] > 0.75 > fixed.belief[3]
     assert learned.belief.sum() == pytest.approx(1.0)

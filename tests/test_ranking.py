@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from knowledge.building_model import LearningParameters, SearchOutcome, Sighting
+from knowledge.building_model import SearchOutcome, Sighting
 from knowledge.commonsense import LidstoneModel, LocationTuple
 from knowledge.location_model import LocationModel
 from knowledge.model import Elevator, Level, MapContents, ObjectInstance, Place, Pose, Room, Size
@@ -218,8 +218,7 @@ def test_a_sighting_in_a_generic_room_counts_once_for_its_type_not_again_through
     tuples = [LocationTuple("Cup", "Kitchen")] * 4 + [LocationTuple("Cup", "OfficeRoom"),
                                                        LocationTuple("Pen", "OfficeRoom")]
     commonsense = LidstoneModel.from_tuples(tuples)
-    kb = KnowledgeBase(semantic_map, LocationModel({"commonsense": commonsense}, hierarchy=HIERARCHY),
-                       learning=LearningParameters(learn_room_prior=False))  # one κ: the closed form
+    kb = KnowledgeBase(semantic_map, LocationModel({"commonsense": commonsense}, hierarchy=HIERARCHY))
     kb.open_experience(tmp_path / "exp.sqlite")
     assert kb.record_outcome(SearchOutcome("Cup", (Sighting("g3", "g3"),))) == {"g3": ["RoomInAConstruction"]}
     for _ in range(9):
