@@ -1,14 +1,15 @@
 """Wall time of whole missions in the Drake simulation, and where it goes: prints JSON per scenario.
 
-    DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_missions.py [--profile] [SCENARIO.yaml ...]
+    DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_missions.py [--profile] [--transit MODE] [SCENARIO.yaml ...]
     DRAKE_ALLOW_NETWORK=none .venv/bin/python benchmarks/bench_missions.py --profile --object Cup --samples 4 \
-        [--seed 0] [--map FILE] [--order NAME]
+        [--seed 0] [--map FILE] [--order NAME] [--transit MODE]
 
 Default: scenarios/cup_mission.yaml and scenarios/sandwich_mission.yaml. Each runs once through
 executive.mission.runner.run_mission into a temporary directory (world building, tree dumps and the report
 included); reported: success, wall time, simulated time, their ratio, ticks, travel and elevator rides. With
 `--object`, the first `--samples` samples of the sweep with those options (executive/batch/sweep.py: the same
-draws, scenarios and mission function as `sweep`) run one after another in this process instead.
+draws, scenarios and mission function as `sweep`) run one after another in this process instead. `--transit`:
+how the simulation runs drives and rides (`run --transit`; default faithful).
 
 `--profile` adds each mission's wall time by component (executive/contract/profile.py: mission set-up, world
 building, physics per activity, rendering, detection, view planning, inverse kinematics, path planning,
@@ -27,17 +28,18 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from executive.commands.simulation_options import add_simulation_arguments  # noqa: E402
 from executive.contract.profile import summed  # noqa: E402
 from executive.mission.runner import run_mission  # noqa: E402
 from executive.mission.scenario import load_scenario  # noqa: E402
 
 
-def _scenario_missions(paths: list[Path]) -> dict[str, dict]:
+def _scenario_missions(paths: list[Path], transit: str) -> dict[str, dict]:
     results = {}
     for path in paths:
         with tempfile.TemporaryDirectory() as out:
             started = time.perf_counter()
-            report = run_mission(load_scenario(path), Path(out), progress=False)
+            report = run_mission(load_scenario(path), Path(out), progress=False, transit=transit)
             wall = time.perf_counter() - started
         results[path.stem] = {"success": report.success, "wall_time_s": round(wall, 2),
                               "sim_time_s": report.sim_time, "sim_per_wall": round(report.sim_time / wall, 2),
@@ -56,7 +58,8 @@ def _sweep_missions(args: argparse.Namespace) -> dict[str, dict]:
     with tempfile.TemporaryDirectory() as out:
         options = argparse.Namespace(object=args.object, samples=args.samples, seed=args.seed, map=args.map,
                                      commonsense=None, workers=None, strategy=None, order=args.order, greedy=None,
-                                     max_sim_time=None, ray=None, out=Path(out) / "sweep")
+                                     max_sim_time=None, ray=None, out=Path(out) / "sweep", search_insides=False,
+                                     logo=None, clutter=0, transit=args.transit)
         settings, kb, sampler = settings_from(options)
         for task in sample_tasks(settings, kb.map, sampler):
             scenario = Path(out) / f"{task.key}.yaml"
@@ -79,12 +82,13 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--map", type=Path, default=None, help="the sweep's building (default: the project's)")
     parser.add_argument("--order", default=None, help="the sweep's visiting order")
+    add_simulation_arguments(parser)
     args = parser.parse_args()
     started = time.perf_counter()
-    results = _sweep_missions(args) if args.object else _scenario_missions(args.scenarios)
+    results = _sweep_missions(args) if args.object else _scenario_missions(args.scenarios, args.transit)
     wall = time.perf_counter() - started
     profiles = [mission.pop("wall_profile") for mission in results.values()]
-    output: dict = {"missions": results, "wall_time_s": round(wall, 2),
+    output: dict = {"transit": args.transit, "missions": results, "wall_time_s": round(wall, 2),
                     "missions_per_hour": round(len(results) / wall * 3600, 1)}
     if args.profile:
         for mission, profile in zip(results.values(), profiles):

@@ -70,6 +70,9 @@ class CostMeter(Robot):
     def stats(self) -> RobotStats:
         return self._robot.stats()
 
+    def simulation(self) -> dict[str, Any]:
+        return self._robot.simulation()
+
     def navigate_to(self, goal: PlanarPose) -> RobotAction:
         return self._robot.navigate_to(goal)
 
@@ -159,7 +162,8 @@ def trial_scenario(evaluator: Evaluator, place: str, strategy: str, name: str, m
     return yaml.safe_dump(document, sort_keys=False)
 
 
-def run_trial(scenario: Path, run_dir: Path, *, robot_factory: RobotFactory | None = None) -> dict[str, Any]:
+def run_trial(scenario: Path, run_dir: Path, *, robot_factory: RobotFactory | None = None,
+              transit: str | None = None) -> dict[str, Any]:
     """One trial's mission (in a campaign's worker): whether, after how many visits and at what cost it found
     the object."""
     meters: list[CostMeter] = []
@@ -169,7 +173,8 @@ def run_trial(scenario: Path, run_dir: Path, *, robot_factory: RobotFactory | No
         meters.append(CostMeter(base(setup, out_dir, meshcat), setup))
         return meters[-1]
 
-    report = runner.run_mission(load_scenario(scenario), run_dir, robot_factory=metered, progress=False)
+    report = runner.run_mission(load_scenario(scenario), run_dir, robot_factory=metered, progress=False,
+                                transit=transit)
     attempts = report.attempts
     found_at = next((i for i, attempt in enumerate(attempts) if attempt.found), None)
     found = found_at is not None and bool(meters and meters[0].costs_at_perception)
@@ -187,7 +192,8 @@ def crash_figures(task: MissionTask, cause: str, wall_time: float) -> dict[str, 
 def simulate(evaluator: Evaluator, evaluation: Evaluation, truth: np.ndarray, trials: int, seed: int,
              out_dir: Path, map_path: Path | None = None, commonsense_path: Path | None = None,
              workers: int | None = 1, robot_factory: RobotFactory | None = None, ray: str | None = None,
-             resume: bool = False, options: Mapping[str, Any] | None = None) -> list[SimTrial]:
+             resume: bool = False, options: Mapping[str, Any] | None = None,
+             transit: str | None = None) -> list[SimTrial]:
     """Run the first `trials` of the evaluation's draws as missions, for each strategy the tree can run.
 
     `out_dir` is a campaign directory of kind "eval-sim" (the option --sim-out): scenarios/ holds each
@@ -204,7 +210,7 @@ def simulate(evaluator: Evaluator, evaluation: Evaluation, truth: np.ndarray, tr
         raise EvaluationError(f"--robot-xy {robot.x:g},{robot.y:g} on floor {robot.floor} cannot start a simulated "
                               f"mission: it {problem}")
     places = draw_places(truth, 0, trials, seed)
-    mission = functools.partial(run_trial, robot_factory=robot_factory)
+    mission = functools.partial(run_trial, robot_factory=robot_factory, transit=transit)
     tasks = []
     for trial, index in enumerate(places.tolist()):
         place = evaluator.candidates.names[index]

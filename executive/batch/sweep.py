@@ -29,6 +29,7 @@ from executive.mission import runner
 from executive.batch.campaign import Campaign, MissionTask, backend_for, missions_per_hour
 from executive.batch.clutter import clutter_generator, clutter_kinds, draw_clutter
 from executive.contract.profile import summed
+from executive.drake.settings import FAITHFUL
 from executive.batch.outcomes import CRASH, DELIVERED, OUTCOMES, Classified, classify
 from executive.run_directory import write_atomic
 from executive.mission.runner import RobotFactory
@@ -65,6 +66,7 @@ class SweepSettings:
     search_insides: bool = False  # objects drawn inside containers too, and the search opens them
     logo: str | None = None  # the task's logo, which the sought object wears
     clutter: int = 0  # other objects drawn on the sought one's top, not inside a container (executive/batch/clutter.py)
+    transit: str = FAITHFUL  # how the simulation runs drives and rides (executive/drake/settings.py TRANSIT_MODES)
 
     def options(self) -> dict[str, Any]:
         """The options that decide what the samples are and how they run: a resumed sweep must have the same."""
@@ -75,7 +77,8 @@ class SweepSettings:
                 "--map": path(self.map_path), "--commonsense": path(self.commonsense_path),
                 "--strategy": self.strategy, "--order": self.order, "--greedy": self.greedy,
                 "--max-sim-time": self.max_sim_time, **({"--search-insides": True} if self.search_insides else {}),
-                **({"--logo": self.logo} if self.logo else {}), **({"--clutter": self.clutter} if self.clutter else {})}
+                **({"--logo": self.logo} if self.logo else {}), **({"--clutter": self.clutter} if self.clutter else {}),
+                **({"--transit": self.transit} if self.transit != FAITHFUL else {})}
 
 
 @dataclass
@@ -150,14 +153,15 @@ def sample_scenario(settings: SweepSettings, draw: PlacementDraw, stand: dict[st
 
 
 def run_sample(scenario: Path, run_dir: Path, *, object_places: tuple[str, ...],
-               robot_factory: RobotFactory | None = None, drawn_trees: Path | None = None) -> dict[str, Any]:
+               robot_factory: RobotFactory | None = None, drawn_trees: Path | None = None,
+               transit: str | None = None) -> dict[str, Any]:
     """Run one sample's mission (in a campaign's worker) and classify it: the sample's figures. `drawn_trees`:
     the sweep's pictures of the mission trees, drawn once for all samples (runner.dump_trees)."""
     started = time.monotonic()
     report = None
     try:
         report = runner.run_mission(load_scenario(scenario), run_dir, robot_factory=robot_factory, progress=False,
-                                    drawn_trees=drawn_trees)
+                                    drawn_trees=drawn_trees, transit=transit)
         outcome = classify(report, object_places)
     except Exception as error:  # the mission could not even be set up or reported: that sample crashed
         log.exception("%s crashed", run_dir.name)
@@ -190,6 +194,7 @@ class SweepSummary:
     wall_time: float  # s, over the campaign's sessions
     wall_profile: dict[str, float]  # the samples' wall s by component, summed (executive/contract/profile.py)
     results: list[SampleResult] = field(default_factory=list)
+    transit: str = FAITHFUL  # how the simulation ran drives and rides (SweepSettings.transit)
 
     def to_json(self) -> str:
         return json.dumps(asdict(self), indent=2)
@@ -214,7 +219,8 @@ def sample_tasks(settings: SweepSettings, semantic_map: SemanticMap, sampler: Pl
         tasks.append(MissionTask(sample_directory(settings.out_dir, index).name, inputs,
                                  sample_scenario(settings, draw, stand, clutter),
                                  functools.partial(run_sample, object_places=places, robot_factory=robot_factory,
-                                                   drawn_trees=settings.out_dir / DRAWN_TREES)))
+                                                   drawn_trees=settings.out_dir / DRAWN_TREES,
+                                                   transit=settings.transit)))
     return tasks
 
 
@@ -235,7 +241,7 @@ def run_sweep(settings: SweepSettings, semantic_map: SemanticMap, sampler: Place
                                len(results), settings.workers, campaign.backends(), counts[DELIVERED],
                                round(counts[DELIVERED] / len(results), 4) if results else 0.0, counts,
                                missions_per_hour(len(results), wall_time), round(wall_time, 1),
-                               summed(r.wall_profile for r in results), results)
+                               summed(r.wall_profile for r in results), results, settings.transit)
         write_atomic(out_dir / SUMMARY, summary.to_json() + "\n")
         from executive.batch.plots import sweep_floors  # matplotlib only once there is something to draw
 

@@ -25,6 +25,7 @@ from tqdm import tqdm
 from executive.cli import SUBCOMMANDS
 from executive.commands.campaign_options import add_campaign_arguments, check_ray_address, compared_options
 from executive.commands.knowledge_options import INPUT_ERRORS, add_knowledge_arguments, finite_float, load_knowledge
+from executive.commands.simulation_options import add_simulation_arguments
 from executive.errors import InputError
 from knowledge.evaluation import (EXPERIENCE_HALF_WEIGHT, LEARNING_STRATEGIES, LEARNING_STRATEGY_NAMES,
                                   MOVING_STRATEGIES, REGRET_WINDOW, TRUTH_BELIEF, Evaluation, EvaluationError,
@@ -81,6 +82,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--sim-out", type=Path, default=Path("eval-sim"), metavar="DIR",
                         help="where the simulated missions write their scenarios and reports (default %(default)s)")
     add_campaign_arguments(parser, "--sim-out")
+    add_simulation_arguments(parser)
     parser.add_argument("--format", choices=("table", "json"), default="table")
     parser.set_defaults(func=run)
 
@@ -227,7 +229,8 @@ def run_simulation(args: argparse.Namespace, evaluator: Evaluator, evaluation: E
         options = compared_options(args, {"lam": "--lambda"}, ("format", "sim_out", "learn", "half_weight", "budget",
                                                                "moving", "objects", "mission_interval"))
         trials = sim_eval.simulate(evaluator, evaluation, truth, args.sim, args.seed, args.sim_out, args.map,
-                                   args.commonsense, args.workers, ray=args.ray, resume=args.resume, options=options)
+                                   args.commonsense, args.workers, ray=args.ray, resume=args.resume, options=options,
+                                   transit=args.transit)
     except EVAL_ERRORS as error:
         raise InputError(str(error)) from None
     for trial in trials:

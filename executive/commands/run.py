@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from executive.cli import SUBCOMMANDS
+from executive.commands.simulation_options import add_simulation_arguments
 from executive.errors import EXIT_MISSION_FAILED, EXIT_OK, InputError
 from executive.mission.runner import run_mission
 from executive.mission.scenario import ScenarioError, load_scenario
@@ -43,6 +44,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--meshcat", action="store_true",
                         help="also record the mission in Meshcat and write DIR/replay.html")
     parser.add_argument("--no-progress", dest="progress", action="store_false", help="no progress line on stderr")
+    add_simulation_arguments(parser)
     parser.set_defaults(func=run)
 
 
@@ -61,8 +63,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         scenario = load_scenario(args.scenario)
         report = run_mission(scenario, args.out, meshcat=args.meshcat, strategy=args.strategy, greedy=args.greedy,
-                             order=args.order,
-                             progress=args.progress)
+                             order=args.order, progress=args.progress, transit=args.transit)
     except ScenarioError as error:
         raise InputError(str(error)) from None
     outcome = (f"delivered {report.object} (found in {report.found_in})" if report.success

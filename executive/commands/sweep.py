@@ -19,6 +19,7 @@ from pathlib import Path
 from executive.cli import SUBCOMMANDS
 from executive.commands.campaign_options import add_campaign_arguments, check_ray_address
 from executive.commands.knowledge_options import INPUT_ERRORS
+from executive.commands.simulation_options import add_simulation_arguments
 from executive.errors import InputError
 from executive.batch.sweep import SweepSettings, run_sweep
 from knowledge.placement import Outline, PlacementError, PlacementSampler
@@ -57,6 +58,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "the insides, opening each door or drawer (the scenarios' search_insides)")
     parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="output directory")
     add_campaign_arguments(parser, "DIR")
+    add_simulation_arguments(parser)
     parser.set_defaults(func=run)
 
 
@@ -102,7 +104,7 @@ def settings_from(args: argparse.Namespace) -> tuple[SweepSettings, KnowledgeBas
         raise InputError(f"--map {args.map or 'default'}: {error}") from None
     settings = SweepSettings(concept, args.samples, args.seed, args.out, args.map, args.commonsense, args.workers,
                              args.strategy, args.order, args.greedy, args.max_sim_time, args.ray,
-                             args.search_insides, args.logo, args.clutter)
+                             args.search_insides, args.logo, args.clutter, args.transit)
     return settings, kb, sampler
 
 

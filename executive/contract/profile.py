@@ -20,6 +20,7 @@ WORLD = "world building"  # plant, scene graph, cameras (the robot factory)
 PHYSICS = "physics"  # prefix: "physics: driving", "physics: riding", ... (Simulation.activity)
 DRIVING, RIDING, LOOKING, GRASPING, PLACING = "driving", "riding", "looking", "grasping", "placing"
 OPENING = "opening and closing"  # a container's door or drawer, handle grasp included
+TRANSIT = "kinematic transit"  # drives and rides set along their references (executive/drake/transit.py)
 RENDERING = "rendering"
 DETECTION = "detection"
 VIEW_PLANNING = "view planning"
@@ -35,8 +36,8 @@ def physics(activity: str) -> str:
     return f"{PHYSICS}: {activity}"
 
 
-ORDER = (SETUP, WORLD, *(physics(a) for a in (DRIVING, RIDING, LOOKING, GRASPING, PLACING, OPENING)), RENDERING,
-         DETECTION, VIEW_PLANNING, INVERSE_KINEMATICS, PATH_PLANNING, GRIDS, TREE_TICKING, WRITING, OTHER)
+ORDER = (SETUP, WORLD, *(physics(a) for a in (DRIVING, RIDING, LOOKING, GRASPING, PLACING, OPENING)), TRANSIT,
+         RENDERING, DETECTION, VIEW_PLANNING, INVERSE_KINEMATICS, PATH_PLANNING, GRIDS, TREE_TICKING, WRITING, OTHER)
 
 
 @dataclass

@@ -223,6 +223,11 @@ class Robot(abc.ABC):
     @abc.abstractmethod
     def stats(self) -> RobotStats: ...
 
+    def simulation(self) -> dict[str, Any]:
+        """How the robot is simulated, as the report records it (the settings a result depends on); empty for
+        a robot that is not a simulation."""
+        return {}
+
     def wall_profile(self) -> WallProfile | None:
         """Where the robot times its own work (physics, rendering, planning; executive/contract/profile.py), or
         None if it times none. The runner times its own components into the same profile, so that the robot's

@@ -12,7 +12,8 @@ ride a coupler constraint ties it to the car's prismatic joint, so the car carri
 whatever the gripper holds) through the shaft; the robot's own z reference follows the same
 schedule so its actuator never pulls against the constraint. (Joint locking would be the natural
 alternative; drake 1.51 crashes stepping SAP with a locked joint while anything touches geometry on the world
-body, which is why the building stands on a body of its own: executive/drake/world.py.)
+body, which is why the building stands on a body of its own: executive/drake/world.py.) With kinematic transit
+(executive/drake/transit.py) a trip is set along the car's and the robot's z references while nothing is near.
 """
 from __future__ import annotations
 
@@ -28,6 +29,7 @@ from executive.drake.actions import ActionFailure, Steps, running, succeeded
 from executive.drake.base import Base
 from executive.drake.panel import PanelPresser
 from executive.drake.simulation import Simulation
+from executive.drake.transit import advance, ride_motion
 from executive.drake.world import ElevatorCar
 from knowledge.building_geometry import Rect, ShaftEntrance, elevator_rect, shaft_entrance
 from knowledge.model import Elevator
@@ -89,14 +91,16 @@ class ElevatorRider:
         start_z = car.joint.get_translation(context)
         duration = abs(to_z - start_z) / sim.settings.simulator.car_speed + 0.5
         reference.start_at(sim.time)
-        end = reference.append(duration, {car.joint.name(): to_z}) + 0.5
+        arrival = reference.append(duration, {car.joint.name(): to_z})
+        end = arrival + 0.5
         if carry_robot:
             sim.robot_reference.start_at(sim.time)
             sim.robot_reference.append(duration, {"z": to_z})
             plant.SetConstraintActiveStatus(context, car.coupler, True)
         start = sim.time
+        motion = ride_motion(sim, car, carry_robot, arrival, sim.settings.simulator.car_speed)  # None: stepped
         while sim.time < end:
-            sim.advance(min(sim.settings.simulator.slice, end - sim.time))
+            motion = advance(sim, motion, min(sim.time + sim.settings.simulator.slice, end))
             yield running(lo + (hi - lo) * (sim.time - start) / (end - start),
                           f"car at z={car.joint.get_translation(context):.2f}")
         if carry_robot:

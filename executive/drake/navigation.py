@@ -5,7 +5,8 @@ heading and turns on the spot; it becomes a timed reference for the base joints 
 the plant's PD actuators track. The robot is BLOCKED when the base touches a wall, or what it holds
 does (the contact results, checked every slice), or when it lags the reference by more than
 BLOCK_DISTANCE for BLOCK_TIME (pushing against furniture the map does not know); there is NO_PATH
-when the planner finds none.
+when the planner finds none. With kinematic transit (executive/drake/transit.py) the base is set along the
+reference while nothing is within reach, and stepped from the first place where something is.
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from typing import Callable, Sequence
 from executive.contract.profile import PATH_PLANNING
 from executive.drake.actions import ActionFailure, Steps, running, succeeded
 from executive.drake.simulation import Simulation
+from executive.drake.transit import advance, drive_motion
 from executive.contract.results import FailureReason
 from knowledge.occupancy_grid import BasePath, OccupancyGrid, PlanningError
 from knowledge.robot_profile import PR2
@@ -101,8 +103,9 @@ def follow(sim: Simulation, end: float, goal: tuple[float, float, float | None],
     previous = base_state(sim)
     reference = sim.robot_reference
     index = reference.index
+    motion = drive_motion(sim, end, LINEAR_SPEED, ANGULAR_SPEED)  # None: stepped (faithful transit)
     while True:
-        sim.advance(sim.settings.simulator.slice)
+        motion = advance(sim, motion, sim.time + sim.settings.simulator.slice)
         now = base_state(sim)
         on_moved(math.hypot(now.x - previous.x, now.y - previous.y))
         previous = now

@@ -13,7 +13,7 @@ from __future__ import annotations
 import logging
 import os
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 from pydrake.geometry import Meshcat
@@ -107,6 +107,9 @@ class DrakeRobot(Robot):
 
     def stats(self) -> RobotStats:
         return RobotStats(self.base.travelled, self.rider.rides, self.sim.time, list(self.head.images))
+
+    def simulation(self) -> dict[str, Any]:
+        return {"transit": self.sim.settings.simulator.transit}
 
     def wall_profile(self) -> WallProfile:
         return self.sim.profile

@@ -4,7 +4,7 @@ and never by module constants read from afar. The defaults are the project's; ea
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 Gains = tuple[float, float]  # kp, kd of a joint's PD controller
 
@@ -49,12 +49,24 @@ class PlantSettings:
         raise KeyError(f"no PD gains for joint {joint!r}")
 
 
+# How the base's drives and the elevator rides are run (SimulatorSettings.transit; executive/drake/transit.py):
+# "faithful" steps the contact solver throughout; "kinematic" sets the moving joints along their references where a
+# scene-graph check finds nothing within reach of the robot, and steps the solver from the first place where it does.
+FAITHFUL, KINEMATIC = "faithful", "kinematic"
+TRANSIT_MODES = (FAITHFUL, KINEMATIC)
+
+
 @dataclass(frozen=True)
 class SimulatorSettings:
     """How the simulation is run for the robot's actions."""
 
     slice: float = 0.5  # s of simulated time per advance() of an action
     car_speed: float = 0.6  # m/s an elevator car travels at
+    transit: str = FAITHFUL  # one of TRANSIT_MODES: the faithful one unless a run asks otherwise
+
+    def __post_init__(self) -> None:
+        if self.transit not in TRANSIT_MODES:
+            raise ValueError(f"transit must be one of {', '.join(TRANSIT_MODES)}, got {self.transit!r}")
 
 
 @dataclass(frozen=True)
@@ -64,3 +76,8 @@ class SimulationSettings:
 
 
 DEFAULT_SETTINGS = SimulationSettings()
+
+
+def with_transit(transit: str, settings: SimulationSettings = DEFAULT_SETTINGS) -> SimulationSettings:
+    """`settings` with the simulator's transit mode set to `transit`."""
+    return replace(settings, simulator=replace(settings.simulator, transit=transit))

@@ -40,7 +40,7 @@ from pydrake.geometry import (
 )
 from pydrake.multibody.plant import AddMultibodyPlant, DiscreteContactApproximation, MultibodyPlant, MultibodyPlantConfig
 from pydrake.multibody.tree import BodyIndex
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import InitializeParams, Simulator
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.systems.sensors import RgbdSensor
@@ -78,6 +78,15 @@ class JointReference:
         t0, t1 = self._times[k - 1], self._times[k]
         a = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
         return (1 - a) * self._knots[k - 1] + a * self._knots[k]
+
+    def rate(self, t: float) -> np.ndarray:
+        """The desired velocity at `t`: the slope of the segment running from `t` on (zero past the last knot), as
+        the TrajectorySource's derivative gives it."""
+        k = bisect.bisect_right(self._times, t)
+        if k >= len(self._times):
+            return np.zeros_like(self._knots[-1])
+        t0, t1 = self._times[k - 1], self._times[k]
+        return (self._knots[k] - self._knots[k - 1]) / (t1 - t0) if t1 > t0 else np.zeros_like(self._knots[-1])
 
     def hold(self, t: float, overrides: Mapping[str, float] | None = None) -> None:
         """Drop every knot after `t` and keep the reference where it is at `t` (plus overrides)."""
@@ -183,6 +192,12 @@ class Simulation:
         with self.profile.timing(physics(self.activity)):
             self.simulator.AdvanceTo(self.time + duration)
         self.wall_time += time.perf_counter() - start
+
+    def jump_to(self, t: float) -> None:
+        """Set the simulated time to `t` without stepping (executive/drake/transit.py sets the state it moved along):
+        Drake's simulator must then be initialised again, here without the initialisation events (they ran once)."""
+        self.simulator.get_mutable_context().SetTime(t)
+        self.simulator.Initialize(InitializeParams(suppress_initialization_events=True))
 
     def robot_wall_contacts(self) -> list[str]:
         """Names of the robot's links, and of what its grippers hold, that touch a wall now."""

@@ -94,6 +94,7 @@ class World:
     holds: dict[str, Hold] = field(default_factory=dict)  # door or drawer -> where the gripper holds it
     handle_welds: dict[tuple[str, str], object] = field(default_factory=dict)  # (part, arm) -> constraint id
     boards: dict[BoardKey, GeometryId] = field(default_factory=dict)  # the furniture's boards' proximity geometry
+    slabs: frozenset[GeometryId] = frozenset()  # the floor slabs' proximity geometry
 
 
 def _proximity(settings: PlantSettings, stiffness: float | None = None) -> ProximityProperties:
@@ -116,15 +117,16 @@ def _add_box(plant: MultibodyPlant, body: RigidBody, name: str, size: Sequence[f
 
 def _add_level(plant: MultibodyPlant, building: RigidBody, geometry: LevelGeometry, semantic_map: SemanticMap,
                settings: PlantSettings, joints: dict[str, Joint], holds: dict[str, Hold],
-               boards: dict[BoardKey, GeometryId]) -> list[GeometryId]:
-    """The level's slabs, walls and furniture on the `building` body; returns the walls' geometry and adds the
+               boards: dict[BoardKey, GeometryId]) -> tuple[list[GeometryId], list[GeometryId]]:
+    """The level's slabs, walls and furniture on the `building` body; returns the walls' and the slabs' geometry and
+    adds the
     doors' and drawers' joints to `joints`, the furniture's boards' geometry to `boards`."""
-    walls = []
+    walls, slabs = [], []
     z = geometry.floor_z
     for k, slab in enumerate(geometry.slabs):
         (cx, cy), (sx, sy) = slab.centre, slab.size
-        _add_box(plant, building, f"{geometry.level}/slab{k}", (sx, sy, SLAB_THICKNESS),
-                 RigidTransform([cx, cy, z - SLAB_THICKNESS / 2]), _SLAB_RGBA, _proximity(settings))
+        slabs.append(_add_box(plant, building, f"{geometry.level}/slab{k}", (sx, sy, SLAB_THICKNESS),
+                              RigidTransform([cx, cy, z - SLAB_THICKNESS / 2]), _SLAB_RGBA, _proximity(settings)))
     for k, wall in enumerate(geometry.walls):
         fp = wall.footprint()
         (cx, cy), (sx, sy) = fp.centre, fp.size
@@ -135,7 +137,7 @@ def _add_level(plant: MultibodyPlant, building: RigidBody, geometry: LevelGeomet
     for item in here:
         joints.update(_add_furniture(plant, building, f"{geometry.level}/{item.name}", item, here, settings, holds,
                                      boards))
-    return walls
+    return walls, slabs
 
 
 def _transform(pose: Pose) -> RigidTransform:
@@ -274,9 +276,13 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     furniture_joints: dict[str, Joint] = {}
     holds: dict[str, Hold] = {}
     boards: dict[BoardKey, GeometryId] = {}
-    walls = [wall for geometry in levels.values()
-             for wall in _add_level(plant, building, geometry, semantic_map, settings, furniture_joints, holds,
-                                    boards)]
+    walls: list[GeometryId] = []
+    slabs: list[GeometryId] = []
+    for geometry in levels.values():
+        level_walls, level_slabs = _add_level(plant, building, geometry, semantic_map, settings, furniture_joints,
+                                              holds, boards)
+        walls += level_walls
+        slabs += level_slabs
 
     robot = add_pr2(plant, drake_models)
     if inspector is not None:
@@ -327,7 +333,7 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
                                                                 hold.X_PT)
     plant.Finalize()
     world = World(plant, robot, levels, cars, objects, {o.name: o for o in world_objects}, welds, frozenset(walls),
-                  furniture_joints, holds, handle_welds, boards)
+                  furniture_joints, holds, handle_welds, boards, frozenset(slabs))
     LOG.info("world: %d levels, %d cars, %d doors and drawers, %d objects, %d positions", len(levels), len(cars),
              len(furniture_joints), len(objects), plant.num_positions())
     return world

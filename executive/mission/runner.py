@@ -28,7 +28,7 @@ import sys
 import tempfile
 import time
 from contextlib import ExitStack, nullcontext
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Any, Callable, Protocol, TextIO, runtime_checkable
 
@@ -225,8 +225,11 @@ class StatusWatcher:
 def drake_robot(setup: MissionSetup, out_dir: Path, meshcat: bool) -> Robot:
     """The default robot: the Drake simulation of the scenario's world."""
     from executive.drake.robot import DrakeRobot  # imported here: Drake is slow to import and not needed for dumps
+    from executive.drake.settings import DEFAULT_SETTINGS, with_transit
 
-    return DrakeRobot.create(setup.kb.map, setup.world_objects, setup.start, output_dir=out_dir, meshcat=meshcat)
+    settings = DEFAULT_SETTINGS if setup.transit is None else with_transit(setup.transit)
+    return DrakeRobot.create(setup.kb.map, setup.world_objects, setup.start, output_dir=out_dir, meshcat=meshcat,
+                             settings=settings)
 
 
 def clear_mission_blackboard() -> None:
@@ -257,7 +260,8 @@ def _collect_images(events: EventLog, camera_dir: Path) -> None:
 def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, strategy: str | None = None,
                 greedy: bool | None = None, order: str | None = None, robot_factory: RobotFactory | None = None,
                 progress: bool = True, first: str | None = None, fetch: Task | None = None,
-                listener: EventListener | None = None, drawn_trees: Path | None = None) -> MissionReport:
+                listener: EventListener | None = None, drawn_trees: Path | None = None,
+                transit: str | None = None) -> MissionReport:
     """Run the scenario's mission to the end (success, failure or an exhausted budget) and report.
 
     `first`: a place or known instance of the map to search before the strategy's order (MissionSpec.first).
@@ -266,6 +270,8 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
     status change, a "progress" record that is not logged: `action` (the running leaf), `feedback` (its
     feedback message, e.g. "driving to ... (40%)"), `room`, with the usual tick, sim time and robot pose.
     `drawn_trees`: where pictures of trees drawn before are kept, to copy rather than draw again (dump_trees).
+    `transit`: how the simulation runs the robot's drives and rides (executive/drake/settings.py TRANSIT_MODES;
+    None: its default, the faithful one), handed to the robot factory with the mission's set-up.
 
     Bad input (ScenarioError, RunDirectoryError, InputError) is raised before anything in `out_dir` changes. A signal
     ends the run with a report and is then raised again as StopRequested. Signals are held throughout,
@@ -273,7 +279,7 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
     clean-up itself is never cut short."""
     with stop_signals() as signals, signals.held():
         mission = _Mission(scenario, Path(out_dir), meshcat, robot_factory or drake_robot, progress, signals, listener,
-                           drawn_trees)
+                           drawn_trees, transit)
         try:
             with signals.interruptible():
                 with mission.profile.timing(SETUP):
@@ -308,8 +314,9 @@ class _Mission:
 
     def __init__(self, scenario: Scenario, out_dir: Path, meshcat: bool, robot_factory: RobotFactory,
                  progress: bool, signals: StopSignals, listener: EventListener | None = None,
-                 drawn_trees: Path | None = None):
+                 drawn_trees: Path | None = None, transit: str | None = None):
         self.scenario, self.out_dir, self.meshcat, self.drawn_trees = scenario, out_dir, meshcat, drawn_trees
+        self.transit = transit
         self.robot_factory, self.progress, self.signals, self.listener = robot_factory, progress, signals, listener
         self.started = time.monotonic()
         self.profile = WallProfile()  # the mission's; the robot's once it is built (start)
@@ -340,7 +347,7 @@ class _Mission:
             self.cleanup.callback(self._release_directory)
         self.stage = "checking the scenario"
         kb = open_knowledge(self.scenario)
-        self.setup = resolve(self.scenario, kb, fetch)
+        self.setup = replace(resolve(self.scenario, kb, fetch), transit=self.transit)
         self.spec = self.setup.mission_spec(strategy, greedy, order, first)
         self.stage = "opening the experience store"
         open_experience(self.scenario, kb, self.out_dir / EXPERIENCE_FILE)
@@ -510,6 +517,9 @@ class _Mission:
                 log.debug("the robot did not report its statistics", exc_info=True)
         return RobotStats()
 
+    def _robot_simulation(self) -> dict[str, Any]:
+        return self.robot.simulation() if self.robot is not None else {}
+
     def _report(self, outputs: dict[str, str]) -> MissionReport:
         scenario, spec, root = self.scenario, self.spec, self.root
         board = py_trees.blackboard.Client(name="Report")
@@ -541,7 +551,8 @@ class _Mission:
             ticks=self.events.tick if self.events else 0, strategy=spec.strategy if spec else scenario.strategy,
             greedy=spec.greedy if spec else scenario.greedy, attempts=list(attempts),
             failure=failure, outputs=outputs, order=spec.order if spec else scenario.order,
-            first=spec.first if spec else None, wall_profile=self._wall_profile(wall_time))
+            first=spec.first if spec else None, wall_profile=self._wall_profile(wall_time),
+            simulation=self._robot_simulation())
 
     def _wall_profile(self, wall_time: float) -> dict[str, float]:
         """The mission's wall time by component, with what no timer covered as "other"."""

@@ -142,6 +142,7 @@ class MissionSetup:
     world_objects: tuple[WorldObject, ...]
     removed_instances: tuple[str, ...]
     truth_places: tuple[str, ...] = ()  # places facing the furniture a world object of the task's class is on
+    transit: str | None = None  # how the robot's simulation runs its drives and rides (executive/drake/settings.py)
 
     def mission_spec(self, strategy: str | None = None, greedy: bool | None = None,
                      order: str | None = None, first: str | None = None) -> MissionSpec:

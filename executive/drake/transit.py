@@ -1,0 +1,191 @@
+"""Kinematic transit (SimulatorSettings.transit = "kinematic"): the base's drives and the elevator cars' trips set
+along their references instead of stepped through the contact solver, wherever nothing is within reach.
+
+A drive's reference (navigation.schedule_base) and a car's (ElevatorRider.move_car) say where the moving joints
+should be at each instant; the plant's PD actuators track them closely, so that away from everything the faithful
+step spends its work on a motion the reference already gives. Here the moving joints are set from the reference
+(positions and the reference's velocities), whatever the grippers hold is carried rigidly with the base, the
+robot's other joints are held where they stand at rest, and the context's time is advanced by the same duration.
+
+Contact stays where it can happen: before a stretch is taken, the robot's collision geometry and what it holds are
+checked against everything else with the scene graph's signed distances, at samples spaced so that no point of the
+moving bodies travels more than `PR2.footprint.margin` between two of them (the fastest point: the translation's
+speed, or the turn's rate times the outline's radius), and a sample counts as clear only if nothing is nearer than
+half that spacing: between two clear samples nothing can then be touched. At the first sample that is not clear
+the stretch stops at the last clear one, the state there is handed to the solver (its velocities are the
+reference's, so the PD actuators carry on from a state on their trajectory) and the phase goes on faithfully.
+During a drive at constant height the floor slabs are left out of the check (the base rides on PD-held joints,
+never on the floor); a ride checks them too. A drive while a gripper holds a door's handle is always stepped.
+"""
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.geometry import GeometryId
+from pydrake.math import RigidTransform
+from pydrake.multibody.tree import BodyIndex, RigidBody
+
+from executive.contract.profile import TRANSIT
+from executive.drake.settings import KINEMATIC
+from executive.drake.simulation import JointReference, Simulation
+from executive.drake.world import ElevatorCar
+from knowledge.robot_profile import PR2
+
+LOG = logging.getLogger(__name__)
+
+SAMPLE_SPACING = PR2.footprint.margin  # m the fastest point of the moving bodies travels between two checks
+CLEARANCE = SAMPLE_SPACING / 2  # m a check asks of everything: between two clear samples nothing is touched
+
+
+@dataclass(frozen=True)
+class Motion:
+    """What one kinematic phase moves: robot joints and cars, each along its JointReference."""
+
+    robot_joints: tuple[str, ...]  # the robot's joints set from its reference ("x", "y", "theta"; "z" on a ride)
+    cars: tuple[ElevatorCar, ...]  # the cars set from theirs
+    speed: float  # m/s: the fastest any point of the moving bodies travels (the sample spacing's time)
+    ignored: frozenset[GeometryId]  # geometry nearness to which does not count (the floor slabs during a drive)
+    stepped_from: float  # s: the time from which the phase is stepped (its references' end less the settling time)
+
+
+def settling_time(inertia: float, kd: float) -> float:
+    """How long a PD axis of `inertia` (kg or kg m^2) and damping `kd` takes to bring its error to 2 % (the
+    envelope exp(-kd t / 2 inertia); the gains damp the base and the cars critically or more)."""
+    return 8.0 * inertia / kd
+
+
+def drive_motion(sim: Simulation, end: float, linear_speed: float, angular_speed: float) -> Motion | None:
+    """The kinematic motion of a drive of the base whose reference ends at `end`, or None where the drive must be
+    stepped (faithful transit, or a gripper holding a handle, whose door the base would drag). The base's
+    arrival (the reference's end less the slower axis's settling time) is stepped: the controller's own."""
+    if not _kinematic(sim):
+        return None
+    plant, context, robot = sim.plant, sim.plant_context, sim.world.robot
+    bodies = [*plant.GetBodyIndices(robot), *sim.held_bodies()]
+    about_base = plant.CalcSpatialInertia(context, plant.GetFrameByName("base_link", robot), bodies)
+    gains = sim.settings.plant.gains_of
+    settle = max(settling_time(about_base.get_mass(), gains("x")[1]),
+                 settling_time(about_base.CalcRotationalInertia().get_moments()[2], gains("theta")[1]))
+    radius = max((math.hypot(x, y) for x, y in sim.outline_points()), default=PR2.footprint.circumscribed_radius)
+    return Motion(("x", "y", "theta"), (), max(linear_speed, angular_speed * radius), sim.world.slabs, end - settle)
+
+
+def ride_motion(sim: Simulation, car: ElevatorCar, carry_robot: bool, end: float, car_speed: float) -> Motion | None:
+    """The kinematic motion of a car's trip whose reference ends at `end`, with the robot's z on it when it carries
+    the robot; None when stepped. The car's arrival is stepped, as a drive's."""
+    if not _kinematic(sim):
+        return None
+    plant, context = sim.plant, sim.plant_context
+    carried = [*plant.GetBodyIndices(sim.world.robot), *sim.held_bodies()] if carry_robot else []
+    mass = plant.CalcTotalMass(context, [car.instance]) + sum(plant.get_body(b).get_mass(context) for b in carried)
+    settle = settling_time(mass, sim.settings.plant.car_gains[1])
+    return Motion(("z",) if carry_robot else (), (car,), car_speed, frozenset(), end - settle)
+
+
+def advance(sim: Simulation, motion: Motion | None, until: float) -> Motion | None:
+    """Bring the simulation to `until`: along `motion` while it is clear and before its arrival, stepped from there;
+    returns the motion to go on with (None once stepped)."""
+    if motion is not None and sim.time < motion.stepped_from:
+        if not glide(sim, motion, min(until, motion.stepped_from)):
+            motion = None
+    if sim.time < until:
+        sim.advance(until - sim.time)
+    return motion if motion is not None and sim.time < motion.stepped_from else None
+
+
+def _kinematic(sim: Simulation) -> bool:
+    plant, context = sim.plant, sim.plant_context
+    return sim.settings.simulator.transit == KINEMATIC and not any(
+        plant.GetConstraintActiveStatus(context, weld) for weld in sim.world.handle_welds.values())
+
+
+def glide(sim: Simulation, motion: Motion, until: float) -> bool:
+    """Set `motion`'s joints along their references up to time `until`; True if the whole stretch was clear.
+    Otherwise the state is left at the last clear sample (its time included), from which the caller steps."""
+    with sim.profile.timing(TRANSIT):
+        return _glide(sim, motion, until)
+
+
+def _glide(sim: Simulation, motion: Motion, until: float) -> bool:
+    t0 = sim.time
+    step = sim.settings.plant.time_step
+    spacing = max(step, step * math.floor(SAMPLE_SPACING / motion.speed / step)) if motion.speed > 0 else until - t0
+    samples = [t0 + k * spacing for k in range(1, math.ceil((until - t0) / spacing - 1e-9))] + [until]
+    setter = _Setter.of(sim, motion)
+    last = t0
+    for t in samples:
+        setter.set_at(sim, t)
+        near = _near(sim, setter.moving, motion.ignored)
+        if near:
+            LOG.debug("kinematic transit stops at t=%.2f s: %s within %.3f m", last, near, CLEARANCE)
+            setter.set_at(sim, last)
+            sim.jump_to(last)
+            return False
+        last = t
+    sim.jump_to(until)
+    return True
+
+
+@dataclass(frozen=True)
+class _Setter:
+    """Sets one glide's state: its joints (their places in the plant's q and v, their reference and index there),
+    the robot's other joints at rest, and the held bodies rigidly with the base (by their pose in its frame)."""
+
+    joints: tuple[tuple[int, int, JointReference, int], ...]  # position index, velocity index, reference, its index
+    at_rest: np.ndarray  # velocity indices of the robot's joints (zero but for the moving ones)
+    base: RigidBody  # the base_link
+    held: tuple[tuple[RigidBody, RigidTransform], ...]  # body, X_BO
+    moving: frozenset[BodyIndex]  # what moves: nearness among these does not count
+
+    @classmethod
+    def of(cls, sim: Simulation, motion: Motion) -> "_Setter":
+        plant, context, robot = sim.plant, sim.plant_context, sim.world.robot
+        joints = [(plant.GetJointByName(name, robot), sim.robot_reference, name) for name in motion.robot_joints]
+        joints += [(car.joint, sim.car_references[car.shaft], car.joint.name()) for car in motion.cars]
+        base = plant.GetBodyByName("base_link", robot)
+        carries = bool(motion.robot_joints)  # the robot stands still while a car alone moves: its surroundings then
+        X_WB = base.EvalPoseInWorld(context)
+        held = tuple((plant.get_body(index), X_WB.InvertAndCompose(plant.get_body(index).EvalPoseInWorld(context)))
+                     for index in sim.held_bodies()) if carries else ()
+        at_rest = np.array([plant.get_joint(j).velocity_start() for j in plant.GetJointIndices(robot)
+                            if carries and plant.get_joint(j).num_velocities() == 1], dtype=int)
+        moving = [*(plant.GetBodyIndices(robot) if carries else []), *(body.index() for body, _ in held),
+                  *(index for car in motion.cars for index in plant.GetBodyIndices(car.instance))]
+        return cls(tuple((j.position_start(), j.velocity_start(), reference, reference.index[name])
+                         for j, reference, name in joints), at_rest, base, held, frozenset(moving))
+
+    def set_at(self, sim: Simulation, t: float) -> None:
+        """The state at `t`: the joints at their references' values and velocities, the held bodies with the base."""
+        plant, context = sim.plant, sim.plant_context
+        q, v = plant.GetPositions(context), plant.GetVelocities(context)
+        v[self.at_rest] = 0.0
+        for position, velocity, reference, k in self.joints:
+            q[position] = reference.value(t)[k]
+            v[velocity] = reference.rate(t)[k]
+        plant.SetPositions(context, q)
+        plant.SetVelocities(context, v)
+        if self.held:
+            X_WB = self.base.EvalPoseInWorld(context)
+            V_WB = self.base.EvalSpatialVelocityInWorld(context)
+            for body, X_BO in self.held:
+                X_WO = X_WB @ X_BO
+                plant.SetFreeBodyPose(context, body, X_WO)
+                plant.SetFreeBodySpatialVelocity(body, V_WB.Shift(X_WO.translation() - X_WB.translation()), context)
+
+
+def _near(sim: Simulation, moving: frozenset[BodyIndex], ignored: frozenset[GeometryId]) -> list[str]:
+    """What lies within CLEARANCE of the moving bodies now, other moving bodies and `ignored` apart."""
+    plant = sim.plant
+    query = plant.get_geometry_query_input_port().Eval(sim.plant_context)
+    inspector = query.inspector()
+    near: list[str] = []
+    for pair in query.ComputeSignedDistancePairwiseClosestPoints(CLEARANCE):
+        if pair.id_A in ignored or pair.id_B in ignored:
+            continue
+        a, b = (plant.GetBodyFromFrameId(inspector.GetFrameId(g)) for g in (pair.id_A, pair.id_B))
+        if (a.index() in moving) != (b.index() in moving):
+            near.append(f"{inspector.GetName(pair.id_A)} - {inspector.GetName(pair.id_B)} {pair.distance:.3f} m")
+    return near
