@@ -34,3 +34,16 @@ def test_the_source_follows_the_knots_through_appends_holds_and_restarts():
     np.testing.assert_allclose(_desired(reference, 3.0)[2:], [0.0, -2.0])  # a knot starts the segment after it
     np.testing.assert_allclose(_desired(reference, 3.5)[2:], [0.0, -2.0])
     assert reference.target("z") == 0.0
+
+
+def test_the_rate_is_the_velocity_the_source_gives():
+    """Kinematic transit sets the joints' velocities from `rate`: they must be what the plant's PD is told."""
+    reference = JointReference(["x", "z"], np.array([0.0, 1.0]))
+    end = reference.append(2.0, {"x": 4.0})
+    reference.start_at(end + 1.0)
+    reference.append(0.5, {"z": 0.0})
+    for t in (0.0, 0.5, end, end + 0.5, end + 1.0, end + 1.25, end + 1.5, end + 3.0):
+        np.testing.assert_allclose(reference.rate(t), _desired(reference, t)[2:], err_msg=f"t = {t}")
+    reference.hold(0.75)
+    np.testing.assert_allclose(reference.rate(0.75), [0.0, 0.0])  # a hold stops at once
+

@@ -311,3 +311,24 @@ def test_tree_dumps_replace_their_own_earlier_dumps_only(tmp_path, capsys):
     (tmp_path / "mission.dot").write_text("stale")
     assert main(["tree", str(SCENARIOS / "cup_mission.yaml"), "--out", str(tmp_path)]) == 0
     assert (tmp_path / "mission.dot").read_text().startswith("digraph")
+
+
+def test_run_hands_the_transit_mode_to_the_robot_and_the_report_says_how_it_was_simulated(tmp_path, monkeypatch):
+    """`run --transit kinematic`: the robot factory gets the mode with the mission's set-up, and report.json records
+    what the robot says of its simulation."""
+    seen = []
+
+    def factory(setup, out_dir, meshcat):
+        seen.append(setup.transit)
+        robot = fake_robot_factory(setup, out_dir, meshcat)
+        monkeypatch.setattr(robot, "simulation", lambda: {"transit": setup.transit}, raising=False)
+        return robot
+
+    monkeypatch.setattr(executive.mission.runner, "drake_robot", factory)
+    out = tmp_path / "run"
+    assert main(["run", str(SCENARIOS / "cup_mission.yaml"), "--out", str(out), "--no-progress",
+                 "--transit", "kinematic"]) == 0
+    assert seen == ["kinematic"]
+    assert json.loads((out / "report.json").read_text())["simulation"] == {"transit": "kinematic"}
+    assert main(["run", str(SCENARIOS / "cup_mission.yaml"), "--out", str(out), "--no-progress"]) == 0
+    assert seen[-1] == "faithful"

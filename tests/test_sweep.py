@@ -52,6 +52,7 @@ def test_bad_options_are_one_line_with_exit_code_2(tmp_path, capsys, args, messa
     (["--object", "Cup"], "the following arguments are required: --samples"),
     (["--object", "Cup", "--samples", "many"], "argument --samples: invalid int value: 'many'"),
     (["--object", "Cup", "--samples", "2", "--order", "fastest"], "argument --order: invalid choice: 'fastest'"),
+    (["--object", "Cup", "--samples", "2", "--transit", "teleport"], "argument --transit: invalid choice: 'teleport'"),
 ])
 def test_options_argparse_refuses_are_one_line_too(tmp_path, capsys, args, message):
     assert main(["sweep", *args, "--out", str(tmp_path)]) == 2
@@ -206,6 +207,19 @@ def gap_of_first(item: dict, sought: dict) -> float:
     from executive.drake.object_classes import CLASSES
 
     return math.dist(item["at"], sought["at"]) - CLASSES["Cup"].extent.radius - CLASSES[item["class"]].extent.radius
+
+
+def test_the_transit_mode_is_a_sweep_option_handed_to_every_samples_mission(tmp_path):
+    """A resumed sweep must run as it was begun (the options), each sample's mission runs with the mode, and a sweep
+    that did not ask for one keeps the options it always had."""
+    from executive.batch.sweep import sample_tasks
+
+    argv = ["sweep", "--object", "Cup", "--samples", "2", "--out", str(tmp_path / "sweep")]
+    settings, kb, sampler = settings_from(build_parser(["sweep"]).parse_args([*argv, "--transit", "kinematic"]))
+    assert settings.options()["--transit"] == "kinematic"
+    assert [task.mission.keywords["transit"] for task in sample_tasks(settings, kb.map, sampler)] == ["kinematic"] * 2
+    default, _, _ = settings_from(build_parser(["sweep"]).parse_args(argv))
+    assert default.transit == "faithful" and "--transit" not in default.options()
 
 
 def test_with_search_insides_samples_inside_containers_are_scenarios_that_put_the_object_there(tmp_path):

@@ -109,7 +109,7 @@ class DrakeRobot(Robot):
         return RobotStats(self.base.travelled, self.rider.rides, self.sim.time, list(self.head.images))
 
     def simulation(self) -> dict[str, Any]:
-        return {"transit": self.sim.settings.simulator.transit}
+        return {"transit": self.sim.settings.simulator.transit, "glided_s": round(self.sim.glided, 3)}
 
     def wall_profile(self) -> WallProfile:
         return self.sim.profile

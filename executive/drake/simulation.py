@@ -167,6 +167,7 @@ class Simulation:
     wall_time: float = 0.0  # seconds spent in AdvanceTo
     profile: WallProfile = field(default_factory=WallProfile)  # wall time per component, the robot's parts' too
     activity: str = DRIVING  # what the physics is stepped for now (the running action's; profile.physics)
+    glided: float = 0.0  # s of simulated time the state was set along references, not stepped (executive/drake/transit.py)
     _plant_context: Context | None = field(default=None, repr=False)
 
     @property
@@ -196,6 +197,7 @@ class Simulation:
     def jump_to(self, t: float) -> None:
         """Set the simulated time to `t` without stepping (executive/drake/transit.py sets the state it moved along):
         Drake's simulator must then be initialised again, here without the initialisation events (they ran once)."""
+        self.glided += t - self.time
         self.simulator.get_mutable_context().SetTime(t)
         self.simulator.Initialize(InitializeParams(suppress_initialization_events=True))
 

@@ -173,7 +173,7 @@ class _Setter:
             for body, X_BO in self.held:
                 X_WO = X_WB @ X_BO
                 plant.SetFreeBodyPose(context, body, X_WO)
-                plant.SetFreeBodySpatialVelocity(body, V_WB.Shift(X_WO.translation() - X_WB.translation()), context)
+                plant.SetFreeBodySpatialVelocity(context, body, V_WB.Shift(X_WO.translation() - X_WB.translation()))
 
 
 def _near(sim: Simulation, moving: frozenset[BodyIndex], ignored: frozenset[GeometryId]) -> list[str]:

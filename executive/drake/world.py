@@ -263,6 +263,13 @@ def _building_body(plant: MultibodyPlant, semantic_map: SemanticMap) -> RigidBod
     return building
 
 
+def held_in_tool(obj: WorldObject) -> RigidTransform:
+    """Where a gripper's weld holds a world object, in the gripper's tool frame: where its class's grasp holds it,
+    upright."""
+    rpy, offset = object_class(obj.object_class).grasp.object_in_tool()
+    return RigidTransform(RollPitchYaw(*rpy), list(offset))
+
+
 def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects: Sequence[WorldObject],
                 drake_models: Path | None = None, inspector: SceneGraphInspector | None = None,
                 settings: PlantSettings = DEFAULT_SETTINGS.plant) -> World:
@@ -319,9 +326,7 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     for obj in world_objects:
         for arm in ARMS:
             tool = plant.GetFrameByName(f"{arm}_gripper_tool_frame", robot)
-            # held where its class's grasp holds it, upright
-            rpy, offset = object_class(obj.object_class).grasp.object_in_tool()
-            X_AB = tool.GetFixedPoseInBodyFrame() @ RigidTransform(RollPitchYaw(*rpy), list(offset))
+            X_AB = tool.GetFixedPoseInBodyFrame() @ held_in_tool(obj)
             constraint = plant.AddWeldConstraint(tool.body(), X_AB, objects[obj.name], RigidTransform())
             welds[(obj.name, arm)] = constraint
     handle_welds = {}
