@@ -14,6 +14,10 @@ speed, or the turn's rate times the outline's radius), and a sample counts as cl
 half that spacing: between two clear samples nothing can then be touched. At the first sample that is not clear
 the stretch stops at the last clear one, the state there is handed to the solver (its velocities are the
 reference's, so the PD actuators carry on from a state on their trajectory) and the phase goes on faithfully.
+A stretch is only taken while the rest of the world is at rest (every velocity but the motion's below REST_SPEED):
+what the glide leaves still would have kept still. A slice that is not taken is stepped and the next one tried
+again, so that a drive through a doorway is stepped at the doorway only; gliding on from a stepped state puts the
+base back on its reference (its tracking error, millimetres with the reference's velocity fed forward).
 During a drive at constant height the floor slabs are left out of the check (the base rides on PD-held joints,
 never on the floor); a ride checks them too. A drive while a gripper holds a door's handle is always stepped.
 """
@@ -38,6 +42,12 @@ LOG = logging.getLogger(__name__)
 
 SAMPLE_SPACING = PR2.footprint.margin  # m the fastest point of the moving bodies travels between two checks
 CLEARANCE = SAMPLE_SPACING / 2  # m a check asks of everything: between two clear samples nothing is touched
+
+
+def rest_speed(slice_: float) -> float:
+    """The speed (m/s, or rad/s: a point 1 m out, beyond the PR2's links' reach from their joints) below which a body
+    or joint outside the motion counts as at rest: over a slice it moves less than CLEARANCE."""
+    return CLEARANCE / slice_
 
 
 @dataclass(frozen=True)
@@ -86,11 +96,10 @@ def ride_motion(sim: Simulation, car: ElevatorCar, carry_robot: bool, end: float
 
 
 def advance(sim: Simulation, motion: Motion | None, until: float) -> Motion | None:
-    """Bring the simulation to `until`: along `motion` while it is clear and before its arrival, stepped from there;
-    returns the motion to go on with (None once stepped)."""
+    """Bring the simulation to `until`: along `motion` while it is clear and before its arrival, stepped from where
+    it is not; returns the motion to try again with at the next slice (None once its arrival is stepped)."""
     if motion is not None and sim.time < motion.stepped_from:
-        if not glide(sim, motion, min(until, motion.stepped_from)):
-            motion = None
+        glide(sim, motion, min(until, motion.stepped_from))
     if sim.time < until:
         sim.advance(until - sim.time)
     return motion if motion is not None and sim.time < motion.stepped_from else None
@@ -102,31 +111,40 @@ def _kinematic(sim: Simulation) -> bool:
         plant.GetConstraintActiveStatus(context, weld) for weld in sim.world.handle_welds.values())
 
 
-def glide(sim: Simulation, motion: Motion, until: float) -> bool:
-    """Set `motion`'s joints along their references up to time `until`; True if the whole stretch was clear.
-    Otherwise the state is left at the last clear sample (its time included), from which the caller steps."""
+def glide(sim: Simulation, motion: Motion, until: float) -> None:
+    """Set `motion`'s joints along their references up to time `until`, or as far as it is clear: the state and time
+    are left at the last clear sample, from which the caller steps (where the rest of the world moves, at once)."""
     with sim.profile.timing(TRANSIT):
-        return _glide(sim, motion, until)
+        _glide(sim, motion, until)
 
 
-def _glide(sim: Simulation, motion: Motion, until: float) -> bool:
+def _glide(sim: Simulation, motion: Motion, until: float) -> None:
     t0 = sim.time
     step = sim.settings.plant.time_step
     spacing = max(step, step * math.floor(SAMPLE_SPACING / motion.speed / step)) if motion.speed > 0 else until - t0
     samples = [t0 + k * spacing for k in range(1, math.ceil((until - t0) / spacing - 1e-9))] + [until]
     setter = _Setter.of(sim, motion)
+    plant, context = sim.plant, sim.plant_context
+    q0, v0 = plant.GetPositions(context), plant.GetVelocities(context)
+    still = np.delete(np.abs(v0), setter.moved_velocities)
+    if still.size and still.max() > rest_speed(sim.settings.simulator.slice):
+        LOG.debug("kinematic transit waits at t=%.2f s: something else moves at %.3f", t0, still.max())
+        return
     last = t0
     for t in samples:
         setter.set_at(sim, t)
         near = _near(sim, setter.moving, motion.ignored)
         if near:
             LOG.debug("kinematic transit stops at t=%.2f s: %s within %.3f m", last, near, CLEARANCE)
-            setter.set_at(sim, last)
-            sim.jump_to(last)
-            return False
+            if last > t0:
+                setter.set_at(sim, last)
+                sim.jump_to(last)
+            else:  # not a sample taken: the state stays as it was (a stepped one is not put back on the reference)
+                plant.SetPositions(context, q0)
+                plant.SetVelocities(context, v0)
+            return
         last = t
     sim.jump_to(until)
-    return True
 
 
 @dataclass(frozen=True)
@@ -139,6 +157,7 @@ class _Setter:
     base: RigidBody  # the base_link
     held: tuple[tuple[RigidBody, RigidTransform], ...]  # body, X_BO
     moving: frozenset[BodyIndex]  # what moves: nearness among these does not count
+    moved_velocities: np.ndarray  # the plant's velocity indices that move with the motion (its joints, held bodies)
 
     @classmethod
     def of(cls, sim: Simulation, motion: Motion) -> "_Setter":
@@ -154,8 +173,11 @@ class _Setter:
                             if carries and plant.get_joint(j).num_velocities() == 1], dtype=int)
         moving = [*(plant.GetBodyIndices(robot) if carries else []), *(body.index() for body, _ in held),
                   *(index for car in motion.cars for index in plant.GetBodyIndices(car.instance))]
+        moved = [*(j.velocity_start() for j, _, _ in joints),
+                 *(body.floating_velocities_start_in_v() + k for body, _ in held for k in range(6))]
         return cls(tuple((j.position_start(), j.velocity_start(), reference, reference.index[name])
-                         for j, reference, name in joints), at_rest, base, held, frozenset(moving))
+                         for j, reference, name in joints), at_rest, base, held, frozenset(moving),
+                   np.array(moved, dtype=int))
 
     def set_at(self, sim: Simulation, t: float) -> None:
         """The state at `t`: the joints at their references' values and velocities, the held bodies with the base."""
