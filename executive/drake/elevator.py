@@ -100,7 +100,7 @@ class ElevatorRider:
         start = sim.time
         motion = ride_motion(sim, car, carry_robot, arrival, sim.settings.simulator.car_speed)  # None: stepped
         while sim.time < end:
-            motion = advance(sim, motion, min(sim.time + sim.settings.simulator.slice, end))
+            motion = advance(sim, motion, min(sim.settings.simulator.slice, end - sim.time))
             yield running(lo + (hi - lo) * (sim.time - start) / (end - start),
                           f"car at z={car.joint.get_translation(context):.2f}")
         if carry_robot:

@@ -105,7 +105,7 @@ def follow(sim: Simulation, end: float, goal: tuple[float, float, float | None],
     index = reference.index
     motion = drive_motion(sim, end, LINEAR_SPEED, ANGULAR_SPEED)  # None: stepped (faithful transit)
     while True:
-        motion = advance(sim, motion, sim.time + sim.settings.simulator.slice)
+        motion = advance(sim, motion, sim.settings.simulator.slice)
         now = base_state(sim)
         on_moved(math.hypot(now.x - previous.x, now.y - previous.y))
         previous = now

@@ -95,14 +95,19 @@ def ride_motion(sim: Simulation, car: ElevatorCar, carry_robot: bool, end: float
     return Motion(("z",) if carry_robot else (), (car,), car_speed, frozenset(), end - settle)
 
 
-def advance(sim: Simulation, motion: Motion | None, until: float) -> Motion | None:
-    """Bring the simulation to `until`: along `motion` while it is clear and before its arrival, stepped from where
-    it is not; returns the motion to try again with at the next slice (None once its arrival is stepped)."""
-    if motion is not None and sim.time < motion.stepped_from:
+def advance(sim: Simulation, motion: Motion | None, duration: float) -> Motion | None:
+    """Advance the simulation by `duration`: along `motion` while it is clear and before its arrival, stepped from
+    where it is not (all of it, as Simulation.advance, without a motion); returns the motion to try again with at the
+    next slice (None once its arrival is stepped)."""
+    if motion is None:
+        sim.advance(duration)
+        return None
+    until = sim.time + duration
+    if sim.time < motion.stepped_from:
         glide(sim, motion, min(until, motion.stepped_from))
     if sim.time < until:
         sim.advance(until - sim.time)
-    return motion if motion is not None and sim.time < motion.stepped_from else None
+    return motion if sim.time < motion.stepped_from else None
 
 
 def _kinematic(sim: Simulation) -> bool:
