@@ -88,3 +88,19 @@ def test_a_kinematic_drive_into_a_wall_is_stepped_before_it_and_blocked(tmp_path
     assert "wall" in update.message
     assert robot.sim.glided > 0.0  # set along the reference until the wall came within reach
     assert robot.pose().x < 6.0 - 0.05 - PR2.footprint.length / 2 + 0.02  # stopped at the wall's face, not in it
+
+
+def test_a_drive_is_stepped_while_something_else_moves_and_set_once_it_is_still(tmp_path):
+    """What the glide leaves where it is must be at rest: a cup tossed up on the floor nearby is stepped in its fall."""
+    from pydrake.multibody.math import SpatialVelocity
+
+    robot = DrakeRobot.create(small_building(), [WorldObject(HELD, "Cup", (1.0, 1.0, 0.0))], START,
+                              output_dir=tmp_path, settings=with_transit(KINEMATIC))
+    sim = robot.sim
+    sim.advance(sim.settings.simulator.slice)  # standing on the floor
+    sim.plant.SetFreeBodySpatialVelocity(sim.plant_context, sim.world.objects[HELD],
+                                         SpatialVelocity(np.zeros(3), np.array([0.0, 0.0, 1.0])))
+    action = robot.navigate_to(PlanarPose(1, 5.0, 5.0, 0.0))
+    assert action.advance().state is ActionState.RUNNING and sim.glided == 0.0  # the cup was in the air
+    assert run(action).state is ActionState.SUCCEEDED
+    assert sim.glided > 0.0  # set along the reference once the cup lay still
