@@ -104,3 +104,23 @@ def test_a_drive_is_stepped_while_something_else_moves_and_set_once_it_is_still(
     assert action.advance().state is ActionState.RUNNING and sim.glided == 0.0  # the cup was in the air
     assert run(action).state is ActionState.SUCCEEDED
     assert sim.glided > 0.0  # set along the reference once the cup lay still
+
+
+@pytest.mark.parametrize("inertia, gains", [(200.0, (4.0e4, 6.0e3)), (600.0, (2.0e5, 4.0e4)), (200.0, (4.0e4, 1.0e3))])
+def test_the_settling_time_is_when_a_pd_axis_has_settled(inertia, gains):
+    """The stepped arrival must cover the controller's settling, overdamped (the car) or not: an axis let go 1 m off
+    its target is within a few per cent of it at the settling time, and not yet at half of it."""
+    from executive.drake.transit import settling_time
+
+    settle = settling_time(inertia, gains)
+    kp, kd = gains
+    x, v, dt = 1.0, 0.0, 1e-4
+    after_half, after = 0.0, 0.0  # the largest errors from half the settling time on, and from the settling time on
+    for step in range(int(2 * settle / dt)):
+        if step * dt >= settle / 2:
+            after_half = max(after_half, abs(x))
+        if step * dt >= settle:
+            after = max(after, abs(x))
+        v += dt * (-kp * x - kd * v) / inertia
+        x += dt * v
+    assert after < 0.05 < after_half

@@ -14,7 +14,7 @@ speed, or the turn's rate times the outline's radius), and a sample counts as cl
 half that spacing: between two clear samples nothing can then be touched. At the first sample that is not clear
 the stretch stops at the last clear one, the state there is handed to the solver (its velocities are the
 reference's, so the PD actuators carry on from a state on their trajectory) and the phase goes on faithfully.
-A stretch is only taken while the rest of the world is at rest (every velocity but the motion's below REST_SPEED):
+A stretch is only taken while the rest of the world is at rest (every velocity but the motion's below rest_speed):
 what the glide leaves still would have kept still. A slice that is not taken is stepped and the next one tried
 again, so that a drive through a doorway is stepped at the doorway only; gliding on from a stepped state puts the
 base back on its reference (its tracking error, millimetres with the reference's velocity fed forward).
@@ -61,10 +61,14 @@ class Motion:
     stepped_from: float  # s: the time from which the phase is stepped (its references' end less the settling time)
 
 
-def settling_time(inertia: float, kd: float) -> float:
-    """How long a PD axis of `inertia` (kg or kg m^2) and damping `kd` takes to bring its error to 2 % (the
-    envelope exp(-kd t / 2 inertia); the gains damp the base and the cars critically or more)."""
-    return 8.0 * inertia / kd
+def settling_time(inertia: float, gains: tuple[float, float]) -> float:
+    """How long a PD axis of `inertia` (kg or kg m^2) and gains (kp, kd) takes to bring its error to 2 %: four time
+    constants of its slower pole (inertia s^2 + kd s + kp = 0; the base's and the cars' gains damp it critically or
+    more, and an overdamped axis settles at the slower of its two real poles)."""
+    kp, kd = gains
+    discriminant = kd * kd - 4.0 * inertia * kp
+    rate = (kd - math.sqrt(max(discriminant, 0.0))) / (2.0 * inertia)
+    return 4.0 / rate
 
 
 def drive_motion(sim: Simulation, end: float, linear_speed: float, angular_speed: float) -> Motion | None:
@@ -77,8 +81,8 @@ def drive_motion(sim: Simulation, end: float, linear_speed: float, angular_speed
     bodies = [*plant.GetBodyIndices(robot), *sim.held_bodies()]
     about_base = plant.CalcSpatialInertia(context, plant.GetFrameByName("base_link", robot), bodies)
     gains = sim.settings.plant.gains_of
-    settle = max(settling_time(about_base.get_mass(), gains("x")[1]),
-                 settling_time(about_base.CalcRotationalInertia().get_moments()[2], gains("theta")[1]))
+    settle = max(settling_time(about_base.get_mass(), gains("x")),
+                 settling_time(about_base.CalcRotationalInertia().get_moments()[2], gains("theta")))
     radius = max((math.hypot(x, y) for x, y in sim.outline_points()), default=PR2.footprint.circumscribed_radius)
     return Motion(("x", "y", "theta"), (), max(linear_speed, angular_speed * radius), sim.world.slabs, end - settle)
 
@@ -91,7 +95,7 @@ def ride_motion(sim: Simulation, car: ElevatorCar, carry_robot: bool, end: float
     plant, context = sim.plant, sim.plant_context
     carried = [*plant.GetBodyIndices(sim.world.robot), *sim.held_bodies()] if carry_robot else []
     mass = plant.CalcTotalMass(context, [car.instance]) + sum(plant.get_body(b).get_mass(context) for b in carried)
-    settle = settling_time(mass, sim.settings.plant.car_gains[1])
+    settle = settling_time(mass, sim.settings.plant.car_gains)
     return Motion(("z",) if carry_robot else (), (car,), car_speed, frozenset(), end - settle)
 
 
