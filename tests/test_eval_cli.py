@@ -174,3 +174,16 @@ def test_sim_runs_missions_and_reports_the_same_figures(capsys, tmp_path, monkey
     assert all((tmp_path / p.stem / "report.json").is_file() for p in scenarios)
     assert main(["eval", "--object", "Cup", *DEFAULT_START, "--trials", "5", "--sim", "9"]) == 2
     assert "--sim must be between 1 and --trials (5)" in capsys.readouterr().err
+
+
+def test_sim_runs_its_missions_with_the_transit_mode_asked_for(capsys, tmp_path, monkeypatch):
+    def factory(setup, out_dir, meshcat):
+        robot = fake_robot_factory(setup, out_dir, meshcat)
+        robot.simulation = lambda: {"transit": setup.transit}  # what a Drake robot reports of its simulation
+        return robot
+
+    monkeypatch.setattr(executive.mission.runner, "drake_robot", factory)
+    run_json(capsys, "--object", "Cup", *DEFAULT_START, "--trials", "20", "--sim", "1", "--workers", "1",
+             "--sim-out", str(tmp_path), "--strategies", "paper-eu", "--transit", "kinematic")
+    reports = list(tmp_path.glob("trial-*/report.json"))
+    assert reports and all(json.loads(p.read_text())["simulation"] == {"transit": "kinematic"} for p in reports)
