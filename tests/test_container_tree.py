@@ -3,6 +3,7 @@ container is opened before the looks and closed again when the robot leaves it, 
 stopped short too; a candidate on a top opens nothing."""
 from __future__ import annotations
 
+import py_trees
 from py_trees.common import Status
 
 from executive.contract.results import FailureReason
@@ -90,3 +91,35 @@ def test_a_known_instance_stored_in_a_container_is_looked_for_in_there_first():
     assert inside.utility == row.utility and row.inspection_cost > 0  # its utility counts the opening and closing
     on_top = candidates["cup-on-counter"]
     assert not isinstance(on_top.target, ContainerInside) and on_top.place.startswith("counter")
+
+
+def test_a_cup_seen_from_a_top_in_a_closed_part_is_taken_out_with_the_part_opened_and_closed_after():
+    """A cup that a look at a top shows in a closed part's inside (through a drawer's open top, say) is "in" that
+    inside: the visit to it comes next, which opens the part before the grasp is planned and closes it after the
+    cup is taken out; on main the grasp was planned through the closed part."""
+    from pathlib import Path
+
+    from knowledge.predicates import KnowledgeBase
+    from trees.mission import MissionSpec, build_mission_tree
+    from tiny_world import CUP, DELIVERY
+
+    kb = KnowledgeBase.load(Path(__file__).resolve().parent / "data" / "container_kitchen.yaml")
+    inside = next(i for i in kb.map.insides if i.part == "cupboard-door-1")
+    shelf = inside.shelves[-1]
+    robot = FakeRobot(PlanarPose(1, 2.5, 4.0, 0.0))
+    cup = (shelf.pose.x, shelf.pose.y, shelf.pose.z + CUP.height / 2)
+    robot.put("cup", "Cup", 1, cup, inside=inside.part)  # the fake shows it from the cupboard's top as well
+    events = EventRecorder()
+    tree = py_trees.trees.BehaviourTree(build_mission_tree(MissionSpec(keys.Task("Cup"), DELIVERY,
+                                                                       strategy="commonsense")))
+    tree.setup(context=MissionContext(robot, kb, events))
+    assert tick_until_done(tree.root, max_ticks=500)[0] == Status.SUCCESS
+    attempts = [(a.candidate, a.outcome) for a in read_board(keys.ATTEMPTS)]
+    assert ("cupboard-east", "in a closed container") in attempts and attempts[-1] == (inside.name, "found")
+    names, opened = robot.action_names(), robot.calls.index(("open", inside.part))
+    assert opened < names.index("plan_grasp")  # the part opened before the grasp was planned
+    assert names[opened + 1] == "perceive"  # and looked in again: what a drawer holds moves with it
+    assert names.index("grasp") < robot.calls.index(("close", inside.part))  # closed after taking the cup out
+    assert robot.openings == {} and robot.objects["cup"].position == DELIVERY.put_down
+    taken = [e for e in events.of_kind("decision") if e["decision"] == "take out"]
+    assert [e["candidate"]["name"] for e in taken] == [inside.name]

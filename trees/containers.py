@@ -4,6 +4,8 @@ A candidate whose target is a container's inside (ContainerInside: a closed cupb
 drawer) is visited as any other, with the part opened before the looks and closed again when the robot leaves,
 whether it found the object (after taking it out) or not: the world as the robot found it. For a candidate on a top
 the leaves do nothing, so both strategies visit every candidate with the same subtree (strategies.visit_subtree).
+An object found, from any view, in the inside of a part the visit did not open is taken out the same way: the visit
+to that inside comes next (CheckNotShutIn).
 """
 from __future__ import annotations
 
@@ -12,9 +14,13 @@ from typing import Any
 import py_trees
 from py_trees.common import Status
 
+from executive.contract.results import FailureReason
 from executive.contract.robot import ContainerInside, RobotAction
+from knowledge.insides import inside_holding
+from knowledge.model import Pose
 from trees import blackboard_keys as keys
-from trees.base import RobotActionLeaf
+from trees.base import ContextLeaf, RobotActionLeaf
+from trees.queries import holder_candidate
 
 
 class _ContainerLeaf(RobotActionLeaf):
@@ -49,6 +55,41 @@ class OpenContainer(_ContainerLeaf):
 
 class CloseContainer(_ContainerLeaf):
     verb, done = "close", "closed"
+
+
+class CheckNotShutIn(ContextLeaf):
+    """Can the hand get at the object found? Not where its position lies in the inside of a door or drawer that this
+    visit did not open (knowledge.insides.inside_holding: it is "in" that inside, seen from a top through a drawer's
+    open top or a gap): a grasp there would reach through the part's boards, or find none clear of them. The visit
+    then fails IN_CLOSED_CONTAINER with the inside's visit in HOLDER (trees.queries.holder_candidate), which
+    VisitInOrder makes next, as an inside searched on purpose is visited: the part opened (the robot's stance
+    choice), looked into (what is in a drawer moves with it), the object taken out, the part closed. An inside no
+    search opens (no place to open it from, none the robot reaches) holds nothing up: the grasp is tried from
+    outside as before; nor does an object the robot already gave up on (the fetch fails it)."""
+
+    def __init__(self, name: str):
+        super().__init__(name, reads=[keys.TARGET, keys.CANDIDATE, keys.DESCRIPTION, keys.GIVEN_UP],
+                         writes=[keys.HOLDER])
+
+    def update(self) -> Status:
+        self.bb.set(keys.HOLDER, None)
+        target: keys.SeenObject = self.bb.get(keys.TARGET)
+        candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
+        inside = inside_holding(Pose(*target.detection.position), self.context.semantic_map.insides)
+        opened = candidate.target.part if isinstance(candidate.target, ContainerInside) else None
+        if inside is None or inside.part == opened or target.name in self.read(keys.GIVEN_UP, []):
+            return Status.SUCCESS
+        description: keys.ObjectDescription = self.bb.get(keys.DESCRIPTION)
+        holder = holder_candidate(self.context, inside, description.object_class, self.context.robot.pose(),
+                                  target.name)
+        self.context.events.emit("decision", leaf=self.name, decision="in a closed container", instance=target.name,
+                                 inside=inside.name, part=inside.part, opened=holder is not None)
+        if holder is None:
+            self.feedback_message = f"{target.name} is in {inside.name}, which no search opens: taken from outside"
+            return Status.SUCCESS
+        self.bb.set(keys.HOLDER, holder)
+        return self.fail(FailureReason.IN_CLOSED_CONTAINER, f"{target.name} seen in {inside.name}, {inside.part} "
+                                                            f"closed: opened next")
 
 
 def inside_visit(label: str, looking: list[py_trees.behaviour.Behaviour]) -> list[py_trees.behaviour.Behaviour]:

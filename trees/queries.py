@@ -27,7 +27,7 @@ from executive.contract.results import FailureReason
 from knowledge.building_model import SiteBeliefs
 from knowledge.evaluation import EvaluationError, PlannedVisit, plan_request, visit_beliefs, visit_request
 from knowledge.insides import inside_holding
-from knowledge.model import Furniture, ObjectInstance, Place
+from knowledge.model import Furniture, Inside, ObjectInstance, Place
 from knowledge.path_cost import RobotLocation
 from knowledge.ranking import RankedInside, RankedPlace
 from knowledge.search_strategies import ORACLE, ORDERS, STRATEGY_NAMES
@@ -120,11 +120,7 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
                                                                                  robot_location(pose))}
             row = inside_rows.get(inside.name)
             if row is not None and row.utility > 0.0 and row.inside not in exclude:
-                stand = inside.places[0].pose
-                candidates.append(keys.Candidate(name, "instance", row.inside, row.room,
-                                                 PlanarPose(row.floor, stand.x, stand.y, stand.yaw),
-                                                 ContainerInside(row.part), 1.0, row.utility, row.utility,
-                                                 row.path_cost, instance=name, room_type=row.room_type))
+                candidates.append(_in_container(row, inside, name, "instance", name))
                 continue
         views = [by_place[p.name] for p in context.kb.look_for_at(name) if p.name in by_place and p.name not in exclude]
         best = max(views, key=lambda row: row.utility, default=None)
@@ -153,6 +149,29 @@ def inside_candidates(context: MissionContext, space: keys.SearchSpace, pose: Pl
                                          row.probability, row.utility, row.expected_utility, row.path_cost,
                                          room_type=row.room_type))
     return candidates
+
+
+def _in_container(row: RankedInside, inside: Inside, name: str, kind: str, instance: str) -> keys.Candidate:
+    """A candidate for an object known to be in `inside` (P = 1): searched from the place to open it from, looking in
+    once its door or drawer is open (ContainerInside), its utility the inside's (counting the opening and closing)."""
+    stand = inside.places[0].pose
+    return keys.Candidate(name, kind, row.inside, row.room, PlanarPose(row.floor, stand.x, stand.y, stand.yaw),
+                          ContainerInside(row.part), 1.0, row.utility, row.utility, row.path_cost, instance=instance,
+                          room_type=row.room_type)
+
+
+def holder_candidate(context: MissionContext, inside: Inside, object_class: str, pose: PlanarPose,
+                     instance: str) -> keys.Candidate | None:
+    """The visit that takes `instance`, seen in `inside`, out of it: the inside as a candidate of its own (named by
+    it, so that the report's attempts and the sweep's classification name the inside), from `pose`; None where no
+    search opens it (no place to open it from, or none the robot reaches)."""
+    if not inside.places:
+        return None
+    row = next((r for r in context.kb.rank_insides(object_class, robot_location(pose)) if r.inside == inside.name),
+               None)
+    if row is None or row.utility <= 0.0:
+        return None
+    return _in_container(row, inside, inside.name, "inside", instance)
 
 
 def space_beliefs(context: MissionContext, space: keys.SearchSpace) -> SiteBeliefs | None:

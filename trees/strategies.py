@@ -36,7 +36,7 @@ from py_trees.common import Access, Status
 from executive.contract.results import Attempt, FailureReason, LeafFailure
 from trees import blackboard_keys as keys
 from trees.background import budget_left
-from trees.containers import inside_visit
+from trees.containers import CheckNotShutIn, inside_visit
 from trees.base import ContextLeaf, UsesContext
 from trees.learning import RecordMisses
 from trees.motion import go_to
@@ -96,7 +96,9 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
     A candidate the robot could not get to because the elevator failed is not
     searched: it is tried once more after the others (the car may come back, another shaft may do). Nor is
     one where an object of the class was seen whose logo no stance showed legibly: it stays pending, tried once
-    more when the search comes back to its room (the next candidate is there) or after the others.
+    more when the search comes back to its room (the next candidate is there) or after the others. A visit that
+    found the object in a container it did not open (trees.containers.CheckNotShutIn) is followed at once by the
+    visit to that container's inside, which opens it, takes the object out and closes it.
     """
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, strategy: str, greedy: bool = False,
@@ -106,10 +108,12 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         self.bb = self.attach_blackboard_client(name=name, namespace=keys.NAMESPACE)
         self.bb.register_key(keys.SEARCH_SPACE, access=Access.READ)
         self.bb.register_key(keys.SEARCHED, access=Access.READ)
+        self.bb.register_key(keys.HOLDER, access=Access.READ)
         for key in (keys.CANDIDATES, keys.CANDIDATE, keys.GOAL, keys.FAILURE, keys.ATTEMPTS):
             self.bb.register_key(key, access=Access.WRITE)
         self._remaining: list[keys.Candidate] = []
         self._deferred: list[keys.Candidate] = []  # elevator failed: tried again after the others
+        self._holder: keys.Candidate | None = None  # the inside the object was found in, closed: visited next
         self._retried: set[str] = set()
         self._visited: list[str] = []
         self._current: keys.Candidate | None = None
@@ -119,6 +123,7 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
     def initialise(self) -> None:
         self._remaining = list(self.bb.get(keys.CANDIDATES))
         self._deferred, self._retried = [], set()
+        self._holder = None
         self._visited = []
         self._replanning = None
         self._select_next()
@@ -162,6 +167,8 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
                                      candidate=self._current.name, reason=failure.reason.value)
         else:
             self._visited.append(self._current.name)
+        if failure is not None and failure.reason is FailureReason.IN_CLOSED_CONTAINER and self._take_out_next():
+            return self._next()  # the next visit is decided: no re-ranking before it
         if self.greedy:
             self._rerank()
             if self._replanning is not None:
@@ -183,9 +190,27 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
             return Status.FAILURE
         return Status.RUNNING
 
+    def _take_out_next(self) -> bool:
+        """The object was found in a container the visit did not open: its inside's visit (HOLDER) comes next, in
+        place of any later visit to that inside; not if it was visited already (the part would not open, or the
+        object was not seen again with it open)."""
+        holder: keys.Candidate | None = self.bb.get(keys.HOLDER)
+        if holder is None or holder.name in self._visited:
+            return False
+        self._remaining = [c for c in self._remaining if c.name != holder.name]
+        self._deferred = [c for c in self._deferred if c.name != holder.name]
+        self._holder = holder
+        self.context.events.emit("decision", leaf=self.name, decision="take out", strategy=self.strategy,
+                                 found_at=self._current.name, candidate=holder.row())
+        return True
+
     def _select_next(self) -> None:
         """The next candidate whose place has not been searched from yet (another visit may have);
-        the deferred ones when no other is left."""
+        the deferred ones when no other is left; first of all the inside an object was found in (`_take_out_next`)."""
+        if self._holder is not None:
+            self._current, self._holder = self._holder, None
+            self._visit(self._current)
+            return
         searched = set(self.bb.get(keys.SEARCHED))
         self._remaining = [c for c in self._remaining if c.place not in searched]
         self._deferred = [c for c in self._deferred if c.place not in searched]
@@ -196,14 +221,16 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
             self._deferred.remove(back)
             self._remaining.insert(0, back)
         self._current = self._remaining.pop(0) if self._remaining else None
-        if self._current is None:
-            return
-        self.bb.set(keys.CANDIDATE, self._current)
-        self.bb.set(keys.GOAL, self._current.stand)
+        if self._current is not None:
+            self._visit(self._current)
+
+    def _visit(self, candidate: keys.Candidate) -> None:
+        self.bb.set(keys.CANDIDATE, candidate)
+        self.bb.set(keys.GOAL, candidate.stand)
         self.bb.set(keys.FAILURE, None)
-        self.feedback_message = f"next: {self._current.name}"
+        self.feedback_message = f"next: {candidate.name}"
         self.context.events.emit("decision", leaf=self.name, decision="visit", strategy=self.strategy,
-                                 candidate=self._current.row())
+                                 candidate=candidate.row())
 
     def _rerank(self) -> None:
         """The greedy variant: rank what is left again from where the robot now stands (and, for a planner's
@@ -250,7 +277,8 @@ ThenSubtree = Callable[[], py_trees.behaviour.Behaviour]
 
 def visit_subtree(label: str, then: ThenSubtree | None = None) -> py_trees.behaviour.Behaviour:
     """Go to one candidate, look (opening the container first where it is an inside, trees/containers.py), record
-    what was seen, check it against the description (and `then`), and close what was opened."""
+    what was seen, check it against the description and that it is in no container the visit did not open (and
+    `then`), and close what was opened."""
     return py_trees.composites.Sequence(f"{label} / visit candidate", memory=True, children=[
         go_to(f"{label} / go to candidate"),
         NoteRoomVisited(f"{label} / note room visited"),
@@ -258,6 +286,7 @@ def visit_subtree(label: str, then: ThenSubtree | None = None) -> py_trees.behav
             RecordMisses(f"{label} / record misses", Perceive(f"{label} / perceive")),
             RecordObservations(f"{label} / record observations"),
             CheckAttributes(f"{label} / check attributes"),
+            CheckNotShutIn(f"{label} / not in a closed container?"),
             *([then()] if then is not None else []),
         ]),
     ])

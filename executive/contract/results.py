@@ -58,6 +58,7 @@ class FailureReason(enum.Enum):
     NO_KNOWN_INSTANCES = "no known instances"  # the map knows no instance that fits the description
     NO_CANDIDATES = "no candidates"  # no location to search that the robot can reach
     LOGO_MISMATCH = "logo mismatch"  # objects of the class seen, none with the wanted logo
+    IN_CLOSED_CONTAINER = "in a closed container"  # found in the inside of a door or drawer the visit did not open
     NOT_LEGIBLE = "not legible"  # objects of the class seen whose logo no stance the robot reaches shows legibly
     NO_ROOM = "no room"  # no free spot on the delivery surface for the object
     CANCELLED = "cancelled"  # the robot cancelled an action the leaf had not
@@ -102,6 +103,7 @@ OUTCOME_OF: dict[FailureReason, Outcome] = {
     FailureReason.NO_KNOWN_INSTANCES: Outcome.NOT_DETECTED,  # nothing known to look at: it was nowhere to be seen
     FailureReason.NO_CANDIDATES: Outcome.NO_PATH,
     FailureReason.LOGO_MISMATCH: Outcome.NOT_DETECTED,
+    FailureReason.IN_CLOSED_CONTAINER: Outcome.UNREACHABLE,  # seen, not taken: its container was not opened
     FailureReason.NOT_LEGIBLE: Outcome.NOT_LEGIBLE,
     FailureReason.NO_ROOM: Outcome.UNREACHABLE,  # the object could not be put down
     FailureReason.CANCELLED: Outcome.CRASH,
