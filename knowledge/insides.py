@@ -17,7 +17,7 @@ blocked (knowledge.opening: it meets a fixed body before the hand gets into the 
 meets drawer7's handle) has no place, and no search visits it, though objects may be known to be in it.
 
 An object is in an inside where its centre lies in the inside's box (`inside_holding`); it rests on the highest of
-its shelves under its bottom (`shelf_under`).
+its shelves under its bottom (`shelf_under`); a drawer carries it as it opens (`carried`).
 """
 from __future__ import annotations
 
@@ -29,7 +29,8 @@ import numpy as np
 
 from knowledge.furniture_bodies import PANEL_THICKNESS, MovingBody, PieceBodies, piece_bodies
 from knowledge.model import Furniture, Inside, MapContents, Place, Pose, Shelf, Size
-from knowledge.opening import InspectionTime, Motion, Stance, holdable, inspection, motion, open_from
+from knowledge.opening import (InspectionTime, Motion, Stance, holdable, inspection, motion, moved, moving_body,
+                               open_from)
 from knowledge.relations import SUPPORT_ABOVE, SUPPORT_BELOW, point_in_box
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import TypeHierarchy
@@ -219,6 +220,19 @@ def inside_holding(pose: Pose, insides: Iterable[Inside]) -> Inside | None:
     holders = [i for i in insides if point_in_box(pose.x, pose.y, i.pose, i.size)
                and i.pose.z - i.size.height / 2 - SUPPORT_BELOW <= pose.z <= i.pose.z + i.size.height / 2]
     return min(holders, key=lambda i: i.size.depth * i.size.width * i.size.height, default=None)
+
+
+def carried(pose: Pose, part: str, value: float, contents: MapContents) -> Pose:
+    """Where something that stood at `pose` with every part closed stands with `part` at joint value `value`: moved
+    with it where it lies in the inside of a drawer (a drawer's tray carries what stands in it), as it was anywhere
+    else (behind a door, outside the part)."""
+    inside = inside_holding(pose, contents.insides)
+    if inside is None or inside.part != part or inside.kind != "drawer":
+        return pose
+    piece = next(f for f in contents.furniture if f.name == inside.container)
+    body = moving_body(piece, part, _level_furniture(contents, piece.level))
+    x, y, z = moved(np.array([[pose.x, pose.y, pose.z]]), body, value)[0]
+    return Pose(float(x), float(y), float(z), pose.yaw)
 
 
 def shelf_under(pose: Pose, size: Size, inside: Inside) -> Shelf | None:

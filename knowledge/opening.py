@@ -123,7 +123,7 @@ def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
     return np.eye(3) + math.sin(angle) * cross + (1.0 - math.cos(angle)) * cross @ cross
 
 
-def _moved(points: np.ndarray, body: MovingBody, value: float) -> np.ndarray:
+def moved(points: np.ndarray, body: MovingBody, value: float) -> np.ndarray:
     """Map-frame points of the closed part, with its joint at `value`."""
     joint = body.joint
     if joint.kind == "prismatic":
@@ -192,12 +192,12 @@ def motion(piece: Furniture, part: str, hierarchy: TypeHierarchy, opening: float
     steps = max(2, int(math.ceil(abs(upper - lower) / max(abs(float(joint.upper) - lower), 1e-9) / SWEEP_STEP)) + 1)
     values = np.linspace(lower, upper, steps)
     corners, handle = _body_points(body, handles)
-    footprints = np.concatenate([_moved(corners, body, q)[:, :2] for q in values])
-    path = np.array([_moved(handle[None, :], body, q)[0] for q in values])
+    footprints = np.concatenate([moved(corners, body, q)[:, :2] for q in values])
+    path = np.array([moved(handle[None, :], body, q)[0] for q in values])
     outward = _outward(body)
     inner = corners @ np.append(outward, 0.0)
     front = corners[inner >= inner.max() - 1e-6][:, :2].mean(axis=0)
-    free_gap = float(np.linalg.norm(_moved(handle[None, :], body, free)[0] - handle))
+    free_gap = float(np.linalg.norm(moved(handle[None, :], body, free)[0] - handle))
     return Motion(part, body.kind, values, path, convex_hull(footprints), outward, front, free, free_gap)
 
 
@@ -333,13 +333,13 @@ def free_travel(piece: Furniture, body: MovingBody, others: Sequence[Furniture] 
 
     def hitting(values: np.ndarray) -> np.ndarray:
         """(len(values),) whether the part at each value overlaps a fixed body (bounding spheres first)."""
-        moved = [_moved_boxes(own, body, float(q)) for q in values]
-        centres = np.stack([m.centres for m in moved])  # (k, own, 3)
+        at_values = [_moved_boxes(own, body, float(q)) for q in values]
+        centres = np.stack([m.centres for m in at_values])  # (k, own, 3)
         distance = np.linalg.norm(centres[:, :, None, :] - fixed.centres[None, None, :, :], axis=-1)
         k, i, j = np.nonzero(distance < own_radius[None, :, None] + fixed_radius[None, None, :])
         result = np.zeros(len(values), dtype=bool)
         if len(k):
-            rotations = np.stack([m.rotations for m in moved])
+            rotations = np.stack([m.rotations for m in at_values])
             pairs = _overlap_pairs(_Boxes(centres[k, i], rotations[k, i], own.halves[i]), fixed.select(j))
             result[np.unique(k[pairs])] = True
         return result

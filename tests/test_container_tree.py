@@ -123,3 +123,42 @@ def test_a_cup_seen_from_a_top_in_a_closed_part_is_taken_out_with_the_part_opene
     assert robot.openings == {} and robot.objects["cup"].position == DELIVERY.put_down
     taken = [e for e in events.of_kind("decision") if e["decision"] == "take out"]
     assert [e["candidate"]["name"] for e in taken] == [inside.name]
+
+
+def test_a_cup_seen_in_a_closed_drawer_is_the_same_cup_once_the_drawer_has_carried_it_out():
+    """A drawer carries what stands in it (knowledge.insides.carried: behind a door nothing moves): the cup the map
+    recorded in the closed drawer is the one the look into the opened drawer shows, its pose moved by the drawer's
+    travel, not a new cup (0.3 m out is beyond trees.perception.SAME_OBJECT_RADIUS of where it was seen)."""
+    import math
+    from pathlib import Path
+
+    from executive.contract.robot import Detection, Opening
+    from knowledge.insides import carried
+    from knowledge.model import ObjectInstance, Pose
+    from knowledge.predicates import KnowledgeBase
+    from tiny_world import CUP
+    from trees.perception import SAME_OBJECT_RADIUS, RecordObservations
+
+    kb = KnowledgeBase.load(Path(__file__).resolve().parent / "data" / "container_kitchen.yaml")
+    drawer = next(i for i in kb.map.insides if i.part == "drawers-drawer-1")
+    shelf = drawer.shelves[0]
+    seen = Pose(shelf.pose.x, shelf.pose.y, shelf.pose.z + CUP.height / 2)
+    travel = 1.5 * SAME_OBJECT_RADIUS
+    out = carried(seen, drawer.part, travel, kb.map.contents)
+    assert math.isclose(math.dist((out.x, out.y, out.z), (seen.x, seen.y, seen.z)), travel, abs_tol=1e-9)
+    assert math.isclose(out.z, seen.z, abs_tol=1e-9)  # the slide is level
+    door = next(i for i in kb.map.insides if i.kind == "door")
+    behind = Pose(door.shelves[0].pose.x, door.shelves[0].pose.y, door.shelves[0].pose.z + CUP.height / 2)
+    assert carried(behind, door.part, 1.0, kb.map.contents) == behind  # a door carries nothing
+    assert carried(seen, door.part, 1.0, kb.map.contents) == seen  # nor does another part
+
+    kb.map.add_object(ObjectInstance("cup-seen-1", ("Cup",), CUP))
+    kb.map.record_observation("cup-seen-1", seen, 1.0)
+    stand = PlanarPose(1, 9.0, 4.0, 0.0)
+    candidate = keys.Candidate(drawer.name, "inside", drawer.name, drawer.room, stand, ContainerInside(drawer.part),
+                               1.0, 0.9, 0.9, 1.0)
+    write_board(**{keys.CANDIDATE: candidate, keys.DETECTIONS: [Detection("Cup", 0.9, (out.x, out.y, out.z))],
+                   keys.OPENED: Opening(drawer.part, travel, travel)})
+    leaf = set_up(RecordObservations(), MissionContext(FakeRobot(START), kb, EventRecorder()))
+    assert tick_until_done(leaf)[0] == Status.SUCCESS
+    assert [s.name for s in read_board(keys.SEEN)] == ["cup-seen-1"]

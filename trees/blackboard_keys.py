@@ -24,6 +24,7 @@ TARGET = "target"  # SeenObject: the object that fits the description
 GRASP_PLAN = "grasp_plan"  # GraspPlan
 ARM_FAILURE = "arm_failure"  # FailureReason | None: why the last grasp or put-down failed
 STANCE = "stance"  # PlanarPose: where the base stands to reach the arm's target (Robot.find_stance)
+OPENED = "opened"  # Opening | None: the door or drawer the visit opened and how far (a drawer carries what is in it)
 HOLDER = "holder"  # Candidate | None: the visit to the inside the found object lies in, its part closed (opened next)
 GIVEN_UP = "given_up"  # list[str]: instances the robot could not grasp; the search goes on past them
 DELIVERY = "delivery"  # Delivery: where the object goes (input)

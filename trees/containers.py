@@ -28,9 +28,10 @@ class _ContainerLeaf(RobotActionLeaf):
 
     verb = ""
     done = ""  # the decision logged once it succeeded
+    leaves_open = False  # the part stands open after it: OPENED says how far
 
     def __init__(self, name: str):
-        super().__init__(name, reads=[keys.CANDIDATE])
+        super().__init__(name, reads=[keys.CANDIDATE], writes=[keys.OPENED])
 
     def start(self) -> RobotAction | Status:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
@@ -44,13 +45,14 @@ class _ContainerLeaf(RobotActionLeaf):
     def succeeded(self, result: Any) -> Status:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
         if result is not None:
+            self.bb.set(keys.OPENED, result if self.leaves_open else None)
             self.context.events.emit("decision", leaf=self.name, decision=self.done, candidate=candidate.name,
                                      part=result.part, value=round(result.value, 4), needed=round(result.needed, 4))
         return Status.SUCCESS
 
 
 class OpenContainer(_ContainerLeaf):
-    verb, done = "open", "opened"
+    verb, done, leaves_open = "open", "opened", True
 
 
 class CloseContainer(_ContainerLeaf):

@@ -44,14 +44,14 @@ class StartMission(ContextLeaf):
     def __init__(self, spec: MissionSpec, name: str = "Start mission"):
         super().__init__(name, writes=[keys.TASK, keys.DELIVERY, keys.ATTEMPTS, keys.ROOMS_VISITED, keys.SEARCHED,
                                        keys.FOUND_IN, keys.ARM_FAILURE, keys.TARGET, keys.GIVEN_UP, keys.PUT_DOWN,
-                                       keys.STANCE])
+                                       keys.STANCE, keys.OPENED, keys.HOLDER])
         self.spec = spec
 
     def update(self) -> Status:
         for key, value in ((keys.TASK, self.spec.task), (keys.DELIVERY, self.spec.delivery), (keys.ATTEMPTS, []),
                            (keys.ROOMS_VISITED, []), (keys.SEARCHED, []), (keys.FOUND_IN, None),
                            (keys.ARM_FAILURE, None), (keys.TARGET, None), (keys.FAILURE, None), (keys.GIVEN_UP, []),
-                           (keys.PUT_DOWN, None), (keys.STANCE, None)):
+                           (keys.PUT_DOWN, None), (keys.STANCE, None), (keys.OPENED, None), (keys.HOLDER, None)):
             self.bb.set(key, value)
         task = self.spec.task
         self.context.events.emit("mission", leaf=self.name, object_class=task.object_class, owner=task.owner,

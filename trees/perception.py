@@ -7,8 +7,9 @@ import math
 from py_trees.common import Status
 
 from executive.contract.robot import (MERGE_RADIUS, ActionUpdate, ContainerInside, Detection, LookTarget,
-                                      ObjectQuery, PlanarPose, RobotAction, Surface, merge_detections)
+                                      ObjectQuery, Opening, PlanarPose, RobotAction, Surface, merge_detections)
 from executive.contract.results import FailureReason
+from knowledge.insides import carried
 from knowledge.model import ObjectInstance, Pose, Size
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
@@ -159,7 +160,7 @@ class RecordObservations(ContextLeaf):
     not know, so that later rankings and beliefs learn from what the robot saw, at the mission's clock."""
 
     def __init__(self, name: str = "Record observations"):
-        super().__init__(name, reads=[keys.DETECTIONS, keys.CANDIDATE], writes=[keys.SEEN])
+        super().__init__(name, reads=[keys.DETECTIONS, keys.CANDIDATE, keys.OPENED], writes=[keys.SEEN])
 
     def update(self) -> Status:
         candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
@@ -178,7 +179,8 @@ class RecordObservations(ContextLeaf):
 
     def _instance_for(self, detection: Detection) -> tuple[str, bool]:
         """The known instance the detection is, and True: the one of the class with its logo (as the map or an
-        earlier mission read it), else the one at its position; or a new instance the map learns about, and False."""
+        earlier mission read it), else the one at its position (where a drawer the visit opened carried it); or a new
+        instance the map learns about, and False."""
         semantic_map, kb = self.context.semantic_map, self.context.kb
         same_class = [o for o in semantic_map.objects if semantic_map.has_type(o.name, detection.object_class)]
         if detection.logo is not None:
@@ -187,7 +189,7 @@ class RecordObservations(ContextLeaf):
                 return with_logo[0], True
         nearest, best = None, SAME_OBJECT_RADIUS
         for instance in same_class:
-            pose = semantic_map.pose_of(instance.name)
+            pose = self._where_now(instance.name)
             if pose is not None and (d := math.dist((pose.x, pose.y, pose.z), detection.position)) <= best:
                 nearest, best = instance.name, d
         if nearest is not None:
@@ -199,6 +201,16 @@ class RecordObservations(ContextLeaf):
         name = next(n for k in itertools.count(1) if (n := f"{detection.object_class.lower()}-seen-{k}") not in known)
         semantic_map.add_object(ObjectInstance(name, (detection.object_class,), size, logo=detection.logo))
         return name, False
+
+    def _where_now(self, name: str) -> Pose | None:
+        """Where a known instance stands now as far as the map knows: its last pose, carried by the drawer the visit
+        opened where it lies in that drawer's inside (knowledge.insides.carried: seen in it from above before, it
+        is the same object when the drawer has brought it out)."""
+        pose = self.context.semantic_map.pose_of(name)
+        opened: Opening | None = self.read(keys.OPENED)
+        if pose is None or opened is None:
+            return pose
+        return carried(pose, opened.part, opened.value, self.context.semantic_map.contents)
 
 
 class CheckAttributes(ContextLeaf):
