@@ -22,6 +22,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from executive.batch.outcomes import DELIVERED, OUTCOMES  # noqa: E402
 from executive.batch.campaign import RESULTS  # noqa: E402
 from executive.batch.sweep import SUMMARY, SampleResult, SweepSummary  # noqa: E402
+from executive.contract.profile import summed  # noqa: E402
 
 
 def _without_run_dirs(summary: dict) -> dict:
@@ -46,7 +47,8 @@ def _partial_summary(sweep_dir: Path) -> tuple[dict, list[SampleResult]]:
         samples=len(results), workers=int(workers) if workers else None,
         backends=[f"ray {option('--ray')}" if option("--ray") else f"{workers or 1} local processes"],
         delivered=counts[DELIVERED], delivery_rate=round(counts[DELIVERED] / len(results), 4), outcomes=counts,
-        missions_per_hour=round(len(results) / wall_time * 3600, 1), wall_time=round(wall_time, 1), results=results)
+        missions_per_hour=round(len(results) / wall_time * 3600, 1), wall_time=round(wall_time, 1),
+        wall_profile=summed(r.wall_profile for r in results), results=results)
     record = json.loads(summary.to_json())
     record.update(partial=True, samples_planned=int(option("--samples")), command=manifest["command"])
     return record, results

@@ -237,3 +237,25 @@ def test_with_search_insides_samples_inside_containers_are_scenarios_that_put_th
                                                 "--out", str(tmp_path / "plain")])
     settings, kb, sampler = settings_from(plain)
     assert not any("inside" in t.inputs["object"] for t in sample_tasks(settings, kb.map, sampler))
+
+
+def test_a_stopped_sweep_is_published_from_its_finished_samples(tmp_path):
+    """scripts/publish_sweep.py on a sweep without sweep.json (stopped before its end): the summary rebuilt from the
+    campaign's records, marked partial, with the samples' wall profiles added as a finished sweep's are."""
+    import importlib.util
+
+    _, settings = _sweep(tmp_path, 1, samples=1)
+    out = settings.out_dir
+    (out / "sweep.json").unlink()
+    manifest = json.loads((out / "manifest.json").read_text())
+    manifest["command"] = f"python -m executive sweep --object Cup --samples 5 --seed 7 --workers 1 --out {out}"
+    (out / "manifest.json").write_text(json.dumps(manifest))
+    spec = importlib.util.spec_from_file_location("publish_sweep", Path(__file__).resolve().parents[1] / "scripts"
+                                                  / "publish_sweep.py")
+    publish = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(publish)
+    assert publish.main([str(out), str(tmp_path / "published")]) == 0
+    summary = json.loads((tmp_path / "published" / "sweep.json").read_text())
+    assert summary["partial"] and summary["samples"] == 1 and summary["samples_planned"] == 5
+    assert summary["wall_profile"] == summed(r["wall_profile"] for r in summary["results"])
+    assert all("run_dir" not in r for r in summary["results"])
