@@ -3,6 +3,7 @@ container is opened before the looks and closed again when the robot leaves it, 
 stopped short too; a candidate on a top opens nothing."""
 from __future__ import annotations
 
+import py_trees
 from py_trees.common import Status
 
 from executive.contract.results import FailureReason
@@ -90,3 +91,74 @@ def test_a_known_instance_stored_in_a_container_is_looked_for_in_there_first():
     assert inside.utility == row.utility and row.inspection_cost > 0  # its utility counts the opening and closing
     on_top = candidates["cup-on-counter"]
     assert not isinstance(on_top.target, ContainerInside) and on_top.place.startswith("counter")
+
+
+def test_a_cup_seen_from_a_top_in_a_closed_part_is_taken_out_with_the_part_opened_and_closed_after():
+    """A cup that a look at a top shows in a closed part's inside (through a drawer's open top, say) is "in" that
+    inside: the visit to it comes next, which opens the part before the grasp is planned and closes it after the
+    cup is taken out; on main the grasp was planned through the closed part."""
+    from pathlib import Path
+
+    from knowledge.predicates import KnowledgeBase
+    from trees.mission import MissionSpec, build_mission_tree
+    from tiny_world import CUP, DELIVERY
+
+    kb = KnowledgeBase.load(Path(__file__).resolve().parent / "data" / "container_kitchen.yaml")
+    inside = next(i for i in kb.map.insides if i.part == "cupboard-door-1")
+    shelf = inside.shelves[-1]
+    robot = FakeRobot(PlanarPose(1, 2.5, 4.0, 0.0))
+    cup = (shelf.pose.x, shelf.pose.y, shelf.pose.z + CUP.height / 2)
+    robot.put("cup", "Cup", 1, cup, inside=inside.part)  # the fake shows it from the cupboard's top as well
+    events = EventRecorder()
+    tree = py_trees.trees.BehaviourTree(build_mission_tree(MissionSpec(keys.Task("Cup"), DELIVERY,
+                                                                       strategy="commonsense")))
+    tree.setup(context=MissionContext(robot, kb, events))
+    assert tick_until_done(tree.root, max_ticks=500)[0] == Status.SUCCESS
+    attempts = [(a.candidate, a.outcome) for a in read_board(keys.ATTEMPTS)]
+    assert ("cupboard-east", "in a closed container") in attempts and attempts[-1] == (inside.name, "found")
+    names, opened = robot.action_names(), robot.calls.index(("open", inside.part))
+    assert opened < names.index("plan_grasp")  # the part opened before the grasp was planned
+    assert names[opened + 1] == "perceive"  # and looked in again: what a drawer holds moves with it
+    assert names.index("grasp") < robot.calls.index(("close", inside.part))  # closed after taking the cup out
+    assert robot.openings == {} and robot.objects["cup"].position == DELIVERY.put_down
+    taken = [e for e in events.of_kind("decision") if e["decision"] == "take out"]
+    assert [e["candidate"]["name"] for e in taken] == [inside.name]
+
+
+def test_a_cup_seen_in_a_closed_drawer_is_the_same_cup_once_the_drawer_has_carried_it_out():
+    """A drawer carries what stands in it (knowledge.insides.carried: behind a door nothing moves): the cup the map
+    recorded in the closed drawer is the one the look into the opened drawer shows, its pose moved by the drawer's
+    travel, not a new cup (0.3 m out is beyond trees.perception.SAME_OBJECT_RADIUS of where it was seen)."""
+    import math
+    from pathlib import Path
+
+    from executive.contract.robot import Detection, Opening
+    from knowledge.insides import carried
+    from knowledge.model import ObjectInstance, Pose
+    from knowledge.predicates import KnowledgeBase
+    from tiny_world import CUP
+    from trees.perception import SAME_OBJECT_RADIUS, RecordObservations
+
+    kb = KnowledgeBase.load(Path(__file__).resolve().parent / "data" / "container_kitchen.yaml")
+    drawer = next(i for i in kb.map.insides if i.part == "drawers-drawer-1")
+    shelf = drawer.shelves[0]
+    seen = Pose(shelf.pose.x, shelf.pose.y, shelf.pose.z + CUP.height / 2)
+    travel = 1.5 * SAME_OBJECT_RADIUS
+    out = carried(seen, drawer.part, travel, kb.map.contents)
+    assert math.isclose(math.dist((out.x, out.y, out.z), (seen.x, seen.y, seen.z)), travel, abs_tol=1e-9)
+    assert math.isclose(out.z, seen.z, abs_tol=1e-9)  # the slide is level
+    door = next(i for i in kb.map.insides if i.kind == "door")
+    behind = Pose(door.shelves[0].pose.x, door.shelves[0].pose.y, door.shelves[0].pose.z + CUP.height / 2)
+    assert carried(behind, door.part, 1.0, kb.map.contents) == behind  # a door carries nothing
+    assert carried(seen, door.part, 1.0, kb.map.contents) == seen  # nor does another part
+
+    kb.map.add_object(ObjectInstance("cup-seen-1", ("Cup",), CUP))
+    kb.map.record_observation("cup-seen-1", seen, 1.0)
+    stand = PlanarPose(1, 9.0, 4.0, 0.0)
+    candidate = keys.Candidate(drawer.name, "inside", drawer.name, drawer.room, stand, ContainerInside(drawer.part),
+                               1.0, 0.9, 0.9, 1.0)
+    write_board(**{keys.CANDIDATE: candidate, keys.DETECTIONS: [Detection("Cup", 0.9, (out.x, out.y, out.z))],
+                   keys.OPENED: Opening(drawer.part, travel, travel)})
+    leaf = set_up(RecordObservations(), MissionContext(FakeRobot(START), kb, EventRecorder()))
+    assert tick_until_done(leaf)[0] == Status.SUCCESS
+    assert [s.name for s in read_board(keys.SEEN)] == ["cup-seen-1"]
