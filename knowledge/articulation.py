@@ -35,14 +35,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from typing import Callable, Mapping
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
+from knowledge.fronts import front_door
+from knowledge.furniture_bodies import PANEL_THICKNESS
 from knowledge.import_notes import ImportNotes
+from knowledge.insides import piece_insides
 from knowledge.knowrob_conventions import ConventionReading, JointReading
-from knowledge.model import Fixture, Joint, JointKind, Part, Size
-from knowledge.relations import boxes_overlap, point_in_box
+from knowledge.model import Fixture, Furniture, Joint, JointKind, MapContents, Part, Place, Pose, Room, Size
+from knowledge.ontology import DOOR_CLOSED_KINDS
+from knowledge.opening import motion
+from knowledge.places import Side, floor_problem, in_the_way, sides, unique_name, with_protrusions
+from knowledge.relations import boxes_overlap, point_in_box, points_in_boxes
+from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import TypeHierarchy
 
 FIXTURE_CLASSES = ("Handle", "ControlDevice")
@@ -332,3 +339,142 @@ def _front(box: Fixture, probe: Fixture | None) -> np.ndarray | None:
 
 def _tuple(vector: np.ndarray) -> tuple[float, float, float]:
     return (float(vector[0]), float(vector[1]), float(vector[2]))
+
+
+@dataclass(frozen=True)
+class MadeDoor:
+    """The door a bare closed container got (`bare_container_doors`): which face, which edge it turns about."""
+
+    piece: str
+    door: str
+    face: str  # the compass direction the face looks to (knowledge.places.compass)
+    hinge: str  # "left", "right" (seen from in front of it) or "bottom"
+
+
+def bare_container_doors(contents: MapContents, hierarchy: TypeHierarchy, notes: ImportNotes,
+                         robot: RobotProfile = PR2) -> list[MadeDoor]:
+    """Give each bare closed container of the map its one door (the module docstring's last section), in place:
+    `contents.furniture` gets the parts, `contents.inferred` a line per door, `notes` one warning listing them."""
+    rooms = {room.name: room for room in contents.rooms}
+    floor_z = {level.name: level.pose.z for level in contents.levels}
+    taken = {entity.name for entity in (*contents.levels, *contents.rooms, *contents.elevators, *contents.furniture,
+                                        *contents.places, *contents.objects, *contents.doors)} | \
+        {part.name for piece in contents.furniture for part in piece.parts}
+    made: list[MadeDoor] = []
+    for index, piece in enumerate(contents.furniture):
+        hinge_kind = next((edge for kind, edge in DOOR_CLOSED_KINDS.items() if hierarchy.any_is_a(piece.types, kind)),
+                          None)
+        if hinge_kind is None or piece.parts or piece.joint is not None:
+            continue
+        room = rooms.get(piece.room or "")
+        if room is None:
+            notes.warn("closed containers with no door in the map and in no room: no door made (no floor to open it "
+                       "from)", piece.name)
+            continue
+        level = [other for other in contents.furniture if other.level == piece.level and other is not piece]
+        door_name = unique_name(f"{piece.name}-door", taken)
+        best = _made_door(piece, door_name, hinge_kind, room, level,
+                          [p for p in contents.places if p.level == piece.level], floor_z[piece.level], hierarchy, robot)
+        if best is None:
+            notes.warn("closed containers with no door in the map too small for the robot's hand to take anything "
+                       "out of: left a box", piece.name)
+            continue
+        door, face, hinge = best
+        taken.add(door.name)
+        contents.furniture[index] = replace(piece, parts=(door,))
+        contents.inferred[door.name] = f"made: the map gives {piece.name} no door; over its {face} face (the one " \
+                                       f"used from), hinged on its {hinge} edge"
+        made.append(MadeDoor(piece.name, door.name, face, hinge))
+    for door in made:
+        notes.warn("closed containers the map gives no door or drawer: one door made over the face they are used "
+                   "from (knowledge.articulation.bare_container_doors)",
+                   f"{door.piece} ({door.face} face, hinged {door.hinge})")
+    return made
+
+
+def used_face(piece: Furniture, room: Room, level: Sequence[Furniture], places: Sequence[Place], floor_z: float,
+              robot: RobotProfile = PR2) -> Side:
+    """The face a bare container is used from (the module docstring's last section): one with free floor before it
+    for the base (`_base_floor`, anywhere along it the base still overlaps it); of faces alike in that, the one a
+    place of the map stands before, then the one turned most towards the room's centre."""
+    obstacles = [p for p in with_protrusions(level) if in_the_way(p, floor_z, robot.footprint.height)]
+    towards = math.atan2(room.pose.y - piece.pose.y, room.pose.x - piece.pose.x)
+    step = robot.grid_resolution / 2
+
+    def free(side: Side) -> bool:
+        slides = [0.0] + [sign * n * step for n in range(1, int((side.half_length + robot.footprint.width / 2) / step))
+                          for sign in (1, -1)]
+        return any(floor_problem(*_base_floor(piece, side, along, floor_z, robot), room, obstacles) is None
+                   for along in slides)
+
+    def placed_before(side: Side) -> bool:
+        normal = np.array([math.cos(side.normal), math.sin(side.normal)])
+        across = np.array([-normal[1], normal[0]])
+        for place in places:
+            offset = np.array([place.pose.x - piece.pose.x, place.pose.y - piece.pose.y])
+            out = float(offset @ normal) - side.half_depth
+            if 0.0 < out <= robot.place_clear_floor and abs(float(offset @ across)) <= side.half_length:
+                return True
+        return False
+
+    return max(sides(piece), key=lambda side: (free(side), placed_before(side), math.cos(side.normal - towards)))
+
+
+def _base_floor(piece: Furniture, side: Side, along: float, floor_z: float, robot: RobotProfile) -> tuple[Pose, Size]:
+    """The floor a base standing before a face of `piece` takes, `along` the face from its middle, as at a place
+    (knowledge.places): the base's outline and margin, its near edge the place gap off the face."""
+    nx, ny = math.cos(side.normal), math.sin(side.normal)
+    depth = robot.stand_clearance
+    out = side.half_depth + robot.place_standoff
+    return (Pose(piece.pose.x + out * nx + along * ny, piece.pose.y + out * ny - along * nx, floor_z, side.normal),
+            Size(depth, robot.stand_clearance, 1.0))
+
+
+def _made_door(piece: Furniture, name: str, hinge_kind: str, room: Room, level: Sequence[Furniture],
+               places: Sequence[Place], floor_z: float, hierarchy: TypeHierarchy, robot: RobotProfile) -> tuple[Part, str, str] | None:
+    """The door over the used face (`used_face`), on the edge whose sweep is clearest, and the face's compass name
+    and the edge; None where the inside behind it would not take the robot's hand."""
+    face = used_face(piece, room, level, places, floor_z, robot)
+    front = replace(piece, pose=replace(piece.pose, yaw=math.remainder(face.normal, math.tau)),
+                    size=Size(2 * face.half_depth, 2 * face.half_length, piece.size.height))
+    outline = (0.0, front.size.width, 0.0, front.size.height)
+    bottom = piece.pose.z - piece.size.height / 2
+    shoulder = floor_z + robot.arm.shoulder_height + np.array(robot.arm.torso_travel)
+    handle_up = float(np.clip(piece.pose.z, *shoulder)) - bottom
+    # the hinge on the door's middle plane, where a map's door has it (`_joint`): the export reads back the same
+    middle = PANEL_THICKNESS / 2 * np.array([math.cos(face.normal), math.sin(face.normal), 0.0])
+    candidates = []
+    for hinge in ("left", "right") if hinge_kind == "side" else ("bottom",):
+        door = front_door(front, name, outline, hinge, None, handle_up)
+        door = replace(door, joint=replace(door.joint, origin=_tuple(np.asarray(door.joint.origin) - middle)))
+        built = replace(piece, parts=(door,))
+        insides = piece_insides(built, level)
+        if not insides or min(insides[0].size.depth, insides[0].size.width, insides[0].size.height) < \
+                robot.arm.palm_height:
+            return None
+        candidates.append((_sweep_clearance(built, door.name, room, level, floor_z, hierarchy, robot), door, hinge))
+    clearance, door, hinge = max(candidates, key=lambda c: c[0])  # the first (left) where they are alike
+    return door, face.name, hinge
+
+
+def _sweep_clearance(piece: Furniture, door: str, room: Room, level: Sequence[Furniture], floor_z: float,
+                     hierarchy: TypeHierarchy, robot: RobotProfile) -> tuple[float, float]:
+    """How clear a door's sweep is: how far it swings before it meets a fixed body (knowledge.opening.free_travel),
+    then the share of the floor under its sweep that is inside the room and off every piece in the base's way
+    (sampled every half cell of the occupancy grid)."""
+    move = motion(piece, door, hierarchy, others=level)
+    sweep = move.sweep
+    step = robot.grid_resolution / 2
+    low, high = sweep.min(axis=0), sweep.max(axis=0)
+    grid = np.stack(np.meshgrid(np.arange(low[0], high[0] + step, step), np.arange(low[1], high[1] + step, step)),
+                    axis=-1).reshape(-1, 2)
+    edges = np.roll(sweep, -1, axis=0) - sweep
+    inside_sweep = np.all(edges[None, :, 0] * (grid[:, None, 1] - sweep[None, :, 1])
+                          - edges[None, :, 1] * (grid[:, None, 0] - sweep[None, :, 0]) >= -1e-9, axis=1)
+    points = grid[inside_sweep]
+    if not len(points):
+        return (round(move.free, 3), 1.0)
+    obstacles = [p for p in with_protrusions(level) if in_the_way(p, floor_z, robot.footprint.height)]
+    blocked = points_in_boxes(points, [p.pose for p in obstacles], [p.size for p in obstacles]).any(axis=1) | \
+        ~points_in_boxes(points, [room.pose], [room.size])[:, 0]
+    return (round(move.free, 3), round(1.0 - float(blocked.mean()), 3))

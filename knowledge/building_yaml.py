@@ -25,9 +25,7 @@ from knowledge.input_text import LineMap, NotUtf8Error, YamlSyntaxError, finite_
 from knowledge.map_errors import MapError
 from knowledge.model import (
     Elevator,
-    Fixture,
     Furniture,
-    Joint,
     Level,
     MapContents,
     ObjectInstance,
@@ -40,6 +38,7 @@ from knowledge.model import (
     Size,
 )
 from knowledge.building_geometry import DOOR_CLEARANCE, WALL_THICKNESS, ShaftEntrance, shaft_entrance
+from knowledge.fronts import front_door, front_drawer
 from knowledge.furniture_bodies import PANEL_THICKNESS
 from knowledge.ontology import CLOSED_CONTAINERS, FURNITURE_ROOTS, ROOM_ROOT
 from knowledge.places import SIDES, floor_problem, generated_places, in_the_way, place_in_front, side_facing
@@ -58,67 +57,6 @@ DOOR_HEIGHT = 2.1
 _REQUIRED = object()
 _FIT = 1e-6  # m: a part's outline may touch the front's edge or its neighbour's
 HINGES = ("left", "right", "bottom")  # the edge a door turns about, seen from the front
-# A YAML building's doors and drawers have a bar handle each (a KnowRob map gives its own): HANDLE_LENGTH long (at
-# most the front's extent less twice the inset), HANDLE_BAR square in section, standing HANDLE_GAP off the front; a
-# side-hinged door's stands upright HANDLE_INSET in from its free edge at half its height, a bottom-hinged door's lies
-# HANDLE_INSET below its top edge, a drawer's across the middle of its front.
-HANDLE_LENGTH, HANDLE_BAR, HANDLE_GAP, HANDLE_INSET = 0.12, 0.02, 0.02, 0.05
-
-
-def _front_frame(piece: Furniture, across: float, up: float, out: float) -> tuple[float, float, float]:
-    """A point given on the piece's front (its local +x face, the way its yaw points): `across` from the front's
-    left edge seen from in front of it, `up` from the piece's bottom, `out` from the front face outwards."""
-    c, s = math.cos(piece.pose.yaw), math.sin(piece.pose.yaw)
-    x, y = piece.size.depth / 2 + out, across - piece.size.width / 2  # the viewer's left is the piece's -y
-    return (piece.pose.x + c * x - s * y, piece.pose.y + s * x + c * y, piece.pose.z - piece.size.height / 2 + up)
-
-
-def _turned(piece: Furniture, local: tuple[float, float, float]) -> tuple[float, float, float]:
-    c, s = math.cos(piece.pose.yaw), math.sin(piece.pose.yaw)
-    return (c * local[0] - s * local[1], s * local[0] + c * local[1], local[2])
-
-
-def front_door(piece: Furniture, name: str, outline: tuple[float, float, float, float], hinge: str,
-               opens: float | None) -> Part:
-    """A door closing `outline` (left, right, bottom, top on the front, m), one board thick, its outer face the
-    front's, turning about its `hinge` edge so that a positive angle swings its free edge out (model.Joint)."""
-    left, right, bottom, top = outline
-    centre = _front_frame(piece, (left + right) / 2, (bottom + top) / 2, -PANEL_THICKNESS / 2)
-    if hinge == "bottom":  # an oven's: the free top edge falls out towards the viewer
-        origin, axis = _front_frame(piece, (left + right) / 2, bottom, 0.0), _turned(piece, (0.0, 1.0, 0.0))
-    else:
-        edge = left if hinge == "left" else right
-        origin = _front_frame(piece, edge, (bottom + top) / 2, 0.0)
-        axis = _turned(piece, (0.0, 0.0, -1.0 if hinge == "left" else 1.0))
-    if hinge == "bottom":
-        handle = _handle(piece, name, (left + right) / 2, top - HANDLE_INSET, right - left, upright=False)
-    else:
-        free = right - HANDLE_INSET if hinge == "left" else left + HANDLE_INSET
-        handle = _handle(piece, name, free, (bottom + top) / 2, top - bottom, upright=True)
-    return Part(name, ("Door",), Pose(*centre, piece.pose.yaw), Size(PANEL_THICKNESS, right - left, top - bottom),
-                Joint(f"{name}-joint", "hinged", axis, origin, 0.0, opens), (handle,))
-
-
-def _handle(piece: Furniture, part: str, across: float, up: float, extent: float, upright: bool) -> Fixture:
-    """A part's bar handle (HANDLE_LENGTH's comment) centred `across` and `up` on the front; `extent`: the front's
-    along the bar."""
-    length = max(min(HANDLE_LENGTH, extent - 2 * HANDLE_INSET), HANDLE_BAR)
-    centre = _front_frame(piece, across, up, HANDLE_GAP + HANDLE_BAR / 2)
-    size = Size(HANDLE_BAR, HANDLE_BAR, length) if upright else Size(HANDLE_BAR, length, HANDLE_BAR)
-    return Fixture(f"{part}-handle", ("Handle",), Pose(*centre, piece.pose.yaw), size)
-
-
-def front_drawer(piece: Furniture, name: str, outline: tuple[float, float, float, float], depth: float,
-                 slides: float | None) -> Part:
-    """A drawer `depth` deep behind `outline` on the front, its front flush with it, sliding out along the front's
-    normal (`slides` m at most; None: knowledge.furniture_bodies' default, its depth)."""
-    left, right, bottom, top = outline
-    centre = _front_frame(piece, (left + right) / 2, (bottom + top) / 2, -depth / 2)
-    handle = _handle(piece, name, (left + right) / 2, (bottom + top) / 2, right - left, upright=False)
-    return Part(name, ("Drawer",), Pose(*centre, piece.pose.yaw), Size(depth, right - left, top - bottom),
-                Joint(f"{name}-joint", "prismatic", _turned(piece, (1.0, 0.0, 0.0)), centre, 0.0, slides), (handle,))
-
-
 @dataclass
 class _Reader:
     """Typed access to the YAML tree; every failure becomes a MapError with file and line."""

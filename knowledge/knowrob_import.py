@@ -29,6 +29,8 @@ places and elevator links are written into the store, so `map --owl` exports the
 - Car entrances (`Elevator.entrance`): the side of the shaft a Door individual of the map lies on, else
   the side facing the call panel the map gives (as knowledge.building_geometry decides); the doors of a
   shaft open on the same side on every level unless the map says otherwise.
+- Doors of the bare closed containers (a refrigerator, a cupboard, ... the map gives no door or drawer: eng2's):
+  knowledge.articulation.bare_container_doors, before the places and the insides, which treat them as the map's own.
 - Places where the map has none, and for pieces holding the map's objects: knowledge.places.
 """
 from __future__ import annotations
@@ -47,6 +49,7 @@ from typing import Any, Iterator
 from owlready2 import OwlReadyError
 
 from knowledge import owlready_internals as owl
+from knowledge.articulation import bare_container_doors
 from knowledge.building_geometry import DOOR_SNAP, elevator_rect, shaft_entrance
 from knowledge.map_errors import MapError
 from knowledge.model import Elevator, Furniture, MapContents, Place, Pose, Size
@@ -194,7 +197,7 @@ def load_knowrob_map(path: Path | str, room_type: str | None = None) -> tuple[Ma
         if error.path is not None:
             raise
         raise MapError(path, str(error)) from None
-    inferred = complete_map(contents, store.hierarchy())
+    inferred = complete_map(contents, store.hierarchy(), notes, made_doors=not store.written_from_a_building())
     store.add_inferred(inferred.places, inferred.entrances, inferred.panels,
                        [e for e in (*contents.levels, *contents.rooms) if e.name in contents.inferred],
                        contents.furniture)
@@ -216,9 +219,14 @@ class Inferred:
     panels: dict[str, str]  # elevator name -> the map's individual that is its call panel
 
 
-def complete_map(contents: MapContents, hierarchy: TypeHierarchy) -> Inferred:
-    """Infer what the map leaves implicit (the module docstring), in place."""
+def complete_map(contents: MapContents, hierarchy: TypeHierarchy, notes: ImportNotes | None = None,
+                 made_doors: bool = True) -> Inferred:
+    """Infer what the map leaves implicit (the module docstring), in place; `notes` gathers the warnings.
+    `made_doors`: give the bare closed containers their doors (not for a map this project wrote from a building
+    YAML, whose author gave each piece its doors or none)."""
     contents.furniture[:] = tops_from_contents(contents, hierarchy)
+    if made_doors:
+        bare_container_doors(contents, hierarchy, notes if notes is not None else ImportNotes())
     panels = link_call_panels(contents)
     before = {e.name for e in contents.elevators if e.entrance is not None}
     contents.elevators[:] = with_entrances(contents)

@@ -159,6 +159,13 @@ ROOM_ROOT = "RoomInAConstruction"
 FURNITURE_ROOTS = ("FurniturePiece", "StorageConstruct", "ConstructionArtifact", "MechanicalDevice")
 # What is in one of these is behind a door or in a drawer: it is in the container's inside, not on its top.
 CLOSED_CONTAINERS = ("Box-Container", "Drawer")
+# The closed containers a door closes, and the edge it turns about: what a bare one of these kinds gets where a map
+# gives it no door or drawer (knowledge.articulation.bare_container_doors). Most specific first. A refrigerator's and
+# a cupboard's door swings about a side edge; a dishwasher's and an oven's falls open about its bottom edge (as the
+# YAML schema's `hinge: bottom`). Cabinet-PieceOfFurniture is not among them: its kinds include the file cabinet,
+# which drawers close, and how many the map does not say.
+DOOR_CLOSED_KINDS: dict[str, str] = {"Refrigerator": "side", "Cupboard": "side", "Dishwasher": "bottom",
+                                     "Oven": "bottom"}
 
 # name -> (domain, range); range is a Python type for data properties, a class name for object ones.
 # Data properties are functional (one value each); object properties may take several. Numeric

@@ -28,6 +28,7 @@ from knowledge import owlready_internals as owl
 from knowledge.model import (
     Elevator,
     Fixture,
+    Part,
     Furniture,
     Level,
     MapContents,
@@ -238,11 +239,11 @@ class OwlStore:
         body = self._storid(piece.name)
         for fixture in piece.fixtures:
             b.link(body, "properPhysicalParts", self._storid(fixture.name))
-        moves = [(part.joint, self._storid(part.name)) for part in piece.parts]
+        moves = [(part.joint, self._made(b, part, time)) for part in piece.parts]
         moves += [(piece.joint, None)] if piece.joint is not None else []
         for part in piece.parts:
             for fixture in part.fixtures:
-                b.link(self._storid(part.name), "properPhysicalParts", self._storid(fixture.name))
+                b.link(self._storid(part.name), "properPhysicalParts", self._made(b, fixture, time))
         for joint, part in moves:
             kind = "HingedJoint" if joint.kind == "hinged" else "PrismaticJoint"
             s = self._find(joint.name)
@@ -265,6 +266,15 @@ class OwlStore:
                 b.link(s, "direction", vector)
             if not owl.has_object_triple(self.world, None, self._term("objectActedOn"), s):
                 self._perceive(b, s, joint.name, Pose(*joint.origin), time)
+
+    def _made(self, b: _Batch, thing: Part | Fixture, time: float) -> int:
+        """The individual of a door, drawer or fixture: the map's own, else one made with its box (a door the import
+        made for a bare closed container, knowledge.articulation.bare_container_doors, and its handle)."""
+        s = self._find(thing.name)
+        if s is None:
+            s = self._entity(b, thing.name, thing.types, thing.size)
+            self._perceive(b, s, thing.name, thing.pose, time)
+        return s
 
     def _has(self, s: int, prop: str) -> bool:
         """Does individual `s` have a value of the property (an object or a literal)?"""
@@ -388,6 +398,11 @@ class OwlStore:
     # --- reading ---------------------------------------------------------------------------
     def hierarchy(self) -> TypeHierarchy:
         return hierarchy_from_world(self.world)
+
+    def written_from_a_building(self) -> bool:
+        """Whether the store's map is one this project wrote from a building YAML (its map individual in the
+        project's namespace, `from_contents`), whose pieces have the doors and drawers the YAML gave them."""
+        return any(m.iri.startswith(DEFAULT_MAP_IRI) for m in self._class("SemanticEnvironmentMap").instances())
 
     def contents(self, name: str | None = None, room_type: str | None = None,
                  notes: ImportNotes | None = None) -> MapContents:

@@ -140,7 +140,7 @@ def test_the_drake_world_builds_a_yaml_containers_parts_on_their_joints(kitchen)
 def test_every_door_and_drawer_has_a_handle_the_robot_can_hold(kitchen):
     """A YAML building's parts get a bar handle each (knowledge.building_yaml: a KnowRob map gives its own): off the
     front, a side-hinged door's upright near its free edge, a drawer's across its front; Drake's hold finds it."""
-    from knowledge.building_yaml import HANDLE_BAR, HANDLE_GAP, HANDLE_INSET
+    from knowledge.fronts import HANDLE_BAR, HANDLE_GAP, HANDLE_INSET
 
     for piece in (kitchen.entity(name) for name in ("cupboard", "fridge", "drawers")):
         for part in piece.parts:
