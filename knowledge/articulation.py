@@ -358,8 +358,8 @@ def bare_container_doors(contents: MapContents, hierarchy: TypeHierarchy, notes:
     rooms = {room.name: room for room in contents.rooms}
     floor_z = {level.name: level.pose.z for level in contents.levels}
     taken = {entity.name for entity in (*contents.levels, *contents.rooms, *contents.elevators, *contents.furniture,
-                                        *contents.places, *contents.objects, *contents.doors)} | \
-        {part.name for piece in contents.furniture for part in piece.parts}
+                                        *contents.places, *contents.objects, *contents.people, *contents.doors)}
+    taken.update(part.name for piece in contents.furniture for part in piece.parts)
     made: list[MadeDoor] = []
     for index, piece in enumerate(contents.furniture):
         hinge_kind = next((edge for kind, edge in DOOR_CLOSED_KINDS.items() if hierarchy.any_is_a(piece.types, kind)),
@@ -385,10 +385,10 @@ def bare_container_doors(contents: MapContents, hierarchy: TypeHierarchy, notes:
         contents.inferred[door.name] = f"made: the map gives {piece.name} no door; over its {face} face (the one " \
                                        f"used from), hinged on its {hinge} edge"
         made.append(MadeDoor(piece.name, door.name, face, hinge))
-    for door in made:
+    for made_door in made:
         notes.warn("closed containers the map gives no door or drawer: one door made over the face they are used "
                    "from (knowledge.articulation.bare_container_doors)",
-                   f"{door.piece} ({door.face} face, hinged {door.hinge})")
+                   f"{made_door.piece} ({made_door.face} face, hinged {made_door.hinge})")
     return made
 
 
