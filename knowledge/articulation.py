@@ -47,7 +47,7 @@ from knowledge.knowrob_conventions import ConventionReading, JointReading
 from knowledge.model import Fixture, Furniture, Joint, JointKind, MapContents, Part, Place, Pose, Room, Size
 from knowledge.ontology import DOOR_CLOSED_KINDS
 from knowledge.opening import motion
-from knowledge.places import Side, floor_problem, in_the_way, sides, unique_name, with_protrusions
+from knowledge.places import Side, floor_problem, in_the_way, sides, taken_names, unique_name, with_protrusions
 from knowledge.relations import boxes_overlap, point_in_box, points_in_boxes
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import TypeHierarchy
@@ -357,9 +357,7 @@ def bare_container_doors(contents: MapContents, hierarchy: TypeHierarchy, notes:
     `contents.furniture` gets the parts, `contents.inferred` a line per door, `notes` one warning listing them."""
     rooms = {room.name: room for room in contents.rooms}
     floor_z = {level.name: level.pose.z for level in contents.levels}
-    taken = {entity.name for entity in (*contents.levels, *contents.rooms, *contents.elevators, *contents.furniture,
-                                        *contents.places, *contents.objects, *contents.people, *contents.doors)}
-    taken.update(part.name for piece in contents.furniture for part in piece.parts)
+    taken = taken_names(contents)
     made: list[MadeDoor] = []
     for index, piece in enumerate(contents.furniture):
         hinge_kind = next((edge for kind, edge in DOOR_CLOSED_KINDS.items() if hierarchy.any_is_a(piece.types, kind)),

@@ -219,8 +219,7 @@ def generated_places(contents: MapContents, hierarchy: TypeHierarchy, robot: Rob
     with_places = {place.room for place in contents.places}
     faced = {place.in_front_of for place in contents.places}
     holders = holders_of_objects(contents)
-    taken = {entity.name for entity in (*contents.levels, *contents.rooms, *contents.elevators, *contents.furniture,
-                                        *contents.places, *contents.objects, *contents.people, *contents.doors)}
+    taken = taken_names(contents)
     in_the_way_by_level: dict[str, list[Furniture]] = {}
     for piece in with_protrusions(contents.furniture):
         if in_the_way(piece, floor_z[piece.level], robot.footprint.height):
@@ -241,6 +240,15 @@ def generated_places(contents: MapContents, hierarchy: TypeHierarchy, robot: Rob
         taken.add(name)
         places.append(Place(name, room.name, piece.level, spot.pose, piece.name))
     return places
+
+
+def taken_names(contents: MapContents) -> set[str]:
+    """The names the map's entities hold, and their doors', drawers' and fixtures'."""
+    taken = {entity.name for entity in (*contents.levels, *contents.rooms, *contents.elevators, *contents.furniture,
+                                        *contents.places, *contents.objects, *contents.people, *contents.doors)}
+    for piece in contents.furniture:
+        taken.update(thing.name for thing in (*piece.fixtures, *piece.parts, *(f for p in piece.parts for f in p.fixtures)))
+    return taken
 
 
 def unique_name(name: str, taken: set[str]) -> str:
