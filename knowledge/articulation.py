@@ -46,7 +46,7 @@ from knowledge.insides import piece_insides
 from knowledge.knowrob_conventions import ConventionReading, JointReading
 from knowledge.model import Fixture, Furniture, Joint, JointKind, MapContents, Part, Place, Pose, Room, Size
 from knowledge.ontology import DOOR_CLOSED_KINDS
-from knowledge.opening import motion
+from knowledge.opening import motion, open_from
 from knowledge.places import Side, floor_problem, in_the_way, sides, taken_names, unique_name, with_protrusions
 from knowledge.relations import boxes_overlap, point_in_box, points_in_boxes
 from knowledge.robot_profile import PR2, RobotProfile
@@ -451,16 +451,21 @@ def _made_door(piece: Furniture, name: str, hinge_kind: str, room: Room, level: 
                 robot.arm.palm_height:
             return None
         candidates.append((_sweep_clearance(built, door.name, room, level, floor_z, hierarchy, robot), door, hinge))
-    clearance, door, hinge = max(candidates, key=lambda c: c[0])  # the first (left) where they are alike
+    _, door, hinge = max(candidates, key=lambda c: c[0])  # the first (left) where they are alike
     return door, face.name, hinge
 
 
 def _sweep_clearance(piece: Furniture, door: str, room: Room, level: Sequence[Furniture], floor_z: float,
-                     hierarchy: TypeHierarchy, robot: RobotProfile) -> tuple[float, float]:
-    """How clear a door's sweep is: how far it swings before it meets a fixed body (knowledge.opening.free_travel),
+                     hierarchy: TypeHierarchy, robot: RobotProfile) -> tuple[float, float, float]:
+    """How clear a door's sweep is: how far it swings before it meets a fixed body (knowledge.opening.free_travel);
     then the share of the floor under its sweep that is inside the room and off every piece in the base's way
-    (sampled every half cell of the occupancy grid)."""
-    move = motion(piece, door, hierarchy, others=level)
+    (sampled every half cell of the occupancy grid); then how well the robot opens it, beside the sweep: the reach
+    margin of the best stance knowledge.opening.open_from finds (the robot pulls at the free edge, so the floor beside
+    that edge decides)."""
+    around = [piece, *level]
+    move = motion(piece, door, hierarchy, others=around)
+    stances = open_from(move, room, around, floor_z, robot)
+    margin = round(max((s.reach_margin for s in stances), default=-math.inf), 3)
     sweep = move.sweep
     step = robot.grid_resolution / 2
     low, high = sweep.min(axis=0), sweep.max(axis=0)
@@ -471,8 +476,8 @@ def _sweep_clearance(piece: Furniture, door: str, room: Room, level: Sequence[Fu
                           - edges[None, :, 1] * (grid[:, None, 0] - sweep[None, :, 0]) >= -1e-9, axis=1)
     points = grid[inside_sweep]
     if not len(points):
-        return (round(move.free, 3), 1.0)
+        return (round(move.free, 3), 1.0, margin)
     obstacles = [p for p in with_protrusions(level) if in_the_way(p, floor_z, robot.footprint.height)]
     blocked = points_in_boxes(points, [p.pose for p in obstacles], [p.size for p in obstacles]).any(axis=1) | \
         ~points_in_boxes(points, [room.pose], [room.size])[:, 0]
-    return (round(move.free, 3), round(1.0 - float(blocked.mean()), 3))
+    return (round(move.free, 3), round(1.0 - float(blocked.mean()), 3), margin)
