@@ -30,6 +30,43 @@ How a part moves (model.Joint):
   the joint's pose; else the face's left edge seen from the front, with a warning. Its origin is that edge's
   middle.
 - Limits are the map's (minJointValue / maxJointValue, URDF JointLimits); where it gives none they stay None.
+
+Bare closed containers (`bare_container_doors`, run on import once rooms, levels and places are known:
+knowledge.knowrob_import.complete_map). A map may give a refrigerator or a cupboard as a bare box (eng2's
+refrigerators and cupboards: a pose and a size, no door, handle or joint), which would leave nothing inside it to
+find. Which way a door it lacks would open is a design decision the map cannot make; the rule is:
+- Which pieces: those of a kind a door closes (knowledge.ontology.DOOR_CLOSED_KINDS, one place: Refrigerator and
+  Cupboard, side-hinged; Dishwasher and Oven, hinged at the bottom; not Cabinet-PieceOfFurniture, whose kinds include
+  file cabinets, which drawers close) that the import built no door or drawer for (none in the map, or the map's
+  left out as unplaceable: the IAI kitchen places its fridge's and oven's doors away from them), and in a room.
+  Each gets one door over the whole of one face, one board thick inside the box, through the construction the
+  YAML schema's doors use (knowledge.fronts.front_door): a Part with its Joint and a bar handle Fixture, exactly the
+  model a map's own door has, so bodies, insides, opening, planning and inspection costs treat it as one. A piece
+  whose inside behind that door would be less than the robot's palm (ArmProfile.palm_height) in any extent holds
+  nothing the hand could take out and stays a box (eng2's `room73b2-pockey`, typed Refrigerator, is 3 cm wide).
+  The object registry's sizes would be the better measure, but they are the body's (executive/drake), which the
+  knowledge layer does not import; the hand is the robot profile's.
+- Which face: the one the piece is used from, from the map's geometry (`used_face`): a face with free floor for the
+  base before it, as a place needs it (knowledge.places: the base's outline and margin at the place gap, clear of the
+  room's walls and of every piece in the base's way, anywhere along the face the base still overlaps it); of faces
+  alike in that, one a place of the map stands before (eng2's init-spot-4 and door-spot-2 before the fiesta
+  refrigerator's west face), then the one turned most towards the room's centre. Geometry, not the map's yaw: the
+  IAI kitchen's links face -x, eng2's pieces +x, and both come out right.
+- Which edge (side-hinged kinds): of the face's two upright edges, the one whose door swings furthest before it
+  meets a fixed body (knowledge.opening.free_travel), then whose sweep has the most floor in the room and off the
+  pieces in the base's way, then from beside which the robot opens it best (the reach margin of
+  knowledge.opening.open_from's best stance: the hand pulls at the free edge, so the floor beside that edge
+  decides); the left edge seen from the front where all of that is alike. Bottom-hinged kinds fall open about
+  the bottom edge, the handle below the top edge.
+- The handle: upright, at the free edge (knowledge.fronts), at the height of the piece's middle moved into the
+  shoulder's range (ArmProfile.shoulder_height over the torso's travel, above the floor) where the door reaches that
+  high: where the arm holds a handle with the least reach.
+- Limits: none, as for a map's joint without them (None: knowledge.furniture_bodies opens a door to a right angle).
+- Shelves: none, as for every KnowRob container (insides._levels: its bottom board is its one surface).
+- Reported: a warning lists each piece with its face and edge, `MapContents.inferred` says it of the door (the
+  `map` summary prints it), and the store writes the door and handle as individuals, so an export reads back with
+  them. Not for a map this project wrote from a building YAML (`OwlStore.written_from_a_building`): the YAML schema
+  asks its author for a piece's doors, so one without any has none, and its YAML and its export read alike.
 """
 from __future__ import annotations
 

@@ -53,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
 def summary(semantic_map: SemanticMap) -> str:
     """A few lines a person reads to see what a map holds: floor by floor (with how a floor laid beside another is
     stacked), the rooms the importer made or typed, furniture by type, containers with their doors and drawers
-    and how each moves, places given and generated, elevator shafts, objects; the warnings were logged, once each."""
+    and how each moves (and which door the importer made, where the map gave a closed container none), places given and generated, elevator shafts, objects; the warnings were logged, once each."""
     contents = semantic_map.contents
     inferred = contents.inferred
     generated = sum(1 for place in semantic_map.places if place.name in inferred)
@@ -82,7 +82,8 @@ def summary(semantic_map: SemanticMap) -> str:
     if by_type:
         lines.append("  furniture: " + ", ".join(f"{count} {name}" for name, count in by_type.most_common()))
     for piece in containers:
-        moves = [f"{part.kind} {part.name} {_motion(part.joint)}{_fixtures(part.fixtures)}" for part in piece.parts]
+        moves = [f"{part.kind} {part.name} {_motion(part.joint)}{_fixtures(part.fixtures)}"
+                 + (f"; {inferred[part.name]}" if part.name in inferred else "") for part in piece.parts]
         if piece.joint is not None:
             moves.append(f"slides itself {_motion(piece.joint)}{_fixtures(piece.fixtures)}")
         lines.append(f"  {'/'.join(piece.types)} {piece.name}: {'; '.join(moves)}")
