@@ -408,8 +408,8 @@ def bare_container_doors(contents: MapContents, hierarchy: TypeHierarchy, notes:
             continue
         level = [other for other in contents.furniture if other.level == piece.level and other is not piece]
         door_name = unique_name(f"{piece.name}-door", taken)
-        best = _made_door(piece, door_name, hinge_kind, room, level,
-                          [p for p in contents.places if p.level == piece.level], floor_z[piece.level], hierarchy, robot)
+        places = [place for place in contents.places if place.level == piece.level]
+        best = _made_door(piece, door_name, hinge_kind, room, level, places, floor_z[piece.level], hierarchy, robot)
         if best is None:
             notes.warn("closed containers with no door in the map too small for the robot's hand to take anything "
                        "out of: left a box", piece.name)
@@ -466,7 +466,8 @@ def _base_floor(piece: Furniture, side: Side, along: float, floor_z: float, robo
 
 
 def _made_door(piece: Furniture, name: str, hinge_kind: str, room: Room, level: Sequence[Furniture],
-               places: Sequence[Place], floor_z: float, hierarchy: TypeHierarchy, robot: RobotProfile) -> tuple[Part, str, str] | None:
+               places: Sequence[Place], floor_z: float, hierarchy: TypeHierarchy,
+               robot: RobotProfile) -> tuple[Part, str, str] | None:
     """The door over the used face (`used_face`), on the edge whose sweep is clearest, and the face's compass name
     and the edge; None where the inside behind it would not take the robot's hand."""
     face = used_face(piece, room, level, places, floor_z, robot)

@@ -247,7 +247,8 @@ def taken_names(contents: MapContents) -> set[str]:
     taken = {entity.name for entity in (*contents.levels, *contents.rooms, *contents.elevators, *contents.furniture,
                                         *contents.places, *contents.objects, *contents.people, *contents.doors)}
     for piece in contents.furniture:
-        taken.update(thing.name for thing in (*piece.fixtures, *piece.parts, *(f for p in piece.parts for f in p.fixtures)))
+        taken.update(thing.name for thing in (*piece.fixtures, *piece.parts,
+                                              *(fixture for part in piece.parts for fixture in part.fixtures)))
     return taken
 
 

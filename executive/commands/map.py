@@ -53,7 +53,8 @@ def run(args: argparse.Namespace) -> int:
 def summary(semantic_map: SemanticMap) -> str:
     """A few lines a person reads to see what a map holds: floor by floor (with how a floor laid beside another is
     stacked), the rooms the importer made or typed, furniture by type, containers with their doors and drawers
-    and how each moves (and which door the importer made, where the map gave a closed container none), places given and generated, elevator shafts, objects; the warnings were logged, once each."""
+    and how each moves (and which door the importer made, where the map gave a closed container none), places given
+    and generated, elevator shafts, objects; the warnings were logged, once each."""
     contents = semantic_map.contents
     inferred = contents.inferred
     generated = sum(1 for place in semantic_map.places if place.name in inferred)
