@@ -45,7 +45,7 @@ def test_table_spot_60_as_a_start_is_the_nearest_pose_where_the_base_fits_with_o
     moved = math.hypot(start.x - spot.pose.x, start.y - spot.pose.y)
     assert moved < 1.0  # beside the desk, in the place's room
     assert semantic_map.room_at(type(spot.pose)(start.x, start.y, spot.pose.z)).name == spot.room
-    (warning,) = [r for r in caplog.records if r.levelno == logging.WARNING]
+    (warning,) = [r for r in caplog.records if r.levelno == logging.WARNING and r.name == "executive.mission.scenario"]
     assert f"{path}:4: start (5, 8.15) on floor 7 stands inside furniture room73b2-x-leg-desk (place {SPOT})" \
         in warning.getMessage() and f"{moved:.2f} m away" in warning.getMessage()
 
@@ -60,7 +60,8 @@ def test_table_spot_60_as_a_delivery_is_stood_at_as_near_as_the_base_fits(tmp_pa
     stand = setup.delivery.stand
     assert FreeFloor(setup.kb.map).problem(stand) is None
     assert stand.floor == 7 and setup.delivery.surface.name == "room73b2-x-leg-desk"
-    assert [r.getMessage().split(": ")[1] for r in caplog.records if r.levelno == logging.WARNING] == \
+    assert [r.getMessage().split(": ")[1] for r in caplog.records
+            if r.levelno == logging.WARNING and r.name == "executive.mission.scenario"] == \
         [f"delivery pose (5, 8.15) on floor 7 stands inside furniture room73b2-x-leg-desk (place {SPOT})"]
 
 
