@@ -72,8 +72,8 @@ class JointReference:
 
     # --- the actions' side -------------------------------------------------------------
     def value(self, t: float) -> np.ndarray:
-        k = bisect.bisect_right(self._times, t)
-        if k >= len(self._times):
+        k = self._segment(t)
+        if k is None:
             return self._knots[-1].copy()
         t0, t1 = self._times[k - 1], self._times[k]
         a = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
@@ -82,11 +82,15 @@ class JointReference:
     def rate(self, t: float) -> np.ndarray:
         """The desired velocity at `t`: the slope of the segment running from `t` on (zero past the last knot), as
         the TrajectorySource's derivative gives it."""
-        k = bisect.bisect_right(self._times, t)
-        if k >= len(self._times):
+        k = self._segment(t)
+        if k is None or self._times[k] <= self._times[k - 1]:
             return np.zeros_like(self._knots[-1])
-        t0, t1 = self._times[k - 1], self._times[k]
-        return (self._knots[k] - self._knots[k - 1]) / (t1 - t0) if t1 > t0 else np.zeros_like(self._knots[-1])
+        return (self._knots[k] - self._knots[k - 1]) / (self._times[k] - self._times[k - 1])
+
+    def _segment(self, t: float) -> int | None:
+        """The index of the knot that ends the segment holding `t`; None past the last knot."""
+        k = bisect.bisect_right(self._times, t)
+        return k if k < len(self._times) else None
 
     def hold(self, t: float, overrides: Mapping[str, float] | None = None) -> None:
         """Drop every knot after `t` and keep the reference where it is at `t` (plus overrides)."""

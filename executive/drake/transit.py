@@ -174,7 +174,7 @@ class _Setter:
         joints = [(plant.GetJointByName(name, robot), sim.robot_reference, name) for name in motion.robot_joints]
         joints += [(car.joint, sim.car_references[car.shaft], car.joint.name()) for car in motion.cars]
         base = plant.GetBodyByName("base_link", robot)
-        carries = bool(motion.robot_joints)  # the robot stands still while a car alone moves: its surroundings then
+        carries = bool(motion.robot_joints)  # False: a car's trip without the robot, which stays where it stands
         X_WB = base.EvalPoseInWorld(context)
         held = tuple((plant.get_body(index), X_WB.InvertAndCompose(plant.get_body(index).EvalPoseInWorld(context)))
                      for index in sim.held_bodies()) if carries else ()

@@ -119,8 +119,7 @@ def _add_level(plant: MultibodyPlant, building: RigidBody, geometry: LevelGeomet
                settings: PlantSettings, joints: dict[str, Joint], holds: dict[str, Hold],
                boards: dict[BoardKey, GeometryId]) -> tuple[list[GeometryId], list[GeometryId]]:
     """The level's slabs, walls and furniture on the `building` body; returns the walls' and the slabs' geometry and
-    adds the
-    doors' and drawers' joints to `joints`, the furniture's boards' geometry to `boards`."""
+    adds the doors' and drawers' joints to `joints`, the furniture's boards' geometry to `boards`."""
     walls, slabs = [], []
     z = geometry.floor_z
     for k, slab in enumerate(geometry.slabs):
