@@ -85,7 +85,7 @@ from knowledge.model import Fixture, Furniture, Joint, JointKind, MapContents, P
 from knowledge.ontology import DOOR_CLOSED_KINDS
 from knowledge.opening import motion, open_from
 from knowledge.places import Side, floor_problem, in_the_way, sides, taken_names, unique_name, with_protrusions
-from knowledge.relations import boxes_overlap, point_in_box, points_in_boxes
+from knowledge.relations import boxes_overlap, point_in_box, points_in_boxes, points_in_convex_polygon
 from knowledge.robot_profile import PR2, RobotProfile
 from knowledge.semantic_map import TypeHierarchy
 
@@ -509,10 +509,7 @@ def _sweep_clearance(piece: Furniture, door: str, room: Room, level: Sequence[Fu
     low, high = sweep.min(axis=0), sweep.max(axis=0)
     grid = np.stack(np.meshgrid(np.arange(low[0], high[0] + step, step), np.arange(low[1], high[1] + step, step)),
                     axis=-1).reshape(-1, 2)
-    edges = np.roll(sweep, -1, axis=0) - sweep
-    inside_sweep = np.all(edges[None, :, 0] * (grid[:, None, 1] - sweep[None, :, 1])
-                          - edges[None, :, 1] * (grid[:, None, 0] - sweep[None, :, 0]) >= -1e-9, axis=1)
-    points = grid[inside_sweep]
+    points = grid[points_in_convex_polygon(grid, sweep)]
     if not len(points):
         return (round(move.free, 3), 1.0, margin)
     obstacles = [p for p in with_protrusions(level) if in_the_way(p, floor_z, robot.footprint.height)]

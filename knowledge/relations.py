@@ -33,6 +33,14 @@ def point_in_box(x: float, y: float, pose: Pose, size: Size, margin: float = 0.0
     return bool(abs(local[0]) <= size.depth / 2 + margin and abs(local[1]) <= size.width / 2 + margin)
 
 
+def points_in_convex_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    """(n,) whether each of n planar points lies in (or on) the convex, counter-clockwise `polygon` (m, 2)."""
+    edges = np.roll(polygon, -1, axis=0) - polygon
+    cross = edges[None, :, 0] * (points[:, None, 1] - polygon[None, :, 1]) \
+        - edges[None, :, 1] * (points[:, None, 0] - polygon[None, :, 0])
+    return np.all(cross >= -1e-9, axis=1)
+
+
 def points_in_boxes(points: np.ndarray, poses: Sequence[Pose], sizes: Sequence[Size]) -> np.ndarray:
     """(N, M) booleans: is point n inside the footprint of box m."""
     points = np.asarray(points, dtype=float).reshape(-1, 2)
