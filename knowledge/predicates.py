@@ -16,7 +16,7 @@ from __future__ import annotations
 import logging
 import uuid
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable, Iterable, Literal, Mapping, Sequence
+from typing import TYPE_CHECKING, Callable, Iterable, Literal, Mapping, Sequence, overload
 
 from knowledge.building_model import LearningParameters, Miss, SearchOutcome, SiteBeliefs, miss_at, site_kinds
 from knowledge.commonsense import DEFAULT_LAMBDA, LidstoneModel, LocationTuple, load_levels
@@ -209,6 +209,12 @@ class KnowledgeBase:
         return sorted(on_level, key=lambda place: place.pose.planar_distance(pose))[:1]
 
     # --- probabilistic and computable predicates ---------------------------------------------
+    @overload
+    def location_of(self, object_term: str, room_type: None = None) -> dict[str, float]: ...
+
+    @overload
+    def location_of(self, object_term: str, room_type: str) -> float: ...
+
     def location_of(self, object_term: str, room_type: str | None = None) -> float | dict[str, float]:
         """locationOf: P(ρ|x) for one room type, or {room type: P} for all, most likely first."""
         concept = self.concept(object_term)

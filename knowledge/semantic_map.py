@@ -141,6 +141,12 @@ class SemanticMap:
             raise UnknownTermError("level", name, (l.name for l in self.levels))
         return entity
 
+    def place(self, name: str) -> Place:
+        entity = self.entity(name)
+        if not isinstance(entity, Place):
+            raise UnknownTermError("place", name, (p.name for p in self.places))
+        return entity
+
     def types_of(self, name: str) -> tuple[str, ...]:
         entity = self.entity(name)
         if isinstance(entity, Level):

@@ -21,7 +21,7 @@ from py_trees.common import Status
 
 from executive.contract.robot import ActionUpdate, GraspPlan, PlanarPose, RobotAction, Surface
 from executive.contract.results import FailureReason, LeafFailure
-from knowledge.model import Furniture
+from knowledge.model import Furniture, ObjectInstance
 from knowledge.relations import SUPPORT_ABOVE, SUPPORT_BELOW
 from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
@@ -228,7 +228,8 @@ class ChoosePutDownPoint(ContextLeaf):
         if point is None:
             held = self.read(keys.TARGET)
             semantic_map = self.context.semantic_map
-            size = semantic_map.entity(held.name).size if held is not None else None
+            item = semantic_map.entity(held.name) if held is not None else None
+            size = item.size if isinstance(item, ObjectInstance) else None
             radius = footprint_radius(size.depth, size.width) if size is not None else 0.0
             base = self.context.robot.pose()
             point = put_down_point(delivery.surface, (base.x, base.y), radius,

@@ -77,7 +77,7 @@ class Perceive(RobotActionLeaf):
         if self._phase == self.READING_STANCE:
             self.doing = f"looking for a stance to read the {description.object_class} at {candidate.name} from"
             return self.context.robot.find_reading_stance(self._close_look, description.object_class)
-        if self._phase == self.STEP_UP:
+        if self._phase == self.STEP_UP and self._step_up_pose is not None:
             self.doing = f"stepping up to the {description.object_class} at {candidate.name} for a closer look"
             return self.context.robot.navigate_to(self._step_up_pose)
         closer = self._phase == self.CLOSER_LOOK

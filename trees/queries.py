@@ -22,7 +22,7 @@ from typing import Callable, Collection, Mapping
 
 from py_trees.common import Status
 
-from executive.contract.robot import ContainerInside, LookTarget, PlanarPose, Surface
+from executive.contract.robot import ContainerInside, PlanarPose, Surface
 from executive.contract.results import FailureReason
 from knowledge.building_model import SiteBeliefs
 from knowledge.evaluation import EvaluationError, PlannedVisit, plan_request, visit_beliefs, visit_request
@@ -61,7 +61,7 @@ def robot_location(pose: PlanarPose) -> RobotLocation:
     return RobotLocation(pose.floor, pose.x, pose.y)
 
 
-def look_target(semantic_map: SemanticMap, place: Place) -> LookTarget:
+def look_target(semantic_map: SemanticMap, place: Place) -> Surface | tuple[float, float, float]:
     """What to look at from a place: the top of the furniture it faces, as a Surface (the robot plans its
     own looks over it, from its camera); a point ahead of the place if it faces nothing."""
     furniture = semantic_map.entity(place.in_front_of) if place.in_front_of is not None else None
@@ -72,7 +72,7 @@ def look_target(semantic_map: SemanticMap, place: Place) -> LookTarget:
     return Surface(f.name, (f.pose.x, f.pose.y, f.pose.z + f.size.height / 2), (f.size.depth, f.size.width), f.pose.yaw)
 
 
-def stand_pose(row: RankedPlace, target: LookTarget) -> PlanarPose:
+def stand_pose(row: RankedPlace, target: Surface | tuple[float, float, float]) -> PlanarPose:
     """Stand at the place, facing what is to be looked at."""
     x, y, _ = target.centre if isinstance(target, Surface) else target
     return PlanarPose(row.floor, row.pose.x, row.pose.y, math.atan2(y - row.pose.y, x - row.pose.x))
@@ -98,7 +98,7 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
         for row in rows:
             if row.place in exclude or (expected and row.probability <= 0.0) or row.utility <= 0.0:
                 continue
-            target = look_target(context.semantic_map, context.semantic_map.entity(row.place))
+            target = look_target(context.semantic_map, context.semantic_map.place(row.place))
             candidates.append(keys.Candidate(row.place, "place", row.place, row.room, stand_pose(row, target), target,
                                              row.probability, row.utility, row.expected_utility, row.path_cost,
                                              room_type=row.room_type))
@@ -116,11 +116,11 @@ def rank_candidates(context: MissionContext, space: keys.SearchSpace, pose: Plan
         inside = inside_holding(pose_now, context.semantic_map.insides) if pose_now is not None else None
         if inside is not None and inside.places:  # stored in a container: looked for in there, its part opened
             if inside_rows is None:
-                inside_rows = {row.inside: row for row in context.kb.rank_insides(space.object_class,
-                                                                                 robot_location(pose))}
-            row = inside_rows.get(inside.name)
-            if row is not None and row.utility > 0.0 and row.inside not in exclude:
-                candidates.append(_in_container(row, inside, name, "instance", name))
+                inside_rows = {ranked.inside: ranked for ranked in context.kb.rank_insides(space.object_class,
+                                                                                          robot_location(pose))}
+            inside_row = inside_rows.get(inside.name)
+            if inside_row is not None and inside_row.utility > 0.0 and inside_row.inside not in exclude:
+                candidates.append(_in_container(inside_row, inside, name, "instance", name))
                 continue
         views = [by_place[p.name] for p in context.kb.look_for_at(name) if p.name in by_place and p.name not in exclude]
         best = max(views, key=lambda row: row.utility, default=None)
@@ -143,7 +143,7 @@ def inside_candidates(context: MissionContext, space: keys.SearchSpace, pose: Pl
     for row in context.kb.rank_insides(space.object_class, robot_location(pose)):
         if row.inside in exclude or row.probability <= 0.0 or row.utility <= 0.0:
             continue
-        stand = context.semantic_map.entity(row.place).pose
+        stand = context.semantic_map.place(row.place).pose
         candidates.append(keys.Candidate(row.inside, "inside", row.inside, row.room,
                                          PlanarPose(row.floor, stand.x, stand.y, stand.yaw), ContainerInside(row.part),
                                          row.probability, row.utility, row.expected_utility, row.path_cost,
@@ -270,7 +270,7 @@ def _ordered(candidates: list[keys.Candidate], order: str, truth: set[str],
         if order in EU_ORDERS:
             row["expected_utility"] = round(c.expected_utility, 6)
         rows.append(row)
-    decision = {"order": order, "candidates": rows,
+    decision: dict[str, object] = {"order": order, "candidates": rows,
                 "expected_cost": round(plan[1], 3) if plan is not None else None}
     if order == ORACLE:
         decision["truth"] = sorted(truth)

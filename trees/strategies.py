@@ -146,28 +146,30 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         yield self
 
     def update(self) -> Status:
-        if self._current is None:
+        current = self._current
+        if current is None:
             self.feedback_message = f"no candidates left after {len(self._visited)}"
             return Status.FAILURE
         status = self.decorated.status
         if status == Status.SUCCESS:
-            self._record(None)
-            self.feedback_message = f"found at {self._current.name}"
+            self._record(current, None)
+            self.feedback_message = f"found at {current.name}"
             return Status.SUCCESS
         if status != Status.FAILURE:
-            self.feedback_message = f"visiting {self._current.name} ({len(self._visited) + 1} of " \
+            self.feedback_message = f"visiting {current.name} ({len(self._visited) + 1} of " \
                                     f"{len(self._visited) + 1 + len(self._remaining)})"
             return Status.RUNNING
         failure: LeafFailure | None = self.bb.get(keys.FAILURE)
-        self._record(failure or LeafFailure(self.decorated.name, FailureReason.UNEXPLAINED))
-        if failure is not None and failure.reason in RETRIED_LATER and self._current.name not in self._retried:
-            self._retried.add(self._current.name)
-            self._deferred.append(self._current)
+        self._record(current, failure or LeafFailure(self.decorated.name, FailureReason.UNEXPLAINED))
+        if failure is not None and failure.reason in RETRIED_LATER and current.name not in self._retried:
+            self._retried.add(current.name)
+            self._deferred.append(current)
             self.context.events.emit("decision", leaf=self.name, decision="retry later", strategy=self.strategy,
-                                     candidate=self._current.name, reason=failure.reason.value)
+                                     candidate=current.name, reason=failure.reason.value)
         else:
-            self._visited.append(self._current.name)
-        if failure is not None and failure.reason is FailureReason.IN_CLOSED_CONTAINER and self._take_out_next():
+            self._visited.append(current.name)
+        if failure is not None and failure.reason is FailureReason.IN_CLOSED_CONTAINER \
+                and self._take_out_next(current):
             return self._next()  # the next visit is decided: no re-ranking before it
         if self.greedy:
             self._rerank()
@@ -190,7 +192,7 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
             return Status.FAILURE
         return Status.RUNNING
 
-    def _take_out_next(self) -> bool:
+    def _take_out_next(self, found_at: keys.Candidate) -> bool:
         """The object was found in a container the visit did not open: its inside's visit (HOLDER) comes next, in
         place of any later visit to that inside; not if it was visited already (the part would not open, or the
         object was not seen again with it open)."""
@@ -201,7 +203,7 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         self._deferred = [c for c in self._deferred if c.name != holder.name]
         self._holder = holder
         self.context.events.emit("decision", leaf=self.name, decision="take out", strategy=self.strategy,
-                                 found_at=self._current.name, candidate=holder.row())
+                                 found_at=found_at.name, candidate=holder.row())
         return True
 
     def _select_next(self) -> None:
@@ -263,10 +265,10 @@ class VisitInOrder(UsesContext, py_trees.decorators.Decorator):
         self.context.events.emit("decision", leaf=self.name, decision="re-ranked", strategy=self.strategy,
                                  candidates=[c.row() for c in reranked])
 
-    def _record(self, failure: LeafFailure | None) -> None:
+    def _record(self, visited: keys.Candidate, failure: LeafFailure | None) -> None:
         """The visit's attempt: found (no failure), or the failure that ended it."""
         attempts: list[Attempt] = self.bb.get(keys.ATTEMPTS)
-        attempts.append(Attempt(self.strategy, self._current.name, self._current.room,
+        attempts.append(Attempt(self.strategy, visited.name, visited.room,
                                 *((failure.reason, failure.leaf, failure.detail) if failure else ())))
         self.bb.set(keys.ATTEMPTS, attempts)
 
@@ -295,6 +297,7 @@ def visit_subtree(label: str, then: ThenSubtree | None = None) -> py_trees.behav
 def strategy_subtree(strategy: str, greedy: bool = False, order: str | None = None,
                      truth: Sequence[str] = (), then: ThenSubtree | None = None,
                      insides: bool = False) -> py_trees.behaviour.Behaviour:
+    query: ContextLeaf
     if strategy == KNOWN_INSTANCES:
         label, query, rank = "Known instances", QueryKnownInstances(), RankCandidates("Rank instances by utility")
         visit_order = None

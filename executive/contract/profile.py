@@ -41,11 +41,19 @@ ORDER = (SETUP, WORLD, *(physics(a) for a in (DRIVING, RIDING, LOOKING, GRASPING
 
 
 @dataclass
+class _Timer:
+    """An open timer of `WallProfile.timing`: its component and since when it counts (reset when an inner one ends)."""
+
+    component: str
+    since: float
+
+
+@dataclass
 class WallProfile:
     """Wall seconds per component (a plain accumulator; each robot and each mission owns one)."""
 
     seconds: dict[str, float] = field(default_factory=dict)
-    _running: list[list] = field(default_factory=list, repr=False)  # [component, since]: the timers open now
+    _running: list[_Timer] = field(default_factory=list, repr=False)  # the timers open now, innermost last
 
     def add(self, component: str, seconds: float) -> None:
         self.seconds[component] = self.seconds.get(component, 0.0) + seconds
@@ -57,17 +65,17 @@ class WallProfile:
         now = time.perf_counter()
         if self._running:
             outer = self._running[-1]
-            self.add(outer[0], now - outer[1])
-        timer = [component, now]
+            self.add(outer.component, now - outer.since)
+        timer = _Timer(component, now)
         self._running.append(timer)
         try:
             yield
         finally:
             now = time.perf_counter()
             self._running.pop()
-            self.add(component, now - timer[1])
+            self.add(component, now - timer.since)
             if self._running:
-                self._running[-1][1] = now
+                self._running[-1].since = now
 
     def take_over(self, other: "WallProfile") -> "WallProfile":
         """This profile with `other`'s seconds added (the runner's before the robot existed); `other` must have
