@@ -19,7 +19,7 @@ from executive.drake.settings import FAITHFUL, KINEMATIC, with_transit  # noqa: 
 from executive.drake.world import held_in_tool  # noqa: E402
 from knowledge.robot_profile import PR2  # noqa: E402
 from tests.drake_helpers import run  # noqa: E402
-from tests.small_building import small_building  # noqa: E402
+from tests.small_building import TABLE_TOP, small_building  # noqa: E402
 
 pytestmark = pytest.mark.drake
 
@@ -124,3 +124,102 @@ def test_the_settling_time_is_when_a_pd_axis_has_settled(inertia, gains):
         v += dt * (-kp * x - kd * v) / inertia
         x += dt * v
     assert after < 0.05 < after_half
+
+
+TABLE_OBJECTS = [WorldObject("cup-on-table", "Cup", (3.0, 6.8, TABLE_TOP)),
+                 WorldObject("bowl-on-table", "Bowl-Eating", (3.2, 7.2, TABLE_TOP))]
+
+
+@pytest.fixture(scope="module")
+def by_the_table(tmp_path_factory):
+    """A robot in the kitchen whose table has a cup and a bowl resting on it, settled (kinematic transit)."""
+    robot = DrakeRobot.create(small_building(), TABLE_OBJECTS, START, output_dir=tmp_path_factory.mktemp("table"),
+                              settings=with_transit(KINEMATIC))
+    robot.sim.advance(1.0)  # the objects come to rest on the table
+    return robot
+
+
+def _every_pair_near(sim, moving, ignored, within: float) -> tuple[dict[str, float], list[str]]:
+    """The check as it was, over every pair the scene graph finds within `within`: those between a moving body and
+    another with their distances (the answer), and those between two others (what the answer had to drop)."""
+    plant = sim.plant
+    query = plant.get_geometry_query_input_port().Eval(sim.plant_context)
+    inspector = query.inspector()
+    counted, resting = {}, []
+    for pair in query.ComputeSignedDistancePairwiseClosestPoints(within):
+        if pair.id_A in ignored or pair.id_B in ignored:
+            continue
+        a, b = (plant.GetBodyFromFrameId(inspector.GetFrameId(g)).index() in moving for g in (pair.id_A, pair.id_B))
+        names = f"{inspector.GetName(pair.id_A)} - {inspector.GetName(pair.id_B)}"
+        if a != b:
+            counted[names] = pair.distance
+        elif not a:
+            resting.append(names)
+    return counted, resting
+
+
+def test_the_clearance_check_finds_what_the_check_of_every_pair_does_with_objects_resting_on_the_table(by_the_table):
+    """Near the table with objects on it and near a wall, a drive's check (slabs ignored) and a ride's alike."""
+    from executive.drake.transit import CLEARANCE, Clearance
+
+    sim = by_the_table.sim
+    plant, context = sim.plant, sim.plant_context
+    moving = frozenset(plant.GetBodyIndices(sim.world.robot))
+    x, y, theta = (plant.GetJointByName(name, sim.world.robot) for name in ("x", "y", "theta"))
+    q0 = plant.GetPositions(context)
+    found, dropped = 0, 0
+    for ignored in (sim.world.slabs, frozenset()):
+        clearance = Clearance.of(sim, moving, ignored)
+        for px, py, yaw in [(3.0, 5.0, 0.0), (3.0, 5.9, 0.0), (3.0, 5.95, math.pi / 2), (2.7, 5.97, 0.3),
+                            (3.0, 3.2, math.pi / 2), (5.55, 5.0, 0.0), (5.7, 5.0, 0.0)]:
+            x.set_translation(context, px)
+            y.set_translation(context, py)
+            theta.set_angle(context, yaw)
+            near, nearest = clearance.check(sim, 1.0)
+            counted, resting = _every_pair_near(sim, moving, ignored, CLEARANCE)
+            assert sorted(n.rsplit(" ", 2)[0] for n in near) == sorted(counted), (px, py, yaw)
+            within_a_metre, _ = _every_pair_near(sim, moving, ignored, 1.0)
+            assert nearest == pytest.approx(min(within_a_metre.values(), default=1.0))
+            found += bool(counted)
+            dropped += bool(resting)
+    plant.SetPositions(context, q0)
+    assert found >= 4 and dropped == 14  # poses in reach of the table and the wall; the objects' pairs at every one
+
+
+def test_a_glide_checks_only_where_something_may_be_near_and_stops_where_checking_every_sample_would(by_the_table,
+                                                                                                    monkeypatch):
+    """Driving east at the wall (x = 6): the stretch stops at the last sample before the first one in the wall's reach,
+    found with the check of every pair at every sample; the glide checks a few of them."""
+    from executive.drake import transit
+    from executive.drake import navigation
+    from executive.drake.navigation import ANGULAR_SPEED, LINEAR_SPEED, base_state, schedule_base, straight
+
+    sim = by_the_table.sim
+    plant, context = sim.plant, sim.plant_context
+    t0, q0, v0 = sim.time, plant.GetPositions(context), plant.GetVelocities(context)
+    end = schedule_base(sim, straight(base_state(sim), (9.0, 5.0, 0.0)))
+    motion = transit.drive_motion(sim, end, LINEAR_SPEED, ANGULAR_SPEED)
+    checks = []
+    check = transit.Clearance.check
+    monkeypatch.setattr(transit.Clearance, "check", lambda self, s, within: checks.append(within) or check(self, s, within))
+    transit.glide(sim, motion, motion.stepped_from)
+    stopped = sim.time
+
+    setter = transit._Setter.of(sim, motion)
+    moving = setter.moving
+    samples = transit.sample_times(t0, motion.stepped_from, motion.speed, sim.settings.plant.time_step)
+    sim.simulator.get_mutable_context().SetTime(t0)
+    plant.SetPositions(context, q0)
+    plant.SetVelocities(context, v0)
+    last = t0
+    for t in samples:
+        setter.set_at(sim, t)
+        if _every_pair_near(sim, moving, motion.ignored, transit.CLEARANCE)[0]:
+            break
+        last = t
+    assert stopped == last and t0 + 2.0 < stopped < samples[-1]  # stopped short of the wall, as every sample's check
+    assert len(checks) < len([t for t in samples if t <= stopped]) / 3
+    plant.SetPositions(context, q0)  # back where it stood, for the module's other tests
+    plant.SetVelocities(context, v0)
+    sim.simulator.get_mutable_context().SetTime(t0)
+    navigation.stop_base(sim)

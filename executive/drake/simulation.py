@@ -55,6 +55,9 @@ from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
 
+SCENE_GRAPH = "scene_graph"  # the simulated scene graph's name in the diagram
+
+
 class JointReference:
     """Desired [q; v] for a model instance's actuated joints, from piecewise-linear knots.
 
@@ -172,6 +175,9 @@ class Simulation:
     profile: WallProfile = field(default_factory=WallProfile)  # wall time per component, the robot's parts' too
     activity: str = DRIVING  # what the physics is stepped for now (the running action's; profile.physics)
     glided: float = 0.0  # s of simulated time the state was set along references, not stepped (executive/drake/transit.py)
+    # executive/drake/transit.py's scene-graph contexts for its clearance checks, by moving and ignored geometry
+    transit_contexts: dict[tuple[frozenset[GeometryId], frozenset[GeometryId]], Context] = field(
+        default_factory=dict, repr=False)
     _plant_context: Context | None = field(default=None, repr=False)
 
     @property
@@ -278,6 +284,7 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
                                   discrete_contact_approximation=plant_settings.contact_approximation,
                                   contact_model=plant_settings.contact_model, use_sampled_output_ports=False)
     plant, scene_graph = AddMultibodyPlant(config, builder)
+    scene_graph.set_name(SCENE_GRAPH)
     world = build_world(plant, semantic_map, world_objects, drake_models, scene_graph.model_inspector(),
                         plant_settings)
     _filter_robot_contact(plant, scene_graph, world)

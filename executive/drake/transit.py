@@ -11,9 +11,14 @@ Contact stays where it can happen: before a stretch is taken, the robot's collis
 checked against everything else with the scene graph's signed distances, at samples spaced so that no point of the
 moving bodies travels more than `PR2.footprint.margin` between two of them (the fastest point: the translation's
 speed, or the turn's rate times the outline's radius), and a sample counts as clear only if nothing is nearer than
-half that spacing: between two clear samples nothing can then be touched. At the first sample that is not clear
-the stretch stops at the last clear one, the state there is handed to the solver (its velocities are the
-reference's, so the PD actuators carry on from a state on their trajectory) and the phase goes on faithfully.
+half that spacing: between two clear samples nothing can then be touched. The check asks only for the distances
+between the moving geometry and the rest (`Clearance`: what rests on furniture, or a door in its frame, costs it
+nothing), and out to the whole stretch's travel: no point moves faster than the fastest, so a sample at a travel
+from a checked one below its nearest distance less the clearance is clear as well, and is taken without a check
+(in open space one check per slice; the samples, and where a stretch stops, are those of checking every sample).
+At the first sample that is not clear the stretch stops at the last clear one, the state there is handed to the
+solver (its velocities are the reference's, so the PD actuators carry on from a state on their trajectory) and the
+phase goes on faithfully.
 A stretch is only taken while the rest of the world is at rest (every velocity but the motion's below rest_speed):
 what the glide leaves still would have kept still. A slice that is not taken is stepped and the next one tried
 again, so that a drive through a doorway is stepped at the doorway only; gliding on from a stepped state puts the
@@ -28,13 +33,14 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.geometry import GeometryId
+from pydrake.geometry import CollisionFilterDeclaration, GeometryId, GeometrySet, Role, SceneGraph
 from pydrake.math import RigidTransform
 from pydrake.multibody.tree import BodyIndex, RigidBody
+from pydrake.systems.framework import Context
 
 from executive.contract.profile import TRANSIT
 from executive.drake.settings import KINEMATIC
-from executive.drake.simulation import JointReference, Simulation
+from executive.drake.simulation import SCENE_GRAPH, JointReference, Simulation
 from executive.drake.world import ElevatorCar
 from knowledge.robot_profile import PR2
 
@@ -127,11 +133,16 @@ def glide(sim: Simulation, motion: Motion, until: float) -> None:
         _glide(sim, motion, until)
 
 
+def sample_times(start: float, until: float, speed: float, step: float) -> list[float]:
+    """The samples of a stretch from `start` to `until` whose fastest point moves at `speed`: whole time steps apart
+    and at most SAMPLE_SPACING of travel, the last at `until`."""
+    spacing = max(step, step * math.floor(SAMPLE_SPACING / speed / step)) if speed > 0 else until - start
+    return [start + k * spacing for k in range(1, math.ceil((until - start) / spacing - 1e-9))] + [until]
+
+
 def _glide(sim: Simulation, motion: Motion, until: float) -> None:
     t0 = sim.time
-    step = sim.settings.plant.time_step
-    spacing = max(step, step * math.floor(SAMPLE_SPACING / motion.speed / step)) if motion.speed > 0 else until - t0
-    samples = [t0 + k * spacing for k in range(1, math.ceil((until - t0) / spacing - 1e-9))] + [until]
+    samples = sample_times(t0, until, motion.speed, sim.settings.plant.time_step)
     setter = _Setter.of(sim, motion)
     plant, context = sim.plant, sim.plant_context
     q0, v0 = plant.GetPositions(context), plant.GetVelocities(context)
@@ -139,10 +150,16 @@ def _glide(sim: Simulation, motion: Motion, until: float) -> None:
     if still.size and still.max() > rest_speed(sim.settings.simulator.slice):
         LOG.debug("kinematic transit waits at t=%.2f s: something else moves at %.3f", t0, still.max())
         return
-    last = t0
+    clearance = Clearance.of(sim, setter.moving, motion.ignored)
+    horizon = CLEARANCE + motion.speed * (until - t0)  # one check that finds nothing within it clears the stretch
+    last, checked, clear_before = t0, t0, -math.inf  # a sample before `clear_before` is clear without a check
     for t in samples:
+        if t < clear_before:
+            last = t
+            continue
         setter.set_at(sim, t)
-        near = _near(sim, setter.moving, motion.ignored)
+        checked = t
+        near, nearest = clearance.check(sim, horizon)
         if near:
             LOG.debug("kinematic transit stops at t=%.2f s: %s within %.3f m", last, near, CLEARANCE)
             if last > t0:
@@ -152,7 +169,11 @@ def _glide(sim: Simulation, motion: Motion, until: float) -> None:
                 plant.SetPositions(context, q0)
                 plant.SetVelocities(context, v0)
             return
+        if motion.speed > 0:  # no point moves faster than motion.speed: the distance shrinks no faster either
+            clear_before = t + (nearest - CLEARANCE) / motion.speed
         last = t
+    if checked < until:
+        setter.set_at(sim, until)
     sim.jump_to(until)
 
 
@@ -207,16 +228,45 @@ class _Setter:
                 plant.SetFreeBodySpatialVelocity(context, body, V_WB.Shift(X_WO.translation() - X_WB.translation()))
 
 
-def _near(sim: Simulation, moving: frozenset[BodyIndex], ignored: frozenset[GeometryId]) -> list[str]:
-    """What lies within CLEARANCE of the moving bodies now, other moving bodies and `ignored` apart."""
-    plant = sim.plant
-    query = plant.get_geometry_query_input_port().Eval(sim.plant_context)
-    inspector = query.inspector()
-    near: list[str] = []
-    for pair in query.ComputeSignedDistancePairwiseClosestPoints(CLEARANCE):
-        if pair.id_A in ignored or pair.id_B in ignored:
-            continue
-        a, b = (plant.GetBodyFromFrameId(inspector.GetFrameId(g)) for g in (pair.id_A, pair.id_B))
-        if (a.index() in moving) != (b.index() in moving):
-            near.append(f"{inspector.GetName(pair.id_A)} - {inspector.GetName(pair.id_B)} {pair.distance:.3f} m")
-    return near
+@dataclass(frozen=True)
+class Clearance:
+    """Signed distances from the moving geometry to the rest, from a scene-graph context of its own whose collision
+    filter is the simulation's plus every pair that does not count (both moving, both not, or the rest's `ignored`):
+    the query computes no distance between resting things (an object on its table, a door in its frame) at all. The
+    contexts are kept per moving and ignored set in `Simulation.transit_contexts` (a mission has a few: the base
+    alone, holding an object, on a car); the plant's poses are handed to one before each check."""
+
+    scene_graph: SceneGraph
+    context: Context
+
+    @classmethod
+    def of(cls, sim: Simulation, moving: frozenset[BodyIndex], ignored: frozenset[GeometryId]) -> "Clearance":
+        plant = sim.plant
+        moving_geometry = frozenset(g for index in moving for g in plant.GetCollisionGeometriesForBody(
+            plant.get_body(index)))
+        scene_graph = sim.diagram.GetSubsystemByName(SCENE_GRAPH)
+        key = (moving_geometry, ignored)
+        context = sim.transit_contexts.get(key)
+        if context is None:
+            context = scene_graph.CreateDefaultContext()  # the model's filter: the simulation's own
+            inspector = scene_graph.model_inspector()
+            rest = [g for g in inspector.GetAllGeometryIds(Role.kProximity) if g not in moving_geometry]
+            manager = scene_graph.collision_filter_manager(context)
+            manager.Apply(CollisionFilterDeclaration().ExcludeWithin(GeometrySet(list(moving_geometry)))
+                          .ExcludeWithin(GeometrySet(rest))
+                          .ExcludeBetween(GeometrySet(list(moving_geometry)), GeometrySet(list(ignored))))
+            sim.transit_contexts[key] = context
+        return cls(scene_graph, context)
+
+    def check(self, sim: Simulation, within: float) -> tuple[list[str], float]:
+        """What lies within CLEARANCE of the moving geometry now, and the nearest distance (`within` where nothing
+        is within that)."""
+        plant = sim.plant
+        self.scene_graph.get_source_pose_port(plant.get_source_id()).FixValue(
+            self.context, plant.get_geometry_pose_output_port().Eval(sim.plant_context))
+        query = self.scene_graph.get_query_output_port().Eval(self.context)
+        pairs = query.ComputeSignedDistancePairwiseClosestPoints(within)
+        inspector = query.inspector()
+        near = [f"{inspector.GetName(p.id_A)} - {inspector.GetName(p.id_B)} {p.distance:.3f} m"
+                for p in pairs if p.distance <= CLEARANCE]
+        return near, min((p.distance for p in pairs), default=within)
