@@ -206,7 +206,6 @@ def test_a_glide_checks_only_where_something_may_be_near_and_stops_where_checkin
     stopped = sim.time
 
     setter = transit._Setter.of(sim, motion)
-    moving = setter.moving
     samples = transit.sample_times(t0, motion.stepped_from, motion.speed, sim.settings.plant.time_step)
     sim.simulator.get_mutable_context().SetTime(t0)
     plant.SetPositions(context, q0)
@@ -214,7 +213,7 @@ def test_a_glide_checks_only_where_something_may_be_near_and_stops_where_checkin
     last = t0
     for t in samples:
         setter.set_at(sim, t)
-        if _every_pair_near(sim, moving, motion.ignored, transit.CLEARANCE)[0]:
+        if _every_pair_near(sim, motion.moving, sim.world.slabs, transit.CLEARANCE)[0]:
             break
         last = t
     assert stopped == last and t0 + 2.0 < stopped < samples[-1]  # stopped short of the wall, as every sample's check

@@ -58,13 +58,38 @@ def rest_speed(slice_: float) -> float:
 
 @dataclass(frozen=True)
 class Motion:
-    """What one kinematic phase moves: robot joints and cars, each along its JointReference."""
+    """What one kinematic phase moves, fixed when it starts (a drive or a trip grasps and releases nothing): robot
+    joints and cars, each along its JointReference, and what the grippers hold, rigidly with the base."""
 
-    robot_joints: tuple[str, ...]  # the robot's joints set from its reference ("x", "y", "theta"; "z" on a ride)
-    cars: tuple[ElevatorCar, ...]  # the cars set from theirs
+    joints: tuple[tuple[int, int, JointReference, int], ...]  # position index, velocity index, reference, its index
+    at_rest: np.ndarray  # velocity indices of the robot's joints (zero but for the moving ones)
+    base: RigidBody  # the base_link
+    held: tuple[RigidBody, ...]  # carried with the base
+    moving: frozenset[BodyIndex]  # what moves: nearness among these does not count
+    moved_velocities: np.ndarray  # the plant's velocity indices that move with the motion (its joints, held bodies)
     speed: float  # m/s: the fastest any point of the moving bodies travels (the sample spacing's time)
-    ignored: frozenset[GeometryId]  # geometry nearness to which does not count (the floor slabs during a drive)
+    clearance: "Clearance"  # the check of what is near the moving geometry (the floor slabs ignored during a drive)
     stepped_from: float  # s: the time from which the phase is stepped (its references' end less the settling time)
+
+    @classmethod
+    def of(cls, sim: Simulation, robot_joints: tuple[str, ...], cars: tuple[ElevatorCar, ...], speed: float,
+           ignored: frozenset[GeometryId], stepped_from: float) -> "Motion":
+        """The motion of the robot's `robot_joints` ("x", "y", "theta" on a drive, "z" on a ride; none: a car's trip
+        without the robot, which stays where it stands) and of `cars`."""
+        plant, robot = sim.plant, sim.world.robot
+        joints = [(plant.GetJointByName(name, robot), sim.robot_reference, name) for name in robot_joints]
+        joints += [(car.joint, sim.car_references[car.shaft], car.joint.name()) for car in cars]
+        carries = bool(robot_joints)
+        held = tuple(plant.get_body(index) for index in sim.held_bodies()) if carries else ()
+        at_rest = np.array([plant.get_joint(j).velocity_start() for j in plant.GetJointIndices(robot)
+                            if carries and plant.get_joint(j).num_velocities() == 1], dtype=int)
+        moving = frozenset([*(plant.GetBodyIndices(robot) if carries else []), *(body.index() for body in held),
+                            *(index for car in cars for index in plant.GetBodyIndices(car.instance))])
+        moved = [*(j.velocity_start() for j, _, _ in joints),
+                 *(body.floating_velocities_start_in_v() + k for body in held for k in range(6))]
+        return cls(tuple((j.position_start(), j.velocity_start(), reference, reference.index[name])
+                         for j, reference, name in joints), at_rest, plant.GetBodyByName("base_link", robot), held,
+                   moving, np.array(moved, dtype=int), speed, Clearance.of(sim, moving, ignored), stepped_from)
 
 
 def settling_time(inertia: float, gains: tuple[float, float]) -> float:
@@ -90,7 +115,8 @@ def drive_motion(sim: Simulation, end: float, linear_speed: float, angular_speed
     settle = max(settling_time(about_base.get_mass(), gains("x")),
                  settling_time(about_base.CalcRotationalInertia().get_moments()[2], gains("theta")))
     radius = max((math.hypot(x, y) for x, y in sim.outline_points()), default=PR2.footprint.circumscribed_radius)
-    return Motion(("x", "y", "theta"), (), max(linear_speed, angular_speed * radius), sim.world.slabs, end - settle)
+    return Motion.of(sim, ("x", "y", "theta"), (), max(linear_speed, angular_speed * radius), sim.world.slabs,
+                     end - settle)
 
 
 def ride_motion(sim: Simulation, car: ElevatorCar, carry_robot: bool, end: float, car_speed: float) -> Motion | None:
@@ -102,7 +128,7 @@ def ride_motion(sim: Simulation, car: ElevatorCar, carry_robot: bool, end: float
     carried = [*plant.GetBodyIndices(sim.world.robot), *sim.held_bodies()] if carry_robot else []
     mass = plant.CalcTotalMass(context, [car.instance]) + sum(plant.get_body(b).get_mass(context) for b in carried)
     settle = settling_time(mass, sim.settings.plant.car_gains)
-    return Motion(("z",) if carry_robot else (), (car,), car_speed, frozenset(), end - settle)
+    return Motion.of(sim, ("z",) if carry_robot else (), (car,), car_speed, frozenset(), end - settle)
 
 
 def advance(sim: Simulation, motion: Motion | None, duration: float) -> Motion | None:
@@ -146,11 +172,10 @@ def _glide(sim: Simulation, motion: Motion, until: float) -> None:
     setter = _Setter.of(sim, motion)
     plant, context = sim.plant, sim.plant_context
     q0, v0 = plant.GetPositions(context), plant.GetVelocities(context)
-    still = np.delete(np.abs(v0), setter.moved_velocities)
+    still = np.delete(np.abs(v0), motion.moved_velocities)
     if still.size and still.max() > rest_speed(sim.settings.simulator.slice):
         LOG.debug("kinematic transit waits at t=%.2f s: something else moves at %.3f", t0, still.max())
         return
-    clearance = Clearance.of(sim, setter.moving, motion.ignored)
     horizon = CLEARANCE + motion.speed * (until - t0)  # one check that finds nothing within it clears the stretch
     last, checked, clear_before = t0, t0, -math.inf  # a sample before `clear_before` is clear without a check
     for t in samples:
@@ -159,7 +184,7 @@ def _glide(sim: Simulation, motion: Motion, until: float) -> None:
             continue
         setter.set_at(sim, t)
         checked = t
-        near, nearest = clearance.check(sim, horizon)
+        near, nearest = motion.clearance.check(sim, horizon)
         if near:
             LOG.debug("kinematic transit stops at t=%.2f s: %s within %.3f m", last, near, CLEARANCE)
             if last > t0:
@@ -179,49 +204,31 @@ def _glide(sim: Simulation, motion: Motion, until: float) -> None:
 
 @dataclass(frozen=True)
 class _Setter:
-    """Sets one glide's state: its joints (their places in the plant's q and v, their reference and index there),
-    the robot's other joints at rest, and the held bodies rigidly with the base (by their pose in its frame)."""
+    """Sets one glide's state: the motion's joints, the robot's other joints at rest, and the held bodies rigidly
+    with the base (by their pose in its frame as the glide starts)."""
 
-    joints: tuple[tuple[int, int, JointReference, int], ...]  # position index, velocity index, reference, its index
-    at_rest: np.ndarray  # velocity indices of the robot's joints (zero but for the moving ones)
-    base: RigidBody  # the base_link
+    motion: Motion
     held: tuple[tuple[RigidBody, RigidTransform], ...]  # body, X_BO
-    moving: frozenset[BodyIndex]  # what moves: nearness among these does not count
-    moved_velocities: np.ndarray  # the plant's velocity indices that move with the motion (its joints, held bodies)
 
     @classmethod
     def of(cls, sim: Simulation, motion: Motion) -> "_Setter":
-        plant, context, robot = sim.plant, sim.plant_context, sim.world.robot
-        joints = [(plant.GetJointByName(name, robot), sim.robot_reference, name) for name in motion.robot_joints]
-        joints += [(car.joint, sim.car_references[car.shaft], car.joint.name()) for car in motion.cars]
-        base = plant.GetBodyByName("base_link", robot)
-        carries = bool(motion.robot_joints)  # False: a car's trip without the robot, which stays where it stands
-        X_WB = base.EvalPoseInWorld(context)
-        held = tuple((plant.get_body(index), X_WB.InvertAndCompose(plant.get_body(index).EvalPoseInWorld(context)))
-                     for index in sim.held_bodies()) if carries else ()
-        at_rest = np.array([plant.get_joint(j).velocity_start() for j in plant.GetJointIndices(robot)
-                            if carries and plant.get_joint(j).num_velocities() == 1], dtype=int)
-        moving = [*(plant.GetBodyIndices(robot) if carries else []), *(body.index() for body, _ in held),
-                  *(index for car in motion.cars for index in plant.GetBodyIndices(car.instance))]
-        moved = [*(j.velocity_start() for j, _, _ in joints),
-                 *(body.floating_velocities_start_in_v() + k for body, _ in held for k in range(6))]
-        return cls(tuple((j.position_start(), j.velocity_start(), reference, reference.index[name])
-                         for j, reference, name in joints), at_rest, base, held, frozenset(moving),
-                   np.array(moved, dtype=int))
+        context = sim.plant_context
+        X_WB = motion.base.EvalPoseInWorld(context)
+        return cls(motion, tuple((body, X_WB.InvertAndCompose(body.EvalPoseInWorld(context))) for body in motion.held))
 
     def set_at(self, sim: Simulation, t: float) -> None:
         """The state at `t`: the joints at their references' values and velocities, the held bodies with the base."""
         plant, context = sim.plant, sim.plant_context
         q, v = plant.GetPositions(context), plant.GetVelocities(context)
-        v[self.at_rest] = 0.0
-        for position, velocity, reference, k in self.joints:
+        v[self.motion.at_rest] = 0.0
+        for position, velocity, reference, k in self.motion.joints:
             q[position] = reference.value(t)[k]
             v[velocity] = reference.rate(t)[k]
         plant.SetPositions(context, q)
         plant.SetVelocities(context, v)
         if self.held:
-            X_WB = self.base.EvalPoseInWorld(context)
-            V_WB = self.base.EvalSpatialVelocityInWorld(context)
+            X_WB = self.motion.base.EvalPoseInWorld(context)
+            V_WB = self.motion.base.EvalSpatialVelocityInWorld(context)
             for body, X_BO in self.held:
                 X_WO = X_WB @ X_BO
                 plant.SetFreeBodyPose(context, body, X_WO)
