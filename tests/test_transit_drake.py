@@ -222,3 +222,58 @@ def test_a_glide_checks_only_where_something_may_be_near_and_stops_where_checkin
     plant.SetVelocities(context, v0)
     sim.simulator.get_mutable_context().SetTime(t0)
     navigation.stop_base(sim)
+
+
+REACH_OUT = {"l_shoulder_pan_joint": 0.6, "l_shoulder_lift_joint": -0.2, "l_elbow_flex_joint": -0.6}
+
+
+def test_an_arm_motion_set_along_its_reference_ends_as_the_stepped_one_and_no_point_outruns_its_speed(drives):
+    """The free (left) arm reaching out, as the panel's press does: where it ends and when, stepped and set; the
+    held cup's (right) arm is never set; the motion's speed bounds every box corner of the arm all the way."""
+    from executive.drake.actions import move_joints
+    from executive.drake.transit import joint_motion
+
+    ended = {}
+    for transit_mode in (FAITHFUL, KINEMATIC):
+        robot, _ = drives[transit_mode]
+        sim = robot.sim
+        glided = sim.glided
+        assert run(GeneratorAction("reach", move_joints(sim, REACH_OUT, 1.5, transit=True))).state \
+            is ActionState.SUCCEEDED
+        ended[transit_mode] = np.array([sim.joint_position(name) for name in REACH_OUT]), sim.time - glided
+        if transit_mode == KINEMATIC:
+            assert sim.glided - glided > 0.5  # most of the reach set, not stepped
+    (stepped, _), (set_, _) = ended[FAITHFUL], ended[KINEMATIC]
+    assert np.abs(stepped - set_).max() < 1e-4 and np.abs(set_ - list(REACH_OUT.values())).max() < 0.01
+
+    robot, _ = drives[KINEMATIC]
+    sim = robot.sim
+    plant, context = sim.plant, sim.plant_context
+    reference = sim.robot_reference
+    reference.start_at(sim.time)
+    end = reference.append(1.0, {"r_elbow_flex_joint": -1.0})
+    assert joint_motion(sim, ["r_elbow_flex_joint"], end) is None  # the right gripper holds the cup
+    reference.start_at(sim.time)
+    back = {name: -q for name, q in REACH_OUT.items()}
+    end = reference.append(1.0, back)
+    motion = joint_motion(sim, list(back), end)
+    q0 = plant.GetPositions(context)
+    arm = [plant.GetBodyByName(f"l_{link}", sim.world.robot) for link in ("upper_arm_link", "forearm_link",
+                                                                             "gripper_palm_link")]
+
+    def corners() -> np.ndarray:
+        query = plant.get_geometry_query_input_port().Eval(context)
+        boxes = [query.ComputeObbInWorld(g) for body in arm for g in plant.GetCollisionGeometriesForBody(body)]
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        return np.vstack([(box.pose().multiply((signs * box.half_width()).T)).T for box in boxes if box is not None])
+
+    dt, fastest, previous = 0.01, 0.0, None
+    for t in np.arange(sim.time, end, dt):
+        for name in back:
+            plant.GetJointByName(name, sim.world.robot).set_angle(context, reference.value(t)[reference.index[name]])
+        now = corners()
+        if previous is not None:
+            fastest = max(fastest, float(np.linalg.norm(now - previous, axis=1).max()) / dt)
+        previous = now
+    plant.SetPositions(context, q0)
+    assert fastest <= motion.speed < 5 * fastest  # a bound, and not so loose that it checks every sample

@@ -12,6 +12,7 @@ from typing import Callable, Collection, Generator, Mapping, TypeVar
 
 from executive.contract.profile import WallProfile
 from executive.drake.simulation import Simulation
+from executive.drake.transit import advance, joint_motion
 from executive.contract.robot import ActionState, ActionUpdate, RobotAction
 from executive.contract.results import FailureReason
 
@@ -118,16 +119,19 @@ def in_slices(work: Generator[None, None, T], progress: float, message: str, pro
 
 def move_joints(sim: Simulation, targets: Mapping[str, float], duration: float, lo: float = 0.0, hi: float = 1.0,
                 settle: float = 0.3, message: str = "moving", tolerance: float | None = None,
-                waited_for: Collection[str] | None = None) -> Steps:
+                waited_for: Collection[str] | None = None, transit: bool = False) -> Steps:
     """Drive the named robot joints linearly to `targets` and wait `settle`; with `tolerance`, then on
     until every one of them (of `waited_for`, if given) is that near its target (for at most SETTLE_LIMIT
-    more)."""
+    more). `transit`: a motion that touches nothing on purpose (not a grasp's), set along its reference with
+    kinematic transit where nothing is near (executive/drake/transit.py joint_motion)."""
     reference = sim.robot_reference
     reference.start_at(sim.time)
-    end = reference.append(duration, targets) + settle
+    arrival = reference.append(duration, targets)
+    end = arrival + settle
     start = sim.time
+    motion = joint_motion(sim, list(targets), arrival) if transit else None  # None: stepped
     while sim.time < end - 1e-9:
-        sim.advance(min(sim.settings.simulator.slice, end - sim.time))
+        motion = advance(sim, motion, min(sim.settings.simulator.slice, end - sim.time))
         yield running(lo + (hi - lo) * (sim.time - start) / (end - start), message)
     watched = [(name, q) for name, q in targets.items() if waited_for is None or name in waited_for]
     while tolerance is not None and watched and sim.time < end + SETTLE_LIMIT and \

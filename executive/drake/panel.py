@@ -1,5 +1,8 @@
 """Pressing an elevator's call panel with the free arm: what the elevator rider is given of the arms.
 
+The arm's motions touch nothing but the panel: with kinematic transit they are set along their references where
+nothing is near (executive/drake/transit.py joint_motion), and the press itself, in the wall's reach, is stepped.
+
 Planar two-link inverse kinematics in the vertical plane through the shoulder: the panel is in front of
 the robot, so the shoulder's pan aims the arm, its lift and the elbow reach distance and height.
 """
@@ -59,8 +62,10 @@ class PanelPresser:
         sim, span = self.sim, hi - lo
         ready = self.configuration(panel, arm, short_by=PRESS_DEPTH)
         pressed = self.configuration(panel, arm)
-        yield from move_joints(sim, ready, 1.5, lo, lo + 0.35 * span, message="reaching for the call panel")
-        yield from move_joints(sim, pressed, 0.6, lo + 0.35 * span, lo + 0.55 * span, settle=0.4, message="pressing")
-        yield from move_joints(sim, ready, 0.6, lo + 0.55 * span, lo + 0.7 * span, settle=0.0)
+        yield from move_joints(sim, ready, 1.5, lo, lo + 0.35 * span, message="reaching for the call panel",
+                               transit=True)
+        yield from move_joints(sim, pressed, 0.6, lo + 0.35 * span, lo + 0.55 * span, settle=0.4, message="pressing",
+                               transit=True)
+        yield from move_joints(sim, ready, 0.6, lo + 0.55 * span, lo + 0.7 * span, settle=0.0, transit=True)
         tuck = {name: q for name, q in TUCK.items() if name.startswith(f"{arm}_")}
-        return (yield from move_joints(sim, tuck, 1.5, lo + 0.7 * span, hi, message="folding the arm"))
+        return (yield from move_joints(sim, tuck, 1.5, lo + 0.7 * span, hi, message="folding the arm", transit=True))

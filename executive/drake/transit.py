@@ -31,11 +31,12 @@ from __future__ import annotations
 import logging
 import math
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 from pydrake.geometry import CollisionFilterDeclaration, GeometryId, GeometrySet, Role, SceneGraph
 from pydrake.math import RigidTransform
-from pydrake.multibody.tree import BodyIndex, RigidBody
+from pydrake.multibody.tree import BodyIndex, Joint, RigidBody
 from pydrake.systems.framework import Context
 
 from executive.contract.profile import TRANSIT
@@ -46,6 +47,7 @@ from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)
 
+REVOLUTE, PRISMATIC = "revolute", "prismatic"  # the joint types a joint motion moves along (Joint.type_name)
 SAMPLE_SPACING = PR2.footprint.margin  # m the fastest point of the moving bodies travels between two checks
 CLEARANCE = SAMPLE_SPACING / 2  # m a check asks of everything: between two clear samples nothing is touched
 
@@ -129,6 +131,59 @@ def ride_motion(sim: Simulation, car: ElevatorCar, carry_robot: bool, end: float
     mass = plant.CalcTotalMass(context, [car.instance]) + sum(plant.get_body(b).get_mass(context) for b in carried)
     settle = settling_time(mass, sim.settings.plant.car_gains)
     return Motion.of(sim, ("z",) if carry_robot else (), (car,), car_speed, frozenset(), end - settle)
+
+
+def joint_motion(sim: Simulation, names: Sequence[str], end: float) -> Motion | None:
+    """The kinematic motion of the robot's joints `names` (an arm's, the head's; not the base's) along their reference,
+    which moves them linearly until `end`; None where it is stepped (faithful transit, a handle held, something held
+    by a gripper they move, a joint neither revolute nor prismatic). Its arrival, the slowest joint's settling time
+    (its inertia the mass matrix's diagonal, the robot's other joints held by their stiffer PDs), is stepped."""
+    if not _kinematic(sim):
+        return None
+    plant, context, robot = sim.plant, sim.plant_context, sim.world.robot
+    joints = [plant.GetJointByName(name, robot) for name in names]
+    if any(joint.type_name() not in (REVOLUTE, PRISMATIC) for joint in joints):
+        return None
+    outboard = set(plant.GetBodiesKinematicallyAffectedBy([joint.index() for joint in joints]))
+    holding = {arm for (_, arm), weld in sim.world.welds.items() if plant.GetConstraintActiveStatus(context, weld)}
+    if any(plant.GetFrameByName(f"{arm}_gripper_tool_frame", robot).body().index() in outboard for arm in holding):
+        return None
+    rates = sim.robot_reference.rate(sim.time)
+    speed = sum(abs(rates[sim.robot_reference.index[joint.name()]])
+                * (reach(sim, joint) if joint.type_name() == REVOLUTE else 1.0) for joint in joints)
+    mass = plant.CalcMassMatrix(context)
+    gains = sim.settings.plant.gains_of
+    settle = max(settling_time(mass[j.velocity_start(), j.velocity_start()], gains(j.name())) for j in joints)
+    return Motion.of(sim, tuple(names), (), speed, sim.world.slabs, end - settle)
+
+
+def reach(sim: Simulation, joint: Joint) -> float:
+    """How far any point of the geometry the revolute `joint` moves can be from its axis, in any configuration: along
+    the tree from the joint's origin (on its axis), the distances from each joint's origin to the next one's, both
+    fixed in the body between them, and from the last to the farthest corner of its body's geometry's boxes."""
+    plant, context = sim.plant, sim.plant_context
+    query = plant.get_geometry_query_input_port().Eval(context)
+    inboard = {j.child_body().index(): j for j in (plant.get_joint(k) for k in plant.GetJointIndices())}
+
+    def origin(j: Joint) -> np.ndarray:
+        return j.frame_on_child().CalcPoseInWorld(context).translation()
+
+    farthest = 0.0
+    for index in plant.GetBodiesKinematicallyAffectedBy([joint.index()]):
+        body = plant.get_body(index)
+        corners = [box.pose().multiply(box.half_width() * np.array([sx, sy, sz]))
+                   for box in (query.ComputeObbInWorld(g) for g in plant.GetCollisionGeometriesForBody(body))
+                   if box is not None for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
+        if not corners:
+            continue
+        last = inboard[index]
+        path, j = 0.0, last
+        while j.index() != joint.index():
+            parent = inboard[j.parent_body().index()]
+            path += float(np.linalg.norm(j.frame_on_parent().CalcPoseInWorld(context).translation() - origin(parent)))
+            j = parent
+        farthest = max(farthest, path + max(float(np.linalg.norm(c - origin(last))) for c in corners))
+    return farthest
 
 
 def advance(sim: Simulation, motion: Motion | None, duration: float) -> Motion | None:
