@@ -277,11 +277,11 @@ class FakeRobot(Robot):
             return Opening(part, 1.0, 1.0, self._pose)
         return self._action("open", part, finish)
 
-    def close(self, part: str) -> RobotAction:
+    def close(self, part: str, from_opening_stance: bool = False) -> RobotAction:
         def finish() -> Opening:
             self.openings.pop(part, None)
             return Opening(part, 0.0, 0.0)
-        return self._action("close", part, finish)
+        return self._action("close", (part, from_opening_stance), finish)
 
     def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
         def finish() -> None:

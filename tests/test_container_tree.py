@@ -119,7 +119,7 @@ def test_a_cup_seen_from_a_top_in_a_closed_part_is_taken_out_with_the_part_opene
     names, opened = robot.action_names(), robot.calls.index(("open", inside.part))
     assert opened < names.index("plan_grasp")  # the part opened before the grasp was planned
     assert names[opened + 1] == "perceive"  # and looked in again: what a drawer holds moves with it
-    assert names.index("grasp") < robot.calls.index(("close", inside.part))  # closed after taking the cup out
+    assert names.index("grasp") < robot.calls.index(("close", (inside.part, False)))  # closed after taking the cup out
     assert robot.openings == {} and robot.objects["cup"].position == DELIVERY.put_down
     taken = [e for e in events.of_kind("decision") if e["decision"] == "take out"]
     assert [e["candidate"]["name"] for e in taken] == [inside.name]
@@ -162,3 +162,46 @@ def test_a_cup_seen_in_a_closed_drawer_is_the_same_cup_once_the_drawer_has_carri
     leaf = set_up(RecordObservations(), MissionContext(FakeRobot(START), kb, EventRecorder()))
     assert tick_until_done(leaf)[0] == Status.SUCCESS
     assert [s.name for s in read_board(keys.SEEN)] == ["cup-seen-1"]
+
+
+def _take_out_of_the_cupboard(robot_failures: int) -> tuple[FakeRobot, EventRecorder, Status]:
+    """The mission of the test above, with the robot's next `robot_failures` closes failing."""
+    from pathlib import Path
+
+    from knowledge.predicates import KnowledgeBase
+    from trees.mission import MissionSpec, build_mission_tree
+    from tiny_world import CUP, DELIVERY
+
+    kb = KnowledgeBase.load(Path(__file__).resolve().parent / "data" / "container_kitchen.yaml")
+    inside = next(i for i in kb.map.insides if i.part == "cupboard-door-1")
+    shelf = inside.shelves[-1]
+    robot = FakeRobot(PlanarPose(1, 2.5, 4.0, 0.0))
+    robot.put("cup", "Cup", 1, (shelf.pose.x, shelf.pose.y, shelf.pose.z + CUP.height / 2), inside=inside.part)
+    robot.fail_next("close", FailureReason.HANDLE_UNREACHABLE, robot_failures)
+    events = EventRecorder()
+    tree = py_trees.trees.BehaviourTree(build_mission_tree(MissionSpec(keys.Task("Cup"), DELIVERY,
+                                                                       strategy="commonsense")))
+    tree.setup(context=MissionContext(robot, kb, events))
+    return robot, events, tick_until_done(tree.root, max_ticks=500)[0]
+
+
+def test_a_part_that_will_not_close_after_the_take_out_is_closed_from_the_stance_that_opened_it():
+    """The close on leaving failed from the stance the robot chose (sample 39 of the TUM sweep: the base, an arm
+    holding the cup out, stopped short of it): tried again from the stance that opened the part, it closes."""
+    robot, events, status = _take_out_of_the_cupboard(1)
+    assert status == Status.SUCCESS
+    closes = [args for name, args in robot.calls if name == "close"]
+    assert closes == [("cupboard-door-1", False), ("cupboard-door-1", True)]
+    assert robot.openings == {} and not [e for e in events.of_kind("decision") if e["decision"] == "left open"]
+
+
+def test_a_part_that_will_not_close_at_all_is_reported_left_open_and_the_object_delivered():
+    """On main the failed close failed the visit with the cup in the hand, and the search went on until nothing was
+    left; now the part is left open, the event says so, and the cup is delivered."""
+    from tiny_world import DELIVERY
+
+    robot, events, status = _take_out_of_the_cupboard(2)
+    assert status == Status.SUCCESS and robot.objects["cup"].position == DELIVERY.put_down
+    assert robot.openings == {"cupboard-door-1": 1.0}
+    left = [e for e in events.of_kind("decision") if e["decision"] == "left open"]
+    assert [e["part"] for e in left] == ["cupboard-door-1"]

@@ -2,7 +2,9 @@
 
 A candidate whose target is a container's inside (ContainerInside: a closed cupboard behind one of its doors, a
 drawer) is visited as any other, with the part opened before the looks and closed again when the robot leaves,
-whether it found the object (after taking it out) or not: the world as the robot found it. For a candidate on a top
+whether it found the object (after taking it out) or not: the world as the robot found it. A part that will not
+close on leaving is tried again from the stance that opened it and, failing that, left open and reported so: the
+object in the hand is delivered all the same. For a candidate on a top
 the leaves do nothing, so both strategies visit every candidate with the same subtree (strategies.visit_subtree).
 An object found, from any view, in the inside of a part the visit did not open is taken out the same way: the visit
 to that inside comes next (CheckNotShutIn).
@@ -22,6 +24,8 @@ from trees import blackboard_keys as keys
 from trees.base import ContextLeaf, RobotActionLeaf
 from trees.queries import holder_candidate
 
+LEFT_OPEN = "left open"  # the decision LeaveOpen logs (the mission report's left_open is read from it)
+
 
 class _ContainerLeaf(RobotActionLeaf):
     """Open or close the part whose inside the candidate is (nothing to do for another candidate)."""
@@ -40,6 +44,9 @@ class _ContainerLeaf(RobotActionLeaf):
         part = candidate.target.part
         self.doing = f"{self.verb}ing {part}"
         self.context.events.emit("action", leaf=self.name, action=self.verb, part=part)
+        return self.act(part)
+
+    def act(self, part: str) -> RobotAction:
         return getattr(self.context.robot, self.verb)(part)
 
     def succeeded(self, result: Any) -> Status:
@@ -56,7 +63,33 @@ class OpenContainer(_ContainerLeaf):
 
 
 class CloseContainer(_ContainerLeaf):
+    """Close the part; `from_opening_stance`: only from the stance that opened it (Robot.close)."""
+
     verb, done = "close", "closed"
+
+    def __init__(self, name: str, from_opening_stance: bool = False):
+        super().__init__(name)
+        self.from_opening_stance = from_opening_stance
+
+    def act(self, part: str) -> RobotAction:
+        return self.context.robot.close(part, self.from_opening_stance)
+
+
+class LeaveOpen(ContextLeaf):
+    """The part would not close, from where the robot chose nor from the stance that opened it: it is left open and
+    the visit goes on (what was taken out is delivered; the mission report lists the part, from this event)."""
+
+    def __init__(self, name: str):
+        super().__init__(name, reads=[keys.CANDIDATE])
+
+    def update(self) -> Status:
+        candidate: keys.Candidate = self.bb.get(keys.CANDIDATE)
+        failure = self.read(keys.FAILURE)
+        part = candidate.target.part if isinstance(candidate.target, ContainerInside) else None
+        self.context.events.emit("decision", leaf=self.name, decision=LEFT_OPEN, candidate=candidate.name, part=part,
+                                 why=failure.detail if failure is not None else "")
+        self.feedback_message = f"{part} left open"
+        return Status.SUCCESS
 
 
 class CheckNotShutIn(ContextLeaf):
@@ -108,5 +141,16 @@ def inside_visit(label: str, looking: list[py_trees.behaviour.Behaviour]) -> lis
                 OpenContainer(f"{label} / open"), *looking]),
             missed,
         ]),
-        CloseContainer(f"{label} / close on leaving"),
+        closing(label),
     ]
+
+
+def closing(label: str) -> py_trees.behaviour.Behaviour:
+    """Close the part on leaving; where that fails (the stance the robot chose, with the arm that holds nothing, out
+    of the base's reach: the base stopped short of it with an arm out), again from the stance that opened it; where
+    that fails too, the part is left open, reported so, and the visit goes on: the object taken out is delivered."""
+    return py_trees.composites.Selector(f"{label} / close, else leave open", memory=True, children=[
+        CloseContainer(f"{label} / close on leaving"),
+        CloseContainer(f"{label} / close from where it was opened", from_opening_stance=True),
+        LeaveOpen(f"{label} / leave open"),
+    ])

@@ -102,8 +102,8 @@ class CostMeter(Robot):
     def open(self, part: str) -> RobotAction:
         return self._robot.open(part)
 
-    def close(self, part: str) -> RobotAction:
-        return self._robot.close(part)
+    def close(self, part: str, from_opening_stance: bool = False) -> RobotAction:
+        return self._robot.close(part, from_opening_stance)
 
     def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
         return self._robot.place(position, surface)

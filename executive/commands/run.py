@@ -68,6 +68,8 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(str(error)) from None
     outcome = (f"delivered {report.object} (found in {report.found_in})" if report.success
                else f"failed: {report.failure}")
+    if report.left_open:
+        outcome += f"; left open: {', '.join(report.left_open)}"
     print(f"{scenario.name}: {outcome}; rooms visited: {', '.join(report.rooms_visited) or 'none'}; "
           f"{report.travel_distance:.1f} m, {report.elevator_rides} elevator rides, {report.sim_time:.1f} s simulated, "
           f"{report.wall_time:.1f} s wall; report: {args.out / 'report.json'}", file=sys.stdout)

@@ -222,6 +222,7 @@ class MissionReport:
     first: str | None = None  # the location searched before the strategy's order (the interactive mode's pick)
     wall_profile: dict[str, float] = field(default_factory=dict)  # wall s by component (executive/contract/profile.py)
     simulation: dict[str, Any] = field(default_factory=dict)  # how the robot was simulated (Robot.simulation)
+    left_open: list[str] = field(default_factory=list)  # doors and drawers that would not close (trees.containers)
 
     def to_dict(self) -> dict[str, Any]:
         """report.json's content: the version, then every field (attempts and failure as their records)."""

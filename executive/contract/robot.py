@@ -296,9 +296,11 @@ class Robot(abc.ABC):
         enough), STUCK (the part does not move as far as needed)."""
 
     @abc.abstractmethod
-    def close(self, part: str) -> RobotAction:
-        """Close a door or drawer the robot opened (from where it opened it: grasp the handle, follow the path back,
-        let go); result: Opening with how far from closed it came. Fails as open does."""
+    def close(self, part: str, from_opening_stance: bool = False) -> RobotAction:
+        """Close a door or drawer the robot opened (grasp the handle, follow the path back, let go), from where the
+        robot finds an arm that holds nothing follows the handle back; with `from_opening_stance`, only from the
+        stance that opened it (the retry of a close that failed from elsewhere). Result: Opening with how far from
+        closed it came. Fails as open does."""
 
     @abc.abstractmethod
     def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:

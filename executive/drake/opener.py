@@ -29,7 +29,8 @@ Opening a part:
 Closing is the opening's own arm path run backwards, from the stance that opened it (the configurations that held the
 handle on the way out), where that arm holds nothing (it may hold what the robot took out); else, or where the hand
 cannot take the handle where the part stands, a motion back to closed planned from that
-stance if the arm follows the handle from there, else from the first of the others that does.
+stance if the arm follows the handle from there, else from the first of the others that does (asked to close from
+the stance that opened it, the retry of a close that failed elsewhere, from that stance alone).
 """
 from __future__ import annotations
 
@@ -223,18 +224,20 @@ class Opener:
         return succeeded(f"opened {part} to {reached:.3f} (needed {needed:.3f})",
                          Opening(part, reached, needed, look_from))
 
-    def close(self, part: str) -> Steps:
+    def close(self, part: str, from_opening_stance: bool = False) -> Steps:
         start = self.containers.opening(part)
         if abs(start) <= OPEN:
             return succeeded(f"{part} is closed", Opening(part, start, 0.0))
         hold, stances, _ = self._part(part)
-        opened = self._opened_with.pop(part, None)
+        opened = self._opened_with.get(part)  # kept until the part is closed: a retry closes from its stance
         free = opened is not None and opened.arm != self.arm.holding_arm()  # that arm may hold what was taken out
         plan = self._back(hold, opened, start) if free else None
         if plan is None:
-            plan = self._plan(hold, ([opened.stance] if opened is not None else []) + stances, start, 0.0)
+            first = [opened.stance] if opened is not None else []
+            plan = self._plan(hold, first if from_opening_stance and first else first + stances, start, 0.0)
         yield from self._drive(plan.stance, 0.0, 0.3)
         reached = yield from self._move(hold, plan, float(hold.joint.upper) / 2 ** OPENING_STEPS, 0.3, 1.0)
+        self._opened_with.pop(part, None)
         return succeeded(f"closed {part} ({reached:.3f} from closed)", Opening(part, reached, 0.0))
 
     def _back(self, hold: Hold, opened: _Plan, start: float) -> _Plan | None:

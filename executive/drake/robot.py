@@ -147,8 +147,9 @@ class DrakeRobot(Robot):
     def open(self, part: str) -> RobotAction:
         return Activity(self.sim, OPENING, GeneratorAction("open", self.opener.open(part), self.base.stop))
 
-    def close(self, part: str) -> RobotAction:
-        return Activity(self.sim, OPENING, GeneratorAction("close", self.opener.close(part), self.base.stop))
+    def close(self, part: str, from_opening_stance: bool = False) -> RobotAction:
+        return Activity(self.sim, OPENING, GeneratorAction("close", self.opener.close(part, from_opening_stance),
+                                                           self.base.stop))
 
     def place(self, position: tuple[float, float, float], surface: Surface | None = None) -> RobotAction:
         return Activity(self.sim, PLACING, self.arm.place(position, surface))

@@ -49,6 +49,7 @@ from knowledge.model import Pose
 from knowledge.relations import in_room
 from trees import blackboard_keys as keys
 from trees.blackboard_keys import Task
+from trees.containers import LEFT_OPEN
 from trees.context import EventRecorder, MissionContext
 from trees.mission import MissionSpec, build_mission_tree, named_subtrees
 
@@ -552,7 +553,12 @@ class _Mission:
             greedy=spec.greedy if spec else scenario.greedy, attempts=list(attempts),
             failure=failure, outputs=outputs, order=spec.order if spec else scenario.order,
             first=spec.first if spec else None, wall_profile=self._wall_profile(wall_time),
-            simulation=self._robot_simulation())
+            simulation=self._robot_simulation(), left_open=self._left_open())
+
+    def _left_open(self) -> list[str]:
+        """The parts the tree reported left open (trees.containers.LeaveOpen), in the order it left them."""
+        decisions = self.events.of_kind("decision") if self.events is not None else []
+        return [e["part"] for e in decisions if e.get("decision") == LEFT_OPEN]
 
     def _wall_profile(self, wall_time: float) -> dict[str, float]:
         """The mission's wall time by component, with what no timer covered as "other"."""
