@@ -52,10 +52,14 @@ a cupboard's floor and shelf boards behind a door, a drawer's bottom) is a suppo
   the hand holding it from the side: the shelf's clear height is at least the object's height and at least the
   grasp height plus half the palm's height (`ArmProfile.palm_height`),
 - an admissible point is EDGE_INSET in from the shelf's edges with the object's outline on it, as on a top, and
-- within the arm's reach from the place the inside is opened from, with the part closed (a drawer only comes nearer
-  as it opens): its horizontal distance from either shoulder is within the stretched reach at the torso lift that
-  brings the shoulder nearest the grasp height (`torso_and_reach`, as for a top; nearer than the folded reach, the
-  base steps back as it does at a top).
+- within the arm's reach from a stance clear of the part opened: the base facing the part's front, off its sweep
+  opened fully, the walls and the other furniture (knowledge.opening.open_from's grid: a door that opens down
+  towards the robot, an oven's, keeps the base that far out), the point where the open part holds it (a drawer's
+  tray carries it out by its travel), its horizontal distance from either shoulder within the stretched reach at
+  the torso lift that brings the shoulder nearest the grasp height (`torso_and_reach`, as for a top; nearer than
+  the folded reach, the base steps back as it does at a top), and, behind a door, the straight line from that
+  shoulder to it passing through the inside's front opening the object's outline from its sides (the hand goes in
+  and out through the opening, not through the carcass's side boards).
 Deliveries are drawn on tops alone (the robot puts an object down on a top, never into a container).
 
 Sampling is uniform by area over the admissible points of all support surfaces of the building:
@@ -75,6 +79,7 @@ import numpy as np
 from knowledge.building_geometry import Rect, level_geometry
 from knowledge.places import Side, clear_floor, is_support, reaching_out, with_protrusions
 from knowledge.model import Furniture, Inside, Place, Pose, Room, Shelf, Size
+from knowledge.opening import Motion, motion, open_from
 from knowledge.relations import SUPPORT_ABOVE, box_corners, box_within, boxes_overlap, point_in_box
 from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap
@@ -269,7 +274,8 @@ class ShelfSurface(_Rectangle):
     shelf: Shelf
     floor: int
     reach: Interval  # horizontal shoulder-to-object distances the arm grasps at (torso_and_reach)
-    shoulders: tuple[tuple[float, float], ...]  # both arms' shoulders at the place (building frame)
+    shoulders: np.ndarray  # (n, 2) both arms' shoulders at the stances clear of the open part (building frame)
+    opening: Opening
     outline: Outline = Outline()
 
     @property
@@ -288,8 +294,9 @@ class ShelfSurface(_Rectangle):
         hx, hy = self.half_extents
         if abs(dx) > hx + _TOLERANCE or abs(dy) > hy + _TOLERANCE:
             return False
-        x, y = self.to_building(dx, dy)
-        return any(math.hypot(x - sx, y - sy) <= self.reach.high for sx, sy in self.shoulders)
+        point = np.array(self.to_building(dx, dy)) + self.opening.carried
+        within = np.hypot(*(self.shoulders - point).T) <= self.reach.high
+        return bool(np.any(within & self.opening.passes(self.shoulders, point, self.outline.radius)))
 
     def point(self, dx: float, dy: float, yaw: float) -> "SurfacePoint":
         x, y = self.to_building(dx, dy)
@@ -297,26 +304,79 @@ class ShelfSurface(_Rectangle):
                             self.inside.name, self.shelf.index)
 
 
+@dataclass(frozen=True)
+class Opening:
+    """How the hand gets at what stands in an inside with its part open (the module docstring): a drawer's tray
+    `carried` out by its travel; behind a door, through the front face's opening (`front`, its outward normal
+    `outward` and its half width `half_width` across), which the straight line from the shoulder must pass."""
+
+    kind: str  # "door" or "drawer"
+    carried: np.ndarray  # (2,) how far a point in the inside moves as the part opens fully (a door's: none)
+    front: np.ndarray  # (2,) the middle of the inside's front face
+    outward: np.ndarray  # (2,) unit, out of the inside
+    half_width: float
+
+    def passes(self, shoulders: np.ndarray, point: np.ndarray, clearance: float) -> np.ndarray:
+        """(n,) whether the hand goes from each shoulder to `point` through the opening, `clearance` from its
+        sides (a drawer's tray stands out of its carcass: from anywhere)."""
+        if self.kind == "drawer":
+            return np.ones(len(shoulders), dtype=bool)
+        across = np.array([-self.outward[1], self.outward[0]])
+        out = (shoulders - self.front) @ self.outward
+        depth = float((point - self.front) @ self.outward)
+        ahead = out > max(depth, 0.0) + _TOLERANCE
+        fraction = np.where(ahead, out / np.where(ahead, out - depth, 1.0), 0.0)  # where the line meets the front
+        crossing = shoulders + fraction[:, None] * (point - shoulders)
+        return ahead & (np.abs((crossing - self.front) @ across) <= self.half_width - clearance)
+
+
+def _opening(inside: Inside, move: Motion) -> Opening:
+    """The inside's Opening for its part's motion (knowledge.opening.motion, opened fully)."""
+    carried = move.values[-1] * move.outward if inside.kind == "drawer" else np.zeros(2)
+    corners = box_corners(inside.pose, inside.size)
+    centre = np.array(inside.pose.xy())
+    across = np.array([-move.outward[1], move.outward[0]])
+    out = float(((corners - centre) @ move.outward).max())
+    half_width = float(np.abs((corners - centre) @ across).max())
+    return Opening(inside.kind, carried, centre + out * move.outward, move.outward, half_width)
+
+
+def _clear_stance_shoulders(semantic_map: SemanticMap, inside: Inside, move: Motion) -> np.ndarray:
+    """(n, 2) both shoulders at each stance facing the part's front clear of its open sweep, of the walls and of
+    the other furniture (knowledge.opening.open_from's grid, whether or not the arm reaches the handle there)."""
+    level = semantic_map.level(inside.level)
+    room = next((r for r in semantic_map.rooms if r.name == inside.room), None)
+    if room is None:
+        return np.zeros((0, 2))
+    others = [f for f in semantic_map.furniture if f.level == inside.level]
+    stances = open_from(move, room, others, level.pose.z)
+    sx, sy = PR2.arm.shoulder_xy
+    return np.array([(st.pose.x + math.cos(st.pose.yaw) * sx - math.sin(st.pose.yaw) * sign * sy,
+                      st.pose.y + math.sin(st.pose.yaw) * sx + math.cos(st.pose.yaw) * sign * sy)
+                     for st in stances for sign in ARMS.values()]).reshape(-1, 2)
+
+
 def shelf_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: float, height: float,
                    from_above: bool = False, outline: Outline = Outline()) -> list[ShelfSurface]:
     """Every shelf of the insides a search visits that holds an object `height` tall and is within the arm's reach
-    from the place the inside is opened from (the module docstring; map order)."""
+    from a stance clear of the part opened (the module docstring; map order)."""
     arm = PR2.arm
+    pieces = {f.name: f for f in semantic_map.furniture}
     surfaces = []
     for inside in semantic_map.insides:
         if not inside.places:
             continue
         level = semantic_map.level(inside.level)
-        stance = inside.places[0].pose
-        c, s = math.cos(stance.yaw), math.sin(stance.yaw)
-        sx, sy = arm.shoulder_xy
-        shoulders = tuple((stance.x + c * sx - s * sign * sy, stance.y + s * sx + c * sign * sy) for sign in ARMS.values())
+        others = [f for f in semantic_map.furniture if f.level == inside.level]
+        move = motion(pieces[inside.container], inside.part, semantic_map.hierarchy, others=others)
+        shoulders = _clear_stance_shoulders(semantic_map, inside, move)
+        opening = _opening(inside, move)
         for shelf in inside.shelves:
             if shelf.size.height < max(height, grasp_height + arm.palm_height / 2):
                 continue
             _, reach = torso_and_reach(shelf.pose.z - level.pose.z, grasp_height, approach, from_above)
             if reach.high > reach.low:
-                surfaces.append(ShelfSurface(inside, shelf, level.floor_number, reach, shoulders, outline))
+                surfaces.append(ShelfSurface(inside, shelf, level.floor_number, reach, shoulders, opening, outline))
     return surfaces
 
 

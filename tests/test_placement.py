@@ -343,13 +343,11 @@ def test_objects_are_drawn_inside_containers_on_shelves_the_arm_reaches_from_whe
         shelf = held.shelves[point.shelf]
         assert abs(point.at[0]) + 0.05 <= shelf.size.depth / 2 + 1e-9 and abs(point.at[1]) + 0.05 <= shelf.size.width / 2 + 1e-9
         assert point.position[2] == pytest.approx(shelf.pose.z)
-        place = held.places[0].pose
         level = container_kitchen.level(held.level)
         _, reach = torso_and_reach(shelf.pose.z - level.pose.z, CUP_GRASP, APPROACH)
-        shoulders = [(place.x + math.cos(place.yaw) * PR2.arm.shoulder_xy[0] - math.sin(place.yaw) * sign * PR2.arm.shoulder_xy[1],
-                      place.y + math.sin(place.yaw) * PR2.arm.shoulder_xy[0] + math.cos(place.yaw) * sign * PR2.arm.shoulder_xy[1])
-                     for sign in (1.0, -1.0)]
-        assert min(math.hypot(point.position[0] - x, point.position[1] - y) for x, y in shoulders) <= reach.high + 1e-9
+        surface = next(s for s in shelves if s.inside.name == held.name and s.shelf.index == shelf.index)
+        where = np.array(point.position[:2]) + surface.opening.carried  # where the open part holds it
+        assert min(math.hypot(*(where - shoulder)) for shoulder in surface.shoulders) <= reach.high + 1e-9
     # a shelf too low for the object and the hand holding it is never drawn
     tall = PlacementSampler(container_kitchen, CUP_GRASP, APPROACH, insides=True, height=2.0)
     assert not any(isinstance(s, ShelfSurface) for s in tall.object_surfaces)

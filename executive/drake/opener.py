@@ -9,7 +9,7 @@ Opening a part:
    of equals the nearest.
 2. How far: the least opening that shows from there as much as the part's limit does, found by bisection to
    OPENING_STEPS halvings of the joint's range: derived from the camera's frustum and the inside's geometry, not a
-   constant. The limit is as far as the part goes before it meets a fixed body (knowledge.opening.free_travel: the
+   constant; a door that opens down (`hand_opening`) to where it lies flat, out of the hand's way. The limit is as far as the part goes before it meets a fixed body (knowledge.opening.free_travel: the
    TUM cupboard9's door21 swings into drawer7's handle): a part that goes nowhere near far enough for the hand
    (knowledge.opening: blocked), or whose furthest opening shows the camera nothing of the inside, fails BLOCKED
    before the robot moves; one that shows some is opened that far and no further.
@@ -53,7 +53,7 @@ from executive.drake.handles import Hold
 from executive.drake.head import Head
 from executive.drake.object_models import ObjectExtent
 from executive.drake.simulation import Simulation
-from knowledge.opening import Stance, motion, open_from
+from knowledge.opening import CLEAR_ANGLE, Stance, motion, open_from
 from knowledge.semantic_map import SemanticMap
 
 LOG = logging.getLogger(__name__)
@@ -211,6 +211,7 @@ class Opener:
             raise ActionFailure(FailureReason.BLOCKED, f"{part} goes to {limit:.3f} of {float(hold.joint.upper):.3f} "
                                                        f"before it meets a fixed body; the camera sees nothing in")
         needed, coverage, resolution = self.needed(hold, look, limit)
+        needed = max(needed, hand_opening(hold, limit))
         plan = self._plan(hold, stances, self.containers.opening(part), needed,
                           enough=lambda value: self.coverage(part, look, value) > 0.0)
         LOG.info("open %s from (%.2f, %.2f): %.3f %s of %.3f shows %.0f%% of its inside from (%.2f, %.2f)", part,
@@ -322,6 +323,18 @@ class Opener:
         """Where the tool frame is, from the robot's own joint positions."""
         frame = self.sim.plant.GetFrameByName(f"{arm}_gripper_tool_frame", self.sim.world.robot)
         return frame.CalcPoseInWorld(self.sim.plant_context)
+
+
+def hand_opening(hold: Hold, limit: float) -> float:
+    """The least opening the hand needs into the inside (0: the camera's will do). A door turning about a level
+    axis (an oven's, hinged at its bottom edge, opening down towards the robot) stands across the opening below the
+    camera's line of sight, which looks in over it from above, and across the hand's way in, which goes in level at
+    the grasp height, until it lies flat: knowledge.opening.CLEAR_ANGLE (the opening the placement rule's stances
+    keep clear of), or as far as it goes. A door on an upright hinge swings aside: what the camera sees past it the
+    hand gets past."""
+    if hold.kind != "door" or abs(float(hold.joint.axis[2])) >= math.sqrt(0.5):
+        return 0.0
+    return min(limit, CLEAR_ANGLE)
 
 
 def _letter(arm: str) -> str:
