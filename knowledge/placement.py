@@ -55,7 +55,8 @@ a cupboard's floor and shelf boards behind a door, a drawer's bottom) is a suppo
 - within the arm's reach from a stance clear of the part opened: the base facing the part's front, off its sweep
   opened fully, the walls and the other furniture (knowledge.opening.open_from's grid: a door that opens down
   towards the robot, an oven's, keeps the base that far out), the point where the open part holds it (a drawer's
-  tray carries it out by its travel), its horizontal distance from either shoulder within the stretched reach at
+  tray carries it out by its travel, and shows only what comes out of the carcass: a point no deeper in it than the
+  travel less the object's outline), its horizontal distance from either shoulder within the stretched reach at
   the torso lift that brings the shoulder nearest the grasp height (`torso_and_reach`, as for a top; nearer than
   the folded reach, the base steps back as it does at a top), and, behind a door, the straight line from that
   shoulder to it passing through the inside's front opening the object's outline from its sides (the hand goes in
@@ -311,16 +312,19 @@ class Opening:
     `outward` and its half width `half_width` across), which the straight line from the shoulder must pass."""
 
     kind: str  # "door" or "drawer"
-    carried: np.ndarray  # (2,) how far a point in the inside moves as the part opens fully (a door's: none)
+    carried: np.ndarray  # (2,) how far a point in the inside moves as the part opens as far as it goes (a door's: none)
     front: np.ndarray  # (2,) the middle of the inside's front face
     outward: np.ndarray  # (2,) unit, out of the inside
     half_width: float
 
     def passes(self, shoulders: np.ndarray, point: np.ndarray, clearance: float) -> np.ndarray:
-        """(n,) whether the hand goes from each shoulder to `point` through the opening, `clearance` from its
-        sides (a drawer's tray stands out of its carcass: from anywhere)."""
+        """(n,) whether the hand goes from each shoulder to `point` (the part open) through the opening, `clearance`
+        from its sides. A drawer's tray stands out of its carcass, so from anywhere, where the point came out with
+        it: no deeper in the tray than its travel less `clearance` (a drawer a neighbour's handle stops 8 cm out
+        shows the camera, and the hand, only that front strip)."""
         if self.kind == "drawer":
-            return np.ones(len(shoulders), dtype=bool)
+            inward = float((self.front + self.carried - point) @ self.outward)
+            return np.full(len(shoulders), inward + clearance <= float(np.linalg.norm(self.carried)) + _TOLERANCE)
         across = np.array([-self.outward[1], self.outward[0]])
         out = (shoulders - self.front) @ self.outward
         depth = float((point - self.front) @ self.outward)
