@@ -163,7 +163,7 @@ def test_looking_into_the_opened_part_finds_the_cup_among_what_stands_beside_it(
 def test_a_door_the_arm_follows_only_part_way_is_opened_that_far_when_the_camera_sees_in(tmp_path):
     """The TUM kitchen's wall cupboard5 (its inside 1.35 m up): no stance's arm follows door7's handle as far as the
     camera would need (1.3 rad), the furthest one follows to about 1 rad: the door is opened that far, the inside looked
-    into through it, and closed again (before, the open failed "handle unreachable" and the cupboard went unsearched)."""
+    into through it from the stance that shows the most of it at that opening, and closed again (before, the open failed "handle unreachable" and the cupboard went unsearched)."""
     from executive.drake.robot import DrakeRobot
 
     semantic_map = load_map(shared_file("knowrob/maps/ias_semantic_map.2014-06.iasIRI.owl"))
@@ -175,7 +175,11 @@ def test_a_door_the_arm_follows_only_part_way_is_opened_that_far_when_the_camera
         assert opened.state is ActionState.SUCCEEDED, opened.message
         opening = opened.result
         assert opening.value < opening.needed - 0.1  # short of what the camera would need, as far as the arm goes
-        assert robot.opener.coverage("door7", opening.look_from, opening.value) > 0.0
+        shown = robot.opener.coverage("door7", opening.look_from, opening.value)
+        hold, stances, _ = robot.opener._part("door7")
+        # looked into from where that opening shows the most (on main: from where the camera's 1.3 rad would, which
+        # shows 39 % of the shelf through 0.995 rad against 94 % from another stance)
+        assert shown > 0.0 and shown >= robot.opener.look_stance(hold, stances, opening.value)[1] - 1e-9
         looked = _run(robot.perceive(ContainerInside("door7"), ObjectQuery("Cup")))
         assert looked.state in (ActionState.SUCCEEDED, ActionState.FAILED)  # nothing is in it: a miss, not a crash
         closed = _run(robot.close("door7"))

@@ -18,7 +18,9 @@ Opening a part:
    hold (handles.py) backed off along its approach, at the hold, then along the joint's path (an arc for a door, a
    line for a drawer) every PATH_STEP of the handle's travel, each from the one before; where none follows as far as
    needed, it opens as far as the furthest of them follows if the camera sees into the inside through that (the arm's
-   reach stops it: a wall cupboard's door), else the open fails HANDLE_UNREACHABLE before the arm moves.
+   reach stops it: a wall cupboard's door), else the open fails HANDLE_UNREACHABLE before the arm moves; the look
+   stance is then chosen again for that opening (the one chosen for the limit may see little through less: the TUM
+   door7 at 0.995 rad showed 39 % of its shelf from it, 94 % from another).
 4. The run: the fingers close on the handle and the gripper holds it (a weld from the tool frame to the part, the
    world's handle welds); the joint, locked closed until now, is free; the arm follows the path; how far the part
    came is what the robot's own kinematics say of the tool frame (Hold.joint_value). The arm lags its reference under
@@ -220,6 +222,10 @@ class Opener:
         yield from self._drive(plan.stance, 0.0, 0.2)
         reached = yield from self._move(hold, plan, resolution, 0.2, 0.9)
         self._opened_with[part] = plan
+        if plan.last < needed - resolution:  # the arm stopped it short: look from where that opening shows the most
+            look, coverage = self.look_stance(hold, stances, reached)
+            LOG.info("%s opened to %.3f of %.3f: looked into from (%.2f, %.2f), which shows %.0f%% of it", part,
+                     reached, needed, look.pose.x, look.pose.y, 100 * coverage)
         yield from self._drive(look, 0.9, 1.0)
         look_from = PlanarPose(self.base.floor, look.pose.x, look.pose.y, look.pose.yaw)
         return succeeded(f"opened {part} to {reached:.3f} (needed {needed:.3f})",
