@@ -364,3 +364,50 @@ def test_without_insides_the_draws_are_those_of_the_tops_alone(container_kitchen
     with_insides = PlacementSampler(kestrel, CUP_GRASP, APPROACH, insides=True, height=CUP_HEIGHT)
     assert [draw_sample(with_insides, kestrel.places, 5, k) for k in range(10)] == \
         [draw_sample(PlacementSampler(kestrel, CUP_GRASP, APPROACH), kestrel.places, 5, k) for k in range(10)]
+
+
+@pytest.fixture(scope="module")
+def tum_shelves() -> dict[str, ShelfSurface]:
+    """The TUM kitchen's shelves inside containers, for a cup (its outline: the mug's handle swept, 6 cm)."""
+    from conftest import shared_file
+
+    tum = load_map(shared_file("knowrob/maps/ias_semantic_map.2014-06.iasIRI.owl"))
+    sampler = PlacementSampler(tum, CUP_GRASP, APPROACH, insides=True, height=CUP_HEIGHT, outline=Outline(0.06))
+    return {s.inside.name: s for s in sampler.object_surfaces if isinstance(s, ShelfSurface)}
+
+
+def _admitted(surface: ShelfSurface, inset: float = EDGE_INSET, count: int = 600) -> np.ndarray:
+    hx, hy = surface.half_extents
+    points = np.random.default_rng(3).uniform([-hx + inset, -hy + inset], [hx - inset, hy - inset], size=(count, 2))
+    return np.array([surface.admits(*p) for p in points]), points
+
+
+@pytest.mark.shared_data
+def test_a_drawer_is_drawn_in_only_as_deep_as_its_travel_brings_it_out(tum_shelves):
+    """drawer2 meets drawer1's handle 8.2 cm out: the camera sees, and the hand takes, only that strip of its tray,
+    narrower than a cup with the edge inset, so nothing is drawn in it (on main 15 % of its tray was, and samples 09
+    and 27 of the sweep were never seen); drawer3 and drawer0 come out whole, reached wherever the tray stands out."""
+    admitted, _ = _admitted(tum_shelves["drawer2-inside"])
+    assert not admitted.any()
+    for name in ("drawer3-inside", "drawer0-inside"):
+        assert _admitted(tum_shelves[name])[0].mean() > 0.9
+
+
+@pytest.mark.shared_data
+def test_behind_a_door_the_hand_goes_in_through_the_opening_from_a_stance_clear_of_the_open_door(tum_shelves):
+    """The wall cupboard5's door7: a point 0.17 m to the side of its middle is within the stretched arm of the
+    shoulder at the place to open it from (beside the cupboard, out of the door's arc), which main's rule took, with
+    the door closed, for reached; the hand's straight way there passes the carcass's side board, and no stance clear
+    of the open door has one through the opening. Every point drawn has one."""
+    surface = tum_shelves["door7-inside"]
+    assert not surface.admits(0.004, 0.166)
+    place = surface.inside.places[0].pose
+    (sx, sy), c, s = PR2.arm.shoulder_xy, math.cos(place.yaw), math.sin(place.yaw)
+    x, y = surface.to_building(0.004, 0.166)
+    assert min(math.hypot(x - place.x - c * sx + s * sign * sy, y - place.y - s * sx - c * sign * sy)
+               for sign in (1.0, -1.0)) < surface.reach.high  # main's rule: reached
+    admitted, points = _admitted(surface)
+    assert admitted.any()
+    for dx, dy in points[admitted]:
+        target = np.array(surface.to_building(dx, dy))
+        assert surface.opening.passes(surface.shoulders, target, 0.06).any()
