@@ -160,10 +160,11 @@ def test_looking_into_the_opened_part_finds_the_cup_among_what_stands_beside_it(
     assert all(d.object_class in ("Cup", "DrinkingMug") for d in detections)
 
 
-def test_a_door_the_arm_follows_only_part_way_is_opened_that_far_when_the_camera_sees_in(tmp_path):
+def test_a_door_one_arm_follows_only_part_way_is_taken_on_from_another_stance_and_closed_in_turn(tmp_path):
     """The TUM kitchen's wall cupboard5 (its inside 1.35 m up): no stance's arm follows door7's handle as far as the
-    camera would need (1.3 rad), the furthest one follows to about 1 rad: the door is opened that far, the inside looked
-    into through it from the stance that shows the most of it at that opening, and closed again (before, the open failed "handle unreachable" and the cupboard went unsearched)."""
+    camera needs (1.3 rad), the furthest one follows to about 1 rad; another stance's arm takes the handle on from there
+    to what the camera needs, and closing runs the two holds back in turn (on main the door stayed at 0.995 rad, where
+    the look stance showed 39 % of its shelf: sweep sample 13's cup was never seen)."""
     from executive.drake.robot import DrakeRobot
 
     semantic_map = load_map(shared_file("knowrob/maps/ias_semantic_map.2014-06.iasIRI.owl"))
@@ -174,15 +175,15 @@ def test_a_door_the_arm_follows_only_part_way_is_opened_that_far_when_the_camera
         opened = _run(robot.open("door7"))
         assert opened.state is ActionState.SUCCEEDED, opened.message
         opening = opened.result
-        assert opening.value < opening.needed - 0.1  # short of what the camera would need, as far as the arm goes
+        resolution = float(robot.containers.hold("door7").joint.upper) / 2 ** OPENING_STEPS
+        assert opening.value >= opening.needed - resolution
+        holds = robot.opener._opened_with["door7"]
+        assert len(holds) >= 2 and len({(h.stance.pose.x, h.stance.pose.y) for h in holds}) == len(holds)
+        limit = float(robot.containers.hold("door7").joint.upper)  # it meets nothing (knowledge.opening.free_travel)
         shown = robot.opener.coverage("door7", opening.look_from, opening.value)
-        hold, stances, _ = robot.opener._part("door7")
-        # looked into from where that opening shows the most (on main: from where the camera's 1.3 rad would, which
-        # shows 39 % of the shelf through 0.995 rad against 94 % from another stance)
-        assert shown > 0.0 and shown >= robot.opener.look_stance(hold, stances, opening.value)[1] - 1e-9
-        looked = _run(robot.perceive(ContainerInside("door7"), ObjectQuery("Cup")))
-        assert looked.state in (ActionState.SUCCEEDED, ActionState.FAILED)  # nothing is in it: a miss, not a crash
+        assert shown > 0.0 and shown >= robot.opener.coverage("door7", opening.look_from, limit) - 1e-9
         closed = _run(robot.close("door7"))
         assert closed.state is ActionState.SUCCEEDED, closed.message
+        assert abs(robot.containers.opening("door7")) <= resolution
     finally:
         robot.release()

@@ -104,3 +104,23 @@ def test_a_part_with_nothing_to_hold_has_no_place_to_open_it_from():
     assert not holdable(closet, "door0") and holdable(closet, "door1")
     places = {i.part: i.places for i in kb.map.insides if i.container == "closet0"}
     assert not places["door0"] and places["door1"]
+
+
+@pytest.mark.shared_data
+def test_a_door_that_opens_down_is_opened_flat_for_the_hand_one_on_an_upright_hinge_as_far_as_the_camera_needs():
+    """The TUM oven's door9, hinged at its bottom edge, stands across the hand's way into the oven until it lies flat
+    (sweep samples 06 and 26: opened to the camera's 0.589 rad it stood 0.96 m up in front of the opening); the
+    cupboards' doors swing aside and the drawers slide out, so the camera's opening is the hand's."""
+    pytest.importorskip("pydrake")
+    from conftest import shared_file
+    from executive.drake.opener import hand_opening
+    from knowledge.maps import load_map
+    from knowledge.opening import CLEAR_ANGLE
+
+    tum = load_map(shared_file("knowrob/maps/ias_semantic_map.2014-06.iasIRI.owl"))
+    joints = {p.name: p.joint for f in tum.furniture for p in f.parts} | \
+        {f.name: f.joint for f in tum.furniture if f.joint is not None}  # a drawer that moves itself
+    assert hand_opening("door", joints["door9"], 2.0) == CLEAR_ANGLE
+    assert hand_opening("door", joints["door9"], 1.0) == 1.0  # no further than it goes
+    assert hand_opening("door", joints["door7"], 2.0) == hand_opening("door", joints["door12"], 2.0) == 0.0
+    assert hand_opening("drawer", joints["drawer3"], 1.0) == 0.0

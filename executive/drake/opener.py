@@ -18,9 +18,10 @@ Opening a part:
    hold (handles.py) backed off along its approach, at the hold, then along the joint's path (an arc for a door, a
    line for a drawer) every PATH_STEP of the handle's travel, each from the one before; where none follows as far as
    needed, it opens as far as the furthest of them follows if the camera sees into the inside through that (the arm's
-   reach stops it: a wall cupboard's door), else the open fails HANDLE_UNREACHABLE before the arm moves; the look
-   stance is then chosen again for that opening (the one chosen for the limit may see little through less: the TUM
-   door7 at 0.995 rad showed 39 % of its shelf from it, 94 % from another).
+   reach stops it: a wall cupboard's door), else the open fails HANDLE_UNREACHABLE before the arm moves. From where
+   it stopped, the others of those stances (nearest the handle first) are tried for a hold that takes it on, up to
+   SEGMENTS holds in all: the TUM wall cupboard's door7, which one stance's arm follows to 0.995 of the 1.301 rad
+   the camera needs (from where the look stance shows 39 % of its shelf), goes on to 1.301 from a second stance.
 4. The run: the fingers close on the handle and the gripper holds it (a weld from the tool frame to the part, the
    world's handle welds); the joint, locked closed until now, is free; the arm follows the path; how far the part
    came is what the robot's own kinematics say of the tool frame (Hold.joint_value). The arm lags its reference under
@@ -28,11 +29,12 @@ Opening a part:
    goal by more than the bisection's resolution: STUCK. The joint is locked where it stands (a door stays where it
    is left), the gripper lets go, backs off and the arm tucks; the robot's record of the part is what it measured.
    The base drives to the look stance (the grid round the open part).
-Closing is the opening's own arm path run backwards, from the stance that opened it (the configurations that held the
-handle on the way out), where that arm holds nothing (it may hold what the robot took out); else, or where the hand
-cannot take the handle where the part stands, a motion back to closed planned from that
-stance if the arm follows the handle from there, else from the first of the others that does (asked to close from
-the stance that opened it, the retry of a close that failed elsewhere, from that stance alone).
+Closing is each hold's own arm path run backwards, the last first, from the stance that made it (the configurations
+that held the handle on the way out), where that arm holds nothing (it may hold what the robot took out); else, or
+where the hand cannot take the handle where the part stands, a motion back to where that hold began (the first:
+closed) planned from that stance if the arm follows the handle from there, else from the first of the others that
+does (asked to close from the stance that opened it, the retry of a close that failed elsewhere, from that stance
+alone).
 """
 from __future__ import annotations
 
@@ -55,6 +57,7 @@ from executive.drake.handles import Hold
 from executive.drake.head import Head
 from executive.drake.object_models import ObjectExtent
 from executive.drake.simulation import Simulation
+from knowledge.model import Joint
 from knowledge.opening import CLEAR_ANGLE, Stance, motion, open_from
 from knowledge.semantic_map import SemanticMap
 
@@ -62,6 +65,7 @@ LOG = logging.getLogger(__name__)
 
 PATH_STEP = 0.03  # m of the handle's travel between IK points along the joint's path
 OPENING_STEPS = 6  # halvings of the joint's range in the search for the needed opening
+SEGMENTS = 3  # holds of the handle, each from another stance, an opening the arm stops short of is made in at most
 GRIP = 0.3  # the gripper's opening (of its range) round a handle: the gripper's weld holds it, not the fingers
 HOLD_DISTANCE = 0.02  # m: the tool frame this near the hold when the fingers close, or the handle is not between them
 LOOK_CANDIDATES = 32  # of the stances clear of the sweep, spread over them, compared for the view they give
@@ -89,7 +93,7 @@ class Opener:
                  containers: Containers):
         self.sim, self.semantic_map, self.base, self.arm, self.head = sim, semantic_map, base, arm, head
         self.containers = containers
-        self._opened_with: dict[str, _Plan] = {}  # part -> the plan that opened it
+        self._opened_with: dict[str, list[_Plan]] = {}  # part -> the plans that opened it, in turn
 
     # --- what and from where ------------------------------------------------------------------
     def _part(self, part: str) -> tuple[Hold, list[Stance], float]:
@@ -213,19 +217,32 @@ class Opener:
             raise ActionFailure(FailureReason.BLOCKED, f"{part} goes to {limit:.3f} of {float(hold.joint.upper):.3f} "
                                                        f"before it meets a fixed body; the camera sees nothing in")
         needed, coverage, resolution = self.needed(hold, look, limit)
-        needed = max(needed, hand_opening(hold, limit))
+        needed = max(needed, hand_opening(hold.kind, hold.joint, limit))
         plan = self._plan(hold, stances, self.containers.opening(part), needed,
                           enough=lambda value: self.coverage(part, look, value) > 0.0)
         LOG.info("open %s from (%.2f, %.2f): %.3f %s of %.3f shows %.0f%% of its inside from (%.2f, %.2f)", part,
                  plan.stance.pose.x, plan.stance.pose.y, needed, "rad" if hold.kind == "door" else "m",
                  hold.joint.upper, 100 * coverage, look.pose.x, look.pose.y)
         yield from self._drive(plan.stance, 0.0, 0.2)
-        reached = yield from self._move(hold, plan, resolution, 0.2, 0.9)
-        self._opened_with[part] = plan
-        if plan.last < needed - resolution:  # the arm stopped it short: look from where that opening shows the most
-            look, coverage = self.look_stance(hold, stances, reached)
-            LOG.info("%s opened to %.3f of %.3f: looked into from (%.2f, %.2f), which shows %.0f%% of it", part,
-                     reached, needed, look.pose.x, look.pose.y, 100 * coverage)
+        reached = yield from self._move(hold, plan, resolution, 0.2, 0.6)
+        segments = [plan]
+        while plan.last < needed - resolution and len(segments) < SEGMENTS:  # the arm stopped it short: on from another
+            used = {(s.pose.x, s.pose.y) for s in (p.stance for p in segments)}
+            handle = hold.tool_pose(reached).translation()[:2]  # the others, nearest the handle where it stands first
+            others = sorted((s for s in stances if (s.pose.x, s.pose.y) not in used),
+                            key=lambda s: math.hypot(s.pose.x - handle[0], s.pose.y - handle[1]))
+            try:
+                plan = self._plan(hold, others, reached, needed,
+                                  enough=lambda value, start=reached: abs(value - start) > resolution)
+            except ActionFailure as failure:
+                LOG.info("%s: no other stance takes it on from %.3f (%s)", part, reached, failure)
+                break
+            LOG.info("%s: on from %.3f to %.3f from (%.2f, %.2f)", part, reached, plan.last, plan.stance.pose.x,
+                     plan.stance.pose.y)
+            yield from self._drive(plan.stance, 0.6, 0.7)
+            reached = yield from self._move(hold, plan, resolution, 0.7, 0.9)
+            segments.append(plan)
+        self._opened_with[part] = segments
         yield from self._drive(look, 0.9, 1.0)
         look_from = PlanarPose(self.base.floor, look.pose.x, look.pose.y, look.pose.yaw)
         return succeeded(f"opened {part} to {reached:.3f} (needed {needed:.3f})",
@@ -236,14 +253,21 @@ class Opener:
         if abs(start) <= OPEN:
             return succeeded(f"{part} is closed", Opening(part, start, 0.0))
         hold, stances, _ = self._part(part)
-        opened = self._opened_with.get(part)  # kept until the part is closed: a retry closes from its stance
-        free = opened is not None and opened.arm != self.arm.holding_arm()  # that arm may hold what was taken out
-        plan = self._back(hold, opened, start) if free else None
-        if plan is None:
-            first = [opened.stance] if opened is not None else []
-            plan = self._plan(hold, first if from_opening_stance and first else first + stances, start, 0.0)
-        yield from self._drive(plan.stance, 0.0, 0.3)
-        reached = yield from self._move(hold, plan, float(hold.joint.upper) / 2 ** OPENING_STEPS, 0.3, 1.0)
+        resolution = float(hold.joint.upper) / 2 ** OPENING_STEPS
+        # the opening's segments still open, last first (kept until the part is closed: a retry closes from them)
+        segments = self._opened_with.get(part, [])
+        remaining: list[_Plan | None] = [p for p in segments if abs(p.values[0]) < abs(start) - resolution] or [None]
+        for k, opened in enumerate(reversed(remaining)):
+            start = self.containers.opening(part)
+            goal = opened.values[0] if opened is not None and opened is not remaining[0] else 0.0
+            free = opened is not None and opened.arm != self.arm.holding_arm()  # it may hold what was taken out
+            plan = self._back(hold, opened, start) if free else None
+            if plan is None:
+                first = [opened.stance] if opened is not None else []
+                plan = self._plan(hold, first if from_opening_stance and first else first + stances, start, goal)
+            lo, hi = k / len(remaining), (k + 1) / len(remaining)
+            yield from self._drive(plan.stance, lo, lo + 0.3 * (hi - lo))
+            reached = yield from self._move(hold, plan, resolution, lo + 0.3 * (hi - lo), hi)
         self._opened_with.pop(part, None)
         return succeeded(f"closed {part} ({reached:.3f} from closed)", Opening(part, reached, 0.0))
 
@@ -331,14 +355,14 @@ class Opener:
         return frame.CalcPoseInWorld(self.sim.plant_context)
 
 
-def hand_opening(hold: Hold, limit: float) -> float:
+def hand_opening(kind: str, joint: Joint, limit: float) -> float:
     """The least opening the hand needs into the inside (0: the camera's will do). A door turning about a level
     axis (an oven's, hinged at its bottom edge, opening down towards the robot) stands across the opening below the
     camera's line of sight, which looks in over it from above, and across the hand's way in, which goes in level at
     the grasp height, until it lies flat: knowledge.opening.CLEAR_ANGLE (the opening the placement rule's stances
     keep clear of), or as far as it goes. A door on an upright hinge swings aside: what the camera sees past it the
     hand gets past."""
-    if hold.kind != "door" or abs(float(hold.joint.axis[2])) >= math.sqrt(0.5):
+    if kind != "door" or abs(float(joint.axis[2])) >= math.sqrt(0.5):
         return 0.0
     return min(limit, CLEAR_ANGLE)
 
