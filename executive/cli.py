@@ -1,21 +1,29 @@
 """`objsearch SUBCOMMAND ...` (or `python -m executive SUBCOMMAND ...`): the project's command line.
 
 Exit codes: 0 success, 1 the mission failed (its report says what was tried), 2 bad input (one line on
-stderr naming the file and line, the term or the option), 130 / 143 ended by SIGINT / SIGTERM.
+stderr naming the file and line, the term or the option), 130 / 143 ended by SIGINT / SIGTERM, 141 the reader
+of the output went away (`objsearch ... | head`: quietly, as a process SIGPIPE ended).
+
+SIGPIPE stays ignored, as Python sets it: at its default action a process dies silently at a write to any pipe
+or socket whose reader has gone, not only stdout's: `serve` when a browser or a mission process leaves at the
+wrong moment, and any process that calls `main()` in-process (a pytest-xdist worker running the CLI tests).
+Stdout's reader gone is a BrokenPipeError like any other, told apart by polling stdout.
 """
 from __future__ import annotations
 
 import argparse
 import importlib
 import logging
+import os
 import re
+import select
 import signal
 import sys
 from typing import NoReturn, Sequence
 
 from executive import __version__
 from executive.errors import EXIT_BAD_INPUT, InputError
-from executive.stop_signals import StopRequested, stop_signals
+from executive.stop_signals import EXIT_SIGNAL_BASE, StopRequested, stop_signals
 
 # The subcommands (modules under executive.commands, each with `register(subparsers)`), in the order
 # `--help` lists them, with the summary it shows. Only the chosen one is imported, so that `--help` and
@@ -33,6 +41,7 @@ SUBCOMMANDS: dict[str, str] = {
 LONG_QUOTED = re.compile(r"'([^']{81,})'")  # a quoted name this long is shortened in error messages
 LONG_NUMBER = re.compile(r"\d{81,}")  # and so is a number of this many digits (YAML reads any, as an int)
 SHOWN_CHARACTERS = 60
+EXIT_OUTPUT_GONE = EXIT_SIGNAL_BASE + signal.SIGPIPE  # 141, as a shell reports a process that SIGPIPE ended
 LOG_LEVELS = ("debug", "info", "warning", "error")  # what --log-level takes; -v is debug, -q warning
 _NEGATIVE_NUMBERS = re.compile(r"-\d*\.?\d+(e[-+]?\d+)?(,[-+]?\d*\.?\d+(e[-+]?\d+)?)*", re.IGNORECASE)
 
@@ -95,8 +104,41 @@ def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
     return parser
 
 
+def stdout_reader_gone() -> bool:
+    """Whether standard output is a pipe (or socket) whose reader has gone: polling it reports an error."""
+    try:
+        descriptor = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # replaced by an object without a descriptor, or closed
+        return False
+    poller = select.poll()
+    poller.register(descriptor, select.POLLOUT)
+    return any(events & select.POLLERR for _, events in poller.poll(0))
+
+
+def discard_stdout() -> None:
+    """Standard output to /dev/null, so that the interpreter's last flush of what is still buffered for the
+    reader that has gone raises nothing more at exit."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, sys.stdout.fileno())
+    finally:
+        os.close(devnull)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `... | head` ends quietly
+    """The command line (`argv`, else sys.argv's); its exit code (the module's docstring)."""
+    try:
+        code = run_command(argv)
+        sys.stdout.flush()  # so that a reader that has gone is met here, not in the interpreter's flush at exit
+        return code
+    except BrokenPipeError:
+        if not stdout_reader_gone():
+            raise
+        discard_stdout()
+        return EXIT_OUTPUT_GONE
+
+
+def run_command(argv: Sequence[str] | None) -> int:
     with stop_signals() as signals:  # first, so that a Ctrl-C during the imports below is a clean stop too
         try:
             arguments = join_negative_values(sys.argv[1:] if argv is None else argv)
@@ -117,9 +159,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         except Exception:
             if signals.pending is None:
                 raise
-            stop = StopRequested(signals.pending)  # the signal broke something on its way (an import): still a stop
-            print(f"stopped: {stop}", file=sys.stderr)
-            return stop.exit_code
+            broken = StopRequested(signals.pending)  # the signal broke something on its way (an import): a stop
+            print(f"stopped: {broken}", file=sys.stderr)
+            return broken.exit_code
 
 
 if __name__ == "__main__":

@@ -1,7 +1,9 @@
-"""Shared fixtures: paths to the project's own data and to ../shared (skipped where absent)."""
+"""Shared fixtures: paths to the project's own data and to ../shared (skipped where absent); the guard that no
+test leaves SIGPIPE at its default action."""
 from __future__ import annotations
 
 import os
+import signal
 from pathlib import Path
 
 import pytest
@@ -33,6 +35,17 @@ def omics_2011_path() -> Path:
 @pytest.fixture
 def drake_models_path() -> Path:
     return shared_file("drake_models")
+
+
+@pytest.fixture(autouse=True)
+def sigpipe_stays_ignored():
+    """After each test SIGPIPE is still ignored, as Python sets it: at its default action any later write to a pipe
+    or socket whose other end has gone ends this process silently (a web test's server answering a browser that
+    has left): a pytest-xdist worker is then "node down: Not properly terminated" in whatever test it runs."""
+    yield
+    if signal.getsignal(signal.SIGPIPE) != signal.SIG_IGN:
+        signal.signal(signal.SIGPIPE, signal.SIG_IGN)
+        pytest.fail("the test left SIGPIPE at its default action (ignored again now)")
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
