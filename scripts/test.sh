@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Sets up the project with its test extra (scripts/bootstrap.sh --test), checks the code (ruff on everything,
 # mypy on knowledge/; configuration in pyproject.toml) and runs the whole test suite, Drake integration tests and
-# the wheel test included, in one process (`-n auto --dist loadgroup` runs them in pytest-xdist workers: docs/testing.md).
-# Extra arguments go to pytest, e.g. `bash scripts/test.sh -m "not drake"` for the fast tests only.
+# the wheel test included, in one pytest-xdist worker per core (`-n auto --dist loadgroup`: docs/testing.md).
+# Extra arguments go to pytest after those, e.g. `bash scripts/test.sh -m "not drake"` for the fast tests only,
+# `bash scripts/test.sh -n 0` for the tests in one process.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/bootstrap.sh --test
@@ -11,4 +12,4 @@ echo "[test] ruff check"
 echo "[test] mypy knowledge"
 .venv/bin/mypy
 export DRAKE_ALLOW_NETWORK=none
-exec .venv/bin/python -m pytest "$@"
+exec .venv/bin/python -m pytest -n auto --dist loadgroup "$@"
