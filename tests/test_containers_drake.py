@@ -187,3 +187,45 @@ def test_a_door_one_arm_follows_only_part_way_is_taken_on_from_another_stance_an
         assert abs(robot.containers.opening("door7")) <= resolution
     finally:
         robot.release()
+
+
+def test_a_cup_taken_out_of_an_open_drawers_tray_is_lifted_over_its_side_and_the_drawer_closes_after(tmp_path):
+    """The TUM kitchen's drawer0, an open-topped tray 0.17 m deep: the cup (where sweep sample 23 put it) is taken out
+    with the robot beside the drawer, drawn back over the tray's side board towards the base. Lifted only the usual
+    5 cm, the cup met the side board, the arm stalled short of its carry posture and the robot drove off with the cup
+    held out beside it, into the fronts beside the drawer, where the closing drawer's side met it: drawer0 stuck
+    0.18 m out (samples 23 and 27 left it open). Now the lift passes over the board (Carry.lift): the cup is carried
+    over the base and the drawer closes with it in the hand."""
+    from executive.drake.robot import DrakeRobot
+
+    semantic_map = load_map(shared_file("knowrob/maps/ias_semantic_map.2014-06.iasIRI.owl"))
+    inside = next(i for i in semantic_map.insides if i.part == "drawer0")
+    floor, stand = inside.shelves[0].pose, inside.places[0].pose
+    c, s = math.cos(floor.yaw), math.sin(floor.yaw)
+    at = (0.0075, -0.0354)  # sweep sample 23's draw across the tray's floor
+    cup = WorldObject("cup", "Cup", (floor.x + c * at[0] - s * at[1], floor.y + s * at[0] + c * at[1], floor.z))
+    robot = DrakeRobot.create(semantic_map, [cup], PlanarPose(0, stand.x, stand.y, stand.yaw), output_dir=tmp_path)
+    try:
+        opened = _run(robot.open("drawer0"))
+        assert opened.state is ActionState.SUCCEEDED, opened.message
+        seen = _run(robot.perceive(ContainerInside("drawer0"), ObjectQuery("Cup")))
+        assert seen.state is ActionState.SUCCEEDED, seen.message
+        (detection,) = [d for d in seen.result.detections if d.object_class == "Cup"]
+        plan = _run(robot.plan_grasp(detection))
+        assert plan.state is ActionState.SUCCEEDED, plan.message
+        grasped = _run(robot.grasp(plan.result, "cup"))
+        assert grasped.state is ActionState.SUCCEEDED, grasped.message
+        sim = robot.sim
+        held = sim.world.objects["cup"].EvalPoseInWorld(sim.plant_context).translation()
+        pose = robot.pose()
+        dx, dy = held[0] - pose.x, held[1] - pose.y
+        ahead, aside = dx * math.cos(pose.yaw) + dy * math.sin(pose.yaw), -dx * math.sin(pose.yaw) + dy * math.cos(pose.yaw)
+        footprint = PR2.footprint
+        assert abs(aside) <= footprint.width / 2 and abs(ahead) <= footprint.length / 2, (ahead, aside)  # over the base
+        closed = _run(robot.close("drawer0"))
+        assert closed.state is ActionState.SUCCEEDED, closed.message
+        resolution = float(robot.containers.hold("drawer0").joint.upper) / 2 ** OPENING_STEPS
+        assert abs(robot.containers.opening("drawer0")) <= resolution
+        assert robot.holding() == "cup"
+    finally:
+        robot.release()

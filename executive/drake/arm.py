@@ -166,7 +166,8 @@ class Arm:
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], True)
         entry = object_class(sim.world.object_specs[body_object].object_class)
         self.held = Held(object_name, body_object, arm, entry, aligned=plan.heading is not None)
-        yield from Carry(self.base, motion, self.planner, self.held).to_carry(arm, plan, 0.65, 1.0)
+        yield from Carry(self.base, motion, self.planner, self.held).to_carry(arm, plan, 0.65, 1.0,
+                                                                              self.obstacles_near(plan.object_position))
         return succeeded(f"holding {object_name}")
 
     def _withdraw(self, arm: str, plan: GraspPlan) -> Steps:

@@ -21,6 +21,7 @@ from executive.drake.base import Base
 from executive.drake.grasp_planner import CarryPosture, GraspPlanner, HeldShape
 from executive.drake.object_classes import TOP, ObjectClass
 from executive.drake.stance import shoulder_xy
+from knowledge.model import Pose, Size
 from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)
@@ -61,12 +62,13 @@ class Carry:
         c, s = math.cos(base[3]), math.sin(base[3])
         return (base[0] + c * ahead - s * sy, base[1] + s * ahead + c * sy, z)
 
-    def to_carry(self, arm: str, plan: GraspPlan, lo: float, hi: float) -> Steps:
-        """From the grasp, lift the object off its support, draw it back over the base's front edge and fold
-        the arm into the carry posture, inside the footprint the navigation plans with (the torso raised
-        first where the posture needs it higher)."""
+    def to_carry(self, arm: str, plan: GraspPlan, lo: float, hi: float,
+                 obstacles: Sequence[tuple[Pose, Size]] = ()) -> Steps:
+        """From the grasp, lift the object off its support (`lift`: over what stands between it and the base),
+        draw it back over the base's front edge and fold the arm into the carry posture, inside the footprint the
+        navigation plans with (the torso raised first where the posture needs it higher)."""
         planner, base = self.planner(), self.base.planning_pose()
-        lift = planner.settings.pregrasp_offset / 2
+        lift = self.lift(arm, plan, obstacles)
         raised = (plan.object_position[0], plan.object_position[1], plan.object_position[2] + lift)
         lifted = self.via(arm, plan.torso, [raised], plan.joint_trajectory[-1])
         seed = lifted[-1] if lifted else plan.joint_trajectory[-1]
@@ -87,6 +89,41 @@ class Carry:
         if torso > plan.torso:
             yield from self.motion.move_torso(torso, middle, middle, {})
         return (yield from self.motion.run_arm(arm, folding, middle, hi, via=True))
+
+    def lift(self, arm: str, plan: GraspPlan, obstacles: Sequence[tuple[Pose, Size]]) -> float:
+        """How far the object is raised off its support before it is drawn back over the base's front edge: half
+        the approach's back-off, or as much higher as it takes to pass over the tops of the `obstacles` (the boxes
+        the grasp was planned among) that the object's footprint crosses on its straight way there, by the
+        planner's clearance: a cup in an open drawer's tray is drawn over the tray's side board, not into it (the
+        arm stalled there and the robot drove off with the cup held out beside it, into the furniture beside the
+        drawer, which then could not close). What the footprint already overlaps where it stands (a board it
+        stands against, the top it stands on) is not crossed, and a box whose top the object could pass over
+        only through what is above its way (a cupboard's side board, under the cupboard's top) is left as before:
+        there the way out is the open front."""
+        settings, held = self.planner().settings, self.held.shape()
+        grasp = np.asarray(plan.object_position, dtype=float)
+        bottom = grasp[2] - (held.height / 2 if held.grasp_height is None else held.grasp_height)
+        edge = np.asarray(self.over_front_edge(arm, float(grasp[2])), dtype=float)
+        steps = max(2, math.ceil(float(np.linalg.norm(edge[:2] - grasp[:2])) / (held.radius / 2)) + 1)
+        way = np.linspace(grasp[:2], edge[:2], steps)  # the footprint's centre along the way, a half radius apart
+        reach = held.radius + settings.clearance
+        crossed, ceiling = [], math.inf
+        for pose, size in obstacles:
+            c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+            d = way - (pose.x, pose.y)
+            local = np.abs(np.stack([d[:, 0] * c + d[:, 1] * s, -d[:, 0] * s + d[:, 1] * c], axis=1))
+            gap = np.linalg.norm(np.maximum(local - (size.depth / 2, size.width / 2), 0.0), axis=1)
+            low, top = pose.z - size.height / 2, pose.z + size.height / 2
+            if low >= bottom + held.height and np.any(gap <= reach):  # above the object, over its way
+                ceiling = min(ceiling, low)
+            elif top > bottom + settings.clearance and gap[0] > reach and np.any(gap <= reach):
+                crossed.append(top)
+        lift = settings.pregrasp_offset / 2
+        for top in crossed:
+            needed = top - bottom + settings.clearance
+            if bottom + needed + held.height + settings.clearance <= ceiling:
+                lift = max(lift, needed)
+        return lift
 
     def from_carry(self, arm: str, plan: GraspPlan) -> list[tuple[float, ...]]:
         """Configurations from the carry posture to the put-down plan's start: out over the base's front edge
