@@ -10,7 +10,7 @@ from __future__ import annotations
 import logging
 import math
 from pathlib import Path
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -47,6 +47,9 @@ class Arm:
         self.held: Held | None = None
         self._planner: GraspPlanner | None = None
         self._walls: dict[str, tuple[WallSegment, ...]] = {}  # per level, from the map
+        # the arms that opened a part still open (the opener's record, set by the robot that has both): a grasp
+        # takes the other arm where it reaches, so that the opening arm is free to run its path back and close it
+        self.closing_arms: Callable[[], frozenset[str]] = frozenset
 
     def holding(self) -> str | None:
         return self.held.name if self.held else None
@@ -93,7 +96,9 @@ class Arm:
         return boxes
 
     def arms_for(self, target: Sequence[float]) -> tuple[str, ...]:
-        """The arm holding something, else both, the one whose shoulder is nearer the target first."""
+        """The arm holding something, else both: one that no open part needs to close it (`closing_arms`) first,
+        of those the one whose shoulder is nearer the target (the TUM kitchen's door6, door7 and drawer3 were
+        left open: the arm that opened them held the cup, and the other held their handles from no stance)."""
         if self.held:
             return (self.held.arm,)
         base = self.base.planning_pose()
@@ -102,7 +107,8 @@ class Arm:
         def distance(arm: str) -> float:
             sx, sy = shoulder_xy(PR2, arm)
             return math.hypot(base[0] + c * sx - s * sy - target[0], base[1] + s * sx + c * sy - target[1])
-        return tuple(sorted(("r", "l"), key=distance))
+        needed = self.closing_arms()
+        return tuple(sorted(("r", "l"), key=lambda arm: (arm in needed, distance(arm))))
 
     def plan(self, target: Sequence[float], obstacles: list[tuple[Pose, Size]], base: BasePose | None = None,
              arms: Sequence[str] | None = None, kind: str = SIDE, heading: float | None = None) -> GraspPlan:

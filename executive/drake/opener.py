@@ -95,6 +95,11 @@ class Opener:
         self.containers = containers
         self._opened_with: dict[str, list[_Plan]] = {}  # part -> the plans that opened it, in turn
 
+    def closing_arms(self) -> frozenset[str]:
+        """The arms whose holds opened a part still open: each closes it by running its own path back, where it
+        holds nothing then."""
+        return frozenset(plan.arm for plans in self._opened_with.values() for plan in plans)
+
     # --- what and from where ------------------------------------------------------------------
     def _part(self, part: str) -> tuple[Hold, list[Stance], float]:
         """The part's hold, the stances knowledge.opening finds clear of its sweep (those that reach the handle's

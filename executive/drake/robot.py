@@ -76,6 +76,7 @@ class DrakeRobot(Robot):
         self.rider = ElevatorRider(sim, semantic_map, self.base, PanelPresser(sim, self.arm.holding_arm))
         self.head = Head(sim, self.base, output_dir, self.containers)
         self.opener = Opener(sim, semantic_map, self.base, self.arm, self.head, self.containers)
+        self.arm.closing_arms = self.opener.closing_arms
         self.stances = StanceSearch(semantic_map, self.base, self.arm, self.head)
 
     @classmethod

@@ -106,7 +106,8 @@ class StanceSearch:
         with self.base.sim.profile.timing(PATH_PLANNING):
             for side in stance_candidates(surface, reach_for, arms, shoulders, PR2, from_above=kind == TOP):
                 verdicts[side.side] = self._side_options(grid, here, side, options)
-        options.sort(key=lambda option: option[0])
+        needed = self.arm.closing_arms()  # an arm an open part needs to close it last (Arm.arms_for), else nearest
+        options.sort(key=lambda option: (option[1].arm in needed, option[0]))
         obstacles = self.arm.obstacles_near(reach_for)
         for k, (length, candidate) in enumerate(options):
             yield running(k / len(options), f"checking the arm's reach from stance {k + 1} of {len(options)}")
