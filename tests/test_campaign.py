@@ -131,7 +131,9 @@ def test_a_stopped_sweep_records_its_running_missions_unfinished_and_resume_runs
                               for _, session, reason in unfinished)
     for key, _, _ in unfinished:
         assert key not in done
-        assert (stopped / key / "report.json").is_file()  # each ended with its report (or had just finished)
+        # each that had begun (made its run directory) ended with its report; one handed to a worker just before
+        # the stop may not have begun (seen under a loaded parallel suite): it has nothing, and the resume runs it
+        assert (stopped / key / "report.json").is_file() or not (stopped / key).exists()
 
     monkeypatch.setattr(executive.mission.runner, "drake_robot", fake_robot_factory)
     assert main([*SWEEP, "--workers", "2", "--out", str(stopped), "--resume"]) == 0
