@@ -27,6 +27,12 @@ def _local(points: np.ndarray, pose: Pose) -> np.ndarray:
     return np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
 
 
+def footprint_gaps(points: np.ndarray, pose: Pose, size: Size) -> np.ndarray:
+    """(N,) each point's planar distance from a box's footprint (0 on or inside it)."""
+    local = np.abs(_local(points, pose))
+    return np.linalg.norm(np.maximum(local - (size.depth / 2, size.width / 2), 0.0), axis=1)
+
+
 def point_in_box(x: float, y: float, pose: Pose, size: Size, margin: float = 0.0) -> bool:
     """Is (x, y) inside the footprint of a box (grown by `margin`, shrunk if negative)?"""
     local = _local(np.array([[x, y]]), pose)[0]

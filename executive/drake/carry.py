@@ -22,6 +22,7 @@ from executive.drake.grasp_planner import CarryPosture, GraspPlanner, HeldShape
 from executive.drake.object_classes import TOP, ObjectClass
 from executive.drake.stance import shoulder_xy
 from knowledge.model import Pose, Size
+from knowledge.relations import footprint_gaps
 from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)
@@ -109,10 +110,7 @@ class Carry:
         reach = held.radius + settings.clearance
         crossed, ceiling = [], math.inf
         for pose, size in obstacles:
-            c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-            d = way - (pose.x, pose.y)
-            local = np.abs(np.stack([d[:, 0] * c + d[:, 1] * s, -d[:, 0] * s + d[:, 1] * c], axis=1))
-            gap = np.linalg.norm(np.maximum(local - (size.depth / 2, size.width / 2), 0.0), axis=1)
+            gap = footprint_gaps(way, pose, size)
             low, top = pose.z - size.height / 2, pose.z + size.height / 2
             if low >= bottom + held.height and np.any(gap <= reach):  # above the object, over its way
                 ceiling = min(ceiling, low)
