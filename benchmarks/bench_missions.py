@@ -9,7 +9,7 @@ executive.mission.runner.run_mission into a temporary directory (world building,
 included); reported: success, wall time, simulated time, their ratio, ticks, travel and elevator rides. With
 `--object`, the first `--samples` samples of the sweep with those options (executive/batch/sweep.py: the same
 draws, scenarios and mission function as `sweep`) run one after another in this process instead. `--transit`:
-how the simulation runs drives and rides (`run --transit`; default faithful).
+how the simulation runs drives and rides (`run --transit`; default kinematic).
 
 `--profile` adds each mission's wall time by component (executive/contract/profile.py: mission set-up, world
 building, physics per activity, rendering, detection, view planning, inverse kinematics, path planning,

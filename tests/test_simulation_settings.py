@@ -39,12 +39,12 @@ def test_a_world_is_built_and_run_by_its_settings(tmp_path):
         action.cancel()
 
 
-def test_the_transit_mode_is_faithful_unless_asked_and_an_unknown_one_is_refused():
+def test_the_transit_mode_is_kinematic_unless_asked_and_an_unknown_one_is_refused():
     from executive.drake.settings import FAITHFUL, KINEMATIC, with_transit
 
-    assert DEFAULT_SETTINGS.simulator.transit == FAITHFUL
-    kinematic = with_transit(KINEMATIC)
-    assert kinematic.simulator.transit == KINEMATIC and kinematic.plant == DEFAULT_SETTINGS.plant
-    assert kinematic.simulator.slice == DEFAULT_SETTINGS.simulator.slice
+    assert DEFAULT_SETTINGS.simulator.transit == KINEMATIC
+    faithful = with_transit(FAITHFUL)
+    assert faithful.simulator.transit == FAITHFUL and faithful.plant == DEFAULT_SETTINGS.plant
+    assert faithful.simulator.slice == DEFAULT_SETTINGS.simulator.slice
     with pytest.raises(ValueError, match="faithful, kinematic.*'teleport'"):
         with_transit("teleport")

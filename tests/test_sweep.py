@@ -210,16 +210,16 @@ def gap_of_first(item: dict, sought: dict) -> float:
 
 
 def test_the_transit_mode_is_a_sweep_option_handed_to_every_samples_mission(tmp_path):
-    """A resumed sweep must run as it was begun (the options), each sample's mission runs with the mode, and a sweep
-    that did not ask for one keeps the options it always had."""
+    """A resumed sweep must run as it was begun (the options), each sample's mission runs with the mode (kinematic
+    unless asked), and a faithful sweep keeps the options campaigns stored before kinematic became the default."""
     from executive.batch.sweep import sample_tasks
 
     argv = ["sweep", "--object", "Cup", "--samples", "2", "--out", str(tmp_path / "sweep")]
-    settings, kb, sampler = settings_from(build_parser(["sweep"]).parse_args([*argv, "--transit", "kinematic"]))
+    settings, kb, sampler = settings_from(build_parser(["sweep"]).parse_args(argv))
     assert settings.options()["--transit"] == "kinematic"
     assert [task.mission.keywords["transit"] for task in sample_tasks(settings, kb.map, sampler)] == ["kinematic"] * 2
-    default, _, _ = settings_from(build_parser(["sweep"]).parse_args(argv))
-    assert default.transit == "faithful" and "--transit" not in default.options()
+    faithful, _, _ = settings_from(build_parser(["sweep"]).parse_args([*argv, "--transit", "faithful"]))
+    assert faithful.transit == "faithful" and "--transit" not in faithful.options()
 
 
 def test_with_search_insides_samples_inside_containers_are_scenarios_that_put_the_object_there(tmp_path):

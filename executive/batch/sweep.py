@@ -29,7 +29,7 @@ from executive.mission import runner
 from executive.batch.campaign import Campaign, MissionTask, backend_for, missions_per_hour
 from executive.batch.clutter import clutter_generator, clutter_kinds, draw_clutter
 from executive.contract.profile import summed
-from executive.drake.settings import FAITHFUL
+from executive.drake.settings import DEFAULT_TRANSIT, FAITHFUL
 from executive.batch.outcomes import CRASH, DELIVERED, OUTCOMES, Classified, classify
 from executive.run_directory import write_atomic
 from executive.mission.runner import RobotFactory
@@ -66,7 +66,7 @@ class SweepSettings:
     search_insides: bool = False  # objects drawn inside containers too, and the search opens them
     logo: str | None = None  # the task's logo, which the sought object wears
     clutter: int = 0  # other objects drawn on the sought one's top, not inside a container (executive/batch/clutter.py)
-    transit: str = FAITHFUL  # how the simulation runs drives and rides (executive/drake/settings.py TRANSIT_MODES)
+    transit: str = DEFAULT_TRANSIT  # how the simulation runs drives and rides (executive/drake/settings.py TRANSIT_MODES)
 
     def options(self) -> dict[str, Any]:
         """The options that decide what the samples are and how they run: a resumed sweep must have the same."""
@@ -78,6 +78,7 @@ class SweepSettings:
                 "--strategy": self.strategy, "--order": self.order, "--greedy": self.greedy,
                 "--max-sim-time": self.max_sim_time, **({"--search-insides": True} if self.search_insides else {}),
                 **({"--logo": self.logo} if self.logo else {}), **({"--clutter": self.clutter} if self.clutter else {}),
+                # faithful unnamed: a campaign stored before kinematic became the default resumes as it began
                 **({"--transit": self.transit} if self.transit != FAITHFUL else {})}
 
 
@@ -194,7 +195,7 @@ class SweepSummary:
     wall_time: float  # s, over the campaign's sessions
     wall_profile: dict[str, float]  # the samples' wall s by component, summed (executive/contract/profile.py)
     results: list[SampleResult] = field(default_factory=list)
-    transit: str = FAITHFUL  # how the simulation ran drives and rides (SweepSettings.transit)
+    transit: str = DEFAULT_TRANSIT  # how the simulation ran drives and rides (SweepSettings.transit)
 
     def to_json(self) -> str:
         return json.dumps(asdict(self), indent=2)

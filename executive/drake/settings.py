@@ -54,6 +54,10 @@ class PlantSettings:
 # scene-graph check finds nothing within reach of the robot, and steps the solver from the first place where it does.
 FAITHFUL, KINEMATIC = "faithful", "kinematic"
 TRANSIT_MODES = (FAITHFUL, KINEMATIC)
+# Kinematic by default: on the issue-24 sweeps (40 samples each, docs/performance.md) every outcome, room found in,
+# ride and attempt was the faithful one's and travel within 1 %, at 2.5 times the missions per hour. Manipulation,
+# and any stretch where something is within reach, is stepped either way.
+DEFAULT_TRANSIT = KINEMATIC
 
 
 @dataclass(frozen=True)
@@ -62,7 +66,7 @@ class SimulatorSettings:
 
     slice: float = 0.5  # s of simulated time per advance() of an action
     car_speed: float = 0.6  # m/s an elevator car travels at
-    transit: str = FAITHFUL  # one of TRANSIT_MODES: the faithful one unless a run asks otherwise
+    transit: str = DEFAULT_TRANSIT  # one of TRANSIT_MODES
 
     def __post_init__(self) -> None:
         if self.transit not in TRANSIT_MODES:
