@@ -55,7 +55,7 @@ class PlantSettings:
 FAITHFUL, KINEMATIC = "faithful", "kinematic"
 TRANSIT_MODES = (FAITHFUL, KINEMATIC)
 # Kinematic by default: on the issue-24 sweeps (40 samples each, docs/performance.md) every outcome, room found in,
-# ride and attempt was the faithful one's and travel within 1 %, at 2.5 times the missions per hour. Manipulation,
+# ride and attempt was the faithful one's and travel within 1 %, at 1.7-2.5 times the missions per hour. Manipulation,
 # and any stretch where something is within reach, is stepped either way.
 DEFAULT_TRANSIT = KINEMATIC
 
