@@ -40,10 +40,11 @@ def without_graphviz(monkeypatch):
 
 
 def start(out: Path, *, build: float = 0.5, advance: float = 0.01, driver: bool = True,
-          **popen: object) -> subprocess.Popen[str]:
+          hold_while: Path | None = None, **popen: object) -> subprocess.Popen[str]:
     """`run cup_mission.yaml --out OUT` in a subprocess: the fake robot through the driver, or the real one."""
-    command = [str(DRIVER), "--build-delay", str(build), "--advance-delay", str(advance), "--"] if driver else \
-        ["-m", "executive"]
+    hold = ["--hold-while", str(hold_while)] if hold_while is not None else []
+    command = [str(DRIVER), "--build-delay", str(build), "--advance-delay", str(advance), *hold, "--"] if driver \
+        else ["-m", "executive"]
     return subprocess.Popen([sys.executable, *command, "run", str(SCENARIO), "--out", str(out)], cwd=PROJECT_ROOT,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen)
 
@@ -159,11 +160,13 @@ def test_sigterm_before_the_run_has_claimed_its_directory_leaves_it_as_it_was(tm
 
 
 def test_a_second_run_into_a_busy_directory_is_refused_naming_the_first(tmp_path):
-    out = tmp_path / "run"
-    first = start(out, advance=0.1)  # slow enough to outlast the second's start-up
-    wait_for("ticking", out, first)
+    out, hold = tmp_path / "run", tmp_path / "hold"
+    hold.touch()
+    first = start(out, hold_while=hold)  # holds the directory, its mission waiting, until the second is refused
+    wait_for("begun", out, first)
     second = subprocess.run([sys.executable, str(DRIVER), "--", "run", str(SCENARIO), "--out", str(out)],
                             cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=120)
+    hold.unlink()
     assert second.returncode == 2
     assert second.stderr.strip().splitlines() == [
         f"error: --out {out}: in use by another run (pid {first.pid}: fault_driver.py run {SCENARIO} --out {out})"]

@@ -314,8 +314,8 @@ def test_tree_dumps_replace_their_own_earlier_dumps_only(tmp_path, capsys):
 
 
 def test_run_hands_the_transit_mode_to_the_robot_and_the_report_says_how_it_was_simulated(tmp_path, monkeypatch):
-    """`run --transit kinematic`: the robot factory gets the mode with the mission's set-up, and report.json records
-    what the robot says of its simulation."""
+    """`run --transit faithful`: the robot factory gets the mode with the mission's set-up, and report.json records
+    what the robot says of its simulation; without the option, the default (kinematic)."""
     seen = []
 
     def factory(setup, out_dir, meshcat):
@@ -327,8 +327,8 @@ def test_run_hands_the_transit_mode_to_the_robot_and_the_report_says_how_it_was_
     monkeypatch.setattr(executive.mission.runner, "drake_robot", factory)
     out = tmp_path / "run"
     assert main(["run", str(SCENARIOS / "cup_mission.yaml"), "--out", str(out), "--no-progress",
-                 "--transit", "kinematic"]) == 0
-    assert seen == ["kinematic"]
-    assert json.loads((out / "report.json").read_text())["simulation"] == {"transit": "kinematic"}
+                 "--transit", "faithful"]) == 0
+    assert seen == ["faithful"]
+    assert json.loads((out / "report.json").read_text())["simulation"] == {"transit": "faithful"}
     assert main(["run", str(SCENARIOS / "cup_mission.yaml"), "--out", str(out), "--no-progress"]) == 0
-    assert seen[-1] == "faithful"
+    assert seen[-1] == "kinematic"
