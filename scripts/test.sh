@@ -4,6 +4,9 @@
 # the wheel test included, in one pytest-xdist worker per core (`-n auto --dist loadgroup`: docs/testing.md).
 # Extra arguments go to pytest after those, e.g. `bash scripts/test.sh -m "not drake"` for the fast tests only,
 # `bash scripts/test.sh -n 0` for the tests in one process.
+# A worker that dies of a signal (an intermittent native crash in Mesa's GLX context creation under
+# RenderEngineGl, docs/testing.md) fails its test; the tests of the files that failed then run once more, and the
+# suite passes only if they all do (a genuine failure fails again).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/bootstrap.sh --test
@@ -12,4 +15,14 @@ echo "[test] ruff check"
 echo "[test] mypy knowledge trees"
 .venv/bin/mypy
 export DRAKE_ALLOW_NETWORK=none
-exec .venv/bin/python -m pytest -n auto --dist loadgroup "$@"
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
+set +e
+.venv/bin/python -m pytest -n auto --dist loadgroup "$@" 2>&1 | tee "$log"
+status=${PIPESTATUS[0]}
+if [ "$status" -ne 0 ] && grep -q "crashed while running" "$log"; then
+  echo "[test] a worker died of a signal: the files that failed run once more (--last-failed)"
+  .venv/bin/python -m pytest -n auto --dist loadgroup --last-failed --last-failed-no-failures none "$@"
+  status=$?
+fi
+exit "$status"
