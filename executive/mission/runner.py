@@ -277,7 +277,7 @@ def run_mission(scenario: Scenario, out_dir: Path, *, meshcat: bool = False, str
     feedback message, e.g. "driving to ... (40%)"), `room`, with the usual tick, sim time and robot pose.
     `drawn_trees`: where pictures of trees drawn before are kept, to copy rather than draw again (dump_trees).
     `transit`: how the simulation runs the robot's drives and rides (executive/drake/settings.py TRANSIT_MODES;
-    None: its DEFAULT_TRANSIT), handed to the robot factory with the mission's set-up.
+    None: settings.DEFAULT_TRANSIT), handed to the robot factory with the mission's set-up.
 
     Bad input (ScenarioError, RunDirectoryError, InputError) is raised before anything in `out_dir` changes. A signal
     ends the run with a report and is then raised again as StopRequested. Signals are held throughout,
