@@ -9,15 +9,15 @@ from fake_robot import FakeRobot
 from tiny_world import DELIVERY, START, clean_blackboard, on_top, read_board, tiny_kb  # noqa: F401
 from trees import blackboard_keys as keys
 from trees.context import EventRecorder, MissionContext
-from trees.mission import MissionSpec, build_mission_tree
+from trees.mission import MissionSpec, MissionTree, build_mission_tree
 
 MICHAELS_CUP = keys.Task("Cup", owner="Michael")
 
 
-def mission(robot: FakeRobot, kb, task: keys.Task = MICHAELS_CUP, **options) -> tuple[py_trees.trees.BehaviourTree,
-                                                                                      EventRecorder]:
+def mission(robot: FakeRobot, kb, task: keys.Task = MICHAELS_CUP, tree_class: type = MissionTree,
+            **options) -> tuple[py_trees.trees.BehaviourTree, EventRecorder]:
     events = EventRecorder()
-    tree = py_trees.trees.BehaviourTree(build_mission_tree(MissionSpec(task, DELIVERY, **options)))
+    tree = tree_class(build_mission_tree(MissionSpec(task, DELIVERY, **options)))
     tree.setup(context=MissionContext(robot, kb, events))
     return tree, events
 
@@ -46,6 +46,32 @@ def test_cup_mission_skips_the_wrong_logo_fetches_the_right_cup_and_delivers_it(
     assert [e["instance"] for e in events.of_kind("observation")] == ["cup-k1", "cup-o1"]
     ranking = [e for e in events.of_kind("decision") if e["decision"] == "ranking"][0]
     assert all("expected_utility" in row for row in ranking["candidates"])
+
+
+def test_the_mission_tree_ticks_as_py_trees_behaviour_tree_does():
+    """MissionTree leaves out py_trees' walk of the whole tree after each tick: every behaviour's status after each
+    tick, what a visitor saw during it and the handlers' calls stay the same, with and without a full visitor."""
+    def trace(tree_class: type, full_visitor: bool) -> list:
+        kb = tiny_kb()
+        robot = FakeRobot(START)
+        robot.put("michaels-cup", "Cup", 1, on_top(kb, "desk-o1"), logo="orbit")
+        tree, _ = mission(robot, kb, tree_class=tree_class)
+        snapshot = py_trees.visitors.SnapshotVisitor()
+        tree.visitors.append(snapshot)
+        if full_visitor:
+            tree.visitors.append(py_trees.visitors.DebugVisitor())
+        ticks: list = []
+        names = {b.id: b.name for b in tree.root.iterate()}
+        tree.add_pre_tick_handler(lambda t: ticks.append(("pre", t.count)))
+        tree.add_post_tick_handler(lambda t: ticks.append(
+            ("post", t.count, [(b.name, b.status) for b in t.root.iterate()],
+             sorted((names[k], v.value) for k, v in snapshot.visited.items()))))
+        assert tick_to_end(tree) == Status.SUCCESS
+        return ticks
+
+    for full in (False, True):
+        py_trees_trace = trace(py_trees.trees.BehaviourTree, full)
+        assert trace(MissionTree, full) == py_trees_trace and len(py_trees_trace) > 10
 
 
 def test_object_on_another_floor_is_fetched_by_elevator_both_ways():

@@ -277,3 +277,31 @@ def test_an_arm_motion_set_along_its_reference_ends_as_the_stepped_one_and_no_po
         previous = now
     plant.SetPositions(context, q0)
     assert fastest <= motion.speed < 5 * fastest  # a bound, and not so loose that it checks every sample
+
+
+LOOK = {"head_pan_joint": 0.5, "head_tilt_joint": 0.4}  # a look to the left and down, as at a table beside
+
+
+def test_the_head_pointed_with_its_arrival_set_rests_on_its_target_within_a_pixel_as_the_stepped_one_settles(drives):
+    """A look's head motion (executive/drake/head.py): stepped, the PD settles on the targets to within the pixel the
+    look waits for; set along its reference with its arrival, the head is at rest on them when the motion ends, no
+    slice of it stepped, and stays there (gravity's sag on the tilt below the pixel) while the world steps on."""
+    from executive.drake.actions import move_joints
+    from executive.drake.camera import NARROW_CAMERA
+
+    pixel = 1.0 / NARROW_CAMERA.intrinsics().fy  # the narrower camera's: the finer tolerance
+    ended = {}
+    for transit_mode in (FAITHFUL, KINEMATIC):
+        robot, _ = drives[transit_mode]
+        sim = robot.sim
+        start, glided = sim.time, sim.glided
+        assert run(GeneratorAction("look", move_joints(sim, LOOK, 0.3, settle=0.05, tolerance=pixel, transit=True,
+                                                       glide_arrival=True))).state is ActionState.SUCCEEDED
+        ended[transit_mode] = np.array([sim.joint_position(name) for name in LOOK])
+        assert np.abs(ended[transit_mode] - list(LOOK.values())).max() < pixel
+        if transit_mode == KINEMATIC:
+            assert sim.glided - glided == pytest.approx(sim.time - start)  # nothing of it stepped
+            assert max(abs(sim.joint_velocity(name)) for name in LOOK) == 0.0
+            sim.advance(0.5)
+            assert max(abs(sim.joint_position(name) - q) for name, q in LOOK.items()) < pixel
+    assert np.abs(ended[FAITHFUL] - ended[KINEMATIC]).max() < pixel

@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import py_trees
 from py_trees.common import Status
@@ -77,6 +78,32 @@ def mission_search(spec: MissionSpec) -> py_trees.behaviour.Behaviour:
         assert isinstance(search, py_trees.composites.Composite)
         search.insert_child(picked_subtree(spec.first, fetch(spec)), 0)
     return search
+
+
+class MissionTree(py_trees.trees.BehaviourTree):
+    """py_trees' tree, less the walk of every behaviour its tick makes after ticking them for visitors that want the
+    whole tree (`full`): with none, as a mission's (it watches statuses by a post-tick handler), a tree of a mission's
+    150 behaviours ticked thousands of times spends more in that walk than in its own composites."""
+
+    def tick(self, pre_tick_handler: Callable[[py_trees.trees.BehaviourTree], None] | None = None,
+             post_tick_handler: Callable[[py_trees.trees.BehaviourTree], None] | None = None) -> None:
+        if any(visitor.full for visitor in self.visitors):
+            super().tick(pre_tick_handler, post_tick_handler)
+            return
+        for handler in (pre_tick_handler, *self.pre_tick_handlers):
+            if handler is not None:
+                handler(self)
+        for visitor in self.visitors:
+            visitor.initialise()
+        for node in self.root.tick():
+            for visitor in self.visitors:
+                node.visit(visitor)
+        for visitor in self.visitors:
+            visitor.finalise()
+        for handler in (*self.post_tick_handlers, post_tick_handler):
+            if handler is not None:
+                handler(self)
+        self.count += 1
 
 
 def build_mission_tree(spec: MissionSpec) -> py_trees.behaviour.Behaviour:

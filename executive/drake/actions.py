@@ -119,17 +119,21 @@ def in_slices(work: Generator[None, None, T], progress: float, message: str, pro
 
 def move_joints(sim: Simulation, targets: Mapping[str, float], duration: float, lo: float = 0.0, hi: float = 1.0,
                 settle: float = 0.3, message: str = "moving", tolerance: float | None = None,
-                waited_for: Collection[str] | None = None, transit: bool = False) -> Steps:
+                waited_for: Collection[str] | None = None, transit: bool = False,
+                glide_arrival: bool = False) -> Steps:
     """Drive the named robot joints linearly to `targets` and wait `settle`; with `tolerance`, then on
     until every one of them (of `waited_for`, if given) is that near its target (for at most SETTLE_LIMIT
     more). `transit`: a motion that touches nothing on purpose (not a grasp's), set along its reference with
-    kinematic transit where nothing is near (executive/drake/transit.py joint_motion)."""
+    kinematic transit where nothing is near (executive/drake/transit.py joint_motion), and with `glide_arrival` its
+    arrival too (joints that carry nothing: the head), the motion then lasting at least until the arrival's end."""
     reference = sim.robot_reference
     reference.start_at(sim.time)
     arrival = reference.append(duration, targets)
     end = arrival + settle
     start = sim.time
-    motion = joint_motion(sim, list(targets), arrival) if transit else None  # None: stepped
+    motion = joint_motion(sim, list(targets), arrival, glide_arrival) if transit else None  # None: stepped
+    if motion is not None and glide_arrival:
+        end = max(end, motion.stepped_from)
     while sim.time < end - 1e-9:
         motion = advance(sim, motion, min(sim.settings.simulator.slice, end - sim.time))
         yield running(lo + (hi - lo) * (sim.time - start) / (end - start), message)

@@ -252,7 +252,7 @@ class Head:
         duration = max(abs(q - sim.joint_position(n)) / self._joint(n).velocity_upper_limits()[0]
                        for n, q in targets.items())
         yield from move_joints(sim, targets, duration, progress, progress, settle=SETTLE_STEP,
-                               message="pointing the head")
+                               message="pointing the head", transit=True, glide_arrival=True)
         # Rest to within a pixel's angle, so that the image is the one the plan counted on.
         yield from self._settle(targets, 1.0 / spec.intrinsics().fy, progress)
         with sim.profile.timing(RENDERING):

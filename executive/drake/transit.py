@@ -133,11 +133,14 @@ def ride_motion(sim: Simulation, car: ElevatorCar, carry_robot: bool, end: float
     return Motion.of(sim, ("z",) if carry_robot else (), (car,), car_speed, frozenset(), end - settle)
 
 
-def joint_motion(sim: Simulation, names: Sequence[str], end: float) -> Motion | None:
+def joint_motion(sim: Simulation, names: Sequence[str], end: float, glide_arrival: bool = False) -> Motion | None:
     """The kinematic motion of the robot's joints `names` (an arm's, the head's; not the base's) along their reference,
     which moves them linearly until `end`; None where it is stepped (faithful transit, a handle held, something held
     by a gripper they move, a joint neither revolute nor prismatic). Its arrival, the slowest joint's settling time
-    (its inertia the mass matrix's diagonal, the robot's other joints held by their stiffer PDs), is stepped."""
+    (its inertia the mass matrix's diagonal, the robot's other joints held by their stiffer PDs), is stepped; with
+    `glide_arrival` it is glided too, the joints set at rest on their targets at its end: the state their PDs come to
+    rest in, but for the sag gravity's load on them leaves, which the caller bounds by waiting for the joints to be
+    within its tolerance (the head's: a pixel), stepping if they are not."""
     if not _kinematic(sim):
         return None
     plant, context, robot = sim.plant, sim.plant_context, sim.world.robot
@@ -154,7 +157,7 @@ def joint_motion(sim: Simulation, names: Sequence[str], end: float) -> Motion | 
     mass = plant.CalcMassMatrix(context)
     gains = sim.settings.plant.gains_of
     settle = max(settling_time(mass[j.velocity_start(), j.velocity_start()], gains(j.name())) for j in joints)
-    return Motion.of(sim, tuple(names), (), speed, sim.world.slabs, end - settle)
+    return Motion.of(sim, tuple(names), (), speed, sim.world.slabs, end + settle if glide_arrival else end - settle)
 
 
 def reach(sim: Simulation, joint: Joint) -> float:

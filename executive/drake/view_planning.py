@@ -196,7 +196,13 @@ class HeadKinematics:
         self._torso_joint.set_translation(self._context, float(np.clip(height, *self.torso_travel)))
 
     def aim(self, target: Sequence[float]) -> tuple[float, float]:
-        """Pan and tilt that put `target` on the camera's optical axis, within the joints' limits.
+        """Pan and tilt that put `target` on the camera's optical axis, within the joints' limits (`aim_all`)."""
+        pans, tilts = self.aim_all(np.asarray(target, dtype=float)[None])
+        return float(pans[0]), float(tilts[0])
+
+    def aim_all(self, targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Pans and tilts that put each of `targets` (N x 3) on the camera's optical axis, within the joints' limits:
+        at once, since a view plan aims at hundreds of candidate points from one torso height.
 
         The camera sits off the pan axis (to the side, and ahead of or behind and above the tilt axis).
         The side offset is the same at any tilt, so the pan is turned past the bearing by the angle it
@@ -206,20 +212,19 @@ class HeadKinematics:
         """
         context = self._context
         X_WT = self._torso_frame.CalcPoseInWorld(context)
-        p = X_WT.inverse() @ np.asarray(target, dtype=float)
+        p = X_WT.inverse().multiply(np.asarray(targets, dtype=float).T).T
         o = self._pan_frame.CalcPose(context, self._torso_frame).translation()
         camera = self._camera_frame.CalcPose(context, self._tilt_frame).translation()
         tilt_axis = self._tilt_frame.CalcPose(context, self._pan_frame).translation()
-        dx, dy, dz = p - o
+        dx, dy, dz = (p - o).T
         side = camera[1] + tilt_axis[1]
-        r = max(math.hypot(dx, dy), abs(side) + 1e-3)
-        pan = math.atan2(dy, dx) + math.asin(-side / r)
-        q_x = math.sqrt(max(r * r - side ** 2, 1e-6)) - tilt_axis[0]
+        r = np.maximum(np.hypot(dx, dy), abs(side) + 1e-3)
+        pan = np.arctan2(dy, dx) + np.arcsin(-side / r)
+        q_x = np.sqrt(np.maximum(r * r - side ** 2, 1e-6)) - tilt_axis[0]
         q_z = dz - tilt_axis[2]
-        reach = max(math.hypot(q_x, q_z), abs(camera[2]) + 1e-3)
-        tilt = math.asin(camera[2] / reach) - math.atan2(q_z, q_x)
-        return (float(np.clip(pan, *self._limits(self._pan_joint))),
-                float(np.clip(tilt, *self._limits(self._tilt_joint))))
+        reach = np.maximum(np.hypot(q_x, q_z), abs(camera[2]) + 1e-3)
+        tilt = np.arcsin(camera[2] / reach) - np.arctan2(q_z, q_x)
+        return np.clip(pan, *self._limits(self._pan_joint)), np.clip(tilt, *self._limits(self._tilt_joint))
 
     def camera_pose(self, pan: float, tilt: float) -> RigidTransform:
         """X_WC of the optical frame (z forward, x right, y down) with the head at `pan`, `tilt`."""
@@ -390,7 +395,7 @@ class ViewPlanner:
         """The fewest looks `cover` finds among the candidate looks at one torso height."""
         kinematics = self.kinematics
         kinematics.set_torso(torso)
-        angles = [kinematics.aim(a) for a in aims]
+        angles = list(zip(*(a.tolist() for a in kinematics.aim_all(aims))))
         shown = np.zeros((len(aims), len(centres)), dtype=bool)
         for k in range(0, len(aims), chunk):
             poses = [kinematics.camera_pose(*pan_tilt) for pan_tilt in angles[k:k + chunk]]

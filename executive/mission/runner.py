@@ -51,7 +51,7 @@ from trees import blackboard_keys as keys
 from trees.blackboard_keys import Task
 from trees.containers import LEFT_OPEN
 from trees.context import EventRecorder, MissionContext
-from trees.mission import MissionSpec, build_mission_tree, named_subtrees
+from trees.mission import MissionSpec, MissionTree, build_mission_tree, named_subtrees
 
 log = logging.getLogger(__name__)
 
@@ -397,7 +397,7 @@ class _Mission:
             self.events.robot = self.robot
         self.stage = "setting up the tree"
         self.root = build_mission_tree(self.spec)
-        tree = py_trees.trees.BehaviourTree(self.root)
+        tree = MissionTree(self.root)
         self.watcher = StatusWatcher(self.root, self.events, self.out_dir / "trees" / "snapshots.txt")
         self.cleanup.callback(self.watcher.close)
         tree.add_post_tick_handler(self.watcher)
