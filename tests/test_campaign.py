@@ -290,6 +290,32 @@ def test_local_processes_retry_a_dying_worker_once_then_record_a_crash(tmp_path)
     _check_generic(tmp_path / "c", _run_generic(tmp_path / "c", LocalProcesses(2)))
 
 
+def _reports_its_threads(scenario: Path, run_dir: Path) -> dict:
+    import cv2
+    from threadpoolctl import threadpool_info
+
+    blas = [pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"]
+    return {"outcome": "done", "blas": blas, "opencv": cv2.getNumThreads(), "llvmpipe": os.environ.get("LP_NUM_THREADS")}
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_local_worker_s_libraries_start_the_cores_divided_by_the_workers_in_threads(tmp_path, workers):
+    """Missions side by side on one machine: each worker's OpenBLAS, OpenCV and llvmpipe threads are its share of
+    the cores (threads of their own only compete with the other workers'), while the driver's stay as they were."""
+    from threadpoolctl import threadpool_info
+
+    driver_blas = [pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"]
+    tasks = [MissionTask(f"m{k}", {"k": k}, "scenario: threads\n", _reports_its_threads) for k in range(workers)]
+    with Campaign.open(tmp_path / "c", "test", {"--seed": 0}, tasks) as campaign:
+        records = list(campaign.run(LocalProcesses(workers), _crash))
+    share = max(1, len(os.sched_getaffinity(0)) // workers)
+    assert len(records) == workers and driver_blas  # numpy's OpenBLAS is loaded in the driver, before the fork
+    for record in records:
+        assert record.figures["blas"] == [share] * len(driver_blas), record.figures
+        assert record.figures["opencv"] == share and record.figures["llvmpipe"] == str(share)
+    assert [pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"] == driver_blas
+
+
 @pytest.mark.ray
 def test_ray_tasks_return_their_run_directory_and_retry_a_dying_worker_once(tmp_path):
     """A Ray task runs in a scratch directory of its node; its files come back to DIR, paths in them too."""

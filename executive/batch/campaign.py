@@ -56,6 +56,7 @@ from typing import Any, Callable, Iterator, Mapping, Protocol, Sequence
 from executive.errors import InputError
 from executive.run_directory import RunDirectory, write_atomic
 from executive.stop_signals import StopRequested, stop_signals
+from executive.batch.threads import limit_threads, threads_per_mission
 
 log = logging.getLogger(__name__)
 
@@ -391,8 +392,9 @@ def _die_with_parent(parent: int) -> None:
         os._exit(1)
 
 
-def _local_child(job: Job, writer: multiprocessing.connection.Connection, parent: int) -> None:
+def _local_child(job: Job, writer: multiprocessing.connection.Connection, parent: int, threads: int) -> None:
     _die_with_parent(parent)
+    limit_threads(threads)
     try:
         writer.send(execute(job))
     except StopRequested as stop:  # the driver stopped the mission; its report is written, and nothing is sent
@@ -419,6 +421,7 @@ class LocalProcesses:
 
     def run(self, jobs: Sequence[Job]) -> Iterator[Started | Finished]:
         context = multiprocessing.get_context("fork")
+        threads = threads_per_mission(self.workers)
         pending = deque((job, 1) for job in jobs)
         running: dict[Any, tuple[multiprocessing.Process, Job, int, float]] = {}
         try:
@@ -426,7 +429,7 @@ class LocalProcesses:
                 while pending and len(running) < self.workers:
                     job, attempt = pending.popleft()
                     reader, writer = context.Pipe(duplex=False)
-                    process = context.Process(target=_local_child, args=(job, writer, os.getpid()),
+                    process = context.Process(target=_local_child, args=(job, writer, os.getpid(), threads),
                                               name=job.task.key)
                     with stop_signals() as signals, signals.held():  # not in fork's own hooks; the child is known
                         process.start()
@@ -464,6 +467,7 @@ class LocalProcesses:
 
 def _ray_mission(task: MissionTask) -> tuple[WorkerResult, bytes, str]:
     """A Ray task: the mission in a scratch directory of its node; its result, run directory and log packed."""
+    limit_threads(1)  # the task's one CPU (num_cpus=1)
     scratch = Path(tempfile.mkdtemp(prefix="objsearch-campaign-"))
     try:
         job = Job(task, scratch)
