@@ -35,12 +35,11 @@ ROOT = Path(__file__).resolve().parents[1]
 BUILDING = ROOT / "tests" / "data" / "container_kitchen.yaml"
 CCRL = ROOT.parent / "shared" / "data" / "knowrob" / "maps" / "ccrl2_semantic_map.2014-06.iasIRI.owl"
 # (the class the figure is for, the kind of part, the class of the piece measured, where: None for --building). The
-# drawer and the refrigerator's door are the CCRL kitchen's (KnowRob's map, where ../shared/data holds it): in the test
-# building the drawer unit's lower drawer's handle is beyond the hand at 0.2 m, and pulling its upper drawer or its
-# refrigerator's door makes Drake's SAP solver diverge (a defect of the YAML containers' bodies, not yet found), so
-# where that map is absent those kinds are not measured.
+# drawer is a KnowRob map's, the CCRL kitchen's (where ../shared/data holds it; where it is absent the kind is not
+# measured). The CCRL refrigerator has no place to open it from (its door meets Drawer1's top at once), so the
+# refrigerator's door is the test building's.
 KINDS = (("ContainerArtifact", "door", "Cupboard", None), ("ContainerArtifact", "drawer", "Drawer", CCRL),
-         ("Refrigerator", "door", "Refrigerator", CCRL))
+         ("Refrigerator", "door", "Refrigerator", None))
 
 
 def _run(robot, action) -> tuple[object, float, float]:

@@ -11,6 +11,7 @@ import pytest
 
 pytest.importorskip("pydrake")
 
+from tests.drake_helpers import run  # noqa: E402
 from executive.contract.robot import ActionState, PlanarPose  # noqa: E402
 from executive.drake.opener import OPENING_STEPS  # noqa: E402
 from knowledge.maps import load_map  # noqa: E402
@@ -19,12 +20,6 @@ pytestmark = pytest.mark.drake
 
 BUILDING = Path(__file__).resolve().parent / "data" / "container_kitchen.yaml"
 PART = "drawers-drawer-2"  # the upper drawer
-
-
-def _run(action):
-    while (update := action.advance()).state is ActionState.RUNNING:
-        pass
-    return update
 
 
 class Trial:
@@ -40,9 +35,9 @@ class Trial:
         self.robot = DrakeRobot.create(semantic_map, [], PlanarPose(floor, stand.x, stand.y, stand.yaw),
                                        output_dir=tmp)
         self.joint = self.robot.sim.world.furniture_joints[PART]
-        self.opened = _run(self.robot.open(PART))
+        self.opened = run(self.robot.open(PART))
         self.opened_value = self.joint.GetOnePosition(self.robot.sim.plant_context)
-        self.closed = _run(self.robot.close(PART)) if self.opened.state is ActionState.SUCCEEDED else None
+        self.closed = run(self.robot.close(PART))
 
     @property
     def resolution(self) -> float:
@@ -65,8 +60,9 @@ def test_the_upper_drawer_opens_as_far_as_the_camera_needs(trial):
 
 
 def test_the_upper_drawer_closes_again(trial):
-    assert trial.closed is not None and trial.closed.state is ActionState.SUCCEEDED, \
-        (trial.closed or trial.opened).message
+    assert trial.opened.state is ActionState.SUCCEEDED, trial.opened.message
+    assert trial.closed.state is ActionState.SUCCEEDED, trial.closed.message
+    assert abs(trial.closed.result.value) <= trial.resolution
     context = trial.robot.sim.plant_context
     assert abs(trial.joint.GetOnePosition(context)) <= trial.resolution
     assert trial.joint.is_locked(context)  # held where it was left
