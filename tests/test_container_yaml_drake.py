@@ -1,6 +1,7 @@
 """A YAML building's container opened and closed in Drake (Robot.open / Robot.close): the test building's drawer unit's
 upper drawer, whose handle (0.52 m up) is below the shoulder, so the stance's torso stood on its stop while the hand
-held the drawer, and SAP's solver diverged 14 s simulated into the open (executive/drake/opener.py's docstring; the
+held the drawer, and SAP's solver diverged 14 s simulated into the open (executive/drake/world.py
+_lift_stops_beyond_travel; the
 refrigerator door, the same way at 24.9 s, takes twice as long to open: benchmarks/bench_inspection.py measures it).
 Real Drake backend: one robot, shared by the module's tests."""
 from __future__ import annotations

@@ -24,6 +24,7 @@ from knowledge.furniture_bodies import Board, MovingBody, PieceBodies
 from knowledge.model import Pose
 
 HANDLE_TYPES = ("Handle",)  # preferred over knobs
+HOLD_DISTANCE = 0.02  # m: the tool frame this near the hold when the fingers close, or the handle is not between them
 
 
 @dataclass(frozen=True)

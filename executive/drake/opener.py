@@ -23,10 +23,10 @@ Opening a part:
    SEGMENTS holds in all: the TUM wall cupboard's door7, which one stance's arm follows to 0.995 of the 1.301 rad
    the camera needs (from where the look stance shows 39 % of its shelf), goes on to 1.301 from a second stance.
 4. The run: the fingers close on the handle and the gripper holds it (a weld from the tool frame to the part, the
-   world's handle welds), the torso off the ends of its travel (below); the joint, locked closed until now, is free;
-   the arm follows the path; how far the part came is what the robot's own kinematics say of the tool frame
-   (Hold.joint_value). The arm lags its reference under the part's load, so it aims past the end by what the part
-   lacks of it, up to CORRECTIONS times; still short of the goal by more than the bisection's resolution: STUCK. The joint is locked where it stands (a door stays where it
+   world's handle welds); the joint, locked closed until now, is free; the arm follows the path; how far the part
+   came is what the robot's own kinematics say of the tool frame (Hold.joint_value). The arm lags its reference under
+   the part's load, so it aims past the end by what the part lacks of it, up to CORRECTIONS times; still short of the
+   goal by more than the bisection's resolution: STUCK. The joint is locked where it stands (a door stays where it
    is left), the gripper lets go, backs off and the arm tucks; the robot's record of the part is what it measured.
    The base drives to the look stance (the grid round the open part).
 Closing is each hold's own arm path run backwards, the last first, from the stance that made it (the configurations
@@ -35,16 +35,6 @@ where the hand cannot take the handle where the part stands, a motion back to wh
 closed) planned from that stance if the arm follows the handle from there, else from the first of the others that
 does (asked to close from the stance that opened it, the retry of a close that failed elsewhere, from that stance
 alone).
-
-Why the torso stands off its stops while the hand holds a part: the weld closes a loop from the base through the
-torso and the arm to the part and back through its joint to the room, and the arm's path, planned within the IK's
-tolerances, strays a little from the part's, so the loop stands under a static strain once the arm settles. A handle
-below the shoulder puts the stance's torso at the bottom of its travel (knowledge.opening clips the lift to it), where
-the joint stands on its stop: that strain presses it onto the stop (it sinks up to 2.1 mm under it, measured off the stop), and SAP's
-limit constraint there and the weld, both near-rigid, in one loop under load are what its solver fails to converge on
-(the test kitchen's refrigerator door at 24.9 s simulated, its drawer unit's upper drawer at 14.0 s, its cupboard
-door's close at 93.2 s; locking the lift where it stands fails the same way: Drake 1.51 adds a joint's limit
-constraint whether the joint is locked or not). `_holding_travel` keeps the hold's torso off both stops.
 """
 from __future__ import annotations
 
@@ -63,7 +53,7 @@ from executive.drake.arm import Arm
 from executive.drake.arm_motion import ARM_SEGMENT_TIME, GRIPPER_TIME
 from executive.drake.base import Base
 from executive.drake.containers import OPEN, Containers
-from executive.drake.handles import Hold
+from executive.drake.handles import HOLD_DISTANCE, Hold
 from executive.drake.head import Head
 from executive.drake.object_models import ObjectExtent
 from executive.drake.simulation import Simulation
@@ -77,7 +67,6 @@ PATH_STEP = 0.03  # m of the handle's travel between IK points along the joint's
 OPENING_STEPS = 6  # halvings of the joint's range in the search for the needed opening
 SEGMENTS = 3  # holds of the handle, each from another stance, an opening the arm stops short of is made in at most
 GRIP = 0.3  # the gripper's opening (of its range) round a handle: the gripper's weld holds it, not the fingers
-HOLD_DISTANCE = 0.02  # m: the tool frame this near the hold when the fingers close, or the handle is not between them
 LOOK_CANDIDATES = 32  # of the stances clear of the sweep, spread over them, compared for the view they give
 STANCES_TRIED = 12  # of the reaching stances, best first, tried for an arm path that follows the handle
 CORRECTIONS = 3  # times the arm aims past the path's end by what the part lacks of it
@@ -197,7 +186,7 @@ class Opener:
         from which an arm that holds nothing (the stance's better one first) follows the handle from `first` to
         `last`: the motion. Where none follows all the way, the one that follows furthest if `enough` says that far
         will do (an opening the camera sees into: the arm's reach, not the part, is what stops it)."""
-        low, high = _holding_travel(self.arm.planner().torso_range)
+        low, high = self.arm.planner().torso_range
         short = []
         furthest: _Plan | None = None
         held = self.arm.holding_arm()
@@ -380,15 +369,6 @@ def hand_opening(kind: str, joint: Joint, limit: float) -> float:
     if kind != "door" or abs(float(joint.axis[2])) >= math.sqrt(0.5):
         return 0.0
     return min(limit, CLEAR_ANGLE)
-
-
-def _holding_travel(travel: tuple[float, float]) -> tuple[float, float]:
-    """The torso heights a hand holds a handle at: the lift's travel less HOLD_DISTANCE at each end, so that the lift
-    stands off its stops while the weld closes the loop through the arm (the module docstring): the weld pulls the
-    hand onto the handle from up to HOLD_DISTANCE away, and what the arm, the lift and the base give between them to
-    that pull, or to the arm's path straying from the part's by less, does not press the lift onto a stop."""
-    low, high = travel
-    return low + HOLD_DISTANCE, high - HOLD_DISTANCE
 
 
 def _letter(arm: str) -> str:

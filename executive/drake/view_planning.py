@@ -41,6 +41,7 @@ from pydrake.systems.framework import Context
 from executive.drake.camera import CameraIntrinsics
 from executive.drake.object_models import ObjectExtent
 from executive.contract.robot import Surface
+from knowledge.robot_profile import PR2
 
 TORSO_HEIGHTS = 5  # heights tried across the torso's travel (its ends included) when the current one falls short
 
@@ -166,7 +167,9 @@ class HeadKinematics:
 
     @property
     def torso_travel(self) -> tuple[float, float]:
-        return self._limits(self._torso_joint)
+        """The heights the robot drives its torso lift in (the robot profile's; the simulated lift's stops lie beyond
+        them, executive.drake.world)."""
+        return PR2.arm.torso_travel
 
     @property
     def torso_speed(self) -> float:

@@ -50,7 +50,7 @@ from executive.drake.models import add_arm_collision, add_pr2, make_parser
 from executive.drake.object_classes import object_class, object_model_sdf
 from executive.drake.settings import DEFAULT_SETTINGS, PlantSettings
 from knowledge.building_geometry import SLAB_THICKNESS, LevelGeometry, Rect, elevator_rect, level_geometry
-from executive.drake.handles import Hold, hold_of
+from executive.drake.handles import HOLD_DISTANCE, Hold, hold_of
 from knowledge.furniture_bodies import Board, MovingBody, piece_bodies
 from knowledge.map_layout import SHAFT_GRID
 from knowledge.model import Furniture, Pose
@@ -241,6 +241,24 @@ def _set_robot_gains(plant: MultibodyPlant, robot: ModelInstanceIndex, settings:
         actuator.set_controller_gains(PdControllerGains(p=kp, d=kd))
 
 
+def _lift_stops_beyond_travel(plant: MultibodyPlant, robot: ModelInstanceIndex) -> None:
+    """Set the torso lift's stops HOLD_DISTANCE beyond the travel the robot drives it in (the model's limits: the
+    profile's torso_travel, the planners' range), as a lift's hard stops lie beyond its controller's soft limits.
+
+    Why: a handle below the shoulder has the stance's torso at the bottom of its travel (knowledge.opening clips the
+    lift to it), and the handle weld closes a loop from the base through the torso and the arm to the part and back
+    through its joint to the room; the arm's path, planned within the IK's tolerances, strays a little from the
+    part's, so once the arm settles the loop stands under a static strain, which pressed the lift onto a stop there
+    (it sinks up to 2.1 mm under it off the stop). SAP's limit constraint at the stop and the weld, both near-rigid,
+    in one loaded loop are what its solver failed to converge on, everything at rest (the test kitchen's
+    refrigerator door 24.9 s simulated into its open, its upper drawer at 14.0 s, its cupboard door's close at 93.2 s;
+    docs/containers.md). Beyond the travel by the gap the weld pulls the hand across onto a handle, the stops are out
+    of the loop's reach, and the travel the robot uses, hence its reach, is as before."""
+    joint = plant.GetJointByName("torso_lift_joint", robot)
+    low, high = joint.position_lower_limits()[0], joint.position_upper_limits()[0]
+    joint.set_position_limits([low - HOLD_DISTANCE], [high + HOLD_DISTANCE])
+
+
 def has_articulated_furniture(semantic_map: SemanticMap) -> bool:
     """Whether any piece of the map has doors or drawers (or moves itself): joints the world locks closed."""
     return any(piece_bodies(item, [f for f in semantic_map.furniture if f.level == item.level]).moving
@@ -291,6 +309,7 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
         slabs += level_slabs
 
     robot = add_pr2(plant, drake_models)
+    _lift_stops_beyond_travel(plant, robot)
     if inspector is not None:
         for arm in ARMS:
             add_arm_collision(plant, inspector, robot, arm, _proximity(settings))
