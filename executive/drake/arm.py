@@ -19,13 +19,14 @@ from executive.contract.robot import MERGE_RADIUS, ActionState, ActionUpdate, De
 from executive.drake.actions import ActionFailure, GeneratorAction, Steps, finished, move_joints, succeeded
 from executive.drake.arm_motion import ARM_SEGMENT_TIME, GRIPPER_TIME, TORSO_JOINT, VIA_SEGMENT_TIME, ArmMotion
 from executive.drake.base import Base, BasePose
-from executive.drake.carry import Carry, Held
+from executive.drake.carry import Carry, Held, WayOut
 from executive.drake.containers import Containers
 from executive.drake.grasp_planner import GraspPlanner
 from executive.drake.object_classes import SIDE, ObjectClass, object_class
 from executive.drake.simulation import Simulation
 from executive.drake.stance import shoulder_xy
 from knowledge.building_geometry import WallSegment, level_geometry, obstacles_near
+from knowledge.insides import inside_holding
 from knowledge.model import Pose, Size
 from knowledge.robot_profile import PR2
 from knowledge.semantic_map import SemanticMap
@@ -172,9 +173,18 @@ class Arm:
         sim.plant.SetConstraintActiveStatus(sim.plant_context, sim.world.welds[(body_object, arm)], True)
         entry = object_class(sim.world.object_specs[body_object].object_class)
         self.held = Held(object_name, body_object, arm, entry, aligned=plan.heading is not None)
-        yield from Carry(self.base, motion, self.planner, self.held).to_carry(arm, plan, 0.65, 1.0,
-                                                                              self.obstacles_near(plan.object_position))
+        yield from Carry(self.base, motion, self.planner, self.held).to_carry(
+            arm, plan, 0.65, 1.0, self.obstacles_near(plan.object_position), self.way_out(plan.object_position))
         return succeeded(f"holding {object_name}")
+
+    def way_out(self, point: Sequence[float]) -> WayOut | None:
+        """The front an object grasped at `point` leaves its container through: of the map's inside behind a door
+        that holds the point (a drawer's tray is left upwards, Carry.lift), else None."""
+        inside = inside_holding(Pose(float(point[0]), float(point[1]), float(point[2])), self.semantic_map.insides)
+        if inside is None or inside.kind != "door":
+            return None
+        outward = self.containers.outward(inside.part)
+        return WayOut(inside.pose, inside.size, (float(outward[0]), float(outward[1])))
 
     def _withdraw(self, arm: str, plan: GraspPlan) -> Steps:
         """After a grasp that failed: open the gripper, back out along the approach and tuck the arm, so that

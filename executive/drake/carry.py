@@ -22,7 +22,7 @@ from executive.drake.grasp_planner import CarryPosture, GraspPlanner, HeldShape
 from executive.drake.object_classes import TOP, ObjectClass
 from executive.drake.stance import shoulder_xy
 from knowledge.model import Pose, Size
-from knowledge.relations import footprint_gaps
+from knowledge.relations import box_corners, footprint_gaps
 from knowledge.robot_profile import PR2
 
 LOG = logging.getLogger(__name__)
@@ -45,6 +45,16 @@ class Held:
         return HeldShape.of(self.entry, self.aligned)
 
 
+@dataclass(frozen=True)
+class WayOut:
+    """The front a held object leaves a container through: the box of the inside it stood in (a door's: shelves
+    between boards, open only at the front) and the front's outward normal in the plane."""
+
+    pose: Pose
+    size: Size
+    outward: tuple[float, float]
+
+
 class Carry:
     def __init__(self, base: Base, motion: ArmMotion, planner: Callable[[], GraspPlanner], held: Held):
         self.base, self.motion, self.planner, self.held = base, motion, planner, held
@@ -64,22 +74,37 @@ class Carry:
         return (base[0] + c * ahead - s * sy, base[1] + s * ahead + c * sy, z)
 
     def to_carry(self, arm: str, plan: GraspPlan, lo: float, hi: float,
-                 obstacles: Sequence[tuple[Pose, Size]] = ()) -> Steps:
+                 obstacles: Sequence[tuple[Pose, Size]] = (), way_out: WayOut | None = None) -> Steps:
         """From the grasp, lift the object off its support (`lift`: over what stands between it and the base),
-        draw it back over the base's front edge and fold the arm into the carry posture, inside the footprint the
-        navigation plans with (the torso raised first where the posture needs it higher)."""
+        draw it out through the front of the inside it stood in (`way_out`, `out_through_front`), then back over the
+        base's front edge, and fold the arm into the carry posture, inside the footprint the navigation plans with
+        (the torso raised first where the posture needs it higher)."""
         planner, base = self.planner(), self.base.planning_pose()
-        lift = self.lift(arm, plan, obstacles)
-        raised = (plan.object_position[0], plan.object_position[1], plan.object_position[2] + lift)
-        lifted = self.via(arm, plan.torso, [raised], plan.joint_trajectory[-1])
+        grasp = np.asarray(plan.object_position, dtype=float)
+        out = self.out_through_front(grasp, way_out)
+        lift = self.lift(arm, plan, obstacles, out)
+        raised = grasp + (0.0, 0.0, lift)
+        way = [raised, *(point + (0.0, 0.0, lift) for point in out)]
+        over_base = max(float(raised[2]), self.over_base(base))
+        if over_base > raised[2]:  # up to where it passes over the base's top, before it comes over the footprint
+            way += self.straight(way[-1], np.append(way[-1][:2], over_base))
+        lifted = self.via(arm, plan.torso, way, plan.joint_trajectory[-1])
         seed = lifted[-1] if lifted else plan.joint_trajectory[-1]
-        path = lifted + self.front_edge(arm, plan.torso, raised[2], seed)
+
+        def to_front_edge(held_out: float = 0.0) -> list[tuple[float, ...]]:
+            edge = self.front_edge(arm, plan.torso, over_base, seed, held_out)
+            if not edge or way_out is None or not lifted:
+                return edge
+            turn = planner.tool_position(base, plan.torso, seed, arm)  # from out of the front, straight there too
+            ahead = planner.tool_position(base, plan.torso, edge[0], arm)
+            return self.via(arm, plan.torso, self.straight(turn, ahead)[:-1], seed) + edge
+        path = lifted + to_front_edge()
         held = self.held.shape()
         carry = planner.carry_configuration(arm, held, path[-1] if path else plan.joint_trajectory[-1])
         if carry is None:
             LOG.warning("no carry posture for the %s arm holding %s: the arm stays where it is", arm, self.held.name)
         elif carry.held_out:
-            path = lifted + self.front_edge(arm, plan.torso, raised[2], seed, carry.held_out)
+            path = lifted + to_front_edge(carry.held_out)
         self.held.posture = carry
         if carry is None or not path:
             return (yield from self.motion.run_arm(arm, path, lo, hi, via=True))
@@ -91,22 +116,62 @@ class Carry:
             yield from self.motion.move_torso(torso, middle, middle, {})
         return (yield from self.motion.run_arm(arm, folding, middle, hi, via=True))
 
-    def lift(self, arm: str, plan: GraspPlan, obstacles: Sequence[tuple[Pose, Size]]) -> float:
+    def over_base(self, base: Sequence[float]) -> float:
+        """The lowest grasp point from which the held object passes over the base's top (the profile's footprint
+        height above the floor the base stands on, `base`'s z) by the planner's clearance: drawn towards the base's
+        front edge lower, it meets the base's front (the TUM kitchen's door10 cup, taken from a shelf 0.17 m up, was
+        pressed against it; the arm stalled short of its carry posture, and the robot, the cup held out beside it,
+        no longer fitted where it stood to close door10)."""
+        held = self.held.shape()
+        below = held.height / 2 if held.grasp_height is None else held.grasp_height
+        return float(base[2]) + PR2.footprint.height + self.planner().settings.clearance + below
+
+    def out_through_front(self, grasp: np.ndarray, way_out: WayOut | None) -> list[np.ndarray]:
+        """Grasp points straight out along the front's outward normal from `grasp`, the held object's radius apart,
+        to where its footprint is clear of the inside's box by the planner's clearance ([] without a
+        `way_out`). Drawn from the grasp straight to the base's front edge, a cup behind a door was swept sideways
+        along its shelf, past whatever stood beside it (the TUM kitchen's door10: 3.1 cm from the bowl beside it on
+        main, the bowl knocked 6-8 cm in some runs; the bowl is no class a cup search detects, so no obstacle the
+        robot knows); straight out, it keeps its distance from everything on the shelf beside it, as the arm's
+        joints move between points this near (a joint-space step between far points strays from the line)."""
+        if way_out is None:
+            return []
+        held, settings = self.held.shape(), self.planner().settings
+        outward = np.asarray(way_out.outward, dtype=float)
+        depth = float(np.max((box_corners(way_out.pose, way_out.size) - grasp[:2]) @ outward))
+        distance = depth + held.radius + settings.clearance  # the footprint's centre this far out: clear of the front
+        if distance <= 0.0:
+            return []
+        return self.straight(grasp, grasp + np.append(outward * distance, 0.0))
+
+    def straight(self, start: np.ndarray, end: np.ndarray) -> list[np.ndarray]:
+        """Points from `start` (left out) to `end` on the straight line, the held object's radius apart: the arm's
+        joints, run from one to the next, keep the object on the line (run between far points, their interpolation
+        swept it sideways and dipped it: on main the TUM cup came down to 7 mm over its shelf on its way to the
+        base's front edge, 3.1 cm from the bowl beside it)."""
+        steps = max(1, math.ceil(float(np.linalg.norm(end - start)) / self.held.shape().radius))
+        return [start + (end - start) * k / steps for k in range(1, steps + 1)]
+
+    def lift(self, arm: str, plan: GraspPlan, obstacles: Sequence[tuple[Pose, Size]],
+             out: Sequence[np.ndarray] = ()) -> float:
         """How far the object is raised off its support before it is drawn back over the base's front edge: half
         the approach's back-off, or as much higher as it takes to pass over the tops of the `obstacles` (the boxes
-        the grasp was planned among) that the object's footprint crosses on its straight way there, by the
+        the grasp was planned among) that the object's footprint crosses on its way there, by the
         planner's clearance: a cup in an open drawer's tray is drawn over the tray's side board, not into it (the
         arm stalled there and the robot drove off with the cup held out beside it, into the furniture beside the
         drawer, which then could not close). What the footprint already overlaps where it stands (a board it
         stands against, the top it stands on) is not crossed, and a box whose top the object could pass over
         only through what is above its way (a cupboard's side board, under the cupboard's top) is left as before:
-        there the way out is the open front."""
+        there the way out is the open front. The way runs through the points `out` (out_through_front), if any."""
         settings, held = self.planner().settings, self.held.shape()
         grasp = np.asarray(plan.object_position, dtype=float)
         bottom = grasp[2] - (held.height / 2 if held.grasp_height is None else held.grasp_height)
         edge = np.asarray(self.over_front_edge(arm, float(grasp[2])), dtype=float)
-        steps = max(2, math.ceil(float(np.linalg.norm(edge[:2] - grasp[:2])) / (held.radius / 2)) + 1)
-        way = np.linspace(grasp[:2], edge[:2], steps)  # the footprint's centre along the way, a half radius apart
+        turn = np.asarray(out[-1], dtype=float)[:2] if out else grasp[:2]
+
+        def along(start: np.ndarray, end: np.ndarray) -> np.ndarray:  # the footprint's centre, a half radius apart
+            return np.linspace(start, end, max(2, math.ceil(float(np.linalg.norm(end - start)) / (held.radius / 2)) + 1))
+        way = np.vstack([along(grasp[:2], turn), along(turn, edge[:2])[1:]])
         reach = held.radius + settings.clearance
         crossed, ceiling = [], math.inf
         for pose, size in obstacles:
