@@ -229,3 +229,57 @@ def test_a_cup_taken_out_of_an_open_drawers_tray_is_lifted_over_its_side_and_the
         assert robot.holding() == "cup"
     finally:
         robot.release()
+
+
+@pytest.mark.parametrize("trial", ["tum"], indirect=True)  # the cup among others stands behind the TUM door10
+def test_a_cup_taken_out_from_behind_a_door_keeps_clear_of_its_neighbours_and_of_the_base(trial):
+    """The TUM cupboard's cup, between a mug 0.15 m to one side and a bowl 0.17 m to the other, taken out with the
+    door where the robot opened it to, from the stance the stance search gives (the look stance does not reach).
+    Drawn from the grasp to the base's front edge in one joint-space step, it swept along its shelf 3.1 cm from the
+    bowl and dipped to 7 mm over the shelf (the bowl, which a cup search does not detect, was knocked 6-8 cm in some
+    runs), and at the grasp height, 14.5 cm below the base's top, it was pressed against the base's front, the arm
+    short of its carry posture. Now it leaves straight out through the front (Carry.out_through_front), rises over
+    the base's top and comes straight to the front edge: its footprint never comes nearer a neighbour than where they
+    stood (but for the weld's pull onto the hand), nothing else in the cupboard moves, and the arm folds it over the
+    base (without: 5.2 cm nearer the bowl)."""
+    from pydrake.systems.framework import EventStatus
+
+    robot, sim = trial.robot, trial.robot.sim
+    plant, world = sim.plant, sim.world
+    trial.joint.set_angle(sim.plant_context, trial.opened.result.value)  # the door as the robot opened it
+    robot.containers.set_opening(trial.part, trial.opened.result.value)
+    (cup,) = [d for d in trial.seen.result.detections if d.object_class == "Cup"]
+    stance = _run(robot.find_stance(cup.position, object_class="Cup"))
+    assert stance.state is ActionState.SUCCEEDED, stance.message
+    assert _run(robot.navigate_to(stance.result)).state is ActionState.SUCCEEDED
+    plan = _run(robot.plan_grasp(cup))
+    assert plan.state is ActionState.SUCCEEDED, plan.message
+    ground = {name: world.objects[name].EvalPoseInWorld(sim.plant_context).translation() for name, _, _ in
+              KITCHENS["tum"][3]}
+    cup_body = world.objects["cup"]
+    nearest = {name: math.inf for name in ground if name != "cup"}
+
+    def footprint_gaps(root):  # between the cup's and each neighbour's centre, less where they stood at rest
+        at = cup_body.EvalPoseInWorld(plant.GetMyContextFromRoot(root)).translation()
+        for name in nearest:
+            nearest[name] = min(nearest[name], math.dist(at[:2], ground[name][:2]) - math.dist(ground["cup"][:2],
+                                                                                               ground[name][:2]))
+        return EventStatus.DidNothing()
+
+    sim.simulator.set_monitor(footprint_gaps)
+    try:
+        grasped = _run(robot.grasp(plan.result, "cup"))
+    finally:
+        sim.simulator.clear_monitor()
+    assert grasped.state is ActionState.SUCCEEDED, grasped.message
+    # never nearer a neighbour than at rest, but for the weld pulling the cup onto the closed hand (about 1 cm)
+    assert all(gap > -0.02 for gap in nearest.values()), nearest
+    for name in nearest:  # the others stand where they stood
+        at = world.objects[name].EvalPoseInWorld(sim.plant_context).translation()
+        assert math.dist(at, ground[name]) < 0.005, name
+    held = cup_body.EvalPoseInWorld(sim.plant_context).translation()
+    pose = robot.pose()
+    dx, dy = held[0] - pose.x, held[1] - pose.y
+    ahead, aside = dx * math.cos(pose.yaw) + dy * math.sin(pose.yaw), -dx * math.sin(pose.yaw) + dy * math.cos(pose.yaw)
+    assert abs(aside) <= PR2.footprint.width / 2 and abs(ahead) <= PR2.footprint.length / 2, (ahead, aside)
+    assert held[2] > sim.joint_position("z") + PR2.footprint.height  # folded over the base's top
