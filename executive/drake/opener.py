@@ -53,7 +53,7 @@ from executive.drake.arm import Arm
 from executive.drake.arm_motion import ARM_SEGMENT_TIME, GRIPPER_TIME
 from executive.drake.base import Base
 from executive.drake.containers import OPEN, Containers
-from executive.drake.handles import Hold
+from executive.drake.handles import HOLD_DISTANCE, Hold
 from executive.drake.head import Head
 from executive.drake.object_models import ObjectExtent
 from executive.drake.simulation import Simulation
@@ -67,7 +67,6 @@ PATH_STEP = 0.03  # m of the handle's travel between IK points along the joint's
 OPENING_STEPS = 6  # halvings of the joint's range in the search for the needed opening
 SEGMENTS = 3  # holds of the handle, each from another stance, an opening the arm stops short of is made in at most
 GRIP = 0.3  # the gripper's opening (of its range) round a handle: the gripper's weld holds it, not the fingers
-HOLD_DISTANCE = 0.02  # m: the tool frame this near the hold when the fingers close, or the handle is not between them
 LOOK_CANDIDATES = 32  # of the stances clear of the sweep, spread over them, compared for the view they give
 STANCES_TRIED = 12  # of the reaching stances, best first, tried for an arm path that follows the handle
 CORRECTIONS = 3  # times the arm aims past the path's end by what the part lacks of it
