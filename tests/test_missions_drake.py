@@ -47,9 +47,10 @@ def test_sandwich_mission_rides_to_the_restaurant_and_back(tmp_path):
     assert report.rooms_visited[0] == "f3-lab-kitchen" and report.found_in == "f1-restaurant"
     assert report.attempts[-1].candidate == "f1-restaurant-counter-north"
     assert report.elevator_rides == 2
-    # Where its wall time went: every activity's physics, the cameras and the planners timed, adding up to it.
+    # Where its wall time went: every stepped activity's physics (the looks' head motions are glided, with the
+    # drives' and rides' open stretches), the cameras and the planners timed, adding up to it.
     profile = report.wall_profile
-    for component in ("world building", "physics: driving", "physics: riding", "physics: looking",
+    for component in ("world building", "physics: driving", "physics: riding", "kinematic transit",
                       "physics: grasping", "physics: placing", "rendering", "detection", "view planning",
                       "inverse kinematics", "path planning", "occupancy grids", "tree ticking"):
         assert profile.get(component, 0) > 0, component
