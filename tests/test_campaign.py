@@ -295,19 +295,20 @@ def test_local_processes_retry_a_dying_worker_once_then_record_a_crash(tmp_path)
 def _reports_its_threads(scenario: Path, run_dir: Path) -> dict:
     from threadpoolctl import threadpool_info
 
-    cv2.Canny(np.zeros((64, 64), np.uint8), 1, 2)  # OpenCV's pool works in the worker
+    cv2.GaussianBlur(np.zeros((2048, 2048), np.float32), (9, 9), 2.0)  # OpenCV's pool works in the worker
     blas = [pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"]
-    return {"outcome": "done", "blas": blas, "llvmpipe": os.environ.get("LP_NUM_THREADS")}
+    return {"outcome": "done", "blas": blas, "opencv": cv2.getNumThreads(), "llvmpipe": os.environ.get("LP_NUM_THREADS")}
 
 
 @pytest.mark.parametrize("workers", [1, 2])
 def test_a_local_worker_s_libraries_start_the_cores_divided_by_the_workers_in_threads(tmp_path, workers):
-    """Missions side by side on one machine: each worker's OpenBLAS and llvmpipe threads are its share of the cores
-    (threads of their own only compete with the other workers'), while the driver's stay as they were; a driver whose
-    OpenCV pool has threads forks workers that use it (resizing that pool in a worker hung)."""
+    """Missions side by side on one machine: each worker's OpenBLAS, OpenCV and llvmpipe threads are its share of the
+    cores (threads of their own only compete with the other workers'), the driver's as they were once the campaign
+    ends; a driver whose OpenCV pool has threads forks workers that use OpenCV (resizing the pool in a worker hung)."""
     from threadpoolctl import threadpool_info
 
     cv2.GaussianBlur(np.zeros((2048, 2048), np.float32), (9, 9), 2.0)  # the driver's pool started
+    driver_opencv = cv2.getNumThreads()
     driver_blas = [pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"]
     tasks = [MissionTask(f"m{k}", {"k": k}, "scenario: threads\n", _reports_its_threads) for k in range(workers)]
     with Campaign.open(tmp_path / "c", "test", {"--seed": 0}, tasks) as campaign:
@@ -316,8 +317,9 @@ def test_a_local_worker_s_libraries_start_the_cores_divided_by_the_workers_in_th
     assert len(records) == workers and driver_blas  # numpy's OpenBLAS is loaded in the driver, before the fork
     for record in records:
         assert record.figures["blas"] == [share] * len(driver_blas), record.figures
-        assert record.figures["llvmpipe"] == str(share)
+        assert record.figures["opencv"] == share and record.figures["llvmpipe"] == str(share)
     assert [pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"] == driver_blas
+    assert cv2.getNumThreads() == driver_opencv
 
 
 @pytest.mark.ray

@@ -56,7 +56,7 @@ from typing import Any, Callable, Iterator, Mapping, Protocol, Sequence
 from executive.errors import InputError
 from executive.run_directory import RunDirectory, write_atomic
 from executive.stop_signals import StopRequested, stop_signals
-from executive.batch.threads import limit_threads, threads_per_mission
+from executive.batch.threads import limit_threads, opencv_threads, threads_per_mission
 
 log = logging.getLogger(__name__)
 
@@ -422,47 +422,48 @@ class LocalProcesses:
     def run(self, jobs: Sequence[Job]) -> Iterator[Started | Finished]:
         context = multiprocessing.get_context("fork")
         threads = threads_per_mission(self.workers)
-        pending = deque((job, 1) for job in jobs)
-        running: dict[Any, tuple[multiprocessing.Process, Job, int, float]] = {}
-        try:
-            while pending or running:
-                while pending and len(running) < self.workers:
-                    job, attempt = pending.popleft()
-                    reader, writer = context.Pipe(duplex=False)
-                    process = context.Process(target=_local_child, args=(job, writer, os.getpid(), threads),
-                                              name=job.task.key)
-                    with stop_signals() as signals, signals.held():  # not in fork's own hooks; the child is known
-                        process.start()
-                        running[reader] = (process, job, attempt, time.monotonic())
-                    writer.close()  # the child's end: EOF here once the child is gone
-                    yield Started(job)
-                for reader in multiprocessing.connection.wait(list(running)):
-                    process, job, attempt, started = running.pop(reader)
-                    try:
-                        result: WorkerResult | None = reader.recv()
-                    except EOFError:
-                        result = None
-                    reader.close()
-                    process.join()
-                    wall_time = time.monotonic() - started
-                    if result is not None:
-                        yield Finished(job, attempt, wall_time, result)
-                    elif attempt <= RETRIES:
-                        log.warning("%s: the mission's process died (%s); running it again", job.task.key,
-                                    _death(process.exitcode))
-                        clear_mission(job)
-                        pending.appendleft((job, attempt + 1))
-                    else:
-                        yield Finished(job, attempt, wall_time, died=_death(process.exitcode))
-        finally:  # stopped (a signal, the consumer gone): the running missions end with their reports, unrecorded
-            for process, *_ in running.values():
-                if process.is_alive():
-                    os.kill(process.pid, signal.SIGTERM)
-            for process, *_ in running.values():
-                process.join(STOP_GRACE)
-                if process.is_alive():  # forked before it could take the signal, or stuck: it ends now
-                    process.kill()
-                    process.join()
+        with opencv_threads(threads):  # before the forks: the workers inherit it
+            pending = deque((job, 1) for job in jobs)
+            running: dict[Any, tuple[multiprocessing.Process, Job, int, float]] = {}
+            try:
+                while pending or running:
+                    while pending and len(running) < self.workers:
+                        job, attempt = pending.popleft()
+                        reader, writer = context.Pipe(duplex=False)
+                        process = context.Process(target=_local_child, args=(job, writer, os.getpid(), threads),
+                                                  name=job.task.key)
+                        with stop_signals() as signals, signals.held():  # not in fork's own hooks; the child is known
+                            process.start()
+                            running[reader] = (process, job, attempt, time.monotonic())
+                        writer.close()  # the child's end: EOF here once the child is gone
+                        yield Started(job)
+                    for reader in multiprocessing.connection.wait(list(running)):
+                        process, job, attempt, started = running.pop(reader)
+                        try:
+                            result: WorkerResult | None = reader.recv()
+                        except EOFError:
+                            result = None
+                        reader.close()
+                        process.join()
+                        wall_time = time.monotonic() - started
+                        if result is not None:
+                            yield Finished(job, attempt, wall_time, result)
+                        elif attempt <= RETRIES:
+                            log.warning("%s: the mission's process died (%s); running it again", job.task.key,
+                                        _death(process.exitcode))
+                            clear_mission(job)
+                            pending.appendleft((job, attempt + 1))
+                        else:
+                            yield Finished(job, attempt, wall_time, died=_death(process.exitcode))
+            finally:  # stopped (a signal, the consumer gone): the running missions end with their reports, unrecorded
+                for process, *_ in running.values():
+                    if process.is_alive():
+                        os.kill(process.pid, signal.SIGTERM)
+                for process, *_ in running.values():
+                    process.join(STOP_GRACE)
+                    if process.is_alive():  # forked before it could take the signal, or stuck: it ends now
+                        process.kill()
+                        process.join()
 
 
 def _ray_mission(task: MissionTask) -> tuple[WorkerResult, bytes, str]:
@@ -472,7 +473,8 @@ def _ray_mission(task: MissionTask) -> tuple[WorkerResult, bytes, str]:
     try:
         job = Job(task, scratch)
         write_atomic(job.scenario_path, task.scenario)
-        result = execute(job)
+        with opencv_threads(1):  # a Ray worker is a process of its own, not a fork of one using OpenCV's pool
+            result = execute(job)
         packed = io.BytesIO()
         with tarfile.open(fileobj=packed, mode="w:gz") as archive:
             for path in (job.run_dir, job.log_path):
