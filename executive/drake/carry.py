@@ -119,9 +119,8 @@ class Carry:
     def over_base(self, base: Sequence[float]) -> float:
         """The lowest grasp point from which the held object passes over the base's top (the profile's footprint
         height above the floor the base stands on, `base`'s z) by the planner's clearance: drawn towards the base's
-        front edge lower, it meets the base's front (the TUM kitchen's door10 cup, taken from a shelf 0.17 m up, was
-        pressed against it; the arm stalled short of its carry posture, and the robot, the cup held out beside it,
-        no longer fitted where it stood to close door10)."""
+        front edge lower, it meets the base's front, and the arm stalls short of its carry posture with the object
+        held out beside the footprint (docs/containers.md: the TUM kitchen's door10 cup)."""
         held = self.held.shape()
         below = held.height / 2 if held.grasp_height is None else held.grasp_height
         return float(base[2]) + PR2.footprint.height + self.planner().settings.clearance + below
@@ -129,11 +128,10 @@ class Carry:
     def out_through_front(self, grasp: np.ndarray, way_out: WayOut | None) -> list[np.ndarray]:
         """Grasp points straight out along the front's outward normal from `grasp`, the held object's radius apart,
         to where its footprint is clear of the inside's box by the planner's clearance ([] without a
-        `way_out`). Drawn from the grasp straight to the base's front edge, a cup behind a door was swept sideways
-        along its shelf, past whatever stood beside it (the TUM kitchen's door10: 3.1 cm from the bowl beside it on
-        main, the bowl knocked 6-8 cm in some runs; the bowl is no class a cup search detects, so no obstacle the
-        robot knows); straight out, it keeps its distance from everything on the shelf beside it, as the arm's
-        joints move between points this near (a joint-space step between far points strays from the line)."""
+        `way_out`). Drawn from the grasp straight to the base's front edge, an object behind a door is swept
+        sideways along its shelf past whatever stands beside it, which a search for one class need not have detected
+        (docs/containers.md); straight out, it keeps its distance from everything on the shelf beside it, as the
+        arm's joints move between points this near (a joint-space step between far points strays from the line)."""
         if way_out is None:
             return []
         held, settings = self.held.shape(), self.planner().settings
@@ -147,8 +145,7 @@ class Carry:
     def straight(self, start: np.ndarray, end: np.ndarray) -> list[np.ndarray]:
         """Points from `start` (left out) to `end` on the straight line, the held object's radius apart: the arm's
         joints, run from one to the next, keep the object on the line (run between far points, their interpolation
-        swept it sideways and dipped it: on main the TUM cup came down to 7 mm over its shelf on its way to the
-        base's front edge, 3.1 cm from the bowl beside it)."""
+        sweeps it sideways and dips it towards its shelf)."""
         steps = max(1, math.ceil(float(np.linalg.norm(end - start)) / self.held.shape().radius))
         return [start + (end - start) * k / steps for k in range(1, steps + 1)]
 
