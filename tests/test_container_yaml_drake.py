@@ -67,3 +67,33 @@ def test_the_upper_drawer_closes_again(trial):
     context = trial.robot.sim.plant_context
     assert abs(trial.joint.GetOnePosition(context)) <= trial.resolution
     assert trial.joint.is_locked(context)  # held where it was left
+
+
+def test_a_shelf_above_the_cameras_sight_does_not_block_its_container(tmp_path):
+    """A refrigerator with a board near its top, which no stance's camera looks down onto (its top above the
+    camera's reach of sight, as a locker's topmost board): the door still opens as far as the camera needs for the
+    shelves it sees, and the look stance shows them. Before, the least coverage over every shelf, 0 at that board,
+    made the refrigerator blocked."""
+    from executive.drake.robot import DrakeRobot
+
+    text = BUILDING.read_text(encoding="utf-8")
+    assert text.count("shelves: [0.6, 1.2]") == 1
+    building = tmp_path / "high_shelf_kitchen.yaml"
+    building.write_text(text.replace("shelves: [0.6, 1.2]", "shelves: [0.6, 1.2, 1.65]"), encoding="utf-8")
+    semantic_map = load_map(building)
+    inside = next(i for i in semantic_map.insides if i.part == "fridge-door-1")
+    assert len(inside.shelves) == 4
+    stand = inside.places[0].pose
+    robot = DrakeRobot.create(semantic_map, [], PlanarPose(semantic_map.level(inside.level).floor_number, stand.x,
+                                                           stand.y, stand.yaw), output_dir=tmp_path)
+    try:
+        hold, stances, limit = robot.opener._part("fridge-door-1")
+        look, coverage, seen = robot.opener.look_stance(hold, stances, limit)
+        assert list(seen) == [True, True, True, False]  # the top board is seen from no stance
+        assert coverage > 0.0
+        opened = run(robot.open("fridge-door-1"))
+        assert opened.state is ActionState.SUCCEEDED, opened.message
+        assert opened.result.value >= opened.result.needed - float(hold.joint.upper) / 2 ** OPENING_STEPS
+        assert run(robot.close("fridge-door-1")).state is ActionState.SUCCEEDED
+    finally:
+        robot.release()

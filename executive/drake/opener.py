@@ -6,7 +6,9 @@ Opening a part:
    .open_from, facing its front), the one from which the search camera sees the most of the inside with the part at
    its limit (view_planning.py: each of the inside's shelves covered through the window the part leaves at an
    opening, the front opening past the doors where they stand or a drawer's open top out from under its container),
-   of equals the nearest.
+   of equals the nearest. A shelf no stance shows at all with the part at its limit (its top above the camera's
+   reach of sight, a locker's topmost board) is none the camera searches, whatever the opening: the coverage is
+   that of the shelves some stance shows (`seen_shelves`), so such a shelf does not make the inside blocked.
 2. How far: the least opening that shows from there as much as the part's limit does, found by bisection to
    OPENING_STEPS halvings of the joint's range: derived from the camera's frustum and the inside's geometry, not a
    constant; a door that opens down (`hand_opening`) to where it lies flat, out of the hand's way. The limit is as far as the part goes before it meets a fixed body (knowledge.opening.free_travel: the
@@ -129,40 +131,50 @@ class Opener:
     def _base_pose(self, stance: Stance) -> tuple[float, float, float, float]:
         return (stance.pose.x, stance.pose.y, stance.pose.z, stance.pose.yaw)
 
-    def look_stance(self, hold: Hold, stances: list[Stance], limit: float) -> tuple[Stance, float]:
-        """Where to look in from, and how much of the inside it shows: of LOOK_CANDIDATES of `stances` (all clear of
-        the part's sweep, spread over them), the one that shows the most of the inside with the part at `limit`,
-        of equals the nearest the inside (the detectors see better near)."""
+    def look_stance(self, hold: Hold, stances: list[Stance], limit: float) -> tuple[Stance, float, np.ndarray]:
+        """Where to look in from, how much of the inside it shows, and which shelves the camera sees at all: of
+        LOOK_CANDIDATES of `stances` (all clear of the part's sweep, spread over them), the one that shows the most of
+        the shelves some candidate shows, with the part at `limit`, of equals the nearest the inside (the detectors
+        see better near)."""
         inside = self.containers.inside(hold.part)
-        step = max(1, len(stances) // LOOK_CANDIDATES)
-        scored = [(self.coverage(hold.part, stance, limit),
+        candidates = stances[::max(1, len(stances) // LOOK_CANDIDATES)]
+        shelves = [self.shelf_coverage(hold.part, stance, limit) for stance in candidates]
+        seen = np.asarray(shelves).max(axis=0) > 0.0
+        scored = [(float(cover[seen].min()) if seen.any() else 0.0,
                    -math.hypot(stance.pose.x - inside.pose.x, stance.pose.y - inside.pose.y), k)
-                  for k, stance in enumerate(stances[::step])]
+                  for k, (stance, cover) in enumerate(zip(candidates, shelves))]
         coverage, _, k = max(scored)
-        return stances[::step][k], coverage
+        return candidates[k], coverage, seen
 
-    def needed(self, hold: Hold, stance: Stance, limit: float) -> tuple[float, float, float]:
+    def needed(self, hold: Hold, stance: Stance, limit: float, seen: np.ndarray) -> tuple[float, float, float]:
         """(the least opening that shows as much of the inside from `stance` as the part at `limit` does, that much
         as a fraction of the worst-seen shelf, the search's resolution) per the module docstring."""
         upper = float(hold.joint.upper)
-        best = self.coverage(hold.part, stance, limit)
+        best = self.coverage(hold.part, stance, limit, seen)
         low, high = 0.0, limit
         for _ in range(OPENING_STEPS):
             middle = (low + high) / 2
-            if self.coverage(hold.part, stance, middle) >= best - 1e-9:
+            if self.coverage(hold.part, stance, middle, seen) >= best - 1e-9:
                 high = middle
             else:
                 low = middle
         return high, best, upper / 2 ** OPENING_STEPS
 
-    def coverage(self, part: str, at: Stance | PlanarPose, value: float) -> float:
-        """The least coverage over the shelves of the inside `part` closes, the part at `value`, seen from a stance
-        or a base pose `at`."""
+    def coverage(self, part: str, at: Stance | PlanarPose, value: float, seen: np.ndarray | None = None) -> float:
+        """The least coverage over the `seen` shelves (`look_stance`; by default all) of the inside `part` closes,
+        the part at `value`, seen from a stance or a base pose `at`."""
+        cover = self.shelf_coverage(part, at, value)
+        seen = np.ones(len(cover), dtype=bool) if seen is None else seen
+        return float(cover[seen].min()) if seen.any() else 0.0
+
+    def shelf_coverage(self, part: str, at: Stance | PlanarPose, value: float) -> np.ndarray:
+        """Each shelf's coverage (view_planning.py) of the inside `part` closes, the part at `value`, seen from a
+        stance or a base pose `at`."""
         view = self.containers.view(part, value)
         planner = self.head.view_planner()
         pose = at.pose if isinstance(at, Stance) else at
         planner.kinematics.stand_at(pose.x, pose.y, pose.yaw)
-        return min(planner.plan(surface, POINT, view.window).coverage for surface in view.surfaces)
+        return np.array([planner.plan(surface, POINT, view.window).coverage for surface in view.surfaces])
 
     def _path(self, hold: Hold, stance: Stance, values: np.ndarray, arm: str, torso: float) -> list[tuple[float, ...]]:
         """IK configurations: backed off from the hold at values[0], at it, then along the path through `values`."""
@@ -216,14 +228,14 @@ class Opener:
     # --- the actions ----------------------------------------------------------------------------
     def open(self, part: str) -> Steps:
         hold, stances, limit = self._part(part)
-        look, coverage = self.look_stance(hold, stances, limit)
+        look, coverage, seen = self.look_stance(hold, stances, limit)
         if coverage <= 0.0:
             raise ActionFailure(FailureReason.BLOCKED, f"{part} goes to {limit:.3f} of {float(hold.joint.upper):.3f} "
                                                        f"before it meets a fixed body; the camera sees nothing in")
-        needed, coverage, resolution = self.needed(hold, look, limit)
+        needed, coverage, resolution = self.needed(hold, look, limit, seen)
         needed = max(needed, hand_opening(hold.kind, hold.joint, limit))
         plan = self._plan(hold, stances, self.containers.opening(part), needed,
-                          enough=lambda value: self.coverage(part, look, value) > 0.0)
+                          enough=lambda value: self.coverage(part, look, value, seen) > 0.0)
         LOG.info("open %s from (%.2f, %.2f): %.3f %s of %.3f shows %.0f%% of its inside from (%.2f, %.2f)", part,
                  plan.stance.pose.x, plan.stance.pose.y, needed, "rad" if hold.kind == "door" else "m",
                  hold.joint.upper, 100 * coverage, look.pose.x, look.pose.y)
