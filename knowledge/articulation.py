@@ -62,7 +62,13 @@ find. Which way a door it lacks would open is a design decision the map cannot m
   shoulder's range (ArmProfile.shoulder_height over the torso's travel, above the floor) where the door reaches that
   high: where the arm holds a handle with the least reach.
 - Limits: none, as for a map's joint without them (None: knowledge.furniture_bodies opens a door to a right angle).
-- Shelves: none, as for every KnowRob container (insides._levels: its bottom board is its one surface).
+- Shelves: boards across the inside, evenly spaced, as many as leave each compartment at least as tall as the
+  inside is deep (`made_shelves`; none where the inside is less tall than twice its depth). A bare box of a tall
+  refrigerator or cupboard with its bottom board as its one surface is unlike any: eng2's 1.4 m fiesta would hold
+  things only 8 cm above the floor, below what an arm takes from in front of it. Why the depth: a look or a hand
+  goes in through the front, and a compartment lower than it is deep hides its back under the board above from a
+  camera looking down into it, while one much taller leaves its upper part unused. A map's own containers keep the
+  shelves the map gives (none in KnowRob's): this is for a box the import makes a door for.
 - Reported: a warning lists each piece with its face and edge, `MapContents.inferred` says it of the door (the
   `map` summary prints it), and the store writes the door and handle as individuals, so an export reads back with
   them. Not for a map this project wrote from a building YAML (`OwlStore.written_from_a_building`): the YAML schema
@@ -81,7 +87,7 @@ from knowledge.furniture_bodies import PANEL_THICKNESS
 from knowledge.import_notes import ImportNotes
 from knowledge.insides import piece_insides
 from knowledge.knowrob_conventions import ConventionReading, JointReading
-from knowledge.model import Fixture, Furniture, Joint, JointKind, MapContents, Part, Place, Pose, Room, Size
+from knowledge.model import Fixture, Furniture, Inside, Joint, JointKind, MapContents, Part, Place, Pose, Room, Size
 from knowledge.ontology import DOOR_CLOSED_KINDS
 from knowledge.opening import motion, open_from
 from knowledge.places import Side, floor_problem, in_the_way, sides, taken_names, unique_name, with_protrusions
@@ -416,7 +422,8 @@ def bare_container_doors(contents: MapContents, hierarchy: TypeHierarchy, notes:
             continue
         door, face, hinge = best
         taken.add(door.name)
-        contents.furniture[index] = replace(piece, parts=(door,))
+        inside = piece_insides(replace(piece, parts=(door,)), level)[0]
+        contents.furniture[index] = replace(piece, parts=(door,), shelves=made_shelves(piece, inside))
         contents.inferred[door.name] = f"made: the map gives {piece.name} no door; over its {face} face (the one " \
                                        f"used from), hinged on its {hinge} edge"
         made.append(MadeDoor(piece.name, door.name, face, hinge))
@@ -425,6 +432,17 @@ def bare_container_doors(contents: MapContents, hierarchy: TypeHierarchy, notes:
                    "from (knowledge.articulation.bare_container_doors)",
                    f"{made_door.piece} ({made_door.face} face, hinged {made_door.hinge})")
     return made
+
+
+def made_shelves(piece: Furniture, inside: Inside) -> tuple[float, ...]:
+    """The shelf boards of a made door's piece (the module docstring's last section): heights of their top faces above
+    the piece's bottom, splitting the inside into the most compartments that are each at least as tall as it is
+    deep, clear of the boards (PANEL_THICKNESS each)."""
+    height, depth = inside.size.height, inside.size.depth
+    compartments = max(1, int((height + PANEL_THICKNESS) // (depth + PANEL_THICKNESS)))
+    clear = (height - (compartments - 1) * PANEL_THICKNESS) / compartments
+    floor = inside.pose.z - height / 2 - (piece.pose.z - piece.size.height / 2)
+    return tuple(round(floor + k * (clear + PANEL_THICKNESS), 4) for k in range(1, compartments))
 
 
 def used_face(piece: Furniture, room: Room, level: Sequence[Furniture], places: Sequence[Place], floor_z: float,

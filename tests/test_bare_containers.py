@@ -73,7 +73,22 @@ def test_the_made_door_is_the_model_a_maps_door_is_with_a_handle_the_arm_reaches
     lever = np.array([handle.pose.x, handle.pose.y]) - np.array(door.joint.origin[:2])
     assert np.linalg.norm(lever) > 0.8 * fridge.size.width  # at the free edge
     inside = next(i for i in semantic_map.insides if i.part == door.name)
-    assert inside.places and len(inside.shelves) == 1  # a place to open it from; its bottom board its one surface
+    assert inside.places and len(inside.shelves) == 2  # a place to open it from; its bottom and one board
+
+
+def test_a_made_doors_piece_gets_boards_leaving_compartments_as_tall_as_the_inside_is_deep(eng2):
+    """eng2's 1.4 m fiesta refrigerator held things only on its bottom board, 8 cm above the floor, below what the
+    arm takes from in front of it; its cupboards are 0.32 m deep and 1.78 m tall."""
+    semantic_map, _ = eng2
+    compartments = {}
+    for inside in semantic_map.insides:
+        if inside.part.startswith("room73b2-") and inside.part.endswith("-door"):
+            heights = [shelf.size.height for shelf in inside.shelves]
+            assert min(heights) >= inside.size.depth - 1e-6  # none lower than the inside is deep
+            assert len(heights) == int((inside.size.height + 0.018) // (inside.size.depth + 0.018))  # the most such
+            compartments[inside.container] = len(heights)
+    assert compartments == {ENG2_FRIDGE: 2, "room73b2-toshiba-clacio-refrigerator": 2, "room73b2-cupboard-left": 5,
+                            "room73b2-cupboard-right": 5}
 
 
 def test_the_export_holds_the_made_doors_and_reads_back_with_them(eng2, tmp_path):

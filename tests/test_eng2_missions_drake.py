@@ -3,6 +3,7 @@ against the real Drake backend: slow (marked `drake`), and they read ../shared/d
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -41,3 +42,26 @@ def test_eng2_cup_mission_reads_the_logo_on_the_maps_own_mug(tmp_path, eng2_map_
     assert report.found_in == "eng2-7f-73b2" and report.elevator_rides == 0
     found = next(e for e in events(tmp_path) if e.get("decision") == "found")
     assert found["detection"]["logo"] == "orbit"
+
+
+def test_eng2_fridge_sandwich_is_found_before_the_ride_down_once_two_missions_found_it_there(tmp_path, eng2_map_path,
+                                                                                             omics_2011_path):
+    """The sandwich on the board of 73b2's refrigerator (the door and the board the import makes: the map gives a bare
+    box). With OMICS's tuples alone the robot rides down to the subway shop first and finds it after the ride back
+    (two runs, docs/containers.md); the run directory's experience store then holds those two runs' sightings, and
+    the third run opens the fridge before the ride: the sandwich taken out and delivered, no ride, the door closed."""
+    from knowledge.building_model import SearchOutcome, Sighting
+    from knowledge.predicates import KnowledgeBase
+
+    fridge = "room73b2-hitachi-fiesta-refrigerator-door-inside"
+    store = tmp_path / "experience.sqlite"
+    kb = KnowledgeBase.load(eng2_map_path, omics_2011_path, experience_path=store)
+    for mission in ("first", "second"):  # what the two earlier runs recorded
+        kb.record_outcome(SearchOutcome("Sandwich", (Sighting(fridge, "eng2-7f-73b2"),)), mission)
+    kb.experience.close()
+    scenario = replace(load_scenario(SCENARIOS / "eng2_fridge_sandwich_mission.yaml"), experience_db=store)
+    report = run_mission(scenario, tmp_path / "run", progress=False)
+    assert report.success, report.failure
+    assert report.elevator_rides == 0 and report.rooms_visited == ["eng2-7f-73b2"]
+    assert report.attempts[-1].candidate == fridge and report.attempts[-1].outcome == "found"
+    assert not report.left_open

@@ -123,3 +123,29 @@ def test_the_eval_figures_building_has_its_containers(tmp_path):
     # the restaurant's refrigerator stands 0.35 m from its room's south edge: with its door's handle (a bar 3 cm off
     # the front, 5 cm in from the free edge) swung to a right angle, no stance has the whole path in reach
     assert {i.name for i in building.insides if not i.places} == {"f1-restaurant-fridge-door-1-inside"}
+
+
+def test_two_sandwiches_found_in_eng2s_fridge_rank_it_before_the_subway_shop(eng2_map_path, omics_2011_path,
+                                                                               tmp_path):
+    """The eng2 refrigerator mission (scenarios/eng2_fridge_sandwich_mission.yaml) as its runs learn: with OMICS's
+    tuples alone the fridge's inside (its opening and closing counted) comes after the subway shop's tables two
+    floors down, so the robot rides down first; each run that finds the sandwich in the fridge adds a sighting at
+    both levels, and after two the fridge's inside comes before the shop, so the third run finds it before riding
+    down (docs/containers.md). Learnt, not tuned: the same two sightings the missions recorded."""
+    from knowledge.path_cost import RobotLocation
+
+    kb = KnowledgeBase.load(eng2_map_path, omics_2011_path, experience_path=tmp_path / "exp.sqlite")
+    robot = RobotLocation(7, 5.15, 9.08)  # the mission's start, the x-leg desk's table-front place
+    fridge = "room73b2-hitachi-fiesta-refrigerator-door-inside"
+
+    def fridge_before_the_shop() -> bool:
+        inside = next(r.expected_utility for r in kb.ranker.rank_insides("Sandwich", robot) if r.inside == fridge)
+        shop = max(p.expected_utility for p in kb.ranker.rank_places("Sandwich", robot)
+                   if p.room == "eng2-2f-subway-shop")
+        return inside > shop
+
+    assert not fridge_before_the_shop()
+    for mission in ("first", "second"):
+        kb.record_outcome(SearchOutcome("Sandwich", (Sighting(fridge, "eng2-7f-73b2"),)), mission)
+    assert fridge_before_the_shop()
+    kb.experience.close()

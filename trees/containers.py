@@ -30,7 +30,8 @@ LEFT_OPEN = "left open"  # the decision LeaveOpen logs (the mission report's lef
 class _ContainerLeaf(RobotActionLeaf):
     """Open or close the part whose inside the candidate is (nothing to do for another candidate)."""
 
-    verb = ""
+    verb = ""  # the Robot's action
+    gerund = ""  # what the feedback says it is doing
     done = ""  # the decision logged once it succeeded
     leaves_open = False  # the part stands open after it: OPENED says how far
 
@@ -42,7 +43,7 @@ class _ContainerLeaf(RobotActionLeaf):
         if not isinstance(candidate.target, ContainerInside):
             return Status.SUCCESS
         part = candidate.target.part
-        self.doing = f"{self.verb}ing {part}"
+        self.doing = f"{self.gerund} {part}"
         self.context.events.emit("action", leaf=self.name, action=self.verb, part=part)
         return self.act(part)
 
@@ -59,13 +60,13 @@ class _ContainerLeaf(RobotActionLeaf):
 
 
 class OpenContainer(_ContainerLeaf):
-    verb, done, leaves_open = "open", "opened", True
+    verb, gerund, done, leaves_open = "open", "opening", "opened", True
 
 
 class CloseContainer(_ContainerLeaf):
     """Close the part; `from_opening_stance`: only from the stance that opened it (Robot.close)."""
 
-    verb, done = "close", "closed"
+    verb, gerund, done = "close", "closing", "closed"
 
     def __init__(self, name: str, from_opening_stance: bool = False):
         super().__init__(name)
