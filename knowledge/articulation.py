@@ -149,9 +149,12 @@ class _Map:
 
 
 def articulate(boxes: Mapping[str, Fixture], placed: set[str], reading: ConventionReading,
-               hierarchy: TypeHierarchy, notes: ImportNotes) -> Articulation:
+               hierarchy: TypeHierarchy, notes: ImportNotes, hinge_poses: bool = False) -> Articulation:
     """The module docstring's rules, over every named thing with a box (`boxes`, by name); `placed`: the names of
-    everything the map gives a pose, box or none (a joint's end that is none of these is not in the map)."""
+    everything the map gives a pose, box or none (a joint's end that is none of these is not in the map).
+    `hinge_poses`: a hinge's origin is its joint's pose where the map gives one (a map this project wrote, whose
+    joints are posed exactly where its model had them: a building YAML's doors turn about their front face's edge,
+    not the door board's middle), else the edge the rules find."""
     things = _Map(boxes, reading, hierarchy)
     moving, fronts = _moving(things, placed, reading, notes)
     dropped = _unplaceable(moving, boxes, notes)
@@ -166,6 +169,8 @@ def articulate(boxes: Mapping[str, Fixture], placed: set[str], reading: Conventi
     for name, move in sorted(moving.items()):
         joint = _joint(name, move, boxes[name], normals[name],
                        next((f for f in own[name] if hierarchy.any_is_a(f.types, "Handle")), None), notes)
+        if hinge_poses and joint.kind == "hinged" and move.reading is not None and move.reading.position:
+            joint = replace(joint, origin=_tuple(np.asarray(move.reading.position, dtype=float)))
         if move.container is None:
             result.joints[name] = joint
             result.fixtures[name] = list(own[name])

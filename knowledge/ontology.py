@@ -205,6 +205,8 @@ OBJECT_PROPERTIES: dict[str, tuple[str | None, str | None]] = {
 PROJECT_DATA_PROPERTIES: dict[str, tuple[str | None, type | None]] = {
     "personalLogo": ("Person", str),  # the logo on a person's things: Owns(P, Cup) -> HasLogo(Cup, logo)
     "elevatorShaft": ("Elevator", str),  # elevator doors of one shaft share it
+    # a container's shelf boards (Furniture.shelves): their top faces' heights above its bottom, space-separated
+    "shelfHeights": (None, str),
 }
 PROJECT_OBJECT_PROPERTIES: dict[str, tuple[str | None, str | None]] = {
     "ownedBy": (None, "Person"),

@@ -163,6 +163,7 @@ class OwlStore:
                 self._perceive(b, part, thing.name, thing.pose, time)
         for piece in contents.furniture:
             self._articulation(b, piece, time)
+            self._shelves(b, piece)
         for elevator in contents.elevators:
             s = self._entity(b, elevator.name, ("Elevator",), elevator.size)
             b.value(s, "elevatorShaft", elevator.shaft)
@@ -212,6 +213,7 @@ class OwlStore:
             b.link(panel, "callPanelOf", self._storid(elevator_name))
         for piece in furniture:
             self._articulation(b, piece, time)
+            self._shelves(b, piece)
         b.flush()
 
     def _level(self, b: _Batch, level: Level, time: float) -> int:
@@ -266,6 +268,13 @@ class OwlStore:
                 b.link(s, "direction", vector)
             if not owl.has_object_triple(self.world, None, self._term("objectActedOn"), s):
                 self._perceive(b, s, joint.name, Pose(*joint.origin), time)
+
+    def _shelves(self, b: _Batch, piece: Furniture) -> None:
+        """A piece's shelf boards (`shelfHeights`, exact), so that an export reads back with them: a building YAML's,
+        and those the import made for a bare closed container (knowledge.articulation.made_shelves)."""
+        s = self._storid(piece.name)
+        if piece.shelves and not self._has(s, "shelfHeights"):
+            b.value(s, "shelfHeights", " ".join(repr(float(h)) for h in piece.shelves))
 
     def _made(self, b: _Batch, thing: Part | Fixture, time: float) -> int:
         """The individual of a door, drawer or fixture: the map's own, else one made with its box (a door the import
@@ -456,7 +465,8 @@ class _Extractor:
         with_box = {ind: kind for ind, kind in kind_of.items() if ind in boxes and max(astuple(boxes[ind][1])) > 0}
         articulation = articulate({ind.name: Fixture(ind.name, self._types(ind), *boxes[ind])
                                    for ind, kind in with_box.items() if kind in ("furniture", "door", "fixture")},
-                                  {ind.name for ind in boxes}, reading, self.hierarchy, self.notes)
+                                  {ind.name for ind in boxes}, reading, self.hierarchy, self.notes,
+                                  hinge_poses=self.store.written_from_a_building())
         placed_inds = []
         for ind, kind in kind_of.items():
             if ind not in boxes or ind.name in articulation.taken or kind not in _PLACED_KINDS:
@@ -519,7 +529,8 @@ class _Extractor:
                 contents.furniture.append(Furniture(
                     ind.name, self._types(ind), room, level, pose, size,
                     tuple(sorted(articulation.parts.get(ind.name, ()), key=lambda p: p.name)),
-                    tuple(articulation.fixtures.get(ind.name, ())), articulation.joints.get(ind.name)))
+                    tuple(articulation.fixtures.get(ind.name, ())), articulation.joints.get(ind.name),
+                    _shelf_heights(ind)))
             elif kind == "elevator":
                 elevators.append((ind, level))
         offsets = {level.name: level.offset for level in contents.levels}
@@ -567,6 +578,12 @@ class _Extractor:
         centre, size = box if box is not None else (Pose(0.0, 0.0, 0.0), Size(0.0, 0.0, 0.0))
         # KnowRob poses a level at its box centre; the project's Level.pose.z is the floor elevation
         return Level(ind.name, floor, Pose(centre.x, centre.y, centre.z - size.height / 2, centre.yaw), size)
+
+
+def _shelf_heights(ind: Thing) -> tuple[float, ...]:
+    """The shelves this project wrote for a piece (OwlStore._shelves); none for a KnowRob map's own."""
+    value = _first(getattr(ind, "shelfHeights", None))
+    return tuple(sorted(float(h) for h in str(value).split())) if value else ()
 
 
 def _first(values: object) -> object:

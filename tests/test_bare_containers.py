@@ -99,6 +99,7 @@ def test_the_export_holds_the_made_doors_and_reads_back_with_them(eng2, tmp_path
     read = _door(again[ENG2_FRIDGE])
     assert read.name == _door(fridge).name and read.fixtures == _door(fridge).fixtures
     assert np.allclose(read.joint.origin, _door(fridge).joint.origin) and read.joint.axis == _door(fridge).joint.axis
+    assert again[ENG2_FRIDGE].shelves == fridge.shelves != ()  # the board made for it too
 
 
 ROOM = (level("floor", 1, 2.0, 1.5, 0.0, (4.0, 3.0, 3.0), "kitchen"),

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import logging
 import math
+from pathlib import Path
 
 import pytest
 
@@ -114,8 +115,14 @@ def test_missing_owl_file(tmp_path):
         load_map(tmp_path / "absent.owl")
 
 
-def test_a_saved_project_map_loads_back_unchanged(tmp_path):
-    semantic_map, store = load_map_with_store()
+CONTAINER_KITCHEN = Path(__file__).resolve().parent / "data" / "container_kitchen.yaml"
+
+
+@pytest.mark.parametrize("building", [None, CONTAINER_KITCHEN], ids=["default", "container-kitchen"])
+def test_a_saved_project_map_loads_back_unchanged(tmp_path, building):
+    """Doors, drawers, their joints and the shelves inside too: before, the export dropped a YAML container's shelves
+    and read its doors' hinges back on the door board's middle, 9 mm from where the building put them."""
+    semantic_map, store = load_map_with_store(*([building] if building else []))
     path = tmp_path / "kestrel.owl"
     store.save(path)
     again = load_map(path)
