@@ -1,6 +1,8 @@
-"""Kestrel Hall with containers, for docs/evaluation.md's figures (the shipped building keeps its closed boxes:
-doors there would change every shipped mission): its four refrigerators get a door and three shelves, its two
-locker cupboards four doors and four shelves. Usage: scripts/kestrel_with_containers.py OUT.yaml"""
+"""Kestrel Hall with containers, for the container sweeps and eval (docs/containers.md, docs/evaluation.md): its four
+refrigerators get a door and three shelves, its two locker cupboards four doors and four shelves. The shipped
+building keeps its closed boxes: a building with doors is built on a welded body, which makes every shipped mission
+a third slower (docs/containers.md, "Why the shipped Kestrel Hall still has closed boxes").
+Usage: scripts/kestrel_with_containers.py OUT.yaml"""
 import sys
 from pathlib import Path
 
