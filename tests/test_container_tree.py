@@ -13,6 +13,7 @@ from tiny_world import START, clean_blackboard, read_board, set_up, tick_until_d
 from trees import blackboard_keys as keys
 from trees.context import EventRecorder, MissionContext
 from knowledge.path_cost import RobotLocation
+from trees.containers import CloseContainer, OpenContainer
 from trees.strategies import visit_subtree
 
 
@@ -34,6 +35,20 @@ def test_an_inside_is_opened_before_the_looks_and_closed_after_a_miss():
     assert calls == ["navigate_to", "open", "perceive", "close"]
     assert robot.openings == {}
     assert read_board(keys.FAILURE).reason is FailureReason.NOT_DETECTED  # the miss, not the close, is the reason
+
+
+def test_the_open_and_close_leaves_say_what_they_are_doing():
+    robot = FakeRobot(START)
+    stand = PlanarPose(START.floor, START.x + 1.0, START.y, 0.0)
+    candidate = keys.Candidate("door-inside", "inside", "door-inside", None, stand, ContainerInside("door"), 0.5, 0.9,
+                               0.45, 1.0)
+    write_board(**{keys.CANDIDATE: candidate})
+    said = []
+    for leaf in (OpenContainer("open"), CloseContainer("close")):
+        set_up(leaf, MissionContext(robot, tiny_kb(), EventRecorder()))
+        leaf.tick_once()
+        said.append(leaf.feedback_message.split(" (")[0])
+    assert said == ["opening door", "closing door"]  # was "closeing door"
 
 
 def test_a_part_that_stuck_half_way_is_closed_again_and_the_visit_fails_with_stuck():
