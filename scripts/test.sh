@@ -21,8 +21,10 @@ set +e
 .venv/bin/python -m pytest -n auto --dist loadgroup "$@" 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 if [ "$status" -ne 0 ] && grep -q "crashed while running" "$log"; then
-  echo "[test] a worker died of a signal: the files that failed run once more (--last-failed)"
-  .venv/bin/python -m pytest -n auto --dist loadgroup --last-failed --last-failed-no-failures none "$@"
+  # the files, not --last-failed: pytest's cache does not match a crashed test's loadgroup id, and then reruns all
+  mapfile -t failed < <(grep -oE '^FAILED [^ :]+\.py' "$log" | cut -d' ' -f2 | sort -u)
+  echo "[test] a worker died of a signal: the files that failed run once more (${#failed[@]}): ${failed[*]}"
+  .venv/bin/python -m pytest -n auto --dist loadgroup "$@" "${failed[@]}"
   status=$?
 fi
 exit "$status"
