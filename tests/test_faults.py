@@ -152,7 +152,8 @@ def test_a_signal_at_any_moment_ends_the_run_with_a_report_and_exit_128_plus_n(t
 def test_sigterm_before_the_run_has_claimed_its_directory_leaves_it_as_it_was(tmp_path):
     out = tmp_path / "run"
     process = start(out)
-    time.sleep(0.3)  # importing
+    # at once: the interpreter is still starting or importing. A fixed wait (0.3 s) let a warm machine claim the
+    # directory and write its report first (2026-12-24)
     process.send_signal(signal.SIGTERM)
     _, stderr = process.communicate(timeout=60)
     assert process.returncode in (-signal.SIGTERM, 128 + signal.SIGTERM) and "Traceback" not in stderr
