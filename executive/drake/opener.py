@@ -8,7 +8,7 @@ Opening a part:
    opening, the front opening past the doors where they stand or a drawer's open top out from under its container),
    of equals the nearest. A shelf no stance shows at all with the part at its limit (its top above the camera's
    reach of sight, a locker's topmost board) is none the camera searches, whatever the opening: the coverage is
-   that of the shelves some stance shows (`seen_shelves`), so such a shelf does not make the inside blocked.
+   that of the shelves some stance shows (`look_stance`), so such a shelf does not make the inside blocked.
 2. How far: the least opening that shows from there as much as the part's limit does, found by bisection to
    OPENING_STEPS halvings of the joint's range: derived from the camera's frustum and the inside's geometry, not a
    constant; a door that opens down (`hand_opening`) to where it lies flat, out of the hand's way. The limit is as far as the part goes before it meets a fixed body (knowledge.opening.free_travel: the
