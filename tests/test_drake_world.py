@@ -103,10 +103,10 @@ def test_default_building_world_loads_offline():
     assert all(g.walls and g.slabs for g in world.levels.values())
 
 
-def test_a_building_without_doors_or_drawers_is_anchored_to_the_world():
+def test_the_default_building_is_anchored_to_the_world():
     """Its slabs, walls and furniture on the world body, where SceneGraph neither re-poses them at each step nor
-    tests them against each other (the cost of a driving step in the default building); a building with doors
-    or drawers keeps them on a welded body (tests/test_knowrob_worlds_drake.py: Drake's locking crash)."""
+    tests them against each other (the cost of a driving step in the default building); the KnowRob kitchens'
+    likewise, doors and drawers and all (tests/test_knowrob_worlds_drake.py)."""
     maps = pytest.importorskip("knowledge.maps")
     world = _build(maps.load_map(None))
     plant = world.plant

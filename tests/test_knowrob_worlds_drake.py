@@ -52,14 +52,16 @@ def _moving(semantic_map):
 
 
 @pytest.mark.parametrize("name", KITCHENS)
-def test_a_kitchen_with_doors_keeps_its_building_on_a_body_welded_to_the_world(name):
-    """Not on the world body, whose geometry Drake 1.51 cannot compute contact with once a joint is locked: the
-    kitchen was simulated with its doors and drawers held (_kitchen), so this is the body that made that work."""
+def test_a_kitchen_with_doors_keeps_its_building_anchored_on_the_world_body(name):
+    """The slabs, walls and plain boxes on the world body, where SceneGraph neither re-poses nor tests them against
+    each other at every step: the kitchen was simulated with its doors and drawers held by their detents (_kitchen).
+    Before the detents, a joint lock held them, and Drake 1.51 could not compute contact with the world body's
+    geometry once a joint was locked, so a building with doors stood on a body welded to the world."""
     plant = _kitchen(name).world.plant
     if not _moving(_map(name)):
         pytest.skip(f"{name} has no doors or drawers")
-    building = plant.GetBodyByName("building")
-    assert plant.GetCollisionGeometriesForBody(building) and not plant.GetCollisionGeometriesForBody(plant.world_body())
+    assert plant.GetCollisionGeometriesForBody(plant.world_body())
+    assert not plant.HasBodyNamed("building")
 
 
 @pytest.mark.parametrize("name", KITCHENS)
@@ -95,8 +97,8 @@ def test_a_kitchens_doors_and_drawers_stay_closed_where_the_map_has_them(name):
     built = _moving(semantic_map)
     assert sim.time >= HELD
     for part_name, joint in sim.world.furniture_joints.items():
-        assert joint.is_locked(context), part_name
-        assert joint.GetOnePosition(context) == 0.0, part_name
+        assert sim.world.detents[part_name].holding(plant, context), part_name
+        assert abs(joint.GetOnePosition(context)) < 1e-6, part_name  # the detent is near-rigid: under a micrometre
         pose = built[part_name].pose
         X = plant.GetBodyByName(part_name, joint.child_body().model_instance()).EvalPoseInWorld(context)
         np.testing.assert_allclose(X.translation(), (pose.x, pose.y, pose.z), atol=1e-9, err_msg=part_name)

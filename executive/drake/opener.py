@@ -25,11 +25,11 @@ Opening a part:
    SEGMENTS holds in all: the TUM wall cupboard's door7, which one stance's arm follows to 0.995 of the 1.301 rad
    the camera needs (from where the look stance shows 39 % of its shelf), goes on to 1.301 from a second stance.
 4. The run: the fingers close on the handle and the gripper holds it (a weld from the tool frame to the part, the
-   world's handle welds); the joint, locked closed until now, is free; the arm follows the path; how far the part
+   world's handle welds); the part's detent, which held it closed until now, lets it go; the arm follows the path; how far the part
    came is what the robot's own kinematics say of the tool frame (Hold.joint_value). The arm lags its reference under
    the part's load, so it aims past the end by what the part lacks of it, up to CORRECTIONS times; still short of the
-   goal by more than the bisection's resolution: STUCK. The joint is locked where it stands (a door stays where it
-   is left), the gripper lets go, backs off and the arm tucks; the robot's record of the part is what it measured.
+   goal by more than the bisection's resolution: STUCK. The detent holds the part where it stands (a door stays
+   where it is left; executive.drake.detents), the gripper lets go, backs off and the arm tucks; the robot's record of the part is what it measured.
    The base drives to the look stance (the grid round the open part).
 Closing is each hold's own arm path run backwards, the last first, from the stance that made it (the configurations
 that held the handle on the way out), where that arm holds nothing (it may hold what the robot took out); else, or
@@ -329,10 +329,10 @@ class Opener:
         if off > HOLD_DISTANCE:
             yield from self._let_go(arm, hold, first, stance, torso, lo + 0.3 * span, hi)
             raise ActionFailure(FailureReason.HANDLE_UNREACHABLE, f"{part}'s handle is {off:.3f} m from the fingers")
-        joint = sim.world.furniture_joints[part]
+        detent = sim.world.detents[part]
         weld = sim.world.handle_welds[(part, arm)]
         sim.plant.SetConstraintActiveStatus(sim.plant_context, weld, True)
-        joint.Unlock(sim.plant_context)
+        detent.release(sim.plant, sim.plant_context)
         yield from motion.run_arm(arm, path[2:], lo + 0.3 * span, lo + 0.7 * span, via=True)
         reached = hold.joint_value(self._tool(arm))
         aim = plan.last
@@ -346,7 +346,7 @@ class Opener:
                 break
             yield from motion.run_arm(arm, further, lo + 0.7 * span, lo + 0.8 * span, via=True)
             reached = hold.joint_value(self._tool(arm))
-        joint.Lock(sim.plant_context)
+        detent.hold(sim.plant, sim.plant_context)
         sim.plant.SetConstraintActiveStatus(sim.plant_context, weld, False)
         self.containers.set_opening(part, reached)
         yield from self._let_go(arm, hold, reached, stance, torso, lo + 0.8 * span, hi)

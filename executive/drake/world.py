@@ -3,8 +3,9 @@
 Furniture is built as knowledge.furniture_bodies derives it: a piece without doors or drawers is its box on the
 world body; a container is a body welded where the map puts it, made of its boards, with each door on a revolute
 and each drawer on a prismatic joint (the map's axis, origin and limits), and a drawer that moves itself slides on
-the world. Every such joint is held closed: locked in the Context (`set_initial_state`), so nothing moves until a
-robot unlocks it. A door does not collide with its own container (Drake filters the bodies a joint connects; the
+the world. Every such part is held closed by its detent (executive.drake.detents: a distance constraint, on in the
+Context), so nothing moves until a robot's hand takes it; nothing is locked, so the building's boxes all stay on the
+world body, where SceneGraph neither re-poses them nor tests them against each other. A door does not collide with its own container (Drake filters the bodies a joint connects; the
 joint's limits are its stops), but with everything else.
 
 What contact needs carries proximity geometry: floor slabs and furniture (objects rest on them),
@@ -50,6 +51,7 @@ from executive.drake.models import add_arm_collision, add_pr2, make_parser
 from executive.drake.object_classes import object_class, object_model_sdf
 from executive.drake.settings import DEFAULT_SETTINGS, PlantSettings
 from knowledge.building_geometry import SLAB_THICKNESS, LevelGeometry, Rect, elevator_rect, level_geometry
+from executive.drake.detents import Detent
 from executive.drake.handles import HOLD_DISTANCE, Hold, hold_of
 from knowledge.furniture_bodies import Board, MovingBody, piece_bodies
 from knowledge.map_layout import SHAFT_GRID
@@ -90,7 +92,8 @@ class World:
     object_specs: dict[str, WorldObject]
     welds: dict[tuple[str, str], object] = field(default_factory=dict)  # (object, arm) -> constraint id
     walls: frozenset[GeometryId] = frozenset()  # the walls' proximity geometry
-    furniture_joints: dict[str, Joint] = field(default_factory=dict)  # door or drawer -> its joint (held closed)
+    furniture_joints: dict[str, Joint] = field(default_factory=dict)  # door or drawer -> its joint
+    detents: dict[str, Detent] = field(default_factory=dict)  # door or drawer -> what holds it where it is left
     holds: dict[str, Hold] = field(default_factory=dict)  # door or drawer -> where the gripper holds it
     handle_welds: dict[tuple[str, str], object] = field(default_factory=dict)  # (part, arm) -> constraint id
     boards: dict[BoardKey, GeometryId] = field(default_factory=dict)  # the furniture's boards' proximity geometry
@@ -115,11 +118,12 @@ def _add_box(plant: MultibodyPlant, body: RigidBody, name: str, size: Sequence[f
     return None
 
 
-def _add_level(plant: MultibodyPlant, building: RigidBody, geometry: LevelGeometry, semantic_map: SemanticMap,
-               settings: PlantSettings, joints: dict[str, Joint], holds: dict[str, Hold],
+def _add_level(plant: MultibodyPlant, geometry: LevelGeometry, semantic_map: SemanticMap,
+               settings: PlantSettings, detents: dict[str, Detent], holds: dict[str, Hold],
                boards: dict[BoardKey, GeometryId]) -> tuple[list[GeometryId], list[GeometryId]]:
-    """The level's slabs, walls and furniture on the `building` body; returns the walls' and the slabs' geometry and
-    adds the doors' and drawers' joints to `joints`, the furniture's boards' geometry to `boards`."""
+    """The level's slabs, walls and furniture on the world body; returns the walls' and the slabs' geometry and
+    adds the doors' and drawers' detents to `detents`, the furniture's boards' geometry to `boards`."""
+    building = plant.world_body()
     walls, slabs = [], []
     z = geometry.floor_z
     for k, slab in enumerate(geometry.slabs):
@@ -134,8 +138,8 @@ def _add_level(plant: MultibodyPlant, building: RigidBody, geometry: LevelGeomet
                               _proximity(settings, settings.wall_stiffness)))
     here = [item for item in semantic_map.furniture if item.level == geometry.level]
     for item in here:
-        joints.update(_add_furniture(plant, building, f"{geometry.level}/{item.name}", item, here, settings, holds,
-                                     boards))
+        detents.update(_add_furniture(plant, building, f"{geometry.level}/{item.name}", item, here, settings, holds,
+                                      boards))
     return walls, slabs
 
 
@@ -145,9 +149,9 @@ def _transform(pose: Pose) -> RigidTransform:
 
 def _add_furniture(plant: MultibodyPlant, building: RigidBody, name: str, item: Furniture,
                    others: Sequence[Furniture], settings: PlantSettings, holds: dict[str, Hold],
-                   boards: dict[BoardKey, GeometryId]) -> dict[str, Joint]:
+                   boards: dict[BoardKey, GeometryId]) -> dict[str, Detent]:
     """One piece as knowledge.furniture_bodies builds it (geometry named "<level>/<piece>..."): what is fixed on the
-    `building` body, or on a body of its own where doors or drawers hang on it; returns its joints and adds its
+    `building` body, or on a body of its own where doors or drawers hang on it; returns its parts' detents and adds its
     boards' geometry to `boards` (keyed as knowledge.opening keys them)."""
     bodies = piece_bodies(item, others)
     X_WP = _transform(item.pose)
@@ -168,8 +172,12 @@ def _add_furniture(plant: MultibodyPlant, building: RigidBody, name: str, item: 
         _add_boards(plant, parent, name, bodies.boards, RigidTransform(), _FURNITURE_RGBA, settings, boards,
                     (item.name, ""))
         X_WParent = X_WP
-    else:  # a drawer that moves itself, against the room
-        parent, X_WParent = plant.world_body(), RigidTransform()
+    else:  # a drawer that moves itself: against the room, on a mount welded to the world (Drake 1.51 crashes
+        # stepping a distance constraint, its detent, on the world body itself)
+        parent = plant.AddRigidBody(f"{item.name} mount", instance, SpatialInertia.SolidBoxWithMass(
+            1.0, item.size.depth, item.size.width, item.size.height))
+        plant.WeldFrames(plant.world_frame(), parent.body_frame(), RigidTransform())
+        X_WParent = RigidTransform()
     for part in bodies.moving:
         hold = hold_of(part, bodies)
         if hold is not None:
@@ -191,8 +199,9 @@ def _add_boards(plant: MultibodyPlant, body: RigidBody, name: str, boards: Seque
 
 def _add_moving(plant: MultibodyPlant, instance: ModelInstanceIndex, name: str, piece: str, part: MovingBody,
                 parent: Frame, X_WParent: RigidTransform, settings: PlantSettings,
-                boards: dict[BoardKey, GeometryId]) -> Joint:
-    """A door or drawer body on its joint: the joint's frame at the map's origin, axes as the parent's."""
+                boards: dict[BoardKey, GeometryId]) -> Detent:
+    """A door or drawer body on its joint (the joint's frame at the map's origin, axes as the parent's), held where it
+    stands by its detent, whose lever is half the part's largest extent."""
     extents = np.max([np.abs(b.centre) + np.asarray(b.size) / 2 for b in part.boards], axis=0) * 2
     body = plant.AddRigidBody(part.name, instance, SpatialInertia.SolidBoxWithMass(part.mass, *extents))
     _add_boards(plant, body, f"{name}/{part.name}", part.boards, RigidTransform(), _FRONT_RGBA, settings, boards,
@@ -205,8 +214,9 @@ def _add_moving(plant: MultibodyPlant, instance: ModelInstanceIndex, name: str, 
                                                _transform(part.pose).inverse() @ X_WF))
     axis = X_WParent.rotation().inverse().multiply(np.asarray(part.joint.axis))
     kind = RevoluteJoint if part.joint.kind == "hinged" else PrismaticJoint
-    return plant.AddJoint(kind(part.joint.name, on_parent, on_child, axis, pos_lower_limit=part.joint.lower,
-                               pos_upper_limit=part.joint.upper))
+    joint = plant.AddJoint(kind(part.joint.name, on_parent, on_child, axis, pos_lower_limit=part.joint.lower,
+                                pos_upper_limit=part.joint.upper))
+    return Detent.add(plant, joint, float(np.max(extents)) / 2)
 
 
 def _add_car(plant: MultibodyPlant, shaft: str, rect: Rect, floor_z: dict[int, float],
@@ -259,27 +269,6 @@ def _lift_stops_beyond_travel(plant: MultibodyPlant, robot: ModelInstanceIndex) 
     joint.set_position_limits([low - HOLD_DISTANCE], [high + HOLD_DISTANCE])
 
 
-def has_articulated_furniture(semantic_map: SemanticMap) -> bool:
-    """Whether any piece of the map has doors or drawers (or moves itself): joints the world locks closed."""
-    return any(piece_bodies(item, [f for f in semantic_map.furniture if f.level == item.level]).moving
-               for item in semantic_map.furniture)
-
-
-def _building_body(plant: MultibodyPlant, semantic_map: SemanticMap) -> RigidBody:
-    """The body the building's slabs, walls and furniture are fixed to.
-
-    The world body where nothing is ever locked: geometry there is anchored, which SceneGraph neither re-poses
-    at every step nor tests against itself, nearly half of a driving step's cost in a building of a few hundred
-    boxes (docs/performance.md). Where the map has doors or drawers (held closed by locked joints), a body
-    welded to the world instead: Drake 1.51 crashes computing contact with the world body's geometry once any
-    joint is locked (its joint-locking contact filter takes the world's invalid tree index; Drake issue 24773)."""
-    if not has_articulated_furniture(semantic_map):
-        return plant.world_body()
-    building = plant.AddRigidBody("building", SpatialInertia.SolidBoxWithMass(1.0, 1.0, 1.0, 1.0))
-    plant.WeldFrames(plant.world_frame(), building.body_frame(), RigidTransform())
-    return building
-
-
 def held_in_tool(obj: WorldObject) -> RigidTransform:
     """Where a gripper's weld holds a world object, in the gripper's tool frame: where its class's grasp holds it,
     upright."""
@@ -296,15 +285,13 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     needs it; the camera's render copy does not).
     """
     levels = {level.name: level_geometry(semantic_map, level.name) for level in semantic_map.levels}
-    building = _building_body(plant, semantic_map)
-    furniture_joints: dict[str, Joint] = {}
+    detents: dict[str, Detent] = {}
     holds: dict[str, Hold] = {}
     boards: dict[BoardKey, GeometryId] = {}
     walls: list[GeometryId] = []
     slabs: list[GeometryId] = []
     for geometry in levels.values():
-        level_walls, level_slabs = _add_level(plant, building, geometry, semantic_map, settings, furniture_joints,
-                                              holds, boards)
+        level_walls, level_slabs = _add_level(plant, geometry, semantic_map, settings, detents, holds, boards)
         walls += level_walls
         slabs += level_slabs
 
@@ -340,6 +327,7 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
         (instance,) = parser.AddModelsFromString(object_model_sdf(obj), "sdf")
         objects[obj.name] = plant.GetBodyByName("body", instance)
 
+    furniture_joints = {part: detent.joint for part, detent in detents.items()}
     welds = {}
     for obj in world_objects:
         for arm in ARMS:
@@ -356,7 +344,7 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
                                                                 hold.X_PT)
     plant.Finalize()
     world = World(plant, robot, levels, cars, objects, {o.name: o for o in world_objects}, welds, frozenset(walls),
-                  furniture_joints, holds, handle_welds, boards, frozenset(slabs))
+                  furniture_joints, detents, holds, handle_welds, boards, frozenset(slabs))
     LOG.info("world: %d levels, %d cars, %d doors and drawers, %d objects, %d positions", len(levels), len(cars),
              len(furniture_joints), len(objects), plant.num_positions())
     return world
@@ -408,7 +396,7 @@ def initial_constraint_status(world: World, plant_context) -> None:
 
 def set_initial_state(world: World, plant_context, floor_z: float, x: float, y: float, yaw: float) -> None:
     """Robot at (x, y, yaw) on the floor at `floor_z`, arms tucked; objects where the scenario puts them; every door
-    and drawer closed and locked."""
+    and drawer closed (its default position, 0, as the map has it) and held there by its detent (on by default)."""
     plant = world.plant
     q = plant.GetPositions(plant_context)
     values = {"z": floor_z, "x": x, "y": y, "theta": yaw, "torso_lift_joint": 0.1, **TUCK}
@@ -419,8 +407,6 @@ def set_initial_state(world: World, plant_context, floor_z: float, x: float, y: 
     for name, body in world.objects.items():
         spec = world.object_specs[name]
         plant.SetFreeBodyPose(plant_context, body, RigidTransform(RollPitchYaw(0, 0, spec.yaw), list(spec.position)))
-    for joint in world.furniture_joints.values():
-        joint.Lock(plant_context)  # at its default position, 0: closed as the map has it
 
 
 # The PR2's classic tucked-arms posture (pr2_tuck_arms), both arms folded in front of the torso.
