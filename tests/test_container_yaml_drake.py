@@ -66,7 +66,7 @@ def test_the_upper_drawer_closes_again(trial):
     assert abs(trial.closed.result.value) <= trial.resolution
     context = trial.robot.sim.plant_context
     assert abs(trial.joint.GetOnePosition(context)) <= trial.resolution
-    assert trial.robot.sim.world.detents[PART].holding(trial.robot.sim.plant, context)  # held where it was left
+    assert trial.robot.sim.world.detents[PART].holding(context)  # held where it was left
 
 
 def test_a_shelf_above_the_cameras_sight_does_not_block_its_container(tmp_path):

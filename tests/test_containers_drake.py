@@ -142,7 +142,7 @@ def test_what_the_robot_opened_it_closes_again(trial):
     context = trial.robot.sim.plant_context
     assert abs(trial.joint.GetOnePosition(context)) <= trial.resolution
     assert abs(trial.closed.result.value) <= trial.resolution
-    assert trial.robot.sim.world.detents[trial.part].holding(trial.robot.sim.plant, context)  # held where it was left
+    assert trial.robot.sim.world.detents[trial.part].holding(context)  # held where it was left
     assert trial.robot.containers.open_parts() == [] or \
         abs(trial.robot.containers.opening(trial.part)) <= trial.resolution
 

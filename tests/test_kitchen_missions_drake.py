@@ -45,7 +45,7 @@ def test_the_cup_is_found_on_one_counter_of_a_kitchen_grasped_and_delivered_on_a
     (cup,) = sim.world.objects.values()
     rest = cup.EvalPoseInWorld(sim.plant_context).translation()  # where it stands once the robot has let go
     np.testing.assert_allclose(rest, delivered["position"], atol=0.01)
-    assert all(abs(joint.GetOnePosition(sim.plant_context)) < 1e-6 for joint in sim.world.furniture_joints.values())
+    assert sim.world.furniture_joints == {}  # it searches no inside: its world has every door and drawer fixed closed
     x, y, _ = sim.world.object_specs["cup"].position
     counter = semantic_map.entity(source)
     assert point_in_box(x, y, counter.pose, counter.size)  # it stood on the other counter

@@ -15,6 +15,7 @@ pytest.importorskip("pydrake")
 from pydrake.multibody.tree import RevoluteJoint  # noqa: E402
 
 from conftest import shared_file  # noqa: E402
+from executive.drake.handles import HOLD_DISTANCE  # noqa: E402
 from executive.drake.simulation import Simulation, build_simulation  # noqa: E402
 from knowledge.building_geometry import level_geometry  # noqa: E402
 from knowledge.furniture_bodies import HINGE_OPEN, piece_bodies  # noqa: E402
@@ -96,12 +97,13 @@ def test_a_kitchens_doors_and_drawers_stay_closed_where_the_map_has_them(name):
     plant, context = sim.plant, sim.plant_context
     built = _moving(semantic_map)
     assert sim.time >= HELD
+    # the detents' design creep: a handle HOLD_DISTANCE in the horizon under the part's weight (detents.py)
+    creep = HOLD_DISTANCE * sim.time / sim.settings.plant.detent_horizon
     for part_name, joint in sim.world.furniture_joints.items():
-        assert sim.world.detents[part_name].holding(plant, context), part_name
-        assert abs(joint.GetOnePosition(context)) < 1e-6, part_name  # the detent is near-rigid: under a micrometre
+        assert sim.world.detents[part_name].holding(context), part_name
         pose = built[part_name].pose
         X = plant.GetBodyByName(part_name, joint.child_body().model_instance()).EvalPoseInWorld(context)
-        np.testing.assert_allclose(X.translation(), (pose.x, pose.y, pose.z), atol=1e-9, err_msg=part_name)
+        np.testing.assert_allclose(X.translation(), (pose.x, pose.y, pose.z), atol=creep, err_msg=part_name)
 
 
 @pytest.mark.parametrize("name", KITCHENS)

@@ -227,6 +227,9 @@ class Opener:
 
     # --- the actions ----------------------------------------------------------------------------
     def open(self, part: str) -> Steps:
+        if part not in self.sim.world.detents:
+            raise ActionFailure(FailureReason.STUCK, f"{part} is fixed closed in this world: the mission was set up to "
+                                                     "open no container (MissionSetup.opens_containers)")
         hold, stances, limit = self._part(part)
         look, coverage, seen = self.look_stance(hold, stances, limit)
         if coverage <= 0.0:
@@ -332,7 +335,7 @@ class Opener:
         detent = sim.world.detents[part]
         weld = sim.world.handle_welds[(part, arm)]
         sim.plant.SetConstraintActiveStatus(sim.plant_context, weld, True)
-        detent.release(sim.plant, sim.plant_context)
+        detent.release(sim.plant_context)
         yield from motion.run_arm(arm, path[2:], lo + 0.3 * span, lo + 0.7 * span, via=True)
         reached = hold.joint_value(self._tool(arm))
         aim = plan.last
@@ -346,7 +349,7 @@ class Opener:
                 break
             yield from motion.run_arm(arm, further, lo + 0.7 * span, lo + 0.8 * span, via=True)
             reached = hold.joint_value(self._tool(arm))
-        detent.hold(sim.plant, sim.plant_context)
+        detent.hold(sim.plant_context)
         sim.plant.SetConstraintActiveStatus(sim.plant_context, weld, False)
         self.containers.set_opening(part, reached)
         yield from self._let_go(arm, hold, reached, stance, torso, lo + 0.8 * span, hi)

@@ -82,13 +82,14 @@ class DrakeRobot(Robot):
     @classmethod
     def create(cls, semantic_map: SemanticMap, world_objects: Sequence[WorldObject], start: PlanarPose, *,
                output_dir: Path, meshcat: bool = False, drake_models: Path | None = None,
-               settings: SimulationSettings = DEFAULT_SETTINGS) -> "DrakeRobot":
-        """Build the world from the map (with the plant's and simulator's `settings`) and put the robot at `start`."""
+               settings: SimulationSettings = DEFAULT_SETTINGS, articulated: bool = True) -> "DrakeRobot":
+        """Build the world from the map (with the plant's and simulator's `settings`) and put the robot at `start`;
+        `articulated`: the containers' doors and drawers move (else a mission's robot opens none)."""
         level = semantic_map.level_by_floor(start.floor)
         viewer = _start_meshcat() if meshcat else None
         sim = build_simulation(semantic_map, world_objects, start_level=level.name,
                                start_xy_yaw=(start.x, start.y, start.yaw), drake_models=drake_models, meshcat=viewer,
-                               settings=settings)
+                               settings=settings, articulated=articulated)
         if viewer is not None:
             LOG.info("Meshcat: %s", viewer.web_url())
             _frame_building(viewer, semantic_map)

@@ -38,6 +38,9 @@ class PlantSettings:
     # within a few millimetres of the 0.1 m wall; a softer wall lets the base through.
     wall_stiffness: float = 1.0e7
     friction: tuple[float, float] = (0.9, 0.7)  # static, dynamic, of the building's surfaces
+    # How long a door or drawer left alone keeps within a handle's grip of where it was left under a load of its own
+    # weight (executive/drake/detents.py): a mission's default budget of simulated time.
+    detent_horizon: float = 3600.0
     robot_gains: tuple[tuple[tuple[str, ...], Gains], ...] = ROBOT_GAINS
     car_gains: Gains = (2.0e5, 4.0e4)
 

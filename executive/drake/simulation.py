@@ -274,9 +274,9 @@ def _actuated_joint_names(plant, instance) -> list[str]:
 def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObject], *, start_level: str,
                      start_xy_yaw: tuple[float, float, float], drake_models: Path | None = None,
                      camera: bool = True, meshcat: Meshcat | None = None,
-                     settings: SimulationSettings = DEFAULT_SETTINGS) -> Simulation:
+                     settings: SimulationSettings = DEFAULT_SETTINGS, articulated: bool = True) -> Simulation:
     """Build the diagram with the robot standing at `start_xy_yaw` on the level named `start_level` (by name: a
-    map may lay its floors side by side at one elevation, eng2 of 2011)."""
+    map may lay its floors side by side at one elevation, eng2 of 2011); `articulated`: as build_world's."""
     floor_z = semantic_map.level(start_level).pose.z
     builder = DiagramBuilder()
     plant_settings = settings.plant
@@ -286,7 +286,7 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
     plant, scene_graph = AddMultibodyPlant(config, builder)
     scene_graph.set_name(SCENE_GRAPH)
     world = build_world(plant, semantic_map, world_objects, drake_models, scene_graph.model_inspector(),
-                        plant_settings)
+                        plant_settings, articulated)
     _filter_robot_contact(plant, scene_graph, world)
 
     names = _actuated_joint_names(plant, world.robot)
@@ -304,7 +304,7 @@ def build_simulation(semantic_map: SemanticMap, world_objects: Sequence[WorldObj
     search_camera = narrow_camera = render_world = render_levels = None
     if camera:
         (search_camera, narrow_camera), render_world, render_levels = _add_render_copy(
-            builder, plant, semantic_map, world_objects, drake_models, plant_settings)
+            builder, plant, semantic_map, world_objects, drake_models, plant_settings, articulated)
     visualizer = None
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
@@ -384,15 +384,16 @@ class _PoseCopy(LeafSystem):
 
 
 def _add_render_copy(builder: DiagramBuilder, plant, semantic_map: SemanticMap, world_objects: Sequence[WorldObject],
-                     drake_models: Path | None,
-                     settings: PlantSettings) -> tuple[tuple[RgbdSensor, RgbdSensor], World, RenderLevels]:
+                     drake_models: Path | None, settings: PlantSettings,
+                     articulated: bool) -> tuple[tuple[RgbdSensor, RgbdSensor], World, RenderLevels]:
     """A scene graph with its own copy of the world for the head cameras (search, narrow), posed from `plant`."""
     render_scene_graph = builder.AddSystem(SceneGraph())
     render_scene_graph.set_name("render_scene_graph")
     render_plant = MultibodyPlant(settings.time_step)  # only registers the geometry; never part of the diagram
     render_plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
     render_plant.RegisterAsSourceForSceneGraph(render_scene_graph)
-    render_world = build_world(render_plant, semantic_map, world_objects, drake_models, settings=settings)
+    render_world = build_world(render_plant, semantic_map, world_objects, drake_models, settings=settings,
+                               articulated=articulated)
     frame_map = {}
     for k in range(plant.num_bodies()):
         index = plant.get_body(BodyIndex(k)).index()

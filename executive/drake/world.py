@@ -3,7 +3,7 @@
 Furniture is built as knowledge.furniture_bodies derives it: a piece without doors or drawers is its box on the
 world body; a container is a body welded where the map puts it, made of its boards, with each door on a revolute
 and each drawer on a prismatic joint (the map's axis, origin and limits), and a drawer that moves itself slides on
-the world. Every such part is held closed by its detent (executive.drake.detents: a distance constraint, on in the
+the world. Every such part is held closed by its detent (executive.drake.detents: the joint's damping, set in the
 Context), so nothing moves until a robot's hand takes it; nothing is locked, so the building's boxes all stay on the
 world body, where SceneGraph neither re-poses them nor tests them against each other. A door does not collide with its own container (Drake filters the bodies a joint connects; the
 joint's limits are its stops), but with everything else.
@@ -120,7 +120,7 @@ def _add_box(plant: MultibodyPlant, body: RigidBody, name: str, size: Sequence[f
 
 def _add_level(plant: MultibodyPlant, geometry: LevelGeometry, semantic_map: SemanticMap,
                settings: PlantSettings, detents: dict[str, Detent], holds: dict[str, Hold],
-               boards: dict[BoardKey, GeometryId]) -> tuple[list[GeometryId], list[GeometryId]]:
+               boards: dict[BoardKey, GeometryId], articulated: bool) -> tuple[list[GeometryId], list[GeometryId]]:
     """The level's slabs, walls and furniture on the world body; returns the walls' and the slabs' geometry and
     adds the doors' and drawers' detents to `detents`, the furniture's boards' geometry to `boards`."""
     building = plant.world_body()
@@ -139,7 +139,7 @@ def _add_level(plant: MultibodyPlant, geometry: LevelGeometry, semantic_map: Sem
     here = [item for item in semantic_map.furniture if item.level == geometry.level]
     for item in here:
         detents.update(_add_furniture(plant, building, f"{geometry.level}/{item.name}", item, here, settings, holds,
-                                      boards))
+                                      boards, articulated))
     return walls, slabs
 
 
@@ -149,10 +149,16 @@ def _transform(pose: Pose) -> RigidTransform:
 
 def _add_furniture(plant: MultibodyPlant, building: RigidBody, name: str, item: Furniture,
                    others: Sequence[Furniture], settings: PlantSettings, holds: dict[str, Hold],
-                   boards: dict[BoardKey, GeometryId]) -> dict[str, Detent]:
+                   boards: dict[BoardKey, GeometryId], articulated: bool) -> dict[str, Detent]:
     """One piece as knowledge.furniture_bodies builds it (geometry named "<level>/<piece>..."): what is fixed on the
-    `building` body, or on a body of its own where doors or drawers hang on it; returns its parts' detents and adds its
-    boards' geometry to `boards` (keyed as knowledge.opening keys them)."""
+    `building` body (the world body: anchored), and a container's doors and drawers, each a body on its joint; returns
+    their detents and adds the boards' geometry to `boards` (keyed as knowledge.opening keys them).
+
+    The joints hang on a mount, a body without geometry welded where the piece stands, not on the world body, whose
+    geometry (walls, floors, the other furniture) Drake would then let the parts pass (it filters the bodies a joint
+    connects). A part does not collide with its own container's boards either (filter_fitted_fronts declares it; its
+    joint's limits are its stops). Not `articulated`: the doors and drawers are boards fixed where they stand
+    closed, as the container's own."""
     bodies = piece_bodies(item, others)
     X_WP = _transform(item.pose)
     if bodies.solid:
@@ -161,23 +167,19 @@ def _add_furniture(plant: MultibodyPlant, building: RigidBody, name: str, item: 
                                                                            item.size.height), X_WP,
                                                      _FURNITURE_RGBA, _proximity(settings))
         return {}
-    if not bodies.moving:  # fittings on a plain box
+    if not bodies.moving or not articulated:  # fittings on a plain box, or a container whose parts stay closed
         _add_boards(plant, building, name, bodies.boards, X_WP, _FURNITURE_RGBA, settings, boards, (item.name, ""))
+        for part in bodies.moving:
+            _add_boards(plant, building, f"{name}/{part.name}", part.boards, _transform(part.pose), _FRONT_RGBA,
+                        settings, boards, (item.name, part.name))
         return {}
     instance = plant.AddModelInstance(name)
-    if item.joint is None:  # a container: its shell a body of its own, so that its doors do not collide with it
-        parent = plant.AddRigidBody(item.name, instance, SpatialInertia.SolidBoxWithMass(
-            1.0, item.size.depth, item.size.width, item.size.height))
-        plant.WeldFrames(plant.world_frame(), parent.body_frame(), X_WP)
-        _add_boards(plant, parent, name, bodies.boards, RigidTransform(), _FURNITURE_RGBA, settings, boards,
-                    (item.name, ""))
-        X_WParent = X_WP
-    else:  # a drawer that moves itself: against the room, on a mount welded to the world (Drake 1.51 crashes
-        # stepping a distance constraint, its detent, on the world body itself)
-        parent = plant.AddRigidBody(f"{item.name} mount", instance, SpatialInertia.SolidBoxWithMass(
-            1.0, item.size.depth, item.size.width, item.size.height))
-        plant.WeldFrames(plant.world_frame(), parent.body_frame(), RigidTransform())
-        X_WParent = RigidTransform()
+    # a container's joints in its own frame; a drawer that moves itself slides against the room, in the world's
+    X_WParent = X_WP if item.joint is None else RigidTransform()
+    _add_boards(plant, building, name, bodies.boards, X_WP, _FURNITURE_RGBA, settings, boards, (item.name, ""))
+    parent = plant.AddRigidBody(f"{item.name} mount", instance, SpatialInertia.SolidBoxWithMass(
+        1.0, item.size.depth, item.size.width, item.size.height))
+    plant.WeldFrames(plant.world_frame(), parent.body_frame(), X_WParent)
     for part in bodies.moving:
         hold = hold_of(part, bodies)
         if hold is not None:
@@ -201,7 +203,7 @@ def _add_moving(plant: MultibodyPlant, instance: ModelInstanceIndex, name: str, 
                 parent: Frame, X_WParent: RigidTransform, settings: PlantSettings,
                 boards: dict[BoardKey, GeometryId]) -> Detent:
     """A door or drawer body on its joint (the joint's frame at the map's origin, axes as the parent's), held where it
-    stands by its detent, whose lever is half the part's largest extent."""
+    stands by its detent."""
     extents = np.max([np.abs(b.centre) + np.asarray(b.size) / 2 for b in part.boards], axis=0) * 2
     body = plant.AddRigidBody(part.name, instance, SpatialInertia.SolidBoxWithMass(part.mass, *extents))
     _add_boards(plant, body, f"{name}/{part.name}", part.boards, RigidTransform(), _FRONT_RGBA, settings, boards,
@@ -216,7 +218,7 @@ def _add_moving(plant: MultibodyPlant, instance: ModelInstanceIndex, name: str, 
     kind = RevoluteJoint if part.joint.kind == "hinged" else PrismaticJoint
     joint = plant.AddJoint(kind(part.joint.name, on_parent, on_child, axis, pos_lower_limit=part.joint.lower,
                                 pos_upper_limit=part.joint.upper))
-    return Detent.add(plant, joint, float(np.max(extents)) / 2)
+    return Detent.add(joint, extents / 2, settings.detent_horizon)
 
 
 def _add_car(plant: MultibodyPlant, shaft: str, rect: Rect, floor_z: dict[int, float],
@@ -278,11 +280,14 @@ def held_in_tool(obj: WorldObject) -> RigidTransform:
 
 def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects: Sequence[WorldObject],
                 drake_models: Path | None = None, inspector: SceneGraphInspector | None = None,
-                settings: PlantSettings = DEFAULT_SETTINGS.plant) -> World:
+                settings: PlantSettings = DEFAULT_SETTINGS.plant, articulated: bool = True) -> World:
     """Add building, cars, robot and objects to `plant` (discrete, SAP) and finalize it.
 
     `inspector`: the plant's scene graph's, to give the arms collision geometry (the simulated world
-    needs it; the camera's render copy does not).
+    needs it; the camera's render copy does not). `articulated`: the containers' doors and drawers on their joints;
+    else fixed closed, for a mission that opens none (executive.mission.scenario.MissionSetup.opens_containers): each
+    part on a joint is a degree of freedom and dynamic geometry that every step of the simulation pays for, a fifth
+    of a shipped mission's wall time in Kestrel Hall's twelve doors (docs/performance.md).
     """
     levels = {level.name: level_geometry(semantic_map, level.name) for level in semantic_map.levels}
     detents: dict[str, Detent] = {}
@@ -291,7 +296,8 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
     walls: list[GeometryId] = []
     slabs: list[GeometryId] = []
     for geometry in levels.values():
-        level_walls, level_slabs = _add_level(plant, geometry, semantic_map, settings, detents, holds, boards)
+        level_walls, level_slabs = _add_level(plant, geometry, semantic_map, settings, detents, holds, boards,
+                                              articulated)
         walls += level_walls
         slabs += level_slabs
 
@@ -351,7 +357,8 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
 
 
 def filter_fitted_fronts(world: World, scene_graph, diagram, semantic_map: SemanticMap) -> None:
-    """Let each door and drawer pass the boards it touches closed (knowledge.opening.holding_boards, the rule its
+    """Let each door and drawer pass its own container's boards (its joint's limits are its stops) and the boards it
+    touches closed (knowledge.opening.holding_boards, the rule its
     free travel is planned by) and the walls and slabs its closed boards overlap: a map draws neighbouring pieces edge
     to edge or a centimetre into each other (the TUM kitchen's cupboard and dishwasher doors; its drawer0 18 mm into
     the oven and the dishwasher beside it, whose side boards its back board, touching their ends, pushed back as it
@@ -371,11 +378,12 @@ def filter_fitted_fronts(world: World, scene_graph, diagram, semantic_map: Seman
                 and _bodies(plant, inspector, pair) & moving and not _bodies(plant, inspector, pair) & robot_and_objects]
     for piece in (p for p in semantic_map.furniture if p.parts or p.joint is not None):  # those with doors or drawers
         others = [f for f in semantic_map.furniture if f.level == piece.level]
+        shell = [g for (p, part, _), g in world.boards.items() if p == piece.name and part == ""]
         for body in piece_bodies(piece, others).moving:
             own = [g for (p, part, _), g in world.boards.items() if p == piece.name and part == body.name]
             held = [world.boards[key] for key in holding_boards(piece, body, others) if key in world.boards]
-            if own and held:
-                excluded.append((GeometrySet(own), GeometrySet(held)))
+            if own and (held or shell):
+                excluded.append((GeometrySet(own), GeometrySet(held + shell)))
     manager = scene_graph.collision_filter_manager()  # taken after the context is made: it is the model's
     for first, second in excluded:
         manager.Apply(CollisionFilterDeclaration().ExcludeBetween(first, second))

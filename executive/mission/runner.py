@@ -235,7 +235,7 @@ def drake_robot(setup: MissionSetup, out_dir: Path, meshcat: bool) -> Robot:
 
     settings = DEFAULT_SETTINGS if setup.transit is None else with_transit(setup.transit)
     return DrakeRobot.create(setup.kb.map, setup.world_objects, setup.start, output_dir=out_dir, meshcat=meshcat,
-                             settings=settings)
+                             settings=settings, articulated=setup.opens_containers())
 
 
 def clear_mission_blackboard() -> None:

@@ -62,6 +62,7 @@ from executive.contract.world_spec import WorldObject
 from knowledge.building_geometry import level_geometry, room_rect
 from knowledge.commonsense import CommonsenseFormatError
 from knowledge.experience import ExperienceStoreError
+from knowledge.insides import inside_holding
 from knowledge.input_text import (LineList, LineMap, NotUtf8Error, YamlSyntaxError, finite_number, load_yaml,
                                    read_utf8)
 from knowledge.map_errors import MapError
@@ -154,6 +155,23 @@ class MissionSetup:
                            self.scenario.greedy if greedy is None else greedy, self.scenario.max_base_moves,
                            order=order or self.scenario.order, truth_places=self.truth_places, first=first,
                            insides=self.scenario.search_insides)
+
+    def opens_containers(self) -> bool:
+        """Whether the mission's robot may open a door or drawer: where an inside it can open (one with a place to
+        open it from) is searched (`search_insides`), holds one of the world's objects (seen there, through a gap or
+        an open top, the visit opens its part: trees.containers.CheckNotShutIn) or, as the knowledge base has it,
+        a known instance of the task's class (trees.queries looks for one stored in a container in there). Else the
+        world is built with every part fixed closed (executive.drake.world.build_world), which each simulated step
+        would otherwise pay for."""
+        insides = [inside for inside in self.kb.map.insides if inside.places]
+        if not insides:
+            return False
+        if self.scenario.search_insides:
+            return True
+        poses = [Pose(*obj.position) for obj in self.world_objects]
+        poses += [pose for entity in self.kb.instances_of(self.scenario.task.object_class)
+                  if (pose := self.kb.located_at(entity.name)) is not None]
+        return any(inside_holding(pose, insides) is not None for pose in poses)
 
 
 def mission_start(scenario: Scenario, kb: KnowledgeBase) -> float:
