@@ -115,6 +115,29 @@ def test_the_default_building_is_anchored_to_the_world():
     assert set(world.walls) <= set(anchored) and len(anchored) > len(world.walls)  # the furniture's too
 
 
+def test_the_default_buildings_containers_move_only_in_a_world_that_opens_them():
+    """Kestrel Hall's refrigerators and lockers: built `articulated`, each door on its joint with its detent holding
+    it and its container's boards anchored; built for a mission that opens none, the same boards (the doors' too,
+    where they stand closed) on the world body and no joint at all: nothing the simulation steps."""
+    from knowledge.maps import load_map
+
+    semantic_map = load_map(None)
+    parts = {part.name for piece in semantic_map.furniture for part in piece.parts}
+    assert len(parts) == 12
+    moving = _build(semantic_map)
+    assert set(moving.furniture_joints) == set(moving.detents) == parts
+    anchored = set(moving.plant.GetCollisionGeometriesForBody(moving.plant.world_body()))
+    shells = {g for (piece, part, _), g in moving.boards.items() if part == "" and piece.endswith(("fridge", "lockers"))}
+    assert shells and shells <= anchored
+    builder = DiagramBuilder()
+    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=0.01, discrete_contact_approximation="sap"), builder)
+    fixed = build_world(plant, semantic_map, [], articulated=False)
+    assert fixed.furniture_joints == {} and fixed.detents == {} and fixed.holds == {}
+    assert set(fixed.boards) == set(moving.boards)  # every board, each part's where it stands closed
+    assert set(fixed.boards.values()) <= set(plant.GetCollisionGeometriesForBody(plant.world_body()))
+    assert plant.num_positions() == moving.plant.num_positions() - len(parts)
+
+
 def test_imported_knowrob_map_world_loads(eng2_map_path):
     maps = pytest.importorskip("knowledge.maps")
     semantic_map = maps.load_map(eng2_map_path)

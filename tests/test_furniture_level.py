@@ -111,14 +111,8 @@ def test_an_older_store_gains_the_furniture_counts_when_opened_for_writing(tmp_p
         assert store.furniture_counts() == {("Cup", "Cupboard"): 2}
 
 
-def test_the_eval_figures_building_has_its_containers(tmp_path):
-    import subprocess
-    import sys
-
-    out = tmp_path / "kestrel_containers.yaml"
-    script = Path(__file__).resolve().parents[1] / "scripts" / "kestrel_with_containers.py"
-    subprocess.run([sys.executable, str(script), str(out)], check=True)
-    building = load_map(out)
+def test_the_default_building_has_its_containers():
+    building = load_map(None)
     assert len(building.insides) == 12
     # the restaurant's refrigerator stands 0.35 m from its room's south edge: with its door's handle (a bar 3 cm off
     # the front, 5 cm in from the free edge) swung to a right angle, no stance has the whole path in reach

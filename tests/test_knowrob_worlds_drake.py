@@ -191,3 +191,33 @@ def test_eng2_of_2011_builds_and_its_cameras_show_the_floor_the_robot_is_on():
     (car,) = sim.world.cars.values()
     assert len(car.floor_z) == 1
     assert math.isclose(sim.joint_position("z"), seventh.pose.z)
+
+
+def test_a_flap_door_left_open_stays_where_it_was_left_and_falls_once_released():
+    """The TUM kitchen's doors hinged at their bottom edge (its oven's, its dishwasher's), left open half way, where
+    their weight pulls hardest: held by their detents (executive/drake/detents.py), none creeps more than the design
+    allows (its handle HOLD_DISTANCE in the horizon); released, they fall open (what the detent holds is real)."""
+    name = "ias_semantic_map.2014-06.iasIRI.owl"
+    semantic_map = _map(name)
+    (level,) = semantic_map.levels
+    sim = build_simulation(semantic_map, [], start_level=level.name, start_xy_yaw=(*KITCHENS[name], 0.0), camera=False)
+    plant, context = sim.plant, sim.plant_context
+    flaps = {part: d for part, d in sim.world.detents.items()
+             if isinstance(d.joint, RevoluteJoint) and abs(float(d.joint.frame_on_parent().CalcPoseInWorld(context)
+                                                                 .rotation().multiply(d.joint.revolute_axis())[2])) < 0.1}
+    assert flaps
+    halfway = {part: (d.joint.position_upper_limits()[0] + d.joint.position_lower_limits()[0]) / 2
+               for part, d in flaps.items()}
+    for part, d in flaps.items():
+        d.joint.set_angle(context, halfway[part])
+    held = 2.0
+    sim.advance(held)
+    creep = HOLD_DISTANCE * held / sim.settings.plant.detent_horizon
+    for part, d in flaps.items():
+        hold = sim.world.holds[part]  # where the gripper takes the handle, at a joint value
+        moved = hold.tool_pose(d.joint.get_angle(context)).translation() - hold.tool_pose(halfway[part]).translation()
+        assert d.holding(context) and 0.0 < np.linalg.norm(moved) < creep, part  # it does pull, within the design
+    for d in flaps.values():
+        d.release(context)
+    sim.advance(0.3)
+    assert all(abs(d.joint.get_angle(context) - halfway[part]) > 100 * creep for part, d in flaps.items())

@@ -93,7 +93,7 @@ levels:
           - {name: f1-restaurant-counter, types: [CounterTop], at: [-4.0, -2.4], size: [3.0, 0.7, 0.9]}
           - {name: f1-restaurant-table-1, types: [EatingTable], at: [2.5, -1.0], size: [0.9, 0.9, 0.74]}
           - {name: f1-restaurant-table-2, types: [EatingTable], at: [5.0, -1.0], size: [0.9, 0.9, 0.74]}
-          - {name: f1-restaurant-fridge, types: [Refrigerator], at: [-6.9, -2.4], size: [0.7, 0.7, 1.8]}
+          - {name: f1-restaurant-fridge, types: [Refrigerator], at: [-6.9, -2.4], size: [0.7, 0.7, 1.8], doors: [{hinge: left}], shelves: [0.5, 1.0, 1.4]}
         places:
           - {in_front_of: f1-restaurant-counter, side: north}
           - {in_front_of: f1-restaurant-table-1, side: west}
@@ -131,7 +131,7 @@ levels:
         size: [7.0, 6.0]
         door: {side: south}
         furniture:
-          - {name: f1-lockers, types: [Cupboard], at: [1.5, 2.65], size: [2.0, 0.5, 1.9]}
+          - {name: f1-lockers, types: [Cupboard], at: [1.5, 2.65], size: [0.5, 2.0, 1.9], yaw: -90, doors: [{hinge: left, width: 0.5}, {hinge: right, left: 0.5, width: 0.5}, {hinge: left, left: 1.0, width: 0.5}, {hinge: right, left: 1.5}], shelves: [0.4, 0.8, 1.2, 1.6]}
           - {name: f1-locker-room-shelf, types: [ShelfInABuilding], at: [-2.0, 2.7], size: [1.2, 0.4, 1.2]}
           - {name: f1-locker-room-bench, types: [Table-PieceOfFurniture], at: [-1.5, 0.0], size: [1.6, 0.4, 0.45]}
         places:
@@ -183,7 +183,7 @@ levels:
         furniture:
           - {name: f2-kitchen-counter, types: [CounterTop], at: [-1.5, -2.6], size: [2.4, 0.6, 0.9]}
           - {name: f2-kitchen-table, types: [KitchenTable], at: [1.5, 0.0], size: [1.2, 0.8, 0.74]}
-          - {name: f2-kitchen-fridge, types: [Refrigerator], at: [3.3, -2.5], size: [0.7, 0.7, 1.8]}
+          - {name: f2-kitchen-fridge, types: [Refrigerator], at: [3.3, -2.5], size: [0.7, 0.7, 1.8], yaw: 90, doors: [{hinge: left}], shelves: [0.5, 1.0, 1.4]}
         places:
           - {in_front_of: f2-kitchen-counter, side: north}
           - {in_front_of: f2-kitchen-table, side: west}
@@ -293,7 +293,7 @@ levels:
         furniture:
           - {name: f3-lab-kitchen-counter, types: [CounterTop], at: [-1.5, -2.6], size: [2.4, 0.6, 0.9]}
           - {name: f3-lab-kitchen-table, types: [Table-PieceOfFurniture], at: [1.5, 0.0], size: [1.6, 0.8, 0.74]}
-          - {name: f3-lab-kitchen-fridge, types: [Refrigerator], at: [3.3, -2.5], size: [0.7, 0.7, 1.8]}
+          - {name: f3-lab-kitchen-fridge, types: [Refrigerator], at: [3.3, -2.5], size: [0.7, 0.7, 1.8], yaw: 90, doors: [{hinge: left}], shelves: [0.5, 1.0, 1.4]}
           - {name: f3-lab-kitchen-shelf, types: [ShelfInABuilding], at: [-3.45, 1.0], size: [0.4, 1.2, 1.8]}
         places:
           - {in_front_of: f3-lab-kitchen-counter, side: north}
@@ -342,7 +342,7 @@ levels:
         size: [7.0, 6.0]
         door: {side: south}
         furniture:
-          - {name: f3-lockers, types: [Cupboard], at: [1.5, 2.65], size: [2.0, 0.5, 1.9]}
+          - {name: f3-lockers, types: [Cupboard], at: [1.5, 2.65], size: [0.5, 2.0, 1.9], yaw: -90, doors: [{hinge: left, width: 0.5}, {hinge: right, left: 0.5, width: 0.5}, {hinge: left, left: 1.0, width: 0.5}, {hinge: right, left: 1.5}], shelves: [0.4, 0.8, 1.2, 1.6]}
           - {name: f3-locker-room-shelf, types: [ShelfInABuilding], at: [-2.0, 2.7], size: [1.2, 0.4, 1.2]}
           - {name: f3-locker-room-bench, types: [Table-PieceOfFurniture], at: [-1.5, 0.0], size: [1.6, 0.4, 0.45]}
         places:
@@ -379,7 +379,7 @@ levels:
         furniture:
           - {name: f3-kitchen-counter, types: [CounterTop], at: [-1.5, 1.6], size: [2.4, 0.6, 0.9]}
           - {name: f3-kitchen-table, types: [KitchenTable], at: [1.5, -0.5], size: [1.0, 0.7, 0.74]}
-          - {name: f3-kitchen-fridge, types: [Refrigerator], at: [2.9, 1.5], size: [0.7, 0.7, 1.8]}
+          - {name: f3-kitchen-fridge, types: [Refrigerator], at: [2.9, 1.5], size: [0.7, 0.7, 1.8], yaw: -90, doors: [{hinge: right}], shelves: [0.5, 1.0, 1.4]}
         places:
           - {in_front_of: f3-kitchen-counter, side: south}
           - {in_front_of: f3-kitchen-table, side: west}
