@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import logging
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -135,9 +136,9 @@ def test_an_oven_falls_open_about_its_bottom_and_a_tiny_box_stays_a_box(tmp_path
 
 
 def test_a_building_yaml_and_its_export_keep_their_pieces_as_the_yaml_gives_them(tmp_path):
-    semantic_map, store = load_map_with_store()
+    semantic_map, store = load_map_with_store(Path(__file__).resolve().parent / "data" / "heron_annex.yaml")
     fridges = [p for p in semantic_map.furniture if semantic_map.hierarchy.any_is_a(p.types, "Refrigerator")]
-    assert fridges and not any(p.parts for p in fridges)  # Kestrel Hall's refrigerators: the YAML gives no doors
-    store.save(tmp_path / "kestrel.owl")
-    again = load_map(tmp_path / "kestrel.owl")
+    assert fridges and not any(p.parts for p in fridges)  # the Heron Annex's refrigerator: the YAML gives no door
+    store.save(tmp_path / "annex.owl")
+    again = load_map(tmp_path / "annex.owl")
     assert not any(p.parts for p in again.furniture if p.name in {f.name for f in fridges})

@@ -79,7 +79,9 @@ def test_a_closed_containers_top_is_not_its_inside(kb):
     assert sites.kinds[sites.index["cupboard-door-1-inside"]] == ("Cupboard",)
     assert sites.kinds[sites.index["drawers-drawer-2-inside"]] == ("Drawer",)  # a drawer's, not its cabinet's
     assert sites.kinds[sites.index["counter-north"]] == ("CounterTop",)
-    assert not load_map().insides  # the default building has no doors or drawers: its beliefs are as before
+    default = KnowledgeBase.load(None).ranker.sites  # the default building's: a cupboard's and a fridge's insides
+    assert default.kinds[default.index["f1-lockers-door-1-inside"]] == ("Cupboard",)
+    assert default.kinds[default.index["f2-kitchen-fridge-door-1-inside"]] == ("Refrigerator",)
 
 
 def test_sightings_in_a_container_are_learnt_at_both_levels(tmp_path):

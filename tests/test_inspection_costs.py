@@ -90,14 +90,15 @@ def test_eval_names_the_insides_and_the_choice(capsys):
 
 
 def test_without_containers_the_choice_changes_nothing(capsys):
-    args = ["eval", "--object", "Cup", "--robot-floor", "3", "--robot-xy", "3.75,3.5", "--trials", "100",
-            "--strategies", "optimal,nearest", "--format", "json", "--workers", "1"]
+    annex = str(Path(__file__).resolve().parent / "data" / "heron_annex.yaml")  # a building without doors or drawers
+    args = ["eval", "--map", annex, "--object", "Cup", "--robot-floor", "1", "--robot-xy", "2.5,9.0", "--trials",
+            "100", "--strategies", "optimal,nearest", "--format", "json", "--workers", "1"]
     assert main(args) == 0
     counted = json.loads(capsys.readouterr().out)
     assert main([*args, "--inspection", "ignored"]) == 0
     assert json.loads(capsys.readouterr().out) == counted
-    assert main(["rank", "--object", "cup", "--robot-floor", "3", "--robot-xy", "3.75,3.5", "--insides",
-                 "--format", "json"]) == 0
+    assert main(["rank", "--map", annex, "--object", "cup", "--robot-floor", "1", "--robot-xy", "2.5,9.0",
+                 "--insides", "--format", "json"]) == 0
     assert json.loads(capsys.readouterr().out) == []
 
 

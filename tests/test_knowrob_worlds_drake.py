@@ -201,7 +201,7 @@ def test_a_flap_door_left_open_stays_where_it_was_left_and_falls_once_released()
     semantic_map = _map(name)
     (level,) = semantic_map.levels
     sim = build_simulation(semantic_map, [], start_level=level.name, start_xy_yaw=(*KITCHENS[name], 0.0), camera=False)
-    plant, context = sim.plant, sim.plant_context
+    context = sim.plant_context
     flaps = {part: d for part, d in sim.world.detents.items()
              if isinstance(d.joint, RevoluteJoint) and abs(float(d.joint.frame_on_parent().CalcPoseInWorld(context)
                                                                  .rotation().multiply(d.joint.revolute_axis())[2])) < 0.1}

@@ -361,9 +361,11 @@ def test_without_insides_the_draws_are_those_of_the_tops_alone(container_kitchen
             [draw_sample(PlacementSampler(semantic_map, CUP_GRASP, APPROACH), semantic_map.places, 5, k)
              for k in range(10)]
     # a building without containers draws the same samples whether insides are asked for or not
-    with_insides = PlacementSampler(kestrel, CUP_GRASP, APPROACH, insides=True, height=CUP_HEIGHT)
-    assert [draw_sample(with_insides, kestrel.places, 5, k) for k in range(10)] == \
-        [draw_sample(PlacementSampler(kestrel, CUP_GRASP, APPROACH), kestrel.places, 5, k) for k in range(10)]
+    annex = load_map(Path(__file__).resolve().parent / "data" / "heron_annex.yaml")
+    assert not annex.insides
+    with_insides = PlacementSampler(annex, CUP_GRASP, APPROACH, insides=True, height=CUP_HEIGHT)
+    assert [draw_sample(with_insides, annex.places, 5, k) for k in range(10)] == \
+        [draw_sample(PlacementSampler(annex, CUP_GRASP, APPROACH), annex.places, 5, k) for k in range(10)]
 
 
 @pytest.fixture(scope="module")
