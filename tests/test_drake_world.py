@@ -116,18 +116,18 @@ def test_the_default_building_is_anchored_to_the_world():
 
 
 def test_the_default_buildings_containers_move_only_in_a_world_that_opens_them():
-    """Kestrel Hall's refrigerators and lockers: built `articulated`, each door on its joint with its detent holding
+    """Kestrel Hall's refrigerators, lockers and kitchen cupboards: built `articulated`, each door on its joint with its detent holding
     it and its container's boards anchored; built for a mission that opens none, the same boards (the doors' too,
     where they stand closed) on the world body and no joint at all: nothing the simulation steps."""
     from knowledge.maps import load_map
 
     semantic_map = load_map(None)
     parts = {part.name for piece in semantic_map.furniture for part in piece.parts}
-    assert len(parts) == 12
+    assert len(parts) == 16
     moving = _build(semantic_map)
     assert set(moving.furniture_joints) == set(moving.detents) == parts
     anchored = set(moving.plant.GetCollisionGeometriesForBody(moving.plant.world_body()))
-    shells = {g for (piece, part, _), g in moving.boards.items() if part == "" and piece.endswith(("fridge", "lockers"))}
+    shells = {g for (piece, part, _), g in moving.boards.items() if part == "" and piece.endswith(("fridge", "lockers", "cupboard"))}
     assert shells and shells <= anchored
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=0.01, discrete_contact_approximation="sap"), builder)

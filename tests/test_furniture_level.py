@@ -115,7 +115,7 @@ def test_an_older_store_gains_the_furniture_counts_when_opened_for_writing(tmp_p
 
 def test_the_default_building_has_its_containers():
     building = load_map(None)
-    assert len(building.insides) == 12
+    assert len(building.insides) == 16
     # the restaurant's refrigerator stands 0.35 m from its room's south edge: with its door's handle (a bar 3 cm off
     # the front, 5 cm in from the free edge) swung to a right angle, no stance has the whole path in reach
     assert {i.name for i in building.insides if not i.places} == {"f1-restaurant-fridge-door-1-inside"}

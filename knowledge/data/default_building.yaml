@@ -183,6 +183,7 @@ levels:
         furniture:
           - {name: f2-kitchen-counter, types: [CounterTop], at: [-1.5, -2.6], size: [2.4, 0.6, 0.9]}
           - {name: f2-kitchen-table, types: [KitchenTable], at: [1.5, 0.0], size: [1.2, 0.8, 0.74]}
+          - {name: f2-kitchen-cupboard, types: [Cupboard], at: [0.5, -2.7], size: [0.55, 0.8, 0.9], yaw: 90, doors: [{hinge: left, width: 0.4}, {hinge: right, left: 0.4}], shelves: [0.45]}
           - {name: f2-kitchen-fridge, types: [Refrigerator], at: [3.3, -2.5], size: [0.7, 0.7, 1.8], yaw: 90, doors: [{hinge: left}], shelves: [0.5, 1.0, 1.4]}
         places:
           - {in_front_of: f2-kitchen-counter, side: north}
@@ -379,6 +380,7 @@ levels:
         furniture:
           - {name: f3-kitchen-counter, types: [CounterTop], at: [-1.5, 1.6], size: [2.4, 0.6, 0.9]}
           - {name: f3-kitchen-table, types: [KitchenTable], at: [1.5, -0.5], size: [1.0, 0.7, 0.74]}
+          - {name: f3-kitchen-cupboard, types: [Cupboard], at: [0.5, 1.7], size: [0.55, 0.8, 0.9], yaw: -90, doors: [{hinge: left, width: 0.4}, {hinge: right, left: 0.4}], shelves: [0.45]}
           - {name: f3-kitchen-fridge, types: [Refrigerator], at: [2.9, 1.5], size: [0.7, 0.7, 1.8], yaw: -90, doors: [{hinge: right}], shelves: [0.5, 1.0, 1.4]}
         places:
           - {in_front_of: f3-kitchen-counter, side: south}
