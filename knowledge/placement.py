@@ -449,13 +449,13 @@ def support_surfaces(semantic_map: SemanticMap, grasp_height: float, approach: f
         others = [f for f in with_protrusions(semantic_map.furniture) if f.level == piece.level and f is not piece
                   and f.name not in own]
         around = [f for f in semantic_map.furniture if f.level == piece.level]
+        if piece.level not in walls:
+            walls[piece.level] = [wall.footprint() for wall in level_geometry(semantic_map, piece.level).walls]
         tracks = tuple(track for face in _faces(piece, level.pose.z, around)
-                       for interval in _free_stances(face, room, others)
+                       for interval in _free_stances(face, room, others, walls[piece.level])
                        for track in _shoulder_tracks(face, interval))
         torso, reach = torso_and_reach(top_above_floor, grasp_height, approach, from_above)
         if tracks and reach.high > reach.low:
-            if piece.level not in walls:
-                walls[piece.level] = [wall.footprint() for wall in level_geometry(semantic_map, piece.level).walls]
             reach_out = math.hypot(piece.size.depth, piece.size.width) / 2 + outline.radius
             near = tuple(w for w in walls[piece.level] if w.distance_to(piece.pose.x, piece.pose.y) < reach_out)
             covered = _covering(piece, others)
@@ -506,9 +506,11 @@ def _faces(piece: Furniture, floor_z: float, around: Sequence[Furniture]) -> lis
     return faces
 
 
-def _free_stances(face: _Face, room: Room, others: Sequence[Furniture]) -> list[Interval]:
-    """Offsets along the face (from its middle) where the base can stand: its free floor inside the room
-    and off every other piece. Exact: each bound and each obstacle is one interval of offsets."""
+def _free_stances(face: _Face, room: Room, others: Sequence[Furniture], walls: Sequence[Rect]) -> list[Interval]:
+    """Offsets along the face (from its middle) where the base can stand: its free floor inside the room, off
+    every other piece and off the walls (the room's box reaches to the middle of the walls on its edges, so a face
+    beside a wall would otherwise put the base's side into it). Exact: each bound and each obstacle is one interval
+    of offsets."""
     corners = box_corners(*clear_floor(tuple(face.middle), tuple(face.outward)))
     allowed = [Interval(-face.half_span, face.half_span)]
     c, s = math.cos(room.pose.yaw), math.sin(room.pose.yaw)
@@ -516,8 +518,11 @@ def _free_stances(face: _Face, room: Room, others: Sequence[Furniture]) -> list[
     for axis, half in ((np.array((c, s)), room.size.depth / 2), (np.array((-s, c)), room.size.width / 2)):
         projected, step, middle = corners @ axis, float(face.along @ axis), float(centre @ axis)
         allowed = _intersect(allowed, _within(projected.min(), projected.max(), step, middle - half, middle + half))
-    for other in others:
-        blocked = _blocking(corners, face.along, other)
+    obstacles = [box_corners(other.pose, other.size) for other in others]
+    obstacles += [np.array(((w.x_min, w.y_min), (w.x_max, w.y_min), (w.x_max, w.y_max), (w.x_min, w.y_max)))
+                  for w in walls]
+    for other_corners in obstacles:
+        blocked = _blocking(corners, face.along, other_corners)
         if blocked is not None:
             allowed = _subtract(allowed, blocked)
     return allowed
@@ -532,10 +537,9 @@ def _within(low: float, high: float, step: float, bound_low: float, bound_high: 
     return [Interval(ends[0], ends[1])] if ends[0] <= ends[1] else []
 
 
-def _blocking(corners: np.ndarray, along: np.ndarray, other: Furniture) -> Interval | None:
-    """The open interval of offsets at which the moving free floor overlaps `other` (separating axes,
-    as knowledge.relations.boxes_overlap: touching is not overlapping)."""
-    other_corners = box_corners(other.pose, other.size)
+def _blocking(corners: np.ndarray, along: np.ndarray, other_corners: np.ndarray) -> Interval | None:
+    """The open interval of offsets at which the moving free floor overlaps the box with `other_corners` (in
+    order round it; separating axes, as knowledge.relations.boxes_overlap: touching is not overlapping)."""
     low, high = -math.inf, math.inf
     for edge in (corners[1] - corners[0], corners[3] - corners[0],
                  other_corners[1] - other_corners[0], other_corners[3] - other_corners[0]):

@@ -116,9 +116,9 @@ def test_the_default_building_is_anchored_to_the_world():
 
 
 def test_the_default_buildings_containers_move_only_in_a_world_that_opens_them():
-    """Kestrel Hall's refrigerators, lockers and kitchen cupboards: built `articulated`, each door on its joint with its detent holding
-    it and its container's boards anchored; built for a mission that opens none, the same boards (the doors' too,
-    where they stand closed) on the world body and no joint at all: nothing the simulation steps."""
+    """Kestrel Hall's refrigerators, lockers and kitchen cupboards: built `articulated`, each door on its joint with
+    its detent holding it and its container's boards anchored; built for a mission that opens none, the same boards
+    (the doors' too, where they stand closed) on the world body and no joint at all: nothing the simulation steps."""
     from knowledge.maps import load_map
 
     semantic_map = load_map(None)

@@ -85,13 +85,15 @@ def test_a_deep_table_is_reached_only_as_deep_as_the_arm():
 
 def test_free_stances_match_a_brute_force_scan_of_the_loaders_check():
     """The exact intervals of free stances agree with testing the loader's free floor at 1 mm steps, with
-    an obstacle turned by an odd angle and the room's walls limiting the face."""
+    an obstacle turned by an odd angle and the room's walls limiting the face (the room's box, and the walls' half
+    that stands inside it)."""
     semantic_map = one_room(("table", "Table-PieceOfFurniture", (2.0, 1.6), (0.8, 2.4, 0.74), 0.0),
                             ("bin", "TrashContainer", (1.2, 2.4), (0.5, 0.5, 0.8), 30.0),
                             ("stool", "Chair-PieceOfFurniture", (3.0, 2.2), (0.4, 0.4, 0.45), 0.0))
     surface = support_surfaces(semantic_map, CUP_GRASP, APPROACH)[0]
     room, table = semantic_map.rooms[0], semantic_map.entity("table")
     others = [f for f in semantic_map.furniture if f is not table]
+    walls = [wall.footprint() for wall in level_geometry(semantic_map, table.level).walls]  # their half in the room
     for outward, middle, span in (((1.0, 0.0), (2.4, 1.6), 1.2), ((-1.0, 0.0), (1.6, 1.6), 1.2)):
         along = np.array((-outward[1], outward[0]))
         free = []
@@ -99,7 +101,8 @@ def test_free_stances_match_a_brute_force_scan_of_the_loaders_check():
             face = tuple(np.array(middle) + along * offset)
             box = clear_floor(face, outward)
             free.append(box_within(*box, room.pose, room.size)
-                        and not any(boxes_overlap(*box, f.pose, f.size) for f in others))
+                        and not any(boxes_overlap(*box, f.pose, f.size) for f in others)
+                        and not any(boxes_overlap(*box, Pose(*w.centre, 0.0), Size(*w.size, 0.0)) for w in walls))
         tracks = [t for t in surface.tracks if t.normal == outward and t.arm == "r"]
         covered = []
         for offset in np.arange(-span, span + 1e-9, 0.002):
@@ -413,3 +416,24 @@ def test_behind_a_door_the_hand_goes_in_through_the_opening_from_a_stance_clear_
     for dx, dy in points[admitted]:
         target = np.array(surface.to_building(dx, dy))
         assert surface.opening.passes(surface.shoulders, target, 0.06).any()
+
+
+def test_every_stance_to_a_top_is_one_the_robot_can_stand_at(kestrel):
+    """The sweep's delivery stands where no place faces the top (executive.batch.sweep.delivery_stand) are these
+    stances, and a scenario refuses a stand its footprint does not fit (executive.mission.scenario.FreeFloor).
+    Kestrel Hall's kitchen cupboards stand against a wall: a stance beside one had the base's side in the wall
+    (the room's box reaches to the wall's middle), and the sweep's sample was a crash."""
+    from executive.contract.robot import PlanarPose
+    from executive.mission.scenario import FreeFloor
+
+    free, tried = FreeFloor(kestrel), 0
+    for surface in PlacementSampler(kestrel, CUP_GRASP, APPROACH).surfaces:
+        hx, hy = surface.half_extents
+        for dx in np.linspace(-hx, hx, 5):
+            for dy in np.linspace(-hy, hy, 5):
+                stance = surface.stance_for(dx, dy)
+                if stance is not None:
+                    tried += 1
+                    assert free.problem(PlanarPose(stance.floor, stance.x, stance.y, stance.yaw)) is None, \
+                        (surface.furniture.name, dx, dy)
+    assert tried > 100
