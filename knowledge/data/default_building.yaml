@@ -187,6 +187,7 @@ levels:
           - {name: f2-kitchen-fridge, types: [Refrigerator], at: [3.3, -2.5], size: [0.7, 0.7, 1.8], yaw: 90, doors: [{hinge: left}], shelves: [0.5, 1.0, 1.4]}
         places:
           - {in_front_of: f2-kitchen-counter, side: north}
+          - {in_front_of: f2-kitchen-cupboard, side: north}
           - {in_front_of: f2-kitchen-table, side: west}
           - {in_front_of: f2-kitchen-table, side: north}
       - name: f2-office-michael
@@ -384,6 +385,7 @@ levels:
           - {name: f3-kitchen-fridge, types: [Refrigerator], at: [2.9, 1.5], size: [0.7, 0.7, 1.8], yaw: -90, doors: [{hinge: right}], shelves: [0.5, 1.0, 1.4]}
         places:
           - {in_front_of: f3-kitchen-counter, side: south}
+          - {in_front_of: f3-kitchen-cupboard, side: south}
           - {in_front_of: f3-kitchen-table, side: west}
 
 elevators:
