@@ -1,12 +1,13 @@
 """The Drake world generated from a semantic map: building, elevator cars, robot and free objects.
 
-Furniture is built as knowledge.furniture_bodies derives it: a piece without doors or drawers is its box on the
-world body; a container is a body welded where the map puts it, made of its boards, with each door on a revolute
-and each drawer on a prismatic joint (the map's axis, origin and limits), and a drawer that moves itself slides on
-the world. Every such part is held closed by its detent (executive.drake.detents: the joint's damping, set in the
-Context), so nothing moves until a robot's hand takes it; nothing is locked, so the building's boxes all stay on the
-world body, where SceneGraph neither re-poses them nor tests them against each other. A door does not collide with its own container (Drake filters the bodies a joint connects; the
-joint's limits are its stops), but with everything else.
+Furniture is built as knowledge.furniture_bodies derives it, all its boards on the world body (anchored: SceneGraph
+neither re-poses them nor tests them against each other); a container's doors and drawers are bodies on revolute and
+prismatic joints (the map's axis, origin and limits) hung on a mount welded where it stands, and a drawer that moves
+itself slides against the room. Every such part is held where it stands by its detent (executive.drake.detents: the
+joint's damping, set in the Context), so nothing moves until a robot's hand takes it; nothing is locked (Drake 1.51
+cannot compute contact with the world body's geometry once a joint is locked). A part does not collide with its own
+container (filter_fitted_fronts; the joint's limits are its stops), but with everything else. A world built for a
+mission that opens no container (`articulated=False`) has every part fixed closed, boards like the container's.
 
 What contact needs carries proximity geometry: floor slabs and furniture (objects rest on them),
 walls (the robot, its arms and what it carries cannot pass them), the objects themselves, the
