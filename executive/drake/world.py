@@ -365,7 +365,10 @@ def filter_fitted_fronts(world: World, scene_graph, diagram, semantic_map: Seman
     the oven and the dishwasher beside it, whose side boards its back board, touching their ends, pushed back as it
     slid out) and into the walls, where a real kitchen leaves a gap to open by; the map's overlap would jam them
     shut. Declared on the scene graph's model, from a context of the built `diagram` (every part closed), before the
-    simulator's context is made."""
+    simulator's context is made. A world without moving parts (none in the map, or built fixed) has nothing to
+    declare, and skips the penetration query of the whole building."""
+    if not world.furniture_joints:
+        return
     plant = world.plant
     context = plant.GetMyContextFromRoot(diagram.CreateDefaultContext())
     query = plant.get_geometry_query_input_port().Eval(context)
