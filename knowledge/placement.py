@@ -519,8 +519,7 @@ def _free_stances(face: _Face, room: Room, others: Sequence[Furniture], walls: S
         projected, step, middle = corners @ axis, float(face.along @ axis), float(centre @ axis)
         allowed = _intersect(allowed, _within(projected.min(), projected.max(), step, middle - half, middle + half))
     obstacles = [box_corners(other.pose, other.size) for other in others]
-    obstacles += [np.array(((w.x_min, w.y_min), (w.x_max, w.y_min), (w.x_max, w.y_max), (w.x_min, w.y_max)))
-                  for w in walls]
+    obstacles += [box_corners(Pose(*w.centre, 0.0), Size(*w.size, 0.0)) for w in walls]
     for other_corners in obstacles:
         blocked = _blocking(corners, face.along, other_corners)
         if blocked is not None:

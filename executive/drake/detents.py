@@ -26,9 +26,6 @@ from pydrake.multibody.tree import Joint, RevoluteJoint
 
 from executive.drake.handles import HOLD_DISTANCE
 
-GRAVITY = 9.81  # m/s²
-
-
 @dataclass(frozen=True)
 class Detent:
     """The damping that holds one door or drawer (`joint`) where it is left."""
@@ -59,7 +56,7 @@ class Detent:
 def _damping(joint: Joint, half_extents: np.ndarray, horizon: float) -> float:
     """The damping under which the part's weight at its lever moves none of it HOLD_DISTANCE in `horizon` s."""
     body = joint.frame_on_child().body()
-    weight = body.default_mass() * GRAVITY
+    weight = body.default_mass() * float(np.linalg.norm(joint.GetParentPlant().gravity_field().gravity_vector()))
     if not isinstance(joint, RevoluteJoint):
         return weight * horizon / HOLD_DISTANCE
     axis = np.asarray(joint.revolute_axis(), dtype=float)

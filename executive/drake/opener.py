@@ -25,11 +25,12 @@ Opening a part:
    SEGMENTS holds in all: the TUM wall cupboard's door7, which one stance's arm follows to 0.995 of the 1.301 rad
    the camera needs (from where the look stance shows 39 % of its shelf), goes on to 1.301 from a second stance.
 4. The run: the fingers close on the handle and the gripper holds it (a weld from the tool frame to the part, the
-   world's handle welds); the part's detent, which held it closed until now, lets it go; the arm follows the path; how far the part
-   came is what the robot's own kinematics say of the tool frame (Hold.joint_value). The arm lags its reference under
+   world's handle welds); the part's detent, which held it closed until now, lets it go; the arm follows the path;
+   how far the part came is what the robot's own kinematics say of the tool frame (Hold.joint_value). The arm lags its reference under
    the part's load, so it aims past the end by what the part lacks of it, up to CORRECTIONS times; still short of the
    goal by more than the bisection's resolution: STUCK. The detent holds the part where it stands (a door stays
-   where it is left; executive.drake.detents), the gripper lets go, backs off and the arm tucks; the robot's record of the part is what it measured.
+   where it is left; executive.drake.detents), the gripper lets go, backs off and the arm tucks; the robot's record
+   of the part is what it measured.
    The base drives to the look stance (the grid round the open part).
 Closing is each hold's own arm path run backwards, the last first, from the stance that made it (the configurations
 that held the handle on the way out), where that arm holds nothing (it may hold what the robot took out); else, or

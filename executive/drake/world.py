@@ -93,12 +93,16 @@ class World:
     object_specs: dict[str, WorldObject]
     welds: dict[tuple[str, str], object] = field(default_factory=dict)  # (object, arm) -> constraint id
     walls: frozenset[GeometryId] = frozenset()  # the walls' proximity geometry
-    furniture_joints: dict[str, Joint] = field(default_factory=dict)  # door or drawer -> its joint
     detents: dict[str, Detent] = field(default_factory=dict)  # door or drawer -> what holds it where it is left
     holds: dict[str, Hold] = field(default_factory=dict)  # door or drawer -> where the gripper holds it
     handle_welds: dict[tuple[str, str], object] = field(default_factory=dict)  # (part, arm) -> constraint id
     boards: dict[BoardKey, GeometryId] = field(default_factory=dict)  # the furniture's boards' proximity geometry
     slabs: frozenset[GeometryId] = frozenset()  # the floor slabs' proximity geometry
+
+    @property
+    def furniture_joints(self) -> dict[str, Joint]:
+        """Door or drawer -> its joint."""
+        return {part: detent.joint for part, detent in self.detents.items()}
 
 
 def _proximity(settings: PlantSettings, stiffness: float | None = None) -> ProximityProperties:
@@ -334,7 +338,6 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
         (instance,) = parser.AddModelsFromString(object_model_sdf(obj), "sdf")
         objects[obj.name] = plant.GetBodyByName("body", instance)
 
-    furniture_joints = {part: detent.joint for part, detent in detents.items()}
     welds = {}
     for obj in world_objects:
         for arm in ARMS:
@@ -344,16 +347,16 @@ def build_world(plant: MultibodyPlant, semantic_map: SemanticMap, world_objects:
             welds[(obj.name, arm)] = constraint
     handle_welds = {}
     for part, hold in holds.items():
-        body = furniture_joints[part].child_body()
+        body = detents[part].joint.child_body()
         for arm in ARMS:
             tool = plant.GetFrameByName(f"{arm}_gripper_tool_frame", robot)
             handle_welds[(part, arm)] = plant.AddWeldConstraint(tool.body(), tool.GetFixedPoseInBodyFrame(), body,
                                                                 hold.X_PT)
     plant.Finalize()
     world = World(plant, robot, levels, cars, objects, {o.name: o for o in world_objects}, welds, frozenset(walls),
-                  furniture_joints, detents, holds, handle_welds, boards, frozenset(slabs))
+                  detents, holds, handle_welds, boards, frozenset(slabs))
     LOG.info("world: %d levels, %d cars, %d doors and drawers, %d objects, %d positions", len(levels), len(cars),
-             len(furniture_joints), len(objects), plant.num_positions())
+             len(detents), len(objects), plant.num_positions())
     return world
 
 
